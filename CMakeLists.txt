@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.25)
+project(SmaSelfSense VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SMA_BUILD_TESTS "Build the test suite" ON)
+option(SMA_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(SMA_BUILD_GUI "Build the Qt parts (devices, widgets, GUI)" ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+
+set(SMA_RESOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/resources")
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+add_subdirectory(core)
+if(SMA_BUILD_GUI)
+  find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets Charts SerialPort Test Svg)
+  set(CMAKE_AUTOMOC ON)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/devices/CMakeLists.txt)
+    add_subdirectory(devices)
+  endif()
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/widgets/CMakeLists.txt)
+    add_subdirectory(widgets)
+  endif()
+endif()
+add_subdirectory(app)
+
+if(SMA_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SMA_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,21 @@
+#include "cli/cli_output.h"
+
+#include <cstdio>
+#include <iostream>
+#include <locale>
+#include <sstream>
+
+namespace sma::cli {
+
+std::string fixed(double v, int decimals) {
+    std::ostringstream os;
+    os.imbue(std::locale::classic());
+    os.setf(std::ios::fixed);
+    os.precision(decimals);
+    os << v;
+    return os.str();
+}
+
+void printJson(const json::Value& v) { std::cout << json::dump(v, -1) << "\n" << std::flush; }
+
+} // namespace sma::cli

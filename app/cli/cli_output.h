@@ -1,0 +1,16 @@
+#pragma once
+// Shared helpers of the CLI subcommands: exit codes and number formatting.
+#include <string>
+
+#include "json/json_value.h"
+
+namespace sma::cli {
+
+// Exit codes: 0 success, 1 input error (bad file/data, names file and line), 2 usage error,
+// 3 runtime failure (device fault, filter diverged when that is fatal).
+enum ExitCode { kOk = 0, kInputError = 1, kUsageError = 2, kRuntimeError = 3 };
+
+std::string fixed(double v, int decimals);
+void printJson(const json::Value& v);  // one compact JSON object on stdout, newline-terminated
+
+} // namespace sma::cli

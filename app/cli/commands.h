@@ -1,0 +1,13 @@
+#pragma once
+// The smasense-cli subcommands. Each takes the arguments after its name and returns the
+// process exit code (cli_output.h); usage errors throw UsageError.
+#include <string>
+#include <vector>
+
+namespace sma::cli {
+
+using Args = std::vector<std::string>;
+int simulateCommand(const Args& args);
+int paramsCommand(const Args& args);
+
+} // namespace sma::cli

@@ -1,0 +1,5 @@
+# Google Benchmark executables: speed targets are checked here, never by timed unit tests.
+find_package(benchmark REQUIRED)
+file(GLOB SMA_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+add_executable(smasense-bench ${SMA_BENCH_SOURCES})
+target_link_libraries(smasense-bench PRIVATE smacore benchmark::benchmark benchmark::benchmark_main)

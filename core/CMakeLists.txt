@@ -1,0 +1,15 @@
+# core: the physics, the estimators and the file formats. Pure C++ + Eigen, never Qt.
+file(GLOB_RECURSE SMA_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+file(GLOB_RECURSE SMA_RESOURCE_FILES CONFIGURE_DEPENDS
+  ${SMA_RESOURCE_DIR}/params/*.json ${SMA_RESOURCE_DIR}/waveforms/*.json)
+set(SMA_EMBEDDED ${CMAKE_CURRENT_BINARY_DIR}/builtin_resources_data.cpp)
+add_custom_command(OUTPUT ${SMA_EMBEDDED}
+  COMMAND ${CMAKE_COMMAND} -DSRC=${SMA_RESOURCE_DIR} -DOUT=${SMA_EMBEDDED}
+          -P ${PROJECT_SOURCE_DIR}/cmake/EmbedResources.cmake
+  DEPENDS ${SMA_RESOURCE_FILES} ${PROJECT_SOURCE_DIR}/cmake/EmbedResources.cmake
+  COMMENT "Embedding builtin parameter sets and waveforms")
+add_library(smacore STATIC ${SMA_CORE_SOURCES} ${SMA_EMBEDDED})
+target_include_directories(smacore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(smacore PUBLIC Eigen3::Eigen)
+target_compile_definitions(smacore PRIVATE SMA_APP_VERSION="${PROJECT_VERSION}")
+set_target_properties(smacore PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,0 +1,20 @@
+#include <numbers>
+#include <stdexcept>
+
+#include "bias/linear_spring.h"
+#include "model/sma_model.h"
+
+namespace sma {
+
+std::unique_ptr<BiasSystem> makeBiasSystem(const MaterialParams& p, SystemKind k) {
+    const double A = std::numbers::pi * p.d_mm * p.d_mm / 4.0;
+    switch (k) {
+    case SystemKind::Spring:
+        return std::make_unique<LinearSpring>(p.spring.Ks_N_per_mm, p.spring.L0_mm, A, p.material.eps0);
+    case SystemKind::Beam:
+        throw std::invalid_argument("the cantilever beam bias system is not available in this build");
+    }
+    return nullptr;
+}
+
+} // namespace sma

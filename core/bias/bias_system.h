@@ -1,0 +1,35 @@
+#pragma once
+// The mechanical bias the wire works against (thesis 3.5.1): it closes the
+// constitutive law by tying the wire strain to the wire stress, eps = Psi(sigma),
+// and maps the stress to the displacement the laser sensor sees.
+//
+// Conventions (units mm, MPa):
+//  * strain(sigma) is the wire strain relative to its unstretched length
+//    (3.20/3.21 for the spring, 3.33 for the beam; see THESIS-NOTES slip 20).
+//  * dStrainDSigma is A1 = dPsi/dsigma of 3.35 (negative for both systems: the
+//    wire shortens as it pulls harder).
+//  * displacement(sigma) is the absolute deflection of the system at that stress
+//    (spring stretch sigma*A/Ks by 3.19; beam tip deflection by 3.30-3.32). A
+//    recording holds displacement(sigma) - displacement(sigma_start): the laser is
+//    zeroed at the start (4.1).
+//  * unstretchedLength_mm is the L0 of 3.44 (R = rho L0 (1 + eps) / A);
+//    wireLength_mm is the length that exchanges heat (A_surf, V_m of 2.39).
+#include <memory>
+#include <string>
+
+namespace sma {
+
+class BiasSystem {
+public:
+    virtual ~BiasSystem() = default;
+    virtual std::string name() const = 0;           // "spring" or "beam"
+    virtual double strain(double sigma_MPa) const = 0;
+    virtual double dStrainDSigma(double sigma_MPa) const = 0;   // per MPa
+    virtual double displacement_mm(double sigma_MPa) const = 0;
+    virtual double dDisplacementDSigma(double sigma_MPa) const = 0; // mm per MPa
+    virtual double wireLength_mm() const = 0;
+    virtual double unstretchedLength_mm() const = 0;
+    virtual std::unique_ptr<BiasSystem> clone() const = 0;
+};
+
+} // namespace sma

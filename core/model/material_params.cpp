@@ -1,0 +1,446 @@
+#include "model/material_params.h"
+
+#include <cmath>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "resources/builtin_resources.h"
+
+namespace sma {
+namespace {
+
+// Reads typed fields out of nested JSON objects, collecting every problem with the
+// dotted path of the field, so `params check` can list them all at once.
+class FieldReader {
+public:
+    explicit FieldReader(std::vector<std::string>& errors) : errors_(errors) {}
+
+    const json::Value* object(const json::Value& parent, const std::string& path, const std::string& key,
+                              bool required) {
+        const json::Value* v = parent.find(key);
+        if (!v) {
+            if (required) errors_.push_back(join(path, key) + ": missing (an object is required)");
+            return nullptr;
+        }
+        if (!v->isObject()) {
+            errors_.push_back(join(path, key) + ": must be an object");
+            return nullptr;
+        }
+        return v;
+    }
+
+    double number(const json::Value* obj, const std::string& path, const std::string& key,
+                  std::optional<double> fallback = std::nullopt) {
+        if (!obj) return fallback.value_or(0.0);
+        const json::Value* v = obj->find(key);
+        if (!v) {
+            if (!fallback) errors_.push_back(join(path, key) + ": missing (a number is required)");
+            return fallback.value_or(0.0);
+        }
+        if (!v->isNumber()) {
+            errors_.push_back(join(path, key) + ": must be a number");
+            return fallback.value_or(0.0);
+        }
+        return v->asNumber();
+    }
+
+    std::string string(const json::Value* obj, const std::string& path, const std::string& key,
+                       const std::string& fallback) {
+        if (!obj) return fallback;
+        const json::Value* v = obj->find(key);
+        if (!v) return fallback;
+        if (!v->isString()) {
+            errors_.push_back(join(path, key) + ": must be a string");
+            return fallback;
+        }
+        return v->asString();
+    }
+
+    // Flags keys that no reader knows: a typo ("Ms" for "Ms_C") must not pass silently.
+    void rejectUnknown(const json::Value* obj, const std::string& path, std::initializer_list<const char*> known) {
+        if (!obj) return;
+        std::set<std::string> k(known.begin(), known.end());
+        for (const auto& [key, _] : obj->asObject())
+            if (!k.count(key)) errors_.push_back(join(path, key) + ": unknown key");
+    }
+
+    void error(std::string msg) { errors_.push_back(std::move(msg)); }
+
+    static std::string join(const std::string& path, const std::string& key) {
+        return path.empty() ? key : path + "." + key;
+    }
+
+private:
+    std::vector<std::string>& errors_;
+};
+
+std::string fmt(double v) {
+    std::ostringstream os;
+    os.imbue(std::locale::classic());
+    os << v;
+    return os.str();
+}
+
+ConvectionParams readConvection(FieldReader& r, const json::Value* obj, const std::string& path) {
+    ConvectionParams c;
+    if (!obj) return c;
+    std::string model = r.string(obj, path, "model", "quadratic-T");
+    c.scale = r.number(obj, path, "scale", 1.0);
+    if (model == "quadratic-T") {
+        c.model = ConvectionModel::QuadraticT;
+        c.h0 = r.number(obj, path, "h0_W_per_mm2K");
+        c.h1 = r.number(obj, path, "h1_W_per_mm2K_per_C2");
+        r.rejectUnknown(obj, path, {"model", "scale", "h0_W_per_mm2K", "h1_W_per_mm2K_per_C2"});
+    } else if (model == "heating-cooling") {
+        c.model = ConvectionModel::HeatingCooling;
+        for (auto [key, target] : {std::pair{"heating", &c.heating}, std::pair{"cooling", &c.cooling}}) {
+            const json::Value* q = r.object(*obj, path, key, true);
+            std::string p = FieldReader::join(path, key);
+            target->a0 = r.number(q, p, "a0_W_per_mm2K");
+            target->b0 = r.number(q, p, "b0_W_per_mm2K_per_C");
+            target->c0 = r.number(q, p, "c0_W_per_mm2K_per_C2");
+            r.rejectUnknown(q, p, {"a0_W_per_mm2K", "b0_W_per_mm2K_per_C", "c0_W_per_mm2K_per_C2"});
+        }
+        r.rejectUnknown(obj, path, {"model", "scale", "heating", "cooling"});
+    } else if (model == "linear-alpha") {
+        c.model = ConvectionModel::LinearAlpha;
+        c.h0 = r.number(obj, path, "h0_W_per_mm2K");
+        c.alpha1 = r.number(obj, path, "alpha1_per_C", 0.0);
+        r.rejectUnknown(obj, path, {"model", "scale", "h0_W_per_mm2K", "alpha1_per_C"});
+    } else {
+        r.error(FieldReader::join(path, "model") + ": unknown convection model '" + model +
+                "' (expected quadratic-T, heating-cooling or linear-alpha)");
+    }
+    return c;
+}
+
+json::Value convectionJson(const ConvectionParams& c) {
+    json::Value o;
+    switch (c.model) {
+    case ConvectionModel::QuadraticT:
+        o.set("model", "quadratic-T");
+        o.set("h0_W_per_mm2K", c.h0);
+        o.set("h1_W_per_mm2K_per_C2", c.h1);
+        break;
+    case ConvectionModel::HeatingCooling: {
+        o.set("model", "heating-cooling");
+        auto q = [](const QuadraticH& h) {
+            json::Value v;
+            v.set("a0_W_per_mm2K", h.a0);
+            v.set("b0_W_per_mm2K_per_C", h.b0);
+            v.set("c0_W_per_mm2K_per_C2", h.c0);
+            return v;
+        };
+        o.set("heating", q(c.heating));
+        o.set("cooling", q(c.cooling));
+        break;
+    }
+    case ConvectionModel::LinearAlpha:
+        o.set("model", "linear-alpha");
+        o.set("h0_W_per_mm2K", c.h0);
+        o.set("alpha1_per_C", c.alpha1);
+        break;
+    }
+    if (c.scale != 1.0) o.set("scale", c.scale);
+    return o;
+}
+
+InitialState readInitial(FieldReader& r, const json::Value* o, const std::string& p) {
+    InitialState s;
+    s.sigma0 = r.number(o, p, "sigma0_MPa");
+    s.T0 = r.number(o, p, "T0_C");
+    s.xi0 = r.number(o, p, "xi0");
+    s.xiS0 = r.number(o, p, "xiS0");
+    r.rejectUnknown(o, p, {"sigma0_MPa", "T0_C", "xi0", "xiS0"});
+    return s;
+}
+
+json::Value initialJson(const InitialState& s) {
+    json::Value o;
+    o.set("sigma0_MPa", s.sigma0);
+    o.set("T0_C", s.T0);
+    o.set("xi0", s.xi0);
+    o.set("xiS0", s.xiS0);
+    return o;
+}
+
+void validateConvection(const ConvectionParams& c, const std::string& path, double Tamb,
+                        std::vector<std::string>& e) {
+    if (!(c.scale > 0) || !std::isfinite(c.scale)) e.push_back(path + ".scale (" + fmt(c.scale) + ") must be > 0");
+    // h must stay positive over the whole operating range, else the wire would gain heat
+    // from the air in proportion to how hot it is.
+    auto check = [&](double T) {
+        double dT = T - Tamb, h = 0;
+        switch (c.model) {
+        case ConvectionModel::QuadraticT: h = c.h0 + c.h1 * T * T; break;
+        case ConvectionModel::LinearAlpha: h = c.h0 * (1 + c.alpha1 * dT); break;
+        case ConvectionModel::HeatingCooling:
+            h = std::min(c.heating.a0 + c.heating.b0 * dT + c.heating.c0 * dT * dT,
+                         c.cooling.a0 + c.cooling.b0 * dT + c.cooling.c0 * dT * dT);
+            break;
+        }
+        return h;
+    };
+    for (double T : {Tamb, Tamb + 50.0, Tamb + 150.0, Tamb + 300.0}) {
+        double h = check(T);
+        if (!(h > 0) || !std::isfinite(h)) {
+            e.push_back(path + ": convection coefficient h must be > 0 on [T_amb, T_amb + 300 °C], got " +
+                        fmt(h) + " W/(mm^2 K) at " + fmt(T) + " °C");
+            break;
+        }
+    }
+}
+
+void validateInitial(const InitialState& s, const std::string& p, std::vector<std::string>& e) {
+    if (!std::isfinite(s.sigma0) || s.sigma0 < 0)
+        e.push_back(p + ".sigma0_MPa (" + fmt(s.sigma0) + ") must be >= 0 (a wire cannot push)");
+    if (!std::isfinite(s.T0) || s.T0 < -100 || s.T0 > 400)
+        e.push_back(p + ".T0_C (" + fmt(s.T0) + ") must be within [-100, 400] °C");
+    if (!(s.xi0 >= 0 && s.xi0 <= 1)) e.push_back(p + ".xi0 (" + fmt(s.xi0) + ") must be in [0, 1]");
+    if (!(s.xiS0 >= 0 && s.xiS0 <= 1)) e.push_back(p + ".xiS0 (" + fmt(s.xiS0) + ") must be in [0, 1]");
+    else if (s.xiS0 > s.xi0 + 1e-12)
+        e.push_back(p + ".xiS0 (" + fmt(s.xiS0) + ") must not exceed " + p + ".xi0 (" + fmt(s.xi0) +
+                    "): stress-induced martensite is part of all martensite");
+}
+
+} // namespace
+
+std::vector<std::string> MaterialParams::validate() const {
+    std::vector<std::string> e;
+    const auto& m = material;
+    auto positive = [&](double v, const char* field) {
+        if (!(v > 0) || !std::isfinite(v)) e.push_back(std::string(field) + " (" + fmt(v) + ") must be > 0");
+    };
+    positive(m.Cva, "material.Cva_J_per_K_mm3");
+    positive(m.Cvm, "material.Cvm_J_per_K_mm3");
+    positive(m.rhoA, "material.rhoA_ohm_mm");
+    positive(m.rhoM, "material.rhoM_ohm_mm");
+    positive(m.Da, "material.Da_MPa");
+    positive(m.Dm, "material.Dm_MPa");
+    positive(m.CM, "material.CM_MPa_per_C");
+    positive(m.CA, "material.CA_MPa_per_C");
+    if (!(m.Mf < m.Ms))
+        e.push_back("material.Mf_C (" + fmt(m.Mf) + ") must be below material.Ms_C (" + fmt(m.Ms) + ")");
+    if (!(m.As < m.Af))
+        e.push_back("material.As_C (" + fmt(m.As) + ") must be below material.Af_C (" + fmt(m.Af) + ")");
+    if (!(m.sigma_s < m.sigma_f))
+        e.push_back("material.sigma_s_MPa (" + fmt(m.sigma_s) + ") must be below material.sigma_f_MPa (" +
+                    fmt(m.sigma_f) + ")");
+    if (!(m.sigma_s >= 0)) e.push_back("material.sigma_s_MPa (" + fmt(m.sigma_s) + ") must be >= 0");
+    if (!(m.eps0 > 0 && m.eps0 < 0.1)) e.push_back("material.eps0 (" + fmt(m.eps0) + ") must be in (0, 0.1)");
+    if (!(m.eps_l > 0 && m.eps_l < 0.1)) e.push_back("material.eps_l (" + fmt(m.eps_l) + ") must be in (0, 0.1)");
+    if (!std::isfinite(m.Theta) || std::abs(m.Theta) > 100)
+        e.push_back("material.Theta_MPa_per_C (" + fmt(m.Theta) + ") must be finite and |Theta| <= 100");
+    if (!(m.lambda >= 0) || !std::isfinite(m.lambda))
+        e.push_back("material.lambda_J_per_mm3 (" + fmt(m.lambda) + ") must be >= 0");
+    positive(d_mm, "wire.d_mm");
+    if (!std::isfinite(T_amb_C) || T_amb_C < -50 || T_amb_C > 100)
+        e.push_back("thermal.T_amb_C (" + fmt(T_amb_C) + ") must be within [-50, 100] °C");
+    validateConvection(convection, "thermal.convection", T_amb_C, e);
+    if (!(cvScale > 0) || !std::isfinite(cvScale)) e.push_back("thermal.cv_scale (" + fmt(cvScale) + ") must be > 0");
+    if (!(R_series_ohm >= 0) || !std::isfinite(R_series_ohm))
+        e.push_back("electrical.R_series_ohm (" + fmt(R_series_ohm) + ") must be >= 0");
+    validateInitial(initial, "initial_state", e);
+    positive(spring.Ks_N_per_mm, "spring.Ks_N_per_mm");
+    positive(spring.L0_mm, "spring.L0_mm");
+    const auto& g = beam.geometry;
+    positive(g.E_MPa, "beam.E_MPa");
+    positive(g.thickness_mm, "beam.thickness_mm");
+    positive(g.width_mm, "beam.width_mm");
+    positive(g.EI_Nmm2, "beam.EI_Nmm2");
+    positive(g.beamLength_mm, "beam.beam_length_mm");
+    positive(g.wireSpan_mm, "beam.wire_length_mm");
+    positive(g.offset_mm, "beam.offset_mm");
+    if (g.wireSpan_mm > g.beamLength_mm)
+        e.push_back("beam.wire_length_mm (" + fmt(g.wireSpan_mm) + ") must not exceed beam.beam_length_mm (" +
+                    fmt(g.beamLength_mm) + ")");
+    if (beam.convection) validateConvection(*beam.convection, "beam.convection", T_amb_C, e);
+    if (beam.initial) validateInitial(*beam.initial, "beam.initial_state", e);
+    return e;
+}
+
+void MaterialParams::validateOrThrow() const {
+    auto e = validate();
+    if (e.empty()) return;
+    std::string msg = "invalid parameter set '" + name + "':";
+    for (const auto& s : e) msg += "\n  " + s;
+    throw std::invalid_argument(msg);
+}
+
+MaterialParams MaterialParams::fromJson(const json::Value& v) {
+    std::vector<std::string> errors;
+    FieldReader r(errors);
+    if (!v.isObject()) throw std::invalid_argument("parameter set: the top level must be a JSON object");
+    MaterialParams p;
+    p.name = r.string(&v, "", "name", "unnamed");
+    p.description = r.string(&v, "", "description", "");
+
+    const json::Value* m = r.object(v, "", "material", true);
+    auto& mm = p.material;
+    mm.Cva = r.number(m, "material", "Cva_J_per_K_mm3");
+    mm.Cvm = r.number(m, "material", "Cvm_J_per_K_mm3");
+    mm.rhoA = r.number(m, "material", "rhoA_ohm_mm");
+    mm.rhoM = r.number(m, "material", "rhoM_ohm_mm");
+    mm.Da = r.number(m, "material", "Da_MPa");
+    mm.Dm = r.number(m, "material", "Dm_MPa");
+    mm.CM = r.number(m, "material", "CM_MPa_per_C");
+    mm.CA = r.number(m, "material", "CA_MPa_per_C");
+    mm.As = r.number(m, "material", "As_C");
+    mm.Af = r.number(m, "material", "Af_C");
+    mm.Ms = r.number(m, "material", "Ms_C");
+    mm.Mf = r.number(m, "material", "Mf_C");
+    mm.sigma_s = r.number(m, "material", "sigma_s_MPa");
+    mm.sigma_f = r.number(m, "material", "sigma_f_MPa");
+    mm.eps0 = r.number(m, "material", "eps0");
+    mm.eps_l = r.number(m, "material", "eps_l");
+    mm.Theta = r.number(m, "material", "Theta_MPa_per_C");
+    mm.lambda = r.number(m, "material", "lambda_J_per_mm3");
+    r.rejectUnknown(m, "material",
+                    {"Cva_J_per_K_mm3", "Cvm_J_per_K_mm3", "rhoA_ohm_mm", "rhoM_ohm_mm", "Da_MPa", "Dm_MPa",
+                     "CM_MPa_per_C", "CA_MPa_per_C", "As_C", "Af_C", "Ms_C", "Mf_C", "sigma_s_MPa",
+                     "sigma_f_MPa", "eps0", "eps_l", "Theta_MPa_per_C", "lambda_J_per_mm3"});
+
+    const json::Value* w = r.object(v, "", "wire", true);
+    p.d_mm = r.number(w, "wire", "d_mm");
+    r.rejectUnknown(w, "wire", {"d_mm"});
+
+    const json::Value* t = r.object(v, "", "thermal", true);
+    p.T_amb_C = r.number(t, "thermal", "T_amb_C");
+    p.cvScale = r.number(t, "thermal", "cv_scale", 1.0);
+    if (t) p.convection = readConvection(r, r.object(*t, "thermal", "convection", true), "thermal.convection");
+    r.rejectUnknown(t, "thermal", {"T_amb_C", "cv_scale", "convection"});
+
+    if (const json::Value* el = r.object(v, "", "electrical", false)) {
+        std::string model = r.string(el, "electrical", "resistivity_model", "mixture");
+        if (model == "mixture") p.resistivity = ResistivityModel::Mixture;
+        else if (model == "modified") p.resistivity = ResistivityModel::Modified;
+        else errors.push_back("electrical.resistivity_model: '" + model + "' is not one of mixture, modified");
+        p.R_series_ohm = r.number(el, "electrical", "R_series_ohm", 0.0);
+        r.rejectUnknown(el, "electrical", {"resistivity_model", "R_series_ohm"});
+    }
+
+    p.initial = readInitial(r, r.object(v, "", "initial_state", true), "initial_state");
+
+    const json::Value* s = r.object(v, "", "spring", true);
+    p.spring.Ks_N_per_mm = r.number(s, "spring", "Ks_N_per_mm");
+    p.spring.L0_mm = r.number(s, "spring", "L0_mm");
+    r.rejectUnknown(s, "spring", {"Ks_N_per_mm", "L0_mm"});
+
+    if (const json::Value* b = r.object(v, "", "beam", false)) {
+        auto& g = p.beam.geometry;
+        BeamGeometry def;
+        g.E_MPa = r.number(b, "beam", "E_MPa", def.E_MPa);
+        g.thickness_mm = r.number(b, "beam", "thickness_mm", def.thickness_mm);
+        g.width_mm = r.number(b, "beam", "width_mm", def.width_mm);
+        g.EI_Nmm2 = r.number(b, "beam", "EI_Nmm2", def.EI_Nmm2);
+        g.beamLength_mm = r.number(b, "beam", "beam_length_mm", def.beamLength_mm);
+        g.wireSpan_mm = r.number(b, "beam", "wire_length_mm", def.wireSpan_mm);
+        g.offset_mm = r.number(b, "beam", "offset_mm", def.offset_mm);
+        if (const json::Value* c = r.object(*b, "beam", "convection", false))
+            p.beam.convection = readConvection(r, c, "beam.convection");
+        if (const json::Value* i = r.object(*b, "beam", "initial_state", false))
+            p.beam.initial = readInitial(r, i, "beam.initial_state");
+        r.rejectUnknown(b, "beam",
+                        {"E_MPa", "thickness_mm", "width_mm", "EI_Nmm2", "beam_length_mm", "wire_length_mm",
+                         "offset_mm", "convection", "initial_state"});
+    }
+    r.rejectUnknown(&v, "",
+                    {"name", "description", "material", "wire", "thermal", "electrical", "initial_state",
+                     "spring", "beam", "sources", "calibration", "format"});
+    for (const char* keep : {"sources", "calibration"})
+        if (const json::Value* x = v.find(keep)) p.extra.set(keep, *x);
+
+    if (!errors.empty()) {
+        std::string msg = "parameter set '" + p.name + "':";
+        for (const auto& e : errors) msg += "\n  " + e;
+        throw std::invalid_argument(msg);
+    }
+    return p;
+}
+
+json::Value MaterialParams::toJson() const {
+    json::Value o;
+    o.set("name", name);
+    if (!description.empty()) o.set("description", description);
+    const auto& m = material;
+    json::Value mj;
+    mj.set("Cva_J_per_K_mm3", m.Cva);
+    mj.set("Cvm_J_per_K_mm3", m.Cvm);
+    mj.set("rhoA_ohm_mm", m.rhoA);
+    mj.set("rhoM_ohm_mm", m.rhoM);
+    mj.set("Da_MPa", m.Da);
+    mj.set("Dm_MPa", m.Dm);
+    mj.set("CM_MPa_per_C", m.CM);
+    mj.set("CA_MPa_per_C", m.CA);
+    mj.set("As_C", m.As);
+    mj.set("Af_C", m.Af);
+    mj.set("Ms_C", m.Ms);
+    mj.set("Mf_C", m.Mf);
+    mj.set("sigma_s_MPa", m.sigma_s);
+    mj.set("sigma_f_MPa", m.sigma_f);
+    mj.set("eps0", m.eps0);
+    mj.set("eps_l", m.eps_l);
+    mj.set("Theta_MPa_per_C", m.Theta);
+    mj.set("lambda_J_per_mm3", m.lambda);
+    o.set("material", mj);
+    json::Value w;
+    w.set("d_mm", d_mm);
+    o.set("wire", w);
+    json::Value t;
+    t.set("T_amb_C", T_amb_C);
+    if (cvScale != 1.0) t.set("cv_scale", cvScale);
+    t.set("convection", convectionJson(convection));
+    o.set("thermal", t);
+    json::Value el;
+    el.set("resistivity_model", resistivity == ResistivityModel::Mixture ? "mixture" : "modified");
+    el.set("R_series_ohm", R_series_ohm);
+    o.set("electrical", el);
+    o.set("initial_state", initialJson(initial));
+    json::Value s;
+    s.set("Ks_N_per_mm", spring.Ks_N_per_mm);
+    s.set("L0_mm", spring.L0_mm);
+    o.set("spring", s);
+    json::Value b;
+    const auto& g = beam.geometry;
+    b.set("E_MPa", g.E_MPa);
+    b.set("thickness_mm", g.thickness_mm);
+    b.set("width_mm", g.width_mm);
+    b.set("EI_Nmm2", g.EI_Nmm2);
+    b.set("beam_length_mm", g.beamLength_mm);
+    b.set("wire_length_mm", g.wireSpan_mm);
+    b.set("offset_mm", g.offset_mm);
+    if (beam.convection) b.set("convection", convectionJson(*beam.convection));
+    if (beam.initial) b.set("initial_state", initialJson(*beam.initial));
+    o.set("beam", b);
+    if (extra.isObject())
+        for (const auto& [k, val] : extra.asObject()) o.set(k, val);
+    return o;
+}
+
+MaterialParams loadParams(const std::string& spec) {
+    if (auto text = resources::builtin("params", spec)) {
+        return MaterialParams::fromJson(json::parse(*text));
+    }
+    json::Value v;
+    try {
+        v = json::parseFile(spec);
+    } catch (const json::ParseError& e) {
+        throw std::invalid_argument(e.what());
+    } catch (const std::exception& e) {
+        std::string names;
+        for (const auto& n : builtinParamNames()) names += (names.empty() ? "" : ", ") + n;
+        throw std::invalid_argument("parameter set '" + spec + "' is neither a builtin (" + names +
+                                    ") nor a readable file: " + e.what());
+    }
+    try {
+        MaterialParams p = MaterialParams::fromJson(v);
+        return p;
+    } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(spec + ": " + e.what());
+    }
+}
+
+std::vector<std::string> builtinParamNames() { return resources::builtinNames("params"); }
+
+} // namespace sma

@@ -1,0 +1,96 @@
+#include "model/phase_kinetics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace sma {
+namespace {
+constexpr double kPi = std::numbers::pi;
+// A segment whose base point already sits on (or past) the finish line has nothing left
+// to transform; its Z denominator would be ~0 (the guard the issue asks for).
+constexpr double kMinWidth_C = 1e-9;
+} // namespace
+
+double PhaseKinetics::xiPrime(double sigma, double* d) const {
+    const double w = m_.sigma_f - m_.sigma_s;
+    const double Zs = (sigma - m_.sigma_s) / w;
+    const double th = std::tanh(kPi * (2.0 * Zs - 1.0));
+    if (d) *d = 0.5 * kPi * (1.0 - th * th) * 2.0 / w;  // = pi sech^2(pi(2Zs-1)) / w  (3.62)
+    return 0.5 * (1.0 + th);
+}
+
+PhaseFractions PhaseKinetics::forward(const PhaseMemory& j, double T, double sigma) const {
+    PhaseFractions f;
+    const double thetaj = j.T_j - j.sigma_j / m_.CM;
+    const double width = thetaj - m_.Mf;  // (Tj - Mf) sin phi - sigmaj cos phi, divided by sin phi
+    double dXiP = 0;
+    const double xiP = xiPrime(sigma, &dXiP);
+    if (width <= kMinWidth_C) {
+        // Base point at/below Mf: transformation already complete in this segment.
+        f.Z = 1.0;
+        f.xi = 1.0;
+        f.xiS = xiP;
+        f.psi3 = dXiP;
+        return f;
+    }
+    const double theta = T - sigma / m_.CM;
+    double Z = (thetaj - theta) / width;
+    const bool inside = Z > 0.0 && Z < 1.0;
+    Z = std::clamp(Z, 0.0, 1.0);
+    const double c = std::cos(kPi * Z), s = inside ? std::sin(kPi * Z) : 0.0;
+    const double g = 0.5 * (1.0 - c);
+    f.Z = Z;
+    f.xi = j.xi_j + (1.0 - j.xi_j) * g;
+    f.xiS = j.xiS_j + (xiP - j.xiS_j) * g;
+    // dZ/dT = -1/width, dZ/dsigma = 1/(CM width)  (A.3 divided by sin phi)
+    const double dZdT = inside ? -1.0 / width : 0.0;
+    const double dZdS = inside ? 1.0 / (m_.CM * width) : 0.0;
+    const double dg = 0.5 * kPi * s;  // dg/dZ
+    f.psi1 = (1.0 - j.xi_j) * dg * dZdS;            // 3.60
+    f.psi2 = (1.0 - j.xi_j) * dg * dZdT;            // 3.60
+    f.psi3 = g * dXiP + (xiP - j.xiS_j) * dg * dZdS;  // 3.62 (with A.11's missing g restored: slip 4)
+    f.psi4 = (xiP - j.xiS_j) * dg * dZdT;           // 3.62
+    return f;
+}
+
+PhaseFractions PhaseKinetics::reverse(const PhaseMemory& j, double T, double sigma) const {
+    PhaseFractions f;
+    const double thetaj = j.T_j - j.sigma_j / m_.CA;
+    const double width = m_.Af - thetaj;  // (Af - Tj) sin phi + sigmaj cos phi, over sin phi (A.14)
+    if (width <= kMinWidth_C) {
+        f.Z = 1.0;
+        return f;  // fully austenitic: xi = xiS = 0
+    }
+    const double theta = T - sigma / m_.CA;
+    double Z = (theta - thetaj) / width;
+    const bool inside = Z > 0.0 && Z < 1.0;
+    Z = std::clamp(Z, 0.0, 1.0);
+    const double c = std::cos(kPi * Z), s = inside ? std::sin(kPi * Z) : 0.0;
+    f.Z = Z;
+    f.xi = 0.5 * j.xi_j * (1.0 + c);
+    f.xiS = 0.5 * j.xiS_j * (1.0 + c);
+    const double dZdT = inside ? 1.0 / width : 0.0;
+    const double dZdS = inside ? -1.0 / (m_.CA * width) : 0.0;
+    const double dh = -0.5 * kPi * s;  // d/dZ of 1/2 (1 + cos pi Z)
+    f.psi1 = j.xi_j * dh * dZdS;    // 3.64
+    f.psi2 = j.xi_j * dh * dZdT;    // 3.64
+    f.psi3 = j.xiS_j * dh * dZdS;   // 3.66
+    f.psi4 = j.xiS_j * dh * dZdT;   // 3.66
+    return f;
+}
+
+PhaseFractions PhaseKinetics::evaluate(Transformation status, const PhaseMemory& mem, double T,
+                                       double sigma) const {
+    switch (status) {
+    case Transformation::Forward: return forward(mem, T, sigma);
+    case Transformation::Reverse: return reverse(mem, T, sigma);
+    case Transformation::Passive: break;
+    }
+    PhaseFractions f;  // 2.31-2.34, 3.67
+    f.xi = mem.xi_j;
+    f.xiS = mem.xiS_j;
+    return f;
+}
+
+} // namespace sma

@@ -1,0 +1,166 @@
+#include "model/sma_model.h"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace sma {
+
+SystemKind parseSystemKind(const std::string& s) {
+    if (s == "spring") return SystemKind::Spring;
+    if (s == "beam") return SystemKind::Beam;
+    throw std::invalid_argument("unknown bias system '" + s + "' (expected spring or beam)");
+}
+
+const char* toString(SystemKind k) { return k == SystemKind::Spring ? "spring" : "beam"; }
+
+namespace {
+ConvectionParams convectionFor(const MaterialParams& p, const std::string& system) {
+    if (system == "beam" && p.beam.convection) return *p.beam.convection;
+    return p.convection;
+}
+InitialState initialFor(const MaterialParams& p, const std::string& system) {
+    if (system == "beam" && p.beam.initial) return *p.beam.initial;
+    return p.initial;
+}
+} // namespace
+
+SmaModel::SmaModel(const MaterialParams& params, SystemKind system)
+    : SmaModel(params, makeBiasSystem(params, system)) {}
+
+SmaModel::SmaModel(const MaterialParams& params, std::unique_ptr<BiasSystem> bias)
+    : p_(params), bias_(std::move(bias)), diagram_(params.material), kinetics_(params.material),
+      heat_(convectionFor(params, bias_->name()), params.T_amb_C), init_(initialFor(params, bias_->name())) {
+    init();
+}
+
+SmaModel::SmaModel(const SmaModel& o)
+    : p_(o.p_), bias_(o.bias_->clone()), diagram_(o.diagram_), kinetics_(o.kinetics_), heat_(o.heat_),
+      init_(o.init_), A_(o.A_), Asurf_(o.Asurf_), Vm_(o.Vm_), Lu_(o.Lu_) {}
+
+SmaModel& SmaModel::operator=(const SmaModel& o) {
+    if (this != &o) {
+        SmaModel tmp(o);
+        *this = std::move(tmp);
+    }
+    return *this;
+}
+
+void SmaModel::init() {
+    const double d = p_.d_mm;
+    A_ = std::numbers::pi * d * d / 4.0;
+    const double L = bias_->wireLength_mm();
+    Asurf_ = std::numbers::pi * d * L;  // lateral surface of the lumped wire (2.39)
+    Vm_ = A_ * L;
+    Lu_ = bias_->unstretchedLength_mm();
+}
+
+WireState SmaModel::initialState() const {
+    WireState s;
+    s.T = init_.T0;
+    s.sigma = init_.sigma0;
+    s.xi = init_.xi0;
+    s.xiS = init_.xiS0;
+    s.status = Transformation::Passive;
+    s.mem = PhaseMemory{s.sigma, s.T, s.xi, s.xiS, 0.0};
+    s.mem.rho_j = p_.material.rhoM * s.xi + p_.material.rhoA * (1.0 - s.xi);
+    return s;
+}
+
+double SmaModel::resistivity(double xi, Transformation status, const PhaseMemory& j) const {
+    const auto& m = p_.material;
+    if (p_.resistivity == ResistivityModel::Mixture) return m.rhoM * xi + m.rhoA * (1.0 - xi);  // 3.43
+    // Modified model (6.35-6.36), anchored at the segment's base point so it is continuous:
+    // cooling rises exponentially from rho_j towards rhoM, heating falls linearly to rhoA.
+    switch (status) {
+    case Transformation::Forward: {
+        const double span = 1.0 - j.xi_j;
+        if (span <= 1e-12) return j.rho_j;
+        return m.rhoM - (m.rhoM - j.rho_j) * std::exp(-4.0 * (xi - j.xi_j) / span);  // 6.35
+    }
+    case Transformation::Reverse:
+        if (j.xi_j <= 1e-12) return m.rhoA;
+        return m.rhoA + (j.rho_j - m.rhoA) * xi / j.xi_j;  // 6.36 (linear in xi)
+    case Transformation::Passive: break;
+    }
+    return j.rho_j;
+}
+
+double SmaModel::wireResistance(double T, double sigma, double xi, Transformation status,
+                                const PhaseMemory& mem) const {
+    // R = rho L / A with L = L0 (1 + eps(sigma)); the area change is neglected (3.42-3.45).
+    return resistivity(xi, status, mem) * Lu_ * (1.0 + bias_->strain(sigma)) / A_;
+}
+
+double SmaModel::netPower(double T, double Rw, double V) const {
+    const double Rt = Rw + p_.R_series_ohm;
+    const double joule = V * V * Rw / (Rt * Rt);  // only the wire's share heats the wire
+    const bool heating = heat_.isHeating(T, joule, Asurf_);
+    return joule - heat_.h(T, heating) * Asurf_ * (T - heat_.ambient());
+}
+
+ModelRates SmaModel::rates(double T, double sigma, Transformation status, const PhaseMemory& mem,
+                           double V) const {
+    const auto& m = p_.material;
+    ModelRates r;
+    r.phase = kinetics_.evaluate(status, mem, T, sigma);
+    const PhaseFractions& f = r.phase;
+    const double eps = bias_->strain(sigma);
+    const double A1 = bias_->dStrainDSigma(sigma);
+    const double D = m.Dm * f.xi + m.Da * (1.0 - f.xi);          // 2.3
+    const double g = (eps - m.eps_l * f.xiS) * (m.Dm - m.Da);
+    const double Xa = 1.0 - g * f.psi1 + m.eps_l * D * f.psi3;   // B.7
+    const double Ya = g * f.psi2 - m.eps_l * D * f.psi4 + m.Theta;
+    double den = Xa - D * A1;                                    // B.13 / B.20 (slip 6)
+    if (std::abs(den) < 1e-12) den = den < 0 ? -1e-12 : 1e-12;
+    r.F5 = Ya / den;
+    r.R_wire_ohm = resistivity(f.xi, status, mem) * Lu_ * (1.0 + eps) / A_;
+    const double Rt = r.R_wire_ohm + p_.R_series_ohm;
+    r.joule_W = V * V * r.R_wire_ohm / (Rt * Rt);
+    const bool heating = heat_.isHeating(T, r.joule_W, Asurf_);
+    r.P_W = r.joule_W - heat_.h(T, heating) * Asurf_ * (T - heat_.ambient());
+    const double Cv = (m.Cvm * f.xi + m.Cva * (1.0 - f.xi)) * p_.cvScale;  // 2.40 (x (1+alpha2), 6.34)
+    double cap = Vm_ * (Cv - m.lambda * (f.psi2 + f.psi1 * r.F5));        // B.27 (slip 8)
+    // The effective capacity is positive in every zone for physical parameters; a tiny floor
+    // keeps an absurd parameter set from dividing by zero.
+    const double capFloor = 1e-3 * Vm_ * Cv;
+    if (cap < capFloor) cap = capFloor;
+    r.dT = r.P_W / cap;
+    r.dsigma = r.F5 * r.dT;
+    return r;
+}
+
+void SmaModel::beginStep(WireState& s, double V) const {
+    const PhaseMemory& mem = s.mem;
+    const double Rw = wireResistance(s.T, s.sigma, s.xi, s.status, mem);
+    const double P = netPower(s.T, Rw, V);
+    const Transformation next = diagram_.classify(s.T, s.sigma, P);
+    if (next != s.status || next == Transformation::Passive) {
+        // Memory update (2.7.2 (c), 6.2.1 case 3): the new segment starts here.
+        s.mem = PhaseMemory{s.sigma, s.T, s.xi, s.xiS, resistivity(s.xi, s.status, mem)};
+    }
+    s.status = next;
+}
+
+void SmaModel::commitFractions(WireState& s) const {
+    const PhaseFractions f = kinetics_.evaluate(s.status, s.mem, s.T, s.sigma);
+    s.xi = f.xi;
+    s.xiS = f.xiS;
+}
+
+double SmaModel::measuredResistanceAt(double T, double sigma, Transformation status, const PhaseMemory& mem) const {
+    const PhaseFractions f = kinetics_.evaluate(status, mem, T, sigma);
+    return wireResistance(T, sigma, f.xi, status, mem) + p_.R_series_ohm;
+}
+
+double SmaModel::measuredResistance(const WireState& s) const {
+    return wireResistance(s.T, s.sigma, s.xi, s.status, s.mem) + p_.R_series_ohm;
+}
+
+double SmaModel::invariantC(double T, double sigma, double xi, double xiS) const {
+    const auto& m = p_.material;
+    const double D = m.Dm * xi + m.Da * (1.0 - xi);
+    return sigma - D * (bias_->strain(sigma) - m.eps_l * xiS) - m.Theta * (T - init_.T0);
+}
+
+} // namespace sma

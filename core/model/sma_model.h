@@ -1,0 +1,109 @@
+#pragma once
+// The coupled lumped model of a resistively heated SMA wire working against a bias
+// system: constitutive law (Buravalla-Khandelwal rate form 2.6 / B.1), phase kinetics
+// (phase_kinetics.h), heat balance (2.39-2.41, B.21-B.27), kinematics of the bias
+// (bias_system.h) and resistance (3.42-3.45, 6.35-6.36).
+//
+// Derivation (consistent with THESIS-NOTES "Consistent equation set"; slips 6-8 fixed):
+//   dsigma = D deps - eps_l D dxiS + g dxi + Theta dT,  g = (eps - eps_l xiS)(Dm - Da)   (B.1)
+//   dxi = psi1 dsigma + psi2 dT,  dxiS = psi3 dsigma + psi4 dT                           (2.35-2.36)
+//   deps = A1 dsigma, A1 = dPsi/dsigma (spring: -A/(Ks L0); beam: tabulated)              (3.22, 3.35)
+//   => Xa dsigma = D A1 dsigma + Ya dT,  Xa = 1 - g psi1 + eps_l D psi3,
+//                                        Ya = g psi2 - eps_l D psi4 + Theta               (B.6-B.7)
+//   => F5 = dsigma/dT = Ya / (Xa - D A1)          (spring: Xa + D A/(Ks L0), slip 6; beam B.20)
+//   heat: Vm Cv dT/dt = P + Vm lambda dxi/dt, P = V^2 R_w/(R_w+R_s)^2 - h A_surf (T - T_amb)
+//   => dT/dt = P / (Vm (Cv - lambda (psi2 + psi1 F5))),  dsigma/dt = F5 dT/dt           (B.27, slip 8)
+// The integrated form sigma = D(xi)(eps - eps_l xiS) + Theta (T - T0) + C has dC = 0 along
+// every exact trajectory: invariantC() is the diagnostic for integrators and filters.
+#include <memory>
+#include <string>
+
+#include "bias/bias_system.h"
+#include "model/heat_transfer.h"
+#include "model/material_params.h"
+#include "model/phase_diagram.h"
+#include "model/phase_kinetics.h"
+
+namespace sma {
+
+enum class SystemKind { Spring, Beam };
+SystemKind parseSystemKind(const std::string& s);  // "spring" | "beam", throws std::invalid_argument
+const char* toString(SystemKind k);
+
+// Everything about the wire between two instants besides (T, sigma).
+struct WireState {
+    double T = 0, sigma = 0;          // °C, MPa
+    double xi = 1, xiS = 0;           // martensite fractions after the last step
+    PhaseMemory mem;                  // segment memory (2.6.2.2)
+    Transformation status = Transformation::Passive;
+};
+
+// Right-hand side of the rate equations and the quantities around it.
+struct ModelRates {
+    double dT = 0, dsigma = 0;        // °C/s, MPa/s
+    double P_W = 0;                   // net heating power (Joule - convection)
+    double joule_W = 0;
+    double R_wire_ohm = 0;
+    double F5 = 0;                    // dsigma/dT on the path
+    PhaseFractions phase;
+};
+
+class SmaModel {
+public:
+    SmaModel(const MaterialParams& params, SystemKind system);
+    SmaModel(const MaterialParams& params, std::unique_ptr<BiasSystem> bias);
+    SmaModel(const SmaModel& o);
+    SmaModel& operator=(const SmaModel& o);
+    SmaModel(SmaModel&&) noexcept = default;
+    SmaModel& operator=(SmaModel&&) noexcept = default;
+
+    // Initial state of the parameter set (the system's override if it has one).
+    WireState initialState() const;
+
+    // Rates at (T, sigma) for a frozen status and memory (one RK stage). V is the voltage
+    // across the wire terminals (it includes R_series when the set has one).
+    ModelRates rates(double T, double sigma, Transformation status, const PhaseMemory& mem, double V) const;
+
+    // Start of a step (2.7.2 / 6.2.1): classify the zone from the current point and the sign
+    // of the net power, and reset the memory to the current state when the status changes
+    // and at every passive step.
+    void beginStep(WireState& s, double V) const;
+    // After (T, sigma) moved: the fractions from the closed forms with the segment memory.
+    void commitFractions(WireState& s) const;
+
+    double resistivity(double xi, Transformation status, const PhaseMemory& mem) const;  // Ω mm
+    double wireResistance(double T, double sigma, double xi, Transformation status, const PhaseMemory& mem) const;
+    // What a divider across the wire terminals measures: wire + series resistance.
+    double measuredResistance(const WireState& s) const;
+    double measuredResistanceAt(double T, double sigma, Transformation status, const PhaseMemory& mem) const;
+    // Net heating power at the current state, W.
+    double netPower(double T, double R_wire, double V) const;
+
+    double invariantC(double T, double sigma, double xi, double xiS) const;
+    double strain(double sigma) const { return bias_->strain(sigma); }
+    double displacementAbs(double sigma) const { return bias_->displacement_mm(sigma); }
+
+    const MaterialParams& params() const { return p_; }
+    const SmaMaterial& material() const { return p_.material; }
+    const BiasSystem& bias() const { return *bias_; }
+    const PhaseDiagram& diagram() const { return diagram_; }
+    const PhaseKinetics& kinetics() const { return kinetics_; }
+    const HeatTransfer& heat() const { return heat_; }
+    double area_mm2() const { return A_; }
+    double surface_mm2() const { return Asurf_; }
+    double volume_mm3() const { return Vm_; }
+
+private:
+    void init();
+    MaterialParams p_;
+    std::unique_ptr<BiasSystem> bias_;
+    PhaseDiagram diagram_;
+    PhaseKinetics kinetics_;
+    HeatTransfer heat_;
+    InitialState init_;
+    double A_ = 0, Asurf_ = 0, Vm_ = 0, Lu_ = 0;
+};
+
+std::unique_ptr<BiasSystem> makeBiasSystem(const MaterialParams& p, SystemKind k);
+
+} // namespace sma

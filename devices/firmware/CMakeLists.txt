@@ -1,0 +1,93 @@
+# The Arduino Uno DAQ firmware (sma_daq/), cross-compiled with Debian's gcc-avr
+# against the Arduino core sources of arduino-core-avr, without the Arduino IDE.
+# Optional: on by default only when the toolchain and the core are installed.
+find_program(SMA_AVR_GCC avr-gcc)
+find_program(SMA_AVR_GXX avr-g++)
+find_program(SMA_AVR_AR avr-ar)
+find_program(SMA_AVR_OBJCOPY avr-objcopy)
+find_program(SMA_AVR_SIZE avr-size)
+set(SMA_ARDUINO_AVR_DIR /usr/share/arduino/hardware/arduino/avr CACHE PATH "Arduino AVR core (arduino-core-avr)")
+set(SMA_FW_TOOLS_FOUND OFF)
+if(SMA_AVR_GCC AND SMA_AVR_GXX AND SMA_AVR_AR AND SMA_AVR_OBJCOPY AND SMA_AVR_SIZE
+   AND EXISTS ${SMA_ARDUINO_AVR_DIR}/cores/arduino/Arduino.h)
+  set(SMA_FW_TOOLS_FOUND ON)
+endif()
+option(SMA_BUILD_FIRMWARE "Build the Arduino DAQ firmware (needs gcc-avr, avr-libc, arduino-core-avr)" ${SMA_FW_TOOLS_FOUND})
+set(SMA_FIRMWARE_HARD_MAX_DUTY 512 CACHE STRING "Firmware hard duty limit (PWM counts of 1023)")
+if(NOT SMA_BUILD_FIRMWARE)
+  return()
+endif()
+if(NOT SMA_FW_TOOLS_FOUND)
+  message(FATAL_ERROR "SMA_BUILD_FIRMWARE is ON but avr-gcc/avr-g++/avr-size or the Arduino core "
+                      "(${SMA_ARDUINO_AVR_DIR}) is missing: apt-get install gcc-avr avr-libc arduino-core-avr")
+endif()
+
+set(core_dir ${SMA_ARDUINO_AVR_DIR}/cores/arduino)
+set(variant_dir ${SMA_ARDUINO_AVR_DIR}/variants/standard)
+set(sketch_dir ${CMAKE_CURRENT_SOURCE_DIR}/sma_daq)
+set(out ${CMAKE_CURRENT_BINARY_DIR})
+set(mcu_flags -mmcu=atmega328p -DF_CPU=16000000UL -DARDUINO=10819 -DARDUINO_AVR_UNO -DARDUINO_ARCH_AVR
+              -DSERIAL_TX_BUFFER_SIZE=128 -DSMA_HARD_MAX_DUTY=${SMA_FIRMWARE_HARD_MAX_DUTY}
+              -I${core_dir} -I${variant_dir})
+set(common_flags -Os -g -ffunction-sections -fdata-sections)
+# The Arduino IDE's own flags (platform.txt); the core is not warning-clean, ours is.
+set(core_c_flags ${common_flags} -w -std=gnu11)
+set(core_cxx_flags ${common_flags} -w -std=gnu++11 -fpermissive -fno-exceptions -fno-threadsafe-statics
+                   -DDECIMAL_DIG=__DECIMAL_DIG__)
+set(sketch_flags ${common_flags} -Wall -Wextra -std=gnu++11 -fno-exceptions -fno-threadsafe-statics)
+
+function(sma_avr_compile src obj compiler)
+  add_custom_command(OUTPUT ${obj}
+    COMMAND ${compiler} -c ${ARGN} ${mcu_flags} ${src} -o ${obj}
+    DEPENDS ${src} ${sketch_dir}/fw_config.h
+    COMMENT "avr: ${src}" VERBATIM)
+endfunction()
+
+file(GLOB core_c ${core_dir}/*.c)
+file(GLOB core_cpp ${core_dir}/*.cpp)
+file(GLOB core_asm ${core_dir}/*.S)
+set(core_objs)
+foreach(src ${core_c})
+  get_filename_component(n ${src} NAME)
+  sma_avr_compile(${src} ${out}/core/${n}.o ${SMA_AVR_GCC} ${core_c_flags})
+  list(APPEND core_objs ${out}/core/${n}.o)
+endforeach()
+foreach(src ${core_cpp})
+  get_filename_component(n ${src} NAME)
+  sma_avr_compile(${src} ${out}/core/${n}.o ${SMA_AVR_GXX} ${core_cxx_flags})
+  list(APPEND core_objs ${out}/core/${n}.o)
+endforeach()
+foreach(src ${core_asm})
+  get_filename_component(n ${src} NAME)
+  sma_avr_compile(${src} ${out}/core/${n}.o ${SMA_AVR_GCC} -x assembler-with-cpp)
+  list(APPEND core_objs ${out}/core/${n}.o)
+endforeach()
+file(MAKE_DIRECTORY ${out}/core ${out}/sketch)
+add_custom_command(OUTPUT ${out}/libarduino_core.a
+  COMMAND ${CMAKE_COMMAND} -E rm -f ${out}/libarduino_core.a
+  COMMAND ${SMA_AVR_AR} rcs ${out}/libarduino_core.a ${core_objs}
+  DEPENDS ${core_objs} COMMENT "avr: Arduino core library" VERBATIM)
+
+file(GLOB sketch_cpp ${sketch_dir}/*.cpp)
+file(GLOB sketch_headers ${sketch_dir}/*.h)
+set(sketch_objs)
+foreach(src ${sketch_cpp} ${sketch_dir}/sma_daq.ino)
+  get_filename_component(n ${src} NAME)
+  add_custom_command(OUTPUT ${out}/sketch/${n}.o
+    COMMAND ${SMA_AVR_GXX} -c ${sketch_flags} ${mcu_flags} -x c++ ${src} -o ${out}/sketch/${n}.o
+    DEPENDS ${src} ${sketch_headers} COMMENT "avr: ${n}" VERBATIM)
+  list(APPEND sketch_objs ${out}/sketch/${n}.o)
+endforeach()
+
+set(SMA_FIRMWARE_ELF ${out}/sma_daq.elf CACHE INTERNAL "")
+add_custom_command(OUTPUT ${out}/sma_daq.elf ${out}/sma_daq.hex
+  COMMAND ${SMA_AVR_GCC} -Os -Wl,--gc-sections -mmcu=atmega328p ${sketch_objs} ${out}/libarduino_core.a -lm
+          -o ${out}/sma_daq.elf
+  COMMAND ${SMA_AVR_OBJCOPY} -O ihex -R .eeprom ${out}/sma_daq.elf ${out}/sma_daq.hex
+  COMMAND ${SMA_AVR_SIZE} -C --mcu=atmega328p ${out}/sma_daq.elf
+  DEPENDS ${sketch_objs} ${out}/libarduino_core.a
+  COMMENT "avr: linking sma_daq.elf (flash/RAM use below)" VERBATIM)
+add_custom_target(sma_firmware ALL DEPENDS ${out}/sma_daq.elf ${out}/sma_daq.hex)
+add_custom_target(sma_firmware_size
+  COMMAND ${SMA_AVR_SIZE} -C --mcu=atmega328p ${out}/sma_daq.elf
+  DEPENDS sma_firmware VERBATIM)

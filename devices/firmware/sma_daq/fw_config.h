@@ -1,0 +1,27 @@
+#pragma once
+// Build-time constants of the SMA DAQ firmware (see devices/protocol/PROTOCOL.md).
+
+#define SMA_FW_NAME "SMADAQ"
+#define SMA_FW_VERSION "1.0.0"
+#define SMA_PROTO_VERSION 1
+
+// 250000 baud divides 16 MHz exactly; 500 Hz x 36-byte frames need > 180 kbit/s.
+#define SMA_BAUD 250000UL
+
+// Timer1 fast PWM mode 14, TOP = ICR1: 16 MHz / 1024 = 15.6 kHz, three decades
+// above the ~16 Hz corner of the RC low-pass that makes the analog drive.
+#define SMA_PWM_TOP 1023
+
+// No command can drive the PWM past this compare value. 512/1023 of 5 V is
+// 2.5 V into the inverting stage, 10 V out of the supply (gain 4, thesis 7.2):
+// enough for the 7 V full transformation, well short of the supply's 20 V.
+#ifndef SMA_HARD_MAX_DUTY
+#define SMA_HARD_MAX_DUTY 512
+#endif
+
+// No valid host frame for this long -> output 0 and an F,WDT report.
+#define SMA_HOST_TIMEOUT_MS 300
+
+#define SMA_DEFAULT_RATE_HZ 100
+#define SMA_MIN_RATE_HZ 10
+#define SMA_MAX_RATE_HZ 500

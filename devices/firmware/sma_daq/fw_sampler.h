@@ -1,0 +1,24 @@
+#pragma once
+// Timer-paced sampling of A0, A1, A2. Timer2 ticks at 1 kHz; every period the
+// tick ISR starts an interrupt-driven conversion chain, so sampling never
+// blocks the UART and its timing does not depend on the main loop.
+#include <stdint.h>
+
+struct SampleSet {
+    uint16_t index; // counts every due sampling tick, taken or missed, so the link can number losses
+    uint32_t t_ms;
+    uint16_t adc[3];
+    uint16_t duty;
+};
+
+void samplerBegin();
+// rateHz must divide 1000 and lie in [SMA_MIN_RATE_HZ, SMA_MAX_RATE_HZ]; false otherwise.
+bool samplerSetRate(uint16_t rateHz);
+uint16_t samplerRate();
+void samplerStart(); // the first sample then has index 1
+void samplerStop();
+// Copies the latest complete sample and returns true once per sample.
+bool samplerTake(SampleSet* out);
+// Ticks whose sample was skipped because the previous one was not collected yet.
+uint16_t samplerOverruns();
+uint32_t samplerMillis(); // the 1 kHz tick counter

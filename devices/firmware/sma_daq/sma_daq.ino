@@ -1,0 +1,164 @@
+// SMA SelfSense DAQ firmware for an Arduino Uno (ATmega328P, 16 MHz).
+//
+// Samples A0 = V_T/2, A1 = V_SMA/2 (the ÷2 dividers of thesis 7.4 keep the 7 V
+// drive inside the 0–5 V ADC) and A2 = laser V_out (4.1) at 10–500 Hz, drives
+// the heating output on pin 9 (PWM → RC low-pass → inverting op-amp → supply
+// analog input, net gain 4, thesis 7.2), and speaks the framed protocol of
+// devices/protocol/PROTOCOL.md. Safety lives here too, because it must hold
+// when the host has crashed: host silence for 300 ms → output 0 + F,WDT; a hard
+// duty maximum; the AVR watchdog resets a hung loop with the output off.
+#include <Arduino.h>
+#include <avr/wdt.h>
+
+#include "fw_config.h"
+#include "fw_link.h"
+#include "fw_output.h"
+#include "fw_sampler.h"
+
+// Saved reset cause; the watchdog is stopped before the C runtime initialises,
+// otherwise a watchdog reset would keep resetting the board (datasheet 10.9.2).
+uint8_t g_resetCause __attribute__((section(".noinit")));
+void earlyWatchdogOff() __attribute__((naked, used, section(".init3")));
+void earlyWatchdogOff() {
+    g_resetCause = MCUSR;
+    MCUSR = 0;
+    wdt_disable();
+}
+
+static bool g_handshaken = false;
+static bool g_hostWatchArmed = false;
+static uint32_t g_lastHostMs = 0;
+static uint16_t g_wdtTrips = 0;
+static uint16_t g_lastSampleIndex = 0;
+
+static void ack(const HostFrame& f, uint32_t value, bool clamped = false) {
+    TxFrame a('A');
+    a.hex(f.seq);
+    char c[2] = {f.type, 0};
+    a.text(c).hex(value);
+    if (clamped) a.text("C");
+    a.send();
+}
+
+static void nak(const HostFrame& f, uint8_t code) {
+    char c[2] = {f.type, 0};
+    TxFrame('N').hex(f.seq).text(c).hex(code).send();
+}
+
+static void sendIdentity(uint16_t hostSeq) {
+    TxFrame('I')
+        .hex(hostSeq)
+        .text(SMA_FW_NAME)
+        .hex(SMA_PROTO_VERSION)
+        .text(SMA_FW_VERSION)
+        .hex(10)
+        .hex(SMA_PWM_TOP)
+        .hex(SMA_HARD_MAX_DUTY)
+        .hex(samplerRate())
+        .send();
+}
+
+static void sendStatus() {
+    const LinkCounters& c = linkCounters();
+    TxFrame('T')
+        .hex(c.crcErrors)
+        .hex(c.malformed)
+        .hex(c.overflows)
+        .hex(g_wdtTrips)
+        .hex(c.txDrops + samplerOverruns())
+        .hex(c.rxFrames)
+        .send();
+}
+
+static void handle(const HostFrame& f) {
+    // Any valid frame proves the host is alive (malformed ones never get here).
+    g_lastHostMs = millis();
+    g_hostWatchArmed = true;
+    const bool needsArg = f.type == 'R' || f.type == 'O' || f.type == 'L';
+    switch (f.type) {
+    case 'H':
+        samplerStop();
+        outputZero();
+        outputSetLimit(SMA_HARD_MAX_DUTY);
+        g_handshaken = true;
+        sendIdentity(f.seq);
+        return;
+    case 'K':
+        return;
+    case 'Q':
+        sendStatus();
+        return;
+    case 'R': case 'G': case 'X': case 'O': case 'L':
+        break;
+    default:
+        nak(f, 1);
+        return;
+    }
+    if (needsArg != f.hasArg) {
+        nak(f, 2);
+        return;
+    }
+    if (!g_handshaken) {
+        nak(f, 4);
+        return;
+    }
+    switch (f.type) {
+    case 'R':
+        if (f.arg > 0xFFFF || !samplerSetRate((uint16_t)f.arg)) nak(f, 3);
+        else ack(f, samplerRate());
+        return;
+    case 'G':
+        g_lastSampleIndex = 0;
+        samplerStart();
+        ack(f, samplerRate());
+        return;
+    case 'X':
+        outputZero(); // output first, then the stream
+        samplerStop();
+        ack(f, 0);
+        return;
+    case 'O': {
+        bool clamped = false;
+        uint16_t applied = outputSet(f.arg > SMA_PWM_TOP ? SMA_PWM_TOP + 1 : (uint16_t)f.arg, &clamped);
+        ack(f, applied, clamped || f.arg > SMA_PWM_TOP);
+        return;
+    }
+    case 'L':
+        if (f.arg > SMA_HARD_MAX_DUTY) nak(f, 3);
+        else ack(f, outputSetLimit((uint16_t)f.arg));
+        return;
+    }
+}
+
+void setup() {
+    outputBegin(); // output low before anything else
+    Serial.begin(SMA_BAUD);
+    samplerBegin();
+    wdt_enable(WDTO_250MS);
+    TxFrame('B').text(SMA_FW_NAME).hex(SMA_PROTO_VERSION).text(SMA_FW_VERSION).send();
+    if (g_resetCause & (_BV(WDRF) | _BV(BORF))) TxFrame('F').text("RST").hex(g_resetCause).send();
+}
+
+void loop() {
+    wdt_reset();
+    HostFrame f;
+    // Bounded per pass, so a flood of input cannot starve sampling or the watchdog.
+    for (uint8_t i = 0; i < 64 && Serial.available() > 0; ++i)
+        if (linkPush((char)Serial.read(), &f)) handle(f);
+
+    SampleSet s;
+    if (samplerTake(&s)) {
+        // Samples the main loop missed still take their numbers: the host sees the gap.
+        const uint16_t lost = (uint16_t)(s.index - g_lastSampleIndex - 1);
+        if (lost != 0) linkSkip(lost);
+        g_lastSampleIndex = s.index;
+        TxFrame('S').hex(s.t_ms, 8).hex(s.adc[0], 3).hex(s.adc[1], 3).hex(s.adc[2], 3).hex(s.duty, 3).send(true);
+    }
+
+    if (g_hostWatchArmed && (uint32_t)(millis() - g_lastHostMs) >= SMA_HOST_TIMEOUT_MS) {
+        outputZero();
+        g_hostWatchArmed = false; // re-armed by the next valid frame; output stays 0 until the next O
+        ++g_wdtTrips;
+        TxFrame('F').text("WDT").hex(millis() - g_lastHostMs).send();
+    }
+}

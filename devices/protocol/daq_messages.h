@@ -1,0 +1,76 @@
+#pragma once
+// The typed messages of the DAQ protocol (PROTOCOL.md tables) on top of Frame.
+// decode: device frames → messages on the host; encode: both directions (the
+// host sends commands; the fake devices of the tests send device messages).
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <variant>
+
+#include "devices/protocol/frame.h"
+
+namespace sma::dev::proto {
+
+inline constexpr std::uint32_t kProtocolVersion = 1;
+inline constexpr const char* kDeviceName = "SMADAQ";
+inline constexpr int kAdcChannels = 3; // A0 = V_T/2, A1 = V_SMA/2, A2 = laser V_out
+
+namespace cmd {
+inline constexpr char Hello = 'H', Rate = 'R', Go = 'G', Stop = 'X', Output = 'O', Limit = 'L',
+                      Heartbeat = 'K', Query = 'Q';
+}
+// NAK codes
+enum class NakCode : std::uint32_t { UnknownCommand = 1, BadArgument = 2, OutOfRange = 3, NotAllowed = 4 };
+
+struct BannerMsg {
+    std::string name;
+    std::uint32_t proto = 0;
+    std::string firmware;
+};
+struct IdentityMsg {
+    std::uint16_t hostSeq = 0;
+    std::string name;
+    std::uint32_t proto = 0;
+    std::string firmware;
+    std::uint32_t adcBits = 0, pwmTop = 0, hardMaxDuty = 0, rateHz = 0;
+};
+struct SampleMsg {
+    std::uint32_t t_ms = 0;                         // device tick time, wraps at 2^32 ms
+    std::array<std::uint16_t, kAdcChannels> adc{};  // raw counts
+    std::uint16_t duty = 0;                         // PWM compare value applied at that tick
+};
+struct AckMsg {
+    std::uint16_t hostSeq = 0;
+    char cmd = 0;
+    std::uint32_t value = 0;
+    bool clamped = false;
+};
+struct NakMsg {
+    std::uint16_t hostSeq = 0;
+    char cmd = 0;
+    std::uint32_t code = 0;
+};
+struct FaultMsg {
+    std::string code; // "WDT", "RST"
+    std::uint32_t value = 0;
+};
+struct StatusMsg {
+    std::uint32_t crcErrors = 0, malformed = 0, overflows = 0, wdtTrips = 0, txDrops = 0, rxFrames = 0;
+};
+
+using DeviceMessage =
+    std::variant<BannerMsg, IdentityMsg, SampleMsg, AckMsg, NakMsg, FaultMsg, StatusMsg>;
+
+// nullopt for an unknown type or fields that do not match the table.
+std::optional<DeviceMessage> decodeDeviceMessage(const Frame& f);
+std::string encodeDeviceMessage(std::uint16_t seq, const DeviceMessage& m);
+
+struct HostCommand {
+    char cmd = 0;
+    std::optional<std::uint32_t> arg;
+};
+std::optional<HostCommand> decodeHostCommand(const Frame& f);
+std::string encodeHostCommand(std::uint16_t seq, const HostCommand& c);
+
+} // namespace sma::dev::proto

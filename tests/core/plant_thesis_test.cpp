@@ -1,0 +1,157 @@
+// Reproduces the thesis's simulated scenarios (sections 3.6.1.3-3.6.1.4) with the linear
+// spring and the Table 3.1 set, initial state sigma0 80 MPa, T0 26 °C, xi0 1, xiS0 0.71.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "model/material_params.h"
+#include "sim/plant_simulator.h"
+#include "test_profiles.h"
+
+using namespace sma;
+using sma::profiles::thesisFull;
+using sma::profiles::thesisPartial;
+
+namespace {
+std::vector<PlantSample> run(const MaterialParams& p, double (*V)(double), double duration, double h = 1e-3,
+                             double dt = 0.01) {
+    PlantSimulator sim(SmaModel(p, SystemKind::Spring), h);
+    return simulatePlant(sim, V, duration, dt);
+}
+double maxOf(const std::vector<PlantSample>& v, double PlantSample::*f) {
+    double m = -1e300;
+    for (const auto& s : v) m = std::max(m, s.*f);
+    return m;
+}
+} // namespace
+
+TEST(PlantThesisFull, PeakStressAndTemperatureMatchTable32) {
+    auto out = run(loadParams("thesis-table-3.1"), thesisFull, 30.0);
+    EXPECT_NEAR(maxOf(out, &PlantSample::sigma), 155.4, 0.01 * 155.4);
+    EXPECT_NEAR(maxOf(out, &PlantSample::T), 111.8, 1.5);
+}
+
+TEST(PlantThesisFull, ResidualStressAfterCoolingStaysNonZero) {
+    // Thesis: ~89 MPa; the consistent equation set with the centred xi' gives ~84 MPa
+    // (THESIS-NOTES slip 3): detwinned martensite keeps the spring stretched.
+    auto out = run(loadParams("thesis-table-3.1"), thesisFull, 30.0);
+    EXPECT_NEAR(out.back().T, 26.0, 0.1);
+    EXPECT_GE(out.back().sigma, 80.0);
+    EXPECT_LE(out.back().sigma, 92.0);
+    EXPECT_NEAR(out.back().xi, 1.0, 1e-6);
+    EXPECT_LT(out.back().xiS, 0.71);  // xiS does not return to its initial value (Fig. 3.7e)
+}
+
+TEST(PlantThesisFull, ConstitutiveInvariantStaysConstant) {
+    auto out = run(loadParams("thesis-table-3.1"), thesisFull, 30.0);
+    double lo = 1e9, hi = -1e9;
+    for (const auto& s : out) {
+        lo = std::min(lo, s.C_MPa);
+        hi = std::max(hi, s.C_MPa);
+    }
+    EXPECT_LT(hi - lo, 0.01);
+}
+
+TEST(PlantThesisFull, ResistanceIsFlatFallsFlatAndRisesAsFig36b) {
+    auto out = run(loadParams("thesis-table-3.1"), thesisFull, 30.0);
+    size_t firstRev = 0;
+    while (firstRev < out.size() && out[firstRev].status != Transformation::Reverse) ++firstRev;
+    ASSERT_LT(firstRev, out.size());
+    EXPECT_NEAR(out[firstRev].t_s, 5.8, 0.3);  // THESIS-NOTES: reverse starts at ~5.8 s
+    for (size_t i = 0; i < firstRev; ++i) EXPECT_NEAR(out[i].R_ohm, out[0].R_ohm, 0.02) << out[i].t_s;
+    size_t i = firstRev;
+    for (; i + 1 < out.size() && out[i + 1].status == Transformation::Reverse; ++i)
+        EXPECT_LE(out[i + 1].R_ohm, out[i].R_ohm + 1e-9) << out[i].t_s;
+    const double Rmin = out[i].R_ohm;
+    EXPECT_LT(Rmin, out[0].R_ohm - 2.0);  // 18 % lower austenite resistivity (3.2)
+    // Austenite plateau while hot.
+    for (const auto& s : out)
+        if (s.t_s > 10.5 && s.t_s < 12.0) EXPECT_NEAR(s.R_ohm, Rmin, 0.02);
+    // Rises back on cooling.
+    EXPECT_GT(out.back().R_ohm, Rmin + 2.0);
+}
+
+TEST(PlantThesisFull, HalvingTheSubstepChangesPeakStressByLessThanPointOnePercent) {
+    auto p = loadParams("thesis-table-3.1");
+    double a = maxOf(run(p, thesisFull, 30.0, 1e-3), &PlantSample::sigma);
+    double b = maxOf(run(p, thesisFull, 30.0, 5e-4), &PlantSample::sigma);
+    double c = maxOf(run(p, thesisFull, 30.0, 1e-2), &PlantSample::sigma);
+    EXPECT_LT(std::abs(a - b) / b, 1e-3);
+    EXPECT_LT(std::abs(c - b) / b, 1e-3);  // even 10 ms sub-steps converge
+}
+
+TEST(PlantThesisPartial, SteadyTemperaturesMatchSection3614) {
+    auto out = run(loadParams("thesis-table-3.1"), thesisPartial, 80.0);
+    auto at = [&](double t) { return out[static_cast<size_t>(std::lround(t / 0.01))]; };
+    EXPECT_NEAR(at(19.99).T, 111.15, 2.0);
+    EXPECT_NEAR(at(39.99).T, 56.0, 2.0);
+    EXPECT_NEAR(at(59.99).T, 111.15, 2.0);
+}
+
+TEST(PlantThesisPartial, HoldAtThreePointNineVoltsLeavesAMinorLoop) {
+    PlantSimulator sim(SmaModel(loadParams("thesis-table-3.1"), SystemKind::Spring), 1e-3);
+    auto out = simulatePlant(sim, thesisPartial, 80.0, 0.01);
+    auto at = [&](double t) { return out[static_cast<size_t>(std::lround(t / 0.01))]; };
+    // Forward transformation is incomplete at 3.9 V...
+    EXPECT_GT(at(39.99).xi, 0.3);
+    EXPECT_LT(at(39.99).xi, 0.99);
+    // ...so reheating starts a reverse segment from a partly martensitic base point.
+    size_t k = static_cast<size_t>(40.0 / 0.01);
+    while (k < out.size() && out[k].status != Transformation::Reverse) ++k;
+    ASSERT_LT(k, out.size());
+    EXPECT_LT(out[k].t_s, 45.0);
+    EXPECT_LT(out[k].xi, 0.99);
+    EXPECT_GT(out[k].xi, 0.3);
+    // Fractions are continuous across the switch.
+    EXPECT_NEAR(out[k].xi, out[k - 1].xi, 0.01);
+}
+
+TEST(PlantHeatBalance, SteadyStateBalancesJouleHeatAndConvectionForEveryModel) {
+    auto base = loadParams("thesis-table-3.1");
+    std::vector<ConvectionParams> models(3);
+    models[0] = base.convection;
+    models[1].model = ConvectionModel::LinearAlpha;
+    models[1].h0 = 2.3e-4;
+    models[1].alpha1 = 5e-3;
+    models[2].model = ConvectionModel::HeatingCooling;
+    models[2].heating = {2.716e-4, 9.407e-7, 6.9841e-9};
+    models[2].cooling = {2.15e-4, 1.215e-6, 6.62e-9};
+    for (const auto& c : models) {
+        auto p = base;
+        p.convection = c;
+        SmaModel m(p, SystemKind::Spring);
+        PlantSimulator sim(m, 1e-3);
+        sim.advance(20.0, 6.0);
+        auto s = sim.sample();
+        const double joule = 36.0 / s.R_ohm;
+        const double loss = m.heat().h(s.T, true) * m.surface_mm2() * (s.T - p.T_amb_C);
+        EXPECT_NEAR(joule, loss, 1e-6 * joule) << static_cast<int>(c.model);
+        EXPECT_GT(s.T, 80.0);
+    }
+}
+
+TEST(PlantElectrical, SeriesResistanceAddsToTheMeasurementAndTakesItsShareOfHeat) {
+    auto p = loadParams("thesis-table-3.1");
+    auto q = p;
+    q.R_series_ohm = 0.2;
+    PlantSimulator a(SmaModel(p, SystemKind::Spring)), b(SmaModel(q, SystemKind::Spring));
+    EXPECT_NEAR(b.sample().R_ohm - a.sample().R_ohm, 0.2, 1e-12);
+    a.advance(15.0, 7.0);
+    b.advance(15.0, 7.0);
+    EXPECT_LT(b.sample().T, a.sample().T);
+}
+
+TEST(PlantElectrical, ModifiedResistivityIsContinuousAndRisesFasterOnCooling) {
+    auto p = loadParams("thesis-table-3.1");
+    p.resistivity = ResistivityModel::Modified;
+    auto out = run(p, thesisFull, 30.0);
+    auto mix = run(loadParams("thesis-table-3.1"), thesisFull, 30.0);
+    for (size_t i = 1; i < out.size(); ++i) EXPECT_LT(std::abs(out[i].R_ohm - out[i - 1].R_ohm), 0.05) << out[i].t_s;
+    // Early in the forward transformation the exponential law (6.35) is above the mixture.
+    size_t k = 0;
+    while (k < out.size() && !(out[k].status == Transformation::Forward && out[k].xi > 0.2)) ++k;
+    ASSERT_LT(k, out.size());
+    const double rhoMix = mix[k].R_ohm;  // same state trajectory: resistivity does not feed back much
+    EXPECT_GT(out[k].R_ohm, rhoMix);
+}

@@ -1,0 +1,92 @@
+// Every DAQ message survives encode → parse → decode, and frames whose fields
+// do not match PROTOCOL.md's tables are refused.
+#include <gtest/gtest.h>
+
+#include "devices/protocol/daq_messages.h"
+#include "devices/protocol/frame_parser.h"
+
+using namespace sma::dev::proto;
+
+namespace {
+std::optional<DeviceMessage> roundTrip(const DeviceMessage& m) {
+    FrameParser p;
+    std::optional<DeviceMessage> out;
+    std::string text = encodeDeviceMessage(321, m);
+    p.feed(text.data(), text.size(), [&](const Frame& f) {
+        EXPECT_EQ(f.seq(), 321);
+        out = decodeDeviceMessage(f);
+    });
+    return out;
+}
+Frame frameOf(const std::string& text) {
+    FrameParser p;
+    Frame out;
+    p.feed(text.data(), text.size(), [&](const Frame& f) { out = f; });
+    return out;
+}
+} // namespace
+
+TEST(DaqMessages, SampleRoundTrips) {
+    auto m = roundTrip(SampleMsg{0xFFFFFFF0u, {1023, 0, 512}, 300});
+    ASSERT_TRUE(m && std::holds_alternative<SampleMsg>(*m));
+    auto s = std::get<SampleMsg>(*m);
+    EXPECT_EQ(s.t_ms, 0xFFFFFFF0u);
+    EXPECT_EQ(s.adc[0], 1023);
+    EXPECT_EQ(s.adc[2], 512);
+    EXPECT_EQ(s.duty, 300);
+}
+
+TEST(DaqMessages, SampleFrameFitsTheBudgetFor500HzAt250000Baud) {
+    // 500 frames/s must use well under the 25 000 bytes/s of the link.
+    auto text = encodeDeviceMessage(0xFFFF, SampleMsg{0xFFFFFFFFu, {1023, 1023, 1023}, 1023});
+    EXPECT_LE(text.size(), 36u);
+}
+
+TEST(DaqMessages, ControlMessagesRoundTrip) {
+    auto id = roundTrip(IdentityMsg{7, "SMADAQ", 1, "1.0.0", 10, 1023, 512, 100});
+    ASSERT_TRUE(id && std::holds_alternative<IdentityMsg>(*id));
+    EXPECT_EQ(std::get<IdentityMsg>(*id).firmware, "1.0.0");
+    EXPECT_EQ(std::get<IdentityMsg>(*id).hardMaxDuty, 512u);
+
+    auto ack = roundTrip(AckMsg{9, 'O', 512, true});
+    ASSERT_TRUE(ack && std::holds_alternative<AckMsg>(*ack));
+    EXPECT_TRUE(std::get<AckMsg>(*ack).clamped);
+    EXPECT_EQ(std::get<AckMsg>(*ack).cmd, 'O');
+
+    auto nak = roundTrip(NakMsg{9, 'R', 3});
+    ASSERT_TRUE(nak && std::holds_alternative<NakMsg>(*nak));
+    EXPECT_EQ(std::get<NakMsg>(*nak).code, 3u);
+
+    auto fault = roundTrip(FaultMsg{"WDT", 301});
+    ASSERT_TRUE(fault && std::holds_alternative<FaultMsg>(*fault));
+    EXPECT_EQ(std::get<FaultMsg>(*fault).code, "WDT");
+
+    auto banner = roundTrip(BannerMsg{"SMADAQ", 1, "1.0.0"});
+    ASSERT_TRUE(banner && std::holds_alternative<BannerMsg>(*banner));
+
+    auto status = roundTrip(StatusMsg{1, 2, 3, 4, 5, 6});
+    ASSERT_TRUE(status && std::holds_alternative<StatusMsg>(*status));
+    EXPECT_EQ(std::get<StatusMsg>(*status).rxFrames, 6u);
+}
+
+TEST(DaqMessages, RefusesFramesThatDoNotMatchTheTable) {
+    EXPECT_FALSE(decodeDeviceMessage(frameOf(encodeFrame('S', 1, {"1", "2", "3", "4"}))));
+    EXPECT_FALSE(decodeDeviceMessage(frameOf(encodeFrame('S', 1, {"1", "2", "3", "4", "xyz"}))));
+    EXPECT_FALSE(decodeDeviceMessage(frameOf(encodeFrame('S', 1, {"1", "2", "3", "10000", "4"}))));
+    EXPECT_FALSE(decodeDeviceMessage(frameOf(encodeFrame('A', 1, {"1", "OO", "3"}))));
+    EXPECT_FALSE(decodeDeviceMessage(frameOf(encodeFrame('A', 1, {"1", "O", "3", "X"}))));
+    EXPECT_FALSE(decodeDeviceMessage(frameOf(encodeFrame('Z', 1, {}))));
+}
+
+TEST(DaqMessages, HostCommandsRoundTrip) {
+    for (HostCommand c : {HostCommand{cmd::Hello, {}}, HostCommand{cmd::Rate, 500}, HostCommand{cmd::Output, 0},
+                          HostCommand{cmd::Limit, 512}, HostCommand{cmd::Heartbeat, {}}}) {
+        auto f = frameOf(encodeHostCommand(5, c));
+        auto d = decodeHostCommand(f);
+        ASSERT_TRUE(d);
+        EXPECT_EQ(d->cmd, c.cmd);
+        EXPECT_EQ(d->arg, c.arg);
+    }
+    EXPECT_FALSE(decodeHostCommand(frameOf(encodeFrame('O', 1, {}))));
+    EXPECT_FALSE(decodeHostCommand(frameOf(encodeFrame('H', 1, {"1"}))));
+}

@@ -1,0 +1,175 @@
+/*
+ * sma_simavr_host: runs the real SMA DAQ firmware ELF on simavr's ATmega328P and
+ * bridges its UART0 to a pty (simavr parts/uart_pty.h), so the desktop serial
+ * driver can talk to it exactly as to a board.
+ *
+ *   sma_simavr_host --elf sma_daq.elf [--speed S | --fast] [--loopback R_ohm]
+ *
+ * stdout: "PTY <path>" once the bridge is up, then replies to commands.
+ * stdin (one command per line):
+ *   adc <ch> <mV>   set an analog input (0..5000 mV)
+ *   duty?           -> "duty <OCR1A> <connected 0|1>"  (simavr 1.6 does not emulate
+ *                      every Timer1 PWM mode on the pin, so the register is read)
+ *   time?           -> "time <simulated seconds>"
+ *   quit            stop (the pty closes, as when a board is unplugged)
+ * --speed S: simulated time runs S x real time (default 1, real time);
+ * --fast: no throttling at all.
+ * --loopback R: closes the loop like the thesis rig (7.2): the PWM average,
+ *   low-passed (tau 10 ms), times the supply gain 4 is V_T across R0 = 5 ohm and
+ *   the wire R; A0 = V_T/2, A1 = V_SMA/2 (7.4), A2 = laser 2.5 V.
+ */
+#define _GNU_SOURCE
+#include <errno.h>
+#include <pthread.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <avr_adc.h>
+#include <sim_avr.h>
+#include <sim_elf.h>
+#include <uart_pty.h>
+
+#define OCR1AL_ADDR 0x88
+#define OCR1AH_ADDR 0x89
+#define TCCR1A_ADDR 0x80
+#define COM1A1_BIT 7
+
+static pthread_mutex_t g_lock = PTHREAD_MUTEX_INITIALIZER;
+static int g_pendingAdc[8] = {-1, -1, -1, -1, -1, -1, -1, -1};
+static volatile int g_wantDuty = 0, g_wantTime = 0, g_quit = 0;
+
+static void* stdinThread(void* arg) {
+    (void)arg;
+    char line[128];
+    while (fgets(line, sizeof line, stdin)) {
+        int ch, mv;
+        pthread_mutex_lock(&g_lock);
+        if (sscanf(line, "adc %d %d", &ch, &mv) == 2 && ch >= 0 && ch < 8) g_pendingAdc[ch] = mv < 0 ? 0 : mv;
+        else if (strncmp(line, "duty?", 5) == 0) g_wantDuty = 1;
+        else if (strncmp(line, "time?", 5) == 0) g_wantTime = 1;
+        else if (strncmp(line, "quit", 4) == 0) g_quit = 1;
+        else fprintf(stderr, "sma_simavr_host: unknown command: %s", line);
+        pthread_mutex_unlock(&g_lock);
+    }
+    g_quit = 1; /* stdin closed: the test that drove us is gone */
+    return NULL;
+}
+
+static double nowSeconds(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+static void onSignal(int s) { (void)s; g_quit = 1; }
+
+int main(int argc, char** argv) {
+    const char* elf = NULL;
+    double speed = 1.0;
+    double loopbackR = -1.0;
+    for (int i = 1; i < argc; ++i) {
+        if (!strcmp(argv[i], "--elf") && i + 1 < argc) elf = argv[++i];
+        else if (!strcmp(argv[i], "--speed") && i + 1 < argc) speed = atof(argv[++i]);
+        else if (!strcmp(argv[i], "--fast")) speed = 0.0;
+        else if (!strcmp(argv[i], "--loopback") && i + 1 < argc) loopbackR = atof(argv[++i]);
+        else {
+            fprintf(stderr, "usage: %s --elf FILE [--speed S | --fast] [--loopback R_ohm]\n", argv[0]);
+            return 2;
+        }
+    }
+    if (!elf) {
+        fprintf(stderr, "sma_simavr_host: --elf is required\n");
+        return 2;
+    }
+    elf_firmware_t fw;
+    memset(&fw, 0, sizeof fw);
+    if (elf_read_firmware(elf, &fw) != 0) {
+        fprintf(stderr, "sma_simavr_host: cannot read firmware %s\n", elf);
+        return 1;
+    }
+    avr_t* avr = avr_make_mcu_by_name("atmega328p");
+    if (!avr) {
+        fprintf(stderr, "sma_simavr_host: simavr has no atmega328p core\n");
+        return 1;
+    }
+    avr_init(avr);
+    avr->frequency = 16000000;
+    avr->vcc = avr->avcc = avr->aref = 5000;
+    avr_load_firmware(avr, &fw);
+    avr->log = LOG_ERROR;
+
+    static uart_pty_t pty;
+    uart_pty_init(avr, &pty);
+    uart_pty_connect(&pty, '0');
+    printf("PTY %s\n", pty.pty.slavename);
+    fflush(stdout);
+
+    signal(SIGTERM, onSignal);
+    signal(SIGINT, onSignal);
+    signal(SIGPIPE, SIG_IGN);
+    pthread_t reader;
+    pthread_create(&reader, NULL, stdinThread, NULL);
+
+    avr_irq_t* adcIrq[8];
+    for (int i = 0; i < 8; ++i) adcIrq[i] = avr_io_getirq(avr, AVR_IOCTL_ADC_GETIRQ, ADC_IRQ_ADC0 + i);
+
+    const double t0 = nowSeconds();
+    const avr_cycle_count_t slice = 16000; /* 1 ms of simulated time */
+    avr_cycle_count_t nextSlice = slice;
+    double vLowPass = 0.0;
+    if (loopbackR > 0) {
+        avr_raise_irq(adcIrq[2], 2500);
+    }
+    int state = cpu_Running;
+    while (!g_quit && state != cpu_Done && state != cpu_Crashed) {
+        state = avr_run(avr);
+        if (avr->cycle < nextSlice) continue;
+        nextSlice += slice;
+
+        const unsigned ocr = avr->data[OCR1AL_ADDR] | (avr->data[OCR1AH_ADDR] << 8);
+        const int connected = (avr->data[TCCR1A_ADDR] >> COM1A1_BIT) & 1;
+        if (loopbackR > 0) {
+            const double vPwm = connected ? 5.0 * ocr / 1024.0 : 0.0;
+            vLowPass += (vPwm - vLowPass) * (0.001 / 0.010);
+            const double vT = 4.0 * vLowPass;
+            const double vSma = vT * loopbackR / (loopbackR + 5.0);
+            avr_raise_irq(adcIrq[0], (uint32_t)(vT / 2.0 * 1000.0));
+            avr_raise_irq(adcIrq[1], (uint32_t)(vSma / 2.0 * 1000.0));
+        }
+        pthread_mutex_lock(&g_lock);
+        for (int i = 0; i < 8; ++i)
+            if (g_pendingAdc[i] >= 0) {
+                avr_raise_irq(adcIrq[i], (uint32_t)g_pendingAdc[i]);
+                g_pendingAdc[i] = -1;
+            }
+        if (g_wantDuty) {
+            printf("duty %u %d\n", ocr, connected);
+            fflush(stdout);
+            g_wantDuty = 0;
+        }
+        if (g_wantTime) {
+            printf("time %.6f\n", (double)avr->cycle / avr->frequency);
+            fflush(stdout);
+            g_wantTime = 0;
+        }
+        pthread_mutex_unlock(&g_lock);
+
+        if (speed > 0) {
+            const double ahead = (double)avr->cycle / avr->frequency / speed - (nowSeconds() - t0);
+            if (ahead > 0.0005) {
+                struct timespec ts = {0, (long)(ahead * 1e9)};
+                nanosleep(&ts, NULL);
+            }
+        }
+    }
+    uart_pty_stop(&pty);
+    if (state == cpu_Crashed) {
+        fprintf(stderr, "sma_simavr_host: firmware crashed at pc 0x%x\n", avr->pc);
+        return 1;
+    }
+    return 0;
+}
