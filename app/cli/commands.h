@@ -9,5 +9,6 @@ namespace sma::cli {
 using Args = std::vector<std::string>;
 int simulateCommand(const Args& args);
 int paramsCommand(const Args& args);
+int estimateCommand(const Args& args);
 
 } // namespace sma::cli

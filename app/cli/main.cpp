@@ -15,6 +15,7 @@ const char* kUsage =
     "commands:\n"
     "  simulate   run the plant model for a waveform and write a recording\n"
     "  params     show, check or list parameter sets\n"
+    "  estimate   run state estimators over a recording and score them\n"
     "\n"
     "Run 'smasense-cli <command> --help' for the options of a command.\n";
 }
@@ -31,6 +32,7 @@ int main(int argc, char** argv) {
     try {
         if (cmd == "simulate") return simulateCommand(args);
         if (cmd == "params") return paramsCommand(args);
+        if (cmd == "estimate") return estimateCommand(args);
         if (cmd == "--help" || cmd == "-h" || cmd == "help") {
             std::cout << kUsage;
             return kOk;

@@ -63,13 +63,14 @@ int simulateCommand(const Args& args) {
     std::unique_ptr<RecordingWriter> writer;
     const auto out = ap.maybe("out");
     if (out) {
-        RecordingMetadata meta = standardMetadata();
-        meta.emplace_back("params", params.name);
-        meta.emplace_back("system", toString(system));
-        meta.emplace_back("waveform", wave.name());
-        meta.emplace_back("device", "simulator (plant model, seed " + std::to_string(opt.seed) + ", noise " +
-                                        fixed(opt.noiseR_ohm, 4) + " ohm)");
-        meta.emplace_back("filter", "none");
+        RecordingInfo info;
+        info.appVersion = SMA_APP_VERSION;
+        info.params = ap.get("params");
+        info.system = toString(system);
+        info.waveform = ap.get("waveform");
+        info.filter = "none";
+        info.device = "simulator (plant model, seed " + std::to_string(opt.seed) + ")";
+        RecordingMetadata meta = makeRecordingMetadata(info);
         meta.emplace_back("noise_R_ohm", fixed(opt.noiseR_ohm, 6));
         meta.emplace_back("noise_laser_mm", fixed(opt.noiseLaser_mm, 6));
         meta.emplace_back("seed", std::to_string(opt.seed));

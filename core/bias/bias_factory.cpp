@@ -1,6 +1,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "bias/cantilever_beam.h"
 #include "bias/linear_spring.h"
 #include "model/sma_model.h"
 
@@ -12,7 +13,8 @@ std::unique_ptr<BiasSystem> makeBiasSystem(const MaterialParams& p, SystemKind k
     case SystemKind::Spring:
         return std::make_unique<LinearSpring>(p.spring.Ks_N_per_mm, p.spring.L0_mm, A, p.material.eps0);
     case SystemKind::Beam:
-        throw std::invalid_argument("the cantilever beam bias system is not available in this build");
+        // Large-deflection elastica of the offset-wire cantilever, tabulated once (3.28-3.41).
+        return std::make_unique<CantileverBeam>(p.beam.geometry, p.d_mm, p.material.eps0);
     }
     return nullptr;
 }

@@ -7,8 +7,13 @@ namespace {
 
 std::string prefixed(const std::string& file, std::size_t line, const std::string& message) {
     std::string s = file.empty() ? std::string("<recording>") : file;
-    if (line > 0) s += ":" + std::to_string(line);
-    return s + ": " + message;
+    if (line > 0) {
+        s += ':';
+        s += std::to_string(line);
+    }
+    s += ": ";
+    s += message;
+    return s;
 }
 
 template <class Names>

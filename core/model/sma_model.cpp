@@ -87,26 +87,26 @@ double SmaModel::resistivity(double xi, Transformation status, const PhaseMemory
 }
 
 double SmaModel::wireResistance(double T, double sigma, double xi, Transformation status,
-                                const PhaseMemory& mem) const {
+                                const PhaseMemory& mem, const ModelAdjust& adj) const {
     // R = rho L / A with L = L0 (1 + eps(sigma)); the area change is neglected (3.42-3.45).
-    return resistivity(xi, status, mem) * Lu_ * (1.0 + bias_->strain(sigma)) / A_;
+    return resistivity(xi, status, mem) * Lu_ * (1.0 + strain(sigma, adj)) / A_;
 }
 
-double SmaModel::netPower(double T, double Rw, double V) const {
-    const double Rt = Rw + p_.R_series_ohm;
+double SmaModel::netPower(double T, double Rw, double V, const ModelAdjust& adj) const {
+    const double Rt = Rw + seriesResistance(adj);
     const double joule = V * V * Rw / (Rt * Rt);  // only the wire's share heats the wire
     const bool heating = heat_.isHeating(T, joule, Asurf_);
-    return joule - heat_.h(T, heating) * Asurf_ * (T - heat_.ambient());
+    return joule - adj.hScale * heat_.h(T, heating) * Asurf_ * (T - heat_.ambient());
 }
 
-ModelRates SmaModel::rates(double T, double sigma, Transformation status, const PhaseMemory& mem,
-                           double V) const {
+ModelRates SmaModel::rates(double T, double sigma, Transformation status, const PhaseMemory& mem, double V,
+                           const ModelAdjust& adj) const {
     const auto& m = p_.material;
     ModelRates r;
-    r.phase = kinetics_.evaluate(status, mem, T, sigma);
+    r.phase = kinetics_.evaluate(status, mem, T - adj.dTtr_C, sigma);
     const PhaseFractions& f = r.phase;
-    const double eps = bias_->strain(sigma);
-    const double A1 = bias_->dStrainDSigma(sigma);
+    const double eps = strain(sigma, adj);
+    const double A1 = dStrain(sigma, adj);
     const double D = m.Dm * f.xi + m.Da * (1.0 - f.xi);          // 2.3
     const double g = (eps - m.eps_l * f.xiS) * (m.Dm - m.Da);
     const double Xa = 1.0 - g * f.psi1 + m.eps_l * D * f.psi3;   // B.7
@@ -115,11 +115,11 @@ ModelRates SmaModel::rates(double T, double sigma, Transformation status, const 
     if (std::abs(den) < 1e-12) den = den < 0 ? -1e-12 : 1e-12;
     r.F5 = Ya / den;
     r.R_wire_ohm = resistivity(f.xi, status, mem) * Lu_ * (1.0 + eps) / A_;
-    const double Rt = r.R_wire_ohm + p_.R_series_ohm;
+    const double Rt = r.R_wire_ohm + seriesResistance(adj);
     r.joule_W = V * V * r.R_wire_ohm / (Rt * Rt);
     const bool heating = heat_.isHeating(T, r.joule_W, Asurf_);
-    r.P_W = r.joule_W - heat_.h(T, heating) * Asurf_ * (T - heat_.ambient());
-    const double Cv = (m.Cvm * f.xi + m.Cva * (1.0 - f.xi)) * p_.cvScale;  // 2.40 (x (1+alpha2), 6.34)
+    r.P_W = r.joule_W - adj.hScale * heat_.h(T, heating) * Asurf_ * (T - heat_.ambient());
+    const double Cv = (m.Cvm * f.xi + m.Cva * (1.0 - f.xi)) * p_.cvScale * adj.cvScale;  // 2.40, 6.34
     double cap = Vm_ * (Cv - m.lambda * (f.psi2 + f.psi1 * r.F5));        // B.27 (slip 8)
     // The effective capacity is positive in every zone for physical parameters; a tiny floor
     // keeps an absurd parameter set from dividing by zero.
@@ -130,37 +130,39 @@ ModelRates SmaModel::rates(double T, double sigma, Transformation status, const 
     return r;
 }
 
-void SmaModel::beginStep(WireState& s, double V) const {
+void SmaModel::beginStep(WireState& s, double V, const ModelAdjust& adj) const {
     const PhaseMemory& mem = s.mem;
-    const double Rw = wireResistance(s.T, s.sigma, s.xi, s.status, mem);
-    const double P = netPower(s.T, Rw, V);
-    const Transformation next = diagram_.classify(s.T, s.sigma, P);
+    const double Rw = wireResistance(s.T, s.sigma, s.xi, s.status, mem, adj);
+    const double P = netPower(s.T, Rw, V, adj);
+    const double Tm = s.T - adj.dTtr_C;  // the temperature the (shifted) material sees
+    const Transformation next = diagram_.classify(Tm, s.sigma, P);
     if (next != s.status || next == Transformation::Passive) {
         // Memory update (2.7.2 (c), 6.2.1 case 3): the new segment starts here.
-        s.mem = PhaseMemory{s.sigma, s.T, s.xi, s.xiS, resistivity(s.xi, s.status, mem)};
+        s.mem = PhaseMemory{s.sigma, Tm, s.xi, s.xiS, resistivity(s.xi, s.status, mem)};
     }
     s.status = next;
 }
 
-void SmaModel::commitFractions(WireState& s) const {
-    const PhaseFractions f = kinetics_.evaluate(s.status, s.mem, s.T, s.sigma);
+void SmaModel::commitFractions(WireState& s, const ModelAdjust& adj) const {
+    const PhaseFractions f = kinetics_.evaluate(s.status, s.mem, s.T - adj.dTtr_C, s.sigma);
     s.xi = f.xi;
     s.xiS = f.xiS;
 }
 
-double SmaModel::measuredResistanceAt(double T, double sigma, Transformation status, const PhaseMemory& mem) const {
-    const PhaseFractions f = kinetics_.evaluate(status, mem, T, sigma);
-    return wireResistance(T, sigma, f.xi, status, mem) + p_.R_series_ohm;
+double SmaModel::measuredResistanceAt(double T, double sigma, Transformation status, const PhaseMemory& mem,
+                                      const ModelAdjust& adj) const {
+    const PhaseFractions f = kinetics_.evaluate(status, mem, T - adj.dTtr_C, sigma);
+    return wireResistance(T, sigma, f.xi, status, mem, adj) + seriesResistance(adj);
 }
 
 double SmaModel::measuredResistance(const WireState& s) const {
     return wireResistance(s.T, s.sigma, s.xi, s.status, s.mem) + p_.R_series_ohm;
 }
 
-double SmaModel::invariantC(double T, double sigma, double xi, double xiS) const {
+double SmaModel::invariantC(double T, double sigma, double xi, double xiS, const ModelAdjust& adj) const {
     const auto& m = p_.material;
     const double D = m.Dm * xi + m.Da * (1.0 - xi);
-    return sigma - D * (bias_->strain(sigma) - m.eps_l * xiS) - m.Theta * (T - init_.T0);
+    return sigma - D * (strain(sigma, adj) - m.eps_l * xiS) - m.Theta * (T - init_.T0);
 }
 
 } // namespace sma

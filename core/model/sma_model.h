@@ -38,6 +38,19 @@ struct WireState {
     Transformation status = Transformation::Passive;
 };
 
+// Departures of a wire from its nominal parameter set that estimators learn (the plant
+// uses the identity). The transformation-temperature shift moves As, Af, Ms, Mf together,
+// which is the same as the material seeing T - dTtr; segment memory is kept in that frame.
+// A bias stiffness scale s maps sigma to sigma / s in the bias relations: for the spring
+// Ks -> s Ks, for the beam EI -> s EI (the elastica depends on F / EI only).
+struct ModelAdjust {
+    double hScale = 1.0;      // multiplies h(T)
+    double cvScale = 1.0;     // multiplies Cv
+    double dTtr_C = 0.0;      // common shift of As, Af, Ms, Mf
+    double Rseries_ohm = 0.0; // added to the set's series resistance
+    double stiffScale = 1.0;  // bias stiffness scale
+};
+
 // Right-hand side of the rate equations and the quantities around it.
 struct ModelRates {
     double dT = 0, dsigma = 0;        // °C/s, MPa/s
@@ -62,26 +75,42 @@ public:
 
     // Rates at (T, sigma) for a frozen status and memory (one RK stage). V is the voltage
     // across the wire terminals (it includes R_series when the set has one).
-    ModelRates rates(double T, double sigma, Transformation status, const PhaseMemory& mem, double V) const;
+    ModelRates rates(double T, double sigma, Transformation status, const PhaseMemory& mem, double V,
+                     const ModelAdjust& adj = {}) const;
 
     // Start of a step (2.7.2 / 6.2.1): classify the zone from the current point and the sign
     // of the net power, and reset the memory to the current state when the status changes
     // and at every passive step.
-    void beginStep(WireState& s, double V) const;
+    void beginStep(WireState& s, double V, const ModelAdjust& adj = {}) const;
     // After (T, sigma) moved: the fractions from the closed forms with the segment memory.
-    void commitFractions(WireState& s) const;
+    void commitFractions(WireState& s, const ModelAdjust& adj = {}) const;
+    PhaseFractions fractions(double T, double sigma, Transformation status, const PhaseMemory& mem,
+                             const ModelAdjust& adj = {}) const {
+        return kinetics_.evaluate(status, mem, T - adj.dTtr_C, sigma);
+    }
 
     double resistivity(double xi, Transformation status, const PhaseMemory& mem) const;  // Ω mm
-    double wireResistance(double T, double sigma, double xi, Transformation status, const PhaseMemory& mem) const;
+    double wireResistance(double T, double sigma, double xi, Transformation status, const PhaseMemory& mem,
+                          const ModelAdjust& adj = {}) const;
     // What a divider across the wire terminals measures: wire + series resistance.
     double measuredResistance(const WireState& s) const;
-    double measuredResistanceAt(double T, double sigma, Transformation status, const PhaseMemory& mem) const;
+    double measuredResistanceAt(double T, double sigma, Transformation status, const PhaseMemory& mem,
+                                const ModelAdjust& adj = {}) const;
     // Net heating power at the current state, W.
-    double netPower(double T, double R_wire, double V) const;
+    double netPower(double T, double R_wire, double V, const ModelAdjust& adj = {}) const;
 
-    double invariantC(double T, double sigma, double xi, double xiS) const;
-    double strain(double sigma) const { return bias_->strain(sigma); }
-    double displacementAbs(double sigma) const { return bias_->displacement_mm(sigma); }
+    double invariantC(double T, double sigma, double xi, double xiS, const ModelAdjust& adj = {}) const;
+    double strain(double sigma, const ModelAdjust& adj = {}) const { return bias_->strain(sigma / adj.stiffScale); }
+    double dStrain(double sigma, const ModelAdjust& adj = {}) const {
+        return bias_->dStrainDSigma(sigma / adj.stiffScale) / adj.stiffScale;
+    }
+    double displacementAbs(double sigma, const ModelAdjust& adj = {}) const {
+        return bias_->displacement_mm(sigma / adj.stiffScale);
+    }
+    double dDisplacement(double sigma, const ModelAdjust& adj = {}) const {
+        return bias_->dDisplacementDSigma(sigma / adj.stiffScale) / adj.stiffScale;
+    }
+    double seriesResistance(const ModelAdjust& adj = {}) const { return p_.R_series_ohm + adj.Rseries_ohm; }
 
     const MaterialParams& params() const { return p_; }
     const SmaMaterial& material() const { return p_.material; }

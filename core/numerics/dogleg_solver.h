@@ -63,6 +63,26 @@ template <int N> struct SolveResult {
 
 namespace detail {
 
+// Newton step p = -J^-1 f; false if J is numerically singular. Small N use the
+// closed-form inverse (much cheaper than a pivoted LU for the 2x2 implicit SMA
+// step), singular when |det J| <= 1e-14 * prod ||J_col|| (Hadamard's bound).
+template <int N>
+bool newtonStep(const Eigen::Matrix<double, N, N>& J, const Eigen::Matrix<double, N, 1>& f,
+                Eigen::Matrix<double, N, 1>& p)
+{
+    if constexpr (N <= 4) {
+        const double det = J.determinant();
+        const double hadamard = J.colwise().norm().prod();
+        if (!(std::abs(det) > 1e-14 * hadamard)) return false;
+        p = -(J.inverse() * f);
+    } else {
+        const Eigen::FullPivLU<Eigen::Matrix<double, N, N>> lu(J);
+        if (!lu.isInvertible()) return false;
+        p = lu.solve(-f);
+    }
+    return p.allFinite();
+}
+
 // jac(x, fx, result) returns J at x and adds its residual evaluations to result.
 template <int N, class F, class Jac>
 SolveResult<N> doglegCore(F& residual, Jac&& jac, const Eigen::Matrix<double, N, 1>& x0,
@@ -111,12 +131,7 @@ SolveResult<N> doglegCore(F& residual, Jac&& jac, const Eigen::Matrix<double, N,
                 delta = opt.initialRadiusFactor * D.cwiseProduct(r.x).norm();
                 if (!(delta > 0.0)) delta = opt.initialRadiusFactor;
             }
-            const Eigen::FullPivLU<M> lu(J);
-            haveNewton = lu.isInvertible();
-            if (haveNewton) {
-                pNewton = lu.solve(-r.f);
-                haveNewton = pNewton.allFinite();
-            }
+            haveNewton = newtonStep<N>(J, r.f, pNewton);
             // Scaled gradient of 0.5 ||f||^2 and the Cauchy point along -D^-2 J^T f.
             gradS = (J.transpose() * r.f).cwiseQuotient(D);
             const V dir = -gradS.cwiseQuotient(D);

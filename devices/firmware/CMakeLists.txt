@@ -79,7 +79,7 @@ foreach(src ${sketch_cpp} ${sketch_dir}/sma_daq.ino)
   list(APPEND sketch_objs ${out}/sketch/${n}.o)
 endforeach()
 
-set(SMA_FIRMWARE_ELF ${out}/sma_daq.elf CACHE INTERNAL "")
+set_property(GLOBAL PROPERTY SMA_FIRMWARE_ELF ${out}/sma_daq.elf)
 add_custom_command(OUTPUT ${out}/sma_daq.elf ${out}/sma_daq.hex
   COMMAND ${SMA_AVR_GCC} -Os -Wl,--gc-sections -mmcu=atmega328p ${sketch_objs} ${out}/libarduino_core.a -lm
           -o ${out}/sma_daq.elf

@@ -12,4 +12,3 @@ target_include_directories(sma_simavr_host PRIVATE ${SMA_SIMAVR_INCLUDE} ${SMA_S
 # Shared libsimavrparts: the static one drags in OpenGL for its display parts.
 target_link_libraries(sma_simavr_host PRIVATE ${SMA_SIMAVR_PARTS_LIB} ${SMA_SIMAVR_LIB} pthread util)
 target_compile_options(sma_simavr_host PRIVATE -Wno-pedantic)
-set(SMA_SIMAVR_HOST $<TARGET_FILE:sma_simavr_host> CACHE INTERNAL "")

@@ -1,0 +1,220 @@
+// smasense-cli estimate: runs estimators over a recording and scores them.
+#include <cmath>
+#include <iostream>
+#include <memory>
+
+#include "cli/arg_parser.h"
+#include "cli/cli_output.h"
+#include "cli/commands.h"
+#include "estimators/offline_run.h"
+#include "io/recording_reader.h"
+#include "io/recording_writer.h"
+#include "model/material_params.h"
+
+namespace sma::cli {
+
+namespace {
+
+// The parameter set a recording names: its "params" metadata (builtin or file), else the
+// full set embedded by the simulator ("params_json"), else the thesis default.
+MaterialParams paramsOfRecording(const Recording& rec, std::string& label) {
+    if (auto name = rec.meta("params")) {
+        try {
+            label = *name;
+            return loadParams(*name);
+        } catch (const std::exception&) {
+        }
+    }
+    if (auto text = rec.meta("params_json")) {
+        label = "params_json of " + rec.source;
+        return MaterialParams::fromJson(json::parse(*text));
+    }
+    label = "thesis-table-3.1";
+    return loadParams(label);
+}
+
+json::Value metricsJson(const est::RunMetrics& m) {
+    json::Value j;
+    auto num = [&](const char* k, double v) {
+        if (std::isfinite(v)) j.set(k, v);
+        else j.set(k, nullptr);
+    };
+    num("rmse_mm", m.rmse_mm);
+    num("max_err_mm", m.max_err_mm);
+    num("mean_nis", m.mean_nis);
+    num("us_per_step", m.us_per_step);
+    if (std::isfinite(m.rmse_true_mm)) {
+        num("rmse_true_mm", m.rmse_true_mm);
+        num("max_err_true_mm", m.max_err_true_mm);
+        num("cover2sigma_true", m.cover2sigma_true);
+    }
+    num("cover2sigma_meas", m.cover2sigma_meas);
+    j.set("steps", static_cast<double>(m.steps));
+    j.set("diverged", m.diverged);
+    if (m.diverged) num("diverged_at_s", m.diverged_at_s);
+    j.set("recoveries", static_cast<double>(m.recoveries));
+    return j;
+}
+
+std::string cell(double v, int d) { return std::isfinite(v) ? fixed(v, d) : "-"; }
+
+} // namespace
+
+int estimateCommand(const Args& args) {
+    ArgParser ap("smasense-cli estimate",
+                 "Runs a state estimator (or all of them) over a recording - measured or simulated - and\n"
+                 "scores the displacement it infers from the resistance against the laser (and the truth\n"
+                 "columns when the recording has them). 'openloop' is the model with no measurement: a\n"
+                 "filter that does not beat it did not help.");
+    ap.option("in", "rec.csv", "recording to read");
+    ap.option("filter", "name|all", "selfsense (recommended), ekf-implicit, ekf-explicit, ukf, ekf-varq, ekf-aug, "
+                                    "openloop, or all",
+              "selfsense");
+    ap.option("params", "file|builtin", "the filter's parameter set (default: the one the recording names)");
+    ap.option("system", "spring|beam", "bias system (default: the recording's, else spring)");
+    ap.option("q", "Q", "process noise of the thesis filters, Q = q I", "1e-6");
+    ap.option("r", "R", "measurement variance in ohm^2 (default: the recording's noise_R_ohm squared, else "
+                        "0.05^2)");
+    ap.option("out", "est.csv", "write the estimates (one filter; with --filter all, the first)");
+    ap.flag("regenerate-sigma", "ukf: regenerate sigma points for the measurement update");
+    ap.flag("json", "print the metrics as one JSON object");
+    if (!ap.parse(args)) return kOk;
+
+    const std::string inPath = ap.get("in");
+    Recording rec;
+    est::EstimationInput input;
+    try {
+        rec = readRecording(inPath);
+        input = est::estimationInput(rec);
+    } catch (const std::exception& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return kInputError;
+    }
+    for (const auto& w : rec.warnings) std::cerr << "warning: " << w << "\n";
+
+    MaterialParams params;
+    std::string paramsLabel;
+    try {
+        if (auto p = ap.maybe("params")) {
+            paramsLabel = *p;
+            params = loadParams(*p);
+        } else {
+            params = paramsOfRecording(rec, paramsLabel);
+        }
+        params.validateOrThrow();
+    } catch (const std::exception& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return kInputError;
+    }
+    SystemKind system = SystemKind::Spring;
+    try {
+        if (auto s = ap.maybe("system")) system = parseSystemKind(*s);
+        else if (auto s2 = rec.meta("system")) system = parseSystemKind(*s2);
+    } catch (const std::invalid_argument& e) {
+        throw UsageError(std::string("smasense-cli estimate: ") + e.what());
+    }
+
+    est::EstimatorSettings settings;
+    settings.q = ap.number("q");
+    if (ap.has("r")) settings.r = ap.number("r");
+    else if (auto n = rec.meta("noise_R_ohm")) {
+        double sd = std::strtod(n->c_str(), nullptr);
+        if (sd > 0) settings.r = sd * sd;
+    }
+    if (!(settings.q >= 0) || !(settings.r > 0)) throw UsageError("smasense-cli estimate: --q must be >= 0, --r > 0");
+    settings.regenerateSigmaPoints = ap.isSet("regenerate-sigma");
+
+    std::vector<std::string> names;
+    const std::string which = ap.get("filter");
+    if (which == "all") names = est::estimatorNames();
+    else names.push_back(which);
+
+    std::vector<est::RunMetrics> results;
+    std::unique_ptr<RecordingWriter> writer;
+    for (size_t f = 0; f < names.size(); ++f) {
+        std::unique_ptr<est::Estimator> e;
+        try {
+            e = est::makeEstimator(names[f], params, system, settings);
+        } catch (const std::invalid_argument& ex) {
+            if (which == "all") {
+                std::cerr << "note: " << ex.what() << "\n";
+                continue;
+            }
+            throw UsageError(std::string("smasense-cli estimate: --filter: ") + ex.what());
+        }
+        std::function<void(size_t, const est::Estimate&)> sink;
+        std::vector<double> row;
+        if (f == 0 && ap.maybe("out")) {
+            std::vector<std::string> cols{"t_s",    "V_sma_V",     "R_meas_ohm", "T_est_C",   "sigma_est_MPa",
+                                          "xi_est", "xiS_est",     "delta_est_mm", "delta_sd_mm", "R_pred_ohm",
+                                          "innov_ohm", "nis",      "P_T",        "P_sigma",   "zone_est"};
+            const auto pn = e->parameterNames();
+            for (const auto& n : pn) cols.push_back(n + "_est");
+            if (input.deltaMeas) cols.push_back("delta_meas_mm");
+            if (input.deltaTrue) cols.push_back("delta_true_mm");
+            RecordingInfo info;
+            info.appVersion = SMA_APP_VERSION;
+            info.params = paramsLabel;
+            info.system = toString(system);
+            info.filter = names[f] + " (q " + fixed(settings.q, 9) + ", r " + fixed(settings.r, 6) + ")";
+            info.device = "offline: " + inPath;
+            try {
+                writer = std::make_unique<RecordingWriter>(*ap.maybe("out"), makeRecordingMetadata(info), cols);
+            } catch (const std::exception& ex) {
+                std::cerr << "error: " << ex.what() << "\n";
+                return kInputError;
+            }
+            row.resize(cols.size());
+            sink = [&, pn](size_t k, const est::Estimate& s) {
+                size_t c = 0;
+                for (double v : {input.t[k], input.V[k], input.R[k], s.T_C, s.sigma_MPa, s.xi, s.xiS, s.delta_mm,
+                                 s.delta_sd_mm, s.R_pred_ohm, s.innov_ohm, s.nis, s.P_T, s.P_sigma,
+                                 static_cast<double>(s.zone)})
+                    row[c++] = v;
+                for (size_t i = 0; i < pn.size(); ++i) row[c++] = s.params[i];
+                if (input.deltaMeas) row[c++] = (*input.deltaMeas)[k];
+                if (input.deltaTrue) row[c++] = (*input.deltaTrue)[k];
+                writer->appendRow(row.data(), c);
+            };
+        }
+        results.push_back(est::runEstimator(*e, input, sink));
+        if (writer) writer->close();
+        writer.reset();
+    }
+
+    if (ap.isSet("json")) {
+        json::Value j;
+        j.set("in", inPath);
+        j.set("params", paramsLabel);
+        j.set("system", toString(system));
+        j.set("steps", static_cast<double>(input.t.size()));
+        json::Value filters;
+        for (const auto& m : results) filters.set(m.filter, metricsJson(m));
+        j.set("filters", filters);
+        printJson(j);
+    } else {
+        const bool truth = input.deltaTrue != nullptr;
+        std::cout << "Estimation on " << inPath << " (" << input.t.size() << " samples, params " << paramsLabel
+                  << ", " << toString(system) << ", r " << fixed(settings.r, 5) << " ohm^2)\n";
+        std::cout << "  filter        us/step   rmse_mm  max_err_mm  mean_nis";
+        if (truth) std::cout << "  rmse_true  max_true  cover2sd";
+        std::cout << "\n";
+        for (const auto& m : results) {
+            std::string name = m.filter;
+            name.resize(12, ' ');
+            std::cout << "  " << name << "  " << cell(m.us_per_step, 2) << "     " << cell(m.rmse_mm, 4) << "    "
+                      << cell(m.max_err_mm, 4) << "      " << cell(m.mean_nis, 3);
+            if (truth)
+                std::cout << "    " << cell(m.rmse_true_mm, 4) << "     " << cell(m.max_err_true_mm, 4) << "    "
+                          << cell(m.cover2sigma_true, 3);
+            std::cout << "\n";
+            if (m.diverged)
+                std::cout << "  warning: " << m.filter << " diverged at t = " << fixed(m.diverged_at_s, 3) << " s\n";
+        }
+    }
+    for (const auto& m : results)
+        if (m.diverged && names.size() == 1) return kRuntimeError;
+    return kOk;
+}
+
+} // namespace sma::cli

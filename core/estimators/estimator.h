@@ -1,0 +1,65 @@
+#pragma once
+// The common face of every state estimator: fed one sample at a time (the measured wire
+// voltage drives the heat balance, the measured resistance is the measurement), it returns
+// the estimated state, the displacement it implies and its own health. The same object
+// serves offline (recordings) and live (the worker thread); step() never allocates.
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "filters/kalman_types.h"
+#include "model/material_params.h"
+#include "model/sma_model.h"
+
+namespace sma::est {
+
+struct Sample {
+    double t_s = 0;        // elapsed time; steps use the actual spacing (irregular is fine)
+    double V_sma_V = 0;    // voltage across the wire terminals
+    double R_meas_ohm = 0; // measured resistance (NaN: no measurement, time update only)
+};
+
+inline constexpr int kMaxParams = 6;
+
+struct Estimate {
+    double t_s = 0;
+    double T_C = 0, sigma_MPa = 0, xi = 0, xiS = 0;
+    double delta_mm = 0;       // displacement from the start (the laser is zeroed there, 4.1)
+    double delta_sd_mm = 0;    // 1-sigma of delta from the state covariance
+    double R_pred_ohm = 0;     // predicted measurement (prior)
+    double innov_ohm = 0, nis = 0;
+    double P_T = 0, P_sigma = 0;
+    int zone = 0;              // 0 passive, 1 reverse, 2 forward
+    int nParams = 0;
+    std::array<double, kMaxParams> params{};  // estimated parameters, named by parameterNames()
+    kf::Health health = kf::Health::Ok;
+    bool diverged = false;
+};
+
+struct EstimatorSettings {
+    double q = 1e-6;           // process noise (Q = q I on [T, sigma], thesis 4.3.3)
+    double r = 0.0025;         // measurement variance, ohm^2 (0.05 ohm sd of the rig: README)
+    bool regenerateSigmaPoints = false;  // ukf: standard form instead of the thesis's reuse
+};
+
+class Estimator {
+public:
+    virtual ~Estimator() = default;
+    virtual std::string name() const = 0;
+    virtual void reset() = 0;
+    virtual const Estimate& step(const Sample& s) = 0;
+    virtual std::vector<std::string> parameterNames() const { return {}; }
+    // Last diagnostics (recoveries, divergence) of the Kalman machinery.
+    virtual const kf::FilterDiagnostics& diagnostics() const { return diag_; }
+
+protected:
+    kf::FilterDiagnostics diag_;
+};
+
+// "selfsense" (recommended), "ekf-implicit", "ekf-explicit", "ukf", "ekf-varq", "ekf-aug", "openloop".
+std::vector<std::string> estimatorNames();
+std::unique_ptr<Estimator> makeEstimator(const std::string& name, const MaterialParams& params, SystemKind system,
+                                         const EstimatorSettings& settings = {});
+
+} // namespace sma::est

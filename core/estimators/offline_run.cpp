@@ -1,0 +1,90 @@
+#include "estimators/offline_run.h"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+namespace sma::est {
+
+EstimationInput estimationInput(const Recording& rec) {
+    requireColumns(rec, {"t_s", "V_sma_V", "R_meas_ohm"}, rec.source);
+    EstimationInput in;
+    in.t = *rec.column("t_s");
+    in.V = *rec.column("V_sma_V");
+    in.R = *rec.column("R_meas_ohm");
+    in.deltaMeas = rec.column("delta_meas_mm");
+    in.deltaTrue = rec.column("delta_true_mm");
+    if (in.t.empty()) throw std::invalid_argument(rec.source + ": the recording has no samples");
+    return in;
+}
+
+RunMetrics runEstimator(Estimator& e, const EstimationInput& in,
+                        const std::function<void(size_t, const Estimate&)>& onStep) {
+    RunMetrics m;
+    m.filter = e.name();
+    e.reset();
+    double seM = 0, seT = 0, nis = 0;
+    long long nM = 0, nT = 0, nN = 0, covT = 0, covM = 0;
+    double maxM = 0, maxT = 0;
+    double busy = 0;
+    for (size_t k = 0; k < in.t.size(); ++k) {
+        const Sample s{in.t[k], in.V[k], in.R[k]};
+        const auto t0 = std::chrono::steady_clock::now();
+        const Estimate& est = e.step(s);
+        busy += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (onStep) onStep(k, est);
+        if (est.diverged && !m.diverged) {
+            m.diverged = true;
+            m.diverged_at_s = s.t_s;
+        }
+        if (std::isfinite(s.R_meas_ohm) && est.nis > 0) {
+            nis += est.nis;
+            ++nN;
+        } else if (std::isfinite(s.R_meas_ohm) && e.name() != "openloop") {
+            ++nN;
+        }
+        const double band = 2.0 * est.delta_sd_mm;
+        if (in.deltaMeas && std::isfinite((*in.deltaMeas)[k])) {
+            const double err = est.delta_mm - (*in.deltaMeas)[k];
+            seM += err * err;
+            maxM = std::max(maxM, std::abs(err));
+            covM += std::abs(err) <= band ? 1 : 0;
+            ++nM;
+        }
+        if (in.deltaTrue && std::isfinite((*in.deltaTrue)[k])) {
+            const double err = est.delta_mm - (*in.deltaTrue)[k];
+            seT += err * err;
+            maxT = std::max(maxT, std::abs(err));
+            covT += std::abs(err) <= band ? 1 : 0;
+            ++nT;
+        }
+    }
+    m.steps = static_cast<long long>(in.t.size());
+    m.us_per_step = m.steps ? 1e6 * busy / m.steps : 0;
+    if (nM) {
+        m.rmse_mm = std::sqrt(seM / nM);
+        m.max_err_mm = maxM;
+        m.cover2sigma_meas = double(covM) / nM;
+    }
+    if (nT) {
+        m.rmse_true_mm = std::sqrt(seT / nT);
+        m.max_err_true_mm = maxT;
+        m.cover2sigma_true = double(covT) / nT;
+    }
+    if (nN && e.name() != "openloop") m.mean_nis = nis / nN;
+    m.recoveries = e.diagnostics().recoveries;
+    return m;
+}
+
+double rmse(const std::vector<double>& a, const std::vector<double>& b) {
+    double se = 0;
+    size_t n = 0;
+    for (size_t i = 0; i < std::min(a.size(), b.size()); ++i)
+        if (std::isfinite(a[i]) && std::isfinite(b[i])) {
+            se += (a[i] - b[i]) * (a[i] - b[i]);
+            ++n;
+        }
+    return n ? std::sqrt(se / n) : NAN;
+}
+
+} // namespace sma::est

@@ -1,0 +1,42 @@
+#include "estimators/thesis_ekf_explicit.h"
+
+#include "filters/kalman_update.h"
+#include "numerics/runge_kutta.h"
+
+namespace sma::est {
+
+ThesisEkfExplicit::ThesisEkfExplicit(const SmaModel& model, const EstimatorSettings& settings)
+    : ThesisFilterBase<2>(model, settings) {
+    reset();
+}
+
+Vec2 ThesisEkfExplicit::eta(const Vec2& x, double dt, double V0, double V1, WireState* segOut) const {
+    const auto step = [this](const Vec2& y, const WireState& seg, double h, double va, double vb) {
+        const double slope = (vb - va) / h;
+        const auto f = [&](double t, const Vec2& z) { return fm_.rates(z(0), z(1), seg, va + slope * t); };
+        return numerics::dopriStep<2>(f, 0.0, y, h);
+    };
+    return fm_.propagate(x, dt, V0, V1, step, [](const Vec2&) { return ModelAdjust{}; }, segOut);
+}
+
+kf::Health ThesisEkfExplicit::predict(double dt, double V0, double V1) {
+    WireState segPrior;
+    const Vec2 x = g_.x;
+    const Vec2 xPred = eta(x, dt, V0, V1, &segPrior);
+    // 3.51-3.52 with the previous *state* perturbed (slip 9).
+    kf::Mat<2> J;
+    Vec2 xp = x;
+    xp(0) += kThesisStepT_C;
+    J.col(0) = (eta(xp, dt, V0, V1) - xPred) / kThesisStepT_C;
+    xp = x;
+    xp(1) += kThesisStepSigma_MPa;
+    J.col(1) = (eta(xp, dt, V0, V1) - xPred) / kThesisStepSigma_MPa;
+    const kf::Mat<2> Q = settings_.q * kf::Mat<2>::Identity();
+    const kf::Health h = kf::predictLinearized<2>(g_, xPred, J, Q, &diag_);
+    if (h != kf::Health::Diverged) fm_.setSegment(segPrior);
+    return h;
+}
+
+ThesisMeasurement ThesisEkfExplicit::correct(double z) { return thesisEkfUpdate(g_, fm_, z, settings_.r, &diag_); }
+
+} // namespace sma::est

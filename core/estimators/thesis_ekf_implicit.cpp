@@ -1,0 +1,69 @@
+#include "estimators/thesis_ekf_implicit.h"
+
+#include "filters/kalman_update.h"
+
+namespace sma::est {
+
+ThesisEkfImplicit::ThesisEkfImplicit(const SmaModel& model, const EstimatorSettings& settings)
+    : ThesisFilterBase<2>(model, settings) {
+    opt_.residualTolerance = kResidualTol;
+    opt_.maxIterations = 50;
+    reset();
+}
+
+Vec2 ThesisEkfImplicit::eta(const Vec2& x, const Vec2& guess, double dt, double V0, double V1, bool& ok,
+                            WireState* segOut) {
+    ok = true;
+    const int n = thesisSubsteps(dt);
+    int i = 0;
+    const auto step = [&](const Vec2& y, const WireState& seg, double h, double, double vb) {
+        // 3.47-3.48: r(x) = x - y - h f(x, V(t_k)) = 0.
+        const auto residual = [&](const Vec2& xn) -> Vec2 { return xn - y - h * fm_.rates(xn(0), xn(1), seg, vb); };
+        // The guess: x_{k-1} (thesis) or, for the perturbed solves, the known root (scaled to
+        // this sub-step when there are several).
+        const Vec2 x0 = n == 1 ? guess : Vec2(y + (guess - x) / n);
+        const numerics::SolveResult<2> r = numerics::solveDogleg<2>(residual, x0, opt_);
+        ++solves_;
+        evaluations_ += r.evaluations;
+        ++i;
+        if (!r.converged()) {
+            ++unconverged_;
+            if (!(r.residualNorm <= kAcceptResidual)) ok = false;
+        }
+        return r.x;
+    };
+    return fm_.propagate(x, dt, V0, V1, step, [](const Vec2&) { return ModelAdjust{}; }, segOut);
+}
+
+kf::Health ThesisEkfImplicit::predict(double dt, double V0, double V1) {
+    WireState segPrior;
+    const Vec2 x = g_.x;
+    bool ok = true, okT = true, okS = true;
+    const long long before = unconverged_;
+    const Vec2 xPred = eta(x, x, dt, V0, V1, ok, &segPrior);
+    // 3.51 with the previous state perturbed (slip 9); the perturbed roots start from xPred.
+    kf::Mat<2> J;
+    Vec2 xp = x;
+    xp(0) += kThesisStepT_C;
+    J.col(0) = (eta(xp, Vec2(xPred + (xp - x)), dt, V0, V1, okT) - xPred) / kThesisStepT_C;
+    xp = x;
+    xp(1) += kThesisStepSigma_MPa;
+    J.col(1) = (eta(xp, Vec2(xPred + (xp - x)), dt, V0, V1, okS) - xPred) / kThesisStepSigma_MPa;
+    if (!ok || !okT || !okS) {
+        diag_.report(kf::Health::Diverged, "ekf-implicit", "implicit difference equations 3.47-3.48 have no root");
+        return kf::Health::Diverged;
+    }
+    const kf::Mat<2> Q = settings_.q * kf::Mat<2>::Identity();
+    kf::Health h = kf::predictLinearized<2>(g_, xPred, J, Q, &diag_);
+    if (h == kf::Health::Diverged) return h;
+    if (unconverged_ != before) {
+        diag_.report(kf::Health::Recovered, "ekf-implicit", "dogleg stopped early; small residual accepted");
+        h = kf::worse(h, kf::Health::Recovered);
+    }
+    fm_.setSegment(segPrior);
+    return h;
+}
+
+ThesisMeasurement ThesisEkfImplicit::correct(double z) { return thesisEkfUpdate(g_, fm_, z, settings_.r, &diag_); }
+
+} // namespace sma::est

@@ -1,0 +1,271 @@
+#include "io/recording_reader.h"
+
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <istream>
+#include <limits>
+#include <utility>
+
+namespace sma {
+namespace {
+
+bool isBlank(char c) { return c == ' ' || c == '\t'; }
+
+std::string_view trim(std::string_view s) {
+    while (!s.empty() && isBlank(s.front())) s.remove_prefix(1);
+    while (!s.empty() && isBlank(s.back())) s.remove_suffix(1);
+    return s;
+}
+
+bool isKeyChar(char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' ||
+           c == '.';
+}
+
+// A cell as it may be shown in a message: printable, at most ~40 characters.
+std::string quoteCell(std::string_view cell) {
+    std::string s = "'";
+    std::size_t n = 0;
+    for (char ch : cell) {
+        if (++n > 40) {
+            s += "...";
+            break;
+        }
+        const auto u = static_cast<unsigned char>(ch);
+        if (u >= 0x20 && u < 0x7f) {
+            s += ch;
+        } else {
+            static constexpr char hex[] = "0123456789abcdef";
+            s += "\\x";
+            s += hex[u >> 4];
+            s += hex[u & 15];
+        }
+    }
+    return s + "'";
+}
+
+class Parser {
+public:
+    explicit Parser(std::string source) { rec_.source = std::move(source); }
+
+    void line(std::string_view raw, bool terminated) {
+        ++lineNo_;
+        if (!raw.empty() && raw.back() == '\r') raw.remove_suffix(1);
+        if (lineNo_ == 1 && raw.substr(0, 3) == "\xEF\xBB\xBF") raw.remove_prefix(3); // UTF-8 BOM
+        const std::string_view t = trim(raw);
+        if (t.empty()) return;
+        if (t.front() == '#')
+            hashLine(t.substr(1));
+        else if (!haveHeader_)
+            header(raw);
+        else
+            row(raw, terminated);
+    }
+
+    Recording finish() {
+        if (!haveHeader_)
+            throw RecordingError(rec_.source, 0, 0, 0,
+                                 lineNo_ == 0 ? "the file is empty (no header row)"
+                                              : "no header row (every line is blank or starts with '#')");
+        if (const auto v = rec_.meta(recording_keys::formatVersion)) {
+            int version = 0;
+            const std::string_view s = trim(*v);
+            const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), version);
+            if (ec != std::errc() || p != s.data() + s.size())
+                warn(0, "format_version " + quoteCell(*v) + " is not an integer; reading as version 1");
+            else if (version > kRecordingFormatVersion)
+                warn(0, "format_version " + std::to_string(version) + " is newer than this reader's " +
+                            std::to_string(kRecordingFormatVersion) + "; unknown parts are kept as they are");
+        }
+        return std::move(rec_);
+    }
+
+private:
+    void warn(std::size_t line, const std::string& msg) {
+        rec_.warnings.push_back(rec_.source + (line ? ":" + std::to_string(line) : std::string()) + ": " + msg);
+    }
+
+    [[noreturn]] void fail(std::size_t column, std::size_t character, const std::string& msg) const {
+        throw RecordingError(rec_.source, lineNo_, column, character, msg);
+    }
+
+    std::string columnLabel(std::size_t c) const {
+        return "column " + std::to_string(c + 1) + " (" + rec_.columns[c] + ")";
+    }
+
+    void hashLine(std::string_view body) {
+        body = trim(body);
+        const std::size_t colon = body.find(':');
+        const std::string_view key = colon == std::string_view::npos ? std::string_view() : body.substr(0, colon);
+        bool isKey = !key.empty();
+        for (char c : key) isKey = isKey && isKeyChar(c);
+        if (!isKey) {
+            rec_.comments.emplace_back(body);
+            return;
+        }
+        const std::string_view value = trim(body.substr(colon + 1));
+        if (key == recording_keys::event) {
+            event(value);
+        } else if (!haveHeader_) {
+            if (rec_.meta(key))
+                warn(lineNo_, "metadata key '" + std::string(key) + "' repeats; meta() returns the first value");
+            rec_.metadata.emplace_back(std::string(key), std::string(value));
+        } else {
+            rec_.comments.emplace_back(body);
+        }
+    }
+
+    void event(std::string_view value) {
+        Recording::Event e;
+        e.line = lineNo_;
+        e.t_s = std::numeric_limits<double>::quiet_NaN();
+        bool timed = false;
+        if (value.substr(0, 2) == "t=") {
+            std::size_t end = 2;
+            while (end < value.size() && !isBlank(value[end])) ++end;
+            double t = 0;
+            if (parseRecordingNumber(value.substr(2, end - 2), t) == NumberParse::Ok && !std::isnan(t)) {
+                e.t_s = t;
+                e.text = std::string(trim(value.substr(end)));
+                timed = true;
+            }
+        }
+        if (!timed) {
+            e.text = std::string(value);
+            warn(lineNo_, "event without a readable time (expected '# event: t=<seconds> <text>'); kept with t = nan");
+        }
+        rec_.events.push_back(std::move(e));
+    }
+
+    void header(std::string_view raw) {
+        haveHeader_ = true;
+        headerLine_ = lineNo_;
+        std::size_t start = 0;
+        for (;;) {
+            const std::size_t comma = raw.find(',', start);
+            std::string_view cell = raw.substr(start, comma == std::string_view::npos ? raw.npos : comma - start);
+            cell = trim(cell);
+            if (cell.size() >= 2 && cell.front() == '"' && cell.back() == '"')
+                cell = trim(cell.substr(1, cell.size() - 2));
+            const std::size_t index = rec_.columns.size();
+            std::string name(cell);
+            if (name.empty()) {
+                name = "column_" + std::to_string(index + 1);
+                warn(lineNo_, "column " + std::to_string(index + 1) + " has no name; calling it " + name);
+            }
+            for (std::size_t j = 0; j < index; ++j)
+                if (rec_.columns[j] == name)
+                    fail(index + 1, start + 1,
+                         "column " + std::to_string(index + 1) + " (" + name + ") repeats the name of column " +
+                             std::to_string(j + 1));
+            rec_.columns.push_back(std::move(name));
+            if (comma == std::string_view::npos) break;
+            start = comma + 1;
+        }
+        rec_.data.resize(rec_.columns.size());
+        values_.resize(rec_.columns.size());
+        for (std::size_t c = 0; c < rec_.columns.size(); ++c)
+            if (rec_.columns[c] == recording_columns::time) timeColumn_ = static_cast<long>(c);
+    }
+
+    void row(std::string_view raw, bool terminated) {
+        // Only the last line can lack its end of line; when it does, the file was cut there.
+        std::string problem;
+        std::size_t problemColumn = 0, problemChar = 0;
+        const std::size_t n = rec_.columns.size();
+        std::size_t cells = 1;
+        for (char ch : raw) cells += ch == ',';
+        if (cells != n) {
+            problem = std::to_string(cells) + (cells == 1 ? " cell" : " cells") + " but the header (line " +
+                      std::to_string(headerLine_) + ") has " + std::to_string(n) + (n == 1 ? " column" : " columns");
+        } else {
+            std::size_t start = 0;
+            for (std::size_t c = 0; c < n && problem.empty(); ++c) {
+                const std::size_t comma = raw.find(',', start);
+                const std::string_view cell =
+                    raw.substr(start, comma == std::string_view::npos ? raw.npos : comma - start);
+                double v = 0;
+                const NumberParse r = parseRecordingNumber(cell, v);
+                if (r != NumberParse::Ok) {
+                    problem = columnLabel(c) + ": " + quoteCell(trim(cell)) +
+                              (r == NumberParse::OutOfRange ? " is out of range" : " is not a number");
+                } else if (static_cast<long>(c) == timeColumn_) {
+                    if (std::isnan(v) || std::isinf(v))
+                        problem = columnLabel(c) + ": the time must be a finite number, not " + quoteCell(trim(cell));
+                    else if (haveTime_ && v < lastTime_)
+                        problem = columnLabel(c) + ": time " + quoteCell(trim(cell)) + " goes back from line " +
+                                  std::to_string(lastTimeLine_) + " (times must not decrease)";
+                }
+                if (!problem.empty()) {
+                    problemColumn = c + 1;
+                    problemChar = start + 1;
+                }
+                values_[c] = v;
+                start = comma + 1;
+            }
+        }
+        if (!terminated) {
+            if (!problem.empty()) {
+                warn(lineNo_, "the last line is cut off (no end of line) and was dropped: " + problem);
+                return;
+            }
+            if (rec_.meta(recording_keys::formatVersion)) {
+                warn(lineNo_, "the last line has no end of line, so it was cut off while being written; dropped");
+                return;
+            }
+        } else if (!problem.empty()) {
+            fail(problemColumn, problemChar, problem);
+        }
+        for (std::size_t c = 0; c < n; ++c) rec_.data[c].push_back(values_[c]);
+        if (timeColumn_ >= 0) {
+            haveTime_ = true;
+            lastTime_ = values_[static_cast<std::size_t>(timeColumn_)];
+            lastTimeLine_ = lineNo_;
+        }
+    }
+
+    Recording rec_;
+    std::size_t lineNo_ = 0, headerLine_ = 0, lastTimeLine_ = 0;
+    bool haveHeader_ = false, haveTime_ = false;
+    long timeColumn_ = -1;
+    double lastTime_ = 0;
+    std::vector<double> values_;
+};
+
+} // namespace
+
+Recording readRecording(std::istream& in, const std::string& sourceName) {
+    Parser parser(sourceName);
+    std::string line;
+    while (std::getline(in, line)) parser.line(line, !in.eof()); // eof here: no '\n' after this line
+    if (in.bad()) throw RecordingError(sourceName, 0, 0, 0, "read error");
+    return parser.finish();
+}
+
+Recording readRecordingFromString(std::string_view text, const std::string& sourceName) {
+    Parser parser(sourceName);
+    while (!text.empty()) {
+        const std::size_t nl = text.find('\n');
+        if (nl == std::string_view::npos) {
+            parser.line(text, false);
+            break;
+        }
+        parser.line(text.substr(0, nl), true);
+        text.remove_prefix(nl + 1);
+    }
+    return parser.finish();
+}
+
+Recording readRecording(const std::string& path) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) throw RecordingError(path, 0, 0, 0, "is a directory, not a recording");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw RecordingError(path, 0, 0, 0, std::string("cannot open for reading: ") + std::strerror(errno));
+    return readRecording(in, path);
+}
+
+} // namespace sma

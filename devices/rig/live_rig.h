@@ -1,0 +1,44 @@
+#pragma once
+// What the app drives: a rig that starts, streams conditioned samples (t, V_T,
+// V_SMA, R, measured displacement), takes heating set-points and stops. The
+// instrument rig (real or simulated devices) and the replay of a recording
+// both implement it, so the app and the tests cannot tell them apart.
+//
+// A rig lives in the thread that made it (usually the GUI thread); its device
+// I/O runs on its own threads. Every slot returns at once.
+#include <QObject>
+#include <QString>
+
+#include "devices/common/device_fault.h"
+#include "devices/common/sample_blocks.h"
+
+namespace sma::dev {
+
+enum class RigState { Idle, Starting, Running, Stopping, Faulted };
+
+class LiveRig : public QObject {
+    Q_OBJECT
+public:
+    using QObject::QObject;
+    ~LiveRig() override = default;
+    virtual QString description() const = 0;
+    virtual RigState state() const = 0;
+
+public slots:
+    virtual void start() = 0;
+    virtual void stop() = 0;                  // heating output to 0 V first, then the stream stops
+    virtual void emergencyStop() = 0;         // 0 V on every path at once; reported as a fault
+    virtual void setDriveVoltage(double V) = 0; // across wire + R0, clamped to the rig file's limits
+
+signals:
+    void started(QString description);
+    void stopped();
+    void samples(sma::dev::RigBlockPtr block);
+    void fault(sma::dev::DeviceFault fault);
+    void limitApplied(double requested_V, double applied_V, QString reason);
+    void stateChanged(sma::dev::RigState state);
+};
+
+} // namespace sma::dev
+
+Q_DECLARE_METATYPE(sma::dev::RigState)

@@ -1,0 +1,209 @@
+#include "devices/rig/rig_config.h"
+
+#include <cmath>
+#include <set>
+#include <sstream>
+
+namespace sma::dev {
+namespace {
+
+// Reads one JSON object strictly: every key must be known (a typo is an error,
+// not a silently ignored setting), every value typed and in range. Messages
+// name the file and the dotted field path.
+class Fields {
+public:
+    Fields(const json::Value* v, std::string path, const std::string& file)
+        : v_(v), path_(std::move(path)), file_(file) {
+        if (v_ && !v_->isObject()) fail(path_, "must be an object");
+    }
+    ~Fields() noexcept(false) {
+        if (!v_ || std::uncaught_exceptions() > 0) return;
+        for (const auto& [key, value] : v_->asObject())
+            if (!used_.count(key)) fail(join(key), "unknown field");
+    }
+
+    double number(const char* key, double def, double lo, double hi, bool loOpen = false) {
+        const json::Value* x = get(key);
+        if (!x) return def;
+        if (!x->isNumber()) fail(join(key), "must be a number");
+        const double d = x->asNumber();
+        if (!std::isfinite(d) || d < lo || d > hi || (loOpen && d == lo)) {
+            std::ostringstream os;
+            os << "must be " << (loOpen ? "> " : ">= ") << lo << " and <= " << hi << " (got " << d << ")";
+            fail(join(key), os.str());
+        }
+        return d;
+    }
+    int integer(const char* key, int def, int lo, int hi) {
+        const double d = number(key, def, lo, hi);
+        if (d != std::floor(d)) fail(join(key), "must be a whole number");
+        return int(d);
+    }
+    bool boolean(const char* key, bool def) {
+        const json::Value* x = get(key);
+        if (!x) return def;
+        if (!x->isBool()) fail(join(key), "must be true or false");
+        return x->asBool();
+    }
+    std::string string(const char* key, const std::string& def) {
+        const json::Value* x = get(key);
+        if (!x) return def;
+        if (!x->isString()) fail(join(key), "must be a string");
+        return x->asString();
+    }
+    std::string choice(const char* key, const std::string& def, std::initializer_list<const char*> allowed) {
+        const std::string s = string(key, def);
+        std::string list;
+        for (const char* a : allowed) {
+            if (s == a) return s;
+            list += list.empty() ? "" : ", ";
+            list += std::string("\"") + a + "\"";
+        }
+        fail(join(key), "must be one of " + list + " (got \"" + s + "\")");
+    }
+    quint16 hex16(const char* key) {
+        const std::string s = string(key, "");
+        if (s.empty()) return 0;
+        char* end = nullptr;
+        const unsigned long v = std::strtoul(s.c_str(), &end, 16);
+        if (*end || v > 0xFFFF) fail(join(key), "must be a 4-digit hex id like \"2341\" (got \"" + s + "\")");
+        return quint16(v);
+    }
+    const json::Value* object(const char* key) {
+        const json::Value* x = get(key);
+        if (x && !x->isObject()) fail(join(key), "must be an object");
+        return x;
+    }
+    std::string join(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+    [[noreturn]] void fail(const std::string& field, const std::string& what) const {
+        throw RigConfigError(file_ + ": " + field + ": " + what);
+    }
+
+private:
+    const json::Value* get(const char* key) {
+        used_.insert(key);
+        return v_ ? v_->find(key) : nullptr;
+    }
+    const json::Value* v_;
+    std::string path_;
+    const std::string& file_;
+    std::set<std::string> used_;
+};
+
+void readConditioning(Fields&& f, ConditioningConfig& c) {
+    c.R0_ohm = f.number("R0_ohm", c.R0_ohm, 0, 1e6, true);
+    c.adcReference_V = f.number("adc_reference_V", c.adcReference_V, 0, 100, true);
+    c.adcFullScale_counts = f.number("adc_full_scale_counts", c.adcFullScale_counts, 1, 1 << 24);
+    c.dividerVT = f.number("divider_VT", c.dividerVT, 1, 1000);
+    c.dividerVsma = f.number("divider_Vsma", c.dividerVsma, 1, 1000);
+    c.laserGain_mm_per_V = f.number("laser_gain_mm_per_V", c.laserGain_mm_per_V, -1e6, 1e6);
+    c.laserV0_V = f.number("laser_V0_V", c.laserV0_V, -100, 100);
+    c.laserZeroAtStart = f.boolean("laser_zero_at_start", c.laserZeroAtStart);
+    c.laserZeroSamples = f.integer("laser_zero_samples", c.laserZeroSamples, 1, 100000);
+    c.minCurrent_A = f.number("min_current_A", c.minCurrent_A, 0, 10, true);
+}
+
+void readLimits(Fields&& f, LimitsConfig& l, const std::string& file) {
+    l.maxVoltage_V = f.number("max_voltage_V", l.maxVoltage_V, 0, 1000, true);
+    l.maxCurrent_A = f.number("max_current_A", l.maxCurrent_A, 0, 100, true);
+    l.maxWireTemperature_C = f.number("max_wire_temperature_C", l.maxWireTemperature_C, -50, 1000);
+    l.minWireResistance_ohm = f.number("min_wire_resistance_ohm", l.minWireResistance_ohm, 0, 1e6);
+    Fields t(f.object("thermal"), f.join("thermal"), file);
+    l.thermal.heatCapacity_J_per_K = t.number("heat_capacity_J_per_K", l.thermal.heatCapacity_J_per_K, 0, 1e6, true);
+    l.thermal.conductance_W_per_K = t.number("conductance_W_per_K", l.thermal.conductance_W_per_K, 0, 1e6, true);
+    l.thermal.ambient_C = t.number("ambient_C", l.thermal.ambient_C, -50, 100);
+    l.thermal.hysteresis_C = t.number("hysteresis_C", l.thermal.hysteresis_C, 0, 100);
+    if (l.thermal.ambient_C >= l.maxWireTemperature_C)
+        f.fail(f.join("max_wire_temperature_C"), "must be above thermal.ambient_C");
+}
+
+} // namespace
+
+RigConfig parseRigConfig(const json::Value& doc, const std::string& file) {
+    RigConfig c;
+    c.source = file;
+    Fields top(&doc, "", file);
+    c.name = top.string("name", "");
+    if (c.name.empty()) top.fail("name", "is required");
+    c.description = top.string("description", "");
+    top.string("format", "sma-rig-1"); // reserved for later versions
+
+    Fields daq(top.object("daq"), "daq", file);
+    const std::string kind = daq.choice("type", "simulated", {"simulated", "arduino"});
+    c.daqKind = kind == "arduino" ? RigConfig::DaqKind::Arduino : RigConfig::DaqKind::Simulated;
+    c.daq.port = QString::fromStdString(daq.string("port", ""));
+    c.daq.baud = daq.integer("baud", c.daq.baud, 1, 4000000);
+    c.rateHz = daq.number("rate_Hz", c.rateHz, 10, 500);
+    const long r = std::lround(c.rateHz);
+    if (std::abs(c.rateHz - double(r)) > 1e-9 || 1000 % r != 0)
+        daq.fail("daq.rate_Hz", "must divide 1000 Hz (10, 20, 25, 40, 50, 100, 125, 200, 250, 500)");
+    c.daq.bootTimeout_ms = daq.integer("boot_timeout_ms", c.daq.bootTimeout_ms, 0, 10000);
+    c.daq.silenceTimeout_ms = daq.integer("silence_timeout_ms", c.daq.silenceTimeout_ms, 20, 10000);
+    {
+        Fields usb(daq.object("usb"), "daq.usb", file);
+        c.daq.usb.vendorId = usb.hex16("vid");
+        c.daq.usb.productId = usb.hex16("pid");
+        c.daq.usb.serialNumber = QString::fromStdString(usb.string("serial", ""));
+    }
+    if (c.daqKind == RigConfig::DaqKind::Arduino && c.daq.port.isEmpty() && !c.daq.usb.isSet())
+        daq.fail("daq.port", "an arduino DAQ needs a port or a usb identity");
+
+    Fields drive(top.object("drive"), "drive", file);
+    c.drive = drive.choice("mode", "analog", {"analog", "scpi"}) == "scpi" ? DriveMode::Scpi : DriveMode::Analog;
+    c.analog.gain = drive.number("analog_gain", c.analog.gain, 0, 1000, true);
+    c.analog.fullScale_V = drive.number("output_full_scale_V", c.analog.fullScale_V, 0, 100, true);
+    {
+        Fields s(drive.object("scpi"), "drive.scpi", file);
+        c.scpi.port = QString::fromStdString(s.string("port", ""));
+        c.scpi.baud = s.integer("baud", c.scpi.baud, 1, 4000000);
+        c.scpi.minCommandInterval_ms = s.integer("min_command_interval_ms", c.scpi.minCommandInterval_ms, 0, 10000);
+        c.scpi.voltageResolution_V = s.number("voltage_resolution_V", c.scpi.voltageResolution_V, 0, 10);
+        c.scpi.maxUpdateRate_Hz = s.number("max_update_rate_Hz", c.scpi.maxUpdateRate_Hz, 0, 1000, true);
+        c.scpi.timeout_ms = s.integer("timeout_ms", c.scpi.timeout_ms, 10, 60000);
+        c.scpi.currentLimit_A = s.number("current_limit_A", c.scpi.currentLimit_A, 0, 100, true);
+        const double ovp = s.number("ovp_V", -1, -1, 1000); // -1 / absent: not used
+        if (ovp >= 0) c.scpi.ovp_V = ovp;
+        c.scpi.ocp = s.boolean("ocp", c.scpi.ocp);
+        c.scpi.measureInterval_ms = s.integer("measure_interval_ms", c.scpi.measureInterval_ms, 20, 60000);
+    }
+    if (c.drive == DriveMode::Scpi && c.scpi.port.isEmpty()) drive.fail("drive.scpi.port", "is required in scpi mode");
+
+    readConditioning(Fields(top.object("conditioning"), "conditioning", file), c.conditioning);
+    readLimits(Fields(top.object("limits"), "limits", file), c.limits, file);
+    if (c.drive == DriveMode::Analog && c.limits.maxVoltage_V > c.analog.gain * c.analog.fullScale_V)
+        top.fail("limits.max_voltage_V", "exceeds what the analog drive can produce (analog_gain × output_full_scale_V)");
+
+    Fields sim(top.object("simulation"), "simulation", file);
+    c.simulation.params = sim.string("params", c.simulation.params);
+    c.simulation.system = sim.choice("system", c.simulation.system, {"spring", "beam"});
+    c.simulation.hScale = sim.number("h_scale", c.simulation.hScale, 0, 100, true);
+    c.simulation.cvScale = sim.number("cv_scale", c.simulation.cvScale, 0, 100, true);
+    c.simulation.noiseVT_V = sim.number("noise_VT_V", c.simulation.noiseVT_V, 0, 10);
+    c.simulation.noiseVsma_V = sim.number("noise_Vsma_V", c.simulation.noiseVsma_V, 0, 10);
+    c.simulation.noiseLaser_V = sim.number("noise_laser_V", c.simulation.noiseLaser_V, 0, 10);
+    c.simulation.quantize = sim.boolean("quantize", c.simulation.quantize);
+    c.simulation.realTime = sim.boolean("real_time", c.simulation.realTime);
+    c.simulation.speed = sim.number("speed", c.simulation.speed, 0.01, 1000);
+    c.simulation.seed = std::uint64_t(sim.number("seed", double(c.simulation.seed), 0, 9007199254740992.0));
+    c.simulation.substep_s = sim.number("substep_s", c.simulation.substep_s, 1e-6, 0.1);
+    return c;
+}
+
+RigConfig loadRigConfig(const std::string& path) {
+    json::Value doc;
+    try {
+        doc = json::parseFile(path);
+    } catch (const std::exception& e) {
+        throw RigConfigError(e.what()); // already "<path>:<line>:<col>: ..." or names the file
+    }
+    return parseRigConfig(doc, path);
+}
+
+RigConfig defaultSimulatedRig() {
+    json::Value doc;
+    doc.set("name", "simulated");
+    doc.set("description", "In-process thesis spring rig driven by the plant simulator");
+    return parseRigConfig(doc, "<built-in simulated rig>");
+}
+
+} // namespace sma::dev

@@ -1,0 +1,107 @@
+#pragma once
+// Everything that describes one rig, read from a JSON rig file
+// (resources/rigs/*.json, docs/devices.md) and validated field by field. A
+// RigConfig is a plain value: devices and the rig take copies (snapshots).
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "devices/daq/serial_daq_config.h"
+#include "json/json_value.h"
+
+namespace sma::dev {
+
+// "rigs/x.json: conditioning.R0_ohm: must be > 0 (got -1)"
+struct RigConfigError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+// The thesis signal chain (4.1, 4.2, 7.4).
+struct ConditioningConfig {
+    double R0_ohm = 5.0;               // divider reference resistor (4.2)
+    double adcReference_V = 5.0;       // ADC full-scale voltage (AVcc on the Uno)
+    double adcFullScale_counts = 1024; // 2^bits: V = counts · ref / full scale
+    double dividerVT = 2.0;            // V_T reaches the ADC divided by this (7.4)
+    double dividerVsma = 2.0;          // V_SMA likewise
+    double laserGain_mm_per_V = 25.0;  // (4.1)
+    double laserV0_V = 1.0;            // (4.1), used unless laserZeroAtStart
+    bool laserZeroAtStart = true;      // V0 = mean of the first laserZeroSamples samples
+    int laserZeroSamples = 10;
+    double minCurrent_A = 2e-3;        // below this, R (4.2) is unknown (NaN): 0/0 at 0 V
+};
+
+// How the heating voltage is produced.
+enum class DriveMode {
+    Analog, // DAQ output → RC → inverting op-amp → supply analog input (thesis 7.2), gain 4
+    Scpi,   // supply set-point over SCPI
+};
+
+struct AnalogDriveConfig {
+    double gain = 4.0;             // supply output volts per volt at its input (inverted by the op-amp)
+    double fullScale_V = 5.0;      // DAQ output at fraction 1 (PWM amplitude, Vcc)
+};
+
+struct ScpiConfig {
+    QString port;
+    qint32 baud = 9600;
+    int minCommandInterval_ms = 50;   // supplies drop commands sent faster
+    double voltageResolution_V = 0.01; // a new set-point is sent only when it moved more than this
+    double maxUpdateRate_Hz = 10.0;
+    int timeout_ms = 500;             // a query unanswered for this long is a fault
+    double currentLimit_A = 1.0;      // CURR, the supply's own current limit
+    std::optional<double> ovp_V;      // VOLT:PROT, where supported
+    bool ocp = false;                 // CURR:PROT:STAT ON, where supported
+    int measureInterval_ms = 200;     // MEAS:VOLT? / MEAS:CURR? polling
+};
+
+// A first-order wire-temperature estimate for the interlock only, independent
+// of the filters: C dT/dt = V_SMA·I − G (T − T_amb) with the measured power.
+struct ThermalEstimateConfig {
+    double heatCapacity_J_per_K = 0.0166; // ≈ Cv·V_m of the thesis spring wire (250 mm, Ø 0.125 mm)
+    double conductance_W_per_K = 0.023;   // ≈ h0·A_surf (2.39); linear, so hot wires are overestimated
+    double ambient_C = 25.0;
+    double hysteresis_C = 5.0;            // heating allowed again below max − hysteresis
+};
+
+struct LimitsConfig {
+    double maxVoltage_V = 10.0;         // set-point across wire + R0
+    double maxCurrent_A = 1.5;
+    double maxWireTemperature_C = 150.0;
+    double minWireResistance_ohm = 10.0; // worst case for the current limit before R is measured
+    ThermalEstimateConfig thermal;
+};
+
+struct SimulationConfig {
+    std::string params = "thesis-table-3.1"; // core parameter set (name or file)
+    std::string system = "spring";
+    double hScale = 1.0;   // plant mismatch knobs: "true" h and Cv vs the filter's
+    double cvScale = 1.0;
+    double noiseVT_V = 0.01, noiseVsma_V = 0.01, noiseLaser_V = 0.0005; // sd at the sensor, volts
+    bool quantize = true;  // 10-bit ADC counts
+    bool realTime = true;  // false: as fast as possible
+    double speed = 1.0;    // ×speed real time when realTime
+    std::uint64_t seed = 1;
+    double substep_s = 1e-3;
+};
+
+struct RigConfig {
+    std::string name;
+    std::string description;
+    std::string source; // file it came from, for messages
+    enum class DaqKind { Arduino, Simulated } daqKind = DaqKind::Simulated;
+    SerialDaqConfig daq;
+    double rateHz = 100.0;
+    DriveMode drive = DriveMode::Analog;
+    AnalogDriveConfig analog;
+    ScpiConfig scpi;
+    ConditioningConfig conditioning;
+    LimitsConfig limits;
+    SimulationConfig simulation;
+};
+
+RigConfig parseRigConfig(const json::Value& doc, const std::string& sourceName);
+RigConfig loadRigConfig(const std::string& path);        // file errors name the file, line and column
+RigConfig defaultSimulatedRig();                        // the built-in default device
+
+} // namespace sma::dev

@@ -1,0 +1,148 @@
+#include "devices/simulated/simulated_daq.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "devices/common/host_clock.h"
+#include "model/material_params.h"
+
+namespace sma::dev {
+
+namespace {
+std::unique_ptr<PlantSimulator> makePlant(const SimulationConfig& s) {
+    MaterialParams p = loadParams(s.params);
+    p.convection.scale *= s.hScale; // the plant's own "truth" may differ from the filter's
+    p.cvScale *= s.cvScale;
+    return std::make_unique<PlantSimulator>(SmaModel(p, parseSystemKind(s.system)), s.substep_s);
+}
+} // namespace
+
+SimulatedDaq::SimulatedDaq(const RigConfig& config, QObject* parent)
+    : DaqDevice(parent), config_(config), scale_(config.conditioning), plant_(makePlant(config.simulation)),
+      noise_(config.simulation.seed), timer_(new QTimer(this)) {
+    registerDeviceMetaTypes();
+    connect(timer_, &QTimer::timeout, this, &SimulatedDaq::onTick);
+}
+
+SimulatedDaq::~SimulatedDaq() = default;
+
+void SimulatedDaq::open() {
+    plant_->reset();
+    plant_->advance(0.0, 0.0);
+    truth_ = plant_->sample();
+    t_s_ = 0.0;
+    seq_ = 0;
+    output_ = 0.0;
+    open_ = true;
+    DaqInfo info;
+    info.port = portName();
+    info.identity = QStringLiteral("simulated thesis rig (%1, %2%3)")
+                        .arg(QString::fromStdString(config_.simulation.params),
+                             QString::fromStdString(config_.simulation.system),
+                             config_.simulation.realTime
+                                 ? QStringLiteral(", real time x%1").arg(config_.simulation.speed)
+                                 : QStringLiteral(", as fast as possible"));
+    info.adcBits = int(std::lround(std::log2(config_.conditioning.adcFullScale_counts)));
+    info.hardMaxOutputFraction = 1.0;
+    info.rateHz = rateHz_;
+    emit opened(info);
+}
+
+void SimulatedDaq::close() {
+    output_ = 0.0; // heating off first
+    streaming_ = false;
+    timer_->stop();
+    if (open_) {
+        open_ = false;
+        emit closed();
+    }
+}
+
+void SimulatedDaq::startStreaming(double rateHz) {
+    if (!open_) {
+        DeviceFault f{QStringLiteral("DAQ"), portName(), FaultKind::CommandRejected,
+                      QStringLiteral("cannot stream: not open"), hostTime_s(), false};
+        emit fault(f);
+        return;
+    }
+    rateHz_ = rateHz > 0 ? rateHz : 100.0;
+    streaming_ = true;
+    wallStart_s_ = hostTime_s();
+    simStart_s_ = t_s_;
+    // Real time: every 10 ms, produce the samples that became due.
+    // As fast as possible: a zero timer produces a batch per event-loop turn, so
+    // commands (set-points, stop) still get in between batches.
+    timer_->start(config_.simulation.realTime ? 10 : 0);
+    emit streamingStarted(rateHz_);
+}
+
+void SimulatedDaq::stopStreaming() {
+    output_ = 0.0;
+    streaming_ = false;
+    timer_->stop();
+    emit streamingStopped();
+}
+
+void SimulatedDaq::setOutput(double fraction) {
+    if (!std::isfinite(fraction)) fraction = 0.0;
+    const double want = std::clamp(fraction, 0.0, 1.0);
+    output_ = std::min(want, limit_);
+    emit outputApplied(output_, output_ < want);
+}
+
+void SimulatedDaq::setOutputLimit(double fraction) {
+    limit_ = std::clamp(std::isfinite(fraction) ? fraction : 0.0, 0.0, 1.0);
+    if (output_ > limit_) setOutput(output_);
+}
+
+double SimulatedDaq::channel(double volts, double divider, double noiseSd) {
+    double c = scale_.counts(volts + noise_(noiseSd), divider);
+    if (config_.simulation.quantize) {
+        // An ADC reads 0 … full scale − 1 and truncates; rounding keeps the mean unbiased.
+        c = std::clamp(std::floor(c + 0.5), 0.0, config_.conditioning.adcFullScale_counts - 1);
+    }
+    return c;
+}
+
+RawSample SimulatedDaq::makeSample() {
+    const double dt = 1.0 / rateHz_;
+    // The supply puts V_T across wire + R0 (thesis 7.2: gain 4 on the DAQ output);
+    // the wire gets its share of the divider (4.2), held over the sample interval.
+    const double V_T = output_ * config_.analog.gain * config_.analog.fullScale_V;
+    const double R0 = config_.conditioning.R0_ohm;
+    const double Rw = truth_.R_ohm > 0 ? truth_.R_ohm : 20.0;
+    plant_->advance(dt, V_T * Rw / (Rw + R0));
+    truth_ = plant_->sample();
+    t_s_ += dt;
+    const double Rnow = truth_.R_ohm;
+    const double V_sma = V_T * Rnow / (Rnow + R0);
+    const double laser =
+        kLaserRestVoltage_V + truth_.delta_mm / config_.conditioning.laserGain_mm_per_V; // inverse of (4.1)
+    RawSample s;
+    s.seq = ++seq_;
+    s.t_s = t_s_;
+    s.counts[0] = channel(V_T, config_.conditioning.dividerVT, config_.simulation.noiseVT_V);
+    s.counts[1] = channel(V_sma, config_.conditioning.dividerVsma, config_.simulation.noiseVsma_V);
+    s.counts[2] = channel(laser, 1.0, config_.simulation.noiseLaser_V);
+    s.outputFraction = output_;
+    return s;
+}
+
+void SimulatedDaq::onTick() {
+    if (!streaming_) return;
+    auto block = std::make_shared<RawSampleBlock>();
+    if (config_.simulation.realTime) {
+        const double due = simStart_s_ + (hostTime_s() - wallStart_s_) * config_.simulation.speed;
+        const int n = int(std::min(5000.0, std::floor((due - t_s_) * rateHz_ + 1e-9)));
+        block->samples.reserve(std::size_t(std::max(n, 0)));
+        for (int i = 0; i < n; ++i) block->samples.push_back(makeSample());
+    } else {
+        block->samples.reserve(50);
+        for (int i = 0; i < 50; ++i) block->samples.push_back(makeSample());
+    }
+    if (block->samples.empty()) return;
+    block->link.frames = seq_;
+    emit samplesReady(block);
+}
+
+} // namespace sma::dev

@@ -1,0 +1,79 @@
+// Per-step code must not touch the heap (hours at 1 kHz). This file replaces the
+// global operator new with a counting one (forwarding to malloc) and runs the
+// EKF, UKF, dogleg and Dormand-Prince steps between two readings of the counter.
+// Fixed-size Eigen objects never allocate; this catches std::vector,
+// std::function or std::string sneaking into a step.
+#include "filters/kalman_unscented.h"
+#include "filters/kalman_update.h"
+#include "numerics/dogleg_solver.h"
+#include "numerics/runge_kutta.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+namespace {
+std::atomic<long> gAllocations{0};
+}
+
+// Forwarding to malloc/free is the point here; GCC flags the pairing anyway.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
+void* operator new(std::size_t n)
+{
+    gAllocations.fetch_add(1, std::memory_order_relaxed);
+    if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+    throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace sma::kf {
+namespace {
+
+TEST(NoAllocation, FilterAndSolverStepsDoNotAllocate)
+{
+    Gaussian<6> g;
+    g.P = Mat<6>::Identity();
+    Mat<6> F = Mat<6>::Identity();
+    F(0, 1) = 0.01;
+    const Mat<6> Q = Mat<6>::Identity() * 1e-4;
+    RowVec<6> H = RowVec<6>::Zero();
+    H(0) = 1.0;
+    H(2) = 0.5;
+    FilterDiagnostics diag;
+    const auto f = [&](const Vec<6>& x) -> Vec<6> { return F * x + 0.01 * x.cwiseAbs2(); };
+    const auto h = [&](const Vec<6>& x) { return (H * x).value() + 0.1 * x(1) * x(1); };
+    const auto residual = [](const Eigen::Vector2d& x) {
+        return Eigen::Vector2d(x(0) * x(0) + x(1) - 3.0, x(0) - x(1) * x(1) + 1.0);
+    };
+    const auto rhs = [](double t, const Eigen::Vector2d& y) { return Eigen::Vector2d(y(1), -y(0)); };
+
+    const long before = gAllocations.load();
+    double sink = 0.0;
+    for (int k = 0; k < 100; ++k) {
+        predictLinearized<6>(g, F * g.x, F, Q, &diag);
+        sink += updateScalar<6>(g, 0.1, (H * g.x).value(), H, 0.01, &diag).nis;
+        SigmaPoints<6> propagated;
+        unscentedPredict<6>(g, f, Q, SigmaScheme::thesis(0.0), &propagated, &diag);
+        SigmaPoints<6, 25> augmented;
+        augmentWithProcessNoise<6>(propagated, Q, augmented, &diag);
+        sink += unscentedUpdateScalar(g, augmented, 0.1, h, 0.01, &diag).nis;
+        sink += unscentedUpdateScalar<6>(g, 0.1, h, 0.01, SigmaScheme::scaled(0.5), &diag).nis;
+        sink += numerics::solveDogleg<2>(residual, Eigen::Vector2d(1.0, 1.0)).x(0);
+        sink += numerics::dopriStep<2>(rhs, 0.0, Eigen::Vector2d(1.0, 0.0), 1e-3)(0);
+    }
+    const long after = gAllocations.load();
+    EXPECT_EQ(after - before, 0);
+    EXPECT_TRUE(std::isfinite(sink));
+    // The counter itself works (so the test can fail).
+    static int* volatile probe = nullptr;
+    probe = new int(3);
+    EXPECT_EQ(gAllocations.load(), after + 1);
+    delete probe;
+}
+
+} // namespace
+} // namespace sma::kf

@@ -1,0 +1,50 @@
+# Device tests: protocol, drivers against fake boards and emulators on ptys,
+# the firmware in simavr, rig conditioning and safety. Headless, no hardware.
+file(GLOB SMA_DEVICE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_executable(smadevices_tests ${SMA_DEVICE_TEST_SOURCES})
+target_include_directories(smadevices_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(smadevices_tests PRIVATE smadevices GTest::gtest util)
+target_compile_definitions(smadevices_tests PRIVATE
+  SMA_RIG_DIR="${PROJECT_SOURCE_DIR}/resources/rigs"
+  SMA_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+get_property(sma_fw_elf GLOBAL PROPERTY SMA_FIRMWARE_ELF)
+if(TARGET sma_firmware AND TARGET sma_simavr_host)
+  add_dependencies(smadevices_tests sma_firmware sma_simavr_host)
+  target_compile_definitions(smadevices_tests PRIVATE
+    SMA_FIRMWARE_ELF="${sma_fw_elf}" SMA_SIMAVR_HOST="$<TARGET_FILE:sma_simavr_host>")
+endif()
+if(TARGET sma_scpi_emulator)
+  target_compile_definitions(smadevices_tests PRIVATE SMA_SCPI_EMULATOR="$<TARGET_FILE:sma_scpi_emulator>")
+endif()
+gtest_discover_tests(smadevices_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 120)
+
+# libFuzzer target for the frame parser: only with clang; a bounded run is a test.
+find_program(SMA_CLANGXX clang++)
+option(SMA_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" ON)
+if(SMA_BUILD_FUZZERS AND SMA_CLANGXX)
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/fuzz_probe.cpp
+       "extern \"C\" int LLVMFuzzerTestOneInput(const unsigned char*, unsigned long) { return 0; }\n")
+  execute_process(COMMAND ${SMA_CLANGXX} -fsanitize=fuzzer ${CMAKE_CURRENT_BINARY_DIR}/fuzz_probe.cpp
+                          -o ${CMAKE_CURRENT_BINARY_DIR}/fuzz_probe
+                  RESULT_VARIABLE sma_fuzz_probe OUTPUT_QUIET ERROR_QUIET)
+  if(sma_fuzz_probe EQUAL 0)
+    set(fuzz_sources ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/frame_parser_fuzz.cpp
+        ${PROJECT_SOURCE_DIR}/devices/protocol/frame.cpp
+        ${PROJECT_SOURCE_DIR}/devices/protocol/frame_parser.cpp
+        ${PROJECT_SOURCE_DIR}/devices/protocol/sequence_tracker.cpp
+        ${PROJECT_SOURCE_DIR}/devices/protocol/daq_messages.cpp)
+    set(fuzz_bin ${CMAKE_CURRENT_BINARY_DIR}/frame_parser_fuzzer)
+    add_custom_command(OUTPUT ${fuzz_bin}
+      COMMAND ${SMA_CLANGXX} -std=c++20 -g -O1 -fsanitize=fuzzer,address,undefined
+              -I${PROJECT_SOURCE_DIR} ${fuzz_sources} -o ${fuzz_bin}
+      DEPENDS ${fuzz_sources} COMMENT "clang: frame parser fuzzer" VERBATIM)
+    add_custom_target(frame_parser_fuzz ALL DEPENDS ${fuzz_bin})
+    add_test(NAME FrameParserFuzz.BoundedRun
+             COMMAND ${fuzz_bin} -runs=100000 -max_len=512 -seed=1)
+    set_tests_properties(FrameParserFuzz.BoundedRun PROPERTIES TIMEOUT 120)
+  else()
+    message(STATUS "clang cannot link -fsanitize=fuzzer: frame parser fuzzer not built")
+  endif()
+endif()
