@@ -1,80 +1,51 @@
 #pragma once
-// "selfsense": the estimator SMA SelfSense recommends (design: docs/selfsense-estimator.md).
+// "selfsense": the estimator SMA SelfSense recommends (design and figures:
+// docs/selfsense-estimator.md).
 //
-// The thesis filters carry [T, sigma] as free states. Their corrections move sigma
-// independently of T, which breaks the constitutive law (the invariant C drifts), and
-// under parameter error they do worse than the bare model. Here instead:
-//  * the mechanical state stays on the constitutive manifold: sigma is not a state but the
-//    root of sigma = D(xi)(eps(sigma) - eps_l xiS) + Theta (T - T0) + C(s), with C fixed by
-//    the known initial state (B.1 integrated; THESIS-NOTES "Consistent equation set");
-//  * the uncertain parameters are states: ln of an h scale, ln of a Cv scale, a common
-//    shift of As/Af/Ms/Mf, a series-resistance offset and ln of a bias stiffness scale, each
-//    a slow random walk around a prior. They are learned where the resistance carries
-//    information (transformations) and stay put where it does not (passive zones, where
-//    their covariance only grows by the tiny drift);
-//  * an unscented filter propagates the heat balance of each sigma point through the zone
-//    switches; the segment memory and the zone status follow the posterior mean.
-// State x = [T, lnAh, lnAc, dTtr, Rs, lnKs]; N = 6, 13 sigma points, no heap allocation.
-#include "estimators/estimator.h"
-#include "filters/sigma_points.h"
+// Two hypotheses about the wire run side by side, each an unscented filter on the
+// constitutive manifold that learns the wire's uncertain parameters (manifold_ukf.h):
+//   A - the bias stiffness is as calibrated (ln Ks prior sd 0.5 %),
+//   B - the bias stiffness may be off (ln Ks prior sd 5 %).
+// The stiffness is nearly invisible in the resistance, so learning it when it is right
+// costs accuracy (the price of an extra unknown), while not learning it when it is wrong
+// leaves a displacement error the resistance cannot correct. Bayesian model averaging
+// settles it from the data: each hypothesis' innovation likelihood updates its
+// probability (Occam's razor comes for free: B's wider predictions are penalised unless
+// they are needed), and the output is the probability-weighted mixture with its spread.
+#include <memory>
+
+#include "estimators/manifold_ukf.h"
 
 namespace sma::est {
 
-struct SelfsensePriors {
-    double T_sd_C = 0.5;
-    double lnAh_sd = 0.2;      // h within about ±20 %
-    double lnAc_sd = 0.1;      // Cv within about ±10 %
-    double dTtr_sd_C = 4.0;    // transformation temperatures within about ±4 °C
-    double Rs_sd_ohm = 0.3;    // leads/contacts
-    double lnKs_sd = 0.05;     // bias stiffness within about ±5 %
-    // Random-walk drift of each state per second (variance rate).
-    double qT = 0.02;          // °C^2/s: heat-balance model error
-    double qLnAh = 1e-6, qLnAc = 1e-6, qdTtr = 1e-4, qRs = 1e-6, qLnKs = 1e-7;
-    // Model-error floor added to the displacement band (documented in the design note).
-    double deltaFloor_mm = 0.01;
+struct SelfsenseOptions {
+    ManifoldPriors fixedKs;     // hypothesis A
+    ManifoldPriors freeKs;      // hypothesis B
+    double priorFree = 0.3;     // prior probability of B
+    double maxLogOdds = 20.0;   // keeps either hypothesis revivable (a slow Markov switch)
+    SelfsenseOptions() {
+        fixedKs.lnKs_sd = 0.005;
+        freeKs.lnKs_sd = 0.05;
+    }
 };
 
 class SelfsenseEstimator final : public Estimator {
 public:
-    static constexpr int N = 6;
-    SelfsenseEstimator(const SmaModel& model, const EstimatorSettings& settings, const SelfsensePriors& priors = {});
+    SelfsenseEstimator(const SmaModel& model, const EstimatorSettings& settings, const SelfsenseOptions& opt = {});
     std::string name() const override { return "selfsense"; }
     void reset() override;
     const Estimate& step(const Sample& s) override;
     std::vector<std::string> parameterNames() const override {
-        return {"h_scale", "cv_scale", "dTtr_C", "Rs_ohm", "Ks_scale"};
+        return {"h_scale", "cv_scale", "dTtr_C", "Rs_ohm", "Ks_scale", "p_Ks_free"};
     }
-
-    // Solve the manifold for sigma at temperature T under adjust a (Newton; guess = start).
-    double sigmaOnManifold(double T, const ModelAdjust& a, Transformation status, const PhaseMemory& mem,
-                           double guess) const;
+    const kf::FilterDiagnostics& diagnostics() const override { return a_.diagnostics(); }
+    double probabilityFree() const;
 
 private:
-    ModelAdjust adjustOf(const kf::Vec<N>& x) const;
-    double C_of(const ModelAdjust& a) const;
-    // The wire a sigma point stands for, given the mean's segment as its history: its own
-    // zone status (its own T, shifted temperatures and heating sign), with a fresh segment
-    // anchored on the zone's start line when it has entered the zone ahead of the mean.
-    WireState pointState(const WireState& history, double T, const ModelAdjust& a, double V) const;
-    void propagatePoint(kf::Vec<N>& x, const WireState& start, double dt, double V0, double V1) const;
-    bool diverged() const { return diverged_; }
-    const Estimate& markDiverged(const Sample& s);
-
-    SmaModel model_;
-    EstimatorSettings settings_;
-    SelfsensePriors priors_;
-    kf::Gaussian<N> g_;
-    WireState ws_;            // the posterior mean as a wire (status, memory, fractions)
-    // The mean's most recent active segment: hypotheses that lag behind the mean when it
-    // leaves a zone are still inside that segment.
-    Transformation lastActiveStatus_ = Transformation::Passive;
-    PhaseMemory lastActiveMem_;
-    double sigma0_ = 0, xi0_ = 0, xiS0_ = 0, T0_ = 0;
+    ManifoldUkf a_, b_;
+    SelfsenseOptions opt_;
+    double logOdds_ = 0;  // log P(B|data)/P(A|data)
     Estimate e_;
-    double lastT_ = 0, lastV_ = 0;
-    bool started_ = false;
-    bool diverged_ = false;
-    kf::SigmaScheme scheme_;
 };
 
 } // namespace sma::est

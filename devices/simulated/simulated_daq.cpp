@@ -70,9 +70,9 @@ void SimulatedDaq::startStreaming(double rateHz) {
     wallStart_s_ = hostTime_s();
     simStart_s_ = t_s_;
     // Real time: every 10 ms, produce the samples that became due.
-    // As fast as possible: a zero timer produces a batch per event-loop turn, so
-    // commands (set-points, stop) still get in between batches.
-    timer_->start(config_.simulation.realTime ? 10 : 0);
+    // As fast as possible: 100 samples per 1 ms timer turn - bounded, so a slow
+    // consumer's queue cannot grow without limit, and commands get in between.
+    timer_->start(config_.simulation.realTime ? 10 : 1);
     emit streamingStarted(rateHz_);
 }
 
@@ -137,8 +137,8 @@ void SimulatedDaq::onTick() {
         block->samples.reserve(std::size_t(std::max(n, 0)));
         for (int i = 0; i < n; ++i) block->samples.push_back(makeSample());
     } else {
-        block->samples.reserve(50);
-        for (int i = 0; i < 50; ++i) block->samples.push_back(makeSample());
+        block->samples.reserve(100);
+        for (int i = 0; i < 100; ++i) block->samples.push_back(makeSample());
     }
     if (block->samples.empty()) return;
     block->link.frames = seq_;

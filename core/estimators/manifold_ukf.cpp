@@ -1,0 +1,278 @@
+#include "estimators/manifold_ukf.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sma::est {
+
+using kf::Mat;
+using kf::Vec;
+
+namespace {
+enum Idx { iT = 0, iAh = 1, iAc = 2, iD = 3, iRs = 4, iKs = 5 };
+constexpr double kMaxStep_s = 0.02;  // longest single RK4 step of the heat balance
+} // namespace
+
+ManifoldUkf::ManifoldUkf(const SmaModel& model, const EstimatorSettings& settings,
+                                       const ManifoldPriors& priors)
+    : model_(model), settings_(settings), priors_(priors), scheme_(kf::SigmaScheme::thesis(1.0)) {
+    reset();
+}
+
+void ManifoldUkf::reset() {
+    ws_ = model_.initialState();
+    lastActiveStatus_ = Transformation::Passive;
+    sigma0_ = ws_.sigma;
+    xi0_ = ws_.xi;
+    xiS0_ = ws_.xiS;
+    T0_ = ws_.T;
+    g_.x.setZero();
+    g_.x(iT) = ws_.T;
+    Vec<N> sd;
+    sd << priors_.T_sd_C, priors_.lnAh_sd, priors_.lnAc_sd, priors_.dTtr_sd_C, priors_.Rs_sd_ohm,
+        std::max(priors_.lnKs_sd, 1e-6);
+    g_.P = sd.cwiseProduct(sd).asDiagonal();
+    e_ = Estimate{};
+    e_.nParams = 5;
+    diag_.clear();
+    started_ = false;
+    diverged_ = false;
+}
+
+const Estimate& ManifoldUkf::markDiverged(const Sample& s) {
+    // A diverged filter says so and holds its last good state until reset(); it never
+    // emits garbage.
+    diverged_ = true;
+    e_.t_s = s.t_s;
+    e_.diverged = true;
+    e_.health = kf::Health::Diverged;
+    return e_;
+}
+
+ModelAdjust ManifoldUkf::adjustOf(const Vec<N>& x) const {
+    ModelAdjust a;
+    a.hScale = std::exp(x(iAh));
+    a.cvScale = std::exp(x(iAc));
+    a.dTtr_C = x(iD);
+    a.Rseries_ohm = x(iRs);
+    a.stiffScale = std::exp(x(iKs));
+    return a;
+}
+
+double ManifoldUkf::C_of(const ModelAdjust& a) const {
+    // The known initial state fixes C for every stiffness hypothesis (B.1 integrated).
+    const auto& m = model_.material();
+    const double D0 = m.Dm * xi0_ + m.Da * (1.0 - xi0_);
+    return sigma0_ - D0 * (model_.strain(sigma0_, a) - m.eps_l * xiS0_);
+}
+
+double ManifoldUkf::sigmaOnManifold(double T, const ModelAdjust& a, Transformation status,
+                                           const PhaseMemory& mem, double guess) const {
+    const auto& m = model_.material();
+    const double C = C_of(a);
+    double s = guess;
+    for (int it = 0; it < 20; ++it) {
+        const PhaseFractions f = model_.fractions(T, s, status, mem, a);
+        const double eps = model_.strain(s, a);
+        const double A1 = model_.dStrain(s, a);
+        const double D = m.Dm * f.xi + m.Da * (1.0 - f.xi);
+        const double g = s - D * (eps - m.eps_l * f.xiS) - m.Theta * (T - T0_) - C;
+        // dg/dsigma = Xa - D A1 > 0: the denominator of F5 (B.13/B.20).
+        double dg = 1.0 - (m.Dm - m.Da) * f.psi1 * (eps - m.eps_l * f.xiS) - D * (A1 - m.eps_l * f.psi3);
+        if (!(dg > 1e-6)) dg = 1e-6;
+        const double step = g / dg;
+        s -= std::clamp(step, -50.0, 50.0);
+        if (std::abs(step) < 1e-9) break;
+    }
+    return s;
+}
+
+WireState ManifoldUkf::pointState(const WireState& hist, double T, const ModelAdjust& a, double V) const {
+    if (hist.status == Transformation::Passive && lastActiveStatus_ != Transformation::Passive) {
+        // The mean has left its last segment. A hypothesis still inside that strip and still
+        // moving its way (heating for reverse, cooling for forward) has not left it.
+        const PhaseDiagram& d = model_.diagram();
+        const double Tm = T - a.dTtr_C;
+        const bool inStrip = lastActiveStatus_ == Transformation::Reverse ? d.inReverseStrip(Tm, hist.sigma)
+                                                                          : d.inForwardStrip(Tm, hist.sigma);
+        if (inStrip) {
+            WireState c = hist;
+            c.T = T;
+            c.status = lastActiveStatus_;
+            c.mem = lastActiveMem_;
+            c.sigma = sigmaOnManifold(T, a, c.status, c.mem, hist.sigma);
+            model_.commitFractions(c, a);
+            const double Rw = model_.wireResistance(T, c.sigma, c.xi, c.status, c.mem, a);
+            const double P = model_.netPower(T, Rw, V, a);
+            if (d.classify(T - a.dTtr_C, c.sigma, P) == lastActiveStatus_) return c;
+        }
+    }
+    WireState s = hist;
+    s.T = T;
+    s.sigma = sigmaOnManifold(T, a, hist.status, hist.mem, hist.sigma);
+    model_.commitFractions(s, a);
+    const Transformation before = s.status;
+    model_.beginStep(s, V, a);
+    if (before == Transformation::Passive && s.status != Transformation::Passive) {
+        // Entered the strip from outside while the mean was still outside: this hypothesis
+        // crossed the start line (As or Ms, in the material's frame) during the interval, so
+        // its segment began there, not at its current point. (A point that was already
+        // inside the strip - a pause or a reversal - starts a fresh segment where it is.)
+        const auto& m = model_.material();
+        PhaseMemory& j = s.mem;
+        const PhaseMemory& h = hist.mem;
+        bool clamped = false;
+        if (s.status == Transformation::Reverse) {
+            if (h.T_j - h.sigma_j / m.CA < m.As) {
+                const double theta = j.T_j - j.sigma_j / m.CA;
+                if (theta > m.As) {
+                    j.T_j -= theta - m.As;
+                    clamped = true;
+                }
+            }
+        } else if (h.T_j - h.sigma_j / m.CM > m.Ms) {
+            const double theta = j.T_j - j.sigma_j / m.CM;
+            if (theta < m.Ms) {
+                j.T_j += m.Ms - theta;
+                clamped = true;
+            }
+        }
+        if (clamped) {
+            s.sigma = sigmaOnManifold(T, a, s.status, s.mem, s.sigma);
+            model_.commitFractions(s, a);
+        }
+    }
+    return s;
+}
+
+void ManifoldUkf::propagatePoint(Vec<N>& x, const WireState& st, double dt, double V0, double V1) const {
+    const ModelAdjust a = adjustOf(x);
+    const int n = std::max(1, static_cast<int>(std::ceil(dt / kMaxStep_s - 1e-9)));
+    const double h = dt / n;
+    double T = x(iT), S = st.sigma;
+    for (int i = 0; i < n; ++i) {
+        const double va = V0 + (V1 - V0) * (double(i) / n), vb = V0 + (V1 - V0) * (double(i + 1) / n);
+        const double vm = 0.5 * (va + vb);
+        const ModelRates k1 = model_.rates(T, S, st.status, st.mem, va, a);
+        const ModelRates k2 = model_.rates(T + 0.5 * h * k1.dT, S + 0.5 * h * k1.dsigma, st.status, st.mem, vm, a);
+        const ModelRates k3 = model_.rates(T + 0.5 * h * k2.dT, S + 0.5 * h * k2.dsigma, st.status, st.mem, vm, a);
+        const ModelRates k4 = model_.rates(T + h * k3.dT, S + h * k3.dsigma, st.status, st.mem, vb, a);
+        T += h / 6.0 * (k1.dT + 2 * k2.dT + 2 * k3.dT + k4.dT);
+        S += h / 6.0 * (k1.dsigma + 2 * k2.dsigma + 2 * k3.dsigma + k4.dsigma);
+    }
+    x(iT) = T;
+}
+
+const Estimate& ManifoldUkf::step(const Sample& smp) {
+    if (diverged_) return markDiverged(smp);
+    kf::SigmaPoints<N> sp;
+    if (started_) {
+        const double dt = smp.t_s - lastT_;
+        if (dt > 0) {
+            // Zone status and segment memory for this interval, judged at the posterior mean.
+            model_.beginStep(ws_, lastV_, adjustOf(g_.x));
+            if (kf::generateSigmaPoints<N>(g_, scheme_, sp, &diag_) == kf::Health::Diverged) return markDiverged(smp);
+            for (int i = 0; i < sp.count; ++i) {
+                Vec<N> xi = sp.X.col(i);
+                const WireState st = pointState(ws_, xi(iT), adjustOf(xi), lastV_);
+                propagatePoint(xi, st, dt, lastV_, smp.V_sma_V);
+                sp.X.col(i) = xi;
+            }
+            g_.x = kf::sigmaMean<N, 2 * N + 1>(sp.X, sp.wm);
+            g_.P = kf::sigmaCovariance<N, 2 * N + 1>(sp.X, sp.wc, g_.x);
+            Vec<N> q;
+            q << priors_.qT, priors_.qLnAh, priors_.qLnAc, priors_.qdTtr, priors_.qRs, priors_.qLnKs;
+            g_.P.diagonal() += q * dt;
+            if (kf::ensurePositiveDefinite<N>(g_.P) == kf::Health::Diverged) return markDiverged(smp);
+        }
+    }
+    started_ = true;
+    lastT_ = smp.t_s;
+    lastV_ = smp.V_sma_V;
+
+    // Measurement update with points regenerated from the prior.
+    if (kf::generateSigmaPoints<N>(g_, scheme_, sp, &diag_) == kf::Health::Diverged) return markDiverged(smp);
+    constexpr int P = 2 * N + 1;
+    Eigen::Matrix<double, 1, P> Rz, Dz, Sz;
+    for (int i = 0; i < P; ++i) {
+        const Vec<N> xi = sp.X.col(i);
+        const ModelAdjust a = adjustOf(xi);
+        const WireState st = pointState(ws_, xi(iT), a, smp.V_sma_V);
+        const double s = st.sigma;
+        Rz(i) = model_.wireResistance(st.T, st.sigma, st.xi, st.status, st.mem, a) + model_.seriesResistance(a);
+        Dz(i) = model_.displacementAbs(s, a) - model_.displacementAbs(sigma0_, a);
+        Sz(i) = s;
+    }
+    const double zPred = (Rz.array() * sp.wm.transpose().array()).sum();
+    const double dMean = (Dz.array() * sp.wm.transpose().array()).sum();
+    const double sMean = (Sz.array() * sp.wm.transpose().array()).sum();
+    const Vec<N> xMean = kf::sigmaMean<N, P>(sp.X, sp.wm);
+    double Pzz = 0, Pdd = 0, Pdz = 0, Pss = 0, Psz = 0;
+    Vec<N> Pxz = Vec<N>::Zero();
+    for (int i = 0; i < P; ++i) {
+        const double dz = Rz(i) - zPred, dd = Dz(i) - dMean, ds = Sz(i) - sMean;
+        Pzz += sp.wc(i) * dz * dz;
+        Pdd += sp.wc(i) * dd * dd;
+        Pdz += sp.wc(i) * dd * dz;
+        Pss += sp.wc(i) * ds * ds;
+        Psz += sp.wc(i) * ds * dz;
+        Pxz += sp.wc(i) * (sp.X.col(i) - xMean) * dz;
+    }
+    e_.R_pred_ohm = zPred;
+    double varDelta = Pdd, varSigma = Pss;
+    if (std::isfinite(smp.R_meas_ohm)) {
+        const double S = Pzz + settings_.r;
+        lastS_ = S;
+        const double innov = smp.R_meas_ohm - zPred;
+        const Vec<N> K = Pxz / S;
+        const kf::Gaussian<N> backup = g_;
+        g_.x += K * innov;
+        g_.P -= S * K * K.transpose();
+        const kf::Health h = kf::ensurePositiveDefinite<N>(g_.P);
+        if (h == kf::Health::Diverged || !g_.x.allFinite()) {
+            g_ = backup;
+            diag_.report(kf::Health::Diverged, "manifold-ukf update", "non-finite posterior; step undone");
+            return markDiverged(smp);
+        }
+        if (h == kf::Health::Recovered) diag_.report(h, "manifold-ukf update", "P repaired");
+        e_.health = h;
+        e_.innov_ohm = innov;
+        e_.nis = innov * innov / S;
+        varDelta = std::max(0.0, Pdd - Pdz * Pdz / S);
+        varSigma = std::max(0.0, Pss - Psz * Psz / S);
+    } else {
+        e_.innov_ohm = 0;
+        e_.nis = 0;
+        e_.health = kf::Health::Skipped;
+    }
+    // Keep the parameters physical (a wild innovation must not flip a scale's sign).
+    g_.x(iAh) = std::clamp(g_.x(iAh), std::log(0.3), std::log(3.0));
+    g_.x(iAc) = std::clamp(g_.x(iAc), std::log(0.5), std::log(2.0));
+    g_.x(iD) = std::clamp(g_.x(iD), -25.0, 25.0);
+    g_.x(iRs) = std::clamp(g_.x(iRs), -3.0, 3.0);
+    g_.x(iKs) = std::clamp(g_.x(iKs), std::log(0.5), std::log(2.0));
+
+    // The posterior mean as a wire: sigma on the manifold, fractions by the closed forms.
+    const ModelAdjust a = adjustOf(g_.x);
+    ws_ = pointState(ws_, g_.x(iT), a, smp.V_sma_V);
+    if (ws_.status != Transformation::Passive) {
+        lastActiveStatus_ = ws_.status;
+        lastActiveMem_ = ws_.mem;
+    }
+
+    e_.t_s = smp.t_s;
+    e_.T_C = ws_.T;
+    e_.sigma_MPa = ws_.sigma;
+    e_.xi = ws_.xi;
+    e_.xiS = ws_.xiS;
+    e_.delta_mm = model_.displacementAbs(ws_.sigma, a) - model_.displacementAbs(sigma0_, a);
+    e_.delta_sd_mm = std::sqrt(varDelta + priors_.deltaFloor_mm * priors_.deltaFloor_mm);
+    e_.P_T = g_.P(iT, iT);
+    e_.P_sigma = varSigma;
+    e_.zone = static_cast<int>(ws_.status);
+    e_.params = {a.hScale, a.cvScale, a.dTtr_C, a.Rseries_ohm, a.stiffScale, 0.0};
+    e_.diverged = false;
+    return e_;
+}
+
+} // namespace sma::est

@@ -1,0 +1,112 @@
+#include "estimators/thesis_ekf_aug.h"
+
+#include "filters/kalman_update.h"
+#include "numerics/matrix_exponential.h"
+#include "numerics/runge_kutta.h"
+
+namespace sma::est {
+
+namespace {
+constexpr double kStepAlpha1 = 1e-6;  // 1/°C
+constexpr double kStepAlpha2 = 1e-5;
+constexpr double kStepW = 1e-5;
+using Vec4 = kf::Vec<4>;
+using Mat4 = kf::Mat<4>;
+} // namespace
+
+ThesisEkfAug::ThesisEkfAug(const SmaModel& model, const EstimatorSettings& settings, const AugPrior& prior)
+    : ThesisFilterBase<4>(model, settings), prior_(prior) {
+    T0_ = fm_.ambient();
+    reset();
+}
+
+void ThesisEkfAug::resetExtra() {
+    g_.x(2) = 0.0;
+    g_.x(3) = 0.0;
+    g_.P(2, 2) = prior_.alpha1_sd * prior_.alpha1_sd;
+    g_.P(3, 3) = prior_.alpha2_sd * prior_.alpha2_sd;
+}
+
+void ThesisEkfAug::clampExtra() {
+    // Keep the parameters where the scales stay physical over 0-300 °C.
+    g_.x(2) = std::clamp(g_.x(2), -3e-3, 3e-2);
+    g_.x(3) = std::clamp(g_.x(3), -0.9, 2.0);
+}
+
+void ThesisEkfAug::fillParams(Estimate& e) const {
+    e.nParams = 2;
+    e.params = {};
+    e.params[0] = g_.x(2);
+    e.params[1] = g_.x(3);
+}
+
+ModelAdjust ThesisEkfAug::adjust(double T, double alpha1, double alpha2, double wT) const {
+    ModelAdjust a;
+    a.hScale = std::max(prior_.minScale, 1.0 + alpha1 * (T - T0_) + wT);  // 6.33
+    a.cvScale = std::max(prior_.minScale, 1.0 + alpha2 + wT);            // 6.34
+    return a;
+}
+
+kf::Vec<2> ThesisEkfAug::rates(double T, double sigma, double alpha1, double alpha2, const WireState& seg,
+                               double V, double wT) const {
+    return fm_.rates(T, sigma, seg, V, adjust(T, alpha1, alpha2, wT));
+}
+
+kf::Health ThesisEkfAug::predict(double dt, double V0, double V1) {
+    const Vec4 x = g_.x;
+    const WireState seg = fm_.wire();
+    const auto step = [this](const Vec4& y, const WireState& sg, double h, double va, double vb) {
+        const double slope = (vb - va) / h;
+        const auto f = [&](double t, const Vec2& z) { return rates(z(0), z(1), y(2), y(3), sg, va + slope * t); };
+        Vec4 out = y;
+        out.head<2>() = numerics::dopriStep<2>(f, 0.0, Vec2(y.head<2>()), h);
+        return out;
+    };
+    WireState segPrior;
+    const Vec4 xPred = fm_.propagate(x, dt, V0, V1, step, [this](const Vec4& y) { return adjustOf(y); }, &segPrior);
+
+    // 6.41: A at the posterior (the alpha rows are zero: 6.38-6.39).
+    const Vec2 f0 = rates(x(0), x(1), x(2), x(3), seg, V0);
+    Mat4 A = Mat4::Zero();
+    A.block<2, 1>(0, 0) = (rates(x(0) + kThesisStepT_C, x(1), x(2), x(3), seg, V0) - f0) / kThesisStepT_C;
+    A.block<2, 1>(0, 1) = (rates(x(0), x(1) + kThesisStepSigma_MPa, x(2), x(3), seg, V0) - f0) / kThesisStepSigma_MPa;
+    A.block<2, 1>(0, 2) = (rates(x(0), x(1), x(2) + kStepAlpha1, x(3), seg, V0) - f0) / kStepAlpha1;
+    A.block<2, 1>(0, 3) = (rates(x(0), x(1), x(2), x(3) + kStepAlpha2, seg, V0) - f0) / kStepAlpha2;
+    const Mat4 J = numerics::expmSecondOrder<4>(A, dt);  // 6.30
+
+    // 6.42 and 6.31.
+    Mat4 Lambda = Mat4::Zero();
+    Lambda.block<2, 1>(0, 0) = (rates(x(0), x(1), x(2), x(3), seg, V0, kStepW) - f0) / kStepW;
+    Lambda(1, 1) = 1.0;
+    Lambda(2, 2) = 1.0;
+    Lambda(3, 3) = 1.0;
+    const Mat4 Jw = Lambda * dt;
+    const Mat4 Qw = Jw * (settings_.q * Mat4::Identity()) * Jw.transpose();  // 6.29's second term
+
+    const kf::Health h = kf::predictLinearized<4>(g_, xPred, J, Qw, &diag_);
+    if (h == kf::Health::Diverged) return h;
+    fm_.setSegment(segPrior);
+    return h;
+}
+
+ThesisMeasurement ThesisEkfAug::correct(double z) {
+    ThesisMeasurement m;
+    const WireState& seg = fm_.wire();
+    const ModelAdjust a = adjustOf(g_.x);
+    m.zPred = fm_.measurement(g_.x(0), g_.x(1), seg, a);
+    if (!std::isfinite(z)) {
+        m.health = kf::Health::Skipped;
+        return m;
+    }
+    const Row2 H2 = fm_.measurementJacobian(g_.x(0), g_.x(1), m.zPred, seg, a);
+    kf::RowVec<4> H = kf::RowVec<4>::Zero();
+    H.head<2>() = H2;
+    const kf::ScalarUpdate<4> u = kf::updateScalar<4>(g_, z, m.zPred, H, settings_.r, &diag_);
+    m.innovation = u.innovation;
+    m.S = u.S;
+    m.nis = u.nis;
+    m.health = u.health;
+    return m;
+}
+
+} // namespace sma::est

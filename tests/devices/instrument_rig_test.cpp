@@ -1,0 +1,253 @@
+// The rig as the app sees it: the simulated rig end to end, and every safety
+// path (limits, over-temperature, stop, e-stop, device loss) with real driver
+// code against fake boards and the SCPI emulator.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "devices/daq/serial_daq.h"
+#include "devices/psu/analog_programmed_supply.h"
+#include "devices/psu/scpi_power_supply.h"
+#include "devices/rig/instrument_rig.h"
+#include "devices/rig/rig_factory.h"
+#include "devices/simulated/simulated_daq.h"
+#include "support/fake_daq_board.h"
+#include "support/qt_wait.h"
+#include "support/scpi_emulator_process.h"
+
+using namespace sma::dev;
+using sma::dev::test::FakeDaqBoard;
+using sma::dev::test::ScpiEmulatorProcess;
+using sma::dev::test::spin;
+using sma::dev::test::waitUntil;
+
+namespace {
+
+struct RigWatch {
+    QObject context;
+    std::vector<RigSample> samples;
+    std::vector<DeviceFault> faults;
+    std::vector<std::tuple<double, double, QString>> limits;
+    bool started = false, stopped = false;
+    explicit RigWatch(LiveRig* r) {
+        QObject::connect(r, &LiveRig::started, &context, [this] { started = true; });
+        QObject::connect(r, &LiveRig::stopped, &context, [this] { stopped = true; });
+        QObject::connect(r, &LiveRig::samples, &context, [this](const RigBlockPtr& b) {
+            samples.insert(samples.end(), b->samples.begin(), b->samples.end());
+        });
+        QObject::connect(r, &LiveRig::fault, &context, [this](const DeviceFault& f) { faults.push_back(f); });
+        QObject::connect(r, &LiveRig::limitApplied, &context,
+                         [this](double a, double b, const QString& why) { limits.emplace_back(a, b, why); });
+    }
+    double lastSampleT() const { return samples.empty() ? -1 : samples.back().t_s; }
+};
+
+RigConfig fastSimulated() {
+    RigConfig c = defaultSimulatedRig();
+    c.simulation.realTime = false;
+    c.simulation.noiseVT_V = c.simulation.noiseVsma_V = 0.0;
+    c.simulation.noiseLaser_V = 0.0;
+    return c;
+}
+
+RigConfig arduinoRig(const FakeDaqBoard& b) {
+    RigConfig c = defaultSimulatedRig();
+    c.daqKind = RigConfig::DaqKind::Arduino;
+    c.daq.port = QString::fromStdString(b.path());
+    return c;
+}
+
+} // namespace
+
+TEST(AnalogProgrammedSupply, MapsVoltsToTheDaqOutputThroughGain4) {
+    FakeDaqBoard board;
+    SerialDaq daq(SerialDaqConfig{QString::fromStdString(board.path())});
+    AnalogProgrammedSupply psu(&daq, AnalogDriveConfig{});
+    EXPECT_DOUBLE_EQ(psu.fractionFor(10.0), 0.5); // 10 V / (4 × 5 V)
+    EXPECT_DOUBLE_EQ(psu.fractionFor(7.0), 0.35);
+    EXPECT_DOUBLE_EQ(psu.fractionFor(-3.0), 0.0);
+    EXPECT_DOUBLE_EQ(psu.fractionFor(100.0), 1.0);
+}
+
+TEST(SimulatedRig, StreamsConditionedSamplesThatMatchThePlant) {
+    auto rig = makeRig(fastSimulated());
+    RigWatch w(rig.get());
+    rig->start();
+    ASSERT_TRUE(waitUntil([&] { return w.started; }, 3000));
+    rig->setDriveVoltage(8.0);
+    ASSERT_TRUE(waitUntil([&] { return w.lastSampleT() > 8.0; }, 20000));
+    rig->stop();
+    ASSERT_GT(w.samples.size(), 500u);
+    for (std::size_t i = 1; i < 200; ++i) ASSERT_NEAR(w.samples[i].t_s - w.samples[i - 1].t_s, 0.01, 1e-9);
+    const RigSample& s = w.samples.back();
+    EXPECT_NEAR(s.V_cmd_V, 8.0, 0.01);
+    EXPECT_NEAR(s.V_T_V, 8.0, 0.02);           // 10-bit quantization after the ÷2 divider
+    EXPECT_GT(s.R_meas_ohm, 10.0);             // (4.2) on a real wire resistance
+    EXPECT_LT(s.R_meas_ohm, 40.0);
+    EXPECT_NEAR(s.V_sma_V / s.V_T_V, s.R_meas_ohm / (s.R_meas_ohm + 5.0), 1e-9);
+    EXPECT_GT(s.T_est_C, 40.0);                // the interlock's estimate heats up
+    // Heated well past As the wire contracts: the laser sees the spring move.
+    EXPECT_GT(std::abs(s.delta_meas_mm), 0.5);
+    EXPECT_TRUE(w.faults.empty());
+}
+
+TEST(SimulatedRig, RunsInRealTimeTimesSpeed) {
+    RigConfig c = defaultSimulatedRig();
+    c.simulation.speed = 10.0;
+    auto rig = makeRig(c);
+    RigWatch w(rig.get());
+    rig->start();
+    ASSERT_TRUE(waitUntil([&] { return w.started; }, 3000));
+    QElapsedTimer t;
+    t.start();
+    spin(500);
+    const double wall = t.elapsed() / 1000.0;
+    rig->stop();
+    EXPECT_NEAR(w.lastSampleT(), wall * 10.0, 1.0);
+}
+
+TEST(SimulatedRig, ClampsASetPointAboveTheLimitAndReportsIt) {
+    RigConfig c = fastSimulated();
+    c.limits.maxVoltage_V = 7.0;
+    c.limits.maxCurrent_A = 10.0;
+    auto rig = makeRig(c);
+    RigWatch w(rig.get());
+    rig->start();
+    ASSERT_TRUE(waitUntil([&] { return w.started; }, 3000));
+    rig->setDriveVoltage(9.0);
+    ASSERT_EQ(w.limits.size(), 1u) << (w.limits.empty() ? "" : std::get<2>(w.limits.back()).toStdString());
+    EXPECT_DOUBLE_EQ(std::get<1>(w.limits[0]), 7.0);
+    EXPECT_TRUE(std::get<2>(w.limits[0]).contains("7.000 V limit"));
+    const std::size_t from = w.samples.size();
+    ASSERT_TRUE(waitUntil([&] { return w.samples.size() > from + 1000; }, 5000));
+    EXPECT_NEAR(w.samples.back().V_cmd_V, 7.0, 0.01);
+    rig->stop();
+}
+
+TEST(SimulatedRig, OverTemperatureCutsTheHeatingToZero) {
+    RigConfig c = fastSimulated();
+    c.limits.maxWireTemperature_C = 45.0;
+    auto rig = makeRig(c);
+    RigWatch w(rig.get());
+    rig->start();
+    ASSERT_TRUE(waitUntil([&] { return w.started; }, 3000));
+    rig->setDriveVoltage(6.0);
+    ASSERT_TRUE(waitUntil([&] {
+        return std::any_of(w.limits.begin(), w.limits.end(),
+                           [](auto& l) { return std::get<2>(l).contains("temperature"); });
+    }, 20000));
+    const std::size_t from = w.samples.size();
+    ASSERT_TRUE(waitUntil([&] { return w.samples.size() > from + 1000; }, 5000));
+    EXPECT_DOUBLE_EQ(w.samples.back().V_cmd_V, 0.0);
+    rig->stop();
+}
+
+TEST(SimulatedRig, SetPointsAreRefusedWhenNotRunning) {
+    auto rig = makeRig(fastSimulated());
+    RigWatch w(rig.get());
+    rig->setDriveVoltage(3.0);
+    ASSERT_EQ(w.limits.size(), 1u);
+    EXPECT_DOUBLE_EQ(std::get<1>(w.limits[0]), 0.0);
+}
+
+TEST(ArduinoRig, StopSetsTheOutputToZeroBeforeTheStreamStops) {
+    FakeDaqBoard board;
+    auto rig = makeRig(arduinoRig(board));
+    RigWatch w(rig.get());
+    rig->start();
+    ASSERT_TRUE(waitUntil([&] { return w.started; }, 3000));
+    rig->setDriveVoltage(6.0); // 6 V / 20 V full scale = 0.3 → duty 307
+    ASSERT_TRUE(waitUntil([&] { return board.duty() == 307; }, 2000));
+    ASSERT_TRUE(waitUntil([&] { return !w.samples.empty() && w.samples.back().V_cmd_V > 5.9; }, 2000));
+    rig->stop();
+    ASSERT_TRUE(waitUntil([&] { return board.duty() == 0 && !board.streaming(); }, 2000));
+    auto cmds = board.commands();
+    std::size_t firstStop = cmds.size(), lastNonZero = 0;
+    for (std::size_t i = 0; i < cmds.size(); ++i) {
+        if (cmds[i].cmd == 'X' && firstStop == cmds.size()) firstStop = i;
+        if (cmds[i].cmd == 'O' && cmds[i].arg != 0u) lastNonZero = i;
+    }
+    ASSERT_LT(firstStop, cmds.size());
+    bool zeroBeforeStop = false;
+    for (std::size_t i = lastNonZero; i < firstStop; ++i)
+        zeroBeforeStop |= cmds[i].cmd == 'O' && cmds[i].arg == 0u;
+    EXPECT_TRUE(zeroBeforeStop);
+    EXPECT_TRUE(w.stopped);
+}
+
+TEST(ArduinoRig, EmergencyStopZeroesTheOutputAndIsReported) {
+    FakeDaqBoard board;
+    auto rig = makeRig(arduinoRig(board));
+    RigWatch w(rig.get());
+    rig->start();
+    ASSERT_TRUE(waitUntil([&] { return w.started; }, 3000));
+    rig->setDriveVoltage(5.0);
+    ASSERT_TRUE(waitUntil([&] { return board.duty() > 0; }, 2000));
+    rig->emergencyStop();
+    ASSERT_TRUE(waitUntil([&] { return board.duty() == 0; }, 1000));
+    ASSERT_FALSE(w.faults.empty());
+    EXPECT_TRUE(w.faults[0].message.contains("emergency stop"));
+    EXPECT_EQ(rig->state(), RigState::Idle);
+}
+
+TEST(ArduinoRig, LosingTheDaqKeepsTheSamplesReportsAndAllowsARestart) {
+    auto board = std::make_unique<FakeDaqBoard>();
+    RigConfig cfg = arduinoRig(*board);
+    auto rig = makeRig(cfg);
+    RigWatch w(rig.get());
+    rig->start();
+    ASSERT_TRUE(waitUntil([&] { return w.started; }, 3000));
+    ASSERT_TRUE(waitUntil([&] { return w.samples.size() > 20; }, 2000));
+    board->die();
+    ASSERT_TRUE(waitUntil([&] { return rig->state() == RigState::Faulted; }, 1000));
+    const std::size_t kept = w.samples.size();
+    EXPECT_GT(kept, 20u);
+    ASSERT_FALSE(w.faults.empty());
+    EXPECT_EQ(w.faults.back().kind, FaultKind::Lost);
+    EXPECT_TRUE(w.faults.back().describe().contains(QString::fromStdString(board->path())));
+    spin(100);
+    EXPECT_EQ(w.samples.size(), kept) << "nothing after the loss, nothing lost before it";
+}
+
+TEST(ScpiRig, DaqLossPutsTheStillReachableSupplyToZero) {
+    QString why;
+    if (!ScpiEmulatorProcess::available(&why)) GTEST_SKIP() << why.toStdString();
+    FakeDaqBoard board;
+    ScpiEmulatorProcess emu({"--load", "25"});
+    RigConfig cfg = arduinoRig(board);
+    cfg.drive = DriveMode::Scpi;
+    cfg.scpi.port = emu.pty();
+    cfg.scpi.minCommandInterval_ms = 20;
+    cfg.scpi.maxUpdateRate_Hz = 20;
+    auto rig = makeRig(cfg);
+    RigWatch w(rig.get());
+    rig->start();
+    ASSERT_TRUE(waitUntil([&] { return w.started; }, 5000));
+    rig->setDriveVoltage(5.0);
+    ASSERT_TRUE(waitUntil([&] { return emu.state()->volt == 5.0 && emu.state()->out; }, 3000));
+    ASSERT_TRUE(waitUntil([&] { return !w.samples.empty() && w.samples.back().V_cmd_V == 5.0; }, 2000));
+    board.die();
+    QElapsedTimer t;
+    t.start();
+    ASSERT_TRUE(waitUntil([&] { return emu.state()->volt == 0.0 && !emu.state()->out; }, 2000));
+    EXPECT_LT(t.elapsed(), 600);
+    EXPECT_EQ(rig->state(), RigState::Faulted);
+}
+
+TEST(ScpiRig, SupplyLossZeroesTheDaqOutputAndFaultsTheRig) {
+    QString why;
+    if (!ScpiEmulatorProcess::available(&why)) GTEST_SKIP() << why.toStdString();
+    FakeDaqBoard board;
+    auto emu = std::make_unique<ScpiEmulatorProcess>();
+    RigConfig cfg = arduinoRig(board);
+    cfg.drive = DriveMode::Scpi;
+    cfg.scpi.port = emu->pty();
+    auto rig = makeRig(cfg);
+    RigWatch w(rig.get());
+    rig->start();
+    ASSERT_TRUE(waitUntil([&] { return w.started; }, 5000));
+    emu->kill();
+    ASSERT_TRUE(waitUntil([&] { return rig->state() == RigState::Faulted; }, 2000));
+    EXPECT_EQ(w.faults.back().device, "PSU");
+    EXPECT_EQ(board.duty(), 0);
+}

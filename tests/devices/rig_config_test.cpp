@@ -1,0 +1,95 @@
+// Rig files: the shipped ones load, defaults are the thesis rig, and every bad
+// value is refused with the file and the field named.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "devices/rig/rig_config.h"
+
+using namespace sma::dev;
+
+namespace {
+std::string expectError(const std::string& json) {
+    try {
+        parseRigConfig(sma::json::parse(json), "bad.json");
+    } catch (const RigConfigError& e) {
+        return e.what();
+    }
+    ADD_FAILURE() << "accepted: " << json;
+    return {};
+}
+} // namespace
+
+TEST(RigConfig, EveryShippedRigFileLoads) {
+    int n = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(SMA_RIG_DIR)) {
+        if (entry.path().extension() != ".json") continue;
+        EXPECT_NO_THROW(loadRigConfig(entry.path().string())) << entry.path();
+        ++n;
+    }
+    EXPECT_GE(n, 3);
+}
+
+TEST(RigConfig, DefaultsAreTheThesisRig) {
+    const RigConfig c = defaultSimulatedRig();
+    EXPECT_EQ(c.daqKind, RigConfig::DaqKind::Simulated);
+    EXPECT_EQ(c.drive, DriveMode::Analog);
+    EXPECT_DOUBLE_EQ(c.conditioning.R0_ohm, 5.0);             // 4.2
+    EXPECT_DOUBLE_EQ(c.conditioning.laserGain_mm_per_V, 25.0); // 4.1
+    EXPECT_DOUBLE_EQ(c.conditioning.dividerVT, 2.0);           // 7.4
+    EXPECT_DOUBLE_EQ(c.analog.gain, 4.0);                      // 4.2 / 7.2
+    EXPECT_DOUBLE_EQ(c.rateHz, 100.0);
+}
+
+TEST(RigConfig, ThesisArduinoFileDescribesTheChapter7Rig) {
+    const RigConfig c = loadRigConfig(std::string(SMA_RIG_DIR) + "/thesis-arduino.json");
+    EXPECT_EQ(c.daqKind, RigConfig::DaqKind::Arduino);
+    EXPECT_EQ(c.daq.port, "/dev/ttyACM0");
+    EXPECT_EQ(c.daq.usb.vendorId, 0x2341);
+    EXPECT_EQ(c.daq.baud, 250000);
+}
+
+TEST(RigConfig, UnknownFieldsAreErrorsNamingFileAndPath) {
+    EXPECT_EQ(expectError(R"({"name": "x", "conditioning": {"R0": 5}})"), "bad.json: conditioning.R0: unknown field");
+    EXPECT_EQ(expectError(R"({"name": "x", "colour": "red"})"), "bad.json: colour: unknown field");
+}
+
+TEST(RigConfig, OutOfRangeValuesNameTheFieldAndTheValue) {
+    const std::string e = expectError(R"({"name": "x", "conditioning": {"R0_ohm": -1}})");
+    EXPECT_NE(e.find("bad.json: conditioning.R0_ohm: must be > 0"), std::string::npos) << e;
+    EXPECT_NE(e.find("got -1"), std::string::npos) << e;
+    EXPECT_NE(expectError(R"({"name": "x", "limits": {"max_current_A": "1"}})").find("limits.max_current_A: must be a number"),
+              std::string::npos);
+}
+
+TEST(RigConfig, RefusesRatesTheFirmwareCannotPace) {
+    EXPECT_NE(expectError(R"({"name": "x", "daq": {"rate_Hz": 300}})").find("daq.rate_Hz"), std::string::npos);
+    EXPECT_NE(expectError(R"({"name": "x", "daq": {"rate_Hz": 1000}})").find("daq.rate_Hz"), std::string::npos);
+    EXPECT_NO_THROW(parseRigConfig(sma::json::parse(R"({"name": "x", "daq": {"rate_Hz": 500}})"), "ok.json"));
+}
+
+TEST(RigConfig, RefusesIncompleteDeviceDescriptions) {
+    EXPECT_NE(expectError(R"({"name": "x", "daq": {"type": "arduino"}})").find("daq.port"), std::string::npos);
+    EXPECT_NE(expectError(R"({"name": "x", "drive": {"mode": "scpi"}})").find("drive.scpi.port"), std::string::npos);
+    EXPECT_NE(expectError(R"({"name": "x", "daq": {"type": "dspace"}})").find("must be one of"), std::string::npos);
+    EXPECT_NE(expectError(R"({"description": "no name"})").find("name: is required"), std::string::npos);
+    EXPECT_NE(expectError(R"({"name": "x", "daq": {"usb": {"vid": "xyz"}}})").find("daq.usb.vid"), std::string::npos);
+}
+
+TEST(RigConfig, RefusesAVoltageLimitTheAnalogDriveCannotReach) {
+    const std::string e = expectError(R"({"name": "x", "limits": {"max_voltage_V": 25}})");
+    EXPECT_NE(e.find("limits.max_voltage_V"), std::string::npos) << e;
+}
+
+TEST(RigConfig, FileErrorsNameTheFileLineAndColumn) {
+    const auto path = std::filesystem::temp_directory_path() / "sma_bad_rig.json";
+    std::ofstream(path) << "{\n  \"name\": \"x\",\n  \"daq\": {,}\n}\n";
+    try {
+        loadRigConfig(path.string());
+        FAIL() << "accepted";
+    } catch (const RigConfigError& e) {
+        EXPECT_NE(std::string(e.what()).find(path.string() + ":3:"), std::string::npos) << e.what();
+    }
+    std::filesystem::remove(path);
+}

@@ -1,0 +1,66 @@
+// The thesis signal chain: counts → volts through the ÷2 dividers (7.4),
+// R_SMA by (4.2), displacement by (4.1) with V0 taken at the start.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "devices/rig/signal_conditioner.h"
+
+using namespace sma::dev;
+
+namespace {
+RawSample raw(double a0, double a1, double a2) {
+    RawSample r;
+    r.counts = {a0, a1, a2};
+    return r;
+}
+} // namespace
+
+TEST(SignalConditioner, CountsBecomeVoltsThroughTheDividers) {
+    SignalConditioner c{ConditioningConfig{}};
+    // 512 of 1024 counts of 5 V is 2.5 V at the pin, ×2 divider = 5 V.
+    EXPECT_DOUBLE_EQ(c.volts(512, 2.0), 5.0);
+    EXPECT_DOUBLE_EQ(c.counts(5.0, 2.0), 512.0);
+    const RigSample s = c.condition(raw(512, 409.6, 600));
+    EXPECT_DOUBLE_EQ(s.V_T_V, 5.0);
+    EXPECT_NEAR(s.V_sma_V, 4.0, 1e-12);
+}
+
+TEST(SignalConditioner, ResistanceFollowsTheDividerEquation) {
+    SignalConditioner c{ConditioningConfig{}};
+    EXPECT_NEAR(c.resistance(5.0, 4.0), 20.0, 1e-12); // 4 / (5 − 4) · 5 Ω
+    EXPECT_NEAR(c.resistance(7.0, 5.6), 20.0, 1e-12);
+    ConditioningConfig other;
+    other.R0_ohm = 10.0;
+    EXPECT_NEAR(SignalConditioner(other).resistance(3.0, 2.0), 20.0, 1e-12);
+}
+
+TEST(SignalConditioner, ResistanceIsUnknownWithoutCurrent) {
+    SignalConditioner c{ConditioningConfig{}};
+    EXPECT_TRUE(std::isnan(c.resistance(0.0, 0.0)));       // 0/0 at 0 V
+    EXPECT_TRUE(std::isnan(c.resistance(0.005, 0.0049)));  // 20 µA: below min_current_A
+    EXPECT_TRUE(std::isnan(c.resistance(1.0, 1.2)));       // V_SMA > V_T: a broken divider
+    EXPECT_FALSE(std::isnan(c.resistance(0.1, 0.08)));     // thesis calibration: 0.1 V, R1 = 20 Ω
+}
+
+TEST(SignalConditioner, DisplacementIsZeroedOnTheFirstSamples) {
+    ConditioningConfig cfg;
+    cfg.laserZeroSamples = 4;
+    SignalConditioner c{cfg};
+    const double v0Counts = c.counts(3.0, 1.0);
+    for (int i = 0; i < 4; ++i) EXPECT_NEAR(c.condition(raw(0, 0, v0Counts + (i % 2 ? 1 : -1))).delta_meas_mm, 0, 0.2);
+    EXPECT_TRUE(c.laserZeroed());
+    EXPECT_NEAR(c.laserV0_V(), 3.0, 1e-12);
+    // (4.1): δ = 25 (V_out − V0): +0.1 V is +2.5 mm.
+    EXPECT_NEAR(c.condition(raw(0, 0, c.counts(3.1, 1.0))).delta_meas_mm, 2.5, 1e-9);
+    c.restartLaserZero();
+    EXPECT_NEAR(c.condition(raw(0, 0, c.counts(3.1, 1.0))).delta_meas_mm, 0.0, 1e-9);
+}
+
+TEST(SignalConditioner, UsesAFixedV0WhenConfigured) {
+    ConditioningConfig cfg;
+    cfg.laserZeroAtStart = false;
+    cfg.laserV0_V = 1.0;
+    SignalConditioner c{cfg};
+    EXPECT_NEAR(c.condition(raw(0, 0, c.counts(2.0, 1.0))).delta_meas_mm, 25.0, 1e-9);
+}

@@ -1,0 +1,114 @@
+#include "widgets/plot/plot_overlay.h"
+
+#include <QChartView>
+#include <QGraphicsLineItem>
+#include <QGraphicsScene>
+#include <QGraphicsSimpleTextItem>
+#include <QPen>
+
+#include "widgets/plot/plot_palette.h"
+
+namespace sma::ui {
+
+namespace {
+QGraphicsLineItem* makeLine(QGraphicsScene* s, const QPen& pen) {
+    auto* l = s->addLine(QLineF(), pen);
+    l->setZValue(50);
+    l->setVisible(false);
+    return l;
+}
+} // namespace
+
+PlotOverlay::PlotOverlay(QChartView* view) : view_(view), readout_(new QLabel(view)) {
+    QGraphicsScene* s = view_->scene();
+    cursorLines_[0] = makeLine(s, QPen(seriesColor(colors::vermillion, false), 1.2, Qt::SolidLine));
+    cursorLines_[1] = makeLine(s, QPen(seriesColor(colors::blue, false), 1.2, Qt::SolidLine));
+    hoverLine_ = makeLine(s, QPen(QColor(128, 128, 128), 1.0, Qt::DotLine));
+    readout_->setAttribute(Qt::WA_TransparentForMouseEvents);
+    readout_->setTextFormat(Qt::RichText);
+    readout_->setVisible(false);
+    setDark(false);
+}
+
+void PlotOverlay::setDark(bool dark) {
+    dark_ = dark;
+    readout_->setStyleSheet(dark ? QStringLiteral("QLabel{background:rgba(20,20,20,200);color:#e0e0e0;"
+                                                  "border:1px solid #555;padding:2px;font-size:9pt}")
+                                 : QStringLiteral("QLabel{background:rgba(255,255,255,215);color:#202020;"
+                                                  "border:1px solid #bbb;padding:2px;font-size:9pt}"));
+    for (auto* t : markerLabels_) t->setBrush(textColor(dark));
+}
+
+void PlotOverlay::layout(const QRectF& plotScene, double t0, double t1) {
+    area_ = plotScene;
+    t0_ = t0;
+    t1_ = t1;
+    place();
+}
+
+void PlotOverlay::setCursor(int which, double t_s) {
+    cursors_[std::size_t(which & 1)] = t_s;
+    place();
+}
+
+void PlotOverlay::setHover(double t_s) {
+    hover_ = t_s;
+    place();
+}
+
+void PlotOverlay::setMarkers(const std::vector<EventMarker>& events) {
+    markers_ = events;
+    QGraphicsScene* s = view_->scene();
+    while (markerLines_.size() < markers_.size()) {
+        markerLines_.push_back(makeLine(s, QPen(seriesColor(colors::purple, false), 1.0, Qt::DashLine)));
+        auto* label = s->addSimpleText(QString());
+        label->setZValue(51);
+        label->setBrush(textColor(dark_));
+        QFont f = label->font();
+        f.setPointSizeF(f.pointSizeF() * 0.8);
+        label->setFont(f);
+        markerLabels_.push_back(label);
+    }
+    for (std::size_t i = 0; i < markerLines_.size(); ++i) {
+        const bool used = i < markers_.size();
+        QString text = used ? markers_[i].text : QString();
+        markerLabels_[i]->setText(text.size() > 24 ? text.left(22) + QStringLiteral("…") : text);
+        markerLabels_[i]->setToolTip(used ? QStringLiteral("t = %1 s: %2").arg(markers_[i].t_s, 0, 'f', 3).arg(text)
+                                          : QString());
+        markerLines_[i]->setToolTip(markerLabels_[i]->toolTip());
+    }
+    place();
+}
+
+void PlotOverlay::setReadout(const QString& html) {
+    readout_->setText(html);
+    readout_->setVisible(!html.isEmpty());
+    readout_->adjustSize();
+    place();
+}
+
+void PlotOverlay::place() {
+    auto vline = [&](QGraphicsLineItem* l, double t) {
+        const bool on = visible(t) && area_.width() > 0;
+        l->setVisible(on);
+        if (on) l->setLine(QLineF(xOf(t), area_.top(), xOf(t), area_.bottom()));
+    };
+    vline(cursorLines_[0], cursors_[0]);
+    vline(cursorLines_[1], cursors_[1]);
+    vline(hoverLine_, hover_);
+    for (std::size_t i = 0; i < markerLines_.size(); ++i) {
+        const bool used = i < markers_.size();
+        const double t = used ? markers_[i].t_s : NAN;
+        vline(markerLines_[i], t);
+        const bool on = used && visible(t);
+        markerLabels_[i]->setVisible(on);
+        if (on) markerLabels_[i]->setPos(xOf(t) + 2, area_.top() + 2 + 11.0 * double(i % 3));
+    }
+    if (readout_->isVisible()) {
+        const QPoint topLeft = view_->mapFromScene(area_.topLeft());
+        readout_->move(topLeft.x() + 6, topLeft.y() + 4);
+        readout_->raise();
+    }
+}
+
+} // namespace sma::ui
