@@ -224,10 +224,20 @@ const Estimate& ManifoldUkf::step(const Sample& smp) {
         const double S = Pzz + settings_.r;
         lastS_ = S;
         const double innov = smp.R_meas_ohm - zPred;
-        const Vec<N> K = Pxz / S;
+        Vec<N> K = Pxz / S;
+        if (ws_.status == Transformation::Passive && priors_.freezeInPassive) {
+            // Outside the transformation strips the resistance carries next to no information
+            // on h, Cv, the temperature shift or the stiffness (dR/dlnKs ~ 0.03 ohm there), so
+            // any gain on them would only feed sigma-point artefacts and noise into the
+            // parameters. They are treated as "consider" states (Schmidt-Kalman) there: no
+            // update, but their uncertainty still shapes T's and R_s's.
+            K(iAh) = K(iAc) = K(iD) = K(iKs) = 0.0;
+        }
         const kf::Gaussian<N> backup = g_;
         g_.x += K * innov;
-        g_.P -= S * K * K.transpose();
+        // P+ = P - K Pxz^T - Pxz K^T + K S K^T: valid for any gain (equals P - Pxz Pxz^T / S
+        // for the optimal one).
+        g_.P += -K * Pxz.transpose() - Pxz * K.transpose() + S * K * K.transpose();
         const kf::Health h = kf::ensurePositiveDefinite<N>(g_.P);
         if (h == kf::Health::Diverged || !g_.x.allFinite()) {
             g_ = backup;

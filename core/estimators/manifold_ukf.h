@@ -33,6 +33,8 @@ struct ManifoldPriors {
     double qLnAh = 1e-6, qLnAc = 1e-6, qdTtr = 1e-4, qRs = 1e-6, qLnKs = 1e-7;
     // Model-error floor added to the displacement band (documented in the design note).
     double deltaFloor_mm = 0.01;
+    // Freeze h, Cv, the temperature shift and Ks outside the transformation zones.
+    bool freezeInPassive = false;
     // Variance of the last predicted measurement (for mixing hypotheses).
 };
 

@@ -5,7 +5,7 @@
 // Two hypotheses about the wire run side by side, each an unscented filter on the
 // constitutive manifold that learns the wire's uncertain parameters (manifold_ukf.h):
 //   A - the bias stiffness is as calibrated (ln Ks prior sd 0.5 %),
-//   B - the bias stiffness may be off (ln Ks prior sd 5 %).
+//   B - the bias stiffness may be off (ln Ks prior sd 3 %).
 // The stiffness is nearly invisible in the resistance, so learning it when it is right
 // costs accuracy (the price of an extra unknown), while not learning it when it is wrong
 // leaves a displacement error the resistance cannot correct. Bayesian model averaging
@@ -21,11 +21,11 @@ namespace sma::est {
 struct SelfsenseOptions {
     ManifoldPriors fixedKs;     // hypothesis A
     ManifoldPriors freeKs;      // hypothesis B
-    double priorFree = 0.3;     // prior probability of B
+    double priorFree = 0.1;     // prior probability of B
     double maxLogOdds = 20.0;   // keeps either hypothesis revivable (a slow Markov switch)
     SelfsenseOptions() {
         fixedKs.lnKs_sd = 0.005;
-        freeKs.lnKs_sd = 0.05;
+        freeKs.lnKs_sd = 0.03;
     }
 };
 

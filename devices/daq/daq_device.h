@@ -6,6 +6,8 @@
 #include <QObject>
 #include <QString>
 
+#include <cstdint>
+
 #include "devices/common/device_fault.h"
 #include "devices/common/sample_blocks.h"
 
@@ -33,6 +35,10 @@ public slots:
     virtual void stopStreaming() = 0;               // output 0 first, then the stream stops
     virtual void setOutput(double fraction) = 0;    // 0..1 of full scale → outputApplied()
     virtual void setOutputLimit(double fraction) = 0; // device-side limit where supported
+    // The consumer has processed the samples up to seq. Hardware ignores it; a
+    // simulation running as fast as possible uses it to stay in lock step, so
+    // control decisions (safety limits!) reach the plant in simulated time too.
+    virtual void acknowledge(std::uint64_t seq) { (void)seq; }
 
 signals:
     void opened(sma::dev::DaqInfo info);

@@ -184,6 +184,9 @@ void InstrumentRig::onRawBlock(const RawBlockPtr& block) {
         const LimitDecision d = limiter_.limit(requested_V_);
         if (std::abs(d.V_V - applied_V_) > 1e-9 && d.V_V < applied_V_) applyLimited(requested_V_, true);
     }
+    DaqDevice* d = daq_;
+    const std::uint64_t last = block->samples.back().seq;
+    post(d, [d, last] { d->acknowledge(last); });
     emit samples(out);
 }
 

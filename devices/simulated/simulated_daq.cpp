@@ -70,10 +70,15 @@ void SimulatedDaq::startStreaming(double rateHz) {
     wallStart_s_ = hostTime_s();
     simStart_s_ = t_s_;
     // Real time: every 10 ms, produce the samples that became due.
-    // As fast as possible: 100 samples per 1 ms timer turn - bounded, so a slow
-    // consumer's queue cannot grow without limit, and commands get in between.
-    timer_->start(config_.simulation.realTime ? 10 : 1);
+    // As fast as possible: in lock step with the consumer's acknowledge(), never
+    // more than kLead samples ahead, so set-points and safety cuts reach the plant
+    // within 0.1 s of simulated time; a consumer that never acknowledges still gets
+    // a block every 20 ms (the timer).
+    acked_ = seq_;
+    lastAck_s_ = hostTime_s();
+    timer_->start(config_.simulation.realTime ? 10 : 20);
     emit streamingStarted(rateHz_);
+    if (!config_.simulation.realTime) produce(kBlock);
 }
 
 void SimulatedDaq::stopStreaming() {
@@ -128,21 +133,29 @@ RawSample SimulatedDaq::makeSample() {
     return s;
 }
 
-void SimulatedDaq::onTick() {
-    if (!streaming_) return;
+void SimulatedDaq::acknowledge(std::uint64_t seq) {
+    acked_ = std::max(acked_, seq);
+    lastAck_s_ = hostTime_s();
+    if (streaming_ && !config_.simulation.realTime && seq_ - acked_ < std::uint64_t(kLead)) produce(kBlock);
+}
+
+void SimulatedDaq::produce(int n) {
+    if (n <= 0) return;
     auto block = std::make_shared<RawSampleBlock>();
-    if (config_.simulation.realTime) {
-        const double due = simStart_s_ + (hostTime_s() - wallStart_s_) * config_.simulation.speed;
-        const int n = int(std::min(5000.0, std::floor((due - t_s_) * rateHz_ + 1e-9)));
-        block->samples.reserve(std::size_t(std::max(n, 0)));
-        for (int i = 0; i < n; ++i) block->samples.push_back(makeSample());
-    } else {
-        block->samples.reserve(100);
-        for (int i = 0; i < 100; ++i) block->samples.push_back(makeSample());
-    }
-    if (block->samples.empty()) return;
+    block->samples.reserve(std::size_t(n));
+    for (int i = 0; i < n; ++i) block->samples.push_back(makeSample());
     block->link.frames = seq_;
     emit samplesReady(block);
+}
+
+void SimulatedDaq::onTick() {
+    if (!streaming_) return;
+    if (config_.simulation.realTime) {
+        const double due = simStart_s_ + (hostTime_s() - wallStart_s_) * config_.simulation.speed;
+        produce(int(std::min(5000.0, std::floor((due - t_s_) * rateHz_ + 1e-9))));
+    } else if (hostTime_s() - lastAck_s_ > 0.02) {
+        produce(kBlock); // nobody acknowledges: free-run slowly
+    }
 }
 
 } // namespace sma::dev

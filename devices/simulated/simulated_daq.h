@@ -37,9 +37,11 @@ public slots:
     void stopStreaming() override;
     void setOutput(double fraction) override;
     void setOutputLimit(double fraction) override;
+    void acknowledge(std::uint64_t seq) override;
 
 private:
     void onTick();
+    void produce(int n);
     RawSample makeSample();
     double channel(double volts, double divider, double noiseSd);
 
@@ -53,6 +55,9 @@ private:
     double output_ = 0.0, limit_ = 1.0;
     double t_s_ = 0.0;
     std::uint64_t seq_ = 0;
+    std::uint64_t acked_ = 0;      // as fast as possible: at most kLead samples ahead of the consumer
+    double lastAck_s_ = 0.0;
+    static constexpr int kBlock = 5, kLead = 2 * kBlock;
     double wallStart_s_ = 0.0, simStart_s_ = 0.0;
     PlantSample truth_{};
 };

@@ -1,24 +1,39 @@
 # Device tests: protocol, drivers against fake boards and emulators on ptys,
 # the firmware in simavr, rig conditioning and safety. Headless, no hardware.
-file(GLOB SMA_DEVICE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
-add_executable(smadevices_tests ${SMA_DEVICE_TEST_SOURCES})
-target_include_directories(smadevices_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(smadevices_tests PRIVATE smadevices GTest::gtest util)
-target_compile_definitions(smadevices_tests PRIVATE
-  SMA_RIG_DIR="${PROJECT_SOURCE_DIR}/resources/rigs"
-  SMA_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+file(GLOB SMA_DEVICE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+file(GLOB SMA_DEVICE_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+# The firmware-in-simavr and soak tests run on their own, one at a time: the
+# emulator's pty bridge drops bytes when other tests starve it of CPU.
+set(SMA_FIRMWARE_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/simavr_daq_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/soak_test.cpp)
+list(REMOVE_ITEM SMA_DEVICE_TEST_SOURCES ${SMA_FIRMWARE_TEST_SOURCES})
+add_library(smadevices_test_support STATIC ${SMA_DEVICE_TEST_SUPPORT})
+target_include_directories(smadevices_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(smadevices_test_support PUBLIC smadevices GTest::gtest util)
 get_property(sma_fw_elf GLOBAL PROPERTY SMA_FIRMWARE_ELF)
 if(TARGET sma_firmware AND TARGET sma_simavr_host)
-  add_dependencies(smadevices_tests sma_firmware sma_simavr_host)
-  target_compile_definitions(smadevices_tests PRIVATE
+  target_compile_definitions(smadevices_test_support PUBLIC
     SMA_FIRMWARE_ELF="${sma_fw_elf}" SMA_SIMAVR_HOST="$<TARGET_FILE:sma_simavr_host>")
 endif()
 if(TARGET sma_scpi_emulator)
-  target_compile_definitions(smadevices_tests PRIVATE SMA_SCPI_EMULATOR="$<TARGET_FILE:sma_scpi_emulator>")
+  target_compile_definitions(smadevices_test_support PUBLIC SMA_SCPI_EMULATOR="$<TARGET_FILE:sma_scpi_emulator>")
+endif()
+target_compile_definitions(smadevices_test_support PUBLIC
+  SMA_RIG_DIR="${PROJECT_SOURCE_DIR}/resources/rigs")
+
+add_executable(smadevices_tests ${SMA_DEVICE_TEST_SOURCES})
+target_link_libraries(smadevices_tests PRIVATE smadevices_test_support)
+add_executable(smafirmware_tests ${SMA_FIRMWARE_TEST_SOURCES})
+target_link_libraries(smafirmware_tests PRIVATE smadevices_test_support)
+if(TARGET sma_scpi_emulator)
+  add_dependencies(smadevices_tests sma_scpi_emulator)
+endif()
+if(TARGET sma_firmware AND TARGET sma_simavr_host)
+  add_dependencies(smafirmware_tests sma_firmware sma_simavr_host)
 endif()
 gtest_discover_tests(smadevices_tests DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 120)
+gtest_discover_tests(smafirmware_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 900 RUN_SERIAL TRUE)
 
 # libFuzzer target for the frame parser: only with clang; a bounded run is a test.
 find_program(SMA_CLANGXX clang++)

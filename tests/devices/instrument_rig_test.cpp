@@ -118,8 +118,7 @@ TEST(SimulatedRig, ClampsASetPointAboveTheLimitAndReportsIt) {
     ASSERT_EQ(w.limits.size(), 1u) << (w.limits.empty() ? "" : std::get<2>(w.limits.back()).toStdString());
     EXPECT_DOUBLE_EQ(std::get<1>(w.limits[0]), 7.0);
     EXPECT_TRUE(std::get<2>(w.limits[0]).contains("7.000 V limit"));
-    const std::size_t from = w.samples.size();
-    ASSERT_TRUE(waitUntil([&] { return w.samples.size() > from + 1000; }, 5000));
+    ASSERT_TRUE(waitUntil([&] { return !w.samples.empty() && w.samples.back().V_cmd_V > 6.9; }, 10000));
     EXPECT_NEAR(w.samples.back().V_cmd_V, 7.0, 0.01);
     rig->stop();
 }
@@ -136,9 +135,22 @@ TEST(SimulatedRig, OverTemperatureCutsTheHeatingToZero) {
         return std::any_of(w.limits.begin(), w.limits.end(),
                            [](auto& l) { return std::get<2>(l).contains("temperature"); });
     }, 20000));
+    // Blocks made before the cut may still be queued; the cut must show up, hold
+    // while the estimate is above the release point (max − 5 °C hysteresis), and
+    // keep the wire near the limit from then on.
     const std::size_t from = w.samples.size();
-    ASSERT_TRUE(waitUntil([&] { return w.samples.size() > from + 1000; }, 5000));
-    EXPECT_DOUBLE_EQ(w.samples.back().V_cmd_V, 0.0);
+    std::size_t cut = 0;
+    ASSERT_TRUE(waitUntil([&] {
+        for (std::size_t i = from; i < w.samples.size() && !cut; ++i)
+            if (w.samples[i].V_cmd_V == 0.0) cut = i;
+        return cut && w.samples.size() > cut + 1000;
+    }, 10000));
+    for (std::size_t i = cut + 1; i < w.samples.size() && w.samples[i - 1].T_est_C > 41.0; ++i)
+        ASSERT_DOUBLE_EQ(w.samples[i].V_cmd_V, 0.0) << i;
+    double hottest = 0;
+    for (std::size_t i = cut; i < w.samples.size(); ++i) hottest = std::max(hottest, w.samples[i].T_est_C);
+    // Lock step keeps the plant within 0.1 s (simulated) of the rig's decisions.
+    EXPECT_LT(hottest, 45.0 + 5.0);
     rig->stop();
 }
 

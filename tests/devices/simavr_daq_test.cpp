@@ -218,7 +218,11 @@ TEST_F(SimavrDaq, FirmwareRefusesCommandsBeforeTheHandshakeAndBadRates) {
     EXPECT_EQ(board.duty()->first, 100);
 }
 
-TEST_F(SimavrDaq, UnthrottledRunSustains500HzWithoutSequenceGaps) {
+TEST_F(SimavrDaq, UnthrottledRunStreams500HzAndNumbersEveryLoss) {
+    // About 5x real time. Whether the emulator's pty thread keeps up depends on
+    // the machine's load, so the claim here is the honest numbering: every gap
+    // the host sees is a frame the firmware counted as dropped. (The no-loss
+    // claim at 500 Hz is the real-time soak test's.)
     SimavrBoard board({"--fast"});
     ASSERT_TRUE(board.started());
     RawPtyClient host(board.pty().toStdString());
@@ -238,14 +242,25 @@ TEST_F(SimavrDaq, UnthrottledRunSustains500HzWithoutSequenceGaps) {
             }
     }
     const double simElapsed = board.simTime_s().value_or(0) - t0;
+    host.command(cmd::Stop);
+    host.read(50);
+    host.command(cmd::Query);
+    auto status = only<StatusMsg>(host.read(100));
+    ASSERT_EQ(status.size(), 1u);
     ASSERT_GT(samples.size(), 200u);
+    std::uint32_t missing = 0;
     for (std::size_t i = 1; i < samples.size(); ++i) {
-        ASSERT_EQ(std::uint16_t(seqs[i] - seqs[i - 1]), 1) << "sample " << i;
-        ASSERT_EQ(samples[i].t_ms - samples[i - 1].t_ms, 2u) << "sample " << i;
+        const std::uint16_t dseq = std::uint16_t(seqs[i] - seqs[i - 1]);
+        ASSERT_GE(dseq, 1);
+        missing += dseq - 1u;
+        // A sample's time says how many sampling ticks passed: never fewer than the numbers used.
+        ASSERT_EQ(samples[i].t_ms - samples[i - 1].t_ms, 2u * dseq) << "sample " << i;
     }
     EXPECT_EQ(host.stats().rejected(), 0u);
-    std::printf("[ info ] unthrottled: %.2f s simulated in 0.8 s wall (%.1fx real time), %zu samples\n",
-                simElapsed, simElapsed / 0.8, samples.size());
+    EXPECT_EQ(missing, status[0].txDrops) << "every gap is a drop the firmware counted";
+    std::printf("[ info ] unthrottled: %.2f s simulated in 0.8 s wall (%.1fx real time), %zu samples, "
+                "%u dropped by the firmware\n",
+                simElapsed, simElapsed / 0.8, samples.size(), missing);
 }
 
 TEST_F(SimavrDaq, DriverDetectsTheBoardVanishingWithin250ms) {

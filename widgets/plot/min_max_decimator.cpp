@@ -14,12 +14,12 @@ QList<QPointF> decimateMinMax(const SampleTable& table, int col, double t0, doub
     if (a > 0) --a;
     if (b < table.size()) ++b;
     const std::size_t n = b - a;
-    auto emit = [&](double t, double v) { out.append(QPointF(t, v)); };
+    auto push = [&](double t, double v) { out.append(QPointF(t, v)); };
     if (n <= 2 * std::size_t(px) + 2) {
         out.reserve(qsizetype(n));
         for (std::size_t k = a; k < b; ++k) {
             const float v = table.value(k, col);
-            if (!std::isnan(v)) emit(table.time(k), v);
+            if (!std::isnan(v)) push(table.time(k), v);
         }
         return out;
     }
@@ -41,15 +41,15 @@ QList<QPointF> decimateMinMax(const SampleTable& table, int col, double t0, doub
                 const float first = table.value(i, col), last = table.value(end - 1, col);
                 const bool falling = !std::isnan(first) && !std::isnan(last) && last < first;
                 const double ta = table.time(i), tb = table.time(end - 1);
-                if (mn == mx) emit(ta, mn);
-                else if (falling) { emit(ta, mx); emit(tb, mn); }
-                else { emit(ta, mn); emit(tb, mx); }
+                if (mn == mx) push(ta, mn);
+                else if (falling) { push(ta, mx); push(tb, mn); }
+                else { push(ta, mn); push(tb, mx); }
             }
             i = end;
         }
         return out;
     }
-    detail::decimateRows(table, a, b, tA, tB, px, [&](std::size_t k) { return double(table.value(k, col)); }, emit);
+    detail::decimateRows(table, a, b, tA, tB, px, [&](std::size_t k) { return double(table.value(k, col)); }, push);
     return out;
 }
 

@@ -5,11 +5,11 @@
 
 namespace sma::ui::detail {
 
-// Calls emit(t, v) for the decimated points of rows [a, b) with value(row), one pixel
+// Calls push(t, v) for the decimated points of rows [a, b) with value(row), one pixel
 // column per bucket of the time range.
 template <class V, class Emit>
 void decimateRows(const SampleTable& tab, std::size_t a, std::size_t b, double t0, double t1, int px, V&& value,
-                  Emit&& emit) {
+                  Emit&& push) {
     const double span = t1 - t0;
     std::size_t i = a;
     for (int p = 0; p < px && i < b; ++p) {
@@ -27,9 +27,9 @@ void decimateRows(const SampleTable& tab, std::size_t a, std::size_t b, double t
             if (iMax == b || v > vMax) { vMax = v; iMax = k; }
         }
         if (iMin != b) {
-            if (iMin == iMax) emit(tab.time(iMin), vMin);
-            else if (iMin < iMax) { emit(tab.time(iMin), vMin); emit(tab.time(iMax), vMax); }
-            else { emit(tab.time(iMax), vMax); emit(tab.time(iMin), vMin); }
+            if (iMin == iMax) push(tab.time(iMin), vMin);
+            else if (iMin < iMax) { push(tab.time(iMin), vMin); push(tab.time(iMax), vMax); }
+            else { push(tab.time(iMax), vMax); push(tab.time(iMin), vMin); }
         }
         i = end;
     }
@@ -49,15 +49,15 @@ QList<QPointF> decimateMinMaxBy(const SampleTable& table, double t0, double t1, 
     if (a > 0) --a;               // one before the range
     if (b < table.size()) ++b;    // one after
     out.reserve(qsizetype(std::min<std::size_t>(b - a, 2 * std::size_t(px) + 4)));
-    auto emit = [&](double t, double v) { out.append(QPointF(t, v)); };
+    auto push = [&](double t, double v) { out.append(QPointF(t, v)); };
     if (b - a <= 2 * std::size_t(px) + 2) {
         for (std::size_t k = a; k < b; ++k) {
             const double v = f(k);
-            if (!std::isnan(v)) emit(table.time(k), v);
+            if (!std::isnan(v)) push(table.time(k), v);
         }
         return out;
     }
-    detail::decimateRows(table, a, b, table.time(a), table.time(b - 1), px, f, emit);
+    detail::decimateRows(table, a, b, table.time(a), table.time(b - 1), px, f, push);
     return out;
 }
 

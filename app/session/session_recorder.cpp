@@ -1,0 +1,48 @@
+#include "app/session/session_recorder.h"
+
+#include <limits>
+
+#include "app/session/recording_columns.h"
+
+namespace sma::app {
+
+SessionRecorder::SessionRecorder(const std::string& path, const RecordingMetadata& metadata)
+    : writer_(path, metadata, sessionColumns()), row_(sessionColumns().size()) {}
+
+void SessionRecorder::append(const dev::RigSample& s, const est::Estimate* e, bool haveSeq) {
+    constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+    double* r = row_.data();
+    r[0] = s.t_s;
+    r[1] = s.V_cmd_V;
+    r[2] = s.V_T_V;
+    r[3] = s.V_sma_V;
+    r[4] = s.R_meas_ohm;
+    r[5] = s.delta_meas_mm;
+    r[6] = s.T_est_C;
+    if (e) {
+        const double v[] = {e->T_C,      e->sigma_MPa,  e->xi,        e->xiS, e->delta_mm, e->delta_sd_mm,
+                            e->R_pred_ohm, e->innov_ohm, e->nis,      e->P_T, e->P_sigma, double(e->zone)};
+        for (int i = 0; i < 12; ++i) r[7 + i] = v[i];
+    } else {
+        for (int i = 0; i < 12; ++i) r[7 + i] = nan;
+    }
+    r[19] = haveSeq ? double(s.seq) : nan;
+    writer_.appendRow(row_.data(), row_.size());
+    lastT_ = s.t_s;
+    lastVcmd_ = s.V_cmd_V;
+}
+
+void SessionRecorder::event(double t_s, const std::string& text) { writer_.appendEvent(t_s, text); }
+
+bool SessionRecorder::closeWithZeroRow() {
+    if (!writer_.isOpen() || (writer_.rowsWritten() > 0 && lastVcmd_ == 0.0)) return false;
+    dev::RigSample z;
+    z.t_s = lastT_;
+    z.V_cmd_V = z.V_T_V = z.V_sma_V = 0.0;
+    z.R_meas_ohm = z.delta_meas_mm = z.T_est_C = std::numeric_limits<double>::quiet_NaN();
+    event(lastT_, "output set to 0 V; the stream had ended, so the row below records the command only");
+    append(z, nullptr, false);
+    return true;
+}
+
+} // namespace sma::app

@@ -1,0 +1,182 @@
+// The product's estimator against the acceptance cases: simulated recordings at
+// 100 Hz, resistance noise sd 0.05 ohm (seed 7), linear spring, the filter always on the
+// nominal thesis-table-3.1 set while the plant's parameters are off.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "estimators/estimator.h"
+#include "estimators/offline_run.h"
+#include "model/material_params.h"
+#include "sim/simulated_experiment.h"
+#include "waveform/waveform_loader.h"
+
+using namespace sma;
+
+namespace {
+
+struct PlantCase {
+    const char* name;
+    double h = 1, cv = 1, dT = 0, Rs = 0, Ks = 1;
+};
+
+MaterialParams plantParams(const PlantCase& c) {
+    MaterialParams p = loadParams("thesis-table-3.1");
+    p.convection.scale = c.h;
+    p.material.Cva *= c.cv;
+    p.material.Cvm *= c.cv;
+    p.material.As += c.dT;
+    p.material.Af += c.dT;
+    p.material.Ms += c.dT;
+    p.material.Mf += c.dT;
+    p.R_series_ohm = c.Rs;
+    p.spring.Ks_N_per_mm *= c.Ks;
+    return p;
+}
+
+struct Scores {
+    est::RunMetrics self, open;
+};
+
+// Simulated recordings are cached: several tests score the same run.
+Scores score(const PlantCase& c, const std::string& wave, SystemKind system = SystemKind::Spring) {
+    static std::map<std::string, Scores> cache;
+    const std::string key = std::string(c.name) + "/" + wave + "/" + toString(system);
+    if (auto it = cache.find(key); it != cache.end()) return it->second;
+    std::vector<ExperimentRow> rows;
+    SimulatedExperimentOptions o;
+    o.seed = 7;
+    runSimulatedExperiment(SmaModel(plantParams(c), system), loadWaveform(wave), o,
+                           [&](const ExperimentRow& r) { rows.push_back(r); });
+    est::EstimationInput in;
+    std::vector<double> truth;
+    for (const auto& r : rows) {
+        in.t.push_back(r.t_s);
+        in.V.push_back(r.V_sma_V);
+        in.R.push_back(r.R_meas_ohm);
+        truth.push_back(r.delta_true_mm);
+    }
+    in.deltaTrue = &truth;
+    const MaterialParams nominal = loadParams("thesis-table-3.1");
+    auto self = est::makeEstimator("selfsense", nominal, system);
+    auto open = est::makeEstimator("openloop", nominal, system);
+    Scores s{est::runEstimator(*self, in), est::runEstimator(*open, in)};
+    cache[key] = s;
+    return s;
+}
+
+const char* kWaves[] = {"thesis-full", "thesis-partial", "thesis-decaying", "square-10s"};
+
+void expectHonest(const Scores& s, const std::string& what) {
+    EXPECT_GE(s.self.mean_nis, 0.7) << what;
+    EXPECT_LE(s.self.mean_nis, 1.5) << what;
+    EXPECT_GE(s.self.cover2sigma_true, 0.85) << what;
+    EXPECT_FALSE(s.self.diverged) << what;
+}
+
+} // namespace
+
+TEST(SelfsenseEstimator, MatchedModelStaysWithinFifteenMicrons) {
+    const PlantCase c{"matched"};
+    for (const char* w : kWaves) {
+        const Scores s = score(c, w);
+        EXPECT_LE(s.self.rmse_true_mm, 0.015) << w;
+        EXPECT_LE(s.self.max_err_true_mm, 0.15) << w;
+        expectHonest(s, w);
+    }
+}
+
+TEST(SelfsenseEstimator, LearnsHeatTransferHeatCapacityAndTransformationTemperatures) {
+    const PlantCase cases[] = {{"h0.9", 0.9}, {"h1.3", 1.3}, {"cv0.9", 1, 0.9}, {"T+5", 1, 1, 5},
+                               {"combined", 0.9, 0.9, 5}};
+    for (const auto& c : cases)
+        for (const char* w : kWaves) {
+            const Scores s = score(c, w);
+            const std::string what = std::string(c.name) + " " + w;
+            EXPECT_LE(s.self.rmse_true_mm, 0.025) << what;
+            EXPECT_LE(s.self.max_err_true_mm, 0.2) << what;
+            if (s.open.rmse_true_mm > 0.03) EXPECT_LE(s.self.rmse_true_mm, s.open.rmse_true_mm / 3.0) << what;
+            expectHonest(s, what);
+        }
+}
+
+TEST(SelfsenseEstimator, SeriesResistanceIsLearnedFromTheResistanceLevel) {
+    const PlantCase c{"Rs0.2", 1, 1, 0, 0.2};
+    for (const char* w : kWaves) {
+        const Scores s = score(c, w);
+        EXPECT_LE(s.self.rmse_true_mm, 0.025) << w;
+        expectHonest(s, w);
+    }
+}
+
+TEST(SelfsenseEstimator, StiffnessErrorIsReducedWhereTheResistanceShowsIt) {
+    // A 5 % stiffness error is close to invisible in the resistance (docs/selfsense-estimator.md):
+    // on the full and square cycles the "stiffness may be off" hypothesis wins and the error
+    // falls; on the decaying sine the data cannot tell and the estimator must at least not make
+    // things much worse than the model.
+    const PlantCase c{"Ks1.05", 1, 1, 0, 0, 1.05};
+    for (const char* w : kWaves) {
+        const Scores s = score(c, w);
+        EXPECT_LE(s.self.rmse_true_mm, 1.25 * s.open.rmse_true_mm) << w;
+        expectHonest(s, w);
+    }
+    EXPECT_LE(score(c, "thesis-partial").self.rmse_true_mm, 0.5 * score(c, "thesis-partial").open.rmse_true_mm);
+}
+
+TEST(SelfsenseEstimator, BeamUnderLowHeatTransferIsThreeTimesBetterThanTheModel) {
+    // The beam rig's own convection (Table 4.1) scaled by 0.9.
+    MaterialParams p = loadParams("thesis-table-3.1");
+    p.beam.convection->scale = 0.9;
+    std::vector<ExperimentRow> rows;
+    SimulatedExperimentOptions o;
+    o.seed = 7;
+    runSimulatedExperiment(SmaModel(p, SystemKind::Beam), loadWaveform("thesis-full"), o,
+                           [&](const ExperimentRow& r) { rows.push_back(r); });
+    est::EstimationInput in;
+    std::vector<double> truth;
+    for (const auto& r : rows) {
+        in.t.push_back(r.t_s);
+        in.V.push_back(r.V_sma_V);
+        in.R.push_back(r.R_meas_ohm);
+        truth.push_back(r.delta_true_mm);
+    }
+    in.deltaTrue = &truth;
+    const MaterialParams nominal = loadParams("thesis-table-3.1");
+    auto self = est::makeEstimator("selfsense", nominal, SystemKind::Beam);
+    auto open = est::makeEstimator("openloop", nominal, SystemKind::Beam);
+    const auto ms = est::runEstimator(*self, in), mo = est::runEstimator(*open, in);
+    EXPECT_LE(3.0 * ms.rmse_true_mm, mo.rmse_true_mm) << ms.rmse_true_mm << " vs " << mo.rmse_true_mm;
+    EXPECT_FALSE(ms.diverged);
+}
+
+TEST(SelfsenseEstimator, ReportsItsParametersAndRecoversFromReset) {
+    const MaterialParams nominal = loadParams("thesis-table-3.1");
+    auto e = est::makeEstimator("selfsense", nominal, SystemKind::Spring);
+    const auto names = e->parameterNames();
+    ASSERT_EQ(names.size(), 6u);
+    EXPECT_EQ(names[0], "h_scale");
+    EXPECT_EQ(names[5], "p_Ks_free");
+    const auto& first = e->step({0.0, 0.0, 19.9});
+    EXPECT_EQ(first.nParams, 6);
+    EXPECT_NEAR(first.params[0], 1.0, 0.05);
+    // Garbage in: no NaN out.
+    for (int k = 1; k < 50; ++k) {
+        const auto& x = e->step({0.01 * k, 7.0, k % 2 ? 1e6 : -5.0});
+        EXPECT_TRUE(std::isfinite(x.delta_mm) || x.diverged);
+    }
+    e->reset();
+    const auto& again = e->step({0.0, 0.0, 19.9});
+    EXPECT_FALSE(again.diverged);
+    EXPECT_NEAR(again.T_C, 26.0, 1.0);
+}
+
+TEST(SelfsenseEstimator, NaNResistanceMeansTimeUpdateOnly) {
+    const MaterialParams nominal = loadParams("thesis-table-3.1");
+    auto e = est::makeEstimator("selfsense", nominal, SystemKind::Spring);
+    e->step({0.0, 0.0, 19.9});
+    const auto& x = e->step({0.01, 3.0, std::nan("")});
+    EXPECT_FALSE(x.diverged);
+    EXPECT_TRUE(std::isfinite(x.T_C));
+    EXPECT_GT(x.T_C, 26.0);
+}
