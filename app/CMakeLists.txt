@@ -1,14 +1,36 @@
-# app: the executables. smasense-cli (headless) and smasense (the GUI).
+# app: the executables. smasense-cli (headless) and smasense (the GUI), and the session
+# library both use to run live experiments (built with the Qt parts, SMA_BUILD_GUI).
 file(GLOB SMA_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+if(NOT SMA_BUILD_GUI)
+  # `run` drives the devices, which need Qt.
+  list(REMOVE_ITEM SMA_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_command.cpp)
+endif()
 add_executable(smasense-cli ${SMA_CLI_SOURCES})
 target_include_directories(smasense-cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(smasense-cli PRIVATE smacore)
 target_compile_definitions(smasense-cli PRIVATE SMA_APP_VERSION="${PROJECT_VERSION}")
 
 if(SMA_BUILD_GUI)
+  # The session controller and the filter worker: one run, shared by the GUI and `smasense-cli run`.
+  file(GLOB SMA_SESSION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/session/*.cpp
+       ${CMAKE_CURRENT_SOURCE_DIR}/session/*.h)
+  add_library(smasession STATIC ${SMA_SESSION_SOURCES})
+  target_include_directories(smasession PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(smasession PUBLIC smacore smadevices Qt6::Core)
+  target_compile_definitions(smasession PRIVATE SMA_APP_VERSION="${PROJECT_VERSION}")
+
+  target_link_libraries(smasense-cli PRIVATE smasession)
+  target_compile_definitions(smasense-cli PRIVATE SMA_HAVE_SESSION=1)
+
+  # The GUI: everything but main() in a library, so the tests can build the main window.
   file(GLOB SMA_GUI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gui/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/gui/*.h)
-  add_executable(smasense ${SMA_GUI_SOURCES})
-  target_include_directories(smasense PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(smasense PRIVATE smacore Qt6::Widgets)
+  list(REMOVE_ITEM SMA_GUI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/gui/main.cpp)
+  add_library(smagui STATIC ${SMA_GUI_SOURCES})
+  target_include_directories(smagui PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(smagui PUBLIC smasession smawidgets Qt6::Widgets Qt6::SerialPort)
+  target_compile_definitions(smagui PRIVATE SMA_APP_VERSION="${PROJECT_VERSION}")
+
+  add_executable(smasense ${CMAKE_CURRENT_SOURCE_DIR}/gui/main.cpp)
+  target_link_libraries(smasense PRIVATE smagui)
   target_compile_definitions(smasense PRIVATE SMA_APP_VERSION="${PROJECT_VERSION}")
 endif()

@@ -8,6 +8,8 @@ target_link_libraries(smacore_tests PRIVATE smacore GTest::gtest GTest::gtest_ma
 target_compile_definitions(smacore_tests PRIVATE SMA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(smacore_tests DISCOVERY_TIMEOUT 60)
 
+add_subdirectory(cli)
+
 foreach(sub devices widgets app)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt AND (SMA_BUILD_GUI OR sub STREQUAL "none"))
     add_subdirectory(${sub})

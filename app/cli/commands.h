@@ -10,5 +10,8 @@ using Args = std::vector<std::string>;
 int simulateCommand(const Args& args);
 int paramsCommand(const Args& args);
 int estimateCommand(const Args& args);
+#ifdef SMA_HAVE_SESSION
+int runCommand(const Args& args); // run_command.cpp: needs the devices (SMA_BUILD_GUI)
+#endif
 
 } // namespace sma::cli

@@ -16,6 +16,9 @@ const char* kUsage =
     "  simulate   run the plant model for a waveform and write a recording\n"
     "  params     show, check or list parameter sets\n"
     "  estimate   run state estimators over a recording and score them\n"
+#ifdef SMA_HAVE_SESSION
+    "  run        run a live experiment on a rig (simulated, Arduino, replay) and record it\n"
+#endif
     "\n"
     "Run 'smasense-cli <command> --help' for the options of a command.\n";
 }
@@ -33,6 +36,9 @@ int main(int argc, char** argv) {
         if (cmd == "simulate") return simulateCommand(args);
         if (cmd == "params") return paramsCommand(args);
         if (cmd == "estimate") return estimateCommand(args);
+#ifdef SMA_HAVE_SESSION
+        if (cmd == "run") return runCommand(args);
+#endif
         if (cmd == "--help" || cmd == "-h" || cmd == "help") {
             std::cout << kUsage;
             return kOk;

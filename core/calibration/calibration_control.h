@@ -15,9 +15,10 @@ namespace sma::cal {
 
 struct CalibrationProgress {
     double fraction = 0;      // of the work done, 0..1 (an estimate for iterative fits)
-    int step = 0;             // heat fit: Nelder-Mead iteration; q sweep: grid points finished
+    int step = 0;             // heat fit: Nelder-Mead iteration (over all stages); q sweep: grid points finished
+    int stage = 0;            // heat fit: 1 coarse, 2 final (the objective may jump between them)
     int evaluations = 0;      // heat fit: objective evaluations; q sweep: filter runs finished
-    double objective = NAN;   // heat fit: best objective 4.4 so far, mm; q sweep: RMSE of the point just done, mm
+    double objective = NAN;   // heat fit: best objective 4.4 of the stage so far, mm; q sweep: RMSE of the point just done, mm
     double q = NAN;           // q sweep: the process noise of the point just finished
     std::size_t index = 0;    // q sweep: its index in the grid
 };

@@ -1,13 +1,20 @@
 #include "calibration/heat_fit.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
+#include <exception>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
+#include <thread>
 
 #include "calibration/calibration_input.h"
 #include "calibration/calibration_record.h"
+#include "calibration/nelder_mead.h"
 #include "sim/plant_simulator.h"
 
 namespace sma::cal {
@@ -179,6 +186,288 @@ std::vector<double> openLoopDisplacement(const HeatFitInput& in, const MaterialP
     return d;
 }
 
+namespace {
+
+// Runs fn(worker, i) for i in [0, count) on up to `workers` threads (the calling one included).
+template <class Fn>
+void parallelFor(int workers, std::size_t count, Fn&& fn) {
+    const std::size_t nThreads = std::min<std::size_t>(static_cast<std::size_t>(std::max(1, workers)), count);
+    if (nThreads <= 1) {
+        for (std::size_t i = 0; i < count; ++i) fn(std::size_t{0}, i);
+        return;
+    }
+    std::atomic<std::size_t> next{0};
+    std::mutex mu;
+    std::exception_ptr error;
+    auto run = [&](std::size_t w) {
+        try {
+            for (std::size_t i; (i = next.fetch_add(1)) < count;) fn(w, i);
+        } catch (...) {
+            std::lock_guard<std::mutex> lock(mu);
+            if (!error) error = std::current_exception();
+            next = count;
+        }
+    };
+    std::vector<std::thread> pool;
+    for (std::size_t t = 1; t < nThreads; ++t) pool.emplace_back(run, t);
+    run(0);
+    for (auto& t : pool) t.join();
+    if (error) std::rethrow_exception(error);
+}
+
+// Eigen-decomposition of a small symmetric matrix (row-major n x n) by cyclic Jacobi rotations:
+// A = V diag(w) V^T, V's columns the eigenvectors. n <= 6 here, so this is exact and cheap.
+void symmetricEigen(std::vector<double> A, std::size_t n, std::vector<double>& V, std::vector<double>& w) {
+    V.assign(n * n, 0.0);
+    for (std::size_t i = 0; i < n; ++i) V[i * n + i] = 1.0;
+    auto a = [&](std::size_t i, std::size_t j) -> double& { return A[i * n + j]; };
+    for (int sweep = 0; sweep < 100; ++sweep) {
+        double off = 0, diag = 0;
+        for (std::size_t i = 0; i < n; ++i)
+            for (std::size_t j = 0; j < n; ++j) (i == j ? diag : off) += a(i, j) * a(i, j);
+        if (off <= 1e-30 * diag || off == 0) break;
+        for (std::size_t p = 0; p < n; ++p)
+            for (std::size_t q = p + 1; q < n; ++q) {
+                if (a(p, q) == 0) continue;
+                const double theta = (a(q, q) - a(p, p)) / (2.0 * a(p, q));
+                const double t = (theta >= 0 ? 1.0 : -1.0) / (std::abs(theta) + std::sqrt(theta * theta + 1.0));
+                const double c = 1.0 / std::sqrt(t * t + 1.0), sn = t * c;
+                for (std::size_t k = 0; k < n; ++k) {  // A <- A R
+                    const double akp = a(k, p), akq = a(k, q);
+                    a(k, p) = c * akp - sn * akq;
+                    a(k, q) = sn * akp + c * akq;
+                }
+                for (std::size_t k = 0; k < n; ++k) {  // A <- R^T A
+                    const double apk = a(p, k), aqk = a(q, k);
+                    a(p, k) = c * apk - sn * aqk;
+                    a(q, k) = sn * apk + c * aqk;
+                }
+                for (std::size_t k = 0; k < n; ++k) {  // V <- V R
+                    const double vkp = V[k * n + p], vkq = V[k * n + q];
+                    V[k * n + p] = c * vkp - sn * vkq;
+                    V[k * n + q] = sn * vkp + c * vkq;
+                }
+            }
+    }
+    w.resize(n);
+    for (std::size_t i = 0; i < n; ++i) w[i] = a(i, i);
+}
+
+// Iterations, evaluations and the objective history over all stages and cycles.
+struct FitLedger {
+    int iterations = 0, evaluations = 0;
+    std::vector<double> history;
+};
+
+struct StageOutcome {
+    std::vector<double> u;
+    double f = 0;
+    bool converged = false;
+    std::string stopReason;
+};
+
+// One stage at one plant sub-step: cycles of probe (J = d delta / d u), whitening, Gauss-Newton
+// trial and Nelder-Mead in the whitened coordinates, each cycle starting where the last ended,
+// until a cycle gains less than relTolerance of the objective. Re-probing matters because the
+// metric of the start is wrong far from it (h enters the heat balance nonlinearly).
+class HeatFitStage {
+public:
+    HeatFitStage(const HeatFitInput& in, const MaterialParams& p, const HeatFitOptions& o, double substep,
+                 const CalibrationControl& control, const ConvectionParams& start, const CoefficientMap& map,
+                 const std::vector<std::size_t>& free)
+        : in_(in), o_(o), control_(control), start_(start), map_(map), free_(free), n_(free.size()) {
+        for (int w = 0; w < std::max(1, o.workers); ++w)
+            runners_.push_back(std::make_shared<OpenLoopRunner>(in, p, o.system, substep, &control));
+        for (std::size_t k = 0; k < in.t_s.size(); ++k)
+            if (std::isfinite(in.delta_meas_mm[k])) rows_.push_back(k);
+    }
+
+    ConvectionParams params(const std::vector<double>& u) const {
+        ConvectionParams c = start_;
+        for (std::size_t j = 0; j < n_; ++j) map_.at(c, free_[j]) = map_.get(start_, free_[j]) * std::exp(u[j]);
+        return c;
+    }
+    std::shared_ptr<OpenLoopRunner> runner(std::size_t i) const { return runners_[i]; }
+
+    StageOutcome run(const std::vector<double>& uStart, std::size_t stageIndex, std::size_t stageCount,
+                     FitLedger& ledger) {
+        stageIndex_ = stageIndex;
+        stageCount_ = stageCount;
+        within_ = 0;
+        StageOutcome out;
+        out.u = uStart;
+        const int itStart = ledger.iterations, evStart = ledger.evaluations;
+        for (;;) {
+            const int itLeft = o_.maxIterations - (ledger.iterations - itStart);
+            const int evLeft = o_.maxEvaluations - (ledger.evaluations - evStart);
+            if (itLeft <= 0) {
+                out.stopReason = "max iterations";
+                break;
+            }
+            if (evLeft <= 0) {
+                out.stopReason = "max evaluations";
+                break;
+            }
+            double fStart = 0;
+            bool nmConverged = false;
+            out.u = cycle(out.u, itLeft, evLeft, ledger, fStart, out.f, nmConverged);
+            if (nmConverged && fStart - out.f <= o_.relTolerance * fStart) {
+                out.converged = true;
+                out.stopReason = "converged";
+                break;
+            }
+        }
+        return out;
+    }
+
+private:
+    static inline const double kProbe = std::getenv("SMA_PROBE") ? std::atof(std::getenv("SMA_PROBE")) : 0.02;
+    static constexpr double kMaxLn = 7.0;   // coefficients stay within e^+-7 (x1100) of the start
+
+    std::vector<double> cycle(const std::vector<double>& uStart, int itLeft, int evLeft, FitLedger& ledger,
+                              double& fStart, double& fEnd, bool& converged) {
+        const std::size_t n = n_;
+        // Displacements at the start and a probe step along each coordinate, side by side.
+        std::vector<std::vector<double>> d(n + 1);
+        std::vector<double> sse(n + 1);
+        parallelFor(o_.workers, n + 1, [&](std::size_t w, std::size_t i) {
+            std::vector<double> u = uStart;
+            if (i > 0) u[i - 1] += kProbe;
+            sse[i] = runners_[w]->sse(params(u), &d[i]);
+        });
+        ledger.evaluations += static_cast<int>(n + 1);
+        fStart = std::sqrt(sse[0]);
+        std::vector<std::vector<double>> J(n, std::vector<double>(rows_.size()));
+        std::vector<double> r0(rows_.size());
+        bool finite = std::isfinite(fStart);
+        for (std::size_t a = 0; a < rows_.size(); ++a) {
+            const std::size_t k = rows_[a];
+            r0[a] = d[0][k] - in_.delta_meas_mm[k];
+            for (std::size_t j = 0; j < n; ++j) {
+                J[j][a] = (d[j + 1][k] - d[0][k]) / kProbe;
+                finite = finite && std::isfinite(J[j][a]);
+            }
+        }
+        if (!finite)
+            throw std::invalid_argument(label(in_.source) +
+                                        ": the open-loop model does not run with these convection coefficients (the "
+                                        "displacement is not finite)");
+        std::vector<double> H(n * n), g(n, 0.0);
+        for (std::size_t i = 0; i < n; ++i) {
+            for (std::size_t j = 0; j < n; ++j) {
+                double h = 0;
+                for (std::size_t a = 0; a < rows_.size(); ++a) h += J[i][a] * J[j][a];
+                H[i * n + j] = h;
+            }
+            for (std::size_t a = 0; a < rows_.size(); ++a) g[i] += J[i][a] * r0[a];
+        }
+        // Whitening of the Gauss-Newton metric J^T J = V L V^T; near-null directions are floored
+        // so the simplex cannot take absurd steps along what the data do not determine.
+        std::vector<double> V, lambda;
+        symmetricEigen(H, n, V, lambda);
+        const double lmax = std::max(*std::max_element(lambda.begin(), lambda.end()), 1e-300);
+        for (double& l : lambda) l = std::max(l, 1e-10 * lmax);
+        std::vector<double> T(n * n), b(n, 0.0);  // T = V L^-1/2, b = L^-1/2 V^T g: SSE ~ SSE0 + 2 b.z + |z|^2
+        for (std::size_t i = 0; i < n; ++i)
+            for (std::size_t j = 0; j < n; ++j) T[i * n + j] = V[i * n + j] / std::sqrt(lambda[j]);
+        for (std::size_t j = 0; j < n; ++j) {
+            for (std::size_t i = 0; i < n; ++i) b[j] += V[i * n + j] * g[i];
+            b[j] /= std::sqrt(lambda[j]);
+        }
+        auto toU = [uStart, T, n](const std::vector<double>& z) {
+            std::vector<double> u = uStart;
+            for (std::size_t i = 0; i < n; ++i)
+                for (std::size_t j = 0; j < n; ++j) u[i] += T[i * n + j] * z[j];
+            return u;
+        };
+        std::vector<PointObjective> objectives;
+        for (auto& runner : runners_)
+            objectives.push_back([this, runner, toU](const std::vector<double>& z) -> double {
+                const std::vector<double> u = toU(z);
+                for (double v : u)
+                    if (!(std::abs(v) <= kMaxLn)) return INFINITY;
+                return std::sqrt(runner->sse(params(u), nullptr));  // 4.4
+            });
+        const BatchObjective batch = parallelBatch(std::move(objectives));
+
+        // Start from the better of uStart and its Gauss-Newton step z = -b.
+        std::vector<double> zGN(n);
+        double gnLength = 0;
+        for (std::size_t j = 0; j < n; ++j) {
+            zGN[j] = -b[j];
+            gnLength += b[j] * b[j];
+        }
+        gnLength = std::sqrt(gnLength);
+        std::vector<std::vector<double>> trial{zGN};
+        std::vector<double> fTrial;
+        batch(trial, fTrial);
+        ledger.evaluations += 1;
+        const bool useGN = fTrial[0] < fStart;
+        const std::vector<double> z0 = useGN ? zGN : std::vector<double>(n, 0.0);
+        const double fRef = std::min(fStart, fTrial[0]);
+
+        NelderMeadOptions nmo;
+        nmo.maxIterations = std::min(itLeft, static_cast<int>(20 * n + 20));
+        nmo.maxEvaluations = std::max(1, evLeft - static_cast<int>(n + 2));
+        nmo.parallelism = o_.workers;
+        nmo.restarts = 0;  // the next cycle is the restart
+        // In z a unit step adds ~1 mm^2 to the sum of squares near the optimum, so the simplex
+        // edge and the tolerances are measured against the objective itself.
+        const double edge = std::max(0.5 * gnLength, 0.02 * fRef);
+        nmo.xTol = std::max(o_.relTolerance * fRef, 1e-12);
+        nmo.fTol = o_.relTolerance * o_.relTolerance;
+        nmo.steps.assign(n, edge);
+        for (std::size_t j = 0; j < n; ++j) {  // no edge moves a coefficient by more than 50 %
+            double col = 0;
+            for (std::size_t i = 0; i < n; ++i) col = std::max(col, std::abs(T[i * n + j]));
+            if (col > 0) nmo.steps[j] = std::min(nmo.steps[j], std::log(1.5) / col);
+        }
+        const double logEdge = std::log(*std::max_element(nmo.steps.begin(), nmo.steps.end()));
+        const double logTol = std::log(nmo.xTol);
+        const int itBase = ledger.iterations, evBase = ledger.evaluations;
+        auto onIteration = [&](const NelderMeadIteration& it) {
+            control_.throwIfCancelled();
+            ledger.history.push_back(it.bestF);
+            CalibrationProgress pr;
+            pr.stage = stageIndex_ + 1 == stageCount_ ? 2 : 1;
+            pr.step = itBase + it.iteration;
+            pr.evaluations = evBase + it.evaluations;
+            pr.objective = it.bestF;
+            // The simplex shrinks roughly geometrically from its edge to xTol: a usable estimate,
+            // kept monotone over the cycles of the stage.
+            const double bySize =
+                it.simplexSize > 0 && logEdge > logTol ? (logEdge - std::log(it.simplexSize)) / (logEdge - logTol) : 1.0;
+            within_ = std::max(within_, std::clamp(bySize, 0.0, 1.0));
+            pr.fraction = std::min(0.99, (static_cast<double>(stageIndex_) + within_) / static_cast<double>(stageCount_));
+            control_.report(pr);
+        };
+        if (ledger.history.empty()) ledger.history.push_back(fStart);
+        const NelderMeadResult nm = nelderMead(batch, z0, nmo, onIteration);
+        ledger.iterations += nm.iterations;
+        ledger.evaluations += nm.evaluations;
+        fEnd = nm.f;
+        converged = nm.converged;
+        if (std::getenv("SMA_HEATFIT_DEBUG"))
+            std::fprintf(stderr, "cycle: f %.6g gn %.6g (|b| %.3g) -> %.6g, %d it, %d ev, %s, lambda %.3g..%.3g\n", fStart, fTrial[0], gnLength, nm.f,
+                         nm.iterations, nm.evaluations, nm.stopReason.c_str(), *std::min_element(lambda.begin(), lambda.end()), lmax);
+        return toU(nm.x);
+    }
+
+    const HeatFitInput& in_;
+    const HeatFitOptions& o_;
+    const CalibrationControl& control_;
+    const ConvectionParams& start_;
+    const CoefficientMap& map_;
+    const std::vector<std::size_t>& free_;
+    std::size_t n_;
+    std::vector<std::size_t> rows_;
+    std::vector<std::shared_ptr<OpenLoopRunner>> runners_;
+    std::size_t stageIndex_ = 0, stageCount_ = 1;
+    double within_ = 0;
+};
+
+} // namespace
+
 HeatFitResult fitHeatTransfer(const HeatFitInput& in, const MaterialParams& p, const HeatFitOptions& o,
                               const CalibrationControl& control) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -214,54 +503,30 @@ HeatFitResult fitHeatTransfer(const HeatFitInput& in, const MaterialParams& p, c
     if (free.empty())
         throw std::invalid_argument("heat fit: every convection coefficient starts at 0 or below; the search scales "
                                     "them (ln c) and needs positive start values");
-    {
-        MaterialParams check = withConvection(p, o.system, r.start);
-        check.validateOrThrow();
-    }
-
-    const int workers = std::max(1, o.workers);
-    std::vector<std::shared_ptr<OpenLoopRunner>> runners;
-    for (int w = 0; w < workers; ++w)
-        runners.push_back(std::make_shared<OpenLoopRunner>(in, p, o.system, o.substep_s, &control));
-    auto toParams = [&](const std::vector<double>& u) {
-        ConvectionParams c = r.start;
-        for (std::size_t j = 0; j < free.size(); ++j) map.at(c, free[j]) = map.get(r.start, free[j]) * std::exp(u[j]);
-        return c;
-    };
-    std::vector<PointObjective> pointObjectives;
-    for (int w = 0; w < workers; ++w) {
-        auto runner = runners[static_cast<std::size_t>(w)];
-        pointObjectives.push_back([runner, toParams](const std::vector<double>& u) {
-            return std::sqrt(runner->sse(toParams(u), nullptr));  // 4.4
-        });
-    }
-    const BatchObjective batch = parallelBatch(std::move(pointObjectives));
-
-    NelderMeadOptions search = o.search;
-    search.parallelism = workers;
-    const double logXTol = std::log(std::max(search.xTol, 1e-12));
-    const double logStep = std::log(std::max(search.steps.empty() ? search.initialStep : search.steps[0], 1e-12));
-    auto onIteration = [&](const NelderMeadIteration& it) {
-        control.throwIfCancelled();
-        CalibrationProgress pr;
-        pr.step = it.iteration;
-        pr.evaluations = it.evaluations;
-        pr.objective = it.bestF;
-        // The simplex shrinks roughly geometrically from the start step to xTol: a usable estimate.
-        const double bySize = it.simplexSize > 0 ? (logStep - std::log(it.simplexSize)) / (logStep - logXTol) : 1.0;
-        const double byCount = std::max(static_cast<double>(it.iteration) / search.maxIterations,
-                                        static_cast<double>(it.evaluations) / search.maxEvaluations);
-        pr.fraction = std::clamp(std::max(bySize, byCount), 0.0, 0.99);
-        control.report(pr);
-    };
+    withConvection(p, o.system, r.start).validateOrThrow();
     control.throwIfCancelled();
-    const NelderMeadResult nm = nelderMead(batch, std::vector<double>(free.size(), 0.0), search, onIteration);
-    r.fitted = toParams(nm.x);
-    r.iterations = nm.iterations;
-    r.evaluations = nm.evaluations;
-    r.converged = nm.converged;
-    r.stopReason = nm.stopReason;
-    r.objectiveHistory = nm.history;
+
+    std::vector<double> substeps;
+    if (o.coarseSubstep_s > o.substep_s) substeps.push_back(o.coarseSubstep_s);
+    substeps.push_back(o.substep_s);
+    std::vector<double> u(free.size(), 0.0);
+    std::shared_ptr<OpenLoopRunner> finalRunner;
+    FitLedger ledger;
+    for (std::size_t s = 0; s < substeps.size(); ++s) {
+        HeatFitStage stage(in, p, o, substeps[s], control, r.start, map, free);
+        const StageOutcome out = stage.run(u, s, substeps.size(), ledger);
+        u = out.u;
+        r.converged = out.converged;
+        r.stopReason = out.stopReason;
+        ++r.stages;
+        if (s + 1 == substeps.size()) {
+            r.fitted = stage.params(u);
+            finalRunner = stage.runner(0);
+        }
+    }
+    r.iterations = ledger.iterations;
+    r.evaluations = ledger.evaluations;
+    r.objectiveHistory = ledger.history;
     for (std::size_t i = 0; i < map.size(); ++i) {
         HeatCoefficient c;
         c.key = map.keys[i];
@@ -273,8 +538,8 @@ HeatFitResult fitHeatTransfer(const HeatFitInput& in, const MaterialParams& p, c
 
     r.t_s = in.t_s;
     r.delta_meas_mm = in.delta_meas_mm;
-    runners[0]->sse(r.start, &r.delta_before_mm);
-    runners[0]->sse(r.fitted, &r.delta_after_mm);
+    finalRunner->sse(r.start, &r.delta_before_mm);
+    finalRunner->sse(r.fitted, &r.delta_after_mm);
     const ErrorStats before = stats(r.delta_before_mm, in.delta_meas_mm);
     const ErrorStats after = stats(r.delta_after_mm, in.delta_meas_mm);
     r.objective_before_mm = before.objective;
@@ -286,6 +551,7 @@ HeatFitResult fitHeatTransfer(const HeatFitInput& in, const MaterialParams& p, c
     r.measured = measured.size();
     CalibrationProgress done;
     done.fraction = 1.0;
+    done.stage = 2;
     done.step = r.iterations;
     done.evaluations = r.evaluations;
     done.objective = r.objective_after_mm;

@@ -63,7 +63,7 @@ struct HeatFitOptions {
     int workers = 2;
     int maxIterations = 1000;       // Nelder-Mead iterations per stage
     int maxEvaluations = 3000;      // objective evaluations per stage
-    double relTolerance = 1e-4;     // a stage ends when its simplex changes f by less than this fraction
+    double relTolerance = 1e-3;     // a stage ends when its simplex changes f by less than this fraction
 };
 struct HeatCoefficient {
     std::string key;           // JSON key under the convection object, e.g. "h0_W_per_mm2K", "heating.a0_W_per_mm2K"

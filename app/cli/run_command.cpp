@@ -1,0 +1,187 @@
+// smasense-cli run: a whole live experiment without the GUI, through the same
+// SessionController the GUI uses: connect, stream, filter, record, and always leave the
+// heating output at 0 V - at the end, on Ctrl-C / SIGTERM (a graceful stop; a second
+// signal is an emergency stop) and on a device fault (exit 3, naming device and time).
+#include <QCoreApplication>
+#include <QFileInfo>
+#include <QSocketNotifier>
+#include <QTimer>
+
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <unistd.h>
+
+#include "app/session/session_controller.h"
+#include "cli/arg_parser.h"
+#include "cli/cli_output.h"
+#include "cli/commands.h"
+#include "waveform/waveform_loader.h"
+
+namespace sma::cli {
+
+namespace {
+
+int gSignalPipe[2] = {-1, -1};
+
+void onSignal(int sig) {
+    const char c = char(sig);
+    // write() is async-signal-safe; the event loop picks the byte up.
+    [[maybe_unused]] ssize_t n = ::write(gSignalPipe[1], &c, 1);
+}
+
+app::SessionSettings settingsFrom(const ArgParser& ap) {
+    app::SessionSettings s = app::SessionSettings::defaults();
+    const std::string rig = ap.get("rig");
+    if (rig == "simulated") {
+        s.rig.kind = app::RigChoice::Kind::Simulated;
+    } else if (rig.size() > 4 && rig.substr(rig.size() - 4) == ".csv") {
+        s.rig.kind = app::RigChoice::Kind::Replay;
+        s.rig.replayFile = rig;
+    } else {
+        s.rig.kind = app::RigChoice::Kind::RigFile;
+        s.rig.rigFile = rig;
+    }
+    if (auto p = ap.maybe("port")) s.rig.daqPort = *p;
+    if (auto p = ap.maybe("psu-port")) s.rig.psuPort = *p;
+    if (ap.has("baud")) s.rig.daqBaud = int(ap.integer("baud"));
+    s.rig.speed = ap.number("speed");
+    s.rig.asFastAsPossible = ap.isSet("as-fast-as-possible");
+    if (!(s.rig.speed > 0)) throw UsageError("smasense-cli run: --speed must be > 0");
+    s.waveform = loadWaveform(ap.get("waveform"));
+    s.filter.name = ap.get("filter");
+    s.filter.settings.q = ap.number("q");
+    s.filter.settings.r = ap.number("r");
+    s.filter.settings.regenerateSigmaPoints = ap.isSet("regenerate-sigma");
+    s.paramsSpec = ap.get("params");
+    s.params = loadParams(s.paramsSpec);
+    try {
+        s.system = parseSystemKind(ap.get("system"));
+    } catch (const std::invalid_argument& e) {
+        throw UsageError(std::string("smasense-cli run: --system: ") + e.what());
+    }
+    s.outPath = ap.get("out");
+    return s;
+}
+
+} // namespace
+
+int runCommand(const Args& args) {
+    ArgParser ap("smasense-cli run",
+                 "Runs a live experiment without the GUI: connects to the rig, plays the waveform into\n"
+                 "it, runs the filter on the streamed samples and records the measured channels and the\n"
+                 "estimates (T_est_C, sigma_est_MPa, xi_est, xiS_est, delta_est_mm, delta_sd_mm, R_pred_ohm,\n"
+                 "innov_ohm, nis, P_T, P_sigma). The heating output is left at 0 V on every exit: the end\n"
+                 "of the waveform, Ctrl-C / SIGTERM, and any device fault (exit status 3, with the device\n"
+                 "and the time). The recording's last row shows the commanded 0 V; next to it,\n"
+                 "<out>.session.json holds the parameter set, waveform, filter and rig settings.");
+    ap.option("rig", "simulated|rig.json|rec.csv", "the rig: the simulated thesis rig, a rig file, or a recording to replay",
+              "simulated");
+    ap.option("waveform", "file|builtin", "heating waveform (commanded across wire + R0)", "thesis-full");
+    ap.option("filter", "name", "selfsense (recommended), ekf-implicit, ekf-explicit, ukf, ekf-varq, ekf-aug, openloop",
+              "selfsense");
+    ap.option("params", "file|builtin", "the filter's parameter set", "thesis-table-3.1");
+    ap.option("system", "spring|beam", "bias system", "spring");
+    ap.option("q", "Q", "process noise, Q = q I", "1e-6");
+    ap.option("r", "R", "measurement variance, ohm^2", "0.0025");
+    ap.option("port", "PATH", "DAQ serial port (overrides the rig file; a pty is fine)");
+    ap.option("psu-port", "PATH", "SCPI supply serial port (overrides the rig file)");
+    ap.option("baud", "N", "DAQ baud rate (overrides the rig file)");
+    ap.option("speed", "N", "simulated rig: N x real time; replay: x1...x100", "1");
+    ap.option("out", "rec.csv", "recording to write");
+    ap.flag("as-fast-as-possible", "simulated rig: no real-time pacing");
+    ap.flag("regenerate-sigma", "ukf: regenerate sigma points for the measurement update");
+    ap.flag("quiet", "no progress lines");
+    if (!ap.parse(args)) return kOk;
+    if (!ap.has("out")) throw UsageError("smasense-cli run: --out rec.csv is required\n" + ap.help());
+
+    app::SessionSettings settings;
+    try {
+        settings = settingsFrom(ap);
+    } catch (const UsageError&) {
+        throw;
+    } catch (const std::exception& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return kInputError;
+    }
+
+    int argc = 1;
+    char name[] = "smasense-cli";
+    char* argv[] = {name, nullptr};
+    QCoreApplication qapp(argc, argv);
+    app::SessionController session;
+    const QStringList problems = session.configure(settings);
+    if (!problems.isEmpty()) {
+        for (const QString& p : problems) std::cerr << "error: " << p.toStdString() << "\n";
+        return kInputError;
+    }
+
+    if (::pipe(gSignalPipe) != 0) {
+        std::perror("pipe");
+        return kRuntimeError;
+    }
+    std::signal(SIGINT, onSignal);
+    std::signal(SIGTERM, onSignal);
+    QSocketNotifier notifier(gSignalPipe[0], QSocketNotifier::Read);
+    int signalCount = 0;
+    int lastSignal = 0;
+    QObject::connect(&notifier, &QSocketNotifier::activated, &session, [&] {
+        char c;
+        [[maybe_unused]] ssize_t n = ::read(gSignalPipe[0], &c, 1);
+        lastSignal = c;
+        const char* what = c == SIGINT ? "SIGINT" : "SIGTERM";
+        if (++signalCount == 1) {
+            std::cerr << "smasense-cli run: " << what << ": stopping (output to 0 V first)\n";
+            session.addEvent(QStringLiteral("stop requested by %1").arg(QString::fromLatin1(what)));
+            session.stop();
+        } else {
+            std::cerr << "smasense-cli run: " << what << " again: emergency stop\n";
+            session.emergencyStop();
+        }
+    });
+
+    const bool quiet = ap.isSet("quiet");
+    QObject::connect(&session, &app::SessionController::message, [&](const QString& m) {
+        if (!quiet) std::cerr << m.toStdString() << "\n";
+    });
+    QObject::connect(&session, &app::SessionController::deviceFault, [&](const dev::DeviceFault& f) {
+        std::cerr << "device fault: " << f.describe().toStdString() << "\n";
+    });
+    QTimer progress;
+    QObject::connect(&progress, &QTimer::timeout, [&] {
+        if (quiet) return;
+        const auto& st = session.stats();
+        std::fprintf(stderr, "t %7.2f / %.2f s  V %5.2f V  %6.1f Hz  filter %.1f us/step  NIS %s  gaps %llu\n",
+                     session.waveformTime_s(), session.duration_s(), st.applied_V, st.deviceRate_Hz, st.us_per_step,
+                     app::toString(st.nis), static_cast<unsigned long long>(st.seqGaps));
+    });
+    progress.start(1000);
+
+    int exitCode = kOk;
+    QObject::connect(&session, &app::SessionController::finished, [&](bool ok, const QString& reason) {
+        if (!ok) {
+            if (auto f = session.lastFault(); f && session.state() == app::SessionState::Faulted)
+                std::cerr << "error: " << f->describe().toStdString() << "; heating output set to 0 V\n";
+            else
+                std::cerr << "error: " << reason.toStdString() << "\n";
+            exitCode = kRuntimeError;
+        } else if (signalCount > 0) {
+            exitCode = 128 + lastSignal; // an interrupted run is not a success (shell convention)
+        }
+        const auto& st = session.stats();
+        std::cout << "recording: " << session.recordingPath().toStdString() << " (" << st.rows << " rows)\n"
+                  << "session:   " << session.sessionJsonPath().toStdString() << "\n"
+                  << "samples " << st.samples << ", filtered " << st.filtered << ", lost " << st.seqGaps
+                  << ", mean NIS " << fixed(st.nisMean, 3) << ", filter " << fixed(st.us_per_step, 2) << " us/step\n";
+        qapp.quit();
+    });
+    QTimer::singleShot(0, &session, &app::SessionController::start);
+    qapp.exec();
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+    ::close(gSignalPipe[0]);
+    ::close(gSignalPipe[1]);
+    return exitCode;
+}
+
+} // namespace sma::cli

@@ -1,0 +1,85 @@
+#include "app/gui/command_line.h"
+
+#include <QCommandLineParser>
+#include <QCoreApplication>
+
+#include <cmath>
+#include <cstdio>
+
+namespace sma::gui {
+
+std::optional<CommandLine> parseCommandLine(const QCoreApplication& app) {
+    QCommandLineParser p;
+    p.setApplicationDescription(QStringLiteral(
+        "SMA SelfSense: estimates the state of a shape-memory-alloy wire actuator from its resistance.\n"
+        "Runs on the simulated thesis rig by default."));
+    p.addHelpOption();
+    p.addVersionOption();
+    const QCommandLineOption rig(QStringLiteral("rig"), QStringLiteral("simulated, a rig JSON file, or a recording (.csv) to replay."), QStringLiteral("rig"));
+    const QCommandLineOption waveform(QStringLiteral("waveform"), QStringLiteral("Heating waveform: builtin name or file."), QStringLiteral("W"));
+    const QCommandLineOption filter(QStringLiteral("filter"), QStringLiteral("Estimator (selfsense, ekf-implicit, ...)."), QStringLiteral("F"));
+    const QCommandLineOption params(QStringLiteral("params"), QStringLiteral("The filter's parameter set: builtin or file."), QStringLiteral("P"));
+    const QCommandLineOption system(QStringLiteral("system"), QStringLiteral("Bias system: spring or beam."), QStringLiteral("S"));
+    const QCommandLineOption sessionDir(QStringLiteral("session-dir"), QStringLiteral("Folder that receives one folder per run."), QStringLiteral("DIR"));
+    const QCommandLineOption session(QStringLiteral("session"), QStringLiteral("Restore a saved session file."), QStringLiteral("FILE"));
+    const QCommandLineOption port(QStringLiteral("port"), QStringLiteral("DAQ serial port (overrides the rig file)."), QStringLiteral("PATH"));
+    const QCommandLineOption psuPort(QStringLiteral("psu-port"), QStringLiteral("SCPI supply port (overrides the rig file)."), QStringLiteral("PATH"));
+    const QCommandLineOption analyze(QStringLiteral("analyze"), QStringLiteral("Open a recording in offline analysis."), QStringLiteral("rec.csv"));
+    const QCommandLineOption speed(QStringLiteral("speed"), QStringLiteral("Simulated rig: N times real time (replay: x1...x100)."), QStringLiteral("N"));
+    const QCommandLineOption start(QStringLiteral("start"), QStringLiteral("Start the run at once."));
+    const QCommandLineOption shot(QStringLiteral("screenshot"), QStringLiteral("Save the main window as PNG (with --screenshot-at: at that run time, else when the run ends)."), QStringLiteral("FILE.png"));
+    const QCommandLineOption shotAt(QStringLiteral("screenshot-at"), QStringLiteral("Run time of the screenshot, seconds."), QStringLiteral("SECONDS"));
+    const QCommandLineOption shotView(QStringLiteral("screenshot-view"), QStringLiteral("Bring this view to the front first: plots, phase, hysteresis, waveform, parameters, analysis."), QStringLiteral("VIEW"));
+    const QCommandLineOption quit(QStringLiteral("quit-at-end"), QStringLiteral("Quit when the run has ended and its recording is closed."));
+    const QCommandLineOption dark(QStringLiteral("dark"), QStringLiteral("Dark theme."));
+    const QCommandLineOption bench(QStringLiteral("benchmark"), QStringLiteral("Headless benchmark: simulated rig at --benchmark-rate with all views, prints frame time and latency as JSON."));
+    const QCommandLineOption benchRate(QStringLiteral("benchmark-rate"), QStringLiteral("Sample rate of the benchmark, Hz (default 1000)."), QStringLiteral("HZ"));
+    const QCommandLineOption benchSeconds(QStringLiteral("benchmark-seconds"), QStringLiteral("Wall time of the benchmark (default 20)."), QStringLiteral("S"));
+    for (const auto* o : {&rig, &waveform, &filter, &params, &system, &sessionDir, &session, &port, &psuPort, &analyze,
+                          &speed, &start, &shot, &shotAt, &shotView, &quit, &dark, &bench, &benchRate, &benchSeconds})
+        p.addOption(*o);
+    p.process(app);
+
+    CommandLine c;
+    c.rig = p.value(rig);
+    c.waveform = p.value(waveform);
+    c.filter = p.value(filter);
+    c.params = p.value(params);
+    c.system = p.value(system);
+    c.sessionDir = p.value(sessionDir);
+    c.sessionFile = p.value(session);
+    c.daqPort = p.value(port);
+    c.psuPort = p.value(psuPort);
+    c.analyze = p.value(analyze);
+    c.start = p.isSet(start);
+    c.screenshot = p.value(shot);
+    c.screenshotView = p.value(shotView);
+    c.quitAtEnd = p.isSet(quit);
+    c.dark = p.isSet(dark);
+    c.benchmark = p.isSet(bench);
+    auto number = [&](const QCommandLineOption& o, const char* name, double& out) {
+        if (!p.isSet(o)) return true;
+        bool ok = false;
+        out = p.value(o).toDouble(&ok);
+        if (!ok || !std::isfinite(out)) {
+            std::fprintf(stderr, "smasense: --%s: '%s' is not a number\n", name, qPrintable(p.value(o)));
+            return false;
+        }
+        return true;
+    };
+    double s = 1.0;
+    if (!number(speed, "speed", s)) return std::nullopt;
+    if (p.isSet(speed)) {
+        if (!(s > 0)) {
+            std::fprintf(stderr, "smasense: --speed must be > 0\n");
+            return std::nullopt;
+        }
+        c.speed = s;
+    }
+    if (!number(shotAt, "screenshot-at", c.screenshotAt_s)) return std::nullopt;
+    if (!number(benchRate, "benchmark-rate", c.benchmarkRate_Hz)) return std::nullopt;
+    if (!number(benchSeconds, "benchmark-seconds", c.benchmarkSeconds)) return std::nullopt;
+    return c;
+}
+
+} // namespace sma::gui

@@ -1,0 +1,39 @@
+#pragma once
+// The options of `smasense` (QCommandLineParser): what to connect, what to play, which
+// filter, where to record, and the scripted-demo controls (--start, --screenshot,
+// --screenshot-at, --quit-at-end) the tests and the README screenshots use.
+#include <QString>
+#include <QStringList>
+
+#include <optional>
+
+class QCoreApplication;
+
+namespace sma::gui {
+
+struct CommandLine {
+    QString rig;            // "simulated", a rig file, or a recording (.csv) to replay
+    QString waveform;       // builtin or file
+    QString filter;
+    QString params;         // builtin or file
+    QString system;         // spring | beam
+    QString sessionDir;
+    QString sessionFile;    // a saved session to restore
+    QString daqPort, psuPort;
+    QString analyze;        // a recording to open in offline analysis
+    std::optional<double> speed;
+    bool start = false;
+    QString screenshot;     // FILE.png of the main window
+    double screenshotAt_s = NAN; // run time; NaN: when the run ends (or at once without --start)
+    QString screenshotView; // also save one view: plots|phase|hysteresis|waveform|parameters|analysis
+    bool quitAtEnd = false;
+    bool dark = false;
+    bool benchmark = false; // headless frame-time / latency benchmark (prints JSON, quits)
+    double benchmarkRate_Hz = 1000.0;
+    double benchmarkSeconds = 20.0;
+};
+
+// Parses app's arguments; on a bad value prints the error and returns nullopt (exit 2).
+std::optional<CommandLine> parseCommandLine(const QCoreApplication& app);
+
+} // namespace sma::gui

@@ -1,0 +1,40 @@
+#include "app/session/rig_builder.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "devices/rig/rig_config.h"
+#include "devices/rig/rig_factory.h"
+
+namespace sma::app {
+
+BuiltRig buildRig(const RigChoice& c) {
+    BuiltRig out;
+    if (c.kind == RigChoice::Kind::Replay) {
+        out.rig = dev::makeReplayRig(c.replayFile, std::clamp(c.speed, 1.0, 100.0));
+        out.replay = true;
+        out.configName = c.replayFile;
+        return out;
+    }
+    dev::RigConfig cfg;
+    if (c.kind == RigChoice::Kind::Simulated) {
+        cfg = dev::defaultSimulatedRig();
+        out.configName = "simulated";
+    } else {
+        cfg = dev::loadRigConfig(c.rigFile);
+        out.configName = c.rigFile;
+        out.configJson = json::parseFile(c.rigFile);
+    }
+    if (!c.daqPort.empty()) cfg.daq.port = QString::fromStdString(c.daqPort);
+    if (!c.psuPort.empty()) cfg.scpi.port = QString::fromStdString(c.psuPort);
+    if (c.daqBaud > 0) cfg.daq.baud = c.daqBaud;
+    if (cfg.daqKind == dev::RigConfig::DaqKind::Simulated) {
+        cfg.simulation.realTime = !c.asFastAsPossible;
+        cfg.simulation.speed = c.speed > 0 && std::isfinite(c.speed) ? c.speed : 1.0;
+    }
+    out.maxVoltage_V = cfg.limits.maxVoltage_V;
+    out.rig = dev::makeRig(cfg);
+    return out;
+}
+
+} // namespace sma::app

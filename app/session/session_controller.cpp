@@ -1,0 +1,471 @@
+#include "app/session/session_controller.h"
+
+#include <QDateTime>
+#include <QDir>
+#include <QFileInfo>
+
+#include <cmath>
+#include <sstream>
+
+#include "app/session/filter_worker.h"
+#include "app/session/rig_builder.h"
+#include "app/session/session_recorder.h"
+#include "io/recording_format.h"
+
+#ifndef SMA_APP_VERSION
+#define SMA_APP_VERSION "dev"
+#endif
+
+namespace sma::app {
+
+namespace {
+constexpr int kDrainTimeout_ms = 1500;
+
+std::string filterLabel(const FilterChoice& f) {
+    std::ostringstream os;
+    os.imbue(std::locale::classic());
+    os << f.name << " (q " << f.settings.q << ", r " << f.settings.r << ")";
+    return os.str();
+}
+
+// A fresh folder <dir>/<yyyy-MM-dd_HHmmss>[_n].
+QString makeSessionFolder(const QString& dir) {
+    const QString stamp = QDateTime::currentDateTime().toString(QStringLiteral("yyyy-MM-dd_HHmmss"));
+    QDir base(dir);
+    QString name = stamp;
+    for (int n = 2; base.exists(name); ++n) name = QStringLiteral("%1_%2").arg(stamp).arg(n);
+    if (!base.mkpath(name)) throw std::runtime_error(dir.toStdString() + ": cannot create the session folder " + name.toStdString());
+    return QFileInfo(base.filePath(name)).absoluteFilePath();
+}
+} // namespace
+
+const char* toString(SessionState s) {
+    switch (s) {
+    case SessionState::Idle: return "idle";
+    case SessionState::Starting: return "starting";
+    case SessionState::Running: return "running";
+    case SessionState::Paused: return "paused";
+    case SessionState::Stopping: return "stopping";
+    case SessionState::Finished: return "finished";
+    case SessionState::Faulted: return "faulted";
+    }
+    return "?";
+}
+
+SessionController::SessionController(QObject* parent) : QObject(parent), settings_(SessionSettings::defaults()) {
+    registerSessionMetaTypes();
+    qRegisterMetaType<SessionState>();
+    thread_.setObjectName(QStringLiteral("filter"));
+    worker_ = new FilterWorker;
+    worker_->moveToThread(&thread_);
+    connect(&thread_, &QThread::finished, worker_, &QObject::deleteLater);
+    connect(worker_, &FilterWorker::estimates, this, &SessionController::onEstimates, Qt::QueuedConnection);
+    connect(worker_, &FilterWorker::recordingClosed, this, &SessionController::onRecordingClosed, Qt::QueuedConnection);
+    connect(worker_, &FilterWorker::recordingError, this, [this](const QString& e) {
+        emit message(tr("recording failed: %1").arg(e));
+        if (isActive() && state_ != SessionState::Stopping) {
+            faulted_ = true;
+            beginStop(tr("recording failed: %1").arg(e));
+        }
+    }, Qt::QueuedConnection);
+    thread_.start();
+    drainTimer_.setSingleShot(true);
+    connect(&drainTimer_, &QTimer::timeout, this, [this] {
+        emit message(tr("the rig did not confirm 0 V within %1 s; stopping it anyway").arg(kDrainTimeout_ms / 1000.0));
+        finishStop();
+    });
+    statsClock_.start();
+}
+
+SessionController::~SessionController() {
+    if (rig_) rig_->stop(); // 0 V first, whatever state we are in
+    if (isActive() && !finishing_) {
+        finishing_ = true;
+        accepting_ = false;
+        const QString reason = QStringLiteral("application closed");
+        FilterWorker* w = worker_;
+        QMetaObject::invokeMethod(w, [w, reason] { w->finish(reason); }, Qt::BlockingQueuedConnection);
+    } else if (finishing_) {
+        // The worker is closing the file now; wait for it (the queued close is in its queue).
+        FilterWorker* w = worker_;
+        QMetaObject::invokeMethod(w, [] {}, Qt::BlockingQueuedConnection);
+    }
+    thread_.quit();
+    thread_.wait();
+    rig_.reset();
+}
+
+bool SessionController::isActive() const {
+    return state_ == SessionState::Starting || state_ == SessionState::Running || state_ == SessionState::Paused ||
+           state_ == SessionState::Stopping;
+}
+
+double SessionController::duration_s() const {
+    if (replay_) return NAN; // the recording decides; progress is its time
+    return settings_.waveform.duration_s();
+}
+
+QStringList SessionController::configure(const SessionSettings& s) {
+    QStringList out;
+    if (isActive()) out << tr("a run is in progress: stop it first");
+    for (const auto& p : s.problems()) out << QString::fromStdString(p);
+    if (out.isEmpty()) settings_ = s;
+    return out;
+}
+
+void SessionController::setState(SessionState s) {
+    if (s == state_) return;
+    state_ = s;
+    emit stateChanged(s);
+}
+
+void SessionController::fail(const QString& reason) {
+    emit message(reason);
+    setState(SessionState::Faulted);
+    emit finished(false, reason);
+}
+
+void SessionController::start() {
+    if (isActive()) return;
+    const auto problems = settings_.problems();
+    if (!problems.empty()) {
+        QStringList l;
+        for (const auto& p : problems) l << QString::fromStdString(p);
+        fail(tr("cannot start: %1").arg(l.join(QStringLiteral("; "))));
+        return;
+    }
+    teardownRig();
+    BuiltRig built;
+    std::shared_ptr<est::Estimator> estimator;
+    std::shared_ptr<SessionRecorder> recorder;
+    try {
+        built = buildRig(settings_.rig);
+        estimator = est::makeEstimator(settings_.filter.name, settings_.params, settings_.system, settings_.filter.settings);
+    } catch (const std::exception& e) {
+        fail(tr("cannot start: %1").arg(QString::fromStdString(e.what())));
+        return;
+    }
+    rig_ = std::move(built.rig);
+    replay_ = built.replay;
+    rigMaxV_ = built.maxVoltage_V;
+    rigConfigJson_ = built.configJson;
+    rigName_ = built.configName;
+    try {
+        if (!settings_.outPath.empty()) {
+            csvPath_ = QFileInfo(QString::fromStdString(settings_.outPath)).absoluteFilePath();
+            folder_ = QFileInfo(csvPath_).absolutePath();
+            QDir().mkpath(folder_);
+            QString base = csvPath_;
+            if (base.endsWith(QStringLiteral(".csv"), Qt::CaseInsensitive)) base.chop(4);
+            jsonPath_ = base + QStringLiteral(".session.json");
+        } else {
+            folder_ = makeSessionFolder(QString::fromStdString(settings_.sessionDir));
+            csvPath_ = QDir(folder_).filePath(QStringLiteral("run.csv"));
+            jsonPath_ = QDir(folder_).filePath(QStringLiteral("session.json"));
+        }
+        RecordingInfo info;
+        info.appVersion = SMA_APP_VERSION;
+        // An edited set is not what its name loads: the name then points nowhere and readers
+        // (smasense-cli estimate) use the full set in params_json.
+        info.params = settings_.paramsEdited() ? settings_.params.name + " (edited)" : settings_.paramsSpec;
+        info.system = sma::toString(settings_.system);
+        info.waveform = replay_ ? "replay of " + settings_.rig.replayFile : settings_.waveform.name();
+        info.filter = filterLabel(settings_.filter);
+        info.device = rig_->description().toStdString();
+        RecordingMetadata md = makeRecordingMetadata(info);
+        md.emplace_back("params_json", json::dump(settings_.params.toJson(), -1));
+        if (!replay_) md.emplace_back("waveform_json", json::dump(settings_.waveform.toJson(), -1));
+        md.emplace_back("noise_R_ohm", [&] {
+            std::ostringstream os;
+            os.imbue(std::locale::classic());
+            os.precision(17);
+            os << std::sqrt(settings_.filter.settings.r);
+            return os.str();
+        }());
+        md.emplace_back("rig", rigName_);
+        md.emplace_back("session_json", QFileInfo(jsonPath_).fileName().toStdString());
+        recorder = std::make_shared<SessionRecorder>(csvPath_.toStdString(), md);
+        writeSessionJson(QStringLiteral("running"), QString(), 0);
+    } catch (const std::exception& e) {
+        rig_.reset();
+        fail(tr("cannot record: %1").arg(QString::fromStdString(e.what())));
+        return;
+    }
+
+    FilterWorker* w = worker_;
+    QMetaObject::invokeMethod(w, [w, estimator, recorder] { w->begin(estimator, recorder); }, Qt::QueuedConnection);
+
+    dev::LiveRig* r = rig_.get();
+    connect(r, &dev::LiveRig::started, this, &SessionController::onRigStarted);
+    connect(r, &dev::LiveRig::samples, this, &SessionController::onRigSamples);
+    connect(r, &dev::LiveRig::fault, this, &SessionController::onRigFault);
+    connect(r, &dev::LiveRig::stopped, this, &SessionController::onRigStopped);
+    connect(r, &dev::LiveRig::limitApplied, this, [this](double req, double applied, const QString& reason) {
+        if (replay_) return;
+        stats_.limited = std::isfinite(applied) && applied < req;
+        if (reason != lastLimitReason_ || rigT_ - lastLimitEvent_t_ > 5.0) {
+            lastLimitReason_ = reason;
+            lastLimitEvent_t_ = rigT_;
+            addEvent(tr("limit: %1 V requested, %2 V applied (%3)").arg(req, 0, 'f', 2).arg(applied, 0, 'f', 2).arg(reason));
+        }
+    });
+
+    stats_ = SessionStats{};
+    nis_.reset();
+    lastFault_.reset();
+    accepting_ = true;
+    finishing_ = estopped_ = faulted_ = false;
+    stopReason_.clear();
+    rigT_ = waveT_ = 0.0;
+    haveRigT_ = false;
+    requested_V_ = 0.0;
+    mismatchSince_ = rateT0_ = NAN;
+    rateN_ = 0;
+    lastLimitReason_.clear();
+    lastLimitEvent_t_ = -1e9;
+    setState(SessionState::Starting);
+    emit recordingStarted(csvPath_);
+    emit message(tr("connecting to %1…").arg(r->description()));
+    r->start();
+}
+
+void SessionController::onRigStarted() {
+    if (state_ != SessionState::Starting) return;
+    setState(SessionState::Running);
+    addEvent(tr("start: %1").arg(rig_->description()));
+    emit message(tr("running on %1").arg(rig_->description()));
+    if (!replay_) command(settings_.waveform.voltage(0.0));
+}
+
+void SessionController::command(double V) {
+    if (!rig_ || replay_) return;
+    if (V == requested_V_ && stats_.samples > 0) return;
+    requested_V_ = V;
+    stats_.requested_V = V;
+    rig_->setDriveVoltage(V);
+}
+
+void SessionController::onRigSamples(const dev::RigBlockPtr& block) {
+    if (!accepting_ || !block || block->samples.empty()) return;
+    const dev::RigSample& last = block->samples.back();
+    const double dt = haveRigT_ ? last.t_s - rigT_ : last.t_s;
+    haveRigT_ = true;
+    rigT_ = last.t_s;
+    if (replay_) waveT_ = rigT_;
+    else if (state_ == SessionState::Running) waveT_ += std::max(0.0, dt);
+
+    stats_.samples += block->samples.size();
+    stats_.framesMissed = block->link.framesMissed;
+    stats_.crcErrors = block->link.crcErrors;
+    stats_.malformed = block->link.malformed;
+    if (std::isnan(rateT0_)) {
+        rateT0_ = block->samples.front().t_s;
+        rateN_ = 0;
+    }
+    rateN_ += block->samples.size();
+    if (last.t_s - rateT0_ >= 1.0) {
+        stats_.deviceRate_Hz = double(rateN_ - 1) / (last.t_s - rateT0_);
+        rateT0_ = last.t_s;
+        rateN_ = 1;
+    }
+    stats_.applied_V = last.V_cmd_V;
+    stats_.measuredVT_V = last.V_T_V;
+    stats_.rigTemperature_C = last.T_est_C;
+    if (!replay_ && (state_ == SessionState::Running || state_ == SessionState::Paused)) {
+        // The confirmed state must follow the request (unless a limit clamped it).
+        const bool off = std::abs(last.V_cmd_V - requested_V_) > std::max(0.05, 0.03 * requested_V_) && !stats_.limited;
+        const bool meas = std::isfinite(last.V_T_V) && std::abs(last.V_T_V - last.V_cmd_V) > 0.3 + 0.1 * last.V_cmd_V;
+        if (off || meas) {
+            if (std::isnan(mismatchSince_)) mismatchSince_ = last.t_s;
+        } else {
+            mismatchSince_ = NAN;
+        }
+        stats_.mismatch = std::isfinite(mismatchSince_) && last.t_s - mismatchSince_ > 0.5;
+    }
+
+    FilterWorker* w = worker_;
+    QMetaObject::invokeMethod(w, [w, block] { w->process(block); }, Qt::QueuedConnection);
+    emit measured(block);
+
+    if (state_ == SessionState::Running && !replay_) {
+        if (waveT_ >= settings_.waveform.duration_s()) beginStop(tr("waveform complete"));
+        else command(settings_.waveform.voltage(waveT_));
+    } else if (state_ == SessionState::Stopping && !finishing_ && last.V_cmd_V == 0.0) {
+        finishStop(); // the rig confirmed 0 V: this block is the last one recorded
+    }
+    emit progress(waveT_, duration_s());
+}
+
+void SessionController::onEstimates(const EstimateBlockPtr& block) {
+    if (!block) return;
+    stats_.filtered = block->steps;
+    stats_.seqGaps = block->seqGaps;
+    if (!block->estimates.empty())
+        stats_.us_per_step = stats_.us_per_step > 0 ? 0.9 * stats_.us_per_step + 0.1 * block->us_per_step
+                                                    : block->us_per_step;
+    for (std::size_t i = 0; i < block->estimates.size(); ++i)
+        if (std::isfinite(block->samples[i].R_meas_ohm)) nis_.add(block->estimates[i].nis);
+    stats_.nisMean = nis_.mean();
+    stats_.nis = nis_.health();
+    stats_.rows = block->steps;
+    emit estimated(block);
+    if (statsClock_.elapsed() > 200) {
+        statsClock_.restart();
+        emit statsChanged();
+    }
+}
+
+void SessionController::onRigFault(const dev::DeviceFault& f) {
+    lastFault_ = f;
+    if (accepting_) {
+        const QString text = tr("fault: %1").arg(f.describe());
+        FilterWorker* w = worker_;
+        const double t = rigT_;
+        QMetaObject::invokeMethod(w, [w, t, text] { w->addEvent(t, text); }, Qt::QueuedConnection);
+        emit eventAdded(t, text);
+    }
+    emit deviceFault(f);
+    if (estopped_) return; // our own E-STOP, reported by the rig
+    if (!f.fatal) {
+        emit message(f.describe());
+        return;
+    }
+    if (!isActive() || finishing_) return;
+    faulted_ = true;
+    stopReason_ = tr("device fault: %1").arg(f.describe());
+    emit message(stopReason_);
+    setState(SessionState::Stopping);
+    finishStop();
+}
+
+void SessionController::onRigStopped() {
+    if (!isActive() || finishing_ || estopped_) return;
+    // The rig ended the stream by itself: the replay reached its end, or a device gave up.
+    stopReason_ = replay_ ? tr("replay complete") : tr("the rig stopped");
+    setState(SessionState::Stopping);
+    finishStop();
+}
+
+void SessionController::pause() {
+    if (state_ != SessionState::Running || replay_) return;
+    command(0.0);
+    setState(SessionState::Paused);
+    addEvent(tr("pause (heating at 0 V)"));
+}
+
+void SessionController::resume() {
+    if (state_ != SessionState::Paused) return;
+    setState(SessionState::Running);
+    addEvent(tr("resume"));
+    command(settings_.waveform.voltage(waveT_));
+}
+
+void SessionController::stop() { beginStop(tr("operator stop")); }
+
+void SessionController::beginStop(const QString& reason) {
+    const SessionState was = state_;
+    if (was != SessionState::Starting && was != SessionState::Running && was != SessionState::Paused) return;
+    stopReason_ = reason;
+    setState(SessionState::Stopping);
+    if (replay_ || was == SessionState::Starting || !rig_) {
+        finishStop();
+        return;
+    }
+    requested_V_ = 0.0;
+    stats_.requested_V = 0.0;
+    rig_->setDriveVoltage(0.0); // first
+    drainTimer_.start(kDrainTimeout_ms);
+}
+
+void SessionController::finishStop() {
+    if (finishing_) return;
+    finishing_ = true;
+    drainTimer_.stop();
+    accepting_ = false;
+    if (rig_) rig_->stop(); // sets 0 V before it stops the stream
+    const QString reason = stopReason_;
+    FilterWorker* w = worker_;
+    QMetaObject::invokeMethod(w, [w, reason] { w->finish(reason); }, Qt::QueuedConnection);
+}
+
+void SessionController::emergencyStop() {
+    if (rig_) {
+        estopped_ = isActive();
+        rig_->emergencyStop(); // every output path to 0 V at once, before anything else
+    }
+    if (!isActive() || finishing_) return;
+    emit message(tr("EMERGENCY STOP: heating output set to 0 V"));
+    const QString text = tr("E-STOP");
+    FilterWorker* w = worker_;
+    const double t = rigT_;
+    QMetaObject::invokeMethod(w, [w, t, text] { w->addEvent(t, text); }, Qt::QueuedConnection);
+    emit eventAdded(t, text);
+    stopReason_ = tr("emergency stop");
+    setState(SessionState::Stopping);
+    finishStop();
+}
+
+void SessionController::addEvent(const QString& text) {
+    if (!accepting_) return;
+    FilterWorker* w = worker_;
+    const double t = rigT_;
+    QMetaObject::invokeMethod(w, [w, t, text] { w->addEvent(t, text); }, Qt::QueuedConnection);
+    emit eventAdded(t, text);
+}
+
+void SessionController::onRecordingClosed(const QString& path, qint64 rows, const QString& error) {
+    if (!finishing_) return;
+    stats_.rows = std::uint64_t(rows);
+    QString reason = stopReason_;
+    if (!error.isEmpty()) {
+        reason += tr("; closing the recording failed: %1").arg(error);
+        faulted_ = true;
+    }
+    const QString status = estopped_ ? QStringLiteral("emergency-stop")
+                           : faulted_ ? QStringLiteral("faulted")
+                                      : QStringLiteral("finished");
+    try {
+        writeSessionJson(status, reason, rows);
+    } catch (const std::exception& e) {
+        emit message(tr("cannot update %1: %2").arg(jsonPath_, QString::fromStdString(e.what())));
+    }
+    finishing_ = false;
+    setState(faulted_ ? SessionState::Faulted : SessionState::Finished);
+    emit statsChanged();
+    emit recordingClosed(path, rows);
+    emit message(tr("%1: %2 rows in %3").arg(reason).arg(rows).arg(path));
+    emit finished(!faulted_ && !estopped_, reason);
+}
+
+void SessionController::writeSessionJson(const QString& status, const QString& reason, qint64 rows) {
+    json::Value j;
+    j.set("format", "smasense-session");
+    j.set("format_version", 1);
+    j.set("app_version", SMA_APP_VERSION);
+    j.set("recording", QFileInfo(csvPath_).fileName().toStdString());
+    j.set("status", status.toStdString());
+    if (!reason.isEmpty()) j.set("end_reason", reason.toStdString());
+    j.set("rows", double(rows));
+    j.set("written_utc", formatUtcTimestamp(std::chrono::system_clock::now()));
+    if (rig_) j.set("device", rig_->description().toStdString());
+    j.set("settings", settings_.toJson());
+    if (!rigConfigJson_.isNull()) j.set("rig_config", rigConfigJson_);
+    if (lastFault_) {
+        json::Value f;
+        f.set("device", lastFault_->device.toStdString());
+        f.set("port", lastFault_->port.toStdString());
+        f.set("message", lastFault_->message.toStdString());
+        f.set("t_s", lastFault_->t_s);
+        j.set("fault", f);
+    }
+    json::writeFile(jsonPath_.toStdString(), j);
+}
+
+void SessionController::teardownRig() {
+    if (!rig_) return;
+    rig_->disconnect(this);
+    rig_->stop();
+    rig_.reset();
+}
+
+} // namespace sma::app

@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# Pins the smasense-cli contracts that scripts rely on. Usage: cli_contracts_test.sh <smasense-cli> <workdir>
+set -u
+CLI="$1"; W="$2"
+rm -rf "$W"; mkdir -p "$W"; cd "$W" || exit 1
+pass=0; fail=0
+check() { # name, condition (as a command)
+  if eval "$2"; then pass=$((pass+1)); else fail=$((fail+1)); echo "FAILED: $1"; fi
+}
+json_has() { python3 -c "import json,sys; d=json.load(open('$1')); sys.exit(0 if all(k in d for k in '$2'.split()) else 1)"; }
+
+# Usage errors exit 2, input errors exit 1.
+"$CLI" >/dev/null 2>&1; check "no command exits 2" "[ $? -eq 2 ]"
+"$CLI" simulate --bogus >/dev/null 2>&1; check "unknown option exits 2" "[ $? -eq 2 ]"
+"$CLI" simulate --dt abc >/dev/null 2>&1; check "bad number exits 2" "[ $? -eq 2 ]"
+"$CLI" simulate --waveform /nonexistent.json >/dev/null 2>err.txt; rc=$?
+check "missing waveform file exits 1" "[ $rc -eq 1 ]"
+check "missing waveform error names the file" "grep -q nonexistent.json err.txt"
+for sub in simulate estimate "params show" "params check"; do
+  $CLI $sub --help >/dev/null 2>&1; check "$sub --help exits 0" "[ $? -eq 0 ]"
+done
+
+# simulate: summary JSON keys and the recording's columns.
+"$CLI" simulate --params thesis-table-3.1 --system spring --waveform thesis-full --out full.csv --json > sim.json
+check "simulate --json exits 0" "[ $? -eq 0 ]"
+check "simulate JSON keys" "json_has sim.json 'sigma_max_MPa T_max_C sigma_final_MPa delta_min_mm delta_max_mm R_min_ohm R_max_ohm'"
+check "sigma_max near the thesis" "python3 -c \"import json; d=json.load(open('sim.json')); assert abs(d['sigma_max_MPa']-155.4) < 1.554\""
+check "recording header" "grep -q '^t_s,V_cmd_V,V_T_V,V_sma_V,R_meas_ohm,delta_meas_mm,T_true_C,sigma_true_MPa,xi_true,xiS_true,R_true_ohm,delta_true_mm' full.csv"
+check "recording metadata" "grep -q '^# start_time_utc: ' full.csv && grep -q '^# params: thesis-table-3.1' full.csv"
+"$CLI" simulate --waveform thesis-full --system beam --json > beam.json
+check "beam simulates" "[ $? -eq 0 ] && json_has beam.json 'sigma_max_MPa'"
+
+# A CSV waveform works everywhere a waveform is taken.
+printf 't_s,V\n0,0\n5,6\n10,0\n' > wave.csv
+"$CLI" simulate --waveform wave.csv --json > csvwave.json; check "CSV waveform" "[ $? -eq 0 ]"
+printf 't_s,V\n0,0\n5,6\n4,0\n' > badwave.csv
+"$CLI" simulate --waveform badwave.csv >/dev/null 2>err.txt; rc=$?
+check "non-ascending CSV waveform exits 1 naming file and line" "[ $rc -eq 1 ] && grep -q 'badwave.csv:4' err.txt"
+
+# params show | check
+"$CLI" params show thesis-table-3.1 > p.json; check "params show" "[ $? -eq 0 ] && json_has p.json 'material spring beam initial_state'"
+"$CLI" params check p.json >/dev/null; check "valid set passes check" "[ $? -eq 0 ]"
+python3 - <<'PY'
+import json
+d = json.load(open('p.json'))
+d['material']['Mf_C'] = 70   # above Ms
+d['material']['Da_MPa'] = -1
+json.dump(d, open('bad.json', 'w'))
+PY
+"$CLI" params check bad.json > /dev/null 2>err.txt; rc=$?
+check "invalid set exits 1" "[ $rc -eq 1 ]"
+check "check names every bad field" "grep -q 'material.Mf_C' err.txt && grep -q 'material.Da_MPa' err.txt"
+printf '{"name": "x", "material": {\n  "Cva_J_per_K_mm3": 5e-3,,\n}}' > broken.json
+"$CLI" params check broken.json > /dev/null 2>err.txt; rc=$?
+check "malformed JSON names the line" "[ $rc -eq 1 ] && grep -q 'broken.json:2' err.txt"
+
+# estimate: metrics JSON keys, estimates CSV, bad recordings.
+"$CLI" estimate --in full.csv --filter all --json > est.json; check "estimate all exits 0" "[ $? -eq 0 ]"
+check "estimate JSON per filter" "python3 -c \"import json; d=json.load(open('est.json'))['filters']; assert 'selfsense' in d and 'openloop' in d; assert all(k in d['selfsense'] for k in ['rmse_mm','max_err_mm','mean_nis','us_per_step','rmse_true_mm','max_err_true_mm','cover2sigma_true'])\""
+"$CLI" estimate --in full.csv --filter selfsense --out est.csv > /dev/null; check "estimate --out" "[ $? -eq 0 ] && head -40 est.csv | grep -q 'T_est_C,sigma_est_MPa,xi_est,xiS_est,delta_est_mm'"
+"$CLI" estimate --in full.csv --filter nosuch > /dev/null 2>&1; check "unknown filter exits 2" "[ $? -eq 2 ]"
+printf 't_s,V_sma_V,R_meas_ohm\n0,0,19.9\n0.01,0.1,abc\n' > badrec.csv
+"$CLI" estimate --in badrec.csv > /dev/null 2>err.txt; rc=$?
+check "malformed recording exits 1 naming file and line" "[ $rc -eq 1 ] && grep -q 'badrec.csv:3' err.txt"
+printf 't_s,V_sma_V\n0,0\n' > nocol.csv
+"$CLI" estimate --in nocol.csv > /dev/null 2>err.txt; rc=$?
+check "missing column names it" "[ $rc -eq 1 ] && grep -q 'R_meas_ohm' err.txt"
+head -c -20 full.csv > cut.csv
+"$CLI" estimate --in cut.csv --filter openloop > /dev/null 2>err.txt; rc=$?
+check "cut-off recording opens with a warning" "[ $rc -eq 0 ] && grep -qi 'warning' err.txt"
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]
