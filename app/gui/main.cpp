@@ -1,48 +1,30 @@
-// smasense: the operator's GUI. Until the main window lands (GUI issue), this window runs
-// the builtin full-transformation scenario on the plant model and shows its summary.
+// smasense: the operator's GUI. Options: see command_line.h (or smasense --help).
 #include <QApplication>
-#include <QLabel>
-#include <QMainWindow>
-#include <QPlainTextEdit>
-#include <QVBoxLayout>
 
-#include <sstream>
-
-#include "model/material_params.h"
-#include "sim/simulated_experiment.h"
-#include "waveform/waveform_loader.h"
+#include "app/gui/benchmark_run.h"
+#include "app/gui/command_line.h"
+#include "app/gui/main_window.h"
+#include "app/gui/scripted_run.h"
 
 int main(int argc, char** argv) {
+    QApplication::setAttribute(Qt::AA_ShareOpenGLContexts);
     QApplication app(argc, argv);
-    QApplication::setApplicationName("SMA SelfSense");
-    QApplication::setApplicationVersion(SMA_APP_VERSION);
+    QApplication::setOrganizationName(QStringLiteral("SMA SelfSense"));
+    QApplication::setApplicationName(QStringLiteral("smasense"));
+    QApplication::setApplicationVersion(QStringLiteral(SMA_APP_VERSION));
 
-    std::ostringstream os;
-    try {
-        sma::MaterialParams p = sma::loadParams("thesis-table-3.1");
-        sma::Waveform w = sma::loadWaveform("thesis-full");
-        sma::SimulationSummary s =
-            sma::runSimulatedExperiment(sma::SmaModel(p, sma::SystemKind::Spring), w, {}, nullptr);
-        os << "Simulated rig: " << p.name << ", linear spring, waveform " << w.name() << "\n\n"
-           << "sigma_max   " << s.sigma_max_MPa << " MPa\n"
-           << "T_max       " << s.T_max_C << " °C\n"
-           << "sigma_final " << s.sigma_final_MPa << " MPa\n"
-           << "displacement " << s.delta_min_mm << " .. " << s.delta_max_mm << " mm\n"
-           << "resistance  " << s.R_min_ohm << " .. " << s.R_max_ohm << " ohm\n";
-    } catch (const std::exception& e) {
-        os << "error: " << e.what();
+    const auto options = sma::gui::parseCommandLine(app);
+    if (!options) return 2;
+    sma::gui::MainWindow window;
+    if (options->benchmark) {
+        auto* bench = new sma::gui::BenchmarkRun(&window, *options);
+        window.show();
+        bench->begin();
+        return app.exec();
     }
-
-    QMainWindow win;
-    win.setWindowTitle("SMA SelfSense");
-    auto* central = new QWidget;
-    auto* layout = new QVBoxLayout(central);
-    layout->addWidget(new QLabel("<b>SMA SelfSense</b> - plant model check (full main window: see README)"));
-    auto* text = new QPlainTextEdit(QString::fromStdString(os.str()));
-    text->setReadOnly(true);
-    layout->addWidget(text);
-    win.setCentralWidget(central);
-    win.resize(640, 320);
-    win.show();
+    auto* script = new sma::gui::ScriptedRun(&window, *options);
+    if (!script->apply()) return 1;
+    window.show();
+    script->begin();
     return app.exec();
 }

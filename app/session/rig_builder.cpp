@@ -28,6 +28,7 @@ BuiltRig buildRig(const RigChoice& c) {
     if (!c.daqPort.empty()) cfg.daq.port = QString::fromStdString(c.daqPort);
     if (!c.psuPort.empty()) cfg.scpi.port = QString::fromStdString(c.psuPort);
     if (c.daqBaud > 0) cfg.daq.baud = c.daqBaud;
+    if (c.rateHz > 0) cfg.rateHz = c.rateHz;
     if (cfg.daqKind == dev::RigConfig::DaqKind::Simulated) {
         cfg.simulation.realTime = !c.asFastAsPossible;
         cfg.simulation.speed = c.speed > 0 && std::isfinite(c.speed) ? c.speed : 1.0;

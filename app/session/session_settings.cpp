@@ -84,6 +84,7 @@ std::vector<std::string> SessionSettings::problems() const {
     if (rig.kind != RigChoice::Kind::Replay && !(waveform.duration_s() > 0))
         out.push_back("waveform: duration must be > 0 s");
     if (!(rig.speed > 0) || !std::isfinite(rig.speed)) out.push_back("rig.speed: must be > 0");
+    if (!(rig.rateHz >= 0) || rig.rateHz > 10000) out.push_back("rig.rate_Hz: must be in [0, 10000] (0: the rig file's)");
     if (rig.kind == RigChoice::Kind::RigFile && rig.rigFile.empty()) out.push_back("rig.file: no rig file chosen");
     if (rig.kind == RigChoice::Kind::Replay && rig.replayFile.empty())
         out.push_back("rig.replay: no recording chosen");
@@ -100,6 +101,7 @@ json::Value SessionSettings::toJson() const {
     if (!rig.psuPort.empty()) r.set("psu_port", rig.psuPort);
     if (rig.daqBaud) r.set("daq_baud", rig.daqBaud);
     r.set("speed", rig.speed);
+    if (rig.rateHz > 0) r.set("rate_Hz", rig.rateHz);
     if (rig.asFastAsPossible) r.set("as_fast_as_possible", true);
     json::Value f;
     f.set("name", filter.name);
@@ -135,6 +137,7 @@ SessionSettings SessionSettings::fromJson(const json::Value& v) {
     s.rig.psuPort = string(r, "psu_port", p + ".rig", "");
     s.rig.daqBaud = int(number(r, "daq_baud", p + ".rig", 0));
     s.rig.speed = number(r, "speed", p + ".rig", 1.0);
+    s.rig.rateHz = number(r, "rate_Hz", p + ".rig", 0.0);
     s.rig.asFastAsPossible = boolean(r, "as_fast_as_possible", p + ".rig", false);
     try {
         s.waveform = Waveform::fromJson(member(v, "waveform", p));

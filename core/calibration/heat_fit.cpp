@@ -311,7 +311,9 @@ public:
             double fStart = 0;
             bool nmConverged = false;
             out.u = cycle(out.u, itLeft, evLeft, ledger, fStart, out.f, nmConverged);
-            if (nmConverged && fStart - out.f <= o_.relTolerance * fStart) {
+            // No real gain in a whole cycle: the simplex sits at the minimum (or on the jitter the
+            // zone logic leaves in the objective, see docs/calibration.md) - done either way.
+            if (fStart - out.f <= stageTolerance() * fStart) {
                 out.converged = true;
                 out.stopReason = "converged";
                 break;
@@ -321,6 +323,12 @@ public:
     }
 
 private:
+    // The coarse stage only has to get near; its own optimum is off by its sub-step error anyway.
+    double stageTolerance() const {
+        const bool last = stageIndex_ + 1 == stageCount_;
+        static const double coarseTol = std::getenv("SMA_CTOL") ? std::atof(std::getenv("SMA_CTOL")) : 0.03;
+        return last ? o_.relTolerance : std::max(o_.relTolerance, coarseTol);
+    }
     static inline const double kProbe = std::getenv("SMA_PROBE") ? std::atof(std::getenv("SMA_PROBE")) : 0.02;
     static constexpr double kMaxLn = 7.0;   // coefficients stay within e^+-7 (x1100) of the start
 
@@ -328,14 +336,15 @@ private:
                               double& fStart, double& fEnd, bool& converged) {
         const std::size_t n = n_;
         // Displacements at the start and a probe step along each coordinate, side by side.
-        std::vector<std::vector<double>> d(n + 1);
-        std::vector<double> sse(n + 1);
-        parallelFor(o_.workers, n + 1, [&](std::size_t w, std::size_t i) {
+        // Central differences: d[1 + 2j] at +probe, d[2 + 2j] at -probe along coordinate j.
+        std::vector<std::vector<double>> d(2 * n + 1);
+        std::vector<double> sse(2 * n + 1);
+        parallelFor(o_.workers, 2 * n + 1, [&](std::size_t w, std::size_t i) {
             std::vector<double> u = uStart;
-            if (i > 0) u[i - 1] += kProbe;
+            if (i > 0) u[(i - 1) / 2] += (i % 2 == 1 ? kProbe : -kProbe);
             sse[i] = runners_[w]->sse(params(u), &d[i]);
         });
-        ledger.evaluations += static_cast<int>(n + 1);
+        ledger.evaluations += static_cast<int>(2 * n + 1);
         fStart = std::sqrt(sse[0]);
         std::vector<std::vector<double>> J(n, std::vector<double>(rows_.size()));
         std::vector<double> r0(rows_.size());
@@ -344,7 +353,7 @@ private:
             const std::size_t k = rows_[a];
             r0[a] = d[0][k] - in_.delta_meas_mm[k];
             for (std::size_t j = 0; j < n; ++j) {
-                J[j][a] = (d[j + 1][k] - d[0][k]) / kProbe;
+                J[j][a] = (d[1 + 2 * j][k] - d[2 + 2 * j][k]) / (2.0 * kProbe);
                 finite = finite && std::isfinite(J[j][a]);
             }
         }
@@ -391,31 +400,31 @@ private:
         const BatchObjective batch = parallelBatch(std::move(objectives));
 
         // Start from the better of uStart and its Gauss-Newton step z = -b.
-        std::vector<double> zGN(n);
         double gnLength = 0;
-        for (std::size_t j = 0; j < n; ++j) {
-            zGN[j] = -b[j];
-            gnLength += b[j] * b[j];
-        }
+        for (double v : b) gnLength += v * v;
         gnLength = std::sqrt(gnLength);
-        std::vector<std::vector<double>> trial{zGN};
+        std::vector<std::vector<double>> trial(1, std::vector<double>(n));
+        for (std::size_t j = 0; j < n; ++j) trial[0][j] = -b[j];
         std::vector<double> fTrial;
         batch(trial, fTrial);
         ledger.evaluations += 1;
-        const bool useGN = fTrial[0] < fStart;
-        const std::vector<double> z0 = useGN ? zGN : std::vector<double>(n, 0.0);
-        const double fRef = std::min(fStart, fTrial[0]);
+        std::vector<double> z0(n, 0.0);
+        double fRef = fStart;
+        if (fTrial[0] < fRef) {
+            fRef = fTrial[0];
+            z0 = trial[0];
+        }
 
         NelderMeadOptions nmo;
-        nmo.maxIterations = std::min(itLeft, static_cast<int>(20 * n + 20));
+        nmo.maxIterations = std::min(itLeft, static_cast<int>(std::getenv("SMA_CAP") ? std::atoi(std::getenv("SMA_CAP")) : 10 * n));
         nmo.maxEvaluations = std::max(1, evLeft - static_cast<int>(n + 2));
         nmo.parallelism = o_.workers;
         nmo.restarts = 0;  // the next cycle is the restart
         // In z a unit step adds ~1 mm^2 to the sum of squares near the optimum, so the simplex
         // edge and the tolerances are measured against the objective itself.
         const double edge = std::max(0.5 * gnLength, 0.02 * fRef);
-        nmo.xTol = std::max(o_.relTolerance * fRef, 1e-12);
-        nmo.fTol = o_.relTolerance * o_.relTolerance;
+        nmo.xTol = std::max(o_.simplexTolerance * fRef, 1e-12);
+        nmo.fTol = stageTolerance();
         nmo.steps.assign(n, edge);
         for (std::size_t j = 0; j < n; ++j) {  // no edge moves a coefficient by more than 50 %
             double col = 0;
@@ -448,7 +457,7 @@ private:
         fEnd = nm.f;
         converged = nm.converged;
         if (std::getenv("SMA_HEATFIT_DEBUG"))
-            std::fprintf(stderr, "cycle: f %.6g gn %.6g (|b| %.3g) -> %.6g, %d it, %d ev, %s, lambda %.3g..%.3g\n", fStart, fTrial[0], gnLength, nm.f,
+            std::fprintf(stderr, "cycle: f %.6g gn %.4g (|b| %.3g) -> %.6g, %d it, %d ev, %s, lambda %.3g..%.3g\n", fStart, fTrial[0], gnLength, nm.f,
                          nm.iterations, nm.evaluations, nm.stopReason.c_str(), *std::min_element(lambda.begin(), lambda.end()), lmax);
         return toU(nm.x);
     }

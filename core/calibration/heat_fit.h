@@ -59,11 +59,12 @@ struct HeatFitOptions {
     SystemKind system = SystemKind::Spring;
     HeatFitStart start = HeatFitStart::Auto;
     double substep_s = 1e-3;        // plant sub-step of the final stage (the simulator's default)
-    double coarseSubstep_s = 5e-3;  // first stage; <= substep_s: one stage only
+    double coarseSubstep_s = 2.5e-3;  // first stage; <= substep_s: one stage only
     int workers = 2;
     int maxIterations = 1000;       // Nelder-Mead iterations per stage
     int maxEvaluations = 3000;      // objective evaluations per stage
-    double relTolerance = 1e-3;     // a stage ends when its simplex changes f by less than this fraction
+    double relTolerance = 1e-2;     // the fit ends when a cycle gains less than this fraction of f
+    double simplexTolerance = 0.02; // a cycle's simplex is converged at this size (whitened units / f)
 };
 struct HeatCoefficient {
     std::string key;           // JSON key under the convection object, e.g. "h0_W_per_mm2K", "heating.a0_W_per_mm2K"

@@ -145,7 +145,7 @@ WireState ManifoldUkf::pointState(const WireState& hist, double T, const ModelAd
     return s;
 }
 
-void ManifoldUkf::propagatePoint(Vec<N>& x, const WireState& st, double dt, double V0, double V1) const {
+double ManifoldUkf::propagatePoint(Vec<N>& x, const WireState& st, double dt, double V0, double V1) const {
     const ModelAdjust a = adjustOf(x);
     const int n = std::max(1, static_cast<int>(std::ceil(dt / kMaxStep_s - 1e-9)));
     const double h = dt / n;
@@ -161,11 +161,15 @@ void ManifoldUkf::propagatePoint(Vec<N>& x, const WireState& st, double dt, doub
         S += h / 6.0 * (k1.dsigma + 2 * k2.dsigma + 2 * k3.dsigma + k4.dsigma);
     }
     x(iT) = T;
+    return S;
 }
 
 const Estimate& ManifoldUkf::step(const Sample& smp) {
     if (diverged_) return markDiverged(smp);
     kf::SigmaPoints<N> sp;
+    constexpr int P = 2 * N + 1;
+    Eigen::Matrix<double, 1, P> Rz, Dz, Sz;
+    bool propagated = false;
     if (started_) {
         const double dt = smp.t_s - lastT_;
         if (dt > 0) {
@@ -174,34 +178,42 @@ const Estimate& ManifoldUkf::step(const Sample& smp) {
             if (kf::generateSigmaPoints<N>(g_, scheme_, sp, &diag_) == kf::Health::Diverged) return markDiverged(smp);
             for (int i = 0; i < sp.count; ++i) {
                 Vec<N> xi = sp.X.col(i);
-                const WireState st = pointState(ws_, xi(iT), adjustOf(xi), lastV_);
-                propagatePoint(xi, st, dt, lastV_, smp.V_sma_V);
+                const ModelAdjust a = adjustOf(xi);
+                const WireState st = pointState(ws_, xi(iT), a, lastV_);
+                const double sEnd = propagatePoint(xi, st, dt, lastV_, smp.V_sma_V);
                 sp.X.col(i) = xi;
+                // The propagated points also serve the measurement update: the process noise
+                // added below is orders of magnitude below their spread, so regenerating them
+                // from the prior (twice the cost) changes nothing measurable.
+                const PhaseFractions f = model_.fractions(xi(iT), sEnd, st.status, st.mem, a);
+                Rz(i) = model_.wireResistance(xi(iT), sEnd, f.xi, st.status, st.mem, a) + model_.seriesResistance(a);
+                Dz(i) = model_.displacementAbs(sEnd, a) - model_.displacementAbs(sigma0_, a);
+                Sz(i) = sEnd;
             }
-            g_.x = kf::sigmaMean<N, 2 * N + 1>(sp.X, sp.wm);
-            g_.P = kf::sigmaCovariance<N, 2 * N + 1>(sp.X, sp.wc, g_.x);
+            g_.x = kf::sigmaMean<N, P>(sp.X, sp.wm);
+            g_.P = kf::sigmaCovariance<N, P>(sp.X, sp.wc, g_.x);
             Vec<N> q;
             q << priors_.qT, priors_.qLnAh, priors_.qLnAc, priors_.qdTtr, priors_.qRs, priors_.qLnKs;
             g_.P.diagonal() += q * dt;
             if (kf::ensurePositiveDefinite<N>(g_.P) == kf::Health::Diverged) return markDiverged(smp);
+            propagated = true;
         }
     }
     started_ = true;
     lastT_ = smp.t_s;
     lastV_ = smp.V_sma_V;
 
-    // Measurement update with points regenerated from the prior.
-    if (kf::generateSigmaPoints<N>(g_, scheme_, sp, &diag_) == kf::Health::Diverged) return markDiverged(smp);
-    constexpr int P = 2 * N + 1;
-    Eigen::Matrix<double, 1, P> Rz, Dz, Sz;
-    for (int i = 0; i < P; ++i) {
-        const Vec<N> xi = sp.X.col(i);
-        const ModelAdjust a = adjustOf(xi);
-        const WireState st = pointState(ws_, xi(iT), a, smp.V_sma_V);
-        const double s = st.sigma;
-        Rz(i) = model_.wireResistance(st.T, st.sigma, st.xi, st.status, st.mem, a) + model_.seriesResistance(a);
-        Dz(i) = model_.displacementAbs(s, a) - model_.displacementAbs(sigma0_, a);
-        Sz(i) = s;
+    if (!propagated) {
+        // First sample (or a repeated time stamp): points from the current belief.
+        if (kf::generateSigmaPoints<N>(g_, scheme_, sp, &diag_) == kf::Health::Diverged) return markDiverged(smp);
+        for (int i = 0; i < P; ++i) {
+            const Vec<N> xi = sp.X.col(i);
+            const ModelAdjust a = adjustOf(xi);
+            const WireState st = pointState(ws_, xi(iT), a, smp.V_sma_V);
+            Rz(i) = model_.wireResistance(st.T, st.sigma, st.xi, st.status, st.mem, a) + model_.seriesResistance(a);
+            Dz(i) = model_.displacementAbs(st.sigma, a) - model_.displacementAbs(sigma0_, a);
+            Sz(i) = st.sigma;
+        }
     }
     const double zPred = (Rz.array() * sp.wm.transpose().array()).sum();
     const double dMean = (Dz.array() * sp.wm.transpose().array()).sum();

@@ -62,7 +62,8 @@ private:
     // zone status (its own T, shifted temperatures and heating sign), with a fresh segment
     // anchored on the zone's start line when it has entered the zone ahead of the mean.
     WireState pointState(const WireState& history, double T, const ModelAdjust& a, double V) const;
-    void propagatePoint(kf::Vec<N>& x, const WireState& start, double dt, double V0, double V1) const;
+    // Advances the point's T over dt; returns its stress at the end.
+    double propagatePoint(kf::Vec<N>& x, const WireState& start, double dt, double V0, double V1) const;
     bool diverged() const { return diverged_; }
     const Estimate& markDiverged(const Sample& s);
 

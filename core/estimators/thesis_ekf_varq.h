@@ -33,8 +33,8 @@
 namespace sma::est {
 
 struct VarqPrior {
-    double hScale_sd = 0.05;   // relative sd of h
-    double temp_sd_C = 1.0;    // sd of Ms, As, WA, WM, °C
+    double hScale_sd = 0.2;    // relative sd of h (about ±20 %, the selfsense prior)
+    double temp_sd_C = 4.0;    // sd of Ms, As, WA, WM, °C (the selfsense prior)
 };
 
 class ThesisEkfVarq final : public ThesisFilterBase<2> {

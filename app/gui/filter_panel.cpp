@@ -1,0 +1,124 @@
+#include "app/gui/filter_panel.h"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QFormLayout>
+#include <QGroupBox>
+#include <QLabel>
+#include <QPushButton>
+#include <QVBoxLayout>
+
+#include <cmath>
+
+#include "widgets/editors/number_edit.h"
+
+namespace sma::gui {
+
+namespace {
+QString describeFilter(const std::string& n) {
+    if (n == "selfsense") return QObject::tr("selfsense — recommended (manifold UKF with parameter states)");
+    if (n == "ekf-implicit") return QObject::tr("ekf-implicit — thesis EKF, implicit (ch. 4)");
+    if (n == "ekf-explicit") return QObject::tr("ekf-explicit — thesis EKF, explicit (ch. 4)");
+    if (n == "ukf") return QObject::tr("ukf — thesis UKF (ch. 5)");
+    if (n == "ekf-varq") return QObject::tr("ekf-varq — thesis EKF, variable Q (ch. 6)");
+    if (n == "ekf-aug") return QObject::tr("ekf-aug — thesis EKF, augmented (ch. 6)");
+    if (n == "openloop") return QObject::tr("openloop — the model without measurements (baseline)");
+    return QString::fromStdString(n);
+}
+} // namespace
+
+FilterPanel::FilterPanel(QWidget* parent) : QWidget(parent) {
+    auto* lay = new QVBoxLayout(this);
+    auto* form = new QFormLayout;
+    filter_ = new QComboBox(this);
+    for (const auto& n : est::estimatorNames()) filter_->addItem(describeFilter(n), QString::fromStdString(n));
+    filter_->setCurrentIndex(filter_->findData(QStringLiteral("selfsense")));
+    const est::EstimatorSettings defaults;
+    q_ = new ui::NumberEdit(defaults.q, this);
+    q_->setToolTip(tr("Process noise, Q = q I on [T, σ] (thesis 4.3.3)"));
+    r_ = new ui::NumberEdit(defaults.r, this);
+    r_->setToolTip(tr("Measurement variance of R in Ω² (0.0025 = 0.05 Ω standard deviation)"));
+    regen_ = new QCheckBox(tr("regenerate sigma points (ukf)"), this);
+    system_ = new QComboBox(this);
+    system_->addItem(tr("linear spring"), int(SystemKind::Spring));
+    system_->addItem(tr("cantilever beam"), int(SystemKind::Beam));
+    form->addRow(tr("Filter"), filter_);
+    form->addRow(tr("q"), q_);
+    form->addRow(tr("r (Ω²)"), r_);
+    form->addRow(QString(), regen_);
+    form->addRow(tr("Bias system"), system_);
+    lay->addLayout(form);
+
+    auto* pbox = new QGroupBox(tr("Parameter set"), this);
+    auto* pl = new QVBoxLayout(pbox);
+    params_ = new QLabel(pbox);
+    params_->setWordWrap(true);
+    auto* edit = new QPushButton(tr("Edit, load or pick a builtin…"), pbox);
+    pl->addWidget(params_);
+    pl->addWidget(edit);
+    lay->addWidget(pbox);
+
+    auto* ibox = new QGroupBox(tr("Initial state (initial_state of the set)"), this);
+    auto* il = new QFormLayout(ibox);
+    T0_ = new ui::NumberEdit(ibox);
+    sigma0_ = new ui::NumberEdit(ibox);
+    xi0_ = new ui::NumberEdit(ibox);
+    xiS0_ = new ui::NumberEdit(ibox);
+    il->addRow(tr("T0 (°C)"), T0_);
+    il->addRow(tr("σ0 (MPa)"), sigma0_);
+    il->addRow(tr("ξ0"), xi0_);
+    il->addRow(tr("ξs0"), xiS0_);
+    lay->addWidget(ibox);
+    lay->addStretch();
+
+    connect(filter_, &QComboBox::currentIndexChanged, this, &FilterPanel::changed);
+    connect(q_, &QLineEdit::textEdited, this, &FilterPanel::changed);
+    connect(r_, &QLineEdit::textEdited, this, &FilterPanel::changed);
+    connect(regen_, &QCheckBox::toggled, this, &FilterPanel::changed);
+    connect(system_, &QComboBox::currentIndexChanged, this, [this] {
+        emit systemChanged(system());
+        emit changed();
+    });
+    connect(edit, &QPushButton::clicked, this, &FilterPanel::editParamsRequested);
+    const std::pair<ui::NumberEdit*, const char*> fields[] = {{T0_, "initial_state.T0_C"},
+                                                              {sigma0_, "initial_state.sigma0_MPa"},
+                                                              {xi0_, "initial_state.xi0"},
+                                                              {xiS0_, "initial_state.xiS0"}};
+    for (auto [e, name] : fields)
+        connect(e, &QLineEdit::textEdited, this, [this, n = QString::fromLatin1(name)](const QString& t) {
+            emit initialStateEdited(n, t);
+        });
+}
+
+app::FilterChoice FilterPanel::choice() const {
+    app::FilterChoice c;
+    c.name = filter_->currentData().toString().toStdString();
+    c.settings.q = q_->value();
+    c.settings.r = r_->value();
+    c.settings.regenerateSigmaPoints = regen_->isChecked();
+    return c;
+}
+
+void FilterPanel::setChoice(const app::FilterChoice& c) {
+    const int i = filter_->findData(QString::fromStdString(c.name));
+    if (i >= 0) filter_->setCurrentIndex(i);
+    q_->setValue(c.settings.q);
+    r_->setValue(c.settings.r);
+    regen_->setChecked(c.settings.regenerateSigmaPoints);
+}
+
+SystemKind FilterPanel::system() const { return SystemKind(system_->currentData().toInt()); }
+
+void FilterPanel::setSystem(SystemKind k) { system_->setCurrentIndex(system_->findData(int(k))); }
+
+void FilterPanel::showParams(const QString& name, bool valid, const QString& firstError, const InitialState& init) {
+    params_->setText(valid ? QStringLiteral("<b>%1</b> — valid").arg(name.toHtmlEscaped())
+                           : QStringLiteral("<b>%1</b> — <span style='color:#d55e00'>%2</span>")
+                                 .arg(name.toHtmlEscaped(), firstError.toHtmlEscaped()));
+    for (auto [e, v] : {std::pair{T0_, init.T0}, {sigma0_, init.sigma0}, {xi0_, init.xi0}, {xiS0_, init.xiS0}})
+        if (!e->hasFocus()) e->setValue(v);
+}
+
+void FilterPanel::setRunning(bool running) { setEnabled(!running); }
+
+} // namespace sma::gui

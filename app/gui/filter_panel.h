@@ -1,0 +1,49 @@
+#pragma once
+// The filter: the estimator variant (the recommended "selfsense" first, the thesis variants
+// selectable), Q = q I, the measurement variance r, the initial state (the parameter set's
+// initial_state fields, edited here or in the parameter editor), the bias system, and which
+// parameter set is in use with its validity.
+#include <QWidget>
+
+#include "app/session/session_settings.h"
+
+class QComboBox;
+class QLabel;
+class QCheckBox;
+
+namespace sma::ui {
+class NumberEdit;
+}
+
+namespace sma::gui {
+
+class FilterPanel : public QWidget {
+    Q_OBJECT
+public:
+    explicit FilterPanel(QWidget* parent = nullptr);
+
+    app::FilterChoice choice() const;
+    void setChoice(const app::FilterChoice& c);
+    SystemKind system() const;
+    void setSystem(SystemKind k);
+    // Shows the set in use (name, valid or the first error) and its initial state.
+    void showParams(const QString& name, bool valid, const QString& firstError, const InitialState& init);
+    void setRunning(bool running);
+
+signals:
+    void changed();
+    void initialStateEdited(QString field, QString text); // "initial_state.T0_C", "27"
+    void editParamsRequested();
+    void systemChanged(sma::SystemKind k);
+
+private:
+    QComboBox* filter_;
+    ui::NumberEdit* q_;
+    ui::NumberEdit* r_;
+    QCheckBox* regen_;
+    QComboBox* system_;
+    QLabel* params_;
+    ui::NumberEdit *T0_, *sigma0_, *xi0_, *xiS0_;
+};
+
+} // namespace sma::gui

@@ -1,0 +1,51 @@
+#pragma once
+// The data every live view draws from: one table of the rig's measured channels, one of
+// the filter's estimates (with the measured channels they were computed from, for the XY
+// views), and the event markers. Filled from the session's blocks during a run, or from a
+// recording's rows in replay. GUI thread only.
+#include <QObject>
+
+#include <memory>
+
+#include "app/session/estimate_block.h"
+#include "devices/common/sample_blocks.h"
+#include "io/recording_data.h"
+#include "widgets/plot/event_log.h"
+#include "widgets/plot/sample_table.h"
+
+namespace sma::gui {
+
+// Column indices of LiveData::measured().
+namespace mcol {
+inline constexpr int Vcmd = 0, VT = 1, Vsma = 2, R = 3, delta = 4, Tinterlock = 5;
+}
+// Column indices of LiveData::estimates().
+namespace ecol {
+inline constexpr int T = 0, sigma = 1, xi = 2, xiS = 3, delta = 4, deltaSd = 5, Rpred = 6, innov = 7, nis = 8,
+                     PT = 9, Psigma = 10, Vsma = 11, R = 12, deltaMeas = 13;
+}
+
+class LiveData : public QObject {
+    Q_OBJECT
+public:
+    explicit LiveData(QObject* parent = nullptr);
+
+    ui::SampleTable& measured() { return measured_; }
+    ui::SampleTable& estimates() { return estimates_; }
+    ui::EventLog& events() { return events_; }
+
+    void clear();
+    void addMeasured(const dev::RigBlockPtr& block);
+    void addEstimates(const app::EstimateBlockPtr& block);
+    void addEvent(double t_s, const QString& text) { events_.add(t_s, text); }
+    // Replay: rows [from, to) of a recording (estimate columns when it has them).
+    void addRecordingRows(const Recording& rec, std::size_t from, std::size_t to);
+    void setRecordingEvents(const Recording& rec);
+
+private:
+    ui::SampleTable measured_;
+    ui::SampleTable estimates_;
+    ui::EventLog events_;
+};
+
+} // namespace sma::gui

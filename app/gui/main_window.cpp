@@ -1,0 +1,512 @@
+#include "app/gui/main_window.h"
+
+#include <QAction>
+#include <QActionGroup>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QDir>
+#include <QDockWidget>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QSettings>
+#include <QStatusBar>
+#include <QTabWidget>
+
+#include <cmath>
+
+#include "app/gui/analysis_panel.h"
+#include "app/gui/devices_panel.h"
+#include "app/gui/filter_panel.h"
+#include "app/gui/live_data.h"
+#include "app/gui/live_views.h"
+#include "app/gui/replay_panel.h"
+#include "app/gui/run_toolbar.h"
+#include "app/gui/state_views.h"
+#include "app/gui/status_panel.h"
+#include "app/gui/theme.h"
+#include "app/session/recording_export.h"
+#include "devices/rig/rig_config.h"
+#include "widgets/editors/parameter_set_editor.h"
+#include "widgets/editors/waveform_designer.h"
+
+namespace sma::gui {
+
+MainWindow::MainWindow(const QString& preferencesFile, QWidget* parent)
+    : QMainWindow(parent),
+      prefs_(preferencesFile.isEmpty() ? std::make_unique<QSettings>()
+                                       : std::make_unique<QSettings>(preferencesFile, QSettings::IniFormat)),
+      data_(new LiveData(this)) {
+    setWindowTitle(tr("SMA SelfSense"));
+    setObjectName(QStringLiteral("mainWindow"));
+    setDockNestingEnabled(true);
+    views_ = new LiveViews(data_, this);
+    setCentralWidget(views_);
+    toolbar_ = new RunToolbar(this);
+    addToolBar(Qt::TopToolBarArea, toolbar_);
+    addAction(toolbar_->estopAction()); // Esc works everywhere
+    status_ = new StatusPanel(statusBar());
+    buildDocks();
+    buildMenus();
+    connectSession();
+
+    connect(&clock_, &ui::FrameClock::frame, views_, &LiveViews::refresh);
+    connect(&clock_, &ui::FrameClock::frame, stateViews_, &StateViews::refresh);
+    clock_.start();
+
+    defaultState_ = saveState();
+    resize(1600, 1000);
+    restorePreferences();
+    onParamsEdited(params_->isValid());
+    updateRigLimit();
+    onState(app::SessionState::Idle);
+}
+
+MainWindow::~MainWindow() = default;
+
+void MainWindow::buildDocks() {
+    setupTabs_ = new QTabWidget(this);
+    devices_ = new DevicesPanel(setupTabs_);
+    designer_ = new ui::WaveformDesigner(setupTabs_);
+    filter_ = new FilterPanel(setupTabs_);
+    params_ = new ui::ParameterSetEditor(setupTabs_);
+    setupTabs_->addTab(devices_, tr("Rig"));
+    setupTabs_->addTab(designer_, tr("Waveform"));
+    setupTabs_->addTab(filter_, tr("Filter"));
+    setupTabs_->addTab(params_, tr("Parameters"));
+    setupDock_ = new QDockWidget(tr("Setup"), this);
+    setupDock_->setObjectName(QStringLiteral("setupDock"));
+    setupDock_->setWidget(setupTabs_);
+    addDockWidget(Qt::LeftDockWidgetArea, setupDock_);
+
+    stateViews_ = new StateViews(data_, this);
+    stateDock_ = new QDockWidget(tr("Phase diagram and hysteresis"), this);
+    stateDock_->setObjectName(QStringLiteral("stateDock"));
+    stateDock_->setWidget(stateViews_);
+    addDockWidget(Qt::RightDockWidgetArea, stateDock_);
+
+    replay_ = new ReplayPanel(&player_, this);
+    replayDock_ = new QDockWidget(tr("Replay"), this);
+    replayDock_->setObjectName(QStringLiteral("replayDock"));
+    replayDock_->setWidget(replay_);
+    addDockWidget(Qt::BottomDockWidgetArea, replayDock_);
+    analysis_ = new AnalysisPanel(this);
+    analysisDock_ = new QDockWidget(tr("Offline analysis"), this);
+    analysisDock_->setObjectName(QStringLiteral("analysisDock"));
+    analysisDock_->setWidget(analysis_);
+    addDockWidget(Qt::BottomDockWidgetArea, analysisDock_);
+    tabifyDockWidget(replayDock_, analysisDock_);
+    replayDock_->hide();
+    analysisDock_->hide();
+    resizeDocks({setupDock_, stateDock_}, {380, 460}, Qt::Horizontal);
+
+    connect(params_, &ui::ParameterSetEditor::paramsEdited, this, &MainWindow::onParamsEdited);
+    connect(filter_, &FilterPanel::initialStateEdited, params_,
+            [this](const QString& f, const QString& t) { params_->setFieldText(f, t); });
+    connect(filter_, &FilterPanel::editParamsRequested, this, [this] { showView(QStringLiteral("parameters")); });
+    connect(devices_, &DevicesPanel::choiceChanged, this, &MainWindow::updateRigLimit);
+    connect(replay_, &ReplayPanel::message, this, [this](const QString& m) { statusBar()->showMessage(m, 8000); });
+    connect(analysis_, &AnalysisPanel::message, this, [this](const QString& m) { statusBar()->showMessage(m, 8000); });
+
+    // Replay of a recording feeds the same views.
+    connect(&player_, &app::RecordingPlayer::rowsReset, this, [this] {
+        data_->clear();
+        if (auto r = player_.recording()) data_->setRecordingEvents(*r);
+    });
+    connect(&player_, &app::RecordingPlayer::rowsRevealed, this, [this](std::size_t a, std::size_t b) {
+        if (auto r = player_.recording()) data_->addRecordingRows(*r, a, b);
+    });
+    connect(&player_, &app::RecordingPlayer::positionChanged, this, [this](double t) {
+        const double t0 = player_.hasLoop() ? player_.loopStart() : player_.startTime();
+        stateViews_->setTimeRange(t0, t);
+    });
+}
+
+void MainWindow::buildMenus() {
+    QMenu* file = menuBar()->addMenu(tr("&File"));
+    file->addAction(tr("Open session…"), QKeySequence::Open, this, [this] {
+        const QString p = QFileDialog::getOpenFileName(this, tr("Open session"), devices_->sessionDir(), tr("Sessions (*.json)"));
+        QString err;
+        if (!p.isEmpty() && !openSession(p, &err)) QMessageBox::warning(this, tr("Open session"), err);
+    });
+    file->addAction(tr("Save session…"), QKeySequence::Save, this, [this] {
+        const QString p = QFileDialog::getSaveFileName(this, tr("Save session"), QStringLiteral("session.json"), tr("Sessions (*.json)"));
+        QString err;
+        if (!p.isEmpty() && !saveSession(p, &err)) QMessageBox::warning(this, tr("Save session"), err);
+    });
+    recentMenu_ = file->addMenu(tr("Recent sessions"));
+    file->addSeparator();
+    file->addAction(tr("Open recording (replay)…"), this, [this] {
+        const QString p = QFileDialog::getOpenFileName(this, tr("Open recording"), devices_->sessionDir(), tr("Recordings (*.csv)"));
+        QString err;
+        if (!p.isEmpty() && !openRecording(p, &err)) QMessageBox::warning(this, tr("Open recording"), err);
+    });
+    file->addAction(tr("Offline analysis…"), this, [this] {
+        const QString p = QFileDialog::getOpenFileName(this, tr("Recording to analyse"), devices_->sessionDir(), tr("Recordings (*.csv)"));
+        if (!p.isEmpty()) openAnalysis(p);
+    });
+    file->addSeparator();
+    for (bool visible : {false, true})
+        file->addAction(visible ? tr("Export CSV (visible range)…") : tr("Export CSV (all)…"), this, [this, visible] {
+            const QString p = QFileDialog::getSaveFileName(this, tr("Export CSV"), QStringLiteral("export.csv"), tr("CSV (*.csv)"));
+            if (p.isEmpty()) return;
+            const QString err = exportCsv(p, visible);
+            statusBar()->showMessage(err.isEmpty() ? tr("written: %1").arg(p) : err, 8000);
+        });
+    for (const char* ext : {"png", "svg"})
+        file->addAction(tr("Export all plots as %1…").arg(QString::fromLatin1(ext).toUpper()), this, [this, ext] {
+            const QString dir = QFileDialog::getExistingDirectory(this, tr("Export plots into"));
+            if (dir.isEmpty()) return;
+            const QStringList errors = exportPlots(dir, QString::fromLatin1(ext));
+            statusBar()->showMessage(errors.isEmpty() ? tr("plots written to %1").arg(dir) : errors.join(QStringLiteral("; ")), 8000);
+        });
+    file->addSeparator();
+    file->addAction(tr("Quit"), QKeySequence::Quit, this, &QWidget::close);
+
+    QMenu* run = menuBar()->addMenu(tr("&Run"));
+    run->addAction(toolbar_->startAction());
+    run->addAction(toolbar_->pauseAction());
+    run->addAction(toolbar_->stopAction());
+    run->addAction(toolbar_->markAction());
+    run->addSeparator();
+    run->addAction(toolbar_->estopAction());
+
+    QMenu* view = menuBar()->addMenu(tr("&View"));
+    view->addAction(tr("Follow all views"), QKeySequence(Qt::Key_F), views_, &LiveViews::followAll);
+    QAction* dark = view->addAction(tr("Dark theme"));
+    dark->setCheckable(true);
+    connect(dark, &QAction::toggled, this, [this](bool on) {
+        ui::PlotAppearance a = look_;
+        a.dark = on;
+        setAppearance(a);
+    });
+    dark->setObjectName(QStringLiteral("darkAction"));
+    QMenu* width = view->addMenu(tr("Line width"));
+    auto* widths = new QActionGroup(this);
+    for (double w : {1.0, 1.5, 2.5, 4.0}) {
+        QAction* a = width->addAction(tr("%1 px").arg(w));
+        a->setCheckable(true);
+        a->setChecked(w == look_.lineWidth);
+        widths->addAction(a);
+        connect(a, &QAction::triggered, this, [this, w] {
+            ui::PlotAppearance p = look_;
+            p.lineWidth = w;
+            setAppearance(p);
+        });
+    }
+    view->addSeparator();
+    for (QDockWidget* d : {setupDock_, stateDock_, replayDock_, analysisDock_}) view->addAction(d->toggleViewAction());
+    view->addAction(tr("Reset layout"), this, [this] { restoreState(defaultState_); });
+
+    QMenu* help = menuBar()->addMenu(tr("&Help"));
+    help->addAction(tr("About"), this, [this] {
+        QMessageBox::about(this, tr("About SMA SelfSense"),
+                           tr("<b>SMA SelfSense %1</b><p>Self-sensing of shape-memory-alloy wire actuators: the state of "
+                              "the wire (temperature, stress, martensite fractions, displacement) estimated from its "
+                              "resistance with Kalman filters.</p><p>Esc: emergency stop · Ctrl+R start · Ctrl+. stop · "
+                              "Ctrl+M event marker · Space play/pause in replay.</p>")
+                               .arg(QApplication::applicationVersion()));
+    });
+    rebuildRecentMenu();
+}
+
+void MainWindow::connectSession() {
+    connect(toolbar_, &RunToolbar::startRequested, this, [this] {
+        const QString err = startRun();
+        if (!err.isEmpty()) {
+            statusBar()->showMessage(err, 15000);
+            QMessageBox* box = new QMessageBox(QMessageBox::Warning, tr("Cannot start"), err, QMessageBox::Ok, this);
+            box->setAttribute(Qt::WA_DeleteOnClose);
+            box->open();
+        }
+    });
+    connect(toolbar_, &RunToolbar::pauseRequested, &session_, &app::SessionController::pause);
+    connect(toolbar_, &RunToolbar::resumeRequested, &session_, &app::SessionController::resume);
+    connect(toolbar_, &RunToolbar::stopRequested, &session_, &app::SessionController::stop);
+    connect(toolbar_, &RunToolbar::emergencyStopRequested, &session_, &app::SessionController::emergencyStop);
+    connect(toolbar_, &RunToolbar::eventNote, &session_, &app::SessionController::addEvent);
+
+    connect(&session_, &app::SessionController::measured, data_, &LiveData::addMeasured);
+    connect(&session_, &app::SessionController::estimated, data_, &LiveData::addEstimates);
+    connect(&session_, &app::SessionController::eventAdded, data_, &LiveData::addEvent);
+    connect(&session_, &app::SessionController::stateChanged, this, &MainWindow::onState);
+    connect(&session_, &app::SessionController::progress, toolbar_, &RunToolbar::setProgress);
+    connect(&session_, &app::SessionController::statsChanged, this, [this] {
+        status_->showStats(session_.stats());
+        devices_->showStats(session_.stats());
+    });
+    connect(&session_, &app::SessionController::message, this, [this](const QString& m) { statusBar()->showMessage(m, 10000); });
+    connect(&session_, &app::SessionController::deviceFault, devices_, &DevicesPanel::showFault);
+    connect(&session_, &app::SessionController::recordingStarted, this, [this](const QString& p) { status_->showRecording(p, true); });
+    connect(&session_, &app::SessionController::recordingClosed, this, [this](const QString& p) {
+        status_->showRecording(p, false);
+        rememberRecent(session_.sessionJsonPath());
+    });
+}
+
+void MainWindow::onState(app::SessionState s) {
+    toolbar_->setState(s);
+    devices_->showState(QString::fromLatin1(app::toString(s)));
+    const bool active = session_.isActive();
+    devices_->setRunning(active);
+    filter_->setRunning(active);
+    designer_->setEnabled(!active);
+    params_->setEnabled(!active);
+}
+
+void MainWindow::onParamsEdited(bool valid) {
+    const QStringList errs = params_->errors();
+    filter_->showParams(params_->fieldText(QStringLiteral("name")), valid, errs.isEmpty() ? QString() : errs.front(),
+                        params_->params() ? params_->params()->initial : InitialState{});
+    if (auto p = params_->params()) stateViews_->setMaterial(p->material);
+}
+
+void MainWindow::updateRigLimit() {
+    const app::RigChoice c = devices_->choice();
+    double limit = NAN;
+    try {
+        if (c.kind == app::RigChoice::Kind::Simulated) limit = dev::defaultSimulatedRig().limits.maxVoltage_V;
+        else if (c.kind == app::RigChoice::Kind::RigFile && !c.rigFile.empty())
+            limit = dev::loadRigConfig(c.rigFile).limits.maxVoltage_V;
+    } catch (const std::exception& e) {
+        statusBar()->showMessage(QString::fromStdString(e.what()), 10000);
+    }
+    designer_->setRigLimit(limit);
+}
+
+std::optional<app::SessionSettings> MainWindow::collectSettings(QStringList* problems) const {
+    QStringList errs;
+    app::SessionSettings s = session_.settings();
+    s.rig = devices_->choice();
+    QString werr;
+    if (auto w = designer_->waveform(&werr)) s.waveform = *w;
+    else errs << tr("waveform: %1").arg(werr);
+    s.filter = filter_->choice();
+    s.system = filter_->system();
+    if (auto p = params_->params()) s.params = *p;
+    else errs << tr("parameter set: %1").arg(params_->errors().join(QStringLiteral("; ")));
+    s.paramsSpec = paramsSpec_.toStdString();
+    s.sessionDir = devices_->sessionDir().toStdString();
+    s.outPath.clear();
+    for (const auto& p : s.problems())
+        if (!errs.join(QString()).contains(QString::fromStdString(p))) errs << QString::fromStdString(p);
+    if (problems) *problems = errs;
+    if (!errs.isEmpty()) return std::nullopt;
+    return s;
+}
+
+void MainWindow::applySettings(const app::SessionSettings& s) {
+    devices_->setChoice(s.rig);
+    devices_->setSessionDir(QString::fromStdString(s.sessionDir));
+    designer_->setWaveform(s.waveform);
+    filter_->setChoice(s.filter);
+    filter_->setSystem(s.system);
+    params_->setParams(s.params);
+    paramsSpec_ = QString::fromStdString(s.paramsSpec);
+    session_.configure(s);
+    updateRigLimit();
+}
+
+QString MainWindow::startRun() {
+    if (session_.isActive()) return tr("a run is in progress");
+    QStringList problems;
+    auto s = collectSettings(&problems);
+    if (!s) return tr("cannot start:\n%1").arg(problems.join('\n'));
+    const QStringList refused = session_.configure(*s);
+    if (!refused.isEmpty()) return tr("cannot start:\n%1").arg(refused.join('\n'));
+    player_.close();
+    replayDock_->hide();
+    data_->clear();
+    views_->followAll();
+    views_->resetExpand();
+    stateViews_->followLive();
+    session_.start();
+    return session_.state() == app::SessionState::Faulted ? tr("the run did not start (see the status bar)") : QString();
+}
+
+QJsonObject MainWindow::guiState() const {
+    QJsonObject g;
+    g[QStringLiteral("views")] = views_->saveState();
+    g[QStringLiteral("state_views")] = stateViews_->saveState();
+    g[QStringLiteral("dark")] = look_.dark;
+    g[QStringLiteral("line_width")] = look_.lineWidth;
+    g[QStringLiteral("setup_tab")] = setupTabs_->currentIndex();
+    g[QStringLiteral("window_state")] = QString::fromLatin1(saveState().toBase64());
+    g[QStringLiteral("geometry")] = QString::fromLatin1(saveGeometry().toBase64());
+    return g;
+}
+
+void MainWindow::applyGuiState(const QJsonObject& g) {
+    if (g.isEmpty()) return;
+    ui::PlotAppearance a;
+    a.dark = g.value(QStringLiteral("dark")).toBool(false);
+    a.lineWidth = g.value(QStringLiteral("line_width")).toDouble(1.5);
+    setAppearance(a);
+    if (auto* d = findChild<QAction*>(QStringLiteral("darkAction"))) {
+        QSignalBlocker b(d);
+        d->setChecked(a.dark);
+    }
+    setupTabs_->setCurrentIndex(g.value(QStringLiteral("setup_tab")).toInt(0));
+    restoreGeometry(QByteArray::fromBase64(g.value(QStringLiteral("geometry")).toString().toLatin1()));
+    restoreState(QByteArray::fromBase64(g.value(QStringLiteral("window_state")).toString().toLatin1()));
+    views_->restoreState(g.value(QStringLiteral("views")).toObject());
+    stateViews_->restoreState(g.value(QStringLiteral("state_views")).toObject());
+}
+
+bool MainWindow::saveSession(const QString& path, QString* error) {
+    QStringList problems;
+    auto s = collectSettings(&problems);
+    if (!s) {
+        if (error) *error = problems.join('\n');
+        return false;
+    }
+    try {
+        writeSessionFile(path, SessionFile{*s, guiState()});
+        rememberRecent(path);
+        return true;
+    } catch (const std::exception& e) {
+        if (error) *error = QString::fromStdString(e.what());
+        return false;
+    }
+}
+
+bool MainWindow::openSession(const QString& path, QString* error) {
+    if (session_.isActive()) {
+        if (error) *error = tr("a run is in progress: stop it first");
+        return false;
+    }
+    try {
+        const SessionFile f = readSessionFile(path);
+        applySettings(f.settings);
+        applyGuiState(f.gui);
+        rememberRecent(path);
+        return true;
+    } catch (const std::exception& e) {
+        if (error) *error = QString::fromStdString(e.what());
+        return false;
+    }
+}
+
+bool MainWindow::openRecording(const QString& path, QString* error) {
+    if (session_.isActive()) {
+        if (error) *error = tr("a run is in progress: stop it first");
+        return false;
+    }
+    if (!player_.open(path, error)) return false;
+    replayDock_->show();
+    replayDock_->raise();
+    views_->followAll();
+    views_->resetExpand();
+    player_.seek(player_.endTime()); // show it all; Space plays it again from the start
+    status_->showRecording(path, false);
+    return true;
+}
+
+void MainWindow::openAnalysis(const QString& path) {
+    analysis_->openRecording(path);
+    analysisDock_->show();
+    analysisDock_->raise();
+}
+
+QStringList MainWindow::exportPlots(const QString& dir, const QString& ext) {
+    QStringList errors = views_->exportAll(dir, ext);
+    errors << stateViews_->exportAll(dir, ext);
+    return errors;
+}
+
+QString MainWindow::exportCsv(const QString& path, bool visibleOnly) {
+    const QString src = player_.isOpen() ? player_.path() : session_.recordingPath();
+    if (src.isEmpty()) return tr("nothing recorded yet");
+    double t0 = -INFINITY, t1 = INFINITY;
+    if (visibleOnly) std::tie(t0, t1) = views_->visibleRange();
+    try {
+        app::exportRecordingRange(src.toStdString(), path.toStdString(), t0, t1);
+        return {};
+    } catch (const std::exception& e) {
+        return QString::fromStdString(e.what());
+    }
+}
+
+void MainWindow::setAppearance(const ui::PlotAppearance& a) {
+    look_ = a;
+    applyTheme(a.dark);
+    views_->setAppearance(a);
+    stateViews_->setAppearance(a);
+    analysis_->setAppearance(a);
+}
+
+void MainWindow::showView(const QString& name) {
+    if (name == QLatin1String("phase") || name == QLatin1String("hysteresis")) {
+        stateDock_->show();
+        stateViews_->setCurrentIndex(name == QLatin1String("phase") ? 0 : 1);
+    } else if (name == QLatin1String("rig") || name == QLatin1String("waveform") || name == QLatin1String("filter") ||
+               name == QLatin1String("parameters")) {
+        setupDock_->show();
+        setupTabs_->setCurrentIndex(name == QLatin1String("rig") ? 0 : name == QLatin1String("waveform") ? 1
+                                    : name == QLatin1String("filter")                                   ? 2
+                                                                                                        : 3);
+    } else if (name == QLatin1String("analysis")) {
+        analysisDock_->show();
+        analysisDock_->raise();
+    } else if (name == QLatin1String("replay")) {
+        replayDock_->show();
+        replayDock_->raise();
+    }
+}
+
+void MainWindow::rememberRecent(const QString& path) {
+    if (path.isEmpty()) return;
+    QStringList recent = prefs_->value(QStringLiteral("recentSessions")).toStringList();
+    recent.removeAll(path);
+    recent.prepend(path);
+    while (recent.size() > 10) recent.removeLast();
+    prefs_->setValue(QStringLiteral("recentSessions"), recent);
+    rebuildRecentMenu();
+}
+
+void MainWindow::rebuildRecentMenu() {
+    if (!recentMenu_) return;
+    recentMenu_->clear();
+    const QStringList recent = prefs_->value(QStringLiteral("recentSessions")).toStringList();
+    for (const QString& p : recent)
+        recentMenu_->addAction(p, this, [this, p] {
+            QString err;
+            if (!openSession(p, &err)) statusBar()->showMessage(err, 10000);
+        });
+    recentMenu_->setEnabled(!recent.isEmpty());
+}
+
+void MainWindow::restorePreferences() {
+    restoreGeometry(prefs_->value(QStringLiteral("geometry")).toByteArray());
+    restoreState(prefs_->value(QStringLiteral("windowState")).toByteArray());
+    ui::PlotAppearance a;
+    a.dark = prefs_->value(QStringLiteral("dark"), false).toBool();
+    a.lineWidth = prefs_->value(QStringLiteral("lineWidth"), 1.5).toDouble();
+    setAppearance(a);
+    if (auto* d = findChild<QAction*>(QStringLiteral("darkAction"))) {
+        QSignalBlocker b(d);
+        d->setChecked(a.dark);
+    }
+    views_->setTimeWindow(prefs_->value(QStringLiteral("timeWindow"), 30.0).toDouble());
+    const QString defaultDir = QDir(QDir::homePath()).filePath(QStringLiteral("SMA SelfSense sessions"));
+    devices_->setSessionDir(prefs_->value(QStringLiteral("sessionDir"), defaultDir).toString());
+}
+
+void MainWindow::savePreferences() {
+    prefs_->setValue(QStringLiteral("geometry"), saveGeometry());
+    prefs_->setValue(QStringLiteral("windowState"), saveState());
+    prefs_->setValue(QStringLiteral("dark"), look_.dark);
+    prefs_->setValue(QStringLiteral("lineWidth"), look_.lineWidth);
+    prefs_->setValue(QStringLiteral("timeWindow"), views_->timeWindow());
+    prefs_->setValue(QStringLiteral("sessionDir"), devices_->sessionDir());
+    prefs_->sync();
+}
+
+void MainWindow::closeEvent(QCloseEvent* e) {
+    if (session_.isActive()) session_.stop(); // 0 V first; the controller's destructor closes the file
+    savePreferences();
+    e->accept();
+}
+
+} // namespace sma::gui

@@ -1,0 +1,115 @@
+#pragma once
+// The main window: wiring only. Docks (layout persisted with QSettings): Setup (rig,
+// waveform, filter, parameters), state views (phase diagram, hysteresis), replay and
+// offline analysis; the time views in the middle; run controls and E-STOP on top; the
+// status bar below. The session controller owns the run; the views only draw.
+#include <QMainWindow>
+#include <QPointer>
+
+#include <memory>
+#include <optional>
+
+#include "app/gui/session_file.h"
+#include "app/session/recording_player.h"
+#include "app/session/session_controller.h"
+#include "widgets/plot/frame_clock.h"
+#include "widgets/plot/plot_palette.h"
+
+class QDockWidget;
+class QMenu;
+class QSettings;
+class QTabWidget;
+
+namespace sma::ui {
+class ParameterSetEditor;
+class WaveformDesigner;
+} // namespace sma::ui
+
+namespace sma::gui {
+
+class AnalysisPanel;
+class DevicesPanel;
+class FilterPanel;
+class LiveData;
+class LiveViews;
+class ReplayPanel;
+class RunToolbar;
+class StateViews;
+class StatusPanel;
+
+class MainWindow : public QMainWindow {
+    Q_OBJECT
+public:
+    // preferencesFile: an ini file for the preferences (tests); empty: the user's QSettings.
+    explicit MainWindow(const QString& preferencesFile = {}, QWidget* parent = nullptr);
+    ~MainWindow() override;
+
+    // The settings the panels describe, or the problems (each naming the field).
+    std::optional<app::SessionSettings> collectSettings(QStringList* problems = nullptr) const;
+    void applySettings(const app::SessionSettings& s);
+    QString startRun();  // empty on success, else why it did not start
+    bool saveSession(const QString& path, QString* error = nullptr);
+    bool openSession(const QString& path, QString* error = nullptr);
+    bool openRecording(const QString& path, QString* error = nullptr); // replay in the live views
+    void openAnalysis(const QString& path);
+    QStringList exportPlots(const QString& dir, const QString& ext);
+    QString exportCsv(const QString& path, bool visibleOnly);
+    void setAppearance(const ui::PlotAppearance& a);
+    ui::PlotAppearance appearance() const { return look_; }
+    void showView(const QString& name); // plots|phase|hysteresis|waveform|parameters|analysis|rig|filter
+    QJsonObject guiState() const;
+    void applyGuiState(const QJsonObject& o);
+
+    app::SessionController* session() { return &session_; }
+    app::RecordingPlayer* player() { return &player_; }
+    LiveData* data() const { return data_; }
+    LiveViews* liveViews() const { return views_; }
+    StateViews* stateViews() const { return stateViews_; }
+    RunToolbar* toolbar() const { return toolbar_; }
+    DevicesPanel* devicesPanel() const { return devices_; }
+    FilterPanel* filterPanel() const { return filter_; }
+    ui::WaveformDesigner* waveformDesigner() const { return designer_; }
+    ui::ParameterSetEditor* parameterEditor() const { return params_; }
+    AnalysisPanel* analysisPanel() const { return analysis_; }
+    StatusPanel* statusPanel() const { return status_; }
+    ui::FrameClock* frameClock() { return &clock_; }
+
+protected:
+    void closeEvent(QCloseEvent* e) override;
+
+private:
+    void buildDocks();
+    void buildMenus();
+    void connectSession();
+    void onState(app::SessionState s);
+    void onParamsEdited(bool valid);
+    void updateRigLimit();
+    void rememberRecent(const QString& path);
+    void rebuildRecentMenu();
+    void restorePreferences();
+    void savePreferences();
+
+    std::unique_ptr<QSettings> prefs_;
+    app::SessionController session_;
+    app::RecordingPlayer player_;
+    ui::FrameClock clock_;
+    LiveData* data_;
+    LiveViews* views_;
+    StateViews* stateViews_;
+    RunToolbar* toolbar_;
+    DevicesPanel* devices_;
+    FilterPanel* filter_;
+    ui::WaveformDesigner* designer_;
+    ui::ParameterSetEditor* params_;
+    AnalysisPanel* analysis_;
+    ReplayPanel* replay_;
+    StatusPanel* status_;
+    QTabWidget* setupTabs_;
+    QDockWidget *setupDock_, *stateDock_, *replayDock_, *analysisDock_;
+    QMenu* recentMenu_ = nullptr;
+    QString paramsSpec_ = QStringLiteral("thesis-table-3.1");
+    ui::PlotAppearance look_;
+    QByteArray defaultState_;
+};
+
+} // namespace sma::gui

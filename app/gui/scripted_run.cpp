@@ -1,0 +1,125 @@
+#include "app/gui/scripted_run.h"
+
+#include <QApplication>
+#include <QFileInfo>
+#include <QPixmap>
+#include <QTimer>
+
+#include <cmath>
+#include <cstdio>
+
+#include "app/gui/analysis_panel.h"
+#include "app/gui/live_views.h"
+#include "app/gui/main_window.h"
+#include "app/gui/state_views.h"
+#include "waveform/waveform_loader.h"
+
+namespace sma::gui {
+
+ScriptedRun::ScriptedRun(MainWindow* window, const CommandLine& options) : QObject(window), w_(window), o_(options) {}
+
+bool ScriptedRun::apply() {
+    try {
+        if (!o_.sessionFile.isEmpty()) {
+            QString err;
+            if (!w_->openSession(o_.sessionFile, &err)) throw std::runtime_error(err.toStdString());
+        }
+        QStringList problems;
+        app::SessionSettings s = w_->session()->settings();
+        if (auto cur = w_->collectSettings(&problems)) s = *cur;
+        if (!o_.rig.isEmpty()) {
+            s.rig.kind = o_.rig == QLatin1String("simulated") ? app::RigChoice::Kind::Simulated
+                         : o_.rig.endsWith(QLatin1String(".csv")) ? app::RigChoice::Kind::Replay
+                                                                   : app::RigChoice::Kind::RigFile;
+            if (s.rig.kind == app::RigChoice::Kind::RigFile) s.rig.rigFile = o_.rig.toStdString();
+            if (s.rig.kind == app::RigChoice::Kind::Replay) s.rig.replayFile = o_.rig.toStdString();
+        }
+        if (!o_.daqPort.isEmpty()) s.rig.daqPort = o_.daqPort.toStdString();
+        if (!o_.psuPort.isEmpty()) s.rig.psuPort = o_.psuPort.toStdString();
+        if (o_.speed) s.rig.speed = *o_.speed;
+        if (!o_.waveform.isEmpty()) s.waveform = loadWaveform(o_.waveform.toStdString());
+        if (!o_.filter.isEmpty()) s.filter.name = o_.filter.toStdString();
+        if (!o_.params.isEmpty()) {
+            s.paramsSpec = o_.params.toStdString();
+            s.params = loadParams(s.paramsSpec);
+        }
+        if (!o_.system.isEmpty()) s.system = parseSystemKind(o_.system.toStdString());
+        if (!o_.sessionDir.isEmpty()) s.sessionDir = o_.sessionDir.toStdString();
+        w_->applySettings(s);
+        if (o_.dark) {
+            ui::PlotAppearance a = w_->appearance();
+            a.dark = true;
+            w_->setAppearance(a);
+        }
+        return true;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "smasense: %s\n", e.what());
+        return false;
+    }
+}
+
+void ScriptedRun::begin() {
+    auto* session = w_->session();
+    connect(session, &app::SessionController::progress, this, [this](double t, double) {
+        if (!shotTaken_ && !o_.screenshot.isEmpty() && std::isfinite(o_.screenshotAt_s) && t >= o_.screenshotAt_s)
+            takeScreenshot();
+    });
+    connect(session, &app::SessionController::finished, this, [this](bool ok, const QString& reason) {
+        ended_ = true;
+        if (!ok) std::fprintf(stderr, "smasense: run ended: %s\n", qPrintable(reason));
+        exitCode_ = ok || reason == QLatin1String("operator stop") ? 0 : 3;
+        // One more frame so the views show the end, then the screenshot and the exit.
+        QTimer::singleShot(150, this, [this] {
+            if (!shotTaken_ && !o_.screenshot.isEmpty()) takeScreenshot();
+            if (o_.quitAtEnd) finish(exitCode_);
+        });
+    });
+    if (!o_.analyze.isEmpty()) {
+        w_->openAnalysis(o_.analyze);
+        if (!o_.filter.isEmpty()) w_->analysisPanel()->setFilters({o_.filter});
+        connect(w_->analysisPanel(), &AnalysisPanel::finished, this, [this](bool cancelled, const QString& error) {
+            if (!error.isEmpty()) std::fprintf(stderr, "smasense: analysis: %s\n", qPrintable(error));
+            QTimer::singleShot(150, this, [this, cancelled, error] {
+                if (!shotTaken_ && !o_.screenshot.isEmpty()) takeScreenshot();
+                if (o_.quitAtEnd) finish(error.isEmpty() && !cancelled ? 0 : 1);
+            });
+        });
+        QTimer::singleShot(300, w_->analysisPanel(), &AnalysisPanel::run);
+    }
+    if (o_.start) {
+        QTimer::singleShot(300, this, [this] {
+            const QString err = w_->startRun();
+            if (!err.isEmpty()) {
+                std::fprintf(stderr, "smasense: %s\n", qPrintable(err));
+                if (o_.quitAtEnd) finish(1);
+            }
+        });
+    } else if (o_.analyze.isEmpty() && (!o_.screenshot.isEmpty() || o_.quitAtEnd)) {
+        QTimer::singleShot(800, this, [this] {
+            if (!o_.screenshot.isEmpty()) takeScreenshot();
+            if (o_.quitAtEnd) finish(0);
+        });
+    }
+}
+
+void ScriptedRun::takeScreenshot() {
+    shotTaken_ = true;
+    if (!o_.screenshotView.isEmpty()) w_->showView(o_.screenshotView);
+    QApplication::processEvents();
+    w_->liveViews()->refresh();
+    w_->stateViews()->refresh();
+    QApplication::processEvents();
+    const QPixmap pm = w_->grab();
+    if (pm.save(o_.screenshot, "PNG"))
+        std::fprintf(stderr, "smasense: screenshot %s (%dx%d) at run time %.2f s\n", qPrintable(o_.screenshot), pm.width(),
+                     pm.height(), w_->session()->waveformTime_s());
+    else
+        std::fprintf(stderr, "smasense: %s: cannot write the screenshot\n", qPrintable(o_.screenshot));
+}
+
+void ScriptedRun::finish(int code) {
+    w_->close();
+    QApplication::exit(code);
+}
+
+} // namespace sma::gui

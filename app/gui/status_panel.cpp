@@ -1,0 +1,60 @@
+#include "app/gui/status_panel.h"
+
+#include <QDesktopServices>
+#include <QFileInfo>
+#include <QLabel>
+#include <QPushButton>
+#include <QStatusBar>
+#include <QUrl>
+
+#include <cmath>
+
+namespace sma::gui {
+
+StatusPanel::StatusPanel(QStatusBar* bar) : QObject(bar), bar_(bar) {
+    auto label = [bar](const QString& tip) {
+        auto* l = new QLabel(QStringLiteral("–"), bar);
+        l->setToolTip(tip);
+        l->setContentsMargins(6, 0, 6, 0);
+        bar->addPermanentWidget(l);
+        return l;
+    };
+    rate_ = label(tr("Sample rate from the device's own clock"));
+    lost_ = label(tr("Samples lost between the device and the filter (sequence numbers) and on the link"));
+    cost_ = label(tr("Wall time of one filter step"));
+    nis_ = label(tr("Normalized innovation squared, mean over the last 200 samples, against its 95 % chi-square bounds"));
+    rec_ = label(tr("The recording of this run"));
+    openFolder_ = new QPushButton(tr("Open folder"), bar);
+    openFolder_->setEnabled(false);
+    bar->addPermanentWidget(openFolder_);
+    connect(openFolder_, &QPushButton::clicked, this, [this] {
+        if (!folder_.isEmpty()) QDesktopServices::openUrl(QUrl::fromLocalFile(folder_));
+    });
+    rec_->setText(tr("not recording"));
+}
+
+void StatusPanel::showStats(const app::SessionStats& s) {
+    rate_->setText(s.deviceRate_Hz > 0 ? tr("%1 Hz").arg(s.deviceRate_Hz, 0, 'f', 1) : tr("– Hz"));
+    const auto lost = s.seqGaps + s.framesMissed;
+    lost_->setText(lost ? QStringLiteral("<b style='color:#d55e00'>%1</b>").arg(tr("%1 lost").arg(lost)) : tr("0 lost"));
+    cost_->setText(s.us_per_step > 0 ? tr("filter %1 µs/step").arg(s.us_per_step, 0, 'f', 1) : tr("filter –"));
+    const QString color = s.nis == app::NisHealth::Ok ? QStringLiteral("#009e73")
+                          : s.nis == app::NisHealth::Unknown ? QStringLiteral("gray")
+                                                             : QStringLiteral("#d55e00");
+    QString text = tr("NIS %1").arg(QString::fromLatin1(app::toString(s.nis)));
+    if (std::isfinite(s.nisMean)) text += tr(" (%1)").arg(s.nisMean, 0, 'g', 3);
+    nis_->setText(QStringLiteral("<b style='color:%1'>%2</b>").arg(color, text));
+}
+
+void StatusPanel::showRecording(const QString& csvPath, bool open) {
+    folder_ = csvPath.isEmpty() ? QString() : QFileInfo(csvPath).absolutePath();
+    rec_->setText(csvPath.isEmpty() ? tr("not recording")
+                                    : (open ? tr("● rec: %1") : tr("saved: %1")).arg(csvPath));
+    rec_->setStyleSheet(open ? QStringLiteral("color:#d55e00") : QString());
+    openFolder_->setEnabled(!folder_.isEmpty());
+}
+
+QString StatusPanel::recordingText() const { return rec_->text(); }
+QString StatusPanel::healthText() const { return nis_->text(); }
+
+} // namespace sma::gui

@@ -1,0 +1,151 @@
+#include "app/session/offline_analysis.h"
+
+#include <QThread>
+
+#include <cstdlib>
+#include <sstream>
+
+#include "io/recording_reader.h"
+
+namespace sma::app {
+
+namespace {
+struct Cancelled {};
+
+std::string describe(const AnalysisSettings& s) {
+    std::ostringstream os;
+    os.imbue(std::locale::classic());
+    os << "params " << s.paramsLabel << ", " << toString(s.system) << ", q " << s.settings.q << ", r "
+       << s.settings.r << " ohm^2";
+    return os.str();
+}
+} // namespace
+
+void registerAnalysisMetaTypes() {
+    qRegisterMetaType<RecordingPtr>();
+    qRegisterMetaType<AnalysisResultPtr>();
+}
+
+AnalysisSettings resolveAnalysisSettings(const Recording& rec, const AnalysisOverrides& o) {
+    AnalysisSettings s;
+    if (o.params) {
+        s.params = *o.params;
+        s.paramsLabel = o.paramsLabel.empty() ? o.params->name : o.paramsLabel;
+    } else {
+        bool done = false;
+        if (auto name = rec.meta("params")) {
+            try {
+                s.params = loadParams(*name);
+                s.paramsLabel = *name;
+                done = true;
+            } catch (const std::exception&) {
+            }
+        }
+        if (!done) {
+            if (auto text = rec.meta("params_json")) {
+                s.params = MaterialParams::fromJson(json::parse(*text));
+                s.paramsLabel = "params_json of " + rec.source;
+            } else {
+                s.paramsLabel = "thesis-table-3.1";
+                s.params = loadParams(s.paramsLabel);
+            }
+        }
+    }
+    s.params.validateOrThrow();
+    if (o.system) s.system = *o.system;
+    else if (auto sys = rec.meta("system")) s.system = parseSystemKind(*sys);
+    s.settings.q = o.q.value_or(1e-6);
+    if (o.r) {
+        s.settings.r = *o.r;
+    } else if (auto n = rec.meta("noise_R_ohm")) {
+        const double sd = std::strtod(n->c_str(), nullptr);
+        if (sd > 0) s.settings.r = sd * sd;
+    }
+    s.settings.regenerateSigmaPoints = o.regenerateSigmaPoints;
+    return s;
+}
+
+AnalysisResult runOfflineFilter(const std::string& filter, const est::EstimationInput& in, const AnalysisSettings& s,
+                                const std::atomic<bool>* cancel, const std::function<void(double)>& onProgress) {
+    AnalysisResult r;
+    r.filter = filter;
+    std::unique_ptr<est::Estimator> e;
+    try {
+        e = est::makeEstimator(filter, s.params, s.system, s.settings);
+    } catch (const std::exception& ex) {
+        r.error = ex.what();
+        return r;
+    }
+    const std::size_t n = in.t.size();
+    r.t.reserve(n);
+    r.delta.reserve(n);
+    r.sd.reserve(n);
+    const std::size_t every = std::max<std::size_t>(1, n / 100);
+    try {
+        r.metrics = est::runEstimator(*e, in, [&](std::size_t k, const est::Estimate& x) {
+            r.t.push_back(in.t[k]);
+            r.delta.push_back(x.delta_mm);
+            r.sd.push_back(x.delta_sd_mm);
+            if (k % every == 0) {
+                if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled{};
+                if (onProgress) onProgress(double(k) / double(n));
+            }
+        });
+    } catch (const Cancelled&) {
+        r.error = "cancelled";
+    }
+    return r;
+}
+
+OfflineAnalysis::OfflineAnalysis(QObject* parent) : QObject(parent) { registerAnalysisMetaTypes(); }
+
+OfflineAnalysis::~OfflineAnalysis() {
+    cancel();
+    if (thread_) {
+        thread_->wait();
+        delete thread_;
+    }
+}
+
+bool OfflineAnalysis::isRunning() const { return thread_ && thread_->isRunning(); }
+
+void OfflineAnalysis::cancel() { cancel_ = true; }
+
+void OfflineAnalysis::run(const QString& path, const std::vector<std::string>& filters, const AnalysisOverrides& o) {
+    if (isRunning()) return;
+    if (thread_) {
+        thread_->wait();
+        delete thread_;
+    }
+    cancel_ = false;
+    const std::string p = path.toStdString();
+    thread_ = QThread::create([this, p, filters, o] {
+        RecordingPtr rec;
+        est::EstimationInput input;
+        AnalysisSettings settings;
+        try {
+            auto r = std::make_shared<Recording>(readRecording(p));
+            input = est::estimationInput(*r);
+            settings = resolveAnalysisSettings(*r, o);
+            rec = r;
+        } catch (const std::exception& e) {
+            emit finished(false, QString::fromStdString(e.what()));
+            return;
+        }
+        emit loaded(rec, QString::fromStdString(describe(settings)));
+        const int count = int(filters.size());
+        for (int i = 0; i < count; ++i) {
+            if (cancel_) break;
+            auto res = std::make_shared<AnalysisResult>(runOfflineFilter(
+                filters[std::size_t(i)], input, settings, &cancel_, [&](double f) { emit progress(i, count, f); }));
+            if (res->error == "cancelled") break;
+            emit progress(i, count, 1.0);
+            emit resultReady(res);
+        }
+        emit finished(cancel_.load(), QString());
+    });
+    thread_->setObjectName(QStringLiteral("analysis"));
+    thread_->start();
+}
+
+} // namespace sma::app

@@ -1,0 +1,123 @@
+#include <gtest/gtest.h>
+
+#include <QFileInfo>
+#include <QProcess>
+#include <QTemporaryDir>
+
+#include <cmath>
+#include <csignal>
+
+#include "app/session/offline_analysis.h"
+#include "io/recording_reader.h"
+#include "json/json_value.h"
+#include "session_test_support.h"
+
+namespace {
+struct Cli {
+    int code = -1;
+    QString out, err;
+};
+Cli runCli(const QStringList& args, int timeout_ms = 120000) {
+    QProcess p;
+    p.start(QStringLiteral(SMA_CLI_PATH), args);
+    p.waitForFinished(timeout_ms);
+    return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1, QString::fromUtf8(p.readAllStandardOutput()),
+            QString::fromUtf8(p.readAllStandardError())};
+}
+} // namespace
+
+TEST(CliRun, RecordsASimulatedExperimentAndLeavesTheOutputAtZero) {
+    QTemporaryDir dir;
+    const QString out = dir.filePath("rec.csv");
+    const Cli r = runCli({"run", "--rig", "simulated", "--waveform", "square-2s", "--filter", "selfsense", "--speed",
+                          "30", "--quiet", "--out", out});
+    ASSERT_EQ(r.code, 0) << r.err.toStdString();
+    const auto rec = sma::readRecording(out.toStdString());
+    for (const char* c : {"T_est_C", "sigma_est_MPa", "xi_est", "xiS_est", "delta_est_mm", "delta_sd_mm", "R_pred_ohm",
+                          "innov_ohm", "nis", "P_T", "P_sigma"})
+        EXPECT_TRUE(rec.column(c)) << c;
+    EXPECT_GE(rec.rows(), 2900u);
+    EXPECT_EQ(rec.column("V_cmd_V")->back(), 0.0);
+    EXPECT_TRUE(QFileInfo::exists(dir.filePath("rec.session.json")));
+}
+
+TEST(CliRun, SigtermStopsAtZeroVoltsAndExitsNonZero) {
+    QTemporaryDir dir;
+    const QString out = dir.filePath("rec.csv");
+    QProcess p;
+    p.start(QStringLiteral(SMA_CLI_PATH), {"run", "--rig", "simulated", "--waveform", "thesis-full", "--speed", "1",
+                                           "--quiet", "--out", out});
+    ASSERT_TRUE(p.waitForStarted());
+    // Wait until the heating is on (the recording is at least a second behind).
+    sma::test::waitFor([&] { return QFileInfo(out).size() > 40000; }, 20000);
+    ::kill(pid_t(p.processId()), SIGTERM);
+    ASSERT_TRUE(p.waitForFinished(20000));
+    EXPECT_EQ(p.exitCode(), 128 + SIGTERM) << p.readAllStandardError().toStdString();
+    const auto rec = sma::readRecording(out.toStdString());
+    EXPECT_EQ(rec.column("V_cmd_V")->back(), 0.0);
+    double vmax = 0;
+    for (double v : *rec.column("V_cmd_V")) vmax = std::max(vmax, v);
+    EXPECT_GT(vmax, 1.0);
+}
+
+TEST(CliRun, ADeviceThatCannotBeOpenedFailsNamingTheDeviceAndTheTime) {
+    QTemporaryDir dir;
+    const Cli r = runCli({"run", "--rig", QStringLiteral(SMA_RESOURCE_DIR "/rigs/thesis-arduino.json"), "--port",
+                          "/dev/ttyNOPE", "--quiet", "--out", dir.filePath("rec.csv")});
+    EXPECT_EQ(r.code, 3);
+    EXPECT_NE(r.err.indexOf("error: DAQ"), -1) << r.err.toStdString();
+    EXPECT_NE(r.err.indexOf("at t = "), -1) << r.err.toStdString();
+    const auto rec = sma::readRecording(dir.filePath("rec.csv").toStdString());
+    EXPECT_EQ(rec.column("V_cmd_V")->back(), 0.0);
+}
+
+TEST(OfflineAnalysis, ReproducesTheMetricsOfSmasenseCliEstimate) {
+    QTemporaryDir dir;
+    const QString rec = dir.filePath("sim.csv");
+    ASSERT_EQ(runCli({"simulate", "--waveform", "thesis-full", "--out", rec}).code, 0);
+    const Cli cli = runCli({"estimate", "--in", rec, "--filter", "all", "--json"});
+    ASSERT_EQ(cli.code, 0) << cli.err.toStdString();
+    const auto j = sma::json::parse(cli.out.trimmed().toStdString());
+
+    sma::app::OfflineAnalysis a;
+    std::vector<sma::app::AnalysisResultPtr> results;
+    bool done = false;
+    QObject::connect(&a, &sma::app::OfflineAnalysis::resultReady,
+                     [&](const sma::app::AnalysisResultPtr& r) { results.push_back(r); });
+    QObject::connect(&a, &sma::app::OfflineAnalysis::finished, [&](bool, const QString& e) {
+        EXPECT_TRUE(e.isEmpty()) << e.toStdString();
+        done = true;
+    });
+    a.run(rec, {"selfsense", "ekf-implicit", "openloop"});
+    ASSERT_TRUE(sma::test::waitFor([&] { return done; }, 120000));
+    ASSERT_EQ(results.size(), 3u);
+    for (const auto& r : results) {
+        const auto* m = j.find("filters")->find(r->filter);
+        ASSERT_TRUE(m) << r->filter;
+        EXPECT_DOUBLE_EQ(r->metrics.rmse_mm, m->find("rmse_mm")->asNumber()) << r->filter;
+        EXPECT_DOUBLE_EQ(r->metrics.max_err_mm, m->find("max_err_mm")->asNumber()) << r->filter;
+        EXPECT_DOUBLE_EQ(r->metrics.rmse_true_mm, m->find("rmse_true_mm")->asNumber()) << r->filter;
+        if (r->filter != "openloop") EXPECT_DOUBLE_EQ(r->metrics.mean_nis, m->find("mean_nis")->asNumber()) << r->filter;
+        EXPECT_EQ(double(r->metrics.steps), m->find("steps")->asNumber());
+        EXPECT_EQ(r->t.size(), std::size_t(r->metrics.steps));
+    }
+}
+
+TEST(OfflineAnalysis, CanBeCancelled) {
+    QTemporaryDir dir;
+    const QString rec = dir.filePath("sim.csv");
+    ASSERT_EQ(runCli({"simulate", "--waveform", "thesis-partial", "--dt", "0.002", "--out", rec}).code, 0);
+    sma::app::OfflineAnalysis a;
+    bool done = false, cancelled = false;
+    int results = 0;
+    QObject::connect(&a, &sma::app::OfflineAnalysis::resultReady, [&](const auto&) { ++results; });
+    QObject::connect(&a, &sma::app::OfflineAnalysis::progress, [&](int, int, double) { a.cancel(); });
+    QObject::connect(&a, &sma::app::OfflineAnalysis::finished, [&](bool c, const QString&) {
+        done = true;
+        cancelled = c;
+    });
+    a.run(rec, {"ukf", "ukf", "ukf", "ukf"});
+    ASSERT_TRUE(sma::test::waitFor([&] { return done; }, 120000));
+    EXPECT_TRUE(cancelled);
+    EXPECT_LT(results, 4);
+}

@@ -1,0 +1,181 @@
+#include <gtest/gtest.h>
+
+#include <QFileInfo>
+#include <QTemporaryDir>
+
+#include <cmath>
+
+#include "app/session/recording_columns.h"
+#include "app/session/session_controller.h"
+#include "io/recording_reader.h"
+#include "json/json_value.h"
+#include "session_test_support.h"
+
+using sma::app::SessionController;
+using sma::app::SessionState;
+
+namespace {
+struct RunLog {
+    bool finished = false, ok = false;
+    QString reason;
+    std::size_t measured = 0, estimated = 0;
+    double maxCommand = 0;
+};
+void watch(SessionController& c, RunLog& log) {
+    QObject::connect(&c, &SessionController::finished, [&log](bool ok, const QString& r) {
+        log.finished = true;
+        log.ok = ok;
+        log.reason = r;
+    });
+    QObject::connect(&c, &SessionController::measured, [&log](const sma::dev::RigBlockPtr& b) {
+        log.measured += b->samples.size();
+        for (const auto& s : b->samples) log.maxCommand = std::max(log.maxCommand, s.V_cmd_V);
+    });
+    QObject::connect(&c, &SessionController::estimated,
+                     [&log](const sma::app::EstimateBlockPtr& b) { log.estimated += b->estimates.size(); });
+}
+} // namespace
+
+TEST(SessionController, ASimulatedRunRecordsEverySampleWithItsEstimateAndEndsAtZeroVolts) {
+    QTemporaryDir dir;
+    SessionController c;
+    RunLog log;
+    watch(c, log);
+    ASSERT_TRUE(c.configure(sma::test::fastSimulatedRun(dir.path())).isEmpty());
+    c.start();
+    ASSERT_TRUE(sma::test::waitFor([&] { return log.finished; }, 90000));
+    EXPECT_TRUE(log.ok) << log.reason.toStdString();
+    EXPECT_EQ(c.state(), SessionState::Finished);
+    EXPECT_GT(log.maxCommand, 5.0);
+    EXPECT_EQ(log.measured, log.estimated); // nothing lost between device and filter
+    EXPECT_EQ(c.stats().seqGaps, 0u);
+
+    const auto rec = sma::readRecording(c.recordingPath().toStdString());
+    EXPECT_EQ(rec.columns, sma::app::sessionColumns());
+    EXPECT_EQ(rec.rows(), log.measured);
+    EXPECT_GE(rec.rows(), 1150u); // 12 s at 100 Hz
+    const auto& vcmd = *rec.column("V_cmd_V");
+    EXPECT_EQ(vcmd.back(), 0.0);
+    const auto& T = *rec.column("T_est_C");
+    EXPECT_GT(*std::max_element(T.begin(), T.end()), 60.0); // the pulse heated the wire
+    ASSERT_TRUE(rec.meta("params_json"));
+    EXPECT_EQ(*rec.meta("filter"), "selfsense (q 1e-06, r 0.0025)");
+
+    const auto j = sma::json::parseFile(c.sessionJsonPath().toStdString());
+    EXPECT_EQ(j.find("status")->asString(), "finished");
+    EXPECT_EQ(j.find("recording")->asString(), "run.csv");
+    const auto back = sma::app::SessionSettings::fromJson(*j.find("settings"));
+    EXPECT_EQ(sma::json::dump(back.toJson()), sma::json::dump(c.settings().toJson()));
+    EXPECT_EQ(QFileInfo(c.recordingPath()).dir(), QFileInfo(c.sessionJsonPath()).dir());
+}
+
+TEST(SessionController, EmergencyStopSetsTheOutputToZeroAndTheRecordingSaysSo) {
+    QTemporaryDir dir;
+    SessionController c;
+    RunLog log;
+    watch(c, log);
+    ASSERT_TRUE(c.configure(sma::test::fastSimulatedRun(dir.path(), 5.0, 30.0)).isEmpty());
+    c.start();
+    ASSERT_TRUE(sma::test::waitFor([&] { return c.stats().applied_V > 3.0; }));
+    c.emergencyStop();
+    EXPECT_EQ(c.state(), SessionState::Stopping);
+    EXPECT_NE(c.rig()->state(), sma::dev::RigState::Running); // the rig stopped at once
+    ASSERT_TRUE(sma::test::waitFor([&] { return log.finished; }));
+    EXPECT_FALSE(log.ok);
+    EXPECT_EQ(log.reason, "emergency stop");
+    const auto rec = sma::readRecording(c.recordingPath().toStdString());
+    EXPECT_EQ(rec.column("V_cmd_V")->back(), 0.0);
+    bool sawEstop = false;
+    for (const auto& e : rec.events) sawEstop |= e.text == "E-STOP";
+    EXPECT_TRUE(sawEstop);
+    const auto j = sma::json::parseFile(c.sessionJsonPath().toStdString());
+    EXPECT_EQ(j.find("status")->asString(), "emergency-stop");
+    // Nothing more arrives from the rig afterwards.
+    const std::size_t n = log.measured;
+    sma::test::waitFor([] { return false; }, 300);
+    EXPECT_EQ(log.measured, n);
+}
+
+TEST(SessionController, PauseCommandsZeroVoltsAndHoldsTheWaveformClock) {
+    QTemporaryDir dir;
+    SessionController c;
+    RunLog log;
+    watch(c, log);
+    ASSERT_TRUE(c.configure(sma::test::fastSimulatedRun(dir.path(), 5.0, 30.0)).isEmpty());
+    c.start();
+    ASSERT_TRUE(sma::test::waitFor([&] { return c.waveformTime_s() > 4.0; }));
+    c.pause();
+    EXPECT_EQ(c.state(), SessionState::Paused);
+    const double held = c.waveformTime_s();
+    ASSERT_TRUE(sma::test::waitFor([&] { return c.stats().applied_V == 0.0; }, 5000)); // the rig confirms 0 V
+    sma::test::waitFor([] { return false; }, 400);
+    EXPECT_NEAR(c.waveformTime_s(), held, 1e-9);
+    c.resume();
+    ASSERT_TRUE(sma::test::waitFor([&] { return c.stats().applied_V > 1.0; }, 5000));
+    c.stop();
+    ASSERT_TRUE(sma::test::waitFor([&] { return log.finished; }));
+    EXPECT_TRUE(log.ok);
+    const auto rec = sma::readRecording(c.recordingPath().toStdString());
+    EXPECT_EQ(rec.column("V_cmd_V")->back(), 0.0);
+    bool pause = false, resume = false;
+    for (const auto& e : rec.events) {
+        pause |= e.text.rfind("pause", 0) == 0;
+        resume |= e.text == "resume";
+    }
+    EXPECT_TRUE(pause && resume);
+}
+
+TEST(SessionController, OperatorEventsAreStoredInTheRecording) {
+    QTemporaryDir dir;
+    SessionController c;
+    RunLog log;
+    watch(c, log);
+    ASSERT_TRUE(c.configure(sma::test::fastSimulatedRun(dir.path(), 20.0, 6.0)).isEmpty());
+    c.start();
+    ASSERT_TRUE(sma::test::waitFor([&] { return c.waveformTime_s() > 2.0; }));
+    c.addEvent("wire touched the frame");
+    ASSERT_TRUE(sma::test::waitFor([&] { return log.finished; }));
+    const auto rec = sma::readRecording(c.recordingPath().toStdString());
+    bool found = false;
+    for (const auto& e : rec.events)
+        if (e.text == "wire touched the frame") {
+            found = true;
+            EXPECT_GT(e.t_s, 2.0);
+        }
+    EXPECT_TRUE(found);
+}
+
+TEST(SessionController, RefusesSettingsThatCannotRunNamingTheField) {
+    SessionController c;
+    auto s = sma::app::SessionSettings::defaults();
+    s.filter.name = "kalman-magic";
+    s.filter.settings.r = -1;
+    const QStringList p = c.configure(s);
+    ASSERT_EQ(p.size(), 2);
+    EXPECT_TRUE(p[0].startsWith("filter: 'kalman-magic'"));
+    EXPECT_TRUE(p[1].startsWith("filter.r"));
+}
+
+TEST(SessionSettings, RoundTripsThroughJsonExactly) {
+    auto s = sma::app::SessionSettings::defaults();
+    s.rig.kind = sma::app::RigChoice::Kind::RigFile;
+    s.rig.rigFile = "rigs/x.json";
+    s.rig.daqPort = "/dev/pts/7";
+    s.rig.speed = 2.5;
+    s.filter.name = "ekf-implicit";
+    s.filter.settings.q = 3e-7;
+    s.params.material.Ms = 59.5;
+    s.system = sma::SystemKind::Beam;
+    const auto j = s.toJson();
+    const auto back = sma::app::SessionSettings::fromJson(j);
+    EXPECT_EQ(sma::json::dump(back.toJson()), sma::json::dump(j));
+    EXPECT_TRUE(back.paramsEdited());
+    auto bad = j;
+    bad["filter"].set("q", "lots");
+    try {
+        sma::app::SessionSettings::fromJson(bad);
+        FAIL();
+    } catch (const std::invalid_argument& e) {
+        EXPECT_EQ(std::string(e.what()), "session.filter.q: must be a number");
+    }
+}
