@@ -10,7 +10,6 @@
 
 #include <cstdint>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -75,41 +74,36 @@ BENCHMARK_CAPTURE(BM_EstimatorStep, ekf_implicit, std::string("ekf-implicit"), f
 BENCHMARK_CAPTURE(BM_EstimatorStep, openloop, std::string("openloop"), false)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_EstimatorStep, selfsense, std::string("selfsense"), false)->Unit(benchmark::kMillisecond);
 
-// One hour at 100 Hz (360 001 rows): a 20 s 0-7-0 V triangle repeated, simulated once and
-// written with RecordingWriter to a temporary file. Each iteration reads it (readRecording),
-// extracts the channels and runs ukf over every sample. Target: under one second.
-const std::string& oneHourRecording() {
-    static const std::string path = [] {
-        std::vector<Waveform::Point> pts;
-        for (int k = 0; k <= 180; ++k) {
-            pts.emplace_back(20.0 * k, 0.0);
-            if (k < 180) pts.emplace_back(20.0 * k + 10.0, 7.0);
-        }
-        const Waveform w = Waveform::pwl(pts, 3600.0, 10.0);
-        const SmaModel model(loadParams("thesis-table-3.1"), SystemKind::Spring);
-        const std::string p =
-            (std::filesystem::temp_directory_path() / ("smasense-bench-1h-" + std::to_string(::getpid()) + ".csv"))
-                .string();
-        RecordingMetadata meta{{"params", "thesis-table-3.1"}, {"system", "spring"}, {"waveform", "triangle-20s-1h"}};
-        RecordingWriter writer(p, meta, experimentColumns());
-        double row[13];
-        SimulatedExperimentOptions opt;
-        opt.seed = 11;
-        runSimulatedExperiment(model, w, opt, [&](const ExperimentRow& r) {
-            rowValues(r, row);
-            writer.appendRow(row, 13);
-        });
-        writer.close();
-        std::atexit([] { std::error_code ec; std::filesystem::remove(oneHourRecording(), ec); });
-        return p;
-    }();
-    return path;
+// One hour at 100 Hz (360 001 rows): a 20 s 0-7-0 V triangle repeated, simulated and
+// written with RecordingWriter to a temporary file (outside the timing; removed at the end).
+// Each iteration reads it (readRecording), extracts the channels and runs ukf over every
+// sample. Target: under one second.
+void writeOneHourRecording(const std::string& path) {
+    std::vector<Waveform::Point> pts;
+    for (int k = 0; k <= 180; ++k) {
+        pts.emplace_back(20.0 * k, 0.0);
+        if (k < 180) pts.emplace_back(20.0 * k + 10.0, 7.0);
+    }
+    const Waveform w = Waveform::pwl(pts, 3600.0, 10.0);
+    const SmaModel model(loadParams("thesis-table-3.1"), SystemKind::Spring);
+    RecordingMetadata meta{{"params", "thesis-table-3.1"}, {"system", "spring"}, {"waveform", "triangle-20s-1h"}};
+    RecordingWriter writer(path, meta, experimentColumns());
+    double row[13];
+    SimulatedExperimentOptions opt;
+    opt.seed = 11;
+    runSimulatedExperiment(model, w, opt, [&](const ExperimentRow& r) {
+        rowValues(r, row);
+        writer.appendRow(row, 13);
+    });
+    writer.close();
 }
 
 void BM_UkfOneHourEndToEnd(benchmark::State& st) {
-    const std::string& path = oneHourRecording();
+    const std::string path =
+        (std::filesystem::temp_directory_path() / ("smasense-bench-1h-" + std::to_string(::getpid()) + ".csv")).string();
+    writeOneHourRecording(path);
     const MaterialParams params = loadParams("thesis-table-3.1");
-    double sink = 0;
+    double sink = 0, filterSeconds = 0;
     long long steps = 0;
     for (auto _ : st) {
         const Recording rec = readRecording(path);
@@ -118,9 +112,14 @@ void BM_UkfOneHourEndToEnd(benchmark::State& st) {
         const est::RunMetrics m = est::runEstimator(*e, in);
         sink += m.rmse_true_mm;
         steps = m.steps;
+        filterSeconds += m.us_per_step * 1e-6 * static_cast<double>(m.steps);
         benchmark::DoNotOptimize(sink);
     }
+    std::error_code ec;
+    std::filesystem::remove(path, ec);
     st.counters["rows"] = static_cast<double>(steps);
+    // Wall seconds inside step() per iteration (the rest is reading and parsing the CSV).
+    st.counters["filter_s"] = benchmark::Counter(filterSeconds, benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_UkfOneHourEndToEnd)->Unit(benchmark::kMillisecond)->Iterations(3);
 

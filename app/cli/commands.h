@@ -10,6 +10,7 @@ using Args = std::vector<std::string>;
 int simulateCommand(const Args& args);
 int paramsCommand(const Args& args);
 int estimateCommand(const Args& args);
+int calibrateCommand(const Args& args); // calibrate_command.cpp: the workflows of core/calibration
 #ifdef SMA_HAVE_SESSION
 int runCommand(const Args& args); // run_command.cpp: needs the devices (SMA_BUILD_GUI)
 #endif

@@ -16,6 +16,7 @@ const char* kUsage =
     "  simulate   run the plant model for a waveform and write a recording\n"
     "  params     show, check or list parameter sets\n"
     "  estimate   run state estimators over a recording and score them\n"
+    "  calibrate  calibration workflows: stiffness, beam-modulus, noise, q-sweep, heat, temperatures\n"
 #ifdef SMA_HAVE_SESSION
     "  run        run a live experiment on a rig (simulated, Arduino, replay) and record it\n"
 #endif
@@ -36,6 +37,7 @@ int main(int argc, char** argv) {
         if (cmd == "simulate") return simulateCommand(args);
         if (cmd == "params") return paramsCommand(args);
         if (cmd == "estimate") return estimateCommand(args);
+        if (cmd == "calibrate") return calibrateCommand(args);
 #ifdef SMA_HAVE_SESSION
         if (cmd == "run") return runCommand(args);
 #endif

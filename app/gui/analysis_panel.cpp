@@ -62,6 +62,9 @@ AnalysisPanel::AnalysisPanel(QWidget* parent) : QWidget(parent) {
     split->addWidget(plotBox);
     split->addWidget(table_);
     split->setStretchFactor(0, 3);
+    split->setStretchFactor(1, 1);
+    plotBox->setMinimumHeight(220);
+    table_->setMinimumHeight(90);
     auto* lay = new QVBoxLayout(this);
     lay->addLayout(top);
     lay->addWidget(split, 1);

@@ -104,6 +104,13 @@ DevicesPanel::DevicesPanel(QWidget* parent) : QWidget(parent) {
     speed_->setPrefix(tr("×"));
     speed_->setToolTip(tr("Simulated rig: times real time. Replay: ×1…×100."));
     fast_ = new QCheckBox(tr("as fast as possible (simulated)"), this);
+    rateHz_ = new QDoubleSpinBox(this);
+    rateHz_->setRange(0, 10000);
+    rateHz_->setDecimals(0);
+    rateHz_->setSuffix(tr(" Hz"));
+    rateHz_->setSpecialValueText(tr("rig file's"));
+    rateHz_->setToolTip(tr("Sample rate; 0: the rig file's (100 Hz for the simulated rig)"));
+    common->addRow(tr("Sample rate"), rateHz_);
     common->addRow(tr("Speed"), speed_);
     common->addRow(QString(), fast_);
     sessionDir_ = new QLineEdit(this);
@@ -173,6 +180,7 @@ app::RigChoice DevicesPanel::choice() const {
     const int baud = baud_->currentText().toInt(&ok);
     c.daqBaud = ok ? baud : 0;
     c.speed = speed_->value();
+    c.rateHz = rateHz_->value();
     c.asFastAsPossible = fast_->isChecked();
     return c;
 }
@@ -186,6 +194,7 @@ void DevicesPanel::setChoice(const app::RigChoice& c) {
     if (c.daqBaud > 0) baud_->setEditText(QString::number(c.daqBaud));
     else baud_->setCurrentIndex(0);
     speed_->setValue(c.speed);
+    rateHz_->setValue(c.rateHz);
     fast_->setChecked(c.asFastAsPossible);
 }
 
@@ -193,7 +202,7 @@ QString DevicesPanel::sessionDir() const { return sessionDir_->text().trimmed();
 void DevicesPanel::setSessionDir(const QString& dir) { sessionDir_->setText(dir); }
 
 void DevicesPanel::setRunning(bool running) {
-    for (QWidget* w : std::initializer_list<QWidget*>{kind_, pages_, speed_, fast_, sessionDir_}) w->setEnabled(!running);
+    for (QWidget* w : std::initializer_list<QWidget*>{kind_, pages_, speed_, rateHz_, fast_, sessionDir_}) w->setEnabled(!running);
 }
 
 void DevicesPanel::showState(const QString& state) { state_->setText(state); }

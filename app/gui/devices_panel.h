@@ -54,6 +54,7 @@ private:
     QLineEdit* rigFile_;
     QLineEdit* replayFile_;
     QDoubleSpinBox* speed_;
+    QDoubleSpinBox* rateHz_;
     QCheckBox* fast_;
     QLineEdit* sessionDir_;
     QLabel *state_, *rate_, *lost_, *link_, *watchdog_, *output_, *temp_;

@@ -1,15 +1,16 @@
 #include "app/gui/live_data.h"
 
 #include <cmath>
+#include <iterator>
 #include <limits>
 
 namespace sma::gui {
 
 LiveData::LiveData(QObject* parent)
     : QObject(parent),
-      measured_({"V_cmd_V", "V_T_V", "V_sma_V", "R_meas_ohm", "delta_meas_mm", "T_interlock_C"}),
+      measured_({"V_cmd_V", "V_T_V", "V_sma_V", "R_meas_ohm", "delta_meas_mm"}),
       estimates_({"T_est_C", "sigma_est_MPa", "xi_est", "xiS_est", "delta_est_mm", "delta_sd_mm", "R_pred_ohm",
-                  "innov_ohm", "nis", "P_T", "P_sigma", "V_sma_V", "R_meas_ohm", "delta_meas_mm"}) {}
+                  "innov_ohm", "nis", "V_sma_V"}) {}
 
 void LiveData::clear() {
     measured_.clear();
@@ -20,7 +21,7 @@ void LiveData::clear() {
 void LiveData::addMeasured(const dev::RigBlockPtr& block) {
     if (!block) return;
     for (const auto& s : block->samples) {
-        const double v[] = {s.V_cmd_V, s.V_T_V, s.V_sma_V, s.R_meas_ohm, s.delta_meas_mm, s.T_est_C};
+        const double v[] = {s.V_cmd_V, s.V_T_V, s.V_sma_V, s.R_meas_ohm, s.delta_meas_mm};
         measured_.append(s.t_s, v);
     }
 }
@@ -30,8 +31,8 @@ void LiveData::addEstimates(const app::EstimateBlockPtr& block) {
     for (std::size_t i = 0; i < block->estimates.size() && i < block->samples.size(); ++i) {
         const auto& e = block->estimates[i];
         const auto& s = block->samples[i];
-        const double v[] = {e.T_C,       e.sigma_MPa, e.xi,  e.xiS, e.delta_mm, e.delta_sd_mm, e.R_pred_ohm,
-                            e.innov_ohm, e.nis,       e.P_T, e.P_sigma, s.V_sma_V, s.R_meas_ohm, s.delta_meas_mm};
+        const double v[] = {e.T_C,         e.sigma_MPa,  e.xi,        e.xiS, e.delta_mm,
+                            e.delta_sd_mm, e.R_pred_ohm, e.innov_ohm, e.nis, s.V_sma_V};
         estimates_.append(s.t_s, v);
     }
 }
@@ -41,20 +42,20 @@ void LiveData::addRecordingRows(const Recording& rec, std::size_t from, std::siz
     if (!t) return;
     auto col = [&](const char* name) { return rec.column(name); };
     const std::vector<double>* m[] = {col("V_cmd_V"), col("V_T_V"), col("V_sma_V"), col("R_meas_ohm"),
-                                      col("delta_meas_mm"), col("T_interlock_C")};
-    const std::vector<double>* e[] = {col("T_est_C"),      col("sigma_est_MPa"), col("xi_est"),    col("xiS_est"),
-                                      col("delta_est_mm"), col("delta_sd_mm"),   col("R_pred_ohm"), col("innov_ohm"),
-                                      col("nis"),          col("P_T"),           col("P_sigma"),    col("V_sma_V"),
-                                      col("R_meas_ohm"),   col("delta_meas_mm")};
+                                      col("delta_meas_mm")};
+    const std::vector<double>* e[] = {col("T_est_C"),     col("sigma_est_MPa"), col("xi_est"),    col("xiS_est"),
+                                      col("delta_est_mm"), col("delta_sd_mm"),  col("R_pred_ohm"), col("innov_ohm"),
+                                      col("nis"),          col("V_sma_V")};
     const bool haveEstimates = e[0] != nullptr;
     constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-    double mv[6], ev[14];
+    constexpr int nm = int(sizeof(m) / sizeof(m[0])), ne = int(sizeof(e) / sizeof(e[0]));
+    double mv[nm], ev[ne];
     to = std::min(to, t->size());
     for (std::size_t r = from; r < to; ++r) {
-        for (int i = 0; i < 6; ++i) mv[i] = m[i] ? (*m[i])[r] : nan;
+        for (int i = 0; i < nm; ++i) mv[i] = m[i] ? (*m[i])[r] : nan;
         measured_.append((*t)[r], mv);
         if (haveEstimates) {
-            for (int i = 0; i < 14; ++i) ev[i] = e[i] ? (*e[i])[r] : nan;
+            for (int i = 0; i < ne; ++i) ev[i] = e[i] ? (*e[i])[r] : nan;
             estimates_.append((*t)[r], ev);
         }
     }

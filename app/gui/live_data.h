@@ -1,7 +1,8 @@
 #pragma once
 // The data every live view draws from: one table of the rig's measured channels, one of
-// the filter's estimates (with the measured channels they were computed from, for the XY
-// views), and the event markers. Filled from the session's blocks during a run, or from a
+// the filter's estimates (with the wire voltage they were computed from, for the XY
+// views), and the event markers. Only what is drawn is kept (76 bytes a sample: an 8-hour
+// run at 100 Hz holds in about 220 MB). Filled from the session's blocks during a run, or from a
 // recording's rows in replay. GUI thread only.
 #include <QObject>
 
@@ -17,12 +18,12 @@ namespace sma::gui {
 
 // Column indices of LiveData::measured().
 namespace mcol {
-inline constexpr int Vcmd = 0, VT = 1, Vsma = 2, R = 3, delta = 4, Tinterlock = 5;
+inline constexpr int Vcmd = 0, VT = 1, Vsma = 2, R = 3, delta = 4;
 }
 // Column indices of LiveData::estimates().
 namespace ecol {
 inline constexpr int T = 0, sigma = 1, xi = 2, xiS = 3, delta = 4, deltaSd = 5, Rpred = 6, innov = 7, nis = 8,
-                     PT = 9, Psigma = 10, Vsma = 11, R = 12, deltaMeas = 13;
+                     Vsma = 9;
 }
 
 class LiveData : public QObject {

@@ -50,6 +50,9 @@ LiveViews::LiveViews(LiveData* data, QWidget* parent) : QWidget(parent) {
     TimeSeriesPlot* n = make(tr("Innovation and NIS"), tr("ν (Ω)"), tr("NIS"));
     n->addSeries({tr("innovation"), e, ecol::innov, c::skyBlue});
     n->addSeries({tr("NIS"), e, ecol::nis, c::orange, AxisSide::Right});
+    // NIS is chi-square(1) for a consistent filter (99.9 % below 10.8); its outliers would
+    // squash the trace, so the axis starts fixed (right-click: autoscale).
+    n->axis(AxisSide::Right).setFixed(0, 20);
 
     auto* bar = new QHBoxLayout;
     bar->addWidget(new QLabel(tr("Time window"), this));

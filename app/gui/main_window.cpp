@@ -13,6 +13,7 @@
 #include <QSettings>
 #include <QStatusBar>
 #include <QTabWidget>
+#include <QTimer>
 
 #include <cmath>
 
@@ -55,8 +56,9 @@ MainWindow::MainWindow(const QString& preferencesFile, QWidget* parent)
     connect(&clock_, &ui::FrameClock::frame, stateViews_, &StateViews::refresh);
     clock_.start();
 
-    defaultState_ = saveState();
-    resize(1600, 1000);
+    resize(1800, 1050);
+    setupDock_->setMinimumWidth(300);
+    stateDock_->setMinimumWidth(360);
     restorePreferences();
     onParamsEdited(params_->isValid());
     updateRigLimit();
@@ -99,7 +101,6 @@ void MainWindow::buildDocks() {
     tabifyDockWidget(replayDock_, analysisDock_);
     replayDock_->hide();
     analysisDock_->hide();
-    resizeDocks({setupDock_, stateDock_}, {380, 460}, Qt::Horizontal);
 
     connect(params_, &ui::ParameterSetEditor::paramsEdited, this, &MainWindow::onParamsEdited);
     connect(filter_, &FilterPanel::initialStateEdited, params_,
@@ -182,6 +183,15 @@ void MainWindow::buildMenus() {
         setAppearance(a);
     });
     dark->setObjectName(QStringLiteral("darkAction"));
+    QAction* smooth = view->addAction(tr("Smooth lines (antialiasing)"));
+    smooth->setObjectName(QStringLiteral("smoothAction"));
+    smooth->setCheckable(true);
+    smooth->setToolTip(tr("Costs most of the drawing time at high sample rates; exports are always smooth"));
+    connect(smooth, &QAction::toggled, this, [this](bool on) {
+        ui::PlotAppearance a = look_;
+        a.antialias = on;
+        setAppearance(a);
+    });
     QMenu* width = view->addMenu(tr("Line width"));
     auto* widths = new QActionGroup(this);
     for (double w : {1.0, 1.5, 2.5, 4.0}) {
@@ -331,6 +341,7 @@ QJsonObject MainWindow::guiState() const {
     g[QStringLiteral("state_views")] = stateViews_->saveState();
     g[QStringLiteral("dark")] = look_.dark;
     g[QStringLiteral("line_width")] = look_.lineWidth;
+    g[QStringLiteral("antialias")] = look_.antialias;
     g[QStringLiteral("setup_tab")] = setupTabs_->currentIndex();
     g[QStringLiteral("window_state")] = QString::fromLatin1(saveState().toBase64());
     g[QStringLiteral("geometry")] = QString::fromLatin1(saveGeometry().toBase64());
@@ -341,12 +352,9 @@ void MainWindow::applyGuiState(const QJsonObject& g) {
     if (g.isEmpty()) return;
     ui::PlotAppearance a;
     a.dark = g.value(QStringLiteral("dark")).toBool(false);
-    a.lineWidth = g.value(QStringLiteral("line_width")).toDouble(1.5);
+    a.lineWidth = g.value(QStringLiteral("line_width")).toDouble(1.0);
+    a.antialias = g.value(QStringLiteral("antialias")).toBool(false);
     setAppearance(a);
-    if (auto* d = findChild<QAction*>(QStringLiteral("darkAction"))) {
-        QSignalBlocker b(d);
-        d->setChecked(a.dark);
-    }
     setupTabs_->setCurrentIndex(g.value(QStringLiteral("setup_tab")).toInt(0));
     restoreGeometry(QByteArray::fromBase64(g.value(QStringLiteral("geometry")).toString().toLatin1()));
     restoreState(QByteArray::fromBase64(g.value(QStringLiteral("window_state")).toString().toLatin1()));
@@ -407,6 +415,7 @@ void MainWindow::openAnalysis(const QString& path) {
     analysis_->openRecording(path);
     analysisDock_->show();
     analysisDock_->raise();
+    resizeDocks({analysisDock_}, {height() / 2}, Qt::Vertical);
 }
 
 QStringList MainWindow::exportPlots(const QString& dir, const QString& ext) {
@@ -431,6 +440,11 @@ QString MainWindow::exportCsv(const QString& path, bool visibleOnly) {
 void MainWindow::setAppearance(const ui::PlotAppearance& a) {
     look_ = a;
     applyTheme(a.dark);
+    for (auto [name, on] : {std::pair{"darkAction", a.dark}, std::pair{"smoothAction", a.antialias}})
+        if (auto* act = findChild<QAction*>(QString::fromLatin1(name))) {
+            QSignalBlocker b(act);
+            act->setChecked(on);
+        }
     views_->setAppearance(a);
     stateViews_->setAppearance(a);
     analysis_->setAppearance(a);
@@ -479,15 +493,19 @@ void MainWindow::rebuildRecentMenu() {
 
 void MainWindow::restorePreferences() {
     restoreGeometry(prefs_->value(QStringLiteral("geometry")).toByteArray());
-    restoreState(prefs_->value(QStringLiteral("windowState")).toByteArray());
+    if (!restoreState(prefs_->value(QStringLiteral("windowState")).toByteArray())) {
+        // First start: docks at useful widths once the window has its size.
+        QTimer::singleShot(0, this, [this] {
+            resizeDocks({setupDock_, stateDock_}, {380, 520}, Qt::Horizontal);
+            defaultState_ = saveState();
+        });
+    }
+    defaultState_ = saveState();
     ui::PlotAppearance a;
     a.dark = prefs_->value(QStringLiteral("dark"), false).toBool();
-    a.lineWidth = prefs_->value(QStringLiteral("lineWidth"), 1.5).toDouble();
+    a.lineWidth = prefs_->value(QStringLiteral("lineWidth"), 1.0).toDouble();
+    a.antialias = prefs_->value(QStringLiteral("antialias"), false).toBool();
     setAppearance(a);
-    if (auto* d = findChild<QAction*>(QStringLiteral("darkAction"))) {
-        QSignalBlocker b(d);
-        d->setChecked(a.dark);
-    }
     views_->setTimeWindow(prefs_->value(QStringLiteral("timeWindow"), 30.0).toDouble());
     const QString defaultDir = QDir(QDir::homePath()).filePath(QStringLiteral("SMA SelfSense sessions"));
     devices_->setSessionDir(prefs_->value(QStringLiteral("sessionDir"), defaultDir).toString());
@@ -498,6 +516,7 @@ void MainWindow::savePreferences() {
     prefs_->setValue(QStringLiteral("windowState"), saveState());
     prefs_->setValue(QStringLiteral("dark"), look_.dark);
     prefs_->setValue(QStringLiteral("lineWidth"), look_.lineWidth);
+    prefs_->setValue(QStringLiteral("antialias"), look_.antialias);
     prefs_->setValue(QStringLiteral("timeWindow"), views_->timeWindow());
     prefs_->setValue(QStringLiteral("sessionDir"), devices_->sessionDir());
     prefs_->sync();

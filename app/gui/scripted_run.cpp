@@ -105,11 +105,17 @@ void ScriptedRun::begin() {
 void ScriptedRun::takeScreenshot() {
     shotTaken_ = true;
     if (!o_.screenshotView.isEmpty()) w_->showView(o_.screenshotView);
+    // Screenshots are smooth whatever the live views do.
+    const ui::PlotAppearance live = w_->appearance();
+    ui::PlotAppearance smooth = live;
+    smooth.antialias = true;
+    w_->setAppearance(smooth);
     QApplication::processEvents();
     w_->liveViews()->refresh();
     w_->stateViews()->refresh();
     QApplication::processEvents();
     const QPixmap pm = w_->grab();
+    w_->setAppearance(live);
     if (pm.save(o_.screenshot, "PNG"))
         std::fprintf(stderr, "smasense: screenshot %s (%dx%d) at run time %.2f s\n", qPrintable(o_.screenshot), pm.width(),
                      pm.height(), w_->session()->waveformTime_s());

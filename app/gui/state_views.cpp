@@ -29,7 +29,10 @@ StateViews::StateViews(LiveData* data, QWidget* parent) : QTabWidget(parent) {
     auto* row = new QHBoxLayout;
     row->addWidget(new QLabel(tr("Trail"), phasePage));
     row->addWidget(trail_);
-    row->addStretch();
+    row->addSpacing(12);
+    overlap_ = new QLabel(phasePage);
+    overlap_->setStyleSheet(QStringLiteral("color: gray"));
+    row->addWidget(overlap_, 1);
     pl->addLayout(row);
     pl->addWidget(phase_, 1);
     addTab(phasePage, tr("Phase diagram"));
@@ -69,7 +72,10 @@ StateViews::StateViews(LiveData* data, QWidget* parent) : QTabWidget(parent) {
     });
 }
 
-void StateViews::setMaterial(const SmaMaterial& m) { phase_->setMaterial(m, 300.0); }
+void StateViews::setMaterial(const SmaMaterial& m) {
+    phase_->setMaterial(m, 250.0);
+    overlap_->setText(phase_->overlapText());
+}
 
 void StateViews::setAppearance(const ui::PlotAppearance& a) {
     phase_->setAppearance(a);

@@ -14,6 +14,7 @@ class XyPlot;
 } // namespace sma::ui
 
 class QDoubleSpinBox;
+class QLabel;
 
 namespace sma::gui {
 
@@ -44,6 +45,7 @@ private:
     ui::XyPlot *dv_, *dr_;
     QDoubleSpinBox* trail_;
     QDoubleSpinBox* loopWindow_;
+    QLabel* overlap_;
 };
 
 } // namespace sma::gui

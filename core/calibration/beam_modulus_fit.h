@@ -38,7 +38,7 @@ TensileData tensileDataFromRecording(const Recording& rec);
 struct BeamModulusOptions {
     std::optional<std::pair<double, double>> strainRange;  // mm/mm, inclusive; none: detect
     double noiseSigmas = 3.0;
-    double relTolerance = 0.005;
+    double relTolerance = 0.001;
     int runLength = 3;
 };
 

@@ -16,7 +16,8 @@ namespace sma::cal {
 struct CalibrationProgress {
     double fraction = 0;      // of the work done, 0..1 (an estimate for iterative fits)
     int step = 0;             // heat fit: Nelder-Mead iteration (over all stages); q sweep: grid points finished
-    int stage = 0;            // heat fit: 1 coarse, 2 final (the objective may jump between them)
+    int stage = 0, stages = 0; // heat fit: stage (1-based) of how many; the last is the accurate one,
+                               // and the objective may jump from one stage to the next (new sub-step)
     int evaluations = 0;      // heat fit: objective evaluations; q sweep: filter runs finished
     double objective = NAN;   // heat fit: best objective 4.4 of the stage so far, mm; q sweep: RMSE of the point just done, mm
     double q = NAN;           // q sweep: the process noise of the point just finished

@@ -2,11 +2,19 @@
 
 #include <algorithm>
 #include <cmath>
+#include <locale>
+#include <sstream>
 #include <stdexcept>
 
 namespace sma::cal {
 namespace {
 std::string label(const std::string& source) { return source.empty() ? std::string("<data>") : source; }
+std::string num(double v) {
+    std::ostringstream os;
+    os.imbue(std::locale::classic());
+    os << v;
+    return os.str();
+}
 } // namespace
 
 const std::vector<double>& requireColumn(const Recording& rec, std::string_view name) {
@@ -44,7 +52,7 @@ void requireNotConstant(const std::vector<double>& v, std::string_view column, c
     const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
     if (*lo == *hi)
         throw std::invalid_argument(label(source) + ": column " + std::string(column) +
-                                    " is constant (every value is " + std::to_string(*lo) +
+                                    " is constant (every value is " + num(*lo) +
                                     "): a fit needs values that vary");
 }
 

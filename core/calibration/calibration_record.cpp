@@ -29,8 +29,7 @@ std::string paramsNameForFile(const std::string& outPath) {
     return stem.empty() ? std::string("calibrated") : stem;
 }
 
-void writeCalibratedParams(const MaterialParams& p, const std::string& outPath, const std::string& inputSpec,
-                           bool overwrite) {
+void checkCalibratedOutput(const std::string& outPath, const std::string& inputSpec, bool overwrite) {
     namespace fs = std::filesystem;
     if (outPath.empty()) throw std::invalid_argument("no output file given for the calibrated parameter set");
     std::error_code ec;
@@ -39,11 +38,18 @@ void writeCalibratedParams(const MaterialParams& p, const std::string& outPath, 
     if (!inputSpec.empty() && fs::exists(in, ec) && outExists && fs::equivalent(in, out, ec))
         throw std::invalid_argument(outPath + ": is the input parameter file " + inputSpec +
                                     "; a calibration writes a new file and never overwrites the set it started from");
-    if (!inputSpec.empty() && fs::weakly_canonical(in, ec) == fs::weakly_canonical(out, ec) && !ec)
+    std::error_code ecIn, ecOut;
+    const fs::path inCanonical = fs::weakly_canonical(in, ecIn), outCanonical = fs::weakly_canonical(out, ecOut);
+    if (!inputSpec.empty() && !ecIn && !ecOut && inCanonical == outCanonical)
         throw std::invalid_argument(outPath + ": is the input parameter file " + inputSpec +
                                     "; a calibration writes a new file and never overwrites the set it started from");
     if (outExists && !overwrite)
         throw std::invalid_argument(outPath + ": exists already; choose a new file name (or allow overwriting)");
+}
+
+void writeCalibratedParams(const MaterialParams& p, const std::string& outPath, const std::string& inputSpec,
+                           bool overwrite) {
+    checkCalibratedOutput(outPath, inputSpec, overwrite);
     p.validateOrThrow();
     json::writeFile(outPath, p.toJson());
 }

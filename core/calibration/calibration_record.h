@@ -21,9 +21,13 @@ void appendCalibrationRecord(MaterialParams& p, const std::string& what, const s
 // The "name" a written set gets: the file name without folder and extension ("fitted.json" -> "fitted").
 std::string paramsNameForFile(const std::string& outPath);
 
-// Validates p and writes it to outPath (atomically). Throws std::invalid_argument when outPath is
-// the input parameter file (inputSpec, a file path or a builtin name) or, unless overwrite, when
-// outPath already exists; std::invalid_argument listing violations for an invalid set;
+// Throws std::invalid_argument when outPath is the input parameter file (inputSpec, a file path
+// or a builtin name) or, unless overwrite, when outPath already exists. Cheap: call it before a
+// long fit so a bad file name fails at once.
+void checkCalibratedOutput(const std::string& outPath, const std::string& inputSpec, bool overwrite = false);
+
+// checkCalibratedOutput, then validates p and writes it to outPath (atomically). Throws
+// std::invalid_argument listing violations for an invalid set;
 // std::runtime_error naming the path when it cannot be written.
 void writeCalibratedParams(const MaterialParams& p, const std::string& outPath, const std::string& inputSpec,
                            bool overwrite = false);

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <exception>
 #include <memory>
@@ -94,7 +92,8 @@ public:
         : in_(in), p_(p), system_(system), substep_(substep), control_(control), bias_(makeBiasSystem(p, system)) {}
 
     // Sum of squared displacement errors; fills delta (if given) with the model's displacement.
-    double sse(const ConvectionParams& c, std::vector<double>* delta) const {
+    // Stops early (returning the partial sum, already above it) once the sum exceeds cutoff.
+    double sse(const ConvectionParams& c, std::vector<double>* delta, double cutoff = INFINITY) const {
         PlantSimulator sim(SmaModel(withConvection(p_, system_, c), bias_->clone()), substep_);
         const SmaModel& model = sim.model();
         const double d0 = model.displacementAbs(sim.state().sigma);
@@ -110,6 +109,7 @@ public:
             if (delta) (*delta)[k] = d;
             const double m = in_.delta_meas_mm[k];
             if (std::isfinite(m)) se += (d - m) * (d - m);
+            if (se > cutoff) return se;
             if (control_ && (k & 511) == 511) control_->throwIfCancelled();
         }
         return se;
@@ -267,9 +267,9 @@ struct StageOutcome {
 };
 
 // One stage at one plant sub-step: cycles of probe (J = d delta / d u), whitening, Gauss-Newton
-// trial and Nelder-Mead in the whitened coordinates, each cycle starting where the last ended,
-// until a cycle gains less than relTolerance of the objective. Re-probing matters because the
-// metric of the start is wrong far from it (h enters the heat balance nonlinearly).
+// trial and at most 10 n Nelder-Mead iterations in the whitened coordinates, each cycle starting
+// where the last ended, until a cycle gains less than the stage's tolerance. Re-probing matters
+// because the metric of the start is wrong far from it (h enters the heat balance nonlinearly).
 class HeatFitStage {
 public:
     HeatFitStage(const HeatFitInput& in, const MaterialParams& p, const HeatFitOptions& o, double substep,
@@ -309,8 +309,7 @@ public:
                 break;
             }
             double fStart = 0;
-            bool nmConverged = false;
-            out.u = cycle(out.u, itLeft, evLeft, ledger, fStart, out.f, nmConverged);
+            out.u = cycle(out.u, itLeft, evLeft, ledger, fStart, out.f);
             // No real gain in a whole cycle: the simplex sits at the minimum (or on the jitter the
             // zone logic leaves in the objective, see docs/calibration.md) - done either way.
             if (fStart - out.f <= stageTolerance() * fStart) {
@@ -326,14 +325,14 @@ private:
     // The coarse stage only has to get near; its own optimum is off by its sub-step error anyway.
     double stageTolerance() const {
         const bool last = stageIndex_ + 1 == stageCount_;
-        static const double coarseTol = std::getenv("SMA_CTOL") ? std::atof(std::getenv("SMA_CTOL")) : 0.03;
-        return last ? o_.relTolerance : std::max(o_.relTolerance, coarseTol);
+        return last ? o_.relTolerance : std::max(o_.relTolerance, kCoarseTolerance);
     }
-    static inline const double kProbe = std::getenv("SMA_PROBE") ? std::atof(std::getenv("SMA_PROBE")) : 0.02;
+    static constexpr double kProbe = 0.02;            // ln units: central differences at +-2 %
+    static constexpr double kCoarseTolerance = 0.03;  // the coarse stage ends below 3 % gain per cycle
     static constexpr double kMaxLn = 7.0;   // coefficients stay within e^+-7 (x1100) of the start
 
     std::vector<double> cycle(const std::vector<double>& uStart, int itLeft, int evLeft, FitLedger& ledger,
-                              double& fStart, double& fEnd, bool& converged) {
+                              double& fStart, double& fEnd) {
         const std::size_t n = n_;
         // Displacements at the start and a probe step along each coordinate, side by side.
         // Central differences: d[1 + 2j] at +probe, d[2 + 2j] at -probe along coordinate j.
@@ -391,11 +390,11 @@ private:
         };
         std::vector<PointObjective> objectives;
         for (auto& runner : runners_)
-            objectives.push_back([this, runner, toU](const std::vector<double>& z) -> double {
+            objectives.push_back([this, runner, toU](const std::vector<double>& z, double cutoff) -> double {
                 const std::vector<double> u = toU(z);
                 for (double v : u)
                     if (!(std::abs(v) <= kMaxLn)) return INFINITY;
-                return std::sqrt(runner->sse(params(u), nullptr));  // 4.4
+                return std::sqrt(runner->sse(params(u), nullptr, cutoff * cutoff));  // 4.4
             });
         const BatchObjective batch = parallelBatch(std::move(objectives));
 
@@ -406,7 +405,7 @@ private:
         std::vector<std::vector<double>> trial(1, std::vector<double>(n));
         for (std::size_t j = 0; j < n; ++j) trial[0][j] = -b[j];
         std::vector<double> fTrial;
-        batch(trial, fTrial);
+        batch(trial, {fStart}, fTrial);
         ledger.evaluations += 1;
         std::vector<double> z0(n, 0.0);
         double fRef = fStart;
@@ -416,7 +415,7 @@ private:
         }
 
         NelderMeadOptions nmo;
-        nmo.maxIterations = std::min(itLeft, static_cast<int>(std::getenv("SMA_CAP") ? std::atoi(std::getenv("SMA_CAP")) : 10 * n));
+        nmo.maxIterations = std::min(itLeft, static_cast<int>(10 * n));
         nmo.maxEvaluations = std::max(1, evLeft - static_cast<int>(n + 2));
         nmo.parallelism = o_.workers;
         nmo.restarts = 0;  // the next cycle is the restart
@@ -438,7 +437,8 @@ private:
             control_.throwIfCancelled();
             ledger.history.push_back(it.bestF);
             CalibrationProgress pr;
-            pr.stage = stageIndex_ + 1 == stageCount_ ? 2 : 1;
+            pr.stage = static_cast<int>(stageIndex_) + 1;
+            pr.stages = static_cast<int>(stageCount_);
             pr.step = itBase + it.iteration;
             pr.evaluations = evBase + it.evaluations;
             pr.objective = it.bestF;
@@ -455,10 +455,6 @@ private:
         ledger.iterations += nm.iterations;
         ledger.evaluations += nm.evaluations;
         fEnd = nm.f;
-        converged = nm.converged;
-        if (std::getenv("SMA_HEATFIT_DEBUG"))
-            std::fprintf(stderr, "cycle: f %.6g gn %.4g (|b| %.3g) -> %.6g, %d it, %d ev, %s, lambda %.3g..%.3g\n", fStart, fTrial[0], gnLength, nm.f,
-                         nm.iterations, nm.evaluations, nm.stopReason.c_str(), *std::min_element(lambda.begin(), lambda.end()), lmax);
         return toU(nm.x);
     }
 
@@ -516,7 +512,8 @@ HeatFitResult fitHeatTransfer(const HeatFitInput& in, const MaterialParams& p, c
     control.throwIfCancelled();
 
     std::vector<double> substeps;
-    if (o.coarseSubstep_s > o.substep_s) substeps.push_back(o.coarseSubstep_s);
+    for (double h : o.coarseSubsteps_s)
+        if (h > o.substep_s && (substeps.empty() || h < substeps.back())) substeps.push_back(h);
     substeps.push_back(o.substep_s);
     std::vector<double> u(free.size(), 0.0);
     std::shared_ptr<OpenLoopRunner> finalRunner;
@@ -560,7 +557,7 @@ HeatFitResult fitHeatTransfer(const HeatFitInput& in, const MaterialParams& p, c
     r.measured = measured.size();
     CalibrationProgress done;
     done.fraction = 1.0;
-    done.stage = 2;
+    done.stage = done.stages = r.stages;
     done.step = r.iterations;
     done.evaluations = r.evaluations;
     done.objective = r.objective_after_mm;

@@ -16,13 +16,19 @@
 //    u_i = ln(c_i / c_i,start) (positive by construction, all on one relative scale although
 //    they differ by 1e5). Their effects on the displacement are nearly collinear (h0 against h1,
 //    the six of 4.3 even more), which leaves a plain simplex crawling along a narrow valley for
-//    thousands of evaluations. So each stage first probes the displacement's sensitivity
-//    J = d delta / d u by forward differences (n + 1 runs, in parallel) and searches in the
-//    whitened coordinates z of the Gauss-Newton metric, u = u_s + V L^-1/2 z with J^T J = V L V^T:
-//    there the valley is round, and the simplex starts from the better of u_s and the
-//    Gauss-Newton step with an edge as long as that step. The objective is still exactly 4.4.
-//  * Two stages: a coarse plant sub-step (coarseSubstep_s, ~10x cheaper) gets close, the final
-//    stage at substep_s re-probes and polishes, so the result is that of the accurate model.
+//    thousands of evaluations. So the search runs in cycles: each probes the displacement's
+//    sensitivity J = d delta / d u by central differences (+-2 %, 2n + 1 runs, in parallel) and
+//    runs at most 10 n simplex iterations in the whitened coordinates z of the Gauss-Newton
+//    metric, u = u_s + V L^-1/2 z with J^T J = V L V^T: there the valley is round. The simplex
+//    starts from the better of u_s and the Gauss-Newton step, with an edge as long as that step;
+//    the next cycle re-probes where it ended. The objective is still exactly 4.4.
+//  * Stages: coarse plant sub-steps first (coarseSubsteps_s, 5 and 2.5 ms: 5x and 2.5x cheaper)
+//    get close - each stops once a cycle gains < 3 % - and the final stage at substep_s re-probes
+//    and polishes, so the result is that of the accurate model.
+//  * Stopping: the objective is not smooth at the 0.1 % level (the zone status is judged once per
+//    plant sub-step, so a tiny change of h can move a zone entry by one sub-step and the
+//    displacement by a few um; docs/calibration.md). No simplex converges below that jitter, so
+//    the fit ends when a whole cycle gains less than relTolerance (1 %) of the objective.
 //  * A coefficient that starts at 0 (or below) cannot be scaled and stays fixed.
 //  * Both cores: each worker owns a simulator; the probes run side by side and the simplex
 //    evaluates its reflection with a speculative point (see nelder_mead.h).
@@ -59,7 +65,7 @@ struct HeatFitOptions {
     SystemKind system = SystemKind::Spring;
     HeatFitStart start = HeatFitStart::Auto;
     double substep_s = 1e-3;        // plant sub-step of the final stage (the simulator's default)
-    double coarseSubstep_s = 2.5e-3;  // first stage; <= substep_s: one stage only
+    std::vector<double> coarseSubsteps_s{5e-3, 2.5e-3};  // earlier stages, coarsest first (<= substep_s: skipped)
     int workers = 2;
     int maxIterations = 1000;       // Nelder-Mead iterations per stage
     int maxEvaluations = 3000;      // objective evaluations per stage

@@ -54,9 +54,10 @@ public:
     }
 
 private:
-    void evaluate(std::vector<Point>& pts, std::vector<double>& fs) {
+    void evaluate(std::vector<Point>& pts, std::vector<double>& fs, std::vector<double> cutoffs = {}) {
         fs.assign(pts.size(), 0.0);
-        f_(pts, fs);
+        cutoffs.resize(pts.size(), INFINITY);
+        f_(pts, cutoffs, fs);
         for (double& v : fs)
             if (!std::isfinite(v)) v = INFINITY;
         res_.evaluations += static_cast<int>(pts.size());
@@ -127,20 +128,24 @@ private:
             std::vector<Point> batch{xr};
             const bool speculateExpand = last_ == Move::Reflect || last_ == Move::Expand || last_ == Move::Start;
             if (o_.parallelism > 1) batch.push_back(speculateExpand ? xe : xic);
+            // Cutoffs: r matters below the worst; a speculative expansion only below the best
+            // (else the reflection is taken), the inside contraction only below the worst.
+            std::vector<double> cut{f_of_[n_]};
+            if (batch.size() > 1) cut.push_back(speculateExpand ? f_of_[0] : f_of_[n_]);
             std::vector<double> fb;
-            evaluate(batch, fb);
+            evaluate(batch, fb, cut);
             const double fr = fb[0];
             double fe = NAN, fic = NAN;
             if (batch.size() > 1) (speculateExpand ? fe : fic) = fb[1];
-            auto single = [&](const Point& p) {
+            auto single = [&](const Point& p, double cutoff) {
                 std::vector<Point> b{p};
                 std::vector<double> fv;
-                evaluate(b, fv);
+                evaluate(b, fv, {cutoff});
                 return fv[0];
             };
 
             if (fr < f_of_[0]) {
-                if (std::isnan(fe)) fe = single(xe);
+                if (std::isnan(fe)) fe = single(xe, fr);
                 if (fe < fr) replaceWorst(xe, fe, Move::Expand);
                 else replaceWorst(xr, fr, Move::Reflect);
             } else if (fr < f_of_[n_ - 1]) {
@@ -148,11 +153,11 @@ private:
             } else {
                 bool shrink = false;
                 if (fr < f_of_[n_]) {
-                    const double foc = single(xoc);
+                    const double foc = single(xoc, fr);
                     if (foc <= fr) replaceWorst(xoc, foc, Move::ContractOutside);
                     else shrink = true;
                 } else {
-                    if (std::isnan(fic)) fic = single(xic);
+                    if (std::isnan(fic)) fic = single(xic, f_of_[n_]);
                     if (fic < f_of_[n_]) replaceWorst(xic, fic, Move::ContractInside);
                     else shrink = true;
                 }
@@ -209,11 +214,13 @@ NelderMeadResult nelderMead(const BatchObjective& f, const std::vector<double>& 
 BatchObjective parallelBatch(std::vector<PointObjective> workers) {
     if (workers.empty()) throw std::invalid_argument("parallelBatch: no workers");
     auto w = std::make_shared<std::vector<PointObjective>>(std::move(workers));
-    return [w](const std::vector<std::vector<double>>& xs, std::vector<double>& fs) {
+    return [w](const std::vector<std::vector<double>>& xs, const std::vector<double>& cutoffs,
+               std::vector<double>& fs) {
         fs.resize(xs.size());
+        auto cutoff = [&](std::size_t i) { return i < cutoffs.size() ? cutoffs[i] : INFINITY; };
         const std::size_t nThreads = std::min(w->size(), xs.size());
         if (nThreads <= 1) {
-            for (std::size_t i = 0; i < xs.size(); ++i) fs[i] = (*w)[0](xs[i]);
+            for (std::size_t i = 0; i < xs.size(); ++i) fs[i] = (*w)[0](xs[i], cutoff(i));
             return;
         }
         std::atomic<std::size_t> next{0};
@@ -221,7 +228,7 @@ BatchObjective parallelBatch(std::vector<PointObjective> workers) {
         std::exception_ptr error;
         auto run = [&](std::size_t worker) {
             try {
-                for (std::size_t i; (i = next.fetch_add(1)) < xs.size();) fs[i] = (*w)[worker](xs[i]);
+                for (std::size_t i; (i = next.fetch_add(1)) < xs.size();) fs[i] = (*w)[worker](xs[i], cutoff(i));
             } catch (...) {
                 std::lock_guard<std::mutex> lock(mu);
                 if (!error) error = std::current_exception();

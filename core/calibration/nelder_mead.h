@@ -49,18 +49,24 @@ struct NelderMeadResult {
     std::vector<double> history;       // best f after each iteration (history[0]: the start simplex)
 };
 
-// fs[i] = f(xs[i]) for each point of the batch (fs has xs.size() entries on entry).
-using BatchObjective = std::function<void(const std::vector<std::vector<double>>& xs, std::vector<double>& fs)>;
+// fs[i] = f(xs[i]) for each point of the batch (fs has xs.size() entries on entry). The method
+// only needs to know whether some points beat a threshold, so each comes with a cutoff: once
+// f(xs[i]) is known to exceed cutoffs[i] the objective may stop early and return any value above
+// it (an expensive simulation can quit half way). A cutoff of +infinity asks for the exact value.
+// Values above their cutoff never become vertices, so the path is the same as with exact values.
+using BatchObjective = std::function<void(const std::vector<std::vector<double>>& xs,
+                                          const std::vector<double>& cutoffs, std::vector<double>& fs)>;
 using IterationFn = std::function<void(const NelderMeadIteration&)>;
 
 // Exceptions from the objective (e.g. a cancellation) propagate.
 NelderMeadResult nelderMead(const BatchObjective& f, const std::vector<double>& x0, const NelderMeadOptions& options = {},
                             const IterationFn& onIteration = {});
 
-// A batch objective over per-worker single-point objectives: worker w is only ever called from
-// one thread at a time, so each may own its mutable state (a simulator). Batches of one run on
-// the calling thread; larger ones on up to workers.size() threads (the calling one included).
-using PointObjective = std::function<double(const std::vector<double>&)>;
+// A batch objective over per-worker single-point objectives f(x, cutoff) (cutoff as above):
+// worker w is only ever called from one thread at a time, so each may own its mutable state (a
+// simulator). Batches of one run on the calling thread; larger ones on up to workers.size()
+// threads (the calling one included).
+using PointObjective = std::function<double(const std::vector<double>& x, double cutoff)>;
 BatchObjective parallelBatch(std::vector<PointObjective> workers);
 
 } // namespace sma::cal

@@ -18,6 +18,7 @@ StiffnessData stiffnessDataFromRecording(const Recording& rec) {
     const auto& load = *rec.column(d.forceColumn);
     requireFinite(load, d.forceColumn, rec.source);
     requireFinite(delta, "delta_mm", rec.source);
+    requireNotConstant(load, d.forceColumn, rec.source);  // before the unit conversion: name what the file has
     d.delta_mm = delta;
     d.force_N = load;
     if (d.forceColumn == "mass_g")

@@ -28,8 +28,9 @@ void ThesisEkfAug::resetExtra() {
 }
 
 void ThesisEkfAug::clampExtra() {
-    // Keep the parameters where the scales stay physical over 0-300 °C.
-    g_.x(2) = std::clamp(g_.x(2), -3e-3, 3e-2);
+    // A safety net, not part of 6.5: a wild update must not take the parameters where the
+    // scales mean nothing (adjust() also floors both scales at minScale).
+    g_.x(2) = std::clamp(g_.x(2), -1e-2, 1e-2);
     g_.x(3) = std::clamp(g_.x(3), -0.9, 2.0);
 }
 

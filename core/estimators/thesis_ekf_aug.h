@@ -15,7 +15,10 @@
 //  * The measurement (3.50, with the modified resistivity 6.35-6.36 when the parameter set
 //    enables it: SmaModel) does not involve alpha; H = [dR/dT, dR/dsigma, 0, 0].
 //  * Initial alpha1 = alpha2 = 0 (the parameter set is taken as right) with the prior sds of
-//    AugPrior. The output reports alpha1, alpha2 as Estimate::params ({"alpha1", "alpha2"}).
+//    AugPrior (the thesis gives none; small, so a matched model stays accurate, yet an h
+//    error of -10 % is learned: tests). The means are kept in alpha1 in [-0.01, 0.01] 1/°C,
+//    alpha2 in [-0.9, 2] as a safety net. The output reports alpha1, alpha2 as
+//    Estimate::params ({"alpha1", "alpha2"}).
 // Per step: 6 + 6 rate evaluations, 3 resistance evaluations; no heap allocation.
 #include "estimators/thesis_filter_model.h"
 

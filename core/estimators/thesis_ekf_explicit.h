@@ -11,7 +11,9 @@
 //    derivative of the DP map when A is constant over the step; the difference is
 //    O(dt^2 dA/dt), far below the filter's noise). With finiteDifferenceJacobian, J is the
 //    forward difference of the whole step map with respect to the previous state (perturb
-//    the state, slip 9): 12 more rate evaluations, the same estimates to ~1e-4 mm.
+//    the state, slip 9): 12 more rate evaluations; the estimates agree to ~1e-4 mm and the
+//    NIS to 1e-5, P by a few % inside the transformation zones (tests/core/
+//    estimator_thesis_behaviour_test.cpp).
 //  * H (3.53-3.54): forward differences of Gamma (3.50) at the prior.
 //  * P- = J P+ J^T + Q with Q = q I (3.7, 4.3.3); Joseph-form update (3.8-3.10).
 // Per step: 8 rate evaluations (18 with finiteDifferenceJacobian) + 3 resistance

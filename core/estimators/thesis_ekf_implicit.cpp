@@ -15,7 +15,6 @@ Vec2 ThesisEkfImplicit::eta(const Vec2& x, const Vec2& guess, double dt, double 
                             WireState* segOut) {
     ok = true;
     const int n = thesisSubsteps(dt);
-    int i = 0;
     const auto step = [&](const Vec2& y, const WireState& seg, double h, double, double vb) {
         // 3.47-3.48: r(x) = x - y - h f(x, V(t_k)) = 0.
         const auto residual = [&](const Vec2& xn) -> Vec2 { return xn - y - h * fm_.rates(xn(0), xn(1), seg, vb); };
@@ -25,7 +24,6 @@ Vec2 ThesisEkfImplicit::eta(const Vec2& x, const Vec2& guess, double dt, double 
         const numerics::SolveResult<2> r = numerics::solveDogleg<2>(residual, x0, opt_);
         ++solves_;
         evaluations_ += r.evaluations;
-        ++i;
         if (!r.converged()) {
             ++unconverged_;
             if (!(r.residualNorm <= kAcceptResidual)) ok = false;

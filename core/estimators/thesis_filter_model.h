@@ -19,6 +19,9 @@
 //    voltage is linear between samples (like the plant and openloop) and the zone is
 //    re-classified on a copy of the wire at each internal sub-step boundary, so a long gap
 //    in the data does not freeze a zone for its whole length. At 100 Hz there is one step.
+//    Where an integrator needs the voltage at one instant it says which: Dormand-Prince
+//    (ekf-explicit, ekf-varq, ekf-aug) follows the linear voltage through its stages, the
+//    ukf's Euler step takes it at the start of the interval, the implicit step at the end.
 //  * Divergence: a non-finite time or voltage, a step the Kalman machinery rejects, or a
 //    state outside the physical range (plausible()) marks the filter diverged; it then
 //    holds its last good estimate (never NaN) and says so until reset().
@@ -45,10 +48,16 @@ inline constexpr double kThesisP0_sigma = 1e-2;  // MPa²
 inline constexpr double kThesisStepT_C = 1e-4;
 inline constexpr double kThesisStepSigma_MPa = 1e-3;
 
+// Most sub-steps per interval (100 s of data at 10 ms): bounds the work of one step when a
+// timestamp jumps; longer gaps get longer sub-steps (and, if that makes an explicit
+// integrator blow up, the plausibility check reports divergence).
+inline constexpr int kThesisMaxSubsteps = 10000;
+
 // Number of sub-steps for an interval dt (5 % slack so that a jittered 100 Hz clock does
 // not double the work).
 inline int thesisSubsteps(double dt) {
-    return std::max(1, static_cast<int>(std::ceil(dt / kThesisMaxStep_s - 0.05)));
+    const double n = std::ceil(dt / kThesisMaxStep_s - 0.05);
+    return n < 1.0 ? 1 : n > kThesisMaxSubsteps ? kThesisMaxSubsteps : static_cast<int>(n);
 }
 
 class ThesisFilterModel {

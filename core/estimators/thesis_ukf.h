@@ -16,7 +16,8 @@
 //    q = 1e-6 is negligible next to the measurement variance. With
 //    settings.regenerateSigmaPoints the standard form draws 5 new points from (x-, P-) (5.9).
 //    On the first sample, with nothing propagated yet, points are drawn from the belief.
-// Per step: 5 rate and 5 resistance evaluations (10 with regeneration), no heap allocation.
+// Per step: 5 rate and 5 resistance evaluations (regeneration adds one 2x2 Cholesky), no
+// heap allocation.
 #include "estimators/thesis_filter_model.h"
 #include "filters/sigma_points.h"
 

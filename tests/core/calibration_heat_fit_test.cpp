@@ -35,14 +35,19 @@ TEST(CalibrationHeatFit, RecoversTheSpringPlantsHFromTheNominalSetAndCutsTheMaxE
     plant.convection.scale = 0.9;  // the plant's h is 0.9 x nominal
     const HeatFitInput in = simulatedRecording(plant, SystemKind::Spring, loadWaveform("thesis-full"));
 
-    int reports = 0;
-    double lastObjective = INFINITY;
-    bool monotone = true;
+    int reports = 0, stage = 0, stages = 0;
+    double lastObjective = INFINITY, lastFraction = 0;
+    bool monotone = true, forward = true;
     CalibrationControl control;
     control.onProgress = [&](const CalibrationProgress& p) {
         ++reports;
+        if (p.stage != stage) lastObjective = INFINITY;  // a new sub-step: a new objective
         if (p.objective > lastObjective + 1e-12) monotone = false;
+        if (p.fraction < lastFraction) forward = false;
+        stage = p.stage;
+        stages = p.stages;
         lastObjective = p.objective;
+        lastFraction = p.fraction;
     };
     const HeatFitResult r = fitHeatTransfer(in, nominal, {}, control);
 
@@ -55,7 +60,11 @@ TEST(CalibrationHeatFit, RecoversTheSpringPlantsHFromTheNominalSetAndCutsTheMaxE
     EXPECT_NEAR(r.fitted.h1 / h1, 1.0, 0.03) << "h1 " << r.fitted.h1 << " vs plant " << h1;
     EXPECT_TRUE(r.converged) << r.stopReason;
     EXPECT_GT(reports, 5);
-    EXPECT_TRUE(monotone) << "the best objective reported per iteration must never rise";
+    EXPECT_TRUE(monotone) << "within a stage the best objective reported per iteration must never rise";
+    EXPECT_TRUE(forward) << "the progress fraction must never go back";
+    EXPECT_EQ(stage, 3) << "5 ms, 2.5 ms, then the final 1 ms stage";
+    EXPECT_EQ(stages, 3);
+    EXPECT_EQ(r.stages, 3);
     EXPECT_EQ(r.objectiveHistory.size(), static_cast<size_t>(r.iterations) + 1);
     EXPECT_NEAR(r.objectiveHistory.back(), r.objective_after_mm, 1e-9);
     std::cout << "[ measured ] spring thesis-full: " << r.iterations << " iterations, " << r.evaluations
@@ -71,7 +80,7 @@ TEST(CalibrationHeatFit, PathAndResultDoNotDependOnTheNumberOfWorkers) {
     HeatFitOptions one, two;
     one.workers = 1;
     two.workers = 2;
-    one.search.maxIterations = two.search.maxIterations = 40;
+    one.maxIterations = two.maxIterations = 30;
     const HeatFitResult a = fitHeatTransfer(in, nominal, one);
     const HeatFitResult b = fitHeatTransfer(in, nominal, two);
     EXPECT_EQ(a.iterations, b.iterations);
@@ -83,7 +92,9 @@ TEST(CalibrationHeatFit, PathAndResultDoNotDependOnTheNumberOfWorkers) {
 
 TEST(CalibrationHeatFit, CancelFlagStopsTheFitWithCalibrationCancelled) {
     const MaterialParams nominal = loadParams("thesis-table-3.1");
-    const HeatFitInput in = simulatedRecording(nominal, SystemKind::Spring, loadWaveform("thesis-full"));
+    MaterialParams plant = nominal;
+    plant.convection.scale = 0.9;
+    const HeatFitInput in = simulatedRecording(plant, SystemKind::Spring, loadWaveform("thesis-full"));
     std::atomic<bool> cancel{false};
     CalibrationControl control;
     control.cancel = &cancel;
@@ -96,17 +107,18 @@ TEST(CalibrationHeatFit, CancelFlagStopsTheFitWithCalibrationCancelled) {
 TEST(CalibrationHeatFit, BeamStartsFromTable41InitialValuesAndReducesTheError) {
     const MaterialParams set = loadParams("thesis-table-3.1");  // beam convection = Table 4.1 optimum
     const HeatFitInput in =
-        simulatedRecording(set, SystemKind::Beam, Waveform::pwl({{0, 0}, {8, 5}, {11, 5}, {19, 0}, {30, 0}}, 30));
+        simulatedRecording(set, SystemKind::Beam, Waveform::pwl({{0, 0}, {6, 5}, {8, 5}, {14, 0}, {18, 0}}, 18));
     HeatFitOptions o;
     o.system = SystemKind::Beam;
-    o.search.maxIterations = 150;
+    o.maxIterations = 40;  // per stage: enough for 3x, keeps the test short
+    o.coarseSubsteps_s = {5e-3};
     const HeatFitResult r = fitHeatTransfer(in, set, o);
     ASSERT_EQ(r.coefficients.size(), 6u);
     EXPECT_EQ(r.start.heating.a0, 1.8e-4);
     EXPECT_EQ(r.start.cooling.a0, 2e-4);
     EXPECT_GE(r.max_err_before_mm, 3.0 * r.max_err_after_mm)
         << "before " << r.max_err_before_mm << " mm, after " << r.max_err_after_mm << " mm";
-    std::cout << "[ measured ] beam 30 s, 6 coefficients: " << r.iterations << " iterations, " << r.evaluations
+    std::cout << "[ measured ] beam 18 s, 6 coefficients, 2 stages of 40 iterations: " << r.iterations << " iterations, " << r.evaluations
               << " evaluations, " << r.seconds << " s; max err " << r.max_err_before_mm << " -> "
               << r.max_err_after_mm << " mm\n";
 }

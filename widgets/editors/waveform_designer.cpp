@@ -310,6 +310,8 @@ void WaveformDesigner::updatePreview(const Waveform& w) {
     if (std::isfinite(rigLimit_)) top = std::max(top, rigLimit_);
     px_->setRange(0, d);
     py_->setRange(0, top * 1.08 + 0.1);
+    setNiceTicks(px_, 6);
+    setNiceTicks(py_, 5);
 }
 
 } // namespace sma::ui

@@ -1,6 +1,7 @@
 #include "widgets/plot/chart_export.h"
 
 #include <QFileInfo>
+#include <QGraphicsView>
 #include <QPainter>
 #include <QPixmap>
 #include <QSvgGenerator>
@@ -8,7 +9,25 @@
 
 namespace sma::ui {
 
+namespace {
+// Exports are antialiased whatever the live view does.
+struct SmoothWhileExporting {
+    explicit SmoothWhileExporting(QWidget* w) : view(qobject_cast<QGraphicsView*>(w)) {
+        if (view) {
+            was = view->renderHints().testFlag(QPainter::Antialiasing);
+            view->setRenderHint(QPainter::Antialiasing, true);
+        }
+    }
+    ~SmoothWhileExporting() {
+        if (view) view->setRenderHint(QPainter::Antialiasing, was);
+    }
+    QGraphicsView* view;
+    bool was = false;
+};
+} // namespace
+
 QString exportWidgetPng(QWidget* w, const QString& path) {
+    SmoothWhileExporting smooth(w);
     const QPixmap pm = w->grab();
     if (pm.isNull()) return QStringLiteral("%1: nothing to draw (the view has no size)").arg(path);
     if (!pm.save(path, "PNG")) return QStringLiteral("%1: cannot write the PNG file").arg(path);
@@ -22,6 +41,7 @@ QString exportWidgetSvg(QWidget* w, const QString& path, const QString& title) {
     gen.setViewBox(QRect(QPoint(0, 0), w->size()));
     gen.setTitle(title);
     gen.setDescription(QStringLiteral("SMA SelfSense"));
+    SmoothWhileExporting smooth(w);
     QPainter painter;
     if (!painter.begin(&gen)) return QStringLiteral("%1: cannot write the SVG file").arg(path);
     w->render(&painter);

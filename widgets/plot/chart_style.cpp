@@ -5,8 +5,15 @@
 #include <QChartView>
 #include <QGraphicsLayout>
 #include <QLegend>
+#include <QValueAxis>
+
+#include <cmath>
 
 namespace sma::ui {
+
+void applyRenderHints(QChartView* view, const PlotAppearance& a) {
+    view->setRenderHint(QPainter::Antialiasing, a.antialias);
+}
 
 void styleChart(QChart* chart, const PlotAppearance& a) {
     const QColor text = textColor(a.dark), grid = gridColor(a.dark), bg = backgroundColor(a.dark);
@@ -24,7 +31,7 @@ void styleChart(QChart* chart, const PlotAppearance& a) {
 }
 
 void prepareChartView(QChartView* view) {
-    view->setRenderHint(QPainter::Antialiasing, true);
+    view->setRenderHint(QPainter::Antialiasing, false);
     view->setRubberBand(QChartView::NoRubberBand);
     view->setMinimumSize(160, 120);
     if (QChart* c = view->chart()) {
@@ -34,6 +41,25 @@ void prepareChartView(QChartView* view) {
         c->setBackgroundRoundness(0);
         c->legend()->setAlignment(Qt::AlignTop);
     }
+}
+
+} // namespace sma::ui
+
+namespace sma::ui {
+
+void setNiceTicks(QValueAxis* axis, int target) {
+    const double span = axis->max() - axis->min();
+    if (!(span > 0) || !std::isfinite(span)) return;
+    const double raw = span / std::max(2, target);
+    const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+    const double f = raw / mag;
+    const double step = (f < 1.5 ? 1.0 : f < 3.0 ? 2.0 : f < 7.0 ? 5.0 : 10.0) * mag;
+    if (axis->tickType() == QValueAxis::TicksDynamic && axis->tickInterval() == step) return;
+    axis->setTickType(QValueAxis::TicksDynamic);
+    axis->setTickAnchor(0.0);
+    axis->setTickInterval(step);
+    const int decimals = std::max(0, int(-std::floor(std::log10(step) + 1e-9)));
+    axis->setLabelFormat(QStringLiteral("%.%1f").arg(decimals));
 }
 
 } // namespace sma::ui

@@ -16,8 +16,8 @@
 namespace sma::ui {
 
 namespace {
-constexpr int kMaxHistoryPoints = 3000;
-constexpr int kMaxTrailPoints = 400; // per segment
+constexpr int kMaxHistoryPoints = 2000;
+constexpr int kMaxTrailPoints = 200; // per segment
 
 QLineSeries* makeLine(QChart* c, QValueAxis* x, QValueAxis* y, const QString& name) {
     auto* s = new QLineSeries;
@@ -41,8 +41,6 @@ PhaseDiagramView::PhaseDiagramView(QWidget* parent)
     c->setTitle(tr("Phase diagram"));
     x_->setTitleText(tr("T (°C)"));
     y_->setTitleText(tr("σ (MPa)"));
-    x_->setLabelFormat(QStringLiteral("%.0f"));
-    y_->setLabelFormat(QStringLiteral("%.0f"));
     c->addAxis(x_, Qt::AlignBottom);
     c->addAxis(y_, Qt::AlignLeft);
 
@@ -51,9 +49,9 @@ PhaseDiagramView::PhaseDiagramView(QWidget* parent)
     revUp_ = new QLineSeries(this);
     revDn_ = new QLineSeries(this);
     forward_ = new QAreaSeries(fwdUp_, fwdDn_);
-    forward_->setName(tr("forward A→M"));
+    forward_->setName(tr("A→M"));
     reverse_ = new QAreaSeries(revUp_, revDn_);
-    reverse_->setName(tr("reverse M→A"));
+    reverse_->setName(tr("M→A"));
     for (QAreaSeries* a : {forward_, reverse_}) {
         a->setUseOpenGL(false);
         c->addSeries(a);
@@ -63,6 +61,7 @@ PhaseDiagramView::PhaseDiagramView(QWidget* parent)
     const char* names[4] = {"Mf", "Ms", "As", "Af"};
     for (int i = 0; i < 4; ++i) lines_[i] = makeLine(c, x_, y_, QString::fromLatin1(names[i]));
     history_ = makeLine(c, x_, y_, tr("path"));
+    hideFromLegend(c, history_);
     for (int k = 0; k < kTrailSegments; ++k) {
         trail_.push_back(makeLine(c, x_, y_, QString()));
         hideFromLegend(c, trail_.back());
@@ -74,6 +73,8 @@ PhaseDiagramView::PhaseDiagramView(QWidget* parent)
     c->addSeries(current_);
     current_->attachAxis(x_);
     current_->attachAxis(y_);
+    hideFromLegend(c, current_);
+    c->legend()->setAlignment(Qt::AlignBottom);
     setAppearance(look_);
 }
 
@@ -106,11 +107,33 @@ void PhaseDiagramView::buildStrips() {
     overlapped_ = ov.has_value();
     overlapText_ = ov ? tr("strips overlap for σ %1–%2 MPa").arg(ov->first, 0, 'f', 0).arg(ov->second, 0, 'f', 0)
                       : tr("strips separated");
-    chart()->setTitle(tr("Phase diagram (%1)").arg(overlapText_));
+    chart()->setToolTip(overlapText_);
     const double lo = std::min(m_.Mf, m_.As) - 15.0;
     const double hi = std::max(m_.Af + S / m_.CA, m_.Ms + S / m_.CM) + 5.0;
-    x_->setRange(std::floor(lo / 10) * 10, std::ceil(hi / 10) * 10);
+    x0_ = std::floor(lo / 10) * 10;
+    x1_ = std::ceil(hi / 10) * 10;
+    x_->setRange(x0_, x1_);
     y_->setRange(0, S);
+    setNiceTicks(x_, 5);
+    setNiceTicks(y_, 5);
+}
+
+void PhaseDiagramView::fitTrajectory(const QList<QPointF>& pts) {
+    // The material's window, grown (never shrunk) to hold the trajectory.
+    double x0 = x_->min(), x1 = x_->max(), y1 = y_->max();
+    for (const QPointF& p : pts) {
+        x0 = std::min(x0, std::floor((p.x() - 5) / 10) * 10);
+        x1 = std::max(x1, std::ceil((p.x() + 5) / 10) * 10);
+        y1 = std::max(y1, std::ceil(p.y() * 1.1 / 50) * 50);
+    }
+    if (x0 != x_->min() || x1 != x_->max()) {
+        x_->setRange(x0, x1);
+        setNiceTicks(x_, 5);
+    }
+    if (y1 != y_->max()) {
+        y_->setRange(0, y1);
+        setNiceTicks(y_, 5);
+    }
 }
 
 void PhaseDiagramView::setTrajectory(const SampleTable* table, int Tcolumn, int sigmaColumn) {
@@ -141,6 +164,7 @@ void PhaseDiagramView::setTimeRange(double t0, double t1) {
 void PhaseDiagramView::setAppearance(const PlotAppearance& a) {
     look_ = a;
     styleChart(chart(), a);
+    applyRenderHints(this, a);
     applyPens();
     dirty_ = true;
 }
@@ -173,6 +197,7 @@ void PhaseDiagramView::applyPens() {
 
 void PhaseDiagramView::refresh() {
     if (!table_ || Tc_ < 0 || Sc_ < 0) return;
+    if (!isVisible() && !dirty_) return; // a hidden tab draws when it is shown
     if (!dirty_ && table_->version() == lastVersion_ && live_) return;
     dirty_ = false;
     lastVersion_ = table_->version();
@@ -200,6 +225,7 @@ void PhaseDiagramView::refresh() {
         return pts;
     };
     QList<QPointF> hist = collect(tStart, trailStart, kMaxHistoryPoints);
+    fitTrajectory(hist);
     points_ += hist.size();
     history_->replace(hist);
     const double seg = (tEnd - trailStart) / kTrailSegments;
@@ -214,6 +240,7 @@ void PhaseDiagramView::refresh() {
                 if (std::isfinite(T) && std::isfinite(s)) pts.prepend(QPointF(T, s));
             }
         }
+        fitTrajectory(pts);
         points_ += pts.size();
         trail_[std::size_t(k)]->replace(pts);
     }

@@ -50,6 +50,7 @@ public slots:
 
 private:
     void buildStrips();
+    void fitTrajectory(const QList<QPointF>& pts);
     void applyPens();
 
     QValueAxis *x_, *y_;
@@ -62,6 +63,7 @@ private:
     SmaMaterial m_{};
     bool haveMaterial_ = false;
     double sigmaMax_ = 300.0;
+    double x0_ = 0, x1_ = 100;
     bool overlapped_ = false;
     QString overlapText_;
     const SampleTable* table_ = nullptr;

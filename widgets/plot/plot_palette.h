@@ -8,7 +8,10 @@ namespace sma::ui {
 
 struct PlotAppearance {
     bool dark = false;
-    double lineWidth = 1.5; // px; wider for teaching and screen capture
+    double lineWidth = 1.0; // px; wider for teaching and screen capture (1 px draws fastest)
+    // Smooth (antialiased) lines cost most of a frame's painting at 1 kHz, so live views
+    // draw without; exports (PNG, SVG) are always antialiased.
+    bool antialias = false;
     bool operator==(const PlotAppearance&) const = default;
 };
 

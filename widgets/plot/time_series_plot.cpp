@@ -47,7 +47,6 @@ TimeSeriesPlot::TimeSeriesPlot(const QString& title, const QString& leftAxisTitl
     QChart* c = chart();
     c->setTitle(title);
     x_->setTitleText(QStringLiteral("t (s)"));
-    x_->setLabelFormat(QStringLiteral("%.1f"));
     yLeft_->setTitleText(leftAxisTitle);
     c->addAxis(x_, Qt::AlignBottom);
     c->addAxis(yLeft_, Qt::AlignLeft);
@@ -119,6 +118,7 @@ void TimeSeriesPlot::applyPens() {
 void TimeSeriesPlot::setAppearance(const PlotAppearance& a) {
     look_ = a;
     styleChart(chart(), a);
+    applyRenderHints(this, a);
     overlay_->setDark(a.dark);
     applyPens();
     dirty_ = true;
@@ -307,11 +307,13 @@ void TimeSeriesPlot::refresh() {
         b.lower->replace(dn);
     }
     x_->setRange(t0_, t1_);
+    setNiceTicks(x_, 6);
     for (int s = 0; s < 2; ++s) {
         QValueAxis* ax = yAxis(AxisSide(s));
         if (!ax) continue;
         scalers_[s].update(lo[s], hi[s]);
         ax->setRange(scalers_[s].lo(), scalers_[s].hi());
+        setNiceTicks(ax, 4);
     }
     if (events_) overlay_->setMarkers(events_->events());
     overlay_->layout(plotAreaScene(), t0_, t1_);

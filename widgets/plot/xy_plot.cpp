@@ -61,6 +61,7 @@ void XyPlot::followLive() {
 void XyPlot::setAppearance(const PlotAppearance& a) {
     look_ = a;
     styleChart(chart(), a);
+    applyRenderHints(this, a);
     for (const Entry& e : series_) {
         const QColor c = seriesColor(e.spec.color, a.dark);
         QPen pen(c, a.lineWidth);
@@ -73,6 +74,7 @@ void XyPlot::setAppearance(const PlotAppearance& a) {
 }
 
 void XyPlot::refresh() {
+    if (!isVisible() && !dirty_) return; // a hidden tab draws when it is shown
     std::vector<std::uint64_t> versions;
     for (const Entry& e : series_) versions.push_back(e.spec.table ? e.spec.table->version() : 0);
     if (!dirty_ && versions == lastVersions_) return;
@@ -111,6 +113,7 @@ void XyPlot::refresh() {
         double s = hi - lo;
         if (!(s > 0)) s = std::max(std::abs(lo) * 0.1, 1e-3);
         ax->setRange(lo - 0.05 * s, hi + 0.05 * s);
+        setNiceTicks(ax, 5);
     };
     pad(xlo, xhi, x_);
     pad(ylo, yhi, y_);

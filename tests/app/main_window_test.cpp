@@ -1,0 +1,216 @@
+#include <gtest/gtest.h>
+
+#include <QFileInfo>
+#include <QJsonDocument>
+#include <QProcess>
+#include <QPushButton>
+#include <QTableWidget>
+#include <QTemporaryDir>
+#include <QTest>
+
+#include "app/gui/analysis_panel.h"
+#include "app/gui/filter_panel.h"
+#include "app/gui/live_data.h"
+#include "app/gui/live_views.h"
+#include "app/gui/main_window.h"
+#include "app/gui/run_toolbar.h"
+#include "app/gui/state_views.h"
+#include "app/gui/status_panel.h"
+#include "io/recording_reader.h"
+#include "waveform/waveform_loader.h"
+#include "session_test_support.h"
+#include "widgets/editors/parameter_set_editor.h"
+#include "widgets/plot/phase_diagram_view.h"
+#include "widgets/plot/time_series_plot.h"
+#include "widgets/plot/xy_plot.h"
+
+using sma::gui::MainWindow;
+
+namespace {
+// A window with its own preferences file, a fast simulated rig and a short pulse.
+struct Window {
+    QTemporaryDir dir;
+    std::unique_ptr<MainWindow> w;
+    explicit Window(double speed = 20.0, double duration = 12.0) {
+        w = std::make_unique<MainWindow>(dir.filePath("prefs.ini"));
+        w->resize(1400, 900);
+        w->applySettings(sma::test::fastSimulatedRun(dir.filePath("sessions"), speed, duration));
+        w->show();
+    }
+    bool waitForEnd(int ms = 90000) {
+        bool done = false;
+        QObject::connect(w->session(), &sma::app::SessionController::finished, [&done](bool, const QString&) { done = true; });
+        return sma::test::waitFor([&] { return done; }, ms);
+    }
+};
+} // namespace
+
+TEST(MainWindow, ASimulatedRunFeedsEveryViewAndWritesTheSession) {
+    Window win;
+    const QString err = win.w->startRun();
+    ASSERT_TRUE(err.isEmpty()) << err.toStdString();
+    ASSERT_TRUE(win.waitForEnd());
+    sma::test::waitFor([] { return false; }, 200);
+    for (auto* p : win.w->liveViews()->plots()) {
+        p->refresh();
+        EXPECT_GT(p->pointsDrawn(), 100) << p->title().toStdString();
+        EXPECT_GT(p->framesDrawn(), 1u) << p->title().toStdString(); // redrawn by the frame clock while running
+    }
+    auto* sv = win.w->stateViews();
+    sv->setCurrentIndex(0);
+    sv->refresh();
+    EXPECT_GT(sv->phase()->pointsDrawn(), 100);
+    sv->setCurrentIndex(1); // hidden tabs draw when shown
+    sv->refresh();
+    EXPECT_GT(sv->deltaVsVoltage()->pointsDrawn(), 100);
+    EXPECT_GT(sv->deltaVsResistance()->pointsDrawn(), 100);
+    EXPECT_GT(win.w->data()->measured().size(), 1150u);
+    EXPECT_EQ(win.w->data()->measured().size(), win.w->data()->estimates().size());
+    const QString csv = win.w->session()->recordingPath();
+    EXPECT_TRUE(QFileInfo::exists(csv));
+    EXPECT_TRUE(QFileInfo::exists(win.w->session()->sessionJsonPath()));
+    EXPECT_NE(win.w->statusPanel()->recordingText().indexOf(csv), -1);
+    const auto rec = sma::readRecording(csv.toStdString());
+    EXPECT_EQ(rec.rows(), win.w->data()->measured().size());
+    EXPECT_EQ(rec.column("V_cmd_V")->back(), 0.0);
+
+    // Export: CSV (all and the visible range) and every plot as PNG and SVG.
+    EXPECT_EQ(win.w->exportCsv(win.dir.filePath("all.csv"), false), QString());
+    EXPECT_EQ(sma::readRecording(win.dir.filePath("all.csv").toStdString()).rows(), rec.rows());
+    win.w->liveViews()->plots().front()->setViewRange(2.0, 4.0);
+    EXPECT_EQ(win.w->exportCsv(win.dir.filePath("visible.csv"), true), QString());
+    const auto vis = sma::readRecording(win.dir.filePath("visible.csv").toStdString());
+    EXPECT_NEAR(double(vis.rows()), 201.0, 2.0);
+    EXPECT_TRUE(win.w->exportPlots(win.dir.path(), "png").isEmpty());
+    EXPECT_TRUE(win.w->exportPlots(win.dir.path(), "svg").isEmpty());
+    EXPECT_GT(QFileInfo(win.dir.filePath("phase-diagram.svg")).size(), 1000);
+    EXPECT_GT(QFileInfo(win.dir.filePath("displacement.png")).size(), 1000);
+}
+
+TEST(MainWindow, EscapeIsAnEmergencyStopThatDrivesTheOutputToZero) {
+    Window win(5.0, 30.0);
+    ASSERT_TRUE(win.w->startRun().isEmpty());
+    ASSERT_TRUE(sma::test::waitFor([&] { return win.w->session()->stats().applied_V > 3.0; }));
+    QString reason;
+    QObject::connect(win.w->session(), &sma::app::SessionController::finished,
+                     [&reason](bool, const QString& r) { reason = r; });
+    QTest::keyClick(win.w.get(), Qt::Key_Escape);
+    ASSERT_TRUE(win.waitForEnd());
+    EXPECT_EQ(reason, "emergency stop");
+    const auto rec = sma::readRecording(win.w->session()->recordingPath().toStdString());
+    EXPECT_EQ(rec.column("V_cmd_V")->back(), 0.0);
+    EXPECT_TRUE(win.w->toolbar()->estopButton()->isEnabled()); // always available
+}
+
+TEST(MainWindow, TheRedButtonStopsToo) {
+    Window win(5.0, 30.0);
+    ASSERT_TRUE(win.w->startRun().isEmpty());
+    ASSERT_TRUE(sma::test::waitFor([&] { return win.w->session()->stats().applied_V > 2.0; }));
+    QTest::mouseClick(win.w->toolbar()->estopButton(), Qt::LeftButton);
+    ASSERT_TRUE(win.waitForEnd());
+    EXPECT_EQ(sma::readRecording(win.w->session()->recordingPath().toStdString()).column("V_cmd_V")->back(), 0.0);
+}
+
+TEST(MainWindow, AnInvalidParameterSetDoesNotStartAndNamesTheField) {
+    Window win;
+    win.w->parameterEditor()->setFieldText("material.As_C", "90"); // above Af = 75
+    const QString err = win.w->startRun();
+    EXPECT_NE(err.indexOf("material.As_C"), -1) << err.toStdString();
+    EXPECT_FALSE(win.w->session()->isActive());
+}
+
+TEST(MainWindow, ASavedSessionRestoresSettingsViewsAndLayout) {
+    Window a;
+    auto s = *a.w->collectSettings();
+    s.filter.name = "ekf-implicit";
+    s.filter.settings.q = 3e-7;
+    s.waveform = sma::builtinWaveform("square-5s");
+    s.params.material.Ms = 57.5;
+    s.system = sma::SystemKind::Beam;
+    s.rig.speed = 7.0;
+    a.w->applySettings(s);
+    a.w->liveViews()->setTimeWindow(60);
+    a.w->liveViews()->plot("Voltage")->axis(sma::ui::AxisSide::Left).setFixed(0, 8);
+    a.w->liveViews()->plot("Resistance")->setAxisMode(sma::ui::AxisSide::Left, sma::ui::AxisMode::ExpandOnly);
+    a.w->setAppearance({true, 2.5});
+    const QString path = a.dir.filePath("saved.json");
+    QString err;
+    ASSERT_TRUE(a.w->saveSession(path, &err)) << err.toStdString();
+
+    Window b;
+    ASSERT_TRUE(b.w->openSession(path, &err)) << err.toStdString();
+    EXPECT_EQ(sma::json::dump(b.w->collectSettings()->toJson()), sma::json::dump(a.w->collectSettings()->toJson()));
+    EXPECT_EQ(b.w->collectSettings()->filter.name, "ekf-implicit");
+    const QJsonObject ga = a.w->guiState(), gb = b.w->guiState();
+    EXPECT_EQ(gb.value("views"), ga.value("views"));
+    EXPECT_EQ(gb.value("state_views"), ga.value("state_views"));
+    EXPECT_TRUE(gb.value("dark").toBool());
+    EXPECT_EQ(gb.value("line_width").toDouble(), 2.5);
+    EXPECT_EQ(b.w->liveViews()->timeWindow(), 60);
+    EXPECT_EQ(b.w->liveViews()->plot("Voltage")->axis(sma::ui::AxisSide::Left).mode(), sma::ui::AxisMode::Fixed);
+
+    // The session.json a run writes opens too (settings, no GUI state).
+    EXPECT_FALSE(b.w->openSession(a.dir.filePath("nope.json"), &err));
+    EXPECT_NE(err.indexOf("nope.json"), -1);
+}
+
+TEST(MainWindow, ReplaysARecordingIntoTheViewsWithSeekAndStep) {
+    Window win;
+    ASSERT_TRUE(win.w->startRun().isEmpty());
+    ASSERT_TRUE(win.waitForEnd());
+    const QString csv = win.w->session()->recordingPath();
+    const auto rows = sma::readRecording(csv.toStdString()).rows();
+    QString err;
+    ASSERT_TRUE(win.w->openRecording(csv, &err)) << err.toStdString();
+    auto* player = win.w->player();
+    EXPECT_EQ(win.w->data()->measured().size(), rows); // all revealed
+    EXPECT_EQ(win.w->data()->estimates().size(), rows);
+    EXPECT_FALSE(win.w->data()->events().events().empty());
+    player->seek(5.0);
+    EXPECT_NEAR(win.w->data()->measured().lastTime(), 5.0, 0.011);
+    const auto n = win.w->data()->measured().size();
+    player->step(3);
+    EXPECT_EQ(win.w->data()->measured().size(), n + 3);
+    player->setSpeed(10);
+    player->setLoop(2.0, 4.0);
+    player->seek(2.0);
+    int wraps = 0;
+    double lo = 1e9, hi = -1e9;
+    QObject::connect(player, &sma::app::RecordingPlayer::rowsReset, [&wraps] { ++wraps; });
+    QObject::connect(player, &sma::app::RecordingPlayer::positionChanged, [&](double t) {
+        lo = std::min(lo, t);
+        hi = std::max(hi, t);
+    });
+    player->play();
+    ASSERT_TRUE(sma::test::waitFor([&] { return wraps >= 2; }, 10000)); // looped twice
+    player->pause();
+    EXPECT_GE(lo, 2.0 - 0.011);
+    EXPECT_LE(hi, 4.0 + 1e-9);
+    EXPECT_EQ(player->exportRange(win.dir.filePath("range.csv"), 2.0, 4.0), 201u);
+}
+
+TEST(MainWindow, OfflineAnalysisShowsTheMetricsOfSmasenseCliEstimate) {
+    Window win;
+    const QString rec = win.dir.filePath("sim.csv");
+    QProcess sim;
+    sim.start(QStringLiteral(SMA_CLI_PATH), {"simulate", "--waveform", "thesis-full", "--out", rec});
+    ASSERT_TRUE(sim.waitForFinished(60000));
+    QProcess est;
+    est.start(QStringLiteral(SMA_CLI_PATH), {"estimate", "--in", rec, "--filter", "selfsense", "--json"});
+    ASSERT_TRUE(est.waitForFinished(60000));
+    const auto j = sma::json::parse(est.readAllStandardOutput().trimmed().toStdString());
+    const double rmse = j.find("filters")->find("selfsense")->find("rmse_mm")->asNumber();
+
+    win.w->openAnalysis(rec);
+    auto* panel = win.w->analysisPanel();
+    panel->setFilters({"selfsense"});
+    bool done = false;
+    QObject::connect(panel, &sma::gui::AnalysisPanel::finished, [&](bool, const QString&) { done = true; });
+    panel->run();
+    ASSERT_TRUE(sma::test::waitFor([&] { return done; }));
+    ASSERT_EQ(panel->results().size(), 1u);
+    EXPECT_DOUBLE_EQ(panel->results()[0]->metrics.rmse_mm, rmse);
+    EXPECT_EQ(panel->metricsTable()->item(0, 1)->text(), QString::number(rmse, 'f', 4));
+    panel->overlay()->refresh();
+    EXPECT_GT(panel->overlay()->pointsDrawn(), 100);
+}
