@@ -3,9 +3,9 @@
 //
 // Stream: the thesis-decaying waveform (60 s at 100 Hz, major then minor loops) simulated
 // with the Table 3.1 set and 0.05 Ω resistance noise, precomputed once. One benchmark
-// iteration runs the whole stream (reset + 6001 steps); the "per_step" counter (seconds per
-// step, SI prefix) is the figure to read. Targets (issue 3 §5): ekf-explicit, ukf <= 1 µs; ekf-aug <= 2 µs;
-// ekf-varq <= 5 µs; ekf-implicit <= 10 µs.
+// iteration runs the whole stream (reset + 6001 steps); the "per_step" counter (CPU seconds
+// per step, SI prefix: "596n" = 596 ns) is the figure to read. Targets (issue 3 §5):
+// ekf-explicit, ukf <= 1 µs; ekf-aug <= 2 µs; ekf-varq <= 5 µs; ekf-implicit <= 10 µs.
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
