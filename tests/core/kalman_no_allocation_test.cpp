@@ -77,3 +77,32 @@ TEST(NoAllocation, FilterAndSolverStepsDoNotAllocate)
 
 } // namespace
 } // namespace sma::kf
+
+// Every SMA estimator's step() (the live path: hours at up to 1 kHz) after construction.
+#include "estimators/estimator.h"
+#include "model/material_params.h"
+
+namespace sma::est {
+namespace {
+
+TEST(NoAllocation, EstimatorStepsDoNotAllocate)
+{
+    const MaterialParams p = loadParams("thesis-table-3.1");
+    for (const auto& name : estimatorNames()) {
+        auto e = makeEstimator(name, p, SystemKind::Spring);
+        e->step({0.0, 0.0, 19.9});  // first sample outside the count
+        const long before = gAllocations.load();
+        double sink = 0.0;
+        for (int k = 1; k <= 1500; ++k) {
+            // A 0 -> 7 V ramp through the reverse zone, a NaN resistance now and then.
+            const double t = 0.01 * k, V = std::min(7.0, 0.7 * t);
+            const double R = (k % 97 == 0) ? std::nan("") : 19.9 - (t > 6.0 ? 0.15 * (t - 6.0) : 0.0);
+            sink += e->step({t, V, R}).delta_mm;
+        }
+        EXPECT_EQ(gAllocations.load() - before, 0) << name;
+        EXPECT_TRUE(std::isfinite(sink)) << name;
+    }
+}
+
+} // namespace
+} // namespace sma::est
