@@ -63,8 +63,8 @@ AnalysisPanel::AnalysisPanel(QWidget* parent) : QWidget(parent) {
     split->addWidget(table_);
     split->setStretchFactor(0, 3);
     split->setStretchFactor(1, 1);
-    plotBox->setMinimumHeight(220);
-    table_->setMinimumHeight(90);
+    plotBox->setMinimumHeight(200);
+    table_->setMinimumHeight(150);
     auto* lay = new QVBoxLayout(this);
     lay->addLayout(top);
     lay->addWidget(split, 1);

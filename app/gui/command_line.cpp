@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <tuple>
 
 namespace sma::gui {
 
@@ -17,26 +18,29 @@ std::optional<CommandLine> parseCommandLine(const QCoreApplication& app) {
     p.addVersionOption();
     const QCommandLineOption rig(QStringLiteral("rig"), QStringLiteral("simulated, a rig JSON file, or a recording (.csv) to replay."), QStringLiteral("rig"));
     const QCommandLineOption waveform(QStringLiteral("waveform"), QStringLiteral("Heating waveform: builtin name or file."), QStringLiteral("W"));
-    const QCommandLineOption filter(QStringLiteral("filter"), QStringLiteral("Estimator (selfsense, ekf-implicit, ...)."), QStringLiteral("F"));
+    const QCommandLineOption filter(QStringLiteral("filter"), QStringLiteral("Estimator (selfsense, ekf-implicit, ...); with --analyze a comma-separated list."), QStringLiteral("F"));
+    const QCommandLineOption qOpt(QStringLiteral("q"), QStringLiteral("Filter process noise, Q = q I."), QStringLiteral("Q"));
+    const QCommandLineOption rOpt(QStringLiteral("r"), QStringLiteral("Filter measurement variance, ohm^2."), QStringLiteral("R"));
     const QCommandLineOption params(QStringLiteral("params"), QStringLiteral("The filter's parameter set: builtin or file."), QStringLiteral("P"));
     const QCommandLineOption system(QStringLiteral("system"), QStringLiteral("Bias system: spring or beam."), QStringLiteral("S"));
     const QCommandLineOption sessionDir(QStringLiteral("session-dir"), QStringLiteral("Folder that receives one folder per run."), QStringLiteral("DIR"));
     const QCommandLineOption session(QStringLiteral("session"), QStringLiteral("Restore a saved session file."), QStringLiteral("FILE"));
     const QCommandLineOption port(QStringLiteral("port"), QStringLiteral("DAQ serial port (overrides the rig file)."), QStringLiteral("PATH"));
     const QCommandLineOption psuPort(QStringLiteral("psu-port"), QStringLiteral("SCPI supply port (overrides the rig file)."), QStringLiteral("PATH"));
-    const QCommandLineOption analyze(QStringLiteral("analyze"), QStringLiteral("Open a recording in offline analysis."), QStringLiteral("rec.csv"));
+    const QCommandLineOption analyze(QStringLiteral("analyze"), QStringLiteral("Open a recording in offline analysis and run it."), QStringLiteral("rec.csv"));
     const QCommandLineOption speed(QStringLiteral("speed"), QStringLiteral("Simulated rig: N times real time (replay: x1...x100)."), QStringLiteral("N"));
     const QCommandLineOption start(QStringLiteral("start"), QStringLiteral("Start the run at once."));
     const QCommandLineOption shot(QStringLiteral("screenshot"), QStringLiteral("Save the main window as PNG (with --screenshot-at: at that run time, else when the run ends)."), QStringLiteral("FILE.png"));
     const QCommandLineOption shotAt(QStringLiteral("screenshot-at"), QStringLiteral("Run time of the screenshot, seconds."), QStringLiteral("SECONDS"));
     const QCommandLineOption shotView(QStringLiteral("screenshot-view"), QStringLiteral("Bring this view to the front first: plots, phase, hysteresis, waveform, parameters, analysis."), QStringLiteral("VIEW"));
+    const QCommandLineOption shotCrop(QStringLiteral("screenshot-crop"), QStringLiteral("Save only the --screenshot-view's dock."));
     const QCommandLineOption quit(QStringLiteral("quit-at-end"), QStringLiteral("Quit when the run has ended and its recording is closed."));
     const QCommandLineOption dark(QStringLiteral("dark"), QStringLiteral("Dark theme."));
     const QCommandLineOption bench(QStringLiteral("benchmark"), QStringLiteral("Headless benchmark: simulated rig at --benchmark-rate with all views, prints frame time and latency as JSON."));
     const QCommandLineOption benchRate(QStringLiteral("benchmark-rate"), QStringLiteral("Sample rate of the benchmark, Hz (default 1000)."), QStringLiteral("HZ"));
     const QCommandLineOption benchSeconds(QStringLiteral("benchmark-seconds"), QStringLiteral("Wall time of the benchmark (default 20)."), QStringLiteral("S"));
-    for (const auto* o : {&rig, &waveform, &filter, &params, &system, &sessionDir, &session, &port, &psuPort, &analyze,
-                          &speed, &start, &shot, &shotAt, &shotView, &quit, &dark, &bench, &benchRate, &benchSeconds})
+    for (const auto* o : {&rig, &waveform, &filter, &qOpt, &rOpt, &params, &system, &sessionDir, &session, &port, &psuPort, &analyze,
+                          &speed, &start, &shot, &shotAt, &shotView, &shotCrop, &quit, &dark, &bench, &benchRate, &benchSeconds})
         p.addOption(*o);
     p.process(app);
 
@@ -54,6 +58,7 @@ std::optional<CommandLine> parseCommandLine(const QCoreApplication& app) {
     c.start = p.isSet(start);
     c.screenshot = p.value(shot);
     c.screenshotView = p.value(shotView);
+    c.screenshotCrop = p.isSet(shotCrop);
     c.quitAtEnd = p.isSet(quit);
     c.dark = p.isSet(dark);
     c.benchmark = p.isSet(bench);
@@ -77,6 +82,11 @@ std::optional<CommandLine> parseCommandLine(const QCoreApplication& app) {
         c.speed = s;
     }
     if (!number(shotAt, "screenshot-at", c.screenshotAt_s)) return std::nullopt;
+    for (auto [opt, name, target] : {std::tuple{&qOpt, "q", &c.q}, std::tuple{&rOpt, "r", &c.r}}) {
+        double v = 0;
+        if (!number(*opt, name, v)) return std::nullopt;
+        if (p.isSet(*opt)) *target = v;
+    }
     if (!number(benchRate, "benchmark-rate", c.benchmarkRate_Hz)) return std::nullopt;
     if (!number(benchSeconds, "benchmark-seconds", c.benchmarkSeconds)) return std::nullopt;
     return c;

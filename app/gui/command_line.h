@@ -22,10 +22,12 @@ struct CommandLine {
     QString daqPort, psuPort;
     QString analyze;        // a recording to open in offline analysis
     std::optional<double> speed;
+    std::optional<double> q, r; // filter process noise and measurement variance (ohm^2)
     bool start = false;
     QString screenshot;     // FILE.png of the main window
     double screenshotAt_s = NAN; // run time; NaN: when the run ends (or at once without --start)
-    QString screenshotView; // also save one view: plots|phase|hysteresis|waveform|parameters|analysis
+    QString screenshotView; // bring one view to the front: plots|phase|hysteresis|waveform|parameters|analysis
+    bool screenshotCrop = false; // save only that view's dock, not the whole window
     bool quitAtEnd = false;
     bool dark = false;
     bool benchmark = false; // headless frame-time / latency benchmark (prints JSON, quits)

@@ -66,6 +66,8 @@ LiveViews::LiveViews(LiveData* data, QWidget* parent) : QWidget(parent) {
     bar->addWidget(follow);
     hint_ = new QLabel(tr("wheel: zoom time · Ctrl+wheel: zoom value · drag: pan · click: cursor A · Shift+click: cursor B · right-click: axes, export"), this);
     hint_->setStyleSheet(QStringLiteral("color: gray"));
+    hint_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred); // never widens the window
+    hint_->setToolTip(hint_->text());
     bar->addWidget(hint_, 1);
 
     auto* grid = new QGridLayout;

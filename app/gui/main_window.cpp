@@ -357,7 +357,8 @@ void MainWindow::applyGuiState(const QJsonObject& g) {
     setAppearance(a);
     setupTabs_->setCurrentIndex(g.value(QStringLiteral("setup_tab")).toInt(0));
     restoreGeometry(QByteArray::fromBase64(g.value(QStringLiteral("geometry")).toString().toLatin1()));
-    restoreState(QByteArray::fromBase64(g.value(QStringLiteral("window_state")).toString().toLatin1()));
+    if (restoreState(QByteArray::fromBase64(g.value(QStringLiteral("window_state")).toString().toLatin1())))
+        firstLayout_ = false; // the session's layout wins over the first-start default
     views_->restoreState(g.value(QStringLiteral("views")).toObject());
     stateViews_->restoreState(g.value(QStringLiteral("state_views")).toObject());
 }
@@ -415,7 +416,7 @@ void MainWindow::openAnalysis(const QString& path) {
     analysis_->openRecording(path);
     analysisDock_->show();
     analysisDock_->raise();
-    resizeDocks({analysisDock_}, {height() / 2}, Qt::Vertical);
+    resizeDocks({analysisDock_}, {height() * 3 / 5}, Qt::Vertical);
 }
 
 QStringList MainWindow::exportPlots(const QString& dir, const QString& ext) {
@@ -469,6 +470,17 @@ void MainWindow::showView(const QString& name) {
     }
 }
 
+QWidget* MainWindow::viewWidget(const QString& name) const {
+    if (name == QLatin1String("phase") || name == QLatin1String("hysteresis")) return stateDock_;
+    if (name == QLatin1String("analysis")) return analysisDock_;
+    if (name == QLatin1String("replay")) return replayDock_;
+    if (name == QLatin1String("plots")) return views_;
+    if (name == QLatin1String("rig") || name == QLatin1String("waveform") || name == QLatin1String("filter") ||
+        name == QLatin1String("parameters"))
+        return setupDock_;
+    return nullptr;
+}
+
 void MainWindow::rememberRecent(const QString& path) {
     if (path.isEmpty()) return;
     QStringList recent = prefs_->value(QStringLiteral("recentSessions")).toStringList();
@@ -493,13 +505,7 @@ void MainWindow::rebuildRecentMenu() {
 
 void MainWindow::restorePreferences() {
     restoreGeometry(prefs_->value(QStringLiteral("geometry")).toByteArray());
-    if (!restoreState(prefs_->value(QStringLiteral("windowState")).toByteArray())) {
-        // First start: docks at useful widths once the window has its size.
-        QTimer::singleShot(0, this, [this] {
-            resizeDocks({setupDock_, stateDock_}, {380, 520}, Qt::Horizontal);
-            defaultState_ = saveState();
-        });
-    }
+    firstLayout_ = !restoreState(prefs_->value(QStringLiteral("windowState")).toByteArray());
     defaultState_ = saveState();
     ui::PlotAppearance a;
     a.dark = prefs_->value(QStringLiteral("dark"), false).toBool();
@@ -520,6 +526,17 @@ void MainWindow::savePreferences() {
     prefs_->setValue(QStringLiteral("timeWindow"), views_->timeWindow());
     prefs_->setValue(QStringLiteral("sessionDir"), devices_->sessionDir());
     prefs_->sync();
+}
+
+void MainWindow::showEvent(QShowEvent* e) {
+    QMainWindow::showEvent(e);
+    if (!firstLayout_) return;
+    firstLayout_ = false;
+    // First start: docks at useful widths once the window has its size.
+    QTimer::singleShot(0, this, [this] {
+        resizeDocks({setupDock_, stateDock_}, {380, 540}, Qt::Horizontal);
+        defaultState_ = saveState();
+    });
 }
 
 void MainWindow::closeEvent(QCloseEvent* e) {

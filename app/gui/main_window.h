@@ -57,6 +57,7 @@ public:
     void setAppearance(const ui::PlotAppearance& a);
     ui::PlotAppearance appearance() const { return look_; }
     void showView(const QString& name); // plots|phase|hysteresis|waveform|parameters|analysis|rig|filter
+    QWidget* viewWidget(const QString& name) const; // the dock (or the plot area) that shows it
     QJsonObject guiState() const;
     void applyGuiState(const QJsonObject& o);
 
@@ -76,6 +77,7 @@ public:
 
 protected:
     void closeEvent(QCloseEvent* e) override;
+    void showEvent(QShowEvent* e) override;
 
 private:
     void buildDocks();
@@ -110,6 +112,7 @@ private:
     QString paramsSpec_ = QStringLiteral("thesis-table-3.1");
     ui::PlotAppearance look_;
     QByteArray defaultState_;
+    bool firstLayout_ = false;
 };
 
 } // namespace sma::gui

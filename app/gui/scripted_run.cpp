@@ -38,7 +38,10 @@ bool ScriptedRun::apply() {
         if (!o_.psuPort.isEmpty()) s.rig.psuPort = o_.psuPort.toStdString();
         if (o_.speed) s.rig.speed = *o_.speed;
         if (!o_.waveform.isEmpty()) s.waveform = loadWaveform(o_.waveform.toStdString());
-        if (!o_.filter.isEmpty()) s.filter.name = o_.filter.toStdString();
+        // --analyze takes a comma-separated list; a run takes one filter.
+        if (!o_.filter.isEmpty() && !o_.filter.contains(QLatin1Char(','))) s.filter.name = o_.filter.toStdString();
+        if (o_.q) s.filter.settings.q = *o_.q;
+        if (o_.r) s.filter.settings.r = *o_.r;
         if (!o_.params.isEmpty()) {
             s.paramsSpec = o_.params.toStdString();
             s.params = loadParams(s.paramsSpec);
@@ -76,7 +79,7 @@ void ScriptedRun::begin() {
     });
     if (!o_.analyze.isEmpty()) {
         w_->openAnalysis(o_.analyze);
-        if (!o_.filter.isEmpty()) w_->analysisPanel()->setFilters({o_.filter});
+        if (!o_.filter.isEmpty()) w_->analysisPanel()->setFilters(o_.filter.split(QLatin1Char(',')));
         connect(w_->analysisPanel(), &AnalysisPanel::finished, this, [this](bool cancelled, const QString& error) {
             if (!error.isEmpty()) std::fprintf(stderr, "smasense: analysis: %s\n", qPrintable(error));
             QTimer::singleShot(150, this, [this, cancelled, error] {
@@ -114,7 +117,9 @@ void ScriptedRun::takeScreenshot() {
     w_->liveViews()->refresh();
     w_->stateViews()->refresh();
     QApplication::processEvents();
-    const QPixmap pm = w_->grab();
+    QWidget* target = o_.screenshotCrop && w_->viewWidget(o_.screenshotView) ? w_->viewWidget(o_.screenshotView)
+                                                                              : static_cast<QWidget*>(w_);
+    const QPixmap pm = target->grab();
     w_->setAppearance(live);
     if (pm.save(o_.screenshot, "PNG"))
         std::fprintf(stderr, "smasense: screenshot %s (%dx%d) at run time %.2f s\n", qPrintable(o_.screenshot), pm.width(),

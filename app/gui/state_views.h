@@ -36,6 +36,7 @@ public:
 
     QJsonObject saveState() const;
     void restoreState(const QJsonObject& o);
+    QSize sizeHint() const override { return {540, 700}; } // the dock's first width
 
 public slots:
     void refresh();

@@ -8,6 +8,7 @@
 #include <QString>
 #include <QTimer>
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 

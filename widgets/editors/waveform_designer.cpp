@@ -308,10 +308,8 @@ void WaveformDesigner::updatePreview(const Waveform& w) {
     else rigLine_->clear();
     double top = w.vmax_V();
     if (std::isfinite(rigLimit_)) top = std::max(top, rigLimit_);
-    px_->setRange(0, d);
-    py_->setRange(0, top * 1.08 + 0.1);
-    setNiceTicks(px_, 6);
-    setNiceTicks(py_, 5);
+    setNiceRange(px_, 0, d, 6);
+    setNiceRange(py_, 0, top * 1.08 + 0.1, 5);
 }
 
 } // namespace sma::ui

@@ -47,19 +47,32 @@ void prepareChartView(QChartView* view) {
 
 namespace sma::ui {
 
-void setNiceTicks(QValueAxis* axis, int target) {
-    const double span = axis->max() - axis->min();
-    if (!(span > 0) || !std::isfinite(span)) return;
+void setNiceRange(QValueAxis* axis, double lo, double hi, int target) {
+    const double span = hi - lo;
+    if (!(span > 0) || !std::isfinite(span) || !std::isfinite(lo)) return;
     const double raw = span / std::max(2, target);
     const double mag = std::pow(10.0, std::floor(std::log10(raw)));
     const double f = raw / mag;
     const double step = (f < 1.5 ? 1.0 : f < 3.0 ? 2.0 : f < 7.0 ? 5.0 : 10.0) * mag;
-    if (axis->tickType() == QValueAxis::TicksDynamic && axis->tickInterval() == step) return;
-    axis->setTickType(QValueAxis::TicksDynamic);
-    axis->setTickAnchor(0.0);
-    axis->setTickInterval(step);
-    const int decimals = std::max(0, int(-std::floor(std::log10(step) + 1e-9)));
-    axis->setLabelFormat(QStringLiteral("%.%1f").arg(decimals));
+    // The axis lays its ticks out on every change, so the order matters: never a new wide
+    // range with the old fine step (millions of tick items) - set whichever makes fewer first.
+    const bool dynamic = axis->tickType() == QValueAxis::TicksDynamic;
+    const bool coarser = !dynamic || step >= axis->tickInterval();
+    auto setStep = [&] {
+        if (dynamic && axis->tickInterval() == step) return;
+        axis->setTickAnchor(0.0);
+        axis->setTickInterval(step);
+        const int decimals = std::max(0, int(-std::floor(std::log10(step) + 1e-9)));
+        axis->setLabelFormat(QStringLiteral("%.%1f").arg(decimals));
+        axis->setTickType(QValueAxis::TicksDynamic);
+    };
+    if (coarser) {
+        setStep();
+        axis->setRange(lo, hi);
+    } else {
+        axis->setRange(lo, hi);
+        setStep();
+    }
 }
 
 } // namespace sma::ui

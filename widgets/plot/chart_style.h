@@ -14,8 +14,8 @@ void applyRenderHints(QChartView* view, const PlotAppearance& a);
 // A chart view set up for streaming: no animations, no antialiasing (PlotAppearance), no OpenGL (it crashes
 // under the offscreen platform and gains nothing at ~2 points per pixel column).
 void prepareChartView(QChartView* view);
-// Ticks at 1, 2 or 5 x 10^n (about `target` of them over the axis range) with as many
-// decimals as the step needs; call after each setRange.
-void setNiceTicks(QValueAxis* axis, int target = 5);
+// Sets the range with ticks at 1, 2 or 5 x 10^n (about `target` of them) and as many
+// decimals as the step needs. Use instead of QValueAxis::setRange.
+void setNiceRange(QValueAxis* axis, double lo, double hi, int target = 5);
 
 } // namespace sma::ui

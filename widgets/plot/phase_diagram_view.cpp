@@ -112,27 +112,18 @@ void PhaseDiagramView::buildStrips() {
     const double hi = std::max(m_.Af + S / m_.CA, m_.Ms + S / m_.CM) + 5.0;
     x0_ = std::floor(lo / 10) * 10;
     x1_ = std::ceil(hi / 10) * 10;
-    x_->setRange(x0_, x1_);
-    y_->setRange(0, S);
-    setNiceTicks(x_, 5);
-    setNiceTicks(y_, 5);
+    setNiceRange(x_, x0_, x1_, 5);
+    setNiceRange(y_, 0, S, 5);
 }
 
-void PhaseDiagramView::fitTrajectory(const QList<QPointF>& pts) {
-    // The material's window, grown (never shrunk) to hold the trajectory.
-    double x0 = x_->min(), x1 = x_->max(), y1 = y_->max();
+void PhaseDiagramView::fitTrajectory(const QList<QPointF>& pts, double& x0, double& x1, double& y1) const {
+    // Grow the material's window to hold the trail (not the old path: one wild estimate
+    // long ago must not keep the diagram squeezed), within sane physical bounds.
     for (const QPointF& p : pts) {
+        if (p.x() < -50 || p.x() > 400 || p.y() < 0 || p.y() > 2000) continue;
         x0 = std::min(x0, std::floor((p.x() - 5) / 10) * 10);
         x1 = std::max(x1, std::ceil((p.x() + 5) / 10) * 10);
         y1 = std::max(y1, std::ceil(p.y() * 1.1 / 50) * 50);
-    }
-    if (x0 != x_->min() || x1 != x_->max()) {
-        x_->setRange(x0, x1);
-        setNiceTicks(x_, 5);
-    }
-    if (y1 != y_->max()) {
-        y_->setRange(0, y1);
-        setNiceTicks(y_, 5);
     }
 }
 
@@ -225,8 +216,8 @@ void PhaseDiagramView::refresh() {
         return pts;
     };
     QList<QPointF> hist = collect(tStart, trailStart, kMaxHistoryPoints);
-    fitTrajectory(hist);
     points_ += hist.size();
+    double x0 = x0_, x1 = x1_, y1 = sigmaMax_;
     history_->replace(hist);
     const double seg = (tEnd - trailStart) / kTrailSegments;
     for (int k = 0; k < kTrailSegments; ++k) {
@@ -240,10 +231,12 @@ void PhaseDiagramView::refresh() {
                 if (std::isfinite(T) && std::isfinite(s)) pts.prepend(QPointF(T, s));
             }
         }
-        fitTrajectory(pts);
+        fitTrajectory(pts, x0, x1, y1);
         points_ += pts.size();
         trail_[std::size_t(k)]->replace(pts);
     }
+    if (x0 != x_->min() || x1 != x_->max()) setNiceRange(x_, x0, x1, 5);
+    if (y1 != y_->max()) setNiceRange(y_, 0, y1, 5);
     const std::size_t now = std::min(table_->size() - 1, table_->nearest(tEnd));
     const float T = table_->value(now, Tc_), s = table_->value(now, Sc_);
     if (std::isfinite(T) && std::isfinite(s)) current_->replace({QPointF(T, s)});

@@ -50,7 +50,7 @@ public slots:
 
 private:
     void buildStrips();
-    void fitTrajectory(const QList<QPointF>& pts);
+    void fitTrajectory(const QList<QPointF>& pts, double& x0, double& x1, double& y1) const;
     void applyPens();
 
     QValueAxis *x_, *y_;

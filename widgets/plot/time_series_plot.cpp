@@ -306,14 +306,12 @@ void TimeSeriesPlot::refresh() {
         b.upper->replace(up);
         b.lower->replace(dn);
     }
-    x_->setRange(t0_, t1_);
-    setNiceTicks(x_, 6);
+    setNiceRange(x_, t0_, t1_, 6);
     for (int s = 0; s < 2; ++s) {
         QValueAxis* ax = yAxis(AxisSide(s));
         if (!ax) continue;
         scalers_[s].update(lo[s], hi[s]);
-        ax->setRange(scalers_[s].lo(), scalers_[s].hi());
-        setNiceTicks(ax, 4);
+        setNiceRange(ax, scalers_[s].lo(), scalers_[s].hi(), 4);
     }
     if (events_) overlay_->setMarkers(events_->events());
     overlay_->layout(plotAreaScene(), t0_, t1_);

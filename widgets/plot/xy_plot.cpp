@@ -112,8 +112,7 @@ void XyPlot::refresh() {
         if (!(hi >= lo)) return;
         double s = hi - lo;
         if (!(s > 0)) s = std::max(std::abs(lo) * 0.1, 1e-3);
-        ax->setRange(lo - 0.05 * s, hi + 0.05 * s);
-        setNiceTicks(ax, 5);
+        setNiceRange(ax, lo - 0.05 * s, hi + 0.05 * s, 5);
     };
     pad(xlo, xhi, x_);
     pad(ylo, yhi, y_);
