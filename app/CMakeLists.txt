@@ -23,7 +23,8 @@ if(SMA_BUILD_GUI)
   target_compile_definitions(smasense-cli PRIVATE SMA_HAVE_SESSION=1)
 
   # The GUI: everything but main() in a library, so the tests can build the main window.
-  file(GLOB SMA_GUI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gui/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/gui/*.h)
+  file(GLOB SMA_GUI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gui/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/gui/*.h
+       ${CMAKE_CURRENT_SOURCE_DIR}/gui/calibration/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/gui/calibration/*.h)
   list(REMOVE_ITEM SMA_GUI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/gui/main.cpp)
   add_library(smagui STATIC ${SMA_GUI_SOURCES})
   target_include_directories(smagui PUBLIC ${PROJECT_SOURCE_DIR})

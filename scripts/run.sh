@@ -1,10 +1,16 @@
 #!/usr/bin/env bash
-# Quick start 1: install what is needed, build, and run the main job on the simulated rig.
-# Until the operator GUI lands this is the headless full-transformation scenario
-# (thesis Fig. 3.6/3.7) with its summary; the recording goes to build/thesis-full.csv.
+# Quick start 1: install what is needed, build, and run the app - the operator GUI (smasense) on
+# the simulated rig. Extra arguments go to smasense (e.g. --start --speed 5; see --help).
+# Without a display (SSH, CI) it runs the same session headless instead (smasense-cli run),
+# recording into build/sessions/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 bash scripts/build.sh
-exec build/app/smasense-cli simulate --params thesis-table-3.1 --system spring --waveform thesis-full \
-  --out build/thesis-full.csv "$@"
+if [[ -n "${DISPLAY:-}" || -n "${WAYLAND_DISPLAY:-}" ]]; then
+  exec build/app/smasense --rig simulated "$@"
+fi
+echo "run.sh: no display (DISPLAY/WAYLAND_DISPLAY unset): running the session headless with smasense-cli run" >&2
+mkdir -p build/sessions
+exec build/app/smasense-cli run --rig simulated --waveform thesis-full --filter selfsense --speed 10 \
+  --out "build/sessions/run-$(date +%Y%m%d-%H%M%S).csv" "$@"

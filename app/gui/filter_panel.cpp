@@ -37,7 +37,9 @@ FilterPanel::FilterPanel(QWidget* parent) : QWidget(parent) {
     q_ = new ui::NumberEdit(defaults.q, this);
     q_->setToolTip(tr("Process noise, Q = q I on [T, σ] (thesis 4.3.3)"));
     r_ = new ui::NumberEdit(defaults.r, this);
-    r_->setToolTip(tr("Measurement variance of R in Ω² (0.0025 = 0.05 Ω standard deviation)"));
+    r_->setToolTip(tr("Measurement variance of R in Ω² (0.0025 = 0.05 Ω standard deviation). A rig that knows its "
+                      "channel noise (the simulated rig; conditioning.channel_noise_V in a rig file) sends var(R) "
+                      "with every sample instead, and this value is used only where it does not."));
     regen_ = new QCheckBox(tr("regenerate sigma points (ukf)"), this);
     system_ = new QComboBox(this);
     system_->addItem(tr("linear spring"), int(SystemKind::Spring));

@@ -6,12 +6,31 @@
 #include "app/gui/main_window.h"
 #include "app/gui/scripted_run.h"
 
+namespace {
+// --help and --version need no window system (they work over SSH or in a script).
+bool wantsTextOnly(int argc, char** argv) {
+    for (int i = 1; i < argc; ++i) {
+        const QByteArray a(argv[i]);
+        if (a == "-h" || a == "--help" || a == "--help-all" || a == "-v" || a == "--version" || a == "-?") return true;
+    }
+    return false;
+}
+void identify() {
+    QCoreApplication::setOrganizationName(QStringLiteral("SMA SelfSense"));
+    QCoreApplication::setApplicationName(QStringLiteral("smasense"));
+    QCoreApplication::setApplicationVersion(QStringLiteral(SMA_APP_VERSION));
+}
+} // namespace
+
 int main(int argc, char** argv) {
+    if (wantsTextOnly(argc, argv)) {
+        QCoreApplication app(argc, argv);
+        identify();
+        return sma::gui::parseCommandLine(app) ? 0 : 2; // process() prints and exits
+    }
     QApplication::setAttribute(Qt::AA_ShareOpenGLContexts);
     QApplication app(argc, argv);
-    QApplication::setOrganizationName(QStringLiteral("SMA SelfSense"));
-    QApplication::setApplicationName(QStringLiteral("smasense"));
-    QApplication::setApplicationVersion(QStringLiteral(SMA_APP_VERSION));
+    identify();
 
     const auto options = sma::gui::parseCommandLine(app);
     if (!options) return 2;

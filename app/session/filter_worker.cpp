@@ -48,7 +48,7 @@ void FilterWorker::process(const dev::RigBlockPtr& block) {
         const est::Estimate* e = nullptr;
         if (est_) {
             const auto t0 = std::chrono::steady_clock::now();
-            e = &est_->step(est::Sample{r.t_s, r.V_sma_V, r.R_meas_ohm});
+            e = &est_->step(est::Sample{r.t_s, r.V_sma_V, r.R_meas_ohm, r.R_var_ohm2});
             busy += std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
             out->estimates.push_back(*e);
             ++steps_;

@@ -27,6 +27,7 @@ void SessionRecorder::append(const dev::RigSample& s, const est::Estimate* e, bo
         for (int i = 0; i < 12; ++i) r[7 + i] = nan;
     }
     r[19] = haveSeq ? double(s.seq) : nan;
+    r[20] = s.R_var_ohm2;
     writer_.appendRow(row_.data(), row_.size());
     lastT_ = s.t_s;
     lastVcmd_ = s.V_cmd_V;

@@ -4,6 +4,8 @@
 // the estimated state, the displacement it implies and its own health. The same object
 // serves offline (recordings) and live (the worker thread); step() never allocates.
 #include <array>
+#include <cmath>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -18,6 +20,9 @@ struct Sample {
     double t_s = 0;        // elapsed time; steps use the actual spacing (irregular is fine)
     double V_sma_V = 0;    // voltage across the wire terminals
     double R_meas_ohm = 0; // measured resistance (NaN: no measurement, time update only)
+    // Variance of this R_meas_ohm, ohm^2, when the rig knows it (NaN: use EstimatorSettings::r).
+    // The divider of 4.2 makes it strongly level-dependent: sd(R) ~ 1/V_T (docs/devices.md).
+    double R_var_ohm2 = std::numeric_limits<double>::quiet_NaN();
 };
 
 inline constexpr int kMaxParams = 6;
@@ -42,6 +47,11 @@ struct EstimatorSettings {
     double r = 0.0025;         // measurement variance, ohm^2 (0.05 ohm sd of the rig: README)
     bool regenerateSigmaPoints = false;  // ukf: standard form instead of the thesis's reuse
 };
+
+// The measurement variance the update uses for s: the sample's own when it carries one, else r.
+inline double measurementVariance(const Sample& s, const EstimatorSettings& settings) {
+    return std::isfinite(s.R_var_ohm2) && s.R_var_ohm2 > 0 ? s.R_var_ohm2 : settings.r;
+}
 
 class Estimator {
 public:

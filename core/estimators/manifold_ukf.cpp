@@ -233,7 +233,7 @@ const Estimate& ManifoldUkf::step(const Sample& smp) {
     e_.R_pred_ohm = zPred;
     double varDelta = Pdd, varSigma = Pss;
     if (std::isfinite(smp.R_meas_ohm)) {
-        const double S = Pzz + settings_.r;
+        const double S = Pzz + measurementVariance(smp, settings_);
         lastS_ = S;
         const double innov = smp.R_meas_ohm - zPred;
         Vec<N> K = Pxz / S;

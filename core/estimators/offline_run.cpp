@@ -14,6 +14,7 @@ EstimationInput estimationInput(const Recording& rec) {
     in.R = *rec.column("R_meas_ohm");
     in.deltaMeas = rec.column("delta_meas_mm");
     in.deltaTrue = rec.column("delta_true_mm");
+    in.Rvar = rec.column("R_var_ohm2"); // recorded by rigs that know their noise: offline = live
     if (in.t.empty()) throw std::invalid_argument(rec.source + ": the recording has no samples");
     return in;
 }
@@ -28,7 +29,8 @@ RunMetrics runEstimator(Estimator& e, const EstimationInput& in,
     double maxM = 0, maxT = 0;
     double busy = 0;
     for (size_t k = 0; k < in.t.size(); ++k) {
-        const Sample s{in.t[k], in.V[k], in.R[k]};
+        Sample s{in.t[k], in.V[k], in.R[k]};
+        if (in.Rvar) s.R_var_ohm2 = (*in.Rvar)[k];
         const auto t0 = std::chrono::steady_clock::now();
         const Estimate& est = e.step(s);
         busy += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

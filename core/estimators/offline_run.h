@@ -30,6 +30,7 @@ struct EstimationInput {
     std::vector<double> t, V, R;
     const std::vector<double>* deltaMeas = nullptr;  // optional
     const std::vector<double>* deltaTrue = nullptr;  // optional
+    const std::vector<double>* Rvar = nullptr;       // optional per-sample var(R), ohm^2 (column R_var_ohm2)
 };
 // Requires t_s, V_sma_V and R_meas_ohm (names the file and the missing column otherwise).
 EstimationInput estimationInput(const Recording& rec);

@@ -58,6 +58,6 @@ kf::Health ThesisEkfExplicit::predict(double dt, double V0, double V1) {
     return h;
 }
 
-ThesisMeasurement ThesisEkfExplicit::correct(double z) { return thesisEkfUpdate(g_, fm_, z, settings_.r, &diag_); }
+ThesisMeasurement ThesisEkfExplicit::correct(double z) { return thesisEkfUpdate(g_, fm_, z, r_, &diag_); }
 
 } // namespace sma::est

@@ -62,6 +62,6 @@ kf::Health ThesisEkfImplicit::predict(double dt, double V0, double V1) {
     return h;
 }
 
-ThesisMeasurement ThesisEkfImplicit::correct(double z) { return thesisEkfUpdate(g_, fm_, z, settings_.r, &diag_); }
+ThesisMeasurement ThesisEkfImplicit::correct(double z) { return thesisEkfUpdate(g_, fm_, z, r_, &diag_); }
 
 } // namespace sma::est

@@ -102,8 +102,8 @@ ThesisMeasurement ThesisEkfVarq::correct(double z) {
     const Row2 H = fm_.measurementJacobian(g_.x(0), g_.x(1), m.zPred, seg);  // 6.27
     // Stack this sample's measurement sensitivity into S^T S (6.14).
     const kf::RowVec<NP> sy = H * S_;
-    if (sy.allFinite() && settings_.r > 0) info_ += sy.transpose() * sy / settings_.r;
-    const kf::ScalarUpdate<2> u = kf::updateScalar<2>(g_, z, m.zPred, H, settings_.r, &diag_);
+    if (sy.allFinite() && r_ > 0) info_ += sy.transpose() * sy / r_;
+    const kf::ScalarUpdate<2> u = kf::updateScalar<2>(g_, z, m.zPred, H, r_, &diag_);
     m.innovation = u.innovation;
     m.S = u.S;
     m.nis = u.nis;

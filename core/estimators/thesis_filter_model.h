@@ -187,6 +187,7 @@ public:
                     return undoAndDiverge(s, posterior, segBefore, "thesis time update", "prior diverged");
             }
         }
+        r_ = measurementVariance(s, settings_);
         const ThesisMeasurement m = correct(s.R_meas_ohm);
         if (m.health == kf::Health::Diverged || !stateOk())
             return undoAndDiverge(s, posterior, segBefore, "thesis measurement update", "posterior diverged");
@@ -216,6 +217,7 @@ protected:
 
     ThesisFilterModel fm_;
     EstimatorSettings settings_;
+    double r_ = 0.0025;  // measurement variance of the sample being corrected (measurementVariance)
     kf::Gaussian<N> g_;
     Estimate e_;
 

@@ -35,9 +35,9 @@ ThesisMeasurement ThesisUkf::correct(double z) {
     const auto gamma = [&](const Vec2& x) { return fm_.measurement(x(0), x(1), seg); };  // 5.28
     kf::ScalarUpdate<2> u;
     if (havePropagated_) {
-        u = kf::unscentedUpdateScalar<2, 5>(g_, propagated_, z, gamma, settings_.r, &diag_);  // thesis reuse
+        u = kf::unscentedUpdateScalar<2, 5>(g_, propagated_, z, gamma, r_, &diag_);  // thesis reuse
     } else {
-        u = kf::unscentedUpdateScalar<2>(g_, z, gamma, settings_.r, scheme_, &diag_);  // 5.9 regenerated
+        u = kf::unscentedUpdateScalar<2>(g_, z, gamma, r_, scheme_, &diag_);  // 5.9 regenerated
     }
     havePropagated_ = false;
     ThesisMeasurement m;

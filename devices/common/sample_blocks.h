@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -37,6 +38,7 @@ struct RigSample {
     double V_T_V = 0.0;        // measured voltage across wire + R0
     double V_sma_V = 0.0;      // measured voltage across the wire
     double R_meas_ohm = 0.0;   // (4.2); NaN when the current is too small to tell
+    double R_var_ohm2 = std::numeric_limits<double>::quiet_NaN(); // its variance when the rig knows its noise
     double delta_meas_mm = 0.0; // (4.1)
     double T_est_C = 0.0;      // the rig's own conservative wire-temperature estimate (safety only)
 };

@@ -92,6 +92,7 @@ void ReplayRig::onTick() {
         }
         static const char* names[6] = {"t_s", "V_cmd_V", "V_T_V", "V_sma_V", "R_meas_ohm", "delta_meas_mm"};
         for (int i = 0; i < 6; ++i) cols_[i] = rec_->column(names[i]);
+        rVar_ = rec_->column("R_var_ohm2");
         playStartWall_s_ = hostTime_s();
         playStartT_s_ = rec_->rows() ? (*cols_[0])[0] : 0.0;
         setState(RigState::Running);
@@ -124,6 +125,7 @@ void ReplayRig::emitRows(std::size_t end) {
                 s.R_meas_ohm = d > 0 ? s.V_sma_V / d * R0_ohm_ : nan;
             }
             s.delta_meas_mm = (*cols_[5])[i];
+            if (rVar_) s.R_var_ohm2 = (*rVar_)[i];
             s.T_est_C = nan;
             block->samples.push_back(s);
         }

@@ -52,6 +52,7 @@ private:
     std::future<std::shared_ptr<const Recording>> loading_;
     std::shared_ptr<const Recording> rec_;
     const std::vector<double>* cols_[6] = {};
+    const std::vector<double>* rVar_ = nullptr; // R_var_ohm2, when recorded
     std::size_t next_ = 0;
     double playStartWall_s_ = 0.0, playStartT_s_ = 0.0;
 };

@@ -101,6 +101,8 @@ void readConditioning(Fields&& f, ConditioningConfig& c) {
     c.laserZeroAtStart = f.boolean("laser_zero_at_start", c.laserZeroAtStart);
     c.laserZeroSamples = f.integer("laser_zero_samples", c.laserZeroSamples, 1, 100000);
     c.minCurrent_A = f.number("min_current_A", c.minCurrent_A, 0, 10, true);
+    c.channelNoise_V = f.number("channel_noise_V", c.channelNoise_V, 0, 10);
+    c.minReadingCounts = f.number("min_reading_counts", c.minReadingCounts, 0, 1 << 24);
 }
 
 void readLimits(Fields&& f, LimitsConfig& l, const std::string& file) {
@@ -186,6 +188,9 @@ RigConfig parseRigConfig(const json::Value& doc, const std::string& file) {
     c.simulation.speed = sim.number("speed", c.simulation.speed, 0.01, 1000);
     c.simulation.seed = std::uint64_t(sim.number("seed", double(c.simulation.seed), 0, 9007199254740992.0));
     c.simulation.substep_s = sim.number("substep_s", c.simulation.substep_s, 1e-6, 0.1);
+    // The simulated rig knows its own noise, so its samples carry var(R) unless the file says otherwise.
+    if (c.daqKind == RigConfig::DaqKind::Simulated && !std::isfinite(c.conditioning.channelNoise_V))
+        c.conditioning.channelNoise_V = std::max(c.simulation.noiseVT_V, c.simulation.noiseVsma_V);
     return c;
 }
 

@@ -3,6 +3,7 @@
 // (resources/rigs/*.json, docs/devices.md) and validated field by field. A
 // RigConfig is a plain value: devices and the rig take copies (snapshots).
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -28,7 +29,17 @@ struct ConditioningConfig {
     double laserV0_V = 1.0;            // (4.1), used unless laserZeroAtStart
     bool laserZeroAtStart = true;      // V0 = mean of the first laserZeroSamples samples
     int laserZeroSamples = 10;
-    double minCurrent_A = 2e-3;        // below this, R (4.2) is unknown (NaN): 0/0 at 0 V
+    // Below this current R (4.2) is NaN: 0/0 at 0 V (one ADC step of divider current is 2 mA
+    // on the thesis rig: 9.8 mV / 5 ohm; its noise calibration runs at 0.1 V, 4 mA).
+    double minCurrent_A = 2e-3;
+    // Below this many ADC steps on the V_SMA divider the reading sits on the quantisation floor
+    // (0 counts gives R = 0 ohm): R is NaN there too.
+    double minReadingCounts = 2;
+    // sd of one reading of V_T or V_SMA, wire-side volts, noise only (the ADC's quantisation is
+    // added from its resolution). When known, every sample carries var(R) by propagation
+    // through (4.2) and the filters weight it accordingly: sd(R) grows as 1/V_T. NaN: unknown,
+    // the filter's own r is used. The simulated rig derives it from its noise settings.
+    double channelNoise_V = std::numeric_limits<double>::quiet_NaN();
 };
 
 // How the heating voltage is produced.

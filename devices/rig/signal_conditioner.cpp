@@ -8,7 +8,21 @@ namespace sma::dev {
 double SignalConditioner::resistance(double V_T, double V_sma) const {
     const double current_A = (V_T - V_sma) / c_.R0_ohm; // the same current flows through R0 and the wire
     if (!(current_A >= c_.minCurrent_A)) return std::numeric_limits<double>::quiet_NaN();
+    if (!(counts(V_sma, c_.dividerVsma) >= c_.minReadingCounts - 1e-9)) return std::numeric_limits<double>::quiet_NaN();
     return V_sma / (V_T - V_sma) * c_.R0_ohm;
+}
+
+double SignalConditioner::resistanceVariance(double V_T, double V_sma) const {
+    if (!std::isfinite(c_.channelNoise_V) || !std::isfinite(resistance(V_T, V_sma)))
+        return std::numeric_limits<double>::quiet_NaN();
+    // R = R0 Vs / (VT - Vs): dR/dVs = R0 VT / (VT - Vs)^2, dR/dVT = -R0 Vs / (VT - Vs)^2.
+    const double d = V_T - V_sma;
+    const double gS = c_.R0_ohm * V_T / (d * d), gT = -c_.R0_ohm * V_sma / (d * d);
+    auto variance = [&](double divider) {
+        const double lsb = c_.adcReference_V / c_.adcFullScale_counts * divider;
+        return c_.channelNoise_V * c_.channelNoise_V + lsb * lsb / 12.0;
+    };
+    return gS * gS * variance(c_.dividerVsma) + gT * gT * variance(c_.dividerVT);
 }
 
 void SignalConditioner::restartLaserZero() {
@@ -24,6 +38,7 @@ RigSample SignalConditioner::condition(const RawSample& raw) {
     s.V_T_V = volts(raw.counts[0], c_.dividerVT);
     s.V_sma_V = volts(raw.counts[1], c_.dividerVsma);
     s.R_meas_ohm = resistance(s.V_T_V, s.V_sma_V);
+    s.R_var_ohm2 = resistanceVariance(s.V_T_V, s.V_sma_V);
     const double vOut = volts(raw.counts[2], 1.0);
     double v0 = c_.laserV0_V;
     if (c_.laserZeroAtStart) {

@@ -29,6 +29,9 @@ public:
         return volts / divider * c_.adcFullScale_counts / c_.adcReference_V;
     }
     double resistance(double V_T, double V_sma) const; // (4.2)
+    // var(R) of one reading by first-order propagation through (4.2), with the channel noise and
+    // the quantisation (LSB^2/12) of each divider reading; NaN when the noise is unknown or R is.
+    double resistanceVariance(double V_T, double V_sma) const;
     const ConditioningConfig& config() const { return c_; }
 
 private:

@@ -60,6 +60,22 @@ TEST(SessionController, ASimulatedRunRecordsEverySampleWithItsEstimateAndEndsAtZ
     EXPECT_GT(*std::max_element(T.begin(), T.end()), 60.0); // the pulse heated the wire
     ASSERT_TRUE(rec.meta("params_json"));
     EXPECT_EQ(*rec.meta("filter"), "selfsense (q 1e-06, r 0.0025)");
+    // The simulated rig sends var(R) with each sample (its sd grows as 1/V_T), so the filter's
+    // innovations are consistent with it: mean NIS near 1 (with a constant r of 0.0025 it was ~5e4).
+    const auto& nis = *rec.column("nis");
+    const auto& Rvar = *rec.column("R_var_ohm2");
+    const auto& R = *rec.column("R_meas_ohm");
+    double sum = 0;
+    int n = 0;
+    for (std::size_t i = 0; i < nis.size(); ++i)
+        if (std::isfinite(R[i]) && std::isfinite(nis[i])) {
+            EXPECT_TRUE(std::isfinite(Rvar[i])) << "row " << i;
+            sum += nis[i];
+            ++n;
+        }
+    ASSERT_GT(n, 500);
+    EXPECT_GT(sum / n, 0.5);
+    EXPECT_LT(sum / n, 2.0);
 
     const auto j = sma::json::parseFile(c.sessionJsonPath().toStdString());
     EXPECT_EQ(j.find("status")->asString(), "finished");

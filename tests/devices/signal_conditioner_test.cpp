@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "devices/rig/signal_conditioner.h"
 
@@ -63,4 +64,37 @@ TEST(SignalConditioner, UsesAFixedV0WhenConfigured) {
     cfg.laserV0_V = 1.0;
     SignalConditioner c{cfg};
     EXPECT_NEAR(c.condition(raw(0, 0, c.counts(2.0, 1.0))).delta_meas_mm, 25.0, 1e-9);
+}
+
+TEST(SignalConditioner, AReadingOnTheQuantisationFloorGivesNoResistance) {
+    SignalConditioner c{ConditioningConfig{}};
+    // 3 counts of V_T over 0 counts of V_SMA: 5.9 mA passes the current test, but R would be 0 ohm.
+    EXPECT_TRUE(std::isnan(c.condition(raw(3, 0, 200)).R_meas_ohm));
+    EXPECT_TRUE(std::isnan(c.condition(raw(4, 1, 200)).R_meas_ohm));
+    EXPECT_FALSE(std::isnan(c.condition(raw(10, 8, 200)).R_meas_ohm));
+}
+
+TEST(SignalConditioner, ResistanceVarianceMatchesMonteCarloAndGrowsAsTheVoltageFalls) {
+    ConditioningConfig cfg;
+    cfg.channelNoise_V = 0.01;
+    SignalConditioner c{cfg};
+    EXPECT_TRUE(std::isnan(SignalConditioner{ConditioningConfig{}}.resistanceVariance(7.0, 5.6))); // noise unknown
+    // Monte Carlo of (4.2) with Gaussian channel noise and the rounding of a 10-bit ADC.
+    std::mt19937_64 rng(11);
+    std::normal_distribution<double> n(0.0, cfg.channelNoise_V);
+    auto quantise = [&](double v) { return c.volts(std::floor(c.counts(v, 2.0) + 0.5), 2.0); };
+    for (double VT : {7.0, 3.0}) {
+        const double Vs = VT * 20.0 / 25.0; // a 20 ohm wire over R0 = 5 ohm
+        double sum = 0, sum2 = 0;
+        const int N = 40000;
+        for (int i = 0; i < N; ++i) {
+            const double R = c.resistance(quantise(VT + n(rng)), quantise(Vs + n(rng)));
+            sum += R;
+            sum2 += R * R;
+        }
+        const double var = sum2 / N - (sum / N) * (sum / N);
+        EXPECT_NEAR(c.resistanceVariance(VT, Vs), var, 0.1 * var) << "V_T " << VT;
+    }
+    EXPECT_GT(c.resistanceVariance(3.0, 2.4), 4.0 * c.resistanceVariance(7.0, 5.6));
+    EXPECT_TRUE(std::isfinite(c.condition(raw(700, 560, 200)).R_var_ohm2));
 }
