@@ -17,6 +17,7 @@ const char* kUsage =
     "  params     show, check or list parameter sets\n"
     "  estimate   run state estimators over a recording and score them\n"
     "  calibrate  calibration workflows: stiffness, beam-modulus, noise, q-sweep, heat, temperatures\n"
+    "  identifiability  Fisher information and Cramer-Rao bounds of the selfsense parameters\n"
 #ifdef SMA_HAVE_SESSION
     "  run        run a live experiment on a rig (simulated, Arduino, replay) and record it\n"
 #endif
@@ -38,6 +39,7 @@ int main(int argc, char** argv) {
         if (cmd == "params") return paramsCommand(args);
         if (cmd == "estimate") return estimateCommand(args);
         if (cmd == "calibrate") return calibrateCommand(args);
+        if (cmd == "identifiability") return identifiabilityCommand(args);
 #ifdef SMA_HAVE_SESSION
         if (cmd == "run") return runCommand(args);
 #endif

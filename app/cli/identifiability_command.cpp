@@ -1,0 +1,176 @@
+// smasense-cli identifiability: what the resistance record of a simulated experiment can tell
+// about the wire's uncertain parameters, and the Cramér–Rao bound that puts on the displacement
+// (core/analysis/identifiability.h; docs/selfsense-estimator.md).
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <string>
+
+#include "analysis/identifiability.h"
+#include "cli/arg_parser.h"
+#include "cli/cli_output.h"
+#include "cli/commands.h"
+#include "model/material_params.h"
+#include "waveform/waveform_loader.h"
+
+namespace sma::cli {
+namespace {
+
+// One right-aligned column: a number, "known" for 0, infText for infinity.
+std::string cell(double v, int width, const char* infText = "inf") {
+    char buf[32];
+    if (!std::isfinite(v)) std::snprintf(buf, sizeof buf, "%*s", width, v > 0 ? infText : "-");
+    else if (v == 0.0) std::snprintf(buf, sizeof buf, "%*s", width, "known");
+    else std::snprintf(buf, sizeof buf, "%*.4g", width, v);
+    return buf;
+}
+
+json::Value num(double v) { return std::isfinite(v) ? json::Value(v) : json::Value(); }  // inf -> null
+
+} // namespace
+
+int identifiabilityCommand(const Args& args) {
+    const std::string cmd = "smasense-cli identifiability";
+    ArgParser ap(cmd,
+                 "Fisher information of the resistance record about theta = [ln h-scale, ln Cv-scale, dTtr,\n"
+                 "R_s, ln Ks-scale] (the parameters selfsense learns), from central differences of the\n"
+                 "noiseless plant, and the Cramer-Rao bounds it gives: per parameter, and on the displacement\n"
+                 "RMSE (batch: the whole record; causal: the information up to each sample), for the\n"
+                 "selfsense priors and variants. Evaluated at the plant's true parameters (--params).");
+    ap.option("params", "file|builtin", "the plant's parameter set", "thesis-table-3.1");
+    ap.option("system", "spring|beam", "bias system", "spring");
+    ap.option("waveform", "file|builtin", "voltage waveform: builtin name, JSON or CSV file", "thesis-full");
+    ap.option("noise-ohm", "S", "standard deviation of the measured resistance, ohm", "0.05");
+    ap.option("rate-hz", "F", "sampling rate, Hz", "100");
+    ap.option("nominal", "file|builtin",
+              "the filter's nominal set: adds the linearised error of the Bayes estimator with each prior\n"
+              "when the plant deviates from it by theta(plant) - theta(nominal)");
+    ap.flag("json", "print the result as one JSON object");
+    if (!ap.parse(args)) return kOk;
+
+    analysis::RecordSettings rec;
+    rec.noiseR_ohm = ap.number("noise-ohm");
+    rec.rate_Hz = ap.number("rate-hz");
+    if (!(rec.noiseR_ohm > 0)) throw UsageError(cmd + ": --noise-ohm must be > 0");
+    if (!(rec.rate_Hz > 0) || rec.rate_Hz > 1e5) throw UsageError(cmd + ": --rate-hz must be in (0, 1e5]");
+    SystemKind system;
+    try {
+        system = parseSystemKind(ap.get("system"));
+    } catch (const std::invalid_argument& e) {
+        throw UsageError(cmd + ": --system: " + e.what());
+    }
+    MaterialParams params, nominal;
+    Waveform wave;
+    const bool haveNominal = ap.has("nominal");
+    try {
+        params = loadParams(ap.get("params"));
+        params.validateOrThrow();
+        if (haveNominal) {
+            nominal = loadParams(ap.get("nominal"));
+            nominal.validateOrThrow();
+        }
+        wave = loadWaveform(ap.get("waveform"));
+    } catch (const std::exception& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return kInputError;
+    }
+
+    const analysis::Sensitivities s = analysis::computeSensitivities(params, system, wave, rec);
+    const analysis::ThetaVec alone = analysis::dataOnlySd(s.dR, rec.noiseR_ohm);
+    const auto cases = analysis::selfsensePriorCases();
+    const auto& names = analysis::thetaNames();
+    const analysis::ThetaVec dev =
+        haveNominal ? analysis::thetaBetween(nominal, params, system) : analysis::ThetaVec::Zero();
+
+    if (ap.isSet("json")) {
+        json::Value j;
+        j.set("params", params.name);
+        j.set("system", toString(system));
+        j.set("waveform", wave.name());
+        j.set("noise_ohm", rec.noiseR_ohm);
+        j.set("rate_Hz", rec.rate_Hz);
+        j.set("samples", static_cast<double>(s.t_s.size()));
+        json::Value a;
+        for (int k = 0; k < analysis::kThetaSize; ++k) a.set(names[k], num(alone(k)));
+        j.set("data_only_sd", a);
+        if (haveNominal) {
+            json::Value d;
+            for (int k = 0; k < analysis::kThetaSize; ++k) d.set(names[k], dev(k));
+            j.set("nominal", nominal.name);
+            j.set("deviation", d);
+            analysis::PriorCase open{"open-loop", "", analysis::ThetaVec::Zero()};
+            j.set("open_loop_linearised_rmse_mm",
+                  num(analysis::linearisedError(s.dR, s.dDelta, rec.noiseR_ohm, open, dev).batch_mm));
+        }
+        json::Array bounds;
+        for (const auto& c : cases) {
+            const analysis::Bound b = analysis::cramerRaoBound(s.dR, s.dDelta, rec.noiseR_ohm, c);
+            json::Value o;
+            o.set("prior", c.name);
+            o.set("description", c.description);
+            json::Value pr, sd;
+            for (int k = 0; k < analysis::kThetaSize; ++k) {
+                pr.set(names[k], num(c.sd(k)));
+                sd.set(names[k], num(b.crbSd(k)));
+            }
+            o.set("prior_sd", pr);
+            o.set("crb_sd", sd);
+            o.set("delta_rmse_bound_batch_mm", num(b.deltaBatch_mm));
+            o.set("delta_rmse_bound_causal_mm", num(b.deltaCausal_mm));
+            o.set("delta_bound_batch_max_mm", num(b.deltaBatchMax_mm));
+            if (haveNominal) {
+                const auto l = analysis::linearisedError(s.dR, s.dDelta, rec.noiseR_ohm, c, dev);
+                o.set("linearised_rmse_batch_mm", num(l.batch_mm));
+                o.set("linearised_rmse_causal_mm", num(l.causal_mm));
+            }
+            bounds.push_back(o);
+        }
+        j.set("bounds", json::Value(bounds));
+        printJson(j);
+        return kOk;
+    }
+
+    std::cout << "Identifiability: " << params.name << ", " << toString(system) << ", waveform " << wave.name()
+              << ", " << s.t_s.size() << " samples at " << fixed(rec.rate_Hz, 1) << " Hz, noise "
+              << fixed(rec.noiseR_ohm, 4) << " ohm\n"
+              << "theta = [ln h-scale, ln Cv-scale, dTtr (C), Rs (ohm), ln Ks-scale]; sd in those units\n"
+              << "('known': not estimated; 'inf': not identifiable). Displacement bounds in mm.\n\n";
+    std::string head = "  prior        ";
+    for (const char* n : names) head += std::string(12 - std::string(n).size(), ' ') + n;
+    std::cout << head << "   batch RMSE  causal RMSE" << (haveNominal ? "  lin. batch  lin. causal" : "") << "\n";
+    std::cout << "  data alone   ";
+    for (int k = 0; k < analysis::kThetaSize; ++k) std::cout << cell(alone(k), 12);
+    std::cout << "   (each with the others known)\n";
+    for (const auto& c : cases) {
+        const analysis::Bound b = analysis::cramerRaoBound(s.dR, s.dDelta, rec.noiseR_ohm, c);
+        std::string label = "  " + c.name;
+        label.resize(15, ' ');
+        std::cout << label;
+        for (int k = 0; k < analysis::kThetaSize; ++k) std::cout << cell(b.crbSd(k), 12);
+        std::cout << "  " << cell(b.deltaBatch_mm, 11) << "  " << cell(b.deltaCausal_mm, 11);
+        if (haveNominal) {
+            const auto l = analysis::linearisedError(s.dR, s.dDelta, rec.noiseR_ohm, c, dev);
+            std::cout << "  " << cell(l.batch_mm, 10) << "  " << cell(l.causal_mm, 11);
+        }
+        std::cout << "\n";
+    }
+    if (haveNominal) {
+        analysis::PriorCase open{"open-loop", "", analysis::ThetaVec::Zero()};
+        std::cout << "\nDeviation from " << nominal.name << ":";
+        for (int k = 0; k < analysis::kThetaSize; ++k) std::cout << " " << names[k] << " " << fixed(dev(k), 4);
+        std::cout << "\nlin. = linearised RMSE of the Bayes estimator with that prior at this deviation (not a bound);\n"
+                  << "open loop (every parameter held at the nominal value), linearised: "
+                  << fixed(analysis::linearisedError(s.dR, s.dDelta, rec.noiseR_ohm, open, dev).batch_mm, 4) << " mm\n";
+    }
+    std::cout << "\nPriors (sd):\n";
+    for (const auto& c : cases) {
+        std::string label = "  " + c.name;
+        label.resize(15, ' ');
+        std::cout << label;
+        for (int k = 0; k < analysis::kThetaSize; ++k) std::cout << cell(c.sd(k), 12, "flat");
+        std::cout << "   " << c.description << "\n";
+    }
+    return kOk;
+}
+
+} // namespace sma::cli
