@@ -87,7 +87,7 @@ int runCommand(const Args& args) {
     ap.option("port", "PATH", "DAQ serial port (overrides the rig file; a pty is fine)");
     ap.option("psu-port", "PATH", "SCPI supply serial port (overrides the rig file)");
     ap.option("baud", "N", "DAQ baud rate (overrides the rig file)");
-    ap.option("speed", "N", "simulated rig: N x real time; replay: x1...x100", "1");
+    ap.option("speed", "N", "simulated rig: N x real time; replay: x0.1...x100", "1");
     ap.option("out", "rec.csv", "recording to write");
     ap.flag("as-fast-as-possible", "simulated rig: no real-time pacing");
     ap.flag("regenerate-sigma", "ukf: regenerate sigma points for the measurement update");

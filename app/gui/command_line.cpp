@@ -28,7 +28,7 @@ std::optional<CommandLine> parseCommandLine(const QCoreApplication& app) {
     const QCommandLineOption port(QStringLiteral("port"), QStringLiteral("DAQ serial port (overrides the rig file)."), QStringLiteral("PATH"));
     const QCommandLineOption psuPort(QStringLiteral("psu-port"), QStringLiteral("SCPI supply port (overrides the rig file)."), QStringLiteral("PATH"));
     const QCommandLineOption analyze(QStringLiteral("analyze"), QStringLiteral("Open a recording in offline analysis and run it."), QStringLiteral("rec.csv"));
-    const QCommandLineOption speed(QStringLiteral("speed"), QStringLiteral("Simulated rig: N times real time (replay: x1...x100)."), QStringLiteral("N"));
+    const QCommandLineOption speed(QStringLiteral("speed"), QStringLiteral("Simulated rig: N times real time (replay: x0.1...x100)."), QStringLiteral("N"));
     const QCommandLineOption start(QStringLiteral("start"), QStringLiteral("Start the run at once."));
     const QCommandLineOption shot(QStringLiteral("screenshot"), QStringLiteral("Save the main window as PNG (with --screenshot-at: at that run time, else when the run ends)."), QStringLiteral("FILE.png"));
     const QCommandLineOption shotAt(QStringLiteral("screenshot-at"), QStringLiteral("Run time of the screenshot, seconds."), QStringLiteral("SECONDS"));

@@ -102,7 +102,7 @@ DevicesPanel::DevicesPanel(QWidget* parent) : QWidget(parent) {
     speed_->setRange(0.1, 1000);
     speed_->setValue(1.0);
     speed_->setPrefix(tr("×"));
-    speed_->setToolTip(tr("Simulated rig: times real time. Replay: ×1…×100."));
+    speed_->setToolTip(tr("Simulated rig: times real time. Replay: ×0.1…×100."));
     fast_ = new QCheckBox(tr("as fast as possible (simulated)"), this);
     rateHz_ = new QDoubleSpinBox(this);
     rateHz_->setRange(0, 10000);

@@ -30,7 +30,10 @@ std::size_t exportRecordingRange(const Recording& rec, const std::string& outPat
     };
     for (std::size_t r = 0; r < rec.rows(); ++r) {
         const double tr = t ? (*t)[r] : double(r);
-        if (tr < t0 || tr > t1) continue;
+        // Inclusive, with a tolerance far below any sample spacing: a recorded 3.9999999999999996
+        // is the 4 s sample (times are differences of device clocks).
+        constexpr double tol = 1e-9;
+        if (tr < t0 - tol || tr > t1 + tol) continue;
         eventsUpTo(tr);
         for (std::size_t c = 0; c < rec.columns.size(); ++c) row[c] = rec.data[c][r];
         w.appendRow(row.data(), row.size());

@@ -10,7 +10,7 @@
 namespace sma::dev {
 
 ReplayRig::ReplayRig(std::string path, double speed, double R0_ohm, QObject* parent)
-    : LiveRig(parent), path_(std::move(path)), speed_(std::clamp(speed, 1.0, 100.0)), R0_ohm_(R0_ohm),
+    : LiveRig(parent), path_(std::move(path)), speed_(std::clamp(speed, 0.1, 100.0)), R0_ohm_(R0_ohm),
       timer_(new QTimer(this)) {
     registerDeviceMetaTypes();
     qRegisterMetaType<RigState>();
@@ -61,7 +61,7 @@ void ReplayRig::setDriveVoltage(double V) {
 }
 
 void ReplayRig::setSpeed(double speed) {
-    speed_ = std::clamp(std::isfinite(speed) ? speed : 1.0, 1.0, 100.0);
+    speed_ = std::clamp(std::isfinite(speed) ? speed : 1.0, 0.1, 100.0);
     if (rec_ && next_ < rec_->rows()) { // continue from here at the new speed
         playStartWall_s_ = hostTime_s();
         playStartT_s_ = next_ > 0 ? (*cols_[0])[next_ - 1] : (*cols_[0])[0];

@@ -76,7 +76,15 @@ void SimulatedDaq::startStreaming(double rateHz) {
     // a block every 20 ms (the timer).
     acked_ = seq_;
     lastAck_s_ = hostTime_s();
-    timer_->start(config_.simulation.realTime ? 10 : 20);
+    streamSamples_ = 0;
+    // Accelerated real time ticks faster, so each block (and with it the set-point the session
+    // sends back after it) spans about 10 ms of simulated time x at most 10: at x50 a 10 ms tick
+    // would hold the waveform for 0.5 s of simulated time.
+    const int tick_ms = config_.simulation.realTime
+                            ? std::clamp(int(std::lround(10.0 / std::max(1.0, config_.simulation.speed))), 1, 10)
+                            : 20;
+    timer_->setTimerType(tick_ms < 10 ? Qt::PreciseTimer : Qt::CoarseTimer);
+    timer_->start(tick_ms);
     emit streamingStarted(rateHz_);
     if (!config_.simulation.realTime) produce(kBlock);
 }
@@ -118,7 +126,8 @@ RawSample SimulatedDaq::makeSample() {
     const double Rw = truth_.R_ohm > 0 ? truth_.R_ohm : 20.0;
     plant_->advance(dt, V_T * Rw / (Rw + R0));
     truth_ = plant_->sample();
-    t_s_ += dt;
+    // From the sample count, not by summing dt: no drift (0.019999999999999997) over hours.
+    t_s_ = simStart_s_ + double(++streamSamples_) / rateHz_;
     const double Rnow = truth_.R_ohm;
     const double V_sma = V_T * Rnow / (Rnow + R0);
     const double laser =

@@ -54,6 +54,7 @@ private:
     double rateHz_ = 100.0;
     double output_ = 0.0, limit_ = 1.0;
     double t_s_ = 0.0;
+    std::uint64_t streamSamples_ = 0; // samples since startStreaming(): t_s_ = simStart_s_ + n / rate
     std::uint64_t seq_ = 0;
     std::uint64_t acked_ = 0;      // as fast as possible: at most kLead samples ahead of the consumer
     double lastAck_s_ = 0.0;

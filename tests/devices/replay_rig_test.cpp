@@ -96,11 +96,13 @@ TEST(ReplayRig, ComputesResistanceWhenTheRecordingHasNone) {
     std::filesystem::remove(path);
 }
 
-TEST(ReplayRig, SpeedIsLimitedToOneToAHundred) {
+TEST(ReplayRig, SpeedIsLimitedToATenthToAHundred) {
     ReplayRig rig("unused.csv", 1000.0);
     EXPECT_DOUBLE_EQ(rig.speed(), 100.0);
     rig.setSpeed(0.1);
-    EXPECT_DOUBLE_EQ(rig.speed(), 1.0);
+    EXPECT_DOUBLE_EQ(rig.speed(), 0.1);
+    rig.setSpeed(0.01);
+    EXPECT_DOUBLE_EQ(rig.speed(), 0.1);
 }
 
 TEST(ReplayRig, ReportsAMissingColumnNamingTheFile) {
