@@ -18,6 +18,7 @@
 #include <cmath>
 
 #include "app/gui/analysis_panel.h"
+#include "app/gui/calibration/calibration_panel.h"
 #include "app/gui/devices_panel.h"
 #include "app/gui/filter_panel.h"
 #include "app/gui/live_data.h"
@@ -172,6 +173,20 @@ void MainWindow::buildMenus() {
     run->addAction(toolbar_->markAction());
     run->addSeparator();
     run->addAction(toolbar_->estopAction());
+
+    QMenu* calibrate = menuBar()->addMenu(tr("&Calibrate"));
+    const std::pair<CalibrationPanel::Tab, QString> workflows[] = {
+        {CalibrationPanel::Stiffness, tr("Spring stiffness…")},     {CalibrationPanel::BeamModulus, tr("Beam modulus…")},
+        {CalibrationPanel::Noise, tr("Measurement noise…")},        {CalibrationPanel::QSweep, tr("Process-noise sweep…")},
+        {CalibrationPanel::Heat, tr("Heat-transfer fit…")},         {CalibrationPanel::Temperatures, tr("Transformation temperatures…")}};
+    for (const auto& [tab, label] : workflows)
+        calibrate->addAction(label, this, [this, tab] {
+            CalibrationPanel* c = calibrationPanel();
+            c->showTab(tab);
+            c->show();
+            c->raise();
+            c->activateWindow();
+        });
 
     QMenu* view = menuBar()->addMenu(tr("&View"));
     view->addAction(tr("Follow all views"), QKeySequence(Qt::Key_F), views_, &LiveViews::followAll);
@@ -449,6 +464,52 @@ void MainWindow::setAppearance(const ui::PlotAppearance& a) {
     views_->setAppearance(a);
     stateViews_->setAppearance(a);
     analysis_->setAppearance(a);
+    if (calibration_) calibration_->setAppearance(a);
+}
+
+CalibrationPanel* MainWindow::calibrationPanel() {
+    if (!calibration_) {
+        // A window of its own (non-modal, closes with the main window): the panels need room for their plots.
+        calibration_ = new CalibrationPanel(this);
+        calibration_->setWindowFlag(Qt::Window);
+        calibration_->resize(1300, 800);
+        calibration_->setAppearance(look_);
+        connect(calibration_, &CalibrationPanel::parameterFileWritten, this, &MainWindow::offerCalibratedParams);
+        // "Use in the filter" from the noise and Q-sweep tabs: the next run takes them (a running
+        // one keeps its settings; the filter panel is locked while it runs).
+        connect(calibration_, &CalibrationPanel::measurementVarianceChosen, this, [this](double r) {
+            app::FilterChoice c = filter_->choice();
+            c.settings.r = r;
+            filter_->setChoice(c);
+            statusBar()->showMessage(tr("filter measurement variance r = %1 Ω² (from the noise calibration)").arg(r, 0, 'g', 4),
+                                     10000);
+        });
+        connect(calibration_, &CalibrationPanel::processNoiseChosen, this, [this](double q) {
+            app::FilterChoice c = filter_->choice();
+            c.settings.q = q;
+            filter_->setChoice(c);
+            statusBar()->showMessage(tr("filter process noise q = %1 (from the Q sweep)").arg(q, 0, 'g', 4), 10000);
+        });
+    }
+    return calibration_;
+}
+
+void MainWindow::offerCalibratedParams(const QString& path) {
+    statusBar()->showMessage(tr("calibrated parameter set written: %1").arg(path), 10000);
+    if (session_.isActive() || !params_->isEnabled()) return;
+    // Offer, never impose: the operator may calibrate several things before switching sets.
+    if (!autoAcceptCalibrated_ &&
+        QMessageBox::question(this, tr("Calibrated parameter set"),
+                              tr("The calibrated set was written to\n%1\n\nUse it for the next run?").arg(path)) !=
+            QMessageBox::Yes)
+        return;
+    QString err;
+    if (params_->loadFile(path, &err)) {
+        paramsSpec_ = path;
+        statusBar()->showMessage(tr("parameter set in use: %1").arg(path), 10000);
+    } else {
+        QMessageBox::warning(this, tr("Calibrated parameter set"), err);
+    }
 }
 
 void MainWindow::showView(const QString& name) {

@@ -28,6 +28,7 @@ class WaveformDesigner;
 namespace sma::gui {
 
 class AnalysisPanel;
+class CalibrationPanel;
 class DevicesPanel;
 class FilterPanel;
 class LiveData;
@@ -74,6 +75,11 @@ public:
     AnalysisPanel* analysisPanel() const { return analysis_; }
     StatusPanel* statusPanel() const { return status_; }
     ui::FrameClock* frameClock() { return &clock_; }
+    CalibrationPanel* calibrationPanel(); // the Calibrate window, created on first use
+    // A calibration wrote a new set: offers to load it for the next run (tests: accept without asking).
+    void offerCalibratedParams(const QString& path);
+    void setAutoAcceptCalibratedParams(bool on) { autoAcceptCalibrated_ = on; }
+    QString paramsSpec() const { return paramsSpec_; }
 
 protected:
     void closeEvent(QCloseEvent* e) override;
@@ -106,6 +112,8 @@ private:
     AnalysisPanel* analysis_;
     ReplayPanel* replay_;
     StatusPanel* status_;
+    CalibrationPanel* calibration_ = nullptr;
+    bool autoAcceptCalibrated_ = false;
     QTabWidget* setupTabs_;
     QDockWidget *setupDock_, *stateDock_, *replayDock_, *analysisDock_;
     QMenu* recentMenu_ = nullptr;

@@ -1,0 +1,56 @@
+#include "app/gui/calibration/calibration_panel.h"
+
+#include "app/gui/calibration/beam_modulus_tab.h"
+#include "app/gui/calibration/heat_fit_tab.h"
+#include "app/gui/calibration/noise_tab.h"
+#include "app/gui/calibration/q_sweep_tab.h"
+#include "app/gui/calibration/stiffness_tab.h"
+#include "app/gui/calibration/temperatures_tab.h"
+
+namespace sma::gui {
+
+CalibrationPanel::CalibrationPanel(QWidget* parent)
+    : QTabWidget(parent),
+      stiffness_(new StiffnessTab(this)),
+      beam_(new BeamModulusTab(this)),
+      noise_(new NoiseTab(this)),
+      qSweep_(new QSweepTab(this)),
+      heat_(new HeatFitTab(this)),
+      temperatures_(new TemperaturesTab(this)) {
+    setObjectName(QStringLiteral("calibrationPanel"));
+    setWindowTitle(tr("Calibration"));
+    addTab(stiffness_, tr("Stiffness"));
+    addTab(beam_, tr("Beam modulus"));
+    addTab(noise_, tr("Noise"));
+    addTab(qSweep_, tr("Q sweep"));
+    addTab(heat_, tr("Heat transfer"));
+    addTab(temperatures_, tr("Transformation temperatures"));
+    setTabToolTip(Stiffness, tr("spring stiffness Ks from load-stretch pairs (thesis 4.3.2)"));
+    setTabToolTip(BeamModulus, tr("Young's modulus and EI of the beam from a tensile test (4.4.2)"));
+    setTabToolTip(Noise, tr("bias and variance of the measured resistance, known resistor in place (4.3.3a)"));
+    setTabToolTip(QSweep, tr("displacement RMSE of a filter over a grid of process noise q (4.3.3b, Fig. 4.11)"));
+    setTabToolTip(Heat, tr("fit the convection coefficients to a recording, open loop (4.4.4, Table 4.1, Fig. 4.19)"));
+    setTabToolTip(Temperatures, tr("DSC transformation temperatures: zone overlap and zone algorithm (6.2)"));
+
+    connect(noise_, &NoiseTab::measurementVarianceChosen, this, &CalibrationPanel::measurementVarianceChosen);
+    connect(qSweep_, &QSweepTab::processNoiseChosen, this, &CalibrationPanel::processNoiseChosen);
+    connect(stiffness_, &StiffnessTab::parameterFileWritten, this, &CalibrationPanel::parameterFileWritten);
+    connect(beam_, &BeamModulusTab::parameterFileWritten, this, &CalibrationPanel::parameterFileWritten);
+    connect(heat_, &HeatFitTab::parameterFileWritten, this, &CalibrationPanel::parameterFileWritten);
+    connect(temperatures_, &TemperaturesTab::parameterFileWritten, this, &CalibrationPanel::parameterFileWritten);
+}
+
+CalibrationPanel::~CalibrationPanel() = default;
+
+bool CalibrationPanel::isBusy() const { return qSweep_->isRunning() || heat_->isRunning(); }
+
+void CalibrationPanel::setAppearance(const ui::PlotAppearance& a) {
+    stiffness_->setAppearance(a);
+    beam_->setAppearance(a);
+    noise_->setAppearance(a);
+    qSweep_->setAppearance(a);
+    heat_->setAppearance(a);
+    temperatures_->setAppearance(a);
+}
+
+} // namespace sma::gui

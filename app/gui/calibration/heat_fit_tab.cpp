@@ -1,0 +1,343 @@
+#include "app/gui/calibration/heat_fit_tab.h"
+
+#include <QComboBox>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QLineSeries>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSplitter>
+#include <QTableWidget>
+#include <QVBoxLayout>
+
+#include <algorithm>
+#include <cmath>
+
+#include "app/gui/calibration/calibration_chart.h"
+#include "app/gui/calibration/calibration_runner.h"
+#include "app/gui/calibration/new_params_file.h"
+#include "app/gui/calibration/params_picker.h"
+#include "app/gui/calibration/status_message.h"
+#include "app/gui/calibration/system_choice.h"
+#include "io/recording_reader.h"
+
+namespace sma::gui {
+
+namespace {
+constexpr std::size_t kMaxOverlayPoints = 3000;  // per series; a 60 s recording has 6000 samples
+constexpr int kRedrawMs = 100;                   // live objective: at most 10 redraws a second
+
+QList<QPointF> series(const std::vector<double>& t, const std::vector<double>& y) {
+    QList<QPointF> pts;
+    const std::size_t n = std::min(t.size(), y.size());
+    const std::size_t stride = std::max<std::size_t>(1, (n + kMaxOverlayPoints - 1) / kMaxOverlayPoints);
+    for (std::size_t i = 0; i < n; i += stride) pts << QPointF(t[i], y[i]);
+    return pts;
+}
+
+QString sci(double v) { return std::isfinite(v) ? QString::number(v, 'g', 4) : QStringLiteral("–"); }
+} // namespace
+
+HeatFitTab::HeatFitTab(QWidget* parent) : QWidget(parent), runner_(new CalibrationRunner(this)) {
+    auto* open = new QPushButton(tr("Open recording…"), this);
+    file_ = new QLabel(tr("no recording (needs t_s, V_sma_V and delta_meas_mm)"), this);
+    file_->setWordWrap(true);
+    params_ = new ParamsPicker(false, this);
+    system_ = new SystemChoice(this);
+    start_ = new QComboBox(this);
+    start_->addItem(tr("auto (by rig)"), int(cal::HeatFitStart::Auto));
+    start_->setItemData(0, tr("spring: the parameter set's h; beam: the Table 4.1 initial values, as the thesis did"),
+                        Qt::ToolTipRole);
+    start_->addItem(tr("the parameter set"), int(cal::HeatFitStart::ParameterSet));
+    start_->addItem(tr("Table 4.1 initial values"), int(cal::HeatFitStart::ThesisTable41Initial));
+    start_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+    start_->setMinimumContentsLength(18);
+    run_ = new QPushButton(tr("Run fit"), this);
+    cancel_ = new QPushButton(tr("Cancel"), this);
+    cancel_->setEnabled(false);
+    progress_ = new QProgressBar(this);
+    progress_->setRange(0, 1000);
+    progress_->setValue(0);
+    stage_ = new QLabel(this);
+    stage_->setStyleSheet(QStringLiteral("color: gray"));
+    summary_ = new QLabel(this);
+    summary_->setWordWrap(true);
+    summary_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    summary_->setAlignment(Qt::AlignLeft | Qt::AlignTop);
+    summary_->setMinimumHeight(summary_->fontMetrics().height() * 4);
+    coeffs_ = new QTableWidget(0, 3, this);
+    coeffs_->setHorizontalHeaderLabels({tr("coefficient"), tr("start"), tr("fitted")});
+    coeffs_->horizontalHeader()->setSectionResizeMode(0, QHeaderView::Stretch);
+    coeffs_->horizontalHeader()->setSectionResizeMode(1, QHeaderView::ResizeToContents);
+    coeffs_->horizontalHeader()->setSectionResizeMode(2, QHeaderView::ResizeToContents);
+    coeffs_->verticalHeader()->hide();
+    coeffs_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+    // Up to the six coefficients of the beam rig without a scroll bar, no taller.
+    coeffs_->verticalHeader()->setDefaultSectionSize(coeffs_->fontMetrics().height() + 8);
+    coeffs_->setFixedHeight(coeffs_->horizontalHeader()->sizeHint().height() + 6 * (coeffs_->fontMetrics().height() + 8) + 4);
+    apply_ = new QPushButton(tr("Apply to parameter set…"), this);
+    apply_->setEnabled(false);
+    apply_->setToolTip(tr("writes the fitted convection into a NEW parameter file, with the fit recorded in it"));
+    msg_ = new StatusMessage(this);
+
+    auto* controls = new QWidget(this);
+    auto* c = new QVBoxLayout(controls);
+    c->setContentsMargins(0, 0, 0, 0);
+    c->addWidget(open);
+    c->addWidget(file_);
+    auto* form = new QFormLayout;
+    form->addRow(tr("Parameter set"), params_);
+    form->addRow(tr("System"), system_);
+    form->addRow(tr("Start from"), start_);
+    c->addLayout(form);
+    auto* buttons = new QHBoxLayout;
+    buttons->addWidget(run_);
+    buttons->addWidget(cancel_);
+    c->addLayout(buttons);
+    c->addWidget(progress_);
+    c->addWidget(stage_);
+    c->addWidget(summary_);
+    c->addWidget(coeffs_);
+    c->addWidget(apply_);
+    c->addWidget(msg_);
+    c->addStretch(1);
+    controls->setMinimumWidth(360);
+    controls->setMaximumWidth(460);
+
+    objective_ = new CalibrationChart(tr("Objective 4.4 per iteration"), tr("iteration"), tr("f (mm)"), false, true, this);
+    overlay_ = new CalibrationChart(tr("Open-loop displacement"), tr("t (s)"), tr("δ (mm)"), false, false, this);
+    auto* plots = new QSplitter(Qt::Vertical, this);
+    plots->addWidget(objective_);
+    plots->addWidget(overlay_);
+    plots->setStretchFactor(0, 2);
+    plots->setStretchFactor(1, 3);
+    auto* lay = new QHBoxLayout(this);
+    lay->addWidget(controls);
+    lay->addWidget(plots, 1);
+
+    connect(open, &QPushButton::clicked, this, [this] {
+        const QString p = QFileDialog::getOpenFileName(this, tr("Recording with measured displacement"),
+                                                       QFileInfo(path_).absolutePath(), tr("Recordings (*.csv);;All files (*)"));
+        if (!p.isEmpty()) openRecording(p);
+    });
+    connect(run_, &QPushButton::clicked, this, &HeatFitTab::run);
+    connect(cancel_, &QPushButton::clicked, this, &HeatFitTab::cancel);
+    connect(apply_, &QPushButton::clicked, this, [this] {
+        const QString out = askNewParamsFile(this, fitSpec_, QStringLiteral("heat-fitted.json"));
+        if (!out.isEmpty()) applyTo(out);
+    });
+    connect(runner_, &CalibrationRunner::progress, this, &HeatFitTab::onProgress);
+    connect(runner_, &CalibrationRunner::finished, this, &HeatFitTab::onFinished);
+}
+
+HeatFitTab::~HeatFitTab() = default;  // the runner cancels and joins
+
+bool HeatFitTab::isRunning() const { return runner_->isRunning(); }
+
+void HeatFitTab::setSystem(SystemKind k) { system_->setSystem(k); }
+
+bool HeatFitTab::openRecording(const QString& path) {
+    if (isRunning()) {
+        msg_->showError(tr("a %1 is running: cancel it before opening another recording").arg(tr("fit")));
+        return false;
+    }
+    path_ = path;
+    file_->setText(path);
+    input_.reset();
+    result_.reset();
+    apply_->setEnabled(false);
+    summary_->clear();
+    stage_->clear();
+    coeffs_->setRowCount(0);
+    objective_->clear();
+    overlay_->clear();
+    progress_->setValue(0);
+    try {
+        Recording rec = readRecording(path.toStdString());
+        input_ = std::make_shared<cal::HeatFitInput>(cal::heatFitInputFromRecording(rec));
+        rec.data.clear();
+        recMeta_ = std::move(rec);
+    } catch (const std::exception& e) {
+        msg_->showError(QString::fromStdString(e.what()));
+        return false;
+    }
+    overlay_->addLine(tr("measured"), series(input_->t_s, input_->delta_meas_mm), ui::colors::orange);
+    overlay_->rescale();
+    msg_->showInfo(tr("%1 samples, %2 s; choose the set and Run fit")
+                       .arg(input_->t_s.size())
+                       .arg(input_->t_s.empty() ? 0.0 : input_->t_s.back() - input_->t_s.front(), 0, 'f', 1));
+    return true;
+}
+
+bool HeatFitTab::run() {
+    if (isRunning()) return false;
+    if (!input_) {
+        msg_->showError(tr("open a recording with t_s, V_sma_V and delta_meas_mm first"));
+        return false;
+    }
+    try {
+        cal::HeatFitOptions o;
+        o.system = system_->system(&recMeta_);
+        o.start = static_cast<cal::HeatFitStart>(start_->currentData().toInt());
+        fitParams_ = params_->load();
+        fitSpec_ = params_->spec();
+        auto in = input_;
+        auto out = std::make_shared<cal::HeatFitResult>();
+        pending_ = out;
+        const MaterialParams p = fitParams_;
+        result_.reset();
+        apply_->setEnabled(false);
+        summary_->clear();
+        coeffs_->setRowCount(0);
+        objective_->clear();
+        livePoints_.clear();
+        liveObjective_ = objective_->addLine(tr("best f of the stage"), {}, ui::colors::blue);
+        reports_ = 0;
+        progress_->setValue(0);
+        stage_->setText(tr("starting…"));
+        sinceRedraw_.start();
+        runner_->start([in, out, p, o](const cal::CalibrationControl& control) { *out = cal::fitHeatTransfer(*in, p, o, control); });
+        setRunning(true);
+        msg_->showInfo(tr("fitting the %1 rig's convection from %2…")
+                           .arg(QString::fromLatin1(toString(o.system)), fitSpec_));
+        return true;
+    } catch (const std::exception& e) {
+        msg_->showError(QString::fromStdString(e.what()));
+        return false;
+    }
+}
+
+void HeatFitTab::cancel() {
+    if (!isRunning()) return;
+    runner_->cancel();
+    stage_->setText(tr("cancelling…"));
+}
+
+void HeatFitTab::setRunning(bool on) {
+    run_->setEnabled(!on);
+    cancel_->setEnabled(on);
+}
+
+void HeatFitTab::onProgress(const cal::CalibrationProgress& p) {
+    ++reports_;
+    progress_->setValue(int(std::lround(std::clamp(p.fraction, 0.0, 1.0) * 1000)));
+    stage_->setText(tr("stage %1 of %2 · iteration %3 · %4 model runs · f %5 mm")
+                        .arg(p.stage)
+                        .arg(p.stages)
+                        .arg(p.step)
+                        .arg(p.evaluations)
+                        .arg(p.objective, 0, 'f', 4));
+    if (!std::isfinite(p.objective) || !liveObjective_) return;
+    livePoints_ << QPointF(p.step, p.objective);
+    if (sinceRedraw_.elapsed() < kRedrawMs) return;
+    sinceRedraw_.restart();
+    objective_->setPoints(liveObjective_, livePoints_);
+    objective_->rescale();
+}
+
+void HeatFitTab::onFinished(bool cancelled, const QString& error) {
+    setRunning(false);
+    if (cancelled) {
+        stage_->setText(tr("cancelled"));
+        msg_->showInfo(tr("fit cancelled: nothing was changed"));
+        if (liveObjective_) {
+            objective_->setPoints(liveObjective_, livePoints_);
+            objective_->rescale();
+        }
+    } else if (!error.isEmpty()) {
+        stage_->clear();
+        msg_->showError(error);
+    } else {
+        result_ = *pending_;
+        progress_->setValue(1000);
+        const auto& r = *result_;
+        stage_->setText(tr("%1 stages · %2 iterations · %3 model runs · %4 s · %5")
+                            .arg(r.stages)
+                            .arg(r.iterations)
+                            .arg(r.evaluations)
+                            .arg(r.seconds, 0, 'f', 1)
+                            .arg(QString::fromStdString(r.stopReason)));
+        summary_->setText(resultText());
+        objective_->clear();
+        liveObjective_ = nullptr;
+        QList<QPointF> hist;
+        for (std::size_t i = 0; i < r.objectiveHistory.size(); ++i) hist << QPointF(double(i), r.objectiveHistory[i]);
+        objective_->addLine(tr("best f of the stage (stages: 5 ms, 2.5 ms, 1 ms sub-steps)"), hist, ui::colors::blue);
+        objective_->rescale();
+        plotOverlay();
+        showCoefficients();
+        apply_->setEnabled(true);
+        msg_->showInfo(tr("max error %1 → %2 mm; Apply writes a new parameter file")
+                           .arg(r.max_err_before_mm, 0, 'f', 4)
+                           .arg(r.max_err_after_mm, 0, 'f', 4));
+    }
+    pending_.reset();
+    emit finished(cancelled, error);
+}
+
+QString HeatFitTab::resultText() const {
+    if (!result_) return {};
+    const auto& r = *result_;
+    return tr("max error %1 → %2 mm\nRMSE %3 → %4 mm\nobjective 4.4 %5 → %6 mm (%7 measured samples)")
+        .arg(r.max_err_before_mm, 0, 'f', 4)
+        .arg(r.max_err_after_mm, 0, 'f', 4)
+        .arg(r.rmse_before_mm, 0, 'f', 4)
+        .arg(r.rmse_after_mm, 0, 'f', 4)
+        .arg(r.objective_before_mm, 0, 'f', 3)
+        .arg(r.objective_after_mm, 0, 'f', 3)
+        .arg(r.measured);
+}
+
+void HeatFitTab::plotOverlay() {
+    overlay_->clear();
+    if (!result_) return;
+    const auto& r = *result_;
+    overlay_->addLine(tr("measured"), series(r.t_s, r.delta_meas_mm), ui::colors::orange);
+    overlay_->addLine(tr("model before"), series(r.t_s, r.delta_before_mm), ui::colors::black, Qt::DashLine);
+    overlay_->addLine(tr("model after"), series(r.t_s, r.delta_after_mm), ui::colors::blue);
+    overlay_->rescale();
+}
+
+void HeatFitTab::showCoefficients() {
+    coeffs_->setRowCount(0);
+    if (!result_) return;
+    for (const auto& k : result_->coefficients) {
+        const int row = coeffs_->rowCount();
+        coeffs_->insertRow(row);
+        coeffs_->setItem(row, 0, new QTableWidgetItem(QString::fromStdString(k.key) + (k.fixed ? tr(" (fixed)") : QString())));
+        coeffs_->setItem(row, 1, new QTableWidgetItem(sci(k.start)));
+        coeffs_->setItem(row, 2, new QTableWidgetItem(sci(k.fitted)));
+    }
+}
+
+QString HeatFitTab::applyTo(const QString& outPath) {
+    if (!result_) {
+        msg_->showError(tr("nothing to apply: run the fit first"));
+        return msg_->text();
+    }
+    QString err;
+    try {
+        err = writeNewParams(cal::applyHeatFit(fitParams_, *result_, path_.toStdString()), outPath, fitSpec_);
+    } catch (const std::exception& e) {
+        err = QString::fromStdString(e.what());
+    }
+    if (!err.isEmpty()) {
+        msg_->showError(err);
+        return err;
+    }
+    msg_->showInfo(tr("written %1 (%2; fit recorded under \"calibration\")")
+                       .arg(outPath, result_->system == SystemKind::Beam ? tr("beam.convection") : tr("thermal.convection")));
+    emit parameterFileWritten(outPath);
+    return {};
+}
+
+void HeatFitTab::setAppearance(const ui::PlotAppearance& a) {
+    objective_->setAppearance(a);
+    overlay_->setAppearance(a);
+}
+
+} // namespace sma::gui
