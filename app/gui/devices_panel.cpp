@@ -90,12 +90,25 @@ DevicesPanel::DevicesPanel(QWidget* parent) : QWidget(parent) {
     auto* rf = new QFormLayout(rp);
     replayFile_ = new QLineEdit(rp);
     rf->addRow(tr("Recording"), withBrowse(rp, replayFile_, tr("Recording"), tr("Recordings (*.csv)")));
-    rf->addRow(new QLabel(tr("Runs the chosen filter live on the recorded samples (×1…×100). For playback of "
-                             "what was recorded (×0.1…×100, seek, loop) use File ▸ Open recording."), rp));
+    rf->addRow(new QLabel(tr("Runs the chosen filter live on the recorded samples (×0.1…×100). For playback of "
+                             "what was recorded (seek, step, loop) use File ▸ Open recording."), rp));
     for (auto* l : rp->findChildren<QLabel*>()) l->setWordWrap(true);
     for (auto* l : sim->findChildren<QLabel*>()) l->setWordWrap(true);
     pages_->addWidget(rp);
     lay->addWidget(pages_);
+    // A stacked widget keeps the height of its tallest page (a gap under the short simulated-rig
+    // page): only the page shown takes part in the layout.
+    auto fitPage = [this](int current) {
+        for (int i = 0; i < pages_->count(); ++i) {
+            pages_->widget(i)->setSizePolicy(QSizePolicy::Preferred,
+                                             i == current ? QSizePolicy::Maximum : QSizePolicy::Ignored);
+            pages_->widget(i)->updateGeometry();
+        }
+        pages_->setMaximumHeight(pages_->widget(current)->sizeHint().height());
+        pages_->updateGeometry();
+    };
+    connect(pages_, &QStackedWidget::currentChanged, this, fitPage);
+    fitPage(pages_->currentIndex());
 
     auto* common = new QFormLayout;
     speed_ = new QDoubleSpinBox(this);
