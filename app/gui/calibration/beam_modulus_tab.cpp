@@ -16,6 +16,7 @@
 #include "app/gui/calibration/new_params_file.h"
 #include "app/gui/calibration/params_picker.h"
 #include "app/gui/calibration/status_message.h"
+#include "app/gui/calibration/tab_layout.h"
 #include "io/recording_reader.h"
 #include "widgets/editors/number_edit.h"
 
@@ -36,21 +37,14 @@ BeamModulusTab::BeamModulusTab(QWidget* parent) : QWidget(parent) {
     params_ = new ParamsPicker(false, this);
     params_->setToolTip(tr("the beam geometry (width, thickness) for EI, and the set Apply starts from"));
     fitButton_ = new QPushButton(tr("Fit"), this);
-    result_ = new QLabel(this);
-    result_->setWordWrap(true);
-    result_->setTextInteractionFlags(Qt::TextSelectableByMouse);
-    result_->setAlignment(Qt::AlignLeft | Qt::AlignTop);
-    result_->setMinimumHeight(result_->fontMetrics().height() * 5);
+    result_ = makeResultLabel(this, 5);
     apply_ = new QPushButton(tr("Apply to parameter set…"), this);
     apply_->setEnabled(false);
     apply_->setToolTip(tr("writes beam.E_MPa and beam.EI_Nmm2 into a NEW parameter file, with the fit recorded in it"));
     msg_ = new StatusMessage(this);
 
     auto* controls = new QWidget(this);
-    auto* c = new QVBoxLayout(controls);
-    c->setContentsMargins(0, 0, 0, 0);
-    c->addWidget(open);
-    c->addWidget(file_);
+    QVBoxLayout* c = makeControlsColumn(controls, open, file_);
     c->addWidget(useRange_);
     auto* range = new QHBoxLayout;
     range->addWidget(lo_);

@@ -22,6 +22,7 @@
 #include "app/gui/calibration/new_params_file.h"
 #include "app/gui/calibration/params_picker.h"
 #include "app/gui/calibration/status_message.h"
+#include "app/gui/calibration/tab_layout.h"
 #include "app/gui/calibration/system_choice.h"
 #include "io/recording_reader.h"
 
@@ -64,11 +65,7 @@ HeatFitTab::HeatFitTab(QWidget* parent) : QWidget(parent), runner_(new Calibrati
     progress_->setValue(0);
     stage_ = new QLabel(this);
     stage_->setStyleSheet(QStringLiteral("color: gray"));
-    summary_ = new QLabel(this);
-    summary_->setWordWrap(true);
-    summary_->setTextInteractionFlags(Qt::TextSelectableByMouse);
-    summary_->setAlignment(Qt::AlignLeft | Qt::AlignTop);
-    summary_->setMinimumHeight(summary_->fontMetrics().height() * 4);
+    summary_ = makeResultLabel(this, 4);
     coeffs_ = new QTableWidget(0, 3, this);
     coeffs_->setHorizontalHeaderLabels({tr("coefficient"), tr("start"), tr("fitted")});
     coeffs_->horizontalHeader()->setSectionResizeMode(0, QHeaderView::Stretch);
@@ -85,10 +82,7 @@ HeatFitTab::HeatFitTab(QWidget* parent) : QWidget(parent), runner_(new Calibrati
     msg_ = new StatusMessage(this);
 
     auto* controls = new QWidget(this);
-    auto* c = new QVBoxLayout(controls);
-    c->setContentsMargins(0, 0, 0, 0);
-    c->addWidget(open);
-    c->addWidget(file_);
+    QVBoxLayout* c = makeControlsColumn(controls, open, file_);
     auto* form = new QFormLayout;
     form->addRow(tr("Parameter set"), params_);
     form->addRow(tr("System"), system_);

@@ -15,6 +15,7 @@
 
 #include "app/gui/calibration/calibration_chart.h"
 #include "app/gui/calibration/status_message.h"
+#include "app/gui/calibration/tab_layout.h"
 #include "io/recording_reader.h"
 #include "widgets/editors/number_edit.h"
 
@@ -36,21 +37,14 @@ NoiseTab::NoiseTab(QWidget* parent) : QWidget(parent) {
     bins_->setRange(1, 200);
     bins_->setValue(20);
     calc_ = new QPushButton(tr("Calculate"), this);
-    summary_ = new QLabel(this);
-    summary_->setWordWrap(true);
-    summary_->setTextInteractionFlags(Qt::TextSelectableByMouse);
-    summary_->setAlignment(Qt::AlignLeft | Qt::AlignTop);
-    summary_->setMinimumHeight(summary_->fontMetrics().height() * 5);
+    summary_ = makeResultLabel(this, 5);
     use_ = new QPushButton(tr("Use as filter r"), this);
     use_->setEnabled(false);
     use_->setToolTip(tr("sets the filter's measurement variance r to the variance found here"));
     msg_ = new StatusMessage(this);
 
     auto* controls = new QWidget(this);
-    auto* c = new QVBoxLayout(controls);
-    c->setContentsMargins(0, 0, 0, 0);
-    c->addWidget(open);
-    c->addWidget(file_);
+    QVBoxLayout* c = makeControlsColumn(controls, open, file_);
     auto* form = new QFormLayout;
     form->addRow(tr("Nominal (Ω)"), nominal_);
     form->addRow(tr("Resistance from"), channel_);

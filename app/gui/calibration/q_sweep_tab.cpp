@@ -21,6 +21,7 @@
 #include "app/gui/calibration/calibration_runner.h"
 #include "app/gui/calibration/params_picker.h"
 #include "app/gui/calibration/status_message.h"
+#include "app/gui/calibration/tab_layout.h"
 #include "app/gui/calibration/system_choice.h"
 #include "estimators/estimator.h"
 #include "io/recording_reader.h"
@@ -52,20 +53,13 @@ QSweepTab::QSweepTab(QWidget* parent) : QWidget(parent), runner_(new Calibration
     progress_ = new QProgressBar(this);
     progress_->setRange(0, 1000);
     progress_->setValue(0);
-    summary_ = new QLabel(this);
-    summary_->setWordWrap(true);
-    summary_->setTextInteractionFlags(Qt::TextSelectableByMouse);
-    summary_->setAlignment(Qt::AlignLeft | Qt::AlignTop);
-    summary_->setMinimumHeight(summary_->fontMetrics().height() * 4);
+    summary_ = makeResultLabel(this, 4);
     use_ = new QPushButton(tr("Use the best q in the filter"), this);
     use_->setEnabled(false);
     msg_ = new StatusMessage(this);
 
     auto* controls = new QWidget(this);
-    auto* c = new QVBoxLayout(controls);
-    c->setContentsMargins(0, 0, 0, 0);
-    c->addWidget(open);
-    c->addWidget(file_);
+    QVBoxLayout* c = makeControlsColumn(controls, open, file_);
     auto* form = new QFormLayout;
     form->addRow(tr("Filter"), filter_);
     form->addRow(tr("Parameter set"), params_);

@@ -20,6 +20,7 @@
 #include "app/gui/calibration/new_params_file.h"
 #include "app/gui/calibration/params_picker.h"
 #include "app/gui/calibration/status_message.h"
+#include "app/gui/calibration/tab_layout.h"
 #include "calibration/calibration_input.h"
 #include "io/recording_reader.h"
 #include "widgets/editors/number_edit.h"
@@ -43,11 +44,7 @@ StiffnessTab::StiffnessTab(QWidget* parent) : QWidget(parent) {
     auto* import = new QPushButton(tr("Import CSV…"), this);
     fitButton_ = new QPushButton(tr("Fit"), this);
     fitButton_->setDefault(true);
-    result_ = new QLabel(tr("Type the load and the stretch of each pair (at least 3), then Fit."), this);
-    result_->setWordWrap(true);
-    result_->setTextInteractionFlags(Qt::TextSelectableByMouse);
-    result_->setMinimumHeight(result_->fontMetrics().height() * 5);
-    result_->setAlignment(Qt::AlignLeft | Qt::AlignTop);
+    result_ = makeResultLabel(this, 5, tr("Type the load and the stretch of each pair (at least 3), then Fit."));
     params_ = new ParamsPicker(false, this);
     apply_ = new QPushButton(tr("Apply to parameter set…"), this);
     apply_->setEnabled(false);

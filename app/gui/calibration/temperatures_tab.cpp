@@ -14,6 +14,7 @@
 #include "app/gui/calibration/new_params_file.h"
 #include "app/gui/calibration/params_picker.h"
 #include "app/gui/calibration/status_message.h"
+#include "app/gui/calibration/tab_layout.h"
 #include "widgets/editors/number_edit.h"
 #include "widgets/plot/phase_diagram_view.h"
 
@@ -37,11 +38,7 @@ TemperaturesTab::TemperaturesTab(QWidget* parent) : QWidget(parent) {
     auto* fill = new QPushButton(tr("Fill from the set"), this);
     from_ = new QLineEdit(QStringLiteral("DSC (entered)"), this);
     from_->setToolTip(tr("where the values come from, recorded with them (e.g. \"DSC, 5 °C/min\")"));
-    summary_ = new QLabel(this);
-    summary_->setWordWrap(true);
-    summary_->setTextInteractionFlags(Qt::TextSelectableByMouse);
-    summary_->setAlignment(Qt::AlignLeft | Qt::AlignTop);
-    summary_->setMinimumHeight(summary_->fontMetrics().height() * 6);
+    summary_ = makeResultLabel(this, 6);
     apply_ = new QPushButton(tr("Apply to parameter set…"), this);
     apply_->setEnabled(false);
     apply_->setToolTip(tr("writes the temperatures (and slopes) into a NEW parameter file, recorded under \"calibration\""));
