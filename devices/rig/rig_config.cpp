@@ -103,6 +103,7 @@ void readConditioning(Fields&& f, ConditioningConfig& c) {
     c.minCurrent_A = f.number("min_current_A", c.minCurrent_A, 0, 10, true);
     c.channelNoise_V = f.number("channel_noise_V", c.channelNoise_V, 0, 10);
     c.minReadingCounts = f.number("min_reading_counts", c.minReadingCounts, 0, 1 << 24);
+    c.maxRelativeSdR = f.number("max_relative_sd_R", c.maxRelativeSdR, 0, 1e6, true);
 }
 
 void readLimits(Fields&& f, LimitsConfig& l, const std::string& file) {

@@ -40,6 +40,10 @@ struct ConditioningConfig {
     // through (4.2) and the filters weight it accordingly: sd(R) grows as 1/V_T. NaN: unknown,
     // the filter's own r is used. The simulated rig derives it from its noise settings.
     double channelNoise_V = std::numeric_limits<double>::quiet_NaN();
+    // With the noise known, R whose propagated sd exceeds this fraction of R is NaN: (4.2) is a
+    // ratio with a noisy denominator (V_T - V_SMA), heavy-tailed and biased once that denominator
+    // is a few noise sd, where a variance no longer describes it (about 0.8 V on the thesis rig).
+    double maxRelativeSdR = 0.1;
 };
 
 // How the heating voltage is produced.

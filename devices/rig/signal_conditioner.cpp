@@ -39,6 +39,10 @@ RigSample SignalConditioner::condition(const RawSample& raw) {
     s.V_sma_V = volts(raw.counts[1], c_.dividerVsma);
     s.R_meas_ohm = resistance(s.V_T_V, s.V_sma_V);
     s.R_var_ohm2 = resistanceVariance(s.V_T_V, s.V_sma_V);
+    if (std::isfinite(s.R_var_ohm2) && std::sqrt(s.R_var_ohm2) > c_.maxRelativeSdR * std::abs(s.R_meas_ohm)) {
+        s.R_meas_ohm = std::numeric_limits<double>::quiet_NaN(); // too uncertain to be a measurement
+        s.R_var_ohm2 = std::numeric_limits<double>::quiet_NaN();
+    }
     const double vOut = volts(raw.counts[2], 1.0);
     double v0 = c_.laserV0_V;
     if (c_.laserZeroAtStart) {

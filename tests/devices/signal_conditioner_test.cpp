@@ -98,3 +98,16 @@ TEST(SignalConditioner, ResistanceVarianceMatchesMonteCarloAndGrowsAsTheVoltageF
     EXPECT_GT(c.resistanceVariance(3.0, 2.4), 4.0 * c.resistanceVariance(7.0, 5.6));
     EXPECT_TRUE(std::isfinite(c.condition(raw(700, 560, 200)).R_var_ohm2));
 }
+
+TEST(SignalConditioner, AResistanceTooUncertainToMeanAnythingIsDropped) {
+    ConditioningConfig cfg;
+    cfg.channelNoise_V = 0.01;
+    SignalConditioner c{cfg};
+    // 20 ohm over R0 = 5 ohm: at 0.5 V across both, V_T - V_SMA is 0.1 V, ~7 noise sd: sd(R) > 10 %.
+    const RigSample low = c.condition(raw(c.counts(0.5, 2.0), c.counts(0.4, 2.0), 200));
+    EXPECT_TRUE(std::isnan(low.R_meas_ohm));
+    EXPECT_TRUE(std::isnan(low.R_var_ohm2));
+    const RigSample high = c.condition(raw(c.counts(7.0, 2.0), c.counts(5.6, 2.0), 200));
+    EXPECT_NEAR(high.R_meas_ohm, 20.0, 1e-9);
+    EXPECT_LT(std::sqrt(high.R_var_ohm2), 0.05 * 20.0);
+}
