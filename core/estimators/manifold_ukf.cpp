@@ -232,6 +232,7 @@ const Estimate& ManifoldUkf::step(const Sample& smp) {
     }
     e_.R_pred_ohm = zPred;
     double varDelta = Pdd, varSigma = Pss;
+    double deltaPost = dMean, sigmaPost = sMean;
     if (std::isfinite(smp.R_meas_ohm)) {
         const double S = Pzz + measurementVariance(smp, settings_);
         lastS_ = S;
@@ -261,6 +262,8 @@ const Estimate& ManifoldUkf::step(const Sample& smp) {
         e_.innov_ohm = innov;
         e_.nis = innov * innov / S;
         varDelta = std::max(0.0, Pdd - Pdz * Pdz / S);
+        deltaPost = dMean + Pdz / S * innov;
+        sigmaPost = sMean + Psz / S * innov;
         varSigma = std::max(0.0, Pss - Psz * Psz / S);
     } else {
         e_.innov_ohm = 0;
@@ -288,6 +291,10 @@ const Estimate& ManifoldUkf::step(const Sample& smp) {
     e_.xi = ws_.xi;
     e_.xiS = ws_.xiS;
     e_.delta_mm = model_.displacementAbs(ws_.sigma, a) - model_.displacementAbs(sigma0_, a);
+    if (priors_.outputFromPoints) {
+        e_.delta_mm = deltaPost;
+        e_.sigma_MPa = sigmaPost;
+    }
     e_.delta_sd_mm = std::sqrt(varDelta + priors_.deltaFloor_mm * priors_.deltaFloor_mm);
     e_.P_T = g_.P(iT, iT);
     e_.P_sigma = varSigma;

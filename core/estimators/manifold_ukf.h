@@ -25,7 +25,11 @@ struct ManifoldPriors {
     double T_sd_C = 0.5;
     double lnAh_sd = 0.2;      // h within about ±20 %
     double lnAc_sd = 0.1;      // Cv within about ±10 %
-    double dTtr_sd_C = 4.0;    // transformation temperatures within about ±4 °C
+    // Transformation temperatures within about ±3.5 °C. Before the first transformation only
+    // T - dTtr matters and nothing in R shows it; a wider prior lets the "not yet" evidence
+    // (no R drop while some sigma points predict one) walk the mean further from the start
+    // line, which is then found late (max errors at the first onset, docs/selfsense-estimator.md).
+    double dTtr_sd_C = 3.5;
     double Rs_sd_ohm = 0.3;    // leads/contacts
     double lnKs_sd = 0.05;     // bias stiffness within about ±5 %
     // Random-walk drift of each state per second (variance rate).
@@ -35,6 +39,12 @@ struct ManifoldPriors {
     double deltaFloor_mm = 0.01;
     // Freeze h, Cv, the temperature shift and Ks outside the transformation zones.
     bool freezeInPassive = false;
+    // Report the displacement (and stress) as the unscented estimate of the output itself,
+    // E[delta | R] ~ mean of the propagated points + Pdz/S * innovation (the estimate the
+    // band Pdd - Pdz^2/S belongs to), rather than as the displacement of the posterior-mean
+    // wire. They differ at zone switches: when some points have entered a strip and the
+    // mean has not, the mean wire still shows no transformation at all.
+    bool outputFromPoints = true;
     // Variance of the last predicted measurement (for mixing hypotheses).
 };
 

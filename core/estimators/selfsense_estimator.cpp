@@ -53,8 +53,9 @@ const Estimate& SelfsenseEstimator::step(const Sample& s) {
     e_.xiS = mix(ea.xiS, eb.xiS);
     e_.delta_mm = mix(ea.delta_mm, eb.delta_mm);
     const double dd = ea.delta_mm - eb.delta_mm;
-    e_.delta_sd_mm =
-        std::sqrt(v * ea.delta_sd_mm * ea.delta_sd_mm + w * eb.delta_sd_mm * eb.delta_sd_mm + v * w * dd * dd);
+    const double floorKs = opt_.stiffBandFloor * e_.delta_mm;
+    e_.delta_sd_mm = std::sqrt(v * ea.delta_sd_mm * ea.delta_sd_mm + w * eb.delta_sd_mm * eb.delta_sd_mm +
+                               v * w * dd * dd + floorKs * floorKs);
     const double dT = ea.T_C - eb.T_C, dS = ea.sigma_MPa - eb.sigma_MPa;
     e_.P_T = v * ea.P_T + w * eb.P_T + v * w * dT * dT;
     e_.P_sigma = v * ea.P_sigma + w * eb.P_sigma + v * w * dS * dS;

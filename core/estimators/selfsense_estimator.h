@@ -21,8 +21,14 @@ namespace sma::est {
 struct SelfsenseOptions {
     ManifoldPriors fixedKs;     // hypothesis A
     ManifoldPriors freeKs;      // hypothesis B
-    double priorFree = 0.1;     // prior probability of B
+    double priorFree = 0.05;    // prior probability of B (0.1 lets noise favour B: seed 1, full cycle)
     double maxLogOdds = 20.0;   // keeps either hypothesis revivable (a slow Markov switch)
+    // Stiffness floor of the displacement band: an sd of ln Ks the band keeps whatever the
+    // data say (the displacement from the start scales with 1/Ks, so this adds
+    // stiffBandFloor * |delta| in quadrature). A 5 % stiffness error can go unnoticed for a
+    // whole record (docs/selfsense-estimator.md, Limits); without the floor the band would
+    // then claim a precision the resistance cannot give.
+    double stiffBandFloor = 0.02;
     SelfsenseOptions() {
         fixedKs.lnKs_sd = 0.005;
         freeKs.lnKs_sd = 0.03;

@@ -1,10 +1,14 @@
 // The product's estimator against the acceptance cases: simulated recordings at
-// 100 Hz, resistance noise sd 0.05 ohm (seed 7), linear spring, the filter always on the
-// nominal thesis-table-3.1 set while the plant's parameters are off.
+// 100 Hz, resistance noise sd 0.05 ohm (seeds 1 and 7: seed 1 is the one whose noise used
+// to talk the mixture into a wrong stiffness and whose first onsets came late), linear
+// spring, the filter always on the nominal thesis-table-3.1 set while the plant's
+// parameters are off.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <map>
+#include <string>
 
 #include "estimators/estimator.h"
 #include "estimators/offline_run.h"
@@ -40,13 +44,13 @@ struct Scores {
 };
 
 // Simulated recordings are cached: several tests score the same run.
-Scores score(const PlantCase& c, const std::string& wave, SystemKind system = SystemKind::Spring) {
+Scores score(const PlantCase& c, const std::string& wave, int seed = 7, SystemKind system = SystemKind::Spring) {
     static std::map<std::string, Scores> cache;
-    const std::string key = std::string(c.name) + "/" + wave + "/" + toString(system);
+    const std::string key = std::string(c.name) + "/" + wave + "/" + toString(system) + "/" + std::to_string(seed);
     if (auto it = cache.find(key); it != cache.end()) return it->second;
     std::vector<ExperimentRow> rows;
     SimulatedExperimentOptions o;
-    o.seed = 7;
+    o.seed = static_cast<std::uint64_t>(seed);
     runSimulatedExperiment(SmaModel(plantParams(c), system), loadWaveform(wave), o,
                            [&](const ExperimentRow& r) { rows.push_back(r); });
     est::EstimationInput in;
@@ -67,6 +71,11 @@ Scores score(const PlantCase& c, const std::string& wave, SystemKind system = Sy
 }
 
 const char* kWaves[] = {"thesis-full", "thesis-partial", "thesis-decaying", "square-10s"};
+const int kSeeds[] = {1, 7};
+
+std::string label(const char* what, const char* wave, int seed) {
+    return std::string(what) + " " + wave + " seed " + std::to_string(seed);
+}
 
 void expectHonest(const Scores& s, const std::string& what) {
     EXPECT_GE(s.self.mean_nis, 0.7) << what;
@@ -78,50 +87,75 @@ void expectHonest(const Scores& s, const std::string& what) {
 } // namespace
 
 TEST(SelfsenseEstimator, MatchedModelStaysWithinFifteenMicrons) {
+    // Seed 1 pins two fixes: its noise favoured the "stiffness may be off" hypothesis for a
+    // while (thesis-full RMSE 0.0165 mm with a prior of 0.1 on it), and its first onsets
+    // were found late (max 0.17-0.18 mm on thesis-partial and square-10s before the output
+    // became the unscented estimate of the displacement itself).
     const PlantCase c{"matched"};
-    for (const char* w : kWaves) {
-        const Scores s = score(c, w);
-        EXPECT_LE(s.self.rmse_true_mm, 0.015) << w;
-        EXPECT_LE(s.self.max_err_true_mm, 0.15) << w;
-        expectHonest(s, w);
-    }
-}
-
-TEST(SelfsenseEstimator, LearnsHeatTransferHeatCapacityAndTransformationTemperatures) {
-    const PlantCase cases[] = {{"h0.9", 0.9}, {"h1.3", 1.3}, {"cv0.9", 1, 0.9}, {"T+5", 1, 1, 5},
-                               {"combined", 0.9, 0.9, 5}};
-    for (const auto& c : cases)
+    for (int seed : kSeeds)
         for (const char* w : kWaves) {
-            const Scores s = score(c, w);
-            const std::string what = std::string(c.name) + " " + w;
-            EXPECT_LE(s.self.rmse_true_mm, 0.025) << what;
-            EXPECT_LE(s.self.max_err_true_mm, 0.2) << what;
-            if (s.open.rmse_true_mm > 0.03) EXPECT_LE(s.self.rmse_true_mm, s.open.rmse_true_mm / 3.0) << what;
+            const Scores s = score(c, w, seed);
+            const std::string what = label(c.name, w, seed);
+            EXPECT_LE(s.self.rmse_true_mm, 0.015) << what;
+            EXPECT_LE(s.self.max_err_true_mm, 0.15) << what;
             expectHonest(s, what);
         }
 }
 
+TEST(SelfsenseEstimator, LearnsHeatTransferHeatCapacityAndTransformationTemperatures) {
+    // Seed 1, combined case, thesis-full: 0.0197 mm was more than a third of the open loop's
+    // 0.0570 mm before the fixes above.
+    const PlantCase cases[] = {{"h0.9", 0.9}, {"h1.3", 1.3}, {"cv0.9", 1, 0.9}, {"T+5", 1, 1, 5},
+                               {"combined", 0.9, 0.9, 5}};
+    for (int seed : kSeeds) {
+        for (const auto& c : cases) {
+            for (const char* w : kWaves) {
+                const Scores s = score(c, w, seed);
+                const std::string what = label(c.name, w, seed);
+                EXPECT_LE(s.self.rmse_true_mm, 0.025) << what;
+                EXPECT_LE(s.self.max_err_true_mm, 0.2) << what;
+                if (s.open.rmse_true_mm > 0.03) {
+                    EXPECT_LE(s.self.rmse_true_mm, s.open.rmse_true_mm / 3.0) << what;
+                }
+                expectHonest(s, what);
+            }
+        }
+    }
+}
+
 TEST(SelfsenseEstimator, SeriesResistanceIsLearnedFromTheResistanceLevel) {
     const PlantCase c{"Rs0.2", 1, 1, 0, 0.2};
-    for (const char* w : kWaves) {
-        const Scores s = score(c, w);
-        EXPECT_LE(s.self.rmse_true_mm, 0.025) << w;
-        expectHonest(s, w);
-    }
+    for (int seed : kSeeds)
+        for (const char* w : kWaves) {
+            const Scores s = score(c, w, seed);
+            const std::string what = label(c.name, w, seed);
+            EXPECT_LE(s.self.rmse_true_mm, 0.025) << what;
+            EXPECT_LE(s.self.max_err_true_mm, 0.2) << what;
+            expectHonest(s, what);
+        }
 }
 
 TEST(SelfsenseEstimator, StiffnessErrorIsReducedWhereTheResistanceShowsIt) {
     // A 5 % stiffness error is close to invisible in the resistance (docs/selfsense-estimator.md):
-    // on the full and square cycles the "stiffness may be off" hypothesis wins and the error
-    // falls; on the decaying sine the data cannot tell and the estimator must at least not make
-    // things much worse than the model.
+    // on partial and square cycles the "stiffness may be off" hypothesis can win and the error
+    // falls; elsewhere the data cannot tell in time (Cramér-Rao section) and the estimator
+    // must at least not make things much worse than the model.
     const PlantCase c{"Ks1.05", 1, 1, 0, 0, 1.05};
-    for (const char* w : kWaves) {
-        const Scores s = score(c, w);
-        EXPECT_LE(s.self.rmse_true_mm, 1.25 * s.open.rmse_true_mm) << w;
-        expectHonest(s, w);
-    }
+    for (int seed : kSeeds)
+        for (const char* w : kWaves) {
+            const Scores s = score(c, w, seed);
+            EXPECT_LE(s.self.rmse_true_mm, 1.25 * s.open.rmse_true_mm) << label(c.name, w, seed);
+        }
     EXPECT_LE(score(c, "thesis-partial").self.rmse_true_mm, 0.5 * score(c, "thesis-partial").open.rmse_true_mm);
+}
+
+TEST(SelfsenseEstimator, BandStaysHonestWhenAStiffnessErrorGoesUnnoticed) {
+    // Seed 1: the evidence for the stiffness error never builds up on the full and partial
+    // cycles, so the estimate stays near the model's (error about 0.1 mm in austenite). The
+    // band's 2 % stiffness floor still covers it (the mixture's own band covered 0.69-0.73).
+    const PlantCase c{"Ks1.05", 1, 1, 0, 0, 1.05};
+    for (int seed : kSeeds)
+        for (const char* w : kWaves) expectHonest(score(c, w, seed), label(c.name, w, seed));
 }
 
 TEST(SelfsenseEstimator, BeamUnderLowHeatTransferIsThreeTimesBetterThanTheModel) {
