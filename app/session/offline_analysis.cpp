@@ -12,11 +12,12 @@ namespace sma::app {
 namespace {
 struct Cancelled {};
 
-std::string describe(const AnalysisSettings& s) {
+std::string describe(const AnalysisSettings& s, bool perSampleVariance) {
     std::ostringstream os;
     os.imbue(std::locale::classic());
-    os << "params " << s.paramsLabel << ", " << toString(s.system) << ", q " << s.settings.q << ", r "
-       << s.settings.r << " ohm^2";
+    os << "params " << s.paramsLabel << ", " << toString(s.system) << ", q " << s.settings.q << ", r ";
+    if (perSampleVariance) os << "per sample (recorded R_var_ohm2; else " << s.settings.r << " ohm^2)";
+    else os << s.settings.r << " ohm^2";
     return os.str();
 }
 } // namespace
@@ -132,7 +133,7 @@ void OfflineAnalysis::run(const QString& path, const std::vector<std::string>& f
             emit finished(false, QString::fromStdString(e.what()));
             return;
         }
-        emit loaded(rec, QString::fromStdString(describe(settings)));
+        emit loaded(rec, QString::fromStdString(describe(settings, input.Rvar != nullptr)));
         const int count = int(filters.size());
         for (int i = 0; i < count; ++i) {
             if (cancel_) break;
