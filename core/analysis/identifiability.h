@@ -93,6 +93,8 @@ struct PriorCase {
 // The cases of the design note, with the priors of the selfsense estimator's own defaults
 // (est::ManifoldPriors, est::SelfsenseOptions): hypothesis A (Ks 0.5 %), hypothesis B (Ks 3 %),
 // no prior on Ks, Ks known, no priors at all, and ln Ks the only unknown (3 % prior; flat).
+// selfsense's third hypothesis N (the nominal wire: h, Cv and dTtr nearly fixed) is not among
+// these cases; it matters only when the nominal set is right.
 std::vector<PriorCase> selfsensePriorCases();
 
 struct Bound {

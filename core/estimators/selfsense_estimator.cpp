@@ -8,18 +8,26 @@ namespace sma::est {
 
 SelfsenseEstimator::SelfsenseEstimator(const SmaModel& model, const EstimatorSettings& settings,
                                        const SelfsenseOptions& opt)
-    : a_(model, settings, opt.fixedKs), b_(model, settings, opt.freeKs), opt_(opt) {
+    : h_{ManifoldUkf(model, settings, opt.fixedKs), ManifoldUkf(model, settings, opt.freeKs),
+         ManifoldUkf(model, settings, opt.nominal)},
+      opt_(opt) {
+    const double pB = opt.priorFree, pN = opt.priorNominal;
+    logPrior_ = {std::log(std::max(1e-12, 1.0 - pB - pN)), std::log(std::max(1e-12, pB)), std::log(std::max(1e-12, pN))};
     reset();
 }
 
 void SelfsenseEstimator::reset() {
-    a_.reset();
-    b_.reset();
-    logOdds_ = std::log(opt_.priorFree / (1.0 - opt_.priorFree));
+    for (auto& f : h_) f.reset();
+    logW_ = logPrior_;
     e_ = Estimate{};
 }
 
-double SelfsenseEstimator::probabilityFree() const { return 1.0 / (1.0 + std::exp(-logOdds_)); }
+double SelfsenseEstimator::probability(int k) const {
+    const double m = *std::max_element(logW_.begin(), logW_.end());
+    double sum = 0;
+    for (double l : logW_) sum += std::exp(l - m);
+    return std::exp(logW_[k] - m) / sum;
+}
 
 namespace {
 // Log density of the innovation under a hypothesis' predictive N(zPred, S).
@@ -30,46 +38,73 @@ double logLikelihood(const Estimate& e, double S) {
 } // namespace
 
 const Estimate& SelfsenseEstimator::step(const Sample& s) {
-    const Estimate ea = a_.step(s);
-    const Estimate eb = b_.step(s);
-    if (ea.diverged && eb.diverged) {
-        e_ = ea;
+    constexpr int K = kHypotheses;
+    std::array<Estimate, K> est;
+    bool anyAlive = false, allAlive = true;
+    for (int k = 0; k < K; ++k) {
+        est[k] = h_[k].step(s);
+        anyAlive = anyAlive || !est[k].diverged;
+        allAlive = allAlive && !est[k].diverged;
+    }
+    if (!anyAlive) {
+        e_ = est[0];
         return e_;
     }
-    if (std::isfinite(s.R_meas_ohm) && !ea.diverged && !eb.diverged) {
-        const double prior = std::log(opt_.priorFree / (1.0 - opt_.priorFree));
-        logOdds_ += logLikelihood(eb, b_.lastS()) - logLikelihood(ea, a_.lastS());
-        logOdds_ = std::clamp(logOdds_, prior - opt_.maxLogOdds, prior + opt_.maxLogOdds);
+    if (std::isfinite(s.R_meas_ohm) && allAlive) {
+        for (int k = 0; k < K; ++k) logW_[k] += logLikelihood(est[k], h_[k].lastS());
+        // Normalise, and keep every hypothesis within maxLogOdds of the best (revivable).
+        const double m = *std::max_element(logW_.begin(), logW_.end());
+        for (double& l : logW_) l = std::max(l - m, -opt_.maxLogOdds);
     }
-    double w = probabilityFree();
-    if (ea.diverged) w = 1.0;
-    if (eb.diverged) w = 0.0;
-    const double v = 1.0 - w;
-    auto mix = [&](double x, double y) { return v * x + w * y; };
-    e_ = w > 0.5 ? eb : ea;  // discrete fields (zone, health) from the likelier hypothesis
-    e_.T_C = mix(ea.T_C, eb.T_C);
-    e_.sigma_MPa = mix(ea.sigma_MPa, eb.sigma_MPa);
-    e_.xi = mix(ea.xi, eb.xi);
-    e_.xiS = mix(ea.xiS, eb.xiS);
-    e_.delta_mm = mix(ea.delta_mm, eb.delta_mm);
-    const double dd = ea.delta_mm - eb.delta_mm;
+    std::array<double, K> w{};
+    double wsum = 0;
+    for (int k = 0; k < K; ++k) {
+        w[k] = est[k].diverged ? 0.0 : probability(k);
+        wsum += w[k];
+    }
+    int best = 0;
+    for (int k = 0; k < K; ++k) {
+        w[k] /= wsum;
+        if (w[k] > w[best]) best = k;
+    }
+    auto mix = [&](auto field) {
+        double x = 0;
+        for (int k = 0; k < K; ++k) x += w[k] * field(est[k]);
+        return x;
+    };
+    // Mixture variance: the members' variances plus the spread of their means.
+    auto mixVar = [&](auto mean, auto var, double m) {
+        double v = 0;
+        for (int k = 0; k < K; ++k) {
+            const double d = mean(est[k]) - m;
+            v += w[k] * (var(k) + d * d);
+        }
+        return v;
+    };
+    e_ = est[best];  // discrete fields (zone, health) from the likeliest hypothesis
+    e_.T_C = mix([](const Estimate& x) { return x.T_C; });
+    e_.sigma_MPa = mix([](const Estimate& x) { return x.sigma_MPa; });
+    e_.xi = mix([](const Estimate& x) { return x.xi; });
+    e_.xiS = mix([](const Estimate& x) { return x.xiS; });
+    e_.delta_mm = mix([](const Estimate& x) { return x.delta_mm; });
     const double floorKs = opt_.stiffBandFloor * e_.delta_mm;
-    e_.delta_sd_mm = std::sqrt(v * ea.delta_sd_mm * ea.delta_sd_mm + w * eb.delta_sd_mm * eb.delta_sd_mm +
-                               v * w * dd * dd + floorKs * floorKs);
-    const double dT = ea.T_C - eb.T_C, dS = ea.sigma_MPa - eb.sigma_MPa;
-    e_.P_T = v * ea.P_T + w * eb.P_T + v * w * dT * dT;
-    e_.P_sigma = v * ea.P_sigma + w * eb.P_sigma + v * w * dS * dS;
+    e_.delta_sd_mm = std::sqrt(mixVar([](const Estimate& x) { return x.delta_mm; },
+                                      [&](int k) { return est[k].delta_sd_mm * est[k].delta_sd_mm; }, e_.delta_mm) +
+                               floorKs * floorKs);
+    e_.P_T = mixVar([](const Estimate& x) { return x.T_C; }, [&](int k) { return est[k].P_T; }, e_.T_C);
+    e_.P_sigma = mixVar([](const Estimate& x) { return x.sigma_MPa; }, [&](int k) { return est[k].P_sigma; },
+                        e_.sigma_MPa);
     // The mixture's predictive distribution of R gives its innovation and NIS.
-    e_.R_pred_ohm = mix(ea.R_pred_ohm, eb.R_pred_ohm);
+    e_.R_pred_ohm = mix([](const Estimate& x) { return x.R_pred_ohm; });
     if (std::isfinite(s.R_meas_ohm)) {
-        const double dz = ea.R_pred_ohm - eb.R_pred_ohm;
-        const double S = v * a_.lastS() + w * b_.lastS() + v * w * dz * dz;
+        const double S = mixVar([](const Estimate& x) { return x.R_pred_ohm; }, [&](int k) { return h_[k].lastS(); },
+                                e_.R_pred_ohm);
         e_.innov_ohm = s.R_meas_ohm - e_.R_pred_ohm;
         e_.nis = S > 0 ? e_.innov_ohm * e_.innov_ohm / S : 0.0;
     }
     e_.nParams = 6;
-    for (int i = 0; i < 5; ++i) e_.params[i] = mix(ea.params[i], eb.params[i]);
-    e_.params[5] = w;
+    for (int i = 0; i < 5; ++i) e_.params[i] = mix([i](const Estimate& x) { return x.params[i]; });
+    e_.params[5] = w[1];
     e_.diverged = false;
     return e_;
 }

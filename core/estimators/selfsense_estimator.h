@@ -2,16 +2,23 @@
 // "selfsense": the estimator SMA SelfSense recommends (design and figures:
 // docs/selfsense-estimator.md).
 //
-// Two hypotheses about the wire run side by side, each an unscented filter on the
+// Three hypotheses about the wire run side by side, each an unscented filter on the
 // constitutive manifold that learns the wire's uncertain parameters (manifold_ukf.h):
 //   A - the bias stiffness is as calibrated (ln Ks prior sd 0.5 %),
-//   B - the bias stiffness may be off (ln Ks prior sd 3 %).
+//   B - the bias stiffness may be off (ln Ks prior sd 3 %),
+//   N - the heat balance and the material are as nominal: h, Cv and the transformation
+//       temperatures (nearly) fixed, T and the series resistance learned, the stiffness
+//       within 1.5 %.
 // The stiffness is nearly invisible in the resistance, so learning it when it is right
 // costs accuracy (the price of an extra unknown), while not learning it when it is wrong
-// leaves a displacement error the resistance cannot correct. Bayesian model averaging
-// settles it from the data: each hypothesis' innovation likelihood updates its
-// probability (Occam's razor comes for free: B's wider predictions are penalised unless
-// they are needed), and the output is the probability-weighted mixture with its spread.
+// leaves a displacement error the resistance cannot correct. The same holds for h, Cv and
+// the temperature shift when the resistance is as noisy as the rig's divider makes it
+// (sd 0.2-1 ohm): learning them from weak evidence walks them off (docs, "On the rig's
+// divider noise"). Bayesian model averaging settles it from the data: each hypothesis'
+// innovation likelihood updates its probability (Occam's razor comes for free: wider
+// predictions are penalised unless they are needed), and the output is the
+// probability-weighted mixture with its spread.
+#include <array>
 #include <memory>
 
 #include "estimators/manifold_ukf.h"
@@ -21,8 +28,13 @@ namespace sma::est {
 struct SelfsenseOptions {
     ManifoldPriors fixedKs;     // hypothesis A
     ManifoldPriors freeKs;      // hypothesis B
+    ManifoldPriors nominal;     // hypothesis N
     double priorFree = 0.05;    // prior probability of B (0.1 lets noise favour B: seed 1, full cycle)
-    double maxLogOdds = 20.0;   // keeps either hypothesis revivable (a slow Markov switch)
+    // Prior probability of N. 0.3 wins more on the rig's matched plants but lets N keep its
+    // weight where h, Cv and the temperatures are off in ways that partly cancel (combined
+    // case, thesis-full, seed 1: 0.0229 mm against the target 0.0190).
+    double priorNominal = 0.05;
+    double maxLogOdds = 20.0;   // keeps every hypothesis revivable (a slow Markov switch)
     // Stiffness floor of the displacement band: an sd of ln Ks the band keeps whatever the
     // data say (the displacement from the start scales with 1/Ks, so this adds
     // stiffBandFloor * |delta| in quadrature). A 5 % stiffness error can go unnoticed for a
@@ -32,11 +44,20 @@ struct SelfsenseOptions {
     SelfsenseOptions() {
         fixedKs.lnKs_sd = 0.005;
         freeKs.lnKs_sd = 0.03;
+        // 1.5 %: with 0.5 % N out-fits B on a 5 % stiffness error (partial, seed 7: 0.058 mm
+        // instead of 0.022); with 3 % it costs the matched plant (RMSE > 0.015 mm).
+        nominal.lnKs_sd = 0.015;
+        nominal.lnAh_sd = 0.005;
+        nominal.lnAc_sd = 0.005;
+        nominal.dTtr_sd_C = 0.1;
+        nominal.qLnAh = nominal.qLnAc = 1e-8;
+        nominal.qdTtr = 1e-6;
     }
 };
 
 class SelfsenseEstimator final : public Estimator {
 public:
+    static constexpr int kHypotheses = 3;  // A, B, N
     SelfsenseEstimator(const SmaModel& model, const EstimatorSettings& settings, const SelfsenseOptions& opt = {});
     std::string name() const override { return "selfsense"; }
     void reset() override;
@@ -44,13 +65,15 @@ public:
     std::vector<std::string> parameterNames() const override {
         return {"h_scale", "cv_scale", "dTtr_C", "Rs_ohm", "Ks_scale", "p_Ks_free"};
     }
-    const kf::FilterDiagnostics& diagnostics() const override { return a_.diagnostics(); }
-    double probabilityFree() const;
+    const kf::FilterDiagnostics& diagnostics() const override { return h_[0].diagnostics(); }
+    double probabilityFree() const { return probability(1); }
+    double probabilityNominal() const { return probability(2); }
+    double probability(int k) const;
 
 private:
-    ManifoldUkf a_, b_;
+    std::array<ManifoldUkf, kHypotheses> h_;
+    std::array<double, kHypotheses> logPrior_{}, logW_{};  // log P(k | data), up to a constant
     SelfsenseOptions opt_;
-    double logOdds_ = 0;  // log P(B|data)/P(A|data)
     Estimate e_;
 };
 

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <map>
+#include <random>
 #include <string>
 
 #include "estimators/estimator.h"
@@ -68,6 +69,48 @@ Scores score(const PlantCase& c, const std::string& wave, int seed = 7, SystemKi
     Scores s{est::runEstimator(*self, in), est::runEstimator(*open, in)};
     cache[key] = s;
     return s;
+}
+
+// The product's simulated rig measures R through the thesis divider (4.2), R = R0 Vs/(VT - Vs),
+// R0 = 5 ohm, with 0.01 V noise on each of V_T and V_SMA and 10-bit quantisation (9.765625 mV at
+// the wire side); each sample carries its first-order variance (devices/rig/signal_conditioner.cpp,
+// resistanceVariance) and samples with sd > 10 % of R are NaN. The voltage input is noisy too.
+// R noise sd is then 0.2-1.1 ohm instead of 0.05.
+Scores scoreRigLike(const PlantCase& c, const std::string& wave, int seed) {
+    std::vector<ExperimentRow> rows;
+    SimulatedExperimentOptions o;
+    o.seed = static_cast<std::uint64_t>(seed);
+    runSimulatedExperiment(SmaModel(plantParams(c), SystemKind::Spring), loadWaveform(wave), o,
+                           [&](const ExperimentRow& r) { rows.push_back(r); });
+    std::mt19937_64 gen(1000 + seed);
+    std::normal_distribution<double> n01(0.0, 1.0);
+    const double R0 = 5.0, lsb = 10.0 / 1024.0, sdV = 0.01, var1 = sdV * sdV + lsb * lsb / 12.0;
+    auto quantise = [&](double v) { return std::round(v / lsb) * lsb; };
+    est::EstimationInput in;
+    std::vector<double> truth, rvar;
+    for (const auto& r : rows) {
+        const double VT = quantise(r.V_sma_V * (r.R_true_ohm + R0) / r.R_true_ohm + sdV * n01(gen));
+        const double Vs = quantise(r.V_sma_V + sdV * n01(gen));
+        double R = std::nan(""), var = std::nan("");
+        const double d = VT - Vs;
+        if (d > 0 && Vs > 0) {
+            R = R0 * Vs / d;
+            const double gS = R0 * VT / (d * d), gT = -R0 * Vs / (d * d);
+            var = (gS * gS + gT * gT) * var1;
+            if (std::sqrt(var) > 0.1 * R) R = var = std::nan("");
+        }
+        in.t.push_back(r.t_s);
+        in.V.push_back(Vs);
+        in.R.push_back(R);
+        rvar.push_back(var);
+        truth.push_back(r.delta_true_mm);
+    }
+    in.deltaTrue = &truth;
+    in.Rvar = &rvar;
+    const MaterialParams nominal = loadParams("thesis-table-3.1");
+    auto self = est::makeEstimator("selfsense", nominal, SystemKind::Spring);
+    auto open = est::makeEstimator("openloop", nominal, SystemKind::Spring);
+    return {est::runEstimator(*self, in), est::runEstimator(*open, in)};
 }
 
 const char* kWaves[] = {"thesis-full", "thesis-partial", "thesis-decaying", "square-10s"};
@@ -213,4 +256,27 @@ TEST(SelfsenseEstimator, NaNResistanceMeansTimeUpdateOnly) {
     EXPECT_FALSE(x.diverged);
     EXPECT_TRUE(std::isfinite(x.T_C));
     EXPECT_GT(x.T_C, 26.0);
+}
+
+TEST(SelfsenseEstimator, RigDividerNoiseMatchedPlantStaysNearTheModel) {
+    // With the rig's 0.2-1 ohm noise the weak evidence used to walk h and the temperature
+    // shift off before the first onset (seed 7, thesis-partial: RMSE 0.0258 mm, max 0.27 mm;
+    // the open loop 0.0065 / 0.052). The "nominal wire" hypothesis takes over on a matched plant.
+    for (int seed : kSeeds) {
+        const Scores s = scoreRigLike({"matched"}, "thesis-partial", seed);
+        const std::string what = label("rig-like matched", "thesis-partial", seed);
+        EXPECT_LE(s.self.rmse_true_mm, 0.02) << what;
+        EXPECT_LE(s.self.max_err_true_mm, 0.3) << what;
+        EXPECT_FALSE(s.self.diverged) << what;
+    }
+}
+
+TEST(SelfsenseEstimator, RigDividerNoiseLowHeatTransferStillTenTimesBetterThanTheModel) {
+    for (int seed : kSeeds) {
+        const Scores s = scoreRigLike({"h0.9", 0.9}, "thesis-decaying", seed);
+        const std::string what = label("rig-like h0.9", "thesis-decaying", seed);
+        EXPECT_LE(s.self.rmse_true_mm, 0.1 * s.open.rmse_true_mm) << what;
+        EXPECT_LE(s.self.max_err_true_mm, 0.3) << what;  // open loop 1.36 mm
+        EXPECT_FALSE(s.self.diverged) << what;
+    }
 }
