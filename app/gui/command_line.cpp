@@ -3,13 +3,28 @@
 #include <QCommandLineParser>
 #include <QCoreApplication>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <tuple>
 
+#include "estimators/estimator.h"
+
 namespace sma::gui {
 
-std::optional<CommandLine> parseCommandLine(const QCoreApplication& app) {
+std::optional<CommandLine> parseCommandLine(const QCoreApplication& app) { return parseCommandLine(app.arguments()); }
+
+std::vector<std::string> joinSessionOption(int argc, char** argv) {
+    std::vector<std::string> out;
+    for (int i = 0; i < argc; ++i) {
+        const std::string a(argv[i]);
+        if ((a == "--session" || a == "-session") && i + 1 < argc) out.push_back("--session=" + std::string(argv[++i]));
+        else out.push_back(a);
+    }
+    return out;
+}
+
+std::optional<CommandLine> parseCommandLine(const QStringList& arguments) {
     QCommandLineParser p;
     p.setApplicationDescription(QStringLiteral(
         "SMA SelfSense: estimates the state of a shape-memory-alloy wire actuator from its resistance.\n"
@@ -42,7 +57,7 @@ std::optional<CommandLine> parseCommandLine(const QCoreApplication& app) {
     for (const auto* o : {&rig, &waveform, &filter, &qOpt, &rOpt, &params, &system, &sessionDir, &session, &port, &psuPort, &analyze,
                           &speed, &start, &shot, &shotAt, &shotView, &shotCrop, &quit, &dark, &bench, &benchRate, &benchSeconds})
         p.addOption(*o);
-    p.process(app);
+    p.process(arguments);
 
     CommandLine c;
     c.rig = p.value(rig);
@@ -86,6 +101,30 @@ std::optional<CommandLine> parseCommandLine(const QCoreApplication& app) {
         double v = 0;
         if (!number(*opt, name, v)) return std::nullopt;
         if (p.isSet(*opt)) *target = v;
+    }
+    // Names are checked here, so a typo (ekf_implicit) fails at once instead of silently running the default.
+    if (!c.filter.isEmpty()) {
+        const auto names = est::estimatorNames();
+        const QStringList wanted = c.filter.split(QLatin1Char(','), Qt::SkipEmptyParts);
+        if (wanted.size() > 1 && c.analyze.isEmpty()) {
+            std::fprintf(stderr, "smasense: --filter: a run takes one filter (a comma-separated list only with --analyze)\n");
+            return std::nullopt;
+        }
+        for (const QString& f : wanted)
+            if (std::find(names.begin(), names.end(), f.trimmed().toStdString()) == names.end()) {
+                std::string all;
+                for (const auto& n : names) all += (all.empty() ? "" : ", ") + n;
+                std::fprintf(stderr, "smasense: --filter: unknown filter '%s' (available: %s)\n", qPrintable(f), all.c_str());
+                return std::nullopt;
+            }
+    }
+    static const QStringList views{QStringLiteral("plots"),     QStringLiteral("phase"),    QStringLiteral("hysteresis"),
+                                   QStringLiteral("waveform"),  QStringLiteral("parameters"), QStringLiteral("analysis"),
+                                   QStringLiteral("rig"),       QStringLiteral("filter"),   QStringLiteral("replay")};
+    if (!c.screenshotView.isEmpty() && !views.contains(c.screenshotView)) {
+        std::fprintf(stderr, "smasense: --screenshot-view: unknown view '%s' (available: %s)\n", qPrintable(c.screenshotView),
+                     qPrintable(views.join(QStringLiteral(", "))));
+        return std::nullopt;
     }
     if (!number(benchRate, "benchmark-rate", c.benchmarkRate_Hz)) return std::nullopt;
     if (!number(benchSeconds, "benchmark-seconds", c.benchmarkSeconds)) return std::nullopt;

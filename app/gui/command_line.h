@@ -6,6 +6,8 @@
 #include <QStringList>
 
 #include <optional>
+#include <string>
+#include <vector>
 
 class QCoreApplication;
 
@@ -37,5 +39,12 @@ struct CommandLine {
 
 // Parses app's arguments; on a bad value prints the error and returns nullopt (exit 2).
 std::optional<CommandLine> parseCommandLine(const QCoreApplication& app);
+// The same on an explicit argument list (the first is the program name); for tests.
+std::optional<CommandLine> parseCommandLine(const QStringList& arguments);
+
+// Qt's X11 session management takes "-session <id>" / "--session <id>" out of argv before any
+// parser sees it, so our --session FILE would vanish silently: main() passes it on as
+// --session=FILE.
+std::vector<std::string> joinSessionOption(int argc, char** argv);
 
 } // namespace sma::gui

@@ -60,8 +60,10 @@ DevicesPanel::DevicesPanel(QWidget* parent) : QWidget(parent) {
     // Simulated.
     auto* sim = new QWidget(pages_);
     auto* sf = new QFormLayout(sim);
-    sf->addRow(new QLabel(tr("The thesis spring rig in process: plant simulator (Table 3.1), analog drive ×4, "
-                             "R0 = 5 Ω, laser 25 mm/V, 10-bit ADC."), sim));
+    sf->addRow(new QLabel(tr("The thesis rig in process: the plant simulator runs the filter's parameter set and bias "
+                             "system (an edited set: Table 3.1), analog drive ×4, R0 = 5 Ω, laser 25 mm/V, 10-bit ADC, "
+                             "0.01 V channel noise. For a deliberately mismatched wire use a rig file with a "
+                             "\"simulation\" section (docs/devices.md)."), sim));
     pages_->addWidget(sim);
     // Rig file.
     auto* hw = new QWidget(pages_);

@@ -1,6 +1,9 @@
 // smasense: the operator's GUI. Options: see command_line.h (or smasense --help).
 #include <QApplication>
 
+#include <string>
+#include <vector>
+
 #include "app/gui/benchmark_run.h"
 #include "app/gui/command_line.h"
 #include "app/gui/main_window.h"
@@ -20,9 +23,16 @@ void identify() {
     QCoreApplication::setApplicationName(QStringLiteral("smasense"));
     QCoreApplication::setApplicationVersion(QStringLiteral(SMA_APP_VERSION));
 }
+
 } // namespace
 
-int main(int argc, char** argv) {
+int main(int argc0, char** argv0) {
+    std::vector<std::string> args = sma::gui::joinSessionOption(argc0, argv0);
+    std::vector<char*> argvJoined;
+    for (auto& a : args) argvJoined.push_back(a.data());
+    argvJoined.push_back(nullptr);
+    int argc = int(args.size());
+    char** argv = argvJoined.data();
     if (wantsTextOnly(argc, argv)) {
         QCoreApplication app(argc, argv);
         identify();

@@ -8,10 +8,10 @@
 
 namespace sma::app {
 
-BuiltRig buildRig(const RigChoice& c) {
+BuiltRig buildRig(const RigChoice& c, const SimulatedPlant& plant) {
     BuiltRig out;
     if (c.kind == RigChoice::Kind::Replay) {
-        out.rig = dev::makeReplayRig(c.replayFile, std::clamp(c.speed, 1.0, 100.0));
+        out.rig = dev::makeReplayRig(c.replayFile, std::clamp(c.speed, 0.1, 100.0));
         out.replay = true;
         out.configName = c.replayFile;
         return out;
@@ -20,6 +20,8 @@ BuiltRig buildRig(const RigChoice& c) {
     if (c.kind == RigChoice::Kind::Simulated) {
         cfg = dev::defaultSimulatedRig();
         out.configName = "simulated";
+        if (plant.system) cfg.simulation.system = toString(*plant.system);
+        if (!plant.paramsSpec.empty()) cfg.simulation.params = plant.paramsSpec;
     } else {
         cfg = dev::loadRigConfig(c.rigFile);
         out.configName = c.rigFile;

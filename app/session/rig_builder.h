@@ -5,6 +5,8 @@
 #include <QString>
 
 #include <memory>
+#include <optional>
+#include <string>
 
 #include "app/session/session_settings.h"
 #include "devices/rig/live_rig.h"
@@ -19,7 +21,15 @@ struct BuiltRig {
     json::Value configJson;      // the rig file as read (for the session JSON), or null
 };
 
+// The wire the built-in simulated rig simulates: by default the session's own bias system and
+// parameter set (a matched plant; an edited set, which has no name to load, keeps the rig's
+// default set). A rig file's "simulation" section always wins.
+struct SimulatedPlant {
+    std::string paramsSpec;       // builtin name or file; empty: the rig's default
+    std::optional<SystemKind> system;
+};
+
 // Throws std::runtime_error (or dev::RigConfigError) naming the file and field.
-BuiltRig buildRig(const RigChoice& choice);
+BuiltRig buildRig(const RigChoice& choice, const SimulatedPlant& plant = {});
 
 } // namespace sma::app

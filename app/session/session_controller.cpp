@@ -139,7 +139,10 @@ void SessionController::start() {
     std::shared_ptr<est::Estimator> estimator;
     std::shared_ptr<SessionRecorder> recorder;
     try {
-        built = buildRig(settings_.rig);
+        SimulatedPlant plant;
+        plant.system = settings_.system;
+        if (!settings_.paramsEdited()) plant.paramsSpec = settings_.paramsSpec;
+        built = buildRig(settings_.rig, plant);
         estimator = est::makeEstimator(settings_.filter.name, settings_.params, settings_.system, settings_.filter.settings);
     } catch (const std::exception& e) {
         fail(tr("cannot start: %1").arg(QString::fromStdString(e.what())));
