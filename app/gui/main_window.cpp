@@ -463,6 +463,7 @@ void MainWindow::setAppearance(const ui::PlotAppearance& a) {
         }
     views_->setAppearance(a);
     stateViews_->setAppearance(a);
+    designer_->setAppearance(a);
     analysis_->setAppearance(a);
     if (calibration_) calibration_->setAppearance(a);
 }

@@ -23,6 +23,7 @@ StatusPanel::StatusPanel(QStatusBar* bar) : QObject(bar), bar_(bar) {
     lost_ = label(tr("Samples lost between the device and the filter (sequence numbers) and on the link"));
     cost_ = label(tr("Wall time of one filter step"));
     nis_ = label(tr("Normalized innovation squared, mean over the last 200 samples, against its 95 % chi-square bounds"));
+    nis_->setMinimumWidth(nis_->fontMetrics().horizontalAdvance(QStringLiteral("NIS unknown (0.000e+00)")) + 16);
     rec_ = label(tr("The recording of this run"));
     openFolder_ = new QPushButton(tr("Open folder"), bar);
     openFolder_->setEnabled(false);

@@ -211,6 +211,7 @@ void WaveformDesigner::setWaveform(const Waveform& w) {
     showKindFields();
     name_->setText(QString::fromStdString(w.name()));
     description_->setText(QString::fromStdString(w.description()));
+    description_->setCursorPosition(0); // show the start of a long description, not its end
     duration_->setValue(w.duration_s());
     vmax_->setValue(w.vmax_V());
     const auto params = w.parameters();
@@ -310,6 +311,13 @@ void WaveformDesigner::updatePreview(const Waveform& w) {
     if (std::isfinite(rigLimit_)) top = std::max(top, rigLimit_);
     setNiceRange(px_, 0, d, 6);
     setNiceRange(py_, 0, top * 1.08 + 0.1, 5);
+}
+
+void WaveformDesigner::setAppearance(const PlotAppearance& a) {
+    styleChart(preview_->chart(), a);
+    applyRenderHints(preview_, a);
+    curve_->setPen(QPen(seriesColor(colors::blue, a.dark), 1.8));
+    rigLine_->setPen(QPen(seriesColor(colors::vermillion, a.dark), 1.0, Qt::DashLine));
 }
 
 } // namespace sma::ui

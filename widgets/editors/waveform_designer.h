@@ -12,6 +12,7 @@
 
 #include "json/json_value.h"
 #include "waveform/waveform.h"
+#include "widgets/plot/plot_palette.h"
 
 class QComboBox;
 class QLabel;
@@ -48,6 +49,8 @@ public:
 
     // The rig's maximum drive voltage (NaN: no rig limit known).
     void setRigLimit(double maxV);
+    // Light/dark look of the preview chart (the app's theme).
+    void setAppearance(const ui::PlotAppearance& a);
 
 signals:
     void waveformChanged(); // after every edit that yields a valid waveform
