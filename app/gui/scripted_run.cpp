@@ -45,6 +45,13 @@ bool ScriptedRun::apply() {
         if (!o_.params.isEmpty()) {
             s.paramsSpec = o_.params.toStdString();
             s.params = loadParams(s.paramsSpec);
+            // Name the file: the editor's later message ("parameter set: material.Mf_C ...") would not.
+            const auto bad = s.params.validate();
+            if (!bad.empty()) {
+                std::string all;
+                for (const auto& v : bad) all += (all.empty() ? "" : "; ") + v;
+                throw std::runtime_error("--params " + s.paramsSpec + ": invalid parameter set: " + all);
+            }
         }
         if (!o_.system.isEmpty()) s.system = parseSystemKind(o_.system.toStdString());
         if (!o_.sessionDir.isEmpty()) s.sessionDir = o_.sessionDir.toStdString();
@@ -67,9 +74,12 @@ void ScriptedRun::begin() {
         if (!shotTaken_ && !o_.screenshot.isEmpty() && std::isfinite(o_.screenshotAt_s) && t >= o_.screenshotAt_s)
             takeScreenshot();
     });
+    connect(session, &app::SessionController::stateChanged, this, [this](app::SessionState st) {
+        if (st == app::SessionState::Running) started_ = true;
+    });
     connect(session, &app::SessionController::finished, this, [this](bool ok, const QString& reason) {
         ended_ = true;
-        if (!ok) std::fprintf(stderr, "smasense: run ended: %s\n", qPrintable(reason));
+        if (!ok) std::fprintf(stderr, "smasense: %s: %s\n", started_ ? "run ended" : "run did not start", qPrintable(reason));
         exitCode_ = ok || reason == QLatin1String("operator stop") ? 0 : 3;
         // One more frame so the views show the end, then the screenshot and the exit.
         QTimer::singleShot(150, this, [this] {

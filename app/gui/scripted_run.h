@@ -27,6 +27,7 @@ private:
     CommandLine o_;
     bool shotTaken_ = false;
     bool ended_ = false;
+    bool started_ = false; // the session reached Running (for the exit message)
     int exitCode_ = 0;
 };
 

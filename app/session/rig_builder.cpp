@@ -1,6 +1,9 @@
 #include "app/session/rig_builder.h"
 
+#include <QFileInfo>
+
 #include <algorithm>
+#include <stdexcept>
 #include <cmath>
 
 #include "devices/rig/rig_config.h"
@@ -23,6 +26,8 @@ BuiltRig buildRig(const RigChoice& c, const SimulatedPlant& plant) {
         if (plant.system) cfg.simulation.system = toString(*plant.system);
         if (!plant.paramsSpec.empty()) cfg.simulation.params = plant.paramsSpec;
     } else {
+        if (!QFileInfo::exists(QString::fromStdString(c.rigFile)))
+            throw std::runtime_error("rig file '" + c.rigFile + "' does not exist");
         cfg = dev::loadRigConfig(c.rigFile);
         out.configName = c.rigFile;
         out.configJson = json::parseFile(c.rigFile);

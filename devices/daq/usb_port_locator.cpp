@@ -38,7 +38,9 @@ std::optional<QString> choosePort(const QString& configuredPath, const UsbIdenti
     if (found.size() == 1) return found.front();
     if (whyNot) {
         *whyNot = found.isEmpty()
-                      ? QStringLiteral("no port with %1").arg(describe(id))
+                      ? (configuredPath.isEmpty() ? QStringLiteral("no port with %1").arg(describe(id))
+                                                  : QStringLiteral("%1 is not a board with %2, and no other port has one")
+                                                        .arg(configuredPath, describe(id)))
                       : QStringLiteral("%1 boards match %2 (%3): set the serial number")
                             .arg(found.size())
                             .arg(describe(id), QStringList(found).join(QStringLiteral(", ")));
