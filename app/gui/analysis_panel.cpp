@@ -28,6 +28,7 @@ AnalysisPanel::AnalysisPanel(QWidget* parent) : QWidget(parent) {
     file_ = new QLabel(tr("no recording"), this);
     settings_ = new QLabel(this);
     settings_->setStyleSheet(QStringLiteral("color: gray"));
+    settings_->setWordWrap(true);
     auto* filterRow = new QHBoxLayout;
     for (const auto& n : est::estimatorNames()) {
         auto* c = new QCheckBox(QString::fromStdString(n), this);
@@ -55,15 +56,17 @@ AnalysisPanel::AnalysisPanel(QWidget* parent) : QWidget(parent) {
     top->addWidget(run_, 3, 0);
     top->addWidget(cancel_, 3, 1);
     top->addWidget(progress_, 3, 2, 1, 2);
-    auto* split = new QSplitter(Qt::Vertical, this);
+    // Plot and metrics side by side: the table is narrow and needs the height for all seven filters.
+    auto* split = new QSplitter(Qt::Horizontal, this);
     auto* plotBox = new QWidget(split);
     plotHost_ = new QVBoxLayout(plotBox);
     plotHost_->setContentsMargins(0, 0, 0, 0);
     split->addWidget(plotBox);
     split->addWidget(table_);
     split->setStretchFactor(0, 3);
-    split->setStretchFactor(1, 1);
+    split->setStretchFactor(1, 2);
     plotBox->setMinimumHeight(200);
+    plotBox->setMinimumWidth(400);
     table_->setMinimumHeight(150);
     auto* lay = new QVBoxLayout(this);
     lay->addLayout(top);
@@ -84,7 +87,14 @@ AnalysisPanel::AnalysisPanel(QWidget* parent) : QWidget(parent) {
     connect(&analysis_, &app::OfflineAnalysis::finished, this, [this](bool cancelled, const QString& error) {
         run_->setEnabled(true);
         cancel_->setEnabled(false);
-        if (!error.isEmpty()) emit message(error);
+        if (!error.isEmpty()) {
+            // In the panel, not only in the status bar: the file stays named but is marked unusable.
+            QString shown;
+            for (QChar ch : error) shown += ch.isPrint() || ch == QLatin1Char('\n') ? ch : QChar(0xfffd);
+            if (shown.size() > 400) shown = shown.left(400) + QStringLiteral("…");
+            settings_->setText(QStringLiteral("<span style='color:#d55e00'>%1</span>").arg(shown.toHtmlEscaped()));
+            emit message(shown);
+        }
         else if (cancelled) emit message(tr("analysis cancelled"));
         else progress_->setValue(1000);
         if (plot_) plot_->refresh();
