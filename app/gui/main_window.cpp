@@ -282,8 +282,10 @@ void MainWindow::onState(app::SessionState s) {
 
 void MainWindow::onParamsEdited(bool valid) {
     const QStringList errs = params_->errors();
+    // An invalid set keeps showing the last valid initial state (not zeros) while the error is fixed.
+    if (auto p = params_->params()) lastInitial_ = p->initial;
     filter_->showParams(params_->fieldText(QStringLiteral("name")), valid, errs.isEmpty() ? QString() : errs.front(),
-                        params_->params() ? params_->params()->initial : InitialState{});
+                        lastInitial_);
     if (auto p = params_->params()) stateViews_->setMaterial(p->material);
 }
 

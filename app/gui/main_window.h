@@ -114,6 +114,7 @@ private:
     StatusPanel* status_;
     CalibrationPanel* calibration_ = nullptr;
     bool autoAcceptCalibrated_ = false;
+    InitialState lastInitial_; // the last valid set's: what the Filter tab shows while the set is invalid
     QTabWidget* setupTabs_;
     QDockWidget *setupDock_, *stateDock_, *replayDock_, *analysisDock_;
     QMenu* recentMenu_ = nullptr;
