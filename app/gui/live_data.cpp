@@ -31,8 +31,12 @@ void LiveData::addEstimates(const app::EstimateBlockPtr& block) {
     for (std::size_t i = 0; i < block->estimates.size() && i < block->samples.size(); ++i) {
         const auto& e = block->estimates[i];
         const auto& s = block->samples[i];
+        // No measurement, no innovation: a gap in the innovation/NIS view rather than a line at 0.
+        const bool measured = std::isfinite(s.R_meas_ohm);
+        constexpr double nan = std::numeric_limits<double>::quiet_NaN();
         const double v[] = {e.T_C,         e.sigma_MPa,  e.xi,        e.xiS, e.delta_mm,
-                            e.delta_sd_mm, e.R_pred_ohm, e.innov_ohm, e.nis, s.V_sma_V};
+                            e.delta_sd_mm, e.R_pred_ohm, measured ? e.innov_ohm : nan, measured ? e.nis : nan,
+                            s.V_sma_V};
         estimates_.append(s.t_s, v);
     }
 }
@@ -56,6 +60,7 @@ void LiveData::addRecordingRows(const Recording& rec, std::size_t from, std::siz
         measured_.append((*t)[r], mv);
         if (haveEstimates) {
             for (int i = 0; i < ne; ++i) ev[i] = e[i] ? (*e[i])[r] : nan;
+            if (!std::isfinite(mv[3])) ev[7] = ev[8] = nan; // innovation and NIS need a measured R
             estimates_.append((*t)[r], ev);
         }
     }

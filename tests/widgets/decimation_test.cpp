@@ -101,3 +101,20 @@ TEST(MinMaxDecimation, SkipsNaNSamples) {
     EXPECT_EQ(pts.size(), 25);
     for (const auto& p : pts) EXPECT_FALSE(std::isnan(p.y()));
 }
+
+TEST(MinMaxDecimation, ALongRunOfMissingSamplesBreaksTheLineOnce) {
+    // R is unknown at 0 V: the line must stop there, not draw a straight segment across.
+    SampleTable t({"y"});
+    for (int i = 0; i < 3000; ++i) {
+        const double y[] = {i >= 1000 && i < 2000 ? NAN : double(i % 7)};
+        t.append(i * 0.01, y);
+    }
+    for (int px : {100, 5000}) { // decimated and every sample
+        const auto pts = decimateMinMax(t, 0, 0.0, 29.99, px);
+        int gaps = 0;
+        for (const auto& p : pts) gaps += std::isnan(p.y()) ? 1 : 0;
+        EXPECT_EQ(gaps, 1) << px << " pixel columns";
+        EXPECT_FALSE(std::isnan(pts.front().y()));
+        EXPECT_FALSE(std::isnan(pts.back().y()));
+    }
+}

@@ -15,12 +15,24 @@ QList<QPointF> decimateMinMax(const SampleTable& table, int col, double t0, doub
     if (b < table.size()) ++b;
     const std::size_t n = b - a;
     auto push = [&](double t, double v) { out.append(QPointF(t, v)); };
+    // A gap in the data (R is unknown at 0 V) is a NaN point: Qt Charts breaks the line there
+    // instead of drawing a straight segment across. Isolated missing samples are just skipped.
+    auto gap = [&](double t) {
+        if (!out.isEmpty() && !std::isnan(out.back().y())) out.append(QPointF(t, NAN));
+    };
     if (n <= 2 * std::size_t(px) + 2) {
         out.reserve(qsizetype(n));
+        int nanRun = 0;
         for (std::size_t k = a; k < b; ++k) {
             const float v = table.value(k, col);
-            if (!std::isnan(v)) push(table.time(k), v);
+            if (!std::isnan(v)) {
+                push(table.time(k), v);
+                nanRun = 0;
+            } else if (++nanRun == kGapSamples) {
+                gap(table.time(k));
+            }
         }
+        if (!out.isEmpty() && std::isnan(out.back().y())) out.removeLast();
         return out;
     }
     out.reserve(2 * px + 4);
@@ -44,12 +56,16 @@ QList<QPointF> decimateMinMax(const SampleTable& table, int col, double t0, doub
                 if (mn == mx) push(ta, mn);
                 else if (falling) { push(ta, mx); push(tb, mn); }
                 else { push(ta, mn); push(tb, mx); }
+            } else {
+                gap(table.time(i));
             }
             i = end;
         }
+        if (!out.isEmpty() && std::isnan(out.back().y())) out.removeLast();
         return out;
     }
-    detail::decimateRows(table, a, b, tA, tB, px, [&](std::size_t k) { return double(table.value(k, col)); }, push);
+    detail::decimateRows(table, a, b, tA, tB, px, [&](std::size_t k) { return double(table.value(k, col)); }, push, gap);
+    if (!out.isEmpty() && std::isnan(out.back().y())) out.removeLast();
     return out;
 }
 

@@ -14,6 +14,9 @@ namespace sma::ui {
 // Points of table column col with t0 <= t <= t1 plus the nearest sample outside each end
 // (so the line reaches the edges), NaN samples skipped. At most 2 per pixel column + 2;
 // if the range has fewer samples than that, all of them. pixelColumns < 1 counts as 1.
+// A gap - kGapSamples or more missing samples in a row, or a pixel column with no number - is
+// one point with y = NaN, where Qt Charts breaks the line (never first or last).
+inline constexpr int kGapSamples = 3;
 QList<QPointF> decimateMinMax(const SampleTable& table, int col, double t0, double t1, int pixelColumns);
 
 // Same for a derived value f(row) (e.g. the estimate ± 2 sd of a band): scans every row.

@@ -6,10 +6,11 @@
 namespace sma::ui::detail {
 
 // Calls push(t, v) for the decimated points of rows [a, b) with value(row), one pixel
-// column per bucket of the time range.
-template <class V, class Emit>
+// column per bucket of the time range. With gap(t), a pixel column without a single number
+// calls gap(t) (the line breaks there).
+template <class V, class Emit, class Gap>
 void decimateRows(const SampleTable& tab, std::size_t a, std::size_t b, double t0, double t1, int px, V&& value,
-                  Emit&& push) {
+                  Emit&& push, Gap&& gap) {
     const double span = t1 - t0;
     std::size_t i = a;
     for (int p = 0; p < px && i < b; ++p) {
@@ -30,6 +31,8 @@ void decimateRows(const SampleTable& tab, std::size_t a, std::size_t b, double t
             if (iMin == iMax) push(tab.time(iMin), vMin);
             else if (iMin < iMax) { push(tab.time(iMin), vMin); push(tab.time(iMax), vMax); }
             else { push(tab.time(iMax), vMax); push(tab.time(iMin), vMin); }
+        } else {
+            gap(tab.time(i));
         }
         i = end;
     }
@@ -57,7 +60,7 @@ QList<QPointF> decimateMinMaxBy(const SampleTable& table, double t0, double t1, 
         }
         return out;
     }
-    detail::decimateRows(table, a, b, table.time(a), table.time(b - 1), px, f, push);
+    detail::decimateRows(table, a, b, table.time(a), table.time(b - 1), px, f, push, [](double) {});
     return out;
 }
 

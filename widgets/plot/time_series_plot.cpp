@@ -27,6 +27,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 void extend(const QList<QPointF>& pts, double& lo, double& hi) {
     for (const QPointF& p : pts) {
+        if (std::isnan(p.y())) continue; // a gap in the line
         if (std::isnan(lo) || p.y() < lo) lo = p.y();
         if (std::isnan(hi) || p.y() > hi) hi = p.y();
     }
