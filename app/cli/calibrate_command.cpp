@@ -22,6 +22,7 @@
 #include "cli/arg_parser.h"
 #include "cli/cli_output.h"
 #include "cli/commands.h"
+#include "io/recording_params.h"
 #include "io/recording_reader.h"
 #include "model/material_params.h"
 
@@ -56,12 +57,13 @@ std::string pad(std::string s, std::size_t n) {
     return s;
 }
 
-// A parameter set named on the command line; validated.
-MaterialParams loadSet(const std::string& spec) {
-    MaterialParams p = loadParams(spec);
+MaterialParams validated(MaterialParams p) {
     p.validateOrThrow();
     return p;
 }
+
+// A parameter set named on the command line; validated.
+MaterialParams loadSet(const std::string& spec) { return validated(loadParams(spec)); }
 
 SystemKind systemOf(const ArgParser& ap, const Recording* rec, const std::string& cmd) {
     try {
@@ -72,24 +74,6 @@ SystemKind systemOf(const ArgParser& ap, const Recording* rec, const std::string
         throw UsageError(cmd + ": --system: " + e.what());
     }
     return SystemKind::Spring;
-}
-
-// The set a recording names: its "params" metadata (builtin or file), else the full set the
-// simulator embeds ("params_json"), else the thesis default (as `estimate` does).
-MaterialParams paramsOfRecording(const Recording& rec, std::string& label) {
-    if (auto name = rec.meta("params")) {
-        try {
-            label = *name;
-            return loadSet(*name);
-        } catch (const std::exception&) {
-        }
-    }
-    if (auto text = rec.meta("params_json")) {
-        label = "params_json of " + rec.source;
-        return MaterialParams::fromJson(json::parse(*text));
-    }
-    label = "thesis-table-3.1";
-    return loadSet(label);
 }
 
 // Writes the calibrated set to --out (named after the file unless --name), never over the input.
@@ -298,14 +282,11 @@ int qSweep(const Args& args) {
     for (const auto& w : rec.warnings) std::cerr << "warning: " << w << "\n";
     const est::EstimationInput input = est::estimationInput(rec);
     std::string label;
-    const MaterialParams p = ap.has("params") ? (label = ap.get("params"), loadSet(label)) : paramsOfRecording(rec, label);
+    const MaterialParams p = ap.has("params") ? (label = ap.get("params"), loadSet(label)) : validated(paramsOfRecording(rec, &label));
     const SystemKind system = systemOf(ap, &rec, cmd);
     est::EstimatorSettings settings;
     if (ap.has("r")) settings.r = ap.number("r");
-    else if (auto n = rec.meta("noise_R_ohm")) {
-        const double sd = std::strtod(n->c_str(), nullptr);
-        if (sd > 0) settings.r = sd * sd;
-    }
+    else settings.r = measurementVarianceOfRecording(rec, settings.r);
     if (!(settings.r > 0)) throw UsageError(cmd + ": --r must be > 0");
     cal::QSweepOptions o;
     o.qMin = ap.number("q-min");

@@ -7,6 +7,7 @@
 #include "cli/cli_output.h"
 #include "cli/commands.h"
 #include "estimators/offline_run.h"
+#include "io/recording_params.h"
 #include "io/recording_reader.h"
 #include "io/recording_writer.h"
 #include "model/material_params.h"
@@ -14,24 +15,6 @@
 namespace sma::cli {
 
 namespace {
-
-// The parameter set a recording names: its "params" metadata (builtin or file), else the
-// full set embedded by the simulator ("params_json"), else the thesis default.
-MaterialParams paramsOfRecording(const Recording& rec, std::string& label) {
-    if (auto name = rec.meta("params")) {
-        try {
-            label = *name;
-            return loadParams(*name);
-        } catch (const std::exception&) {
-        }
-    }
-    if (auto text = rec.meta("params_json")) {
-        label = "params_json of " + rec.source;
-        return MaterialParams::fromJson(json::parse(*text));
-    }
-    label = "thesis-table-3.1";
-    return loadParams(label);
-}
 
 json::Value metricsJson(const est::RunMetrics& m) {
     json::Value j;
@@ -99,7 +82,7 @@ int estimateCommand(const Args& args) {
             paramsLabel = *p;
             params = loadParams(*p);
         } else {
-            params = paramsOfRecording(rec, paramsLabel);
+            params = paramsOfRecording(rec, &paramsLabel);
         }
         params.validateOrThrow();
     } catch (const std::exception& e) {
@@ -117,10 +100,7 @@ int estimateCommand(const Args& args) {
     est::EstimatorSettings settings;
     settings.q = ap.number("q");
     if (ap.has("r")) settings.r = ap.number("r");
-    else if (auto n = rec.meta("noise_R_ohm")) {
-        double sd = std::strtod(n->c_str(), nullptr);
-        if (sd > 0) settings.r = sd * sd;
-    }
+    else settings.r = measurementVarianceOfRecording(rec, settings.r);
     if (!(settings.q >= 0) || !(settings.r > 0)) throw UsageError("smasense-cli estimate: --q must be >= 0, --r > 0");
     settings.regenerateSigmaPoints = ap.isSet("regenerate-sigma");
 

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "io/recording_params.h"
 #include "io/recording_reader.h"
 
 namespace sma::app {
@@ -33,35 +34,13 @@ AnalysisSettings resolveAnalysisSettings(const Recording& rec, const AnalysisOve
         s.params = *o.params;
         s.paramsLabel = o.paramsLabel.empty() ? o.params->name : o.paramsLabel;
     } else {
-        bool done = false;
-        if (auto name = rec.meta("params")) {
-            try {
-                s.params = loadParams(*name);
-                s.paramsLabel = *name;
-                done = true;
-            } catch (const std::exception&) {
-            }
-        }
-        if (!done) {
-            if (auto text = rec.meta("params_json")) {
-                s.params = MaterialParams::fromJson(json::parse(*text));
-                s.paramsLabel = "params_json of " + rec.source;
-            } else {
-                s.paramsLabel = "thesis-table-3.1";
-                s.params = loadParams(s.paramsLabel);
-            }
-        }
+        s.params = paramsOfRecording(rec, &s.paramsLabel);
     }
     s.params.validateOrThrow();
     if (o.system) s.system = *o.system;
     else if (auto sys = rec.meta("system")) s.system = parseSystemKind(*sys);
     s.settings.q = o.q.value_or(1e-6);
-    if (o.r) {
-        s.settings.r = *o.r;
-    } else if (auto n = rec.meta("noise_R_ohm")) {
-        const double sd = std::strtod(n->c_str(), nullptr);
-        if (sd > 0) s.settings.r = sd * sd;
-    }
+    s.settings.r = o.r ? *o.r : measurementVarianceOfRecording(rec, s.settings.r);
     s.settings.regenerateSigmaPoints = o.regenerateSigmaPoints;
     return s;
 }

@@ -10,7 +10,9 @@
 
 #include <unistd.h>
 
+#include "io/recording_params.h"
 #include "io/recording_reader.h"
+#include "json/json_value.h"
 
 namespace sma {
 namespace {
@@ -258,3 +260,29 @@ TEST(RecordingReader, RequireColumnsNamesTheMissingOnesAndTheFile) {
 
 } // namespace
 } // namespace sma
+
+TEST(RecordingParams, ANamedSetWinsThenTheEmbeddedCopyThenTheThesisDefault) {
+    sma::Recording rec;
+    rec.source = "r.csv";
+    std::string label;
+    EXPECT_EQ(sma::paramsOfRecording(rec, &label).name, "thesis-table-3.1");
+    EXPECT_EQ(label, "thesis-table-3.1");
+    sma::MaterialParams edited = sma::loadParams("thesis-table-6.1");
+    edited.convection.scale = 0.9;
+    rec.metadata.emplace_back("params", "thesis-table-6.1 (edited)"); // a name that does not load
+    rec.metadata.emplace_back("params_json", sma::json::dump(edited.toJson(), -1));
+    EXPECT_DOUBLE_EQ(sma::paramsOfRecording(rec, &label).convection.scale, 0.9);
+    EXPECT_EQ(label, "params_json of r.csv");
+    rec.metadata.front().second = "thesis-table-6.1";
+    EXPECT_DOUBLE_EQ(sma::paramsOfRecording(rec, &label).convection.scale, 1.0);
+    EXPECT_EQ(label, "thesis-table-6.1");
+}
+
+TEST(RecordingParams, MeasurementVarianceIsTheRecordedNoiseSquaredElseTheFallback) {
+    sma::Recording rec;
+    EXPECT_DOUBLE_EQ(sma::measurementVarianceOfRecording(rec, 0.0025), 0.0025);
+    rec.metadata.emplace_back("noise_R_ohm", "0.3");
+    EXPECT_NEAR(sma::measurementVarianceOfRecording(rec, 0.0025), 0.09, 1e-12);
+    rec.metadata.front().second = "garbage";
+    EXPECT_DOUBLE_EQ(sma::measurementVarianceOfRecording(rec, 0.0025), 0.0025);
+}

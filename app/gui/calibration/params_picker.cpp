@@ -7,6 +7,7 @@
 #include <QLineEdit>
 #include <QPushButton>
 
+#include "io/recording_params.h"
 #include "json/json_value.h"
 
 namespace sma::gui {
@@ -60,31 +61,16 @@ MaterialParams ParamsPicker::load(const Recording* rec, std::string* label) cons
     MaterialParams p;
     if (s.isEmpty()) {
         if (!offerRecordings_) throw std::invalid_argument("no parameter set chosen");
-        if (rec) p = paramsOfRecording(*rec, l);
+        if (rec) {
+            p = sma::paramsOfRecording(*rec, &l);
+            p.validateOrThrow();
+        }
         else p = loadValid(l = "thesis-table-3.1");
     } else {
         p = loadValid(l = s.toStdString());
     }
     if (label) *label = l;
     return p;
-}
-
-MaterialParams ParamsPicker::paramsOfRecording(const Recording& rec, std::string& label) {
-    if (auto name = rec.meta("params")) {
-        try {
-            label = *name;
-            return loadValid(*name);
-        } catch (const std::exception&) {
-        }
-    }
-    if (auto text = rec.meta("params_json")) {
-        label = "params_json of " + rec.source;
-        MaterialParams p = MaterialParams::fromJson(json::parse(*text));
-        p.validateOrThrow();
-        return p;
-    }
-    label = "thesis-table-3.1";
-    return loadValid(label);
 }
 
 } // namespace sma::gui

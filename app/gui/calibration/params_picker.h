@@ -25,8 +25,6 @@ public:
     // "(the recording's set)"; label gets what was loaded, for messages and records.
     MaterialParams load(const Recording* rec = nullptr, std::string* label = nullptr) const;
 
-    static MaterialParams paramsOfRecording(const Recording& rec, std::string& label);
-
 signals:
     void changed();
 

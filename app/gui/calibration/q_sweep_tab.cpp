@@ -1,5 +1,7 @@
 #include "app/gui/calibration/q_sweep_tab.h"
 
+#include "io/recording_params.h"
+
 #include <QComboBox>
 #include <QFileDialog>
 #include <QFileInfo>
@@ -154,9 +156,8 @@ bool QSweepTab::run() {
         if (!r_->text().trimmed().isEmpty()) {
             if (!r_->isNumber() || !(r_->value() > 0)) throw std::invalid_argument("r: give the measurement variance in ohm^2 (> 0)");
             settings.r = r_->value();
-        } else if (auto n = rec_->meta("noise_R_ohm")) {
-            const double sd = std::strtod(n->c_str(), nullptr);
-            if (sd > 0) settings.r = sd * sd;
+        } else {
+            settings.r = measurementVarianceOfRecording(*rec_, settings.r);
         }
         cal::QSweepOptions o;
         o.qMin = qMin_->value();
