@@ -68,12 +68,10 @@ MaterialParams loadSet(const std::string& spec) { return validated(loadParams(sp
 SystemKind systemOf(const ArgParser& ap, const Recording* rec, const std::string& cmd) {
     try {
         if (auto s = ap.maybe("system")) return parseSystemKind(*s);
-        if (rec)
-            if (auto s = rec->meta("system")) return parseSystemKind(*s);
     } catch (const std::invalid_argument& e) {
         throw UsageError(cmd + ": --system: " + e.what());
     }
-    return SystemKind::Spring;
+    return rec ? systemOfRecording(*rec) : SystemKind::Spring; // a bad recorded value names the file
 }
 
 // Writes the calibrated set to --out (named after the file unless --name), never over the input.

@@ -92,7 +92,7 @@ int estimateCommand(const Args& args) {
     SystemKind system = SystemKind::Spring;
     try {
         if (auto s = ap.maybe("system")) system = parseSystemKind(*s);
-        else if (auto s2 = rec.meta("system")) system = parseSystemKind(*s2);
+        else system = systemOfRecording(rec);
     } catch (const std::invalid_argument& e) {
         throw UsageError(std::string("smasense-cli estimate: ") + e.what());
     }

@@ -38,7 +38,7 @@ AnalysisSettings resolveAnalysisSettings(const Recording& rec, const AnalysisOve
     }
     s.params.validateOrThrow();
     if (o.system) s.system = *o.system;
-    else if (auto sys = rec.meta("system")) s.system = parseSystemKind(*sys);
+    else s.system = systemOfRecording(rec);
     s.settings.q = o.q.value_or(1e-6);
     s.settings.r = o.r ? *o.r : measurementVarianceOfRecording(rec, s.settings.r);
     s.settings.regenerateSigmaPoints = o.regenerateSigmaPoints;

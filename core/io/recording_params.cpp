@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 #include <exception>
+#include <stdexcept>
 
 namespace sma {
 
@@ -24,6 +25,17 @@ MaterialParams paramsOfRecording(const Recording& rec, std::string* label) {
     }
     named("thesis-table-3.1");
     return loadParams("thesis-table-3.1");
+}
+
+SystemKind systemOfRecording(const Recording& rec) {
+    if (auto s = rec.meta("system")) {
+        try {
+            return parseSystemKind(*s);
+        } catch (const std::invalid_argument& e) {
+            throw std::invalid_argument(rec.source + ": metadata 'system': " + e.what());
+        }
+    }
+    return SystemKind::Spring;
 }
 
 double measurementVarianceOfRecording(const Recording& rec, double fallback) {

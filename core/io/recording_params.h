@@ -7,6 +7,7 @@
 
 #include "io/recording_data.h"
 #include "model/material_params.h"
+#include "model/sma_model.h"
 
 namespace sma {
 
@@ -14,6 +15,10 @@ namespace sma {
 // the full set it embeds ("params_json": simulations and GUI sessions, including edited sets),
 // else thesis-table-3.1. label says which. Not validated: callers decide what an invalid set means.
 MaterialParams paramsOfRecording(const Recording& rec, std::string* label = nullptr);
+
+// The bias system it was recorded with ("system" metadata), else spring. Throws
+// std::invalid_argument naming the file for an unknown system.
+SystemKind systemOfRecording(const Recording& rec);
 
 // The measurement variance the recording was made with, ohm^2: its "noise_R_ohm" squared when
 // that is a positive number, else fallback.

@@ -286,3 +286,18 @@ TEST(RecordingParams, MeasurementVarianceIsTheRecordedNoiseSquaredElseTheFallbac
     rec.metadata.front().second = "garbage";
     EXPECT_DOUBLE_EQ(sma::measurementVarianceOfRecording(rec, 0.0025), 0.0025);
 }
+
+TEST(RecordingParams, SystemIsTheRecordedOneElseSpringAndABadValueNamesTheFile) {
+    sma::Recording rec;
+    rec.source = "r.csv";
+    EXPECT_EQ(sma::systemOfRecording(rec), sma::SystemKind::Spring);
+    rec.metadata.emplace_back("system", "beam");
+    EXPECT_EQ(sma::systemOfRecording(rec), sma::SystemKind::Beam);
+    rec.metadata.front().second = "pendulum";
+    try {
+        sma::systemOfRecording(rec);
+        FAIL() << "expected an error";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("r.csv"), std::string::npos) << e.what();
+    }
+}

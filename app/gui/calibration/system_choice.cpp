@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "io/recording_params.h"
+
 namespace sma::gui {
 
 SystemChoice::SystemChoice(QWidget* parent) : QComboBox(parent) {
@@ -13,15 +15,7 @@ SystemChoice::SystemChoice(QWidget* parent) : QComboBox(parent) {
 SystemKind SystemChoice::system(const Recording* rec) const {
     const int v = currentData().toInt();
     if (v >= 0) return static_cast<SystemKind>(v);
-    if (rec)
-        if (auto s = rec->meta("system")) {
-            try {
-                return parseSystemKind(*s);
-            } catch (const std::invalid_argument& e) {
-                throw std::invalid_argument(rec->source + ": metadata 'system': " + e.what());
-            }
-        }
-    return SystemKind::Spring;
+    return rec ? systemOfRecording(*rec) : SystemKind::Spring;
 }
 
 void SystemChoice::setSystem(SystemKind k) { setCurrentIndex(findData(int(k))); }
