@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <tuple>
 
+#include "app/gui/main_window.h"
 #include "estimators/estimator.h"
 
 namespace sma::gui {
@@ -118,9 +119,7 @@ std::optional<CommandLine> parseCommandLine(const QStringList& arguments) {
                 return std::nullopt;
             }
     }
-    static const QStringList views{QStringLiteral("plots"),     QStringLiteral("phase"),    QStringLiteral("hysteresis"),
-                                   QStringLiteral("waveform"),  QStringLiteral("parameters"), QStringLiteral("analysis"),
-                                   QStringLiteral("rig"),       QStringLiteral("filter"),   QStringLiteral("replay")};
+    const QStringList& views = MainWindow::viewNames();
     if (!c.screenshotView.isEmpty() && !views.contains(c.screenshotView)) {
         std::fprintf(stderr, "smasense: --screenshot-view: unknown view '%s' (available: %s)\n", qPrintable(c.screenshotView),
                      qPrintable(views.join(QStringLiteral(", "))));

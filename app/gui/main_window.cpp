@@ -515,6 +515,13 @@ void MainWindow::offerCalibratedParams(const QString& path) {
     }
 }
 
+const QStringList& MainWindow::viewNames() {
+    static const QStringList names{QStringLiteral("plots"),      QStringLiteral("phase"),    QStringLiteral("hysteresis"),
+                                   QStringLiteral("waveform"),   QStringLiteral("parameters"), QStringLiteral("analysis"),
+                                   QStringLiteral("rig"),        QStringLiteral("filter"),   QStringLiteral("replay")};
+    return names;
+}
+
 void MainWindow::showView(const QString& name) {
     if (name == QLatin1String("phase") || name == QLatin1String("hysteresis")) {
         stateDock_->show();

@@ -57,7 +57,8 @@ public:
     QString exportCsv(const QString& path, bool visibleOnly);
     void setAppearance(const ui::PlotAppearance& a);
     ui::PlotAppearance appearance() const { return look_; }
-    void showView(const QString& name); // plots|phase|hysteresis|waveform|parameters|analysis|rig|filter
+    void showView(const QString& name); // one of viewNames()
+    static const QStringList& viewNames(); // plots, phase, hysteresis, waveform, parameters, analysis, rig, filter, replay
     QWidget* viewWidget(const QString& name) const; // the dock (or the plot area) that shows it
     QJsonObject guiState() const;
     void applyGuiState(const QJsonObject& o);

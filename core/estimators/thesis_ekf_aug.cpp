@@ -90,7 +90,7 @@ kf::Health ThesisEkfAug::predict(double dt, double V0, double V1) {
     return h;
 }
 
-ThesisMeasurement ThesisEkfAug::correct(double z) {
+ThesisMeasurement ThesisEkfAug::correct(double z, double r) {
     ThesisMeasurement m;
     const WireState& seg = fm_.wire();
     const ModelAdjust a = adjustOf(g_.x);
@@ -102,7 +102,7 @@ ThesisMeasurement ThesisEkfAug::correct(double z) {
     const Row2 H2 = fm_.measurementJacobian(g_.x(0), g_.x(1), m.zPred, seg, a);
     kf::RowVec<4> H = kf::RowVec<4>::Zero();
     H.head<2>() = H2;
-    const kf::ScalarUpdate<4> u = kf::updateScalar<4>(g_, z, m.zPred, H, r_, &diag_);
+    const kf::ScalarUpdate<4> u = kf::updateScalar<4>(g_, z, m.zPred, H, r, &diag_);
     m.innovation = u.innovation;
     m.S = u.S;
     m.nis = u.nis;

@@ -38,7 +38,7 @@ public:
 
 private:
     kf::Health predict(double dt, double V0, double V1) override;
-    ThesisMeasurement correct(double z) override;
+    ThesisMeasurement correct(double z, double r) override;
     ModelAdjust adjustOf(const kf::Vec<4>& x) const override { return adjust(x(0), x(2), x(3), 0.0); }
     void resetExtra() override;
     void clampExtra() override;

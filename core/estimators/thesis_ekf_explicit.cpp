@@ -58,6 +58,6 @@ kf::Health ThesisEkfExplicit::predict(double dt, double V0, double V1) {
     return h;
 }
 
-ThesisMeasurement ThesisEkfExplicit::correct(double z) { return thesisEkfUpdate(g_, fm_, z, r_, &diag_); }
+ThesisMeasurement ThesisEkfExplicit::correct(double z, double r) { return thesisEkfUpdate(g_, fm_, z, r, &diag_); }
 
 } // namespace sma::est

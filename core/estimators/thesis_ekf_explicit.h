@@ -34,7 +34,7 @@ public:
 
 private:
     kf::Health predict(double dt, double V0, double V1) override;
-    ThesisMeasurement correct(double z) override;
+    ThesisMeasurement correct(double z, double r) override;
     // The process function eta (3.49 with 3.57-3.58 integrated by Dormand-Prince).
     Vec2 eta(const Vec2& x, double dt, double V0, double V1, WireState* segOut = nullptr) const;
 

@@ -62,6 +62,6 @@ kf::Health ThesisEkfImplicit::predict(double dt, double V0, double V1) {
     return h;
 }
 
-ThesisMeasurement ThesisEkfImplicit::correct(double z) { return thesisEkfUpdate(g_, fm_, z, r_, &diag_); }
+ThesisMeasurement ThesisEkfImplicit::correct(double z, double r) { return thesisEkfUpdate(g_, fm_, z, r, &diag_); }
 
 } // namespace sma::est

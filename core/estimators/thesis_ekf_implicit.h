@@ -37,7 +37,7 @@ public:
 
 private:
     kf::Health predict(double dt, double V0, double V1) override;
-    ThesisMeasurement correct(double z) override;
+    ThesisMeasurement correct(double z, double r) override;
     void resetExtra() override { solves_ = evaluations_ = unconverged_ = 0; }
     // The process function eta (3.49): the root of 3.47-3.48; guess used for every sub-step.
     Vec2 eta(const Vec2& x, const Vec2& guess, double dt, double V0, double V1, bool& ok,

@@ -91,7 +91,7 @@ kf::Health ThesisEkfVarq::predict(double dt, double V0, double V1) {
     return h;
 }
 
-ThesisMeasurement ThesisEkfVarq::correct(double z) {
+ThesisMeasurement ThesisEkfVarq::correct(double z, double r) {
     ThesisMeasurement m;
     const WireState& seg = fm_.wire();
     m.zPred = fm_.measurement(g_.x(0), g_.x(1), seg);
@@ -102,8 +102,8 @@ ThesisMeasurement ThesisEkfVarq::correct(double z) {
     const Row2 H = fm_.measurementJacobian(g_.x(0), g_.x(1), m.zPred, seg);  // 6.27
     // Stack this sample's measurement sensitivity into S^T S (6.14).
     const kf::RowVec<NP> sy = H * S_;
-    if (sy.allFinite() && r_ > 0) info_ += sy.transpose() * sy / r_;
-    const kf::ScalarUpdate<2> u = kf::updateScalar<2>(g_, z, m.zPred, H, r_, &diag_);
+    if (sy.allFinite() && r > 0) info_ += sy.transpose() * sy / r;
+    const kf::ScalarUpdate<2> u = kf::updateScalar<2>(g_, z, m.zPred, H, r, &diag_);
     m.innovation = u.innovation;
     m.S = u.S;
     m.nis = u.nis;

@@ -49,7 +49,7 @@ public:
 
 private:
     kf::Health predict(double dt, double V0, double V1) override;
-    ThesisMeasurement correct(double z) override;
+    ThesisMeasurement correct(double z, double r) override;
     void resetExtra() override;
 
     VarqPrior prior_;

@@ -187,8 +187,7 @@ public:
                     return undoAndDiverge(s, posterior, segBefore, "thesis time update", "prior diverged");
             }
         }
-        r_ = measurementVariance(s, settings_);
-        const ThesisMeasurement m = correct(s.R_meas_ohm);
+        const ThesisMeasurement m = correct(s.R_meas_ohm, measurementVariance(s, settings_));
         if (m.health == kf::Health::Diverged || !stateOk())
             return undoAndDiverge(s, posterior, segBefore, "thesis measurement update", "posterior diverged");
         lastT_ = started_ ? std::max(lastT_, s.t_s) : s.t_s;
@@ -207,8 +206,8 @@ protected:
     // Time update from the posterior at t_{k-1} to the prior at t_k over dt > 0, voltage
     // linear from V0 to V1. Must leave fm_'s segment at the one the prior belongs to.
     virtual kf::Health predict(double dt, double V0, double V1) = 0;
-    // Measurement update with z (non-finite: prediction only, health Skipped).
-    virtual ThesisMeasurement correct(double z) = 0;
+    // Measurement update with z of variance r (non-finite z: prediction only, health Skipped).
+    virtual ThesisMeasurement correct(double z, double r) = 0;
     // Model adjustment a state stands for (ekf-aug: h and Cv scales).
     virtual ModelAdjust adjustOf(const kf::Vec<N>&) const { return {}; }
     virtual void resetExtra() {}
@@ -217,7 +216,6 @@ protected:
 
     ThesisFilterModel fm_;
     EstimatorSettings settings_;
-    double r_ = 0.0025;  // measurement variance of the sample being corrected (measurementVariance)
     kf::Gaussian<N> g_;
     Estimate e_;
 

@@ -30,14 +30,14 @@ kf::Health ThesisUkf::predict(double dt, double V0, double V1) {
     return h;
 }
 
-ThesisMeasurement ThesisUkf::correct(double z) {
+ThesisMeasurement ThesisUkf::correct(double z, double r) {
     const WireState& seg = fm_.wire();
     const auto gamma = [&](const Vec2& x) { return fm_.measurement(x(0), x(1), seg); };  // 5.28
     kf::ScalarUpdate<2> u;
     if (havePropagated_) {
-        u = kf::unscentedUpdateScalar<2, 5>(g_, propagated_, z, gamma, r_, &diag_);  // thesis reuse
+        u = kf::unscentedUpdateScalar<2, 5>(g_, propagated_, z, gamma, r, &diag_);  // thesis reuse
     } else {
-        u = kf::unscentedUpdateScalar<2>(g_, z, gamma, r_, scheme_, &diag_);  // 5.9 regenerated
+        u = kf::unscentedUpdateScalar<2>(g_, z, gamma, r, scheme_, &diag_);  // 5.9 regenerated
     }
     havePropagated_ = false;
     ThesisMeasurement m;

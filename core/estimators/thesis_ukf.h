@@ -31,7 +31,7 @@ public:
 
 private:
     kf::Health predict(double dt, double V0, double V1) override;
-    ThesisMeasurement correct(double z) override;
+    ThesisMeasurement correct(double z, double r) override;
     void resetExtra() override { havePropagated_ = false; }
 
     kf::SigmaScheme scheme_;
