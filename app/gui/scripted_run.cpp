@@ -46,11 +46,10 @@ bool ScriptedRun::apply() {
             s.paramsSpec = o_.params.toStdString();
             s.params = loadParams(s.paramsSpec);
             // Name the file: the editor's later message ("parameter set: material.Mf_C ...") would not.
-            const auto bad = s.params.validate();
-            if (!bad.empty()) {
-                std::string all;
-                for (const auto& v : bad) all += (all.empty() ? "" : "; ") + v;
-                throw std::runtime_error("--params " + s.paramsSpec + ": invalid parameter set: " + all);
+            try {
+                s.params.validateOrThrow();
+            } catch (const std::invalid_argument& e) {
+                throw std::runtime_error("--params " + s.paramsSpec + ": " + e.what());
             }
         }
         if (!o_.system.isEmpty()) s.system = parseSystemKind(o_.system.toStdString());
