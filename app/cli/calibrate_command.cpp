@@ -427,6 +427,7 @@ int temperatures(const Args& args) {
     ap.option("Mf", "C", "martensite finish, °C");
     ap.option("CA", "MPa/C", "slope of the reverse lines (default: the set's)");
     ap.option("CM", "MPa/C", "slope of the forward lines (default: the set's)");
+    ap.option("sd", "C", "sd of the values' common error, the selfsense prior of the temperature shift (default: the set's)");
     ap.option("params", "file|builtin", "parameter set the values go into", "thesis-table-3.1");
     ap.option("from", "TEXT", "where the values come from, recorded with the fit", "DSC (entered)");
     addOutOptions(ap);
@@ -439,6 +440,7 @@ int temperatures(const Args& args) {
     t.Mf_C = ap.number("Mf");
     if (ap.has("CA")) t.CA_MPa_per_C = ap.number("CA");
     if (ap.has("CM")) t.CM_MPa_per_C = ap.number("CM");
+    if (ap.has("sd")) t.sd_C = ap.number("sd");
     const MaterialParams p = loadSet(ap.get("params"));
     cal::TemperatureCheck c;
     try {

@@ -77,7 +77,8 @@ int identifiabilityCommand(const Args& args) {
 
     const analysis::Sensitivities s = analysis::computeSensitivities(params, system, wave, rec);
     const analysis::ThetaVec alone = analysis::dataOnlySd(s.dR, rec.noiseR_ohm);
-    const auto cases = analysis::selfsensePriorCases();
+    // The priors are what the filter's set says it knows: the nominal set's when one is given.
+    const auto cases = analysis::selfsensePriorCases(haveNominal ? nominal.uncertainty : params.uncertainty);
     const auto& names = analysis::thetaNames();
     const analysis::ThetaVec dev =
         haveNominal ? analysis::thetaBetween(nominal, params, system) : analysis::ThetaVec::Zero();

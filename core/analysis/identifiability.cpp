@@ -180,8 +180,8 @@ Sensitivities computeSensitivities(const MaterialParams& plant, SystemKind syste
     return s;
 }
 
-std::vector<PriorCase> selfsensePriorCases() {
-    const est::SelfsenseOptions opt;
+std::vector<PriorCase> selfsensePriorCases(const ParameterUncertainty& u) {
+    const est::SelfsenseOptions opt(u);
     const est::ManifoldPriors& a = opt.fixedKs;
     ThetaVec base;
     base << a.lnAh_sd, a.lnAc_sd, a.dTtr_sd_C, a.Rs_sd_ohm, a.lnKs_sd;

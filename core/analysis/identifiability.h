@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "model/material_params.h"
+#include "model/parameter_uncertainty.h"
 #include "model/sma_model.h"
 #include "waveform/waveform.h"
 
@@ -90,12 +91,12 @@ struct PriorCase {
     ThetaVec sd;
 };
 
-// The cases of the design note, with the priors of the selfsense estimator's own defaults
-// (est::ManifoldPriors, est::SelfsenseOptions): hypothesis A (Ks 0.5 %), hypothesis B (Ks 3 %),
+// The cases of the design note, with the priors the selfsense estimator takes from a parameter
+// set's "uncertainty" (est::SelfsenseOptions; the defaults: hypothesis A Ks 0.5 %, B Ks 3 %),
 // no prior on Ks, Ks known, no priors at all, and ln Ks the only unknown (3 % prior; flat).
 // selfsense's third hypothesis N (the nominal wire: h, Cv and dTtr nearly fixed) is not among
 // these cases; it matters only when the nominal set is right.
-std::vector<PriorCase> selfsensePriorCases();
+std::vector<PriorCase> selfsensePriorCases(const ParameterUncertainty& u = {});
 
 struct Bound {
     std::string prior;

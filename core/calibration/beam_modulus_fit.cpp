@@ -215,6 +215,12 @@ MaterialParams applyBeamModulus(const MaterialParams& p, const BeamModulusFit& f
     json::Value r = toJson(f);
     r.set("previous_E_MPa", p.beam.geometry.E_MPa);
     r.set("previous_EI_Nmm2", p.beam.geometry.EI_Nmm2);
+    // The bias stiffness prior follows the modulus interval (EI scales with E; 0.2 % at least).
+    const double sd = relativeSdOfInterval95(f.E_MPa, f.E_ci95_low, f.E_ci95_high, 0.002);
+    if (std::isfinite(sd)) {
+        r.set("previous_stiffness_rel_sd", p.uncertainty.stiffness_rel_sd);
+        out.uncertainty.stiffness_rel_sd = std::min(sd, 0.3);
+    }
     appendCalibrationRecord(out, "beam-modulus", from, r);
     return out;
 }

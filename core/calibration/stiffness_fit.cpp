@@ -1,5 +1,6 @@
 #include "calibration/stiffness_fit.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -75,6 +76,12 @@ MaterialParams applyStiffness(const MaterialParams& p, const StiffnessFit& f, co
     out.spring.Ks_N_per_mm = f.Ks_N_per_mm;
     json::Value r = toJson(f);
     r.set("previous_Ks_N_per_mm", p.spring.Ks_N_per_mm);
+    // The selfsense estimator's stiffness prior follows the fit's interval (0.2 % at least).
+    const double sd = relativeSdOfInterval95(f.Ks_N_per_mm, f.Ks_ci95_low, f.Ks_ci95_high, 0.002);
+    if (std::isfinite(sd)) {
+        r.set("previous_stiffness_rel_sd", p.uncertainty.stiffness_rel_sd);
+        out.uncertainty.stiffness_rel_sd = std::min(sd, 0.3);
+    }
     appendCalibrationRecord(out, "stiffness", from, r);
     return out;
 }

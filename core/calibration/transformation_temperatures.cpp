@@ -45,6 +45,8 @@ SmaMaterial merged(const SmaMaterial& base, const TransformationTemperatures& t)
 const char* zoneAlgorithmName(ZoneAlgorithm a) { return a == ZoneAlgorithm::Overlapped ? "overlapped" : "separated"; }
 
 TemperatureCheck checkTransformationTemperatures(const MaterialParams& base, const TransformationTemperatures& t) {
+    if (t.sd_C && !(*t.sd_C > 0 && *t.sd_C <= 20.0))
+        throw std::invalid_argument("sd_C (" + num(*t.sd_C) + ") must be in (0, 20] °C");
     TemperatureCheck c;
     c.material = merged(base.material, t);
     const PhaseDiagram d(c.material);
@@ -104,6 +106,11 @@ MaterialParams applyTransformationTemperatures(const MaterialParams& base, const
     prev.set("Mf_C", base.material.Mf);
     prev.set("CA_MPa_per_C", base.material.CA);
     prev.set("CM_MPa_per_C", base.material.CM);
+    if (t.sd_C) {
+        prev.set("transformation_T_sd_C", base.uncertainty.transformation_T_sd_C);
+        out.uncertainty.transformation_T_sd_C = *t.sd_C;
+        r.set("sd_C", *t.sd_C);
+    }
     r.set("previous", prev);
     appendCalibrationRecord(out, "transformation-temperatures", from, r);
     out.validateOrThrow();

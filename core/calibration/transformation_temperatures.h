@@ -19,6 +19,10 @@ namespace sma::cal {
 struct TransformationTemperatures {
     double As_C = 0, Af_C = 0, Ms_C = 0, Mf_C = 0;
     std::optional<double> CA_MPa_per_C, CM_MPa_per_C;  // none: keep the set's
+    // How well the four are known: the sd of their common error, °C (a DSC reading is good to
+    // about 1 °C). It becomes the set's uncertainty.transformation_T_sd_C, the prior of the
+    // selfsense estimator's temperature shift. None: keep the set's.
+    std::optional<double> sd_C = std::nullopt;
 };
 
 struct TemperatureCheck {
@@ -29,8 +33,8 @@ struct TemperatureCheck {
     std::vector<std::string> notes;                         // plain-language remarks for the operator
 };
 
-// Throws std::invalid_argument naming the field for non-finite values, Mf >= Ms, As >= Af or a
-// slope <= 0.
+// Throws std::invalid_argument naming the field for non-finite values, Mf >= Ms, As >= Af, a
+// slope <= 0 or an sd outside (0, 20] °C.
 TemperatureCheck checkTransformationTemperatures(const MaterialParams& base, const TransformationTemperatures& t);
 
 const char* zoneAlgorithmName(ZoneAlgorithm a);  // "separated" | "overlapped"

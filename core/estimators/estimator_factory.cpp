@@ -18,7 +18,8 @@ std::vector<std::string> estimatorNames() {
 std::unique_ptr<Estimator> makeEstimator(const std::string& name, const MaterialParams& params, SystemKind system,
                                          const EstimatorSettings& settings) {
     SmaModel model(params, system);
-    if (name == "selfsense") return std::make_unique<SelfsenseEstimator>(model, settings);
+    if (name == "selfsense")
+        return std::make_unique<SelfsenseEstimator>(model, settings, SelfsenseOptions(params.uncertainty));
     if (name == "openloop") return std::make_unique<OpenLoopEstimator>(model);
     if (name == "ekf-implicit") return std::make_unique<ThesisEkfImplicit>(model, settings);
     if (name == "ekf-explicit") return std::make_unique<ThesisEkfExplicit>(model, settings);

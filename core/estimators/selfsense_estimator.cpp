@@ -6,6 +6,23 @@
 
 namespace sma::est {
 
+SelfsenseOptions::SelfsenseOptions(const ParameterUncertainty& u) {
+    for (ManifoldPriors* h : {&fixedKs, &freeKs, &nominal}) {
+        h->lnAh_sd = u.h_rel_sd;
+        h->lnAc_sd = u.Cv_rel_sd;
+        h->dTtr_sd_C = u.transformation_T_sd_C;
+        h->Rs_sd_ohm = u.R_series_sd_ohm;
+    }
+    fixedKs.lnKs_sd = u.stiffness_rel_sd;
+    freeKs.lnKs_sd = std::max(0.03, 2.0 * u.stiffness_rel_sd);
+    nominal.lnKs_sd = std::min(3.0 * u.stiffness_rel_sd, freeKs.lnKs_sd);
+    nominal.lnAh_sd = std::min(0.005, u.h_rel_sd);
+    nominal.lnAc_sd = std::min(0.005, u.Cv_rel_sd);
+    nominal.dTtr_sd_C = std::min(0.1, u.transformation_T_sd_C);
+    nominal.qLnAh = nominal.qLnAc = 1e-8;
+    nominal.qdTtr = 1e-6;
+}
+
 SelfsenseEstimator::SelfsenseEstimator(const SmaModel& model, const EstimatorSettings& settings,
                                        const SelfsenseOptions& opt)
     : h_{ManifoldUkf(model, settings, opt.fixedKs), ManifoldUkf(model, settings, opt.freeKs),

@@ -22,6 +22,7 @@
 #include <memory>
 
 #include "estimators/manifold_ukf.h"
+#include "model/parameter_uncertainty.h"
 
 namespace sma::est {
 
@@ -41,18 +42,15 @@ struct SelfsenseOptions {
     // whole record (docs/selfsense-estimator.md, Limits); without the floor the band would
     // then claim a precision the resistance cannot give.
     double stiffBandFloor = 0.02;
-    SelfsenseOptions() {
-        fixedKs.lnKs_sd = 0.005;
-        freeKs.lnKs_sd = 0.03;
-        // 1.5 %: with 0.5 % N out-fits B on a 5 % stiffness error (partial, seed 7: 0.058 mm
-        // instead of 0.022); with 3 % it costs the matched plant (RMSE > 0.015 mm).
-        nominal.lnKs_sd = 0.015;
-        nominal.lnAh_sd = 0.005;
-        nominal.lnAc_sd = 0.005;
-        nominal.dTtr_sd_C = 0.1;
-        nominal.qLnAh = nominal.qLnAc = 1e-8;
-        nominal.qdTtr = 1e-6;
-    }
+    // The priors that follow from how well the parameter set is known (its "uncertainty"
+    // section): A takes them as they are; B widens the stiffness to at least 3 % (twice the
+    // stated spread when that is more); N keeps h, Cv and the temperatures at the set's values
+    // (within 0.5 %, 0.5 %, 0.1 °C or the stated spread if tighter) and the stiffness within three
+    // times the stated spread (1.5 % by default: with 0.5 % N out-fits B on a 5 % stiffness error,
+    // partial, seed 7: 0.058 mm instead of 0.022; with 3 % it costs the matched plant, RMSE >
+    // 0.015 mm). The defaults of ParameterUncertainty give the priors the design was tested with.
+    explicit SelfsenseOptions(const ParameterUncertainty& u);
+    SelfsenseOptions() : SelfsenseOptions(ParameterUncertainty{}) {}
 };
 
 class SelfsenseEstimator final : public Estimator {

@@ -204,6 +204,21 @@ void validateInitial(const InitialState& s, const std::string& p, std::vector<st
                     "): stress-induced martensite is part of all martensite");
 }
 
+// A spread must be positive (zero would make the estimator's prior singular) and below the
+// point where the parameter stops meaning anything: the estimator clamps h to x0.3..x3, Cv to
+// x0.5..x2, the shift to ±25 °C, R_s to ±3 Ω and the stiffness to x0.5..x2.
+void validateUncertainty(const ParameterUncertainty& u, std::vector<std::string>& e) {
+    auto within = [&](double v, const char* field, double hi, const char* unit) {
+        if (!(v > 0) || !(v <= hi))
+            e.push_back(std::string("uncertainty.") + field + " (" + fmt(v) + ") must be in (0, " + fmt(hi) + "]" + unit);
+    };
+    within(u.h_rel_sd, "h_rel_sd", 1.0, "");
+    within(u.Cv_rel_sd, "Cv_rel_sd", 0.5, "");
+    within(u.transformation_T_sd_C, "transformation_T_sd_C", 20.0, " °C");
+    within(u.R_series_sd_ohm, "R_series_sd_ohm", 3.0, " Ω");
+    within(u.stiffness_rel_sd, "stiffness_rel_sd", 0.3, "");
+}
+
 } // namespace
 
 std::vector<std::string> MaterialParams::validate() const {
@@ -257,6 +272,7 @@ std::vector<std::string> MaterialParams::validate() const {
                     fmt(g.beamLength_mm) + ")");
     if (beam.convection) validateConvection(*beam.convection, "beam.convection", T_amb_C, e);
     if (beam.initial) validateInitial(*beam.initial, "beam.initial_state", e);
+    validateUncertainty(uncertainty, e);
     return e;
 }
 
@@ -345,9 +361,20 @@ MaterialParams MaterialParams::fromJson(const json::Value& v) {
                         {"E_MPa", "thickness_mm", "width_mm", "EI_Nmm2", "beam_length_mm", "wire_length_mm",
                          "offset_mm", "convection", "initial_state"});
     }
+    if (const json::Value* u = r.object(v, "", "uncertainty", false)) {
+        const ParameterUncertainty def;
+        auto& pu = p.uncertainty;
+        pu.h_rel_sd = r.number(u, "uncertainty", "h_rel_sd", def.h_rel_sd);
+        pu.Cv_rel_sd = r.number(u, "uncertainty", "Cv_rel_sd", def.Cv_rel_sd);
+        pu.transformation_T_sd_C = r.number(u, "uncertainty", "transformation_T_sd_C", def.transformation_T_sd_C);
+        pu.R_series_sd_ohm = r.number(u, "uncertainty", "R_series_sd_ohm", def.R_series_sd_ohm);
+        pu.stiffness_rel_sd = r.number(u, "uncertainty", "stiffness_rel_sd", def.stiffness_rel_sd);
+        r.rejectUnknown(u, "uncertainty",
+                        {"h_rel_sd", "Cv_rel_sd", "transformation_T_sd_C", "R_series_sd_ohm", "stiffness_rel_sd"});
+    }
     r.rejectUnknown(&v, "",
                     {"name", "description", "material", "wire", "thermal", "electrical", "initial_state",
-                     "spring", "beam", "sources", "calibration", "format"});
+                     "spring", "beam", "uncertainty", "sources", "calibration", "format"});
     for (const char* keep : {"sources", "calibration"})
         if (const json::Value* x = v.find(keep)) p.extra.set(keep, *x);
 
@@ -413,6 +440,13 @@ json::Value MaterialParams::toJson() const {
     if (beam.convection) b.set("convection", convectionJson(*beam.convection));
     if (beam.initial) b.set("initial_state", initialJson(*beam.initial));
     o.set("beam", b);
+    json::Value u;
+    u.set("h_rel_sd", uncertainty.h_rel_sd);
+    u.set("Cv_rel_sd", uncertainty.Cv_rel_sd);
+    u.set("transformation_T_sd_C", uncertainty.transformation_T_sd_C);
+    u.set("R_series_sd_ohm", uncertainty.R_series_sd_ohm);
+    u.set("stiffness_rel_sd", uncertainty.stiffness_rel_sd);
+    o.set("uncertainty", u);
     if (extra.isObject())
         for (const auto& [k, val] : extra.asObject()) o.set(k, val);
     return o;

@@ -11,6 +11,7 @@
 
 #include "bias/beam_geometry.h"
 #include "json/json_value.h"
+#include "model/parameter_uncertainty.h"
 
 namespace sma {
 
@@ -85,6 +86,7 @@ struct MaterialParams {
     InitialState initial;
     SpringParams spring;
     BeamParams beam;
+    ParameterUncertainty uncertainty;  // how well the above is known (the selfsense priors)
     json::Value extra;               // kept verbatim: "sources", "calibration" history, ...
 
     // Every violated constraint, each naming its JSON field ("material.Mf_C ...").

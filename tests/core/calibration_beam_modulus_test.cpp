@@ -1,6 +1,8 @@
 // Young's modulus of the beam sheet from a tensile test and its flexural rigidity (4.4.2).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "calibration/beam_modulus_fit.h"
@@ -110,6 +112,9 @@ TEST(CalibrationBeamModulus, ApplyReplacesEAndEI) {
     EXPECT_NEAR(out.beam.geometry.E_MPa, 1300.0, 1e-6);
     EXPECT_NEAR(out.beam.geometry.EI_Nmm2, 1300.0 * 10.0 * 1.4 * 1.4 * 1.4 / 12.0, 1e-6);
     EXPECT_EQ(out.extra.find("calibration")->asArray().back().find("what")->asString(), "beam-modulus");
+    // EI scales with E, so the modulus interval is the bias stiffness prior of selfsense.
+    const double sd = std::max(std::log(f.E_MPa / f.E_ci95_low), std::log(f.E_ci95_high / f.E_MPa)) / 1.96;
+    EXPECT_NEAR(out.uncertainty.stiffness_rel_sd, std::max(0.002, sd), 1e-12);
 }
 
 } // namespace

@@ -1,6 +1,7 @@
 // Spring stiffness from force-displacement pairs (4.3.2) and the statistics behind it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <string>
@@ -130,6 +131,28 @@ TEST(CalibrationStiffness, ApplyReplacesKsAndRecordsTheFit) {
     const json::Value& e = out.extra.find("calibration")->asArray().back();
     EXPECT_EQ(e.find("what")->asString(), "stiffness");
     EXPECT_EQ(e.find("result")->find("previous_Ks_N_per_mm")->asNumber(), 0.24);
+}
+
+TEST(CalibrationStiffness, ApplyHandsTheIntervalToTheEstimatorsStiffnessPrior) {
+    // Eight masses with 0.01 mm laser noise: the interval is a fraction of a percent wide, and
+    // the set then tells selfsense how well its Ks is known.
+    const MaterialParams p = loadParams("thesis-table-3.1");
+    StiffnessData d{{}, {}, "pairs.csv", "force_N"};
+    const double noise[] = {0.01, -0.008, 0.004, -0.012, 0.009, -0.003, 0.006, -0.007};
+    for (int k = 0; k < 8; ++k) {
+        d.force_N.push_back(0.1 * (k + 1));
+        d.delta_mm.push_back(d.force_N.back() / 0.25 + noise[k]);
+    }
+    const StiffnessFit f = fitStiffness(d);
+    const MaterialParams out = applyStiffness(p, f, "pairs.csv");
+    const double expected = std::max(std::log(f.Ks_N_per_mm / f.Ks_ci95_low), std::log(f.Ks_ci95_high / f.Ks_N_per_mm)) / 1.96;
+    EXPECT_NEAR(out.uncertainty.stiffness_rel_sd, std::max(0.002, expected), 1e-12);
+    EXPECT_LT(out.uncertainty.stiffness_rel_sd, 0.02);
+    EXPECT_EQ(out.extra.find("calibration")->asArray().back().find("result")->find("previous_stiffness_rel_sd")->asNumber(),
+              p.uncertainty.stiffness_rel_sd);
+    // An exact spring is still not known better than 0.2 %: the rig around it is not exact.
+    StiffnessData exact{{0.1, 0.2, 0.3}, {0.5, 1.0, 1.5}, "pairs.csv", "force_N"};
+    EXPECT_EQ(applyStiffness(p, fitStiffness(exact), "pairs.csv").uncertainty.stiffness_rel_sd, 0.002);
 }
 
 } // namespace

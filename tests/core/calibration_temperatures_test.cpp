@@ -63,5 +63,25 @@ TEST(CalibrationTemperatures, ApplyWritesTheTemperaturesAndRecordsThePreviousOne
     EXPECT_EQ(e.find("result")->find("previous")->find("As_C")->asNumber(), 60.0);
 }
 
+TEST(CalibrationTemperatures, AStatedUncertaintyBecomesTheEstimatorsTemperaturePrior) {
+    const MaterialParams p = loadParams("thesis-table-3.1");
+    TransformationTemperatures t{46.75, 61.75, 57.58, 47.24, {}, {}};
+    EXPECT_EQ(applyTransformationTemperatures(p, t, "DSC").uncertainty.transformation_T_sd_C,
+              p.uncertainty.transformation_T_sd_C);  // none given: the set's stays
+    t.sd_C = 1.0;
+    const MaterialParams out = applyTransformationTemperatures(p, t, "DSC");
+    EXPECT_EQ(out.uncertainty.transformation_T_sd_C, 1.0);
+    const json::Value& r = *out.extra.find("calibration")->asArray().back().find("result");
+    EXPECT_EQ(r.find("sd_C")->asNumber(), 1.0);
+    EXPECT_EQ(r.find("previous")->find("transformation_T_sd_C")->asNumber(), 3.5);
+    t.sd_C = 0.0;
+    try {
+        checkTransformationTemperatures(p, t);
+        FAIL() << "no error";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("sd_C (0)"), std::string::npos) << e.what();
+    }
+}
+
 } // namespace
 } // namespace sma::cal

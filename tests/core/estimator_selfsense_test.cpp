@@ -13,6 +13,7 @@
 
 #include "estimators/estimator.h"
 #include "estimators/offline_run.h"
+#include "estimators/selfsense_estimator.h"
 #include "model/material_params.h"
 #include "sim/simulated_experiment.h"
 #include "waveform/waveform_loader.h"
@@ -45,9 +46,23 @@ struct Scores {
 };
 
 // Simulated recordings are cached: several tests score the same run.
-Scores score(const PlantCase& c, const std::string& wave, int seed = 7, SystemKind system = SystemKind::Spring) {
+// The filter's set is thesis-table-3.1 with the given "uncertainty" (default: the builtin's).
+MaterialParams nominalWith(const ParameterUncertainty& known) {
+    MaterialParams p = loadParams("thesis-table-3.1");
+    p.uncertainty = known;
+    return p;
+}
+
+std::string keyOf(const ParameterUncertainty& u) {
+    return std::to_string(u.h_rel_sd) + "," + std::to_string(u.Cv_rel_sd) + "," + std::to_string(u.transformation_T_sd_C) +
+           "," + std::to_string(u.R_series_sd_ohm) + "," + std::to_string(u.stiffness_rel_sd);
+}
+
+Scores score(const PlantCase& c, const std::string& wave, int seed = 7, SystemKind system = SystemKind::Spring,
+             const ParameterUncertainty& known = {}) {
     static std::map<std::string, Scores> cache;
-    const std::string key = std::string(c.name) + "/" + wave + "/" + toString(system) + "/" + std::to_string(seed);
+    const std::string key = std::string(c.name) + "/" + wave + "/" + toString(system) + "/" + std::to_string(seed) +
+                            "/" + keyOf(known);
     if (auto it = cache.find(key); it != cache.end()) return it->second;
     std::vector<ExperimentRow> rows;
     SimulatedExperimentOptions o;
@@ -63,7 +78,7 @@ Scores score(const PlantCase& c, const std::string& wave, int seed = 7, SystemKi
         truth.push_back(r.delta_true_mm);
     }
     in.deltaTrue = &truth;
-    const MaterialParams nominal = loadParams("thesis-table-3.1");
+    const MaterialParams nominal = nominalWith(known);
     auto self = est::makeEstimator("selfsense", nominal, system);
     auto open = est::makeEstimator("openloop", nominal, system);
     Scores s{est::runEstimator(*self, in), est::runEstimator(*open, in)};
@@ -76,7 +91,7 @@ Scores score(const PlantCase& c, const std::string& wave, int seed = 7, SystemKi
 // the wire side); each sample carries its first-order variance (devices/rig/signal_conditioner.cpp,
 // resistanceVariance) and samples with sd > 10 % of R are NaN. The voltage input is noisy too.
 // R noise sd is then 0.2-1.1 ohm instead of 0.05.
-Scores scoreRigLike(const PlantCase& c, const std::string& wave, int seed) {
+Scores scoreRigLike(const PlantCase& c, const std::string& wave, int seed, const ParameterUncertainty& known = {}) {
     std::vector<ExperimentRow> rows;
     SimulatedExperimentOptions o;
     o.seed = static_cast<std::uint64_t>(seed);
@@ -107,7 +122,7 @@ Scores scoreRigLike(const PlantCase& c, const std::string& wave, int seed) {
     }
     in.deltaTrue = &truth;
     in.Rvar = &rvar;
-    const MaterialParams nominal = loadParams("thesis-table-3.1");
+    const MaterialParams nominal = nominalWith(known);
     auto self = est::makeEstimator("selfsense", nominal, SystemKind::Spring);
     auto open = est::makeEstimator("openloop", nominal, SystemKind::Spring);
     return {est::runEstimator(*self, in), est::runEstimator(*open, in)};
@@ -279,4 +294,64 @@ TEST(SelfsenseEstimator, RigDividerNoiseLowHeatTransferStillTenTimesBetterThanTh
         EXPECT_LE(s.self.max_err_true_mm, 0.3) << what;  // open loop 1.36 mm
         EXPECT_FALSE(s.self.diverged) << what;
     }
+}
+
+TEST(SelfsenseEstimator, PriorsFollowHowWellTheParameterSetIsKnown) {
+    // A: the set's spreads as stated; B: the stiffness may be off by more (>= 3 %); N: the heat
+    // balance and the temperatures as in the set, the stiffness within three times the stated.
+    ParameterUncertainty u;
+    u.h_rel_sd = 0.05;
+    u.Cv_rel_sd = 0.04;
+    u.transformation_T_sd_C = 1.0;
+    u.R_series_sd_ohm = 0.1;
+    u.stiffness_rel_sd = 0.002;
+    const est::SelfsenseOptions o(u);
+    EXPECT_EQ(o.fixedKs.lnAh_sd, 0.05);
+    EXPECT_EQ(o.fixedKs.lnAc_sd, 0.04);
+    EXPECT_EQ(o.fixedKs.dTtr_sd_C, 1.0);
+    EXPECT_EQ(o.fixedKs.Rs_sd_ohm, 0.1);
+    EXPECT_EQ(o.fixedKs.lnKs_sd, 0.002);
+    EXPECT_EQ(o.freeKs.lnKs_sd, 0.03);
+    EXPECT_EQ(o.freeKs.dTtr_sd_C, 1.0);
+    EXPECT_NEAR(o.nominal.lnKs_sd, 0.006, 1e-15);
+    EXPECT_EQ(o.nominal.lnAh_sd, 0.005);
+    EXPECT_EQ(o.nominal.dTtr_sd_C, 0.1);
+    EXPECT_EQ(o.nominal.Rs_sd_ohm, 0.1);
+    u.stiffness_rel_sd = 0.05;  // an uncalibrated spring
+    EXPECT_EQ(est::SelfsenseOptions(u).freeKs.lnKs_sd, 0.1);
+    EXPECT_EQ(est::SelfsenseOptions(u).nominal.lnKs_sd, 0.1);
+}
+
+TEST(SelfsenseEstimator, KnownHeatTransferAndTemperaturesCutTheRigNoiseOnsetError) {
+    // With the rig's divider noise the first onset is where a filter that must learn h and the
+    // temperature shift pays (docs, "On the rig's divider noise"). A set that says it knows them
+    // (a heat fit, DSC: h and Cv to 5 %, the temperatures to 1 °C) gives that back.
+    ParameterUncertainty known;
+    known.h_rel_sd = 0.05;
+    known.Cv_rel_sd = 0.05;
+    known.transformation_T_sd_C = 1.0;
+    for (int seed : kSeeds) {
+        const Scores def = scoreRigLike({"matched"}, "thesis-partial", seed);
+        const Scores tight = scoreRigLike({"matched"}, "thesis-partial", seed, known);
+        const std::string what = label("rig-like matched, known h/Cv/T", "thesis-partial", seed);
+        EXPECT_LE(tight.self.max_err_true_mm, 0.2) << what;  // default priors: 0.17 / 0.27 mm
+        EXPECT_LE(tight.self.max_err_true_mm, 0.8 * def.self.max_err_true_mm) << what;
+        EXPECT_LE(tight.self.rmse_true_mm, 0.02) << what;
+    }
+}
+
+TEST(SelfsenseEstimator, AStatedStiffnessUncertaintyLetsItLearnTheStiffness) {
+    // A set that says its spring is known only to 5 % (no stiffness calibration): the 5 %
+    // stiffness error is then learned on partial and square cycles to well under half the
+    // open loop's error (the default 0.5 % prior: 0.33-0.63 of it).
+    ParameterUncertainty loose;
+    loose.stiffness_rel_sd = 0.05;
+    const PlantCase c{"Ks1.05", 1, 1, 0, 0, 1.05};
+    for (int seed : kSeeds)
+        for (const char* w : {"thesis-partial", "square-10s"}) {
+            const Scores s = score(c, w, seed, SystemKind::Spring, loose);
+            const std::string what = label("Ks1.05, stiffness known to 5 %", w, seed);
+            EXPECT_LE(s.self.rmse_true_mm, 0.5 * s.open.rmse_true_mm) << what;
+            expectHonest(s, what);
+        }
 }

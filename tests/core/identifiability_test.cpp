@@ -197,3 +197,15 @@ TEST(Identifiability, TighterPriorsAndMoreDataOnlyShrinkTheBound) {
         last = b.deltaBatch_mm;
     }
 }
+
+TEST(Identifiability, PriorCasesTakeTheSetsUncertainty) {
+    ParameterUncertainty u;
+    u.transformation_T_sd_C = 1.0;
+    u.stiffness_rel_sd = 0.002;
+    const auto cases = selfsensePriorCases(u);
+    ASSERT_FALSE(cases.empty());
+    EXPECT_EQ(cases[0].name, "A");
+    EXPECT_EQ(cases[0].sd(kDTtr), 1.0);
+    EXPECT_EQ(cases[0].sd(kLnKs), 0.002);
+    EXPECT_EQ(cases[1].sd(kLnKs), 0.03);  // B: the stiffness may be off
+}

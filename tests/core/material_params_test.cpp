@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "model/material_params.h"
 
 using namespace sma;
@@ -115,4 +117,39 @@ TEST(MaterialParams, ConsistentInitialStateHasZeroInvariant) {
     const double eps = p.material.eps0 - p.initial.sigma0 * A / (p.spring.Ks_N_per_mm * p.spring.L0_mm);
     const double C = p.initial.sigma0 - p.material.Dm * (eps - p.material.eps_l * p.initial.xiS0);
     EXPECT_NEAR(C, 0.0, 0.01);
+}
+
+TEST(MaterialParams, UncertaintySectionRoundTripsAndDefaultsToTheDesignPriorsWhenAbsent) {
+    json::Value j = loadParams("thesis-table-3.1").toJson();
+    j["uncertainty"].set("transformation_T_sd_C", 1.0);
+    j["uncertainty"].set("stiffness_rel_sd", 0.02);
+    const MaterialParams p = MaterialParams::fromJson(j);
+    EXPECT_EQ(p.uncertainty.transformation_T_sd_C, 1.0);
+    EXPECT_EQ(p.uncertainty.stiffness_rel_sd, 0.02);
+    EXPECT_EQ(MaterialParams::fromJson(p.toJson()).uncertainty.stiffness_rel_sd, 0.02);
+    // A set written before the section existed (a recording's params_json) keeps the defaults.
+    auto& top = j.asObject();
+    top.erase(std::remove_if(top.begin(), top.end(), [](const auto& kv) { return kv.first == "uncertainty"; }), top.end());
+    const MaterialParams old = MaterialParams::fromJson(j);
+    const ParameterUncertainty def;
+    EXPECT_EQ(old.uncertainty.h_rel_sd, def.h_rel_sd);
+    EXPECT_EQ(old.uncertainty.transformation_T_sd_C, def.transformation_T_sd_C);
+    EXPECT_EQ(old.uncertainty.stiffness_rel_sd, def.stiffness_rel_sd);
+}
+
+TEST(MaterialParams, ImpossibleUncertaintiesAreRejectedNamingTheField) {
+    MaterialParams p = loadParams("thesis-table-3.1");
+    p.uncertainty.h_rel_sd = 0.0;           // a zero prior would make the estimator's covariance singular
+    p.uncertainty.R_series_sd_ohm = 5.0;    // beyond the estimator's +-3 ohm clamp
+    const auto e = p.validate();
+    EXPECT_TRUE(anyContains(e, "uncertainty.h_rel_sd (0)")) << e.size();
+    EXPECT_TRUE(anyContains(e, "uncertainty.R_series_sd_ohm (5)")) << e.size();
+    json::Value j = loadParams("thesis-table-3.1").toJson();
+    j["uncertainty"].set("Ks_sd", 0.01);    // not a key
+    try {
+        MaterialParams::fromJson(j);
+        FAIL() << "expected an error";
+    } catch (const std::invalid_argument& x) {
+        EXPECT_NE(std::string(x.what()).find("uncertainty.Ks_sd: unknown key"), std::string::npos) << x.what();
+    }
 }

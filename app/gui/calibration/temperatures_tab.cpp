@@ -32,8 +32,11 @@ TemperaturesTab::TemperaturesTab(QWidget* parent) : QWidget(parent) {
     Mf_ = edit(tr("martensite finish at zero stress, °C"));
     CA_ = edit(tr("slope of the reverse (As, Af) lines, MPa/°C; empty: the set's"));
     CM_ = edit(tr("slope of the forward (Ms, Mf) lines, MPa/°C; empty: the set's"));
+    sd_ = edit(tr("sd of the four values' common error, °C (a DSC reading: about 1 °C); it becomes the prior of "
+                  "the selfsense estimator's temperature shift. Empty: the set's"));
     CA_->setPlaceholderText(tr("the set's"));
     CM_->setPlaceholderText(tr("the set's"));
+    sd_->setPlaceholderText(tr("the set's"));
     params_ = new ParamsPicker(false, this);
     auto* fill = new QPushButton(tr("Fill from the set"), this);
     from_ = new QLineEdit(QStringLiteral("DSC (entered)"), this);
@@ -56,6 +59,7 @@ TemperaturesTab::TemperaturesTab(QWidget* parent) : QWidget(parent) {
     form->addRow(tr("Mf (°C)"), Mf_);
     form->addRow(tr("CA (MPa/°C)"), CA_);
     form->addRow(tr("CM (MPa/°C)"), CM_);
+    form->addRow(tr("Uncertainty (°C)"), sd_);
     form->addRow(tr("From"), from_);
     c->addLayout(form);
     c->addWidget(summary_);
@@ -70,7 +74,7 @@ TemperaturesTab::TemperaturesTab(QWidget* parent) : QWidget(parent) {
     lay->addWidget(controls);
     lay->addWidget(preview_, 1);
 
-    for (ui::NumberEdit* e : {As_, Af_, Ms_, Mf_, CA_, CM_})
+    for (ui::NumberEdit* e : {As_, Af_, Ms_, Mf_, CA_, CM_, sd_})
         connect(e, &QLineEdit::textEdited, this, [this] { check(); });
     connect(fill, &QPushButton::clicked, this, &TemperaturesTab::fillFromSet);
     connect(apply_, &QPushButton::clicked, this, [this] {
@@ -89,13 +93,16 @@ void TemperaturesTab::setValues(const cal::TransformationTemperatures& t) {
     else CA_->clear();
     if (t.CM_MPa_per_C) CM_->setValue(*t.CM_MPa_per_C);
     else CM_->clear();
+    if (t.sd_C) sd_->setValue(*t.sd_C);
+    else sd_->clear();
     check();
 }
 
 void TemperaturesTab::fillFromSet() {
     try {
-        const SmaMaterial m = params_->load().material;
-        setValues({m.As, m.Af, m.Ms, m.Mf, m.CA, m.CM});
+        const MaterialParams p = params_->load();
+        const SmaMaterial& m = p.material;
+        setValues({m.As, m.Af, m.Ms, m.Mf, m.CA, m.CM, p.uncertainty.transformation_T_sd_C});
     } catch (const std::exception& e) {
         msg_->showError(QString::fromStdString(e.what()));
     }
@@ -115,7 +122,8 @@ std::optional<cal::TransformationTemperatures> TemperaturesTab::values(std::stri
         } else {
             *f.out = f.e->value();
         }
-    for (auto [name, e, out] : {std::tuple{"CA_MPa_per_C", CA_, &t.CA_MPa_per_C}, std::tuple{"CM_MPa_per_C", CM_, &t.CM_MPa_per_C}}) {
+    for (auto [name, e, out] : {std::tuple{"CA_MPa_per_C", CA_, &t.CA_MPa_per_C}, std::tuple{"CM_MPa_per_C", CM_, &t.CM_MPa_per_C},
+                                std::tuple{"sd_C", sd_, &t.sd_C}}) {
         if (e->text().trimmed().isEmpty()) continue;
         if (!e->isNumber()) {
             *error = std::string(name) + ": '" + e->text().toStdString() + "' is not a number (leave it empty for the set's)";

@@ -48,7 +48,7 @@ signals:
 private:
     std::optional<cal::TransformationTemperatures> values(std::string* error) const;
 
-    ui::NumberEdit *As_, *Af_, *Ms_, *Mf_, *CA_, *CM_;
+    ui::NumberEdit *As_, *Af_, *Ms_, *Mf_, *CA_, *CM_, *sd_;
     ParamsPicker* params_;
     QLineEdit* from_;
     QLabel* summary_;
