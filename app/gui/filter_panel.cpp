@@ -71,6 +71,32 @@ FilterPanel::FilterPanel(QWidget* parent) : QWidget(parent) {
     il->addRow(tr("ξ0"), xi0_);
     il->addRow(tr("ξs0"), xiS0_);
     lay->addWidget(ibox);
+
+    // The selfsense priors are a statement about the wire, so they are fields of the set
+    // (docs/selfsense-estimator.md, "Priors from the parameter set"); the calibrations fill them.
+    auto* ubox = new QGroupBox(tr("How well the set is known (selfsense priors)"), this);
+    ubox->setToolTip(tr("The spread selfsense allows each parameter around the set's value: what it may learn "
+                        "from the resistance and how far. Tighter after a calibration (stiffness, heat fit, DSC) "
+                        "gives better estimates; a spread that is too tight leaves an error the resistance "
+                        "cannot correct. Fields of the set's \"uncertainty\" section."));
+    auto* ul = new QFormLayout(ubox);
+    auto known = [ubox](const QString& tip) {
+        auto* e = new ui::NumberEdit(ubox);
+        e->setToolTip(tip);
+        return e;
+    };
+    hSd_ = known(tr("relative sd of the heat-transfer coefficient h (0.2 = ±20 %; a heat fit: about 0.05)"));
+    cvSd_ = known(tr("relative sd of the heat capacity Cv (0.1 = ±10 %)"));
+    tSd_ = known(tr("sd of a common shift of As, Af, Ms, Mf, °C (DSC: about 1)"));
+    rsSd_ = known(tr("sd of an extra series resistance (leads, contacts), Ω"));
+    kSd_ = known(tr("relative sd of the bias stiffness, spring Ks or beam EI (calibrated: the fit's interval; "
+                    "an uncalibrated spring: 0.05)"));
+    ul->addRow(tr("h, relative sd"), hSd_);
+    ul->addRow(tr("Cv, relative sd"), cvSd_);
+    ul->addRow(tr("As…Mf, sd (°C)"), tSd_);
+    ul->addRow(tr("Series R, sd (Ω)"), rsSd_);
+    ul->addRow(tr("Stiffness, relative sd"), kSd_);
+    lay->addWidget(ubox);
     lay->addStretch();
 
     connect(filter_, &QComboBox::currentIndexChanged, this, &FilterPanel::changed);
@@ -85,11 +111,18 @@ FilterPanel::FilterPanel(QWidget* parent) : QWidget(parent) {
     const std::pair<ui::NumberEdit*, const char*> fields[] = {{T0_, "initial_state.T0_C"},
                                                               {sigma0_, "initial_state.sigma0_MPa"},
                                                               {xi0_, "initial_state.xi0"},
-                                                              {xiS0_, "initial_state.xiS0"}};
-    for (auto [e, name] : fields)
+                                                              {xiS0_, "initial_state.xiS0"},
+                                                              {hSd_, "uncertainty.h_rel_sd"},
+                                                              {cvSd_, "uncertainty.Cv_rel_sd"},
+                                                              {tSd_, "uncertainty.transformation_T_sd_C"},
+                                                              {rsSd_, "uncertainty.R_series_sd_ohm"},
+                                                              {kSd_, "uncertainty.stiffness_rel_sd"}};
+    for (auto [e, name] : fields) {
+        e->setObjectName(QString::fromLatin1(name));  // the set's field it edits (tests find it by that)
         connect(e, &QLineEdit::textEdited, this, [this, n = QString::fromLatin1(name)](const QString& t) {
-            emit initialStateEdited(n, t);
+            emit fieldEdited(n, t);
         });
+    }
 }
 
 app::FilterChoice FilterPanel::choice() const {
@@ -113,11 +146,14 @@ SystemKind FilterPanel::system() const { return SystemKind(system_->currentData(
 
 void FilterPanel::setSystem(SystemKind k) { system_->setCurrentIndex(system_->findData(int(k))); }
 
-void FilterPanel::showParams(const QString& name, bool valid, const QString& firstError, const InitialState& init) {
+void FilterPanel::showParams(const QString& name, bool valid, const QString& firstError, const InitialState& init,
+                             const ParameterUncertainty& known) {
     params_->setText(valid ? QStringLiteral("<b>%1</b> — valid").arg(name.toHtmlEscaped())
                            : QStringLiteral("<b>%1</b> — <span style='color:#d55e00'>%2</span>")
                                  .arg(name.toHtmlEscaped(), firstError.toHtmlEscaped()));
-    for (auto [e, v] : {std::pair{T0_, init.T0}, {sigma0_, init.sigma0}, {xi0_, init.xi0}, {xiS0_, init.xiS0}})
+    for (auto [e, v] : {std::pair{T0_, init.T0}, {sigma0_, init.sigma0}, {xi0_, init.xi0}, {xiS0_, init.xiS0},
+                        {hSd_, known.h_rel_sd}, {cvSd_, known.Cv_rel_sd}, {tSd_, known.transformation_T_sd_C},
+                        {rsSd_, known.R_series_sd_ohm}, {kSd_, known.stiffness_rel_sd}})
         if (!e->hasFocus()) e->setValue(v);
 }
 

@@ -1,8 +1,9 @@
 #pragma once
 // The filter: the estimator variant (the recommended "selfsense" first, the thesis variants
 // selectable), Q = q I, the measurement variance r, the initial state (the parameter set's
-// initial_state fields, edited here or in the parameter editor), the bias system, and which
-// parameter set is in use with its validity.
+// initial_state fields, edited here or in the parameter editor), how well the set is known
+// (its uncertainty fields: the selfsense priors), the bias system, and which parameter set is
+// in use with its validity.
 #include <QWidget>
 
 #include "app/session/session_settings.h"
@@ -26,13 +27,15 @@ public:
     void setChoice(const app::FilterChoice& c);
     SystemKind system() const;
     void setSystem(SystemKind k);
-    // Shows the set in use (name, valid or the first error) and its initial state.
-    void showParams(const QString& name, bool valid, const QString& firstError, const InitialState& init);
+    // Shows the set in use (name, valid or the first error), its initial state and uncertainty.
+    void showParams(const QString& name, bool valid, const QString& firstError, const InitialState& init,
+                    const ParameterUncertainty& known);
     void setRunning(bool running);
 
 signals:
     void changed();
-    void initialStateEdited(QString field, QString text); // "initial_state.T0_C", "27"
+    // A field of the set edited here: "initial_state.T0_C", "27" or "uncertainty.h_rel_sd", "0.05".
+    void fieldEdited(QString field, QString text);
     void editParamsRequested();
     void systemChanged(sma::SystemKind k);
 
@@ -44,6 +47,7 @@ private:
     QComboBox* system_;
     QLabel* params_;
     ui::NumberEdit *T0_, *sigma0_, *xi0_, *xiS0_;
+    ui::NumberEdit *hSd_, *cvSd_, *tSd_, *rsSd_, *kSd_;
 };
 
 } // namespace sma::gui

@@ -104,7 +104,7 @@ void MainWindow::buildDocks() {
     analysisDock_->hide();
 
     connect(params_, &ui::ParameterSetEditor::paramsEdited, this, &MainWindow::onParamsEdited);
-    connect(filter_, &FilterPanel::initialStateEdited, params_,
+    connect(filter_, &FilterPanel::fieldEdited, params_,
             [this](const QString& f, const QString& t) { params_->setFieldText(f, t); });
     connect(filter_, &FilterPanel::editParamsRequested, this, [this] { showView(QStringLiteral("parameters")); });
     connect(devices_, &DevicesPanel::choiceChanged, this, &MainWindow::updateRigLimit);
@@ -283,9 +283,12 @@ void MainWindow::onState(app::SessionState s) {
 void MainWindow::onParamsEdited(bool valid) {
     const QStringList errs = params_->errors();
     // An invalid set keeps showing the last valid initial state (not zeros) while the error is fixed.
-    if (auto p = params_->params()) lastInitial_ = p->initial;
+    if (auto p = params_->params()) {
+        lastInitial_ = p->initial;
+        lastKnown_ = p->uncertainty;
+    }
     filter_->showParams(params_->fieldText(QStringLiteral("name")), valid, errs.isEmpty() ? QString() : errs.front(),
-                        lastInitial_);
+                        lastInitial_, lastKnown_);
     if (auto p = params_->params()) stateViews_->setMaterial(p->material);
 }
 

@@ -116,6 +116,7 @@ private:
     CalibrationPanel* calibration_ = nullptr;
     bool autoAcceptCalibrated_ = false;
     InitialState lastInitial_; // the last valid set's: what the Filter tab shows while the set is invalid
+    ParameterUncertainty lastKnown_;
     QTabWidget* setupTabs_;
     QDockWidget *setupDock_, *stateDock_, *replayDock_, *analysisDock_;
     QMenu* recentMenu_ = nullptr;

@@ -440,16 +440,20 @@ json::Value MaterialParams::toJson() const {
     if (beam.convection) b.set("convection", convectionJson(*beam.convection));
     if (beam.initial) b.set("initial_state", initialJson(*beam.initial));
     o.set("beam", b);
-    json::Value u;
-    u.set("h_rel_sd", uncertainty.h_rel_sd);
-    u.set("Cv_rel_sd", uncertainty.Cv_rel_sd);
-    u.set("transformation_T_sd_C", uncertainty.transformation_T_sd_C);
-    u.set("R_series_sd_ohm", uncertainty.R_series_sd_ohm);
-    u.set("stiffness_rel_sd", uncertainty.stiffness_rel_sd);
-    o.set("uncertainty", u);
+    o.set("uncertainty", uncertaintyJson(uncertainty));
     if (extra.isObject())
         for (const auto& [k, val] : extra.asObject()) o.set(k, val);
     return o;
+}
+
+json::Value uncertaintyJson(const ParameterUncertainty& u) {
+    json::Value j;
+    j.set("h_rel_sd", u.h_rel_sd);
+    j.set("Cv_rel_sd", u.Cv_rel_sd);
+    j.set("transformation_T_sd_C", u.transformation_T_sd_C);
+    j.set("R_series_sd_ohm", u.R_series_sd_ohm);
+    j.set("stiffness_rel_sd", u.stiffness_rel_sd);
+    return j;
 }
 
 MaterialParams loadParams(const std::string& spec) {

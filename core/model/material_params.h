@@ -100,6 +100,9 @@ struct MaterialParams {
 
 // Reads a builtin name ("thesis-table-3.1") or a JSON file path. Throws with the file/field.
 MaterialParams loadParams(const std::string& spec);
+
+// The "uncertainty" section of a parameter set as JSON.
+json::Value uncertaintyJson(const ParameterUncertainty& u);
 std::vector<std::string> builtinParamNames();
 
 } // namespace sma

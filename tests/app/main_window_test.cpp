@@ -2,6 +2,7 @@
 
 #include <QFileInfo>
 #include <QJsonDocument>
+#include <QLineEdit>
 #include <QProcess>
 #include <QPushButton>
 #include <QTableWidget>
@@ -117,6 +118,30 @@ TEST(MainWindow, AnInvalidParameterSetDoesNotStartAndNamesTheField) {
     const QString err = win.w->startRun();
     EXPECT_NE(err.indexOf("material.As_C"), -1) << err.toStdString();
     EXPECT_FALSE(win.w->session()->isActive());
+}
+
+TEST(MainWindow, TheFilterTabShowsAndEditsHowWellTheSetIsKnown) {
+    Window win;
+    auto* filter = win.w->findChild<sma::gui::FilterPanel*>();
+    ASSERT_NE(filter, nullptr);
+    auto* stiffness = filter->findChild<QLineEdit*>(QStringLiteral("uncertainty.stiffness_rel_sd"));
+    auto* temperatures = filter->findChild<QLineEdit*>(QStringLiteral("uncertainty.transformation_T_sd_C"));
+    ASSERT_NE(stiffness, nullptr);
+    ASSERT_NE(temperatures, nullptr);
+    EXPECT_EQ(temperatures->text(), QStringLiteral("3.5"));  // the builtin's
+    // Edited in the Filter tab: the session's set (what selfsense is built from) follows.
+    stiffness->setText(QStringLiteral("0.05"));
+    emit stiffness->textEdited(stiffness->text());
+    auto p = win.w->parameterEditor()->params();
+    ASSERT_TRUE(p.has_value());
+    EXPECT_EQ(p->uncertainty.stiffness_rel_sd, 0.05);
+    // Edited in the parameter editor: the Filter tab shows it.
+    win.w->parameterEditor()->setFieldText(QStringLiteral("uncertainty.transformation_T_sd_C"), QStringLiteral("1"));
+    EXPECT_EQ(temperatures->text(), QStringLiteral("1"));
+    // An impossible spread is refused by name.
+    win.w->parameterEditor()->setFieldText(QStringLiteral("uncertainty.h_rel_sd"), QStringLiteral("0"));
+    const QString err = win.w->startRun();
+    EXPECT_NE(err.indexOf("uncertainty.h_rel_sd"), -1) << err.toStdString();
 }
 
 TEST(MainWindow, ASavedSessionRestoresSettingsViewsAndLayout) {

@@ -2,6 +2,8 @@
 
 #include <QTemporaryDir>
 
+#include <algorithm>
+
 #include "widgets/editors/parameter_set_editor.h"
 
 using sma::ui::ParameterSetEditor;
@@ -61,4 +63,16 @@ TEST(ParameterSetEditor, SavesOnlyAValidSet) {
     e.setFieldText("wire.d_mm", "-1");
     EXPECT_FALSE(e.saveFile(dir.filePath("bad.json"), &err));
     EXPECT_NE(err.indexOf("d_mm"), -1) << err.toStdString();
+}
+
+TEST(ParameterSetEditor, ASetWithoutAnUncertaintySectionShowsTheDefaultsToEdit) {
+    ParameterSetEditor e;
+    sma::json::Value j = sma::loadParams("thesis-table-3.1").toJson();
+    auto& top = j.asObject();
+    top.erase(std::remove_if(top.begin(), top.end(), [](const auto& kv) { return kv.first == "uncertainty"; }), top.end());
+    ASSERT_TRUE(e.setJson(j));
+    EXPECT_EQ(e.fieldText("uncertainty.h_rel_sd"), QStringLiteral("0.2"));
+    ASSERT_TRUE(e.setFieldText("uncertainty.stiffness_rel_sd", "0.02"));
+    ASSERT_TRUE(e.params());
+    EXPECT_EQ(e.params()->uncertainty.stiffness_rel_sd, 0.02);
 }

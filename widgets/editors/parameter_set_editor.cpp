@@ -119,6 +119,8 @@ bool ParameterSetEditor::setJson(const json::Value& v) {
         if (!t->contains("cv_scale")) t->set("cv_scale", 1.0);
         if (json::Value* c = t->find("convection"); c && c->isObject() && !c->contains("scale")) c->set("scale", 1.0);
     }
+    // So is how well the set is known (a set written before the section existed gets the defaults).
+    if (!base_.contains("uncertainty")) base_.set("uncertainty", uncertaintyJson(ParameterUncertainty{}));
     rebuild();
     revalidate();
     return true;
