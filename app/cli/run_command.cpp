@@ -48,6 +48,15 @@ app::SessionSettings settingsFrom(const ArgParser& ap) {
     s.rig.speed = ap.number("speed");
     s.rig.asFastAsPossible = ap.isSet("as-fast-as-possible");
     if (!(s.rig.speed > 0)) throw UsageError("smasense-cli run: --speed must be > 0");
+    WireDeviation& d = s.rig.plantDeviation;
+    d.hScale = ap.number("wire-h-scale");
+    d.cvScale = ap.number("wire-cv-scale");
+    d.dT_C = ap.number("wire-T-shift");
+    d.Rseries_ohm = ap.number("wire-r-series");
+    d.stiffnessScale = ap.number("wire-stiffness-scale");
+    if (!d.isNone() && s.rig.kind != app::RigChoice::Kind::Simulated)
+        throw UsageError("smasense-cli run: --wire-* options are for --rig simulated (a rig file has its \"simulation\" section)");
+    if (const auto e = d.validate(); !e.empty()) throw UsageError("smasense-cli run: simulated wire: " + e.front());
     s.waveform = loadWaveform(ap.get("waveform"));
     s.filter.name = ap.get("filter");
     s.filter.settings.q = ap.number("q");
@@ -88,6 +97,11 @@ int runCommand(const Args& args) {
     ap.option("psu-port", "PATH", "SCPI supply serial port (overrides the rig file)");
     ap.option("baud", "N", "DAQ baud rate (overrides the rig file)");
     ap.option("speed", "N", "simulated rig: N x real time; replay: x0.1...x100", "1");
+    ap.option("wire-h-scale", "X", "simulated rig: the wire's h is X times the set's", "1");
+    ap.option("wire-cv-scale", "X", "simulated rig: the wire's Cv is X times the set's", "1");
+    ap.option("wire-T-shift", "C", "simulated rig: the wire's As, Af, Ms, Mf are C °C above the set's", "0");
+    ap.option("wire-r-series", "OHM", "simulated rig: extra series resistance of leads and contacts", "0");
+    ap.option("wire-stiffness-scale", "X", "simulated rig: the bias stiffness (Ks or EI) is X times the set's", "1");
     ap.option("out", "rec.csv", "recording to write");
     ap.flag("as-fast-as-possible", "simulated rig: no real-time pacing");
     ap.flag("regenerate-sigma", "ukf: regenerate sigma points for the measurement update");

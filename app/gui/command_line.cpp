@@ -55,8 +55,14 @@ std::optional<CommandLine> parseCommandLine(const QStringList& arguments) {
     const QCommandLineOption bench(QStringLiteral("benchmark"), QStringLiteral("Headless benchmark: simulated rig at --benchmark-rate with all views, prints frame time and latency as JSON."));
     const QCommandLineOption benchRate(QStringLiteral("benchmark-rate"), QStringLiteral("Sample rate of the benchmark, Hz (default 1000)."), QStringLiteral("HZ"));
     const QCommandLineOption benchSeconds(QStringLiteral("benchmark-seconds"), QStringLiteral("Wall time of the benchmark (default 20)."), QStringLiteral("S"));
+    const QCommandLineOption wireH(QStringLiteral("wire-h-scale"), QStringLiteral("Simulated rig: the wire's h is X times the set's."), QStringLiteral("X"));
+    const QCommandLineOption wireCv(QStringLiteral("wire-cv-scale"), QStringLiteral("Simulated rig: the wire's Cv is X times the set's."), QStringLiteral("X"));
+    const QCommandLineOption wireDT(QStringLiteral("wire-T-shift"), QStringLiteral("Simulated rig: the wire's As, Af, Ms, Mf are C above the set's."), QStringLiteral("C"));
+    const QCommandLineOption wireRs(QStringLiteral("wire-r-series"), QStringLiteral("Simulated rig: extra series resistance, ohm."), QStringLiteral("OHM"));
+    const QCommandLineOption wireK(QStringLiteral("wire-stiffness-scale"), QStringLiteral("Simulated rig: the bias stiffness is X times the set's."), QStringLiteral("X"));
     for (const auto* o : {&rig, &waveform, &filter, &qOpt, &rOpt, &params, &system, &sessionDir, &session, &port, &psuPort, &analyze,
-                          &speed, &start, &shot, &shotAt, &shotView, &shotCrop, &quit, &dark, &bench, &benchRate, &benchSeconds})
+                          &speed, &start, &shot, &shotAt, &shotView, &shotCrop, &quit, &dark, &bench, &benchRate, &benchSeconds,
+                          &wireH, &wireCv, &wireDT, &wireRs, &wireK})
         p.addOption(*o);
     p.process(arguments);
 
@@ -98,7 +104,10 @@ std::optional<CommandLine> parseCommandLine(const QStringList& arguments) {
         c.speed = s;
     }
     if (!number(shotAt, "screenshot-at", c.screenshotAt_s)) return std::nullopt;
-    for (auto [opt, name, target] : {std::tuple{&qOpt, "q", &c.q}, std::tuple{&rOpt, "r", &c.r}}) {
+    for (auto [opt, name, target] : {std::tuple{&qOpt, "q", &c.q}, std::tuple{&rOpt, "r", &c.r},
+                                     std::tuple{&wireH, "wire-h-scale", &c.wireH}, std::tuple{&wireCv, "wire-cv-scale", &c.wireCv},
+                                     std::tuple{&wireDT, "wire-T-shift", &c.wireDT}, std::tuple{&wireRs, "wire-r-series", &c.wireRs},
+                                     std::tuple{&wireK, "wire-stiffness-scale", &c.wireK}}) {
         double v = 0;
         if (!number(*opt, name, v)) return std::nullopt;
         if (p.isSet(*opt)) *target = v;

@@ -25,6 +25,8 @@ struct CommandLine {
     QString analyze;        // a recording to open in offline analysis
     std::optional<double> speed;
     std::optional<double> q, r; // filter process noise and measurement variance (ohm^2)
+    // The simulated wire against the filter's set (as smasense-cli run --wire-*); unset: the session's.
+    std::optional<double> wireH, wireCv, wireDT, wireRs, wireK;
     bool start = false;
     QString screenshot;     // FILE.png of the main window
     double screenshotAt_s = NAN; // run time; NaN: when the run ends (or at once without --start)

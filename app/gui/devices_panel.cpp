@@ -60,10 +60,42 @@ DevicesPanel::DevicesPanel(QWidget* parent) : QWidget(parent) {
     // Simulated.
     auto* sim = new QWidget(pages_);
     auto* sf = new QFormLayout(sim);
-    sf->addRow(new QLabel(tr("The thesis rig in process: the plant simulator runs the filter's parameter set and bias "
-                             "system (an edited set: Table 3.1), analog drive ×4, R0 = 5 Ω, laser 25 mm/V, 10-bit ADC, "
-                             "0.01 V channel noise. For a deliberately mismatched wire use a rig file with a "
-                             "\"simulation\" section (docs/devices.md)."), sim));
+    auto* simNote = new QLabel(tr("The thesis rig in process: the plant simulator runs the filter's parameter set and "
+                                  "bias system, analog drive ×4, R0 = 5 Ω, laser 25 mm/V, 10-bit ADC, 0.01 V channel "
+                                  "noise. A real wire is never its model: set below how the simulated wire differs "
+                                  "from the set, and watch which filter still follows the laser."), sim);
+    simNote->setWordWrap(true);
+    sf->addRow(simNote);
+    auto spin = [sim](double lo, double hi, double step, int decimals, double value, const QString& prefix,
+                      const QString& suffix, const QString& tip) {
+        auto* b = new QDoubleSpinBox(sim);
+        b->setRange(lo, hi);
+        b->setSingleStep(step);
+        b->setDecimals(decimals);
+        b->setValue(value);
+        b->setPrefix(prefix);
+        b->setSuffix(suffix);
+        b->setToolTip(tip);
+        return b;
+    };
+    wireH_ = spin(0.3, 3.0, 0.05, 3, 1.0, tr("×"), QString(), tr("the simulated wire's heat-transfer coefficient h against the set's"));
+    wireCv_ = spin(0.5, 2.0, 0.05, 3, 1.0, tr("×"), QString(), tr("the simulated wire's heat capacity Cv against the set's"));
+    wireDT_ = spin(-20.0, 20.0, 0.5, 2, 0.0, QString(), tr(" °C"), tr("shift of the simulated wire's As, Af, Ms, Mf against the set's"));
+    wireRs_ = spin(0.0, 5.0, 0.05, 3, 0.0, tr("+"), tr(" Ω"), tr("extra series resistance of the simulated wire (leads, contacts)"));
+    wireK_ = spin(0.5, 2.0, 0.01, 3, 1.0, tr("×"), QString(), tr("the simulated bias stiffness (spring Ks or beam EI) against the set's"));
+    auto* wireBox = new QGroupBox(tr("Simulated wire vs. the filter's set"), sim);
+    auto* wf = new QFormLayout(wireBox);
+    wf->addRow(tr("h"), wireH_);
+    wf->addRow(tr("Cv"), wireCv_);
+    wf->addRow(tr("As…Mf"), wireDT_);
+    wf->addRow(tr("Series R"), wireRs_);
+    wf->addRow(tr("Stiffness"), wireK_);
+    auto* matched = new QPushButton(tr("Matched (reset)"), wireBox);
+    wf->addRow(QString(), matched);
+    connect(matched, &QPushButton::clicked, this, [this] {
+        for (auto [b, v] : {std::pair{wireH_, 1.0}, {wireCv_, 1.0}, {wireDT_, 0.0}, {wireRs_, 0.0}, {wireK_, 1.0}}) b->setValue(v);
+    });
+    sf->addRow(wireBox);
     pages_->addWidget(sim);
     // Rig file.
     auto* hw = new QWidget(pages_);
@@ -159,6 +191,8 @@ DevicesPanel::DevicesPanel(QWidget* parent) : QWidget(parent) {
     for (QLineEdit* e : {rigFile_, replayFile_, sessionDir_})
         connect(e, &QLineEdit::editingFinished, this, &DevicesPanel::choiceChanged);
     connect(speed_, &QDoubleSpinBox::valueChanged, this, &DevicesPanel::choiceChanged);
+    for (QDoubleSpinBox* b : {wireH_, wireCv_, wireDT_, wireRs_, wireK_})
+        connect(b, &QDoubleSpinBox::valueChanged, this, &DevicesPanel::choiceChanged);
     refreshPorts();
 }
 
@@ -197,6 +231,7 @@ app::RigChoice DevicesPanel::choice() const {
     c.speed = speed_->value();
     c.rateHz = rateHz_->value();
     c.asFastAsPossible = fast_->isChecked();
+    c.plantDeviation = {wireH_->value(), wireCv_->value(), wireDT_->value(), wireRs_->value(), wireK_->value()};
     return c;
 }
 
@@ -211,6 +246,10 @@ void DevicesPanel::setChoice(const app::RigChoice& c) {
     speed_->setValue(c.speed);
     rateHz_->setValue(c.rateHz);
     fast_->setChecked(c.asFastAsPossible);
+    const WireDeviation& d = c.plantDeviation;
+    for (auto [b, v] : {std::pair{wireH_, d.hScale}, {wireCv_, d.cvScale}, {wireDT_, d.dT_C}, {wireRs_, d.Rseries_ohm},
+                        {wireK_, d.stiffnessScale}})
+        b->setValue(v);
 }
 
 QString DevicesPanel::sessionDir() const { return sessionDir_->text().trimmed(); }

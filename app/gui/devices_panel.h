@@ -56,6 +56,8 @@ private:
     QDoubleSpinBox* speed_;
     QDoubleSpinBox* rateHz_;
     QCheckBox* fast_;
+    // The simulated wire against the filter's set: h x, Cv x, temperatures + °C, series R, stiffness x.
+    QDoubleSpinBox *wireH_, *wireCv_, *wireDT_, *wireRs_, *wireK_;
     QLineEdit* sessionDir_;
     QLabel *state_, *rate_, *lost_, *link_, *watchdog_, *output_, *temp_;
 };

@@ -22,10 +22,11 @@ struct BuiltRig {
 };
 
 // The wire the built-in simulated rig simulates: by default the session's own bias system and
-// parameter set (a matched plant; an edited set, which has no name to load, keeps the rig's
-// default set). A rig file's "simulation" section always wins.
+// parameter set, edited or not (a matched plant), moved by RigChoice::plantDeviation when the
+// operator wants a wire that is not the model. A rig file's "simulation" section always wins.
 struct SimulatedPlant {
-    std::string paramsSpec;       // builtin name or file; empty: the rig's default
+    std::string paramsSpec;                 // builtin name or file; empty: the rig's default
+    std::optional<MaterialParams> params;   // the set itself (wins over paramsSpec)
     std::optional<SystemKind> system;
 };
 

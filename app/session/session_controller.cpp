@@ -141,7 +141,8 @@ void SessionController::start() {
     try {
         SimulatedPlant plant;
         plant.system = settings_.system;
-        if (!settings_.paramsEdited()) plant.paramsSpec = settings_.paramsSpec;
+        plant.paramsSpec = settings_.paramsSpec;
+        plant.params = settings_.params;  // edited or not: the plant is the filter's wire
         built = buildRig(settings_.rig, plant);
         estimator = est::makeEstimator(settings_.filter.name, settings_.params, settings_.system, settings_.filter.settings);
     } catch (const std::exception& e) {
@@ -186,6 +187,9 @@ void SessionController::start() {
             return os.str();
         }());
         md.emplace_back("rig", rigName_);
+        // A simulated wire set off the model: the recording says so (the laser shows the truth).
+        if (settings_.rig.kind == RigChoice::Kind::Simulated && !settings_.rig.plantDeviation.isNone())
+            md.emplace_back("simulated_wire", settings_.rig.plantDeviation.describe());
         md.emplace_back("session_json", QFileInfo(jsonPath_).fileName().toStdString());
         recorder = std::make_shared<SessionRecorder>(csvPath_.toStdString(), md);
         writeSessionJson(QStringLiteral("running"), QString(), 0);

@@ -85,6 +85,7 @@ std::vector<std::string> SessionSettings::problems() const {
         out.push_back("waveform: duration must be > 0 s");
     if (!(rig.speed > 0) || !std::isfinite(rig.speed)) out.push_back("rig.speed: must be > 0");
     if (!(rig.rateHz >= 0) || rig.rateHz > 10000) out.push_back("rig.rate_Hz: must be in [0, 10000] (0: the rig file's)");
+    for (const auto& e : rig.plantDeviation.validate()) out.push_back("rig.simulated_wire." + e);
     if (rig.kind == RigChoice::Kind::RigFile && rig.rigFile.empty()) out.push_back("rig.file: no rig file chosen");
     if (rig.kind == RigChoice::Kind::Replay && rig.replayFile.empty())
         out.push_back("rig.replay: no recording chosen");
@@ -103,6 +104,16 @@ json::Value SessionSettings::toJson() const {
     r.set("speed", rig.speed);
     if (rig.rateHz > 0) r.set("rate_Hz", rig.rateHz);
     if (rig.asFastAsPossible) r.set("as_fast_as_possible", true);
+    if (!rig.plantDeviation.isNone()) {
+        const WireDeviation& d = rig.plantDeviation;
+        json::Value w;
+        w.set("h_scale", d.hScale);
+        w.set("cv_scale", d.cvScale);
+        w.set("T_shift_C", d.dT_C);
+        w.set("R_series_ohm", d.Rseries_ohm);
+        w.set("stiffness_scale", d.stiffnessScale);
+        r.set("simulated_wire", w);
+    }
     json::Value f;
     f.set("name", filter.name);
     f.set("q", filter.settings.q);
@@ -139,6 +150,17 @@ SessionSettings SessionSettings::fromJson(const json::Value& v) {
     s.rig.speed = number(r, "speed", p + ".rig", 1.0);
     s.rig.rateHz = number(r, "rate_Hz", p + ".rig", 0.0);
     s.rig.asFastAsPossible = boolean(r, "as_fast_as_possible", p + ".rig", false);
+    if (const json::Value* w = r.find("simulated_wire")) {
+        const std::string wp = p + ".rig.simulated_wire";
+        if (!w->isObject()) throw std::invalid_argument(wp + ": must be an object");
+        WireDeviation& d = s.rig.plantDeviation;
+        d.hScale = number(*w, "h_scale", wp, 1.0);
+        d.cvScale = number(*w, "cv_scale", wp, 1.0);
+        d.dT_C = number(*w, "T_shift_C", wp, 0.0);
+        d.Rseries_ohm = number(*w, "R_series_ohm", wp, 0.0);
+        d.stiffnessScale = number(*w, "stiffness_scale", wp, 1.0);
+        if (const auto e = d.validate(); !e.empty()) throw std::invalid_argument(wp + "." + e.front());
+    }
     try {
         s.waveform = Waveform::fromJson(member(v, "waveform", p));
     } catch (const std::exception& e) {

@@ -10,6 +10,7 @@
 #include "estimators/estimator.h"
 #include "json/json_value.h"
 #include "model/material_params.h"
+#include "model/wire_deviation.h"
 #include "model/sma_model.h"
 #include "waveform/waveform.h"
 
@@ -26,6 +27,8 @@ struct RigChoice {
     double speed = 1.0;       // simulated: x real time; replay: x0.1...x100
     double rateHz = 0.0;      // sample rate; 0: the rig file's (100 Hz for the simulated rig)
     bool asFastAsPossible = false; // simulated only: no real-time pacing (tests, batch runs)
+    // Simulated only: how the simulated wire differs from the filter's set (none: a matched plant).
+    WireDeviation plantDeviation;
 };
 
 struct FilterChoice {

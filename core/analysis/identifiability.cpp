@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "estimators/selfsense_estimator.h"
+#include "model/wire_deviation.h"
 #include "sim/simulated_experiment.h"
 
 namespace sma::analysis {
@@ -23,20 +24,13 @@ const std::array<const char*, kThetaSize>& thetaNames() {
 }
 
 MaterialParams applyTheta(const MaterialParams& p, SystemKind system, const ThetaVec& th) {
-    MaterialParams q = p;
-    // h: the convection model the system's heat balance uses (the beam rig may have its own).
-    if (system == SystemKind::Beam && q.beam.convection) q.beam.convection->scale *= std::exp(th(kLnH));
-    else q.convection.scale *= std::exp(th(kLnH));
-    q.cvScale *= std::exp(th(kLnCv));
-    q.material.As += th(kDTtr);
-    q.material.Af += th(kDTtr);
-    q.material.Ms += th(kDTtr);
-    q.material.Mf += th(kDTtr);
-    q.R_series_ohm += th(kRs);
-    // Stiffness: sigma / s in the bias relations is Ks -> s Ks (spring), EI -> s EI (beam).
-    if (system == SystemKind::Beam) q.beam.geometry.EI_Nmm2 *= std::exp(th(kLnKs));
-    else q.spring.Ks_N_per_mm *= std::exp(th(kLnKs));
-    return q;
+    WireDeviation d;
+    d.hScale = std::exp(th(kLnH));
+    d.cvScale = std::exp(th(kLnCv));
+    d.dT_C = th(kDTtr);
+    d.Rseries_ohm = th(kRs);
+    d.stiffnessScale = std::exp(th(kLnKs));
+    return deviated(p, system, d);
 }
 
 ThetaVec thetaBetween(const MaterialParams& nominal, const MaterialParams& plant, SystemKind system) {

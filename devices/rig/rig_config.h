@@ -10,6 +10,8 @@
 
 #include "devices/daq/serial_daq_config.h"
 #include "json/json_value.h"
+#include "model/material_params.h"
+#include "model/wire_deviation.h"
 
 namespace sma::dev {
 
@@ -89,9 +91,11 @@ struct LimitsConfig {
 
 struct SimulationConfig {
     std::string params = "thesis-table-3.1"; // core parameter set (name or file)
+    std::optional<MaterialParams> paramsSet;  // the set itself, when the app hands one over (wins)
     std::string system = "spring";
-    double hScale = 1.0;   // plant mismatch knobs: "true" h and Cv vs the filter's
-    double cvScale = 1.0;
+    // How the simulated wire differs from `params` (h_scale, cv_scale, T_shift_C, R_series_ohm,
+    // stiffness_scale): a "true" wire that is not the filter's model.
+    WireDeviation deviation;
     double noiseVT_V = 0.01, noiseVsma_V = 0.01, noiseLaser_V = 0.0005; // sd at the sensor, volts
     bool quantize = true;  // 10-bit ADC counts
     bool realTime = true;  // false: as fast as possible

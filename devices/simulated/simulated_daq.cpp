@@ -10,10 +10,11 @@ namespace sma::dev {
 
 namespace {
 std::unique_ptr<PlantSimulator> makePlant(const SimulationConfig& s) {
-    MaterialParams p = loadParams(s.params);
-    p.convection.scale *= s.hScale; // the plant's own "truth" may differ from the filter's
-    p.cvScale *= s.cvScale;
-    return std::make_unique<PlantSimulator>(SmaModel(p, parseSystemKind(s.system)), s.substep_s);
+    // The plant's own "truth" may differ from the filter's set (the case selfsense is for).
+    const SystemKind system = parseSystemKind(s.system);
+    const MaterialParams p = deviated(s.paramsSet ? *s.paramsSet : loadParams(s.params), system, s.deviation);
+    p.validateOrThrow();
+    return std::make_unique<PlantSimulator>(SmaModel(p, system), s.substep_s);
 }
 } // namespace
 
@@ -36,8 +37,11 @@ void SimulatedDaq::open() {
     open_ = true;
     DaqInfo info;
     info.port = portName();
-    info.identity = QStringLiteral("simulated thesis rig (%1, %2%3)")
-                        .arg(QString::fromStdString(config_.simulation.params),
+    const WireDeviation& dev = config_.simulation.deviation;
+    info.identity = QStringLiteral("simulated thesis rig (%1%2, %3%4)")
+                        .arg(QString::fromStdString(config_.simulation.paramsSet ? config_.simulation.paramsSet->name
+                                                                                 : config_.simulation.params),
+                             dev.isNone() ? QString() : QStringLiteral(" with the wire off by ") + QString::fromStdString(dev.describe()),
                              QString::fromStdString(config_.simulation.system),
                              config_.simulation.realTime
                                  ? QStringLiteral(", real time x%1").arg(config_.simulation.speed)

@@ -41,6 +41,31 @@ TEST(CliRun, RecordsASimulatedExperimentAndLeavesTheOutputAtZero) {
     EXPECT_TRUE(QFileInfo::exists(dir.filePath("rec.session.json")));
 }
 
+TEST(CliRun, TheSimulatedWireCanDifferFromTheFiltersSetAndTheRecordingSaysHow) {
+    // The wire that is not its model: with h 10 % low the open-loop model misses the laser by
+    // far more than selfsense, which learns h from the resistance.
+    QTemporaryDir dir;
+    const QString out = dir.filePath("rec.csv");
+    const Cli r = runCli({"run", "--rig", "simulated", "--waveform", "thesis-partial", "--filter", "selfsense",
+                          "--wire-h-scale", "0.9", "--as-fast-as-possible", "--quiet", "--out", out});
+    ASSERT_EQ(r.code, 0) << r.err.toStdString();
+    const auto rec = sma::readRecording(out.toStdString());
+    const auto wire = rec.meta("simulated_wire");
+    ASSERT_TRUE(wire.has_value());
+    EXPECT_EQ(*wire, "h x0.9, Cv x1, +0 °C, +0 ohm, stiffness x1");
+    const Cli e = runCli({"estimate", "--in", out, "--filter", "all", "--json"});
+    ASSERT_EQ(e.code, 0) << e.err.toStdString();
+    auto j = sma::json::parse(e.out.toStdString());
+    const double self = j["filters"]["selfsense"]["rmse_mm"].asNumber();
+    const double open = j["filters"]["openloop"]["rmse_mm"].asNumber();
+    EXPECT_GT(open, 0.2);           // the model alone misses the laser
+    EXPECT_LT(self, 0.25 * open);   // selfsense follows it
+    // Only the simulated rig has a wire to set off; impossible values are refused by name.
+    const Cli bad = runCli({"run", "--rig", "simulated", "--wire-stiffness-scale", "0", "--out", dir.filePath("x.csv")});
+    EXPECT_EQ(bad.code, 2);
+    EXPECT_NE(bad.err.indexOf("stiffness_scale (0)"), -1) << bad.err.toStdString();
+}
+
 TEST(CliRun, SigtermStopsAtZeroVoltsAndExitsNonZero) {
     QTemporaryDir dir;
     const QString out = dir.filePath("rec.csv");

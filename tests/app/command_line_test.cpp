@@ -34,3 +34,12 @@ TEST(CommandLine, SessionFileWithASpaceIsJoinedBeforeQtCanTakeIt) {
     EXPECT_EQ(c->sessionFile, "/tmp/x/session.json");
     EXPECT_TRUE(c->start);
 }
+
+TEST(CommandLine, TheSimulatedWireOptionsAreNumbers) {
+    const auto c = parseCommandLine(QStringList{"smasense", "--wire-h-scale", "0.9", "--wire-T-shift", "5"});
+    ASSERT_TRUE(c);
+    EXPECT_EQ(c->wireH, 0.9);
+    EXPECT_EQ(c->wireDT, 5.0);
+    EXPECT_FALSE(c->wireK.has_value());
+    EXPECT_FALSE(parseCommandLine(QStringList{"smasense", "--wire-stiffness-scale", "stiff"}));
+}

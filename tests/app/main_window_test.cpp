@@ -10,6 +10,7 @@
 #include <QTest>
 
 #include "app/gui/analysis_panel.h"
+#include "app/gui/devices_panel.h"
 #include "app/gui/filter_panel.h"
 #include "app/gui/live_data.h"
 #include "app/gui/live_views.h"
@@ -238,4 +239,23 @@ TEST(MainWindow, OfflineAnalysisShowsTheMetricsOfSmasenseCliEstimate) {
     EXPECT_EQ(panel->metricsTable()->item(0, 1)->text(), QString::number(rmse, 'f', 4));
     panel->overlay()->refresh();
     EXPECT_GT(panel->overlay()->pointsDrawn(), 100);
+}
+
+TEST(MainWindow, TheRigTabSetsTheSimulatedWireOffTheFiltersSet) {
+    Window win;
+    auto* devices = win.w->findChild<sma::gui::DevicesPanel*>();
+    ASSERT_NE(devices, nullptr);
+    EXPECT_TRUE(devices->choice().plantDeviation.isNone());  // matched by default
+    auto c = devices->choice();
+    c.plantDeviation = {0.9, 1.0, 2.5, 0.2, 1.05};
+    devices->setChoice(c);
+    const auto back = devices->choice().plantDeviation;
+    EXPECT_DOUBLE_EQ(back.hScale, 0.9);
+    EXPECT_DOUBLE_EQ(back.dT_C, 2.5);
+    EXPECT_DOUBLE_EQ(back.Rseries_ohm, 0.2);
+    EXPECT_DOUBLE_EQ(back.stiffnessScale, 1.05);
+    // The choice is what a saved session keeps.
+    const auto settings = win.w->collectSettings();
+    ASSERT_TRUE(settings.has_value());
+    EXPECT_DOUBLE_EQ(settings->rig.plantDeviation.stiffnessScale, 1.05);
 }

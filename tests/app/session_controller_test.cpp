@@ -182,6 +182,7 @@ TEST(SessionSettings, RoundTripsThroughJsonExactly) {
     s.filter.settings.q = 3e-7;
     s.params.material.Ms = 59.5;
     s.system = sma::SystemKind::Beam;
+    s.rig.plantDeviation = {0.9, 1.0, 5.0, 0.0, 1.05};
     const auto j = s.toJson();
     const auto back = sma::app::SessionSettings::fromJson(j);
     EXPECT_EQ(sma::json::dump(back.toJson()), sma::json::dump(j));
@@ -193,5 +194,14 @@ TEST(SessionSettings, RoundTripsThroughJsonExactly) {
         FAIL();
     } catch (const std::invalid_argument& e) {
         EXPECT_EQ(std::string(e.what()), "session.filter.q: must be a number");
+    }
+    EXPECT_EQ(back.rig.plantDeviation.stiffnessScale, 1.05);
+    auto badWire = j;
+    badWire["rig"]["simulated_wire"].set("h_scale", -1.0);
+    try {
+        sma::app::SessionSettings::fromJson(badWire);
+        FAIL();
+    } catch (const std::invalid_argument& e) {
+        EXPECT_EQ(std::string(e.what()), "session.rig.simulated_wire.h_scale (-1) must be in (0, 10]");
     }
 }

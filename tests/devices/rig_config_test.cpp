@@ -63,6 +63,23 @@ TEST(RigConfig, OutOfRangeValuesNameTheFieldAndTheValue) {
               std::string::npos);
 }
 
+TEST(RigConfig, TheSimulatedWireCanBeSetOffItsParameterSet) {
+    const RigConfig c = parseRigConfig(
+        sma::json::parse(R"({"name": "x", "simulation": {"h_scale": 0.9, "cv_scale": 1.1, "T_shift_C": 5,
+                                                        "R_series_ohm": 0.2, "stiffness_scale": 1.05}})"),
+        "off.json");
+    const sma::WireDeviation& d = c.simulation.deviation;
+    EXPECT_EQ(d.hScale, 0.9);
+    EXPECT_EQ(d.cvScale, 1.1);
+    EXPECT_EQ(d.dT_C, 5.0);
+    EXPECT_EQ(d.Rseries_ohm, 0.2);
+    EXPECT_EQ(d.stiffnessScale, 1.05);
+    EXPECT_NE(expectError(R"({"name": "x", "simulation": {"stiffness_scale": 0}})").find("simulation.stiffness_scale: must be > 0"),
+              std::string::npos);
+    EXPECT_NE(expectError(R"({"name": "x", "simulation": {"T_shift_C": 80}})").find("simulation.T_shift_C: must be >= -50 and <= 50"),
+              std::string::npos);
+}
+
 TEST(RigConfig, RefusesRatesTheFirmwareCannotPace) {
     EXPECT_NE(expectError(R"({"name": "x", "daq": {"rate_Hz": 300}})").find("daq.rate_Hz"), std::string::npos);
     EXPECT_NE(expectError(R"({"name": "x", "daq": {"rate_Hz": 1000}})").find("daq.rate_Hz"), std::string::npos);
