@@ -104,16 +104,7 @@ json::Value SessionSettings::toJson() const {
     r.set("speed", rig.speed);
     if (rig.rateHz > 0) r.set("rate_Hz", rig.rateHz);
     if (rig.asFastAsPossible) r.set("as_fast_as_possible", true);
-    if (!rig.plantDeviation.isNone()) {
-        const WireDeviation& d = rig.plantDeviation;
-        json::Value w;
-        w.set("h_scale", d.hScale);
-        w.set("cv_scale", d.cvScale);
-        w.set("T_shift_C", d.dT_C);
-        w.set("R_series_ohm", d.Rseries_ohm);
-        w.set("stiffness_scale", d.stiffnessScale);
-        r.set("simulated_wire", w);
-    }
+    if (!rig.plantDeviation.isNone()) r.set("simulated_wire", rig.plantDeviation.toJson());
     json::Value f;
     f.set("name", filter.name);
     f.set("q", filter.settings.q);

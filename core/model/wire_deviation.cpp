@@ -32,6 +32,16 @@ std::vector<std::string> WireDeviation::validate() const {
     return e;
 }
 
+json::Value WireDeviation::toJson() const {
+    json::Value j;
+    j.set("h_scale", hScale);
+    j.set("cv_scale", cvScale);
+    j.set("T_shift_C", dT_C);
+    j.set("R_series_ohm", Rseries_ohm);
+    j.set("stiffness_scale", stiffnessScale);
+    return j;
+}
+
 MaterialParams deviated(const MaterialParams& p, SystemKind system, const WireDeviation& d) {
     MaterialParams q = p;
     if (system == SystemKind::Beam && q.beam.convection) q.beam.convection->scale *= d.hScale;

@@ -27,6 +27,9 @@ struct WireDeviation {
     std::string describe() const;
     // Problems, each naming the field ("h_scale (0) must be > 0"); empty when usable.
     std::vector<std::string> validate() const;
+    // Keys h_scale, cv_scale, T_shift_C, R_series_ohm, stiffness_scale (as in a rig file's
+    // "simulation" section and a session's "rig.simulated_wire").
+    json::Value toJson() const;
 };
 
 // The set p moved by d for `system`: h of the convection model that system's heat balance uses
