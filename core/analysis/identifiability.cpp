@@ -176,7 +176,7 @@ Sensitivities computeSensitivities(const MaterialParams& plant, SystemKind syste
 
 std::vector<PriorCase> selfsensePriorCases(const ParameterUncertainty& u) {
     const est::SelfsenseOptions opt(u);
-    const est::ManifoldPriors& a = opt.fixedKs;
+    const est::ManifoldPriors& a = opt.learned;
     ThetaVec base;
     base << a.lnAh_sd, a.lnAc_sd, a.dTtr_sd_C, a.Rs_sd_ohm, a.lnKs_sd;
     auto with = [&](double ks) {
@@ -185,13 +185,16 @@ std::vector<PriorCase> selfsensePriorCases(const ParameterUncertainty& u) {
         return v;
     };
     ThetaVec ksOnly = ThetaVec::Zero();
-    ksOnly(kLnKs) = opt.freeKs.lnKs_sd;
+    // "B": the stiffness may be off by 3 % (twice the stated spread if more) with everything
+    // else learned too: the case the design note's bounds table was made with.
+    const double ksB = std::max(0.03, 2.0 * u.stiffness_rel_sd);
+    ksOnly(kLnKs) = ksB;
     ThetaVec ksOnlyFlat = ThetaVec::Zero();
     ksOnlyFlat(kLnKs) = kNoPrior;
     ThetaVec flat = ThetaVec::Constant(kNoPrior);
     return {
-        {"A", "selfsense priors, hypothesis A (Ks as calibrated)", with(opt.fixedKs.lnKs_sd)},
-        {"B", "selfsense priors, hypothesis B (Ks may be off)", with(opt.freeKs.lnKs_sd)},
+        {"A", "selfsense priors, hypothesis A (Ks as calibrated)", with(opt.learned.lnKs_sd)},
+        {"B", "selfsense priors with the stiffness off by up to 3 %", with(ksB)},
         {"Ks-flat", "selfsense priors, no prior on Ks", with(kNoPrior)},
         {"Ks-known", "selfsense priors, Ks known exactly", with(0.0)},
         {"no-priors", "all five from the data alone", flat},

@@ -92,10 +92,11 @@ struct PriorCase {
 };
 
 // The cases of the design note, with the priors the selfsense estimator takes from a parameter
-// set's "uncertainty" (est::SelfsenseOptions; the defaults: hypothesis A Ks 0.5 %, B Ks 3 %),
-// no prior on Ks, Ks known, no priors at all, and ln Ks the only unknown (3 % prior; flat).
-// selfsense's third hypothesis N (the nominal wire: h, Cv and dTtr nearly fixed) is not among
-// these cases; it matters only when the nominal set is right.
+// set's "uncertainty" (est::SelfsenseOptions): "A" its learned hypothesis (Ks 0.5 % by
+// default), "B" the same with the stiffness off by up to 3 %, no prior on Ks, Ks known, no
+// priors at all, and ln Ks the only unknown (3 % prior; flat). selfsense's hypotheses N and S
+// (the heat balance and dTtr nearly fixed) are not among these cases; they matter only when
+// the nominal heat balance is right.
 std::vector<PriorCase> selfsensePriorCases(const ParameterUncertainty& u = {});
 
 struct Bound {

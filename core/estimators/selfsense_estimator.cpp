@@ -7,29 +7,28 @@
 namespace sma::est {
 
 SelfsenseOptions::SelfsenseOptions(const ParameterUncertainty& u) {
-    for (ManifoldPriors* h : {&fixedKs, &freeKs, &nominal}) {
-        h->lnAh_sd = u.h_rel_sd;
-        h->lnAc_sd = u.Cv_rel_sd;
-        h->dTtr_sd_C = u.transformation_T_sd_C;
-        h->Rs_sd_ohm = u.R_series_sd_ohm;
-    }
-    fixedKs.lnKs_sd = u.stiffness_rel_sd;
-    freeKs.lnKs_sd = std::max(0.03, 2.0 * u.stiffness_rel_sd);
-    nominal.lnKs_sd = std::min(3.0 * u.stiffness_rel_sd, freeKs.lnKs_sd);
+    learned.lnAh_sd = u.h_rel_sd;
+    learned.lnAc_sd = u.Cv_rel_sd;
+    learned.dTtr_sd_C = u.transformation_T_sd_C;
+    learned.Rs_sd_ohm = u.R_series_sd_ohm;
+    learned.lnKs_sd = u.stiffness_rel_sd;
+    nominal = learned;
     nominal.lnAh_sd = std::min(0.005, u.h_rel_sd);
     nominal.lnAc_sd = std::min(0.005, u.Cv_rel_sd);
     nominal.dTtr_sd_C = std::min(0.1, u.transformation_T_sd_C);
     nominal.qLnAh = nominal.qLnAc = 1e-8;
     nominal.qdTtr = 1e-6;
+    stiffnessOff = nominal;
+    stiffnessOff.lnKs_sd = std::max(0.02, 2.0 * u.stiffness_rel_sd);
 }
 
 SelfsenseEstimator::SelfsenseEstimator(const SmaModel& model, const EstimatorSettings& settings,
                                        const SelfsenseOptions& opt)
-    : h_{ManifoldUkf(model, settings, opt.fixedKs), ManifoldUkf(model, settings, opt.freeKs),
-         ManifoldUkf(model, settings, opt.nominal)},
+    : h_{ManifoldUkf(model, settings, opt.learned), ManifoldUkf(model, settings, opt.nominal),
+         ManifoldUkf(model, settings, opt.stiffnessOff)},
       opt_(opt) {
-    const double pB = opt.priorFree, pN = opt.priorNominal;
-    logPrior_ = {std::log(std::max(1e-12, 1.0 - pB - pN)), std::log(std::max(1e-12, pB)), std::log(std::max(1e-12, pN))};
+    const double pN = opt.priorNominal, pS = opt.priorStiffnessOff;
+    logPrior_ = {std::log(std::max(1e-12, 1.0 - pN - pS)), std::log(std::max(1e-12, pN)), std::log(std::max(1e-12, pS))};
     reset();
 }
 
@@ -121,7 +120,7 @@ const Estimate& SelfsenseEstimator::step(const Sample& s) {
     }
     e_.nParams = 6;
     for (int i = 0; i < 5; ++i) e_.params[i] = mix([i](const Estimate& x) { return x.params[i]; });
-    e_.params[5] = w[1];
+    e_.params[5] = w[2];
     e_.diverged = false;
     return e_;
 }

@@ -4,11 +4,11 @@
 //
 // Three hypotheses about the wire run side by side, each an unscented filter on the
 // constitutive manifold that learns the wire's uncertain parameters (manifold_ukf.h):
-//   A - the bias stiffness is as calibrated (ln Ks prior sd 0.5 %),
-//   B - the bias stiffness may be off (ln Ks prior sd 3 %),
-//   N - the heat balance and the material are as nominal: h, Cv and the transformation
-//       temperatures (nearly) fixed, T and the series resistance learned, the stiffness
-//       within 1.5 %.
+//   A - learned: h, Cv, the transformation-temperature shift and the series resistance
+//       learned within the set's stated spreads, the bias stiffness as calibrated (0.5 %);
+//   N - the nominal wire: h, Cv and the transformation temperatures (nearly) fixed at the
+//       set's values, T and the series resistance learned, the stiffness as calibrated;
+//   S - the nominal heat balance, but the stiffness may be off (2 %).
 // The stiffness is nearly invisible in the resistance, so learning it when it is right
 // costs accuracy (the price of an extra unknown), while not learning it when it is wrong
 // leaves a displacement error the resistance cannot correct. The same holds for h, Cv and
@@ -27,14 +27,15 @@
 namespace sma::est {
 
 struct SelfsenseOptions {
-    ManifoldPriors fixedKs;     // hypothesis A
-    ManifoldPriors freeKs;      // hypothesis B
-    ManifoldPriors nominal;     // hypothesis N
-    double priorFree = 0.05;    // prior probability of B (0.1 lets noise favour B: seed 1, full cycle)
-    // Prior probability of N. 0.3 wins more on the rig's matched plants but lets N keep its
-    // weight where h, Cv and the temperatures are off in ways that partly cancel (combined
-    // case, thesis-full, seed 1: 0.0229 mm against the target 0.0190).
-    double priorNominal = 0.05;
+    ManifoldPriors learned;       // hypothesis A
+    ManifoldPriors nominal;       // hypothesis N
+    ManifoldPriors stiffnessOff;  // hypothesis S
+    // Prior probabilities of N and S (A has the rest). N at 0.1 rather than 0.05 keeps more
+    // margin on the matched plant (worst 0.0100 mm against 0.0124) at a small cost in the
+    // stiffness rows. A larger S lets its loose stiffness stand in for a heat-capacity error
+    // (Cv x 0.9, thesis-full, seed 1: 0.027-0.031 mm against 0.0195).
+    double priorNominal = 0.1;
+    double priorStiffnessOff = 0.05;
     double maxLogOdds = 20.0;   // keeps every hypothesis revivable (a slow Markov switch)
     // Stiffness floor of the displacement band: an sd of ln Ks the band keeps whatever the
     // data say (the displacement from the start scales with 1/Ks, so this adds
@@ -43,29 +44,30 @@ struct SelfsenseOptions {
     // then claim a precision the resistance cannot give.
     double stiffBandFloor = 0.02;
     // The priors that follow from how well the parameter set is known (its "uncertainty"
-    // section): A takes them as they are; B widens the stiffness to at least 3 % (twice the
-    // stated spread when that is more); N keeps h, Cv and the temperatures at the set's values
-    // (within 0.5 %, 0.5 %, 0.1 °C or the stated spread if tighter) and the stiffness within three
-    // times the stated spread (1.5 % by default: with 0.5 % N out-fits B on a 5 % stiffness error,
-    // partial, seed 7: 0.058 mm instead of 0.022; with 3 % it costs the matched plant, RMSE >
-    // 0.015 mm). The defaults of ParameterUncertainty give the priors the design was tested with.
+    // section). A takes them as they are. N keeps h, Cv and the temperatures at the set's values
+    // (within 0.5 %, 0.5 %, 0.1 °C, or the stated spread if tighter) and the stiffness as stated.
+    // S is N with the stiffness within max(2 %, 2 x stated). 2 % against 1.5 % or 3 %: with 3 %
+    // the matched full cycle of seed 1 fails (0.0172 mm); the old "heat balance and stiffness
+    // both free" hypothesis (3 %) learned the stiffness less and cost seed 1 more (0.0134 mm
+    // matched, docs "Figures"). The defaults of ParameterUncertainty give the tested priors.
     explicit SelfsenseOptions(const ParameterUncertainty& u);
     SelfsenseOptions() : SelfsenseOptions(ParameterUncertainty{}) {}
 };
 
 class SelfsenseEstimator final : public Estimator {
 public:
-    static constexpr int kHypotheses = 3;  // A, B, N
+    static constexpr int kHypotheses = 3;  // A, N, S
     SelfsenseEstimator(const SmaModel& model, const EstimatorSettings& settings, const SelfsenseOptions& opt = {});
     std::string name() const override { return "selfsense"; }
     void reset() override;
     const Estimate& step(const Sample& s) override;
     std::vector<std::string> parameterNames() const override {
+        // p_Ks_free: the probability of S, the hypothesis whose stiffness may be off.
         return {"h_scale", "cv_scale", "dTtr_C", "Rs_ohm", "Ks_scale", "p_Ks_free"};
     }
     const kf::FilterDiagnostics& diagnostics() const override { return h_[0].diagnostics(); }
-    double probabilityFree() const { return probability(1); }
-    double probabilityNominal() const { return probability(2); }
+    double probabilityNominal() const { return probability(1); }
+    double probabilityStiffnessOff() const { return probability(2); }
     double probability(int k) const;
 
 private:

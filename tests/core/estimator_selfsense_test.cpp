@@ -297,8 +297,8 @@ TEST(SelfsenseEstimator, RigDividerNoiseLowHeatTransferStillTenTimesBetterThanTh
 }
 
 TEST(SelfsenseEstimator, PriorsFollowHowWellTheParameterSetIsKnown) {
-    // A: the set's spreads as stated; B: the stiffness may be off by more (>= 3 %); N: the heat
-    // balance and the temperatures as in the set, the stiffness within three times the stated.
+    // A: the set's spreads as stated; N: the heat balance and the temperatures as in the set,
+    // the stiffness as stated; S: N with the stiffness possibly off (>= 2 %).
     ParameterUncertainty u;
     u.h_rel_sd = 0.05;
     u.Cv_rel_sd = 0.04;
@@ -306,20 +306,20 @@ TEST(SelfsenseEstimator, PriorsFollowHowWellTheParameterSetIsKnown) {
     u.R_series_sd_ohm = 0.1;
     u.stiffness_rel_sd = 0.002;
     const est::SelfsenseOptions o(u);
-    EXPECT_EQ(o.fixedKs.lnAh_sd, 0.05);
-    EXPECT_EQ(o.fixedKs.lnAc_sd, 0.04);
-    EXPECT_EQ(o.fixedKs.dTtr_sd_C, 1.0);
-    EXPECT_EQ(o.fixedKs.Rs_sd_ohm, 0.1);
-    EXPECT_EQ(o.fixedKs.lnKs_sd, 0.002);
-    EXPECT_EQ(o.freeKs.lnKs_sd, 0.03);
-    EXPECT_EQ(o.freeKs.dTtr_sd_C, 1.0);
-    EXPECT_NEAR(o.nominal.lnKs_sd, 0.006, 1e-15);
+    EXPECT_EQ(o.learned.lnAh_sd, 0.05);
+    EXPECT_EQ(o.learned.lnAc_sd, 0.04);
+    EXPECT_EQ(o.learned.dTtr_sd_C, 1.0);
+    EXPECT_EQ(o.learned.Rs_sd_ohm, 0.1);
+    EXPECT_EQ(o.learned.lnKs_sd, 0.002);
     EXPECT_EQ(o.nominal.lnAh_sd, 0.005);
     EXPECT_EQ(o.nominal.dTtr_sd_C, 0.1);
     EXPECT_EQ(o.nominal.Rs_sd_ohm, 0.1);
+    EXPECT_EQ(o.nominal.lnKs_sd, 0.002);
+    EXPECT_EQ(o.stiffnessOff.lnKs_sd, 0.02);
+    EXPECT_EQ(o.stiffnessOff.lnAh_sd, 0.005);
     u.stiffness_rel_sd = 0.05;  // an uncalibrated spring
-    EXPECT_EQ(est::SelfsenseOptions(u).freeKs.lnKs_sd, 0.1);
-    EXPECT_EQ(est::SelfsenseOptions(u).nominal.lnKs_sd, 0.1);
+    EXPECT_EQ(est::SelfsenseOptions(u).stiffnessOff.lnKs_sd, 0.1);
+    EXPECT_EQ(est::SelfsenseOptions(u).nominal.lnKs_sd, 0.05);
 }
 
 TEST(SelfsenseEstimator, KnownHeatTransferAndTemperaturesCutTheRigNoiseOnsetError) {
