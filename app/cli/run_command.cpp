@@ -48,15 +48,15 @@ app::SessionSettings settingsFrom(const ArgParser& ap) {
     s.rig.speed = ap.number("speed");
     s.rig.asFastAsPossible = ap.isSet("as-fast-as-possible");
     if (!(s.rig.speed > 0)) throw UsageError("smasense-cli run: --speed must be > 0");
-    WireDeviation& d = s.rig.plantDeviation;
+    ModelAdjust& d = s.rig.plantDeviation;
     d.hScale = ap.number("wire-h-scale");
     d.cvScale = ap.number("wire-cv-scale");
-    d.dT_C = ap.number("wire-T-shift");
+    d.dTtr_C = ap.number("wire-T-shift");
     d.Rseries_ohm = ap.number("wire-r-series");
-    d.stiffnessScale = ap.number("wire-stiffness-scale");
-    if (!d.isNone() && s.rig.kind != app::RigChoice::Kind::Simulated)
+    d.stiffScale = ap.number("wire-stiffness-scale");
+    if (!isNoDeviation(d) && s.rig.kind != app::RigChoice::Kind::Simulated)
         throw UsageError("smasense-cli run: --wire-* options are for --rig simulated (a rig file has its \"simulation\" section)");
-    if (const auto e = d.validate(); !e.empty()) throw UsageError("smasense-cli run: simulated wire: " + e.front());
+    if (const auto e = validateDeviation(d); !e.empty()) throw UsageError("smasense-cli run: simulated wire: " + e.front());
     s.waveform = loadWaveform(ap.get("waveform"));
     s.filter.name = ap.get("filter");
     s.filter.settings.q = ap.number("q");

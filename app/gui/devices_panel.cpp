@@ -246,9 +246,9 @@ void DevicesPanel::setChoice(const app::RigChoice& c) {
     speed_->setValue(c.speed);
     rateHz_->setValue(c.rateHz);
     fast_->setChecked(c.asFastAsPossible);
-    const WireDeviation& d = c.plantDeviation;
-    for (auto [b, v] : {std::pair{wireH_, d.hScale}, {wireCv_, d.cvScale}, {wireDT_, d.dT_C}, {wireRs_, d.Rseries_ohm},
-                        {wireK_, d.stiffnessScale}})
+    const ModelAdjust& d = c.plantDeviation;
+    for (auto [b, v] : {std::pair{wireH_, d.hScale}, {wireCv_, d.cvScale}, {wireDT_, d.dTtr_C}, {wireRs_, d.Rseries_ohm},
+                        {wireK_, d.stiffScale}})
         b->setValue(v);
 }
 

@@ -37,11 +37,11 @@ bool ScriptedRun::apply() {
         if (!o_.daqPort.isEmpty()) s.rig.daqPort = o_.daqPort.toStdString();
         if (!o_.psuPort.isEmpty()) s.rig.psuPort = o_.psuPort.toStdString();
         if (o_.speed) s.rig.speed = *o_.speed;
-        WireDeviation& wire = s.rig.plantDeviation;
-        for (auto [opt, target] : {std::pair{&o_.wireH, &wire.hScale}, {&o_.wireCv, &wire.cvScale}, {&o_.wireDT, &wire.dT_C},
-                                   {&o_.wireRs, &wire.Rseries_ohm}, {&o_.wireK, &wire.stiffnessScale}})
+        ModelAdjust& wire = s.rig.plantDeviation;
+        for (auto [opt, target] : {std::pair{&o_.wireH, &wire.hScale}, {&o_.wireCv, &wire.cvScale}, {&o_.wireDT, &wire.dTtr_C},
+                                   {&o_.wireRs, &wire.Rseries_ohm}, {&o_.wireK, &wire.stiffScale}})
             if (*opt) *target = **opt;
-        if (const auto e = wire.validate(); !e.empty()) throw std::runtime_error("simulated wire: " + e.front());
+        if (const auto e = validateDeviation(wire); !e.empty()) throw std::runtime_error("simulated wire: " + e.front());
         if (!o_.waveform.isEmpty()) s.waveform = loadWaveform(o_.waveform.toStdString());
         // --analyze takes a comma-separated list; a run takes one filter.
         if (!o_.filter.isEmpty() && !o_.filter.contains(QLatin1Char(','))) s.filter.name = o_.filter.toStdString();

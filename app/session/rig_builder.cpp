@@ -26,7 +26,7 @@ BuiltRig buildRig(const RigChoice& c, const SimulatedPlant& plant) {
         if (plant.system) cfg.simulation.system = toString(*plant.system);
         if (!plant.paramsSpec.empty()) cfg.simulation.params = plant.paramsSpec;
         if (plant.params) cfg.simulation.paramsSet = plant.params;
-        if (const auto e = c.plantDeviation.validate(); !e.empty())
+        if (const auto e = validateDeviation(c.plantDeviation); !e.empty())
             throw std::runtime_error("simulated wire: " + e.front());
         cfg.simulation.deviation = c.plantDeviation;
     } else {

@@ -188,8 +188,8 @@ void SessionController::start() {
         }());
         md.emplace_back("rig", rigName_);
         // A simulated wire set off the model: the recording says so (the laser shows the truth).
-        if (settings_.rig.kind == RigChoice::Kind::Simulated && !settings_.rig.plantDeviation.isNone())
-            md.emplace_back("simulated_wire", settings_.rig.plantDeviation.describe());
+        if (settings_.rig.kind == RigChoice::Kind::Simulated && !isNoDeviation(settings_.rig.plantDeviation))
+            md.emplace_back("simulated_wire", describeDeviation(settings_.rig.plantDeviation));
         md.emplace_back("session_json", QFileInfo(jsonPath_).fileName().toStdString());
         recorder = std::make_shared<SessionRecorder>(csvPath_.toStdString(), md);
         writeSessionJson(QStringLiteral("running"), QString(), 0);

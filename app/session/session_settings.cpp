@@ -85,7 +85,7 @@ std::vector<std::string> SessionSettings::problems() const {
         out.push_back("waveform: duration must be > 0 s");
     if (!(rig.speed > 0) || !std::isfinite(rig.speed)) out.push_back("rig.speed: must be > 0");
     if (!(rig.rateHz >= 0) || rig.rateHz > 10000) out.push_back("rig.rate_Hz: must be in [0, 10000] (0: the rig file's)");
-    for (const auto& e : rig.plantDeviation.validate()) out.push_back("rig.simulated_wire." + e);
+    for (const auto& e : validateDeviation(rig.plantDeviation)) out.push_back("rig.simulated_wire." + e);
     if (rig.kind == RigChoice::Kind::RigFile && rig.rigFile.empty()) out.push_back("rig.file: no rig file chosen");
     if (rig.kind == RigChoice::Kind::Replay && rig.replayFile.empty())
         out.push_back("rig.replay: no recording chosen");
@@ -104,7 +104,7 @@ json::Value SessionSettings::toJson() const {
     r.set("speed", rig.speed);
     if (rig.rateHz > 0) r.set("rate_Hz", rig.rateHz);
     if (rig.asFastAsPossible) r.set("as_fast_as_possible", true);
-    if (!rig.plantDeviation.isNone()) r.set("simulated_wire", rig.plantDeviation.toJson());
+    if (!isNoDeviation(rig.plantDeviation)) r.set("simulated_wire", deviationJson(rig.plantDeviation));
     json::Value f;
     f.set("name", filter.name);
     f.set("q", filter.settings.q);
@@ -144,13 +144,13 @@ SessionSettings SessionSettings::fromJson(const json::Value& v) {
     if (const json::Value* w = r.find("simulated_wire")) {
         const std::string wp = p + ".rig.simulated_wire";
         if (!w->isObject()) throw std::invalid_argument(wp + ": must be an object");
-        WireDeviation& d = s.rig.plantDeviation;
+        ModelAdjust& d = s.rig.plantDeviation;
         d.hScale = number(*w, "h_scale", wp, 1.0);
         d.cvScale = number(*w, "cv_scale", wp, 1.0);
-        d.dT_C = number(*w, "T_shift_C", wp, 0.0);
+        d.dTtr_C = number(*w, "T_shift_C", wp, 0.0);
         d.Rseries_ohm = number(*w, "R_series_ohm", wp, 0.0);
-        d.stiffnessScale = number(*w, "stiffness_scale", wp, 1.0);
-        if (const auto e = d.validate(); !e.empty()) throw std::invalid_argument(wp + "." + e.front());
+        d.stiffScale = number(*w, "stiffness_scale", wp, 1.0);
+        if (const auto e = validateDeviation(d); !e.empty()) throw std::invalid_argument(wp + "." + e.front());
     }
     try {
         s.waveform = Waveform::fromJson(member(v, "waveform", p));

@@ -28,7 +28,7 @@ struct RigChoice {
     double rateHz = 0.0;      // sample rate; 0: the rig file's (100 Hz for the simulated rig)
     bool asFastAsPossible = false; // simulated only: no real-time pacing (tests, batch runs)
     // Simulated only: how the simulated wire differs from the filter's set (none: a matched plant).
-    WireDeviation plantDeviation;
+    ModelAdjust plantDeviation;
 };
 
 struct FilterChoice {

@@ -24,12 +24,12 @@ const std::array<const char*, kThetaSize>& thetaNames() {
 }
 
 MaterialParams applyTheta(const MaterialParams& p, SystemKind system, const ThetaVec& th) {
-    WireDeviation d;
+    ModelAdjust d;
     d.hScale = std::exp(th(kLnH));
     d.cvScale = std::exp(th(kLnCv));
-    d.dT_C = th(kDTtr);
+    d.dTtr_C = th(kDTtr);
     d.Rseries_ohm = th(kRs);
-    d.stiffnessScale = std::exp(th(kLnKs));
+    d.stiffScale = std::exp(th(kLnKs));
     return deviated(p, system, d);
 }
 

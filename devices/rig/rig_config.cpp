@@ -179,12 +179,12 @@ RigConfig parseRigConfig(const json::Value& doc, const std::string& file) {
     Fields sim(top.object("simulation"), "simulation", file);
     c.simulation.params = sim.string("params", c.simulation.params);
     c.simulation.system = sim.choice("system", c.simulation.system, {"spring", "beam"});
-    WireDeviation& dev = c.simulation.deviation;
+    ModelAdjust& dev = c.simulation.deviation;
     dev.hScale = sim.number("h_scale", dev.hScale, 0, 10, true);
     dev.cvScale = sim.number("cv_scale", dev.cvScale, 0, 10, true);
-    dev.dT_C = sim.number("T_shift_C", dev.dT_C, -50, 50);
+    dev.dTtr_C = sim.number("T_shift_C", dev.dTtr_C, -50, 50);
     dev.Rseries_ohm = sim.number("R_series_ohm", dev.Rseries_ohm, 0, 100);
-    dev.stiffnessScale = sim.number("stiffness_scale", dev.stiffnessScale, 0, 10, true);
+    dev.stiffScale = sim.number("stiffness_scale", dev.stiffScale, 0, 10, true);
     c.simulation.noiseVT_V = sim.number("noise_VT_V", c.simulation.noiseVT_V, 0, 10);
     c.simulation.noiseVsma_V = sim.number("noise_Vsma_V", c.simulation.noiseVsma_V, 0, 10);
     c.simulation.noiseLaser_V = sim.number("noise_laser_V", c.simulation.noiseLaser_V, 0, 10);

@@ -95,7 +95,7 @@ struct SimulationConfig {
     std::string system = "spring";
     // How the simulated wire differs from `params` (h_scale, cv_scale, T_shift_C, R_series_ohm,
     // stiffness_scale): a "true" wire that is not the filter's model.
-    WireDeviation deviation;
+    ModelAdjust deviation;
     double noiseVT_V = 0.01, noiseVsma_V = 0.01, noiseLaser_V = 0.0005; // sd at the sensor, volts
     bool quantize = true;  // 10-bit ADC counts
     bool realTime = true;  // false: as fast as possible

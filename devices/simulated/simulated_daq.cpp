@@ -37,11 +37,11 @@ void SimulatedDaq::open() {
     open_ = true;
     DaqInfo info;
     info.port = portName();
-    const WireDeviation& dev = config_.simulation.deviation;
+    const ModelAdjust& dev = config_.simulation.deviation;
     info.identity = QStringLiteral("simulated thesis rig (%1%2, %3%4)")
                         .arg(QString::fromStdString(config_.simulation.paramsSet ? config_.simulation.paramsSet->name
                                                                                  : config_.simulation.params),
-                             dev.isNone() ? QString() : QStringLiteral(" with the wire off by ") + QString::fromStdString(dev.describe()),
+                             isNoDeviation(dev) ? QString() : QStringLiteral(" with the wire off by ") + QString::fromStdString(describeDeviation(dev)),
                              QString::fromStdString(config_.simulation.system),
                              config_.simulation.realTime
                                  ? QStringLiteral(", real time x%1").arg(config_.simulation.speed)

@@ -245,17 +245,17 @@ TEST(MainWindow, TheRigTabSetsTheSimulatedWireOffTheFiltersSet) {
     Window win;
     auto* devices = win.w->findChild<sma::gui::DevicesPanel*>();
     ASSERT_NE(devices, nullptr);
-    EXPECT_TRUE(devices->choice().plantDeviation.isNone());  // matched by default
+    EXPECT_TRUE(sma::isNoDeviation(devices->choice().plantDeviation));  // matched by default
     auto c = devices->choice();
     c.plantDeviation = {0.9, 1.0, 2.5, 0.2, 1.05};
     devices->setChoice(c);
     const auto back = devices->choice().plantDeviation;
     EXPECT_DOUBLE_EQ(back.hScale, 0.9);
-    EXPECT_DOUBLE_EQ(back.dT_C, 2.5);
+    EXPECT_DOUBLE_EQ(back.dTtr_C, 2.5);
     EXPECT_DOUBLE_EQ(back.Rseries_ohm, 0.2);
-    EXPECT_DOUBLE_EQ(back.stiffnessScale, 1.05);
+    EXPECT_DOUBLE_EQ(back.stiffScale, 1.05);
     // The choice is what a saved session keeps.
     const auto settings = win.w->collectSettings();
     ASSERT_TRUE(settings.has_value());
-    EXPECT_DOUBLE_EQ(settings->rig.plantDeviation.stiffnessScale, 1.05);
+    EXPECT_DOUBLE_EQ(settings->rig.plantDeviation.stiffScale, 1.05);
 }

@@ -195,7 +195,7 @@ TEST(SessionSettings, RoundTripsThroughJsonExactly) {
     } catch (const std::invalid_argument& e) {
         EXPECT_EQ(std::string(e.what()), "session.filter.q: must be a number");
     }
-    EXPECT_EQ(back.rig.plantDeviation.stiffnessScale, 1.05);
+    EXPECT_EQ(back.rig.plantDeviation.stiffScale, 1.05);
     auto badWire = j;
     badWire["rig"]["simulated_wire"].set("h_scale", -1.0);
     try {

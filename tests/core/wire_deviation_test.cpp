@@ -7,7 +7,7 @@ using namespace sma;
 
 TEST(WireDeviation, MovesTheSystemsOwnHeatTransferAndStiffness) {
     const MaterialParams p = loadParams("thesis-table-3.1");
-    const WireDeviation d{0.9, 1.1, 5.0, 0.2, 1.05};
+    const ModelAdjust d{0.9, 1.1, 5.0, 0.2, 1.05};
     const MaterialParams spring = deviated(p, SystemKind::Spring, d);
     EXPECT_DOUBLE_EQ(spring.convection.scale, 0.9 * p.convection.scale);
     EXPECT_DOUBLE_EQ(spring.beam.convection->scale, p.beam.convection->scale);  // not the beam's
@@ -28,11 +28,11 @@ TEST(WireDeviation, MovesTheSystemsOwnHeatTransferAndStiffness) {
 
 TEST(WireDeviation, NoneIsTheSetItselfAndImpossibleValuesAreNamed) {
     const MaterialParams p = loadParams("thesis-table-3.1");
-    const WireDeviation none;
-    EXPECT_TRUE(none.isNone());
+    const ModelAdjust none;
+    EXPECT_TRUE(isNoDeviation(none));
     EXPECT_EQ(json::dump(deviated(p, SystemKind::Spring, none).toJson()), json::dump(p.toJson()));
-    EXPECT_EQ(WireDeviation({0.9, 1, 5, 0.2, 1.05}).describe(), "h x0.9, Cv x1, +5 °C, +0.2 ohm, stiffness x1.05");
-    const auto e = WireDeviation{0.0, 1, 60, -1, 1}.validate();
+    EXPECT_EQ(describeDeviation({0.9, 1, 5, 0.2, 1.05}), "h x0.9, Cv x1, +5 °C, +0.2 ohm, stiffness x1.05");
+    const auto e = validateDeviation({0.0, 1, 60, -1, 1});
     ASSERT_EQ(e.size(), 3u);
     EXPECT_EQ(e[0], "h_scale (0) must be in (0, 10]");
     EXPECT_EQ(e[1], "T_shift_C (60) must be within ±50 °C");

@@ -68,12 +68,12 @@ TEST(RigConfig, TheSimulatedWireCanBeSetOffItsParameterSet) {
         sma::json::parse(R"({"name": "x", "simulation": {"h_scale": 0.9, "cv_scale": 1.1, "T_shift_C": 5,
                                                         "R_series_ohm": 0.2, "stiffness_scale": 1.05}})"),
         "off.json");
-    const sma::WireDeviation& d = c.simulation.deviation;
+    const sma::ModelAdjust& d = c.simulation.deviation;
     EXPECT_EQ(d.hScale, 0.9);
     EXPECT_EQ(d.cvScale, 1.1);
-    EXPECT_EQ(d.dT_C, 5.0);
+    EXPECT_EQ(d.dTtr_C, 5.0);
     EXPECT_EQ(d.Rseries_ohm, 0.2);
-    EXPECT_EQ(d.stiffnessScale, 1.05);
+    EXPECT_EQ(d.stiffScale, 1.05);
     EXPECT_NE(expectError(R"({"name": "x", "simulation": {"stiffness_scale": 0}})").find("simulation.stiffness_scale: must be > 0"),
               std::string::npos);
     EXPECT_NE(expectError(R"({"name": "x", "simulation": {"T_shift_C": 80}})").find("simulation.T_shift_C: must be >= -50 and <= 50"),
