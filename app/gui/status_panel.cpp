@@ -3,6 +3,7 @@
 #include <QDesktopServices>
 #include <QFileInfo>
 #include <QLabel>
+#include <QStringList>
 #include <QPushButton>
 #include <QStatusBar>
 #include <QUrl>
@@ -24,6 +25,10 @@ StatusPanel::StatusPanel(QStatusBar* bar) : QObject(bar), bar_(bar) {
     cost_ = label(tr("Wall time of one filter step"));
     nis_ = label(tr("Normalized innovation squared, mean over the last 200 samples, against its 95 % chi-square bounds"));
     nis_->setMinimumWidth(nis_->fontMetrics().horizontalAdvance(QStringLiteral("NIS unknown (0.000e+00)")) + 16);
+    learned_ = label(tr("What the filter has learned about the wire so far: selfsense's estimates of the h and Cv "
+                        "scales, the shift of As…Mf, the series resistance and the stiffness scale against the "
+                        "parameter set, and the probability that the stiffness is off (docs/selfsense-estimator.md)"));
+    learned_->setText(QString());
     rec_ = label(tr("The recording of this run"));
     openFolder_ = new QPushButton(tr("Open folder"), bar);
     openFolder_->setEnabled(false);
@@ -45,7 +50,27 @@ void StatusPanel::showStats(const app::SessionStats& s) {
     QString text = tr("NIS %1").arg(QString::fromLatin1(app::toString(s.nis)));
     if (std::isfinite(s.nisMean)) text += tr(" (%1)").arg(s.nisMean, 0, 'g', 3);
     nis_->setText(QStringLiteral("<b style='color:%1'>%2</b>").arg(color, text));
+    learned_->setText(learnedSummary(s.parameterNames, s.parameters));
 }
+
+QString StatusPanel::learnedSummary(const std::vector<std::string>& names, const std::array<double, 6>& v) {
+    QStringList parts;
+    for (std::size_t k = 0; k < names.size() && k < v.size(); ++k) {
+        const std::string& n = names[k];
+        const double x = v[k];
+        if (!std::isfinite(x)) continue;
+        if (n == "h_scale") parts << tr("h ×%1").arg(x, 0, 'f', 2);
+        else if (n == "cv_scale") parts << tr("Cv ×%1").arg(x, 0, 'f', 2);
+        else if (n == "dTtr_C") parts << tr("As…Mf %1%2 °C").arg(x >= 0 ? QStringLiteral("+") : QString()).arg(x, 0, 'f', 1);
+        else if (n == "Rs_ohm") parts << tr("R_s %1%2 Ω").arg(x >= 0 ? QStringLiteral("+") : QString()).arg(x, 0, 'f', 3);
+        else if (n == "Ks_scale") parts << tr("K ×%1").arg(x, 0, 'f', 3);
+        else if (n == "p_Ks_free") parts << tr("P(K off) %1").arg(x, 0, 'f', 2);
+        else parts << QStringLiteral("%1 %2").arg(QString::fromStdString(n)).arg(x, 0, 'g', 3);
+    }
+    return parts.isEmpty() ? QString() : tr("learned: %1").arg(parts.join(QStringLiteral("  ")));
+}
+
+QString StatusPanel::learnedText() const { return learned_->text(); }
 
 void StatusPanel::showRecording(const QString& csvPath, bool open) {
     folder_ = csvPath.isEmpty() ? QString() : QFileInfo(csvPath).absolutePath();

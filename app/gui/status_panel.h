@@ -1,8 +1,13 @@
 #pragma once
-// The status bar: device sample rate, lost samples, filter cost per step, NIS health, and
-// where the run is recording with a button that opens the folder.
+// The status bar: device sample rate, lost samples, filter cost per step, NIS health, what the
+// filter has learned about the wire, and where the run is recording with a button that opens
+// the folder.
 #include <QObject>
 #include <QString>
+
+#include <array>
+#include <string>
+#include <vector>
 
 #include "app/session/session_stats.h"
 
@@ -20,10 +25,14 @@ public:
     void showRecording(const QString& csvPath, bool open);
     QString recordingText() const;
     QString healthText() const;
+    QString learnedText() const;
+    // "h ×0.90  Cv ×1.00  As…Mf +0.2 °C  R_s +0.010 Ω  K ×1.000  P(K off) 0.02" (selfsense),
+    // "alpha1 0.0012  alpha2 -0.03" (others); empty without parameters.
+    static QString learnedSummary(const std::vector<std::string>& names, const std::array<double, 6>& values);
 
 private:
     QStatusBar* bar_;
-    QLabel *rate_, *lost_, *cost_, *nis_, *rec_;
+    QLabel *rate_, *lost_, *cost_, *nis_, *learned_, *rec_;
     QPushButton* openFolder_;
     QString folder_;
 };

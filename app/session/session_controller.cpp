@@ -145,6 +145,7 @@ void SessionController::start() {
         plant.params = settings_.params;  // edited or not: the plant is the filter's wire
         built = buildRig(settings_.rig, plant);
         estimator = est::makeEstimator(settings_.filter.name, settings_.params, settings_.system, settings_.filter.settings);
+        parameterNames_ = estimator->parameterNames();
     } catch (const std::exception& e) {
         fail(tr("cannot start: %1").arg(QString::fromStdString(e.what())));
         return;
@@ -218,6 +219,7 @@ void SessionController::start() {
     });
 
     stats_ = SessionStats{};
+    stats_.parameterNames = parameterNames_;
     nis_.reset();
     lastFault_.reset();
     accepting_ = true;
@@ -315,6 +317,10 @@ void SessionController::onEstimates(const EstimateBlockPtr& block) {
     stats_.nisMean = nis_.mean();
     stats_.nis = nis_.health();
     stats_.rows = block->steps;
+    if (!block->estimates.empty()) {
+        const est::Estimate& e = block->estimates.back();
+        for (std::size_t k = 0; k < stats_.parameters.size() && k < e.params.size(); ++k) stats_.parameters[k] = e.params[k];
+    }
     emit estimated(block);
     if (statsClock_.elapsed() > 200) {
         statsClock_.restart();

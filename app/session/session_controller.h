@@ -119,6 +119,7 @@ private:
     QString lastLimitReason_;
     double lastLimitEvent_t_ = -1e9;
     SessionStats stats_;
+    std::vector<std::string> parameterNames_;  // of the running estimator
     NisMonitor nis_;
     std::optional<dev::DeviceFault> lastFault_;
     QElapsedTimer statsClock_;

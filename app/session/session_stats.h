@@ -1,7 +1,10 @@
 #pragma once
 // What the status bar and the devices panel show about a running session.
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <string>
+#include <vector>
 
 #include "app/session/nis_monitor.h"
 
@@ -23,6 +26,11 @@ struct SessionStats {
     bool mismatch = false;        // applied or measured disagrees with the request for > 0.5 s
     double rigTemperature_C = NAN; // the interlock's estimate
     std::uint64_t rows = 0;       // written to the recording (approximate while running)
+    // What the filter has learned about the wire so far: its parameter states at the last
+    // estimate (selfsense: h and Cv scales, temperature shift, series resistance, stiffness
+    // scale, P(stiffness off)), named by the estimator's parameterNames().
+    std::vector<std::string> parameterNames;
+    std::array<double, 6> parameters{};
 };
 
 } // namespace sma::app

@@ -72,6 +72,11 @@ TEST(MainWindow, ASimulatedRunFeedsEveryViewAndWritesTheSession) {
     EXPECT_TRUE(QFileInfo::exists(csv));
     EXPECT_TRUE(QFileInfo::exists(win.w->session()->sessionJsonPath()));
     EXPECT_NE(win.w->statusPanel()->recordingText().indexOf(csv), -1);
+    // What selfsense learned about the wire is on show. (Its values are not pinned here: this
+    // short pulse, paced by the GUI clock under test load, carries little information on h.)
+    const QString learned = win.w->statusPanel()->learnedText();
+    EXPECT_TRUE(learned.startsWith(QStringLiteral("learned: h ×"))) << learned.toStdString();
+    EXPECT_NE(learned.indexOf(QStringLiteral("P(K off)")), -1) << learned.toStdString();
     const auto rec = sma::readRecording(csv.toStdString());
     EXPECT_EQ(rec.rows(), win.w->data()->measured().size());
     EXPECT_EQ(rec.column("V_cmd_V")->back(), 0.0);
@@ -258,4 +263,13 @@ TEST(MainWindow, TheRigTabSetsTheSimulatedWireOffTheFiltersSet) {
     const auto settings = win.w->collectSettings();
     ASSERT_TRUE(settings.has_value());
     EXPECT_DOUBLE_EQ(settings->rig.plantDeviation.stiffScale, 1.05);
+}
+
+TEST(StatusPanel, TheLearnedParametersReadAsTheWireAgainstItsSet) {
+    const std::vector<std::string> names{"h_scale", "cv_scale", "dTtr_C", "Rs_ohm", "Ks_scale", "p_Ks_free"};
+    const std::array<double, 6> v{0.9, 1.0, 0.24, 0.0104, 1.0, 0.021};
+    EXPECT_EQ(sma::gui::StatusPanel::learnedSummary(names, v),
+              QStringLiteral("learned: h ×0.90  Cv ×1.00  As…Mf +0.2 °C  R_s +0.010 Ω  K ×1.000  P(K off) 0.02"));
+    EXPECT_EQ(sma::gui::StatusPanel::learnedSummary({"alpha1"}, {0.0012}), QStringLiteral("learned: alpha1 0.0012"));
+    EXPECT_TRUE(sma::gui::StatusPanel::learnedSummary({}, {}).isEmpty());  // the thesis EKF has none
 }
