@@ -129,11 +129,16 @@ int stiffness(const Args& args) {
     if (!ap.parse(args)) return kOk;
     const std::string in = ap.get("in");
     const cal::StiffnessFit f = cal::fitStiffness(cal::stiffnessDataFromRecording(readRecording(in)));
-    if (ap.has("out")) writeOut(ap, cal::applyStiffness(loadSet(ap.get("params")), f, in), ap.get("params"));
+    std::optional<MaterialParams> written;
+    if (ap.has("out")) {
+        written = cal::applyStiffness(loadSet(ap.get("params")), f, in);
+        writeOut(ap, *written, ap.get("params"));
+    }
     if (ap.isSet("json")) {
         json::Value j = cal::toJson(f);
         j.set("in", in);
         if (ap.has("out")) j.set("out", ap.get("out"));
+        if (written) j.set("stiffness_rel_sd", written->uncertainty.stiffness_rel_sd);
         printJson(j);
         return kOk;
     }
@@ -151,7 +156,9 @@ int stiffness(const Args& args) {
         std::cout << "             " << pad(fixed(f.force_N[i], 4), 8) << "   " << pad(fixed(f.residuals_mm[i], 4), 8)
                   << "  " << bar << "\n";
     }
-    if (ap.has("out")) std::cout << "  written      " << ap.get("out") << " (spring.Ks_N_per_mm)\n";
+    if (written)
+        std::cout << "  written      " << ap.get("out") << " (spring.Ks_N_per_mm; uncertainty.stiffness_rel_sd "
+                  << num(written->uncertainty.stiffness_rel_sd, 4) << ", the selfsense prior)\n";
     return kOk;
 }
 
