@@ -15,9 +15,12 @@ constexpr double kMinWidth_C = 1e-9;
 double PhaseKinetics::xiPrime(double sigma, double* d) const {
     const double w = m_.sigma_f - m_.sigma_s;
     const double Zs = (sigma - m_.sigma_s) / w;
-    const double th = std::tanh(kPi * (2.0 * Zs - 1.0));
-    if (d) *d = 0.5 * kPi * (1.0 - th * th) * 2.0 / w;  // = pi sech^2(pi(2Zs-1)) / w  (3.62)
-    return 0.5 * (1.0 + th);
+    // 1/2 (1 + tanh a) written as the logistic 1 / (1 + e^-2a): the same value with one exp
+    // instead of a tanh (the filters call this in every rate evaluation; tanh was about a tenth
+    // of selfsense's step). e^-2a overflows to inf far below sigma_s, which gives 0 as it should.
+    const double s = 1.0 / (1.0 + std::exp(-2.0 * kPi * (2.0 * Zs - 1.0)));
+    if (d) *d = 4.0 * kPi * s * (1.0 - s) / w;  // = pi sech^2(pi(2Zs-1)) / w  (3.62)
+    return s;
 }
 
 PhaseFractions PhaseKinetics::forward(const PhaseMemory& j, double T, double sigma) const {
