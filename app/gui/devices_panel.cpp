@@ -66,6 +66,8 @@ DevicesPanel::DevicesPanel(QWidget* parent) : QWidget(parent) {
                                   "from the set, and watch which filter still follows the laser."), sim);
     simNote->setWordWrap(true);
     sf->addRow(simNote);
+    // The ranges are validateDeviation's (core/model/wire_deviation.h), so a session or command
+    // line value is never clamped here without notice.
     auto spin = [sim](double lo, double hi, double step, int decimals, double value, const QString& prefix,
                       const QString& suffix, const QString& tip) {
         auto* b = new QDoubleSpinBox(sim);
@@ -78,11 +80,11 @@ DevicesPanel::DevicesPanel(QWidget* parent) : QWidget(parent) {
         b->setToolTip(tip);
         return b;
     };
-    wireH_ = spin(0.3, 3.0, 0.05, 3, 1.0, tr("×"), QString(), tr("the simulated wire's heat-transfer coefficient h against the set's"));
-    wireCv_ = spin(0.5, 2.0, 0.05, 3, 1.0, tr("×"), QString(), tr("the simulated wire's heat capacity Cv against the set's"));
-    wireDT_ = spin(-20.0, 20.0, 0.5, 2, 0.0, QString(), tr(" °C"), tr("shift of the simulated wire's As, Af, Ms, Mf against the set's"));
-    wireRs_ = spin(0.0, 5.0, 0.05, 3, 0.0, tr("+"), tr(" Ω"), tr("extra series resistance of the simulated wire (leads, contacts)"));
-    wireK_ = spin(0.5, 2.0, 0.01, 3, 1.0, tr("×"), QString(), tr("the simulated bias stiffness (spring Ks or beam EI) against the set's"));
+    wireH_ = spin(0.01, 10.0, 0.05, 3, 1.0, tr("×"), QString(), tr("the simulated wire's heat-transfer coefficient h against the set's"));
+    wireCv_ = spin(0.01, 10.0, 0.05, 3, 1.0, tr("×"), QString(), tr("the simulated wire's heat capacity Cv against the set's"));
+    wireDT_ = spin(-50.0, 50.0, 0.5, 2, 0.0, QString(), tr(" °C"), tr("shift of the simulated wire's As, Af, Ms, Mf against the set's"));
+    wireRs_ = spin(0.0, 100.0, 0.05, 3, 0.0, tr("+"), tr(" Ω"), tr("extra series resistance of the simulated wire (leads, contacts)"));
+    wireK_ = spin(0.01, 10.0, 0.01, 3, 1.0, tr("×"), QString(), tr("the simulated bias stiffness (spring Ks or beam EI) against the set's"));
     auto* wireBox = new QGroupBox(tr("Simulated wire vs. the filter's set"), sim);
     auto* wf = new QFormLayout(wireBox);
     wf->addRow(tr("h"), wireH_);

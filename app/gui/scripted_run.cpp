@@ -41,6 +41,7 @@ bool ScriptedRun::apply() {
         for (auto [opt, target] : {std::pair{&o_.wireH, &wire.hScale}, {&o_.wireCv, &wire.cvScale}, {&o_.wireDT, &wire.dTtr_C},
                                    {&o_.wireRs, &wire.Rseries_ohm}, {&o_.wireK, &wire.stiffScale}})
             if (*opt) *target = **opt;
+        // Checked here, before the Rig tab's spin boxes would clamp an impossible value silently.
         if (const auto e = validateDeviation(wire); !e.empty()) throw std::runtime_error("simulated wire: " + e.front());
         if (!o_.waveform.isEmpty()) s.waveform = loadWaveform(o_.waveform.toStdString());
         // --analyze takes a comma-separated list; a run takes one filter.

@@ -53,7 +53,7 @@ void StatusPanel::showStats(const app::SessionStats& s) {
     learned_->setText(learnedSummary(s.parameterNames, s.parameters));
 }
 
-QString StatusPanel::learnedSummary(const std::vector<std::string>& names, const std::array<double, 6>& v) {
+QString StatusPanel::learnedSummary(const std::vector<std::string>& names, const std::array<double, est::kMaxParams>& v) {
     QStringList parts;
     for (std::size_t k = 0; k < names.size() && k < v.size(); ++k) {
         const std::string& n = names[k];

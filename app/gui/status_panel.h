@@ -28,7 +28,7 @@ public:
     QString learnedText() const;
     // "h ×0.90  Cv ×1.00  As…Mf +0.2 °C  R_s +0.010 Ω  K ×1.000  P(K off) 0.02" (selfsense),
     // "alpha1 0.0012  alpha2 -0.03" (others); empty without parameters.
-    static QString learnedSummary(const std::vector<std::string>& names, const std::array<double, 6>& values);
+    static QString learnedSummary(const std::vector<std::string>& names, const std::array<double, est::kMaxParams>& values);
 
 private:
     QStatusBar* bar_;

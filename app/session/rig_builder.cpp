@@ -24,11 +24,8 @@ BuiltRig buildRig(const RigChoice& c, const SimulatedPlant& plant) {
         cfg = dev::defaultSimulatedRig();
         out.configName = "simulated";
         if (plant.system) cfg.simulation.system = toString(*plant.system);
-        if (!plant.paramsSpec.empty()) cfg.simulation.params = plant.paramsSpec;
         if (plant.params) cfg.simulation.paramsSet = plant.params;
-        if (const auto e = validateDeviation(c.plantDeviation); !e.empty())
-            throw std::runtime_error("simulated wire: " + e.front());
-        cfg.simulation.deviation = c.plantDeviation;
+        cfg.simulation.deviation = c.plantDeviation;  // checked with the settings (SessionSettings::problems)
     } else {
         if (!QFileInfo::exists(QString::fromStdString(c.rigFile)))
             throw std::runtime_error("rig file '" + c.rigFile + "' does not exist");

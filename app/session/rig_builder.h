@@ -25,8 +25,7 @@ struct BuiltRig {
 // parameter set, edited or not (a matched plant), moved by RigChoice::plantDeviation when the
 // operator wants a wire that is not the model. A rig file's "simulation" section always wins.
 struct SimulatedPlant {
-    std::string paramsSpec;                 // builtin name or file; empty: the rig's default
-    std::optional<MaterialParams> params;   // the set itself (wins over paramsSpec)
+    std::optional<MaterialParams> params;   // the set itself; none: the rig's default set
     std::optional<SystemKind> system;
 };
 

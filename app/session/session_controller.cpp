@@ -141,7 +141,6 @@ void SessionController::start() {
     try {
         SimulatedPlant plant;
         plant.system = settings_.system;
-        plant.paramsSpec = settings_.paramsSpec;
         plant.params = settings_.params;  // edited or not: the plant is the filter's wire
         built = buildRig(settings_.rig, plant);
         estimator = est::makeEstimator(settings_.filter.name, settings_.params, settings_.system, settings_.filter.settings);
@@ -319,7 +318,7 @@ void SessionController::onEstimates(const EstimateBlockPtr& block) {
     stats_.rows = block->steps;
     if (!block->estimates.empty()) {
         const est::Estimate& e = block->estimates.back();
-        for (std::size_t k = 0; k < stats_.parameters.size() && k < e.params.size(); ++k) stats_.parameters[k] = e.params[k];
+        stats_.parameters = e.params;
     }
     emit estimated(block);
     if (statsClock_.elapsed() > 200) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "app/session/nis_monitor.h"
+#include "estimators/estimator.h"
 
 namespace sma::app {
 
@@ -30,7 +31,7 @@ struct SessionStats {
     // estimate (selfsense: h and Cv scales, temperature shift, series resistance, stiffness
     // scale, P(stiffness off)), named by the estimator's parameterNames().
     std::vector<std::string> parameterNames;
-    std::array<double, 6> parameters{};
+    std::array<double, est::kMaxParams> parameters{};
 };
 
 } // namespace sma::app

@@ -267,7 +267,7 @@ TEST(MainWindow, TheRigTabSetsTheSimulatedWireOffTheFiltersSet) {
 
 TEST(StatusPanel, TheLearnedParametersReadAsTheWireAgainstItsSet) {
     const std::vector<std::string> names{"h_scale", "cv_scale", "dTtr_C", "Rs_ohm", "Ks_scale", "p_Ks_free"};
-    const std::array<double, 6> v{0.9, 1.0, 0.24, 0.0104, 1.0, 0.021};
+    const std::array<double, sma::est::kMaxParams> v{0.9, 1.0, 0.24, 0.0104, 1.0, 0.021};
     EXPECT_EQ(sma::gui::StatusPanel::learnedSummary(names, v),
               QStringLiteral("learned: h ×0.90  Cv ×1.00  As…Mf +0.2 °C  R_s +0.010 Ω  K ×1.000  P(K off) 0.02"));
     EXPECT_EQ(sma::gui::StatusPanel::learnedSummary({"alpha1"}, {0.0012}), QStringLiteral("learned: alpha1 0.0012"));

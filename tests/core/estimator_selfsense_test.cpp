@@ -334,7 +334,7 @@ TEST(SelfsenseEstimator, KnownHeatTransferAndTemperaturesCutTheRigNoiseOnsetErro
         const Scores def = scoreRigLike({"matched"}, "thesis-partial", seed);
         const Scores tight = scoreRigLike({"matched"}, "thesis-partial", seed, known);
         const std::string what = label("rig-like matched, known h/Cv/T", "thesis-partial", seed);
-        EXPECT_LE(tight.self.max_err_true_mm, 0.2) << what;  // default priors: 0.17 / 0.27 mm
+        EXPECT_LE(tight.self.max_err_true_mm, 0.2) << what;  // default priors: 0.14 / 0.27 mm
         EXPECT_LE(tight.self.max_err_true_mm, 0.8 * def.self.max_err_true_mm) << what;
         EXPECT_LE(tight.self.rmse_true_mm, 0.02) << what;
     }
@@ -343,7 +343,7 @@ TEST(SelfsenseEstimator, KnownHeatTransferAndTemperaturesCutTheRigNoiseOnsetErro
 TEST(SelfsenseEstimator, AStatedStiffnessUncertaintyLetsItLearnTheStiffness) {
     // A set that says its spring is known only to 5 % (no stiffness calibration): the 5 %
     // stiffness error is then learned on partial and square cycles to well under half the
-    // open loop's error (the default 0.5 % prior: 0.33-0.63 of it).
+    // open loop's error (the default 0.5 % prior: 0.22-0.57 of it).
     ParameterUncertainty loose;
     loose.stiffness_rel_sd = 0.05;
     const PlantCase c{"Ks1.05", 1, 1, 0, 0, 1.05};

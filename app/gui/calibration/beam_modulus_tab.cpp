@@ -2,8 +2,6 @@
 
 #include <QAbstractAxis>
 #include <QCheckBox>
-#include <QFileDialog>
-#include <QFileInfo>
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QLabel>
@@ -66,11 +64,8 @@ BeamModulusTab::BeamModulusTab(QWidget* parent) : QWidget(parent) {
     lay->addWidget(controls);
     lay->addWidget(chart_, 1);
 
-    connect(open, &QPushButton::clicked, this, [this] {
-        const QString p = QFileDialog::getOpenFileName(this, tr("Tensile test"), QFileInfo(path_).absolutePath(),
-                                                       tr("CSV (*.csv);;All files (*)"));
-        if (!p.isEmpty()) openTensile(p);
-    });
+    onOpenFile(open, this, tr("Tensile test"), tr("CSV (*.csv);;All files (*)"), &path_,
+               [this](const QString& p) { openTensile(p); });
     connect(useRange_, &QCheckBox::toggled, this, [this](bool on) {
         lo_->setEnabled(on);
         hi_->setEnabled(on);

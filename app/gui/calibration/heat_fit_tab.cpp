@@ -1,8 +1,6 @@
 #include "app/gui/calibration/heat_fit_tab.h"
 
 #include <QComboBox>
-#include <QFileDialog>
-#include <QFileInfo>
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QHeaderView>
@@ -113,11 +111,8 @@ HeatFitTab::HeatFitTab(QWidget* parent) : QWidget(parent), runner_(new Calibrati
     lay->addWidget(controls);
     lay->addWidget(plots, 1);
 
-    connect(open, &QPushButton::clicked, this, [this] {
-        const QString p = QFileDialog::getOpenFileName(this, tr("Recording with measured displacement"),
-                                                       QFileInfo(path_).absolutePath(), tr("Recordings (*.csv);;All files (*)"));
-        if (!p.isEmpty()) openRecording(p);
-    });
+    onOpenFile(open, this, tr("Recording with measured displacement"), tr("Recordings (*.csv);;All files (*)"), &path_,
+               [this](const QString& p) { openRecording(p); });
     connect(run_, &QPushButton::clicked, this, &HeatFitTab::run);
     connect(cancel_, &QPushButton::clicked, this, &HeatFitTab::cancel);
     connect(apply_, &QPushButton::clicked, this, [this] {

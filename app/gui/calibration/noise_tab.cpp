@@ -1,8 +1,6 @@
 #include "app/gui/calibration/noise_tab.h"
 
 #include <QComboBox>
-#include <QFileDialog>
-#include <QFileInfo>
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QLabel>
@@ -64,11 +62,8 @@ NoiseTab::NoiseTab(QWidget* parent) : QWidget(parent) {
     lay->addWidget(controls);
     lay->addWidget(chart_, 1);
 
-    connect(open, &QPushButton::clicked, this, [this] {
-        const QString p = QFileDialog::getOpenFileName(this, tr("Noise recording"), QFileInfo(path_).absolutePath(),
-                                                       tr("Recordings (*.csv);;All files (*)"));
-        if (!p.isEmpty()) openRecording(p);
-    });
+    onOpenFile(open, this, tr("Noise recording"), tr("Recordings (*.csv);;All files (*)"), &path_,
+               [this](const QString& p) { openRecording(p); });
     connect(calc_, &QPushButton::clicked, this, &NoiseTab::calculate);
     connect(use_, &QPushButton::clicked, this, &NoiseTab::useAsFilterR);
 }

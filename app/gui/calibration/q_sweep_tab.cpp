@@ -3,8 +3,6 @@
 #include "io/recording_params.h"
 
 #include <QComboBox>
-#include <QFileDialog>
-#include <QFileInfo>
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QLabel>
@@ -90,11 +88,8 @@ QSweepTab::QSweepTab(QWidget* parent) : QWidget(parent), runner_(new Calibration
     lay->addWidget(controls);
     lay->addWidget(chart_, 1);
 
-    connect(open, &QPushButton::clicked, this, [this] {
-        const QString p = QFileDialog::getOpenFileName(this, tr("Recording with measured displacement"),
-                                                       QFileInfo(path_).absolutePath(), tr("Recordings (*.csv);;All files (*)"));
-        if (!p.isEmpty()) openRecording(p);
-    });
+    onOpenFile(open, this, tr("Recording with measured displacement"), tr("Recordings (*.csv);;All files (*)"), &path_,
+               [this](const QString& p) { openRecording(p); });
     connect(run_, &QPushButton::clicked, this, &QSweepTab::run);
     connect(cancel_, &QPushButton::clicked, this, &QSweepTab::cancel);
     connect(use_, &QPushButton::clicked, this, &QSweepTab::useBestQ);

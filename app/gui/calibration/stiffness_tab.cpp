@@ -1,8 +1,6 @@
 #include "app/gui/calibration/stiffness_tab.h"
 
 #include <QComboBox>
-#include <QFileDialog>
-#include <QFileInfo>
 #include <QFormLayout>
 #include <QGridLayout>
 #include <QHBoxLayout>
@@ -100,11 +98,8 @@ StiffnessTab::StiffnessTab(QWidget* parent) : QWidget(parent) {
         if (r >= 0) table_->removeRow(r);
         onEdited();
     });
-    connect(import, &QPushButton::clicked, this, [this] {
-        const QString p = QFileDialog::getOpenFileName(this, tr("Force-displacement pairs"), QFileInfo(imported_).absolutePath(),
-                                                       tr("CSV (*.csv);;All files (*)"));
-        if (!p.isEmpty()) importCsv(p);
-    });
+    onOpenFile(import, this, tr("Force-displacement pairs"), tr("CSV (*.csv);;All files (*)"), &imported_,
+               [this](const QString& p) { importCsv(p); });
     connect(fitButton_, &QPushButton::clicked, this, &StiffnessTab::fit);
     connect(apply_, &QPushButton::clicked, this, [this] {
         const QString out = askNewParamsFile(this, params_->spec(), QStringLiteral("stiffness-calibrated.json"));

@@ -1,5 +1,8 @@
 #include "app/gui/calibration/tab_layout.h"
 
+#include <QFileDialog>
+#include <QFileInfo>
+
 namespace sma::gui {
 
 QLabel* makeResultLabel(QWidget* parent, int lines, const QString& text) {
@@ -17,6 +20,14 @@ QVBoxLayout* makeControlsColumn(QWidget* column, QWidget* open, QWidget* file) {
     if (open) c->addWidget(open);
     if (file) c->addWidget(file);
     return c;
+}
+
+void onOpenFile(QPushButton* button, QWidget* owner, const QString& title, const QString& filter,
+                const QString* lastPath, std::function<void(const QString&)> open) {
+    QObject::connect(button, &QPushButton::clicked, owner, [=] {
+        const QString p = QFileDialog::getOpenFileName(owner, title, QFileInfo(*lastPath).absolutePath(), filter);
+        if (!p.isEmpty()) open(p);
+    });
 }
 
 } // namespace sma::gui

@@ -2,8 +2,11 @@
 // The pieces every calibration tab lays out the same way: a selectable, top-aligned result text
 // of a few lines, and the left-hand controls column headed by "Open…" and the file it opened.
 #include <QLabel>
+#include <QPushButton>
 #include <QVBoxLayout>
 #include <QWidget>
+
+#include <functional>
 
 namespace sma::gui {
 
@@ -12,5 +15,10 @@ QLabel* makeResultLabel(QWidget* parent, int lines, const QString& text = {});
 
 // The controls column (no margins) with `open` and `file` as its first rows.
 QVBoxLayout* makeControlsColumn(QWidget* column, QWidget* open, QWidget* file);
+
+// Clicking `button` asks for a file (dialog `title`, name `filter`, starting in the folder of
+// *lastPath as it is then) and hands a chosen one to `open`.
+void onOpenFile(QPushButton* button, QWidget* owner, const QString& title, const QString& filter,
+                const QString* lastPath, std::function<void(const QString&)> open);
 
 } // namespace sma::gui
