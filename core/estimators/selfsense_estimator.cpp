@@ -18,6 +18,19 @@ SelfsenseOptions::SelfsenseOptions(const ParameterUncertainty& u) {
     nominal.dTtr_sd_C = std::min(0.1, u.transformation_T_sd_C);
     nominal.qLnAh = nominal.qLnAc = 1e-8;
     nominal.qdTtr = 1e-6;
+    // The nominal hypotheses trust the heat balance and the leads. T's drift (the heat
+    // balance's model error) is 0.005 instead of A's 0.02 degC^2/s: their heat balance is
+    // the set's, assumed right, so a sharper prediction is what they claim; it also keeps S
+    // from explaining a heat-balance error by a stiffness change in the austenite hold
+    // (combined case, thesis-full, seed 1: 0.0180 -> 0.0134 mm). The R_s drift is 1e-7
+    // instead of 1e-6 ohm^2/s (0.003 against 0.01 ohm per 100 s): S tells a stiffness error
+    // from the austenite level against the rest level (0.13 against 0.32 ohm per unit
+    // ln s_K, a 0.009 ohm difference for 5 %, seen over the ~10 s between them), and A's drift
+    // would hide a third of that. Together: Ks x 1.05 meets target 4 on 6 of 12 runs
+    // instead of 4, misses of the targets 14 -> 12, the matched worst case 0.0100 -> 0.0110 mm
+    // (docs, "Figures").
+    nominal.qT = 0.005;
+    nominal.qRs = 1e-7;
     stiffnessOff = nominal;
     stiffnessOff.lnKs_sd = std::max(0.02, 2.0 * u.stiffness_rel_sd);
 }

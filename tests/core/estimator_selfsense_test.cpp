@@ -204,7 +204,14 @@ TEST(SelfsenseEstimator, StiffnessErrorIsReducedWhereTheResistanceShowsIt) {
             const Scores s = score(c, w, seed);
             EXPECT_LE(s.self.rmse_true_mm, 1.25 * s.open.rmse_true_mm) << label(c.name, w, seed);
         }
-    EXPECT_LE(score(c, "thesis-partial").self.rmse_true_mm, 0.5 * score(c, "thesis-partial").open.rmse_true_mm);
+    // Where it is learned in time (seeds 1 / 7): partial 0.0333 / 0.0124 mm and square seed 1
+    // 0.0195 mm against the open loop's 0.0672 and 0.0629.
+    for (int seed : kSeeds) {
+        const Scores p = score(c, "thesis-partial", seed);
+        EXPECT_LE(p.self.rmse_true_mm, 0.5 * p.open.rmse_true_mm) << label(c.name, "thesis-partial", seed);
+    }
+    const Scores sq = score(c, "square-10s", 1);
+    EXPECT_LE(sq.self.rmse_true_mm, 0.5 * sq.open.rmse_true_mm) << label(c.name, "square-10s", 1);
 }
 
 TEST(SelfsenseEstimator, BandStaysHonestWhenAStiffnessErrorGoesUnnoticed) {
