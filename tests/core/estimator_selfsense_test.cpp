@@ -204,8 +204,8 @@ TEST(SelfsenseEstimator, StiffnessErrorIsReducedWhereTheResistanceShowsIt) {
             const Scores s = score(c, w, seed);
             EXPECT_LE(s.self.rmse_true_mm, 1.25 * s.open.rmse_true_mm) << label(c.name, w, seed);
         }
-    // Where it is learned in time (seeds 1 / 7): partial 0.0333 / 0.0124 mm and square seed 1
-    // 0.0195 mm against the open loop's 0.0672 and 0.0629.
+    // Where it is learned in time (seeds 1 / 7): partial 0.0315 / 0.0092 mm and square seed 1
+    // 0.0176 mm against the open loop's 0.0672 and 0.0629.
     for (int seed : kSeeds) {
         const Scores p = score(c, "thesis-partial", seed);
         EXPECT_LE(p.self.rmse_true_mm, 0.5 * p.open.rmse_true_mm) << label(c.name, "thesis-partial", seed);
