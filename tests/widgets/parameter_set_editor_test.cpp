@@ -4,6 +4,9 @@
 
 #include <algorithm>
 
+#include <QLabel>
+
+#include "widgets/editors/parameter_labels.h"
 #include "widgets/editors/parameter_set_editor.h"
 
 using sma::ui::ParameterSetEditor;
@@ -75,4 +78,32 @@ TEST(ParameterSetEditor, ASetWithoutAnUncertaintySectionShowsTheDefaultsToEdit) 
     ASSERT_TRUE(e.setFieldText("uncertainty.stiffness_rel_sd", "0.02"));
     ASSERT_TRUE(e.params());
     EXPECT_EQ(e.params()->uncertainty.stiffness_rel_sd, 0.02);
+}
+
+TEST(ParameterSetEditor, EveryFieldOfTheBuiltinSetsAndConvectionModelsHasAReadableName) {
+    // A field added to core's schema without a name here would show its raw JSON key.
+    for (const auto& name : sma::builtinParamNames()) {
+        ParameterSetEditor e;
+        ASSERT_TRUE(e.loadBuiltin(QString::fromStdString(name)));
+        for (const char* model : {"quadratic-T", "heating-cooling", "linear-alpha"}) {
+            ASSERT_TRUE(e.setFieldText("thermal.convection.model", model));
+            for (const QString& path : e.fieldPaths())
+                EXPECT_TRUE(sma::ui::hasParameterLabel(path)) << name << ": " << path.toStdString();
+        }
+    }
+}
+
+TEST(ParameterSetEditor, LabelsShowTheSymbolAndUnitAndTheTooltipTheKeyAndItsSource) {
+    ParameterSetEditor e;
+    ASSERT_TRUE(e.loadBuiltin("thesis-table-3.1"));
+    const auto* as = e.findChild<QLabel*>("label:material.As_C");
+    ASSERT_NE(as, nullptr);
+    EXPECT_EQ(as->text().trimmed(), QStringLiteral("As, austenite start (°C)"));
+    EXPECT_NE(as->toolTip().indexOf("material.As_C"), -1);
+    EXPECT_NE(as->toolTip().indexOf("Table 3.1"), -1) << as->toolTip().toStdString();  // the section's source
+    const auto* ks = e.findChild<QLabel*>("label:spring.Ks_N_per_mm");
+    ASSERT_NE(ks, nullptr);
+    EXPECT_NE(ks->text().indexOf("N/mm"), -1);
+    EXPECT_NE(ks->toolTip().indexOf("4.3.2"), -1) << ks->toolTip().toStdString();     // the field's own
+    EXPECT_EQ(sma::ui::parameterLabel("some.unknown_key"), QStringLiteral("unknown_key"));
 }

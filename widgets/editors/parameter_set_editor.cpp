@@ -14,6 +14,7 @@
 #include <QVBoxLayout>
 
 #include "widgets/editors/number_edit.h"
+#include "widgets/editors/parameter_labels.h"
 
 namespace sma::ui {
 
@@ -184,7 +185,8 @@ void ParameterSetEditor::rebuild() {
     for (const auto& [k, val] : base_.asObject()) {
         const QString key = QString::fromStdString(k);
         if (!val.isObject() || hidden(key)) continue;
-        auto* box = new QGroupBox(key, form_);
+        auto* box = new QGroupBox(parameterSectionTitle(key), form_);
+        box->setToolTip(key);
         auto* grid = new QGridLayout(box);
         grid->setColumnStretch(2, 1);
         int row = 0;
@@ -202,15 +204,19 @@ void ParameterSetEditor::addObject(QWidget* box, const json::Value& obj, const Q
         const QString full = path.isEmpty() ? key : path + QLatin1Char('.') + key;
         if (val.isArray() || val.isNull()) continue; // kept verbatim in base_
         if (val.isObject()) {
-            auto* sub = new QLabel(QStringLiteral("<b>%1</b>").arg(key), box);
+            auto* sub = new QLabel(QStringLiteral("<b>%1</b>").arg(parameterLabel(full).toHtmlEscaped()), box);
+            sub->setToolTip(full);
             grid->addWidget(sub, row++, 0, 1, 3);
             addObject(box, val, full, depth + 1, grid, row);
             continue;
         }
         Field f;
         f.type = val.type();
-        auto* label = new QLabel(QString(depth * 2, QLatin1Char(' ')) + key, box);
-        label->setToolTip(full);
+        // The thesis symbol, what it is and its unit; the JSON key (the file format) and the
+        // set's own source note in the tooltip.
+        auto* label = new QLabel(QString(depth * 2, QLatin1Char(' ')) + parameterLabel(full), box);
+        label->setObjectName(QStringLiteral("label:") + full);
+        label->setToolTip(parameterToolTip(full, base_));
         if (val.isNumber()) {
             auto* e = new NumberEdit(val.asNumber(), box);
             connect(e, &QLineEdit::textEdited, this, &ParameterSetEditor::revalidate);
