@@ -23,10 +23,15 @@ ReplayRig::~ReplayRig() {
 }
 
 QString ReplayRig::description() const {
-    return QStringLiteral("replay of %1 (x%2%3)")
-        .arg(QString::fromStdString(path_))
-        .arg(speed_)
-        .arg(stepping_ ? QStringLiteral(", stepwise") : QString());
+    QString d = QStringLiteral("replay of %1 (x%2%3)")
+                    .arg(QString::fromStdString(path_))
+                    .arg(speed_)
+                    .arg(stepping_ ? QStringLiteral(", stepwise") : QString());
+    // What the reader repaired (a last line cut off by a crash, dropped) goes into the event
+    // log and the status line with the start, not only to a console nobody reads.
+    if (rec_)
+        for (const auto& w : rec_->warnings) d += QStringLiteral("; warning: ") + QString::fromStdString(w);
+    return d;
 }
 
 void ReplayRig::setState(RigState s) {

@@ -126,3 +126,23 @@ TEST(ReplayRig, RefusesSetPoints) {
     rig.setDriveVoltage(5.0);
     EXPECT_TRUE(std::isnan(applied));
 }
+
+TEST(ReplayRig, SaysThatTheCutOffLastLineOfACrashedRecordingWasDropped) {
+    // A session that died mid-line leaves a last line without its end of line; the reader
+    // drops it, and the replay says so where the operator looks (start event, status line).
+    const auto path = writeRecording("sma_replay_cut.csv", 50);
+    {
+        std::ofstream f(path, std::ios::app);
+        f << "0.5,5,5,4,20.05,-0.";  // no end of line
+    }
+    ReplayRig rig(path, 100.0);
+    Collect c(&rig);
+    rig.start();
+    ASSERT_TRUE(waitUntil([&] { return c.started; }, 3000));
+    const std::string d = rig.description().toStdString();
+    EXPECT_NE(d.find("warning"), std::string::npos) << d;
+    EXPECT_NE(d.find("cut off"), std::string::npos) << d;
+    ASSERT_TRUE(waitUntil([&] { return c.finished; }, 3000));
+    EXPECT_EQ(c.samples.size(), 50u);
+    std::filesystem::remove(path);
+}
