@@ -309,3 +309,26 @@ TEST(CalibrationPanel, ChosenNoiseAndQGoToTheFilterAndAWrittenSetCanBeTakenIntoU
     ASSERT_TRUE(s) << errs.join("; ").toStdString();
     EXPECT_DOUBLE_EQ(s->params.convection.scale, 0.9);
 }
+
+TEST(CalibrationPanel, ARecordingCutOffMidLineIsUsedAndTheDroppedLineIsNamed) {
+    QTemporaryDir dir;
+    const QString path = dir.filePath("resistor-crashed.csv");
+    {
+        std::mt19937_64 rng(5);
+        std::normal_distribution<double> n(20.0, 0.05);
+        std::ofstream f(path.toStdString());
+        f << "# format_version: 1\n";  // written by the app, which ends every row
+        f << "t_s,R_meas_ohm\n";
+        for (int i = 0; i < 3000; ++i) f << i * 0.01 << "," << n(rng) << "\n";
+        f << "30.0,20.0";  // the machine died before the end of this line (the number may be cut)
+    }
+    CalibrationPanel panel;
+    auto* tab = panel.noise();
+    tab->setNominal(20.0);
+    ASSERT_TRUE(tab->openRecording(path)) << tab->message()->text().toStdString();
+    EXPECT_EQ(tab->result()->n, 3000u);
+    bool named = false;
+    for (const auto* l : tab->findChildren<QLabel*>())
+        named = named || (l->text().contains("cut off") && l->text().contains("resistor-crashed.csv"));
+    EXPECT_TRUE(named);
+}

@@ -85,7 +85,9 @@ bool BeamModulusTab::openTensile(const QString& path) {
     apply_->setEnabled(false);
     chart_->clear();
     try {
-        data_ = cal::tensileDataFromRecording(readRecording(path.toStdString()));
+        const Recording rec = readRecording(path.toStdString());
+        showOpenedFile(file_, path, rec);
+        data_ = cal::tensileDataFromRecording(rec);
     } catch (const std::exception& e) {
         msg_->showError(QString::fromStdString(e.what()));
         result_->clear();

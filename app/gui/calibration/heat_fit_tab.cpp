@@ -147,6 +147,7 @@ bool HeatFitTab::openRecording(const QString& path) {
     progress_->setValue(0);
     try {
         Recording rec = readRecording(path.toStdString());
+        showOpenedFile(file_, path, rec);
         input_ = std::make_shared<cal::HeatFitInput>(cal::heatFitInputFromRecording(rec));
         rec.data.clear();
         recMeta_ = std::move(rec);

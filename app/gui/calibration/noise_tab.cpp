@@ -80,6 +80,7 @@ bool NoiseTab::openRecording(const QString& path) {
     chart_->clear();
     try {
         rec_ = readRecording(path.toStdString());
+        showOpenedFile(file_, path, *rec_);
     } catch (const std::exception& e) {
         msg_->showError(QString::fromStdString(e.what()));
         return false;

@@ -124,6 +124,7 @@ bool QSweepTab::openRecording(const QString& path) {
     progress_->setValue(0);
     try {
         auto rec = std::make_shared<Recording>(readRecording(path.toStdString()));
+        showOpenedFile(file_, path, *rec);
         (void)est::estimationInput(*rec);  // fail now, naming the missing column
         if (!rec->column("delta_meas_mm"))
             throw RecordingError(rec->source, 0, 0, 0,

@@ -142,7 +142,9 @@ bool StiffnessTab::importCsv(const QString& path) {
         setPairs(pairs, col == "mass_g");
         imported_ = path;
         editedSinceImport_ = false;
-        msg_->showInfo(tr("%1: %2 pairs imported").arg(path).arg(pairs.size()));
+        QString notes;
+        for (const auto& w : rec.warnings) notes += QStringLiteral("\n⚠ ") + QString::fromStdString(w);
+        msg_->showInfo(tr("%1: %2 pairs imported").arg(path).arg(pairs.size()) + notes);
         return true;
     } catch (const std::exception& e) {
         msg_->showError(QString::fromStdString(e.what()));
