@@ -156,7 +156,7 @@ double ManifoldUkf::propagatePoint(Vec<N>& x, const WireState& st, double dt, do
         // Explicit midpoint rule (2nd order): over <= 20 ms the heat balance moves T by at
         // most ~1 °C, and the midpoint rule's error is far below the filter's own drift
         // (q_T) - against RK4 the figures move by at most 0.0005 mm RMSE (square-10s) while
-        // the step costs ~18 % less (two model evaluations per point instead of four).
+        // the step costs about a fifth less (two model evaluations per point instead of four).
         const ModelRates k1 = model_.rates(T, S, st.status, st.mem, va, a);
         const ModelRates k2 = model_.rates(T + 0.5 * h * k1.dT, S + 0.5 * h * k1.dsigma, st.status, st.mem, vm, a);
         T += h * k2.dT;

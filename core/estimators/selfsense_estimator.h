@@ -33,8 +33,9 @@ struct SelfsenseOptions {
     // Prior probabilities of N and S (A has the rest). N at 0.1 rather than 0.05 keeps more
     // margin on the matched plant (worst 0.0100 mm against 0.0124, measured before N and S got
     // their smaller drifts) at a small cost in the stiffness rows. S at 0.12 would meet one more
-    // stiffness run but leave the matched plant at 0.0136 mm (0.0110 at 0.05). A larger S lets its loose stiffness stand in for a heat-capacity error
-    // (Cv x 0.9, thesis-full, seed 1: 0.027-0.031 mm against 0.0195).
+    // stiffness run but leave the matched plant at 0.0136 mm (0.0110 at 0.05), and a larger S
+    // lets its loose stiffness stand in for a heat-capacity error (Cv x 0.9, thesis-full,
+    // seed 1: 0.027-0.031 mm against 0.0195).
     double priorNominal = 0.1;
     double priorStiffnessOff = 0.05;
     double maxLogOdds = 20.0;   // keeps every hypothesis revivable (a slow Markov switch)
