@@ -24,6 +24,7 @@ namespace sma::est {
 struct ManifoldPriors {
     double T_sd_C = 0.5;
     double lnAh_sd = 0.2;      // h within about ±20 %
+    double lnAh_mean = 0.0;    // prior mean of ln a_h (off 0 for one term of a Gaussian sum)
     double lnAc_sd = 0.1;      // Cv within about ±10 %
     // Transformation temperatures within about ±3.5 °C. Before the first transformation only
     // T - dTtr matters and nothing in R shows it; a wider prior lets the "not yet" evidence

@@ -35,13 +35,26 @@ SelfsenseOptions::SelfsenseOptions(const ParameterUncertainty& u) {
     stiffnessOff.lnKs_sd = std::max(0.02, 2.0 * u.stiffness_rel_sd);
 }
 
+namespace {
+// One term of A's Gaussian sum over ln h (sign -1: h lower than the set's, +1: higher).
+ManifoldPriors learnedTerm(const SelfsenseOptions& opt, double sign) {
+    ManifoldPriors p = opt.learned;
+    if (opt.hSplitMean > 0) {
+        p.lnAh_mean = opt.learned.lnAh_mean + sign * opt.hSplitMean * opt.learned.lnAh_sd;
+        p.lnAh_sd = opt.hSplitSd * opt.learned.lnAh_sd;
+    }
+    return p;
+}
+} // namespace
+
 SelfsenseEstimator::SelfsenseEstimator(const SmaModel& model, const EstimatorSettings& settings,
                                        const SelfsenseOptions& opt)
-    : h_{ManifoldUkf(model, settings, opt.learned), ManifoldUkf(model, settings, opt.nominal),
-         ManifoldUkf(model, settings, opt.stiffnessOff)},
+    : h_{ManifoldUkf(model, settings, learnedTerm(opt, -1.0)), ManifoldUkf(model, settings, learnedTerm(opt, +1.0)),
+         ManifoldUkf(model, settings, opt.nominal), ManifoldUkf(model, settings, opt.stiffnessOff)},
       opt_(opt) {
     const double pN = opt.priorNominal, pS = opt.priorStiffnessOff;
-    logPrior_ = {std::log(std::max(1e-12, 1.0 - pN - pS)), std::log(std::max(1e-12, pN)), std::log(std::max(1e-12, pS))};
+    const double pA = std::log(std::max(1e-12, 0.5 * (1.0 - pN - pS)));
+    logPrior_ = {pA, pA, std::log(std::max(1e-12, pN)), std::log(std::max(1e-12, pS))};
     reset();
 }
 
@@ -133,7 +146,7 @@ const Estimate& SelfsenseEstimator::step(const Sample& s) {
     }
     e_.nParams = 6;
     for (int i = 0; i < 5; ++i) e_.params[i] = mix([i](const Estimate& x) { return x.params[i]; });
-    e_.params[5] = w[2];
+    e_.params[5] = w[3];
     e_.diverged = false;
     return e_;
 }

@@ -5,7 +5,11 @@
 // Three hypotheses about the wire run side by side, each an unscented filter on the
 // constitutive manifold that learns the wire's uncertain parameters (manifold_ukf.h):
 //   A - learned: h, Cv, the transformation-temperature shift and the series resistance
-//       learned within the set's stated spreads, the bias stiffness as calibrated (0.5 %);
+//       learned within the set's stated spreads, the bias stiffness as calibrated (0.5 %).
+//       A is a Gaussian sum of two filters over the heat-transfer scale (A-: h lower, A+:
+//       h higher than the set's, together the stated spread): before the first transformation
+//       nothing in R shows T, so by the first onset the belief about h is two-sided (the
+//       wire is ahead or behind), which one Gaussian cannot hold;
 //   N - the nominal wire: h, Cv and the transformation temperatures (nearly) fixed at the
 //       set's values, T and the series resistance learned, the stiffness as calibrated;
 //   S - the nominal heat balance, but the stiffness may be off (2 %).
@@ -27,7 +31,7 @@
 namespace sma::est {
 
 struct SelfsenseOptions {
-    ManifoldPriors learned;       // hypothesis A
+    ManifoldPriors learned;       // hypothesis A as the set states it (split in two below)
     ManifoldPriors nominal;       // hypothesis N
     ManifoldPriors stiffnessOff;  // hypothesis S
     // Prior probabilities of N and S (A has the rest). N at 0.1 rather than 0.05 keeps more
@@ -45,6 +49,12 @@ struct SelfsenseOptions {
     // whole record (docs/selfsense-estimator.md, Limits); without the floor the band would
     // then claim a precision the resistance cannot give.
     double stiffBandFloor = 0.02;
+    // A's Gaussian sum over ln h: two terms at -/+ hSplitMean x the stated sd, each with
+    // hSplitSd x the stated sd, so that the sum keeps the stated spread (0.8^2 + 0.6^2 = 1;
+    // for the default 20 %: h x 0.85 and x 1.17, 12 % each). 0 = one filter (then A- and A+
+    // are the same).
+    double hSplitMean = 0.8;
+    double hSplitSd = 0.6;
     // The priors that follow from how well the parameter set is known (its "uncertainty"
     // section). A takes them as they are. N keeps h, Cv and the temperatures at the set's values
     // (within 0.5 %, 0.5 %, 0.1 °C, or the stated spread if tighter) and the stiffness as stated.
@@ -58,7 +68,7 @@ struct SelfsenseOptions {
 
 class SelfsenseEstimator final : public Estimator {
 public:
-    static constexpr int kHypotheses = 3;  // A, N, S
+    static constexpr int kHypotheses = 4;  // A-, A+, N, S
     SelfsenseEstimator(const SmaModel& model, const EstimatorSettings& settings, const SelfsenseOptions& opt = {});
     std::string name() const override { return "selfsense"; }
     void reset() override;
@@ -68,8 +78,9 @@ public:
         return {"h_scale", "cv_scale", "dTtr_C", "Rs_ohm", "Ks_scale", "p_Ks_free"};
     }
     const kf::FilterDiagnostics& diagnostics() const override { return h_[0].diagnostics(); }
-    double probabilityNominal() const { return probability(1); }
-    double probabilityStiffnessOff() const { return probability(2); }
+    double probabilityLearned() const { return probability(0) + probability(1); }
+    double probabilityNominal() const { return probability(2); }
+    double probabilityStiffnessOff() const { return probability(3); }
     double probability(int k) const;
 
 private:

@@ -181,6 +181,18 @@ TEST(SelfsenseEstimator, LearnsHeatTransferHeatCapacityAndTransformationTemperat
     }
 }
 
+TEST(SelfsenseEstimator, ALateFirstOnsetIsNotExplainedByAWrongHeatCapacity) {
+    // h x 1.3, thesis-full, seed 4: the wire runs 7 degC behind the filter's belief by the
+    // first onset. With one Gaussian over h, the filter explained the late onset by Cv x 0.55
+    // and h x 1.5, and then a +17 % stiffness took over (RMSE 0.066 mm, max 0.307 mm). A's
+    // Gaussian sum over h holds both sides of the belief: 0.0088 / 0.061 mm.
+    const PlantCase c{"h1.3", 1.3};
+    const Scores s = score(c, "thesis-full", 4);
+    EXPECT_LE(s.self.rmse_true_mm, 0.015);
+    EXPECT_LE(s.self.max_err_true_mm, 0.15);
+    expectHonest(s, "h1.3 thesis-full seed 4");
+}
+
 TEST(SelfsenseEstimator, SeriesResistanceIsLearnedFromTheResistanceLevel) {
     const PlantCase c{"Rs0.2", 1, 1, 0, 0.2};
     for (int seed : kSeeds)
