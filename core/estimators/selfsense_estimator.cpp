@@ -13,11 +13,15 @@ SelfsenseOptions::SelfsenseOptions(const ParameterUncertainty& u) {
     learned.Rs_sd_ohm = u.R_series_sd_ohm;
     learned.lnKs_sd = u.stiffness_rel_sd;
     nominal = learned;
-    nominal.lnAh_sd = std::min(0.005, u.h_rel_sd);
-    nominal.lnAc_sd = std::min(0.005, u.Cv_rel_sd);
-    nominal.dTtr_sd_C = std::min(0.1, u.transformation_T_sd_C);
-    nominal.qLnAh = nominal.qLnAc = 1e-8;
-    nominal.qdTtr = 1e-6;
+    // N and S take the set's heat balance as exact: h and Cv within 0.05 %, the temperatures
+    // within 0.01 °C, no drift (0.5 %, 0.5 %, 0.1 °C and a small drift before: seeds 1-11,
+    // Ks x 1.05 met on 34 of 44 runs instead of 23, the matched worst case 0.0093 mm instead
+    // of 0.0111; a sharper S gathers the stiffness evidence sooner, docs "Figures").
+    nominal.lnAh_sd = std::min(0.0005, u.h_rel_sd);
+    nominal.lnAc_sd = std::min(0.0005, u.Cv_rel_sd);
+    nominal.dTtr_sd_C = std::min(0.01, u.transformation_T_sd_C);
+    nominal.qLnAh = nominal.qLnAc = 0.0;
+    nominal.qdTtr = 0.0;
     // The nominal hypotheses trust the heat balance and the leads. T's drift (the heat
     // balance's model error) is 0.005 instead of A's 0.02 degC^2/s: their heat balance is
     // the set's, assumed right, so a sharper prediction is what they claim; it also keeps S

@@ -216,14 +216,16 @@ TEST(SelfsenseEstimator, StiffnessErrorIsReducedWhereTheResistanceShowsIt) {
             const Scores s = score(c, w, seed);
             EXPECT_LE(s.self.rmse_true_mm, 1.25 * s.open.rmse_true_mm) << label(c.name, w, seed);
         }
-    // Where it is learned in time (seeds 1 / 7): partial 0.0315 / 0.0092 mm and square seed 1
-    // 0.0176 mm against the open loop's 0.0672 and 0.0629.
-    for (int seed : kSeeds) {
-        const Scores p = score(c, "thesis-partial", seed);
-        EXPECT_LE(p.self.rmse_true_mm, 0.5 * p.open.rmse_true_mm) << label(c.name, "thesis-partial", seed);
-    }
-    const Scores sq = score(c, "square-10s", 1);
-    EXPECT_LE(sq.self.rmse_true_mm, 0.5 * sq.open.rmse_true_mm) << label(c.name, "square-10s", 1);
+    // Where it is learned in time (seeds 1 / 7): partial 0.0118 / 0.0086 mm and square 0.0155 /
+    // 0.0235 mm against the open loop's 0.0672 and 0.0629; the full cycle with seed 7, 0.0175
+    // mm against 0.0497.
+    for (int seed : kSeeds)
+        for (const char* w : {"thesis-partial", "square-10s"}) {
+            const Scores p = score(c, w, seed);
+            EXPECT_LE(p.self.rmse_true_mm, 0.5 * p.open.rmse_true_mm) << label(c.name, w, seed);
+        }
+    const Scores full = score(c, "thesis-full", 7);
+    EXPECT_LE(full.self.rmse_true_mm, 0.5 * full.open.rmse_true_mm) << label(c.name, "thesis-full", 7);
 }
 
 TEST(SelfsenseEstimator, BandStaysHonestWhenAStiffnessErrorGoesUnnoticed) {
@@ -330,12 +332,13 @@ TEST(SelfsenseEstimator, PriorsFollowHowWellTheParameterSetIsKnown) {
     EXPECT_EQ(o.learned.dTtr_sd_C, 1.0);
     EXPECT_EQ(o.learned.Rs_sd_ohm, 0.1);
     EXPECT_EQ(o.learned.lnKs_sd, 0.002);
-    EXPECT_EQ(o.nominal.lnAh_sd, 0.005);
-    EXPECT_EQ(o.nominal.dTtr_sd_C, 0.1);
+    EXPECT_EQ(o.nominal.lnAh_sd, 0.0005);
+    EXPECT_EQ(o.nominal.dTtr_sd_C, 0.01);
+    EXPECT_EQ(o.nominal.qLnAh, 0.0);
     EXPECT_EQ(o.nominal.Rs_sd_ohm, 0.1);
     EXPECT_EQ(o.nominal.lnKs_sd, 0.002);
     EXPECT_EQ(o.stiffnessOff.lnKs_sd, 0.02);
-    EXPECT_EQ(o.stiffnessOff.lnAh_sd, 0.005);
+    EXPECT_EQ(o.stiffnessOff.lnAh_sd, 0.0005);
     u.stiffness_rel_sd = 0.05;  // an uncalibrated spring
     EXPECT_EQ(est::SelfsenseOptions(u).stiffnessOff.lnKs_sd, 0.1);
     EXPECT_EQ(est::SelfsenseOptions(u).nominal.lnKs_sd, 0.05);
@@ -362,7 +365,7 @@ TEST(SelfsenseEstimator, KnownHeatTransferAndTemperaturesCutTheRigNoiseOnsetErro
 TEST(SelfsenseEstimator, AStatedStiffnessUncertaintyLetsItLearnTheStiffness) {
     // A set that says its spring is known only to 5 % (no stiffness calibration): the 5 %
     // stiffness error is then learned on partial and square cycles to well under half the
-    // open loop's error (the default 0.5 % prior: 0.22-0.57 of it).
+    // open loop's error (0.12-0.22 of it; the default 0.5 % prior: 0.13-0.37).
     ParameterUncertainty loose;
     loose.stiffness_rel_sd = 0.05;
     const PlantCase c{"Ks1.05", 1, 1, 0, 0, 1.05};
