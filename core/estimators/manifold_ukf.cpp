@@ -83,7 +83,7 @@ double ManifoldUkf::sigmaOnManifold(double T, const ModelAdjust& a, Transformati
         if (!(dg > 1e-6)) dg = 1e-6;
         const double step = g / dg;
         s -= std::clamp(step, -50.0, 50.0);
-        if (std::abs(step) < 1e-9) break;
+        if (std::abs(step) < 1e-5) break;  // quadratic convergence: the next step would be ~1e-10 MPa
     }
     return s;
 }
