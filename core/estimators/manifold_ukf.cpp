@@ -146,8 +146,8 @@ WireState ManifoldUkf::pointState(const WireState& hist, double T, const ModelAd
     return s;
 }
 
-double ManifoldUkf::propagatePoint(Vec<N>& x, const WireState& st, double dt, double V0, double V1) const {
-    const ModelAdjust a = adjustOf(x);
+double ManifoldUkf::propagatePoint(Vec<N>& x, const ModelAdjust& a, const WireState& st, double dt, double V0,
+                                   double V1) const {
     const int n = std::max(1, static_cast<int>(std::ceil(dt / kMaxStep_s - 1e-9)));
     const double h = dt / n;
     double T = x(iT), S = st.sigma;
@@ -183,7 +183,7 @@ const Estimate& ManifoldUkf::step(const Sample& smp) {
                 Vec<N> xi = sp.X.col(i);
                 const ModelAdjust a = adjustOf(xi);
                 const WireState st = pointState(ws_, xi(iT), a, lastV_);
-                const double sEnd = propagatePoint(xi, st, dt, lastV_, smp.V_sma_V);
+                const double sEnd = propagatePoint(xi, a, st, dt, lastV_, smp.V_sma_V);
                 sp.X.col(i) = xi;
                 // The propagated points also serve the measurement update: the process noise
                 // added below is orders of magnitude below their spread, so regenerating them

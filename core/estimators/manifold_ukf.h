@@ -74,7 +74,9 @@ private:
     // anchored on the zone's start line when it has entered the zone ahead of the mean.
     WireState pointState(const WireState& history, double T, const ModelAdjust& a, double V) const;
     // Advances the point's T over dt; returns its stress at the end.
-    double propagatePoint(kf::Vec<N>& x, const WireState& start, double dt, double V0, double V1) const;
+    // a = adjustOf(x), passed in: the point's parameters do not change over the interval.
+    double propagatePoint(kf::Vec<N>& x, const ModelAdjust& a, const WireState& start, double dt, double V0,
+                          double V1) const;
     bool diverged() const { return diverged_; }
     const Estimate& markDiverged(const Sample& s);
 
