@@ -1,4 +1,5 @@
 #include "app/gui/analysis_panel.h"
+#include "app/gui/recording_warnings.h"
 
 #include <QCheckBox>
 #include <QFileDialog>
@@ -151,7 +152,7 @@ void AnalysisPanel::run() {
 void AnalysisPanel::cancel() { analysis_.cancel(); }
 
 void AnalysisPanel::onLoaded(const app::RecordingPtr& rec, const QString& settings) {
-    settings_->setText(tr("%1 samples · %2").arg(rec->rows()).arg(settings));
+    showWithWarnings(settings_, tr("%1 samples · %2").arg(rec->rows()).arg(settings), rec->warnings);
     auto t = std::make_unique<ui::SampleTable>(std::vector<std::string>{"delta_meas_mm", "delta_true_mm"});
     const auto* time = rec->column("t_s");
     const auto* meas = rec->column("delta_meas_mm");

@@ -1,4 +1,5 @@
 #include "app/gui/replay_panel.h"
+#include "app/gui/recording_warnings.h"
 
 #include <QCheckBox>
 #include <QComboBox>
@@ -9,7 +10,6 @@
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QPushButton>
-#include <QStringList>
 #include <QShortcut>
 #include <QSlider>
 
@@ -84,21 +84,13 @@ ReplayPanel::ReplayPanel(app::RecordingPlayer* player, QWidget* parent) : QWidge
 
 void ReplayPanel::onOpened() {
     setEnabled(true);
-    file_->setText(tr("%1 — %2 rows, %3 … %4 s")
-                       .arg(player_->path())
-                       .arg(player_->recording()->rows())
-                       .arg(player_->startTime(), 0, 'f', 2)
-                       .arg(player_->endTime(), 0, 'f', 2));
-    // What the reader repaired (a last line cut off by a crash, dropped) is said, not hidden.
-    QStringList notes;
-    for (const auto& w : player_->recording()->warnings) notes << QString::fromStdString(w);
-    if (!notes.isEmpty()) {
-        file_->setText(file_->text() + QStringLiteral("\n⚠ ") + notes.join(QStringLiteral("\n⚠ ")));
-        file_->setStyleSheet(QStringLiteral("color:#d55e00"));
-    } else {
-        file_->setStyleSheet(QString());
-    }
-    file_->setToolTip(notes.join(QLatin1Char('\n')));
+    showWithWarnings(file_,
+                     tr("%1 — %2 rows, %3 … %4 s")
+                         .arg(player_->path())
+                         .arg(player_->recording()->rows())
+                         .arg(player_->startTime(), 0, 'f', 2)
+                         .arg(player_->endTime(), 0, 'f', 2),
+                     player_->recording()->warnings);
     for (auto* s : {a_, b_}) s->setRange(player_->startTime(), player_->endTime());
     a_->setValue(player_->startTime());
     b_->setValue(player_->endTime());

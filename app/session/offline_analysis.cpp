@@ -112,9 +112,7 @@ void OfflineAnalysis::run(const QString& path, const std::vector<std::string>& f
             emit finished(false, QString::fromStdString(e.what()));
             return;
         }
-        std::string what = describe(settings, input.Rvar != nullptr);
-        for (const auto& w : rec->warnings) what += "\nwarning: " + w;  // e.g. a cut-off last line
-        emit loaded(rec, QString::fromStdString(what));
+        emit loaded(rec, QString::fromStdString(describe(settings, input.Rvar != nullptr)));
         const int count = int(filters.size());
         for (int i = 0; i < count; ++i) {
             if (cancel_) break;

@@ -207,6 +207,10 @@ void SessionController::start() {
     connect(r, &dev::LiveRig::samples, this, &SessionController::onRigSamples);
     connect(r, &dev::LiveRig::fault, this, &SessionController::onRigFault);
     connect(r, &dev::LiveRig::stopped, this, &SessionController::onRigStopped);
+    connect(r, &dev::LiveRig::notice, this, [this](const QString& text) {
+        addEvent(tr("notice: %1").arg(text));
+        emit message(text);
+    });
     connect(r, &dev::LiveRig::limitApplied, this, [this](double req, double applied, const QString& reason) {
         if (replay_) return;
         stats_.limited = std::isfinite(applied) && applied < req;

@@ -18,21 +18,24 @@
 // State x = [T, lnAh, lnAc, dTtr, Rs, lnKs]; N = 6, 13 sigma points, no heap allocation.
 #include "estimators/estimator.h"
 #include "filters/sigma_points.h"
+#include "model/parameter_uncertainty.h"
 
 namespace sma::est {
 
+// The parameter spreads default to the parameter set's (ParameterUncertainty, one place);
+// SelfsenseOptions sets them from the set in use.
 struct ManifoldPriors {
     double T_sd_C = 0.5;
-    double lnAh_sd = 0.2;      // h within about ±20 %
+    double lnAh_sd = ParameterUncertainty{}.h_rel_sd;    // h within about ±20 %
     double lnAh_mean = 0.0;    // prior mean of ln a_h (off 0 for one term of a Gaussian sum)
-    double lnAc_sd = 0.1;      // Cv within about ±10 %
+    double lnAc_sd = ParameterUncertainty{}.Cv_rel_sd;   // Cv within about ±10 %
     // Transformation temperatures within about ±3.5 °C. Before the first transformation only
     // T - dTtr matters and nothing in R shows it; a wider prior lets the "not yet" evidence
     // (no R drop while some sigma points predict one) walk the mean further from the start
     // line, which is then found late (max errors at the first onset, docs/selfsense-estimator.md).
-    double dTtr_sd_C = 3.5;
-    double Rs_sd_ohm = 0.3;    // leads/contacts
-    double lnKs_sd = 0.05;     // bias stiffness within about ±5 %
+    double dTtr_sd_C = ParameterUncertainty{}.transformation_T_sd_C;
+    double Rs_sd_ohm = ParameterUncertainty{}.R_series_sd_ohm;   // leads/contacts
+    double lnKs_sd = ParameterUncertainty{}.stiffness_rel_sd;    // bias stiffness as calibrated
     // Random-walk drift of each state per second (variance rate).
     double qT = 0.02;          // °C^2/s: heat-balance model error
     double qLnAh = 1e-6, qLnAc = 1e-6, qdTtr = 1e-4, qRs = 1e-6, qLnKs = 1e-7;

@@ -78,7 +78,6 @@ public:
         return {"h_scale", "cv_scale", "dTtr_C", "Rs_ohm", "Ks_scale", "p_Ks_free"};
     }
     const kf::FilterDiagnostics& diagnostics() const override { return h_[0].diagnostics(); }
-    double probabilityLearned() const { return probability(0) + probability(1); }
     double probabilityNominal() const { return probability(2); }
     double probabilityStiffnessOff() const { return probability(3); }
     double probability(int k) const;

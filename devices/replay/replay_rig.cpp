@@ -23,15 +23,10 @@ ReplayRig::~ReplayRig() {
 }
 
 QString ReplayRig::description() const {
-    QString d = QStringLiteral("replay of %1 (x%2%3)")
-                    .arg(QString::fromStdString(path_))
-                    .arg(speed_)
-                    .arg(stepping_ ? QStringLiteral(", stepwise") : QString());
-    // What the reader repaired (a last line cut off by a crash, dropped) goes into the event
-    // log and the status line with the start, not only to a console nobody reads.
-    if (rec_)
-        for (const auto& w : rec_->warnings) d += QStringLiteral("; warning: ") + QString::fromStdString(w);
-    return d;
+    return QStringLiteral("replay of %1 (x%2%3)")
+        .arg(QString::fromStdString(path_))
+        .arg(speed_)
+        .arg(stepping_ ? QStringLiteral(", stepwise") : QString());
 }
 
 void ReplayRig::setState(RigState s) {
@@ -102,6 +97,9 @@ void ReplayRig::onTick() {
         playStartT_s_ = rec_->rows() ? (*cols_[0])[0] : 0.0;
         setState(RigState::Running);
         emit started(description());
+        // What the reader repaired (a last line cut off by a crash, dropped) is said, not only
+        // to a console nobody reads.
+        for (const auto& w : rec_->warnings) emit notice(QStringLiteral("replay: ") + QString::fromStdString(w));
     }
     if (state_ != RigState::Running || stepping_) return;
     const double due = playStartT_s_ + (hostTime_s() - playStartWall_s_) * speed_;

@@ -36,6 +36,9 @@ signals:
     void samples(sma::dev::RigBlockPtr block);
     void fault(sma::dev::DeviceFault fault);
     void limitApplied(double requested_V, double applied_V, QString reason);
+    // Something the operator should know that is no fault, e.g. what a reader repaired in
+    // the input (a replayed recording's cut-off last line); the session logs it as an event.
+    void notice(QString text);
     void stateChanged(sma::dev::RigState state);
 };
 

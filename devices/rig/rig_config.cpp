@@ -1,6 +1,7 @@
 #include "devices/rig/rig_config.h"
 
 #include <cmath>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -179,12 +180,17 @@ RigConfig parseRigConfig(const json::Value& doc, const std::string& file) {
     Fields sim(top.object("simulation"), "simulation", file);
     c.simulation.params = sim.string("params", c.simulation.params);
     c.simulation.system = sim.choice("system", c.simulation.system, {"spring", "beam"});
+    // Read as plain numbers; their ranges are validateDeviation's (one place for the CLI, the
+    // GUI's Rig tab and the session), named here with file and section.
     ModelAdjust& dev = c.simulation.deviation;
-    dev.hScale = sim.number("h_scale", dev.hScale, 0, 10, true);
-    dev.cvScale = sim.number("cv_scale", dev.cvScale, 0, 10, true);
-    dev.dTtr_C = sim.number("T_shift_C", dev.dTtr_C, -50, 50);
-    dev.Rseries_ohm = sim.number("R_series_ohm", dev.Rseries_ohm, 0, 100);
-    dev.stiffScale = sim.number("stiffness_scale", dev.stiffScale, 0, 10, true);
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    dev.hScale = sim.number("h_scale", dev.hScale, -inf, inf);
+    dev.cvScale = sim.number("cv_scale", dev.cvScale, -inf, inf);
+    dev.dTtr_C = sim.number("T_shift_C", dev.dTtr_C, -inf, inf);
+    dev.Rseries_ohm = sim.number("R_series_ohm", dev.Rseries_ohm, -inf, inf);
+    dev.stiffScale = sim.number("stiffness_scale", dev.stiffScale, -inf, inf);
+    if (const auto bad = validateDeviation(dev); !bad.empty())
+        throw RigConfigError(file + ": simulation." + bad.front());
     c.simulation.noiseVT_V = sim.number("noise_VT_V", c.simulation.noiseVT_V, 0, 10);
     c.simulation.noiseVsma_V = sim.number("noise_Vsma_V", c.simulation.noiseVsma_V, 0, 10);
     c.simulation.noiseLaser_V = sim.number("noise_laser_V", c.simulation.noiseLaser_V, 0, 10);

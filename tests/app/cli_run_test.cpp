@@ -1,6 +1,5 @@
 #include <gtest/gtest.h>
 
-#include <QFile>
 #include <QFileInfo>
 #include <QProcess>
 #include <QTemporaryDir>
@@ -146,25 +145,4 @@ TEST(OfflineAnalysis, CanBeCancelled) {
     ASSERT_TRUE(sma::test::waitFor([&] { return done; }, 120000));
     EXPECT_TRUE(cancelled);
     EXPECT_LT(results, 4);
-}
-
-TEST(OfflineAnalysis, SaysThatTheCutOffLastLineOfACrashedRecordingWasDropped) {
-    QTemporaryDir dir;
-    const QString rec = dir.filePath("sim.csv");
-    ASSERT_EQ(runCli({"simulate", "--waveform", "square-2s", "--out", rec}).code, 0);
-    {
-        QFile f(rec);
-        ASSERT_TRUE(f.open(QIODevice::Append));
-        f.write("99.0,5.0,5.0,4.");  // the machine died mid-line
-    }
-    sma::app::OfflineAnalysis a;
-    QString described;
-    bool done = false;
-    QObject::connect(&a, &sma::app::OfflineAnalysis::loaded,
-                     [&](const sma::app::RecordingPtr&, const QString& s) { described = s; });
-    QObject::connect(&a, &sma::app::OfflineAnalysis::finished, [&](bool, const QString&) { done = true; });
-    a.run(rec, {"openloop"});
-    ASSERT_TRUE(sma::test::waitFor([&] { return done; }, 60000));
-    EXPECT_NE(described.indexOf("warning:"), -1) << described.toStdString();
-    EXPECT_NE(described.indexOf("cut off"), -1) << described.toStdString();
 }

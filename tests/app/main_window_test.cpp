@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <QFile>
 #include <QFileInfo>
+#include <QLabel>
 #include <QJsonDocument>
 #include <QLineEdit>
 #include <QProcess>
@@ -244,6 +246,29 @@ TEST(MainWindow, OfflineAnalysisShowsTheMetricsOfSmasenseCliEstimate) {
     EXPECT_EQ(panel->metricsTable()->item(0, 1)->text(), QString::number(rmse, 'f', 4));
     panel->overlay()->refresh();
     EXPECT_GT(panel->overlay()->pointsDrawn(), 100);
+}
+
+TEST(MainWindow, TheAnalysisPanelSaysThatACrashedRecordingsCutOffLastLineWasDropped) {
+    Window win;
+    const QString rec = win.dir.filePath("crashed.csv");
+    QProcess sim;
+    sim.start(QStringLiteral(SMA_CLI_PATH), {"simulate", "--waveform", "square-2s", "--out", rec});
+    ASSERT_TRUE(sim.waitForFinished(60000));
+    {
+        QFile f(rec);
+        ASSERT_TRUE(f.open(QIODevice::Append));
+        f.write("99.0,5.0,5.0,4.");  // the machine died mid-line
+    }
+    win.w->openAnalysis(rec);
+    auto* panel = win.w->analysisPanel();
+    panel->setFilters({"openloop"});
+    bool done = false;
+    QObject::connect(panel, &sma::gui::AnalysisPanel::finished, [&](bool, const QString&) { done = true; });
+    panel->run();
+    ASSERT_TRUE(sma::test::waitFor([&] { return done; }));
+    bool named = false;
+    for (const auto* l : panel->findChildren<QLabel*>()) named = named || l->text().contains("cut off");
+    EXPECT_TRUE(named);
 }
 
 TEST(MainWindow, TheRigTabSetsTheSimulatedWireOffTheFiltersSet) {

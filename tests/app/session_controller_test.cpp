@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include <QFileInfo>
 #include <QTemporaryDir>
 
@@ -158,6 +160,38 @@ TEST(SessionController, OperatorEventsAreStoredInTheRecording) {
             found = true;
             EXPECT_GT(e.t_s, 2.0);
         }
+    EXPECT_TRUE(found);
+}
+
+TEST(SessionController, AReplayLogsWhatTheReaderDroppedFromACrashedRecording) {
+    QTemporaryDir dir;
+    QString crashed;
+    {
+        SessionController c;
+        RunLog log;
+        watch(c, log);
+        ASSERT_TRUE(c.configure(sma::test::fastSimulatedRun(dir.path(), 20.0, 3.0)).isEmpty());
+        c.start();
+        ASSERT_TRUE(sma::test::waitFor([&] { return log.finished; }));
+        crashed = c.recordingPath();
+    }
+    {
+        std::ofstream f(crashed.toStdString(), std::ios::app);
+        f << "3.5,1.0,1.0,0.9";  // the machine died mid-line
+    }
+    auto s = sma::test::fastSimulatedRun(dir.path());
+    s.rig.kind = sma::app::RigChoice::Kind::Replay;
+    s.rig.replayFile = crashed.toStdString();
+    s.rig.speed = 100.0;
+    SessionController c;
+    RunLog log;
+    watch(c, log);
+    ASSERT_TRUE(c.configure(s).isEmpty());
+    c.start();
+    ASSERT_TRUE(sma::test::waitFor([&] { return log.finished; }));
+    const auto rec = sma::readRecording(c.recordingPath().toStdString());
+    bool found = false;
+    for (const auto& e : rec.events) found = found || (e.text.find("notice: replay:") == 0 && e.text.find("cut off") != std::string::npos);
     EXPECT_TRUE(found);
 }
 

@@ -129,7 +129,7 @@ TEST(ReplayRig, RefusesSetPoints) {
 
 TEST(ReplayRig, SaysThatTheCutOffLastLineOfACrashedRecordingWasDropped) {
     // A session that died mid-line leaves a last line without its end of line; the reader
-    // drops it, and the replay says so where the operator looks (start event, status line).
+    // drops it, and the replay says so (the session logs the notice as an event and shows it).
     const auto path = writeRecording("sma_replay_cut.csv", 50);
     {
         std::ofstream f(path, std::ios::app);
@@ -137,12 +137,13 @@ TEST(ReplayRig, SaysThatTheCutOffLastLineOfACrashedRecordingWasDropped) {
     }
     ReplayRig rig(path, 100.0);
     Collect c(&rig);
+    std::vector<QString> notices;
+    QObject::connect(&rig, &LiveRig::notice, &c.context, [&](const QString& t) { notices.push_back(t); });
     rig.start();
-    ASSERT_TRUE(waitUntil([&] { return c.started; }, 3000));
-    const std::string d = rig.description().toStdString();
-    EXPECT_NE(d.find("warning"), std::string::npos) << d;
-    EXPECT_NE(d.find("cut off"), std::string::npos) << d;
     ASSERT_TRUE(waitUntil([&] { return c.finished; }, 3000));
+    ASSERT_EQ(notices.size(), 1u);
+    EXPECT_TRUE(notices[0].contains("cut off")) << notices[0].toStdString();
+    EXPECT_TRUE(c.faults.empty());
     EXPECT_EQ(c.samples.size(), 50u);
     std::filesystem::remove(path);
 }

@@ -74,9 +74,9 @@ TEST(RigConfig, TheSimulatedWireCanBeSetOffItsParameterSet) {
     EXPECT_EQ(d.dTtr_C, 5.0);
     EXPECT_EQ(d.Rseries_ohm, 0.2);
     EXPECT_EQ(d.stiffScale, 1.05);
-    EXPECT_NE(expectError(R"({"name": "x", "simulation": {"stiffness_scale": 0}})").find("simulation.stiffness_scale: must be > 0"),
+    EXPECT_NE(expectError(R"({"name": "x", "simulation": {"stiffness_scale": 0}})").find("simulation.stiffness_scale (0) must be in (0, 10]"),
               std::string::npos);
-    EXPECT_NE(expectError(R"({"name": "x", "simulation": {"T_shift_C": 80}})").find("simulation.T_shift_C: must be >= -50 and <= 50"),
+    EXPECT_NE(expectError(R"({"name": "x", "simulation": {"T_shift_C": 80}})").find("simulation.T_shift_C (80) must be within ±50 °C"),
               std::string::npos);
 }
 

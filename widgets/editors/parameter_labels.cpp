@@ -73,7 +73,6 @@ const QHash<QString, QString>& byKey() {
 
 const QHash<QString, QString>& byPath() {
     static const QHash<QString, QString> m = {
-        {QStringLiteral("spring.L0_mm"), QStringLiteral("L0, unstretched wire length (mm)")},
         {QStringLiteral("beam.convection.scale"), QStringLiteral("Scale on the beam's h (1 = as given)")},
     };
     return m;

@@ -1,4 +1,5 @@
 #include "app/gui/calibration/beam_modulus_tab.h"
+#include "app/gui/recording_warnings.h"
 
 #include <QAbstractAxis>
 #include <QCheckBox>
@@ -86,7 +87,7 @@ bool BeamModulusTab::openTensile(const QString& path) {
     chart_->clear();
     try {
         const Recording rec = readRecording(path.toStdString());
-        showOpenedFile(file_, path, rec);
+        showWithWarnings(file_, path, rec.warnings);
         data_ = cal::tensileDataFromRecording(rec);
     } catch (const std::exception& e) {
         msg_->showError(QString::fromStdString(e.what()));

@@ -1,4 +1,5 @@
 #include "app/gui/calibration/heat_fit_tab.h"
+#include "app/gui/recording_warnings.h"
 
 #include <QComboBox>
 #include <QFormLayout>
@@ -147,7 +148,7 @@ bool HeatFitTab::openRecording(const QString& path) {
     progress_->setValue(0);
     try {
         Recording rec = readRecording(path.toStdString());
-        showOpenedFile(file_, path, rec);
+        showWithWarnings(file_, path, rec.warnings);
         input_ = std::make_shared<cal::HeatFitInput>(cal::heatFitInputFromRecording(rec));
         rec.data.clear();
         recMeta_ = std::move(rec);

@@ -1,4 +1,5 @@
 #include "app/gui/calibration/noise_tab.h"
+#include "app/gui/recording_warnings.h"
 
 #include <QComboBox>
 #include <QFormLayout>
@@ -80,7 +81,7 @@ bool NoiseTab::openRecording(const QString& path) {
     chart_->clear();
     try {
         rec_ = readRecording(path.toStdString());
-        showOpenedFile(file_, path, *rec_);
+        showWithWarnings(file_, path, rec_->warnings);
     } catch (const std::exception& e) {
         msg_->showError(QString::fromStdString(e.what()));
         return false;

@@ -1,4 +1,5 @@
 #include "app/gui/calibration/q_sweep_tab.h"
+#include "app/gui/recording_warnings.h"
 
 #include "io/recording_params.h"
 
@@ -124,7 +125,7 @@ bool QSweepTab::openRecording(const QString& path) {
     progress_->setValue(0);
     try {
         auto rec = std::make_shared<Recording>(readRecording(path.toStdString()));
-        showOpenedFile(file_, path, *rec);
+        showWithWarnings(file_, path, rec->warnings);
         (void)est::estimationInput(*rec);  // fail now, naming the missing column
         if (!rec->column("delta_meas_mm"))
             throw RecordingError(rec->source, 0, 0, 0,

@@ -1,4 +1,5 @@
 #include "app/gui/calibration/stiffness_tab.h"
+#include "app/gui/recording_warnings.h"
 
 #include <QComboBox>
 #include <QFormLayout>
@@ -142,9 +143,7 @@ bool StiffnessTab::importCsv(const QString& path) {
         setPairs(pairs, col == "mass_g");
         imported_ = path;
         editedSinceImport_ = false;
-        QString notes;
-        for (const auto& w : rec.warnings) notes += QStringLiteral("\n⚠ ") + QString::fromStdString(w);
-        msg_->showInfo(tr("%1: %2 pairs imported").arg(path).arg(pairs.size()) + notes);
+        msg_->showInfo(withWarnings(tr("%1: %2 pairs imported").arg(path).arg(pairs.size()), rec.warnings));
         return true;
     } catch (const std::exception& e) {
         msg_->showError(QString::fromStdString(e.what()));

@@ -1,7 +1,5 @@
 #include "app/gui/calibration/tab_layout.h"
 
-#include <QStringList>
-
 #include <QFileDialog>
 #include <QFileInfo>
 
@@ -30,14 +28,6 @@ void onOpenFile(QPushButton* button, QWidget* owner, const QString& title, const
         const QString p = QFileDialog::getOpenFileName(owner, title, QFileInfo(*lastPath).absolutePath(), filter);
         if (!p.isEmpty()) open(p);
     });
-}
-
-void showOpenedFile(QLabel* file, const QString& path, const Recording& rec) {
-    QStringList notes;
-    for (const auto& w : rec.warnings) notes << QString::fromStdString(w);
-    file->setText(notes.isEmpty() ? path : path + QStringLiteral("\n⚠ ") + notes.join(QStringLiteral("\n⚠ ")));
-    file->setStyleSheet(notes.isEmpty() ? QString() : QStringLiteral("color:#d55e00"));
-    file->setToolTip(notes.join(QLatin1Char('\n')));
 }
 
 } // namespace sma::gui

@@ -8,8 +8,6 @@
 
 #include <functional>
 
-#include "io/recording_data.h"
-
 namespace sma::gui {
 
 // A word-wrapped, selectable result label at least `lines` text lines tall.
@@ -22,9 +20,5 @@ QVBoxLayout* makeControlsColumn(QWidget* column, QWidget* open, QWidget* file);
 // *lastPath as it is then) and hands a chosen one to `open`.
 void onOpenFile(QPushButton* button, QWidget* owner, const QString& title, const QString& filter,
                 const QString* lastPath, std::function<void(const QString&)> open);
-
-// Shows the opened file's path in `file`, followed by what the reader repaired (a last line
-// cut off by a crash, dropped) in the warning colour, so nothing is dropped without notice.
-void showOpenedFile(QLabel* file, const QString& path, const Recording& rec);
 
 } // namespace sma::gui
