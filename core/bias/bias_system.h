@@ -27,6 +27,9 @@ public:
     virtual double dStrainDSigma(double sigma_MPa) const = 0;   // per MPa
     virtual double displacement_mm(double sigma_MPa) const = 0;
     virtual double dDisplacementDSigma(double sigma_MPa) const = 0; // mm per MPa
+    // True when strain and displacement are affine in sigma (the spring): the constitutive
+    // manifold is then linear in sigma outside the transformation strips.
+    virtual bool isLinear() const { return false; }
     virtual double wireLength_mm() const = 0;
     virtual double unstretchedLength_mm() const = 0;
     virtual std::unique_ptr<BiasSystem> clone() const = 0;

@@ -17,6 +17,7 @@ public:
     double dStrainDSigma(double) const override { return -k_; }  // -A/(Ks L0), 3.22
     double displacement_mm(double sigma) const override { return sigma * A_ / Ks_; }
     double dDisplacementDSigma(double) const override { return A_ / Ks_; }
+    bool isLinear() const override { return true; }
     double wireLength_mm() const override { return L0_; }
     double unstretchedLength_mm() const override { return L0_; }
     std::unique_ptr<BiasSystem> clone() const override { return std::make_unique<LinearSpring>(*this); }

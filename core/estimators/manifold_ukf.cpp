@@ -38,6 +38,7 @@ void ManifoldUkf::reset() {
     diag_.clear();
     started_ = false;
     diverged_ = false;
+    haveFactor_ = false;
 }
 
 const Estimate& ManifoldUkf::markDiverged(const Sample& s) {
@@ -60,6 +61,18 @@ ModelAdjust ManifoldUkf::adjustOf(const Vec<N>& x) const {
     return a;
 }
 
+ModelAdjust ManifoldUkf::adjustNear(const Vec<N>& x, const Vec<N>& ref, const ModelAdjust& aRef) const {
+    // A sigma point x +- col_i of the lower Cholesky factor leaves the states above row i
+    // exactly at the mean's values; their scales need no new exp.
+    ModelAdjust a = aRef;
+    if (x(iAh) != ref(iAh)) a.hScale = std::exp(x(iAh));
+    if (x(iAc) != ref(iAc)) a.cvScale = std::exp(x(iAc));
+    a.dTtr_C = x(iD);
+    a.Rseries_ohm = x(iRs);
+    if (x(iKs) != ref(iKs)) a.stiffScale = std::exp(x(iKs));
+    return a;
+}
+
 double ManifoldUkf::C_of(const ModelAdjust& a) const {
     // The known initial state fixes C for every stiffness hypothesis (B.1 integrated).
     const auto& m = model_.material();
@@ -69,11 +82,18 @@ double ManifoldUkf::C_of(const ModelAdjust& a) const {
 
 double ManifoldUkf::sigmaOnManifold(double T, const ModelAdjust& a, Transformation status,
                                            const PhaseMemory& mem, double guess) const {
+    PhaseFractions f;
+    return solveManifold(T, a, status, mem, guess, f);
+}
+
+double ManifoldUkf::solveManifold(double T, const ModelAdjust& a, Transformation status, const PhaseMemory& mem,
+                                  double guess, PhaseFractions& f) const {
     const auto& m = model_.material();
     const double C = C_of(a);
+    const bool passiveLinear = status == Transformation::Passive && model_.biasIsLinear();
     double s = guess;
     for (int it = 0; it < 20; ++it) {
-        const PhaseFractions f = model_.fractions(T, s, status, mem, a);
+        f = model_.fractions(T, s, status, mem, a);
         const double eps = model_.strain(s, a);
         const double A1 = model_.dStrain(s, a);
         const double D = m.Dm * f.xi + m.Da * (1.0 - f.xi);
@@ -82,10 +102,24 @@ double ManifoldUkf::sigmaOnManifold(double T, const ModelAdjust& a, Transformati
         double dg = 1.0 - (m.Dm - m.Da) * f.psi1 * (eps - m.eps_l * f.xiS) - D * (A1 - m.eps_l * f.psi3);
         if (!(dg > 1e-6)) dg = 1e-6;
         const double step = g / dg;
+        // Converged: s is within 1e-5 MPa of the root (quadratic convergence), and f is
+        // exactly its fractions, so the caller needs no second evaluation.
+        if (std::abs(step) < 1e-5) return s;
+        // Outside the strips the fractions are the segment's constants, so with a linear bias
+        // g is affine in sigma and one Newton step lands on the root (the confirming
+        // evaluation would find a step of ~1e-13 MPa); f holds there too.
+        if (passiveLinear && std::abs(step) <= 50.0) return s - step;
         s -= std::clamp(step, -50.0, 50.0);
-        if (std::abs(step) < 1e-5) break;  // quadratic convergence: the next step would be ~1e-10 MPa
     }
+    f = model_.fractions(T, s, status, mem, a);
     return s;
+}
+
+void ManifoldUkf::settleOnManifold(WireState& w, const ModelAdjust& a) const {
+    PhaseFractions f;
+    w.sigma = solveManifold(w.T, a, w.status, w.mem, w.sigma, f);
+    w.xi = f.xi;
+    w.xiS = f.xiS;
 }
 
 WireState ManifoldUkf::pointState(const WireState& hist, double T, const ModelAdjust& a, double V) const {
@@ -101,8 +135,7 @@ WireState ManifoldUkf::pointState(const WireState& hist, double T, const ModelAd
             c.T = T;
             c.status = lastActiveStatus_;
             c.mem = lastActiveMem_;
-            c.sigma = sigmaOnManifold(T, a, c.status, c.mem, hist.sigma);
-            model_.commitFractions(c, a);
+            settleOnManifold(c, a);
             const double Rw = model_.wireResistance(T, c.sigma, c.xi, c.status, c.mem, a);
             const double P = model_.netPower(T, Rw, V, a);
             if (d.classify(T - a.dTtr_C, c.sigma, P) == lastActiveStatus_) return c;
@@ -110,8 +143,7 @@ WireState ManifoldUkf::pointState(const WireState& hist, double T, const ModelAd
     }
     WireState s = hist;
     s.T = T;
-    s.sigma = sigmaOnManifold(T, a, hist.status, hist.mem, hist.sigma);
-    model_.commitFractions(s, a);
+    settleOnManifold(s, a);
     const Transformation before = s.status;
     model_.beginStep(s, V, a);
     if (before == Transformation::Passive && s.status != Transformation::Passive) {
@@ -139,8 +171,7 @@ WireState ManifoldUkf::pointState(const WireState& hist, double T, const ModelAd
             }
         }
         if (clamped) {
-            s.sigma = sigmaOnManifold(T, a, s.status, s.mem, s.sigma);
-            model_.commitFractions(s, a);
+            settleOnManifold(s, a);
         }
     }
     return s;
@@ -177,11 +208,18 @@ const Estimate& ManifoldUkf::step(const Sample& smp) {
         const double dt = smp.t_s - lastT_;
         if (dt > 0) {
             // Zone status and segment memory for this interval, judged at the posterior mean.
-            model_.beginStep(ws_, lastV_, adjustOf(g_.x));
-            if (kf::generateSigmaPoints<N>(g_, scheme_, sp, &diag_) == kf::Health::Diverged) return markDiverged(smp);
+            const ModelAdjust aMean = adjustOf(g_.x);
+            model_.beginStep(ws_, lastV_, aMean);
+            if (haveFactor_) {
+                // P is the last update's, whose Cholesky factor that update already took.
+                kf::spreadSigmaPoints<N>(g_.x, factor_, kf::sigmaWeights(scheme_, N), sp);
+            } else if (kf::generateSigmaPoints<N>(g_, scheme_, sp, &diag_) == kf::Health::Diverged) {
+                return markDiverged(smp);
+            }
+            haveFactor_ = false;
             for (int i = 0; i < sp.count; ++i) {
                 Vec<N> xi = sp.X.col(i);
-                const ModelAdjust a = adjustOf(xi);
+                const ModelAdjust a = adjustNear(xi, g_.x, aMean);
                 const WireState st = pointState(ws_, xi(iT), a, lastV_);
                 const double sEnd = propagatePoint(xi, a, st, dt, lastV_, smp.V_sma_V);
                 sp.X.col(i) = xi;
@@ -198,7 +236,12 @@ const Estimate& ManifoldUkf::step(const Sample& smp) {
             Vec<N> q;
             q << priors_.qT, priors_.qLnAh, priors_.qLnAc, priors_.qdTtr, priors_.qRs, priors_.qLnKs;
             g_.P.diagonal() += q * dt;
-            if (kf::ensurePositiveDefinite<N>(g_.P) == kf::Health::Diverged) return markDiverged(smp);
+            // With the thesis scheme every weight is positive, so this is a sum of outer
+            // products plus a non-negative diagonal: positive semi-definite by construction.
+            // The update below works from it and repairs its own result; next step's points
+            // are spread from that (one Cholesky factor per step instead of three).
+            if (!g_.P.allFinite()) return markDiverged(smp);
+            kf::symmetrize<N>(g_.P);
             propagated = true;
         }
     }
@@ -254,12 +297,13 @@ const Estimate& ManifoldUkf::step(const Sample& smp) {
         // P+ = P - K Pxz^T - Pxz K^T + K S K^T: valid for any gain (equals P - Pxz Pxz^T / S
         // for the optimal one).
         g_.P += -K * Pxz.transpose() - Pxz * K.transpose() + S * K * K.transpose();
-        const kf::Health h = kf::ensurePositiveDefinite<N>(g_.P);
+        const kf::Health h = kf::ensurePositiveDefinite<N>(g_.P, factor_);
         if (h == kf::Health::Diverged || !g_.x.allFinite()) {
             g_ = backup;
             diag_.report(kf::Health::Diverged, "manifold-ukf update", "non-finite posterior; step undone");
             return markDiverged(smp);
         }
+        haveFactor_ = true;
         if (h == kf::Health::Recovered) diag_.report(h, "manifold-ukf update", "P repaired");
         e_.health = h;
         e_.innov_ohm = innov;

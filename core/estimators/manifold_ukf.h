@@ -70,7 +70,14 @@ public:
                            double guess) const;
 
 private:
+    // Newton on the manifold from guess; f receives the fractions at the returned sigma.
+    double solveManifold(double T, const ModelAdjust& a, Transformation status, const PhaseMemory& mem,
+                         double guess, PhaseFractions& f) const;
+    // w.sigma onto the manifold at w.T (from w.sigma as guess), with its fractions xi, xiS.
+    void settleOnManifold(WireState& w, const ModelAdjust& a) const;
     ModelAdjust adjustOf(const kf::Vec<N>& x) const;
+    // adjustOf(x), reusing aRef = adjustOf(ref) for the scales whose states x shares with ref.
+    ModelAdjust adjustNear(const kf::Vec<N>& x, const kf::Vec<N>& ref, const ModelAdjust& aRef) const;
     double C_of(const ModelAdjust& a) const;
     // The wire a sigma point stands for, given the mean's segment as its history: its own
     // zone status (its own T, shifted temperatures and heating sign), with a fresh segment
@@ -99,6 +106,10 @@ private:
     bool diverged_ = false;
     double lastS_ = 0;
     kf::SigmaScheme scheme_;
+    // Cholesky factor of g_.P, valid while haveFactor_ (set by the measurement update, whose
+    // covariance check takes it; the next time update spreads its points from it).
+    kf::Mat<N> factor_;
+    bool haveFactor_ = false;
 };
 
 } // namespace sma::est

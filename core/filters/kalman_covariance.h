@@ -60,6 +60,25 @@ Health ensurePositiveDefinite(Mat<N>& P, double relFloor = 1e-12, double* minEig
     return again.info() == Eigen::Success ? Health::Recovered : Health::Diverged;
 }
 
+// As ensurePositiveDefinite, and hands out the Cholesky factor L (L L^T = P) of the final P
+// (untouched if Diverged): a filter that spreads its next sigma points from this same P
+// then need not factor it a second time.
+template <int N> Health ensurePositiveDefinite(Mat<N>& P, Mat<N>& L, double relFloor = 1e-12)
+{
+    if (!P.allFinite()) return Health::Diverged;
+    symmetrize<N>(P);
+    Eigen::LLT<Mat<N>> llt(P);
+    if (llt.info() == Eigen::Success) {
+        L = llt.matrixL();
+        return Health::Ok;
+    }
+    const Health h = ensurePositiveDefinite<N>(P, relFloor);
+    if (h == Health::Diverged) return h;
+    Eigen::LLT<Mat<N>> again(P);
+    L = again.matrixL();
+    return Health::Recovered;
+}
+
 // Lower factor S with S S^T = A for a symmetric positive semi-definite A.
 // Tries Cholesky; falls back to pivoted LDL^T (A = T^T L D L^T T) with tiny
 // negative pivots (round-off, |d| <= 1e-12 max|d|) set to zero, which covers the

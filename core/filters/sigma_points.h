@@ -74,7 +74,25 @@ template <int N, int P> Vec<N> sigmaMean(const MatMN<N, P>& X, const Vec<P>& wm)
 template <int N, int P> Mat<N> sigmaCovariance(const MatMN<N, P>& X, const Vec<P>& wc, const Vec<N>& m)
 {
     const MatMN<N, P> D = X.colwise() - m;
-    return D * wc.asDiagonal() * D.transpose();
+    // Coefficient-based product: at these sizes (N <= 8) it beats Eigen's blocked kernel.
+    const MatMN<N, P> DW = D * wc.asDiagonal();
+    return DW.lazyProduct(D.transpose());
+}
+
+// The 2N+1 points x, x ± sqrt(c) col_i(S) for a square root S S^T = P (thesis 5.4).
+template <int N>
+void spreadSigmaPoints(const Vec<N>& x, const Mat<N>& S, const SigmaWeights& w, SigmaPoints<N>& out)
+{
+    const double c = std::sqrt(w.spread);
+    out.X.col(0) = x;
+    for (int i = 0; i < N; ++i) {
+        out.X.col(1 + i) = x + c * S.col(i);
+        out.X.col(1 + N + i) = x - c * S.col(i);
+    }
+    out.wm.setConstant(w.wi);
+    out.wc.setConstant(w.wi);
+    out.wm(0) = w.wm0;
+    out.wc(0) = w.wc0;
 }
 
 // Fills `out` with the 2N+1 points of `g` (thesis 5.4). If P has no square root
@@ -109,16 +127,7 @@ Health generateSigmaPoints(const Gaussian<N>& g, const SigmaScheme& scheme, Sigm
         reportTo(diag, health, "generateSigmaPoints",
                  "P not positive semi-definite; points spread from a repaired P", minEig);
     }
-    S *= std::sqrt(w.spread);
-    out.X.col(0) = g.x;
-    for (int i = 0; i < N; ++i) {
-        out.X.col(1 + i) = g.x + S.col(i);
-        out.X.col(1 + N + i) = g.x - S.col(i);
-    }
-    out.wm.setConstant(w.wi);
-    out.wc.setConstant(w.wi);
-    out.wm(0) = w.wm0;
-    out.wc(0) = w.wc0;
+    spreadSigmaPoints<N>(g.x, S, w, out);
     return health;
 }
 

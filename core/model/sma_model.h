@@ -100,6 +100,7 @@ public:
     double netPower(double T, double R_wire, double V, const ModelAdjust& adj = {}) const;
 
     double invariantC(double T, double sigma, double xi, double xiS, const ModelAdjust& adj = {}) const;
+    bool biasIsLinear() const { return bias_->isLinear(); }
     double strain(double sigma, const ModelAdjust& adj = {}) const { return bias_->strain(sigma / adj.stiffScale); }
     double dStrain(double sigma, const ModelAdjust& adj = {}) const {
         return bias_->dStrainDSigma(sigma / adj.stiffScale) / adj.stiffScale;
