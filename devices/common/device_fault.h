@@ -16,6 +16,7 @@ enum class FaultKind {
     DeviceReset,      // the device rebooted while in use
     DeviceReported,   // the instrument reported an error (e.g. SCPI SYST:ERR?, OCP trip)
     LimitExceeded,    // a safety limit of the rig file stopped the heating
+    HostStalled,      // the application stopped taking samples: the rig zeroed the heating itself
 };
 
 struct DeviceFault {

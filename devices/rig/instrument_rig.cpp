@@ -15,9 +15,14 @@ InstrumentRig::InstrumentRig(const RigConfig& config, std::unique_ptr<DaqDevice>
     qRegisterMetaType<DaqInfo>();
     analog_ = !psu;
     DaqDevice* d = daq.get();
+    if (analog_) psu = std::make_unique<AnalogProgrammedSupply>(d, config.analog);
+    // Hosted objects are destroyed in the order they were hosted: the guard before the devices
+    // it zeroes, the analog supply before the DAQ it drives.
+    stallGuard_ = daqThread_.host(std::make_unique<HostStallGuard>(d, psu.get(), config.limits.hostStall_s,
+                                                                   QString::fromStdString(config.name), stalled_));
+    connect(stallGuard_, &HostStallGuard::fault, this, &InstrumentRig::onDeviceFault);
     if (analog_) {
-        // Hosted first so it is destroyed before the DAQ it drives.
-        psu_ = daqThread_.host(std::make_unique<AnalogProgrammedSupply>(d, config.analog));
+        psu_ = daqThread_.host(std::move(psu));
     } else {
         psuThread_ = std::make_unique<IoThread>(QStringLiteral("psu-io"));
         psu_ = psuThread_->host(std::move(psu));
@@ -31,6 +36,8 @@ InstrumentRig::InstrumentRig(const RigConfig& config, std::unique_ptr<DaqDevice>
     connect(psu_, &PowerSupply::fault, this, &InstrumentRig::onDeviceFault);
     connect(daq_, &DaqDevice::streamingStarted, this, [this](double) {
         if (state_ != RigState::Starting) return;
+        HostStallGuard* g = stallGuard_;
+        post(g, [g] { g->arm(); });
         setState(RigState::Running);
         emit started(description());
     });
@@ -49,6 +56,9 @@ InstrumentRig::InstrumentRig(const RigConfig& config, std::unique_ptr<DaqDevice>
 }
 
 InstrumentRig::~InstrumentRig() {
+    // The guard must not act on a supply whose thread is already gone (psuThread_ goes first).
+    HostStallGuard* g = stallGuard_;
+    QMetaObject::invokeMethod(g, [g] { g->disarm(); }, Qt::BlockingQueuedConnection);
     // The device destructors close their ports with the output at 0 (IoThread
     // deletes them in their threads); make the intent explicit first.
     zeroEverything();
@@ -73,6 +83,7 @@ void InstrumentRig::start() {
     limiter_.reset();
     haveT0_ = false;
     tempLatched_ = false;
+    stalled_->store(false);
     requested_V_ = applied_V_ = 0.0;
     startHost_s_ = hostTime_s();
     setState(RigState::Starting);
@@ -112,6 +123,8 @@ void InstrumentRig::stop() {
     if (state_ == RigState::Idle) return;
     setState(RigState::Stopping);
     zeroEverything(); // first
+    HostStallGuard* g = stallGuard_;
+    post(g, [g] { g->disarm(); });
     PowerSupply* p = psu_;
     DaqDevice* d = daq_;
     post(p, [p] { p->close(); });
@@ -133,7 +146,14 @@ void InstrumentRig::emergencyStop() {
 }
 
 void InstrumentRig::applyLimited(double requested_V, bool report) {
-    const LimitDecision d = limiter_.limit(requested_V);
+    LimitDecision d = limiter_.limit(requested_V);
+    if (stalled_->load()) {
+        // The stall guard zeroed the heating while this thread was not running; what the
+        // session still sends from before that is not applied.
+        d.V_V = 0.0;
+        d.clamped = requested_V != 0.0;
+        d.reason = "the heating was cut after the application stopped responding";
+    }
     if (d.clamped && report) emit limitApplied(requested_V, d.V_V, QString::fromStdString(d.reason));
     if (!analog_ || d.V_V != applied_V_) {
         applied_V_ = d.V_V;
@@ -185,8 +205,10 @@ void InstrumentRig::onRawBlock(const RawBlockPtr& block) {
         if (std::abs(d.V_V - applied_V_) > 1e-9 && d.V_V < applied_V_) applyLimited(requested_V_, true);
     }
     DaqDevice* d = daq_;
+    HostStallGuard* g = stallGuard_;
     const std::uint64_t last = block->samples.back().seq;
     post(d, [d, last] { d->acknowledge(last); });
+    post(g, [g, last] { g->acknowledged(last); });
     emit samples(out);
 }
 

@@ -6,11 +6,13 @@
 // device zeroes the other one directly, through a queued connection into that
 // device's own I/O thread. Every stop path sets the heating output to 0 V
 // before it stops the stream or closes a port.
+#include <atomic>
 #include <memory>
 
 #include "devices/common/io_thread.h"
 #include "devices/daq/daq_device.h"
 #include "devices/psu/power_supply.h"
+#include "devices/rig/host_stall_guard.h"
 #include "devices/rig/live_rig.h"
 #include "devices/rig/rig_config.h"
 #include "devices/rig/safety_limiter.h"
@@ -51,6 +53,9 @@ private:
     std::unique_ptr<IoThread> psuThread_; // SCPI supplies get their own thread
     DaqDevice* daq_ = nullptr;
     PowerSupply* psu_ = nullptr;
+    HostStallGuard* stallGuard_ = nullptr;  // on the DAQ's thread
+    // Raised by the guard (DAQ thread) when it zeroed the heating: set-points stay 0 V until start().
+    std::shared_ptr<std::atomic<bool>> stalled_ = std::make_shared<std::atomic<bool>>(false);
     bool analog_ = true;
     SignalConditioner conditioner_;
     SafetyLimiter limiter_;

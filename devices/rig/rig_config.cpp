@@ -112,6 +112,7 @@ void readLimits(Fields&& f, LimitsConfig& l, const std::string& file) {
     l.maxCurrent_A = f.number("max_current_A", l.maxCurrent_A, 0, 100, true);
     l.maxWireTemperature_C = f.number("max_wire_temperature_C", l.maxWireTemperature_C, -50, 1000);
     l.minWireResistance_ohm = f.number("min_wire_resistance_ohm", l.minWireResistance_ohm, 0, 1e6);
+    l.hostStall_s = f.number("host_stall_s", l.hostStall_s, 0.05, 60);
     Fields t(f.object("thermal"), f.join("thermal"), file);
     l.thermal.heatCapacity_J_per_K = t.number("heat_capacity_J_per_K", l.thermal.heatCapacity_J_per_K, 0, 1e6, true);
     l.thermal.conductance_W_per_K = t.number("conductance_W_per_K", l.thermal.conductance_W_per_K, 0, 1e6, true);

@@ -86,6 +86,9 @@ struct LimitsConfig {
     double maxCurrent_A = 1.5;
     double maxWireTemperature_C = 150.0;
     double minWireResistance_ohm = 10.0; // worst case for the current limit before R is measured
+    // The application must take the rig's samples at least this often while it runs, or the
+    // rig's I/O thread sets the heating to 0 V by itself (HostStallGuard).
+    double hostStall_s = 1.0;
     ThermalEstimateConfig thermal;
 };
 

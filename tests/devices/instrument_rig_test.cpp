@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include <QThread>
+
 #include "devices/daq/serial_daq.h"
 #include "devices/psu/analog_programmed_supply.h"
 #include "devices/psu/scpi_power_supply.h"
@@ -151,6 +153,43 @@ TEST(SimulatedRig, OverTemperatureCutsTheHeatingToZero) {
     for (std::size_t i = cut; i < w.samples.size(); ++i) hottest = std::max(hottest, w.samples[i].T_est_C);
     // Lock step keeps the plant within 0.1 s (simulated) of the rig's decisions.
     EXPECT_LT(hottest, 45.0 + 5.0);
+    rig->stop();
+}
+
+TEST(SimulatedRig, AnApplicationThatStopsRespondingGetsTheHeatingCutByTheRig) {
+    RigConfig c = defaultSimulatedRig();  // real time: the DAQ thread goes on while this one sleeps
+    c.limits.hostStall_s = 0.3;
+    auto rig = makeRig(c);
+    RigWatch w(rig.get());
+    rig->start();
+    ASSERT_TRUE(waitUntil([&] { return w.started; }, 3000));
+    rig->setDriveVoltage(6.0);
+    spin(600);  // a host that keeps up never trips it
+    ASSERT_TRUE(w.faults.empty()) << w.faults.front().describe().toStdString();
+    ASSERT_FALSE(w.samples.empty());
+    ASSERT_NEAR(w.samples.back().V_cmd_V, 6.0, 0.01);
+
+    QThread::msleep(1000);  // the "GUI" hangs: no block is taken, nothing acknowledged
+    // Still marked running here (the fault waits in this thread's queue), yet a set-point
+    // the session sends on waking is not applied.
+    rig->setDriveVoltage(6.0);
+    ASSERT_TRUE(waitUntil([&] { return !w.faults.empty(); }, 2000));
+    const DeviceFault& f = w.faults.front();
+    EXPECT_EQ(f.kind, FaultKind::HostStalled);
+    EXPECT_TRUE(f.fatal);
+    EXPECT_TRUE(f.message.contains("0 V")) << f.message.toStdString();
+    EXPECT_EQ(rig->state(), RigState::Faulted);
+    ASSERT_FALSE(w.limits.empty());
+    EXPECT_DOUBLE_EQ(std::get<1>(w.limits.back()), 0.0);
+    // The DAQ applied 0 V about 0.3 s into the hang: the rest of it was recorded at 0 V, and
+    // nothing after the cut is heated again.
+    spin(200);
+    std::size_t cut = 0;
+    for (std::size_t i = 0; i < w.samples.size() && !cut; ++i)
+        if (w.samples[i].V_cmd_V == 0.0 && i > 0 && w.samples[i - 1].V_cmd_V > 5.9) cut = i;
+    ASSERT_GT(cut, 0u);
+    for (std::size_t i = cut; i < w.samples.size(); ++i) ASSERT_EQ(w.samples[i].V_cmd_V, 0.0) << i;
+    EXPECT_GT(w.samples.size() - cut, 30u);
     rig->stop();
 }
 
