@@ -87,8 +87,8 @@ struct LimitsConfig {
     double maxWireTemperature_C = 150.0;
     double minWireResistance_ohm = 10.0; // worst case for the current limit before R is measured
     // The application must take the rig's samples at least this often while it runs, or the
-    // rig's I/O thread sets the heating to 0 V by itself (HostStallGuard). Short, because the
-    // temperature latch waits on the same thread: at the 10 V limit the thesis wire would heat
+    // rig's I/O thread sets the heating to 0 V by itself (RigProcessor). Short: a hung
+    // application holds the waveform's last voltage, and at the 10 V limit the thesis wire heats
     // by up to ~190 °C/s (3.2 W into C = 0.0166 J/K, before convection).
     double hostStall_s = 0.5;
     ThermalEstimateConfig thermal;

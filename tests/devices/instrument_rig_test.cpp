@@ -117,7 +117,9 @@ TEST(SimulatedRig, ClampsASetPointAboveTheLimitAndReportsIt) {
     rig->start();
     ASSERT_TRUE(waitUntil([&] { return w.started; }, 3000));
     rig->setDriveVoltage(9.0);
-    ASSERT_EQ(w.limits.size(), 1u) << (w.limits.empty() ? "" : std::get<2>(w.limits.back()).toStdString());
+    // Limited on the DAQ's thread, reported back.
+    ASSERT_TRUE(waitUntil([&] { return !w.limits.empty(); }, 2000));
+    ASSERT_EQ(w.limits.size(), 1u) << std::get<2>(w.limits.back()).toStdString();
     EXPECT_DOUBLE_EQ(std::get<1>(w.limits[0]), 7.0);
     EXPECT_TRUE(std::get<2>(w.limits[0]).contains("7.000 V limit"));
     ASSERT_TRUE(waitUntil([&] { return !w.samples.empty() && w.samples.back().V_cmd_V > 6.9; }, 10000));
@@ -173,7 +175,7 @@ TEST(SimulatedRig, AnApplicationThatStopsRespondingGetsTheHeatingCutByTheRig) {
     // Still marked running here (the fault waits in this thread's queue), yet a set-point
     // the session sends on waking is not applied.
     rig->setDriveVoltage(6.0);
-    ASSERT_TRUE(waitUntil([&] { return !w.faults.empty(); }, 2000));
+    ASSERT_TRUE(waitUntil([&] { return !w.faults.empty() && !w.limits.empty(); }, 2000));
     const DeviceFault& f = w.faults.front();
     EXPECT_EQ(f.kind, FaultKind::HostStalled);
     EXPECT_TRUE(f.fatal);

@@ -1,0 +1,146 @@
+#include "devices/rig/rig_processor.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "devices/common/host_clock.h"
+#include "devices/common/io_thread.h"
+
+namespace sma::dev {
+
+RigProcessor::RigProcessor(const RigConfig& config, DaqDevice* daq, PowerSupply* psu, bool psuOwnThread)
+    : config_(config), daq_(daq), psu_(psu), psuOwnThread_(psuOwnThread), analog_(!psuOwnThread),
+      conditioner_(config.conditioning), limiter_(config.limits, config.conditioning.R0_ohm), hostTimer_(this) {
+    // Same thread as the DAQ: a direct call per produced block.
+    connect(daq_, &DaqDevice::samplesReady, this, &RigProcessor::onRawBlock);
+    connect(psu_, &PowerSupply::voltageApplied, this, [this](double V) {
+        if (!analog_) applied_V_ = V;  // the SCPI supply confirmed it
+    });
+    // A tenth of the timeout, at most 100 ms: the cut comes at most 10 % late.
+    hostTimer_.setInterval(std::clamp(int(config_.limits.hostStall_s * 100.0), 5, 100));
+    connect(&hostTimer_, &QTimer::timeout, this, &RigProcessor::checkHost);
+}
+
+void RigProcessor::begin() {
+    conditioner_.restartLaserZero();
+    limiter_.reset();
+    haveT0_ = false;
+    tempLatched_ = false;
+    stalled_ = false;
+    requested_V_ = applied_V_ = 0.0;
+}
+
+void RigProcessor::arm() {
+    armed_ = true;
+    pending_ = false;
+    lastProduced_ = lastAcked_ = 0;
+    hostTimer_.start();
+}
+
+void RigProcessor::end() {
+    armed_ = false;
+    pending_ = false;
+    hostTimer_.stop();
+    requested_V_ = applied_V_ = 0.0;
+}
+
+void RigProcessor::setSupply(double V) {
+    PowerSupply* p = psu_;
+    if (psuOwnThread_) post(p, [p, V] { p->setVoltage(V); });
+    else p->setVoltage(V);  // the analog drive is the DAQ output, on this thread
+}
+
+void RigProcessor::applyLimited(double requested_V, bool report) {
+    LimitDecision d = limiter_.limit(requested_V);
+    if (stalled_) {
+        // The host stopped responding and the heating was cut: set-points it still sends from
+        // before that (its queue) are not applied.
+        d.V_V = 0.0;
+        d.clamped = requested_V != 0.0;
+        d.reason = "the heating was cut after the application stopped responding";
+    }
+    if (d.clamped && report) emit limitApplied(requested_V, d.V_V, QString::fromStdString(d.reason));
+    if (!analog_ || d.V_V != applied_V_) {
+        applied_V_ = d.V_V;
+        setSupply(d.V_V);
+    }
+}
+
+void RigProcessor::request(double V) {
+    if (!armed_) return;  // stopped meanwhile: the stop's 0 V stands
+    requested_V_ = V;
+    applyLimited(V, true);
+}
+
+void RigProcessor::onRawBlock(const RawBlockPtr& block) {
+    if (!block || block->samples.empty()) return;
+    auto out = std::make_shared<RigSampleBlock>();
+    out->samples.reserve(block->samples.size());
+    out->link = block->link;
+    const double scale = config_.analog.gain * config_.analog.fullScale_V;
+    for (const RawSample& raw : block->samples) {
+        RigSample s = conditioner_.condition(raw);
+        if (!haveT0_) {
+            haveT0_ = true;
+            t0_s_ = raw.t_s;
+            lastT_s_ = raw.t_s;
+        }
+        s.t_s = raw.t_s - t0_s_;
+        // What was commanded at this sample: the DAQ reports the output it applied.
+        s.V_cmd_V = analog_ ? raw.outputFraction * scale : applied_V_;
+        limiter_.observe(raw.t_s - lastT_s_, s.V_T_V, s.V_sma_V, s.R_meas_ohm);
+        lastT_s_ = raw.t_s;
+        s.T_est_C = limiter_.temperatureEstimate_C();
+        out->samples.push_back(s);
+    }
+    // The temperature latch and the current limit move with the measurements.
+    if (limiter_.overTemperature() && !tempLatched_) {
+        tempLatched_ = true;
+        applyLimited(requested_V_, true);
+    } else if (tempLatched_ && !limiter_.overTemperature()) {
+        tempLatched_ = false;
+        applyLimited(requested_V_, false);
+    } else if (requested_V_ > 0 && armed_) {
+        const LimitDecision d = limiter_.limit(requested_V_);
+        if (std::abs(d.V_V - applied_V_) > 1e-9 && d.V_V < applied_V_) applyLimited(requested_V_, true);
+    }
+    if (armed_) {
+        lastProduced_ = block->samples.back().seq;
+        if (!pending_ && lastProduced_ > lastAcked_) {
+            pending_ = true;
+            pendingSince_s_ = hostTime_s();
+        }
+    }
+    emit processed(out);
+}
+
+void RigProcessor::acknowledged(std::uint64_t seq) {
+    if (!armed_ || seq <= lastAcked_) return;
+    lastAcked_ = seq;
+    pending_ = lastAcked_ < lastProduced_;
+    pendingSince_s_ = hostTime_s();  // progress: the host is taking blocks
+}
+
+void RigProcessor::checkHost() {
+    if (!armed_ || !pending_ || stalled_) return;
+    const double waited = hostTime_s() - pendingSince_s_;
+    if (waited <= config_.limits.hostStall_s) return;
+    stalled_ = true;
+    applied_V_ = 0.0;
+    daq_->setOutput(0.0);
+    PowerSupply* p = psu_;
+    if (psuOwnThread_) post(p, [p] { p->zeroOutput(); });
+    else p->zeroOutput();
+    DeviceFault f;
+    f.device = QStringLiteral("Rig");
+    f.port = QString::fromStdString(config_.name);
+    f.kind = FaultKind::HostStalled;
+    f.message = QStringLiteral("the application took no samples for %1 s (not responding): heating output "
+                               "set to 0 V")
+                    .arg(waited, 0, 'f', 2);
+    f.t_s = hostTime_s();
+    f.fatal = true;
+    emit fault(f);
+}
+
+} // namespace sma::dev

@@ -1,0 +1,73 @@
+#pragma once
+// The rig's per-sample work, on the DAQ's I/O thread: the thesis signal conditioning, the rig
+// file's safety limits (voltage, current, the wire-temperature latch) and the host-stall guard.
+//
+// It runs where the samples arrive, so no safety decision waits for the GUI thread, which holds
+// the session's waveform clock and draws the views. The host-stall guard: InstrumentRig
+// acknowledges every conditioned block once its own thread has handled it. When blocks wait
+// unacknowledged, with no progress, for longer than limits.host_stall_s, the application has
+// stopped responding (the firmware's host watchdog cannot see that: this thread keeps feeding
+// it), so the processor sets the DAQ output and the supply to 0 V itself, keeps every later
+// set-point at 0 V until the next run, and reports a fatal HostStalled fault. A host that is
+// alive but behind still acknowledges and never trips it.
+#include <QObject>
+#include <QString>
+#include <QTimer>
+
+#include <cstdint>
+
+#include "devices/common/device_fault.h"
+#include "devices/common/sample_blocks.h"
+#include "devices/daq/daq_device.h"
+#include "devices/psu/power_supply.h"
+#include "devices/rig/rig_config.h"
+#include "devices/rig/safety_limiter.h"
+#include "devices/rig/signal_conditioner.h"
+
+namespace sma::dev {
+
+class RigProcessor : public QObject {
+    Q_OBJECT
+public:
+    // psuOwnThread: the supply lives on its own thread (SCPI), else on this one (analog drive).
+    RigProcessor(const RigConfig& config, DaqDevice* daq, PowerSupply* psu, bool psuOwnThread);
+
+    // All on the DAQ's thread, queued from InstrumentRig in the order it calls them.
+    void begin();                  // a new run: laser zero, thermal estimate and latches reset
+    void arm();                    // streaming began: set-points apply, the host is watched
+    void end();                    // the run stops: set-point 0, nothing watched
+    void request(double V);        // the session's set-point across wire + R0
+    void acknowledged(std::uint64_t seq);
+
+signals:
+    void processed(sma::dev::RigBlockPtr block);
+    void limitApplied(double requested_V, double applied_V, QString reason);
+    void fault(sma::dev::DeviceFault fault);
+
+private:
+    void onRawBlock(const RawBlockPtr& block);
+    void applyLimited(double requested_V, bool report);
+    void setSupply(double V);
+    void checkHost();
+
+    RigConfig config_;
+    DaqDevice* daq_;
+    PowerSupply* psu_;
+    bool psuOwnThread_;
+    bool analog_;
+    SignalConditioner conditioner_;
+    SafetyLimiter limiter_;
+    QTimer hostTimer_;
+    bool armed_ = false;
+    double requested_V_ = 0.0;  // what the session asked for
+    double applied_V_ = 0.0;    // after the limits (and what the SCPI supply confirmed)
+    bool tempLatched_ = false;
+    bool stalled_ = false;      // the host stopped responding: 0 V until the next run
+    bool haveT0_ = false;
+    double t0_s_ = 0.0, lastT_s_ = 0.0;
+    bool pending_ = false;      // blocks produced and not yet all acknowledged
+    double pendingSince_s_ = 0; // since then no acknowledgement made progress
+    std::uint64_t lastProduced_ = 0, lastAcked_ = 0;
+};
+
+} // namespace sma::dev
