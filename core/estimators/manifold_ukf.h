@@ -32,7 +32,7 @@ struct ManifoldPriors {
     // Transformation temperatures within about ±3.5 °C. Before the first transformation only
     // T - dTtr matters and nothing in R shows it; a wider prior lets the "not yet" evidence
     // (no R drop while some sigma points predict one) walk the mean further from the start
-    // line, which is then found late (max errors at the first onset, docs/selfsense-estimator.md).
+    // line, which is then found late (max errors at the first onset, docs/selfsense-estimator-notes.md).
     double dTtr_sd_C = ParameterUncertainty{}.transformation_T_sd_C;
     double Rs_sd_ohm = ParameterUncertainty{}.R_series_sd_ohm;   // leads/contacts
     double lnKs_sd = ParameterUncertainty{}.stiffness_rel_sd;    // bias stiffness as calibrated

@@ -46,7 +46,7 @@ struct SelfsenseOptions {
     // Stiffness floor of the displacement band: an sd of ln Ks the band keeps whatever the
     // data say (the displacement from the start scales with 1/Ks, so this adds
     // stiffBandFloor * |delta| in quadrature). A 5 % stiffness error can go unnoticed for a
-    // whole record (docs/selfsense-estimator.md, Limits); without the floor the band would
+    // whole record (docs/selfsense-estimator.md, "Limits"); without the floor the band would
     // then claim a precision the resistance cannot give.
     double stiffBandFloor = 0.02;
     // A's Gaussian sum over ln h: two terms at -/+ hSplitMean x the stated sd, each with
