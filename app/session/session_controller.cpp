@@ -151,6 +151,7 @@ void SessionController::start() {
     }
     rig_ = std::move(built.rig);
     replay_ = built.replay;
+    rigProgram_ = !replay_ && rig_->playsPrograms();
     rigMaxV_ = built.maxVoltage_V;
     rigConfigJson_ = built.configJson;
     rigName_ = built.configName;
@@ -246,7 +247,15 @@ void SessionController::onRigStarted() {
     setState(SessionState::Running);
     addEvent(tr("start: %1").arg(rig_->description()));
     emit message(tr("running on %1").arg(rig_->description()));
-    if (!replay_) command(settings_.waveform.voltage(0.0));
+    if (replay_) return;
+    if (rigProgram_) {
+        // The rig plays it on the device clock; this thread only follows (progress, the end,
+        // what the samples should show).
+        requested_V_ = stats_.requested_V = settings_.waveform.voltage(0.0);
+        rig_->playProgram(settings_.waveform);
+    } else {
+        command(settings_.waveform.voltage(0.0));
+    }
 }
 
 void SessionController::command(double V) {
@@ -264,7 +273,13 @@ void SessionController::onRigSamples(const dev::RigBlockPtr& block) {
     haveRigT_ = true;
     rigT_ = last.t_s;
     if (replay_) waveT_ = rigT_;
-    else if (state_ == SessionState::Running) waveT_ += std::max(0.0, dt);
+    else if (rigProgram_) {
+        // The rig's program time; while paused the session shows where it paused (blocks
+        // already under way when the hold reached the rig may still add a few ms there).
+        if (state_ == SessionState::Running && std::isfinite(last.program_t_s)) waveT_ = last.program_t_s;
+    } else if (state_ == SessionState::Running) {
+        waveT_ += std::max(0.0, dt);
+    }
 
     stats_.samples += block->samples.size();
     stats_.framesMissed = block->link.framesMissed;
@@ -301,6 +316,7 @@ void SessionController::onRigSamples(const dev::RigBlockPtr& block) {
 
     if (state_ == SessionState::Running && !replay_) {
         if (waveT_ >= settings_.waveform.duration_s()) beginStop(tr("waveform complete"));
+        else if (rigProgram_) requested_V_ = stats_.requested_V = settings_.waveform.voltage(waveT_);
         else command(settings_.waveform.voltage(waveT_));
     } else if (state_ == SessionState::Stopping && !finishing_ && last.V_cmd_V == 0.0) {
         finishStop(); // the rig confirmed 0 V: this block is the last one recorded
@@ -364,7 +380,12 @@ void SessionController::onRigStopped() {
 
 void SessionController::pause() {
     if (state_ != SessionState::Running || replay_) return;
-    command(0.0);
+    if (rigProgram_) {
+        requested_V_ = stats_.requested_V = 0.0;
+        rig_->holdProgram(true);
+    } else {
+        command(0.0);
+    }
     setState(SessionState::Paused);
     addEvent(tr("pause (heating at 0 V)"));
 }
@@ -373,7 +394,12 @@ void SessionController::resume() {
     if (state_ != SessionState::Paused) return;
     setState(SessionState::Running);
     addEvent(tr("resume"));
-    command(settings_.waveform.voltage(waveT_));
+    if (rigProgram_) {
+        requested_V_ = stats_.requested_V = settings_.waveform.voltage(waveT_);
+        rig_->holdProgram(false);
+    } else {
+        command(settings_.waveform.voltage(waveT_));
+    }
 }
 
 void SessionController::stop() { beginStop(tr("operator stop")); }

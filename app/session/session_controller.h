@@ -1,7 +1,8 @@
 #pragma once
 // Owns one run: builds the rig, opens the session folder (run.csv in the core recording
-// format + session.json with the parameter set, waveform, filter and rig settings), plays
-// the waveform into the rig, feeds the rig's sample blocks to the FilterWorker on its own
+// format + session.json with the parameter set, waveform, filter and rig settings), has the
+// rig play the waveform on its own clock (LiveRig::playProgram; a rig that cannot gets a
+// set-point per block from here), feeds the rig's sample blocks to the FilterWorker on its own
 // thread and hands measured and estimated blocks to whoever draws them. Used by the GUI
 // and by `smasense-cli run`, so both behave the same.
 //
@@ -97,6 +98,7 @@ private:
     SessionState state_ = SessionState::Idle;
     std::unique_ptr<dev::LiveRig> rig_;
     bool replay_ = false;
+    bool rigProgram_ = false;  // the rig plays the waveform on its own clock (playProgram)
     double rigMaxV_ = NAN;
     json::Value rigConfigJson_;
     std::string rigName_;

@@ -41,6 +41,9 @@ struct RigSample {
     double R_var_ohm2 = std::numeric_limits<double>::quiet_NaN(); // its variance when the rig knows its noise
     double delta_meas_mm = 0.0; // (4.1)
     double T_est_C = 0.0;      // the rig's own conservative wire-temperature estimate (safety only)
+    // Time into the heating program the rig plays (LiveRig::playProgram) when this sample was
+    // taken; NaN when the rig plays none.
+    double program_t_s = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct RigSampleBlock {

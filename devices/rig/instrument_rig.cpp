@@ -145,6 +145,20 @@ void InstrumentRig::setDriveVoltage(double V) {
     post(r, [r, V] { r->request(V); });
 }
 
+void InstrumentRig::playProgram(const Waveform& w) {
+    if (state_ != RigState::Running) {
+        emit limitApplied(w.voltage(0.0), 0.0, QStringLiteral("the rig is not running: 0 V"));
+        return;
+    }
+    RigProcessor* r = processor_;
+    post(r, [r, w] { r->play(w); });
+}
+
+void InstrumentRig::holdProgram(bool hold) {
+    RigProcessor* r = processor_;
+    post(r, [r, hold] { r->hold(hold); });
+}
+
 void InstrumentRig::onProcessed(const RigBlockPtr& block) {
     // Handled on this thread: acknowledging it tells the DAQ (lock step of the as-fast-as-
     // possible simulation) and the processor's host-stall guard that the host is alive.

@@ -28,6 +28,7 @@ public:
 
     QString description() const override;
     RigState state() const override { return state_; }
+    bool playsPrograms() const override { return true; }
     const RigConfig& config() const { return config_; }
 
 public slots:
@@ -35,6 +36,8 @@ public slots:
     void stop() override;
     void emergencyStop() override;
     void setDriveVoltage(double V) override;
+    void playProgram(const Waveform& w) override;
+    void holdProgram(bool hold) override;
 
 private:
     void setState(RigState s);

@@ -11,6 +11,7 @@
 
 #include "devices/common/device_fault.h"
 #include "devices/common/sample_blocks.h"
+#include "waveform/waveform.h"
 
 namespace sma::dev {
 
@@ -23,12 +24,20 @@ public:
     ~LiveRig() override = default;
     virtual QString description() const = 0;
     virtual RigState state() const = 0;
+    // Whether the rig plays a heating program on its own clock (playProgram); otherwise the
+    // caller sets the voltage with setDriveVoltage as the samples come in.
+    virtual bool playsPrograms() const { return false; }
 
 public slots:
     virtual void start() = 0;
     virtual void stop() = 0;                  // heating output to 0 V first, then the stream stops
     virtual void emergencyStop() = 0;         // 0 V on every path at once; reported as a fault
     virtual void setDriveVoltage(double V) = 0; // across wire + R0, clamped to the rig file's limits
+    // Plays V(t) on the device clock, in the rig's I/O thread, so a busy GUI neither stretches
+    // nor holds it: the program time advances with the samples (each carries it), the voltage
+    // is set after each device block, 0 V from the end on. setDriveVoltage ends the program.
+    virtual void playProgram(const Waveform& w) { (void)w; }
+    virtual void holdProgram(bool hold) { (void)hold; } // hold: 0 V, the program time stands
 
 signals:
     void started(QString description);

@@ -27,6 +27,7 @@ void RigProcessor::begin() {
     haveT0_ = false;
     tempLatched_ = false;
     stalled_ = false;
+    program_.reset();
     requested_V_ = applied_V_ = 0.0;
 }
 
@@ -38,6 +39,7 @@ void RigProcessor::arm() {
 }
 
 void RigProcessor::end() {
+    program_.reset();
     armed_ = false;
     pending_ = false;
     hostTimer_.stop();
@@ -66,10 +68,31 @@ void RigProcessor::applyLimited(double requested_V, bool report) {
     }
 }
 
-void RigProcessor::request(double V) {
-    if (!armed_) return;  // stopped meanwhile: the stop's 0 V stands
+void RigProcessor::setRequested(double V) {
     requested_V_ = V;
     applyLimited(V, true);
+}
+
+void RigProcessor::request(double V) {
+    if (!armed_) return;  // stopped meanwhile: the stop's 0 V stands
+    program_.reset();
+    setRequested(V);
+}
+
+void RigProcessor::play(const Waveform& w) {
+    if (!armed_) return;
+    program_ = w;
+    held_ = false;
+    programT_s_ = 0.0;
+    programLastSample_s_ = NAN;  // the next sample is program time 0
+    setRequested(w.voltage(0.0));
+}
+
+void RigProcessor::hold(bool hold) {
+    if (!armed_ || !program_ || hold == held_) return;
+    held_ = hold;
+    programLastSample_s_ = NAN;  // a held stretch does not count
+    setRequested(hold ? 0.0 : program_->voltage(programT_s_));
 }
 
 void RigProcessor::onRawBlock(const RawBlockPtr& block) {
@@ -91,6 +114,11 @@ void RigProcessor::onRawBlock(const RawBlockPtr& block) {
         limiter_.observe(raw.t_s - lastT_s_, s.V_T_V, s.V_sma_V, s.R_meas_ohm);
         lastT_s_ = raw.t_s;
         s.T_est_C = limiter_.temperatureEstimate_C();
+        if (program_) {
+            if (!held_ && std::isfinite(programLastSample_s_)) programT_s_ += s.t_s - programLastSample_s_;
+            programLastSample_s_ = held_ ? NAN : s.t_s;
+            s.program_t_s = programT_s_;
+        }
         out->samples.push_back(s);
     }
     // The temperature latch and the current limit move with the measurements.
@@ -103,6 +131,11 @@ void RigProcessor::onRawBlock(const RawBlockPtr& block) {
     } else if (requested_V_ > 0 && armed_) {
         const LimitDecision d = limiter_.limit(requested_V_);
         if (std::abs(d.V_V - applied_V_) > 1e-9 && d.V_V < applied_V_) applyLimited(requested_V_, true);
+    }
+    if (program_ && !held_ && armed_) {
+        // Waveform::voltage is 0 V from the program's end on.
+        const double V = program_->voltage(programT_s_);
+        if (V != requested_V_) setRequested(V);
     }
     if (armed_) {
         lastProduced_ = block->samples.back().seq;

@@ -10,11 +10,17 @@
 // it), so the processor sets the DAQ output and the supply to 0 V itself, keeps every later
 // set-point at 0 V until the next run, and reports a fatal HostStalled fault. A host that is
 // alive but behind still acknowledges and never trips it.
+//
+// The heating program (LiveRig::playProgram) runs here too: its time advances with the device
+// clock of the samples while it is not held, and after each block the voltage for the time of
+// its last sample is set (a zero-order hold at the block rate, as the DAQ takes one set-point
+// per block), however busy the GUI thread is.
 #include <QObject>
 #include <QString>
 #include <QTimer>
 
 #include <cstdint>
+#include <optional>
 
 #include "devices/common/device_fault.h"
 #include "devices/common/sample_blocks.h"
@@ -23,6 +29,7 @@
 #include "devices/rig/rig_config.h"
 #include "devices/rig/safety_limiter.h"
 #include "devices/rig/signal_conditioner.h"
+#include "waveform/waveform.h"
 
 namespace sma::dev {
 
@@ -36,7 +43,9 @@ public:
     void begin();                  // a new run: laser zero, thermal estimate and latches reset
     void arm();                    // streaming began: set-points apply, the host is watched
     void end();                    // the run stops: set-point 0, nothing watched
-    void request(double V);        // the session's set-point across wire + R0
+    void request(double V);        // the session's set-point across wire + R0; ends a program
+    void play(const Waveform& w);  // the heating program, from time 0 at the next sample
+    void hold(bool hold);          // hold: 0 V and the program time stands; release: it goes on
     void acknowledged(std::uint64_t seq);
 
 signals:
@@ -47,6 +56,7 @@ signals:
 private:
     void onRawBlock(const RawBlockPtr& block);
     void applyLimited(double requested_V, bool report);
+    void setRequested(double V);
     void setSupply(double V);
     void checkHost();
 
@@ -65,6 +75,10 @@ private:
     bool stalled_ = false;      // the host stopped responding: 0 V until the next run
     bool haveT0_ = false;
     double t0_s_ = 0.0, lastT_s_ = 0.0;
+    std::optional<Waveform> program_;
+    bool held_ = false;
+    double programT_s_ = 0.0;          // program time at the last sample
+    double programLastSample_s_ = NAN; // rig time of the last sample the program counted
     bool pending_ = false;      // blocks produced and not yet all acknowledged
     double pendingSince_s_ = 0; // since then no acknowledgement made progress
     std::uint64_t lastProduced_ = 0, lastAcked_ = 0;

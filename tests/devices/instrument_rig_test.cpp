@@ -195,6 +195,65 @@ TEST(SimulatedRig, AnApplicationThatStopsRespondingGetsTheHeatingCutByTheRig) {
     rig->stop();
 }
 
+TEST(SimulatedRig, PlaysAProgramOnTheDeviceClockWhileTheGuiThreadIsBusy) {
+    RigConfig c = defaultSimulatedRig();  // real time
+    auto rig = makeRig(c);
+    ASSERT_TRUE(rig->playsPrograms());
+    RigWatch w(rig.get());
+    rig->start();
+    ASSERT_TRUE(waitUntil([&] { return w.started; }, 3000));
+    rig->playProgram(sma::Waveform::pwl({{0.0, 0.0}, {1.0, 5.0}}, 1.5));  // 5 V/s ramp, 0 V after 1.5 s
+    spin(200);
+    QThread::msleep(350);  // busy, but under the 0.5 s stall limit: the ramp must go on meanwhile
+    spin(1600);
+    ASSERT_TRUE(w.faults.empty()) << w.faults.front().describe().toStdString();
+    ASSERT_GT(w.samples.size(), 150u);
+    int checked = 0;
+    for (std::size_t i = 1; i < w.samples.size(); ++i) {
+        const RigSample& s = w.samples[i];
+        ASSERT_TRUE(std::isfinite(s.program_t_s));
+        ASSERT_GE(s.program_t_s, w.samples[i - 1].program_t_s);
+        // One set-point per device block (10 ms): at most two blocks behind the program.
+        const double expected = sma::Waveform::pwl({{0.0, 0.0}, {1.0, 5.0}}, 1.5).voltage(s.program_t_s);
+        if (s.program_t_s > 0.05 && s.program_t_s < 0.95) {
+            EXPECT_NEAR(s.V_cmd_V, expected, 5.0 * 0.021 + 0.01) << "t " << s.program_t_s;
+            ++checked;
+        }
+        if (s.program_t_s > 1.52) EXPECT_EQ(s.V_cmd_V, 0.0) << "after the end, t " << s.program_t_s;
+    }
+    EXPECT_GT(checked, 70);
+    // Program time follows the device clock one to one.
+    const RigSample& a = w.samples[20];
+    const RigSample& b = w.samples[80];
+    EXPECT_NEAR(b.program_t_s - a.program_t_s, b.t_s - a.t_s, 1e-9);
+    rig->stop();
+}
+
+TEST(SimulatedRig, AHeldProgramIsAtZeroVoltsAndItsTimeStands) {
+    auto rig = makeRig(fastSimulated());
+    RigWatch w(rig.get());
+    rig->start();
+    ASSERT_TRUE(waitUntil([&] { return w.started; }, 3000));
+    rig->playProgram(sma::Waveform::constant(4.0, 100.0));
+    ASSERT_TRUE(waitUntil([&] { return w.lastSampleT() > 2.0; }, 10000));
+    rig->holdProgram(true);
+    const double heldAt = w.samples.back().program_t_s;
+    ASSERT_TRUE(waitUntil([&] { return w.lastSampleT() > 5.0; }, 10000));
+    const RigSample held = w.samples.back();
+    EXPECT_EQ(held.V_cmd_V, 0.0);
+    EXPECT_LT(held.program_t_s - heldAt, 0.2);  // blocks already under way when the hold came
+    rig->holdProgram(false);
+    ASSERT_TRUE(waitUntil([&] { return w.lastSampleT() > 7.0; }, 10000));
+    EXPECT_NEAR(w.samples.back().V_cmd_V, 4.0, 0.01);
+    EXPECT_GT(w.samples.back().program_t_s, held.program_t_s + 1.5);
+    // A set-point ends the program.
+    rig->setDriveVoltage(1.0);
+    ASSERT_TRUE(waitUntil([&] { return w.lastSampleT() > 9.0; }, 10000));
+    EXPECT_NEAR(w.samples.back().V_cmd_V, 1.0, 0.01);
+    EXPECT_TRUE(std::isnan(w.samples.back().program_t_s));
+    rig->stop();
+}
+
 TEST(SimulatedRig, SetPointsAreRefusedWhenNotRunning) {
     auto rig = makeRig(fastSimulated());
     RigWatch w(rig.get());
