@@ -230,27 +230,32 @@ TEST(SimulatedRig, PlaysAProgramOnTheDeviceClockWhileTheGuiThreadIsBusy) {
 }
 
 TEST(SimulatedRig, AHeldProgramIsAtZeroVoltsAndItsTimeStands) {
-    auto rig = makeRig(fastSimulated());
+    // Real time: the rig's program time keeps pace with what this thread sees (as fast as
+    // possible, a loaded machine lets the simulation run seconds ahead of the consumer).
+    auto rig = makeRig(defaultSimulatedRig());
     RigWatch w(rig.get());
     rig->start();
     ASSERT_TRUE(waitUntil([&] { return w.started; }, 3000));
     rig->playProgram(sma::Waveform::constant(4.0, 100.0));
-    ASSERT_TRUE(waitUntil([&] { return w.lastSampleT() > 2.0; }, 10000));
+    const auto lastV = [&] { return w.samples.empty() ? -1.0 : w.samples.back().V_cmd_V; };
+    ASSERT_TRUE(waitUntil([&] { return std::abs(lastV() - 4.0) < 0.01 && w.lastSampleT() > 0.3; }, 5000));
     rig->holdProgram(true);
+    ASSERT_TRUE(waitUntil([&] { return lastV() == 0.0; }, 2000));
     const double heldAt = w.samples.back().program_t_s;
-    ASSERT_TRUE(waitUntil([&] { return w.lastSampleT() > 5.0; }, 10000));
+    const double lagAt = w.samples.back().t_s - heldAt;
+    spin(400);
     const RigSample held = w.samples.back();
     EXPECT_EQ(held.V_cmd_V, 0.0);
-    EXPECT_LT(held.program_t_s - heldAt, 0.2);  // blocks already under way when the hold came
+    EXPECT_GT(held.t_s - held.program_t_s, lagAt + 0.3);  // the samples went on meanwhile
+    EXPECT_NEAR(held.program_t_s, heldAt, 1e-9);  // the time stands while held
     rig->holdProgram(false);
-    ASSERT_TRUE(waitUntil([&] { return w.lastSampleT() > 7.0; }, 10000));
-    EXPECT_NEAR(w.samples.back().V_cmd_V, 4.0, 0.01);
-    EXPECT_GT(w.samples.back().program_t_s, held.program_t_s + 1.5);
+    ASSERT_TRUE(waitUntil([&] { return std::abs(lastV() - 4.0) < 0.01; }, 2000));
+    ASSERT_TRUE(waitUntil([&] { return w.samples.back().program_t_s > heldAt + 0.3; }, 2000));
     // A set-point ends the program.
     rig->setDriveVoltage(1.0);
-    ASSERT_TRUE(waitUntil([&] { return w.lastSampleT() > 9.0; }, 10000));
-    EXPECT_NEAR(w.samples.back().V_cmd_V, 1.0, 0.01);
-    EXPECT_TRUE(std::isnan(w.samples.back().program_t_s));
+    ASSERT_TRUE(waitUntil([&] { return std::abs(lastV() - 1.0) < 0.01 && std::isnan(w.samples.back().program_t_s); },
+                          2000));
+    EXPECT_TRUE(w.faults.empty());
     rig->stop();
 }
 
