@@ -230,8 +230,9 @@ TEST(SimulatedRig, PlaysAProgramOnTheDeviceClockWhileTheGuiThreadIsBusy) {
 }
 
 TEST(SimulatedRig, AHeldProgramIsAtZeroVoltsAndItsTimeStands) {
-    // Real time: the rig's program time keeps pace with what this thread sees (as fast as
-    // possible, a loaded machine lets the simulation run seconds ahead of the consumer).
+    // Real time: the rig's program time keeps pace with what this thread sees. As fast as
+    // possible, one 5 ms pass of waitUntil's event processing holds many lock-step rounds, so
+    // its checks would come seconds of simulated time late.
     auto rig = makeRig(defaultSimulatedRig());
     RigWatch w(rig.get());
     rig->start();
