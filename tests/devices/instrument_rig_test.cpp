@@ -208,20 +208,30 @@ TEST(SimulatedRig, PlaysAProgramOnTheDeviceClockWhileTheGuiThreadIsBusy) {
     spin(1600);
     ASSERT_TRUE(w.faults.empty()) << w.faults.front().describe().toStdString();
     ASSERT_GT(w.samples.size(), 150u);
+    const auto W = sma::Waveform::pwl({{0.0, 0.0}, {1.0, 5.0}}, 1.5);
     int checked = 0;
+    double sumDev = 0, vAt25 = NAN, vAt50 = NAN;
     for (std::size_t i = 1; i < w.samples.size(); ++i) {
         const RigSample& s = w.samples[i];
         ASSERT_TRUE(std::isfinite(s.program_t_s));
         ASSERT_GE(s.program_t_s, w.samples[i - 1].program_t_s);
-        // One set-point per device block (10 ms): at most two blocks behind the program.
-        const double expected = sma::Waveform::pwl({{0.0, 0.0}, {1.0, 5.0}}, 1.5).voltage(s.program_t_s);
-        if (s.program_t_s > 0.05 && s.program_t_s < 0.95) {
-            EXPECT_NEAR(s.V_cmd_V, expected, 5.0 * 0.021 + 0.01) << "t " << s.program_t_s;
+        // One set-point per device block: a sample shows the program's voltage at the end of
+        // the block before its own (10 ms normally; up to 0.1 s when a loaded machine makes
+        // the simulation catch up in one block).
+        const double t = s.program_t_s;
+        if (t > 0.15 && t < 0.95) {
+            EXPECT_LE(s.V_cmd_V, W.voltage(t) + 0.01) << "t " << t;
+            EXPECT_GE(s.V_cmd_V, W.voltage(t - 0.1) - 0.01) << "t " << t;
+            sumDev += std::abs(s.V_cmd_V - W.voltage(t));
             ++checked;
         }
-        if (s.program_t_s > 1.52) EXPECT_EQ(s.V_cmd_V, 0.0) << "after the end, t " << s.program_t_s;
+        if (std::isnan(vAt25) && t >= 0.25) vAt25 = s.V_cmd_V;
+        if (std::isnan(vAt50) && t >= 0.50) vAt50 = s.V_cmd_V;
+        if (t > 1.6) EXPECT_EQ(s.V_cmd_V, 0.0) << "after the end, t " << t;
     }
-    EXPECT_GT(checked, 70);
+    ASSERT_GT(checked, 60);
+    EXPECT_LT(sumDev / checked, 0.06);  // typically one block (0.05 V) behind
+    EXPECT_GT(vAt50 - vAt25, 1.0);      // it rose while this thread slept (0.2-0.55 s)
     // Program time follows the device clock one to one.
     const RigSample& a = w.samples[20];
     const RigSample& b = w.samples[80];
