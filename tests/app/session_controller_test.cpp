@@ -4,6 +4,7 @@
 
 #include <QFileInfo>
 #include <QTemporaryDir>
+#include <QThread>
 
 #include <cmath>
 
@@ -141,6 +142,37 @@ TEST(SessionController, PauseCommandsZeroVoltsAndHoldsTheWaveformClock) {
         resume |= e.text == "resume";
     }
     EXPECT_TRUE(pause && resume);
+}
+
+TEST(SessionController, TheWaveformRunsOnTheRigClockWhileTheGuiThreadIsBusy) {
+    QTemporaryDir dir;
+    SessionController c;
+    RunLog log;
+    watch(c, log);
+    // ×2 real time: the 0 -> 6 V ramp (2 V/s) takes 1.5 s of wall time.
+    const auto settings = sma::test::fastSimulatedRun(dir.path(), 2.0, 12.0);
+    ASSERT_TRUE(c.configure(settings).isEmpty());
+    c.start();
+    ASSERT_TRUE(sma::test::waitFor([&] { return c.waveformTime_s() > 0.6; }, 10000));
+    QThread::msleep(300);  // this thread (the GUI's) busy for 0.6 s of the ramp, under the stall limit
+    ASSERT_TRUE(sma::test::waitFor([&] { return c.waveformTime_s() > 3.5; }, 10000));
+    c.stop();
+    ASSERT_TRUE(sma::test::waitFor([&] { return log.finished; }));
+    EXPECT_TRUE(log.ok) << log.reason.toStdString();
+    const auto rec = sma::readRecording(c.recordingPath().toStdString());
+    const auto& t = *rec.column("t_s");
+    const auto& V = *rec.column("V_cmd_V");
+    int n = 0;
+    double worst = 0;
+    for (std::size_t i = 0; i < t.size(); ++i)
+        if (t[i] > 0.1 && t[i] < 2.9) {
+            worst = std::max(worst, std::abs(V[i] - settings.waveform.voltage(t[i])));
+            ++n;
+        }
+    ASSERT_GT(n, 250);
+    // One device block (5 ms of wall time, 10 ms here) behind at most; a waveform clock that
+    // waited for this thread would have held the voltage flat for 0.6 s (1.2 V).
+    EXPECT_LT(worst, 0.15);
 }
 
 TEST(SessionController, OperatorEventsAreStoredInTheRecording) {
