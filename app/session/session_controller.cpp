@@ -151,7 +151,6 @@ void SessionController::start() {
     }
     rig_ = std::move(built.rig);
     replay_ = built.replay;
-    rigProgram_ = !replay_ && rig_->playsPrograms();
     rigMaxV_ = built.maxVoltage_V;
     rigConfigJson_ = built.configJson;
     rigName_ = built.configName;
@@ -230,7 +229,6 @@ void SessionController::start() {
     finishing_ = estopped_ = faulted_ = false;
     stopReason_.clear();
     rigT_ = waveT_ = 0.0;
-    haveRigT_ = false;
     requested_V_ = 0.0;
     mismatchSince_ = rateT0_ = NAN;
     rateN_ = 0;
@@ -248,37 +246,27 @@ void SessionController::onRigStarted() {
     addEvent(tr("start: %1").arg(rig_->description()));
     emit message(tr("running on %1").arg(rig_->description()));
     if (replay_) return;
-    if (rigProgram_) {
-        // The rig plays it on the device clock; this thread only follows (progress, the end,
-        // what the samples should show).
-        requested_V_ = stats_.requested_V = settings_.waveform.voltage(0.0);
-        rig_->playProgram(settings_.waveform);
-    } else {
-        command(settings_.waveform.voltage(0.0));
-    }
+    // The rig plays the waveform on the device clock; this thread only follows it (progress,
+    // the end, and what the samples should show).
+    expectVoltage(settings_.waveform.voltage(0.0));
+    rig_->playProgram(settings_.waveform);
 }
 
-void SessionController::command(double V) {
-    if (!rig_ || replay_) return;
-    if (V == requested_V_ && stats_.samples > 0) return;
+void SessionController::expectVoltage(double V) {
     requested_V_ = V;
     stats_.requested_V = V;
-    rig_->setDriveVoltage(V);
 }
 
 void SessionController::onRigSamples(const dev::RigBlockPtr& block) {
     if (!accepting_ || !block || block->samples.empty()) return;
     const dev::RigSample& last = block->samples.back();
-    const double dt = haveRigT_ ? last.t_s - rigT_ : last.t_s;
-    haveRigT_ = true;
     rigT_ = last.t_s;
-    if (replay_) waveT_ = rigT_;
-    else if (rigProgram_) {
+    if (replay_) {
+        waveT_ = rigT_;
+    } else if (state_ == SessionState::Running && std::isfinite(last.program_t_s)) {
         // The rig's program time; while paused the session shows where it paused (blocks
         // already under way when the hold reached the rig may still add a few ms there).
-        if (state_ == SessionState::Running && std::isfinite(last.program_t_s)) waveT_ = last.program_t_s;
-    } else if (state_ == SessionState::Running) {
-        waveT_ += std::max(0.0, dt);
+        waveT_ = last.program_t_s;
     }
 
     stats_.samples += block->samples.size();
@@ -316,8 +304,7 @@ void SessionController::onRigSamples(const dev::RigBlockPtr& block) {
 
     if (state_ == SessionState::Running && !replay_) {
         if (waveT_ >= settings_.waveform.duration_s()) beginStop(tr("waveform complete"));
-        else if (rigProgram_) requested_V_ = stats_.requested_V = settings_.waveform.voltage(waveT_);
-        else command(settings_.waveform.voltage(waveT_));
+        else expectVoltage(settings_.waveform.voltage(waveT_));
     } else if (state_ == SessionState::Stopping && !finishing_ && last.V_cmd_V == 0.0) {
         finishStop(); // the rig confirmed 0 V: this block is the last one recorded
     }
@@ -380,12 +367,8 @@ void SessionController::onRigStopped() {
 
 void SessionController::pause() {
     if (state_ != SessionState::Running || replay_) return;
-    if (rigProgram_) {
-        requested_V_ = stats_.requested_V = 0.0;
-        rig_->holdProgram(true);
-    } else {
-        command(0.0);
-    }
+    expectVoltage(0.0);
+    rig_->holdProgram(true);
     setState(SessionState::Paused);
     addEvent(tr("pause (heating at 0 V)"));
 }
@@ -394,12 +377,8 @@ void SessionController::resume() {
     if (state_ != SessionState::Paused) return;
     setState(SessionState::Running);
     addEvent(tr("resume"));
-    if (rigProgram_) {
-        requested_V_ = stats_.requested_V = settings_.waveform.voltage(waveT_);
-        rig_->holdProgram(false);
-    } else {
-        command(settings_.waveform.voltage(waveT_));
-    }
+    expectVoltage(settings_.waveform.voltage(waveT_));
+    rig_->holdProgram(false);
 }
 
 void SessionController::stop() { beginStop(tr("operator stop")); }
@@ -413,9 +392,8 @@ void SessionController::beginStop(const QString& reason) {
         finishStop();
         return;
     }
-    requested_V_ = 0.0;
-    stats_.requested_V = 0.0;
-    rig_->setDriveVoltage(0.0); // first
+    expectVoltage(0.0);
+    rig_->setDriveVoltage(0.0); // first; ends the rig's program
     drainTimer_.start(kDrainTimeout_ms);
 }
 

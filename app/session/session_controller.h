@@ -1,8 +1,8 @@
 #pragma once
 // Owns one run: builds the rig, opens the session folder (run.csv in the core recording
 // format + session.json with the parameter set, waveform, filter and rig settings), has the
-// rig play the waveform on its own clock (LiveRig::playProgram; a rig that cannot gets a
-// set-point per block from here), feeds the rig's sample blocks to the FilterWorker on its own
+// rig play the waveform on its own clock (LiveRig::playProgram) and follows its program
+// time, feeds the rig's sample blocks to the FilterWorker on its own
 // thread and hands measured and estimated blocks to whoever draws them. Used by the GUI
 // and by `smasense-cli run`, so both behave the same.
 //
@@ -10,8 +10,8 @@
 // waveform command 0 V, wait (at most 1.5 s) until the rig reports a sample at 0 V, then
 // stop the rig; emergencyStop() zeroes every output path at once and stops the rig; a fatal
 // device fault stops the rig (which has zeroed the other device already). If the stream
-// ended with a non-zero command the recording gets a closing 0 V row. Pause commands 0 V
-// and holds the waveform clock while the stream and the recording go on.
+// ended with a non-zero command the recording gets a closing 0 V row. Pause holds the
+// rig's program at 0 V while the stream and the recording go on.
 #include <QElapsedTimer>
 #include <QObject>
 #include <QString>
@@ -86,7 +86,8 @@ private:
     void onRigStopped();
     void onEstimates(const EstimateBlockPtr& block);
     void onRecordingClosed(const QString& path, qint64 rows, const QString& error);
-    void command(double V);
+    // What the rig should now be applying (for the status and the mismatch check).
+    void expectVoltage(double V);
     void beginStop(const QString& reason);
     void finishStop();
     void fail(const QString& reason);
@@ -98,7 +99,6 @@ private:
     SessionState state_ = SessionState::Idle;
     std::unique_ptr<dev::LiveRig> rig_;
     bool replay_ = false;
-    bool rigProgram_ = false;  // the rig plays the waveform on its own clock (playProgram)
     double rigMaxV_ = NAN;
     json::Value rigConfigJson_;
     std::string rigName_;
@@ -112,7 +112,6 @@ private:
     QString folder_, csvPath_, jsonPath_;
     QTimer drainTimer_;
     double rigT_ = 0.0;
-    bool haveRigT_ = false;
     double waveT_ = 0.0;
     double requested_V_ = 0.0;
     double mismatchSince_ = NAN;

@@ -297,7 +297,7 @@ const Estimate& ManifoldUkf::step(const Sample& smp) {
         // P+ = P - K Pxz^T - Pxz K^T + K S K^T: valid for any gain (equals P - Pxz Pxz^T / S
         // for the optimal one).
         g_.P += -K * Pxz.transpose() - Pxz * K.transpose() + S * K * K.transpose();
-        const kf::Health h = kf::ensurePositiveDefinite<N>(g_.P, factor_);
+        const kf::Health h = kf::ensurePositiveDefinite<N>(g_.P, 1e-12, nullptr, &factor_);
         if (h == kf::Health::Diverged || !g_.x.allFinite()) {
             g_ = backup;
             diag_.report(kf::Health::Diverged, "manifold-ukf update", "non-finite posterior; step undone");

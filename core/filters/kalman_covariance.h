@@ -36,15 +36,21 @@ template <int N> inline void symmetrize(Mat<N>& P)
 //    and returns Recovered (Diverged if no eigenvalue is positive or the
 //    rebuilt P still fails Cholesky).
 // minEigenvalue, if given, receives the smallest eigenvalue before the repair
-// (NaN when no repair was needed).
+// (NaN when no repair was needed). factor, if given, receives the Cholesky factor L
+// (L L^T = P) of the final P unless Diverged: a filter that spreads its next sigma points
+// from this same P need not factor it a second time.
 template <int N>
-Health ensurePositiveDefinite(Mat<N>& P, double relFloor = 1e-12, double* minEigenvalue = nullptr)
+Health ensurePositiveDefinite(Mat<N>& P, double relFloor = 1e-12, double* minEigenvalue = nullptr,
+                              Mat<N>* factor = nullptr)
 {
     if (minEigenvalue != nullptr) *minEigenvalue = std::numeric_limits<double>::quiet_NaN();
     if (!P.allFinite()) return Health::Diverged;
     symmetrize<N>(P);
     Eigen::LLT<Mat<N>> llt(P);
-    if (llt.info() == Eigen::Success) return Health::Ok;
+    if (llt.info() == Eigen::Success) {
+        if (factor != nullptr) *factor = llt.matrixL();
+        return Health::Ok;
+    }
 
     Eigen::SelfAdjointEigenSolver<Mat<N>> eig(P);
     if (eig.info() != Eigen::Success) return Health::Diverged;
@@ -57,25 +63,8 @@ Health ensurePositiveDefinite(Mat<N>& P, double relFloor = 1e-12, double* minEig
     P = eig.eigenvectors() * lambda.asDiagonal() * eig.eigenvectors().transpose();
     symmetrize<N>(P);
     Eigen::LLT<Mat<N>> again(P);
-    return again.info() == Eigen::Success ? Health::Recovered : Health::Diverged;
-}
-
-// As ensurePositiveDefinite, and hands out the Cholesky factor L (L L^T = P) of the final P
-// (untouched if Diverged): a filter that spreads its next sigma points from this same P
-// then need not factor it a second time.
-template <int N> Health ensurePositiveDefinite(Mat<N>& P, Mat<N>& L, double relFloor = 1e-12)
-{
-    if (!P.allFinite()) return Health::Diverged;
-    symmetrize<N>(P);
-    Eigen::LLT<Mat<N>> llt(P);
-    if (llt.info() == Eigen::Success) {
-        L = llt.matrixL();
-        return Health::Ok;
-    }
-    const Health h = ensurePositiveDefinite<N>(P, relFloor);
-    if (h == Health::Diverged) return h;
-    Eigen::LLT<Mat<N>> again(P);
-    L = again.matrixL();
+    if (again.info() != Eigen::Success) return Health::Diverged;
+    if (factor != nullptr) *factor = again.matrixL();
     return Health::Recovered;
 }
 

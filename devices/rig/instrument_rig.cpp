@@ -10,13 +10,13 @@ InstrumentRig::InstrumentRig(const RigConfig& config, std::unique_ptr<DaqDevice>
     : LiveRig(parent), config_(config), daqThread_(QStringLiteral("daq-io")) {
     qRegisterMetaType<RigState>();
     qRegisterMetaType<DaqInfo>();
-    analog_ = !psu;
+    const bool analog = !psu;
     DaqDevice* d = daq.get();
-    if (analog_) psu = std::make_unique<AnalogProgrammedSupply>(d, config.analog);
+    if (analog) psu = std::make_unique<AnalogProgrammedSupply>(d, config.analog);
     // Hosted objects are destroyed in the order they were hosted: the processor before the
     // devices it drives, the analog supply before the DAQ it drives.
-    processor_ = daqThread_.host(std::make_unique<RigProcessor>(config, d, psu.get(), !analog_));
-    if (analog_) {
+    processor_ = daqThread_.host(std::make_unique<RigProcessor>(config, d, psu.get(), analog));
+    if (analog) {
         psu_ = daqThread_.host(std::move(psu));
     } else {
         psuThread_ = std::make_unique<IoThread>(QStringLiteral("psu-io"));

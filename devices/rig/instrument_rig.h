@@ -28,7 +28,6 @@ public:
 
     QString description() const override;
     RigState state() const override { return state_; }
-    bool playsPrograms() const override { return true; }
     const RigConfig& config() const { return config_; }
 
 public slots:
@@ -53,7 +52,6 @@ private:
     DaqDevice* daq_ = nullptr;
     PowerSupply* psu_ = nullptr;
     RigProcessor* processor_ = nullptr;  // on the DAQ's thread
-    bool analog_ = true;
     RigState state_ = RigState::Idle;
     QString daqIdentity_, psuIdentity_;
     double startHost_s_ = 0.0;

@@ -24,9 +24,6 @@ public:
     ~LiveRig() override = default;
     virtual QString description() const = 0;
     virtual RigState state() const = 0;
-    // Whether the rig plays a heating program on its own clock (playProgram); otherwise the
-    // caller sets the voltage with setDriveVoltage as the samples come in.
-    virtual bool playsPrograms() const { return false; }
 
 public slots:
     virtual void start() = 0;
@@ -36,6 +33,7 @@ public slots:
     // Plays V(t) on the device clock, in the rig's I/O thread, so a busy GUI neither stretches
     // nor holds it: the program time advances with the samples (each carries it), the voltage
     // is set after each device block, 0 V from the end on. setDriveVoltage ends the program.
+    // A replayed recording plays none (its own time is the program).
     virtual void playProgram(const Waveform& w) { (void)w; }
     virtual void holdProgram(bool hold) { (void)hold; } // hold: 0 V, the program time stands
 

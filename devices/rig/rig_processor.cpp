@@ -8,8 +8,8 @@
 
 namespace sma::dev {
 
-RigProcessor::RigProcessor(const RigConfig& config, DaqDevice* daq, PowerSupply* psu, bool psuOwnThread)
-    : config_(config), daq_(daq), psu_(psu), psuOwnThread_(psuOwnThread), analog_(!psuOwnThread),
+RigProcessor::RigProcessor(const RigConfig& config, DaqDevice* daq, PowerSupply* psu, bool analog)
+    : config_(config), daq_(daq), psu_(psu), analog_(analog),
       conditioner_(config.conditioning), limiter_(config.limits, config.conditioning.R0_ohm), hostTimer_(this) {
     // Same thread as the DAQ: a direct call per produced block.
     connect(daq_, &DaqDevice::samplesReady, this, &RigProcessor::onRawBlock);
@@ -33,7 +33,6 @@ void RigProcessor::begin() {
 
 void RigProcessor::arm() {
     armed_ = true;
-    pending_ = false;
     lastProduced_ = lastAcked_ = 0;
     hostTimer_.start();
 }
@@ -41,15 +40,14 @@ void RigProcessor::arm() {
 void RigProcessor::end() {
     program_.reset();
     armed_ = false;
-    pending_ = false;
     hostTimer_.stop();
     requested_V_ = applied_V_ = 0.0;
 }
 
 void RigProcessor::setSupply(double V) {
     PowerSupply* p = psu_;
-    if (psuOwnThread_) post(p, [p, V] { p->setVoltage(V); });
-    else p->setVoltage(V);  // the analog drive is the DAQ output, on this thread
+    if (analog_) p->setVoltage(V);  // the analog drive is the DAQ output, on this thread
+    else post(p, [p, V] { p->setVoltage(V); });     // the SCPI supply, on its own thread
 }
 
 void RigProcessor::applyLimited(double requested_V, bool report) {
@@ -138,11 +136,8 @@ void RigProcessor::onRawBlock(const RawBlockPtr& block) {
         if (V != requested_V_) setRequested(V);
     }
     if (armed_) {
+        if (lastAcked_ >= lastProduced_) pendingSince_s_ = hostTime_s();  // nothing was pending
         lastProduced_ = block->samples.back().seq;
-        if (!pending_ && lastProduced_ > lastAcked_) {
-            pending_ = true;
-            pendingSince_s_ = hostTime_s();
-        }
     }
     emit processed(out);
 }
@@ -150,20 +145,19 @@ void RigProcessor::onRawBlock(const RawBlockPtr& block) {
 void RigProcessor::acknowledged(std::uint64_t seq) {
     if (!armed_ || seq <= lastAcked_) return;
     lastAcked_ = seq;
-    pending_ = lastAcked_ < lastProduced_;
     pendingSince_s_ = hostTime_s();  // progress: the host is taking blocks
 }
 
 void RigProcessor::checkHost() {
-    if (!armed_ || !pending_ || stalled_) return;
+    if (!armed_ || lastAcked_ >= lastProduced_ || stalled_) return;
     const double waited = hostTime_s() - pendingSince_s_;
     if (waited <= config_.limits.hostStall_s) return;
     stalled_ = true;
     applied_V_ = 0.0;
     daq_->setOutput(0.0);
     PowerSupply* p = psu_;
-    if (psuOwnThread_) post(p, [p] { p->zeroOutput(); });
-    else p->zeroOutput();
+    if (analog_) p->zeroOutput();
+    else post(p, [p] { p->zeroOutput(); });
     DeviceFault f;
     f.device = QStringLiteral("Rig");
     f.port = QString::fromStdString(config_.name);

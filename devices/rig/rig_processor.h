@@ -36,8 +36,9 @@ namespace sma::dev {
 class RigProcessor : public QObject {
     Q_OBJECT
 public:
-    // psuOwnThread: the supply lives on its own thread (SCPI), else on this one (analog drive).
-    RigProcessor(const RigConfig& config, DaqDevice* daq, PowerSupply* psu, bool psuOwnThread);
+    // analog: psu is the analog drive through the DAQ output, on this thread; otherwise a
+    // SCPI supply on its own thread.
+    RigProcessor(const RigConfig& config, DaqDevice* daq, PowerSupply* psu, bool analog);
 
     // All on the DAQ's thread, queued from InstrumentRig in the order it calls them.
     void begin();                  // a new run: laser zero, thermal estimate and latches reset
@@ -63,7 +64,6 @@ private:
     RigConfig config_;
     DaqDevice* daq_;
     PowerSupply* psu_;
-    bool psuOwnThread_;
     bool analog_;
     SignalConditioner conditioner_;
     SafetyLimiter limiter_;
@@ -79,8 +79,9 @@ private:
     bool held_ = false;
     double programT_s_ = 0.0;          // program time at the last sample
     double programLastSample_s_ = NAN; // rig time of the last sample the program counted
-    bool pending_ = false;      // blocks produced and not yet all acknowledged
-    double pendingSince_s_ = 0; // since then no acknowledgement made progress
+    // Blocks are pending while lastAcked_ < lastProduced_; pendingSince_s_ is when that began
+    // or when an acknowledgement last made progress.
+    double pendingSince_s_ = 0;
     std::uint64_t lastProduced_ = 0, lastAcked_ = 0;
 };
 

@@ -114,16 +114,24 @@ TEST(CalibrationPanel, StiffnessTabFitsTypedPairsAndShowsKs) {
     EXPECT_NE(tab->message()->text().indexOf("row 2, delta_mm"), -1) << tab->message()->text().toStdString();
 }
 
+namespace {
+// A fixed resistor recorded at 100 Hz: n readings of R ~ N(mean, 0.05 ohm); `head` goes before
+// the column line, `tail` after the last row.
+void writeResistorRecording(const QString& path, unsigned seed, double mean, int n, const char* head = "",
+                            const char* tail = "") {
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> noise(mean, 0.05);
+    std::ofstream f(path.toStdString());
+    f << head << "t_s,R_meas_ohm\n";
+    for (int i = 0; i < n; ++i) f << i * 0.01 << "," << noise(rng) << "\n";
+    f << tail;
+}
+} // namespace
+
 TEST(CalibrationPanel, NoiseTabReportsTheVarianceAndOffersItAsFilterR) {
     QTemporaryDir dir;
     const QString path = dir.filePath("resistor.csv");
-    {
-        std::mt19937_64 rng(3);
-        std::normal_distribution<double> n(20.01, 0.05);
-        std::ofstream f(path.toStdString());
-        f << "t_s,R_meas_ohm\n";
-        for (int i = 0; i < 6000; ++i) f << i * 0.01 << "," << n(rng) << "\n";
-    }
+    writeResistorRecording(path, 3, 20.01, 6000);
     CalibrationPanel panel;
     auto* tab = panel.noise();
     tab->setNominal(20.0);
@@ -313,15 +321,9 @@ TEST(CalibrationPanel, ChosenNoiseAndQGoToTheFilterAndAWrittenSetCanBeTakenIntoU
 TEST(CalibrationPanel, ARecordingCutOffMidLineIsUsedAndTheDroppedLineIsNamed) {
     QTemporaryDir dir;
     const QString path = dir.filePath("resistor-crashed.csv");
-    {
-        std::mt19937_64 rng(5);
-        std::normal_distribution<double> n(20.0, 0.05);
-        std::ofstream f(path.toStdString());
-        f << "# format_version: 1\n";  // written by the app, which ends every row
-        f << "t_s,R_meas_ohm\n";
-        for (int i = 0; i < 3000; ++i) f << i * 0.01 << "," << n(rng) << "\n";
-        f << "30.0,20.0";  // the machine died before the end of this line (the number may be cut)
-    }
+    // Written by the app (which ends every row), and the machine died before the end of the
+    // last line (its number may be cut).
+    writeResistorRecording(path, 5, 20.0, 3000, "# format_version: 1\n", "30.0,20.0");
     CalibrationPanel panel;
     auto* tab = panel.noise();
     tab->setNominal(20.0);

@@ -46,6 +46,16 @@ struct Window {
         QObject::connect(w->session(), &sma::app::SessionController::finished, [&done](bool, const QString&) { done = true; });
         return sma::test::waitFor([&] { return done; }, ms);
     }
+    // Opens rec in the offline analysis, runs the filters, and waits for the end.
+    sma::gui::AnalysisPanel* analyse(const QString& rec, const QStringList& filters) {
+        w->openAnalysis(rec);
+        auto* panel = w->analysisPanel();
+        panel->setFilters(filters);
+        bool done = false;
+        QObject::connect(panel, &sma::gui::AnalysisPanel::finished, [&](bool, const QString&) { done = true; });
+        panel->run();
+        return sma::test::waitFor([&] { return done; }) ? panel : nullptr;
+    }
 };
 } // namespace
 
@@ -234,13 +244,8 @@ TEST(MainWindow, OfflineAnalysisShowsTheMetricsOfSmasenseCliEstimate) {
     const auto j = sma::json::parse(est.readAllStandardOutput().trimmed().toStdString());
     const double rmse = j.find("filters")->find("selfsense")->find("rmse_mm")->asNumber();
 
-    win.w->openAnalysis(rec);
-    auto* panel = win.w->analysisPanel();
-    panel->setFilters({"selfsense"});
-    bool done = false;
-    QObject::connect(panel, &sma::gui::AnalysisPanel::finished, [&](bool, const QString&) { done = true; });
-    panel->run();
-    ASSERT_TRUE(sma::test::waitFor([&] { return done; }));
+    auto* panel = win.analyse(rec, {"selfsense"});
+    ASSERT_TRUE(panel);
     ASSERT_EQ(panel->results().size(), 1u);
     EXPECT_DOUBLE_EQ(panel->results()[0]->metrics.rmse_mm, rmse);
     EXPECT_EQ(panel->metricsTable()->item(0, 1)->text(), QString::number(rmse, 'f', 4));
@@ -259,13 +264,8 @@ TEST(MainWindow, TheAnalysisPanelSaysThatACrashedRecordingsCutOffLastLineWasDrop
         ASSERT_TRUE(f.open(QIODevice::Append));
         f.write("99.0,5.0,5.0,4.");  // the machine died mid-line
     }
-    win.w->openAnalysis(rec);
-    auto* panel = win.w->analysisPanel();
-    panel->setFilters({"openloop"});
-    bool done = false;
-    QObject::connect(panel, &sma::gui::AnalysisPanel::finished, [&](bool, const QString&) { done = true; });
-    panel->run();
-    ASSERT_TRUE(sma::test::waitFor([&] { return done; }));
+    auto* panel = win.analyse(rec, {"openloop"});
+    ASSERT_TRUE(panel);
     bool named = false;
     for (const auto* l : panel->findChildren<QLabel*>()) named = named || l->text().contains("cut off");
     EXPECT_TRUE(named);

@@ -64,18 +64,18 @@ TEST(EnsurePositiveDefinite, HandsOutTheCholeskyFactorOfTheCheckedMatrix)
     Mat<2> L = Mat<2>::Constant(7.0);
     Mat<2> P;
     P << 4.0, 1.0, 1.0 + 1e-9, 3.0;
-    EXPECT_EQ(ensurePositiveDefinite<2>(P, L), Health::Ok);
+    EXPECT_EQ(ensurePositiveDefinite<2>(P, 1e-12, nullptr, &L), Health::Ok);
     EXPECT_EQ(L(0, 1), 0.0);  // lower triangular
     EXPECT_LT((L * L.transpose() - P).norm(), 1e-12);
 
     P << 1.0, 2.0, 2.0, 1.0;  // indefinite: repaired first, then factored
-    EXPECT_EQ(ensurePositiveDefinite<2>(P, L), Health::Recovered);
+    EXPECT_EQ(ensurePositiveDefinite<2>(P, 1e-12, nullptr, &L), Health::Recovered);
     EXPECT_TRUE(isPositiveDefinite(P));
     EXPECT_LT((L * L.transpose() - P).norm(), 1e-12);
 
     const Mat<2> before = L;
     P(0, 0) = std::numeric_limits<double>::quiet_NaN();
-    EXPECT_EQ(ensurePositiveDefinite<2>(P, L), Health::Diverged);
+    EXPECT_EQ(ensurePositiveDefinite<2>(P, 1e-12, nullptr, &L), Health::Diverged);
     EXPECT_EQ(L, before);  // untouched
 }
 

@@ -198,7 +198,6 @@ TEST(SimulatedRig, AnApplicationThatStopsRespondingGetsTheHeatingCutByTheRig) {
 TEST(SimulatedRig, PlaysAProgramOnTheDeviceClockWhileTheGuiThreadIsBusy) {
     RigConfig c = defaultSimulatedRig();  // real time
     auto rig = makeRig(c);
-    ASSERT_TRUE(rig->playsPrograms());
     RigWatch w(rig.get());
     rig->start();
     ASSERT_TRUE(waitUntil([&] { return w.started; }, 3000));
