@@ -39,7 +39,13 @@ json::Value metricsJson(const est::RunMetrics& m) {
     return j;
 }
 
-std::string cell(double v, int d) { return std::isfinite(v) ? fixed(v, d) : "-"; }
+// A number (or "-" when undefined) right-aligned in a column of the given width, so the table
+// lines up under its header whatever the magnitudes (us/step runs from 0.5 to 200).
+std::string cell(double v, int d, int width) {
+    std::string s = std::isfinite(v) ? fixed(v, d) : "-";
+    if (static_cast<int>(s.size()) < width) s.insert(0, width - s.size(), ' ');
+    return s;
+}
 
 } // namespace
 
@@ -176,17 +182,17 @@ int estimateCommand(const Args& args) {
         const bool truth = input.deltaTrue != nullptr;
         std::cout << "Estimation on " << inPath << " (" << input.t.size() << " samples, params " << paramsLabel
                   << ", " << toString(system) << ", r " << fixed(settings.r, 5) << " ohm^2)\n";
-        std::cout << "  filter        us/step   rmse_mm  max_err_mm  mean_nis";
+        std::cout << "  filter         us/step   rmse_mm  max_err_mm  mean_nis";
         if (truth) std::cout << "  rmse_true  max_true  cover2sd";
         std::cout << "\n";
         for (const auto& m : results) {
             std::string name = m.filter;
             name.resize(12, ' ');
-            std::cout << "  " << name << "  " << cell(m.us_per_step, 2) << "     " << cell(m.rmse_mm, 4) << "    "
-                      << cell(m.max_err_mm, 4) << "      " << cell(m.mean_nis, 3);
+            std::cout << "  " << name << cell(m.us_per_step, 2, 10) << cell(m.rmse_mm, 4, 10)
+                      << cell(m.max_err_mm, 4, 12) << cell(m.mean_nis, 3, 10);
             if (truth)
-                std::cout << "    " << cell(m.rmse_true_mm, 4) << "     " << cell(m.max_err_true_mm, 4) << "    "
-                          << cell(m.cover2sigma_true, 3);
+                std::cout << cell(m.rmse_true_mm, 4, 11) << cell(m.max_err_true_mm, 4, 10)
+                          << cell(m.cover2sigma_true, 3, 10);
             std::cout << "\n";
             if (m.diverged)
                 std::cout << "  warning: " << m.filter << " diverged at t = " << fixed(m.diverged_at_s, 3) << " s\n";

@@ -38,10 +38,13 @@ public:
     // The thesis (4.4.4, [92]) uses one set while heating and another while cooling but does
     // not say how to tell them apart. Here the wire is "heating" when the Joule power beats
     // the loss computed with the cooling set: with h_heat > h_cool (Table 4.1) this keeps the
-    // heating set at the hot steady state and switches without chattering.
-    bool isHeating(double T, double joule_W, double Asurf_mm2) const {
+    // heating set at the hot steady state and switches without chattering. hScale is a scale
+    // on h applied outside this object (an estimator's learned a_h): the switch must see the
+    // same loss the heat balance uses, or a wire whose h was learned as x1.3 would keep the
+    // heating set (h_heat > h_cool) for part of its cooling and cool too fast.
+    bool isHeating(double T, double joule_W, double Asurf_mm2, double hScale = 1.0) const {
         if (c_.model != ConvectionModel::HeatingCooling) return true;
-        return joule_W > h(T, false) * Asurf_mm2 * (T - Tamb_);
+        return joule_W > hScale * h(T, false) * Asurf_mm2 * (T - Tamb_);
     }
     double ambient() const { return Tamb_; }
     const ConvectionParams& params() const { return c_; }

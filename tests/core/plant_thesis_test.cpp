@@ -155,3 +155,31 @@ TEST(PlantElectrical, ModifiedResistivityIsContinuousAndRisesFasterOnCooling) {
     const double rhoMix = mix[k].R_ohm;  // same state trajectory: resistivity does not feed back much
     EXPECT_GT(out[k].R_ohm, rhoMix);
 }
+
+// An estimator learns h as a scale applied outside the convection model (ModelAdjust::hScale);
+// the plant of an "h x 1.3" case carries it inside (ConvectionParams::scale). Both must give the
+// same heat balance, including the heating/cooling switch of the beam's model (4.3): with the
+// switch blind to hScale, a learned x1.3 kept the heating set during part of the cooling and the
+// estimate ran several degrees cold.
+TEST(PlantHeatBalance, AnHScaleOutsideTheConvectionModelGivesTheSameNetPowerAsOneInside) {
+    auto inside = loadParams("thesis-table-3.1");
+    ASSERT_TRUE(inside.beam.convection.has_value());
+    inside.beam.convection->scale = 1.3;
+    const auto outside = loadParams("thesis-table-3.1");
+    const SmaModel a(inside, SystemKind::Beam), b(outside, SystemKind::Beam);
+    ModelAdjust adj;
+    adj.hScale = 1.3;
+    const double Rw = 20.0;  // ohm, about the thesis wire's
+    int switchesBetween = 0;
+    for (double T = 30.0; T <= 250.0; T += 5.0)
+        for (double V = 0.0; V <= 10.0; V += 0.25) {
+            const double pa = a.netPower(T, Rw, V), pb = b.netPower(T, Rw, V, adj);
+            ASSERT_NEAR(pa, pb, 1e-9 * std::max(1.0, std::abs(pa))) << "T " << T << " V " << V;
+            // The points where a switch blind to hScale would choose the other set are the
+            // ones that test anything.
+            if (a.heat().isHeating(T, V * V / Rw, a.surface_mm2()) !=
+                b.heat().isHeating(T, V * V / Rw, b.surface_mm2()))
+                ++switchesBetween;
+        }
+    EXPECT_GT(switchesBetween, 0);
+}
