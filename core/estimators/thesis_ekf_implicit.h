@@ -14,7 +14,9 @@
 //  * H (3.53-3.54): forward differences of Gamma (3.50) at the prior.
 //  * P- = J P+ J^T + q I (3.7, 4.3.3); Joseph-form update (3.8-3.10).
 // A solve that does not converge keeps the best point if its residual is small and reports
-// a recovery; otherwise the step is divergence. No heap allocation.
+// a recovery. When the equations have no root (a step across the end of a fast
+// transformation, where the rates jump), that step is taken by forward Euler and reported as
+// a recovery; only a step that fails both ways is divergence. No heap allocation.
 #include "estimators/thesis_filter_model.h"
 #include "numerics/dogleg_solver.h"
 
@@ -34,17 +36,19 @@ public:
     long long solves() const { return solves_; }
     long long evaluations() const { return evaluations_; }
     long long unconverged() const { return unconverged_; }
+    long long explicitSteps() const { return explicitSteps_; }  // steps with no implicit root
 
 private:
     kf::Health predict(double dt, double V0, double V1) override;
     ThesisMeasurement correct(double z, double r) override;
-    void resetExtra() override { solves_ = evaluations_ = unconverged_ = 0; }
+    void resetExtra() override { solves_ = evaluations_ = unconverged_ = explicitSteps_ = 0; }
     // The process function eta (3.49): the root of 3.47-3.48; guess used for every sub-step.
-    Vec2 eta(const Vec2& x, const Vec2& guess, double dt, double V0, double V1, bool& ok,
+    // explicitStep: forward Euler instead (the fallback of predict).
+    Vec2 eta(const Vec2& x, const Vec2& guess, double dt, double V0, double V1, bool& ok, bool explicitStep,
              WireState* segOut = nullptr);
 
     numerics::DoglegOptions opt_;
-    long long solves_ = 0, evaluations_ = 0, unconverged_ = 0;
+    long long solves_ = 0, evaluations_ = 0, unconverged_ = 0, explicitSteps_ = 0;
 };
 
 } // namespace sma::est

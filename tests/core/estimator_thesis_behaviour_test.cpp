@@ -248,6 +248,25 @@ TEST(ThesisEkfImplicit, DoglegConvergesOnEveryStepOfTheThesisRuns) {
     }
 }
 
+TEST(ThesisEkfImplicit, AStepWithNoImplicitRootAcrossTheEndOfAFastTransformationIsTakenExplicitly) {
+    // On the beam a square wave drives the wire through the whole strip in a few samples; the
+    // step across the end of the reverse transformation, where the latent-heat term and F5
+    // drop out, has no root of 3.47-3.48. That used to stop the filter for good at 0.1 s.
+    const SmaModel plant(tableParams(), SystemKind::Beam);
+    SimulatedExperimentOptions opt;
+    opt.seed = 2;
+    std::vector<ExperimentRow> rs;
+    runSimulatedExperiment(plant, loadWaveform("square-10s"), opt, [&](const ExperimentRow& r) { rs.push_back(r); });
+    ThesisEkfImplicit e(plant, {});
+    for (const auto& r : rs) ASSERT_FALSE(e.step(sampleOf(r)).diverged) << "t " << r.t_s;
+    EXPECT_GT(e.explicitSteps(), 0);
+    // A handful of boundary steps, not a filter that gave up on its scheme.
+    EXPECT_LT(e.explicitSteps(), static_cast<long long>(rs.size() / 50));
+    ThesisEkfImplicit again(plant, {});
+    const Score sc = score(again, rs);
+    EXPECT_LT(sc.rmse, 1.5);  // mm, of an 18 mm stroke; the frozen filter gave 9.7
+}
+
 TEST(ThesisEkfExplicit, LinearisedJacobianMatchesTheFiniteDifferenceOfTheStepMap) {
     const SmaModel model(tableParams(), SystemKind::Spring);
     for (const char* w : {"thesis-full", "thesis-decaying"}) {
