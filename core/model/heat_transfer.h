@@ -1,5 +1,7 @@
 #pragma once
 // Convective heat-transfer coefficient h(T) of the heat balance 2.39, W/(mm^2 K).
+#include <algorithm>
+
 #include "model/material_params.h"
 
 namespace sma {
@@ -22,34 +24,43 @@ public:
         }
         return 0.0;
     }
-    // dh/dT, for analytic Jacobians.
-    double dh_dT(double T, bool heating) const {
-        const double dT = T - Tamb_;
-        switch (c_.model) {
-        case ConvectionModel::QuadraticT: return c_.scale * 2.0 * c_.h1 * T;
-        case ConvectionModel::LinearAlpha: return c_.scale * c_.h0 * c_.alpha1;
-        case ConvectionModel::HeatingCooling: {
-            const QuadraticH& q = heating ? c_.heating : c_.cooling;
-            return c_.scale * (q.b0 + 2.0 * q.c0 * dT);
-        }
-        }
-        return 0.0;
-    }
     // The thesis (4.4.4, [92]) uses one set while heating and another while cooling but does
-    // not say how to tell them apart. Here the wire is "heating" when the Joule power beats
-    // the loss computed with the cooling set: with h_heat > h_cool (Table 4.1) this keeps the
-    // heating set at the hot steady state and switches without chattering. hScale is a scale
-    // on h applied outside this object (an estimator's learned a_h): the switch must see the
-    // same loss the heat balance uses, or a wire whose h was learned as x1.3 would keep the
-    // heating set (h_heat > h_cool) for part of its cooling and cool too fast.
-    bool isHeating(double T, double joule_W, double Asurf_mm2, double hScale = 1.0) const {
-        if (c_.model != ConvectionModel::HeatingCooling) return true;
-        return joule_W > hScale * h(T, false) * Asurf_mm2 * (T - Tamb_);
+    // not say how to tell them apart. The weight of the heating set follows the relative
+    // surplus of the Joule power over the loss computed with the cooling set,
+    //     s = joule / (h_cool A_surf (T - T_amb)) - 1,
+    // rising smoothly (C1) from 0 at s = -g/2 to 1 at s = +g/2, g = h_heat / h_cool - 1 (the
+    // sets' relative gap, 5-26 % for Table 4.1). Why a blend and why that width:
+    //  * a hard switch at s = 0 is a discontinuity of the rates exactly where a wire cooling
+    //    onto a lower hold sits (the cooling set's steady state is s = 0): the finite-difference
+    //    Jacobians of the thesis EKFs blew up there (ekf-aug's P_T 30 -> 9e13 on the beam);
+    //  * centred on s = 0 and narrower than g, the blend keeps the hard switch's behaviour:
+    //    cooling is on the cooling set, and the only steady state under power is the heating
+    //    set's (s = g, weight 1), without chattering.
+    // hScale is a scale on h applied outside this object (an estimator's learned a_h); it scales
+    // both sets, so the switch sees the same loss the heat balance uses. Non-HeatingCooling
+    // models: 1.
+    double heatingWeight(double T, double joule_W, double Asurf_mm2, double hScale = 1.0) const {
+        if (c_.model != ConvectionModel::HeatingCooling) return 1.0;
+        const double hCool = h(T, false);
+        const double lossCool = hScale * hCool * Asurf_mm2 * (T - Tamb_);
+        if (!(lossCool > 0.0)) return joule_W >= lossCool ? 1.0 : 0.0;  // at or below ambient
+        const double gap = h(T, true) / hCool - 1.0;
+        const double halfWidth = gap > 2.0 * kMinHalfWidth ? 0.5 * gap : kMinHalfWidth;
+        const double u = std::clamp((joule_W / lossCool - 1.0 + halfWidth) / (2.0 * halfWidth), 0.0, 1.0);
+        return u * u * (3.0 - 2.0 * u);
+    }
+    // The coefficient the heat balance uses at T with this Joule power (without hScale).
+    double hEffective(double T, double joule_W, double Asurf_mm2, double hScale = 1.0) const {
+        if (c_.model != ConvectionModel::HeatingCooling) return h(T, true);
+        const double hCool = h(T, false);
+        return hCool + heatingWeight(T, joule_W, Asurf_mm2, hScale) * (h(T, true) - hCool);
     }
     double ambient() const { return Tamb_; }
     const ConvectionParams& params() const { return c_; }
 
 private:
+    // Half-width of the blend when the sets are (nearly) equal or the heating set is the lower.
+    static constexpr double kMinHalfWidth = 0.005;
     ConvectionParams c_;
     double Tamb_;
 };

@@ -95,8 +95,7 @@ double SmaModel::wireResistance(double T, double sigma, double xi, Transformatio
 double SmaModel::netPower(double T, double Rw, double V, const ModelAdjust& adj) const {
     const double Rt = Rw + seriesResistance(adj);
     const double joule = V * V * Rw / (Rt * Rt);  // only the wire's share heats the wire
-    const bool heating = heat_.isHeating(T, joule, Asurf_, adj.hScale);
-    return joule - adj.hScale * heat_.h(T, heating) * Asurf_ * (T - heat_.ambient());
+    return joule - adj.hScale * heat_.hEffective(T, joule, Asurf_, adj.hScale) * Asurf_ * (T - heat_.ambient());
 }
 
 ModelRates SmaModel::rates(double T, double sigma, Transformation status, const PhaseMemory& mem, double V,
@@ -117,8 +116,7 @@ ModelRates SmaModel::rates(double T, double sigma, Transformation status, const 
     r.R_wire_ohm = resistivity(f.xi, status, mem) * Lu_ * (1.0 + eps) / A_;
     const double Rt = r.R_wire_ohm + seriesResistance(adj);
     r.joule_W = V * V * r.R_wire_ohm / (Rt * Rt);
-    const bool heating = heat_.isHeating(T, r.joule_W, Asurf_, adj.hScale);
-    r.P_W = r.joule_W - adj.hScale * heat_.h(T, heating) * Asurf_ * (T - heat_.ambient());
+    r.P_W = r.joule_W - adj.hScale * heat_.hEffective(T, r.joule_W, Asurf_, adj.hScale) * Asurf_ * (T - heat_.ambient());
     const double Cv = (m.Cvm * f.xi + m.Cva * (1.0 - f.xi)) * p_.cvScale * adj.cvScale;  // 2.40, 6.34
     double cap = Vm_ * (Cv - m.lambda * (f.psi2 + f.psi1 * r.F5));        // B.27 (slip 8)
     // The effective capacity is positive in every zone for physical parameters; a tiny floor

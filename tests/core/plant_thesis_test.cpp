@@ -175,11 +175,45 @@ TEST(PlantHeatBalance, AnHScaleOutsideTheConvectionModelGivesTheSameNetPowerAsOn
         for (double V = 0.0; V <= 10.0; V += 0.25) {
             const double pa = a.netPower(T, Rw, V), pb = b.netPower(T, Rw, V, adj);
             ASSERT_NEAR(pa, pb, 1e-9 * std::max(1.0, std::abs(pa))) << "T " << T << " V " << V;
-            // The points where a switch blind to hScale would choose the other set are the
-            // ones that test anything.
-            if (a.heat().isHeating(T, V * V / Rw, a.surface_mm2()) !=
-                b.heat().isHeating(T, V * V / Rw, b.surface_mm2()))
+            // The points where a switch blind to hScale would weigh the sets differently are
+            // the ones that test anything.
+            if (std::abs(a.heat().heatingWeight(T, V * V / Rw, a.surface_mm2()) -
+                         b.heat().heatingWeight(T, V * V / Rw, b.surface_mm2())) > 0.01)
                 ++switchesBetween;
         }
     EXPECT_GT(switchesBetween, 0);
+}
+
+// The beam's two convection sets (4.3) meet without a jump: a wire cooling onto a lower hold
+// settles where the cooling set's loss equals the Joule power, and a hard switch there made
+// the rates discontinuous under the thesis EKFs' finite-difference Jacobians. The blend keeps
+// the net power continuous and its slope bounded, the hot steady state on the heating set,
+// and cooling without power on the cooling set.
+TEST(PlantHeatBalance, TheBeamsHeatingAndCoolingSetsMeetWithoutAJump) {
+    const auto p = loadParams("thesis-table-3.1");
+    const SmaModel m(p, SystemKind::Beam);
+    const HeatTransfer& heat = m.heat();
+    const double A = m.surface_mm2(), Tamb = p.T_amb_C;
+    for (double T = 40.0; T <= 250.0; T += 10.0) {
+        const double lossCool = heat.h(T, false) * A * (T - Tamb), lossHeat = heat.h(T, true) * A * (T - Tamb);
+        ASSERT_GT(lossHeat, lossCool);  // Table 4.1: h_heat > h_cool
+        EXPECT_DOUBLE_EQ(heat.heatingWeight(T, 0.0, A), 0.0);         // cooling without power
+        EXPECT_DOUBLE_EQ(heat.heatingWeight(T, lossHeat, A), 1.0);    // the hot steady state
+        EXPECT_DOUBLE_EQ(heat.heatingWeight(T, 2.0 * lossHeat, A), 1.0);
+        // Net power across the meeting point: continuous, with a slope in joule of at most
+        // 1 + 1.5 (the smoothstep's steepest slope over a blend as wide as the sets' gap); a
+        // jump would show as (lossHeat - lossCool) / step, ~5e4 here.
+        const double step = 1e-6 * lossCool;
+        double worst = 0;
+        for (double j = 0.8 * lossCool; j <= lossHeat * 1.05; j += 0.01 * lossCool) {
+            const double n0 = j - heat.hEffective(T, j, A) * A * (T - Tamb);
+            const double n1 = (j + step) - heat.hEffective(T, j + step, A) * A * (T - Tamb);
+            worst = std::max(worst, std::abs(n1 - n0) / step);
+        }
+        EXPECT_LT(worst, 2.6) << T;
+        // Under power the net power is negative everywhere between the two sets' balances:
+        // nothing stops between them, so the wire ends on the heating set's steady state.
+        for (double j = lossCool * 1.0001; j < lossHeat * 0.9999; j += 0.01 * (lossHeat - lossCool))
+            EXPECT_LT(j - heat.hEffective(T, j, A) * A * (T - Tamb), 0.0) << T << " " << j;
+    }
 }
