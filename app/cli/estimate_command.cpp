@@ -136,6 +136,7 @@ int estimateCommand(const Args& args) {
                                           "innov_ohm", "nis",      "P_T",        "P_sigma",   "zone_est"};
             const auto pn = e->parameterNames();
             for (const auto& n : pn) cols.push_back(n + "_est");
+            for (const auto& n : pn) cols.push_back(n + "_sd");  // the filter's sd of each (empty: none)
             if (input.deltaMeas) cols.push_back("delta_meas_mm");
             if (input.deltaTrue) cols.push_back("delta_true_mm");
             RecordingInfo info;
@@ -158,6 +159,7 @@ int estimateCommand(const Args& args) {
                                  static_cast<double>(s.zone)})
                     row[c++] = v;
                 for (size_t i = 0; i < pn.size(); ++i) row[c++] = s.params[i];
+                for (size_t i = 0; i < pn.size(); ++i) row[c++] = s.paramsSd[i];
                 if (input.deltaMeas) row[c++] = (*input.deltaMeas)[k];
                 if (input.deltaTrue) row[c++] = (*input.deltaTrue)[k];
                 writer->appendRow(row.data(), c);

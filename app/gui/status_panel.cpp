@@ -27,7 +27,8 @@ StatusPanel::StatusPanel(QStatusBar* bar) : QObject(bar), bar_(bar) {
     nis_->setMinimumWidth(nis_->fontMetrics().horizontalAdvance(QStringLiteral("NIS unknown (0.000e+00)")) + 16);
     learned_ = label(tr("What the filter has learned about the wire so far: selfsense's estimates of the h and Cv "
                         "scales, the shift of As…Mf, the series resistance and the stiffness scale against the "
-                        "parameter set, and the probability that the stiffness is off (docs/selfsense-estimator.md)"));
+                        "parameter set, each with ±1 standard deviation of the filter's belief, and the probability "
+                        "that the stiffness is off (docs/selfsense-estimator.md)"));
     learned_->setText(QString());
     rec_ = label(tr("The recording of this run"));
     openFolder_ = new QPushButton(tr("Open folder"), bar);
@@ -50,22 +51,29 @@ void StatusPanel::showStats(const app::SessionStats& s) {
     QString text = tr("NIS %1").arg(QString::fromLatin1(app::toString(s.nis)));
     if (std::isfinite(s.nisMean)) text += tr(" (%1)").arg(s.nisMean, 0, 'g', 3);
     nis_->setText(QStringLiteral("<b style='color:%1'>%2</b>").arg(color, text));
-    learned_->setText(learnedSummary(s.parameterNames, s.parameters));
+    learned_->setText(learnedSummary(s.parameterNames, s.parameters, s.parameterSds));
 }
 
-QString StatusPanel::learnedSummary(const std::vector<std::string>& names, const std::array<double, est::kMaxParams>& v) {
+QString StatusPanel::learnedSummary(const std::vector<std::string>& names, const std::array<double, est::kMaxParams>& v,
+                                    const std::array<double, est::kMaxParams>& sd) {
     QStringList parts;
     for (std::size_t k = 0; k < names.size() && k < v.size(); ++k) {
         const std::string& n = names[k];
         const double x = v[k];
         if (!std::isfinite(x)) continue;
-        if (n == "h_scale") parts << tr("h ×%1").arg(x, 0, 'f', 2);
-        else if (n == "cv_scale") parts << tr("Cv ×%1").arg(x, 0, 'f', 2);
-        else if (n == "dTtr_C") parts << tr("As…Mf %1%2 °C").arg(x >= 0 ? QStringLiteral("+") : QString()).arg(x, 0, 'f', 1);
-        else if (n == "Rs_ohm") parts << tr("R_s %1%2 Ω").arg(x >= 0 ? QStringLiteral("+") : QString()).arg(x, 0, 'f', 3);
-        else if (n == "Ks_scale") parts << tr("K ×%1").arg(x, 0, 'f', 3);
+        // "±sd" in the value's own precision, only where the filter has one.
+        const auto pm = [&](int decimals) {
+            return std::isfinite(sd[k]) && sd[k] > 0 ? QStringLiteral("±%1").arg(sd[k], 0, 'f', decimals) : QString();
+        };
+        const QString sign = x >= 0 ? QStringLiteral("+") : QString();
+        if (n == "h_scale") parts << tr("h ×%1%2").arg(x, 0, 'f', 2).arg(pm(2));
+        else if (n == "cv_scale") parts << tr("Cv ×%1%2").arg(x, 0, 'f', 2).arg(pm(2));
+        else if (n == "dTtr_C") parts << tr("As…Mf %1%2%3 °C").arg(sign).arg(x, 0, 'f', 1).arg(pm(1));
+        else if (n == "Rs_ohm") parts << tr("R_s %1%2%3 Ω").arg(sign).arg(x, 0, 'f', 3).arg(pm(3));
+        else if (n == "Ks_scale") parts << tr("K ×%1%2").arg(x, 0, 'f', 3).arg(pm(3));
         else if (n == "p_Ks_free") parts << tr("P(K off) %1").arg(x, 0, 'f', 2);
-        else parts << QStringLiteral("%1 %2").arg(QString::fromStdString(n)).arg(x, 0, 'g', 3);
+        else parts << QStringLiteral("%1 %2%3").arg(QString::fromStdString(n)).arg(x, 0, 'g', 3)
+                          .arg(std::isfinite(sd[k]) && sd[k] > 0 ? QStringLiteral("±%1").arg(sd[k], 0, 'g', 2) : QString());
     }
     return parts.isEmpty() ? QString() : tr("learned: %1").arg(parts.join(QStringLiteral("  ")));
 }

@@ -6,6 +6,7 @@
 #include <QString>
 
 #include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -27,8 +28,15 @@ public:
     QString healthText() const;
     QString learnedText() const;
     // "h ×0.90  Cv ×1.00  As…Mf +0.2 °C  R_s +0.010 Ω  K ×1.000  P(K off) 0.02" (selfsense),
-    // "alpha1 0.0012  alpha2 -0.03" (others); empty without parameters.
-    static QString learnedSummary(const std::vector<std::string>& names, const std::array<double, est::kMaxParams>& values);
+    // "alpha1 0.0012  alpha2 -0.03" (others); empty without parameters. With sds (finite and
+    // > 0), each value carries its ±1 sd: "h ×0.90±0.02".
+    static QString learnedSummary(const std::vector<std::string>& names, const std::array<double, est::kMaxParams>& values,
+                                  const std::array<double, est::kMaxParams>& sds = noSds());
+    static std::array<double, est::kMaxParams> noSds() {
+        std::array<double, est::kMaxParams> a;
+        a.fill(std::numeric_limits<double>::quiet_NaN());
+        return a;
+    }
 
 private:
     QStatusBar* bar_;

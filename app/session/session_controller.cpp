@@ -326,6 +326,7 @@ void SessionController::onEstimates(const EstimateBlockPtr& block) {
     if (!block->estimates.empty()) {
         const est::Estimate& e = block->estimates.back();
         stats_.parameters = e.params;
+        stats_.parameterSds = e.paramsSd;
     }
     emit estimated(block);
     if (statsClock_.elapsed() > 200) {

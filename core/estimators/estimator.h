@@ -38,6 +38,13 @@ struct Estimate {
     int zone = 0;              // 0 passive, 1 reverse, 2 forward
     int nParams = 0;
     std::array<double, kMaxParams> params{};  // estimated parameters, named by parameterNames()
+    // Their standard deviations, in the same units (NaN where the estimator has none, e.g. for
+    // a probability): how sure the filter is of what it has learned.
+    std::array<double, kMaxParams> paramsSd = [] {
+        std::array<double, kMaxParams> a;
+        a.fill(std::numeric_limits<double>::quiet_NaN());
+        return a;
+    }();
     kf::Health health = kf::Health::Ok;
     bool diverged = false;
 };

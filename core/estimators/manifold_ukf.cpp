@@ -347,6 +347,10 @@ const Estimate& ManifoldUkf::step(const Sample& smp) {
     e_.P_sigma = varSigma;
     e_.zone = static_cast<int>(ws_.status);
     e_.params = {a.hScale, a.cvScale, a.dTtr_C, a.Rseries_ohm, a.stiffScale, 0.0};
+    // Scales are learned as logarithms: sd(a) ~ a sd(ln a) (first order).
+    const auto sd = [this](int i) { return std::sqrt(std::max(0.0, g_.P(i, i))); };
+    e_.paramsSd = {a.hScale * sd(iAh), a.cvScale * sd(iAc), sd(iD), sd(iRs), a.stiffScale * sd(iKs),
+                   std::numeric_limits<double>::quiet_NaN()};
     e_.diverged = false;
     return e_;
 }

@@ -149,8 +149,14 @@ const Estimate& SelfsenseEstimator::step(const Sample& s) {
         e_.nis = S > 0 ? e_.innov_ohm * e_.innov_ohm / S : 0.0;
     }
     e_.nParams = 6;
-    for (int i = 0; i < 5; ++i) e_.params[i] = mix([i](const Estimate& x) { return x.params[i]; });
+    for (int i = 0; i < 5; ++i) {
+        e_.params[i] = mix([i](const Estimate& x) { return x.params[i]; });
+        e_.paramsSd[i] = std::sqrt(mixVar([i](const Estimate& x) { return x.params[i]; },
+                                          [&](int k) { return est[k].paramsSd[i] * est[k].paramsSd[i]; },
+                                          e_.params[i]));
+    }
     e_.params[5] = w[3];
+    e_.paramsSd[5] = std::numeric_limits<double>::quiet_NaN();
     e_.diverged = false;
     return e_;
 }

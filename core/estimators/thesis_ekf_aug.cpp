@@ -1,5 +1,9 @@
 #include "estimators/thesis_ekf_aug.h"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
 #include "filters/kalman_update.h"
 #include "numerics/matrix_exponential.h"
 #include "numerics/runge_kutta.h"
@@ -39,6 +43,9 @@ void ThesisEkfAug::fillParams(Estimate& e) const {
     e.params = {};
     e.params[0] = g_.x(2);
     e.params[1] = g_.x(3);
+    e.paramsSd.fill(std::numeric_limits<double>::quiet_NaN());
+    e.paramsSd[0] = std::sqrt(std::max(0.0, g_.P(2, 2)));
+    e.paramsSd[1] = std::sqrt(std::max(0.0, g_.P(3, 3)));
 }
 
 ModelAdjust ThesisEkfAug::adjust(double T, double alpha1, double alpha2, double wT) const {

@@ -297,4 +297,9 @@ TEST(StatusPanel, TheLearnedParametersReadAsTheWireAgainstItsSet) {
               QStringLiteral("learned: h ×0.90  Cv ×1.00  As…Mf +0.2 °C  R_s +0.010 Ω  K ×1.000  P(K off) 0.02"));
     EXPECT_EQ(sma::gui::StatusPanel::learnedSummary({"alpha1"}, {0.0012}), QStringLiteral("learned: alpha1 0.0012"));
     EXPECT_TRUE(sma::gui::StatusPanel::learnedSummary({}, {}).isEmpty());  // the thesis EKF has none
+    // With the filter's sds: each value with its ±1 sd, none for the probability.
+    const std::array<double, sma::est::kMaxParams> sd{0.021, 0.05, 0.43, 0.0031, 0.0049, NAN};
+    EXPECT_EQ(sma::gui::StatusPanel::learnedSummary(names, v, sd),
+              QStringLiteral("learned: h ×0.90±0.02  Cv ×1.00±0.05  As…Mf +0.2±0.4 °C  R_s +0.010±0.003 Ω  "
+                             "K ×1.000±0.005  P(K off) 0.02"));
 }

@@ -58,6 +58,7 @@ check "malformed JSON names the line" "[ $rc -eq 1 ] && grep -q 'broken.json:2' 
 "$CLI" estimate --in full.csv --filter all --json > est.json; check "estimate all exits 0" "[ $? -eq 0 ]"
 check "estimate JSON per filter" "python3 -c \"import json; d=json.load(open('est.json'))['filters']; assert 'selfsense' in d and 'openloop' in d; assert all(k in d['selfsense'] for k in ['rmse_mm','max_err_mm','mean_nis','us_per_step','rmse_true_mm','max_err_true_mm','cover2sigma_true'])\""
 "$CLI" estimate --in full.csv --filter selfsense --out est.csv > /dev/null; check "estimate --out" "[ $? -eq 0 ] && head -40 est.csv | grep -q 'T_est_C,sigma_est_MPa,xi_est,xiS_est,delta_est_mm'"
+check "estimate --out: learned parameters with their sds" "head -40 est.csv | grep -q 'h_scale_est,.*,h_scale_sd,cv_scale_sd'"
 "$CLI" estimate --in full.csv --filter nosuch > /dev/null 2>&1; check "unknown filter exits 2" "[ $? -eq 2 ]"
 printf 't_s,V_sma_V,R_meas_ohm\n0,0,19.9\n0.01,0.1,abc\n' > badrec.csv
 "$CLI" estimate --in badrec.csv > /dev/null 2>err.txt; rc=$?

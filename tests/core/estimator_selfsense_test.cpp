@@ -377,3 +377,35 @@ TEST(SelfsenseEstimator, AStatedStiffnessUncertaintyLetsItLearnTheStiffness) {
             expectHonest(s, what);
         }
 }
+
+TEST(SelfsenseEstimator, SaysHowSureItIsOfWhatItHasLearned) {
+    // The learned parameters carry the mixture's standard deviations (members' variances plus
+    // the spread of their means): wide as the priors at the start, narrow once a cycle has
+    // shown the wire, and the truth (h x 0.9) within a few of them.
+    PlantCase c{"h x 0.9", 0.9};
+    std::vector<ExperimentRow> rows;
+    SimulatedExperimentOptions o;
+    o.seed = 7;
+    runSimulatedExperiment(SmaModel(plantParams(c), SystemKind::Spring), loadWaveform("thesis-full"), o,
+                           [&](const ExperimentRow& r) { rows.push_back(r); });
+    auto e = est::makeEstimator("selfsense", loadParams("thesis-table-3.1"), SystemKind::Spring);
+    const est::Estimate first = e->step({rows[0].t_s, rows[0].V_sma_V, rows[0].R_meas_ohm});
+    est::Estimate last = first;
+    for (std::size_t k = 1; k < rows.size(); ++k) last = e->step({rows[k].t_s, rows[k].V_sma_V, rows[k].R_meas_ohm});
+    // At the start: the stated spreads (h 20 %, Cv 10 %, 3.5 °C; the mixture's stiffness
+    // between the calibrated 0.5 % and S's 2 %).
+    EXPECT_GT(first.paramsSd[0], 0.15);
+    EXPECT_GT(first.paramsSd[1], 0.07);
+    EXPECT_GT(first.paramsSd[2], 2.5);
+    EXPECT_GT(first.paramsSd[4], 0.004);
+    // After the cycle: h to about 2 %, the truth within 3 sd of it; the untouched ones narrow
+    // too and still cover their nominal values.
+    EXPECT_LT(last.paramsSd[0], 0.04);
+    EXPECT_LT(std::abs(last.params[0] - 0.9), 3.0 * last.paramsSd[0]);
+    EXPECT_LT(last.paramsSd[1], 0.05);
+    EXPECT_LT(std::abs(last.params[1] - 1.0), 3.0 * last.paramsSd[1]);
+    EXPECT_LT(std::abs(last.params[2]), 3.0 * last.paramsSd[2]);
+    EXPECT_LT(last.paramsSd[3], 0.01);
+    EXPECT_LT(std::abs(last.params[3]), 3.0 * last.paramsSd[3]);
+    EXPECT_TRUE(std::isnan(last.paramsSd[5]));  // a probability has none
+}
