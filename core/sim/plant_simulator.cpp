@@ -4,8 +4,8 @@
 
 namespace sma {
 
-PlantSimulator::PlantSimulator(SmaModel model, double maxSubstep_s)
-    : model_(std::move(model)), h_(maxSubstep_s > 0 ? maxSubstep_s : 1e-3) {
+PlantSimulator::PlantSimulator(SmaModel model, double maxSubstep_s, const ModelAdjust& adjust)
+    : model_(std::move(model)), adj_(adjust), h_(maxSubstep_s > 0 ? maxSubstep_s : 1e-3) {
     reset();
 }
 
@@ -13,22 +13,22 @@ void PlantSimulator::reset() {
     s_ = model_.initialState();
     t_ = 0;
     lastV_ = 0;
-    delta0_ = model_.displacementAbs(s_.sigma);
+    delta0_ = model_.displacementAbs(s_.sigma, adj_);
 }
 
 void PlantSimulator::substep(double h, double Va, double Vb) {
-    model_.beginStep(s_, Va);
+    model_.beginStep(s_, Va, adj_);
     const Transformation st = s_.status;
     const PhaseMemory mem = s_.mem;
     const double Vm = 0.5 * (Va + Vb);
     const double T0 = s_.T, S0 = s_.sigma;
-    const ModelRates k1 = model_.rates(T0, S0, st, mem, Va);
-    const ModelRates k2 = model_.rates(T0 + 0.5 * h * k1.dT, S0 + 0.5 * h * k1.dsigma, st, mem, Vm);
-    const ModelRates k3 = model_.rates(T0 + 0.5 * h * k2.dT, S0 + 0.5 * h * k2.dsigma, st, mem, Vm);
-    const ModelRates k4 = model_.rates(T0 + h * k3.dT, S0 + h * k3.dsigma, st, mem, Vb);
+    const ModelRates k1 = model_.rates(T0, S0, st, mem, Va, adj_);
+    const ModelRates k2 = model_.rates(T0 + 0.5 * h * k1.dT, S0 + 0.5 * h * k1.dsigma, st, mem, Vm, adj_);
+    const ModelRates k3 = model_.rates(T0 + 0.5 * h * k2.dT, S0 + 0.5 * h * k2.dsigma, st, mem, Vm, adj_);
+    const ModelRates k4 = model_.rates(T0 + h * k3.dT, S0 + h * k3.dsigma, st, mem, Vb, adj_);
     s_.T = T0 + h / 6.0 * (k1.dT + 2 * k2.dT + 2 * k3.dT + k4.dT);
     s_.sigma = S0 + h / 6.0 * (k1.dsigma + 2 * k2.dsigma + 2 * k3.dsigma + k4.dsigma);
-    model_.commitFractions(s_);
+    model_.commitFractions(s_, adj_);
 }
 
 void PlantSimulator::advance(double dt, double V0, double V1) {
@@ -52,12 +52,12 @@ PlantSample PlantSimulator::sample() const {
     p.sigma = s_.sigma;
     p.xi = s_.xi;
     p.xiS = s_.xiS;
-    p.strain = model_.strain(s_.sigma);
-    p.R_ohm = model_.measuredResistance(s_);
-    p.delta_mm = model_.displacementAbs(s_.sigma) - delta0_;
-    p.C_MPa = model_.invariantC(s_.T, s_.sigma, s_.xi, s_.xiS);
-    const double Rw = p.R_ohm - model_.params().R_series_ohm;
-    p.P_W = model_.netPower(s_.T, Rw, lastV_);
+    p.strain = model_.strain(s_.sigma, adj_);
+    p.R_ohm = model_.wireResistance(s_.T, s_.sigma, s_.xi, s_.status, s_.mem, adj_) + model_.seriesResistance(adj_);
+    p.delta_mm = model_.displacementAbs(s_.sigma, adj_) - delta0_;
+    p.C_MPa = model_.invariantC(s_.T, s_.sigma, s_.xi, s_.xiS, adj_);
+    const double Rw = p.R_ohm - model_.seriesResistance(adj_);
+    p.P_W = model_.netPower(s_.T, Rw, lastV_, adj_);
     p.status = s_.status;
     return p;
 }

@@ -27,7 +27,9 @@ struct PlantSample {
 
 class PlantSimulator {
 public:
-    explicit PlantSimulator(SmaModel model, double maxSubstep_s = 1e-3);
+    // adjust: the wire as a departure from the model's set (the form an estimator learns);
+    // the identity for a plant that is its set. Used to check that the two forms agree.
+    explicit PlantSimulator(SmaModel model, double maxSubstep_s = 1e-3, const ModelAdjust& adjust = {});
 
     void reset();                                  // back to the parameter set's initial state
     void setState(const WireState& s) { s_ = s; }
@@ -45,6 +47,7 @@ public:
 private:
     void substep(double h, double Va, double Vb);
     SmaModel model_;
+    ModelAdjust adj_;
     WireState s_;
     double t_ = 0;
     double h_;

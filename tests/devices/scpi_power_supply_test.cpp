@@ -113,39 +113,35 @@ TEST_F(ScpiSupply, SendsSetPointsOnlyBeyondTheResolutionAndAtTheMaximumRate) {
 }
 
 TEST_F(ScpiSupply, PacesCommandsSoAFussySupplyDropsNone) {
-    ScpiEmulatorProcess emu({"--min-interval", "30"});
-    auto cfg = cfgFor(emu);
-    // Well above the emulator's 30 ms: it times commands on arrival, and on a loaded machine
-    // (CI runs tests in parallel) two commands sent 40 ms apart were read 10 ms late and early
-    // and counted as too close. Without pacing (0) the supply drops commands (checked below).
-    cfg.minCommandInterval_ms = 100;
-    ScpiPowerSupply psu(cfg);
-    Watch w(&psu);
-    psu.open();
-    ASSERT_TRUE(waitUntil([&] { return w.identity.has_value(); }, 3000));
-    psu.setOutputEnabled(true);
-    psu.setCurrentLimit(0.5);
-    psu.setVoltage(3.3);
-    ASSERT_TRUE(waitUntil([&] { return !w.applied.empty() && w.applied.back() == 3.3; }, 3000));
-    auto s = emu.state();
-    EXPECT_TRUE(s->out);
-    EXPECT_DOUBLE_EQ(s->curr, 0.5);
-    EXPECT_EQ(psu.droppedCommands(), 0);
-}
-
-TEST_F(ScpiSupply, WithoutPacingAFussySupplyDropsCommands) {
-    // The counterpart of the test above: what the pacing is for.
-    ScpiEmulatorProcess emu({"--min-interval", "30"});
-    auto cfg = cfgFor(emu);
-    cfg.minCommandInterval_ms = 0;
-    ScpiPowerSupply psu(cfg);
-    Watch w(&psu);
-    psu.open();
-    ASSERT_TRUE(waitUntil([&] { return w.identity.has_value(); }, 3000));
-    psu.setOutputEnabled(true);
-    psu.setCurrentLimit(0.5);
-    psu.setVoltage(3.3);
-    ASSERT_TRUE(waitUntil([&] { return psu.droppedCommands() > 0; }, 3000));
+    // The emulator drops commands that arrive within 30 ms of the previous one. The same three
+    // commands, paced and unpaced.
+    const auto run = [](int pacing_ms, auto&& check) {
+        ScpiEmulatorProcess emu({"--min-interval", "30"});
+        auto cfg = cfgFor(emu);
+        cfg.minCommandInterval_ms = pacing_ms;
+        ScpiPowerSupply psu(cfg);
+        Watch w(&psu);
+        psu.open();
+        ASSERT_TRUE(waitUntil([&] { return w.identity.has_value(); }, 3000));
+        psu.setOutputEnabled(true);
+        psu.setCurrentLimit(0.5);
+        psu.setVoltage(3.3);
+        check(emu, psu, w);
+    };
+    // Paced well above the emulator's 30 ms: it times commands on arrival, and on a loaded
+    // machine (CI runs tests in parallel) commands sent 40 ms apart were read 10 ms late and
+    // early and counted as too close.
+    run(100, [](ScpiEmulatorProcess& emu, ScpiPowerSupply& psu, Watch& w) {
+        ASSERT_TRUE(waitUntil([&] { return !w.applied.empty() && w.applied.back() == 3.3; }, 3000));
+        auto s = emu.state();
+        EXPECT_TRUE(s->out);
+        EXPECT_DOUBLE_EQ(s->curr, 0.5);
+        EXPECT_EQ(psu.droppedCommands(), 0);
+    });
+    // What the pacing is for: without it the supply drops some, and the driver notices.
+    run(0, [](ScpiEmulatorProcess&, ScpiPowerSupply& psu, Watch&) {
+        EXPECT_TRUE(waitUntil([&] { return psu.droppedCommands() > 0; }, 3000));
+    });
 }
 
 TEST_F(ScpiSupply, ReadBackCatchesADroppedSetPointAndResendsIt) {
