@@ -29,7 +29,8 @@ public:
     // surplus of the Joule power over the loss computed with the cooling set,
     //     s = joule / (h_cool A_surf (T - T_amb)) - 1,
     // rising smoothly (C1) from 0 at s = -g/2 to 1 at s = +g/2, g = h_heat / h_cool - 1 (the
-    // sets' relative gap, 5-26 % for Table 4.1). Why a blend and why that width:
+    // sets' relative gap: for Table 4.1 26 % at ambient, 5 % at 140 °C above it, 1.5 % at 230 °C).
+    // Why a blend and why that width:
     //  * a hard switch at s = 0 is a discontinuity of the rates exactly where a wire cooling
     //    onto a lower hold sits (the cooling set's steady state is s = 0): the finite-difference
     //    Jacobians of the thesis EKFs blew up there (ekf-aug's P_T 30 -> 9e13 on the beam);
