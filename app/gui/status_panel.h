@@ -6,7 +6,6 @@
 #include <QString>
 
 #include <array>
-#include <limits>
 #include <string>
 #include <vector>
 
@@ -31,12 +30,7 @@ public:
     // "alpha1 0.0012  alpha2 -0.03" (others); empty without parameters. With sds (finite and
     // > 0), each value carries its ±1 sd: "h ×0.90±0.02".
     static QString learnedSummary(const std::vector<std::string>& names, const std::array<double, est::kMaxParams>& values,
-                                  const std::array<double, est::kMaxParams>& sds = noSds());
-    static std::array<double, est::kMaxParams> noSds() {
-        std::array<double, est::kMaxParams> a;
-        a.fill(std::numeric_limits<double>::quiet_NaN());
-        return a;
-    }
+                                  const std::array<double, est::kMaxParams>& sds = est::noParamValues());
 
 private:
     QStatusBar* bar_;

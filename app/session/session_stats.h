@@ -32,7 +32,7 @@ struct SessionStats {
     // scale, P(stiffness off)), named by the estimator's parameterNames().
     std::vector<std::string> parameterNames;
     std::array<double, est::kMaxParams> parameters{};
-    std::array<double, est::kMaxParams> parameterSds{};  // their sds (NaN: none)
+    std::array<double, est::kMaxParams> parameterSds = est::noParamValues();  // their sds (NaN: none)
 };
 
 } // namespace sma::app

@@ -27,6 +27,13 @@ struct Sample {
 
 inline constexpr int kMaxParams = 6;
 
+// A parameter array that holds no values (all NaN), e.g. the sds of an estimator that has none.
+inline std::array<double, kMaxParams> noParamValues() {
+    std::array<double, kMaxParams> a;
+    a.fill(std::numeric_limits<double>::quiet_NaN());
+    return a;
+}
+
 struct Estimate {
     double t_s = 0;
     double T_C = 0, sigma_MPa = 0, xi = 0, xiS = 0;
@@ -40,11 +47,7 @@ struct Estimate {
     std::array<double, kMaxParams> params{};  // estimated parameters, named by parameterNames()
     // Their standard deviations, in the same units (NaN where the estimator has none, e.g. for
     // a probability): how sure the filter is of what it has learned.
-    std::array<double, kMaxParams> paramsSd = [] {
-        std::array<double, kMaxParams> a;
-        a.fill(std::numeric_limits<double>::quiet_NaN());
-        return a;
-    }();
+    std::array<double, kMaxParams> paramsSd = noParamValues();
     kf::Health health = kf::Health::Ok;
     bool diverged = false;
 };

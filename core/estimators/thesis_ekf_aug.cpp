@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include "filters/kalman_update.h"
 #include "numerics/matrix_exponential.h"
@@ -43,7 +42,7 @@ void ThesisEkfAug::fillParams(Estimate& e) const {
     e.params = {};
     e.params[0] = g_.x(2);
     e.params[1] = g_.x(3);
-    e.paramsSd.fill(std::numeric_limits<double>::quiet_NaN());
+    e.paramsSd = noParamValues();
     e.paramsSd[0] = std::sqrt(std::max(0.0, g_.P(2, 2)));
     e.paramsSd[1] = std::sqrt(std::max(0.0, g_.P(3, 3)));
 }

@@ -42,24 +42,27 @@ public:
     // models: 1.
     double heatingWeight(double T, double joule_W, double Asurf_mm2, double hScale = 1.0) const {
         if (c_.model != ConvectionModel::HeatingCooling) return 1.0;
-        const double hCool = h(T, false);
-        const double lossCool = hScale * hCool * Asurf_mm2 * (T - Tamb_);
-        if (!(lossCool > 0.0)) return joule_W >= lossCool ? 1.0 : 0.0;  // at or below ambient
-        const double gap = h(T, true) / hCool - 1.0;
-        const double halfWidth = gap > 2.0 * kMinHalfWidth ? 0.5 * gap : kMinHalfWidth;
-        const double u = std::clamp((joule_W / lossCool - 1.0 + halfWidth) / (2.0 * halfWidth), 0.0, 1.0);
-        return u * u * (3.0 - 2.0 * u);
+        return blend(h(T, false), h(T, true), T, joule_W, Asurf_mm2, hScale);
     }
     // The coefficient the heat balance uses at T with this Joule power (without hScale).
     double hEffective(double T, double joule_W, double Asurf_mm2, double hScale = 1.0) const {
         if (c_.model != ConvectionModel::HeatingCooling) return h(T, true);
-        const double hCool = h(T, false);
-        return hCool + heatingWeight(T, joule_W, Asurf_mm2, hScale) * (h(T, true) - hCool);
+        const double hCool = h(T, false), hHeat = h(T, true);
+        return hCool + blend(hCool, hHeat, T, joule_W, Asurf_mm2, hScale) * (hHeat - hCool);
     }
     double ambient() const { return Tamb_; }
     const ConvectionParams& params() const { return c_; }
 
 private:
+    // heatingWeight from the two sets' coefficients at T.
+    double blend(double hCool, double hHeat, double T, double joule_W, double Asurf_mm2, double hScale) const {
+        const double lossCool = hScale * hCool * Asurf_mm2 * (T - Tamb_);
+        if (!(lossCool > 0.0)) return joule_W >= lossCool ? 1.0 : 0.0;  // at or below ambient
+        const double gap = hHeat / hCool - 1.0;
+        const double halfWidth = gap > 2.0 * kMinHalfWidth ? 0.5 * gap : kMinHalfWidth;
+        const double u = std::clamp((joule_W / lossCool - 1.0 + halfWidth) / (2.0 * halfWidth), 0.0, 1.0);
+        return u * u * (3.0 - 2.0 * u);
+    }
     // Half-width of the blend when the sets are (nearly) equal or the heating set is the lower.
     static constexpr double kMinHalfWidth = 0.005;
     ConvectionParams c_;

@@ -95,7 +95,11 @@ double SmaModel::wireResistance(double T, double sigma, double xi, Transformatio
 double SmaModel::netPower(double T, double Rw, double V, const ModelAdjust& adj) const {
     const double Rt = Rw + seriesResistance(adj);
     const double joule = V * V * Rw / (Rt * Rt);  // only the wire's share heats the wire
-    return joule - adj.hScale * heat_.hEffective(T, joule, Asurf_, adj.hScale) * Asurf_ * (T - heat_.ambient());
+    return joule - convectionLoss_W(T, joule, adj);
+}
+
+double SmaModel::convectionLoss_W(double T, double joule_W, const ModelAdjust& adj) const {
+    return adj.hScale * heat_.hEffective(T, joule_W, Asurf_, adj.hScale) * Asurf_ * (T - heat_.ambient());  // 2.39
 }
 
 ModelRates SmaModel::rates(double T, double sigma, Transformation status, const PhaseMemory& mem, double V,
@@ -116,7 +120,7 @@ ModelRates SmaModel::rates(double T, double sigma, Transformation status, const 
     r.R_wire_ohm = resistivity(f.xi, status, mem) * Lu_ * (1.0 + eps) / A_;
     const double Rt = r.R_wire_ohm + seriesResistance(adj);
     r.joule_W = V * V * r.R_wire_ohm / (Rt * Rt);
-    r.P_W = r.joule_W - adj.hScale * heat_.hEffective(T, r.joule_W, Asurf_, adj.hScale) * Asurf_ * (T - heat_.ambient());
+    r.P_W = r.joule_W - convectionLoss_W(T, r.joule_W, adj);
     const double Cv = (m.Cvm * f.xi + m.Cva * (1.0 - f.xi)) * p_.cvScale * adj.cvScale;  // 2.40, 6.34
     double cap = Vm_ * (Cv - m.lambda * (f.psi2 + f.psi1 * r.F5));        // B.27 (slip 8)
     // The effective capacity is positive in every zone for physical parameters; a tiny floor
@@ -153,8 +157,8 @@ double SmaModel::measuredResistanceAt(double T, double sigma, Transformation sta
     return wireResistance(T, sigma, f.xi, status, mem, adj) + seriesResistance(adj);
 }
 
-double SmaModel::measuredResistance(const WireState& s) const {
-    return wireResistance(s.T, s.sigma, s.xi, s.status, s.mem) + p_.R_series_ohm;
+double SmaModel::measuredResistance(const WireState& s, const ModelAdjust& adj) const {
+    return wireResistance(s.T, s.sigma, s.xi, s.status, s.mem, adj) + seriesResistance(adj);
 }
 
 double SmaModel::invariantC(double T, double sigma, double xi, double xiS, const ModelAdjust& adj) const {

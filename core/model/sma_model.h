@@ -93,7 +93,7 @@ public:
     double wireResistance(double T, double sigma, double xi, Transformation status, const PhaseMemory& mem,
                           const ModelAdjust& adj = {}) const;
     // What a divider across the wire terminals measures: wire + series resistance.
-    double measuredResistance(const WireState& s) const;
+    double measuredResistance(const WireState& s, const ModelAdjust& adj = {}) const;
     double measuredResistanceAt(double T, double sigma, Transformation status, const PhaseMemory& mem,
                                 const ModelAdjust& adj = {}) const;
     // Net heating power at the current state, W.
@@ -124,6 +124,8 @@ public:
     double volume_mm3() const { return Vm_; }
 
 private:
+    // Convective loss at T for this Joule power (which picks the beam's heating/cooling blend).
+    double convectionLoss_W(double T, double joule_W, const ModelAdjust& adj) const;
     void init();
     MaterialParams p_;
     std::unique_ptr<BiasSystem> bias_;

@@ -53,7 +53,7 @@ PlantSample PlantSimulator::sample() const {
     p.xi = s_.xi;
     p.xiS = s_.xiS;
     p.strain = model_.strain(s_.sigma, adj_);
-    p.R_ohm = model_.wireResistance(s_.T, s_.sigma, s_.xi, s_.status, s_.mem, adj_) + model_.seriesResistance(adj_);
+    p.R_ohm = model_.measuredResistance(s_, adj_);
     p.delta_mm = model_.displacementAbs(s_.sigma, adj_) - delta0_;
     p.C_MPa = model_.invariantC(s_.T, s_.sigma, s_.xi, s_.xiS, adj_);
     const double Rw = p.R_ohm - model_.seriesResistance(adj_);

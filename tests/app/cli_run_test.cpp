@@ -122,7 +122,9 @@ TEST(OfflineAnalysis, ReproducesTheMetricsOfSmasenseCliEstimate) {
         EXPECT_DOUBLE_EQ(r->metrics.rmse_mm, m->find("rmse_mm")->asNumber()) << r->filter;
         EXPECT_DOUBLE_EQ(r->metrics.max_err_mm, m->find("max_err_mm")->asNumber()) << r->filter;
         EXPECT_DOUBLE_EQ(r->metrics.rmse_true_mm, m->find("rmse_true_mm")->asNumber()) << r->filter;
-        if (r->filter != "openloop") EXPECT_DOUBLE_EQ(r->metrics.mean_nis, m->find("mean_nis")->asNumber()) << r->filter;
+        if (r->filter != "openloop") {
+            EXPECT_DOUBLE_EQ(r->metrics.mean_nis, m->find("mean_nis")->asNumber()) << r->filter;
+        }
         EXPECT_EQ(double(r->metrics.steps), m->find("steps")->asNumber());
         EXPECT_EQ(r->t.size(), std::size_t(r->metrics.steps));
     }

@@ -67,7 +67,9 @@ TEST(PlantThesisFull, ResistanceIsFlatFallsFlatAndRisesAsFig36b) {
     EXPECT_LT(Rmin, out[0].R_ohm - 2.0);  // 18 % lower austenite resistivity (3.2)
     // Austenite plateau while hot.
     for (const auto& s : out)
-        if (s.t_s > 10.5 && s.t_s < 12.0) EXPECT_NEAR(s.R_ohm, Rmin, 0.02);
+        if (s.t_s > 10.5 && s.t_s < 12.0) {
+            EXPECT_NEAR(s.R_ohm, Rmin, 0.02);
+        }
     // Rises back on cooling.
     EXPECT_GT(out.back().R_ohm, Rmin + 2.0);
 }

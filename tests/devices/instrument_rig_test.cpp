@@ -63,7 +63,9 @@ RigConfig arduinoRig(const FakeDaqBoard& b) {
 
 TEST(AnalogProgrammedSupply, MapsVoltsToTheDaqOutputThroughGain4) {
     FakeDaqBoard board;
-    SerialDaq daq(SerialDaqConfig{QString::fromStdString(board.path())});
+    SerialDaqConfig cfg;
+    cfg.port = QString::fromStdString(board.path());
+    SerialDaq daq(cfg);
     AnalogProgrammedSupply psu(&daq, AnalogDriveConfig{});
     EXPECT_DOUBLE_EQ(psu.fractionFor(10.0), 0.5); // 10 V / (4 × 5 V)
     EXPECT_DOUBLE_EQ(psu.fractionFor(7.0), 0.35);
@@ -226,7 +228,9 @@ TEST(SimulatedRig, PlaysAProgramOnTheDeviceClockWhileTheGuiThreadIsBusy) {
         }
         if (std::isnan(vAt25) && t >= 0.25) vAt25 = s.V_cmd_V;
         if (std::isnan(vAt50) && t >= 0.50) vAt50 = s.V_cmd_V;
-        if (t > 1.6) EXPECT_EQ(s.V_cmd_V, 0.0) << "after the end, t " << t;
+        if (t > 1.6) {
+            EXPECT_EQ(s.V_cmd_V, 0.0) << "after the end, t " << t;
+        }
     }
     ASSERT_GT(checked, 60);
     EXPECT_LT(sumDev / checked, 0.06);  // typically one block (0.05 V) behind
