@@ -92,15 +92,16 @@ double SmaModel::wireResistance(double T, double sigma, double xi, Transformatio
     return resistivity(xi, status, mem) * Lu_ * (1.0 + strain(sigma, adj)) / A_;
 }
 
+inline double SmaModel::convectionLoss_W(double T, double joule_W, const ModelAdjust& adj) const {
+    return adj.hScale * heat_.hEffective(T, joule_W, Asurf_, adj.hScale) * Asurf_ * (T - heat_.ambient());  // 2.39
+}
+
 double SmaModel::netPower(double T, double Rw, double V, const ModelAdjust& adj) const {
     const double Rt = Rw + seriesResistance(adj);
     const double joule = V * V * Rw / (Rt * Rt);  // only the wire's share heats the wire
     return joule - convectionLoss_W(T, joule, adj);
 }
 
-double SmaModel::convectionLoss_W(double T, double joule_W, const ModelAdjust& adj) const {
-    return adj.hScale * heat_.hEffective(T, joule_W, Asurf_, adj.hScale) * Asurf_ * (T - heat_.ambient());  // 2.39
-}
 
 ModelRates SmaModel::rates(double T, double sigma, Transformation status, const PhaseMemory& mem, double V,
                            const ModelAdjust& adj) const {
