@@ -22,18 +22,22 @@ SelfsenseOptions::SelfsenseOptions(const ParameterUncertainty& u) {
     nominal.dTtr_sd_C = std::min(0.01, u.transformation_T_sd_C);
     nominal.qLnAh = nominal.qLnAc = 0.0;
     nominal.qdTtr = 0.0;
-    // The nominal hypotheses trust the heat balance and the leads. T's drift (the heat
-    // balance's model error) is 0.005 instead of A's 0.02 degC^2/s: their heat balance is
-    // the set's, assumed right, so a sharper prediction is what they claim; it also keeps S
-    // from explaining a heat-balance error by a stiffness change in the austenite hold
-    // (combined case, thesis-full, seed 1: 0.0180 -> 0.0134 mm). The R_s drift is 1e-7
-    // instead of 1e-6 ohm^2/s (0.003 against 0.01 ohm per 100 s): S tells a stiffness error
-    // from the austenite level against the rest level (0.13 against 0.32 ohm per unit
-    // ln s_K, a 0.009 ohm difference for 5 %, seen over the ~10 s between them), and A's drift
-    // would hide a third of that. Together: Ks x 1.05 meets target 4 on 6 of 12 runs
-    // instead of 4, misses of the targets 14 -> 12, the matched worst case 0.0100 -> 0.0110 mm
-    // (docs, "Figures").
-    nominal.qT = 0.005;
+    // The nominal hypotheses trust the heat balance and the leads. They claim the set's heat
+    // balance is exact, so T has no drift of its own beyond the filter's integration error
+    // (the explicit midpoint rule at <= 20 ms against the plant's 1 ms): 1e-5 degC^2/s against
+    // A's 0.02. A drift lets T absorb what the transformation shows: there R fixes the
+    // reduced temperature T - sigma/C_A, and a stiffness error moves sigma (5 % ~ 0.2-0.5 degC
+    // of T - sigma/C_A), so with T free to walk S gathered only 40-50 % of the ideal evidence
+    // against N (linearised Bayes factor on the same noise, Ks x 1.05 on the decaying sine,
+    // seeds 1-11) and ~90 % without. Measured at 0.005 -> 1e-5: seeds 1-11, Ks x 1.05 met on 39
+    // of 44 runs instead of 34, no other run of the cases changed its verdict; the
+    // heat-balance cases outside the learned parameters (ambient +/-2 degC, h's T^2 term x 0.6
+    // and x 1.5, C_A/C_M +/-10 %, latent heat x 0.8 / 1.25) unchanged on average (docs,
+    // "Figures"). The R_s drift is 1e-7 instead of 1e-6 ohm^2/s (0.003 against 0.01 ohm per
+    // 100 s): S tells a stiffness error from the austenite level against the rest level (0.13
+    // against 0.32 ohm per unit ln s_K, a 0.009 ohm difference for 5 %, seen over the ~10 s
+    // between them), and A's drift would hide a third of that.
+    nominal.qT = 1e-5;
     nominal.qRs = 1e-7;
     stiffnessOff = nominal;
     stiffnessOff.lnKs_sd = std::max(0.02, 2.0 * u.stiffness_rel_sd);

@@ -216,9 +216,11 @@ TEST(SelfsenseEstimator, StiffnessErrorIsReducedWhereTheResistanceShowsIt) {
             const Scores s = score(c, w, seed);
             EXPECT_LE(s.self.rmse_true_mm, 1.25 * s.open.rmse_true_mm) << label(c.name, w, seed);
         }
-    // Where it is learned in time (seeds 1 / 7): partial 0.0118 / 0.0086 mm and square 0.0155 /
-    // 0.0235 mm against the open loop's 0.0672 and 0.0629; the full cycle with seed 7, 0.0175
-    // mm against 0.0497.
+    // Where it is learned in time (seeds 1 / 7): partial 0.0098 / 0.0056 mm and square 0.0143 /
+    // 0.0194 mm against the open loop's 0.0672 and 0.0629; the full cycle with seed 7, 0.0114
+    // mm against 0.0497; the decaying sine with seed 1, 0.0087 mm against 0.0266 (0.0120 while
+    // the nominal hypotheses' temperature could drift and absorb what the first
+    // transformation shows of the stiffness).
     for (int seed : kSeeds)
         for (const char* w : {"thesis-partial", "square-10s"}) {
             const Scores p = score(c, w, seed);
@@ -226,6 +228,8 @@ TEST(SelfsenseEstimator, StiffnessErrorIsReducedWhereTheResistanceShowsIt) {
         }
     const Scores full = score(c, "thesis-full", 7);
     EXPECT_LE(full.self.rmse_true_mm, 0.5 * full.open.rmse_true_mm) << label(c.name, "thesis-full", 7);
+    const Scores decaying = score(c, "thesis-decaying", 1);
+    EXPECT_LE(decaying.self.rmse_true_mm, 0.4 * decaying.open.rmse_true_mm) << label(c.name, "thesis-decaying", 1);
 }
 
 TEST(SelfsenseEstimator, BandStaysHonestWhenAStiffnessErrorGoesUnnoticed) {
