@@ -25,6 +25,9 @@ namespace {
 struct PlantCase {
     const char* name;
     double h = 1, cv = 1, dT = 0, Rs = 0, Ks = 1;
+    // Errors outside the parameters selfsense learns: the room (ambient and the wire's start
+    // temperature) warmer by dAmb, and the T^2 term of h scaled.
+    double dAmb = 0, h1 = 1;
 };
 
 MaterialParams plantParams(const PlantCase& c) {
@@ -38,6 +41,9 @@ MaterialParams plantParams(const PlantCase& c) {
     p.material.Mf += c.dT;
     p.R_series_ohm = c.Rs;
     p.spring.Ks_N_per_mm *= c.Ks;
+    p.T_amb_C += c.dAmb;
+    p.initial.T0 += c.dAmb;
+    p.convection.h1 *= c.h1;
     return p;
 }
 
@@ -230,6 +236,22 @@ TEST(SelfsenseEstimator, StiffnessErrorIsReducedWhereTheResistanceShowsIt) {
     EXPECT_LE(full.self.rmse_true_mm, 0.5 * full.open.rmse_true_mm) << label(c.name, "thesis-full", 7);
     const Scores decaying = score(c, "thesis-decaying", 1);
     EXPECT_LE(decaying.self.rmse_true_mm, 0.4 * decaying.open.rmse_true_mm) << label(c.name, "thesis-decaying", 1);
+}
+
+TEST(SelfsenseEstimator, PlantErrorsOutsideItsParametersAreAbsorbedAndCovered) {
+    // A room 2 degC warmer than the set says, or a convection whose T^2 term is 1.5x the set's,
+    // is no parameter selfsense learns; its h scale, Cv scale and temperature shift absorb it
+    // (full cycle 0.0075-0.0123 mm against the open loop's 0.088 / 0.153, band covering >= 0.99;
+    // docs, "Limits").
+    const PlantCase warm{"ambient+2", 1, 1, 0, 0, 1, 2.0, 1.0};
+    const PlantCase shape{"h1x1.5", 1, 1, 0, 0, 1, 0.0, 1.5};
+    for (const PlantCase& c : {warm, shape})
+        for (int seed : kSeeds)
+            for (const char* w : {"thesis-full", "square-10s"}) {
+                const Scores s = score(c, w, seed);
+                EXPECT_LE(s.self.rmse_true_mm, s.open.rmse_true_mm / 3) << label(c.name, w, seed);
+                expectHonest(s, label(c.name, w, seed));
+            }
 }
 
 TEST(SelfsenseEstimator, BandStaysHonestWhenAStiffnessErrorGoesUnnoticed) {
