@@ -26,6 +26,7 @@
 #include "app/gui/replay_panel.h"
 #include "app/gui/run_toolbar.h"
 #include "app/gui/state_views.h"
+#include "app/gui/status_bar_message.h"
 #include "app/gui/status_panel.h"
 #include "app/gui/theme.h"
 #include "app/session/recording_export.h"
@@ -48,6 +49,8 @@ MainWindow::MainWindow(const QString& preferencesFile, QWidget* parent)
     toolbar_ = new RunToolbar(this);
     addToolBar(Qt::TopToolBarArea, toolbar_);
     addAction(toolbar_->estopAction()); // Esc works everywhere
+    message_ = new StatusBarMessage(statusBar());
+    statusBar()->addWidget(message_, 1);
     status_ = new StatusPanel(statusBar());
     buildDocks();
     buildMenus();
@@ -108,8 +111,8 @@ void MainWindow::buildDocks() {
             [this](const QString& f, const QString& t) { params_->setFieldText(f, t); });
     connect(filter_, &FilterPanel::editParamsRequested, this, [this] { showView(QStringLiteral("parameters")); });
     connect(devices_, &DevicesPanel::choiceChanged, this, &MainWindow::updateRigLimit);
-    connect(replay_, &ReplayPanel::message, this, [this](const QString& m) { statusBar()->showMessage(m, 8000); });
-    connect(analysis_, &AnalysisPanel::message, this, [this](const QString& m) { statusBar()->showMessage(m, 8000); });
+    connect(replay_, &ReplayPanel::message, this, [this](const QString& m) { showStatus(m, 8000); });
+    connect(analysis_, &AnalysisPanel::message, this, [this](const QString& m) { showStatus(m, 8000); });
 
     // Replay of a recording feeds the same views.
     connect(&player_, &app::RecordingPlayer::rowsReset, this, [this] {
@@ -154,14 +157,14 @@ void MainWindow::buildMenus() {
             const QString p = QFileDialog::getSaveFileName(this, tr("Export CSV"), QStringLiteral("export.csv"), tr("CSV (*.csv)"));
             if (p.isEmpty()) return;
             const QString err = exportCsv(p, visible);
-            statusBar()->showMessage(err.isEmpty() ? tr("written: %1").arg(p) : err, 8000);
+            showStatus(err.isEmpty() ? tr("written: %1").arg(p) : err, 8000);
         });
     for (const char* ext : {"png", "svg"})
         file->addAction(tr("Export all plots as %1…").arg(QString::fromLatin1(ext).toUpper()), this, [this, ext] {
             const QString dir = QFileDialog::getExistingDirectory(this, tr("Export plots into"));
             if (dir.isEmpty()) return;
             const QStringList errors = exportPlots(dir, QString::fromLatin1(ext));
-            statusBar()->showMessage(errors.isEmpty() ? tr("plots written to %1").arg(dir) : errors.join(QStringLiteral("; ")), 8000);
+            showStatus(errors.isEmpty() ? tr("plots written to %1").arg(dir) : errors.join(QStringLiteral("; ")), 8000);
         });
     file->addSeparator();
     file->addAction(tr("Quit"), QKeySequence::Quit, this, &QWidget::close);
@@ -240,7 +243,7 @@ void MainWindow::connectSession() {
     connect(toolbar_, &RunToolbar::startRequested, this, [this] {
         const QString err = startRun();
         if (!err.isEmpty()) {
-            statusBar()->showMessage(err, 15000);
+            showStatus(err, 15000);
             QMessageBox* box = new QMessageBox(QMessageBox::Warning, tr("Cannot start"), err, QMessageBox::Ok, this);
             box->setAttribute(Qt::WA_DeleteOnClose);
             box->open();
@@ -261,7 +264,7 @@ void MainWindow::connectSession() {
         status_->showStats(session_.stats());
         devices_->showStats(session_.stats());
     });
-    connect(&session_, &app::SessionController::message, this, [this](const QString& m) { statusBar()->showMessage(m, 10000); });
+    connect(&session_, &app::SessionController::message, this, [this](const QString& m) { showStatus(m, 10000); });
     connect(&session_, &app::SessionController::deviceFault, devices_, &DevicesPanel::showFault);
     connect(&session_, &app::SessionController::recordingStarted, this, [this](const QString& p) { status_->showRecording(p, true); });
     connect(&session_, &app::SessionController::recordingClosed, this, [this](const QString& p) {
@@ -300,7 +303,7 @@ void MainWindow::updateRigLimit() {
         else if (c.kind == app::RigChoice::Kind::RigFile && !c.rigFile.empty())
             limit = dev::loadRigConfig(c.rigFile).limits.maxVoltage_V;
     } catch (const std::exception& e) {
-        statusBar()->showMessage(QString::fromStdString(e.what()), 10000);
+        showStatus(QString::fromStdString(e.what()), 10000);
     }
     designer_->setRigLimit(limit);
 }
@@ -487,21 +490,21 @@ CalibrationPanel* MainWindow::calibrationPanel() {
             app::FilterChoice c = filter_->choice();
             c.settings.r = r;
             filter_->setChoice(c);
-            statusBar()->showMessage(tr("filter measurement variance r = %1 Ω² (from the noise calibration)").arg(r, 0, 'g', 4),
+            showStatus(tr("filter measurement variance r = %1 Ω² (from the noise calibration)").arg(r, 0, 'g', 4),
                                      10000);
         });
         connect(calibration_, &CalibrationPanel::processNoiseChosen, this, [this](double q) {
             app::FilterChoice c = filter_->choice();
             c.settings.q = q;
             filter_->setChoice(c);
-            statusBar()->showMessage(tr("filter process noise q = %1 (from the Q sweep)").arg(q, 0, 'g', 4), 10000);
+            showStatus(tr("filter process noise q = %1 (from the Q sweep)").arg(q, 0, 'g', 4), 10000);
         });
     }
     return calibration_;
 }
 
 void MainWindow::offerCalibratedParams(const QString& path) {
-    statusBar()->showMessage(tr("calibrated parameter set written: %1").arg(path), 10000);
+    showStatus(tr("calibrated parameter set written: %1").arg(path), 10000);
     if (session_.isActive() || !params_->isEnabled()) return;
     // Offer, never impose: the operator may calibrate several things before switching sets.
     if (!autoAcceptCalibrated_ &&
@@ -512,7 +515,7 @@ void MainWindow::offerCalibratedParams(const QString& path) {
     QString err;
     if (params_->loadFile(path, &err)) {
         paramsSpec_ = path;
-        statusBar()->showMessage(tr("parameter set in use: %1").arg(path), 10000);
+        showStatus(tr("parameter set in use: %1").arg(path), 10000);
     } else {
         QMessageBox::warning(this, tr("Calibrated parameter set"), err);
     }
@@ -572,7 +575,7 @@ void MainWindow::rebuildRecentMenu() {
     for (const QString& p : recent)
         recentMenu_->addAction(p, this, [this, p] {
             QString err;
-            if (!openSession(p, &err)) statusBar()->showMessage(err, 10000);
+            if (!openSession(p, &err)) showStatus(err, 10000);
         });
     recentMenu_->setEnabled(!recent.isEmpty());
 }
@@ -612,6 +615,8 @@ void MainWindow::showEvent(QShowEvent* e) {
         defaultState_ = saveState();
     });
 }
+
+void MainWindow::showStatus(const QString& text, int timeoutMs) { message_->showMessage(text, timeoutMs); }
 
 void MainWindow::closeEvent(QCloseEvent* e) {
     if (session_.isActive()) session_.stop(); // 0 V first; the controller's destructor closes the file

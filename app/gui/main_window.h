@@ -36,6 +36,7 @@ class LiveViews;
 class ReplayPanel;
 class RunToolbar;
 class StateViews;
+class StatusBarMessage;
 class StatusPanel;
 
 class MainWindow : public QMainWindow {
@@ -81,6 +82,9 @@ public:
     void offerCalibratedParams(const QString& path);
     void setAutoAcceptCalibratedParams(bool on) { autoAcceptCalibrated_ = on; }
     QString paramsSpec() const { return paramsSpec_; }
+    // A transient message in the status bar (status_bar_message.h).
+    void showStatus(const QString& text, int timeoutMs);
+    StatusBarMessage* statusMessage() const { return message_; }
 
 protected:
     void closeEvent(QCloseEvent* e) override;
@@ -112,6 +116,7 @@ private:
     ui::ParameterSetEditor* params_;
     AnalysisPanel* analysis_;
     ReplayPanel* replay_;
+    StatusBarMessage* message_;
     StatusPanel* status_;
     CalibrationPanel* calibration_ = nullptr;
     bool autoAcceptCalibrated_ = false;

@@ -19,6 +19,7 @@
 #include "app/gui/main_window.h"
 #include "app/gui/run_toolbar.h"
 #include "app/gui/state_views.h"
+#include "app/gui/status_bar_message.h"
 #include "app/gui/status_panel.h"
 #include "io/recording_reader.h"
 #include "waveform/waveform_loader.h"
@@ -288,6 +289,31 @@ TEST(MainWindow, TheRigTabSetsTheSimulatedWireOffTheFiltersSet) {
     const auto settings = win.w->collectSettings();
     ASSERT_TRUE(settings.has_value());
     EXPECT_DOUBLE_EQ(settings->rig.plantDeviation.stiffScale, 1.05);
+}
+
+TEST(MainWindow, ALongStatusMessageIsElidedToTheRoomTheLabelsLeaveAndKeptWholeInTheTooltip) {
+    Window win;
+    QTest::qWait(50);  // lay the status bar out
+    sma::gui::StatusBarMessage* msg = win.w->statusMessage();
+    const QString longText = QStringLiteral("running on ") + QString(400, QLatin1Char('x'));
+    win.w->showStatus(longText, 0);
+    EXPECT_LT(msg->text().size(), longText.size());
+    EXPECT_TRUE(msg->text().endsWith(QChar(0x2026))) << msg->text().toStdString();
+    EXPECT_LE(msg->fontMetrics().horizontalAdvance(msg->text()), msg->width());
+    EXPECT_EQ(msg->toolTip(), longText);
+    // The labels right of it grow during a run: the message is elided again to what is left.
+    const int before = msg->fontMetrics().horizontalAdvance(msg->text());
+    win.w->statusPanel()->showRecording(QStringLiteral("/a/very/long/path/") + QString(60, QLatin1Char('r')) +
+                                            QStringLiteral("/run.csv"),
+                                        true);
+    QTest::qWait(50);
+    EXPECT_LT(msg->fontMetrics().horizontalAdvance(msg->text()), before);
+    EXPECT_LE(msg->fontMetrics().horizontalAdvance(msg->text()), msg->width());
+    EXPECT_EQ(msg->fullText(), longText);
+    win.w->showStatus(QStringLiteral("written: a.csv"), 0);
+    EXPECT_EQ(msg->text(), QStringLiteral("written: a.csv"));
+    win.w->showStatus(QStringLiteral("gone soon"), 30);
+    EXPECT_TRUE(sma::test::waitFor([&] { return msg->text().isEmpty(); }, 2000));
 }
 
 TEST(StatusPanel, TheLearnedParametersReadAsTheWireAgainstItsSet) {
