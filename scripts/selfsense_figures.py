@@ -5,8 +5,8 @@ judges the estimator: each plant case is one edited copy of the builtin set give
 `estimate --filter all --json` scores every filter against the truth columns.
 
 Prints one markdown row per case and waveform (open loop, best thesis variant per seed,
-selfsense RMSE / max per seed, the verdict on the issue's targets 1-5) and a summary of the
-targets. Needs only python3 and a built smasense-cli.
+selfsense RMSE / max per seed, the verdict on the issue's targets 1-5; on the beam target 7 and
+the factor over the open loop) and a summary of the targets. Needs only python3 and a built smasense-cli.
 
 usage: scripts/selfsense_figures.py [--cli build/app/smasense-cli] [--seeds 1,3,7]
            [--cases matched,h0.9,...] [--waves thesis-full,...] [--system spring|beam]
@@ -76,6 +76,18 @@ def score(cli, plant_json, wave, seed, system, work):
     return out['filters']
 
 
+def beam_verdict(case, wave, ol, runs):
+    """The beam: target 7 (h x 0.9 on thesis-full at least 3x better than the open loop); elsewhere
+    how many times better than the open loop (the spring's targets do not apply)."""
+    tally = {}
+    if ol <= 0.03:
+        return 'matched' if case == 'matched' else '–', tally
+    q = [ol / s['rmse_true_mm'] for s in runs['self']]
+    if case == 'h0.9' and wave == 'thesis-full':
+        tally['7'] = (sum(x >= 3 for x in q), len(q))
+    return '%.1f–%.1f× better than the open loop' % (min(q), max(q)), tally
+
+
 def verdict(case, ol, best, runs):
     """Targets 1-5 of issue 4 per seed; returns (text, {target: (met, total)})."""
     miss, tally = [], {}
@@ -136,7 +148,8 @@ def main():
                     runs['self'].append(fl['selfsense'])
                     best.append(min(fl[t]['rmse_true_mm'] for t in THESIS))
                     ol = (fl['openloop']['rmse_true_mm'], fl['openloop']['max_err_true_mm'])
-                text, tally = verdict(case, ol[0], best, runs)
+                text, tally = (beam_verdict(case, wave, ol[0], runs) if a.system == 'beam' else
+                               verdict(case, ol[0], best, runs))
                 for t, (m, n) in tally.items():
                     tm, tn = totals.get(t, (0, 0))
                     totals[t] = (tm + m, tn + n)
