@@ -490,8 +490,7 @@ CalibrationPanel* MainWindow::calibrationPanel() {
             app::FilterChoice c = filter_->choice();
             c.settings.r = r;
             filter_->setChoice(c);
-            showStatus(tr("filter measurement variance r = %1 Ω² (from the noise calibration)").arg(r, 0, 'g', 4),
-                                     10000);
+            showStatus(tr("filter measurement variance r = %1 Ω² (from the noise calibration)").arg(r, 0, 'g', 4), 10000);
         });
         connect(calibration_, &CalibrationPanel::processNoiseChosen, this, [this](double q) {
             app::FilterChoice c = filter_->choice();
