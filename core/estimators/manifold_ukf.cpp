@@ -29,6 +29,7 @@ void ManifoldUkf::reset() {
     g_.x.setZero();
     g_.x(iT) = ws_.T;
     g_.x(iAh) = priors_.lnAh_mean;
+    g_.x(iKs) = priors_.lnKs_mean;
     Vec<N> sd;
     sd << priors_.T_sd_C, priors_.lnAh_sd, priors_.lnAc_sd, priors_.dTtr_sd_C, priors_.Rs_sd_ohm,
         std::max(priors_.lnKs_sd, 1e-6);

@@ -28,6 +28,7 @@ struct ManifoldPriors {
     double T_sd_C = 0.5;
     double lnAh_sd = ParameterUncertainty{}.h_rel_sd;    // h within about ±20 %
     double lnAh_mean = 0.0;    // prior mean of ln a_h (off 0 for one term of a Gaussian sum)
+    double lnKs_mean = 0.0;    // prior mean of ln s_K (off 0 for one term of a Gaussian sum)
     double lnAc_sd = ParameterUncertainty{}.Cv_rel_sd;   // Cv within about ±10 %
     // Transformation temperatures within about ±3.5 °C. Before the first transformation only
     // T - dTtr matters and nothing in R shows it; a wider prior lets the "not yet" evidence

@@ -40,7 +40,8 @@ SelfsenseOptions::SelfsenseOptions(const ParameterUncertainty& u) {
     nominal.qT = 1e-5;
     nominal.qRs = 1e-7;
     stiffnessOff = nominal;
-    stiffnessOff.lnKs_sd = std::max(0.02, 2.0 * u.stiffness_rel_sd);
+    stiffSplit = std::max(0.03, 2.0 * u.stiffness_rel_sd);
+    stiffnessOff.lnKs_sd = 0.5 * stiffSplit;
 }
 
 namespace {
@@ -53,16 +54,24 @@ ManifoldPriors learnedTerm(const SelfsenseOptions& opt, double sign) {
     }
     return p;
 }
+// One term of S's Gaussian sum over ln s_K (sign -1: softer than calibrated, +1: stiffer).
+ManifoldPriors stiffnessOffTerm(const SelfsenseOptions& opt, double sign) {
+    ManifoldPriors p = opt.stiffnessOff;
+    p.lnKs_mean = opt.stiffnessOff.lnKs_mean + sign * opt.stiffSplit;
+    return p;
+}
 } // namespace
 
 SelfsenseEstimator::SelfsenseEstimator(const SmaModel& model, const EstimatorSettings& settings,
                                        const SelfsenseOptions& opt)
     : h_{ManifoldUkf(model, settings, learnedTerm(opt, -1.0)), ManifoldUkf(model, settings, learnedTerm(opt, +1.0)),
-         ManifoldUkf(model, settings, opt.nominal), ManifoldUkf(model, settings, opt.stiffnessOff)},
+         ManifoldUkf(model, settings, opt.nominal), ManifoldUkf(model, settings, stiffnessOffTerm(opt, -1.0)),
+         ManifoldUkf(model, settings, stiffnessOffTerm(opt, +1.0))},
       opt_(opt) {
     const double pN = opt.priorNominal, pS = opt.priorStiffnessOff;
     const double pA = std::log(std::max(1e-12, 0.5 * (1.0 - pN - pS)));
-    logPrior_ = {pA, pA, std::log(std::max(1e-12, pN)), std::log(std::max(1e-12, pS))};
+    const double lS = std::log(std::max(1e-12, 0.5 * pS));
+    logPrior_ = {pA, pA, std::log(std::max(1e-12, pN)), lS, lS};
     reset();
 }
 
@@ -159,7 +168,7 @@ const Estimate& SelfsenseEstimator::step(const Sample& s) {
                                           [&](int k) { return est[k].paramsSd[i] * est[k].paramsSd[i]; },
                                           e_.params[i]));
     }
-    e_.params[5] = w[3];
+    e_.params[5] = w[3] + w[4];
     e_.paramsSd[5] = std::numeric_limits<double>::quiet_NaN();
     e_.diverged = false;
     return e_;

@@ -12,7 +12,10 @@
 //       wire is ahead or behind), which one Gaussian cannot hold;
 //   N - the nominal wire: h, Cv and the transformation temperatures (nearly) fixed at the
 //       set's values, T and the series resistance learned, the stiffness as calibrated;
-//   S - the nominal heat balance, but the stiffness may be off (2 %).
+//   S - the nominal heat balance, but the stiffness may be off: a Gaussian sum of two filters
+//       (S-: softer, S+: stiffer than calibrated, at x0.97 and x1.03 with 1.5 %
+//       each by default), whose sum has the weight a few-% stiffness error needs early, where
+//       one Gaussian at 0 would have it only in its tail.
 // The stiffness is nearly invisible in the resistance, so learning it when it is right
 // costs accuracy (the price of an extra unknown), while not learning it when it is wrong
 // leaves a displacement error the resistance cannot correct. The same holds for h, Cv and
@@ -33,15 +36,18 @@ namespace sma::est {
 struct SelfsenseOptions {
     ManifoldPriors learned;       // hypothesis A as the set states it (split in two below)
     ManifoldPriors nominal;       // hypothesis N
-    ManifoldPriors stiffnessOff;  // hypothesis S
+    ManifoldPriors stiffnessOff;  // one term of hypothesis S (its mean is set per term)
     // Prior probabilities of N and S (A has the rest). N at 0.1 rather than 0.05 keeps more
     // margin on the matched plant (worst 0.0100 mm against 0.0124, measured before N and S got
-    // their smaller drifts) at a small cost in the stiffness rows. S at 0.12 would meet one more
-    // stiffness run but leave the matched plant at 0.0136 mm (0.0110 at 0.05), and a larger S
-    // lets its loose stiffness stand in for a heat-capacity error (Cv x 0.9, thesis-full,
-    // seed 1: 0.027-0.031 mm against 0.0195).
+    // their smaller drifts) at a small cost in the stiffness rows. S (its two terms together)
+    // at 0.03: the issue's cases are the same from 0.03 to 0.05 (seeds 1-11: 14 misses, Ks x 1.05
+    // on 43 of 44), but with the rig's divider noise a larger S takes noise for a stiffness
+    // error (rig-like matched plant, worst RMSE 0.0197 mm at 0.03, 0.0229 at 0.05; 0.0167
+    // with the single S before), and at 0.02 the stiffness rows lose (40 of 44).
     double priorNominal = 0.1;
-    double priorStiffnessOff = 0.05;
+    double priorStiffnessOff = 0.03;  // S- and S+ together
+    // S's terms sit at ln s_K = -/+ stiffSplit, each with stiffnessOff.lnKs_sd.
+    double stiffSplit = 0.03;
     double maxLogOdds = 20.0;   // keeps every hypothesis revivable (a slow Markov switch)
     // Stiffness floor of the displacement band: an sd of ln Ks the band keeps whatever the
     // data say (the displacement from the start scales with 1/Ks, so this adds
@@ -58,17 +64,18 @@ struct SelfsenseOptions {
     // The priors that follow from how well the parameter set is known (its "uncertainty"
     // section). A takes them as they are. N keeps h, Cv and the temperatures at the set's values
     // (within 0.5 %, 0.5 %, 0.1 °C, or the stated spread if tighter) and the stiffness as stated.
-    // S is N with the stiffness within max(2 %, 2 x stated). 2 % against 1.5 % or 3 %: with 3 %
-    // the matched full cycle of seed 1 fails (0.0172 mm); the old "heat balance and stiffness
-    // both free" hypothesis (3 %) learned the stiffness less and cost seed 1 more (0.0134 mm
-    // matched, docs "Figures"). The defaults of ParameterUncertainty give the tested priors.
+    // S is N with the stiffness off: its two terms at -/+ max(3 %, 2 x stated), each with half
+    // that. Against one S at 2 % (seeds 1-11): misses of the targets 18 -> 14, Ks x 1.05 met
+    // on 43 of 44 runs instead of 39, the matched worst case 0.0093 -> 0.0096 mm (docs,
+    // "Figures"). One S at 3 % failed the matched full cycle of seed 1 (0.0172 mm) when N's and
+    // S's temperature still drifted. The defaults of ParameterUncertainty give the tested priors.
     explicit SelfsenseOptions(const ParameterUncertainty& u);
     SelfsenseOptions() : SelfsenseOptions(ParameterUncertainty{}) {}
 };
 
 class SelfsenseEstimator final : public Estimator {
 public:
-    static constexpr int kHypotheses = 4;  // A-, A+, N, S
+    static constexpr int kHypotheses = 5;  // A-, A+, N, S-, S+
     SelfsenseEstimator(const SmaModel& model, const EstimatorSettings& settings, const SelfsenseOptions& opt = {});
     std::string name() const override { return "selfsense"; }
     void reset() override;
@@ -79,7 +86,7 @@ public:
     }
     const kf::FilterDiagnostics& diagnostics() const override { return h_[0].diagnostics(); }
     double probabilityNominal() const { return probability(2); }
-    double probabilityStiffnessOff() const { return probability(3); }
+    double probabilityStiffnessOff() const { return probability(3) + probability(4); }
     double probability(int k) const;
 
 private:

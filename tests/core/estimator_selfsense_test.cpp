@@ -345,7 +345,8 @@ TEST(SelfsenseEstimator, RigDividerNoiseLowHeatTransferStillTenTimesBetterThanTh
 
 TEST(SelfsenseEstimator, PriorsFollowHowWellTheParameterSetIsKnown) {
     // A: the set's spreads as stated; N: the heat balance and the temperatures as in the set,
-    // the stiffness as stated; S: N with the stiffness possibly off (>= 2 %).
+    // the stiffness as stated; S: N with the stiffness possibly off, two terms at -/+
+    // max(3 %, 2 x stated) with half that each.
     ParameterUncertainty u;
     u.h_rel_sd = 0.05;
     u.Cv_rel_sd = 0.04;
@@ -363,10 +364,12 @@ TEST(SelfsenseEstimator, PriorsFollowHowWellTheParameterSetIsKnown) {
     EXPECT_EQ(o.nominal.qLnAh, 0.0);
     EXPECT_EQ(o.nominal.Rs_sd_ohm, 0.1);
     EXPECT_EQ(o.nominal.lnKs_sd, 0.002);
-    EXPECT_EQ(o.stiffnessOff.lnKs_sd, 0.02);
+    EXPECT_EQ(o.stiffSplit, 0.03);
+    EXPECT_EQ(o.stiffnessOff.lnKs_sd, 0.015);
     EXPECT_EQ(o.stiffnessOff.lnAh_sd, 0.0005);
     u.stiffness_rel_sd = 0.05;  // an uncalibrated spring
-    EXPECT_EQ(est::SelfsenseOptions(u).stiffnessOff.lnKs_sd, 0.1);
+    EXPECT_EQ(est::SelfsenseOptions(u).stiffSplit, 0.1);
+    EXPECT_EQ(est::SelfsenseOptions(u).stiffnessOff.lnKs_sd, 0.05);
     EXPECT_EQ(est::SelfsenseOptions(u).nominal.lnKs_sd, 0.05);
 }
 
