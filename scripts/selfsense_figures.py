@@ -147,6 +147,7 @@ def main():
                     fl = score(a.cli, plant_json, wave, seed, a.system, work)
                     runs['self'].append(fl['selfsense'])
                     best.append(min(fl[t]['rmse_true_mm'] for t in THESIS))
+                    # The open loop never reads R, so it is the same for every seed.
                     ol = (fl['openloop']['rmse_true_mm'], fl['openloop']['max_err_true_mm'])
                 text, tally = (beam_verdict(case, wave, ol[0], runs) if a.system == 'beam' else
                                verdict(case, ol[0], best, runs))

@@ -66,7 +66,7 @@ struct SelfsenseOptions {
     // (within 0.5 %, 0.5 %, 0.1 °C, or the stated spread if tighter) and the stiffness as stated.
     // S is N with the stiffness off: its two terms at -/+ max(3 %, 2 x stated), each with half
     // that. Against one S at 2 % (seeds 1-11): misses of the targets 18 -> 14, Ks x 1.05 met
-    // on 43 of 44 runs instead of 39, the matched worst case 0.0093 -> 0.0096 mm (docs,
+    // on 43 of 44 runs instead of 39, the matched worst case 0.0093 -> 0.0087 mm (docs,
     // "Figures"). One S at 3 % failed the matched full cycle of seed 1 (0.0172 mm) when N's and
     // S's temperature still drifted. The defaults of ParameterUncertainty give the tested priors.
     explicit SelfsenseOptions(const ParameterUncertainty& u);

@@ -102,7 +102,6 @@ double SmaModel::netPower(double T, double Rw, double V, const ModelAdjust& adj)
     return joule - convectionLoss_W(T, joule, adj);
 }
 
-
 ModelRates SmaModel::rates(double T, double sigma, Transformation status, const PhaseMemory& mem, double V,
                            const ModelAdjust& adj) const {
     const auto& m = p_.material;
