@@ -222,11 +222,11 @@ TEST(SelfsenseEstimator, StiffnessErrorIsReducedWhereTheResistanceShowsIt) {
             const Scores s = score(c, w, seed);
             EXPECT_LE(s.self.rmse_true_mm, 1.25 * s.open.rmse_true_mm) << label(c.name, w, seed);
         }
-    // Where it is learned in time (seeds 1 / 7): partial 0.0098 / 0.0056 mm and square 0.0143 /
-    // 0.0194 mm against the open loop's 0.0672 and 0.0629; the full cycle with seed 7, 0.0114
-    // mm against 0.0497; the decaying sine with seed 1, 0.0087 mm against 0.0266 (0.0120 while
+    // Where it is learned in time (seeds 1 / 7): partial 0.0074 / 0.0052 mm and square 0.0120 /
+    // 0.0167 mm against the open loop's 0.0672 and 0.0629; the full cycle with seed 7, 0.0083
+    // mm against 0.0497; the decaying sine with seed 1, 0.0066 mm against 0.0266 (0.0120 while
     // the nominal hypotheses' temperature could drift and absorb what the first
-    // transformation shows of the stiffness).
+    // transformation shows of the stiffness, 0.0087 with one stiffness-off filter).
     for (int seed : kSeeds)
         for (const char* w : {"thesis-partial", "square-10s"}) {
             const Scores p = score(c, w, seed);
