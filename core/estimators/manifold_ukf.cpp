@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace sma::est {
 
@@ -93,7 +94,14 @@ double ManifoldUkf::solveManifold(double T, const ModelAdjust& a, Transformation
     const double C = C_of(a);
     const bool passiveLinear = status == Transformation::Passive && model_.biasIsLinear();
     double s = guess;
-    for (int it = 0; it < 20; ++it) {
+    // g rises with sigma (dg below), so the root is bracketed by the points where g was seen
+    // negative (lo) and positive (hi). Where the fractions saturate (xiS reaching 1 in the
+    // forward strip) g has kinks across which plain Newton can cycle for good - seen: two
+    // points 75 MPa apart, 500 MPa off the manifold, returned after the last iteration as
+    // the wire's stress (a 1.4 mm jump of the displacement). A Newton step that leaves the
+    // bracket is replaced by bisection, which always converges.
+    double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
+    for (int it = 0; it < 60; ++it) {
         f = model_.fractions(T, s, status, mem, a);
         const double eps = model_.strain(s, a);
         const double A1 = model_.dStrain(s, a);
@@ -110,7 +118,11 @@ double ManifoldUkf::solveManifold(double T, const ModelAdjust& a, Transformation
         // g is affine in sigma and one Newton step lands on the root (the confirming
         // evaluation would find a step of ~1e-13 MPa); f holds there too.
         if (passiveLinear && std::abs(step) <= 50.0) return s - step;
-        s -= std::clamp(step, -50.0, 50.0);
+        (g > 0 ? hi : lo) = s;
+        double next = s - std::clamp(step, -50.0, 50.0);
+        if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);  // both ends are known here
+        if (hi - lo < 1e-5) return next;
+        s = next;
     }
     f = model_.fractions(T, s, status, mem, a);
     return s;

@@ -45,4 +45,27 @@ TEST(ManifoldUkf, StressSolveLandsOnTheManifoldWithTheSpring) { expectOnManifold
 
 TEST(ManifoldUkf, StressSolveLandsOnTheManifoldWithTheBeam) { expectOnManifold(SystemKind::Beam); }
 
+TEST(ManifoldUkf, StressSolveConvergesWhereTheDetwinnedFractionSaturates) {
+    // A wire met in a run (combined plant error, thesis-partial): fully martensitic, in the
+    // forward strip, with its stress-induced fraction near where it saturates at 1. Plain
+    // Newton cycled there between two points 75 MPa apart and returned one of them, 500 MPa
+    // off the manifold. The solve must land on the manifold from any guess, and from the
+    // wire's own stress on the root next to it (here the law has more than one: the memory's
+    // forward kinetics make xiS fall again above ~80 MPa, so g is not monotone).
+    const SmaModel model(loadParams("thesis-table-3.1"), SystemKind::Spring);
+    const est::ManifoldUkf ukf(model, est::EstimatorSettings{});
+    ModelAdjust a;
+    a.dTtr_C = 4.85;
+    const PhaseMemory mem{79.604, 53.662, 1.0, 0.748, 0.0};
+    const double T = 58.505, own = 79.626;
+    const WireState w0 = model.initialState();
+    const double C0 = model.invariantC(w0.T, w0.sigma, w0.xi, w0.xiS);
+    for (double guess : {own, 40.0, 133.6, 200.0}) {
+        const double s = ukf.sigmaOnManifold(T, a, Transformation::Forward, mem, guess);
+        const PhaseFractions f = model.fractions(T, s, Transformation::Forward, mem, a);
+        EXPECT_NEAR(model.invariantC(T, s, f.xi, f.xiS, a) - C0, 0.0, 1e-3) << "guess " << guess;
+        if (guess == own) EXPECT_NEAR(s, own, 0.1);
+    }
+}
+
 } // namespace
