@@ -12,6 +12,17 @@ SelfsenseOptions::SelfsenseOptions(const ParameterUncertainty& u) {
     learned.dTtr_sd_C = u.transformation_T_sd_C;
     learned.Rs_sd_ohm = u.R_series_sd_ohm;
     learned.lnKs_sd = u.stiffness_rel_sd;
+    // A's wire is the model with other parameter values, so its temperature drifts only a
+    // little (1e-4 degC^2/s, 0.08 degC per minute; 0.02 before) and its heat parameters hardly
+    // at all (ln h and ln Cv 1e-8 per s instead of 1e-6: 0.08 % per minute against 0.8 %).
+    // With the larger drifts A forgot between the cycles of the decaying sine what the last
+    // transformation had shown, and at every later onset its temperature had walked off by
+    // 0.3-1 degC (h x 0.9, seed 3: 0.0068 mm, of which 72 % after the first cycle; 0.0055 mm
+    // with the small drifts). Seeds 1-11 (with the prior weights below): misses of the
+    // targets 14 -> 10. The price is a latent-heat error (not a learned parameter): with
+    // lambda x 0.8 / x 1.25 the RMSE rises 0.0176 / 0.0192 -> 0.0212 / 0.0244 mm (docs, Limits).
+    learned.qT = 1e-4;
+    learned.qLnAh = learned.qLnAc = 1e-8;
     nominal = learned;
     // N and S take the set's heat balance as exact: h and Cv within 0.05 %, the temperatures
     // within 0.01 °C, no drift (0.5 %, 0.5 %, 0.1 °C and a small drift before: seeds 1-11,

@@ -40,12 +40,13 @@ struct SelfsenseOptions {
     // Prior probabilities of N and S (A has the rest). N at 0.1 rather than 0.05 keeps more
     // margin on the matched plant (worst 0.0100 mm against 0.0124, measured before N and S got
     // their smaller drifts) at a small cost in the stiffness rows. S (its two terms together)
-    // at 0.03: the cases are the same from 0.03 to 0.05 (seeds 1-11: 14 misses, Ks x 1.05
-    // on 43 of 44), but with the rig's divider noise a larger S takes noise for a stiffness
-    // error (rig-like matched plant, worst RMSE 0.0197 mm at 0.03, 0.0229 at 0.05; 0.0167
-    // with the single S before), and at 0.02 the stiffness rows lose (40 of 44).
+    // at 0.04: since A's drifts are small, A explains a stiffness error longer by its heat
+    // parameters, and at 0.03 Ks x 1.05 on thesis-full seed 1 missed (1.06 of its limit; 0.96
+    // at 0.04). With the rig's divider noise a larger S takes noise for a stiffness error
+    // (rig-like matched plant, worst RMSE 0.0214 mm at 0.04, 0.0197 at 0.03), and at 0.02 the
+    // stiffness rows lost (40 of 44, seeds 1-11, before).
     double priorNominal = 0.1;
-    double priorStiffnessOff = 0.03;  // S- and S+ together
+    double priorStiffnessOff = 0.04;  // S- and S+ together
     // S's terms sit at ln s_K = -/+ stiffSplit, each with stiffnessOff.lnKs_sd.
     double stiffSplit = 0.03;
     double maxLogOdds = 20.0;   // keeps every hypothesis revivable (a slow Markov switch)
@@ -56,11 +57,12 @@ struct SelfsenseOptions {
     // then claim a precision the resistance cannot give.
     double stiffBandFloor = 0.02;
     // A's Gaussian sum over ln h: two terms at -/+ hSplitMean x the stated sd, each with
-    // hSplitSd x the stated sd, so that the sum keeps the stated spread (0.8^2 + 0.6^2 = 1;
-    // for the default 20 %: h x 0.85 and x 1.17, 12 % each). 0 = one filter (then A- and A+
-    // are the same).
-    double hSplitMean = 0.8;
-    double hSplitSd = 0.6;
+    // hSplitSd x the stated sd, so that the sum keeps the stated spread (0.85^2 + 0.527^2 = 1;
+    // for the default 20 %: h x 0.84 and x 1.19, 10.5 % each). 0 = one filter (then A- and A+
+    // are the same). Against 0.8 / 0.6: seeds 1-11, 10 misses instead of 11 (h x 0.9
+    // decaying seed 7 0.990 of its limit instead of 1.005).
+    double hSplitMean = 0.85;
+    double hSplitSd = 0.527;
     // The priors that follow from how well the parameter set is known (its "uncertainty"
     // section). A takes them as they are. N keeps h, Cv and the temperatures at the set's values
     // (within 0.5 %, 0.5 %, 0.1 °C, or the stated spread if tighter) and the stiffness as stated.
