@@ -41,6 +41,8 @@ void ManifoldUkf::reset() {
     started_ = false;
     diverged_ = false;
     haveFactor_ = false;
+    innovAvg_ = 0;
+    boost_ = 0;
 }
 
 const Estimate& ManifoldUkf::markDiverged(const Sample& s) {
@@ -247,7 +249,7 @@ const Estimate& ManifoldUkf::step(const Sample& smp) {
             g_.x = kf::sigmaMean<N, P>(sp.X, sp.wm);
             g_.P = kf::sigmaCovariance<N, P>(sp.X, sp.wc, g_.x);
             Vec<N> q;
-            q << priors_.qT, priors_.qLnAh, priors_.qLnAc, priors_.qdTtr, priors_.qRs, priors_.qLnKs;
+            q << priors_.qT + boost_ * priors_.qTBoost, priors_.qLnAh, priors_.qLnAc, priors_.qdTtr, priors_.qRs, priors_.qLnKs;
             g_.P.diagonal() += q * dt;
             // With the thesis scheme every weight is positive, so this is a sum of outer
             // products plus a non-negative diagonal: positive semi-definite by construction.
@@ -296,6 +298,10 @@ const Estimate& ManifoldUkf::step(const Sample& smp) {
         const double S = Pzz + measurementVariance(smp, settings_);
         lastS_ = S;
         const double innov = smp.R_meas_ohm - zPred;
+        if (priors_.qTBoost > 0) {
+            innovAvg_ += priors_.boostRate * (innov / std::sqrt(S) - innovAvg_);
+            boost_ = std::clamp((std::abs(innovAvg_) - priors_.boostThreshold) / priors_.boostThreshold, 0.0, 1.0);
+        }
         Vec<N> K = Pxz / S;
         if (ws_.status == Transformation::Passive && priors_.freezeInPassive) {
             // Outside the transformation strips the resistance carries next to no information

@@ -50,7 +50,15 @@ struct ManifoldPriors {
     // wire. They differ at zone switches: when some points have entered a strip and the
     // mean has not, the mean wire still shows no transformation at all.
     bool outputFromPoints = true;
-    // Variance of the last predicted measurement (for mixing hypotheses).
+    // Innovation-driven temperature drift: when the innovations run biased for a while (an
+    // exponential average m of nu/sqrt(S) over ~1/boostRate samples), the heat balance is off
+    // in a way the learned parameters do not cover, and T gets qTBoost x clamp((|m| - thr) /
+    // thr, 0, 1) more drift until the predictions agree again. With consistent innovations m
+    // has an sd of sqrt(rate / (2 - rate)) = 0.16, so the default threshold (0.5, 3 sd) is
+    // rarely crossed by noise. 0 = off.
+    double qTBoost = 0.0;
+    double boostRate = 0.05;
+    double boostThreshold = 0.5;
 };
 
 class ManifoldUkf final : public Estimator {
@@ -106,6 +114,8 @@ private:
     bool started_ = false;
     bool diverged_ = false;
     double lastS_ = 0;
+    double innovAvg_ = 0;     // exponential average of nu / sqrt(S)
+    double boost_ = 0;        // 0..1: share of qTBoost in the next time update
     kf::SigmaScheme scheme_;
     // Cholesky factor of g_.P, valid while haveFactor_ (set by the measurement update, whose
     // covariance check takes it; the next time update spreads its points from it).

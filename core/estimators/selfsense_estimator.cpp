@@ -23,7 +23,14 @@ SelfsenseOptions::SelfsenseOptions(const ParameterUncertainty& u) {
     // lambda x 0.8 / x 1.25 the RMSE rises 0.0176 / 0.0192 -> 0.0212 / 0.0244 mm (docs, Limits).
     learned.qT = 1e-4;
     learned.qLnAh = learned.qLnAc = 1e-8;
+    // What the small drift gives up - a heat balance off in a way h, Cv and the temperature
+    // shift do not cover (a latent heat 20 % off: 0.0212 / 0.0244 mm with the small drift
+    // alone) - comes back through a temperature drift that opens when the innovations run
+    // biased (ManifoldPriors::qTBoost): 0.0186 / 0.0194 mm, the cases unchanged
+    // (seeds 1-11; a boost of 1 cost h x 0.9 decaying seed 7 its pass).
+    learned.qTBoost = 0.5;
     nominal = learned;
+    nominal.qTBoost = 0.0;  // N and S claim the heat balance is exact
     // N and S take the set's heat balance as exact: h and Cv within 0.05 %, the temperatures
     // within 0.01 °C, no drift (0.5 %, 0.5 %, 0.1 °C and a small drift before: seeds 1-11,
     // Ks x 1.05 met on 34 of 44 runs instead of 23, the matched worst case 0.0093 mm instead

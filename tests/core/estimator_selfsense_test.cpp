@@ -26,8 +26,8 @@ struct PlantCase {
     const char* name;
     double h = 1, cv = 1, dT = 0, Rs = 0, Ks = 1;
     // Errors outside the parameters selfsense learns: the room (ambient and the wire's start
-    // temperature) warmer by dAmb, and the T^2 term of h scaled.
-    double dAmb = 0, h1 = 1;
+    // temperature) warmer by dAmb, the T^2 term of h scaled, the latent heat scaled.
+    double dAmb = 0, h1 = 1, lambda = 1;
 };
 
 MaterialParams plantParams(const PlantCase& c) {
@@ -44,6 +44,7 @@ MaterialParams plantParams(const PlantCase& c) {
     p.T_amb_C += c.dAmb;
     p.initial.T0 += c.dAmb;
     p.convection.h1 *= c.h1;
+    p.material.lambda *= c.lambda;
     return p;
 }
 
@@ -252,6 +253,38 @@ TEST(SelfsenseEstimator, PlantErrorsOutsideItsParametersAreAbsorbedAndCovered) {
                 EXPECT_LE(s.self.rmse_true_mm, s.open.rmse_true_mm / 3) << label(c.name, w, seed);
                 expectHonest(s, label(c.name, w, seed));
             }
+}
+
+TEST(SelfsenseEstimator, BiasedInnovationsOpenTheTemperatureDriftOfTheLearnedWire) {
+    // A latent heat 25 % above the set's is no parameter selfsense learns, and A's small drift
+    // leaves its temperature to the heat balance; when the innovations run biased, A's drift
+    // opens (ManifoldPriors::qTBoost). Thesis-decaying, seed 1: 0.0217 mm with it, 0.0391 mm
+    // without (docs, "Limits").
+    const PlantCase c{"lambda1.25", 1, 1, 0, 0, 1, 0.0, 1.0, 1.25};
+    std::vector<ExperimentRow> rows;
+    SimulatedExperimentOptions o;
+    o.seed = 1;
+    runSimulatedExperiment(SmaModel(plantParams(c), SystemKind::Spring), loadWaveform("thesis-decaying"), o,
+                           [&](const ExperimentRow& r) { rows.push_back(r); });
+    est::EstimationInput in;
+    std::vector<double> truth;
+    for (const auto& r : rows) {
+        in.t.push_back(r.t_s);
+        in.V.push_back(r.V_sma_V);
+        in.R.push_back(r.R_meas_ohm);
+        truth.push_back(r.delta_true_mm);
+    }
+    in.deltaTrue = &truth;
+    const MaterialParams nominal = loadParams("thesis-table-3.1");
+    const SmaModel model(nominal, SystemKind::Spring);
+    est::SelfsenseOptions fixedDrift(nominal.uncertainty);
+    ASSERT_GT(fixedDrift.learned.qTBoost, 0.0);
+    fixedDrift.learned.qTBoost = 0.0;
+    est::SelfsenseEstimator with(model, est::EstimatorSettings{}, est::SelfsenseOptions(nominal.uncertainty));
+    est::SelfsenseEstimator without(model, est::EstimatorSettings{}, fixedDrift);
+    const est::RunMetrics a = est::runEstimator(with, in), b = est::runEstimator(without, in);
+    EXPECT_LE(a.rmse_true_mm, 0.7 * b.rmse_true_mm);
+    EXPECT_GE(a.cover2sigma_true, 0.85);
 }
 
 TEST(SelfsenseEstimator, BandStaysHonestWhenAStiffnessErrorGoesUnnoticed) {

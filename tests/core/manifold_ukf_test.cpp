@@ -64,7 +64,9 @@ TEST(ManifoldUkf, StressSolveConvergesWhereTheDetwinnedFractionSaturates) {
         const double s = ukf.sigmaOnManifold(T, a, Transformation::Forward, mem, guess);
         const PhaseFractions f = model.fractions(T, s, Transformation::Forward, mem, a);
         EXPECT_NEAR(model.invariantC(T, s, f.xi, f.xiS, a) - C0, 0.0, 1e-3) << "guess " << guess;
-        if (guess == own) EXPECT_NEAR(s, own, 0.1);
+        if (guess == own) {
+            EXPECT_NEAR(s, own, 0.1);
+        }
     }
 }
 
