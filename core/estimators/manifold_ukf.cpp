@@ -96,12 +96,14 @@ double ManifoldUkf::solveManifold(double T, const ModelAdjust& a, Transformation
     const double C = C_of(a);
     const bool passiveLinear = status == Transformation::Passive && model_.biasIsLinear();
     double s = guess;
-    // g rises with sigma (dg below), so the root is bracketed by the points where g was seen
+    // g mostly rises with sigma (dg below), so a root lies between the points where g was seen
     // negative (lo) and positive (hi). Where the fractions saturate (xiS reaching 1 in the
     // forward strip) g has kinks across which plain Newton can cycle for good - seen: two
     // points 75 MPa apart, 500 MPa off the manifold, returned after the last iteration as
     // the wire's stress (a 1.4 mm jump of the displacement). A Newton step that leaves the
-    // bracket is replaced by bisection, which always converges.
+    // bracket is replaced by bisection, which always converges to a root inside it (g need
+    // not be monotone there: the law can have more than one root, and starting from the
+    // previous stress keeps the one the wire is on).
     double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
     for (int it = 0; it < 60; ++it) {
         f = model_.fractions(T, s, status, mem, a);

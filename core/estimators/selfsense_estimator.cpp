@@ -17,9 +17,9 @@ SelfsenseOptions::SelfsenseOptions(const ParameterUncertainty& u) {
     // at all (ln h and ln Cv 1e-8 per s instead of 1e-6: 0.08 % per minute against 0.8 %).
     // With the larger drifts A forgot between the cycles of the decaying sine what the last
     // transformation had shown, and at every later onset its temperature had walked off by
-    // 0.3-1 degC (h x 0.9, seed 3: 0.0068 mm, of which 72 % after the first cycle; 0.0055 mm
-    // with the small drifts). Seeds 1-11 (with the prior weights below): misses of the
-    // targets 14 -> 10. The price is a latent-heat error (not a learned parameter): with
+    // 0.3-1 degC (h x 0.9, seed 3: 0.0068 mm, of which 72 % after the first cycle; 0.0050 mm
+    // with the small drifts and the prior weights below). Seeds 1-11: misses of the targets
+    // 14 -> 10. The price is a latent-heat error (not a learned parameter): with
     // lambda x 0.8 / x 1.25 the RMSE rises 0.0176 / 0.0192 -> 0.0212 / 0.0244 mm (docs, Limits).
     learned.qT = 1e-4;
     learned.qLnAh = learned.qLnAc = 1e-8;

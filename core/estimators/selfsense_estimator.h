@@ -65,7 +65,7 @@ struct SelfsenseOptions {
     double hSplitSd = 0.527;
     // The priors that follow from how well the parameter set is known (its "uncertainty"
     // section). A takes them as they are. N keeps h, Cv and the temperatures at the set's values
-    // (within 0.5 %, 0.5 %, 0.1 °C, or the stated spread if tighter) and the stiffness as stated.
+    // (within 0.05 %, 0.05 %, 0.01 °C, or the stated spread if tighter) and the stiffness as stated.
     // S is N with the stiffness off: its two terms at -/+ max(3 %, 2 x stated), each with half
     // that. Against one S at 2 % (seeds 1-11): misses of the targets 18 -> 14, Ks x 1.05 met
     // on 43 of 44 runs instead of 39, the matched worst case 0.0093 -> 0.0087 mm (docs,
