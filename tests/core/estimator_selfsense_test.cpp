@@ -52,6 +52,21 @@ struct Scores {
     est::RunMetrics self, open;
 };
 
+// A simulated recording of the plant (seeded noise) as the estimators' input, with the true
+// displacement for scoring (in.deltaTrue points at truth).
+void simulateInto(const MaterialParams& plant, SystemKind system, const std::string& wave, int seed,
+                  est::EstimationInput& in, std::vector<double>& truth) {
+    SimulatedExperimentOptions o;
+    o.seed = static_cast<std::uint64_t>(seed);
+    runSimulatedExperiment(SmaModel(plant, system), loadWaveform(wave), o, [&](const ExperimentRow& r) {
+        in.t.push_back(r.t_s);
+        in.V.push_back(r.V_sma_V);
+        in.R.push_back(r.R_meas_ohm);
+        truth.push_back(r.delta_true_mm);
+    });
+    in.deltaTrue = &truth;
+}
+
 // Simulated recordings are cached: several tests score the same run.
 // The filter's set is thesis-table-3.1 with the given "uncertainty" (default: the builtin's).
 MaterialParams nominalWith(const ParameterUncertainty& known) {
@@ -71,20 +86,9 @@ Scores score(const PlantCase& c, const std::string& wave, int seed = 7, SystemKi
     const std::string key = std::string(c.name) + "/" + wave + "/" + toString(system) + "/" + std::to_string(seed) +
                             "/" + keyOf(known);
     if (auto it = cache.find(key); it != cache.end()) return it->second;
-    std::vector<ExperimentRow> rows;
-    SimulatedExperimentOptions o;
-    o.seed = static_cast<std::uint64_t>(seed);
-    runSimulatedExperiment(SmaModel(plantParams(c), system), loadWaveform(wave), o,
-                           [&](const ExperimentRow& r) { rows.push_back(r); });
     est::EstimationInput in;
     std::vector<double> truth;
-    for (const auto& r : rows) {
-        in.t.push_back(r.t_s);
-        in.V.push_back(r.V_sma_V);
-        in.R.push_back(r.R_meas_ohm);
-        truth.push_back(r.delta_true_mm);
-    }
-    in.deltaTrue = &truth;
+    simulateInto(plantParams(c), system, wave, seed, in, truth);
     const MaterialParams nominal = nominalWith(known);
     auto self = est::makeEstimator("selfsense", nominal, system);
     auto open = est::makeEstimator("openloop", nominal, system);
@@ -261,20 +265,9 @@ TEST(SelfsenseEstimator, BiasedInnovationsOpenTheTemperatureDriftOfTheLearnedWir
     // opens (ManifoldPriors::qTBoost). Thesis-decaying, seed 1: 0.0217 mm with it, 0.0391 mm
     // without (docs, "Limits").
     const PlantCase c{"lambda1.25", 1, 1, 0, 0, 1, 0.0, 1.0, 1.25};
-    std::vector<ExperimentRow> rows;
-    SimulatedExperimentOptions o;
-    o.seed = 1;
-    runSimulatedExperiment(SmaModel(plantParams(c), SystemKind::Spring), loadWaveform("thesis-decaying"), o,
-                           [&](const ExperimentRow& r) { rows.push_back(r); });
     est::EstimationInput in;
     std::vector<double> truth;
-    for (const auto& r : rows) {
-        in.t.push_back(r.t_s);
-        in.V.push_back(r.V_sma_V);
-        in.R.push_back(r.R_meas_ohm);
-        truth.push_back(r.delta_true_mm);
-    }
-    in.deltaTrue = &truth;
+    simulateInto(plantParams(c), SystemKind::Spring, "thesis-decaying", 1, in, truth);
     const MaterialParams nominal = loadParams("thesis-table-3.1");
     const SmaModel model(nominal, SystemKind::Spring);
     est::SelfsenseOptions fixedDrift(nominal.uncertainty);
@@ -300,20 +293,9 @@ TEST(SelfsenseEstimator, BeamUnderLowHeatTransferIsThreeTimesBetterThanTheModel)
     // The beam rig's own convection (Table 4.1) scaled by 0.9.
     MaterialParams p = loadParams("thesis-table-3.1");
     p.beam.convection->scale = 0.9;
-    std::vector<ExperimentRow> rows;
-    SimulatedExperimentOptions o;
-    o.seed = 7;
-    runSimulatedExperiment(SmaModel(p, SystemKind::Beam), loadWaveform("thesis-full"), o,
-                           [&](const ExperimentRow& r) { rows.push_back(r); });
     est::EstimationInput in;
     std::vector<double> truth;
-    for (const auto& r : rows) {
-        in.t.push_back(r.t_s);
-        in.V.push_back(r.V_sma_V);
-        in.R.push_back(r.R_meas_ohm);
-        truth.push_back(r.delta_true_mm);
-    }
-    in.deltaTrue = &truth;
+    simulateInto(p, SystemKind::Beam, "thesis-full", 7, in, truth);
     const MaterialParams nominal = loadParams("thesis-table-3.1");
     auto self = est::makeEstimator("selfsense", nominal, SystemKind::Beam);
     auto open = est::makeEstimator("openloop", nominal, SystemKind::Beam);
