@@ -49,7 +49,13 @@ struct SelfsenseOptions {
     double priorStiffnessOff = 0.04;  // S- and S+ together
     // S's terms sit at ln s_K = -/+ stiffSplit, each with stiffnessOff.lnKs_sd.
     double stiffSplit = 0.03;
-    double maxLogOdds = 20.0;   // keeps every hypothesis revivable (a slow Markov switch)
+    // Every hypothesis stays within maxLogOdds of the best, so each can come back (a slow
+    // Markov switch). At 20 a hypothesis long dismissed could win a cooling onset for a few
+    // samples when A's innovations were briefly large there: h x 1.3 square-10s, seed 25,
+    // N (the set's h, 10 degC too hot) took 0.84 of the weight and the displacement jumped
+    // 0.9 mm at 45.1 s; seed 26 0.29 mm. At 30 both stay below 0.09 mm, and nothing else
+    // changes (seeds 1-30, all cases; rig-like, beam and the plant-error suite as before).
+    double maxLogOdds = 30.0;
     // Stiffness floor of the displacement band: an sd of ln Ks the band keeps whatever the
     // data say (the displacement from the start scales with 1/Ks, so this adds
     // stiffBandFloor * |delta| in quadrature). A 5 % stiffness error can go unnoticed for a

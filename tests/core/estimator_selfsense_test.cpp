@@ -280,6 +280,16 @@ TEST(SelfsenseEstimator, BiasedInnovationsOpenTheTemperatureDriftOfTheLearnedWir
     EXPECT_GE(a.cover2sigma_true, 0.85);
 }
 
+TEST(SelfsenseEstimator, ALongDismissedHypothesisDoesNotTakeOverAnOnset) {
+    // h x 1.3, square-10s, seed 25: with log-weights kept within 20 of the best, N (the set's
+    // h) took 0.84 of the weight for a few samples at the cooling onset at 45.1 s and the
+    // displacement jumped 0.9 mm (SelfsenseOptions::maxLogOdds).
+    const PlantCase c{"h1.3", 1.3};
+    const Scores s = score(c, "square-10s", 25);
+    EXPECT_LE(s.self.max_err_true_mm, 0.2) << label(c.name, "square-10s", 25);
+    EXPECT_LE(s.self.rmse_true_mm, 0.025) << label(c.name, "square-10s", 25);
+}
+
 TEST(SelfsenseEstimator, BandStaysHonestWhenAStiffnessErrorGoesUnnoticed) {
     // Seed 1: the evidence for the stiffness error never builds up on the full and partial
     // cycles, so the estimate stays near the model's (error about 0.1 mm in austenite). The
