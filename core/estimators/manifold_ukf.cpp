@@ -125,7 +125,7 @@ double ManifoldUkf::solveManifold(double T, const ModelAdjust& a, Transformation
         (g > 0 ? hi : lo) = s;
         double next = s - std::clamp(step, -50.0, 50.0);
         if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);  // both ends are known here
-        if (hi - lo < 1e-5) return next;
+        if (hi - lo < 1e-5) return s;  // s is an end of the bracket, and f is its fractions
         s = next;
     }
     f = model_.fractions(T, s, status, mem, a);

@@ -17,7 +17,7 @@ SelfsenseOptions::SelfsenseOptions(const ParameterUncertainty& u) {
     // at all (ln h and ln Cv 1e-8 per s instead of 1e-6: 0.08 % per minute against 0.8 %).
     // With the larger drifts A forgot between the cycles of the decaying sine what the last
     // transformation had shown, and at every later onset its temperature had walked off by
-    // 0.3-1 degC (h x 0.9, seed 3: 0.0068 mm, of which 72 % after the first cycle; 0.0050 mm
+    // 0.3-1 degC (h x 0.9, seed 3: 0.0068 mm, of which 55 % after the first cycle; 0.0050 mm
     // with the small drifts and the prior weights below). Seeds 1-11: misses of the targets
     // 14 -> 10. The price is a latent-heat error (not a learned parameter): with
     // lambda x 0.8 / x 1.25 the RMSE rises 0.0176 / 0.0192 -> 0.0212 / 0.0244 mm (docs, Limits).
@@ -133,10 +133,14 @@ const Estimate& SelfsenseEstimator::step(const Sample& s) {
         const double m = *std::max_element(logW_.begin(), logW_.end());
         for (double& l : logW_) l = std::max(l - m, -opt_.maxLogOdds);
     }
+    // The probabilities once (probability(k) normalises over all hypotheses each call).
     std::array<double, K> w{};
+    const double lmax = *std::max_element(logW_.begin(), logW_.end());
+    double norm = 0;
+    for (double l : logW_) norm += std::exp(l - lmax);
     double wsum = 0;
     for (int k = 0; k < K; ++k) {
-        w[k] = est[k].diverged ? 0.0 : probability(k);
+        w[k] = est[k].diverged ? 0.0 : std::exp(logW_[k] - lmax) / norm;
         wsum += w[k];
     }
     int best = 0;
