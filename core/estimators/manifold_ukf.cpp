@@ -351,6 +351,22 @@ const Estimate& ManifoldUkf::step(const Sample& smp) {
     if (ws_.status != Transformation::Passive) {
         lastActiveStatus_ = ws_.status;
         lastActiveMem_ = ws_.mem;
+    } else if (lastActiveStatus_ != Transformation::Passive) {
+        // The last segment describes the mean's history only while its law still gives the
+        // mean's own fractions. Once the mean has gone back through the strip (a pause, then
+        // heating after a forward segment), the segment is over for every hypothesis: in
+        // the plant any passive step starts a fresh one. Kept longer, it was picked up again
+        // cycles later - seen: a fully martensitic wire whose heating peaked inside the
+        // forward strip took the previous cycle's segment there, its xiS went to where that
+        // segment's law puts the point, and the displacement jumped 0.02 mm in one sample
+        // (thesis-decaying at 55.4 s, test AHeatingPeakInsideTheForwardStripStartsAFreshSegment).
+        // A threshold of 1e-3 to 3e-2 gives the same figures on the cases (the gap
+        // reaches 0.06-1 within a second of the mean leaving); 1e-3 costs one rig-like run
+        // 4 %.
+        constexpr double kSegmentGap = 1e-2;
+        const PhaseFractions f = model_.fractions(ws_.T, ws_.sigma, lastActiveStatus_, lastActiveMem_, a);
+        if (std::max(std::abs(f.xi - ws_.xi), std::abs(f.xiS - ws_.xiS)) > kSegmentGap)
+            lastActiveStatus_ = Transformation::Passive;
     }
 
     e_.t_s = smp.t_s;

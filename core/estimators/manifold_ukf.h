@@ -105,7 +105,8 @@ private:
     kf::Gaussian<N> g_;
     WireState ws_;            // the posterior mean as a wire (status, memory, fractions)
     // The mean's most recent active segment: hypotheses that lag behind the mean when it
-    // leaves a zone are still inside that segment.
+    // leaves a zone are still inside that segment. Forgotten (Passive) once its law no longer
+    // gives the mean's fractions.
     Transformation lastActiveStatus_ = Transformation::Passive;
     PhaseMemory lastActiveMem_;
     double sigma0_ = 0, xi0_ = 0, xiS0_ = 0, T0_ = 0;

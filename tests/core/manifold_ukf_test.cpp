@@ -6,8 +6,13 @@
 
 #include <cmath>
 
+#include <algorithm>
+#include <vector>
+
 #include "estimators/manifold_ukf.h"
 #include "model/material_params.h"
+#include "sim/simulated_experiment.h"
+#include "waveform/waveform_loader.h"
 
 using namespace sma;
 
@@ -68,6 +73,33 @@ TEST(ManifoldUkf, StressSolveConvergesWhereTheDetwinnedFractionSaturates) {
             EXPECT_NEAR(s, own, 0.1);
         }
     }
+}
+
+TEST(ManifoldUkf, AHeatingPeakInsideTheForwardStripStartsAFreshSegment) {
+    // The decaying sine's last cycles heat a fully martensitic wire that stays inside the
+    // forward strip (passive while heating) and start cooling there: the plant begins a fresh
+    // forward segment at the peak, so its displacement is continuous. The filter's mean once
+    // picked up the previous cycle's segment at that point instead (kept for hypotheses that
+    // lag behind a mean leaving a zone), which set xiS to where that old segment's law puts
+    // the point: the displacement jumped 0.02 mm in one sample at 55.4 s and took 1.5 s to
+    // come back. The error may grow only as fast as the wire moves.
+    const MaterialParams p = loadParams("thesis-table-3.1");
+    const SmaModel model(p, SystemKind::Spring);
+    std::vector<ExperimentRow> rows;
+    SimulatedExperimentOptions o;
+    o.seed = 1;
+    runSimulatedExperiment(model, loadWaveform("thesis-decaying"), o,
+                           [&](const ExperimentRow& r) { rows.push_back(r); });
+    est::ManifoldUkf ukf(model, est::EstimatorSettings{});
+    double prevErr = 0, worstLateJump = 0;
+    for (const ExperimentRow& r : rows) {
+        const est::Estimate& e = ukf.step({r.t_s, r.V_sma_V, r.R_meas_ohm});
+        const double err = e.delta_mm - r.delta_true_mm;
+        // After 40 s the cycles are minor ones that never leave martensite (xi = 1).
+        if (r.t_s > 40.0) worstLateJump = std::max(worstLateJump, std::abs(err - prevErr));
+        prevErr = err;
+    }
+    EXPECT_LT(worstLateJump, 0.005);
 }
 
 } // namespace
