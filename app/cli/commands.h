@@ -12,6 +12,7 @@ int paramsCommand(const Args& args);
 int estimateCommand(const Args& args);
 int calibrateCommand(const Args& args); // calibrate_command.cpp: the workflows of core/calibration
 int identifiabilityCommand(const Args& args); // identifiability_command.cpp: Cramér–Rao bounds
+int bayesOracleCommand(const Args& args);     // bayes_oracle_command.cpp: exact Bayes estimate of one record
 #ifdef SMA_HAVE_SESSION
 int runCommand(const Args& args); // run_command.cpp: needs the devices (SMA_BUILD_GUI)
 #endif

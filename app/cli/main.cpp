@@ -18,6 +18,7 @@ const char* kUsage =
     "  estimate   run state estimators over a recording and score them\n"
     "  calibrate  calibration workflows: stiffness, beam-modulus, noise, q-sweep, heat, temperatures\n"
     "  identifiability  Fisher information and Cramer-Rao bounds of the selfsense parameters\n"
+    "  bayes-oracle     the exact Bayes displacement estimate of one simulated recording\n"
 #ifdef SMA_HAVE_SESSION
     "  run        run a live experiment on a rig (simulated, Arduino, replay) and record it\n"
 #endif
@@ -40,6 +41,7 @@ int main(int argc, char** argv) {
         if (cmd == "estimate") return estimateCommand(args);
         if (cmd == "calibrate") return calibrateCommand(args);
         if (cmd == "identifiability") return identifiabilityCommand(args);
+        if (cmd == "bayes-oracle") return bayesOracleCommand(args);
 #ifdef SMA_HAVE_SESSION
         if (cmd == "run") return runCommand(args);
 #endif

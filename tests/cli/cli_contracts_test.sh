@@ -70,5 +70,13 @@ head -c -20 full.csv > cut.csv
 "$CLI" estimate --in cut.csv --filter openloop > /dev/null 2>err.txt; rc=$?
 check "cut-off recording opens with a warning" "[ $rc -eq 0 ] && grep -qi 'warning' err.txt"
 
+# bayes-oracle: JSON keys, the oracle knows R_s, bad settings.
+"$CLI" bayes-oracle --waveform square-2s --samples 16 --stages 1 --final-samples 16 --threads 1 --json > oracle.json
+check "bayes-oracle --json exits 0" "[ $? -eq 0 ]"
+check "bayes-oracle JSON keys" "json_has oracle.json 'rmse_true_mm max_err_true_mm rmse_true_mm_halves min_ess theta_true posterior_mean posterior_sd plant_runs'"
+check "bayes-oracle counts its plant runs" "python3 -c \"import json; assert json.load(open('oracle.json'))['plant_runs'] == 32\""
+"$CLI" bayes-oracle --samples 3 > /dev/null 2>err.txt; rc=$?
+check "bayes-oracle too few samples exits 2 naming the option" "[ $rc -eq 2 ] && grep -q -- '--samples' err.txt"
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

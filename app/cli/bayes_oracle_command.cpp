@@ -1,0 +1,125 @@
+// smasense-cli bayes-oracle: the exact Bayes estimate of the displacement on one simulated
+// recording (core/analysis/bayes_oracle.h): what an estimator that is honest about the filter
+// set's stated priors, and knows R_s and the stiffness exactly, reaches on that noise record.
+// The yardstick for a single run (docs/selfsense-estimator.md, "Limits").
+#include <cmath>
+#include <iostream>
+#include <string>
+
+#include "analysis/bayes_oracle.h"
+#include "cli/arg_parser.h"
+#include "cli/cli_output.h"
+#include "cli/commands.h"
+#include "model/material_params.h"
+#include "waveform/waveform_loader.h"
+
+namespace sma::cli {
+
+int bayesOracleCommand(const Args& args) {
+    const std::string cmd = "smasense-cli bayes-oracle";
+    ArgParser ap(cmd,
+                 "The posterior-mean (minimum mean-square) causal estimate of the displacement for one\n"
+                 "simulated recording, by importance sampling over ln h-scale, ln Cv-scale and dTtr from the\n"
+                 "filter set's priors (its \"uncertainty\"), each sample a noiseless plant run; R_s and the\n"
+                 "stiffness are the plant's (known to the oracle). The recording is the one 'simulate' writes\n"
+                 "with the same --params, --waveform, --noise-ohm and --seed. Takes ~1 min for a 60 s record.");
+    ap.option("params", "file|builtin", "the plant's parameter set (the recording's truth)", "thesis-table-3.1");
+    ap.option("nominal", "file|builtin", "the filter's set: prior mean and spreads", "thesis-table-3.1");
+    ap.option("system", "spring|beam", "bias system", "spring");
+    ap.option("waveform", "file|builtin", "voltage waveform: builtin name, JSON or CSV file", "thesis-full");
+    ap.option("noise-ohm", "S", "standard deviation of the measured resistance, ohm", "0.05");
+    ap.option("seed", "N", "seed of the recording's noise (as simulate --seed)", "1");
+    ap.option("samples", "N", "importance samples per adaptation stage", "2048");
+    ap.option("stages", "N", "adaptation stages (the first from the prior)", "3");
+    ap.option("final-samples", "N", "importance samples of the final estimate", "4096");
+    ap.option("threads", "N", "worker threads (0: all cores)", "0");
+    ap.flag("json", "print the result as one JSON object");
+    if (!ap.parse(args)) return kOk;
+
+    analysis::RecordSettings rec;
+    rec.noiseR_ohm = ap.number("noise-ohm");
+    if (!(rec.noiseR_ohm > 0)) throw UsageError(cmd + ": --noise-ohm must be > 0");
+    analysis::OracleSettings set;
+    const long long samples = ap.integer("samples"), stages = ap.integer("stages"),
+                    finalSamples = ap.integer("final-samples"), threads = ap.integer("threads"),
+                    seed = ap.integer("seed");
+    if (samples < 16 || samples > 1000000) throw UsageError(cmd + ": --samples must be in [16, 1e6]");
+    if (stages < 1 || stages > 20) throw UsageError(cmd + ": --stages must be in [1, 20]");
+    if (finalSamples < 16 || finalSamples > 1000000) throw UsageError(cmd + ": --final-samples must be in [16, 1e6]");
+    if (threads < 0 || threads > 256) throw UsageError(cmd + ": --threads must be in [0, 256]");
+    if (seed < 0) throw UsageError(cmd + ": --seed must be >= 0");
+    set.samplesPerStage = static_cast<int>(samples);
+    set.stages = static_cast<int>(stages);
+    set.finalSamples = static_cast<int>(finalSamples);
+    set.threads = static_cast<unsigned>(threads);
+    SystemKind system;
+    try {
+        system = parseSystemKind(ap.get("system"));
+    } catch (const std::invalid_argument& e) {
+        throw UsageError(cmd + ": --system: " + e.what());
+    }
+    MaterialParams plant, nominal;
+    Waveform wave;
+    try {
+        plant = loadParams(ap.get("params"));
+        plant.validateOrThrow();
+        nominal = loadParams(ap.get("nominal"));
+        nominal.validateOrThrow();
+        wave = loadWaveform(ap.get("waveform"));
+    } catch (const std::exception& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return kInputError;
+    }
+    const analysis::OracleResult r =
+        analysis::bayesOracle(plant, nominal, system, wave, static_cast<std::uint64_t>(seed), rec, set);
+    const auto& names = analysis::thetaNames();
+
+    if (ap.isSet("json")) {
+        json::Value j;
+        j.set("params", plant.name);
+        j.set("nominal", nominal.name);
+        j.set("system", toString(system));
+        j.set("waveform", wave.name());
+        j.set("seed", static_cast<double>(seed));
+        j.set("noise_ohm", rec.noiseR_ohm);
+        j.set("samples", static_cast<double>(r.t_s.size()));
+        j.set("plant_runs", static_cast<double>(r.runs));
+        j.set("rmse_true_mm", r.rmse_mm);
+        j.set("max_err_true_mm", r.maxErr_mm);
+        json::Array halves;
+        halves.push_back(json::Value(r.rmseHalves_mm[0]));
+        halves.push_back(json::Value(r.rmseHalves_mm[1]));
+        j.set("rmse_true_mm_halves", json::Value(halves));
+        j.set("min_ess", r.minEss);
+        j.set("min_ess_t_s", r.minEssAt_s);
+        json::Value truth, mean, sd;
+        for (int k = 0; k < analysis::kThetaSize; ++k) {
+            truth.set(names[k], r.truth(k));
+            mean.set(names[k], r.posteriorMean(k));
+            sd.set(names[k], r.posteriorSd(k));
+        }
+        j.set("theta_true", truth);
+        j.set("posterior_mean", mean);
+        j.set("posterior_sd", sd);
+        printJson(j);
+        return kOk;
+    }
+    std::cout << "Bayes oracle: plant " << plant.name << ", filter set " << nominal.name << ", "
+              << toString(system) << ", waveform " << wave.name() << ", seed " << seed << ", noise "
+              << fixed(rec.noiseR_ohm, 4) << " ohm, " << r.t_s.size() << " samples\n"
+              << "  displacement RMSE " << fixed(r.rmse_mm, 5) << " mm, max " << fixed(r.maxErr_mm, 4)
+              << " mm (halves of the final samples: " << fixed(r.rmseHalves_mm[0], 5) << " / "
+              << fixed(r.rmseHalves_mm[1], 5) << ")\n"
+              << "  " << r.runs << " plant runs; least effective sample size " << fixed(r.minEss, 1) << " at "
+              << fixed(r.minEssAt_s, 2) << " s\n"
+              << "  theta              truth   posterior mean +- sd (R_s and the stiffness: known)\n";
+    for (int k = 0; k < analysis::kThetaSize; ++k) {
+        std::string label = "  " + std::string(names[k]);
+        label.resize(18, ' ');
+        std::cout << label << " " << fixed(r.truth(k), 4) << "   " << fixed(r.posteriorMean(k), 4) << " +- "
+                  << fixed(r.posteriorSd(k), 4) << "\n";
+    }
+    return kOk;
+}
+
+} // namespace sma::cli

@@ -1,0 +1,310 @@
+#include "analysis/bayes_oracle.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <random>
+#include <stdexcept>
+#include <thread>
+
+#include "sim/simulated_experiment.h"
+
+namespace sma::analysis {
+namespace {
+
+using V3 = Eigen::Vector3d;  // the learned part of theta: ln h-scale, ln Cv-scale, dTtr
+using M3 = Eigen::Matrix3d;
+constexpr double kNegInf = -std::numeric_limits<double>::infinity();
+
+struct Gauss {
+    V3 mean = V3::Zero();
+    M3 L = M3::Identity();  // lower Cholesky factor of the covariance
+    double logNorm = 0;     // log det L (the 2 pi part cancels in every ratio)
+    double logPdf(const V3& x) const {
+        const V3 z = L.triangularView<Eigen::Lower>().solve(x - mean);
+        return -0.5 * z.squaredNorm() - logNorm;
+    }
+};
+
+Gauss makeGauss(const V3& mean, const M3& cov) {
+    Gauss g;
+    g.mean = mean;
+    Eigen::LLT<M3> llt(cov);
+    if (llt.info() != Eigen::Success) throw std::runtime_error("bayes oracle: a fitted covariance is not positive definite");
+    g.L = llt.matrixL();
+    g.logNorm = g.L.diagonal().array().log().sum();
+    return g;
+}
+
+double logSumExp2(double a, double b) {
+    if (a == kNegInf) return b;
+    if (b == kNegInf) return a;
+    const double m = std::max(a, b);
+    return m + std::log(std::exp(a - m) + std::exp(b - m));
+}
+
+// prior share x prior + the rest spread evenly over the fitted components
+struct Mixture {
+    Gauss prior;
+    std::vector<Gauss> fitted;
+    double priorShare = 1.0;
+    double logPdf(const V3& x) const {
+        double l = std::log(priorShare) + prior.logPdf(x);
+        if (fitted.empty()) return l;
+        const double each = std::log((1.0 - priorShare) / static_cast<double>(fitted.size()));
+        for (const Gauss& g : fitted) l = logSumExp2(l, each + g.logPdf(x));
+        return l;
+    }
+    V3 draw(std::mt19937_64& rng) const {
+        std::normal_distribution<double> n01(0.0, 1.0);
+        std::uniform_real_distribution<double> u01(0.0, 1.0);
+        const V3 z(n01(rng), n01(rng), n01(rng));
+        const Gauss* g = &prior;
+        if (!fitted.empty() && u01(rng) >= priorShare) {
+            const auto j = std::min(fitted.size() - 1, static_cast<std::size_t>(u01(rng) * fitted.size()));
+            g = &fitted[j];
+        }
+        return g->mean + g->L * z;
+    }
+};
+
+// Per-sample log-weights summed over samples without overflow: S = sum e^(l - M) etc.
+struct Accumulator {
+    std::vector<double> M, S, S2, D;
+    explicit Accumulator(std::size_t n) : M(n, kNegInf), S(n, 0.0), S2(n, 0.0), D(n, 0.0) {}
+    void add(std::size_t k, double l, double x) {
+        if (l > M[k]) {
+            const double c = M[k] == kNegInf ? 0.0 : std::exp(M[k] - l);
+            S[k] = S[k] * c + 1.0;
+            S2[k] = S2[k] * c * c + 1.0;
+            D[k] = D[k] * c + x;
+            M[k] = l;
+        } else {
+            const double w = std::exp(l - M[k]);
+            S[k] += w;
+            S2[k] += w * w;
+            D[k] += w * x;
+        }
+    }
+    void merge(const Accumulator& o) {
+        for (std::size_t k = 0; k < M.size(); ++k) {
+            if (o.M[k] == kNegInf) continue;
+            const double m = std::max(M[k], o.M[k]);
+            const double a = M[k] == kNegInf ? 0.0 : std::exp(M[k] - m), b = std::exp(o.M[k] - m);
+            S[k] = S[k] * a + o.S[k] * b;
+            S2[k] = S2[k] * a * a + o.S2[k] * b * b;
+            D[k] = D[k] * a + o.D[k] * b;
+            M[k] = m;
+        }
+    }
+};
+
+void parallelFor(std::size_t n, unsigned threads, const std::function<void(std::size_t, unsigned)>& body) {
+    std::vector<std::thread> pool;
+    for (unsigned t = 0; t < threads; ++t)
+        pool.emplace_back([&, t] {
+            for (std::size_t i = t; i < n; i += threads) body(i, t);
+        });
+    for (auto& th : pool) th.join();
+}
+
+} // namespace
+
+OracleResult bayesOracle(const MaterialParams& plant, const MaterialParams& nominal, SystemKind system,
+                         const Waveform& wave, std::uint64_t recordSeed, const RecordSettings& rec,
+                         const OracleSettings& set) {
+    if (!(rec.noiseR_ohm > 0) || !(rec.rate_Hz > 0) || !(rec.substep_s > 0))
+        throw std::invalid_argument("bayes oracle: the noise, the rate and the sub-step must be > 0");
+    if (set.samplesPerStage < 16 || set.stages < 1 || set.finalSamples < 16)
+        throw std::invalid_argument("bayes oracle: at least 16 samples per stage and in the final pass, and one stage");
+    if (!(set.inflation >= 1) || !(set.priorShare > 0 && set.priorShare <= 1) || !(set.checkpointEvery_s > 0))
+        throw std::invalid_argument("bayes oracle: inflation >= 1, prior share in (0, 1], checkpoint spacing > 0");
+    const ParameterUncertainty& u = nominal.uncertainty;
+    const V3 priorSd(u.h_rel_sd, u.Cv_rel_sd, u.transformation_T_sd_C);
+    if (!(priorSd.array() > 0).all())
+        throw std::invalid_argument("bayes oracle: the filter's set must give h, Cv and temperature spreads > 0");
+    const unsigned threads = std::max(1u, set.threads ? set.threads : std::thread::hardware_concurrency());
+
+    // The recording the estimate is judged on.
+    SimulatedExperimentOptions o;
+    o.dt_s = 1.0 / rec.rate_Hz;
+    o.substep_s = rec.substep_s;
+    o.noiseR_ohm = rec.noiseR_ohm;
+    o.seed = recordSeed;
+    OracleResult res;
+    std::vector<double> Rmeas;
+    runSimulatedExperiment(SmaModel(plant, system), wave, o, [&](const ExperimentRow& r) {
+        res.t_s.push_back(r.t_s);
+        Rmeas.push_back(r.R_meas_ohm);
+        res.deltaTrue_mm.push_back(r.delta_true_mm);
+    });
+    const std::size_t K = Rmeas.size();
+    res.truth = thetaBetween(nominal, plant, system);
+    const double inv2r = 0.5 / (rec.noiseR_ohm * rec.noiseR_ohm);
+
+    // One noiseless run of the set moved by theta; onRow(k, R_k, delta_k).
+    SimulatedExperimentOptions clean = o;
+    clean.noiseR_ohm = 0;
+    clean.noiseLaser_mm = 0;
+    clean.noiseV_V = 0;
+    const auto runWire = [&](const V3& th, const std::function<void(std::size_t, double, double)>& onRow) {
+        ThetaVec full = res.truth;  // R_s and the stiffness: the truth's (the oracle knows them)
+        full(kLnH) = th(0);
+        full(kLnCv) = th(1);
+        full(kDTtr) = th(2);
+        std::size_t k = 0;
+        runSimulatedExperiment(SmaModel(applyTheta(nominal, system, full), system), wave, clean,
+                               [&](const ExperimentRow& r) {
+                                   if (k < K) onRow(k, r.R_true_ohm, r.delta_true_mm);
+                                   ++k;
+                               });
+    };
+
+    std::vector<std::size_t> checkpoints;
+    const double T = res.t_s.empty() ? 0.0 : res.t_s.back();
+    for (double t = set.checkpointEvery_s; t < std::min(T, 12.0) + 1e-9; t += set.checkpointEvery_s)
+        checkpoints.push_back(static_cast<std::size_t>(std::lround(t * rec.rate_Hz)));
+    for (double f : {0.25, 0.5, 0.75, 1.0})
+        if (T * f > 12.0) checkpoints.push_back(static_cast<std::size_t>(std::lround(T * f * rec.rate_Hz)));
+    for (auto& c : checkpoints) c = std::min(c, K ? K - 1 : 0);
+
+    Mixture priorOnly;
+    priorOnly.prior = makeGauss(V3::Zero(), priorSd.array().square().matrix().asDiagonal());
+    std::vector<Mixture> stages{priorOnly};
+    std::mt19937_64 rng(set.rngSeed);
+
+    // Adaptation: theta, log prior and the log-likelihood at each checkpoint of every sample.
+    std::vector<V3> th;
+    std::vector<double> lp;
+    std::vector<std::vector<double>> llCp;
+    const auto fitNext = [&]() {
+        const std::size_t n = th.size();
+        std::vector<double> lq(n);
+        for (std::size_t i = 0; i < n; ++i) {  // balance heuristic: equal counts per stage
+            double l = kNegInf;
+            for (const Mixture& m : stages) l = logSumExp2(l, m.logPdf(th[i]));
+            lq[i] = l - std::log(static_cast<double>(stages.size()));
+        }
+        Mixture next;
+        next.prior = priorOnly.prior;
+        next.priorShare = set.priorShare;
+        for (std::size_t c = 0; c < checkpoints.size(); ++c) {
+            std::vector<double> w(n);
+            double mx = kNegInf;
+            for (std::size_t i = 0; i < n; ++i) mx = std::max(mx, w[i] = lp[i] - lq[i] + llCp[i][c]);
+            double sw = 0;
+            V3 mean = V3::Zero();
+            for (std::size_t i = 0; i < n; ++i) {
+                w[i] = std::exp(w[i] - mx);
+                sw += w[i];
+                mean += w[i] * th[i];
+            }
+            mean /= sw;
+            M3 cov = M3::Zero();
+            for (std::size_t i = 0; i < n; ++i) cov += w[i] * (th[i] - mean) * (th[i] - mean).transpose();
+            cov = cov / sw * set.inflation;
+            // A floor of 1 % of the prior's spread keeps a component fitted to a handful of
+            // samples from collapsing onto one.
+            cov.diagonal() += (0.01 * priorSd).array().square().matrix();
+            next.fitted.push_back(makeGauss(mean, cov));
+        }
+        return next;
+    };
+    for (int s = 0; s < set.stages; ++s) {
+        if (s > 0) stages.push_back(fitNext());
+        const std::size_t base = th.size(), n = static_cast<std::size_t>(set.samplesPerStage);
+        for (std::size_t i = 0; i < n; ++i) {
+            th.push_back(stages.back().draw(rng));
+            lp.push_back(priorOnly.prior.logPdf(th.back()));
+        }
+        llCp.resize(base + n);
+        parallelFor(n, threads, [&](std::size_t i, unsigned) {
+            std::vector<double>& out = llCp[base + i];
+            out.assign(checkpoints.size(), 0.0);
+            double ll = 0;
+            std::size_t c = 0;
+            runWire(th[base + i], [&](std::size_t k, double R, double) {
+                if (std::isfinite(Rmeas[k])) ll -= (Rmeas[k] - R) * (Rmeas[k] - R) * inv2r;
+                while (c < checkpoints.size() && checkpoints[c] == k) out[c++] = ll;
+            });
+            for (; c < checkpoints.size(); ++c) out[c] = ll;
+        });
+        res.runs += n;
+    }
+    const Mixture finalMix = fitNext();
+
+    // Final pass, streamed: accumulators per thread and per half (even / odd samples).
+    const std::size_t nF = static_cast<std::size_t>(set.finalSamples);
+    std::vector<V3> thF(nF);
+    std::vector<double> baseF(nF), lastF(nF);
+    for (std::size_t i = 0; i < nF; ++i) {
+        thF[i] = finalMix.draw(rng);
+        baseF[i] = priorOnly.prior.logPdf(thF[i]) - finalMix.logPdf(thF[i]);
+    }
+    std::vector<Accumulator> acc(2 * threads, Accumulator(K));
+    parallelFor(nF, threads, [&](std::size_t i, unsigned t) {
+        Accumulator& a = acc[2 * t + (i % 2)];
+        double ll = 0;
+        runWire(thF[i], [&](std::size_t k, double R, double d) {
+            if (std::isfinite(Rmeas[k])) ll -= (Rmeas[k] - R) * (Rmeas[k] - R) * inv2r;
+            a.add(k, baseF[i] + ll, d);
+        });
+        lastF[i] = baseF[i] + ll;
+    });
+    res.runs += nF;
+    Accumulator half[2] = {Accumulator(K), Accumulator(K)};
+    for (unsigned t = 0; t < threads; ++t) {
+        half[0].merge(acc[2 * t]);
+        half[1].merge(acc[2 * t + 1]);
+    }
+    Accumulator all = half[0];
+    all.merge(half[1]);
+
+    double se = 0, seH[2] = {0, 0};
+    res.minEss = std::numeric_limits<double>::infinity();
+    res.delta_mm.resize(K);
+    res.ess.resize(K);
+    for (std::size_t k = 0; k < K; ++k) {
+        res.delta_mm[k] = all.D[k] / all.S[k];
+        res.ess[k] = all.S[k] * all.S[k] / all.S2[k];
+        if (res.ess[k] < res.minEss) {
+            res.minEss = res.ess[k];
+            res.minEssAt_s = res.t_s[k];
+        }
+        const double e = res.delta_mm[k] - res.deltaTrue_mm[k];
+        se += e * e;
+        res.maxErr_mm = std::max(res.maxErr_mm, std::abs(e));
+        for (int h = 0; h < 2; ++h) {
+            const double eh = half[h].D[k] / half[h].S[k] - res.deltaTrue_mm[k];
+            seH[h] += eh * eh;
+        }
+    }
+    const double n = static_cast<double>(std::max<std::size_t>(K, 1));
+    res.rmse_mm = std::sqrt(se / n);
+    for (int h = 0; h < 2; ++h) res.rmseHalves_mm[h] = std::sqrt(seH[h] / n);
+
+    // The posterior of theta after the whole record.
+    const double mx = *std::max_element(lastF.begin(), lastF.end());
+    double sw = 0;
+    V3 mean = V3::Zero(), sq = V3::Zero();
+    for (std::size_t i = 0; i < nF; ++i) {
+        const double w = std::exp(lastF[i] - mx);
+        sw += w;
+        mean += w * thF[i];
+        sq += w * thF[i].cwiseProduct(thF[i]);
+    }
+    mean /= sw;
+    const V3 var = (sq / sw - mean.cwiseProduct(mean)).cwiseMax(0.0);
+    res.posteriorMean = res.truth;
+    res.posteriorSd.setZero();
+    for (int j = 0; j < 3; ++j) {
+        res.posteriorMean(j) = mean(j);
+        res.posteriorSd(j) = std::sqrt(var(j));
+    }
+    return res;
+}
+
+} // namespace sma::analysis

@@ -1,0 +1,65 @@
+#pragma once
+// The exact (nonlinear) Bayes estimate of the displacement for one recording: what the best
+// causal estimator that is honest about the stated priors reaches on that very noise record.
+// The Cramér–Rao bounds next door (identifiability.h) are averages over records and rest on a
+// linearisation; this is the yardstick for a single run where a thesis variant did
+// unexpectedly well (design note docs/selfsense-estimator.md, "Limits").
+//
+// The problem: the plant is deterministic given theta = [ln h-scale, ln Cv-scale, dTtr, R_s,
+// ln Ks-scale] (identifiability.h), the known initial state and the input, and R is measured
+// with white Gaussian noise of variance r. So the posterior after samples 0..k is
+//     p(theta | R_0..k)  ∝  p(theta) prod_{j<=k} N(R_j; R_j(theta), r),
+// and the minimum-mean-square causal estimate of the displacement is its posterior mean
+//     delta_hat_k = E[delta_k(theta) | R_0..k].
+// The oracle knows R_s and the stiffness exactly (the truth's; they are learned within
+// seconds at rest, and knowing them can only help) and learns ln h, ln Cv and dTtr from the
+// Gaussian priors of the filter's set ("uncertainty"). Its error on the record is then a
+// figure no honest estimator with those priors can be expected to beat except by luck.
+//
+// The integral is done by importance sampling, each sample a noiseless plant run:
+//   adaptation stages: samples from the prior, then from a defensive mixture (5 % prior, the
+//     rest Gaussians fitted to the posterior at checkpoints through the record, covariance
+//     x inflation), pooled by the balance heuristic to fit the next stage;
+//   final pass: fresh samples from the last mixture, weights prior / mixture x likelihood,
+//     streamed per sample into per-time log-sum-exp accumulators (memory O(record), not
+//     O(samples x record)). Its two halves (even / odd samples) give two independent
+//     estimates: their spread is the Monte Carlo error.
+// Not a hot path: ~13 ms per plant run of a 60 s record; the default costs ~10 k runs.
+#include <cstdint>
+#include <vector>
+
+#include "analysis/identifiability.h"
+#include "model/material_params.h"
+#include "waveform/waveform.h"
+
+namespace sma::analysis {
+
+struct OracleSettings {
+    int samplesPerStage = 2048;  // adaptation samples per stage
+    int stages = 3;              // adaptation stages (the first from the prior)
+    int finalSamples = 4096;     // samples of the final pass
+    double inflation = 4.0;      // covariance factor of the fitted mixture components
+    double priorShare = 0.05;    // defensive share of the prior in the mixture
+    double checkpointEvery_s = 0.5;  // posterior checkpoints for the mixture (plus a few late ones)
+    std::uint64_t rngSeed = 777;
+    unsigned threads = 0;        // 0: all hardware threads
+};
+
+struct OracleResult {
+    double rmse_mm = 0, maxErr_mm = 0;   // the posterior-mean estimate against the truth
+    double rmseHalves_mm[2] = {0, 0};    // the same from the even and the odd final samples
+    double minEss = 0, minEssAt_s = 0;   // least effective sample size of the final pass
+    std::size_t runs = 0;                // plant runs in all
+    ThetaVec truth = ThetaVec::Zero();   // theta of the plant relative to the filter's set
+    ThetaVec posteriorMean = ThetaVec::Zero(), posteriorSd = ThetaVec::Zero();  // at the end
+    std::vector<double> t_s, delta_mm, deltaTrue_mm, ess;                       // per sample
+};
+
+// The recording is the plant's simulated experiment (sim/simulated_experiment.h) with the
+// given noise and seed; `nominal` is the filter's set (prior mean and spreads). Throws
+// std::invalid_argument for a non-positive noise, rate or sample count.
+OracleResult bayesOracle(const MaterialParams& plant, const MaterialParams& nominal, SystemKind system,
+                         const Waveform& wave, std::uint64_t recordSeed, const RecordSettings& rec = {},
+                         const OracleSettings& settings = {});
+
+} // namespace sma::analysis

@@ -1,0 +1,91 @@
+// The exact Bayes oracle (analysis/bayes_oracle.h): on a wire off the filter's set it must
+// learn the parameter the record shows, beat the open-loop model by far, report R_s and the
+// stiffness as known, give consistent halves, and refuse settings it cannot work with.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "analysis/bayes_oracle.h"
+#include "model/material_params.h"
+#include "sim/simulated_experiment.h"
+#include "waveform/waveform.h"
+
+using namespace sma;
+
+namespace {
+
+// A 6 s heating pulse through the whole reverse transformation and back: short, so the
+// oracle's ~1000 plant runs take about a second, but with transformations to learn from.
+Waveform pulse() {
+    return Waveform::pwl({{0.0, 0.0}, {0.1, 7.0}, {3.0, 7.0}, {3.1, 0.0}, {6.0, 0.0}}, 6.0);
+}
+
+analysis::OracleSettings small() {
+    analysis::OracleSettings s;
+    s.samplesPerStage = 256;
+    s.stages = 2;
+    s.finalSamples = 512;
+    s.threads = 2;
+    return s;
+}
+
+double openLoopRmse(const MaterialParams& plant, const MaterialParams& nominal, const Waveform& w) {
+    SimulatedExperimentOptions o;
+    o.noiseR_ohm = 0;
+    o.noiseLaser_mm = 0;
+    std::vector<double> a, b;
+    runSimulatedExperiment(SmaModel(plant, SystemKind::Spring), w, o, [&](const ExperimentRow& r) { a.push_back(r.delta_true_mm); });
+    runSimulatedExperiment(SmaModel(nominal, SystemKind::Spring), w, o, [&](const ExperimentRow& r) { b.push_back(r.delta_true_mm); });
+    double se = 0;
+    for (std::size_t k = 0; k < a.size(); ++k) se += (a[k] - b[k]) * (a[k] - b[k]);
+    return std::sqrt(se / static_cast<double>(a.size()));
+}
+
+} // namespace
+
+TEST(BayesOracle, LearnsTheHeatTransferOfAWireOffTheSetAndBeatsTheOpenLoop) {
+    const MaterialParams nominal = loadParams("thesis-table-3.1");
+    MaterialParams plant = nominal;
+    plant.convection.scale *= 0.9;
+    const Waveform w = pulse();
+    const analysis::OracleResult r = analysis::bayesOracle(plant, nominal, SystemKind::Spring, w, 3, {}, small());
+    const double ol = openLoopRmse(plant, nominal, w);
+    EXPECT_GT(ol, 0.05);  // the case is a real model error
+    EXPECT_LT(r.rmse_mm, 0.2 * ol) << "open loop " << ol;
+    EXPECT_NEAR(r.truth(analysis::kLnH), std::log(0.9), 1e-9);
+    EXPECT_LT(r.posteriorSd(analysis::kLnH), nominal.uncertainty.h_rel_sd / 3);
+    EXPECT_LT(std::abs(r.posteriorMean(analysis::kLnH) - std::log(0.9)), 3 * r.posteriorSd(analysis::kLnH) + 0.01);
+    EXPECT_EQ(r.runs, 2u * 256u + 512u);
+    EXPECT_EQ(r.t_s.size(), r.delta_mm.size());
+    EXPECT_GT(r.minEss, 1.0);
+    // The two halves of the final samples are independent estimates of the same integral.
+    EXPECT_NEAR(r.rmseHalves_mm[0], r.rmseHalves_mm[1], 0.25 * r.rmse_mm + 1e-4);
+}
+
+TEST(BayesOracle, TakesTheSeriesResistanceAsKnown) {
+    const MaterialParams nominal = loadParams("thesis-table-3.1");
+    MaterialParams plant = nominal;
+    plant.R_series_ohm += 0.2;
+    const analysis::OracleResult r = analysis::bayesOracle(plant, nominal, SystemKind::Spring, pulse(), 1, {}, small());
+    EXPECT_NEAR(r.truth(analysis::kRs), 0.2, 1e-9);
+    EXPECT_EQ(r.posteriorMean(analysis::kRs), r.truth(analysis::kRs));
+    EXPECT_EQ(r.posteriorSd(analysis::kRs), 0.0);
+    // Told the leads, the oracle does far better than the model that ignores them.
+    const double ol = openLoopRmse(plant, nominal, pulse());
+    EXPECT_LT(r.rmse_mm, 0.5 * ol) << "open loop " << ol;
+}
+
+TEST(BayesOracle, RefusesSettingsItCannotWorkWith) {
+    const MaterialParams p = loadParams("thesis-table-3.1");
+    analysis::RecordSettings noNoise;
+    noNoise.noiseR_ohm = 0;
+    EXPECT_THROW(analysis::bayesOracle(p, p, SystemKind::Spring, pulse(), 1, noNoise, small()), std::invalid_argument);
+    analysis::OracleSettings few = small();
+    few.finalSamples = 4;
+    EXPECT_THROW(analysis::bayesOracle(p, p, SystemKind::Spring, pulse(), 1, {}, few), std::invalid_argument);
+    MaterialParams known = p;
+    known.uncertainty.h_rel_sd = 0;
+    EXPECT_THROW(analysis::bayesOracle(p, known, SystemKind::Spring, pulse(), 1, {}, small()), std::invalid_argument);
+}
