@@ -22,7 +22,8 @@ int bayesOracleCommand(const Args& args) {
                  "simulated recording, by importance sampling over ln h-scale, ln Cv-scale and dTtr from the\n"
                  "filter set's priors (its \"uncertainty\"), each sample a noiseless plant run; R_s and the\n"
                  "stiffness are the plant's (known to the oracle). The recording is the one 'simulate' writes\n"
-                 "with the same --params, --waveform, --noise-ohm and --seed. Takes ~1 min for a 60 s record.");
+                 "with the same --params, --waveform, --noise-ohm and --seed. Takes about a minute for a 60 s\n"
+                 "record on two cores. Trust it where the least effective sample size is >= ~30 and the halves agree.");
     ap.option("params", "file|builtin", "the plant's parameter set (the recording's truth)", "thesis-table-3.1");
     ap.option("nominal", "file|builtin", "the filter's set: prior mean and spreads", "thesis-table-3.1");
     ap.option("system", "spring|beam", "bias system", "spring");
@@ -32,6 +33,7 @@ int bayesOracleCommand(const Args& args) {
     ap.option("samples", "N", "importance samples per adaptation stage", "2048");
     ap.option("stages", "N", "adaptation stages (the first from the prior)", "3");
     ap.option("final-samples", "N", "importance samples of the final estimate", "4096");
+    ap.option("checkpoint-dt", "S", "spacing of the posterior checkpoints the sampler adapts to, s (first 12 s)", "0.1");
     ap.option("threads", "N", "worker threads (0: all cores)", "0");
     ap.flag("json", "print the result as one JSON object");
     if (!ap.parse(args)) return kOk;
@@ -52,12 +54,10 @@ int bayesOracleCommand(const Args& args) {
     set.stages = static_cast<int>(stages);
     set.finalSamples = static_cast<int>(finalSamples);
     set.threads = static_cast<unsigned>(threads);
-    SystemKind system;
-    try {
-        system = parseSystemKind(ap.get("system"));
-    } catch (const std::invalid_argument& e) {
-        throw UsageError(cmd + ": --system: " + e.what());
-    }
+    set.checkpointEvery_s = ap.number("checkpoint-dt");
+    if (!(set.checkpointEvery_s >= 0.01 && set.checkpointEvery_s <= 60))
+        throw UsageError(cmd + ": --checkpoint-dt must be in [0.01, 60] s");
+    const SystemKind system = systemOption(ap, cmd);
     MaterialParams plant, nominal;
     Waveform wave;
     try {

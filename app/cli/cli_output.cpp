@@ -1,5 +1,9 @@
 #include "cli/cli_output.h"
 
+#include <stdexcept>
+
+#include "cli/arg_parser.h"
+
 #include <cstdio>
 #include <iostream>
 #include <locale>
@@ -17,5 +21,13 @@ std::string fixed(double v, int decimals) {
 }
 
 void printJson(const json::Value& v) { std::cout << json::dump(v, -1) << "\n" << std::flush; }
+
+SystemKind systemOption(const ArgParser& ap, const std::string& command) {
+    try {
+        return parseSystemKind(ap.get("system"));
+    } catch (const std::invalid_argument& e) {
+        throw UsageError(command + ": --system: " + e.what());
+    }
+}
 
 } // namespace sma::cli

@@ -1,8 +1,9 @@
 #pragma once
-// Shared helpers of the CLI subcommands: exit codes and number formatting.
+// Shared helpers of the CLI subcommands: exit codes, number formatting, common options.
 #include <string>
 
 #include "json/json_value.h"
+#include "model/sma_model.h"
 
 namespace sma::cli {
 
@@ -12,5 +13,9 @@ enum ExitCode { kOk = 0, kInputError = 1, kUsageError = 2, kRuntimeError = 3 };
 
 std::string fixed(double v, int decimals);
 void printJson(const json::Value& v);  // one compact JSON object on stdout, newline-terminated
+
+class ArgParser;
+// The --system option (spring|beam); UsageError "<command>: --system: ..." for anything else.
+SystemKind systemOption(const ArgParser& ap, const std::string& command);
 
 } // namespace sma::cli

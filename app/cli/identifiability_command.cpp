@@ -53,12 +53,7 @@ int identifiabilityCommand(const Args& args) {
     rec.rate_Hz = ap.number("rate-hz");
     if (!(rec.noiseR_ohm > 0)) throw UsageError(cmd + ": --noise-ohm must be > 0");
     if (!(rec.rate_Hz > 0) || rec.rate_Hz > 1e5) throw UsageError(cmd + ": --rate-hz must be in (0, 1e5]");
-    SystemKind system;
-    try {
-        system = parseSystemKind(ap.get("system"));
-    } catch (const std::invalid_argument& e) {
-        throw UsageError(cmd + ": --system: " + e.what());
-    }
+    const SystemKind system = systemOption(ap, cmd);
     MaterialParams params, nominal;
     Waveform wave;
     const bool haveNominal = ap.has("nominal");

@@ -64,11 +64,7 @@ app::SessionSettings settingsFrom(const ArgParser& ap) {
     s.filter.settings.regenerateSigmaPoints = ap.isSet("regenerate-sigma");
     s.paramsSpec = ap.get("params");
     s.params = loadParams(s.paramsSpec);
-    try {
-        s.system = parseSystemKind(ap.get("system"));
-    } catch (const std::invalid_argument& e) {
-        throw UsageError(std::string("smasense-cli run: --system: ") + e.what());
-    }
+    s.system = systemOption(ap, "smasense-cli run");
     s.outPath = ap.get("out");
     return s;
 }

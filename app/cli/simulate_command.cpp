@@ -40,13 +40,7 @@ int simulateCommand(const Args& args) {
     if (!(opt.substep_s > 0)) throw UsageError("smasense-cli simulate: --substep must be > 0");
     if (opt.noiseR_ohm < 0 || opt.noiseLaser_mm < 0 || opt.noiseV_V < 0)
         throw UsageError("smasense-cli simulate: noise levels must be >= 0");
-    const SystemKind system = [&] {
-        try {
-            return parseSystemKind(ap.get("system"));
-        } catch (const std::invalid_argument& e) {
-            throw UsageError(std::string("smasense-cli simulate: --system: ") + e.what());
-        }
-    }();
+    const SystemKind system = systemOption(ap, "smasense-cli simulate");
 
     MaterialParams params;
     Waveform wave;

@@ -40,7 +40,7 @@ struct OracleSettings {
     int finalSamples = 4096;     // samples of the final pass
     double inflation = 4.0;      // covariance factor of the fitted mixture components
     double priorShare = 0.05;    // defensive share of the prior in the mixture
-    double checkpointEvery_s = 0.5;  // posterior checkpoints for the mixture (plus a few late ones)
+    double checkpointEvery_s = 0.1;  // posterior checkpoints for the mixture up to 12 s (plus four late ones)
     std::uint64_t rngSeed = 777;
     unsigned threads = 0;        // 0: all hardware threads
 };
