@@ -3,6 +3,7 @@
 // set's stated priors, and knows R_s and the stiffness exactly, reaches on that noise record.
 // The yardstick for a single run (docs/selfsense-estimator.md, "Limits").
 #include <cmath>
+#include <fstream>
 #include <iostream>
 #include <string>
 
@@ -35,6 +36,7 @@ int bayesOracleCommand(const Args& args) {
     ap.option("final-samples", "N", "importance samples of the final estimate", "4096");
     ap.option("checkpoint-dt", "S", "spacing of the posterior checkpoints the sampler adapts to, s (first 12 s)", "0.1");
     ap.option("threads", "N", "worker threads (0: all cores)", "0");
+    ap.option("out", "oracle.csv", "write the estimate per sample: t_s,delta_oracle_mm,delta_true_mm,ess");
     ap.flag("json", "print the result as one JSON object");
     if (!ap.parse(args)) return kOk;
 
@@ -73,6 +75,18 @@ int bayesOracleCommand(const Args& args) {
     const analysis::OracleResult r =
         analysis::bayesOracle(plant, nominal, system, wave, static_cast<std::uint64_t>(seed), rec, set);
     const auto& names = analysis::thetaNames();
+    if (ap.has("out")) {
+        const std::string path = ap.get("out");
+        std::ofstream f(path);
+        f << "t_s,delta_oracle_mm,delta_true_mm,ess\n";
+        for (std::size_t k = 0; k < r.t_s.size(); ++k)
+            f << fixed(r.t_s[k], 3) << ',' << fixed(r.delta_mm[k], 6) << ',' << fixed(r.deltaTrue_mm[k], 6) << ','
+              << fixed(r.ess[k], 1) << '\n';
+        if (!f.flush()) {
+            std::cerr << "error: " << path << ": cannot write\n";
+            return kInputError;
+        }
+    }
 
     if (ap.isSet("json")) {
         json::Value j;

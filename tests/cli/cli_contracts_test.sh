@@ -74,6 +74,8 @@ check "cut-off recording opens with a warning" "[ $rc -eq 0 ] && grep -qi 'warni
 "$CLI" bayes-oracle --waveform square-2s --samples 16 --stages 1 --final-samples 16 --threads 1 --json > oracle.json
 check "bayes-oracle --json exits 0" "[ $? -eq 0 ]"
 check "bayes-oracle JSON keys" "json_has oracle.json 'rmse_true_mm max_err_true_mm rmse_true_mm_halves min_ess theta_true posterior_mean posterior_sd plant_runs'"
+"$CLI" bayes-oracle --waveform square-2s --samples 16 --stages 1 --final-samples 16 --threads 1 --out oracle.csv > /dev/null
+check "bayes-oracle --out writes the estimate per sample" "head -1 oracle.csv | grep -q '^t_s,delta_oracle_mm,delta_true_mm,ess$' && [ \$(wc -l < oracle.csv) -gt 100 ]"
 check "bayes-oracle counts its plant runs" "python3 -c \"import json; assert json.load(open('oracle.json'))['plant_runs'] == 32\""
 "$CLI" bayes-oracle --samples 3 > /dev/null 2>err.txt; rc=$?
 check "bayes-oracle too few samples exits 2 naming the option" "[ $rc -eq 2 ] && grep -q -- '--samples' err.txt"
