@@ -142,6 +142,7 @@ OracleResult bayesOracle(const MaterialParams& plant, const MaterialParams& nomi
         res.deltaTrue_mm.push_back(r.delta_true_mm);
     });
     const std::size_t K = Rmeas.size();
+    if (K < 2) throw std::invalid_argument("bayes oracle: the waveform gives no record (duration 0)");
     res.truth = thetaBetween(nominal, plant, system);
     const double inv2r = 0.5 / (rec.noiseR_ohm * rec.noiseR_ohm);
 
@@ -169,7 +170,7 @@ OracleResult bayesOracle(const MaterialParams& plant, const MaterialParams& nomi
         checkpoints.push_back(static_cast<std::size_t>(std::lround(t * rec.rate_Hz)));
     for (double f : {0.25, 0.5, 0.75, 1.0})
         if (T * f > 12.0) checkpoints.push_back(static_cast<std::size_t>(std::lround(T * f * rec.rate_Hz)));
-    for (auto& c : checkpoints) c = std::min(c, K ? K - 1 : 0);
+    for (auto& c : checkpoints) c = std::min(c, K - 1);
 
     Mixture priorOnly;
     priorOnly.prior = makeGauss(V3::Zero(), priorSd.array().square().matrix().asDiagonal());

@@ -360,9 +360,9 @@ const Estimate& ManifoldUkf::step(const Sample& smp) {
         // forward strip took the previous cycle's segment there, its xiS went to where that
         // segment's law puts the point, and the displacement jumped 0.02 mm in one sample
         // (thesis-decaying at 55.4 s, test AHeatingPeakInsideTheForwardStripStartsAFreshSegment).
-        // A threshold of 1e-3 to 3e-2 gives the same figures on the cases (the gap
-        // reaches 0.06-1 within a second of the mean leaving); 1e-3 costs one rig-like run
-        // 4 %.
+        // A threshold of 1e-3 to 3e-2 gives the same figures on the cases (on the
+        // decaying sine the gap grows to 0.06-1 in each passive stretch); 1e-3 costs one
+        // rig-like run 4 %.
         constexpr double kSegmentGap = 1e-2;
         const PhaseFractions f = model_.fractions(ws_.T, ws_.sigma, lastActiveStatus_, lastActiveMem_, a);
         if (std::max(std::abs(f.xi - ws_.xi), std::abs(f.xiS - ws_.xiS)) > kSegmentGap)

@@ -85,6 +85,7 @@ TEST(BayesOracle, RefusesSettingsItCannotWorkWith) {
     analysis::OracleSettings few = small();
     few.finalSamples = 4;
     EXPECT_THROW(analysis::bayesOracle(p, p, SystemKind::Spring, pulse(), 1, {}, few), std::invalid_argument);
+    EXPECT_THROW(analysis::bayesOracle(p, p, SystemKind::Spring, Waveform{}, 1, {}, small()), std::invalid_argument);
     MaterialParams known = p;
     known.uncertainty.h_rel_sd = 0;
     EXPECT_THROW(analysis::bayesOracle(p, known, SystemKind::Spring, pulse(), 1, {}, small()), std::invalid_argument);
