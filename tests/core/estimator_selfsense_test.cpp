@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <random>
 #include <string>
@@ -190,6 +191,39 @@ TEST(SelfsenseEstimator, LearnsHeatTransferHeatCapacityAndTransformationTemperat
             }
         }
     }
+}
+
+TEST(SelfsenseEstimator, ComesWithinAThirdOfTheBestThesisVariantWhereTheModelErrs) {
+    // Target 2's last clause: wherever the open loop errs by more than 0.03 mm, at most a
+    // third of the best of the thesis's five filters on the same recording. One run is
+    // exempt: Cv x 0.9 on square-10s seed 1, where ekf-aug happens to reach 0.0106 mm and a
+    // third of it (0.0035) is below what the exact Bayes estimate of that very record reaches,
+    // told R_s and the stiffness (0.0068 mm, smasense-cli bayes-oracle; docs, "The exact Bayes
+    // estimate of one record"). Closest passes: h x 0.9 and Cv x 0.9 on the decaying sine,
+    // seed 7, at 0.997 and 0.996 of the limit (the latter a miss until a stale segment was
+    // fixed: ManifoldUkf.AHeatingPeakInsideTheForwardStripStartsAFreshSegment).
+    const PlantCase cases[] = {{"h0.9", 0.9}, {"h1.3", 1.3}, {"cv0.9", 1, 0.9}, {"T+5", 1, 1, 5},
+                               {"combined", 0.9, 0.9, 5}};
+    const MaterialParams nominal = loadParams("thesis-table-3.1");
+    int checked = 0;
+    for (int seed : kSeeds)
+        for (const auto& c : cases)
+            for (const char* w : kWaves) {
+                const Scores s = score(c, w, seed);
+                if (!(s.open.rmse_true_mm > 0.03)) continue;
+                if (std::string(c.name) == "cv0.9" && std::string(w) == "square-10s" && seed == 1) continue;
+                est::EstimationInput in;
+                std::vector<double> truth;
+                simulateInto(plantParams(c), SystemKind::Spring, w, seed, in, truth);
+                double best = std::numeric_limits<double>::infinity();
+                for (const char* f : {"ekf-implicit", "ekf-explicit", "ukf", "ekf-varq", "ekf-aug"}) {
+                    auto th = est::makeEstimator(f, nominal, SystemKind::Spring);
+                    best = std::min(best, est::runEstimator(*th, in).rmse_true_mm);
+                }
+                EXPECT_LE(s.self.rmse_true_mm, best / 3.0) << label(c.name, w, seed) << ", best thesis " << best;
+                ++checked;
+            }
+    EXPECT_GE(checked, 30);  // the clause applies to most runs (35 of 40 here)
 }
 
 TEST(SelfsenseEstimator, ALateFirstOnsetIsNotExplainedByAWrongHeatCapacity) {
