@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "numerics/parallel_for.h"
 #include "sim/simulated_experiment.h"
 
 namespace sma::analysis {
@@ -101,15 +102,6 @@ struct Accumulator {
         }
     }
 };
-
-void parallelFor(std::size_t n, unsigned threads, const std::function<void(std::size_t, unsigned)>& body) {
-    std::vector<std::thread> pool;
-    for (unsigned t = 0; t < threads; ++t)
-        pool.emplace_back([&, t] {
-            for (std::size_t i = t; i < n; i += threads) body(i, t);
-        });
-    for (auto& th : pool) th.join();
-}
 
 } // namespace
 
@@ -222,7 +214,7 @@ OracleResult bayesOracle(const MaterialParams& plant, const MaterialParams& nomi
             lp.push_back(priorOnly.prior.logPdf(th.back()));
         }
         llCp.resize(base + n);
-        parallelFor(n, threads, [&](std::size_t i, unsigned) {
+        numerics::parallelFor(threads, n, [&](std::size_t, std::size_t i) {
             std::vector<double>& out = llCp[base + i];
             out.assign(checkpoints.size(), 0.0);
             double ll = 0;
@@ -246,7 +238,7 @@ OracleResult bayesOracle(const MaterialParams& plant, const MaterialParams& nomi
         baseF[i] = priorOnly.prior.logPdf(thF[i]) - finalMix.logPdf(thF[i]);
     }
     std::vector<Accumulator> acc(2 * threads, Accumulator(K));
-    parallelFor(nF, threads, [&](std::size_t i, unsigned t) {
+    numerics::parallelFor(threads, nF, [&](std::size_t t, std::size_t i) {
         Accumulator& a = acc[2 * t + (i % 2)];
         double ll = 0;
         runWire(thF[i], [&](std::size_t k, double R, double d) {

@@ -1,18 +1,15 @@
 #include "calibration/heat_fit.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <exception>
 #include <memory>
-#include <mutex>
 #include <stdexcept>
-#include <thread>
 
 #include "calibration/calibration_input.h"
 #include "calibration/calibration_record.h"
 #include "calibration/nelder_mead.h"
+#include "numerics/parallel_for.h"
 #include "sim/plant_simulator.h"
 
 namespace sma::cal {
@@ -188,33 +185,6 @@ std::vector<double> openLoopDisplacement(const HeatFitInput& in, const MaterialP
 
 namespace {
 
-// Runs fn(worker, i) for i in [0, count) on up to `workers` threads (the calling one included).
-template <class Fn>
-void parallelFor(int workers, std::size_t count, Fn&& fn) {
-    const std::size_t nThreads = std::min<std::size_t>(static_cast<std::size_t>(std::max(1, workers)), count);
-    if (nThreads <= 1) {
-        for (std::size_t i = 0; i < count; ++i) fn(std::size_t{0}, i);
-        return;
-    }
-    std::atomic<std::size_t> next{0};
-    std::mutex mu;
-    std::exception_ptr error;
-    auto run = [&](std::size_t w) {
-        try {
-            for (std::size_t i; (i = next.fetch_add(1)) < count;) fn(w, i);
-        } catch (...) {
-            std::lock_guard<std::mutex> lock(mu);
-            if (!error) error = std::current_exception();
-            next = count;
-        }
-    };
-    std::vector<std::thread> pool;
-    for (std::size_t t = 1; t < nThreads; ++t) pool.emplace_back(run, t);
-    run(0);
-    for (auto& t : pool) t.join();
-    if (error) std::rethrow_exception(error);
-}
-
 // Eigen-decomposition of a small symmetric matrix (row-major n x n) by cyclic Jacobi rotations:
 // A = V diag(w) V^T, V's columns the eigenvectors. n <= 6 here, so this is exact and cheap.
 void symmetricEigen(std::vector<double> A, std::size_t n, std::vector<double>& V, std::vector<double>& w) {
@@ -338,7 +308,7 @@ private:
         // Central differences: d[1 + 2j] at +probe, d[2 + 2j] at -probe along coordinate j.
         std::vector<std::vector<double>> d(2 * n + 1);
         std::vector<double> sse(2 * n + 1);
-        parallelFor(o_.workers, 2 * n + 1, [&](std::size_t w, std::size_t i) {
+        numerics::parallelFor(static_cast<std::size_t>(std::max(1, o_.workers)), 2 * n + 1, [&](std::size_t w, std::size_t i) {
             std::vector<double> u = uStart;
             if (i > 0) u[(i - 1) / 2] += (i % 2 == 1 ? kProbe : -kProbe);
             sse[i] = runners_[w]->sse(params(u), &d[i]);

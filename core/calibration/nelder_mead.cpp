@@ -1,14 +1,12 @@
 #include "calibration/nelder_mead.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <exception>
 #include <memory>
-#include <mutex>
 #include <numeric>
 #include <stdexcept>
-#include <thread>
+
+#include "numerics/parallel_for.h"
 
 namespace sma::cal {
 namespace {
@@ -218,28 +216,8 @@ BatchObjective parallelBatch(std::vector<PointObjective> workers) {
                std::vector<double>& fs) {
         fs.resize(xs.size());
         auto cutoff = [&](std::size_t i) { return i < cutoffs.size() ? cutoffs[i] : INFINITY; };
-        const std::size_t nThreads = std::min(w->size(), xs.size());
-        if (nThreads <= 1) {
-            for (std::size_t i = 0; i < xs.size(); ++i) fs[i] = (*w)[0](xs[i], cutoff(i));
-            return;
-        }
-        std::atomic<std::size_t> next{0};
-        std::mutex mu;
-        std::exception_ptr error;
-        auto run = [&](std::size_t worker) {
-            try {
-                for (std::size_t i; (i = next.fetch_add(1)) < xs.size();) fs[i] = (*w)[worker](xs[i], cutoff(i));
-            } catch (...) {
-                std::lock_guard<std::mutex> lock(mu);
-                if (!error) error = std::current_exception();
-                next = xs.size();
-            }
-        };
-        std::vector<std::thread> pool;
-        for (std::size_t t = 1; t < nThreads; ++t) pool.emplace_back(run, t);
-        run(0);
-        for (auto& t : pool) t.join();
-        if (error) std::rethrow_exception(error);
+        numerics::parallelFor(w->size(), xs.size(),
+                              [&](std::size_t worker, std::size_t i) { fs[i] = (*w)[worker](xs[i], cutoff(i)); });
     };
 }
 

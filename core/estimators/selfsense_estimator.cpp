@@ -99,12 +99,16 @@ void SelfsenseEstimator::reset() {
     e_ = Estimate{};
 }
 
-double SelfsenseEstimator::probability(int k) const {
+std::array<double, SelfsenseEstimator::kHypotheses> SelfsenseEstimator::probabilities() const {
+    std::array<double, kHypotheses> p{};
     const double m = *std::max_element(logW_.begin(), logW_.end());
     double sum = 0;
-    for (double l : logW_) sum += std::exp(l - m);
-    return std::exp(logW_[k] - m) / sum;
+    for (int k = 0; k < kHypotheses; ++k) sum += p[k] = std::exp(logW_[k] - m);
+    for (double& x : p) x /= sum;
+    return p;
 }
+
+double SelfsenseEstimator::probability(int k) const { return probabilities()[k]; }
 
 namespace {
 // Log density of the innovation under a hypothesis' predictive N(zPred, S).
@@ -133,14 +137,10 @@ const Estimate& SelfsenseEstimator::step(const Sample& s) {
         const double m = *std::max_element(logW_.begin(), logW_.end());
         for (double& l : logW_) l = std::max(l - m, -opt_.maxLogOdds);
     }
-    // The probabilities once (probability(k) normalises over all hypotheses each call).
-    std::array<double, K> w{};
-    const double lmax = *std::max_element(logW_.begin(), logW_.end());
-    double norm = 0;
-    for (double l : logW_) norm += std::exp(l - lmax);
+    std::array<double, K> w = probabilities();
     double wsum = 0;
     for (int k = 0; k < K; ++k) {
-        w[k] = est[k].diverged ? 0.0 : std::exp(logW_[k] - lmax) / norm;
+        if (est[k].diverged) w[k] = 0.0;
         wsum += w[k];
     }
     int best = 0;

@@ -96,6 +96,7 @@ public:
     double probabilityNominal() const { return probability(2); }
     double probabilityStiffnessOff() const { return probability(3) + probability(4); }
     double probability(int k) const;
+    std::array<double, kHypotheses> probabilities() const;  // P(k | data) of every hypothesis
 
 private:
     std::array<ManifoldUkf, kHypotheses> h_;
