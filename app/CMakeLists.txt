@@ -4,6 +4,7 @@ file(GLOB SMA_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cp
 if(NOT SMA_BUILD_GUI)
   # `run` drives the devices, which need Qt.
   list(REMOVE_ITEM SMA_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_command.cpp)
+  list(REMOVE_ITEM SMA_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cli/evaluate_command.cpp)
 endif()
 add_executable(smasense-cli ${SMA_CLI_SOURCES})
 target_include_directories(smasense-cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

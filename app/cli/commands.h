@@ -15,6 +15,7 @@ int identifiabilityCommand(const Args& args); // identifiability_command.cpp: Cr
 int bayesOracleCommand(const Args& args);     // bayes_oracle_command.cpp: exact Bayes estimate of one record
 #ifdef SMA_HAVE_SESSION
 int runCommand(const Args& args); // run_command.cpp: needs the devices (SMA_BUILD_GUI)
+int evaluateCommand(const Args& args); // evaluate_command.cpp: the evaluation matrix (the simulated rig)
 #endif
 
 } // namespace sma::cli

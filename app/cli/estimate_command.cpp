@@ -30,6 +30,7 @@ json::Value metricsJson(const est::RunMetrics& m) {
         num("rmse_true_mm", m.rmse_true_mm);
         num("max_err_true_mm", m.max_err_true_mm);
         num("cover2sigma_true", m.cover2sigma_true);
+        num("cover1sigma_true", m.cover1sigma_true);
     }
     num("cover2sigma_meas", m.cover2sigma_meas);
     j.set("steps", static_cast<double>(m.steps));
@@ -185,7 +186,7 @@ int estimateCommand(const Args& args) {
         std::cout << "Estimation on " << inPath << " (" << input.t.size() << " samples, params " << paramsLabel
                   << ", " << toString(system) << ", r " << fixed(settings.r, 5) << " ohm^2)\n";
         std::cout << "  filter         us/step   rmse_mm  max_err_mm  mean_nis";
-        if (truth) std::cout << "  rmse_true  max_true  cover2sd";
+        if (truth) std::cout << "  rmse_true  max_true  cover1sd  cover2sd";
         std::cout << "\n";
         for (const auto& m : results) {
             std::string name = m.filter;
@@ -194,7 +195,7 @@ int estimateCommand(const Args& args) {
                       << cell(m.max_err_mm, 4, 12) << cell(m.mean_nis, 3, 10);
             if (truth)
                 std::cout << cell(m.rmse_true_mm, 4, 11) << cell(m.max_err_true_mm, 4, 10)
-                          << cell(m.cover2sigma_true, 3, 10);
+                          << cell(m.cover1sigma_true, 3, 10) << cell(m.cover2sigma_true, 3, 10);
             std::cout << "\n";
             if (m.diverged)
                 std::cout << "  warning: " << m.filter << " diverged at t = " << fixed(m.diverged_at_s, 3) << " s\n";

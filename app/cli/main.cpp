@@ -21,6 +21,7 @@ const char* kUsage =
     "  bayes-oracle     the exact Bayes displacement estimate of one simulated recording\n"
 #ifdef SMA_HAVE_SESSION
     "  run        run a live experiment on a rig (simulated, Arduino, replay) and record it\n"
+    "  evaluate   score the estimators on a matrix of simulated wires, waveforms and seeds\n"
 #endif
     "\n"
     "Run 'smasense-cli <command> --help' for the options of a command.\n";
@@ -44,6 +45,7 @@ int main(int argc, char** argv) {
         if (cmd == "bayes-oracle") return bayesOracleCommand(args);
 #ifdef SMA_HAVE_SESSION
         if (cmd == "run") return runCommand(args);
+        if (cmd == "evaluate") return evaluateCommand(args);
 #endif
         if (cmd == "--help" || cmd == "-h" || cmd == "help") {
             std::cout << kUsage;

@@ -47,6 +47,9 @@ app::SessionSettings settingsFrom(const ArgParser& ap) {
     if (ap.has("baud")) s.rig.daqBaud = int(ap.integer("baud"));
     s.rig.speed = ap.number("speed");
     s.rig.asFastAsPossible = ap.isSet("as-fast-as-possible");
+    s.rig.recordTruth = ap.isSet("record-truth");
+    if (s.rig.recordTruth && s.rig.kind != app::RigChoice::Kind::Simulated)
+        throw UsageError("smasense-cli run: --record-truth is for --rig simulated (only a simulation knows its truth)");
     if (!(s.rig.speed > 0)) throw UsageError("smasense-cli run: --speed must be > 0");
     ModelAdjust& d = s.rig.plantDeviation;
     d.hScale = ap.number("wire-h-scale");
@@ -82,7 +85,7 @@ int runCommand(const Args& args) {
                  "<out>.session.json holds the parameter set, waveform, filter and rig settings.");
     ap.option("rig", "simulated|rig.json|rec.csv", "the rig: the simulated thesis rig, a rig file, or a recording to replay",
               "simulated");
-    ap.option("waveform", "file|builtin", "heating waveform (commanded across wire + R0)", "thesis-full");
+    ap.option("waveform", "file|builtin", "heating waveform (its volts across the wire unless it says \"across\": \"wire+R0\")", "thesis-full");
     ap.option("filter", "name", "selfsense (recommended), ekf-implicit, ekf-explicit, ukf, ekf-varq, ekf-aug, openloop",
               "selfsense");
     ap.option("params", "file|builtin", "the filter's parameter set", "thesis-table-3.1");
@@ -100,6 +103,8 @@ int runCommand(const Args& args) {
     ap.option("wire-stiffness-scale", "X", "simulated rig: the bias stiffness (Ks or EI) is X times the set's", "1");
     ap.option("out", "rec.csv", "recording to write");
     ap.flag("as-fast-as-possible", "simulated rig: no real-time pacing");
+    ap.flag("record-truth", "simulated rig: record the plant's truth columns (T_true_C, sigma_true_MPa, xi_true, "
+                            "xiS_true, R_true_ohm, delta_true_mm) so `estimate` can score the recording");
     ap.flag("regenerate-sigma", "ukf: regenerate sigma points for the measurement update");
     ap.flag("quiet", "no progress lines");
     if (!ap.parse(args)) return kOk;

@@ -43,9 +43,9 @@ AnalysisPanel::AnalysisPanel(QWidget* parent) : QWidget(parent) {
     cancel_->setEnabled(false);
     progress_ = new QProgressBar(this);
     progress_->setRange(0, 1000);
-    table_ = new QTableWidget(0, 8, this);
+    table_ = new QTableWidget(0, 10, this);
     table_->setHorizontalHeaderLabels({tr("filter"), tr("RMSE (mm)"), tr("max error (mm)"), tr("RMSE truth (mm)"),
-                                       tr("mean NIS"), tr("µs/step"), tr("steps"), tr("diverged")});
+                                       tr("truth in ±1σ"), tr("truth in ±2σ"), tr("mean NIS"), tr("µs/step"), tr("steps"), tr("diverged")});
     table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
     table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
 
@@ -173,7 +173,8 @@ void AnalysisPanel::onResult(const app::AnalysisResultPtr& r) {
     table_->insertRow(row);
     const auto& m = r->metrics;
     const QStringList cells{QString::fromStdString(r->filter), cell(m.rmse_mm, 4), cell(m.max_err_mm, 4),
-                            cell(m.rmse_true_mm, 4), cell(m.mean_nis, 3), cell(m.us_per_step, 2),
+                            cell(m.rmse_true_mm, 4), cell(m.cover1sigma_true, 3), cell(m.cover2sigma_true, 3),
+                            cell(m.mean_nis, 3), cell(m.us_per_step, 2),
                             QString::number(m.steps),
                             m.diverged ? tr("at %1 s").arg(m.diverged_at_s, 0, 'f', 2) : tr("no")};
     for (int c = 0; c < cells.size(); ++c) table_->setItem(row, c, new QTableWidgetItem(cells[c]));

@@ -312,6 +312,7 @@ std::optional<app::SessionSettings> MainWindow::collectSettings(QStringList* pro
     QStringList errs;
     app::SessionSettings s = session_.settings();
     s.rig = devices_->choice();
+    s.rig.recordTruth = true;  // the simulated rig's recordings always carry their truth (others have none)
     QString werr;
     if (auto w = designer_->waveform(&werr)) s.waveform = *w;
     else errs << tr("waveform: %1").arg(werr);

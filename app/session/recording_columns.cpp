@@ -11,4 +11,17 @@ const std::vector<std::string>& sessionColumns() {
     return c;
 }
 
+const std::vector<std::string>& truthColumns() {
+    // The names `smasense-cli simulate` writes, so every reader scores both alike.
+    static const std::vector<std::string> c{"T_true_C",   "sigma_true_MPa", "xi_true",
+                                            "xiS_true",   "R_true_ohm",     "delta_true_mm"};
+    return c;
+}
+
+std::vector<std::string> sessionColumns(bool withTruth) {
+    std::vector<std::string> c = sessionColumns();
+    if (withTruth) c.insert(c.end(), truthColumns().begin(), truthColumns().end());
+    return c;
+}
+
 } // namespace sma::app

@@ -11,6 +11,9 @@ namespace sma::app {
 // t_s, V_cmd_V, V_T_V, V_sma_V, R_meas_ohm, delta_meas_mm
 inline constexpr int kMeasuredColumns = 6;
 const std::vector<std::string>& sessionColumns();
+// The simulated plant's truth columns, appended after the session columns when recorded.
+const std::vector<std::string>& truthColumns();
+std::vector<std::string> sessionColumns(bool withTruth);
 // Index of the first estimate column (T_est_C).
 inline constexpr int kFirstEstimateColumn = kMeasuredColumns + 1;
 

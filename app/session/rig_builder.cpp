@@ -8,6 +8,7 @@
 
 #include "devices/rig/rig_config.h"
 #include "devices/rig/rig_factory.h"
+#include "devices/rig/safety_limiter.h"
 
 namespace sma::app {
 
@@ -33,6 +34,8 @@ BuiltRig buildRig(const RigChoice& c, const SimulatedPlant& plant) {
         out.configName = c.rigFile;
         out.configJson = json::parseFile(c.rigFile);
     }
+    // The interlock's heat balance is the wire the session estimates (its set and system).
+    if (plant.params) cfg.limits.thermal.wire = dev::wireThermalModel(*plant.params, plant.system.value_or(SystemKind::Spring));
     if (!c.daqPort.empty()) cfg.daq.port = QString::fromStdString(c.daqPort);
     if (!c.psuPort.empty()) cfg.scpi.port = QString::fromStdString(c.psuPort);
     if (c.daqBaud > 0) cfg.daq.baud = c.daqBaud;

@@ -191,7 +191,8 @@ void SessionController::start() {
         if (settings_.rig.kind == RigChoice::Kind::Simulated && !isNoDeviation(settings_.rig.plantDeviation))
             md.emplace_back("simulated_wire", describeDeviation(settings_.rig.plantDeviation));
         md.emplace_back("session_json", QFileInfo(jsonPath_).fileName().toStdString());
-        recorder = std::make_shared<SessionRecorder>(csvPath_.toStdString(), md);
+        const bool truth = settings_.rig.recordTruth && settings_.rig.kind == RigChoice::Kind::Simulated;
+        recorder = std::make_shared<SessionRecorder>(csvPath_.toStdString(), md, truth);
         writeSessionJson(QStringLiteral("running"), QString(), 0);
     } catch (const std::exception& e) {
         rig_.reset();
@@ -249,7 +250,16 @@ void SessionController::onRigStarted() {
     // The rig plays the waveform on the device clock; this thread only follows it (progress,
     // the end, and what the samples should show).
     expectVoltage(settings_.waveform.voltage(0.0));
-    rig_->playProgram(settings_.waveform);
+    // Before the rig has measured R, a waveform across the wire is delivered with the set's R at
+    // its initial state (ambient, martensite).
+    double R0set = NAN;
+    try {
+        const SmaModel model(settings_.params, settings_.system);
+        R0set = model.measuredResistance(model.initialState());
+    } catch (const std::exception&) {
+        // an invalid set never gets here (start() validated it); the rig then assumes its minimum R
+    }
+    rig_->playProgram(settings_.waveform, R0set);
 }
 
 void SessionController::expectVoltage(double V) {
@@ -288,7 +298,13 @@ void SessionController::onRigSamples(const dev::RigBlockPtr& block) {
     stats_.rigTemperature_C = last.T_est_C;
     if (!replay_ && (state_ == SessionState::Running || state_ == SessionState::Paused)) {
         // The confirmed state must follow the request (unless a limit clamped it).
-        const bool off = std::abs(last.V_cmd_V - requested_V_) > std::max(0.05, 0.03 * requested_V_) && !stats_.limited;
+        // A waveform across the wire is checked across the wire (the rig scales its command by
+        // (R + R0)/R, which moves with R); across wire + R0 against the command itself.
+        const bool acrossWire = settings_.waveform.across() == Waveform::Across::Wire;
+        const bool off = !stats_.limited &&
+                         (acrossWire ? std::isfinite(last.V_sma_V) &&
+                                           std::abs(last.V_sma_V - requested_V_) > std::max(0.1, 0.05 * requested_V_)
+                                     : std::abs(last.V_cmd_V - requested_V_) > std::max(0.05, 0.03 * requested_V_));
         const bool meas = std::isfinite(last.V_T_V) && std::abs(last.V_T_V - last.V_cmd_V) > 0.3 + 0.1 * last.V_cmd_V;
         if (off || meas) {
             if (std::isnan(mismatchSince_)) mismatchSince_ = last.t_s;
@@ -327,6 +343,9 @@ void SessionController::onEstimates(const EstimateBlockPtr& block) {
         const est::Estimate& e = block->estimates.back();
         stats_.parameters = e.params;
         stats_.parameterSds = e.paramsSd;
+        // The interlock acts on the higher of the rig's own estimate and the filter's T + 2σ.
+        if (rig_ && !replay_ && std::isfinite(e.T_C) && std::isfinite(e.P_T) && e.P_T >= 0)
+            rig_->reportFilterTemperature(e.T_C + 2.0 * std::sqrt(e.P_T));
     }
     emit estimated(block);
     if (statsClock_.elapsed() > 200) {

@@ -6,8 +6,8 @@
 
 namespace sma::app {
 
-SessionRecorder::SessionRecorder(const std::string& path, const RecordingMetadata& metadata)
-    : writer_(path, metadata, sessionColumns()), row_(sessionColumns().size()) {}
+SessionRecorder::SessionRecorder(const std::string& path, const RecordingMetadata& metadata, bool withTruth)
+    : writer_(path, metadata, sessionColumns(withTruth)), withTruth_(withTruth), row_(sessionColumns(withTruth).size()) {}
 
 void SessionRecorder::append(const dev::RigSample& s, const est::Estimate* e, bool haveSeq) {
     constexpr double nan = std::numeric_limits<double>::quiet_NaN();
@@ -28,6 +28,11 @@ void SessionRecorder::append(const dev::RigSample& s, const est::Estimate* e, bo
     }
     r[19] = haveSeq ? double(s.seq) : nan;
     r[20] = s.R_var_ohm2;
+    if (withTruth_) {
+        const dev::PlantTruth& t = s.truth;
+        const double v[] = {t.T_C, t.sigma_MPa, t.xi, t.xiS, t.R_ohm, t.delta_mm};
+        for (int i = 0; i < 6; ++i) r[21 + i] = v[i];
+    }
     writer_.appendRow(row_.data(), row_.size());
     lastT_ = s.t_s;
     lastVcmd_ = s.V_cmd_V;

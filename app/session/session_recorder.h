@@ -18,7 +18,8 @@ namespace sma::app {
 class SessionRecorder {
 public:
     // Opens (creates) the file; throws std::runtime_error naming the path.
-    SessionRecorder(const std::string& path, const RecordingMetadata& metadata);
+    // withTruth: the columns end with truthColumns(), filled from RigSample::truth.
+    SessionRecorder(const std::string& path, const RecordingMetadata& metadata, bool withTruth = false);
 
     // e == nullptr: no estimate (NaN columns); haveSeq false: NaN sample number.
     void append(const dev::RigSample& s, const est::Estimate* e, bool haveSeq = true);
@@ -37,6 +38,7 @@ public:
 
 private:
     RecordingWriter writer_;
+    bool withTruth_;
     std::vector<double> row_;
     double lastT_ = 0.0;
     double lastVcmd_ = 0.0;

@@ -104,6 +104,7 @@ json::Value SessionSettings::toJson() const {
     r.set("speed", rig.speed);
     if (rig.rateHz > 0) r.set("rate_Hz", rig.rateHz);
     if (rig.asFastAsPossible) r.set("as_fast_as_possible", true);
+    if (rig.recordTruth) r.set("record_truth", true);
     if (!isNoDeviation(rig.plantDeviation)) r.set("simulated_wire", deviationJson(rig.plantDeviation));
     json::Value f;
     f.set("name", filter.name);
@@ -141,6 +142,7 @@ SessionSettings SessionSettings::fromJson(const json::Value& v) {
     s.rig.speed = number(r, "speed", p + ".rig", 1.0);
     s.rig.rateHz = number(r, "rate_Hz", p + ".rig", 0.0);
     s.rig.asFastAsPossible = boolean(r, "as_fast_as_possible", p + ".rig", false);
+    s.rig.recordTruth = boolean(r, "record_truth", p + ".rig", false);
     if (const json::Value* w = r.find("simulated_wire")) {
         const std::string wp = p + ".rig.simulated_wire";
         if (!w->isObject()) throw std::invalid_argument(wp + ": must be an object");

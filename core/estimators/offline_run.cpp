@@ -25,7 +25,7 @@ RunMetrics runEstimator(Estimator& e, const EstimationInput& in,
     m.filter = e.name();
     e.reset();
     double seM = 0, seT = 0, nis = 0;
-    long long nM = 0, nT = 0, nN = 0, covT = 0, covM = 0;
+    long long nM = 0, nT = 0, nN = 0, covT = 0, cov1T = 0, covM = 0;
     double maxM = 0, maxT = 0;
     double busy = 0;
     for (size_t k = 0; k < in.t.size(); ++k) {
@@ -58,6 +58,7 @@ RunMetrics runEstimator(Estimator& e, const EstimationInput& in,
             seT += err * err;
             maxT = std::max(maxT, std::abs(err));
             covT += std::abs(err) <= band ? 1 : 0;
+            cov1T += std::abs(err) <= est.delta_sd_mm ? 1 : 0;
             ++nT;
         }
     }
@@ -72,6 +73,7 @@ RunMetrics runEstimator(Estimator& e, const EstimationInput& in,
         m.rmse_true_mm = std::sqrt(seT / nT);
         m.max_err_true_mm = maxT;
         m.cover2sigma_true = double(covT) / nT;
+        m.cover1sigma_true = double(cov1T) / nT;
     }
     if (nN && e.name() != "openloop") m.mean_nis = nis / nN;
     m.recoveries = e.diagnostics().recoveries;

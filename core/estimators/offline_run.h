@@ -18,6 +18,7 @@ struct RunMetrics {
     double rmse_mm = NAN, max_err_mm = NAN;            // against delta_meas_mm
     double rmse_true_mm = NAN, max_err_true_mm = NAN;  // against delta_true_mm, when present
     double cover2sigma_true = NAN;    // fraction of samples with |delta - true| <= 2 sd
+    double cover1sigma_true = NAN;    // ... <= 1 sd: a calibrated Gaussian band gives 0.68 and 0.95
     double cover2sigma_meas = NAN;
     double mean_nis = NAN;            // over samples that had a measurement
     bool diverged = false;

@@ -32,18 +32,27 @@ SimulationSummary runSimulatedExperiment(const SmaModel& model, const Waveform& 
     s.R_max_ohm = -1e300;
     double C0 = 0;
     const long long n = static_cast<long long>(std::floor(wave.duration_s() / opt.dt_s + 1e-9));
-    double vPrev = wave.voltage(0.0);
+    // A waveform across wire + R0 reaches the wire through the divider (4.2), with the wire's R
+    // of the previous sample (a zero-order hold of the divider ratio over one sample).
+    const bool acrossWire = wave.across() == Waveform::Across::Wire;
+    double Rprev = 0.0;
+    auto wireVolts = [&](double vCmd) { return acrossWire || !(Rprev > 0) ? vCmd : vCmd * Rprev / (Rprev + opt.R0_ohm); };
+    sim.advance(0.0, 0.0);
+    Rprev = sim.sample().R_ohm;
+    double vPrev = wireVolts(wave.voltage(0.0));
     for (long long k = 0; k <= n; ++k) {
         const double t = k * opt.dt_s;
-        const double v = wave.voltage(t);
+        const double vCmd = wave.voltage(t);
+        const double v = wireVolts(vCmd);
         if (k > 0) sim.advance(t - sim.time(), vPrev, v);
         else sim.advance(0.0, v);
         vPrev = v;
         const PlantSample p = sim.sample();
+        Rprev = p.R_ohm;
         if (k == 0) C0 = p.C_MPa;
         ExperimentRow r{};
         r.t_s = t;
-        r.V_cmd_V = v;
+        r.V_cmd_V = vCmd;  // as the waveform states it (across the wire unless it says wire+R0)
         r.V_sma_V = v + noise(opt.noiseV_V);
         // The divider: the supply drives wire + R0; V_T is across both (4.2).
         r.V_T_V = v * (p.R_ohm + opt.R0_ohm) / p.R_ohm + noise(opt.noiseV_V);

@@ -33,6 +33,11 @@ struct WaveformError : std::runtime_error {
 class Waveform {
 public:
     enum class Kind { Constant, Square, Sine, DecayingSine, Triangle, Ramp, Pwl, Csv };
+    // What the volts are across. Wire: the wire's terminals, the convention of the thesis's
+    // chapter-3 simulations (u of 3.49) and of every builtin; a rig then sets its supply to
+    // V·(R + R0)/R (4.2) from its latest R, so a waveform means the same on every rig.
+    // WireR0: the supply's set-point across wire + R0, as commanded.
+    enum class Across { Wire, WireR0 };
     using Point = std::pair<double, double>; // (t_s, V)
 
     // An empty waveform: 0 V, duration 0 s.
@@ -46,6 +51,8 @@ public:
     const std::string& name() const { return name_; }
     const std::string& description() const { return description_; }
     Kind kind() const { return kind_; }
+    Across across() const { return across_; }
+    void setAcross(Across a) { across_ = a; }
     std::string type() const; // the JSON "type": "constant", "square", ...
     // The type's parameters, for display (e.g. {{"high_V", 6.2}, ...}); empty for pwl/csv.
     std::vector<std::pair<std::string, double>> parameters() const;
@@ -73,6 +80,7 @@ public:
 
 private:
     Kind kind_ = Kind::Constant;
+    Across across_ = Across::Wire;
     std::string name_;
     std::string description_;
     std::string file_;
@@ -84,5 +92,13 @@ private:
     double unclamped(double t_s) const;
     void validate() const;
 };
+
+// w with every voltage (levels, amplitudes, points, Vmax) times factor > 0: the same shape for
+// another wire (e.g. a shorter one at the same field strength V/L). A csv table becomes a pwl.
+Waveform scaled(const Waveform& w, double factor);
+
+// "wire" / "wire+R0", the JSON spelling; parse throws WaveformError naming the value.
+const char* toString(Waveform::Across a);
+Waveform::Across parseAcross(const std::string& s);
 
 } // namespace sma

@@ -6,6 +6,8 @@
 #include "waveform/waveform_csv.h"
 #include "waveform/waveform_kinds.h"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 namespace sma {
@@ -36,7 +38,7 @@ std::string stringField(const json::Value& v, const std::string& what) {
     return v.asString();
 }
 
-const char* const kCommonFields[] = {"type", "name", "description", "duration_s", "Vmax_V"};
+const char* const kCommonFields[] = {"type", "name", "description", "duration_s", "Vmax_V", "across"};
 
 std::string allowedFields(const KindSpec& s) {
     std::string out;
@@ -74,6 +76,14 @@ std::vector<Waveform::Point> pwlPoints(const json::Value& v) {
 
 } // namespace
 
+const char* toString(Waveform::Across a) { return a == Waveform::Across::Wire ? "wire" : "wire+R0"; }
+
+Waveform::Across parseAcross(const std::string& s) {
+    if (s == "wire") return Waveform::Across::Wire;
+    if (s == "wire+R0") return Waveform::Across::WireR0;
+    throw WaveformError("must be \"wire\" or \"wire+R0\", got \"" + s.substr(0, 40) + "\"");
+}
+
 Waveform Waveform::fromJson(const json::Value& v, const std::string& baseDir) {
     if (!v.isObject()) throw WaveformError(std::string("a waveform must be a JSON object, got ") + jsonTypeName(v));
     const json::Value* typeV = v.find("type");
@@ -93,6 +103,13 @@ Waveform Waveform::fromJson(const json::Value& v, const std::string& baseDir) {
     if (const auto* n = v.find("name")) w.name_ = stringField(*n, prefix + "name");
     if (const auto* d = v.find("description")) w.description_ = stringField(*d, prefix + "description");
     if (const auto* m = v.find("Vmax_V")) w.vmax_V_ = numberField(*m, prefix + "Vmax_V");
+    if (const auto* a = v.find("across")) {
+        try {
+            w.across_ = parseAcross(stringField(*a, prefix + "across"));
+        } catch (const WaveformError& e) {
+            throw WaveformError(prefix + "across: " + e.what());
+        }
+    }
 
     for (int i = 0; i < s->fieldCount; ++i) {
         const FieldSpec& f = s->fields[i];
@@ -134,6 +151,7 @@ json::Value Waveform::toJson() const {
     if (!description_.empty()) v.set("description", description_);
     if (kind_ != Kind::Csv) v.set("duration_s", duration_s_);
     v.set("Vmax_V", vmax_V_);
+    v.set("across", toString(across_));
     for (int i = 0; i < s.fieldCount; ++i) v.set(s.fields[i].name, p_[i]);
     if (kind_ == Kind::Pwl) {
         json::Array pts;
@@ -142,6 +160,42 @@ json::Value Waveform::toJson() const {
     }
     if (kind_ == Kind::Csv) v.set("file", file_);
     return v;
+}
+
+Waveform scaled(const Waveform& w, double factor) {
+    if (!(factor > 0) || !std::isfinite(factor)) throw WaveformError("scale factor must be > 0, got " + formatNumber(factor));
+    json::Value v = w.toJson();
+    if (w.kind() == Waveform::Kind::Csv) {
+        // The table itself, as a pwl: a scaled copy no longer is the file.
+        json::Value p;
+        p.set("type", "pwl");
+        p.set("name", w.name());
+        if (!w.description().empty()) p.set("description", w.description());
+        p.set("duration_s", w.duration_s());
+        p.set("Vmax_V", w.vmax_V());
+        p.set("across", toString(w.across()));
+        json::Array pts;
+        for (const auto& [t, V] : w.points()) pts.push_back(json::Array{t, V});
+        p.set("points", json::Value(pts));
+        v = p;
+    }
+    json::Value out;
+    for (const auto& [key, val] : v.asObject()) {
+        const bool volts = key.size() > 2 && key.compare(key.size() - 2, 2, "_V") == 0 && val.isNumber();
+        if (key == "Vmax_V") {
+            out.set(key, std::min(kSupplyMax_V, val.asNumber() * factor));
+        } else if (volts) {
+            out.set(key, val.asNumber() * factor);
+        } else if (key == "points") {
+            json::Array pts;
+            for (const json::Value& pt : val.asArray())
+                pts.push_back(json::Array{pt.asArray()[0], pt.asArray()[1].asNumber() * factor});
+            out.set(key, json::Value(pts));
+        } else {
+            out.set(key, val);
+        }
+    }
+    return Waveform::fromJson(out);
 }
 
 } // namespace sma

@@ -16,12 +16,27 @@ namespace sma::dev {
 
 inline constexpr int kDaqChannels = 3; // 0 = V_T/2, 1 = V_SMA/2, 2 = laser V_out
 
+// The simulated plant's state at a sample (the simulated rig only): what the sensors would
+// show without noise, so a simulated-rig recording can be scored against the truth. Column
+// names as `smasense-cli simulate` writes them (T_true_C, sigma_true_MPa, xi_true, xiS_true,
+// R_true_ohm, delta_true_mm).
+struct PlantTruth {
+    double T_C = std::numeric_limits<double>::quiet_NaN();
+    double sigma_MPa = std::numeric_limits<double>::quiet_NaN();
+    double xi = std::numeric_limits<double>::quiet_NaN();
+    double xiS = std::numeric_limits<double>::quiet_NaN();
+    double R_ohm = std::numeric_limits<double>::quiet_NaN();
+    double delta_mm = std::numeric_limits<double>::quiet_NaN();
+    bool known() const { return T_C == T_C; }
+};
+
 // One DAQ sample before conditioning.
 struct RawSample {
     std::uint64_t seq = 0;  // device sample number (unwrapped), gaps = lost samples
     double t_s = 0.0;       // device clock, seconds (unwrapped)
     std::array<double, kDaqChannels> counts{}; // ADC counts; fractional for an unquantized simulation
     double outputFraction = 0.0;               // drive output applied at this sample, 0..1 of full scale
+    PlantTruth truth;                          // the simulated rig only; unknown (NaN) otherwise
 };
 
 struct RawSampleBlock {
@@ -44,6 +59,7 @@ struct RigSample {
     // Time into the heating program the rig plays (LiveRig::playProgram) when this sample was
     // taken; NaN when the rig plays none.
     double program_t_s = std::numeric_limits<double>::quiet_NaN();
+    PlantTruth truth;          // the simulated rig's plant state; unknown (NaN) on real hardware
 };
 
 struct RigSampleBlock {

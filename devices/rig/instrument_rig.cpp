@@ -145,13 +145,18 @@ void InstrumentRig::setDriveVoltage(double V) {
     post(r, [r, V] { r->request(V); });
 }
 
-void InstrumentRig::playProgram(const Waveform& w) {
+void InstrumentRig::playProgram(const Waveform& w, double wireR_ohm) {
     if (state_ != RigState::Running) {
         emit limitApplied(w.voltage(0.0), 0.0, QStringLiteral("the rig is not running: 0 V"));
         return;
     }
     RigProcessor* r = processor_;
-    post(r, [r, w] { r->play(w); });
+    post(r, [r, w, wireR_ohm] { r->play(w, wireR_ohm); });
+}
+
+void InstrumentRig::reportFilterTemperature(double T_upper_C) {
+    RigProcessor* r = processor_;
+    post(r, [r, T_upper_C] { r->filterTemperature(T_upper_C); });
 }
 
 void InstrumentRig::holdProgram(bool hold) {

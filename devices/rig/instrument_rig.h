@@ -35,8 +35,9 @@ public slots:
     void stop() override;
     void emergencyStop() override;
     void setDriveVoltage(double V) override;
-    void playProgram(const Waveform& w) override;
+    void playProgram(const Waveform& w, double wireR_ohm = NAN) override;
     void holdProgram(bool hold) override;
+    void reportFilterTemperature(double T_upper_C) override;
 
 private:
     void setState(RigState s);

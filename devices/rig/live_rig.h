@@ -9,6 +9,8 @@
 #include <QObject>
 #include <QString>
 
+#include <cmath>
+
 #include "devices/common/device_fault.h"
 #include "devices/common/sample_blocks.h"
 #include "waveform/waveform.h"
@@ -34,8 +36,14 @@ public slots:
     // nor holds it: the program time advances with the samples (each carries it), the voltage
     // is set after each device block, 0 V from the end on. setDriveVoltage ends the program.
     // A replayed recording plays none (its own time is the program).
-    virtual void playProgram(const Waveform& w) { (void)w; }
+    // A waveform across the wire (Waveform::Across::Wire) is delivered as V·(R + R0)/R with the
+    // rig's latest measured R; wireR_ohm is the R to assume before the first measurement (the
+    // parameter set's R at ambient; NaN: the rig's minWireResistance_ohm).
+    virtual void playProgram(const Waveform& w, double wireR_ohm = NAN) { (void)w, (void)wireR_ohm; }
     virtual void holdProgram(bool hold) { (void)hold; } // hold: 0 V, the program time stands
+    // The running filter's upper wire temperature (T + 2σ): the over-temperature interlock acts
+    // on the higher of it and the rig's own estimate. A replay ignores it.
+    virtual void reportFilterTemperature(double T_upper_C) { (void)T_upper_C; }
 
 signals:
     void started(QString description);

@@ -72,6 +72,16 @@ struct ScpiConfig {
     int measureInterval_ms = 200;     // MEAS:VOLT? / MEAS:CURR? polling
 };
 
+// The wire's own lumped heat balance (2.39), Cv V_m dT/dt = V_SMA·I − h(T) A_surf (T − T_amb),
+// from the active parameter set and bias system (wireThermalModel(), safety_limiter.h). The
+// session always hands it to the rig: the beam's 0.2 mm wire is not the spring's.
+struct WireThermalModel {
+    double heatCapacity_J_per_K = 0;  // the lower phase's Cv × V_m: a smaller C heats faster
+    double surface_mm2 = 0;           // A_surf = π d L
+    ConvectionParams convection;      // the system's h(T); the lower (cooling) set of 4.3
+    double ambient_C = 25.0;
+};
+
 // A first-order wire-temperature estimate for the interlock only, independent
 // of the filters: C dT/dt = V_SMA·I − G (T − T_amb) with the measured power.
 struct ThermalEstimateConfig {
@@ -79,6 +89,8 @@ struct ThermalEstimateConfig {
     double conductance_W_per_K = 0.023;   // ≈ h0·A_surf (2.39); linear, so hot wires are overestimated
     double ambient_C = 25.0;
     double hysteresis_C = 5.0;            // heating allowed again below max − hysteresis
+    // When set (the session sets it from its parameter set), used instead of the fixed C and G.
+    std::optional<WireThermalModel> wire;
 };
 
 struct LimitsConfig {

@@ -28,13 +28,14 @@ void RigProcessor::begin() {
     tempLatched_ = false;
     stalled_ = false;
     program_.reset();
+    wireR_ohm_ = NAN;  // a new run may be a new wire
     requested_V_ = applied_V_ = 0.0;
 }
 
-void RigProcessor::arm() {
+void RigProcessor::arm(bool watchHost) {
     armed_ = true;
     lastProduced_ = lastAcked_ = 0;
-    hostTimer_.start();
+    if (watchHost) hostTimer_.start();
 }
 
 void RigProcessor::end() {
@@ -60,6 +61,7 @@ void RigProcessor::applyLimited(double requested_V, bool report) {
         d.reason = "the heating was cut after the application stopped responding";
     }
     if (d.clamped && report) emit limitApplied(requested_V, d.V_V, QString::fromStdString(d.reason));
+    lastReason_ = d.clamped ? d.reason : std::string();
     if (!analog_ || d.V_V != applied_V_) {
         applied_V_ = d.V_V;
         setSupply(d.V_V);
@@ -77,20 +79,37 @@ void RigProcessor::request(double V) {
     setRequested(V);
 }
 
-void RigProcessor::play(const Waveform& w) {
+void RigProcessor::play(const Waveform& w, double wireR_ohm) {
     if (!armed_) return;
     program_ = w;
     held_ = false;
     programT_s_ = 0.0;
     programLastSample_s_ = NAN;  // the next sample is program time 0
-    setRequested(w.voltage(0.0));
+    if (std::isfinite(wireR_ohm) && wireR_ohm > 0) wireR_ohm_ = wireR_ohm;
+    else if (!(wireR_ohm_ > 0)) wireR_ohm_ = config_.limits.minWireResistance_ohm;
+    setRequested(programVoltage());
+}
+
+double RigProcessor::programVoltage() const {
+    const double V = program_->voltage(programT_s_);  // 0 V from the program's end on
+    if (program_->across() == Waveform::Across::WireR0 || V <= 0.0) return V;
+    // V across the wire: the supply drives wire + R0 in series (4.2), so it must give
+    // V (R + R0) / R. The limiter clamps the result like any other set-point.
+    const double R = wireR_ohm_ > 0 ? wireR_ohm_ : config_.limits.minWireResistance_ohm;
+    return V * (R + config_.conditioning.R0_ohm) / R;
+}
+
+void RigProcessor::trackResistance(double R_meas_ohm) {
+    if (!std::isfinite(R_meas_ohm) || R_meas_ohm <= 0) return;
+    constexpr double kWeight = 0.2;  // ~5 samples: 50 ms at 100 Hz, a third of the noise sd
+    wireR_ohm_ = wireR_ohm_ > 0 ? wireR_ohm_ + kWeight * (R_meas_ohm - wireR_ohm_) : R_meas_ohm;
 }
 
 void RigProcessor::hold(bool hold) {
     if (!armed_ || !program_ || hold == held_) return;
     held_ = hold;
     programLastSample_s_ = NAN;  // a held stretch does not count
-    setRequested(hold ? 0.0 : program_->voltage(programT_s_));
+    setRequested(hold ? 0.0 : programVoltage());
 }
 
 void RigProcessor::onRawBlock(const RawBlockPtr& block) {
@@ -101,6 +120,7 @@ void RigProcessor::onRawBlock(const RawBlockPtr& block) {
     const double scale = config_.analog.gain * config_.analog.fullScale_V;
     for (const RawSample& raw : block->samples) {
         RigSample s = conditioner_.condition(raw);
+        s.truth = raw.truth;  // the simulated plant's state, carried for scoring (unknown on hardware)
         if (!haveT0_) {
             haveT0_ = true;
             t0_s_ = raw.t_s;
@@ -110,6 +130,7 @@ void RigProcessor::onRawBlock(const RawBlockPtr& block) {
         // What was commanded at this sample: the DAQ reports the output it applied.
         s.V_cmd_V = analog_ ? raw.outputFraction * scale : applied_V_;
         limiter_.observe(raw.t_s - lastT_s_, s.V_T_V, s.V_sma_V, s.R_meas_ohm);
+        trackResistance(s.R_meas_ohm);
         lastT_s_ = raw.t_s;
         s.T_est_C = limiter_.temperatureEstimate_C();
         if (program_) {
@@ -120,19 +141,19 @@ void RigProcessor::onRawBlock(const RawBlockPtr& block) {
         out->samples.push_back(s);
     }
     // The temperature latch and the current limit move with the measurements.
-    if (limiter_.overTemperature() && !tempLatched_) {
-        tempLatched_ = true;
-        applyLimited(requested_V_, true);
-    } else if (tempLatched_ && !limiter_.overTemperature()) {
-        tempLatched_ = false;
-        applyLimited(requested_V_, false);
-    } else if (requested_V_ > 0 && armed_) {
+    // The next decision is a block from now.
+    limiter_.setHorizon(block->samples.back().t_s - block->samples.front().t_s + 1.0 / std::max(1.0, config_.rateHz));
+    if (!updateTemperatureLatch() && requested_V_ > 0 && armed_) {
+        // The current and temperature limits move with the measurements, both ways: reported
+        // when a clamp begins (or its reason changes), followed quietly while it lasts.
         const LimitDecision d = limiter_.limit(requested_V_);
-        if (std::abs(d.V_V - applied_V_) > 1e-9 && d.V_V < applied_V_) applyLimited(requested_V_, true);
+        if (std::abs(d.V_V - applied_V_) > 1e-6) {
+            const bool report = d.clamped && d.reason != lastReason_;
+            applyLimited(requested_V_, report);
+        }
     }
     if (program_ && !held_ && armed_) {
-        // Waveform::voltage is 0 V from the program's end on.
-        const double V = program_->voltage(programT_s_);
+        const double V = programVoltage();
         if (V != requested_V_) setRequested(V);
     }
     if (armed_) {
@@ -140,6 +161,25 @@ void RigProcessor::onRawBlock(const RawBlockPtr& block) {
         lastProduced_ = block->samples.back().seq;
     }
     emit processed(out);
+}
+
+bool RigProcessor::updateTemperatureLatch() {
+    if (limiter_.overTemperature() && !tempLatched_) {
+        tempLatched_ = true;
+        applyLimited(requested_V_, true);  // reported: the session records the cut as an event
+        return true;
+    }
+    if (tempLatched_ && !limiter_.overTemperature()) {
+        tempLatched_ = false;
+        applyLimited(requested_V_, false);
+        return true;
+    }
+    return false;
+}
+
+void RigProcessor::filterTemperature(double T_upper_C) {
+    limiter_.setFilterUpperBound(T_upper_C);
+    if (armed_) updateTemperatureLatch();
 }
 
 void RigProcessor::acknowledged(std::uint64_t seq) {

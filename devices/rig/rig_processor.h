@@ -21,6 +21,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
 
 #include "devices/common/device_fault.h"
 #include "devices/common/sample_blocks.h"
@@ -42,12 +43,18 @@ public:
 
     // All on the DAQ's thread, queued from InstrumentRig in the order it calls them.
     void begin();                  // a new run: laser zero, thermal estimate and latches reset
-    void arm();                    // streaming began: set-points apply, the host is watched
+    // Streaming began: set-points apply, and the host is watched unless watchHost is false (a
+    // batch run in lock step: nothing else could stall it, and it has no event loop for timers).
+    void arm(bool watchHost = true);
     void end();                    // the run stops: set-point 0, nothing watched
     void request(double V);        // the session's set-point across wire + R0; ends a program
-    void play(const Waveform& w);  // the heating program, from time 0 at the next sample
+    // The heating program, from time 0 at the next sample; wireR_ohm: LiveRig::playProgram.
+    void play(const Waveform& w, double wireR_ohm = NAN);
     void hold(bool hold);          // hold: 0 V and the program time stands; release: it goes on
     void acknowledged(std::uint64_t seq);
+    // The running filter's T + 2σ (LiveRig::reportFilterTemperature): the interlock acts on the
+    // higher of it and its own estimate.
+    void filterTemperature(double T_upper_C);
 
 signals:
     void processed(sma::dev::RigBlockPtr block);
@@ -60,6 +67,9 @@ private:
     void setRequested(double V);
     void setSupply(double V);
     void checkHost();
+    bool updateTemperatureLatch();  // true when the latch changed (and the set-point with it)
+    double programVoltage() const;  // the program's set-point across wire + R0 now
+    void trackResistance(double R_meas_ohm);
 
     RigConfig config_;
     DaqDevice* daq_;
@@ -77,6 +87,11 @@ private:
     double t0_s_ = 0.0, lastT_s_ = 0.0;
     std::optional<Waveform> program_;
     bool held_ = false;
+    // The wire's R for delivering a program across the wire: the measured R smoothed over a few
+    // samples (the ratio (R + R0)/R moves 1 % for a 1 Ω error at 20 Ω), held while it cannot be
+    // measured (0 V).
+    double wireR_ohm_ = NAN;
+    std::string lastReason_;  // of the clamp in force (empty: none), so a lasting one is reported once
     double programT_s_ = 0.0;          // program time at the last sample
     double programLastSample_s_ = NAN; // rig time of the last sample the program counted
     // Blocks are pending while lastAcked_ < lastProduced_; pendingSince_s_ is when that began

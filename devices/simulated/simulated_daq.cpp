@@ -69,18 +69,12 @@ void SimulatedDaq::startStreaming(double rateHz) {
         emit fault(f);
         return;
     }
-    rateHz_ = rateHz > 0 ? rateHz : 100.0;
-    streaming_ = true;
-    wallStart_s_ = hostTime_s();
-    simStart_s_ = t_s_;
+    beginStream(rateHz);
     // Real time: every 10 ms, produce the samples that became due.
     // As fast as possible: in lock step with the consumer's acknowledge(), never
     // more than kLead samples ahead, so set-points and safety cuts reach the plant
     // within 0.1 s of simulated time; a consumer that never acknowledges still gets
     // a block every 20 ms (the timer).
-    acked_ = seq_;
-    lastAck_s_ = hostTime_s();
-    streamSamples_ = 0;
     // Accelerated real time ticks faster, so each block (and with it the set-point the session
     // sends back after it) spans about 10 ms of simulated time x at most 10: at x50 a 10 ms tick
     // would hold the waveform for 0.5 s of simulated time.
@@ -91,6 +85,30 @@ void SimulatedDaq::startStreaming(double rateHz) {
     timer_->start(tick_ms);
     emit streamingStarted(rateHz_);
     if (!config_.simulation.realTime) produce(kBlock);
+}
+
+void SimulatedDaq::beginStream(double rateHz) {
+    rateHz_ = rateHz > 0 ? rateHz : 100.0;
+    streaming_ = true;
+    wallStart_s_ = hostTime_s();
+    simStart_s_ = t_s_;
+    acked_ = seq_;
+    lastAck_s_ = hostTime_s();
+    streamSamples_ = 0;
+}
+
+void SimulatedDaq::startLockStep(double rateHz) {
+    if (!open_ || config_.simulation.realTime) {
+        DeviceFault f{QStringLiteral("DAQ"), portName(), FaultKind::CommandRejected,
+                      QStringLiteral("cannot stream in lock step: %1").arg(open_ ? QStringLiteral("real-time rig")
+                                                                                 : QStringLiteral("not open")),
+                      hostTime_s(), false};
+        emit fault(f);
+        return;
+    }
+    beginStream(rateHz);
+    emit streamingStarted(rateHz_);
+    produce(kBlock);
 }
 
 void SimulatedDaq::stopStreaming() {
@@ -143,6 +161,7 @@ RawSample SimulatedDaq::makeSample() {
     s.counts[1] = channel(V_sma, config_.conditioning.dividerVsma, config_.simulation.noiseVsma_V);
     s.counts[2] = channel(laser, 1.0, config_.simulation.noiseLaser_V);
     s.outputFraction = output_;
+    s.truth = {truth_.T, truth_.sigma, truth_.xi, truth_.xiS, truth_.R_ohm, truth_.delta_mm};
     return s;
 }
 

@@ -39,8 +39,15 @@ public slots:
     void setOutputLimit(double fraction) override;
     void acknowledge(std::uint64_t seq) override;
 
+public:
+    // Batch runs (runSimulatedRig, `smasense-cli evaluate --chain rig`): streams with no timer, in
+    // lock step with acknowledge() alone, so it runs in any thread with no event loop. Everything
+    // else is the live device. Requires realTime false.
+    void startLockStep(double rateHz);
+
 private:
     void onTick();
+    void beginStream(double rateHz);
     void produce(int n);
     RawSample makeSample();
     double channel(double volts, double divider, double noiseSd);

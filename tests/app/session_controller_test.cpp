@@ -150,7 +150,8 @@ TEST(SessionController, TheWaveformRunsOnTheRigClockWhileTheGuiThreadIsBusy) {
     RunLog log;
     watch(c, log);
     // ×2 real time: the 0 -> 6 V ramp (2 V/s) takes 1.5 s of wall time.
-    const auto settings = sma::test::fastSimulatedRun(dir.path(), 2.0, 12.0);
+    auto settings = sma::test::fastSimulatedRun(dir.path(), 2.0, 12.0);
+    settings.waveform.setAcross(sma::Waveform::Across::WireR0);  // compared with the command itself
     ASSERT_TRUE(c.configure(settings).isEmpty());
     c.start();
     ASSERT_TRUE(sma::test::waitFor([&] { return c.waveformTime_s() > 0.6; }, 10000));
@@ -270,4 +271,32 @@ TEST(SessionSettings, RoundTripsThroughJsonExactly) {
     } catch (const std::invalid_argument& e) {
         EXPECT_EQ(std::string(e.what()), "session.rig.simulated_wire.h_scale (-1) must be in (0, 10]");
     }
+}
+
+TEST(SessionController, ASimulatedRunWithRecordTruthCarriesThePlantsTruthColumns) {
+    QTemporaryDir dir;
+    SessionController c;
+    RunLog log;
+    watch(c, log);
+    auto s = sma::test::fastSimulatedRun(dir.path());
+    s.rig.recordTruth = true;
+    ASSERT_TRUE(c.configure(s).isEmpty());
+    c.start();
+    ASSERT_TRUE(sma::test::waitFor([&] { return log.finished; }, 90000));
+    ASSERT_TRUE(log.ok) << log.reason.toStdString();
+    const auto rec = sma::readRecording(c.recordingPath().toStdString());
+    EXPECT_EQ(rec.columns, sma::app::sessionColumns(true));
+    const auto* Ttrue = rec.column("T_true_C");
+    const auto* dTrue = rec.column("delta_true_mm");
+    const auto* dMeas = rec.column("delta_meas_mm");
+    ASSERT_TRUE(Ttrue && dTrue && dMeas);
+    double hottest = 0, worst = 0;
+    for (std::size_t i = 0; i + 1 < rec.rows(); ++i) {  // the last row is the closing 0 V command
+        ASSERT_TRUE(std::isfinite((*Ttrue)[i])) << "row " << i;
+        hottest = std::max(hottest, (*Ttrue)[i]);
+        worst = std::max(worst, std::abs((*dTrue)[i] - (*dMeas)[i]));
+    }
+    EXPECT_GT(hottest, 60.0);
+    // The simulated laser reads the truth within its noise and one 10-bit step (0.12 mm at 25 mm/V).
+    EXPECT_LT(worst, 0.15);
 }

@@ -80,5 +80,24 @@ check "bayes-oracle counts its plant runs" "python3 -c \"import json; assert jso
 "$CLI" bayes-oracle --samples 3 > /dev/null 2>err.txt; rc=$?
 check "bayes-oracle too few samples exits 2 naming the option" "[ $rc -eq 2 ] && grep -q -- '--samples' err.txt"
 
+# run --record-truth and evaluate (built with the devices: the simulated rig).
+if "$CLI" run --help >/dev/null 2>&1; then
+  "$CLI" run --rig simulated --waveform square-2s --filter openloop --as-fast-as-possible --record-truth --quiet --out rt.csv > /dev/null 2>err.txt
+  check "run --record-truth exits 0" "[ $? -eq 0 ]"
+  check "run --record-truth writes the truth columns" "grep -m1 '^t_s,' rt.csv | grep -q 'T_true_C,sigma_true_MPa,xi_true,xiS_true,R_true_ohm,delta_true_mm'"
+  "$CLI" estimate --in rt.csv --filter selfsense --json > rt.json
+  check "a simulated-rig recording is scored against its truth" "python3 -c \"import json; d=json.load(open('rt.json'))['filters']['selfsense']; assert d['rmse_true_mm'] < 0.2 and 0 <= d['cover1sigma_true'] <= d['cover2sigma_true'] <= 1\""
+  "$CLI" run --rig full.csv --record-truth --out x.csv > /dev/null 2>err.txt; rc=$?
+  check "--record-truth on a replay exits 2" "[ $rc -eq 2 ] && grep -q 'record-truth' err.txt"
+  "$CLI" evaluate --plants matched,h0.9 --waveforms square-2s --seeds 1 --threads 2 --quiet --json > ev.json
+  check "evaluate --json exits 0" "[ $? -eq 0 ]"
+  check "evaluate JSON: runs, pooled, verdict" "python3 -c \"import json; d=json.load(open('ev.json')); assert len(d['runs']) == 2; p=d['pooled']; assert set(p) == {'selfsense','openloop'}; assert all(k in p['selfsense'] for k in ['rmse_true_mm','max_err_true_mm','cover1sigma_true','cover2sigma_true','mean_nis','us_per_step']); assert 'runs_passed' in d['verdict'] and 'band_pass' in d['verdict']\""
+  "$CLI" evaluate --chain constant --plants matched --waveforms square-2s --seeds 1 --quiet > ev.txt
+  check "evaluate --chain constant prints the table" "[ $? -eq 0 ] && grep -q '^pooled:' ev.txt && grep -q 'targets (selfsense)' ev.txt"
+  "$CLI" evaluate --plants h0.8 > /dev/null 2>err.txt; rc=$?
+  check "evaluate unknown plant exits 2 naming it" "[ $rc -eq 2 ] && grep -q 'h0.8' err.txt"
+  "$CLI" evaluate --chain wire > /dev/null 2>&1; check "evaluate bad chain exits 2" "[ $? -eq 2 ]"
+fi
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

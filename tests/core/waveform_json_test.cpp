@@ -53,7 +53,7 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST(WaveformJson, ToJsonWritesTypeCommonAndAllTypeFields) {
     const auto j = wave(R"({"type": "square", "high_V": 6.2, "period_s": 10, "duration_s": 60})").toJson();
-    EXPECT_EQ(sma::json::dump(j, -1), R"({"type":"square","name":"square","duration_s":60,"Vmax_V":20,)"
+    EXPECT_EQ(sma::json::dump(j, -1), R"({"type":"square","name":"square","duration_s":60,"Vmax_V":20,"across":"wire",)"
                                       R"("low_V":0,"high_V":6.2,"period_s":10,"duty":0.5,"delay_s":0})");
 }
 
@@ -84,7 +84,7 @@ INSTANTIATE_TEST_SUITE_P(
                     "ramp, pwl, csv)"},
         BadWaveform{R"({"type": "square", "high_V": 6, "period_s": 1, "dutty": 0.5, "duration_s": 1})",
                     "square.dutty: unknown field (fields of square: low_V, high_V, period_s, duty, delay_s; "
-                    "common: type, name, description, duration_s, Vmax_V)"},
+                    "common: type, name, description, duration_s, Vmax_V, across)"},
         BadWaveform{R"({"type": "constant", "level_V": 1})", "constant.duration_s: missing required field"},
         BadWaveform{R"({"type": "constant", "level_V": 1, "duration_s": 0})",
                     "constant.duration_s must be in (0, 86400.0] s, got 0.0"},
@@ -140,4 +140,4 @@ INSTANTIATE_TEST_SUITE_P(
         BadWaveform{R"({"type": "csv", "file": 1})", "csv.file must be a string, got a number"},
         BadWaveform{R"({"type": "csv", "file": "w.csv", "duration_s": 3})",
                     "csv.duration_s: unknown field (fields of csv: file; common: type, name, description, "
-                    "Vmax_V)"}));
+                    "Vmax_V, across)"}));

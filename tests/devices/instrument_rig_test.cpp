@@ -52,6 +52,12 @@ RigConfig fastSimulated() {
     return c;
 }
 
+// These tests check the commanded volts themselves: a program across wire + R0 is commanded as is.
+sma::Waveform acrossSupply(sma::Waveform w) {
+    w.setAcross(sma::Waveform::Across::WireR0);
+    return w;
+}
+
 RigConfig arduinoRig(const FakeDaqBoard& b) {
     RigConfig c = defaultSimulatedRig();
     c.daqKind = RigConfig::DaqKind::Arduino;
@@ -129,7 +135,7 @@ TEST(SimulatedRig, ClampsASetPointAboveTheLimitAndReportsIt) {
     rig->stop();
 }
 
-TEST(SimulatedRig, OverTemperatureCutsTheHeatingToZero) {
+TEST(SimulatedRig, OverTemperatureHoldsTheHeatingBackAtTheLimit) {
     RigConfig c = fastSimulated();
     c.limits.maxWireTemperature_C = 45.0;
     auto rig = makeRig(c);
@@ -141,22 +147,20 @@ TEST(SimulatedRig, OverTemperatureCutsTheHeatingToZero) {
         return std::any_of(w.limits.begin(), w.limits.end(),
                            [](auto& l) { return std::get<2>(l).contains("temperature"); });
     }, 20000));
-    // Blocks made before the cut may still be queued; the cut must show up, hold
-    // while the estimate is above the release point (max − 5 °C hysteresis), and
-    // keep the wire near the limit from then on.
+    // From the report on, the rig's estimate stays at the limit (the heating held back to the
+    // power that keeps it there, or cut to 0 V by the latch), far below what 6 V would reach.
     const std::size_t from = w.samples.size();
-    std::size_t cut = 0;
-    ASSERT_TRUE(waitUntil([&] {
-        for (std::size_t i = from; i < w.samples.size() && !cut; ++i)
-            if (w.samples[i].V_cmd_V == 0.0) cut = i;
-        return cut && w.samples.size() > cut + 1000;
-    }, 10000));
-    for (std::size_t i = cut + 1; i < w.samples.size() && w.samples[i - 1].T_est_C > 41.0; ++i)
-        ASSERT_DOUBLE_EQ(w.samples[i].V_cmd_V, 0.0) << i;
-    double hottest = 0;
-    for (std::size_t i = cut; i < w.samples.size(); ++i) hottest = std::max(hottest, w.samples[i].T_est_C);
+    ASSERT_TRUE(waitUntil([&] { return w.samples.size() > from + 1000; }, 10000));
+    double hottest = 0, meanV = 0;
+    for (std::size_t i = from; i < w.samples.size(); ++i) {
+        hottest = std::max(hottest, w.samples[i].T_est_C);
+        meanV += w.samples[i].V_cmd_V;
+    }
+    meanV /= double(w.samples.size() - from);
     // Lock step keeps the plant within 0.1 s (simulated) of the rig's decisions.
-    EXPECT_LT(hottest, 45.0 + 5.0);
+    EXPECT_LT(hottest, 45.0 + 1.0);
+    EXPECT_GT(hottest, 45.0 - 3.0);
+    EXPECT_LT(meanV, 4.0);
     rig->stop();
 }
 
@@ -203,7 +207,7 @@ TEST(SimulatedRig, PlaysAProgramOnTheDeviceClockWhileTheGuiThreadIsBusy) {
     RigWatch w(rig.get());
     rig->start();
     ASSERT_TRUE(waitUntil([&] { return w.started; }, 3000));
-    rig->playProgram(sma::Waveform::pwl({{0.0, 0.0}, {1.0, 5.0}}, 1.5));  // 5 V/s ramp, 0 V after 1.5 s
+    rig->playProgram(acrossSupply(sma::Waveform::pwl({{0.0, 0.0}, {1.0, 5.0}}, 1.5)));  // 5 V/s ramp, 0 V after 1.5 s
     spin(200);
     QThread::msleep(350);  // busy, but under the 0.5 s stall limit: the ramp must go on meanwhile
     spin(1600);
@@ -250,7 +254,7 @@ TEST(SimulatedRig, AHeldProgramIsAtZeroVoltsAndItsTimeStands) {
     RigWatch w(rig.get());
     rig->start();
     ASSERT_TRUE(waitUntil([&] { return w.started; }, 3000));
-    rig->playProgram(sma::Waveform::constant(4.0, 100.0));
+    rig->playProgram(acrossSupply(sma::Waveform::constant(4.0, 100.0)));
     const auto lastV = [&] { return w.samples.empty() ? -1.0 : w.samples.back().V_cmd_V; };
     ASSERT_TRUE(waitUntil([&] { return std::abs(lastV() - 4.0) < 0.01 && w.lastSampleT() > 0.3; }, 5000));
     rig->holdProgram(true);

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "devices/rig/safety_limiter.h"
+#include "model/material_params.h"
 
 using namespace sma::dev;
 
@@ -94,4 +95,60 @@ TEST(SafetyLimiter, NegativeOrInvalidSetPointsBecomeZero) {
     EXPECT_DOUBLE_EQ(s.limit(NAN).V_V, 0.0);
     EXPECT_DOUBLE_EQ(s.limit(INFINITY).V_V, 0.0);
     EXPECT_FALSE(s.limit(0.0).clamped);
+}
+
+TEST(SafetyLimiter, HoldsBackTheHeatingSoTheEstimateReachesTheLimitWithoutABlocksOvershoot) {
+    // A wire near the limit may take only the power that brings the estimate to (just under) the
+    // limit at the next decision; far from it, nothing is held back.
+    LimitsConfig l;
+    l.maxVoltage_V = 20.0;
+    l.maxCurrent_A = 10.0;
+    SafetyLimiter s(l, 5.0);
+    s.setHorizon(0.05);
+    s.observe(0.01, 1.0, 0.8, 20.0);  // R = 20 ohm measured
+    EXPECT_FALSE(s.limit(10.0).clamped) << s.limit(10.0).reason;
+    // Heat the estimate to 140 °C at constant power, then ask for full power.
+    for (int i = 0; i < 4000 && s.temperatureEstimate_C() < 140.0; ++i) s.observe(0.001, 10.0, 8.0, 20.0);
+    ASSERT_GE(s.temperatureEstimate_C(), 140.0);
+    ASSERT_FALSE(s.overTemperature());
+    const LimitDecision d = s.limit(20.0);
+    EXPECT_TRUE(d.clamped);
+    EXPECT_NE(d.reason.find("held back"), std::string::npos) << d.reason;
+    EXPECT_GT(d.V_V, 0.0);
+    EXPECT_LT(d.V_V, 20.0);
+    // Applied for one horizon, that voltage brings the estimate to just under the limit.
+    SafetyLimiter copy = s;
+    const double Vw = d.V_V * 20.0 / 25.0;
+    for (int i = 0; i < 50; ++i) copy.observe(0.001, d.V_V, Vw, 20.0);
+    EXPECT_LT(copy.temperatureEstimate_C(), l.maxWireTemperature_C);
+    EXPECT_GT(copy.temperatureEstimate_C(), l.maxWireTemperature_C - 3.0);
+}
+
+TEST(SafetyLimiter, ActsOnTheFiltersUpperBoundWhenItIsTheHigher) {
+    LimitsConfig l;
+    SafetyLimiter s(l, 5.0);
+    s.observe(0.01, 1.0, 0.8, 20.0);
+    EXPECT_FALSE(s.overTemperature());
+    s.setFilterUpperBound(l.maxWireTemperature_C + 1.0);
+    EXPECT_TRUE(s.overTemperature());
+    EXPECT_DOUBLE_EQ(s.limit(5.0).V_V, 0.0);
+    s.setFilterUpperBound(NAN);  // the filter stopped: the rig's own estimate again
+    EXPECT_FALSE(s.overTemperature());
+}
+
+TEST(SafetyLimiter, TheWireModelOfTheBeamHeatsFasterThanTheFixedSpringDefault) {
+    // The beam's 90 mm wire has a third of the spring wire's heat capacity: at the same power its
+    // estimate rises about three times as fast (the fixed default would let it overheat).
+    const sma::MaterialParams p = sma::loadParams("thesis-table-6.1");
+    LimitsConfig beam;
+    beam.thermal.wire = wireThermalModel(p, sma::SystemKind::Beam);
+    LimitsConfig fixed;
+    SafetyLimiter a(beam, 5.0), b(fixed, 5.0);
+    for (int i = 0; i < 100; ++i) {
+        a.observe(0.001, 6.0, 3.0, 5.0);  // 1.8 W
+        b.observe(0.001, 6.0, 3.0, 5.0);
+    }
+    const double riseBeam = a.temperatureEstimate_C() - beam.thermal.wire->ambient_C;
+    const double riseFixed = b.temperatureEstimate_C() - fixed.thermal.ambient_C;
+    EXPECT_GT(riseBeam, 2.0 * riseFixed) << riseBeam << " vs " << riseFixed;
 }

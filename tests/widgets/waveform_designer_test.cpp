@@ -53,7 +53,7 @@ TEST(WaveformDesigner, FlagsAWaveformAboveTheRigLimit) {
     WaveformDesigner d;
     d.setWaveform(sma::builtinWaveform("thesis-full")); // 7 V peak
     d.setRigLimit(9.0);
-    EXPECT_TRUE(d.warning().isEmpty());
+    EXPECT_TRUE(d.warning().isEmpty()) << d.warning().toStdString();
     d.setRigLimit(6.0);
     EXPECT_NE(d.warning().indexOf("6.00"), -1) << d.warning().toStdString();
 }

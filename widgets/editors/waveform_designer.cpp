@@ -54,12 +54,18 @@ WaveformDesigner::WaveformDesigner(QWidget* parent) : QWidget(parent) {
     duration_ = new NumberEdit(60.0, this);
     vmax_ = new NumberEdit(10.0, this);
     vmax_->setToolTip(tr("Hard clamp of the output, 0…%1 V (the supply's range)").arg(kSupplyMax_V));
+    across_ = new QComboBox(this);
+    across_->addItem(tr("the wire (thesis convention)"), int(Waveform::Across::Wire));
+    across_->addItem(tr("wire + R0 (the supply's set-point)"), int(Waveform::Across::WireR0));
+    across_->setToolTip(tr("Across the wire, the rig sets its supply to V·(R + R0)/R from the measured R, so the "
+                           "waveform moves the wire the same on every rig and in the simulation"));
     durationLabel_ = new QLabel(tr("Duration (s)"), this);
     form->addRow(tr("Name"), name_);
     form->addRow(tr("Description"), description_);
     form->addRow(tr("Type"), type_);
     form->addRow(durationLabel_, duration_);
     form->addRow(tr("Vmax clamp (V)"), vmax_);
+    form->addRow(tr("Volts across"), across_);
     lay->addLayout(form);
 
     auto* fieldsBox = new QGroupBox(tr("Shape"), this);
@@ -137,6 +143,9 @@ WaveformDesigner::WaveformDesigner(QWidget* parent) : QWidget(parent) {
         }
     });
     connect(type_, &QComboBox::currentIndexChanged, this, &WaveformDesigner::onTypeChanged);
+    connect(across_, &QComboBox::currentIndexChanged, this, [this] {
+        if (!filling_) onEdited();
+    });
     for (QLineEdit* e : {name_, description_, static_cast<QLineEdit*>(duration_), static_cast<QLineEdit*>(vmax_), csvFile_})
         connect(e, &QLineEdit::textEdited, this, &WaveformDesigner::onEdited);
     connect(table_, &PwlTable::edited, this, &WaveformDesigner::onEdited);
@@ -185,6 +194,7 @@ json::Value WaveformDesigner::formJson() const {
     if (kind != Waveform::Kind::Csv && !(kind == Waveform::Kind::Pwl && duration_->text().trimmed().isEmpty()))
         v.set("duration_s", duration_->value());
     v.set("Vmax_V", vmax_->value());
+    v.set("across", toString(Waveform::Across(across_->currentData().toInt())));
     for (int i = 0; i < s.fieldCount; ++i) v.set(s.fields[std::size_t(i)].name, fields_[std::size_t(i)]->value());
     if (kind == Waveform::Kind::Pwl) {
         json::Array pts;
@@ -214,6 +224,7 @@ void WaveformDesigner::setWaveform(const Waveform& w) {
     description_->setCursorPosition(0); // show the start of a long description, not its end
     duration_->setValue(w.duration_s());
     vmax_->setValue(w.vmax_V());
+    across_->setCurrentIndex(across_->findData(int(w.across())));
     const auto params = w.parameters();
     for (std::size_t i = 0; i < fields_.size(); ++i)
         if (i < params.size()) fields_[i]->setValue(params[i].second);

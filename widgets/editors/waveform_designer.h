@@ -65,6 +65,7 @@ private:
     QLineEdit* name_;
     QLineEdit* description_;
     QComboBox* type_;
+    QComboBox* across_;  // what the volts are across: the wire (thesis, builtins) or wire + R0
     NumberEdit* duration_;
     NumberEdit* vmax_;
     QFormLayout* fieldForm_;

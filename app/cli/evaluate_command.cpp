@@ -1,0 +1,387 @@
+// smasense-cli evaluate: the evaluation matrix. Every plant case x waveform x seed is simulated
+// (through the product's simulated rig, or with simulate's constant noise), every chosen filter
+// runs over it next to the open loop, and each is scored against the truth: RMSE, max error, the
+// share of samples whose truth lies inside ±1σ and ±2σ, mean NIS and µs/step, per run and pooled,
+// with the recommended estimator's targets as a verdict column (analysis/evaluation_targets.h).
+#include <QCoreApplication>
+#include <QThread>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <unistd.h>
+
+#include "analysis/evaluation_targets.h"
+#include "app/session/evaluation_record.h"
+#include "cli/arg_parser.h"
+#include "cli/cli_output.h"
+#include "cli/commands.h"
+#include "devices/rig/rig_config.h"
+#include "estimators/offline_run.h"
+#include "waveform/waveform_loader.h"
+
+namespace sma::cli {
+
+namespace {
+
+constexpr const char* kRecommended = "selfsense";
+
+std::vector<std::string> splitList(const std::string& s) {
+    std::vector<std::string> out;
+    std::string item;
+    std::istringstream is(s);
+    while (std::getline(is, item, ','))
+        if (!item.empty()) out.push_back(item);
+    return out;
+}
+
+struct Run {
+    std::string plant, waveform;
+    std::uint64_t seed = 0;
+    std::vector<est::RunMetrics> metrics;  // in the order of the filter list (open loop included)
+    analysis::Verdict verdict;             // the recommended estimator's, when it ran
+    std::vector<std::string> limits;
+    std::string error;
+};
+
+// Pooled figures of one filter over every run: sample-weighted.
+struct Pool {
+    double se = 0, max = 0, us = 0, nis = 0;
+    double in1 = 0, in2 = 0;
+    long long n = 0, nNis = 0, runs = 0;
+    void add(const est::RunMetrics& m) {
+        if (!std::isfinite(m.rmse_true_mm)) return;
+        const double k = double(m.steps);
+        se += m.rmse_true_mm * m.rmse_true_mm * k;
+        max = std::max(max, m.max_err_true_mm);
+        in1 += m.cover1sigma_true * k;
+        in2 += m.cover2sigma_true * k;
+        us += m.us_per_step * k;
+        if (std::isfinite(m.mean_nis)) {
+            nis += m.mean_nis * k;
+            nNis += m.steps;
+        }
+        n += m.steps;
+        ++runs;
+    }
+    double rmse() const { return n ? std::sqrt(se / double(n)) : NAN; }
+    double cover1() const { return n ? in1 / double(n) : NAN; }
+    double cover2() const { return n ? in2 / double(n) : NAN; }
+    double meanNis() const { return nNis ? nis / double(nNis) : NAN; }
+    double usPerStep() const { return n ? us / double(n) : NAN; }
+};
+
+std::string cell(double v, int d, int width) {
+    std::string s = std::isfinite(v) ? fixed(v, d) : "-";
+    if (int(s.size()) < width) s.insert(0, std::size_t(width - int(s.size())), ' ');
+    return s;
+}
+
+std::string padRight(std::string s, std::size_t w) {
+    if (s.size() < w) s.resize(w, ' ');
+    return s;
+}
+
+json::Value numberOrNull(double v) { return std::isfinite(v) ? json::Value(v) : json::Value(nullptr); }
+
+json::Value metricsJson(const est::RunMetrics& m) {
+    json::Value j;
+    j.set("rmse_true_mm", numberOrNull(m.rmse_true_mm));
+    j.set("max_err_true_mm", numberOrNull(m.max_err_true_mm));
+    j.set("cover1sigma_true", numberOrNull(m.cover1sigma_true));
+    j.set("cover2sigma_true", numberOrNull(m.cover2sigma_true));
+    j.set("mean_nis", numberOrNull(m.mean_nis));
+    j.set("us_per_step", numberOrNull(m.us_per_step));
+    j.set("diverged", m.diverged);
+    return j;
+}
+
+const char* plantHelp() {
+    static const std::string h = [] {
+        std::string s = "comma-separated plant cases (how the simulated wire differs from --params): ";
+        for (const auto& c : analysis::plantCases()) s += "\n      " + c.name + ": " + c.description;
+        return s;
+    }();
+    return h.c_str();
+}
+
+// The builtin waveforms are the thesis's spring-wire inputs across the wire. The beam's wire is
+// shorter (90 mm against 250): the same field strength V/L heats it alike, so its waveforms are
+// scaled by the ratio of the wire lengths (unless --voltage-scale says otherwise).
+double defaultVoltageScale(const MaterialParams& set, SystemKind system) {
+    if (system == SystemKind::Spring) return 1.0;
+    const SmaModel beam(set, SystemKind::Beam), spring(set, SystemKind::Spring);
+    return beam.bias().wireLength_mm() / spring.bias().wireLength_mm();
+}
+
+} // namespace
+
+int evaluateCommand(const Args& args) {
+    const std::string cmd = "smasense-cli evaluate";
+    ArgParser ap(cmd,
+                 "Scores the estimators on a matrix of simulated recordings: every plant case x waveform x\n"
+                 "seed is measured through the product's simulated rig (--chain rig: SimulatedDaq's dividers,\n"
+                 "10-bit ADC and channel noise, the rig processor's conditioning, limits and interlock, the\n"
+                 "waveform delivered across the wire) or with simulate's constant resistance noise (--chain\n"
+                 "constant), and each filter is scored against the plant's truth next to the open loop:\n"
+                 "RMSE, max error, the share of samples whose truth lies inside ±1σ (cover1sigma_true) and\n"
+                 "±2σ (cover2sigma_true), mean NIS and µs/step, per run and pooled. The verdict column holds\n"
+                 "the recommended estimator (selfsense) to its targets (docs/selfsense-estimator.md).\n"
+                 "Exit status 0 whatever the verdicts; 1 on bad input, 2 on bad usage.");
+    ap.option("chain", "constant|rig", "how R is measured", "rig");
+    ap.option("rig", "rig.json", "a rig file whose signal chain (divider, ADC, noise) and limits to use "
+                                 "(default: the built-in simulated rig); its DAQ is simulated");
+    ap.option("params", "file|builtin", "the filters' parameter set; the plants are its cases (default: "
+                                        "thesis-table-3.1 on the spring, thesis-table-6.1 on the beam)", "");
+    ap.option("system", "spring|beam", "bias system", "spring");
+    ap.option("plants", "LIST", plantHelp(), "matched,h0.9,h1.3,cv0.9,T+5,rs0.2,ks1.05,combined");
+    ap.option("waveforms", "LIST", "comma-separated waveforms (builtins or files)",
+              "thesis-full,thesis-partial,thesis-decaying,square-10s");
+    ap.option("seeds", "N", "seeds 1..N per plant and waveform", "5");
+    ap.option("first-seed", "S", "the first seed (seeds S..S+N-1: report on seeds you did not tune on)", "1");
+    ap.option("filter", "all|NAME[,NAME]", "filters to score (the open loop always runs as the reference)",
+              kRecommended);
+    ap.option("voltage-scale", "X", "multiply every waveform's volts by X (default: 1 on the spring, the beam-to-"
+                                    "spring wire-length ratio on the beam)");
+    ap.option("noise-ohm", "OHM", "constant chain: sd of the measured resistance", "0.05");
+    ap.option("threads", "N", "worker threads (default: the cores)");
+    ap.flag("json", "print everything as one JSON object");
+    ap.flag("quiet", "no progress line");
+    if (!ap.parse(args)) return kOk;
+
+    app::EvaluationSetup setup;
+    const std::string chain = ap.get("chain");
+    if (chain == "rig") setup.chain = app::EvaluationChain::Rig;
+    else if (chain == "constant") setup.chain = app::EvaluationChain::Constant;
+    else throw UsageError(cmd + ": --chain must be constant or rig, got '" + chain.substr(0, 40) + "'");
+    setup.system = systemOption(ap, cmd);
+    const long long nSeeds = ap.integer("seeds"), firstSeed = ap.integer("first-seed");
+    if (nSeeds < 1 || nSeeds > 1000) throw UsageError(cmd + ": --seeds must be in [1, 1000]");
+    if (firstSeed < 0) throw UsageError(cmd + ": --first-seed must be >= 0");
+    setup.constantNoise_ohm = ap.number("noise-ohm");
+    if (!(setup.constantNoise_ohm > 0)) throw UsageError(cmd + ": --noise-ohm must be > 0");
+    std::vector<const analysis::PlantCase*> plants;
+    try {
+        for (const auto& p : splitList(ap.get("plants"))) plants.push_back(&analysis::plantCase(p));
+    } catch (const std::invalid_argument& e) {
+        throw UsageError(cmd + ": --plants: " + e.what());
+    }
+    if (plants.empty()) throw UsageError(cmd + ": --plants is empty");
+    std::vector<std::string> filters;
+    {
+        const std::string f = ap.get("filter");
+        const auto names = est::estimatorNames();
+        const auto chosen = f == "all" ? names : splitList(f);
+        for (const auto& n : chosen) {
+            if (std::find(names.begin(), names.end(), n) == names.end())
+                throw UsageError(cmd + ": --filter: unknown filter '" + n.substr(0, 40) + "'");
+            if (n != "openloop") filters.push_back(n);
+        }
+        filters.push_back("openloop");  // the reference every verdict needs
+    }
+    std::size_t threads = std::max(1u, std::thread::hardware_concurrency());
+    if (ap.has("threads")) {
+        const long long t = ap.integer("threads");
+        if (t < 1 || t > 256) throw UsageError(cmd + ": --threads must be in [1, 256]");
+        threads = std::size_t(t);
+    }
+
+    std::vector<std::pair<std::string, Waveform>> waves;
+    std::string paramsLabel;
+    try {
+        paramsLabel = ap.get("params");
+        if (paramsLabel.empty()) paramsLabel = setup.system == SystemKind::Beam ? "thesis-table-6.1" : "thesis-table-3.1";
+        setup.filterSet = loadParams(paramsLabel);
+        setup.filterSet.validateOrThrow();
+        setup.rig = ap.has("rig") ? dev::loadRigConfig(ap.get("rig")) : dev::defaultSimulatedRig();
+        const double scale =
+            ap.has("voltage-scale") ? ap.number("voltage-scale") : defaultVoltageScale(setup.filterSet, setup.system);
+        if (!(scale > 0)) throw UsageError(cmd + ": --voltage-scale must be > 0");
+        for (const auto& w : splitList(ap.get("waveforms"))) {
+            const Waveform base = loadWaveform(w);
+            waves.emplace_back(w, scale == 1.0 ? base : scaled(base, scale));
+        }
+    } catch (const UsageError&) {
+        throw;
+    } catch (const std::exception& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return kInputError;
+    }
+    if (waves.empty()) throw UsageError(cmd + ": --waveforms is empty");
+
+    std::vector<Run> runs;
+    for (const auto* p : plants)
+        for (const auto& [name, w] : waves)
+            for (long long s = 0; s < nSeeds; ++s) {
+                Run r;
+                r.plant = p->name;
+                r.waveform = name;
+                r.seed = std::uint64_t(firstSeed + s);
+                runs.push_back(r);
+            }
+
+    int argc = 1;
+    char argv0[] = "smasense-cli";
+    char* argv[] = {argv0, nullptr};
+    QCoreApplication qapp(argc, argv);
+
+    est::EstimatorSettings settings;
+    if (setup.chain == app::EvaluationChain::Constant) settings.r = setup.constantNoise_ohm * setup.constantNoise_ohm;
+    const auto t0 = std::chrono::steady_clock::now();
+    std::atomic<std::size_t> next{0}, done{0};
+    std::mutex progressMutex;
+    const bool progress = !ap.isSet("quiet");
+    const bool tty = ::isatty(2);
+    auto work = [&] {
+        for (std::size_t i; (i = next.fetch_add(1)) < runs.size();) {
+            Run& r = runs[i];
+            try {
+                const Waveform& w =
+                    std::find_if(waves.begin(), waves.end(), [&](const auto& x) { return x.first == r.waveform; })->second;
+                const app::EvaluationRecord rec = app::makeEvaluationRecord(setup, analysis::plantCase(r.plant), w, r.seed);
+                const est::EstimationInput in = rec.input();
+                for (const auto& f : filters) {
+                    auto e = est::makeEstimator(f, setup.filterSet, setup.system, settings);
+                    r.metrics.push_back(est::runEstimator(*e, in));
+                }
+                r.limits = rec.limits;
+                const auto fig = [](const est::RunMetrics& m) {
+                    return analysis::RunFigures{m.rmse_true_mm, m.max_err_true_mm, m.cover2sigma_true};
+                };
+                const auto it = std::find(filters.begin(), filters.end(), std::string(kRecommended));
+                if (it != filters.end())
+                    r.verdict = analysis::runVerdict(setup.system, r.plant, fig(r.metrics[std::size_t(it - filters.begin())]),
+                                                     fig(r.metrics.back()));
+            } catch (const std::exception& e) {
+                r.error = e.what();
+            }
+            const std::size_t n = ++done;
+            if (progress) {
+                std::lock_guard<std::mutex> lock(progressMutex);
+                const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+                std::fprintf(stderr, "%sevaluate: %zu / %zu runs, %.0f s, ETA %.0f s%s", tty ? "\r" : "", n, runs.size(),
+                             el, el / double(n) * double(runs.size() - n), tty ? "   " : "\n");
+            }
+        }
+    };
+    std::vector<std::unique_ptr<QThread>> pool;
+    for (std::size_t k = 1; k < std::min(threads, runs.size()); ++k) {
+        pool.emplace_back(QThread::create(work));
+        pool.back()->start();
+    }
+    work();
+    for (auto& t : pool) t->wait();
+    if (progress && tty) std::fprintf(stderr, "\n");
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    // Pooled per filter; the recommended estimator's verdicts.
+    std::vector<Pool> pools(filters.size());
+    int applies = 0, passes = 0, errors = 0;
+    for (const Run& r : runs) {
+        if (!r.error.empty()) {
+            ++errors;
+            continue;
+        }
+        for (std::size_t f = 0; f < filters.size(); ++f) pools[f].add(r.metrics[f]);
+        if (r.verdict.applies) ++applies;
+        if (r.verdict.pass && r.verdict.applies) ++passes;
+    }
+    const auto rec = std::find(filters.begin(), filters.end(), std::string(kRecommended));
+    const std::string bandVerdict =
+        rec == filters.end() ? std::string()
+                             : analysis::pooledBandVerdict(pools[std::size_t(rec - filters.begin())].cover1(),
+                                                           pools[std::size_t(rec - filters.begin())].cover2());
+
+    if (ap.isSet("json")) {
+        json::Value j;
+        j.set("chain", chain);
+        j.set("system", toString(setup.system));
+        j.set("params", paramsLabel);
+        j.set("rig", ap.has("rig") ? ap.get("rig") : std::string("simulated"));
+        json::Array jruns;
+        for (const Run& r : runs) {
+            json::Value jr;
+            jr.set("plant", r.plant);
+            jr.set("waveform", r.waveform);
+            jr.set("seed", double(r.seed));
+            if (!r.error.empty()) jr.set("error", r.error);
+            json::Value jf;
+            for (std::size_t f = 0; f < r.metrics.size(); ++f) jf.set(filters[f], metricsJson(r.metrics[f]));
+            jr.set("filters", jf);
+            if (rec != filters.end() && r.error.empty()) {
+                jr.set("target", r.verdict.applies);
+                jr.set("pass", r.verdict.pass);
+                if (!r.verdict.why.empty()) jr.set("why", r.verdict.why);
+            }
+            if (!r.limits.empty()) jr.set("limits_applied", double(r.limits.size()));
+            jruns.push_back(jr);
+        }
+        j.set("runs", json::Value(jruns));
+        json::Value jp;
+        for (std::size_t f = 0; f < filters.size(); ++f) {
+            json::Value x;
+            x.set("runs", double(pools[f].runs));
+            x.set("rmse_true_mm", numberOrNull(pools[f].rmse()));
+            x.set("max_err_true_mm", numberOrNull(pools[f].max));
+            x.set("cover1sigma_true", numberOrNull(pools[f].cover1()));
+            x.set("cover2sigma_true", numberOrNull(pools[f].cover2()));
+            x.set("mean_nis", numberOrNull(pools[f].meanNis()));
+            x.set("us_per_step", numberOrNull(pools[f].usPerStep()));
+            jp.set(filters[f], x);
+        }
+        j.set("pooled", jp);
+        json::Value jv;
+        jv.set("runs_with_target", double(applies));
+        jv.set("runs_passed", double(passes));
+        jv.set("band_pass", bandVerdict.empty());
+        if (!bandVerdict.empty()) jv.set("band_why", bandVerdict);
+        j.set("verdict", jv);
+        j.set("errors", double(errors));
+        j.set("seconds", seconds);
+        printJson(j);
+        return errors ? kInputError : kOk;
+    }
+
+    std::cout << "Evaluation: chain " << chain << ", " << toString(setup.system) << ", params " << paramsLabel << ", "
+              << runs.size() << " runs in " << fixed(seconds, 1) << " s on " << threads << " threads\n";
+    std::cout << "  plant     waveform          seed  filter        rmse_mm  max_mm  cover1  cover2  mean_nis  "
+                 "us/step  verdict\n";
+    for (const Run& r : runs) {
+        if (!r.error.empty()) {
+            std::cout << "  " << padRight(r.plant, 9) << " " << padRight(r.waveform, 17) << cell(double(r.seed), 0, 5)
+                      << "  error: " << r.error << "\n";
+            continue;
+        }
+        for (std::size_t f = 0; f < filters.size(); ++f) {
+            const auto& m = r.metrics[f];
+            std::string verdict = "-";
+            if (filters[f] == kRecommended && r.verdict.applies) verdict = r.verdict.pass ? "met" : "MISSED: " + r.verdict.why;
+            else if (filters[f] == kRecommended && !r.verdict.pass) verdict = "MISSED: " + r.verdict.why;
+            std::cout << "  " << padRight(r.plant, 9) << " " << padRight(r.waveform, 17) << cell(double(r.seed), 0, 5)
+                      << "  " << padRight(filters[f], 12) << cell(m.rmse_true_mm, 4, 9) << cell(m.max_err_true_mm, 3, 8)
+                      << cell(m.cover1sigma_true, 3, 8) << cell(m.cover2sigma_true, 3, 8) << cell(m.mean_nis, 2, 10)
+                      << cell(m.us_per_step, 2, 9) << "  " << verdict << "\n";
+        }
+    }
+    std::cout << "pooled:\n";
+    for (std::size_t f = 0; f < filters.size(); ++f)
+        std::cout << "  " << padRight(filters[f], 12) << " runs " << pools[f].runs << "  rmse " << cell(pools[f].rmse(), 4, 7)
+                  << "  max " << cell(pools[f].max, 3, 6) << "  cover1 " << cell(pools[f].cover1(), 3, 5) << "  cover2 "
+                  << cell(pools[f].cover2(), 3, 5) << "  mean NIS " << cell(pools[f].meanNis(), 2, 5) << "  "
+                  << cell(pools[f].usPerStep(), 2, 5) << " us/step\n";
+    if (rec != filters.end()) {
+        std::cout << "targets (" << kRecommended << "): " << passes << " of " << applies << " runs met";
+        std::cout << "; pooled band " << (bandVerdict.empty() ? std::string("met") : "MISSED: " + bandVerdict) << "\n";
+    }
+    if (errors) std::cout << errors << " runs failed (see their rows)\n";
+    return errors ? kInputError : kOk;
+}
+
+} // namespace sma::cli
