@@ -22,6 +22,7 @@ struct RawSample {
     double t_s = 0.0;       // device clock, seconds (unwrapped)
     std::array<double, kDaqChannels> counts{}; // ADC counts; fractional for an unquantized simulation
     double outputFraction = 0.0;               // drive output applied at this sample, 0..1 of full scale
+    int adcAverages = 1; // conversions averaged into each count (> 1: the mean, to 0.1 count; PROTOCOL.md)
 };
 
 struct RawSampleBlock {

@@ -118,7 +118,9 @@ void SerialDaq::send(const HostCommand& c, bool expectReply) {
 void SerialDaq::sendHello() {
     ++helloAttempts_;
     helloSeq_ = hostSeq_ + 1;
-    send({cmd::Hello, std::nullopt}, false);
+    // Asking costs nothing with an old board: firmware 1.0 ignores the argument of H.
+    send({cmd::Hello, config_.averagedSamples ? std::optional<std::uint32_t>(kFeatureAveraged) : std::nullopt},
+         false);
     state_ = State::Handshaking;
     stateSince_ms_ = now_ms();
 }
@@ -324,7 +326,13 @@ void SerialDaq::onFrame(const Frame& f) {
 
 void SerialDaq::onMessage(const DeviceMessage& m, std::uint16_t seq) {
     if (const auto* s = std::get_if<SampleMsg>(&m)) {
-        if (state_ == State::Streaming) onSample(*s, seq);
+        if (state_ == State::Streaming)
+            onSample(s->t_ms, {double(s->adc[0]), double(s->adc[1]), double(s->adc[2])}, s->duty, 1, seq);
+        return;
+    }
+    if (const auto* p = std::get_if<AveragedSampleMsg>(&m)) {
+        if (state_ == State::Streaming)
+            onSample(p->t_ms, {p->tenths[0] / 10.0, p->tenths[1] / 10.0, p->tenths[2] / 10.0}, p->duty, p->n, seq);
         return;
     }
     if (const auto* id = std::get_if<IdentityMsg>(&m)) {
@@ -342,14 +350,16 @@ void SerialDaq::onMessage(const DeviceMessage& m, std::uint16_t seq) {
         pwmTop_ = std::max<std::uint32_t>(1, id->pwmTop);
         hardMaxDuty_ = std::min(id->hardMaxDuty, pwmTop_);
         rateHz_ = id->rateHz;
+        averaged_ = config_.averagedSamples && id->features && (*id->features & kFeatureAveraged);
         state_ = State::Ready;
         stateSince_ms_ = now_ms();
         seqTracker_.reset();
         DaqInfo info;
         info.port = path_;
-        info.identity = QStringLiteral("%1 %2 (protocol %3)")
+        info.identity = QStringLiteral("%1 %2 (protocol %3%4)")
                             .arg(QString::fromStdString(id->name), QString::fromStdString(id->firmware))
-                            .arg(id->proto);
+                            .arg(id->proto)
+                            .arg(averaged_ ? QStringLiteral(", averaged ADC") : QString());
         info.adcBits = int(id->adcBits);
         info.hardMaxOutputFraction = double(hardMaxDuty_) / double(pwmTop_);
         info.rateHz = rateHz_;
@@ -406,16 +416,17 @@ void SerialDaq::onMessage(const DeviceMessage& m, std::uint16_t seq) {
     (void)seq;
 }
 
-void SerialDaq::onSample(const SampleMsg& s, std::uint16_t seq) {
+void SerialDaq::onSample(std::uint32_t t_ms, const std::array<double, 3>& counts, std::uint16_t duty, int n,
+                         std::uint16_t seq) {
     if (!haveSample_) {
         haveSample_ = true;
         tHigh_ = 0;
         seqHigh_ = 0;
     } else {
-        if (s.t_ms < lastTms_ && lastTms_ - s.t_ms > 0x80000000u) tHigh_ += 0x100000000ull; // 49.7-day wrap
+        if (t_ms < lastTms_ && lastTms_ - t_ms > 0x80000000u) tHigh_ += 0x100000000ull; // 49.7-day wrap
         if (seq < lastSeq_ && lastSeq_ - seq > 0x8000) seqHigh_ += 0x10000;
     }
-    lastTms_ = s.t_ms;
+    lastTms_ = t_ms;
     lastSeq_ = seq;
     if (!block_) {
         block_ = std::make_shared<RawSampleBlock>();
@@ -423,9 +434,10 @@ void SerialDaq::onSample(const SampleMsg& s, std::uint16_t seq) {
     }
     RawSample r;
     r.seq = seqHigh_ + seq;
-    r.t_s = double(tHigh_ + s.t_ms) * 1e-3;
-    for (int i = 0; i < kDaqChannels; ++i) r.counts[std::size_t(i)] = s.adc[std::size_t(i)];
-    r.outputFraction = double(s.duty) / double(pwmTop_);
+    r.t_s = double(tHigh_ + t_ms) * 1e-3;
+    for (int i = 0; i < kDaqChannels; ++i) r.counts[std::size_t(i)] = counts[std::size_t(i)];
+    r.outputFraction = double(duty) / double(pwmTop_);
+    r.adcAverages = n;
     block_->samples.push_back(r);
     if (block_->samples.size() >= 256) flushBlock();
 }

@@ -63,7 +63,9 @@ private:
     void onTick();
     void onFrame(const proto::Frame& f);
     void onMessage(const proto::DeviceMessage& m, std::uint16_t seq);
-    void onSample(const proto::SampleMsg& s, std::uint16_t seq);
+    // counts: the three channels in ADC counts (means when n > 1).
+    void onSample(std::uint32_t t_ms, const std::array<double, 3>& counts, std::uint16_t duty, int n,
+                  std::uint16_t seq);
     void sendHello();
     void send(const proto::HostCommand& c, bool expectReply);
     void flushBlock();
@@ -99,6 +101,7 @@ private:
     std::uint32_t pwmTop_ = 1023;
     std::uint32_t hardMaxDuty_ = 1023;
     double rateHz_ = 0.0;
+    bool averaged_ = false; // the firmware granted kFeatureAveraged in the handshake
 
     // Unwrapping the device's 32-bit millisecond clock and 16-bit frame numbers.
     bool haveSample_ = false;

@@ -23,6 +23,9 @@ struct SerialDaqConfig {
     int silenceTimeout_ms = 150;    // plus one sample period: link declared lost (≤ 250 ms total)
     int maxReadErrors = 10;         // consecutive ReadErrors (a dead pty peer spins on them)
     int blockInterval_ms = 20;      // samples are handed on at 50 blocks/s
+    // Ask the firmware for averaged samples (P frames, PROTOCOL.md); firmware 1.0 ignores the
+    // request and streams single conversions, which the driver takes as before.
+    bool averagedSamples = true;
 };
 
 } // namespace sma::dev

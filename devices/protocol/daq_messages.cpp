@@ -33,13 +33,25 @@ std::optional<DeviceMessage> decodeDeviceMessage(const Frame& f) {
         return BannerMsg{std::string(f.field(0)), *proto, std::string(f.field(2))};
     }
     case 'I': {
-        if (n != 8) return std::nullopt;
-        std::uint32_t seq, proto, rest[4];
+        if (n != 8 && n != 9) return std::nullopt;
+        std::uint32_t seq, proto, rest[5];
         if (!hexFields(f, 0, 1, &seq) || seq > 0xFFFF || !hexFields(f, 2, 1, &proto) ||
-            !hexFields(f, 4, 4, rest))
+            !hexFields(f, 4, n - 4, rest))
             return std::nullopt;
-        return IdentityMsg{std::uint16_t(seq), std::string(f.field(1)), proto, std::string(f.field(3)),
-                           rest[0], rest[1], rest[2], rest[3]};
+        IdentityMsg id{std::uint16_t(seq), std::string(f.field(1)), proto, std::string(f.field(3)),
+                       rest[0], rest[1], rest[2], rest[3], std::nullopt};
+        if (n == 9) id.features = rest[4];
+        return id;
+    }
+    case 'P': {
+        if (n != 6) return std::nullopt;
+        std::uint32_t v[6];
+        if (!hexFields(f, 0, 6, v)) return std::nullopt;
+        for (int i = 1; i < 6; ++i)
+            if (v[i] > 0xFFFF) return std::nullopt;
+        if (v[5] == 0) return std::nullopt; // a mean of no conversions
+        return AveragedSampleMsg{v[0], {std::uint16_t(v[1]), std::uint16_t(v[2]), std::uint16_t(v[3])},
+                                 std::uint16_t(v[4]), std::uint16_t(v[5])};
     }
     case 'S': {
         if (n != 5) return std::nullopt;
@@ -87,9 +99,18 @@ std::string encodeDeviceMessage(std::uint16_t seq, const DeviceMessage& m) {
         Overload{
             [&](const BannerMsg& b) { return encodeFrame('B', seq, {b.name, toHex(b.proto), b.firmware}); },
             [&](const IdentityMsg& i) {
+                if (i.features)
+                    return encodeFrame('I', seq,
+                                       {toHex(i.hostSeq), i.name, toHex(i.proto), i.firmware, toHex(i.adcBits),
+                                        toHex(i.pwmTop), toHex(i.hardMaxDuty), toHex(i.rateHz), toHex(*i.features)});
                 return encodeFrame('I', seq,
                                    {toHex(i.hostSeq), i.name, toHex(i.proto), i.firmware, toHex(i.adcBits),
                                     toHex(i.pwmTop), toHex(i.hardMaxDuty), toHex(i.rateHz)});
+            },
+            [&](const AveragedSampleMsg& s) {
+                return encodeFrame('P', seq,
+                                   {toHex(s.t_ms, 8), toHex(s.tenths[0], 4), toHex(s.tenths[1], 4),
+                                    toHex(s.tenths[2], 4), toHex(s.duty, 3), toHex(s.n)});
             },
             [&](const SampleMsg& s) {
                 return encodeFrame('S', seq,
@@ -116,7 +137,13 @@ std::string encodeDeviceMessage(std::uint16_t seq, const DeviceMessage& m) {
 
 std::optional<HostCommand> decodeHostCommand(const Frame& f) {
     switch (f.type()) {
-    case cmd::Hello: case cmd::Go: case cmd::Stop: case cmd::Heartbeat: case cmd::Query:
+    case cmd::Hello: { // bare (protocol 1.0) or with the features the host asks for
+        if (f.fieldCount() == 0) return HostCommand{f.type(), std::nullopt};
+        auto v = f.hex(0);
+        if (f.fieldCount() != 1 || !v) return std::nullopt;
+        return HostCommand{f.type(), *v};
+    }
+    case cmd::Go: case cmd::Stop: case cmd::Heartbeat: case cmd::Query:
         if (f.fieldCount() != 0) return std::nullopt;
         return HostCommand{f.type(), std::nullopt};
     case cmd::Rate: case cmd::Output: case cmd::Limit: {

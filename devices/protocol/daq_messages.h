@@ -15,6 +15,8 @@ namespace sma::dev::proto {
 inline constexpr std::uint32_t kProtocolVersion = 1;
 inline constexpr const char* kDeviceName = "SMADAQ";
 inline constexpr int kAdcChannels = 3; // A0 = V_T/2, A1 = V_SMA/2, A2 = laser V_out
+// Handshake feature bits (H,<features> -> I with a 9th field, the features granted).
+inline constexpr std::uint32_t kFeatureAveraged = 0x1; // P frames: means of n conversions in tenths of a count
 
 namespace cmd {
 inline constexpr char Hello = 'H', Rate = 'R', Go = 'G', Stop = 'X', Output = 'O', Limit = 'L',
@@ -34,11 +36,21 @@ struct IdentityMsg {
     std::uint32_t proto = 0;
     std::string firmware;
     std::uint32_t adcBits = 0, pwmTop = 0, hardMaxDuty = 0, rateHz = 0;
+    // The features granted, present only in the reply to an H that asked for some (firmware
+    // 1.0 and a bare H: absent, the 8-field frame of protocol 1.0).
+    std::optional<std::uint32_t> features;
 };
 struct SampleMsg {
     std::uint32_t t_ms = 0;                         // device tick time, wraps at 2^32 ms
     std::array<std::uint16_t, kAdcChannels> adc{};  // raw counts
     std::uint16_t duty = 0;                         // PWM compare value applied at that tick
+};
+// P (averaged, kFeatureAveraged): each channel the mean of n conversions, in tenths of a count.
+struct AveragedSampleMsg {
+    std::uint32_t t_ms = 0;
+    std::array<std::uint16_t, kAdcChannels> tenths{}; // mean counts x 10, rounded half up
+    std::uint16_t duty = 0;
+    std::uint16_t n = 1;                               // conversions per channel
 };
 struct AckMsg {
     std::uint16_t hostSeq = 0;
@@ -60,7 +72,7 @@ struct StatusMsg {
 };
 
 using DeviceMessage =
-    std::variant<BannerMsg, IdentityMsg, SampleMsg, AckMsg, NakMsg, FaultMsg, StatusMsg>;
+    std::variant<BannerMsg, IdentityMsg, SampleMsg, AckMsg, NakMsg, FaultMsg, StatusMsg, AveragedSampleMsg>;
 
 // nullopt for an unknown type or fields that do not match the table.
 std::optional<DeviceMessage> decodeDeviceMessage(const Frame& f);

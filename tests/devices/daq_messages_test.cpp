@@ -42,8 +42,44 @@ TEST(DaqMessages, SampleFrameFitsTheBudgetFor500HzAt250000Baud) {
     EXPECT_LE(text.size(), 36u);
 }
 
+TEST(DaqMessages, AveragedSampleRoundTripsWithItsTenthsAndConversionCount) {
+    auto m = roundTrip(AveragedSampleMsg{1234u, {10230, 0, 5123}, 300, 16});
+    ASSERT_TRUE(m && std::holds_alternative<AveragedSampleMsg>(*m));
+    auto s = std::get<AveragedSampleMsg>(*m);
+    EXPECT_EQ(s.t_ms, 1234u);
+    EXPECT_EQ(s.tenths[0], 10230);
+    EXPECT_EQ(s.tenths[2], 5123);
+    EXPECT_EQ(s.duty, 300);
+    EXPECT_EQ(s.n, 16);
+    EXPECT_FALSE(decodeDeviceMessage(frameOf(encodeFrame('P', 1, {"1", "2", "3", "4", "5"})))) << "n missing";
+    EXPECT_FALSE(decodeDeviceMessage(frameOf(encodeFrame('P', 1, {"1", "2", "3", "4", "5", "0"})))) << "mean of none";
+}
+
+TEST(DaqMessages, AveragedSampleFrameFitsTheLinkAt500Hz) {
+    // At 500 Hz the firmware averages 4 conversions (one digit of n): 41 bytes, 20.5 kB/s of 25.
+    auto text = encodeDeviceMessage(0xFFFF, AveragedSampleMsg{0xFFFFFFFFu, {10230, 10230, 10230}, 1023, 4});
+    EXPECT_LE(text.size(), 41u);
+    EXPECT_LE(text.size() * 500, 0.85 * 25000);
+}
+
+TEST(DaqMessages, IdentityCarriesTheGrantedFeaturesOnlyWhenAsked) {
+    // The 8-field reply of protocol 1.0 (a bare H) has no features; the reply to H,<features> has 9.
+    auto old = roundTrip(IdentityMsg{7, "SMADAQ", 1, "1.0.0", 10, 1023, 512, 100, {}});
+    ASSERT_TRUE(old);
+    EXPECT_FALSE(std::get<IdentityMsg>(*old).features);
+    EXPECT_EQ(frameOf(encodeDeviceMessage(1, IdentityMsg{7, "SMADAQ", 1, "1.0.0", 10, 1023, 512, 100, {}}))
+                  .fieldCount(),
+              8u);
+    auto granted = roundTrip(IdentityMsg{7, "SMADAQ", 1, "1.1.0", 10, 1023, 512, 100, kFeatureAveraged});
+    ASSERT_TRUE(granted);
+    EXPECT_EQ(std::get<IdentityMsg>(*granted).features, std::optional<std::uint32_t>(kFeatureAveraged));
+    auto none = roundTrip(IdentityMsg{7, "SMADAQ", 1, "1.1.0", 10, 1023, 512, 100, 0u});
+    ASSERT_TRUE(none);
+    EXPECT_EQ(std::get<IdentityMsg>(*none).features, std::optional<std::uint32_t>(0u));
+}
+
 TEST(DaqMessages, ControlMessagesRoundTrip) {
-    auto id = roundTrip(IdentityMsg{7, "SMADAQ", 1, "1.0.0", 10, 1023, 512, 100});
+    auto id = roundTrip(IdentityMsg{7, "SMADAQ", 1, "1.0.0", 10, 1023, 512, 100, {}});
     ASSERT_TRUE(id && std::holds_alternative<IdentityMsg>(*id));
     EXPECT_EQ(std::get<IdentityMsg>(*id).firmware, "1.0.0");
     EXPECT_EQ(std::get<IdentityMsg>(*id).hardMaxDuty, 512u);
@@ -79,7 +115,8 @@ TEST(DaqMessages, RefusesFramesThatDoNotMatchTheTable) {
 }
 
 TEST(DaqMessages, HostCommandsRoundTrip) {
-    for (HostCommand c : {HostCommand{cmd::Hello, {}}, HostCommand{cmd::Rate, 500}, HostCommand{cmd::Output, 0},
+    for (HostCommand c : {HostCommand{cmd::Hello, {}}, HostCommand{cmd::Hello, kFeatureAveraged},
+                          HostCommand{cmd::Rate, 500}, HostCommand{cmd::Output, 0},
                           HostCommand{cmd::Limit, 512}, HostCommand{cmd::Heartbeat, {}}}) {
         auto f = frameOf(encodeHostCommand(5, c));
         auto d = decodeHostCommand(f);
@@ -88,5 +125,7 @@ TEST(DaqMessages, HostCommandsRoundTrip) {
         EXPECT_EQ(d->arg, c.arg);
     }
     EXPECT_FALSE(decodeHostCommand(frameOf(encodeFrame('O', 1, {}))));
-    EXPECT_FALSE(decodeHostCommand(frameOf(encodeFrame('H', 1, {"1"}))));
+    EXPECT_FALSE(decodeHostCommand(frameOf(encodeFrame('H', 1, {"1", "2"}))));
+    EXPECT_FALSE(decodeHostCommand(frameOf(encodeFrame('H', 1, {"x"}))));
+    EXPECT_FALSE(decodeHostCommand(frameOf(encodeFrame('G', 1, {"1"}))));
 }

@@ -180,6 +180,58 @@ TEST(SerialDaq, StreamsNumberedSamplesWithDeviceTimestamps) {
     EXPECT_EQ(rec.link.rejected(), 0u);
 }
 
+TEST(SerialDaq, AsksForAveragedSamplesAndTakesSingleConversionsFromFirmware10) {
+    // The fake board is firmware 1.0: it ignores the request in the hello, streams S frames.
+    FakeDaqBoard board;
+    board.setAdc(600, 500, 300);
+    SerialDaq daq(configFor(board));
+    Recorder rec(&daq);
+    ASSERT_TRUE(openAndStream(daq, rec, 100));
+    ASSERT_TRUE(waitUntil([&] { return rec.samples.size() >= 10; }, 2000));
+    const auto cmds = board.commands();
+    ASSERT_FALSE(cmds.empty());
+    EXPECT_EQ(cmds.front().cmd, proto::cmd::Hello);
+    EXPECT_EQ(cmds.front().arg, std::optional<std::uint32_t>(proto::kFeatureAveraged));
+    EXPECT_EQ(rec.info->identity.contains(QStringLiteral("averaged")), false);
+    EXPECT_EQ(rec.samples.back().counts[0], 600);
+    EXPECT_EQ(rec.samples.back().adcAverages, 1);
+}
+
+TEST(SerialDaq, TakesAveragedSamplesInTenthsOfACountFromFirmware11) {
+    FakeDaqBoard::Behaviour b;
+    b.averaging = true; // grants the feature, streams P frames: each count + 0.5, n = 16
+    FakeDaqBoard board(b);
+    board.setAdc(600, 500, 300);
+    SerialDaq daq(configFor(board));
+    Recorder rec(&daq);
+    ASSERT_TRUE(openAndStream(daq, rec, 100));
+    ASSERT_TRUE(waitUntil([&] { return rec.samples.size() >= 10; }, 2000));
+    EXPECT_TRUE(rec.info->identity.contains(QStringLiteral("averaged ADC"))) << rec.info->identity.toStdString();
+    EXPECT_DOUBLE_EQ(rec.samples.back().counts[0], 600.5);
+    EXPECT_DOUBLE_EQ(rec.samples.back().counts[1], 500.5);
+    EXPECT_DOUBLE_EQ(rec.samples.back().counts[2], 300.5);
+    EXPECT_EQ(rec.samples.back().adcAverages, 16);
+    for (std::size_t i = 1; i < rec.samples.size(); ++i)
+        EXPECT_NEAR(rec.samples[i].t_s - rec.samples[i - 1].t_s, 0.010, 1e-9);
+    EXPECT_EQ(rec.link.rejected(), 0u);
+}
+
+TEST(SerialDaq, ABareHelloWhenAveragingIsNotWantedGetsSingleConversions) {
+    FakeDaqBoard::Behaviour b;
+    b.averaging = true;
+    FakeDaqBoard board(b);
+    board.setAdc(600, 500, 300);
+    SerialDaqConfig cfg = configFor(board);
+    cfg.averagedSamples = false;
+    SerialDaq daq(cfg);
+    Recorder rec(&daq);
+    ASSERT_TRUE(openAndStream(daq, rec, 100));
+    ASSERT_TRUE(waitUntil([&] { return rec.samples.size() >= 5; }, 2000));
+    EXPECT_FALSE(board.commands().front().arg);
+    EXPECT_EQ(rec.samples.back().counts[0], 600);
+    EXPECT_EQ(rec.samples.back().adcAverages, 1);
+}
+
 TEST(SerialDaq, RejectsARateTheFirmwareCannotPace) {
     FakeDaqBoard board;
     SerialDaq daq(configFor(board));

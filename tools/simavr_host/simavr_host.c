@@ -8,6 +8,10 @@
  * stdout: "PTY <path>" once the bridge is up, then replies to commands.
  * stdin (one command per line):
  *   adc <ch> <mV>   set an analog input (0..5000 mV)
+ *   adcseq <ch> <mV> [<mV> ...]   up to 16 inputs that successive conversions of that
+ *                   channel read in turn, cycling (set as each conversion starts, on simavr's
+ *                   ADC trigger): simavr's ADC is noiseless, so this is how a test makes the
+ *                   firmware average different readings; "adc" on the channel ends it
  *   duty?           -> "duty <OCR1A> <connected 0|1>"  (simavr 1.6 does not emulate
  *                      every Timer1 PWM mode on the pin, so the register is read)
  *   time?           -> "time <simulated seconds>"
@@ -41,6 +45,31 @@
 static pthread_mutex_t g_lock = PTHREAD_MUTEX_INITIALIZER;
 static int g_pendingAdc[8] = {-1, -1, -1, -1, -1, -1, -1, -1};
 static volatile int g_wantDuty = 0, g_wantTime = 0, g_quit = 0;
+/* adcseq: per channel the inputs successive conversions read, cycling (g_lock). */
+#define SEQ_MAX 16
+static int g_seq[8][SEQ_MAX];
+static int g_seqLen[8], g_seqPos[8];
+static avr_irq_t* g_adcIrq[8];
+
+/* simavr raises ADC_IRQ_OUT_TRIGGER with the mux when a conversion starts; the result is
+ * computed from the input when the firmware reads ADCL, so an input set here is what it reads. */
+static void onConversionStart(struct avr_irq_t* irq, uint32_t value, void* param) {
+    (void)irq;
+    (void)param;
+    union {
+        avr_adc_mux_t mux;
+        uint32_t v;
+    } e = {.v = value};
+    if (e.mux.kind != ADC_MUX_SINGLE || e.mux.src >= 8) return;
+    const int ch = e.mux.src;
+    pthread_mutex_lock(&g_lock);
+    if (g_seqLen[ch] > 0) {
+        const int mv = g_seq[ch][g_seqPos[ch]];
+        g_seqPos[ch] = (g_seqPos[ch] + 1) % g_seqLen[ch];
+        avr_raise_irq(g_adcIrq[ch], (uint32_t)mv);
+    }
+    pthread_mutex_unlock(&g_lock);
+}
 
 static void* stdinThread(void* arg) {
     (void)arg;
@@ -48,7 +77,22 @@ static void* stdinThread(void* arg) {
     while (fgets(line, sizeof line, stdin)) {
         int ch, mv;
         pthread_mutex_lock(&g_lock);
-        if (sscanf(line, "adc %d %d", &ch, &mv) == 2 && ch >= 0 && ch < 8) g_pendingAdc[ch] = mv < 0 ? 0 : mv;
+        int v[SEQ_MAX], got = 0, off = 0;
+        if (sscanf(line, "adcseq %d%n", &ch, &off) == 1 && ch >= 0 && ch < 8) {
+            const char* p = line + off;
+            int used;
+            while (got < SEQ_MAX && sscanf(p, "%d%n", &v[got], &used) == 1) {
+                v[got] = v[got] < 0 ? 0 : v[got];
+                ++got;
+                p += used;
+            }
+            for (int i = 0; i < got; ++i) g_seq[ch][i] = v[i];
+            g_seqLen[ch] = got;
+            g_seqPos[ch] = 0;
+        } else if (sscanf(line, "adc %d %d", &ch, &mv) == 2 && ch >= 0 && ch < 8) {
+            g_pendingAdc[ch] = mv < 0 ? 0 : mv;
+            g_seqLen[ch] = 0;
+        }
         else if (strncmp(line, "duty?", 5) == 0) g_wantDuty = 1;
         else if (strncmp(line, "time?", 5) == 0) g_wantTime = 1;
         else if (strncmp(line, "quit", 4) == 0) g_quit = 1;
@@ -115,7 +159,8 @@ int main(int argc, char** argv) {
     pthread_create(&reader, NULL, stdinThread, NULL);
 
     avr_irq_t* adcIrq[8];
-    for (int i = 0; i < 8; ++i) adcIrq[i] = avr_io_getirq(avr, AVR_IOCTL_ADC_GETIRQ, ADC_IRQ_ADC0 + i);
+    for (int i = 0; i < 8; ++i) g_adcIrq[i] = adcIrq[i] = avr_io_getirq(avr, AVR_IOCTL_ADC_GETIRQ, ADC_IRQ_ADC0 + i);
+    avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_ADC_GETIRQ, ADC_IRQ_OUT_TRIGGER), onConversionStart, NULL);
 
     const double t0 = nowSeconds();
     const avr_cycle_count_t slice = 16000; /* 1 ms of simulated time */

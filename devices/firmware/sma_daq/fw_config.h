@@ -2,8 +2,13 @@
 // Build-time constants of the SMA DAQ firmware (see devices/protocol/PROTOCOL.md).
 
 #define SMA_FW_NAME "SMADAQ"
-#define SMA_FW_VERSION "1.0.0"
+#define SMA_FW_VERSION "1.1.0"
 #define SMA_PROTO_VERSION 1
+
+// Handshake feature bits (H,<features> -> I,...,<granted>; PROTOCOL.md). A host that sends a
+// bare H gets the protocol-1.0 stream; one that asks gets what this firmware has.
+#define SMA_FEATURE_AVERAGED 0x1 // P frames: per-channel means of n conversions, in tenths of a count
+#define SMA_FEATURES_SUPPORTED SMA_FEATURE_AVERAGED
 
 // 250000 baud divides 16 MHz exactly; 500 Hz x 36-byte frames need > 180 kbit/s.
 #define SMA_BAUD 250000UL

@@ -5,13 +5,17 @@
 #include <util/atomic.h>
 
 #include "fw_config.h"
+#include "fw_oversample.h"
 #include "fw_output.h"
 
 static volatile uint32_t g_ticks = 0;
 static volatile uint16_t g_period = 1000 / SMA_DEFAULT_RATE_HZ;
 static volatile uint16_t g_phase = 0;
 static volatile bool g_streaming = false;
-static volatile uint8_t g_channel = 0xFF; // 0xFF: converter idle
+static volatile uint8_t g_channel = 0;  // channel being converted
+static volatile uint8_t g_left = 0;     // rounds (A0, A1, A2) still to convert; 0: converter idle
+static volatile uint8_t g_averages = 1; // conversions per channel for the next sample
+static bool g_averaging = false;
 static volatile bool g_ready = false;
 static volatile uint16_t g_overruns = 0;
 static uint16_t g_index = 0; // ISR only
@@ -41,7 +45,13 @@ bool samplerSetRate(uint16_t rateHz) {
         g_phase = 0;
     }
     g_rate = rateHz;
+    samplerSetAveraging(g_averaging); // n follows the rate
     return true;
+}
+
+void samplerSetAveraging(bool on) {
+    g_averaging = on;
+    g_averages = on ? smaAdcAverages(g_rate) : 1; // one byte: atomic; a chain under way keeps its own count
 }
 
 uint16_t samplerRate() { return g_rate; }
@@ -83,27 +93,31 @@ ISR(TIMER2_COMPA_vect) {
     if (++g_phase < g_period) return;
     g_phase = 0;
     ++g_index;
-    if (g_channel != 0xFF) { // previous chain still converting: cannot happen below 2.5 kHz
+    if (g_left != 0) { // previous chain still converting: smaAdcAverages() keeps it inside the period
         ++g_overruns;
         return;
     }
     g_busy.index = g_index;
     g_busy.t_ms = g_ticks;
     g_busy.duty = outputDuty();
+    g_busy.n = g_averages;
+    g_busy.adc[0] = g_busy.adc[1] = g_busy.adc[2] = 0;
+    g_left = g_averages;
     g_channel = 0;
     startConversion(0);
 }
 
 ISR(ADC_vect) {
-    const uint16_t v = ADC;
-    g_busy.adc[g_channel] = v;
-    if (++g_channel < 3) {
-        startConversion(g_channel);
-        return;
+    g_busy.adc[g_channel] += ADC;
+    if (++g_channel == 3) {
+        g_channel = 0;
+        if (--g_left == 0) { // chain complete
+            ADCSRA &= ~_BV(ADIE);
+            if (g_ready) ++g_overruns; // main loop did not collect the previous one
+            g_done = g_busy;
+            g_ready = true;
+            return;
+        }
     }
-    g_channel = 0xFF;
-    ADCSRA &= ~_BV(ADIE);
-    if (g_ready) ++g_overruns; // main loop did not collect the previous one
-    g_done = g_busy;
-    g_ready = true;
+    startConversion(g_channel);
 }

@@ -13,6 +13,7 @@
 #include "fw_config.h"
 #include "fw_link.h"
 #include "fw_output.h"
+#include "fw_oversample.h"
 #include "fw_sampler.h"
 
 // Saved reset cause; the watchdog is stopped before the C runtime initialises,
@@ -30,6 +31,7 @@ static bool g_hostWatchArmed = false;
 static uint32_t g_lastHostMs = 0;
 static uint16_t g_wdtTrips = 0;
 static uint16_t g_lastSampleIndex = 0;
+static bool g_averaged = false; // the host asked for P frames in its handshake
 
 static void ack(const HostFrame& f, uint32_t value, bool clamped = false) {
     TxFrame a('A');
@@ -45,17 +47,20 @@ static void nak(const HostFrame& f, uint8_t code) {
     TxFrame('N').hex(f.seq).text(c).hex(code).send();
 }
 
-static void sendIdentity(uint16_t hostSeq) {
-    TxFrame('I')
-        .hex(hostSeq)
+// granted: the features of an H,<features> handshake, sent as a 9th field; a bare H
+// (granted < 0) gets the 8 fields protocol 1.0 had, so an old host parses it as before.
+static void sendIdentity(uint16_t hostSeq, int16_t granted) {
+    TxFrame i('I');
+    i.hex(hostSeq)
         .text(SMA_FW_NAME)
         .hex(SMA_PROTO_VERSION)
         .text(SMA_FW_VERSION)
         .hex(10)
         .hex(SMA_PWM_TOP)
         .hex(SMA_HARD_MAX_DUTY)
-        .hex(samplerRate())
-        .send();
+        .hex(samplerRate());
+    if (granted >= 0) i.hex((uint16_t)granted);
+    i.send();
 }
 
 static void sendStatus() {
@@ -76,13 +81,17 @@ static void handle(const HostFrame& f) {
     g_hostWatchArmed = true;
     const bool needsArg = f.type == 'R' || f.type == 'O' || f.type == 'L';
     switch (f.type) {
-    case 'H':
+    case 'H': {
         samplerStop();
         outputZero();
         outputSetLimit(SMA_HARD_MAX_DUTY);
         g_handshaken = true;
-        sendIdentity(f.seq);
+        const uint16_t granted = f.hasArg ? (uint16_t)(f.arg & SMA_FEATURES_SUPPORTED) : 0;
+        g_averaged = (granted & SMA_FEATURE_AVERAGED) != 0;
+        samplerSetAveraging(g_averaged);
+        sendIdentity(f.seq, f.hasArg ? (int16_t)granted : -1);
         return;
+    }
     case 'K':
         return;
     case 'Q':
@@ -152,7 +161,14 @@ void loop() {
         const uint16_t lost = (uint16_t)(s.index - g_lastSampleIndex - 1);
         if (lost != 0) linkSkip(lost);
         g_lastSampleIndex = s.index;
-        TxFrame('S').hex(s.t_ms, 8).hex(s.adc[0], 3).hex(s.adc[1], 3).hex(s.adc[2], 3).hex(s.duty, 3).send(true);
+        // Averaged (the host asked): P, the means in tenths of a count and n; else S as in 1.0.
+        TxFrame t(g_averaged ? 'P' : 'S');
+        t.hex(s.t_ms, 8);
+        for (uint8_t c = 0; c < 3; ++c)
+            t.hex(g_averaged ? smaAdcTenths(s.adc[c], s.n) : s.adc[c], g_averaged ? 4 : 3);
+        t.hex(s.duty, 3);
+        if (g_averaged) t.hex(s.n);
+        t.send(true);
     }
 
     if (g_hostWatchArmed && (uint32_t)(millis() - g_lastHostMs) >= SMA_HOST_TIMEOUT_MS) {

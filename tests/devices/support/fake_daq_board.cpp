@@ -71,8 +71,12 @@ void FakeDaqBoard::handle(const HostCommand& c, std::uint16_t seq) {
     case cmd::Hello:
         streaming_ = false;
         duty_ = 0;
-        if (b_.answerHello)
-            emitMsg(IdentityMsg{seq, b_.name, b_.proto, "fake-1", 10, 1023, b_.hardMaxDuty, std::uint32_t(rateHz_)});
+        averaged_ = b_.averaging && c.arg && (*c.arg & kFeatureAveraged);
+        if (b_.answerHello) {
+            IdentityMsg id{seq, b_.name, b_.proto, "fake-1", 10, 1023, b_.hardMaxDuty, std::uint32_t(rateHz_), {}};
+            if (b_.averaging && c.arg) id.features = *c.arg & kFeatureAveraged;
+            emitMsg(id);
+        }
         return;
     case cmd::Rate:
         if (*c.arg < 10 || *c.arg > 500 || 1000 % *c.arg) {
@@ -152,8 +156,14 @@ void FakeDaqBoard::run() {
             tick_ms_ += std::uint32_t(1000 / rateHz_);
             ++sampleNo;
             const std::uint32_t a = adc_;
-            SampleMsg s{tick_ms_, {std::uint16_t(a & 0x3FF), std::uint16_t((a >> 10) & 0x3FF),
-                                   std::uint16_t((a >> 20) & 0x3FF)}, duty_};
+            const std::array<std::uint16_t, 3> adc{std::uint16_t(a & 0x3FF), std::uint16_t((a >> 10) & 0x3FF),
+                                                   std::uint16_t((a >> 20) & 0x3FF)};
+            const SampleMsg s{tick_ms_, adc, duty_};
+            const AveragedSampleMsg pm{tick_ms_,
+                                      {std::uint16_t(adc[0] * 10 + 5), std::uint16_t(adc[1] * 10 + 5),
+                                       std::uint16_t(adc[2] * 10 + 5)},
+                                      duty_, 16};
+            const bool avg = averaged_;
             if (b_.garbageEvery && sampleNo % b_.garbageEvery == 0) sendRaw("\x01#garbage~\n");
             if (b_.floodBytesPerSample > 0) {
                 std::string junk(std::size_t(b_.floodBytesPerSample), 'x');
@@ -164,11 +174,12 @@ void FakeDaqBoard::run() {
             if (b_.dropEvery && sampleNo % b_.dropEvery == 0) {
                 ++seq_;
             } else if (b_.corruptEvery && sampleNo % b_.corruptEvery == 0) {
-                std::string text = encodeDeviceMessage(seq_++, s);
+                std::string text = avg ? encodeDeviceMessage(seq_++, pm) : encodeDeviceMessage(seq_++, s);
                 text[6] = text[6] == '0' ? '1' : '0';
                 sendRaw(text);
             } else if (!silent_) {
-                emitMsg(s);
+                if (avg) emitMsg(pm);
+                else emitMsg(s);
                 ++samplesSent_;
             }
         } else if (!streaming_) {

@@ -27,6 +27,9 @@ public:
         int dropEvery = 0;        // every n-th sample not sent (its number is used)
         int floodBytesPerSample = 0; // junk (with stray '$') sent before every sample
         std::uint32_t hardMaxDuty = 512;
+        // Firmware 1.1: grants kFeatureAveraged when the hello asks and then streams P frames
+        // (each channel's count + 0.5, n = 16). false: firmware 1.0, which ignores the request.
+        bool averaging = false;
     };
 
     explicit FakeDaqBoard(Behaviour b);
@@ -60,6 +63,7 @@ private:
     std::atomic<int> samplesSent_{0};
     std::atomic<std::uint32_t> adc_{0};
     std::atomic<int> rateHz_{100};
+    std::atomic<bool> averaged_{false};
     std::uint16_t seq_ = 0;
     std::uint32_t tick_ms_ = 0;
     mutable std::mutex mu_;

@@ -64,6 +64,13 @@ void SimavrBoard::setAdc(int channel, int millivolts) {
     proc_.waitForBytesWritten(1000);
 }
 
+void SimavrBoard::setAdcSequence(int channel, const std::vector<int>& millivolts) {
+    QString line = QStringLiteral("adcseq %1").arg(channel);
+    for (int mv : millivolts) line += QStringLiteral(" %1").arg(mv);
+    proc_.write((line + QLatin1Char('\n')).toLatin1());
+    proc_.waitForBytesWritten(1000);
+}
+
 std::optional<std::pair<int, bool>> SimavrBoard::duty(int timeout_ms) {
     proc_.write("duty?\n");
     proc_.waitForBytesWritten(1000);

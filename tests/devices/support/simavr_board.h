@@ -8,6 +8,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace sma::dev::test {
 
@@ -21,6 +22,8 @@ public:
     bool started() const { return !pty_.isEmpty(); }
     const QString& pty() const { return pty_; }
     void setAdc(int channel, int millivolts);
+    // Successive conversions of the channel read these inputs in turn, cycling (simavr_host adcseq).
+    void setAdcSequence(int channel, const std::vector<int>& millivolts);
     // OCR1A and whether OC1A is connected (COM1A1), read from the simulated registers.
     std::optional<std::pair<int, bool>> duty(int timeout_ms = 1000);
     std::optional<double> simTime_s(int timeout_ms = 1000);
