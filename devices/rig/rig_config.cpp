@@ -177,6 +177,11 @@ RigConfig parseRigConfig(const json::Value& doc, const std::string& file) {
     readLimits(Fields(top.object("limits"), "limits", file), c.limits, file);
     if (c.drive == DriveMode::Analog && c.limits.maxVoltage_V > c.analog.gain * c.analog.fullScale_V)
         top.fail("limits.max_voltage_V", "exceeds what the analog drive can produce (analog_gain × output_full_scale_V)");
+    // At most 3 V across wire + R0: on the thesis rig 2.4 V, 0.29 W into the 20 ohm wire, about
+    // 12 °C of steady self-heating (G = 0.023 W/K): a sensing current, far from As. More would heat.
+    c.senseVoltage_V = drive.number("sense_voltage_V", c.senseVoltage_V, 0, 3);
+    if (c.senseVoltage_V > c.limits.maxVoltage_V)
+        drive.fail("drive.sense_voltage_V", "exceeds limits.max_voltage_V");
 
     Fields sim(top.object("simulation"), "simulation", file);
     c.simulation.params = sim.string("params", c.simulation.params);
@@ -196,6 +201,7 @@ RigConfig parseRigConfig(const json::Value& doc, const std::string& file) {
     c.simulation.noiseVsma_V = sim.number("noise_Vsma_V", c.simulation.noiseVsma_V, 0, 10);
     c.simulation.noiseLaser_V = sim.number("noise_laser_V", c.simulation.noiseLaser_V, 0, 10);
     c.simulation.quantize = sim.boolean("quantize", c.simulation.quantize);
+    c.simulation.adcAveraging = sim.boolean("adc_averaging", c.simulation.adcAveraging);
     c.simulation.realTime = sim.boolean("real_time", c.simulation.realTime);
     c.simulation.speed = sim.number("speed", c.simulation.speed, 0.01, 1000);
     c.simulation.seed = std::uint64_t(sim.number("seed", double(c.simulation.seed), 0, 9007199254740992.0));

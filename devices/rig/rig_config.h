@@ -103,6 +103,9 @@ struct SimulationConfig {
     ModelAdjust deviation;
     double noiseVT_V = 0.01, noiseVsma_V = 0.01, noiseLaser_V = 0.0005; // sd at the sensor, volts
     bool quantize = true;  // 10-bit ADC counts
+    // Average n conversions per channel as firmware 1.1 does for a host that asks (all of ours):
+    // n from the rate (fw_oversample.h), the mean to 0.1 count. false: one conversion (firmware 1.0).
+    bool adcAveraging = true;
     bool realTime = true;  // false: as fast as possible
     double speed = 1.0;    // ×speed real time when realTime
     std::uint64_t seed = 1;
@@ -117,6 +120,11 @@ struct RigConfig {
     SerialDaqConfig daq;
     double rateHz = 100.0;
     DriveMode drive = DriveMode::Analog;
+    // drive.sense_voltage_V: while a heating program plays (not held, not past its end), the
+    // drive never goes below this, so R (4.2) stays measurable while the wire cools. 0: off.
+    // Never on stop, E-STOP, fault, host stall, the temperature latch or a manual set-point
+    // (RigProcessor). Its heat, V²/R, is in the plant's heat balance (2.39) like any drive.
+    double senseVoltage_V = 0.0;
     AnalogDriveConfig analog;
     ScpiConfig scpi;
     ConditioningConfig conditioning;

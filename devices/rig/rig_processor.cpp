@@ -27,6 +27,7 @@ void RigProcessor::begin() {
     haveT0_ = false;
     tempLatched_ = false;
     stalled_ = false;
+    sensingApplied_ = false;
     program_.reset();
     requested_V_ = applied_V_ = 0.0;
 }
@@ -40,6 +41,7 @@ void RigProcessor::arm() {
 void RigProcessor::end() {
     program_.reset();
     armed_ = false;
+    sensingApplied_ = false;
     hostTimer_.stop();
     requested_V_ = applied_V_ = 0.0;
 }
@@ -50,7 +52,16 @@ void RigProcessor::setSupply(double V) {
     else post(p, [p, V] { p->setVoltage(V); });     // the SCPI supply, on its own thread
 }
 
+bool RigProcessor::sensing() const {
+    return config_.senseVoltage_V > 0.0 && armed_ && !stalled_ && !tempLatched_ && !limiter_.overTemperature() &&
+           program_ && !held_ && programT_s_ < program_->duration_s();
+}
+
+double RigProcessor::target(double V) const { return sensing() ? std::max(V, config_.senseVoltage_V) : V; }
+
 void RigProcessor::applyLimited(double requested_V, bool report) {
+    sensingApplied_ = sensing();
+    requested_V = target(requested_V);
     LimitDecision d = limiter_.limit(requested_V);
     if (stalled_) {
         // The host stopped responding and the heating was cut: set-points it still sends from
@@ -126,8 +137,8 @@ void RigProcessor::onRawBlock(const RawBlockPtr& block) {
     } else if (tempLatched_ && !limiter_.overTemperature()) {
         tempLatched_ = false;
         applyLimited(requested_V_, false);
-    } else if (requested_V_ > 0 && armed_) {
-        const LimitDecision d = limiter_.limit(requested_V_);
+    } else if (target(requested_V_) > 0 && armed_) {
+        const LimitDecision d = limiter_.limit(target(requested_V_));
         if (std::abs(d.V_V - applied_V_) > 1e-9 && d.V_V < applied_V_) applyLimited(requested_V_, true);
     }
     if (program_ && !held_ && armed_) {
@@ -135,6 +146,9 @@ void RigProcessor::onRawBlock(const RawBlockPtr& block) {
         const double V = program_->voltage(programT_s_);
         if (V != requested_V_) setRequested(V);
     }
+    // The sensing floor comes and goes with the program (its end, a hold, the latch): the
+    // set-point follows even when the program's own voltage did not change (0 V -> 0 V at its end).
+    if (sensing() != sensingApplied_) applyLimited(requested_V_, false);
     if (armed_) {
         if (lastAcked_ >= lastProduced_) pendingSince_s_ = hostTime_s();  // nothing was pending
         lastProduced_ = block->samples.back().seq;

@@ -15,6 +15,13 @@
 // clock of the samples while it is not held, and after each block the voltage for the time of
 // its last sample is set (a zero-order hold at the block rate, as the DAQ takes one set-point
 // per block), however busy the GUI thread is.
+//
+// The sensing voltage (drive.sense_voltage_V, off by default) is a floor under the program's
+// set-point while the program plays, so the wire carries enough current for R (4.2) while it
+// cools. Safety first: it never applies when the run is not armed (stop, E-STOP and fatal faults
+// end() it), after a host stall, under the temperature latch, while held, past the program's
+// end, or to a manual set-point (request(): the session's stop sends 0 V that way); those are
+// 0 V as before. The limits apply to it like to any set-point.
 #include <QObject>
 #include <QString>
 #include <QTimer>
@@ -58,6 +65,8 @@ private:
     void onRawBlock(const RawBlockPtr& block);
     void applyLimited(double requested_V, bool report);
     void setRequested(double V);
+    bool sensing() const;               // the sensing floor applies now
+    double target(double V) const;      // the set-point V with the floor, before the limits
     void setSupply(double V);
     void checkHost();
 
@@ -73,6 +82,7 @@ private:
     double applied_V_ = 0.0;    // after the limits (and what the SCPI supply confirmed)
     bool tempLatched_ = false;
     bool stalled_ = false;      // the host stopped responding: 0 V until the next run
+    bool sensingApplied_ = false; // the last applied set-point had the sensing floor
     bool haveT0_ = false;
     double t0_s_ = 0.0, lastT_s_ = 0.0;
     std::optional<Waveform> program_;

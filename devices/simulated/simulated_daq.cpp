@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "devices/common/host_clock.h"
+#include "devices/firmware/sma_daq/fw_oversample.h"
 #include "model/material_params.h"
 
 namespace sma::dev {
@@ -112,13 +113,23 @@ void SimulatedDaq::setOutputLimit(double fraction) {
     if (output_ > limit_) setOutput(output_);
 }
 
-double SimulatedDaq::channel(double volts, double divider, double noiseSd) {
-    double c = scale_.counts(volts + noise_(noiseSd), divider);
-    if (config_.simulation.quantize) {
-        // An ADC reads 0 … full scale − 1 and truncates; rounding keeps the mean unbiased.
-        c = std::clamp(std::floor(c + 0.5), 0.0, config_.conditioning.adcFullScale_counts - 1);
+double SimulatedDaq::channel(double volts, double divider, double noiseSd, int n) {
+    // What the firmware does (fw_sampler.cpp): n conversions, each with its own noise, summed.
+    double sum = 0.0;
+    for (int i = 0; i < n; ++i) {
+        double c = scale_.counts(volts + noise_(noiseSd), divider);
+        // An ADC reads 0 … full scale − 1; the ideal AVR transfer has its first step at 0.5 LSB
+        // (datasheet 24.9), i.e. it rounds, which keeps the mean unbiased.
+        if (config_.simulation.quantize)
+            c = std::clamp(std::floor(c + 0.5), 0.0, config_.conditioning.adcFullScale_counts - 1);
+        sum += c;
     }
-    return c;
+    if (n == 1) return sum;
+    if (!config_.simulation.quantize) return sum / n;
+    // The firmware reports the mean in tenths of a count with its integer rounding (a wider
+    // simulated ADC than the Uno's 10 bits overflows its 16-bit sum: the same rounding in doubles).
+    if (sum <= 65535.0) return smaAdcTenths(std::uint16_t(sum), std::uint8_t(n)) / double(SMA_ADC_TENTHS);
+    return std::floor((sum * SMA_ADC_TENTHS + double(n / 2)) / n) / SMA_ADC_TENTHS;
 }
 
 RawSample SimulatedDaq::makeSample() {
@@ -136,12 +147,17 @@ RawSample SimulatedDaq::makeSample() {
     const double V_sma = V_T * Rnow / (Rnow + R0);
     const double laser =
         kLaserRestVoltage_V + truth_.delta_mm / config_.conditioning.laserGain_mm_per_V; // inverse of (4.1)
+    // As many conversions per channel as the firmware makes at this rate (fw_oversample.h).
+    const int n = config_.simulation.adcAveraging
+                      ? smaAdcAverages(std::uint16_t(std::clamp<long>(std::lround(rateHz_), 1, 65535)))
+                      : 1;
     RawSample s;
     s.seq = ++seq_;
     s.t_s = t_s_;
-    s.counts[0] = channel(V_T, config_.conditioning.dividerVT, config_.simulation.noiseVT_V);
-    s.counts[1] = channel(V_sma, config_.conditioning.dividerVsma, config_.simulation.noiseVsma_V);
-    s.counts[2] = channel(laser, 1.0, config_.simulation.noiseLaser_V);
+    s.counts[0] = channel(V_T, config_.conditioning.dividerVT, config_.simulation.noiseVT_V, n);
+    s.counts[1] = channel(V_sma, config_.conditioning.dividerVsma, config_.simulation.noiseVsma_V, n);
+    s.counts[2] = channel(laser, 1.0, config_.simulation.noiseLaser_V, n);
+    s.adcAverages = n;
     s.outputFraction = output_;
     return s;
 }

@@ -4,7 +4,9 @@
 // heated through the simulated analog chain (DAQ output × gain 4 = V_T across
 // wire + R0, thesis 7.2), and the DAQ channels are made the way the hardware
 // makes them: ÷2 dividers (7.4), laser 25 mm/V (4.1), noise on each channel,
-// optional 10-bit quantization. The clock runs in real time (× speed) for
+// optional 10-bit quantization, and the firmware's averaging of n conversions per
+// channel (fw_oversample.h: n from the rate, each conversion with its own noise and
+// rounding, the mean reported to 0.1 count), unless simulation.adc_averaging is off. The clock runs in real time (× speed) for
 // demos or as fast as possible for tests; samples carry the simulated time.
 #include <QTimer>
 
@@ -43,7 +45,8 @@ private:
     void onTick();
     void produce(int n);
     RawSample makeSample();
-    double channel(double volts, double divider, double noiseSd);
+    // One channel's reading: the mean of n conversions (n = 1: one conversion, integer counts).
+    double channel(double volts, double divider, double noiseSd, int n);
 
     RigConfig config_;
     SignalConditioner scale_;

@@ -110,3 +110,25 @@ TEST(RigConfig, FileErrorsNameTheFileLineAndColumn) {
     }
     std::filesystem::remove(path);
 }
+
+TEST(RigConfig, TheSensingVoltageIsOffByDefaultAndRangeChecked) {
+    EXPECT_EQ(defaultSimulatedRig().senseVoltage_V, 0.0);
+    const RigConfig c = parseRigConfig(sma::json::parse(R"({"name": "x", "drive": {"sense_voltage_V": 1.5}})"), "x");
+    EXPECT_DOUBLE_EQ(c.senseVoltage_V, 1.5);
+    EXPECT_NE(expectError(R"({"name": "x", "drive": {"sense_voltage_V": -0.1}})").find("drive.sense_voltage_V"),
+              std::string::npos);
+    // More than 3 V would heat the wire rather than sense it.
+    EXPECT_NE(expectError(R"({"name": "x", "drive": {"sense_voltage_V": 3.5}})").find("(got 3.5)"), std::string::npos);
+    EXPECT_NE(expectError(R"({"name": "x", "drive": {"sense_voltage_V": 2}, "limits": {"max_voltage_V": 1.5}})")
+                  .find("exceeds limits.max_voltage_V"),
+              std::string::npos);
+}
+
+TEST(RigConfig, TheSimulatedAdcAveragesLikeTheFirmwareUnlessTurnedOff) {
+    EXPECT_TRUE(defaultSimulatedRig().simulation.adcAveraging);
+    const RigConfig c =
+        parseRigConfig(sma::json::parse(R"({"name": "x", "simulation": {"adc_averaging": false}})"), "x");
+    EXPECT_FALSE(c.simulation.adcAveraging);
+    EXPECT_NE(expectError(R"({"name": "x", "simulation": {"adc_averaging": 1}})").find("simulation.adc_averaging"),
+              std::string::npos);
+}

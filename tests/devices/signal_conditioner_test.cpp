@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "devices/firmware/sma_daq/fw_oversample.h"
 #include "devices/rig/signal_conditioner.h"
 
 using namespace sma::dev;
@@ -110,4 +111,41 @@ TEST(SignalConditioner, AResistanceTooUncertainToMeanAnythingIsDropped) {
     const RigSample high = c.condition(raw(c.counts(7.0, 2.0), c.counts(5.6, 2.0), 200));
     EXPECT_NEAR(high.R_meas_ohm, 20.0, 1e-9);
     EXPECT_LT(std::sqrt(high.R_var_ohm2), 0.05 * 20.0);
+}
+
+TEST(SignalConditioner, AveragedReadingVarianceMatchesMonteCarloOfTheFirmwaresAverage) {
+    // n conversions, each rounded to a count with its own noise, summed, reported in tenths with
+    // the firmware's own rounding (fw_oversample.h); the input anywhere between two ADC steps.
+    // Without noise every conversion gives the same code: averaging keeps the whole 1/12 of the
+    // quantisation (a bias, not a noise); with noise of 0.3 count and more it dithers it away.
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> where(500.0, 501.0);
+    for (double sd : {0.0, 0.1, 0.3, 1.0}) {
+        for (int n : {1, 4, 16}) {
+            std::normal_distribution<double> noise(0.0, sd > 0 ? sd : 1e-300);
+            double mse = 0;
+            const int trials = 40000;
+            for (int k = 0; k < trials; ++k) {
+                const double x = where(rng);
+                int sum = 0;
+                for (int i = 0; i < n; ++i) sum += int(std::floor(x + noise(rng) + 0.5));
+                const double reading = n == 1 ? sum : smaAdcTenths(std::uint16_t(sum), std::uint8_t(n)) / 10.0;
+                mse += (reading - x) * (reading - x) / trials;
+            }
+            EXPECT_NEAR(adcReadingVariance_counts2(sd, n), mse, 0.05 * mse) << "sd " << sd << " n " << n;
+        }
+    }
+    EXPECT_GT(adcReadingVariance_counts2(0.0, 16), 0.08) << "no dither: no gain";
+    EXPECT_LT(adcReadingVariance_counts2(1.0, 16), 1.1 * (1.0 + 1.0 / 12.0) / 16.0 + 0.01 / 12.0);
+}
+
+TEST(SignalConditioner, TheMeanOf16DitheredConversionsCutsTheResistanceVarianceSixteenfold) {
+    ConditioningConfig cfg;
+    cfg.channelNoise_V = 0.01; // the simulated rig: about one count at the ADC
+    SignalConditioner c{cfg};
+    const double one = c.resistanceVariance(7.0, 5.6), avg = c.resistanceVariance(7.0, 5.6, 16);
+    EXPECT_NEAR(one / avg, 15.8, 0.3);
+    RawSample r = raw(c.counts(7.0, 2.0), c.counts(5.6, 2.0), 200);
+    r.adcAverages = 16;
+    EXPECT_DOUBLE_EQ(c.condition(r).R_var_ohm2, avg) << "the sample's own n is used";
 }
