@@ -7,7 +7,7 @@
 // `smasense-cli estimate` does (R_var_ohm2 included).
 //
 // The table of docs/devices.md ("Sensing voltage"):
-//   SMA_FIGURES=1 build/tests/devices/smadevices_tests --gtest_filter='SenseVoltageFigures.*'
+//   SMA_FIGURES=1 build/tests/devices/smadevices_tests --gtest_filter='RigSenseVoltageFigures.*'
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -30,6 +30,7 @@ namespace {
 
 struct Score {
     double rmseTrue_mm = NAN;
+    double rmseLaser_mm = NAN; // what `smasense-cli estimate` reports (rmse_mm)
     double coolingRShare = NAN; // share of the samples in the program's 0 V half with a finite R
 };
 
@@ -67,13 +68,14 @@ Score runCase(const std::string& wave, bool averaging, double sense_V, double hS
         proc.acknowledged(last);
     }
     sma::est::EstimationInput in;
-    std::vector<double> rvar;
+    std::vector<double> rvar, laser;
     int cooling = 0, coolingR = 0;
     for (const RigSample& s : samples) {
         in.t.push_back(s.t_s);
         in.V.push_back(s.V_sma_V);
         in.R.push_back(s.R_meas_ohm);
         rvar.push_back(s.R_var_ohm2);
+        laser.push_back(s.delta_meas_mm);
         if (s.V_cmd_V < 3.0 && std::isfinite(s.program_t_s)) { // the program's 0 V half
             ++cooling;
             coolingR += std::isfinite(s.R_meas_ohm);
@@ -81,16 +83,19 @@ Score runCase(const std::string& wave, bool averaging, double sense_V, double hS
     }
     in.Rvar = &rvar;
     in.deltaTrue = &truthAt;
+    in.deltaMeas = &laser;
     auto e = sma::est::makeEstimator("selfsense", sma::loadParams(cfg.simulation.params), sma::SystemKind::Spring);
     Score sc;
-    sc.rmseTrue_mm = sma::est::runEstimator(*e, in).rmse_true_mm;
+    const sma::est::RunMetrics m = sma::est::runEstimator(*e, in);
+    sc.rmseTrue_mm = m.rmse_true_mm;
+    sc.rmseLaser_mm = m.rmse_mm;
     sc.coolingRShare = cooling ? double(coolingR) / cooling : NAN;
     return sc;
 }
 
 } // namespace
 
-TEST(SenseVoltageFigures, TheSensingVoltageKeepsRMeasurableThroughTheCoolingHalf) {
+TEST(RigSenseVoltageFigures, TheSensingVoltageKeepsRMeasurableThroughTheCoolingHalf) {
     const Score off = runCase("square-10s", true, 0.0, 1.0, 1), on = runCase("square-10s", true, 1.0, 1.0, 1);
     EXPECT_LT(off.coolingRShare, 0.1) << "0 V: no current, no R";
     EXPECT_GT(on.coolingRShare, 0.95);
@@ -98,7 +103,7 @@ TEST(SenseVoltageFigures, TheSensingVoltageKeepsRMeasurableThroughTheCoolingHalf
     EXPECT_LT(on.rmseTrue_mm, 0.1);
 }
 
-TEST(SenseVoltageFigures, Table) {
+TEST(RigSenseVoltageFigures, Table) {
     if (!std::getenv("SMA_FIGURES")) GTEST_SKIP() << "set SMA_FIGURES=1 to print the table of docs/devices.md";
     const struct {
         const char* label;
@@ -115,16 +120,18 @@ TEST(SenseVoltageFigures, Table) {
             std::printf("[ info ] %s, wire h x%.1f, selfsense, seeds 1-%d: displacement RMSE vs the truth (mm)\n", wave,
                         h, seeds);
             for (const auto& c : cases) {
-                double sum = 0;
+                double sum = 0, sumLaser = 0;
                 std::string per;
                 for (int s = 1; s <= seeds; ++s) {
-                    const double r = runCase(wave, c.averaging, c.sense_V, h, std::uint64_t(s)).rmseTrue_mm;
-                    sum += r;
+                    const Score r = runCase(wave, c.averaging, c.sense_V, h, std::uint64_t(s));
+                    sum += r.rmseTrue_mm;
+                    sumLaser += r.rmseLaser_mm;
                     char buf[16];
-                    std::snprintf(buf, sizeof buf, " %.4f", r);
+                    std::snprintf(buf, sizeof buf, " %.4f", r.rmseTrue_mm);
                     per += buf;
                 }
-                std::printf("[ info ]   %-40s mean %.4f  per seed%s\n", c.label, sum / seeds, per.c_str());
+                std::printf("[ info ]   %-40s mean %.4f  per seed%s  (vs the laser: mean %.4f)\n", c.label, sum / seeds,
+                            per.c_str(), sumLaser / seeds);
             }
         }
     }

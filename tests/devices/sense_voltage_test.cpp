@@ -73,7 +73,7 @@ struct Bench {
 
 } // namespace
 
-TEST(SenseVoltage, IsTheFloorOfAPlayingProgramAndGoesAtItsEnd) {
+TEST(RigSenseVoltage, IsTheFloorOfAPlayingProgramAndGoesAtItsEnd) {
     Bench b(senseRig());
     b.proc.play(Waveform::pwl({{0.0, 5.0}, {0.3, 5.0}, {0.3001, 0.0}, {1.0, 0.0}}, 1.0));
     b.run(40); // 2 s
@@ -99,14 +99,14 @@ TEST(SenseVoltage, IsTheFloorOfAPlayingProgramAndGoesAtItsEnd) {
     EXPECT_GT(after, 50);
 }
 
-TEST(SenseVoltage, IsOffByDefault) {
+TEST(RigSenseVoltage, IsOffByDefault) {
     Bench b(senseRig(0.0));
     b.proc.play(Waveform::constant(0.0, 10.0));
     b.run(10);
     for (const RigSample& s : b.samples) EXPECT_EQ(s.V_cmd_V, 0.0);
 }
 
-TEST(SenseVoltage, AHeldProgramIsAtZeroVolts) {
+TEST(RigSenseVoltage, AHeldProgramIsAtZeroVolts) {
     Bench b(senseRig());
     b.proc.play(Waveform::constant(0.0, 10.0));
     b.run(5);
@@ -120,7 +120,7 @@ TEST(SenseVoltage, AHeldProgramIsAtZeroVolts) {
     EXPECT_DOUBLE_EQ(b.lastV(), kSense_V);
 }
 
-TEST(SenseVoltage, AManualSetPointIsAppliedAsAskedZeroIncluded) {
+TEST(RigSenseVoltage, AManualSetPointIsAppliedAsAskedZeroIncluded) {
     // The session stops a run by asking for 0 V first (SessionController::beginStop): 0 V it is.
     Bench b(senseRig());
     b.proc.play(Waveform::constant(0.0, 10.0));
@@ -132,7 +132,7 @@ TEST(SenseVoltage, AManualSetPointIsAppliedAsAskedZeroIncluded) {
     for (std::size_t i = from; i < b.samples.size(); ++i) EXPECT_EQ(b.samples[i].V_cmd_V, 0.0) << i;
 }
 
-TEST(SenseVoltage, NothingAfterTheRunEnds) {
+TEST(RigSenseVoltage, NothingAfterTheRunEnds) {
     // stop(), emergencyStop() and every fatal fault go through InstrumentRig::zeroEverything:
     // end(), then the supply and the DAQ output to 0. No later block may bring the floor back,
     // and a program or set-point arriving late is refused.
@@ -152,7 +152,7 @@ TEST(SenseVoltage, NothingAfterTheRunEnds) {
     for (std::size_t i = from; i < b.samples.size(); ++i) EXPECT_EQ(b.samples[i].V_cmd_V, 0.0) << i;
 }
 
-TEST(SenseVoltage, TheTemperatureLatchWinsEvenOverTheFloorsOwnHeat) {
+TEST(RigSenseVoltage, TheTemperatureLatchWinsEvenOverTheFloorsOwnHeat) {
     // 3 V of sensing heats the wire by ~12 °C (0.29 W, G = 0.023 W/K): past a 27 °C limit. The
     // latch then holds 0 V; it would release below 22 °C, under the 25 °C ambient: never.
     RigConfig c = senseRig(3.0);
@@ -169,7 +169,7 @@ TEST(SenseVoltage, TheTemperatureLatchWinsEvenOverTheFloorsOwnHeat) {
     EXPECT_GT(b.samples.size() - cut, 300u);
 }
 
-TEST(SenseVoltage, AHostStallCutsItAndItStaysCut) {
+TEST(RigSenseVoltage, AHostStallCutsItAndItStaysCut) {
     RigConfig c = senseRig();
     c.limits.hostStall_s = 0.1;
     Bench b(c);
@@ -210,7 +210,7 @@ bool staysZeroAfter(const std::vector<sma::dev::proto::HostCommand>& cmds, std::
 }
 } // namespace
 
-TEST(SenseVoltage, ArduinoRigStopLeavesZeroNotTheFloor) {
+TEST(RigSenseVoltage, ArduinoRigStopLeavesZeroNotTheFloor) {
     FakeDaqBoard board;
     auto rig = makeRig(arduinoSenseRig(board));
     bool started = false;
@@ -228,7 +228,7 @@ TEST(SenseVoltage, ArduinoRigStopLeavesZeroNotTheFloor) {
     EXPECT_TRUE(staysZeroAfter(board.commands(), from));
 }
 
-TEST(SenseVoltage, ArduinoRigEmergencyStopLeavesZeroNotTheFloor) {
+TEST(RigSenseVoltage, ArduinoRigEmergencyStopLeavesZeroNotTheFloor) {
     FakeDaqBoard board;
     auto rig = makeRig(arduinoSenseRig(board));
     bool started = false;
@@ -246,7 +246,7 @@ TEST(SenseVoltage, ArduinoRigEmergencyStopLeavesZeroNotTheFloor) {
     EXPECT_TRUE(staysZeroAfter(board.commands(), from));
 }
 
-TEST(SenseVoltage, ADaqLossFaultPutsTheSupplyToZeroNotTheFloor) {
+TEST(RigSenseVoltage, ADaqLossFaultPutsTheSupplyToZeroNotTheFloor) {
     QString why;
     if (!ScpiEmulatorProcess::available(&why)) GTEST_SKIP() << why.toStdString();
     FakeDaqBoard board;
