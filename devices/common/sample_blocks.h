@@ -37,6 +37,7 @@ struct RawSample {
     std::array<double, kDaqChannels> counts{}; // ADC counts; fractional for an unquantized simulation
     double outputFraction = 0.0;               // drive output applied at this sample, 0..1 of full scale
     PlantTruth truth;                          // the simulated rig only; unknown (NaN) otherwise
+    int adcAverages = 1; // conversions averaged into each count (> 1: the mean, to 0.1 count; PROTOCOL.md)
 };
 
 struct RawSampleBlock {

@@ -27,6 +27,7 @@ void RigProcessor::begin() {
     haveT0_ = false;
     tempLatched_ = false;
     stalled_ = false;
+    sensingApplied_ = false;
     program_.reset();
     wireR_ohm_ = NAN;  // a new run may be a new wire
     requested_V_ = applied_V_ = 0.0;
@@ -41,6 +42,7 @@ void RigProcessor::arm(bool watchHost) {
 void RigProcessor::end() {
     program_.reset();
     armed_ = false;
+    sensingApplied_ = false;
     hostTimer_.stop();
     requested_V_ = applied_V_ = 0.0;
 }
@@ -51,7 +53,16 @@ void RigProcessor::setSupply(double V) {
     else post(p, [p, V] { p->setVoltage(V); });     // the SCPI supply, on its own thread
 }
 
+bool RigProcessor::sensing() const {
+    return config_.senseVoltage_V > 0.0 && armed_ && !stalled_ && !tempLatched_ && !limiter_.overTemperature() &&
+           program_ && !held_ && programT_s_ < program_->duration_s();
+}
+
+double RigProcessor::target(double V) const { return sensing() ? std::max(V, config_.senseVoltage_V) : V; }
+
 void RigProcessor::applyLimited(double requested_V, bool report) {
+    sensingApplied_ = sensing();
+    requested_V = target(requested_V);
     LimitDecision d = limiter_.limit(requested_V);
     if (stalled_) {
         // The host stopped responding and the heating was cut: set-points it still sends from
@@ -143,10 +154,10 @@ void RigProcessor::onRawBlock(const RawBlockPtr& block) {
     // The temperature latch and the current limit move with the measurements.
     // The next decision is a block from now.
     limiter_.setHorizon(block->samples.back().t_s - block->samples.front().t_s + 1.0 / std::max(1.0, config_.rateHz));
-    if (!updateTemperatureLatch() && requested_V_ > 0 && armed_) {
+    if (!updateTemperatureLatch() && target(requested_V_) > 0 && armed_) {
         // The current and temperature limits move with the measurements, both ways: reported
         // when a clamp begins (or its reason changes), followed quietly while it lasts.
-        const LimitDecision d = limiter_.limit(requested_V_);
+        const LimitDecision d = limiter_.limit(target(requested_V_));
         if (std::abs(d.V_V - applied_V_) > 1e-6) {
             const bool report = d.clamped && d.reason != lastReason_;
             applyLimited(requested_V_, report);
@@ -156,6 +167,9 @@ void RigProcessor::onRawBlock(const RawBlockPtr& block) {
         const double V = programVoltage();
         if (V != requested_V_) setRequested(V);
     }
+    // The sensing floor comes and goes with the program (its end, a hold, the latch): the
+    // set-point follows even when the program's own voltage did not change (0 V -> 0 V at its end).
+    if (sensing() != sensingApplied_) applyLimited(requested_V_, false);
     if (armed_) {
         if (lastAcked_ >= lastProduced_) pendingSince_s_ = hostTime_s();  // nothing was pending
         lastProduced_ = block->samples.back().seq;
