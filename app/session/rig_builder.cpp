@@ -45,6 +45,7 @@ BuiltRig buildRig(const RigChoice& c, const SimulatedPlant& plant) {
         cfg.simulation.speed = c.speed > 0 && std::isfinite(c.speed) ? c.speed : 1.0;
     }
     out.maxVoltage_V = cfg.limits.maxVoltage_V;
+    out.senseVoltage_V = cfg.senseVoltage_V;
     out.rig = dev::makeRig(cfg);
     return out;
 }

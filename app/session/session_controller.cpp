@@ -152,6 +152,7 @@ void SessionController::start() {
     rig_ = std::move(built.rig);
     replay_ = built.replay;
     rigMaxV_ = built.maxVoltage_V;
+    rigSenseV_ = built.senseVoltage_V;
     rigConfigJson_ = built.configJson;
     rigName_ = built.configName;
     try {
@@ -301,7 +302,9 @@ void SessionController::onRigSamples(const dev::RigBlockPtr& block) {
         // A waveform across the wire is checked across the wire (the rig scales its command by
         // (R + R0)/R, which moves with R); across wire + R0 against the command itself.
         const bool acrossWire = settings_.waveform.across() == Waveform::Across::Wire;
-        const bool off = !stats_.limited &&
+        // At the rig's sensing floor the command is the floor, whatever the waveform asks below it.
+        const bool atSenseFloor = rigSenseV_ > 0 && std::abs(last.V_cmd_V - rigSenseV_) < 0.05;
+        const bool off = !stats_.limited && !atSenseFloor &&
                          (acrossWire ? std::isfinite(last.V_sma_V) &&
                                            std::abs(last.V_sma_V - requested_V_) > std::max(0.1, 0.05 * requested_V_)
                                      : std::abs(last.V_cmd_V - requested_V_) > std::max(0.05, 0.03 * requested_V_));

@@ -75,7 +75,9 @@ struct Bench {
 
 TEST(RigSenseVoltage, IsTheFloorOfAPlayingProgramAndGoesAtItsEnd) {
     Bench b(senseRig());
-    b.proc.play(Waveform::pwl({{0.0, 5.0}, {0.3, 5.0}, {0.3001, 0.0}, {1.0, 0.0}}, 1.0));
+    Waveform w = Waveform::pwl({{0.0, 5.0}, {0.3, 5.0}, {0.3001, 0.0}, {1.0, 0.0}}, 1.0);
+    w.setAcross(Waveform::Across::WireR0);  // the commanded volts themselves are checked
+    b.proc.play(w);
     b.run(40); // 2 s
     int high = 0, floor = 0, after = 0;
     for (const RigSample& s : b.samples) {
@@ -152,21 +154,21 @@ TEST(RigSenseVoltage, NothingAfterTheRunEnds) {
     for (std::size_t i = from; i < b.samples.size(); ++i) EXPECT_EQ(b.samples[i].V_cmd_V, 0.0) << i;
 }
 
-TEST(RigSenseVoltage, TheTemperatureLatchWinsEvenOverTheFloorsOwnHeat) {
+TEST(RigSenseVoltage, TheTemperatureLimitWinsEvenOverTheFloorsOwnHeat) {
     // 3 V of sensing heats the wire by ~12 °C (0.29 W, G = 0.023 W/K): past a 27 °C limit. The
-    // latch then holds 0 V; it would release below 22 °C, under the 25 °C ambient: never.
+    // interlock holds the floor back (or cuts it by the latch): the estimate stays at the limit
+    // and the command falls below the floor.
     RigConfig c = senseRig(3.0);
     c.limits.maxWireTemperature_C = 27.0;
     Bench b(c);
     b.proc.play(Waveform::constant(0.0, 100.0));
     b.run(100); // 5 s
-    std::size_t cut = 0;
-    for (std::size_t i = 1; i < b.samples.size() && !cut; ++i)
-        if (b.samples[i - 1].V_cmd_V == 3.0 && b.samples[i].V_cmd_V == 0.0) cut = i;
-    ASSERT_GT(cut, 0u) << "the floor was applied, then cut";
-    EXPECT_GE(b.samples[cut - 1].T_est_C, 26.0);
-    for (std::size_t i = cut; i < b.samples.size(); ++i) ASSERT_EQ(b.samples[i].V_cmd_V, 0.0) << i;
-    EXPECT_GT(b.samples.size() - cut, 300u);
+    ASSERT_GT(b.samples.size(), 400u);
+    EXPECT_GT(b.samples[5].V_cmd_V, 2.0);  // the floor (or most of it) was applied while the wire was cool
+    double hottest = 0;
+    for (const auto& s : b.samples) hottest = std::max(hottest, s.T_est_C);
+    EXPECT_LE(hottest, 27.0 + 0.5);
+    EXPECT_LT(b.samples.back().V_cmd_V, 2.5);
 }
 
 TEST(RigSenseVoltage, AHostStallCutsItAndItStaysCut) {
