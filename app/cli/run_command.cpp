@@ -48,8 +48,9 @@ app::SessionSettings settingsFrom(const ArgParser& ap) {
     s.rig.speed = ap.number("speed");
     s.rig.asFastAsPossible = ap.isSet("as-fast-as-possible");
     s.rig.recordTruth = ap.isSet("record-truth");
-    if (s.rig.recordTruth && s.rig.kind != app::RigChoice::Kind::Simulated)
-        throw UsageError("smasense-cli run: --record-truth is for --rig simulated (only a simulation knows its truth)");
+    if (s.rig.recordTruth && s.rig.kind == app::RigChoice::Kind::Replay)
+        throw UsageError("smasense-cli run: --record-truth is for a simulated rig (only a simulation knows its truth), "
+                         "not a replay");
     if (!(s.rig.speed > 0)) throw UsageError("smasense-cli run: --speed must be > 0");
     ModelAdjust& d = s.rig.plantDeviation;
     d.hScale = ap.number("wire-h-scale");
@@ -103,7 +104,7 @@ int runCommand(const Args& args) {
     ap.option("wire-stiffness-scale", "X", "simulated rig: the bias stiffness (Ks or EI) is X times the set's", "1");
     ap.option("out", "rec.csv", "recording to write");
     ap.flag("as-fast-as-possible", "simulated rig: no real-time pacing");
-    ap.flag("record-truth", "simulated rig: record the plant's truth columns (T_true_C, sigma_true_MPa, xi_true, "
+    ap.flag("record-truth", "simulated rig (built-in or a rig file with a simulated DAQ): record the plant's truth columns (T_true_C, sigma_true_MPa, xi_true, "
                             "xiS_true, R_true_ohm, delta_true_mm) so `estimate` can score the recording");
     ap.flag("regenerate-sigma", "ukf: regenerate sigma points for the measurement update");
     ap.flag("quiet", "no progress lines");

@@ -46,6 +46,7 @@ BuiltRig buildRig(const RigChoice& c, const SimulatedPlant& plant) {
     }
     out.maxVoltage_V = cfg.limits.maxVoltage_V;
     out.senseVoltage_V = cfg.senseVoltage_V;
+    out.simulated = cfg.daqKind == dev::RigConfig::DaqKind::Simulated;
     out.rig = dev::makeRig(cfg);
     return out;
 }

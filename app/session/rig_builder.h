@@ -17,7 +17,8 @@ struct BuiltRig {
     std::unique_ptr<dev::LiveRig> rig;
     bool replay = false;
     double maxVoltage_V = NAN;   // the rig file's limit (NaN for a replay)
-    double senseVoltage_V = 0;   // the rig's sensing floor under a playing program (0: none)
+    double senseVoltage_V = 0;
+    bool simulated = false;      // the DAQ is the in-process simulation (it knows the plant's truth)   // the rig's sensing floor under a playing program (0: none)
     std::string configName;      // rig file name / "simulated" / the recording
     json::Value configJson;      // the rig file as read (for the session JSON), or null
 };

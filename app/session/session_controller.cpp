@@ -153,6 +153,7 @@ void SessionController::start() {
     replay_ = built.replay;
     rigMaxV_ = built.maxVoltage_V;
     rigSenseV_ = built.senseVoltage_V;
+    rigSimulated_ = built.simulated;
     rigConfigJson_ = built.configJson;
     rigName_ = built.configName;
     try {
@@ -192,7 +193,7 @@ void SessionController::start() {
         if (settings_.rig.kind == RigChoice::Kind::Simulated && !isNoDeviation(settings_.rig.plantDeviation))
             md.emplace_back("simulated_wire", describeDeviation(settings_.rig.plantDeviation));
         md.emplace_back("session_json", QFileInfo(jsonPath_).fileName().toStdString());
-        const bool truth = settings_.rig.recordTruth && settings_.rig.kind == RigChoice::Kind::Simulated;
+        const bool truth = settings_.rig.recordTruth && rigSimulated_;
         recorder = std::make_shared<SessionRecorder>(csvPath_.toStdString(), md, truth);
         writeSessionJson(QStringLiteral("running"), QString(), 0);
     } catch (const std::exception& e) {

@@ -100,7 +100,8 @@ private:
     std::unique_ptr<dev::LiveRig> rig_;
     bool replay_ = false;
     double rigMaxV_ = NAN;
-    double rigSenseV_ = 0;  // the rig's sensing floor (drive.sense_voltage_V): a command at it is expected
+    double rigSenseV_ = 0;
+    bool rigSimulated_ = false;  // the rig's DAQ is the simulation: its samples carry the truth  // the rig's sensing floor (drive.sense_voltage_V): a command at it is expected
     json::Value rigConfigJson_;
     std::string rigName_;
     QThread thread_;

@@ -29,7 +29,7 @@ struct RigChoice {
     bool asFastAsPossible = false; // simulated only: no real-time pacing (tests, batch runs)
     // Simulated only: how the simulated wire differs from the filter's set (none: a matched plant).
     ModelAdjust plantDeviation;
-    // Simulated only: record the plant's truth columns (T_true_C ... delta_true_mm) next to the
+    // A simulated DAQ only (the built-in rig or a rig file with daq.type "simulated"): record the plant's truth columns (T_true_C ... delta_true_mm) next to the
     // measured ones, so the recording can be scored (CLI --record-truth; the GUI always).
     bool recordTruth = false;
 };

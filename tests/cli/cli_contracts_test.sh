@@ -87,6 +87,9 @@ if "$CLI" run --help >/dev/null 2>&1; then
   check "run --record-truth writes the truth columns" "grep -m1 '^t_s,' rt.csv | grep -q 'T_true_C,sigma_true_MPa,xi_true,xiS_true,R_true_ohm,delta_true_mm'"
   "$CLI" estimate --in rt.csv --filter selfsense --json > rt.json
   check "a simulated-rig recording is scored against its truth" "python3 -c \"import json; d=json.load(open('rt.json'))['filters']['selfsense']; assert d['rmse_true_mm'] < 0.2 and 0 <= d['cover1sigma_true'] <= d['cover2sigma_true'] <= 1\""
+  printf '{"name": "sim-file", "daq": {"type": "simulated"}, "drive": {"sense_voltage_V": 1.0}}' > simrig.json
+  "$CLI" run --rig simrig.json --waveform square-2s --filter openloop --as-fast-as-possible --record-truth --quiet --out rf.csv > /dev/null 2>&1
+  check "run --record-truth on a rig file with a simulated DAQ" "[ $? -eq 0 ] && grep -m1 '^t_s,' rf.csv | grep -q 'delta_true_mm'"
   "$CLI" run --rig full.csv --record-truth --out x.csv > /dev/null 2>err.txt; rc=$?
   check "--record-truth on a replay exits 2" "[ $rc -eq 2 ] && grep -q 'record-truth' err.txt"
   "$CLI" evaluate --plants matched,h0.9 --waveforms square-2s --seeds 1 --threads 2 --quiet --json > ev.json
