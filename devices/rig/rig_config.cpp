@@ -206,6 +206,7 @@ RigConfig parseRigConfig(const json::Value& doc, const std::string& file) {
     c.simulation.speed = sim.number("speed", c.simulation.speed, 0.01, 1000);
     c.simulation.seed = std::uint64_t(sim.number("seed", double(c.simulation.seed), 0, 9007199254740992.0));
     c.simulation.substep_s = sim.number("substep_s", c.simulation.substep_s, 1e-6, 0.1);
+    c.simulation.driveTau_s = sim.number("drive_tau_s", c.simulation.driveTau_s, 0, 1);
     // The simulated rig knows its own noise, so its samples carry var(R) unless the file says otherwise.
     if (c.daqKind == RigConfig::DaqKind::Simulated && !std::isfinite(c.conditioning.channelNoise_V))
         c.conditioning.channelNoise_V = std::max(c.simulation.noiseVT_V, c.simulation.noiseVsma_V);

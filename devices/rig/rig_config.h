@@ -122,6 +122,9 @@ struct SimulationConfig {
     double speed = 1.0;    // ×speed real time when realTime
     std::uint64_t seed = 1;
     double substep_s = 1e-3;
+    // Time constant of the analog drive's RC low-pass between the DAQ's PWM and the supply
+    // (thesis 7.2, docs/devices.md: 10 kOhm / 1 uF, a 16 Hz corner). 0: an ideal step.
+    double driveTau_s = 0.01;
 };
 
 struct RigConfig {

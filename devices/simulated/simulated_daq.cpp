@@ -31,6 +31,7 @@ SimulatedDaq::~SimulatedDaq() = default;
 void SimulatedDaq::open() {
     plant_->reset();
     plant_->advance(0.0, 0.0);
+    driveV_T_ = 0.0;
     truth_ = plant_->sample();
     t_s_ = 0.0;
     seq_ = 0;
@@ -152,12 +153,28 @@ double SimulatedDaq::channel(double volts, double divider, double noiseSd, int n
 
 RawSample SimulatedDaq::makeSample() {
     const double dt = 1.0 / rateHz_;
-    // The supply puts V_T across wire + R0 (thesis 7.2: gain 4 on the DAQ output);
-    // the wire gets its share of the divider (4.2), held over the sample interval.
-    const double V_T = output_ * config_.analog.gain * config_.analog.fullScale_V;
+    // The supply puts V_T across wire + R0 (thesis 7.2: gain 4 on the DAQ output); the wire gets
+    // its share of the divider (4.2). The drive reaches V_T through the rig's RC low-pass
+    // (simulation.drive_tau_s, thesis 7.2): V_T moves exponentially towards the set-point, in
+    // kDriveSteps linear pieces per sample, and each sample reads V_T at its own instant (as the
+    // ADC does). drive_tau_s 0: a step at the sample, held over the interval.
+    const double target_V = output_ * config_.analog.gain * config_.analog.fullScale_V;
     const double R0 = config_.conditioning.R0_ohm;
     const double Rw = truth_.R_ohm > 0 ? truth_.R_ohm : 20.0;
-    plant_->advance(dt, V_T * Rw / (Rw + R0));
+    const double tau = config_.simulation.driveTau_s;
+    if (!(tau > 0)) {
+        driveV_T_ = target_V;
+        plant_->advance(dt, driveV_T_ * Rw / (Rw + R0));
+    } else {
+        constexpr int kDriveSteps = 5;
+        const double h = dt / kDriveSteps, decay = std::exp(-h / tau);
+        for (int i = 0; i < kDriveSteps; ++i) {
+            const double Va = driveV_T_, Vb = target_V + (driveV_T_ - target_V) * decay;
+            plant_->advance(h, Va * Rw / (Rw + R0), Vb * Rw / (Rw + R0));
+            driveV_T_ = Vb;
+        }
+    }
+    const double V_T = driveV_T_;
     truth_ = plant_->sample();
     // From the sample count, not by summing dt: no drift (0.019999999999999997) over hours.
     t_s_ = simStart_s_ + double(++streamSamples_) / rateHz_;

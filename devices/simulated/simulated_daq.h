@@ -63,6 +63,7 @@ private:
     bool open_ = false, streaming_ = false;
     double rateHz_ = 100.0;
     double output_ = 0.0, limit_ = 1.0;
+    double driveV_T_ = 0.0;  // the supply's output now (it follows output_ through the drive's RC)
     double t_s_ = 0.0;
     std::uint64_t streamSamples_ = 0; // samples since startStreaming(): t_s_ = simStart_s_ + n / rate
     std::uint64_t seq_ = 0;
