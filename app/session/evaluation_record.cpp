@@ -1,5 +1,8 @@
 #include "app/session/evaluation_record.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "devices/rig/safety_limiter.h"
 #include "devices/simulated/simulated_rig_run.h"
 #include "model/wire_deviation.h"
@@ -42,6 +45,10 @@ EvaluationRecord rigChain(const EvaluationSetup& s, const analysis::PlantCase& p
                           std::uint64_t seed) {
     dev::RigConfig cfg = s.rig;
     cfg.daqKind = dev::RigConfig::DaqKind::Simulated;
+    // A hardware rig file's DAQ is simulated here: the conditioning then knows the channel noise
+    // (as it does for a simulated rig file), so every sample carries its var(R).
+    if (!std::isfinite(cfg.conditioning.channelNoise_V))
+        cfg.conditioning.channelNoise_V = std::max(cfg.simulation.noiseVT_V, cfg.simulation.noiseVsma_V);
     cfg.simulation.paramsSet = s.filterSet;
     cfg.simulation.system = toString(s.system);
     cfg.simulation.deviation = plant.adjust;
