@@ -1,18 +1,20 @@
 // smasense-cli run: a whole live experiment without the GUI, through the same
 // SessionController the GUI uses: connect, stream, filter, record, and always leave the
-// heating output at 0 V - at the end, on Ctrl-C / SIGTERM (a graceful stop; a second
-// signal is an emergency stop) and on a device fault (exit 3, naming device and time).
+// heating output at 0 V - at the end, on Ctrl-C / SIGTERM / SIGHUP (a graceful stop; a
+// second signal is an emergency stop; see app/session/stop_signals.h), on an exception that
+// reaches the event loop (an emergency stop, exit 3) and on a device fault (exit 3, naming
+// device and time).
 #include <QCoreApplication>
 #include <QFileInfo>
-#include <QSocketNotifier>
 #include <QTimer>
 
 #include <csignal>
 #include <cstdio>
 #include <iostream>
-#include <unistd.h>
 
+#include "app/session/guarded_application.h"
 #include "app/session/session_controller.h"
+#include "app/session/stop_signals.h"
 #include "cli/arg_parser.h"
 #include "cli/cli_output.h"
 #include "cli/commands.h"
@@ -21,14 +23,6 @@
 namespace sma::cli {
 
 namespace {
-
-int gSignalPipe[2] = {-1, -1};
-
-void onSignal(int sig) {
-    const char c = char(sig);
-    // write() is async-signal-safe; the event loop picks the byte up.
-    [[maybe_unused]] ssize_t n = ::write(gSignalPipe[1], &c, 1);
-}
 
 app::SessionSettings settingsFrom(const ArgParser& ap) {
     app::SessionSettings s = app::SessionSettings::defaults();
@@ -80,7 +74,7 @@ int runCommand(const Args& args) {
                  "it, runs the filter on the streamed samples and records the measured channels and the\n"
                  "estimates (T_est_C, sigma_est_MPa, xi_est, xiS_est, delta_est_mm, delta_sd_mm, R_pred_ohm,\n"
                  "innov_ohm, nis, P_T, P_sigma). The heating output is left at 0 V on every exit: the end\n"
-                 "of the waveform, Ctrl-C / SIGTERM, and any device fault (exit status 3, with the device\n"
+                 "of the waveform, Ctrl-C / SIGTERM / SIGHUP, and any device fault (exit status 3, with the device\n"
                  "and the time). The recording's last row shows the commanded 0 V; next to it,\n"
                  "<out>.session.json holds the parameter set, waveform, filter and rig settings.");
     ap.option("rig", "simulated|rig.json|rec.csv", "the rig: the simulated thesis rig, a rig file, or a recording to replay",
@@ -123,7 +117,7 @@ int runCommand(const Args& args) {
     int argc = 1;
     char name[] = "smasense-cli";
     char* argv[] = {name, nullptr};
-    QCoreApplication qapp(argc, argv);
+    app::GuardedApplication<QCoreApplication> qapp(argc, argv);
     app::SessionController session;
     const QStringList problems = session.configure(settings);
     if (!problems.isEmpty()) {
@@ -131,21 +125,16 @@ int runCommand(const Args& args) {
         return kInputError;
     }
 
-    if (::pipe(gSignalPipe) != 0) {
-        std::perror("pipe");
+    app::StopSignals stopSignals;
+    if (!stopSignals.install()) {
+        std::perror("smasense-cli run: signal pipe");
         return kRuntimeError;
     }
-    std::signal(SIGINT, onSignal);
-    std::signal(SIGTERM, onSignal);
-    QSocketNotifier notifier(gSignalPipe[0], QSocketNotifier::Read);
-    int signalCount = 0;
     int lastSignal = 0;
-    QObject::connect(&notifier, &QSocketNotifier::activated, &session, [&] {
-        char c;
-        [[maybe_unused]] ssize_t n = ::read(gSignalPipe[0], &c, 1);
-        lastSignal = c;
-        const char* what = c == SIGINT ? "SIGINT" : "SIGTERM";
-        if (++signalCount == 1) {
+    QObject::connect(&stopSignals, &app::StopSignals::received, &session, [&](int sig, int count) {
+        lastSignal = sig;
+        const char* what = app::StopSignals::name(sig);
+        if (count == 1) {
             std::cerr << "smasense-cli run: " << what << ": stopping (output to 0 V first)\n";
             session.addEvent(QStringLiteral("stop requested by %1").arg(QString::fromLatin1(what)));
             session.stop();
@@ -153,6 +142,13 @@ int runCommand(const Args& args) {
             std::cerr << "smasense-cli run: " << what << " again: emergency stop\n";
             session.emergencyStop();
         }
+    });
+    bool crashed = false;
+    qapp.onException([&](const std::string& what) {
+        crashed = true;
+        std::cerr << "smasense-cli run: internal error: " << what << ": emergency stop (output to 0 V)\n";
+        session.addEvent(QStringLiteral("internal error: %1").arg(QString::fromStdString(what)));
+        session.emergencyStop();
     });
 
     const bool quiet = ap.isSet("quiet");
@@ -180,7 +176,7 @@ int runCommand(const Args& args) {
             else
                 std::cerr << "error: " << reason.toStdString() << "\n";
             exitCode = kRuntimeError;
-        } else if (signalCount > 0) {
+        } else if (lastSignal != 0) {
             exitCode = 128 + lastSignal; // an interrupted run is not a success (shell convention)
         }
         const auto& st = session.stats();
@@ -188,14 +184,11 @@ int runCommand(const Args& args) {
                   << "session:   " << session.sessionJsonPath().toStdString() << "\n"
                   << "samples " << st.samples << ", filtered " << st.filtered << ", lost " << st.seqGaps
                   << ", mean NIS " << fixed(st.nisMean, 3) << ", filter " << fixed(st.us_per_step, 2) << " us/step\n";
+        if (crashed) exitCode = kRuntimeError;
         qapp.quit();
     });
     QTimer::singleShot(0, &session, &app::SessionController::start);
     qapp.exec();
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
-    ::close(gSignalPipe[0]);
-    ::close(gSignalPipe[1]);
     return exitCode;
 }
 

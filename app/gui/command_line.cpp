@@ -60,7 +60,11 @@ std::optional<CommandLine> parseCommandLine(const QStringList& arguments) {
     const QCommandLineOption wireDT(QStringLiteral("wire-T-shift"), QStringLiteral("Simulated rig: the wire's As, Af, Ms, Mf are C above the set's."), QStringLiteral("C"));
     const QCommandLineOption wireRs(QStringLiteral("wire-r-series"), QStringLiteral("Simulated rig: extra series resistance, ohm."), QStringLiteral("OHM"));
     const QCommandLineOption wireK(QStringLiteral("wire-stiffness-scale"), QStringLiteral("Simulated rig: the bias stiffness is X times the set's."), QStringLiteral("X"));
-    for (const auto* o : {&rig, &waveform, &filter, &qOpt, &rOpt, &params, &system, &sessionDir, &session, &port, &psuPort, &analyze,
+    // A test seam, not for operators: throw from the event loop at this run time, to pin down
+    // that an exception still ends the run at 0 V (tests/app/gui_stop_test.cpp).
+    QCommandLineOption throwAt(QStringLiteral("test-throw-at"), QStringLiteral("Tests: throw at this run time."), QStringLiteral("SECONDS"));
+    throwAt.setFlags(QCommandLineOption::HiddenFromHelp);
+    for (const auto* o : {static_cast<const QCommandLineOption*>(&throwAt), &rig, &waveform, &filter, &qOpt, &rOpt, &params, &system, &sessionDir, &session, &port, &psuPort, &analyze,
                           &speed, &start, &shot, &shotAt, &shotView, &shotCrop, &quit, &dark, &bench, &benchRate, &benchSeconds,
                           &wireH, &wireCv, &wireDT, &wireRs, &wireK})
         p.addOption(*o);
@@ -104,6 +108,7 @@ std::optional<CommandLine> parseCommandLine(const QStringList& arguments) {
         c.speed = s;
     }
     if (!number(shotAt, "screenshot-at", c.screenshotAt_s)) return std::nullopt;
+    if (!number(throwAt, "test-throw-at", c.testThrowAt_s)) return std::nullopt;
     for (auto [opt, name, target] : {std::tuple{&qOpt, "q", &c.q}, std::tuple{&rOpt, "r", &c.r},
                                      std::tuple{&wireH, "wire-h-scale", &c.wireH}, std::tuple{&wireCv, "wire-cv-scale", &c.wireCv},
                                      std::tuple{&wireDT, "wire-T-shift", &c.wireDT}, std::tuple{&wireRs, "wire-r-series", &c.wireRs},

@@ -33,6 +33,7 @@ struct CommandLine {
     QString screenshotView; // bring one view to the front: plots|phase|hysteresis|waveform|parameters|analysis
     bool screenshotCrop = false; // save only that view's dock, not the whole window
     bool quitAtEnd = false;
+    double testThrowAt_s = NAN; // hidden --test-throw-at: a slot throws at this run time (tests only)
     bool dark = false;
     bool benchmark = false; // headless frame-time / latency benchmark (prints JSON, quits)
     double benchmarkRate_Hz = 1000.0;

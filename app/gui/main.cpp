@@ -1,6 +1,7 @@
 // smasense: the operator's GUI. Options: see command_line.h (or smasense --help).
 #include <QApplication>
 
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -8,6 +9,8 @@
 #include "app/gui/command_line.h"
 #include "app/gui/main_window.h"
 #include "app/gui/scripted_run.h"
+#include "app/gui/stop_on_signal.h"
+#include "app/session/guarded_application.h"
 
 namespace {
 // --help and --version need no window system (they work over SSH or in a script).
@@ -39,12 +42,16 @@ int main(int argc0, char** argv0) {
         return sma::gui::parseCommandLine(app) ? 0 : 2; // process() prints and exits
     }
     QApplication::setAttribute(Qt::AA_ShareOpenGLContexts);
-    QApplication app(argc, argv);
+    sma::app::GuardedApplication<QApplication> app(argc, argv);
     identify();
 
     const auto options = sma::gui::parseCommandLine(app);
     if (!options) return 2;
     sma::gui::MainWindow window;
+    // Signals and exceptions stop the run at 0 V before the program ends (stop_on_signal.h).
+    auto* guard = new sma::gui::StopOnSignal(&window);
+    if (!guard->install()) std::perror("smasense: signal pipe (SIGINT/SIGTERM/SIGHUP will end the program unguarded)");
+    app.onException([guard](const std::string& what) { guard->onException(what); });
     if (options->benchmark) {
         auto* bench = new sma::gui::BenchmarkRun(&window, *options);
         window.show();

@@ -271,6 +271,9 @@ void MainWindow::connectSession() {
         status_->showRecording(p, false);
         rememberRecent(session_.sessionJsonPath());
     });
+    connect(&session_, &app::SessionController::finished, this, [this] {
+        if (closeAfterStop_) QTimer::singleShot(0, this, &QWidget::close);
+    });
 }
 
 void MainWindow::onState(app::SessionState s) {
@@ -619,7 +622,16 @@ void MainWindow::showEvent(QShowEvent* e) {
 void MainWindow::showStatus(const QString& text, int timeoutMs) { message_->showMessage(text, timeoutMs); }
 
 void MainWindow::closeEvent(QCloseEvent* e) {
-    if (session_.isActive()) session_.stop(); // 0 V first; the controller's destructor closes the file
+    // Closed during a run: stop it the normal way (0 V first, the rig confirms it, the recording
+    // gets its stop event and 0 V row) and close when it has finished. A second close while it
+    // stops goes ahead; the controller's destructor then zeroes the output and closes the file.
+    if (session_.isActive() && !closeAfterStop_) {
+        closeAfterStop_ = true;
+        session_.addEvent(tr("window closed"));
+        session_.stop();
+        e->ignore();
+        return;
+    }
     savePreferences();
     e->accept();
 }

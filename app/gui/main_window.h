@@ -129,6 +129,7 @@ private:
     ui::PlotAppearance look_;
     QByteArray defaultState_;
     bool firstLayout_ = false;
+    bool closeAfterStop_ = false; // the window was closed during a run: close once it has stopped
 };
 
 } // namespace sma::gui

@@ -7,6 +7,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
+#include <string>
 
 #include "app/gui/analysis_panel.h"
 #include "app/gui/live_views.h"
@@ -76,6 +78,10 @@ bool ScriptedRun::apply() {
 void ScriptedRun::begin() {
     auto* session = w_->session();
     connect(session, &app::SessionController::progress, this, [this](double t, double) {
+        if (std::isfinite(o_.testThrowAt_s) && t >= o_.testThrowAt_s) {
+            o_.testThrowAt_s = NAN;
+            throw std::runtime_error("--test-throw-at: thrown at run time " + std::to_string(t) + " s");
+        }
         if (!shotTaken_ && !o_.screenshot.isEmpty() && std::isfinite(o_.screenshotAt_s) && t >= o_.screenshotAt_s)
             takeScreenshot();
     });

@@ -85,6 +85,30 @@ TEST(CliRun, SigtermStopsAtZeroVoltsAndExitsNonZero) {
     EXPECT_GT(vmax, 1.0);
 }
 
+TEST(CliRun, SighupStopsAtZeroVoltsWithTheStopEventAndExitsNonZero) {
+    // A closed terminal (or ssh session) sends SIGHUP: the same stop as SIGTERM.
+    QTemporaryDir dir;
+    const QString out = dir.filePath("rec.csv");
+    QProcess p;
+    p.start(QStringLiteral(SMA_CLI_PATH), {"run", "--rig", "simulated", "--waveform", "thesis-full", "--speed", "5",
+                                           "--quiet", "--out", out});
+    ASSERT_TRUE(p.waitForStarted());
+    sma::test::waitFor([&] { return QFileInfo(out).size() > 60000; }, 20000);
+    ::kill(pid_t(p.processId()), SIGHUP);
+    ASSERT_TRUE(p.waitForFinished(20000));
+    EXPECT_EQ(p.exitStatus(), QProcess::NormalExit);
+    EXPECT_EQ(p.exitCode(), 128 + SIGHUP) << p.readAllStandardError().toStdString();
+    const auto rec = sma::readRecording(out.toStdString());
+    EXPECT_EQ(rec.column("V_cmd_V")->back(), 0.0);
+    bool requested = false, stop = false;
+    for (const auto& e : rec.events) {
+        requested |= e.text == "stop requested by SIGHUP";
+        stop |= e.text.rfind("stop: ", 0) == 0;
+    }
+    EXPECT_TRUE(requested);
+    EXPECT_TRUE(stop);
+}
+
 TEST(CliRun, ADeviceThatCannotBeOpenedFailsNamingTheDeviceAndTheTime) {
     QTemporaryDir dir;
     const Cli r = runCli({"run", "--rig", QStringLiteral(SMA_RESOURCE_DIR "/rigs/thesis-arduino.json"), "--port",

@@ -122,6 +122,27 @@ TEST(MainWindow, EscapeIsAnEmergencyStopThatDrivesTheOutputToZero) {
     EXPECT_TRUE(win.w->toolbar()->estopButton()->isEnabled()); // always available
 }
 
+TEST(MainWindow, ClosingTheWindowDuringARunStopsAtZeroVoltsBeforeItCloses) {
+    Window win(5.0, 30.0);
+    ASSERT_EQ(win.w->startRun(), QString());
+    ASSERT_TRUE(sma::test::waitFor([&] { return win.w->session()->stats().applied_V > 3.0; }));
+    bool done = false;
+    QObject::connect(win.w->session(), &sma::app::SessionController::finished, [&](bool, const QString&) { done = true; });
+    win.w->close();
+    EXPECT_TRUE(win.w->isVisible()); // it waits for the stop
+    ASSERT_TRUE(sma::test::waitFor([&] { return done; }));
+    ASSERT_TRUE(sma::test::waitFor([&] { return !win.w->isVisible(); }, 5000));
+    const auto rec = sma::readRecording(win.w->session()->recordingPath().toStdString());
+    EXPECT_EQ(rec.column("V_cmd_V")->back(), 0.0);
+    bool closed = false, stop = false;
+    for (const auto& e : rec.events) {
+        closed |= e.text == "window closed";
+        stop |= e.text.rfind("stop: ", 0) == 0;
+    }
+    EXPECT_TRUE(closed);
+    EXPECT_TRUE(stop);
+}
+
 TEST(MainWindow, TheRedButtonStopsToo) {
     Window win(5.0, 30.0);
     ASSERT_TRUE(win.w->startRun().isEmpty());
