@@ -53,6 +53,7 @@ void FilterWorker::process(const dev::RigBlockPtr& block) {
             out->estimates.push_back(*e);
             ++steps_;
         }
+        if (rec_ && failed_) rec_->skipped(r);
         if (rec_ && !failed_) {
             try {
                 rec_->append(r, e);
@@ -95,13 +96,18 @@ void FilterWorker::finish(const QString& reason) {
     QString error;
     const QString path = QString::fromStdString(rec_->path());
     try {
-        if (!failed_) {
-            if (!reason.isEmpty()) rec_->event(rec_->lastTime_s(), ("stop: " + reason).toStdString());
-            rec_->closeWithZeroRow();
-        }
+        // Also after a failed write: a full disk leaves the writer's closing reserve for these
+        // two lines, so the file still shows the stop and the 0 V that was commanded.
+        if (!reason.isEmpty()) rec_->event(rec_->lastTime_s(), ("stop: " + reason).toStdString());
+        rec_->closeWithZeroRow();
         rec_->close();
     } catch (const std::exception& e) {
         error = QString::fromStdString(e.what());
+        try {
+            rec_->close();
+        } catch (const std::exception&) {
+            // the first error is the one to report
+        }
     }
     const qint64 rows = qint64(rec_->rows());
     rec_.reset();

@@ -43,10 +43,10 @@ void SessionRecorder::event(double t_s, const std::string& text) { writer_.appen
 bool SessionRecorder::closeWithZeroRow() {
     if (!writer_.isOpen() || (writer_.rowsWritten() > 0 && lastVcmd_ == 0.0)) return false;
     dev::RigSample z;
-    z.t_s = lastT_;
+    z.t_s = lastTime_s();
     z.V_cmd_V = z.V_T_V = z.V_sma_V = 0.0;
     z.R_meas_ohm = z.delta_meas_mm = z.T_est_C = std::numeric_limits<double>::quiet_NaN();
-    event(lastT_, "output set to 0 V; the stream had ended, so the row below records the command only");
+    event(z.t_s, "output set to 0 V; the stream had ended, so the row below records the command only");
     append(z, nullptr, false);
     return true;
 }

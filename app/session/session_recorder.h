@@ -5,6 +5,7 @@
 // stream ended with a non-zero command (E-STOP, a device fault) - a closing row showing
 // the commanded 0 V. Lives in the filter worker's thread; never touched by the GUI thread
 // after it was handed over.
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
@@ -28,12 +29,15 @@ public:
     // same time with V_cmd_V = V_T_V = V_sma_V = 0 (the output the stop set) and NaN for
     // everything that was not measured. Returns true if it wrote one.
     bool closeWithZeroRow();
+    // A sample that could not be recorded (the disk is full): the closing lines are put at the
+    // latest time the stream reached, not at the last row that made it to the file.
+    void skipped(const dev::RigSample& s) { lastSeenT_ = std::max(lastSeenT_, s.t_s); }
     void flushIfDue() { writer_.flushIfDue(); }
     void close() { writer_.close(); }
 
     const std::string& path() const { return writer_.path(); }
     std::size_t rows() const { return writer_.rowsWritten(); }
-    double lastTime_s() const { return lastT_; }
+    double lastTime_s() const { return std::max(lastT_, lastSeenT_); }
     double lastCommand_V() const { return lastVcmd_; }
 
 private:
@@ -41,6 +45,7 @@ private:
     bool withTruth_;
     std::vector<double> row_;
     double lastT_ = 0.0;
+    double lastSeenT_ = 0.0;
     double lastVcmd_ = 0.0;
 };
 

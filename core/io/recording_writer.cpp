@@ -1,6 +1,7 @@
 #include "io/recording_writer.h"
 
 #include <fcntl.h>
+#include <linux/falloc.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -64,7 +65,7 @@ RecordingWriter::~RecordingWriter() {
 RecordingWriter::RecordingWriter(RecordingWriter&& o) noexcept
     : fd_(std::exchange(o.fd_, -1)), path_(std::move(o.path_)), columns_(std::move(o.columns_)),
       buffer_(std::move(o.buffer_)), used_(std::exchange(o.used_, 0)), maxRowChars_(o.maxRowChars_),
-      rows_(o.rows_), lastFlush_(o.lastFlush_) {}
+      rows_(o.rows_), lastFlush_(o.lastFlush_), size_(o.size_), reserveEnd_(o.reserveEnd_), diskFull_(o.diskFull_) {}
 
 RecordingWriter& RecordingWriter::operator=(RecordingWriter&& o) noexcept {
     if (this != &o) {
@@ -80,6 +81,9 @@ RecordingWriter& RecordingWriter::operator=(RecordingWriter&& o) noexcept {
         maxRowChars_ = o.maxRowChars_;
         rows_ = o.rows_;
         lastFlush_ = o.lastFlush_;
+        size_ = o.size_;
+        reserveEnd_ = o.reserveEnd_;
+        diskFull_ = o.diskFull_;
     }
     return *this;
 }
@@ -96,6 +100,9 @@ void RecordingWriter::open(const std::string& path, const RecordingMetadata& met
     path_ = path;
     columns_ = columns;
     rows_ = 0;
+    size_ = 0;
+    reserveEnd_ = 0;
+    diskFull_ = false;
     maxRowChars_ = columns.size() * (kMaxRecordingNumberChars + 1) + 1;
     buffer_.assign(std::max<std::size_t>(64 * 1024, 4 * maxRowChars_), '\0');
     used_ = 0;
@@ -108,6 +115,11 @@ void RecordingWriter::open(const std::string& path, const RecordingMetadata& met
     for (std::size_t i = 0; i < columns.size(); ++i) head += (i ? "," : "") + columns[i];
     head += '\n';
     try {
+        // The first reservation also tells whether the file system can keep one.
+        if (::fallocate(fd_, FALLOC_FL_KEEP_SIZE, 0, off_t(head.size() + kClosingReserve)) == 0)
+            reserveEnd_ = head.size() + kClosingReserve;
+        else if (errno == ENOSPC || errno == EDQUOT || errno == EFBIG)
+            throw std::runtime_error(path + ": cannot create recording: disk full (" + std::strerror(errno) + ")");
         writeAll(head.data(), head.size()); // the header is on disk before the first row
     } catch (...) {
         ::close(fd_);
@@ -173,7 +185,25 @@ void RecordingWriter::flush() {
     if (n) writeAll(buffer_.data(), n);
 }
 
+void RecordingWriter::reserveAhead(std::size_t n) {
+    if (reserveEnd_ == 0 || diskFull_ || size_ + n + kClosingReserve <= reserveEnd_) return;
+    // Reserve a little more than needed, so this is one call per ~64 kB rather than per flush.
+    const std::size_t want = n + kClosingReserve + 64 * 1024;
+    if (::fallocate(fd_, FALLOC_FL_KEEP_SIZE, off_t(size_), off_t(want)) == 0) {
+        reserveEnd_ = size_ + want;
+        return;
+    }
+    const int err = errno;
+    if (err == ENOSPC || err == EDQUOT || err == EFBIG) {
+        diskFull_ = true;
+        throw std::runtime_error(path_ + ": write failed: disk full (" + std::strerror(err) +
+                                 "); the last rows were dropped, the space kept for the closing lines is used now");
+    }
+    reserveEnd_ = 0; // the file system stopped offering it: carry on without a reserve
+}
+
 void RecordingWriter::writeAll(const char* data, std::size_t n) {
+    reserveAhead(n);
     while (n > 0) {
         const ssize_t w = ::write(fd_, data, n);
         if (w < 0) {
@@ -182,6 +212,7 @@ void RecordingWriter::writeAll(const char* data, std::size_t n) {
         }
         data += w;
         n -= static_cast<std::size_t>(w);
+        size_ += static_cast<std::size_t>(w);
     }
 }
 
@@ -192,6 +223,12 @@ void RecordingWriter::close() {
         flush();
     } catch (const std::exception& e) {
         error = e.what();
+    }
+    // Give the unused reserve past the end back to the file system.
+    if (reserveEnd_ > 0) {
+        const off_t end = ::lseek(fd_, 0, SEEK_CUR);
+        if (end >= 0 && std::size_t(end) < reserveEnd_)
+            (void)::fallocate(fd_, FALLOC_FL_PUNCH_HOLE | FALLOC_FL_KEEP_SIZE, end, off_t(reserveEnd_ - std::size_t(end)));
     }
     // EINVAL: the target cannot be synced (a pipe, /dev/null); nothing to make durable then.
     if (::fsync(fd_) != 0 && errno != EINVAL && error.empty())

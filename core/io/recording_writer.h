@@ -7,6 +7,13 @@
 //  * close() writes the rest and fsyncs, so a closed recording also survives a power loss;
 //  * whole rows are written, so the file ends mid-row only if the machine itself dies mid-write;
 //    the reader then drops the cut line with a warning.
+//  * a full disk cannot hide the stop: kClosingReserve bytes past the end of the file are kept
+//    allocated (fallocate, FALLOC_FL_KEEP_SIZE) ahead of every write. When the disk cannot give
+//    the space for the next rows plus that reserve, the write fails with "disk full" before the
+//    reserve is touched (those pending rows are dropped), and from then on only the closing
+//    lines are written - the stop event and the 0 V row go into the reserve (diskFull()).
+//    On a file system without fallocate (a pipe, /dev/null, some network mounts) no reserve is
+//    kept and a full disk is an ordinary write failure.
 // If rows can stop coming for a while (a paused run), call flushIfDue() from a timer.
 #include <chrono>
 #include <cstddef>
@@ -53,11 +60,17 @@ public:
     const std::vector<std::string>& columns() const { return columns_; }
     std::size_t rowsWritten() const { return rows_; }
     std::size_t bufferCapacity() const { return buffer_.size(); } // fixed at open
+    // The disk had no room for more rows: what is written now goes into the closing reserve.
+    bool diskFull() const { return diskFull_; }
+    bool hasClosingReserve() const { return reserveEnd_ > 0; }
 
     static constexpr std::chrono::milliseconds kFlushInterval{1000};
+    // Room for the closing lines: a few events and a 0 V row (a row is at most ~0.7 kB).
+    static constexpr std::size_t kClosingReserve = 16 * 1024;
 
 private:
     void writeAll(const char* data, std::size_t n);
+    void reserveAhead(std::size_t n); // the space for n more bytes plus the closing reserve
     void writeLine(std::string line);
     void requireOpen(const char* what) const;
 
@@ -69,6 +82,9 @@ private:
     std::size_t maxRowChars_ = 0;
     std::size_t rows_ = 0;
     std::chrono::steady_clock::time_point lastFlush_{};
+    std::size_t size_ = 0;       // bytes written
+    std::size_t reserveEnd_ = 0; // the file's space is allocated up to here (0: no reserve kept)
+    bool diskFull_ = false;
 };
 
 } // namespace sma

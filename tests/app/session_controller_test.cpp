@@ -13,6 +13,7 @@
 #include "io/recording_reader.h"
 #include "json/json_value.h"
 #include "session_test_support.h"
+#include "../core/small_tmpfs.h"
 
 using sma::app::SessionController;
 using sma::app::SessionState;
@@ -299,4 +300,25 @@ TEST(SessionController, ASimulatedRunWithRecordTruthCarriesThePlantsTruthColumns
     EXPECT_GT(hottest, 60.0);
     // The simulated laser reads the truth within its noise and one 10-bit step (0.12 mm at 25 mm/V).
     EXPECT_LT(worst, 0.15);
+}
+
+TEST(SessionController, ADiskThatFillsMidRunStopsItAndTheRecordingStillEndsAtZeroVolts) {
+    sma::test::SmallTmpfs fs("160k");
+    if (!fs.mounted()) GTEST_SKIP() << "cannot mount a tmpfs here (needs root)";
+    SessionController c;
+    RunLog log;
+    watch(c, log);
+    ASSERT_TRUE(c.configure(sma::test::fastSimulatedRun(QString::fromStdString(fs.dir), 20.0, 120.0)).isEmpty());
+    c.start();
+    ASSERT_TRUE(sma::test::waitFor([&] { return log.finished; }, 120000));
+    EXPECT_FALSE(log.ok);
+    EXPECT_NE(log.reason.indexOf("disk full"), -1) << log.reason.toStdString();
+    EXPECT_GT(log.maxCommand, 3.0); // it was heating when the disk filled
+    const auto rec = sma::readRecording(c.recordingPath().toStdString());
+    ASSERT_GT(rec.rows(), 10u);
+    EXPECT_EQ(rec.column("V_cmd_V")->back(), 0.0);
+    bool stop = false;
+    for (const auto& e : rec.events) stop |= e.text.rfind("stop: recording failed", 0) == 0;
+    EXPECT_TRUE(stop);
+    EXPECT_LT(rec.column("t_s")->back(), 100.0); // it stopped early, not at the waveform's end
 }

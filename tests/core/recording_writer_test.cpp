@@ -22,6 +22,7 @@
 
 #include "io/recording_reader.h"
 #include "io/recording_writer.h"
+#include "small_tmpfs.h"
 
 // Counts global operator new calls so a test can show that appendRow does not allocate (delete is
 // replaced to match, for sanitizers). Weak, because another test file of the binary
@@ -294,3 +295,40 @@ TEST(RecordingWriter, SigkilledWriterLosesAtMostItsLastSecond) {
 
 } // namespace
 } // namespace sma
+
+TEST(RecordingWriter, AFullDiskStillTakesTheClosingEventAndZeroRow) {
+    // The disk fills mid-run: the row that does not fit fails with "disk full", and the stop
+    // event and the 0 V row still reach the file (the writer kept room for them).
+    sma::test::SmallTmpfs fs("128k");
+    if (!fs.mounted()) GTEST_SKIP() << "cannot mount a tmpfs here (needs root)";
+    const std::string path = fs.dir + "/rec.csv";
+    sma::RecordingWriter w(path, {}, {"t_s", "V_cmd_V", "R_meas_ohm"});
+    ASSERT_TRUE(w.hasClosingReserve());
+    std::string error;
+    double t = 0;
+    for (int i = 0; i < 1000000 && error.empty(); ++i) {
+        t = i * 0.001;
+        const double row[] = {t, 6.123456789, 8.0 + 1e-7 * i};
+        try {
+            w.appendRow(row, 3);
+            w.flush(); // every row to the disk at once, so it fills within the loop
+        } catch (const std::runtime_error& e) {
+            error = e.what();
+        }
+    }
+    ASSERT_FALSE(error.empty()) << "the 128 kB disk never filled";
+    EXPECT_NE(error.find(path), std::string::npos) << error;
+    EXPECT_NE(error.find("disk full"), std::string::npos) << error;
+    EXPECT_TRUE(w.diskFull());
+    w.appendEvent(t, "stop: recording failed: disk full");
+    const double zero[] = {t, 0.0, std::nan("")};
+    w.appendRow(zero, 3);
+    ASSERT_NO_THROW(w.close());
+    const auto rec = sma::readRecording(path);
+    ASSERT_GT(rec.rows(), 1000u);
+    EXPECT_EQ(rec.column("V_cmd_V")->back(), 0.0);
+    EXPECT_EQ(rec.column("V_cmd_V")->at(rec.rows() - 2), 6.123456789);
+    ASSERT_FALSE(rec.events.empty());
+    EXPECT_EQ(rec.events.back().text, "stop: recording failed: disk full");
+    EXPECT_TRUE(rec.warnings.empty()); // no cut line: whole rows only
+}
