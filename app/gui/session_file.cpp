@@ -24,7 +24,7 @@ void writeSessionFile(const QString& path, const SessionFile& s) {
 }
 
 SessionFile readSessionFile(const QString& path) {
-    const json::Value j = json::parseFile(path.toStdString());
+    const json::Value j = json::parseFile(path.toStdString(), InputKind::SessionFile);
     const std::string where = path.toStdString();
     const json::Value* f = j.find("format");
     if (!f || !f->isString() || f->asString() != "smasense-session")

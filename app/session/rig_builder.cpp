@@ -32,7 +32,7 @@ BuiltRig buildRig(const RigChoice& c, const SimulatedPlant& plant) {
             throw std::runtime_error("rig file '" + c.rigFile + "' does not exist");
         cfg = dev::loadRigConfig(c.rigFile);
         out.configName = c.rigFile;
-        out.configJson = json::parseFile(c.rigFile);
+        out.configJson = json::parseFile(c.rigFile, InputKind::RigFile);
     }
     // The interlock's heat balance is the wire the session estimates (its set and system).
     if (plant.params) cfg.limits.thermal.wire = dev::wireThermalModel(*plant.params, plant.system.value_or(SystemKind::Spring));

@@ -15,13 +15,21 @@ MaterialParams paramsOfRecording(const Recording& rec, std::string* label) {
             MaterialParams p = loadParams(*name);
             named(*name);
             return p;
-        } catch (const std::exception&) {
-            // "thesis-table-3.1 (edited)" or a file that moved: the embedded copy below says what was used.
+        } catch (const std::exception& e) {
+            // "thesis-table-3.1 (edited)" or a file that moved: the embedded copy below says what
+            // was used. Without one, falling back to a builtin would run the wrong wire silently.
+            if (!rec.meta("params_json"))
+                throw std::invalid_argument(rec.source + ": metadata 'params' names a parameter set that cannot be "
+                                            "loaded and the recording has no params_json: " + e.what());
         }
     }
     if (auto text = rec.meta("params_json")) {
         named("params_json of " + rec.source);
-        return MaterialParams::fromJson(json::parse(*text));
+        try {
+            return MaterialParams::fromJson(json::parse(*text));
+        } catch (const std::exception& e) {
+            throw std::invalid_argument(rec.source + ": metadata 'params_json': " + e.what());
+        }
     }
     named("thesis-table-3.1");
     return loadParams("thesis-table-3.1");

@@ -8,7 +8,11 @@
 #include <fstream>
 #include <istream>
 #include <limits>
+#include <unordered_map>
+#include <unordered_set>
 #include <utility>
+
+#include "io/input_file.h"
 
 namespace sma {
 namespace {
@@ -48,11 +52,25 @@ std::string quoteCell(std::string_view cell) {
     return s + "'";
 }
 
+// A name as it may be shown in a message (quoteCell without the quotes).
+std::string shown(std::string_view name) {
+    const std::string q = quoteCell(name);
+    return q.substr(1, q.size() - 2);
+}
+
 class Parser {
 public:
     explicit Parser(std::string source) { rec_.source = std::move(source); }
 
+public:
+    [[noreturn]] void lineTooLong(std::size_t atLeast) {
+        ++lineNo_;
+        fail(0, 0, "line is longer than " + std::to_string(kMaxRecordingLineBytes >> 20) + " MB (at least " +
+                       std::to_string(atLeast) + " bytes without a line break); not a recording");
+    }
+
     void line(std::string_view raw, bool terminated) {
+        if (raw.size() > kMaxRecordingLineBytes) lineTooLong(raw.size());
         ++lineNo_;
         if (!raw.empty() && raw.back() == '\r') raw.remove_suffix(1);
         if (lineNo_ == 1 && raw.substr(0, 3) == "\xEF\xBB\xBF") raw.remove_prefix(3); // UTF-8 BOM
@@ -94,7 +112,7 @@ private:
     }
 
     std::string columnLabel(std::size_t c) const {
-        return "column " + std::to_string(c + 1) + " (" + rec_.columns[c] + ")";
+        return "column " + std::to_string(c + 1) + " (" + shown(rec_.columns[c]) + ")";
     }
 
     void hashLine(std::string_view body) {
@@ -111,8 +129,8 @@ private:
         if (key == recording_keys::event) {
             event(value);
         } else if (!haveHeader_) {
-            if (rec_.meta(key))
-                warn(lineNo_, "metadata key '" + std::string(key) + "' repeats; meta() returns the first value");
+            if (!metaSeen_.emplace(key).second)
+                warn(lineNo_, "metadata key '" + shown(key) + "' repeats; meta() returns the first value");
             rec_.metadata.emplace_back(std::string(key), std::string(value));
         } else {
             rec_.comments.emplace_back(body);
@@ -157,11 +175,14 @@ private:
                 name = "column_" + std::to_string(index + 1);
                 warn(lineNo_, "column " + std::to_string(index + 1) + " has no name; calling it " + name);
             }
-            for (std::size_t j = 0; j < index; ++j)
-                if (rec_.columns[j] == name)
-                    fail(index + 1, start + 1,
-                         "column " + std::to_string(index + 1) + " (" + name + ") repeats the name of column " +
-                             std::to_string(j + 1));
+            if (index == kMaxRecordingColumns)
+                fail(index + 1, start + 1,
+                     "the header has more than " + std::to_string(kMaxRecordingColumns) +
+                         " columns (a recording has a few dozen)");
+            if (const auto [it, fresh] = seen_.emplace(name, index); !fresh)
+                fail(index + 1, start + 1,
+                     "column " + std::to_string(index + 1) + " (" + shown(name) + ") repeats the name of column " +
+                         std::to_string(it->second + 1));
             rec_.columns.push_back(std::move(name));
             if (comma == std::string_view::npos) break;
             start = comma + 1;
@@ -234,15 +255,43 @@ private:
     long timeColumn_ = -1;
     double lastTime_ = 0;
     std::vector<double> values_;
+    std::unordered_set<std::string> metaSeen_;          // metadata keys (the same, for repeated keys)
+    std::unordered_map<std::string, std::size_t> seen_; // header names (a linear-time repeat check)
 };
 
 } // namespace
 
 Recording readRecording(std::istream& in, const std::string& sourceName) {
+    // Read in blocks and split at line breaks, so a line is checked against the limit as it
+    // arrives (std::getline would first build the whole line, however long).
     Parser parser(sourceName);
-    std::string line;
-    while (std::getline(in, line)) parser.line(line, !in.eof()); // eof here: no '\n' after this line
+    std::vector<char> block(1 << 16);
+    std::string carry; // the start of a line that continues in the next block
+    for (;;) {
+        in.read(block.data(), std::streamsize(block.size()));
+        const std::size_t got = std::size_t(in.gcount());
+        if (got == 0) break;
+        std::string_view rest(block.data(), got);
+        while (!rest.empty()) {
+            const std::size_t nl = rest.find('\n');
+            const std::string_view part = rest.substr(0, nl);
+            if (carry.size() + part.size() > kMaxRecordingLineBytes) parser.lineTooLong(carry.size() + part.size());
+            if (nl == std::string_view::npos) {
+                carry.append(part);
+                break;
+            }
+            if (carry.empty()) {
+                parser.line(part, true);
+            } else {
+                carry.append(part);
+                parser.line(carry, true);
+                carry.clear();
+            }
+            rest.remove_prefix(nl + 1);
+        }
+    }
     if (in.bad()) throw RecordingError(sourceName, 0, 0, 0, "read error");
+    if (!carry.empty()) parser.line(carry, false); // no '\n' after the last line
     return parser.finish();
 }
 
@@ -261,10 +310,15 @@ Recording readRecordingFromString(std::string_view text, const std::string& sour
 }
 
 Recording readRecording(const std::string& path) {
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) throw RecordingError(path, 0, 0, 0, "is a directory, not a recording");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw RecordingError(path, 0, 0, 0, std::string("cannot open for reading: ") + std::strerror(errno));
+    std::ifstream in;
+    try {
+        in = openInputFile(path, InputKind::Recording);
+    } catch (const InputFileError& e) {
+        // The message starts with the path; RecordingError adds it again.
+        std::string msg = e.what();
+        if (msg.rfind(path + ": ", 0) == 0) msg.erase(0, path.size() + 2);
+        throw RecordingError(path, 0, 0, 0, msg);
+    }
     return readRecording(in, path);
 }
 

@@ -12,6 +12,11 @@
 //    dropped with a warning naming it; in a file that has a format_version key (so a RecordingWriter
 //    wrote it, which ends every row) an unterminated last line is dropped even if it parses, since
 //    its last number may be cut short;
+//  * a recording is any size (it is streamed), but a line is at most kMaxRecordingLineBytes (room for
+//    a params_json or waveform_json metadata line of a 16 MB document) and the header at most
+//    kMaxRecordingColumns columns; both are checked as the text arrives, in linear time, so a
+//    device, a file without line breaks or a 100k-column header is refused at once;
+//  * the path must name a regular file (io/input_file.h);
 //  * everything else malformed throws RecordingError with file, line and column.
 // No input makes it crash or throw anything but RecordingError (std::bad_alloc aside).
 #include <iosfwd>
@@ -21,6 +26,9 @@
 #include "io/recording_data.h"
 
 namespace sma {
+
+inline constexpr std::size_t kMaxRecordingLineBytes = 32u << 20;
+inline constexpr std::size_t kMaxRecordingColumns = 4096;
 
 Recording readRecording(const std::string& path);
 Recording readRecording(std::istream& in, const std::string& sourceName);

@@ -621,14 +621,10 @@ std::string dump(const Value& v, int indent) {
     return out;
 }
 
-Value parseFile(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw std::runtime_error("cannot open '" + path + "': " + std::strerror(errno));
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    if (in.bad()) throw std::runtime_error("cannot read '" + path + "'");
+Value parseFile(const std::string& path, InputKind kind) {
+    const std::string text = readInputFile(path, kind);
     try {
-        return parse(ss.str());
+        return parse(text);
     } catch (const ParseError& e) {
         throw ParseError(path + ":" + e.what(), e.line, e.column);
     }

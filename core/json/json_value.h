@@ -13,6 +13,8 @@
 #include <utility>
 #include <vector>
 
+#include "io/input_file.h"
+
 namespace sma::json {
 
 class Value;
@@ -98,9 +100,10 @@ Value parse(std::string_view text);
 // Non-finite numbers are written as null (JSON has no NaN).
 std::string dump(const Value& v, int indent = 2);
 
-// Reads and parses a file; errors name the file: "<path>:<line>:<col>: <message>".
-// Throws std::runtime_error (file unreadable) or ParseError (what() includes the path).
-Value parseFile(const std::string& path);
+// Reads (io/input_file.h: a regular file within kind's size limit) and parses a file; errors
+// name the file: "<path>:<line>:<col>: <message>". Throws InputFileError (a std::runtime_error:
+// not a readable file of that kind) or ParseError (what() includes the path).
+Value parseFile(const std::string& path, InputKind kind);
 // Writes dump(v) + '\n' to path atomically (write temp, rename). Throws std::runtime_error.
 void writeFile(const std::string& path, const Value& v, int indent = 2);
 

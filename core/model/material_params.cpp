@@ -462,7 +462,7 @@ MaterialParams loadParams(const std::string& spec) {
     }
     json::Value v;
     try {
-        v = json::parseFile(spec);
+        v = json::parseFile(spec, InputKind::ParameterSet);
     } catch (const json::ParseError& e) {
         throw std::invalid_argument(e.what());
     } catch (const std::exception& e) {

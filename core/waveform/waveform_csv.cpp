@@ -1,6 +1,7 @@
 // CSV voltage tables (format in waveform_csv.h).
 #include "waveform/waveform_csv.h"
 
+#include "io/input_file.h"
 #include "waveform/waveform_kinds.h"
 
 #include <cerrno>
@@ -15,6 +16,8 @@ namespace sma {
 using waveform_detail::formatNumber;
 
 namespace {
+
+constexpr std::size_t kMaxWaveformCsvLine = 1024;
 
 std::string_view trim(std::string_view s) {
     while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
@@ -56,10 +59,14 @@ std::vector<Waveform::Point> parseWaveformCsv(std::string_view text, const std::
         text.remove_prefix(nl == std::string_view::npos ? text.size() : nl + 1);
         ++lineNo;
         if (line.empty()) continue;
+        // A row is "time,voltage": a longer line is not one (and is not split into 100k fields).
+        if (line.size() > kMaxWaveformCsvLine)
+            throw fail(lineNo, "line of " + std::to_string(line.size()) + " characters is longer than a 't_s,V' row may be (" +
+                                   std::to_string(kMaxWaveformCsvLine) + "): " + quoteExcerpt(line));
         auto fields = splitFields(line);
         if (!headerSeen) {
             if (fields.size() != 2 || fields[0] != "t_s" || fields[1] != "V")
-                throw fail(lineNo, "expected the header 't_s,V', got '" + std::string(line) + "'");
+                throw fail(lineNo, "expected the header 't_s,V', got " + quoteExcerpt(line));
             headerSeen = true;
             continue;
         }
@@ -67,9 +74,9 @@ std::vector<Waveform::Point> parseWaveformCsv(std::string_view text, const std::
             throw fail(lineNo, "expected 2 columns 'time,voltage', got " + std::to_string(fields.size()));
         double t = 0, v = 0;
         if (!toNumber(fields[0], t))
-            throw fail(lineNo, "time '" + std::string(fields[0]) + "' is not a finite number");
+            throw fail(lineNo, "time " + quoteExcerpt(fields[0]) + " is not a finite number");
         if (!toNumber(fields[1], v))
-            throw fail(lineNo, "voltage '" + std::string(fields[1]) + "' is not a finite number");
+            throw fail(lineNo, "voltage " + quoteExcerpt(fields[1]) + " is not a finite number");
         if (pts.empty() && t < 0) throw fail(lineNo, "time " + formatNumber(t) + " is negative");
         if (!pts.empty() && !(t > pts.back().first))
             throw fail(lineNo, "time " + formatNumber(t) + " is not after previous time " +
@@ -88,11 +95,13 @@ std::vector<Waveform::Point> parseWaveformCsv(std::string_view text, const std::
 }
 
 std::vector<Waveform::Point> readWaveformCsv(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw WaveformError("cannot open '" + path + "': " + std::strerror(errno));
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return parseWaveformCsv(ss.str(), path);
+    std::string text;
+    try {
+        text = readInputFile(path, InputKind::Waveform);
+    } catch (const InputFileError& e) {
+        throw WaveformError(e.what());
+    }
+    return parseWaveformCsv(text, path);
 }
 
 } // namespace sma

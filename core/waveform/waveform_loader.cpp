@@ -52,7 +52,7 @@ std::string namesList() {
 }
 
 Waveform fromJsonFile(const std::string& path) {
-    const json::Value v = json::parseFile(path);
+    const json::Value v = json::parseFile(path, InputKind::Waveform);
     try {
         Waveform w = Waveform::fromJson(v, std::filesystem::path(path).parent_path().string());
         if (!v.contains("name")) w.setName(std::filesystem::path(path).stem().string());
@@ -104,7 +104,8 @@ Waveform loadWaveform(const std::string& spec) {
     for (const auto& n : builtinWaveformNames())
         if (n == spec) return builtinWaveform(spec);
     std::error_code ec;
-    if (std::filesystem::is_regular_file(spec, ec)) return fromJsonFile(spec);
+    // Anything that exists is read as a file, so a device or a directory gets the file rule's message.
+    if (std::filesystem::exists(spec, ec)) return fromJsonFile(spec);
     throw WaveformError("unknown waveform '" + spec + "': not a builtin and no such file (builtins: " +
                         namesList() + "; or give a .json or .csv file)");
 }

@@ -209,7 +209,7 @@ RigConfig parseRigConfig(const json::Value& doc, const std::string& file) {
 RigConfig loadRigConfig(const std::string& path) {
     json::Value doc;
     try {
-        doc = json::parseFile(path);
+        doc = json::parseFile(path, InputKind::RigFile);
     } catch (const std::exception& e) {
         throw RigConfigError(e.what()); // already "<path>:<line>:<col>: ..." or names the file
     }

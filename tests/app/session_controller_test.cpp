@@ -81,7 +81,7 @@ TEST(SessionController, ASimulatedRunRecordsEverySampleWithItsEstimateAndEndsAtZ
     EXPECT_GT(sum / n, 0.5);
     EXPECT_LT(sum / n, 2.0);
 
-    const auto j = sma::json::parseFile(c.sessionJsonPath().toStdString());
+    const auto j = sma::json::parseFile(c.sessionJsonPath().toStdString(), sma::InputKind::SessionFile);
     EXPECT_EQ(j.find("status")->asString(), "finished");
     EXPECT_EQ(j.find("recording")->asString(), "run.csv");
     const auto back = sma::app::SessionSettings::fromJson(*j.find("settings"));
@@ -108,7 +108,7 @@ TEST(SessionController, EmergencyStopSetsTheOutputToZeroAndTheRecordingSaysSo) {
     bool sawEstop = false;
     for (const auto& e : rec.events) sawEstop |= e.text == "E-STOP";
     EXPECT_TRUE(sawEstop);
-    const auto j = sma::json::parseFile(c.sessionJsonPath().toStdString());
+    const auto j = sma::json::parseFile(c.sessionJsonPath().toStdString(), sma::InputKind::SessionFile);
     EXPECT_EQ(j.find("status")->asString(), "emergency-stop");
     // Nothing more arrives from the rig afterwards.
     const std::size_t n = log.measured;

@@ -93,7 +93,7 @@ TEST(JsonFile, WriteThenParseRoundTrips) {
     const std::string path = (dir / "p.json").string();
     const Value v = parse(R"({"b": 2, "a": [1.5, "x"]})");
     writeFile(path, v);
-    EXPECT_EQ(parseFile(path), v);
+    EXPECT_EQ(parseFile(path, sma::InputKind::ParameterSet), v);
     EXPECT_FALSE(fs::exists(path + ".tmp"));
     std::ifstream in(path);
     std::string text((std::istreambuf_iterator<char>(in)), {});
@@ -106,7 +106,7 @@ TEST(JsonFile, WriteReplacesAnExistingFile) {
     const std::string path = (dir / "p.json").string();
     writeFile(path, Value(Object{{"v", 1}}));
     writeFile(path, Value(Object{{"v", 2}}), -1);
-    EXPECT_EQ(parseFile(path).find("v")->asNumber(), 2.0);
+    EXPECT_EQ(parseFile(path, sma::InputKind::ParameterSet).find("v")->asNumber(), 2.0);
     fs::remove_all(dir);
 }
 
@@ -127,7 +127,7 @@ TEST(JsonFile, ParseErrorsNameTheFileLineAndColumn) {
     const std::string path = (dir / "bad.json").string();
     std::ofstream(path) << "{\n  \"a\": 1,\n  \"a\": 2\n}\n";
     try {
-        parseFile(path);
+        parseFile(path, sma::InputKind::ParameterSet);
         FAIL();
     } catch (const ParseError& e) {
         EXPECT_EQ(std::string(e.what()), path + ":3:3: duplicate key 'a'");
@@ -139,7 +139,7 @@ TEST(JsonFile, ParseErrorsNameTheFileLineAndColumn) {
 
 TEST(JsonFile, MissingFileThrowsRuntimeErrorNamingIt) {
     try {
-        parseFile("/nonexistent/dir/x.json");
+        parseFile("/nonexistent/dir/x.json", sma::InputKind::ParameterSet);
         FAIL();
     } catch (const ParseError&) {
         FAIL() << "a missing file is not a parse error";

@@ -2,6 +2,10 @@
 // value is refused with the file and the field named.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 
@@ -109,4 +113,27 @@ TEST(RigConfig, FileErrorsNameTheFileLineAndColumn) {
         EXPECT_NE(std::string(e.what()).find(path.string() + ":3:"), std::string::npos) << e.what();
     }
     std::filesystem::remove(path);
+}
+
+TEST(RigConfig, ARigFileMustBeARegularFileOfAtMost16MBAndIsRefusedAtOnceNamingIt) {
+    char tmpl[] = "/tmp/sma-rig-XXXXXX";
+    const std::filesystem::path dir = ::mkdtemp(tmpl);
+    const std::string fifo = (dir / "pipe").string();
+    ::mkfifo(fifo.c_str(), 0600);
+    const std::string big = (dir / "big.json").string();
+    std::ofstream(big).close();
+    std::filesystem::resize_file(big, std::uintmax_t(17) << 20); // sparse: 17 MB on paper
+    for (const auto& [path, what] : std::vector<std::pair<std::string, std::string>>{
+             {"/dev/zero", "character device"}, {fifo, "FIFO"}, {dir.string(), "directory"}, {big, "is larger than"}}) {
+        const auto t0 = std::chrono::steady_clock::now();
+        try {
+            loadRigConfig(path);
+            ADD_FAILURE() << path << " was accepted";
+        } catch (const RigConfigError& e) {
+            EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+            EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+        }
+        EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0) << path;
+    }
+    std::filesystem::remove_all(dir);
 }

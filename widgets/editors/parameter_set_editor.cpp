@@ -130,7 +130,7 @@ bool ParameterSetEditor::setJson(const json::Value& v) {
 bool ParameterSetEditor::loadFile(const QString& path, QString* error) {
     try {
         // Read without validation so an invalid file can be loaded and repaired here.
-        return setJson(json::parseFile(path.toStdString()));
+        return setJson(json::parseFile(path.toStdString(), InputKind::ParameterSet));
     } catch (const std::exception& e) {
         if (error) *error = QString::fromStdString(e.what());
         return false;
