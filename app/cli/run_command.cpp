@@ -15,6 +15,8 @@
 #include "app/session/guarded_application.h"
 #include "app/session/session_controller.h"
 #include "app/session/stop_signals.h"
+#include "devices/rig/rig_config.h"
+#include "io/recording_reader.h"
 #include "cli/arg_parser.h"
 #include "cli/cli_output.h"
 #include "cli/commands.h"
@@ -35,6 +37,20 @@ app::SessionSettings settingsFrom(const ArgParser& ap) {
     } else {
         s.rig.kind = app::RigChoice::Kind::RigFile;
         s.rig.rigFile = rig;
+    }
+    // Input errors are found here, before anything is connected, so they exit 1 (as every
+    // other command's bad files) and not 3 like a device that fails once the run has started.
+    if (s.rig.kind == app::RigChoice::Kind::RigFile) {
+        const dev::RigConfig cfg = dev::loadRigConfig(rig); // throws RigConfigError naming the file
+        if (cfg.daqKind == dev::RigConfig::DaqKind::Simulated && !cfg.simulation.params.empty()) {
+            try {
+                loadParams(cfg.simulation.params);
+            } catch (const std::exception& e) {
+                throw std::runtime_error(rig + ": simulation.params: " + e.what());
+            }
+        }
+    } else if (s.rig.kind == app::RigChoice::Kind::Replay) {
+        readRecording(rig); // the replay rig reads it again; a bad file is an input error
     }
     if (auto p = ap.maybe("port")) s.rig.daqPort = *p;
     if (auto p = ap.maybe("psu-port")) s.rig.psuPort = *p;

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <QFile>
 #include <QFileInfo>
 #include <QProcess>
 #include <QTemporaryDir>
@@ -118,6 +119,42 @@ TEST(CliRun, ADeviceThatCannotBeOpenedFailsNamingTheDeviceAndTheTime) {
     EXPECT_NE(r.err.indexOf("at t = "), -1) << r.err.toStdString();
     const auto rec = sma::readRecording(dir.filePath("rec.csv").toStdString());
     EXPECT_EQ(rec.column("V_cmd_V")->back(), 0.0);
+}
+
+TEST(CliRun, ABadRigFileOrReplayIsAnInputErrorExitOneNamingTheFile) {
+    // Input errors exit 1 (the contract), device faults 3: a rig file that cannot be used is the former.
+    QTemporaryDir dir;
+    auto write = [&](const char* name, const QByteArray& text) {
+        QFile f(dir.filePath(name));
+        f.open(QIODevice::WriteOnly);
+        f.write(text);
+        return dir.filePath(name);
+    };
+    const QString broken = write("broken.json", "{\"name\": 5");
+    const QString params = write("params.json", R"({"name": "x", "daq": {"type": "simulated"}, "simulation": {"params": "/dev/zero"}})");
+    for (const QString& rig : {broken, QStringLiteral("/dev/zero"), dir.filePath("missing.json"), params,
+                               QStringLiteral("/dev/null.csv"), write("bad.csv", "t_s,V_cmd_V\n0,abc\n")}) {
+        const Cli r = runCli({"run", "--rig", rig, "--quiet", "--out", dir.filePath("rec.csv")});
+        EXPECT_EQ(r.code, 1) << rig.toStdString() << ": " << r.err.toStdString();
+        const QString named = rig == params ? QStringLiteral("/dev/zero") : rig;
+        EXPECT_NE(r.err.indexOf(named), -1) << r.err.toStdString();
+    }
+}
+
+TEST(CliExitCodes, EveryReaderRefusesADeviceAsAnInputErrorExitOne) {
+    QTemporaryDir dir;
+    const QString out = dir.filePath("o.csv");
+    const std::vector<QStringList> cases = {
+        {"simulate", "--params", "/dev/zero", "--out", out},   {"simulate", "--waveform", "/dev/zero", "--out", out},
+        {"estimate", "--in", "/dev/zero"},                      {"params", "check", "/dev/zero"},
+        {"run", "--rig", "/dev/zero", "--quiet", "--out", out}, {"run", "--waveform", "/dev/zero", "--quiet", "--out", out},
+        {"run", "--params", "/dev/zero", "--quiet", "--out", out}};
+    for (const QStringList& args : cases) {
+        const Cli r = runCli(args);
+        EXPECT_EQ(r.code, 1) << args.join(' ').toStdString() << ": " << r.err.toStdString();
+        EXPECT_NE(r.err.indexOf("/dev/zero"), -1) << r.err.toStdString();
+    }
+    EXPECT_EQ(runCli({"simulate", "--no-such-flag"}).code, 2); // usage
 }
 
 TEST(OfflineAnalysis, ReproducesTheMetricsOfSmasenseCliEstimate) {
