@@ -81,6 +81,7 @@ int estimateCommand(const Args& args) {
         return kInputError;
     }
     for (const auto& w : rec.warnings) std::cerr << "warning: " << w << "\n";
+    for (const auto& w : input.warnings) std::cerr << "warning: " << w << "\n";
 
     MaterialParams params;
     std::string paramsLabel;

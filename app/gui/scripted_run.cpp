@@ -150,6 +150,8 @@ void ScriptedRun::takeScreenshot() {
 }
 
 void ScriptedRun::finish(int code) {
+    // The last window's close would quit() with 0, possibly after exit(code): keep our status.
+    QApplication::setQuitOnLastWindowClosed(false);
     w_->close();
     QApplication::exit(code);
 }

@@ -15,9 +15,16 @@ StopOnSignal::StopOnSignal(MainWindow* window) : QObject(window), w_(window) {
         if (!exiting_) return;
         // The recording is closed (finished comes after recordingClosed): close and exit now,
         // before a scripted run's own end handler can set another status.
-        w_->close();
-        QApplication::exit(exitCode_);
+        closeAndExit();
     });
+}
+
+void StopOnSignal::closeAndExit() {
+    // Closing the last window would quit() with status 0 (a posted event that can land after
+    // exit(code) and overwrite it): the status is ours.
+    QApplication::setQuitOnLastWindowClosed(false);
+    w_->close();
+    QApplication::exit(exitCode_);
 }
 
 void StopOnSignal::stopThenExit(int code) {
@@ -25,10 +32,7 @@ void StopOnSignal::stopThenExit(int code) {
     exiting_ = true;
     app::SessionController* s = w_->session();
     if (s->isActive()) return; // finished() closes and exits
-    QTimer::singleShot(0, this, [this] {
-        w_->close();
-        QApplication::exit(exitCode_);
-    });
+    QTimer::singleShot(0, this, [this] { closeAndExit(); });
 }
 
 void StopOnSignal::onSignal(int sig, int count) {

@@ -26,6 +26,7 @@ public:
 private:
     void onSignal(int sig, int count);
     void stopThenExit(int code);
+    void closeAndExit();
     MainWindow* w_;
     app::StopSignals signals_;
     int exitCode_ = 0;

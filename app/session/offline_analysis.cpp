@@ -112,7 +112,9 @@ void OfflineAnalysis::run(const QString& path, const std::vector<std::string>& f
             emit finished(false, QString::fromStdString(e.what()));
             return;
         }
-        emit loaded(rec, QString::fromStdString(describe(settings, input.Rvar != nullptr)));
+        std::string text = describe(settings, input.Rvar != nullptr);
+        for (const auto& w : input.warnings) text += "; warning: " + w; // shown with the recording
+        emit loaded(rec, QString::fromStdString(text));
         const int count = int(filters.size());
         for (int i = 0; i < count; ++i) {
             if (cancel_) break;

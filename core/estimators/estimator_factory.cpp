@@ -8,6 +8,7 @@
 #include "estimators/thesis_ekf_implicit.h"
 #include "estimators/thesis_ekf_varq.h"
 #include "estimators/thesis_ukf.h"
+#include "estimators/time_gap_guard.h"
 
 namespace sma::est {
 
@@ -15,8 +16,9 @@ std::vector<std::string> estimatorNames() {
     return {"selfsense", "ekf-implicit", "ekf-explicit", "ukf", "ekf-varq", "ekf-aug", "openloop"};
 }
 
-std::unique_ptr<Estimator> makeEstimator(const std::string& name, const MaterialParams& params, SystemKind system,
-                                         const EstimatorSettings& settings) {
+namespace {
+std::unique_ptr<Estimator> makeBare(const std::string& name, const MaterialParams& params, SystemKind system,
+                                    const EstimatorSettings& settings) {
     SmaModel model(params, system);
     if (name == "selfsense")
         return std::make_unique<SelfsenseEstimator>(model, settings, SelfsenseOptions(params.uncertainty));
@@ -29,6 +31,13 @@ std::unique_ptr<Estimator> makeEstimator(const std::string& name, const Material
     std::string names;
     for (const auto& n : estimatorNames()) names += (names.empty() ? "" : ", ") + n;
     throw std::invalid_argument("unknown filter '" + name + "' (available: " + names + ")");
+}
+} // namespace
+
+std::unique_ptr<Estimator> makeEstimator(const std::string& name, const MaterialParams& params, SystemKind system,
+                                         const EstimatorSettings& settings) {
+    // Time gaps restart the filter and runaways are flagged (time_gap_guard.h).
+    return std::make_unique<TimeGapGuard>(makeBare(name, params, system, settings));
 }
 
 } // namespace sma::est

@@ -12,6 +12,7 @@ using kf::Vec;
 namespace {
 enum Idx { iT = 0, iAh = 1, iAc = 2, iD = 3, iRs = 4, iKs = 5 };
 constexpr double kMaxStep_s = 0.02;  // longest single integration step of the heat balance
+constexpr int kMaxSubsteps = 100000;  // 2000 s of sub-steps: a bound for callers without TimeGapGuard
 } // namespace
 
 ManifoldUkf::ManifoldUkf(const SmaModel& model, const EstimatorSettings& settings,
@@ -196,7 +197,10 @@ WireState ManifoldUkf::pointState(const WireState& hist, double T, const ModelAd
 
 double ManifoldUkf::propagatePoint(Vec<N>& x, const ModelAdjust& a, const WireState& st, double dt, double V0,
                                    double V1) const {
-    const int n = std::max(1, static_cast<int>(std::ceil(dt / kMaxStep_s - 1e-9)));
+    // Bounded and checked before the conversion (a time gap; TimeGapGuard keeps dt <= 10 s, so
+    // the cap only matters to a caller without it: the sub-steps then get longer).
+    const double nd = std::ceil(dt / kMaxStep_s - 1e-9);
+    const int n = nd >= 1.0 && nd <= kMaxSubsteps ? static_cast<int>(nd) : nd > kMaxSubsteps ? kMaxSubsteps : 1;
     const double h = dt / n;
     double T = x(iT), S = st.sigma;
     for (int i = 0; i < n; ++i) {

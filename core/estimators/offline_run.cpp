@@ -2,7 +2,11 @@
 
 #include <chrono>
 #include <cmath>
+#include <locale>
+#include <sstream>
 #include <stdexcept>
+
+#include "estimators/time_gap_guard.h"
 
 namespace sma::est {
 
@@ -16,6 +20,35 @@ EstimationInput estimationInput(const Recording& rec) {
     in.deltaTrue = rec.column("delta_true_mm");
     in.Rvar = rec.column("R_var_ohm2"); // recorded by rigs that know their noise: offline = live
     if (in.t.empty()) throw std::invalid_argument(rec.source + ": the recording has no samples");
+    auto num = [](double v) {
+        std::ostringstream os;
+        os.imbue(std::locale::classic());
+        os << v;
+        return os.str();
+    };
+    std::size_t gaps = 0, firstGap = 0;
+    for (std::size_t k = 1; k < in.t.size(); ++k)
+        if (isTimeGap(in.t[k - 1], in.t[k]) && gaps++ == 0) firstGap = k;
+    if (gaps)
+        in.warnings.push_back(rec.source + ": " + std::to_string(gaps) + " time step(s) longer than " +
+                              num(kMaxTimeStep_s) + " s (the first from t = " + num(in.t[firstGap - 1]) + " to " +
+                              num(in.t[firstGap]) + " s): the filters restart after each gap");
+    if (in.t.size() > 1 && in.t.front() == in.t.back())
+        in.warnings.push_back(rec.source + ": all " + std::to_string(in.t.size()) + " rows have the same time (t = " +
+                              num(in.t.front()) + " s): no time passes, the filters only see the measurements");
+    std::size_t nonPositive = 0, usable = 0;
+    double firstBad = NAN;
+    for (std::size_t k = 0; k < in.R.size(); ++k) {
+        if (std::isfinite(in.R[k]) && in.R[k] <= 0 && nonPositive++ == 0) firstBad = in.t[k];
+        usable += std::isfinite(in.R[k]) && in.R[k] > 0;
+    }
+    if (nonPositive)
+        in.warnings.push_back(rec.source + ": " + std::to_string(nonPositive) +
+                              " row(s) have R_meas_ohm <= 0 (the first at t = " + num(firstBad) +
+                              " s): not a wire's resistance");
+    if (usable == 0)
+        in.warnings.push_back(rec.source + ": no usable resistance measurement (every R_meas_ohm is NaN or <= 0): "
+                              "the filters can only run the model open loop");
     return in;
 }
 

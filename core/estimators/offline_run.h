@@ -32,6 +32,9 @@ struct EstimationInput {
     const std::vector<double>* deltaMeas = nullptr;  // optional
     const std::vector<double>* deltaTrue = nullptr;  // optional
     const std::vector<double>* Rvar = nullptr;       // optional per-sample var(R), ohm^2 (column R_var_ohm2)
+    // What makes the result doubtful, each naming the file: time gaps (steps > 10 s, after which
+    // the filters restart: time_gap_guard.h), all times equal, R <= 0, no usable R at all.
+    std::vector<std::string> warnings;
 };
 // Requires t_s, V_sma_V and R_meas_ohm (names the file and the missing column otherwise).
 EstimationInput estimationInput(const Recording& rec);

@@ -57,7 +57,8 @@ inline constexpr int kThesisMaxSubsteps = 10000;
 // not double the work).
 inline int thesisSubsteps(double dt) {
     const double n = std::ceil(dt / kThesisMaxStep_s - 0.05);
-    return n < 1.0 ? 1 : n > kThesisMaxSubsteps ? kThesisMaxSubsteps : static_cast<int>(n);
+    // !(n >= 1): NaN too, before any conversion.
+    return !(n >= 1.0) ? 1 : n > kThesisMaxSubsteps ? kThesisMaxSubsteps : static_cast<int>(n);
 }
 
 class ThesisFilterModel {

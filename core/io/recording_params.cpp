@@ -1,10 +1,24 @@
 #include "io/recording_params.h"
 
+#include <cmath>
 #include <cstdlib>
+#include <limits>
+#include <sstream>
+
+#include "io/input_file.h"
 #include <exception>
 #include <stdexcept>
 
 namespace sma {
+
+namespace {
+std::string formatNumber(double v) {
+    std::ostringstream os;
+    os.imbue(std::locale::classic());
+    os << v;
+    return os.str();
+}
+} // namespace
 
 MaterialParams paramsOfRecording(const Recording& rec, std::string* label) {
     auto named = [&](const std::string& l) {
@@ -46,12 +60,24 @@ SystemKind systemOfRecording(const Recording& rec) {
     return SystemKind::Spring;
 }
 
+double metadataNumber(const Recording& rec, const std::string& key, double lo, double hi) {
+    const auto text = rec.meta(key);
+    if (!text) return std::numeric_limits<double>::quiet_NaN();
+    double v = 0;
+    // The recording's own number rule: '.' decimal, the whole value ("1,5" is not 1).
+    if (parseRecordingNumber(*text, v) != NumberParse::Ok || !std::isfinite(v) || text->empty())
+        throw std::invalid_argument(rec.source + ": metadata '" + key + "': " + quoteExcerpt(*text) +
+                                    " is not a number ('.' as the decimal point)");
+    if (!(v >= lo && v <= hi))
+        throw std::invalid_argument(rec.source + ": metadata '" + key + "': " + quoteExcerpt(*text) + " is outside [" +
+                                    formatNumber(lo) + ", " + formatNumber(hi) + "]");
+    return v;
+}
+
 double measurementVarianceOfRecording(const Recording& rec, double fallback) {
-    if (auto n = rec.meta("noise_R_ohm")) {
-        const double sd = std::strtod(n->c_str(), nullptr);
-        if (sd > 0) return sd * sd;
-    }
-    return fallback;
+    // A resistance noise sd: above 0, and far below the wire's few ohms.
+    const double sd = metadataNumber(rec, "noise_R_ohm", 1e-9, 100.0);
+    return std::isfinite(sd) ? sd * sd : fallback;
 }
 
 } // namespace sma

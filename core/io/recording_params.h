@@ -20,8 +20,12 @@ MaterialParams paramsOfRecording(const Recording& rec, std::string* label = null
 // std::invalid_argument naming the file for an unknown system.
 SystemKind systemOfRecording(const Recording& rec);
 
-// The measurement variance the recording was made with, ohm^2: its "noise_R_ohm" squared when
-// that is a positive number, else fallback.
+// A numeric metadata value, parsed strictly (the whole value, '.' decimal, finite, in [lo, hi]);
+// NaN when the key is absent. Throws std::invalid_argument naming the file and the key.
+double metadataNumber(const Recording& rec, const std::string& key, double lo, double hi);
+
+// The measurement variance the recording was made with, ohm^2: its "noise_R_ohm" squared (an sd
+// in [1e-9, 100] ohm, metadataNumber), else fallback when the key is absent.
 double measurementVarianceOfRecording(const Recording& rec, double fallback);
 
 } // namespace sma

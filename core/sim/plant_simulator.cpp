@@ -1,6 +1,8 @@
 #include "sim/plant_simulator.h"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace sma {
 
@@ -34,7 +36,14 @@ void PlantSimulator::substep(double h, double Va, double Vb) {
 void PlantSimulator::advance(double dt, double V0, double V1) {
     lastV_ = V1;
     if (!(dt > 0)) return;
-    const int n = std::max(1, static_cast<int>(std::ceil(dt / h_ - 1e-9)));
+    // Checked before the conversion to int: a step of 1e7 s (a gap in a recording) would need
+    // more sub-steps than an int holds, and hours to take them.
+    const double nd = std::ceil(dt / h_ - 1e-9);
+    if (!(nd <= kMaxSubsteps))
+        throw std::invalid_argument("plant simulator: a step of " + std::to_string(dt) + " s would take " +
+                                    std::to_string(nd) + " sub-steps of " + std::to_string(h_) + " s (at most " +
+                                    std::to_string(kMaxSubsteps) + ")");
+    const int n = std::max(1, static_cast<int>(nd));
     const double h = dt / n;
     for (int i = 0; i < n; ++i) {
         const double a = V0 + (V1 - V0) * (double(i) / n);

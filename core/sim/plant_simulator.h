@@ -27,6 +27,9 @@ struct PlantSample {
 
 class PlantSimulator {
 public:
+    // The most sub-steps one advance() takes (advance() throws std::invalid_argument beyond):
+    // 10 s at 1 µs, a few seconds of work.
+    static constexpr double kMaxSubsteps = 1e7;
     // adjust: the wire as a departure from the model's set (the form an estimator learns);
     // the identity for a plant that is its set. Used to check that the two forms agree.
     explicit PlantSimulator(SmaModel model, double maxSubstep_s = 1e-3, const ModelAdjust& adjust = {});

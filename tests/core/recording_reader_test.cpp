@@ -283,8 +283,10 @@ TEST(RecordingParams, MeasurementVarianceIsTheRecordedNoiseSquaredElseTheFallbac
     EXPECT_DOUBLE_EQ(sma::measurementVarianceOfRecording(rec, 0.0025), 0.0025);
     rec.metadata.emplace_back("noise_R_ohm", "0.3");
     EXPECT_NEAR(sma::measurementVarianceOfRecording(rec, 0.0025), 0.09, 1e-12);
+    // A value that is not a number is an error naming the key (issue 20: "1,5" was read as 1),
+    // not a silent fallback.
     rec.metadata.front().second = "garbage";
-    EXPECT_DOUBLE_EQ(sma::measurementVarianceOfRecording(rec, 0.0025), 0.0025);
+    EXPECT_THROW(sma::measurementVarianceOfRecording(rec, 0.0025), std::invalid_argument);
 }
 
 TEST(RecordingParams, SystemIsTheRecordedOneElseSpringAndABadValueNamesTheFile) {
