@@ -189,12 +189,20 @@ void validateConvection(const ConvectionParams& c, const std::string& path, doub
                         fmt(h) + " W/(mm^2 K) at " + fmt(T) + " °C");
             break;
         }
+        // 0.01 W/(mm^2 K) = 10^4 W/(m^2 K): forced water cooling; still air is ~10^-5.
+        if (h > 1e-2) {
+            e.push_back(path + ": convection coefficient h must be in (0, 0.01] W/(mm^2 K) on [T_amb, T_amb + 300 °C], got " +
+                        fmt(h) + " W/(mm^2 K) at " + fmt(T) + " °C");
+            break;
+        }
     }
 }
 
 void validateInitial(const InitialState& s, const std::string& p, std::vector<std::string>& e) {
     if (!std::isfinite(s.sigma0) || s.sigma0 < 0)
         e.push_back(p + ".sigma0_MPa (" + fmt(s.sigma0) + ") must be >= 0 (a wire cannot push)");
+    else if (s.sigma0 > 2000)
+        e.push_back(p + ".sigma0_MPa (" + fmt(s.sigma0) + ") must be in [0, 2000] MPa");
     if (!std::isfinite(s.T0) || s.T0 < -100 || s.T0 > 400)
         e.push_back(p + ".T0_C (" + fmt(s.T0) + ") must be within [-100, 400] °C");
     if (!(s.xi0 >= 0 && s.xi0 <= 1)) e.push_back(p + ".xi0 (" + fmt(s.xi0) + ") must be in [0, 1]");
@@ -224,17 +232,26 @@ void validateUncertainty(const ParameterUncertainty& u, std::vector<std::string>
 std::vector<std::string> MaterialParams::validate() const {
     std::vector<std::string> e;
     const auto& m = material;
-    auto positive = [&](double v, const char* field) {
-        if (!(v > 0) || !std::isfinite(v)) e.push_back(std::string(field) + " (" + fmt(v) + ") must be > 0");
+    // Physical ranges (docs/parameter-ranges in README "File formats"): wide enough for every
+    // NiTi-type alloy and rig, narrow enough that a typo by orders of magnitude (1e308, 1e-300)
+    // is caught here rather than as NaN rows of a simulation.
+    auto within = [&](double v, const std::string& field, double lo, double hi, const char* unit) {
+        if (!(v >= lo && v <= hi))
+            e.push_back(field + " (" + fmt(v) + ") must be in [" + fmt(lo) + ", " + fmt(hi) + "]" + unit);
     };
-    positive(m.Cva, "material.Cva_J_per_K_mm3");
-    positive(m.Cvm, "material.Cvm_J_per_K_mm3");
-    positive(m.rhoA, "material.rhoA_ohm_mm");
-    positive(m.rhoM, "material.rhoM_ohm_mm");
-    positive(m.Da, "material.Da_MPa");
-    positive(m.Dm, "material.Dm_MPa");
-    positive(m.CM, "material.CM_MPa_per_C");
-    positive(m.CA, "material.CA_MPa_per_C");
+    within(m.Cva, "material.Cva_J_per_K_mm3", 1e-4, 0.1, " J/(K mm^3)");
+    within(m.Cvm, "material.Cvm_J_per_K_mm3", 1e-4, 0.1, " J/(K mm^3)");
+    within(m.rhoA, "material.rhoA_ohm_mm", 1e-5, 1e-2, " ohm mm");
+    within(m.rhoM, "material.rhoM_ohm_mm", 1e-5, 1e-2, " ohm mm");
+    within(m.Da, "material.Da_MPa", 1e3, 3e5, " MPa");
+    within(m.Dm, "material.Dm_MPa", 1e3, 3e5, " MPa");
+    within(m.CM, "material.CM_MPa_per_C", 0.1, 100, " MPa/°C");
+    within(m.CA, "material.CA_MPa_per_C", 0.1, 100, " MPa/°C");
+    for (auto [v, f] : {std::pair{m.Mf, "material.Mf_C"}, std::pair{m.Ms, "material.Ms_C"}, std::pair{m.As, "material.As_C"},
+                        std::pair{m.Af, "material.Af_C"}})
+        within(v, f, -150, 250, " °C");
+    within(m.sigma_f, "material.sigma_f_MPa", 0, 2000, " MPa");
+    if (m.sigma_s > 2000) within(m.sigma_s, "material.sigma_s_MPa", 0, 2000, " MPa");
     if (!(m.Mf < m.Ms))
         e.push_back("material.Mf_C (" + fmt(m.Mf) + ") must be below material.Ms_C (" + fmt(m.Ms) + ")");
     if (!(m.As < m.Af))
@@ -247,26 +264,24 @@ std::vector<std::string> MaterialParams::validate() const {
     if (!(m.eps_l > 0 && m.eps_l < 0.1)) e.push_back("material.eps_l (" + fmt(m.eps_l) + ") must be in (0, 0.1)");
     if (!std::isfinite(m.Theta) || std::abs(m.Theta) > 100)
         e.push_back("material.Theta_MPa_per_C (" + fmt(m.Theta) + ") must be finite and |Theta| <= 100");
-    if (!(m.lambda >= 0) || !std::isfinite(m.lambda))
-        e.push_back("material.lambda_J_per_mm3 (" + fmt(m.lambda) + ") must be >= 0");
-    positive(d_mm, "wire.d_mm");
+    within(m.lambda, "material.lambda_J_per_mm3", 0, 1, " J/mm^3");
+    within(d_mm, "wire.d_mm", 0.01, 5, " mm");
     if (!std::isfinite(T_amb_C) || T_amb_C < -50 || T_amb_C > 100)
         e.push_back("thermal.T_amb_C (" + fmt(T_amb_C) + ") must be within [-50, 100] °C");
     validateConvection(convection, "thermal.convection", T_amb_C, e);
-    if (!(cvScale > 0) || !std::isfinite(cvScale)) e.push_back("thermal.cv_scale (" + fmt(cvScale) + ") must be > 0");
-    if (!(R_series_ohm >= 0) || !std::isfinite(R_series_ohm))
-        e.push_back("electrical.R_series_ohm (" + fmt(R_series_ohm) + ") must be >= 0");
+    if (!(cvScale > 0) || !(cvScale <= 10)) e.push_back("thermal.cv_scale (" + fmt(cvScale) + ") must be in (0, 10]");
+    within(R_series_ohm, "electrical.R_series_ohm", 0, 1000, " ohm");
     validateInitial(initial, "initial_state", e);
-    positive(spring.Ks_N_per_mm, "spring.Ks_N_per_mm");
-    positive(spring.L0_mm, "spring.L0_mm");
+    within(spring.Ks_N_per_mm, "spring.Ks_N_per_mm", 1e-4, 1e3, " N/mm");
+    within(spring.L0_mm, "spring.L0_mm", 1, 1e4, " mm");
     const auto& g = beam.geometry;
-    positive(g.E_MPa, "beam.E_MPa");
-    positive(g.thickness_mm, "beam.thickness_mm");
-    positive(g.width_mm, "beam.width_mm");
-    positive(g.EI_Nmm2, "beam.EI_Nmm2");
-    positive(g.beamLength_mm, "beam.beam_length_mm");
-    positive(g.wireSpan_mm, "beam.wire_length_mm");
-    positive(g.offset_mm, "beam.offset_mm");
+    within(g.E_MPa, "beam.E_MPa", 1, 1e6, " MPa");
+    within(g.thickness_mm, "beam.thickness_mm", 0.01, 100, " mm");
+    within(g.width_mm, "beam.width_mm", 0.1, 1000, " mm");
+    within(g.EI_Nmm2, "beam.EI_Nmm2", 1e-3, 1e9, " N mm^2");
+    within(g.beamLength_mm, "beam.beam_length_mm", 1, 1e4, " mm");
+    within(g.wireSpan_mm, "beam.wire_length_mm", 1, 1e4, " mm");
+    within(g.offset_mm, "beam.offset_mm", 0.01, 1000, " mm");
     if (g.wireSpan_mm > g.beamLength_mm)
         e.push_back("beam.wire_length_mm (" + fmt(g.wireSpan_mm) + ") must not exceed beam.beam_length_mm (" +
                     fmt(g.beamLength_mm) + ")");

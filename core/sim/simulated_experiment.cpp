@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <locale>
+#include <sstream>
+#include <stdexcept>
 
 #include "sim/gaussian_noise.h"
 
@@ -48,6 +51,16 @@ SimulationSummary runSimulatedExperiment(const SmaModel& model, const Waveform& 
         else sim.advance(0.0, v);
         vPrev = v;
         const PlantSample p = sim.sample();
+        // A summary over NaN rows would look plausible: stop at the first one, saying where.
+        if (!(std::isfinite(p.T) && std::isfinite(p.sigma) && std::isfinite(p.xi) && std::isfinite(p.xiS) &&
+              std::isfinite(p.R_ohm) && std::isfinite(p.delta_mm))) {
+            std::ostringstream os;
+            os.imbue(std::locale::classic());
+            os << "the simulation became non-finite at t = " << t << " s (T = " << p.T << " °C, sigma = " << p.sigma
+               << " MPa, xi = " << p.xi << ", xiS = " << p.xiS << ", R = " << p.R_ohm << " ohm, delta = " << p.delta_mm
+               << " mm): the parameter set or the waveform is outside what the model can integrate";
+            throw std::runtime_error(os.str());
+        }
         Rprev = p.R_ohm;
         if (k == 0) C0 = p.C_MPa;
         ExperimentRow r{};

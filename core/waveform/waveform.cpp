@@ -128,6 +128,8 @@ void Waveform::validate() const {
                 throw WaveformError(where + " must hold finite numbers, got [" + formatNumber(t) + ", " +
                                     formatNumber(v) + "]");
             if (i == 0 && t < 0.0) throw WaveformError(where + ": time " + formatNumber(t) + " is negative");
+            if (std::abs(v) > kMaxWaveformVolts)
+                throw WaveformError(where + ": voltage " + formatNumber(v) + " must be within ±100 V");
             if (i > 0 && !(t > (*table_)[i - 1].first))
                 throw WaveformError(where + ": time " + formatNumber(t) + " is not after previous time " +
                                     formatNumber((*table_)[i - 1].first));

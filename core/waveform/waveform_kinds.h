@@ -13,7 +13,10 @@
 
 namespace sma::waveform_detail {
 
-enum class Check { Finite, Positive, NonNegative, Unit };
+// Physical ranges (docs/waveforms.md): volts within ±100 V (the output is clamped to [0, Vmax_V]
+// <= 20 V anyway; beyond that a value is a typo), periods and decays in (0, 86400] s, times in
+// [0, 86400] s, frequencies in (0, 1000] Hz (a rig samples at <= 500 Hz).
+enum class Check { Finite, Positive, NonNegative, Unit, Volts, Period, Seconds, Frequency };
 
 struct FieldSpec {
     const char* name;
@@ -31,27 +34,27 @@ struct KindSpec {
 
 // clang-format off
 inline constexpr std::array<KindSpec, 8> kKinds{{
-    {Waveform::Kind::Constant, "constant", 1, {{{"level_V", true, 0.0, Check::Finite}}}},
-    {Waveform::Kind::Square, "square", 5, {{{"low_V", false, 0.0, Check::Finite},
-                                            {"high_V", true, 0.0, Check::Finite},
-                                            {"period_s", true, 0.0, Check::Positive},
+    {Waveform::Kind::Constant, "constant", 1, {{{"level_V", true, 0.0, Check::Volts}}}},
+    {Waveform::Kind::Square, "square", 5, {{{"low_V", false, 0.0, Check::Volts},
+                                            {"high_V", true, 0.0, Check::Volts},
+                                            {"period_s", true, 0.0, Check::Period},
                                             {"duty", false, 0.5, Check::Unit},
-                                            {"delay_s", false, 0.0, Check::NonNegative}}}},
-    {Waveform::Kind::Sine, "sine", 4, {{{"offset_V", false, 0.0, Check::Finite},
-                                        {"amplitude_V", true, 0.0, Check::Finite},
-                                        {"frequency_Hz", true, 0.0, Check::Positive},
+                                            {"delay_s", false, 0.0, Check::Seconds}}}},
+    {Waveform::Kind::Sine, "sine", 4, {{{"offset_V", false, 0.0, Check::Volts},
+                                        {"amplitude_V", true, 0.0, Check::Volts},
+                                        {"frequency_Hz", true, 0.0, Check::Frequency},
                                         {"phase_deg", false, 0.0, Check::Finite}}}},
-    {Waveform::Kind::DecayingSine, "decaying-sine", 5, {{{"offset_V", false, 0.0, Check::Finite},
-                                                         {"amplitude_V", true, 0.0, Check::Finite},
-                                                         {"decay_s", true, 0.0, Check::Positive},
-                                                         {"frequency_Hz", true, 0.0, Check::Positive},
+    {Waveform::Kind::DecayingSine, "decaying-sine", 5, {{{"offset_V", false, 0.0, Check::Volts},
+                                                         {"amplitude_V", true, 0.0, Check::Volts},
+                                                         {"decay_s", true, 0.0, Check::Period},
+                                                         {"frequency_Hz", true, 0.0, Check::Frequency},
                                                          {"phase_deg", false, 0.0, Check::Finite}}}},
-    {Waveform::Kind::Triangle, "triangle", 3, {{{"low_V", false, 0.0, Check::Finite},
-                                                {"high_V", true, 0.0, Check::Finite},
-                                                {"period_s", true, 0.0, Check::Positive}}}},
-    {Waveform::Kind::Ramp, "ramp", 3, {{{"from_V", false, 0.0, Check::Finite},
-                                        {"to_V", true, 0.0, Check::Finite},
-                                        {"ramp_s", true, 0.0, Check::NonNegative}}}},
+    {Waveform::Kind::Triangle, "triangle", 3, {{{"low_V", false, 0.0, Check::Volts},
+                                                {"high_V", true, 0.0, Check::Volts},
+                                                {"period_s", true, 0.0, Check::Period}}}},
+    {Waveform::Kind::Ramp, "ramp", 3, {{{"from_V", false, 0.0, Check::Volts},
+                                        {"to_V", true, 0.0, Check::Volts},
+                                        {"ramp_s", true, 0.0, Check::Seconds}}}},
     {Waveform::Kind::Pwl, "pwl", 0, {}},
     {Waveform::Kind::Csv, "csv", 0, {}},
 }};
@@ -87,6 +90,8 @@ inline std::string formatNumber(double d) {
     return s;
 }
 
+inline constexpr double kMaxWaveformVolts = 100.0;
+
 // "" when value satisfies check, else the requirement ("must be > 0").
 inline const char* violation(Check c, double v) {
     if (!std::isfinite(v)) return "must be a finite number";
@@ -95,6 +100,10 @@ inline const char* violation(Check c, double v) {
     case Check::Positive: return v > 0 ? "" : "must be > 0";
     case Check::NonNegative: return v >= 0 ? "" : "must be >= 0";
     case Check::Unit: return v >= 0 && v <= 1 ? "" : "must be in [0, 1]";
+    case Check::Volts: return std::abs(v) <= kMaxWaveformVolts ? "" : "must be within ±100 V";
+    case Check::Period: return !(v > 0) ? "must be > 0" : v <= kMaxWaveformDuration_s ? "" : "must be at most 86400 s";
+    case Check::Seconds: return !(v >= 0) ? "must be >= 0" : v <= kMaxWaveformDuration_s ? "" : "must be at most 86400 s";
+    case Check::Frequency: return !(v > 0) ? "must be > 0" : v <= 1000 ? "" : "must be at most 1000 Hz";
     }
     return "";
 }

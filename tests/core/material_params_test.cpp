@@ -153,3 +153,30 @@ TEST(MaterialParams, ImpossibleUncertaintiesAreRejectedNamingTheField) {
         EXPECT_NE(std::string(x.what()).find("uncertainty.Ks_sd: unknown key"), std::string::npos) << x.what();
     }
 }
+
+TEST(MaterialParams, PhysicallyImpossibleValuesAreRefusedNamingFieldValueAndRange) {
+    // The values issue 20 found passing `params check`, each on its own.
+    struct Case {
+        const char* expect;
+        void (*set)(MaterialParams&);
+    };
+    const Case cases[] = {
+        {"wire.d_mm (1e+308) must be in [0.01, 5] mm", [](MaterialParams& p) { p.d_mm = 1e308; }},
+        {"wire.d_mm (0.001) must be in [0.01, 5] mm", [](MaterialParams& p) { p.d_mm = 0.001; }},
+        {"thermal.convection: convection coefficient h must be in (0, 0.01]", [](MaterialParams& p) { p.convection.h0 = 1e10; }},
+        {"material.Cva_J_per_K_mm3 (1e-300) must be in [0.0001, 0.1] J/(K mm^3)", [](MaterialParams& p) { p.material.Cva = 1e-300; }},
+        {"initial_state.sigma0_MPa (1e+300) must be in [0, 2000] MPa", [](MaterialParams& p) { p.initial.sigma0 = 1e300; }},
+        {"spring.Ks_N_per_mm (1e+300) must be in [0.0001, 1000] N/mm", [](MaterialParams& p) { p.spring.Ks_N_per_mm = 1e300; }},
+        {"spring.L0_mm (1e+308) must be in [1, 10000] mm", [](MaterialParams& p) { p.spring.L0_mm = 1e308; }},
+        {"material.As_C (-1e+308) must be in [-150, 250] °C", [](MaterialParams& p) { p.material.As = -1e308; }},
+        {"material.Af_C (1e+308) must be in [-150, 250] °C", [](MaterialParams& p) { p.material.Af = 1e308; }},
+        {"material.Da_MPa (1e+12) must be in [1000, 300000] MPa", [](MaterialParams& p) { p.material.Da = 1e12; }},
+        {"beam.EI_Nmm2 (1e+300) must be in [0.001, 1e+09] N mm^2", [](MaterialParams& p) { p.beam.geometry.EI_Nmm2 = 1e300; }},
+    };
+    for (const Case& c : cases) {
+        MaterialParams p = loadParams("thesis-table-3.1");
+        c.set(p);
+        const auto e = p.validate();
+        EXPECT_TRUE(anyContains(e, c.expect)) << c.expect << "\n got: " << (e.empty() ? "(valid)" : e.front());
+    }
+}

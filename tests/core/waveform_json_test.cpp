@@ -141,3 +141,22 @@ INSTANTIATE_TEST_SUITE_P(
         BadWaveform{R"({"type": "csv", "file": "w.csv", "duration_s": 3})",
                     "csv.duration_s: unknown field (fields of csv: file; common: type, name, description, "
                     "Vmax_V, across)"}));
+
+TEST(WaveformJson, PhysicallyImpossibleFieldsAreRefusedNamingTheRange) {
+    auto error = [](const std::string& text) {
+        try {
+            sma::Waveform::fromJson(sma::json::parse(text));
+        } catch (const std::exception& e) {
+            return std::string(e.what());
+        }
+        return std::string("(accepted)");
+    };
+    EXPECT_EQ(error(R"({"type": "sine", "amplitude_V": 2, "frequency_Hz": 1e300, "duration_s": 10})"),
+              "sine.frequency_Hz must be at most 1000 Hz, got 1e+300");
+    EXPECT_EQ(error(R"({"type": "square", "high_V": 1e308, "period_s": 2, "duration_s": 10})"),
+              "square.high_V must be within ±100 V, got 1e+308");
+    EXPECT_EQ(error(R"({"type": "square", "high_V": 5, "period_s": 1e9, "duration_s": 10})"),
+              "square.period_s must be at most 86400 s, got 1e+09");
+    EXPECT_NE(error(R"({"type": "pwl", "points": [[0, 0], [1, 1e6]]})").find("pwl.points[1]: voltage 1e+06 must be within ±100 V"),
+              std::string::npos);
+}
