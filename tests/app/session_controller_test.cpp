@@ -13,6 +13,7 @@
 #include "io/recording_reader.h"
 #include "json/json_value.h"
 #include "session_test_support.h"
+#include "../core/small_tmpfs.h"
 
 using sma::app::SessionController;
 using sma::app::SessionState;
@@ -80,7 +81,7 @@ TEST(SessionController, ASimulatedRunRecordsEverySampleWithItsEstimateAndEndsAtZ
     EXPECT_GT(sum / n, 0.5);
     EXPECT_LT(sum / n, 2.0);
 
-    const auto j = sma::json::parseFile(c.sessionJsonPath().toStdString());
+    const auto j = sma::json::parseFile(c.sessionJsonPath().toStdString(), sma::InputKind::SessionFile);
     EXPECT_EQ(j.find("status")->asString(), "finished");
     EXPECT_EQ(j.find("recording")->asString(), "run.csv");
     const auto back = sma::app::SessionSettings::fromJson(*j.find("settings"));
@@ -107,7 +108,7 @@ TEST(SessionController, EmergencyStopSetsTheOutputToZeroAndTheRecordingSaysSo) {
     bool sawEstop = false;
     for (const auto& e : rec.events) sawEstop |= e.text == "E-STOP";
     EXPECT_TRUE(sawEstop);
-    const auto j = sma::json::parseFile(c.sessionJsonPath().toStdString());
+    const auto j = sma::json::parseFile(c.sessionJsonPath().toStdString(), sma::InputKind::SessionFile);
     EXPECT_EQ(j.find("status")->asString(), "emergency-stop");
     // Nothing more arrives from the rig afterwards.
     const std::size_t n = log.measured;
@@ -299,4 +300,25 @@ TEST(SessionController, ASimulatedRunWithRecordTruthCarriesThePlantsTruthColumns
     EXPECT_GT(hottest, 60.0);
     // The simulated laser reads the truth within its noise and one 10-bit step (0.12 mm at 25 mm/V).
     EXPECT_LT(worst, 0.15);
+}
+
+TEST(SessionController, ADiskThatFillsMidRunStopsItAndTheRecordingStillEndsAtZeroVolts) {
+    sma::test::SmallTmpfs fs("160k");
+    if (!fs.mounted()) GTEST_SKIP() << "cannot mount a tmpfs here (needs root)";
+    SessionController c;
+    RunLog log;
+    watch(c, log);
+    ASSERT_TRUE(c.configure(sma::test::fastSimulatedRun(QString::fromStdString(fs.dir), 20.0, 120.0)).isEmpty());
+    c.start();
+    ASSERT_TRUE(sma::test::waitFor([&] { return log.finished; }, 120000));
+    EXPECT_FALSE(log.ok);
+    EXPECT_NE(log.reason.indexOf("disk full"), -1) << log.reason.toStdString();
+    EXPECT_GT(log.maxCommand, 3.0); // it was heating when the disk filled
+    const auto rec = sma::readRecording(c.recordingPath().toStdString());
+    ASSERT_GT(rec.rows(), 10u);
+    EXPECT_EQ(rec.column("V_cmd_V")->back(), 0.0);
+    bool stop = false;
+    for (const auto& e : rec.events) stop |= e.text.rfind("stop: recording failed", 0) == 0;
+    EXPECT_TRUE(stop);
+    EXPECT_LT(rec.column("t_s")->back(), 100.0); // it stopped early, not at the waveform's end
 }
