@@ -101,7 +101,12 @@ std::ifstream openInputFile(const std::string& path, InputKind kind) {
 }
 
 std::string quoteExcerpt(std::string_view text, std::size_t max) {
-    std::string s = "'";
+    if (text.size() <= max) return "'" + excerpt(text, max) + "'";
+    return "'" + excerpt(text.substr(0, max), max) + "...' (" + std::to_string(text.size()) + " characters)";
+}
+
+std::string excerpt(std::string_view text, std::size_t max) {
+    std::string s;
     std::size_t n = 0;
     for (char ch : text) {
         if (++n > max) break;
@@ -115,8 +120,8 @@ std::string quoteExcerpt(std::string_view text, std::size_t max) {
             s += hex[u & 15];
         }
     }
-    if (text.size() <= max) return s + "'";
-    return s + "...' (" + std::to_string(text.size()) + " characters)";
+    if (text.size() <= max) return s;
+    return s + "... (" + std::to_string(text.size()) + " characters)";
 }
 
 } // namespace sma

@@ -40,5 +40,7 @@ std::ifstream openInputFile(const std::string& path, InputKind kind);
 // text as it may appear in a message: printable ASCII (others as \xNN), at most max characters,
 // then "..." and the full length: 'abc...' (10485760 characters).
 std::string quoteExcerpt(std::string_view text, std::size_t max = kMaxQuoteChars);
+// The same without the quotes (for a key or a name inside a message).
+std::string excerpt(std::string_view text, std::size_t max = kMaxQuoteChars);
 
 } // namespace sma

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 #include <system_error>
+#include <unordered_set>
 
 namespace sma::json {
 
@@ -292,6 +293,7 @@ private:
             ++pos_;
             return Value(std::move(obj));
         }
+        std::unordered_set<std::string> seen; // the keys so far, once there are many
         for (;;) {
             skipWs();
             if (atEnd()) fail("unexpected end of input (expected a string key)");
@@ -301,11 +303,20 @@ private:
             }
             std::size_t keyPos = pos_;
             std::string key = parseString();
-            for (const auto& m : obj)
-                if (m.first == key) failAt(keyPos, "duplicate key '" + key + "'");
+            // A linear scan for small objects, a set beyond (a 16 MB object of a million keys
+            // would otherwise take minutes to check).
+            bool repeated = false;
+            if (obj.size() < 32) {
+                for (const auto& m : obj) repeated = repeated || m.first == key;
+            } else {
+                if (seen.empty())
+                    for (const auto& m : obj) seen.insert(m.first);
+                repeated = !seen.insert(key).second;
+            }
+            if (repeated) failAt(keyPos, "duplicate key '" + excerpt(key) + "'");
             skipWs();
             if (atEnd() || peek() != ':')
-                fail("expected ':' after object key '" + key + "', got " + describe(pos_));
+                fail("expected ':' after object key '" + excerpt(key) + "', got " + describe(pos_));
             ++pos_;
             skipWs();
             Value v = parseValue(depth);

@@ -68,7 +68,7 @@ public:
     void error(std::string msg) { errors_.push_back(std::move(msg)); }
 
     static std::string join(const std::string& path, const std::string& key) {
-        return path.empty() ? key : path + "." + key;
+        return path.empty() ? excerpt(key) : path + "." + excerpt(key); // a key can be megabytes
     }
 
 private:

@@ -3,6 +3,7 @@
 // a default.
 #include "waveform/waveform.h"
 
+#include "io/input_file.h"
 #include "waveform/waveform_csv.h"
 #include "waveform/waveform_kinds.h"
 
@@ -90,7 +91,7 @@ Waveform Waveform::fromJson(const json::Value& v, const std::string& baseDir) {
     if (!typeV) throw WaveformError("waveform: missing field 'type' (one of: " + kindNames() + ")");
     const std::string typeName = stringField(*typeV, "type");
     const KindSpec* s = findSpec(typeName);
-    if (!s) throw WaveformError("type: unknown waveform type '" + typeName + "' (one of: " + kindNames() + ")");
+    if (!s) throw WaveformError("type: unknown waveform type '" + excerpt(typeName) + "' (one of: " + kindNames() + ")");
     const std::string prefix = std::string(s->name) + ".";
 
     for (const auto& [key, val] : v.asObject())

@@ -5,6 +5,8 @@
 #include <set>
 #include <sstream>
 
+#include "io/input_file.h"
+
 namespace sma::dev {
 namespace {
 
@@ -20,7 +22,7 @@ public:
     ~Fields() noexcept(false) {
         if (!v_ || std::uncaught_exceptions() > 0) return;
         for (const auto& [key, value] : v_->asObject())
-            if (!used_.count(key)) fail(join(key), "unknown field");
+            if (!used_.count(key)) fail(join(excerpt(key)), "unknown field");
     }
 
     double number(const char* key, double def, double lo, double hi, bool loOpen = false) {
@@ -60,14 +62,14 @@ public:
             list += list.empty() ? "" : ", ";
             list += std::string("\"") + a + "\"";
         }
-        fail(join(key), "must be one of " + list + " (got \"" + s + "\")");
+        fail(join(key), "must be one of " + list + " (got \"" + excerpt(s) + "\")");
     }
     quint16 hex16(const char* key) {
         const std::string s = string(key, "");
         if (s.empty()) return 0;
         char* end = nullptr;
         const unsigned long v = std::strtoul(s.c_str(), &end, 16);
-        if (*end || v > 0xFFFF) fail(join(key), "must be a 4-digit hex id like \"2341\" (got \"" + s + "\")");
+        if (*end || v > 0xFFFF) fail(join(key), "must be a 4-digit hex id like \"2341\" (got \"" + excerpt(s) + "\")");
         return quint16(v);
     }
     const json::Value* object(const char* key) {

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "io/input_file.h"
+#include "json/json_value.h"
 #include "io/recording_params.h"
 #include "io/recording_reader.h"
 #include "model/material_params.h"
@@ -151,4 +152,41 @@ TEST(InputFile, MessagesQuoteAtMost80CharactersOfTheOffendingText) {
     } catch (const std::exception& e) {
         EXPECT_LT(std::string(e.what()).size(), 300u) << e.what();
     }
+}
+
+TEST(InputFile, AMegabyteKeyOrNameIsQuotedShortInEveryReadersMessage) {
+    const std::string big(10 << 20, 'x');
+    auto message = [](const std::function<void()>& f) {
+        try {
+            f();
+        } catch (const std::exception& e) {
+            return std::string(e.what());
+        }
+        return std::string("(accepted)");
+    };
+    Scratch d;
+    sma::json::Value j = sma::loadParams("thesis-table-3.1").toJson();
+    j.set(big, 1.0);
+    const std::string params = d.write("p.json", sma::json::dump(j));
+    const std::string wave = d.write("w.json", "{\"type\": \"" + big + "\", \"duration_s\": 1}");
+    const std::string dup = "{\"" + big + "\": 1, \"" + big + "\": 2}";
+    for (const std::string& m : {message([&] { sma::loadParams(params); }), message([&] { sma::loadWaveform(wave); }),
+                                 message([&] { sma::json::parse(dup); })}) {
+        EXPECT_LT(m.size(), 400u) << m.substr(0, 400);
+        EXPECT_NE(m.find("(10485760 characters)"), std::string::npos) << m.substr(0, 400);
+    }
+}
+
+TEST(InputFile, AJsonObjectWithAMillionKeysIsCheckedForRepeatsInLinearTime) {
+    std::string text = "{";
+    for (int i = 0; i < 1000000; ++i) text += (i ? ",\"k" : "\"k") + std::to_string(i) + "\":0";
+    text += ",\"k5\":1}";
+    const auto t0 = std::chrono::steady_clock::now();
+    try {
+        sma::json::parse(text);
+        FAIL() << "the repeated key was missed";
+    } catch (const sma::json::ParseError& e) {
+        EXPECT_NE(std::string(e.what()).find("duplicate key 'k5'"), std::string::npos) << e.what();
+    }
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
 }
