@@ -92,7 +92,7 @@ int estimateCommand(const Args& args) {
         } else {
             params = paramsOfRecording(rec, &paramsLabel);
         }
-        params.validateOrThrow();
+        params.validateOrThrow(paramsLabel);
     } catch (const std::exception& e) {
         std::cerr << "error: " << e.what() << "\n";
         return kInputError;

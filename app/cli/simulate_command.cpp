@@ -46,7 +46,7 @@ int simulateCommand(const Args& args) {
     Waveform wave;
     try {
         params = loadParams(ap.get("params"));
-        params.validateOrThrow();
+        params.validateOrThrow(ap.get("params"));
         wave = loadWaveform(ap.get("waveform"));
     } catch (const std::exception& e) {
         std::cerr << "error: " << e.what() << "\n";

@@ -72,7 +72,9 @@ bool SessionSettings::paramsEdited() const {
 
 std::vector<std::string> SessionSettings::problems() const {
     std::vector<std::string> out;
-    for (const auto& e : params.validate()) out.push_back("parameter set: " + e);
+    // Named by where it came from (a --params file), as the readers name their files.
+    const std::string set = paramsSpec.empty() || paramsSpec == params.name ? "parameter set" : "parameter set " + paramsSpec;
+    for (const auto& e : params.validate()) out.push_back(set + ": " + e);
     const auto names = est::estimatorNames();
     if (std::find(names.begin(), names.end(), filter.name) == names.end()) {
         std::string list;

@@ -291,10 +291,11 @@ std::vector<std::string> MaterialParams::validate() const {
     return e;
 }
 
-void MaterialParams::validateOrThrow() const {
+void MaterialParams::validateOrThrow(const std::string& source) const {
     auto e = validate();
     if (e.empty()) return;
-    std::string msg = "invalid parameter set '" + name + "':";
+    std::string msg = "invalid parameter set '" + name + "'" +
+                      (source.empty() || source == name ? std::string() : " (" + excerpt(source) + ")") + ":";
     for (const auto& s : e) msg += "\n  " + s;
     throw std::invalid_argument(msg);
 }

@@ -92,7 +92,9 @@ struct MaterialParams {
     // Every violated constraint, each naming its JSON field ("material.Mf_C ...").
     std::vector<std::string> validate() const;
     // Throws std::invalid_argument listing every violation.
-    void validateOrThrow() const;
+    // source: where the set came from (the --params file); named next to the set's own name when
+    // it differs, since a copied file keeps the name of the set it was copied from.
+    void validateOrThrow(const std::string& source = {}) const;
 
     static MaterialParams fromJson(const json::Value& v); // throws std::invalid_argument naming fields
     json::Value toJson() const;

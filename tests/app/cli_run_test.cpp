@@ -157,6 +157,27 @@ TEST(CliExitCodes, EveryReaderRefusesADeviceAsAnInputErrorExitOne) {
     EXPECT_EQ(runCli({"simulate", "--no-such-flag"}).code, 2); // usage
 }
 
+TEST(CliExitCodes, AnImpossibleParameterSetFileIsNamedByItsPathNotTheNameItWasCopiedWith) {
+    QTemporaryDir dir;
+    QFile in(QStringLiteral(SMA_RESOURCE_DIR "/params/thesis-table-3.1.json"));
+    ASSERT_TRUE(in.open(QIODevice::ReadOnly));
+    QByteArray text = in.readAll();
+    text.replace("\"d_mm\": 0.125", "\"d_mm\": 1e308");
+    const QString set = dir.filePath("copy.json");
+    QFile out(set);
+    ASSERT_TRUE(out.open(QIODevice::WriteOnly));
+    out.write(text);
+    out.close();
+    const QString rec = dir.filePath("o.csv");
+    for (const QStringList& args : {QStringList{"simulate", "--params", set, "--out", rec},
+                                    QStringList{"run", "--params", set, "--quiet", "--out", rec}}) {
+        const Cli r = runCli(args);
+        EXPECT_EQ(r.code, 1) << r.err.toStdString();
+        EXPECT_NE(r.err.indexOf(set), -1) << r.err.toStdString();
+        EXPECT_NE(r.err.indexOf("wire.d_mm (1e+308) must be in [0.01, 5] mm"), -1) << r.err.toStdString();
+    }
+}
+
 TEST(OfflineAnalysis, ReproducesTheMetricsOfSmasenseCliEstimate) {
     QTemporaryDir dir;
     const QString rec = dir.filePath("sim.csv");
