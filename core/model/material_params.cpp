@@ -68,7 +68,7 @@ public:
     void error(std::string msg) { errors_.push_back(std::move(msg)); }
 
     static std::string join(const std::string& path, const std::string& key) {
-        return path.empty() ? key : path + "." + key;
+        return path.empty() ? excerpt(key) : path + "." + excerpt(key); // a key can be megabytes
     }
 
 private:
@@ -291,10 +291,11 @@ std::vector<std::string> MaterialParams::validate() const {
     return e;
 }
 
-void MaterialParams::validateOrThrow() const {
+void MaterialParams::validateOrThrow(const std::string& source) const {
     auto e = validate();
     if (e.empty()) return;
-    std::string msg = "invalid parameter set '" + name + "':";
+    std::string msg = "invalid parameter set '" + name + "'" +
+                      (source.empty() || source == name ? std::string() : " (" + excerpt(source) + ")") + ":";
     for (const auto& s : e) msg += "\n  " + s;
     throw std::invalid_argument(msg);
 }
