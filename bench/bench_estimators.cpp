@@ -74,6 +74,42 @@ BENCHMARK_CAPTURE(BM_EstimatorStep, ekf_implicit, std::string("ekf-implicit"), f
 BENCHMARK_CAPTURE(BM_EstimatorStep, openloop, std::string("openloop"), false)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_EstimatorStep, selfsense, std::string("selfsense"), false)->Unit(benchmark::kMillisecond);
 
+// selfsense on each bias system with its own parameter set (the CLI's defaults: thesis-table-3.1
+// on the spring, thesis-table-6.1 on the beam), over the thesis-full waveform simulated with the
+// matched plant (seed 7, 0.05 Ω), so the two systems are compared on the same drive.
+const Stream& fullStream(SystemKind system) {
+    static const auto make = [](SystemKind k) {
+        Stream out;
+        const SmaModel model(loadParams(k == SystemKind::Beam ? "thesis-table-6.1" : "thesis-table-3.1"), k);
+        SimulatedExperimentOptions opt;
+        opt.seed = 7;
+        runSimulatedExperiment(model, loadWaveform("thesis-full"), opt, [&](const ExperimentRow& r) {
+            out.samples.push_back(est::Sample{r.t_s, r.V_sma_V, r.R_meas_ohm});
+        });
+        return out;
+    };
+    static const Stream spring = make(SystemKind::Spring), beam = make(SystemKind::Beam);
+    return system == SystemKind::Beam ? beam : spring;
+}
+
+void BM_SelfsenseFull(benchmark::State& st, SystemKind system) {
+    const Stream& s = fullStream(system);
+    auto e = est::makeEstimator("selfsense", loadParams(system == SystemKind::Beam ? "thesis-table-6.1" : "thesis-table-3.1"),
+                                system, est::EstimatorSettings{});
+    double sink = 0;
+    for (auto _ : st) {
+        e->reset();
+        for (const est::Sample& smp : s.samples) sink += e->step(smp).delta_mm;
+        benchmark::DoNotOptimize(sink);
+    }
+    const double steps = static_cast<double>(s.samples.size());
+    st.counters["per_step"] =
+        benchmark::Counter(steps, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+    st.SetItemsProcessed(st.iterations() * static_cast<int64_t>(steps));
+}
+BENCHMARK_CAPTURE(BM_SelfsenseFull, spring, SystemKind::Spring)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SelfsenseFull, beam, SystemKind::Beam)->Unit(benchmark::kMillisecond);
+
 // One hour at 100 Hz (360 001 rows): a 20 s 0-7-0 V triangle repeated, simulated and
 // written with RecordingWriter to a temporary file (outside the timing; removed at the end).
 // Each iteration reads it (readRecording), extracts the channels and runs ukf over every

@@ -14,6 +14,7 @@
 //    zeroed at the start (4.1).
 //  * unstretchedLength_mm is the L0 of 3.44 (R = rho L0 (1 + eps) / A);
 //    wireLength_mm is the length that exchanges heat (A_surf, V_m of 2.39).
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -27,6 +28,16 @@ public:
     virtual double dStrainDSigma(double sigma_MPa) const = 0;   // per MPa
     virtual double displacement_mm(double sigma_MPa) const = 0;
     virtual double dDisplacementDSigma(double sigma_MPa) const = 0; // mm per MPa
+    // strain(sigma) and, in dStrain, dStrainDSigma(sigma) in one lookup (the filters need both at
+    // the same stress; a tabulated bias shares the table search).
+    virtual double strainWithSlope(double sigma_MPa, double& dStrain) const {
+        dStrain = dStrainDSigma(sigma_MPa);
+        return strain(sigma_MPa);
+    }
+    // An upper bound on |d2 strain / d sigma2| (per MPa^2) over [lo, hi] (lo <= hi): 0 for an
+    // affine bias, infinity when unknown. A Newton solve on the constitutive law uses it to tell
+    // when a step has landed within its tolerance without a confirming evaluation.
+    virtual double strainCurvatureBound(double lo_MPa, double hi_MPa) const;
     // True when strain and displacement are affine in sigma (the spring): the constitutive
     // manifold is then linear in sigma outside the transformation strips.
     virtual bool isLinear() const { return false; }
@@ -34,5 +45,9 @@ public:
     virtual double unstretchedLength_mm() const = 0;
     virtual std::unique_ptr<BiasSystem> clone() const = 0;
 };
+
+inline double BiasSystem::strainCurvatureBound(double, double) const {
+    return isLinear() ? 0.0 : std::numeric_limits<double>::infinity();
+}
 
 } // namespace sma

@@ -15,6 +15,11 @@ public:
     std::string name() const override { return "spring"; }
     double strain(double sigma) const override { return eps0_ - k_ * sigma; }
     double dStrainDSigma(double) const override { return -k_; }  // -A/(Ks L0), 3.22
+    double strainWithSlope(double sigma, double& dStrain) const override {
+        dStrain = -k_;
+        return eps0_ - k_ * sigma;
+    }
+    double strainCurvatureBound(double, double) const override { return 0.0; }
     double displacement_mm(double sigma) const override { return sigma * A_ / Ks_; }
     double dDisplacementDSigma(double) const override { return A_ / Ks_; }
     bool isLinear() const override { return true; }

@@ -94,7 +94,43 @@ double ManifoldUkf::solveManifold(double T, const ModelAdjust& a, Transformation
                                   double guess, PhaseFractions& f) const {
     const auto& m = model_.material();
     const double C = C_of(a);
-    const bool passiveLinear = status == Transformation::Passive && model_.biasIsLinear();
+    // The constitutive law g(sigma) = 0 and its slope dg/dsigma = Xa - D A1 > 0 (the
+    // denominator of F5, B.13/B.20), at s with the fractions f there.
+    const auto law = [&](double s, double& dg) {
+        double A1;
+        const double eps = model_.strainWithSlope(s, a, A1);
+        const double D = m.Dm * f.xi + m.Da * (1.0 - f.xi);
+        dg = 1.0 - (m.Dm - m.Da) * f.psi1 * (eps - m.eps_l * f.xiS) - D * (A1 - m.eps_l * f.psi3);
+        if (!(dg > 1e-6)) dg = 1e-6;
+        return s - D * (eps - m.eps_l * f.xiS) - m.Theta * (T - T0_) - C;
+    };
+    if (status == Transformation::Passive) {
+        // Outside the strips the fractions are the segment's constants (f holds at any sigma)
+        // and g is smooth and rising (g' = 1 - D A1 >= 1 with the bias' A1 < 0): plain Newton
+        // without the bracket below, the fractions taken once. g'' = -D eps''(sigma), so with a
+        // linear bias g is affine and one step lands on the root (the confirming evaluation
+        // would find a step of ~1e-13 MPa). With a curved bias (the beam) a step lands within
+        // |g''| step^2 / (2 min g') of the root (Taylor with the remainder; min g' over the step
+        // and a little beyond it >= dg - |g''| (|step| + 1e-3)), and is accepted without the
+        // confirming evaluation when that bound is below 1e-6 MPa - ten times finer than the
+        // 1e-5 MPa the general loop's own test returns. A far guess (a step over 50 MPa) or a
+        // slow convergence goes to the general loop, from the guess.
+        f = model_.fractions(T, guess, status, mem, a);
+        const double D = m.Dm * f.xi + m.Da * (1.0 - f.xi);
+        double s = guess;
+        for (int it = 0; it < 8; ++it) {
+            double dg;
+            const double step = law(s, dg) / dg;
+            if (std::abs(step) < 1e-5) return s;
+            if (!(std::abs(step) <= 50.0)) break;
+            if (model_.biasIsLinear()) return s - step;
+            const double lo = std::min(s, s - step) - 1e-3, hi = std::max(s, s - step) + 1e-3;
+            const double M = D * model_.strainCurvatureBound(lo, hi, a);  // >= |g''| there
+            const double gMin = dg - M * (std::abs(step) + 1e-3);
+            s -= step;
+            if (gMin > 0.5 * dg && 0.5 * M * step * step <= 1e-6 * gMin) return s;
+        }
+    }
     double s = guess;
     // g mostly rises with sigma (dg below), so a root lies between the points where g was seen
     // negative (lo) and positive (hi). Where the fractions saturate (xiS reaching 1 in the
@@ -107,21 +143,12 @@ double ManifoldUkf::solveManifold(double T, const ModelAdjust& a, Transformation
     double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
     for (int it = 0; it < 60; ++it) {
         f = model_.fractions(T, s, status, mem, a);
-        const double eps = model_.strain(s, a);
-        const double A1 = model_.dStrain(s, a);
-        const double D = m.Dm * f.xi + m.Da * (1.0 - f.xi);
-        const double g = s - D * (eps - m.eps_l * f.xiS) - m.Theta * (T - T0_) - C;
-        // dg/dsigma = Xa - D A1 > 0: the denominator of F5 (B.13/B.20).
-        double dg = 1.0 - (m.Dm - m.Da) * f.psi1 * (eps - m.eps_l * f.xiS) - D * (A1 - m.eps_l * f.psi3);
-        if (!(dg > 1e-6)) dg = 1e-6;
+        double dg;
+        const double g = law(s, dg);
         const double step = g / dg;
         // Converged: s is within 1e-5 MPa of the root (quadratic convergence), and f is
         // exactly its fractions, so the caller needs no second evaluation.
         if (std::abs(step) < 1e-5) return s;
-        // Outside the strips the fractions are the segment's constants, so with a linear bias
-        // g is affine in sigma and one Newton step lands on the root (the confirming
-        // evaluation would find a step of ~1e-13 MPa); f holds there too.
-        if (passiveLinear && std::abs(step) <= 50.0) return s - step;
         (g > 0 ? hi : lo) = s;
         double next = s - std::clamp(step, -50.0, 50.0);
         if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);  // both ends are known here

@@ -36,7 +36,8 @@ SmaModel::SmaModel(const MaterialParams& params, std::unique_ptr<BiasSystem> bia
 
 SmaModel::SmaModel(const SmaModel& o)
     : p_(o.p_), bias_(o.bias_->clone()), diagram_(o.diagram_), kinetics_(o.kinetics_), heat_(o.heat_),
-      init_(o.init_), A_(o.A_), Asurf_(o.Asurf_), Vm_(o.Vm_), Lu_(o.Lu_) {}
+      init_(o.init_), A_(o.A_), Asurf_(o.Asurf_), Vm_(o.Vm_), Lu_(o.Lu_), linear_(o.linear_), linEps0_(o.linEps0_),
+      linSlope_(o.linSlope_) {}
 
 SmaModel& SmaModel::operator=(const SmaModel& o) {
     if (this != &o) {
@@ -53,6 +54,9 @@ void SmaModel::init() {
     Asurf_ = std::numbers::pi * d * L;  // lateral surface of the lumped wire (2.39)
     Vm_ = A_ * L;
     Lu_ = bias_->unstretchedLength_mm();
+    linear_ = bias_->isLinear();
+    linEps0_ = linear_ ? bias_->strain(0.0) : 0.0;
+    linSlope_ = linear_ ? bias_->dStrainDSigma(0.0) : 0.0;
 }
 
 WireState SmaModel::initialState() const {
@@ -108,8 +112,8 @@ ModelRates SmaModel::rates(double T, double sigma, Transformation status, const 
     ModelRates r;
     r.phase = kinetics_.evaluate(status, mem, T - adj.dTtr_C, sigma);
     const PhaseFractions& f = r.phase;
-    const double eps = strain(sigma, adj);
-    const double A1 = dStrain(sigma, adj);
+    double A1;
+    const double eps = strainWithSlope(sigma, adj, A1);
     const double D = m.Dm * f.xi + m.Da * (1.0 - f.xi);          // 2.3
     const double g = (eps - m.eps_l * f.xiS) * (m.Dm - m.Da);
     const double Xa = 1.0 - g * f.psi1 + m.eps_l * D * f.psi3;   // B.7

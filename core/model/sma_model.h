@@ -100,10 +100,33 @@ public:
     double netPower(double T, double R_wire, double V, const ModelAdjust& adj = {}) const;
 
     double invariantC(double T, double sigma, double xi, double xiS, const ModelAdjust& adj = {}) const;
-    bool biasIsLinear() const { return bias_->isLinear(); }
-    double strain(double sigma, const ModelAdjust& adj = {}) const { return bias_->strain(sigma / adj.stiffScale); }
+    bool biasIsLinear() const { return linear_; }
+    // The strain curve under the stiffness scale. An affine bias (the spring) is evaluated here,
+    // from its two coefficients (the same arithmetic as LinearSpring, so the same values), without
+    // the virtual call; a curved one (the beam's table) is asked.
+    double strain(double sigma, const ModelAdjust& adj = {}) const {
+        const double x = sigma / adj.stiffScale;
+        return linear_ ? linEps0_ + linSlope_ * x : bias_->strain(x);
+    }
     double dStrain(double sigma, const ModelAdjust& adj = {}) const {
-        return bias_->dStrainDSigma(sigma / adj.stiffScale) / adj.stiffScale;
+        return (linear_ ? linSlope_ : bias_->dStrainDSigma(sigma / adj.stiffScale)) / adj.stiffScale;
+    }
+    // strain(sigma, adj) with dStrain(sigma, adj) in A1, in one bias lookup.
+    double strainWithSlope(double sigma, const ModelAdjust& adj, double& A1) const {
+        const double x = sigma / adj.stiffScale;
+        if (linear_) {
+            A1 = linSlope_ / adj.stiffScale;
+            return linEps0_ + linSlope_ * x;
+        }
+        const double eps = bias_->strainWithSlope(x, A1);
+        A1 /= adj.stiffScale;
+        return eps;
+    }
+    // Bound on |d2 strain / d sigma2| over [lo, hi] (per MPa^2) under the stiffness scale.
+    double strainCurvatureBound(double lo, double hi, const ModelAdjust& adj = {}) const {
+        if (linear_) return 0.0;
+        const double k = adj.stiffScale;
+        return bias_->strainCurvatureBound(lo / k, hi / k) / (k * k);
     }
     double displacementAbs(double sigma, const ModelAdjust& adj = {}) const {
         return bias_->displacement_mm(sigma / adj.stiffScale);
@@ -134,6 +157,9 @@ private:
     HeatTransfer heat_;
     InitialState init_;
     double A_ = 0, Asurf_ = 0, Vm_ = 0, Lu_ = 0;
+    // bias_->isLinear(): strain = linEps0_ + linSlope_ sigma (at stiffness scale 1).
+    bool linear_ = false;
+    double linEps0_ = 0, linSlope_ = 0;
 };
 
 std::unique_ptr<BiasSystem> makeBiasSystem(const MaterialParams& p, SystemKind k);
