@@ -20,6 +20,8 @@
 
 namespace sma {
 
+class TabulatedCurve;
+
 class BiasSystem {
 public:
     virtual ~BiasSystem() = default;
@@ -38,6 +40,11 @@ public:
     // affine bias, infinity when unknown. A Newton solve on the constitutive law uses it to tell
     // when a step has landed within its tolerance without a confirming evaluation.
     virtual double strainCurvatureBound(double lo_MPa, double hi_MPa) const;
+    // The strain and displacement curves as tables, when the bias is tabulated (the beam): the
+    // model then evaluates them inline instead of through the virtual calls above. They must give
+    // exactly what strain()/dStrainDSigma() and displacement_mm()/dDisplacementDSigma() give.
+    virtual const TabulatedCurve* strainCurve() const { return nullptr; }
+    virtual const TabulatedCurve* displacementCurve() const { return nullptr; }
     // True when strain and displacement are affine in sigma (the spring): the constitutive
     // manifold is then linear in sigma outside the transformation strips.
     virtual bool isLinear() const { return false; }

@@ -43,7 +43,8 @@ CantileverBeam::CantileverBeam(const BeamGeometry& geometry, double wireDiameter
     const int n = std::max(2, static_cast<int>(std::ceil(table->limit / options.gridStep_MPa)));
     requireOption(n <= 1000000, "options.gridStep_MPa is too small for the tabulated range");
     table->step = table->limit / n;
-    table->nodes.resize(static_cast<std::size_t>(n) + 1);
+    const std::size_t nodes = static_cast<std::size_t>(n) + 1;
+    std::vector<double> strain(nodes), dStrain(nodes), tip(nodes), dTip(nodes);
 
     // 3.33: eps = L_w (1 + eps0) / L0 - 1 with L0 the mounted length (the span), chain rule dF = A dsigma.
     const double strainScale = (1.0 + prestrain_) / geometry_.wireSpan_mm;
@@ -65,41 +66,16 @@ CantileverBeam::CantileverBeam(const BeamGeometry& geometry, double wireDiameter
         slopePrev2 = slopePrev;
         alphaPrev = s.alpha_rad;
         slopePrev = s.dAlpha_dF;
-        Node& node = table->nodes[static_cast<std::size_t>(i)];
-        node.strain = s.wireLength_mm * strainScale - 1.0;
-        node.dStrain = s.dWireLength_dF * strainScale * area_;
-        node.tip = s.tipY_mm;
-        node.dTip = s.dTipY_dF * area_;
+        const std::size_t k = static_cast<std::size_t>(i);
+        strain[k] = s.wireLength_mm * strainScale - 1.0;
+        dStrain[k] = s.dWireLength_dF * strainScale * area_;
+        tip[k] = s.tipY_mm;
+        dTip[k] = s.dTipY_dF * area_;
     }
-    table->nodes.front().strain = prestrain_; // exact: the unloaded wire spans L0 (removes rounding)
-    table->nodes.front().tip = 0.0;
-
-    // The cubic Hermite through each pair of nodes, in the power basis of x in [0, 1]:
-    //   H(x) = f0 + m0 x + (3 (f1 - f0) - 2 m0 - m1) x^2 + (2 (f0 - f1) + m0 + m1) x^3,  m = slope * step.
-    const double h = table->step;
-    table->invStep = 1.0 / h;
-    table->segments.resize(static_cast<std::size_t>(n));
-    table->curvature.resize(static_cast<std::size_t>(n));
-    const auto powerBasis = [h](double f0, double s0, double f1, double s1, double* c) {
-        const double m0 = s0 * h, m1 = s1 * h;
-        c[0] = f0;
-        c[1] = m0;
-        c[2] = 3.0 * (f1 - f0) - 2.0 * m0 - m1;
-        c[3] = 2.0 * (f0 - f1) + m0 + m1;
-    };
-    for (int i = 0; i < n; ++i) {
-        const Node& a = table->nodes[static_cast<std::size_t>(i)];
-        const Node& b = table->nodes[static_cast<std::size_t>(i) + 1];
-        Segment& seg = table->segments[static_cast<std::size_t>(i)];
-        powerBasis(a.strain, a.dStrain, b.strain, b.dStrain, seg.strain);
-        powerBasis(a.tip, a.dTip, b.tip, b.dTip, seg.tip);
-        // H'' = (2 c2 + 6 c3 x) / h^2 is linear in x: its largest magnitude is at an end.
-        const double c2 = 2.0 * seg.strain[2], c3 = 6.0 * seg.strain[3];
-        table->curvature[static_cast<std::size_t>(i)] = std::max(std::abs(c2), std::abs(c2 + c3)) / (h * h);
-    }
-    // Running maximum from the left, so a bound over any range is one lookup at its upper end.
-    for (std::size_t i = 1; i < table->curvature.size(); ++i)
-        table->curvature[i] = std::max(table->curvature[i], table->curvature[i - 1]);
+    strain.front() = prestrain_; // exact: the unloaded wire spans L0 (removes rounding)
+    tip.front() = 0.0;
+    table->strain = TabulatedCurve(table->step, table->limit, strain, dStrain);
+    table->tip = TabulatedCurve(table->step, table->limit, tip, dTip);
     table_ = std::move(table);
 }
 
@@ -114,57 +90,19 @@ ElasticaSolution CantileverBeam::solve(double sigma_MPa, bool withShape) const {
     return solveBeam(geometry_, sigma_MPa * area_, o);
 }
 
-template <bool Tip>
-double CantileverBeam::lookup(double sigma, double& slope) const {
-    const Table& t = *table_;
-    // Linear continuation outside the table (also passes NaN through: comparisons are false).
-    if (!(sigma >= 0.0)) {
-        const Node& a = t.nodes.front();
-        slope = Tip ? a.dTip : a.dStrain;
-        return (Tip ? a.tip : a.strain) + slope * sigma;
-    }
-    if (sigma >= t.limit) {
-        const Node& b = t.nodes.back();
-        slope = Tip ? b.dTip : b.dStrain;
-        return (Tip ? b.tip : b.strain) + slope * (sigma - t.limit);
-    }
-    const double u = sigma * t.invStep;
-    std::size_t i = static_cast<std::size_t>(u);
-    if (i >= t.segments.size()) i = t.segments.size() - 1;
-    const double x = u - static_cast<double>(i);
-    const double* c = Tip ? t.segments[i].tip : t.segments[i].strain;
-    // d/dsigma of the same cubic, so dStrainDSigma is exactly the slope of strain().
-    slope = (c[1] + x * (2.0 * c[2] + x * (3.0 * c[3]))) * t.invStep;
-    return c[0] + x * (c[1] + x * (c[2] + x * c[3]));
-}
-
-double CantileverBeam::strain(double s) const {
-    double d;
-    return lookup<false>(s, d);
-}
+double CantileverBeam::strain(double s) const { return table_->strain(s); }
 double CantileverBeam::dStrainDSigma(double s) const {
     double d;
-    lookup<false>(s, d);
+    table_->strain(s, d);
     return d;
 }
-double CantileverBeam::strainWithSlope(double s, double& dStrain) const { return lookup<false>(s, dStrain); }
-double CantileverBeam::displacement_mm(double s) const {
-    double d;
-    return lookup<true>(s, d);
-}
+double CantileverBeam::strainWithSlope(double s, double& dStrain) const { return table_->strain(s, dStrain); }
+double CantileverBeam::displacement_mm(double s) const { return table_->tip(s); }
 double CantileverBeam::dDisplacementDSigma(double s) const {
     double d;
-    lookup<true>(s, d);
+    table_->tip(s, d);
     return d;
 }
-
-double CantileverBeam::strainCurvatureBound(double lo, double hi) const {
-    const Table& t = *table_;
-    if (!(lo <= hi)) return std::numeric_limits<double>::infinity(); // NaN or a reversed range
-    if (hi < 0.0 || lo >= t.limit) return 0.0;                      // wholly on a linear continuation
-    const std::size_t last = t.segments.size() - 1;
-    const std::size_t i = hi >= t.limit ? last : std::min(last, static_cast<std::size_t>(hi * t.invStep));
-    return t.curvature[i]; // the largest over segments 0 .. i, which cover [0, hi]
-}
+double CantileverBeam::strainCurvatureBound(double lo, double hi) const { return table_->strain.curvatureBound(lo, hi); }
 
 } // namespace sma

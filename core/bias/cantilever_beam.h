@@ -9,10 +9,9 @@
 //
 // Hot path: the constructor solves the elastica on a uniform stress grid from 0 to a safe limit below
 // the buckling stress (continuation, exact slopes from the solver's sensitivities) and strain() etc.
-// evaluate a cubic Hermite interpolant in O(1) with no allocation. Each interval's cubic is stored in
-// the power basis (four coefficients per curve, contiguous), so a lookup is one multiply for the
-// index and a Horner evaluation - the same polynomial as the Hermite form up to rounding, at a
-// fraction of the cost (the filters evaluate it ~1000 times per sample). Outside [0, limit] the curves are
+// evaluate a cubic Hermite interpolant in O(1) with no allocation (TabulatedCurve: each interval's
+// cubic in the power basis, so a lookup is one multiply for the index and a Horner scheme - the same
+// polynomial as the Hermite form up to rounding; SmaModel evaluates it inline). Outside [0, limit] the curves are
 // continued linearly from the end node (isExtrapolated() says so): below 0 the wire would be slack, and
 // near buckling the beam's deflection runs away, so neither is a state the rig should be in.
 #include <memory>
@@ -22,6 +21,7 @@
 #include "bias/beam_geometry.h"
 #include "bias/bias_system.h"
 #include "bias/cantilever_beam_solver.h"
+#include "bias/tabulated_curve.h"
 
 namespace sma {
 
@@ -48,6 +48,8 @@ public:
     // maximum over [0, hi] (the curvature grows towards buckling, so this is close to the maximum
     // over [lo, hi]); 0 wholly outside the table, where the continuation is linear.
     double strainCurvatureBound(double lo_MPa, double hi_MPa) const override;
+    const TabulatedCurve* strainCurve() const override { return &table_->strain; }
+    const TabulatedCurve* displacementCurve() const override { return &table_->tip; }
     double wireLength_mm() const override { return geometry_.wireSpan_mm; }
     double unstretchedLength_mm() const override { return geometry_.wireSpan_mm / (1.0 + prestrain_); }
     std::unique_ptr<BiasSystem> clone() const override { return std::make_unique<CantileverBeam>(*this); }
@@ -65,21 +67,10 @@ public:
     ElasticaSolution solve(double sigma_MPa, bool withShape = false) const;
 
 private:
-    struct Node {
-        double strain, dStrain, tip, dTip; // values and slopes (per MPa) at a grid stress
-    };
-    struct Segment {
-        double strain[4], tip[4]; // c0 + c1 x + c2 x^2 + c3 x^3 with x = sigma / step - i in [0, 1]
-    };
     struct Table {
-        double step = 0, invStep = 0, limit = 0;
-        std::vector<Node> nodes;        // nodes[i] at sigma = i * step, the last at limit
-        std::vector<Segment> segments;  // segments[i] spans nodes[i] .. nodes[i + 1]
-        std::vector<double> curvature;  // max |d2 strain / d sigma2| over segments[0..i]
+        double step = 0, limit = 0;
+        TabulatedCurve strain, tip; // eps(sigma) and the tip deflection, nodes at sigma = i * step
     };
-    // Value (and slope in `slope`) of one curve: Segment::strain or Segment::tip.
-    template <bool Tip>
-    double lookup(double sigma, double& slope) const;
 
     BeamGeometry geometry_;
     double area_ = 0, prestrain_ = 0;

@@ -37,7 +37,7 @@ SmaModel::SmaModel(const MaterialParams& params, std::unique_ptr<BiasSystem> bia
 SmaModel::SmaModel(const SmaModel& o)
     : p_(o.p_), bias_(o.bias_->clone()), diagram_(o.diagram_), kinetics_(o.kinetics_), heat_(o.heat_),
       init_(o.init_), A_(o.A_), Asurf_(o.Asurf_), Vm_(o.Vm_), Lu_(o.Lu_), linear_(o.linear_), linEps0_(o.linEps0_),
-      linSlope_(o.linSlope_) {}
+      linSlope_(o.linSlope_), strainCurve_(bias_->strainCurve()), tipCurve_(bias_->displacementCurve()) {}
 
 SmaModel& SmaModel::operator=(const SmaModel& o) {
     if (this != &o) {
@@ -57,6 +57,8 @@ void SmaModel::init() {
     linear_ = bias_->isLinear();
     linEps0_ = linear_ ? bias_->strain(0.0) : 0.0;
     linSlope_ = linear_ ? bias_->dStrainDSigma(0.0) : 0.0;
+    strainCurve_ = bias_->strainCurve();
+    tipCurve_ = bias_->displacementCurve();
 }
 
 WireState SmaModel::initialState() const {

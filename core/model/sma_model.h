@@ -19,6 +19,7 @@
 #include <string>
 
 #include "bias/bias_system.h"
+#include "bias/tabulated_curve.h"
 #include "model/heat_transfer.h"
 #include "model/material_params.h"
 #include "model/phase_diagram.h"
@@ -101,24 +102,30 @@ public:
 
     double invariantC(double T, double sigma, double xi, double xiS, const ModelAdjust& adj = {}) const;
     bool biasIsLinear() const { return linear_; }
-    // The strain curve under the stiffness scale. An affine bias (the spring) is evaluated here,
-    // from its two coefficients (the same arithmetic as LinearSpring, so the same values), without
-    // the virtual call; a curved one (the beam's table) is asked.
+    // The bias curves under the stiffness scale. An affine bias (the spring) is evaluated here,
+    // from its two coefficients (the same arithmetic as LinearSpring, so the same values), and a
+    // tabulated one (the beam) from its tables, inline (the same code as CantileverBeam's); the
+    // virtual calls serve any other.
     double strain(double sigma, const ModelAdjust& adj = {}) const {
         const double x = sigma / adj.stiffScale;
-        return linear_ ? linEps0_ + linSlope_ * x : bias_->strain(x);
+        if (linear_) return linEps0_ + linSlope_ * x;
+        return strainCurve_ ? (*strainCurve_)(x) : bias_->strain(x);
     }
     double dStrain(double sigma, const ModelAdjust& adj = {}) const {
-        return (linear_ ? linSlope_ : bias_->dStrainDSigma(sigma / adj.stiffScale)) / adj.stiffScale;
+        double A1;
+        strainWithSlope(sigma, adj, A1);
+        return A1;
     }
     // strain(sigma, adj) with dStrain(sigma, adj) in A1, in one bias lookup.
     double strainWithSlope(double sigma, const ModelAdjust& adj, double& A1) const {
         const double x = sigma / adj.stiffScale;
+        double eps;
         if (linear_) {
-            A1 = linSlope_ / adj.stiffScale;
-            return linEps0_ + linSlope_ * x;
+            A1 = linSlope_;
+            eps = linEps0_ + linSlope_ * x;
+        } else {
+            eps = strainCurve_ ? (*strainCurve_)(x, A1) : bias_->strainWithSlope(x, A1);
         }
-        const double eps = bias_->strainWithSlope(x, A1);
         A1 /= adj.stiffScale;
         return eps;
     }
@@ -126,13 +133,21 @@ public:
     double strainCurvatureBound(double lo, double hi, const ModelAdjust& adj = {}) const {
         if (linear_) return 0.0;
         const double k = adj.stiffScale;
-        return bias_->strainCurvatureBound(lo / k, hi / k) / (k * k);
+        return (strainCurve_ ? strainCurve_->curvatureBound(lo / k, hi / k) : bias_->strainCurvatureBound(lo / k, hi / k)) /
+               (k * k);
     }
     double displacementAbs(double sigma, const ModelAdjust& adj = {}) const {
-        return bias_->displacement_mm(sigma / adj.stiffScale);
+        const double x = sigma / adj.stiffScale;
+        return tipCurve_ ? (*tipCurve_)(x) : bias_->displacement_mm(x);
     }
     double dDisplacement(double sigma, const ModelAdjust& adj = {}) const {
-        return bias_->dDisplacementDSigma(sigma / adj.stiffScale) / adj.stiffScale;
+        const double x = sigma / adj.stiffScale;
+        double d;
+        if (tipCurve_)
+            (*tipCurve_)(x, d);
+        else
+            d = bias_->dDisplacementDSigma(x);
+        return d / adj.stiffScale;
     }
     double seriesResistance(const ModelAdjust& adj = {}) const { return p_.R_series_ohm + adj.Rseries_ohm; }
 
@@ -160,6 +175,10 @@ private:
     // bias_->isLinear(): strain = linEps0_ + linSlope_ sigma (at stiffness scale 1).
     bool linear_ = false;
     double linEps0_ = 0, linSlope_ = 0;
+    // bias_->strainCurve() / displacementCurve(): owned by bias_ (they move with it; a copy
+    // takes its clone's).
+    const TabulatedCurve* strainCurve_ = nullptr;
+    const TabulatedCurve* tipCurve_ = nullptr;
 };
 
 std::unique_ptr<BiasSystem> makeBiasSystem(const MaterialParams& p, SystemKind k);

@@ -1,7 +1,9 @@
 // CantileverBeam: the tabulated Psi(sigma) (3.33/3.34) and Upsilon(sigma) (3.37) of the beam rig.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <numbers>
 #include <stdexcept>
@@ -58,6 +60,61 @@ TEST(CantileverBeam, TableMatchesDirectSolvesBetweenGridPoints) {
         EXPECT_NEAR(b.dStrainDSigma(u) / (s.dWireLength_dF * scale * A), 1.0, 1e-5) << "sigma = " << u;
         EXPECT_NEAR(b.dDisplacementDSigma(u) / (s.dTipY_dF * A), 1.0, 1e-5) << "sigma = " << u;
     }
+}
+
+// The table the filters evaluate (TabulatedCurve: cubic Hermite pieces in the power basis) against
+// the exact elastica solved at that stress, inside every 5th piece of the whole tabulated range
+// (midpoints, where a Hermite piece is worst, and quarter points). The bounds pinned here are the
+// accuracy the docs state ("Cost"), about 5x what was measured (1.4e-12, 3.2e-10 mm, 2.1e-8 and
+// 1.2e-8): strain within 1e-11 (absolute), tip within 2e-9 mm, both slopes within 1e-7 relative,
+// over 0 .. 97 % of the buckling stress.
+TEST(CantileverBeam, TableLookupMatchesTheExactSolverInsideEveryPiece) {
+    const CantileverBeam& b = thesisBeam();
+    const double A = b.wireArea_mm2(), scale = (1.0 + kPrestrain) / 90.0, h = b.tableStep_MPa();
+    const int n = static_cast<int>(std::lround(b.tableLimit_MPa() / h));
+    double worstStrain = 0, worstTip = 0, worstDStrain = 0, worstDTip = 0;
+    for (int i = 0; i < n; i += 5) {
+        for (double t : {0.25, 0.5}) {
+            const double u = (i + t) * h;
+            const ElasticaSolution s = b.solve(u);
+            double dStrain = 0;
+            const double eps = b.strainWithSlope(u, dStrain);
+            worstStrain = std::max(worstStrain, std::abs(eps - (s.wireLength_mm * scale - 1.0)));
+            worstTip = std::max(worstTip, std::abs(b.displacement_mm(u) - s.tipY_mm));
+            worstDStrain = std::max(worstDStrain, std::abs(dStrain / (s.dWireLength_dF * scale * A) - 1.0));
+            worstDTip = std::max(worstDTip, std::abs(b.dDisplacementDSigma(u) / (s.dTipY_dF * A) - 1.0));
+            EXPECT_EQ(dStrain, b.dStrainDSigma(u)) << "sigma = " << u; // one lookup, the same slope
+            EXPECT_EQ(eps, b.strain(u)) << "sigma = " << u;
+        }
+    }
+    EXPECT_LT(worstStrain, 1e-11);
+    EXPECT_LT(worstTip, 2e-9);
+    EXPECT_LT(worstDStrain, 1e-7);
+    EXPECT_LT(worstDTip, 1e-7);
+    std::printf("table vs exact: strain %.3g, tip %.3g mm, slopes %.3g / %.3g relative\n", worstStrain, worstTip,
+                worstDStrain, worstDTip);
+}
+
+// The curvature bound the manifold solve relies on (ManifoldUkf: a passive Newton step is accepted
+// when |g''| step^2 / (2 g') < 1e-6 MPa) must hold for the interpolant: central second differences
+// of strain() inside the pieces never exceed it.
+TEST(CantileverBeam, CurvatureBoundCoversTheInterpolant) {
+    const CantileverBeam& b = thesisBeam();
+    const double h = b.tableStep_MPa(), d = h / 16.0;
+    double worstRatio = 0;
+    for (double u = 0.3 * h; u < b.tableLimit_MPa() - h; u += 0.61 * h) {
+        const double lo = u - d, hi = u + d;
+        if (std::floor(lo / h) != std::floor(hi / h)) continue; // keep the difference inside one piece
+        const double second = (b.strain(hi) - 2.0 * b.strain(u) + b.strain(lo)) / (d * d);
+        const double bound = b.strainCurvatureBound(lo, hi);
+        ASSERT_LE(std::abs(second), bound * (1.0 + 1e-6) + 1e-12) << "sigma = " << u;
+        worstRatio = std::max(worstRatio, std::abs(second) / bound);
+    }
+    EXPECT_GT(worstRatio, 0.5); // the bound is not vacuous: it is the interpolant's own curvature
+    EXPECT_EQ(b.strainCurvatureBound(-20.0, -1.0), 0.0); // the linear continuation below 0
+    EXPECT_EQ(b.strainCurvatureBound(b.tableLimit_MPa() + 1.0, b.tableLimit_MPa() + 9.0), 0.0);
+    EXPECT_TRUE(std::isinf(b.strainCurvatureBound(NAN, 1.0)));
+    EXPECT_GT(b.strainCurvatureBound(100.0, 100.0), 0.0);
 }
 
 TEST(CantileverBeam, TipValuesMatchTheIndependentSolution) {

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include <algorithm>
+#include <cstdio>
 #include <vector>
 
 #include "estimators/manifold_ukf.h"
@@ -49,6 +50,36 @@ void expectOnManifold(SystemKind kind) {
 TEST(ManifoldUkf, StressSolveLandsOnTheManifoldWithTheSpring) { expectOnManifold(SystemKind::Spring); }
 
 TEST(ManifoldUkf, StressSolveLandsOnTheManifoldWithTheBeam) { expectOnManifold(SystemKind::Beam); }
+
+TEST(ManifoldUkf, PassiveBeamSolveIsWithinItsToleranceOfTheRoot) {
+    // The beam's passive solve accepts a Newton step without a confirming evaluation when the
+    // strain table's curvature bound puts it within 1e-6 MPa of the root (the general loop's own
+    // test returns within 1e-5). Against a bisection to 1e-11 MPa, from guesses near and far,
+    // at several temperatures and stiffness scales: within 1e-5 MPa everywhere.
+    const SmaModel model(loadParams("thesis-table-6.1"), SystemKind::Beam);
+    const est::ManifoldUkf ukf(model, est::EstimatorSettings{});
+    const WireState w0 = model.initialState();
+    double worst = 0;
+    for (double k : {0.95, 1.0, 1.05}) {
+        ModelAdjust a;
+        a.stiffScale = k;
+        const double C0 = model.invariantC(w0.T, w0.sigma, w0.xi, w0.xiS, a);
+        for (double T : {20.0, 26.0, 31.0, 38.0}) {
+            const auto g = [&](double s) { return model.invariantC(T, s, w0.xi, w0.xiS, a) - C0; };
+            double lo = w0.sigma - 100.0, hi = w0.sigma + 100.0;
+            ASSERT_LT(g(lo), 0.0);
+            ASSERT_GT(g(hi), 0.0);
+            while (hi - lo > 1e-11) ((g(0.5 * (lo + hi)) > 0) ? hi : lo) = 0.5 * (lo + hi);
+            const double root = 0.5 * (lo + hi);
+            for (double off : {0.0, 0.01, -0.3, 1.0, -3.0, 10.0, -30.0}) {
+                const double s = ukf.sigmaOnManifold(T, a, Transformation::Passive, w0.mem, root + off);
+                worst = std::max(worst, std::abs(s - root));
+                EXPECT_NEAR(s, root, 1e-5) << "k " << k << ", T " << T << ", guess root + " << off;
+            }
+        }
+    }
+    std::printf("passive beam solve: worst distance to the root %.3g MPa\n", worst);
+}
 
 TEST(ManifoldUkf, StressSolveConvergesWhereTheDetwinnedFractionSaturates) {
     // A wire met in a run (combined plant error, thesis-partial): fully martensitic, in the
