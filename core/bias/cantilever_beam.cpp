@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <stdexcept>
@@ -42,7 +43,8 @@ CantileverBeam::CantileverBeam(const BeamGeometry& geometry, double wireDiameter
     const int n = std::max(2, static_cast<int>(std::ceil(table->limit / options.gridStep_MPa)));
     requireOption(n <= 1000000, "options.gridStep_MPa is too small for the tabulated range");
     table->step = table->limit / n;
-    table->nodes.resize(static_cast<std::size_t>(n) + 1);
+    const std::size_t nodes = static_cast<std::size_t>(n) + 1;
+    std::vector<double> strain(nodes), dStrain(nodes), tip(nodes), dTip(nodes);
 
     // 3.33: eps = L_w (1 + eps0) / L0 - 1 with L0 the mounted length (the span), chain rule dF = A dsigma.
     const double strainScale = (1.0 + prestrain_) / geometry_.wireSpan_mm;
@@ -64,14 +66,16 @@ CantileverBeam::CantileverBeam(const BeamGeometry& geometry, double wireDiameter
         slopePrev2 = slopePrev;
         alphaPrev = s.alpha_rad;
         slopePrev = s.dAlpha_dF;
-        Node& node = table->nodes[static_cast<std::size_t>(i)];
-        node.strain = s.wireLength_mm * strainScale - 1.0;
-        node.dStrain = s.dWireLength_dF * strainScale * area_;
-        node.tip = s.tipY_mm;
-        node.dTip = s.dTipY_dF * area_;
+        const std::size_t k = static_cast<std::size_t>(i);
+        strain[k] = s.wireLength_mm * strainScale - 1.0;
+        dStrain[k] = s.dWireLength_dF * strainScale * area_;
+        tip[k] = s.tipY_mm;
+        dTip[k] = s.dTipY_dF * area_;
     }
-    table->nodes.front().strain = prestrain_; // exact: the unloaded wire spans L0 (removes rounding)
-    table->nodes.front().tip = 0.0;
+    strain.front() = prestrain_; // exact: the unloaded wire spans L0 (removes rounding)
+    tip.front() = 0.0;
+    table->strain = TabulatedCurve(table->step, table->limit, strain, dStrain);
+    table->tip = TabulatedCurve(table->step, table->limit, tip, dTip);
     table_ = std::move(table);
 }
 
@@ -86,35 +90,19 @@ ElasticaSolution CantileverBeam::solve(double sigma_MPa, bool withShape) const {
     return solveBeam(geometry_, sigma_MPa * area_, o);
 }
 
-double CantileverBeam::interpolate(double sigma, double Node::*value, double Node::*slope, bool derivative) const {
-    const Table& t = *table_;
-    // Linear continuation outside the table (also passes NaN through: comparisons are false).
-    if (!(sigma >= 0.0)) {
-        const Node& a = t.nodes.front();
-        return derivative ? a.*slope : a.*value + a.*slope * sigma;
-    }
-    if (sigma >= t.limit) {
-        const Node& b = t.nodes.back();
-        return derivative ? b.*slope : b.*value + b.*slope * (sigma - t.limit);
-    }
-    const double u = sigma / t.step;
-    std::size_t i = static_cast<std::size_t>(u);
-    if (i >= t.nodes.size() - 1) i = t.nodes.size() - 2;
-    const double x = u - static_cast<double>(i);
-    const Node& a = t.nodes[i];
-    const Node& b = t.nodes[i + 1];
-    const double h = t.step;
-    const double f0 = a.*value, f1 = b.*value, m0 = a.*slope * h, m1 = b.*slope * h;
-    const double x2 = x * x, x3 = x2 * x;
-    if (!derivative)
-        return (2 * x3 - 3 * x2 + 1) * f0 + (x3 - 2 * x2 + x) * m0 + (-2 * x3 + 3 * x2) * f1 + (x3 - x2) * m1;
-    // d/dsigma of the same cubic, so dStrainDSigma is exactly the slope of strain().
-    return ((6 * x2 - 6 * x) * f0 + (3 * x2 - 4 * x + 1) * m0 + (-6 * x2 + 6 * x) * f1 + (3 * x2 - 2 * x) * m1) / h;
+double CantileverBeam::strain(double s) const { return table_->strain(s); }
+double CantileverBeam::dStrainDSigma(double s) const {
+    double d;
+    table_->strain(s, d);
+    return d;
 }
-
-double CantileverBeam::strain(double s) const { return interpolate(s, &Node::strain, &Node::dStrain, false); }
-double CantileverBeam::dStrainDSigma(double s) const { return interpolate(s, &Node::strain, &Node::dStrain, true); }
-double CantileverBeam::displacement_mm(double s) const { return interpolate(s, &Node::tip, &Node::dTip, false); }
-double CantileverBeam::dDisplacementDSigma(double s) const { return interpolate(s, &Node::tip, &Node::dTip, true); }
+double CantileverBeam::strainWithSlope(double s, double& dStrain) const { return table_->strain(s, dStrain); }
+double CantileverBeam::displacement_mm(double s) const { return table_->tip(s); }
+double CantileverBeam::dDisplacementDSigma(double s) const {
+    double d;
+    table_->tip(s, d);
+    return d;
+}
+double CantileverBeam::strainCurvatureBound(double lo, double hi) const { return table_->strain.curvatureBound(lo, hi); }
 
 } // namespace sma
