@@ -44,9 +44,10 @@ void SimulatedDaq::open() {
                                                                                  : config_.simulation.params),
                              isNoDeviation(dev) ? QString() : QStringLiteral(" with the wire off by ") + QString::fromStdString(describeDeviation(dev)),
                              QString::fromStdString(config_.simulation.system),
-                             config_.simulation.realTime
-                                 ? QStringLiteral(", real time x%1").arg(config_.simulation.speed)
-                                 : QStringLiteral(", as fast as possible"));
+                             (config_.simulation.realTime
+                                  ? QStringLiteral(", real time x%1").arg(config_.simulation.speed)
+                                  : QStringLiteral(", as fast as possible")) +
+                                 (config_.simulation.adcAveraging ? QStringLiteral(", averaged ADC") : QString()));
     info.adcBits = int(std::lround(std::log2(config_.conditioning.adcFullScale_counts)));
     info.hardMaxOutputFraction = 1.0;
     info.rateHz = rateHz_;
