@@ -10,8 +10,8 @@ double adcReadingVariance_counts2(double noiseSd_counts, int n) {
     if (n <= 1) return s2 + 1.0 / 12.0;
     // B: mean square of the rounding bias. The bias is minus the sawtooth y - round(y),
     // Σ (-1)^(k+1) sin(2πky)/(πk), smoothed by the noise (each harmonic × exp(-2π²k²s²)); its
-    // mean square over the step is the sum below (Parseval): 1/12 without noise; cut after 2000
-    // terms, it misses at most 1/(2π²·2000) = 2.5e-5 counts² for noise below 0.001 counts.
+    // mean square over the step is the sum below (Parseval): 1/12 without noise. Cut after 2000
+    // terms it misses at most 1/(2π²·2000) = 2.5e-5 counts², and only for noise below ~0.001 count.
     constexpr double pi = 3.14159265358979323846;
     double B = 1.0 / 12.0;
     if (s2 > 0.0) {
@@ -19,7 +19,7 @@ double adcReadingVariance_counts2(double noiseSd_counts, int n) {
         for (int k = 1; k <= 2000; ++k) {
             const double term = std::exp(-4.0 * pi * pi * k * k * s2) / (2.0 * pi * pi * k * k);
             B += term;
-            if (term < 1e-15) break; // with 0.01 count of noise after ~60 terms; 1 count: after one
+            if (term < 1e-15) break; // with 0.01 count of noise after ~90 terms; with 1 count after one
         }
     }
     const double tenths = 0.1 * 0.1 / 12.0; // reported to 0.1 count

@@ -120,7 +120,7 @@ double SimulatedDaq::channel(double volts, double divider, double noiseSd, int n
     for (int i = 0; i < n; ++i) {
         double c = scale_.counts(volts + noise_(noiseSd), divider);
         // An ADC reads 0 … full scale − 1; the ideal AVR transfer has its first step at 0.5 LSB
-        // (datasheet 24.9), i.e. it rounds, which keeps the mean unbiased.
+        // (datasheet, "ADC Accuracy Definitions"), i.e. it rounds, which keeps the mean unbiased.
         if (config_.simulation.quantize)
             c = std::clamp(std::floor(c + 0.5), 0.0, config_.conditioning.adcFullScale_counts - 1);
         sum += c;

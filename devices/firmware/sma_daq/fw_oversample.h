@@ -5,9 +5,9 @@
 // exactly as many conversions, and rounds exactly as, the board does. Plain C++11 for avr-gcc 5.4.
 #include <stdint.h>
 
-// One conversion is 13 ADC clocks at 16 MHz / 128 = 125 kHz: 104 us (datasheet 24.4; simavr
-// times it the same). 128 us leaves room for the ADC interrupt that starts the next one and
-// for the UART and tick interrupts that may delay it.
+// One conversion is 13 ADC clocks at 16 MHz / 128 = 125 kHz: 104 us (ATmega328P datasheet,
+// "Prescaling and Conversion Timing"; simavr times it the same). 128 us leaves room for the ADC
+// interrupt that starts the next one and for the UART and tick interrupts that may delay it.
 #define SMA_ADC_CONVERSION_BUDGET_US 128UL
 // 64 x 1023 = 65472: one channel's sum still fits 16 bits.
 #define SMA_ADC_MAX_AVERAGES 64
