@@ -2,6 +2,7 @@
 // do not match PROTOCOL.md's tables are refused.
 #include <gtest/gtest.h>
 
+#include "devices/firmware/sma_daq/fw_oversample.h"
 #include "devices/protocol/daq_messages.h"
 #include "devices/protocol/frame_parser.h"
 
@@ -128,4 +129,27 @@ TEST(DaqMessages, HostCommandsRoundTrip) {
     EXPECT_FALSE(decodeHostCommand(frameOf(encodeFrame('H', 1, {"1", "2"}))));
     EXPECT_FALSE(decodeHostCommand(frameOf(encodeFrame('H', 1, {"x"}))));
     EXPECT_FALSE(decodeHostCommand(frameOf(encodeFrame('G', 1, {"1"}))));
+}
+
+TEST(DaqAveragingRule, TheConversionChainEndsWithinEverySamplePeriod) {
+    // fw_oversample.h, shared by the firmware and the simulated rig (PROTOCOL.md's table).
+    const std::pair<int, int> table[] = {{10, 64}, {20, 64}, {25, 64}, {40, 64}, {50, 32},
+                                         {100, 16}, {125, 16}, {200, 8}, {250, 8}, {500, 4}};
+    for (auto [rate, n] : table) {
+        EXPECT_EQ(smaAdcAverages(std::uint16_t(rate)), n) << rate << " Hz";
+        EXPECT_LT(3.0 * n * 104.0, 1e6 / rate) << "3 channels x n x 104 us inside the period at " << rate << " Hz";
+        if (n < 64) {
+            EXPECT_GT(3.0 * (2 * n) * 128.0, 1e6 / rate) << "twice as many would not fit the budget at " << rate;
+        }
+        EXPECT_LE(std::uint32_t(n) * 1023u, 0xFFFFu) << "the 16-bit sum";
+    }
+}
+
+TEST(DaqAveragingRule, TenthsAreTheMeanRoundedHalfUp) {
+    EXPECT_EQ(smaAdcTenths(16 * 500 + 4, 16), 5003);  // 500.25 -> 500.3
+    EXPECT_EQ(smaAdcTenths(16 * 500 + 1, 16), 5001);  // 500.0625 -> 500.1
+    EXPECT_EQ(smaAdcTenths(16 * 500 + 15, 16), 5009); // 500.9375 -> 500.9
+    EXPECT_EQ(smaAdcTenths(4 * 1023, 4), 10230);
+    EXPECT_EQ(smaAdcTenths(64 * 1023, 64), 10230);
+    EXPECT_EQ(smaAdcTenths(7, 1), 70);
 }
