@@ -45,9 +45,10 @@ void SimulatedDaq::open() {
                                                                                  : config_.simulation.params),
                              isNoDeviation(dev) ? QString() : QStringLiteral(" with the wire off by ") + QString::fromStdString(describeDeviation(dev)),
                              QString::fromStdString(config_.simulation.system),
-                             config_.simulation.realTime
-                                 ? QStringLiteral(", real time x%1").arg(config_.simulation.speed)
-                                 : QStringLiteral(", as fast as possible"));
+                             (config_.simulation.realTime
+                                  ? QStringLiteral(", real time x%1").arg(config_.simulation.speed)
+                                  : QStringLiteral(", as fast as possible")) +
+                                 (config_.simulation.adcAveraging ? QStringLiteral(", averaged ADC") : QString()));
     info.adcBits = int(std::lround(std::log2(config_.conditioning.adcFullScale_counts)));
     info.hardMaxOutputFraction = 1.0;
     info.rateHz = rateHz_;
@@ -138,7 +139,7 @@ double SimulatedDaq::channel(double volts, double divider, double noiseSd, int n
     for (int i = 0; i < n; ++i) {
         double c = scale_.counts(volts + noise_(noiseSd), divider);
         // An ADC reads 0 … full scale − 1; the ideal AVR transfer has its first step at 0.5 LSB
-        // (datasheet 24.9), i.e. it rounds, which keeps the mean unbiased.
+        // (datasheet, "ADC Accuracy Definitions"), i.e. it rounds, which keeps the mean unbiased.
         if (config_.simulation.quantize)
             c = std::clamp(std::floor(c + 0.5), 0.0, config_.conditioning.adcFullScale_counts - 1);
         sum += c;
