@@ -4,6 +4,7 @@
 
 #include "cli/arg_parser.h"
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <locale>
@@ -18,6 +19,12 @@ std::string fixed(double v, int decimals) {
     os.precision(decimals);
     os << v;
     return os.str();
+}
+
+std::string cell(double v, int decimals, int width) {
+    std::string s = std::isfinite(v) ? fixed(v, decimals) : "-";
+    if (static_cast<int>(s.size()) < width) s.insert(0, std::size_t(width) - s.size(), ' ');
+    return s;
 }
 
 void printJson(const json::Value& v) { std::cout << json::dump(v, -1) << "\n" << std::flush; }

@@ -12,6 +12,9 @@ namespace sma::cli {
 enum ExitCode { kOk = 0, kInputError = 1, kUsageError = 2, kRuntimeError = 3 };
 
 std::string fixed(double v, int decimals);
+// A number with `decimals` digits (or "-" when not finite) right-aligned in `width` columns, so a
+// table lines up under its header whatever the magnitudes.
+std::string cell(double v, int decimals, int width);
 void printJson(const json::Value& v);  // one compact JSON object on stdout, newline-terminated
 
 class ArgParser;

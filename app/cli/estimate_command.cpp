@@ -40,14 +40,6 @@ json::Value metricsJson(const est::RunMetrics& m) {
     return j;
 }
 
-// A number (or "-" when undefined) right-aligned in a column of the given width, so the table
-// lines up under its header whatever the magnitudes (us/step runs from 0.5 to 200).
-std::string cell(double v, int d, int width) {
-    std::string s = std::isfinite(v) ? fixed(v, d) : "-";
-    if (static_cast<int>(s.size()) < width) s.insert(0, width - s.size(), ' ');
-    return s;
-}
-
 } // namespace
 
 int estimateCommand(const Args& args) {

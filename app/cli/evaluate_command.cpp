@@ -44,6 +44,7 @@ std::vector<std::string> splitList(const std::string& s) {
 
 struct Run {
     std::string plant, waveform;
+    std::size_t wave = 0;                  // index into Matrix::waves
     std::uint64_t seed = 0;
     std::vector<est::RunMetrics> metrics;  // in the order of the filter list (open loop included)
     analysis::Verdict verdict;             // the recommended estimator's, when it ran
@@ -77,12 +78,6 @@ struct Pool {
     double meanNis() const { return nNis ? nis / double(nNis) : NAN; }
     double usPerStep() const { return n ? us / double(n) : NAN; }
 };
-
-std::string cell(double v, int d, int width) {
-    std::string s = std::isfinite(v) ? fixed(v, d) : "-";
-    if (int(s.size()) < width) s.insert(0, std::size_t(width - int(s.size())), ' ');
-    return s;
-}
 
 std::string padRight(std::string s, std::size_t w) {
     if (s.size() < w) s.resize(w, ' ');
@@ -121,20 +116,38 @@ double defaultVoltageScale(const MaterialParams& set, SystemKind system) {
     return beam.bias().wireLength_mm() / spring.bias().wireLength_mm();
 }
 
-} // namespace
+constexpr const char* kSynopsis =
+    "Scores the estimators on a matrix of simulated recordings: every plant case x waveform x\n"
+    "seed is measured through the product's simulated rig (--chain rig: SimulatedDaq's dividers,\n"
+    "10-bit ADC and channel noise, the rig processor's conditioning, limits and interlock, the\n"
+    "waveform delivered across the wire) or with simulate's constant resistance noise (--chain\n"
+    "constant), and each filter is scored against the plant's truth next to the open loop:\n"
+    "RMSE, max error, the share of samples whose truth lies inside ±1σ (cover1sigma_true) and\n"
+    "±2σ (cover2sigma_true), mean NIS and µs/step, per run and pooled. The verdict column holds\n"
+    "the recommended estimator (selfsense) to its targets (docs/selfsense-estimator.md).\n"
+    "Exit status 0 whatever the verdicts; 1 on bad input, 2 on bad usage.";
 
-int evaluateCommand(const Args& args) {
-    const std::string cmd = "smasense-cli evaluate";
-    ArgParser ap(cmd,
-                 "Scores the estimators on a matrix of simulated recordings: every plant case x waveform x\n"
-                 "seed is measured through the product's simulated rig (--chain rig: SimulatedDaq's dividers,\n"
-                 "10-bit ADC and channel noise, the rig processor's conditioning, limits and interlock, the\n"
-                 "waveform delivered across the wire) or with simulate's constant resistance noise (--chain\n"
-                 "constant), and each filter is scored against the plant's truth next to the open loop:\n"
-                 "RMSE, max error, the share of samples whose truth lies inside ±1σ (cover1sigma_true) and\n"
-                 "±2σ (cover2sigma_true), mean NIS and µs/step, per run and pooled. The verdict column holds\n"
-                 "the recommended estimator (selfsense) to its targets (docs/selfsense-estimator.md).\n"
-                 "Exit status 0 whatever the verdicts; 1 on bad input, 2 on bad usage.");
+// Everything one evaluation is: the setup, the filters (the open loop last), the waveforms and
+// the runs, filled in by runMatrix.
+struct Matrix {
+    app::EvaluationSetup setup;
+    std::string chain, paramsLabel, rigLabel;
+    std::vector<std::string> filters;
+    std::vector<std::pair<std::string, Waveform>> waves;
+    std::vector<Run> runs;
+    std::size_t threads = 1;
+    std::ptrdiff_t recommended = -1;  // index of selfsense in filters, -1 when it does not run
+    double seconds = 0;
+};
+
+// The recommended estimator's verdicts and every filter's pooled figures.
+struct Summary {
+    std::vector<Pool> pools;
+    int applies = 0, passes = 0, errors = 0;
+    std::string bandVerdict;  // empty: the pooled band is calibrated (or selfsense did not run)
+};
+
+void declareOptions(ArgParser& ap) {
     ap.option("chain", "constant|rig", "how R is measured", "rig");
     ap.option("rig", "rig.json", "a rig file whose signal chain (divider, ADC, noise) and limits to use "
                                  "(default: the built-in simulated rig); its DAQ is simulated");
@@ -154,234 +167,264 @@ int evaluateCommand(const Args& args) {
     ap.option("threads", "N", "worker threads (default: the cores)");
     ap.flag("json", "print everything as one JSON object");
     ap.flag("quiet", "no progress line");
-    if (!ap.parse(args)) return kOk;
+}
 
-    app::EvaluationSetup setup;
-    const std::string chain = ap.get("chain");
-    if (chain == "rig") setup.chain = app::EvaluationChain::Rig;
-    else if (chain == "constant") setup.chain = app::EvaluationChain::Constant;
-    else throw UsageError(cmd + ": --chain must be constant or rig, got '" + chain.substr(0, 40) + "'");
-    setup.system = systemOption(ap, cmd);
-    const long long nSeeds = ap.integer("seeds"), firstSeed = ap.integer("first-seed");
+// The usage part of the options (UsageError on a bad one).
+void readUsage(const ArgParser& ap, const std::string& cmd, Matrix& mx, std::vector<const analysis::PlantCase*>& plants,
+               long long& nSeeds, long long& firstSeed) {
+    mx.chain = ap.get("chain");
+    if (mx.chain == "rig") mx.setup.chain = app::EvaluationChain::Rig;
+    else if (mx.chain == "constant") mx.setup.chain = app::EvaluationChain::Constant;
+    else throw UsageError(cmd + ": --chain must be constant or rig, got '" + mx.chain.substr(0, 40) + "'");
+    mx.setup.system = systemOption(ap, cmd);
+    nSeeds = ap.integer("seeds");
+    firstSeed = ap.integer("first-seed");
     if (nSeeds < 1 || nSeeds > 1000) throw UsageError(cmd + ": --seeds must be in [1, 1000]");
     if (firstSeed < 0) throw UsageError(cmd + ": --first-seed must be >= 0");
-    setup.constantNoise_ohm = ap.number("noise-ohm");
-    if (!(setup.constantNoise_ohm > 0)) throw UsageError(cmd + ": --noise-ohm must be > 0");
-    std::vector<const analysis::PlantCase*> plants;
+    mx.setup.constantNoise_ohm = ap.number("noise-ohm");
+    if (!(mx.setup.constantNoise_ohm > 0)) throw UsageError(cmd + ": --noise-ohm must be > 0");
     try {
         for (const auto& p : splitList(ap.get("plants"))) plants.push_back(&analysis::plantCase(p));
     } catch (const std::invalid_argument& e) {
         throw UsageError(cmd + ": --plants: " + e.what());
     }
     if (plants.empty()) throw UsageError(cmd + ": --plants is empty");
-    std::vector<std::string> filters;
-    {
-        const std::string f = ap.get("filter");
-        const auto names = est::estimatorNames();
-        const auto chosen = f == "all" ? names : splitList(f);
-        for (const auto& n : chosen) {
-            if (std::find(names.begin(), names.end(), n) == names.end())
-                throw UsageError(cmd + ": --filter: unknown filter '" + n.substr(0, 40) + "'");
-            if (n != "openloop") filters.push_back(n);
-        }
-        filters.push_back("openloop");  // the reference every verdict needs
+    const auto names = est::estimatorNames();
+    const std::string f = ap.get("filter");
+    for (const auto& n : f == "all" ? names : splitList(f)) {
+        if (std::find(names.begin(), names.end(), n) == names.end())
+            throw UsageError(cmd + ": --filter: unknown filter '" + n.substr(0, 40) + "'");
+        if (n != "openloop") mx.filters.push_back(n);
     }
-    std::size_t threads = std::max(1u, std::thread::hardware_concurrency());
+    mx.filters.push_back("openloop");  // the reference every verdict needs
+    const auto rec = std::find(mx.filters.begin(), mx.filters.end(), std::string(kRecommended));
+    if (rec != mx.filters.end()) mx.recommended = rec - mx.filters.begin();
+    mx.threads = std::max(1u, std::thread::hardware_concurrency());
     if (ap.has("threads")) {
         const long long t = ap.integer("threads");
         if (t < 1 || t > 256) throw UsageError(cmd + ": --threads must be in [1, 256]");
-        threads = std::size_t(t);
+        mx.threads = std::size_t(t);
     }
+}
 
-    std::vector<std::pair<std::string, Waveform>> waves;
-    std::string paramsLabel;
+// The files the options name: the parameter set, the rig file, the waveforms (input errors throw
+// std::exception naming the file; a bad --voltage-scale is a UsageError).
+void readInputs(const ArgParser& ap, const std::string& cmd, Matrix& mx) {
+    mx.paramsLabel = ap.get("params");
+    if (mx.paramsLabel.empty())
+        mx.paramsLabel = mx.setup.system == SystemKind::Beam ? "thesis-table-6.1" : "thesis-table-3.1";
+    mx.setup.filterSet = loadParams(mx.paramsLabel);
+    mx.setup.filterSet.validateOrThrow();
+    mx.rigLabel = ap.has("rig") ? ap.get("rig") : std::string("simulated");
+    mx.setup.rig = ap.has("rig") ? dev::loadRigConfig(ap.get("rig")) : dev::defaultSimulatedRig();
+    const double scale = ap.has("voltage-scale") ? ap.number("voltage-scale")
+                                                 : defaultVoltageScale(mx.setup.filterSet, mx.setup.system);
+    if (!(scale > 0)) throw UsageError(cmd + ": --voltage-scale must be > 0");
+    for (const auto& w : splitList(ap.get("waveforms"))) {
+        const Waveform base = loadWaveform(w);
+        mx.waves.emplace_back(w, scale == 1.0 ? base : scaled(base, scale));
+    }
+    if (mx.waves.empty()) throw UsageError(cmd + ": --waveforms is empty");
+}
+
+void scoreRun(const Matrix& mx, const est::EstimatorSettings& settings, Run& r) {
     try {
-        paramsLabel = ap.get("params");
-        if (paramsLabel.empty()) paramsLabel = setup.system == SystemKind::Beam ? "thesis-table-6.1" : "thesis-table-3.1";
-        setup.filterSet = loadParams(paramsLabel);
-        setup.filterSet.validateOrThrow();
-        setup.rig = ap.has("rig") ? dev::loadRigConfig(ap.get("rig")) : dev::defaultSimulatedRig();
-        const double scale =
-            ap.has("voltage-scale") ? ap.number("voltage-scale") : defaultVoltageScale(setup.filterSet, setup.system);
-        if (!(scale > 0)) throw UsageError(cmd + ": --voltage-scale must be > 0");
-        for (const auto& w : splitList(ap.get("waveforms"))) {
-            const Waveform base = loadWaveform(w);
-            waves.emplace_back(w, scale == 1.0 ? base : scaled(base, scale));
+        const app::EvaluationRecord rec =
+            app::makeEvaluationRecord(mx.setup, analysis::plantCase(r.plant), mx.waves[r.wave].second, r.seed);
+        const est::EstimationInput in = rec.input();
+        for (const auto& f : mx.filters) {
+            auto e = est::makeEstimator(f, mx.setup.filterSet, mx.setup.system, settings);
+            r.metrics.push_back(est::runEstimator(*e, in));
         }
-    } catch (const UsageError&) {
-        throw;
+        r.limits = rec.limits;
+        const auto fig = [](const est::RunMetrics& m) {
+            return analysis::RunFigures{m.rmse_true_mm, m.max_err_true_mm, m.cover2sigma_true};
+        };
+        if (mx.recommended >= 0)
+            r.verdict = analysis::runVerdict(mx.setup.system, r.plant, fig(r.metrics[std::size_t(mx.recommended)]),
+                                             fig(r.metrics.back()));
     } catch (const std::exception& e) {
-        std::cerr << "error: " << e.what() << "\n";
-        return kInputError;
+        r.error = e.what();
     }
-    if (waves.empty()) throw UsageError(cmd + ": --waveforms is empty");
+}
 
-    std::vector<Run> runs;
-    for (const auto* p : plants)
-        for (const auto& [name, w] : waves)
-            for (long long s = 0; s < nSeeds; ++s) {
-                Run r;
-                r.plant = p->name;
-                r.waveform = name;
-                r.seed = std::uint64_t(firstSeed + s);
-                runs.push_back(r);
-            }
-
-    int argc = 1;
-    char argv0[] = "smasense-cli";
-    char* argv[] = {argv0, nullptr};
-    QCoreApplication qapp(argc, argv);
-
+// Every run, on mx.threads QThreads (the rig chain's devices need a Qt thread), with a progress
+// line and an ETA on stderr.
+void runMatrix(Matrix& mx, bool progress) {
     est::EstimatorSettings settings;
-    if (setup.chain == app::EvaluationChain::Constant) settings.r = setup.constantNoise_ohm * setup.constantNoise_ohm;
+    if (mx.setup.chain == app::EvaluationChain::Constant)
+        settings.r = mx.setup.constantNoise_ohm * mx.setup.constantNoise_ohm;
     const auto t0 = std::chrono::steady_clock::now();
     std::atomic<std::size_t> next{0}, done{0};
     std::mutex progressMutex;
-    const bool progress = !ap.isSet("quiet");
     const bool tty = ::isatty(2);
     auto work = [&] {
-        for (std::size_t i; (i = next.fetch_add(1)) < runs.size();) {
-            Run& r = runs[i];
-            try {
-                const Waveform& w =
-                    std::find_if(waves.begin(), waves.end(), [&](const auto& x) { return x.first == r.waveform; })->second;
-                const app::EvaluationRecord rec = app::makeEvaluationRecord(setup, analysis::plantCase(r.plant), w, r.seed);
-                const est::EstimationInput in = rec.input();
-                for (const auto& f : filters) {
-                    auto e = est::makeEstimator(f, setup.filterSet, setup.system, settings);
-                    r.metrics.push_back(est::runEstimator(*e, in));
-                }
-                r.limits = rec.limits;
-                const auto fig = [](const est::RunMetrics& m) {
-                    return analysis::RunFigures{m.rmse_true_mm, m.max_err_true_mm, m.cover2sigma_true};
-                };
-                const auto it = std::find(filters.begin(), filters.end(), std::string(kRecommended));
-                if (it != filters.end())
-                    r.verdict = analysis::runVerdict(setup.system, r.plant, fig(r.metrics[std::size_t(it - filters.begin())]),
-                                                     fig(r.metrics.back()));
-            } catch (const std::exception& e) {
-                r.error = e.what();
-            }
+        for (std::size_t i; (i = next.fetch_add(1)) < mx.runs.size();) {
+            scoreRun(mx, settings, mx.runs[i]);
             const std::size_t n = ++done;
-            if (progress) {
-                std::lock_guard<std::mutex> lock(progressMutex);
-                const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-                std::fprintf(stderr, "%sevaluate: %zu / %zu runs, %.0f s, ETA %.0f s%s", tty ? "\r" : "", n, runs.size(),
-                             el, el / double(n) * double(runs.size() - n), tty ? "   " : "\n");
-            }
+            if (!progress) continue;
+            std::lock_guard<std::mutex> lock(progressMutex);
+            const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            std::fprintf(stderr, "%sevaluate: %zu / %zu runs, %.0f s, ETA %.0f s%s", tty ? "\r" : "", n,
+                         mx.runs.size(), el, el / double(n) * double(mx.runs.size() - n), tty ? "   " : "\n");
         }
     };
     std::vector<std::unique_ptr<QThread>> pool;
-    for (std::size_t k = 1; k < std::min(threads, runs.size()); ++k) {
+    for (std::size_t k = 1; k < std::min(mx.threads, mx.runs.size()); ++k) {
         pool.emplace_back(QThread::create(work));
         pool.back()->start();
     }
     work();
     for (auto& t : pool) t->wait();
     if (progress && tty) std::fprintf(stderr, "\n");
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    mx.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
 
-    // Pooled per filter; the recommended estimator's verdicts.
-    std::vector<Pool> pools(filters.size());
-    int applies = 0, passes = 0, errors = 0;
-    for (const Run& r : runs) {
+Summary summarize(const Matrix& mx) {
+    Summary s;
+    s.pools.resize(mx.filters.size());
+    for (const Run& r : mx.runs) {
         if (!r.error.empty()) {
-            ++errors;
+            ++s.errors;
             continue;
         }
-        for (std::size_t f = 0; f < filters.size(); ++f) pools[f].add(r.metrics[f]);
-        if (r.verdict.applies) ++applies;
-        if (r.verdict.pass && r.verdict.applies) ++passes;
+        for (std::size_t f = 0; f < mx.filters.size(); ++f) s.pools[f].add(r.metrics[f]);
+        if (r.verdict.applies) ++s.applies;
+        if (r.verdict.pass && r.verdict.applies) ++s.passes;
     }
-    const auto rec = std::find(filters.begin(), filters.end(), std::string(kRecommended));
-    const std::string bandVerdict =
-        rec == filters.end() ? std::string()
-                             : analysis::pooledBandVerdict(pools[std::size_t(rec - filters.begin())].cover1(),
-                                                           pools[std::size_t(rec - filters.begin())].cover2());
-
-    if (ap.isSet("json")) {
-        json::Value j;
-        j.set("chain", chain);
-        j.set("system", toString(setup.system));
-        j.set("params", paramsLabel);
-        j.set("rig", ap.has("rig") ? ap.get("rig") : std::string("simulated"));
-        json::Array jruns;
-        for (const Run& r : runs) {
-            json::Value jr;
-            jr.set("plant", r.plant);
-            jr.set("waveform", r.waveform);
-            jr.set("seed", double(r.seed));
-            if (!r.error.empty()) jr.set("error", r.error);
-            json::Value jf;
-            for (std::size_t f = 0; f < r.metrics.size(); ++f) jf.set(filters[f], metricsJson(r.metrics[f]));
-            jr.set("filters", jf);
-            if (rec != filters.end() && r.error.empty()) {
-                jr.set("target", r.verdict.applies);
-                jr.set("pass", r.verdict.pass);
-                if (!r.verdict.why.empty()) jr.set("why", r.verdict.why);
-            }
-            if (!r.limits.empty()) jr.set("limits_applied", double(r.limits.size()));
-            jruns.push_back(jr);
-        }
-        j.set("runs", json::Value(jruns));
-        json::Value jp;
-        for (std::size_t f = 0; f < filters.size(); ++f) {
-            json::Value x;
-            x.set("runs", double(pools[f].runs));
-            x.set("rmse_true_mm", numberOrNull(pools[f].rmse()));
-            x.set("max_err_true_mm", numberOrNull(pools[f].max));
-            x.set("cover1sigma_true", numberOrNull(pools[f].cover1()));
-            x.set("cover2sigma_true", numberOrNull(pools[f].cover2()));
-            x.set("mean_nis", numberOrNull(pools[f].meanNis()));
-            x.set("us_per_step", numberOrNull(pools[f].usPerStep()));
-            jp.set(filters[f], x);
-        }
-        j.set("pooled", jp);
-        json::Value jv;
-        jv.set("runs_with_target", double(applies));
-        jv.set("runs_passed", double(passes));
-        jv.set("band_pass", bandVerdict.empty());
-        if (!bandVerdict.empty()) jv.set("band_why", bandVerdict);
-        j.set("verdict", jv);
-        j.set("errors", double(errors));
-        j.set("seconds", seconds);
-        printJson(j);
-        return errors ? kInputError : kOk;
+    if (mx.recommended >= 0) {
+        const Pool& p = s.pools[std::size_t(mx.recommended)];
+        s.bandVerdict = analysis::pooledBandVerdict(p.cover1(), p.cover2());
     }
+    return s;
+}
 
-    std::cout << "Evaluation: chain " << chain << ", " << toString(setup.system) << ", params " << paramsLabel << ", "
-              << runs.size() << " runs in " << fixed(seconds, 1) << " s on " << threads << " threads\n";
+json::Value poolJson(const Pool& p) {
+    json::Value x;
+    x.set("runs", double(p.runs));
+    x.set("rmse_true_mm", numberOrNull(p.rmse()));
+    x.set("max_err_true_mm", numberOrNull(p.max));
+    x.set("cover1sigma_true", numberOrNull(p.cover1()));
+    x.set("cover2sigma_true", numberOrNull(p.cover2()));
+    x.set("mean_nis", numberOrNull(p.meanNis()));
+    x.set("us_per_step", numberOrNull(p.usPerStep()));
+    return x;
+}
+
+void printJsonReport(const Matrix& mx, const Summary& s) {
+    json::Value j;
+    j.set("chain", mx.chain);
+    j.set("system", toString(mx.setup.system));
+    j.set("params", mx.paramsLabel);
+    j.set("rig", mx.rigLabel);
+    json::Array jruns;
+    for (const Run& r : mx.runs) {
+        json::Value jr;
+        jr.set("plant", r.plant);
+        jr.set("waveform", r.waveform);
+        jr.set("seed", double(r.seed));
+        if (!r.error.empty()) jr.set("error", r.error);
+        json::Value jf;
+        for (std::size_t f = 0; f < r.metrics.size(); ++f) jf.set(mx.filters[f], metricsJson(r.metrics[f]));
+        jr.set("filters", jf);
+        if (mx.recommended >= 0 && r.error.empty()) {
+            jr.set("target", r.verdict.applies);
+            jr.set("pass", r.verdict.pass);
+            if (!r.verdict.why.empty()) jr.set("why", r.verdict.why);
+        }
+        if (!r.limits.empty()) jr.set("limits_applied", double(r.limits.size()));
+        jruns.push_back(jr);
+    }
+    j.set("runs", json::Value(jruns));
+    json::Value jp;
+    for (std::size_t f = 0; f < mx.filters.size(); ++f) jp.set(mx.filters[f], poolJson(s.pools[f]));
+    j.set("pooled", jp);
+    json::Value jv;
+    jv.set("runs_with_target", double(s.applies));
+    jv.set("runs_passed", double(s.passes));
+    jv.set("band_pass", s.bandVerdict.empty());
+    if (!s.bandVerdict.empty()) jv.set("band_why", s.bandVerdict);
+    j.set("verdict", jv);
+    j.set("errors", double(s.errors));
+    j.set("seconds", mx.seconds);
+    printJson(j);
+}
+
+void printTable(const Matrix& mx, const Summary& s) {
+    std::cout << "Evaluation: chain " << mx.chain << ", " << toString(mx.setup.system) << ", params " << mx.paramsLabel
+              << ", " << mx.runs.size() << " runs in " << fixed(mx.seconds, 1) << " s on " << mx.threads << " threads\n";
     std::cout << "  plant     waveform          seed  filter        rmse_mm  max_mm  cover1  cover2  mean_nis  "
                  "us/step  verdict\n";
-    for (const Run& r : runs) {
+    for (const Run& r : mx.runs) {
+        const std::string head = "  " + padRight(r.plant, 9) + " " + padRight(r.waveform, 17) + cell(double(r.seed), 0, 5);
         if (!r.error.empty()) {
-            std::cout << "  " << padRight(r.plant, 9) << " " << padRight(r.waveform, 17) << cell(double(r.seed), 0, 5)
-                      << "  error: " << r.error << "\n";
+            std::cout << head << "  error: " << r.error << "\n";
             continue;
         }
-        for (std::size_t f = 0; f < filters.size(); ++f) {
+        for (std::size_t f = 0; f < mx.filters.size(); ++f) {
             const auto& m = r.metrics[f];
             std::string verdict = "-";
-            if (filters[f] == kRecommended && r.verdict.applies) verdict = r.verdict.pass ? "met" : "MISSED: " + r.verdict.why;
-            else if (filters[f] == kRecommended && !r.verdict.pass) verdict = "MISSED: " + r.verdict.why;
-            std::cout << "  " << padRight(r.plant, 9) << " " << padRight(r.waveform, 17) << cell(double(r.seed), 0, 5)
-                      << "  " << padRight(filters[f], 12) << cell(m.rmse_true_mm, 4, 9) << cell(m.max_err_true_mm, 3, 8)
-                      << cell(m.cover1sigma_true, 3, 8) << cell(m.cover2sigma_true, 3, 8) << cell(m.mean_nis, 2, 10)
-                      << cell(m.us_per_step, 2, 9) << "  " << verdict << "\n";
+            if (std::ptrdiff_t(f) == mx.recommended && (r.verdict.applies || !r.verdict.pass))
+                verdict = r.verdict.pass ? "met" : "MISSED: " + r.verdict.why;
+            std::cout << head << "  " << padRight(mx.filters[f], 12) << cell(m.rmse_true_mm, 4, 9)
+                      << cell(m.max_err_true_mm, 3, 8) << cell(m.cover1sigma_true, 3, 8) << cell(m.cover2sigma_true, 3, 8)
+                      << cell(m.mean_nis, 2, 10) << cell(m.us_per_step, 2, 9) << "  " << verdict << "\n";
         }
     }
     std::cout << "pooled:\n";
-    for (std::size_t f = 0; f < filters.size(); ++f)
-        std::cout << "  " << padRight(filters[f], 12) << " runs " << pools[f].runs << "  rmse " << cell(pools[f].rmse(), 4, 7)
-                  << "  max " << cell(pools[f].max, 3, 6) << "  cover1 " << cell(pools[f].cover1(), 3, 5) << "  cover2 "
-                  << cell(pools[f].cover2(), 3, 5) << "  mean NIS " << cell(pools[f].meanNis(), 2, 5) << "  "
-                  << cell(pools[f].usPerStep(), 2, 5) << " us/step\n";
-    if (rec != filters.end()) {
-        std::cout << "targets (" << kRecommended << "): " << passes << " of " << applies << " runs met";
-        std::cout << "; pooled band " << (bandVerdict.empty() ? std::string("met") : "MISSED: " + bandVerdict) << "\n";
+    for (std::size_t f = 0; f < mx.filters.size(); ++f) {
+        const Pool& p = s.pools[f];
+        std::cout << "  " << padRight(mx.filters[f], 12) << " runs " << p.runs << "  rmse " << cell(p.rmse(), 4, 7)
+                  << "  max " << cell(p.max, 3, 6) << "  cover1 " << cell(p.cover1(), 3, 5) << "  cover2 "
+                  << cell(p.cover2(), 3, 5) << "  mean NIS " << cell(p.meanNis(), 2, 5) << "  "
+                  << cell(p.usPerStep(), 2, 5) << " us/step\n";
     }
-    if (errors) std::cout << errors << " runs failed (see their rows)\n";
-    return errors ? kInputError : kOk;
+    if (mx.recommended >= 0)
+        std::cout << "targets (" << kRecommended << "): " << s.passes << " of " << s.applies << " runs met; pooled band "
+                  << (s.bandVerdict.empty() ? std::string("met") : "MISSED: " + s.bandVerdict) << "\n";
+    if (s.errors) std::cout << s.errors << " runs failed (see their rows)\n";
+}
+
+} // namespace
+
+int evaluateCommand(const Args& args) {
+    const std::string cmd = "smasense-cli evaluate";
+    ArgParser ap(cmd, kSynopsis);
+    declareOptions(ap);
+    if (!ap.parse(args)) return kOk;
+
+    Matrix mx;
+    std::vector<const analysis::PlantCase*> plants;
+    long long nSeeds = 0, firstSeed = 0;
+    readUsage(ap, cmd, mx, plants, nSeeds, firstSeed);
+    try {
+        readInputs(ap, cmd, mx);
+    } catch (const UsageError&) {
+        throw;
+    } catch (const std::exception& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return kInputError;
+    }
+    for (const auto* p : plants)
+        for (std::size_t w = 0; w < mx.waves.size(); ++w)
+            for (long long k = 0; k < nSeeds; ++k) {
+                Run r;
+                r.plant = p->name;
+                r.waveform = mx.waves[w].first;
+                r.wave = w;
+                r.seed = std::uint64_t(firstSeed + k);
+                mx.runs.push_back(r);
+            }
+
+    int argc = 1;
+    char argv0[] = "smasense-cli";
+    char* argv[] = {argv0, nullptr};
+    QCoreApplication qapp(argc, argv);  // the rig chain's devices are QObjects
+    runMatrix(mx, !ap.isSet("quiet"));
+    const Summary s = summarize(mx);
+    if (ap.isSet("json")) printJsonReport(mx, s);
+    else printTable(mx, s);
+    return s.errors ? kInputError : kOk;
 }
 
 } // namespace sma::cli
