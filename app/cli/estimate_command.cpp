@@ -40,6 +40,68 @@ json::Value metricsJson(const est::RunMetrics& m) {
     return j;
 }
 
+// The columns of `estimate --out`: the inputs, the estimates, each learned parameter and its sd,
+// and the displacement references the recording has.
+std::vector<std::string> estimateColumns(const std::vector<std::string>& parameterNames, const est::EstimationInput& in) {
+    std::vector<std::string> cols{"t_s",       "V_sma_V", "R_meas_ohm", "T_est_C", "sigma_est_MPa",
+                                  "xi_est",    "xiS_est", "delta_est_mm", "delta_sd_mm", "R_pred_ohm",
+                                  "innov_ohm", "nis",     "P_T",        "P_sigma", "zone_est"};
+    for (const auto& n : parameterNames) cols.push_back(n + "_est");
+    for (const auto& n : parameterNames) cols.push_back(n + "_sd");  // the filter's sd of each (empty: none)
+    if (in.deltaMeas) cols.push_back("delta_meas_mm");
+    if (in.deltaTrue) cols.push_back("delta_true_mm");
+    return cols;
+}
+
+// One row of estimateColumns() for sample k; returns the number of values written.
+std::size_t fillEstimateRow(const est::EstimationInput& in, std::size_t k, const est::Estimate& s,
+                            std::size_t nParams, std::vector<double>& row) {
+    std::size_t c = 0;
+    for (double v : {in.t[k], in.V[k], in.R[k], s.T_C, s.sigma_MPa, s.xi, s.xiS, s.delta_mm, s.delta_sd_mm,
+                     s.R_pred_ohm, s.innov_ohm, s.nis, s.P_T, s.P_sigma, static_cast<double>(s.zone)})
+        row[c++] = v;
+    for (std::size_t i = 0; i < nParams; ++i) row[c++] = s.params[i];
+    for (std::size_t i = 0; i < nParams; ++i) row[c++] = s.paramsSd[i];
+    if (in.deltaMeas) row[c++] = (*in.deltaMeas)[k];
+    if (in.deltaTrue) row[c++] = (*in.deltaTrue)[k];
+    return c;
+}
+
+void printJsonReport(const std::string& inPath, const std::string& paramsLabel, SystemKind system,
+                     const est::EstimationInput& input, const std::vector<est::RunMetrics>& results) {
+    json::Value j;
+    j.set("in", inPath);
+    j.set("params", paramsLabel);
+    j.set("system", toString(system));
+    j.set("steps", static_cast<double>(input.t.size()));
+    json::Value filters;
+    for (const auto& m : results) filters.set(m.filter, metricsJson(m));
+    j.set("filters", filters);
+    printJson(j);
+}
+
+void printTable(const std::string& inPath, const std::string& paramsLabel, SystemKind system,
+                const est::EstimatorSettings& settings, const est::EstimationInput& input,
+                const std::vector<est::RunMetrics>& results) {
+    const bool truth = input.deltaTrue != nullptr;
+    std::cout << "Estimation on " << inPath << " (" << input.t.size() << " samples, params " << paramsLabel << ", "
+              << toString(system) << ", r " << fixed(settings.r, 5) << " ohm^2)\n";
+    std::cout << "  filter         us/step   rmse_mm  max_err_mm  mean_nis";
+    if (truth) std::cout << "  rmse_true  max_true  cover1sd  cover2sd";
+    std::cout << "\n";
+    for (const auto& m : results) {
+        std::string name = m.filter;
+        name.resize(12, ' ');
+        std::cout << "  " << name << cell(m.us_per_step, 2, 10) << cell(m.rmse_mm, 4, 10) << cell(m.max_err_mm, 4, 12)
+                  << cell(m.mean_nis, 3, 10);
+        if (truth)
+            std::cout << cell(m.rmse_true_mm, 4, 11) << cell(m.max_err_true_mm, 4, 10) << cell(m.cover1sigma_true, 3, 10)
+                      << cell(m.cover2sigma_true, 3, 10);
+        std::cout << "\n";
+        if (m.diverged) std::cout << "  warning: " << m.filter << " diverged at t = " << fixed(m.diverged_at_s, 3) << " s\n";
+    }
+}
+
 } // namespace
 
 int estimateCommand(const Args& args) {
@@ -125,14 +187,8 @@ int estimateCommand(const Args& args) {
         std::function<void(size_t, const est::Estimate&)> sink;
         std::vector<double> row;
         if (f == 0 && ap.maybe("out")) {
-            std::vector<std::string> cols{"t_s",    "V_sma_V",     "R_meas_ohm", "T_est_C",   "sigma_est_MPa",
-                                          "xi_est", "xiS_est",     "delta_est_mm", "delta_sd_mm", "R_pred_ohm",
-                                          "innov_ohm", "nis",      "P_T",        "P_sigma",   "zone_est"};
             const auto pn = e->parameterNames();
-            for (const auto& n : pn) cols.push_back(n + "_est");
-            for (const auto& n : pn) cols.push_back(n + "_sd");  // the filter's sd of each (empty: none)
-            if (input.deltaMeas) cols.push_back("delta_meas_mm");
-            if (input.deltaTrue) cols.push_back("delta_true_mm");
+            const std::vector<std::string> cols = estimateColumns(pn, input);
             RecordingInfo info;
             info.appVersion = SMA_APP_VERSION;
             info.params = paramsLabel;
@@ -146,17 +202,8 @@ int estimateCommand(const Args& args) {
                 return kInputError;
             }
             row.resize(cols.size());
-            sink = [&, pn](size_t k, const est::Estimate& s) {
-                size_t c = 0;
-                for (double v : {input.t[k], input.V[k], input.R[k], s.T_C, s.sigma_MPa, s.xi, s.xiS, s.delta_mm,
-                                 s.delta_sd_mm, s.R_pred_ohm, s.innov_ohm, s.nis, s.P_T, s.P_sigma,
-                                 static_cast<double>(s.zone)})
-                    row[c++] = v;
-                for (size_t i = 0; i < pn.size(); ++i) row[c++] = s.params[i];
-                for (size_t i = 0; i < pn.size(); ++i) row[c++] = s.paramsSd[i];
-                if (input.deltaMeas) row[c++] = (*input.deltaMeas)[k];
-                if (input.deltaTrue) row[c++] = (*input.deltaTrue)[k];
-                writer->appendRow(row.data(), c);
+            sink = [&, n = pn.size()](size_t k, const est::Estimate& x) {
+                writer->appendRow(row.data(), fillEstimateRow(input, k, x, n, row));
             };
         }
         results.push_back(est::runEstimator(*e, input, sink));
@@ -164,36 +211,8 @@ int estimateCommand(const Args& args) {
         writer.reset();
     }
 
-    if (ap.isSet("json")) {
-        json::Value j;
-        j.set("in", inPath);
-        j.set("params", paramsLabel);
-        j.set("system", toString(system));
-        j.set("steps", static_cast<double>(input.t.size()));
-        json::Value filters;
-        for (const auto& m : results) filters.set(m.filter, metricsJson(m));
-        j.set("filters", filters);
-        printJson(j);
-    } else {
-        const bool truth = input.deltaTrue != nullptr;
-        std::cout << "Estimation on " << inPath << " (" << input.t.size() << " samples, params " << paramsLabel
-                  << ", " << toString(system) << ", r " << fixed(settings.r, 5) << " ohm^2)\n";
-        std::cout << "  filter         us/step   rmse_mm  max_err_mm  mean_nis";
-        if (truth) std::cout << "  rmse_true  max_true  cover1sd  cover2sd";
-        std::cout << "\n";
-        for (const auto& m : results) {
-            std::string name = m.filter;
-            name.resize(12, ' ');
-            std::cout << "  " << name << cell(m.us_per_step, 2, 10) << cell(m.rmse_mm, 4, 10)
-                      << cell(m.max_err_mm, 4, 12) << cell(m.mean_nis, 3, 10);
-            if (truth)
-                std::cout << cell(m.rmse_true_mm, 4, 11) << cell(m.max_err_true_mm, 4, 10)
-                          << cell(m.cover1sigma_true, 3, 10) << cell(m.cover2sigma_true, 3, 10);
-            std::cout << "\n";
-            if (m.diverged)
-                std::cout << "  warning: " << m.filter << " diverged at t = " << fixed(m.diverged_at_s, 3) << " s\n";
-        }
-    }
+    if (ap.isSet("json")) printJsonReport(inPath, paramsLabel, system, input, results);
+    else printTable(inPath, paramsLabel, system, settings, input, results);
     for (const auto& m : results)
         if (m.diverged && names.size() == 1) return kRuntimeError;
     return kOk;
