@@ -49,6 +49,7 @@ struct Run {
     std::vector<est::RunMetrics> metrics;  // in the order of the filter list (open loop included)
     analysis::Verdict verdict;             // the recommended estimator's, when it ran
     std::vector<std::string> limits;
+    ModelAdjust wire;                      // the simulated wire against the set (drawn for "prior")
     std::string error;
 };
 
@@ -237,6 +238,7 @@ void scoreRun(const Matrix& mx, const est::EstimatorSettings& settings, Run& r) 
             r.metrics.push_back(est::runEstimator(*e, in));
         }
         r.limits = rec.limits;
+        r.wire = rec.wire;
         const auto fig = [](const est::RunMetrics& m) {
             return analysis::RunFigures{m.rmse_true_mm, m.max_err_true_mm, m.cover2sigma_true};
         };
@@ -324,6 +326,15 @@ void printJsonReport(const Matrix& mx, const Summary& s) {
         jr.set("waveform", r.waveform);
         jr.set("seed", double(r.seed));
         if (!r.error.empty()) jr.set("error", r.error);
+        if (analysis::plantCase(r.plant).fromPrior) {
+            json::Value jw;
+            jw.set("h_scale", r.wire.hScale);
+            jw.set("cv_scale", r.wire.cvScale);
+            jw.set("dTtr_C", r.wire.dTtr_C);
+            jw.set("Rs_ohm", r.wire.Rseries_ohm);
+            jw.set("Ks_scale", r.wire.stiffScale);
+            jr.set("wire", jw);
+        }
         json::Value jf;
         for (std::size_t f = 0; f < r.metrics.size(); ++f) jf.set(mx.filters[f], metricsJson(r.metrics[f]));
         jr.set("filters", jf);

@@ -77,8 +77,12 @@ EvaluationRecord rigChain(const EvaluationSetup& s, const analysis::PlantCase& p
 
 EvaluationRecord makeEvaluationRecord(const EvaluationSetup& setup, const analysis::PlantCase& plant,
                                       const Waveform& wave, std::uint64_t seed) {
-    return setup.chain == EvaluationChain::Constant ? constantChain(setup, plant, wave, seed)
-                                                    : rigChain(setup, plant, wave, seed);
+    analysis::PlantCase wire = plant;
+    if (plant.fromPrior) wire.adjust = analysis::priorDraw(setup.filterSet.uncertainty, seed);
+    EvaluationRecord r = setup.chain == EvaluationChain::Constant ? constantChain(setup, wire, wave, seed)
+                                                                  : rigChain(setup, wire, wave, seed);
+    r.wire = wire.adjust;
+    return r;
 }
 
 } // namespace sma::app

@@ -21,6 +21,7 @@ enum class EvaluationChain { Constant, Rig };
 struct EvaluationRecord {
     std::vector<double> t, V, R, Rvar, deltaMeas, deltaTrue, Ttrue;
     std::vector<std::string> limits;  // what the rig's limits did (rig chain)
+    ModelAdjust wire;                 // how the simulated wire differs from the filters' set
     // The channels as an estimator input (points into this record: keep it alive).
     est::EstimationInput input() const;
 };

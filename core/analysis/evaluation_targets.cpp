@@ -1,6 +1,8 @@
 #include "analysis/evaluation_targets.h"
 
+#include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <stdexcept>
 
 namespace sma::analysis {
@@ -23,7 +25,36 @@ std::string fmt(const char* f, double a, double b) {
     return buf;
 }
 
+// SplitMix64 (Steele, Lea, Flood 2014): a tiny generator whose sequence is fixed by its
+// definition, unlike std::normal_distribution's, so a seed names the same wire everywhere.
+std::uint64_t splitMix(std::uint64_t& s) {
+    std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+}
+
+double uniform01(std::uint64_t& s) { return (double(splitMix(s) >> 11) + 0.5) * 0x1.0p-53; }
+
+// Box-Muller: one standard normal from two uniforms.
+double standardNormal(std::uint64_t& s) {
+    const double u1 = uniform01(s), u2 = uniform01(s);
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+}
+
 } // namespace
+
+ModelAdjust priorDraw(const ParameterUncertainty& u, std::uint64_t seed) {
+    std::uint64_t s = seed * 0x2545F4914F6CDD1Dull + 0x5851F42D4C957F2Dull;
+    ModelAdjust a;
+    a.hScale = std::exp(u.h_rel_sd * standardNormal(s));
+    a.cvScale = std::exp(u.Cv_rel_sd * standardNormal(s));
+    a.dTtr_C = u.transformation_T_sd_C * standardNormal(s);
+    // Leads and contacts only add resistance: the half of the prior a wire can have.
+    a.Rseries_ohm = u.R_series_sd_ohm * std::abs(standardNormal(s));
+    a.stiffScale = std::exp(u.stiffness_rel_sd * standardNormal(s));
+    return a;
+}
 
 const std::vector<PlantCase>& plantCases() {
     static const std::vector<PlantCase> c{
@@ -35,6 +66,8 @@ const std::vector<PlantCase>& plantCases() {
         {"rs0.2", "0.2 ohm of leads and contacts in series", adjust(1, 1, 0, 0.2, 1)},
         {"ks1.05", "bias stiffness (Ks or EI) x 1.05", adjust(1, 1, 0, 0, 1.05)},
         {"combined", "h x 0.9, Cv x 0.9 and +5 °C together", adjust(0.9, 0.9, 5, 0, 1)},
+        {"prior", "a wire drawn per seed from the set's stated uncertainty (tests the band)", adjust(1, 1, 0, 0, 1),
+         true},
     };
     return c;
 }

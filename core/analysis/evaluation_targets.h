@@ -2,9 +2,11 @@
 // The evaluation matrix of `smasense-cli evaluate`: the named plant cases (how the simulated
 // wire differs from the filter's set) and the accuracy and band targets the recommended
 // estimator is held to on the rig's signal chain. Pure functions, so each rule is tested alone.
+#include <cstdint>
 #include <string>
 #include <vector>
 
+#include "model/parameter_uncertainty.h"
 #include "model/sma_model.h"
 
 namespace sma::analysis {
@@ -13,9 +15,19 @@ struct PlantCase {
     std::string name;         // as given to --plants
     std::string description;  // for --help and the docs
     ModelAdjust adjust;       // the simulated wire = deviated(set, system, adjust)
+    bool fromPrior = false;   // "prior": adjust is drawn per seed (priorDraw), not fixed
 };
 
-// matched, h0.9, h1.3, cv0.9, T+5, rs0.2, ks1.05, combined (h x0.9, Cv x0.9, +5 °C).
+// A wire drawn from the set's own stated uncertainty (the selfsense priors): ln h-scale,
+// ln Cv-scale, the temperature shift and ln Ks-scale, each Gaussian with the stated sd, the
+// series resistance half-normal (leads only add), from a generator seeded by `seed` alone (the same wire on every machine).
+// Over such draws a Bayesian band is calibrated by construction (68 % / 95 %), whereas on a
+// fixed wire near the prior's centre it is wider than the error: the "prior" plant case is
+// the test of the band itself.
+ModelAdjust priorDraw(const ParameterUncertainty& u, std::uint64_t seed);
+
+// matched, h0.9, h1.3, cv0.9, T+5, rs0.2, ks1.05, combined (h x0.9, Cv x0.9, +5 °C), prior
+// (a wire drawn from the set's uncertainty per seed).
 const std::vector<PlantCase>& plantCases();
 // Throws std::invalid_argument naming the case and listing the known ones.
 const PlantCase& plantCase(const std::string& name);

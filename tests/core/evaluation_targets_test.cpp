@@ -9,7 +9,7 @@ using namespace sma::analysis;
 TEST(EvaluationTargets, PlantCasesAreTheIssuesNamedCases) {
     std::vector<std::string> names;
     for (const auto& c : plantCases()) names.push_back(c.name);
-    EXPECT_EQ(names, (std::vector<std::string>{"matched", "h0.9", "h1.3", "cv0.9", "T+5", "rs0.2", "ks1.05", "combined"}));
+    EXPECT_EQ(names, (std::vector<std::string>{"matched", "h0.9", "h1.3", "cv0.9", "T+5", "rs0.2", "ks1.05", "combined", "prior"}));
     EXPECT_DOUBLE_EQ(plantCase("combined").adjust.hScale, 0.9);
     EXPECT_DOUBLE_EQ(plantCase("combined").adjust.cvScale, 0.9);
     EXPECT_DOUBLE_EQ(plantCase("combined").adjust.dTtr_C, 5.0);
@@ -60,4 +60,36 @@ TEST(EvaluationTargets, ThePooledBandMustBeCalibratedBothWays) {
     EXPECT_FALSE(pooledBandVerdict(0.99, 0.999).empty());  // far too wide
     EXPECT_FALSE(pooledBandVerdict(0.50, 0.95).empty());   // too narrow at 1σ
     EXPECT_FALSE(pooledBandVerdict(0.70, 0.88).empty());   // too narrow at 2σ
+}
+
+TEST(EvaluationTargets, PriorDrawsAreReproducibleAndFollowTheStatedSpreads) {
+    const ParameterUncertainty u;  // h 20 %, Cv 10 %, 3.5 °C, 0.3 ohm, 0.5 %
+    const ModelAdjust a = priorDraw(u, 7), b = priorDraw(u, 7), c = priorDraw(u, 8);
+    EXPECT_EQ(a.hScale, b.hScale);
+    EXPECT_EQ(a.dTtr_C, b.dTtr_C);
+    EXPECT_NE(a.hScale, c.hScale);
+    const int n = 4000;
+    double mh = 0, vh = 0, mT = 0, vT = 0, mK = 0, vK = 0, minRs = 1e9;
+    for (int s = 1; s <= n; ++s) {
+        const ModelAdjust d = priorDraw(u, std::uint64_t(s));
+        const double lh = std::log(d.hScale), lk = std::log(d.stiffScale);
+        mh += lh, vh += lh * lh, mT += d.dTtr_C, vT += d.dTtr_C * d.dTtr_C, mK += lk, vK += lk * lk;
+        minRs = std::min(minRs, d.Rseries_ohm);
+    }
+    // Sample moments of 4000 draws: the mean within ~4 standard errors, the sd within ~5 %.
+    EXPECT_NEAR(mh / n, 0.0, 4 * 0.2 / std::sqrt(n));
+    EXPECT_NEAR(std::sqrt(vh / n), 0.2, 0.01);
+    EXPECT_NEAR(mT / n, 0.0, 4 * 3.5 / std::sqrt(n));
+    EXPECT_NEAR(std::sqrt(vT / n), 3.5, 0.175);
+    EXPECT_NEAR(std::sqrt(vK / n), 0.005, 0.00025);
+    EXPECT_GE(minRs, 0.0);  // leads only add resistance
+}
+
+TEST(EvaluationTargets, ThePriorCaseDrawsItsWireAndHasOnlyTheBandTarget) {
+    EXPECT_TRUE(plantCase("prior").fromPrior);
+    EXPECT_FALSE(plantCase("matched").fromPrior);
+    const Verdict v = runVerdict(SystemKind::Spring, "prior", {1.0, 3.0, 0.9}, {0.3, 0.5, 0.1});
+    EXPECT_FALSE(v.applies);
+    EXPECT_TRUE(v.pass);
+    EXPECT_FALSE(runVerdict(SystemKind::Spring, "prior", {0.0, 0.0, 0.7}, {0.3, 0.5, 0.1}).pass);
 }
