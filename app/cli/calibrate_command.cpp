@@ -19,6 +19,7 @@
 #include "calibration/q_sweep.h"
 #include "calibration/stiffness_fit.h"
 #include "calibration/transformation_temperatures.h"
+#include "calibration/wire_fit.h"
 #include "cli/arg_parser.h"
 #include "cli/cli_output.h"
 #include "cli/commands.h"
@@ -40,6 +41,8 @@ const char* kCalibrateUsage =
     "  q-sweep        displacement RMSE of a filter over a grid of process noise q (4.3.3b, 4.4.3)\n"
     "  heat           fit the convection coefficients to a recording, open loop (4.4.4, Table 4.1)\n"
     "  temperatures   DSC transformation temperatures: zone overlap and zone algorithm (6.2)\n"
+    "  wire           fit resistivities, resistance model, pre-stress, heat balance, temperatures, stiffness\n"
+    "                 jointly to recordings with the laser (R and displacement), with intervals\n"
     "\n"
     "Run 'smasense-cli calibrate <what> --help' for the options of a workflow.\n";
 
@@ -480,6 +483,152 @@ int temperatures(const Args& args) {
     return kOk;
 }
 
+// Every "--in X" / "--in=X" of args (the option repeats), removed from args.
+std::vector<std::string> takeRepeated(Args& args, const std::string& name) {
+    std::vector<std::string> values;
+    Args rest;
+    for (std::size_t i = 0; i < args.size(); ++i) {
+        if (args[i] == "--" + name) {
+            if (i + 1 >= args.size()) throw UsageError("--" + name + " needs a value");
+            values.push_back(args[++i]);
+        } else if (args[i].rfind("--" + name + "=", 0) == 0) {
+            values.push_back(args[i].substr(name.size() + 3));
+        } else {
+            rest.push_back(args[i]);
+        }
+    }
+    args = rest;
+    return values;
+}
+
+std::vector<std::string> splitKeys(const std::string& s) {
+    std::vector<std::string> out;
+    std::string cur;
+    for (char c : s + ",") {
+        if (c == ',') {
+            if (!cur.empty()) out.push_back(cur);
+            cur.clear();
+        } else if (c != ' ') {
+            cur += c;
+        }
+    }
+    return out;
+}
+
+void printWireFit(const cal::WireFitResult& r, const std::string& out) {
+    const cal::WireModelFit& f = r.chosen;
+    std::cout << "Wire calibration on " << r.sources.size() << " recording(s) (" << r.samplesR << " R samples, "
+              << r.samplesDelta << " laser samples, " << toString(r.system) << ")\n"
+              << "  parameter            start         fitted        95 % interval              identified\n";
+    for (const auto& w : f.params) {
+        std::string key = w.key;
+        key.resize(19, ' ');
+        std::cout << "  " << key << "  " << pad(sci(w.start), 11) << "  " << pad(sci(w.fitted), 11) << "   ["
+                  << pad(sci(w.lo95), 10) << ", " << pad(sci(w.hi95), 10) << "]   "
+                  << (w.fixed ? "fixed" : w.identified ? "yes" : "no (prior)") << "\n";
+    }
+    std::cout << "  resistivity model    ";
+    for (const auto& c : r.candidates)
+        std::cout << (c.model == ResistivityModel::Mixture ? "mixture" : "modified") << " ln Z "
+                  << fixed(c.logEvidence, 1) << "   ";
+    std::cout << "-> " << (f.model == ResistivityModel::Mixture ? "mixture (3.43)" : "modified (6.35-6.36)")
+              << (r.modelDecided ? "" : ", undecided (margin < 3): the set's model kept") << "\n"
+              << "  noise                R " << sci(f.sR_ohm) << " ohm, laser " << sci(f.sDelta_mm) << " mm\n"
+              << "  R rmse               " << num(f.rmseR_before_ohm, 4) << " -> " << num(f.rmseR_after_ohm, 4)
+              << " ohm\n"
+              << "  displacement rmse    " << num(f.rmseDelta_before_mm, 4) << " -> " << num(f.rmseDelta_after_mm, 4)
+              << " mm (max " << num(f.maxDelta_after_mm, 4) << ")\n";
+    if (!r.notIdentified.empty()) {
+        std::cout << "  not identified       ";
+        for (std::size_t i = 0; i < r.notIdentified.size(); ++i) std::cout << (i ? ", " : "") << r.notIdentified[i];
+        std::cout << "\n                       (kept near the set's value; their spread is in the written set's "
+                     "\"uncertainty\")\n";
+    }
+    std::cout << "  search               " << f.iterations << " iterations, " << f.runs << " model runs, "
+              << fixed(r.seconds, 1) << " s\n"
+              << "  written              " << out << "\n";
+}
+
+int wire(const Args& argsIn) {
+    const std::string cmd = "smasense-cli calibrate wire";
+    Args args = argsIn;
+    const std::vector<std::string> ins = takeRepeated(args, "in");
+    ArgParser ap(cmd,
+                 "Fits, from recordings with the laser (R_meas_ohm and delta_meas_mm), jointly and by likelihood\n"
+                 "over both: the resistivities rhoA, rhoM and the series resistance, the resistance model (mixture\n"
+                 "3.43 or modified 6.35-6.36, by evidence), the pre-stress sigma0, the heat balance (h and Cv\n"
+                 "scales), a common shift of As, Af, Ms, Mf, the bias stiffness, the latent heat and eps_l. Each\n"
+                 "value gets a 95 % interval; what the records cannot tell is named and kept at the set's value.\n"
+                 "Needs a full and a partial cycle of the same wire (e.g. thesis-full and thesis-partial).\n"
+                 "Writes a NEW parameter file whose \"uncertainty\" is what is still unknown (docs/calibration.md).");
+    ap.option("in", "rec.csv", "a recording with t_s, V_sma_V, R_meas_ohm and delta_meas_mm (repeat for more)");
+    ap.option("params", "file|builtin", "the parameter set to start from (the prior's centre)");
+    ap.option("system", "spring|beam", "bias system (default: the first recording's, else spring)");
+    ap.option("fix", "KEYS", "comma-separated parameters to hold at the set's value (keys as printed)", "");
+    ap.option("model", "choose|mixture|modified", "resistance model: chosen by evidence, or given", "choose");
+    ap.option("substep", "S", "plant sub-step, s", "0.001");
+    ap.option("workers", "N", "threads", "2");
+    addOutOptions(ap);
+    ap.flag("json", "print the result as one JSON object");
+    if (!ap.parse(args)) return kOk;
+    if (ins.empty()) throw UsageError(cmd + ": --in is required (a recording with the laser)");
+    const std::string paramsSpec = ap.get("params");
+    const std::string out = ap.get("out");
+    cal::checkCalibratedOutput(out, paramsSpec, ap.isSet("force"));
+    cal::WireFitOptions o;
+    o.fixed = splitKeys(ap.get("fix"));
+    for (const auto& k : o.fixed) {
+        const auto& keys = cal::wireParamKeys();
+        if (std::find(keys.begin(), keys.end(), k) == keys.end()) {
+            std::string list;
+            for (const auto& x : keys) list += (list.empty() ? "" : ", ") + x;
+            throw UsageError(cmd + ": --fix: unknown parameter '" + k.substr(0, 40) + "' (one of: " + list + ")");
+        }
+    }
+    o.substep_s = ap.number("substep");
+    if (!(o.substep_s > 0) || o.substep_s > 0.1) throw UsageError(cmd + ": --substep must be in (0, 0.1] s");
+    o.workers = static_cast<int>(ap.integer("workers"));
+    if (o.workers < 1 || o.workers > 64) throw UsageError(cmd + ": --workers must be in [1, 64]");
+    MaterialParams p = loadSet(paramsSpec);
+    const std::string model = ap.get("model");
+    if (model == "mixture" || model == "modified") {
+        p.resistivity = model == "mixture" ? ResistivityModel::Mixture : ResistivityModel::Modified;
+        o.chooseModel = false;
+    } else if (model != "choose") {
+        throw UsageError(cmd + ": --model must be choose, mixture or modified");
+    }
+    std::vector<cal::WireFitInput> inputs;
+    std::optional<Recording> first;
+    for (const auto& file : ins) {
+        const Recording rec = readRecording(file);
+        for (const auto& w : rec.warnings) std::cerr << "warning: " << w << "\n";
+        inputs.push_back(cal::wireFitInputFromRecording(rec));
+        if (!first) first = rec;
+    }
+    o.system = systemOf(ap, &*first, cmd);
+    ProgressBar bar("wire fit");
+    cal::CalibrationControl control;
+    control.onProgress = [&](const cal::CalibrationProgress& pr) {
+        bar.update(pr.fraction, "pass " + std::to_string(pr.stage) + "/" + std::to_string(pr.stages) + "  it " +
+                                    std::to_string(pr.step) + "  cost " + sci(pr.objective));
+    };
+    const cal::WireFitResult r = cal::fitWire(inputs, p, o, control);
+    bar.finish();
+    writeOut(ap, cal::applyWireFit(p, r, ins), paramsSpec);
+    if (ap.isSet("json")) {
+        json::Value j = cal::toJson(r);
+        json::Array jin;
+        for (const auto& f : ins) jin.emplace_back(f);
+        j.set("in", jin);
+        j.set("params", paramsSpec);
+        j.set("out", out);
+        printJson(j);
+        return kOk;
+    }
+    printWireFit(r, out);
+    return kOk;
+}
+
 } // namespace
 
 int calibrateCommand(const Args& args) {
@@ -495,6 +644,7 @@ int calibrateCommand(const Args& args) {
     if (what == "q-sweep") return qSweep(rest);
     if (what == "heat") return heat(rest);
     if (what == "temperatures") return temperatures(rest);
+    if (what == "wire") return wire(rest);
     throw UsageError("smasense-cli calibrate: unknown workflow '" + what + "'\n" + kCalibrateUsage);
 }
 
