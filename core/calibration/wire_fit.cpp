@@ -356,6 +356,16 @@ WireModelFit fitModel(const std::vector<WireFitInput>& in, const MaterialParams&
     return f;
 }
 
+// The fitted coordinates of a fit's parameters (0 = the set).
+std::vector<double> fittedVector(const WireModelFit& f) {
+    std::vector<double> x(kWireParams, 0.0);
+    for (int i = 0; i < kWireParams; ++i) {
+        const WireParameter& w = f.params[std::size_t(i)];
+        x[std::size_t(i)] = kInfo[i].logScale ? (w.start > 0 ? std::log(w.fitted / w.start) : 0.0) : w.fitted - w.start;
+    }
+    return x;
+}
+
 const char* modelName(ResistivityModel m) { return m == ResistivityModel::Mixture ? "mixture" : "modified"; }
 
 } // namespace
@@ -457,17 +467,21 @@ WireFitResult fitWire(const std::vector<WireFitInput>& in, const MaterialParams&
         res.samplesR = pr.samplesR();
         res.samplesDelta = pr.samplesDelta();
     }
+    {
+        const WireFitInput& first = in.front();
+        const Trace before = simulate(first, wireAt(p, o.system, std::vector<double>(kWireParams, 0.0), p.resistivity),
+                                      o.system, o.substep_s, control);
+        const Trace after = simulate(first, wireAt(p, o.system, fittedVector(res.chosen), res.chosen.model), o.system,
+                                     o.substep_s, control);
+        res.overlay = {first.t_s,      first.R_meas_ohm, before.R,    after.R,
+                       first.delta_meas_mm, before.delta,  after.delta};
+    }
     res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return res;
 }
 
 MaterialParams applyWireFit(const MaterialParams& p, const WireFitResult& r, const std::vector<std::string>& from) {
-    std::vector<double> x(kWireParams, 0.0);
-    for (int i = 0; i < kWireParams; ++i) {
-        const WireParameter& w = r.chosen.params[std::size_t(i)];
-        x[std::size_t(i)] = kInfo[i].logScale ? (w.start > 0 ? std::log(w.fitted / w.start) : 0.0) : w.fitted - w.start;
-    }
-    MaterialParams q = wireAt(p, r.system, x, r.chosen.model);
+    MaterialParams q = wireAt(p, r.system, fittedVector(r.chosen), r.chosen.model);
     // What is still unknown goes to the uncertainty section the estimators read: the posterior
     // spreads, in the section's own terms (ln scales as relative sds), but never below what a
     // calibration can promise for a later session (ambient, air flow and the mounting move h, T and

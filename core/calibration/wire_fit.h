@@ -103,6 +103,10 @@ struct WireFitResult {
     std::vector<std::string> sources;
     std::size_t samplesR = 0, samplesDelta = 0;
     double seconds = 0;
+    // The first recording against the model before (the set) and after (the chosen fit).
+    struct Overlay {
+        std::vector<double> t_s, R_meas, R_before, R_after, delta_meas, delta_before, delta_after;
+    } overlay;
 };
 
 // Throws std::invalid_argument for bad input (naming the source) or nothing to fit,

@@ -24,6 +24,7 @@
 #include "app/gui/calibration/status_message.h"
 #include "app/gui/calibration/stiffness_tab.h"
 #include "app/gui/calibration/temperatures_tab.h"
+#include "app/gui/calibration/wire_fit_tab.h"
 #include "app/gui/filter_panel.h"
 #include "app/gui/main_window.h"
 #include "json/json_value.h"
@@ -65,6 +66,12 @@ bool waitForFinish(QObject* tab, bool& cancelled, QString& error, int ms = 60000
     QMetaObject::Connection conn;
     if (auto* h = qobject_cast<sma::gui::HeatFitTab*>(tab))
         conn = QObject::connect(h, &sma::gui::HeatFitTab::finished, [&](bool c, const QString& e) {
+            done = true;
+            cancelled = c;
+            error = e;
+        });
+    else if (auto* w = qobject_cast<sma::gui::WireFitTab*>(tab))
+        conn = QObject::connect(w, &sma::gui::WireFitTab::finished, [&](bool c, const QString& e) {
             done = true;
             cancelled = c;
             error = e;
@@ -333,4 +340,51 @@ TEST(CalibrationPanel, ARecordingCutOffMidLineIsUsedAndTheDroppedLineIsNamed) {
     for (const auto* l : tab->findChildren<QLabel*>())
         named = named || (l->text().contains("cut off") && l->text().contains("resistor-crashed.csv"));
     EXPECT_TRUE(named);
+}
+
+TEST(CalibrationPanel, WireTabFitsRecordingsShowsIntervalsAndTheOverlayAndWritesANewSet) {
+    QTemporaryDir dir;
+    const QString rec = writeSimulatedRecording(dir.filePath("cycle.csv"));  // the plant's h is x 0.9
+    const QString noLaser = writeSimulatedRecording(dir.filePath("no-laser.csv"), false);
+    CalibrationPanel panel;
+    panel.showTab(CalibrationPanel::Wire);
+    auto* tab = panel.wire();
+    EXPECT_FALSE(tab->openRecordings({rec, noLaser}));
+    EXPECT_TRUE(tab->message()->isError());
+    EXPECT_NE(tab->message()->text().indexOf("no-laser.csv"), -1) << tab->message()->text().toStdString();
+    EXPECT_FALSE(tab->run()) << "nothing to fit";
+    ASSERT_TRUE(tab->openRecordings({rec})) << tab->message()->text().toStdString();
+    EXPECT_EQ(tab->displacementChart()->seriesCount(), 1);
+    QString written;
+    QObject::connect(&panel, &CalibrationPanel::parameterFileWritten, [&](const QString& p) { written = p; });
+    ASSERT_TRUE(tab->run()) << tab->message()->text().toStdString();
+    EXPECT_TRUE(panel.isBusy());
+    bool cancelled = true;
+    QString error;
+    ASSERT_TRUE(waitForFinish(tab, cancelled, error, 180000));
+    EXPECT_FALSE(cancelled);
+    ASSERT_TRUE(error.isEmpty()) << error.toStdString();
+    ASSERT_TRUE(tab->result().has_value());
+    const auto& r = *tab->result();
+    EXPECT_GT(tab->progressReports(), 2);
+    EXPECT_EQ(tab->parameterTable()->rowCount(), int(sma::cal::kWireParams));
+    EXPECT_EQ(tab->resistanceChart()->seriesCount(), 3);   // measured, before, after
+    EXPECT_EQ(tab->displacementChart()->seriesCount(), 3);
+    EXPECT_LT(r.chosen.rmseDelta_after_mm, 0.5 * r.chosen.rmseDelta_before_mm);
+    const auto& h = r.chosen.params[sma::cal::kHScale];
+    EXPECT_NEAR(h.fitted, 0.9, 0.1);  // the plant's h x 0.9
+    const QString out = dir.filePath("wire.json");
+    ASSERT_EQ(tab->applyTo(out), QString());
+    EXPECT_EQ(written, out);
+    const sma::MaterialParams fitted = sma::loadParams(out.toStdString());
+    const sma::json::Value* cal = fitted.extra.find("calibration");
+    ASSERT_TRUE(cal && cal->isArray());
+    EXPECT_EQ(cal->asArray().back().find("what")->asString(), "wire");
+    EXPECT_NE(tab->applyTo(out).indexOf("exists"), -1);
+
+    ASSERT_TRUE(tab->run());
+    tab->cancel();
+    ASSERT_TRUE(waitForFinish(tab, cancelled, error, 60000));
+    EXPECT_TRUE(cancelled);
+    EXPECT_FALSE(tab->result().has_value());
 }

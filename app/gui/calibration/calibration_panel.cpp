@@ -6,6 +6,7 @@
 #include "app/gui/calibration/q_sweep_tab.h"
 #include "app/gui/calibration/stiffness_tab.h"
 #include "app/gui/calibration/temperatures_tab.h"
+#include "app/gui/calibration/wire_fit_tab.h"
 
 namespace sma::gui {
 
@@ -16,7 +17,8 @@ CalibrationPanel::CalibrationPanel(QWidget* parent)
       noise_(new NoiseTab(this)),
       qSweep_(new QSweepTab(this)),
       heat_(new HeatFitTab(this)),
-      temperatures_(new TemperaturesTab(this)) {
+      temperatures_(new TemperaturesTab(this)),
+      wire_(new WireFitTab(this)) {
     setObjectName(QStringLiteral("calibrationPanel"));
     setWindowTitle(tr("Calibration"));
     addTab(stiffness_, tr("Stiffness"));
@@ -25,12 +27,15 @@ CalibrationPanel::CalibrationPanel(QWidget* parent)
     addTab(qSweep_, tr("Q sweep"));
     addTab(heat_, tr("Heat transfer"));
     addTab(temperatures_, tr("Transformation temperatures"));
+    addTab(wire_, tr("Wire"));
     setTabToolTip(Stiffness, tr("spring stiffness Ks from load-stretch pairs (thesis 4.3.2)"));
     setTabToolTip(BeamModulus, tr("Young's modulus and EI of the beam from a tensile test (4.4.2)"));
     setTabToolTip(Noise, tr("bias and variance of the measured resistance, known resistor in place (4.3.3a)"));
     setTabToolTip(QSweep, tr("displacement RMSE of a filter over a grid of process noise q (4.3.3b, Fig. 4.11)"));
     setTabToolTip(Heat, tr("fit the convection coefficients to a recording, open loop (4.4.4, Table 4.1, Fig. 4.19)"));
     setTabToolTip(Temperatures, tr("DSC transformation temperatures: zone overlap and zone algorithm (6.2)"));
+    setTabToolTip(Wire, tr("fit resistivities, resistance model, pre-stress, heat balance and temperatures jointly to "
+                           "recordings with the laser, with intervals (calibrate wire)"));
 
     connect(noise_, &NoiseTab::measurementVarianceChosen, this, &CalibrationPanel::measurementVarianceChosen);
     connect(qSweep_, &QSweepTab::processNoiseChosen, this, &CalibrationPanel::processNoiseChosen);
@@ -38,11 +43,12 @@ CalibrationPanel::CalibrationPanel(QWidget* parent)
     connect(beam_, &BeamModulusTab::parameterFileWritten, this, &CalibrationPanel::parameterFileWritten);
     connect(heat_, &HeatFitTab::parameterFileWritten, this, &CalibrationPanel::parameterFileWritten);
     connect(temperatures_, &TemperaturesTab::parameterFileWritten, this, &CalibrationPanel::parameterFileWritten);
+    connect(wire_, &WireFitTab::parameterFileWritten, this, &CalibrationPanel::parameterFileWritten);
 }
 
 CalibrationPanel::~CalibrationPanel() = default;
 
-bool CalibrationPanel::isBusy() const { return qSweep_->isRunning() || heat_->isRunning(); }
+bool CalibrationPanel::isBusy() const { return qSweep_->isRunning() || heat_->isRunning() || wire_->isRunning(); }
 
 void CalibrationPanel::setAppearance(const ui::PlotAppearance& a) {
     stiffness_->setAppearance(a);
@@ -51,6 +57,7 @@ void CalibrationPanel::setAppearance(const ui::PlotAppearance& a) {
     qSweep_->setAppearance(a);
     heat_->setAppearance(a);
     temperatures_->setAppearance(a);
+    wire_->setAppearance(a);
 }
 
 } // namespace sma::gui

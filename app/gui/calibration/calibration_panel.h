@@ -16,11 +16,12 @@ class NoiseTab;
 class QSweepTab;
 class StiffnessTab;
 class TemperaturesTab;
+class WireFitTab;
 
 class CalibrationPanel : public QTabWidget {
     Q_OBJECT
 public:
-    enum Tab { Stiffness, BeamModulus, Noise, QSweep, Heat, Temperatures };
+    enum Tab { Stiffness, BeamModulus, Noise, QSweep, Heat, Temperatures, Wire };
 
     explicit CalibrationPanel(QWidget* parent = nullptr);
     ~CalibrationPanel() override;
@@ -35,6 +36,7 @@ public:
     QSweepTab* qSweep() const { return qSweep_; }
     HeatFitTab* heat() const { return heat_; }
     TemperaturesTab* temperatures() const { return temperatures_; }
+    WireFitTab* wire() const { return wire_; }
 
 signals:
     void measurementVarianceChosen(double r_ohm2);  // Noise: "use as filter r"
@@ -48,6 +50,7 @@ private:
     QSweepTab* qSweep_;
     HeatFitTab* heat_;
     TemperaturesTab* temperatures_;
+    WireFitTab* wire_;
 };
 
 } // namespace sma::gui

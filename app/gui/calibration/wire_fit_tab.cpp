@@ -1,0 +1,327 @@
+#include "app/gui/calibration/wire_fit_tab.h"
+#include "app/gui/recording_warnings.h"
+
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSplitter>
+#include <QTableWidget>
+#include <QVBoxLayout>
+
+#include <algorithm>
+#include <cmath>
+
+#include "app/gui/calibration/calibration_chart.h"
+#include "app/gui/calibration/calibration_runner.h"
+#include "app/gui/calibration/new_params_file.h"
+#include "app/gui/calibration/params_picker.h"
+#include "app/gui/calibration/status_message.h"
+#include "app/gui/calibration/system_choice.h"
+#include "app/gui/calibration/tab_layout.h"
+#include "io/recording_reader.h"
+
+namespace sma::gui {
+
+namespace {
+constexpr std::size_t kMaxOverlayPoints = 3000;  // per series
+
+QList<QPointF> series(const std::vector<double>& t, const std::vector<double>& y) {
+    QList<QPointF> pts;
+    const std::size_t n = std::min(t.size(), y.size());
+    const std::size_t stride = std::max<std::size_t>(1, (n + kMaxOverlayPoints - 1) / kMaxOverlayPoints);
+    for (std::size_t i = 0; i < n; i += stride)
+        if (std::isfinite(y[i])) pts << QPointF(t[i], y[i]);
+    return pts;
+}
+
+QString sci(double v) { return std::isfinite(v) ? QString::number(v, 'g', 4) : QStringLiteral("–"); }
+QString modelText(ResistivityModel m) {
+    return m == ResistivityModel::Mixture ? QObject::tr("mixture (3.43)") : QObject::tr("modified (6.35–6.36)");
+}
+} // namespace
+
+WireFitTab::WireFitTab(QWidget* parent) : QWidget(parent), runner_(new CalibrationRunner(this)) {
+    auto* open = new QPushButton(tr("Open recordings…"), this);
+    open->setToolTip(tr("a full and a partial cycle of the same wire, with the laser (e.g. thesis-full and thesis-partial)"));
+    files_ = new QLabel(tr("no recordings (each needs t_s, V_sma_V, R_meas_ohm and delta_meas_mm)"), this);
+    files_->setWordWrap(true);
+    params_ = new ParamsPicker(false, this);
+    system_ = new SystemChoice(this);
+    run_ = new QPushButton(tr("Run fit"), this);
+    cancel_ = new QPushButton(tr("Cancel"), this);
+    cancel_->setEnabled(false);
+    progress_ = new QProgressBar(this);
+    progress_->setRange(0, 1000);
+    progress_->setValue(0);
+    stage_ = new QLabel(this);
+    stage_->setStyleSheet(QStringLiteral("color: gray"));
+    summary_ = makeResultLabel(this, 4);
+    table_ = new QTableWidget(0, 4, this);
+    table_->setHorizontalHeaderLabels({tr("parameter"), tr("fitted"), tr("95 % interval"), tr("identified")});
+    table_->horizontalHeader()->setSectionResizeMode(0, QHeaderView::Stretch);
+    for (int c = 1; c < 4; ++c) table_->horizontalHeader()->setSectionResizeMode(c, QHeaderView::ResizeToContents);
+    table_->verticalHeader()->hide();
+    table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+    table_->verticalHeader()->setDefaultSectionSize(table_->fontMetrics().height() + 6);
+    table_->setMinimumHeight(table_->horizontalHeader()->sizeHint().height() + 6 * (table_->fontMetrics().height() + 6));
+    apply_ = new QPushButton(tr("Apply to parameter set…"), this);
+    apply_->setEnabled(false);
+    apply_->setToolTip(tr("writes the fitted wire into a NEW parameter file: its \"uncertainty\" is what is still unknown"));
+    msg_ = new StatusMessage(this);
+
+    auto* controls = new QWidget(this);
+    QVBoxLayout* c = makeControlsColumn(controls, open, files_);
+    auto* form = new QFormLayout;
+    form->addRow(tr("Parameter set"), params_);
+    form->addRow(tr("System"), system_);
+    c->addLayout(form);
+    auto* buttons = new QHBoxLayout;
+    buttons->addWidget(run_);
+    buttons->addWidget(cancel_);
+    c->addLayout(buttons);
+    c->addWidget(progress_);
+    c->addWidget(stage_);
+    c->addWidget(summary_);
+    c->addWidget(table_, 1);
+    c->addWidget(apply_);
+    c->addWidget(msg_);
+    controls->setMinimumWidth(380);
+    controls->setMaximumWidth(500);
+
+    resistance_ = new CalibrationChart(tr("Resistance (first recording)"), tr("t (s)"), tr("R (Ω)"), false, false, this);
+    displacement_ = new CalibrationChart(tr("Displacement (first recording)"), tr("t (s)"), tr("δ (mm)"), false, false, this);
+    auto* plots = new QSplitter(Qt::Vertical, this);
+    plots->addWidget(resistance_);
+    plots->addWidget(displacement_);
+    auto* lay = new QHBoxLayout(this);
+    lay->addWidget(controls);
+    lay->addWidget(plots, 1);
+
+    connect(open, &QPushButton::clicked, this, [this] {
+        const QString dir = paths_.isEmpty() ? QString() : QFileInfo(paths_.front()).absolutePath();
+        const QStringList files = QFileDialog::getOpenFileNames(this, tr("Recordings with the laser"), dir,
+                                                                tr("Recordings (*.csv);;All files (*)"));
+        if (!files.isEmpty()) openRecordings(files);
+    });
+    connect(run_, &QPushButton::clicked, this, &WireFitTab::run);
+    connect(cancel_, &QPushButton::clicked, this, &WireFitTab::cancel);
+    connect(apply_, &QPushButton::clicked, this, [this] {
+        const QString out = askNewParamsFile(this, fitSpec_, QStringLiteral("wire-fitted.json"));
+        if (!out.isEmpty()) applyTo(out);
+    });
+    connect(runner_, &CalibrationRunner::progress, this, &WireFitTab::onProgress);
+    connect(runner_, &CalibrationRunner::finished, this, &WireFitTab::onFinished);
+}
+
+WireFitTab::~WireFitTab() = default;  // the runner cancels and joins
+
+bool WireFitTab::isRunning() const { return runner_->isRunning(); }
+
+void WireFitTab::setSystem(SystemKind k) { system_->setSystem(k); }
+
+bool WireFitTab::openRecordings(const QStringList& paths) {
+    if (isRunning()) {
+        msg_->showError(tr("a %1 is running: cancel it before opening other recordings").arg(tr("fit")));
+        return false;
+    }
+    inputs_.reset();
+    result_.reset();
+    apply_->setEnabled(false);
+    summary_->clear();
+    stage_->clear();
+    table_->setRowCount(0);
+    resistance_->clear();
+    displacement_->clear();
+    progress_->setValue(0);
+    paths_ = paths;
+    files_->setText(paths.join(QStringLiteral("\n")));
+    auto inputs = std::make_shared<std::vector<cal::WireFitInput>>();
+    try {
+        for (const QString& path : paths) {
+            Recording rec = readRecording(path.toStdString());
+            if (!rec.warnings.empty()) showWithWarnings(files_, paths.join(QStringLiteral("\n")), rec.warnings);
+            inputs->push_back(cal::wireFitInputFromRecording(rec));
+            rec.data.clear();
+            if (inputs->size() == 1) recMeta_ = std::move(rec);
+        }
+    } catch (const std::exception& e) {
+        msg_->showError(QString::fromStdString(e.what()));
+        return false;
+    }
+    if (inputs->empty()) {
+        msg_->showError(tr("no recording chosen"));
+        return false;
+    }
+    inputs_ = inputs;
+    const auto& first = inputs_->front();
+    resistance_->addLine(tr("measured"), series(first.t_s, first.R_meas_ohm), ui::colors::orange);
+    displacement_->addLine(tr("measured"), series(first.t_s, first.delta_meas_mm), ui::colors::orange);
+    resistance_->rescale();
+    displacement_->rescale();
+    msg_->showInfo(tr("%n recording(s); choose the set and Run fit", nullptr, int(inputs_->size())));
+    return true;
+}
+
+bool WireFitTab::run() {
+    if (isRunning()) return false;
+    if (!inputs_) {
+        msg_->showError(tr("open recordings with t_s, V_sma_V, R_meas_ohm and delta_meas_mm first"));
+        return false;
+    }
+    try {
+        cal::WireFitOptions o;
+        o.system = system_->system(&recMeta_);
+        fitParams_ = params_->load();
+        fitSpec_ = params_->spec();
+        auto in = inputs_;
+        auto out = std::make_shared<cal::WireFitResult>();
+        pending_ = out;
+        const MaterialParams p = fitParams_;
+        result_.reset();
+        apply_->setEnabled(false);
+        summary_->clear();
+        table_->setRowCount(0);
+        reports_ = 0;
+        progress_->setValue(0);
+        stage_->setText(tr("starting…"));
+        runner_->start([in, out, p, o](const cal::CalibrationControl& control) { *out = cal::fitWire(*in, p, o, control); });
+        setRunning(true);
+        msg_->showInfo(tr("fitting the wire (%1 rig) from %2, both resistance models…")
+                           .arg(QString::fromLatin1(toString(o.system)), fitSpec_));
+        return true;
+    } catch (const std::exception& e) {
+        msg_->showError(QString::fromStdString(e.what()));
+        return false;
+    }
+}
+
+void WireFitTab::cancel() {
+    if (!isRunning()) return;
+    runner_->cancel();
+    stage_->setText(tr("cancelling…"));
+}
+
+void WireFitTab::setRunning(bool on) {
+    run_->setEnabled(!on);
+    cancel_->setEnabled(on);
+}
+
+void WireFitTab::onProgress(const cal::CalibrationProgress& p) {
+    ++reports_;
+    progress_->setValue(int(std::lround(std::clamp(p.fraction, 0.0, 1.0) * 1000)));
+    stage_->setText(tr("pass %1 of %2 · iteration %3 · %4 model runs · cost %5")
+                        .arg(p.stage)
+                        .arg(p.stages)
+                        .arg(p.step)
+                        .arg(p.evaluations)
+                        .arg(sci(p.objective)));
+}
+
+void WireFitTab::onFinished(bool cancelled, const QString& error) {
+    setRunning(false);
+    if (cancelled) {
+        stage_->setText(tr("cancelled"));
+        msg_->showInfo(tr("fit cancelled: nothing was changed"));
+    } else if (!error.isEmpty()) {
+        stage_->clear();
+        msg_->showError(error);
+    } else {
+        result_ = *pending_;
+        progress_->setValue(1000);
+        stage_->setText(tr("%1 iterations · %2 model runs · %3 s")
+                            .arg(result_->chosen.iterations)
+                            .arg(result_->chosen.runs)
+                            .arg(result_->seconds, 0, 'f', 1));
+        summary_->setText(resultText());
+        plotOverlay();
+        showParameters();
+        apply_->setEnabled(true);
+        msg_->showInfo(result_->notIdentified.empty()
+                           ? tr("every parameter identified; Apply writes a new parameter file")
+                           : tr("not identified from these records: %1 (kept at the set's value with its spread); "
+                                "Apply writes a new parameter file")
+                                 .arg(QString::fromStdString([&] {
+                                     std::string s;
+                                     for (const auto& k : result_->notIdentified) s += (s.empty() ? "" : ", ") + k;
+                                     return s;
+                                 }())));
+    }
+    pending_.reset();
+    emit finished(cancelled, error);
+}
+
+QString WireFitTab::resultText() const {
+    if (!result_) return {};
+    const auto& f = result_->chosen;
+    return tr("resistance model %1%2\nR rmse %3 → %4 Ω · displacement rmse %5 → %6 mm\nnoise: R %7 Ω, laser %8 mm")
+        .arg(modelText(f.model),
+             result_->modelDecided ? tr(" (evidence margin %1)").arg(result_->logEvidenceMargin, 0, 'f', 0)
+                                   : tr(" (undecided: the set's kept)"))
+        .arg(f.rmseR_before_ohm, 0, 'f', 4)
+        .arg(f.rmseR_after_ohm, 0, 'f', 4)
+        .arg(f.rmseDelta_before_mm, 0, 'f', 4)
+        .arg(f.rmseDelta_after_mm, 0, 'f', 4)
+        .arg(sci(f.sR_ohm), sci(f.sDelta_mm));
+}
+
+void WireFitTab::plotOverlay() {
+    resistance_->clear();
+    displacement_->clear();
+    if (!result_) return;
+    const auto& o = result_->overlay;
+    resistance_->addLine(tr("measured"), series(o.t_s, o.R_meas), ui::colors::orange);
+    resistance_->addLine(tr("model before"), series(o.t_s, o.R_before), ui::colors::black, Qt::DashLine);
+    resistance_->addLine(tr("model after"), series(o.t_s, o.R_after), ui::colors::blue);
+    displacement_->addLine(tr("measured"), series(o.t_s, o.delta_meas), ui::colors::orange);
+    displacement_->addLine(tr("model before"), series(o.t_s, o.delta_before), ui::colors::black, Qt::DashLine);
+    displacement_->addLine(tr("model after"), series(o.t_s, o.delta_after), ui::colors::blue);
+    resistance_->rescale();
+    displacement_->rescale();
+}
+
+void WireFitTab::showParameters() {
+    table_->setRowCount(0);
+    if (!result_) return;
+    for (const auto& w : result_->chosen.params) {
+        const int row = table_->rowCount();
+        table_->insertRow(row);
+        table_->setItem(row, 0, new QTableWidgetItem(QString::fromStdString(w.key)));
+        table_->setItem(row, 1, new QTableWidgetItem(sci(w.fitted)));
+        table_->setItem(row, 2, new QTableWidgetItem(QStringLiteral("[%1, %2]").arg(sci(w.lo95), sci(w.hi95))));
+        table_->setItem(row, 3, new QTableWidgetItem(w.fixed ? tr("fixed") : w.identified ? tr("yes") : tr("no (prior)")));
+    }
+}
+
+QString WireFitTab::applyTo(const QString& outPath) {
+    if (!result_) {
+        msg_->showError(tr("nothing to apply: run the fit first"));
+        return msg_->text();
+    }
+    QString err;
+    try {
+        std::vector<std::string> from;
+        for (const QString& p : paths_) from.push_back(p.toStdString());
+        err = writeNewParams(cal::applyWireFit(fitParams_, *result_, from), outPath, fitSpec_);
+    } catch (const std::exception& e) {
+        err = QString::fromStdString(e.what());
+    }
+    if (!err.isEmpty()) {
+        msg_->showError(err);
+        return err;
+    }
+    msg_->showInfo(tr("written %1 (fit recorded under \"calibration\")").arg(outPath));
+    emit parameterFileWritten(outPath);
+    return {};
+}
+
+void WireFitTab::setAppearance(const ui::PlotAppearance& a) {
+    resistance_->setAppearance(a);
+    displacement_->setAppearance(a);
+}
+
+} // namespace sma::gui
