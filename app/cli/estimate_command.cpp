@@ -5,6 +5,7 @@
 
 #include "cli/arg_parser.h"
 #include "cli/cli_output.h"
+#include "estimators/model_adequacy_monitor.h"
 #include "cli/commands.h"
 #include "estimators/offline_run.h"
 #include "io/recording_params.h"
@@ -37,6 +38,9 @@ json::Value metricsJson(const est::RunMetrics& m) {
     j.set("diverged", m.diverged);
     if (m.diverged) num("diverged_at_s", m.diverged_at_s);
     j.set("recoveries", static_cast<double>(m.recoveries));
+    json::Array w;
+    for (const auto& x : m.warnings) w.emplace_back(x);
+    j.set("warnings", w);
     return j;
 }
 
@@ -75,8 +79,14 @@ void printJsonReport(const std::string& inPath, const std::string& paramsLabel, 
     j.set("system", toString(system));
     j.set("steps", static_cast<double>(input.t.size()));
     json::Value filters;
-    for (const auto& m : results) filters.set(m.filter, metricsJson(m));
+    json::Array warnings;
+    for (const auto& w : input.warnings) warnings.emplace_back(w);
+    for (const auto& m : results) {
+        filters.set(m.filter, metricsJson(m));
+        for (const auto& w : m.warnings) warnings.emplace_back(m.filter + ": " + w);
+    }
     j.set("filters", filters);
+    j.set("warnings", warnings);
     printJson(j);
 }
 
@@ -206,7 +216,16 @@ int estimateCommand(const Args& args) {
                 writer->appendRow(row.data(), fillEstimateRow(input, k, x, n, row));
             };
         }
-        results.push_back(est::runEstimator(*e, input, sink));
+        // The model-adequacy monitor watches every filter's learned parameters and innovations.
+        est::ModelAdequacyMonitor monitor(params, e->parameterNames());
+        auto watch = [&](size_t k, const est::Estimate& x) {
+            monitor.update(input.t[k], x, std::isfinite(input.R[k]));
+            if (sink) sink(k, x);
+        };
+        results.push_back(est::runEstimator(*e, input, watch));
+        for (const auto& w : monitor.warnings()) results.back().warnings.push_back(w.text);
+        if (!ap.isSet("json"))
+            for (const auto& w : monitor.warnings()) std::cerr << "warning: " << names[f] << ": " << w.text << "\n";
         if (writer) writer->close();
         writer.reset();
     }

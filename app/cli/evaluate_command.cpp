@@ -24,6 +24,7 @@
 #include "cli/cli_output.h"
 #include "cli/commands.h"
 #include "devices/rig/rig_config.h"
+#include "estimators/model_adequacy_monitor.h"
 #include "estimators/offline_run.h"
 #include "waveform/waveform_loader.h"
 
@@ -96,6 +97,9 @@ json::Value metricsJson(const est::RunMetrics& m) {
     j.set("mean_nis", numberOrNull(m.mean_nis));
     j.set("us_per_step", numberOrNull(m.us_per_step));
     j.set("diverged", m.diverged);
+    json::Array w;
+    for (const auto& x : m.warnings) w.emplace_back(x);
+    j.set("warnings", w);
     return j;
 }
 
@@ -235,7 +239,11 @@ void scoreRun(const Matrix& mx, const est::EstimatorSettings& settings, Run& r) 
         const est::EstimationInput in = rec.input();
         for (const auto& f : mx.filters) {
             auto e = est::makeEstimator(f, mx.setup.filterSet, mx.setup.system, settings);
-            r.metrics.push_back(est::runEstimator(*e, in));
+            est::ModelAdequacyMonitor monitor(mx.setup.filterSet, e->parameterNames());
+            r.metrics.push_back(est::runEstimator(*e, in, [&](std::size_t k, const est::Estimate& x) {
+                monitor.update(in.t[k], x, std::isfinite(in.R[k]));
+            }));
+            for (const auto& w : monitor.warnings()) r.metrics.back().warnings.push_back(w.text);
         }
         r.limits = rec.limits;
         r.wire = rec.wire;

@@ -2,12 +2,16 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 namespace sma::app {
 
-void FilterWorker::begin(std::shared_ptr<est::Estimator> estimator, std::shared_ptr<SessionRecorder> recorder) {
+void FilterWorker::begin(std::shared_ptr<est::Estimator> estimator, std::shared_ptr<SessionRecorder> recorder,
+                         std::shared_ptr<est::ModelAdequacyMonitor> monitor) {
     est_ = std::move(estimator);
     rec_ = std::move(recorder);
+    monitor_ = std::move(monitor);
+    if (monitor_) monitor_->reset();
     if (est_) est_->reset();
     steps_ = gaps_ = 0;
     haveSeq_ = false;
@@ -53,15 +57,19 @@ void FilterWorker::process(const dev::RigBlockPtr& block) {
             out->estimates.push_back(*e);
             ++steps_;
         }
+        std::optional<est::AdequacyWarning> warning;
+        if (e && monitor_) warning = monitor_->update(r.t_s, *e, std::isfinite(r.R_meas_ohm));
         if (rec_ && failed_) rec_->skipped(r);
         if (rec_ && !failed_) {
             try {
                 rec_->append(r, e);
+                if (warning) rec_->event(warning->t_s, "model: " + warning->text);
             } catch (const std::exception& ex) {
                 failed_ = true;
                 emit recordingError(QString::fromStdString(ex.what()));
             }
         }
+        if (warning) emit modelWarning(warning->t_s, QString::fromStdString(warning->text));
     }
     if (rec_ && !failed_) {
         try {

@@ -16,6 +16,7 @@
 #include "app/session/session_recorder.h"
 #include "devices/common/sample_blocks.h"
 #include "estimators/estimator.h"
+#include "estimators/model_adequacy_monitor.h"
 
 namespace sma::app {
 
@@ -25,7 +26,10 @@ public:
     using QObject::QObject;
 
     // All of these run in the worker's thread (call them through queued invocations).
-    void begin(std::shared_ptr<est::Estimator> estimator, std::shared_ptr<SessionRecorder> recorder);
+    // monitor (may be null): says when the model does not fit the wire; each warning goes into the
+    // recording as an event and out as modelWarning.
+    void begin(std::shared_ptr<est::Estimator> estimator, std::shared_ptr<SessionRecorder> recorder,
+               std::shared_ptr<est::ModelAdequacyMonitor> monitor = nullptr);
     void process(const dev::RigBlockPtr& block);
     void addEvent(double t_s, const QString& text);
     // Stream over: the closing 0 V row if needed, then close (fsync). Emits recordingClosed.
@@ -37,10 +41,12 @@ signals:
     void estimates(sma::app::EstimateBlockPtr block);
     void recordingClosed(QString path, qint64 rows, QString error);
     void recordingError(QString error); // the disk failed mid-run; the run must stop
+    void modelWarning(double t_s, QString text);  // the model does not fit (model_adequacy_monitor.h)
 
 private:
     std::shared_ptr<est::Estimator> est_;
     std::shared_ptr<SessionRecorder> rec_;
+    std::shared_ptr<est::ModelAdequacyMonitor> monitor_;
     QTimer* flushTimer_ = nullptr;
     std::uint64_t steps_ = 0, gaps_ = 0;
     std::uint64_t lastSeq_ = 0;

@@ -61,6 +61,10 @@ SessionController::SessionController(QObject* parent) : QObject(parent), setting
     connect(&thread_, &QThread::finished, worker_, &QObject::deleteLater);
     connect(worker_, &FilterWorker::estimates, this, &SessionController::onEstimates, Qt::QueuedConnection);
     connect(worker_, &FilterWorker::recordingClosed, this, &SessionController::onRecordingClosed, Qt::QueuedConnection);
+    connect(worker_, &FilterWorker::modelWarning, this, [this](double t, const QString& text) {
+        emit message(tr("warning: %1").arg(text));
+        emit eventAdded(t, tr("model: %1").arg(text));
+    }, Qt::QueuedConnection);
     connect(worker_, &FilterWorker::recordingError, this, [this](const QString& e) {
         emit message(tr("recording failed: %1").arg(e));
         if (isActive() && state_ != SessionState::Stopping) {
@@ -203,7 +207,12 @@ void SessionController::start() {
     }
 
     FilterWorker* w = worker_;
-    QMetaObject::invokeMethod(w, [w, estimator, recorder] { w->begin(estimator, recorder); }, Qt::QueuedConnection);
+    // The model-adequacy monitor runs next to the filter, on its thread (estimators that learn
+    // nothing have nothing for its drift rule, but their innovations are still watched).
+    std::shared_ptr<est::ModelAdequacyMonitor> monitor;
+    if (estimator) monitor = std::make_shared<est::ModelAdequacyMonitor>(settings_.params, estimator->parameterNames());
+    QMetaObject::invokeMethod(w, [w, estimator, recorder, monitor] { w->begin(estimator, recorder, monitor); },
+                              Qt::QueuedConnection);
 
     dev::LiveRig* r = rig_.get();
     connect(r, &dev::LiveRig::started, this, &SessionController::onRigStarted);

@@ -24,6 +24,7 @@ struct RunMetrics {
     bool diverged = false;
     double diverged_at_s = NAN;
     long long recoveries = 0;
+    std::vector<std::string> warnings;  // what says the model does not fit (model_adequacy_monitor.h)
 };
 
 // The channels an estimator needs, pulled out of a recording with clear errors.

@@ -1,0 +1,66 @@
+#pragma once
+// Says when the model does not fit the wire (issue: "a band or a warning when the model does not
+// fit"). A self-sensing estimator explains whatever the resistance shows with what it may learn; when
+// the wire differs in something it may not learn (a resistivity, the resistance model, the leads),
+// it either walks its learned parameters far outside what the parameter set states, or its
+// innovations stay too large for its own predicted spread. Either is evidence against the model
+// itself, and neither shows in the displacement band. Two rules, each reported once per cause:
+//  * drift beyond the priors: a learned parameter (h, Cv scale, the temperature shift, the series
+//    resistance, the stiffness) more than kPriorSds of the set's stated sd ("uncertainty") from
+//    the set's value (the stiffness: of at least selfsense's stiffness split, 3 %);
+//  * innovations: the mean NIS over the last kNisWindow measured samples above kNisLimit (a
+//    consistent filter gives 1, with an sd of sqrt(2/100) = 0.14 over 100 samples).
+// The likely cause is named from where the wire was when the rule fired: at the hot (austenite)
+// level the austenite resistivity or the series resistance, at rest the martensite resistivity or
+// the pre-stress, during a transformation the resistance model (3.43 vs 6.35) or the temperatures.
+// Pure and cheap (a few comparisons per step); used by `estimate`, `evaluate` and the live worker.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "estimators/estimator.h"
+#include "model/material_params.h"
+
+namespace sma::est {
+
+struct AdequacyWarning {
+    double t_s = 0;
+    std::string cause;  // "drift:dTtr_C", "nis"
+    std::string text;   // one line, naming the parameter, its value, the set's spread and the likely cause
+};
+
+class ModelAdequacyMonitor {
+public:
+    static constexpr double kPriorSds = 3.0;
+    static constexpr int kNisWindow = 100;
+    static constexpr double kNisLimit = 3.0;
+
+    // parameterNames: the estimator's (Estimator::parameterNames()); unknown names are not watched.
+    ModelAdequacyMonitor(const MaterialParams& set, const std::vector<std::string>& parameterNames);
+
+    // One estimator step at t; measured: the sample had a finite R. A new warning, if one fired now.
+    std::optional<AdequacyWarning> update(double t_s, const Estimate& e, bool measured);
+    const std::vector<AdequacyWarning>& warnings() const { return warnings_; }
+    void reset();
+
+private:
+    enum class Where { Hot, Cold, Transforming };
+    Where where(const Estimate& e) const;
+    std::optional<AdequacyWarning> fire(double t, const std::string& cause, const std::string& text);
+
+    struct Watched {
+        int index;           // into Estimate::params
+        std::string name;
+        bool logScale;       // the prior is on ln(value)
+        double sd;           // the set's stated spread
+    };
+    std::vector<Watched> watched_;
+    double Af_C_ = 0, Mf_C_ = 0;
+    std::vector<double> nis_;  // ring of the last kNisWindow measured NIS values
+    std::size_t nisNext_ = 0;
+    double nisSum_ = 0;
+    long long measuredSeen_ = 0;
+    std::vector<AdequacyWarning> warnings_;
+};
+
+} // namespace sma::est
