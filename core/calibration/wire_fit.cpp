@@ -317,9 +317,39 @@ WireModelFit fitModel(const std::vector<WireFitInput>& in, const MaterialParams&
         f.iterations += lm.iterations;
         if (pass == 0) pr.reestimateNoise(lm.r);
     }
+    // Other starts, one prior sd away in a fixed pattern of directions: a full and a partial cycle
+    // leave ridges along which a resistivity trades against the series resistance, or h against
+    // Cv and the temperatures. The local curvature at one mode cannot show a second, equally good
+    // mode; the starts can, and the intervals then cover every mode that fits as well (a cost
+    // within kEqualCost of the best).
+    constexpr double kEqualCost = 9.0;
+    std::vector<LmOutcome> modes{lm};
+    for (int s = 0; s < o.extraStarts; ++s) {
+        Eigen::VectorXd zs(pr.n());
+        for (int j = 0; j < pr.n(); ++j) {
+            const double sign = (s & 1) ? ((j % 2) ? -1.0 : 1.0) : 1.0;
+            zs[j] = ((s & 2) ? -1.0 : 1.0) * sign * pr.priorSd(pr.freeParams()[std::size_t(j)]);
+        }
+        LmOutcome m = levenbergMarquardt(pr, zs, o, runs, control, {});
+        f.iterations += m.iterations;
+        modes.push_back(std::move(m));
+    }
+    std::size_t bestMode = 0;
+    for (std::size_t k = 1; k < modes.size(); ++k)
+        if (modes[k].r.squaredNorm() < modes[bestMode].r.squaredNorm()) bestMode = k;
+    lm = modes[bestMode];
     // Σ = (JᵀJ)⁻¹ at the mode: J is whitened and has the prior's rows, so it has full rank.
     const Eigen::MatrixXd A = lm.J.transpose() * lm.J;
-    const Eigen::MatrixXd cov = A.ldlt().solve(Eigen::MatrixXd::Identity(pr.n(), pr.n()));
+    Eigen::MatrixXd cov = A.ldlt().solve(Eigen::MatrixXd::Identity(pr.n(), pr.n()));
+    const double bestCost = lm.r.squaredNorm();
+    for (const LmOutcome& m : modes) {
+        if (m.r.squaredNorm() > bestCost + kEqualCost) continue;
+        ++f.equalModes;
+        for (int j = 0; j < pr.n(); ++j) {
+            const double d = m.z[j] - lm.z[j];
+            cov(j, j) = std::max(cov(j, j), cov(j, j) + d * d);  // the modes' spread on top of the local sd
+        }
+    }
     f.sR_ohm = pr.sR();
     f.sDelta_mm = pr.sDelta();
     f.rmseR_after_ohm = pr.rmsR(lm.r);
@@ -347,7 +377,11 @@ WireModelFit fitModel(const std::vector<WireFitInput>& in, const MaterialParams&
             w.posteriorSd = std::sqrt(std::max(0.0, cov(j, j)));
         }
         w.fitted = valueOf(w.start, i, x[std::size_t(i)]);
-        if (i == kRseries) w.fitted = std::max(0.0, w.fitted);  // as wireAt applies it
+        if (i == kRseries) {  // as wireAt applies it: leads cannot subtract
+            w.fitted = std::max(0.0, w.fitted);
+            w.lo95 = std::max(0.0, w.lo95);
+            w.hi95 = std::max(0.0, w.hi95);
+        }
         w.lo95 = valueOf(w.start, i, x[std::size_t(i)] - 1.96 * w.posteriorSd);
         w.hi95 = valueOf(w.start, i, x[std::size_t(i)] + 1.96 * w.posteriorSd);
         w.identified = !w.fixed && w.posteriorSd < 0.5 * w.priorSd;
@@ -514,6 +548,7 @@ json::Value toJson(const WireFitResult& r) {
         j.set("iterations", double(f.iterations));
         j.set("model_runs", double(f.runs));
         j.set("converged", f.converged);
+        j.set("equal_modes", double(f.equalModes));
         json::Value ps;
         for (const auto& w : f.params) {
             json::Value pj;

@@ -21,7 +21,8 @@
 //  * Search: Levenberg-Marquardt on the whitened residual vector [R; δ; prior], the Jacobian by
 //    central differences (2n plant runs, in parallel). The residuals are not smooth below the
 //    sub-step's zone-entry jitter, so the differences use steps of a tenth of each prior sd.
-//  * Intervals: the Laplace approximation, Σ = (JᵀJ)⁻¹ at the mode; 95 % intervals are ±1.96 sd
+//  * Intervals: the Laplace approximation, Σ = (JᵀJ)⁻¹ at the mode, widened by the spread of every
+//    other mode as good (further starts one prior sd away find them); 95 % intervals are ±1.96 sd
 //    in the fitted coordinate (ln of a scale, or the value itself), mapped to the value.
 //  * Resistivity model: both are fitted; the Laplace log-evidence ln p(data | model) decides.
 //    A difference below 3 (a factor 20) is called undecided and the set's model is kept.
@@ -58,6 +59,7 @@ struct WireFitOptions {
     double substep_s = 1e-3;
     int workers = 2;
     int maxIterations = 40;     // Levenberg-Marquardt iterations per pass
+    int extraStarts = 4;        // further starts one prior sd away (0: only from the set)
     // Prior sds (a wire's tolerance); h, Cv, the temperatures and the series resistance default
     // to the set's "uncertainty" when < 0.
     double rho_rel_sd = 0.03;          // ρA, ρM: ln scale
@@ -90,6 +92,7 @@ struct WireModelFit {
     double rmseR_before_ohm = 0, rmseR_after_ohm = 0;
     double rmseDelta_before_mm = 0, rmseDelta_after_mm = 0, maxDelta_after_mm = 0;
     int iterations = 0, runs = 0;
+    int equalModes = 0;                // starts that ended in a mode as good as the best (itself included)
     bool converged = false;
 };
 

@@ -372,7 +372,7 @@ TEST(CalibrationPanel, WireTabFitsRecordingsShowsIntervalsAndTheOverlayAndWrites
     EXPECT_EQ(tab->displacementChart()->seriesCount(), 3);
     EXPECT_LT(r.chosen.rmseDelta_after_mm, 0.5 * r.chosen.rmseDelta_before_mm);
     const auto& h = r.chosen.params[sma::cal::kHScale];
-    EXPECT_NEAR(h.fitted, 0.9, 0.1);  // the plant's h x 0.9
+    EXPECT_NEAR(h.fitted, 0.9, 0.02);  // the plant's h x 0.9 (measured: 0.898)
     const QString out = dir.filePath("wire.json");
     ASSERT_EQ(tab->applyTo(out), QString());
     EXPECT_EQ(written, out);
