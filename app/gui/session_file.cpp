@@ -1,17 +1,64 @@
 #include "app/gui/session_file.h"
 
-#include <QJsonDocument>
+#include <QJsonArray>
+#include <QJsonValue>
 
+#include <cmath>
 #include <stdexcept>
 
 namespace sma::gui {
 
+namespace {
+
+// One value at a time, in memory. JSON has no NaN or infinity: a non-finite number becomes
+// null, as json::dump writes it.
+QJsonValue toQJsonValue(const json::Value& v) {
+    switch (v.type()) {
+    case json::Type::Null: return QJsonValue(QJsonValue::Null);
+    case json::Type::Bool: return QJsonValue(v.asBool());
+    case json::Type::Number:
+        return std::isfinite(v.asNumber()) ? QJsonValue(v.asNumber()) : QJsonValue(QJsonValue::Null);
+    case json::Type::String: return QJsonValue(QString::fromStdString(v.asString()));
+    case json::Type::Array: {
+        QJsonArray a;
+        for (const json::Value& e : v.asArray()) a.append(toQJsonValue(e));
+        return a;
+    }
+    case json::Type::Object: return toQJson(v);
+    }
+    return QJsonValue(QJsonValue::Null);
+}
+
+json::Value fromQJsonValue(const QJsonValue& q) {
+    switch (q.type()) {
+    case QJsonValue::Bool: return json::Value(q.toBool());
+    case QJsonValue::Double: return json::Value(q.toDouble());
+    case QJsonValue::String: return json::Value(q.toString().toStdString());
+    case QJsonValue::Array: {
+        json::Value a = json::Array{};
+        for (const QJsonValue& e : q.toArray()) a.push_back(fromQJsonValue(e));
+        return a;
+    }
+    case QJsonValue::Object: return fromQJson(q.toObject());
+    case QJsonValue::Null:
+    case QJsonValue::Undefined: break;
+    }
+    return json::Value();
+}
+
+} // namespace
+
 QJsonObject toQJson(const json::Value& v) {
-    return QJsonDocument::fromJson(QByteArray::fromStdString(json::dump(v, -1))).object();
+    QJsonObject o;
+    if (!v.isObject()) return o;
+    for (const auto& [key, value] : v.asObject()) o.insert(QString::fromStdString(key), toQJsonValue(value));
+    return o;
 }
 
 json::Value fromQJson(const QJsonObject& o) {
-    return json::parse(QJsonDocument(o).toJson(QJsonDocument::Compact).toStdString());
+    json::Value v = json::Object{};
+    for (auto it = o.begin(); it != o.end(); ++it) v.set(it.key().toStdString(), fromQJsonValue(it.value()));
+    return v;
 }
 
 void writeSessionFile(const QString& path, const SessionFile& s) {

@@ -20,7 +20,9 @@ struct SessionFile {
 void writeSessionFile(const QString& path, const SessionFile& s);
 SessionFile readSessionFile(const QString& path);
 
-QJsonObject toQJson(const json::Value& v);  // an object
+// The GUI state between QJson and the program's JSON model, converted in memory (keys in
+// QJsonObject's sorted order; a non-object converts to an empty object).
+QJsonObject toQJson(const json::Value& v);
 json::Value fromQJson(const QJsonObject& o);
 
 } // namespace sma::gui

@@ -1,17 +1,21 @@
-// The JSON document model of json_value.h: value accessors with copy-on-write,
-// an RFC 8259 parser with line/column errors, and a locale-independent writer.
+// The JSON document model of json_value.h: value accessors with copy-on-write, parsing by
+// nlohmann::json with our line/column errors, and a locale-independent writer.
 #include "json/json_value.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <system_error>
-#include <unordered_set>
+
+#include <nlohmann/json.hpp>
 
 namespace sma::json {
 
@@ -158,40 +162,56 @@ bool Value::operator==(const Value& other) const {
 }
 
 // ---------------------------------------------------------------- parser
+//
+// nlohmann::json's SAX parser reads the text (RFC 8259, UTF-8 validated, no recursion); the
+// handler below builds our Value directly, rejects duplicate keys and nesting deeper than
+// kMaxDepth, and turns nlohmann's errors (a byte offset and a message) into ParseError with the
+// 1-based line:column of the offending token and a message that says what was expected there.
 
 namespace {
 
 constexpr int kMaxDepth = 256;
 
-class Parser {
-public:
-    explicit Parser(std::string_view text) : s_(text) {}
+// A char iterator that remembers the furthest byte the lexer has looked at, so the handler
+// knows where a key or a bracket is (nlohmann's SAX events carry no position).
+struct TrackingIterator {
+    using iterator_category = std::forward_iterator_tag;
+    using value_type = char;
+    using difference_type = std::ptrdiff_t;
+    using pointer = const char*;
+    using reference = const char&;
 
-    Value parseDocument() {
-        // RFC 8259 8.1: a parser may ignore a leading byte order mark; editors on
-        // Windows write one.
-        if (s_.substr(0, 3) == "\xEF\xBB\xBF") pos_ = 3;
-        skipWs();
-        if (atEnd()) fail("empty document (expected a JSON value)");
-        Value v = parseValue(0);
-        skipWs();
-        if (!atEnd()) fail("unexpected " + describe(pos_) + " after the JSON value");
-        return v;
+    const char* p = nullptr;
+    const char** seen = nullptr;
+
+    reference operator*() const {
+        *seen = p;
+        return *p;
     }
+    TrackingIterator& operator++() {
+        ++p;
+        return *this;
+    }
+    TrackingIterator operator++(int) {
+        TrackingIterator old = *this;
+        ++p;
+        return old;
+    }
+    bool operator==(const TrackingIterator& o) const { return p == o.p; }
+    bool operator!=(const TrackingIterator& o) const { return p != o.p; }
+};
 
-private:
-    std::string_view s_;
-    std::size_t pos_ = 0;
+// Where an error was found in the text, and how to say it.
+class Diagnosis {
+public:
+    explicit Diagnosis(std::string_view text) : s_(text) {}
 
-    bool atEnd() const { return pos_ >= s_.size(); }
-    char peek() const { return s_[pos_]; }
-
-    // Line and column (1-based; columns count UTF-8 characters, so they match
-    // what an editor shows) of byte offset `at`.
     [[noreturn]] void failAt(std::size_t at, const std::string& msg) const {
+        // Line and column (1-based; columns count UTF-8 characters, so they match what an
+        // editor shows) of byte offset `at`.
         int line = 1, col = 1;
         for (std::size_t i = 0; i < at && i < s_.size(); ++i) {
-            unsigned char c = static_cast<unsigned char>(s_[i]);
+            const auto c = static_cast<unsigned char>(s_[i]);
             if (c == '\n') {
                 ++line;
                 col = 1;
@@ -201,331 +221,413 @@ private:
         }
         throw ParseError(std::to_string(line) + ":" + std::to_string(col) + ": " + msg, line, col);
     }
-    [[noreturn]] void fail(const std::string& msg) const { failAt(pos_, msg); }
 
     std::string describe(std::size_t at) const {
         if (at >= s_.size()) return "end of input";
-        unsigned char c = static_cast<unsigned char>(s_[at]);
+        const auto c = static_cast<unsigned char>(s_[at]);
         if (c >= 0x20 && c < 0x7F) return std::string("character '") + static_cast<char>(c) + "'";
         char buf[16];
         std::snprintf(buf, sizeof buf, "byte 0x%02X", c);
         return buf;
     }
 
-    void skipWs() {
-        while (!atEnd()) {
-            char c = peek();
-            if (c == ' ' || c == '\t' || c == '\n' || c == '\r')
-                ++pos_;
-            else
-                break;
-        }
-    }
-
-    Value parseValue(int depth) {
-        if (atEnd()) fail("unexpected end of input (expected a JSON value)");
-        char c = peek();
-        switch (c) {
-        case '{': return parseObject(depth + 1);
-        case '[': return parseArray(depth + 1);
-        case '"': return Value(parseString());
-        case 't': return parseLiteral("true", Value(true));
-        case 'f': return parseLiteral("false", Value(false));
-        case 'n': return parseLiteral("null", Value());
-        default:
-            if (c == '-' || (c >= '0' && c <= '9')) return Value(parseNumber());
-            fail("unexpected " + describe(pos_) + " (expected a JSON value)");
-        }
-    }
-
-    Value parseLiteral(std::string_view word, Value v) {
-        if (s_.substr(pos_, word.size()) != word) {
-            std::size_t end = pos_;
-            while (end < s_.size() && std::isalnum(static_cast<unsigned char>(s_[end])) && end - pos_ < 20)
-                ++end;
-            fail("invalid literal '" + std::string(s_.substr(pos_, end - pos_)) + "' (expected " +
-                 std::string(word) + ")");
-        }
-        pos_ += word.size();
-        return v;
-    }
-
-    void checkDepth(int depth) const {
-        if (depth > kMaxDepth)
-            fail("nesting deeper than " + std::to_string(kMaxDepth) + " levels");
-    }
-
-    Value parseArray(int depth) {
-        checkDepth(depth);
-        ++pos_; // '['
-        Array arr;
-        skipWs();
-        if (!atEnd() && peek() == ']') {
-            ++pos_;
-            return Value(std::move(arr));
-        }
-        for (;;) {
-            skipWs();
-            arr.push_back(parseValue(depth));
-            skipWs();
-            if (atEnd()) fail("unexpected end of input (expected ',' or ']' after array element)");
-            char c = peek();
-            if (c == ',') {
-                ++pos_;
-                skipWs();
-                if (!atEnd() && peek() == ']') fail("trailing ',' before ']' (expected an array element)");
-                continue;
-            }
-            if (c == ']') {
-                ++pos_;
-                return Value(std::move(arr));
-            }
-            fail("expected ',' or ']' after array element, got " + describe(pos_));
-        }
-    }
-
-    Value parseObject(int depth) {
-        checkDepth(depth);
-        ++pos_; // '{'
-        Object obj;
-        skipWs();
-        if (!atEnd() && peek() == '}') {
-            ++pos_;
-            return Value(std::move(obj));
-        }
-        std::unordered_set<std::string> seen; // the keys so far, once there are many
-        for (;;) {
-            skipWs();
-            if (atEnd()) fail("unexpected end of input (expected a string key)");
-            if (peek() != '"') {
-                if (peek() == '}') fail("trailing ',' before '}' (expected a string key)");
-                fail("expected a string key, got " + describe(pos_));
-            }
-            std::size_t keyPos = pos_;
-            std::string key = parseString();
-            // A linear scan for small objects, a set beyond (a 16 MB object of a million keys
-            // would otherwise take minutes to check).
-            bool repeated = false;
-            if (obj.size() < 32) {
-                for (const auto& m : obj) repeated = repeated || m.first == key;
-            } else {
-                if (seen.empty())
-                    for (const auto& m : obj) seen.insert(m.first);
-                repeated = !seen.insert(key).second;
-            }
-            if (repeated) failAt(keyPos, "duplicate key '" + excerpt(key) + "'");
-            skipWs();
-            if (atEnd() || peek() != ':')
-                fail("expected ':' after object key '" + excerpt(key) + "', got " + describe(pos_));
-            ++pos_;
-            skipWs();
-            Value v = parseValue(depth);
-            obj.emplace_back(std::move(key), std::move(v));
-            skipWs();
-            if (atEnd()) fail("unexpected end of input (expected ',' or '}' after object member)");
-            char c = peek();
-            if (c == ',') {
-                ++pos_;
-                continue;
-            }
-            if (c == '}') {
-                ++pos_;
-                return Value(std::move(obj));
-            }
-            fail("expected ',' or '}' after object member, got " + describe(pos_));
-        }
-    }
-
-    static void appendUtf8(std::string& out, unsigned cp) {
-        if (cp < 0x80) {
-            out += static_cast<char>(cp);
-        } else if (cp < 0x800) {
-            out += static_cast<char>(0xC0 | (cp >> 6));
-            out += static_cast<char>(0x80 | (cp & 0x3F));
-        } else if (cp < 0x10000) {
-            out += static_cast<char>(0xE0 | (cp >> 12));
-            out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
-            out += static_cast<char>(0x80 | (cp & 0x3F));
-        } else {
-            out += static_cast<char>(0xF0 | (cp >> 18));
-            out += static_cast<char>(0x80 | ((cp >> 12) & 0x3F));
-            out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
-            out += static_cast<char>(0x80 | (cp & 0x3F));
-        }
-    }
-
-    unsigned parseHex4() {
-        // pos_ is at the first hex digit.
-        unsigned v = 0;
-        for (int i = 0; i < 4; ++i) {
-            if (pos_ + i >= s_.size()) failAt(pos_ + i, "incomplete \\u escape (expected 4 hex digits)");
-            char c = s_[pos_ + i];
-            unsigned d;
-            if (c >= '0' && c <= '9')
-                d = c - '0';
-            else if (c >= 'a' && c <= 'f')
-                d = c - 'a' + 10;
-            else if (c >= 'A' && c <= 'F')
-                d = c - 'A' + 10;
-            else
-                failAt(pos_ + i, "invalid \\u escape: " + describe(pos_ + i) + " is not a hex digit");
-            v = v * 16 + d;
-        }
-        pos_ += 4;
-        return v;
-    }
-
-    // Length of the valid UTF-8 sequence at `at` (RFC 3629: no overlongs, no
-    // surrogates, nothing above U+10FFFF), or 0 if it is invalid.
-    std::size_t utf8Length(std::size_t at) const {
-        auto byte = [&](std::size_t i) -> unsigned {
-            return i < s_.size() ? static_cast<unsigned char>(s_[i]) : 0u;
-        };
-        unsigned c = byte(at);
-        auto cont = [&](std::size_t i) { return (byte(i) & 0xC0) == 0x80; };
-        if (c < 0x80) return 1;
-        if (c >= 0xC2 && c <= 0xDF) return cont(at + 1) ? 2 : 0;
-        if (c >= 0xE0 && c <= 0xEF) {
-            unsigned c1 = byte(at + 1);
-            if (c == 0xE0 && c1 < 0xA0) return 0; // overlong
-            if (c == 0xED && c1 >= 0xA0) return 0; // UTF-16 surrogate
-            return cont(at + 1) && cont(at + 2) ? 3 : 0;
-        }
-        if (c >= 0xF0 && c <= 0xF4) {
-            unsigned c1 = byte(at + 1);
-            if (c == 0xF0 && c1 < 0x90) return 0; // overlong
-            if (c == 0xF4 && c1 >= 0x90) return 0; // above U+10FFFF
-            return cont(at + 1) && cont(at + 2) && cont(at + 3) ? 4 : 0;
+    // The opening quote of the string whose closing quote (or, unterminated, whose end) is at
+    // `at`: the nearest quote before it that no backslash escapes.
+    std::size_t stringStart(std::size_t at) const {
+        std::size_t i = std::min(at, s_.size());
+        while (i > 0) {
+            --i;
+            if (s_[i] != '"' || i == at) continue;
+            std::size_t slashes = 0;
+            while (slashes < i && s_[i - 1 - slashes] == '\\') ++slashes;
+            if (slashes % 2 == 0) return i;
         }
         return 0;
     }
 
-    std::string parseString() {
-        std::size_t start = pos_;
-        ++pos_; // opening quote
-        std::string out;
-        for (;;) {
-            if (atEnd()) failAt(start, "unterminated string");
-            unsigned char c = static_cast<unsigned char>(peek());
-            if (c == '"') {
-                ++pos_;
-                return out;
-            }
-            if (c < 0x20) {
-                char buf[64];
-                std::snprintf(buf, sizeof buf, "control character U+%04X in string (escape it)", c);
-                fail(buf);
-            }
-            if (c == '\\') {
-                std::size_t escPos = pos_;
-                ++pos_;
-                if (atEnd()) failAt(start, "unterminated string");
-                char e = peek();
-                ++pos_;
-                switch (e) {
-                case '"': out += '"'; break;
-                case '\\': out += '\\'; break;
-                case '/': out += '/'; break;
-                case 'b': out += '\b'; break;
-                case 'f': out += '\f'; break;
-                case 'n': out += '\n'; break;
-                case 'r': out += '\r'; break;
-                case 't': out += '\t'; break;
-                case 'u': {
-                    unsigned cp = parseHex4();
-                    if (cp >= 0xD800 && cp <= 0xDBFF) {
-                        // A high surrogate must be followed by an escaped low one.
-                        if (s_.substr(pos_, 2) != "\\u")
-                            failAt(escPos, "unpaired UTF-16 surrogate in \\u escape");
-                        pos_ += 2;
-                        unsigned lo = parseHex4();
-                        if (lo < 0xDC00 || lo > 0xDFFF)
-                            failAt(escPos, "unpaired UTF-16 surrogate in \\u escape");
-                        cp = 0x10000 + ((cp - 0xD800) << 10) + (lo - 0xDC00);
-                    } else if (cp >= 0xDC00 && cp <= 0xDFFF) {
-                        failAt(escPos, "unpaired UTF-16 surrogate in \\u escape");
-                    }
-                    appendUtf8(out, cp);
-                    break;
+    // The first byte of the token whose last byte is at `at` (a number ends in a digit, a
+    // literal in a letter, a string in its closing quote, anything else is one byte).
+    std::size_t tokenStart(std::size_t at) const {
+        if (at >= s_.size()) return s_.size();
+        const char c = s_[at];
+        if (c == '"') return stringStart(at);
+        std::size_t i = at;
+        if (isDigit(c)) {
+            while (i > 0) {
+                const char p = s_[i - 1];
+                if (p == '0' && isDigit(s_[i]) && zeroStartsNumber(i - 1)) break; // "0" then "1"
+                if (isDigit(p) || ((p == '.' || p == 'e' || p == 'E') && i > 1 && isDigit(s_[i - 2])) ||
+                    ((p == '+' || p == '-') && i > 1 && (s_[i - 2] == 'e' || s_[i - 2] == 'E'))) {
+                    --i;
+                    continue;
                 }
-                default:
-                    failAt(escPos, "invalid escape '\\" + (e >= 0x20 && e < 0x7F ? std::string(1, e) : "?") +
-                                       "' in string");
-                }
-                continue;
+                if (p == '-') --i;
+                break;
             }
-            std::size_t n = utf8Length(pos_);
-            if (n == 0) fail("invalid UTF-8 " + describe(pos_) + " in string");
-            out.append(s_.substr(pos_, n));
-            pos_ += n;
+        } else if (std::isalpha(static_cast<unsigned char>(c))) {
+            while (i > 0 && std::isalpha(static_cast<unsigned char>(s_[i - 1]))) --i;
         }
+        return i;
     }
 
-    // RFC 8259 6: -? (0 | [1-9][0-9]*) (. [0-9]+)? ([eE] [+-]? [0-9]+)?
-    double parseNumber() {
-        std::size_t start = pos_;
+    // Digits at `start` right after a 0 that began a number (nlohmann reads "01" as two
+    // numbers, 0 and 1): the offset of that 0, else npos.
+    std::size_t leadingZero(std::size_t start) const {
+        if (start > 0 && start < s_.size() && isDigit(s_[start]) && s_[start - 1] == '0' && zeroStartsNumber(start - 1))
+            return start - 1;
+        return std::string_view::npos;
+    }
+    // Whether the 0 at `z` is the first digit of a number (not of a fraction or an exponent).
+    bool zeroStartsNumber(std::size_t z) const {
+        if (z == 0) return true;
+        const char p = s_[z - 1];
+        if (p == '-') return z < 2 || (s_[z - 2] != 'e' && s_[z - 2] != 'E');
+        return !isDigit(p) && std::string_view(".eE+").find(p) == std::string_view::npos;
+    }
+
+    // Where a literal the lexer gave up on at `at` began: the t/f/n of a partly matching
+    // "true"/"false"/"null" just before it, else `at` itself.
+    std::size_t literalStart(std::size_t at) const {
+        for (std::string_view word : {"true", "false", "null"})
+            for (std::size_t k = word.size() - 1; k >= 1; --k)
+                if (at >= k && s_.substr(at - k, k) == word.substr(0, k)) return at - k;
+        return at;
+    }
+
+    // The lead byte of the malformed UTF-8 sequence the lexer stopped in at `at`.
+    std::size_t utf8Start(std::size_t at) const {
+        std::size_t k = at;
+        while (k > 0 && at - k < 3 && isContinuation(k - 1)) --k;
+        if (k > 0) {
+            const std::size_t lead = k - 1;
+            const auto b = static_cast<unsigned char>(s_[lead]);
+            const std::size_t len = b >= 0xF0 ? 4 : b >= 0xE0 ? 3 : b >= 0xC0 ? 2 : 1;
+            if (len > 1 && lead + len > at) return lead;
+        }
+        return at;
+    }
+
+    // The backslash of the \u escape holding the lone surrogate the lexer stopped after.
+    std::size_t surrogateEscape(std::size_t at, bool high) const {
+        const std::size_t from = at > 12 ? at - 12 : 0;
+        std::size_t found = std::string_view::npos;
+        for (std::size_t k = at + 1; k-- > from;) {
+            if (k + 6 > s_.size() || s_.substr(k, 2) != "\\u") continue;
+            unsigned cp = 0;
+            auto [p, ec] = std::from_chars(s_.data() + k + 2, s_.data() + k + 6, cp, 16);
+            if (ec != std::errc() || p != s_.data() + k + 6) continue;
+            const bool isHigh = cp >= 0xD800 && cp <= 0xDBFF;
+            const bool isLow = cp >= 0xDC00 && cp <= 0xDFFF;
+            if (high && isHigh) found = k;         // keep looking back: the earliest in reach
+            if (!high && isLow) return k;          // the nearest
+        }
+        return found == std::string_view::npos ? at : found;
+    }
+
+    // Translates one nlohmann error. `pos` is nlohmann's count of bytes read (one past the
+    // byte it stopped at; at the end of input it counts one more).
+    [[noreturn]] void translate(std::size_t pos, int id, const std::string& what,
+                                const std::string& lastKey) const {
+        const std::size_t at = std::min(pos > 0 ? pos - 1 : 0, s_.size());
+        auto has = [&](const char* needle) { return what.find(needle) != std::string::npos; };
+
+        if (id == 406) { // out_of_range.406: number overflow
+            const std::size_t start = tokenStart(at);
+            failAt(start, "number " + std::string(s_.substr(start, at + 1 - start)) +
+                              " is out of range for a double");
+        }
+        if (has("invalid BOM")) failAt(0, "incomplete UTF-8 byte order mark at the start");
+
+        const bool badString = has("invalid string:");
+        const bool badNumber = has("invalid number;");
+        const bool badLiteral = has("invalid literal");
+        const bool afterValue = has("; expected end of input");
+        const bool inValue = has("while parsing value -") && !afterValue;
+        const bool inKey = has("while parsing object key -");
+        // What the lexer could not read is itself the problem where a value (or a key, for a
+        // string) may stand; elsewhere the problem is that a ',', ':' or bracket is missing.
+        if (badString && (inValue || inKey)) stringError(at, what);
+        if (badNumber && inValue) numberError(at, what);
+
+        // nlohmann reads a NUL byte as the end of the input.
+        const bool atEnd = has("unexpected end of input") && at >= s_.size();
+        std::size_t start = at;
+        if (atEnd) start = s_.size();
+        else if (badString) start = stringStart(at);
+        else if (badNumber) start = numberStart(at);
+        else if (badLiteral) start = literalStart(at);
+        else if (!has("unexpected end of input")) start = tokenStart(at);
+        if (!atEnd && !badLiteral) {
+            const std::size_t zero = leadingZero(start);
+            if (zero != std::string_view::npos) failAt(zero, "invalid number: leading zeros are not allowed");
+        }
+        const std::string got = describe(start);
+
+        if (afterValue) failAt(start, "unexpected " + got + " after the JSON value");
+        if (inKey) {
+            if (atEnd) failAt(start, "unexpected end of input (expected a string key)");
+            if (s_[start] == '}') failAt(start, "trailing ',' before '}' (expected a string key)");
+            failAt(start, "expected a string key, got " + got);
+        }
+        if (has("while parsing object separator"))
+            failAt(start, "expected ':' after object key '" + excerpt(lastKey) + "', got " + got);
+        if (has("while parsing object -")) {
+            if (atEnd) failAt(start, "unexpected end of input (expected ',' or '}' after object member)");
+            failAt(start, "expected ',' or '}' after object member, got " + got);
+        }
+        if (has("while parsing array -")) {
+            if (atEnd) failAt(start, "unexpected end of input (expected ',' or ']' after array element)");
+            failAt(start, "expected ',' or ']' after array element, got " + got);
+        }
+        // Parsing a value.
+        if (atEnd) {
+            const std::size_t bom = s_.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;
+            const bool blank = s_.find_first_not_of(" \t\r\n", bom) == std::string_view::npos;
+            failAt(start, blank ? "empty document (expected a JSON value)"
+                                : "unexpected end of input (expected a JSON value)");
+        }
+        if (s_[start] == ']' && previousNonSpace(start) == ',')
+            failAt(start, "trailing ',' before ']' (expected an array element)");
+        if (badLiteral && start < at) {
+            std::size_t end = start;
+            while (end < s_.size() && std::isalnum(static_cast<unsigned char>(s_[end])) && end - start < 20) ++end;
+            const char* word = s_[start] == 't' ? "true" : s_[start] == 'f' ? "false" : "null";
+            failAt(start, "invalid literal '" + std::string(s_.substr(start, end - start)) + "' (expected " + word + ")");
+        }
+        if (inValue) failAt(start, "unexpected " + got + " (expected a JSON value)");
+        // Anything not foreseen above: nlohmann's own words, without its prefix.
+        const std::size_t colon = what.find(": ");
+        failAt(at, colon == std::string::npos ? what : what.substr(colon + 2));
+    }
+
+    // A string the lexer rejected at `at`, where a value or a key may stand.
+    [[noreturn]] void stringError(std::size_t at, const std::string& what) const {
+        auto has = [&](const char* needle) { return what.find(needle) != std::string::npos; };
+        if (has("control character")) {
+            char buf[64];
+            std::snprintf(buf, sizeof buf, "control character U+%04X in string (escape it)",
+                          static_cast<unsigned char>(s_[at]));
+            failAt(at, buf);
+        }
+        if (has("forbidden character after backslash") && at < s_.size()) {
+            const char e = s_[at];
+            failAt(at - 1, "invalid escape '\\" + (e >= 0x20 && e < 0x7F ? std::string(1, e) : std::string("?")) +
+                               "' in string");
+        }
+        if (has("must be followed by 4 hex digits")) {
+            if (at >= s_.size()) failAt(at, "incomplete \\u escape (expected 4 hex digits)");
+            failAt(at, "invalid \\u escape: " + describe(at) + " is not a hex digit");
+        }
+        if (has("must be followed by U+DC00"))
+            failAt(surrogateEscape(at, true), "unpaired UTF-16 surrogate in \\u escape");
+        if (has("must follow U+D800")) failAt(surrogateEscape(at, false), "unpaired UTF-16 surrogate in \\u escape");
+        if (has("ill-formed UTF-8")) {
+            const std::size_t lead = utf8Start(at);
+            if (lead < s_.size()) failAt(lead, "invalid UTF-8 " + describe(lead) + " in string");
+        }
+        failAt(stringStart(at), "unterminated string"); // "missing closing quote"
+    }
+
+    // A number the lexer rejected at `at`, where a value may stand.
+    [[noreturn]] void numberError(std::size_t at, const std::string& what) const {
+        if (what.find("after '-'") != std::string::npos)
+            failAt(at, "invalid number: expected a digit after '-', got " + describe(at));
+        if (what.find("after '.'") != std::string::npos)
+            failAt(at, "invalid number: expected a digit after '.', got " + describe(at));
+        failAt(at, "invalid number: expected a digit in the exponent, got " + describe(at));
+    }
+
+    // After a NUL byte that nlohmann took for the end of the input, at `at`.
+    [[noreturn]] void trailingNul(std::size_t at) const {
+        failAt(at, "unexpected " + describe(at) + " after the JSON value");
+    }
+
+private:
+    std::string_view s_;
+
+    static bool isDigit(char c) { return c >= '0' && c <= '9'; }
+    // The start of the malformed number whose bad byte is at `at`: the longest run before it
+    // that is how a JSON number begins ("0-" is the number 0 and then a "-").
+    std::size_t numberStart(std::size_t at) const {
+        at = std::min(at, s_.size());
+        std::size_t i = at;
+        while (i > 0 && (isDigit(s_[i - 1]) || std::string_view("+-.eE").find(s_[i - 1]) != std::string_view::npos))
+            --i;
+        for (; i < at; ++i)
+            if (isNumberPrefix(s_.substr(i, at - i))) return i;
+        return at;
+    }
+    static bool isNumberPrefix(std::string_view t) {
+        std::size_t i = 0;
+        const std::size_t n = t.size();
         auto digits = [&] {
-            std::size_t n = 0;
-            while (!atEnd() && peek() >= '0' && peek() <= '9') {
-                ++pos_;
-                ++n;
-            }
-            return n;
+            while (i < n && isDigit(t[i])) ++i;
         };
-        if (peek() == '-') ++pos_;
-        if (atEnd() || !(peek() >= '0' && peek() <= '9'))
-            fail("invalid number: expected a digit after '-', got " + describe(pos_));
-        std::size_t intStart = pos_;
-        if (peek() == '0') {
-            ++pos_;
-            if (!atEnd() && peek() >= '0' && peek() <= '9')
-                failAt(intStart, "invalid number: leading zeros are not allowed");
-        } else {
+        if (i < n && t[i] == '-') ++i;
+        if (i == n) return true;
+        if (!isDigit(t[i])) return false;
+        if (t[i] == '0') ++i;
+        else digits();
+        if (i < n && t[i] == '.') {
+            ++i;
             digits();
         }
-        bool intIsZero = s_[intStart] == '0';
-        std::size_t intDigits = pos_ - intStart;
-        std::size_t leadingFracZeros = 0;
-        if (!atEnd() && peek() == '.') {
-            ++pos_;
-            std::size_t fracStart = pos_;
-            if (digits() == 0) fail("invalid number: expected a digit after '.', got " + describe(pos_));
-            while (fracStart + leadingFracZeros < pos_ && s_[fracStart + leadingFracZeros] == '0')
-                ++leadingFracZeros;
+        if (i < n && (t[i] == 'e' || t[i] == 'E')) {
+            ++i;
+            if (i < n && (t[i] == '+' || t[i] == '-')) ++i;
+            digits();
         }
-        long long exponent = 0;
-        if (!atEnd() && (peek() == 'e' || peek() == 'E')) {
-            ++pos_;
-            bool neg = false;
-            if (!atEnd() && (peek() == '+' || peek() == '-')) {
-                neg = peek() == '-';
-                ++pos_;
-            }
-            std::size_t expStart = pos_;
-            if (digits() == 0)
-                fail("invalid number: expected a digit in the exponent, got " + describe(pos_));
-            for (std::size_t i = expStart; i < pos_ && exponent < 100000; ++i)
-                exponent = exponent * 10 + (s_[i] - '0');
-            if (neg) exponent = -exponent;
-        }
-        const char* first = s_.data() + start;
-        const char* last = s_.data() + pos_;
-        double d = 0.0;
-        auto [ptr, ec] = std::from_chars(first, last, d);
-        if (ec == std::errc::result_out_of_range) {
-            // from_chars reports both overflow and underflow; underflow to zero is
-            // harmless (RFC 8259 6 lets us approximate), overflow is an error.
-            long long magnitude = exponent + (intIsZero ? -static_cast<long long>(leadingFracZeros) - 1
-                                                        : static_cast<long long>(intDigits) - 1);
-            if (magnitude < 0) return s_[start] == '-' ? -0.0 : 0.0;
-            failAt(start, "number " + std::string(first, last) + " is out of range for a double");
-        }
-        if (ec != std::errc() || ptr != last) failAt(start, "invalid number '" + std::string(first, last) + "'");
-        return d;
+        return i == n;
+    }
+    char previousNonSpace(std::size_t at) const {
+        const std::size_t i = s_.find_last_not_of(" \t\r\n", at == 0 ? 0 : at - 1);
+        return at == 0 || i == std::string_view::npos ? '\0' : s_[i];
+    }
+    bool isContinuation(std::size_t i) const {
+        return i < s_.size() && (static_cast<unsigned char>(s_[i]) & 0xC0) == 0x80;
     }
 };
 
+// A set of 64-bit hashes: open addressing with linear probing in a power-of-two table at most
+// half full (a node-based std::unordered_set spends most of a large object's parse on misses).
+class HashSet {
+public:
+    bool empty() const { return count_ == 0; }
+    // False when h was already in the set.
+    bool insert(std::uint64_t h) {
+        if (h == 0) h = 1; // 0 marks an empty slot
+        if (2 * (count_ + 1) > slots_.size()) grow();
+        const std::size_t mask = slots_.size() - 1;
+        for (std::size_t i = h & mask;; i = (i + 1) & mask) {
+            if (slots_[i] == h) return false;
+            if (slots_[i] == 0) {
+                slots_[i] = h;
+                ++count_;
+                return true;
+            }
+        }
+    }
+
+private:
+    std::vector<std::uint64_t> slots_;
+    std::size_t count_ = 0;
+
+    void grow() {
+        std::vector<std::uint64_t> old(std::max<std::size_t>(64, 2 * slots_.size()), 0);
+        old.swap(slots_);
+        count_ = 0;
+        for (std::uint64_t h : old)
+            if (h != 0) insert(h);
+    }
+};
+
+// Builds a Value from nlohmann's SAX events.
+class Builder final : public nlohmann::json_sax<nlohmann::ordered_json> {
+public:
+    Builder(std::string_view text, const char** seen) : text_(text), seen_(seen), diag_(text) {}
+
+    Value take() { return std::move(root_); }
+
+    bool null() override { return add(Value()); }
+    bool boolean(bool b) override { return add(Value(b)); }
+    // Only a number written with '-' arrives as a signed integer, so a 0 here was "-0".
+    bool number_integer(number_integer_t i) override {
+        return add(Value(i == 0 ? -0.0 : static_cast<double>(i)));
+    }
+    bool number_unsigned(number_unsigned_t u) override { return add(Value(static_cast<double>(u))); }
+    bool number_float(number_float_t d, const string_t&) override { return add(Value(d)); }
+    bool string(string_t& s) override { return add(Value(std::move(s))); }
+    bool binary(binary_t&) override { return false; } // never produced by the JSON reader
+
+    bool start_object(std::size_t) override { return open(Value(Object{})); }
+    bool start_array(std::size_t) override { return open(Value(Array{})); }
+    bool end_object() override { return close(); }
+    bool end_array() override { return close(); }
+
+    bool key(string_t& k) override {
+        Frame& f = stack_.back();
+        if (isRepeated(f, k)) diag_.failAt(diag_.stringStart(here()), "duplicate key '" + excerpt(k) + "'");
+        f.key = std::move(k);
+        return true;
+    }
+
+    bool parse_error(std::size_t pos, const std::string&, const nlohmann::detail::exception& ex) override {
+        diag_.translate(pos, ex.id, ex.what(), stack_.empty() ? std::string() : stack_.back().key);
+    }
+
+private:
+    struct Frame {
+        Value value;
+        std::string key;                     // of the member being read, in an object
+        HashSet keyHashes; // of the members' keys, once the object has many
+    };
+    std::string_view text_;
+    const char** seen_;
+    Diagnosis diag_;
+    std::vector<Frame> stack_;
+    Value root_;
+
+    std::size_t here() const { return static_cast<std::size_t>(*seen_ - text_.data()); }
+
+    // Whether the object being read already has the key `k`: a linear scan for small objects,
+    // a table of key hashes beyond (a 16 MB object of a million keys would otherwise take
+    // minutes to check), comparing the keys themselves only when a hash repeats.
+    static bool isRepeated(Frame& f, const std::string& k) {
+        const Object& members = f.value.asObject();
+        if (members.size() < 32) {
+            for (const auto& m : members)
+                if (m.first == k) return true;
+            return false;
+        }
+        if (f.keyHashes.empty())
+            for (const auto& m : members) f.keyHashes.insert(std::hash<std::string>{}(m.first));
+        if (f.keyHashes.insert(std::hash<std::string>{}(k))) return false;
+        for (const auto& m : members)
+            if (m.first == k) return true;
+        return false;
+    }
+
+    bool add(Value v) {
+        if (stack_.empty()) {
+            root_ = std::move(v);
+        } else if (Frame& f = stack_.back(); f.value.isArray()) {
+            f.value.asArray().push_back(std::move(v));
+        } else {
+            f.value.asObject().emplace_back(std::move(f.key), std::move(v));
+        }
+        return true;
+    }
+    bool open(Value container) {
+        if (static_cast<int>(stack_.size()) >= kMaxDepth)
+            diag_.failAt(here(), "nesting deeper than " + std::to_string(kMaxDepth) + " levels");
+        stack_.push_back(Frame{std::move(container), {}, {}});
+        return true;
+    }
+    bool close() {
+        Value done = std::move(stack_.back().value);
+        stack_.pop_back();
+        return add(std::move(done));
+    }
+};
+
+} // namespace
+
+Value parse(std::string_view text) {
+    const char* seen = text.data();
+    Builder builder(text, &seen);
+    const TrackingIterator first{text.data(), &seen};
+    const TrackingIterator last{text.data() + text.size(), &seen};
+    nlohmann::ordered_json::sax_parse(first, last, &builder);
+    // nlohmann stops at a NUL byte as if the text ended there; what follows is not JSON.
+    if (seen < text.data() + text.size() && *seen == '\0')
+        Diagnosis(text).trailingNul(static_cast<std::size_t>(seen - text.data()));
+    return builder.take();
+}
+
 // ---------------------------------------------------------------- writer
+
+namespace {
+
 
 void writeNumber(std::string& out, double d) {
     if (!std::isfinite(d)) {
@@ -623,8 +725,6 @@ void writeValue(std::string& out, const Value& v, int indent, int level) {
 }
 
 } // namespace
-
-Value parse(std::string_view text) { return Parser(text).parseDocument(); }
 
 std::string dump(const Value& v, int indent) {
     std::string out;

@@ -1,9 +1,9 @@
 #pragma once
-// A small JSON document model for parameter sets, waveforms and summaries.
-// core/ may not use Qt, and Debian's JSON libraries are not in the allowed set,
-// so this is ours: RFC 8259 values, objects keep their key order (files stay
-// diffable after a load/save round trip), numbers are doubles written with
-// round-trip precision and always with a '.' decimal point whatever the locale.
+// The JSON document model for parameter sets, waveforms and summaries: RFC 8259 values,
+// objects keep their key order (files stay diffable after a load/save round trip), numbers
+// are doubles written with round-trip precision and always with a '.' decimal point whatever
+// the locale. nlohmann::json (Debian's nlohmann-json3-dev) does the parsing, inside
+// json_value.cpp only; the Qt layers convert QJson to and from this model in memory.
 #include <cstddef>
 #include <map>
 #include <memory>
