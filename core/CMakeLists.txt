@@ -10,6 +10,6 @@ add_custom_command(OUTPUT ${SMA_EMBEDDED}
   COMMENT "Embedding builtin parameter sets and waveforms")
 add_library(smacore STATIC ${SMA_CORE_SOURCES} ${SMA_EMBEDDED})
 target_include_directories(smacore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(smacore PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(smacore PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json Boost::headers)
 target_compile_definitions(smacore PRIVATE SMA_APP_VERSION="${PROJECT_VERSION}")
 set_target_properties(smacore PROPERTIES POSITION_INDEPENDENT_CODE ON)

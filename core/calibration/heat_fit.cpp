@@ -6,6 +6,8 @@
 #include <memory>
 #include <stdexcept>
 
+#include <Eigen/Eigenvalues>
+
 #include "calibration/calibration_input.h"
 #include "calibration/calibration_record.h"
 #include "calibration/nelder_mead.h"
@@ -185,42 +187,15 @@ std::vector<double> openLoopDisplacement(const HeatFitInput& in, const MaterialP
 
 namespace {
 
-// Eigen-decomposition of a small symmetric matrix (row-major n x n) by cyclic Jacobi rotations:
-// A = V diag(w) V^T, V's columns the eigenvectors. n <= 6 here, so this is exact and cheap.
-void symmetricEigen(std::vector<double> A, std::size_t n, std::vector<double>& V, std::vector<double>& w) {
-    V.assign(n * n, 0.0);
-    for (std::size_t i = 0; i < n; ++i) V[i * n + i] = 1.0;
-    auto a = [&](std::size_t i, std::size_t j) -> double& { return A[i * n + j]; };
-    for (int sweep = 0; sweep < 100; ++sweep) {
-        double off = 0, diag = 0;
-        for (std::size_t i = 0; i < n; ++i)
-            for (std::size_t j = 0; j < n; ++j) (i == j ? diag : off) += a(i, j) * a(i, j);
-        if (off <= 1e-30 * diag || off == 0) break;
-        for (std::size_t p = 0; p < n; ++p)
-            for (std::size_t q = p + 1; q < n; ++q) {
-                if (a(p, q) == 0) continue;
-                const double theta = (a(q, q) - a(p, p)) / (2.0 * a(p, q));
-                const double t = (theta >= 0 ? 1.0 : -1.0) / (std::abs(theta) + std::sqrt(theta * theta + 1.0));
-                const double c = 1.0 / std::sqrt(t * t + 1.0), sn = t * c;
-                for (std::size_t k = 0; k < n; ++k) {  // A <- A R
-                    const double akp = a(k, p), akq = a(k, q);
-                    a(k, p) = c * akp - sn * akq;
-                    a(k, q) = sn * akp + c * akq;
-                }
-                for (std::size_t k = 0; k < n; ++k) {  // A <- R^T A
-                    const double apk = a(p, k), aqk = a(q, k);
-                    a(p, k) = c * apk - sn * aqk;
-                    a(q, k) = sn * apk + c * aqk;
-                }
-                for (std::size_t k = 0; k < n; ++k) {  // V <- V R
-                    const double vkp = V[k * n + p], vkq = V[k * n + q];
-                    V[k * n + p] = c * vkp - sn * vkq;
-                    V[k * n + q] = sn * vkp + c * vkq;
-                }
-            }
-    }
-    w.resize(n);
-    for (std::size_t i = 0; i < n; ++i) w[i] = a(i, i);
+// Eigen-decomposition of a small symmetric matrix (row-major n x n, n <= 6 here):
+// A = V diag(w) V^T, V's columns the eigenvectors (row-major), w ascending.
+void symmetricEigen(const std::vector<double>& A, std::size_t n, std::vector<double>& V, std::vector<double>& w) {
+    using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    const auto size = static_cast<Eigen::Index>(n);
+    const Eigen::SelfAdjointEigenSolver<RowMajor> solver(Eigen::Map<const RowMajor>(A.data(), size, size));
+    V.resize(n * n);
+    Eigen::Map<RowMajor>(V.data(), size, size) = solver.eigenvectors();
+    w.assign(solver.eigenvalues().begin(), solver.eigenvalues().end());
 }
 
 // Iterations, evaluations and the objective history over all stages and cycles.

@@ -36,6 +36,11 @@ TEST(CalibrationStudentT, QuantilesMatchTheTables) {
     EXPECT_NEAR(studentTQuantile(0.025, 6), -studentTQuantile(0.975, 6), 1e-12);
     EXPECT_EQ(studentTQuantile(0.5, 4), 0.0);
     EXPECT_NEAR(studentTCdf(1.0, 1), 0.75, 1e-12);  // t with 1 dof is Cauchy
+    EXPECT_NEAR(studentTQuantile(0.95, 4), 2.13184679, 1e-8);
+    EXPECT_NEAR(studentTQuantile(0.999, 7), 4.78528963, 1e-8);
+    EXPECT_NEAR(studentTCdf(2.0, 5), 0.949030260585, 1e-11);
+    EXPECT_NEAR(studentTCdf(-1.5, 3), 0.115291932622, 1e-11);
+    EXPECT_TRUE(std::isnan(studentTCdf(NAN, 3)));
     EXPECT_THROW(studentTQuantile(1.0, 3), std::invalid_argument);
     EXPECT_THROW(studentTQuantile(0.9, 0), std::invalid_argument);
 }
