@@ -26,6 +26,7 @@ set(SMA_RESOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/resources")
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Math's students_t
+find_package(CLI11 2.1 REQUIRED)
 
 add_subdirectory(core)
 if(SMA_BUILD_GUI)

@@ -8,7 +8,7 @@ if(NOT SMA_BUILD_GUI)
 endif()
 add_executable(smasense-cli ${SMA_CLI_SOURCES})
 target_include_directories(smasense-cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(smasense-cli PRIVATE smacore)
+target_link_libraries(smasense-cli PRIVATE smacore CLI11::CLI11)
 target_compile_definitions(smasense-cli PRIVATE SMA_APP_VERSION="${PROJECT_VERSION}")
 
 if(SMA_BUILD_GUI)

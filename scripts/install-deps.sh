@@ -8,7 +8,7 @@ PACKAGES=(
   cmake ninja-build g++ ccache pkg-config
   qt6-base-dev qt6-charts-dev qt6-serialport-dev qt6-svg-dev libqt6opengl6-dev
   libeigen3-dev libspdlog-dev libgtest-dev libgmock-dev libbenchmark-dev
-  nlohmann-json3-dev libboost-math1.81-dev
+  nlohmann-json3-dev libcli11-dev libboost-math1.81-dev
   xvfb xauth python3
   gcc-avr avr-libc arduino-core-avr simavr libsimavr-dev
 )

@@ -4,6 +4,8 @@
 #include <iostream>
 #include <sstream>
 
+#include <CLI/CLI.hpp>
+
 namespace sma::cli {
 
 void ArgParser::option(const std::string& name, const std::string& valueName, const std::string& help,
@@ -24,42 +26,62 @@ const ArgParser::Opt* ArgParser::find(const std::string& name) const {
 }
 
 bool ArgParser::parse(const std::vector<std::string>& args) {
-    for (size_t i = 0; i < args.size(); ++i) {
-        const std::string& a = args[i];
+    for (const std::string& a : args)
         if (a == "--help" || a == "-h") {
             std::cout << help();
             return false;
         }
-        if (a.rfind("--", 0) == 0 && a.size() > 2) {
-            std::string name = a.substr(2), value;
-            bool inlineValue = false;
-            if (auto eq = name.find('='); eq != std::string::npos) {
-                value = name.substr(eq + 1);
-                name = name.substr(0, eq);
-                inlineValue = true;
-            }
-            const Opt* o = find(name);
-            if (!o) throw UsageError(command_ + ": unknown option --" + name + " (see " + command_ + " --help)");
-            if (o->isFlag) {
-                if (inlineValue) throw UsageError(command_ + ": --" + name + " takes no value");
-                flags_[name] = true;
-                continue;
-            }
-            if (!inlineValue) {
-                if (i + 1 >= args.size()) throw UsageError(command_ + ": --" + name + " needs a value <" + o->valueName + ">");
-                value = args[++i];
-            }
-            values_[name] = value;
-            continue;
-        }
-        positionals_.push_back(a);
+    // CLI11 matches the tokens (--name value, --name=value, flags, positionals); the values stay
+    // text, read by number() and integer() with from_chars, which no locale can change.
+    CLI::App app(synopsis_, command_);
+    app.set_help_flag();  // ours above: the help text is help()'s
+    app.allow_extras();   // unknown options and surplus arguments are reported below, in our words
+    std::map<std::string, CLI::Option*> given;
+    std::map<std::string, bool> flagValues;
+    for (const Opt& o : opts_) {
+        if (o.isFlag)
+            given[o.name] = app.add_flag("--" + o.name, flagValues[o.name]);
+        else
+            given[o.name] = app.add_option("--" + o.name, values_[o.name])
+                                ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);  // the last one counts
     }
-    size_t required = 0;
+    std::vector<std::string> posValues(pos_.size());
+    for (std::size_t i = 0; i < pos_.size(); ++i) app.add_option("positional" + std::to_string(i), posValues[i]);
+
+    for (const std::string& a : args)
+        if (a.rfind("--", 0) == 0 && a.find('=') != std::string::npos) {
+            const std::string name = a.substr(2, a.find('=') - 2);
+            if (const Opt* o = find(name); o && o->isFlag) throw UsageError(command_ + ": --" + name + " takes no value");
+        }
+    std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them last first
+    try {
+        app.parse(reversed);
+    } catch (const CLI::ArgumentMismatch& e) {
+        for (const Opt& o : opts_)
+            if (std::string(e.what()).rfind("--" + o.name + ":", 0) == 0)
+                throw UsageError(command_ + ": --" + o.name + " needs a value <" + o.valueName + ">");
+        throw UsageError(command_ + ": " + e.what() + " (see " + command_ + " --help)");
+    } catch (const CLI::ParseError& e) {
+        throw UsageError(command_ + ": " + e.what() + " (see " + command_ + " --help)");
+    }
+    for (const std::string& extra : app.remaining()) {
+        if (extra.size() > 1 && extra[0] == '-' && extra != "--")
+            throw UsageError(command_ + ": unknown option " + extra.substr(0, extra.find('=')) + " (see " + command_ +
+                             " --help)");
+        throw UsageError(command_ + ": unexpected argument '" + extra + "'");
+    }
+    for (const Opt& o : opts_) {
+        if (given[o.name]->count() == 0) values_.erase(o.name);
+        else if (o.isFlag) flags_[o.name] = true;
+    }
+    for (std::size_t i = 0; i < pos_.size(); ++i) {
+        if (app.get_option("positional" + std::to_string(i))->count() == 0) break;
+        positionals_.push_back(posValues[i]);
+    }
+    std::size_t required = 0;
     for (const auto& p : pos_) required += p.required ? 1 : 0;
     if (positionals_.size() < required)
         throw UsageError(command_ + ": missing argument <" + pos_[positionals_.size()].name + "> (see " + command_ + " --help)");
-    if (positionals_.size() > pos_.size())
-        throw UsageError(command_ + ": unexpected argument '" + positionals_[pos_.size()] + "'");
     return true;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
-// Minimal GNU-style option parser for the CLI subcommands: --name value, --name=value,
-// flags, positional arguments. Wrong usage throws UsageError (the CLI exits 2 on it).
+// The options of one CLI subcommand, parsed by CLI11 (Debian's libcli11-dev): --name value,
+// --name=value, flags, positional arguments. Values are read locale-independently; wrong usage
+// throws UsageError naming the option (the CLI exits 2 on it); --help prints help().
 #include <map>
 #include <optional>
 #include <stdexcept>

@@ -14,6 +14,7 @@
 
 #include "app/session/guarded_application.h"
 #include "app/session/session_controller.h"
+#include "app/session/session_options.h"
 #include "app/session/stop_signals.h"
 #include "devices/rig/rig_config.h"
 #include "io/recording_reader.h"
@@ -94,24 +95,10 @@ int runCommand(const Args& args) {
                  "of the waveform, Ctrl-C / SIGTERM / SIGHUP, and any device fault (exit status 3, with the device\n"
                  "and the time). The recording's last row shows the commanded 0 V; next to it,\n"
                  "<out>.session.json holds the parameter set, waveform, filter and rig settings.");
-    ap.option("rig", "simulated|rig.json|rec.csv", "the rig: the simulated thesis rig, a rig file, or a recording to replay",
-              "simulated");
-    ap.option("waveform", "file|builtin", "heating waveform (its volts across the wire unless it says \"across\": \"wire+R0\")", "thesis-full");
-    ap.option("filter", "name", "selfsense (recommended), ekf-implicit, ekf-explicit, ukf, ekf-varq, ekf-aug, openloop",
-              "selfsense");
-    ap.option("params", "file|builtin", "the filter's parameter set", "thesis-table-3.1");
-    ap.option("system", "spring|beam", "bias system", "spring");
-    ap.option("q", "Q", "process noise, Q = q I", "1e-6");
-    ap.option("r", "R", "measurement variance, ohm^2", "0.0025");
-    ap.option("port", "PATH", "DAQ serial port (overrides the rig file; a pty is fine)");
-    ap.option("psu-port", "PATH", "SCPI supply serial port (overrides the rig file)");
-    ap.option("baud", "N", "DAQ baud rate (overrides the rig file)");
-    ap.option("speed", "N", "simulated rig: N x real time; replay: x0.1...x100", "1");
-    ap.option("wire-h-scale", "X", "simulated rig: the wire's h is X times the set's", "1");
-    ap.option("wire-cv-scale", "X", "simulated rig: the wire's Cv is X times the set's", "1");
-    ap.option("wire-T-shift", "C", "simulated rig: the wire's As, Af, Ms, Mf are C °C above the set's", "0");
-    ap.option("wire-r-series", "OHM", "simulated rig: extra series resistance of leads and contacts", "0");
-    ap.option("wire-stiffness-scale", "X", "simulated rig: the bias stiffness (Ks or EI) is X times the set's", "1");
+    for (const app::SessionOption& o : app::kSessionOptions) {
+        if (o.cliDefault) ap.option(o.name, o.valueName, o.help, o.cliDefault);
+        else ap.option(o.name, o.valueName, o.help);
+    }
     ap.option("out", "rec.csv", "recording to write");
     ap.flag("as-fast-as-possible", "simulated rig: no real-time pacing");
     ap.flag("record-truth", "simulated rig (built-in or a rig file with a simulated DAQ): record the plant's truth columns (T_true_C, sigma_true_MPa, xi_true, "

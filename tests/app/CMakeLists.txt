@@ -3,6 +3,10 @@
 file(GLOB SMA_APP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(smaapp_tests ${SMA_APP_TEST_SOURCES})
 target_link_libraries(smaapp_tests PRIVATE smagui Qt6::Test GTest::gtest)
+# smasense-cli's option parser, unit-tested here (the CLI itself is an executable).
+target_sources(smaapp_tests PRIVATE ${PROJECT_SOURCE_DIR}/app/cli/arg_parser.cpp)
+target_include_directories(smaapp_tests PRIVATE ${PROJECT_SOURCE_DIR}/app)
+target_link_libraries(smaapp_tests PRIVATE CLI11::CLI11)
 target_compile_definitions(smaapp_tests PRIVATE SMA_CLI_PATH="$<TARGET_FILE:smasense-cli>" SMA_GUI_PATH="$<TARGET_FILE:smasense>" SMA_RESOURCE_DIR="${SMA_RESOURCE_DIR}")
 add_dependencies(smaapp_tests smasense-cli smasense)
 gtest_discover_tests(smaapp_tests DISCOVERY_TIMEOUT 60
