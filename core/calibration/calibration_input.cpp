@@ -6,15 +6,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "io/number_format.h"
+
 namespace sma::cal {
 namespace {
 std::string label(const std::string& source) { return source.empty() ? std::string("<data>") : source; }
-std::string num(double v) {
-    std::ostringstream os;
-    os.imbue(std::locale::classic());
-    os << v;
-    return os.str();
-}
+std::string num(double v) { return formatBrief(v); }
 } // namespace
 
 const std::vector<double>& requireColumn(const Recording& rec, std::string_view name) {

@@ -511,38 +511,6 @@ HeatFitResult fitHeatTransfer(const HeatFitInput& in, const MaterialParams& p, c
     return r;
 }
 
-namespace {
-json::Value convectionObject(const ConvectionParams& c) {
-    // The same layout as a parameter file's convection object (material_params.cpp).
-    json::Value o;
-    switch (c.model) {
-    case ConvectionModel::QuadraticT:
-        o.set("model", "quadratic-T");
-        o.set("h0_W_per_mm2K", c.h0);
-        o.set("h1_W_per_mm2K_per_C2", c.h1);
-        break;
-    case ConvectionModel::LinearAlpha:
-        o.set("model", "linear-alpha");
-        o.set("h0_W_per_mm2K", c.h0);
-        o.set("alpha1_per_C", c.alpha1);
-        break;
-    case ConvectionModel::HeatingCooling: {
-        o.set("model", "heating-cooling");
-        for (auto [side, q] : {std::pair{"heating", &c.heating}, std::pair{"cooling", &c.cooling}}) {
-            json::Value s;
-            s.set("a0_W_per_mm2K", q->a0);
-            s.set("b0_W_per_mm2K_per_C", q->b0);
-            s.set("c0_W_per_mm2K_per_C2", q->c0);
-            o.set(side, s);
-        }
-        break;
-    }
-    }
-    if (c.scale != 1.0) o.set("scale", c.scale);
-    return o;
-}
-} // namespace
-
 json::Value toJson(const HeatFitResult& r) {
     json::Value j;
     j.set("max_err_before_mm", r.max_err_before_mm);
@@ -555,8 +523,8 @@ json::Value toJson(const HeatFitResult& r) {
     j.set("system", toString(r.system));
     const CoefficientMap map = CoefficientMap::of(r.fitted.model);
     for (std::size_t i = 0; i < map.size(); ++i) j.set(map.keys[i], map.get(r.fitted, i));
-    j.set("convection", convectionObject(r.fitted));
-    j.set("start_convection", convectionObject(r.start));
+    j.set("convection", convectionJson(r.fitted));
+    j.set("start_convection", convectionJson(r.start));
     json::Value coeffs;
     for (const auto& c : r.coefficients) {
         json::Value e;
@@ -577,7 +545,7 @@ json::Value toJson(const HeatFitResult& r) {
 MaterialParams applyHeatFit(const MaterialParams& p, const HeatFitResult& r, const std::string& from) {
     MaterialParams out = withConvection(p, r.system, r.fitted);
     json::Value res = toJson(r);
-    json::Value prev = convectionObject(convectionOf(p, r.system));
+    json::Value prev = convectionJson(convectionOf(p, r.system));
     res.set("previous_convection", prev);
     appendCalibrationRecord(out, "heat", from, res);
     return out;

@@ -6,16 +6,12 @@
 #include <stdexcept>
 
 #include "calibration/calibration_input.h"
+#include "io/number_format.h"
 
 namespace sma::cal {
 namespace {
 std::string label(const std::string& s) { return s.empty() ? std::string("<data>") : s; }
-std::string num(double v) {
-    std::ostringstream os;
-    os.imbue(std::locale::classic());
-    os << v;
-    return os.str();
-}
+std::string num(double v) { return formatBrief(v); }
 } // namespace
 
 NoiseData noiseDataFromRecording(const Recording& rec, NoiseChannel channel, double R0_ohm) {

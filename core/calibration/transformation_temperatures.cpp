@@ -5,16 +5,12 @@
 #include <stdexcept>
 
 #include "calibration/calibration_record.h"
+#include "io/number_format.h"
 
 namespace sma::cal {
 namespace {
 
-std::string num(double v) {
-    std::ostringstream os;
-    os.imbue(std::locale::classic());
-    os << v;
-    return os.str();
-}
+std::string num(double v) { return formatBrief(v); }
 
 SmaMaterial merged(const SmaMaterial& base, const TransformationTemperatures& t) {
     auto finite = [](double v, const char* field) {

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "estimators/time_gap_guard.h"
+#include "io/number_format.h"
 
 namespace sma::est {
 
@@ -20,12 +21,7 @@ EstimationInput estimationInput(const Recording& rec) {
     in.deltaTrue = rec.column("delta_true_mm");
     in.Rvar = rec.column("R_var_ohm2"); // recorded by rigs that know their noise: offline = live
     if (in.t.empty()) throw std::invalid_argument(rec.source + ": the recording has no samples");
-    auto num = [](double v) {
-        std::ostringstream os;
-        os.imbue(std::locale::classic());
-        os << v;
-        return os.str();
-    };
+    auto num = [](double v) { return formatBrief(v); };
     std::size_t gaps = 0, firstGap = 0;
     for (std::size_t k = 1; k < in.t.size(); ++k)
         if (isTimeGap(in.t[k - 1], in.t[k]) && gaps++ == 0) firstGap = k;

@@ -1,5 +1,7 @@
 #include "io/recording_format.h"
 
+#include "io/number_format.h"
+
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -47,8 +49,7 @@ char* formatRecordingNumber(char* first, char* last, double v) {
         for (int i = 0; i < 3; ++i) first[i] = nan[i];
         return first + 3;
     }
-    // Shortest round-trip form; to_chars never looks at the locale and never allocates.
-    return std::to_chars(first, last, v).ptr;
+    return formatShortest(first, last, v);
 }
 
 NumberParse parseRecordingNumber(std::string_view cell, double& out) {

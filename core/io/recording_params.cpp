@@ -6,18 +6,14 @@
 #include <sstream>
 
 #include "io/input_file.h"
+#include "io/number_format.h"
 #include <exception>
 #include <stdexcept>
 
 namespace sma {
 
 namespace {
-std::string formatNumber(double v) {
-    std::ostringstream os;
-    os.imbue(std::locale::classic());
-    os << v;
-    return os.str();
-}
+std::string formatNumber(double v) { return formatBrief(v); }
 } // namespace
 
 MaterialParams paramsOfRecording(const Recording& rec, std::string* label) {

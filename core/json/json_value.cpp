@@ -2,6 +2,8 @@
 // nlohmann::json with our line/column errors, and a locale-independent writer.
 #include "json/json_value.h"
 
+#include "io/number_format.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -635,10 +637,7 @@ void writeNumber(std::string& out, double d) {
         return;
     }
     char buf[32];
-    // Shortest representation that reads back to the same double; never uses the
-    // locale's decimal separator.
-    auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, d);
-    out.append(buf, ptr);
+    out.append(buf, formatShortest(buf, buf + sizeof buf, d));
 }
 
 void writeString(std::string& out, std::string_view s) {

@@ -5,82 +5,55 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "io/number_format.h"
+#include "json/json_fields.h"
 #include "resources/builtin_resources.h"
 
 namespace sma {
 namespace {
 
-// Reads typed fields out of nested JSON objects, collecting every problem with the
-// dotted path of the field, so `params check` can list them all at once.
+// The parameter set's fields, read with json::FieldReader collecting every problem with the
+// dotted path of the field, so `params check` can list them all at once; a required field
+// that is absent is reported here.
 class FieldReader {
 public:
-    explicit FieldReader(std::vector<std::string>& errors) : errors_(errors) {}
+    explicit FieldReader(std::vector<std::string>& errors)
+        : errors_(errors),
+          reader_([&errors](const std::string& field, const std::string& problem) { errors.push_back(field + ": " + problem); }) {}
 
     const json::Value* object(const json::Value& parent, const std::string& path, const std::string& key,
                               bool required) {
-        const json::Value* v = parent.find(key);
-        if (!v) {
-            if (required) errors_.push_back(join(path, key) + ": missing (an object is required)");
+        if (!json::FieldReader::member(&parent, key)) {
+            if (required) error(join(path, key) + ": missing (an object is required)");
             return nullptr;
         }
-        if (!v->isObject()) {
-            errors_.push_back(join(path, key) + ": must be an object");
-            return nullptr;
-        }
-        return v;
+        return reader_.object(&parent, path, key);
     }
 
     double number(const json::Value* obj, const std::string& path, const std::string& key,
                   std::optional<double> fallback = std::nullopt) {
-        if (!obj) return fallback.value_or(0.0);
-        const json::Value* v = obj->find(key);
-        if (!v) {
-            if (!fallback) errors_.push_back(join(path, key) + ": missing (a number is required)");
-            return fallback.value_or(0.0);
-        }
-        if (!v->isNumber()) {
-            errors_.push_back(join(path, key) + ": must be a number");
-            return fallback.value_or(0.0);
-        }
-        return v->asNumber();
+        if (obj && !json::FieldReader::member(obj, key) && !fallback)
+            error(join(path, key) + ": missing (a number is required)");
+        return reader_.number(obj, path, key).value_or(fallback.value_or(0.0));
     }
 
     std::string string(const json::Value* obj, const std::string& path, const std::string& key,
                        const std::string& fallback) {
-        if (!obj) return fallback;
-        const json::Value* v = obj->find(key);
-        if (!v) return fallback;
-        if (!v->isString()) {
-            errors_.push_back(join(path, key) + ": must be a string");
-            return fallback;
-        }
-        return v->asString();
+        return reader_.string(obj, path, key).value_or(fallback);
     }
 
-    // Flags keys that no reader knows: a typo ("Ms" for "Ms_C") must not pass silently.
     void rejectUnknown(const json::Value* obj, const std::string& path, std::initializer_list<const char*> known) {
-        if (!obj) return;
-        std::set<std::string> k(known.begin(), known.end());
-        for (const auto& [key, _] : obj->asObject())
-            if (!k.count(key)) errors_.push_back(join(path, key) + ": unknown key");
+        reader_.rejectUnknown(obj, path, known, "unknown key");
     }
 
     void error(std::string msg) { errors_.push_back(std::move(msg)); }
 
-    static std::string join(const std::string& path, const std::string& key) {
-        return path.empty() ? excerpt(key) : path + "." + excerpt(key); // a key can be megabytes
-    }
+    static std::string join(const std::string& path, const std::string& key) { return json::FieldReader::join(path, key); }
 
 private:
     std::vector<std::string>& errors_;
+    json::FieldReader reader_;
 };
-
-std::string fmt(double v) {
-    std::ostringstream os;
-    os.imbue(std::locale::classic());
-    os << v;
-    return os.str();
-}
 
 ConvectionParams readConvection(FieldReader& r, const json::Value* obj, const std::string& path) {
     ConvectionParams c;
@@ -115,6 +88,89 @@ ConvectionParams readConvection(FieldReader& r, const json::Value* obj, const st
     return c;
 }
 
+InitialState readInitial(FieldReader& r, const json::Value* o, const std::string& p) {
+    InitialState s;
+    s.sigma0 = r.number(o, p, "sigma0_MPa");
+    s.T0 = r.number(o, p, "T0_C");
+    s.xi0 = r.number(o, p, "xi0");
+    s.xiS0 = r.number(o, p, "xiS0");
+    r.rejectUnknown(o, p, {"sigma0_MPa", "T0_C", "xi0", "xiS0"});
+    return s;
+}
+
+json::Value initialJson(const InitialState& s) {
+    json::Value o;
+    o.set("sigma0_MPa", s.sigma0);
+    o.set("T0_C", s.T0);
+    o.set("xi0", s.xi0);
+    o.set("xiS0", s.xiS0);
+    return o;
+}
+
+void validateConvection(const ConvectionParams& c, const std::string& path, double Tamb,
+                        std::vector<std::string>& e) {
+    if (!(c.scale > 0) || !std::isfinite(c.scale)) e.push_back(path + ".scale (" + formatBrief(c.scale) + ") must be > 0");
+    // h must stay positive over the whole operating range, else the wire would gain heat
+    // from the air in proportion to how hot it is.
+    auto check = [&](double T) {
+        double dT = T - Tamb, h = 0;
+        switch (c.model) {
+        case ConvectionModel::QuadraticT: h = c.h0 + c.h1 * T * T; break;
+        case ConvectionModel::LinearAlpha: h = c.h0 * (1 + c.alpha1 * dT); break;
+        case ConvectionModel::HeatingCooling:
+            h = std::min(c.heating.a0 + c.heating.b0 * dT + c.heating.c0 * dT * dT,
+                         c.cooling.a0 + c.cooling.b0 * dT + c.cooling.c0 * dT * dT);
+            break;
+        }
+        return h;
+    };
+    for (double T : {Tamb, Tamb + 50.0, Tamb + 150.0, Tamb + 300.0}) {
+        double h = check(T);
+        if (!(h > 0) || !std::isfinite(h)) {
+            e.push_back(path + ": convection coefficient h must be > 0 on [T_amb, T_amb + 300 °C], got " +
+                        formatBrief(h) + " W/(mm^2 K) at " + formatBrief(T) + " °C");
+            break;
+        }
+        // 0.01 W/(mm^2 K) = 10^4 W/(m^2 K): forced water cooling; still air is ~10^-5.
+        if (h > 1e-2) {
+            e.push_back(path + ": convection coefficient h must be in (0, 0.01] W/(mm^2 K) on [T_amb, T_amb + 300 °C], got " +
+                        formatBrief(h) + " W/(mm^2 K) at " + formatBrief(T) + " °C");
+            break;
+        }
+    }
+}
+
+void validateInitial(const InitialState& s, const std::string& p, std::vector<std::string>& e) {
+    if (!std::isfinite(s.sigma0) || s.sigma0 < 0)
+        e.push_back(p + ".sigma0_MPa (" + formatBrief(s.sigma0) + ") must be >= 0 (a wire cannot push)");
+    else if (s.sigma0 > 2000)
+        e.push_back(p + ".sigma0_MPa (" + formatBrief(s.sigma0) + ") must be in [0, 2000] MPa");
+    if (!std::isfinite(s.T0) || s.T0 < -100 || s.T0 > 400)
+        e.push_back(p + ".T0_C (" + formatBrief(s.T0) + ") must be within [-100, 400] °C");
+    if (!(s.xi0 >= 0 && s.xi0 <= 1)) e.push_back(p + ".xi0 (" + formatBrief(s.xi0) + ") must be in [0, 1]");
+    if (!(s.xiS0 >= 0 && s.xiS0 <= 1)) e.push_back(p + ".xiS0 (" + formatBrief(s.xiS0) + ") must be in [0, 1]");
+    else if (s.xiS0 > s.xi0 + 1e-12)
+        e.push_back(p + ".xiS0 (" + formatBrief(s.xiS0) + ") must not exceed " + p + ".xi0 (" + formatBrief(s.xi0) +
+                    "): stress-induced martensite is part of all martensite");
+}
+
+// A spread must be positive (zero would make the estimator's prior singular) and below the
+// point where the parameter stops meaning anything: the estimator clamps h to x0.3..x3, Cv to
+// x0.5..x2, the shift to ±25 °C, R_s to ±3 Ω and the stiffness to x0.5..x2.
+void validateUncertainty(const ParameterUncertainty& u, std::vector<std::string>& e) {
+    auto within = [&](double v, const char* field, double hi, const char* unit) {
+        if (!(v > 0) || !(v <= hi))
+            e.push_back(std::string("uncertainty.") + field + " (" + formatBrief(v) + ") must be in (0, " + formatBrief(hi) + "]" + unit);
+    };
+    within(u.h_rel_sd, "h_rel_sd", 1.0, "");
+    within(u.Cv_rel_sd, "Cv_rel_sd", 0.5, "");
+    within(u.transformation_T_sd_C, "transformation_T_sd_C", 20.0, " °C");
+    within(u.R_series_sd_ohm, "R_series_sd_ohm", 3.0, " Ω");
+    within(u.stiffness_rel_sd, "stiffness_rel_sd", 0.3, "");
+}
+
+} // namespace
+
 json::Value convectionJson(const ConvectionParams& c) {
     json::Value o;
     switch (c.model) {
@@ -146,89 +202,6 @@ json::Value convectionJson(const ConvectionParams& c) {
     return o;
 }
 
-InitialState readInitial(FieldReader& r, const json::Value* o, const std::string& p) {
-    InitialState s;
-    s.sigma0 = r.number(o, p, "sigma0_MPa");
-    s.T0 = r.number(o, p, "T0_C");
-    s.xi0 = r.number(o, p, "xi0");
-    s.xiS0 = r.number(o, p, "xiS0");
-    r.rejectUnknown(o, p, {"sigma0_MPa", "T0_C", "xi0", "xiS0"});
-    return s;
-}
-
-json::Value initialJson(const InitialState& s) {
-    json::Value o;
-    o.set("sigma0_MPa", s.sigma0);
-    o.set("T0_C", s.T0);
-    o.set("xi0", s.xi0);
-    o.set("xiS0", s.xiS0);
-    return o;
-}
-
-void validateConvection(const ConvectionParams& c, const std::string& path, double Tamb,
-                        std::vector<std::string>& e) {
-    if (!(c.scale > 0) || !std::isfinite(c.scale)) e.push_back(path + ".scale (" + fmt(c.scale) + ") must be > 0");
-    // h must stay positive over the whole operating range, else the wire would gain heat
-    // from the air in proportion to how hot it is.
-    auto check = [&](double T) {
-        double dT = T - Tamb, h = 0;
-        switch (c.model) {
-        case ConvectionModel::QuadraticT: h = c.h0 + c.h1 * T * T; break;
-        case ConvectionModel::LinearAlpha: h = c.h0 * (1 + c.alpha1 * dT); break;
-        case ConvectionModel::HeatingCooling:
-            h = std::min(c.heating.a0 + c.heating.b0 * dT + c.heating.c0 * dT * dT,
-                         c.cooling.a0 + c.cooling.b0 * dT + c.cooling.c0 * dT * dT);
-            break;
-        }
-        return h;
-    };
-    for (double T : {Tamb, Tamb + 50.0, Tamb + 150.0, Tamb + 300.0}) {
-        double h = check(T);
-        if (!(h > 0) || !std::isfinite(h)) {
-            e.push_back(path + ": convection coefficient h must be > 0 on [T_amb, T_amb + 300 °C], got " +
-                        fmt(h) + " W/(mm^2 K) at " + fmt(T) + " °C");
-            break;
-        }
-        // 0.01 W/(mm^2 K) = 10^4 W/(m^2 K): forced water cooling; still air is ~10^-5.
-        if (h > 1e-2) {
-            e.push_back(path + ": convection coefficient h must be in (0, 0.01] W/(mm^2 K) on [T_amb, T_amb + 300 °C], got " +
-                        fmt(h) + " W/(mm^2 K) at " + fmt(T) + " °C");
-            break;
-        }
-    }
-}
-
-void validateInitial(const InitialState& s, const std::string& p, std::vector<std::string>& e) {
-    if (!std::isfinite(s.sigma0) || s.sigma0 < 0)
-        e.push_back(p + ".sigma0_MPa (" + fmt(s.sigma0) + ") must be >= 0 (a wire cannot push)");
-    else if (s.sigma0 > 2000)
-        e.push_back(p + ".sigma0_MPa (" + fmt(s.sigma0) + ") must be in [0, 2000] MPa");
-    if (!std::isfinite(s.T0) || s.T0 < -100 || s.T0 > 400)
-        e.push_back(p + ".T0_C (" + fmt(s.T0) + ") must be within [-100, 400] °C");
-    if (!(s.xi0 >= 0 && s.xi0 <= 1)) e.push_back(p + ".xi0 (" + fmt(s.xi0) + ") must be in [0, 1]");
-    if (!(s.xiS0 >= 0 && s.xiS0 <= 1)) e.push_back(p + ".xiS0 (" + fmt(s.xiS0) + ") must be in [0, 1]");
-    else if (s.xiS0 > s.xi0 + 1e-12)
-        e.push_back(p + ".xiS0 (" + fmt(s.xiS0) + ") must not exceed " + p + ".xi0 (" + fmt(s.xi0) +
-                    "): stress-induced martensite is part of all martensite");
-}
-
-// A spread must be positive (zero would make the estimator's prior singular) and below the
-// point where the parameter stops meaning anything: the estimator clamps h to x0.3..x3, Cv to
-// x0.5..x2, the shift to ±25 °C, R_s to ±3 Ω and the stiffness to x0.5..x2.
-void validateUncertainty(const ParameterUncertainty& u, std::vector<std::string>& e) {
-    auto within = [&](double v, const char* field, double hi, const char* unit) {
-        if (!(v > 0) || !(v <= hi))
-            e.push_back(std::string("uncertainty.") + field + " (" + fmt(v) + ") must be in (0, " + fmt(hi) + "]" + unit);
-    };
-    within(u.h_rel_sd, "h_rel_sd", 1.0, "");
-    within(u.Cv_rel_sd, "Cv_rel_sd", 0.5, "");
-    within(u.transformation_T_sd_C, "transformation_T_sd_C", 20.0, " °C");
-    within(u.R_series_sd_ohm, "R_series_sd_ohm", 3.0, " Ω");
-    within(u.stiffness_rel_sd, "stiffness_rel_sd", 0.3, "");
-}
-
-} // namespace
-
 std::vector<std::string> MaterialParams::validate() const {
     std::vector<std::string> e;
     const auto& m = material;
@@ -237,7 +210,7 @@ std::vector<std::string> MaterialParams::validate() const {
     // is caught here rather than as NaN rows of a simulation.
     auto within = [&](double v, const std::string& field, double lo, double hi, const char* unit) {
         if (!(v >= lo && v <= hi))
-            e.push_back(field + " (" + fmt(v) + ") must be in [" + fmt(lo) + ", " + fmt(hi) + "]" + unit);
+            e.push_back(field + " (" + formatBrief(v) + ") must be in [" + formatBrief(lo) + ", " + formatBrief(hi) + "]" + unit);
     };
     within(m.Cva, "material.Cva_J_per_K_mm3", 1e-4, 0.1, " J/(K mm^3)");
     within(m.Cvm, "material.Cvm_J_per_K_mm3", 1e-4, 0.1, " J/(K mm^3)");
@@ -253,23 +226,23 @@ std::vector<std::string> MaterialParams::validate() const {
     within(m.sigma_f, "material.sigma_f_MPa", 0, 2000, " MPa");
     if (m.sigma_s > 2000) within(m.sigma_s, "material.sigma_s_MPa", 0, 2000, " MPa");
     if (!(m.Mf < m.Ms))
-        e.push_back("material.Mf_C (" + fmt(m.Mf) + ") must be below material.Ms_C (" + fmt(m.Ms) + ")");
+        e.push_back("material.Mf_C (" + formatBrief(m.Mf) + ") must be below material.Ms_C (" + formatBrief(m.Ms) + ")");
     if (!(m.As < m.Af))
-        e.push_back("material.As_C (" + fmt(m.As) + ") must be below material.Af_C (" + fmt(m.Af) + ")");
+        e.push_back("material.As_C (" + formatBrief(m.As) + ") must be below material.Af_C (" + formatBrief(m.Af) + ")");
     if (!(m.sigma_s < m.sigma_f))
-        e.push_back("material.sigma_s_MPa (" + fmt(m.sigma_s) + ") must be below material.sigma_f_MPa (" +
-                    fmt(m.sigma_f) + ")");
-    if (!(m.sigma_s >= 0)) e.push_back("material.sigma_s_MPa (" + fmt(m.sigma_s) + ") must be >= 0");
-    if (!(m.eps0 > 0 && m.eps0 < 0.1)) e.push_back("material.eps0 (" + fmt(m.eps0) + ") must be in (0, 0.1)");
-    if (!(m.eps_l > 0 && m.eps_l < 0.1)) e.push_back("material.eps_l (" + fmt(m.eps_l) + ") must be in (0, 0.1)");
+        e.push_back("material.sigma_s_MPa (" + formatBrief(m.sigma_s) + ") must be below material.sigma_f_MPa (" +
+                    formatBrief(m.sigma_f) + ")");
+    if (!(m.sigma_s >= 0)) e.push_back("material.sigma_s_MPa (" + formatBrief(m.sigma_s) + ") must be >= 0");
+    if (!(m.eps0 > 0 && m.eps0 < 0.1)) e.push_back("material.eps0 (" + formatBrief(m.eps0) + ") must be in (0, 0.1)");
+    if (!(m.eps_l > 0 && m.eps_l < 0.1)) e.push_back("material.eps_l (" + formatBrief(m.eps_l) + ") must be in (0, 0.1)");
     if (!std::isfinite(m.Theta) || std::abs(m.Theta) > 100)
-        e.push_back("material.Theta_MPa_per_C (" + fmt(m.Theta) + ") must be finite and |Theta| <= 100");
+        e.push_back("material.Theta_MPa_per_C (" + formatBrief(m.Theta) + ") must be finite and |Theta| <= 100");
     within(m.lambda, "material.lambda_J_per_mm3", 0, 1, " J/mm^3");
     within(d_mm, "wire.d_mm", 0.01, 5, " mm");
     if (!std::isfinite(T_amb_C) || T_amb_C < -50 || T_amb_C > 100)
-        e.push_back("thermal.T_amb_C (" + fmt(T_amb_C) + ") must be within [-50, 100] °C");
+        e.push_back("thermal.T_amb_C (" + formatBrief(T_amb_C) + ") must be within [-50, 100] °C");
     validateConvection(convection, "thermal.convection", T_amb_C, e);
-    if (!(cvScale > 0) || !(cvScale <= 10)) e.push_back("thermal.cv_scale (" + fmt(cvScale) + ") must be in (0, 10]");
+    if (!(cvScale > 0) || !(cvScale <= 10)) e.push_back("thermal.cv_scale (" + formatBrief(cvScale) + ") must be in (0, 10]");
     within(R_series_ohm, "electrical.R_series_ohm", 0, 1000, " ohm");
     validateInitial(initial, "initial_state", e);
     within(spring.Ks_N_per_mm, "spring.Ks_N_per_mm", 1e-4, 1e3, " N/mm");
@@ -283,8 +256,8 @@ std::vector<std::string> MaterialParams::validate() const {
     within(g.wireSpan_mm, "beam.wire_length_mm", 1, 1e4, " mm");
     within(g.offset_mm, "beam.offset_mm", 0.01, 1000, " mm");
     if (g.wireSpan_mm > g.beamLength_mm)
-        e.push_back("beam.wire_length_mm (" + fmt(g.wireSpan_mm) + ") must not exceed beam.beam_length_mm (" +
-                    fmt(g.beamLength_mm) + ")");
+        e.push_back("beam.wire_length_mm (" + formatBrief(g.wireSpan_mm) + ") must not exceed beam.beam_length_mm (" +
+                    formatBrief(g.beamLength_mm) + ")");
     if (beam.convection) validateConvection(*beam.convection, "beam.convection", T_amb_C, e);
     if (beam.initial) validateInitial(*beam.initial, "beam.initial_state", e);
     validateUncertainty(uncertainty, e);

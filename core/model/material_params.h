@@ -105,6 +105,9 @@ MaterialParams loadParams(const std::string& spec);
 
 // The "uncertainty" section of a parameter set as JSON.
 json::Value uncertaintyJson(const ParameterUncertainty& u);
+// A convection model as a parameter file writes it ("thermal.convection"); the heat fit's
+// calibration record uses the same layout.
+json::Value convectionJson(const ConvectionParams& c);
 std::vector<std::string> builtinParamNames();
 
 } // namespace sma

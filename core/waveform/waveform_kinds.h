@@ -5,6 +5,8 @@
 // Waveform::p_ (see Waveform::unclamped for what each one means).
 #include "waveform/waveform.h"
 
+#include "io/number_format.h"
+
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -83,9 +85,7 @@ inline std::string kindNames() {
 inline std::string formatNumber(double d) {
     if (std::isnan(d)) return "nan";
     if (std::isinf(d)) return d > 0 ? "inf" : "-inf";
-    char buf[32];
-    auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, d);
-    std::string s(buf, ptr);
+    std::string s = formatShortest(d);
     if (s.find_first_of(".e") == std::string::npos) s += ".0";
     return s;
 }

@@ -6,6 +6,8 @@
 #include <sstream>
 
 #include "io/input_file.h"
+#include "io/number_format.h"
+#include "json/json_fields.h"
 
 namespace sma::dev {
 namespace {
@@ -16,25 +18,24 @@ namespace {
 class Fields {
 public:
     Fields(const json::Value* v, std::string path, const std::string& file)
-        : v_(v), path_(std::move(path)), file_(file) {
+        : v_(v), path_(std::move(path)), file_(file),
+          reader_([&file](const std::string& field, const std::string& what) {
+              throw RigConfigError(file + ": " + field + ": " + what);
+          }) {
         if (v_ && !v_->isObject()) fail(path_, "must be an object");
     }
     ~Fields() noexcept(false) {
         if (!v_ || std::uncaught_exceptions() > 0) return;
-        for (const auto& [key, value] : v_->asObject())
-            if (!used_.count(key)) fail(join(excerpt(key)), "unknown field");
+        reader_.rejectUnknown(v_, path_, used_, "unknown field");
     }
 
     double number(const char* key, double def, double lo, double hi, bool loOpen = false) {
-        const json::Value* x = get(key);
+        const std::optional<double> x = reader_.number(get(key), path_, key);
         if (!x) return def;
-        if (!x->isNumber()) fail(join(key), "must be a number");
-        const double d = x->asNumber();
-        if (!std::isfinite(d) || d < lo || d > hi || (loOpen && d == lo)) {
-            std::ostringstream os;
-            os << "must be " << (loOpen ? "> " : ">= ") << lo << " and <= " << hi << " (got " << d << ")";
-            fail(join(key), os.str());
-        }
+        const double d = *x;
+        if (!std::isfinite(d) || d < lo || d > hi || (loOpen && d == lo))
+            fail(join(key), std::string("must be ") + (loOpen ? "> " : ">= ") + formatBrief(lo) + " and <= " +
+                                formatBrief(hi) + " (got " + formatBrief(d) + ")");
         return d;
     }
     int integer(const char* key, int def, int lo, int hi) {
@@ -42,17 +43,9 @@ public:
         if (d != std::floor(d)) fail(join(key), "must be a whole number");
         return int(d);
     }
-    bool boolean(const char* key, bool def) {
-        const json::Value* x = get(key);
-        if (!x) return def;
-        if (!x->isBool()) fail(join(key), "must be true or false");
-        return x->asBool();
-    }
+    bool boolean(const char* key, bool def) { return reader_.boolean(get(key), path_, key).value_or(def); }
     std::string string(const char* key, const std::string& def) {
-        const json::Value* x = get(key);
-        if (!x) return def;
-        if (!x->isString()) fail(join(key), "must be a string");
-        return x->asString();
+        return reader_.string(get(key), path_, key).value_or(def);
     }
     std::string choice(const char* key, const std::string& def, std::initializer_list<const char*> allowed) {
         const std::string s = string(key, def);
@@ -72,24 +65,22 @@ public:
         if (*end || v > 0xFFFF) fail(join(key), "must be a 4-digit hex id like \"2341\" (got \"" + excerpt(s) + "\")");
         return quint16(v);
     }
-    const json::Value* object(const char* key) {
-        const json::Value* x = get(key);
-        if (x && !x->isObject()) fail(join(key), "must be an object");
-        return x;
-    }
+    const json::Value* object(const char* key) { return reader_.object(get(key), path_, key); }
     std::string join(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
     [[noreturn]] void fail(const std::string& field, const std::string& what) const {
         throw RigConfigError(file_ + ": " + field + ": " + what);
     }
 
 private:
+    // The object itself, recording that `key` is a known field.
     const json::Value* get(const char* key) {
         used_.insert(key);
-        return v_ ? v_->find(key) : nullptr;
+        return v_;
     }
     const json::Value* v_;
     std::string path_;
     const std::string& file_;
+    json::FieldReader reader_;
     std::set<std::string> used_;
 };
 

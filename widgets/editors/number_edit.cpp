@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "io/number_format.h"
+
 namespace sma::ui {
 
 NumberEdit::NumberEdit(QWidget* parent) : QLineEdit(parent) {
@@ -17,9 +19,7 @@ NumberEdit::NumberEdit(double value, QWidget* parent) : NumberEdit(parent) { set
 
 QString NumberEdit::format(double v) {
     if (std::isnan(v)) return QStringLiteral("nan");
-    char buf[32];
-    auto [p, ec] = std::to_chars(buf, buf + sizeof buf, v);
-    return QString::fromLatin1(buf, int(p - buf));
+    return QString::fromStdString(formatShortest(v));
 }
 
 bool NumberEdit::parse(const QString& text, double& out) {
