@@ -566,6 +566,7 @@ int wire(const Args& argsIn) {
     ap.option("system", "spring|beam", "bias system (default: the first recording's, else spring)");
     ap.option("fix", "KEYS", "comma-separated parameters to hold at the set's value (keys as printed)", "");
     ap.option("model", "choose|mixture|modified", "resistance model: chosen by evidence, or given", "choose");
+    ap.option("starts", "N", "further starts one prior sd away, to find a second equally good fit (0-16)", "4");
     ap.option("substep", "S", "plant sub-step, s", "0.001");
     ap.option("workers", "N", "threads", "2");
     addOutOptions(ap);
@@ -577,6 +578,8 @@ int wire(const Args& argsIn) {
     cal::checkCalibratedOutput(out, paramsSpec, ap.isSet("force"));
     cal::WireFitOptions o;
     o.fixed = splitKeys(ap.get("fix"));
+    o.extraStarts = static_cast<int>(ap.integer("starts"));
+    if (o.extraStarts < 0 || o.extraStarts > 16) throw UsageError(cmd + ": --starts must be in [0, 16]");
     for (const auto& k : o.fixed) {
         const auto& keys = cal::wireParamKeys();
         if (std::find(keys.begin(), keys.end(), k) == keys.end()) {
