@@ -102,5 +102,14 @@ if "$CLI" run --help >/dev/null 2>&1; then
   "$CLI" evaluate --chain wire > /dev/null 2>&1; check "evaluate bad chain exits 2" "[ $? -eq 2 ]"
 fi
 
+# calibrate wire: --in repeats; a recording without the laser is an input error naming the file.
+"$CLI" calibrate wire --params thesis-table-3.1 --out cw.json > /dev/null 2>&1; check "calibrate wire without --in exits 2" "[ $? -eq 2 ]"
+printf 't_s,V_sma_V,R_meas_ohm\n0,1,20\n' > nolaser.csv
+"$CLI" calibrate wire --in full.csv --in nolaser.csv --params thesis-table-3.1 --out cw.json > /dev/null 2>err.txt; rc=$?
+check "calibrate wire without the laser exits 1" "[ $rc -eq 1 ]"
+check "calibrate wire names the file and the column" "grep -q 'nolaser.csv.*delta_meas_mm' err.txt"
+check "calibrate wire writes nothing on bad input" "[ ! -e cw.json ]"
+"$CLI" calibrate wire --in full.csv --params thesis-table-3.1 --fix bogus --out cw.json > /dev/null 2>&1; check "calibrate wire --fix unknown key exits 2" "[ $? -eq 2 ]"
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
