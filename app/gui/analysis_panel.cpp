@@ -153,7 +153,9 @@ void AnalysisPanel::cancel() { analysis_.cancel(); }
 
 void AnalysisPanel::onLoaded(const app::RecordingPtr& rec, const QString& settings) {
     showWithWarnings(settings_, tr("%1 samples · %2").arg(rec->rows()).arg(settings), rec->warnings);
-    auto t = std::make_unique<ui::SampleTable>(std::vector<std::string>{"delta_meas_mm", "delta_true_mm"});
+    // Offline: every sample at full resolution (the recording is in memory anyway).
+    auto t = std::make_unique<ui::SampleTable>(std::vector<std::string>{"delta_meas_mm", "delta_true_mm"},
+                                               ui::Retention::keepAll());
     const auto* time = rec->column("t_s");
     const auto* meas = rec->column("delta_meas_mm");
     const auto* truth = rec->column("delta_true_mm");
@@ -180,7 +182,7 @@ void AnalysisPanel::onResult(const app::AnalysisResultPtr& r) {
     for (int c = 0; c < cells.size(); ++c) table_->setItem(row, c, new QTableWidgetItem(cells[c]));
     if (!r->error.empty()) table_->setItem(row, 1, new QTableWidgetItem(QString::fromStdString(r->error)));
     if (r->t.empty()) return;
-    auto t = std::make_unique<ui::SampleTable>(std::vector<std::string>{"delta", "sd"});
+    auto t = std::make_unique<ui::SampleTable>(std::vector<std::string>{"delta", "sd"}, ui::Retention::keepAll());
     for (std::size_t i = 0; i < r->t.size(); ++i) {
         const double v[] = {r->delta[i], r->sd[i]};
         t->append(r->t[i], v);

@@ -1,8 +1,9 @@
 #pragma once
 // The data every live view draws from: one table of the rig's measured channels, one of
 // the filter's estimates (with the wire voltage they were computed from, for the XY
-// views), and the event markers. Only what is drawn is kept (76 bytes a sample: an 8-hour
-// run at 100 Hz holds in about 220 MB). Filled from the session's blocks during a run, or from a
+// views), and the event markers. Only what is drawn is kept, and bounded: the last 20
+// minutes at full resolution, the rest as min/max history (sample_table.h; both tables stay
+// below ~35 MB at 100 Hz however long the run). The recording itself is on disk. Filled from the session's blocks during a run, or from a
 // recording's rows in replay. GUI thread only.
 #include <QObject>
 

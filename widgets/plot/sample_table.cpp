@@ -1,18 +1,28 @@
 #include "widgets/plot/sample_table.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 
 namespace sma::ui {
 
 namespace {
-constexpr std::size_t kGroups = SampleTable::kChunkRows / SampleTable::kSummaryRows;
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+// A power of two in [2, kChunkRows]: buckets then tile a chunk exactly, so folding a chunk
+// leaves no half-filled bucket (rows that would be in neither part of the table).
+std::size_t bucketSize(std::size_t rows) {
+    return std::bit_floor(std::clamp<std::size_t>(rows, 2, ColumnChunks::kChunkRows));
+}
 } // namespace
 
-SampleTable::SampleTable(std::vector<std::string> columns, std::size_t capacityRows)
-    : columns_(std::move(columns)), capacity_(std::max(capacityRows, 2 * kChunkRows)) {}
+SampleTable::SampleTable(std::vector<std::string> columns, Retention retention)
+    : columns_(std::move(columns)), retention_(retention), history_(columns_.size()), full_(columns_.size()),
+      bucket_(columns_.size()), bucketRows_(bucketSize(retention.firstBucketRows)), row_(columns_.size()) {
+    // Merging halves the history, so it must hold at least a few buckets.
+    retention_.historyRows = std::max<std::size_t>(retention_.historyRows, 4 * kChunkRows);
+}
 
 int SampleTable::columnIndex(std::string_view name) const {
     for (std::size_t i = 0; i < columns_.size(); ++i)
@@ -21,102 +31,71 @@ int SampleTable::columnIndex(std::string_view name) const {
 }
 
 void SampleTable::append(double t_s, std::span<const double> values) {
-    if (chunks_.empty() || chunks_.back()->rows == kChunkRows) {
-        if (size_ + kChunkRows > capacity_ && !chunks_.empty()) {
-            // Drop the oldest chunk: the newest data always fits.
-            dropped_ += chunks_.front()->rows;
-            size_ -= chunks_.front()->rows;
-            auto reuse = std::move(chunks_.front());
-            chunks_.pop_front();
-            reuse->rows = 0;
-            chunks_.push_back(std::move(reuse));
-        } else {
-            auto c = std::make_unique<Chunk>();
-            const std::size_t nc = columns_.size();
-            c->t.resize(kChunkRows);
-            c->v.resize(nc * kChunkRows, kNaN);
-            c->mn.resize(nc * kGroups, kNaN);
-            c->mx.resize(nc * kGroups, kNaN);
-            chunks_.push_back(std::move(c));
-        }
-    }
-    Chunk& c = *chunks_.back();
-    const std::size_t r = c.rows;
-    const std::size_t g = r / kSummaryRows;
-    c.t[r] = t_s;
-    const std::size_t nc = columns_.size();
-    for (std::size_t col = 0; col < nc; ++col) {
-        const float v = col < values.size() ? float(values[col]) : kNaN;
-        c.v[col * kChunkRows + r] = v;
-        float& mn = c.mn[col * kGroups + g];
-        float& mx = c.mx[col * kGroups + g];
-        if (r % kSummaryRows == 0) mn = mx = kNaN; // a reused chunk starts its groups afresh
-        if (!std::isnan(v)) {
-            if (std::isnan(mn) || v < mn) mn = v;
-            if (std::isnan(mx) || v > mx) mx = v;
-        }
-    }
-    ++c.rows;
-    ++size_;
+    for (std::size_t c = 0; c < row_.size(); ++c) row_[c] = c < values.size() ? float(values[c]) : kNaN;
+    full_.append(t_s, row_.data());
+    ++appended_;
     ++version_;
+    // The oldest chunk is folded once all of it is older than the full-resolution span (it
+    // is full whenever a newer chunk exists), or when the row cap is reached.
+    while (full_.chunkCount() > 1 &&
+           (full_.size() > retention_.maxFullRows || full_.time(kChunkRows - 1) < t_s - retention_.fullSpan_s))
+        foldOldestChunk();
+}
+
+void SampleTable::foldOldestChunk() {
+    for (std::size_t i = 0; i < kChunkRows; ++i) {
+        for (std::size_t c = 0; c < row_.size(); ++c) row_[c] = full_.value(i, c);
+        bucket_.add(full_.time(i), row_.data());
+        if (bucket_.rows() == bucketRows_) bucket_.emitTo(history_);
+    }
+    full_.dropFrontChunk();
+    if (history_.size() > retention_.historyRows) mergeHistory();
+}
+
+void SampleTable::mergeHistory() {
+    // Two adjacent buckets (four rows) become one; each keeps its extremes in their order.
+    ColumnChunks merged(columns_.size());
+    MinMaxBucket pair(columns_.size());
+    for (std::size_t i = 0; i < history_.size(); ++i) {
+        for (std::size_t c = 0; c < row_.size(); ++c) row_[c] = history_.value(i, c);
+        pair.add(history_.time(i), row_.data());
+        if (pair.rows() == 4) pair.emitTo(merged);
+    }
+    pair.emitTo(merged); // an odd last bucket stays as it was
+    history_ = std::move(merged);
+    // New history at the merged resolution, so its rows keep arriving at the same density.
+    bucketRows_ = std::min(2 * bucketRows_, kChunkRows);
 }
 
 void SampleTable::clear() {
-    chunks_.clear();
-    size_ = 0;
-    dropped_ = 0;
+    history_.clear();
+    full_.clear();
+    bucket_ = MinMaxBucket(columns_.size());
+    bucketRows_ = bucketSize(retention_.firstBucketRows);
+    appended_ = 0;
     ++version_;
 }
 
 std::size_t SampleTable::lowerBound(double t_s) const {
-    std::size_t lo = 0, hi = size_;
-    while (lo < hi) {
-        const std::size_t mid = lo + (hi - lo) / 2;
-        if (time(mid) < t_s) lo = mid + 1;
-        else hi = mid;
-    }
-    return lo;
+    if (!history_.empty() && history_.lastTime() >= t_s) return history_.lowerBound(t_s);
+    return history_.size() + full_.lowerBound(t_s);
 }
 
 std::size_t SampleTable::nearest(double t_s) const {
     if (empty()) return 0;
     const std::size_t i = lowerBound(t_s);
     if (i == 0) return 0;
-    if (i >= size_) return size_ - 1;
+    if (i >= size()) return size() - 1;
     return (t_s - time(i - 1) <= time(i) - t_s) ? i - 1 : i;
-}
-
-void SampleTable::scanRows(int col, std::size_t a, std::size_t b, float& mn, float& mx) const {
-    for (std::size_t i = a; i < b; ++i) {
-        const float v = value(i, col);
-        if (std::isnan(v)) continue;
-        if (std::isnan(mn) || v < mn) mn = v;
-        if (std::isnan(mx) || v > mx) mx = v;
-    }
 }
 
 void SampleTable::minMax(int col, std::size_t a, std::size_t b, float& mn, float& mx) const {
     mn = mx = kNaN;
-    b = std::min(b, size_);
-    if (a >= b) return;
-    // Chunks always start full from row 0, so global row i is group i / kSummaryRows.
-    std::size_t i = a;
-    const std::size_t firstWhole = (a + kSummaryRows - 1) / kSummaryRows * kSummaryRows;
-    if (firstWhole >= b) {
-        scanRows(col, a, b, mn, mx);
-        return;
-    }
-    scanRows(col, a, firstWhole, mn, mx);
-    i = firstWhole;
-    for (; i + kSummaryRows <= b; i += kSummaryRows) {
-        const Chunk& c = chunk(i);
-        const std::size_t g = (i % kChunkRows) / kSummaryRows;
-        const float gm = c.mn[std::size_t(col) * kGroups + g];
-        const float gx = c.mx[std::size_t(col) * kGroups + g];
-        if (!std::isnan(gm) && (std::isnan(mn) || gm < mn)) mn = gm;
-        if (!std::isnan(gx) && (std::isnan(mx) || gx > mx)) mx = gx;
-    }
-    scanRows(col, i, b, mn, mx);
+    b = std::min(b, size());
+    if (a >= b || col < 0 || col >= columnCount()) return;
+    const std::size_t h = history_.size(), c = std::size_t(col);
+    if (a < h) history_.minMax(c, a, std::min(b, h), mn, mx);
+    if (b > h) full_.minMax(c, std::max(a, h) - h, b - h, mn, mx);
 }
 
 } // namespace sma::ui

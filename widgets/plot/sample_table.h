@@ -1,30 +1,53 @@
 #pragma once
 // A columnar store of streamed samples for the live views: one time column (s) and N float
-// value columns, kept in fixed-size chunks. When the capacity is reached the oldest chunk is
-// dropped, so memory stays bounded on sessions of any length (an 8-hour run at 100 Hz fits in
-// the default capacity) and appending never moves old data. Each chunk also keeps the min/max
-// of every column per group of kSummaryRows rows: decimating hours of data for one frame reads
-// the summaries, not every sample (min_max_decimator.h).
+// value columns, with bounded memory on sessions of any length. The newest rows are kept at
+// full resolution (at least Retention::fullSpan_s, twice the longest finite time window the
+// views offer, so nothing changes within what a view shows while it follows the run); older
+// rows are folded into a decimated history: every bucket of rows becomes two rows holding
+// each column's minimum and maximum in the order they occurred (min_max_bucket.h), so peaks
+// and the envelope of the whole run stay visible in "all" and in zoomed-out views. When the
+// history is full its buckets are merged pairwise (twice as coarse, the same extremes): the
+// whole session stays in the table within a fixed number of rows. Readers see one sequence
+// of rows: history rows first, then the full-resolution ones.
 //
 // Not thread-safe: the GUI thread appends (from the blocks the session hands over) and draws.
 #include <cstddef>
 #include <cstdint>
-#include <deque>
-#include <memory>
+#include <limits>
 #include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "widgets/plot/column_chunks.h"
+#include "widgets/plot/min_max_bucket.h"
+
 namespace sma::ui {
+
+struct Retention {
+    // Full resolution over at least this much of the newest data: 2 x the 600 s window.
+    double fullSpan_s = 1200.0;
+    // ...but never more rows than this (1 M rows: 17 min at 1 kHz; ~50 MB for ten columns).
+    std::size_t maxFullRows = 64 * ColumnChunks::kChunkRows;
+    // The decimated history's fixed cap (buckets of 64 rows at first: 23 h at 100 Hz before
+    // the first merge).
+    std::size_t historyRows = 16 * ColumnChunks::kChunkRows;
+    std::size_t firstBucketRows = 64;
+    // Everything at full resolution (offline analysis: the recording is in memory anyway).
+    static Retention keepAll() {
+        Retention r;
+        r.fullSpan_s = std::numeric_limits<double>::infinity();
+        r.maxFullRows = std::numeric_limits<std::size_t>::max();
+        return r;
+    }
+};
 
 class SampleTable {
 public:
-    static constexpr std::size_t kChunkRows = 16384;
-    static constexpr std::size_t kSummaryRows = 64;
-    static constexpr std::size_t kDefaultCapacityRows = 3'000'000; // 8.3 h at 100 Hz
+    static constexpr std::size_t kChunkRows = ColumnChunks::kChunkRows;
+    static constexpr std::size_t kSummaryRows = ColumnChunks::kSummaryRows;
 
-    explicit SampleTable(std::vector<std::string> columns, std::size_t capacityRows = kDefaultCapacityRows);
+    explicit SampleTable(std::vector<std::string> columns, Retention retention = {});
 
     const std::vector<std::string>& columns() const { return columns_; }
     int columnCount() const { return int(columns_.size()); }
@@ -34,12 +57,18 @@ public:
     void append(double t_s, std::span<const double> values);
     void clear();
 
-    std::size_t size() const { return size_; }
-    bool empty() const { return size_ == 0; }
-    double time(std::size_t i) const { return chunk(i).t[i % kChunkRows]; }
-    float value(std::size_t i, int col) const { return chunk(i).v[std::size_t(col) * kChunkRows + i % kChunkRows]; }
+    std::size_t size() const { return history_.size() + full_.size(); }
+    bool empty() const { return size() == 0; }
+    double time(std::size_t i) const {
+        const std::size_t h = history_.size();
+        return i < h ? history_.time(i) : full_.time(i - h);
+    }
+    float value(std::size_t i, int col) const {
+        const std::size_t h = history_.size();
+        return i < h ? history_.value(i, std::size_t(col)) : full_.value(i - h, std::size_t(col));
+    }
     double firstTime() const { return empty() ? 0.0 : time(0); }
-    double lastTime() const { return empty() ? 0.0 : time(size_ - 1); }
+    double lastTime() const { return empty() ? 0.0 : time(size() - 1); }
     // First row with time >= t (size() if none).
     std::size_t lowerBound(double t_s) const;
     // The row whose time is closest to t (size() if empty).
@@ -51,25 +80,29 @@ public:
 
     // Changes on every append/clear, so views redraw only when something changed.
     std::uint64_t version() const { return version_; }
-    std::uint64_t droppedRows() const { return dropped_; } // rows lost to the capacity bound
-    std::size_t capacityRows() const { return capacity_; }
+
+    // The bound: rows [0, historyRows()) are the decimated history, each pair of them the
+    // extremes of bucketRows() or fewer raw rows (the raw rows per history bucket of the
+    // newest history); rows from historyRows() on are raw samples.
+    std::size_t historyRows() const { return history_.size(); }
+    std::size_t fullRows() const { return full_.size(); }
+    std::size_t bucketRows() const { return bucketRows_; }
+    std::uint64_t appendedRows() const { return appended_; } // raw rows since clear()
+    const Retention& retention() const { return retention_; }
 
 private:
-    struct Chunk {
-        std::vector<double> t;  // kChunkRows
-        std::vector<float> v;   // column-major: col * kChunkRows + row
-        std::vector<float> mn, mx; // col * groups + group
-        std::size_t rows = 0;
-    };
-    const Chunk& chunk(std::size_t i) const { return *chunks_[i / kChunkRows]; }
-    void scanRows(int col, std::size_t a, std::size_t b, float& mn, float& mx) const;
+    void foldOldestChunk();
+    void mergeHistory();
 
     std::vector<std::string> columns_;
-    std::size_t capacity_;
-    std::deque<std::unique_ptr<Chunk>> chunks_;
-    std::size_t size_ = 0;
+    Retention retention_;
+    ColumnChunks history_;
+    ColumnChunks full_;
+    MinMaxBucket bucket_;
+    std::size_t bucketRows_;
+    std::vector<float> row_; // append's conversion buffer
     std::uint64_t version_ = 0;
-    std::uint64_t dropped_ = 0;
+    std::uint64_t appended_ = 0;
 };
 
 } // namespace sma::ui
