@@ -4,6 +4,9 @@
 #include <QTimer>
 
 #include <cmath>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 #include <cstdio>
 #include <string>
 
@@ -13,6 +16,19 @@
 #include "waveform/waveform.h"
 
 namespace sma::bench {
+
+namespace {
+// Bytes the program holds from malloc (arena blocks in use + mmapped blocks): next to RSS it
+// tells growth that is allocations from growth that is fragmentation. NaN off glibc.
+double heapInUse_MB() {
+#if defined(__GLIBC__)
+    const struct mallinfo2 m = mallinfo2();
+    return double(m.uordblks + m.hblkhd) / (1024.0 * 1024.0);
+#else
+    return NAN;
+#endif
+}
+} // namespace
 
 double growthAfterFirstHour_MB_per_h(const std::vector<double>& hourly_MB) {
     if (hourly_MB.size() < 3) return NAN;
@@ -59,7 +75,7 @@ void SoakRun::begin() {
         std::printf("smasense-soak: %s at %g Hz, x%g, %g recorded hours, recording in %s\n",
                     w_->session()->settings().filter.name.c_str(), o_.rate_Hz, o_.speed, o_.hours,
                     qPrintable(dir_));
-        std::printf("%5s %9s %8s %10s %10s %9s %12s\n", "hour", "sim_s", "rss_MB", "samples", "filtered",
+        std::printf("%5s %9s %8s %8s %10s %10s %9s %12s\n", "hour", "sim_s", "rss_MB", "heap_MB", "samples", "filtered",
                     "backlog", "table_rows");
         printHour(0);
         auto* timer = new QTimer(this);
@@ -86,7 +102,8 @@ void SoakRun::printHour(int hour) {
     // (a busy machine) adds on top of the views.
     const auto backlog = st.samples > st.filtered ? st.samples - st.filtered : 0;
     const auto rows = w_->data()->measured().size() + w_->data()->estimates().size();
-    std::printf("%5d %9.0f %8.1f %10llu %10llu %9llu %12zu\n", hour, w_->session()->waveformTime_s(), rss,
+    std::printf("%5d %9.0f %8.1f %8.1f %10llu %10llu %9llu %12zu\n", hour, w_->session()->waveformTime_s(), rss,
+                heapInUse_MB(),
                 static_cast<unsigned long long>(st.samples), static_cast<unsigned long long>(st.filtered),
                 static_cast<unsigned long long>(backlog), rows);
     std::fflush(stdout);

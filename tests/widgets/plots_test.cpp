@@ -7,6 +7,7 @@
 
 #include "model/material_params.h"
 #include "widgets/plot/phase_diagram_view.h"
+#include "widgets/plot/plot_overlay.h"
 #include "widgets/plot/time_series_plot.h"
 #include "widgets/plot/xy_plot.h"
 
@@ -143,4 +144,33 @@ TEST(XyPlot, DrawsABoundedNumberOfPointsOfTheWindow) {
     x.setWindow(1.0);
     x.refresh();
     EXPECT_LE(x.pointsDrawn(), 1002);
+}
+
+// A long run logs an event every few seconds; the plot must make scene items only for the
+// markers in view (it made a line and a label per event per plot: memory grew with the run).
+TEST(TimeSeriesPlot, MakesMarkerItemsOnlyForTheEventsInView) {
+    SampleTable t({"y", "sd", "T", "sigma"});
+    fill(t, 0, 2000, 0.1);
+    EventLog log;
+    for (int i = 0; i < 400; ++i) log.add(5.0 * i, QStringLiteral("limit %1").arg(i)); // every 5 s
+    TimeSeriesPlot p("test", "y");
+    p.resize(600, 300);
+    p.addSeries({"y", &t, 0, colors::blue});
+    p.setEvents(&log);
+    p.setTimeWindow(30);
+    p.show();
+    p.refresh();
+    // [1970, 2000]: the events at 1970, 1975, ..., 1995.
+    EXPECT_EQ(p.overlay()->markersShown(), 6u);
+    EXPECT_LE(p.overlay()->markerItems(), 7u);
+    // Everything in view: at most kMaxMarkers items, all of them shown.
+    p.setTimeWindow(0);
+    p.refresh();
+    EXPECT_EQ(p.overlay()->markerItems(), PlotOverlay::kMaxMarkers);
+    EXPECT_EQ(p.overlay()->markersShown(), PlotOverlay::kMaxMarkers);
+    // Back to 30 s: the pool is reused, only the ones in view are visible.
+    p.setTimeWindow(30);
+    p.refresh();
+    EXPECT_EQ(p.overlay()->markersShown(), 6u);
+    EXPECT_EQ(p.overlay()->markerItems(), PlotOverlay::kMaxMarkers);
 }

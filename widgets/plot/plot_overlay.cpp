@@ -1,5 +1,7 @@
 #include "widgets/plot/plot_overlay.h"
 
+#include <algorithm>
+
 #include <QChartView>
 #include <QGraphicsLineItem>
 #include <QGraphicsScene>
@@ -58,8 +60,19 @@ void PlotOverlay::setHover(double t_s) {
 
 void PlotOverlay::setMarkers(const std::vector<EventMarker>& events) {
     markers_ = events;
-    QGraphicsScene* s = view_->scene();
-    while (markerLines_.size() < markers_.size()) {
+    std::fill(shown_.begin(), shown_.end(), std::size_t(-1)); // indices into the old list
+    place();
+}
+
+std::size_t PlotOverlay::markersShown() const {
+    std::size_t n = 0;
+    for (auto* l : markerLines_) n += l->isVisible() ? 1 : 0;
+    return n;
+}
+
+void PlotOverlay::showMarker(std::size_t item, std::size_t marker) {
+    if (item == markerLines_.size()) {
+        QGraphicsScene* s = view_->scene();
         markerLines_.push_back(makeLine(s, QPen(seriesColor(colors::purple, false), 1.0, Qt::DashLine)));
         auto* label = s->addSimpleText(QString());
         label->setZValue(51);
@@ -68,16 +81,14 @@ void PlotOverlay::setMarkers(const std::vector<EventMarker>& events) {
         f.setPointSizeF(f.pointSizeF() * 0.8);
         label->setFont(f);
         markerLabels_.push_back(label);
+        shown_.push_back(std::size_t(-1));
     }
-    for (std::size_t i = 0; i < markerLines_.size(); ++i) {
-        const bool used = i < markers_.size();
-        QString text = used ? markers_[i].text : QString();
-        markerLabels_[i]->setText(text.size() > 24 ? text.left(22) + QStringLiteral("…") : text);
-        markerLabels_[i]->setToolTip(used ? QStringLiteral("t = %1 s: %2").arg(markers_[i].t_s, 0, 'f', 3).arg(text)
-                                          : QString());
-        markerLines_[i]->setToolTip(markerLabels_[i]->toolTip());
-    }
-    place();
+    if (shown_[item] == marker) return; // text set already (a frame costs no text layout)
+    shown_[item] = marker;
+    const QString& text = markers_[marker].text;
+    markerLabels_[item]->setText(text.size() > 24 ? text.left(22) + QStringLiteral("…") : text);
+    markerLabels_[item]->setToolTip(QStringLiteral("t = %1 s: %2").arg(markers_[marker].t_s, 0, 'f', 3).arg(text));
+    markerLines_[item]->setToolTip(markerLabels_[item]->toolTip());
 }
 
 void PlotOverlay::setReadout(const QString& html) {
@@ -96,13 +107,21 @@ void PlotOverlay::place() {
     vline(cursorLines_[0], cursors_[0]);
     vline(cursorLines_[1], cursors_[1]);
     vline(hoverLine_, hover_);
-    for (std::size_t i = 0; i < markerLines_.size(); ++i) {
-        const bool used = i < markers_.size();
-        const double t = used ? markers_[i].t_s : NAN;
-        vline(markerLines_[i], t);
-        const bool on = used && visible(t);
-        markerLabels_[i]->setVisible(on);
-        if (on) markerLabels_[i]->setPos(xOf(t) + 2, area_.top() + 2 + 11.0 * double(i % 3));
+    // The markers in view, newest first, each on a pooled item.
+    std::size_t item = 0;
+    if (area_.width() > 0)
+        for (std::size_t j = markers_.size(); j-- > 0 && item < kMaxMarkers;) {
+            const double t = markers_[j].t_s;
+            if (!visible(t)) continue;
+            showMarker(item, j);
+            vline(markerLines_[item], t);
+            markerLabels_[item]->setVisible(true);
+            markerLabels_[item]->setPos(xOf(t) + 2, area_.top() + 2 + 11.0 * double(j % 3));
+            ++item;
+        }
+    for (; item < markerLines_.size(); ++item) {
+        markerLines_[item]->setVisible(false);
+        markerLabels_[item]->setVisible(false);
     }
     if (readout_->isVisible()) {
         const QPoint topLeft = view_->mapFromScene(area_.topLeft());

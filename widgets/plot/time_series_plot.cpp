@@ -314,7 +314,11 @@ void TimeSeriesPlot::refresh() {
         scalers_[s].update(lo[s], hi[s]);
         setNiceRange(ax, scalers_[s].lo(), scalers_[s].hi(), 4);
     }
-    if (events_) overlay_->setMarkers(events_->events());
+    // The markers' copy only when the log changed (it holds every event of the run).
+    if (events_ && ev != markersVersion_) {
+        overlay_->setMarkers(events_->events());
+        markersVersion_ = ev;
+    }
     overlay_->layout(plotAreaScene(), t0_, t1_);
     ++frames_;
 }

@@ -57,7 +57,7 @@ public:
 
     void addSeries(const SeriesSpec& s);
     void addBand(const BandSpec& b);
-    void setEvents(const EventLog* log) { events_ = log; dirty_ = true; }
+    void setEvents(const EventLog* log) { events_ = log; dirty_ = true; markersVersion_ = ~0ull; }
     QString title() const { return title_; }
 
     void setTimeWindow(double seconds); // <= 0: everything the tables hold
@@ -83,6 +83,7 @@ public:
     void restoreState(const QJsonObject& o);
 
     qsizetype pointsDrawn() const { return pointsDrawn_; } // all series, last frame
+    const PlotOverlay* overlay() const { return overlay_; }
     std::uint64_t framesDrawn() const { return frames_; }
 
 public slots:
@@ -139,6 +140,7 @@ private:
     bool dirty_ = true;
     std::vector<std::uint64_t> lastVersions_;
     std::uint64_t lastEvents_ = ~0ull;
+    std::uint64_t markersVersion_ = ~0ull; // the events version the overlay has
     QSizeF lastArea_;
     qsizetype pointsDrawn_ = 0;
     std::uint64_t frames_ = 0;
