@@ -12,9 +12,9 @@ LiveData::LiveData(QObject* parent)
       estimates_({"T_est_C", "sigma_est_MPa", "xi_est", "xiS_est", "delta_est_mm", "delta_sd_mm", "R_pred_ohm",
                   "innov_ohm", "nis", "V_sma_V"}) {}
 
-void LiveData::clear() {
-    measured_.clear();
-    estimates_.clear();
+void LiveData::clear(const ui::Retention& retention) {
+    measured_.setRetention(retention);
+    estimates_.setRetention(retention);
     events_.clear();
 }
 

@@ -36,7 +36,10 @@ public:
     ui::SampleTable& estimates() { return estimates_; }
     ui::EventLog& events() { return events_; }
 
-    void clear();
+    // Empties the tables; live runs keep the bounded history (the default), replay every
+    // row (ui::Retention::keepAll(): the recording is in memory anyway, and zooming into it
+    // should show its samples).
+    void clear(const ui::Retention& retention = {});
     void addMeasured(const dev::RigBlockPtr& block);
     void addEstimates(const app::EstimateBlockPtr& block);
     void addEvent(double t_s, const QString& text) { events_.add(t_s, text); }

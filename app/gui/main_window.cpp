@@ -116,7 +116,7 @@ void MainWindow::buildDocks() {
 
     // Replay of a recording feeds the same views.
     connect(&player_, &app::RecordingPlayer::rowsReset, this, [this] {
-        data_->clear();
+        data_->clear(ui::Retention::keepAll());
         if (auto r = player_.recording()) data_->setRecordingEvents(*r);
     });
     connect(&player_, &app::RecordingPlayer::rowsRevealed, this, [this](std::size_t a, std::size_t b) {

@@ -122,6 +122,21 @@ TEST(SampleTable, KeepAllKeepsEveryRow) {
     EXPECT_EQ(t.value(1234, 0), 99.0f);
 }
 
+TEST(SampleTable, SetRetentionClearsAndAppliesTheNewBound) {
+    SampleTable t({"a", "b"}, small());
+    fill(t, 20 * SampleTable::kChunkRows, 0.1);
+    ASSERT_GT(t.historyRows(), 0u);
+    t.setRetention(Retention::keepAll()); // replay: every row of the recording
+    EXPECT_TRUE(t.empty());
+    const std::size_t n = 20 * SampleTable::kChunkRows;
+    fill(t, n, 0.1);
+    EXPECT_EQ(t.size(), n);
+    EXPECT_EQ(t.historyRows(), 0u);
+    t.setRetention(small());
+    fill(t, n, 0.1);
+    EXPECT_LT(t.size(), n);
+}
+
 TEST(SampleTable, ClearStartsAfresh) {
     SampleTable t({"a", "b"}, small());
     fill(t, 20 * SampleTable::kChunkRows, 0.1);

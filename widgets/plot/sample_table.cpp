@@ -18,10 +18,16 @@ std::size_t bucketSize(std::size_t rows) {
 } // namespace
 
 SampleTable::SampleTable(std::vector<std::string> columns, Retention retention)
-    : columns_(std::move(columns)), retention_(retention), history_(columns_.size()), full_(columns_.size()),
-      bucket_(columns_.size()), bucketRows_(bucketSize(retention.firstBucketRows)), row_(columns_.size()) {
+    : columns_(std::move(columns)), history_(columns_.size()), full_(columns_.size()), bucket_(columns_.size()),
+      bucketRows_(2), row_(columns_.size()) {
+    setRetention(retention);
+}
+
+void SampleTable::setRetention(const Retention& r) {
+    retention_ = r;
     // Merging halves the history, so it must hold at least a few buckets.
     retention_.historyRows = std::max<std::size_t>(retention_.historyRows, 4 * kChunkRows);
+    clear();
 }
 
 int SampleTable::columnIndex(std::string_view name) const {

@@ -56,6 +56,7 @@ public:
     // values has one entry per column (NaN: no value). Time must not decrease.
     void append(double t_s, std::span<const double> values);
     void clear();
+    void setRetention(const Retention& r); // clears: the bound applies from the first row
 
     std::size_t size() const { return history_.size() + full_.size(); }
     bool empty() const { return size() == 0; }
