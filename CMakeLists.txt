@@ -12,6 +12,7 @@ endif()
 option(SMA_BUILD_TESTS "Build the test suite" ON)
 option(SMA_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(SMA_BUILD_GUI "Build the Qt parts (devices, widgets, GUI)" ON)
+option(SMA_WERROR "Treat warnings in our own code as errors (the ci preset)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -19,15 +20,21 @@ if(CCACHE_PROGRAM)
   set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
 
-add_compile_options(-Wall -Wextra -Wno-unused-parameter)
-
+# Source lists: each target globs its own folder (file(GLOB ... CONFIGURE_DEPENDS)), so
+# every .cpp under a target's folder belongs to that target and adding a file needs no
+# CMake edit; a file that must not be in it is removed by name in that folder's
+# CMakeLists.txt (e.g. the firmware, the CLI commands that need Qt). Warnings come from
+# the sma_warnings target, include roots from sma_include_root (cmake/SmaTargets.cmake).
+include(cmake/SmaTargets.cmake)
 
 set(SMA_RESOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/resources")
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+sma_system_includes(Eigen3::Eigen)
 
 add_subdirectory(core)
 if(SMA_BUILD_GUI)
   find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets Charts SerialPort Test Svg)
+  sma_system_includes(Qt6::Core Qt6::Gui Qt6::Widgets Qt6::Charts Qt6::SerialPort Qt6::Test Qt6::Svg)
   set(CMAKE_AUTOMOC ON)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/devices/CMakeLists.txt)
     add_subdirectory(devices)

@@ -9,7 +9,22 @@ add_custom_command(OUTPUT ${SMA_EMBEDDED}
   DEPENDS ${SMA_RESOURCE_FILES} ${PROJECT_SOURCE_DIR}/cmake/EmbedResources.cmake
   COMMENT "Embedding builtin parameter sets and waveforms")
 add_library(smacore STATIC ${SMA_CORE_SOURCES} ${SMA_EMBEDDED})
-target_include_directories(smacore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(smacore PUBLIC Eigen3::Eigen)
+# Includes are spelled from core/ ("model/sma_model.h"): the include root holds one link
+# per core folder.
+file(GLOB sma_core_entries RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+set(sma_core_folders)
+foreach(entry ${sma_core_entries})
+  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${entry} AND NOT entry STREQUAL "json")
+    list(APPEND sma_core_folders ${entry})
+  endif()
+endforeach()
+sma_include_root(smacore PUBLIC BASE ${CMAKE_CURRENT_SOURCE_DIR} ${sma_core_folders})
+# core/json is a system include root until nlohmann-json replaces it (issue 21, item 1):
+# its header's -Wshadow findings (enumerators named like the Array/Object aliases,
+# constructor parameters named like the members) are not fixed in a file being deleted.
+if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/json)
+  sma_include_root(smacore PUBLIC SYSTEM BASE ${CMAKE_CURRENT_SOURCE_DIR} NAME smacore-json json)
+endif()
+target_link_libraries(smacore PUBLIC Eigen3::Eigen PRIVATE sma_warnings)
 target_compile_definitions(smacore PRIVATE SMA_APP_VERSION="${PROJECT_VERSION}")
 set_target_properties(smacore PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -2,7 +2,8 @@
 # Charts and Svg on top of core; they know nothing of devices or sessions.
 file(GLOB_RECURSE SMA_WIDGETS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
 add_library(smawidgets STATIC ${SMA_WIDGETS_SOURCES})
-# Includes are spelled from the project root ("widgets/plot/sample_table.h").
-target_include_directories(smawidgets PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(smawidgets PUBLIC smacore Qt6::Widgets Qt6::Charts Qt6::Svg)
+# Includes are spelled with the folder ("widgets/plot/sample_table.h"); the include
+# root holds widgets/ only.
+sma_include_root(smawidgets PUBLIC widgets)
+target_link_libraries(smawidgets PUBLIC smacore Qt6::Widgets Qt6::Charts Qt6::Svg PRIVATE sma_warnings)
 set_target_properties(smawidgets PROPERTIES POSITION_INDEPENDENT_CODE ON)

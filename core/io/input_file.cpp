@@ -101,8 +101,18 @@ std::ifstream openInputFile(const std::string& path, InputKind kind) {
 }
 
 std::string quoteExcerpt(std::string_view text, std::size_t max) {
-    if (text.size() <= max) return "'" + excerpt(text, max) + "'";
-    return "'" + excerpt(text.substr(0, max), max) + "...' (" + std::to_string(text.size()) + " characters)";
+    // Appended piece by piece: GCC 12 reports a false -Wrestrict for "literal" + std::string&&.
+    std::string quoted = "'";
+    if (text.size() <= max) {
+        quoted += excerpt(text, max);
+        quoted += "'";
+        return quoted;
+    }
+    quoted += excerpt(text.substr(0, max), max);
+    quoted += "...' (";
+    quoted += std::to_string(text.size());
+    quoted += " characters)";
+    return quoted;
 }
 
 std::string excerpt(std::string_view text, std::size_t max) {

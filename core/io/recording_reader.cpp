@@ -104,7 +104,13 @@ public:
 
 private:
     void warn(std::size_t line, const std::string& msg) {
-        rec_.warnings.push_back(rec_.source + (line ? ":" + std::to_string(line) : std::string()) + ": " + msg);
+        // Appended piece by piece: GCC 12 reports a false -Wrestrict for "literal" + std::string&&.
+        std::string where = rec_.source;
+        if (line) {
+            where += ':';
+            where += std::to_string(line);
+        }
+        rec_.warnings.push_back(where + ": " + msg);
     }
 
     [[noreturn]] void fail(std::size_t column, std::size_t character, const std::string& msg) const {

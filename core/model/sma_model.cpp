@@ -92,8 +92,11 @@ double SmaModel::resistivity(double xi, Transformation status, const PhaseMemory
     return j.rho_j;
 }
 
-double SmaModel::wireResistance(double T, double sigma, double xi, Transformation status,
+double SmaModel::wireResistance(double /*T*/, double sigma, double xi, Transformation status,
                                 const PhaseMemory& mem, const ModelAdjust& adj) const {
+    // T stays in the signature: the resistivity (3.42) has no temperature term, R(T) enters
+    // only through xi, but callers pass the whole state so a thermal coefficient needs no
+    // change of theirs.
     // R = rho L / A with L = L0 (1 + eps(sigma)); the area change is neglected (3.42-3.45).
     return resistivity(xi, status, mem) * Lu_ * (1.0 + strain(sigma, adj)) / A_;
 }

@@ -2,7 +2,7 @@
 # window, on the simulated rig, offscreen.
 file(GLOB SMA_APP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(smaapp_tests ${SMA_APP_TEST_SOURCES})
-target_link_libraries(smaapp_tests PRIVATE smagui Qt6::Test GTest::gtest)
+target_link_libraries(smaapp_tests PRIVATE smagui sma_warnings Qt6::Test GTest::gtest)
 target_compile_definitions(smaapp_tests PRIVATE SMA_CLI_PATH="$<TARGET_FILE:smasense-cli>" SMA_GUI_PATH="$<TARGET_FILE:smasense>" SMA_RESOURCE_DIR="${SMA_RESOURCE_DIR}")
 add_dependencies(smaapp_tests smasense-cli smasense)
 gtest_discover_tests(smaapp_tests DISCOVERY_TIMEOUT 60

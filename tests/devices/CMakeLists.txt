@@ -9,7 +9,7 @@ set(SMA_FIRMWARE_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/simavr_daq_test.cpp
 list(REMOVE_ITEM SMA_DEVICE_TEST_SOURCES ${SMA_FIRMWARE_TEST_SOURCES})
 add_library(smadevices_test_support STATIC ${SMA_DEVICE_TEST_SUPPORT})
 target_include_directories(smadevices_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(smadevices_test_support PUBLIC smadevices GTest::gtest util)
+target_link_libraries(smadevices_test_support PUBLIC smadevices GTest::gtest util PRIVATE sma_warnings)
 get_property(sma_fw_elf GLOBAL PROPERTY SMA_FIRMWARE_ELF)
 if(TARGET sma_firmware AND TARGET sma_simavr_host)
   target_compile_definitions(smadevices_test_support PUBLIC
@@ -22,9 +22,9 @@ target_compile_definitions(smadevices_test_support PUBLIC
   SMA_RIG_DIR="${PROJECT_SOURCE_DIR}/resources/rigs")
 
 add_executable(smadevices_tests ${SMA_DEVICE_TEST_SOURCES})
-target_link_libraries(smadevices_tests PRIVATE smadevices_test_support)
+target_link_libraries(smadevices_tests PRIVATE smadevices_test_support sma_warnings)
 add_executable(smafirmware_tests ${SMA_FIRMWARE_TEST_SOURCES})
-target_link_libraries(smafirmware_tests PRIVATE smadevices_test_support)
+target_link_libraries(smafirmware_tests PRIVATE smadevices_test_support sma_warnings)
 if(TARGET sma_scpi_emulator)
   add_dependencies(smadevices_tests sma_scpi_emulator)
 endif()
@@ -54,7 +54,7 @@ if(SMA_BUILD_FUZZERS AND SMA_CLANGXX)
     set(fuzz_bin ${CMAKE_CURRENT_BINARY_DIR}/frame_parser_fuzzer)
     add_custom_command(OUTPUT ${fuzz_bin}
       COMMAND ${SMA_CLANGXX} -std=c++20 -g -O1 -fsanitize=fuzzer,address,undefined
-              -I${PROJECT_SOURCE_DIR} ${fuzz_sources} -o ${fuzz_bin}
+              -I${CMAKE_BINARY_DIR}/include/smadevices ${fuzz_sources} -o ${fuzz_bin}
       DEPENDS ${fuzz_sources} COMMENT "clang: frame parser fuzzer" VERBATIM)
     add_custom_target(frame_parser_fuzz ALL DEPENDS ${fuzz_bin})
     add_test(NAME FrameParserFuzz.BoundedRun

@@ -8,7 +8,7 @@ if(NOT (SMA_SIMAVR_INCLUDE AND SMA_SIMAVR_PARTS_INCLUDE AND SMA_SIMAVR_LIB AND S
   return()
 endif()
 add_executable(sma_simavr_host simavr_host.c)
-target_include_directories(sma_simavr_host PRIVATE ${SMA_SIMAVR_INCLUDE} ${SMA_SIMAVR_PARTS_INCLUDE})
+target_include_directories(sma_simavr_host SYSTEM PRIVATE ${SMA_SIMAVR_INCLUDE} ${SMA_SIMAVR_PARTS_INCLUDE})
 # Shared libsimavrparts: the static one drags in OpenGL for its display parts.
-target_link_libraries(sma_simavr_host PRIVATE ${SMA_SIMAVR_PARTS_LIB} ${SMA_SIMAVR_LIB} pthread util)
+target_link_libraries(sma_simavr_host PRIVATE ${SMA_SIMAVR_PARTS_LIB} ${SMA_SIMAVR_LIB} pthread util sma_warnings)
 target_compile_options(sma_simavr_host PRIVATE -Wno-pedantic)
