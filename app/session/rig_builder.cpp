@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "devices/rig/rig_config.h"
-#include "devices/rig/rig_factory.h"
+#include "devices/factory/rig_factory.h"
 #include "devices/rig/safety_limiter.h"
 
 namespace sma::app {

@@ -5,7 +5,7 @@
 // measurement: the divider channels of the DAQ measure what the wire gets.
 #include "devices/daq/daq_device.h"
 #include "devices/psu/power_supply.h"
-#include "devices/rig/rig_config.h"
+#include "devices/psu/supply_config.h"
 
 namespace sma::dev {
 

@@ -19,7 +19,7 @@
 #include <optional>
 
 #include "devices/psu/power_supply.h"
-#include "devices/rig/rig_config.h"
+#include "devices/psu/supply_config.h"
 
 namespace sma::dev {
 

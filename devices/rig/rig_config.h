@@ -9,6 +9,7 @@
 #include <string>
 
 #include "devices/daq/serial_daq_config.h"
+#include "devices/psu/supply_config.h"
 #include "json/json_value.h"
 #include "model/material_params.h"
 #include "model/wire_deviation.h"
@@ -52,24 +53,6 @@ struct ConditioningConfig {
 enum class DriveMode {
     Analog, // DAQ output → RC → inverting op-amp → supply analog input (thesis 7.2), gain 4
     Scpi,   // supply set-point over SCPI
-};
-
-struct AnalogDriveConfig {
-    double gain = 4.0;             // supply output volts per volt at its input (inverted by the op-amp)
-    double fullScale_V = 5.0;      // DAQ output at fraction 1 (PWM amplitude, Vcc)
-};
-
-struct ScpiConfig {
-    QString port;
-    qint32 baud = 9600;
-    int minCommandInterval_ms = 50;   // supplies drop commands sent faster
-    double voltageResolution_V = 0.01; // a new set-point is sent only when it moved more than this
-    double maxUpdateRate_Hz = 10.0;
-    int timeout_ms = 500;             // a query unanswered for this long is a fault
-    double currentLimit_A = 1.0;      // CURR, the supply's own current limit
-    std::optional<double> ovp_V;      // VOLT:PROT, where supported
-    bool ocp = false;                 // CURR:PROT:STAT ON, where supported
-    int measureInterval_ms = 200;     // MEAS:VOLT? / MEAS:CURR? polling
 };
 
 // The wire's own lumped heat balance (2.39), Cv V_m dT/dt = V_SMA·I − h(T) A_surf (T − T_amb),

@@ -11,7 +11,7 @@
 #include "devices/psu/analog_programmed_supply.h"
 #include "devices/psu/scpi_power_supply.h"
 #include "devices/rig/instrument_rig.h"
-#include "devices/rig/rig_factory.h"
+#include "devices/factory/rig_factory.h"
 #include "devices/simulated/simulated_daq.h"
 #include "support/fake_daq_board.h"
 #include "support/qt_wait.h"

@@ -17,7 +17,7 @@
 #include <QCoreApplication>
 
 #include "devices/psu/analog_programmed_supply.h"
-#include "devices/rig/rig_factory.h"
+#include "devices/factory/rig_factory.h"
 #include "devices/rig/rig_processor.h"
 #include "devices/simulated/simulated_daq.h"
 #include "estimators/offline_run.h"

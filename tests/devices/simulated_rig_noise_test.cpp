@@ -8,7 +8,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "devices/rig/rig_factory.h"
+#include "devices/factory/rig_factory.h"
 #include "devices/rig/signal_conditioner.h"
 #include "devices/simulated/simulated_daq.h"
 

@@ -1,3 +1,5 @@
+// The bias element a parameter set describes. In model/, not bias/: it reads MaterialParams,
+// and bias/ stays below model/ (model includes bias, never the reverse).
 #include <numbers>
 #include <stdexcept>
 

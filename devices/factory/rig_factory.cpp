@@ -1,4 +1,4 @@
-#include "devices/rig/rig_factory.h"
+#include "devices/factory/rig_factory.h"
 
 #include "devices/daq/serial_daq.h"
 #include "devices/psu/scpi_power_supply.h"

@@ -1,6 +1,9 @@
 #pragma once
 // Builds the rig a rig file describes: an Arduino or simulated DAQ, with the
-// supply in analog-programming or SCPI mode.
+// supply in analog-programming or SCPI mode, or a recording replayed as a rig.
+// The one folder that includes the concrete devices of every other (daq, psu, rig,
+// simulated, replay): kept out of rig/ so that rig/ never includes simulated/ or replay/,
+// which build on it.
 #include <memory>
 #include <string>
 
