@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Reproduces the figures table of docs/selfsense-estimator.md through the CLI, the way issue 4
+"""The figures table of docs/selfsense-estimator.md ("Figures"), produced through the CLI the way issue 4
 judges the estimator: each plant case is one edited copy of the builtin set given to
 `smasense-cli simulate --params`, the filter gets the builtin itself (`estimate --params`), and
 `estimate --filter all --json` scores every filter against the truth columns.

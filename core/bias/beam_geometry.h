@@ -1,5 +1,5 @@
 #pragma once
-// Geometry of the SMA-wire-actuated cantilever (thesis 3.3(b), 4.4.1, Table 3.3; THESIS-NOTES
+// Geometry of the SMA-wire-actuated cantilever (thesis 3.3(b), 4.4.1, Table 3.3; docs/thesis-errata.md
 // "Beam geometry"). The sheet is clamped at one end; the wire, on rigid offsets, spans the last
 // wireSpan_mm of it and ends at the free end. The first beamLength - wireSpan mm carry no moment (the
 // wire's pull on the two offsets cancels there), so the span bends like a cantilever of length

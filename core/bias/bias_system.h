@@ -5,7 +5,7 @@
 //
 // Conventions (units mm, MPa):
 //  * strain(sigma) is the wire strain relative to its unstretched length
-//    (3.20/3.21 for the spring, 3.33 for the beam; see THESIS-NOTES slip 20).
+//    (3.20/3.21 for the spring, 3.33 for the beam; see docs/thesis-errata.md slip 20).
 //  * dStrainDSigma is A1 = dPsi/dsigma of 3.35 (negative for both systems: the
 //    wire shortens as it pulls harder).
 //  * displacement(sigma) is the absolute deflection of the system at that stress

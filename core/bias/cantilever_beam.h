@@ -2,7 +2,7 @@
 // The cantilever-beam bias system (thesis 3.3(b), 3.5.1.2, 4.4.1, Table 3.3): Psi(sigma) of 3.34 and
 // Upsilon(sigma) of 3.37 from the large-deflection elastica, tabulated once and interpolated.
 //
-// Strain (3.33 with L0 = the mounted wire length = wire span at zero load, THESIS-NOTES slip 20):
+// Strain (3.33 with L0 = the mounted wire length = wire span at zero load, docs/thesis-errata.md slip 20):
 //     eps(sigma) = L_w(sigma) (1 + eps0) / L_span - 1,   eps(0) = eps0,
 // so the unstretched length (the L0 of 3.44) is L_span / (1 + eps0). The displacement is the tip's
 // sideways deflection (the laser's reading before zeroing); 0 at sigma = 0.

@@ -2,7 +2,7 @@
 // Small-deflection formulas for the wire-bent cantilever: reference values for the elastica solver
 // and for readers who want the physics in one line. All take the wire tension F in N.
 //
-// Beam-column derivation (THESIS-NOTES "Beam geometry"): take the span (length L, clamped at x = 0)
+// Beam-column derivation (docs/thesis-errata.md "Beam geometry"): take the span (length L, clamped at x = 0)
 // with the wire anchored at (0, e) and running at a small angle alpha. The moment at x is F times the
 // distance to the wire, d = e + alpha x - y (linearised), so with k^2 = F/EI
 //     y'' = k^2 (e + alpha x - y),  y(0) = y'(0) = 0   =>   y = e (1 - cos kx) + alpha (x - sin(kx)/k).

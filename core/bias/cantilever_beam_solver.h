@@ -1,6 +1,6 @@
 #pragma once
 // The large-deflection solution of the wire-bent cantilever for one wire tension (thesis 3.5.1.2,
-// 3.28-3.33 with the corrected 3.32, THESIS-NOTES slip 19 and "Beam geometry").
+// 3.28-3.33 with the corrected 3.32, docs/thesis-errata.md slip 19 and "Beam geometry").
 //
 // Coordinates: the sheet is clamped at the origin along +x; the wire lies on the +y side, so the beam
 // bends towards +y and tipY_mm is the sideways deflection the laser reads (before zeroing, 4.1).

@@ -9,7 +9,7 @@
 //    have a measured displacement.
 //  * Variables: the coefficients of the convection model of the chosen rig - h0, h1 of 2.41 for
 //    quadratic-T (the spring rig), h0, alpha1 of 6.33 for linear-alpha, the six a0, b0, c0 of
-//    4.3 (heating and cooling; c0 per Table 4.1, THESIS-NOTES slip 15) for heating-cooling. The
+//    4.3 (heating and cooling; c0 per Table 4.1, docs/thesis-errata.md slip 15) for heating-cooling. The
 //    beam rig starts by default from the "Initial" column of Table 4.1, as the thesis did.
 //    A set's convection "scale" is folded into the coefficients (the fitted set has scale 1).
 //  * Search: Nelder-Mead (nelder_mead.h) in a scaled space. The coefficients are first taken as

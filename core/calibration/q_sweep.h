@@ -4,7 +4,7 @@
 // smallest displacement RMSE.
 //
 // RMSE is the standard one, sqrt(sum e^2 / n). The thesis prints sqrt(sum e^2 / sum_{i=1}^{n} i)
-// (THESIS-NOTES slip 14), which is the standard RMSE times sqrt(2 / (n + 1)): same minimum, values
+// (docs/thesis-errata.md slip 14), which is the standard RMSE times sqrt(2 / (n + 1)): same minimum, values
 // smaller by that factor. Both are reported so the numbers can be set beside Fig. 4.11d.
 //
 // The grid points are independent, so `workers` threads (default 2, the machine's cores) take them

@@ -44,7 +44,7 @@ RunMetrics runEstimator(Estimator& e, const EstimationInput& in,
                         const std::function<void(size_t, const Estimate&)>& onStep = {});
 
 // Standard RMSE (divides by the number of samples; thesis 4.3.3 divides by the sum of
-// indices, THESIS-NOTES slip 14).
+// indices, docs/thesis-errata.md slip 14).
 double rmse(const std::vector<double>& a, const std::vector<double>& b);
 
 } // namespace sma::est

@@ -1,7 +1,7 @@
 #pragma once
 // "ekf-explicit": the thesis's explicit-method EKF (3.6.1.2) on [T, sigma].
 //  * Time update: one Dormand-Prince RK5(4) step (the thesis's "RKDP", six stages) of the
-//    rate equations 3.55-3.58 in their consistent form (THESIS-NOTES slips 6 and 8) per
+//    rate equations 3.55-3.58 in their consistent form (docs/thesis-errata.md slips 6 and 8) per
 //    sample interval (several for intervals longer than kThesisMaxStep_s), the voltage
 //    linear between the samples.
 //  * J (3.51) = d eta / d x at the previous posterior. Default (fast): A = d f/d x by forward

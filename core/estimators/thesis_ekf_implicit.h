@@ -10,7 +10,7 @@
 //  * J (3.51-3.52): forward differences of the solution map with respect to the previous
 //    posterior *state*; the perturbed equations are solved again, from the unperturbed root
 //    as the guess. (3.52 perturbs the guess instead, which gives J ~ 0 for a converged root:
-//    THESIS-NOTES slip 9.)
+//    docs/thesis-errata.md slip 9.)
 //  * H (3.53-3.54): forward differences of Gamma (3.50) at the prior.
 //  * P- = J P+ J^T + q I (3.7, 4.3.3); Joseph-form update (3.8-3.10).
 // A solve that does not converge keeps the best point if its residual is small and reports

@@ -67,7 +67,7 @@ Health finishCovariance(Gaussian<N>& g, const Gaussian<N>& backup, const char* s
 
 // Time update of a linearized model: the caller computes the predicted mean
 // xPred = eta(x+, u) with its own integrator (implicit solve or Dormand-Prince)
-// and the Jacobian F = d eta / dx at the previous posterior (THESIS-NOTES slip 9:
+// and the Jacobian F = d eta / dx at the previous posterior (docs/thesis-errata.md slip 9:
 // perturb the previous state, not the root finder's guess).
 template <int N>
 Health predictLinearized(Gaussian<N>& g, const NoDeduce<Vec<N>>& xPred,

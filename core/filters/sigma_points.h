@@ -6,7 +6,7 @@
 //   X0 = x,  X_i = x + col_i(sqrt(c P)),  X_{n+i} = x - col_i(sqrt(c P)),  i = 1..n
 //   Wm0 = (c - n) / c,  Wc0 = Wm0 + 1 - alpha^2 + beta,  W_i = 1 / (2c)
 // The thesis scheme is alpha = 1, beta = 0: Wm0 = Wc0 = kappa/(n+kappa) and
-// W_i = 1/(2(n+kappa)) - the corrected 5.5 (THESIS-NOTES slip 10; the printed
+// W_i = 1/(2(n+kappa)) - the corrected 5.5 (docs/thesis-errata.md slip 10; the printed
 // 1/(n+kappa) makes the weights sum to 5/3). The points are spread from the
 // previous *posterior* P+ (slip 11: 5.4 prints P-).
 #include "filters/kalman_covariance.h"

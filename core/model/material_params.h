@@ -1,6 +1,6 @@
 #pragma once
 // The parameter set of one SMA wire actuator: material constants (thesis Table 3.1 /
-// Table 6.1), the constants the thesis leaves out (THESIS-NOTES "Constants the thesis
+// Table 6.1), the constants the thesis leaves out (docs/thesis-errata.md "Constants the thesis
 // does not list"), the convection model (2.41, 4.3 / Table 4.1, 6.33), the resistivity
 // model (3.43 or 6.35-6.36), the initial state (section 3.6.1.3) and both bias systems
 // (spring 3.19-3.27, beam Table 3.3). Units are the thesis's: mm, s, °C, MPa, J, W, Ω.
@@ -16,7 +16,7 @@
 namespace sma {
 
 // One quadratic h = a0 + b0 (T - T_amb) + c0 (T - T_amb)^2 of Eq. 4.3 (with the c0 of
-// Table 4.1: the printed equation repeats b0, THESIS-NOTES slip 15). W/(mm^2 K).
+// Table 4.1: the printed equation repeats b0, docs/thesis-errata.md slip 15). W/(mm^2 K).
 struct QuadraticH {
     double a0 = 0, b0 = 0, c0 = 0;
 };

@@ -17,7 +17,7 @@ const char* toString(Transformation t);
 
 // How the active zone is found. Separated (2.7.1-2.7.2): the strips do not overlap, so
 // position picks the strip and the sign of dT/dt activates it. Overlapped (6.2.1, with
-// the case 1/2 line sets swapped as THESIS-NOTES slip 12 says): reverse is active if the
+// the case 1/2 line sets swapped as docs/thesis-errata.md slip 12 says): reverse is active if the
 // point is in the reverse strip and heating, forward if in the forward strip and cooling.
 enum class ZoneAlgorithm { Separated, Overlapped };
 

@@ -6,7 +6,7 @@
 //            xi  = xij + 1/2 (1 - xij)(1 - cos pi Z^M)                    (2.22)
 //            xiS = xiSj + 1/2 (xi'(sigma) - xiSj)(1 - cos pi Z^M)         (2.23/A.7)
 //            xi' = 1/2 (1 + tanh(pi (2 Z^sigma - 1))), Z^sigma = (sigma - sigma_s)/(sigma_f - sigma_s)
-//              (the centred form that 3.62/5.22 differentiate: THESIS-NOTES slip 3)
+//              (the centred form that 3.62/5.22 differentiate: docs/thesis-errata.md slip 3)
 //   reverse: Z^A = (theta - thetaj) / (Af - thetaj)                       (A.14, slip 5)
 //            xi  = 1/2 xij (1 + cos pi Z^A),  xiS = 1/2 xiSj (1 + cos pi Z^A)   (2.27-2.28)
 //   passive: xi = xij, xiS = xiSj                                         (2.31-2.32)

@@ -4,7 +4,7 @@
 // (phase_kinetics.h), heat balance (2.39-2.41, B.21-B.27), kinematics of the bias
 // (bias_system.h) and resistance (3.42-3.45, 6.35-6.36).
 //
-// Derivation (consistent with THESIS-NOTES "Consistent equation set"; slips 6-8 fixed):
+// Derivation (consistent with docs/thesis-errata.md "Consistent equation set"; slips 6-8 fixed):
 //   dsigma = D deps - eps_l D dxiS + g dxi + Theta dT,  g = (eps - eps_l xiS)(Dm - Da)   (B.1)
 //   dxi = psi1 dsigma + psi2 dT,  dxiS = psi3 dsigma + psi4 dT                           (2.35-2.36)
 //   deps = A1 dsigma, A1 = dPsi/dsigma (spring: -A/(Ks L0); beam: tabulated)              (3.22, 3.35)

@@ -4,7 +4,7 @@ add_test(NAME cli.contracts
                  ${CMAKE_CURRENT_BINARY_DIR}/cli_work)
 set_tests_properties(cli.contracts PROPERTIES TIMEOUT 300)
 
-# The figures script of docs/selfsense-estimator.md runs the issue's cases through the CLI;
+# The figures script docs/selfsense-estimator.md names runs the issue's cases through the CLI;
 # one case each of targets 1 and 4 (seed 7, thesis-full) pins that it works end to end.
 add_test(NAME cli.selfsense_figures
          COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/selfsense_figures.py --cli $<TARGET_FILE:smasense-cli>

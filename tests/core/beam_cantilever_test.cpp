@@ -41,7 +41,7 @@ TEST(CantileverBeam, UnloadedWireHasThePrestrainAndNoDeflection) {
 }
 
 TEST(CantileverBeam, StrainSlopeAtZeroLoadIsTheOffsetFormula) {
-    // d eps / d sigma = -(1 + eps0) A e^2 / EI ~ -1.834e-5 per MPa (THESIS-NOTES).
+    // d eps / d sigma = -(1 + eps0) A e^2 / EI ~ -1.834e-5 per MPa (docs/thesis-errata.md).
     const CantileverBeam& b = thesisBeam();
     const double expected = zeroLoadStrainSlope_perMPa(b.geometry(), b.wireArea_mm2(), kPrestrain);
     EXPECT_NEAR(expected, -1.834e-5, 0.001e-5);
@@ -65,7 +65,7 @@ TEST(CantileverBeam, TableMatchesDirectSolvesBetweenGridPoints) {
 // The table the filters evaluate (TabulatedCurve: cubic Hermite pieces in the power basis) against
 // the exact elastica solved at that stress, inside every 5th piece of the whole tabulated range
 // (midpoints, where a Hermite piece is worst, and quarter points). The bounds pinned here are the
-// accuracy the docs state ("Cost"), about 5x what was measured (1.4e-12, 3.2e-10 mm, 2.1e-8 and
+// accuracy docs/decisions.md states (entry 17), about 5x what was measured (1.4e-12, 3.2e-10 mm, 2.1e-8 and
 // 1.2e-8): strain within 1e-11 (absolute), tip within 2e-9 mm, both slopes within 1e-7 relative,
 // over 0 .. 97 % of the buckling stress.
 TEST(CantileverBeam, TableLookupMatchesTheExactSolverInsideEveryPiece) {

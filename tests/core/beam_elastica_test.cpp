@@ -99,7 +99,7 @@ TEST(BeamSolver, SmallLoadTipMatchesPlainLinearTheory) {
         const double tip = solveBeam(g, F).tipY_mm;
         EXPECT_NEAR(tip / linearTip_mm(g, F), 1.0, 5e-3) << "sigma = " << sigma;
     }
-    // ... and departs from it above a few MPa, as THESIS-NOTES says (so the check above can fail).
+    // ... and departs from it above a few MPa, as docs/thesis-errata.md says (so the check above can fail).
     EXPECT_GT(solveBeam(g, forceAt(5.0)).tipY_mm / linearTip_mm(g, forceAt(5.0)), 1.01);
 }
 
@@ -116,7 +116,7 @@ TEST(BeamSolver, BeamColumnFormulaAgreesToFiveHundredthsPercentUpTo50MPa) {
 }
 
 TEST(BeamSolver, TipDeflectionMatchesTheIndependentSolution) {
-    // THESIS-NOTES "Beam geometry": 2.125, 5.265, 10.55, 21.37 mm at 50, 100, 150, 200 MPa.
+    // docs/thesis-errata.md "Beam geometry": 2.125, 5.265, 10.55, 21.37 mm at 50, 100, 150, 200 MPa.
     const BeamGeometry g;
     const double sigma[] = {50.0, 100.0, 150.0, 200.0};
     const double tip[] = {2.125, 5.265, 10.55, 21.37};
@@ -202,7 +202,7 @@ TEST(BeamSolver, RejectsANegativeForceAndABadGeometry) {
 }
 
 TEST(BeamLinear, BucklingLoadOfTheSpan) {
-    // pi^2 EI / L^2 ~ 3.37 N, i.e. sigma ~ 274.5 MPa on the 125 um wire (THESIS-NOTES).
+    // pi^2 EI / L^2 ~ 3.37 N, i.e. sigma ~ 274.5 MPa on the 125 um wire (docs/thesis-errata.md).
     EXPECT_NEAR(beamBuckleLoad_N(BeamGeometry{}), 3.3686, 1e-3);
     EXPECT_NEAR(beamBuckleLoad_N(BeamGeometry{}) / kWireArea, 274.5, 0.1);
 }

@@ -189,7 +189,7 @@ TEST_P(ThesisEstimatorBehaviour, IrregularSampleSpacingUsesTheActualIntervals) {
 }
 
 TEST_P(ThesisEstimatorBehaviour, TheJacobianCarriesTheCovarianceForward) {
-    // THESIS-NOTES slip 9: perturbing the root finder's guess gives J ~ 0, and then P- would
+    // docs/thesis-errata.md slip 9: perturbing the root finder's guess gives J ~ 0, and then P- would
     // be just Q = q I after every step. With no measurements for 100 steps of rest the
     // initial covariance (1e-2) is carried forward (J_TT ~ 0.98 per step, 0.01 * 0.98^200
     // ~ 3e-4), far above the 1e-6 a zero Jacobian leaves.
