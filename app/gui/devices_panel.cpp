@@ -46,6 +46,8 @@ QComboBox* portCombo(QWidget* parent) {
 }
 } // namespace
 
+// The panel, top to bottom: the rig kind, its page (simulated / rig file / replay), the
+// settings every rig shares, and the live status.
 DevicesPanel::DevicesPanel(QWidget* parent) : QWidget(parent) {
     auto* lay = new QVBoxLayout(this);
     auto* top = new QFormLayout;
@@ -57,7 +59,28 @@ DevicesPanel::DevicesPanel(QWidget* parent) : QWidget(parent) {
     lay->addLayout(top);
 
     pages_ = new QStackedWidget(this);
-    // Simulated.
+    QWidget* sim = buildSimulatedPage();
+    pages_->addWidget(sim);
+    QPushButton* rescan = nullptr;
+    pages_->addWidget(buildRigFilePage(rescan));
+    QWidget* rp = buildReplayPage();
+    for (auto* l : rp->findChildren<QLabel*>()) l->setWordWrap(true);
+    for (auto* l : sim->findChildren<QLabel*>()) l->setWordWrap(true);
+    pages_->addWidget(rp);
+    lay->addWidget(pages_);
+    connect(pages_, &QStackedWidget::currentChanged, this, &DevicesPanel::fitPage);
+    fitPage(pages_->currentIndex());
+
+    lay->addLayout(buildCommonSettings());
+    lay->addWidget(buildStatusBox());
+    lay->addStretch();
+
+    connectChoiceSignals(rescan);
+    refreshPorts();
+}
+
+// The simulated rig: what it is, and how its wire differs from the filter's set.
+QWidget* DevicesPanel::buildSimulatedPage() {
     auto* sim = new QWidget(pages_);
     auto* sf = new QFormLayout(sim);
     auto* simNote = new QLabel(tr("The thesis rig in process: the plant simulator runs the filter's parameter set and "
@@ -98,8 +121,11 @@ DevicesPanel::DevicesPanel(QWidget* parent) : QWidget(parent) {
         for (auto [b, v] : {std::pair{wireH_, 1.0}, {wireCv_, 1.0}, {wireDT_, 0.0}, {wireRs_, 0.0}, {wireK_, 1.0}}) b->setValue(v);
     });
     sf->addRow(wireBox);
-    pages_->addWidget(sim);
-    // Rig file.
+    return sim;
+}
+
+// A rig file (Arduino DAQ + supply), with the ports and baud that override it.
+QWidget* DevicesPanel::buildRigFilePage(QPushButton*& rescan) {
     auto* hw = new QWidget(pages_);
     auto* hf = new QFormLayout(hw);
     rigFile_ = new QLineEdit(hw);
@@ -107,12 +133,12 @@ DevicesPanel::DevicesPanel(QWidget* parent) : QWidget(parent) {
     hf->addRow(tr("Rig file"), withBrowse(hw, rigFile_, tr("Rig file"), tr("Rig files (*.json)")));
     daqPort_ = portCombo(hw);
     psuPort_ = portCombo(hw);
-    auto* refresh = new QPushButton(tr("Rescan"), hw);
+    rescan = new QPushButton(tr("Rescan"), hw);
     auto* portRow = new QWidget(hw);
     auto* pr = new QHBoxLayout(portRow);
     pr->setContentsMargins(0, 0, 0, 0);
     pr->addWidget(daqPort_, 1);
-    pr->addWidget(refresh);
+    pr->addWidget(rescan);
     hf->addRow(tr("DAQ port"), portRow);
     baud_ = new QComboBox(hw);
     baud_->setEditable(true);
@@ -120,32 +146,34 @@ DevicesPanel::DevicesPanel(QWidget* parent) : QWidget(parent) {
     for (int b : {9600, 57600, 115200, 250000, 500000, 1000000}) baud_->addItem(QString::number(b), b);
     hf->addRow(tr("DAQ baud"), baud_);
     hf->addRow(tr("Supply port (SCPI)"), psuPort_);
-    pages_->addWidget(hw);
-    // Replay.
+    return hw;
+}
+
+// A recording replayed as a live rig.
+QWidget* DevicesPanel::buildReplayPage() {
     auto* rp = new QWidget(pages_);
     auto* rf = new QFormLayout(rp);
     replayFile_ = new QLineEdit(rp);
     rf->addRow(tr("Recording"), withBrowse(rp, replayFile_, tr("Recording"), tr("Recordings (*.csv)")));
     rf->addRow(new QLabel(tr("Runs the chosen filter live on the recorded samples (×0.1…×100). For playback of "
                              "what was recorded (seek, step, loop) use File ▸ Open recording."), rp));
-    for (auto* l : rp->findChildren<QLabel*>()) l->setWordWrap(true);
-    for (auto* l : sim->findChildren<QLabel*>()) l->setWordWrap(true);
-    pages_->addWidget(rp);
-    lay->addWidget(pages_);
-    // A stacked widget keeps the height of its tallest page (a gap under the short simulated-rig
-    // page): only the page shown takes part in the layout.
-    auto fitPage = [this](int current) {
-        for (int i = 0; i < pages_->count(); ++i) {
-            pages_->widget(i)->setSizePolicy(QSizePolicy::Preferred,
-                                             i == current ? QSizePolicy::Maximum : QSizePolicy::Ignored);
-            pages_->widget(i)->updateGeometry();
-        }
-        pages_->setMaximumHeight(pages_->widget(current)->sizeHint().height());
-        pages_->updateGeometry();
-    };
-    connect(pages_, &QStackedWidget::currentChanged, this, fitPage);
-    fitPage(pages_->currentIndex());
+    return rp;
+}
 
+// A stacked widget keeps the height of its tallest page (a gap under the short simulated-rig
+// page): only the page shown takes part in the layout.
+void DevicesPanel::fitPage(int current) {
+    for (int i = 0; i < pages_->count(); ++i) {
+        pages_->widget(i)->setSizePolicy(QSizePolicy::Preferred,
+                                         i == current ? QSizePolicy::Maximum : QSizePolicy::Ignored);
+        pages_->widget(i)->updateGeometry();
+    }
+    pages_->setMaximumHeight(pages_->widget(current)->sizeHint().height());
+    pages_->updateGeometry();
+}
+
+// Sample rate, speed and the session folder: the same for every rig.
+QFormLayout* DevicesPanel::buildCommonSettings() {
     auto* common = new QFormLayout;
     speed_ = new QDoubleSpinBox(this);
     speed_->setRange(0.1, 1000);
@@ -164,8 +192,11 @@ DevicesPanel::DevicesPanel(QWidget* parent) : QWidget(parent) {
     common->addRow(QString(), fast_);
     sessionDir_ = new QLineEdit(this);
     common->addRow(tr("Record into"), withBrowse(this, sessionDir_, tr("Session folder"), {}, true));
-    lay->addLayout(common);
+    return common;
+}
 
+// The live status, as the devices report it.
+QGroupBox* DevicesPanel::buildStatusBox() {
     auto* status = new QGroupBox(tr("Status (as the devices report it)"), this);
     auto* st = new QFormLayout(status);
     state_ = new QLabel(tr("idle"), status);
@@ -182,20 +213,20 @@ DevicesPanel::DevicesPanel(QWidget* parent) : QWidget(parent) {
     st->addRow(tr("Watchdog"), watchdog_);
     st->addRow(tr("Output (requested → applied, measured V_T)"), output_);
     st->addRow(tr("Interlock temperature"), temp_);
-    lay->addWidget(status);
-    lay->addStretch();
+    return status;
+}
 
+void DevicesPanel::connectChoiceSignals(QPushButton* rescan) {
     connect(kind_, &QComboBox::currentIndexChanged, this, [this](int i) {
         pages_->setCurrentIndex(i);
         emit choiceChanged();
     });
-    connect(refresh, &QPushButton::clicked, this, &DevicesPanel::refreshPorts);
+    connect(rescan, &QPushButton::clicked, this, &DevicesPanel::refreshPorts);
     for (QLineEdit* e : {rigFile_, replayFile_, sessionDir_})
         connect(e, &QLineEdit::editingFinished, this, &DevicesPanel::choiceChanged);
     connect(speed_, &QDoubleSpinBox::valueChanged, this, &DevicesPanel::choiceChanged);
     for (QDoubleSpinBox* b : {wireH_, wireCv_, wireDT_, wireRs_, wireK_})
         connect(b, &QDoubleSpinBox::valueChanged, this, &DevicesPanel::choiceChanged);
-    refreshPorts();
 }
 
 void DevicesPanel::refreshPorts() {

@@ -18,7 +18,10 @@ class QComboBox;
 class QDoubleSpinBox;
 class QCheckBox;
 class QLabel;
+class QFormLayout;
+class QGroupBox;
 class QLineEdit;
+class QPushButton;
 class QStackedWidget;
 
 namespace sma::gui {
@@ -46,6 +49,14 @@ signals:
     void choiceChanged();
 
 private:
+    QWidget* buildSimulatedPage();
+    QWidget* buildRigFilePage(QPushButton*& rescan);
+    QWidget* buildReplayPage();
+    void fitPage(int current);
+    QFormLayout* buildCommonSettings();
+    QGroupBox* buildStatusBox();
+    void connectChoiceSignals(QPushButton* rescan);
+
     QComboBox* kind_;
     QStackedWidget* pages_;
     QComboBox* daqPort_;

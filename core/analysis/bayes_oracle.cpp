@@ -103,11 +103,8 @@ struct Accumulator {
     }
 };
 
-} // namespace
-
-OracleResult bayesOracle(const MaterialParams& plant, const MaterialParams& nominal, SystemKind system,
-                         const Waveform& wave, std::uint64_t recordSeed, const RecordSettings& rec,
-                         const OracleSettings& set) {
+// The learned-parameter prior's sd (ln h-scale, ln Cv-scale, dTtr), after the settings' checks.
+V3 checkedPriorSd(const MaterialParams& nominal, const RecordSettings& rec, const OracleSettings& set) {
     if (!(rec.noiseR_ohm > 0) || !(rec.rate_Hz > 0) || !(rec.substep_s > 0))
         throw std::invalid_argument("bayes oracle: the noise, the rate and the sub-step must be > 0");
     if (set.samplesPerStage < 16 || set.stages < 1 || set.finalSamples < 16)
@@ -118,6 +115,171 @@ OracleResult bayesOracle(const MaterialParams& plant, const MaterialParams& nomi
     const V3 priorSd(u.h_rel_sd, u.Cv_rel_sd, u.transformation_T_sd_C);
     if (!(priorSd.array() > 0).all())
         throw std::invalid_argument("bayes oracle: the filter's set must give h, Cv and temperature spreads > 0");
+    return priorSd;
+}
+
+// Sample indices the adaptation fits a mixture component to: every checkpointEvery_s over the
+// first 12 s, then at a quarter, half, three quarters and the end of a longer record.
+std::vector<std::size_t> checkpointsOf(const std::vector<double>& t_s, std::size_t K, double rate_Hz,
+                                       const OracleSettings& set) {
+    std::vector<std::size_t> checkpoints;
+    const double T = t_s.empty() ? 0.0 : t_s.back();
+    for (double t = set.checkpointEvery_s; t < std::min(T, 12.0) + 1e-9; t += set.checkpointEvery_s)
+        checkpoints.push_back(static_cast<std::size_t>(std::lround(t * rate_Hz)));
+    for (double f : {0.25, 0.5, 0.75, 1.0})
+        if (T * f > 12.0) checkpoints.push_back(static_cast<std::size_t>(std::lround(T * f * rate_Hz)));
+    for (auto& c : checkpoints) c = std::min(c, K - 1);
+    return checkpoints;
+}
+
+// The importance samples of the adaptation: theta, its log prior and the log-likelihood of
+// the record up to each checkpoint.
+struct AdaptationSamples {
+    std::vector<V3> th;
+    std::vector<double> lp;
+    std::vector<std::vector<double>> llCp;
+};
+
+// The next proposal: per checkpoint, a Gaussian fitted to the samples weighted by their
+// posterior at that checkpoint (over the balance-heuristic proposal of all stages so far),
+// inflated, next to the prior's share.
+Mixture fitNextProposal(const AdaptationSamples& a, const std::vector<Mixture>& stages, const Gauss& prior,
+                        std::size_t nCheckpoints, const V3& priorSd, const OracleSettings& set) {
+    const std::size_t n = a.th.size();
+    std::vector<double> lq(n);
+    for (std::size_t i = 0; i < n; ++i) {  // balance heuristic: equal counts per stage
+        double l = kNegInf;
+        for (const Mixture& m : stages) l = logSumExp2(l, m.logPdf(a.th[i]));
+        lq[i] = l - std::log(static_cast<double>(stages.size()));
+    }
+    Mixture next;
+    next.prior = prior;
+    next.priorShare = set.priorShare;
+    for (std::size_t c = 0; c < nCheckpoints; ++c) {
+        std::vector<double> w(n);
+        double mx = kNegInf;
+        for (std::size_t i = 0; i < n; ++i) mx = std::max(mx, w[i] = a.lp[i] - lq[i] + a.llCp[i][c]);
+        double sw = 0;
+        V3 mean = V3::Zero();
+        for (std::size_t i = 0; i < n; ++i) {
+            w[i] = std::exp(w[i] - mx);
+            sw += w[i];
+            mean += w[i] * a.th[i];
+        }
+        mean /= sw;
+        M3 cov = M3::Zero();
+        for (std::size_t i = 0; i < n; ++i) cov += w[i] * (a.th[i] - mean) * (a.th[i] - mean).transpose();
+        cov = cov / sw * set.inflation;
+        // A floor of 1 % of the prior's spread keeps a component fitted to a handful of
+        // samples from collapsing onto one.
+        cov.diagonal() += (0.01 * priorSd).array().square().matrix();
+        next.fitted.push_back(makeGauss(mean, cov));
+    }
+    return next;
+}
+
+// The final pass: draws from the last proposal, each run streamed into per-sample
+// accumulators (per thread and per half, even / odd draws), merged at the end.
+struct FinalPass {
+    std::vector<V3> thF;
+    std::vector<double> lastF;  // each draw's log-weight after the whole record
+    Accumulator half[2] = {Accumulator(0), Accumulator(0)};
+    Accumulator all{0};
+};
+
+template <class RunWire>
+FinalPass finalPass(const Mixture& finalMix, const Gauss& prior, std::size_t nF, unsigned threads, std::size_t K,
+                    const std::vector<double>& Rmeas, double inv2r, std::mt19937_64& rng, const RunWire& runWire) {
+    FinalPass fin;
+    std::vector<V3>& thF = fin.thF;
+    std::vector<double>& lastF = fin.lastF;
+    thF.resize(nF);
+    lastF.resize(nF);
+    std::vector<double> baseF(nF);
+    for (std::size_t i = 0; i < nF; ++i) {
+        thF[i] = finalMix.draw(rng);
+        baseF[i] = prior.logPdf(thF[i]) - finalMix.logPdf(thF[i]);
+    }
+    std::vector<Accumulator> acc(2 * threads, Accumulator(K));
+    numerics::parallelFor(threads, nF, [&](std::size_t t, std::size_t i) {
+        Accumulator& part = acc[2 * t + (i % 2)];
+        double ll = 0;
+        runWire(thF[i], [&](std::size_t k, double R, double d) {
+            if (std::isfinite(Rmeas[k])) ll -= (Rmeas[k] - R) * (Rmeas[k] - R) * inv2r;
+            part.add(k, baseF[i] + ll, d);
+        });
+        lastF[i] = baseF[i] + ll;
+    });
+    fin.half[0] = Accumulator(K);
+    fin.half[1] = Accumulator(K);
+    for (unsigned t = 0; t < threads; ++t) {
+        fin.half[0].merge(acc[2 * t]);
+        fin.half[1].merge(acc[2 * t + 1]);
+    }
+    fin.all = fin.half[0];
+    fin.all.merge(fin.half[1]);
+    return fin;
+}
+
+// Per-sample estimate, effective sample size, RMSE and max error against the truth, and the
+// RMSE of each half of the final samples (their spread shows the Monte-Carlo error).
+void scoreAgainstTruth(const Accumulator& all, const Accumulator (&half)[2], OracleResult& res) {
+    const std::size_t K = all.M.size();
+    double se = 0, seH[2] = {0, 0};
+    res.minEss = std::numeric_limits<double>::infinity();
+    res.delta_mm.resize(K);
+    res.ess.resize(K);
+    for (std::size_t k = 0; k < K; ++k) {
+        res.delta_mm[k] = all.D[k] / all.S[k];
+        res.ess[k] = all.S[k] * all.S[k] / all.S2[k];
+        if (res.ess[k] < res.minEss) {
+            res.minEss = res.ess[k];
+            res.minEssAt_s = res.t_s[k];
+        }
+        const double e = res.delta_mm[k] - res.deltaTrue_mm[k];
+        se += e * e;
+        res.maxErr_mm = std::max(res.maxErr_mm, std::abs(e));
+        for (int h = 0; h < 2; ++h) {
+            const double eh = half[h].D[k] / half[h].S[k] - res.deltaTrue_mm[k];
+            seH[h] += eh * eh;
+        }
+    }
+    const double n = static_cast<double>(std::max<std::size_t>(K, 1));
+    res.rmse_mm = std::sqrt(se / n);
+    for (int h = 0; h < 2; ++h) res.rmseHalves_mm[h] = std::sqrt(seH[h] / n);
+}
+
+// The posterior mean and sd of theta after the whole record, from the final samples'
+// log-weights.
+void posteriorOfTheta(const std::vector<V3>& thF, const std::vector<double>& lastF, OracleResult& res) {
+    const double mx = *std::max_element(lastF.begin(), lastF.end());
+    double sw = 0;
+    V3 mean = V3::Zero(), sq = V3::Zero();
+    for (std::size_t i = 0; i < thF.size(); ++i) {
+        const double w = std::exp(lastF[i] - mx);
+        sw += w;
+        mean += w * thF[i];
+        sq += w * thF[i].cwiseProduct(thF[i]);
+    }
+    mean /= sw;
+    const V3 var = (sq / sw - mean.cwiseProduct(mean)).cwiseMax(0.0);
+    res.posteriorMean = res.truth;
+    res.posteriorSd.setZero();
+    for (int j = 0; j < 3; ++j) {
+        res.posteriorMean(j) = mean(j);
+        res.posteriorSd(j) = std::sqrt(var(j));
+    }
+}
+
+} // namespace
+
+// Adaptive importance sampling of the learned parameters theta against one noisy record:
+// the record, a few adaptation stages that fit the proposal to the posterior at the
+// checkpoints, a streamed final pass, then the scores and the posterior of theta.
+OracleResult bayesOracle(const MaterialParams& plant, const MaterialParams& nominal, SystemKind system,
+                         const Waveform& wave, std::uint64_t recordSeed, const RecordSettings& rec,
+                         const OracleSettings& set) {
+    const V3 priorSd = checkedPriorSd(nominal, rec, set);
     const unsigned threads = std::max(1u, set.threads ? set.threads : std::thread::hardware_concurrency());
 
     // The recording the estimate is judged on.
@@ -155,71 +317,29 @@ OracleResult bayesOracle(const MaterialParams& plant, const MaterialParams& nomi
                                    ++k;
                                });
     };
-
-    std::vector<std::size_t> checkpoints;
-    const double T = res.t_s.empty() ? 0.0 : res.t_s.back();
-    for (double t = set.checkpointEvery_s; t < std::min(T, 12.0) + 1e-9; t += set.checkpointEvery_s)
-        checkpoints.push_back(static_cast<std::size_t>(std::lround(t * rec.rate_Hz)));
-    for (double f : {0.25, 0.5, 0.75, 1.0})
-        if (T * f > 12.0) checkpoints.push_back(static_cast<std::size_t>(std::lround(T * f * rec.rate_Hz)));
-    for (auto& c : checkpoints) c = std::min(c, K - 1);
+    const std::vector<std::size_t> checkpoints = checkpointsOf(res.t_s, K, rec.rate_Hz, set);
 
     Mixture priorOnly;
     priorOnly.prior = makeGauss(V3::Zero(), priorSd.array().square().matrix().asDiagonal());
     std::vector<Mixture> stages{priorOnly};
     std::mt19937_64 rng(set.rngSeed);
 
-    // Adaptation: theta, log prior and the log-likelihood at each checkpoint of every sample.
-    std::vector<V3> th;
-    std::vector<double> lp;
-    std::vector<std::vector<double>> llCp;
-    const auto fitNext = [&]() {
-        const std::size_t n = th.size();
-        std::vector<double> lq(n);
-        for (std::size_t i = 0; i < n; ++i) {  // balance heuristic: equal counts per stage
-            double l = kNegInf;
-            for (const Mixture& m : stages) l = logSumExp2(l, m.logPdf(th[i]));
-            lq[i] = l - std::log(static_cast<double>(stages.size()));
-        }
-        Mixture next;
-        next.prior = priorOnly.prior;
-        next.priorShare = set.priorShare;
-        for (std::size_t c = 0; c < checkpoints.size(); ++c) {
-            std::vector<double> w(n);
-            double mx = kNegInf;
-            for (std::size_t i = 0; i < n; ++i) mx = std::max(mx, w[i] = lp[i] - lq[i] + llCp[i][c]);
-            double sw = 0;
-            V3 mean = V3::Zero();
-            for (std::size_t i = 0; i < n; ++i) {
-                w[i] = std::exp(w[i] - mx);
-                sw += w[i];
-                mean += w[i] * th[i];
-            }
-            mean /= sw;
-            M3 cov = M3::Zero();
-            for (std::size_t i = 0; i < n; ++i) cov += w[i] * (th[i] - mean) * (th[i] - mean).transpose();
-            cov = cov / sw * set.inflation;
-            // A floor of 1 % of the prior's spread keeps a component fitted to a handful of
-            // samples from collapsing onto one.
-            cov.diagonal() += (0.01 * priorSd).array().square().matrix();
-            next.fitted.push_back(makeGauss(mean, cov));
-        }
-        return next;
-    };
+    // Adaptation: each stage draws from the latest proposal and scores every draw.
+    AdaptationSamples a;
     for (int s = 0; s < set.stages; ++s) {
-        if (s > 0) stages.push_back(fitNext());
-        const std::size_t base = th.size(), n = static_cast<std::size_t>(set.samplesPerStage);
+        if (s > 0) stages.push_back(fitNextProposal(a, stages, priorOnly.prior, checkpoints.size(), priorSd, set));
+        const std::size_t base = a.th.size(), n = static_cast<std::size_t>(set.samplesPerStage);
         for (std::size_t i = 0; i < n; ++i) {
-            th.push_back(stages.back().draw(rng));
-            lp.push_back(priorOnly.prior.logPdf(th.back()));
+            a.th.push_back(stages.back().draw(rng));
+            a.lp.push_back(priorOnly.prior.logPdf(a.th.back()));
         }
-        llCp.resize(base + n);
+        a.llCp.resize(base + n);
         numerics::parallelFor(threads, n, [&](std::size_t, std::size_t i) {
-            std::vector<double>& out = llCp[base + i];
+            std::vector<double>& out = a.llCp[base + i];
             out.assign(checkpoints.size(), 0.0);
             double ll = 0;
             std::size_t c = 0;
-            runWire(th[base + i], [&](std::size_t k, double R, double) {
+            runWire(a.th[base + i], [&](std::size_t k, double R, double) {
                 if (std::isfinite(Rmeas[k])) ll -= (Rmeas[k] - R) * (Rmeas[k] - R) * inv2r;
                 while (c < checkpoints.size() && checkpoints[c] == k) out[c++] = ll;
             });
@@ -227,76 +347,13 @@ OracleResult bayesOracle(const MaterialParams& plant, const MaterialParams& nomi
         });
         res.runs += n;
     }
-    const Mixture finalMix = fitNext();
+    const Mixture finalMix = fitNextProposal(a, stages, priorOnly.prior, checkpoints.size(), priorSd, set);
 
-    // Final pass, streamed: accumulators per thread and per half (even / odd samples).
-    const std::size_t nF = static_cast<std::size_t>(set.finalSamples);
-    std::vector<V3> thF(nF);
-    std::vector<double> baseF(nF), lastF(nF);
-    for (std::size_t i = 0; i < nF; ++i) {
-        thF[i] = finalMix.draw(rng);
-        baseF[i] = priorOnly.prior.logPdf(thF[i]) - finalMix.logPdf(thF[i]);
-    }
-    std::vector<Accumulator> acc(2 * threads, Accumulator(K));
-    numerics::parallelFor(threads, nF, [&](std::size_t t, std::size_t i) {
-        Accumulator& a = acc[2 * t + (i % 2)];
-        double ll = 0;
-        runWire(thF[i], [&](std::size_t k, double R, double d) {
-            if (std::isfinite(Rmeas[k])) ll -= (Rmeas[k] - R) * (Rmeas[k] - R) * inv2r;
-            a.add(k, baseF[i] + ll, d);
-        });
-        lastF[i] = baseF[i] + ll;
-    });
-    res.runs += nF;
-    Accumulator half[2] = {Accumulator(K), Accumulator(K)};
-    for (unsigned t = 0; t < threads; ++t) {
-        half[0].merge(acc[2 * t]);
-        half[1].merge(acc[2 * t + 1]);
-    }
-    Accumulator all = half[0];
-    all.merge(half[1]);
-
-    double se = 0, seH[2] = {0, 0};
-    res.minEss = std::numeric_limits<double>::infinity();
-    res.delta_mm.resize(K);
-    res.ess.resize(K);
-    for (std::size_t k = 0; k < K; ++k) {
-        res.delta_mm[k] = all.D[k] / all.S[k];
-        res.ess[k] = all.S[k] * all.S[k] / all.S2[k];
-        if (res.ess[k] < res.minEss) {
-            res.minEss = res.ess[k];
-            res.minEssAt_s = res.t_s[k];
-        }
-        const double e = res.delta_mm[k] - res.deltaTrue_mm[k];
-        se += e * e;
-        res.maxErr_mm = std::max(res.maxErr_mm, std::abs(e));
-        for (int h = 0; h < 2; ++h) {
-            const double eh = half[h].D[k] / half[h].S[k] - res.deltaTrue_mm[k];
-            seH[h] += eh * eh;
-        }
-    }
-    const double n = static_cast<double>(std::max<std::size_t>(K, 1));
-    res.rmse_mm = std::sqrt(se / n);
-    for (int h = 0; h < 2; ++h) res.rmseHalves_mm[h] = std::sqrt(seH[h] / n);
-
-    // The posterior of theta after the whole record.
-    const double mx = *std::max_element(lastF.begin(), lastF.end());
-    double sw = 0;
-    V3 mean = V3::Zero(), sq = V3::Zero();
-    for (std::size_t i = 0; i < nF; ++i) {
-        const double w = std::exp(lastF[i] - mx);
-        sw += w;
-        mean += w * thF[i];
-        sq += w * thF[i].cwiseProduct(thF[i]);
-    }
-    mean /= sw;
-    const V3 var = (sq / sw - mean.cwiseProduct(mean)).cwiseMax(0.0);
-    res.posteriorMean = res.truth;
-    res.posteriorSd.setZero();
-    for (int j = 0; j < 3; ++j) {
-        res.posteriorMean(j) = mean(j);
-        res.posteriorSd(j) = std::sqrt(var(j));
-    }
+    const FinalPass fin = finalPass(finalMix, priorOnly.prior, static_cast<std::size_t>(set.finalSamples), threads,
+                                    K, Rmeas, inv2r, rng, runWire);
+    res.runs += fin.thF.size();
+    scoreAgainstTruth(fin.all, fin.half, res);
+    posteriorOfTheta(fin.thF, fin.lastF, res);
     return res;
 }
 

@@ -22,22 +22,22 @@ ManifoldUkf::ManifoldUkf(const SmaModel& model, const EstimatorSettings& setting
 }
 
 void ManifoldUkf::reset() {
-    ws_ = model_.initialState();
+    meanWire_ = model_.initialState();
     lastActiveStatus_ = Transformation::Passive;
-    sigma0_ = ws_.sigma;
-    xi0_ = ws_.xi;
-    xiS0_ = ws_.xiS;
-    T0_ = ws_.T;
-    g_.x.setZero();
-    g_.x(iT) = ws_.T;
-    g_.x(iAh) = priors_.lnAh_mean;
-    g_.x(iKs) = priors_.lnKs_mean;
+    sigma0_ = meanWire_.sigma;
+    xi0_ = meanWire_.xi;
+    xiS0_ = meanWire_.xiS;
+    T0_ = meanWire_.T;
+    belief_.x.setZero();
+    belief_.x(iT) = meanWire_.T;
+    belief_.x(iAh) = priors_.lnAh_mean;
+    belief_.x(iKs) = priors_.lnKs_mean;
     Vec<N> sd;
     sd << priors_.T_sd_C, priors_.lnAh_sd, priors_.lnAc_sd, priors_.dTtr_sd_C, priors_.Rs_sd_ohm,
         std::max(priors_.lnKs_sd, 1e-6);
-    g_.P = sd.cwiseProduct(sd).asDiagonal();
-    e_ = Estimate{};
-    e_.nParams = 5;
+    belief_.P = sd.cwiseProduct(sd).asDiagonal();
+    estimate_ = Estimate{};
+    estimate_.nParams = 5;
     diag_.clear();
     started_ = false;
     diverged_ = false;
@@ -50,10 +50,10 @@ const Estimate& ManifoldUkf::markDiverged(const Sample& s) {
     // A diverged filter says so and holds its last good state until reset(); it never
     // emits garbage.
     diverged_ = true;
-    e_.t_s = s.t_s;
-    e_.diverged = true;
-    e_.health = kf::Health::Diverged;
-    return e_;
+    estimate_.t_s = s.t_s;
+    estimate_.diverged = true;
+    estimate_.health = kf::Health::Diverged;
+    return estimate_;
 }
 
 ModelAdjust ManifoldUkf::adjustOf(const Vec<N>& x) const {
@@ -246,50 +246,17 @@ double ManifoldUkf::propagatePoint(Vec<N>& x, const ModelAdjust& a, const WireSt
     return S;
 }
 
+// One sample: the time update moves the sigma points over the interval (or, on the first
+// sample, they are drawn from the current belief), the measurement update corrects the
+// belief with R, and the posterior mean is settled as a wire and reported.
 const Estimate& ManifoldUkf::step(const Sample& smp) {
     if (diverged_) return markDiverged(smp);
-    kf::SigmaPoints<N> sp;
-    constexpr int P = 2 * N + 1;
-    Eigen::Matrix<double, 1, P> Rz, Dz, Sz;
+    PointCloud cloud;
     bool propagated = false;
     if (started_) {
         const double dt = smp.t_s - lastT_;
         if (dt > 0) {
-            // Zone status and segment memory for this interval, judged at the posterior mean.
-            const ModelAdjust aMean = adjustOf(g_.x);
-            model_.beginStep(ws_, lastV_, aMean);
-            if (haveFactor_) {
-                // P is the last update's, whose Cholesky factor that update already took.
-                kf::spreadSigmaPoints<N>(g_.x, factor_, kf::sigmaWeights(scheme_, N), sp);
-            } else if (kf::generateSigmaPoints<N>(g_, scheme_, sp, &diag_) == kf::Health::Diverged) {
-                return markDiverged(smp);
-            }
-            haveFactor_ = false;
-            for (int i = 0; i < sp.count; ++i) {
-                Vec<N> xi = sp.X.col(i);
-                const ModelAdjust a = adjustNear(xi, g_.x, aMean);
-                const WireState st = pointState(ws_, xi(iT), a, lastV_);
-                const double sEnd = propagatePoint(xi, a, st, dt, lastV_, smp.V_sma_V);
-                sp.X.col(i) = xi;
-                // The propagated points also serve the measurement update: the process noise
-                // added below is orders of magnitude below their spread, so regenerating them
-                // from the prior (twice the cost) changes nothing measurable.
-                const PhaseFractions f = model_.fractions(xi(iT), sEnd, st.status, st.mem, a);
-                Rz(i) = model_.wireResistance(xi(iT), sEnd, f.xi, st.status, st.mem, a) + model_.seriesResistance(a);
-                Dz(i) = model_.displacementAbs(sEnd, a) - model_.displacementAbs(sigma0_, a);
-                Sz(i) = sEnd;
-            }
-            g_.x = kf::sigmaMean<N, P>(sp.X, sp.wm);
-            g_.P = kf::sigmaCovariance<N, P>(sp.X, sp.wc, g_.x);
-            Vec<N> q;
-            q << priors_.qT + boost_ * priors_.qTBoost, priors_.qLnAh, priors_.qLnAc, priors_.qdTtr, priors_.qRs, priors_.qLnKs;
-            g_.P.diagonal() += q * dt;
-            // With the thesis scheme every weight is positive, so this is a sum of outer
-            // products plus a non-negative diagonal: positive semi-definite by construction.
-            // The update below works from it and repairs its own result; next step's points
-            // are spread from that (one Cholesky factor per step instead of three).
-            if (!g_.P.allFinite()) return markDiverged(smp);
-            kf::symmetrize<N>(g_.P);
+            if (propagate(smp, dt, cloud) == StepResult::Diverged) return markDiverged(smp);
             propagated = true;
         }
     }
@@ -297,130 +264,197 @@ const Estimate& ManifoldUkf::step(const Sample& smp) {
     lastT_ = smp.t_s;
     lastV_ = smp.V_sma_V;
 
-    if (!propagated) {
-        // First sample (or a repeated time stamp): points from the current belief.
-        if (kf::generateSigmaPoints<N>(g_, scheme_, sp, &diag_) == kf::Health::Diverged) return markDiverged(smp);
-        for (int i = 0; i < P; ++i) {
-            const Vec<N> xi = sp.X.col(i);
-            const ModelAdjust a = adjustOf(xi);
-            const WireState st = pointState(ws_, xi(iT), a, smp.V_sma_V);
-            Rz(i) = model_.wireResistance(st.T, st.sigma, st.xi, st.status, st.mem, a) + model_.seriesResistance(a);
-            Dz(i) = model_.displacementAbs(st.sigma, a) - model_.displacementAbs(sigma0_, a);
-            Sz(i) = st.sigma;
-        }
-    }
-    const double zPred = (Rz.array() * sp.wm.transpose().array()).sum();
-    const double dMean = (Dz.array() * sp.wm.transpose().array()).sum();
-    const double sMean = (Sz.array() * sp.wm.transpose().array()).sum();
-    const Vec<N> xMean = kf::sigmaMean<N, P>(sp.X, sp.wm);
-    double Pzz = 0, Pdd = 0, Pdz = 0, Pss = 0, Psz = 0;
-    Vec<N> Pxz = Vec<N>::Zero();
-    for (int i = 0; i < P; ++i) {
-        const double dz = Rz(i) - zPred, dd = Dz(i) - dMean, ds = Sz(i) - sMean;
-        Pzz += sp.wc(i) * dz * dz;
-        Pdd += sp.wc(i) * dd * dd;
-        Pdz += sp.wc(i) * dd * dz;
-        Pss += sp.wc(i) * ds * ds;
-        Psz += sp.wc(i) * ds * dz;
-        Pxz += sp.wc(i) * (sp.X.col(i) - xMean) * dz;
-    }
-    e_.R_pred_ohm = zPred;
-    double varDelta = Pdd, varSigma = Pss;
-    double deltaPost = dMean, sigmaPost = sMean;
-    if (std::isfinite(smp.R_meas_ohm)) {
-        const double S = Pzz + measurementVariance(smp, settings_);
-        lastS_ = S;
-        const double innov = smp.R_meas_ohm - zPred;
-        if (priors_.qTBoost > 0) {
-            innovAvg_ += priors_.boostRate * (innov / std::sqrt(S) - innovAvg_);
-            boost_ = std::clamp((std::abs(innovAvg_) - priors_.boostThreshold) / priors_.boostThreshold, 0.0, 1.0);
-        }
-        Vec<N> K = Pxz / S;
-        if (ws_.status == Transformation::Passive && priors_.freezeInPassive) {
-            // Outside the transformation strips the resistance carries next to no information
-            // on h, Cv, the temperature shift or the stiffness (dR/dlnKs ~ 0.03 ohm there), so
-            // any gain on them would only feed sigma-point artefacts and noise into the
-            // parameters. They are treated as "consider" states (Schmidt-Kalman) there: no
-            // update, but their uncertainty still shapes T's and R_s's.
-            K(iAh) = K(iAc) = K(iD) = K(iKs) = 0.0;
-        }
-        const kf::Gaussian<N> backup = g_;
-        g_.x += K * innov;
-        // P+ = P - K Pxz^T - Pxz K^T + K S K^T: valid for any gain (equals P - Pxz Pxz^T / S
-        // for the optimal one).
-        g_.P += -K * Pxz.transpose() - Pxz * K.transpose() + S * K * K.transpose();
-        const kf::Health h = kf::ensurePositiveDefinite<N>(g_.P, 1e-12, nullptr, &factor_);
-        if (h == kf::Health::Diverged || !g_.x.allFinite()) {
-            g_ = backup;
-            diag_.report(kf::Health::Diverged, "manifold-ukf update", "non-finite posterior; step undone");
-            return markDiverged(smp);
-        }
-        haveFactor_ = true;
-        if (h == kf::Health::Recovered) diag_.report(h, "manifold-ukf update", "P repaired");
-        e_.health = h;
-        e_.innov_ohm = innov;
-        e_.nis = innov * innov / S;
-        varDelta = std::max(0.0, Pdd - Pdz * Pdz / S);
-        deltaPost = dMean + Pdz / S * innov;
-        sigmaPost = sMean + Psz / S * innov;
-        varSigma = std::max(0.0, Pss - Psz * Psz / S);
-    } else {
-        e_.innov_ohm = 0;
-        e_.nis = 0;
-        e_.health = kf::Health::Skipped;
-    }
-    // Keep the parameters physical (a wild innovation must not flip a scale's sign).
-    g_.x(iAh) = std::clamp(g_.x(iAh), std::log(0.3), std::log(3.0));
-    g_.x(iAc) = std::clamp(g_.x(iAc), std::log(0.5), std::log(2.0));
-    g_.x(iD) = std::clamp(g_.x(iD), -25.0, 25.0);
-    g_.x(iRs) = std::clamp(g_.x(iRs), -3.0, 3.0);
-    g_.x(iKs) = std::clamp(g_.x(iKs), std::log(0.5), std::log(2.0));
+    // First sample (or a repeated time stamp): points from the current belief.
+    if (!propagated && pointsFromBelief(smp, cloud) == StepResult::Diverged) return markDiverged(smp);
+    const CloudMoments m = momentsOf(cloud);
+    estimate_.R_pred_ohm = m.R_ohm;
+    OutputPosterior out;
+    if (update(smp, m, out) == StepResult::Diverged) return markDiverged(smp);
+    clampParameters();
 
     // The posterior mean as a wire: sigma on the manifold, fractions by the closed forms.
-    const ModelAdjust a = adjustOf(g_.x);
-    ws_ = pointState(ws_, g_.x(iT), a, smp.V_sma_V);
-    if (ws_.status != Transformation::Passive) {
-        lastActiveStatus_ = ws_.status;
-        lastActiveMem_ = ws_.mem;
+    const ModelAdjust a = adjustOf(belief_.x);
+    followMean(smp, a);
+    return publish(smp, a, out);
+}
+
+ManifoldUkf::StepResult ManifoldUkf::propagate(const Sample& smp, double dt, PointCloud& cloud) {
+    kf::SigmaPoints<N>& sp = cloud.sp;
+    // Zone status and segment memory for this interval, judged at the posterior mean.
+    const ModelAdjust aMean = adjustOf(belief_.x);
+    model_.beginStep(meanWire_, lastV_, aMean);
+    if (haveFactor_) {
+        // P is the last update's, whose Cholesky factor that update already took.
+        kf::spreadSigmaPoints<N>(belief_.x, factor_, kf::sigmaWeights(scheme_, N), sp);
+    } else if (kf::generateSigmaPoints<N>(belief_, scheme_, sp, &diag_) == kf::Health::Diverged) {
+        return StepResult::Diverged;
+    }
+    haveFactor_ = false;
+    for (int i = 0; i < sp.count; ++i) {
+        Vec<N> xi = sp.X.col(i);
+        const ModelAdjust a = adjustNear(xi, belief_.x, aMean);
+        const WireState st = pointState(meanWire_, xi(iT), a, lastV_);
+        const double sEnd = propagatePoint(xi, a, st, dt, lastV_, smp.V_sma_V);
+        sp.X.col(i) = xi;
+        // The propagated points also serve the measurement update: the process noise
+        // added below is orders of magnitude below their spread, so regenerating them
+        // from the prior (twice the cost) changes nothing measurable.
+        const PhaseFractions f = model_.fractions(xi(iT), sEnd, st.status, st.mem, a);
+        cloud.R_ohm(i) = model_.wireResistance(xi(iT), sEnd, f.xi, st.status, st.mem, a) + model_.seriesResistance(a);
+        cloud.delta_mm(i) = model_.displacementAbs(sEnd, a) - model_.displacementAbs(sigma0_, a);
+        cloud.sigma_MPa(i) = sEnd;
+    }
+    belief_.x = kf::sigmaMean<N, kPoints>(sp.X, sp.wm);
+    belief_.P = kf::sigmaCovariance<N, kPoints>(sp.X, sp.wc, belief_.x);
+    Vec<N> q;
+    q << priors_.qT + boost_ * priors_.qTBoost, priors_.qLnAh, priors_.qLnAc, priors_.qdTtr, priors_.qRs, priors_.qLnKs;
+    belief_.P.diagonal() += q * dt;
+    // With the thesis scheme every weight is positive, so this is a sum of outer
+    // products plus a non-negative diagonal: positive semi-definite by construction.
+    // The update works from it and repairs its own result; next step's points
+    // are spread from that (one Cholesky factor per step instead of three).
+    if (!belief_.P.allFinite()) return StepResult::Diverged;
+    kf::symmetrize<N>(belief_.P);
+    return StepResult::Ok;
+}
+
+ManifoldUkf::StepResult ManifoldUkf::pointsFromBelief(const Sample& smp, PointCloud& cloud) {
+    kf::SigmaPoints<N>& sp = cloud.sp;
+    if (kf::generateSigmaPoints<N>(belief_, scheme_, sp, &diag_) == kf::Health::Diverged) return StepResult::Diverged;
+    for (int i = 0; i < kPoints; ++i) {
+        const Vec<N> xi = sp.X.col(i);
+        const ModelAdjust a = adjustOf(xi);
+        const WireState st = pointState(meanWire_, xi(iT), a, smp.V_sma_V);
+        cloud.R_ohm(i) = model_.wireResistance(st.T, st.sigma, st.xi, st.status, st.mem, a) + model_.seriesResistance(a);
+        cloud.delta_mm(i) = model_.displacementAbs(st.sigma, a) - model_.displacementAbs(sigma0_, a);
+        cloud.sigma_MPa(i) = st.sigma;
+    }
+    return StepResult::Ok;
+}
+
+ManifoldUkf::CloudMoments ManifoldUkf::momentsOf(const PointCloud& cloud) const {
+    const kf::SigmaPoints<N>& sp = cloud.sp;
+    CloudMoments m;
+    m.R_ohm = (cloud.R_ohm.array() * sp.wm.transpose().array()).sum();
+    m.delta_mm = (cloud.delta_mm.array() * sp.wm.transpose().array()).sum();
+    m.sigma_MPa = (cloud.sigma_MPa.array() * sp.wm.transpose().array()).sum();
+    const Vec<N> xMean = kf::sigmaMean<N, kPoints>(sp.X, sp.wm);
+    for (int i = 0; i < kPoints; ++i) {
+        const double dz = cloud.R_ohm(i) - m.R_ohm, dd = cloud.delta_mm(i) - m.delta_mm,
+                     ds = cloud.sigma_MPa(i) - m.sigma_MPa;
+        m.Pzz += sp.wc(i) * dz * dz;
+        m.Pdd += sp.wc(i) * dd * dd;
+        m.Pdz += sp.wc(i) * dd * dz;
+        m.Pss += sp.wc(i) * ds * ds;
+        m.Psz += sp.wc(i) * ds * dz;
+        m.Pxz += sp.wc(i) * (sp.X.col(i) - xMean) * dz;
+    }
+    return m;
+}
+
+ManifoldUkf::StepResult ManifoldUkf::update(const Sample& smp, const CloudMoments& m, OutputPosterior& out) {
+    out = {m.delta_mm, m.Pdd, m.sigma_MPa, m.Pss};
+    if (!std::isfinite(smp.R_meas_ohm)) {
+        estimate_.innov_ohm = 0;
+        estimate_.nis = 0;
+        estimate_.health = kf::Health::Skipped;
+        return StepResult::Ok;
+    }
+    const double S = m.Pzz + measurementVariance(smp, settings_);
+    lastS_ = S;
+    const double innov = smp.R_meas_ohm - m.R_ohm;
+    if (priors_.qTBoost > 0) {
+        innovAvg_ += priors_.boostRate * (innov / std::sqrt(S) - innovAvg_);
+        boost_ = std::clamp((std::abs(innovAvg_) - priors_.boostThreshold) / priors_.boostThreshold, 0.0, 1.0);
+    }
+    Vec<N> K = m.Pxz / S;
+    if (meanWire_.status == Transformation::Passive && priors_.freezeInPassive) {
+        // Outside the transformation strips the resistance carries next to no information
+        // on h, Cv, the temperature shift or the stiffness (dR/dlnKs ~ 0.03 ohm there), so
+        // any gain on them would only feed sigma-point artefacts and noise into the
+        // parameters. They are treated as "consider" states (Schmidt-Kalman) there: no
+        // update, but their uncertainty still shapes T's and R_s's.
+        K(iAh) = K(iAc) = K(iD) = K(iKs) = 0.0;
+    }
+    const kf::Gaussian<N> backup = belief_;
+    belief_.x += K * innov;
+    // P+ = P - K Pxz^T - Pxz K^T + K S K^T: valid for any gain (equals P - Pxz Pxz^T / S
+    // for the optimal one).
+    belief_.P += -K * m.Pxz.transpose() - m.Pxz * K.transpose() + S * K * K.transpose();
+    const kf::Health h = kf::ensurePositiveDefinite<N>(belief_.P, 1e-12, nullptr, &factor_);
+    if (h == kf::Health::Diverged || !belief_.x.allFinite()) {
+        belief_ = backup;
+        diag_.report(kf::Health::Diverged, "manifold-ukf update", "non-finite posterior; step undone");
+        return StepResult::Diverged;
+    }
+    haveFactor_ = true;
+    if (h == kf::Health::Recovered) diag_.report(h, "manifold-ukf update", "P repaired");
+    estimate_.health = h;
+    estimate_.innov_ohm = innov;
+    estimate_.nis = innov * innov / S;
+    out.var_delta = std::max(0.0, m.Pdd - m.Pdz * m.Pdz / S);
+    out.delta_mm = m.delta_mm + m.Pdz / S * innov;
+    out.sigma_MPa = m.sigma_MPa + m.Psz / S * innov;
+    out.var_sigma = std::max(0.0, m.Pss - m.Psz * m.Psz / S);
+    return StepResult::Ok;
+}
+
+void ManifoldUkf::clampParameters() {
+    // Keep the parameters physical (a wild innovation must not flip a scale's sign).
+    belief_.x(iAh) = std::clamp(belief_.x(iAh), std::log(0.3), std::log(3.0));
+    belief_.x(iAc) = std::clamp(belief_.x(iAc), std::log(0.5), std::log(2.0));
+    belief_.x(iD) = std::clamp(belief_.x(iD), -25.0, 25.0);
+    belief_.x(iRs) = std::clamp(belief_.x(iRs), -3.0, 3.0);
+    belief_.x(iKs) = std::clamp(belief_.x(iKs), std::log(0.5), std::log(2.0));
+}
+
+void ManifoldUkf::followMean(const Sample& smp, const ModelAdjust& a) {
+    meanWire_ = pointState(meanWire_, belief_.x(iT), a, smp.V_sma_V);
+    if (meanWire_.status != Transformation::Passive) {
+        lastActiveStatus_ = meanWire_.status;
+        lastActiveMem_ = meanWire_.mem;
     } else if (lastActiveStatus_ != Transformation::Passive) {
         // The last segment describes the mean's history only while its law still gives the
         // mean's own fractions. Once the mean has gone back through the strip (a pause, then
         // heating after a forward segment), the segment is over for every hypothesis: in
-        // the plant any passive step starts a fresh one. Kept longer, it was picked up again
-        // cycles later - seen: a fully martensitic wire whose heating peaked inside the
-        // forward strip took the previous cycle's segment there, its xiS went to where that
-        // segment's law puts the point, and the displacement jumped 0.02 mm in one sample
-        // (thesis-decaying at 55.4 s, test AHeatingPeakInsideTheForwardStripStartsAFreshSegment).
-        // A threshold of 1e-3 to 3e-2 gives the same figures on the cases (on the
+        // the plant any passive step starts a fresh one. A segment kept past that point is
+        // picked up again cycles later: a fully martensitic wire whose heating peaks inside
+        // the forward strip would take the previous cycle's segment there, its xiS would go
+        // to where that segment's law puts the point, and the displacement would jump
+        // 0.02 mm in one sample (thesis-decaying at 55.4 s; pinned by the test
+        // AHeatingPeakInsideTheForwardStripStartsAFreshSegment).
+        // Any threshold from 1e-3 to 3e-2 gives the same figures on the cases (on the
         // decaying sine the gap grows to 0.06-1 in each passive stretch); 1e-3 costs one
-        // rig-like run 4 %.
+        // rig-like run 4 %, hence 1e-2 (docs/decisions.md).
         constexpr double kSegmentGap = 1e-2;
-        const PhaseFractions f = model_.fractions(ws_.T, ws_.sigma, lastActiveStatus_, lastActiveMem_, a);
-        if (std::max(std::abs(f.xi - ws_.xi), std::abs(f.xiS - ws_.xiS)) > kSegmentGap)
+        const PhaseFractions f = model_.fractions(meanWire_.T, meanWire_.sigma, lastActiveStatus_, lastActiveMem_, a);
+        if (std::max(std::abs(f.xi - meanWire_.xi), std::abs(f.xiS - meanWire_.xiS)) > kSegmentGap)
             lastActiveStatus_ = Transformation::Passive;
     }
+}
 
-    e_.t_s = smp.t_s;
-    e_.T_C = ws_.T;
-    e_.sigma_MPa = ws_.sigma;
-    e_.xi = ws_.xi;
-    e_.xiS = ws_.xiS;
-    e_.delta_mm = model_.displacementAbs(ws_.sigma, a) - model_.displacementAbs(sigma0_, a);
+const Estimate& ManifoldUkf::publish(const Sample& smp, const ModelAdjust& a, const OutputPosterior& out) {
+    estimate_.t_s = smp.t_s;
+    estimate_.T_C = meanWire_.T;
+    estimate_.sigma_MPa = meanWire_.sigma;
+    estimate_.xi = meanWire_.xi;
+    estimate_.xiS = meanWire_.xiS;
+    estimate_.delta_mm = model_.displacementAbs(meanWire_.sigma, a) - model_.displacementAbs(sigma0_, a);
     if (priors_.outputFromPoints) {
-        e_.delta_mm = deltaPost;
-        e_.sigma_MPa = sigmaPost;
+        estimate_.delta_mm = out.delta_mm;
+        estimate_.sigma_MPa = out.sigma_MPa;
     }
-    e_.delta_sd_mm = std::sqrt(varDelta + priors_.deltaFloor_mm * priors_.deltaFloor_mm);
-    e_.P_T = g_.P(iT, iT);
-    e_.P_sigma = varSigma;
-    e_.zone = static_cast<int>(ws_.status);
-    e_.params = {a.hScale, a.cvScale, a.dTtr_C, a.Rseries_ohm, a.stiffScale, 0.0};
+    estimate_.delta_sd_mm = std::sqrt(out.var_delta + priors_.deltaFloor_mm * priors_.deltaFloor_mm);
+    estimate_.P_T = belief_.P(iT, iT);
+    estimate_.P_sigma = out.var_sigma;
+    estimate_.zone = static_cast<int>(meanWire_.status);
+    estimate_.params = {a.hScale, a.cvScale, a.dTtr_C, a.Rseries_ohm, a.stiffScale, 0.0};
     // Scales are learned as logarithms: sd(a) ~ a sd(ln a) (first order).
-    const auto sd = [this](int i) { return std::sqrt(std::max(0.0, g_.P(i, i))); };
-    e_.paramsSd = {a.hScale * sd(iAh), a.cvScale * sd(iAc), sd(iD), sd(iRs), a.stiffScale * sd(iKs),
-                   std::numeric_limits<double>::quiet_NaN()};
-    e_.diverged = false;
-    return e_;
+    const auto sd = [this](int i) { return std::sqrt(std::max(0.0, belief_.P(i, i))); };
+    estimate_.paramsSd = {a.hScale * sd(iAh), a.cvScale * sd(iAc), sd(iD), sd(iRs), a.stiffScale * sd(iKs),
+                          std::numeric_limits<double>::quiet_NaN()};
+    estimate_.diverged = false;
+    return estimate_;
 }
 
 } // namespace sma::est

@@ -7,7 +7,7 @@
 // under parameter error they do worse than the bare model. Here instead:
 //  * the mechanical state stays on the constitutive manifold: sigma is not a state but the
 //    root of sigma = D(xi)(eps(sigma) - eps_l xiS) + Theta (T - T0) + C(s), with C fixed by
-//    the known initial state (B.1 integrated; THESIS-NOTES "Consistent equation set");
+//    the known initial state (B.1 integrated; docs/thesis-errata.md "Consistent equation set");
 //  * the uncertain parameters are states: ln of an h scale, ln of a Cv scale, a common
 //    shift of As/Af/Ms/Mf, a series-resistance offset and ln of a bias stiffness scale, each
 //    a slow random walk around a prior. They are learned where the resistance carries
@@ -33,7 +33,7 @@ struct ManifoldPriors {
     // Transformation temperatures within about ±3.5 °C. Before the first transformation only
     // T - dTtr matters and nothing in R shows it; a wider prior lets the "not yet" evidence
     // (no R drop while some sigma points predict one) walk the mean further from the start
-    // line, which is then found late (max errors at the first onset, docs/selfsense-estimator-notes.md).
+    // line, which is then found late (max errors at the first onset; docs/decisions.md, entry 18).
     double dTtr_sd_C = ParameterUncertainty{}.transformation_T_sd_C;
     double Rs_sd_ohm = ParameterUncertainty{}.R_series_sd_ohm;   // leads/contacts
     double lnKs_sd = ParameterUncertainty{}.stiffness_rel_sd;    // bias stiffness as calibrated
@@ -99,18 +99,49 @@ private:
     bool diverged() const { return diverged_; }
     const Estimate& markDiverged(const Sample& s);
 
+    // The steps of step(), over the sigma points of one sample.
+    static constexpr int kPoints = 2 * N + 1;
+    enum class StepResult { Ok, Diverged };
+    // The sigma points and what each predicts for the outputs (R, displacement, stress).
+    struct PointCloud {
+        kf::SigmaPoints<N> sp;
+        Eigen::Matrix<double, 1, kPoints> R_ohm, delta_mm, sigma_MPa;
+    };
+    // The cloud's weighted means and (cross-)covariances: z = R, d = delta, s = sigma, x = state.
+    struct CloudMoments {
+        double R_ohm = 0, delta_mm = 0, sigma_MPa = 0;
+        double Pzz = 0, Pdd = 0, Pdz = 0, Pss = 0, Psz = 0;
+        kf::Vec<N> Pxz = kf::Vec<N>::Zero();
+    };
+    // The reported outputs, E[delta | R] and E[sigma | R], and their variances.
+    struct OutputPosterior {
+        double delta_mm = 0, var_delta = 0, sigma_MPa = 0, var_sigma = 0;
+    };
+    // Time update over dt: spreads the points, moves each through the heat balance (their
+    // outputs at the end fill the cloud) and sets the prior with the process noise.
+    StepResult propagate(const Sample& smp, double dt, PointCloud& cloud);
+    // The cloud of the current belief, without a time update (first sample, repeated time).
+    StepResult pointsFromBelief(const Sample& smp, PointCloud& cloud);
+    CloudMoments momentsOf(const PointCloud& cloud) const;
+    // Measurement update with R (skipped when R is NaN); out gets the output estimates.
+    StepResult update(const Sample& smp, const CloudMoments& m, OutputPosterior& out);
+    void clampParameters();
+    // The posterior mean as a wire, and the bookkeeping of its last active segment.
+    void followMean(const Sample& smp, const ModelAdjust& a);
+    const Estimate& publish(const Sample& smp, const ModelAdjust& a, const OutputPosterior& out);
+
     SmaModel model_;
     EstimatorSettings settings_;
     ManifoldPriors priors_;
-    kf::Gaussian<N> g_;
-    WireState ws_;            // the posterior mean as a wire (status, memory, fractions)
+    kf::Gaussian<N> belief_;  // the state x and its covariance P
+    WireState meanWire_;            // the posterior mean as a wire (status, memory, fractions)
     // The mean's most recent active segment: hypotheses that lag behind the mean when it
     // leaves a zone are still inside that segment. Forgotten (Passive) once its law no longer
     // gives the mean's fractions.
     Transformation lastActiveStatus_ = Transformation::Passive;
     PhaseMemory lastActiveMem_;
     double sigma0_ = 0, xi0_ = 0, xiS0_ = 0, T0_ = 0;
-    Estimate e_;
+    Estimate estimate_;       // what the last step reported
     double lastT_ = 0, lastV_ = 0;
     bool started_ = false;
     bool diverged_ = false;
@@ -118,7 +149,7 @@ private:
     double innovAvg_ = 0;     // exponential average of nu / sqrt(S)
     double boost_ = 0;        // 0..1: share of qTBoost in the next time update
     kf::SigmaScheme scheme_;
-    // Cholesky factor of g_.P, valid while haveFactor_ (set by the measurement update, whose
+    // Cholesky factor of belief_.P, valid while haveFactor_ (set by the measurement update, whose
     // covariance check takes it; the next time update spreads its points from it).
     kf::Mat<N> factor_;
     bool haveFactor_ = false;

@@ -8,7 +8,7 @@ OpenLoopEstimator::OpenLoopEstimator(const SmaModel& model, double substep_s) : 
 
 void OpenLoopEstimator::reset() {
     sim_.reset();
-    e_ = Estimate{};
+    estimate_ = Estimate{};
     started_ = false;
 }
 
@@ -23,17 +23,17 @@ const Estimate& OpenLoopEstimator::step(const Sample& s) {
     lastT_ = s.t_s;
     lastV_ = s.V_sma_V;
     const PlantSample p = sim_.sample();
-    e_.t_s = s.t_s;
-    e_.T_C = p.T;
-    e_.sigma_MPa = p.sigma;
-    e_.xi = p.xi;
-    e_.xiS = p.xiS;
-    e_.delta_mm = p.delta_mm;
-    e_.R_pred_ohm = p.R_ohm;
-    e_.innov_ohm = std::isfinite(s.R_meas_ohm) ? s.R_meas_ohm - p.R_ohm : 0.0;
-    e_.nis = 0;
-    e_.zone = static_cast<int>(p.status);
-    return e_;
+    estimate_.t_s = s.t_s;
+    estimate_.T_C = p.T;
+    estimate_.sigma_MPa = p.sigma;
+    estimate_.xi = p.xi;
+    estimate_.xiS = p.xiS;
+    estimate_.delta_mm = p.delta_mm;
+    estimate_.R_pred_ohm = p.R_ohm;
+    estimate_.innov_ohm = std::isfinite(s.R_meas_ohm) ? s.R_meas_ohm - p.R_ohm : 0.0;
+    estimate_.nis = 0;
+    estimate_.zone = static_cast<int>(p.status);
+    return estimate_;
 }
 
 } // namespace sma::est

@@ -15,7 +15,7 @@ public:
 
 private:
     PlantSimulator sim_;
-    Estimate e_;
+    Estimate estimate_;
     double lastT_ = 0, lastV_ = 0;
     bool started_ = false;
 };

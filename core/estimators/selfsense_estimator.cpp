@@ -13,14 +13,14 @@ SelfsenseOptions::SelfsenseOptions(const ParameterUncertainty& u) {
     learned.Rs_sd_ohm = u.R_series_sd_ohm;
     learned.lnKs_sd = u.stiffness_rel_sd;
     // A's wire is the model with other parameter values, so its temperature drifts only a
-    // little (1e-4 degC^2/s, 0.08 degC per minute; 0.02 before) and its heat parameters hardly
-    // at all (ln h and ln Cv 1e-8 per s instead of 1e-6: 0.08 % per minute against 0.8 %).
-    // With the larger drifts A forgot between the cycles of the decaying sine what the last
-    // transformation had shown, and at every later onset its temperature had walked off by
-    // 0.3-1 degC (h x 0.9, seed 3: 0.0068 mm, of which 55 % after the first cycle; 0.0050 mm
-    // with the small drifts and the prior weights below). Seeds 1-11: misses of the targets
-    // 14 -> 10. The price is a latent-heat error (not a learned parameter): with
-    // lambda x 0.8 / x 1.25 the RMSE rises 0.0176 / 0.0192 -> 0.0212 / 0.0244 mm (docs, Limits).
+    // little (1e-4 degC^2/s, 0.08 degC per minute) and its heat parameters hardly at all
+    // (ln h and ln Cv 1e-8 per s: 0.08 % per minute). Drifts large enough to matter (0.02
+    // degC^2/s, 1e-6 per s) make A forget between the cycles of the decaying sine what the
+    // last transformation showed, so its temperature walks 0.3-1 degC off by every later onset
+    // (h x 0.9, seed 3: 0.0068 mm against 0.0050 mm with the small drifts; seeds 1-11: 14
+    // misses of the targets against 10). The price is a latent-heat error (not a learned
+    // parameter): with lambda x 0.8 / x 1.25 the RMSE is 0.0212 / 0.0244 mm against 0.0176 /
+    // 0.0192 with the large drifts (docs/decisions.md, entry 8).
     learned.qT = 1e-4;
     learned.qLnAh = learned.qLnAc = 1e-8;
     // What the small drift gives up - a heat balance off in a way h, Cv and the temperature
@@ -32,9 +32,10 @@ SelfsenseOptions::SelfsenseOptions(const ParameterUncertainty& u) {
     nominal = learned;
     nominal.qTBoost = 0.0;  // N and S claim the heat balance is exact
     // N and S take the set's heat balance as exact: h and Cv within 0.05 %, the temperatures
-    // within 0.01 °C, no drift (0.5 %, 0.5 %, 0.1 °C and a small drift before: seeds 1-11,
-    // Ks x 1.05 met on 34 of 44 runs instead of 23, the matched worst case 0.0093 mm instead
-    // of 0.0111; a sharper S gathers the stiffness evidence sooner, docs "Figures").
+    // within 0.01 °C, no drift. A sharper S gathers the stiffness evidence sooner: against
+    // 0.5 %, 0.5 %, 0.1 °C with a small drift, seeds 1-11 meet Ks x 1.05 on 34 of 44 runs
+    // instead of 23, the matched worst case 0.0093 mm instead of 0.0111 (docs/decisions.md,
+    // entry 5).
     nominal.lnAh_sd = std::min(0.0005, u.h_rel_sd);
     nominal.lnAc_sd = std::min(0.0005, u.Cv_rel_sd);
     nominal.dTtr_sd_C = std::min(0.01, u.transformation_T_sd_C);
@@ -82,7 +83,7 @@ ManifoldPriors stiffnessOffTerm(const SelfsenseOptions& opt, double sign) {
 
 SelfsenseEstimator::SelfsenseEstimator(const SmaModel& model, const EstimatorSettings& settings,
                                        const SelfsenseOptions& opt)
-    : h_{ManifoldUkf(model, settings, learnedTerm(opt, -1.0)), ManifoldUkf(model, settings, learnedTerm(opt, +1.0)),
+    : hypotheses_{ManifoldUkf(model, settings, learnedTerm(opt, -1.0)), ManifoldUkf(model, settings, learnedTerm(opt, +1.0)),
          ManifoldUkf(model, settings, opt.nominal), ManifoldUkf(model, settings, stiffnessOffTerm(opt, -1.0)),
          ManifoldUkf(model, settings, stiffnessOffTerm(opt, +1.0))},
       opt_(opt) {
@@ -94,9 +95,9 @@ SelfsenseEstimator::SelfsenseEstimator(const SmaModel& model, const EstimatorSet
 }
 
 void SelfsenseEstimator::reset() {
-    for (auto& f : h_) f.reset();
+    for (auto& f : hypotheses_) f.reset();
     logW_ = logPrior_;
-    e_ = Estimate{};
+    estimate_ = Estimate{};
 }
 
 std::array<double, SelfsenseEstimator::kHypotheses> SelfsenseEstimator::probabilities() const {
@@ -123,16 +124,16 @@ const Estimate& SelfsenseEstimator::step(const Sample& s) {
     std::array<Estimate, K> est;
     bool anyAlive = false, allAlive = true;
     for (int k = 0; k < K; ++k) {
-        est[k] = h_[k].step(s);
+        est[k] = hypotheses_[k].step(s);
         anyAlive = anyAlive || !est[k].diverged;
         allAlive = allAlive && !est[k].diverged;
     }
     if (!anyAlive) {
-        e_ = est[0];
-        return e_;
+        estimate_ = est[0];
+        return estimate_;
     }
     if (std::isfinite(s.R_meas_ohm) && allAlive) {
-        for (int k = 0; k < K; ++k) logW_[k] += logLikelihood(est[k], h_[k].lastS());
+        for (int k = 0; k < K; ++k) logW_[k] += logLikelihood(est[k], hypotheses_[k].lastS());
         // Normalise, and keep every hypothesis within maxLogOdds of the best (revivable).
         const double m = *std::max_element(logW_.begin(), logW_.end());
         for (double& l : logW_) l = std::max(l - m, -opt_.maxLogOdds);
@@ -162,38 +163,38 @@ const Estimate& SelfsenseEstimator::step(const Sample& s) {
         }
         return v;
     };
-    e_ = est[best];  // discrete fields (zone, health) from the likeliest hypothesis
-    e_.T_C = mix([](const Estimate& x) { return x.T_C; });
-    e_.sigma_MPa = mix([](const Estimate& x) { return x.sigma_MPa; });
-    e_.xi = mix([](const Estimate& x) { return x.xi; });
-    e_.xiS = mix([](const Estimate& x) { return x.xiS; });
-    e_.delta_mm = mix([](const Estimate& x) { return x.delta_mm; });
-    const double floorKs = opt_.stiffBandFloor * e_.delta_mm;
-    e_.delta_sd_mm = std::sqrt(mixVar([](const Estimate& x) { return x.delta_mm; },
-                                      [&](int k) { return est[k].delta_sd_mm * est[k].delta_sd_mm; }, e_.delta_mm) +
+    estimate_ = est[best];  // discrete fields (zone, health) from the likeliest hypothesis
+    estimate_.T_C = mix([](const Estimate& x) { return x.T_C; });
+    estimate_.sigma_MPa = mix([](const Estimate& x) { return x.sigma_MPa; });
+    estimate_.xi = mix([](const Estimate& x) { return x.xi; });
+    estimate_.xiS = mix([](const Estimate& x) { return x.xiS; });
+    estimate_.delta_mm = mix([](const Estimate& x) { return x.delta_mm; });
+    const double floorKs = opt_.stiffBandFloor * estimate_.delta_mm;
+    estimate_.delta_sd_mm = std::sqrt(mixVar([](const Estimate& x) { return x.delta_mm; },
+                                      [&](int k) { return est[k].delta_sd_mm * est[k].delta_sd_mm; }, estimate_.delta_mm) +
                                floorKs * floorKs);
-    e_.P_T = mixVar([](const Estimate& x) { return x.T_C; }, [&](int k) { return est[k].P_T; }, e_.T_C);
-    e_.P_sigma = mixVar([](const Estimate& x) { return x.sigma_MPa; }, [&](int k) { return est[k].P_sigma; },
-                        e_.sigma_MPa);
+    estimate_.P_T = mixVar([](const Estimate& x) { return x.T_C; }, [&](int k) { return est[k].P_T; }, estimate_.T_C);
+    estimate_.P_sigma = mixVar([](const Estimate& x) { return x.sigma_MPa; }, [&](int k) { return est[k].P_sigma; },
+                        estimate_.sigma_MPa);
     // The mixture's predictive distribution of R gives its innovation and NIS.
-    e_.R_pred_ohm = mix([](const Estimate& x) { return x.R_pred_ohm; });
+    estimate_.R_pred_ohm = mix([](const Estimate& x) { return x.R_pred_ohm; });
     if (std::isfinite(s.R_meas_ohm)) {
-        const double S = mixVar([](const Estimate& x) { return x.R_pred_ohm; }, [&](int k) { return h_[k].lastS(); },
-                                e_.R_pred_ohm);
-        e_.innov_ohm = s.R_meas_ohm - e_.R_pred_ohm;
-        e_.nis = S > 0 ? e_.innov_ohm * e_.innov_ohm / S : 0.0;
+        const double S = mixVar([](const Estimate& x) { return x.R_pred_ohm; }, [&](int k) { return hypotheses_[k].lastS(); },
+                                estimate_.R_pred_ohm);
+        estimate_.innov_ohm = s.R_meas_ohm - estimate_.R_pred_ohm;
+        estimate_.nis = S > 0 ? estimate_.innov_ohm * estimate_.innov_ohm / S : 0.0;
     }
-    e_.nParams = 6;
+    estimate_.nParams = 6;
     for (int i = 0; i < 5; ++i) {
-        e_.params[i] = mix([i](const Estimate& x) { return x.params[i]; });
-        e_.paramsSd[i] = std::sqrt(mixVar([i](const Estimate& x) { return x.params[i]; },
+        estimate_.params[i] = mix([i](const Estimate& x) { return x.params[i]; });
+        estimate_.paramsSd[i] = std::sqrt(mixVar([i](const Estimate& x) { return x.params[i]; },
                                           [&](int k) { return est[k].paramsSd[i] * est[k].paramsSd[i]; },
-                                          e_.params[i]));
+                                          estimate_.params[i]));
     }
-    e_.params[5] = w[3] + w[4];
-    e_.paramsSd[5] = std::numeric_limits<double>::quiet_NaN();
-    e_.diverged = false;
-    return e_;
+    estimate_.params[5] = w[3] + w[4];
+    estimate_.paramsSd[5] = std::numeric_limits<double>::quiet_NaN();
+    estimate_.diverged = false;
+    return estimate_;
 }
 
 } // namespace sma::est

@@ -20,9 +20,9 @@
 // costs accuracy (the price of an extra unknown), while not learning it when it is wrong
 // leaves a displacement error the resistance cannot correct. The same holds for h, Cv and
 // the temperature shift when the resistance is as noisy as the rig's divider makes it
-// (sd 0.2-1 ohm): learning them from weak evidence walks them off (docs, "On the rig's
-// divider noise"). Bayesian model averaging settles it from the data: each hypothesis'
-// innovation likelihood updates its probability (Occam's razor comes for free: wider
+// (sd 0.2-1 ohm): learning them from weak evidence walks them off (docs/decisions.md,
+// entry 4). Bayesian model averaging settles it from the data: each hypothesis' innovation
+// likelihood updates its probability (Occam's razor comes for free: wider
 // predictions are penalised unless they are needed), and the output is the
 // probability-weighted mixture with its spread.
 #include <array>
@@ -38,13 +38,14 @@ struct SelfsenseOptions {
     ManifoldPriors nominal;       // hypothesis N
     ManifoldPriors stiffnessOff;  // one term of hypothesis S (its mean is set per term)
     // Prior probabilities of N and S (A has the rest). N at 0.1 rather than 0.05 keeps more
-    // margin on the matched plant (worst 0.0100 mm against 0.0124, measured before N and S got
-    // their smaller drifts) at a small cost in the stiffness rows. S (its two terms together)
+    // margin on the matched plant (worst 0.0100 mm against 0.0124, measured with the larger
+    // N and S drifts of the time) at a small cost in the stiffness rows. S (its two terms together)
     // at 0.04: since A's drifts are small, A explains a stiffness error longer by its heat
     // parameters, and at 0.03 Ks x 1.05 on thesis-full seed 1 missed (1.06 of its limit; 0.96
     // at 0.04). With the rig's divider noise a larger S takes noise for a stiffness error
     // (rig-like matched plant, worst RMSE 0.0214 mm at 0.04, 0.0197 at 0.03), and at 0.02 the
-    // stiffness rows lost (40 of 44, seeds 1-11, before).
+    // stiffness rows lose (40 of 44, seeds 1-11, measured with the larger A drifts;
+    // docs/decisions.md, entry 7).
     double priorNominal = 0.1;
     double priorStiffnessOff = 0.04;  // S- and S+ together
     // S's terms sit at ln s_K = -/+ stiffSplit, each with stiffnessOff.lnKs_sd.
@@ -54,7 +55,7 @@ struct SelfsenseOptions {
     // samples when A's innovations were briefly large there: h x 1.3 square-10s, seed 25,
     // N (the set's h, 10 degC too hot) took 0.84 of the weight and the displacement jumped
     // 0.9 mm at 45.1 s; seed 26 0.29 mm. At 30 both stay below 0.09 mm, and nothing else
-    // changes (seeds 1-30, all cases; rig-like, beam and the plant-error suite as before).
+    // changes (seeds 1-30, all cases; rig-like, beam and the plant-error suite unchanged).
     double maxLogOdds = 30.0;
     // Stiffness floor of the displacement band: an sd of ln Ks the band keeps whatever the
     // data say (the displacement from the start scales with 1/Ks, so this adds
@@ -74,9 +75,9 @@ struct SelfsenseOptions {
     // (within 0.05 %, 0.05 %, 0.01 °C, or the stated spread if tighter) and the stiffness as stated.
     // S is N with the stiffness off: its two terms at -/+ max(3 %, 2 x stated), each with half
     // that. Against one S at 2 % (seeds 1-11): misses of the targets 18 -> 14, Ks x 1.05 met
-    // on 43 of 44 runs instead of 39, the matched worst case 0.0093 -> 0.0087 mm (docs,
-    // "Figures"). One S at 3 % failed the matched full cycle of seed 1 (0.0172 mm) when N's and
-    // S's temperature still drifted. The defaults of ParameterUncertainty give the tested priors.
+    // on 43 of 44 runs instead of 39, the matched worst case 0.0093 -> 0.0087 mm
+    // (docs/decisions.md, entry 7). One S at 3 % fails the matched full cycle of seed 1
+    // (0.0172 mm) when N's and S's temperature drifts. The defaults of ParameterUncertainty give the tested priors.
     explicit SelfsenseOptions(const ParameterUncertainty& u);
     SelfsenseOptions() : SelfsenseOptions(ParameterUncertainty{}) {}
 };
@@ -92,17 +93,17 @@ public:
         // p_Ks_free: the probability of S, the hypothesis whose stiffness may be off.
         return {"h_scale", "cv_scale", "dTtr_C", "Rs_ohm", "Ks_scale", "p_Ks_free"};
     }
-    const kf::FilterDiagnostics& diagnostics() const override { return h_[0].diagnostics(); }
+    const kf::FilterDiagnostics& diagnostics() const override { return hypotheses_[0].diagnostics(); }
     double probabilityNominal() const { return probability(2); }
     double probabilityStiffnessOff() const { return probability(3) + probability(4); }
     double probability(int k) const;
     std::array<double, kHypotheses> probabilities() const;  // P(k | data) of every hypothesis
 
 private:
-    std::array<ManifoldUkf, kHypotheses> h_;
+    std::array<ManifoldUkf, kHypotheses> hypotheses_;
     std::array<double, kHypotheses> logPrior_{}, logW_{};  // log P(k | data), up to a constant
     SelfsenseOptions opt_;
-    Estimate e_;
+    Estimate estimate_;
 };
 
 } // namespace sma::est

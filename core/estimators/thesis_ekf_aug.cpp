@@ -19,32 +19,32 @@ using Mat4 = kf::Mat<4>;
 
 ThesisEkfAug::ThesisEkfAug(const SmaModel& model, const EstimatorSettings& settings, const AugPrior& prior)
     : ThesisFilterBase<4>(model, settings), prior_(prior) {
-    T0_ = fm_.ambient();
+    T0_ = filterModel_.ambient();
     reset();
 }
 
 void ThesisEkfAug::resetExtra() {
-    g_.x(2) = 0.0;
-    g_.x(3) = 0.0;
-    g_.P(2, 2) = prior_.alpha1_sd * prior_.alpha1_sd;
-    g_.P(3, 3) = prior_.alpha2_sd * prior_.alpha2_sd;
+    belief_.x(2) = 0.0;
+    belief_.x(3) = 0.0;
+    belief_.P(2, 2) = prior_.alpha1_sd * prior_.alpha1_sd;
+    belief_.P(3, 3) = prior_.alpha2_sd * prior_.alpha2_sd;
 }
 
 void ThesisEkfAug::clampExtra() {
     // A safety net, not part of 6.5: a wild update must not take the parameters where the
     // scales mean nothing (adjust() also floors both scales at minScale).
-    g_.x(2) = std::clamp(g_.x(2), -1e-2, 1e-2);
-    g_.x(3) = std::clamp(g_.x(3), -0.9, 2.0);
+    belief_.x(2) = std::clamp(belief_.x(2), -1e-2, 1e-2);
+    belief_.x(3) = std::clamp(belief_.x(3), -0.9, 2.0);
 }
 
 void ThesisEkfAug::fillParams(Estimate& e) const {
     e.nParams = 2;
     e.params = {};
-    e.params[0] = g_.x(2);
-    e.params[1] = g_.x(3);
+    e.params[0] = belief_.x(2);
+    e.params[1] = belief_.x(3);
     e.paramsSd = noParamValues();
-    e.paramsSd[0] = std::sqrt(std::max(0.0, g_.P(2, 2)));
-    e.paramsSd[1] = std::sqrt(std::max(0.0, g_.P(3, 3)));
+    e.paramsSd[0] = std::sqrt(std::max(0.0, belief_.P(2, 2)));
+    e.paramsSd[1] = std::sqrt(std::max(0.0, belief_.P(3, 3)));
 }
 
 ModelAdjust ThesisEkfAug::adjust(double T, double alpha1, double alpha2, double wT) const {
@@ -56,12 +56,12 @@ ModelAdjust ThesisEkfAug::adjust(double T, double alpha1, double alpha2, double 
 
 kf::Vec<2> ThesisEkfAug::rates(double T, double sigma, double alpha1, double alpha2, const WireState& seg,
                                double V, double wT) const {
-    return fm_.rates(T, sigma, seg, V, adjust(T, alpha1, alpha2, wT));
+    return filterModel_.rates(T, sigma, seg, V, adjust(T, alpha1, alpha2, wT));
 }
 
 kf::Health ThesisEkfAug::predict(double dt, double V0, double V1) {
-    const Vec4 x = g_.x;
-    const WireState seg = fm_.wire();
+    const Vec4 x = belief_.x;
+    const WireState seg = filterModel_.wire();
     const auto step = [this](const Vec4& y, const WireState& sg, double h, double va, double vb) {
         const double slope = (vb - va) / h;
         const auto f = [&](double t, const Vec2& z) { return rates(z(0), z(1), y(2), y(3), sg, va + slope * t); };
@@ -70,7 +70,7 @@ kf::Health ThesisEkfAug::predict(double dt, double V0, double V1) {
         return out;
     };
     WireState segPrior;
-    const Vec4 xPred = fm_.propagate(x, dt, V0, V1, step, [this](const Vec4& y) { return adjustOf(y); }, &segPrior);
+    const Vec4 xPred = filterModel_.propagate(x, dt, V0, V1, step, [this](const Vec4& y) { return adjustOf(y); }, &segPrior);
 
     // 6.41: A at the posterior (the alpha rows are zero: 6.38-6.39).
     const Vec2 f0 = rates(x(0), x(1), x(2), x(3), seg, V0);
@@ -90,25 +90,25 @@ kf::Health ThesisEkfAug::predict(double dt, double V0, double V1) {
     const Mat4 Jw = Lambda * dt;
     const Mat4 Qw = Jw * (settings_.q * Mat4::Identity()) * Jw.transpose();  // 6.29's second term
 
-    const kf::Health h = kf::predictLinearized<4>(g_, xPred, J, Qw, &diag_);
+    const kf::Health h = kf::predictLinearized<4>(belief_, xPred, J, Qw, &diag_);
     if (h == kf::Health::Diverged) return h;
-    fm_.setSegment(segPrior);
+    filterModel_.setSegment(segPrior);
     return h;
 }
 
 ThesisMeasurement ThesisEkfAug::correct(double z, double r) {
     ThesisMeasurement m;
-    const WireState& seg = fm_.wire();
-    const ModelAdjust a = adjustOf(g_.x);
-    m.zPred = fm_.measurement(g_.x(0), g_.x(1), seg, a);
+    const WireState& seg = filterModel_.wire();
+    const ModelAdjust a = adjustOf(belief_.x);
+    m.zPred = filterModel_.measurement(belief_.x(0), belief_.x(1), seg, a);
     if (!std::isfinite(z)) {
         m.health = kf::Health::Skipped;
         return m;
     }
-    const Row2 H2 = fm_.measurementJacobian(g_.x(0), g_.x(1), m.zPred, seg, a);
+    const Row2 H2 = filterModel_.measurementJacobian(belief_.x(0), belief_.x(1), m.zPred, seg, a);
     kf::RowVec<4> H = kf::RowVec<4>::Zero();
     H.head<2>() = H2;
-    const kf::ScalarUpdate<4> u = kf::updateScalar<4>(g_, z, m.zPred, H, r, &diag_);
+    const kf::ScalarUpdate<4> u = kf::updateScalar<4>(belief_, z, m.zPred, H, r, &diag_);
     m.innovation = u.innovation;
     m.S = u.S;
     m.nis = u.nis;

@@ -17,9 +17,9 @@ Vec2 ThesisEkfImplicit::eta(const Vec2& x, const Vec2& guess, double dt, double 
     const int n = thesisSubsteps(dt);
     const auto step = [&](const Vec2& y, const WireState& seg, double h, double, double vb) -> Vec2 {
         // The fallback (see predict): forward Euler on the same frozen segment.
-        if (explicitStep) return y + h * fm_.rates(y(0), y(1), seg, vb);
+        if (explicitStep) return y + h * filterModel_.rates(y(0), y(1), seg, vb);
         // 3.47-3.48: r(x) = x - y - h f(x, V(t_k)) = 0.
-        const auto residual = [&](const Vec2& xn) -> Vec2 { return xn - y - h * fm_.rates(xn(0), xn(1), seg, vb); };
+        const auto residual = [&](const Vec2& xn) -> Vec2 { return xn - y - h * filterModel_.rates(xn(0), xn(1), seg, vb); };
         // The guess: x_{k-1} (thesis) or, for the perturbed solves, the known root (scaled to
         // this sub-step when there are several).
         const Vec2 x0 = n == 1 ? guess : Vec2(y + (guess - x) / n);
@@ -32,14 +32,14 @@ Vec2 ThesisEkfImplicit::eta(const Vec2& x, const Vec2& guess, double dt, double 
         }
         return r.x;
     };
-    return fm_.propagate(x, dt, V0, V1, step, [](const Vec2&) { return ModelAdjust{}; }, segOut);
+    return filterModel_.propagate(x, dt, V0, V1, step, [](const Vec2&) { return ModelAdjust{}; }, segOut);
 }
 
 kf::Health ThesisEkfImplicit::predict(double dt, double V0, double V1) {
     // The solution map and its Jacobian (3.51 with the previous state perturbed, slip 9; the
     // perturbed roots start from xPred), all three by the same scheme.
     WireState segPrior;
-    const Vec2 x = g_.x;
+    const Vec2 x = belief_.x;
     Vec2 xPred;
     kf::Mat<2> J;
     const auto solutionMap = [&](bool explicitStep) {
@@ -74,12 +74,12 @@ kf::Health ThesisEkfImplicit::predict(double dt, double V0, double V1) {
         h = kf::Health::Recovered;
     }
     const kf::Mat<2> Q = settings_.q * kf::Mat<2>::Identity();
-    h = kf::worse(h, kf::predictLinearized<2>(g_, xPred, J, Q, &diag_));
+    h = kf::worse(h, kf::predictLinearized<2>(belief_, xPred, J, Q, &diag_));
     if (h == kf::Health::Diverged) return h;
-    fm_.setSegment(segPrior);
+    filterModel_.setSegment(segPrior);
     return h;
 }
 
-ThesisMeasurement ThesisEkfImplicit::correct(double z, double r) { return thesisEkfUpdate(g_, fm_, z, r, &diag_); }
+ThesisMeasurement ThesisEkfImplicit::correct(double z, double r) { return thesisEkfUpdate(belief_, filterModel_, z, r, &diag_); }
 
 } // namespace sma::est

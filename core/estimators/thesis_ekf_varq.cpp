@@ -47,22 +47,22 @@ void ThesisEkfVarq::resetExtra() {
 }
 
 kf::Health ThesisEkfVarq::predict(double dt, double V0, double V1) {
-    const Vec2 x = g_.x;
-    const WireState seg = fm_.wire();
+    const Vec2 x = belief_.x;
+    const WireState seg = filterModel_.wire();
     // 6.4: the mean by one Dormand-Prince step of 6.18-6.19 per sub-step.
     const auto step = [this](const Vec2& y, const WireState& sg, double h, double va, double vb) {
         const double slope = (vb - va) / h;
-        const auto f = [&](double t, const Vec2& z) { return fm_.rates(z(0), z(1), sg, va + slope * t); };
+        const auto f = [&](double t, const Vec2& z) { return filterModel_.rates(z(0), z(1), sg, va + slope * t); };
         return numerics::dopriStep<2>(f, 0.0, y, h);
     };
     WireState segPrior;
-    const Vec2 xPred = fm_.propagate(x, dt, V0, V1, step, [](const Vec2&) { return ModelAdjust{}; }, &segPrior);
+    const Vec2 xPred = filterModel_.propagate(x, dt, V0, V1, step, [](const Vec2&) { return ModelAdjust{}; }, &segPrior);
 
     // 6.7 / 6.21: A at the posterior and the input of the interval's start.
-    const Vec2 f0 = fm_.rates(x(0), x(1), seg, V0);
+    const Vec2 f0 = filterModel_.rates(x(0), x(1), seg, V0);
     kf::Mat<2> A;
-    A.col(0) = (fm_.rates(x(0) + kThesisStepT_C, x(1), seg, V0) - f0) / kThesisStepT_C;
-    A.col(1) = (fm_.rates(x(0), x(1) + kThesisStepSigma_MPa, seg, V0) - f0) / kThesisStepSigma_MPa;
+    A.col(0) = (filterModel_.rates(x(0) + kThesisStepT_C, x(1), seg, V0) - f0) / kThesisStepT_C;
+    A.col(1) = (filterModel_.rates(x(0), x(1) + kThesisStepSigma_MPa, seg, V0) - f0) / kThesisStepSigma_MPa;
     const kf::Mat<2> J = numerics::expmSecondOrder<2>(A, dt);  // 6.6
 
     // 6.22: Jp on the perturbed models (same segment memory).
@@ -79,7 +79,7 @@ kf::Health ThesisEkfVarq::predict(double dt, double V0, double V1) {
     Q_ = JpDt * Cp_ * JpDt.transpose();
     Q_ += settings_.q * kf::Mat<2>::Identity();
 
-    const kf::Health h = kf::predictLinearized<2>(g_, xPred, J, Q_, &diag_);  // 6.5
+    const kf::Health h = kf::predictLinearized<2>(belief_, xPred, J, Q_, &diag_);  // 6.5
     if (h == kf::Health::Diverged) return h;
     // 6.15 / 6.23-6.25 over the interval.
     S_ = J * S_ + JpDt;
@@ -87,23 +87,23 @@ kf::Health ThesisEkfVarq::predict(double dt, double V0, double V1) {
         diag_.report(kf::Health::Diverged, "ekf-varq", "parameter sensitivity became non-finite");
         return kf::Health::Diverged;
     }
-    fm_.setSegment(segPrior);
+    filterModel_.setSegment(segPrior);
     return h;
 }
 
 ThesisMeasurement ThesisEkfVarq::correct(double z, double r) {
     ThesisMeasurement m;
-    const WireState& seg = fm_.wire();
-    m.zPred = fm_.measurement(g_.x(0), g_.x(1), seg);
+    const WireState& seg = filterModel_.wire();
+    m.zPred = filterModel_.measurement(belief_.x(0), belief_.x(1), seg);
     if (!std::isfinite(z)) {
         m.health = kf::Health::Skipped;
         return m;
     }
-    const Row2 H = fm_.measurementJacobian(g_.x(0), g_.x(1), m.zPred, seg);  // 6.27
+    const Row2 H = filterModel_.measurementJacobian(belief_.x(0), belief_.x(1), m.zPred, seg);  // 6.27
     // Stack this sample's measurement sensitivity into S^T S (6.14).
     const kf::RowVec<NP> sy = H * S_;
     if (sy.allFinite() && r > 0) info_ += sy.transpose() * sy / r;
-    const kf::ScalarUpdate<2> u = kf::updateScalar<2>(g_, z, m.zPred, H, r, &diag_);
+    const kf::ScalarUpdate<2> u = kf::updateScalar<2>(belief_, z, m.zPred, H, r, &diag_);
     m.innovation = u.innovation;
     m.S = u.S;
     m.nis = u.nis;

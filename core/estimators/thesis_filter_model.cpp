@@ -9,8 +9,8 @@ ThesisFilterModel::ThesisFilterModel(const SmaModel& model) : model_(model) { re
 void ThesisFilterModel::reset() {
     // Initial state of the parameter set (thesis 3.6.1.3: sigma0 80 MPa, T0 26 °C, xi0 1,
     // xiS0 0.71), passive, with the segment memory at the start.
-    ws_ = model_.initialState();
-    sigma0_ = ws_.sigma;
+    wire_ = model_.initialState();
+    sigma0_ = wire_.sigma;
     delta0_ = model_.displacementAbs(sigma0_);
 }
 
@@ -24,10 +24,10 @@ Row2 ThesisFilterModel::measurementJacobian(double T, double sigma, double z0, c
 }
 
 void ThesisFilterModel::commitPosterior(double T, double sigma, double V, const ModelAdjust& a) {
-    ws_.T = T;
-    ws_.sigma = sigma;
-    model_.commitFractions(ws_, a);  // xi, xiS of the posterior (2.35-2.36 closed forms)
-    model_.beginStep(ws_, V, a);     // zone + memory rule for the next interval (2.7, 6.2.1)
+    wire_.T = T;
+    wire_.sigma = sigma;
+    model_.commitFractions(wire_, a);  // xi, xiS of the posterior (2.35-2.36 closed forms)
+    model_.beginStep(wire_, V, a);     // zone + memory rule for the next interval (2.7, 6.2.1)
 }
 
 ThesisMeasurement thesisEkfUpdate(kf::Gaussian<2>& g, const ThesisFilterModel& fm, double z, double r,

@@ -5,7 +5,7 @@
 // segment memory, and the per-sample skeleton of a step.
 //
 //  * Process function: the rate equations 3.57-3.58 / 5.18-5.19 in their consistent form
-//    (THESIS-NOTES slips 6 and 8: SmaModel::rates), with the zone status and the segment
+//    (docs/thesis-errata.md slips 6 and 8: SmaModel::rates), with the zone status and the segment
 //    memory frozen over the step at the values the last posterior set (3.6: "the martensite
 //    volume fractions are completely known at the previous instant").
 //  * Measurement function Gamma (3.50 / 5.28): the resistance at the terminals, with xi from
@@ -67,8 +67,8 @@ public:
 
     const SmaModel& model() const { return model_; }
     // The posterior mean as a wire: zone status, segment memory and fractions.
-    const WireState& wire() const { return ws_; }
-    void setSegment(const WireState& w) { ws_ = w; }
+    const WireState& wire() const { return wire_; }
+    void setSegment(const WireState& w) { wire_ = w; }
     void reset();
     double sigmaStart() const { return sigma0_; }
     double ambient() const { return model_.heat().ambient(); }
@@ -97,7 +97,7 @@ public:
         const int n = thesisSubsteps(dt);
         const double h = dt / n;
         VecT x = x0;
-        WireState seg = ws_;
+        WireState seg = wire_;
         for (int i = 0; i < n; ++i) {
             const double va = V0 + (V1 - V0) * (double(i) / n);
             const double vb = V0 + (V1 - V0) * (double(i + 1) / n);
@@ -131,7 +131,7 @@ public:
 
 private:
     SmaModel model_;
-    WireState ws_;
+    WireState wire_;
     double sigma0_ = 0, delta0_ = 0;
 };
 
@@ -148,36 +148,36 @@ ThesisMeasurement thesisEkfUpdate(kf::Gaussian<2>& g, const ThesisFilterModel& f
 
 // The per-sample skeleton shared by the five variants (N = state size, T and sigma first).
 // Derived classes implement the time update (predict) and the measurement update (correct)
-// on g_; the base does the time bookkeeping, divergence handling, the posterior fractions
+// on belief_; the base does the time bookkeeping, divergence handling, the posterior fractions
 // and memory, and the Estimate.
 template <int N>
 class ThesisFilterBase : public Estimator {
 public:
     void reset() override {
-        fm_.reset();
-        g_.x.setZero();
-        g_.x(0) = fm_.wire().T;
-        g_.x(1) = fm_.wire().sigma;
-        g_.P.setZero();
-        g_.P(0, 0) = kThesisP0_T;
-        g_.P(1, 1) = kThesisP0_sigma;
+        filterModel_.reset();
+        belief_.x.setZero();
+        belief_.x(0) = filterModel_.wire().T;
+        belief_.x(1) = filterModel_.wire().sigma;
+        belief_.P.setZero();
+        belief_.P(0, 0) = kThesisP0_T;
+        belief_.P(1, 1) = kThesisP0_sigma;
         resetExtra();
         diag_.clear();
         started_ = false;
         diverged_ = false;
         lastT_ = 0;
         lastV_ = 0;
-        e_ = Estimate{};
-        fillEstimate(0.0, ThesisMeasurement{}, fm_.wire().status);
-        e_.health = kf::Health::Ok;
+        estimate_ = Estimate{};
+        fillEstimate(0.0, ThesisMeasurement{}, filterModel_.wire().status);
+        estimate_.health = kf::Health::Ok;
     }
 
     const Estimate& step(const Sample& s) final {
         if (diverged_) return holdDiverged(s);
         if (!std::isfinite(s.t_s) || !std::isfinite(s.V_sma_V))
             return markDiverged(s, "thesis step", "non-finite time or voltage");
-        const kf::Gaussian<N> posterior = g_;
-        const WireState segBefore = fm_.wire();
+        const kf::Gaussian<N> posterior = belief_;
+        const WireState segBefore = filterModel_.wire();
         const Transformation zone = segBefore.status;
         kf::Health health = kf::Health::Ok;
         if (started_) {
@@ -195,17 +195,17 @@ public:
         started_ = true;
         lastV_ = s.V_sma_V;
         clampExtra();
-        fm_.commitPosterior(g_.x(0), g_.x(1), s.V_sma_V, adjustOf(g_.x));
+        filterModel_.commitPosterior(belief_.x(0), belief_.x(1), s.V_sma_V, adjustOf(belief_.x));
         fillEstimate(s.t_s, m, zone);
-        e_.health = kf::worse(health, m.health);
-        return e_;
+        estimate_.health = kf::worse(health, m.health);
+        return estimate_;
     }
 
 protected:
-    ThesisFilterBase(const SmaModel& model, const EstimatorSettings& settings) : fm_(model), settings_(settings) {}
+    ThesisFilterBase(const SmaModel& model, const EstimatorSettings& settings) : filterModel_(model), settings_(settings) {}
 
     // Time update from the posterior at t_{k-1} to the prior at t_k over dt > 0, voltage
-    // linear from V0 to V1. Must leave fm_'s segment at the one the prior belongs to.
+    // linear from V0 to V1. Must leave filterModel_'s segment at the one the prior belongs to.
     virtual kf::Health predict(double dt, double V0, double V1) = 0;
     // Measurement update with z of variance r (non-finite z: prediction only, health Skipped).
     virtual ThesisMeasurement correct(double z, double r) = 0;
@@ -215,40 +215,40 @@ protected:
     virtual void clampExtra() {}
     virtual void fillParams(Estimate&) const {}
 
-    ThesisFilterModel fm_;
+    ThesisFilterModel filterModel_;
     EstimatorSettings settings_;
-    kf::Gaussian<N> g_;
-    Estimate e_;
+    kf::Gaussian<N> belief_;
+    Estimate estimate_;
 
 private:
     bool stateOk() const {
-        if (!ThesisFilterModel::plausible(g_.x(0), g_.x(1)) || !g_.x.allFinite()) return false;
+        if (!ThesisFilterModel::plausible(belief_.x(0), belief_.x(1)) || !belief_.x.allFinite()) return false;
         for (int i = 0; i < N; ++i)
-            if (!ThesisFilterModel::plausibleVariance(g_.P(i, i))) return false;
-        return g_.P.allFinite();
+            if (!ThesisFilterModel::plausibleVariance(belief_.P(i, i))) return false;
+        return belief_.P.allFinite();
     }
     void fillEstimate(double t, const ThesisMeasurement& m, Transformation zone) {
-        const WireState& w = fm_.wire();
-        e_.t_s = t;
-        e_.T_C = g_.x(0);
-        e_.sigma_MPa = g_.x(1);
-        e_.xi = w.xi;
-        e_.xiS = w.xiS;
-        e_.delta_mm = fm_.displacement(g_.x(1));
-        e_.delta_sd_mm = std::abs(fm_.dDisplacement(g_.x(1))) * std::sqrt(std::max(0.0, g_.P(1, 1)));
-        e_.R_pred_ohm = std::isfinite(m.zPred) ? m.zPred : e_.R_pred_ohm;
-        e_.innov_ohm = std::isfinite(m.innovation) ? m.innovation : 0.0;
-        e_.nis = std::isfinite(m.nis) ? m.nis : 0.0;
-        e_.P_T = g_.P(0, 0);
-        e_.P_sigma = g_.P(1, 1);
-        e_.zone = static_cast<int>(zone);
-        e_.diverged = false;
-        fillParams(e_);
+        const WireState& w = filterModel_.wire();
+        estimate_.t_s = t;
+        estimate_.T_C = belief_.x(0);
+        estimate_.sigma_MPa = belief_.x(1);
+        estimate_.xi = w.xi;
+        estimate_.xiS = w.xiS;
+        estimate_.delta_mm = filterModel_.displacement(belief_.x(1));
+        estimate_.delta_sd_mm = std::abs(filterModel_.dDisplacement(belief_.x(1))) * std::sqrt(std::max(0.0, belief_.P(1, 1)));
+        estimate_.R_pred_ohm = std::isfinite(m.zPred) ? m.zPred : estimate_.R_pred_ohm;
+        estimate_.innov_ohm = std::isfinite(m.innovation) ? m.innovation : 0.0;
+        estimate_.nis = std::isfinite(m.nis) ? m.nis : 0.0;
+        estimate_.P_T = belief_.P(0, 0);
+        estimate_.P_sigma = belief_.P(1, 1);
+        estimate_.zone = static_cast<int>(zone);
+        estimate_.diverged = false;
+        fillParams(estimate_);
     }
     const Estimate& undoAndDiverge(const Sample& s, const kf::Gaussian<N>& posterior, const WireState& seg,
                                    const char* stage, const char* what) {
-        g_ = posterior;
-        fm_.setSegment(seg);
+        belief_ = posterior;
+        filterModel_.setSegment(seg);
         return markDiverged(s, stage, what);
     }
     const Estimate& markDiverged(const Sample& s, const char* stage, const char* what) {
@@ -258,12 +258,12 @@ private:
         return holdDiverged(s);
     }
     const Estimate& holdDiverged(const Sample& s) {
-        if (std::isfinite(s.t_s)) e_.t_s = s.t_s;
-        e_.diverged = true;
-        e_.health = kf::Health::Diverged;
-        e_.innov_ohm = 0;
-        e_.nis = 0;
-        return e_;
+        if (std::isfinite(s.t_s)) estimate_.t_s = s.t_s;
+        estimate_.diverged = true;
+        estimate_.health = kf::Health::Diverged;
+        estimate_.innov_ohm = 0;
+        estimate_.nis = 0;
+        return estimate_;
     }
 
     double lastT_ = 0, lastV_ = 0;

@@ -31,14 +31,14 @@ const Estimate& TimeGapGuard::step(const Sample& s) {
     started_ = std::isfinite(s.t_s);
     lastT_ = s.t_s;
     if (!started_) {
-        e_ = Estimate{};
-        e_.t_s = s.t_s;
-        e_.diverged = false;
-        return e_;
+        estimate_ = Estimate{};
+        estimate_.t_s = s.t_s;
+        estimate_.diverged = false;
+        return estimate_;
     }
-    e_ = inner_->step(s);
-    if (!plausible(e_)) e_.diverged = true;
-    return e_;
+    estimate_ = inner_->step(s);
+    if (!plausible(estimate_)) estimate_.diverged = true;
+    return estimate_;
 }
 
 } // namespace sma::est

@@ -39,7 +39,7 @@ public:
 
 private:
     std::unique_ptr<Estimator> inner_;
-    Estimate e_;
+    Estimate estimate_;
     bool started_ = false;
     double lastT_ = 0.0;
     long long gaps_ = 0;

@@ -83,13 +83,94 @@ bool newtonStep(const Eigen::Matrix<double, N, N>& J, const Eigen::Matrix<double
     return p.allFinite();
 }
 
+// What one Jacobian gives the trust-region steps until the next: J, the variable scaling D
+// (the largest column norms seen so far), the Newton step (when J is regular), the scaled
+// gradient of 0.5 ||f||^2 and the Cauchy point along -D^-2 J^T f.
+template <int N>
+struct DoglegModel {
+    using V = Eigen::Matrix<double, N, 1>;
+    Eigen::Matrix<double, N, N> J;
+    V D = V::Zero();
+    V pNewton = V::Zero(), gradS = V::Zero(), pCauchy = V::Zero();
+    bool haveNewton = false;
+
+    // J is taken as given (finite); f is the residual where it was evaluated.
+    void relinearize(const V& f) {
+        for (int j = 0; j < N; ++j) {
+            const double cn = J.col(j).norm();
+            D(j) = std::max(D(j), cn > 0.0 ? cn : (D(j) > 0.0 ? D(j) : 1.0));
+        }
+        haveNewton = newtonStep<N>(J, f, pNewton);
+        gradS = (J.transpose() * f).cwiseQuotient(D);
+        const V dir = -gradS.cwiseQuotient(D);
+        const double jd = (J * dir).squaredNorm();
+        pCauchy = jd > 0.0 ? V(dir * (gradS.squaredNorm() / jd)) : V::Zero();
+    }
+
+    // The dogleg step inside ||D p|| <= delta: the Newton step when it fits, else the
+    // (shortened) Cauchy step, else the point where the path between them leaves the region.
+    V step(double delta, bool& isNewton) const {
+        isNewton = false;
+        if (haveNewton && D.cwiseProduct(pNewton).norm() <= delta) {
+            isNewton = true;
+            return pNewton;
+        }
+        const double cauchyLen = D.cwiseProduct(pCauchy).norm();
+        if (cauchyLen >= delta || !haveNewton) return cauchyLen > delta ? V(pCauchy * (delta / cauchyLen)) : pCauchy;
+        const V a = D.cwiseProduct(pCauchy);
+        const V b = D.cwiseProduct(pNewton - pCauchy);
+        const double bb = b.squaredNorm(), ab = a.dot(b);
+        const double c = a.squaredNorm() - delta * delta;  // < 0
+        const double tau = (-ab + std::sqrt(ab * ab - bb * c)) / bb;
+        return pCauchy + tau * (pNewton - pCauchy);
+    }
+};
+
+// Trust-radius update from the ratio of actual to predicted reduction (hybrd's constants).
+inline void updateTrustRadius(double ratio, double pnorm, double& delta, int& successes)
+{
+    if (ratio < 0.1) {
+        successes = 0;
+        delta = 0.5 * std::min(delta, pnorm);
+    } else {
+        ++successes;
+        if (ratio >= 0.5 || successes > 1) delta = std::max(delta, 2.0 * pnorm);
+        if (std::abs(ratio - 1.0) <= 0.1) delta = 2.0 * pnorm;
+    }
+}
+
+// The residual at x + p and the step's actual and predicted reduction of ||f||^2 (relative),
+// with their ratio; a non-finite residual counts as a failed step.
+template <int N>
+struct TrialStep {
+    Eigen::Matrix<double, N, 1> x, f;
+    double fNorm = 0, actual = 0, ratio = 0;
+};
+
+template <int N, class F>
+TrialStep<N> tryStep(F& residual, SolveResult<N>& r, const Eigen::Matrix<double, N, N>& J,
+                     const Eigen::Matrix<double, N, 1>& p)
+{
+    using V = Eigen::Matrix<double, N, 1>;
+    TrialStep<N> t;
+    t.x = r.x + p;
+    t.f = residual(static_cast<const V&>(t.x));
+    ++r.evaluations;
+    const bool finiteTrial = t.f.allFinite();
+    t.fNorm = finiteTrial ? t.f.norm() : std::numeric_limits<double>::infinity();
+    t.actual = finiteTrial ? 1.0 - (t.fNorm / r.residualNorm) * (t.fNorm / r.residualNorm) : -1.0;
+    const double linNorm = (r.f + J * p).norm();
+    const double predicted = 1.0 - (linNorm / r.residualNorm) * (linNorm / r.residualNorm);
+    t.ratio = predicted > 0.0 ? t.actual / predicted : (t.actual > 0.0 ? 1.0 : 0.0);
+    return t;
+}
+
 // jac(x, fx, result) returns J at x and adds its residual evaluations to result.
 template <int N, class F, class Jac>
 SolveResult<N> doglegCore(F& residual, Jac&& jac, const Eigen::Matrix<double, N, 1>& x0,
                           const DoglegOptions& opt)
 {
     using V = Eigen::Matrix<double, N, 1>;
-    using M = Eigen::Matrix<double, N, N>;
     SolveResult<N> r;
     r.x = x0;
     r.f = residual(static_cast<const V&>(r.x));
@@ -104,100 +185,54 @@ SolveResult<N> doglegCore(F& residual, Jac&& jac, const Eigen::Matrix<double, N,
         return r;
     }
 
-    V D = V::Zero();  // variable scaling
+    DoglegModel<N> model;
     double delta = 0.0;
     bool needJacobian = true;
     bool firstStep = true;
     int slow = 0;
     int successes = 0;
-    M J;
-    V pNewton = V::Zero(), gradS = V::Zero(), pCauchy = V::Zero();
-    bool haveNewton = false;
 
     for (int it = 0; it < opt.maxIterations; ++it) {
         r.iterations = it + 1;
         if (needJacobian) {
-            J = jac(static_cast<const V&>(r.x), static_cast<const V&>(r.f), r);
+            model.J = jac(static_cast<const V&>(r.x), static_cast<const V&>(r.f), r);
             ++r.jacobians;
-            if (!J.allFinite()) {
+            if (!model.J.allFinite()) {
                 r.status = SolveStatus::NonFinite;
                 return r;
             }
-            for (int j = 0; j < N; ++j) {
-                const double cn = J.col(j).norm();
-                D(j) = std::max(D(j), cn > 0.0 ? cn : (D(j) > 0.0 ? D(j) : 1.0));
-            }
+            model.relinearize(r.f);
             if (firstStep) {
-                delta = opt.initialRadiusFactor * D.cwiseProduct(r.x).norm();
+                delta = opt.initialRadiusFactor * model.D.cwiseProduct(r.x).norm();
                 if (!(delta > 0.0)) delta = opt.initialRadiusFactor;
             }
-            haveNewton = newtonStep<N>(J, r.f, pNewton);
-            // Scaled gradient of 0.5 ||f||^2 and the Cauchy point along -D^-2 J^T f.
-            gradS = (J.transpose() * r.f).cwiseQuotient(D);
-            const V dir = -gradS.cwiseQuotient(D);
-            const double jd = (J * dir).squaredNorm();
-            pCauchy = jd > 0.0 ? V(dir * (gradS.squaredNorm() / jd)) : V::Zero();
             needJacobian = false;
         }
-        if (!haveNewton && !(gradS.squaredNorm() > 0.0)) {  // stationary, singular J
+        if (!model.haveNewton && !(model.gradS.squaredNorm() > 0.0)) {  // stationary, singular J
             r.status = SolveStatus::Stalled;
             return r;
         }
 
-        // Dogleg step inside ||D p|| <= delta.
-        V p;
         bool isNewton = false;
-        if (haveNewton && D.cwiseProduct(pNewton).norm() <= delta) {
-            p = pNewton;
-            isNewton = true;
-        } else {
-            const double cauchyLen = D.cwiseProduct(pCauchy).norm();
-            if (cauchyLen >= delta || !haveNewton) {
-                p = cauchyLen > delta ? V(pCauchy * (delta / cauchyLen)) : pCauchy;
-            } else {
-                const V a = D.cwiseProduct(pCauchy);
-                const V b = D.cwiseProduct(pNewton - pCauchy);
-                const double bb = b.squaredNorm(), ab = a.dot(b);
-                const double c = a.squaredNorm() - delta * delta;  // < 0
-                const double tau = (-ab + std::sqrt(ab * ab - bb * c)) / bb;
-                p = pCauchy + tau * (pNewton - pCauchy);
-            }
-        }
-        const double pnorm = D.cwiseProduct(p).norm();
+        const V p = model.step(delta, isNewton);
+        const double pnorm = model.D.cwiseProduct(p).norm();
         if (firstStep) delta = std::min(delta, pnorm);
         firstStep = false;
 
-        const V xTrial = r.x + p;
-        const V fTrial = residual(static_cast<const V&>(xTrial));
-        ++r.evaluations;
-        const bool finiteTrial = fTrial.allFinite();
-        const double fTrialNorm = finiteTrial ? fTrial.norm() : std::numeric_limits<double>::infinity();
-        const double actual = finiteTrial ? 1.0 - (fTrialNorm / r.residualNorm) * (fTrialNorm / r.residualNorm) : -1.0;
-        const double linNorm = (r.f + J * p).norm();
-        const double predicted = 1.0 - (linNorm / r.residualNorm) * (linNorm / r.residualNorm);
-        const double ratio = predicted > 0.0 ? actual / predicted : (actual > 0.0 ? 1.0 : 0.0);
+        const TrialStep<N> trial = tryStep<N>(residual, r, model.J, p);
+        updateTrustRadius(trial.ratio, pnorm, delta, successes);
 
-        // Trust-radius update (hybrd's constants).
-        if (ratio < 0.1) {
-            successes = 0;
-            delta = 0.5 * std::min(delta, pnorm);
-        } else {
-            ++successes;
-            if (ratio >= 0.5 || successes > 1) delta = std::max(delta, 2.0 * pnorm);
-            if (std::abs(ratio - 1.0) <= 0.1) delta = 2.0 * pnorm;
-        }
-
-        if (ratio >= 1e-4) {
-            slow = actual < 1e-3 ? slow + 1 : 0;
-            r.x = xTrial;
-            r.f = fTrial;
-            r.residualNorm = fTrialNorm;
+        if (trial.ratio >= 1e-4) {
+            slow = trial.actual < 1e-3 ? slow + 1 : 0;
+            r.x = trial.x;
+            r.f = trial.f;
+            r.residualNorm = trial.fNorm;
             needJacobian = true;
             if (r.residualNorm <= opt.residualTolerance) {
                 r.status = SolveStatus::Converged;
                 return r;
             }
-            const double xnorm = D.cwiseProduct(r.x).norm();
+            const double xnorm = model.D.cwiseProduct(r.x).norm();
             if (isNewton && pnorm <= opt.stepTolerance * (xnorm + opt.stepTolerance)) {
                 r.status = SolveStatus::Converged;
                 return r;
@@ -207,7 +242,7 @@ SolveResult<N> doglegCore(F& residual, Jac&& jac, const Eigen::Matrix<double, N,
             r.status = SolveStatus::Stalled;
             return r;
         }
-        const double xnorm = D.cwiseProduct(r.x).norm();
+        const double xnorm = model.D.cwiseProduct(r.x).norm();
         if (delta <= opt.stepTolerance * (xnorm + opt.stepTolerance)) {
             r.status = SolveStatus::Stalled;
             return r;

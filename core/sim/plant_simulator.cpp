@@ -7,7 +7,7 @@
 namespace sma {
 
 PlantSimulator::PlantSimulator(SmaModel model, double maxSubstep_s, const ModelAdjust& adjust)
-    : model_(std::move(model)), adj_(adjust), h_(maxSubstep_s > 0 ? maxSubstep_s : 1e-3) {
+    : model_(std::move(model)), adj_(adjust), maxSubstep_s_(maxSubstep_s > 0 ? maxSubstep_s : 1e-3) {
     reset();
 }
 
@@ -38,10 +38,10 @@ void PlantSimulator::advance(double dt, double V0, double V1) {
     if (!(dt > 0)) return;
     // Checked before the conversion to int: a step of 1e7 s (a gap in a recording) would need
     // more sub-steps than an int holds, and hours to take them.
-    const double nd = std::ceil(dt / h_ - 1e-9);
+    const double nd = std::ceil(dt / maxSubstep_s_ - 1e-9);
     if (!(nd <= kMaxSubsteps))
         throw std::invalid_argument("plant simulator: a step of " + std::to_string(dt) + " s would take " +
-                                    std::to_string(nd) + " sub-steps of " + std::to_string(h_) + " s (at most " +
+                                    std::to_string(nd) + " sub-steps of " + std::to_string(maxSubstep_s_) + " s (at most " +
                                     std::to_string(kMaxSubsteps) + ")");
     const int n = std::max(1, static_cast<int>(nd));
     const double h = dt / n;

@@ -39,7 +39,7 @@ public:
     const WireState& state() const { return s_; }
     const SmaModel& model() const { return model_; }
     double time() const { return t_; }
-    double maxSubstep() const { return h_; }
+    double maxSubstep() const { return maxSubstep_s_; }
 
     // Advances by dt with the voltage interpolated linearly from V0 to V1 over the interval
     // (V0 == V1: zero-order hold, what a DAQ output does between updates). No allocation.
@@ -53,7 +53,7 @@ private:
     ModelAdjust adj_;
     WireState s_;
     double t_ = 0;
-    double h_;
+    double maxSubstep_s_;
     double lastV_ = 0;
     double delta0_ = 0;
 };

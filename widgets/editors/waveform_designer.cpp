@@ -31,21 +31,43 @@ namespace {
 bool isTable(Waveform::Kind k) { return k == Waveform::Kind::Pwl || k == Waveform::Kind::Csv; }
 } // namespace
 
+// Top to bottom: the builtin / load / save row, the waveform's general fields, the shape's
+// fields (or its table), the message line and the preview; then the first waveform.
 WaveformDesigner::WaveformDesigner(QWidget* parent) : QWidget(parent) {
     auto* lay = new QVBoxLayout(this);
+    QPushButton* load = nullptr;
+    QPushButton* save = nullptr;
+    lay->addLayout(buildFileRow(load, save));
+    lay->addLayout(buildGeneralFields());
+    QPushButton* browse = nullptr;
+    lay->addWidget(buildShapeBox(browse));
 
+    message_ = new QLabel(this);
+    message_->setWordWrap(true);
+    lay->addWidget(message_);
+
+    buildPreview();
+    lay->addWidget(preview_, 1);
+
+    connectEditors(load, save, browse);
+    setWaveform(builtinWaveform("thesis-full"));
+}
+
+QHBoxLayout* WaveformDesigner::buildFileRow(QPushButton*& load, QPushButton*& save) {
     auto* top = new QHBoxLayout;
     builtins_ = new QComboBox(this);
     builtins_->addItem(tr("Builtin profiles…"));
     for (const auto& n : builtinWaveformNames()) builtins_->addItem(QString::fromStdString(n));
     builtins_->setToolTip(tr("The thesis input profiles (docs/waveforms.md)"));
-    auto* load = new QPushButton(tr("Load…"), this);
-    auto* save = new QPushButton(tr("Save…"), this);
+    load = new QPushButton(tr("Load…"), this);
+    save = new QPushButton(tr("Save…"), this);
     top->addWidget(builtins_, 1);
     top->addWidget(load);
     top->addWidget(save);
-    lay->addLayout(top);
+    return top;
+}
 
+QFormLayout* WaveformDesigner::buildGeneralFields() {
     auto* form = new QFormLayout;
     name_ = new QLineEdit(this);
     description_ = new QLineEdit(this);
@@ -66,8 +88,12 @@ WaveformDesigner::WaveformDesigner(QWidget* parent) : QWidget(parent) {
     form->addRow(durationLabel_, duration_);
     form->addRow(tr("Vmax clamp (V)"), vmax_);
     form->addRow(tr("Volts across"), across_);
-    lay->addLayout(form);
+    return form;
+}
 
+// The shape's parameters (labels set per kind by showKindFields), the CSV file row and the
+// piecewise-linear table; browse is the CSV row's button.
+QGroupBox* WaveformDesigner::buildShapeBox(QPushButton*& browse) {
     auto* fieldsBox = new QGroupBox(tr("Shape"), this);
     fieldForm_ = new QFormLayout(fieldsBox);
     for (std::size_t i = 0; i < fields_.size(); ++i) {
@@ -81,18 +107,17 @@ WaveformDesigner::WaveformDesigner(QWidget* parent) : QWidget(parent) {
     csvLay->setContentsMargins(0, 0, 0, 0);
     csvFile_ = new QLineEdit(csvRow_);
     csvFile_->setPlaceholderText(tr("table.csv (t_s,V)"));
-    auto* browse = new QPushButton(tr("Browse…"), csvRow_);
+    browse = new QPushButton(tr("Browse…"), csvRow_);
     csvLay->addWidget(csvFile_, 1);
     csvLay->addWidget(browse);
     fieldForm_->addRow(tr("CSV file"), csvRow_);
     table_ = new PwlTable(fieldsBox);
     fieldForm_->addRow(table_);
-    lay->addWidget(fieldsBox);
+    return fieldsBox;
+}
 
-    message_ = new QLabel(this);
-    message_->setWordWrap(true);
-    lay->addWidget(message_);
-
+// The preview chart: the waveform, its Vmax clamp and the rig's limit.
+void WaveformDesigner::buildPreview() {
     preview_ = new QChartView(new QChart, this);
     prepareChartView(preview_);
     preview_->setMinimumHeight(150);
@@ -117,8 +142,9 @@ WaveformDesigner::WaveformDesigner(QWidget* parent) : QWidget(parent) {
     vmaxLine_->setPen(QPen(QColor(130, 130, 130), 1.0, Qt::DashLine));
     rigLine_->setPen(QPen(seriesColor(colors::vermillion, false), 1.0, Qt::DashLine));
     styleChart(c, PlotAppearance{});
-    lay->addWidget(preview_, 1);
+}
 
+void WaveformDesigner::connectEditors(QPushButton* load, QPushButton* save, QPushButton* browse) {
     connect(builtins_, &QComboBox::activated, this, [this](int i) {
         if (i > 0) loadBuiltin(builtins_->itemText(i));
         builtins_->setCurrentIndex(0);
@@ -150,7 +176,6 @@ WaveformDesigner::WaveformDesigner(QWidget* parent) : QWidget(parent) {
         connect(e, &QLineEdit::textEdited, this, &WaveformDesigner::onEdited);
     connect(table_, &PwlTable::edited, this, &WaveformDesigner::onEdited);
 
-    setWaveform(builtinWaveform("thesis-full"));
 }
 
 void WaveformDesigner::showKindFields() {

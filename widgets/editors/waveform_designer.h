@@ -22,6 +22,9 @@ class QChartView;
 class QStackedWidget;
 class QValueAxis;
 class QFormLayout;
+class QGroupBox;
+class QHBoxLayout;
+class QPushButton;
 
 namespace sma::ui {
 
@@ -56,6 +59,11 @@ signals:
     void waveformChanged(); // after every edit that yields a valid waveform
 
 private:
+    QHBoxLayout* buildFileRow(QPushButton*& load, QPushButton*& save);
+    QFormLayout* buildGeneralFields();
+    QGroupBox* buildShapeBox(QPushButton*& browse);
+    void buildPreview();
+    void connectEditors(QPushButton* load, QPushButton* save, QPushButton* browse);
     void onTypeChanged();
     void onEdited();
     void updatePreview(const Waveform& w);
