@@ -1,7 +1,9 @@
 // The five thesis estimators on simulated recordings with the truth known (issue 3 §3):
 // plant and filter share the Table 3.1 set (spring), resistance noise sd 0.05 Ω, seed 42,
 // 100 Hz, waveforms thesis-full, thesis-partial, thesis-decaying.
-//  * every variant: displacement RMSE <= 0.05 mm and max error <= 0.2 mm against the truth;
+//  * every variant: displacement RMSE and max error against the truth within 2x of what the
+//    variant reaches on that recording (measured values in allCases(), so a regression of
+//    more than 2x fails);
 //  * ekf-explicit and ukf (both sigma-point modes): mean NIS in [0.7, 1.5] on every run;
 //  * no estimate field is ever non-finite and no run diverges.
 // The figures are printed (and recorded as test properties) for the README/report.
@@ -59,6 +61,7 @@ struct Case {
     std::string filter;
     bool regenerate = false;
     std::string waveform;
+    double rmse_mm = 0, max_mm = 0;  // as measured (the test prints them); bounds are 2x these
 };
 
 std::string caseName(const testing::TestParamInfo<Case>& info) {
@@ -90,21 +93,36 @@ TEST_P(ThesisEstimatorAccuracy, TracksTheTrueDisplacementWithConsistentInnovatio
     RecordProperty("mean_nis", std::to_string(m.mean_nis));
     EXPECT_TRUE(finite);
     EXPECT_FALSE(m.diverged);
-    EXPECT_LE(m.rmse_true_mm, 0.05);
-    EXPECT_LE(m.max_err_true_mm, 0.2);
+    EXPECT_LE(m.rmse_true_mm, 2.0 * c.rmse_mm);
+    EXPECT_LE(m.max_err_true_mm, 2.0 * c.max_mm);
     if (c.filter == "ekf-explicit" || c.filter == "ukf") {
         EXPECT_GE(m.mean_nis, 0.7);
         EXPECT_LE(m.mean_nis, 1.5);
     }
 }
 
+// RMSE / max error as measured, mm (seed 42, 0.05 ohm, 100 Hz; printed by the test).
 std::vector<Case> allCases() {
-    std::vector<Case> out;
-    for (const char* w : {"thesis-full", "thesis-partial", "thesis-decaying"}) {
-        for (const char* f : {"ekf-implicit", "ekf-explicit", "ukf", "ekf-varq", "ekf-aug"}) out.push_back({f, false, w});
-        out.push_back({"ukf", true, w});
-    }
-    return out;
+    return {
+        {"ekf-implicit", false, "thesis-full", 0.0117, 0.0237},
+        {"ekf-explicit", false, "thesis-full", 0.0013, 0.0025},
+        {"ukf", false, "thesis-full", 0.0151, 0.0428},
+        {"ekf-varq", false, "thesis-full", 0.0044, 0.0150},
+        {"ekf-aug", false, "thesis-full", 0.0038, 0.0273},
+        {"ukf", true, "thesis-full", 0.0151, 0.0428},
+        {"ekf-implicit", false, "thesis-partial", 0.0150, 0.0382},
+        {"ekf-explicit", false, "thesis-partial", 0.0058, 0.0157},
+        {"ukf", false, "thesis-partial", 0.0142, 0.0448},
+        {"ekf-varq", false, "thesis-partial", 0.0064, 0.0249},
+        {"ekf-aug", false, "thesis-partial", 0.0062, 0.0406},
+        {"ukf", true, "thesis-partial", 0.0142, 0.0449},
+        {"ekf-implicit", false, "thesis-decaying", 0.0100, 0.0366},
+        {"ekf-explicit", false, "thesis-decaying", 0.0029, 0.0161},
+        {"ukf", false, "thesis-decaying", 0.0114, 0.0531},
+        {"ekf-varq", false, "thesis-decaying", 0.0062, 0.0288},
+        {"ekf-aug", false, "thesis-decaying", 0.0088, 0.0377},
+        {"ukf", true, "thesis-decaying", 0.0114, 0.0531},
+    };
 }
 
 INSTANTIATE_TEST_SUITE_P(TableThreeOneSpring, ThesisEstimatorAccuracy, testing::ValuesIn(allCases()), caseName);

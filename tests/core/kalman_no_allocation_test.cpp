@@ -1,6 +1,6 @@
-// Per-step code must not touch the heap (hours at 1 kHz). This file replaces the
-// global operator new with a counting one (forwarding to malloc) and runs the
-// EKF, UKF, dogleg and Dormand-Prince steps between two readings of the counter.
+// Per-step code must not touch the heap (hours at 1 kHz). The binary's counting
+// operator new (allocation_counter.cpp) is read before and after the EKF, UKF,
+// dogleg and Dormand-Prince steps.
 // Fixed-size Eigen objects never allocate; this catches std::vector,
 // std::function or std::string sneaking into a step.
 #include "filters/kalman_unscented.h"
@@ -10,25 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
-namespace {
-std::atomic<long> gAllocations{0};
-}
-
-// Forwarding to malloc/free is the point here; GCC flags the pairing anyway.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
-void* operator new(std::size_t n)
-{
-    gAllocations.fetch_add(1, std::memory_order_relaxed);
-    if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-    throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "allocation_counter.h"
 
 namespace sma::kf {
 namespace {
@@ -49,9 +31,9 @@ TEST(NoAllocation, FilterAndSolverStepsDoNotAllocate)
     const auto residual = [](const Eigen::Vector2d& x) {
         return Eigen::Vector2d(x(0) * x(0) + x(1) - 3.0, x(0) - x(1) * x(1) + 1.0);
     };
-    const auto rhs = [](double t, const Eigen::Vector2d& y) { return Eigen::Vector2d(y(1), -y(0)); };
+    const auto rhs = [](double /*t*/, const Eigen::Vector2d& y) { return Eigen::Vector2d(y(1), -y(0)); };
 
-    const long before = gAllocations.load();
+    const long before = sma::test::allocationCount();
     double sink = 0.0;
     for (int k = 0; k < 100; ++k) {
         predictLinearized<6>(g, F * g.x, F, Q, &diag);
@@ -65,13 +47,13 @@ TEST(NoAllocation, FilterAndSolverStepsDoNotAllocate)
         sink += numerics::solveDogleg<2>(residual, Eigen::Vector2d(1.0, 1.0)).x(0);
         sink += numerics::dopriStep<2>(rhs, 0.0, Eigen::Vector2d(1.0, 0.0), 1e-3)(0);
     }
-    const long after = gAllocations.load();
+    const long after = sma::test::allocationCount();
     EXPECT_EQ(after - before, 0);
     EXPECT_TRUE(std::isfinite(sink));
     // The counter itself works (so the test can fail).
     static int* volatile probe = nullptr;
     probe = new int(3);
-    EXPECT_EQ(gAllocations.load(), after + 1);
+    EXPECT_EQ(sma::test::allocationCount(), after + 1);
     delete probe;
 }
 
@@ -91,7 +73,7 @@ TEST(NoAllocation, EstimatorStepsDoNotAllocate)
     for (const auto& name : estimatorNames()) {
         auto e = makeEstimator(name, p, SystemKind::Spring);
         e->step({0.0, 0.0, 19.9});  // first sample outside the count
-        const long before = gAllocations.load();
+        const long before = sma::test::allocationCount();
         double sink = 0.0;
         for (int k = 1; k <= 1500; ++k) {
             // A 0 -> 7 V ramp through the reverse zone, a NaN resistance now and then.
@@ -99,7 +81,7 @@ TEST(NoAllocation, EstimatorStepsDoNotAllocate)
             const double R = (k % 97 == 0) ? std::nan("") : 19.9 - (t > 6.0 ? 0.15 * (t - 6.0) : 0.0);
             sink += e->step({t, V, R}).delta_mm;
         }
-        EXPECT_EQ(gAllocations.load() - before, 0) << name;
+        EXPECT_EQ(sma::test::allocationCount() - before, 0) << name;
         EXPECT_TRUE(std::isfinite(sink)) << name;
     }
 }

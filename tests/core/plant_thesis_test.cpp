@@ -34,7 +34,7 @@ TEST(PlantThesisFull, PeakStressAndTemperatureMatchTable32) {
 
 TEST(PlantThesisFull, ResidualStressAfterCoolingStaysNonZero) {
     // Thesis: ~89 MPa; the consistent equation set with the centred xi' gives ~84 MPa
-    // (THESIS-NOTES slip 3): detwinned martensite keeps the spring stretched.
+    // (docs/thesis-errata.md slip 3): detwinned martensite keeps the spring stretched.
     auto out = run(loadParams("thesis-table-3.1"), thesisFull, 30.0);
     EXPECT_NEAR(out.back().T, 26.0, 0.1);
     EXPECT_GE(out.back().sigma, 80.0);
@@ -58,7 +58,7 @@ TEST(PlantThesisFull, ResistanceIsFlatFallsFlatAndRisesAsFig36b) {
     size_t firstRev = 0;
     while (firstRev < out.size() && out[firstRev].status != Transformation::Reverse) ++firstRev;
     ASSERT_LT(firstRev, out.size());
-    EXPECT_NEAR(out[firstRev].t_s, 5.8, 0.3);  // THESIS-NOTES: reverse starts at ~5.8 s
+    EXPECT_NEAR(out[firstRev].t_s, 5.8, 0.3);  // docs/thesis-errata.md: reverse starts at ~5.8 s
     for (size_t i = 0; i < firstRev; ++i) EXPECT_NEAR(out[i].R_ohm, out[0].R_ohm, 0.02) << out[i].t_s;
     size_t i = firstRev;
     for (; i + 1 < out.size() && out[i + 1].status == Transformation::Reverse; ++i)
@@ -86,9 +86,10 @@ TEST(PlantThesisFull, HalvingTheSubstepChangesPeakStressByLessThanPointOnePercen
 TEST(PlantThesisPartial, SteadyTemperaturesMatchSection3614) {
     auto out = run(loadParams("thesis-table-3.1"), thesisPartial, 80.0);
     auto at = [&](double t) { return out[static_cast<size_t>(std::lround(t / 0.01))]; };
-    EXPECT_NEAR(at(19.99).T, 111.15, 2.0);
-    EXPECT_NEAR(at(39.99).T, 56.0, 2.0);
-    EXPECT_NEAR(at(59.99).T, 111.15, 2.0);
+    // Measured 0.028, 0.021 and 0.028 degC above the section's figures; bounds about 2x that.
+    EXPECT_NEAR(at(19.99).T, 111.15, 0.06);
+    EXPECT_NEAR(at(39.99).T, 56.0, 0.05);
+    EXPECT_NEAR(at(59.99).T, 111.15, 0.06);
 }
 
 TEST(PlantThesisPartial, HoldAtThreePointNineVoltsLeavesAMinorLoop) {

@@ -7,13 +7,10 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <new>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -22,22 +19,8 @@
 
 #include "io/recording_reader.h"
 #include "io/recording_writer.h"
+#include "allocation_counter.h"
 #include "small_tmpfs.h"
-
-// Counts global operator new calls so a test can show that appendRow does not allocate (delete is
-// replaced to match, for sanitizers). Weak, because another test file of the binary
-// (kalman_no_allocation_test.cpp) replaces operator new too: theirs then wins, this counter stays
-// still, and the allocation test notices and skips instead of passing vacuously.
-namespace {
-std::atomic<long> gAllocations{0};
-}
-__attribute__((weak)) void* operator new(std::size_t n) {
-    gAllocations.fetch_add(1, std::memory_order_relaxed);
-    if (void* p = std::malloc(n ? n : 1)) return p;
-    throw std::bad_alloc();
-}
-__attribute__((weak)) void operator delete(void* p) noexcept { std::free(p); }
-__attribute__((weak)) void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace sma {
 namespace {
@@ -144,27 +127,23 @@ TEST(RecordingWriter, RejectsARowOfTheWrongLengthAndUseWhenClosed) {
     std::filesystem::remove(path);
 }
 
-bool allocationCounterIsLive() {
-    const long before = gAllocations.load();
-    std::string probe(1000, 'x'); // too long for the small-string buffer
-    asm volatile("" : : "r"(probe.data()) : "memory");
-    return gAllocations.load() > before;
-}
-
 TEST(RecordingWriter, AppendRowDoesNotAllocate) {
-    if (!allocationCounterIsLive())
-        GTEST_SKIP() << "another operator new replacement in this binary wins over the counting one; "
-                        "build the recording tests alone to run this check";
+    {   // the counter must see a heap allocation, or a zero below would prove nothing
+        const long before = sma::test::allocationCount();
+        std::string probe(1000, 'x'); // too long for the small-string buffer
+        asm volatile("" : : "r"(probe.data()) : "memory");
+        ASSERT_GT(sma::test::allocationCount(), before);
+    }
     const auto path = tempPath("alloc");
     RecordingWriter w(path.string(), {}, {"t_s", "a", "b", "c", "d", "e"});
     double row[] = {0, -2.2250738585072014e-308, 1.0 / 3.0, 1e300, NAN, -INFINITY};
     const std::size_t capacity = w.bufferCapacity();
-    const long before = gAllocations.load();
+    const long before = sma::test::allocationCount();
     for (int i = 0; i < 20000; ++i) { // ~2.6 MB: the buffer is written out dozens of times
         row[0] = i * 1e-3;
         w.appendRow(row, 6);
     }
-    EXPECT_EQ(gAllocations.load() - before, 0);
+    EXPECT_EQ(sma::test::allocationCount() - before, 0);
     EXPECT_EQ(w.bufferCapacity(), capacity);
     w.close();
     EXPECT_EQ(readRecording(path.string()).rows(), 20000u);

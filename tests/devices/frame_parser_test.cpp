@@ -29,6 +29,16 @@ TEST(Crc8, MatchesTheDocumentedCheckValue) {
     EXPECT_EQ(encodeFrame('K', 1, {}), "$K,0001*" + toHex(crc8("K,0001"), 2) + "\n");
 }
 
+// The catalogue's check value of the variant (poly 0x07, init 0, no reflection, no final
+// XOR: CRC-8/SMBUS in the CRC catalogue) over the ASCII digits "123456789". A CRC that
+// differs from avr-libc's _crc8_ccitt_update in any parameter gives another value.
+static_assert(crc8("123456789") == 0xF4);
+
+TEST(Crc8, MatchesTheCatalogueCheckValueOfCrc8Smbus) {
+    EXPECT_EQ(crc8("123456789"), 0xF4);
+    EXPECT_EQ(crc8(""), 0x00);  // init 0, no final XOR
+}
+
 TEST(FrameParser, DecodesTypeSequenceAndFields) {
     FrameParser p;
     auto frames = parseAll(p, kSample);
