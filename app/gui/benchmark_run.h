@@ -23,8 +23,8 @@ public:
 
 private:
     void report();
-    MainWindow* w_;
-    CommandLine o_;
+    MainWindow* window_;
+    CommandLine options_;
     double peakRss_MB_ = 0;
 };
 

@@ -34,10 +34,10 @@ FilterPanel::FilterPanel(QWidget* parent) : QWidget(parent) {
     for (const auto& n : est::estimatorNames()) filter_->addItem(describeFilter(n), QString::fromStdString(n));
     filter_->setCurrentIndex(filter_->findData(QStringLiteral("selfsense")));
     const est::EstimatorSettings defaults;
-    q_ = new ui::NumberEdit(defaults.q, this);
-    q_->setToolTip(tr("Process noise, Q = q I on [T, σ] (thesis 4.3.3)"));
-    r_ = new ui::NumberEdit(defaults.r, this);
-    r_->setToolTip(tr("Measurement variance of R in Ω² (0.0025 = 0.05 Ω standard deviation). A rig that knows its "
+    processNoise_ = new ui::NumberEdit(defaults.q, this);
+    processNoise_->setToolTip(tr("Process noise, Q = q I on [T, σ] (thesis 4.3.3)"));
+    measurementVariance_ = new ui::NumberEdit(defaults.r, this);
+    measurementVariance_->setToolTip(tr("Measurement variance of R in Ω² (0.0025 = 0.05 Ω standard deviation). A rig that knows its "
                       "channel noise (the simulated rig; conditioning.channel_noise_V in a rig file) sends var(R) "
                       "with every sample instead, and this value is used only where it does not."));
     regen_ = new QCheckBox(tr("regenerate sigma points (ukf)"), this);
@@ -45,8 +45,8 @@ FilterPanel::FilterPanel(QWidget* parent) : QWidget(parent) {
     system_->addItem(tr("linear spring"), int(SystemKind::Spring));
     system_->addItem(tr("cantilever beam"), int(SystemKind::Beam));
     form->addRow(tr("Filter"), filter_);
-    form->addRow(tr("q"), q_);
-    form->addRow(tr("r (Ω²)"), r_);
+    form->addRow(tr("q"), processNoise_);
+    form->addRow(tr("r (Ω²)"), measurementVariance_);
     form->addRow(QString(), regen_);
     form->addRow(tr("Bias system"), system_);
     lay->addLayout(form);
@@ -100,8 +100,8 @@ FilterPanel::FilterPanel(QWidget* parent) : QWidget(parent) {
     lay->addStretch();
 
     connect(filter_, &QComboBox::currentIndexChanged, this, &FilterPanel::changed);
-    connect(q_, &QLineEdit::textEdited, this, &FilterPanel::changed);
-    connect(r_, &QLineEdit::textEdited, this, &FilterPanel::changed);
+    connect(processNoise_, &QLineEdit::textEdited, this, &FilterPanel::changed);
+    connect(measurementVariance_, &QLineEdit::textEdited, this, &FilterPanel::changed);
     connect(regen_, &QCheckBox::toggled, this, &FilterPanel::changed);
     connect(system_, &QComboBox::currentIndexChanged, this, [this] {
         emit systemChanged(system());
@@ -128,8 +128,8 @@ FilterPanel::FilterPanel(QWidget* parent) : QWidget(parent) {
 app::FilterChoice FilterPanel::choice() const {
     app::FilterChoice c;
     c.name = filter_->currentData().toString().toStdString();
-    c.settings.q = q_->value();
-    c.settings.r = r_->value();
+    c.settings.q = processNoise_->value();
+    c.settings.r = measurementVariance_->value();
     c.settings.regenerateSigmaPoints = regen_->isChecked();
     return c;
 }
@@ -137,8 +137,8 @@ app::FilterChoice FilterPanel::choice() const {
 void FilterPanel::setChoice(const app::FilterChoice& c) {
     const int i = filter_->findData(QString::fromStdString(c.name));
     if (i >= 0) filter_->setCurrentIndex(i);
-    q_->setValue(c.settings.q);
-    r_->setValue(c.settings.r);
+    processNoise_->setValue(c.settings.q);
+    measurementVariance_->setValue(c.settings.r);
     regen_->setChecked(c.settings.regenerateSigmaPoints);
 }
 

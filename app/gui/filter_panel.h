@@ -41,8 +41,8 @@ signals:
 
 private:
     QComboBox* filter_;
-    ui::NumberEdit* q_;
-    ui::NumberEdit* r_;
+    ui::NumberEdit* processNoise_;
+    ui::NumberEdit* measurementVariance_;
     QCheckBox* regen_;
     QComboBox* system_;
     QLabel* params_;

@@ -19,13 +19,13 @@ using ui::AxisSide;
 using ui::TimeSeriesPlot;
 namespace c = ui::colors;
 
-LiveViews::LiveViews(LiveData* data, QWidget* parent) : QWidget(parent) {
-    ui::SampleTable* m = &data->measured();
-    ui::SampleTable* e = &data->estimates();
+LiveViews::LiveViews(LiveData* liveData, QWidget* parent) : QWidget(parent) {
+    ui::SampleTable* m = &liveData->measured();
+    ui::SampleTable* e = &liveData->estimates();
     auto make = [&](const QString& title, const QString& left, const QString& right = {}) {
         auto* p = new TimeSeriesPlot(title, left, right, this);
         p->setObjectName(title);
-        p->setEvents(&data->events());
+        p->setEvents(&liveData->events());
         plots_.push_back(p);
         return p;
     };

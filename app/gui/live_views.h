@@ -26,7 +26,7 @@ class LiveData;
 class LiveViews : public QWidget {
     Q_OBJECT
 public:
-    explicit LiveViews(LiveData* data, QWidget* parent = nullptr);
+    explicit LiveViews(LiveData* liveData, QWidget* parent = nullptr);
 
     const std::vector<ui::TimeSeriesPlot*>& plots() const { return plots_; }
     ui::TimeSeriesPlot* plot(const QString& title) const;

@@ -31,9 +31,9 @@ ReplayPanel::ReplayPanel(app::RecordingPlayer* player, QWidget* parent) : QWidge
     pos_ = new QLabel(QStringLiteral("–"), this);
     pos_->setMinimumWidth(130);
     loop_ = new QCheckBox(tr("Loop"), this);
-    a_ = new QDoubleSpinBox(this);
-    b_ = new QDoubleSpinBox(this);
-    for (auto* s : {a_, b_}) {
+    loopStart_ = new QDoubleSpinBox(this);
+    loopEnd_ = new QDoubleSpinBox(this);
+    for (auto* s : {loopStart_, loopEnd_}) {
         s->setDecimals(3);
         s->setSuffix(tr(" s"));
         s->setRange(0, 1e6);
@@ -50,9 +50,9 @@ ReplayPanel::ReplayPanel(app::RecordingPlayer* player, QWidget* parent) : QWidge
     g->addWidget(pos_, 1, 7);
     g->addWidget(loop_, 2, 0);
     g->addWidget(new QLabel(tr("from"), this), 2, 1);
-    g->addWidget(a_, 2, 2);
+    g->addWidget(loopStart_, 2, 2);
     g->addWidget(new QLabel(tr("to"), this), 2, 3);
-    g->addWidget(b_, 2, 4);
+    g->addWidget(loopEnd_, 2, 4);
     g->addWidget(export_, 2, 5);
     g->setColumnStretch(6, 1);
 
@@ -72,8 +72,8 @@ ReplayPanel::ReplayPanel(app::RecordingPlayer* player, QWidget* parent) : QWidge
         seeking_ = false;
     });
     connect(loop_, &QCheckBox::toggled, this, &ReplayPanel::applyLoop);
-    connect(a_, &QDoubleSpinBox::valueChanged, this, &ReplayPanel::applyLoop);
-    connect(b_, &QDoubleSpinBox::valueChanged, this, &ReplayPanel::applyLoop);
+    connect(loopStart_, &QDoubleSpinBox::valueChanged, this, &ReplayPanel::applyLoop);
+    connect(loopEnd_, &QDoubleSpinBox::valueChanged, this, &ReplayPanel::applyLoop);
     connect(export_, &QPushButton::clicked, this, &ReplayPanel::exportRange);
     connect(player_, &app::RecordingPlayer::opened, this, &ReplayPanel::onOpened);
     connect(player_, &app::RecordingPlayer::positionChanged, this, &ReplayPanel::onPosition);
@@ -91,9 +91,9 @@ void ReplayPanel::onOpened() {
                          .arg(player_->startTime(), 0, 'f', 2)
                          .arg(player_->endTime(), 0, 'f', 2),
                      player_->recording()->warnings);
-    for (auto* s : {a_, b_}) s->setRange(player_->startTime(), player_->endTime());
-    a_->setValue(player_->startTime());
-    b_->setValue(player_->endTime());
+    for (auto* s : {loopStart_, loopEnd_}) s->setRange(player_->startTime(), player_->endTime());
+    loopStart_->setValue(player_->startTime());
+    loopEnd_->setValue(player_->endTime());
     loop_->setChecked(false);
 }
 
@@ -107,7 +107,7 @@ void ReplayPanel::onPosition(double t) {
 }
 
 void ReplayPanel::applyLoop() {
-    if (loop_->isChecked() && b_->value() > a_->value()) player_->setLoop(a_->value(), b_->value());
+    if (loop_->isChecked() && loopEnd_->value() > loopStart_->value()) player_->setLoop(loopStart_->value(), loopEnd_->value());
     else player_->clearLoop();
 }
 
@@ -117,7 +117,7 @@ void ReplayPanel::exportRange() {
                                                       tr("Recordings (*.csv)"));
     if (path.isEmpty()) return;
     try {
-        const std::size_t n = player_->exportRange(path, a_->value(), b_->value());
+        const std::size_t n = player_->exportRange(path, loopStart_->value(), loopEnd_->value());
         emit message(tr("%1 rows written to %2").arg(n).arg(path));
     } catch (const std::exception& e) {
         emit message(QString::fromStdString(e.what()));

@@ -38,7 +38,7 @@ private:
     QSlider* seek_;
     QLabel* pos_;
     QCheckBox* loop_;
-    QDoubleSpinBox *a_, *b_;
+    QDoubleSpinBox *loopStart_, *loopEnd_;
     bool seeking_ = false;
 };
 

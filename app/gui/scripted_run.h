@@ -23,8 +23,8 @@ public:
 private:
     void takeScreenshot();
     void finish(int code);
-    MainWindow* w_;
-    CommandLine o_;
+    MainWindow* window_;
+    CommandLine options_;
     bool shotTaken_ = false;
     bool ended_ = false;
     bool started_ = false; // the session reached Running (for the exit message)

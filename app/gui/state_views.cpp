@@ -15,10 +15,10 @@ namespace sma::gui {
 
 namespace c = ui::colors;
 
-StateViews::StateViews(LiveData* data, QWidget* parent) : QTabWidget(parent) {
+StateViews::StateViews(LiveData* liveData, QWidget* parent) : QTabWidget(parent) {
     auto* phasePage = new QWidget(this);
     phase_ = new ui::PhaseDiagramView(phasePage);
-    phase_->setTrajectory(&data->estimates(), ecol::T, ecol::sigma);
+    phase_->setTrajectory(&liveData->estimates(), ecol::T, ecol::sigma);
     trail_ = new QDoubleSpinBox(phasePage);
     trail_->setRange(1, 3600);
     trail_->setValue(10);
@@ -37,12 +37,12 @@ StateViews::StateViews(LiveData* data, QWidget* parent) : QTabWidget(parent) {
     pl->addWidget(phase_, 1);
     addTab(phasePage, tr("Phase diagram"));
 
-    dv_ = new ui::XyPlot(tr("Displacement vs voltage"), tr("V_sma (V)"), tr("δ (mm)"), this);
-    dv_->addSeries({tr("measured"), &data->measured(), mcol::Vsma, mcol::delta, c::orange});
-    dv_->addSeries({tr("estimated"), &data->estimates(), ecol::Vsma, ecol::delta, c::blue});
-    dr_ = new ui::XyPlot(tr("Displacement vs resistance"), tr("R (Ω)"), tr("δ (mm)"), this);
-    dr_->addSeries({tr("measured"), &data->measured(), mcol::R, mcol::delta, c::orange});
-    dr_->addSeries({tr("estimated (R predicted)"), &data->estimates(), ecol::Rpred, ecol::delta, c::blue});
+    deltaVsVoltage_ = new ui::XyPlot(tr("Displacement vs voltage"), tr("V_sma (V)"), tr("δ (mm)"), this);
+    deltaVsVoltage_->addSeries({tr("measured"), &liveData->measured(), mcol::Vsma, mcol::delta, c::orange});
+    deltaVsVoltage_->addSeries({tr("estimated"), &liveData->estimates(), ecol::Vsma, ecol::delta, c::blue});
+    deltaVsResistance_ = new ui::XyPlot(tr("Displacement vs resistance"), tr("R (Ω)"), tr("δ (mm)"), this);
+    deltaVsResistance_->addSeries({tr("measured"), &liveData->measured(), mcol::R, mcol::delta, c::orange});
+    deltaVsResistance_->addSeries({tr("estimated (R predicted)"), &liveData->estimates(), ecol::Rpred, ecol::delta, c::blue});
     auto* loops = new QWidget(this);
     loopWindow_ = new QDoubleSpinBox(loops);
     loopWindow_->setRange(0, 86400);
@@ -57,8 +57,8 @@ StateViews::StateViews(LiveData* data, QWidget* parent) : QTabWidget(parent) {
     lrow->addWidget(loopWindow_);
     lrow->addStretch();
     ll->addLayout(lrow);
-    ll->addWidget(dv_, 1);
-    ll->addWidget(dr_, 1);
+    ll->addWidget(deltaVsVoltage_, 1);
+    ll->addWidget(deltaVsResistance_, 1);
     addTab(loops, tr("Hysteresis"));
 
     connect(trail_, &QDoubleSpinBox::valueChanged, this, [this](double s) {
@@ -66,8 +66,8 @@ StateViews::StateViews(LiveData* data, QWidget* parent) : QTabWidget(parent) {
         phase_->refresh();
     });
     connect(loopWindow_, &QDoubleSpinBox::valueChanged, this, [this](double s) {
-        dv_->setWindow(s);
-        dr_->setWindow(s);
+        deltaVsVoltage_->setWindow(s);
+        deltaVsResistance_->setWindow(s);
         refresh();
     });
 }
@@ -79,33 +79,33 @@ void StateViews::setMaterial(const SmaMaterial& m) {
 
 void StateViews::setAppearance(const ui::PlotAppearance& a) {
     phase_->setAppearance(a);
-    dv_->setAppearance(a);
-    dr_->setAppearance(a);
+    deltaVsVoltage_->setAppearance(a);
+    deltaVsResistance_->setAppearance(a);
 }
 
 void StateViews::setTimeRange(double t0, double t1) {
     phase_->setTimeRange(t0, t1);
-    dv_->setTimeRange(t0, t1);
-    dr_->setTimeRange(t0, t1);
+    deltaVsVoltage_->setTimeRange(t0, t1);
+    deltaVsResistance_->setTimeRange(t0, t1);
 }
 
 void StateViews::followLive() {
     phase_->followLive();
-    dv_->followLive();
-    dr_->followLive();
+    deltaVsVoltage_->followLive();
+    deltaVsResistance_->followLive();
 }
 
 void StateViews::refresh() {
     phase_->refresh();
-    dv_->refresh();
-    dr_->refresh();
+    deltaVsVoltage_->refresh();
+    deltaVsResistance_->refresh();
 }
 
 QStringList StateViews::exportAll(const QString& dir, const QString& ext) {
     QStringList errors;
     const QString e1 = phase_->exportTo(QDir(dir).filePath(QStringLiteral("phase-diagram.") + ext));
-    const QString e2 = dv_->exportTo(QDir(dir).filePath(QStringLiteral("displacement-vs-voltage.") + ext));
-    const QString e3 = dr_->exportTo(QDir(dir).filePath(QStringLiteral("displacement-vs-resistance.") + ext));
+    const QString e2 = deltaVsVoltage_->exportTo(QDir(dir).filePath(QStringLiteral("displacement-vs-voltage.") + ext));
+    const QString e3 = deltaVsResistance_->exportTo(QDir(dir).filePath(QStringLiteral("displacement-vs-resistance.") + ext));
     for (const QString& e : {e1, e2, e3})
         if (!e.isEmpty()) errors << e;
     return errors;

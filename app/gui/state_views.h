@@ -23,10 +23,10 @@ class LiveData;
 class StateViews : public QTabWidget {
     Q_OBJECT
 public:
-    explicit StateViews(LiveData* data, QWidget* parent = nullptr);
+    explicit StateViews(LiveData* liveData, QWidget* parent = nullptr);
     ui::PhaseDiagramView* phase() const { return phase_; }
-    ui::XyPlot* deltaVsVoltage() const { return dv_; }
-    ui::XyPlot* deltaVsResistance() const { return dr_; }
+    ui::XyPlot* deltaVsVoltage() const { return deltaVsVoltage_; }
+    ui::XyPlot* deltaVsResistance() const { return deltaVsResistance_; }
 
     void setMaterial(const SmaMaterial& m);
     void setAppearance(const ui::PlotAppearance& a);
@@ -43,7 +43,7 @@ public slots:
 
 private:
     ui::PhaseDiagramView* phase_;
-    ui::XyPlot *dv_, *dr_;
+    ui::XyPlot *deltaVsVoltage_, *deltaVsResistance_;
     QDoubleSpinBox* trail_;
     QDoubleSpinBox* loopWindow_;
     QLabel* overlap_;

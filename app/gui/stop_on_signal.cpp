@@ -9,9 +9,9 @@
 
 namespace sma::gui {
 
-StopOnSignal::StopOnSignal(MainWindow* window) : QObject(window), w_(window) {
+StopOnSignal::StopOnSignal(MainWindow* window) : QObject(window), window_(window) {
     connect(&signals_, &app::StopSignals::received, this, &StopOnSignal::onSignal);
-    connect(w_->session(), &app::SessionController::finished, this, [this] {
+    connect(window_->session(), &app::SessionController::finished, this, [this] {
         if (!exiting_) return;
         // The recording is closed (finished comes after recordingClosed): close and exit now,
         // before a scripted run's own end handler can set another status.
@@ -23,20 +23,20 @@ void StopOnSignal::closeAndExit() {
     // Closing the last window would quit() with status 0 (a posted event that can land after
     // exit(code) and overwrite it): the status is ours.
     QApplication::setQuitOnLastWindowClosed(false);
-    w_->close();
+    window_->close();
     QApplication::exit(exitCode_);
 }
 
 void StopOnSignal::stopThenExit(int code) {
     exitCode_ = code;
     exiting_ = true;
-    app::SessionController* s = w_->session();
+    app::SessionController* s = window_->session();
     if (s->isActive()) return; // finished() closes and exits
     QTimer::singleShot(0, this, [this] { closeAndExit(); });
 }
 
 void StopOnSignal::onSignal(int sig, int count) {
-    app::SessionController* s = w_->session();
+    app::SessionController* s = window_->session();
     const char* what = app::StopSignals::name(sig);
     if (count == 1) {
         std::fprintf(stderr, "smasense: %s: stopping (output to 0 V first)\n", what);
@@ -53,7 +53,7 @@ void StopOnSignal::onSignal(int sig, int count) {
 
 void StopOnSignal::onException(const std::string& what) {
     std::fprintf(stderr, "smasense: internal error: %s: emergency stop (output to 0 V)\n", what.c_str());
-    app::SessionController* s = w_->session();
+    app::SessionController* s = window_->session();
     if (s->isActive()) s->addEvent(QStringLiteral("internal error: %1").arg(QString::fromStdString(what)));
     s->emergencyStop();
     stopThenExit(3);

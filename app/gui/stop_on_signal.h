@@ -27,7 +27,7 @@ private:
     void onSignal(int sig, int count);
     void stopThenExit(int code);
     void closeAndExit();
-    MainWindow* w_;
+    MainWindow* window_;
     app::StopSignals signals_;
     int exitCode_ = 0;
     bool exiting_ = false;

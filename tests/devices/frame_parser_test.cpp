@@ -75,7 +75,7 @@ TEST(FrameParser, AcceptsByteByByteFeeding) {
 
 TEST(FrameParser, AcceptsCarriageReturnLineEndAndLowerCaseHex) {
     std::string crlf = kSample;
-    crlf.insert(crlf.size() - 1, "\r");
+    crlf.insert(crlf.end() - 1, '\r');  // one char: GCC 12 flags the C-string insert (-Wrestrict)
     std::string body = "S,00ff,0000abcd,3ff,200,1c4,000";
     std::string lower = "$" + body + "*" + toHex(crc8(body), 2) + "\n";
     FrameParser p;

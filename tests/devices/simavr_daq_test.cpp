@@ -266,7 +266,9 @@ TEST_F(SimavrDaq, UnthrottledRunStreams500HzAndNumbersEveryLoss) {
     EXPECT_GE(missing, status[0].txDrops) << "every drop the firmware counted is a gap";
     // With a clean byte stream every gap is a drop the firmware counted; once the host saw
     // corrupted bytes (a lost byte can merge two frames into one rejected line) only the above holds.
-    if (rejected == 0) EXPECT_EQ(missing, status[0].txDrops) << "every gap is a drop the firmware counted";
+    if (rejected == 0) {
+        EXPECT_EQ(missing, status[0].txDrops) << "every gap is a drop the firmware counted";
+    }
     EXPECT_LE(rejected, 10u);
     std::printf("[ info ] unthrottled: %.2f s simulated in 0.8 s wall (%.1fx real time), %zu samples, "
                 "%u dropped by the firmware\n",

@@ -266,10 +266,10 @@ json::Value ParameterSetEditor::formJson() const {
             // Text that is not a number goes in as a string, so core names the field.
             if (NumberEdit::parse(n->text(), d)) *target = json::Value(d);
             else *target = json::Value(n->text().toStdString());
-        } else if (auto* c = qobject_cast<QCheckBox*>(f.editor)) {
-            *target = json::Value(c->isChecked());
-        } else if (auto* c = qobject_cast<QComboBox*>(f.editor)) {
-            *target = json::Value(c->currentText().toStdString());
+        } else if (auto* box = qobject_cast<QCheckBox*>(f.editor)) {
+            *target = json::Value(box->isChecked());
+        } else if (auto* combo = qobject_cast<QComboBox*>(f.editor)) {
+            *target = json::Value(combo->currentText().toStdString());
         } else if (auto* e = qobject_cast<QLineEdit*>(f.editor)) {
             *target = json::Value(e->text().toStdString());
         }

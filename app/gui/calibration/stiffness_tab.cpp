@@ -228,11 +228,11 @@ void StiffnessTab::plot() {
     residChart_->clear();
     if (!fit_) return;
     const auto& f = *fit_;
-    QList<QPointF> data, resid;
+    QList<QPointF> pairs, resid;
     double lo = INFINITY, hi = -INFINITY;
     for (std::size_t i = 0; i < f.n; ++i) {
         const double fitted = f.force_N[i] * f.compliance_mm_per_N + f.delta0_mm;
-        data << QPointF(f.force_N[i], fitted + f.residuals_mm[i]);
+        pairs << QPointF(f.force_N[i], fitted + f.residuals_mm[i]);
         resid << QPointF(f.force_N[i], f.residuals_mm[i]);
         lo = std::min(lo, f.force_N[i]);
         hi = std::max(hi, f.force_N[i]);
@@ -240,7 +240,7 @@ void StiffnessTab::plot() {
     fitChart_->addLine(tr("fit, Ks %1 N/mm").arg(f.Ks_N_per_mm, 0, 'f', 4),
                        {QPointF(lo, lo * f.compliance_mm_per_N + f.delta0_mm), QPointF(hi, hi * f.compliance_mm_per_N + f.delta0_mm)},
                        ui::colors::blue);
-    fitChart_->addPoints(tr("pairs"), data, ui::colors::orange);
+    fitChart_->addPoints(tr("pairs"), pairs, ui::colors::orange);
     fitChart_->rescale();
     residChart_->addLine(QString(), {QPointF(lo, 0), QPointF(hi, 0)}, ui::colors::black, Qt::DashLine);
     residChart_->addPoints(tr("residual"), resid, ui::colors::vermillion);
