@@ -23,7 +23,10 @@
 namespace sma::est {
 
 // The parameter spreads default to the parameter set's (ParameterUncertainty, one place);
-// SelfsenseOptions sets them from the set in use.
+// SelfsenseOptions sets them from the set in use. The drifts below are a standalone
+// filter's defaults, not the selfsense hypotheses' values: SelfsenseOptions
+// (selfsense_estimator.cpp) sets qT, qLnAh, qLnAc and qTBoost per hypothesis (A: 1e-4, 1e-8,
+// 1e-8, 0.5; docs/decisions.md, entries 5 and 8) and keeps the other fields as given here.
 struct ManifoldPriors {
     double T_sd_C = 0.5;
     double lnAh_sd = ParameterUncertainty{}.h_rel_sd;    // h within about ±20 %

@@ -167,8 +167,10 @@ TEST(FrameParser, DiscardsOverlongLinesUpToTheNextFrame) {
 TEST(FrameParser, AcceptsAFrameOfExactlyTheMaximumLength) {
     // body + '$' + '*' + CC + '\n' == kMaxFrameBytes
     std::string body = "T,1";
-    for (int i = 0; i < 5; ++i) body += "," + std::string(kMaxFieldChars, '1');
-    body += "," + std::string(kMaxFrameBytes - 5 - body.size() - 1, '2');
+    // Appended piece by piece: GCC 12 reports a false -Wrestrict for "," + std::string&&.
+    for (int i = 0; i < 5; ++i) body.append(",").append(kMaxFieldChars, '1');
+    body += ',';
+    body.append(kMaxFrameBytes - 5 - body.size(), '2');
     std::string frame = "$" + body + "*" + toHex(crc8(body), 2) + "\n";
     ASSERT_EQ(frame.size(), kMaxFrameBytes);
     FrameParser p;
