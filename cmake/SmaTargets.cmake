@@ -4,10 +4,12 @@
 # (PRIVATE); third-party headers (Eigen, Qt, GoogleTest, Google Benchmark) come in as
 # SYSTEM include directories, so the flags judge only our sources. SMA_WERROR (the `ci`
 # preset) turns every warning into an error.
+# (Our targets are C and C++ only; the AVR firmware is built by custom commands.)
 add_library(sma_warnings INTERFACE)
-target_compile_options(sma_warnings INTERFACE
-  $<$<COMPILE_LANGUAGE:CXX,C>:-Wall -Wextra -Wpedantic -Wshadow>
-  $<$<AND:$<BOOL:${SMA_WERROR}>,$<COMPILE_LANGUAGE:CXX,C>>:-Werror>)
+target_compile_options(sma_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+if(SMA_WERROR)
+  target_compile_options(sma_warnings INTERFACE -Werror)
+endif()
 
 # sma_include_root(<target> <scope> [SYSTEM] [BASE <dir>] <folder>...): make each <folder>
 # (a path under BASE, default the source root; e.g. "devices" or "app/session")
