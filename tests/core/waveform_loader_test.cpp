@@ -52,8 +52,8 @@ INSTANTIATE_TEST_SUITE_P(All, BuiltinWaveforms,
                                            Builtin{"square-10s", "square", 60, 6.2},
                                            Builtin{"square-5s", "square", 60, 6.2},
                                            Builtin{"square-2s", "square", 30, 6.2}),
-                         [](const auto& info) {
-                             std::string n = info.param.name;
+                         [](const auto& paramInfo) {  // "info" is the macro's own parameter
+                             std::string n = paramInfo.param.name;
                              for (char& c : n)
                                  if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
                              return n;
