@@ -9,7 +9,16 @@ add_custom_command(OUTPUT ${SMA_EMBEDDED}
   DEPENDS ${SMA_RESOURCE_FILES} ${PROJECT_SOURCE_DIR}/cmake/EmbedResources.cmake
   COMMENT "Embedding builtin parameter sets and waveforms")
 add_library(smacore STATIC ${SMA_CORE_SOURCES} ${SMA_EMBEDDED})
-target_include_directories(smacore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(smacore PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json Boost::headers)
+# Includes are spelled from core/ ("model/sma_model.h"): the include root holds one link
+# per core folder.
+file(GLOB sma_core_entries RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+set(sma_core_folders)
+foreach(entry ${sma_core_entries})
+  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${entry})
+    list(APPEND sma_core_folders ${entry})
+  endif()
+endforeach()
+sma_include_root(smacore PUBLIC BASE ${CMAKE_CURRENT_SOURCE_DIR} ${sma_core_folders})
+target_link_libraries(smacore PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json Boost::headers sma_warnings)
 target_compile_definitions(smacore PRIVATE SMA_APP_VERSION="${PROJECT_VERSION}")
 set_target_properties(smacore PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -29,6 +29,16 @@ TEST(Crc8, MatchesTheDocumentedCheckValue) {
     EXPECT_EQ(encodeFrame('K', 1, {}), "$K,0001*" + toHex(crc8("K,0001"), 2) + "\n");
 }
 
+// The catalogue's check value of the variant (poly 0x07, init 0, no reflection, no final
+// XOR: CRC-8/SMBUS in the CRC catalogue) over the ASCII digits "123456789". A CRC that
+// differs from avr-libc's _crc8_ccitt_update in any parameter gives another value.
+static_assert(crc8("123456789") == 0xF4);
+
+TEST(Crc8, MatchesTheCatalogueCheckValueOfCrc8Smbus) {
+    EXPECT_EQ(crc8("123456789"), 0xF4);
+    EXPECT_EQ(crc8(""), 0x00);  // init 0, no final XOR
+}
+
 TEST(FrameParser, DecodesTypeSequenceAndFields) {
     FrameParser p;
     auto frames = parseAll(p, kSample);
@@ -65,7 +75,7 @@ TEST(FrameParser, AcceptsByteByByteFeeding) {
 
 TEST(FrameParser, AcceptsCarriageReturnLineEndAndLowerCaseHex) {
     std::string crlf = kSample;
-    crlf.insert(crlf.size() - 1, "\r");
+    crlf.insert(crlf.end() - 1, '\r');  // one char: GCC 12 flags the C-string insert (-Wrestrict)
     std::string body = "S,00ff,0000abcd,3ff,200,1c4,000";
     std::string lower = "$" + body + "*" + toHex(crc8(body), 2) + "\n";
     FrameParser p;
@@ -157,8 +167,10 @@ TEST(FrameParser, DiscardsOverlongLinesUpToTheNextFrame) {
 TEST(FrameParser, AcceptsAFrameOfExactlyTheMaximumLength) {
     // body + '$' + '*' + CC + '\n' == kMaxFrameBytes
     std::string body = "T,1";
-    for (int i = 0; i < 5; ++i) body += "," + std::string(kMaxFieldChars, '1');
-    body += "," + std::string(kMaxFrameBytes - 5 - body.size() - 1, '2');
+    // Appended piece by piece: GCC 12 reports a false -Wrestrict for "," + std::string&&.
+    for (int i = 0; i < 5; ++i) body.append(",").append(kMaxFieldChars, '1');
+    body += ',';
+    body.append(kMaxFrameBytes - 5 - body.size(), '2');
     std::string frame = "$" + body + "*" + toHex(crc8(body), 2) + "\n";
     ASSERT_EQ(frame.size(), kMaxFrameBytes);
     FrameParser p;
