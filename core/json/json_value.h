@@ -22,12 +22,17 @@ using Array = std::vector<Value>;
 using Member = std::pair<std::string, Value>;
 using Object = std::vector<Member>; // insertion order kept; keys unique
 
+// GCC's -Wshadow takes the scoped enumerators Array and Object for shadows of the aliases above,
+// although Type::Array can never hide sma::json::Array; the names are JSON's own, so they stay.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wshadow"
 enum class Type { Null, Bool, Number, String, Array, Object };
+#pragma GCC diagnostic pop
 
 // Thrown by parse(): 1-based line and column of the offending character.
 struct ParseError : std::runtime_error {
-    ParseError(const std::string& what, int line, int column)
-        : std::runtime_error(what), line(line), column(column) {}
+    ParseError(const std::string& what, int atLine, int atColumn)
+        : std::runtime_error(what), line(atLine), column(atColumn) {}
     int line;
     int column;
 };
