@@ -16,6 +16,16 @@
 
 namespace sma::gui {
 
+QList<QPointF> decimatedPoints(const std::vector<double>& t, const std::vector<double>& y, std::size_t maxPoints) {
+    QList<QPointF> pts;
+    const std::size_t n = std::min(t.size(), y.size());
+    const std::size_t stride = std::max<std::size_t>(1, (n + maxPoints - 1) / std::max<std::size_t>(1, maxPoints));
+    for (std::size_t i = 0; i < n; i += stride)
+        if (std::isfinite(y[i])) pts << QPointF(t[i], y[i]);
+    return pts;
+}
+
+
 namespace {
 QAbstractAxis* makeAxis(bool log, const QString& title) {
     QAbstractAxis* a;

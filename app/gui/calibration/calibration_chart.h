@@ -21,6 +21,11 @@ class QXYSeries;
 
 namespace sma::gui {
 
+// (t, y) as chart points, every k-th sample so that at most maxPoints remain (a 60 s recording has
+// 6000 samples; a chart needs no more than its pixels), non-finite y left out.
+QList<QPointF> decimatedPoints(const std::vector<double>& t, const std::vector<double>& y,
+                               std::size_t maxPoints = 3000);
+
 class CalibrationChart : public QChartView {
     Q_OBJECT
 public:

@@ -28,16 +28,7 @@
 namespace sma::gui {
 
 namespace {
-constexpr std::size_t kMaxOverlayPoints = 3000;  // per series; a 60 s recording has 6000 samples
 constexpr int kRedrawMs = 100;                   // live objective: at most 10 redraws a second
-
-QList<QPointF> series(const std::vector<double>& t, const std::vector<double>& y) {
-    QList<QPointF> pts;
-    const std::size_t n = std::min(t.size(), y.size());
-    const std::size_t stride = std::max<std::size_t>(1, (n + kMaxOverlayPoints - 1) / kMaxOverlayPoints);
-    for (std::size_t i = 0; i < n; i += stride) pts << QPointF(t[i], y[i]);
-    return pts;
-}
 
 QString sci(double v) { return std::isfinite(v) ? QString::number(v, 'g', 4) : QStringLiteral("–"); }
 } // namespace
@@ -156,7 +147,7 @@ bool HeatFitTab::openRecording(const QString& path) {
         msg_->showError(QString::fromStdString(e.what()));
         return false;
     }
-    overlay_->addLine(tr("measured"), series(input_->t_s, input_->delta_meas_mm), ui::colors::orange);
+    overlay_->addLine(tr("measured"), decimatedPoints(input_->t_s, input_->delta_meas_mm), ui::colors::orange);
     overlay_->rescale();
     msg_->showInfo(tr("%1 samples, %2 s; choose the set and Run fit")
                        .arg(input_->t_s.size())
@@ -287,9 +278,9 @@ void HeatFitTab::plotOverlay() {
     overlay_->clear();
     if (!result_) return;
     const auto& r = *result_;
-    overlay_->addLine(tr("measured"), series(r.t_s, r.delta_meas_mm), ui::colors::orange);
-    overlay_->addLine(tr("model before"), series(r.t_s, r.delta_before_mm), ui::colors::black, Qt::DashLine);
-    overlay_->addLine(tr("model after"), series(r.t_s, r.delta_after_mm), ui::colors::blue);
+    overlay_->addLine(tr("measured"), decimatedPoints(r.t_s, r.delta_meas_mm), ui::colors::orange);
+    overlay_->addLine(tr("model before"), decimatedPoints(r.t_s, r.delta_before_mm), ui::colors::black, Qt::DashLine);
+    overlay_->addLine(tr("model after"), decimatedPoints(r.t_s, r.delta_after_mm), ui::colors::blue);
     overlay_->rescale();
 }
 

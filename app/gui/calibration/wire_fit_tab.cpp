@@ -28,16 +28,6 @@
 namespace sma::gui {
 
 namespace {
-constexpr std::size_t kMaxOverlayPoints = 3000;  // per series
-
-QList<QPointF> series(const std::vector<double>& t, const std::vector<double>& y) {
-    QList<QPointF> pts;
-    const std::size_t n = std::min(t.size(), y.size());
-    const std::size_t stride = std::max<std::size_t>(1, (n + kMaxOverlayPoints - 1) / kMaxOverlayPoints);
-    for (std::size_t i = 0; i < n; i += stride)
-        if (std::isfinite(y[i])) pts << QPointF(t[i], y[i]);
-    return pts;
-}
 
 QString sci(double v) { return std::isfinite(v) ? QString::number(v, 'g', 4) : QStringLiteral("–"); }
 QString modelText(ResistivityModel m) {
@@ -159,8 +149,8 @@ bool WireFitTab::openRecordings(const QStringList& paths) {
     }
     inputs_ = inputs;
     const auto& first = inputs_->front();
-    resistance_->addLine(tr("measured"), series(first.t_s, first.R_meas_ohm), ui::colors::orange);
-    displacement_->addLine(tr("measured"), series(first.t_s, first.delta_meas_mm), ui::colors::orange);
+    resistance_->addLine(tr("measured"), decimatedPoints(first.t_s, first.R_meas_ohm), ui::colors::orange);
+    displacement_->addLine(tr("measured"), decimatedPoints(first.t_s, first.delta_meas_mm), ui::colors::orange);
     resistance_->rescale();
     displacement_->rescale();
     msg_->showInfo(tr("%n recording(s); choose the set and Run fit", nullptr, int(inputs_->size())));
@@ -274,12 +264,12 @@ void WireFitTab::plotOverlay() {
     displacement_->clear();
     if (!result_) return;
     const auto& o = result_->overlay;
-    resistance_->addLine(tr("measured"), series(o.t_s, o.R_meas), ui::colors::orange);
-    resistance_->addLine(tr("model before"), series(o.t_s, o.R_before), ui::colors::black, Qt::DashLine);
-    resistance_->addLine(tr("model after"), series(o.t_s, o.R_after), ui::colors::blue);
-    displacement_->addLine(tr("measured"), series(o.t_s, o.delta_meas), ui::colors::orange);
-    displacement_->addLine(tr("model before"), series(o.t_s, o.delta_before), ui::colors::black, Qt::DashLine);
-    displacement_->addLine(tr("model after"), series(o.t_s, o.delta_after), ui::colors::blue);
+    resistance_->addLine(tr("measured"), decimatedPoints(o.t_s, o.R_meas), ui::colors::orange);
+    resistance_->addLine(tr("model before"), decimatedPoints(o.t_s, o.R_before), ui::colors::black, Qt::DashLine);
+    resistance_->addLine(tr("model after"), decimatedPoints(o.t_s, o.R_after), ui::colors::blue);
+    displacement_->addLine(tr("measured"), decimatedPoints(o.t_s, o.delta_meas), ui::colors::orange);
+    displacement_->addLine(tr("model before"), decimatedPoints(o.t_s, o.delta_before), ui::colors::black, Qt::DashLine);
+    displacement_->addLine(tr("model after"), decimatedPoints(o.t_s, o.delta_after), ui::colors::blue);
     resistance_->rescale();
     displacement_->rescale();
 }
