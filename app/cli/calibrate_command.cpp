@@ -549,6 +549,34 @@ void printWireFit(const cal::WireFitResult& r, const std::string& out) {
               << "  written              " << out << "\n";
 }
 
+// Each --in file as fit input (warnings to stderr); first: the first recording, for its system.
+std::vector<cal::WireFitInput> readWireInputs(const std::vector<std::string>& files, std::optional<Recording>& first) {
+    std::vector<cal::WireFitInput> inputs;
+    for (const auto& file : files) {
+        Recording rec = readRecording(file);
+        for (const auto& w : rec.warnings) std::cerr << "warning: " << w << "\n";
+        inputs.push_back(cal::wireFitInputFromRecording(rec));
+        if (!first) {
+            rec.data.clear();  // only the metadata is kept
+            first = std::move(rec);
+        }
+    }
+    return inputs;
+}
+
+// --fix: every key must be a parameter the fit knows (UsageError listing them otherwise).
+std::vector<std::string> fixedKeys(const std::string& list, const std::string& cmd) {
+    const std::vector<std::string> fixed = splitKeys(list);
+    const auto& keys = cal::wireParamKeys();
+    for (const auto& k : fixed) {
+        if (std::find(keys.begin(), keys.end(), k) != keys.end()) continue;
+        std::string known;
+        for (const auto& x : keys) known += (known.empty() ? "" : ", ") + x;
+        throw UsageError(cmd + ": --fix: unknown parameter '" + k.substr(0, 40) + "' (one of: " + known + ")");
+    }
+    return fixed;
+}
+
 int wire(const Args& argsIn) {
     const std::string cmd = "smasense-cli calibrate wire";
     Args args = argsIn;
@@ -577,7 +605,7 @@ int wire(const Args& argsIn) {
     const std::string out = ap.get("out");
     cal::checkCalibratedOutput(out, paramsSpec, ap.isSet("force"));
     cal::WireFitOptions o;
-    o.fixed = splitKeys(ap.get("fix"));
+    o.fixed = fixedKeys(ap.get("fix"), cmd);
     o.extraStarts = static_cast<int>(ap.integer("starts"));
     if (o.extraStarts < 0 || o.extraStarts > 16) throw UsageError(cmd + ": --starts must be in [0, 16]");
     for (const auto& k : o.fixed) {
@@ -600,14 +628,8 @@ int wire(const Args& argsIn) {
     } else if (model != "choose") {
         throw UsageError(cmd + ": --model must be choose, mixture or modified");
     }
-    std::vector<cal::WireFitInput> inputs;
     std::optional<Recording> first;
-    for (const auto& file : ins) {
-        const Recording rec = readRecording(file);
-        for (const auto& w : rec.warnings) std::cerr << "warning: " << w << "\n";
-        inputs.push_back(cal::wireFitInputFromRecording(rec));
-        if (!first) first = rec;
-    }
+    const std::vector<cal::WireFitInput> inputs = readWireInputs(ins, first);
     o.system = systemOf(ap, &*first, cmd);
     ProgressBar bar("wire fit");
     cal::CalibrationControl control;

@@ -287,20 +287,10 @@ LmOutcome levenbergMarquardt(const WireProblem& pr, Eigen::VectorXd z, const Wir
     return out;
 }
 
-WireModelFit fitModel(const std::vector<WireFitInput>& in, const MaterialParams& p, const WireFitOptions& o,
-                      ResistivityModel model, const CalibrationControl& control, int modelIndex, int models) {
-    WireProblem pr(in, p, o, model, control);
-    if (pr.n() == 0) throw std::invalid_argument("calibrate wire: every parameter is fixed: nothing to fit");
-    WireModelFit f;
-    f.model = model;
-    int runs = 0;
-    const Eigen::VectorXd z0 = Eigen::VectorXd::Zero(pr.n());
-    {
-        const Eigen::VectorXd r0 = pr.residuals(z0);
-        if (r0.size() == 0) throw std::runtime_error("calibrate wire: the model does not run at the set's values");
-        f.rmseR_before_ohm = pr.rmsR(r0);
-        f.rmseDelta_before_mm = pr.rmsDelta(r0);
-    }
+// The two passes from the set: the first with the stated noise, the second with the noise the
+// first one's residuals show.
+LmOutcome fitFromTheSet(WireProblem& pr, const WireFitOptions& o, const CalibrationControl& control, int modelIndex,
+                        int models, WireModelFit& f, int& runs) {
     LmOutcome lm;
     for (int pass = 0; pass < 2; ++pass) {
         auto progress = [&](int it, double cost) {
@@ -313,17 +303,20 @@ WireModelFit fitModel(const std::vector<WireFitInput>& in, const MaterialParams&
             cp.fraction = std::min(1.0, (double(cp.stage - 1) + double(it) / o.maxIterations) / cp.stages);
             control.report(cp);
         };
-        lm = levenbergMarquardt(pr, pass == 0 ? z0 : lm.z, o, runs, control, progress);
+        lm = levenbergMarquardt(pr, pass == 0 ? Eigen::VectorXd::Zero(pr.n()) : lm.z, o, runs, control, progress);
         f.iterations += lm.iterations;
         if (pass == 0) pr.reestimateNoise(lm.r);
     }
-    // Other starts, one prior sd away in a fixed pattern of directions: a full and a partial cycle
-    // leave ridges along which a resistivity trades against the series resistance, or h against
-    // Cv and the temperatures. The local curvature at one mode cannot show a second, equally good
-    // mode; the starts can, and the intervals then cover every mode that fits as well (a cost
-    // within kEqualCost of the best).
-    constexpr double kEqualCost = 9.0;
-    std::vector<LmOutcome> modes{lm};
+    return lm;
+}
+
+// Other starts, one prior sd away in a fixed pattern of directions: a full and a partial cycle
+// leave ridges along which a resistivity trades against the series resistance, or h against Cv
+// and the temperatures. The local curvature at one mode cannot show a second, equally good mode;
+// the starts can. Returns every mode found, the first the one from the set.
+std::vector<LmOutcome> otherStarts(const WireProblem& pr, LmOutcome fromSet, const WireFitOptions& o,
+                                   const CalibrationControl& control, WireModelFit& f, int& runs) {
+    std::vector<LmOutcome> modes{std::move(fromSet)};
     for (int s = 0; s < o.extraStarts; ++s) {
         Eigen::VectorXd zs(pr.n());
         for (int j = 0; j < pr.n(); ++j) {
@@ -334,35 +327,32 @@ WireModelFit fitModel(const std::vector<WireFitInput>& in, const MaterialParams&
         f.iterations += m.iterations;
         modes.push_back(std::move(m));
     }
-    std::size_t bestMode = 0;
-    for (std::size_t k = 1; k < modes.size(); ++k)
-        if (modes[k].r.squaredNorm() < modes[bestMode].r.squaredNorm()) bestMode = k;
-    lm = modes[bestMode];
-    // Σ = (JᵀJ)⁻¹ at the mode: J is whitened and has the prior's rows, so it has full rank.
-    const Eigen::MatrixXd A = lm.J.transpose() * lm.J;
+    return modes;
+}
+
+// Σ = (JᵀJ)⁻¹ at the best mode (J is whitened and has the prior's rows, so it has full rank),
+// widened on the diagonal by the spread of every mode whose cost is within kEqualCost of it.
+Eigen::MatrixXd posteriorCovariance(const WireProblem& pr, const std::vector<LmOutcome>& modes, const LmOutcome& best,
+                                    WireModelFit& f) {
+    constexpr double kEqualCost = 9.0;
+    const Eigen::MatrixXd A = best.J.transpose() * best.J;
     Eigen::MatrixXd cov = A.ldlt().solve(Eigen::MatrixXd::Identity(pr.n(), pr.n()));
-    const double bestCost = lm.r.squaredNorm();
+    const double bestCost = best.r.squaredNorm();
     for (const LmOutcome& m : modes) {
         if (m.r.squaredNorm() > bestCost + kEqualCost) continue;
         ++f.equalModes;
         for (int j = 0; j < pr.n(); ++j) {
-            const double d = m.z[j] - lm.z[j];
-            cov(j, j) = std::max(cov(j, j), cov(j, j) + d * d);  // the modes' spread on top of the local sd
+            const double d = m.z[j] - best.z[j];
+            cov(j, j) += d * d;  // the modes' spread on top of the local sd
         }
     }
-    f.sR_ohm = pr.sR();
-    f.sDelta_mm = pr.sDelta();
-    f.rmseR_after_ohm = pr.rmsR(lm.r);
-    f.rmseDelta_after_mm = pr.rmsDelta(lm.r);
-    f.maxDelta_after_mm = pr.maxDelta(lm.r);
-    f.converged = lm.converged;
-    f.runs = runs;
-    // Laplace: ln Z = ln L(mode) + ln prior(mode) + ½ ln det(2π Σ); the constants common to both
-    // resistivity models (2π, the prior's normalisation) are left out.
-    const double logDetCov = -A.ldlt().vectorD().array().log().sum();
-    f.logEvidence = -0.5 * lm.r.squaredNorm() - double(pr.samplesR()) * std::log(pr.sR()) -
-                    double(pr.samplesDelta()) * std::log(pr.sDelta()) + 0.5 * logDetCov;
-    const std::vector<double> x = pr.full(lm.z);
+    return cov;
+}
+
+// Every parameter of the fit: value, interval, spreads, identified or not.
+void describeParameters(const WireProblem& pr, const MaterialParams& p, const WireFitOptions& o, const LmOutcome& best,
+                        const Eigen::MatrixXd& cov, WireModelFit& f) {
+    const std::vector<double> x = pr.full(best.z);
     for (int i = 0; i < kWireParams; ++i) {
         WireParameter w;
         w.key = kInfo[i].key;
@@ -376,17 +366,54 @@ WireModelFit fitModel(const std::vector<WireFitInput>& in, const MaterialParams&
             const auto j = Eigen::Index(it - pr.freeParams().begin());
             w.posteriorSd = std::sqrt(std::max(0.0, cov(j, j)));
         }
-        w.fitted = valueOf(w.start, i, x[std::size_t(i)]);
+        const double xi = x[std::size_t(i)];
+        w.fitted = valueOf(w.start, i, xi);
+        w.lo95 = valueOf(w.start, i, xi - 1.96 * w.posteriorSd);
+        w.hi95 = valueOf(w.start, i, xi + 1.96 * w.posteriorSd);
         if (i == kRseries) {  // as wireAt applies it: leads cannot subtract
             w.fitted = std::max(0.0, w.fitted);
             w.lo95 = std::max(0.0, w.lo95);
             w.hi95 = std::max(0.0, w.hi95);
         }
-        w.lo95 = valueOf(w.start, i, x[std::size_t(i)] - 1.96 * w.posteriorSd);
-        w.hi95 = valueOf(w.start, i, x[std::size_t(i)] + 1.96 * w.posteriorSd);
         w.identified = !w.fixed && w.posteriorSd < 0.5 * w.priorSd;
         f.params.push_back(w);
     }
+}
+
+WireModelFit fitModel(const std::vector<WireFitInput>& in, const MaterialParams& p, const WireFitOptions& o,
+                      ResistivityModel model, const CalibrationControl& control, int modelIndex, int models) {
+    WireProblem pr(in, p, o, model, control);
+    if (pr.n() == 0) throw std::invalid_argument("calibrate wire: every parameter is fixed: nothing to fit");
+    WireModelFit f;
+    f.model = model;
+    int runs = 0;
+    {
+        const Eigen::VectorXd r0 = pr.residuals(Eigen::VectorXd::Zero(pr.n()));
+        if (r0.size() == 0) throw std::runtime_error("calibrate wire: the model does not run at the set's values");
+        f.rmseR_before_ohm = pr.rmsR(r0);
+        f.rmseDelta_before_mm = pr.rmsDelta(r0);
+    }
+    const std::vector<LmOutcome> modes =
+        otherStarts(pr, fitFromTheSet(pr, o, control, modelIndex, models, f, runs), o, control, f, runs);
+    std::size_t bestMode = 0;
+    for (std::size_t k = 1; k < modes.size(); ++k)
+        if (modes[k].r.squaredNorm() < modes[bestMode].r.squaredNorm()) bestMode = k;
+    const LmOutcome& lm = modes[bestMode];
+    const Eigen::MatrixXd cov = posteriorCovariance(pr, modes, lm, f);
+    f.sR_ohm = pr.sR();
+    f.sDelta_mm = pr.sDelta();
+    f.rmseR_after_ohm = pr.rmsR(lm.r);
+    f.rmseDelta_after_mm = pr.rmsDelta(lm.r);
+    f.maxDelta_after_mm = pr.maxDelta(lm.r);
+    f.converged = lm.converged;
+    f.runs = runs;
+    // Laplace: ln Z = ln L(mode) + ln prior(mode) + ½ ln det(2π Σ) with the local Σ; the constants
+    // common to both resistivity models (2π, the prior's normalisation) are left out.
+    const Eigen::MatrixXd A = lm.J.transpose() * lm.J;
+    const double logDetCov = -A.ldlt().vectorD().array().log().sum();
+    f.logEvidence = -0.5 * lm.r.squaredNorm() - double(pr.samplesR()) * std::log(pr.sR()) -
+                    double(pr.samplesDelta()) * std::log(pr.sDelta()) + 0.5 * logDetCov;
+    describeParameters(pr, p, o, lm, cov, f);
     return f;
 }
 
