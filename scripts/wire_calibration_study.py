@@ -80,8 +80,8 @@ def main():
     print('command: scripts/wire_calibration_study.py --seeds %d' % a.seeds)
     print('| wire | selfsense, builtin set: RMSE / max mm | open loop RMSE | selfsense, calibrated: RMSE / max mm | ±2σ (calibrated, worst) | resistance model | not identified |')
     print('|---|---|---|---|---|---|---|')
-    for name, edit in CASES:
-        tag = ''.join(c if c.isalnum() else '_' for c in name)
+    for index, (name, edit) in enumerate(CASES):
+        tag = '%02d' % index  # names such as 'rhoA +1 %' and 'rhoA -1 %' would share a file name
         plant = json.load(open(BASE))
         plant['name'] = 'wire-' + tag
         edit(plant)
