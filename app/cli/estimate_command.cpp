@@ -112,14 +112,8 @@ void printTable(const std::string& inPath, const std::string& paramsLabel, Syste
     }
 }
 
-} // namespace
 
-int estimateCommand(const Args& args) {
-    ArgParser ap("smasense-cli estimate",
-                 "Runs a state estimator (or all of them) over a recording - measured or simulated - and\n"
-                 "scores the displacement it infers from the resistance against the laser (and the truth\n"
-                 "columns when the recording has them). 'openloop' is the model with no measurement: a\n"
-                 "filter that does not beat it did not help.");
+void declareEstimateOptions(ArgParser& ap) {
     ap.option("in", "rec.csv", "recording to read");
     ap.option("filter", "name|all", "selfsense (recommended), ekf-implicit, ekf-explicit, ukf, ekf-varq, ekf-aug, "
                                     "openloop, or all",
@@ -132,61 +126,118 @@ int estimateCommand(const Args& args) {
     ap.option("out", "est.csv", "write the estimates (one filter; with --filter all, the first)");
     ap.flag("regenerate-sigma", "ukf: regenerate sigma points for the measurement update");
     ap.flag("json", "print the metrics as one JSON object");
-    if (!ap.parse(args)) return kOk;
+}
 
-    const std::string inPath = ap.get("in");
+// What every filter of one `estimate` runs on.
+struct EstimateJob {
+    std::string inPath, paramsLabel;
     Recording rec;
     est::EstimationInput input;
-    try {
-        rec = readRecording(inPath);
-        input = est::estimationInput(rec);
-    } catch (const std::exception& e) {
-        std::cerr << "error: " << e.what() << "\n";
-        return kInputError;
-    }
-    for (const auto& w : rec.warnings) std::cerr << "warning: " << w << "\n";
-    for (const auto& w : input.warnings) std::cerr << "warning: " << w << "\n";
-
     MaterialParams params;
-    std::string paramsLabel;
-    try {
-        if (auto p = ap.maybe("params")) {
-            paramsLabel = *p;
-            params = loadParams(*p);
-        } else {
-            params = paramsOfRecording(rec, &paramsLabel);
-        }
-        params.validateOrThrow(paramsLabel);
-    } catch (const std::exception& e) {
-        std::cerr << "error: " << e.what() << "\n";
-        return kInputError;
-    }
     SystemKind system = SystemKind::Spring;
+    est::EstimatorSettings settings;
+};
+
+// The recording, its input channels and the filter's set; false (the message printed) on bad input.
+bool loadJob(const ArgParser& ap, EstimateJob& job) {
+    job.inPath = ap.get("in");
     try {
-        if (auto s = ap.maybe("system")) system = parseSystemKind(*s);
-        else system = systemOfRecording(rec);
+        job.rec = readRecording(job.inPath);
+        job.input = est::estimationInput(job.rec);
+        if (auto p = ap.maybe("params")) {
+            job.paramsLabel = *p;
+            job.params = loadParams(*p);
+        } else {
+            job.params = paramsOfRecording(job.rec, &job.paramsLabel);
+        }
+        job.params.validateOrThrow(job.paramsLabel);
+    } catch (const std::exception& e) {
+        for (const auto& w : job.rec.warnings) std::cerr << "warning: " << w << "\n";
+        std::cerr << "error: " << e.what() << "\n";
+        return false;
+    }
+    for (const auto& w : job.rec.warnings) std::cerr << "warning: " << w << "\n";
+    for (const auto& w : job.input.warnings) std::cerr << "warning: " << w << "\n";
+    return true;
+}
+
+// --system, --q, --r and --regenerate-sigma, defaulting to what the recording says.
+void readSettings(const ArgParser& ap, EstimateJob& job) {
+    try {
+        if (auto s = ap.maybe("system")) job.system = parseSystemKind(*s);
+        else job.system = systemOfRecording(job.rec);
     } catch (const std::invalid_argument& e) {
         throw UsageError(std::string("smasense-cli estimate: ") + e.what());
     }
-
-    est::EstimatorSettings settings;
+    est::EstimatorSettings& settings = job.settings;
     settings.q = ap.number("q");
     if (ap.has("r")) settings.r = ap.number("r");
-    else settings.r = measurementVarianceOfRecording(rec, settings.r);
+    else settings.r = measurementVarianceOfRecording(job.rec, settings.r);
     if (!(settings.q >= 0) || !(settings.r > 0)) throw UsageError("smasense-cli estimate: --q must be >= 0, --r > 0");
     settings.regenerateSigmaPoints = ap.isSet("regenerate-sigma");
+}
+
+// The --out recording of one filter: a writer and the step sink that fills it.
+std::unique_ptr<RecordingWriter> openEstimateOut(const std::string& outPath, const EstimateJob& job,
+                                                 const std::string& filter, const est::Estimator& e,
+                                                 std::vector<double>& row,
+                                                 std::function<void(size_t, const est::Estimate&)>& sink) {
+    const auto pn = e.parameterNames();
+    const std::vector<std::string> cols = estimateColumns(pn, job.input);
+    RecordingInfo info;
+    info.appVersion = SMA_APP_VERSION;
+    info.params = job.paramsLabel;
+    info.system = toString(job.system);
+    info.filter = filter + " (q " + fixed(job.settings.q, 9) + ", r " + fixed(job.settings.r, 6) + ")";
+    info.device = "offline: " + job.inPath;
+    auto writer = std::make_unique<RecordingWriter>(outPath, makeRecordingMetadata(info), cols);
+    row.resize(cols.size());
+    RecordingWriter* w = writer.get();
+    sink = [w, &row, &job, n = pn.size()](size_t k, const est::Estimate& x) {
+        w->appendRow(row.data(), fillEstimateRow(job.input, k, x, n, row));
+    };
+    return writer;
+}
+
+// One filter over the recording, with the model-adequacy monitor watching its learned parameters
+// and innovations (its warnings go into the metrics, and to stderr unless json).
+est::RunMetrics runFilter(est::Estimator& e, const EstimateJob& job, const std::string& filter,
+                          const std::function<void(size_t, const est::Estimate&)>& sink, bool json) {
+    est::ModelAdequacyMonitor monitor(job.params, e.parameterNames());
+    auto watch = [&](size_t k, const est::Estimate& x) {
+        monitor.update(job.input.t[k], x, std::isfinite(job.input.R[k]));
+        if (sink) sink(k, x);
+    };
+    est::RunMetrics m = est::runEstimator(e, job.input, watch);
+    for (const auto& w : monitor.warnings()) m.warnings.push_back(w.text);
+    if (!json)
+        for (const auto& w : monitor.warnings()) std::cerr << "warning: " << filter << ": " << w.text << "\n";
+    return m;
+}
+
+} // namespace
+
+int estimateCommand(const Args& args) {
+    ArgParser ap("smasense-cli estimate",
+                 "Runs a state estimator (or all of them) over a recording - measured or simulated - and\n"
+                 "scores the displacement it infers from the resistance against the laser (and the truth\n"
+                 "columns when the recording has them). 'openloop' is the model with no measurement: a\n"
+                 "filter that does not beat it did not help.");
+    declareEstimateOptions(ap);
+    if (!ap.parse(args)) return kOk;
+    EstimateJob job;
+    if (!loadJob(ap, job)) return kInputError;
+    readSettings(ap, job);
 
     std::vector<std::string> names;
     const std::string which = ap.get("filter");
     if (which == "all") names = est::estimatorNames();
     else names.push_back(which);
-
     std::vector<est::RunMetrics> results;
-    std::unique_ptr<RecordingWriter> writer;
     for (size_t f = 0; f < names.size(); ++f) {
         std::unique_ptr<est::Estimator> e;
         try {
-            e = est::makeEstimator(names[f], params, system, settings);
+            e = est::makeEstimator(names[f], job.params, job.system, job.settings);
         } catch (const std::invalid_argument& ex) {
             if (which == "all") {
                 std::cerr << "note: " << ex.what() << "\n";
@@ -196,42 +247,21 @@ int estimateCommand(const Args& args) {
         }
         std::function<void(size_t, const est::Estimate&)> sink;
         std::vector<double> row;
+        std::unique_ptr<RecordingWriter> writer;
         if (f == 0 && ap.maybe("out")) {
-            const auto pn = e->parameterNames();
-            const std::vector<std::string> cols = estimateColumns(pn, input);
-            RecordingInfo info;
-            info.appVersion = SMA_APP_VERSION;
-            info.params = paramsLabel;
-            info.system = toString(system);
-            info.filter = names[f] + " (q " + fixed(settings.q, 9) + ", r " + fixed(settings.r, 6) + ")";
-            info.device = "offline: " + inPath;
             try {
-                writer = std::make_unique<RecordingWriter>(*ap.maybe("out"), makeRecordingMetadata(info), cols);
+                writer = openEstimateOut(*ap.maybe("out"), job, names[f], *e, row, sink);
             } catch (const std::exception& ex) {
                 std::cerr << "error: " << ex.what() << "\n";
                 return kInputError;
             }
-            row.resize(cols.size());
-            sink = [&, n = pn.size()](size_t k, const est::Estimate& x) {
-                writer->appendRow(row.data(), fillEstimateRow(input, k, x, n, row));
-            };
         }
-        // The model-adequacy monitor watches every filter's learned parameters and innovations.
-        est::ModelAdequacyMonitor monitor(params, e->parameterNames());
-        auto watch = [&](size_t k, const est::Estimate& x) {
-            monitor.update(input.t[k], x, std::isfinite(input.R[k]));
-            if (sink) sink(k, x);
-        };
-        results.push_back(est::runEstimator(*e, input, watch));
-        for (const auto& w : monitor.warnings()) results.back().warnings.push_back(w.text);
-        if (!ap.isSet("json"))
-            for (const auto& w : monitor.warnings()) std::cerr << "warning: " << names[f] << ": " << w.text << "\n";
+        results.push_back(runFilter(*e, job, names[f], sink, ap.isSet("json")));
         if (writer) writer->close();
-        writer.reset();
     }
 
-    if (ap.isSet("json")) printJsonReport(inPath, paramsLabel, system, input, results);
-    else printTable(inPath, paramsLabel, system, settings, input, results);
+    if (ap.isSet("json")) printJsonReport(job.inPath, job.paramsLabel, job.system, job.input, results);
+    else printTable(job.inPath, job.paramsLabel, job.system, job.settings, job.input, results);
     for (const auto& m : results)
         if (m.diverged && names.size() == 1) return kRuntimeError;
     return kOk;
