@@ -84,6 +84,85 @@ app::SessionSettings settingsFrom(const ArgParser& ap) {
     return s;
 }
 
+void declareRunOptions(ArgParser& ap) {
+    for (const app::SessionOption& o : app::kSessionOptions) {
+        if (o.cliDefault) ap.option(o.name, o.valueName, o.help, o.cliDefault);
+        else ap.option(o.name, o.valueName, o.help);
+    }
+    ap.option("out", "rec.csv", "recording to write");
+    ap.flag("as-fast-as-possible", "simulated rig: no real-time pacing");
+    ap.flag("record-truth", "simulated rig (built-in or a rig file with a simulated DAQ): record the plant's truth columns (T_true_C, sigma_true_MPa, xi_true, "
+                            "xiS_true, R_true_ohm, delta_true_mm) so `estimate` can score the recording");
+    ap.flag("regenerate-sigma", "ukf: regenerate sigma points for the measurement update");
+    ap.flag("quiet", "no progress lines");
+}
+
+// SIGINT / SIGTERM / SIGHUP: the first stops the session (0 V first), a second is an emergency
+// stop; an exception anywhere is an emergency stop too. lastSignal / crashed tell the exit code.
+void connectStopPaths(app::StopSignals& stopSignals, app::GuardedApplication<QCoreApplication>& qapp,
+                      app::SessionController& session, int& lastSignal, bool& crashed) {
+    QObject::connect(&stopSignals, &app::StopSignals::received, &session, [&session, &lastSignal](int sig, int count) {
+        lastSignal = sig;
+        const char* what = app::StopSignals::name(sig);
+        if (count == 1) {
+            std::cerr << "smasense-cli run: " << what << ": stopping (output to 0 V first)\n";
+            session.addEvent(QStringLiteral("stop requested by %1").arg(QString::fromLatin1(what)));
+            session.stop();
+        } else {
+            std::cerr << "smasense-cli run: " << what << " again: emergency stop\n";
+            session.emergencyStop();
+        }
+    });
+    qapp.onException([&session, &crashed](const std::string& what) {
+        crashed = true;
+        std::cerr << "smasense-cli run: internal error: " << what << ": emergency stop (output to 0 V)\n";
+        session.addEvent(QStringLiteral("internal error: %1").arg(QString::fromStdString(what)));
+        session.emergencyStop();
+    });
+}
+
+// The session's messages and device faults on stderr, and a progress line every second.
+void connectReporting(app::SessionController& session, QTimer& progress, bool quiet) {
+    QObject::connect(&session, &app::SessionController::message, [quiet](const QString& m) {
+        if (!quiet) std::cerr << m.toStdString() << "\n";
+    });
+    QObject::connect(&session, &app::SessionController::deviceFault, [](const dev::DeviceFault& f) {
+        std::cerr << "device fault: " << f.describe().toStdString() << "\n";
+    });
+    QObject::connect(&progress, &QTimer::timeout, [&session, quiet] {
+        if (quiet) return;
+        const auto& st = session.stats();
+        std::fprintf(stderr, "t %7.2f / %.2f s  V %5.2f V  %6.1f Hz  filter %.1f us/step  NIS %s  gaps %llu\n",
+                     session.waveformTime_s(), session.duration_s(), st.applied_V, st.deviceRate_Hz, st.us_per_step,
+                     app::toString(st.nis), static_cast<unsigned long long>(st.seqGaps));
+    });
+    progress.start(1000);
+}
+
+// The end of the run: the summary on stdout, the exit code (device fault 3, a signal 128 + it).
+void connectFinish(app::SessionController& session, QCoreApplication& qapp, const int& lastSignal,
+                   const bool& crashed, int& exitCode) {
+    QObject::connect(&session, &app::SessionController::finished,
+                     [&session, &qapp, &lastSignal, &crashed, &exitCode](bool ok, const QString& reason) {
+        if (!ok) {
+            if (auto f = session.lastFault(); f && session.state() == app::SessionState::Faulted)
+                std::cerr << "error: " << f->describe().toStdString() << "; heating output set to 0 V\n";
+            else
+                std::cerr << "error: " << reason.toStdString() << "\n";
+            exitCode = kRuntimeError;
+        } else if (lastSignal != 0) {
+            exitCode = 128 + lastSignal; // an interrupted run is not a success (shell convention)
+        }
+        const auto& st = session.stats();
+        std::cout << "recording: " << session.recordingPath().toStdString() << " (" << st.rows << " rows)\n"
+                  << "session:   " << session.sessionJsonPath().toStdString() << "\n"
+                  << "samples " << st.samples << ", filtered " << st.filtered << ", lost " << st.seqGaps
+                  << ", mean NIS " << fixed(st.nisMean, 3) << ", filter " << fixed(st.us_per_step, 2) << " us/step\n";
+        if (crashed) exitCode = kRuntimeError;
+        qapp.quit();
+    });
+}
+
 } // namespace
 
 int runCommand(const Args& args) {
@@ -95,16 +174,7 @@ int runCommand(const Args& args) {
                  "of the waveform, Ctrl-C / SIGTERM / SIGHUP, and any device fault (exit status 3, with the device\n"
                  "and the time). The recording's last row shows the commanded 0 V; next to it,\n"
                  "<out>.session.json holds the parameter set, waveform, filter and rig settings.");
-    for (const app::SessionOption& o : app::kSessionOptions) {
-        if (o.cliDefault) ap.option(o.name, o.valueName, o.help, o.cliDefault);
-        else ap.option(o.name, o.valueName, o.help);
-    }
-    ap.option("out", "rec.csv", "recording to write");
-    ap.flag("as-fast-as-possible", "simulated rig: no real-time pacing");
-    ap.flag("record-truth", "simulated rig (built-in or a rig file with a simulated DAQ): record the plant's truth columns (T_true_C, sigma_true_MPa, xi_true, "
-                            "xiS_true, R_true_ohm, delta_true_mm) so `estimate` can score the recording");
-    ap.flag("regenerate-sigma", "ukf: regenerate sigma points for the measurement update");
-    ap.flag("quiet", "no progress lines");
+    declareRunOptions(ap);
     if (!ap.parse(args)) return kOk;
     if (!ap.has("out")) throw UsageError("smasense-cli run: --out rec.csv is required\n" + ap.help());
 
@@ -128,69 +198,17 @@ int runCommand(const Args& args) {
         for (const QString& p : problems) std::cerr << "error: " << p.toStdString() << "\n";
         return kInputError;
     }
-
     app::StopSignals stopSignals;
     if (!stopSignals.install()) {
         std::perror("smasense-cli run: signal pipe");
         return kRuntimeError;
     }
-    int lastSignal = 0;
-    QObject::connect(&stopSignals, &app::StopSignals::received, &session, [&](int sig, int count) {
-        lastSignal = sig;
-        const char* what = app::StopSignals::name(sig);
-        if (count == 1) {
-            std::cerr << "smasense-cli run: " << what << ": stopping (output to 0 V first)\n";
-            session.addEvent(QStringLiteral("stop requested by %1").arg(QString::fromLatin1(what)));
-            session.stop();
-        } else {
-            std::cerr << "smasense-cli run: " << what << " again: emergency stop\n";
-            session.emergencyStop();
-        }
-    });
+    int lastSignal = 0, exitCode = kOk;
     bool crashed = false;
-    qapp.onException([&](const std::string& what) {
-        crashed = true;
-        std::cerr << "smasense-cli run: internal error: " << what << ": emergency stop (output to 0 V)\n";
-        session.addEvent(QStringLiteral("internal error: %1").arg(QString::fromStdString(what)));
-        session.emergencyStop();
-    });
-
-    const bool quiet = ap.isSet("quiet");
-    QObject::connect(&session, &app::SessionController::message, [&](const QString& m) {
-        if (!quiet) std::cerr << m.toStdString() << "\n";
-    });
-    QObject::connect(&session, &app::SessionController::deviceFault, [&](const dev::DeviceFault& f) {
-        std::cerr << "device fault: " << f.describe().toStdString() << "\n";
-    });
+    connectStopPaths(stopSignals, qapp, session, lastSignal, crashed);
     QTimer progress;
-    QObject::connect(&progress, &QTimer::timeout, [&] {
-        if (quiet) return;
-        const auto& st = session.stats();
-        std::fprintf(stderr, "t %7.2f / %.2f s  V %5.2f V  %6.1f Hz  filter %.1f us/step  NIS %s  gaps %llu\n",
-                     session.waveformTime_s(), session.duration_s(), st.applied_V, st.deviceRate_Hz, st.us_per_step,
-                     app::toString(st.nis), static_cast<unsigned long long>(st.seqGaps));
-    });
-    progress.start(1000);
-
-    int exitCode = kOk;
-    QObject::connect(&session, &app::SessionController::finished, [&](bool ok, const QString& reason) {
-        if (!ok) {
-            if (auto f = session.lastFault(); f && session.state() == app::SessionState::Faulted)
-                std::cerr << "error: " << f->describe().toStdString() << "; heating output set to 0 V\n";
-            else
-                std::cerr << "error: " << reason.toStdString() << "\n";
-            exitCode = kRuntimeError;
-        } else if (lastSignal != 0) {
-            exitCode = 128 + lastSignal; // an interrupted run is not a success (shell convention)
-        }
-        const auto& st = session.stats();
-        std::cout << "recording: " << session.recordingPath().toStdString() << " (" << st.rows << " rows)\n"
-                  << "session:   " << session.sessionJsonPath().toStdString() << "\n"
-                  << "samples " << st.samples << ", filtered " << st.filtered << ", lost " << st.seqGaps
-                  << ", mean NIS " << fixed(st.nisMean, 3) << ", filter " << fixed(st.us_per_step, 2) << " us/step\n";
-        if (crashed) exitCode = kRuntimeError;
-        qapp.quit();
-    });
+    connectReporting(session, progress, ap.isSet("quiet"));
+    connectFinish(session, qapp, lastSignal, crashed, exitCode);
     QTimer::singleShot(0, &session, &app::SessionController::start);
     qapp.exec();
     return exitCode;
