@@ -27,105 +27,70 @@ std::string cell(double v, int width, const char* infText = "inf") {
 
 json::Value num(double v) { return std::isfinite(v) ? json::Value(v) : json::Value(); }  // inf -> null
 
-} // namespace
-
-int identifiabilityCommand(const Args& args) {
-    const std::string cmd = "smasense-cli identifiability";
-    ArgParser ap(cmd,
-                 "Fisher information of the resistance record about theta = [ln h-scale, ln Cv-scale, dTtr,\n"
-                 "R_s, ln Ks-scale] (the parameters selfsense learns), from central differences of the\n"
-                 "noiseless plant, and the Cramer-Rao bounds it gives: per parameter, and on the displacement\n"
-                 "RMSE (batch: the whole record; causal: the information up to each sample), for the\n"
-                 "selfsense priors and variants. Evaluated at the plant's true parameters (--params).");
-    ap.option("params", "file|builtin", "the plant's parameter set", "thesis-table-3.1");
-    ap.option("system", "spring|beam", "bias system", "spring");
-    ap.option("waveform", "file|builtin", "voltage waveform: builtin name, JSON or CSV file", "thesis-full");
-    ap.option("noise-ohm", "S", "standard deviation of the measured resistance, ohm", "0.05");
-    ap.option("rate-hz", "F", "sampling rate, Hz", "100");
-    ap.option("nominal", "file|builtin",
-              "the filter's nominal set: adds the linearised error of the Bayes estimator with each prior\n"
-              "when the plant deviates from it by theta(plant) - theta(nominal)");
-    ap.flag("json", "print the result as one JSON object");
-    if (!ap.parse(args)) return kOk;
-
-    analysis::RecordSettings rec;
-    rec.noiseR_ohm = ap.number("noise-ohm");
-    rec.rate_Hz = ap.number("rate-hz");
-    if (!(rec.noiseR_ohm > 0)) throw UsageError(cmd + ": --noise-ohm must be > 0");
-    if (!(rec.rate_Hz > 0) || rec.rate_Hz > 1e5) throw UsageError(cmd + ": --rate-hz must be in (0, 1e5]");
-    const SystemKind system = systemOption(ap, cmd);
+// What both reports print: the plant, the record, its sensitivities and the prior cases.
+struct IdentifiabilityReport {
     MaterialParams params, nominal;
+    bool haveNominal = false;
+    SystemKind system = SystemKind::Spring;
     Waveform wave;
-    const bool haveNominal = ap.has("nominal");
-    try {
-        params = loadParams(ap.get("params"));
-        params.validateOrThrow();
-        if (haveNominal) {
-            nominal = loadParams(ap.get("nominal"));
-            nominal.validateOrThrow();
-        }
-        wave = loadWaveform(ap.get("waveform"));
-    } catch (const std::exception& e) {
-        std::cerr << "error: " << e.what() << "\n";
-        return kInputError;
-    }
+    analysis::RecordSettings rec;
+    analysis::Sensitivities s;
+    analysis::ThetaVec alone, dev;
+    std::vector<analysis::PriorCase> cases;
+};
 
-    const analysis::Sensitivities s = analysis::computeSensitivities(params, system, wave, rec);
-    const analysis::ThetaVec alone = analysis::dataOnlySd(s.dR, rec.noiseR_ohm);
-    // The priors are what the filter's set says it knows: the nominal set's when one is given.
-    const auto cases = analysis::selfsensePriorCases(haveNominal ? nominal.uncertainty : params.uncertainty);
+void printIdentifiabilityJson(const IdentifiabilityReport& r) {
+    const auto& [params, nominal, haveNominal, system, wave, rec, s, alone, dev, cases] = r;
     const auto& names = analysis::thetaNames();
-    const analysis::ThetaVec dev =
-        haveNominal ? analysis::thetaBetween(nominal, params, system) : analysis::ThetaVec::Zero();
-
-    if (ap.isSet("json")) {
-        json::Value j;
-        j.set("params", params.name);
-        j.set("system", toString(system));
-        j.set("waveform", wave.name());
-        j.set("noise_ohm", rec.noiseR_ohm);
-        j.set("rate_Hz", rec.rate_Hz);
-        j.set("samples", static_cast<double>(s.t_s.size()));
-        json::Value a;
-        for (int k = 0; k < analysis::kThetaSize; ++k) a.set(names[k], num(alone(k)));
-        j.set("data_only_sd", a);
-        if (haveNominal) {
-            json::Value d;
-            for (int k = 0; k < analysis::kThetaSize; ++k) d.set(names[k], dev(k));
-            j.set("nominal", nominal.name);
-            j.set("deviation", d);
-            analysis::PriorCase open{"open-loop", "", analysis::ThetaVec::Zero()};
-            j.set("open_loop_linearised_rmse_mm",
-                  num(analysis::linearisedError(s.dR, s.dDelta, rec.noiseR_ohm, open, dev).batch_mm));
-        }
-        json::Array bounds;
-        for (const auto& c : cases) {
-            const analysis::Bound b = analysis::cramerRaoBound(s.dR, s.dDelta, rec.noiseR_ohm, c);
-            json::Value o;
-            o.set("prior", c.name);
-            o.set("description", c.description);
-            json::Value pr, sd;
-            for (int k = 0; k < analysis::kThetaSize; ++k) {
-                pr.set(names[k], num(c.sd(k)));
-                sd.set(names[k], num(b.crbSd(k)));
-            }
-            o.set("prior_sd", pr);
-            o.set("crb_sd", sd);
-            o.set("delta_rmse_bound_batch_mm", num(b.deltaBatch_mm));
-            o.set("delta_rmse_bound_causal_mm", num(b.deltaCausal_mm));
-            o.set("delta_bound_batch_max_mm", num(b.deltaBatchMax_mm));
-            if (haveNominal) {
-                const auto l = analysis::linearisedError(s.dR, s.dDelta, rec.noiseR_ohm, c, dev);
-                o.set("linearised_rmse_batch_mm", num(l.batch_mm));
-                o.set("linearised_rmse_causal_mm", num(l.causal_mm));
-            }
-            bounds.push_back(o);
-        }
-        j.set("bounds", json::Value(bounds));
-        printJson(j);
-        return kOk;
+    json::Value j;
+    j.set("params", params.name);
+    j.set("system", toString(system));
+    j.set("waveform", wave.name());
+    j.set("noise_ohm", rec.noiseR_ohm);
+    j.set("rate_Hz", rec.rate_Hz);
+    j.set("samples", static_cast<double>(s.t_s.size()));
+    json::Value a;
+    for (int k = 0; k < analysis::kThetaSize; ++k) a.set(names[k], num(alone(k)));
+    j.set("data_only_sd", a);
+    if (haveNominal) {
+        json::Value d;
+        for (int k = 0; k < analysis::kThetaSize; ++k) d.set(names[k], dev(k));
+        j.set("nominal", nominal.name);
+        j.set("deviation", d);
+        analysis::PriorCase open{"open-loop", "", analysis::ThetaVec::Zero()};
+        j.set("open_loop_linearised_rmse_mm",
+              num(analysis::linearisedError(s.dR, s.dDelta, rec.noiseR_ohm, open, dev).batch_mm));
     }
+    json::Array bounds;
+    for (const auto& c : cases) {
+        const analysis::Bound b = analysis::cramerRaoBound(s.dR, s.dDelta, rec.noiseR_ohm, c);
+        json::Value o;
+        o.set("prior", c.name);
+        o.set("description", c.description);
+        json::Value pr, sd;
+        for (int k = 0; k < analysis::kThetaSize; ++k) {
+            pr.set(names[k], num(c.sd(k)));
+            sd.set(names[k], num(b.crbSd(k)));
+        }
+        o.set("prior_sd", pr);
+        o.set("crb_sd", sd);
+        o.set("delta_rmse_bound_batch_mm", num(b.deltaBatch_mm));
+        o.set("delta_rmse_bound_causal_mm", num(b.deltaCausal_mm));
+        o.set("delta_bound_batch_max_mm", num(b.deltaBatchMax_mm));
+        if (haveNominal) {
+            const auto l = analysis::linearisedError(s.dR, s.dDelta, rec.noiseR_ohm, c, dev);
+            o.set("linearised_rmse_batch_mm", num(l.batch_mm));
+            o.set("linearised_rmse_causal_mm", num(l.causal_mm));
+        }
+        bounds.push_back(o);
+    }
+    j.set("bounds", json::Value(bounds));
+    printJson(j);
+}
 
+void printIdentifiabilityTable(const IdentifiabilityReport& r) {
+    const auto& [params, nominal, haveNominal, system, wave, rec, s, alone, dev, cases] = r;
+    const auto& names = analysis::thetaNames();
     std::cout << "Identifiability: " << params.name << ", " << toString(system) << ", waveform " << wave.name()
               << ", " << s.t_s.size() << " samples at " << fixed(rec.rate_Hz, 1) << " Hz, noise "
               << fixed(rec.noiseR_ohm, 4) << " ohm\n"
@@ -166,6 +131,61 @@ int identifiabilityCommand(const Args& args) {
         for (int k = 0; k < analysis::kThetaSize; ++k) std::cout << cell(c.sd(k), 12, "flat");
         std::cout << "   " << c.description << "\n";
     }
+}
+
+} // namespace
+
+int identifiabilityCommand(const Args& args) {
+    const std::string cmd = "smasense-cli identifiability";
+    ArgParser ap(cmd,
+                 "Fisher information of the resistance record about theta = [ln h-scale, ln Cv-scale, dTtr,\n"
+                 "R_s, ln Ks-scale] (the parameters selfsense learns), from central differences of the\n"
+                 "noiseless plant, and the Cramer-Rao bounds it gives: per parameter, and on the displacement\n"
+                 "RMSE (batch: the whole record; causal: the information up to each sample), for the\n"
+                 "selfsense priors and variants. Evaluated at the plant's true parameters (--params).");
+    ap.option("params", "file|builtin", "the plant's parameter set", "thesis-table-3.1");
+    ap.option("system", "spring|beam", "bias system", "spring");
+    ap.option("waveform", "file|builtin", "voltage waveform: builtin name, JSON or CSV file", "thesis-full");
+    ap.option("noise-ohm", "S", "standard deviation of the measured resistance, ohm", "0.05");
+    ap.option("rate-hz", "F", "sampling rate, Hz", "100");
+    ap.option("nominal", "file|builtin",
+              "the filter's nominal set: adds the linearised error of the Bayes estimator with each prior\n"
+              "when the plant deviates from it by theta(plant) - theta(nominal)");
+    ap.flag("json", "print the result as one JSON object");
+    if (!ap.parse(args)) return kOk;
+
+    IdentifiabilityReport report;
+    analysis::RecordSettings& rec = report.rec;
+    rec.noiseR_ohm = ap.number("noise-ohm");
+    rec.rate_Hz = ap.number("rate-hz");
+    if (!(rec.noiseR_ohm > 0)) throw UsageError(cmd + ": --noise-ohm must be > 0");
+    if (!(rec.rate_Hz > 0) || rec.rate_Hz > 1e5) throw UsageError(cmd + ": --rate-hz must be in (0, 1e5]");
+    const SystemKind system = report.system = systemOption(ap, cmd);
+    MaterialParams& params = report.params;
+    MaterialParams& nominal = report.nominal;
+    Waveform& wave = report.wave;
+    const bool haveNominal = report.haveNominal = ap.has("nominal");
+    try {
+        params = loadParams(ap.get("params"));
+        params.validateOrThrow();
+        if (haveNominal) {
+            nominal = loadParams(ap.get("nominal"));
+            nominal.validateOrThrow();
+        }
+        wave = loadWaveform(ap.get("waveform"));
+    } catch (const std::exception& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return kInputError;
+    }
+
+    report.s = analysis::computeSensitivities(params, system, wave, rec);
+    report.alone = analysis::dataOnlySd(report.s.dR, rec.noiseR_ohm);
+    // The priors are what the filter's set says it knows: the nominal set's when one is given.
+    report.cases = analysis::selfsensePriorCases(haveNominal ? nominal.uncertainty : params.uncertainty);
+    report.dev = haveNominal ? analysis::thetaBetween(nominal, params, system) : analysis::ThetaVec::Zero();
+
+    if (ap.isSet("json")) printIdentifiabilityJson(report);
+    else printIdentifiabilityTable(report);
     return kOk;
 }
 
