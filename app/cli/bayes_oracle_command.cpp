@@ -16,6 +16,85 @@
 
 namespace sma::cli {
 
+namespace {
+
+// What both reports print: the plant, the filter's set, the record and the oracle's result.
+struct OracleReport {
+    MaterialParams plant, nominal;
+    SystemKind system = SystemKind::Spring;
+    Waveform wave;
+    long long seed = 0;
+    analysis::RecordSettings rec;
+    analysis::OracleResult r;
+};
+
+// --out: the estimate per sample; false (the message printed) when the file cannot be written.
+bool writeOracleCsv(const std::string& path, const analysis::OracleResult& r) {
+    std::ofstream f(path);
+    f << "t_s,delta_oracle_mm,delta_true_mm,ess\n";
+    for (std::size_t k = 0; k < r.t_s.size(); ++k)
+        f << fixed(r.t_s[k], 3) << ',' << fixed(r.delta_mm[k], 6) << ',' << fixed(r.deltaTrue_mm[k], 6) << ','
+          << fixed(r.ess[k], 1) << '\n';
+    if (f.flush()) return true;
+    std::cerr << "error: " << path << ": cannot write\n";
+    return false;
+}
+
+void printOracleJson(const OracleReport& o) {
+    const auto& [plant, nominal, system, wave, seed, rec, r] = o;
+    const auto& names = analysis::thetaNames();
+    json::Value j;
+    j.set("params", plant.name);
+    j.set("nominal", nominal.name);
+    j.set("system", toString(system));
+    j.set("waveform", wave.name());
+    j.set("seed", static_cast<double>(seed));
+    j.set("noise_ohm", rec.noiseR_ohm);
+    j.set("samples", static_cast<double>(r.t_s.size()));
+    j.set("plant_runs", static_cast<double>(r.runs));
+    j.set("rmse_true_mm", r.rmse_mm);
+    j.set("max_err_true_mm", r.maxErr_mm);
+    json::Array halves;
+    halves.push_back(json::Value(r.rmseHalves_mm[0]));
+    halves.push_back(json::Value(r.rmseHalves_mm[1]));
+    j.set("rmse_true_mm_halves", json::Value(halves));
+    j.set("min_ess", r.minEss);
+    j.set("min_ess_t_s", r.minEssAt_s);
+    json::Value truth, mean, sd;
+    for (int k = 0; k < analysis::kThetaSize; ++k) {
+        truth.set(names[k], r.truth(k));
+        mean.set(names[k], r.posteriorMean(k));
+        sd.set(names[k], r.posteriorSd(k));
+    }
+    j.set("theta_true", truth);
+    j.set("posterior_mean", mean);
+    j.set("posterior_sd", sd);
+    printJson(j);
+}
+
+void printOracleTable(const OracleReport& o) {
+    const auto& [plant, nominal, system, wave, seed, rec, r] = o;
+    const auto& names = analysis::thetaNames();
+    std::cout << "Bayes oracle: plant " << plant.name << ", filter set " << nominal.name << ", "
+              << toString(system) << ", waveform " << wave.name() << ", seed " << seed << ", noise "
+              << fixed(rec.noiseR_ohm, 4) << " ohm, " << r.t_s.size() << " samples\n"
+              << "  displacement RMSE " << fixed(r.rmse_mm, 5) << " mm, max " << fixed(r.maxErr_mm, 4)
+              << " mm (halves of the final samples: " << fixed(r.rmseHalves_mm[0], 5) << " / "
+              << fixed(r.rmseHalves_mm[1], 5) << ")\n"
+              << "  " << r.runs << " plant runs; least effective sample size " << fixed(r.minEss, 1) << " at "
+              << fixed(r.minEssAt_s, 2) << " s\n"
+              << "  theta              truth   posterior mean +- sd (R_s and the stiffness: known)\n";
+    for (int k = 0; k < analysis::kThetaSize; ++k) {
+        std::string label = "  " + std::string(names[k]);
+        label.resize(18, ' ');
+        std::cout << label << " " << fixed(r.truth(k), 4) << "   " << fixed(r.posteriorMean(k), 4) << " +- "
+                  << fixed(r.posteriorSd(k), 4) << "\n";
+    }
+}
+
+} // namespace
+
+
 int bayesOracleCommand(const Args& args) {
     const std::string cmd = "smasense-cli bayes-oracle";
     ArgParser ap(cmd,
@@ -59,9 +138,13 @@ int bayesOracleCommand(const Args& args) {
     set.checkpointEvery_s = ap.number("checkpoint-dt");
     if (!(set.checkpointEvery_s >= 0.01 && set.checkpointEvery_s <= 60))
         throw UsageError(cmd + ": --checkpoint-dt must be in [0.01, 60] s");
-    const SystemKind system = systemOption(ap, cmd);
-    MaterialParams plant, nominal;
-    Waveform wave;
+    OracleReport report;
+    report.seed = seed;
+    report.rec = rec;
+    const SystemKind system = report.system = systemOption(ap, cmd);
+    MaterialParams& plant = report.plant;
+    MaterialParams& nominal = report.nominal;
+    Waveform& wave = report.wave;
     try {
         plant = loadParams(ap.get("params"));
         plant.validateOrThrow();
@@ -72,67 +155,10 @@ int bayesOracleCommand(const Args& args) {
         std::cerr << "error: " << e.what() << "\n";
         return kInputError;
     }
-    const analysis::OracleResult r =
-        analysis::bayesOracle(plant, nominal, system, wave, static_cast<std::uint64_t>(seed), rec, set);
-    const auto& names = analysis::thetaNames();
-    if (ap.has("out")) {
-        const std::string path = ap.get("out");
-        std::ofstream f(path);
-        f << "t_s,delta_oracle_mm,delta_true_mm,ess\n";
-        for (std::size_t k = 0; k < r.t_s.size(); ++k)
-            f << fixed(r.t_s[k], 3) << ',' << fixed(r.delta_mm[k], 6) << ',' << fixed(r.deltaTrue_mm[k], 6) << ','
-              << fixed(r.ess[k], 1) << '\n';
-        if (!f.flush()) {
-            std::cerr << "error: " << path << ": cannot write\n";
-            return kInputError;
-        }
-    }
-
-    if (ap.isSet("json")) {
-        json::Value j;
-        j.set("params", plant.name);
-        j.set("nominal", nominal.name);
-        j.set("system", toString(system));
-        j.set("waveform", wave.name());
-        j.set("seed", static_cast<double>(seed));
-        j.set("noise_ohm", rec.noiseR_ohm);
-        j.set("samples", static_cast<double>(r.t_s.size()));
-        j.set("plant_runs", static_cast<double>(r.runs));
-        j.set("rmse_true_mm", r.rmse_mm);
-        j.set("max_err_true_mm", r.maxErr_mm);
-        json::Array halves;
-        halves.push_back(json::Value(r.rmseHalves_mm[0]));
-        halves.push_back(json::Value(r.rmseHalves_mm[1]));
-        j.set("rmse_true_mm_halves", json::Value(halves));
-        j.set("min_ess", r.minEss);
-        j.set("min_ess_t_s", r.minEssAt_s);
-        json::Value truth, mean, sd;
-        for (int k = 0; k < analysis::kThetaSize; ++k) {
-            truth.set(names[k], r.truth(k));
-            mean.set(names[k], r.posteriorMean(k));
-            sd.set(names[k], r.posteriorSd(k));
-        }
-        j.set("theta_true", truth);
-        j.set("posterior_mean", mean);
-        j.set("posterior_sd", sd);
-        printJson(j);
-        return kOk;
-    }
-    std::cout << "Bayes oracle: plant " << plant.name << ", filter set " << nominal.name << ", "
-              << toString(system) << ", waveform " << wave.name() << ", seed " << seed << ", noise "
-              << fixed(rec.noiseR_ohm, 4) << " ohm, " << r.t_s.size() << " samples\n"
-              << "  displacement RMSE " << fixed(r.rmse_mm, 5) << " mm, max " << fixed(r.maxErr_mm, 4)
-              << " mm (halves of the final samples: " << fixed(r.rmseHalves_mm[0], 5) << " / "
-              << fixed(r.rmseHalves_mm[1], 5) << ")\n"
-              << "  " << r.runs << " plant runs; least effective sample size " << fixed(r.minEss, 1) << " at "
-              << fixed(r.minEssAt_s, 2) << " s\n"
-              << "  theta              truth   posterior mean +- sd (R_s and the stiffness: known)\n";
-    for (int k = 0; k < analysis::kThetaSize; ++k) {
-        std::string label = "  " + std::string(names[k]);
-        label.resize(18, ' ');
-        std::cout << label << " " << fixed(r.truth(k), 4) << "   " << fixed(r.posteriorMean(k), 4) << " +- "
-                  << fixed(r.posteriorSd(k), 4) << "\n";
-    }
+    report.r = analysis::bayesOracle(plant, nominal, system, wave, static_cast<std::uint64_t>(seed), rec, set);
+    if (ap.has("out") && !writeOracleCsv(ap.get("out"), report.r)) return kInputError;
+    if (ap.isSet("json")) printOracleJson(report);
+    else printOracleTable(report);
     return kOk;
 }
 
