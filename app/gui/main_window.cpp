@@ -129,6 +129,15 @@ void MainWindow::buildDocks() {
 }
 
 void MainWindow::buildMenus() {
+    buildFileMenu();
+    buildRunMenu();
+    buildCalibrateMenu();
+    buildViewMenu();
+    buildHelpMenu();
+    rebuildRecentMenu();
+}
+
+void MainWindow::buildFileMenu() {
     QMenu* file = menuBar()->addMenu(tr("&File"));
     file->addAction(tr("Open session…"), QKeySequence::Open, this, [this] {
         const QString p = QFileDialog::getOpenFileName(this, tr("Open session"), devices_->sessionDir(), tr("Sessions (*.json)"));
@@ -168,7 +177,9 @@ void MainWindow::buildMenus() {
         });
     file->addSeparator();
     file->addAction(tr("Quit"), QKeySequence::Quit, this, &QWidget::close);
+}
 
+void MainWindow::buildRunMenu() {
     QMenu* run = menuBar()->addMenu(tr("&Run"));
     run->addAction(toolbar_->startAction());
     run->addAction(toolbar_->pauseAction());
@@ -176,12 +187,15 @@ void MainWindow::buildMenus() {
     run->addAction(toolbar_->markAction());
     run->addSeparator();
     run->addAction(toolbar_->estopAction());
+}
 
+void MainWindow::buildCalibrateMenu() {
     QMenu* calibrate = menuBar()->addMenu(tr("&Calibrate"));
     const std::pair<CalibrationPanel::Tab, QString> workflows[] = {
         {CalibrationPanel::Stiffness, tr("Spring stiffness…")},     {CalibrationPanel::BeamModulus, tr("Beam modulus…")},
         {CalibrationPanel::Noise, tr("Measurement noise…")},        {CalibrationPanel::QSweep, tr("Process-noise sweep…")},
-        {CalibrationPanel::Heat, tr("Heat-transfer fit…")},         {CalibrationPanel::Temperatures, tr("Transformation temperatures…")}};
+        {CalibrationPanel::Heat, tr("Heat-transfer fit…")},         {CalibrationPanel::Temperatures, tr("Transformation temperatures…")},
+        {CalibrationPanel::Wire, tr("Wire (resistivities, resistance model, pre-stress)…")}};
     for (const auto& [tab, label] : workflows)
         calibrate->addAction(label, this, [this, tab] {
             CalibrationPanel* c = calibrationPanel();
@@ -190,7 +204,9 @@ void MainWindow::buildMenus() {
             c->raise();
             c->activateWindow();
         });
+}
 
+void MainWindow::buildViewMenu() {
     QMenu* view = menuBar()->addMenu(tr("&View"));
     view->addAction(tr("Follow all views"), QKeySequence(Qt::Key_F), views_, &LiveViews::followAll);
     QAction* dark = view->addAction(tr("Dark theme"));
@@ -226,7 +242,9 @@ void MainWindow::buildMenus() {
     view->addSeparator();
     for (QDockWidget* d : {setupDock_, stateDock_, replayDock_, analysisDock_}) view->addAction(d->toggleViewAction());
     view->addAction(tr("Reset layout"), this, [this] { restoreState(defaultState_); });
+}
 
+void MainWindow::buildHelpMenu() {
     QMenu* help = menuBar()->addMenu(tr("&Help"));
     help->addAction(tr("About"), this, [this] {
         QMessageBox::about(this, tr("About SMA SelfSense"),
@@ -236,7 +254,6 @@ void MainWindow::buildMenus() {
                               "Ctrl+M event marker · Space play/pause in replay.</p>")
                                .arg(QApplication::applicationVersion()));
     });
-    rebuildRecentMenu();
 }
 
 void MainWindow::connectSession() {

@@ -92,7 +92,12 @@ protected:
 
 private:
     void buildDocks();
-    void buildMenus();
+    void buildMenus();  // the five below, then the recent sessions
+    void buildFileMenu();
+    void buildRunMenu();
+    void buildCalibrateMenu();
+    void buildViewMenu();
+    void buildHelpMenu();
     void connectSession();
     void onState(app::SessionState s);
     void onParamsEdited(bool valid);

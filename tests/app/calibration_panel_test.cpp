@@ -290,16 +290,21 @@ TEST(CalibrationPanel, TemperaturesTabPreviewsTheOverlapAndWritesANewSet) {
 TEST(CalibrationPanel, MainWindowOpensItFromTheCalibrateMenu) {
     QTemporaryDir dir;
     sma::gui::MainWindow w(dir.filePath("prefs.ini"));
-    QAction* heat = nullptr;
+    QAction *heat = nullptr, *wire = nullptr;
     for (QAction* m : w.menuBar()->actions())
         if (m->menu() && m->text().remove('&') == "Calibrate")
-            for (QAction* a : m->menu()->actions())
+            for (QAction* a : m->menu()->actions()) {
                 if (a->text().startsWith("Heat")) heat = a;
+                if (a->text().startsWith("Wire")) wire = a;
+            }
     ASSERT_NE(heat, nullptr);
     heat->trigger();
     ASSERT_NE(w.calibrationPanel(), nullptr);
     EXPECT_TRUE(w.calibrationPanel()->isVisible());
     EXPECT_EQ(w.calibrationPanel()->currentIndex(), int(CalibrationPanel::Heat));
+    ASSERT_NE(wire, nullptr);
+    wire->trigger();
+    EXPECT_EQ(w.calibrationPanel()->currentIndex(), int(CalibrationPanel::Wire));
 }
 
 TEST(CalibrationPanel, ChosenNoiseAndQGoToTheFilterAndAWrittenSetCanBeTakenIntoUse) {
