@@ -60,6 +60,23 @@ FilterPanel::FilterPanel(QWidget* parent) : QWidget(parent) {
     pl->addWidget(edit);
     lay->addWidget(pbox);
 
+    lay->addWidget(buildInitialStateBox());
+    lay->addWidget(buildUncertaintyBox());
+    lay->addStretch();
+
+    connect(filter_, &QComboBox::currentIndexChanged, this, &FilterPanel::changed);
+    connect(processNoise_, &QLineEdit::textEdited, this, &FilterPanel::changed);
+    connect(measurementVariance_, &QLineEdit::textEdited, this, &FilterPanel::changed);
+    connect(regen_, &QCheckBox::toggled, this, &FilterPanel::changed);
+    connect(system_, &QComboBox::currentIndexChanged, this, [this] {
+        emit systemChanged(system());
+        emit changed();
+    });
+    connect(edit, &QPushButton::clicked, this, &FilterPanel::editParamsRequested);
+    connectSetFields();
+}
+
+QGroupBox* FilterPanel::buildInitialStateBox() {
     auto* ibox = new QGroupBox(tr("Initial state (initial_state of the set)"), this);
     auto* il = new QFormLayout(ibox);
     T0_ = new ui::NumberEdit(ibox);
@@ -70,8 +87,10 @@ FilterPanel::FilterPanel(QWidget* parent) : QWidget(parent) {
     il->addRow(tr("σ0 (MPa)"), sigma0_);
     il->addRow(tr("ξ0"), xi0_);
     il->addRow(tr("ξs0"), xiS0_);
-    lay->addWidget(ibox);
+    return ibox;
+}
 
+QGroupBox* FilterPanel::buildUncertaintyBox() {
     // The selfsense priors are a statement about the wire, so they are fields of the set
     // (docs/selfsense-estimator.md, "Priors from the parameter set"); the calibrations fill them.
     auto* ubox = new QGroupBox(tr("How well the set is known (selfsense priors)"), this);
@@ -96,18 +115,12 @@ FilterPanel::FilterPanel(QWidget* parent) : QWidget(parent) {
     ul->addRow(tr("As…Mf, sd (°C)"), tSd_);
     ul->addRow(tr("Series R, sd (Ω)"), rsSd_);
     ul->addRow(tr("Stiffness, relative sd"), kSd_);
-    lay->addWidget(ubox);
-    lay->addStretch();
+    return ubox;
+}
 
-    connect(filter_, &QComboBox::currentIndexChanged, this, &FilterPanel::changed);
-    connect(processNoise_, &QLineEdit::textEdited, this, &FilterPanel::changed);
-    connect(measurementVariance_, &QLineEdit::textEdited, this, &FilterPanel::changed);
-    connect(regen_, &QCheckBox::toggled, this, &FilterPanel::changed);
-    connect(system_, &QComboBox::currentIndexChanged, this, [this] {
-        emit systemChanged(system());
-        emit changed();
-    });
-    connect(edit, &QPushButton::clicked, this, &FilterPanel::editParamsRequested);
+// Each field of the set edited here: named after its JSON key (tests find it by that), and
+// every edit reported as fieldEdited(key, text).
+void FilterPanel::connectSetFields() {
     const std::pair<ui::NumberEdit*, const char*> fields[] = {{T0_, "initial_state.T0_C"},
                                                               {sigma0_, "initial_state.sigma0_MPa"},
                                                               {xi0_, "initial_state.xi0"},

@@ -9,6 +9,7 @@
 #include "app/session/session_settings.h"
 
 class QComboBox;
+class QGroupBox;
 class QLabel;
 class QCheckBox;
 
@@ -40,6 +41,9 @@ signals:
     void systemChanged(sma::SystemKind k);
 
 private:
+    QGroupBox* buildInitialStateBox();
+    QGroupBox* buildUncertaintyBox();
+    void connectSetFields();
     QComboBox* filter_;
     ui::NumberEdit* processNoise_;
     ui::NumberEdit* measurementVariance_;

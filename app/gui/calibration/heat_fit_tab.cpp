@@ -31,6 +31,20 @@ namespace {
 constexpr int kRedrawMs = 100;                   // live objective: at most 10 redraws a second
 
 QString sci(double v) { return std::isfinite(v) ? QString::number(v, 'g', 4) : QStringLiteral("–"); }
+
+// coefficient / start / fitted, read-only, tall enough for the beam rig's six without a scroll bar.
+QTableWidget* makeCoefficientTable(QWidget* parent) {
+    auto* t = new QTableWidget(0, 3, parent);
+    t->setHorizontalHeaderLabels({QObject::tr("coefficient"), QObject::tr("start"), QObject::tr("fitted")});
+    t->horizontalHeader()->setSectionResizeMode(0, QHeaderView::Stretch);
+    t->horizontalHeader()->setSectionResizeMode(1, QHeaderView::ResizeToContents);
+    t->horizontalHeader()->setSectionResizeMode(2, QHeaderView::ResizeToContents);
+    t->verticalHeader()->hide();
+    t->setEditTriggers(QAbstractItemView::NoEditTriggers);
+    t->verticalHeader()->setDefaultSectionSize(t->fontMetrics().height() + 8);
+    t->setFixedHeight(t->horizontalHeader()->sizeHint().height() + 6 * (t->fontMetrics().height() + 8) + 4);
+    return t;
+}
 } // namespace
 
 HeatFitTab::HeatFitTab(QWidget* parent) : QWidget(parent), runner_(new CalibrationRunner(this)) {
@@ -56,16 +70,7 @@ HeatFitTab::HeatFitTab(QWidget* parent) : QWidget(parent), runner_(new Calibrati
     stage_ = new QLabel(this);
     stage_->setStyleSheet(QStringLiteral("color: gray"));
     summary_ = makeResultLabel(this, 4);
-    coeffs_ = new QTableWidget(0, 3, this);
-    coeffs_->setHorizontalHeaderLabels({tr("coefficient"), tr("start"), tr("fitted")});
-    coeffs_->horizontalHeader()->setSectionResizeMode(0, QHeaderView::Stretch);
-    coeffs_->horizontalHeader()->setSectionResizeMode(1, QHeaderView::ResizeToContents);
-    coeffs_->horizontalHeader()->setSectionResizeMode(2, QHeaderView::ResizeToContents);
-    coeffs_->verticalHeader()->hide();
-    coeffs_->setEditTriggers(QAbstractItemView::NoEditTriggers);
-    // Up to the six coefficients of the beam rig without a scroll bar, no taller.
-    coeffs_->verticalHeader()->setDefaultSectionSize(coeffs_->fontMetrics().height() + 8);
-    coeffs_->setFixedHeight(coeffs_->horizontalHeader()->sizeHint().height() + 6 * (coeffs_->fontMetrics().height() + 8) + 4);
+    coeffs_ = makeCoefficientTable(this);
     apply_ = new QPushButton(tr("Apply to parameter set…"), this);
     apply_->setEnabled(false);
     apply_->setToolTip(tr("writes the fitted convection into a NEW parameter file, with the fit recorded in it"));
