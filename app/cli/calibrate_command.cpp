@@ -266,6 +266,35 @@ int noise(const Args& args) {
     return kOk;
 }
 
+// The grid as a table with a log-scale bar per q (as Fig. 4.11d), the best q marked.
+void printQSweep(const cal::QSweepResult& r, const std::string& in, std::size_t samples, const std::string& label,
+                 SystemKind system, double r_ohm2) {
+    std::cout << "Q sweep of " << r.filter << " on " << in << " (" << samples << " samples, params " << label
+              << ", " << toString(system) << ", r " << sci(r_ohm2) << " ohm^2, " << fixed(r.seconds, 2) << " s)\n"
+              << "         q    rmse_mm  thesis_mm  max_err_mm\n";
+    double lo = INFINITY, hi = 0;
+    for (const auto& g : r.grid)
+        if (!g.diverged) {
+            lo = std::min(lo, g.rmse_mm);
+            hi = std::max(hi, g.rmse_mm);
+        }
+    for (std::size_t i = 0; i < r.grid.size(); ++i) {
+        const auto& g = r.grid[i];
+        std::cout << "  " << pad(sci(g.q), 8) << "  " << pad(num(g.rmse_mm, 5), 9) << "  " << pad(num(g.rmse_thesis_mm, 5), 9)
+                  << "  " << pad(num(g.max_err_mm, 4), 10) << "  ";
+        if (g.diverged) std::cout << "diverged";
+        else if (hi > lo && lo > 0) {  // log scale, as Fig. 4.11d
+            const double t = std::log(g.rmse_mm / lo) / std::log(hi / lo);
+            std::cout << std::string(static_cast<std::size_t>(1 + 30 * t), '#');
+        }
+        if (i == r.bestIndex) std::cout << "  <- best";
+        std::cout << "\n";
+    }
+    std::cout << "  best         q " << sci(r.best_q) << ", rmse " << fixed(r.best_rmse_mm, 5) << " mm\n";
+    if (r.qInsensitive)
+        std::cout << "  note         the RMSE does not depend on q: filter '" << r.filter << "' does not use settings.q\n";
+}
+
 int qSweep(const Args& args) {
     const std::string cmd = "smasense-cli calibrate q-sweep";
     ArgParser ap(cmd,
@@ -324,30 +353,7 @@ int qSweep(const Args& args) {
         printJson(j);
         return kOk;
     }
-    std::cout << "Q sweep of " << r.filter << " on " << in << " (" << input.t.size() << " samples, params " << label
-              << ", " << toString(system) << ", r " << sci(settings.r) << " ohm^2, " << fixed(r.seconds, 2) << " s)\n"
-              << "         q    rmse_mm  thesis_mm  max_err_mm\n";
-    double lo = INFINITY, hi = 0;
-    for (const auto& g : r.grid)
-        if (!g.diverged) {
-            lo = std::min(lo, g.rmse_mm);
-            hi = std::max(hi, g.rmse_mm);
-        }
-    for (std::size_t i = 0; i < r.grid.size(); ++i) {
-        const auto& g = r.grid[i];
-        std::cout << "  " << pad(sci(g.q), 8) << "  " << pad(num(g.rmse_mm, 5), 9) << "  " << pad(num(g.rmse_thesis_mm, 5), 9)
-                  << "  " << pad(num(g.max_err_mm, 4), 10) << "  ";
-        if (g.diverged) std::cout << "diverged";
-        else if (hi > lo && lo > 0) {  // log scale, as Fig. 4.11d
-            const double t = std::log(g.rmse_mm / lo) / std::log(hi / lo);
-            std::cout << std::string(static_cast<std::size_t>(1 + 30 * t), '#');
-        }
-        if (i == r.bestIndex) std::cout << "  <- best";
-        std::cout << "\n";
-    }
-    std::cout << "  best         q " << sci(r.best_q) << ", rmse " << fixed(r.best_rmse_mm, 5) << " mm\n";
-    if (r.qInsensitive)
-        std::cout << "  note         the RMSE does not depend on q: filter '" << r.filter << "' does not use settings.q\n";
+    printQSweep(r, in, input.t.size(), label, system, settings.r);
     return kOk;
 }
 
