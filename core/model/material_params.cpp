@@ -169,6 +169,68 @@ void validateUncertainty(const ParameterUncertainty& u, std::vector<std::string>
     within(u.stiffness_rel_sd, "stiffness_rel_sd", 0.3, "");
 }
 
+// The "material" section (Table 3.1 / 6.1 and the constants the thesis leaves out).
+SmaMaterial readMaterial(FieldReader& r, const json::Value* m) {
+    SmaMaterial mm;
+    mm.Cva = r.number(m, "material", "Cva_J_per_K_mm3");
+    mm.Cvm = r.number(m, "material", "Cvm_J_per_K_mm3");
+    mm.rhoA = r.number(m, "material", "rhoA_ohm_mm");
+    mm.rhoM = r.number(m, "material", "rhoM_ohm_mm");
+    mm.Da = r.number(m, "material", "Da_MPa");
+    mm.Dm = r.number(m, "material", "Dm_MPa");
+    mm.CM = r.number(m, "material", "CM_MPa_per_C");
+    mm.CA = r.number(m, "material", "CA_MPa_per_C");
+    mm.As = r.number(m, "material", "As_C");
+    mm.Af = r.number(m, "material", "Af_C");
+    mm.Ms = r.number(m, "material", "Ms_C");
+    mm.Mf = r.number(m, "material", "Mf_C");
+    mm.sigma_s = r.number(m, "material", "sigma_s_MPa");
+    mm.sigma_f = r.number(m, "material", "sigma_f_MPa");
+    mm.eps0 = r.number(m, "material", "eps0");
+    mm.eps_l = r.number(m, "material", "eps_l");
+    mm.Theta = r.number(m, "material", "Theta_MPa_per_C");
+    mm.lambda = r.number(m, "material", "lambda_J_per_mm3");
+    r.rejectUnknown(m, "material",
+                    {"Cva_J_per_K_mm3", "Cvm_J_per_K_mm3", "rhoA_ohm_mm", "rhoM_ohm_mm", "Da_MPa", "Dm_MPa",
+                     "CM_MPa_per_C", "CA_MPa_per_C", "As_C", "Af_C", "Ms_C", "Mf_C", "sigma_s_MPa",
+                     "sigma_f_MPa", "eps0", "eps_l", "Theta_MPa_per_C", "lambda_J_per_mm3"});
+    return mm;
+}
+
+// The optional "beam" section into p.beam (Table 3.3, 4.4.1; its own convection and start).
+void readBeam(FieldReader& r, const json::Value* b, BeamParams& beam) {
+    auto& g = beam.geometry;
+    BeamGeometry def;
+    g.E_MPa = r.number(b, "beam", "E_MPa", def.E_MPa);
+    g.thickness_mm = r.number(b, "beam", "thickness_mm", def.thickness_mm);
+    g.width_mm = r.number(b, "beam", "width_mm", def.width_mm);
+    g.EI_Nmm2 = r.number(b, "beam", "EI_Nmm2", def.EI_Nmm2);
+    g.beamLength_mm = r.number(b, "beam", "beam_length_mm", def.beamLength_mm);
+    g.wireSpan_mm = r.number(b, "beam", "wire_length_mm", def.wireSpan_mm);
+    g.offset_mm = r.number(b, "beam", "offset_mm", def.offset_mm);
+    if (const json::Value* c = r.object(*b, "beam", "convection", false))
+        beam.convection = readConvection(r, c, "beam.convection");
+    if (const json::Value* i = r.object(*b, "beam", "initial_state", false))
+        beam.initial = readInitial(r, i, "beam.initial_state");
+    r.rejectUnknown(b, "beam",
+                    {"E_MPa", "thickness_mm", "width_mm", "EI_Nmm2", "beam_length_mm", "wire_length_mm",
+                     "offset_mm", "convection", "initial_state"});
+}
+
+// The optional "uncertainty" section: how well the set is known (the selfsense priors).
+ParameterUncertainty readUncertainty(FieldReader& r, const json::Value* u) {
+    const ParameterUncertainty def;
+    ParameterUncertainty pu;
+    pu.h_rel_sd = r.number(u, "uncertainty", "h_rel_sd", def.h_rel_sd);
+    pu.Cv_rel_sd = r.number(u, "uncertainty", "Cv_rel_sd", def.Cv_rel_sd);
+    pu.transformation_T_sd_C = r.number(u, "uncertainty", "transformation_T_sd_C", def.transformation_T_sd_C);
+    pu.R_series_sd_ohm = r.number(u, "uncertainty", "R_series_sd_ohm", def.R_series_sd_ohm);
+    pu.stiffness_rel_sd = r.number(u, "uncertainty", "stiffness_rel_sd", def.stiffness_rel_sd);
+    r.rejectUnknown(u, "uncertainty",
+                    {"h_rel_sd", "Cv_rel_sd", "transformation_T_sd_C", "R_series_sd_ohm", "stiffness_rel_sd"});
+    return pu;
+}
+
 } // namespace
 
 json::Value convectionJson(const ConvectionParams& c) {
@@ -281,31 +343,7 @@ MaterialParams MaterialParams::fromJson(const json::Value& v) {
     p.name = r.string(&v, "", "name", "unnamed");
     p.description = r.string(&v, "", "description", "");
 
-    const json::Value* m = r.object(v, "", "material", true);
-    auto& mm = p.material;
-    mm.Cva = r.number(m, "material", "Cva_J_per_K_mm3");
-    mm.Cvm = r.number(m, "material", "Cvm_J_per_K_mm3");
-    mm.rhoA = r.number(m, "material", "rhoA_ohm_mm");
-    mm.rhoM = r.number(m, "material", "rhoM_ohm_mm");
-    mm.Da = r.number(m, "material", "Da_MPa");
-    mm.Dm = r.number(m, "material", "Dm_MPa");
-    mm.CM = r.number(m, "material", "CM_MPa_per_C");
-    mm.CA = r.number(m, "material", "CA_MPa_per_C");
-    mm.As = r.number(m, "material", "As_C");
-    mm.Af = r.number(m, "material", "Af_C");
-    mm.Ms = r.number(m, "material", "Ms_C");
-    mm.Mf = r.number(m, "material", "Mf_C");
-    mm.sigma_s = r.number(m, "material", "sigma_s_MPa");
-    mm.sigma_f = r.number(m, "material", "sigma_f_MPa");
-    mm.eps0 = r.number(m, "material", "eps0");
-    mm.eps_l = r.number(m, "material", "eps_l");
-    mm.Theta = r.number(m, "material", "Theta_MPa_per_C");
-    mm.lambda = r.number(m, "material", "lambda_J_per_mm3");
-    r.rejectUnknown(m, "material",
-                    {"Cva_J_per_K_mm3", "Cvm_J_per_K_mm3", "rhoA_ohm_mm", "rhoM_ohm_mm", "Da_MPa", "Dm_MPa",
-                     "CM_MPa_per_C", "CA_MPa_per_C", "As_C", "Af_C", "Ms_C", "Mf_C", "sigma_s_MPa",
-                     "sigma_f_MPa", "eps0", "eps_l", "Theta_MPa_per_C", "lambda_J_per_mm3"});
-
+    p.material = readMaterial(r, r.object(v, "", "material", true));
     const json::Value* w = r.object(v, "", "wire", true);
     p.d_mm = r.number(w, "wire", "d_mm");
     r.rejectUnknown(w, "wire", {"d_mm"});
@@ -332,35 +370,8 @@ MaterialParams MaterialParams::fromJson(const json::Value& v) {
     p.spring.L0_mm = r.number(s, "spring", "L0_mm");
     r.rejectUnknown(s, "spring", {"Ks_N_per_mm", "L0_mm"});
 
-    if (const json::Value* b = r.object(v, "", "beam", false)) {
-        auto& g = p.beam.geometry;
-        BeamGeometry def;
-        g.E_MPa = r.number(b, "beam", "E_MPa", def.E_MPa);
-        g.thickness_mm = r.number(b, "beam", "thickness_mm", def.thickness_mm);
-        g.width_mm = r.number(b, "beam", "width_mm", def.width_mm);
-        g.EI_Nmm2 = r.number(b, "beam", "EI_Nmm2", def.EI_Nmm2);
-        g.beamLength_mm = r.number(b, "beam", "beam_length_mm", def.beamLength_mm);
-        g.wireSpan_mm = r.number(b, "beam", "wire_length_mm", def.wireSpan_mm);
-        g.offset_mm = r.number(b, "beam", "offset_mm", def.offset_mm);
-        if (const json::Value* c = r.object(*b, "beam", "convection", false))
-            p.beam.convection = readConvection(r, c, "beam.convection");
-        if (const json::Value* i = r.object(*b, "beam", "initial_state", false))
-            p.beam.initial = readInitial(r, i, "beam.initial_state");
-        r.rejectUnknown(b, "beam",
-                        {"E_MPa", "thickness_mm", "width_mm", "EI_Nmm2", "beam_length_mm", "wire_length_mm",
-                         "offset_mm", "convection", "initial_state"});
-    }
-    if (const json::Value* u = r.object(v, "", "uncertainty", false)) {
-        const ParameterUncertainty def;
-        auto& pu = p.uncertainty;
-        pu.h_rel_sd = r.number(u, "uncertainty", "h_rel_sd", def.h_rel_sd);
-        pu.Cv_rel_sd = r.number(u, "uncertainty", "Cv_rel_sd", def.Cv_rel_sd);
-        pu.transformation_T_sd_C = r.number(u, "uncertainty", "transformation_T_sd_C", def.transformation_T_sd_C);
-        pu.R_series_sd_ohm = r.number(u, "uncertainty", "R_series_sd_ohm", def.R_series_sd_ohm);
-        pu.stiffness_rel_sd = r.number(u, "uncertainty", "stiffness_rel_sd", def.stiffness_rel_sd);
-        r.rejectUnknown(u, "uncertainty",
-                        {"h_rel_sd", "Cv_rel_sd", "transformation_T_sd_C", "R_series_sd_ohm", "stiffness_rel_sd"});
-    }
+    if (const json::Value* b = r.object(v, "", "beam", false)) readBeam(r, b, p.beam);
+    if (const json::Value* u = r.object(v, "", "uncertainty", false)) p.uncertainty = readUncertainty(r, u);
     r.rejectUnknown(&v, "",
                     {"name", "description", "material", "wire", "thermal", "electrical", "initial_state",
                      "spring", "beam", "uncertainty", "sources", "calibration", "format"});
