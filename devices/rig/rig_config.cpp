@@ -115,17 +115,8 @@ void readLimits(Fields&& f, LimitsConfig& l, const std::string& file) {
         f.fail(f.join("max_wire_temperature_C"), "must be above thermal.ambient_C");
 }
 
-} // namespace
-
-RigConfig parseRigConfig(const json::Value& doc, const std::string& file) {
-    RigConfig c;
-    c.source = file;
-    Fields top(&doc, "", file);
-    c.name = top.string("name", "");
-    if (c.name.empty()) top.fail("name", "is required");
-    c.description = top.string("description", "");
-    top.string("format", "sma-rig-1"); // reserved for later versions
-
+// The "daq" section: which DAQ, its port or USB identity, rate and timeouts.
+void readDaq(Fields& top, const std::string& file, RigConfig& c) {
     Fields daq(top.object("daq"), "daq", file);
     const std::string kind = daq.choice("type", "simulated", {"simulated", "arduino"});
     c.daqKind = kind == "arduino" ? RigConfig::DaqKind::Arduino : RigConfig::DaqKind::Simulated;
@@ -145,37 +136,26 @@ RigConfig parseRigConfig(const json::Value& doc, const std::string& file) {
     }
     if (c.daqKind == RigConfig::DaqKind::Arduino && c.daq.port.isEmpty() && !c.daq.usb.isSet())
         daq.fail("daq.port", "an arduino DAQ needs a port or a usb identity");
+}
 
-    Fields drive(top.object("drive"), "drive", file);
-    c.drive = drive.choice("mode", "analog", {"analog", "scpi"}) == "scpi" ? DriveMode::Scpi : DriveMode::Analog;
-    c.analog.gain = drive.number("analog_gain", c.analog.gain, 0, 1000, true);
-    c.analog.fullScale_V = drive.number("output_full_scale_V", c.analog.fullScale_V, 0, 100, true);
-    {
-        Fields s(drive.object("scpi"), "drive.scpi", file);
-        c.scpi.port = QString::fromStdString(s.string("port", ""));
-        c.scpi.baud = s.integer("baud", c.scpi.baud, 1, 4000000);
-        c.scpi.minCommandInterval_ms = s.integer("min_command_interval_ms", c.scpi.minCommandInterval_ms, 0, 10000);
-        c.scpi.voltageResolution_V = s.number("voltage_resolution_V", c.scpi.voltageResolution_V, 0, 10);
-        c.scpi.maxUpdateRate_Hz = s.number("max_update_rate_Hz", c.scpi.maxUpdateRate_Hz, 0, 1000, true);
-        c.scpi.timeout_ms = s.integer("timeout_ms", c.scpi.timeout_ms, 10, 60000);
-        c.scpi.currentLimit_A = s.number("current_limit_A", c.scpi.currentLimit_A, 0, 100, true);
-        const double ovp = s.number("ovp_V", -1, -1, 1000); // -1 / absent: not used
-        if (ovp >= 0) c.scpi.ovp_V = ovp;
-        c.scpi.ocp = s.boolean("ocp", c.scpi.ocp);
-        c.scpi.measureInterval_ms = s.integer("measure_interval_ms", c.scpi.measureInterval_ms, 20, 60000);
-    }
-    if (c.drive == DriveMode::Scpi && c.scpi.port.isEmpty()) drive.fail("drive.scpi.port", "is required in scpi mode");
+// drive.scpi: the programmable supply's port, pacing, resolution and protection.
+void readScpi(Fields& drive, const std::string& file, RigConfig& c) {
+    Fields s(drive.object("scpi"), "drive.scpi", file);
+    c.scpi.port = QString::fromStdString(s.string("port", ""));
+    c.scpi.baud = s.integer("baud", c.scpi.baud, 1, 4000000);
+    c.scpi.minCommandInterval_ms = s.integer("min_command_interval_ms", c.scpi.minCommandInterval_ms, 0, 10000);
+    c.scpi.voltageResolution_V = s.number("voltage_resolution_V", c.scpi.voltageResolution_V, 0, 10);
+    c.scpi.maxUpdateRate_Hz = s.number("max_update_rate_Hz", c.scpi.maxUpdateRate_Hz, 0, 1000, true);
+    c.scpi.timeout_ms = s.integer("timeout_ms", c.scpi.timeout_ms, 10, 60000);
+    c.scpi.currentLimit_A = s.number("current_limit_A", c.scpi.currentLimit_A, 0, 100, true);
+    const double ovp = s.number("ovp_V", -1, -1, 1000); // -1 / absent: not used
+    if (ovp >= 0) c.scpi.ovp_V = ovp;
+    c.scpi.ocp = s.boolean("ocp", c.scpi.ocp);
+    c.scpi.measureInterval_ms = s.integer("measure_interval_ms", c.scpi.measureInterval_ms, 20, 60000);
+}
 
-    readConditioning(Fields(top.object("conditioning"), "conditioning", file), c.conditioning);
-    readLimits(Fields(top.object("limits"), "limits", file), c.limits, file);
-    if (c.drive == DriveMode::Analog && c.limits.maxVoltage_V > c.analog.gain * c.analog.fullScale_V)
-        top.fail("limits.max_voltage_V", "exceeds what the analog drive can produce (analog_gain × output_full_scale_V)");
-    // At most 3 V across wire + R0: on the thesis rig 2.4 V, 0.29 W into the 20 ohm wire, about
-    // 12 °C of steady self-heating (G = 0.023 W/K): a sensing current, far from As. More would heat.
-    c.senseVoltage_V = drive.number("sense_voltage_V", c.senseVoltage_V, 0, 3);
-    if (c.senseVoltage_V > c.limits.maxVoltage_V)
-        drive.fail("drive.sense_voltage_V", "exceeds limits.max_voltage_V");
-
+// The "simulation" section: the simulated rig's wire, its deviation from the set, noise and pacing.
+void readSimulation(Fields& top, const std::string& file, RigConfig& c) {
     Fields sim(top.object("simulation"), "simulation", file);
     c.simulation.params = sim.string("params", c.simulation.params);
     c.simulation.system = sim.choice("system", c.simulation.system, {"spring", "beam"});
@@ -200,6 +180,38 @@ RigConfig parseRigConfig(const json::Value& doc, const std::string& file) {
     c.simulation.seed = std::uint64_t(sim.number("seed", double(c.simulation.seed), 0, 9007199254740992.0));
     c.simulation.substep_s = sim.number("substep_s", c.simulation.substep_s, 1e-6, 0.1);
     c.simulation.driveTau_s = sim.number("drive_tau_s", c.simulation.driveTau_s, 0, 1);
+}
+
+} // namespace
+
+RigConfig parseRigConfig(const json::Value& doc, const std::string& file) {
+    RigConfig c;
+    c.source = file;
+    Fields top(&doc, "", file);
+    c.name = top.string("name", "");
+    if (c.name.empty()) top.fail("name", "is required");
+    c.description = top.string("description", "");
+    top.string("format", "sma-rig-1"); // reserved for later versions
+
+    readDaq(top, file, c);
+    Fields drive(top.object("drive"), "drive", file);
+    c.drive = drive.choice("mode", "analog", {"analog", "scpi"}) == "scpi" ? DriveMode::Scpi : DriveMode::Analog;
+    c.analog.gain = drive.number("analog_gain", c.analog.gain, 0, 1000, true);
+    c.analog.fullScale_V = drive.number("output_full_scale_V", c.analog.fullScale_V, 0, 100, true);
+    readScpi(drive, file, c);
+    if (c.drive == DriveMode::Scpi && c.scpi.port.isEmpty()) drive.fail("drive.scpi.port", "is required in scpi mode");
+
+    readConditioning(Fields(top.object("conditioning"), "conditioning", file), c.conditioning);
+    readLimits(Fields(top.object("limits"), "limits", file), c.limits, file);
+    if (c.drive == DriveMode::Analog && c.limits.maxVoltage_V > c.analog.gain * c.analog.fullScale_V)
+        top.fail("limits.max_voltage_V", "exceeds what the analog drive can produce (analog_gain × output_full_scale_V)");
+    // At most 3 V across wire + R0: on the thesis rig 2.4 V, 0.29 W into the 20 ohm wire, about
+    // 12 °C of steady self-heating (G = 0.023 W/K): a sensing current, far from As. More would heat.
+    c.senseVoltage_V = drive.number("sense_voltage_V", c.senseVoltage_V, 0, 3);
+    if (c.senseVoltage_V > c.limits.maxVoltage_V)
+        drive.fail("drive.sense_voltage_V", "exceeds limits.max_voltage_V");
+
+    readSimulation(top, file, c);
     // The simulated rig knows its own noise, so its samples carry var(R) unless the file says otherwise.
     if (c.daqKind == RigConfig::DaqKind::Simulated && !std::isfinite(c.conditioning.channelNoise_V))
         c.conditioning.channelNoise_V = std::max(c.simulation.noiseVT_V, c.simulation.noiseVsma_V);
