@@ -26,6 +26,63 @@ std::vector<std::string> joinSessionOption(int argc, char** argv) {
     return out;
 }
 
+// --name as a finite number into out (untouched when absent); false, with a message, when it is not one.
+bool readNumber(const QCommandLineParser& p, const char* name, double& out) {
+    const QString o = QString::fromLatin1(name);
+    if (!p.isSet(o)) return true;
+    bool ok = false;
+    out = p.value(o).toDouble(&ok);
+    if (!ok || !std::isfinite(out)) {
+        std::fprintf(stderr, "smasense: --%s: '%s' is not a number\n", name, qPrintable(p.value(o)));
+        return false;
+    }
+    return true;
+}
+
+// The numeric options: speed (> 0), the screenshot time, the test seam, q, r and the wire-*.
+bool readNumbers(const QCommandLineParser& p, CommandLine& c) {
+    auto number = [&p](const char* name, double& out) { return readNumber(p, name, out); };
+    double s = 1.0;
+    if (!number("speed", s)) return false;
+    if (p.isSet(QStringLiteral("speed"))) {
+        if (!(s > 0)) {
+            std::fprintf(stderr, "smasense: --speed must be > 0\n");
+            return false;
+        }
+        c.speed = s;
+    }
+    if (!number("screenshot-at", c.screenshotAt_s)) return false;
+    if (!number("test-throw-at", c.testThrowAt_s)) return false;
+    for (auto [name, target] : {std::pair{"q", &c.q}, std::pair{"r", &c.r}, std::pair{"wire-h-scale", &c.wireH},
+                                std::pair{"wire-cv-scale", &c.wireCv}, std::pair{"wire-T-shift", &c.wireDT},
+                                std::pair{"wire-r-series", &c.wireRs}, std::pair{"wire-stiffness-scale", &c.wireK}}) {
+        double v = 0;
+        if (!number(name, v)) return false;
+        if (p.isSet(QString::fromLatin1(name))) *target = v;
+    }
+    return true;
+}
+
+// Names are checked here, so a typo (ekf_implicit) fails at once instead of silently running the default.
+bool filterNamesKnown(const CommandLine& c) {
+    if (!c.filter.isEmpty()) {
+        const auto names = est::estimatorNames();
+        const QStringList wanted = c.filter.split(QLatin1Char(','), Qt::SkipEmptyParts);
+        if (wanted.size() > 1 && c.analyze.isEmpty()) {
+            std::fprintf(stderr, "smasense: --filter: a run takes one filter (a comma-separated list only with --analyze)\n");
+            return false;
+        }
+        for (const QString& f : wanted)
+            if (std::find(names.begin(), names.end(), f.trimmed().toStdString()) == names.end()) {
+                std::string all;
+                for (const auto& n : names) all += (all.empty() ? "" : ", ") + n;
+                std::fprintf(stderr, "smasense: --filter: unknown filter '%s' (available: %s)\n", qPrintable(f), all.c_str());
+                return false;
+            }
+    }
+    return true;
+}
+
 std::optional<CommandLine> parseCommandLine(const QStringList& arguments) {
     QCommandLineParser p;
     p.setApplicationDescription(QStringLiteral(
@@ -81,59 +138,15 @@ std::optional<CommandLine> parseCommandLine(const QStringList& arguments) {
     c.quitAtEnd = p.isSet(quit);
     c.dark = p.isSet(dark);
     c.benchmark = p.isSet(bench);
-    auto number = [&](const char* name, double& out) {
-        const QString o = QString::fromLatin1(name);
-        if (!p.isSet(o)) return true;
-        bool ok = false;
-        out = p.value(o).toDouble(&ok);
-        if (!ok || !std::isfinite(out)) {
-            std::fprintf(stderr, "smasense: --%s: '%s' is not a number\n", name, qPrintable(p.value(o)));
-            return false;
-        }
-        return true;
-    };
-    double s = 1.0;
-    if (!number("speed", s)) return std::nullopt;
-    if (p.isSet(QStringLiteral("speed"))) {
-        if (!(s > 0)) {
-            std::fprintf(stderr, "smasense: --speed must be > 0\n");
-            return std::nullopt;
-        }
-        c.speed = s;
-    }
-    if (!number("screenshot-at", c.screenshotAt_s)) return std::nullopt;
-    if (!number("test-throw-at", c.testThrowAt_s)) return std::nullopt;
-    for (auto [name, target] : {std::pair{"q", &c.q}, std::pair{"r", &c.r}, std::pair{"wire-h-scale", &c.wireH},
-                                std::pair{"wire-cv-scale", &c.wireCv}, std::pair{"wire-T-shift", &c.wireDT},
-                                std::pair{"wire-r-series", &c.wireRs}, std::pair{"wire-stiffness-scale", &c.wireK}}) {
-        double v = 0;
-        if (!number(name, v)) return std::nullopt;
-        if (p.isSet(QString::fromLatin1(name))) *target = v;
-    }
-    // Names are checked here, so a typo (ekf_implicit) fails at once instead of silently running the default.
-    if (!c.filter.isEmpty()) {
-        const auto names = est::estimatorNames();
-        const QStringList wanted = c.filter.split(QLatin1Char(','), Qt::SkipEmptyParts);
-        if (wanted.size() > 1 && c.analyze.isEmpty()) {
-            std::fprintf(stderr, "smasense: --filter: a run takes one filter (a comma-separated list only with --analyze)\n");
-            return std::nullopt;
-        }
-        for (const QString& f : wanted)
-            if (std::find(names.begin(), names.end(), f.trimmed().toStdString()) == names.end()) {
-                std::string all;
-                for (const auto& n : names) all += (all.empty() ? "" : ", ") + n;
-                std::fprintf(stderr, "smasense: --filter: unknown filter '%s' (available: %s)\n", qPrintable(f), all.c_str());
-                return std::nullopt;
-            }
-    }
+    if (!readNumbers(p, c) || !filterNamesKnown(c)) return std::nullopt;
     const QStringList& views = MainWindow::viewNames();
     if (!c.screenshotView.isEmpty() && !views.contains(c.screenshotView)) {
         std::fprintf(stderr, "smasense: --screenshot-view: unknown view '%s' (available: %s)\n", qPrintable(c.screenshotView),
                      qPrintable(views.join(QStringLiteral(", "))));
         return std::nullopt;
     }
-    if (!number("benchmark-rate", c.benchmarkRate_Hz)) return std::nullopt;
-    if (!number("benchmark-seconds", c.benchmarkSeconds)) return std::nullopt;
+    if (!readNumber(p, "benchmark-rate", c.benchmarkRate_Hz)) return std::nullopt;
+    if (!readNumber(p, "benchmark-seconds", c.benchmarkSeconds)) return std::nullopt;
     return c;
 }
 
