@@ -161,42 +161,8 @@ void SessionController::start() {
     rigConfigJson_ = built.configJson;
     rigName_ = built.configName;
     try {
-        if (!settings_.outPath.empty()) {
-            csvPath_ = QFileInfo(QString::fromStdString(settings_.outPath)).absoluteFilePath();
-            folder_ = QFileInfo(csvPath_).absolutePath();
-            QDir().mkpath(folder_);
-            QString base = csvPath_;
-            if (base.endsWith(QStringLiteral(".csv"), Qt::CaseInsensitive)) base.chop(4);
-            jsonPath_ = base + QStringLiteral(".session.json");
-        } else {
-            folder_ = makeSessionFolder(QString::fromStdString(settings_.sessionDir));
-            csvPath_ = QDir(folder_).filePath(QStringLiteral("run.csv"));
-            jsonPath_ = QDir(folder_).filePath(QStringLiteral("session.json"));
-        }
-        RecordingInfo info;
-        info.appVersion = SMA_APP_VERSION;
-        // An edited set is not what its name loads: the name then points nowhere and readers
-        // (smasense-cli estimate) use the full set in params_json.
-        info.params = settings_.paramsEdited() ? settings_.params.name + " (edited)" : settings_.paramsSpec;
-        info.system = sma::toString(settings_.system);
-        info.waveform = replay_ ? "replay of " + settings_.rig.replayFile : settings_.waveform.name();
-        info.filter = filterLabel(settings_.filter);
-        info.device = rig_->description().toStdString();
-        RecordingMetadata md = makeRecordingMetadata(info);
-        md.emplace_back("params_json", json::dump(settings_.params.toJson(), -1));
-        if (!replay_) md.emplace_back("waveform_json", json::dump(settings_.waveform.toJson(), -1));
-        md.emplace_back("noise_R_ohm", [&] {
-            std::ostringstream os;
-            os.imbue(std::locale::classic());
-            os.precision(17);
-            os << std::sqrt(settings_.filter.settings.r);
-            return os.str();
-        }());
-        md.emplace_back("rig", rigName_);
-        // A simulated wire set off the model: the recording says so (the laser shows the truth).
-        if (settings_.rig.kind == RigChoice::Kind::Simulated && !isNoDeviation(settings_.rig.plantDeviation))
-            md.emplace_back("simulated_wire", describeDeviation(settings_.rig.plantDeviation));
-        md.emplace_back("session_json", QFileInfo(jsonPath_).fileName().toStdString());
+        choosePaths();
+        const RecordingMetadata md = recordingMetadata();
         const bool truth = settings_.rig.recordTruth && rigSimulated_;
         recorder = std::make_shared<SessionRecorder>(csvPath_.toStdString(), md, truth);
         writeSessionJson(QStringLiteral("running"), QString(), 0);
@@ -215,6 +181,63 @@ void SessionController::start() {
                               Qt::QueuedConnection);
 
     dev::LiveRig* r = rig_.get();
+    connectRig(r);
+    resetRunState();
+    setState(SessionState::Starting);
+    emit recordingStarted(csvPath_);
+    emit message(tr("connecting to %1…").arg(r->description()));
+    r->start();
+}
+
+// Where the run is recorded: --out's file (and <out>.session.json beside it), else a new folder
+// of its own under the session directory.
+void SessionController::choosePaths() {
+    if (!settings_.outPath.empty()) {
+        csvPath_ = QFileInfo(QString::fromStdString(settings_.outPath)).absoluteFilePath();
+        folder_ = QFileInfo(csvPath_).absolutePath();
+        QDir().mkpath(folder_);
+        QString base = csvPath_;
+        if (base.endsWith(QStringLiteral(".csv"), Qt::CaseInsensitive)) base.chop(4);
+        jsonPath_ = base + QStringLiteral(".session.json");
+    } else {
+        folder_ = makeSessionFolder(QString::fromStdString(settings_.sessionDir));
+        csvPath_ = QDir(folder_).filePath(QStringLiteral("run.csv"));
+        jsonPath_ = QDir(folder_).filePath(QStringLiteral("session.json"));
+    }
+}
+
+// The recording's header: what was run, on which rig, with which set, waveform and filter.
+RecordingMetadata SessionController::recordingMetadata() const {
+    RecordingInfo info;
+    info.appVersion = SMA_APP_VERSION;
+    // An edited set is not what its name loads: the name then points nowhere and readers
+    // (smasense-cli estimate) use the full set in params_json.
+    info.params = settings_.paramsEdited() ? settings_.params.name + " (edited)" : settings_.paramsSpec;
+    info.system = sma::toString(settings_.system);
+    info.waveform = replay_ ? "replay of " + settings_.rig.replayFile : settings_.waveform.name();
+    info.filter = filterLabel(settings_.filter);
+    info.device = rig_->description().toStdString();
+    RecordingMetadata md = makeRecordingMetadata(info);
+    md.emplace_back("params_json", json::dump(settings_.params.toJson(), -1));
+    if (!replay_) md.emplace_back("waveform_json", json::dump(settings_.waveform.toJson(), -1));
+    md.emplace_back("noise_R_ohm", [&] {
+        std::ostringstream os;
+        os.imbue(std::locale::classic());
+        os.precision(17);
+        os << std::sqrt(settings_.filter.settings.r);
+        return os.str();
+    }());
+    md.emplace_back("rig", rigName_);
+    // A simulated wire set off the model: the recording says so (the laser shows the truth).
+    if (settings_.rig.kind == RigChoice::Kind::Simulated && !isNoDeviation(settings_.rig.plantDeviation))
+        md.emplace_back("simulated_wire", describeDeviation(settings_.rig.plantDeviation));
+    md.emplace_back("session_json", QFileInfo(jsonPath_).fileName().toStdString());
+    return md;
+}
+
+// The rig's signals: samples, faults, the stop, notices and limits (as events, the latter at most
+// one per reason and 5 s).
+void SessionController::connectRig(dev::LiveRig* r) {
     connect(r, &dev::LiveRig::started, this, &SessionController::onRigStarted);
     connect(r, &dev::LiveRig::samples, this, &SessionController::onRigSamples);
     connect(r, &dev::LiveRig::fault, this, &SessionController::onRigFault);
@@ -232,7 +255,10 @@ void SessionController::start() {
             addEvent(tr("limit: %1 V requested, %2 V applied (%3)").arg(req, 0, 'f', 2).arg(applied, 0, 'f', 2).arg(reason));
         }
     });
+}
 
+// A fresh run's counters, flags and clocks.
+void SessionController::resetRunState() {
     stats_ = SessionStats{};
     stats_.parameterNames = parameterNames_;
     nis_.reset();
@@ -246,10 +272,6 @@ void SessionController::start() {
     rateN_ = 0;
     lastLimitReason_.clear();
     lastLimitEvent_t_ = -1e9;
-    setState(SessionState::Starting);
-    emit recordingStarted(csvPath_);
-    emit message(tr("connecting to %1…").arg(r->description()));
-    r->start();
 }
 
 void SessionController::onRigStarted() {

@@ -27,6 +27,7 @@
 #include "app/session/session_stats.h"
 #include "devices/common/device_fault.h"
 #include "devices/rig/live_rig.h"
+#include "io/recording_format.h"
 
 namespace sma::app {
 
@@ -92,6 +93,10 @@ private:
     void finishStop();
     void fail(const QString& reason);
     void writeSessionJson(const QString& status, const QString& reason, qint64 rows);
+    void choosePaths();
+    RecordingMetadata recordingMetadata() const;
+    void connectRig(dev::LiveRig* r);
+    void resetRunState();
     void teardownRig();
     double rigTime() const { return rigT_; }
 
