@@ -336,43 +336,9 @@ void SerialDaq::onMessage(const DeviceMessage& m, std::uint16_t seq) {
         return;
     }
     if (const auto* id = std::get_if<IdentityMsg>(&m)) {
-        if (state_ != State::Handshaking || id->hostSeq != helloSeq_) return; // an answer to an older hello
-        if (id->name != kDeviceName || id->proto != kProtocolVersion) {
-            failOpen(FaultKind::HandshakeFailed,
-                     QStringLiteral("device says %1 protocol %2; expected %3 protocol %4")
-                         .arg(QString::fromStdString(id->name))
-                         .arg(id->proto)
-                         .arg(QString::fromLatin1(kDeviceName))
-                         .arg(kProtocolVersion));
-            emit closed();
-            return;
-        }
-        pwmTop_ = std::max<std::uint32_t>(1, id->pwmTop);
-        hardMaxDuty_ = std::min(id->hardMaxDuty, pwmTop_);
-        rateHz_ = id->rateHz;
-        averaged_ = config_.averagedSamples && id->features && (*id->features & kFeatureAveraged);
-        state_ = State::Ready;
-        stateSince_ms_ = now_ms();
-        seqTracker_.reset();
-        DaqInfo info;
-        info.port = path_;
-        info.identity = QStringLiteral("%1 %2 (protocol %3%4)")
-                            .arg(QString::fromStdString(id->name), QString::fromStdString(id->firmware))
-                            .arg(id->proto)
-                            .arg(averaged_ ? QStringLiteral(", averaged ADC") : QString());
-        info.adcBits = int(id->adcBits);
-        info.hardMaxOutputFraction = double(hardMaxDuty_) / double(pwmTop_);
-        info.rateHz = rateHz_;
-        emit opened(info);
+        onIdentity(*id);
         return;
     }
-    auto takePending = [&](std::uint16_t hostSeq) -> std::optional<Pending> {
-        auto it = std::find_if(pending_.begin(), pending_.end(), [&](const Pending& p) { return p.seq == hostSeq; });
-        if (it == pending_.end()) return std::nullopt;
-        Pending p = *it;
-        pending_.erase(it);
-        return p;
-    };
     if (const auto* a = std::get_if<AckMsg>(&m)) {
         if (!takePending(a->hostSeq)) return;
         switch (a->cmd) {
@@ -385,14 +351,7 @@ void SerialDaq::onMessage(const DeviceMessage& m, std::uint16_t seq) {
         return;
     }
     if (const auto* n = std::get_if<NakMsg>(&m)) {
-        if (!takePending(n->hostSeq)) return;
-        report(FaultKind::CommandRejected,
-               QStringLiteral("device rejected command '%1' (code %2)").arg(QChar(n->cmd)).arg(n->code), false);
-        if (n->cmd == cmd::Rate) { // the stream must not run at a rate nobody asked for
-            send({cmd::Output, 0u}, true);
-            send({cmd::Stop, std::nullopt}, true);
-            state_ = State::Ready;
-        }
+        onNak(*n);
         return;
     }
     if (const auto* f = std::get_if<FaultMsg>(&m)) {
@@ -414,6 +373,59 @@ void SerialDaq::onMessage(const DeviceMessage& m, std::uint16_t seq) {
     }
     // StatusMsg: liveness only (lastRx_ms_ already updated).
     (void)seq;
+}
+
+// The answer to our hello: the protocol must match; then the board's PWM range, hard duty limit,
+// rate and features are what the host works with.
+void SerialDaq::onIdentity(const IdentityMsg& id) {
+    if (state_ != State::Handshaking || id.hostSeq != helloSeq_) return; // an answer to an older hello
+    if (id.name != kDeviceName || id.proto != kProtocolVersion) {
+        failOpen(FaultKind::HandshakeFailed,
+                 QStringLiteral("device says %1 protocol %2; expected %3 protocol %4")
+                     .arg(QString::fromStdString(id.name))
+                     .arg(id.proto)
+                     .arg(QString::fromLatin1(kDeviceName))
+                     .arg(kProtocolVersion));
+        emit closed();
+        return;
+    }
+    pwmTop_ = std::max<std::uint32_t>(1, id.pwmTop);
+    hardMaxDuty_ = std::min(id.hardMaxDuty, pwmTop_);
+    rateHz_ = id.rateHz;
+    averaged_ = config_.averagedSamples && id.features && (*id.features & kFeatureAveraged);
+    state_ = State::Ready;
+    stateSince_ms_ = now_ms();
+    seqTracker_.reset();
+    DaqInfo info;
+    info.port = path_;
+    info.identity = QStringLiteral("%1 %2 (protocol %3%4)")
+                        .arg(QString::fromStdString(id.name), QString::fromStdString(id.firmware))
+                        .arg(id.proto)
+                        .arg(averaged_ ? QStringLiteral(", averaged ADC") : QString());
+    info.adcBits = int(id.adcBits);
+    info.hardMaxOutputFraction = double(hardMaxDuty_) / double(pwmTop_);
+    info.rateHz = rateHz_;
+    emit opened(info);
+}
+
+// The command a device's ack or nak answers, taken off the pending list (none: a late answer).
+std::optional<SerialDaq::Pending> SerialDaq::takePending(std::uint16_t hostSeq) {
+    auto it = std::find_if(pending_.begin(), pending_.end(), [&](const Pending& p) { return p.seq == hostSeq; });
+    if (it == pending_.end()) return std::nullopt;
+    Pending p = *it;
+    pending_.erase(it);
+    return p;
+}
+
+void SerialDaq::onNak(const NakMsg& n) {
+    if (!takePending(n.hostSeq)) return;
+    report(FaultKind::CommandRejected,
+           QStringLiteral("device rejected command '%1' (code %2)").arg(QChar(n.cmd)).arg(n.code), false);
+    if (n.cmd == cmd::Rate) { // the stream must not run at a rate nobody asked for
+        send({cmd::Output, 0u}, true);
+        send({cmd::Stop, std::nullopt}, true);
+        state_ = State::Ready;
+    }
 }
 
 void SerialDaq::onSample(std::uint32_t t_ms, const std::array<double, 3>& counts, std::uint16_t duty, int n,

@@ -63,6 +63,9 @@ private:
     void onTick();
     void onFrame(const proto::Frame& f);
     void onMessage(const proto::DeviceMessage& m, std::uint16_t seq);
+    void onIdentity(const proto::IdentityMsg& id);
+    void onNak(const proto::NakMsg& n);
+    std::optional<Pending> takePending(std::uint16_t hostSeq);
     // counts: the three channels in ADC counts (means when n > 1).
     void onSample(std::uint32_t t_ms, const std::array<double, 3>& counts, std::uint16_t duty, int n,
                   std::uint16_t seq);
