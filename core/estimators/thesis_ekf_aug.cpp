@@ -109,10 +109,7 @@ ThesisMeasurement ThesisEkfAug::correct(double z, double r) {
     kf::RowVec<4> H = kf::RowVec<4>::Zero();
     H.head<2>() = H2;
     const kf::ScalarUpdate<4> u = kf::updateScalar<4>(belief_, z, m.zPred, H, r, &diag_);
-    m.innovation = u.innovation;
-    m.S = u.S;
-    m.nis = u.nis;
-    m.health = u.health;
+    m.take(u);
     return m;
 }
 

@@ -104,10 +104,7 @@ ThesisMeasurement ThesisEkfVarq::correct(double z, double r) {
     const kf::RowVec<NP> sy = H * S_;
     if (sy.allFinite() && r > 0) info_ += sy.transpose() * sy / r;
     const kf::ScalarUpdate<2> u = kf::updateScalar<2>(belief_, z, m.zPred, H, r, &diag_);
-    m.innovation = u.innovation;
-    m.S = u.S;
-    m.nis = u.nis;
-    m.health = u.health;
+    m.take(u);
     return m;
 }
 

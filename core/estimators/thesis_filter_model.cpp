@@ -41,10 +41,7 @@ ThesisMeasurement thesisEkfUpdate(kf::Gaussian<2>& g, const ThesisFilterModel& f
     }
     const Row2 H = fm.measurementJacobian(g.x(0), g.x(1), m.zPred, seg);
     const kf::ScalarUpdate<2> u = kf::updateScalar<2>(g, z, m.zPred, H, r, diag);
-    m.innovation = u.innovation;
-    m.S = u.S;
-    m.nis = u.nis;
-    m.health = u.health;
+    m.take(u);
     return m;
 }
 

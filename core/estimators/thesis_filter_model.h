@@ -30,6 +30,7 @@
 
 #include "estimators/estimator.h"
 #include "filters/kalman_types.h"
+#include "filters/kalman_update.h"
 #include "model/sma_model.h"
 
 namespace sma::est {
@@ -139,6 +140,15 @@ private:
 struct ThesisMeasurement {
     double zPred = 0, innovation = 0, S = 0, nis = 0;
     kf::Health health = kf::Health::Ok;
+
+    // The figures of a scalar Kalman update (the predicted measurement is set by the caller: the
+    // EKFs predict it from the model, the UKF from its points).
+    template <int N> void take(const kf::ScalarUpdate<N>& u) {
+        innovation = u.innovation;
+        S = u.S;
+        nis = u.nis;
+        health = u.health;
+    }
 };
 
 // EKF measurement update of [T, sigma] (3.8-3.10, Joseph form), Gamma and H (3.50, 3.53-3.54)

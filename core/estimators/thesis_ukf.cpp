@@ -42,10 +42,7 @@ ThesisMeasurement ThesisUkf::correct(double z, double r) {
     havePropagated_ = false;
     ThesisMeasurement m;
     m.zPred = u.zPred;
-    m.innovation = u.innovation;
-    m.S = u.S;
-    m.nis = u.nis;
-    m.health = u.health;
+    m.take(u);
     return m;
 }
 
