@@ -276,8 +276,12 @@ private:
     static constexpr double kCoarseTolerance = 0.03;  // the coarse stage ends below 3 % gain per cycle
     static constexpr double kMaxLn = 7.0;   // coefficients stay within e^+-7 (x1100) of the start
 
-    std::vector<double> cycle(const std::vector<double>& uStart, int itLeft, int evLeft, FitLedger& ledger,
-                              double& fStart, double& fEnd) {
+    // The Gauss-Newton normal equations at uStart, H = J^T J and g = J^T r, from central differences
+    // of the displacement (2n + 1 plant runs side by side); fStart is objective 4.4 there.
+    struct NormalEquations {
+        std::vector<double> H, g;
+    };
+    NormalEquations probe(const std::vector<double>& uStart, FitLedger& ledger, double& fStart) {
         const std::size_t n = n_;
         // Displacements at the start and a probe step along each coordinate, side by side.
         // Central differences: d[1 + 2j] at +probe, d[2 + 2j] at -probe along coordinate j.
@@ -305,7 +309,9 @@ private:
             throw std::invalid_argument(label(in_.source) +
                                         ": the open-loop model does not run with these convection coefficients (the "
                                         "displacement is not finite)");
-        std::vector<double> H(n * n), g(n, 0.0);
+        NormalEquations ne{std::vector<double>(n * n), std::vector<double>(n, 0.0)};
+        std::vector<double>& H = ne.H;
+        std::vector<double>& g = ne.g;
         for (std::size_t i = 0; i < n; ++i) {
             for (std::size_t j = 0; j < n; ++j) {
                 double h = 0;
@@ -314,19 +320,66 @@ private:
             }
             for (std::size_t a = 0; a < rows_.size(); ++a) g[i] += J[i][a] * r0[a];
         }
+        return ne;
+    }
+
+    // T = V L^-1/2 and b = L^-1/2 V^T g of J^T J = V L V^T: in z = T^-1 (u - uStart) the sum of
+    // squares is ~ SSE0 + 2 b.z + |z|^2, a round valley.
+    struct Whitening {
+        std::vector<double> T, b;
+    };
+    Whitening whiten(const NormalEquations& ne) const {
+        const std::size_t n = n_;
+        const std::vector<double>& H = ne.H;
+        const std::vector<double>& g = ne.g;
         // Whitening of the Gauss-Newton metric J^T J = V L V^T; near-null directions are floored
         // so the simplex cannot take absurd steps along what the data do not determine.
         std::vector<double> V, lambda;
         symmetricEigen(H, n, V, lambda);
         const double lmax = std::max(*std::max_element(lambda.begin(), lambda.end()), 1e-300);
         for (double& l : lambda) l = std::max(l, 1e-10 * lmax);
-        std::vector<double> T(n * n), b(n, 0.0);  // T = V L^-1/2, b = L^-1/2 V^T g: SSE ~ SSE0 + 2 b.z + |z|^2
+        Whitening w{std::vector<double>(n * n), std::vector<double>(n, 0.0)};
+        std::vector<double>& T = w.T;
+        std::vector<double>& b = w.b;
         for (std::size_t i = 0; i < n; ++i)
             for (std::size_t j = 0; j < n; ++j) T[i * n + j] = V[i * n + j] / std::sqrt(lambda[j]);
         for (std::size_t j = 0; j < n; ++j) {
             for (std::size_t i = 0; i < n; ++i) b[j] += V[i * n + j] * g[i];
             b[j] /= std::sqrt(lambda[j]);
         }
+        return w;
+    }
+
+    // The simplex of one cycle: its budget, an edge as long as the Gauss-Newton step (no edge moving
+    // a coefficient by more than 50 %), and tolerances measured against the objective itself.
+    NelderMeadOptions simplexOptions(int itLeft, int evLeft, double gnLength, double fRef,
+                                     const std::vector<double>& T) const {
+        const std::size_t n = n_;
+        NelderMeadOptions nmo;
+        nmo.maxIterations = std::min(itLeft, static_cast<int>(10 * n));
+        nmo.maxEvaluations = std::max(1, evLeft - static_cast<int>(n + 2));
+        nmo.parallelism = o_.workers;
+        nmo.restarts = 0;  // the next cycle is the restart
+        // In z a unit step adds ~1 mm^2 to the sum of squares near the optimum, so the simplex
+        // edge and the tolerances are measured against the objective itself.
+        const double edge = std::max(0.5 * gnLength, 0.02 * fRef);
+        nmo.xTol = std::max(o_.simplexTolerance * fRef, 1e-12);
+        nmo.fTol = stageTolerance();
+        nmo.steps.assign(n, edge);
+        for (std::size_t j = 0; j < n; ++j) {  // no edge moves a coefficient by more than 50 %
+            double col = 0;
+            for (std::size_t i = 0; i < n; ++i) col = std::max(col, std::abs(T[i * n + j]));
+            if (col > 0) nmo.steps[j] = std::min(nmo.steps[j], std::log(1.5) / col);
+        }
+        return nmo;
+    }
+
+    std::vector<double> cycle(const std::vector<double>& uStart, int itLeft, int evLeft, FitLedger& ledger,
+                              double& fStart, double& fEnd) {
+        const std::size_t n = n_;
+        const Whitening w = whiten(probe(uStart, ledger, fStart));
+        const std::vector<double>& T = w.T;
+        const std::vector<double>& b = w.b;
         auto toU = [uStart, T, n](const std::vector<double>& z) {
             std::vector<double> u = uStart;
             for (std::size_t i = 0; i < n; ++i)
@@ -359,22 +412,7 @@ private:
             z0 = trial[0];
         }
 
-        NelderMeadOptions nmo;
-        nmo.maxIterations = std::min(itLeft, static_cast<int>(10 * n));
-        nmo.maxEvaluations = std::max(1, evLeft - static_cast<int>(n + 2));
-        nmo.parallelism = o_.workers;
-        nmo.restarts = 0;  // the next cycle is the restart
-        // In z a unit step adds ~1 mm^2 to the sum of squares near the optimum, so the simplex
-        // edge and the tolerances are measured against the objective itself.
-        const double edge = std::max(0.5 * gnLength, 0.02 * fRef);
-        nmo.xTol = std::max(o_.simplexTolerance * fRef, 1e-12);
-        nmo.fTol = stageTolerance();
-        nmo.steps.assign(n, edge);
-        for (std::size_t j = 0; j < n; ++j) {  // no edge moves a coefficient by more than 50 %
-            double col = 0;
-            for (std::size_t i = 0; i < n; ++i) col = std::max(col, std::abs(T[i * n + j]));
-            if (col > 0) nmo.steps[j] = std::min(nmo.steps[j], std::log(1.5) / col);
-        }
+        const NelderMeadOptions nmo = simplexOptions(itLeft, evLeft, gnLength, fRef, T);
         const double logEdge = std::log(*std::max_element(nmo.steps.begin(), nmo.steps.end()));
         const double logTol = std::log(nmo.xTol);
         const int itBase = ledger.iterations, evBase = ledger.evaluations;
