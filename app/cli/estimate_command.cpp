@@ -5,7 +5,6 @@
 
 #include "cli/arg_parser.h"
 #include "cli/cli_output.h"
-#include "estimators/model_adequacy_monitor.h"
 #include "cli/commands.h"
 #include "estimators/offline_run.h"
 #include "io/recording_params.h"
@@ -203,15 +202,9 @@ std::unique_ptr<RecordingWriter> openEstimateOut(const std::string& outPath, con
 // and innovations (its warnings go into the metrics, and to stderr unless json).
 est::RunMetrics runFilter(est::Estimator& e, const EstimateJob& job, const std::string& filter,
                           const std::function<void(size_t, const est::Estimate&)>& sink, bool json) {
-    est::ModelAdequacyMonitor monitor(job.params, e.parameterNames());
-    auto watch = [&](size_t k, const est::Estimate& x) {
-        monitor.update(job.input.t[k], x, std::isfinite(job.input.R[k]));
-        if (sink) sink(k, x);
-    };
-    est::RunMetrics m = est::runEstimator(e, job.input, watch);
-    for (const auto& w : monitor.warnings()) m.warnings.push_back(w.text);
+    est::RunMetrics m = est::runEstimatorWatched(e, job.input, job.params, sink);
     if (!json)
-        for (const auto& w : monitor.warnings()) std::cerr << "warning: " << filter << ": " << w.text << "\n";
+        for (const auto& w : m.warnings) std::cerr << "warning: " << filter << ": " << w << "\n";
     return m;
 }
 

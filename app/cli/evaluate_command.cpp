@@ -24,7 +24,6 @@
 #include "cli/cli_output.h"
 #include "cli/commands.h"
 #include "devices/rig/rig_config.h"
-#include "estimators/model_adequacy_monitor.h"
 #include "estimators/offline_run.h"
 #include "waveform/waveform_loader.h"
 
@@ -239,11 +238,7 @@ void scoreRun(const Matrix& mx, const est::EstimatorSettings& settings, Run& r) 
         const est::EstimationInput in = rec.input();
         for (const auto& f : mx.filters) {
             auto e = est::makeEstimator(f, mx.setup.filterSet, mx.setup.system, settings);
-            est::ModelAdequacyMonitor monitor(mx.setup.filterSet, e->parameterNames());
-            r.metrics.push_back(est::runEstimator(*e, in, [&](std::size_t k, const est::Estimate& x) {
-                monitor.update(in.t[k], x, std::isfinite(in.R[k]));
-            }));
-            for (const auto& w : monitor.warnings()) r.metrics.back().warnings.push_back(w.text);
+            r.metrics.push_back(est::runEstimatorWatched(*e, in, mx.setup.filterSet));
         }
         r.limits = rec.limits;
         r.wire = rec.wire;

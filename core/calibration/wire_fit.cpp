@@ -12,6 +12,7 @@
 
 #include "calibration/calibration_input.h"
 #include "calibration/calibration_record.h"
+#include "io/recording_params.h"
 #include "model/wire_deviation.h"
 #include "sim/plant_simulator.h"
 
@@ -407,6 +408,8 @@ WireModelFit fitModel(const std::vector<WireFitInput>& in, const MaterialParams&
     f.maxDelta_after_mm = pr.maxDelta(lm.r);
     f.converged = lm.converged;
     f.runs = runs;
+    f.samplesR = pr.samplesR();
+    f.samplesDelta = pr.samplesDelta();
     // Laplace: ln Z = ln L(mode) + ln prior(mode) + ½ ln det(2π Σ) with the local Σ; the constants
     // common to both resistivity models (2π, the prior's normalisation) are left out.
     const Eigen::MatrixXd A = lm.J.transpose() * lm.J;
@@ -459,15 +462,8 @@ WireFitInput wireFitInputFromRecording(const Recording& rec) {
     requireAtLeast(nR, 10, "finite R_meas_ohm values", label(rec.source));
     requireAtLeast(nD, 10, "finite delta_meas_mm values (the laser)", label(rec.source));
     requireNotConstant(d, "delta_meas_mm", label(rec.source));
-    if (const auto s = rec.meta("noise_R_ohm")) {
-        try {
-            std::size_t used = 0;
-            const double v = std::stod(*s, &used);
-            if (used == s->size() && v > 0 && std::isfinite(v)) in.noiseR_ohm = v;
-        } catch (const std::exception&) {
-            // the reader has already warned about a malformed metadata number; keep the default
-        }
-    }
+    // The stated R noise, read as every reader reads it (strict; an error names the file and key).
+    in.noiseR_ohm = std::sqrt(measurementVarianceOfRecording(rec, in.noiseR_ohm * in.noiseR_ohm));
     return in;
 }
 
@@ -523,11 +519,8 @@ WireFitResult fitWire(const std::vector<WireFitInput>& in, const MaterialParams&
     res.chosen = res.modelDecided ? res.candidates[best] : res.candidates[0];
     for (const auto& w : res.chosen.params)
         if (!w.identified) res.notIdentified.push_back(w.key);
-    {
-        WireProblem pr(in, p, o, res.chosen.model, control);
-        res.samplesR = pr.samplesR();
-        res.samplesDelta = pr.samplesDelta();
-    }
+    res.samplesR = res.chosen.samplesR;
+    res.samplesDelta = res.chosen.samplesDelta;
     {
         const WireFitInput& first = in.front();
         const Trace before = simulate(first, wireAt(p, o.system, std::vector<double>(kWireParams, 0.0), p.resistivity),

@@ -92,6 +92,7 @@ struct WireModelFit {
     double rmseR_before_ohm = 0, rmseR_after_ohm = 0;
     double rmseDelta_before_mm = 0, rmseDelta_after_mm = 0, maxDelta_after_mm = 0;
     int iterations = 0, runs = 0;
+    std::size_t samplesR = 0, samplesDelta = 0;  // measured samples the fit used
     int equalModes = 0;                // starts that ended in a mode as good as the best (itself included)
     bool converged = false;
 };

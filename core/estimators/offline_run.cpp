@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "estimators/model_adequacy_monitor.h"
 #include "estimators/time_gap_guard.h"
 #include "io/number_format.h"
 
@@ -118,6 +119,17 @@ double rmse(const std::vector<double>& a, const std::vector<double>& b) {
             ++n;
         }
     return n ? std::sqrt(se / n) : NAN;
+}
+
+RunMetrics runEstimatorWatched(Estimator& e, const EstimationInput& in, const MaterialParams& set,
+                               const std::function<void(size_t, const Estimate&)>& onStep) {
+    ModelAdequacyMonitor monitor(set, e.parameterNames());
+    RunMetrics m = runEstimator(e, in, [&](size_t k, const Estimate& x) {
+        monitor.update(in.t[k], x, std::isfinite(in.R[k]));
+        if (onStep) onStep(k, x);
+    });
+    for (const auto& w : monitor.warnings()) m.warnings.push_back(w.text);
+    return m;
 }
 
 } // namespace sma::est

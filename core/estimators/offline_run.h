@@ -8,6 +8,7 @@
 
 #include "estimators/estimator.h"
 #include "io/recording_data.h"
+#include "model/material_params.h"
 
 namespace sma::est {
 
@@ -43,6 +44,11 @@ EstimationInput estimationInput(const Recording& rec);
 // Steps the estimator over every sample (after reset()). onStep may be empty.
 RunMetrics runEstimator(Estimator& e, const EstimationInput& in,
                         const std::function<void(size_t, const Estimate&)>& onStep = {});
+
+// runEstimator with the model-adequacy monitor (model_adequacy_monitor.h) watching every step:
+// its warnings, one line each, end up in RunMetrics::warnings. set: the estimator's parameter set.
+RunMetrics runEstimatorWatched(Estimator& e, const EstimationInput& in, const MaterialParams& set,
+                               const std::function<void(size_t, const Estimate&)>& onStep = {});
 
 // Standard RMSE (divides by the number of samples; thesis 4.3.3 divides by the sum of
 // indices, docs/thesis-errata.md slip 14).
