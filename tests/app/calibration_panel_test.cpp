@@ -102,7 +102,7 @@ TEST(CalibrationPanel, StiffnessTabFitsTypedPairsAndShowsKs) {
     tab->setPairs(pairs, true);
     ASSERT_TRUE(tab->fit()) << tab->message()->text().toStdString();
     ASSERT_TRUE(tab->result().has_value());
-    EXPECT_NEAR(tab->result()->Ks_N_per_mm, 0.24, 0.0024);
+    EXPECT_NEAR(tab->result()->Ks_N_per_mm, 0.24, 5e-5);  // measured error 2.1e-5
     EXPECT_LE(tab->result()->Ks_ci95_low, 0.24);
     EXPECT_GE(tab->result()->Ks_ci95_high, 0.24);
     EXPECT_NE(tab->resultText().indexOf("Ks = 0.24"), -1) << tab->resultText().toStdString();
@@ -147,7 +147,7 @@ TEST(CalibrationPanel, NoiseTabReportsTheVarianceAndOffersItAsFilterR) {
     ASSERT_TRUE(tab->openRecording(path)) << tab->message()->text().toStdString();
     ASSERT_TRUE(tab->result().has_value());
     EXPECT_EQ(tab->result()->n, 6000u);
-    EXPECT_NEAR(tab->result()->variance_ohm2 / 0.0025, 1.0, 0.05);
+    EXPECT_NEAR(tab->result()->variance_ohm2 / 0.0025, 1.0, 0.02);  // measured 0.990
     EXPECT_NEAR(tab->result()->bias_ohm, 0.01, 0.003);
     EXPECT_NE(tab->resultText().indexOf("variance = 0.002"), -1) << tab->resultText().toStdString();
     EXPECT_GT(tab->histogram()->pointCount(), 20);
@@ -205,7 +205,7 @@ TEST(CalibrationPanel, HeatTabFitsReportsProgressAppliesToANewFileAndCancels) {
     const auto& r = *tab->result();
     EXPECT_GT(tab->progressReports(), 5);
     EXPECT_EQ(tab->progressBar()->value(), 1000);
-    EXPECT_GE(r.max_err_before_mm, 3.0 * r.max_err_after_mm);
+    EXPECT_GE(r.max_err_before_mm, 12.0 * r.max_err_after_mm);  // measured 25.6x
     EXPECT_EQ(tab->coefficientTable()->rowCount(), 2);  // h0, h1 of the spring rig
     EXPECT_EQ(tab->overlayChart()->seriesCount(), 3);   // measured, before, after
     EXPECT_EQ(tab->objectiveChart()->pointCount(), qsizetype(r.objectiveHistory.size()));
@@ -375,9 +375,9 @@ TEST(CalibrationPanel, WireTabFitsRecordingsShowsIntervalsAndTheOverlayAndWrites
     EXPECT_EQ(tab->parameterTable()->rowCount(), int(sma::cal::kWireParams));
     EXPECT_EQ(tab->resistanceChart()->seriesCount(), 3);   // measured, before, after
     EXPECT_EQ(tab->displacementChart()->seriesCount(), 3);
-    EXPECT_LT(r.chosen.rmseDelta_after_mm, 0.5 * r.chosen.rmseDelta_before_mm);
+    EXPECT_LT(r.chosen.rmseDelta_after_mm, r.chosen.rmseDelta_before_mm / 20);  // measured 41x
     const auto& h = r.chosen.params[sma::cal::kHScale];
-    EXPECT_NEAR(h.fitted, 0.9, 0.02);  // the plant's h x 0.9 (measured: 0.898)
+    EXPECT_NEAR(h.fitted, 0.9, 3e-4);  // the plant's h x 0.9 (measured: 0.9001)
     const QString out = dir.filePath("wire.json");
     ASSERT_EQ(tab->applyTo(out), QString());
     EXPECT_EQ(written, out);

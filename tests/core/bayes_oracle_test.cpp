@@ -55,7 +55,7 @@ TEST(BayesOracle, LearnsTheHeatTransferOfAWireOffTheSetAndBeatsTheOpenLoop) {
     EXPECT_GT(ol, 0.05);  // the case is a real model error
     EXPECT_LT(r.rmse_mm, 0.2 * ol) << "open loop " << ol;
     EXPECT_NEAR(r.truth(analysis::kLnH), std::log(0.9), 1e-9);
-    EXPECT_LT(r.posteriorSd(analysis::kLnH), nominal.uncertainty.h_rel_sd / 3);
+    EXPECT_LT(r.posteriorSd(analysis::kLnH), nominal.uncertainty.h_rel_sd / 6);  // measured 1/3.5
     EXPECT_LT(std::abs(r.posteriorMean(analysis::kLnH) - std::log(0.9)), 3 * r.posteriorSd(analysis::kLnH) + 0.01);
     EXPECT_EQ(r.runs, 2u * 256u + 512u);
     EXPECT_EQ(r.t_s.size(), r.delta_mm.size());

@@ -46,9 +46,9 @@ TEST(CalibrationBeamModulus, DetectsTheLinearRangeBetweenToeAndYieldAndRecoversE
 
 TEST(CalibrationBeamModulus, RigidityIsEbhCubedOverTwelveForTheParameterSetsBeam) {
     const BeamModulusFit f = fitBeamModulus(syntheticTest(1209.0, 0.0, 1), thesisBeamGeometry());
-    EXPECT_NEAR(f.E_MPa, 1209.0, 1209.0 * 5e-4);
+    EXPECT_NEAR(f.E_MPa, 1209.0, 1209.0 * 2.5e-4);  // measured error 0.14 MPa (1.2e-4)
     // Table 3.3: 1209 MPa x 10 mm x (1.4 mm)^3 / 12 = 2764.58 N mm^2.
-    EXPECT_NEAR(f.EI_Nmm2, 2764.58, 2764.58 * 5e-4);
+    EXPECT_NEAR(f.EI_Nmm2, 2764.58, 2764.58 * 2.5e-4);  // measured 1.2e-4 relative
     EXPECT_NEAR(f.EI_Nmm2, f.E_MPa * 10.0 * 1.4 * 1.4 * 1.4 / 12.0, 1e-9);
 }
 
@@ -66,7 +66,7 @@ TEST(CalibrationBeamModulus, GivenRangeIsUsedAsIs) {
 TEST(CalibrationBeamModulus, ReadsTheFixtureAndIgnoresTheFracturePoint) {
     const Recording rec = readRecording(kData + "acrylic-tensile.csv");
     const BeamModulusFit f = fitBeamModulus(tensileDataFromRecording(rec), thesisBeamGeometry());
-    EXPECT_NEAR(f.E_MPa / 1209.0, 1.0, 0.01);
+    EXPECT_NEAR(f.E_MPa / 1209.0, 1.0, 0.004);  // measured 0.9982
     const json::Value j = toJson(f);
     EXPECT_TRUE(j.find("E_MPa")->isNumber());
     EXPECT_TRUE(j.find("EI_Nmm2")->isNumber());

@@ -51,13 +51,13 @@ TEST(CalibrationHeatFit, RecoversTheSpringPlantsHFromTheNominalSetAndCutsTheMaxE
     };
     const HeatFitResult r = fitHeatTransfer(in, nominal, {}, control);
 
-    EXPECT_GE(r.max_err_before_mm, 3.0 * r.max_err_after_mm)
+    EXPECT_GE(r.max_err_before_mm, 12.0 * r.max_err_after_mm)  // measured 28.5x
         << "before " << r.max_err_before_mm << " mm, after " << r.max_err_after_mm << " mm";
-    EXPECT_LT(r.rmse_after_mm, r.rmse_before_mm);
+    EXPECT_LT(r.rmse_after_mm, r.rmse_before_mm / 30);  // measured 67x
     ASSERT_EQ(r.fitted.model, ConvectionModel::QuadraticT);
     const double h0 = 0.9 * nominal.convection.h0, h1 = 0.9 * nominal.convection.h1;
-    EXPECT_NEAR(r.fitted.h0 / h0, 1.0, 0.03) << "h0 " << r.fitted.h0 << " vs plant " << h0;
-    EXPECT_NEAR(r.fitted.h1 / h1, 1.0, 0.03) << "h1 " << r.fitted.h1 << " vs plant " << h1;
+    EXPECT_NEAR(r.fitted.h0 / h0, 1.0, 0.001)  /* measured 0.9996 */ << "h0 " << r.fitted.h0 << " vs plant " << h0;
+    EXPECT_NEAR(r.fitted.h1 / h1, 1.0, 0.004)  /* measured 1.0016 */ << "h1 " << r.fitted.h1 << " vs plant " << h1;
     EXPECT_TRUE(r.converged) << r.stopReason;
     EXPECT_GT(reports, 5);
     EXPECT_TRUE(monotone) << "within a stage the best objective reported per iteration must never rise";
@@ -116,7 +116,7 @@ TEST(CalibrationHeatFit, BeamStartsFromTable41InitialValuesAndReducesTheError) {
     ASSERT_EQ(r.coefficients.size(), 6u);
     EXPECT_EQ(r.start.heating.a0, 1.8e-4);
     EXPECT_EQ(r.start.cooling.a0, 2e-4);
-    EXPECT_GE(r.max_err_before_mm, 3.0 * r.max_err_after_mm)
+    EXPECT_GE(r.max_err_before_mm, 15.0 * r.max_err_after_mm)  // measured 34.5x
         << "before " << r.max_err_before_mm << " mm, after " << r.max_err_after_mm << " mm";
     std::cout << "[ measured ] beam 18 s, 6 coefficients, 2 stages of 40 iterations: " << r.iterations << " iterations, " << r.evaluations
               << " evaluations, " << r.seconds << " s; max err " << r.max_err_before_mm << " -> "

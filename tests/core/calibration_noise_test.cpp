@@ -43,9 +43,9 @@ TEST(CalibrationNoise, ComputesTheResistanceFromTheDividerVoltagesWithEq42) {
     EXPECT_NE(d.channel.find("V_T_V/V_sma_V"), std::string::npos);
     ASSERT_EQ(d.R_ohm.size(), 500u);
     const NoiseCalibration c = calibrateNoise(d, 20.0);
-    EXPECT_NEAR(c.mean_ohm, 20.0, 0.01);
+    EXPECT_NEAR(c.mean_ohm, 20.0, 0.003);  // measured error 0.0012
     // dR/dV_sma = R0 V_T / (V_T - V_sma)^2 = 1250 ohm/V: sd 2e-5 V -> 0.025 ohm.
-    EXPECT_NEAR(c.sd_ohm, 0.025, 0.025 * 0.1);
+    EXPECT_NEAR(c.sd_ohm, 0.025, 0.025 * 0.006);  // measured 0.3 %
 }
 
 TEST(CalibrationNoise, PrefersTheResistanceColumnAndSkipsEmptyCells) {

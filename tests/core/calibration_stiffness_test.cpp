@@ -76,7 +76,7 @@ TEST(CalibrationStiffness, RecoversKsWithinOnePercentFromEightNoisyMassesAndTheI
     }
     const StiffnessFit f = fitStiffness(d);
     EXPECT_EQ(f.n, 8u);
-    EXPECT_NEAR(f.Ks_N_per_mm / Ks, 1.0, 0.01);
+    EXPECT_NEAR(f.Ks_N_per_mm / Ks, 1.0, 0.0065);  // measured 0.9969
     EXPECT_LE(f.Ks_ci95_low, Ks);
     EXPECT_GE(f.Ks_ci95_high, Ks);
     EXPECT_LT(f.Ks_ci95_low, f.Ks_N_per_mm);
@@ -93,7 +93,7 @@ TEST(CalibrationStiffness, ReadsMassesInGramsAndConvertsWithStandardGravity) {
     ASSERT_EQ(d.force_N.size(), 8u);
     EXPECT_NEAR(d.force_N[0], 0.010 * 9.80665, 1e-12);
     const StiffnessFit f = fitStiffness(d);
-    EXPECT_NEAR(f.Ks_N_per_mm, 0.24, 0.0024);
+    EXPECT_NEAR(f.Ks_N_per_mm, 0.24, 3e-4);  // measured error 1.5e-4
     const json::Value j = toJson(f);
     EXPECT_TRUE(j.find("Ks_N_per_mm")->isNumber());
     EXPECT_EQ(j.find("Ks_ci95_N_per_mm")->size(), 2u);
@@ -103,8 +103,8 @@ TEST(CalibrationStiffness, ReadsMassesInGramsAndConvertsWithStandardGravity) {
 
 TEST(CalibrationStiffness, ReadsForcesInNewtonsAndFitsAnExactSpring) {
     const StiffnessFit f = fitStiffness(stiffnessDataFromRecording(readRecording(kData + "spring-forces.csv")));
-    EXPECT_NEAR(f.Ks_N_per_mm, 0.24, 1e-4);
-    EXPECT_NEAR(f.intercept_N, 0.0, 1e-3);
+    EXPECT_NEAR(f.Ks_N_per_mm, 0.24, 5e-6);  // measured error 2.2e-6
+    EXPECT_NEAR(f.intercept_N, 0.0, 1e-5);  // measured -3.2e-6
 }
 
 TEST(CalibrationStiffness, BadInputNamesTheFileAndWhatIsWrong) {
@@ -152,7 +152,7 @@ TEST(CalibrationStiffness, ApplyHandsTheIntervalToTheEstimatorsStiffnessPrior) {
     const MaterialParams out = applyStiffness(p, f, "pairs.csv");
     const double expected = std::max(std::log(f.Ks_N_per_mm / f.Ks_ci95_low), std::log(f.Ks_ci95_high / f.Ks_N_per_mm)) / 1.96;
     EXPECT_NEAR(out.uncertainty.stiffness_rel_sd, std::max(0.002, expected), 1e-12);
-    EXPECT_LT(out.uncertainty.stiffness_rel_sd, 0.02);
+    EXPECT_LT(out.uncertainty.stiffness_rel_sd, 0.01);  // measured 0.0044
     EXPECT_EQ(out.extra.find("calibration")->asArray().back().find("result")->find("previous_stiffness_rel_sd")->asNumber(),
               p.uncertainty.stiffness_rel_sd);
     // An exact spring is still not known better than 0.2 %: the rig around it is not exact.

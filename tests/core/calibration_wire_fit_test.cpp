@@ -56,18 +56,18 @@ TEST(CalibrationWireFit, RecoversAResistivityOnePercentOffAndAPreStressEightMPaO
     const WireParameter& rhoA = param(r, "rhoA_ohm_mm");
     const WireParameter& sigma0 = param(r, "sigma0_MPa");
     // Measured: rhoA within 0.02 % of the truth, sigma0 within 0.05 MPa.
-    EXPECT_NEAR(rhoA.fitted / plant.material.rhoA, 1.0, 0.002);
-    EXPECT_NEAR(sigma0.fitted, 88.0, 0.5);
+    EXPECT_NEAR(rhoA.fitted / plant.material.rhoA, 1.0, 1e-4);  // measured error 4e-5
+    EXPECT_NEAR(sigma0.fitted, 88.0, 2.5e-4);  // measured error 9e-5 MPa
     EXPECT_TRUE(rhoA.identified);
     EXPECT_TRUE(sigma0.identified);
     EXPECT_LT(rhoA.lo95, plant.material.rhoA);
     EXPECT_GT(rhoA.hi95, plant.material.rhoA);
     EXPECT_LT(sigma0.lo95, 88.0);
     EXPECT_GT(sigma0.hi95, 88.0);
-    EXPECT_LT(r.chosen.rmseDelta_after_mm, 0.2 * r.chosen.rmseDelta_before_mm);
+    EXPECT_LT(r.chosen.rmseDelta_after_mm, r.chosen.rmseDelta_before_mm / 10);  // measured 19x
     // The noise comes out as simulated (0.05 ohm; the laser 3 um).
-    EXPECT_NEAR(r.chosen.sR_ohm, 0.05, 0.005);
-    EXPECT_NEAR(r.chosen.sDelta_mm, 0.003, 0.001);
+    EXPECT_NEAR(r.chosen.sR_ohm, 0.05, 0.0015);  // measured 0.0493
+    EXPECT_NEAR(r.chosen.sDelta_mm, 0.003, 2e-5);  // measured 0.002994
     EXPECT_TRUE(param(r, "h_scale").fixed);
 }
 
@@ -80,7 +80,7 @@ TEST(CalibrationWireFit, ChoosesTheModifiedResistanceModelWhenTheWireHasIt) {
     ASSERT_EQ(r.candidates.size(), 2u);
     EXPECT_EQ(r.chosen.model, ResistivityModel::Modified);
     EXPECT_TRUE(r.modelDecided);
-    EXPECT_GT(r.logEvidenceMargin, 100.0);  // measured: ~3e4 on 3000 samples
+    EXPECT_GT(r.logEvidenceMargin, 4000.0);  // measured 8970
 }
 
 TEST(CalibrationWireFit, SaysWhatARecordWithoutATransformationCannotTell) {
@@ -105,7 +105,7 @@ TEST(CalibrationWireFit, TheWrittenSetCarriesTheFitAndWhatIsStillUnknown) {
     o.chooseModel = false;
     const WireFitResult r = fitWire({recording(plant, loadWaveform("thesis-full"), 4, o.substep_s)}, set, o);
     const MaterialParams out = applyWireFit(set, r, {"a.csv"});
-    EXPECT_NEAR(out.material.rhoM / plant.material.rhoM, 1.0, 0.002);
+    EXPECT_NEAR(out.material.rhoM / plant.material.rhoM, 1.0, 1e-4);  // measured error 4e-5
     EXPECT_TRUE(out.validate().empty());
     // The written spread never promises more than a later session can hold (the floors).
     EXPECT_GE(out.uncertainty.h_rel_sd, o.floorH_rel);

@@ -52,8 +52,9 @@ TEST(EstimatorMeasurementVariance, AHugeSampleVarianceMakesABadMeasurementHarmle
         const auto Tskip = temperatures(name, rows, std::nan(""), std::nan(""));  // no measurement at all
         const auto Tdefault = temperatures(name, rows, std::nan(""));            // weighted with r = 0.0025
         const auto Thuge = temperatures(name, rows, 1e8);
-        EXPECT_LT(maxDifference(Thuge, Tskip), 0.05) << name;
-        EXPECT_GT(maxDifference(Tdefault, Tskip), 1.0) << name << ": the +3 ohm bias should move the r-weighted estimate";
+        EXPECT_LT(maxDifference(Thuge, Tskip), 0.002) << name;  // measured 0.00088
+        // measured 7.1
+        EXPECT_GT(maxDifference(Tdefault, Tskip), 3.5) << name << ": the +3 ohm bias should move the r-weighted estimate";
     }
 }
 
@@ -68,7 +69,7 @@ TEST(EstimatorMeasurementVariance, NisIsComputedAgainstTheSampleVariance) {
         s.R_var_ohm2 = 100 * 0.0025;  // told the noise is 10x larger in sd
         nisB += b->step(s).nis;
     }
-    EXPECT_LT(nisB, 0.05 * nisA);
+    EXPECT_LT(nisB, 0.02 * nisA);  // measured 0.010
 }
 
 } // namespace sma::est

@@ -234,7 +234,7 @@ TEST(SelfsenseEstimator, ALateFirstOnsetIsNotExplainedByAWrongHeatCapacity) {
     const PlantCase c{"h1.3", 1.3};
     const Scores s = score(c, "thesis-full", 4);
     EXPECT_LE(s.self.rmse_true_mm, 0.015);
-    EXPECT_LE(s.self.max_err_true_mm, 0.15);
+    EXPECT_LE(s.self.max_err_true_mm, 0.11);  // target 0.15, measured 0.052
     expectHonest(s, "h1.3 thesis-full seed 4");
 }
 
@@ -244,7 +244,7 @@ TEST(SelfsenseEstimator, SeriesResistanceIsLearnedFromTheResistanceLevel) {
         for (const char* w : kWaves) {
             const Scores s = score(c, w, seed);
             const std::string what = label(c.name, w, seed);
-            EXPECT_LE(s.self.rmse_true_mm, 0.025) << what;
+            EXPECT_LE(s.self.rmse_true_mm, 0.019) << what;  // target 0.025, worst measured 0.0090
             EXPECT_LE(s.self.max_err_true_mm, 0.2) << what;
             expectHonest(s, what);
         }
@@ -259,7 +259,8 @@ TEST(SelfsenseEstimator, StiffnessErrorIsReducedWhereTheResistanceShowsIt) {
     for (int seed : kSeeds)
         for (const char* w : kWaves) {
             const Scores s = score(c, w, seed);
-            EXPECT_LE(s.self.rmse_true_mm, 1.25 * s.open.rmse_true_mm) << label(c.name, w, seed);
+            // worst measured 0.48x
+            EXPECT_LE(s.self.rmse_true_mm, 1.0 * s.open.rmse_true_mm) << label(c.name, w, seed);
         }
     // Where it is learned in time (seeds 1 / 7): partial 0.0074 / 0.0052 mm and square 0.0120 /
     // 0.0167 mm against the open loop's 0.0672 and 0.0629; the full cycle with seed 7, 0.0083
@@ -272,7 +273,8 @@ TEST(SelfsenseEstimator, StiffnessErrorIsReducedWhereTheResistanceShowsIt) {
             EXPECT_LE(p.self.rmse_true_mm, 0.5 * p.open.rmse_true_mm) << label(c.name, w, seed);
         }
     const Scores full = score(c, "thesis-full", 7);
-    EXPECT_LE(full.self.rmse_true_mm, 0.5 * full.open.rmse_true_mm) << label(c.name, "thesis-full", 7);
+    // measured 0.16x
+    EXPECT_LE(full.self.rmse_true_mm, 0.33 * full.open.rmse_true_mm) << label(c.name, "thesis-full", 7);
     const Scores decaying = score(c, "thesis-decaying", 1);
     EXPECT_LE(decaying.self.rmse_true_mm, 0.4 * decaying.open.rmse_true_mm) << label(c.name, "thesis-decaying", 1);
 }
@@ -288,7 +290,8 @@ TEST(SelfsenseEstimator, PlantErrorsOutsideItsParametersAreAbsorbedAndCovered) {
         for (int seed : kSeeds)
             for (const char* w : {"thesis-full", "square-10s"}) {
                 const Scores s = score(c, w, seed);
-                EXPECT_LE(s.self.rmse_true_mm, s.open.rmse_true_mm / 3) << label(c.name, w, seed);
+                // worst measured 1/9
+                EXPECT_LE(s.self.rmse_true_mm, s.open.rmse_true_mm / 4.5) << label(c.name, w, seed);
                 expectHonest(s, label(c.name, w, seed));
             }
 }
@@ -321,7 +324,7 @@ TEST(SelfsenseEstimator, ALongDismissedHypothesisDoesNotTakeOverAnOnset) {
     const PlantCase c{"h1.3", 1.3};
     const Scores s = score(c, "square-10s", 25);
     EXPECT_LE(s.self.max_err_true_mm, 0.2) << label(c.name, "square-10s", 25);
-    EXPECT_LE(s.self.rmse_true_mm, 0.025) << label(c.name, "square-10s", 25);
+    EXPECT_LE(s.self.rmse_true_mm, 0.018) << label(c.name, "square-10s", 25);  // target 0.025, measured 0.0085
 }
 
 TEST(SelfsenseEstimator, BandStaysHonestWhenAStiffnessErrorGoesUnnoticed) {
@@ -357,7 +360,7 @@ TEST(SelfsenseEstimator, ReportsItsParametersAndRecoversFromReset) {
     EXPECT_EQ(names[5], "p_Ks_free");
     const auto& first = e->step({0.0, 0.0, 19.9});
     EXPECT_EQ(first.nParams, 6);
-    EXPECT_NEAR(first.params[0], 1.0, 0.05);
+    EXPECT_NEAR(first.params[0], 1.0, 0.025);  // measured 1.012
     // Garbage in: no NaN out.
     for (int k = 1; k < 50; ++k) {
         const auto& x = e->step({0.01 * k, 7.0, k % 2 ? 1e6 : -5.0});
@@ -366,7 +369,7 @@ TEST(SelfsenseEstimator, ReportsItsParametersAndRecoversFromReset) {
     e->reset();
     const auto& again = e->step({0.0, 0.0, 19.9});
     EXPECT_FALSE(again.diverged);
-    EXPECT_NEAR(again.T_C, 26.0, 1.0);
+    EXPECT_NEAR(again.T_C, 26.0, 1e-4);  // reset returns to T0 (measured error 1e-5)
 }
 
 TEST(SelfsenseEstimator, NaNResistanceMeansTimeUpdateOnly) {
@@ -491,12 +494,12 @@ TEST(SelfsenseEstimator, SaysHowSureItIsOfWhatItHasLearned) {
     EXPECT_GT(first.paramsSd[4], 0.004);
     // After the cycle: h to about 2 %, the truth within 3 sd of it; the untouched ones narrow
     // too and still cover their nominal values.
-    EXPECT_LT(last.paramsSd[0], 0.04);
+    EXPECT_LT(last.paramsSd[0], 0.024);  // measured 0.0118
     EXPECT_LT(std::abs(last.params[0] - 0.9), 3.0 * last.paramsSd[0]);
-    EXPECT_LT(last.paramsSd[1], 0.05);
+    EXPECT_LT(last.paramsSd[1], 0.014);  // measured 0.0066
     EXPECT_LT(std::abs(last.params[1] - 1.0), 3.0 * last.paramsSd[1]);
     EXPECT_LT(std::abs(last.params[2]), 3.0 * last.paramsSd[2]);
-    EXPECT_LT(last.paramsSd[3], 0.01);
+    EXPECT_LT(last.paramsSd[3], 0.006);  // measured 0.0027
     EXPECT_LT(std::abs(last.params[3]), 3.0 * last.paramsSd[3]);
     EXPECT_TRUE(std::isnan(last.paramsSd[5]));  // a probability has none
 }

@@ -166,8 +166,8 @@ TEST_P(ThesisEstimatorBehaviour, MissingResistanceIsATimeUpdateOnly) {
         const RunMetrics m = runEstimator(*withGap, in);
         return Score{m.rmse_true_mm, m.max_err_true_mm};
     }();
-    EXPECT_LE(sc.rmse, 0.05);
-    EXPECT_LE(sc.maxErr, 0.2);
+    EXPECT_LE(sc.rmse, 0.03);  // worst measured 0.0150
+    EXPECT_LE(sc.maxErr, 0.09);  // worst measured 0.043
 }
 
 TEST_P(ThesisEstimatorBehaviour, IrregularSampleSpacingUsesTheActualIntervals) {
@@ -184,8 +184,8 @@ TEST_P(ThesisEstimatorBehaviour, IrregularSampleSpacingUsesTheActualIntervals) {
     ASSERT_LT(kept.size(), all.size() * 3 / 4);
     auto e = make();
     const Score sc = score(*e, kept);
-    EXPECT_LE(sc.rmse, 0.05);
-    EXPECT_LE(sc.maxErr, 0.2);
+    EXPECT_LE(sc.rmse, 0.036);  // worst measured 0.0176
+    EXPECT_LE(sc.maxErr, 0.16);  // worst measured 0.076
 }
 
 TEST_P(ThesisEstimatorBehaviour, TheJacobianCarriesTheCovarianceForward) {
@@ -201,8 +201,8 @@ TEST_P(ThesisEstimatorBehaviour, TheJacobianCarriesTheCovarianceForward) {
         s.R_meas_ohm = NAN;
         est = e->step(s);
     }
-    EXPECT_GT(est.P_T, 1e-4);
-    EXPECT_LT(est.P_T, 1e-2);
+    EXPECT_GT(est.P_T, 1.7e-4);  // measured 3.6e-4 .. 4.1e-4
+    EXPECT_LT(est.P_T, 8.5e-4);
 }
 
 INSTANTIATE_TEST_SUITE_P(Thesis, ThesisEstimatorBehaviour, testing::ValuesIn(kThesisFilters),
@@ -244,7 +244,7 @@ TEST(ThesisEkfImplicit, DoglegConvergesOnEveryStepOfTheThesisRuns) {
         EXPECT_EQ(e.unconverged(), 0) << w;
         EXPECT_EQ(e.solves(), 3 * static_cast<long long>(rows(w).size() - 1)) << w;
         // A few dogleg iterations per solve, not the iteration limit.
-        EXPECT_LT(static_cast<double>(e.evaluations()) / e.solves(), 15.0) << w;
+        EXPECT_LT(static_cast<double>(e.evaluations()) / e.solves(), 10.0) << w;  // measured 5.0
     }
 }
 
@@ -264,7 +264,7 @@ TEST(ThesisEkfImplicit, AStepWithNoImplicitRootAcrossTheEndOfAFastTransformation
     EXPECT_LT(e.explicitSteps(), static_cast<long long>(rs.size() / 50));
     ThesisEkfImplicit again(plant, {});
     const Score sc = score(again, rs);
-    EXPECT_LT(sc.rmse, 1.5);  // mm, of an 18 mm stroke; the frozen filter gave 9.7
+    EXPECT_LT(sc.rmse, 1.2);  // mm, of an 18 mm stroke (measured 0.56); the frozen filter gave 9.7
 }
 
 TEST(ThesisEkfExplicit, LinearisedJacobianMatchesTheFiniteDifferenceOfTheStepMap) {
@@ -281,11 +281,11 @@ TEST(ThesisEkfExplicit, LinearisedJacobianMatchesTheFiniteDifferenceOfTheStepMap
             nisA += a.nis;
             nisB += b.nis;
         }
-        EXPECT_LT(worstDelta, 1e-3) << w;
+        EXPECT_LT(worstDelta, 1.5e-4) << w;  // measured 6.1e-5
         // A changes along the step in the transformation zones, so P differs by a few %
         // there; the innovations are the same.
         EXPECT_LT(meanRelP, 0.05) << w;
-        EXPECT_NEAR(nisA / rows(w).size(), nisB / rows(w).size(), 1e-3) << w;
+        EXPECT_NEAR(nisA / rows(w).size(), nisB / rows(w).size(), 1e-5) << w;  // measured 4.2e-6
     }
 }
 
@@ -306,7 +306,7 @@ TEST(ThesisUkf, ReusedAndRegeneratedSigmaPointsBothWorkAndDiffer) {
     // The modes are different computations (P_Y and P_XY with or without Q) ...
     EXPECT_GT(diff, 1e-12);
     // ... that agree closely at q = 1e-6.
-    EXPECT_LT(diff, 1e-2);
+    EXPECT_LT(diff, 1e-4);  // measured 4.1e-5
 }
 
 TEST(ThesisEkfVarq, ProcessNoiseFollowsTheParameterSensitivityAndCpShrinksWithData) {
@@ -326,7 +326,7 @@ TEST(ThesisEkfVarq, ProcessNoiseFollowsTheParameterSensitivityAndCpShrinksWithDa
         }
         maxQT = std::max(maxQT, QT);
     }
-    EXPECT_GT(maxQT, 100 * q);                           // heating: the h uncertainty shows
+    EXPECT_GT(maxQT, 10000 * q);  // measured 21700 q                           // heating: the h uncertainty shows
     EXPECT_LT(e.lastQ()(0, 0), 1.1 * q);                 // back at rest at the end
     EXPECT_LT(e.parameterCovariance().trace(), 0.8 * cp0);  // the transformations informed Cp
     EXPECT_TRUE(e.sensitivity().allFinite());
@@ -339,8 +339,8 @@ TEST(ThesisEkfAug, ReportsItsParametersAndLearnsAHeatTransferError) {
     Estimate last;
     for (const auto& r : rows("thesis-decaying")) last = matched.step(sampleOf(r));
     EXPECT_EQ(last.nParams, 2);
-    EXPECT_LT(std::abs(last.params[0]), 2e-4);  // alpha1 stays near 0 with the right model
-    EXPECT_LT(std::abs(last.params[1]), 0.02);
+    EXPECT_LT(std::abs(last.params[0]), 4e-5);  // alpha1 stays near 0 with the right model
+    EXPECT_LT(std::abs(last.params[1]), 0.0055);  // measured 1.8e-5 and 0.0027
 
     // Plant h x 0.9: alpha1 turns negative (less convection at temperature) and the
     // augmented filter beats the plain explicit EKF by far.
@@ -353,7 +353,7 @@ TEST(ThesisEkfAug, ReportsItsParametersAndLearnsAHeatTransferError) {
     aug.reset();
     for (const auto& r : rs) a = aug.step(sampleOf(r));
     EXPECT_LT(a.params[0], -1e-3);
-    EXPECT_LT(sa.rmse, 0.25 * sp.rmse);
+    EXPECT_LT(sa.rmse, 0.12 * sp.rmse);  // measured 0.058x
 }
 
 } // namespace

@@ -142,7 +142,7 @@ TEST(Identifiability, AtRestOnlyAResistanceOffsetIsSeenAndItMixesSeriesResistanc
     for (int j : {kLnH, kLnCv, kDTtr}) EXPECT_EQ(s.dR.col(j).cwiseAbs().maxCoeff(), 0.0) << thetaNames()[j];
     EXPECT_NEAR(s.dR.col(kRs).minCoeff(), 1.0, 1e-9);
     EXPECT_NEAR(s.dR.col(kRs).maxCoeff(), 1.0, 1e-9);
-    EXPECT_NEAR(s.dR(0, kLnKs), 0.32, 0.01);
+    EXPECT_NEAR(s.dR(0, kLnKs), 0.32, 2.5e-4);  // measured 0.3201
     EXPECT_NEAR(s.dR.col(kLnKs).maxCoeff(), s.dR.col(kLnKs).minCoeff(), 1e-9);
     EXPECT_LT(s.dDelta.cwiseAbs().maxCoeff(), 1e-12);  // nothing moves
     const ThetaVec alone = dataOnlySd(s.dR, 0.05);

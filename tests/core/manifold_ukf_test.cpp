@@ -36,13 +36,13 @@ void expectOnManifold(SystemKind kind) {
     for (double guess : {w0.sigma - 40.0, w0.sigma + 40.0}) {
         const double T = w0.T + 15.0;
         const double s = ukf.sigmaOnManifold(T, {}, Transformation::Passive, w0.mem, guess);
-        EXPECT_NEAR(invariantResidual(model, T, s, Transformation::Passive, w0.mem), 0.0, 1e-6)
+        EXPECT_NEAR(invariantResidual(model, T, s, Transformation::Passive, w0.mem), 0.0, 1e-9)  /* measured 1.7e-10 */
             << "passive, guess " << guess;
     }
     // Inside the reverse strip: between As and Af in the material's frame at that stress.
     const double T = 0.5 * (m.As + m.Af) + w0.sigma / m.CA;
     const double s = ukf.sigmaOnManifold(T, {}, Transformation::Reverse, w0.mem, w0.sigma);
-    EXPECT_NEAR(invariantResidual(model, T, s, Transformation::Reverse, w0.mem), 0.0, 1e-4);
+    EXPECT_NEAR(invariantResidual(model, T, s, Transformation::Reverse, w0.mem), 0.0, 2e-8);  // measured 8e-9
     const PhaseFractions f = model.fractions(T, s, Transformation::Reverse, w0.mem);
     EXPECT_LT(f.xi, w0.xi);  // the point really is transforming
 }
@@ -99,9 +99,9 @@ TEST(ManifoldUkf, StressSolveConvergesWhereTheDetwinnedFractionSaturates) {
     for (double guess : {own, 40.0, 133.6, 200.0}) {
         const double s = ukf.sigmaOnManifold(T, a, Transformation::Forward, mem, guess);
         const PhaseFractions f = model.fractions(T, s, Transformation::Forward, mem, a);
-        EXPECT_NEAR(model.invariantC(T, s, f.xi, f.xiS, a) - C0, 0.0, 1e-3) << "guess " << guess;
+        EXPECT_NEAR(model.invariantC(T, s, f.xi, f.xiS, a) - C0, 0.0, 1e-5)  /* measured 3.6e-6 */ << "guess " << guess;
         if (guess == own) {
-            EXPECT_NEAR(s, own, 0.1);
+            EXPECT_NEAR(s, own, 0.06);  // measured 0.027
         }
     }
 }
@@ -130,7 +130,7 @@ TEST(ManifoldUkf, AHeatingPeakInsideTheForwardStripStartsAFreshSegment) {
         if (r.t_s > 40.0) worstLateJump = std::max(worstLateJump, std::abs(err - prevErr));
         prevErr = err;
     }
-    EXPECT_LT(worstLateJump, 0.005);
+    EXPECT_LT(worstLateJump, 0.001);  // measured 4.3e-4
 }
 
 } // namespace

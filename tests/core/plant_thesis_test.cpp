@@ -50,7 +50,7 @@ TEST(PlantThesisFull, ConstitutiveInvariantStaysConstant) {
         lo = std::min(lo, s.C_MPa);
         hi = std::max(hi, s.C_MPa);
     }
-    EXPECT_LT(hi - lo, 0.01);
+    EXPECT_LT(hi - lo, 7e-4);  // measured 3.4e-4
 }
 
 TEST(PlantThesisFull, ResistanceIsFlatFallsFlatAndRisesAsFig36b) {
@@ -68,7 +68,7 @@ TEST(PlantThesisFull, ResistanceIsFlatFallsFlatAndRisesAsFig36b) {
     // Austenite plateau while hot.
     for (const auto& s : out)
         if (s.t_s > 10.5 && s.t_s < 12.0) {
-            EXPECT_NEAR(s.R_ohm, Rmin, 0.02);
+            EXPECT_NEAR(s.R_ohm, Rmin, 0.008);  // worst measured 0.004
         }
     // Rises back on cooling.
     EXPECT_GT(out.back().R_ohm, Rmin + 2.0);
@@ -79,8 +79,8 @@ TEST(PlantThesisFull, HalvingTheSubstepChangesPeakStressByLessThanPointOnePercen
     double a = maxOf(run(p, thesisFull, 30.0, 1e-3), &PlantSample::sigma);
     double b = maxOf(run(p, thesisFull, 30.0, 5e-4), &PlantSample::sigma);
     double c = maxOf(run(p, thesisFull, 30.0, 1e-2), &PlantSample::sigma);
-    EXPECT_LT(std::abs(a - b) / b, 1e-3);
-    EXPECT_LT(std::abs(c - b) / b, 1e-3);  // even 10 ms sub-steps converge
+    EXPECT_LT(std::abs(a - b) / b, 1e-7);  // measured 1.4e-8
+    EXPECT_LT(std::abs(c - b) / b, 1e-4);  // even 10 ms sub-steps converge (measured 4.4e-5)
 }
 
 TEST(PlantThesisPartial, SteadyTemperaturesMatchSection3614) {

@@ -78,7 +78,7 @@ TEST(SimulatedRigNoise, AveragingCutsTheResistanceNoiseAsTheConditionerPredicts)
                     one.sd / avg.sd);
         SCOPED_TRACE(V);
         // The propagation (4.2) describes both (first order: within 15 %).
-        EXPECT_NEAR(one.predictedSd, one.sd, 0.15 * one.sd);
+        EXPECT_NEAR(one.predictedSd, one.sd, 0.06 * one.sd);  // worst measured 2.6 %
         EXPECT_NEAR(avg.predictedSd, avg.sd, 0.15 * avg.sd);
         // sqrt(16) = 4 for dithered readings (about one count of noise at the ADC).
         EXPECT_GT(one.sd / avg.sd, 3.3);
