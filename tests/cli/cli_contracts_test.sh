@@ -85,8 +85,9 @@ if "$CLI" run --help >/dev/null 2>&1; then
   "$CLI" run --rig simulated --waveform square-2s --filter openloop --as-fast-as-possible --record-truth --quiet --out rt.csv > /dev/null 2>err.txt
   check "run --record-truth exits 0" "[ $? -eq 0 ]"
   check "run --record-truth writes the truth columns" "grep -m1 '^t_s,' rt.csv | grep -q 'T_true_C,sigma_true_MPa,xi_true,xiS_true,R_true_ohm,delta_true_mm'"
+  # The default simulated rig is seeded: selfsense reaches 0.0113 mm RMSE against its truth here.
   "$CLI" estimate --in rt.csv --filter selfsense --json > rt.json
-  check "a simulated-rig recording is scored against its truth" "python3 -c \"import json; d=json.load(open('rt.json'))['filters']['selfsense']; assert d['rmse_true_mm'] < 0.2 and 0 <= d['cover1sigma_true'] <= d['cover2sigma_true'] <= 1\""
+  check "a simulated-rig recording is scored against its truth" "python3 -c \"import json; d=json.load(open('rt.json'))['filters']['selfsense']; assert d['rmse_true_mm'] < 0.025 and 0 <= d['cover1sigma_true'] <= d['cover2sigma_true'] <= 1\""
   printf '{"name": "sim-file", "daq": {"type": "simulated"}, "drive": {"sense_voltage_V": 1.0}}' > simrig.json
   "$CLI" run --rig simrig.json --waveform square-2s --filter openloop --as-fast-as-possible --record-truth --quiet --out rf.csv > /dev/null 2>&1
   check "run --record-truth on a rig file with a simulated DAQ" "[ $? -eq 0 ] && grep -m1 '^t_s,' rf.csv | grep -q 'delta_true_mm'"
