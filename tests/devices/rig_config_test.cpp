@@ -46,6 +46,43 @@ TEST(RigConfig, DefaultsAreTheThesisRig) {
     EXPECT_DOUBLE_EQ(c.rateHz, 100.0);
 }
 
+// The shipped simulated.json is what `--rig simulated` and the GUI's simulated rig run, so a user
+// who copies it to edit starts from the same rig (limits, interlock, noise, chain).
+TEST(RigConfig, TheShippedSimulatedFileIsTheBuiltInSimulatedRig) {
+    const RigConfig f = loadRigConfig(std::string(SMA_RIG_DIR) + "/simulated.json");
+    const RigConfig d = defaultSimulatedRig();
+    EXPECT_EQ(f.daqKind, d.daqKind);
+    EXPECT_EQ(f.drive, d.drive);
+    EXPECT_DOUBLE_EQ(f.rateHz, d.rateHz);
+    EXPECT_DOUBLE_EQ(f.senseVoltage_V, d.senseVoltage_V);
+    EXPECT_DOUBLE_EQ(f.analog.gain, d.analog.gain);
+    EXPECT_DOUBLE_EQ(f.analog.fullScale_V, d.analog.fullScale_V);
+    EXPECT_DOUBLE_EQ(f.conditioning.R0_ohm, d.conditioning.R0_ohm);
+    EXPECT_DOUBLE_EQ(f.conditioning.adcReference_V, d.conditioning.adcReference_V);
+    EXPECT_DOUBLE_EQ(f.conditioning.adcFullScale_counts, d.conditioning.adcFullScale_counts);
+    EXPECT_DOUBLE_EQ(f.conditioning.dividerVT, d.conditioning.dividerVT);
+    EXPECT_DOUBLE_EQ(f.conditioning.dividerVsma, d.conditioning.dividerVsma);
+    EXPECT_DOUBLE_EQ(f.conditioning.laserGain_mm_per_V, d.conditioning.laserGain_mm_per_V);
+    EXPECT_DOUBLE_EQ(f.conditioning.minCurrent_A, d.conditioning.minCurrent_A);
+    EXPECT_DOUBLE_EQ(f.limits.maxVoltage_V, d.limits.maxVoltage_V);
+    EXPECT_DOUBLE_EQ(f.limits.maxCurrent_A, d.limits.maxCurrent_A);
+    EXPECT_DOUBLE_EQ(f.limits.maxWireTemperature_C, d.limits.maxWireTemperature_C);
+    EXPECT_DOUBLE_EQ(f.limits.minWireResistance_ohm, d.limits.minWireResistance_ohm);
+    EXPECT_DOUBLE_EQ(f.limits.hostStall_s, d.limits.hostStall_s);
+    EXPECT_DOUBLE_EQ(f.limits.thermal.heatCapacity_J_per_K, d.limits.thermal.heatCapacity_J_per_K);
+    EXPECT_DOUBLE_EQ(f.limits.thermal.conductance_W_per_K, d.limits.thermal.conductance_W_per_K);
+    EXPECT_DOUBLE_EQ(f.limits.thermal.hysteresis_C, d.limits.thermal.hysteresis_C);
+    EXPECT_EQ(f.simulation.params, d.simulation.params);
+    EXPECT_EQ(f.simulation.system, d.simulation.system);
+    EXPECT_DOUBLE_EQ(f.simulation.noiseVT_V, d.simulation.noiseVT_V);
+    EXPECT_DOUBLE_EQ(f.simulation.noiseVsma_V, d.simulation.noiseVsma_V);
+    EXPECT_DOUBLE_EQ(f.simulation.noiseLaser_V, d.simulation.noiseLaser_V);
+    EXPECT_EQ(f.simulation.quantize, d.simulation.quantize);
+    EXPECT_EQ(f.simulation.adcAveraging, d.simulation.adcAveraging);
+    EXPECT_EQ(f.simulation.seed, d.simulation.seed);
+    EXPECT_DOUBLE_EQ(f.simulation.driveTau_s, d.simulation.driveTau_s);
+}
+
 TEST(RigConfig, ThesisArduinoFileDescribesTheChapter7Rig) {
     const RigConfig c = loadRigConfig(std::string(SMA_RIG_DIR) + "/thesis-arduino.json");
     EXPECT_EQ(c.daqKind, RigConfig::DaqKind::Arduino);
