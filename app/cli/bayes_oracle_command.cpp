@@ -83,7 +83,7 @@ void printOracleTable(const OracleReport& o) {
               << fixed(r.rmseHalves_mm[1], 5) << ")\n"
               << "  " << r.runs << " plant runs; least effective sample size " << fixed(r.minEss, 1) << " at "
               << fixed(r.minEssAt_s, 2) << " s\n"
-              << "  theta              truth   posterior mean +- sd (R_s and the stiffness: known)\n";
+              << "  theta              truth   posterior mean +- sd (R_s, the stiffness, the resistivities and sigma0: known)\n";
     for (int k = 0; k < analysis::kThetaSize; ++k) {
         std::string label = "  " + std::string(names[k]);
         label.resize(18, ' ');

@@ -94,20 +94,21 @@ void printIdentifiabilityTable(const IdentifiabilityReport& r) {
     std::cout << "Identifiability: " << params.name << ", " << toString(system) << ", waveform " << wave.name()
               << ", " << s.t_s.size() << " samples at " << fixed(rec.rate_Hz, 1) << " Hz, noise "
               << fixed(rec.noiseR_ohm, 4) << " ohm\n"
-              << "theta = [ln h-scale, ln Cv-scale, dTtr (C), Rs (ohm), ln Ks-scale]; sd in those units\n"
+              << "theta = [ln h-scale, ln Cv-scale, dTtr (C), Rs (ohm), ln Ks-scale, ln rhoA-scale, ln rhoM-scale,\n"
+              << "sigma0 (MPa)]; sd in those units\n"
               << "('known': not estimated; 'inf': not identifiable). Displacement bounds in mm.\n\n";
     std::string head = "  prior        ";
-    for (const char* n : names) head += std::string(12 - std::string(n).size(), ' ') + n;
+    for (const char* n : names) head += std::string(14 - std::string(n).size(), ' ') + n;
     std::cout << head << "   batch RMSE  causal RMSE" << (haveNominal ? "  lin. batch  lin. causal" : "") << "\n";
     std::cout << "  data alone   ";
-    for (int k = 0; k < analysis::kThetaSize; ++k) std::cout << cell(alone(k), 12);
+    for (int k = 0; k < analysis::kThetaSize; ++k) std::cout << cell(alone(k), 14);
     std::cout << "   (each with the others known)\n";
     for (const auto& c : cases) {
         const analysis::Bound b = analysis::cramerRaoBound(s.dR, s.dDelta, rec.noiseR_ohm, c);
         std::string label = "  " + c.name;
         label.resize(15, ' ');
         std::cout << label;
-        for (int k = 0; k < analysis::kThetaSize; ++k) std::cout << cell(b.crbSd(k), 12);
+        for (int k = 0; k < analysis::kThetaSize; ++k) std::cout << cell(b.crbSd(k), 14);
         std::cout << "  " << cell(b.deltaBatch_mm, 11) << "  " << cell(b.deltaCausal_mm, 11);
         if (haveNominal) {
             const auto l = analysis::linearisedError(s.dR, s.dDelta, rec.noiseR_ohm, c, dev);
@@ -128,7 +129,7 @@ void printIdentifiabilityTable(const IdentifiabilityReport& r) {
         std::string label = "  " + c.name;
         label.resize(15, ' ');
         std::cout << label;
-        for (int k = 0; k < analysis::kThetaSize; ++k) std::cout << cell(c.sd(k), 12, "flat");
+        for (int k = 0; k < analysis::kThetaSize; ++k) std::cout << cell(c.sd(k), 14, "flat");
         std::cout << "   " << c.description << "\n";
     }
 }
@@ -139,10 +140,12 @@ int identifiabilityCommand(const Args& args) {
     const std::string cmd = "smasense-cli identifiability";
     ArgParser ap(cmd,
                  "Fisher information of the resistance record about theta = [ln h-scale, ln Cv-scale, dTtr,\n"
-                 "R_s, ln Ks-scale] (the parameters selfsense learns), from central differences of the\n"
+                 "R_s, ln Ks-scale] (the parameters selfsense learns) and the wire's constants [ln rhoA-scale,\n"
+                 "ln rhoM-scale, sigma0] (held known by selfsense), from central differences of the\n"
                  "noiseless plant, and the Cramer-Rao bounds it gives: per parameter, and on the displacement\n"
                  "RMSE (batch: the whole record; causal: the information up to each sample), for the\n"
-                 "selfsense priors and variants. Evaluated at the plant's true parameters (--params).");
+                 "selfsense priors and variants, and with the wire's constants unknown too (A+wire, A+rho,\n"
+                 "A+sigma0). Evaluated at the plant's true parameters (--params).");
     ap.option("params", "file|builtin", "the plant's parameter set", "thesis-table-3.1");
     ap.option("system", "spring|beam", "bias system", "spring");
     ap.option("waveform", "file|builtin", "voltage waveform: builtin name, JSON or CSV file", "thesis-full");
@@ -151,6 +154,8 @@ int identifiabilityCommand(const Args& args) {
     ap.option("nominal", "file|builtin",
               "the filter's nominal set: adds the linearised error of the Bayes estimator with each prior\n"
               "when the plant deviates from it by theta(plant) - theta(nominal)");
+    ap.option("rho-sd", "F", "relative sd of the resistivities rhoA, rhoM in the wire cases (A+wire, A+rho)", "0.02");
+    ap.option("sigma0-sd-mpa", "S", "sd of the pre-stress sigma0 in the wire cases (A+wire, A+sigma0), MPa", "10");
     ap.flag("json", "print the result as one JSON object");
     if (!ap.parse(args)) return kOk;
 
@@ -160,6 +165,11 @@ int identifiabilityCommand(const Args& args) {
     rec.rate_Hz = ap.number("rate-hz");
     if (!(rec.noiseR_ohm > 0)) throw UsageError(cmd + ": --noise-ohm must be > 0");
     if (!(rec.rate_Hz > 0) || rec.rate_Hz > 1e5) throw UsageError(cmd + ": --rate-hz must be in (0, 1e5]");
+    analysis::WireSpread spread;
+    spread.rho_rel_sd = ap.number("rho-sd");
+    spread.sigma0_sd_MPa = ap.number("sigma0-sd-mpa");
+    if (!(spread.rho_rel_sd > 0) || !(spread.sigma0_sd_MPa > 0))
+        throw UsageError(cmd + ": --rho-sd and --sigma0-sd-mpa must be > 0");
     const SystemKind system = report.system = systemOption(ap, cmd);
     MaterialParams& params = report.params;
     MaterialParams& nominal = report.nominal;
@@ -181,7 +191,10 @@ int identifiabilityCommand(const Args& args) {
     report.s = analysis::computeSensitivities(params, system, wave, rec);
     report.alone = analysis::dataOnlySd(report.s.dR, rec.noiseR_ohm);
     // The priors are what the filter's set says it knows: the nominal set's when one is given.
-    report.cases = analysis::selfsensePriorCases(haveNominal ? nominal.uncertainty : params.uncertainty);
+    const ParameterUncertainty& known = haveNominal ? nominal.uncertainty : params.uncertainty;
+    report.cases = analysis::selfsensePriorCases(known);
+    // What the record could tell if the wire's resistivities and pre-stress were unknown too.
+    for (auto& c : analysis::wirePriorCases(known, spread)) report.cases.push_back(std::move(c));
     report.dev = haveNominal ? analysis::thetaBetween(nominal, params, system) : analysis::ThetaVec::Zero();
 
     if (ap.isSet("json")) printIdentifiabilityJson(report);

@@ -306,7 +306,7 @@ OracleResult bayesOracle(const MaterialParams& plant, const MaterialParams& nomi
     clean.noiseLaser_mm = 0;
     clean.noiseV_V = 0;
     const auto runWire = [&](const V3& th, const std::function<void(std::size_t, double, double)>& onRow) {
-        ThetaVec full = res.truth;  // R_s and the stiffness: the truth's (the oracle knows them)
+        ThetaVec full = res.truth;  // R_s, the stiffness, ρA, ρM, σ0: the truth's (the oracle knows them)
         full(kLnH) = th(0);
         full(kLnCv) = th(1);
         full(kDTtr) = th(2);

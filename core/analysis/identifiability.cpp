@@ -1,4 +1,4 @@
-// GCC 12 reports false "may be used uninitialized" warnings inside Eigen's 5 x 5 eigen solver;
+// GCC 12 reports false "may be used uninitialized" warnings inside Eigen's fixed-size eigen solver;
 // Eigen is included here first so that only its own lines are silenced.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
@@ -18,8 +18,9 @@
 namespace sma::analysis {
 
 const std::array<const char*, kThetaSize>& thetaNames() {
-    static const std::array<const char*, kThetaSize> n{"ln_h_scale", "ln_cv_scale", "dTtr_C", "Rs_ohm",
-                                                        "ln_Ks_scale"};
+    static const std::array<const char*, kThetaSize> n{"ln_h_scale",    "ln_cv_scale",   "dTtr_C",
+                                                        "Rs_ohm",        "ln_Ks_scale",   "ln_rhoA_scale",
+                                                        "ln_rhoM_scale", "sigma0_MPa"};
     return n;
 }
 
@@ -30,7 +31,13 @@ MaterialParams applyTheta(const MaterialParams& p, SystemKind system, const Thet
     d.dTtr_C = th(kDTtr);
     d.Rseries_ohm = th(kRs);
     d.stiffScale = std::exp(th(kLnKs));
-    return deviated(p, system, d);
+    MaterialParams q = deviated(p, system, d);
+    q.material.rhoA *= std::exp(th(kLnRhoA));
+    q.material.rhoM *= std::exp(th(kLnRhoM));
+    // The pre-stress of the state the experiment starts from (as calibrate wire moves it).
+    if (system == SystemKind::Beam && q.beam.initial) q.beam.initial->sigma0 += th(kSigma0);
+    else q.initial.sigma0 += th(kSigma0);
+    return q;
 }
 
 ThetaVec thetaBetween(const MaterialParams& nominal, const MaterialParams& plant, SystemKind system) {
@@ -47,12 +54,18 @@ ThetaVec thetaBetween(const MaterialParams& nominal, const MaterialParams& plant
     th(kRs) = plant.R_series_ohm - nominal.R_series_ohm;
     th(kLnKs) = system == SystemKind::Beam ? std::log(plant.beam.geometry.EI_Nmm2 / nominal.beam.geometry.EI_Nmm2)
                                            : std::log(plant.spring.Ks_N_per_mm / nominal.spring.Ks_N_per_mm);
+    th(kLnRhoA) = std::log(b.rhoA / a.rhoA);
+    th(kLnRhoM) = std::log(b.rhoM / a.rhoM);
+    auto sigma0 = [&](const MaterialParams& p) {
+        return system == SystemKind::Beam && p.beam.initial ? p.beam.initial->sigma0 : p.initial.sigma0;
+    };
+    th(kSigma0) = sigma0(plant) - sigma0(nominal);
     return th;
 }
 
 ThetaVec defaultDifferenceSteps() {
     ThetaVec s;
-    s << 0.01, 0.01, 0.1, 0.01, 0.01;
+    s << 0.01, 0.01, 0.1, 0.01, 0.01, 0.005, 0.005, 0.5;
     return s;
 }
 
@@ -79,7 +92,7 @@ Record runNoiseless(const MaterialParams& p, SystemKind system, const Waveform& 
 }
 
 // g^T I^-1 g for a symmetric positive semi-definite information matrix I, robust to the very
-// different scales of the components (Ω against ln-scales): Jacobi-scaled eigen decomposition.
+// different scales of the components (Ω and MPa against ln-scales): Jacobi-scaled eigen decomposition.
 // Directions without information are infinitely uncertain.
 class InformationInverse {
 public:
@@ -177,8 +190,8 @@ Sensitivities computeSensitivities(const MaterialParams& plant, SystemKind syste
 std::vector<PriorCase> selfsensePriorCases(const ParameterUncertainty& u) {
     const est::SelfsenseOptions opt(u);
     const est::ManifoldPriors& a = opt.learned;
-    ThetaVec base;
-    base << a.lnAh_sd, a.lnAc_sd, a.dTtr_sd_C, a.Rs_sd_ohm, a.lnKs_sd;
+    ThetaVec base = ThetaVec::Zero();  // the wire's constants: known
+    base.head<kLearnedSize>() << a.lnAh_sd, a.lnAc_sd, a.dTtr_sd_C, a.Rs_sd_ohm, a.lnKs_sd;
     auto with = [&](double ks) {
         ThetaVec v = base;
         v(kLnKs) = ks;
@@ -191,7 +204,8 @@ std::vector<PriorCase> selfsensePriorCases(const ParameterUncertainty& u) {
     ksOnly(kLnKs) = ksB;
     ThetaVec ksOnlyFlat = ThetaVec::Zero();
     ksOnlyFlat(kLnKs) = kNoPrior;
-    ThetaVec flat = ThetaVec::Constant(kNoPrior);
+    ThetaVec flat = ThetaVec::Zero();
+    flat.head<kLearnedSize>().setConstant(kNoPrior);
     return {
         {"A", "selfsense priors, hypothesis A (Ks as calibrated)", with(opt.learned.lnKs_sd)},
         {"B", "selfsense priors with the stiffness off by up to 3 %", with(ksB)},
@@ -203,11 +217,26 @@ std::vector<PriorCase> selfsensePriorCases(const ParameterUncertainty& u) {
     };
 }
 
+std::vector<PriorCase> wirePriorCases(const ParameterUncertainty& u, const WireSpread& w) {
+    if (!(w.rho_rel_sd >= 0) || !(w.sigma0_sd_MPa >= 0))
+        throw std::invalid_argument("identifiability: the wire's spreads must be >= 0");
+    const ThetaVec a = selfsensePriorCases(u).front().sd;
+    ThetaVec rho = a, s0 = a, both = a;
+    rho(kLnRhoA) = rho(kLnRhoM) = both(kLnRhoA) = both(kLnRhoM) = w.rho_rel_sd;
+    s0(kSigma0) = both(kSigma0) = w.sigma0_sd_MPa;
+    return {
+        {"A+wire", "hypothesis A, and the resistivities and sigma0 unknown", both},
+        {"A+rho", "hypothesis A, and the resistivities unknown", rho},
+        {"A+sigma0", "hypothesis A, and sigma0 unknown", s0},
+    };
+}
+
 namespace {
 
 void checkSizes(const Eigen::MatrixXd& dR, const Eigen::MatrixXd& dDelta, double noiseR_ohm) {
     if (dR.cols() != kThetaSize || dDelta.cols() != kThetaSize || dR.rows() != dDelta.rows())
-        throw std::invalid_argument("identifiability: sensitivities must be n x 5 each, got " +
+        throw std::invalid_argument("identifiability: sensitivities must be n x " + std::to_string(kThetaSize) +
+                                    " each, got " +
                                     std::to_string(dR.rows()) + " x " + std::to_string(dR.cols()) + " and " +
                                     std::to_string(dDelta.rows()) + " x " + std::to_string(dDelta.cols()));
     if (!(noiseR_ohm > 0) || !std::isfinite(noiseR_ohm))
@@ -324,7 +353,8 @@ LinearisedError linearisedError(const Eigen::MatrixXd& dR, const Eigen::MatrixXd
 }
 
 ThetaVec dataOnlySd(const Eigen::MatrixXd& dR, double noiseR_ohm) {
-    if (dR.cols() != kThetaSize) throw std::invalid_argument("identifiability: dR must have 5 columns");
+    if (dR.cols() != kThetaSize)
+        throw std::invalid_argument("identifiability: dR must have " + std::to_string(kThetaSize) + " columns");
     ThetaVec sd;
     for (int j = 0; j < kThetaSize; ++j) {
         const double info = dR.col(j).squaredNorm() / (noiseR_ohm * noiseR_ohm);

@@ -6,7 +6,11 @@
 //
 // The parameters are those `selfsense` learns, in its own parametrisation (ModelAdjust,
 // model/sma_model.h):
-//   theta = [ln h-scale, ln Cv-scale, dTtr (°C, common shift of As/Af/Ms/Mf), R_s (Ω), ln Ks-scale].
+//   theta = [ln h-scale, ln Cv-scale, dTtr (°C, common shift of As/Af/Ms/Mf), R_s (Ω), ln Ks-scale],
+// and three constants of the wire it takes from the set (issue 19: what a wire gets wrong):
+//   [ln ρA-scale, ln ρM-scale (3.43), σ0 (MPa, the mounting pre-stress of the initial state)].
+// selfsense's own prior cases hold the last three known; the "wire" cases say what the record
+// could tell if they were unknown too.
 // The plant is deterministic given theta, the known initial state and the known input
 // voltage, and the resistance is measured with white Gaussian noise of variance r. So the
 // Fisher information of the record R_0..R_{n-1} is
@@ -37,22 +41,26 @@
 
 namespace sma::analysis {
 
-inline constexpr int kThetaSize = 5;
+inline constexpr int kThetaSize = 8;
 using ThetaVec = Eigen::Matrix<double, kThetaSize, 1>;
 using ThetaMat = Eigen::Matrix<double, kThetaSize, kThetaSize>;
-enum ThetaIndex { kLnH = 0, kLnCv = 1, kDTtr = 2, kRs = 3, kLnKs = 4 };
+enum ThetaIndex { kLnH = 0, kLnCv = 1, kDTtr = 2, kRs = 3, kLnKs = 4, kLnRhoA = 5, kLnRhoM = 6, kSigma0 = 7 };
+inline constexpr int kLearnedSize = 5;  // the first five: what selfsense learns
 
-// Names of the theta components ("ln_h_scale", "ln_cv_scale", "dTtr_C", "Rs_ohm", "ln_Ks_scale").
+// Names of the theta components ("ln_h_scale", "ln_cv_scale", "dTtr_C", "Rs_ohm", "ln_Ks_scale",
+// "ln_rhoA_scale", "ln_rhoM_scale", "sigma0_MPa").
 const std::array<const char*, kThetaSize>& thetaNames();
 
 // The parameter set moved by theta, exactly as ModelAdjust moves the model: h of the
 // system's convection model times e^theta0, Cv times e^theta1, As/Af/Ms/Mf + theta2,
-// R_series + theta3, the bias stiffness (spring Ks, beam EI) times e^theta4.
+// R_series + theta3, the bias stiffness (spring Ks, beam EI) times e^theta4; ρA, ρM times e^theta5,
+// e^theta6; the initial state's σ0 (the beam's own initial state where it has one) + theta7.
 MaterialParams applyTheta(const MaterialParams& p, SystemKind system, const ThetaVec& theta);
 
 // theta of `plant` relative to `nominal` (what a filter on `nominal` would have to learn): the
 // ratio of the system's h at the ambient temperature, of Cv (austenite, with the set's Cv scale),
-// the mean shift of As/Af/Ms/Mf, the difference of R_series and the ratio of the stiffness.
+// the mean shift of As/Af/Ms/Mf, the difference of R_series, the ratio of the stiffness, the ratios
+// of ρA and ρM and the difference of σ0.
 ThetaVec thetaBetween(const MaterialParams& nominal, const MaterialParams& plant, SystemKind system);
 
 // The simulated experiment whose information is measured (sim/simulated_experiment.h).
@@ -62,7 +70,8 @@ struct RecordSettings {
     double substep_s = 1e-3;    // plant integration sub-step
 };
 
-// Central-difference steps per theta component (0.01, 0.01, 0.1 °C, 0.01 Ω, 0.01): small against
+// Central-difference steps per theta component (0.01, 0.01, 0.1 °C, 0.01 Ω, 0.01, 0.005, 0.005,
+// 0.5 MPa): small against
 // the priors and the plant errors of interest, large against the plant's integration error. The
 // zone switches at 1 ms sub-steps make the record slightly rough in theta, so halving or
 // doubling the steps moves the displacement bounds by 1-3 % (the tests pin < 3 %).
@@ -71,8 +80,8 @@ ThetaVec defaultDifferenceSteps();
 // The noiseless record and its sensitivities, one row per sample.
 struct Sensitivities {
     std::vector<double> t_s, R_ohm, delta_mm;  // the noiseless plant at theta = 0
-    Eigen::MatrixXd dR;      // n x 5, dR_k/dtheta_j, Ω per unit of theta_j
-    Eigen::MatrixXd dDelta;  // n x 5, d delta_k/dtheta_j, mm per unit of theta_j
+    Eigen::MatrixXd dR;      // n x kThetaSize, dR_k/dtheta_j, Ω per unit of theta_j
+    Eigen::MatrixXd dDelta;  // n x kThetaSize, d delta_k/dtheta_j, mm per unit of theta_j
 };
 
 // 2 x 5 + 1 plant runs. Throws std::invalid_argument for a non-positive rate, noise or step.
@@ -96,8 +105,19 @@ struct PriorCase {
 // default), "B" the same with the stiffness off by up to 3 %, no prior on Ks, Ks known, no
 // priors at all, and ln Ks the only unknown (3 % prior; flat). selfsense's hypotheses N and S
 // (the heat balance and dTtr nearly fixed) are not among these cases; they matter only when
-// the nominal heat balance is right.
+// the nominal heat balance is right. All of these hold ρA, ρM and σ0 known.
 std::vector<PriorCase> selfsensePriorCases(const ParameterUncertainty& u = {});
+
+// The spreads of a wire's constants that selfsense takes as exact (issue 19: resistivities 2 %
+// within a wire's tolerance, a mounting pre-stress known to 10 MPa).
+struct WireSpread {
+    double rho_rel_sd = 0.02;
+    double sigma0_sd_MPa = 10.0;
+};
+
+// What the record could tell with those constants unknown too: "A+wire" (hypothesis A's priors
+// and the spreads), "A+rho" (the resistivities only), "A+sigma0" (σ0 only).
+std::vector<PriorCase> wirePriorCases(const ParameterUncertainty& u = {}, const WireSpread& w = {});
 
 struct Bound {
     std::string prior;

@@ -103,8 +103,8 @@ TEST(Identifiability, ThetaMovesTheParameterSetExactlyLikeModelAdjust) {
     // The plant moved by theta must be the wire selfsense describes with the same ModelAdjust
     // (the shifted material keeps its segment memory in its own frame: T_j - dTtr).
     const MaterialParams p = loadParams("thesis-table-3.1");
-    ThetaVec th;
-    th << std::log(0.9), std::log(1.07), 3.0, 0.2, std::log(1.05);
+    ThetaVec th = ThetaVec::Zero();  // the wire's constants (rhoA, rhoM, sigma0) as in the set
+    th.head<kLearnedSize>() << std::log(0.9), std::log(1.07), 3.0, 0.2, std::log(1.05);
     const SmaModel plant(applyTheta(p, SystemKind::Spring, th), SystemKind::Spring);
     const SmaModel nominal(p, SystemKind::Spring);
     ModelAdjust adj;
@@ -176,7 +176,45 @@ TEST(Identifiability, WithoutPriorsTheBoundScalesWithTheNoiseSd) {
     const Bound b1 = cramerRaoBound(s.dR, s.dDelta, 0.05, flat), b2 = cramerRaoBound(s.dR, s.dDelta, 0.0125, flat);
     ASSERT_TRUE(std::isfinite(b1.deltaBatch_mm));
     EXPECT_NEAR(b2.deltaBatch_mm / b1.deltaBatch_mm, 0.25, 1e-6);
-    for (int j = 0; j < kThetaSize; ++j) EXPECT_NEAR(b2.crbSd(j) / b1.crbSd(j), 0.25, 1e-6) << j;
+    for (int j = 0; j < kLearnedSize; ++j) EXPECT_NEAR(b2.crbSd(j) / b1.crbSd(j), 0.25, 1e-6) << j;
+    for (int j = kLearnedSize; j < kThetaSize; ++j) EXPECT_EQ(b2.crbSd(j), 0.0) << "known stays known: " << j;
+}
+
+TEST(Identifiability, TheWiresConstantsMoveTheSetAndThetaBetweenReadsThemBack) {
+    const MaterialParams p = loadParams("thesis-table-3.1");
+    ThetaVec th = ThetaVec::Zero();
+    th(kLnRhoA) = std::log(1.01);
+    th(kLnRhoM) = std::log(0.98);
+    th(kSigma0) = -8.0;
+    const MaterialParams q = applyTheta(p, SystemKind::Spring, th);
+    EXPECT_NEAR(q.material.rhoA, 1.01 * p.material.rhoA, 1e-15);
+    EXPECT_NEAR(q.material.rhoM, 0.98 * p.material.rhoM, 1e-15);
+    EXPECT_NEAR(q.initial.sigma0, p.initial.sigma0 - 8.0, 1e-12);
+    EXPECT_EQ(q.material.As, p.material.As);  // nothing else moves
+    const ThetaVec back = thetaBetween(p, q, SystemKind::Spring);
+    for (int j = 0; j < kThetaSize; ++j) EXPECT_NEAR(back(j), th(j), 1e-12) << thetaNames()[j];
+}
+
+TEST(Identifiability, TheWireCasesOnlyAddUnknownsSoTheirBoundsAreNoTighterThanA) {
+    const Sensitivities& s = thesisFull();
+    const PriorCase a = selfsensePriorCases().front();
+    const Bound ba = cramerRaoBound(s.dR, s.dDelta, 0.05, a);
+    for (int j = kLearnedSize; j < kThetaSize; ++j) EXPECT_EQ(a.sd(j), 0.0) << "selfsense holds them known";
+    for (const PriorCase& c : wirePriorCases()) {
+        const Bound b = cramerRaoBound(s.dR, s.dDelta, 0.05, c);
+        EXPECT_GE(b.deltaBatch_mm, ba.deltaBatch_mm) << c.name;
+        EXPECT_GE(b.deltaCausal_mm, ba.deltaCausal_mm) << c.name;
+    }
+    // A 1 % error in rhoA: with the resistivities held known (A) it is model error that the
+    // learned parameters soak up; with them unknown (A+rho) the estimator can attribute it.
+    ThetaVec dev = ThetaVec::Zero();
+    dev(kLnRhoA) = std::log(1.01);
+    const PriorCase rho = wirePriorCases()[1];
+    ASSERT_EQ(rho.name, "A+rho");
+    const double heldKnown = linearisedError(s.dR, s.dDelta, 0.05, a, dev).causal_mm;
+    const double learned = linearisedError(s.dR, s.dDelta, 0.05, rho, dev).causal_mm;
+    EXPECT_LT(learned, heldKnown);
+    EXPECT_THROW(wirePriorCases({}, WireSpread{-0.01, 10.0}), std::invalid_argument);
 }
 
 TEST(Identifiability, TighterPriorsAndMoreDataOnlyShrinkTheBound) {
