@@ -82,6 +82,11 @@ check "bayes-oracle too few samples exits 2 naming the option" "[ $rc -eq 2 ] &&
 
 # run --record-truth and evaluate (built with the devices: the simulated rig).
 if "$CLI" run --help >/dev/null 2>&1; then
+  # identifiability on the rig's noise: blind where the rig reports no R, the wire cases present.
+  "$CLI" identifiability --chain rig --waveform thesis-full --json > idrig.json
+  check "identifiability --chain rig JSON" "python3 -c \"import json; d=json.load(open('idrig.json')); assert d['chain'] == 'rig' and 0 < d['samples_without_R'] < d['samples']; assert 0 < d['rig_noise_ohm']['min'] <= d['rig_noise_ohm']['median'] <= d['rig_noise_ohm']['max']; b={x['prior'] for x in d['bounds']}; assert {'A', 'A+wire', 'A+rho', 'A+sigma0'} <= b\""
+  "$CLI" identifiability --chain rig --rig /nonexistent-rig.json >/dev/null 2>err.txt; rc=$?
+  check "identifiability --chain rig with a missing rig file exits 1 naming it" "[ $rc -eq 1 ] && grep -q nonexistent-rig.json err.txt"
   "$CLI" run --rig simulated --waveform square-2s --filter openloop --as-fast-as-possible --record-truth --quiet --out rt.csv > /dev/null 2>err.txt
   check "run --record-truth exits 0" "[ $? -eq 0 ]"
   check "run --record-truth writes the truth columns" "grep -m1 '^t_s,' rt.csv | grep -q 'T_true_C,sigma_true_MPa,xi_true,xiS_true,R_true_ohm,delta_true_mm'"
