@@ -275,8 +275,12 @@ int identifiabilityCommand(const Args& args) {
               "rig's divider, ADC and averaging at the wire's V and R; no information where it reports no R)",
               "constant");
     ap.option("rig", "rig.json", "--chain rig: the rig file whose signal chain to use (default: the built-in simulated rig)");
-    ap.option("rho-sd", "F", "relative sd of the resistivities rhoA, rhoM in the wire cases (A+wire, A+rho)", "0.02");
-    ap.option("sigma0-sd-mpa", "S", "sd of the pre-stress sigma0 in the wire cases (A+wire, A+sigma0), MPa", "10");
+    ap.option("rho-sd", "F",
+              "relative sd of the resistivities rhoA, rhoM in the wire cases (A+wire, A+rho); default: the\n"
+              "set's uncertainty.rho_rel_sd (the nominal set's with --nominal)");
+    ap.option("sigma0-sd-mpa", "S",
+              "sd of the pre-stress sigma0 in the wire cases (A+wire, A+sigma0), MPa; default: the set's\n"
+              "uncertainty.sigma0_sd_MPa");
     ap.flag("json", "print the result as one JSON object");
     if (!ap.parse(args)) return kOk;
 
@@ -286,11 +290,9 @@ int identifiabilityCommand(const Args& args) {
     rec.rate_Hz = ap.number("rate-hz");
     if (!(rec.noiseR_ohm > 0)) throw UsageError(cmd + ": --noise-ohm must be > 0");
     if (!(rec.rate_Hz > 0) || rec.rate_Hz > 1e5) throw UsageError(cmd + ": --rate-hz must be in (0, 1e5]");
-    analysis::WireSpread spread;
-    spread.rho_rel_sd = ap.number("rho-sd");
-    spread.sigma0_sd_MPa = ap.number("sigma0-sd-mpa");
-    if (!(spread.rho_rel_sd > 0) || !(spread.sigma0_sd_MPa > 0))
-        throw UsageError(cmd + ": --rho-sd and --sigma0-sd-mpa must be > 0");
+    const double rhoSd = ap.has("rho-sd") ? ap.number("rho-sd") : 1.0;
+    const double sigma0Sd = ap.has("sigma0-sd-mpa") ? ap.number("sigma0-sd-mpa") : 1.0;
+    if (!(rhoSd > 0) || !(sigma0Sd > 0)) throw UsageError(cmd + ": --rho-sd and --sigma0-sd-mpa must be > 0");
     const SystemKind system = report.system = systemOption(ap, cmd);
     MaterialParams& params = report.params;
     MaterialParams& nominal = report.nominal;
@@ -315,6 +317,9 @@ int identifiabilityCommand(const Args& args) {
     const ParameterUncertainty& known = haveNominal ? nominal.uncertainty : params.uncertainty;
     report.cases = analysis::selfsensePriorCases(known);
     // What the record could tell if the wire's resistivities and pre-stress were unknown too.
+    analysis::WireSpread spread{known.rho_rel_sd, known.sigma0_sd_MPa};
+    if (ap.has("rho-sd")) spread.rho_rel_sd = rhoSd;
+    if (ap.has("sigma0-sd-mpa")) spread.sigma0_sd_MPa = sigma0Sd;
     for (auto& c : analysis::wirePriorCases(known, spread)) report.cases.push_back(std::move(c));
     report.dev = haveNominal ? analysis::thetaBetween(nominal, params, system) : analysis::ThetaVec::Zero();
 

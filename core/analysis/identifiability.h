@@ -108,11 +108,12 @@ struct PriorCase {
 // the nominal heat balance is right. All of these hold ρA, ρM and σ0 known.
 std::vector<PriorCase> selfsensePriorCases(const ParameterUncertainty& u = {});
 
-// The spreads of a wire's constants that selfsense takes as exact (issue 19: resistivities 2 %
-// within a wire's tolerance, a mounting pre-stress known to 10 MPa).
+// The spreads of a wire's constants that selfsense takes as exact (by default the set's
+// uncertainty section's: resistivities 2 % within a wire's tolerance, a mounting pre-stress
+// known to 10 MPa).
 struct WireSpread {
-    double rho_rel_sd = 0.02;
-    double sigma0_sd_MPa = 10.0;
+    double rho_rel_sd = ParameterUncertainty{}.rho_rel_sd;
+    double sigma0_sd_MPa = ParameterUncertainty{}.sigma0_sd_MPa;
 };
 
 // What the record could tell with those constants unknown too: "A+wire" (hypothesis A's priors

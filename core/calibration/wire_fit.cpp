@@ -547,6 +547,12 @@ MaterialParams applyWireFit(const MaterialParams& p, const WireFitResult& r, con
     q.uncertainty.transformation_T_sd_C = std::max(floors.floorT_C, w[kTshift].posteriorSd);
     q.uncertainty.R_series_sd_ohm = std::max(floors.floorRs_ohm, w[kRseries].posteriorSd);
     q.uncertainty.stiffness_rel_sd = std::max(p.uncertainty.stiffness_rel_sd, w[kStiffness].posteriorSd);
+    // The constants selfsense takes as exact: their posterior spreads (the resistivities' ln sd,
+    // the wider of the two; at least 0.2 % and 1 MPa, the wire's temperature coefficient and a
+    // remounting), and whether the evidence decided the resistance model.
+    q.uncertainty.rho_rel_sd = std::max({0.002, w[kRhoA].posteriorSd, w[kRhoM].posteriorSd});
+    q.uncertainty.sigma0_sd_MPa = std::max(1.0, w[kSigma0].posteriorSd);
+    q.uncertainty.resistance_model_known = r.modelDecided;
     std::string fromList;
     for (const auto& f : from) fromList += (fromList.empty() ? "" : ", ") + f;
     appendCalibrationRecord(q, "wire", fromList, toJson(r));

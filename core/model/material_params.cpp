@@ -42,6 +42,10 @@ public:
         return reader_.string(obj, path, key).value_or(fallback);
     }
 
+    bool boolean(const json::Value* obj, const std::string& path, const std::string& key, bool fallback) {
+        return reader_.boolean(obj, path, key).value_or(fallback);
+    }
+
     void rejectUnknown(const json::Value* obj, const std::string& path, std::initializer_list<const char*> known) {
         reader_.rejectUnknown(obj, path, known, "unknown key");
     }
@@ -167,6 +171,8 @@ void validateUncertainty(const ParameterUncertainty& u, std::vector<std::string>
     within(u.transformation_T_sd_C, "transformation_T_sd_C", 20.0, " °C");
     within(u.R_series_sd_ohm, "R_series_sd_ohm", 3.0, " Ω");
     within(u.stiffness_rel_sd, "stiffness_rel_sd", 0.3, "");
+    within(u.rho_rel_sd, "rho_rel_sd", 0.3, "");
+    within(u.sigma0_sd_MPa, "sigma0_sd_MPa", 200.0, " MPa");
 }
 
 // The "material" section (Table 3.1 / 6.1 and the constants the thesis leaves out).
@@ -226,8 +232,12 @@ ParameterUncertainty readUncertainty(FieldReader& r, const json::Value* u) {
     pu.transformation_T_sd_C = r.number(u, "uncertainty", "transformation_T_sd_C", def.transformation_T_sd_C);
     pu.R_series_sd_ohm = r.number(u, "uncertainty", "R_series_sd_ohm", def.R_series_sd_ohm);
     pu.stiffness_rel_sd = r.number(u, "uncertainty", "stiffness_rel_sd", def.stiffness_rel_sd);
+    pu.rho_rel_sd = r.number(u, "uncertainty", "rho_rel_sd", def.rho_rel_sd);
+    pu.sigma0_sd_MPa = r.number(u, "uncertainty", "sigma0_sd_MPa", def.sigma0_sd_MPa);
+    pu.resistance_model_known = r.boolean(u, "uncertainty", "resistance_model_known", def.resistance_model_known);
     r.rejectUnknown(u, "uncertainty",
-                    {"h_rel_sd", "Cv_rel_sd", "transformation_T_sd_C", "R_series_sd_ohm", "stiffness_rel_sd"});
+                    {"h_rel_sd", "Cv_rel_sd", "transformation_T_sd_C", "R_series_sd_ohm", "stiffness_rel_sd",
+                     "rho_rel_sd", "sigma0_sd_MPa", "resistance_model_known"});
     return pu;
 }
 
@@ -453,6 +463,9 @@ json::Value uncertaintyJson(const ParameterUncertainty& u) {
     j.set("transformation_T_sd_C", u.transformation_T_sd_C);
     j.set("R_series_sd_ohm", u.R_series_sd_ohm);
     j.set("stiffness_rel_sd", u.stiffness_rel_sd);
+    j.set("rho_rel_sd", u.rho_rel_sd);
+    j.set("sigma0_sd_MPa", u.sigma0_sd_MPa);
+    j.set("resistance_model_known", u.resistance_model_known);
     return j;
 }
 

@@ -20,6 +20,14 @@ struct ParameterUncertainty {
     double transformation_T_sd_C = 3.5;    // sd of a common shift of As, Af, Ms, Mf, °C
     double R_series_sd_ohm = 0.3;          // sd of an extra series resistance (leads, contacts), Ω
     double stiffness_rel_sd = 0.005;       // sd of ln(K / K_set) of the bias (spring Ks or beam EI)
+    // The wire's constants selfsense takes as exact (issue 19): what the set says about them is
+    // read by identifiability (its A+wire cases) and written by calibrate wire. A wire's tolerance
+    // puts its resistivities within a few %, its mounting the pre-stress within ~10 MPa.
+    double rho_rel_sd = 0.02;              // sd of ln(rho / rho_set), each of rhoA and rhoM
+    double sigma0_sd_MPa = 10.0;           // sd of the initial state's pre-stress sigma0, MPa
+    // false: the other resistance model (3.43 vs 6.35-6.36) is as possible as the set's; true: a
+    // calibration decided it by evidence.
+    bool resistance_model_known = false;
 };
 
 // The sd of ln(value) that a 95 % interval [lo, hi] of a positive fitted value implies (its
