@@ -1,8 +1,12 @@
 #pragma once
-// Offline analysis: open a recording, rerun one or several filters on it (progress,
-// cancel), overlay their displacement against the measured one, and a metrics table
-// (RMSE, max error, mean NIS, cost per step) computed by core's runEstimator - the same
-// numbers `smasense-cli estimate` prints.
+// Offline analysis: open a recording (or a folder of them), rerun one or several filters on
+// it against any parameter set (progress, cancel), and see which filter follows the wire: the
+// overlay of every filter's displacement with its ±2σ band over the measured (and true) one,
+// each filter's error over time, and a metrics table (RMSE, max error, 1σ/2σ coverage, mean
+// NIS, cost per step) computed by core's runEstimator - the same numbers `smasense-cli
+// estimate` prints for the same --params. "Run all" analyses every recording of the folder,
+// one table row per recording and filter; a recording that cannot be read is named and
+// skipped. The Columns tab plots any recorded column against time or another column.
 #include <QWidget>
 
 #include <memory>
@@ -12,18 +16,22 @@
 #include "widgets/plot/plot_palette.h"
 
 class QCheckBox;
+class QComboBox;
 class QLabel;
 class QProgressBar;
 class QPushButton;
 class QTableWidget;
-class QVBoxLayout;
+class QTabWidget;
 
 namespace sma::ui {
-class SampleTable;
 class TimeSeriesPlot;
 } // namespace sma::ui
 
 namespace sma::gui {
+
+class AnalysisPlots;
+class ColumnPlotter;
+class ParamsPicker;
 
 class AnalysisPanel : public QWidget {
     Q_OBJECT
@@ -32,35 +40,66 @@ public:
     ~AnalysisPanel() override;
 
     void openRecording(const QString& path);
+    // Every recording (*.csv) in dir and its subfolders (a session folder holds one folder per
+    // run); false when there is none.
+    bool openFolder(const QString& dir);
+    QStringList recordings() const { return paths_; }
+    QString currentRecording() const;
     void setFilters(const QStringList& names);
-    void run();
+    // The filters' parameter set: a builtin name or file; empty: the recording's own set.
+    void setParamsSpec(const QString& spec);
+    QString paramsSpec() const;
+    // What --system, --q and --r of the command line set (the parameter set: setParamsSpec).
+    void setOverrides(const app::AnalysisOverrides& o) { extra_ = o; }
+    void setStartFolder(const QString& dir) { startDir_ = dir; }
+    void run();    // the current recording
+    void runAll(); // every recording of the list, one after the other
     void cancel();
     bool isRunning() const;
     QTableWidget* metricsTable() const { return table_; }
     const std::vector<app::AnalysisResultPtr>& results() const { return results_; }
-    ui::TimeSeriesPlot* overlay() const { return plot_; }
+    ui::TimeSeriesPlot* overlay() const;
+    ui::TimeSeriesPlot* errorPlot() const;
+    AnalysisPlots* plots() const { return plots_; }
+    ColumnPlotter* columnPlotter() const { return columns_; }
     void setAppearance(const ui::PlotAppearance& a);
 
 signals:
-    void finished(bool cancelled, QString error);
+    void finished(bool cancelled, QString error); // a run (or a Run all) ended
     void message(QString text);
 
 private:
+    void select(int index);
+    void start(const std::vector<QString>& queue);
+    void runNext();
     void onLoaded(const app::RecordingPtr& rec, const QString& settings);
     void onResult(const app::AnalysisResultPtr& r);
-    void resetPlot();
+    void onFinished(bool cancelled, const QString& error);
+    void addRow(const QString& filter, const QStringList& cells, const QString& recording);
+    QString label(const QString& path) const;
+    void showError(const QString& error);
 
     app::OfflineAnalysis analysis_;
-    QString path_;
+    QStringList paths_;
+    QString folder_, startDir_;
+    QComboBox* which_;
     QLabel *file_, *settings_;
+    ParamsPicker* params_;
     std::vector<QCheckBox*> filters_;
-    QPushButton *run_, *cancel_;
+    QPushButton *run_, *runAll_, *cancel_;
     QProgressBar* progress_;
-    QVBoxLayout* plotHost_;
-    ui::TimeSeriesPlot* plot_ = nullptr;
-    std::vector<std::unique_ptr<ui::SampleTable>> tables_;
+    QTabWidget* tabs_;
+    AnalysisPlots* plots_;
+    ColumnPlotter* columns_;
     QTableWidget* table_;
     std::vector<app::AnalysisResultPtr> results_;
+    app::AnalysisOverrides extra_, extraRun_;
+    std::vector<std::string> names_;  // the filters of the run in progress
+    std::vector<QString> queue_;      // recordings still to analyse
+    QString running_;                 // the recording being analysed ("" while idle)
+    int batchSize_ = 0, batchDone_ = 0;
+    bool loadOnly_ = false, pendingRun_ = false, batchCancelled_ = false;
+    QStringList batchErrors_;
     ui::PlotAppearance look_;
 };
 

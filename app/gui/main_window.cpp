@@ -8,8 +8,10 @@
 #include <QDockWidget>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QGuiApplication>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QScreen>
 #include <QSettings>
 #include <QStatusBar>
 #include <QTabWidget>
@@ -30,6 +32,7 @@
 #include "app/gui/status_panel.h"
 #include "app/gui/theme.h"
 #include "app/session/recording_export.h"
+#include "json/json_value.h"
 #include "devices/rig/rig_config.h"
 #include "widgets/editors/parameter_set_editor.h"
 #include "widgets/editors/waveform_designer.h"
@@ -48,7 +51,7 @@ MainWindow::MainWindow(const QString& preferencesFile, QWidget* parent)
     setCentralWidget(views_);
     toolbar_ = new RunToolbar(this);
     addToolBar(Qt::TopToolBarArea, toolbar_);
-    addAction(toolbar_->estopAction()); // Esc works everywhere
+    addAction(toolbar_->estopAction()); // Esc: while a run is live and this window is active (run_toolbar.h)
     message_ = new StatusBarMessage(statusBar());
     statusBar()->addWidget(message_, 1);
     status_ = new StatusPanel(statusBar());
@@ -60,9 +63,11 @@ MainWindow::MainWindow(const QString& preferencesFile, QWidget* parent)
     connect(&clock_, &ui::FrameClock::frame, stateViews_, &StateViews::refresh);
     clock_.start();
 
-    resize(1800, 1050);
-    setupDock_->setMinimumWidth(300);
-    stateDock_->setMinimumWidth(360);
+    // Sized to the screen it opens on (a 1366x768 laptop too), at most 1800x1050.
+    setupDock_->setMinimumWidth(260);
+    stateDock_->setMinimumWidth(300);
+    views_->setMinimumHeight(kMinPlotsHeight);
+    resize(fittedSize(availableArea(), minimumSizeHint()));
     restorePreferences();
     onParamsEdited(params_->isValid());
     updateRigLimit();
@@ -145,7 +150,7 @@ void MainWindow::buildFileMenu() {
         if (!p.isEmpty() && !openSession(p, &err)) QMessageBox::warning(this, tr("Open session"), err);
     });
     file->addAction(tr("Save session…"), QKeySequence::Save, this, [this] {
-        const QString p = QFileDialog::getSaveFileName(this, tr("Save session"), QStringLiteral("session.json"), tr("Sessions (*.json)"));
+        const QString p = QFileDialog::getSaveFileName(this, tr("Save session"), inSessionDir(QStringLiteral("session.json")), tr("Sessions (*.json)"));
         QString err;
         if (!p.isEmpty() && !saveSession(p, &err)) QMessageBox::warning(this, tr("Save session"), err);
     });
@@ -163,14 +168,14 @@ void MainWindow::buildFileMenu() {
     file->addSeparator();
     for (bool visible : {false, true})
         file->addAction(visible ? tr("Export CSV (visible range)…") : tr("Export CSV (all)…"), this, [this, visible] {
-            const QString p = QFileDialog::getSaveFileName(this, tr("Export CSV"), QStringLiteral("export.csv"), tr("CSV (*.csv)"));
+            const QString p = QFileDialog::getSaveFileName(this, tr("Export CSV"), inSessionDir(QStringLiteral("export.csv")), tr("CSV (*.csv)"));
             if (p.isEmpty()) return;
             const QString err = exportCsv(p, visible);
             showStatus(err.isEmpty() ? tr("written: %1").arg(p) : err, 8000);
         });
     for (const char* ext : {"png", "svg"})
         file->addAction(tr("Export all plots as %1…").arg(QString::fromLatin1(ext).toUpper()), this, [this, ext] {
-            const QString dir = QFileDialog::getExistingDirectory(this, tr("Export plots into"));
+            const QString dir = QFileDialog::getExistingDirectory(this, tr("Export plots into"), devices_->sessionDir());
             if (dir.isEmpty()) return;
             const QStringList errors = exportPlots(dir, QString::fromLatin1(ext));
             showStatus(errors.isEmpty() ? tr("plots written to %1").arg(dir) : errors.join(QStringLiteral("; ")), 8000);
@@ -283,9 +288,13 @@ void MainWindow::connectSession() {
     });
     connect(&session_, &app::SessionController::message, this, [this](const QString& m) { showStatus(m, 10000); });
     connect(&session_, &app::SessionController::deviceFault, devices_, &DevicesPanel::showFault);
-    connect(&session_, &app::SessionController::recordingStarted, this, [this](const QString& p) { status_->showRecording(p, true); });
+    connect(&session_, &app::SessionController::recordingStarted, this, [this](const QString& p) {
+        status_->showRecording(p, true);
+        setLastRecording(p);
+    });
     connect(&session_, &app::SessionController::recordingClosed, this, [this](const QString& p) {
         status_->showRecording(p, false);
+        setLastRecording(p);
         rememberRecent(session_.sessionJsonPath());
     });
     connect(&session_, &app::SessionController::finished, this, [this] {
@@ -298,6 +307,8 @@ void MainWindow::onState(app::SessionState s) {
     devices_->showState(QString::fromLatin1(app::toString(s)));
     const bool active = session_.isActive();
     devices_->setRunning(active);
+    // Esc is an E-STOP only while there is a run to stop (the red button stays enabled).
+    toolbar_->estopAction()->setEnabled(active);
     filter_->setRunning(active);
     designer_->setEnabled(!active);
     params_->setEnabled(!active);
@@ -376,6 +387,7 @@ QString MainWindow::startRun() {
     views_->resetExpand();
     stateViews_->followLive();
     session_.start();
+    rememberSettings(*s);
     return session_.state() == app::SessionState::Faulted ? tr("the run did not start (see the status bar)") : QString();
 }
 
@@ -447,20 +459,19 @@ bool MainWindow::openRecording(const QString& path, QString* error) {
         return false;
     }
     if (!player_.open(path, error)) return false;
-    replayDock_->show();
-    replayDock_->raise();
+    showBottomDock(replayDock_, 0);
     views_->followAll();
     views_->resetExpand();
     player_.seek(player_.endTime()); // show it all; Space plays it again from the start
     status_->showRecording(path, false);
+    setLastRecording(path);
     return true;
 }
 
 void MainWindow::openAnalysis(const QString& path) {
-    analysis_->openRecording(path);
-    analysisDock_->show();
-    analysisDock_->raise();
-    resizeDocks({analysisDock_}, {height() * 3 / 5}, Qt::Vertical);
+    analysis_->setStartFolder(devices_->sessionDir());
+    if (!path.isEmpty()) analysis_->openRecording(path);
+    showView(QStringLiteral("analysis"));
 }
 
 QStringList MainWindow::exportPlots(const QString& dir, const QString& ext) {
@@ -502,8 +513,10 @@ CalibrationPanel* MainWindow::calibrationPanel() {
         // A window of its own (non-modal, closes with the main window): the panels need room for their plots.
         calibration_ = new CalibrationPanel(this);
         calibration_->setWindowFlag(Qt::Window);
-        calibration_->resize(1300, 800);
+        calibration_->resize(fittedSize(availableArea(), calibration_->minimumSizeHint(), QSize(1300, 800)));
         calibration_->setAppearance(look_);
+        calibration_->setStartFolder(devices_->sessionDir());
+        calibration_->setLastRecording(lastRecording_);
         connect(calibration_, &CalibrationPanel::parameterFileWritten, this, &MainWindow::offerCalibratedParams);
         // "Use in the filter" from the noise and Q-sweep tabs: the next run takes them (a running
         // one keeps its settings; the filter panel is locked while it runs).
@@ -559,11 +572,9 @@ void MainWindow::showView(const QString& name) {
                                     : name == QLatin1String("filter")                                   ? 2
                                                                                                         : 3);
     } else if (name == QLatin1String("analysis")) {
-        analysisDock_->show();
-        analysisDock_->raise();
+        showBottomDock(analysisDock_, 3);
     } else if (name == QLatin1String("replay")) {
-        replayDock_->show();
-        replayDock_->raise();
+        showBottomDock(replayDock_, 0);
     }
 }
 
@@ -601,9 +612,17 @@ void MainWindow::rebuildRecentMenu() {
 }
 
 void MainWindow::restorePreferences() {
-    restoreGeometry(prefs_->value(QStringLiteral("geometry")).toByteArray());
-    firstLayout_ = !restoreState(prefs_->value(QStringLiteral("windowState")).toByteArray());
     defaultState_ = saveState();
+    restoreGeometry(prefs_->value(QStringLiteral("geometry")).toByteArray());
+    // Saved on a larger screen (or another monitor): shrunk to this one.
+    const QRect area = availableArea();
+    if (area.isValid() && (width() > area.width() || height() > area.height()))
+        resize(fittedSize(area, minimumSizeHint(), size()));
+    firstLayout_ = !restoreState(prefs_->value(QStringLiteral("windowState")).toByteArray());
+    // Replay and analysis come back when used, not empty at start (they would take the plots' height).
+    replayDock_->hide();
+    analysisDock_->hide();
+    restoreLastSettings();
     ui::PlotAppearance a;
     a.dark = prefs_->value(QStringLiteral("dark"), false).toBool();
     a.lineWidth = prefs_->value(QStringLiteral("lineWidth"), 1.0).toDouble();
@@ -622,7 +641,57 @@ void MainWindow::savePreferences() {
     prefs_->setValue(QStringLiteral("antialias"), look_.antialias);
     prefs_->setValue(QStringLiteral("timeWindow"), views_->timeWindow());
     prefs_->setValue(QStringLiteral("sessionDir"), devices_->sessionDir());
+    if (auto s = collectSettings()) rememberSettings(*s);
     prefs_->sync();
+}
+
+// The last run's (or, at close, the current) choices: waveform, filter, parameter set, rig and
+// ports, as a session's settings, restored at the next start.
+void MainWindow::rememberSettings(const app::SessionSettings& s) {
+    prefs_->setValue(QStringLiteral("lastSettings"), QString::fromStdString(json::dump(s.toJson())));
+}
+
+void MainWindow::restoreLastSettings() {
+    lastRecording_ = prefs_->value(QStringLiteral("lastRecording")).toString();
+    const QString text = prefs_->value(QStringLiteral("lastSettings")).toString();
+    if (text.isEmpty()) return;
+    try {
+        applySettings(app::SessionSettings::fromJson(json::parse(text.toStdString())));
+    } catch (const std::exception& e) {
+        // Preferences of another version, or a set file since deleted: the defaults, and why.
+        showStatus(tr("last settings not restored: %1").arg(QString::fromStdString(e.what())), 15000);
+    }
+}
+
+void MainWindow::setLastRecording(const QString& path) {
+    if (path.isEmpty()) return;
+    lastRecording_ = path;
+    prefs_->setValue(QStringLiteral("lastRecording"), path);
+    if (calibration_) calibration_->setLastRecording(path);
+}
+
+QString MainWindow::inSessionDir(const QString& fileName) const {
+    const QString dir = devices_->sessionDir();
+    return dir.isEmpty() ? fileName : QDir(dir).filePath(fileName);
+}
+
+QRect MainWindow::availableArea() const {
+    const QScreen* s = screen() ? screen() : QGuiApplication::primaryScreen();
+    return s ? s->availableGeometry() : QRect();
+}
+
+QSize MainWindow::fittedSize(const QRect& available, const QSize& minimum, const QSize& maximum) {
+    if (!available.isValid()) return maximum;
+    // Room for the window manager's frame (title bar, borders), which is outside the widget.
+    const QSize room(available.width() - 16, available.height() - 40);
+    return maximum.boundedTo(room).expandedTo(minimum);
+}
+
+void MainWindow::showBottomDock(QDockWidget* dock, int fifths) {
+    dock->show();
+    dock->raise();
+    // The plots keep their minimum height (kMinPlotsHeight): the layout never takes more than that leaves.
+    if (fifths > 0) resizeDocks({dock}, {height() * fifths / 5}, Qt::Vertical);
 }
 
 void MainWindow::showEvent(QShowEvent* e) {

@@ -85,6 +85,11 @@ public:
     // A transient message in the status bar (status_bar_message.h).
     void showStatus(const QString& text, int timeoutMs);
     StatusBarMessage* statusMessage() const { return message_; }
+    QString lastRecording() const { return lastRecording_; }
+    // The window's size on a screen with this available area: at most `maximum`, with room for
+    // the frame, never below `minimum` (the layout's own).
+    static QSize fittedSize(const QRect& available, const QSize& minimum, const QSize& maximum = QSize(1800, 1050));
+    static constexpr int kMinPlotsHeight = 380; // the six time views stay readable above a bottom dock
 
 protected:
     void closeEvent(QCloseEvent* e) override;
@@ -106,6 +111,12 @@ private:
     void rebuildRecentMenu();
     void restorePreferences();
     void savePreferences();
+    void rememberSettings(const app::SessionSettings& s);
+    void restoreLastSettings();
+    void setLastRecording(const QString& path);
+    QString inSessionDir(const QString& fileName) const;
+    QRect availableArea() const;
+    void showBottomDock(QDockWidget* dock, int fifths);
 
     std::unique_ptr<QSettings> prefs_;
     app::SessionController session_;
@@ -131,6 +142,7 @@ private:
     QDockWidget *setupDock_, *stateDock_, *replayDock_, *analysisDock_;
     QMenu* recentMenu_ = nullptr;
     QString paramsSpec_ = QStringLiteral("thesis-table-3.1");
+    QString lastRecording_;
     ui::PlotAppearance look_;
     QByteArray defaultState_;
     bool firstLayout_ = false;

@@ -24,6 +24,17 @@ RunToolbar::RunToolbar(QWidget* parent) : QToolBar(tr("Run"), parent) {
     setObjectName(QStringLiteral("runToolbar"));
     setMovable(false);
     setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+    // E-STOP first: a toolbar too wide for its window folds its last items into the "»" menu,
+    // and the emergency stop must never be one of them.
+    estopButton_ = new QPushButton(tr("E-STOP"), this);
+    estopButton_->setObjectName(QStringLiteral("estopButton"));
+    estopButton_->setToolTip(tr("Emergency stop (Esc during a run): every heating output to 0 V at once"));
+    estopButton_->setMinimumSize(110, 32);
+    estopButton_->setStyleSheet(QStringLiteral(
+        "QPushButton{background:#c0392b;color:white;font-weight:bold;font-size:13pt;border:2px solid #7b241c;"
+        "border-radius:5px;padding:2px 14px}QPushButton:pressed{background:#7b241c}"));
+    addWidget(estopButton_);
+    addSeparator();
     start_ = addAction(style()->standardIcon(QStyle::SP_MediaPlay), tr("Start"));
     start_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_R));
     start_->setToolTip(tr("Start the run (Ctrl+R): connect, stream, record"));
@@ -42,32 +53,24 @@ RunToolbar::RunToolbar(QWidget* parent) : QToolBar(tr("Run"), parent) {
     progress_ = new QProgressBar(this);
     progress_->setRange(0, 1000);
     progress_->setTextVisible(false);
-    progress_->setMaximumWidth(220);
+    progress_->setMaximumWidth(200);
     addWidget(progress_);
     addSeparator();
     note_ = new QLineEdit(this);
     note_->setPlaceholderText(tr("event note (Ctrl+M)"));
-    note_->setMaximumWidth(240);
+    note_->setMaximumWidth(220);
     addWidget(note_);
     mark_ = addAction(tr("Mark"));
     mark_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_M));
     mark_->setToolTip(tr("Drop an event marker with this note into the recording and the plots (Ctrl+M)"));
-    auto* spacer = new QWidget(this);
-    spacer->setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Preferred);
-    addWidget(spacer);
-
-    estopButton_ = new QPushButton(tr("E-STOP"), this);
-    estopButton_->setToolTip(tr("Emergency stop (Esc): every heating output to 0 V at once"));
-    estopButton_->setMinimumSize(120, 34);
-    estopButton_->setStyleSheet(QStringLiteral(
-        "QPushButton{background:#c0392b;color:white;font-weight:bold;font-size:13pt;border:2px solid #7b241c;"
-        "border-radius:5px;padding:2px 14px}QPushButton:pressed{background:#7b241c}"));
-    addWidget(estopButton_);
     estop_ = new QAction(tr("Emergency stop"), this);
     estop_->setShortcut(QKeySequence(Qt::Key_Escape));
-    estop_->setShortcutContext(Qt::ApplicationShortcut);
-    // The main window adds this action to itself and to the Run menu, so Esc works in every
-    // window of the application while the button is the visible control.
+    // The main window adds this action to itself and to the Run menu and enables it only while a
+    // run is live: Esc is an E-STOP in the main window during a run, and in a dialog (or the
+    // calibration window) it is that window's Esc - closing a dialog never stops a run. The red
+    // button is always enabled.
+    estop_->setShortcutContext(Qt::WindowShortcut);
+    estop_->setEnabled(false);
 
     connect(start_, &QAction::triggered, this, &RunToolbar::startRequested);
     connect(pause_, &QAction::triggered, this, [this] {

@@ -1,7 +1,8 @@
 #pragma once
-// Run controls, always on top: Start, Pause/Resume, Stop, the progress over the
-// waveform's duration, an event note (Ctrl+M or Enter drops it into the recording) and a
-// red E-STOP that is always enabled (Esc, application-wide).
+// Run controls, always on top: a red E-STOP that is always enabled and always visible (first,
+// so a narrow window never folds it away; Esc while a run is live and the main window is
+// active), Start, Pause/Resume, Stop, the progress over the waveform's duration and an event
+// note (Ctrl+M or Enter drops it into the recording).
 #include <QToolBar>
 
 #include "app/session/session_controller.h"

@@ -100,7 +100,15 @@ void ScriptedRun::begin() {
     });
     if (!options_.analyze.isEmpty()) {
         window_->openAnalysis(options_.analyze);
-        if (!options_.filter.isEmpty()) window_->analysisPanel()->setFilters(options_.filter.split(QLatin1Char(',')));
+        AnalysisPanel* panel = window_->analysisPanel();
+        if (!options_.filter.isEmpty()) panel->setFilters(options_.filter.split(QLatin1Char(',')));
+        // The filters' set, system, q and r as `smasense-cli estimate` takes them (unset: the recording's).
+        if (!options_.params.isEmpty()) panel->setParamsSpec(options_.params);
+        app::AnalysisOverrides o;
+        if (!options_.system.isEmpty()) o.system = parseSystemKind(options_.system.toStdString());
+        o.q = options_.q;
+        o.r = options_.r;
+        panel->setOverrides(o);
         connect(window_->analysisPanel(), &AnalysisPanel::finished, this, [this](bool cancelled, const QString& error) {
             if (!error.isEmpty()) std::fprintf(stderr, "smasense: analysis: %s\n", qPrintable(error));
             QTimer::singleShot(150, this, [this, cancelled, error] {

@@ -38,10 +38,11 @@ StateViews::StateViews(LiveData* liveData, QWidget* parent) : QTabWidget(parent)
     addTab(phasePage, tr("Phase diagram"));
 
     deltaVsVoltage_ = new ui::XyPlot(tr("Displacement vs voltage"), tr("V_sma (V)"), tr("δ (mm)"), this);
-    deltaVsVoltage_->addSeries({tr("measured"), &liveData->measured(), mcol::Vsma, mcol::delta, c::orange});
+    // The measured loops are noisy (R, δ): points; the estimates are smooth: lines.
+    deltaVsVoltage_->addSeries({tr("measured"), &liveData->measured(), mcol::Vsma, mcol::delta, c::orange, ui::XyStyle::Points});
     deltaVsVoltage_->addSeries({tr("estimated"), &liveData->estimates(), ecol::Vsma, ecol::delta, c::blue});
     deltaVsResistance_ = new ui::XyPlot(tr("Displacement vs resistance"), tr("R (Ω)"), tr("δ (mm)"), this);
-    deltaVsResistance_->addSeries({tr("measured"), &liveData->measured(), mcol::R, mcol::delta, c::orange});
+    deltaVsResistance_->addSeries({tr("measured"), &liveData->measured(), mcol::R, mcol::delta, c::orange, ui::XyStyle::Points});
     deltaVsResistance_->addSeries({tr("estimated (R predicted)"), &liveData->estimates(), ecol::Rpred, ecol::delta, c::blue});
     auto* loops = new QWidget(this);
     loopWindow_ = new QDoubleSpinBox(loops);

@@ -3,20 +3,43 @@
 #include <QFileInfo>
 
 #include <algorithm>
-#include <stdexcept>
 #include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
 
 #include "devices/rig/rig_config.h"
 #include "devices/factory/rig_factory.h"
 #include "devices/rig/safety_limiter.h"
+#include "io/recording_format.h"
 
 namespace sma::app {
+
+bool recordingHasTruth(const std::string& path) {
+    std::ifstream in(path);
+    std::string line;
+    while (std::getline(in, line)) {
+        if (line.empty() || line[0] == '#' || line == "\r") continue;
+        std::set<std::string> names; // the column header: the first line that is not a comment
+        std::istringstream cols(line);
+        for (std::string n; std::getline(cols, n, ',');) {
+            n.erase(0, n.find_first_not_of(" \t"));
+            n.erase(n.find_last_not_of(" \t\r") + 1);
+            names.insert(n);
+        }
+        return std::all_of(recording_columns::truth.begin(), recording_columns::truth.end(),
+                           [&](std::string_view c) { return names.count(std::string(c)) > 0; });
+    }
+    return false;
+}
 
 BuiltRig buildRig(const RigChoice& c, const SimulatedPlant& plant) {
     BuiltRig out;
     if (c.kind == RigChoice::Kind::Replay) {
         out.rig = dev::makeReplayRig(c.replayFile, std::clamp(c.speed, 0.1, 100.0));
         out.replay = true;
+        out.replayTruth = recordingHasTruth(c.replayFile);
         out.configName = c.replayFile;
         return out;
     }

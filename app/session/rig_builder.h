@@ -18,7 +18,8 @@ struct BuiltRig {
     bool replay = false;
     double maxVoltage_V = NAN;   // the rig file's limit (NaN for a replay)
     double senseVoltage_V = 0;
-    bool simulated = false;      // the DAQ is the in-process simulation (it knows the plant's truth)   // the rig's sensing floor under a playing program (0: none)
+    bool simulated = false;      // the DAQ is the in-process simulation (it knows the plant's truth)
+    bool replayTruth = false;    // a replayed simulation whose recording has the truth columns (kept in the new one)   // the rig's sensing floor under a playing program (0: none)
     std::string configName;      // rig file name / "simulated" / the recording
     json::Value configJson;      // the rig file as read (for the session JSON), or null
 };
@@ -30,6 +31,10 @@ struct SimulatedPlant {
     std::optional<MaterialParams> params;   // the set itself; none: the rig's default set
     std::optional<SystemKind> system;
 };
+
+// Whether the recording's column header has every truth column of a simulation (reads the
+// header only; false if the file cannot be read: the replay rig then reports why).
+bool recordingHasTruth(const std::string& path);
 
 // Throws std::runtime_error (or dev::RigConfigError) naming the file and field.
 BuiltRig buildRig(const RigChoice& choice, const SimulatedPlant& plant = {});

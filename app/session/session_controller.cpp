@@ -163,7 +163,8 @@ void SessionController::start() {
     try {
         choosePaths();
         const RecordingMetadata md = recordingMetadata();
-        const bool truth = settings_.rig.recordTruth && rigSimulated_;
+        // The simulated rig's truth, or a replayed simulation's (its truth columns are replayed).
+        const bool truth = (settings_.rig.recordTruth && rigSimulated_) || built.replayTruth;
         recorder = std::make_shared<SessionRecorder>(csvPath_.toStdString(), md, truth);
         writeSessionJson(QStringLiteral("running"), QString(), 0);
     } catch (const std::exception& e) {
@@ -390,6 +391,7 @@ void SessionController::onEstimates(const EstimateBlockPtr& block) {
 }
 
 void SessionController::onRigFault(const dev::DeviceFault& f) {
+    if (quietEstop_) return;
     lastFault_ = f;
     if (accepting_) {
         const QString text = tr("fault: %1").arg(f.describe());
@@ -466,7 +468,11 @@ void SessionController::finishStop() {
 void SessionController::emergencyStop() {
     if (rig_) {
         estopped_ = isActive();
+        // An idle or finished rig is zeroed all the same, but there is no run to stop: its
+        // "emergency stop" report is not logged, shown or recorded.
+        quietEstop_ = !isActive();
         rig_->emergencyStop(); // every output path to 0 V at once, before anything else
+        quietEstop_ = false;
     }
     if (!isActive() || finishing_) return;
     emit message(tr("EMERGENCY STOP: heating output set to 0 V"));

@@ -114,6 +114,7 @@ private:
     bool accepting_ = false;   // rig blocks still go to the worker
     bool finishing_ = false;   // finish() was posted to the worker
     bool estopped_ = false;
+    bool quietEstop_ = false; // emergencyStop() on an idle rig: its report is not a run's event
     bool faulted_ = false;
     QString stopReason_;
     QString folder_, csvPath_, jsonPath_;

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "devices/common/host_clock.h"
+#include "io/recording_format.h"
 #include "io/recording_reader.h"
 
 namespace sma::dev {
@@ -93,6 +94,8 @@ void ReplayRig::onTick() {
         static const char* names[6] = {"t_s", "V_cmd_V", "V_T_V", "V_sma_V", "R_meas_ohm", "delta_meas_mm"};
         for (int i = 0; i < 6; ++i) cols_[i] = rec_->column(names[i]);
         rVar_ = rec_->column("R_var_ohm2");
+        for (std::size_t i = 0; i < recording_columns::truth.size(); ++i)
+            truth_[i] = rec_->column(recording_columns::truth[i]);
         playStartWall_s_ = hostTime_s();
         playStartT_s_ = rec_->rows() ? (*cols_[0])[0] : 0.0;
         setState(RigState::Running);
@@ -129,6 +132,11 @@ void ReplayRig::emitRows(std::size_t end) {
             }
             s.delta_meas_mm = (*cols_[5])[i];
             if (rVar_) s.R_var_ohm2 = (*rVar_)[i];
+            if (truth_[0]) {
+                PlantTruth& truth = s.truth;
+                double* to[6] = {&truth.T_C, &truth.sigma_MPa, &truth.xi, &truth.xiS, &truth.R_ohm, &truth.delta_mm};
+                for (int c = 0; c < 6; ++c) *to[c] = truth_[c] ? (*truth_[c])[i] : nan;
+            }
             s.T_est_C = nan;
             block->samples.push_back(s);
         }

@@ -53,6 +53,7 @@ private:
     std::shared_ptr<const Recording> rec_;
     const std::vector<double>* cols_[6] = {};
     const std::vector<double>* rVar_ = nullptr; // R_var_ohm2, when recorded
+    const std::vector<double>* truth_[6] = {};  // a simulation's truth columns, when recorded: replayed as the plant's truth
     std::size_t next_ = 0;
     double playStartWall_s_ = 0.0, playStartT_s_ = 0.0;
 };

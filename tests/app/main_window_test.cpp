@@ -114,6 +114,9 @@ TEST(MainWindow, EscapeIsAnEmergencyStopThatDrivesTheOutputToZero) {
     QString reason;
     QObject::connect(win.w->session(), &sma::app::SessionController::finished,
                      [&reason](bool, const QString& r) { reason = r; });
+    // Esc is the main window's shortcut (not the application's): the window must be the active one.
+    win.w->activateWindow();
+    ASSERT_TRUE(QTest::qWaitForWindowActive(win.w.get()));
     QTest::keyClick(win.w.get(), Qt::Key_Escape);
     ASSERT_TRUE(win.waitForEnd());
     EXPECT_EQ(reason, "emergency stop");

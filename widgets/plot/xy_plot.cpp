@@ -25,7 +25,16 @@ XyPlot::XyPlot(const QString& title, const QString& xTitle, const QString& yTitl
 }
 
 void XyPlot::addSeries(const XySeriesSpec& s) {
-    Entry e{s, new QLineSeries, new QScatterSeries};
+    QXYSeries* points = nullptr;
+    if (s.style == XyStyle::Points) {
+        auto* dots = new QScatterSeries;
+        dots->setMarkerSize(3.5);
+        dots->setMarkerShape(QScatterSeries::MarkerShapeCircle);
+        points = dots;
+    } else {
+        points = new QLineSeries;
+    }
+    Entry e{s, points, new QScatterSeries};
     e.line->setName(s.name);
     e.line->setUseOpenGL(false);
     e.now->setUseOpenGL(false);
@@ -38,6 +47,23 @@ void XyPlot::addSeries(const XySeriesSpec& s) {
     for (QLegendMarker* m : chart()->legend()->markers(e.now)) m->setVisible(false);
     series_.push_back(e);
     setAppearance(look_);
+}
+
+void XyPlot::clearSeries() {
+    for (Entry& e : series_) {
+        chart()->removeSeries(e.line);
+        chart()->removeSeries(e.now);
+        delete e.line;
+        delete e.now;
+    }
+    series_.clear();
+    lastVersions_.clear();
+    dirty_ = true;
+}
+
+void XyPlot::setAxisTitles(const QString& xTitle, const QString& yTitle) {
+    x_->setTitleText(xTitle);
+    y_->setTitleText(yTitle);
 }
 
 void XyPlot::setWindow(double seconds) {
@@ -66,7 +92,15 @@ void XyPlot::setAppearance(const PlotAppearance& a) {
         const QColor c = seriesColor(e.spec.color, a.dark);
         QPen pen(c, a.lineWidth);
         pen.setCosmetic(true);
-        e.line->setPen(pen);
+        if (auto* dots = qobject_cast<QScatterSeries*>(e.line)) {
+            // Translucent dots: where the loop is dense it reads darker, as a band would.
+            QColor fill = c;
+            fill.setAlphaF(0.55);
+            dots->setColor(fill);
+            dots->setBorderColor(Qt::transparent);
+        } else {
+            e.line->setPen(pen);
+        }
         e.now->setColor(c);
         e.now->setBorderColor(a.dark ? Qt::white : Qt::black);
     }

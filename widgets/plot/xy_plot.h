@@ -2,7 +2,9 @@
 // An XY view of two columns of streamed data against each other: the hysteresis loops of
 // thesis Fig. 4.12c-d (displacement vs voltage, displacement vs resistance), measured and
 // estimated. Shows the last N seconds (or everything), thinned to a bounded number of
-// points per frame, with a marker on the newest sample; both axes autoscale.
+// points per frame, with a marker on the newest sample; both axes autoscale. Noisy measured
+// data is drawn as points (XyStyle::Points): a line through successive noisy samples of a
+// slow loop is a tangle that hides the loop.
 #include <QChartView>
 
 #include <cstdint>
@@ -11,17 +13,20 @@
 #include "widgets/plot/plot_palette.h"
 #include "widgets/plot/sample_table.h"
 
-class QLineSeries;
+class QXYSeries;
 class QScatterSeries;
 class QValueAxis;
 
 namespace sma::ui {
+
+enum class XyStyle { Line, Points };
 
 struct XySeriesSpec {
     QString name;
     const SampleTable* table = nullptr;
     int xColumn = -1, yColumn = -1;
     int color = 0;
+    XyStyle style = XyStyle::Line;
 };
 
 class XyPlot : public QChartView {
@@ -29,6 +34,8 @@ class XyPlot : public QChartView {
 public:
     XyPlot(const QString& title, const QString& xTitle, const QString& yTitle, QWidget* parent = nullptr);
     void addSeries(const XySeriesSpec& s);
+    void clearSeries(); // removes every series (the column plotter re-plots)
+    void setAxisTitles(const QString& xTitle, const QString& yTitle);
     void setWindow(double seconds); // <= 0: all
     double window() const { return window_s_; }
     // Replay: show [t0, t1] instead of the newest window.
@@ -47,7 +54,7 @@ public slots:
 private:
     struct Entry {
         XySeriesSpec spec;
-        QLineSeries* line;
+        QXYSeries* line; // a QLineSeries, or a QScatterSeries for XyStyle::Points
         QScatterSeries* now;
     };
     QString title_;

@@ -1,10 +1,14 @@
 #include "app/gui/calibration/calibration_panel.h"
 
+#include <QFileInfo>
+#include <QPushButton>
+
 #include "app/gui/calibration/beam_modulus_tab.h"
 #include "app/gui/calibration/heat_fit_tab.h"
 #include "app/gui/calibration/noise_tab.h"
 #include "app/gui/calibration/q_sweep_tab.h"
 #include "app/gui/calibration/stiffness_tab.h"
+#include "app/gui/calibration/tab_layout.h"
 #include "app/gui/calibration/temperatures_tab.h"
 #include "app/gui/calibration/wire_fit_tab.h"
 
@@ -44,6 +48,37 @@ CalibrationPanel::CalibrationPanel(QWidget* parent)
     connect(heat_, &HeatFitTab::parameterFileWritten, this, &CalibrationPanel::parameterFileWritten);
     connect(temperatures_, &TemperaturesTab::parameterFileWritten, this, &CalibrationPanel::parameterFileWritten);
     connect(wire_, &WireFitTab::parameterFileWritten, this, &CalibrationPanel::parameterFileWritten);
+
+    useLast_ = new QPushButton(tr("Use the last recording"), this);
+    setCornerWidget(useLast_, Qt::TopRightCorner);
+    connect(useLast_, &QPushButton::clicked, this, &CalibrationPanel::useLastRecording);
+    connect(this, &QTabWidget::currentChanged, this, &CalibrationPanel::updateLastButton);
+    updateLastButton();
+}
+
+void CalibrationPanel::setLastRecording(const QString& path) {
+    last_ = path;
+    updateLastButton();
+}
+
+void CalibrationPanel::setStartFolder(const QString& dir) { setCalibrationStartFolder(dir); }
+
+void CalibrationPanel::updateLastButton() {
+    const int t = currentIndex();
+    const bool readsOne = t == Noise || t == QSweep || t == Heat || t == Wire;
+    useLast_->setEnabled(readsOne && !last_.isEmpty() && QFileInfo::exists(last_));
+    useLast_->setToolTip(last_.isEmpty() ? tr("no run recorded or replayed yet") : tr("open %1 in this tab").arg(last_));
+}
+
+bool CalibrationPanel::useLastRecording() {
+    if (last_.isEmpty()) return false;
+    switch (currentIndex()) {
+    case Noise: return noise_->openRecording(last_);
+    case QSweep: return qSweep_->openRecording(last_);
+    case Heat: return heat_->openRecording(last_);
+    case Wire: return wire_->openRecordings({last_});
+    default: return false;
+    }
 }
 
 CalibrationPanel::~CalibrationPanel() = default;

@@ -8,6 +8,8 @@
 
 #include "widgets/plot/plot_palette.h"
 
+class QPushButton;
+
 namespace sma::gui {
 
 class BeamModulusTab;
@@ -27,6 +29,12 @@ public:
     ~CalibrationPanel() override;
 
     void showTab(Tab t) { setCurrentIndex(int(t)); }
+    // The current run's (or the last) recording: "Use the last recording" opens it in the tabs
+    // that read a recording (noise, Q sweep, heat transfer, wire).
+    void setLastRecording(const QString& path);
+    QString lastRecording() const { return last_; }
+    bool useLastRecording(); // in the current tab; false if there is none or the tab reads none
+    void setStartFolder(const QString& dir); // where the file dialogs start before a file was opened
     void setAppearance(const ui::PlotAppearance& a);
     bool isBusy() const;  // a sweep or a fit is running
 
@@ -44,6 +52,8 @@ signals:
     void parameterFileWritten(const QString& path); // any Apply
 
 private:
+    void updateLastButton();
+
     StiffnessTab* stiffness_;
     BeamModulusTab* beam_;
     NoiseTab* noise_;
@@ -51,6 +61,8 @@ private:
     HeatFitTab* heat_;
     TemperaturesTab* temperatures_;
     WireFitTab* wire_;
+    QPushButton* useLast_;
+    QString last_;
 };
 
 } // namespace sma::gui

@@ -22,10 +22,21 @@ QVBoxLayout* makeControlsColumn(QWidget* column, QWidget* open, QWidget* file) {
     return c;
 }
 
+namespace {
+QString& startFolder() {
+    static QString dir;
+    return dir;
+}
+} // namespace
+
+void setCalibrationStartFolder(const QString& dir) { startFolder() = dir; }
+QString calibrationStartFolder() { return startFolder(); }
+
 void onOpenFile(QPushButton* button, QWidget* owner, const QString& title, const QString& filter,
                 const QString* lastPath, std::function<void(const QString&)> open) {
     QObject::connect(button, &QPushButton::clicked, owner, [=] {
-        const QString p = QFileDialog::getOpenFileName(owner, title, QFileInfo(*lastPath).absolutePath(), filter);
+        const QString start = lastPath->isEmpty() ? startFolder() : QFileInfo(*lastPath).absolutePath();
+        const QString p = QFileDialog::getOpenFileName(owner, title, start, filter);
         if (!p.isEmpty()) open(p);
     });
 }

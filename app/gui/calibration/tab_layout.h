@@ -17,7 +17,12 @@ QLabel* makeResultLabel(QWidget* parent, int lines, const QString& text = {});
 QVBoxLayout* makeControlsColumn(QWidget* column, QWidget* open, QWidget* file);
 
 // Clicking `button` asks for a file (dialog `title`, name `filter`, starting in the folder of
-// *lastPath as it is then) and hands a chosen one to `open`.
+// *lastPath as it is then, or in the calibration start folder while it is empty) and hands a
+// chosen one to `open`.
+// Where the file dialogs start before a file was opened (the main window: the session folder).
+void setCalibrationStartFolder(const QString& dir);
+QString calibrationStartFolder();
+
 void onOpenFile(QPushButton* button, QWidget* owner, const QString& title, const QString& filter,
                 const QString* lastPath, std::function<void(const QString&)> open);
 

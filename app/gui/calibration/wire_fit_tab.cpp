@@ -93,7 +93,7 @@ WireFitTab::WireFitTab(QWidget* parent) : QWidget(parent), runner_(new Calibrati
     lay->addWidget(plots, 1);
 
     connect(open, &QPushButton::clicked, this, [this] {
-        const QString dir = paths_.isEmpty() ? QString() : QFileInfo(paths_.front()).absolutePath();
+        const QString dir = paths_.isEmpty() ? calibrationStartFolder() : QFileInfo(paths_.front()).absolutePath();
         const QStringList files = QFileDialog::getOpenFileNames(this, tr("Recordings with the laser"), dir,
                                                                 tr("Recordings (*.csv);;All files (*)"));
         if (!files.isEmpty()) openRecordings(files);
