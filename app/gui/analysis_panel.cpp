@@ -131,6 +131,12 @@ AnalysisPanel::~AnalysisPanel() { analysis_.cancel(); }
 ui::TimeSeriesPlot* AnalysisPanel::overlay() const { return plots_->overlay(); }
 ui::TimeSeriesPlot* AnalysisPanel::errorPlot() const { return plots_->errorPlot(); }
 
+void AnalysisPanel::refreshPlots() {
+    if (!isVisible()) return;
+    if (plots_->isVisible()) plots_->refresh();
+    columns_->refresh();
+}
+
 void AnalysisPanel::setAppearance(const ui::PlotAppearance& a) {
     look_ = a;
     plots_->setAppearance(a);

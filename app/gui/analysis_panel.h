@@ -63,6 +63,8 @@ public:
     AnalysisPlots* plots() const { return plots_; }
     ColumnPlotter* columnPlotter() const { return columns_; }
     void setAppearance(const ui::PlotAppearance& a);
+    // On the frame clock: the visible plots redraw what changed (after a resize, at the new width).
+    void refreshPlots();
 
 signals:
     void finished(bool cancelled, QString error); // a run (or a Run all) ended

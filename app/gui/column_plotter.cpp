@@ -171,6 +171,12 @@ void ColumnPlotter::replot() {
     xy_->refresh();
 }
 
+void ColumnPlotter::refresh() {
+    if (!isVisible()) return;
+    if (time_) time_->refresh();
+    if (xy_) xy_->refresh();
+}
+
 void ColumnPlotter::setAppearance(const ui::PlotAppearance& a) {
     look_ = a;
     if (time_) time_->setAppearance(a);

@@ -41,6 +41,7 @@ public:
     qsizetype pointsDrawn() const;
     bool againstTime() const;
     void setAppearance(const ui::PlotAppearance& a);
+    void refresh(); // redraws what changed (a new size: at its resolution); cheap otherwise
 
 signals:
     void message(QString text);

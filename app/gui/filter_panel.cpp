@@ -33,6 +33,9 @@ FilterPanel::FilterPanel(QWidget* parent) : QWidget(parent) {
     filter_ = new QComboBox(this);
     for (const auto& n : est::estimatorNames()) filter_->addItem(describeFilter(n), QString::fromStdString(n));
     filter_->setCurrentIndex(filter_->findData(QStringLiteral("selfsense")));
+    // The descriptions are long: the combo does not widen the Setup dock for them (the popup shows them whole).
+    filter_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+    filter_->setMinimumContentsLength(22);
     const est::EstimatorSettings defaults;
     processNoise_ = new ui::NumberEdit(defaults.q, this);
     processNoise_->setToolTip(tr("Process noise, Q = q I on [T, σ] (thesis 4.3.3)"));

@@ -12,11 +12,14 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QScreen>
+#include <QScrollArea>
 #include <QSettings>
+#include <QStyle>
 #include <QStatusBar>
 #include <QTabWidget>
 #include <QTimer>
 
+#include <algorithm>
 #include <cmath>
 
 #include "app/gui/analysis_panel.h"
@@ -61,6 +64,7 @@ MainWindow::MainWindow(const QString& preferencesFile, QWidget* parent)
 
     connect(&clock_, &ui::FrameClock::frame, views_, &LiveViews::refresh);
     connect(&clock_, &ui::FrameClock::frame, stateViews_, &StateViews::refresh);
+    connect(&clock_, &ui::FrameClock::frame, analysis_, &AnalysisPanel::refreshPlots);
     clock_.start();
 
     // Sized to the screen it opens on (a 1366x768 laptop too), at most 1800x1050.
@@ -82,10 +86,11 @@ void MainWindow::buildDocks() {
     designer_ = new ui::WaveformDesigner(setupTabs_);
     filter_ = new FilterPanel(setupTabs_);
     params_ = new ui::ParameterSetEditor(setupTabs_);
-    setupTabs_->addTab(devices_, tr("Rig"));
-    setupTabs_->addTab(designer_, tr("Waveform"));
-    setupTabs_->addTab(filter_, tr("Filter"));
-    setupTabs_->addTab(params_, tr("Parameters"));
+    // Each tab scrolls rather than widening the dock: on a laptop screen the time views need the width.
+    setupTabs_->addTab(scrolled(devices_), tr("Rig"));
+    setupTabs_->addTab(scrolled(designer_), tr("Waveform"));
+    setupTabs_->addTab(scrolled(filter_), tr("Filter"));
+    setupTabs_->addTab(params_, tr("Parameters")); // scrolls by itself
     setupDock_ = new QDockWidget(tr("Setup"), this);
     setupDock_->setObjectName(QStringLiteral("setupDock"));
     setupDock_->setWidget(setupTabs_);
@@ -105,7 +110,7 @@ void MainWindow::buildDocks() {
     analysis_ = new AnalysisPanel(this);
     analysisDock_ = new QDockWidget(tr("Offline analysis"), this);
     analysisDock_->setObjectName(QStringLiteral("analysisDock"));
-    analysisDock_->setWidget(analysis_);
+    analysisDock_->setWidget(scrolled(analysis_)); // its minimum height never grows the window
     addDockWidget(Qt::BottomDockWidgetArea, analysisDock_);
     tabifyDockWidget(replayDock_, analysisDock_);
     replayDock_->hide();
@@ -688,10 +693,28 @@ QSize MainWindow::fittedSize(const QRect& available, const QSize& minimum, const
 }
 
 void MainWindow::showBottomDock(QDockWidget* dock, int fifths) {
+    // The plots keep their minimum height (kMinPlotsHeight): a dock gets at most what that leaves.
+    // Where that is too little for the analysis (a laptop screen), it opens as a window of its own
+    // (dock it again by double-clicking its title).
+    const int room = centralWidget()->height() + (dock->isVisible() && !dock->isFloating() ? dock->height() : 0) - kMinPlotsHeight;
+    const bool floatIt = fifths > 0 && !dock->isVisible() && room < kMinAnalysisHeight;
+    if (floatIt) dock->setFloating(true);
     dock->show();
     dock->raise();
-    // The plots keep their minimum height (kMinPlotsHeight): the layout never takes more than that leaves.
-    if (fifths > 0) resizeDocks({dock}, {height() * fifths / 5}, Qt::Vertical);
+    if (floatIt) { // sized once shown (showing a floating dock sizes it to its hint)
+        const QRect area = availableArea();
+        dock->resize(fittedSize(area, QSize(600, 400), QSize(1300, 800)));
+        if (area.isValid()) dock->move(area.center() - QPoint(dock->width() / 2, dock->height() / 2));
+    }
+    if (fifths > 0 && !dock->isFloating()) resizeDocks({dock}, {height() * fifths / 5}, Qt::Vertical);
+}
+
+QScrollArea* MainWindow::scrolled(QWidget* w) {
+    auto* area = new QScrollArea(this);
+    area->setWidget(w);
+    area->setWidgetResizable(true);
+    area->setFrameShape(QFrame::NoFrame);
+    return area;
 }
 
 void MainWindow::showEvent(QShowEvent* e) {
@@ -699,8 +722,13 @@ void MainWindow::showEvent(QShowEvent* e) {
     if (!firstLayout_) return;
     firstLayout_ = false;
     // First start: docks at useful widths once the window has its size.
+    // Their share of the width follows the screen: at 1366 px the time views keep about half.
+    // The Setup dock as wide as the Rig tab needs (so it does not scroll sideways), at most 420 px.
     QTimer::singleShot(0, this, [this] {
-        resizeDocks({setupDock_, stateDock_}, {380, 540}, Qt::Horizontal);
+        const int w = width();
+        const int rig = devices_->minimumSizeHint().width() + style()->pixelMetric(QStyle::PM_ScrollBarExtent) + 20;
+        resizeDocks({setupDock_, stateDock_}, {std::clamp(std::max(rig, w * 22 / 100), 280, 420), std::clamp(w * 24 / 100, 300, 540)},
+                    Qt::Horizontal);
         defaultState_ = saveState();
     });
 }

@@ -17,6 +17,7 @@
 
 class QDockWidget;
 class QMenu;
+class QScrollArea;
 class QSettings;
 class QTabWidget;
 
@@ -89,7 +90,8 @@ public:
     // The window's size on a screen with this available area: at most `maximum`, with room for
     // the frame, never below `minimum` (the layout's own).
     static QSize fittedSize(const QRect& available, const QSize& minimum, const QSize& maximum = QSize(1800, 1050));
-    static constexpr int kMinPlotsHeight = 380; // the six time views stay readable above a bottom dock
+    static constexpr int kMinPlotsHeight = 540; // the six time views (3 rows) stay readable above a bottom dock
+    static constexpr int kMinAnalysisHeight = 420; // less room than this below the views: analysis opens floating
 
 protected:
     void closeEvent(QCloseEvent* e) override;
@@ -117,6 +119,7 @@ private:
     QString inSessionDir(const QString& fileName) const;
     QRect availableArea() const;
     void showBottomDock(QDockWidget* dock, int fifths);
+    QScrollArea* scrolled(QWidget* w);
 
     std::unique_ptr<QSettings> prefs_;
     app::SessionController session_;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <QFile>
 #include <QProcess>
+#include <QTabWidget>
 #include <QTableWidget>
 #include <QTemporaryDir>
 
@@ -142,11 +143,22 @@ TEST(AnalysisPanel, ShowsEachFiltersErrorAgainstTheTruthWithBandsCoverageAndColu
 
     // Any column against time, or against another column (points), and a second recording overlaid.
     sma::gui::ColumnPlotter* cols = panel->columnPlotter();
+    auto* tabs = panel->findChild<QTabWidget*>();
+    ASSERT_TRUE(tabs);
+    tabs->setCurrentWidget(cols); // the Columns tab, at its size
+    sma::test::waitFor([] { return false; }, 200);
+    cols->refresh();
+    auto settle = [cols] { // a new plot is laid out, then drawn at its width
+        sma::test::waitFor([] { return false; }, 150);
+        cols->refresh();
+    };
     EXPECT_TRUE(cols->columns().contains("R_meas_ohm"));
     ASSERT_TRUE(cols->plot("t_s", "R_meas_ohm"));
+    settle();
     EXPECT_TRUE(cols->againstTime());
     EXPECT_GT(cols->pointsDrawn(), 100);
     ASSERT_TRUE(cols->plot("T_true_C", "R_meas_ohm"));
+    settle();
     EXPECT_FALSE(cols->againstTime());
     const qsizetype one = cols->pointsDrawn();
     EXPECT_GT(one, 100);
@@ -154,6 +166,7 @@ TEST(AnalysisPanel, ShowsEachFiltersErrorAgainstTheTruthWithBandsCoverageAndColu
     ASSERT_TRUE(runCli({"simulate", "--waveform", "square-2s", "--out", second}));
     QString err;
     ASSERT_TRUE(cols->openOverlay(second, &err)) << err.toStdString();
+    settle();
     EXPECT_GT(cols->pointsDrawn(), one);
     EXPECT_FALSE(cols->plot("t_s", "no_such_column"));
 }

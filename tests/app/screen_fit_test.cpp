@@ -12,6 +12,7 @@
 #include <QMessageBox>
 #include <QProcess>
 #include <QPushButton>
+#include <QScreen>
 #include <QStatusBar>
 #include <QTemporaryDir>
 #include <QTest>
@@ -23,6 +24,7 @@
 #include "app/gui/main_window.h"
 #include "app/gui/run_toolbar.h"
 #include "app/gui/status_bar_message.h"
+#include "widgets/editors/waveform_designer.h"
 #include "session_test_support.h"
 #include "waveform/waveform_loader.h"
 #include "widgets/plot/time_series_plot.h"
@@ -52,7 +54,8 @@ void expectEverythingOnScreen(MainWindow* w, const QString& what) {
         EXPECT_TRUE(onScreen(w, bar->widgetForAction(a))) << a->text().toStdString();
     for (auto* p : w->liveViews()->plots()) {
         EXPECT_TRUE(onScreen(w, p)) << p->title().toStdString();
-        EXPECT_GE(p->height(), 110) << p->title().toStdString(); // ticks and legend readable
+        EXPECT_GE(p->height(), 160) << p->title().toStdString(); // ticks and legend readable
+        EXPECT_GE(p->chart()->plotArea().height(), 60) << p->title().toStdString(); // and room for the curves
     }
     EXPECT_TRUE(onScreen(w, w->viewWidget("rig")));
     EXPECT_TRUE(onScreen(w, w->viewWidget("phase")));
@@ -89,11 +92,24 @@ TEST(ScreenFit, TheWindowFitsALaptopScreenAndAFullHdOneWithEveryControlOnScreen)
         expectEverythingOnScreen(w, name);
         EXPECT_TRUE(w->grab().save(QDir(shotDir(win.dir)).filePath(name + ".png")));
 
-        // The offline analysis dock never squeezes the plots below their usable height.
+        // The offline analysis never squeezes the plots below their usable height nor grows the
+        // window off the screen: docked below them where there is room, else a window of its own.
         w->openAnalysis(QString());
         sma::test::waitFor([] { return false; }, 300);
         EXPECT_GE(w->liveViews()->height(), MainWindow::kMinPlotsHeight) << name.toStdString();
-        EXPECT_TRUE(onScreen(w, w->analysisPanel()));
+        EXPECT_LE(w->height(), screen.height() - 40) << name.toStdString();
+        auto* dock = qobject_cast<QDockWidget*>(w->viewWidget("analysis"));
+        ASSERT_TRUE(dock);
+        if (screen.height() < 900) EXPECT_TRUE(dock->isFloating()) << name.toStdString(); // no room below the views
+        if (dock->isFloating()) {
+            // On the screen it opens on (here the test platform's own).
+            EXPECT_TRUE(dock->screen()->availableGeometry().contains(dock->frameGeometry())) << name.toStdString();
+            EXPECT_GE(dock->height(), MainWindow::kMinAnalysisHeight);
+            EXPECT_TRUE(dock->grab().save(QDir(shotDir(win.dir)).filePath(name + "-analysis-window.png")));
+        } else {
+            EXPECT_TRUE(onScreen(w, w->analysisPanel()));
+            EXPECT_GE(dock->height(), MainWindow::kMinAnalysisHeight);
+        }
         expectEverythingOnScreen(w, name + " with the analysis");
         EXPECT_TRUE(w->grab().save(QDir(shotDir(win.dir)).filePath(name + "-analysis.png")));
     }
@@ -217,4 +233,12 @@ TEST(ScreenFit, TheGuiOnALaptopSizedScreenSavesAScreenshotThatFitsIt) {
     EXPECT_LE(img.width(), 1366);
     EXPECT_LE(img.height(), 768);
     EXPECT_GE(img.width(), 1200); // it uses the screen
+}
+#include <iostream>
+TEST(ScreenFitDebug, Widths) {
+    Window win({1366, 768});
+    for (QWidget* top : {static_cast<QWidget*>(win.w->devicesPanel()), static_cast<QWidget*>(win.w->findChild<sma::ui::WaveformDesigner*>())})
+    for (QWidget* c : top->findChildren<QWidget*>())
+        if (c->isVisibleTo(top) && c->minimumSizeHint().width() > 200)
+            std::cerr << c->metaObject()->className() << " " << c->objectName().toStdString() << " " << c->minimumSizeHint().width() << " sh " << c->sizeHint().width() << "\n";
 }
