@@ -95,6 +95,7 @@ AnalysisPanel::AnalysisPanel(QWidget* parent) : QWidget(parent) {
     split->addWidget(table_);
     split->setStretchFactor(0, 3);
     split->setStretchFactor(1, 2);
+    split->setSizes({650, 350}); // in proportion: the table scrolls sideways, the plots need the width
     columns_ = new ColumnPlotter(this);
     tabs_ = new QTabWidget(this);
     tabs_->addTab(split, tr("Filters"));

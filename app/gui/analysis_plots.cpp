@@ -1,5 +1,7 @@
 #include "app/gui/analysis_plots.h"
 
+#include <QAreaSeries>
+#include <QLegendMarker>
 #include <QSplitter>
 #include <QVBoxLayout>
 
@@ -14,8 +16,9 @@ namespace sma::gui {
 
 namespace {
 namespace c = ui::colors;
-// Orange is the measured displacement and black the truth: the filters take the other six.
-constexpr int kFilterColors[] = {c::blue, c::vermillion, c::green, c::purple, c::skyBlue, c::yellow};
+// Orange is the measured displacement and black the truth: the filters take the other six,
+// vermillion (the one nearest orange) not before the fourth.
+constexpr int kFilterColors[] = {c::blue, c::green, c::purple, c::vermillion, c::skyBlue, c::yellow};
 } // namespace
 
 std::pair<int, Qt::PenStyle> AnalysisPlots::filterStyle(int i) {
@@ -101,6 +104,9 @@ void AnalysisPlots::addResult(const app::AnalysisResultPtr& r) {
     const QString name = QString::fromStdString(r->filter);
     overlay_->addBand({name + tr(" ±2σ"), t.get(), 0, 1, 2.0, color});
     overlay_->addSeries({name, t.get(), 0, color, ui::AxisSide::Left, style});
+    // The bands stay out of the overlay's legend (it is the crowded one); the error view lists them.
+    for (QLegendMarker* m : overlay_->chart()->legend()->markers())
+        if (qobject_cast<QAreaSeries*>(m->series())) m->setVisible(false);
     error_->addBand({name + tr(" ±2σ"), t.get(), 2, 1, 2.0, color});
     error_->addSeries({name, t.get(), 2, color, ui::AxisSide::Left, style});
     tables_.push_back(std::move(t));

@@ -199,6 +199,8 @@ QFormLayout* DevicesPanel::buildCommonSettings() {
 QGroupBox* DevicesPanel::buildStatusBox() {
     auto* status = new QGroupBox(tr("Status (as the devices report it)"), this);
     auto* st = new QFormLayout(status);
+    // A value that grows during a run (the output line) goes below its label rather than widening the dock.
+    st->setRowWrapPolicy(QFormLayout::WrapLongRows);
     state_ = new QLabel(tr("idle"), status);
     rate_ = new QLabel(QStringLiteral("–"), status);
     lost_ = new QLabel(QStringLiteral("0"), status);

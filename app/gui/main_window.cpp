@@ -727,7 +727,7 @@ void MainWindow::showEvent(QShowEvent* e) {
     QTimer::singleShot(0, this, [this] {
         const int w = width();
         const int rig = devices_->minimumSizeHint().width() + style()->pixelMetric(QStyle::PM_ScrollBarExtent) + 20;
-        resizeDocks({setupDock_, stateDock_}, {std::clamp(std::max(rig, w * 22 / 100), 280, 420), std::clamp(w * 24 / 100, 300, 540)},
+        resizeDocks({setupDock_, stateDock_}, {std::clamp(std::max(rig, w * 24 / 100), 280, 440), std::clamp(w * 24 / 100, 300, 540)},
                     Qt::Horizontal);
         defaultState_ = saveState();
     });
