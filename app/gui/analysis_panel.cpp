@@ -103,7 +103,10 @@ AnalysisPanel::AnalysisPanel(QWidget* parent) : QWidget(parent) {
     auto* lay = new QVBoxLayout(this);
     lay->addLayout(top);
     lay->addWidget(tabs_, 1);
+    connectSignals(open, openDir);
+}
 
+void AnalysisPanel::connectSignals(QPushButton* open, QPushButton* openDir) {
     connect(open, &QPushButton::clicked, this, [this] {
         const QString start = currentRecording().isEmpty() ? startDir_ : QFileInfo(currentRecording()).absolutePath();
         const QString p = QFileDialog::getOpenFileName(this, tr("Recording to analyse"), start, tr("Recordings (*.csv)"));

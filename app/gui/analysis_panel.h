@@ -71,6 +71,7 @@ signals:
     void message(QString text);
 
 private:
+    void connectSignals(QPushButton* open, QPushButton* openDir);
     void select(int index);
     void start(const std::vector<QString>& queue);
     void runNext();

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <QFile>
+#include <QLabel>
 #include <QProcess>
 #include <QTabWidget>
 #include <QTableWidget>
@@ -14,6 +15,8 @@
 
 #include "app/gui/analysis_panel.h"
 #include "app/gui/analysis_plots.h"
+#include "app/gui/calibration/calibration_panel.h"
+#include "app/gui/calibration/q_sweep_tab.h"
 #include "app/gui/column_plotter.h"
 #include "app/gui/command_line.h"
 #include "app/gui/main_window.h"
@@ -200,7 +203,9 @@ TEST(AnalysisPanel, AFolderOfRecordingsIsAnalysedOneRowPerRecordingAndFilterAndA
     EXPECT_TRUE(recs.contains("notes.csv"));
     EXPECT_NE(error.indexOf("notes.csv"), -1) << error.toStdString();
     for (int r = 0; r < 3; ++r) {
-        if (recs[r] != "notes.csv") EXPECT_GT(t->item(r, 9)->text().toInt(), 100); // steps
+        if (recs[r] != "notes.csv") {
+            EXPECT_GT(t->item(r, 9)->text().toInt(), 100); // steps
+        }
     }
 }
 
@@ -231,4 +236,15 @@ TEST(AnalysisPanel, TheReplayOfASimulatedRecordingKeepsItsTruthColumns) {
     EXPECT_DOUBLE_EQ(tin[j], t50);
     EXPECT_DOUBLE_EQ((*out.column("T_true_C"))[50], (*in.column("T_true_C"))[j]);
     EXPECT_DOUBLE_EQ((*out.column("delta_true_mm"))[50], (*in.column("delta_true_mm"))[j]);
+
+    // The calibration window offers that recording ("Use the last recording"), in the tabs that read one.
+    sma::gui::CalibrationPanel* cal = win.w->calibrationPanel();
+    EXPECT_EQ(cal->lastRecording(), win.w->session()->recordingPath());
+    cal->showTab(sma::gui::CalibrationPanel::Stiffness);
+    EXPECT_FALSE(cal->useLastRecording()); // reads load-stretch pairs, not a recording
+    cal->showTab(sma::gui::CalibrationPanel::QSweep);
+    EXPECT_TRUE(cal->useLastRecording());
+    bool shown = false; // the tab names the file it opened
+    for (const QLabel* l : cal->qSweep()->findChildren<QLabel*>()) shown = shown || l->text().contains(cal->lastRecording());
+    EXPECT_TRUE(shown);
 }

@@ -100,7 +100,9 @@ TEST(ScreenFit, TheWindowFitsALaptopScreenAndAFullHdOneWithEveryControlOnScreen)
         EXPECT_LE(w->height(), screen.height() - 40) << name.toStdString();
         auto* dock = qobject_cast<QDockWidget*>(w->viewWidget("analysis"));
         ASSERT_TRUE(dock);
-        if (screen.height() < 900) EXPECT_TRUE(dock->isFloating()) << name.toStdString(); // no room below the views
+        if (screen.height() < 900) { // no room below the views
+            EXPECT_TRUE(dock->isFloating()) << name.toStdString();
+        }
         if (dock->isFloating()) {
             // On the screen it opens on (here the test platform's own).
             EXPECT_TRUE(dock->screen()->availableGeometry().contains(dock->frameGeometry())) << name.toStdString();
