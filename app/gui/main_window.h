@@ -17,6 +17,7 @@
 
 class QDockWidget;
 class QMenu;
+class QScrollArea;
 class QSettings;
 class QTabWidget;
 
@@ -85,6 +86,12 @@ public:
     // A transient message in the status bar (status_bar_message.h).
     void showStatus(const QString& text, int timeoutMs);
     StatusBarMessage* statusMessage() const { return message_; }
+    QString lastRecording() const { return lastRecording_; }
+    // The window's size on a screen with this available area: at most `maximum`, with room for
+    // the frame, never below `minimum` (the layout's own).
+    static QSize fittedSize(const QRect& available, const QSize& minimum, const QSize& maximum = QSize(1800, 1050));
+    static constexpr int kMinPlotsHeight = 540; // the six time views (3 rows) stay readable above a bottom dock
+    static constexpr int kMinAnalysisHeight = 420; // less room than this below the views: analysis opens floating
 
 protected:
     void closeEvent(QCloseEvent* e) override;
@@ -106,6 +113,13 @@ private:
     void rebuildRecentMenu();
     void restorePreferences();
     void savePreferences();
+    void rememberSettings(const app::SessionSettings& s);
+    void restoreLastSettings();
+    void setLastRecording(const QString& path);
+    QString inSessionDir(const QString& fileName) const;
+    QRect availableArea() const;
+    void showBottomDock(QDockWidget* dock, int fifths);
+    QScrollArea* scrolled(QWidget* w);
 
     std::unique_ptr<QSettings> prefs_;
     app::SessionController session_;
@@ -131,6 +145,7 @@ private:
     QDockWidget *setupDock_, *stateDock_, *replayDock_, *analysisDock_;
     QMenu* recentMenu_ = nullptr;
     QString paramsSpec_ = QStringLiteral("thesis-table-3.1");
+    QString lastRecording_;
     ui::PlotAppearance look_;
     QByteArray defaultState_;
     bool firstLayout_ = false;
