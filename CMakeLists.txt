@@ -26,6 +26,8 @@ endif()
 # CMakeLists.txt (e.g. the firmware, the CLI commands that need Qt). Warnings come from
 # the sma_warnings target, include roots from sma_include_root (cmake/SmaTargets.cmake).
 include(cmake/SmaTargets.cmake)
+include(cmake/SmaVersion.cmake)
+include(GNUInstallDirs)
 
 set(SMA_RESOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/resources")
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -52,6 +54,9 @@ if(SMA_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+# cmake --install and cpack -G DEB (cmake/SmaInstall.cmake, docs in README "Install").
+include(cmake/SmaInstall.cmake)
+
 if(SMA_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()

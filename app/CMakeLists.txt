@@ -9,7 +9,7 @@ endif()
 add_executable(smasense-cli ${SMA_CLI_SOURCES})
 target_include_directories(smasense-cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(smasense-cli PRIVATE smacore CLI11::CLI11 sma_warnings)
-target_compile_definitions(smasense-cli PRIVATE SMA_APP_VERSION="${PROJECT_VERSION}")
+target_link_libraries(smasense-cli PRIVATE sma_version)
 
 if(SMA_BUILD_GUI)
   # The session controller and the filter worker: one run, shared by the GUI and `smasense-cli run`.
@@ -18,7 +18,12 @@ if(SMA_BUILD_GUI)
   add_library(smasession STATIC ${SMA_SESSION_SOURCES})
   sma_include_root(smasession PUBLIC app/session)
   target_link_libraries(smasession PUBLIC smacore smadevices Qt6::Core PRIVATE sma_warnings)
-  target_compile_definitions(smasession PRIVATE SMA_APP_VERSION="${PROJECT_VERSION}")
+  target_link_libraries(smasession PRIVATE sma_version)
+  # Rig files by name (rig_files.h): the installed data folder relative to the binary, else the source tree's.
+  file(RELATIVE_PATH sma_data_from_bindir ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}
+       ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/smasense)
+  target_compile_definitions(smasession PRIVATE SMA_DATA_FROM_BINDIR="${sma_data_from_bindir}"
+                             SMA_SOURCE_RESOURCE_DIR="${SMA_RESOURCE_DIR}")
 
   target_link_libraries(smasense-cli PRIVATE smasession)
   target_compile_definitions(smasense-cli PRIVATE SMA_HAVE_SESSION=1)
@@ -30,9 +35,9 @@ if(SMA_BUILD_GUI)
   add_library(smagui STATIC ${SMA_GUI_SOURCES})
   sma_include_root(smagui PUBLIC app/gui)
   target_link_libraries(smagui PUBLIC smasession smawidgets Qt6::Widgets Qt6::SerialPort PRIVATE sma_warnings)
-  target_compile_definitions(smagui PRIVATE SMA_APP_VERSION="${PROJECT_VERSION}")
+  target_link_libraries(smagui PRIVATE sma_version)
 
   add_executable(smasense ${CMAKE_CURRENT_SOURCE_DIR}/gui/main.cpp)
   target_link_libraries(smasense PRIVATE smagui sma_warnings)
-  target_compile_definitions(smasense PRIVATE SMA_APP_VERSION="${PROJECT_VERSION}")
+  target_link_libraries(smasense PRIVATE sma_version)
 endif()

@@ -10,6 +10,7 @@ target_compile_definitions(smacore_tests PRIVATE SMA_TEST_DATA_DIR="${CMAKE_CURR
 gtest_discover_tests(smacore_tests DISCOVERY_TIMEOUT 60)
 
 add_subdirectory(cli)
+add_subdirectory(install)
 
 set(SMA_TEST_SUBDIRS devices widgets app)
 foreach(sub ${SMA_TEST_SUBDIRS})

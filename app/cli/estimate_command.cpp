@@ -11,6 +11,7 @@
 #include "io/recording_reader.h"
 #include "io/recording_writer.h"
 #include "model/material_params.h"
+#include "app_version.h"
 
 namespace sma::cli {
 

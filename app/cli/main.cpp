@@ -5,6 +5,7 @@
 #include "cli/arg_parser.h"
 #include "cli/cli_output.h"
 #include "cli/commands.h"
+#include "app_version.h"
 
 namespace {
 const char* kUsage =

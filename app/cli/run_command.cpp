@@ -18,6 +18,7 @@
 #include "app/session/stop_signals.h"
 #include "devices/rig/rig_config.h"
 #include "io/recording_reader.h"
+#include "app/session/rig_files.h"
 #include "cli/arg_parser.h"
 #include "cli/cli_output.h"
 #include "cli/commands.h"
@@ -29,7 +30,7 @@ namespace {
 
 app::SessionSettings settingsFrom(const ArgParser& ap) {
     app::SessionSettings s = app::SessionSettings::defaults();
-    const std::string rig = ap.get("rig");
+    const std::string rig = app::resolveRigFile(ap.get("rig"));  // a bare name: an installed rig file
     if (rig == "simulated") {
         s.rig.kind = app::RigChoice::Kind::Simulated;
     } else if (rig.size() > 4 && rig.substr(rig.size() - 4) == ".csv") {

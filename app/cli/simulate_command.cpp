@@ -10,6 +10,7 @@
 #include "model/material_params.h"
 #include "sim/simulated_experiment.h"
 #include "waveform/waveform_loader.h"
+#include "app_version.h"
 
 namespace sma::cli {
 

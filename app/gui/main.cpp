@@ -11,6 +11,7 @@
 #include "app/gui/scripted_run.h"
 #include "app/gui/stop_on_signal.h"
 #include "app/session/guarded_application.h"
+#include "app_version.h"
 
 namespace {
 // --help and --version need no window system (they work over SSH or in a script).

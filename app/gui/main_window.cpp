@@ -31,6 +31,7 @@
 #include "app/gui/theme.h"
 #include "app/session/recording_export.h"
 #include "devices/rig/rig_config.h"
+#include "io/recording_format.h"
 #include "widgets/editors/parameter_set_editor.h"
 #include "widgets/editors/waveform_designer.h"
 
@@ -251,8 +252,10 @@ void MainWindow::buildHelpMenu() {
                            tr("<b>SMA SelfSense %1</b><p>Self-sensing of shape-memory-alloy wire actuators: the state of "
                               "the wire (temperature, stress, martensite fractions, displacement) estimated from its "
                               "resistance with Kalman filters.</p><p>Esc: emergency stop · Ctrl+R start · Ctrl+. stop · "
-                              "Ctrl+M event marker · Space play/pause in replay.</p>")
-                               .arg(QApplication::applicationVersion()));
+                              "Ctrl+M event marker · Space play/pause in replay.</p><p>Recordings: format %2, written as "
+                              "app_version %1 (docs/recording-format.md).</p>")
+                               .arg(QApplication::applicationVersion())
+                               .arg(sma::kRecordingFormatVersion));
     });
 }
 

@@ -14,6 +14,7 @@
 #include "app/gui/live_views.h"
 #include "app/gui/main_window.h"
 #include "app/gui/state_views.h"
+#include "app/session/rig_files.h"
 #include "waveform/waveform_loader.h"
 
 namespace sma::gui {
@@ -33,7 +34,7 @@ bool ScriptedRun::apply() {
             s.rig.kind = options_.rig == QLatin1String("simulated") ? app::RigChoice::Kind::Simulated
                          : options_.rig.endsWith(QLatin1String(".csv")) ? app::RigChoice::Kind::Replay
                                                                    : app::RigChoice::Kind::RigFile;
-            if (s.rig.kind == app::RigChoice::Kind::RigFile) s.rig.rigFile = options_.rig.toStdString();
+            if (s.rig.kind == app::RigChoice::Kind::RigFile) s.rig.rigFile = app::resolveRigFile(options_.rig.toStdString());
             if (s.rig.kind == app::RigChoice::Kind::Replay) s.rig.replayFile = options_.rig.toStdString();
         }
         if (!options_.daqPort.isEmpty()) s.rig.daqPort = options_.daqPort.toStdString();

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <cmath>
 
+#include "app/session/rig_files.h"
 #include "devices/rig/rig_config.h"
 #include "devices/factory/rig_factory.h"
 #include "devices/rig/safety_limiter.h"
@@ -28,11 +29,12 @@ BuiltRig buildRig(const RigChoice& c, const SimulatedPlant& plant) {
         if (plant.params) cfg.simulation.paramsSet = plant.params;
         cfg.simulation.deviation = c.plantDeviation;  // checked with the settings (SessionSettings::problems)
     } else {
-        if (!QFileInfo::exists(QString::fromStdString(c.rigFile)))
+        const std::string file = resolveRigFile(c.rigFile);  // a bare name: an installed rig file
+        if (!QFileInfo::exists(QString::fromStdString(file)))
             throw std::runtime_error("rig file '" + c.rigFile + "' does not exist");
-        cfg = dev::loadRigConfig(c.rigFile);
-        out.configName = c.rigFile;
-        out.configJson = json::parseFile(c.rigFile, InputKind::RigFile);
+        cfg = dev::loadRigConfig(file);
+        out.configName = file;
+        out.configJson = json::parseFile(file, InputKind::RigFile);
     }
     // The interlock's heat balance is the wire the session estimates (its set and system).
     if (plant.params) cfg.limits.thermal.wire = dev::wireThermalModel(*plant.params, plant.system.value_or(SystemKind::Spring));

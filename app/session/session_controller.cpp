@@ -10,11 +10,8 @@
 #include "app/session/filter_worker.h"
 #include "app/session/rig_builder.h"
 #include "app/session/session_recorder.h"
+#include "app_version.h"
 #include "io/recording_format.h"
-
-#ifndef SMA_APP_VERSION
-#define SMA_APP_VERSION "dev"
-#endif
 
 namespace sma::app {
 

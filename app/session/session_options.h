@@ -19,7 +19,9 @@ struct SessionOption {
 };
 
 inline constexpr SessionOption kSessionOptions[] = {
-    {"rig", "simulated|rig.json|rec.csv", "the rig: the simulated thesis rig, a rig file, or a recording to replay",
+    {"rig", "simulated|rig.json|rec.csv",
+     "the rig: the simulated thesis rig, a rig file (or an installed one by name, e.g. thesis-arduino), or a "
+     "recording to replay",
      "simulated", true, nullptr},
     {"waveform", "file|builtin", "heating waveform (its volts across the wire unless it says \"across\": \"wire+R0\")",
      "thesis-full", true, nullptr},
