@@ -124,6 +124,9 @@ def main():
     ap.add_argument('--waves', default=','.join(WAVES))
     ap.add_argument('--system', default='spring', choices=['spring', 'beam'])
     a = ap.parse_args()
+    if not (os.path.isfile(a.cli) and os.access(a.cli, os.X_OK)):
+        sys.exit('selfsense_figures.py: no smasense-cli at %s: build first (bash scripts/build.sh) or name one '
+                 'with --cli (e.g. --cli /usr/bin/smasense-cli for an installed copy)' % a.cli)
     seeds = [int(s) for s in a.seeds.split(',')]
     unknown = [c for c in a.cases.split(',') if c not in CASES]
     if unknown:
