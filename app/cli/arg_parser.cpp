@@ -10,10 +10,21 @@ namespace sma::cli {
 
 void ArgParser::option(const std::string& name, const std::string& valueName, const std::string& help,
                        std::optional<std::string> def) {
-    opts_.push_back({name, valueName, help, std::move(def), false});
+    opts_.push_back({name, valueName, help, std::move(def), false, false, false});
 }
 
-void ArgParser::flag(const std::string& name, const std::string& help) { opts_.push_back({name, "", help, {}, true}); }
+void ArgParser::required(const std::string& name, const std::string& valueName, const std::string& help) {
+    opts_.push_back({name, valueName, help, {}, false, true, false});
+}
+
+void ArgParser::repeatable(const std::string& name, const std::string& valueName, const std::string& help,
+                           bool isRequired) {
+    opts_.push_back({name, valueName, help, {}, false, isRequired, true});
+}
+
+void ArgParser::flag(const std::string& name, const std::string& help) {
+    opts_.push_back({name, "", help, {}, true, false, false});
+}
 
 void ArgParser::positional(const std::string& name, const std::string& help, bool required) {
     pos_.push_back({name, help, required});
@@ -41,6 +52,8 @@ bool ArgParser::parse(const std::vector<std::string>& args) {
     for (const Opt& o : opts_) {
         if (o.isFlag)
             given[o.name] = app.add_flag("--" + o.name, flagValues[o.name]);
+        else if (o.repeats)
+            given[o.name] = app.add_option("--" + o.name, lists_[o.name])->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
         else
             given[o.name] = app.add_option("--" + o.name, values_[o.name])
                                 ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);  // the last one counts
@@ -71,8 +84,14 @@ bool ArgParser::parse(const std::vector<std::string>& args) {
         throw UsageError(command_ + ": unexpected argument '" + extra + "'");
     }
     for (const Opt& o : opts_) {
-        if (given[o.name]->count() == 0) values_.erase(o.name);
-        else if (o.isFlag) flags_[o.name] = true;
+        if (given[o.name]->count() == 0) {
+            values_.erase(o.name);
+            lists_.erase(o.name);
+        } else if (o.isFlag) {
+            flags_[o.name] = true;
+        } else if (o.repeats && lists_[o.name].size() == 1) {
+            values_[o.name] = lists_[o.name].front();
+        }
     }
     for (std::size_t i = 0; i < pos_.size(); ++i) {
         if (app.get_option("positional" + std::to_string(i))->count() == 0) break;
@@ -82,16 +101,32 @@ bool ArgParser::parse(const std::vector<std::string>& args) {
     for (const auto& p : pos_) required += p.required ? 1 : 0;
     if (positionals_.size() < required)
         throw UsageError(command_ + ": missing argument <" + pos_[positionals_.size()].name + "> (see " + command_ + " --help)");
+    checkRequired();
     return true;
 }
 
+void ArgParser::checkRequired() const {
+    for (const Opt& o : opts_)
+        if (o.isRequired && !values_.count(o.name) && !lists_.count(o.name))
+            throw UsageError(command_ + ": --" + o.name + " is required (see " + command_ + " --help)");
+}
+
+std::vector<std::string> ArgParser::all(const std::string& name) const {
+    if (auto it = lists_.find(name); it != lists_.end()) return it->second;
+    if (auto v = maybe(name)) return {*v};
+    return {};
+}
+
 bool ArgParser::has(const std::string& name) const {
-    if (values_.count(name)) return true;
+    if (values_.count(name) || lists_.count(name)) return true;
     const Opt* o = find(name);
     return o && o->def.has_value();
 }
 
 std::optional<std::string> ArgParser::maybe(const std::string& name) const {
+    if (auto it = lists_.find(name); it != lists_.end() && it->second.size() > 1)
+        throw UsageError(command_ + ": --" + name + " is given " + std::to_string(it->second.size()) +
+                         " times; this takes one");
     if (auto it = values_.find(name); it != values_.end()) return it->second;
     const Opt* o = find(name);
     if (o && o->def) return o->def;
@@ -135,6 +170,8 @@ std::string ArgParser::help() const {
     for (const auto& o : opts_) {
         os << "  --" << o.name;
         if (!o.isFlag) os << " <" << o.valueName << ">";
+        if (o.isRequired) os << "  (required)";
+        if (o.repeats) os << "  (repeatable)";
         os << "\n      " << o.help;
         if (o.def) os << " (default: " << *o.def << ")";
         os << "\n";

@@ -20,6 +20,13 @@ public:
 
     void option(const std::string& name, const std::string& valueName, const std::string& help,
                 std::optional<std::string> def = std::nullopt);
+    // An option without which the command cannot run: "(required)" in help(), and parse() throws
+    // UsageError "<command>: --name is required (see <command> --help)" when it is missing.
+    void required(const std::string& name, const std::string& valueName, const std::string& help);
+    // An option that may be given several times: every value is kept, in order (all()); get()
+    // of one given more than once is a UsageError, never the last one silently.
+    void repeatable(const std::string& name, const std::string& valueName, const std::string& help,
+                    bool isRequired = false);
     void flag(const std::string& name, const std::string& help);
     void positional(const std::string& name, const std::string& help, bool required = true);
 
@@ -29,6 +36,7 @@ public:
     bool has(const std::string& name) const;
     std::string get(const std::string& name) const;  // value or default; throws UsageError if absent
     std::optional<std::string> maybe(const std::string& name) const;
+    std::vector<std::string> all(const std::string& name) const;  // every value of a repeatable option
     double number(const std::string& name) const;    // parsed locale-independently; UsageError if bad
     long long integer(const std::string& name) const;
     bool isSet(const std::string& flag) const { return flags_.count(flag) > 0; }
@@ -42,6 +50,8 @@ private:
         std::string name, valueName, help;
         std::optional<std::string> def;
         bool isFlag = false;
+        bool isRequired = false;
+        bool repeats = false;
     };
     struct Pos {
         std::string name, help;
@@ -51,9 +61,11 @@ private:
     std::vector<Opt> opts_;
     std::vector<Pos> pos_;
     std::map<std::string, std::string> values_;
+    std::map<std::string, std::vector<std::string>> lists_;  // repeatable options' values
     std::map<std::string, bool> flags_;
     std::vector<std::string> positionals_;
     const Opt* find(const std::string& name) const;
+    void checkRequired() const;
 };
 
 } // namespace sma::cli

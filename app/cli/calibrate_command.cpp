@@ -2,8 +2,6 @@
 // 6.2 (core/calibration) on files - a human summary, or one JSON object with --json. A workflow
 // that changes the parameter set writes a NEW file (--out) with the fit recorded under
 // "calibration"; the input set is never overwritten.
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -23,6 +21,7 @@
 #include "cli/arg_parser.h"
 #include "cli/cli_output.h"
 #include "cli/commands.h"
+#include "cli/progress_bar.h"
 #include "io/recording_params.h"
 #include "io/recording_reader.h"
 #include "model/material_params.h"
@@ -89,32 +88,6 @@ void addOutOptions(ArgParser& ap) {
     ap.option("name", "NAME", "name of the written set (default: the file name without extension)");
     ap.flag("force", "allow --out to replace an existing file (never the input set)");
 }
-
-// A one-line progress bar on stderr, only when stderr is a terminal.
-class ProgressBar {
-public:
-    explicit ProgressBar(std::string label) : label_(std::move(label)), on_(::isatty(STDERR_FILENO) == 1) {}
-    ~ProgressBar() { finish(); }
-    void update(double fraction, const std::string& detail) {
-        if (!on_) return;
-        const int width = 30;
-        const int filled = static_cast<int>(std::clamp(fraction, 0.0, 1.0) * width + 0.5);
-        std::string bar(static_cast<std::size_t>(filled), '#');
-        bar.resize(width, '-');
-        std::cerr << "\r  " << label_ << " [" << bar << "] " << pad(std::to_string(static_cast<int>(fraction * 100)), 3)
-                  << " %  " << detail << "   " << std::flush;
-        shown_ = true;
-    }
-    void finish() {
-        if (on_ && shown_) std::cerr << "\n";
-        shown_ = false;
-    }
-
-private:
-    std::string label_;
-    bool on_;
-    bool shown_ = false;
-};
 
 // ---------------------------------------------------------------------------------------------
 

@@ -6,7 +6,10 @@
 #include "cli/arg_parser.h"
 #include "cli/cli_output.h"
 #include "cli/commands.h"
+#include "cli/estimate_job.h"
 #include "estimators/offline_run.h"
+#include "estimators/suspect_result.h"
+#include "io/recording_inputs.h"
 #include "io/recording_params.h"
 #include "io/recording_reader.h"
 #include "io/recording_writer.h"
@@ -15,9 +18,7 @@
 
 namespace sma::cli {
 
-namespace {
-
-json::Value metricsJson(const est::RunMetrics& m) {
+json::Value estimateMetricsJson(const est::RunMetrics& m) {
     json::Value j;
     auto num = [&](const char* k, double v) {
         if (std::isfinite(v)) j.set(k, v);
@@ -43,6 +44,8 @@ json::Value metricsJson(const est::RunMetrics& m) {
     j.set("warnings", w);
     return j;
 }
+
+namespace {
 
 // The columns of `estimate --out`: the inputs, the estimates, each learned parameter and its sd,
 // and the displacement references the recording has.
@@ -82,7 +85,7 @@ void printJsonReport(const std::string& inPath, const std::string& paramsLabel, 
     json::Array warnings;
     for (const auto& w : input.warnings) warnings.emplace_back(w);
     for (const auto& m : results) {
-        filters.set(m.filter, metricsJson(m));
+        filters.set(m.filter, estimateMetricsJson(m));
         for (const auto& w : m.warnings) warnings.emplace_back(m.filter + ": " + w);
     }
     j.set("filters", filters);
@@ -114,7 +117,9 @@ void printTable(const std::string& inPath, const std::string& paramsLabel, Syste
 
 
 void declareEstimateOptions(ArgParser& ap) {
-    ap.option("in", "rec.csv", "recording to read");
+    ap.repeatable("in", "rec.csv|dir", "recording to read; repeat it, or name a folder (its *.csv), for a batch: one "
+                                       "row per recording and filter",
+                  true);
     ap.option("filter", "name|all", "selfsense (recommended), ekf-implicit, ekf-explicit, ukf, ekf-varq, ekf-aug, "
                                     "openloop, or all",
               "selfsense");
@@ -123,58 +128,10 @@ void declareEstimateOptions(ArgParser& ap) {
     ap.option("q", "Q", "process noise of the thesis filters, Q = q I", "1e-6");
     ap.option("r", "R", "measurement variance in ohm^2 (default: the recording's noise_R_ohm squared, else "
                         "0.05^2)");
-    ap.option("out", "est.csv", "write the estimates (one filter; with --filter all, the first)");
+    ap.option("out", "est.csv", "write the estimates (one filter; with --filter all, the first); in a batch: the "
+                                "table as CSV, a row per recording and filter");
     ap.flag("regenerate-sigma", "ukf: regenerate sigma points for the measurement update");
     ap.flag("json", "print the metrics as one JSON object");
-}
-
-// What every filter of one `estimate` runs on.
-struct EstimateJob {
-    std::string inPath, paramsLabel;
-    Recording rec;
-    est::EstimationInput input;
-    MaterialParams params;
-    SystemKind system = SystemKind::Spring;
-    est::EstimatorSettings settings;
-};
-
-// The recording, its input channels and the filter's set; false (the message printed) on bad input.
-bool loadJob(const ArgParser& ap, EstimateJob& job) {
-    job.inPath = ap.get("in");
-    try {
-        job.rec = readRecording(job.inPath);
-        job.input = est::estimationInput(job.rec);
-        if (auto p = ap.maybe("params")) {
-            job.paramsLabel = *p;
-            job.params = loadParams(*p);
-        } else {
-            job.params = paramsOfRecording(job.rec, &job.paramsLabel);
-        }
-        job.params.validateOrThrow(job.paramsLabel);
-    } catch (const std::exception& e) {
-        for (const auto& w : job.rec.warnings) std::cerr << "warning: " << w << "\n";
-        std::cerr << "error: " << e.what() << "\n";
-        return false;
-    }
-    for (const auto& w : job.rec.warnings) std::cerr << "warning: " << w << "\n";
-    for (const auto& w : job.input.warnings) std::cerr << "warning: " << w << "\n";
-    return true;
-}
-
-// --system, --q, --r and --regenerate-sigma, defaulting to what the recording says.
-void readSettings(const ArgParser& ap, EstimateJob& job) {
-    try {
-        if (auto s = ap.maybe("system")) job.system = parseSystemKind(*s);
-        else job.system = systemOfRecording(job.rec);
-    } catch (const std::invalid_argument& e) {
-        throw UsageError(std::string("smasense-cli estimate: ") + e.what());
-    }
-    est::EstimatorSettings& settings = job.settings;
-    settings.q = ap.number("q");
-    if (ap.has("r")) settings.r = ap.number("r");
-    else settings.r = measurementVarianceOfRecording(job.rec, settings.r);
-    if (!(settings.q >= 0) || !(settings.r > 0)) throw UsageError("smasense-cli estimate: --q must be >= 0, --r > 0");
-    settings.regenerateSigmaPoints = ap.isSet("regenerate-sigma");
 }
 
 // The --out recording of one filter: a writer and the step sink that fills it.
@@ -199,34 +156,84 @@ std::unique_ptr<RecordingWriter> openEstimateOut(const std::string& outPath, con
     return writer;
 }
 
-// One filter over the recording, with the model-adequacy monitor watching its learned parameters
-// and innovations (its warnings go into the metrics, and to stderr unless json).
-est::RunMetrics runFilter(est::Estimator& e, const EstimateJob& job, const std::string& filter,
-                          const std::function<void(size_t, const est::Estimate&)>& sink, bool json) {
+} // namespace
+
+std::string loadEstimateJob(const std::string& inPath, const std::optional<std::string>& paramsSpec,
+                            EstimateJob& job, bool printWarnings) {
+    job.inPath = inPath;
+    std::string error;
+    try {
+        job.rec = readRecording(job.inPath);
+        job.input = est::estimationInput(job.rec);
+        if (paramsSpec) {
+            job.paramsLabel = *paramsSpec;
+            job.params = loadParams(*paramsSpec);
+        } else {
+            job.params = paramsOfRecording(job.rec, &job.paramsLabel);
+        }
+        job.params.validateOrThrow(job.paramsLabel);
+    } catch (const std::exception& e) {
+        error = e.what();
+    }
+    if (printWarnings) {
+        for (const auto& w : job.rec.warnings) std::cerr << "warning: " << w << "\n";
+        if (error.empty())
+            for (const auto& w : job.input.warnings) std::cerr << "warning: " << w << "\n";
+    }
+    return error;
+}
+
+void readEstimateSettings(const ArgParser& ap, EstimateJob& job) {
+    try {
+        if (auto s = ap.maybe("system")) job.system = parseSystemKind(*s);
+        else job.system = systemOfRecording(job.rec);
+    } catch (const std::invalid_argument& e) {
+        throw UsageError(std::string("smasense-cli estimate: ") + e.what());
+    }
+    est::EstimatorSettings& settings = job.settings;
+    settings.q = ap.number("q");
+    if (ap.has("r")) settings.r = ap.number("r");
+    else settings.r = measurementVarianceOfRecording(job.rec, settings.r);
+    if (!(settings.q >= 0) || !(settings.r > 0)) throw UsageError("smasense-cli estimate: --q must be >= 0, --r > 0");
+    settings.regenerateSigmaPoints = ap.isSet("regenerate-sigma");
+}
+
+est::RunMetrics runEstimateFilter(est::Estimator& e, const EstimateJob& job, const std::string& filter,
+                                  const std::function<void(size_t, const est::Estimate&)>& sink, bool printWarnings,
+                                  const std::string& prefix) {
     est::RunMetrics m = est::runEstimatorWatched(e, job.input, job.params, sink);
-    if (!json)
-        for (const auto& w : m.warnings) std::cerr << "warning: " << filter << ": " << w << "\n";
+    for (auto& w : est::suspectResultWarnings(m)) m.warnings.push_back(std::move(w));
+    if (printWarnings)
+        for (const auto& w : m.warnings) std::cerr << "warning: " << prefix << filter << ": " << w << "\n";
     return m;
 }
 
-} // namespace
+std::vector<std::string> estimateFilterNames(const std::string& which) {
+    if (which == "all") return est::estimatorNames();
+    return {which};  // makeEstimator names an unknown one (a usage error)
+}
 
 int estimateCommand(const Args& args) {
     ArgParser ap("smasense-cli estimate",
                  "Runs a state estimator (or all of them) over a recording - measured or simulated - and\n"
                  "scores the displacement it infers from the resistance against the laser (and the truth\n"
                  "columns when the recording has them). 'openloop' is the model with no measurement: a\n"
-                 "filter that does not beat it did not help.");
+                 "filter that does not beat it did not help. Several --in, or a folder, make a batch: one\n"
+                 "table (--json one object, --out one CSV) with a row per recording and filter; a bad\n"
+                 "recording is named and skipped (exit 1 after the rest).");
     declareEstimateOptions(ap);
     if (!ap.parse(args)) return kOk;
+    const std::vector<std::string> ins = ap.all("in");
+    if (ins.size() > 1 || expandRecordingInputs(ins).batch) return estimateBatch(ap, ins);
     EstimateJob job;
-    if (!loadJob(ap, job)) return kInputError;
-    readSettings(ap, job);
+    if (const std::string error = loadEstimateJob(ins.front(), ap.maybe("params"), job, true); !error.empty()) {
+        std::cerr << "error: " << error << "\n";
+        return kInputError;
+    }
+    readEstimateSettings(ap, job);
 
-    std::vector<std::string> names;
     const std::string which = ap.get("filter");
-    if (which == "all") names = est::estimatorNames();
-    else names.push_back(which);
+    const std::vector<std::string> names = estimateFilterNames(which);
     std::vector<est::RunMetrics> results;
     for (size_t f = 0; f < names.size(); ++f) {
         std::unique_ptr<est::Estimator> e;
@@ -250,7 +257,7 @@ int estimateCommand(const Args& args) {
                 return kInputError;
             }
         }
-        results.push_back(runFilter(*e, job, names[f], sink, ap.isSet("json")));
+        results.push_back(runEstimateFilter(*e, job, names[f], sink, !ap.isSet("json")));
         if (writer) writer->close();
     }
 

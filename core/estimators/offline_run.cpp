@@ -105,7 +105,10 @@ RunMetrics runEstimator(Estimator& e, const EstimationInput& in,
         m.cover2sigma_true = double(covT) / nT;
         m.cover1sigma_true = double(cov1T) / nT;
     }
-    if (nN && e.name() != "openloop") m.mean_nis = nis / nN;
+    if (nN && e.name() != "openloop") {
+        m.mean_nis = nis / nN;
+        m.nis_count = nN;
+    }
     m.recoveries = e.diagnostics().recoveries;
     return m;
 }

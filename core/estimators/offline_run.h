@@ -22,6 +22,7 @@ struct RunMetrics {
     double cover1sigma_true = NAN;    // ... <= 1 sd: a calibrated Gaussian band gives 0.68 and 0.95
     double cover2sigma_meas = NAN;
     double mean_nis = NAN;            // over samples that had a measurement
+    long long nis_count = 0;          // those samples (the degrees of freedom of the NIS test)
     bool diverged = false;
     double diverged_at_s = NAN;
     long long recoveries = 0;
