@@ -11,6 +11,9 @@ int simulateCommand(const Args& args);
 int paramsCommand(const Args& args);
 int estimateCommand(const Args& args);
 int calibrateCommand(const Args& args); // calibrate_command.cpp: the workflows of core/calibration
+int calibrateNoiseCommand(const Args& args);   // calibrate_recordings.cpp: noise, q-sweep and heat,
+int calibrateQSweepCommand(const Args& args);  // on one recording or a batch
+int calibrateHeatCommand(const Args& args);
 int identifiabilityCommand(const Args& args); // identifiability_command.cpp: Cramér–Rao bounds
 int bayesOracleCommand(const Args& args);     // bayes_oracle_command.cpp: exact Bayes estimate of one record
 #ifdef SMA_HAVE_SESSION

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "calibration/calibration_input.h"
+#include "calibration/constant_resistance_check.h"
 #include "io/number_format.h"
 
 namespace sma::cal {
@@ -27,6 +28,7 @@ NoiseData noiseDataFromRecording(const Recording& rec, NoiseChannel channel, dou
             if (std::isfinite(r)) d.R_ohm.push_back(r);
             else ++d.skipped;
         }
+        d.warnings = constantResistanceWarnings(rec, d.R_ohm);
         return d;
     }
     if (!(R0_ohm > 0)) throw std::invalid_argument("the divider's reference resistor R0 must be > 0 ohm");
@@ -47,6 +49,7 @@ NoiseData noiseDataFromRecording(const Recording& rec, NoiseChannel channel, dou
                                         "); the divider gives R = V_sma / (V_T - V_sma) R0 (4.2)");
         d.R_ohm.push_back(Vs[i] / drop * R0_ohm);  // 4.2
     }
+    d.warnings = constantResistanceWarnings(rec, d.R_ohm);
     return d;
 }
 
@@ -65,6 +68,7 @@ NoiseCalibration calibrateNoise(const NoiseData& data, double nominal_ohm, int b
     c.nominal_ohm = nominal_ohm;
     c.channel = data.channel;
     c.skipped = data.skipped;
+    c.warnings = data.warnings;
     double mean = 0;
     for (double r : data.R_ohm) mean += r;
     mean /= c.n;
@@ -113,6 +117,9 @@ json::Value toJson(const NoiseCalibration& c) {
     for (auto k : c.histogram.counts) counts.emplace_back(static_cast<double>(k));
     h.set("counts", counts);
     j.set("histogram", h);
+    json::Array w;
+    for (const auto& x : c.warnings) w.emplace_back(x);
+    j.set("warnings", w);
     return j;
 }
 

@@ -27,6 +27,7 @@ struct NoiseData {
     std::string source;
     std::string channel;        // "R_meas_ohm" or "V_T_V/V_sma_V (Eq. 4.2, R0 = 5 ohm)"
     std::size_t skipped = 0;    // rows without a measurement (empty / NaN cells)
+    std::vector<std::string> warnings;  // not a constant-resistance record (constant_resistance_check.h)
 };
 
 // Rows with an empty cell are skipped (counted in skipped); a row where V_T <= V_sma is an error
@@ -53,13 +54,15 @@ struct NoiseCalibration {
     std::string channel;
     std::size_t skipped = 0;
     NoiseHistogram histogram;
+    std::vector<std::string> warnings;  // the data's (NoiseData::warnings)
 };
 
 // Throws std::invalid_argument naming the source for fewer than 10 samples, a constant signal
 // (no noise to measure: the quantisation step hides it) or a nominal value <= 0.
 NoiseCalibration calibrateNoise(const NoiseData& data, double nominal_ohm, int bins = 20);
 
-// Keys bias_ohm, variance_ohm2, n, mean_ohm, sd_ohm, r_ohm2, histogram {low_ohm, bin_width_ohm, counts}, ...
+// Keys bias_ohm, variance_ohm2, n, mean_ohm, sd_ohm, r_ohm2, histogram {low_ohm, bin_width_ohm, counts},
+// warnings [...], ...
 json::Value toJson(const NoiseCalibration& c);
 
 } // namespace sma::cal

@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "io/number_format.h"
+
 namespace sma::cal {
 namespace {
 std::string label(const std::string& s) { return s.empty() ? std::string("<recording>") : s; }
@@ -114,8 +116,18 @@ QSweepResult sweepQ(const est::EstimationInput& input, const EstimatorFactory& f
     if (!any)
         throw std::invalid_argument(label(source) + ": filter '" + r.filter + "' diverged for every q of the grid");
     r.qInsensitive = r.grid.size() > 1 && hi - lo <= 1e-12 * std::max(1e-300, std::abs(hi));
+    if (auto w = gridEdgeWarning(r, source)) r.warnings.push_back(*w);
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return r;
+}
+
+std::optional<std::string> gridEdgeWarning(const QSweepResult& r, const std::string& source) {
+    if (r.qInsensitive || r.grid.size() < 2 || (r.bestIndex != 0 && r.bestIndex + 1 != r.grid.size())) return std::nullopt;
+    const bool low = r.bestIndex == 0;
+    return label(source) + ": the best q (" + formatBrief(r.best_q) + ") is at the " + (low ? "lower" : "upper") +
+           " edge of the grid [" + formatBrief(r.grid.front().q) + ", " + formatBrief(r.grid.back().q) +
+           "]: the optimum may lie " + (low ? "below" : "above") + " it; widen the grid (" + (low ? "--q-min" : "--q-max") +
+           ")";
 }
 
 QSweepResult sweepQ(const est::EstimationInput& input, const std::string& filter, const MaterialParams& params,
@@ -149,6 +161,9 @@ json::Value toJson(const QSweepResult& r) {
     j.set("filter", r.filter);
     j.set("q_insensitive", r.qInsensitive);
     j.set("seconds", r.seconds);
+    json::Array w;
+    for (const auto& x : r.warnings) w.emplace_back(x);
+    j.set("warnings", w);
     return j;
 }
 

@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -51,7 +52,12 @@ struct QSweepResult {
     double best_q = NAN, best_rmse_mm = NAN;
     bool qInsensitive = false;       // every RMSE equal: the filter does not use settings.q
     double seconds = 0;
+    std::vector<std::string> warnings;  // e.g. the best q at the grid's edge (gridEdgeWarning)
 };
+
+// The best q at the first or last grid point (the optimum may lie outside the grid), naming the
+// source and the option that widens the grid; none when q does not matter or it is inside.
+std::optional<std::string> gridEdgeWarning(const QSweepResult& r, const std::string& source = {});
 
 // Builds one estimator for a given q; called concurrently from the workers (it must not share
 // mutable state between the estimators it returns).
@@ -68,7 +74,7 @@ QSweepResult sweepQ(const est::EstimationInput& input, const std::string& filter
                     SystemKind system, const est::EstimatorSettings& base, const QSweepOptions& options = {},
                     const CalibrationControl& control = {}, const std::string& source = {});
 
-// Keys best_q, best_rmse_mm, grid [{q, rmse_mm, ...}], filter, q_insensitive, seconds.
+// Keys best_q, best_rmse_mm, grid [{q, rmse_mm, ...}], filter, q_insensitive, seconds, warnings.
 json::Value toJson(const QSweepResult& r);
 
 } // namespace sma::cal
