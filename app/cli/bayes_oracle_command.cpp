@@ -2,15 +2,18 @@
 // recording (core/analysis/bayes_oracle.h): what an estimator that is honest about the filter
 // set's stated priors, and knows R_s and the stiffness exactly, reaches on that noise record.
 // The yardstick for a single run (docs/selfsense-estimator.md, "Limits").
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <string>
 
 #include "analysis/bayes_oracle.h"
 #include "cli/arg_parser.h"
 #include "cli/cli_output.h"
 #include "cli/commands.h"
+#include "cli/progress_bar.h"
 #include "model/material_params.h"
 #include "waveform/waveform_loader.h"
 
@@ -38,6 +41,15 @@ bool writeOracleCsv(const std::string& path, const analysis::OracleResult& r) {
     if (f.flush()) return true;
     std::cerr << "error: " << path << ": cannot write\n";
     return false;
+}
+
+// The oracle's trust rule (kOracleMinTrustedEss): below it the estimate is a few samples' average.
+std::optional<std::string> essWarning(const analysis::OracleResult& r) {
+    if (!(r.minEss < analysis::kOracleMinTrustedEss)) return std::nullopt;
+    return "the least effective sample size is " + fixed(r.minEss, 1) + " (at t = " + fixed(r.minEssAt_s, 2) +
+           " s), below " + fixed(analysis::kOracleMinTrustedEss, 0) +
+           ": the estimate there rests on a few samples; do not trust it (more --samples, --final-samples or "
+           "--stages)";
 }
 
 void printOracleJson(const OracleReport& o) {
@@ -69,6 +81,9 @@ void printOracleJson(const OracleReport& o) {
     j.set("theta_true", truth);
     j.set("posterior_mean", mean);
     j.set("posterior_sd", sd);
+    json::Array warnings;
+    if (const auto w = essWarning(r)) warnings.emplace_back(*w);
+    j.set("warnings", warnings);
     printJson(j);
 }
 
@@ -103,7 +118,8 @@ int bayesOracleCommand(const Args& args) {
                  "filter set's priors (its \"uncertainty\"), each sample a noiseless plant run; R_s and the\n"
                  "stiffness are the plant's (known to the oracle). The recording is the one 'simulate' writes\n"
                  "with the same --params, --waveform, --noise-ohm and --seed. Takes about a minute for a 60 s\n"
-                 "record on two cores. Trust it where the least effective sample size is >= ~30 and the halves agree.");
+                 "record on two cores (progress and ETA on a terminal). Trust it where the least effective sample\n"
+                 "size is >= 30 (a warning says when it is not) and the halves agree.");
     ap.option("params", "file|builtin", "the plant's parameter set (the recording's truth)", "thesis-table-3.1");
     ap.option("nominal", "file|builtin", "the filter's set: prior mean and spreads", "thesis-table-3.1");
     ap.option("system", "spring|beam", "bias system", "spring");
@@ -155,7 +171,14 @@ int bayesOracleCommand(const Args& args) {
         std::cerr << "error: " << e.what() << "\n";
         return kInputError;
     }
+    ProgressBar bar("bayes oracle", true);
+    set.onProgress = [&bar](std::size_t done, std::size_t total) {
+        if (done % std::max<std::size_t>(1, total / 200) == 0 || done == total)  // at most ~200 redraws
+            bar.update(double(done) / double(total), std::to_string(done) + "/" + std::to_string(total) + " plant runs");
+    };
     report.r = analysis::bayesOracle(plant, nominal, system, wave, static_cast<std::uint64_t>(seed), rec, set);
+    bar.finish();
+    if (const auto w = essWarning(report.r)) std::cerr << "warning: " << *w << "\n";
     if (ap.has("out") && !writeOracleCsv(ap.get("out"), report.r)) return kInputError;
     if (ap.isSet("json")) printOracleJson(report);
     else printOracleTable(report);

@@ -79,10 +79,24 @@ int check(const Args& args) {
 
 int list(const Args& args) {
     ArgParser ap("smasense-cli params list", "Lists the builtin parameter sets.");
+    ap.flag("json", "print the list as JSON: {\"params\": [{\"name\": ..., \"description\": ...}, ...]}");
     if (!ap.parse(args)) return kOk;
+    json::Array sets;
     for (const auto& n : builtinParamNames()) {
         MaterialParams p = loadParams(n);
-        std::cout << n << "\n    " << p.description << "\n";
+        if (!ap.isSet("json")) {
+            std::cout << n << "\n    " << p.description << "\n";
+            continue;
+        }
+        json::Value o;
+        o.set("name", n);
+        o.set("description", p.description);
+        sets.push_back(o);
+    }
+    if (ap.isSet("json")) {
+        json::Value j;
+        j.set("params", sets);
+        printJson(j);
     }
     return kOk;
 }
@@ -90,7 +104,7 @@ int list(const Args& args) {
 
 int paramsCommand(const Args& args) {
     const std::string usage =
-        "usage: smasense-cli params show <builtin|file> | check <file> | list\n"
+        "usage: smasense-cli params show <builtin|file> | check <file> [--json] | list [--json]\n"
         "  show   print a parameter set as JSON (start from a builtin and edit a copy)\n"
         "  check  validate a parameter file and name every bad field\n"
         "  list   list the builtin sets\n";

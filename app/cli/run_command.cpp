@@ -30,7 +30,9 @@ namespace {
 
 app::SessionSettings settingsFrom(const ArgParser& ap) {
     app::SessionSettings s = app::SessionSettings::defaults();
-    const std::string rig = app::resolveRigFile(ap.get("rig"));  // a bare name: an installed rig file
+    const std::string given = ap.get("rig");
+    // "simulated" is the built-in rig; another bare name is an installed rig file (rig_files.h).
+    const std::string rig = given == "simulated" ? given : app::resolveRigFile(given);
     if (rig == "simulated") {
         s.rig.kind = app::RigChoice::Kind::Simulated;
     } else if (rig.size() > 4 && rig.substr(rig.size() - 4) == ".csv") {
@@ -90,7 +92,7 @@ void declareRunOptions(ArgParser& ap) {
         if (o.cliDefault) ap.option(o.name, o.valueName, o.help, o.cliDefault);
         else ap.option(o.name, o.valueName, o.help);
     }
-    ap.option("out", "rec.csv", "recording to write");
+    ap.required("out", "rec.csv", "recording to write");
     ap.flag("as-fast-as-possible", "simulated rig: no real-time pacing");
     ap.flag("record-truth", "simulated rig (built-in or a rig file with a simulated DAQ): record the plant's truth columns (T_true_C, sigma_true_MPa, xi_true, "
                             "xiS_true, R_true_ohm, delta_true_mm) so `estimate` can score the recording");
@@ -176,8 +178,7 @@ int runCommand(const Args& args) {
                  "and the time). The recording's last row shows the commanded 0 V; next to it,\n"
                  "<out>.session.json holds the parameter set, waveform, filter and rig settings.");
     declareRunOptions(ap);
-    if (!ap.parse(args)) return kOk;
-    if (!ap.has("out")) throw UsageError("smasense-cli run: --out rec.csv is required\n" + ap.help());
+    if (!ap.parse(args)) return kOk;  // --out is required (parse names it)
 
     app::SessionSettings settings;
     try {

@@ -1,5 +1,8 @@
 #include "analysis/bayes_oracle.h"
 
+#include <atomic>
+#include <mutex>
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -271,6 +274,28 @@ void posteriorOfTheta(const std::vector<V3>& thF, const std::vector<double>& las
     }
 }
 
+// Counts the plant runs and reports each to OracleSettings::onProgress, serialised (so the
+// callback need not be thread-safe).
+class RunProgress {
+public:
+    explicit RunProgress(const OracleSettings& set)
+        : total_(static_cast<std::size_t>(set.stages) * static_cast<std::size_t>(set.samplesPerStage) +
+                 static_cast<std::size_t>(set.finalSamples)),
+          onProgress_(set.onProgress) {}
+    void ran() {
+        const std::size_t done = ++done_;
+        if (!onProgress_) return;
+        std::lock_guard<std::mutex> lock(mutex_);
+        onProgress_(done, total_);
+    }
+
+private:
+    std::size_t total_;
+    const std::function<void(std::size_t, std::size_t)>& onProgress_;
+    std::atomic<std::size_t> done_{0};
+    std::mutex mutex_;
+};
+
 } // namespace
 
 // Adaptive importance sampling of the learned parameters theta against one noisy record:
@@ -305,6 +330,7 @@ OracleResult bayesOracle(const MaterialParams& plant, const MaterialParams& nomi
     clean.noiseR_ohm = 0;
     clean.noiseLaser_mm = 0;
     clean.noiseV_V = 0;
+    RunProgress progress(set);
     const auto runWire = [&](const V3& th, const std::function<void(std::size_t, double, double)>& onRow) {
         ThetaVec full = res.truth;  // R_s and the stiffness: the truth's (the oracle knows them)
         full(kLnH) = th(0);
@@ -316,6 +342,7 @@ OracleResult bayesOracle(const MaterialParams& plant, const MaterialParams& nomi
                                    if (k < K) onRow(k, r.R_true_ohm, r.delta_true_mm);
                                    ++k;
                                });
+        progress.ran();
     };
     const std::vector<std::size_t> checkpoints = checkpointsOf(res.t_s, K, rec.rate_Hz, set);
 

@@ -26,6 +26,7 @@
 //     estimates: their spread is the Monte Carlo error.
 // Not a hot path: ~13 ms per plant run of a 60 s record; the default costs ~10 k runs.
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "analysis/identifiability.h"
@@ -43,7 +44,14 @@ struct OracleSettings {
     double checkpointEvery_s = 0.1;  // posterior checkpoints for the mixture up to 12 s (plus four late ones)
     std::uint64_t rngSeed = 777;
     unsigned threads = 0;        // 0: all hardware threads
+    // Called after each plant run with (runs done, runs in all), from the worker threads but
+    // never two at once; may be empty.
+    std::function<void(std::size_t, std::size_t)> onProgress;
 };
+
+// The oracle's own trust rule: its estimate is a Monte Carlo average, trusted where the least
+// effective sample size of the final pass is at least this (docs/selfsense-estimator.md).
+inline constexpr double kOracleMinTrustedEss = 30;
 
 struct OracleResult {
     double rmse_mm = 0, maxErr_mm = 0;   // the posterior-mean estimate against the truth

@@ -81,3 +81,49 @@ TEST(ArgParser, UsageErrorsNameTheOption) {
         EXPECT_STREQ(e.what(), "smasense-cli x: --speed expects a number, got 'abc'");
     }
 }
+
+TEST(ArgParser, ARepeatableOptionKeepsEveryValueInOrder) {
+    ArgParser ap("smasense-cli x", "Synopsis.");
+    ap.repeatable("in", "rec.csv", "recordings", true);
+    ap.option("seed", "N", "seed", "1");
+    ASSERT_TRUE(ap.parse({"--in", "a.csv", "--seed", "3", "--in=b.csv", "--in", "c.csv"}));
+    EXPECT_EQ(ap.all("in"), (std::vector<std::string>{"a.csv", "b.csv", "c.csv"}));
+    EXPECT_TRUE(ap.has("in"));
+    // One value of a repeatable option reads as a plain one; several are never cut to the last.
+    try {
+        (void)ap.get("in");
+        FAIL() << "get() of a repeated option must not pick one";
+    } catch (const UsageError& e) {
+        EXPECT_NE(std::string(e.what()).find("--in is given 3 times"), std::string::npos) << e.what();
+    }
+    ArgParser one("smasense-cli x", "Synopsis.");
+    one.repeatable("in", "rec.csv", "recordings");
+    ASSERT_TRUE(one.parse({"--in", "a.csv"}));
+    EXPECT_EQ(one.get("in"), "a.csv");
+    ArgParser none("smasense-cli x", "Synopsis.");
+    none.repeatable("in", "rec.csv", "recordings");
+    ASSERT_TRUE(none.parse({}));
+    EXPECT_TRUE(none.all("in").empty());
+    EXPECT_FALSE(none.has("in"));
+}
+
+TEST(ArgParser, ARequiredOptionIsMarkedInHelpAndMissingItIsAUsageError) {
+    ArgParser ap("smasense-cli x", "Synopsis.");
+    ap.required("nominal-ohm", "R", "the resistor");
+    ap.repeatable("in", "rec.csv", "recordings", true);
+    ap.option("bins", "N", "bins", "20");
+    const std::string help = ap.help();
+    EXPECT_NE(help.find("--nominal-ohm <R>  (required)"), std::string::npos) << help;
+    EXPECT_NE(help.find("--in <rec.csv>  (required)  (repeatable)"), std::string::npos) << help;
+    EXPECT_EQ(help.find("--bins <N>  (required)"), std::string::npos) << help;
+    try {
+        ap.parse({"--in", "a.csv"});
+        FAIL() << "a missing required option must be a usage error";
+    } catch (const UsageError& e) {
+        EXPECT_EQ(std::string(e.what()), "smasense-cli x: --nominal-ohm is required (see smasense-cli x --help)");
+    }
+    ArgParser ok("smasense-cli x", "Synopsis.");
+    ok.required("nominal-ohm", "R", "the resistor");
+    EXPECT_TRUE(ok.parse({"--nominal-ohm", "20"}));
+    EXPECT_EQ(ok.number("nominal-ohm"), 20.0);
+}

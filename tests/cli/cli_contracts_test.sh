@@ -111,5 +111,37 @@ check "calibrate wire names the file and the column" "grep -q 'nolaser.csv.*delt
 check "calibrate wire writes nothing on bad input" "[ ! -e cw.json ]"
 "$CLI" calibrate wire --in full.csv --params thesis-table-3.1 --fix bogus --out cw.json > /dev/null 2>&1; check "calibrate wire --fix unknown key exits 2" "[ $? -eq 2 ]"
 
+# Batch (issue 24): several --in and folders, one table / JSON / CSV, bad recordings named and skipped.
+mkdir -p batch && cp full.csv batch/one.csv && cp badrec.csv batch/two.csv
+"$CLI" simulate --waveform square-2s --seed 3 --out sq.csv > /dev/null
+"$CLI" estimate --in sq.csv --in batch --in sq.csv --filter all --json > batch.json 2> err.txt; rc=$?
+check "estimate batch with a bad recording exits 1" "[ $rc -eq 1 ]"
+check "estimate batch: a row per recording and filter, the bad one skipped by name, the repeat noted" "python3 -c \"import json; d=json.load(open('batch.json')); assert d['recordings'] == 2; assert len(d['rows']) == 14 and {r['in'] for r in d['rows']} == {'sq.csv', 'batch/one.csv'}; assert [s['in'] for s in d['skipped']] == ['batch/two.csv'] and 'badrec' not in d['skipped'][0]['error'] and 'two.csv:3' in d['skipped'][0]['error']; assert any('named twice' in w for w in d['warnings'])\""
+"$CLI" estimate --in sq.csv --in batch/one.csv --filter openloop --out batch.csv > batch.txt 2> err.txt
+check "estimate batch --out: one CSV row per recording and filter" "[ $? -eq 0 ] && head -1 batch.csv | grep -q '^in,filter,params,system,steps,us_per_step,rmse_mm' && [ \$(wc -l < batch.csv) -eq 3 ] && grep -q 'sq.csv' batch.txt && grep -q 'batch/one.csv' batch.txt"
+"$CLI" estimate --in full.csv --filter ukf --r 1e-6 --json > warn.json 2> /dev/null
+check "estimate: a mean NIS outside the chi-square band is in the filter's warnings" "python3 -c \"import json; d=json.load(open('warn.json')); assert any('mean NIS' in w for w in d['filters']['ukf']['warnings']); assert any(w.startswith('ukf: mean NIS') for w in d['warnings'])\""
+"$CLI" estimate --in full.csv --filter ukf --r 1e-6 > /dev/null 2> err.txt
+check "estimate: the suspect result is a warning line" "grep -q '^warning: ukf: mean NIS' err.txt"
+"$CLI" calibrate noise --in full.csv --nominal-ohm 20 --json > noise.json 2> /dev/null
+check "calibrate noise on a heated recording warns" "python3 -c \"import json; w=json.load(open('noise.json'))['warnings']; assert any('not a constant-resistance recording' in x and 'record a known resistor' in x for x in w)\""
+"$CLI" calibrate noise --in full.csv --in sq.csv --in batch --nominal-ohm 20 --out noise.csv > noise.txt 2> err.txt; rc=$?
+check "calibrate noise batch: a CSV row per recording, the bad one named" "[ $rc -eq 1 ] && [ \$(wc -l < noise.csv) -eq 5 ] && grep -q '^skipped: batch/two.csv:3' err.txt && grep -q 'noise of 3 recording' noise.txt"
+"$CLI" calibrate heat --in sq.csv --params thesis-table-3.1 --substep 0.005 > heat.txt 2>&1
+check "calibrate heat without --out prints the fit and writes nothing" "[ $? -eq 0 ] && grep -q 'rmse' heat.txt && grep -q 'not written' heat.txt"
+touch taken.json
+"$CLI" calibrate heat --in sq.csv --params thesis-table-3.1 --out taken.json > /dev/null 2> err.txt; rc=$?
+check "an existing --out names --force" "[ $rc -eq 1 ] && grep -q -- '--force' err.txt"
+"$CLI" calibrate noise --help > help.txt
+check "--help marks required options" "grep -q -- '--in <rec.csv|dir>  (required)' help.txt && grep -q -- '--nominal-ohm <R>  (required)' help.txt"
+"$CLI" calibrate noise --in full.csv > /dev/null 2> err.txt; rc=$?
+check "a missing required option exits 2 naming it" "[ $rc -eq 2 ] && grep -q -- '--nominal-ohm is required' err.txt"
+"$CLI" calibrate stiffness --in a.csv --in b.csv > /dev/null 2> err.txt; rc=$?
+check "a repeated single --in is refused, not cut to the last" "[ $rc -eq 2 ] && grep -q 'given 2 times' err.txt"
+"$CLI" params list --json > plist.json
+check "params list --json" "python3 -c \"import json; d=json.load(open('plist.json')); assert [p['name'] for p in d['params']][:1] == ['thesis-table-3.1'] and all(p['description'] for p in d['params'])\""
+"$CLI" bayes-oracle --waveform square-2s --samples 16 --stages 1 --final-samples 16 --threads 1 --json > oracle2.json 2> err.txt
+check "bayes-oracle warns below its trusted effective sample size" "grep -q 'least effective sample size' err.txt && python3 -c \"import json; assert any('effective sample size' in w for w in json.load(open('oracle2.json'))['warnings'])\""
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -104,6 +104,28 @@ TEST(CalibrationQSweep, PicksTheSmallestRmseOnBothWorkersAndReportsEveryPoint) {
     EXPECT_TRUE(j.find("best_rmse_mm")->isNumber());
 }
 
+TEST(CalibrationQSweep, ABestQAtTheGridsEdgeIsAWarningNamingTheOptionThatWidensIt) {
+    std::vector<double> meas;
+    const est::EstimationInput in = fakeInput(meas);
+    EstimatorFactory factory = [&](double q) { return std::make_unique<FakeFilter>(q, meas); };
+    QSweepOptions o;  // the optimum (1e-4) below the grid, above it, inside it
+    o.qMin = 1e-3;
+    o.qMax = 1e-1;
+    QSweepResult r = sweepQ(in, factory, o, {}, "fake.csv");
+    ASSERT_EQ(r.warnings.size(), 1u);
+    EXPECT_NE(r.warnings[0].find("lower edge"), std::string::npos) << r.warnings[0];
+    EXPECT_NE(r.warnings[0].find("--q-min"), std::string::npos) << r.warnings[0];
+    EXPECT_EQ(r.warnings[0].rfind("fake.csv: ", 0), 0u) << r.warnings[0];
+    EXPECT_EQ(toJson(r).find("warnings")->size(), 1u);
+    o.qMin = 1e-8;
+    o.qMax = 1e-5;
+    r = sweepQ(in, factory, o, {}, "fake.csv");
+    ASSERT_EQ(r.warnings.size(), 1u);
+    EXPECT_NE(r.warnings[0].find("--q-max"), std::string::npos) << r.warnings[0];
+    o.qMax = 1e-2;
+    EXPECT_TRUE(sweepQ(in, factory, o, {}, "fake.csv").warnings.empty());
+}
+
 TEST(CalibrationQSweep, DivergedRunsAreNeverPicked) {
     std::vector<double> meas;
     const est::EstimationInput in = fakeInput(meas);
