@@ -52,9 +52,10 @@ namespace {
 std::vector<std::string> estimateColumns(const std::vector<std::string>& parameterNames, const est::EstimationInput& in) {
     std::vector<std::string> cols{"t_s",       "V_sma_V", "R_meas_ohm", "T_est_C", "sigma_est_MPa",
                                   "xi_est",    "xiS_est", "delta_est_mm", "delta_sd_mm", "R_pred_ohm",
-                                  "innov_ohm", "nis",     "P_T",        "P_sigma", "zone_est"};
-    for (const auto& n : parameterNames) cols.push_back(n + "_est");
-    for (const auto& n : parameterNames) cols.push_back(n + "_sd");  // the filter's sd of each (empty: none)
+                                  "innov_ohm", "nis_1",   "P_T_C2",     "P_sigma_MPa2", "zone_est"};
+    // The unit stays last: dTtr_C -> dTtr_est_C (io/recording_format.h, parameterColumn).
+    for (const auto& n : parameterNames) cols.push_back(parameterColumn(n, "est"));
+    for (const auto& n : parameterNames) cols.push_back(parameterColumn(n, "sd"));  // the filter's sd (empty: none)
     if (in.deltaMeas) cols.push_back("delta_meas_mm");
     if (in.deltaTrue) cols.push_back("delta_true_mm");
     return cols;
@@ -145,7 +146,7 @@ std::unique_ptr<RecordingWriter> openEstimateOut(const std::string& outPath, con
     info.appVersion = SMA_APP_VERSION;
     info.params = job.paramsLabel;
     info.system = toString(job.system);
-    info.filter = filter + " (q " + fixed(job.settings.q, 9) + ", r " + fixed(job.settings.r, 6) + ")";
+    info.filter = filterDescription(filter, job.settings.q, job.settings.r);
     info.device = "offline: " + job.inPath;
     auto writer = std::make_unique<RecordingWriter>(outPath, makeRecordingMetadata(info), cols);
     row.resize(cols.size());

@@ -173,7 +173,7 @@ int runCommand(const Args& args) {
                  "Runs a live experiment without the GUI: connects to the rig, plays the waveform into\n"
                  "it, runs the filter on the streamed samples and records the measured channels and the\n"
                  "estimates (T_est_C, sigma_est_MPa, xi_est, xiS_est, delta_est_mm, delta_sd_mm, R_pred_ohm,\n"
-                 "innov_ohm, nis, P_T, P_sigma). The heating output is left at 0 V on every exit: the end\n"
+                 "innov_ohm, nis_1, P_T_C2, P_sigma_MPa2). The heating output is left at 0 V on every exit: the end\n"
                  "of the waveform, Ctrl-C / SIGTERM / SIGHUP, and any device fault (exit status 3, with the device\n"
                  "and the time). The recording's last row shows the commanded 0 V; next to it,\n"
                  "<out>.session.json holds the parameter set, waveform, filter and rig settings.");

@@ -27,8 +27,8 @@ RecordingMetadata simulationMetadata(const std::string& paramsSpec, const std::s
     info.filter = "none";
     info.device = "simulator (plant model, seed " + std::to_string(opt.seed) + ")";
     RecordingMetadata meta = makeRecordingMetadata(info);
-    meta.emplace_back("noise_R_ohm", fixed(opt.noiseR_ohm, 6));
-    meta.emplace_back("noise_laser_mm", fixed(opt.noiseLaser_mm, 6));
+    meta.emplace_back("noise_R_ohm", formatMetadataNumber(opt.noiseR_ohm));  // as `run` writes it
+    meta.emplace_back("noise_laser_mm", formatMetadataNumber(opt.noiseLaser_mm));
     meta.emplace_back("seed", std::to_string(opt.seed));
     meta.emplace_back("params_json", json::dump(params.toJson(), -1));
     return meta;

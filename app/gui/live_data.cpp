@@ -49,7 +49,7 @@ void LiveData::addRecordingRows(const Recording& rec, std::size_t from, std::siz
                                       col("delta_meas_mm")};
     const std::vector<double>* e[] = {col("T_est_C"),     col("sigma_est_MPa"), col("xi_est"),    col("xiS_est"),
                                       col("delta_est_mm"), col("delta_sd_mm"),  col("R_pred_ohm"), col("innov_ohm"),
-                                      col("nis"),          col("V_sma_V")};
+                                      col("nis_1"),        col("V_sma_V")};
     const bool haveEstimates = e[0] != nullptr;
     constexpr double nan = std::numeric_limits<double>::quiet_NaN();
     constexpr int nm = int(sizeof(m) / sizeof(m[0])), ne = int(sizeof(e) / sizeof(e[0]));

@@ -6,7 +6,7 @@ const std::vector<std::string>& sessionColumns() {
     static const std::vector<std::string> c{
         "t_s",         "V_cmd_V",       "V_T_V",  "V_sma_V", "R_meas_ohm",  "delta_meas_mm", "T_interlock_C",
         "T_est_C",     "sigma_est_MPa", "xi_est", "xiS_est", "delta_est_mm", "delta_sd_mm",  "R_pred_ohm",
-        "innov_ohm",   "nis",           "P_T",    "P_sigma", "zone_est",    "seq",
+        "innov_ohm",   "nis_1",         "P_T_C2", "P_sigma_MPa2", "zone_est", "seq",
         "R_var_ohm2"};
     return c;
 }

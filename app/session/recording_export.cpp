@@ -12,11 +12,9 @@ std::size_t exportRecordingRange(const Recording& rec, const std::string& outPat
     RecordingMetadata md;
     for (const auto& kv : rec.metadata)
         if (kv.first != "format_version") md.push_back(kv);
-    std::ostringstream os;
-    os.imbue(std::locale::classic());
-    os.precision(17);
-    os << (std::isfinite(t0) ? t0 : 0.0) << " .. " << (std::isfinite(t1) ? t1 : 0.0) << " s of " << rec.source;
-    if (std::isfinite(t0) || std::isfinite(t1)) md.emplace_back("exported_range", os.str());
+    const std::string range = formatMetadataNumber(std::isfinite(t0) ? t0 : 0.0) + " .. " +
+                              formatMetadataNumber(std::isfinite(t1) ? t1 : 0.0) + " s of " + rec.source;
+    if (std::isfinite(t0) || std::isfinite(t1)) md.emplace_back("exported_range", range);
     RecordingWriter w(outPath, md, rec.columns);
     const std::vector<double>* t = rec.column("t_s");
     std::vector<double> row(rec.columns.size());

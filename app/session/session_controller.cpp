@@ -18,12 +18,7 @@ namespace sma::app {
 namespace {
 constexpr int kDrainTimeout_ms = 1500;
 
-std::string filterLabel(const FilterChoice& f) {
-    std::ostringstream os;
-    os.imbue(std::locale::classic());
-    os << f.name << " (q " << f.settings.q << ", r " << f.settings.r << ")";
-    return os.str();
-}
+std::string filterLabel(const FilterChoice& f) { return filterDescription(f.name, f.settings.q, f.settings.r); }
 
 // A fresh folder <dir>/<yyyy-MM-dd_HHmmss>[_n].
 QString makeSessionFolder(const QString& dir) {
@@ -217,13 +212,7 @@ RecordingMetadata SessionController::recordingMetadata() const {
     RecordingMetadata md = makeRecordingMetadata(info);
     md.emplace_back("params_json", json::dump(settings_.params.toJson(), -1));
     if (!replay_) md.emplace_back("waveform_json", json::dump(settings_.waveform.toJson(), -1));
-    md.emplace_back("noise_R_ohm", [&] {
-        std::ostringstream os;
-        os.imbue(std::locale::classic());
-        os.precision(17);
-        os << std::sqrt(settings_.filter.settings.r);
-        return os.str();
-    }());
+    md.emplace_back("noise_R_ohm", formatMetadataNumber(std::sqrt(settings_.filter.settings.r)));
     md.emplace_back("rig", rigName_);
     // A simulated wire set off the model: the recording says so (the laser shows the truth).
     if (settings_.rig.kind == RigChoice::Kind::Simulated && !isNoDeviation(settings_.rig.plantDeviation))

@@ -43,6 +43,32 @@ RecordingMetadata makeRecordingMetadata(const RecordingInfo& info) {
     return m;
 }
 
+std::string formatMetadataNumber(double v) {
+    char buf[kMaxRecordingNumberChars + 1];
+    return std::string(buf, formatRecordingNumber(buf, buf + sizeof buf, v));
+}
+
+std::string filterDescription(const std::string& name, double q, double r) {
+    return name + " (q " + formatMetadataNumber(q) + ", r " + formatMetadataNumber(r) + ")";
+}
+
+std::string_view currentColumnName(std::string_view name) {
+    for (const auto& r : recording_columns::kRenamed)
+        if (r.before == name) return r.now;
+    return name;
+}
+
+std::string parameterColumn(std::string_view parameter, std::string_view role) {
+    // The learned parameters whose unit is part of their name, and alpha1's 1/°C (6.33).
+    static constexpr std::pair<std::string_view, std::string_view> units[] = {{"_C", "C"}, {"_ohm", "ohm"}};
+    const std::string p(parameter), r(role);
+    if (parameter == "alpha1") return p + "_" + r + "_per_C";
+    for (const auto& [suffix, unit] : units)
+        if (parameter.size() > suffix.size() && parameter.substr(parameter.size() - suffix.size()) == suffix)
+            return p.substr(0, p.size() - suffix.size()) + "_" + r + "_" + std::string(unit);
+    return p + "_" + r;
+}
+
 char* formatRecordingNumber(char* first, char* last, double v) {
     if (std::isnan(v)) { // one spelling, whatever the sign bit or payload
         static constexpr char nan[] = "nan";

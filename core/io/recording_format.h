@@ -1,7 +1,7 @@
 #pragma once
 // The experiment recording format (CSV with a `# key: value` metadata header), version 1.
 // docs/recording-format.md is the reference; other tools read these names, so they are stable:
-// add new keys and columns, never rename or re-purpose one.
+// add new keys and columns, never re-purpose one; a rename (kRenamed) keeps the old name readable.
 //
 // Numbers are written with std::to_chars (shortest string that reads back to the same double, '.'
 // decimal point, no grouping) and read with std::from_chars, so no locale setting can change them.
@@ -52,7 +52,25 @@ inline constexpr std::array<std::string_view, 6> measured{time, voltageCommand, 
                                                           voltageSma, resistanceMeasured, displacementMeasured};
 inline constexpr std::array<std::string_view, 6> truth{temperatureTrue, stressTrue, xiTrue,
                                                        xiSTrue, resistanceTrue, displacementTrue};
+
+// Columns renamed so that every name ends in its unit (issue 24; docs/recording-format.md): the
+// reader gives an old file's column its new name, so recordings written before still open.
+struct RenamedColumn {
+    std::string_view before, now;
+};
+inline constexpr RenamedColumn kRenamed[] = {
+    {"nis", "nis_1"},           {"P_T", "P_T_C2"},           {"P_sigma", "P_sigma_MPa2"},
+    {"dTtr_C_est", "dTtr_est_C"}, {"dTtr_C_sd", "dTtr_sd_C"}, {"Rs_ohm_est", "Rs_est_ohm"},
+    {"Rs_ohm_sd", "Rs_sd_ohm"}, {"alpha1_est", "alpha1_est_per_C"}, {"alpha1_sd", "alpha1_sd_per_C"}};
 } // namespace recording_columns
+
+// The current name of a column (the new one of a renamed column, else name itself).
+std::string_view currentColumnName(std::string_view name);
+
+// The column of an estimator's learned parameter (Estimator::parameterNames()) in `estimate
+// --out`: role "est" or "sd" goes before the parameter's unit, so the unit stays last:
+// dTtr_C -> dTtr_est_C, Rs_ohm -> Rs_sd_ohm, alpha1 (1/°C) -> alpha1_est_per_C, h_scale -> h_scale_est.
+std::string parameterColumn(std::string_view parameter, std::string_view role);
 
 // "YYYY-MM-DDThh:mm:ss.sssZ" (UTC, milliseconds).
 std::string formatUtcTimestamp(std::chrono::system_clock::time_point t);
@@ -64,6 +82,12 @@ struct RecordingInfo {
     std::string params, system, waveform, filter, device;
 };
 RecordingMetadata makeRecordingMetadata(const RecordingInfo& info);
+
+// A number in a metadata value (noise_R_ohm, the filter's q and r, ...): the shortest text that
+// reads back to the same double, as in the rows, so every writer spells a header alike.
+std::string formatMetadataNumber(double v);
+// The `filter` key's value: "selfsense (q 1e-06, r 0.0025)".
+std::string filterDescription(const std::string& name, double q, double r);
 
 // Longest text formatRecordingNumber can produce ("-2.2250738585072014e-308").
 inline constexpr std::size_t kMaxRecordingNumberChars = 24;

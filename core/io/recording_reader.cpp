@@ -193,10 +193,20 @@ private:
             if (comma == std::string_view::npos) break;
             start = comma + 1;
         }
+        renameOldColumns();
         rec_.data.resize(rec_.columns.size());
         values_.resize(rec_.columns.size());
         for (std::size_t c = 0; c < rec_.columns.size(); ++c)
             if (rec_.columns[c] == recording_columns::time) timeColumn_ = static_cast<long>(c);
+    }
+
+    // A column of an older recording whose name did not end in its unit reads under its new name
+    // (recording_format.h, kRenamedColumns), unless the file has the new name too.
+    void renameOldColumns() {
+        for (std::string& name : rec_.columns) {
+            const std::string_view now = currentColumnName(name);
+            if (now != name && !seen_.count(std::string(now))) name = std::string(now);
+        }
     }
 
     void row(std::string_view raw, bool terminated) {

@@ -35,7 +35,7 @@ TEST(CliRun, RecordsASimulatedExperimentAndLeavesTheOutputAtZero) {
     ASSERT_EQ(r.code, 0) << r.err.toStdString();
     const auto rec = sma::readRecording(out.toStdString());
     for (const char* c : {"T_est_C", "sigma_est_MPa", "xi_est", "xiS_est", "delta_est_mm", "delta_sd_mm", "R_pred_ohm",
-                          "innov_ohm", "nis", "P_T", "P_sigma"})
+                          "innov_ohm", "nis_1", "P_T_C2", "P_sigma_MPa2"})
         EXPECT_TRUE(rec.column(c)) << c;
     EXPECT_GE(rec.rows(), 2900u);
     EXPECT_EQ(rec.column("V_cmd_V")->back(), 0.0);

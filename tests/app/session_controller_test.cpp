@@ -66,7 +66,7 @@ TEST(SessionController, ASimulatedRunRecordsEverySampleWithItsEstimateAndEndsAtZ
     EXPECT_EQ(*rec.meta("filter"), "selfsense (q 1e-06, r 0.0025)");
     // The simulated rig sends var(R) with each sample (its sd grows as 1/V_T), so the filter's
     // innovations are consistent with it: mean NIS near 1 (with a constant r of 0.0025 it was ~5e4).
-    const auto& nis = *rec.column("nis");
+    const auto& nis = *rec.column("nis_1");
     const auto& Rvar = *rec.column("R_var_ohm2");
     const auto& R = *rec.column("R_meas_ohm");
     double sum = 0;

@@ -303,3 +303,20 @@ TEST(RecordingParams, SystemIsTheRecordedOneElseSpringAndABadValueNamesTheFile) 
         EXPECT_NE(std::string(e.what()).find("r.csv"), std::string::npos) << e.what();
     }
 }
+
+// Columns renamed so that the unit is the name's last part (issue 24) open under their new names.
+TEST(RecordingReader, OldColumnNamesReadUnderTheirNewOnes) {
+    using namespace sma;
+    const Recording rec = readRecordingFromString(
+        "t_s,nis,P_T,P_sigma,dTtr_C_est,Rs_ohm_sd,alpha1_est,h_scale_est\n0,1,2,3,4,5,6,7\n", "old.csv");
+    EXPECT_EQ(rec.columns, (std::vector<std::string>{"t_s", "nis_1", "P_T_C2", "P_sigma_MPa2", "dTtr_est_C", "Rs_sd_ohm",
+                                                     "alpha1_est_per_C", "h_scale_est"}));
+    EXPECT_EQ((*rec.column("P_sigma_MPa2"))[0], 3.0);
+    // A file with both spellings keeps both (nothing is merged or lost).
+    const Recording both = readRecordingFromString("t_s,nis,nis_1\n0,1,2\n", "both.csv");
+    EXPECT_EQ(both.columns, (std::vector<std::string>{"t_s", "nis", "nis_1"}));
+    EXPECT_EQ(parameterColumn("dTtr_C", "est"), "dTtr_est_C");
+    EXPECT_EQ(parameterColumn("Rs_ohm", "sd"), "Rs_sd_ohm");
+    EXPECT_EQ(parameterColumn("alpha1", "sd"), "alpha1_sd_per_C");
+    EXPECT_EQ(parameterColumn("p_Ks_free", "est"), "p_Ks_free_est");
+}
