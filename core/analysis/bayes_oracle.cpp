@@ -327,9 +327,7 @@ OracleResult bayesOracle(const MaterialParams& plant, const MaterialParams& nomi
 
     // One noiseless run of the set moved by theta; onRow(k, R_k, delta_k).
     SimulatedExperimentOptions clean = o;
-    clean.noiseR_ohm = 0;
-    clean.noiseLaser_mm = 0;
-    clean.noiseV_V = 0;
+    clean.noiseR_ohm = clean.noiseLaser_mm = clean.noiseV_V = 0;
     RunProgress progress(set);
     const auto runWire = [&](const V3& th, const std::function<void(std::size_t, double, double)>& onRow) {
         ThetaVec full = res.truth;  // R_s and the stiffness: the truth's (the oracle knows them)

@@ -69,13 +69,13 @@ TEST(CalibrationNoise, BadInputNamesTheFileAndWhatIsWrong) {
         }
         return "";
     };
-    NoiseData flat{std::vector<double>(50, 20.0), "flat.csv", "R_meas_ohm", 0};
+    NoiseData flat{std::vector<double>(50, 20.0), "flat.csv", "R_meas_ohm", 0, {}};
     const std::string m1 = message([&] { calibrateNoise(flat, 20.0); });
     EXPECT_NE(m1.find("flat.csv"), std::string::npos) << m1;
     EXPECT_NE(m1.find("constant"), std::string::npos) << m1;
-    NoiseData few{{20.0, 20.1, 19.9}, "few.csv", "R_meas_ohm", 0};
+    NoiseData few{{20.0, 20.1, 19.9}, "few.csv", "R_meas_ohm", 0, {}};
     EXPECT_NE(message([&] { calibrateNoise(few, 20.0); }).find("at least 10"), std::string::npos);
-    EXPECT_THROW(calibrateNoise(NoiseData{std::vector<double>(20, 1.0), "x", "R", 0}, 0.0), std::invalid_argument);
+    EXPECT_THROW(calibrateNoise(NoiseData{std::vector<double>(20, 1.0), "x", "R", 0, {}}, 0.0), std::invalid_argument);
     const std::string m2 = message([] {
         noiseDataFromRecording(readRecordingFromString("V_T_V,V_sma_V\n0.1,0.08\n0.05,0.08\n", "bad.csv"));
     });
