@@ -6,17 +6,19 @@
 #include "cli/arg_parser.h"
 #include "cli/cli_output.h"
 #include "cli/commands.h"
+#include "cli/estimate_job.h"
 #include "estimators/offline_run.h"
+#include "estimators/suspect_result.h"
+#include "io/recording_inputs.h"
 #include "io/recording_params.h"
 #include "io/recording_reader.h"
 #include "io/recording_writer.h"
 #include "model/material_params.h"
+#include "app_version.h"
 
 namespace sma::cli {
 
-namespace {
-
-json::Value metricsJson(const est::RunMetrics& m) {
+json::Value estimateMetricsJson(const est::RunMetrics& m) {
     json::Value j;
     auto num = [&](const char* k, double v) {
         if (std::isfinite(v)) j.set(k, v);
@@ -43,14 +45,17 @@ json::Value metricsJson(const est::RunMetrics& m) {
     return j;
 }
 
+namespace {
+
 // The columns of `estimate --out`: the inputs, the estimates, each learned parameter and its sd,
 // and the displacement references the recording has.
 std::vector<std::string> estimateColumns(const std::vector<std::string>& parameterNames, const est::EstimationInput& in) {
     std::vector<std::string> cols{"t_s",       "V_sma_V", "R_meas_ohm", "T_est_C", "sigma_est_MPa",
                                   "xi_est",    "xiS_est", "delta_est_mm", "delta_sd_mm", "R_pred_ohm",
-                                  "innov_ohm", "nis",     "P_T",        "P_sigma", "zone_est"};
-    for (const auto& n : parameterNames) cols.push_back(n + "_est");
-    for (const auto& n : parameterNames) cols.push_back(n + "_sd");  // the filter's sd of each (empty: none)
+                                  "innov_ohm", "nis_1",   "P_T_C2",     "P_sigma_MPa2", "zone_est"};
+    // The unit stays last: dTtr_C -> dTtr_est_C (io/recording_format.h, parameterColumn).
+    for (const auto& n : parameterNames) cols.push_back(parameterColumn(n, "est"));
+    for (const auto& n : parameterNames) cols.push_back(parameterColumn(n, "sd"));  // the filter's sd (empty: none)
     if (in.deltaMeas) cols.push_back("delta_meas_mm");
     if (in.deltaTrue) cols.push_back("delta_true_mm");
     return cols;
@@ -81,7 +86,7 @@ void printJsonReport(const std::string& inPath, const std::string& paramsLabel, 
     json::Array warnings;
     for (const auto& w : input.warnings) warnings.emplace_back(w);
     for (const auto& m : results) {
-        filters.set(m.filter, metricsJson(m));
+        filters.set(m.filter, estimateMetricsJson(m));
         for (const auto& w : m.warnings) warnings.emplace_back(m.filter + ": " + w);
     }
     j.set("filters", filters);
@@ -113,7 +118,9 @@ void printTable(const std::string& inPath, const std::string& paramsLabel, Syste
 
 
 void declareEstimateOptions(ArgParser& ap) {
-    ap.option("in", "rec.csv", "recording to read");
+    ap.repeatable("in", "rec.csv|dir", "recording to read; repeat it, or name a folder (its *.csv), for a batch: one "
+                                       "row per recording and filter",
+                  true);
     ap.option("filter", "name|all", "selfsense (recommended), ekf-implicit, ekf-explicit, ukf, ekf-varq, ekf-aug, "
                                     "openloop, or all",
               "selfsense");
@@ -122,46 +129,62 @@ void declareEstimateOptions(ArgParser& ap) {
     ap.option("q", "Q", "process noise of the thesis filters, Q = q I", "1e-6");
     ap.option("r", "R", "measurement variance in ohm^2 (default: the recording's noise_R_ohm squared, else "
                         "0.05^2)");
-    ap.option("out", "est.csv", "write the estimates (one filter; with --filter all, the first)");
+    ap.option("out", "est.csv", "write the estimates (one filter; with --filter all, the first); in a batch: the "
+                                "table as CSV, a row per recording and filter");
     ap.flag("regenerate-sigma", "ukf: regenerate sigma points for the measurement update");
     ap.flag("json", "print the metrics as one JSON object");
 }
 
-// What every filter of one `estimate` runs on.
-struct EstimateJob {
-    std::string inPath, paramsLabel;
-    Recording rec;
-    est::EstimationInput input;
-    MaterialParams params;
-    SystemKind system = SystemKind::Spring;
-    est::EstimatorSettings settings;
-};
+// The --out recording of one filter: a writer and the step sink that fills it.
+std::unique_ptr<RecordingWriter> openEstimateOut(const std::string& outPath, const EstimateJob& job,
+                                                 const std::string& filter, const est::Estimator& e,
+                                                 std::vector<double>& row,
+                                                 std::function<void(size_t, const est::Estimate&)>& sink) {
+    const auto pn = e.parameterNames();
+    const std::vector<std::string> cols = estimateColumns(pn, job.input);
+    RecordingInfo info;
+    info.appVersion = SMA_APP_VERSION;
+    info.params = job.paramsLabel;
+    info.system = toString(job.system);
+    info.filter = filterDescription(filter, job.settings.q, job.settings.r);
+    info.device = "offline: " + job.inPath;
+    auto writer = std::make_unique<RecordingWriter>(outPath, makeRecordingMetadata(info), cols);
+    row.resize(cols.size());
+    RecordingWriter* w = writer.get();
+    sink = [w, &row, &job, n = pn.size()](size_t k, const est::Estimate& x) {
+        w->appendRow(row.data(), fillEstimateRow(job.input, k, x, n, row));
+    };
+    return writer;
+}
 
-// The recording, its input channels and the filter's set; false (the message printed) on bad input.
-bool loadJob(const ArgParser& ap, EstimateJob& job) {
-    job.inPath = ap.get("in");
+} // namespace
+
+std::string loadEstimateJob(const std::string& inPath, const std::optional<std::string>& paramsSpec,
+                            EstimateJob& job, bool printWarnings) {
+    job.inPath = inPath;
+    std::string error;
     try {
         job.rec = readRecording(job.inPath);
         job.input = est::estimationInput(job.rec);
-        if (auto p = ap.maybe("params")) {
-            job.paramsLabel = *p;
-            job.params = loadParams(*p);
+        if (paramsSpec) {
+            job.paramsLabel = *paramsSpec;
+            job.params = loadParams(*paramsSpec);
         } else {
             job.params = paramsOfRecording(job.rec, &job.paramsLabel);
         }
         job.params.validateOrThrow(job.paramsLabel);
     } catch (const std::exception& e) {
-        for (const auto& w : job.rec.warnings) std::cerr << "warning: " << w << "\n";
-        std::cerr << "error: " << e.what() << "\n";
-        return false;
+        error = e.what();
     }
-    for (const auto& w : job.rec.warnings) std::cerr << "warning: " << w << "\n";
-    for (const auto& w : job.input.warnings) std::cerr << "warning: " << w << "\n";
-    return true;
+    if (printWarnings) {
+        for (const auto& w : job.rec.warnings) std::cerr << "warning: " << w << "\n";
+        if (error.empty())
+            for (const auto& w : job.input.warnings) std::cerr << "warning: " << w << "\n";
+    }
+    return error;
 }
 
-// --system, --q, --r and --regenerate-sigma, defaulting to what the recording says.
-void readSettings(const ArgParser& ap, EstimateJob& job) {
+void readEstimateSettings(const ArgParser& ap, EstimateJob& job) {
     try {
         if (auto s = ap.maybe("system")) job.system = parseSystemKind(*s);
         else job.system = systemOfRecording(job.rec);
@@ -176,56 +199,42 @@ void readSettings(const ArgParser& ap, EstimateJob& job) {
     settings.regenerateSigmaPoints = ap.isSet("regenerate-sigma");
 }
 
-// The --out recording of one filter: a writer and the step sink that fills it.
-std::unique_ptr<RecordingWriter> openEstimateOut(const std::string& outPath, const EstimateJob& job,
-                                                 const std::string& filter, const est::Estimator& e,
-                                                 std::vector<double>& row,
-                                                 std::function<void(size_t, const est::Estimate&)>& sink) {
-    const auto pn = e.parameterNames();
-    const std::vector<std::string> cols = estimateColumns(pn, job.input);
-    RecordingInfo info;
-    info.appVersion = SMA_APP_VERSION;
-    info.params = job.paramsLabel;
-    info.system = toString(job.system);
-    info.filter = filter + " (q " + fixed(job.settings.q, 9) + ", r " + fixed(job.settings.r, 6) + ")";
-    info.device = "offline: " + job.inPath;
-    auto writer = std::make_unique<RecordingWriter>(outPath, makeRecordingMetadata(info), cols);
-    row.resize(cols.size());
-    RecordingWriter* w = writer.get();
-    sink = [w, &row, &job, n = pn.size()](size_t k, const est::Estimate& x) {
-        w->appendRow(row.data(), fillEstimateRow(job.input, k, x, n, row));
-    };
-    return writer;
-}
-
-// One filter over the recording, with the model-adequacy monitor watching its learned parameters
-// and innovations (its warnings go into the metrics, and to stderr unless json).
-est::RunMetrics runFilter(est::Estimator& e, const EstimateJob& job, const std::string& filter,
-                          const std::function<void(size_t, const est::Estimate&)>& sink, bool json) {
+est::RunMetrics runEstimateFilter(est::Estimator& e, const EstimateJob& job, const std::string& filter,
+                                  const std::function<void(size_t, const est::Estimate&)>& sink, bool printWarnings,
+                                  const std::string& prefix) {
     est::RunMetrics m = est::runEstimatorWatched(e, job.input, job.params, sink);
-    if (!json)
-        for (const auto& w : m.warnings) std::cerr << "warning: " << filter << ": " << w << "\n";
+    for (auto& w : est::suspectResultWarnings(m)) m.warnings.push_back(std::move(w));
+    if (printWarnings)
+        for (const auto& w : m.warnings) std::cerr << "warning: " << prefix << filter << ": " << w << "\n";
     return m;
 }
 
-} // namespace
+std::vector<std::string> estimateFilterNames(const std::string& which) {
+    if (which == "all") return est::estimatorNames();
+    return {which};  // makeEstimator names an unknown one (a usage error)
+}
 
 int estimateCommand(const Args& args) {
     ArgParser ap("smasense-cli estimate",
                  "Runs a state estimator (or all of them) over a recording - measured or simulated - and\n"
                  "scores the displacement it infers from the resistance against the laser (and the truth\n"
                  "columns when the recording has them). 'openloop' is the model with no measurement: a\n"
-                 "filter that does not beat it did not help.");
+                 "filter that does not beat it did not help. Several --in, or a folder, make a batch: one\n"
+                 "table (--json one object, --out one CSV) with a row per recording and filter; a bad\n"
+                 "recording is named and skipped (exit 1 after the rest).");
     declareEstimateOptions(ap);
     if (!ap.parse(args)) return kOk;
+    const std::vector<std::string> ins = ap.all("in");
+    if (ins.size() > 1 || expandRecordingInputs(ins).batch) return estimateBatch(ap, ins);
     EstimateJob job;
-    if (!loadJob(ap, job)) return kInputError;
-    readSettings(ap, job);
+    if (const std::string error = loadEstimateJob(ins.front(), ap.maybe("params"), job, true); !error.empty()) {
+        std::cerr << "error: " << error << "\n";
+        return kInputError;
+    }
+    readEstimateSettings(ap, job);
 
-    std::vector<std::string> names;
     const std::string which = ap.get("filter");
-    if (which == "all") names = est::estimatorNames();
-    else names.push_back(which);
+    const std::vector<std::string> names = estimateFilterNames(which);
     std::vector<est::RunMetrics> results;
     for (size_t f = 0; f < names.size(); ++f) {
         std::unique_ptr<est::Estimator> e;
@@ -249,7 +258,7 @@ int estimateCommand(const Args& args) {
                 return kInputError;
             }
         }
-        results.push_back(runFilter(*e, job, names[f], sink, ap.isSet("json")));
+        results.push_back(runEstimateFilter(*e, job, names[f], sink, !ap.isSet("json")));
         if (writer) writer->close();
     }
 

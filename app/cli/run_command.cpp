@@ -18,6 +18,7 @@
 #include "app/session/stop_signals.h"
 #include "devices/rig/rig_config.h"
 #include "io/recording_reader.h"
+#include "app/session/rig_files.h"
 #include "cli/arg_parser.h"
 #include "cli/cli_output.h"
 #include "cli/commands.h"
@@ -29,7 +30,9 @@ namespace {
 
 app::SessionSettings settingsFrom(const ArgParser& ap) {
     app::SessionSettings s = app::SessionSettings::defaults();
-    const std::string rig = ap.get("rig");
+    const std::string given = ap.get("rig");
+    // "simulated" is the built-in rig; another bare name is an installed rig file (rig_files.h).
+    const std::string rig = given == "simulated" ? given : app::resolveRigFile(given);
     if (rig == "simulated") {
         s.rig.kind = app::RigChoice::Kind::Simulated;
     } else if (rig.size() > 4 && rig.substr(rig.size() - 4) == ".csv") {
@@ -89,7 +92,7 @@ void declareRunOptions(ArgParser& ap) {
         if (o.cliDefault) ap.option(o.name, o.valueName, o.help, o.cliDefault);
         else ap.option(o.name, o.valueName, o.help);
     }
-    ap.option("out", "rec.csv", "recording to write");
+    ap.required("out", "rec.csv", "recording to write");
     ap.flag("as-fast-as-possible", "simulated rig: no real-time pacing");
     ap.flag("record-truth", "simulated rig (built-in or a rig file with a simulated DAQ): record the plant's truth columns (T_true_C, sigma_true_MPa, xi_true, "
                             "xiS_true, R_true_ohm, delta_true_mm) so `estimate` can score the recording");
@@ -170,13 +173,12 @@ int runCommand(const Args& args) {
                  "Runs a live experiment without the GUI: connects to the rig, plays the waveform into\n"
                  "it, runs the filter on the streamed samples and records the measured channels and the\n"
                  "estimates (T_est_C, sigma_est_MPa, xi_est, xiS_est, delta_est_mm, delta_sd_mm, R_pred_ohm,\n"
-                 "innov_ohm, nis, P_T, P_sigma). The heating output is left at 0 V on every exit: the end\n"
+                 "innov_ohm, nis_1, P_T_C2, P_sigma_MPa2). The heating output is left at 0 V on every exit: the end\n"
                  "of the waveform, Ctrl-C / SIGTERM / SIGHUP, and any device fault (exit status 3, with the device\n"
                  "and the time). The recording's last row shows the commanded 0 V; next to it,\n"
                  "<out>.session.json holds the parameter set, waveform, filter and rig settings.");
     declareRunOptions(ap);
-    if (!ap.parse(args)) return kOk;
-    if (!ap.has("out")) throw UsageError("smasense-cli run: --out rec.csv is required\n" + ap.help());
+    if (!ap.parse(args)) return kOk;  // --out is required (parse names it)
 
     app::SessionSettings settings;
     try {
