@@ -1,7 +1,8 @@
 # core: the physics, the estimators and the file formats. Pure C++ + Eigen, never Qt.
 file(GLOB_RECURSE SMA_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 file(GLOB_RECURSE SMA_RESOURCE_FILES CONFIGURE_DEPENDS
-  ${SMA_RESOURCE_DIR}/params/*.json ${SMA_RESOURCE_DIR}/waveforms/*.json)
+  ${SMA_RESOURCE_DIR}/params/*.json ${SMA_RESOURCE_DIR}/waveforms/*.json
+  ${SMA_RESOURCE_DIR}/setpoints/*.json)
 set(SMA_EMBEDDED ${CMAKE_CURRENT_BINARY_DIR}/builtin_resources_data.cpp)
 add_custom_command(OUTPUT ${SMA_EMBEDDED}
   COMMAND ${CMAKE_COMMAND} -DSRC=${SMA_RESOURCE_DIR} -DOUT=${SMA_EMBEDDED}

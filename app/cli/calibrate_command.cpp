@@ -43,6 +43,7 @@ const char* kCalibrateUsage =
     "  temperatures   DSC transformation temperatures: zone overlap and zone algorithm (6.2)\n"
     "  wire           fit resistivities, resistance model, pre-stress, heat balance, temperatures, stiffness\n"
     "                 jointly to recordings with the laser (R and displacement), with intervals\n"
+    "  control        the displacement controller's gains on the simulated rig (docs/control.md)\n"
     "\n"
     "Run 'smasense-cli calibrate <what> --help' for the options of a workflow.\n";
 
@@ -676,6 +677,7 @@ int calibrateCommand(const Args& args) {
     if (what == "heat") return heat(rest);
     if (what == "temperatures") return temperatures(rest);
     if (what == "wire") return wire(rest);
+    if (what == "control") return calibrateControl(rest);
     throw UsageError("smasense-cli calibrate: unknown workflow '" + what + "'\n" + kCalibrateUsage);
 }
 

@@ -10,7 +10,9 @@ using Args = std::vector<std::string>;
 int simulateCommand(const Args& args);
 int paramsCommand(const Args& args);
 int estimateCommand(const Args& args);
-int calibrateCommand(const Args& args); // calibrate_command.cpp: the workflows of core/calibration
+int calibrateCommand(const Args& args);
+int calibrateControl(const Args& args);     // control_command.cpp: the controller's gains (issue 23)
+int controlTargetsCommand(const Args& args); // control_command.cpp: the controller's figures // calibrate_command.cpp: the workflows of core/calibration
 int identifiabilityCommand(const Args& args); // identifiability_command.cpp: Cramér–Rao bounds
 int bayesOracleCommand(const Args& args);     // bayes_oracle_command.cpp: exact Bayes estimate of one record
 #ifdef SMA_HAVE_SESSION

@@ -19,6 +19,7 @@ const char* kUsage =
     "  calibrate  calibration workflows: stiffness, beam-modulus, noise, q-sweep, heat, temperatures\n"
     "  identifiability  Fisher information and Cramer-Rao bounds of the selfsense parameters\n"
     "  bayes-oracle     the exact Bayes displacement estimate of one simulated recording\n"
+    "  control-targets  the displacement controller's figures on the simulated plant\n"
 #ifdef SMA_HAVE_SESSION
     "  run        run a live experiment on a rig (simulated, Arduino, replay) and record it\n"
     "  evaluate   score the estimators on a matrix of simulated wires, waveforms and seeds\n"
@@ -43,6 +44,7 @@ int main(int argc, char** argv) {
         if (cmd == "calibrate") return calibrateCommand(args);
         if (cmd == "identifiability") return identifiabilityCommand(args);
         if (cmd == "bayes-oracle") return bayesOracleCommand(args);
+        if (cmd == "control-targets") return controlTargetsCommand(args);
 #ifdef SMA_HAVE_SESSION
         if (cmd == "run") return runCommand(args);
         if (cmd == "evaluate") return evaluateCommand(args);

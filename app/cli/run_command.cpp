@@ -16,6 +16,8 @@
 #include "app/session/session_controller.h"
 #include "app/session/session_options.h"
 #include "app/session/stop_signals.h"
+#include "control/control_gains.h"
+#include "control/setpoint_profile.h"
 #include "devices/rig/rig_config.h"
 #include "io/recording_reader.h"
 #include "cli/arg_parser.h"
@@ -26,6 +28,38 @@
 namespace sma::cli {
 
 namespace {
+
+// --control displacement --setpoint W [--feedback F] [--gains FILE]; the set-point is checked
+// against the stroke the rig's limits reach here, so a profile beyond it is an input error (exit 1).
+app::ControlChoice controlFrom(const ArgParser& ap, const app::SessionSettings& s) {
+    app::ControlChoice c;
+    const auto mode = ap.maybe("control");
+    if (!mode) {
+        for (const char* o : {"setpoint", "feedback", "gains"})
+            if (ap.has(o)) throw UsageError(std::string("smasense-cli run: --") + o + " needs --control displacement");
+        return c;
+    }
+    if (*mode != "displacement")
+        throw UsageError("smasense-cli run: --control must be \"displacement\", got \"" + *mode + "\"");
+    if (!ap.has("setpoint")) throw UsageError("smasense-cli run: --control displacement needs --setpoint");
+    if (s.rig.kind == app::RigChoice::Kind::Replay)
+        throw UsageError("smasense-cli run: --control needs a rig, not a replayed recording");
+    c.enabled = true;
+    c.setpointSpec = ap.get("setpoint");
+    c.setpoint = ctrl::loadSetpoint(c.setpointSpec);
+    if (auto f = ap.maybe("feedback")) c.feedback = *f;
+    if (auto g = ap.maybe("gains")) {
+        c.gainsFile = *g;
+        c.gains = ctrl::loadGains(*g);
+    }
+    if (const auto p = c.problems(); !p.empty()) throw UsageError("smasense-cli run: " + p.front());
+    const dev::RigConfig cfg =
+        s.rig.kind == app::RigChoice::Kind::Simulated ? dev::defaultSimulatedRig() : dev::loadRigConfig(s.rig.rigFile);
+    const app::ControlRange range{cfg.limits.maxVoltage_V, cfg.conditioning.R0_ohm, cfg.limits.maxCurrent_A,
+                                  cfg.limits.maxWireTemperature_C};
+    app::makeControlLoop(c, s.params, s.system, s.filter.settings, app::controlMap(s.params, s.system, range));
+    return c;
+}
 
 app::SessionSettings settingsFrom(const ArgParser& ap) {
     app::SessionSettings s = app::SessionSettings::defaults();
@@ -81,6 +115,7 @@ app::SessionSettings settingsFrom(const ArgParser& ap) {
     s.params = loadParams(s.paramsSpec);
     s.system = systemOption(ap, "smasense-cli run");
     s.outPath = ap.get("out");
+    s.control = controlFrom(ap, s);
     return s;
 }
 
@@ -173,7 +208,9 @@ int runCommand(const Args& args) {
                  "innov_ohm, nis, P_T, P_sigma). The heating output is left at 0 V on every exit: the end\n"
                  "of the waveform, Ctrl-C / SIGTERM / SIGHUP, and any device fault (exit status 3, with the device\n"
                  "and the time). The recording's last row shows the commanded 0 V; next to it,\n"
-                 "<out>.session.json holds the parameter set, waveform, filter and rig settings.");
+                 "<out>.session.json holds the parameter set, waveform, filter and rig settings.\n"
+                 "With --control displacement --setpoint W the rig's I/O thread runs a closed loop on the\n"
+                 "displacement instead of the waveform (docs/control.md; columns delta_ref_mm, u_ctrl_V, ctrl_mode).");
     declareRunOptions(ap);
     if (!ap.parse(args)) return kOk;
     if (!ap.has("out")) throw UsageError("smasense-cli run: --out rec.csv is required\n" + ap.help());

@@ -18,6 +18,11 @@ const std::vector<std::string>& truthColumns() {
     return c;
 }
 
+const std::vector<std::string>& controlColumns() {
+    static const std::vector<std::string> c{"delta_ref_mm", "u_ctrl_V", "ctrl_mode"};
+    return c;
+}
+
 std::vector<std::string> sessionColumns(bool withTruth) {
     std::vector<std::string> c = sessionColumns();
     if (withTruth) c.insert(c.end(), truthColumns().begin(), truthColumns().end());

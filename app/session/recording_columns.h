@@ -14,6 +14,8 @@ const std::vector<std::string>& sessionColumns();
 // The simulated plant's truth columns, appended after the session columns when recorded.
 const std::vector<std::string>& truthColumns();
 std::vector<std::string> sessionColumns(bool withTruth);
+// Closed-loop control runs (issue 23): delta_ref_mm, u_ctrl_V, ctrl_mode, after all the others.
+const std::vector<std::string>& controlColumns();
 // Index of the first estimate column (T_est_C).
 inline constexpr int kFirstEstimateColumn = kMeasuredColumns + 1;
 

@@ -46,6 +46,9 @@ BuiltRig buildRig(const RigChoice& c, const SimulatedPlant& plant) {
     }
     out.maxVoltage_V = cfg.limits.maxVoltage_V;
     out.senseVoltage_V = cfg.senseVoltage_V;
+    out.R0_ohm = cfg.conditioning.R0_ohm;
+    out.maxCurrent_A = cfg.limits.maxCurrent_A;
+    out.maxWireTemperature_C = cfg.limits.maxWireTemperature_C;
     out.simulated = cfg.daqKind == dev::RigConfig::DaqKind::Simulated;
     out.rig = dev::makeRig(cfg);
     return out;

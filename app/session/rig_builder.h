@@ -18,6 +18,9 @@ struct BuiltRig {
     bool replay = false;
     double maxVoltage_V = NAN;   // the rig file's limit (NaN for a replay)
     double senseVoltage_V = 0;
+    double R0_ohm = NAN;             // the divider's reference resistor (NaN for a replay)
+    double maxCurrent_A = NAN;       // the rig file's limits, for the control loop's range
+    double maxWireTemperature_C = NAN;
     bool simulated = false;      // the DAQ is the in-process simulation (it knows the plant's truth)   // the rig's sensing floor under a playing program (0: none)
     std::string configName;      // rig file name / "simulated" / the recording
     json::Value configJson;      // the rig file as read (for the session JSON), or null

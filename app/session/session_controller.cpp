@@ -106,6 +106,7 @@ bool SessionController::isActive() const {
 
 double SessionController::duration_s() const {
     if (replay_) return NAN; // the recording decides; progress is its time
+    if (settings_.control.enabled) return settings_.control.setpoint.duration_s();
     return settings_.waveform.duration_s();
 }
 
@@ -160,11 +161,16 @@ void SessionController::start() {
     rigSimulated_ = built.simulated;
     rigConfigJson_ = built.configJson;
     rigName_ = built.configName;
+    if (const QString e = prepareControl(built); !e.isEmpty()) {
+        rig_.reset();
+        fail(tr("cannot start: %1").arg(e));
+        return;
+    }
     try {
         choosePaths();
         const RecordingMetadata md = recordingMetadata();
         const bool truth = settings_.rig.recordTruth && rigSimulated_;
-        recorder = std::make_shared<SessionRecorder>(csvPath_.toStdString(), md, truth);
+        recorder = std::make_shared<SessionRecorder>(csvPath_.toStdString(), md, truth, bool(control_));
         writeSessionJson(QStringLiteral("running"), QString(), 0);
     } catch (const std::exception& e) {
         rig_.reset();
@@ -187,6 +193,30 @@ void SessionController::start() {
     emit recordingStarted(csvPath_);
     emit message(tr("connecting to %1…").arg(r->description()));
     r->start();
+}
+
+// The control loop of a control run (none otherwise): the set's steady-state inverse inside the
+// rig's limits, the set-point checked against its stroke. Returns the problem, if any.
+QString SessionController::prepareControl(const BuiltRig& built) {
+    control_.reset();
+    if (!settings_.control.enabled) return {};
+    try {
+        ControlRange range;
+        if (std::isfinite(built.maxVoltage_V)) range.maxVoltage_V = built.maxVoltage_V;
+        if (std::isfinite(built.R0_ohm)) range.R0_ohm = built.R0_ohm;
+        if (std::isfinite(built.maxCurrent_A)) range.maxCurrent_A = built.maxCurrent_A;
+        if (std::isfinite(built.maxWireTemperature_C)) range.maxWireTemperature_C = built.maxWireTemperature_C;
+        const auto map = controlMap(settings_.params, settings_.system, range);
+        control_ = makeControlLoop(settings_.control, settings_.params, settings_.system, settings_.filter.settings, map);
+    } catch (const std::exception& e) {
+        return QString::fromStdString(e.what());
+    }
+    return {};
+}
+
+double SessionController::expectedProgramVoltage(const dev::RigSample& last) const {
+    if (control_) return std::isfinite(last.u_ctrl_V) ? last.u_ctrl_V : 0.0;
+    return settings_.waveform.voltage(waveT_);
 }
 
 // Where the run is recorded: --out's file (and <out>.session.json beside it), else a new folder
@@ -220,6 +250,7 @@ RecordingMetadata SessionController::recordingMetadata() const {
     RecordingMetadata md = makeRecordingMetadata(info);
     md.emplace_back("params_json", json::dump(settings_.params.toJson(), -1));
     if (!replay_) md.emplace_back("waveform_json", json::dump(settings_.waveform.toJson(), -1));
+    if (control_) md.emplace_back("control_json", json::dump(settings_.control.toJson(), -1));
     md.emplace_back("noise_R_ohm", [&] {
         std::ostringstream os;
         os.imbue(std::locale::classic());
@@ -282,7 +313,7 @@ void SessionController::onRigStarted() {
     if (replay_) return;
     // The rig plays the waveform on the device clock; this thread only follows it (progress,
     // the end, and what the samples should show).
-    expectVoltage(settings_.waveform.voltage(0.0));
+    expectVoltage(control_ ? 0.0 : settings_.waveform.voltage(0.0));
     // Before the rig has measured R, a waveform across the wire is delivered with the set's R at
     // its initial state (ambient, martensite).
     double R0set = NAN;
@@ -291,6 +322,14 @@ void SessionController::onRigStarted() {
         R0set = model.measuredResistance(model.initialState());
     } catch (const std::exception&) {
         // an invalid set never gets here (start() validated it); the rig then assumes its minimum R
+    }
+    if (control_) {
+        // The loop runs in the rig's I/O thread from here on, where the samples arrive.
+        addEvent(tr("control: displacement, set-point %1, feedback %2")
+                     .arg(QString::fromStdString(settings_.control.setpoint.name()),
+                          QString::fromStdString(settings_.control.feedback)));
+        rig_->playControl(control_, R0set);
+        return;
     }
     rig_->playProgram(settings_.waveform, R0set);
 }
@@ -333,7 +372,7 @@ void SessionController::onRigSamples(const dev::RigBlockPtr& block) {
         // The confirmed state must follow the request (unless a limit clamped it).
         // A waveform across the wire is checked across the wire (the rig scales its command by
         // (R + R0)/R, which moves with R); across wire + R0 against the command itself.
-        const bool acrossWire = settings_.waveform.across() == Waveform::Across::Wire;
+        const bool acrossWire = control_ || settings_.waveform.across() == Waveform::Across::Wire;
         // At the rig's sensing floor the command is the floor, whatever the waveform asks below it.
         const bool atSenseFloor = rigSenseV_ > 0 && std::abs(last.V_cmd_V - rigSenseV_) < 0.05;
         const bool off = !stats_.limited && !atSenseFloor &&
@@ -354,8 +393,8 @@ void SessionController::onRigSamples(const dev::RigBlockPtr& block) {
     emit measured(block);
 
     if (state_ == SessionState::Running && !replay_) {
-        if (waveT_ >= settings_.waveform.duration_s()) beginStop(tr("waveform complete"));
-        else expectVoltage(settings_.waveform.voltage(waveT_));
+        if (waveT_ >= duration_s()) beginStop(control_ ? tr("set-point complete") : tr("waveform complete"));
+        else expectVoltage(expectedProgramVoltage(last));
     } else if (state_ == SessionState::Stopping && !finishing_ && last.V_cmd_V == 0.0) {
         finishStop(); // the rig confirmed 0 V: this block is the last one recorded
     }
@@ -432,7 +471,7 @@ void SessionController::resume() {
     if (state_ != SessionState::Paused) return;
     setState(SessionState::Running);
     addEvent(tr("resume"));
-    expectVoltage(settings_.waveform.voltage(waveT_));
+    expectVoltage(control_ ? 0.0 : settings_.waveform.voltage(waveT_));
     rig_->holdProgram(false);
 }
 

@@ -23,6 +23,7 @@
 
 #include "app/session/estimate_block.h"
 #include "app/session/nis_monitor.h"
+#include "app/session/rig_builder.h"
 #include "app/session/session_settings.h"
 #include "app/session/session_stats.h"
 #include "devices/common/device_fault.h"
@@ -99,6 +100,10 @@ private:
     void resetRunState();
     void teardownRig();
     double rigTime() const { return rigT_; }
+    // Closed-loop control (issue 23): the loop for the rig, and what the rig should now apply
+    // across the wire (the loop's voltage at the last sample, or the waveform's).
+    QString prepareControl(const BuiltRig& built);
+    double expectedProgramVoltage(const dev::RigSample& last) const;
 
     SessionSettings settings_;
     SessionState state_ = SessionState::Idle;
@@ -129,6 +134,7 @@ private:
     SessionStats stats_;
     std::vector<std::string> parameterNames_;  // of the running estimator
     NisMonitor nis_;
+    std::shared_ptr<ctrl::ClosedLoop> control_;  // the run's loop, handed to the rig (null: a waveform run)
     std::optional<dev::DeviceFault> lastFault_;
     QElapsedTimer statsClock_;
 };

@@ -6,8 +6,18 @@
 
 namespace sma::app {
 
-SessionRecorder::SessionRecorder(const std::string& path, const RecordingMetadata& metadata, bool withTruth)
-    : writer_(path, metadata, sessionColumns(withTruth)), withTruth_(withTruth), row_(sessionColumns(withTruth).size()) {}
+namespace {
+std::vector<std::string> columns(bool withTruth, bool withControl) {
+    std::vector<std::string> c = sessionColumns(withTruth);
+    if (withControl) c.insert(c.end(), controlColumns().begin(), controlColumns().end());
+    return c;
+}
+} // namespace
+
+SessionRecorder::SessionRecorder(const std::string& path, const RecordingMetadata& metadata, bool withTruth,
+                                 bool withControl)
+    : writer_(path, metadata, columns(withTruth, withControl)), withTruth_(withTruth), withControl_(withControl),
+      row_(columns(withTruth, withControl).size()) {}
 
 void SessionRecorder::append(const dev::RigSample& s, const est::Estimate* e, bool haveSeq) {
     constexpr double nan = std::numeric_limits<double>::quiet_NaN();
@@ -32,6 +42,12 @@ void SessionRecorder::append(const dev::RigSample& s, const est::Estimate* e, bo
         const dev::PlantTruth& t = s.truth;
         const double v[] = {t.T_C, t.sigma_MPa, t.xi, t.xiS, t.R_ohm, t.delta_mm};
         for (int i = 0; i < 6; ++i) r[21 + i] = v[i];
+    }
+    if (withControl_) {
+        double* c = r + (withTruth_ ? 27 : 21);
+        c[0] = s.delta_ref_mm;
+        c[1] = s.u_ctrl_V;
+        c[2] = s.ctrl_mode;
     }
     writer_.appendRow(row_.data(), row_.size());
     lastT_ = s.t_s;

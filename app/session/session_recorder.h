@@ -20,7 +20,9 @@ class SessionRecorder {
 public:
     // Opens (creates) the file; throws std::runtime_error naming the path.
     // withTruth: the columns end with truthColumns(), filled from RigSample::truth.
-    SessionRecorder(const std::string& path, const RecordingMetadata& metadata, bool withTruth = false);
+    // withControl: then controlColumns() (delta_ref_mm, u_ctrl_V, ctrl_mode) from the RigSample.
+    SessionRecorder(const std::string& path, const RecordingMetadata& metadata, bool withTruth = false,
+                    bool withControl = false);
 
     // e == nullptr: no estimate (NaN columns); haveSeq false: NaN sample number.
     void append(const dev::RigSample& s, const est::Estimate* e, bool haveSeq = true);
@@ -43,6 +45,7 @@ public:
 private:
     RecordingWriter writer_;
     bool withTruth_;
+    bool withControl_ = false;
     std::vector<double> row_;
     double lastT_ = 0.0;
     double lastSeenT_ = 0.0;

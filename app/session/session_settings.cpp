@@ -92,6 +92,9 @@ std::vector<std::string> SessionSettings::problems() const {
     if (rig.kind == RigChoice::Kind::Replay && rig.replayFile.empty())
         out.push_back("rig.replay: no recording chosen");
     if (sessionDir.empty() && outPath.empty()) out.push_back("session_dir: no folder to record into");
+    for (const auto& e : control.problems()) out.push_back(e);
+    if (control.enabled && rig.kind == RigChoice::Kind::Replay)
+        out.push_back("control: a replayed recording cannot be controlled (choose a rig)");
     return out;
 }
 
@@ -122,6 +125,7 @@ json::Value SessionSettings::toJson() const {
     o.set("system", sma::toString(system));
     o.set("session_dir", sessionDir);
     if (!outPath.empty()) o.set("out", outPath);
+    if (control.enabled) o.set("control", control.toJson());
     return o;
 }
 
@@ -179,6 +183,7 @@ SessionSettings SessionSettings::fromJson(const json::Value& v) {
     }
     s.sessionDir = string(v, "session_dir", p, s.sessionDir);
     s.outPath = string(v, "out", p, "");
+    if (const json::Value* c = v.find("control")) s.control = ControlChoice::fromJson(*c, p + ".control");
     return s;
 }
 

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "app/session/control_choice.h"
 #include "estimators/estimator.h"
 #include "json/json_value.h"
 #include "model/material_params.h"
@@ -43,6 +44,7 @@ struct SessionSettings {
     RigChoice rig;
     Waveform waveform;
     FilterChoice filter;
+    ControlChoice control;  // closed-loop displacement control instead of the waveform (issue 23)
     // The filter's parameter set. paramsSpec is where it came from (a builtin name or a
     // file); if params differs from what that spec loads, it was edited in the GUI.
     std::string paramsSpec = "thesis-table-3.1";

@@ -60,6 +60,12 @@ struct RigSample {
     // Time into the heating program the rig plays (LiveRig::playProgram) when this sample was
     // taken; NaN when the rig plays none.
     double program_t_s = std::numeric_limits<double>::quiet_NaN();
+    // Closed-loop displacement control (LiveRig::playControl; NaN when the rig plays none): the
+    // set-point, the controller's voltage across the wire at this sample (the block's last one
+    // is applied) and ctrl::ControlMode as a number (docs/recording-format.md).
+    double delta_ref_mm = std::numeric_limits<double>::quiet_NaN();
+    double u_ctrl_V = std::numeric_limits<double>::quiet_NaN();
+    double ctrl_mode = std::numeric_limits<double>::quiet_NaN();
     PlantTruth truth;          // the simulated rig's plant state; unknown (NaN) on real hardware
 };
 

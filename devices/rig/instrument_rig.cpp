@@ -27,6 +27,7 @@ InstrumentRig::InstrumentRig(const RigConfig& config, std::unique_ptr<DaqDevice>
     connect(processor_, &RigProcessor::processed, this, &InstrumentRig::onProcessed);
     connect(processor_, &RigProcessor::limitApplied, this, &LiveRig::limitApplied);
     connect(processor_, &RigProcessor::fault, this, &InstrumentRig::onDeviceFault);
+    connect(processor_, &RigProcessor::controlEvent, this, &LiveRig::notice);
     connect(daq_, &DaqDevice::opened, this, &InstrumentRig::onDaqOpened);
     connect(daq_, &DaqDevice::fault, this, &InstrumentRig::onDeviceFault);
     connect(psu_, &PowerSupply::opened, this, &InstrumentRig::onPsuOpened);
@@ -152,6 +153,15 @@ void InstrumentRig::playProgram(const Waveform& w, double wireR_ohm) {
     }
     RigProcessor* r = processor_;
     post(r, [r, w, wireR_ohm] { r->play(w, wireR_ohm); });
+}
+
+void InstrumentRig::playControl(std::shared_ptr<ctrl::ClosedLoop> loop, double wireR_ohm) {
+    if (state_ != RigState::Running || !loop) {
+        emit limitApplied(0.0, 0.0, QStringLiteral("the rig is not running: 0 V"));
+        return;
+    }
+    RigProcessor* r = processor_;
+    post(r, [r, loop, wireR_ohm] { r->playControl(loop, wireR_ohm); });
 }
 
 void InstrumentRig::reportFilterTemperature(double T_upper_C) {

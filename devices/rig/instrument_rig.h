@@ -37,6 +37,7 @@ public slots:
     void setDriveVoltage(double V) override;
     void playProgram(const Waveform& w, double wireR_ohm = NAN) override;
     void holdProgram(bool hold) override;
+    void playControl(std::shared_ptr<ctrl::ClosedLoop> loop, double wireR_ohm = NAN) override;
     void reportFilterTemperature(double T_upper_C) override;
 
 private:

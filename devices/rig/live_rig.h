@@ -10,9 +10,11 @@
 #include <QString>
 
 #include <cmath>
+#include <memory>
 
 #include "devices/common/device_fault.h"
 #include "devices/common/sample_blocks.h"
+#include "control/closed_loop.h"
 #include "waveform/waveform.h"
 
 namespace sma::dev {
@@ -41,6 +43,15 @@ public slots:
     // parameter set's R at ambient; NaN: the rig's minWireResistance_ohm).
     virtual void playProgram(const Waveform& w, double wireR_ohm = NAN) { (void)w, (void)wireR_ohm; }
     virtual void holdProgram(bool hold) { (void)hold; } // hold: 0 V, the program time stands
+    // Closed-loop displacement control (docs/control.md) instead of a voltage program: the loop
+    // runs in the rig's I/O thread on every sample, where they arrive, and its voltage (across
+    // the wire) is applied after each block exactly like a program's, under the same limits,
+    // hold, stop and E-STOP. Its set-point's time is the program time. A rig that cannot run
+    // one (a replay) reports it through limitApplied and stays at 0 V.
+    virtual void playControl(std::shared_ptr<ctrl::ClosedLoop> loop, double wireR_ohm = NAN) {
+        (void)loop, (void)wireR_ohm;
+        emit limitApplied(0.0, 0.0, QStringLiteral("this rig cannot run closed-loop control: 0 V"));
+    }
     // The running filter's upper wire temperature (T + 2σ): the over-temperature interlock acts
     // on the higher of it and the rig's own estimate. A replay ignores it.
     virtual void reportFilterTemperature(double T_upper_C) { (void)T_upper_C; }

@@ -29,6 +29,7 @@ void RigProcessor::begin() {
     stalled_ = false;
     sensingApplied_ = false;
     program_.reset();
+    control_.reset();
     wireR_ohm_ = NAN;  // a new run may be a new wire
     requested_V_ = applied_V_ = 0.0;
 }
@@ -41,6 +42,7 @@ void RigProcessor::arm(bool watchHost) {
 
 void RigProcessor::end() {
     program_.reset();
+    control_.reset();
     armed_ = false;
     sensingApplied_ = false;
     hostTimer_.stop();
@@ -55,7 +57,7 @@ void RigProcessor::setSupply(double V) {
 
 bool RigProcessor::sensing() const {
     return config_.senseVoltage_V > 0.0 && armed_ && !stalled_ && !tempLatched_ && !limiter_.overTemperature() &&
-           program_ && !held_ && programT_s_ < program_->duration_s();
+           program_ && !held_ && programT_s_ < program_->duration_s() && !(control_ && control_->fallenBack());
 }
 
 double RigProcessor::target(double V) const { return sensing() ? std::max(V, config_.senseVoltage_V) : V; }
@@ -87,11 +89,13 @@ void RigProcessor::setRequested(double V) {
 void RigProcessor::request(double V) {
     if (!armed_) return;  // stopped meanwhile: the stop's 0 V stands
     program_.reset();
+    control_.reset();
     setRequested(V);
 }
 
 void RigProcessor::play(const Waveform& w, double wireR_ohm) {
     if (!armed_) return;
+    control_.reset();
     program_ = w;
     held_ = false;
     programT_s_ = 0.0;
@@ -101,8 +105,41 @@ void RigProcessor::play(const Waveform& w, double wireR_ohm) {
     setRequested(programVoltage());
 }
 
+void RigProcessor::playControl(std::shared_ptr<ctrl::ClosedLoop> loop, double wireR_ohm) {
+    if (!armed_ || !loop) return;
+    loop->reset();  // from the loop's last(): 0 V until its first sample
+    control_ = std::move(loop);
+    program_ = control_->setpoint();  // the program's time, hold and end
+    held_ = false;
+    programT_s_ = 0.0;
+    programLastSample_s_ = NAN;
+    if (std::isfinite(wireR_ohm) && wireR_ohm > 0) wireR_ohm_ = wireR_ohm;
+    else if (!(wireR_ohm_ > 0)) wireR_ohm_ = config_.limits.minWireResistance_ohm;
+    setRequested(programVoltage());
+}
+
+double RigProcessor::controlCeiling_V() const {
+    const double R = wireR_ohm_ > 0 ? wireR_ohm_ : config_.limits.minWireResistance_ohm;
+    return limiter_.limit(config_.limits.maxVoltage_V).V_V * R / (R + config_.conditioning.R0_ohm);
+}
+
+void RigProcessor::stepControl(RigSample& s) {
+    ctrl::ControlInput in;
+    in.t_s = s.t_s;
+    in.V_sma_V = s.V_sma_V;
+    in.R_meas_ohm = s.R_meas_ohm;
+    in.R_var_ohm2 = s.R_var_ohm2;
+    in.delta_meas_mm = s.delta_meas_mm;
+    const ctrl::ControlOutput& out = control_->step(in, programT_s_, controlCeiling_V(), held_ || stalled_);
+    s.delta_ref_mm = out.delta_ref_mm;
+    s.u_ctrl_V = out.u_V;
+    s.ctrl_mode = double(int(out.mode));
+    if (const std::string e = control_->takeEvent(); !e.empty()) emit controlEvent(QString::fromStdString(e));
+}
+
 double RigProcessor::programVoltage() const {
-    const double V = program_->voltage(programT_s_);  // 0 V from the program's end on
+    // Under control the loop's last voltage (0 V from the set-point's end on, held, fallen back).
+    const double V = control_ ? control_->last().u_V : program_->voltage(programT_s_);  // 0 V from the program's end on
     if (program_->across() == Waveform::Across::WireR0 || V <= 0.0) return V;
     // V across the wire: the supply drives wire + R0 in series (4.2), so it must give
     // V (R + R0) / R. The limiter clamps the result like any other set-point.
@@ -148,6 +185,7 @@ void RigProcessor::onRawBlock(const RawBlockPtr& block) {
             if (!held_ && std::isfinite(programLastSample_s_)) programT_s_ += s.t_s - programLastSample_s_;
             programLastSample_s_ = held_ ? NAN : s.t_s;
             s.program_t_s = programT_s_;
+            if (control_ && armed_) stepControl(s);
         }
         out->samples.push_back(s);
     }

@@ -16,6 +16,11 @@
 // its last sample is set (a zero-order hold at the block rate, as the DAQ takes one set-point
 // per block), however busy the GUI thread is.
 //
+// Closed-loop displacement control (playControl, docs/control.md) is a program too: the loop
+// (core/control/closed_loop.h) steps on every conditioned sample here, and after each block its
+// voltage goes through the same path (wire -> wire + R0, the limits, hold, end, stop, E-STOP, the
+// host-stall cut). Its health fallback is 0 V without the sensing floor.
+//
 // The sensing voltage (drive.sense_voltage_V, off by default) is a floor under the program's
 // set-point while the program plays, so the wire carries enough current for R (4.2) while it
 // cools. Safety first: it never applies when the run is not armed (stop, E-STOP and fatal faults
@@ -27,9 +32,11 @@
 #include <QTimer>
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 
+#include "control/closed_loop.h"
 #include "devices/common/device_fault.h"
 #include "devices/common/sample_blocks.h"
 #include "devices/daq/daq_device.h"
@@ -57,6 +64,9 @@ public:
     void request(double V);        // the session's set-point across wire + R0; ends a program
     // The heating program, from time 0 at the next sample; wireR_ohm: LiveRig::playProgram.
     void play(const Waveform& w, double wireR_ohm = NAN);
+    // Closed-loop control as the program (LiveRig::playControl): the loop's set-point gives the
+    // program's time and end; its voltage across the wire replaces the waveform's.
+    void playControl(std::shared_ptr<ctrl::ClosedLoop> loop, double wireR_ohm = NAN);
     void hold(bool hold);          // hold: 0 V and the program time stands; release: it goes on
     void acknowledged(std::uint64_t seq);
     // The running filter's T + 2σ (LiveRig::reportFilterTemperature): the interlock acts on the
@@ -67,6 +77,7 @@ signals:
     void processed(sma::dev::RigBlockPtr block);
     void limitApplied(double requested_V, double applied_V, QString reason);
     void fault(sma::dev::DeviceFault fault);
+    void controlEvent(QString text);  // the control loop fell back to 0 V (and why)
 
 private:
     void onRawBlock(const RawBlockPtr& block);
@@ -79,6 +90,8 @@ private:
     bool updateTemperatureLatch();  // true when the latch changed (and the set-point with it)
     double programVoltage() const;  // the program's set-point across wire + R0 now
     void trackResistance(double R_meas_ohm);
+    void stepControl(RigSample& s);      // one sample through the control loop
+    double controlCeiling_V() const;     // the most the limits allow now, across the wire
 
     RigConfig config_;
     DaqDevice* daq_;
@@ -96,6 +109,7 @@ private:
     bool haveT0_ = false;
     double t0_s_ = 0.0, lastT_s_ = 0.0;
     std::optional<Waveform> program_;
+    std::shared_ptr<ctrl::ClosedLoop> control_;  // with program_ = its set-point: closed-loop control
     bool held_ = false;
     // The wire's R for delivering a program across the wire: the measured R smoothed over a few
     // samples (the ratio (R + R0)/R moves 1 % for a 1 Ω error at 20 Ω), held while it cannot be

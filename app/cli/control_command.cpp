@@ -1,0 +1,136 @@
+// smasense-cli calibrate control and smasense-cli control-targets: the displacement controller
+// (core/control, docs/control.md) tuned and scored against the plant simulator, without the GUI
+// or a rig: tuned on some seeds, reported on others.
+#include <cstdio>
+#include <iostream>
+#include <stdexcept>
+
+#include "cli/arg_parser.h"
+#include "cli/cli_output.h"
+#include "cli/commands.h"
+#include "control/closed_loop_simulation.h"
+#include "control/gain_tuning.h"
+#include "control/setpoint_profile.h"
+#include "control/steady_state_map.h"
+#include "model/material_params.h"
+#include "model/wire_deviation.h"
+
+namespace sma::cli {
+
+namespace {
+ctrl::Feedback feedbackOption(const std::string& f, const std::string& cmd) {
+    if (f == "selfsense") return ctrl::Feedback::Estimate;
+    if (f == "laser") return ctrl::Feedback::Laser;
+    if (f == "none") return ctrl::Feedback::None;
+    throw UsageError(cmd + ": --feedback must be selfsense, laser or none");
+}
+
+void printFigures(const char* label, const ctrl::TrackingFigures& f) {
+    std::printf("  %-22s rms %.4f mm  overshoot %.4f mm  settle %6.2f s  max u %.2f V\n", label, f.rms_mm,
+                f.overshoot_mm, f.settle_s, f.maxU_V);
+}
+void writeTrace(const std::string& path, const MaterialParams& p, SystemKind system, const ctrl::SteadyStateMap& map,
+                const ctrl::ControlGains& g, const ctrl::ClosedLoopSimOptions& o) {
+    const Waveform sp = ctrl::loadSetpoint("setpoint-steps").resolve(map.stroke_mm());
+    const auto rows = simulateClosedLoop(p, system, {}, sp, g, ctrl::Feedback::Estimate, o);
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    if (!f) throw std::runtime_error(path + ": cannot write the trace");
+    std::fprintf(f, "t_s,delta_ref_mm,delta_true_mm,delta_est_mm,u_ctrl_V,T_true_C,ctrl_mode\n");
+    for (const auto& r : rows)
+        std::fprintf(f, "%.2f,%.5f,%.5f,%.5f,%.4f,%.3f,%d\n", r.t_s, r.delta_ref_mm, r.delta_true_mm, r.delta_fb_mm,
+                     r.u_V, r.T_true_C, int(r.mode));
+    std::fclose(f);
+}
+} // namespace
+
+int calibrateControl(const Args& args) {
+    const std::string cmd = "smasense-cli calibrate control";
+    ArgParser ap(cmd,
+                 "Tunes the displacement controller's gains (Kp, Ki, Kd; docs/control.md) on the simulated\n"
+                 "rig for a parameter set: Nelder-Mead over a step-response cost of the setpoint-steps profile\n"
+                 "on the matched wire, on the tuning seeds; prints the figures on other seeds and writes a\n"
+                 "gains file for `smasense-cli run --control displacement --gains FILE`.");
+    ap.option("params", "file|builtin", "the parameter set", "thesis-table-3.1");
+    ap.option("system", "spring|beam", "bias system", "spring");
+    ap.option("feedback", "selfsense|laser", "the feedback to tune for", "selfsense");
+    ap.option("gains", "FILE", "start from these gains (default: the built-in ones)");
+    ap.option("evaluations", "N", "most closed-loop runs per tuning seed", "60");
+    ap.option("out", "gains.json", "the gains file to write");
+    if (!ap.parse(args)) return kOk;
+    if (!ap.has("out")) throw UsageError(cmd + ": --out gains.json is required\n" + ap.help());
+    const MaterialParams p = loadParams(ap.get("params"));
+    ctrl::GainTuningOptions o;
+    o.feedback = feedbackOption(ap.get("feedback"), cmd);
+    if (o.feedback == ctrl::Feedback::None) throw UsageError(cmd + ": feedback none has no gains to tune");
+    if (auto g = ap.maybe("gains")) o.start = ctrl::loadGains(*g);
+    o.maxEvaluations = int(ap.integer("evaluations"));
+    if (o.maxEvaluations < 4 || o.maxEvaluations > 2000) throw UsageError(cmd + ": --evaluations must be in [4, 2000]");
+    const SystemKind system = systemOption(ap, cmd);
+    const ctrl::GainTuningResult r = ctrl::tuneGains(p, system, o, [](int n, double c) {
+        std::fprintf(stderr, "\r  run %3d  cost %.5f", n, c);
+    });
+    std::fprintf(stderr, "\n");
+    ctrl::saveGains(ap.get("out"), r.gains);
+    std::printf("gains: Kp %.4g V/mm  Ki %.4g V/(mm s)  Kd %.4g V s/mm  (%d runs, cost %.5f)\n", r.gains.Kp_V_per_mm,
+                r.gains.Ki_V_per_mm_s, r.gains.Kd_V_s_per_mm, r.evaluations, r.cost);
+    printFigures("tuning seeds (mean)", r.tuned);
+    for (std::size_t i = 0; i < r.report.size(); ++i)
+        printFigures(("report seed " + std::to_string(o.reportSeeds[i])).c_str(), r.report[i]);
+    std::printf("written: %s\n", ap.get("out").c_str());
+    return kOk;
+}
+
+int controlTargetsCommand(const Args& args) {
+    const std::string cmd = "smasense-cli control-targets";
+    ArgParser ap(cmd,
+                 "The displacement controller's targets (issue 23, docs/control.md): the closed loop against the\n"
+                 "plant simulator (100 Hz, R noise 0.05 ohm, laser 3 um, one set-point per 5-sample block) on\n"
+                 "wires matched and off the set, for setpoint-steps and setpoint-sine-0.05Hz, with feedback\n"
+                 "selfsense, laser and none. Errors are of the TRUE displacement against the set-point.");
+    ap.option("params", "file|builtin", "the parameter set", "thesis-table-3.1");
+    ap.option("system", "spring|beam", "bias system", "spring");
+    ap.option("gains", "FILE", "the gains (default: the built-in ones)");
+    ap.option("seed", "N", "noise seed (not one calibrate control tunes on)", "21");
+    ap.option("trace", "FILE", "also write the matched wire's setpoint-steps run with selfsense feedback as CSV");
+    if (!ap.parse(args)) return kOk;
+    const MaterialParams p = loadParams(ap.get("params"));
+    const SystemKind system = systemOption(ap, cmd);
+    ctrl::ControlGains g;
+    if (auto f = ap.maybe("gains")) g = ctrl::loadGains(*f);
+    ctrl::ClosedLoopSimOptions o;
+    o.seed = std::uint64_t(ap.integer("seed"));
+    const ctrl::SteadyStateMap map(SmaModel(p, system), ctrl::SteadyStateOptions{o.maxVoltage_V, o.maxTemperature_C});
+    struct Wire {
+        const char* name;
+        ModelAdjust d;
+    };
+    const Wire wires[] = {{"matched", {}},
+                          {"h x0.9", {0.9, 1, 0, 0, 1}},
+                          {"h x1.3", {1.3, 1, 0, 0, 1}},
+                          {"Cv x0.9", {1, 0.9, 0, 0, 1}},
+                          {"+5 C", {1, 1, 5, 0, 1}},
+                          {"stiffness x1.05", {1, 1, 0, 0, 1.05}}};
+    std::printf("%s, %s, stroke %.3f mm, seed %llu\n", p.name.c_str(), toString(system), map.stroke_mm(),
+                static_cast<unsigned long long>(o.seed));
+    if (auto tr = ap.maybe("trace")) writeTrace(*tr, p, system, map, g, o);
+    std::printf("%-16s %-22s %-9s %9s %9s %8s %9s\n", "wire", "profile", "feedback", "rms_mm", "overshoot", "settle_s",
+                "vs_none");
+    for (const char* prof : {"setpoint-steps", "setpoint-sine-0.05Hz"}) {
+        const bool steps = std::string(prof) == "setpoint-steps";
+        const Waveform sp = ctrl::loadSetpoint(prof).resolve(map.stroke_mm());
+        for (const Wire& w : wires) {
+            double none = NAN;
+            ctrl::TrackingFigures fs[3];
+            const ctrl::Feedback fbs[3] = {ctrl::Feedback::None, ctrl::Feedback::Laser, ctrl::Feedback::Estimate};
+            for (int i = 0; i < 3; ++i) fs[i] = ctrl::trackingFigures(simulateClosedLoop(p, system, w.d, sp, g, fbs[i], o), steps);
+            none = fs[0].rms_mm;
+            const char* names[3] = {"none", "laser", "selfsense"};
+            for (int i = 0; i < 3; ++i)
+                std::printf("%-16s %-22s %-9s %9.4f %9.4f %8.2f %9.1f\n", w.name, prof, names[i], fs[i].rms_mm,
+                            fs[i].overshoot_mm, fs[i].settle_s, none / fs[i].rms_mm);
+        }
+    }
+    return kOk;
+}
+
+} // namespace sma::cli

@@ -1,0 +1,101 @@
+#include "control/closed_loop.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace sma::ctrl {
+
+const char* toString(ControlMode m) {
+    switch (m) {
+    case ControlMode::Closed: return "closed";
+    case ControlMode::OpenLoop: return "open-loop";
+    case ControlMode::Fallback: return "fallback";
+    case ControlMode::Held: return "held";
+    case ControlMode::Ended: return "ended";
+    }
+    return "?";
+}
+
+ClosedLoop::ClosedLoop(Waveform setpoint_mm, std::shared_ptr<const SteadyStateMap> map, const ControlGains& gains,
+                       Feedback feedback, std::unique_ptr<est::Estimator> estimator)
+    : setpoint_(std::move(setpoint_mm)), map_(std::move(map)), gains_(gains), feedback_(feedback),
+      est_(std::move(estimator)), pid_(gains), health_(gains.bandLimit_mm, gains.unhealthyFor_s) {
+    if (!map_) throw std::invalid_argument("closed loop: no steady-state map");
+    if (feedback_ == Feedback::Estimate && !est_) throw std::invalid_argument("closed loop: feedback from an estimate needs an estimator");
+    reset();
+}
+
+void ClosedLoop::reset() {
+    pid_.reset();
+    health_.reset();
+    if (est_) est_->reset();
+    out_ = ControlOutput{};
+    haveEstimate_ = fallback_ = false;
+    rising_ = true;
+    refF_ = NAN;
+    lastT_ = NAN;
+    event_.clear();
+}
+
+// The steady voltage for delta_ref on the branch the set-point is moving along: the heating
+// branch while it rises, the cooling branch while it falls (the hysteresis of 2.6 makes them
+// ~1 V apart on the spring), the last one while it stands.
+double ClosedLoop::feedForward(double t_s, double ref_mm) {
+    const double now = setpoint_.voltage(t_s), before = setpoint_.voltage(std::max(0.0, t_s - 0.2));
+    if (now > before + 1e-4) rising_ = true;
+    else if (now < before - 1e-4) rising_ = false;
+    return map_->voltageFor(ref_mm, rising_);
+}
+
+// The set-point under the rate limit, from the displacement at the start (0) so the first level
+// is approached like every other one.
+double ClosedLoop::filteredReference(double ref_mm, double dt_s) {
+    if (!std::isfinite(refF_)) refF_ = 0.0;
+    const double rate = gains_.referenceRate_mm_per_s;
+    if (!(rate > 0)) return refF_ = ref_mm;
+    if (dt_s > 0) refF_ += std::clamp(ref_mm - refF_, -rate * dt_s, rate * dt_s);
+    return refF_;
+}
+
+const ControlOutput& ClosedLoop::step(const ControlInput& in, double programT_s, double uMax_V, bool held) {
+    const double dt = std::isfinite(lastT_) ? in.t_s - lastT_ : 0.0;
+    lastT_ = in.t_s;
+    if (est_) {
+        estimate_ = &est_->step(est::Sample{in.t_s, in.V_sma_V, in.R_meas_ohm, in.R_var_ohm2});
+        haveEstimate_ = true;
+        if (feedback_ == Feedback::Estimate && !fallback_ &&
+            health_.update(*estimate_, std::isfinite(in.R_meas_ohm))) {
+            fallback_ = true;
+            event_ = "control: the estimate is unhealthy (" + health_.reason() +
+                     "): heating at 0 V for the rest of the run";
+        }
+    }
+    out_.delta_ref_mm = setpoint_.voltage(programT_s);
+    out_.delta_fb_mm = feedback_ == Feedback::Estimate ? (haveEstimate_ ? estimate_->delta_mm : NAN)
+                       : feedback_ == Feedback::Laser  ? in.delta_meas_mm
+                                                       : NAN;
+    if (fallback_ || held || !(programT_s < setpoint_.duration_s())) {
+        out_.mode = fallback_ ? ControlMode::Fallback : held ? ControlMode::Held : ControlMode::Ended;
+        out_.u_V = 0.0;
+        pid_.freeze();
+        return out_;
+    }
+    const double ref = filteredReference(out_.delta_ref_mm, dt);
+    const double uff = feedForward(programT_s, ref);
+    if (feedback_ == Feedback::None) {
+        out_.mode = ControlMode::OpenLoop;
+        out_.u_V = std::clamp(uff, 0.0, std::max(0.0, uMax_V));
+        return out_;
+    }
+    out_.mode = ControlMode::Closed;
+    out_.u_V = pid_.update(dt, ref, out_.delta_fb_mm, uff, uMax_V);
+    return out_;
+}
+
+std::string ClosedLoop::takeEvent() {
+    std::string e;
+    e.swap(event_);
+    return e;
+}
+
+} // namespace sma::ctrl

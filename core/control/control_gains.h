@@ -1,0 +1,37 @@
+#pragma once
+// The displacement controller's tuning (docs/control.md): PID gains on the displacement error
+// in volts per mm, the derivative filter, the anti-windup tracking time, the weight of the
+// steady-state feed-forward and the health limits under which the loop falls back to 0 V.
+// A gains file is this value as JSON (`smasense-cli calibrate control` writes one).
+#include <string>
+
+#include "json/json_value.h"
+
+namespace sma::ctrl {
+
+struct ControlGains {
+    double Kp_V_per_mm = 0.4;     // proportional gain
+    double Ki_V_per_mm_s = 0.8;   // integral gain
+    double Kd_V_s_per_mm = 0.0;   // derivative gain (on the measured displacement, no set-point kick)
+    double derivativeTau_s = 0.1; // first-order filter on the derivative
+    double trackingTau_s = 0.5;   // back-calculation anti-windup: the integrator follows the clamp in Tt
+    double feedForward = 1.0;     // 0..1: weight of the steady-state inverse u_ff(delta_ref)
+    // The set-point is followed at most this fast (0: at once): a heat-only actuator with
+    // hysteresis cannot take back an overshoot quickly, so it approaches a new level on a ramp
+    // (the sine's 0.31 mm/s passes unchanged).
+    double referenceRate_mm_per_s = 0.5;
+    double bandLimit_mm = 1.0;    // health: the 2 sigma band (4 delta_sd) wider than this falls back to 0 V
+    double unhealthyFor_s = 2.0;  // health: NIS "high" or the band too wide for longer than this
+
+    json::Value toJson() const;
+    // Throws std::invalid_argument naming the field and the value ("gains.Kp_V_per_mm: ...").
+    static ControlGains fromJson(const json::Value& v, const std::string& where = "gains");
+    // Every problem, each naming the field; empty when usable.
+    std::vector<std::string> problems() const;
+};
+
+// Reads a gains file; errors name the file and the field.
+ControlGains loadGains(const std::string& path);
+void saveGains(const std::string& path, const ControlGains& g);
+
+} // namespace sma::ctrl

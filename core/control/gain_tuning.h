@@ -1,0 +1,39 @@
+#pragma once
+// Finds the controller's gains on the simulated plant for a parameter set (issue 23,
+// `smasense-cli calibrate control`): a Nelder-Mead search (calibration/nelder_mead.h) over
+// log Kp, log Ki and log Kd, each candidate run in closed loop on the matched wire through the
+// steps profile (1/4, 1/2, 3/4 of the stroke) on the tuning seeds, scored by a step-response
+// cost: the mean squared error after each step settled, the overshoot squared (x10), and the
+// slowest 2 % settling time (x1e-3 mm^2/s, so it breaks ties). The search never sees the
+// reporting seeds: the figures it returns are from those.
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "control/closed_loop_simulation.h"
+#include "control/control_gains.h"
+
+namespace sma::ctrl {
+
+struct GainTuningOptions {
+    std::vector<std::uint64_t> tuneSeeds{1, 2};
+    std::vector<std::uint64_t> reportSeeds{11, 12, 13};
+    Feedback feedback = Feedback::Estimate;
+    ClosedLoopSimOptions sim;
+    int maxEvaluations = 80;
+    ControlGains start;
+};
+
+struct GainTuningResult {
+    ControlGains gains;
+    double cost = 0;
+    int evaluations = 0;
+    TrackingFigures tuned;               // mean over the tuning seeds
+    std::vector<TrackingFigures> report; // one per reporting seed
+};
+
+double stepResponseCost(const TrackingFigures& f);
+GainTuningResult tuneGains(const MaterialParams& p, SystemKind system, const GainTuningOptions& o,
+                           const std::function<void(int evaluation, double cost)>& progress = {});
+
+} // namespace sma::ctrl

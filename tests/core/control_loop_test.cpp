@@ -1,0 +1,168 @@
+// The displacement controller in core (issue 23): the heat-only PID's limits and anti-windup,
+// the steady-state inverse, the set-point profiles, the health fallback, and a step on a
+// matched wire against the plant simulator.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "control/closed_loop.h"
+#include "control/closed_loop_simulation.h"
+#include "control/control_gains.h"
+#include "control/heat_only_pid.h"
+#include "control/setpoint_profile.h"
+#include "control/steady_state_map.h"
+#include "model/material_params.h"
+
+using namespace sma;
+using namespace sma::ctrl;
+
+namespace {
+const SteadyStateMap& springMap() {
+    static const SteadyStateMap m(SmaModel(loadParams("thesis-table-3.1"), SystemKind::Spring), SteadyStateOptions{7.0});
+    return m;
+}
+} // namespace
+
+TEST(HeatOnlyPid, NeverLeavesZeroToUmaxAndDoesNotWindUp) {
+    ControlGains g;
+    g.Kp_V_per_mm = 5;
+    g.Ki_V_per_mm_s = 20;
+    g.Kd_V_s_per_mm = 1;
+    HeatOnlyPid pid(g);
+    double u = 0;
+    // Far above the set-point for 30 s: pinned at 0 V, never below.
+    for (int k = 0; k < 3000; ++k) {
+        u = pid.update(0.01, 0.0, 3.0 + 0.1 * std::sin(k * 0.3), 1.0, 6.0);
+        ASSERT_GE(u, 0.0);
+        ASSERT_LE(u, 6.0);
+    }
+    EXPECT_EQ(u, 0.0);
+    // Far below it: pinned at u_max, never above; the integrator stays within the range.
+    for (int k = 0; k < 3000; ++k) {
+        u = pid.update(0.01, 3.0, 0.0, 1.0, 6.0);
+        ASSERT_LE(u, 6.0);
+    }
+    EXPECT_EQ(u, 6.0);
+    EXPECT_LE(pid.integral_V(), 6.0);
+    // The error changes sign: the output leaves the ceiling within a few samples (no windup).
+    int k = 0;
+    for (; k < 100 && u >= 6.0; ++k) u = pid.update(0.01, 3.0, 3.2, 1.0, 6.0);
+    EXPECT_LT(k, 10);
+    // A ceiling that drops (a current limit) is obeyed at once.
+    EXPECT_LE(pid.update(0.01, 3.0, 0.0, 1.0, 2.5), 2.5);
+    EXPECT_EQ(pid.update(0.01, 3.0, 0.0, 1.0, NAN), 0.0);
+}
+
+TEST(SteadyStateMap, InvertsBothBranchesAndKnowsTheStroke) {
+    const SteadyStateMap& m = springMap();
+    EXPECT_GT(m.stroke_mm(), 3.0);
+    EXPECT_LT(m.stroke_mm(), 4.5);
+    for (double d : {0.5, 1.0, 2.0, 3.0}) {
+        const double Vh = m.voltageFor(d, true), Vc = m.voltageFor(d, false);
+        EXPECT_NEAR(m.displacementAt(Vh, true), d, 0.05) << d;
+        EXPECT_NEAR(m.displacementAt(Vc, false), d, 0.05) << d;
+        EXPECT_GT(Vh, Vc + 0.3) << "the hysteresis: heating needs more than holding on the way down, at " << d;
+    }
+    EXPECT_LE(m.voltageFor(100.0, true), m.topVoltage_V());
+}
+
+TEST(SetpointProfile, BuiltinsResolveOnTheStrokeAndAreValidated) {
+    EXPECT_EQ(builtinSetpointNames(),
+              (std::vector<std::string>{"setpoint-sine-0.05Hz", "setpoint-staircase", "setpoint-steps"}));
+    const SetpointProfile steps = loadSetpoint("setpoint-steps");
+    const Waveform w = steps.resolve(4.0);
+    EXPECT_DOUBLE_EQ(w.voltage(10.0), 1.0);
+    EXPECT_DOUBLE_EQ(w.voltage(30.0), 2.0);
+    EXPECT_DOUBLE_EQ(w.voltage(50.0), 3.0);
+    EXPECT_TRUE(steps.problems(4.0).empty());
+    const Waveform sine = loadSetpoint("setpoint-sine-0.05Hz").resolve(4.0);
+    EXPECT_NEAR(sine.voltage(5.0), 3.0, 1e-9);  // mid-stroke + 1 mm
+    // In mm beyond the stroke: named with its value and time.
+    json::Value v = json::parse(R"({"type":"constant","name":"far","level_mm":5,"duration_s":10})");
+    const auto p = SetpointProfile::fromJson(v).problems(3.8);
+    ASSERT_EQ(p.size(), 1u);
+    EXPECT_NE(p[0].find("far"), std::string::npos);
+    EXPECT_NE(p[0].find("beyond the reachable stroke of 3.8 mm"), std::string::npos) << p[0];
+    // Volts are not displacements.
+    EXPECT_THROW(SetpointProfile::fromJson(json::parse(R"({"type":"constant","level_V":5,"duration_s":10})")),
+                 WaveformError);
+    EXPECT_THROW(loadSetpoint("nope"), WaveformError);
+}
+
+TEST(ControlGains, RoundTripAndNamedErrors) {
+    ControlGains g;
+    g.Kp_V_per_mm = 1.25;
+    EXPECT_EQ(ControlGains::fromJson(g.toJson()).Kp_V_per_mm, 1.25);
+    try {
+        ControlGains::fromJson(json::parse(R"({"Kp_V_per_mm": -1})"), "g.json");
+        FAIL();
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("g.json.Kp_V_per_mm (-1)"), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(ControlGains::fromJson(json::parse(R"({"Kq": 1})")), std::invalid_argument);
+}
+
+TEST(ClosedLoopSim, StepOnAMatchedSpringWireSettles) {
+    const MaterialParams p = loadParams("thesis-table-3.1");
+    const Waveform sp = loadSetpoint("setpoint-steps").resolve(springMap().stroke_mm());
+    ClosedLoopSimOptions o;
+    const auto rows = simulateClosedLoop(p, SystemKind::Spring, {}, sp, ControlGains{}, Feedback::Estimate, o);
+    const TrackingFigures f = trackingFigures(rows, true);
+    std::printf("selfsense: rms %.4f mm, overshoot %.4f mm, settle %.2f s, max u %.2f V\n", f.rms_mm, f.overshoot_mm,
+                f.settle_s, f.maxU_V);
+    const auto lz = simulateClosedLoop(p, SystemKind::Spring, {}, sp, ControlGains{}, Feedback::Laser, o);
+    const TrackingFigures fl = trackingFigures(lz, true);
+    std::printf("laser: rms %.4f mm, overshoot %.4f mm, settle %.2f s\n", fl.rms_mm, fl.overshoot_mm, fl.settle_s);
+    EXPECT_TRUE(std::isfinite(f.settle_s));
+    EXPECT_LE(f.rms_mm, 0.05);
+    EXPECT_LE(f.maxU_V, o.maxVoltage_V);
+}
+
+namespace {
+// An estimator whose innovations turn inconsistent at t = 5 s (NIS 20: the model no longer fits).
+class TurningBad : public est::Estimator {
+public:
+    std::string name() const override { return "turning-bad"; }
+    void reset() override {}
+    const est::Estimate& step(const est::Sample& s) override {
+        e_.t_s = s.t_s;
+        e_.delta_mm = 1.0;
+        e_.delta_sd_mm = 0.01;
+        e_.nis = s.t_s < 5.0 ? 1.0 : 20.0;
+        return e_;
+    }
+
+private:
+    est::Estimate e_;
+};
+} // namespace
+
+TEST(ClosedLoop, AnUnhealthyEstimateFallsBackToZeroVoltsWithinTwoPointOneSeconds) {
+    auto map = std::make_shared<const SteadyStateMap>(springMap());
+    ClosedLoop loop(Waveform::constant(2.0, 30.0), map, ControlGains{}, Feedback::Estimate, std::make_unique<TurningBad>());
+    double highSince = NAN, zeroAt = NAN;
+    ControlHealth probe(1.0, 2.0);  // the same rule, to see when NIS first reads "high"
+    for (int k = 0; k < 2000; ++k) {
+        const double t = k * 0.01;
+        ControlInput in{t, 5.0, 20.0, NAN, 0.0};
+        const ControlOutput& out = loop.step(in, t, 7.0);
+        est::Estimate e;
+        e.t_s = t;
+        e.nis = t < 5.0 ? 1.0 : 20.0;
+        e.delta_sd_mm = 0.01;
+        probe.update(e, true);
+        if (std::isnan(highSince) && probe.nisHigh()) highSince = t;
+        if (std::isnan(zeroAt) && out.u_V == 0.0) zeroAt = t;
+        if (std::isfinite(zeroAt)) {
+            ASSERT_EQ(out.u_V, 0.0) << "it holds 0 V once fallen back, t = " << t;
+        }
+    }
+    ASSERT_TRUE(std::isfinite(highSince));
+    ASSERT_TRUE(std::isfinite(zeroAt));
+    EXPECT_GT(zeroAt - highSince, 1.9);
+    EXPECT_LE(zeroAt - highSince, 2.1);
+    EXPECT_EQ(loop.last().mode, ControlMode::Fallback);
+    const std::string ev = loop.takeEvent();
+    EXPECT_NE(ev.find("NIS high"), std::string::npos) << ev;
+    EXPECT_TRUE(loop.takeEvent().empty()) << "reported once";
+}
