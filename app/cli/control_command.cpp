@@ -126,8 +126,8 @@ int controlTargetsCommand(const Args& args) {
             none = fs[0].rms_mm;
             const char* names[3] = {"none", "laser", "selfsense"};
             for (int i = 0; i < 3; ++i)
-                std::printf("%-16s %-22s %-9s %9.4f %9.4f %8.2f %9.1f\n", w.name, prof, names[i], fs[i].rms_mm,
-                            fs[i].overshoot_mm, fs[i].settle_s, none / fs[i].rms_mm);
+                std::printf("%-16s %-22s %-9s %9.4f %9.4f %8.2f %9.1f%s\n", w.name, prof, names[i], fs[i].rms_mm,
+                            fs[i].overshoot_mm, fs[i].settle_s, none / fs[i].rms_mm, fs[i].fellBack ? "  fallback" : "");
         }
     }
     return kOk;

@@ -20,6 +20,7 @@
 #include "app/gui/analysis_panel.h"
 #include "app/gui/calibration/calibration_panel.h"
 #include "app/gui/devices_panel.h"
+#include "app/gui/control_panel.h"
 #include "app/gui/filter_panel.h"
 #include "app/gui/live_data.h"
 #include "app/gui/live_views.h"
@@ -58,6 +59,12 @@ MainWindow::MainWindow(const QString& preferencesFile, QWidget* parent)
 
     connect(&clock_, &ui::FrameClock::frame, views_, &LiveViews::refresh);
     connect(&clock_, &ui::FrameClock::frame, stateViews_, &StateViews::refresh);
+    connect(&clock_, &ui::FrameClock::frame, control_, &ControlPanel::refresh);
+    connect(&session_, &app::SessionController::measured, control_, &ControlPanel::addMeasured);
+    connect(control_, &ControlPanel::startRequested, this, [this] {
+        const QString e = startRun();
+        if (!e.isEmpty()) showStatus(e, 10000);
+    });
     clock_.start();
 
     resize(1800, 1050);
@@ -81,6 +88,8 @@ void MainWindow::buildDocks() {
     setupTabs_->addTab(designer_, tr("Waveform"));
     setupTabs_->addTab(filter_, tr("Filter"));
     setupTabs_->addTab(params_, tr("Parameters"));
+    control_ = new ControlPanel(&data_->estimates(), ecol::delta, setupTabs_);
+    setupTabs_->addTab(control_, tr("Control"));
     setupDock_ = new QDockWidget(tr("Setup"), this);
     setupDock_->setObjectName(QStringLiteral("setupDock"));
     setupDock_->setWidget(setupTabs_);
@@ -343,6 +352,9 @@ std::optional<app::SessionSettings> MainWindow::collectSettings(QStringList* pro
     s.paramsSpec = paramsSpec_.toStdString();
     s.sessionDir = devices_->sessionDir().toStdString();
     s.outPath.clear();
+    QString cerr;
+    if (auto c = control_->choice(&cerr)) s.control = *c;
+    else errs << cerr;
     for (const auto& p : s.problems())
         if (!errs.join(QString()).contains(QString::fromStdString(p))) errs << QString::fromStdString(p);
     if (problems) *problems = errs;
@@ -357,6 +369,7 @@ void MainWindow::applySettings(const app::SessionSettings& s) {
     filter_->setChoice(s.filter);
     filter_->setSystem(s.system);
     params_->setParams(s.params);
+    control_->setChoice(s.control);
     paramsSpec_ = QString::fromStdString(s.paramsSpec);
     session_.configure(s);
     updateRigLimit();
@@ -372,6 +385,7 @@ QString MainWindow::startRun() {
     player_.close();
     replayDock_->hide();
     data_->clear();
+    control_->clear();
     views_->followAll();
     views_->resetExpand();
     stateViews_->followLive();
@@ -544,7 +558,8 @@ void MainWindow::offerCalibratedParams(const QString& path) {
 const QStringList& MainWindow::viewNames() {
     static const QStringList names{QStringLiteral("plots"),      QStringLiteral("phase"),    QStringLiteral("hysteresis"),
                                    QStringLiteral("waveform"),   QStringLiteral("parameters"), QStringLiteral("analysis"),
-                                   QStringLiteral("rig"),        QStringLiteral("filter"),   QStringLiteral("replay")};
+                                   QStringLiteral("rig"),        QStringLiteral("filter"),   QStringLiteral("replay"),
+                                   QStringLiteral("control")};
     return names;
 }
 
@@ -558,6 +573,9 @@ void MainWindow::showView(const QString& name) {
         setupTabs_->setCurrentIndex(name == QLatin1String("rig") ? 0 : name == QLatin1String("waveform") ? 1
                                     : name == QLatin1String("filter")                                   ? 2
                                                                                                         : 3);
+    } else if (name == QLatin1String("control")) {
+        setupDock_->show();
+        setupTabs_->setCurrentWidget(control_);
     } else if (name == QLatin1String("analysis")) {
         analysisDock_->show();
         analysisDock_->raise();
@@ -573,7 +591,7 @@ QWidget* MainWindow::viewWidget(const QString& name) const {
     if (name == QLatin1String("replay")) return replayDock_;
     if (name == QLatin1String("plots")) return views_;
     if (name == QLatin1String("rig") || name == QLatin1String("waveform") || name == QLatin1String("filter") ||
-        name == QLatin1String("parameters"))
+        name == QLatin1String("parameters") || name == QLatin1String("control"))
         return setupDock_;
     return nullptr;
 }

@@ -31,6 +31,7 @@ class AnalysisPanel;
 class CalibrationPanel;
 class DevicesPanel;
 class FilterPanel;
+class ControlPanel;
 class LiveData;
 class LiveViews;
 class ReplayPanel;
@@ -117,6 +118,7 @@ private:
     RunToolbar* toolbar_;
     DevicesPanel* devices_;
     FilterPanel* filter_;
+    ControlPanel* control_ = nullptr;  // the Control tab (issue 23)
     ui::WaveformDesigner* designer_;
     ui::ParameterSetEditor* params_;
     AnalysisPanel* analysis_;

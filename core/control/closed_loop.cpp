@@ -19,7 +19,7 @@ const char* toString(ControlMode m) {
 ClosedLoop::ClosedLoop(Waveform setpoint_mm, std::shared_ptr<const SteadyStateMap> map, const ControlGains& gains,
                        Feedback feedback, std::unique_ptr<est::Estimator> estimator)
     : setpoint_(std::move(setpoint_mm)), map_(std::move(map)), gains_(gains), feedback_(feedback),
-      est_(std::move(estimator)), pid_(gains), health_(gains.bandLimit_mm, gains.unhealthyFor_s) {
+      est_(std::move(estimator)), pid_(gains), health_(gains.bandLimit_mm, gains.unhealthyFor_s, gains.nisLimit) {
     if (!map_) throw std::invalid_argument("closed loop: no steady-state map");
     if (feedback_ == Feedback::Estimate && !est_) throw std::invalid_argument("closed loop: feedback from an estimate needs an estimator");
     reset();

@@ -64,7 +64,10 @@ std::vector<std::pair<std::size_t, std::size_t>> levels(const std::vector<Closed
 
 TrackingFigures trackingFigures(const std::vector<ClosedLoopRow>& rows, bool steps) {
     TrackingFigures f;
-    for (const auto& r : rows) f.maxU_V = std::max(f.maxU_V, r.u_V);
+    for (const auto& r : rows) {
+        f.maxU_V = std::max(f.maxU_V, r.u_V);
+        f.fellBack |= r.mode == ControlMode::Fallback;
+    }
     double sum = 0.0;
     long count = 0;
     if (!steps) {

@@ -40,6 +40,7 @@ struct TrackingFigures {
     double overshoot_mm = 0;  // the largest excursion beyond a step's new level
     double settle_s = 0;      // the slowest 2 % settling of a step (NaN: one never settled)
     double maxU_V = 0;
+    bool fellBack = false;    // the health rule cut the heating (ctrl_mode 3)
 };
 
 // The wire actually simulated: params moved by wire, on system; the loop's model is params.

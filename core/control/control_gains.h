@@ -10,9 +10,10 @@
 namespace sma::ctrl {
 
 struct ControlGains {
-    double Kp_V_per_mm = 0.4;     // proportional gain
-    double Ki_V_per_mm_s = 0.8;   // integral gain
-    double Kd_V_s_per_mm = 0.0;   // derivative gain (on the measured displacement, no set-point kick)
+    // Defaults: between the two `calibrate control` results on the spring (seeds 1-2; docs/control.md).
+    double Kp_V_per_mm = 6.0;     // proportional gain
+    double Ki_V_per_mm_s = 0.5;   // integral gain
+    double Kd_V_s_per_mm = 0.1;   // derivative gain (on the measured displacement, no set-point kick)
     double derivativeTau_s = 0.1; // first-order filter on the derivative
     double trackingTau_s = 0.5;   // back-calculation anti-windup: the integrator follows the clamp in Tt
     double feedForward = 1.0;     // 0..1: weight of the steady-state inverse u_ff(delta_ref)
@@ -22,6 +23,9 @@ struct ControlGains {
     double referenceRate_mm_per_s = 0.5;
     double bandLimit_mm = 1.0;    // health: the 2 sigma band (4 delta_sd) wider than this falls back to 0 V
     double unhealthyFor_s = 2.0;  // health: NIS "high" or the band too wide for longer than this
+    // health: the NIS window mean counted as "high" above this; 0: the session NIS monitor's
+    // two-sided 95 % bound (1.21 for its 200 samples), the rule (docs/control.md).
+    double nisLimit = 0.0;
 
     json::Value toJson() const;
     // Throws std::invalid_argument naming the field and the value ("gains.Kp_V_per_mm: ...").

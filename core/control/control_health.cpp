@@ -5,11 +5,11 @@
 
 namespace sma::ctrl {
 
-ControlHealth::ControlHealth(double bandLimit_mm, double unhealthyFor_s)
+ControlHealth::ControlHealth(double bandLimit_mm, double unhealthyFor_s, double nisLimit)
     : bandLimit_mm_(bandLimit_mm), for_s_(unhealthyFor_s) {
     // Wilson-Hilferty upper 95 % quantile of chi-square(N) / N, as NisMonitor.
     const double a = 2.0 / (9.0 * double(kWindow));
-    hi_ = std::pow(1.0 - a + 1.96 * std::sqrt(a), 3);
+    hi_ = nisLimit > 0 ? nisLimit : std::pow(1.0 - a + 1.96 * std::sqrt(a), 3);
 }
 
 void ControlHealth::reset() {

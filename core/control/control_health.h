@@ -15,7 +15,8 @@ namespace sma::ctrl {
 
 class ControlHealth {
 public:
-    ControlHealth(double bandLimit_mm, double unhealthyFor_s);
+    // nisLimit 0: the 95 % chi-square bound of the window (NisMonitor's "high").
+    ControlHealth(double bandLimit_mm, double unhealthyFor_s, double nisLimit = 0.0);
     void reset();
     // One estimate; measured: the sample had an R (a time update alone has no innovation).
     // Returns true once the estimate has been unhealthy for longer than allowed.

@@ -108,7 +108,9 @@ TEST(SessionControl, AnUnhealthyEstimateDropsToZeroVoltsWithinTwoPointOneSeconds
         if (t[i] < 1.0) heated = std::max(heated, V[i]);
         if (t[i] >= 2.1) {
             ASSERT_EQ(V[i], 0.0) << "at t = " << t[i];
-            if (std::isfinite(mode[i])) ASSERT_EQ(mode[i], 3.0) << "at t = " << t[i];
+            if (std::isfinite(mode[i])) {
+                ASSERT_EQ(mode[i], 3.0) << "at t = " << t[i];
+            }
         }
     }
     EXPECT_GT(heated, 1.0) << "it heated before it fell back";

@@ -1,0 +1,166 @@
+#include "app/gui/control_panel.h"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QPushButton>
+#include <QVBoxLayout>
+
+#include <cmath>
+
+#include "control/setpoint_profile.h"
+#include "widgets/plot/time_series_plot.h"
+
+namespace sma::gui {
+
+namespace {
+QDoubleSpinBox* gainBox(QWidget* parent, double max, const QString& suffix) {
+    auto* b = new QDoubleSpinBox(parent);
+    b->setDecimals(3);
+    b->setRange(0.0, max);
+    b->setSingleStep(0.1);
+    b->setSuffix(suffix);
+    return b;
+}
+} // namespace
+
+ControlPanel::ControlPanel(const ui::SampleTable* estimates, int estimateDeltaColumn, QWidget* parent)
+    : QWidget(parent), table_({"delta_ref_mm", "delta_meas_mm", "u_ctrl_V"}) {
+    auto* layout = new QVBoxLayout(this);
+    layout->addWidget(buildForm());
+    plot_ = new ui::TimeSeriesPlot(tr("Displacement control"), tr("displacement (mm)"), tr("u_ctrl (V)"), this);
+    plot_->addSeries({tr("set-point δ_ref (mm)"), &table_, 0, 0, ui::AxisSide::Left, Qt::DashLine});
+    if (estimates) plot_->addSeries({tr("estimated δ (mm)"), estimates, estimateDeltaColumn, 1, ui::AxisSide::Left});
+    plot_->addSeries({tr("measured δ, laser (mm)"), &table_, 1, 2, ui::AxisSide::Left});
+    plot_->addSeries({tr("control effort u_ctrl (V)"), &table_, 2, 3, ui::AxisSide::Right});
+    plot_->setTimeWindow(60.0);
+    plot_->setMinimumHeight(260);
+    layout->addWidget(plot_, 1);
+    setChoice(app::ControlChoice{});
+}
+
+QWidget* ControlPanel::buildForm() {
+    auto* w = new QWidget(this);
+    auto* form = new QFormLayout(w);
+    enabled_ = new QCheckBox(tr("Control the displacement (instead of playing the waveform)"), w);
+    form->addRow(enabled_);
+    setpoint_ = new QComboBox(w);
+    setpoint_->setEditable(true);
+    for (const auto& n : ctrl::builtinSetpointNames()) setpoint_->addItem(QString::fromStdString(n));
+    auto* browse = new QPushButton(tr("File…"), w);
+    connect(browse, &QPushButton::clicked, this, &ControlPanel::chooseSetpointFile);
+    auto* sp = new QHBoxLayout;
+    sp->addWidget(setpoint_, 1);
+    sp->addWidget(browse);
+    form->addRow(tr("Set-point"), sp);
+    feedback_ = new QComboBox(w);
+    for (const auto& n : app::feedbackNames()) feedback_->addItem(QString::fromStdString(n));
+    form->addRow(tr("Feedback"), feedback_);
+    kp_ = gainBox(w, 100, tr(" V/mm"));
+    ki_ = gainBox(w, 100, tr(" V/(mm s)"));
+    kd_ = gainBox(w, 100, tr(" V s/mm"));
+    rate_ = gainBox(w, 1000, tr(" mm/s"));
+    form->addRow(tr("Kp"), kp_);
+    form->addRow(tr("Ki"), ki_);
+    form->addRow(tr("Kd"), kd_);
+    form->addRow(tr("Set-point rate limit"), rate_);
+    gainsFile_ = new QLabel(w);
+    auto* load = new QPushButton(tr("Load gains…"), w);
+    connect(load, &QPushButton::clicked, this, &ControlPanel::loadGainsFile);
+    auto* gf = new QHBoxLayout;
+    gf->addWidget(gainsFile_, 1);
+    gf->addWidget(load);
+    form->addRow(tr("Gains file"), gf);
+    start_ = new QPushButton(tr("Start control"), w);
+    start_->setToolTip(tr("Starts a run with closed-loop control (Run ▸ Start does the same when the box above is ticked)"));
+    connect(start_, &QPushButton::clicked, this, [this] {
+        enabled_->setChecked(true);
+        emit startRequested();
+    });
+    form->addRow(start_);
+    return w;
+}
+
+ctrl::ControlGains ControlPanel::gains() const {
+    ctrl::ControlGains g = base_;
+    g.Kp_V_per_mm = kp_->value();
+    g.Ki_V_per_mm_s = ki_->value();
+    g.Kd_V_s_per_mm = kd_->value();
+    g.referenceRate_mm_per_s = rate_->value();
+    return g;
+}
+
+std::optional<app::ControlChoice> ControlPanel::choice(QString* error) const {
+    app::ControlChoice c;
+    if (!enabled_->isChecked()) return c;
+    c.enabled = true;
+    c.setpointSpec = setpoint_->currentText().trimmed().toStdString();
+    try {
+        c.setpoint = ctrl::loadSetpoint(c.setpointSpec);
+    } catch (const std::exception& e) {
+        if (error) *error = tr("control set-point: %1").arg(QString::fromStdString(e.what()));
+        return std::nullopt;
+    }
+    c.feedback = feedback_->currentText().toStdString();
+    c.gains = gains();
+    c.gainsFile = gainsPath_.toStdString();
+    return c;
+}
+
+void ControlPanel::setChoice(const app::ControlChoice& c) {
+    enabled_->setChecked(c.enabled);
+    if (!c.setpointSpec.empty()) setpoint_->setCurrentText(QString::fromStdString(c.setpointSpec));
+    feedback_->setCurrentText(QString::fromStdString(c.feedback));
+    base_ = c.gains;
+    kp_->setValue(c.gains.Kp_V_per_mm);
+    ki_->setValue(c.gains.Ki_V_per_mm_s);
+    kd_->setValue(c.gains.Kd_V_s_per_mm);
+    rate_->setValue(c.gains.referenceRate_mm_per_s);
+    gainsPath_ = QString::fromStdString(c.gainsFile);
+    gainsFile_->setText(gainsPath_.isEmpty() ? tr("(built-in gains)") : QFileInfo(gainsPath_).fileName());
+}
+
+void ControlPanel::loadGainsFile() {
+    const QString p = QFileDialog::getOpenFileName(this, tr("Gains file"), QString(), tr("Gains (*.json)"));
+    if (p.isEmpty()) return;
+    try {
+        base_ = ctrl::loadGains(p.toStdString());
+    } catch (const std::exception& e) {
+        gainsFile_->setText(tr("error: %1").arg(QString::fromStdString(e.what())));
+        return;
+    }
+    kp_->setValue(base_.Kp_V_per_mm);
+    ki_->setValue(base_.Ki_V_per_mm_s);
+    kd_->setValue(base_.Kd_V_s_per_mm);
+    rate_->setValue(base_.referenceRate_mm_per_s);
+    gainsPath_ = p;
+    gainsFile_->setText(QFileInfo(p).fileName());
+}
+
+void ControlPanel::chooseSetpointFile() {
+    const QString p = QFileDialog::getOpenFileName(this, tr("Set-point profile"), QString(),
+                                                   tr("Set-points (*.json *.csv)"));
+    if (!p.isEmpty()) setpoint_->setCurrentText(p);
+}
+
+void ControlPanel::addMeasured(const dev::RigBlockPtr& block) {
+    if (!block) return;
+    for (const dev::RigSample& s : block->samples) {
+        if (!std::isfinite(s.ctrl_mode)) continue;  // a waveform run: nothing to show here
+        const double v[] = {s.delta_ref_mm, s.delta_meas_mm, s.u_ctrl_V};
+        table_.append(s.t_s, v);
+    }
+}
+
+void ControlPanel::clear() { table_.clear(); }
+
+void ControlPanel::refresh() {
+    if (isVisible()) plot_->refresh();
+}
+
+} // namespace sma::gui
