@@ -139,7 +139,9 @@ private:
 
 TEST(ClosedLoop, AnUnhealthyEstimateFallsBackToZeroVoltsWithinTwoPointOneSeconds) {
     auto map = std::make_shared<const SteadyStateMap>(springMap());
-    ClosedLoop loop(Waveform::constant(2.0, 30.0), map, ControlGains{}, Feedback::Estimate, std::make_unique<TurningBad>());
+    ControlGains g;
+    g.referenceRate_mm_per_s = 0;  // the set-point at once: heating from the first sample
+    ClosedLoop loop(Waveform::constant(2.0, 30.0), map, g, Feedback::Estimate, std::make_unique<TurningBad>());
     double highSince = NAN, zeroAt = NAN;
     ControlHealth probe(1.0, 2.0);  // the same rule, to see when NIS first reads "high"
     for (int k = 0; k < 2000; ++k) {
@@ -152,6 +154,9 @@ TEST(ClosedLoop, AnUnhealthyEstimateFallsBackToZeroVoltsWithinTwoPointOneSeconds
         e.delta_sd_mm = 0.01;
         probe.update(e, true);
         if (std::isnan(highSince) && probe.nisHigh()) highSince = t;
+        if (t < 5.0) {
+            ASSERT_GT(out.u_V, 0.0) << "heating while the estimate is healthy, t = " << t;
+        }
         if (std::isnan(zeroAt) && out.u_V == 0.0) zeroAt = t;
         if (std::isfinite(zeroAt)) {
             ASSERT_EQ(out.u_V, 0.0) << "it holds 0 V once fallen back, t = " << t;
