@@ -14,6 +14,8 @@ int calibrateCommand(const Args& args); // calibrate_command.cpp: the workflows 
 int calibrateNoiseCommand(const Args& args);   // calibrate_recordings.cpp: noise, q-sweep and heat,
 int calibrateQSweepCommand(const Args& args);  // on one recording or a batch
 int calibrateHeatCommand(const Args& args);
+int calibrateControl(const Args& args);     // control_command.cpp: the controller's gains (issue 23)
+int controlTargetsCommand(const Args& args); // control_command.cpp: the controller's figures
 int identifiabilityCommand(const Args& args); // identifiability_command.cpp: Cramér–Rao bounds
 int bayesOracleCommand(const Args& args);     // bayes_oracle_command.cpp: exact Bayes estimate of one record
 #ifdef SMA_HAVE_SESSION

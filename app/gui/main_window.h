@@ -32,6 +32,7 @@ class AnalysisPanel;
 class CalibrationPanel;
 class DevicesPanel;
 class FilterPanel;
+class ControlPanel;
 class LiveData;
 class LiveViews;
 class ReplayPanel;
@@ -131,6 +132,7 @@ private:
     RunToolbar* toolbar_;
     DevicesPanel* devices_;
     FilterPanel* filter_;
+    ControlPanel* control_ = nullptr;  // the Control tab (issue 23)
     ui::WaveformDesigner* designer_;
     ui::ParameterSetEditor* params_;
     AnalysisPanel* analysis_;
