@@ -43,6 +43,8 @@ const char* kCalibrateUsage =
     "  temperatures   DSC transformation temperatures: zone overlap and zone algorithm (6.2)\n"
     "  wire           fit resistivities, resistance model, pre-stress, heat balance, temperatures, stiffness\n"
     "                 jointly to recordings with the laser (R and displacement), with intervals\n"
+    "  ann            train the neural network of thesis 6.3 (ANN-I on a filter's estimates, ANN-II on\n"
+    "                 the measurements) on recordings with the laser; apply with --filter ann:net.json\n"
     "\n"
     "Run 'smasense-cli calibrate <what> --help' for the options of a workflow.\n";
 
@@ -676,6 +678,7 @@ int calibrateCommand(const Args& args) {
     if (what == "heat") return heat(rest);
     if (what == "temperatures") return temperatures(rest);
     if (what == "wire") return wire(rest);
+    if (what == "ann") return calibrateAnnCommand(rest);
     throw UsageError("smasense-cli calibrate: unknown workflow '" + what + "'\n" + kCalibrateUsage);
 }
 

@@ -11,6 +11,7 @@ int simulateCommand(const Args& args);
 int paramsCommand(const Args& args);
 int estimateCommand(const Args& args);
 int calibrateCommand(const Args& args); // calibrate_command.cpp: the workflows of core/calibration
+int calibrateAnnCommand(const Args& args); // calibrate_ann_command.cpp: the networks of thesis 6.3
 int identifiabilityCommand(const Args& args); // identifiability_command.cpp: Cramér–Rao bounds
 int bayesOracleCommand(const Args& args);     // bayes_oracle_command.cpp: exact Bayes estimate of one record
 #ifdef SMA_HAVE_SESSION

@@ -63,11 +63,17 @@ inline double measurementVariance(const Sample& s, const EstimatorSettings& sett
     return std::isfinite(s.R_var_ohm2) && s.R_var_ohm2 > 0 ? s.R_var_ohm2 : settings.r;
 }
 
+struct EstimationInput;  // offline_run.h
+
 class Estimator {
 public:
     virtual ~Estimator() = default;
     virtual std::string name() const = 0;
     virtual void reset() = 0;
+    // Offline only, called by runEstimator after reset() with the whole record: an estimator
+    // that uses every sample for each estimate (the "smoother") computes them here, and step()
+    // then hands them out in order. The causal filters need nothing.
+    virtual void prepare(const EstimationInput&) {}
     virtual const Estimate& step(const Sample& s) = 0;
     virtual std::vector<std::string> parameterNames() const { return {}; }
     // Last diagnostics (recoveries, divergence) of the Kalman machinery.
@@ -79,6 +85,11 @@ protected:
 
 // "selfsense" (recommended), "ekf-implicit", "ekf-explicit", "ukf", "ekf-varq", "ekf-aug", "openloop".
 std::vector<std::string> estimatorNames();
+// The estimators over a whole record, for offline analysis: "smoother" (the RTS smoother of
+// selfsense; live it is selfsense) and "pf" (a particle filter over the same unknowns).
+std::vector<std::string> offlineEstimatorNames();
+// makeEstimator also takes "ann:<net.json>": a network trained by `calibrate ann` (thesis 6.3).
+inline constexpr const char* kAnnPrefix = "ann:";
 std::unique_ptr<Estimator> makeEstimator(const std::string& name, const MaterialParams& params, SystemKind system,
                                          const EstimatorSettings& settings = {});
 

@@ -250,9 +250,16 @@ double ManifoldUkf::propagatePoint(Vec<N>& x, const ModelAdjust& a, const WireSt
 // sample, they are drawn from the current belief), the measurement update corrects the
 // belief with R, and the posterior mean is settled as a wire and reported.
 const Estimate& ManifoldUkf::step(const Sample& smp) {
-    if (diverged_) return markDiverged(smp);
+    if (diverged_) {
+        if (recorder_) {
+            recorder_->emplace_back();
+            recorder_->back().valid = false;
+        }
+        return markDiverged(smp);
+    }
     PointCloud cloud;
     bool propagated = false;
+    const bool linked = started_;
     if (started_) {
         const double dt = smp.t_s - lastT_;
         if (dt > 0) {
@@ -269,13 +276,47 @@ const Estimate& ManifoldUkf::step(const Sample& smp) {
     const CloudMoments m = momentsOf(cloud);
     estimate_.R_pred_ohm = m.R_ohm;
     OutputPosterior out;
-    if (update(smp, m, out) == StepResult::Diverged) return markDiverged(smp);
+    const kf::Gaussian<N> prior = belief_;
+    if (update(smp, m, out) == StepResult::Diverged) {
+        if (recorder_) {
+            recorder_->emplace_back();
+            recorder_->back().valid = false;
+        }
+        return markDiverged(smp);
+    }
     clampParameters();
+    if (recorder_) {
+        record(smp, cloud, m, prior, propagated, out);
+        recorder_->back().linked = linked;
+    }
 
     // The posterior mean as a wire: sigma on the manifold, fractions by the closed forms.
     const ModelAdjust a = adjustOf(belief_.x);
     followMean(smp, a);
     return publish(smp, a, out);
+}
+
+void ManifoldUkf::record(const Sample& smp, const PointCloud& cloud, const CloudMoments& m, const kf::Gaussian<N>& prior,
+                         bool propagated, const OutputPosterior& out) {
+    ManifoldStepRecord r;
+    r.xPred = prior.x;
+    r.PPred = prior.P;
+    r.xFilt = belief_.x;
+    r.PFilt = belief_.P;
+    r.propagated = propagated;
+    // Without a time update the prior is the previous posterior itself: the link is P.
+    r.C = propagated ? cloud.C : prior.P;
+    // Cov(x, delta) of the prior from the points; the update moves it by -Pxz Pdz / S (for the
+    // gain the filter used on x and the optimal one on delta: Pxd - K Pzd - Pxz L + K S L).
+    const kf::SigmaPoints<N>& sp = cloud.sp;
+    const Vec<N> xMean = kf::sigmaMean<N, kPoints>(sp.X, sp.wm);
+    Vec<N> Pxd = Vec<N>::Zero();
+    for (int i = 0; i < kPoints; ++i) Pxd += sp.wc(i) * (sp.X.col(i) - xMean) * (cloud.delta_mm(i) - m.delta_mm);
+    if (std::isfinite(smp.R_meas_ohm) && lastS_ > 0) Pxd -= m.Pxz * (m.Pdz / lastS_);
+    r.Pxd = Pxd;
+    r.delta_mm = out.delta_mm;
+    r.varDelta = out.var_delta;
+    recorder_->push_back(r);
 }
 
 ManifoldUkf::StepResult ManifoldUkf::propagate(const Sample& smp, double dt, PointCloud& cloud) {
@@ -290,6 +331,10 @@ ManifoldUkf::StepResult ManifoldUkf::propagate(const Sample& smp, double dt, Poi
         return StepResult::Diverged;
     }
     haveFactor_ = false;
+    // The smoother's link: the spread points (around the posterior) against where they end up.
+    Eigen::Matrix<double, N, kPoints> before;
+    const Vec<N> xBefore = belief_.x;
+    if (recorder_) before = sp.X;
     for (int i = 0; i < sp.count; ++i) {
         Vec<N> xi = sp.X.col(i);
         const ModelAdjust a = adjustNear(xi, belief_.x, aMean);
@@ -306,6 +351,11 @@ ManifoldUkf::StepResult ManifoldUkf::propagate(const Sample& smp, double dt, Poi
     }
     belief_.x = kf::sigmaMean<N, kPoints>(sp.X, sp.wm);
     belief_.P = kf::sigmaCovariance<N, kPoints>(sp.X, sp.wc, belief_.x);
+    if (recorder_) {
+        cloud.C.setZero();
+        for (int i = 0; i < kPoints; ++i)
+            cloud.C += sp.wc(i) * (before.col(i) - xBefore) * (sp.X.col(i) - belief_.x).transpose();
+    }
     Vec<N> q;
     q << priors_.qT + boost_ * priors_.qTBoost, priors_.qLnAh, priors_.qLnAc, priors_.qdTtr, priors_.qRs, priors_.qLnKs;
     belief_.P.diagonal() += q * dt;

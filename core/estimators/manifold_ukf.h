@@ -64,6 +64,23 @@ struct ManifoldPriors {
     double boostThreshold = 0.5;
 };
 
+// What the fixed-interval smoother (manifold_smoother.h) needs of one step of a ManifoldUkf:
+// the prior and the posterior of the state, the link to the previous step (the cross-covariance
+// of its posterior with this prior, from the same sigma points) and the displacement with its
+// covariance with the state. Recorded only on request (ManifoldUkf::setRecorder); filtering is
+// the same with or without.
+struct ManifoldStepRecord {
+    static constexpr int N = 6;
+    kf::Vec<N> xPred, xFilt;
+    kf::Mat<N> PPred, PFilt;
+    kf::Mat<N> C;        // Cov(x_{k-1}^+, x_k^-); the identity link (no time passed) when !propagated
+    kf::Vec<N> Pxd;      // Cov(x_k^+, delta_k | y_1..k)
+    double delta_mm = 0, varDelta = 0;  // the step's output E[delta | y_1..k] and its variance
+    bool linked = false;      // false: the first step of a run (nothing before it to smooth into)
+    bool propagated = false;  // a time update ran (else the prior is the previous posterior)
+    bool valid = true;        // false: the filter had diverged
+};
+
 class ManifoldUkf final : public Estimator {
 public:
     static constexpr int N = 6;
@@ -73,6 +90,9 @@ public:
     const Estimate& step(const Sample& s) override;
     // Predicted measurement and its variance S = Pzz + r of the last step (NaN R: r only).
     double lastS() const { return lastS_; }
+    // Each later step() appends its ManifoldStepRecord to *steps (nullptr: stop recording).
+    void setRecorder(std::vector<ManifoldStepRecord>* steps) { recorder_ = steps; }
+    double deltaFloor_mm() const { return priors_.deltaFloor_mm; }
     std::vector<std::string> parameterNames() const override {
         return {"h_scale", "cv_scale", "dTtr_C", "Rs_ohm", "Ks_scale"};
     }
@@ -109,6 +129,7 @@ private:
     struct PointCloud {
         kf::SigmaPoints<N> sp;
         Eigen::Matrix<double, 1, kPoints> R_ohm, delta_mm, sigma_MPa;
+        kf::Mat<N> C = kf::Mat<N>::Zero();  // Cov(posterior before, prior after): recording only
     };
     // The cloud's weighted means and (cross-)covariances: z = R, d = delta, s = sigma, x = state.
     struct CloudMoments {
@@ -132,6 +153,9 @@ private:
     // The posterior mean as a wire, and the bookkeeping of its last active segment.
     void followMean(const Sample& smp, const ModelAdjust& a);
     const Estimate& publish(const Sample& smp, const ModelAdjust& a, const OutputPosterior& out);
+    // The smoother's record of this step (recorder_ set): prior as it was, posterior as it is now.
+    void record(const Sample& smp, const PointCloud& cloud, const CloudMoments& m, const kf::Gaussian<N>& prior,
+                bool propagated, const OutputPosterior& out);
 
     SmaModel model_;
     EstimatorSettings settings_;
@@ -156,6 +180,7 @@ private:
     // covariance check takes it; the next time update spreads its points from it).
     kf::Mat<N> factor_;
     bool haveFactor_ = false;
+    std::vector<ManifoldStepRecord>* recorder_ = nullptr;
 };
 
 } // namespace sma::est

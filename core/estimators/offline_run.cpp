@@ -57,7 +57,9 @@ RunMetrics runEstimator(Estimator& e, const EstimationInput& in,
     double seM = 0, seT = 0, nis = 0;
     long long nM = 0, nT = 0, nN = 0, covT = 0, cov1T = 0, covM = 0;
     double maxM = 0, maxT = 0;
-    double busy = 0;
+    const auto tPrepare = std::chrono::steady_clock::now();
+    e.prepare(in);  // the smoother's passes over the whole record count as its steps' time
+    double busy = std::chrono::duration<double>(std::chrono::steady_clock::now() - tPrepare).count();
     for (size_t k = 0; k < in.t.size(); ++k) {
         Sample s{in.t[k], in.V[k], in.R[k]};
         if (in.Rvar) s.R_var_ohm2 = (*in.Rvar)[k];

@@ -98,6 +98,9 @@ public:
     double probabilityStiffnessOff() const { return probability(3) + probability(4); }
     double probability(int k) const;
     std::array<double, kHypotheses> probabilities() const;  // P(k | data) of every hypothesis
+    // Hypothesis k as configured (A-, A+, N, S-, S+): the smoother re-runs the ones that count.
+    const ManifoldUkf& hypothesis(int k) const { return hypotheses_[static_cast<std::size_t>(k)]; }
+    const SelfsenseOptions& options() const { return opt_; }
 
 private:
     std::array<ManifoldUkf, kHypotheses> hypotheses_;

@@ -31,6 +31,8 @@ public:
     std::string name() const override { return inner_->name(); }
     void reset() override;
     const Estimate& step(const Sample& s) override;
+    // The smoother handles the gaps of the whole record itself (its segments).
+    void prepare(const EstimationInput& in) override { inner_->prepare(in); }
     std::vector<std::string> parameterNames() const override { return inner_->parameterNames(); }
     const kf::FilterDiagnostics& diagnostics() const override { return inner_->diagnostics(); }
 

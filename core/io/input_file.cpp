@@ -60,6 +60,7 @@ const char* describe(InputKind kind) {
     case InputKind::RigFile: return "a rig file";
     case InputKind::SessionFile: return "a session file";
     case InputKind::Recording: return "a recording";
+    case InputKind::NeuralNet: return "a neural-net file";
     }
     return "an input file";
 }

@@ -18,7 +18,7 @@
 
 namespace sma {
 
-enum class InputKind { ParameterSet, Waveform, RigFile, SessionFile, Recording };
+enum class InputKind { ParameterSet, Waveform, RigFile, SessionFile, Recording, NeuralNet };
 
 inline constexpr std::uint64_t kMaxDocumentBytes = 16ull << 20;
 inline constexpr std::size_t kMaxQuoteChars = 80;

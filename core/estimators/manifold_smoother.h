@@ -1,0 +1,25 @@
+#pragma once
+// The Rauch-Tung-Striebel backward pass of an unscented filter on the constitutive manifold
+// (manifold_ukf.h), over the steps it recorded (ManifoldStepRecord): with G_k = C_{k+1}
+// (P^-_{k+1})^-1 the smoothed state is x^s_k = x_k + G_k (x^s_{k+1} - x^-_{k+1}) and
+// P^s_k = P_k + G_k (P^s_{k+1} - P^-_{k+1}) G_k^T (the unscented RTS smoother, Sarkka 2008,
+// with C from the same sigma points as the filter's time update). The displacement is not a
+// state - it is the manifold's output - so it is smoothed as the filter's output regressed on
+// the state at that step: delta^s = delta + B (x^s - x), var^s = var + B (P^s - P) B^T with
+// B = Cov(delta, x) P^-1 (the Gaussian conditional the filter's own cloud implies).
+// Steps without a link (the first of a run, after a reset) or after a divergence start afresh.
+#include <vector>
+
+#include "estimators/manifold_ukf.h"
+
+namespace sma::est {
+
+struct SmoothedStep {
+    double delta_mm = 0, varDelta = 0;
+    kf::Vec<ManifoldStepRecord::N> x;     // smoothed state [T, ln a_h, ln a_c, dTtr, Rs, ln s_K]
+    kf::Vec<ManifoldStepRecord::N> Pdiag;  // its variances
+};
+
+std::vector<SmoothedStep> smoothManifoldSteps(const std::vector<ManifoldStepRecord>& steps);
+
+} // namespace sma::est

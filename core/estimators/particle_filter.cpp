@@ -1,0 +1,205 @@
+#include "estimators/particle_filter.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace sma::est {
+
+ParticleFilter::ParticleFilter(const SmaModel& model, const EstimatorSettings& settings, const ParticleFilterOptions& o)
+    : model_(model), settings_(settings), opt_(o) {
+    if (opt_.particles < 2) throw std::invalid_argument("pf: at least 2 particles");
+    const ParameterUncertainty& u = model_.params().uncertainty;
+    priorSd_ << u.h_rel_sd, u.Cv_rel_sd, u.transformation_T_sd_C, u.R_series_sd_ohm, u.stiffness_rel_sd;
+    const std::size_t n = static_cast<std::size_t>(opt_.particles);
+    particles_.resize(n);
+    spare_.resize(n);
+    logW_.resize(n);
+    w_.resize(n);
+    reset();
+}
+
+ModelAdjust ParticleFilter::adjustOf(const Theta& th) {
+    ModelAdjust a;
+    a.hScale = std::exp(th(0));
+    a.cvScale = std::exp(th(1));
+    a.dTtr_C = th(2);
+    a.Rseries_ohm = th(3);
+    a.stiffScale = std::exp(th(4));
+    return a;
+}
+
+void ParticleFilter::reset() {
+    rng_.seed(opt_.seed);
+    std::normal_distribution<double> n01(0.0, 1.0);
+    const WireState s0 = model_.initialState();
+    for (auto& p : particles_) {
+        for (int i = 0; i < kTheta; ++i) p.theta(i) = priorSd_(i) * n01(rng_);
+        p.a = adjustOf(p.theta);
+        p.s = s0;
+        p.delta0 = model_.displacementAbs(s0.sigma, p.a);
+        observe(p);
+    }
+    std::fill(logW_.begin(), logW_.end(), 0.0);
+    std::fill(w_.begin(), w_.end(), 1.0 / double(particles_.size()));
+    ess_ = double(particles_.size());
+    estimate_ = Estimate{};
+    estimate_.nParams = kTheta;
+    started_ = false;
+}
+
+// One RK4 sub-step with the status and memory frozen at its start: the plant's own scheme
+// (sim/plant_simulator.cpp), so a particle is the simulated wire under its theta.
+void ParticleFilter::substep(Particle& p, double h, double Va, double Vb) const {
+    model_.beginStep(p.s, Va, p.a);
+    const Transformation st = p.s.status;
+    const PhaseMemory mem = p.s.mem;
+    const double Vm = 0.5 * (Va + Vb);
+    const double T0 = p.s.T, S0 = p.s.sigma;
+    const ModelRates k1 = model_.rates(T0, S0, st, mem, Va, p.a);
+    const ModelRates k2 = model_.rates(T0 + 0.5 * h * k1.dT, S0 + 0.5 * h * k1.dsigma, st, mem, Vm, p.a);
+    const ModelRates k3 = model_.rates(T0 + 0.5 * h * k2.dT, S0 + 0.5 * h * k2.dsigma, st, mem, Vm, p.a);
+    const ModelRates k4 = model_.rates(T0 + h * k3.dT, S0 + h * k3.dsigma, st, mem, Vb, p.a);
+    p.s.T = T0 + h / 6.0 * (k1.dT + 2 * k2.dT + 2 * k3.dT + k4.dT);
+    p.s.sigma = S0 + h / 6.0 * (k1.dsigma + 2 * k2.dsigma + 2 * k3.dsigma + k4.dsigma);
+    model_.commitFractions(p.s, p.a);
+}
+
+void ParticleFilter::advance(Particle& p, double dt, double V0, double V1) const {
+    const double nd = std::ceil(dt / opt_.substep_s - 1e-9);
+    const int n = nd >= 1.0 && nd <= 1e5 ? static_cast<int>(nd) : nd > 1e5 ? 100000 : 1;
+    const double h = dt / n;
+    for (int i = 0; i < n; ++i)
+        substep(p, h, V0 + (V1 - V0) * (double(i) / n), V0 + (V1 - V0) * (double(i + 1) / n));
+}
+
+void ParticleFilter::observe(Particle& p) const {
+    p.R = model_.measuredResistance(p.s, p.a);
+    p.delta = model_.displacementAbs(p.s.sigma, p.a) - p.delta0;
+}
+
+// Systematic resampling, then the Liu-West move of theta: theta' = a theta + (1 - a) mean +
+// sqrt(1 - a^2) L z with L the Cholesky factor of the weighted covariance, which keeps the
+// mean and the covariance of the cloud while spreading the copies.
+void ParticleFilter::resample() {
+    const std::size_t n = particles_.size();
+    Theta mean = Theta::Zero();
+    for (std::size_t i = 0; i < n; ++i) mean += w_[i] * particles_[i].theta;
+    Eigen::Matrix<double, kTheta, kTheta> cov = Eigen::Matrix<double, kTheta, kTheta>::Zero();
+    for (std::size_t i = 0; i < n; ++i) {
+        const Theta d = particles_[i].theta - mean;
+        cov += w_[i] * d * d.transpose();
+    }
+    cov.diagonal().array() += 1e-12;
+    const Eigen::Matrix<double, kTheta, kTheta> L = cov.llt().matrixL();
+    std::uniform_real_distribution<double> u01(0.0, 1.0);
+    std::normal_distribution<double> n01(0.0, 1.0);
+    const double u0 = u01(rng_) / double(n);
+    double c = w_[0];
+    std::size_t j = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double u = u0 + double(i) / double(n);
+        while (u > c && j + 1 < n) c += w_[++j];
+        spare_[i] = particles_[j];
+    }
+    const double a = opt_.shrink, b = std::sqrt(std::max(0.0, 1.0 - a * a));
+    for (auto& p : spare_) {
+        Theta z;
+        for (int k = 0; k < kTheta; ++k) z(k) = n01(rng_);
+        p.theta = a * p.theta + (1.0 - a) * mean + b * (L * z);
+        p.a = adjustOf(p.theta);
+        p.delta0 = model_.displacementAbs(model_.initialState().sigma, p.a);
+        observe(p);
+    }
+    particles_.swap(spare_);
+    std::fill(logW_.begin(), logW_.end(), 0.0);
+    std::fill(w_.begin(), w_.end(), 1.0 / double(n));
+}
+
+const Estimate& ParticleFilter::step(const Sample& s) {
+    const double dt = started_ ? s.t_s - lastT_ : 0.0;
+    if (dt > 0)
+        for (auto& p : particles_) {
+            advance(p, dt, lastV_, s.V_sma_V);
+            observe(p);
+        }
+    started_ = true;
+    lastT_ = s.t_s;
+    lastV_ = s.V_sma_V;
+    estimate_.health = kf::Health::Skipped;
+    // The prior predictive of R (the weights before this sample): innovation and NIS.
+    double Rp = 0, vRp = 0;
+    for (std::size_t i = 0; i < particles_.size(); ++i) Rp += w_[i] * particles_[i].R;
+    for (std::size_t i = 0; i < particles_.size(); ++i) vRp += w_[i] * (particles_[i].R - Rp) * (particles_[i].R - Rp);
+    estimate_.R_pred_ohm = Rp;
+    estimate_.innov_ohm = std::isfinite(s.R_meas_ohm) ? s.R_meas_ohm - Rp : 0.0;
+    estimate_.nis = std::isfinite(s.R_meas_ohm)
+                        ? estimate_.innov_ohm * estimate_.innov_ohm / (vRp + measurementVariance(s, settings_))
+                        : 0.0;
+    if (std::isfinite(s.R_meas_ohm)) {
+        const double r = measurementVariance(s, settings_);
+        double m = -std::numeric_limits<double>::infinity();
+        for (std::size_t i = 0; i < particles_.size(); ++i) {
+            const double e = s.R_meas_ohm - particles_[i].R;
+            logW_[i] += std::isfinite(e) ? -0.5 * e * e / r : -1e300;
+            m = std::max(m, logW_[i]);
+        }
+        double sum = 0;
+        for (std::size_t i = 0; i < particles_.size(); ++i) sum += w_[i] = std::exp(logW_[i] - m);
+        double sum2 = 0;
+        for (double& x : w_) {
+            x /= sum;
+            sum2 += x * x;
+        }
+        for (double& l : logW_) l -= m;
+        ess_ = 1.0 / sum2;
+        estimate_.health = kf::Health::Ok;
+    }
+    return publish(s);
+}
+
+const Estimate& ParticleFilter::publish(const Sample& s) {
+    // The posterior moments of this sample (before the weights are used to resample).
+    double d = 0, T = 0, sig = 0, xi = 0, xiS = 0;
+    Theta th = Theta::Zero();
+    for (std::size_t i = 0; i < particles_.size(); ++i) {
+        const Particle& p = particles_[i];
+        d += w_[i] * p.delta;
+        T += w_[i] * p.s.T;
+        sig += w_[i] * p.s.sigma;
+        xi += w_[i] * p.s.xi;
+        xiS += w_[i] * p.s.xiS;
+        th += w_[i] * p.theta;
+    }
+    double vd = 0, vT = 0, vs = 0;
+    Theta vth = Theta::Zero();
+    for (std::size_t i = 0; i < particles_.size(); ++i) {
+        const Particle& p = particles_[i];
+        vd += w_[i] * (p.delta - d) * (p.delta - d);
+        vT += w_[i] * (p.s.T - T) * (p.s.T - T);
+        vs += w_[i] * (p.s.sigma - sig) * (p.s.sigma - sig);
+        vth += w_[i] * (p.theta - th).cwiseAbs2();
+    }
+    estimate_.t_s = s.t_s;
+    estimate_.T_C = T;
+    estimate_.sigma_MPa = sig;
+    estimate_.xi = xi;
+    estimate_.xiS = xiS;
+    estimate_.delta_mm = d;
+    estimate_.delta_sd_mm = std::sqrt(vd + opt_.deltaFloor_mm * opt_.deltaFloor_mm);
+    estimate_.P_T = vT;
+    estimate_.P_sigma = vs;
+    const ModelAdjust a = adjustOf(th);
+    estimate_.params = {a.hScale, a.cvScale, a.dTtr_C, a.Rseries_ohm, a.stiffScale, 0.0};
+    estimate_.paramsSd = {a.hScale * std::sqrt(vth(0)), a.cvScale * std::sqrt(vth(1)), std::sqrt(vth(2)),
+                          std::sqrt(vth(3)), a.stiffScale * std::sqrt(vth(4)), std::numeric_limits<double>::quiet_NaN()};
+    estimate_.diverged = !std::isfinite(d);
+    if (ess_ < opt_.essResample * double(particles_.size())) {
+        resample();
+        ess_ = double(particles_.size());
+    }
+    return estimate_;
+}
+
+} // namespace sma::est
