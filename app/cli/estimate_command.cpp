@@ -115,7 +115,8 @@ void printTable(const std::string& inPath, const std::string& paramsLabel, Syste
 void declareEstimateOptions(ArgParser& ap) {
     ap.option("in", "rec.csv", "recording to read");
     ap.option("filter", "name|all", "selfsense (recommended), ekf-implicit, ekf-explicit, ukf, ekf-varq, ekf-aug, "
-                                    "openloop, or all",
+                                    "openloop, or all; offline also smoother (RTS smoother of selfsense), pf "
+                                    "(particle filter) and ann:net.json (calibrate ann)",
               "selfsense");
     ap.option("params", "file|builtin", "the filter's parameter set (default: the one the recording names)");
     ap.option("system", "spring|beam", "bias system (default: the recording's, else spring)");

@@ -163,7 +163,8 @@ void declareOptions(ArgParser& ap) {
               "thesis-full,thesis-partial,thesis-decaying,square-10s");
     ap.option("seeds", "N", "seeds 1..N per plant and waveform", "5");
     ap.option("first-seed", "S", "the first seed (seeds S..S+N-1: report on seeds you did not tune on)", "1");
-    ap.option("filter", "all|NAME[,NAME]", "filters to score (the open loop always runs as the reference)",
+    ap.option("filter", "all|NAME[,NAME]", "filters to score (the open loop always runs as the reference; smoother "
+                                           "and pf by name)",
               kRecommended);
     ap.option("voltage-scale", "X", "multiply every waveform's volts by X (default: 1 on the spring, the beam-to-"
                                     "spring wire-length ratio on the beam)");
@@ -195,8 +196,10 @@ void readUsage(const ArgParser& ap, const std::string& cmd, Matrix& mx, std::vec
     if (plants.empty()) throw UsageError(cmd + ": --plants is empty");
     const auto names = est::estimatorNames();
     const std::string f = ap.get("filter");
+    const auto offline = est::offlineEstimatorNames();  // smoother, pf: by name, not in "all"
     for (const auto& n : f == "all" ? names : splitList(f)) {
-        if (std::find(names.begin(), names.end(), n) == names.end())
+        if (std::find(names.begin(), names.end(), n) == names.end() &&
+            std::find(offline.begin(), offline.end(), n) == offline.end())
             throw UsageError(cmd + ": --filter: unknown filter '" + n.substr(0, 40) + "'");
         if (n != "openloop") mx.filters.push_back(n);
     }

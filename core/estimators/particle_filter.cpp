@@ -36,6 +36,9 @@ void ParticleFilter::reset() {
     const WireState s0 = model_.initialState();
     for (auto& p : particles_) {
         for (int i = 0; i < kTheta; ++i) p.theta(i) = priorSd_(i) * n01(rng_);
+        p.theta(3) = 0.0;  // R_s: the prior mean, with the prior variance
+        p.rsMean = 0.0;
+        p.rsVar = priorSd_(3) * priorSd_(3);
         p.a = adjustOf(p.theta);
         p.s = s0;
         p.delta0 = model_.displacementAbs(s0.sigma, p.a);
@@ -91,6 +94,8 @@ void ParticleFilter::resample() {
         const Theta d = particles_[i].theta - mean;
         cov += w_[i] * d * d.transpose();
     }
+    cov.row(3).setZero();
+    cov.col(3).setZero();
     cov.diagonal().array() += 1e-12;
     const Eigen::Matrix<double, kTheta, kTheta> L = cov.llt().matrixL();
     std::uniform_real_distribution<double> u01(0.0, 1.0);
@@ -105,9 +110,12 @@ void ParticleFilter::resample() {
     }
     const double a = opt_.shrink, b = std::sqrt(std::max(0.0, 1.0 - a * a));
     for (auto& p : spare_) {
+        if (!(a < 1.0)) break;  // no rejuvenation (the default: see ParticleFilterOptions::shrink)
         Theta z;
         for (int k = 0; k < kTheta; ++k) z(k) = n01(rng_);
+        const double rs = p.theta(3);  // R_s is the particle's Kalman filter's, not jittered
         p.theta = a * p.theta + (1.0 - a) * mean + b * (L * z);
+        p.theta(3) = rs;
         p.a = adjustOf(p.theta);
         p.delta0 = model_.displacementAbs(model_.initialState().sigma, p.a);
         observe(p);
@@ -119,11 +127,19 @@ void ParticleFilter::resample() {
 
 const Estimate& ParticleFilter::step(const Sample& s) {
     const double dt = started_ ? s.t_s - lastT_ : 0.0;
-    if (dt > 0)
+    if (dt > 0) {
+        std::normal_distribution<double> n01(0.0, 1.0);
+        const double sdT = std::sqrt(opt_.qT * dt);
         for (auto& p : particles_) {
             advance(p, dt, lastV_, s.V_sma_V);
+            if (sdT > 0) {
+                // The fractions follow the moved T on the particle's own segment (commitFractions).
+                p.s.T += sdT * n01(rng_);
+                model_.commitFractions(p.s, p.a);
+            }
             observe(p);
         }
+    }
     started_ = true;
     lastT_ = s.t_s;
     lastV_ = s.V_sma_V;
@@ -141,9 +157,18 @@ const Estimate& ParticleFilter::step(const Sample& s) {
         const double r = measurementVariance(s, settings_);
         double m = -std::numeric_limits<double>::infinity();
         for (std::size_t i = 0; i < particles_.size(); ++i) {
-            const double e = s.R_meas_ohm - particles_[i].R;
-            logW_[i] += std::isfinite(e) ? -0.5 * e * e / r : -1e300;
+            Particle& p = particles_[i];
+            // The marginal likelihood over R_s, then its Kalman update (R depends on it with slope 1).
+            const double e = s.R_meas_ohm - p.R, S = p.rsVar + r;
+            logW_[i] += std::isfinite(e) ? -0.5 * (std::log(S) + e * e / S) : -1e300;
             m = std::max(m, logW_[i]);
+            if (!std::isfinite(e)) continue;
+            const double K = p.rsVar / S;
+            p.rsMean += K * e;
+            p.rsVar *= 1.0 - K;
+            p.R += K * e;
+            p.theta(3) = p.rsMean;
+            p.a.Rseries_ohm = p.rsMean;
         }
         double sum = 0;
         for (std::size_t i = 0; i < particles_.size(); ++i) sum += w_[i] = std::exp(logW_[i] - m);
@@ -180,6 +205,7 @@ const Estimate& ParticleFilter::publish(const Sample& s) {
         vT += w_[i] * (p.s.T - T) * (p.s.T - T);
         vs += w_[i] * (p.s.sigma - sig) * (p.s.sigma - sig);
         vth += w_[i] * (p.theta - th).cwiseAbs2();
+        vth(3) += w_[i] * p.rsVar;  // R_s: each particle's own variance too
     }
     estimate_.t_s = s.t_s;
     estimate_.T_C = T;

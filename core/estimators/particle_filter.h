@@ -4,10 +4,11 @@
 // the bias stiffness (theta = [ln a_h, ln a_c, dTtr, R_s, ln s_K], priors from the set's
 // "uncertainty") - with each particle a whole wire (the plant model of chapter 3 under its
 // theta, started from the set's known initial state). Every sample moves each particle through
-// the heat balance and weighs it by N(R_meas; R(particle), r); when the effective sample size
-// falls below half, the particles are resampled (systematic) and theta is rejuvenated by the
-// Liu-West kernel (shrink to the mean by a, jitter with (1 - a^2) x the weighted covariance), so
-// a static theta does not collapse to a few values. The estimate is the weighted mean of the
+// the heat balance and weighs it by N(R_meas; R(particle), P_Rs + r) (R_s Rao-Blackwellised: a
+// Kalman filter per particle, below); when the effective sample size
+// falls below half, the particles are resampled (systematic). The Liu-West move of theta (shrink
+// to the mean by a, jitter with (1 - a^2) x the weighted covariance) is there but off by default
+// (shrink, below): the particles' states are their theta's histories. The estimate is the weighted mean of the
 // particles' displacements; the band their weighted spread plus a model-error floor.
 // Deterministic (a fixed seed, re-seeded by reset()); no allocation per step.
 #include <cstdint>
@@ -19,9 +20,17 @@
 namespace sma::est {
 
 struct ParticleFilterOptions {
-    int particles = 256;
-    double substep_s = 5e-3;   // RK4 sub-step of the particles' heat balance
-    double shrink = 0.98;      // Liu-West a (discount 0.99-ish)
+    // Measured on the constant chain, thesis-full and -partial, matched, h0.9, cv0.9, T+5, seeds
+    // 21-22 (pooled RMSE against the truth): 256 particles 0.030 mm, 512 0.020 mm; seed 1 matched
+    // and h0.9: 1024 0.0087 mm (the Bayes oracle: 0.0059 on matched). The cost is linear in it.
+    int particles = 1024;
+    double substep_s = 5e-3;   // RK4 sub-step of the particles' heat balance (1 ms: the same figures, 3.6x the cost)
+    // Liu-West a; 1 = no rejuvenation. A particle's state (T, stress, phase memory) is the history
+    // of its own theta, so a jittered theta no longer belongs to it: with a = 0.98 (or 0.9, or T
+    // noise on top) the filter settled on h x 1.13, dTtr -3.9 °C on the matched plant, 0.05-0.16 mm
+    // RMSE at 256-2048 particles, against 0.0087 mm without it at 1024.
+    double shrink = 1.0;
+    double qT = 0.0;           // °C^2/s: random walk of each particle's T (heat-balance model error)
     double essResample = 0.5;  // resample when ESS < this x particles
     double deltaFloor_mm = 0.005;  // model-error floor of the band, in quadrature
     std::uint64_t seed = 1;
@@ -46,7 +55,12 @@ private:
         ModelAdjust a;
         Theta theta;
         double delta0 = 0;   // displacementAbs at the initial stress under this stiffness
-        double R = 0, delta = 0;
+        double R = 0, delta = 0;  // R: at the terminals with R_s at rsMean
+        // R_s enters R additively, so given the rest of theta its posterior is Gaussian: each
+        // particle carries it as a scalar Kalman filter (Rao-Blackwellised). Sampled instead, the
+        // first samples at rest (sd 0.05 ohm against a 0.3 ohm prior) would leave a handful of
+        // particles, and with them a handful of h, Cv and dTtr values nothing had yet tested.
+        double rsMean = 0, rsVar = 0;
     };
     static ModelAdjust adjustOf(const Theta& th);
     void advance(Particle& p, double dt, double V0, double V1) const;

@@ -31,6 +31,12 @@ void SmootherEstimator::prepare(const EstimationInput& in) {
 }
 
 namespace {
+// The smoothed band keeps 0.12 of selfsense's floors (model error 0.01 mm, stiffness 2 %): the
+// smoothed spread alone is too narrow (evaluate, seeds 21-22, truth inside ±1σ / ±2σ: constant
+// chain 0.61 / 0.72, rig 0.56 / 0.72), the full floors far too wide (0.999 / 1.000 and 0.984 /
+// 0.999); at 0.12: 0.82 / 0.96 and 0.77 / 0.91 (0.5: 0.99 / 1.00, 0.2: 0.92 / 0.99 constant).
+constexpr double kFloorShare2 = 0.12 * 0.12;
+
 Sample sampleAt(const EstimationInput& in, std::size_t k) {
     Sample s{in.t[k], in.V[k], in.R[k]};
     if (in.Rvar) s.R_var_ohm2 = (*in.Rvar)[k];
@@ -84,11 +90,11 @@ void SmootherEstimator::smoothSegment(const EstimationInput& in, std::size_t a, 
         for (int h = 0; h < K; ++h) {
             if (w[h] <= 0) continue;
             const SmoothedStep& s = smoothed[h][k - a];
-            var += w[h] / wsum * (s.varDelta + floor2[h] + (s.delta_mm - d) * (s.delta_mm - d));
+            var += w[h] / wsum * (s.varDelta + kFloorShare2 * floor2[h] + (s.delta_mm - d) * (s.delta_mm - d));
             PT += w[h] / wsum * (s.Pdiag(0) + (s.x(0) - T) * (s.x(0) - T));
         }
         e.delta_mm = d;
-        e.delta_sd_mm = std::sqrt(var + bandKs * bandKs * d * d);
+        e.delta_sd_mm = std::sqrt(var + kFloorShare2 * bandKs * bandKs * d * d);
         e.T_C = T;
         e.P_T = PT;
         for (int i = 0; i < 5; ++i) e.params[static_cast<std::size_t>(i)] = par[static_cast<std::size_t>(i)];

@@ -1,0 +1,107 @@
+// The offline estimators of issue 25: the RTS smoother of selfsense and the particle filter.
+// Simulated thesis-full at 50 Hz with 0.05 ohm noise, the filters on the nominal set while the
+// wire's h is x 0.9 (seed 3; the figures of docs/selfsense-estimator.md come from evaluate).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "estimators/estimator.h"
+#include "estimators/manifold_ukf.h"
+#include "estimators/offline_run.h"
+#include "estimators/particle_filter.h"
+#include "model/material_params.h"
+#include "sim/simulated_experiment.h"
+#include "waveform/waveform_loader.h"
+
+using namespace sma;
+
+namespace {
+
+struct Rec {
+    est::EstimationInput in;
+    std::vector<double> truth;
+};
+
+const Rec& h09Full() {
+    static const Rec r = [] {
+        Rec out;
+        MaterialParams plant = loadParams("thesis-table-3.1");
+        plant.convection.scale = 0.9;
+        SimulatedExperimentOptions o;
+        o.seed = 3;
+        o.dt_s = 0.02;
+        runSimulatedExperiment(SmaModel(plant, SystemKind::Spring), loadWaveform("thesis-full"), o,
+                               [&](const ExperimentRow& x) {
+                                   out.in.t.push_back(x.t_s);
+                                   out.in.V.push_back(x.V_sma_V);
+                                   out.in.R.push_back(x.R_meas_ohm);
+                                   out.truth.push_back(x.delta_true_mm);
+                               });
+        return out;
+    }();
+    return r;
+}
+
+est::RunMetrics score(const std::string& filter) {
+    Rec r = h09Full();
+    r.in.deltaTrue = &r.truth;
+    auto e = est::makeEstimator(filter, loadParams("thesis-table-3.1"), SystemKind::Spring);
+    return est::runEstimator(*e, r.in);
+}
+
+} // namespace
+
+// Recording a ManifoldUkf's steps for the smoother must not change what it estimates.
+TEST(ManifoldStepRecord, RecordingLeavesTheFilterAsItWas) {
+    const Rec& r = h09Full();
+    const SmaModel model(loadParams("thesis-table-3.1"), SystemKind::Spring);
+    est::ManifoldUkf plain(model, est::EstimatorSettings{}), recorded(model, est::EstimatorSettings{});
+    std::vector<est::ManifoldStepRecord> steps;
+    recorded.setRecorder(&steps);
+    for (std::size_t k = 0; k < r.in.t.size(); ++k) {
+        const est::Sample s{r.in.t[k], r.in.V[k], r.in.R[k]};
+        const double a = plain.step(s).delta_mm, b = recorded.step(s).delta_mm;
+        ASSERT_EQ(a, b) << "at t = " << s.t_s;
+    }
+    ASSERT_EQ(steps.size(), r.in.t.size());
+    EXPECT_FALSE(steps.front().linked);
+    EXPECT_TRUE(steps.back().linked && steps.back().propagated);
+}
+
+// The whole record beats the causal filter on a mismatched wire (measured at 100 Hz over the
+// evaluate matrix: 1.6-2.3x; here 1.3x is the bar), and its band still holds the truth.
+TEST(SmootherEstimator, BeatsSelfsenseOnAMismatchedWire) {
+    const est::RunMetrics self = score("selfsense"), smooth = score("smoother");
+    EXPECT_FALSE(smooth.diverged);
+    EXPECT_LT(smooth.rmse_true_mm, self.rmse_true_mm / 1.3) << "selfsense " << self.rmse_true_mm;
+    EXPECT_GT(smooth.cover2sigma_true, 0.8);
+    EXPECT_LT(smooth.cover1sigma_true, 0.995);  // not the selfsense floors: a band that says something
+}
+
+// Fed samples it was not prepared for (a live stream), the smoother is selfsense.
+TEST(SmootherEstimator, UnpreparedIsSelfsense) {
+    const Rec& r = h09Full();
+    const MaterialParams p = loadParams("thesis-table-3.1");
+    auto sm = est::makeEstimator("smoother", p, SystemKind::Spring);
+    auto ss = est::makeEstimator("selfsense", p, SystemKind::Spring);
+    for (std::size_t k = 0; k < 200; ++k) {
+        const est::Sample s{r.in.t[k], r.in.V[k], r.in.R[k]};
+        ASSERT_EQ(sm->step(s).delta_mm, ss->step(s).delta_mm);
+    }
+}
+
+// The particle filter (fewer particles than the default, to keep the test short) is
+// deterministic and learns the wire: far better than the open loop on h x 0.9.
+TEST(ParticleFilter, DeterministicAndBetterThanTheOpenLoop) {
+    Rec r = h09Full();
+    r.in.deltaTrue = &r.truth;
+    const SmaModel model(loadParams("thesis-table-3.1"), SystemKind::Spring);
+    est::ParticleFilterOptions o;
+    o.particles = 256;
+    est::ParticleFilter a(model, est::EstimatorSettings{}, o), b(model, est::EstimatorSettings{}, o);
+    const est::RunMetrics ma = est::runEstimator(a, r.in), mb = est::runEstimator(b, r.in);
+    EXPECT_EQ(ma.rmse_true_mm, mb.rmse_true_mm);
+    const est::RunMetrics open = score("openloop");
+    EXPECT_LT(ma.rmse_true_mm, open.rmse_true_mm / 3.0) << "open loop " << open.rmse_true_mm;
+    EXPECT_THROW(est::ParticleFilter(model, est::EstimatorSettings{}, est::ParticleFilterOptions{1}), std::invalid_argument);
+}
