@@ -37,6 +37,14 @@ AnalysisPanel::AnalysisPanel(QWidget* parent) : QWidget(parent) {
         filters_.push_back(c);
         filterRow->addWidget(c);
     }
+    for (const auto& n : est::offlineEstimatorNames()) {  // the smoother and the particle filter
+        auto* c = new QCheckBox(QString::fromStdString(n), this);
+        c->setToolTip(n == "smoother" ? tr("RTS smoother of selfsense: every estimate uses the whole record")
+                                      : tr("particle filter over h, Cv, ΔT, Rs and Ks (1024 wires; about 3 ms per sample)"));
+        filters_.push_back(c);
+        filterRow->addWidget(c);
+    }
+    filterRow_ = filterRow;
     filterRow->addStretch();
     run_ = new QPushButton(tr("Run"), this);
     cancel_ = new QPushButton(tr("Cancel"), this);
@@ -193,6 +201,18 @@ void AnalysisPanel::onResult(const app::AnalysisResultPtr& r) {
     plot_->addSeries({QString::fromStdString(r->filter), t.get(), 0, color});
     tables_.push_back(std::move(t));
     plot_->refresh();
+}
+
+void AnalysisPanel::addFilter(const QString& name) {
+    for (auto* c : filters_)
+        if (c->text() == name) {
+            c->setChecked(true);
+            return;
+        }
+    auto* c = new QCheckBox(name, this);
+    c->setChecked(true);
+    filters_.push_back(c);
+    filterRow_->insertWidget(filterRow_->count() - 1, c);  // before the stretch
 }
 
 } // namespace sma::gui

@@ -12,6 +12,7 @@
 #include "widgets/plot/plot_palette.h"
 
 class QCheckBox;
+class QHBoxLayout;
 class QLabel;
 class QProgressBar;
 class QPushButton;
@@ -33,6 +34,8 @@ public:
 
     void openRecording(const QString& path);
     void setFilters(const QStringList& names);
+    // Adds a filter that is not built in ("ann:<net.json>"), checked.
+    void addFilter(const QString& name);
     void run();
     void cancel();
     bool isRunning() const;
@@ -54,6 +57,7 @@ private:
     QString path_;
     QLabel *file_, *settings_;
     std::vector<QCheckBox*> filters_;
+    QHBoxLayout* filterRow_ = nullptr;
     QPushButton *run_, *cancel_;
     QProgressBar* progress_;
     QVBoxLayout* plotHost_;

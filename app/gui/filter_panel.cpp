@@ -23,6 +23,8 @@ QString describeFilter(const std::string& n) {
     if (n == "ekf-varq") return QObject::tr("ekf-varq — thesis EKF, variable Q (ch. 6)");
     if (n == "ekf-aug") return QObject::tr("ekf-aug — thesis EKF, augmented (ch. 6)");
     if (n == "openloop") return QObject::tr("openloop — the model without measurements (baseline)");
+    if (n.rfind(est::kAnnPrefix, 0) == 0)
+        return QObject::tr("%1 — trained network (thesis 6.3)").arg(QString::fromStdString(n));
     return QString::fromStdString(n);
 }
 } // namespace
@@ -147,8 +149,15 @@ app::FilterChoice FilterPanel::choice() const {
     return c;
 }
 
+void FilterPanel::addFilter(const QString& name) {
+    if (filter_->findData(name) < 0) filter_->addItem(describeFilter(name.toStdString()), name);
+    filter_->setCurrentIndex(filter_->findData(name));
+}
+
 void FilterPanel::setChoice(const app::FilterChoice& c) {
-    const int i = filter_->findData(QString::fromStdString(c.name));
+    const QString name = QString::fromStdString(c.name);
+    if (filter_->findData(name) < 0 && name.startsWith(QLatin1String(est::kAnnPrefix))) addFilter(name);
+    const int i = filter_->findData(name);
     if (i >= 0) filter_->setCurrentIndex(i);
     processNoise_->setValue(c.settings.q);
     measurementVariance_->setValue(c.settings.r);

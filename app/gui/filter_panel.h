@@ -26,6 +26,8 @@ public:
 
     app::FilterChoice choice() const;
     void setChoice(const app::FilterChoice& c);
+    // Adds a filter that is not built in ("ann:<net.json>") and selects it.
+    void addFilter(const QString& name);
     SystemKind system() const;
     void setSystem(SystemKind k);
     // Shows the set in use (name, valid or the first error), its initial state and uncertainty.

@@ -195,7 +195,8 @@ void MainWindow::buildCalibrateMenu() {
         {CalibrationPanel::Stiffness, tr("Spring stiffness…")},     {CalibrationPanel::BeamModulus, tr("Beam modulus…")},
         {CalibrationPanel::Noise, tr("Measurement noise…")},        {CalibrationPanel::QSweep, tr("Process-noise sweep…")},
         {CalibrationPanel::Heat, tr("Heat-transfer fit…")},         {CalibrationPanel::Temperatures, tr("Transformation temperatures…")},
-        {CalibrationPanel::Wire, tr("Wire (resistivities, resistance model, pre-stress)…")}};
+        {CalibrationPanel::Wire, tr("Wire (resistivities, resistance model, pre-stress)…")},
+        {CalibrationPanel::Ann, tr("Neural network (ANN-I / ANN-II, thesis 6.3)…")}};
     for (const auto& [tab, label] : workflows)
         calibrate->addAction(label, this, [this, tab] {
             CalibrationPanel* c = calibrationPanel();
@@ -512,6 +513,12 @@ CalibrationPanel* MainWindow::calibrationPanel() {
             c.settings.r = r;
             filter_->setChoice(c);
             showStatus(tr("filter measurement variance r = %1 Ω² (from the noise calibration)").arg(r, 0, 'g', 4), 10000);
+        });
+        // A trained network becomes a filter: selectable for the next run and in the offline analysis.
+        connect(calibration_, &CalibrationPanel::annFilterChosen, this, [this](const QString& name) {
+            filter_->addFilter(name);
+            analysis_->addFilter(name);
+            showStatus(tr("filter %1 offered to runs and the offline analysis").arg(name), 10000);
         });
         connect(calibration_, &CalibrationPanel::processNoiseChosen, this, [this](double q) {
             app::FilterChoice c = filter_->choice();

@@ -75,10 +75,11 @@ std::vector<std::string> SessionSettings::problems() const {
     // Named by where it came from (a --params file), as the readers name their files.
     const std::string set = paramsSpec.empty() || paramsSpec == params.name ? "parameter set" : "parameter set " + paramsSpec;
     for (const auto& e : params.validate()) out.push_back(set + ": " + e);
-    const auto names = est::estimatorNames();
-    if (std::find(names.begin(), names.end(), filter.name) == names.end()) {
+    const auto names = est::estimatorNames();  // or a trained network (ann:net.json)
+    if (std::find(names.begin(), names.end(), filter.name) == names.end() && filter.name.rfind(est::kAnnPrefix, 0) != 0) {
         std::string list;
         for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+        list += " or ann:<net.json>";
         out.push_back("filter: '" + filter.name + "' is not one of " + list);
     }
     if (!(filter.settings.q >= 0) || !std::isfinite(filter.settings.q)) out.push_back("filter.q: must be >= 0");

@@ -3,6 +3,7 @@
 // and "Apply" writes a NEW parameter file with the fit recorded, never over an existing one.
 #include <gtest/gtest.h>
 
+#include <QCoreApplication>
 #include <QFile>
 #include <QFileInfo>
 #include <QMenuBar>
@@ -15,6 +16,7 @@
 #include <fstream>
 #include <random>
 
+#include "app/gui/calibration/ann_tab.h"
 #include "app/gui/calibration/calibration_chart.h"
 #include "app/gui/calibration/calibration_panel.h"
 #include "app/gui/calibration/heat_fit_tab.h"
@@ -78,6 +80,12 @@ bool waitForFinish(QObject* tab, bool& cancelled, QString& error, int ms = 60000
         });
     else if (auto* q = qobject_cast<sma::gui::QSweepTab*>(tab))
         conn = QObject::connect(q, &sma::gui::QSweepTab::finished, [&](bool c, const QString& e) {
+            done = true;
+            cancelled = c;
+            error = e;
+        });
+    else if (auto* a = qobject_cast<sma::gui::AnnTab*>(tab))
+        conn = QObject::connect(a, &sma::gui::AnnTab::finished, [&](bool c, const QString& e) {
             done = true;
             cancelled = c;
             error = e;
@@ -392,4 +400,42 @@ TEST(CalibrationPanel, WireTabFitsRecordingsShowsIntervalsAndTheOverlayAndWrites
     ASSERT_TRUE(waitForFinish(tab, cancelled, error, 60000));
     EXPECT_TRUE(cancelled);
     EXPECT_FALSE(tab->result().has_value());
+}
+
+// The ANN tab (thesis 6.3): trains ANN-I on a recording with the laser, draws the validation
+// curve and the net against the laser, and "Save and use as filter" offers ann:<file> to the
+// main window's filter panel.
+TEST(CalibrationPanel, AnnTabTrainsDrawsTheValidationCurveAndOffersTheNetAsAFilter) {
+    QTemporaryDir dir;
+    const QString rec = writeSimulatedRecording(dir.filePath("cycle.csv"));  // the plant's h is x 0.9
+    const QString noLaser = writeSimulatedRecording(dir.filePath("no-laser.csv"), false);
+    sma::gui::MainWindow w;
+    CalibrationPanel* panel = w.calibrationPanel();
+    panel->showTab(CalibrationPanel::Ann);
+    auto* tab = panel->ann();
+    EXPECT_FALSE(tab->openRecordings({noLaser}));
+    EXPECT_NE(tab->message()->text().indexOf("delta_meas_mm"), -1) << tab->message()->text().toStdString();
+    ASSERT_TRUE(tab->openRecordings({rec})) << tab->message()->text().toStdString();
+    ASSERT_TRUE(tab->run()) << tab->message()->text().toStdString();
+    bool cancelled = true;
+    QString error;
+    ASSERT_TRUE(waitForFinish(tab, cancelled, error, 120000));
+    ASSERT_TRUE(error.isEmpty()) << error.toStdString();
+    ASSERT_TRUE(tab->result().has_value());
+    EXPECT_EQ(tab->curveChart()->seriesCount(), 2);    // training and validation RMSE
+    EXPECT_EQ(tab->overlayChart()->seriesCount(), 3);  // laser, base filter, network
+    EXPECT_LT(tab->result()->validationRmse_mm, 0.1);
+    QString chosen;
+    QObject::connect(panel, &CalibrationPanel::annFilterChosen, [&](const QString& n) { chosen = n; });
+    const QString net = dir.filePath("net.json");
+    ASSERT_EQ(tab->saveTo(net), QString());
+    EXPECT_EQ(chosen, "ann:" + net);
+    EXPECT_EQ(QString::fromStdString(w.findChild<sma::gui::FilterPanel*>()->choice().name), "ann:" + net);
+    if (const QByteArray shots = qgetenv("SMA_SCREENSHOT_DIR"); !shots.isEmpty()) {
+        panel->resize(1300, 800);
+        panel->show();
+        for (int i = 0; i < 20; ++i) QCoreApplication::processEvents();
+        panel->grab().save(QString::fromLocal8Bit(shots) + "/calibration-ann.png");
+    }
+    EXPECT_NE(tab->useSaved(dir.filePath("missing.json")), QString());
 }

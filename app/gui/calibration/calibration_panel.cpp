@@ -1,5 +1,6 @@
 #include "app/gui/calibration/calibration_panel.h"
 
+#include "app/gui/calibration/ann_tab.h"
 #include "app/gui/calibration/beam_modulus_tab.h"
 #include "app/gui/calibration/heat_fit_tab.h"
 #include "app/gui/calibration/noise_tab.h"
@@ -18,7 +19,8 @@ CalibrationPanel::CalibrationPanel(QWidget* parent)
       qSweep_(new QSweepTab(this)),
       heat_(new HeatFitTab(this)),
       temperatures_(new TemperaturesTab(this)),
-      wire_(new WireFitTab(this)) {
+      wire_(new WireFitTab(this)),
+      ann_(new AnnTab(this)) {
     setObjectName(QStringLiteral("calibrationPanel"));
     setWindowTitle(tr("Calibration"));
     addTab(stiffness_, tr("Stiffness"));
@@ -28,6 +30,7 @@ CalibrationPanel::CalibrationPanel(QWidget* parent)
     addTab(heat_, tr("Heat transfer"));
     addTab(temperatures_, tr("Transformation temperatures"));
     addTab(wire_, tr("Wire"));
+    addTab(ann_, tr("ANN"));
     setTabToolTip(Stiffness, tr("spring stiffness Ks from load-stretch pairs (thesis 4.3.2)"));
     setTabToolTip(BeamModulus, tr("Young's modulus and EI of the beam from a tensile test (4.4.2)"));
     setTabToolTip(Noise, tr("bias and variance of the measured resistance, known resistor in place (4.3.3a)"));
@@ -36,6 +39,8 @@ CalibrationPanel::CalibrationPanel(QWidget* parent)
     setTabToolTip(Temperatures, tr("DSC transformation temperatures: zone overlap and zone algorithm (6.2)"));
     setTabToolTip(Wire, tr("fit resistivities, resistance model, pre-stress, heat balance and temperatures jointly to "
                            "recordings with the laser, with intervals (calibrate wire)"));
+    setTabToolTip(Ann, tr("the EKF-assisted neural network of thesis 6.3 (ANN-I) or the direct one (ANN-II), trained on "
+                          "recordings with the laser, usable as a filter (calibrate ann)"));
 
     connect(noise_, &NoiseTab::measurementVarianceChosen, this, &CalibrationPanel::measurementVarianceChosen);
     connect(qSweep_, &QSweepTab::processNoiseChosen, this, &CalibrationPanel::processNoiseChosen);
@@ -44,11 +49,12 @@ CalibrationPanel::CalibrationPanel(QWidget* parent)
     connect(heat_, &HeatFitTab::parameterFileWritten, this, &CalibrationPanel::parameterFileWritten);
     connect(temperatures_, &TemperaturesTab::parameterFileWritten, this, &CalibrationPanel::parameterFileWritten);
     connect(wire_, &WireFitTab::parameterFileWritten, this, &CalibrationPanel::parameterFileWritten);
+    connect(ann_, &AnnTab::annFilterChosen, this, &CalibrationPanel::annFilterChosen);
 }
 
 CalibrationPanel::~CalibrationPanel() = default;
 
-bool CalibrationPanel::isBusy() const { return qSweep_->isRunning() || heat_->isRunning() || wire_->isRunning(); }
+bool CalibrationPanel::isBusy() const { return qSweep_->isRunning() || heat_->isRunning() || wire_->isRunning() || ann_->isRunning(); }
 
 void CalibrationPanel::setAppearance(const ui::PlotAppearance& a) {
     stiffness_->setAppearance(a);
@@ -58,6 +64,7 @@ void CalibrationPanel::setAppearance(const ui::PlotAppearance& a) {
     heat_->setAppearance(a);
     temperatures_->setAppearance(a);
     wire_->setAppearance(a);
+    ann_->setAppearance(a);
 }
 
 } // namespace sma::gui

@@ -10,6 +10,7 @@
 
 namespace sma::gui {
 
+class AnnTab;
 class BeamModulusTab;
 class HeatFitTab;
 class NoiseTab;
@@ -21,7 +22,7 @@ class WireFitTab;
 class CalibrationPanel : public QTabWidget {
     Q_OBJECT
 public:
-    enum Tab { Stiffness, BeamModulus, Noise, QSweep, Heat, Temperatures, Wire };
+    enum Tab { Stiffness, BeamModulus, Noise, QSweep, Heat, Temperatures, Wire, Ann };
 
     explicit CalibrationPanel(QWidget* parent = nullptr);
     ~CalibrationPanel() override;
@@ -37,11 +38,13 @@ public:
     HeatFitTab* heat() const { return heat_; }
     TemperaturesTab* temperatures() const { return temperatures_; }
     WireFitTab* wire() const { return wire_; }
+    AnnTab* ann() const { return ann_; }
 
 signals:
     void measurementVarianceChosen(double r_ohm2);  // Noise: "use as filter r"
     void processNoiseChosen(double q);              // Q sweep: "use the best q"
     void parameterFileWritten(const QString& path); // any Apply
+    void annFilterChosen(const QString& filterName); // ANN: "ann:<net.json>" for runs and analysis
 
 private:
     StiffnessTab* stiffness_;
@@ -51,6 +54,7 @@ private:
     HeatFitTab* heat_;
     TemperaturesTab* temperatures_;
     WireFitTab* wire_;
+    AnnTab* ann_;
 };
 
 } // namespace sma::gui
