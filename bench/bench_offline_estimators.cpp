@@ -1,0 +1,118 @@
+// Cost of the estimators of issue 25: the smoother and the particle filter per sample on the
+// benchmark stream of bench_estimators.cpp (thesis-decaying, 60 s at 100 Hz, 0.05 ohm), an
+// ANN-I on ekf-explicit per sample, and one hour at 100 Hz through the smoother (target: 10 s).
+// One iteration runs the whole stream through runEstimator (the smoother's passes are in
+// prepare()); "per_step" is CPU seconds per sample (SI prefix).
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "calibration/ann_training.h"
+#include "estimators/estimator.h"
+#include "estimators/offline_run.h"
+#include "model/material_params.h"
+#include "sim/simulated_experiment.h"
+#include "waveform/waveform_loader.h"
+
+#include <unistd.h>
+
+using namespace sma;
+
+namespace {
+
+struct Stream {
+    est::EstimationInput in;
+    std::vector<double> laser;
+};
+
+Stream simulate(const Waveform& w, std::uint64_t seed) {
+    Stream out;
+    const SmaModel model(loadParams("thesis-table-3.1"), SystemKind::Spring);
+    SimulatedExperimentOptions opt;
+    opt.seed = seed;
+    runSimulatedExperiment(model, w, opt, [&](const ExperimentRow& r) {
+        out.in.t.push_back(r.t_s);
+        out.in.V.push_back(r.V_sma_V);
+        out.in.R.push_back(r.R_meas_ohm);
+        out.laser.push_back(r.delta_meas_mm);
+    });
+    return out;
+}
+
+const Stream& decaying() {
+    static const Stream s = simulate(loadWaveform("thesis-decaying"), 7);
+    return s;
+}
+
+void perStep(benchmark::State& st, double steps) {
+    st.counters["per_step"] =
+        benchmark::Counter(steps, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+    st.SetItemsProcessed(st.iterations() * static_cast<int64_t>(steps));
+}
+
+void BM_OfflineEstimator(benchmark::State& st, const std::string& name) {
+    const Stream& s = decaying();
+    auto e = est::makeEstimator(name, loadParams("thesis-table-3.1"), SystemKind::Spring);
+    double sink = 0;
+    for (auto _ : st) {
+        sink += est::runEstimator(*e, s.in).rmse_mm;
+        benchmark::DoNotOptimize(sink);
+    }
+    perStep(st, double(s.in.t.size()));
+}
+BENCHMARK_CAPTURE(BM_OfflineEstimator, selfsense, std::string("selfsense"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_OfflineEstimator, smoother, std::string("smoother"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_OfflineEstimator, pf, std::string("pf"))->Unit(benchmark::kMillisecond)->Iterations(2);
+
+// ANN-I on ekf-explicit: a net trained (outside the timing) on the stream itself.
+void BM_AnnOnEkfExplicit(benchmark::State& st) {
+    const Stream& s = decaying();
+    cal::AnnTrainingInput ti;
+    ti.source = "bench";
+    ti.input = s.in;
+    ti.laser = s.laser;
+    cal::AnnTrainingOptions o;
+    o.params = loadParams("thesis-table-3.1");
+    o.maxEpochs = 50;
+    const cal::AnnTrainingResult r = cal::trainAnn({ti}, o);
+    const std::string path =
+        (std::filesystem::temp_directory_path() / ("smasense-bench-ann-" + std::to_string(::getpid()) + ".json")).string();
+    r.net.save(path);
+    auto e = est::makeEstimator("ann:" + path, o.params, SystemKind::Spring);
+    std::filesystem::remove(path);
+    double sink = 0;
+    for (auto _ : st) {
+        sink += est::runEstimator(*e, s.in).rmse_mm;
+        benchmark::DoNotOptimize(sink);
+    }
+    perStep(st, double(s.in.t.size()));
+    st.counters["train_s"] = r.seconds;
+}
+BENCHMARK(BM_AnnOnEkfExplicit)->Unit(benchmark::kMillisecond);
+
+// One hour at 100 Hz (360 001 samples, a 20 s 0-7-0 V triangle repeated) through the smoother,
+// in memory: "seconds" is the whole runEstimator (both passes and the backward one).
+void BM_SmootherOneHour(benchmark::State& st) {
+    std::vector<Waveform::Point> pts;
+    for (int k = 0; k <= 180; ++k) {
+        pts.emplace_back(20.0 * k, 0.0);
+        if (k < 180) pts.emplace_back(20.0 * k + 10.0, 7.0);
+    }
+    static const Stream s = simulate(Waveform::pwl(pts, 3600.0, 10.0), 11);
+    auto e = est::makeEstimator("smoother", loadParams("thesis-table-3.1"), SystemKind::Spring);
+    double seconds = 0, sink = 0;
+    for (auto _ : st) {
+        const est::RunMetrics m = est::runEstimator(*e, s.in);
+        seconds += m.us_per_step * 1e-6 * double(m.steps);
+        sink += m.rmse_mm;
+        benchmark::DoNotOptimize(sink);
+    }
+    st.counters["rows"] = double(s.in.t.size());
+    st.counters["seconds"] = benchmark::Counter(seconds, benchmark::Counter::kAvgIterations);
+}
+BENCHMARK(BM_SmootherOneHour)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+} // namespace
