@@ -45,6 +45,8 @@ const char* kCalibrateUsage =
     "  wire           fit resistivities, resistance model, pre-stress, heat balance, temperatures, stiffness\n"
     "                 jointly to recordings with the laser (R and displacement), with intervals\n"
     "  control        the displacement controller's gains on the simulated rig (docs/control.md)\n"
+    "  ann            train the neural network of thesis 6.3 (ANN-I on a filter's estimates, ANN-II on\n"
+    "                 the measurements) on recordings with the laser; apply with --filter ann:net.json\n"
     "\n"
     "Run 'smasense-cli calibrate <what> --help' for the options of a workflow.\n";
 
@@ -384,6 +386,7 @@ int calibrateCommand(const Args& args) {
     if (what == "temperatures") return temperatures(rest);
     if (what == "wire") return wire(rest);
     if (what == "control") return calibrateControl(rest);
+    if (what == "ann") return calibrateAnnCommand(rest);
     throw UsageError("smasense-cli calibrate: unknown workflow '" + what + "'\n" + kCalibrateUsage);
 }
 

@@ -16,6 +16,7 @@ int calibrateQSweepCommand(const Args& args);  // on one recording or a batch
 int calibrateHeatCommand(const Args& args);
 int calibrateControl(const Args& args);     // control_command.cpp: the controller's gains (issue 23)
 int controlTargetsCommand(const Args& args); // control_command.cpp: the controller's figures
+int calibrateAnnCommand(const Args& args); // calibrate_ann_command.cpp: the networks of thesis 6.3
 int identifiabilityCommand(const Args& args); // identifiability_command.cpp: Cramér–Rao bounds
 int bayesOracleCommand(const Args& args);     // bayes_oracle_command.cpp: exact Bayes estimate of one record
 #ifdef SMA_HAVE_SESSION

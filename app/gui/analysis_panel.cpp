@@ -55,6 +55,14 @@ AnalysisPanel::AnalysisPanel(QWidget* parent) : QWidget(parent) {
         filters_.push_back(c);
         filterRow->addWidget(c);
     }
+    for (const auto& n : est::offlineEstimatorNames()) {  // the smoother and the particle filter
+        auto* c = new QCheckBox(QString::fromStdString(n), this);
+        c->setToolTip(n == "smoother" ? tr("RTS smoother of selfsense: every estimate uses the whole record")
+                                      : tr("particle filter over h, Cv, ΔT, Rs and Ks (1024 wires; about 3 ms per sample)"));
+        filters_.push_back(c);
+        filterRow->addWidget(c);
+    }
+    filterRow_ = filterRow;
     filterRow->addStretch();
     run_ = new QPushButton(tr("Run"), this);
     runAll_ = new QPushButton(tr("Run all"), this);
@@ -350,6 +358,18 @@ void AnalysisPanel::onFinished(bool cancelled, const QString& error) {
         emit message(tr("%1 of %2 recordings skipped: %3").arg(batchErrors_.size()).arg(batchSize_).arg(batchErrors_.join(QStringLiteral("; "))));
     plots_->refresh();
     emit finished(stopped, batchErrors_.join(QStringLiteral("\n")));
+}
+
+void AnalysisPanel::addFilter(const QString& name) {
+    for (auto* c : filters_)
+        if (c->text() == name) {
+            c->setChecked(true);
+            return;
+        }
+    auto* c = new QCheckBox(name, this);
+    c->setChecked(true);
+    filters_.push_back(c);
+    filterRow_->insertWidget(filterRow_->count() - 1, c);  // before the stretch
 }
 
 } // namespace sma::gui

@@ -17,6 +17,7 @@
 
 class QCheckBox;
 class QComboBox;
+class QHBoxLayout;
 class QLabel;
 class QProgressBar;
 class QPushButton;
@@ -52,6 +53,8 @@ public:
     // What --system, --q and --r of the command line set (the parameter set: setParamsSpec).
     void setOverrides(const app::AnalysisOverrides& o) { extra_ = o; }
     void setStartFolder(const QString& dir) { startDir_ = dir; }
+    // Adds a filter that is not built in ("ann:<net.json>"), checked.
+    void addFilter(const QString& name);
     void run();    // the current recording
     void runAll(); // every recording of the list, one after the other
     void cancel();
@@ -89,6 +92,7 @@ private:
     QLabel *file_, *settings_;
     ParamsPicker* params_;
     std::vector<QCheckBox*> filters_;
+    QHBoxLayout* filterRow_ = nullptr;
     QPushButton *run_, *runAll_, *cancel_;
     QProgressBar* progress_;
     QTabWidget* tabs_;

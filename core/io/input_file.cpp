@@ -61,6 +61,7 @@ const char* describe(InputKind kind) {
     case InputKind::SessionFile: return "a session file";
     case InputKind::Recording: return "a recording";
     case InputKind::ControlGains: return "a gains file";
+    case InputKind::NeuralNet: return "a neural-net file";
     }
     return "an input file";
 }
