@@ -30,6 +30,23 @@ struct PlantTruth {
     bool known() const { return T_C == T_C; }
 };
 
+// The estimate the DAQ board computed itself for a sample (the on-board EKF, PROTOCOL.md
+// "On-board estimate"); NaN when the board runs none or its E frame was lost. Recorded as
+// delta_onboard_mm, T_onboard_C, sigma_onboard_MPa, onboard_step_us.
+struct OnboardEstimate {
+    double T_C = std::numeric_limits<double>::quiet_NaN();
+    double sigma_MPa = std::numeric_limits<double>::quiet_NaN();
+    double delta_mm = std::numeric_limits<double>::quiet_NaN();
+    double P_T = std::numeric_limits<double>::quiet_NaN();      // °C²
+    double P_sigma = std::numeric_limits<double>::quiet_NaN();  // MPa²
+    double alpha1 = std::numeric_limits<double>::quiet_NaN();   // the 4-state form only
+    double alpha2 = std::numeric_limits<double>::quiet_NaN();
+    double step_us = std::numeric_limits<double>::quiet_NaN();  // the step's time on the board
+    int zone = 0;
+    bool diverged = false;
+    bool known() const { return T_C == T_C; }
+};
+
 // One DAQ sample before conditioning.
 struct RawSample {
     std::uint64_t seq = 0;  // device sample number (unwrapped), gaps = lost samples
@@ -38,6 +55,7 @@ struct RawSample {
     double outputFraction = 0.0;               // drive output applied at this sample, 0..1 of full scale
     PlantTruth truth;                          // the simulated rig only; unknown (NaN) otherwise
     int adcAverages = 1; // conversions averaged into each count (> 1: the mean, to 0.1 count; PROTOCOL.md)
+    OnboardEstimate onboard;                   // the board's own estimate, if it runs one
 };
 
 struct RawSampleBlock {
@@ -61,6 +79,7 @@ struct RigSample {
     // taken; NaN when the rig plays none.
     double program_t_s = std::numeric_limits<double>::quiet_NaN();
     PlantTruth truth;          // the simulated rig's plant state; unknown (NaN) on real hardware
+    OnboardEstimate onboard;   // the DAQ board's own estimate (NaN: none)
 };
 
 struct RigSampleBlock {

@@ -93,6 +93,7 @@ void SerialDaq::shutPort() {
 }
 
 void SerialDaq::close() {
+    releaseHeld();
     flushBlock();
     const bool wasOpen = port_->isOpen();
     if (wasOpen && (state_ == State::Ready || state_ == State::Streaming)) {
@@ -119,8 +120,10 @@ void SerialDaq::sendHello() {
     ++helloAttempts_;
     helloSeq_ = hostSeq_ + 1;
     // Asking costs nothing with an old board: firmware 1.0 ignores the argument of H.
-    send({cmd::Hello, config_.averagedSamples ? std::optional<std::uint32_t>(kFeatureAveraged) : std::nullopt},
-         false);
+    std::uint32_t features = config_.averagedSamples ? kFeatureAveraged : 0u;
+    if (config_.onboard == SerialDaqConfig::Onboard::EkfExplicit) features |= kFeatureEkfExplicit;
+    if (config_.onboard == SerialDaqConfig::Onboard::EkfAug) features |= kFeatureEkfAug;
+    send({cmd::Hello, features != 0 ? std::optional<std::uint32_t>(features) : std::nullopt}, false);
     state_ = State::Handshaking;
     stateSince_ms_ = now_ms();
 }
@@ -146,6 +149,7 @@ void SerialDaq::stopStreaming() {
     if (state_ != State::Streaming && state_ != State::Ready) return;
     send({cmd::Output, 0u}, true); // output first
     send({cmd::Stop, std::nullopt}, true);
+    releaseHeld();
     flushBlock();
     state_ = State::Ready;
     stateSince_ms_ = now_ms();
@@ -221,6 +225,7 @@ void SerialDaq::lose(const QString& why) {
     QMetaObject::invokeMethod(
         this,
         [this, why] {
+            releaseHeld();
             flushBlock(); // every sample received so far goes out before the fault
             const bool streaming = state_ == State::Streaming;
             shutPort();
@@ -335,6 +340,11 @@ void SerialDaq::onMessage(const DeviceMessage& m, std::uint16_t seq) {
             onSample(p->t_ms, {p->tenths[0] / 10.0, p->tenths[1] / 10.0, p->tenths[2] / 10.0}, p->duty, p->n, seq);
         return;
     }
+    if (const auto* e = std::get_if<OnboardEstimateMsg>(&m)) {
+        ++estimateFrames_;
+        if (state_ == State::Streaming) onEstimate(*e);
+        return;
+    }
     if (const auto* id = std::get_if<IdentityMsg>(&m)) {
         onIdentity(*id);
         return;
@@ -364,6 +374,7 @@ void SerialDaq::onMessage(const DeviceMessage& m, std::uint16_t seq) {
         return;
     }
     if (std::holds_alternative<BannerMsg>(m)) {
+        releaseHeld();
         flushBlock();
         shutPort();
         report(FaultKind::DeviceReset, QStringLiteral("the board rebooted while in use (output is 0 after reset)"),
@@ -393,6 +404,9 @@ void SerialDaq::onIdentity(const IdentityMsg& id) {
     hardMaxDuty_ = std::min(id.hardMaxDuty, pwmTop_);
     rateHz_ = id.rateHz;
     averaged_ = config_.averagedSamples && id.features && (*id.features & kFeatureAveraged);
+    onboard_ = id.features && (*id.features & (kFeatureEkfExplicit | kFeatureEkfAug));
+    estimateFrames_ = 0;
+    held_.reset();
     state_ = State::Ready;
     stateSince_ms_ = now_ms();
     seqTracker_.reset();
@@ -401,7 +415,10 @@ void SerialDaq::onIdentity(const IdentityMsg& id) {
     info.identity = QStringLiteral("%1 %2 (protocol %3%4)")
                         .arg(QString::fromStdString(id.name), QString::fromStdString(id.firmware))
                         .arg(id.proto)
-                        .arg(averaged_ ? QStringLiteral(", averaged ADC") : QString());
+                        .arg(averaged_ ? QStringLiteral(", averaged ADC") : QString()) +
+                    (!onboard_                                 ? QString()
+                     : (*id.features & kFeatureEkfAug) != 0u ? QStringLiteral(" + on-board ekf-aug")
+                                                             : QStringLiteral(" + on-board ekf-explicit"));
     info.adcBits = int(id.adcBits);
     info.hardMaxOutputFraction = double(hardMaxDuty_) / double(pwmTop_);
     info.rateHz = rateHz_;
@@ -445,13 +462,49 @@ void SerialDaq::onSample(std::uint32_t t_ms, const std::array<double, 3>& counts
         block_->samples.reserve(64);
     }
     RawSample r;
-    r.seq = seqHigh_ + seq;
+    // The sample number is the frame number less the E frames before it (PROTOCOL.md).
+    r.seq = seqHigh_ + seq - estimateFrames_;
     r.t_s = double(tHigh_ + t_ms) * 1e-3;
     for (int i = 0; i < kDaqChannels; ++i) r.counts[std::size_t(i)] = counts[std::size_t(i)];
     r.outputFraction = double(duty) / double(pwmTop_);
     r.adcAverages = n;
+    releaseHeld(); // its E frame was lost: the sample goes on without the board's estimate
+    if (onboard_) {
+        held_ = r;
+        return;
+    }
     block_->samples.push_back(r);
     if (block_->samples.size() >= 256) flushBlock();
+}
+
+void SerialDaq::releaseHeld() {
+    if (!held_) return;
+    if (!block_) {
+        block_ = std::make_shared<RawSampleBlock>();
+        block_->samples.reserve(64);
+    }
+    block_->samples.push_back(*held_);
+    held_.reset();
+    if (block_->samples.size() >= 256) flushBlock();
+}
+
+// The board's estimate of the held sample (same device time), in the host's units.
+void SerialDaq::onEstimate(const OnboardEstimateMsg& e) {
+    if (!held_ || e.t_ms != lastTms_) return;
+    OnboardEstimate& o = held_->onboard;
+    o.T_C = e.T_C;
+    o.sigma_MPa = e.sigma_MPa;
+    o.delta_mm = e.delta_mm;
+    o.P_T = e.P_T;
+    o.P_sigma = e.P_sigma;
+    o.zone = e.zone;
+    o.diverged = e.diverged;
+    o.step_us = e.step_us;
+    if (e.augmented) {
+        o.alpha1 = e.alpha1;
+        o.alpha2 = e.alpha2;
+    }
+    releaseHeld();
 }
 
 void SerialDaq::flushBlock() {

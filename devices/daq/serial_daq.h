@@ -64,6 +64,8 @@ private:
     void onFrame(const proto::Frame& f);
     void onMessage(const proto::DeviceMessage& m, std::uint16_t seq);
     void onIdentity(const proto::IdentityMsg& id);
+    void onEstimate(const proto::OnboardEstimateMsg& e);
+    void releaseHeld();
     void onNak(const proto::NakMsg& n);
     std::optional<Pending> takePending(std::uint16_t hostSeq);
     // counts: the three channels in ADC counts (means when n > 1).
@@ -105,6 +107,9 @@ private:
     std::uint32_t hardMaxDuty_ = 1023;
     double rateHz_ = 0.0;
     bool averaged_ = false; // the firmware granted kFeatureAveraged in the handshake
+    bool onboard_ = false;  // the firmware granted an on-board EKF: each sample waits for its E frame
+    std::uint64_t estimateFrames_ = 0; // E frames seen: they take frame numbers, not sample numbers
+    std::optional<RawSample> held_;    // the last sample, until its E frame (or the next sample) arrives
 
     // Unwrapping the device's 32-bit millisecond clock and 16-bit frame numbers.
     bool haveSample_ = false;

@@ -26,6 +26,11 @@ struct SerialDaqConfig {
     // Ask the firmware for averaged samples (P frames, PROTOCOL.md); firmware 1.0 ignores the
     // request and streams single conversions, which the driver takes as before.
     bool averagedSamples = true;
+    // Ask the firmware to run its on-board EKF (PROTOCOL.md, "On-board estimate"): none, the
+    // 2-state explicit form (3.6.1.2) or the 4-state augmented one (6.5). Rig file
+    // daq.onboard_estimator: "none", "ekf-explicit", "ekf-aug".
+    enum class Onboard { None, EkfExplicit, EkfAug };
+    Onboard onboard = Onboard::EkfExplicit;
 };
 
 } // namespace sma::dev

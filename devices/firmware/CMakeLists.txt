@@ -14,6 +14,11 @@ if(SMA_AVR_GCC AND SMA_AVR_GXX AND SMA_AVR_AR AND SMA_AVR_OBJCOPY AND SMA_AVR_SI
 endif()
 option(SMA_BUILD_FIRMWARE "Build the Arduino DAQ firmware (needs gcc-avr, avr-libc, arduino-core-avr)" ${SMA_FW_TOOLS_FOUND})
 set(SMA_FIRMWARE_HARD_MAX_DUTY 512 CACHE STRING "Firmware hard duty limit (PWM counts of 1023)")
+# The on-board EKF's constants (fw_params.h) come from this parameter set and rig file, generated
+# at build time by sma_fw_paramgen (docs/decisions.md).
+set(SMA_FIRMWARE_PARAMS thesis-table-3.1 CACHE STRING "Parameter set (builtin name or JSON file) of the on-board EKF")
+set(SMA_FIRMWARE_RIG ${PROJECT_SOURCE_DIR}/resources/rigs/thesis-arduino.json CACHE FILEPATH
+    "Rig file whose conditioning the on-board EKF uses")
 if(NOT SMA_BUILD_FIRMWARE)
   return()
 endif()
@@ -27,7 +32,7 @@ set(variant_dir ${SMA_ARDUINO_AVR_DIR}/variants/standard)
 set(sketch_dir ${CMAKE_CURRENT_SOURCE_DIR}/sma_daq)
 set(out ${CMAKE_CURRENT_BINARY_DIR})
 set(mcu_flags -mmcu=atmega328p -DF_CPU=16000000UL -DARDUINO=10819 -DARDUINO_AVR_UNO -DARDUINO_ARCH_AVR
-              -DSERIAL_TX_BUFFER_SIZE=128 -DSMA_HARD_MAX_DUTY=${SMA_FIRMWARE_HARD_MAX_DUTY}
+              -DSERIAL_TX_BUFFER_SIZE=192 -DSMA_HARD_MAX_DUTY=${SMA_FIRMWARE_HARD_MAX_DUTY}
               -I${core_dir} -I${variant_dir})
 set(common_flags -Os -g -ffunction-sections -fdata-sections)
 # The Arduino IDE's own flags (platform.txt); the core is not warning-clean, ours is.
@@ -68,14 +73,28 @@ add_custom_command(OUTPUT ${out}/libarduino_core.a
   COMMAND ${SMA_AVR_AR} rcs ${out}/libarduino_core.a ${core_objs}
   DEPENDS ${core_objs} COMMENT "avr: Arduino core library" VERBATIM)
 
+# fw_params.h: the host's parameter set as the firmware's constants.
+add_executable(sma_fw_paramgen params_gen/fw_params_gen.cpp)
+target_link_libraries(sma_fw_paramgen PRIVATE smadevices smacore sma_warnings)
+set(gen_dir ${out}/gen)
+file(MAKE_DIRECTORY ${gen_dir})
+set(params_dep)
+if(EXISTS ${SMA_FIRMWARE_PARAMS})
+  set(params_dep ${SMA_FIRMWARE_PARAMS})
+endif()
+add_custom_command(OUTPUT ${gen_dir}/fw_params.h
+  COMMAND sma_fw_paramgen ${SMA_FIRMWARE_PARAMS} ${SMA_FIRMWARE_RIG} ${gen_dir}/fw_params.h
+  DEPENDS sma_fw_paramgen ${SMA_FIRMWARE_RIG} ${params_dep}
+  COMMENT "avr: on-board EKF constants from ${SMA_FIRMWARE_PARAMS}" VERBATIM)
+
 file(GLOB sketch_cpp ${sketch_dir}/*.cpp)
 file(GLOB sketch_headers ${sketch_dir}/*.h)
 set(sketch_objs)
 foreach(src ${sketch_cpp} ${sketch_dir}/sma_daq.ino)
   get_filename_component(n ${src} NAME)
   add_custom_command(OUTPUT ${out}/sketch/${n}.o
-    COMMAND ${SMA_AVR_GXX} -c ${sketch_flags} ${mcu_flags} -x c++ ${src} -o ${out}/sketch/${n}.o
-    DEPENDS ${src} ${sketch_headers} COMMENT "avr: ${n}" VERBATIM)
+    COMMAND ${SMA_AVR_GXX} -c ${sketch_flags} ${mcu_flags} -I${gen_dir} -x c++ ${src} -o ${out}/sketch/${n}.o
+    DEPENDS ${src} ${sketch_headers} ${gen_dir}/fw_params.h COMMENT "avr: ${n}" VERBATIM)
   list(APPEND sketch_objs ${out}/sketch/${n}.o)
 endforeach()
 

@@ -1,5 +1,7 @@
 #include "devices/protocol/daq_messages.h"
 
+#include <bit>
+
 namespace sma::dev::proto {
 namespace {
 
@@ -17,6 +19,33 @@ bool hexFields(const Frame& f, std::size_t first, std::size_t n, std::uint32_t* 
         out[i] = *v;
     }
     return true;
+}
+
+float floatOf(std::uint32_t bits) { return std::bit_cast<float>(bits); }
+std::string hexOf(float v) { return toHex(std::bit_cast<std::uint32_t>(v), 8); }
+
+std::optional<DeviceMessage> decodeEstimate(const Frame& f) {
+    const std::size_t n = f.fieldCount();
+    if (n != 8 && n != 10) return std::nullopt;
+    std::uint32_t v[10];
+    if (!hexFields(f, 0, n, v) || v[6] > 0xFF || v[7] > 0xFFFF || (v[6] & 0x0F) > 2) return std::nullopt;
+    OnboardEstimateMsg e;
+    e.t_ms = v[0];
+    e.T_C = floatOf(v[1]);
+    e.sigma_MPa = floatOf(v[2]);
+    e.delta_mm = floatOf(v[3]);
+    e.P_T = floatOf(v[4]);
+    e.P_sigma = floatOf(v[5]);
+    e.zone = std::uint8_t(v[6] & 0x0F);
+    e.diverged = (v[6] & 0x10) != 0;
+    e.unmeasured = (v[6] & 0x20) != 0;
+    e.step_us = std::uint16_t(v[7]);
+    e.augmented = n == 10;
+    if (e.augmented) {
+        e.alpha1 = floatOf(v[8]);
+        e.alpha2 = floatOf(v[9]);
+    }
+    return e;
 }
 
 bool oneLetter(std::string_view s) { return s.size() == 1 && s[0] >= 'A' && s[0] <= 'Z'; }
@@ -53,6 +82,7 @@ std::optional<DeviceMessage> decodeDeviceMessage(const Frame& f) {
         return AveragedSampleMsg{v[0], {std::uint16_t(v[1]), std::uint16_t(v[2]), std::uint16_t(v[3])},
                                  std::uint16_t(v[4]), std::uint16_t(v[5])};
     }
+    case 'E': return decodeEstimate(f);
     case 'S': {
         if (n != 5) return std::nullopt;
         std::uint32_t v[5];
@@ -111,6 +141,17 @@ std::string encodeDeviceMessage(std::uint16_t seq, const DeviceMessage& m) {
                 return encodeFrame('P', seq,
                                    {toHex(s.t_ms, 8), toHex(s.tenths[0], 4), toHex(s.tenths[1], 4),
                                     toHex(s.tenths[2], 4), toHex(s.duty, 3), toHex(s.n)});
+            },
+            [&](const OnboardEstimateMsg& e) {
+                const std::uint32_t flags = e.zone | (e.diverged ? 0x10u : 0u) | (e.unmeasured ? 0x20u : 0u);
+                if (e.augmented)
+                    return encodeFrame('E', seq,
+                                       {toHex(e.t_ms, 8), hexOf(e.T_C), hexOf(e.sigma_MPa), hexOf(e.delta_mm),
+                                        hexOf(e.P_T), hexOf(e.P_sigma), toHex(flags, 2), toHex(e.step_us),
+                                        hexOf(e.alpha1), hexOf(e.alpha2)});
+                return encodeFrame('E', seq,
+                                   {toHex(e.t_ms, 8), hexOf(e.T_C), hexOf(e.sigma_MPa), hexOf(e.delta_mm),
+                                    hexOf(e.P_T), hexOf(e.P_sigma), toHex(flags, 2), toHex(e.step_us)});
             },
             [&](const SampleMsg& s) {
                 return encodeFrame('S', seq,

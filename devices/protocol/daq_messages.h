@@ -17,6 +17,8 @@ inline constexpr const char* kDeviceName = "SMADAQ";
 inline constexpr int kAdcChannels = 3; // A0 = V_T/2, A1 = V_SMA/2, A2 = laser V_out
 // Handshake feature bits (H,<features> -> I with a 9th field, the features granted).
 inline constexpr std::uint32_t kFeatureAveraged = 0x1; // P frames: means of n conversions in tenths of a count
+inline constexpr std::uint32_t kFeatureEkfExplicit = 0x2; // E frames: the on-board 2-state explicit EKF (3.6.1.2)
+inline constexpr std::uint32_t kFeatureEkfAug = 0x4;      // E frames: the on-board 4-state augmented EKF (6.5)
 
 namespace cmd {
 inline constexpr char Hello = 'H', Rate = 'R', Go = 'G', Stop = 'X', Output = 'O', Limit = 'L',
@@ -52,6 +54,18 @@ struct AveragedSampleMsg {
     std::uint16_t duty = 0;
     std::uint16_t n = 1;                               // conversions per channel
 };
+// E (kFeatureEkfExplicit / kFeatureEkfAug): the on-board estimate after the sample of t_ms, the
+// floats as their IEEE-754 single-precision bit patterns (PROTOCOL.md, "On-board estimate").
+struct OnboardEstimateMsg {
+    std::uint32_t t_ms = 0;
+    float T_C = 0, sigma_MPa = 0, delta_mm = 0, P_T = 0, P_sigma = 0;
+    std::uint8_t zone = 0;        // 0 passive, 1 reverse, 2 forward
+    bool diverged = false;        // the estimate holds its last good value
+    bool unmeasured = false;      // no R this sample (too little current): prediction only
+    std::uint16_t step_us = 0;    // the step's time on the board
+    bool augmented = false;       // alpha1, alpha2 present (the 4-state form)
+    float alpha1 = 0, alpha2 = 0;
+};
 struct AckMsg {
     std::uint16_t hostSeq = 0;
     char cmd = 0;
@@ -72,7 +86,8 @@ struct StatusMsg {
 };
 
 using DeviceMessage =
-    std::variant<BannerMsg, IdentityMsg, SampleMsg, AckMsg, NakMsg, FaultMsg, StatusMsg, AveragedSampleMsg>;
+    std::variant<BannerMsg, IdentityMsg, SampleMsg, AckMsg, NakMsg, FaultMsg, StatusMsg, AveragedSampleMsg,
+                 OnboardEstimateMsg>;
 
 // nullopt for an unknown type or fields that do not match the table.
 std::optional<DeviceMessage> decodeDeviceMessage(const Frame& f);

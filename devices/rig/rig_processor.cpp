@@ -131,6 +131,7 @@ void RigProcessor::onRawBlock(const RawBlockPtr& block) {
     const double scale = config_.analog.gain * config_.analog.fullScale_V;
     for (const RawSample& raw : block->samples) {
         RigSample s = conditioner_.condition(raw);
+        s.onboard = raw.onboard;  // the board's own estimate (NaN: none)
         s.truth = raw.truth;  // the simulated plant's state, carried for scoring (unknown on hardware)
         if (!haveT0_) {
             haveT0_ = true;

@@ -5,7 +5,8 @@ file(GLOB SMA_DEVICE_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/
 # The firmware-in-simavr and soak tests run on their own, one at a time: the
 # emulator's pty bridge drops bytes when other tests starve it of CPU.
 set(SMA_FIRMWARE_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/simavr_daq_test.cpp
-    ${CMAKE_CURRENT_SOURCE_DIR}/simavr_averaging_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/soak_test.cpp)
+    ${CMAKE_CURRENT_SOURCE_DIR}/simavr_averaging_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/soak_test.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/simavr_onboard_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/onboard_bench.cpp)
 list(REMOVE_ITEM SMA_DEVICE_TEST_SOURCES ${SMA_FIRMWARE_TEST_SOURCES})
 add_library(smadevices_test_support STATIC ${SMA_DEVICE_TEST_SUPPORT})
 target_include_directories(smadevices_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -23,13 +24,18 @@ target_compile_definitions(smadevices_test_support PUBLIC
 
 add_executable(smadevices_tests ${SMA_DEVICE_TEST_SOURCES})
 target_link_libraries(smadevices_tests PRIVATE smadevices_test_support sma_warnings)
+list(REMOVE_ITEM SMA_FIRMWARE_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/onboard_bench.cpp)
 add_executable(smafirmware_tests ${SMA_FIRMWARE_TEST_SOURCES})
+# The on-board EKF's figures (issue 22): cycles per step from simavr's counter, RAM, flash, agreement.
+add_executable(smaonboard-bench onboard_bench.cpp)
+target_link_libraries(smaonboard-bench PRIVATE smadevices_test_support sma_warnings)
 target_link_libraries(smafirmware_tests PRIVATE smadevices_test_support sma_warnings)
 if(TARGET sma_scpi_emulator)
   add_dependencies(smadevices_tests sma_scpi_emulator)
 endif()
 if(TARGET sma_firmware AND TARGET sma_simavr_host)
   add_dependencies(smafirmware_tests sma_firmware sma_simavr_host)
+  add_dependencies(smaonboard-bench sma_firmware sma_simavr_host)
 endif()
 gtest_discover_tests(smadevices_tests DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 120)

@@ -15,9 +15,20 @@
  *   duty?           -> "duty <OCR1A> <connected 0|1>"  (simavr 1.6 does not emulate
  *                      every Timer1 PWM mode on the pin, so the register is read)
  *   time?           -> "time <simulated seconds>"
+ *   play            start the --plant table now (row i is applied i ms later)
+ *   plant?          -> "plant <rows applied> <rows>"
+ *   steps?          -> "steps <n> <mean cycles> <max cycles> <min cycles> <max gap cycles>": the
+ *                   on-board estimator's steps, timed on pin 13 (PB5, high while a step runs,
+ *                   fw_onboard.h) by simavr's cycle counter; gap = longest time between the
+ *                   starts of two steps
+ *   ram?            -> "ram <static bytes> <stack peak bytes>": .data + .bss from the ELF, and
+ *                   the deepest the stack reached (RAM is painted before the firmware runs)
  *   quit            stop (the pty closes, as when a board is unplugged)
  * --speed S: simulated time runs S x real time (default 1, real time);
  * --fast: no throttling at all.
+ * --plant FILE: a table of "t_ms mV0 mV1 mV2" lines (e.g. the plant simulator's V_T/2,
+ *   V_SMA/2, laser), one per ms, fed to A0-A2 from "play" on (the last row holds after the end):
+ *   the open-loop firmware-in-the-loop runs of the on-board estimator (tests/devices/support).
  * --loopback R: closes the loop like the thesis rig (7.2): the PWM average,
  *   low-passed (tau 10 ms), times the supply gain 4 is V_T across R0 = 5 ohm and
  *   the wire R; A0 = V_T/2, A1 = V_SMA/2 (7.4), A2 = laser 2.5 V.
@@ -33,6 +44,7 @@
 #include <unistd.h>
 
 #include <avr_adc.h>
+#include <avr_ioport.h>
 #include <sim_avr.h>
 #include <sim_elf.h>
 #include <uart_pty.h>
@@ -50,6 +62,65 @@ static volatile int g_wantDuty = 0, g_wantTime = 0, g_quit = 0;
 static int g_seq[8][SEQ_MAX];
 static int g_seqLen[8], g_seqPos[8];
 static avr_irq_t* g_adcIrq[8];
+/* --plant: rows of millivolts for A0..A2, one per ms; g_playFrom = cycle of row 0 (0: not playing). */
+static int (*g_plant)[3] = NULL;
+static long g_plantRows = 0, g_plantApplied = 0;
+static volatile int g_wantPlay = 0, g_wantPlant = 0, g_wantSteps = 0, g_wantRam = 0;
+static int g_playing = 0;
+/* Step timing on PB5. */
+static avr_cycle_count_t g_stepStart = 0, g_lastStepStart = 0;
+static unsigned long long g_stepCount = 0, g_stepSum = 0, g_stepMax = 0, g_stepMin = ~0ULL, g_stepGapMax = 0;
+static avr_t* g_avr = NULL;
+
+static void onStepPin(struct avr_irq_t* irq, uint32_t value, void* param) {
+    (void)irq;
+    (void)param;
+    if (value) {
+        if (g_lastStepStart != 0 && g_avr->cycle - g_lastStepStart > g_stepGapMax) g_stepGapMax = g_avr->cycle - g_lastStepStart;
+        g_stepStart = g_lastStepStart = g_avr->cycle;
+        return;
+    }
+    if (g_stepStart == 0) return;
+    const unsigned long long c = g_avr->cycle - g_stepStart;
+    g_stepStart = 0;
+    ++g_stepCount;
+    if (getenv("SMA_SIMAVR_PULSES")) fprintf(stderr, "pulse %llu\n", c);
+    g_stepSum += c;
+    if (c > g_stepMax) g_stepMax = c;
+    if (c < g_stepMin) g_stepMin = c;
+}
+
+static int loadPlant(const char* path) {
+    FILE* f = fopen(path, "r");
+    if (!f) {
+        fprintf(stderr, "sma_simavr_host: cannot read --plant %s\n", path);
+        return -1;
+    }
+    long cap = 0;
+    char line[128];
+    int lineNo = 0;
+    while (fgets(line, sizeof line, f)) {
+        ++lineNo;
+        long t;
+        int a, b, c;
+        if (line[0] == '#' || line[0] == '\n') continue;
+        if (sscanf(line, "%ld %d %d %d", &t, &a, &b, &c) != 4) {
+            fprintf(stderr, "sma_simavr_host: %s:%d: expected \"t_ms mV0 mV1 mV2\"\n", path, lineNo);
+            fclose(f);
+            return -1;
+        }
+        if (g_plantRows == cap) {
+            cap = cap ? 2 * cap : 4096;
+            g_plant = realloc(g_plant, (size_t)cap * sizeof *g_plant);
+        }
+        g_plant[g_plantRows][0] = a < 0 ? 0 : a;
+        g_plant[g_plantRows][1] = b < 0 ? 0 : b;
+        g_plant[g_plantRows][2] = c < 0 ? 0 : c;
+        ++g_plantRows;
+    }
+    fclose(f);
+    return 0;
+}
 
 /* simavr raises ADC_IRQ_OUT_TRIGGER with the mux when a conversion starts; the result is
  * computed from the input when the firmware reads ADCL, so an input set here is what it reads. */
@@ -96,6 +167,10 @@ static void* stdinThread(void* arg) {
         else if (strncmp(line, "duty?", 5) == 0) g_wantDuty = 1;
         else if (strncmp(line, "time?", 5) == 0) g_wantTime = 1;
         else if (strncmp(line, "quit", 4) == 0) g_quit = 1;
+        else if (strncmp(line, "play", 4) == 0) g_wantPlay = 1;
+        else if (strncmp(line, "plant?", 6) == 0) g_wantPlant = 1;
+        else if (strncmp(line, "steps?", 6) == 0) g_wantSteps = 1;
+        else if (strncmp(line, "ram?", 4) == 0) g_wantRam = 1;
         else fprintf(stderr, "sma_simavr_host: unknown command: %s", line);
         pthread_mutex_unlock(&g_lock);
     }
@@ -120,8 +195,10 @@ int main(int argc, char** argv) {
         else if (!strcmp(argv[i], "--speed") && i + 1 < argc) speed = atof(argv[++i]);
         else if (!strcmp(argv[i], "--fast")) speed = 0.0;
         else if (!strcmp(argv[i], "--loopback") && i + 1 < argc) loopbackR = atof(argv[++i]);
-        else {
-            fprintf(stderr, "usage: %s --elf FILE [--speed S | --fast] [--loopback R_ohm]\n", argv[0]);
+        else if (!strcmp(argv[i], "--plant") && i + 1 < argc) {
+            if (loadPlant(argv[++i]) != 0) return 2;
+        } else {
+            fprintf(stderr, "usage: %s --elf FILE [--speed S | --fast] [--loopback R_ohm] [--plant FILE]\n", argv[0]);
             return 2;
         }
     }
@@ -143,7 +220,11 @@ int main(int argc, char** argv) {
     avr_init(avr);
     avr->frequency = 16000000;
     avr->vcc = avr->avcc = avr->aref = 5000;
+    /* Paint the RAM the C runtime does not initialise, so "ram?" finds the deepest stack. */
+    for (unsigned a = 0x100; a <= 0x8FF; ++a) avr->data[a] = 0xA5;
     avr_load_firmware(avr, &fw);
+    const unsigned staticEnd = 0x100 + fw.datasize + fw.bsssize;
+    g_avr = avr;
     avr->log = LOG_ERROR;
 
     static uart_pty_t pty;
@@ -161,6 +242,7 @@ int main(int argc, char** argv) {
     avr_irq_t* adcIrq[8];
     for (int i = 0; i < 8; ++i) g_adcIrq[i] = adcIrq[i] = avr_io_getirq(avr, AVR_IOCTL_ADC_GETIRQ, ADC_IRQ_ADC0 + i);
     avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_ADC_GETIRQ, ADC_IRQ_OUT_TRIGGER), onConversionStart, NULL);
+    avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ('B'), 5), onStepPin, NULL);
 
     const double t0 = nowSeconds();
     const avr_cycle_count_t slice = 16000; /* 1 ms of simulated time */
@@ -186,6 +268,34 @@ int main(int argc, char** argv) {
             avr_raise_irq(adcIrq[1], (uint32_t)(vSma / 2.0 * 1000.0));
         }
         pthread_mutex_lock(&g_lock);
+        if (g_wantPlay) {
+            g_playing = g_plantRows > 0;
+            g_plantApplied = 0;
+            g_wantPlay = 0;
+        }
+        if (g_playing) {
+            const long row = g_plantApplied < g_plantRows ? g_plantApplied : g_plantRows - 1;
+            for (int c = 0; c < 3; ++c) avr_raise_irq(adcIrq[c], (uint32_t)g_plant[row][c]);
+            if (g_plantApplied < g_plantRows) ++g_plantApplied;
+        }
+        if (g_wantPlant) {
+            printf("plant %ld %ld\n", g_plantApplied, g_plantRows);
+            fflush(stdout);
+            g_wantPlant = 0;
+        }
+        if (g_wantSteps) {
+            printf("steps %llu %.1f %llu %llu %llu\n", g_stepCount, g_stepCount ? (double)g_stepSum / g_stepCount : 0.0,
+                   g_stepMax, g_stepCount ? g_stepMin : 0ULL, g_stepGapMax);
+            fflush(stdout);
+            g_wantSteps = 0;
+        }
+        if (g_wantRam) {
+            unsigned a = staticEnd;
+            while (a <= 0x8FF && avr->data[a] == 0xA5) ++a;
+            printf("ram %u %u\n", staticEnd - 0x100, 0x8FF - a + 1);
+            fflush(stdout);
+            g_wantRam = 0;
+        }
         for (int i = 0; i < 8; ++i)
             if (g_pendingAdc[i] >= 0) {
                 avr_raise_irq(adcIrq[i], (uint32_t)g_pendingAdc[i]);

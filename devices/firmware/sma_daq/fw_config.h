@@ -2,13 +2,18 @@
 // Build-time constants of the SMA DAQ firmware (see devices/protocol/PROTOCOL.md).
 
 #define SMA_FW_NAME "SMADAQ"
-#define SMA_FW_VERSION "1.1.0"
+#define SMA_FW_VERSION "1.2.0"
 #define SMA_PROTO_VERSION 1
 
 // Handshake feature bits (H,<features> -> I,...,<granted>; PROTOCOL.md). A host that sends a
 // bare H gets the protocol-1.0 stream; one that asks gets what this firmware has.
 #define SMA_FEATURE_AVERAGED 0x1 // P frames: per-channel means of n conversions, in tenths of a count
-#define SMA_FEATURES_SUPPORTED SMA_FEATURE_AVERAGED
+#define SMA_FEATURE_EKF_EXPLICIT 0x2 // E frames: the on-board 2-state explicit EKF (3.6.1.2)
+#define SMA_FEATURE_EKF_AUG 0x4      // E frames: the on-board 4-state augmented EKF (6.5); wins over 0x2
+#define SMA_FEATURES_SUPPORTED (SMA_FEATURE_AVERAGED | SMA_FEATURE_EKF_EXPLICIT | SMA_FEATURE_EKF_AUG)
+// The on-board EKF steps once per sample and needs up to ~2.5 ms: rates above this are refused
+// (NAK 3) while it runs, and a handshake that starts it brings a faster rate down to this.
+#define SMA_ONBOARD_MAX_RATE_HZ 100
 
 // 250000 baud divides 16 MHz exactly; 500 Hz x 36-byte frames need > 180 kbit/s.
 #define SMA_BAUD 250000UL

@@ -11,7 +11,9 @@
 #include <avr/wdt.h>
 
 #include "fw_config.h"
+#include "fw_ekf.h"
 #include "fw_link.h"
+#include "fw_onboard.h"
 #include "fw_output.h"
 #include "fw_oversample.h"
 #include "fw_sampler.h"
@@ -75,6 +77,16 @@ static void sendStatus() {
         .send();
 }
 
+// The on-board EKF the handshake granted (or none); it restarts at the rest state.
+static void startEstimator(uint16_t granted) {
+    if (granted & (SMA_FEATURE_EKF_EXPLICIT | SMA_FEATURE_EKF_AUG)) {
+        if (samplerRate() > SMA_ONBOARD_MAX_RATE_HZ) samplerSetRate(SMA_ONBOARD_MAX_RATE_HZ);
+        onboardBegin((granted & SMA_FEATURE_EKF_AUG) ? FW_EKF_AUG : FW_EKF_EXPLICIT);
+    } else {
+        onboardEnd();
+    }
+}
+
 static void handle(const HostFrame& f) {
     // Any valid frame proves the host is alive (malformed ones never get here).
     g_lastHostMs = millis();
@@ -86,9 +98,11 @@ static void handle(const HostFrame& f) {
         outputZero();
         outputSetLimit(SMA_HARD_MAX_DUTY);
         g_handshaken = true;
-        const uint16_t granted = f.hasArg ? (uint16_t)(f.arg & SMA_FEATURES_SUPPORTED) : 0;
+        uint16_t granted = f.hasArg ? (uint16_t)(f.arg & SMA_FEATURES_SUPPORTED) : 0;
+        if (granted & SMA_FEATURE_EKF_AUG) granted &= ~SMA_FEATURE_EKF_EXPLICIT; // one estimator at a time
         g_averaged = (granted & SMA_FEATURE_AVERAGED) != 0;
         samplerSetAveraging(g_averaged);
+        startEstimator(granted);
         sendIdentity(f.seq, f.hasArg ? (int16_t)granted : -1);
         return;
     }
@@ -113,11 +127,14 @@ static void handle(const HostFrame& f) {
     }
     switch (f.type) {
     case 'R':
-        if (f.arg > 0xFFFF || !samplerSetRate((uint16_t)f.arg)) nak(f, 3);
+        if (f.arg > 0xFFFF || (onboardActive() && f.arg > SMA_ONBOARD_MAX_RATE_HZ) ||
+            !samplerSetRate((uint16_t)f.arg))
+            nak(f, 3);
         else ack(f, samplerRate());
         return;
     case 'G':
         g_lastSampleIndex = 0;
+        onboardRestart();
         samplerStart();
         ack(f, samplerRate());
         return;
@@ -162,13 +179,16 @@ void loop() {
         if (lost != 0) linkSkip(lost);
         g_lastSampleIndex = s.index;
         // Averaged (the host asked): P, the means in tenths of a count and n; else S as in 1.0.
+        uint16_t reading[3];
+        for (uint8_t c = 0; c < 3; ++c) reading[c] = g_averaged ? smaAdcTenths(s.adc[c], s.n) : s.adc[c];
         TxFrame t(g_averaged ? 'P' : 'S');
         t.hex(s.t_ms, 8);
-        for (uint8_t c = 0; c < 3; ++c)
-            t.hex(g_averaged ? smaAdcTenths(s.adc[c], s.n) : s.adc[c], g_averaged ? 4 : 3);
+        for (uint8_t c = 0; c < 3; ++c) t.hex(reading[c], g_averaged ? 4 : 3);
         t.hex(s.duty, 3);
         if (g_averaged) t.hex(s.n);
         t.send(true);
+        // The on-board estimate of this sample follows it (E frame), from the same readings.
+        onboardSample(s.t_ms, reading, g_averaged);
     }
 
     if (g_hostWatchArmed && (uint32_t)(millis() - g_lastHostMs) >= SMA_HOST_TIMEOUT_MS) {

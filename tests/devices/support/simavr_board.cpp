@@ -81,6 +81,13 @@ std::optional<std::pair<int, bool>> SimavrBoard::duty(int timeout_ms) {
     return std::make_pair(ocr, connected != 0);
 }
 
+std::optional<std::string> SimavrBoard::ask(const char* command, const char* prefix, int timeout_ms) {
+    proc_.write((QString::fromLatin1(command) + QLatin1Char('\n')).toLatin1());
+    proc_.waitForBytesWritten(1000);
+    if (!prefix) return std::string();
+    return reply(prefix, timeout_ms);
+}
+
 std::optional<double> SimavrBoard::simTime_s(int timeout_ms) {
     proc_.write("time?\n");
     proc_.waitForBytesWritten(1000);

@@ -28,6 +28,8 @@ public:
     std::optional<std::pair<int, bool>> duty(int timeout_ms = 1000);
     std::optional<double> simTime_s(int timeout_ms = 1000);
     void kill(); // like pulling the USB cable: the pty closes
+    // Any sma_simavr_host command ("play", "steps?"); with a prefix, waits for its reply line.
+    std::optional<std::string> ask(const char* command, const char* prefix = nullptr, int timeout_ms = 1000);
 
 private:
     std::optional<std::string> reply(const char* prefix, int timeout_ms);

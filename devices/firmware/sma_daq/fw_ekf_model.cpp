@@ -1,0 +1,188 @@
+#include "fw_ekf_model.h"
+
+#include <math.h>
+
+#include "fw_params.h"
+
+namespace {
+const float kPi = 3.14159265f;
+const float kMinWidth = 1e-6f;  // core's 1e-9 C, at float's resolution of thetaj
+const float kInvCM = 1.0f / FW_CM;
+const float kInvCA = 1.0f / FW_CA;
+const float kInvDetwin = 1.0f / (FW_SIGMA_F - FW_SIGMA_S);
+
+inline float clamp01(float z) { return z < 0.0f ? 0.0f : (z > 1.0f ? 1.0f : z); }
+
+// xi'(sigma) (the centred tanh of slip 3, as the logistic) and its derivative (3.62).
+inline float xiPrime(float sigma, float* d) {
+    const float Zs = (sigma - FW_SIGMA_S) * kInvDetwin;
+    const float s = 1.0f / (1.0f + expf(-2.0f * kPi * (2.0f * Zs - 1.0f)));
+    *d = 4.0f * kPi * s * (1.0f - s) * kInvDetwin;
+    return s;
+}
+
+void forward(const FwSegment& j, float T, float sigma, FwFractions* f) {
+    float dXiP;
+    const float xiP = xiPrime(sigma, &dXiP);
+    f->psi1 = f->psi2 = f->psi4 = 0.0f;
+    if (j.invWidth == 0.0f) {  // base point at/below Mf: transformation complete (A.2)
+        f->xi = 1.0f;
+        f->xiS = xiP;
+        f->psi3 = dXiP;
+        return;
+    }
+    const float theta = T - sigma * kInvCM;
+    float Z = (j.thetaj - theta) * j.invWidth;
+    const bool inside = Z > 0.0f && Z < 1.0f;
+    Z = clamp01(Z);
+    const float c = cosf(kPi * Z);
+    const float g = 0.5f * (1.0f - c);
+    f->xi = j.xi_j + (1.0f - j.xi_j) * g;  // 2.22
+    f->xiS = j.xiS_j + (xiP - j.xiS_j) * g;  // 2.23 / A.7
+    f->psi3 = g * dXiP;
+    if (!inside) return;
+    const float dg = 0.5f * kPi * sinf(kPi * Z);
+    const float dZdT = -j.invWidth, dZdS = j.invWidth * kInvCM;  // A.3 over sin phi
+    f->psi1 = (1.0f - j.xi_j) * dg * dZdS;  // 3.60
+    f->psi2 = (1.0f - j.xi_j) * dg * dZdT;
+    f->psi3 += (xiP - j.xiS_j) * dg * dZdS;  // 3.62 (slip 4)
+    f->psi4 = (xiP - j.xiS_j) * dg * dZdT;
+}
+
+void reverse(const FwSegment& j, float T, float sigma, FwFractions* f) {
+    f->psi1 = f->psi2 = f->psi3 = f->psi4 = 0.0f;
+    if (j.invWidth == 0.0f) {  // fully austenitic
+        f->xi = f->xiS = 0.0f;
+        return;
+    }
+    const float theta = T - sigma * kInvCA;
+    float Z = (theta - j.thetaj) * j.invWidth;  // A.14 (slip 5)
+    const bool inside = Z > 0.0f && Z < 1.0f;
+    Z = clamp01(Z);
+    const float h = 0.5f * (1.0f + cosf(kPi * Z));
+    f->xi = j.xi_j * h;  // 2.27
+    f->xiS = j.xiS_j * h;  // 2.28
+    if (!inside) return;
+    const float dh = -0.5f * kPi * sinf(kPi * Z);
+    const float dZdT = j.invWidth, dZdS = -j.invWidth * kInvCA;
+    f->psi1 = j.xi_j * dh * dZdS;  // 3.64
+    f->psi2 = j.xi_j * dh * dZdT;
+    f->psi3 = j.xiS_j * dh * dZdS;  // 3.66
+    f->psi4 = j.xiS_j * dh * dZdT;
+}
+
+inline float strain(float sigma) { return FW_EPS_AT_0 + FW_EPS_SLOPE * sigma; }  // 3.21
+inline float rho(float xi) { return FW_RHOM * xi + FW_RHOA * (1.0f - xi); }  // 3.43
+inline float hConv(float T) { return FW_H0 + FW_H1 * T * T; }  // 2.41
+
+float netPower(float T, float Rw, float V, const FwAdjust& a) {
+    const float Rt = Rw + FW_R_SERIES;
+    const float joule = V * V * Rw / (Rt * Rt);
+    return joule - a.hScale * hConv(T) * FW_ASURF * (T - FW_T_AMB);  // 2.39
+}
+
+uint8_t classify(float T, float sigma, float P) {
+    const bool inRev = sigma - (T - FW_AS) * FW_CA <= 0.0f && sigma - (T - FW_AF) * FW_CA >= 0.0f;
+    const bool inFwd = sigma - (T - FW_MF) * FW_CM <= 0.0f && sigma - (T - FW_MS) * FW_CM >= 0.0f;
+#if FW_ZONES_OVERLAPPED
+    // 6.2.1 cases 1-3 (slip 12): reverse while heating, forward while cooling.
+    if (P > 0.0f && inRev) return FW_REVERSE;
+    if (P < 0.0f && inFwd) return FW_FORWARD;
+    return FW_PASSIVE;
+#else
+    // 2.7.1 picks the strip by position, 2.7.2 activates it by the sign of dT/dt.
+    if (inRev) return P > 0.0f ? FW_REVERSE : FW_PASSIVE;
+    if (inFwd) return P < 0.0f ? FW_FORWARD : FW_PASSIVE;
+    return FW_PASSIVE;
+#endif
+}
+
+void startSegment(FwSegment* s, uint8_t status, float T, float sigma, float xi, float xiS) {
+    s->status = status;
+    s->sigma_j = sigma;
+    s->T_j = T;
+    s->xi_j = xi;
+    s->xiS_j = xiS;
+    float width = 0.0f;
+    if (status == FW_FORWARD) {
+        s->thetaj = T - sigma * kInvCM;
+        width = s->thetaj - FW_MF;
+    } else if (status == FW_REVERSE) {
+        s->thetaj = T - sigma * kInvCA;
+        width = FW_AF - s->thetaj;
+    } else {
+        s->thetaj = 0.0f;
+    }
+    s->invWidth = width > kMinWidth ? 1.0f / width : 0.0f;
+}
+
+} // namespace
+
+void fwInitialWire(FwWire* w) {
+    w->T = FW_T0;
+    w->sigma = FW_SIGMA0;
+    w->xi = FW_XI0;
+    w->xiS = FW_XIS0;
+    startSegment(&w->seg, FW_PASSIVE, w->T, w->sigma, w->xi, w->xiS);
+}
+
+void fwFractions(const FwSegment& seg, float T, float sigma, FwFractions* f) {
+    if (seg.status == FW_FORWARD) {
+        forward(seg, T, sigma, f);
+    } else if (seg.status == FW_REVERSE) {
+        reverse(seg, T, sigma, f);
+    } else {  // 2.31-2.34
+        f->xi = seg.xi_j;
+        f->xiS = seg.xiS_j;
+        f->psi1 = f->psi2 = f->psi3 = f->psi4 = 0.0f;
+    }
+}
+
+FwRates fwRates(float T, float sigma, const FwSegment& seg, float V, const FwAdjust& a) {
+    FwFractions f;
+    fwFractions(seg, T, sigma, &f);
+    const float eps = strain(sigma);
+    const float D = FW_DM * f.xi + FW_DA * (1.0f - f.xi);  // 2.3
+    const float g = (eps - FW_EPS_L * f.xiS) * (FW_DM - FW_DA);
+    const float Xa = 1.0f - g * f.psi1 + FW_EPS_L * D * f.psi3;  // B.7
+    const float Ya = g * f.psi2 - FW_EPS_L * D * f.psi4 + FW_THETA;
+    float den = Xa - D * FW_EPS_SLOPE;  // B.13 (slip 6)
+    if (fabsf(den) < 1e-12f) den = den < 0.0f ? -1e-12f : 1e-12f;
+    const float F5 = Ya / den;
+    const float Rw = rho(f.xi) * FW_LU_OVER_A * (1.0f + eps);
+    const float P = netPower(T, Rw, V, a);
+    const float Cv = (FW_CVM * f.xi + FW_CVA * (1.0f - f.xi)) * FW_CV_SCALE * a.cvScale;  // 2.40, 6.34
+    float cap = FW_VM * (Cv - FW_LAMBDA * (f.psi2 + f.psi1 * F5));  // B.27 (slip 8)
+    const float capFloor = 1e-3f * FW_VM * Cv;
+    if (cap < capFloor) cap = capFloor;
+    FwRates r;
+    r.dT = P / cap;
+    r.dsigma = F5 * r.dT;
+    return r;
+}
+
+float fwMeasurement(float T, float sigma, const FwSegment& seg, float* dRdT, float* dRdSigma) {
+    FwFractions f;
+    fwFractions(seg, T, sigma, &f);
+    const float len = FW_LU_OVER_A * (1.0f + strain(sigma));
+    const float r = rho(f.xi);
+    // H (3.53-3.54) from the closed forms: R = rho(xi) Lu (1 + eps) / A, xi(T, sigma).
+    *dRdT = (FW_RHOM - FW_RHOA) * f.psi2 * len;
+    *dRdSigma = (FW_RHOM - FW_RHOA) * f.psi1 * len + r * FW_LU_OVER_A * FW_EPS_SLOPE;
+    return r * len + FW_R_SERIES;
+}
+
+void fwCommit(FwWire* w, float T, float sigma, float V, const FwAdjust& a) {
+    w->T = T;
+    w->sigma = sigma;
+    FwFractions f;
+    fwFractions(w->seg, T, sigma, &f);
+    w->xi = f.xi;
+    w->xiS = f.xiS;
+    const float Rw = rho(w->xi) * FW_LU_OVER_A * (1.0f + strain(sigma));
+    const uint8_t next = classify(T, sigma, netPower(T, Rw, V, a));
+    // 2.7.2 (c), 6.2.1 case 3: a new segment starts here on a change and at every passive step.
+    if (next != w->seg.status || next == FW_PASSIVE) startSegment(&w->seg, next, T, sigma, w->xi, w->xiS);
+}
+
+float fwDisplacement(float sigma) { return (sigma - FW_SIGMA0) * FW_DDELTA; }

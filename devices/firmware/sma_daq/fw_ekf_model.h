@@ -1,0 +1,51 @@
+#pragma once
+// The wire model of the thesis filters in single precision, for the on-board EKFs (fw_ekf.h):
+// the compact port of core/model (sma_model, phase_kinetics, phase_diagram, heat_transfer) and
+// core/estimators/thesis_filter_model for what the chapter 7 rig uses: the linear spring
+// (3.21-3.22), the mixture resistivity (3.43) and h = h0 + h1 T^2 (2.41). The constants come from
+// fw_params.h, generated at build time from the host's parameter set (sma_fw_paramgen).
+// Plain C++11 for avr-gcc 5.4: no STL, no heap.
+#include <stdint.h>
+
+enum FwZone : uint8_t { FW_PASSIVE = 0, FW_REVERSE = 1, FW_FORWARD = 2 };
+
+// The segment memory (2.6.2.2) with the per-segment constants of the closed forms cached, so a
+// rate evaluation does not divide by the segment's width again.
+struct FwSegment {
+    uint8_t status;
+    float sigma_j, T_j, xi_j, xiS_j;
+    float thetaj;    // reduced temperature of the base point (T_j - sigma_j / C)
+    float invWidth;  // 1 / (thetaj - Mf) forward, 1 / (Af - thetaj) reverse; 0: nothing left
+};
+
+struct FwWire {
+    float T, sigma, xi, xiS;
+    FwSegment seg;
+};
+
+// ekf-aug's scales of h and Cv (6.33-6.34); {1, 1} for the 2-state filter.
+struct FwAdjust {
+    float hScale, cvScale;
+};
+
+struct FwFractions {
+    float xi, xiS, psi1, psi2, psi3, psi4;
+};
+
+struct FwRates {
+    float dT, dsigma;
+};
+
+// The parameter set's rest state (3.6.1.3), passive, memory at the start.
+void fwInitialWire(FwWire* w);
+// Closed-form fractions and their derivatives (2.22-2.36, 3.59-3.67) for the segment.
+void fwFractions(const FwSegment& seg, float T, float sigma, FwFractions* f);
+// [dT/dt, dsigma/dt] (3.57-3.58, consistent form: sma_model.h) for the frozen segment.
+FwRates fwRates(float T, float sigma, const FwSegment& seg, float V, const FwAdjust& a);
+// Gamma (3.50) and its gradient [dR/dT, dR/dsigma], from the same closed forms.
+float fwMeasurement(float T, float sigma, const FwSegment& seg, float* dRdT, float* dRdSigma);
+// The posterior bookkeeping of 5.4.1 / 6.2.1: fractions at (T, sigma), then zone and memory
+// for the next interval at voltage V (SmaModel::commitFractions + beginStep).
+void fwCommit(FwWire* w, float T, float sigma, float V, const FwAdjust& a);
+// Displacement from the start (4.1: the laser is zeroed there).
+float fwDisplacement(float sigma);
