@@ -9,9 +9,6 @@ namespace {
 // Forward-difference steps for single precision (see fw_ekf.h).
 const float kStepT = 1e-2f;      // C
 const float kStepSigma = 1e-1f;  // MPa
-const float kStepAlpha1 = 1e-5f; // 1/C
-const float kStepAlpha2 = 1e-3f;
-const float kStepW = 1e-3f;
 const uint8_t kMaxSubsteps = 10;  // 10 Hz at the slowest rate the firmware streams
 
 struct Aug {
@@ -21,85 +18,111 @@ struct Aug {
 
 inline float maxf(float a, float b) { return a > b ? a : b; }
 
-// The rates with ekf-aug's scales at the stage's T (6.33-6.34), or unscaled.
-__attribute__((noinline)) FwRates rates(float T, float sigma, const FwSegment& seg, float V, const Aug& aug, float wT = 0.0f) {
+// ekf-aug's scales of h and Cv at T (6.33-6.34, floored); {1, 1} for the 2-state form.
+FwAdjust adjustAt(const Aug& aug, float T) {
     FwAdjust a = {1.0f, 1.0f};
     if (aug.on) {
-        a.hScale = maxf(FW_AUG_MIN_SCALE, 1.0f + aug.alpha1 * (T - FW_T_AMB) + wT);
-        a.cvScale = maxf(FW_AUG_MIN_SCALE, 1.0f + aug.alpha2 + wT);
-    }
-    return fwRates(T, sigma, seg, V, a);
-}
-
-FwAdjust adjustOf(const FwEkf* e) {
-    FwAdjust a = {1.0f, 1.0f};
-    if (e->form == FW_EKF_AUG) {
-        a.hScale = maxf(FW_AUG_MIN_SCALE, 1.0f + e->x[2] * (e->x[0] - FW_T_AMB));
-        a.cvScale = maxf(FW_AUG_MIN_SCALE, 1.0f + e->x[3]);
+        a.hScale = maxf(FW_AUG_MIN_SCALE, 1.0f + aug.alpha1 * (T - FW_T_AMB));
+        a.cvScale = maxf(FW_AUG_MIN_SCALE, 1.0f + aug.alpha2);
     }
     return a;
 }
 
-// One Dormand-Prince RK5(4) step (numerics/runge_kutta.h) of (T, sigma), voltage linear from va
-// over h; k1 given (the rates at the start). The tableau lives in flash.
-const float kDpA[15] PROGMEM = {1.0f / 5,
-                                3.0f / 40, 9.0f / 40,
-                                44.0f / 45, -56.0f / 15, 32.0f / 9,
-                                19372.0f / 6561, -25360.0f / 2187, 64448.0f / 6561, -212.0f / 729,
-                                9017.0f / 3168, -355.0f / 33, 46732.0f / 5247, 49.0f / 176, -5103.0f / 18656};
-const float kDpC[5] PROGMEM = {1.0f / 5, 3.0f / 10, 4.0f / 5, 8.0f / 9, 1.0f};
-const float kDpB[6] PROGMEM = {35.0f / 384, 0.0f, 500.0f / 1113, 125.0f / 192, -2187.0f / 6784, 11.0f / 84};
-
-__attribute__((noinline)) void dopri(float* y, const FwRates& k1, const FwSegment& seg, float h, float va, float vb,
-                                     const Aug& aug) {
-    const float slope = (vb - va) / h;
-    FwRates k[6];
-    k[0] = k1;
-    uint8_t a = 0;
-    for (uint8_t stage = 1; stage < 6; ++stage) {
-        float T = 0.0f, S = 0.0f;
-        for (uint8_t j = 0; j < stage; ++j, ++a) {
-            const float c = pgm_read_float(&kDpA[a]);
-            T += c * k[j].dT;
-            S += c * k[j].dsigma;
-        }
-        const float ct = pgm_read_float(&kDpC[stage - 1]);
-        k[stage] = rates(y[0] + h * T, y[1] + h * S, seg, stage == 5 ? vb : va + slope * ct * h, aug);
-    }
-    float T = 0.0f, S = 0.0f;
-    for (uint8_t j = 0; j < 6; ++j) {
-        const float b = pgm_read_float(&kDpB[j]);
-        T += b * k[j].dT;
-        S += b * k[j].dsigma;
-    }
-    y[0] += h * T;
-    y[1] += h * S;
+FwAdjust adjustOf(const FwEkf* e) {
+    const Aug aug = {e->form == FW_EKF_AUG, e->x[2], e->x[3]};
+    return adjustAt(aug, e->x[0]);
 }
 
-// The mean over dt in substeps (ThesisFilterModel::propagate): the first uses the posterior's
-// segment and k1 = f0; later ones re-classify a copy of the wire at their start. Leaves in
-// *segOut the segment the prior belongs to.
-__attribute__((noinline)) void propagate(const FwEkf* e, float* y, const FwRates& f0, float dt, float V0, float V1, FwSegment* segOut) {
+// The rates near x0 over one step, f(x, V) = a(x) + b(x) V^2 with a and b to first order in
+// x - x0 (forward differences, 3.51-3.52): exact in the voltage, and off the full model only by
+// the curvature of the rates over one step's change of state (about 0.1 C, 0.5 MPa), far below
+// what the filter resolves; it costs 3 model evaluations per step instead of the 8 of the host's
+// Dormand-Prince on the full model (docs/decisions.md, "On-board EKF in single precision").
+struct Linear {
+    float T0, S0;  // where it was taken
+    FwRatesAB f0;
+    float Aa[2][2], Ab[2][2];  // d a / d [T, sigma], d b / d [T, sigma]
+};
+
+__attribute__((noinline)) void linearize(Linear* L, float T, float S, const FwSegment& seg, const Aug& aug) {
+    L->T0 = T;
+    L->S0 = S;
+    FwRatesAB f[3];
+    fwRatesAB3(T, S, kStepT, kStepSigma, seg, adjustAt(aug, T), adjustAt(aug, T + kStepT), f);
+    L->f0 = f[0];
+    const FwRatesAB& fT = f[1];
+    const FwRatesAB& fS = f[2];
+    const float iT = 1.0f / kStepT, iS = 1.0f / kStepSigma;
+    L->Aa[0][0] = (fT.aT - L->f0.aT) * iT;
+    L->Aa[1][0] = (fT.aS - L->f0.aS) * iT;
+    L->Aa[0][1] = (fS.aT - L->f0.aT) * iS;
+    L->Aa[1][1] = (fS.aS - L->f0.aS) * iS;
+    L->Ab[0][0] = (fT.bT - L->f0.bT) * iT;
+    L->Ab[1][0] = (fT.bS - L->f0.bS) * iT;
+    L->Ab[0][1] = (fS.bT - L->f0.bT) * iS;
+    L->Ab[1][1] = (fS.bS - L->f0.bS) * iS;
+}
+
+// One step of (T, sigma) over h on the linearised rates with the voltage linear from va to vb:
+// w' = c(t) + A w, w = x - x0, c(t) = a0 + b0 V(t)^2 (a quadratic in t), A = Aa + Ab va^2. Its Taylor
+// polynomial to h^6: w(h) = w(0) + sum h^k/k! d_k, d1 = c0 + A w(0), d2 = c1 + A d1, d3 = 2 c2 + A d2,
+// d_k = A d_(k-1).
+// This is what the host's Dormand-Prince step (3.6.1.2, numerics/runge_kutta.h) computes for
+// these rates up to its own O(h^6) error: the six stages of the DP step cost 6 rate evaluations,
+// the polynomial 5 products of a 2x2 matrix with a vector. Keeping A at va instead of following
+// V(t)^2 through the step changes w by h^2 |Ab| d(V^2) |w|, below 1e-7 C at 100 Hz.
+__attribute__((noinline)) void taylorStep(float* y, const Linear& L, float h, float va, float vb) {
+    const float s = (vb - va) / h, va2 = va * va;
+    const float A[2][2] = {{L.Aa[0][0] + L.Ab[0][0] * va2, L.Aa[0][1] + L.Ab[0][1] * va2},
+                           {L.Aa[1][0] + L.Ab[1][0] * va2, L.Aa[1][1] + L.Ab[1][1] * va2}};
+    const float c1f = 2.0f * va * s, c2f = 2.0f * s * s;  // d(V^2)/dt and d2(V^2)/dt2
+    const float w0T = y[0] - L.T0, w0S = y[1] - L.S0;
+    float dT = L.f0.aT + L.f0.bT * va2 + A[0][0] * w0T + A[0][1] * w0S;  // d1
+    float dS = L.f0.aS + L.f0.bS * va2 + A[1][0] * w0T + A[1][1] * w0S;
+    float wT = h * dT, wS = h * dS;
+    float hk = h;  // h^k / k!
+    for (uint8_t k = 2; k <= 6; ++k) {
+        float nT = A[0][0] * dT + A[0][1] * dS, nS = A[1][0] * dT + A[1][1] * dS;
+        if (k == 2) {
+            nT += L.f0.bT * c1f;
+            nS += L.f0.bS * c1f;
+        } else if (k == 3) {
+            nT += L.f0.bT * c2f;
+            nS += L.f0.bS * c2f;
+        }
+        dT = nT;
+        dS = nS;
+        hk *= h / k;
+        wT += hk * dT;
+        wS += hk * dS;
+    }
+    y[0] += wT;
+    y[1] += wS;
+}
+
+// The mean over dt in substeps (ThesisFilterModel::propagate): later substeps re-classify a copy
+// of the wire at their start; the posterior's linearisation L0 serves them while the zone stays
+// (a longer interval, e.g. after a lost sample, then costs no more rate evaluations: a slow step
+// must not make the next one slower), a new zone is linearised where it starts. Leaves in *segOut
+// the segment the prior belongs to.
+__attribute__((noinline)) void propagate(const FwEkf* e, float* y, const Linear& L0, float dt, float V0, float V1,
+                                         FwSegment* segOut) {
     uint8_t n = 1;
     const float q = dt / FW_MAX_STEP_S - 0.05f;
     while (n < kMaxSubsteps && (float)n < q) ++n;  // ceil(dt / 0.01 - 0.05), at least 1
     const float h = dt / n;
-    Aug aug = {e->form == FW_EKF_AUG, e->x[2], e->x[3]};
+    const Aug aug = {e->form == FW_EKF_AUG, e->x[2], e->x[3]};
     FwWire w = e->wire;
+    Linear L = L0;
     for (uint8_t i = 0; i < n; ++i) {
         const float va = V0 + (V1 - V0) * ((float)i / n);
         const float vb = V0 + (V1 - V0) * ((float)(i + 1) / n);
-        FwRates k1 = f0;
         if (i > 0) {
-            FwAdjust a = {1.0f, 1.0f};
-            if (aug.on) {
-                a.hScale = maxf(FW_AUG_MIN_SCALE, 1.0f + aug.alpha1 * (y[0] - FW_T_AMB));
-                a.cvScale = maxf(FW_AUG_MIN_SCALE, 1.0f + aug.alpha2);
-            }
-            fwCommit(&w, y[0], y[1], va, a);
-            k1 = rates(y[0], y[1], w.seg, va, aug);
+            const uint8_t zone = w.seg.status;
+            fwCommit(&w, y[0], y[1], va, adjustAt(aug, y[0]));
+            if (w.seg.status != zone) linearize(&L, y[0], y[1], w.seg, aug);
         }
-        dopri(y, k1, w.seg, h, va, vb, aug);
+        taylorStep(y, L, h, va, vb);
     }
     *segOut = w.seg;
 }
@@ -109,26 +132,31 @@ __attribute__((noinline)) void symmetrize(FwEkf* e) {
         for (uint8_t j = i + 1; j < e->n; ++j) e->P[i][j] = e->P[j][i] = 0.5f * (e->P[i][j] + e->P[j][i]);
 }
 
-// (a): J = R_DP(A dt) = I + Z (I + Z/2 (I + Z/3 (I + Z/4 (I + Z/5 (I + Z/5))))), P- = J P J^T + q I.
+// (a): J = R_DP(A dt), the DP stability polynomial I + Z + Z^2/2 + ... + Z^5/120 + Z^6/600 of
+// Z = A dt (ThesisEkfExplicit::predict), by Cayley-Hamilton: Z^k = p_k Z + q_k I with
+// p_{k+1} = tr p_k + q_k, q_{k+1} = -det p_k. Then P- = J P J^T + q I.
 __attribute__((noinline)) void covarianceExplicit(FwEkf* e, const float A[2][2], float dt) {
-    float Z[2][2], R[2][2] = {{1, 0}, {0, 1}};
-    for (uint8_t i = 0; i < 2; ++i)
-        for (uint8_t j = 0; j < 2; ++j) Z[i][j] = A[i][j] * dt;
-    static const float div[6] = {5, 5, 4, 3, 2, 1};
-    for (uint8_t k = 0; k < 6; ++k) {
-        float N[2][2];
-        for (uint8_t i = 0; i < 2; ++i)
-            for (uint8_t j = 0; j < 2; ++j) N[i][j] = (i == j ? 1.0f : 0.0f) + (Z[i][0] * R[0][j] + Z[i][1] * R[1][j]) / div[k];
-        for (uint8_t i = 0; i < 2; ++i)
-            for (uint8_t j = 0; j < 2; ++j) R[i][j] = N[i][j];
+    const float Z[2][2] = {{A[0][0] * dt, A[0][1] * dt}, {A[1][0] * dt, A[1][1] * dt}};
+    const float tr = Z[0][0] + Z[1][1], det = Z[0][0] * Z[1][1] - Z[0][1] * Z[1][0];
+    static const float c[7] PROGMEM = {1.0f, 1.0f, 1.0f / 2, 1.0f / 6, 1.0f / 24, 1.0f / 120, 1.0f / 600};
+    float p = 1.0f, q = 0.0f, alpha = 1.0f, beta = 1.0f;  // k = 0 and k = 1 terms
+    for (uint8_t k = 2; k <= 6; ++k) {
+        const float pn = tr * p + q;
+        q = -det * p;
+        p = pn;
+        const float ck = pgm_read_float(&c[k]);
+        alpha += ck * q;
+        beta += ck * p;
     }
+    const float J[2][2] = {{alpha + beta * Z[0][0], beta * Z[0][1]}, {beta * Z[1][0], alpha + beta * Z[1][1]}};
     float JP[2][2], P2[2][2];
     for (uint8_t i = 0; i < 2; ++i)
-        for (uint8_t j = 0; j < 2; ++j) JP[i][j] = R[i][0] * e->P[0][j] + R[i][1] * e->P[1][j];
+        for (uint8_t j = 0; j < 2; ++j) JP[i][j] = J[i][0] * e->P[0][j] + J[i][1] * e->P[1][j];
     for (uint8_t i = 0; i < 2; ++i)
-        for (uint8_t j = 0; j < 2; ++j) P2[i][j] = JP[i][0] * R[j][0] + JP[i][1] * R[j][1] + (i == j ? FW_Q : 0.0f);
-    for (uint8_t i = 0; i < 2; ++i)
-        for (uint8_t j = 0; j < 2; ++j) e->P[i][j] = P2[i][j];
+        for (uint8_t j = 0; j <= i; ++j) P2[i][j] = JP[i][0] * J[j][0] + JP[i][1] * J[j][1] + (i == j ? FW_Q : 0.0f);
+    e->P[0][0] = P2[0][0];
+    e->P[1][1] = P2[1][1];
+    e->P[0][1] = e->P[1][0] = P2[1][0];
 }
 
 // (b): J = [B C; 0 I] with B = I + M1 + M1^2/2, C = M2 + M1 M2/2 (M = A dt, 6.30; rows 3-4 of A
@@ -169,30 +197,26 @@ __attribute__((noinline)) void covarianceAug(FwEkf* e, const float A[2][4], cons
 __attribute__((noinline)) bool predict(FwEkf* e, float dt, float V0, float V1) {
     const bool aug = e->form == FW_EKF_AUG;
     const Aug a = {aug, e->x[2], e->x[3]};
-    const FwSegment& seg = e->wire.seg;
-    const float T = e->x[0], S = e->x[1];
-    const FwRates f0 = rates(T, S, seg, V0, a);
-    // A = df/dx at the posterior (3.51-3.52; 6.41): forward differences of the rates.
-    const FwRates fT = rates(T + kStepT, S, seg, V0, a);
-    const FwRates fS = rates(T, S + kStepSigma, seg, V0, a);
-    float y[2] = {T, S};
+    Linear L;
+    linearize(&L, e->x[0], e->x[1], e->wire.seg, a);
+    const float V2 = V0 * V0;
+    // A = df/dx at the posterior and V0 (3.51-3.52; 6.41).
+    const float A[2][2] = {{L.Aa[0][0] + L.Ab[0][0] * V2, L.Aa[0][1] + L.Ab[0][1] * V2},
+                           {L.Aa[1][0] + L.Ab[1][0] * V2, L.Aa[1][1] + L.Ab[1][1] * V2}};
+    float y[2] = {e->x[0], e->x[1]};
     FwSegment segPrior;
-    propagate(e, y, f0, dt, V0, V1, &segPrior);
+    propagate(e, y, L, dt, V0, V1, &segPrior);
     if (aug) {
-        const Aug a1 = {true, e->x[2] + kStepAlpha1, e->x[3]};
-        const Aug a2 = {true, e->x[2], e->x[3] + kStepAlpha2};
-        const FwRates fa1 = rates(T, S, seg, V0, a1);
-        const FwRates fa2 = rates(T, S, seg, V0, a2);
-        const FwRates fw = rates(T, S, seg, V0, a, kStepW);
-        const float A[2][4] = {{(fT.dT - f0.dT) / kStepT, (fS.dT - f0.dT) / kStepSigma, (fa1.dT - f0.dT) / kStepAlpha1,
-                                (fa2.dT - f0.dT) / kStepAlpha2},
-                               {(fT.dsigma - f0.dsigma) / kStepT, (fS.dsigma - f0.dsigma) / kStepSigma,
-                                (fa1.dsigma - f0.dsigma) / kStepAlpha1, (fa2.dsigma - f0.dsigma) / kStepAlpha2}};
-        const float lambda[2] = {(fw.dT - f0.dT) / kStepW, (fw.dsigma - f0.dsigma) / kStepW};
-        covarianceAug(e, A, lambda, dt);
+        // The alpha columns of A (6.41) and Lambda (6.42) from the model's own pieces: h enters
+        // the loss and Cv the capacity linearly, d/d alpha of (joule - hs loss)/cap (6.33-6.34).
+        const FwRates f0 = fwRatesAt(L.f0, V2);
+        const float dLoss = -L.f0.lossPerH * L.f0.invCap;        // d dT/dt / d hScale
+        const float dCap = -f0.dT * L.f0.VmCv * L.f0.invCap;     // d dT/dt / d cvScale
+        const float dA1 = (e->x[0] - FW_T_AMB) * dLoss, dW = dLoss + dCap;
+        const float Aaug[2][4] = {{A[0][0], A[0][1], dA1, dCap}, {A[1][0], A[1][1], L.f0.F5 * dA1, L.f0.F5 * dCap}};
+        const float lambda[2] = {dW, L.f0.F5 * dW};
+        covarianceAug(e, Aaug, lambda, dt);
     } else {
-        const float A[2][2] = {{(fT.dT - f0.dT) / kStepT, (fS.dT - f0.dT) / kStepSigma},
-                               {(fT.dsigma - f0.dsigma) / kStepT, (fS.dsigma - f0.dsigma) / kStepSigma}};
         covarianceExplicit(e, A, dt);
     }
     e->x[0] = y[0];

@@ -13,17 +13,54 @@ const float kInvDetwin = 1.0f / (FW_SIGMA_F - FW_SIGMA_S);
 
 inline float clamp01(float z) { return z < 0.0f ? 0.0f : (z > 1.0f ? 1.0f : z); }
 
-// xi'(sigma) (the centred tanh of slip 3, as the logistic) and its derivative (3.62).
-inline float xiPrime(float sigma, float* d) {
+// The transcendental part of the closed forms at a point: Z of the segment's zone (unclamped),
+// cos and sin of pi Z clamped to [0, 1], and xi'(sigma) (forward only).
+struct Kin {
+    float Z, c, s, xiP;
+};
+
+// xi'(sigma): the centred tanh of slip 3 written as the logistic 1 / (1 + e^u) (phase_kinetics.cpp).
+inline float xiPrimeOf(float sigma) {
     const float Zs = (sigma - FW_SIGMA_S) * kInvDetwin;
-    const float s = 1.0f / (1.0f + expf(-2.0f * kPi * (2.0f * Zs - 1.0f)));
-    *d = 4.0f * kPi * s * (1.0f - s) * kInvDetwin;
-    return s;
+    return 1.0f / (1.0f + expf(-2.0f * kPi * (2.0f * Zs - 1.0f)));
 }
 
-void forward(const FwSegment& j, float T, float sigma, FwFractions* f) {
-    float dXiP;
-    const float xiP = xiPrime(sigma, &dXiP);
+inline float zoneZ(const FwSegment& j, float T, float sigma) {
+    if (j.status == FW_FORWARD) return (j.thetaj - (T - sigma * kInvCM)) * j.invWidth;  // A.2
+    return ((T - sigma * kInvCA) - j.thetaj) * j.invWidth;                            // A.14 (slip 5)
+}
+
+inline void trig(Kin* k) {
+    const float z = clamp01(k->Z);
+    k->c = cosf(kPi * z);
+    k->s = k->Z > 0.0f && k->Z < 1.0f ? sinf(kPi * z) : 0.0f;
+}
+
+void kinAt(const FwSegment& j, float T, float sigma, Kin* k) {
+    k->xiP = j.status == FW_FORWARD ? xiPrimeOf(sigma) : 0.0f;
+    k->Z = j.invWidth == 0.0f ? 1.0f : zoneZ(j, T, sigma);
+    trig(k);
+}
+
+// k0 moved by dZ (and xi' by the factor E on e^u): the addition theorems with the small angle
+// pi dZ by its series (|pi dZ| < 1e-3 here: exact to float), so a finite-difference neighbour
+// costs no transcendental function. Off the open interval (0, 1) the clamped values are direct.
+void kinShift(const Kin& k0, float dZ, float E, Kin* k) {
+    k->Z = k0.Z + dZ;
+    k->xiP = E == 1.0f || k0.xiP <= 0.0f ? k0.xiP : 1.0f / (1.0f + E * (1.0f / k0.xiP - 1.0f));
+    if (!(k0.Z > 0.0f && k0.Z < 1.0f && k->Z > 0.0f && k->Z < 1.0f)) {
+        trig(k);
+        return;
+    }
+    const float u = kPi * dZ, u2 = u * u;
+    const float cu = 1.0f - 0.5f * u2 * (1.0f - u2 / 12.0f), su = u * (1.0f - u2 / 6.0f);
+    k->c = k0.c * cu - k0.s * su;
+    k->s = k0.s * cu + k0.c * su;
+}
+
+void forward(const FwSegment& j, const Kin& k, FwFractions* f) {
+    const float xiP = k.xiP;
+    const float dXiP = 4.0f * kPi * xiP * (1.0f - xiP) * kInvDetwin;  // 3.62
     f->psi1 = f->psi2 = f->psi4 = 0.0f;
     if (j.invWidth == 0.0f) {  // base point at/below Mf: transformation complete (A.2)
         f->xi = 1.0f;
@@ -31,17 +68,12 @@ void forward(const FwSegment& j, float T, float sigma, FwFractions* f) {
         f->psi3 = dXiP;
         return;
     }
-    const float theta = T - sigma * kInvCM;
-    float Z = (j.thetaj - theta) * j.invWidth;
-    const bool inside = Z > 0.0f && Z < 1.0f;
-    Z = clamp01(Z);
-    const float c = cosf(kPi * Z);
-    const float g = 0.5f * (1.0f - c);
+    const float g = 0.5f * (1.0f - k.c);
     f->xi = j.xi_j + (1.0f - j.xi_j) * g;  // 2.22
     f->xiS = j.xiS_j + (xiP - j.xiS_j) * g;  // 2.23 / A.7
     f->psi3 = g * dXiP;
-    if (!inside) return;
-    const float dg = 0.5f * kPi * sinf(kPi * Z);
+    if (!(k.Z > 0.0f && k.Z < 1.0f)) return;
+    const float dg = 0.5f * kPi * k.s;
     const float dZdT = -j.invWidth, dZdS = j.invWidth * kInvCM;  // A.3 over sin phi
     f->psi1 = (1.0f - j.xi_j) * dg * dZdS;  // 3.60
     f->psi2 = (1.0f - j.xi_j) * dg * dZdT;
@@ -49,26 +81,34 @@ void forward(const FwSegment& j, float T, float sigma, FwFractions* f) {
     f->psi4 = (xiP - j.xiS_j) * dg * dZdT;
 }
 
-void reverse(const FwSegment& j, float T, float sigma, FwFractions* f) {
+void reverse(const FwSegment& j, const Kin& k, FwFractions* f) {
     f->psi1 = f->psi2 = f->psi3 = f->psi4 = 0.0f;
     if (j.invWidth == 0.0f) {  // fully austenitic
         f->xi = f->xiS = 0.0f;
         return;
     }
-    const float theta = T - sigma * kInvCA;
-    float Z = (theta - j.thetaj) * j.invWidth;  // A.14 (slip 5)
-    const bool inside = Z > 0.0f && Z < 1.0f;
-    Z = clamp01(Z);
-    const float h = 0.5f * (1.0f + cosf(kPi * Z));
+    const float h = 0.5f * (1.0f + k.c);
     f->xi = j.xi_j * h;  // 2.27
     f->xiS = j.xiS_j * h;  // 2.28
-    if (!inside) return;
-    const float dh = -0.5f * kPi * sinf(kPi * Z);
+    if (!(k.Z > 0.0f && k.Z < 1.0f)) return;
+    const float dh = -0.5f * kPi * k.s;
     const float dZdT = j.invWidth, dZdS = -j.invWidth * kInvCA;
     f->psi1 = j.xi_j * dh * dZdS;  // 3.64
     f->psi2 = j.xi_j * dh * dZdT;
     f->psi3 = j.xiS_j * dh * dZdS;  // 3.66
     f->psi4 = j.xiS_j * dh * dZdT;
+}
+
+void fractionsOf(const FwSegment& seg, const Kin& k, FwFractions* f) {
+    if (seg.status == FW_FORWARD) {
+        forward(seg, k, f);
+    } else if (seg.status == FW_REVERSE) {
+        reverse(seg, k, f);
+    } else {  // 2.31-2.34
+        f->xi = seg.xi_j;
+        f->xiS = seg.xiS_j;
+        f->psi1 = f->psi2 = f->psi3 = f->psi4 = 0.0f;
+    }
 }
 
 inline float strain(float sigma) { return FW_EPS_AT_0 + FW_EPS_SLOPE * sigma; }  // 3.21
@@ -127,20 +167,45 @@ void fwInitialWire(FwWire* w) {
 }
 
 void fwFractions(const FwSegment& seg, float T, float sigma, FwFractions* f) {
-    if (seg.status == FW_FORWARD) {
-        forward(seg, T, sigma, f);
-    } else if (seg.status == FW_REVERSE) {
-        reverse(seg, T, sigma, f);
-    } else {  // 2.31-2.34
-        f->xi = seg.xi_j;
-        f->xiS = seg.xiS_j;
-        f->psi1 = f->psi2 = f->psi3 = f->psi4 = 0.0f;
-    }
+    Kin k = {0.0f, 1.0f, 0.0f, 0.0f};
+    if (seg.status != FW_PASSIVE) kinAt(seg, T, sigma, &k);
+    fractionsOf(seg, k, f);
 }
 
-FwRates fwRates(float T, float sigma, const FwSegment& seg, float V, const FwAdjust& a) {
+namespace {
+FwRatesAB ratesFrom(const FwFractions& f, float T, float sigma, const FwAdjust& a);
+}
+
+FwRatesAB fwRatesAB(float T, float sigma, const FwSegment& seg, const FwAdjust& a) {
     FwFractions f;
     fwFractions(seg, T, sigma, &f);
+    return ratesFrom(f, T, sigma, a);
+}
+
+void fwRatesAB3(float T, float sigma, float dT, float dSigma, const FwSegment& seg, const FwAdjust& a0,
+                const FwAdjust& aT, FwRatesAB out[3]) {
+    Kin k0 = {0.0f, 1.0f, 0.0f, 0.0f}, kT = k0, kS = k0;
+    if (seg.status != FW_PASSIVE) {
+        kinAt(seg, T, sigma, &k0);
+        const bool fwd = seg.status == FW_FORWARD;
+        const float w = seg.invWidth == 0.0f ? 0.0f : seg.invWidth;
+        kinShift(k0, (fwd ? -dT : dT) * w, 1.0f, &kT);
+        // e^u of xi' at sigma + dSigma: the factor exp(-4 pi dSigma / (sigma_f - sigma_s)).
+        static float E = 0.0f;
+        if (E == 0.0f) E = expf(-4.0f * kPi * dSigma * kInvDetwin);
+        kinShift(k0, (fwd ? dSigma * kInvCM : -dSigma * kInvCA) * w, fwd ? E : 1.0f, &kS);
+    }
+    FwFractions f;
+    fractionsOf(seg, k0, &f);
+    out[0] = ratesFrom(f, T, sigma, a0);
+    fractionsOf(seg, kT, &f);
+    out[1] = ratesFrom(f, T + dT, sigma, aT);
+    fractionsOf(seg, kS, &f);
+    out[2] = ratesFrom(f, T, sigma + dSigma, a0);
+}
+
+namespace {
+FwRatesAB ratesFrom(const FwFractions& f, float T, float sigma, const FwAdjust& a) {
     const float eps = strain(sigma);
     const float D = FW_DM * f.xi + FW_DA * (1.0f - f.xi);  // 2.3
     const float g = (eps - FW_EPS_L * f.xiS) * (FW_DM - FW_DA);
@@ -148,18 +213,23 @@ FwRates fwRates(float T, float sigma, const FwSegment& seg, float V, const FwAdj
     const float Ya = g * f.psi2 - FW_EPS_L * D * f.psi4 + FW_THETA;
     float den = Xa - D * FW_EPS_SLOPE;  // B.13 (slip 6)
     if (fabsf(den) < 1e-12f) den = den < 0.0f ? -1e-12f : 1e-12f;
-    const float F5 = Ya / den;
+    FwRatesAB r;
+    r.F5 = Ya / den;
     const float Rw = rho(f.xi) * FW_LU_OVER_A * (1.0f + eps);
-    const float P = netPower(T, Rw, V, a);
-    const float Cv = (FW_CVM * f.xi + FW_CVA * (1.0f - f.xi)) * FW_CV_SCALE * a.cvScale;  // 2.40, 6.34
-    float cap = FW_VM * (Cv - FW_LAMBDA * (f.psi2 + f.psi1 * F5));  // B.27 (slip 8)
-    const float capFloor = 1e-3f * FW_VM * Cv;
+    const float Rt = Rw + FW_R_SERIES;
+    r.VmCv = FW_VM * (FW_CVM * f.xi + FW_CVA * (1.0f - f.xi)) * FW_CV_SCALE;  // 2.40
+    float cap = r.VmCv * a.cvScale - FW_VM * FW_LAMBDA * (f.psi2 + f.psi1 * r.F5);  // B.27 (slip 8), 6.34
+    const float capFloor = 1e-3f * r.VmCv * a.cvScale;
     if (cap < capFloor) cap = capFloor;
-    FwRates r;
-    r.dT = P / cap;
-    r.dsigma = F5 * r.dT;
+    r.invCap = 1.0f / cap;
+    r.lossPerH = hConv(T) * FW_ASURF * (T - FW_T_AMB);  // 2.39
+    r.aT = -a.hScale * r.lossPerH * r.invCap;
+    r.bT = Rw / (Rt * Rt) * r.invCap;
+    r.aS = r.F5 * r.aT;
+    r.bS = r.F5 * r.bT;
     return r;
 }
+} // namespace
 
 float fwMeasurement(float T, float sigma, const FwSegment& seg, float* dRdT, float* dRdSigma) {
     FwFractions f;

@@ -40,8 +40,29 @@ struct FwRates {
 void fwInitialWire(FwWire* w);
 // Closed-form fractions and their derivatives (2.22-2.36, 3.59-3.67) for the segment.
 void fwFractions(const FwSegment& seg, float T, float sigma, FwFractions* f);
-// [dT/dt, dsigma/dt] (3.57-3.58, consistent form: sma_model.h) for the frozen segment.
-FwRates fwRates(float T, float sigma, const FwSegment& seg, float V, const FwAdjust& a);
+// [dT/dt, dsigma/dt] (3.57-3.58, consistent form: sma_model.h) for the frozen segment, split as
+// f = a + b V^2: the voltage enters only through the Joule power V^2 R_w / (R_w + R_s)^2 (2.39),
+// so at a fixed state the rates are exactly affine in V^2. Also the pieces ekf-aug's derivatives
+// with respect to its h and Cv scales need (6.33-6.34).
+struct FwRatesAB {
+    float aT, aS, bT, bS;
+    float F5;        // dsigma/dT on the path
+    float invCap;    // 1 / (Vm (Cv - lambda (psi2 + psi1 F5)))  (B.27)
+    float lossPerH;  // the convective loss divided by the h scale, W
+    float VmCv;      // Vm Cv without ekf-aug's scale: d cap / d cvScale
+};
+FwRatesAB fwRatesAB(float T, float sigma, const FwSegment& seg, const FwAdjust& a);
+// fwRatesAB at (T, sigma), (T + dT, sigma) and (T, sigma + dSigma) (a finite-difference
+// Jacobian), with one set of transcendental functions: the neighbours' cos, sin and xi' follow by
+// the addition theorems. aT: the adjustment at T + dT. dSigma must be the same on every call.
+void fwRatesAB3(float T, float sigma, float dT, float dSigma, const FwSegment& seg, const FwAdjust& a0,
+                const FwAdjust& aT, FwRatesAB out[3]);
+inline FwRates fwRatesAt(const FwRatesAB& r, float V2) {
+    FwRates f;
+    f.dT = r.aT + r.bT * V2;
+    f.dsigma = r.aS + r.bS * V2;
+    return f;
+}
 // Gamma (3.50) and its gradient [dR/dT, dR/dsigma], from the same closed forms.
 float fwMeasurement(float T, float sigma, const FwSegment& seg, float* dRdT, float* dRdSigma);
 // The posterior bookkeeping of 5.4.1 / 6.2.1: fractions at (T, sigma), then zone and memory
