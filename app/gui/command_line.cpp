@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "app/gui/main_window.h"
+#include "app/session/onboard_estimator.h"
 #include "app/session/session_options.h"
 #include "estimators/estimator.h"
 
@@ -66,7 +67,7 @@ bool readNumbers(const QCommandLineParser& p, CommandLine& c) {
 // Names are checked here, so a typo (ekf_implicit) fails at once instead of silently running the default.
 bool filterNamesKnown(const CommandLine& c) {
     if (!c.filter.isEmpty()) {
-        const auto names = est::estimatorNames();
+        const auto names = app::sessionFilterNames();
         const QStringList wanted = c.filter.split(QLatin1Char(','), Qt::SkipEmptyParts);
         if (wanted.size() > 1 && c.analyze.isEmpty()) {
             std::fprintf(stderr, "smasense: --filter: a run takes one filter (a comma-separated list only with --analyze)\n");

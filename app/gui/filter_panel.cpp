@@ -10,6 +10,7 @@
 
 #include <cmath>
 
+#include "app/session/onboard_estimator.h"
 #include "widgets/editors/number_edit.h"
 
 namespace sma::gui {
@@ -23,6 +24,7 @@ QString describeFilter(const std::string& n) {
     if (n == "ekf-varq") return QObject::tr("ekf-varq — thesis EKF, variable Q (ch. 6)");
     if (n == "ekf-aug") return QObject::tr("ekf-aug — thesis EKF, augmented (ch. 6)");
     if (n == "openloop") return QObject::tr("openloop — the model without measurements (baseline)");
+    if (n == "onboard") return QObject::tr("onboard — the Arduino's own EKF; the host records and displays it");
     return QString::fromStdString(n);
 }
 } // namespace
@@ -31,7 +33,7 @@ FilterPanel::FilterPanel(QWidget* parent) : QWidget(parent) {
     auto* lay = new QVBoxLayout(this);
     auto* form = new QFormLayout;
     filter_ = new QComboBox(this);
-    for (const auto& n : est::estimatorNames()) filter_->addItem(describeFilter(n), QString::fromStdString(n));
+    for (const auto& n : app::sessionFilterNames()) filter_->addItem(describeFilter(n), QString::fromStdString(n));
     filter_->setCurrentIndex(filter_->findData(QStringLiteral("selfsense")));
     const est::EstimatorSettings defaults;
     processNoise_ = new ui::NumberEdit(defaults.q, this);

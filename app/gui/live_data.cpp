@@ -10,7 +10,7 @@ LiveData::LiveData(QObject* parent)
     : QObject(parent),
       measured_({"V_cmd_V", "V_T_V", "V_sma_V", "R_meas_ohm", "delta_meas_mm"}),
       estimates_({"T_est_C", "sigma_est_MPa", "xi_est", "xiS_est", "delta_est_mm", "delta_sd_mm", "R_pred_ohm",
-                  "innov_ohm", "nis", "V_sma_V"}) {}
+                  "innov_ohm", "nis", "V_sma_V", "delta_onboard_mm", "T_onboard_C", "sigma_onboard_MPa"}) {}
 
 void LiveData::clear(const ui::Retention& retention) {
     measured_.setRetention(retention);
@@ -36,7 +36,7 @@ void LiveData::addEstimates(const app::EstimateBlockPtr& block) {
         constexpr double nan = std::numeric_limits<double>::quiet_NaN();
         const double v[] = {e.T_C,         e.sigma_MPa,  e.xi,        e.xiS, e.delta_mm,
                             e.delta_sd_mm, e.R_pred_ohm, measured ? e.innov_ohm : nan, measured ? e.nis : nan,
-                            s.V_sma_V};
+                            s.V_sma_V,     s.onboard.delta_mm, s.onboard.T_C, s.onboard.sigma_MPa};
         estimates_.append(s.t_s, v);
     }
 }
@@ -49,7 +49,8 @@ void LiveData::addRecordingRows(const Recording& rec, std::size_t from, std::siz
                                       col("delta_meas_mm")};
     const std::vector<double>* e[] = {col("T_est_C"),     col("sigma_est_MPa"), col("xi_est"),    col("xiS_est"),
                                       col("delta_est_mm"), col("delta_sd_mm"),  col("R_pred_ohm"), col("innov_ohm"),
-                                      col("nis"),          col("V_sma_V")};
+                                      col("nis"),          col("V_sma_V"),       col("delta_onboard_mm"),
+                                      col("T_onboard_C"),  col("sigma_onboard_MPa")};
     const bool haveEstimates = e[0] != nullptr;
     constexpr double nan = std::numeric_limits<double>::quiet_NaN();
     constexpr int nm = int(sizeof(m) / sizeof(m[0])), ne = int(sizeof(e) / sizeof(e[0]));

@@ -25,6 +25,8 @@ inline constexpr int Vcmd = 0, VT = 1, Vsma = 2, R = 3, delta = 4;
 namespace ecol {
 inline constexpr int T = 0, sigma = 1, xi = 2, xiS = 3, delta = 4, deltaSd = 5, Rpred = 6, innov = 7, nis = 8,
                      Vsma = 9;
+// The DAQ board's own estimate (issue 22; NaN when it runs none): the "on-board" traces.
+inline constexpr int deltaOnboard = 10, Tonboard = 11, sigmaOnboard = 12;
 }
 
 class LiveData : public QObject {

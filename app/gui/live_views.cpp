@@ -40,9 +40,13 @@ LiveViews::LiveViews(LiveData* liveData, QWidget* parent) : QWidget(parent) {
     d->addBand({tr("±2σ"), e, ecol::delta, ecol::deltaSd, 2.0, c::blue});
     d->addSeries({tr("δ measured"), m, mcol::delta, c::orange});
     d->addSeries({tr("δ estimated"), e, ecol::delta, c::blue});
+    // The DAQ board's own EKF (issue 22): drawn when the board sends it; a legend click hides it.
+    d->addSeries({tr("δ on-board"), e, ecol::deltaOnboard, c::purple, AxisSide::Left, Qt::DashLine});
     TimeSeriesPlot* ts = make(tr("Temperature and stress"), tr("T (°C)"), tr("σ (MPa)"));
     ts->addSeries({tr("T"), e, ecol::T, c::vermillion});
     ts->addSeries({tr("σ"), e, ecol::sigma, c::green, AxisSide::Right});
+    ts->addSeries({tr("T on-board"), e, ecol::Tonboard, c::vermillion, AxisSide::Left, Qt::DashLine});
+    ts->addSeries({tr("σ on-board"), e, ecol::sigmaOnboard, c::green, AxisSide::Right, Qt::DashLine});
     TimeSeriesPlot* x = make(tr("Martensite fractions"), tr("fraction"));
     x->addSeries({tr("ξ"), e, ecol::xi, c::purple});
     x->addSeries({tr("ξs"), e, ecol::xiS, c::green});

@@ -1,5 +1,7 @@
 #include "app/session/filter_worker.h"
 
+#include "app/session/onboard_estimator.h"
+
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -9,6 +11,7 @@ namespace sma::app {
 void FilterWorker::begin(std::shared_ptr<est::Estimator> estimator, std::shared_ptr<SessionRecorder> recorder,
                          std::shared_ptr<est::ModelAdequacyMonitor> monitor) {
     est_ = std::move(estimator);
+    onboard_ = dynamic_cast<OnboardEstimator*>(est_.get());
     rec_ = std::move(recorder);
     monitor_ = std::move(monitor);
     if (monitor_) monitor_->reset();
@@ -51,6 +54,7 @@ void FilterWorker::process(const dev::RigBlockPtr& block) {
         lastT_ = r.t_s;
         const est::Estimate* e = nullptr;
         if (est_) {
+            if (onboard_) onboard_->feed(r.onboard);  // --filter onboard: the board's own estimate
             const auto t0 = std::chrono::steady_clock::now();
             e = &est_->step(est::Sample{r.t_s, r.V_sma_V, r.R_meas_ohm, r.R_var_ohm2});
             busy += std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();

@@ -20,6 +20,8 @@
 
 namespace sma::app {
 
+class OnboardEstimator;
+
 class FilterWorker : public QObject {
     Q_OBJECT
 public:
@@ -45,6 +47,7 @@ signals:
 
 private:
     std::shared_ptr<est::Estimator> est_;
+    OnboardEstimator* onboard_ = nullptr;  // est_ when it is --filter onboard
     std::shared_ptr<SessionRecorder> rec_;
     std::shared_ptr<est::ModelAdequacyMonitor> monitor_;
     QTimer* flushTimer_ = nullptr;

@@ -7,7 +7,9 @@ const std::vector<std::string>& sessionColumns() {
         "t_s",         "V_cmd_V",       "V_T_V",  "V_sma_V", "R_meas_ohm",  "delta_meas_mm", "T_interlock_C",
         "T_est_C",     "sigma_est_MPa", "xi_est", "xiS_est", "delta_est_mm", "delta_sd_mm",  "R_pred_ohm",
         "innov_ohm",   "nis",           "P_T",    "P_sigma", "zone_est",    "seq",
-        "R_var_ohm2"};
+        "R_var_ohm2",
+        // The DAQ board's own EKF (issue 22; NaN when it runs none).
+        "delta_onboard_mm", "T_onboard_C", "sigma_onboard_MPa", "onboard_step_us"};
     return c;
 }
 

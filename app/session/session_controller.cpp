@@ -1,5 +1,7 @@
 #include "app/session/session_controller.h"
 
+#include "app/session/onboard_estimator.h"
+
 #include <QDateTime>
 #include <QDir>
 #include <QFileInfo>
@@ -147,7 +149,10 @@ void SessionController::start() {
         plant.system = settings_.system;
         plant.params = settings_.params;  // edited or not: the plant is the filter's wire
         built = buildRig(settings_.rig, plant);
-        estimator = est::makeEstimator(settings_.filter.name, settings_.params, settings_.system, settings_.filter.settings);
+        if (settings_.filter.name == kOnboardFilter)
+            estimator = std::make_shared<OnboardEstimator>(settings_.params, settings_.system);
+        else
+            estimator = est::makeEstimator(settings_.filter.name, settings_.params, settings_.system, settings_.filter.settings);
         parameterNames_ = estimator->parameterNames();
     } catch (const std::exception& e) {
         fail(tr("cannot start: %1").arg(QString::fromStdString(e.what())));

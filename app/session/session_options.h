@@ -23,7 +23,7 @@ inline constexpr SessionOption kSessionOptions[] = {
      "simulated", true, nullptr},
     {"waveform", "file|builtin", "heating waveform (its volts across the wire unless it says \"across\": \"wire+R0\")",
      "thesis-full", true, nullptr},
-    {"filter", "name", "selfsense (recommended), ekf-implicit, ekf-explicit, ukf, ekf-varq, ekf-aug, openloop",
+    {"filter", "name", "selfsense (recommended), ekf-implicit, ekf-explicit, ukf, ekf-varq, ekf-aug, openloop, onboard (the DAQ board's own EKF)",
      "selfsense", true, "with --analyze a comma-separated list"},
     {"params", "file|builtin", "the filter's parameter set", "thesis-table-3.1", true, nullptr},
     {"system", "spring|beam", "bias system", "spring", true, nullptr},

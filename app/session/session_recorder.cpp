@@ -28,10 +28,13 @@ void SessionRecorder::append(const dev::RigSample& s, const est::Estimate* e, bo
     }
     r[19] = haveSeq ? double(s.seq) : nan;
     r[20] = s.R_var_ohm2;
+    const dev::OnboardEstimate& o = s.onboard;
+    const double ob[] = {o.delta_mm, o.T_C, o.sigma_MPa, o.step_us};
+    for (int i = 0; i < 4; ++i) r[21 + i] = ob[i];
     if (withTruth_) {
         const dev::PlantTruth& t = s.truth;
         const double v[] = {t.T_C, t.sigma_MPa, t.xi, t.xiS, t.R_ohm, t.delta_mm};
-        for (int i = 0; i < 6; ++i) r[21 + i] = v[i];
+        for (int i = 0; i < 6; ++i) r[25 + i] = v[i];
     }
     writer_.appendRow(row_.data(), row_.size());
     lastT_ = s.t_s;

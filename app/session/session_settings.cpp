@@ -1,5 +1,7 @@
 #include "app/session/session_settings.h"
 
+#include "app/session/onboard_estimator.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -75,7 +77,7 @@ std::vector<std::string> SessionSettings::problems() const {
     // Named by where it came from (a --params file), as the readers name their files.
     const std::string set = paramsSpec.empty() || paramsSpec == params.name ? "parameter set" : "parameter set " + paramsSpec;
     for (const auto& e : params.validate()) out.push_back(set + ": " + e);
-    const auto names = est::estimatorNames();
+    const auto names = sessionFilterNames();
     if (std::find(names.begin(), names.end(), filter.name) == names.end()) {
         std::string list;
         for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;

@@ -153,3 +153,52 @@ TEST(DaqAveragingRule, TenthsAreTheMeanRoundedHalfUp) {
     EXPECT_EQ(smaAdcTenths(64 * 1023, 64), 10230);
     EXPECT_EQ(smaAdcTenths(7, 1), 70);
 }
+
+// E frames (issue 22): the on-board estimate, floats as their bit patterns, exact both ways; both
+// forms fit the 96-byte frame; a zone outside 0-2 or a wrong field count is rejected.
+TEST(DaqMessages, OnboardEstimateRoundTripsExactlyInBothForms) {
+    OnboardEstimateMsg m;
+    m.t_ms = 0x12345678u;
+    m.T_C = 61.25f;
+    m.sigma_MPa = 131.0625f;
+    m.delta_mm = -2.1234567f;
+    m.P_T = 3.5e-3f;
+    m.P_sigma = 1.25e-2f;
+    m.zone = 2;
+    m.unmeasured = true;
+    m.step_us = 5012;
+    for (bool aug : {false, true}) {
+        m.augmented = aug;
+        m.alpha1 = aug ? -1.5e-4f : 0.0f;
+        m.alpha2 = aug ? 0.0125f : 0.0f;
+        const std::string text = encodeDeviceMessage(0xABCD, m);  // the largest sequence number's digits
+        EXPECT_LE(text.size(), 96u) << text;
+        auto back = roundTrip(m);
+        ASSERT_TRUE(back) << text;
+        const auto& e = std::get<OnboardEstimateMsg>(*back);
+        EXPECT_EQ(e.t_ms, m.t_ms);
+        EXPECT_EQ(e.T_C, m.T_C);
+        EXPECT_EQ(e.sigma_MPa, m.sigma_MPa);
+        EXPECT_EQ(e.delta_mm, m.delta_mm);
+        EXPECT_EQ(e.P_T, m.P_T);
+        EXPECT_EQ(e.P_sigma, m.P_sigma);
+        EXPECT_EQ(e.zone, 2);
+        EXPECT_FALSE(e.diverged);
+        EXPECT_TRUE(e.unmeasured);
+        EXPECT_EQ(e.step_us, 5012);
+        EXPECT_EQ(e.augmented, aug);
+        EXPECT_EQ(e.alpha1, m.alpha1);
+        EXPECT_EQ(e.alpha2, m.alpha2);
+    }
+}
+
+TEST(DaqMessages, OnboardEstimateWithABadZoneOrFieldCountIsRejected) {
+    const Frame bad = frameOf(encodeFrame('E', 1, {"00000001", "42800000", "43000000", "00000000", "3C000000",
+                                                   "3C000000", "03", "10"}));  // zone 3
+    const Frame good = frameOf(encodeFrame('E', 1, {"00000001", "42800000", "43000000", "00000000", "3C000000",
+                                                    "3C000000", "02", "10"}));
+    const Frame shortFrame = frameOf(encodeFrame('E', 2, {"00000001", "42800000", "43000000"}));
+    EXPECT_FALSE(decodeDeviceMessage(bad));
+    EXPECT_TRUE(decodeDeviceMessage(good));
+    EXPECT_FALSE(decodeDeviceMessage(shortFrame));
+}

@@ -79,7 +79,7 @@ TEST_F(SimavrAveraging, At100HzEachChannelIsTheMeanOf16ConversionsToATenthOfACou
     host.command(cmd::Hello, kFeatureAveraged);
     auto ids = only<IdentityMsg>(host.read(100));
     ASSERT_EQ(ids.size(), 1u);
-    EXPECT_EQ(ids[0].firmware, "1.1.0");
+    EXPECT_EQ(ids[0].firmware, "1.2.0");
     ASSERT_TRUE(ids[0].features);
     EXPECT_EQ(*ids[0].features, kFeatureAveraged) << "granted";
     host.command(cmd::Rate, 100);
@@ -174,7 +174,7 @@ TEST_F(SimavrAveraging, TheDriverAsksAndDeliversFractionalCounts) {
                      [&](const RawBlockPtr& b) { samples.insert(samples.end(), b->samples.begin(), b->samples.end()); });
     daq.open();
     ASSERT_TRUE(waitUntil([&] { return info.has_value(); }, 5000));
-    EXPECT_EQ(info->identity, "SMADAQ 1.1.0 (protocol 1, averaged ADC)");
+    EXPECT_EQ(info->identity, "SMADAQ 1.2.0 (protocol 1, averaged ADC) + on-board ekf-explicit");
     daq.startStreaming(100);
     ASSERT_TRUE(waitUntil([&] { return samples.size() >= 30; }, 5000));
     const RawSample& last = samples.back();

@@ -220,8 +220,6 @@ int main(int argc, char** argv) {
     avr_init(avr);
     avr->frequency = 16000000;
     avr->vcc = avr->avcc = avr->aref = 5000;
-    /* Paint the RAM the C runtime does not initialise, so "ram?" finds the deepest stack. */
-    for (unsigned a = 0x100; a <= 0x8FF; ++a) avr->data[a] = 0xA5;
     avr_load_firmware(avr, &fw);
     const unsigned staticEnd = 0x100 + fw.datasize + fw.bsssize;
     g_avr = avr;
@@ -256,6 +254,12 @@ int main(int argc, char** argv) {
         state = avr_run(avr);
         if (avr->cycle < nextSlice) continue;
         nextSlice += slice;
+        if (nextSlice == 2 * slice) {
+            /* 1 ms in, the C runtime is done: paint the RAM between .bss and the stack (less a margin
+             * for the frames live now), so "ram?" finds the deepest the stack reaches from here on. */
+            const unsigned sp = avr->data[0x5D] | (avr->data[0x5E] << 8);
+            for (unsigned a = staticEnd; a + 64 < sp; ++a) avr->data[a] = 0xA5;
+        }
 
         const unsigned ocr = avr->data[OCR1AL_ADDR] | (avr->data[OCR1AH_ADDR] << 8);
         const int connected = (avr->data[TCCR1A_ADDR] >> COM1A1_BIT) & 1;
