@@ -93,6 +93,8 @@ void ReplayRig::onTick() {
         static const char* names[6] = {"t_s", "V_cmd_V", "V_T_V", "V_sma_V", "R_meas_ohm", "delta_meas_mm"};
         for (int i = 0; i < 6; ++i) cols_[i] = rec_->column(names[i]);
         rVar_ = rec_->column("R_var_ohm2");
+        static const char* onboard[4] = {"delta_onboard_mm", "T_onboard_C", "sigma_onboard_MPa", "onboard_step_us"};
+        for (int i = 0; i < 4; ++i) onboard_[i] = rec_->column(onboard[i]);
         playStartWall_s_ = hostTime_s();
         playStartT_s_ = rec_->rows() ? (*cols_[0])[0] : 0.0;
         setState(RigState::Running);
@@ -129,6 +131,10 @@ void ReplayRig::emitRows(std::size_t end) {
             }
             s.delta_meas_mm = (*cols_[5])[i];
             if (rVar_) s.R_var_ohm2 = (*rVar_)[i];
+            if (onboard_[0]) s.onboard.delta_mm = (*onboard_[0])[i];
+            if (onboard_[1]) s.onboard.T_C = (*onboard_[1])[i];
+            if (onboard_[2]) s.onboard.sigma_MPa = (*onboard_[2])[i];
+            if (onboard_[3]) s.onboard.step_us = (*onboard_[3])[i];
             s.T_est_C = nan;
             block->samples.push_back(s);
         }

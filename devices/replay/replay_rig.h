@@ -53,6 +53,9 @@ private:
     std::shared_ptr<const Recording> rec_;
     const std::vector<double>* cols_[6] = {};
     const std::vector<double>* rVar_ = nullptr; // R_var_ohm2, when recorded
+    // The DAQ board's own estimate, when recorded (delta_onboard_mm, T_onboard_C, sigma_onboard_MPa,
+    // onboard_step_us): replayed as RigSample::onboard, so --filter onboard replays it too.
+    const std::vector<double>* onboard_[4] = {nullptr, nullptr, nullptr, nullptr};
     std::size_t next_ = 0;
     double playStartWall_s_ = 0.0, playStartT_s_ = 0.0;
 };
