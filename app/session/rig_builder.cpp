@@ -39,6 +39,8 @@ BuiltRig buildRig(const RigChoice& c, const SimulatedPlant& plant) {
     if (!c.daqPort.empty()) cfg.daq.port = QString::fromStdString(c.daqPort);
     if (!c.psuPort.empty()) cfg.scpi.port = QString::fromStdString(c.psuPort);
     if (c.daqBaud > 0) cfg.daq.baud = c.daqBaud;
+    if (c.onboardEstimate && cfg.daq.onboard == dev::SerialDaqConfig::Onboard::None)
+        cfg.daq.onboard = dev::SerialDaqConfig::Onboard::EkfExplicit;
     if (c.rateHz > 0) cfg.rateHz = c.rateHz;
     if (cfg.daqKind == dev::RigConfig::DaqKind::Simulated) {
         cfg.simulation.realTime = !c.asFastAsPossible;

@@ -148,7 +148,9 @@ void SessionController::start() {
         SimulatedPlant plant;
         plant.system = settings_.system;
         plant.params = settings_.params;  // edited or not: the plant is the filter's wire
-        built = buildRig(settings_.rig, plant);
+        RigChoice rigChoice = settings_.rig;
+        rigChoice.onboardEstimate = settings_.filter.name == kOnboardFilter;  // the board must run it
+        built = buildRig(rigChoice, plant);
         if (settings_.filter.name == kOnboardFilter)
             estimator = std::make_shared<OnboardEstimator>(settings_.params, settings_.system);
         else

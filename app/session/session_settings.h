@@ -24,6 +24,8 @@ struct RigChoice {
     std::string daqPort;      // overrides the rig file's DAQ port (a pty is fine)
     std::string psuPort;      // overrides the rig file's SCPI supply port
     int daqBaud = 0;          // 0: the rig file's
+    // --filter onboard: ask the Arduino for its on-board EKF (ekf-explicit) when the rig file asks none.
+    bool onboardEstimate = false;
     double speed = 1.0;       // simulated: x real time; replay: x0.1...x100
     double rateHz = 0.0;      // sample rate; 0: the rig file's (100 Hz for the simulated rig)
     bool asFastAsPossible = false; // simulated only: no real-time pacing (tests, batch runs)

@@ -30,7 +30,9 @@ struct SerialDaqConfig {
     // 2-state explicit form (3.6.1.2) or the 4-state augmented one (6.5). Rig file
     // daq.onboard_estimator: "none", "ekf-explicit", "ekf-aug".
     enum class Onboard { None, EkfExplicit, EkfAug };
-    Onboard onboard = Onboard::EkfExplicit;
+    // None by default: while a step outlasts the 10 ms period in the transformation zones the board
+    // skips samples (docs/devices.md), so a host asks only when told to.
+    Onboard onboard = Onboard::None;
 };
 
 } // namespace sma::dev

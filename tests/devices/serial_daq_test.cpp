@@ -191,8 +191,7 @@ TEST(SerialDaq, AsksForAveragedSamplesAndTakesSingleConversionsFromFirmware10) {
     const auto cmds = board.commands();
     ASSERT_FALSE(cmds.empty());
     EXPECT_EQ(cmds.front().cmd, proto::cmd::Hello);
-    // Averaged samples and the on-board explicit EKF (the default of SerialDaqConfig::onboard).
-    EXPECT_EQ(cmds.front().arg, std::optional<std::uint32_t>(proto::kFeatureAveraged | proto::kFeatureEkfExplicit));
+    EXPECT_EQ(cmds.front().arg, std::optional<std::uint32_t>(proto::kFeatureAveraged));
     EXPECT_EQ(rec.info->identity.contains(QStringLiteral("averaged")), false);
     EXPECT_EQ(rec.samples.back().counts[0], 600);
     EXPECT_EQ(rec.samples.back().adcAverages, 1);
@@ -224,7 +223,6 @@ TEST(SerialDaq, ABareHelloWhenAveragingIsNotWantedGetsSingleConversions) {
     board.setAdc(600, 500, 300);
     SerialDaqConfig cfg = configFor(board);
     cfg.averagedSamples = false;
-    cfg.onboard = SerialDaqConfig::Onboard::None; // and no on-board EKF: nothing to ask for
     SerialDaq daq(cfg);
     Recorder rec(&daq);
     ASSERT_TRUE(openAndStream(daq, rec, 100));

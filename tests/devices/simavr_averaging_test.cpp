@@ -174,7 +174,7 @@ TEST_F(SimavrAveraging, TheDriverAsksAndDeliversFractionalCounts) {
                      [&](const RawBlockPtr& b) { samples.insert(samples.end(), b->samples.begin(), b->samples.end()); });
     daq.open();
     ASSERT_TRUE(waitUntil([&] { return info.has_value(); }, 5000));
-    EXPECT_EQ(info->identity, "SMADAQ 1.2.0 (protocol 1, averaged ADC) + on-board ekf-explicit");
+    EXPECT_EQ(info->identity, "SMADAQ 1.2.0 (protocol 1, averaged ADC)");
     daq.startStreaming(100);
     ASSERT_TRUE(waitUntil([&] { return samples.size() >= 30; }, 5000));
     const RawSample& last = samples.back();

@@ -70,7 +70,7 @@ TEST_F(SimavrDaq, DriverHandshakesWithTheFirmware) {
     Sink sink(&daq);
     daq.open();
     ASSERT_TRUE(waitUntil([&] { return sink.info.has_value(); }, 5000));
-    EXPECT_EQ(sink.info->identity, "SMADAQ 1.2.0 (protocol 1, averaged ADC) + on-board ekf-explicit");
+    EXPECT_EQ(sink.info->identity, "SMADAQ 1.2.0 (protocol 1, averaged ADC)");
     EXPECT_EQ(sink.info->adcBits, 10);
     EXPECT_NEAR(sink.info->hardMaxOutputFraction, 512.0 / 1023.0, 1e-12);
     EXPECT_TRUE(sink.faults.empty());
