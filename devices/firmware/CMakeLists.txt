@@ -32,7 +32,7 @@ set(variant_dir ${SMA_ARDUINO_AVR_DIR}/variants/standard)
 set(sketch_dir ${CMAKE_CURRENT_SOURCE_DIR}/sma_daq)
 set(out ${CMAKE_CURRENT_BINARY_DIR})
 set(mcu_flags -mmcu=atmega328p -DF_CPU=16000000UL -DARDUINO=10819 -DARDUINO_AVR_UNO -DARDUINO_ARCH_AVR
-              -DSERIAL_TX_BUFFER_SIZE=192 -DSMA_HARD_MAX_DUTY=${SMA_FIRMWARE_HARD_MAX_DUTY}
+              -DSERIAL_TX_BUFFER_SIZE=128 -DSMA_HARD_MAX_DUTY=${SMA_FIRMWARE_HARD_MAX_DUTY}
               -I${core_dir} -I${variant_dir})
 set(common_flags -Os -g -ffunction-sections -fdata-sections)
 # The Arduino IDE's own flags (platform.txt); the core is not warning-clean, ours is.
