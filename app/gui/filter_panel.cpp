@@ -10,6 +10,7 @@
 
 #include <cmath>
 
+#include "app/session/onboard_estimator.h"
 #include "widgets/editors/number_edit.h"
 
 namespace sma::gui {
@@ -25,6 +26,7 @@ QString describeFilter(const std::string& n) {
     if (n == "openloop") return QObject::tr("openloop — the model without measurements (baseline)");
     if (n.rfind(est::kAnnPrefix, 0) == 0)
         return QObject::tr("%1 — trained network (thesis 6.3)").arg(QString::fromStdString(n));
+    if (n == "onboard") return QObject::tr("onboard — the Arduino's own EKF; the host records and displays it");
     return QString::fromStdString(n);
 }
 } // namespace
@@ -33,7 +35,7 @@ FilterPanel::FilterPanel(QWidget* parent) : QWidget(parent) {
     auto* lay = new QVBoxLayout(this);
     auto* form = new QFormLayout;
     filter_ = new QComboBox(this);
-    for (const auto& n : est::estimatorNames()) filter_->addItem(describeFilter(n), QString::fromStdString(n));
+    for (const auto& n : app::sessionFilterNames()) filter_->addItem(describeFilter(n), QString::fromStdString(n));
     filter_->setCurrentIndex(filter_->findData(QStringLiteral("selfsense")));
     // The descriptions are long: the combo does not widen the Setup dock for them (the popup shows them whole).
     filter_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);

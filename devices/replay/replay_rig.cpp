@@ -96,6 +96,8 @@ void ReplayRig::onTick() {
         rVar_ = rec_->column("R_var_ohm2");
         for (std::size_t i = 0; i < recording_columns::truth.size(); ++i)
             truth_[i] = rec_->column(recording_columns::truth[i]);
+        static const char* onboard[4] = {"delta_onboard_mm", "T_onboard_C", "sigma_onboard_MPa", "onboard_step_us"};
+        for (int i = 0; i < 4; ++i) onboard_[i] = rec_->column(onboard[i]);
         playStartWall_s_ = hostTime_s();
         playStartT_s_ = rec_->rows() ? (*cols_[0])[0] : 0.0;
         setState(RigState::Running);
@@ -137,6 +139,10 @@ void ReplayRig::emitRows(std::size_t end) {
                 double* to[6] = {&truth.T_C, &truth.sigma_MPa, &truth.xi, &truth.xiS, &truth.R_ohm, &truth.delta_mm};
                 for (int c = 0; c < 6; ++c) *to[c] = truth_[c] ? (*truth_[c])[i] : nan;
             }
+            if (onboard_[0]) s.onboard.delta_mm = (*onboard_[0])[i];
+            if (onboard_[1]) s.onboard.T_C = (*onboard_[1])[i];
+            if (onboard_[2]) s.onboard.sigma_MPa = (*onboard_[2])[i];
+            if (onboard_[3]) s.onboard.step_us = (*onboard_[3])[i];
             s.T_est_C = nan;
             block->samples.push_back(s);
         }
