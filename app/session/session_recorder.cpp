@@ -17,7 +17,7 @@ std::vector<std::string> columns(bool withTruth, bool withControl) {
 SessionRecorder::SessionRecorder(const std::string& path, const RecordingMetadata& metadata, bool withTruth,
                                  bool withControl)
     : writer_(path, metadata, columns(withTruth, withControl)), withTruth_(withTruth), withControl_(withControl),
-      row_(columns(withTruth, withControl).size()) {}
+      controlAt_(sessionColumns(withTruth).size()), row_(columns(withTruth, withControl).size()) {}
 
 void SessionRecorder::append(const dev::RigSample& s, const est::Estimate* e, bool haveSeq) {
     constexpr double nan = std::numeric_limits<double>::quiet_NaN();
@@ -44,10 +44,11 @@ void SessionRecorder::append(const dev::RigSample& s, const est::Estimate* e, bo
     if (withTruth_) {
         const dev::PlantTruth& t = s.truth;
         const double v[] = {t.T_C, t.sigma_MPa, t.xi, t.xiS, t.R_ohm, t.delta_mm};
-        for (int i = 0; i < 6; ++i) r[25 + i] = v[i];
+        double* tr = r + sessionColumns().size();  // the truth follows the session's own columns
+        for (int i = 0; i < 6; ++i) tr[i] = v[i];
     }
     if (withControl_) {
-        double* c = r + (withTruth_ ? 27 : 21);
+        double* c = r + controlAt_;
         c[0] = s.delta_ref_mm;
         c[1] = s.u_ctrl_V;
         c[2] = s.ctrl_mode;

@@ -46,6 +46,7 @@ private:
     RecordingWriter writer_;
     bool withTruth_;
     bool withControl_ = false;
+    std::size_t controlAt_ = 0;  // the first control column: after the session's own (and the truth)
     std::vector<double> row_;
     double lastT_ = 0.0;
     double lastSeenT_ = 0.0;

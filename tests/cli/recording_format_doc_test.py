@@ -78,7 +78,11 @@ def main():
     files = ['sim.csv']
     run(cli, ['simulate', '--waveform', 'square-2s', '--out', 'sim.csv'], work)
     filters = re.search(r'<name\|all>\s*\n\s*(.*?)\(default', run(cli, ['estimate', '--help'], work), re.S).group(1)
-    names = [f for f in re.findall(r'[a-z][a-z-]+', filters.replace('or all', '')) if f not in ('recommended', 'or')]
+    # "a, b (recommended), ..., or all; offline also x (...), y (...) and ann:net.json (...)": the live
+    # filters, then the offline ones (a trained net needs a training run first, so it is left out).
+    live, _, offline = filters.partition(';')
+    names = [f for f in re.findall(r'[a-z][a-z-]+', live.replace('or all', '')) if f not in ('recommended', 'or')]
+    names += re.findall(r'(?:^|[\s,])([a-z][a-z-]+) \(', offline)
     if len(names) < 5:
         sys.exit('could not read the filters from estimate --help (found %s)' % names)
     for f in names:

@@ -67,6 +67,10 @@ const QHash<QString, QString>& byKey() {
         {QStringLiteral("transformation_T_sd_C"), QStringLiteral("Transformation temperatures, sd (°C)")},
         {QStringLiteral("R_series_sd_ohm"), QStringLiteral("Series resistance, sd (Ω)")},
         {QStringLiteral("stiffness_rel_sd"), QStringLiteral("Bias stiffness (Ks or EI), relative sd")},
+        // What selfsense takes as exact (identifiability's wire cases; calibrate wire writes them).
+        {QStringLiteral("rho_rel_sd"), QStringLiteral("Resistivities ρA, ρM, relative sd")},
+        {QStringLiteral("sigma0_sd_MPa"), QStringLiteral("Pre-stress σ0, sd (MPa)")},
+        {QStringLiteral("resistance_model_known"), QStringLiteral("Resistance model decided by a calibration")},
     };
     return m;
 }
