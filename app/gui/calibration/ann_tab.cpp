@@ -22,6 +22,7 @@
 #include "app/gui/calibration/status_message.h"
 #include "app/gui/calibration/system_choice.h"
 #include "app/gui/calibration/tab_layout.h"
+#include "app/gui/calibration/recording_batch.h"
 #include "app/gui/recording_warnings.h"
 #include "estimators/ann_estimator.h"
 #include "io/recording_reader.h"
@@ -142,13 +143,7 @@ bool AnnTab::openRecordings(const QStringList& paths) {
     files_->setText(paths.join(QStringLiteral("\n")));
     auto inputs = std::make_shared<std::vector<cal::AnnTrainingInput>>();
     try {
-        for (const QString& path : paths) {
-            Recording rec = readRecording(path.toStdString());
-            if (!rec.warnings.empty()) showWithWarnings(files_, paths.join(QStringLiteral("\n")), rec.warnings);
-            inputs->push_back(cal::annTrainingInput(rec));
-            rec.data.clear();
-            if (inputs->size() == 1) recMeta_ = std::move(rec);
-        }
+        *inputs = readRecordingBatch<cal::AnnTrainingInput>(paths, files_, recMeta_, [](Recording& rec) { return cal::annTrainingInput(rec); });
     } catch (const std::exception& e) {
         msg_->showError(QString::fromStdString(e.what()));
         return false;

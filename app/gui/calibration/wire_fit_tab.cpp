@@ -1,4 +1,5 @@
 #include "app/gui/calibration/wire_fit_tab.h"
+#include "app/gui/calibration/recording_batch.h"
 #include "app/gui/recording_warnings.h"
 
 #include <QFileDialog>
@@ -132,13 +133,7 @@ bool WireFitTab::openRecordings(const QStringList& paths) {
     files_->setText(paths.join(QStringLiteral("\n")));
     auto inputs = std::make_shared<std::vector<cal::WireFitInput>>();
     try {
-        for (const QString& path : paths) {
-            Recording rec = readRecording(path.toStdString());
-            if (!rec.warnings.empty()) showWithWarnings(files_, paths.join(QStringLiteral("\n")), rec.warnings);
-            inputs->push_back(cal::wireFitInputFromRecording(rec));
-            rec.data.clear();
-            if (inputs->size() == 1) recMeta_ = std::move(rec);
-        }
+        *inputs = readRecordingBatch<cal::WireFitInput>(paths, files_, recMeta_, [](Recording& rec) { return cal::wireFitInputFromRecording(rec); });
     } catch (const std::exception& e) {
         msg_->showError(QString::fromStdString(e.what()));
         return false;
