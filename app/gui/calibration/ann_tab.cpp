@@ -113,6 +113,7 @@ AnnTab::AnnTab(QWidget* parent) : QWidget(parent), runner_(new CalibrationRunner
     });
     connect(runner_, &CalibrationRunner::progress, this, &AnnTab::onProgress);
     connect(runner_, &CalibrationRunner::finished, this, &AnnTab::onFinished);
+    runner_->bindControls(run_, cancel_, progress_);
 }
 
 AnnTab::~AnnTab() = default;  // the runner cancels and joins
@@ -205,14 +206,12 @@ bool AnnTab::run() {
         curve_->clear();
         livePoints_.clear();
         liveCurve_ = curve_->addLine(tr("validation RMSE"), {}, ui::colors::blue);
-        progress_->setValue(0);
         stage_->setText(tr("starting…"));
         runner_->start([in, out, o](const cal::CalibrationControl& control) {
             out->result = cal::trainAnn(*in, o, control);
             applyToFirst(in->front(), o, out->result.net, out->t, out->base, out->net);
             out->laser = in->front().laser;
         });
-        setRunning(true);
         msg_->showInfo(tr("training %1…").arg(kind_->currentText()));
         return true;
     } catch (const std::exception& e) {
@@ -227,14 +226,9 @@ void AnnTab::cancel() {
     stage_->setText(tr("cancelling…"));
 }
 
-void AnnTab::setRunning(bool on) {
-    run_->setEnabled(!on);
-    cancel_->setEnabled(on);
-}
 
 void AnnTab::onProgress(const cal::CalibrationProgress& p) {
     // The fraction is of the epoch limit; early stopping usually ends far sooner.
-    progress_->setValue(int(std::lround(std::clamp(p.fraction, 0.0, 1.0) * 1000)));
     stage_->setText(tr("epoch %1 · validation RMSE %2 mm").arg(p.step).arg(p.objective, 0, 'f', 4));
     if (!liveCurve_ || !std::isfinite(p.objective)) return;
     livePoints_ << QPointF(p.step, p.objective);
@@ -243,7 +237,6 @@ void AnnTab::onProgress(const cal::CalibrationProgress& p) {
 }
 
 void AnnTab::onFinished(bool cancelled, const QString& error) {
-    setRunning(false);
     liveCurve_ = nullptr;
     if (cancelled) {
         stage_->setText(tr("cancelled"));

@@ -1,12 +1,32 @@
 #include "app/gui/calibration/calibration_runner.h"
 
 #include <QMetaObject>
+#include <QProgressBar>
+#include <QPushButton>
 
+#include <algorithm>
+#include <cmath>
 #include <exception>
 
 namespace sma::gui {
 
-CalibrationRunner::CalibrationRunner(QObject* parent) : QObject(parent) {}
+CalibrationRunner::CalibrationRunner(QObject* parent) : QObject(parent) {
+    connect(this, &CalibrationRunner::progress, this, [this](const cal::CalibrationProgress& p) {
+        if (bar_) bar_->setValue(int(std::lround(std::clamp(p.fraction, 0.0, 1.0) * 1000)));
+    });
+}
+
+void CalibrationRunner::bindControls(QPushButton* run, QPushButton* cancel, QProgressBar* bar) {
+    run_ = run;
+    cancelButton_ = cancel;
+    bar_ = bar;
+    showRunning(running_);
+}
+
+void CalibrationRunner::showRunning(bool on) {
+    if (run_) run_->setEnabled(!on);
+    if (cancelButton_) cancelButton_->setEnabled(on);
+}
 
 CalibrationRunner::~CalibrationRunner() {
     cancel_ = true;
@@ -22,6 +42,8 @@ bool CalibrationRunner::start(Job job) {
     join();
     cancel_ = false;
     running_ = true;
+    showRunning(true);
+    if (bar_) bar_->setValue(0);
     thread_ = std::thread([this, job = std::move(job)] {
         cal::CalibrationControl control;
         control.cancel = &cancel_;
@@ -44,6 +66,7 @@ bool CalibrationRunner::start(Job job) {
             [this, cancelled, error] {
                 join();
                 running_ = false;
+                showRunning(false);
                 emit finished(cancelled, error);
             },
             Qt::QueuedConnection);

@@ -7,6 +7,7 @@
 // result (e.g. into a shared_ptr it captured); `finished` comes after the thread has ended,
 // so the result may be read from the slot without a lock.
 #include <QObject>
+#include <QPointer>
 #include <QString>
 
 #include <atomic>
@@ -14,6 +15,9 @@
 #include <thread>
 
 #include "calibration/calibration_control.h"
+
+class QPushButton;
+class QProgressBar;
 
 namespace sma::gui {
 
@@ -28,6 +32,10 @@ public:
     bool start(Job job);  // false if one is running
     void cancel();
     bool isRunning() const { return running_; }
+    // The tab's Run and Cancel buttons and progress bar (any may be null), kept in step with the
+    // job by the runner: Run disabled and Cancel enabled while it runs, the bar from 0 to each
+    // report's fraction (per mille). The tab fills the bar on a successful end.
+    void bindControls(QPushButton* run, QPushButton* cancel, QProgressBar* bar);
 
 signals:
     void progress(const sma::cal::CalibrationProgress& p);
@@ -36,6 +44,10 @@ signals:
 
 private:
     void join();
+    void showRunning(bool on);
+
+    QPointer<QPushButton> run_, cancelButton_;
+    QPointer<QProgressBar> bar_;
 
     std::thread thread_;
     std::atomic<bool> cancel_{false};

@@ -118,6 +118,7 @@ HeatFitTab::HeatFitTab(QWidget* parent) : QWidget(parent), runner_(new Calibrati
     });
     connect(runner_, &CalibrationRunner::progress, this, &HeatFitTab::onProgress);
     connect(runner_, &CalibrationRunner::finished, this, &HeatFitTab::onFinished);
+    runner_->bindControls(run_, cancel_, progress_);
 }
 
 HeatFitTab::~HeatFitTab() = default;  // the runner cancels and joins
@@ -184,11 +185,9 @@ bool HeatFitTab::run() {
         livePoints_.clear();
         liveObjective_ = objective_->addLine(tr("best f of the stage"), {}, ui::colors::blue);
         reports_ = 0;
-        progress_->setValue(0);
         stage_->setText(tr("starting…"));
         sinceRedraw_.start();
         runner_->start([in, out, p, o](const cal::CalibrationControl& control) { *out = cal::fitHeatTransfer(*in, p, o, control); });
-        setRunning(true);
         msg_->showInfo(tr("fitting the %1 rig's convection from %2…")
                            .arg(QString::fromLatin1(toString(o.system)), fitSpec_));
         return true;
@@ -204,14 +203,9 @@ void HeatFitTab::cancel() {
     stage_->setText(tr("cancelling…"));
 }
 
-void HeatFitTab::setRunning(bool on) {
-    run_->setEnabled(!on);
-    cancel_->setEnabled(on);
-}
 
 void HeatFitTab::onProgress(const cal::CalibrationProgress& p) {
     ++reports_;
-    progress_->setValue(int(std::lround(std::clamp(p.fraction, 0.0, 1.0) * 1000)));
     stage_->setText(tr("stage %1 of %2 · iteration %3 · %4 model runs · f %5 mm")
                         .arg(p.stage)
                         .arg(p.stages)
@@ -227,7 +221,6 @@ void HeatFitTab::onProgress(const cal::CalibrationProgress& p) {
 }
 
 void HeatFitTab::onFinished(bool cancelled, const QString& error) {
-    setRunning(false);
     if (cancelled) {
         stage_->setText(tr("cancelled"));
         msg_->showInfo(tr("fit cancelled: nothing was changed"));

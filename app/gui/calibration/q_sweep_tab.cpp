@@ -96,6 +96,7 @@ QSweepTab::QSweepTab(QWidget* parent) : QWidget(parent), runner_(new Calibration
     connect(use_, &QPushButton::clicked, this, &QSweepTab::useBestQ);
     connect(runner_, &CalibrationRunner::progress, this, &QSweepTab::onProgress);
     connect(runner_, &CalibrationRunner::finished, this, &QSweepTab::onFinished);
+    runner_->bindControls(run_, cancel_, progress_);
 }
 
 QSweepTab::~QSweepTab() = default;  // the runner cancels and joins
@@ -173,12 +174,10 @@ bool QSweepTab::run() {
         result_.reset();
         use_->setEnabled(false);
         summary_->clear();
-        progress_->setValue(0);
         runner_->start([rec, out, filter, p, system, settings, o, source](const cal::CalibrationControl& control) {
             const est::EstimationInput input = est::estimationInput(*rec);
             *out = cal::sweepQ(input, filter, p, system, settings, o, control, source);
         });
-        setRunning(true);
         msg_->showInfo(tr("sweeping %1 (params %2, %3, r %4 Ω²)…")
                            .arg(filter_->currentText(), QString::fromStdString(label), QString::fromLatin1(toString(system)))
                            .arg(settings.r, 0, 'g', 3));
@@ -191,13 +190,8 @@ bool QSweepTab::run() {
 
 void QSweepTab::cancel() { runner_->cancel(); }
 
-void QSweepTab::setRunning(bool on) {
-    run_->setEnabled(!on);
-    cancel_->setEnabled(on);
-}
 
 void QSweepTab::onProgress(const cal::CalibrationProgress& p) {
-    progress_->setValue(int(std::lround(p.fraction * 1000)));
     if (std::isfinite(p.q) && std::isfinite(p.objective) && live_) {
         livePoints_ << QPointF(p.q, p.objective);
         chart_->setPoints(live_, livePoints_);
@@ -206,7 +200,6 @@ void QSweepTab::onProgress(const cal::CalibrationProgress& p) {
 }
 
 void QSweepTab::onFinished(bool cancelled, const QString& error) {
-    setRunning(false);
     if (cancelled) {
         msg_->showInfo(tr("sweep cancelled"));
     } else if (!error.isEmpty()) {

@@ -61,7 +61,6 @@ signals:
 private:
     void onProgress(const cal::CalibrationProgress& p);
     void onFinished(bool cancelled, const QString& error);
-    void setRunning(bool on);
     void plot();
 
     QLabel *file_, *summary_;

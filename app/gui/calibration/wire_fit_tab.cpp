@@ -107,6 +107,7 @@ WireFitTab::WireFitTab(QWidget* parent) : QWidget(parent), runner_(new Calibrati
     });
     connect(runner_, &CalibrationRunner::progress, this, &WireFitTab::onProgress);
     connect(runner_, &CalibrationRunner::finished, this, &WireFitTab::onFinished);
+    runner_->bindControls(run_, cancel_, progress_);
 }
 
 WireFitTab::~WireFitTab() = default;  // the runner cancels and joins
@@ -172,10 +173,8 @@ bool WireFitTab::run() {
         summary_->clear();
         table_->setRowCount(0);
         reports_ = 0;
-        progress_->setValue(0);
         stage_->setText(tr("starting…"));
         runner_->start([in, out, p, o](const cal::CalibrationControl& control) { *out = cal::fitWire(*in, p, o, control); });
-        setRunning(true);
         msg_->showInfo(tr("fitting the wire (%1 rig) from %2, both resistance models…")
                            .arg(QString::fromLatin1(toString(o.system)), fitSpec_));
         return true;
@@ -191,14 +190,9 @@ void WireFitTab::cancel() {
     stage_->setText(tr("cancelling…"));
 }
 
-void WireFitTab::setRunning(bool on) {
-    run_->setEnabled(!on);
-    cancel_->setEnabled(on);
-}
 
 void WireFitTab::onProgress(const cal::CalibrationProgress& p) {
     ++reports_;
-    progress_->setValue(int(std::lround(std::clamp(p.fraction, 0.0, 1.0) * 1000)));
     stage_->setText(tr("pass %1 of %2 · iteration %3 · %4 model runs · cost %5")
                         .arg(p.stage)
                         .arg(p.stages)
@@ -208,7 +202,6 @@ void WireFitTab::onProgress(const cal::CalibrationProgress& p) {
 }
 
 void WireFitTab::onFinished(bool cancelled, const QString& error) {
-    setRunning(false);
     if (cancelled) {
         stage_->setText(tr("cancelled"));
         msg_->showInfo(tr("fit cancelled: nothing was changed"));

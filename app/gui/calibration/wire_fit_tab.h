@@ -59,7 +59,6 @@ signals:
 private:
     void onProgress(const cal::CalibrationProgress& p);
     void onFinished(bool cancelled, const QString& error);
-    void setRunning(bool on);
     void plotOverlay();
     void showParameters();
 
