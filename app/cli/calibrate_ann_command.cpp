@@ -11,6 +11,7 @@
 #include "cli/cli_output.h"
 #include "cli/commands.h"
 #include "io/recording_params.h"
+#include "io/recording_inputs.h"
 #include "io/recording_reader.h"
 
 namespace sma::cli {
@@ -18,29 +19,14 @@ namespace {
 
 const std::string kCmd = "smasense-cli calibrate ann";
 
-// Every "--in X" / "--in=X" of args, removed from args (the option repeats).
-std::vector<std::string> takeIns(Args& args) {
-    std::vector<std::string> values;
-    Args rest;
-    for (std::size_t i = 0; i < args.size(); ++i) {
-        if (args[i] == "--in") {
-            if (i + 1 >= args.size()) throw UsageError(kCmd + ": --in needs a value");
-            values.push_back(args[++i]);
-        } else if (args[i].rfind("--in=", 0) == 0) {
-            values.push_back(args[i].substr(5));
-        } else {
-            rest.push_back(args[i]);
-        }
-    }
-    args = rest;
-    return values;
-}
-
 void declare(ArgParser& ap) {
     ap.option("kind", "ekf|direct", "ekf: ANN-I on (T_est, dT_est/dt, delta_est) of --filter; direct: ANN-II on "
                                     "(V, dV/dt, R_meas)", "ekf");
     ap.option("filter", "name", "ANN-I's base filter (ekf-explicit as the thesis, selfsense, ...)", "ekf-explicit");
-    ap.option("in", "rec.csv", "a recording with t_s, V_sma_V, R_meas_ohm and delta_meas_mm (repeat for more)");
+    ap.repeatable("in", "rec.csv|dir",
+                  "a recording with t_s, V_sma_V, R_meas_ohm and delta_meas_mm (repeat for more; a folder: every "
+                  "recording in it)",
+                  true);
     ap.option("out", "net.json", "the trained network to write (a NEW file unless --force)");
     ap.option("params", "file|builtin", "the base filter's parameter set (default: the first recording's)");
     ap.option("system", "spring|beam", "bias system (default: the first recording's)");
@@ -99,16 +85,20 @@ void printResult(const cal::AnnTrainingResult& r, const std::string& out) {
 
 } // namespace
 
-int calibrateAnnCommand(const Args& argsIn) {
-    Args args = argsIn;
-    const std::vector<std::string> ins = takeIns(args);
+int calibrateAnnCommand(const Args& args) {
     ArgParser ap(kCmd, "Trains the EKF-assisted network of thesis 6.3 (ANN-I: the base filter's T, dT/dt and\n"
                        "displacement -> the laser's displacement) or the direct one (ANN-II: V, dV/dt, R -> the\n"
                        "displacement): 3 inputs, 10 tanh neurons, 1 output, Levenberg-Marquardt with 15 % of the\n"
                        "samples held out for early stopping. Apply it with estimate --filter ann:net.json.");
     declare(ap);
     if (!ap.parse(args)) return kOk;
-    if (ins.empty()) throw UsageError(kCmd + ": --in is required (a recording with delta_meas_mm)");
+    // Files and folders, as every batch command takes them (a value that gives no recording is an
+    // error naming it: the net would be trained on other data than asked).
+    const RecordingInputs given = expandRecordingInputs(ap.all("in"));
+    if (!given.problems.empty())
+        throw std::runtime_error(given.problems.front().path + ": " + given.problems.front().message);
+    for (const auto& n : given.notes) std::cerr << "note: " << n << "\n";
+    const std::vector<std::string>& ins = given.files;
     const std::string out = ap.get("out");
     struct stat st{};
     if (!ap.isSet("force") && ::stat(out.c_str(), &st) == 0)
