@@ -11,6 +11,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -25,6 +27,7 @@
 #include "cli/commands.h"
 #include "devices/rig/rig_config.h"
 #include "estimators/offline_run.h"
+#include "io/recording_writer.h"
 #include "waveform/waveform_loader.h"
 
 namespace sma::cli {
@@ -141,6 +144,7 @@ struct Matrix {
     std::vector<Run> runs;
     std::size_t threads = 1;
     std::ptrdiff_t recommended = -1;  // index of selfsense in filters, -1 when it does not run
+    std::string saveDir;              // --save-runs: each run's samples and estimates go here
     double seconds = 0;
 };
 
@@ -170,6 +174,9 @@ void declareOptions(ArgParser& ap) {
                                     "spring wire-length ratio on the beam)");
     ap.option("noise-ohm", "OHM", "constant chain: sd of the measured resistance", "0.05");
     ap.option("threads", "N", "worker threads (default: the cores)");
+    ap.option("save-runs", "DIR", "write each run as a recording DIR/<plant>_<waveform>_seed<N>.csv: the samples, the "
+                                  "truth and every filter's delta_<filter>_mm, delta_sd_<filter>_mm, zone_<filter> "
+                                  "(opens in the offline analysis)");
     ap.flag("json", "print everything as one JSON object");
     ap.flag("quiet", "no progress line");
 }
@@ -232,6 +239,43 @@ void readInputs(const ArgParser& ap, const std::string& cmd, Matrix& mx) {
         mx.waves.emplace_back(w, scale == 1.0 ? base : scaled(base, scale));
     }
     if (mx.waves.empty()) throw UsageError(cmd + ": --waveforms is empty");
+    if (ap.has("save-runs")) {
+        mx.saveDir = ap.get("save-runs");
+        std::error_code ec;
+        std::filesystem::create_directories(mx.saveDir, ec);
+        if (ec || !std::filesystem::is_directory(mx.saveDir))
+            throw std::runtime_error("--save-runs: cannot create the folder '" + mx.saveDir + "': " + ec.message());
+    }
+}
+
+// One run as a recording: what the filters saw, the truth, and each filter's estimate and band.
+void saveRun(const Matrix& mx, const Run& r, const app::EvaluationRecord& rec,
+             const std::vector<std::vector<double>>& series) {
+    std::vector<std::string> cols{"t_s", "V_sma_V", "R_meas_ohm", "delta_true_mm", "T_true_C"};
+    const bool hasVar = rec.Rvar.size() == rec.t.size();
+    if (hasVar) cols.push_back("R_var_ohm2");
+    for (const auto& f : mx.filters)
+        for (const char* c : {"delta_", "delta_sd_", "zone_"}) cols.push_back(c + f + (c[0] == 'z' ? "" : "_mm"));
+    RecordingInfo info;
+    info.params = mx.paramsLabel;
+    info.system = toString(mx.setup.system);
+    info.waveform = r.waveform;
+    info.device = "smasense-cli evaluate --chain " + mx.chain;
+    RecordingMetadata meta = makeRecordingMetadata(info);
+    meta.emplace_back("plant", r.plant);
+    meta.emplace_back("seed", std::to_string(r.seed));
+    RecordingWriter w(mx.saveDir + "/" + r.plant + "_" + r.waveform + "_seed" + std::to_string(r.seed) + ".csv", meta,
+                      cols);
+    std::vector<double> row(cols.size());
+    for (std::size_t i = 0; i < rec.t.size(); ++i) {
+        std::size_t c = 0;
+        for (double v : {rec.t[i], rec.V[i], rec.R[i], rec.deltaTrue[i], rec.Ttrue[i]}) row[c++] = v;
+        if (hasVar) row[c++] = rec.Rvar[i];
+        for (const auto& s : series)
+            for (int k = 0; k < 3; ++k) row[c++] = s[3 * i + std::size_t(k)];
+        w.appendRow(row);
+    }
+    w.close();
 }
 
 void scoreRun(const Matrix& mx, const est::EstimatorSettings& settings, Run& r) {
@@ -239,10 +283,21 @@ void scoreRun(const Matrix& mx, const est::EstimatorSettings& settings, Run& r) 
         const app::EvaluationRecord rec =
             app::makeEvaluationRecord(mx.setup, analysis::plantCase(r.plant), mx.waves[r.wave].second, r.seed);
         const est::EstimationInput in = rec.input();
+        std::vector<std::vector<double>> series;  // per filter: delta, sd, zone (only with --save-runs)
         for (const auto& f : mx.filters) {
             auto e = est::makeEstimator(f, mx.setup.filterSet, mx.setup.system, settings);
-            r.metrics.push_back(est::runEstimatorWatched(*e, in, mx.setup.filterSet));
+            std::function<void(size_t, const est::Estimate&)> keep;
+            if (!mx.saveDir.empty()) {
+                series.emplace_back(3 * in.t.size(), NAN);
+                keep = [col = &series.back()](size_t i, const est::Estimate& x) {
+                    (*col)[3 * i] = x.delta_mm;
+                    (*col)[3 * i + 1] = x.delta_sd_mm;
+                    (*col)[3 * i + 2] = x.zone;
+                };
+            }
+            r.metrics.push_back(est::runEstimatorWatched(*e, in, mx.setup.filterSet, keep));
         }
+        if (!mx.saveDir.empty()) saveRun(mx, r, rec, series);
         r.limits = rec.limits;
         r.wire = rec.wire;
         const auto fig = [](const est::RunMetrics& m) {

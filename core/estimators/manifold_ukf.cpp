@@ -44,6 +44,7 @@ void ManifoldUkf::reset() {
     haveFactor_ = false;
     innovAvg_ = 0;
     boost_ = 0;
+    varHeld_ = 0;
 }
 
 const Estimate& ManifoldUkf::markDiverged(const Sample& s) {
@@ -494,7 +495,19 @@ const Estimate& ManifoldUkf::publish(const Sample& smp, const ModelAdjust& a, co
         estimate_.delta_mm = out.delta_mm;
         estimate_.sigma_MPa = out.sigma_MPa;
     }
-    estimate_.delta_sd_mm = std::sqrt(out.var_delta + priors_.deltaFloor_mm * priors_.deltaFloor_mm);
+    // A transformation leaves its fractions frozen, and with them whatever the belief did not
+    // know about them: every sigma point of a passive step takes the mean's segment memory, so
+    // the cloud's spread of delta shrinks to the elastic part at once, while the error the
+    // transformation left stays. The band therefore keeps, through the passive stretch that
+    // follows, at least the variance it had at the transformation's last step (docs/decisions.md,
+    // 13): on the rig chain, seeds 1-3, the share of truth inside ±2σ after a forward
+    // transformation went from 0.26 to 0.91 (band without floors).
+    double var = out.var_delta;
+    if (priors_.holdTransformationBand) {
+        if (meanWire_.status != Transformation::Passive) varHeld_ = out.var_delta;
+        else var = std::max(var, varHeld_);
+    }
+    estimate_.delta_sd_mm = std::sqrt(var + priors_.deltaFloor_mm * priors_.deltaFloor_mm);
     estimate_.P_T = belief_.P(iT, iT);
     estimate_.P_sigma = out.var_sigma;
     estimate_.zone = static_cast<int>(meanWire_.status);

@@ -45,6 +45,9 @@ struct ManifoldPriors {
     double qLnAh = 1e-6, qLnAc = 1e-6, qdTtr = 1e-4, qRs = 1e-6, qLnKs = 1e-7;
     // Model-error floor added to the displacement band (documented in the design note).
     double deltaFloor_mm = 0.01;
+    // Through a passive stretch the band keeps at least the variance it had when the last
+    // transformation ended: the fractions it left are frozen, and so is their error.
+    bool holdTransformationBand = true;
     // Freeze h, Cv, the temperature shift and Ks outside the transformation zones.
     bool freezeInPassive = false;
     // Report the displacement (and stress) as the unscented estimate of the output itself,
@@ -175,6 +178,7 @@ private:
     double lastS_ = 0;
     double innovAvg_ = 0;     // exponential average of nu / sqrt(S)
     double boost_ = 0;        // 0..1: share of qTBoost in the next time update
+    double varHeld_ = 0;      // var(delta) at the last step in a transformation (holdTransformationBand)
     kf::SigmaScheme scheme_;
     // Cholesky factor of belief_.P, valid while haveFactor_ (set by the measurement update, whose
     // covariance check takes it; the next time update spreads its points from it).

@@ -103,6 +103,9 @@ if "$CLI" run --help >/dev/null 2>&1; then
   check "evaluate JSON: runs, pooled, verdict" "python3 -c \"import json; d=json.load(open('ev.json')); assert len(d['runs']) == 2; p=d['pooled']; assert set(p) == {'selfsense','openloop'}; assert all(k in p['selfsense'] for k in ['rmse_true_mm','max_err_true_mm','cover1sigma_true','cover2sigma_true','mean_nis','us_per_step']); assert 'runs_passed' in d['verdict'] and 'band_pass' in d['verdict']\""
   "$CLI" evaluate --chain constant --plants matched --waveforms square-2s --seeds 1 --quiet > ev.txt
   check "evaluate --chain constant prints the table" "[ $? -eq 0 ] && grep -q '^pooled:' ev.txt && grep -q 'targets (selfsense)' ev.txt"
+  "$CLI" evaluate --chain constant --plants h0.9 --waveforms square-2s --seeds 1 --quiet --json --save-runs runs > ev2.json
+  check "evaluate --save-runs writes each run with the truth and the band" "[ $? -eq 0 ] && head -n 40 runs/h0.9_square-2s_seed1.csv | grep -v '^#' | head -n 1 | grep -q 'delta_true_mm.*delta_selfsense_mm,delta_sd_selfsense_mm,zone_selfsense'"
+  check "evaluate --save-runs: the saved run scores as evaluate did" "\"$CLI\" estimate --in runs/h0.9_square-2s_seed1.csv --params thesis-table-3.1 --filter selfsense --r 0.0025 --json > est2.json && python3 -c \"import json; a=json.load(open('ev2.json'))['runs'][0]['filters']['selfsense']['rmse_true_mm']; e=json.load(open('est2.json')); b=e['filters']['selfsense']['rmse_true_mm']; assert abs(a-b) < 1e-9, (a, b)\""
   "$CLI" evaluate --plants h0.8 > /dev/null 2>err.txt; rc=$?
   check "evaluate unknown plant exits 2 naming it" "[ $rc -eq 2 ] && grep -q 'h0.8' err.txt"
   "$CLI" evaluate --chain wire > /dev/null 2>&1; check "evaluate bad chain exits 2" "[ $? -eq 2 ]"

@@ -133,4 +133,36 @@ TEST(ManifoldUkf, AHeatingPeakInsideTheForwardStripStartsAFreshSegment) {
     EXPECT_LT(worstLateJump, 0.001);  // measured 4.3e-4
 }
 
+TEST(ManifoldUkf, TheBandKeepsTheSpreadATransformationLeftThroughThePassiveStretchAfterIt) {
+    // In a passive step every sigma point takes the mean's segment memory, so the cloud's
+    // spread of delta falls to its elastic part once the forward transformation ends, while the
+    // error in the fractions it left is frozen with them. The band keeps the variance of the
+    // transformation's last step until the next one (holdTransformationBand); without it the
+    // band at rest fell to a fifth of that (thesis-full, matched, no floor).
+    const MaterialParams p = loadParams("thesis-table-3.1");
+    const SmaModel model(p, SystemKind::Spring);
+    std::vector<ExperimentRow> rows;
+    SimulatedExperimentOptions o;
+    o.seed = 2;
+    runSimulatedExperiment(model, loadWaveform("thesis-full"), o, [&](const ExperimentRow& r) { rows.push_back(r); });
+    auto restToExit = [&](bool hold) {
+        est::ManifoldPriors pr;
+        pr.deltaFloor_mm = 0.0;
+        pr.holdTransformationBand = hold;
+        est::ManifoldUkf ukf(model, est::EstimatorSettings{}, pr);
+        double exitSd = NAN, restMin = INFINITY;
+        int lastZone = 0;
+        for (const ExperimentRow& r : rows) {
+            const est::Estimate& e = ukf.step({r.t_s, r.V_sma_V, r.R_meas_ohm});
+            if (e.zone == 2) exitSd = e.delta_sd_mm;
+            else if (e.zone == 0 && lastZone != 1 && std::isfinite(exitSd)) restMin = std::min(restMin, e.delta_sd_mm);
+            if (e.zone != 0) lastZone = e.zone;
+        }
+        EXPECT_TRUE(std::isfinite(exitSd) && std::isfinite(restMin)) << "no forward transformation seen";
+        return restMin / exitSd;
+    };
+    EXPECT_GE(restToExit(true), 1.0 - 1e-12);
+    EXPECT_LT(restToExit(false), 0.5);
+}
+
 } // namespace
