@@ -2,6 +2,7 @@
 #include "app/gui/recording_warnings.h"
 
 #include <QCheckBox>
+#include <QColor>
 #include <QComboBox>
 #include <QDir>
 #include <QDirIterator>
@@ -289,7 +290,10 @@ void AnalysisPanel::showError(const QString& error) {
 
 void AnalysisPanel::onLoaded(const app::RecordingPtr& rec, const QString& settings) {
     if (running_ != currentRecording()) return; // a batch's other recordings: their rows only
-    showWithWarnings(settings_, tr("%1 samples · %2").arg(rec->rows()).arg(settings), rec->warnings);
+    settingsText_ = tr("%1 samples · %2").arg(rec->rows()).arg(settings);
+    recordingWarnings_ = rec->warnings;
+    modelWarnings_.clear();
+    showWithWarnings(settings_, settingsText_, recordingWarnings_);
     plots_->showRecording(rec);
     columns_->setRecording(0, rec, QFileInfo(running_).fileName());
 }
@@ -310,6 +314,30 @@ void AnalysisPanel::onResult(const app::AnalysisResultPtr& r) {
                       m.diverged ? tr("at %1 s").arg(m.diverged_at_s, 0, 'f', 2) : tr("no")};
     if (!r->error.empty()) cells[0] = QString::fromStdString(r->error);
     addRow(QString::fromStdString(r->filter), cells, label(running_));
+    if (!m.warnings.empty()) {
+        // The model does not fit this record (estimate's `warnings`): marked on the filter's row,
+        // the warnings in its tooltip, and listed under the recording while it is shown.
+        QStringList lines;
+        for (const auto& w : m.warnings) lines << QString::fromStdString(w);
+        QTableWidgetItem* item = table_->item(table_->rowCount() - 1, Filter);
+        item->setText(QStringLiteral("⚠ ") + item->text());
+        item->setForeground(QColor(0xd5, 0x5e, 0x00));
+        item->setToolTip(lines.join(QLatin1Char('\n')));
+        if (running_ == currentRecording()) {
+            for (const auto& w : m.warnings) modelWarnings_.push_back(r->filter + ": " + w);
+            std::vector<std::string> all = recordingWarnings_;
+            all.insert(all.end(), modelWarnings_.begin(), modelWarnings_.end());
+            // A few lines under the file, the rest on the rows: the plots keep their room.
+            constexpr std::size_t kShown = 3;
+            if (all.size() > kShown) {
+                const std::size_t more = all.size() - (kShown - 1);
+                all.resize(kShown - 1);
+                all.push_back(tr("%1 more: hover a ⚠ row of the table").arg(more).toStdString());
+            }
+            showWithWarnings(settings_, settingsText_, all);
+        }
+        emit message(tr("%1: %2").arg(QString::fromStdString(r->filter), lines.first()));
+    }
     if (running_ == currentRecording()) {
         results_.push_back(r);
         plots_->addResult(r);

@@ -90,6 +90,10 @@ private:
     QString folder_, startDir_;
     QComboBox* which_;
     QLabel *file_, *settings_;
+    // What settings_ shows for the current recording: its text, the reader's warnings and the
+    // model-adequacy warnings of the filters run on it so far (each once, named by filter).
+    QString settingsText_;
+    std::vector<std::string> recordingWarnings_, modelWarnings_;
     ParamsPicker* params_;
     std::vector<QCheckBox*> filters_;
     QHBoxLayout* filterRow_ = nullptr;

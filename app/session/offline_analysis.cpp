@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "estimators/suspect_result.h"
 #include "io/recording_params.h"
 #include "io/recording_reader.h"
 
@@ -62,7 +63,9 @@ AnalysisResult runOfflineFilter(const std::string& filter, const est::Estimation
     r.sd.reserve(n);
     const std::size_t every = std::max<std::size_t>(1, n / 100);
     try {
-        r.metrics = est::runEstimator(*e, in, [&](std::size_t k, const est::Estimate& x) {
+        // Watched as `estimate` is, so the model-adequacy warnings (model_adequacy_monitor.h) reach
+        // the analysis table too.
+        r.metrics = est::runEstimatorWatched(*e, in, s.params, [&](std::size_t k, const est::Estimate& x) {
             r.t.push_back(in.t[k]);
             r.delta.push_back(x.delta_mm);
             r.sd.push_back(x.delta_sd_mm);
@@ -71,6 +74,8 @@ AnalysisResult runOfflineFilter(const std::string& filter, const est::Estimation
                 if (onProgress) onProgress(double(k) / double(n));
             }
         });
+        // What says the result should not be trusted, as `estimate` adds it (suspect_result.h).
+        for (auto& w : est::suspectResultWarnings(r.metrics)) r.metrics.warnings.push_back(std::move(w));
     } catch (const Cancelled&) {
         r.error = "cancelled";
     }

@@ -174,6 +174,34 @@ TEST(AnalysisPanel, ShowsEachFiltersErrorAgainstTheTruthWithBandsCoverageAndColu
     EXPECT_FALSE(cols->plot("t_s", "no_such_column"));
 }
 
+TEST(AnalysisPanel, AFilterWhoseModelDoesNotFitTheRecordIsMarkedWithEstimatesWarnings) {
+    // The same monitor as `estimate`'s warnings: the ukf told that R is nearly exact (r 1e-6 ohm^2)
+    // sees innovations far outside its chi-square band (the CLI test pins the same case).
+    Window win;
+    const QString rec = win.dir.filePath("full.csv");
+    ASSERT_TRUE(runCli({"simulate", "--waveform", "thesis-full", "--out", rec}));
+    win.w->openAnalysis(rec);
+    AnalysisPanel* panel = win.w->analysisPanel();
+    sma::app::AnalysisOverrides o;
+    o.r = 1e-6;
+    panel->setOverrides(o);
+    panel->setFilters({"openloop", "ukf"});
+    panel->run();
+    ASSERT_TRUE(win.waitForAnalysis(panel));
+    ASSERT_EQ(panel->results().size(), 2u);
+    const int ukf = panel->results()[0]->filter == "ukf" ? 0 : 1;  // rows in the order the filters ran
+    ASSERT_EQ(panel->results()[std::size_t(ukf)]->filter, "ukf");
+    const auto& warned = panel->results()[std::size_t(ukf)]->metrics.warnings;
+    ASSERT_FALSE(warned.empty());
+    QTableWidget* t = panel->metricsTable();
+    EXPECT_TRUE(t->item(ukf, 0)->text().startsWith(QStringLiteral("⚠"))) << t->item(ukf, 0)->text().toStdString();
+    EXPECT_TRUE(t->item(ukf, 0)->toolTip().contains(QString::fromStdString(warned.front())));
+    EXPECT_FALSE(t->item(1 - ukf, 0)->text().startsWith(QStringLiteral("⚠")));  // the open loop has nothing to say
+    bool listed = false;
+    for (const QLabel* l : panel->findChildren<QLabel*>()) listed = listed || l->text().contains("ukf: mean NIS");
+    EXPECT_TRUE(listed);
+}
+
 TEST(AnalysisPanel, AFolderOfRecordingsIsAnalysedOneRowPerRecordingAndFilterAndABadOneIsNamedAndSkipped) {
     Window win;
     QDir(win.dir.path()).mkpath("runs/a");
