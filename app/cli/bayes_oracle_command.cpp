@@ -10,6 +10,10 @@
 #include <string>
 
 #include "analysis/bayes_oracle.h"
+#include "analysis/evaluation_targets.h"
+#include "estimators/offline_run.h"
+#include "io/recording_reader.h"
+#include "model/wire_deviation.h"
 #include "cli/arg_parser.h"
 #include "cli/cli_output.h"
 #include "cli/commands.h"
@@ -29,6 +33,8 @@ struct OracleReport {
     long long seed = 0;
     analysis::RecordSettings rec;
     analysis::OracleResult r;
+    std::string source;  // the waveform's name, or the recording judged (--in)
+    std::string in;      // --in, when given
 };
 
 // --out: the estimate per sample; false (the message printed) when the file cannot be written.
@@ -53,13 +59,14 @@ std::optional<std::string> essWarning(const analysis::OracleResult& r) {
 }
 
 void printOracleJson(const OracleReport& o) {
-    const auto& [plant, nominal, system, wave, seed, rec, r] = o;
+    const auto& [plant, nominal, system, wave, seed, rec, r, source, in] = o;
     const auto& names = analysis::thetaNames();
     json::Value j;
     j.set("params", plant.name);
     j.set("nominal", nominal.name);
     j.set("system", toString(system));
-    j.set("waveform", wave.name());
+    if (in.empty()) j.set("waveform", wave.name());
+    else j.set("in", in);
     j.set("seed", static_cast<double>(seed));
     j.set("noise_ohm", rec.noiseR_ohm);
     j.set("samples", static_cast<double>(r.t_s.size()));
@@ -88,11 +95,13 @@ void printOracleJson(const OracleReport& o) {
 }
 
 void printOracleTable(const OracleReport& o) {
-    const auto& [plant, nominal, system, wave, seed, rec, r] = o;
+    const auto& [plant, nominal, system, wave, seed, rec, r, source, in] = o;
     const auto& names = analysis::thetaNames();
     std::cout << "Bayes oracle: plant " << plant.name << ", filter set " << nominal.name << ", "
-              << toString(system) << ", waveform " << wave.name() << ", seed " << seed << ", noise "
-              << fixed(rec.noiseR_ohm, 4) << " ohm, " << r.t_s.size() << " samples\n"
+              << toString(system) << ", " << source << ", noise "
+              << (rec.noiseR_ohm > 0 && source.rfind("recording", 0) == 0 ? std::string("the record's")
+                                                                          : fixed(rec.noiseR_ohm, 4) + " ohm")
+              << ", " << r.t_s.size() << " samples\n"
               << "  displacement RMSE " << fixed(r.rmse_mm, 5) << " mm, max " << fixed(r.maxErr_mm, 4)
               << " mm (halves of the final samples: " << fixed(r.rmseHalves_mm[0], 5) << " / "
               << fixed(r.rmseHalves_mm[1], 5) << ")\n"
@@ -105,6 +114,21 @@ void printOracleTable(const OracleReport& o) {
         std::cout << label << " " << fixed(r.truth(k), 4) << "   " << fixed(r.posteriorMean(k), 4) << " +- "
                   << fixed(r.posteriorSd(k), 4) << "\n";
     }
+}
+
+// --in: the channels the oracle judges, with errors naming the file and the column.
+analysis::OracleRecord readOracleRecord(const std::string& path, Waveform& wave) {
+    const Recording rec = readRecording(path);
+    const est::EstimationInput in = est::estimationInput(rec);
+    if (!in.deltaTrue) throw std::runtime_error(path + ": no delta_true_mm column: the oracle is judged on the truth");
+    analysis::OracleRecord r;
+    r.t_s = in.t;
+    r.V = in.V;
+    r.R = in.R;
+    r.deltaTrue_mm = *in.deltaTrue;
+    if (in.Rvar) r.Rvar = *in.Rvar;
+    wave = Waveform::constant(0.0, in.t.empty() ? 0.0 : in.t.back());  // named in the report as the record
+    return r;
 }
 
 } // namespace
@@ -131,6 +155,12 @@ int bayesOracleCommand(const Args& args) {
     ap.option("final-samples", "N", "importance samples of the final estimate", "4096");
     ap.option("checkpoint-dt", "S", "spacing of the posterior checkpoints the sampler adapts to, s (first 12 s)", "0.1");
     ap.option("threads", "N", "worker threads (0: all cores)", "0");
+    ap.option("in", "rec.csv", "judge a recorded run instead of simulating one (e.g. the rig chain's, from evaluate "
+                               "--save-runs): t_s, V_sma_V, R_meas_ohm (empty where the rig had none), delta_true_mm "
+                               "and, where the rig knows it, R_var_ohm2 per sample; at 100 Hz (--waveform, --seed "
+                               "and --noise-ohm then only fill in what it lacks)");
+    ap.option("plant", "CASE", "the plant as one of evaluate's cases of --nominal (matched, h0.9, h1.3, cv0.9, T+5, "
+                               "rs0.2, ks1.05, combined) instead of --params");
     ap.option("out", "oracle.csv", "write the estimate per sample: t_s,delta_oracle_mm,delta_true_mm,ess");
     ap.flag("json", "print the result as one JSON object");
     if (!ap.parse(args)) return kOk;
@@ -161,12 +191,30 @@ int bayesOracleCommand(const Args& args) {
     MaterialParams& plant = report.plant;
     MaterialParams& nominal = report.nominal;
     Waveform& wave = report.wave;
+    std::optional<analysis::OracleRecord> recorded;
     try {
-        plant = loadParams(ap.get("params"));
-        plant.validateOrThrow();
         nominal = loadParams(ap.get("nominal"));
         nominal.validateOrThrow();
+        if (ap.has("plant")) {
+            const analysis::PlantCase* c = nullptr;
+            try {
+                c = &analysis::plantCase(ap.get("plant"));
+            } catch (const std::invalid_argument& e) {
+                throw UsageError(cmd + ": --plant: " + e.what());
+            }
+            if (c->fromPrior) throw UsageError(cmd + ": --plant prior is drawn per seed; name a fixed case");
+            plant = deviated(nominal, system, c->adjust);
+            plant.name = nominal.name + " (" + c->name + ")";
+        } else {
+            plant = loadParams(ap.get("params"));
+        }
+        plant.validateOrThrow();
         wave = loadWaveform(ap.get("waveform"));
+        if (ap.has("in")) recorded = readOracleRecord(ap.get("in"), wave);
+        if (recorded) report.in = ap.get("in");
+        report.source = recorded ? "recording " + ap.get("in") : "waveform " + wave.name() + ", seed " + std::to_string(seed);
+    } catch (const UsageError&) {
+        throw;
     } catch (const std::exception& e) {
         std::cerr << "error: " << e.what() << "\n";
         return kInputError;
@@ -176,7 +224,14 @@ int bayesOracleCommand(const Args& args) {
         if (done % std::max<std::size_t>(1, total / 200) == 0 || done == total)  // at most ~200 redraws
             bar.update(double(done) / double(total), std::to_string(done) + "/" + std::to_string(total) + " plant runs");
     };
-    report.r = analysis::bayesOracle(plant, nominal, system, wave, static_cast<std::uint64_t>(seed), rec, set);
+    try {
+        report.r = recorded ? analysis::bayesOracleOnRecord(plant, nominal, system, *recorded, rec, set)
+                            : analysis::bayesOracle(plant, nominal, system, wave, static_cast<std::uint64_t>(seed), rec, set);
+    } catch (const std::invalid_argument& e) {
+        bar.finish();
+        std::cerr << "error: " << (recorded ? ap.get("in") + ": " : std::string()) << e.what() << "\n";
+        return kInputError;
+    }
     bar.finish();
     if (const auto w = essWarning(report.r)) std::cerr << "warning: " << *w << "\n";
     if (ap.has("out") && !writeOracleCsv(ap.get("out"), report.r)) return kInputError;

@@ -192,7 +192,8 @@ struct FinalPass {
 
 template <class RunWire>
 FinalPass finalPass(const Mixture& finalMix, const Gauss& prior, std::size_t nF, unsigned threads, std::size_t K,
-                    const std::vector<double>& Rmeas, double inv2r, std::mt19937_64& rng, const RunWire& runWire) {
+                    const std::vector<double>& Rmeas, const std::vector<double>& inv2r, std::mt19937_64& rng,
+                    const RunWire& runWire) {
     FinalPass fin;
     std::vector<V3>& thF = fin.thF;
     std::vector<double>& lastF = fin.lastF;
@@ -208,7 +209,7 @@ FinalPass finalPass(const Mixture& finalMix, const Gauss& prior, std::size_t nF,
         Accumulator& part = acc[2 * t + (i % 2)];
         double ll = 0;
         runWire(thF[i], [&](std::size_t k, double R, double d) {
-            if (std::isfinite(Rmeas[k])) ll -= (Rmeas[k] - R) * (Rmeas[k] - R) * inv2r;
+            if (std::isfinite(Rmeas[k])) ll -= (Rmeas[k] - R) * (Rmeas[k] - R) * inv2r[k];
             part.add(k, baseF[i] + ll, d);
         });
         lastF[i] = baseF[i] + ll;
@@ -298,36 +299,32 @@ private:
 
 } // namespace
 
-// Adaptive importance sampling of the learned parameters theta against one noisy record:
-// the record, a few adaptation stages that fit the proposal to the posterior at the
-// checkpoints, a streamed final pass, then the scores and the posterior of theta.
-OracleResult bayesOracle(const MaterialParams& plant, const MaterialParams& nominal, SystemKind system,
-                         const Waveform& wave, std::uint64_t recordSeed, const RecordSettings& rec,
-                         const OracleSettings& set) {
-    const V3 priorSd = checkedPriorSd(nominal, rec, set);
-    const unsigned threads = std::max(1u, set.threads ? set.threads : std::thread::hardware_concurrency());
+namespace {
 
-    // The recording the estimate is judged on.
-    SimulatedExperimentOptions o;
-    o.dt_s = 1.0 / rec.rate_Hz;
-    o.substep_s = rec.substep_s;
-    o.noiseR_ohm = rec.noiseR_ohm;
-    o.seed = recordSeed;
+// What the oracle is judged on: the measured R per sample (NaN: none), 1 / (2 var) of each, and
+// the truth's displacement, on the time grid of the noiseless runs (sample k at k / rate).
+struct JudgedRecord {
+    std::vector<double> t_s, Rmeas, inv2r, deltaTrue_mm;
+};
+
+// Adaptive importance sampling of the learned parameters theta against one noisy record: a few
+// adaptation stages that fit the proposal to the posterior at the checkpoints, a streamed final
+// pass, then the scores and the posterior of theta. `clean` runs the set moved by theta through
+// `wave` without noise.
+OracleResult sampleTheta(const MaterialParams& plant, const MaterialParams& nominal, SystemKind system,
+                         const Waveform& wave, const SimulatedExperimentOptions& clean, const JudgedRecord& jr,
+                         double rate_Hz, const V3& priorSd, const OracleSettings& set) {
+    const unsigned threads = std::max(1u, set.threads ? set.threads : std::thread::hardware_concurrency());
     OracleResult res;
-    std::vector<double> Rmeas;
-    runSimulatedExperiment(SmaModel(plant, system), wave, o, [&](const ExperimentRow& r) {
-        res.t_s.push_back(r.t_s);
-        Rmeas.push_back(r.R_meas_ohm);
-        res.deltaTrue_mm.push_back(r.delta_true_mm);
-    });
+    res.t_s = jr.t_s;
+    res.deltaTrue_mm = jr.deltaTrue_mm;
+    const std::vector<double>& Rmeas = jr.Rmeas;
+    const std::vector<double>& inv2r = jr.inv2r;
     const std::size_t K = Rmeas.size();
     if (K < 2) throw std::invalid_argument("bayes oracle: the waveform gives no record (duration 0)");
     res.truth = thetaBetween(nominal, plant, system);
-    const double inv2r = 0.5 / (rec.noiseR_ohm * rec.noiseR_ohm);
 
     // One noiseless run of the set moved by theta; onRow(k, R_k, delta_k).
-    SimulatedExperimentOptions clean = o;
-    clean.noiseR_ohm = clean.noiseLaser_mm = clean.noiseV_V = 0;
     RunProgress progress(set);
     const auto runWire = [&](const V3& th, const std::function<void(std::size_t, double, double)>& onRow) {
         ThetaVec full = res.truth;  // R_s, the stiffness, ρA, ρM, σ0: the truth's (the oracle knows them)
@@ -342,8 +339,7 @@ OracleResult bayesOracle(const MaterialParams& plant, const MaterialParams& nomi
                                });
         progress.ran();
     };
-    const std::vector<std::size_t> checkpoints = checkpointsOf(res.t_s, K, rec.rate_Hz, set);
-
+    const std::vector<std::size_t> checkpoints = checkpointsOf(res.t_s, K, rate_Hz, set);
     Mixture priorOnly;
     priorOnly.prior = makeGauss(V3::Zero(), priorSd.array().square().matrix().asDiagonal());
     std::vector<Mixture> stages{priorOnly};
@@ -365,7 +361,7 @@ OracleResult bayesOracle(const MaterialParams& plant, const MaterialParams& nomi
             double ll = 0;
             std::size_t c = 0;
             runWire(a.th[base + i], [&](std::size_t k, double R, double) {
-                if (std::isfinite(Rmeas[k])) ll -= (Rmeas[k] - R) * (Rmeas[k] - R) * inv2r;
+                if (std::isfinite(Rmeas[k])) ll -= (Rmeas[k] - R) * (Rmeas[k] - R) * inv2r[k];
                 while (c < checkpoints.size() && checkpoints[c] == k) out[c++] = ll;
             });
             for (; c < checkpoints.size(); ++c) out[c] = ll;
@@ -381,5 +377,62 @@ OracleResult bayesOracle(const MaterialParams& plant, const MaterialParams& nomi
     posteriorOfTheta(fin.thF, fin.lastF, res);
     return res;
 }
+
+} // namespace
+
+OracleResult bayesOracle(const MaterialParams& plant, const MaterialParams& nominal, SystemKind system,
+                         const Waveform& wave, std::uint64_t recordSeed, const RecordSettings& rec,
+                         const OracleSettings& set) {
+    const V3 priorSd = checkedPriorSd(nominal, rec, set);
+    // The recording the estimate is judged on.
+    SimulatedExperimentOptions o;
+    o.dt_s = 1.0 / rec.rate_Hz;
+    o.substep_s = rec.substep_s;
+    o.noiseR_ohm = rec.noiseR_ohm;
+    o.seed = recordSeed;
+    JudgedRecord jr;
+    runSimulatedExperiment(SmaModel(plant, system), wave, o, [&](const ExperimentRow& r) {
+        jr.t_s.push_back(r.t_s);
+        jr.Rmeas.push_back(r.R_meas_ohm);
+        jr.deltaTrue_mm.push_back(r.delta_true_mm);
+    });
+    jr.inv2r.assign(jr.Rmeas.size(), 0.5 / (rec.noiseR_ohm * rec.noiseR_ohm));
+    SimulatedExperimentOptions clean = o;
+    clean.noiseR_ohm = clean.noiseLaser_mm = clean.noiseV_V = 0;
+    return sampleTheta(plant, nominal, system, wave, clean, jr, rec.rate_Hz, priorSd, set);
+}
+
+OracleResult bayesOracleOnRecord(const MaterialParams& plant, const MaterialParams& nominal, SystemKind system,
+                                 const OracleRecord& record, const RecordSettings& rec, const OracleSettings& set) {
+    const V3 priorSd = checkedPriorSd(nominal, rec, set);
+    const std::size_t n = record.t_s.size();
+    if (n < 2 || record.V.size() != n || record.R.size() != n || record.deltaTrue_mm.size() != n ||
+        (!record.Rvar.empty() && record.Rvar.size() != n))
+        throw std::invalid_argument("bayes oracle: the record needs at least two samples and t, V, R, the truth "
+                                    "(and var(R), if given) of equal length");
+    const double dt = 1.0 / rec.rate_Hz;
+    JudgedRecord jr;
+    std::vector<Waveform::Point> pts;
+    for (std::size_t k = 0; k < n; ++k) {
+        // The noiseless runs sample at k dt: a recording on another grid cannot be judged sample by sample.
+        if (std::abs(record.t_s[k] - record.t_s[0] - double(k) * dt) > 0.25 * dt)
+            throw std::invalid_argument("bayes oracle: the record's samples are not evenly spaced at " +
+                                        std::to_string(rec.rate_Hz) + " Hz (sample " + std::to_string(k) + ")");
+        jr.t_s.push_back(double(k) * dt);
+        jr.Rmeas.push_back(record.R[k]);
+        jr.deltaTrue_mm.push_back(record.deltaTrue_mm[k]);
+        const double var = record.Rvar.empty() ? rec.noiseR_ohm * rec.noiseR_ohm : record.Rvar[k];
+        jr.inv2r.push_back(std::isfinite(var) && var > 0 ? 0.5 / var : 0.0);  // no variance: no information
+        pts.push_back({double(k) * dt, std::max(0.0, record.V[k])});
+    }
+    // The voltage the filters saw drives the oracle's runs too, linear between the samples.
+    const Waveform wave = Waveform::pwl(std::move(pts), double(n - 1) * dt);
+    SimulatedExperimentOptions clean;
+    clean.dt_s = dt;
+    clean.substep_s = rec.substep_s;
+    clean.noiseR_ohm = clean.noiseLaser_mm = clean.noiseV_V = 0;
+    return sampleTheta(plant, nominal, system, wave, clean, jr, rec.rate_Hz, priorSd, set);
+}
+
 
 } // namespace sma::analysis

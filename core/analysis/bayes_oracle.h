@@ -70,4 +70,16 @@ OracleResult bayesOracle(const MaterialParams& plant, const MaterialParams& nomi
                          const Waveform& wave, std::uint64_t recordSeed, const RecordSettings& rec = {},
                          const OracleSettings& settings = {});
 
+// A recorded run instead (e.g. the rig chain's, `evaluate --save-runs`): the voltage across the
+// wire, the measured R (NaN where the rig had none) with its per-sample variance (empty: the
+// settings' noise for every sample) and the truth's displacement, evenly spaced at rec.rate_Hz.
+// The oracle's runs are driven by that voltage; `plant` gives what the oracle is told (R_s, the
+// stiffness) and the true theta. Throws std::invalid_argument for an unusable record.
+struct OracleRecord {
+    std::vector<double> t_s, V, R, Rvar, deltaTrue_mm;
+};
+OracleResult bayesOracleOnRecord(const MaterialParams& plant, const MaterialParams& nominal, SystemKind system,
+                                 const OracleRecord& record, const RecordSettings& rec = {},
+                                 const OracleSettings& settings = {});
+
 } // namespace sma::analysis

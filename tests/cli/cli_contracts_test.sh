@@ -106,6 +106,9 @@ if "$CLI" run --help >/dev/null 2>&1; then
   "$CLI" evaluate --chain constant --plants h0.9 --waveforms square-2s --seeds 1 --quiet --json --save-runs runs > ev2.json
   check "evaluate --save-runs writes each run with the truth and the band" "[ $? -eq 0 ] && head -n 40 runs/h0.9_square-2s_seed1.csv | grep -v '^#' | head -n 1 | grep -q 'delta_true_mm.*delta_selfsense_mm,delta_sd_selfsense_mm,zone_selfsense'"
   check "evaluate --save-runs: the saved run scores as evaluate did" "\"$CLI\" estimate --in runs/h0.9_square-2s_seed1.csv --params thesis-table-3.1 --filter selfsense --r 0.0025 --json > est2.json && python3 -c \"import json; a=json.load(open('ev2.json'))['runs'][0]['filters']['selfsense']['rmse_true_mm']; e=json.load(open('est2.json')); b=e['filters']['selfsense']['rmse_true_mm']; assert abs(a-b) < 1e-9, (a, b)\""
+  "$CLI" bayes-oracle --in runs/h0.9_square-2s_seed1.csv --plant h0.9 --samples 64 --stages 1 --final-samples 64 --json > oracle3.json 2> /dev/null
+  check "bayes-oracle --in judges a saved run, the plant named as a case" "[ $? -eq 0 ] && python3 -c \"import json; d=json.load(open('oracle3.json')); assert d['in'] == 'runs/h0.9_square-2s_seed1.csv' and abs(d['theta_true']['ln_h_scale'] - __import__('math').log(0.9)) < 1e-9 and d['samples'] == 3001\""
+  "$CLI" bayes-oracle --in runs/h0.9_square-2s_seed1.csv --plant prior > /dev/null 2>&1; check "bayes-oracle --plant prior exits 2" "[ $? -eq 2 ]"
   "$CLI" evaluate --plants h0.8 > /dev/null 2>err.txt; rc=$?
   check "evaluate unknown plant exits 2 naming it" "[ $rc -eq 2 ] && grep -q 'h0.8' err.txt"
   "$CLI" evaluate --chain wire > /dev/null 2>&1; check "evaluate bad chain exits 2" "[ $? -eq 2 ]"

@@ -90,3 +90,56 @@ TEST(BayesOracle, RefusesSettingsItCannotWorkWith) {
     known.uncertainty.h_rel_sd = 0;
     EXPECT_THROW(analysis::bayesOracle(p, known, SystemKind::Spring, pulse(), 1, {}, small()), std::invalid_argument);
 }
+
+namespace {
+// The record simulate writes for (plant, pulse, seed), as bayesOracleOnRecord takes it.
+analysis::OracleRecord recordOf(const MaterialParams& plant, std::uint64_t seed) {
+    SimulatedExperimentOptions o;
+    o.seed = seed;
+    analysis::OracleRecord r;
+    runSimulatedExperiment(SmaModel(plant, SystemKind::Spring), pulse(), o, [&](const ExperimentRow& x) {
+        r.t_s.push_back(x.t_s);
+        r.V.push_back(x.V_sma_V);
+        r.R.push_back(x.R_meas_ohm);
+        r.deltaTrue_mm.push_back(x.delta_true_mm);
+    });
+    return r;
+}
+} // namespace
+
+TEST(BayesOracle, OnARecordedRunItIsTheOracleOfTheSameRecord) {
+    // The pulse is linear between its samples, so its recorded volts drive the oracle's runs
+    // exactly as the waveform does: the same record gives the same estimate.
+    const MaterialParams nominal = loadParams("thesis-table-3.1");
+    MaterialParams plant = nominal;
+    plant.convection.scale *= 0.9;
+    const analysis::OracleResult a = analysis::bayesOracle(plant, nominal, SystemKind::Spring, pulse(), 3, {}, small());
+    const analysis::OracleResult b =
+        analysis::bayesOracleOnRecord(plant, nominal, SystemKind::Spring, recordOf(plant, 3), {}, small());
+    EXPECT_NEAR(b.rmse_mm, a.rmse_mm, 1e-9 + 1e-6 * a.rmse_mm);
+    EXPECT_NEAR(b.maxErr_mm, a.maxErr_mm, 1e-9 + 1e-6 * a.maxErr_mm);
+}
+
+TEST(BayesOracle, OnARecordTheSamplesWithoutRAndTheirOwnVarianceWeighAsTheyShould) {
+    const MaterialParams nominal = loadParams("thesis-table-3.1");
+    MaterialParams plant = nominal;
+    plant.convection.scale *= 0.9;
+    analysis::OracleRecord r = recordOf(plant, 3);
+    const analysis::OracleResult full = analysis::bayesOracleOnRecord(plant, nominal, SystemKind::Spring, r, {}, small());
+    // No R at all, or an infinite variance everywhere: the record says nothing, the prior stays.
+    analysis::OracleRecord blind = r;
+    for (double& x : blind.R) x = NAN;
+    const analysis::OracleResult none = analysis::bayesOracleOnRecord(plant, nominal, SystemKind::Spring, blind, {}, small());
+    EXPECT_GT(none.rmse_mm, 3 * full.rmse_mm);
+    EXPECT_NEAR(none.posteriorSd(analysis::kLnH), nominal.uncertainty.h_rel_sd, 0.3 * nominal.uncertainty.h_rel_sd);
+    analysis::OracleRecord noisy = r;
+    noisy.Rvar.assign(r.R.size(), 1e6);
+    const analysis::OracleResult vague = analysis::bayesOracleOnRecord(plant, nominal, SystemKind::Spring, noisy, {}, small());
+    EXPECT_NEAR(vague.posteriorSd(analysis::kLnH), none.posteriorSd(analysis::kLnH), 0.2 * none.posteriorSd(analysis::kLnH));
+    // A record off the 100 Hz grid cannot be judged sample by sample.
+    analysis::OracleRecord uneven = r;
+    uneven.t_s[5] += 0.004;
+    EXPECT_THROW(analysis::bayesOracleOnRecord(plant, nominal, SystemKind::Spring, uneven, {}, small()), std::invalid_argument);
+    uneven.t_s.pop_back();
+    EXPECT_THROW(analysis::bayesOracleOnRecord(plant, nominal, SystemKind::Spring, uneven, {}, small()), std::invalid_argument);
+}
