@@ -113,8 +113,9 @@ int controlTargetsCommand(const Args& args) {
     std::printf("%s, %s, stroke %.3f mm, seed %llu\n", p.name.c_str(), toString(system), map.stroke_mm(),
                 static_cast<unsigned long long>(o.seed));
     if (auto tr = ap.maybe("trace")) writeTrace(*tr, p, system, map, g, o);
-    std::printf("%-16s %-22s %-9s %9s %9s %8s %9s\n", "wire", "profile", "feedback", "rms_mm", "overshoot", "settle_s",
-                "vs_none");
+    // settle_x_laser: this row's settling time over the laser loop's (the target: <= 1.5).
+    std::printf("%-16s %-22s %-9s %9s %9s %8s %14s %9s\n", "wire", "profile", "feedback", "rms_mm", "overshoot",
+                "settle_s", "settle_x_laser", "vs_none");
     for (const char* prof : {"setpoint-steps", "setpoint-sine-0.05Hz"}) {
         const bool steps = std::string(prof) == "setpoint-steps";
         const Waveform sp = ctrl::loadSetpoint(prof).resolve(map.stroke_mm());
@@ -126,8 +127,9 @@ int controlTargetsCommand(const Args& args) {
             none = fs[0].rms_mm;
             const char* names[3] = {"none", "laser", "selfsense"};
             for (int i = 0; i < 3; ++i)
-                std::printf("%-16s %-22s %-9s %9.4f %9.4f %8.2f %9.1f%s\n", w.name, prof, names[i], fs[i].rms_mm,
-                            fs[i].overshoot_mm, fs[i].settle_s, none / fs[i].rms_mm, fs[i].fellBack ? "  fallback" : "");
+                std::printf("%-16s %-22s %-9s %9.4f %9.4f %8.2f %14.2f %9.1f%s\n", w.name, prof, names[i], fs[i].rms_mm,
+                            fs[i].overshoot_mm, fs[i].settle_s, fs[i].settle_s / fs[1].settle_s, none / fs[i].rms_mm,
+                            fs[i].fellBack ? "  fallback" : "");
         }
     }
     return kOk;

@@ -60,6 +60,39 @@ std::vector<std::pair<std::size_t, std::size_t>> levels(const std::vector<Closed
         }
     return out;
 }
+
+
+// The 2 % settling of one step (docs/control.md, "Settling"): the index from which the true
+// displacement, averaged over a centred 1 s window (which removes the ripple the R noise puts on
+// the loop at the block rate), stays within the band around the step's final value (its mean over
+// the level's last 5 s). The band is 2 % of the step, or twice the sd of that averaged
+// displacement over the last 5 s where the loop's slow wander is larger: the figure is then the
+// time to reach the level the loop holds, not whether noise exceeds 2 % of a small step.
+// Returns e when it never settles (a level shorter than 10 s cannot be scored).
+std::size_t settlingIndex(const std::vector<ClosedLoopRow>& r, std::size_t b, std::size_t e, double size) {
+    constexpr std::size_t half = 50, tail = 500;  // 0.5 s either side, the last 5 s (at 100 Hz)
+    if (e - b < 2 * tail) return e;
+    std::vector<double> avg(e - b);
+    double sum = 0.0;
+    std::size_t lo = b, hi = b;  // the window [lo, hi)
+    for (std::size_t i = b; i < e; ++i) {
+        // The window stays inside the level: the next step's rise is not this one's ripple.
+        const std::size_t wantHi = std::min(e, i + half + 1), wantLo = i > b + half ? i - half : b;
+        for (; hi < wantHi; ++hi) sum += r[hi].delta_true_mm;
+        for (; lo < wantLo; ++lo) sum -= r[lo].delta_true_mm;
+        avg[i - b] = sum / double(hi - lo);
+    }
+    double fin = 0.0, var = 0.0;
+    for (std::size_t i = avg.size() - tail; i < avg.size(); ++i) fin += avg[i] / double(tail);
+    for (std::size_t i = avg.size() - tail; i < avg.size(); ++i) var += (avg[i] - fin) * (avg[i] - fin) / double(tail);
+    const double band = std::max(0.02 * size, 2.0 * std::sqrt(var));
+    std::size_t settled = e;
+    for (std::size_t i = e; i-- > b;) {
+        if (std::abs(avg[i - b] - fin) > band) break;
+        settled = i;
+    }
+    return settled;
+}
 } // namespace
 
 TrackingFigures trackingFigures(const std::vector<ClosedLoopRow>& rows, bool steps) {
@@ -81,11 +114,7 @@ TrackingFigures trackingFigures(const std::vector<ClosedLoopRow>& rows, bool ste
     for (const auto& [b, e] : levels(rows)) {
         const double ref = rows[b].delta_ref_mm, size = std::abs(ref - from);
         const double up = ref >= from ? 1.0 : -1.0;
-        std::size_t settled = e;  // the first sample from which it stays inside 2 % of the step
-        for (std::size_t i = e; i-- > b;) {
-            if (std::abs(rows[i].delta_true_mm - ref) > 0.02 * size) break;
-            settled = i;
-        }
+        const std::size_t settled = settlingIndex(rows, b, e, size);
         for (std::size_t i = b; i < e; ++i) f.overshoot_mm = std::max(f.overshoot_mm, up * (rows[i].delta_true_mm - ref));
         if (settled >= e) f.settle_s = NAN;
         else if (!std::isnan(f.settle_s)) f.settle_s = std::max(f.settle_s, rows[settled].t_s - rows[b].t_s);

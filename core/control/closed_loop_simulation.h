@@ -38,7 +38,7 @@ struct ClosedLoopRow {
 struct TrackingFigures {
     double rms_mm = 0;        // after each step settled (its last 10 s if it never did), or after the first 10 s
     double overshoot_mm = 0;  // the largest excursion beyond a step's new level
-    double settle_s = 0;      // the slowest 2 % settling of a step (NaN: one never settled)
+    double settle_s = 0;      // the slowest 2 % settling of a step (settlingIndex in the .cpp; NaN: one never settled)
     double maxU_V = 0;
     bool fellBack = false;    // the health rule cut the heating (ctrl_mode 3)
 };

@@ -23,9 +23,12 @@ struct ControlGains {
     double referenceRate_mm_per_s = 0.5;
     double bandLimit_mm = 1.0;    // health: the 2 sigma band (4 delta_sd) wider than this falls back to 0 V
     double unhealthyFor_s = 2.0;  // health: NIS "high" or the band too wide for longer than this
-    // health: the NIS window mean counted as "high" above this; 0: the session NIS monitor's
-    // two-sided 95 % bound (1.21 for its 200 samples), the rule (docs/control.md).
-    double nisLimit = 0.0;
+    // health: the NIS window mean (200 samples) counted as "high" above this; 0: the session NIS
+    // monitor's two-sided 95 % bound (1.21). 2 by default: healthy runs of the selfsense mixture
+    // (open and closed loop, spring and beam, seeds 1-5) held window means up to 1.58 for 2 s,
+    // so the 95 % bound fell back on 40 % of the beam's closed-loop runs; a model that does not
+    // fit gives several times 1 (docs/decisions.md, "The control health rule's NIS limit").
+    double nisLimit = 2.0;
 
     json::Value toJson() const;
     // Throws std::invalid_argument naming the field and the value ("gains.Kp_V_per_mm: ...").

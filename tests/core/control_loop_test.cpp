@@ -137,13 +137,16 @@ private:
 };
 } // namespace
 
-TEST(ClosedLoop, AnUnhealthyEstimateFallsBackToZeroVoltsWithinTwoPointOneSeconds) {
+namespace {
+// TurningBad in the loop at this NIS limit: 0 V from 1.9-2.1 s after NIS first reads "high".
+void unhealthyFallsBack(double nisLimit) {
     auto map = std::make_shared<const SteadyStateMap>(springMap());
     ControlGains g;
+    g.nisLimit = nisLimit;
     g.referenceRate_mm_per_s = 0;  // the set-point at once: heating from the first sample
     ClosedLoop loop(Waveform::constant(2.0, 30.0), map, g, Feedback::Estimate, std::make_unique<TurningBad>());
     double highSince = NAN, zeroAt = NAN;
-    ControlHealth probe(1.0, 2.0);  // the same rule, to see when NIS first reads "high"
+    ControlHealth probe(1.0, 2.0, nisLimit);  // the same rule, to see when NIS first reads "high"
     for (int k = 0; k < 2000; ++k) {
         const double t = k * 0.01;
         ControlInput in{t, 5.0, 20.0, NAN, 0.0};
@@ -170,4 +173,13 @@ TEST(ClosedLoop, AnUnhealthyEstimateFallsBackToZeroVoltsWithinTwoPointOneSeconds
     const std::string ev = loop.takeEvent();
     EXPECT_NE(ev.find("NIS high"), std::string::npos) << ev;
     EXPECT_TRUE(loop.takeEvent().empty()) << "reported once";
+}
+} // namespace
+
+// Both NIS limits: the default (2) and 0, the NIS monitor's 95 % bound.
+TEST(ClosedLoop, AnUnhealthyEstimateFallsBackToZeroVoltsWithinTwoPointOneSeconds) {
+    for (const double nisLimit : {ControlGains{}.nisLimit, 0.0}) {
+        SCOPED_TRACE(nisLimit);
+        unhealthyFallsBack(nisLimit);
+    }
 }
