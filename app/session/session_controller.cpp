@@ -88,6 +88,7 @@ SessionController::~SessionController() {
         FilterWorker* w = worker_;
         QMetaObject::invokeMethod(w, [] {}, Qt::BlockingQueuedConnection);
     }
+    heartbeat_.reset();
     thread_.quit();
     thread_.wait();
     rig_.reset();
@@ -322,6 +323,10 @@ void SessionController::onRigStarted() {
         addEvent(tr("control: displacement, set-point %1, feedback %2")
                      .arg(QString::fromStdString(settings_.control.setpoint.name()),
                           QString::fromStdString(settings_.control.feedback)));
+        // The worker thread's beat tells the rig's host-stall guard that the host is alive
+        // while this (GUI) thread is late: the loop does not wait for it.
+        heartbeat_ = std::make_unique<dev::HostHeartbeat>(&thread_);
+        rig_->watchHostBeat(heartbeat_->beat());
         rig_->playControl(control_, R0set);
         return;
     }
@@ -575,6 +580,7 @@ void SessionController::writeSessionJson(const QString& status, const QString& r
 }
 
 void SessionController::teardownRig() {
+    heartbeat_.reset();
     if (!rig_) return;
     rig_->disconnect(this);
     rig_->stop();

@@ -136,6 +136,7 @@ private:
     std::vector<std::string> parameterNames_;  // of the running estimator
     NisMonitor nis_;
     std::shared_ptr<ctrl::ClosedLoop> control_;  // the run's loop, handed to the rig (null: a waveform run)
+    std::unique_ptr<dev::HostHeartbeat> heartbeat_;  // under control: the worker thread's beat for the rig's guard
     std::optional<dev::DeviceFault> lastFault_;
     QElapsedTimer statsClock_;
 };

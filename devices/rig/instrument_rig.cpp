@@ -169,6 +169,11 @@ void InstrumentRig::reportFilterTemperature(double T_upper_C) {
     post(r, [r, T_upper_C] { r->filterTemperature(T_upper_C); });
 }
 
+void InstrumentRig::watchHostBeat(dev::HostBeat beat) {
+    RigProcessor* r = processor_;
+    post(r, [r, beat] { r->watchHostBeat(beat); });
+}
+
 void InstrumentRig::holdProgram(bool hold) {
     RigProcessor* r = processor_;
     post(r, [r, hold] { r->hold(hold); });

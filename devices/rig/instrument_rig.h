@@ -39,6 +39,7 @@ public slots:
     void holdProgram(bool hold) override;
     void playControl(std::shared_ptr<ctrl::ClosedLoop> loop, double wireR_ohm = NAN) override;
     void reportFilterTemperature(double T_upper_C) override;
+    void watchHostBeat(dev::HostBeat beat) override;
 
 private:
     void setState(RigState s);

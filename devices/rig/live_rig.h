@@ -13,6 +13,7 @@
 #include <memory>
 
 #include "devices/common/device_fault.h"
+#include "devices/common/host_heartbeat.h"
 #include "devices/common/sample_blocks.h"
 #include "control/closed_loop.h"
 #include "waveform/waveform.h"
@@ -52,6 +53,10 @@ public slots:
         (void)loop, (void)wireR_ohm;
         emit limitApplied(0.0, 0.0, QStringLiteral("this rig cannot run closed-loop control: 0 V"));
     }
+    // Under control: the host's beat from the session's worker thread, which the host-stall
+    // guard counts as the host being alive while the GUI thread is late (rig_processor.h).
+    // Until the next start. A replay has no guard and ignores it.
+    virtual void watchHostBeat(dev::HostBeat beat) { (void)beat; }
     // The running filter's upper wire temperature (T + 2σ): the over-temperature interlock acts
     // on the higher of it and the rig's own estimate. A replay ignores it.
     virtual void reportFilterTemperature(double T_upper_C) { (void)T_upper_C; }

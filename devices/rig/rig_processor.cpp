@@ -30,6 +30,7 @@ void RigProcessor::begin() {
     sensingApplied_ = false;
     program_.reset();
     control_.reset();
+    beat_.reset();
     wireR_ohm_ = NAN;  // a new run may be a new wire
     requested_V_ = applied_V_ = 0.0;
 }
@@ -43,6 +44,7 @@ void RigProcessor::arm(bool watchHost) {
 void RigProcessor::end() {
     program_.reset();
     control_.reset();
+    beat_.reset();
     armed_ = false;
     sensingApplied_ = false;
     hostTimer_.stop();
@@ -241,10 +243,19 @@ void RigProcessor::acknowledged(std::uint64_t seq) {
     pendingSince_s_ = hostTime_s();  // progress: the host is taking blocks
 }
 
+void RigProcessor::watchHostBeat(HostBeat beat) { beat_ = std::move(beat); }
+
 void RigProcessor::checkHost() {
     if (!armed_ || lastAcked_ >= lastProduced_ || stalled_) return;
-    const double waited = hostTime_s() - pendingSince_s_;
-    if (waited <= config_.limits.hostStall_s) return;
+    const double now = hostTime_s(), limit = config_.limits.hostStall_s;
+    const double waited = now - pendingSince_s_;
+    if (waited <= limit) return;
+    if (beat_) {
+        // The GUI is late; the host is lost only when its worker stopped beating as well, or the
+        // GUI has been away for kGuiStallFactor x the limit.
+        const double sinceBeat = now - beat_->load();
+        if (sinceBeat <= limit && waited <= kGuiStallFactor * limit) return;
+    }
     stalled_ = true;
     applied_V_ = 0.0;
     daq_->setOutput(0.0);

@@ -9,7 +9,11 @@
 // stopped responding (the firmware's host watchdog cannot see that: this thread keeps feeding
 // it), so the processor sets the DAQ output and the supply to 0 V itself, keeps every later
 // set-point at 0 V until the next run, and reports a fatal HostStalled fault. A host that is
-// alive but behind still acknowledges and never trips it.
+// alive but behind still acknowledges and never trips it. Under closed-loop control the session
+// also hands over a beat from its own worker thread (watchHostBeat, host_heartbeat.h): the loop
+// acts here, so a GUI thread that is late only delays the plots; the host then counts as lost
+// when the beat has stopped for host_stall_s too, or the GUI has taken no block for
+// kGuiStallFactor x host_stall_s (an operator who cannot stop the run for that long).
 //
 // The heating program (LiveRig::playProgram) runs here too: its time advances with the device
 // clock of the samples while it is not held, and after each block the voltage for the time of
@@ -38,6 +42,7 @@
 
 #include "control/closed_loop.h"
 #include "devices/common/device_fault.h"
+#include "devices/common/host_heartbeat.h"
 #include "devices/common/sample_blocks.h"
 #include "devices/daq/daq_device.h"
 #include "devices/psu/power_supply.h"
@@ -69,6 +74,9 @@ public:
     void playControl(std::shared_ptr<ctrl::ClosedLoop> loop, double wireR_ohm = NAN);
     void hold(bool hold);          // hold: 0 V and the program time stands; release: it goes on
     void acknowledged(std::uint64_t seq);
+    // The host's beat from a thread other than the GUI's (null: none, the acknowledgements alone).
+    void watchHostBeat(HostBeat beat);
+    static constexpr double kGuiStallFactor = 4.0;
     // The running filter's T + 2σ (LiveRig::reportFilterTemperature): the interlock acts on the
     // higher of it and its own estimate.
     void filterTemperature(double T_upper_C);
@@ -122,6 +130,7 @@ private:
     // or when an acknowledgement last made progress.
     double pendingSince_s_ = 0;
     std::uint64_t lastProduced_ = 0, lastAcked_ = 0;
+    HostBeat beat_;  // under control: the session worker's beat
 };
 
 } // namespace sma::dev

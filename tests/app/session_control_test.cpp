@@ -144,7 +144,9 @@ TEST(SessionControl, AHostStallFaultDuringControlCutsTheHeating) {
     ASSERT_TRUE(c.configure(controlRun(dir.path(), 2.0, 30.0)).isEmpty());
     c.start();
     ASSERT_TRUE(sma::test::waitFor([&] { return c.stats().applied_V > 2.0; }, 30000));
-    QThread::msleep(1200);  // the GUI thread takes no samples for longer than the rig's 0.5 s
+    // The GUI thread takes no samples for longer than 4 x the rig's 0.5 s: under control the
+    // worker's beat keeps a late GUI from counting as a lost host, not one that hangs.
+    QThread::msleep(2500);
     ASSERT_TRUE(sma::test::waitFor([&] { return f.done; }));
     EXPECT_FALSE(f.ok);
     EXPECT_EQ(c.state(), SessionState::Faulted);
@@ -154,21 +156,14 @@ TEST(SessionControl, AHostStallFaultDuringControlCutsTheHeating) {
     EXPECT_EQ(rec.column("V_cmd_V")->back(), 0.0);
 }
 
+// The built-in rig (host_stall_s 0.5): a 500 ms GUI stall under control is no host loss (the
+// worker thread's beat, docs/control.md) and the loop goes on acting meanwhile.
 TEST(SessionControl, AGuiStallDoesNotHoldTheCommands) {
     QTemporaryDir dir;
-    // The built-in rig with a host-stall limit of 1 s, so a 500 ms stall is no fault.
-    QFile in(QStringLiteral(SMA_RESOURCE_DIR "/rigs/simulated.json"));
-    ASSERT_TRUE(in.open(QIODevice::ReadOnly));
-    auto rigJson = sma::json::parse(in.readAll().toStdString());
-    rigJson["limits"].set("host_stall_s", 1.0);
-    const std::string rigPath = dir.filePath(QStringLiteral("rig.json")).toStdString();
-    sma::json::writeFile(rigPath, rigJson);
     SessionController c;
     Finish f;
     watch(c, f);
     auto s = controlRun(dir.path(), 1.0, 6.0);
-    s.rig.kind = sma::app::RigChoice::Kind::RigFile;
-    s.rig.rigFile = rigPath;
     s.rig.recordTruth = false;
     ASSERT_TRUE(c.configure(s).isEmpty());
     c.start();
@@ -177,6 +172,7 @@ TEST(SessionControl, AGuiStallDoesNotHoldTheCommands) {
     QThread::msleep(500);  // the GUI thread (this one) stalls for 500 ms
     ASSERT_TRUE(sma::test::waitFor([&] { return f.done; }, 20000));
     EXPECT_TRUE(f.ok) << f.reason.toStdString();
+    EXPECT_FALSE(c.lastFault().has_value()) << c.lastFault()->describe().toStdString();
     const auto rec = sma::readRecording(c.recordingPath().toStdString());
     const auto& t = *rec.column("t_s");
     const auto& V = *rec.column("V_cmd_V");

@@ -7,6 +7,7 @@
 
 #include <QThread>
 
+#include "devices/common/host_heartbeat.h"
 #include "devices/daq/serial_daq.h"
 #include "devices/psu/analog_programmed_supply.h"
 #include "devices/psu/scpi_power_supply.h"
@@ -385,4 +386,60 @@ TEST(ScpiRig, SupplyLossZeroesTheDaqOutputAndFaultsTheRig) {
     ASSERT_TRUE(waitUntil([&] { return rig->state() == RigState::Faulted; }, 2000));
     EXPECT_EQ(w.faults.back().device, "PSU");
     EXPECT_EQ(board.duty(), 0);
+}
+
+// Under control the session's worker thread beats (host_heartbeat.h): a GUI thread that takes no
+// block for longer than host_stall_s is late, not lost, while the beat goes on; once the beat
+// stops as well (the host is gone), the heating is cut as before.
+TEST(SimulatedRig, ALateGuiIsNoHostLossWhileTheWorkerBeatsAndALostHostIsCut) {
+    RigConfig c = defaultSimulatedRig();  // real time
+    c.limits.hostStall_s = 0.3;
+    auto rig = makeRig(c);
+    RigWatch w(rig.get());
+    QThread worker;
+    worker.start();
+    rig->start();
+    ASSERT_TRUE(waitUntil([&] { return w.started; }, 3000));
+    auto heartbeat = std::make_unique<sma::dev::HostHeartbeat>(&worker);
+    rig->watchHostBeat(heartbeat->beat());
+    rig->setDriveVoltage(6.0);
+    spin(300);
+    QThread::msleep(700);  // the GUI is late by more than 0.3 s, less than 4 x 0.3 s
+    spin(300);
+    ASSERT_TRUE(w.faults.empty()) << w.faults.front().describe().toStdString();
+    ASSERT_NEAR(w.samples.back().V_cmd_V, 6.0, 0.01);
+
+    heartbeat.reset();  // the worker stops beating: with the GUI away too, the host is lost
+    spin(100);
+    QThread::msleep(700);
+    ASSERT_TRUE(waitUntil([&] { return !w.faults.empty(); }, 2000));
+    EXPECT_EQ(w.faults.front().kind, FaultKind::HostStalled);
+    EXPECT_EQ(rig->state(), RigState::Faulted);
+    spin(200);
+    EXPECT_EQ(w.samples.back().V_cmd_V, 0.0);
+    rig->stop();
+    worker.quit();
+    worker.wait();
+}
+
+// The beat does not hide a GUI that hangs for good: past 4 x host_stall_s the heating is cut.
+TEST(SimulatedRig, AGuiThatHangsIsCutEvenWhileTheWorkerBeats) {
+    RigConfig c = defaultSimulatedRig();
+    c.limits.hostStall_s = 0.2;
+    auto rig = makeRig(c);
+    RigWatch w(rig.get());
+    QThread worker;
+    worker.start();
+    rig->start();
+    ASSERT_TRUE(waitUntil([&] { return w.started; }, 3000));
+    sma::dev::HostHeartbeat heartbeat(&worker);
+    rig->watchHostBeat(heartbeat.beat());
+    rig->setDriveVoltage(6.0);
+    spin(300);
+    QThread::msleep(1300);  // more than 4 x 0.2 s
+    ASSERT_TRUE(waitUntil([&] { return !w.faults.empty(); }, 2000));
+    EXPECT_EQ(w.faults.front().kind, FaultKind::HostStalled);
+    rig->stop();
+    worker.quit();
+    worker.wait();
 }
