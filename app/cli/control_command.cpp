@@ -1,6 +1,7 @@
 // smasense-cli calibrate control and smasense-cli control-targets: the displacement controller
 // (core/control, docs/control.md) tuned and scored against the plant simulator, without the GUI
 // or a rig: tuned on some seeds, reported on others.
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <stdexcept>
@@ -40,6 +41,54 @@ void writeTrace(const std::string& path, const MaterialParams& p, SystemKind sys
         std::fprintf(f, "%.2f,%.5f,%.5f,%.5f,%.4f,%.3f,%d\n", r.t_s, r.delta_ref_mm, r.delta_true_mm, r.delta_fb_mm,
                      r.u_V, r.T_true_C, int(r.mode));
     std::fclose(f);
+}
+struct Wire {
+    const char* name;
+    ModelAdjust d;
+};
+const Wire kWires[] = {{"matched", {}},
+                       {"h x0.9", {0.9, 1, 0, 0, 1}},
+                       {"h x1.3", {1.3, 1, 0, 0, 1}},
+                       {"Cv x0.9", {1, 0.9, 0, 0, 1}},
+                       {"+5 C", {1, 1, 5, 0, 1}},
+                       {"stiffness x1.05", {1, 1, 0, 0, 1.05}}};
+
+// --nis-survey FIRST-LAST (docs/control.md, "The NIS limit"): every row on every seed with the
+// NIS rule off and a selfsense filter observing beside any feedback: the level its NIS window mean
+// held for 2 s (the nis_limit at which the run would fall back), and its displacement error.
+int nisSurvey(const std::string& range, const MaterialParams& p, SystemKind system, const ctrl::SteadyStateMap& map,
+              ctrl::ControlGains g, ctrl::ClosedLoopSimOptions o, const std::string& cmd) {
+    long long first = 0, last = -1;
+    if (std::sscanf(range.c_str(), "%lld-%lld", &first, &last) != 2 || first < 0 || last < first || last - first > 99)
+        throw UsageError(cmd + ": --nis-survey wants FIRST-LAST seeds (at most 100), not '" + range + "'");
+    const double limit = g.nisLimit;
+    g.nisLimit = 1e6;
+    o.observe = true;
+    const char* names[3] = {"none", "laser", "selfsense"};
+    const ctrl::Feedback fbs[3] = {ctrl::Feedback::None, ctrl::Feedback::Laser, ctrl::Feedback::Estimate};
+    std::printf("%-5s %-16s %-22s %-9s %9s %10s %9s\n", "seed", "wire", "profile", "feedback", "nis_held", "est_rms_mm",
+                "in_2sd");
+    int runs = 0, at95 = 0, atLimit = 0;
+    double highest = 0.0;
+    for (long long seed = first; seed <= last; ++seed) {
+        o.seed = std::uint64_t(seed);
+        for (const char* prof : {"setpoint-steps", "setpoint-sine-0.05Hz"}) {
+            const Waveform sp = ctrl::loadSetpoint(prof).resolve(map.stroke_mm());
+            for (const Wire& w : kWires)
+                for (int i = 0; i < 3; ++i) {
+                    const auto f = ctrl::observerFigures(simulateClosedLoop(p, system, w.d, sp, g, fbs[i], o));
+                    std::printf("%-5lld %-16s %-22s %-9s %9.3f %10.4f %8.1f%%\n", seed, w.name, prof, names[i], f.nisHeld,
+                                f.estRms_mm, 100.0 * f.within2sd);
+                    ++runs;
+                    at95 += f.nisHeld > ctrl::ControlHealth(1, 1, 0).nisLimit();
+                    atLimit += f.nisHeld > limit;
+                    highest = std::max(highest, f.nisHeld);
+                }
+        }
+    }
+    std::printf("%d runs: would fall back at the 95 %% bound (%.3f) %d, at nis_limit %g %d; highest 2 s level %.3f\n", runs,
+                ctrl::ControlHealth(1, 1, 0).nisLimit(), at95, limit, atLimit, highest);
+    return kOk;
 }
 } // namespace
 
@@ -92,6 +141,7 @@ int controlTargetsCommand(const Args& args) {
     ap.option("gains", "FILE", "the gains (default: the built-in ones)");
     ap.option("seed", "N", "noise seed (not one calibrate control tunes on)", "21");
     ap.option("trace", "FILE", "also write the matched wire's setpoint-steps run with selfsense feedback as CSV");
+    ap.option("nis-survey", "FIRST-LAST", "instead: on these seeds, what the NIS health rule would see (docs/control.md)");
     if (!ap.parse(args)) return kOk;
     const MaterialParams p = loadParams(ap.get("params"));
     const SystemKind system = systemOption(ap, cmd);
@@ -100,16 +150,7 @@ int controlTargetsCommand(const Args& args) {
     ctrl::ClosedLoopSimOptions o;
     o.seed = std::uint64_t(ap.integer("seed"));
     const ctrl::SteadyStateMap map(SmaModel(p, system), ctrl::SteadyStateOptions{o.maxVoltage_V, o.maxTemperature_C});
-    struct Wire {
-        const char* name;
-        ModelAdjust d;
-    };
-    const Wire wires[] = {{"matched", {}},
-                          {"h x0.9", {0.9, 1, 0, 0, 1}},
-                          {"h x1.3", {1.3, 1, 0, 0, 1}},
-                          {"Cv x0.9", {1, 0.9, 0, 0, 1}},
-                          {"+5 C", {1, 1, 5, 0, 1}},
-                          {"stiffness x1.05", {1, 1, 0, 0, 1.05}}};
+    if (auto r = ap.maybe("nis-survey")) return nisSurvey(*r, p, system, map, g, o, cmd);
     std::printf("%s, %s, stroke %.3f mm, seed %llu\n", p.name.c_str(), toString(system), map.stroke_mm(),
                 static_cast<unsigned long long>(o.seed));
     if (auto tr = ap.maybe("trace")) writeTrace(*tr, p, system, map, g, o);
@@ -119,7 +160,7 @@ int controlTargetsCommand(const Args& args) {
     for (const char* prof : {"setpoint-steps", "setpoint-sine-0.05Hz"}) {
         const bool steps = std::string(prof) == "setpoint-steps";
         const Waveform sp = ctrl::loadSetpoint(prof).resolve(map.stroke_mm());
-        for (const Wire& w : wires) {
+        for (const Wire& w : kWires) {
             double none = NAN;
             ctrl::TrackingFigures fs[3];
             const ctrl::Feedback fbs[3] = {ctrl::Feedback::None, ctrl::Feedback::Laser, ctrl::Feedback::Estimate};

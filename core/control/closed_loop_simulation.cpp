@@ -1,6 +1,7 @@
 #include "control/closed_loop_simulation.h"
 
 #include <algorithm>
+#include <deque>
 #include <cmath>
 #include <limits>
 
@@ -19,7 +20,7 @@ std::vector<ClosedLoopRow> simulateClosedLoop(const MaterialParams& params, Syst
     so.maxTemperature_C = o.maxTemperature_C;
     auto map = std::make_shared<const SteadyStateMap>(model, so);
     std::unique_ptr<est::Estimator> e;
-    if (fb == Feedback::Estimate) e = est::makeEstimator(o.filter, params, system, est::EstimatorSettings{o.q, o.r, false});
+    if (fb == Feedback::Estimate || o.observe) e = est::makeEstimator(o.filter, params, system, est::EstimatorSettings{o.q, o.r, false});
     ClosedLoop loop(setpoint_mm, map, gains, fb, std::move(e));
 
     PlantSimulator plant(SmaModel(deviated(params, system, wire), system));
@@ -41,7 +42,12 @@ std::vector<ClosedLoopRow> simulateClosedLoop(const MaterialParams& params, Syst
         in.R_meas_ohm = applied > 0.05 ? s.R_ohm + noise(o.noiseR_ohm) : std::numeric_limits<double>::quiet_NaN();
         in.delta_meas_mm = s.delta_mm + noise(o.noiseLaser_mm);
         const ControlOutput& out = loop.step(in, t, o.maxVoltage_V);
-        rows.push_back({t, out.delta_ref_mm, s.delta_mm, out.delta_fb_mm, applied, s.T, out.mode});
+        rows.push_back({t, out.delta_ref_mm, s.delta_mm, out.delta_fb_mm, applied, s.T, out.mode, NAN, NAN, NAN});
+        if (const est::Estimate* es = loop.estimate()) {
+            rows.back().delta_est_mm = es->delta_mm;
+            rows.back().delta_sd_mm = es->delta_sd_mm;
+            if (std::isfinite(in.R_meas_ohm) && es->nis > 0) rows.back().nis = es->nis;
+        }
         next = out.u_V;
         if ((k + 1) % o.blockSamples == 0) applied = next;  // the block's set-point, from its last sample
     }
@@ -125,6 +131,37 @@ TrackingFigures trackingFigures(const std::vector<ClosedLoopRow>& rows, bool ste
         from = ref;
     }
     f.rms_mm = count ? std::sqrt(sum / double(count)) : NAN;
+    return f;
+}
+
+ObserverFigures observerFigures(const std::vector<ClosedLoopRow>& rows, double hold_s) {
+    constexpr std::size_t window = 200;
+    ObserverFigures f;
+    std::deque<double> nis, level;  // the window's NIS; the window means of the last hold_s
+    std::deque<double> levelT;
+    double sum = 0.0, err2 = 0.0;
+    long n = 0, inside = 0;
+    for (const auto& r : rows) {
+        if (std::isfinite(r.nis)) {
+            nis.push_back(r.nis);
+            sum += r.nis;
+            if (nis.size() > window) sum -= nis.front(), nis.pop_front();
+        }
+        if (nis.size() >= window / 2) {  // ControlHealth reads "high" from half a window on
+            level.push_back(sum / double(nis.size()));
+            levelT.push_back(r.t_s);
+            while (r.t_s - levelT.front() > hold_s) level.pop_front(), levelT.pop_front();
+            if (r.t_s - levelT.front() >= hold_s - 1e-9)
+                f.nisHeld = std::max(f.nisHeld, *std::min_element(level.begin(), level.end()));
+        }
+        if (r.t_s > 5.0 && std::isfinite(r.delta_est_mm)) {
+            const double e = r.delta_est_mm - r.delta_true_mm;
+            err2 += e * e;
+            inside += std::abs(e) <= 2.0 * r.delta_sd_mm;
+            ++n;
+        }
+    }
+    if (n) f.estRms_mm = std::sqrt(err2 / double(n)), f.within2sd = double(inside) / double(n);
     return f;
 }
 

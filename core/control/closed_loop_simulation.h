@@ -27,12 +27,25 @@ struct ClosedLoopSimOptions {
     std::uint64_t seed = 1;
     std::string filter = "selfsense";  // the feedback estimator (Feedback::Estimate)
     double q = 1e-6, r = 0.0025;
+    // Run the feedback filter beside any feedback (an observer: its estimate, band and NIS in
+    // the rows), as `control-targets --nis-survey` does.
+    bool observe = false;
 };
 
 struct ClosedLoopRow {
     double t_s, delta_ref_mm, delta_true_mm, delta_fb_mm, u_V, T_true_C;
     ControlMode mode;
+    double delta_est_mm = NAN, delta_sd_mm = NAN, nis = NAN;  // the filter's, when it runs (NaN nis: no R)
 };
+
+// What the health rule would have seen (docs/control.md, "The NIS limit"): the highest level the
+// NIS window mean (200 measured samples, as ControlHealth) stayed above for hold_s, i.e. the
+// nis_limit at which the run would have fallen back; and the estimate's displacement error
+// (RMS, the share inside +-2 sigma) after the first 5 s.
+struct ObserverFigures {
+    double nisHeld = 0, estRms_mm = NAN, within2sd = NAN;
+};
+ObserverFigures observerFigures(const std::vector<ClosedLoopRow>& rows, double hold_s = 2.0);
 
 // The loop's figures on a profile (docs/control.md, "Targets").
 struct TrackingFigures {

@@ -23,6 +23,7 @@ public:
     bool update(const est::Estimate& e, bool measured);
     bool nisHigh() const;
     double nisMean() const { return count_ ? sum_ / double(count_) : 0.0; }
+    double nisLimit() const { return hi_; }  // the window mean above which NIS reads "high"
     // Why it failed, for the event ("NIS high for 2.0 s", "±2σ band 1.4 mm > 1 mm for 2.0 s").
     const std::string& reason() const { return reason_; }
 
