@@ -216,7 +216,8 @@ void MainWindow::buildCalibrateMenu() {
         {CalibrationPanel::Noise, tr("Measurement noise…")},        {CalibrationPanel::QSweep, tr("Process-noise sweep…")},
         {CalibrationPanel::Heat, tr("Heat-transfer fit…")},         {CalibrationPanel::Temperatures, tr("Transformation temperatures…")},
         {CalibrationPanel::Wire, tr("Wire (resistivities, resistance model, pre-stress)…")},
-        {CalibrationPanel::Ann, tr("Neural network (ANN-I / ANN-II, thesis 6.3)…")}};
+        {CalibrationPanel::Ann, tr("Neural network (ANN-I / ANN-II, thesis 6.3)…")},
+        {CalibrationPanel::Control, tr("Controller gains (calibrate control)…")}};
     for (const auto& [tab, label] : workflows)
         calibrate->addAction(label, this, [this, tab] {
             CalibrationPanel* c = calibrationPanel();

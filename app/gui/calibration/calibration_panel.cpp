@@ -5,6 +5,7 @@
 
 #include "app/gui/calibration/ann_tab.h"
 #include "app/gui/calibration/beam_modulus_tab.h"
+#include "app/gui/calibration/control_tuning_tab.h"
 #include "app/gui/calibration/heat_fit_tab.h"
 #include "app/gui/calibration/noise_tab.h"
 #include "app/gui/calibration/q_sweep_tab.h"
@@ -24,7 +25,8 @@ CalibrationPanel::CalibrationPanel(QWidget* parent)
       heat_(new HeatFitTab(this)),
       temperatures_(new TemperaturesTab(this)),
       wire_(new WireFitTab(this)),
-      ann_(new AnnTab(this)) {
+      ann_(new AnnTab(this)),
+      control_(new ControlTuningTab(this)) {
     setObjectName(QStringLiteral("calibrationPanel"));
     setWindowTitle(tr("Calibration"));
     addTab(stiffness_, tr("Stiffness"));
@@ -35,6 +37,7 @@ CalibrationPanel::CalibrationPanel(QWidget* parent)
     addTab(temperatures_, tr("Transformation temperatures"));
     addTab(wire_, tr("Wire"));
     addTab(ann_, tr("ANN"));
+    addTab(control_, tr("Controller"));
     setTabToolTip(Stiffness, tr("spring stiffness Ks from load-stretch pairs (thesis 4.3.2)"));
     setTabToolTip(BeamModulus, tr("Young's modulus and EI of the beam from a tensile test (4.4.2)"));
     setTabToolTip(Noise, tr("bias and variance of the measured resistance, known resistor in place (4.3.3a)"));
@@ -54,6 +57,8 @@ CalibrationPanel::CalibrationPanel(QWidget* parent)
     connect(temperatures_, &TemperaturesTab::parameterFileWritten, this, &CalibrationPanel::parameterFileWritten);
     connect(wire_, &WireFitTab::parameterFileWritten, this, &CalibrationPanel::parameterFileWritten);
     connect(ann_, &AnnTab::annFilterChosen, this, &CalibrationPanel::annFilterChosen);
+    setTabToolTip(Control, tr("the displacement controller's gains, tuned on the simulated rig (calibrate control, "
+                              "docs/control.md)"));
 
     useLast_ = new QPushButton(tr("Use the last recording"), this);
     setCornerWidget(useLast_, Qt::TopRightCorner);
@@ -89,7 +94,8 @@ bool CalibrationPanel::useLastRecording() {
 
 CalibrationPanel::~CalibrationPanel() = default;
 
-bool CalibrationPanel::isBusy() const { return qSweep_->isRunning() || heat_->isRunning() || wire_->isRunning() || ann_->isRunning(); }
+bool CalibrationPanel::isBusy() const { return qSweep_->isRunning() || heat_->isRunning() || wire_->isRunning() || ann_->isRunning() ||
+                                                control_->isRunning(); }
 
 void CalibrationPanel::setAppearance(const ui::PlotAppearance& a) {
     stiffness_->setAppearance(a);
@@ -100,6 +106,7 @@ void CalibrationPanel::setAppearance(const ui::PlotAppearance& a) {
     temperatures_->setAppearance(a);
     wire_->setAppearance(a);
     ann_->setAppearance(a);
+    control_->setAppearance(a);
 }
 
 } // namespace sma::gui

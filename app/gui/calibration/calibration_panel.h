@@ -13,6 +13,7 @@ class QPushButton;
 namespace sma::gui {
 
 class AnnTab;
+class ControlTuningTab;
 class BeamModulusTab;
 class HeatFitTab;
 class NoiseTab;
@@ -24,7 +25,7 @@ class WireFitTab;
 class CalibrationPanel : public QTabWidget {
     Q_OBJECT
 public:
-    enum Tab { Stiffness, BeamModulus, Noise, QSweep, Heat, Temperatures, Wire, Ann };
+    enum Tab { Stiffness, BeamModulus, Noise, QSweep, Heat, Temperatures, Wire, Ann, Control };
 
     explicit CalibrationPanel(QWidget* parent = nullptr);
     ~CalibrationPanel() override;
@@ -47,6 +48,7 @@ public:
     TemperaturesTab* temperatures() const { return temperatures_; }
     WireFitTab* wire() const { return wire_; }
     AnnTab* ann() const { return ann_; }
+    ControlTuningTab* control() const { return control_; }
 
 signals:
     void measurementVarianceChosen(double r_ohm2);  // Noise: "use as filter r"
@@ -67,6 +69,7 @@ private:
     QPushButton* useLast_;
     QString last_;
     AnnTab* ann_;
+    ControlTuningTab* control_;
 };
 
 } // namespace sma::gui

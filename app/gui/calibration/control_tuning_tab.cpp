@@ -1,0 +1,185 @@
+#include "app/gui/calibration/control_tuning_tab.h"
+
+#include <QComboBox>
+#include <QFileDialog>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QScatterSeries>
+#include <QSpinBox>
+#include <QVBoxLayout>
+
+#include <cmath>
+
+#include "app/gui/calibration/calibration_chart.h"
+#include "app/gui/calibration/calibration_runner.h"
+#include "app/gui/calibration/params_picker.h"
+#include "app/gui/calibration/status_message.h"
+#include "app/gui/calibration/system_choice.h"
+#include "app/gui/calibration/tab_layout.h"
+#include "control/control_gains.h"
+
+namespace sma::gui {
+
+ControlTuningTab::ControlTuningTab(QWidget* parent) : QWidget(parent), runner_(new CalibrationRunner(this)) {
+    params_ = new ParamsPicker(false, this);
+    system_ = new SystemChoice(this);
+    system_->setSystem(SystemKind::Spring);
+    feedback_ = new QComboBox(this);
+    feedback_->addItems({QStringLiteral("selfsense"), QStringLiteral("laser")});
+    feedback_->setToolTip(tr("the feedback the gains are for (the beam needs its own: docs/control.md)"));
+    evaluations_ = new QSpinBox(this);
+    evaluations_->setRange(4, 2000);
+    evaluations_->setValue(60);
+    evaluations_->setToolTip(tr("most closed-loop runs of the search (each on seeds 1 and 2)"));
+    run_ = new QPushButton(tr("Tune gains"), this);
+    cancel_ = new QPushButton(tr("Cancel"), this);
+    cancel_->setEnabled(false);
+    progress_ = new QProgressBar(this);
+    progress_->setRange(0, 1000);
+    progress_->setValue(0);
+    summary_ = makeResultLabel(this, 6);
+    save_ = new QPushButton(tr("Save gains file…"), this);
+    save_->setEnabled(false);
+    msg_ = new StatusMessage(this);
+
+    auto* controls = new QWidget(this);
+    auto* intro = new QLabel(tr("Nelder–Mead over Kp, Ki, Kd on the simulated rig: the setpoint-steps profile on "
+                                "the matched wire, tuned on seeds 1–2, reported on seeds 11–13."), this);
+    intro->setWordWrap(true);
+    QVBoxLayout* c = makeControlsColumn(controls, intro, new QWidget(this));
+    auto* form = new QFormLayout;
+    form->addRow(tr("Parameter set"), params_);
+    form->addRow(tr("System"), system_);
+    form->addRow(tr("Feedback"), feedback_);
+    form->addRow(tr("Runs at most"), evaluations_);
+    c->addLayout(form);
+    auto* buttons = new QHBoxLayout;
+    buttons->addWidget(run_);
+    buttons->addWidget(cancel_);
+    c->addLayout(buttons);
+    c->addWidget(progress_);
+    c->addWidget(summary_);
+    c->addWidget(save_);
+    c->addWidget(msg_);
+    c->addStretch(1);
+    controls->setMinimumWidth(340);
+    controls->setMaximumWidth(440);
+    chart_ = new CalibrationChart(tr("Step-response cost of each closed-loop run"), tr("run"), tr("cost (mm²)"), false,
+                                  true, this);
+    auto* lay = new QHBoxLayout(this);
+    lay->addWidget(controls);
+    lay->addWidget(chart_, 1);
+
+    connect(run_, &QPushButton::clicked, this, &ControlTuningTab::run);
+    connect(cancel_, &QPushButton::clicked, this, &ControlTuningTab::cancel);
+    connect(save_, &QPushButton::clicked, this, [this] {
+        const QString path = QFileDialog::getSaveFileName(this, tr("Gains file"), calibrationStartFolder() + "/gains.json",
+                                                          tr("Gains (*.json)"));
+        if (path.isEmpty()) return;
+        if (const QString e = saveTo(path); !e.isEmpty()) msg_->showError(e);
+    });
+    connect(runner_, &CalibrationRunner::progress, this, [this](const cal::CalibrationProgress& p) {
+        if (!std::isfinite(p.objective) || !live_) return;
+        livePoints_ << QPointF(p.evaluations, p.objective);
+        chart_->setPoints(live_, livePoints_);
+        chart_->rescale();
+    });
+    connect(runner_, &CalibrationRunner::finished, this, &ControlTuningTab::onFinished);
+    runner_->bindControls(run_, cancel_, progress_);
+}
+
+ControlTuningTab::~ControlTuningTab() = default;  // the runner cancels and joins
+
+bool ControlTuningTab::isRunning() const { return runner_->isRunning(); }
+void ControlTuningTab::setEvaluations(int n) { evaluations_->setValue(n); }
+void ControlTuningTab::cancel() { runner_->cancel(); }
+
+bool ControlTuningTab::run() {
+    if (isRunning()) return false;
+    try {
+        std::string label;
+        const MaterialParams p = params_->load(nullptr, &label);
+        const SystemKind system = system_->system(nullptr);
+        ctrl::GainTuningOptions o;
+        o.feedback = feedback_->currentText() == QLatin1String("laser") ? ctrl::Feedback::Laser : ctrl::Feedback::Estimate;
+        o.maxEvaluations = evaluations_->value();
+        auto out = std::make_shared<ctrl::GainTuningResult>();
+        pending_ = out;
+        livePoints_.clear();
+        chart_->clear();
+        live_ = chart_->addPoints(tr("runs"), {}, ui::colors::blue, 7);
+        result_.reset();
+        save_->setEnabled(false);
+        summary_->clear();
+        runner_->start([p, system, o, out](const cal::CalibrationControl& control) {
+            *out = ctrl::tuneGains(p, system, o, [&control, &o](int n, double cost) {
+                control.throwIfCancelled();  // between closed-loop runs
+                cal::CalibrationProgress pr;
+                pr.evaluations = n;
+                pr.objective = cost;
+                pr.fraction = std::min(1.0, double(n) / double(o.maxEvaluations));
+                control.report(pr);
+            });
+        });
+        msg_->showInfo(tr("tuning on %1, %2, feedback %3…")
+                           .arg(QString::fromStdString(label), QString::fromLatin1(toString(system)), feedback_->currentText()));
+        return true;
+    } catch (const std::exception& e) {
+        msg_->showError(QString::fromStdString(e.what()));
+        return false;
+    }
+}
+
+void ControlTuningTab::onFinished(bool cancelled, const QString& error) {
+    if (cancelled) {
+        msg_->showInfo(tr("tuning cancelled"));
+    } else if (!error.isEmpty()) {
+        msg_->showError(error);
+    } else {
+        result_ = *pending_;
+        progress_->setValue(1000);
+        summary_->setText(resultText());
+        save_->setEnabled(true);
+        msg_->showInfo(tr("%1 closed-loop runs; save the gains for the Control tab").arg(result_->evaluations));
+    }
+    pending_.reset();
+    emit finished(cancelled, error);
+}
+
+QString ControlTuningTab::resultText() const {
+    if (!result_) return {};
+    const auto& r = *result_;
+    QString s = tr("Kp %1 V/mm, Ki %2 V/(mm s), Kd %3 V s/mm\n")
+                    .arg(r.gains.Kp_V_per_mm, 0, 'g', 4)
+                    .arg(r.gains.Ki_V_per_mm_s, 0, 'g', 4)
+                    .arg(r.gains.Kd_V_s_per_mm, 0, 'g', 4);
+    const auto line = [](const QString& what, const ctrl::TrackingFigures& f) {
+        return tr("%1: rms %2, overshoot %3 mm, settle %4 s\n")
+            .arg(what)
+            .arg(f.rms_mm, 0, 'f', 4)
+            .arg(f.overshoot_mm, 0, 'f', 4)
+            .arg(f.settle_s, 0, 'f', 2);
+    };
+    s += line(tr("tuning seeds"), r.tuned);
+    for (std::size_t i = 0; i < r.report.size(); ++i) s += line(tr("seed %1").arg(qulonglong(ctrl::GainTuningOptions{}.reportSeeds.at(i))), r.report[i]);
+    return s.trimmed();
+}
+
+QString ControlTuningTab::saveTo(const QString& path) {
+    if (!result_) return tr("tune the gains first");
+    try {
+        ctrl::saveGains(path.toStdString(), result_->gains);
+    } catch (const std::exception& e) {
+        return QString::fromStdString(e.what());
+    }
+    msg_->showInfo(tr("gains written to %1: load them in the Control tab").arg(path));
+    emit gainsFileWritten(path);
+    return {};
+}
+
+void ControlTuningTab::setAppearance(const ui::PlotAppearance& a) { chart_->setAppearance(a); }
+
+} // namespace sma::gui
