@@ -1,6 +1,7 @@
 #include "control/closed_loop_simulation.h"
 
 #include <algorithm>
+#include <deque>
 #include <cmath>
 #include <limits>
 
@@ -19,7 +20,7 @@ std::vector<ClosedLoopRow> simulateClosedLoop(const MaterialParams& params, Syst
     so.maxTemperature_C = o.maxTemperature_C;
     auto map = std::make_shared<const SteadyStateMap>(model, so);
     std::unique_ptr<est::Estimator> e;
-    if (fb == Feedback::Estimate) e = est::makeEstimator(o.filter, params, system, est::EstimatorSettings{o.q, o.r, false});
+    if (fb == Feedback::Estimate || o.observe) e = est::makeEstimator(o.filter, params, system, est::EstimatorSettings{o.q, o.r, false});
     ClosedLoop loop(setpoint_mm, map, gains, fb, std::move(e));
 
     PlantSimulator plant(SmaModel(deviated(params, system, wire), system));
@@ -41,7 +42,12 @@ std::vector<ClosedLoopRow> simulateClosedLoop(const MaterialParams& params, Syst
         in.R_meas_ohm = applied > 0.05 ? s.R_ohm + noise(o.noiseR_ohm) : std::numeric_limits<double>::quiet_NaN();
         in.delta_meas_mm = s.delta_mm + noise(o.noiseLaser_mm);
         const ControlOutput& out = loop.step(in, t, o.maxVoltage_V);
-        rows.push_back({t, out.delta_ref_mm, s.delta_mm, out.delta_fb_mm, applied, s.T, out.mode});
+        rows.push_back({t, out.delta_ref_mm, s.delta_mm, out.delta_fb_mm, applied, s.T, out.mode, NAN, NAN, NAN});
+        if (const est::Estimate* es = loop.estimate()) {
+            rows.back().delta_est_mm = es->delta_mm;
+            rows.back().delta_sd_mm = es->delta_sd_mm;
+            if (std::isfinite(in.R_meas_ohm) && es->nis > 0) rows.back().nis = es->nis;
+        }
         next = out.u_V;
         if ((k + 1) % o.blockSamples == 0) applied = next;  // the block's set-point, from its last sample
     }
@@ -59,6 +65,39 @@ std::vector<std::pair<std::size_t, std::size_t>> levels(const std::vector<Closed
             b = i;
         }
     return out;
+}
+
+
+// The 2 % settling of one step (docs/control.md, "Settling"): the index from which the true
+// displacement, averaged over a centred 1 s window (which removes the ripple the R noise puts on
+// the loop at the block rate), stays within the band around the step's final value (its mean over
+// the level's last 5 s). The band is 2 % of the step, or twice the sd of that averaged
+// displacement over the last 5 s where the loop's slow wander is larger: the figure is then the
+// time to reach the level the loop holds, not whether noise exceeds 2 % of a small step.
+// Returns e when it never settles (a level shorter than 10 s cannot be scored).
+std::size_t settlingIndex(const std::vector<ClosedLoopRow>& r, std::size_t b, std::size_t e, double size) {
+    constexpr std::size_t half = 50, tail = 500;  // 0.5 s either side, the last 5 s (at 100 Hz)
+    if (e - b < 2 * tail) return e;
+    std::vector<double> avg(e - b);
+    double sum = 0.0;
+    std::size_t lo = b, hi = b;  // the window [lo, hi)
+    for (std::size_t i = b; i < e; ++i) {
+        // The window stays inside the level: the next step's rise is not this one's ripple.
+        const std::size_t wantHi = std::min(e, i + half + 1), wantLo = i > b + half ? i - half : b;
+        for (; hi < wantHi; ++hi) sum += r[hi].delta_true_mm;
+        for (; lo < wantLo; ++lo) sum -= r[lo].delta_true_mm;
+        avg[i - b] = sum / double(hi - lo);
+    }
+    double fin = 0.0, var = 0.0;
+    for (std::size_t i = avg.size() - tail; i < avg.size(); ++i) fin += avg[i] / double(tail);
+    for (std::size_t i = avg.size() - tail; i < avg.size(); ++i) var += (avg[i] - fin) * (avg[i] - fin) / double(tail);
+    const double band = std::max(0.02 * size, 2.0 * std::sqrt(var));
+    std::size_t settled = e;
+    for (std::size_t i = e; i-- > b;) {
+        if (std::abs(avg[i - b] - fin) > band) break;
+        settled = i;
+    }
+    return settled;
 }
 } // namespace
 
@@ -81,11 +120,7 @@ TrackingFigures trackingFigures(const std::vector<ClosedLoopRow>& rows, bool ste
     for (const auto& [b, e] : levels(rows)) {
         const double ref = rows[b].delta_ref_mm, size = std::abs(ref - from);
         const double up = ref >= from ? 1.0 : -1.0;
-        std::size_t settled = e;  // the first sample from which it stays inside 2 % of the step
-        for (std::size_t i = e; i-- > b;) {
-            if (std::abs(rows[i].delta_true_mm - ref) > 0.02 * size) break;
-            settled = i;
-        }
+        const std::size_t settled = settlingIndex(rows, b, e, size);
         for (std::size_t i = b; i < e; ++i) f.overshoot_mm = std::max(f.overshoot_mm, up * (rows[i].delta_true_mm - ref));
         if (settled >= e) f.settle_s = NAN;
         else if (!std::isnan(f.settle_s)) f.settle_s = std::max(f.settle_s, rows[settled].t_s - rows[b].t_s);
@@ -96,6 +131,37 @@ TrackingFigures trackingFigures(const std::vector<ClosedLoopRow>& rows, bool ste
         from = ref;
     }
     f.rms_mm = count ? std::sqrt(sum / double(count)) : NAN;
+    return f;
+}
+
+ObserverFigures observerFigures(const std::vector<ClosedLoopRow>& rows, double hold_s) {
+    constexpr std::size_t window = 200;
+    ObserverFigures f;
+    std::deque<double> nis, level;  // the window's NIS; the window means of the last hold_s
+    std::deque<double> levelT;
+    double sum = 0.0, err2 = 0.0;
+    long n = 0, inside = 0;
+    for (const auto& r : rows) {
+        if (std::isfinite(r.nis)) {
+            nis.push_back(r.nis);
+            sum += r.nis;
+            if (nis.size() > window) sum -= nis.front(), nis.pop_front();
+        }
+        if (nis.size() >= window / 2) {  // ControlHealth reads "high" from half a window on
+            level.push_back(sum / double(nis.size()));
+            levelT.push_back(r.t_s);
+            while (r.t_s - levelT.front() > hold_s) level.pop_front(), levelT.pop_front();
+            if (r.t_s - levelT.front() >= hold_s - 1e-9)
+                f.nisHeld = std::max(f.nisHeld, *std::min_element(level.begin(), level.end()));
+        }
+        if (r.t_s > 5.0 && std::isfinite(r.delta_est_mm)) {
+            const double e = r.delta_est_mm - r.delta_true_mm;
+            err2 += e * e;
+            inside += std::abs(e) <= 2.0 * r.delta_sd_mm;
+            ++n;
+        }
+    }
+    if (n) f.estRms_mm = std::sqrt(err2 / double(n)), f.within2sd = double(inside) / double(n);
     return f;
 }
 
