@@ -56,6 +56,7 @@ void perStep(benchmark::State& st, double steps) {
 void BM_OfflineEstimator(benchmark::State& st, const std::string& name) {
     const Stream& s = decaying();
     auto e = est::makeEstimator(name, loadParams("thesis-table-3.1"), SystemKind::Spring);
+    e->setWorkerThreads(1);  // the cost per sample of one core (the smoother can use two)
     double sink = 0;
     for (auto _ : st) {
         sink += est::runEstimator(*e, s.in).rmse_mm;
@@ -94,7 +95,9 @@ void BM_AnnOnEkfExplicit(benchmark::State& st) {
 BENCHMARK(BM_AnnOnEkfExplicit)->Unit(benchmark::kMillisecond);
 
 // One hour at 100 Hz (360 001 samples, a 20 s 0-7-0 V triangle repeated) through the smoother,
-// in memory: "seconds" is the whole runEstimator (both passes and the backward one).
+// in memory, on 1 and 2 threads (the argument): "seconds" is the wall time of the whole
+// runEstimator (the forward pass, the blocks' re-runs and the backward pass), the benchmark's
+// CPU column the process's CPU time (both threads).
 void BM_SmootherOneHour(benchmark::State& st) {
     std::vector<Waveform::Point> pts;
     for (int k = 0; k <= 180; ++k) {
@@ -103,6 +106,7 @@ void BM_SmootherOneHour(benchmark::State& st) {
     }
     static const Stream s = simulate(Waveform::pwl(pts, 3600.0, 10.0), 11);
     auto e = est::makeEstimator("smoother", loadParams("thesis-table-3.1"), SystemKind::Spring);
+    e->setWorkerThreads(static_cast<std::size_t>(st.range(0)));
     double seconds = 0, sink = 0;
     for (auto _ : st) {
         const est::RunMetrics m = est::runEstimator(*e, s.in);
@@ -113,6 +117,6 @@ void BM_SmootherOneHour(benchmark::State& st) {
     st.counters["rows"] = double(s.in.t.size());
     st.counters["seconds"] = benchmark::Counter(seconds, benchmark::Counter::kAvgIterations);
 }
-BENCHMARK(BM_SmootherOneHour)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_SmootherOneHour)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime()->MeasureProcessCPUTime();
 
 } // namespace

@@ -241,6 +241,7 @@ void scoreRun(const Matrix& mx, const est::EstimatorSettings& settings, Run& r) 
         const est::EstimationInput in = rec.input();
         for (const auto& f : mx.filters) {
             auto e = est::makeEstimator(f, mx.setup.filterSet, mx.setup.system, settings);
+            e->setWorkerThreads(1);  // the runs themselves are spread over --threads
             r.metrics.push_back(est::runEstimatorWatched(*e, in, mx.setup.filterSet));
         }
         r.limits = rec.limits;

@@ -74,6 +74,9 @@ public:
     // that uses every sample for each estimate (the "smoother") computes them here, and step()
     // then hands them out in order. The causal filters need nothing.
     virtual void prepare(const EstimationInput&) {}
+    // Threads prepare() may use (the smoother's; a batch that runs several records side by side
+    // sets 1). Causal filters use one whatever this says.
+    virtual void setWorkerThreads(std::size_t) {}
     virtual const Estimate& step(const Sample& s) = 0;
     virtual std::vector<std::string> parameterNames() const { return {}; }
     // Last diagnostics (recoveries, divergence) of the Kalman machinery.

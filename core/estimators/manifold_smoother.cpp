@@ -21,36 +21,39 @@ void smoothOutput(const ManifoldStepRecord& r, const Vec& xs, const Mat& Ps, Smo
 }
 } // namespace
 
-std::vector<SmoothedStep> smoothManifoldSteps(const std::vector<ManifoldStepRecord>& steps) {
-    std::vector<SmoothedStep> out(steps.size());
-    if (steps.empty()) return out;
-    Vec xs = Vec::Zero();
-    Mat Ps = Mat::Zero();
-    bool haveNext = false;  // xs, Ps hold step k+1's smoothed belief
+void ManifoldBackwardPass::smoothBlock(const std::vector<ManifoldStepRecord>& steps, std::vector<SmoothedStep>& out) {
+    out.resize(steps.size());
     for (std::size_t i = steps.size(); i-- > 0;) {
         const ManifoldStepRecord& r = steps[i];
+        const ManifoldStepRecord* next = i + 1 < steps.size() ? &steps[i + 1] : haveNext_ ? &next_ : nullptr;
         if (!r.valid) {
-            haveNext = false;
+            haveNext_ = false;
             out[i].delta_mm = r.delta_mm;
             out[i].varDelta = r.varDelta;
             continue;
         }
-        const ManifoldStepRecord* next = i + 1 < steps.size() ? &steps[i + 1] : nullptr;
-        if (haveNext && next && next->valid && next->linked) {
+        if (haveNext_ && next && next->valid && next->linked) {
             // G = C P^-^{-1}, from G^T = P^-^{-1} C^T (P^- symmetric).
             const Mat G = next->PPred.ldlt().solve(next->C.transpose()).transpose();
-            const Vec x = r.xFilt + G * (xs - next->xPred);
-            Mat P = r.PFilt + G * (Ps - next->PPred) * G.transpose();
+            const Vec x = r.xFilt + G * (xs_ - next->xPred);
+            Mat P = r.PFilt + G * (Ps_ - next->PPred) * G.transpose();
             P = 0.5 * (P + P.transpose()).eval();
-            xs = x;
-            Ps = P;
+            xs_ = x;
+            Ps_ = P;
         } else {
-            xs = r.xFilt;
-            Ps = r.PFilt;
+            xs_ = r.xFilt;
+            Ps_ = r.PFilt;
         }
-        haveNext = true;
-        smoothOutput(r, xs, Ps, out[i]);
+        haveNext_ = true;
+        smoothOutput(r, xs_, Ps_, out[i]);
     }
+    if (!steps.empty()) next_ = steps.front();  // the link of the next block's last step
+}
+
+std::vector<SmoothedStep> smoothManifoldSteps(const std::vector<ManifoldStepRecord>& steps) {
+    std::vector<SmoothedStep> out;
+    ManifoldBackwardPass pass;
+    pass.smoothBlock(steps, out);
     return out;
 }
 

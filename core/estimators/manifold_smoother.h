@@ -20,6 +20,24 @@ struct SmoothedStep {
     kf::Vec<ManifoldStepRecord::N> Pdiag;  // its variances
 };
 
+// The backward pass over a record handed in blocks, last block first: each call smooths the
+// steps of one block given the smoothed belief of the block after it (kept from the previous
+// call), so a whole record never has to be held at once (the smoother re-runs each block from
+// a checkpoint of the filter: smoother_estimator.cpp). Blocks must be consecutive and non-empty.
+class ManifoldBackwardPass {
+public:
+    // Smooths steps (the block just before the last one passed), out resized to steps.size().
+    void smoothBlock(const std::vector<ManifoldStepRecord>& steps, std::vector<SmoothedStep>& out);
+
+private:
+    static constexpr int N = ManifoldStepRecord::N;
+    kf::Vec<N> xs_ = kf::Vec<N>::Zero();  // the smoothed belief of the step after the next block
+    kf::Mat<N> Ps_ = kf::Mat<N>::Zero();
+    bool haveNext_ = false;               // xs_, Ps_ and next_ hold that step
+    ManifoldStepRecord next_;             // that step's record (its prior and its link)
+};
+
+// The whole record at once (one block).
 std::vector<SmoothedStep> smoothManifoldSteps(const std::vector<ManifoldStepRecord>& steps);
 
 } // namespace sma::est

@@ -122,18 +122,31 @@ double logLikelihood(const Estimate& e, double S) {
 const Estimate& SelfsenseEstimator::step(const Sample& s) {
     constexpr int K = kHypotheses;
     std::array<Estimate, K> est;
-    bool anyAlive = false, allAlive = true;
+    std::array<const Estimate*, K> ptr{};
+    std::array<double, K> S{};
     for (int k = 0; k < K; ++k) {
         est[k] = hypotheses_[k].step(s);
-        anyAlive = anyAlive || !est[k].diverged;
-        allAlive = allAlive && !est[k].diverged;
+        S[k] = hypotheses_[k].lastS();
+        ptr[k] = &est[k];
+    }
+    return combine(s, ptr, S);
+}
+
+const Estimate& SelfsenseEstimator::combine(const Sample& s, const std::array<const Estimate*, kHypotheses>& estp,
+                                            const std::array<double, kHypotheses>& lastS) {
+    constexpr int K = kHypotheses;
+    const auto est = [&estp](int k) -> const Estimate& { return *estp[static_cast<std::size_t>(k)]; };
+    bool anyAlive = false, allAlive = true;
+    for (int k = 0; k < K; ++k) {
+        anyAlive = anyAlive || !est(k).diverged;
+        allAlive = allAlive && !est(k).diverged;
     }
     if (!anyAlive) {
-        estimate_ = est[0];
+        estimate_ = est(0);
         return estimate_;
     }
     if (std::isfinite(s.R_meas_ohm) && allAlive) {
-        for (int k = 0; k < K; ++k) logW_[k] += logLikelihood(est[k], hypotheses_[k].lastS());
+        for (int k = 0; k < K; ++k) logW_[k] += logLikelihood(est(k), lastS[k]);
         // Normalise, and keep every hypothesis within maxLogOdds of the best (revivable).
         const double m = *std::max_element(logW_.begin(), logW_.end());
         for (double& l : logW_) l = std::max(l - m, -opt_.maxLogOdds);
@@ -141,7 +154,7 @@ const Estimate& SelfsenseEstimator::step(const Sample& s) {
     std::array<double, K> w = probabilities();
     double wsum = 0;
     for (int k = 0; k < K; ++k) {
-        if (est[k].diverged) w[k] = 0.0;
+        if (est(k).diverged) w[k] = 0.0;
         wsum += w[k];
     }
     int best = 0;
@@ -151,19 +164,19 @@ const Estimate& SelfsenseEstimator::step(const Sample& s) {
     }
     auto mix = [&](auto field) {
         double x = 0;
-        for (int k = 0; k < K; ++k) x += w[k] * field(est[k]);
+        for (int k = 0; k < K; ++k) x += w[k] * field(est(k));
         return x;
     };
     // Mixture variance: the members' variances plus the spread of their means.
     auto mixVar = [&](auto mean, auto var, double m) {
         double v = 0;
         for (int k = 0; k < K; ++k) {
-            const double d = mean(est[k]) - m;
+            const double d = mean(est(k)) - m;
             v += w[k] * (var(k) + d * d);
         }
         return v;
     };
-    estimate_ = est[best];  // discrete fields (zone, health) from the likeliest hypothesis
+    estimate_ = est(best);  // discrete fields (zone, health) from the likeliest hypothesis
     estimate_.T_C = mix([](const Estimate& x) { return x.T_C; });
     estimate_.sigma_MPa = mix([](const Estimate& x) { return x.sigma_MPa; });
     estimate_.xi = mix([](const Estimate& x) { return x.xi; });
@@ -171,15 +184,15 @@ const Estimate& SelfsenseEstimator::step(const Sample& s) {
     estimate_.delta_mm = mix([](const Estimate& x) { return x.delta_mm; });
     const double floorKs = opt_.stiffBandFloor * estimate_.delta_mm;
     estimate_.delta_sd_mm = std::sqrt(mixVar([](const Estimate& x) { return x.delta_mm; },
-                                      [&](int k) { return est[k].delta_sd_mm * est[k].delta_sd_mm; }, estimate_.delta_mm) +
+                                      [&](int k) { return est(k).delta_sd_mm * est(k).delta_sd_mm; }, estimate_.delta_mm) +
                                floorKs * floorKs);
-    estimate_.P_T = mixVar([](const Estimate& x) { return x.T_C; }, [&](int k) { return est[k].P_T; }, estimate_.T_C);
-    estimate_.P_sigma = mixVar([](const Estimate& x) { return x.sigma_MPa; }, [&](int k) { return est[k].P_sigma; },
+    estimate_.P_T = mixVar([](const Estimate& x) { return x.T_C; }, [&](int k) { return est(k).P_T; }, estimate_.T_C);
+    estimate_.P_sigma = mixVar([](const Estimate& x) { return x.sigma_MPa; }, [&](int k) { return est(k).P_sigma; },
                         estimate_.sigma_MPa);
     // The mixture's predictive distribution of R gives its innovation and NIS.
     estimate_.R_pred_ohm = mix([](const Estimate& x) { return x.R_pred_ohm; });
     if (std::isfinite(s.R_meas_ohm)) {
-        const double S = mixVar([](const Estimate& x) { return x.R_pred_ohm; }, [&](int k) { return hypotheses_[k].lastS(); },
+        const double S = mixVar([](const Estimate& x) { return x.R_pred_ohm; }, [&](int k) { return lastS[k]; },
                                 estimate_.R_pred_ohm);
         estimate_.innov_ohm = s.R_meas_ohm - estimate_.R_pred_ohm;
         estimate_.nis = S > 0 ? estimate_.innov_ohm * estimate_.innov_ohm / S : 0.0;
@@ -188,7 +201,7 @@ const Estimate& SelfsenseEstimator::step(const Sample& s) {
     for (int i = 0; i < 5; ++i) {
         estimate_.params[i] = mix([i](const Estimate& x) { return x.params[i]; });
         estimate_.paramsSd[i] = std::sqrt(mixVar([i](const Estimate& x) { return x.params[i]; },
-                                          [&](int k) { return est[k].paramsSd[i] * est[k].paramsSd[i]; },
+                                          [&](int k) { return est(k).paramsSd[i] * est(k).paramsSd[i]; },
                                           estimate_.params[i]));
     }
     estimate_.params[5] = w[3] + w[4];

@@ -100,6 +100,11 @@ public:
     std::array<double, kHypotheses> probabilities() const;  // P(k | data) of every hypothesis
     // Hypothesis k as configured (A-, A+, N, S-, S+): the smoother re-runs the ones that count.
     const ManifoldUkf& hypothesis(int k) const { return hypotheses_[static_cast<std::size_t>(k)]; }
+    // step() in two parts, for a caller that steps the hypotheses itself (the smoother, on two
+    // threads): est[k] is what hypothesis k's step(s) returned, S[k] its lastS() right after.
+    ManifoldUkf& hypothesisToStep(int k) { return hypotheses_[static_cast<std::size_t>(k)]; }
+    const Estimate& combine(const Sample& s, const std::array<const Estimate*, kHypotheses>& est,
+                            const std::array<double, kHypotheses>& S);
     const SelfsenseOptions& options() const { return opt_; }
 
 private:

@@ -1,10 +1,11 @@
 #include "estimators/smoother_estimator.h"
 
+#include <algorithm>
 #include <cmath>
 
-#include "estimators/manifold_smoother.h"
 #include "estimators/offline_run.h"
 #include "estimators/time_gap_guard.h"
+#include "numerics/parallel_for.h"
 
 namespace sma::est {
 
@@ -45,39 +46,91 @@ Sample sampleAt(const EstimationInput& in, std::size_t k) {
 } // namespace
 
 void SmootherEstimator::smoothSegment(const EstimationInput& in, std::size_t a, std::size_t b) {
+    constexpr int K = SelfsenseEstimator::kHypotheses;
     SelfsenseEstimator pass = forward_;
     pass.reset();
-    for (std::size_t k = a; k < b; ++k) out_[k] = pass.step(sampleAt(in, k));
+    // Each hypothesis as it stood at the start of every block: the backward pass re-runs one
+    // block at a time from there, recording its steps, so the records of a block (~1 KB a step)
+    // are all it holds at once (an hour of them was 0.36 GB per hypothesis, and writing them
+    // cost a third of the smoother's time in page faults and cache misses).
+    std::array<std::vector<ManifoldUkf>, K> checkpoints;
+    forwardPass(in, a, b, pass, checkpoints);
     const auto p = pass.probabilities();
-    constexpr int K = SelfsenseEstimator::kHypotheses;
-    std::vector<std::vector<SmoothedStep>> smoothed(K);
-    std::array<double, K> w{};
-    std::array<double, K> floor2{};
-    double wsum = 0;
+    Mixture mix;
+    std::vector<int> smoothed;  // the hypotheses that carry weight
     for (int h = 0; h < K; ++h) {
         if (p[h] < kMinWeight) continue;
-        ManifoldUkf f = pass.hypothesis(h);
-        f.reset();
-        std::vector<ManifoldStepRecord> rec;
-        rec.reserve(b - a);
-        f.setRecorder(&rec);
-        for (std::size_t k = a; k < b; ++k) f.step(sampleAt(in, k));
-        if (rec.size() != b - a) continue;  // cannot happen: one record per step
-        smoothed[h] = smoothManifoldSteps(rec);
-        w[h] = p[h];
-        floor2[h] = f.deltaFloor_mm() * f.deltaFloor_mm();
-        wsum += p[h];
+        mix.w[h] = p[h];
+        mix.floor2[h] = pass.hypothesis(h).deltaFloor_mm() * pass.hypothesis(h).deltaFloor_mm();
+        mix.wsum += p[h];
+        smoothed.push_back(h);
     }
-    if (!(wsum > 0)) return;  // nothing smoothed: the forward estimates stand
+    if (!(mix.wsum > 0)) return;  // nothing smoothed: the forward estimates stand
+    mix.p = p;
+    std::array<ManifoldBackwardPass, K> backward;
+    std::array<std::vector<ManifoldStepRecord>, K> rec;
+    for (int h : smoothed) rec[h].reserve(kBlock);
+    for (std::size_t j = checkpoints[0].size(); j-- > 0;) {
+        const std::size_t k0 = a + j * kBlock, k1 = std::min(b, k0 + kBlock);
+        numerics::parallelFor(threads_, smoothed.size(), [&](std::size_t, std::size_t i) {
+            const int h = smoothed[i];
+            ManifoldUkf& f = checkpoints[h][j];  // used up: it is not needed again
+            rec[h].clear();
+            f.setRecorder(&rec[h]);
+            for (std::size_t k = k0; k < k1; ++k) f.step(sampleAt(in, k));
+            backward[h].smoothBlock(rec[h], mix.smoothed[h]);
+        });
+        mixBlock(mix, k0, k1);
+    }
+}
+
+// selfsense over samples [a, b), its hypotheses stepped a block at a time on threads_ threads
+// (they are independent until their innovations weigh them) and the checkpoints taken.
+void SmootherEstimator::forwardPass(const EstimationInput& in, std::size_t a, std::size_t b, SelfsenseEstimator& pass,
+                                    std::array<std::vector<ManifoldUkf>, SelfsenseEstimator::kHypotheses>& checkpoints) {
+    constexpr int K = SelfsenseEstimator::kHypotheses;
+    std::array<std::vector<Estimate>, K> est;
+    std::array<std::vector<double>, K> S;
+    for (int h = 0; h < K; ++h) {
+        est[h].resize(kBlock);
+        S[h].resize(kBlock);
+    }
+    for (std::size_t k0 = a; k0 < b; k0 += kBlock) {
+        const std::size_t k1 = std::min(b, k0 + kBlock);
+        for (int h = 0; h < K; ++h) checkpoints[h].push_back(pass.hypothesis(h));
+        numerics::parallelFor(threads_, K, [&](std::size_t, std::size_t h) {
+            ManifoldUkf& f = pass.hypothesisToStep(static_cast<int>(h));
+            for (std::size_t k = k0; k < k1; ++k) {
+                est[h][k - k0] = f.step(sampleAt(in, k));
+                S[h][k - k0] = f.lastS();
+            }
+        });
+        for (std::size_t k = k0; k < k1; ++k) {
+            std::array<const Estimate*, K> e{};
+            std::array<double, K> s{};
+            for (int h = 0; h < K; ++h) {
+                e[h] = &est[h][k - k0];
+                s[h] = S[h][k - k0];
+            }
+            out_[k] = pass.combine(sampleAt(in, k), e, s);
+        }
+    }
+}
+
+// The estimates of samples [k0, k1) from the smoothed hypotheses of that block.
+void SmootherEstimator::mixBlock(const Mixture& mix, std::size_t k0, std::size_t k1) {
+    constexpr int K = SelfsenseEstimator::kHypotheses;
     const double bandKs = forward_.options().stiffBandFloor;
-    for (std::size_t k = a; k < b; ++k) {
+    const auto& w = mix.w;
+    const double wsum = mix.wsum;
+    for (std::size_t k = k0; k < k1; ++k) {
         Estimate& e = out_[k];
         if (e.diverged) continue;
         double d = 0, T = 0;
         std::array<double, 5> par{};
         for (int h = 0; h < K; ++h) {
             if (w[h] <= 0) continue;
-            const SmoothedStep& s = smoothed[h][k - a];
+            const SmoothedStep& s = mix.smoothed[h][k - k0];
             d += w[h] / wsum * s.delta_mm;
             T += w[h] / wsum * s.x(0);
             par[0] += w[h] / wsum * std::exp(s.x(1));
@@ -89,8 +142,8 @@ void SmootherEstimator::smoothSegment(const EstimationInput& in, std::size_t a, 
         double var = 0, PT = 0;
         for (int h = 0; h < K; ++h) {
             if (w[h] <= 0) continue;
-            const SmoothedStep& s = smoothed[h][k - a];
-            var += w[h] / wsum * (s.varDelta + kFloorShare2 * floor2[h] + (s.delta_mm - d) * (s.delta_mm - d));
+            const SmoothedStep& s = mix.smoothed[h][k - k0];
+            var += w[h] / wsum * (s.varDelta + kFloorShare2 * mix.floor2[h] + (s.delta_mm - d) * (s.delta_mm - d));
             PT += w[h] / wsum * (s.Pdiag(0) + (s.x(0) - T) * (s.x(0) - T));
         }
         e.delta_mm = d;
@@ -98,7 +151,7 @@ void SmootherEstimator::smoothSegment(const EstimationInput& in, std::size_t a, 
         e.T_C = T;
         e.P_T = PT;
         for (int i = 0; i < 5; ++i) e.params[static_cast<std::size_t>(i)] = par[static_cast<std::size_t>(i)];
-        e.params[5] = p[3] + p[4];
+        e.params[5] = mix.p[3] + mix.p[4];
     }
 }
 

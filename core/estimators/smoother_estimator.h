@@ -5,14 +5,17 @@
 //  1. selfsense runs forward over the record (each stretch between time gaps on its own): its
 //     hypotheses' probabilities at the end are P(hypothesis | all the data) - the hypotheses are
 //     fixed models, so these are the smoothed model probabilities;
-//  2. each hypothesis that carries weight (>= 1e-3) runs again, recording its steps, and the
-//     unscented RTS backward pass (manifold_smoother.h) smooths its state and displacement;
+//  2. each hypothesis that carries weight (>= 1e-3) runs again, block by block from the last
+//     (from checkpoints the forward pass took), recording its steps, and the unscented RTS
+//     backward pass (manifold_smoother.h) smooths its state and displacement;
 //  3. the estimate is the mixture of the smoothed hypotheses with the final probabilities, its
 //     band the mixture's spread plus selfsense's floors (model error, stiffness).
 // prepare() does the work; step() hands the estimates out. Fed samples that were not prepared
 // (a live stream), it is selfsense itself.
+#include <array>
 #include <vector>
 
+#include "estimators/manifold_smoother.h"
 #include "estimators/selfsense_estimator.h"
 
 namespace sma::est {
@@ -26,14 +29,28 @@ public:
     const Estimate& step(const Sample& s) override;
     std::vector<std::string> parameterNames() const override { return forward_.parameterNames(); }
     const kf::FilterDiagnostics& diagnostics() const override { return forward_.diagnostics(); }
+    // Threads of prepare() (default 2: its hypotheses run side by side; the result is the same).
+    void setWorkerThreads(std::size_t n) override { threads_ = n < 1 ? 1 : n; }
 
     // Minimum final probability of a hypothesis the backward pass smooths.
     static constexpr double kMinWeight = 1e-3;
+    // Samples per block of the backward pass (its records: ~1 MB per smoothed hypothesis).
+    static constexpr std::size_t kBlock = 1024;
 
 private:
     // Samples [a, b) of in: one stretch without a time gap.
     void smoothSegment(const EstimationInput& in, std::size_t a, std::size_t b);
+    // The smoothed hypotheses of one block and their final probabilities (w: those smoothed).
+    struct Mixture {
+        std::array<double, SelfsenseEstimator::kHypotheses> p{}, w{}, floor2{};
+        double wsum = 0;
+        std::array<std::vector<SmoothedStep>, SelfsenseEstimator::kHypotheses> smoothed;
+    };
+    void mixBlock(const Mixture& mix, std::size_t k0, std::size_t k1);
+    void forwardPass(const EstimationInput& in, std::size_t a, std::size_t b, SelfsenseEstimator& pass,
+                     std::array<std::vector<ManifoldUkf>, SelfsenseEstimator::kHypotheses>& checkpoints);
 
+    std::size_t threads_ = 2;
     SelfsenseEstimator forward_;  // the live fallback, and the template of every pass
     std::vector<Estimate> out_;
     std::size_t cursor_ = 0;

@@ -3,9 +3,11 @@
 // wire's h is x 0.9 (seed 3; the figures of docs/selfsense-estimator.md come from evaluate).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "estimators/estimator.h"
+#include "estimators/manifold_smoother.h"
 #include "estimators/manifold_ukf.h"
 #include "estimators/offline_run.h"
 #include "estimators/particle_filter.h"
@@ -66,6 +68,57 @@ TEST(ManifoldStepRecord, RecordingLeavesTheFilterAsItWas) {
     ASSERT_EQ(steps.size(), r.in.t.size());
     EXPECT_FALSE(steps.front().linked);
     EXPECT_TRUE(steps.back().linked && steps.back().propagated);
+}
+
+// The backward pass handed the record in blocks, last first (as the smoother does, re-running
+// each block from a checkpoint), gives what it gives over the whole record at once.
+TEST(ManifoldBackwardPass, BlocksGiveTheWholeRecordsResult) {
+    const Rec& r = h09Full();
+    const SmaModel model(loadParams("thesis-table-3.1"), SystemKind::Spring);
+    est::ManifoldUkf f(model, est::EstimatorSettings{});
+    std::vector<est::ManifoldStepRecord> steps;
+    f.setRecorder(&steps);
+    for (std::size_t k = 0; k < r.in.t.size(); ++k) f.step(est::Sample{r.in.t[k], r.in.V[k], r.in.R[k]});
+    const std::vector<est::SmoothedStep> whole = est::smoothManifoldSteps(steps);
+    est::ManifoldBackwardPass pass;
+    std::vector<est::SmoothedStep> part;
+    constexpr std::size_t kBlock = 700;  // not a divisor of the record's length
+    for (std::size_t j = (steps.size() + kBlock - 1) / kBlock; j-- > 0;) {
+        const std::size_t a = j * kBlock, b = std::min(steps.size(), a + kBlock);
+        pass.smoothBlock(std::vector<est::ManifoldStepRecord>(steps.begin() + long(a), steps.begin() + long(b)), part);
+        ASSERT_EQ(part.size(), b - a);
+        for (std::size_t i = a; i < b; ++i) {
+            ASSERT_EQ(part[i - a].delta_mm, whole[i].delta_mm) << "step " << i;
+            ASSERT_EQ(part[i - a].varDelta, whole[i].varDelta) << "step " << i;
+        }
+    }
+    double moved = 0;  // the backward pass did something: the smoothed output is not the filtered one
+    for (std::size_t i = 0; i < steps.size(); ++i) moved = std::max(moved, std::abs(whole[i].delta_mm - steps[i].delta_mm));
+    EXPECT_GT(moved, 1e-4);
+}
+
+// prepare() on two threads gives what it gives on one (the hypotheses are independent until
+// the mixture weighs them, and each runs on one thread at a time).
+TEST(SmootherEstimator, TwoThreadsGiveTheSameEstimates) {
+    Rec r = h09Full();
+    r.in.deltaTrue = &r.truth;
+    const MaterialParams p = loadParams("thesis-table-3.1");
+    auto one = est::makeEstimator("smoother", p, SystemKind::Spring);
+    auto two = est::makeEstimator("smoother", p, SystemKind::Spring);
+    one->setWorkerThreads(1);
+    two->setWorkerThreads(2);
+    std::vector<double> d1, s1;
+    est::runEstimator(*one, r.in, [&](std::size_t, const est::Estimate& e) {
+        d1.push_back(e.delta_mm);
+        s1.push_back(e.delta_sd_mm);
+    });
+    std::size_t n = 0;
+    est::runEstimator(*two, r.in, [&](std::size_t k, const est::Estimate& e) {
+        ASSERT_EQ(e.delta_mm, d1[k]) << "sample " << k;
+        ASSERT_EQ(e.delta_sd_mm, s1[k]) << "sample " << k;
+        ++n;
+    });
+    EXPECT_EQ(n, r.in.t.size());
 }
 
 // The whole record beats the causal filter on a mismatched wire (measured at 100 Hz over the
