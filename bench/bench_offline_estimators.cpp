@@ -13,6 +13,7 @@
 #include "calibration/ann_training.h"
 #include "estimators/estimator.h"
 #include "estimators/offline_run.h"
+#include "estimators/particle_filter.h"
 #include "model/material_params.h"
 #include "sim/simulated_experiment.h"
 #include "waveform/waveform_loader.h"
@@ -25,12 +26,14 @@ namespace {
 
 struct Stream {
     est::EstimationInput in;
-    std::vector<double> laser;
+    std::vector<double> laser, truth;
 };
 
-Stream simulate(const Waveform& w, std::uint64_t seed) {
+Stream simulate(const Waveform& w, std::uint64_t seed, double hScale = 1.0) {
     Stream out;
-    const SmaModel model(loadParams("thesis-table-3.1"), SystemKind::Spring);
+    MaterialParams plant = loadParams("thesis-table-3.1");
+    plant.convection.scale = hScale;
+    const SmaModel model(plant, SystemKind::Spring);
     SimulatedExperimentOptions opt;
     opt.seed = seed;
     runSimulatedExperiment(model, w, opt, [&](const ExperimentRow& r) {
@@ -38,6 +41,7 @@ Stream simulate(const Waveform& w, std::uint64_t seed) {
         out.in.V.push_back(r.V_sma_V);
         out.in.R.push_back(r.R_meas_ohm);
         out.laser.push_back(r.delta_meas_mm);
+        out.truth.push_back(r.delta_true_mm);
     });
     return out;
 }
@@ -118,5 +122,37 @@ void BM_SmootherOneHour(benchmark::State& st) {
     st.counters["seconds"] = benchmark::Counter(seconds, benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_SmootherOneHour)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime()->MeasureProcessCPUTime();
+
+// The particle filter against the exact Bayes estimate (smasense-cli bayes-oracle --waveform
+// thesis-full --seed S [--params the plant]): RMSE against the truth on thesis-full for the
+// particle count of the first argument, on the matched wire (second argument 0) or h x 0.9 (1),
+// noise seed the third; the fourth 1 gives the filter what the oracle knows (R_s and the stiffness:
+// their prior spreads ~0), 0 leaves them unknown as in "pf". "rmse_true_mm" is the figure,
+// "per_step" its CPU cost per sample.
+void BM_ParticleFilterAccuracy(benchmark::State& st) {
+    const double hScale = st.range(1) == 0 ? 1.0 : 0.9;
+    Stream s = simulate(loadWaveform("thesis-full"), static_cast<std::uint64_t>(st.range(2)), hScale);
+    s.in.deltaTrue = &s.truth;
+    MaterialParams set = loadParams("thesis-table-3.1");
+    if (st.range(3) == 1) {
+        set.uncertainty.R_series_sd_ohm = 1e-9;
+        set.uncertainty.stiffness_rel_sd = 1e-9;
+    }
+    const SmaModel model(set, SystemKind::Spring);
+    est::ParticleFilterOptions o;
+    o.particles = static_cast<int>(st.range(0));
+    est::ParticleFilter pf(model, est::EstimatorSettings{}, o);
+    double rmse = 0;
+    for (auto _ : st) {
+        rmse = est::runEstimator(pf, s.in).rmse_true_mm;
+        benchmark::DoNotOptimize(rmse);
+    }
+    st.counters["rmse_true_mm"] = rmse;
+    perStep(st, double(s.in.t.size()));
+}
+BENCHMARK(BM_ParticleFilterAccuracy)
+    ->ArgsProduct({{1024, 2048, 4096}, {0, 1}, {1, 2}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 } // namespace

@@ -58,7 +58,7 @@ AnalysisPanel::AnalysisPanel(QWidget* parent) : QWidget(parent) {
     for (const auto& n : est::offlineEstimatorNames()) {  // the smoother and the particle filter
         auto* c = new QCheckBox(QString::fromStdString(n), this);
         c->setToolTip(n == "smoother" ? tr("RTS smoother of selfsense: every estimate uses the whole record")
-                                      : tr("particle filter over h, Cv, ΔT, Rs and Ks (1024 wires; about 3 ms per sample)"));
+                                      : tr("particle filter over h, Cv, ΔT, Rs and Ks (2048 wires; about 1 ms of CPU per sample)"));
         filters_.push_back(c);
         filterRow->addWidget(c);
     }

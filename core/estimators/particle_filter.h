@@ -21,9 +21,11 @@ namespace sma::est {
 
 struct ParticleFilterOptions {
     // Measured on the constant chain, thesis-full and -partial, matched, h0.9, cv0.9, T+5, seeds
-    // 21-22 (pooled RMSE against the truth): 256 particles 0.030 mm, 512 0.020 mm; seed 1 matched
-    // and h0.9: 1024 0.0087 mm (the Bayes oracle: 0.0059 on matched). The cost is linear in it.
-    int particles = 1024;
+    // 21-22 (pooled RMSE against the truth): 256 particles 0.030 mm, 512 0.020 mm. Against the
+    // Bayes oracle on thesis-full (smasense-bench BM_ParticleFilterAccuracy; matched and h x 0.9,
+    // seeds 1-2, pooled RMSE): 1024 1.50x the oracle's, 2048 1.18x (1.06-1.31x per case), 4096
+    // 1.12x at twice the cost (docs/decisions.md, entry 34). The cost is linear in it.
+    int particles = 2048;
     double substep_s = 5e-3;   // RK4 sub-step of the particles' heat balance (1 ms: the same figures, 3.6x the cost)
     // Liu-West a; 1 = no rejuvenation. A particle's state (T, stress, phase memory) is the history
     // of its own theta, so a jittered theta no longer belongs to it: with a = 0.98 (or 0.9, or T
