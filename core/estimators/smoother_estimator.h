@@ -5,7 +5,7 @@
 //  1. selfsense runs forward over the record (each stretch between time gaps on its own): its
 //     hypotheses' probabilities at the end are P(hypothesis | all the data) - the hypotheses are
 //     fixed models, so these are the smoothed model probabilities;
-//  2. each hypothesis that carries weight (>= 1e-3) runs again, block by block from the last
+//  2. each hypothesis that carries weight (>= 5 %) runs again, block by block from the last
 //     (from checkpoints the forward pass took), recording its steps, and the unscented RTS
 //     backward pass (manifold_smoother.h) smooths its state and displacement;
 //  3. the estimate is the mixture of the smoothed hypotheses with the final probabilities, its
@@ -32,8 +32,12 @@ public:
     // Threads of prepare() (default 2: its hypotheses run side by side; the result is the same).
     void setWorkerThreads(std::size_t n) override { threads_ = n < 1 ? 1 : n; }
 
-    // Minimum final probability of a hypothesis the backward pass smooths.
-    static constexpr double kMinWeight = 1e-3;
+    // Minimum final probability of a hypothesis the backward pass smooths; the others leave the
+    // mixture. At 1e-3 an hour of a matched wire re-ran N, S- and S+ (0.98 / 0.01 / 0.01): 9.8 s
+    // CPU; at 0.05 only N, 6.6 s. Evaluate, seeds 21-22, pooled RMSE and truth inside +-1 / 2 sd:
+    // constant chain 0.0037, 0.817 / 0.961 either way; rig 0.0127 both, 0.768 / 0.912 -> 0.760 /
+    // 0.911 (docs/decisions.md, entry 35).
+    static constexpr double kMinWeight = 0.05;
     // Samples per block of the backward pass (its records: ~1 MB per smoothed hypothesis).
     static constexpr std::size_t kBlock = 1024;
 
