@@ -33,6 +33,7 @@ public:
     const Estimate& step(const Sample& s) override;
     // The smoother handles the gaps of the whole record itself (its segments).
     void prepare(const EstimationInput& in) override { inner_->prepare(in); }
+    void setWorkerThreads(std::size_t n) override { inner_->setWorkerThreads(n); }
     std::vector<std::string> parameterNames() const override { return inner_->parameterNames(); }
     const kf::FilterDiagnostics& diagnostics() const override { return inner_->diagnostics(); }
 
