@@ -286,6 +286,7 @@ void scoreRun(const Matrix& mx, const est::EstimatorSettings& settings, Run& r) 
         std::vector<std::vector<double>> series;  // per filter: delta, sd, zone (only with --save-runs)
         for (const auto& f : mx.filters) {
             auto e = est::makeEstimator(f, mx.setup.filterSet, mx.setup.system, settings);
+            e->setWorkerThreads(1);  // the runs themselves are spread over --threads
             std::function<void(size_t, const est::Estimate&)> keep;
             if (!mx.saveDir.empty()) {
                 series.emplace_back(3 * in.t.size(), NAN);

@@ -74,6 +74,9 @@ public:
     // that uses every sample for each estimate (the "smoother") computes them here, and step()
     // then hands them out in order. The causal filters need nothing.
     virtual void prepare(const EstimationInput&) {}
+    // Threads prepare() may use (the smoother's; a batch that runs several records side by side
+    // sets 1). Causal filters use one whatever this says.
+    virtual void setWorkerThreads(std::size_t) {}
     virtual const Estimate& step(const Sample& s) = 0;
     virtual std::vector<std::string> parameterNames() const { return {}; }
     // Last diagnostics (recoveries, divergence) of the Kalman machinery.
@@ -87,7 +90,7 @@ protected:
 std::vector<std::string> estimatorNames();
 // The estimators over a whole record, for offline analysis: "smoother" (the RTS smoother of
 // selfsense; live it is selfsense) and "pf" (a particle filter over the same unknowns; causal,
-// but ~3 ms per sample).
+// but ~0.75 ms of CPU per sample).
 std::vector<std::string> offlineEstimatorNames();
 // makeEstimator also takes "ann:<net.json>": a network trained by `calibrate ann` (thesis 6.3).
 inline constexpr const char* kAnnPrefix = "ann:";
