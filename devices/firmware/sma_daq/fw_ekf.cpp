@@ -1,6 +1,5 @@
 #include "fw_ekf.h"
 
-#include <avr/pgmspace.h>
 #include <math.h>
 
 #include "fw_params.h"
@@ -44,15 +43,16 @@ struct Linear {
     float Aa[2][2], Ab[2][2];  // d a / d [T, sigma], d b / d [T, sigma]
 };
 
-__attribute__((noinline)) void linearize(Linear* L, float T, float S, const FwSegment& seg, const Aug& aug) {
-    L->T0 = T;
-    L->S0 = S;
+// At the wire's committed point, from its cached FwKin.
+__attribute__((noinline)) void linearize(Linear* L, const FwWire& w, const Aug& aug) {
+    L->T0 = w.T;
+    L->S0 = w.sigma;
     FwRatesAB f[3];
-    fwRatesAB3(T, S, kStepT, kStepSigma, seg, adjustAt(aug, T), adjustAt(aug, T + kStepT), f);
+    fwRatesAB3(w, kStepT, kStepSigma, adjustAt(aug, w.T), adjustAt(aug, w.T + kStepT), f);
     L->f0 = f[0];
     const FwRatesAB& fT = f[1];
     const FwRatesAB& fS = f[2];
-    const float iT = 1.0f / kStepT, iS = 1.0f / kStepSigma;
+    const float iT = 1.0f / kStepT, iS = 1.0f / kStepSigma;  // constants: no divide
     L->Aa[0][0] = (fT.aT - L->f0.aT) * iT;
     L->Aa[1][0] = (fT.aS - L->f0.aS) * iT;
     L->Aa[0][1] = (fS.aT - L->f0.aT) * iS;
@@ -63,41 +63,28 @@ __attribute__((noinline)) void linearize(Linear* L, float T, float S, const FwSe
     L->Ab[1][1] = (fS.bS - L->f0.bS) * iS;
 }
 
-// One step of (T, sigma) over h on the linearised rates with the voltage linear from va to vb:
+// One step of (T, sigma) over h on the linearised rates with the voltage va + s t:
 // w' = c(t) + A w, w = x - x0, c(t) = a0 + b0 V(t)^2 (a quadratic in t), A = Aa + Ab va^2. Its Taylor
-// polynomial to h^6: w(h) = w(0) + sum h^k/k! d_k, d1 = c0 + A w(0), d2 = c1 + A d1, d3 = 2 c2 + A d2,
-// d_k = A d_(k-1).
-// This is what the host's Dormand-Prince step (3.6.1.2, numerics/runge_kutta.h) computes for
-// these rates up to its own O(h^6) error: the six stages of the DP step cost 6 rate evaluations,
-// the polynomial 5 products of a 2x2 matrix with a vector. Keeping A at va instead of following
-// V(t)^2 through the step changes w by h^2 |Ab| d(V^2) |w|, below 1e-7 C at 100 Hz.
-__attribute__((noinline)) void taylorStep(float* y, const Linear& L, float h, float va, float vb) {
-    const float s = (vb - va) / h, va2 = va * va;
-    const float A[2][2] = {{L.Aa[0][0] + L.Ab[0][0] * va2, L.Aa[0][1] + L.Ab[0][1] * va2},
-                           {L.Aa[1][0] + L.Ab[1][0] * va2, L.Aa[1][1] + L.Ab[1][1] * va2}};
+// polynomial to h^3: w(h) = w(0) + h d1 + h^2/2 d2 + h^3/6 d3, d1 = c0 + A w(0), d2 = c1 + A d1,
+// d3 = 2 c2 + A d2. The host's Dormand-Prince step (3.6.1.2, numerics/runge_kutta.h) computes the
+// same polynomial to h^5; the terms left out are (h |A|)^4 / 24 of the step's change, |h A| < 0.1
+// at 100 Hz: below 1e-5 of a step's 0.1-0.5 C, under float's resolution of T. Keeping A at va
+// instead of following V(t)^2 through the step changes w by h^2 |Ab| d(V^2) |w|, below 1e-7 C.
+__attribute__((noinline)) void taylorStep(float* y, const Linear& L, float h, float va, float s) {
+    const float va2 = va * va;
+    const float A00 = L.Aa[0][0] + L.Ab[0][0] * va2, A01 = L.Aa[0][1] + L.Ab[0][1] * va2;
+    const float A10 = L.Aa[1][0] + L.Ab[1][0] * va2, A11 = L.Aa[1][1] + L.Ab[1][1] * va2;
     const float c1f = 2.0f * va * s, c2f = 2.0f * s * s;  // d(V^2)/dt and d2(V^2)/dt2
     const float w0T = y[0] - L.T0, w0S = y[1] - L.S0;
-    float dT = L.f0.aT + L.f0.bT * va2 + A[0][0] * w0T + A[0][1] * w0S;  // d1
-    float dS = L.f0.aS + L.f0.bS * va2 + A[1][0] * w0T + A[1][1] * w0S;
-    float wT = h * dT, wS = h * dS;
-    float hk = h;  // h^k / k!
-    for (uint8_t k = 2; k <= 6; ++k) {
-        float nT = A[0][0] * dT + A[0][1] * dS, nS = A[1][0] * dT + A[1][1] * dS;
-        if (k == 2) {
-            nT += L.f0.bT * c1f;
-            nS += L.f0.bS * c1f;
-        } else if (k == 3) {
-            nT += L.f0.bT * c2f;
-            nS += L.f0.bS * c2f;
-        }
-        dT = nT;
-        dS = nS;
-        hk *= h / k;
-        wT += hk * dT;
-        wS += hk * dS;
-    }
-    y[0] += wT;
-    y[1] += wS;
+    const float d1T = L.f0.aT + L.f0.bT * va2 + A00 * w0T + A01 * w0S;
+    const float d1S = L.f0.aS + L.f0.bS * va2 + A10 * w0T + A11 * w0S;
+    const float d2T = L.f0.bT * c1f + A00 * d1T + A01 * d1S;
+    const float d2S = L.f0.bS * c1f + A10 * d1T + A11 * d1S;
+    const float d3T = L.f0.bT * c2f + A00 * d2T + A01 * d2S;
+    const float d3S = L.f0.bS * c2f + A10 * d2T + A11 * d2S;
+    const float h2 = 0.5f * h, h3 = h * (1.0f / 3.0f);  // Horner: h (d1 + h/2 (d2 + h/3 d3))
+    y[0] += h * (d1T + h2 * (d2T + h3 * d3T));
+    y[1] += h * (d1S + h2 * (d2S + h3 * d3S));
 }
 
 // The mean over dt in substeps (ThesisFilterModel::propagate): later substeps re-classify a copy
@@ -107,66 +94,66 @@ __attribute__((noinline)) void taylorStep(float* y, const Linear& L, float h, fl
 // the segment the prior belongs to.
 __attribute__((noinline)) void propagate(const FwEkf* e, float* y, const Linear& L0, float dt, float V0, float V1,
                                          FwSegment* segOut) {
+    const float s = (V1 - V0) / dt;  // dV/dt, the voltage linear between the samples
+    const float q = dt * (1.0f / FW_MAX_STEP_S) - 0.05f;
+    if (q <= 1.0f) {  // one substep: the usual 100 Hz interval, nothing to copy
+        taylorStep(y, L0, dt, V0, s);
+        *segOut = e->wire.seg;
+        return;
+    }
     uint8_t n = 1;
-    const float q = dt / FW_MAX_STEP_S - 0.05f;
-    while (n < kMaxSubsteps && (float)n < q) ++n;  // ceil(dt / 0.01 - 0.05), at least 1
+    while (n < kMaxSubsteps && (float)n < q) ++n;  // ceil(dt / 0.01 - 0.05)
     const float h = dt / n;
     const Aug aug = {e->form == FW_EKF_AUG, e->x[2], e->x[3]};
     FwWire w = e->wire;
     Linear L = L0;
-    for (uint8_t i = 0; i < n; ++i) {
-        const float va = V0 + (V1 - V0) * ((float)i / n);
-        const float vb = V0 + (V1 - V0) * ((float)(i + 1) / n);
+    float va = V0;
+    for (uint8_t i = 0; i < n; ++i, va += s * h) {
         if (i > 0) {
             const uint8_t zone = w.seg.status;
             fwCommit(&w, y[0], y[1], va, adjustAt(aug, y[0]));
-            if (w.seg.status != zone) linearize(&L, y[0], y[1], w.seg, aug);
+            if (w.seg.status != zone) linearize(&L, w, aug);
         }
-        taylorStep(y, L, h, va, vb);
+        taylorStep(y, L, h, va, s);
     }
     *segOut = w.seg;
 }
 
-__attribute__((noinline)) void symmetrize(FwEkf* e) {
-    for (uint8_t i = 0; i < e->n; ++i)
-        for (uint8_t j = i + 1; j < e->n; ++j) e->P[i][j] = e->P[j][i] = 0.5f * (e->P[i][j] + e->P[j][i]);
-}
-
-// (a): J = R_DP(A dt), the DP stability polynomial I + Z + Z^2/2 + ... + Z^5/120 + Z^6/600 of
-// Z = A dt (ThesisEkfExplicit::predict), by Cayley-Hamilton: Z^k = p_k Z + q_k I with
-// p_{k+1} = tr p_k + q_k, q_{k+1} = -det p_k. Then P- = J P J^T + q I.
+// (a): J = I + Z + Z^2/2 + Z^3/6 of Z = A dt, the DP stability polynomial (ThesisEkfExplicit::predict)
+// to the order of the mean's step (the Z^4/24 left out is < 5e-6 of J at |Z| < 0.1), by
+// Cayley-Hamilton: Z^2 = tr Z - det I, so J = alpha I + beta Z with
+// alpha = 1 - det/2 - tr det/6, beta = 1 + tr/2 + (tr^2 - det)/6. Then P- = J P J^T + q I.
 __attribute__((noinline)) void covarianceExplicit(FwEkf* e, const float A[2][2], float dt) {
-    const float Z[2][2] = {{A[0][0] * dt, A[0][1] * dt}, {A[1][0] * dt, A[1][1] * dt}};
-    const float tr = Z[0][0] + Z[1][1], det = Z[0][0] * Z[1][1] - Z[0][1] * Z[1][0];
-    static const float c[7] PROGMEM = {1.0f, 1.0f, 1.0f / 2, 1.0f / 6, 1.0f / 24, 1.0f / 120, 1.0f / 600};
-    float p = 1.0f, q = 0.0f, alpha = 1.0f, beta = 1.0f;  // k = 0 and k = 1 terms
-    for (uint8_t k = 2; k <= 6; ++k) {
-        const float pn = tr * p + q;
-        q = -det * p;
-        p = pn;
-        const float ck = pgm_read_float(&c[k]);
-        alpha += ck * q;
-        beta += ck * p;
-    }
-    const float J[2][2] = {{alpha + beta * Z[0][0], beta * Z[0][1]}, {beta * Z[1][0], alpha + beta * Z[1][1]}};
-    float JP[2][2], P2[2][2];
-    for (uint8_t i = 0; i < 2; ++i)
-        for (uint8_t j = 0; j < 2; ++j) JP[i][j] = J[i][0] * e->P[0][j] + J[i][1] * e->P[1][j];
-    for (uint8_t i = 0; i < 2; ++i)
-        for (uint8_t j = 0; j <= i; ++j) P2[i][j] = JP[i][0] * J[j][0] + JP[i][1] * J[j][1] + (i == j ? FW_Q : 0.0f);
-    e->P[0][0] = P2[0][0];
-    e->P[1][1] = P2[1][1];
-    e->P[0][1] = e->P[1][0] = P2[1][0];
+    const float Z00 = A[0][0] * dt, Z01 = A[0][1] * dt, Z10 = A[1][0] * dt, Z11 = A[1][1] * dt;
+    const float tr = Z00 + Z11, det = Z00 * Z11 - Z01 * Z10;
+    const float alpha = 1.0f - det * (0.5f + tr * (1.0f / 6.0f));
+    const float beta = 1.0f + tr * 0.5f + (tr * tr - det) * (1.0f / 6.0f);
+    const float J00 = alpha + beta * Z00, J01 = beta * Z01, J10 = beta * Z10, J11 = alpha + beta * Z11;
+    const float p00 = e->P[0][0], p01 = e->P[0][1], p11 = e->P[1][1];
+    const float a00 = J00 * p00 + J01 * p01, a01 = J00 * p01 + J01 * p11;  // J P, P symmetric
+    const float a10 = J10 * p00 + J11 * p01, a11 = J10 * p01 + J11 * p11;
+    e->P[0][0] = a00 * J00 + a01 * J01 + FW_Q;
+    e->P[1][0] = e->P[0][1] = a10 * J00 + a11 * J01;
+    e->P[1][1] = a10 * J10 + a11 * J11 + FW_Q;
 }
 
 // (b): J = [B C; 0 I] with B = I + M1 + M1^2/2, C = M2 + M1 M2/2 (M = A dt, 6.30; rows 3-4 of A
 // are zero), P- = J P J^T + q dt^2 Lambda Lambda^T (6.29, 6.31, 6.42).
 __attribute__((noinline)) void covarianceAug(FwEkf* e, const float A[2][4], const float lambda[2], float dt) {
-    float M[2][4], J[2][4];
-    for (uint8_t i = 0; i < 2; ++i)
-        for (uint8_t j = 0; j < 4; ++j) M[i][j] = A[i][j] * dt;
-    for (uint8_t i = 0; i < 2; ++i)
-        for (uint8_t j = 0; j < 4; ++j) J[i][j] = (i == j ? 1.0f : 0.0f) + M[i][j] + 0.5f * (M[i][0] * M[0][j] + M[i][1] * M[1][j]);
+    // B = I + M1 + M1^2/2 written out (M1^2 by its four products), C = (I + M1/2) M2.
+    const float m00 = A[0][0] * dt, m01 = A[0][1] * dt, m10 = A[1][0] * dt, m11 = A[1][1] * dt;
+    const float pr = 0.5f * m01 * m10, ht = 1.0f + 0.5f * (m00 + m11);
+    const float n00 = 1.0f + 0.5f * m00, n11 = 1.0f + 0.5f * m11;
+    float J[2][4];
+    J[0][0] = 1.0f + m00 * n00 + pr;
+    J[0][1] = m01 * ht;
+    J[1][0] = m10 * ht;
+    J[1][1] = 1.0f + m11 * n11 + pr;
+    for (uint8_t j = 2; j < 4; ++j) {
+        const float a0 = A[0][j] * dt, a1 = A[1][j] * dt;
+        J[0][j] = n00 * a0 + 0.5f * m01 * a1;
+        J[1][j] = 0.5f * m10 * a0 + n11 * a1;
+    }
     float JP[2][4];  // top rows of J P
     for (uint8_t i = 0; i < 2; ++i)
         for (uint8_t j = 0; j < 4; ++j) {
@@ -174,21 +161,22 @@ __attribute__((noinline)) void covarianceAug(FwEkf* e, const float A[2][4], cons
             for (uint8_t k = 0; k < 4; ++k) s += J[i][k] * e->P[k][j];
             JP[i][j] = s;
         }
-    float top[2][2];
-    for (uint8_t i = 0; i < 2; ++i)
-        for (uint8_t j = 0; j < 2; ++j) {
+    float top[3];  // (J P J^T) 00, 10, 11: the top-left block, symmetric
+    for (uint8_t i = 0, n = 0; i < 2; ++i)
+        for (uint8_t j = 0; j <= i; ++j, ++n) {
             float s = 0;
             for (uint8_t k = 0; k < 4; ++k) s += JP[i][k] * J[j][k];
-            top[i][j] = s;
+            top[n] = s;
         }
     const float qd = FW_Q * dt * dt;
-    for (uint8_t i = 0; i < 2; ++i) {
-        for (uint8_t j = 0; j < 2; ++j) e->P[i][j] = top[i][j];
+    e->P[0][0] = top[0];
+    e->P[0][1] = e->P[1][0] = top[1];
+    e->P[1][1] = top[2];
+    for (uint8_t i = 0; i < 2; ++i)
         for (uint8_t j = 2; j < 4; ++j) e->P[i][j] = e->P[j][i] = JP[i][j];  // (J P J^T)_{i,j>=2} = (J P)_{ij}
-    }
     e->P[0][0] += qd * lambda[0] * lambda[0];
     e->P[0][1] += qd * lambda[0] * lambda[1];
-    e->P[1][0] += qd * lambda[0] * lambda[1];
+    e->P[1][0] = e->P[0][1];
     e->P[1][1] += qd * (lambda[1] * lambda[1] + 1.0f);
     e->P[2][2] += qd;
     e->P[3][3] += qd;
@@ -198,7 +186,7 @@ __attribute__((noinline)) bool predict(FwEkf* e, float dt, float V0, float V1) {
     const bool aug = e->form == FW_EKF_AUG;
     const Aug a = {aug, e->x[2], e->x[3]};
     Linear L;
-    linearize(&L, e->x[0], e->x[1], e->wire.seg, a);
+    linearize(&L, e->wire, a);  // e->x is the wire's committed point
     const float V2 = V0 * V0;
     // A = df/dx at the posterior and V0 (3.51-3.52; 6.41).
     const float A[2][2] = {{L.Aa[0][0] + L.Ab[0][0] * V2, L.Aa[0][1] + L.Ab[0][1] * V2},
@@ -221,12 +209,13 @@ __attribute__((noinline)) bool predict(FwEkf* e, float dt, float V0, float V1) {
     }
     e->x[0] = y[0];
     e->x[1] = y[1];
-    e->wire.seg = segPrior;
-    symmetrize(e);
+    e->wire.seg = segPrior;  // the updates above write P symmetric
     return isfinite(y[0]) && isfinite(y[1]);
 }
 
-// Scalar measurement update (3.8-3.10). (a): Joseph form; (b): P - b b^T / S, b = P H^T.
+// Scalar measurement update (3.8-3.10): K = P H^T / S and P+ = P - K (P H^T)^T, the Joseph form
+// (I - K H) P (I - K H)^T + K r K^T of the host's forms written out for the optimal gain (they are
+// equal for it; this is 3 products for the 2-state form instead of 24), on the lower triangle.
 __attribute__((noinline)) bool correct(FwEkf* e, float z) {
     if (!isfinite(z)) return true;  // no measurement: prediction only
     float H0, H1;
@@ -235,24 +224,11 @@ __attribute__((noinline)) bool correct(FwEkf* e, float z) {
     for (uint8_t i = 0; i < e->n; ++i) b[i] = e->P[i][0] * H0 + e->P[i][1] * H1;
     const float S = H0 * b[0] + H1 * b[1] + FW_R;
     if (!(S > 0.0f) || !isfinite(S)) return false;
-    const float innov = z - zPred;
-    float K[4];
+    const float invS = 1.0f / S, innov = z - zPred;
     for (uint8_t i = 0; i < e->n; ++i) {
-        K[i] = b[i] / S;
-        e->x[i] += K[i] * innov;
-    }
-    if (e->n == 2) {
-        const float A[2][2] = {{1.0f - K[0] * H0, -K[0] * H1}, {-K[1] * H0, 1.0f - K[1] * H1}};
-        float AP[2][2], P2[2][2];
-        for (uint8_t i = 0; i < 2; ++i)
-            for (uint8_t j = 0; j < 2; ++j) AP[i][j] = A[i][0] * e->P[0][j] + A[i][1] * e->P[1][j];
-        for (uint8_t i = 0; i < 2; ++i)
-            for (uint8_t j = 0; j < 2; ++j) P2[i][j] = AP[i][0] * A[j][0] + AP[i][1] * A[j][1] + FW_R * K[i] * K[j];
-        for (uint8_t i = 0; i < 2; ++i)
-            for (uint8_t j = 0; j < 2; ++j) e->P[i][j] = P2[i][j];
-    } else {
-        for (uint8_t i = 0; i < 4; ++i)
-            for (uint8_t j = 0; j <= i; ++j) e->P[i][j] = e->P[j][i] = e->P[i][j] - b[i] * b[j] / S;
+        const float K = b[i] * invS;
+        e->x[i] += K * innov;
+        for (uint8_t j = 0; j <= i; ++j) e->P[i][j] = e->P[j][i] = e->P[i][j] - K * b[j];
     }
     for (uint8_t i = 0; i < e->n; ++i)
         if (!(e->P[i][i] > 0.0f) || !isfinite(e->x[i])) return false;

@@ -10,14 +10,17 @@ const float kMinWidth = 1e-6f;  // core's 1e-9 C, at float's resolution of theta
 const float kInvCM = 1.0f / FW_CM;
 const float kInvCA = 1.0f / FW_CA;
 const float kInvDetwin = 1.0f / (FW_SIGMA_F - FW_SIGMA_S);
+// The mixture rules (2.3, 2.40, 3.43) and h(T) As (2.39, 2.41) as c0 + c1 x with their constant
+// products taken once here: every float operation costs ~200 cycles on the AVR.
+const float kDD = FW_DM - FW_DA;
+const float kRhoAL = FW_RHOA * FW_LU_OVER_A, kRhoDL = (FW_RHOM - FW_RHOA) * FW_LU_OVER_A;
+const float kCap0 = FW_VM * FW_CVA * FW_CV_SCALE, kCap1 = FW_VM * (FW_CVM - FW_CVA) * FW_CV_SCALE;
+const float kVmLambda = FW_VM * FW_LAMBDA;
+const float kH0A = FW_H0 * FW_ASURF, kH1A = FW_H1 * FW_ASURF;
 
 inline float clamp01(float z) { return z < 0.0f ? 0.0f : (z > 1.0f ? 1.0f : z); }
 
-// The transcendental part of the closed forms at a point: Z of the segment's zone (unclamped),
-// cos and sin of pi Z clamped to [0, 1], and xi'(sigma) (forward only).
-struct Kin {
-    float Z, c, s, xiP;
-};
+typedef FwKin Kin;
 
 // xi'(sigma): the centred tanh of slip 3 written as the logistic 1 / (1 + e^u) (phase_kinetics.cpp).
 inline float xiPrimeOf(float sigma) {
@@ -112,13 +115,19 @@ void fractionsOf(const FwSegment& seg, const Kin& k, FwFractions* f) {
 }
 
 inline float strain(float sigma) { return FW_EPS_AT_0 + FW_EPS_SLOPE * sigma; }  // 3.21
-inline float rho(float xi) { return FW_RHOM * xi + FW_RHOA * (1.0f - xi); }  // 3.43
-inline float hConv(float T) { return FW_H0 + FW_H1 * T * T; }  // 2.41
+// R_w = rho(xi) Lu (1 + eps) / A (3.43, 3.50)
+inline float wireR(float xi, float eps) { return (kRhoAL + kRhoDL * xi) * (1.0f + eps); }
+// h(T) As (T - T_amb), the convective loss at h scale 1 (2.39, 2.41)
+inline float loss(float T) { return (kH0A + kH1A * T * T) * (T - FW_T_AMB); }
+// The Joule power per V^2: R_w / (R_w + R_s)^2 (2.39); the set's R_s is a build-time constant.
+inline float joulePerV2(float Rw) {
+    if (FW_R_SERIES == 0.0f) return 1.0f / Rw;
+    const float Rt = Rw + FW_R_SERIES;
+    return Rw / (Rt * Rt);
+}
 
 float netPower(float T, float Rw, float V, const FwAdjust& a) {
-    const float Rt = Rw + FW_R_SERIES;
-    const float joule = V * V * Rw / (Rt * Rt);
-    return joule - a.hScale * hConv(T) * FW_ASURF * (T - FW_T_AMB);  // 2.39
+    return V * V * joulePerV2(Rw) - a.hScale * loss(T);  // 2.39
 }
 
 uint8_t classify(float T, float sigma, float P) {
@@ -164,6 +173,8 @@ void fwInitialWire(FwWire* w) {
     w->xi = FW_XI0;
     w->xiS = FW_XIS0;
     startSegment(&w->seg, FW_PASSIVE, w->T, w->sigma, w->xi, w->xiS);
+    const Kin k = {0.0f, 1.0f, 0.0f, 0.0f};
+    w->kin = k;
 }
 
 void fwFractions(const FwSegment& seg, float T, float sigma, FwFractions* f) {
@@ -182,22 +193,32 @@ FwRatesAB fwRatesAB(float T, float sigma, const FwSegment& seg, const FwAdjust& 
     return ratesFrom(f, T, sigma, a);
 }
 
-void fwRatesAB3(float T, float sigma, float dT, float dSigma, const FwSegment& seg, const FwAdjust& a0,
-                const FwAdjust& aT, FwRatesAB out[3]) {
-    Kin k0 = {0.0f, 1.0f, 0.0f, 0.0f}, kT = k0, kS = k0;
-    if (seg.status != FW_PASSIVE) {
-        kinAt(seg, T, sigma, &k0);
-        const bool fwd = seg.status == FW_FORWARD;
-        const float w = seg.invWidth == 0.0f ? 0.0f : seg.invWidth;
-        kinShift(k0, (fwd ? -dT : dT) * w, 1.0f, &kT);
-        // e^u of xi' at sigma + dSigma: the factor exp(-4 pi dSigma / (sigma_f - sigma_s)).
-        static float E = 0.0f;
-        if (E == 0.0f) E = expf(-4.0f * kPi * dSigma * kInvDetwin);
-        kinShift(k0, (fwd ? dSigma * kInvCM : -dSigma * kInvCA) * w, fwd ? E : 1.0f, &kS);
-    }
+void fwRatesAB3(const FwWire& w, float dT, float dSigma, const FwAdjust& a0, const FwAdjust& aT, FwRatesAB out[3]) {
+    const FwSegment& seg = w.seg;
+    const float T = w.T, sigma = w.sigma;
     FwFractions f;
-    fractionsOf(seg, k0, &f);
+    fractionsOf(seg, w.kin, &f);
     out[0] = ratesFrom(f, T, sigma, a0);
+    if (seg.status == FW_PASSIVE) {
+        // Frozen fractions (2.31-2.34), psi = 0: F5 = Theta / (1 - D deps/dsigma) and the capacity
+        // do not move; T enters only the loss, sigma only R_w through the strain.
+        out[1] = out[0];
+        out[1].lossPerH = loss(T + dT);
+        out[1].aT = -aT.hScale * out[1].lossPerH * out[0].invCap;
+        out[1].aS = out[0].F5 * out[1].aT;
+        out[2] = out[0];
+        out[2].bT = joulePerV2(wireR(f.xi, strain(sigma + dSigma))) * out[0].invCap;
+        out[2].bS = out[0].F5 * out[2].bT;
+        return;
+    }
+    Kin kT, kS;
+    const bool fwd = seg.status == FW_FORWARD;
+    const float iw = seg.invWidth;
+    kinShift(w.kin, (fwd ? -dT : dT) * iw, 1.0f, &kT);
+    // e^u of xi' at sigma + dSigma: the factor exp(-4 pi dSigma / (sigma_f - sigma_s)).
+    static float E = 0.0f;
+    if (E == 0.0f) E = expf(-4.0f * kPi * dSigma * kInvDetwin);
+    kinShift(w.kin, (fwd ? dSigma * kInvCM : -dSigma * kInvCA) * iw, fwd ? E : 1.0f, &kS);
     fractionsOf(seg, kT, &f);
     out[1] = ratesFrom(f, T + dT, sigma, aT);
     fractionsOf(seg, kS, &f);
@@ -207,24 +228,28 @@ void fwRatesAB3(float T, float sigma, float dT, float dSigma, const FwSegment& s
 namespace {
 FwRatesAB ratesFrom(const FwFractions& f, float T, float sigma, const FwAdjust& a) {
     const float eps = strain(sigma);
-    const float D = FW_DM * f.xi + FW_DA * (1.0f - f.xi);  // 2.3
-    const float g = (eps - FW_EPS_L * f.xiS) * (FW_DM - FW_DA);
-    const float Xa = 1.0f - g * f.psi1 + FW_EPS_L * D * f.psi3;  // B.7
-    const float Ya = g * f.psi2 - FW_EPS_L * D * f.psi4 + FW_THETA;
-    float den = Xa - D * FW_EPS_SLOPE;  // B.13 (slip 6)
-    if (fabsf(den) < 1e-12f) den = den < 0.0f ? -1e-12f : 1e-12f;
+    const float D = FW_DA + kDD * f.xi;  // 2.3
     FwRatesAB r;
-    r.F5 = Ya / den;
-    const float Rw = rho(f.xi) * FW_LU_OVER_A * (1.0f + eps);
-    const float Rt = Rw + FW_R_SERIES;
-    r.VmCv = FW_VM * (FW_CVM * f.xi + FW_CVA * (1.0f - f.xi)) * FW_CV_SCALE;  // 2.40
-    float cap = r.VmCv * a.cvScale - FW_VM * FW_LAMBDA * (f.psi2 + f.psi1 * r.F5);  // B.27 (slip 8), 6.34
-    const float capFloor = 1e-3f * r.VmCv * a.cvScale;
-    if (cap < capFloor) cap = capFloor;
+    float cap = (kCap0 + kCap1 * f.xi) * a.cvScale;  // 2.40, 6.34
+    if (f.psi1 == 0.0f && f.psi2 == 0.0f && f.psi3 == 0.0f && f.psi4 == 0.0f) {
+        r.F5 = FW_THETA / (1.0f - D * FW_EPS_SLOPE);  // B.7, B.13 with the fractions frozen
+    } else {
+        const float g = (eps - FW_EPS_L * f.xiS) * kDD;
+        const float eD = FW_EPS_L * D;
+        const float Xa = 1.0f - g * f.psi1 + eD * f.psi3;  // B.7
+        const float Ya = g * f.psi2 - eD * f.psi4 + FW_THETA;
+        float den = Xa - D * FW_EPS_SLOPE;  // B.13 (slip 6)
+        if (fabsf(den) < 1e-12f) den = den < 0.0f ? -1e-12f : 1e-12f;
+        r.F5 = Ya / den;
+        const float capFloor = 1e-3f * cap;
+        cap -= kVmLambda * (f.psi2 + f.psi1 * r.F5);  // B.27 (slip 8)
+        if (cap < capFloor) cap = capFloor;
+    }
+    r.VmCv = kCap0 + kCap1 * f.xi;
     r.invCap = 1.0f / cap;
-    r.lossPerH = hConv(T) * FW_ASURF * (T - FW_T_AMB);  // 2.39
+    r.lossPerH = loss(T);  // 2.39
     r.aT = -a.hScale * r.lossPerH * r.invCap;
-    r.bT = Rw / (Rt * Rt) * r.invCap;
+    r.bT = joulePerV2(wireR(f.xi, eps)) * r.invCap;
     r.aS = r.F5 * r.aT;
     r.bS = r.F5 * r.bT;
     return r;
@@ -234,25 +259,39 @@ FwRatesAB ratesFrom(const FwFractions& f, float T, float sigma, const FwAdjust& 
 float fwMeasurement(float T, float sigma, const FwSegment& seg, float* dRdT, float* dRdSigma) {
     FwFractions f;
     fwFractions(seg, T, sigma, &f);
-    const float len = FW_LU_OVER_A * (1.0f + strain(sigma));
-    const float r = rho(f.xi);
+    const float len = 1.0f + strain(sigma);
+    const float rL = kRhoAL + kRhoDL * f.xi;  // rho(xi) Lu / A
     // H (3.53-3.54) from the closed forms: R = rho(xi) Lu (1 + eps) / A, xi(T, sigma).
-    *dRdT = (FW_RHOM - FW_RHOA) * f.psi2 * len;
-    *dRdSigma = (FW_RHOM - FW_RHOA) * f.psi1 * len + r * FW_LU_OVER_A * FW_EPS_SLOPE;
-    return r * len + FW_R_SERIES;
+    const float dRdXi = kRhoDL * len;
+    *dRdT = dRdXi * f.psi2;
+    *dRdSigma = dRdXi * f.psi1 + rL * FW_EPS_SLOPE;
+    return rL * len + FW_R_SERIES;
 }
 
 void fwCommit(FwWire* w, float T, float sigma, float V, const FwAdjust& a) {
     w->T = T;
     w->sigma = sigma;
+    Kin k = {0.0f, 1.0f, 0.0f, 0.0f};
+    if (w->seg.status != FW_PASSIVE) kinAt(w->seg, T, sigma, &k);
     FwFractions f;
-    fwFractions(w->seg, T, sigma, &f);
+    fractionsOf(w->seg, k, &f);
     w->xi = f.xi;
     w->xiS = f.xiS;
-    const float Rw = rho(w->xi) * FW_LU_OVER_A * (1.0f + strain(sigma));
+    const float Rw = wireR(w->xi, strain(sigma));
     const uint8_t next = classify(T, sigma, netPower(T, Rw, V, a));
     // 2.7.2 (c), 6.2.1 case 3: a new segment starts here on a change and at every passive step.
-    if (next != w->seg.status || next == FW_PASSIVE) startSegment(&w->seg, next, T, sigma, w->xi, w->xiS);
+    if (next != w->seg.status || next == FW_PASSIVE) {
+        const bool wasForward = w->seg.status == FW_FORWARD;
+        startSegment(&w->seg, next, T, sigma, w->xi, w->xiS);
+        // The new segment starts at this point: Z = 0 (A.2, A.14: the base point is here), or 1
+        // when nothing is left to transform; xi' is the same function of sigma in every segment.
+        k.Z = next == FW_PASSIVE || w->seg.invWidth != 0.0f ? 0.0f : 1.0f;
+        k.c = k.Z == 0.0f ? 1.0f : -1.0f;
+        k.s = 0.0f;
+        if (next != FW_FORWARD) k.xiP = 0.0f;
+        else if (!wasForward) k.xiP = xiPrimeOf(sigma);
+    }
+    w->kin = k;
 }
 
 float fwDisplacement(float sigma) { return (sigma - FW_SIGMA0) * FW_DDELTA; }

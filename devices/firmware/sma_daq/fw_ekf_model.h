@@ -18,9 +18,18 @@ struct FwSegment {
     float invWidth;  // 1 / (thetaj - Mf) forward, 1 / (Af - thetaj) reverse; 0: nothing left
 };
 
+// The transcendental part of the closed forms at a point: Z of the segment's zone (unclamped),
+// cos and sin of pi Z clamped to [0, 1], xi'(sigma) (forward only).
+struct FwKin {
+    float Z, c, s, xiP;
+};
+
+// kin: the segment's FwKin at (T, sigma), kept by fwCommit so the next step's linearisation at
+// the same point evaluates no transcendental function again.
 struct FwWire {
     float T, sigma, xi, xiS;
     FwSegment seg;
+    FwKin kin;
 };
 
 // ekf-aug's scales of h and Cv (6.33-6.34); {1, 1} for the 2-state filter.
@@ -52,11 +61,11 @@ struct FwRatesAB {
     float VmCv;      // Vm Cv without ekf-aug's scale: d cap / d cvScale
 };
 FwRatesAB fwRatesAB(float T, float sigma, const FwSegment& seg, const FwAdjust& a);
-// fwRatesAB at (T, sigma), (T + dT, sigma) and (T, sigma + dSigma) (a finite-difference
-// Jacobian), with one set of transcendental functions: the neighbours' cos, sin and xi' follow by
-// the addition theorems. aT: the adjustment at T + dT. dSigma must be the same on every call.
-void fwRatesAB3(float T, float sigma, float dT, float dSigma, const FwSegment& seg, const FwAdjust& a0,
-                const FwAdjust& aT, FwRatesAB out[3]);
+// fwRatesAB at the wire's (T, sigma), (T + dT, sigma) and (T, sigma + dSigma) (a
+// finite-difference Jacobian) from the wire's cached FwKin: the neighbours' cos, sin and xi'
+// follow by the addition theorems. aT: the adjustment at T + dT. dSigma must be the same on
+// every call.
+void fwRatesAB3(const FwWire& w, float dT, float dSigma, const FwAdjust& a0, const FwAdjust& aT, FwRatesAB out[3]);
 inline FwRates fwRatesAt(const FwRatesAB& r, float V2) {
     FwRates f;
     f.dT = r.aT + r.bT * V2;
