@@ -67,6 +67,8 @@ BuiltRig buildRig(const RigChoice& c, const SimulatedPlant& plant) {
     if (c.onboardEstimate && cfg.daq.onboard == dev::SerialDaqConfig::Onboard::None)
         cfg.daq.onboard = dev::SerialDaqConfig::Onboard::EkfExplicit;
     if (c.rateHz > 0) cfg.rateHz = c.rateHz;
+    if (cfg.onboardDefaulted && !c.onboardEstimate && cfg.rateHz > dev::SerialDaqConfig::kOnboardMaxRateHz)
+        cfg.daq.onboard = dev::SerialDaqConfig::Onboard::None;  // the default only where the board runs it
     if (cfg.daqKind == dev::RigConfig::DaqKind::Simulated) {
         cfg.simulation.realTime = !c.asFastAsPossible;
         cfg.simulation.speed = c.speed > 0 && std::isfinite(c.speed) ? c.speed : 1.0;

@@ -30,9 +30,11 @@ struct SerialDaqConfig {
     // 2-state explicit form (3.6.1.2) or the 4-state augmented one (6.5). Rig file
     // daq.onboard_estimator: "none", "ekf-explicit", "ekf-aug".
     enum class Onboard { None, EkfExplicit, EkfAug };
-    // None by default: while a step outlasts the 10 ms period in the transformation zones the board
-    // skips samples (docs/devices.md), so a host asks only when told to.
+    // None here (the driver's own default, the stream of firmware 1.1); a rig file asks for
+    // ekf-explicit unless it says otherwise (RigConfig, docs/devices.md "The on-board EKF").
     Onboard onboard = Onboard::None;
+    // The fastest stream the firmware runs its EKF at (SMA_ONBOARD_MAX_RATE_HZ, fw_config.h).
+    static constexpr double kOnboardMaxRateHz = 100.0;
 };
 
 } // namespace sma::dev

@@ -128,7 +128,12 @@ void readDaq(Fields& top, const std::string& file, RigConfig& c) {
         daq.fail("daq.rate_Hz", "must divide 1000 Hz (10, 20, 25, 40, 50, 100, 125, 200, 250, 500)");
     c.daq.bootTimeout_ms = daq.integer("boot_timeout_ms", c.daq.bootTimeout_ms, 0, 10000);
     c.daq.silenceTimeout_ms = daq.integer("silence_timeout_ms", c.daq.silenceTimeout_ms, 20, 10000);
-    const std::string onboard = daq.choice("onboard_estimator", "none", {"none", "ekf-explicit", "ekf-aug"});
+    // ekf-explicit by default where the firmware runs it (up to 100 Hz): its step fits the period
+    // with no sample lost (docs/devices.md, "The on-board EKF"; docs/decisions.md); firmware before
+    // 1.2 ignores the request. ekf-aug still loses samples in the transformation zones.
+    const char* onboardDefault = c.rateHz <= SerialDaqConfig::kOnboardMaxRateHz ? "ekf-explicit" : "none";
+    c.onboardDefaulted = daq.string("onboard_estimator", "").empty();
+    const std::string onboard = daq.choice("onboard_estimator", onboardDefault, {"none", "ekf-explicit", "ekf-aug"});
     c.daq.onboard = onboard == "none"      ? SerialDaqConfig::Onboard::None
                     : onboard == "ekf-aug" ? SerialDaqConfig::Onboard::EkfAug
                                            : SerialDaqConfig::Onboard::EkfExplicit;

@@ -116,6 +116,9 @@ struct RigConfig {
     std::string source; // file it came from, for messages
     enum class DaqKind { Arduino, Simulated } daqKind = DaqKind::Simulated;
     SerialDaqConfig daq;
+    // daq.onboard_estimator was not given: daq.onboard is the default, which a faster rate set
+    // later (the command line's) turns off again (the firmware runs its EKF up to 100 Hz).
+    bool onboardDefaulted = false;
     double rateHz = 100.0;
     DriveMode drive = DriveMode::Analog;
     // drive.sense_voltage_V: while a heating program plays (not held, not past its end), the

@@ -2,10 +2,11 @@
 // through the emulated ADC (support/onboard_run.h): each agrees with the host's double-precision
 // filter of the same form on the same samples over the thesis's three waveforms, every sample that
 // arrives carries the board's estimate, and the host watchdog never trips (the heartbeat is served
-// while the EKF runs). Not asserted, because they do not hold yet: no lost samples, and ekf-aug's
-// agreement. In the
-// transformation zones a step takes 10-15 ms of the 10 ms period and the firmware skips samples
-// (numbered, so the host sees each gap); smaonboard-bench prints the figures (docs/devices.md).
+// while the EKF runs), and ekf-explicit loses no sample (its step, at most ~7 ms in the
+// transformation zones, fits the 10 ms period). Not asserted, because they do not hold yet:
+// ekf-aug's lost samples and agreement (its zone steps take ~10.5 ms with the loop's other work:
+// the firmware skips samples, numbered, so the host sees each gap); smaonboard-bench prints the
+// figures (docs/devices.md).
 // Real time: about five minutes; skipped when simavr is not installed.
 #include <gtest/gtest.h>
 
@@ -27,7 +28,8 @@ protected:
     }
 };
 
-// agreement: whether the issue's 0.005 mm RMSE / 0.02 mm max against the host's form is asserted.
+// agreement: whether the issue's 0.005 mm RMSE / 0.02 mm max against the host's form and no lost
+// sample are asserted.
 void expectAgrees(const OnboardRunResult& r, const char* form, bool agreement) {
     SCOPED_TRACE(form);
     ASSERT_TRUE(r.ran) << r.error;
@@ -41,6 +43,8 @@ void expectAgrees(const OnboardRunResult& r, const char* form, bool agreement) {
     EXPECT_EQ(r.otherFaults, 0);
     // Issue 22: RMSE <= 0.005 mm, max <= 0.02 mm against the host's double-precision form.
     if (agreement) {
+        // A gap in the sample numbers is the board's skip, or a frame the pty bridge damaged.
+        EXPECT_LE(r.samplesLost, r.rejected) << "samples the board skipped";
         EXPECT_LE(r.deltaRmse_mm, 0.005);
         EXPECT_LE(r.deltaMax_mm, 0.02);
     }
@@ -57,9 +61,9 @@ TEST_P(SimavrOnboard, AgreesWithTheHostFilterOfTheSameForm) {
         runOnboard(GetParam(), {SerialDaqConfig::Onboard::EkfExplicit, SerialDaqConfig::Onboard::EkfAug});
     ASSERT_EQ(results.size(), 2u);
     expectAgrees(results[0], "ekf-explicit", true);
-    // ekf-aug skips about half the samples in the transformation zones (its step is 10-15 ms there)
-    // and then leaves the issue's bounds on thesis-partial (0.005-0.007 mm RMSE, up to 0.034 mm max;
-    // docs/devices.md): its figures are printed, not asserted, until the step fits the period.
+    // ekf-aug skips samples in the transformation zones (82-400 a run) and then leaves the issue's
+    // max bound on thesis-partial (0.035 mm; docs/devices.md): its figures are printed, not
+    // asserted, until the step fits the period with the loop's other work.
     expectAgrees(results[1], "ekf-aug", false);
 }
 

@@ -5,9 +5,6 @@
 #include "fw_params.h"
 
 namespace {
-// Forward-difference steps for single precision (see fw_ekf.h).
-const float kStepT = 1e-2f;      // C
-const float kStepSigma = 1e-1f;  // MPa
 const uint8_t kMaxSubsteps = 10;  // 10 Hz at the slowest rate the firmware streams
 
 struct Aug {
@@ -37,30 +34,11 @@ FwAdjust adjustOf(const FwEkf* e) {
 // the curvature of the rates over one step's change of state (about 0.1 C, 0.5 MPa), far below
 // what the filter resolves; it costs 3 model evaluations per step instead of the 8 of the host's
 // Dormand-Prince on the full model (docs/decisions.md, "On-board EKF in single precision").
-struct Linear {
-    float T0, S0;  // where it was taken
-    FwRatesAB f0;
-    float Aa[2][2], Ab[2][2];  // d a / d [T, sigma], d b / d [T, sigma]
-};
+typedef FwLinear Linear;
 
 // At the wire's committed point, from its cached FwKin.
-__attribute__((noinline)) void linearize(Linear* L, const FwWire& w, const Aug& aug) {
-    L->T0 = w.T;
-    L->S0 = w.sigma;
-    FwRatesAB f[3];
-    fwRatesAB3(w, kStepT, kStepSigma, adjustAt(aug, w.T), adjustAt(aug, w.T + kStepT), f);
-    L->f0 = f[0];
-    const FwRatesAB& fT = f[1];
-    const FwRatesAB& fS = f[2];
-    const float iT = 1.0f / kStepT, iS = 1.0f / kStepSigma;  // constants: no divide
-    L->Aa[0][0] = (fT.aT - L->f0.aT) * iT;
-    L->Aa[1][0] = (fT.aS - L->f0.aS) * iT;
-    L->Aa[0][1] = (fS.aT - L->f0.aT) * iS;
-    L->Aa[1][1] = (fS.aS - L->f0.aS) * iS;
-    L->Ab[0][0] = (fT.bT - L->f0.bT) * iT;
-    L->Ab[1][0] = (fT.bS - L->f0.bS) * iT;
-    L->Ab[0][1] = (fS.bT - L->f0.bT) * iS;
-    L->Ab[1][1] = (fS.bS - L->f0.bS) * iS;
+inline void linearize(Linear* L, const FwWire& w, const Aug& aug) {
+    fwLinearize(w, adjustAt(aug, w.T), adjustAt(aug, w.T + kFwStepT), L);
 }
 
 // One step of (T, sigma) over h on the linearised rates with the voltage va + s t:
@@ -88,35 +66,39 @@ __attribute__((noinline)) void taylorStep(float* y, const Linear& L, float h, fl
 }
 
 // The mean over dt in substeps (ThesisFilterModel::propagate): later substeps re-classify a copy
-// of the wire at their start; the posterior's linearisation L0 serves them while the zone stays
+// of the wire at their start; the posterior's linearisation *L serves them while the zone stays
 // (a longer interval, e.g. after a lost sample, then costs no more rate evaluations: a slow step
-// must not make the next one slower), a new zone is linearised where it starts. Leaves in *segOut
-// the segment the prior belongs to.
-__attribute__((noinline)) void propagate(const FwEkf* e, float* y, const Linear& L0, float dt, float V0, float V1,
-                                         FwSegment* segOut) {
-    const float s = (V1 - V0) / dt;  // dV/dt, the voltage linear between the samples
-    const float q = dt * (1.0f / FW_MAX_STEP_S) - 0.05f;
-    if (q <= 1.0f) {  // one substep: the usual 100 Hz interval, nothing to copy
-        taylorStep(y, L0, dt, V0, s);
-        *segOut = e->wire.seg;
-        return;
-    }
+// must not make the next one slower), a new zone is linearised where it starts, into *L. Leaves
+// in *segOut the segment the prior belongs to. Its own frame (the wire's copy) is only on the
+// stack for an interval longer than one substep.
+__attribute__((noinline)) void propagateSubsteps(const FwEkf* e, float* y, Linear* L, float dt, float V0, float s,
+                                                 float q, FwSegment* segOut) {
     uint8_t n = 1;
     while (n < kMaxSubsteps && (float)n < q) ++n;  // ceil(dt / 0.01 - 0.05)
     const float h = dt / n;
     const Aug aug = {e->form == FW_EKF_AUG, e->x[2], e->x[3]};
     FwWire w = e->wire;
-    Linear L = L0;
     float va = V0;
     for (uint8_t i = 0; i < n; ++i, va += s * h) {
         if (i > 0) {
             const uint8_t zone = w.seg.status;
             fwCommit(&w, y[0], y[1], va, adjustAt(aug, y[0]));
-            if (w.seg.status != zone) linearize(&L, w, aug);
+            if (w.seg.status != zone) linearize(L, w, aug);
         }
-        taylorStep(y, L, h, va, s);
+        taylorStep(y, *L, h, va, s);
     }
     *segOut = w.seg;
+}
+
+void propagate(const FwEkf* e, float* y, Linear* L, float dt, float V0, float V1, FwSegment* segOut) {
+    const float s = (V1 - V0) / dt;  // dV/dt, the voltage linear between the samples
+    const float q = dt * (1.0f / FW_MAX_STEP_S) - 0.05f;
+    if (q > 1.0f) {
+        propagateSubsteps(e, y, L, dt, V0, s, q, segOut);
+        return;
+    }
+    taylorStep(y, *L, dt, V0, s);  // one substep: the usual 100 Hz interval
+    *segOut = e->wire.seg;
 }
 
 // (a): J = I + Z + Z^2/2 + Z^3/6 of Z = A dt, the DP stability polynomial (ThesisEkfExplicit::predict)
@@ -191,9 +173,7 @@ __attribute__((noinline)) bool predict(FwEkf* e, float dt, float V0, float V1) {
     // A = df/dx at the posterior and V0 (3.51-3.52; 6.41).
     const float A[2][2] = {{L.Aa[0][0] + L.Ab[0][0] * V2, L.Aa[0][1] + L.Ab[0][1] * V2},
                            {L.Aa[1][0] + L.Ab[1][0] * V2, L.Aa[1][1] + L.Ab[1][1] * V2}};
-    float y[2] = {e->x[0], e->x[1]};
-    FwSegment segPrior;
-    propagate(e, y, L, dt, V0, V1, &segPrior);
+    // P first: it needs only the posterior's linearisation, which the substeps may replace.
     if (aug) {
         // The alpha columns of A (6.41) and Lambda (6.42) from the model's own pieces: h enters
         // the loss and Cv the capacity linearly, d/d alpha of (joule - hs loss)/cap (6.33-6.34).
@@ -207,6 +187,9 @@ __attribute__((noinline)) bool predict(FwEkf* e, float dt, float V0, float V1) {
     } else {
         covarianceExplicit(e, A, dt);
     }
+    float y[2] = {e->x[0], e->x[1]};
+    FwSegment segPrior;
+    propagate(e, y, &L, dt, V0, V1, &segPrior);
     e->x[0] = y[0];
     e->x[1] = y[1];
     e->wire.seg = segPrior;  // the updates above write P symmetric
@@ -262,22 +245,38 @@ void fwEkfReset(FwEkf* e, uint8_t form) {
     e->lastV = 0.0f;
 }
 
+namespace {
+// What the E frame reports of a step (fw_onboard.cpp), kept so a failed step can put it back: the
+// filter stops there (diverged) and its other fields are not read again until the next reset.
+// 25 bytes of stack instead of a 170-byte copy of the filter (the stack's peak is during a step).
+struct Held {
+    float x[4], P00, P11;
+    uint8_t zone;
+};
+
+__attribute__((noinline)) void holdDiverged(FwEkf* e, const Held& h) {
+    for (uint8_t i = 0; i < 4; ++i) e->x[i] = h.x[i];
+    e->P[0][0] = h.P00;
+    e->P[1][1] = h.P11;
+    e->lastZone = h.zone;
+    e->diverged = true;
+}
+} // namespace
+
 void fwEkfStep(FwEkf* e, uint32_t t_ms, float V, float z) {
     if (e->diverged) return;  // holds the last good estimate until the next handshake
-    FwEkf before = *e;
+    Held before = {{e->x[0], e->x[1], e->x[2], e->x[3]}, e->P[0][0], e->P[1][1], e->lastZone};
     e->lastZone = e->wire.seg.status;
     if (e->started) {
         const int32_t dms = (int32_t)(t_ms - e->lastMs);  // wraps like the device clock
         const float dt = 1e-3f * (float)dms;
         if (dms > 0 && (!predict(e, dt, e->lastV, V) || !plausible(e))) {
-            *e = before;
-            e->diverged = true;
+            holdDiverged(e, before);
             return;
         }
     }
     if (!correct(e, z) || !plausible(e)) {
-        *e = before;
-        e->diverged = true;
+        holdDiverged(e, before);
         return;
     }
     if (!e->started || (int32_t)(t_ms - e->lastMs) > 0) e->lastMs = t_ms;

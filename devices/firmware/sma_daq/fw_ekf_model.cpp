@@ -33,10 +33,25 @@ inline float zoneZ(const FwSegment& j, float T, float sigma) {
     return ((T - sigma * kInvCA) - j.thetaj) * j.invWidth;                            // A.14 (slip 5)
 }
 
+// cos and sin of pi z on [0, 1] by two polynomials in u = z - 1/2 (cos pi z = -sin pi u,
+// sin pi z = cos pi u), least squares on 2000 Chebyshev nodes in double precision (odd degree 7,
+// even degree 6; docs/decisions.md): |error| <= 6e-7 for cos pi z, 7e-6 for sin pi z over the
+// whole interval. 15 float operations (~2.5 k cycles) instead of avr-libc's cosf + sinf (~3.8 k).
+// cos gives xi through 2.22/2.27 (6e-7 of xi is a few 1e-6 mm of stroke); sin only the
+// derivatives psi (3.60-3.66), to 7e-6 of their peak.
+inline void sinCosPi(float z, float* c, float* s) {
+    const float u = z - 0.5f, x = u * u;
+    *c = -u * (3.141581975f + x * (-5.167141302f + x * (2.541887067f + x * -0.5546088527f)));
+    *s = 0.9999932489f + x * (-4.933934668f + x * (4.041248102f + x * -1.222031762f));
+}
+
 inline void trig(Kin* k) {
-    const float z = clamp01(k->Z);
-    k->c = cosf(kPi * z);
-    k->s = k->Z > 0.0f && k->Z < 1.0f ? sinf(kPi * z) : 0.0f;
+    if (!(k->Z > 0.0f && k->Z < 1.0f)) {  // clamped: the ends exactly
+        k->c = k->Z > 0.0f ? -1.0f : 1.0f;
+        k->s = 0.0f;
+        return;
+    }
+    sinCosPi(k->Z, &k->c, &k->s);
 }
 
 void kinAt(const FwSegment& j, float T, float sigma, Kin* k) {
@@ -193,36 +208,55 @@ FwRatesAB fwRatesAB(float T, float sigma, const FwSegment& seg, const FwAdjust& 
     return ratesFrom(f, T, sigma, a);
 }
 
-void fwRatesAB3(const FwWire& w, float dT, float dSigma, const FwAdjust& a0, const FwAdjust& aT, FwRatesAB out[3]) {
+namespace {
+// Column j of Aa and Ab: the forward difference of the neighbour n over step d.
+void difference(FwLinear* L, uint8_t j, const FwRatesAB& n, float invD) {
+    L->Aa[0][j] = (n.aT - L->f0.aT) * invD;
+    L->Aa[1][j] = (n.aS - L->f0.aS) * invD;
+    L->Ab[0][j] = (n.bT - L->f0.bT) * invD;
+    L->Ab[1][j] = (n.bS - L->f0.bS) * invD;
+}
+} // namespace
+
+void fwLinearize(const FwWire& w, const FwAdjust& a0, const FwAdjust& aT, FwLinear* L) {
+    const float dT = kFwStepT, dSigma = kFwStepSigma;
     const FwSegment& seg = w.seg;
     const float T = w.T, sigma = w.sigma;
+    L->T0 = T;
+    L->S0 = sigma;
     FwFractions f;
     fractionsOf(seg, w.kin, &f);
-    out[0] = ratesFrom(f, T, sigma, a0);
+    L->f0 = ratesFrom(f, T, sigma, a0);
+    const FwRatesAB& r0 = L->f0;
+    FwRatesAB n;  // one neighbour at a time (the stack's peak is in this call)
     if (seg.status == FW_PASSIVE) {
         // Frozen fractions (2.31-2.34), psi = 0: F5 = Theta / (1 - D deps/dsigma) and the capacity
         // do not move; T enters only the loss, sigma only R_w through the strain.
-        out[1] = out[0];
-        out[1].lossPerH = loss(T + dT);
-        out[1].aT = -aT.hScale * out[1].lossPerH * out[0].invCap;
-        out[1].aS = out[0].F5 * out[1].aT;
-        out[2] = out[0];
-        out[2].bT = joulePerV2(wireR(f.xi, strain(sigma + dSigma))) * out[0].invCap;
-        out[2].bS = out[0].F5 * out[2].bT;
+        n = r0;
+        n.lossPerH = loss(T + dT);
+        n.aT = -aT.hScale * n.lossPerH * r0.invCap;
+        n.aS = r0.F5 * n.aT;
+        difference(L, 0, n, 1.0f / dT);
+        n = r0;
+        n.bT = joulePerV2(wireR(f.xi, strain(sigma + dSigma))) * r0.invCap;
+        n.bS = r0.F5 * n.bT;
+        difference(L, 1, n, 1.0f / dSigma);
         return;
     }
-    Kin kT, kS;
+    Kin k;
     const bool fwd = seg.status == FW_FORWARD;
     const float iw = seg.invWidth;
-    kinShift(w.kin, (fwd ? -dT : dT) * iw, 1.0f, &kT);
+    kinShift(w.kin, (fwd ? -dT : dT) * iw, 1.0f, &k);
+    fractionsOf(seg, k, &f);
+    n = ratesFrom(f, T + dT, sigma, aT);
+    difference(L, 0, n, 1.0f / dT);
     // e^u of xi' at sigma + dSigma: the factor exp(-4 pi dSigma / (sigma_f - sigma_s)).
     static float E = 0.0f;
     if (E == 0.0f) E = expf(-4.0f * kPi * dSigma * kInvDetwin);
-    kinShift(w.kin, (fwd ? dSigma * kInvCM : -dSigma * kInvCA) * iw, fwd ? E : 1.0f, &kS);
-    fractionsOf(seg, kT, &f);
-    out[1] = ratesFrom(f, T + dT, sigma, aT);
-    fractionsOf(seg, kS, &f);
-    out[2] = ratesFrom(f, T, sigma + dSigma, a0);
+    kinShift(w.kin, (fwd ? dSigma * kInvCM : -dSigma * kInvCA) * iw, fwd ? E : 1.0f, &k);
+    fractionsOf(seg, k, &f);
+    n = ratesFrom(f, T, sigma + dSigma, a0);
+    difference(L, 1, n, 1.0f / dSigma);
 }
 
 namespace {

@@ -61,11 +61,22 @@ struct FwRatesAB {
     float VmCv;      // Vm Cv without ekf-aug's scale: d cap / d cvScale
 };
 FwRatesAB fwRatesAB(float T, float sigma, const FwSegment& seg, const FwAdjust& a);
-// fwRatesAB at the wire's (T, sigma), (T + dT, sigma) and (T, sigma + dSigma) (a
-// finite-difference Jacobian) from the wire's cached FwKin: the neighbours' cos, sin and xi'
-// follow by the addition theorems. aT: the adjustment at T + dT. dSigma must be the same on
-// every call.
-void fwRatesAB3(const FwWire& w, float dT, float dSigma, const FwAdjust& a0, const FwAdjust& aT, FwRatesAB out[3]);
+// The rates near the wire's committed point (T0, sigma0) over one step, f = a + b V^2 with a and b
+// to first order in x - x0 (fw_ekf.cpp): f0 there and the forward differences
+// Aa = d a / d [T, sigma], Ab = d b / d [T, sigma] over (T + dT, sigma) and (T, sigma + dSigma)
+// (dT = kFwStepT, dSigma = kFwStepSigma), from
+// the wire's cached FwKin (the neighbours' cos, sin and xi' by the addition theorems). aT: the
+// adjustment at T + dT.
+// The steps, for single precision: 100x the host's (a float difference over 1e-4 C of T ~ 100 C
+// keeps 1-2 digits).
+const float kFwStepT = 1e-2f;      // C
+const float kFwStepSigma = 1e-1f;  // MPa
+struct FwLinear {
+    float T0, S0;
+    FwRatesAB f0;
+    float Aa[2][2], Ab[2][2];
+};
+void fwLinearize(const FwWire& w, const FwAdjust& a0, const FwAdjust& aT, FwLinear* L);
 inline FwRates fwRatesAt(const FwRatesAB& r, float V2) {
     FwRates f;
     f.dT = r.aT + r.bT * V2;

@@ -39,18 +39,10 @@ static float resistance(float V_T, float V_sma, float countsSma) {
     return V_sma / (V_T - V_sma) * FW_R0;
 }
 
-void onboardSample(uint32_t t_ms, const uint16_t counts[3], bool tenths) {
-    if (!g_active) return;
-    const float scale = tenths ? 0.1f : 1.0f;
-    const float cT = counts[0] * scale, cS = counts[1] * scale;
-    const float V_T = cT * FW_VOLTS_PER_COUNT_VT, V_sma = cS * FW_VOLTS_PER_COUNT_VSMA;
-    const float z = resistance(V_T, V_sma, cS);
-    const uint32_t t0 = micros();
-    PORTB |= _BV(PORTB5);
-    fwEkfStep(&g_ekf, t_ms, V_sma, z);
-    PORTB &= ~_BV(PORTB5);
-    const uint32_t us = micros() - t0;
-    const uint8_t flags = (uint8_t)(g_ekf.lastZone | (g_ekf.diverged ? 0x10 : 0) | (isfinite(z) ? 0 : 0x20));
+// Its own frame, not onboardSample's: the 97-byte TxFrame is then off the stack while a step runs
+// (the stack's peak).
+static __attribute__((noinline)) void sendEstimate(uint32_t t_ms, uint32_t us, bool measured) {
+    const uint8_t flags = (uint8_t)(g_ekf.lastZone | (g_ekf.diverged ? 0x10 : 0) | (measured ? 0 : 0x20));
     TxFrame f('E');
     f.hex(t_ms, 8)
         .hex(bits(g_ekf.x[0]), 8)
@@ -62,4 +54,18 @@ void onboardSample(uint32_t t_ms, const uint16_t counts[3], bool tenths) {
         .hex(us > 0xFFFF ? 0xFFFF : us);
     if (g_ekf.form == FW_EKF_AUG) f.hex(bits(g_ekf.x[2]), 8).hex(bits(g_ekf.x[3]), 8);
     f.send(true);
+}
+
+void onboardSample(uint32_t t_ms, const uint16_t counts[3], bool tenths) {
+    if (!g_active) return;
+    const float scale = tenths ? 0.1f : 1.0f;
+    const float cT = counts[0] * scale, cS = counts[1] * scale;
+    const float V_T = cT * FW_VOLTS_PER_COUNT_VT, V_sma = cS * FW_VOLTS_PER_COUNT_VSMA;
+    const float z = resistance(V_T, V_sma, cS);
+    const uint32_t t0 = micros();
+    PORTB |= _BV(PORTB5);
+    fwEkfStep(&g_ekf, t_ms, V_sma, z);
+    PORTB &= ~_BV(PORTB5);
+    const uint32_t us = micros() - t0;
+    sendEstimate(t_ms, us, isfinite(z));
 }

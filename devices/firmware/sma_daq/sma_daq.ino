@@ -156,6 +156,18 @@ static void handle(const HostFrame& f) {
     }
 }
 
+// Averaged (the host asked): P, the means in tenths of a count and n; else S as in 1.0. Its own
+// frame, so the 97-byte TxFrame is off the stack while the on-board EKF steps (the stack's peak).
+static __attribute__((noinline)) void sendSample(const SampleSet& s, uint16_t reading[3]) {
+    for (uint8_t c = 0; c < 3; ++c) reading[c] = g_averaged ? smaAdcTenths(s.adc[c], s.n) : s.adc[c];
+    TxFrame t(g_averaged ? 'P' : 'S');
+    t.hex(s.t_ms, 8);
+    for (uint8_t c = 0; c < 3; ++c) t.hex(reading[c], g_averaged ? 4 : 3);
+    t.hex(s.duty, 3);
+    if (g_averaged) t.hex(s.n);
+    t.send(true);
+}
+
 void setup() {
     outputBegin(); // output low before anything else
     Serial.begin(SMA_BAUD);
@@ -178,15 +190,8 @@ void loop() {
         const uint16_t lost = (uint16_t)(s.index - g_lastSampleIndex - 1);
         if (lost != 0) linkSkip(lost);
         g_lastSampleIndex = s.index;
-        // Averaged (the host asked): P, the means in tenths of a count and n; else S as in 1.0.
         uint16_t reading[3];
-        for (uint8_t c = 0; c < 3; ++c) reading[c] = g_averaged ? smaAdcTenths(s.adc[c], s.n) : s.adc[c];
-        TxFrame t(g_averaged ? 'P' : 'S');
-        t.hex(s.t_ms, 8);
-        for (uint8_t c = 0; c < 3; ++c) t.hex(reading[c], g_averaged ? 4 : 3);
-        t.hex(s.duty, 3);
-        if (g_averaged) t.hex(s.n);
-        t.send(true);
+        sendSample(s, reading);
         // The on-board estimate of this sample follows it (E frame), from the same readings.
         onboardSample(s.t_ms, reading, g_averaged);
     }
