@@ -19,6 +19,8 @@ set(SMA_FIRMWARE_HARD_MAX_DUTY 512 CACHE STRING "Firmware hard duty limit (PWM c
 set(SMA_FIRMWARE_PARAMS thesis-table-3.1 CACHE STRING "Parameter set (builtin name or JSON file) of the on-board EKF")
 set(SMA_FIRMWARE_RIG ${PROJECT_SOURCE_DIR}/resources/rigs/thesis-arduino.json CACHE FILEPATH
     "Rig file whose conditioning the on-board EKF uses")
+# The standalone mode's program (thesis Fig. 7.7, fw_standalone.h): a builtin name or a JSON file.
+set(SMA_FIRMWARE_STANDALONE_WAVEFORM thesis-full CACHE STRING "Waveform the board plays in its standalone mode")
 if(NOT SMA_BUILD_FIRMWARE)
   return()
 endif()
@@ -82,8 +84,12 @@ set(params_dep)
 if(EXISTS ${SMA_FIRMWARE_PARAMS})
   set(params_dep ${SMA_FIRMWARE_PARAMS})
 endif()
-add_custom_command(OUTPUT ${gen_dir}/fw_params.h
+if(EXISTS ${SMA_FIRMWARE_STANDALONE_WAVEFORM})
+  list(APPEND params_dep ${SMA_FIRMWARE_STANDALONE_WAVEFORM})
+endif()
+add_custom_command(OUTPUT ${gen_dir}/fw_params.h ${gen_dir}/fw_standalone_wave.h
   COMMAND sma_fw_paramgen ${SMA_FIRMWARE_PARAMS} ${SMA_FIRMWARE_RIG} ${gen_dir}/fw_params.h
+          ${SMA_FIRMWARE_STANDALONE_WAVEFORM} ${gen_dir}/fw_standalone_wave.h
   DEPENDS sma_fw_paramgen ${SMA_FIRMWARE_RIG} ${params_dep}
   COMMENT "avr: on-board EKF constants from ${SMA_FIRMWARE_PARAMS}" VERBATIM)
 
@@ -94,7 +100,7 @@ foreach(src ${sketch_cpp} ${sketch_dir}/sma_daq.ino)
   get_filename_component(n ${src} NAME)
   add_custom_command(OUTPUT ${out}/sketch/${n}.o
     COMMAND ${SMA_AVR_GXX} -c ${sketch_flags} ${mcu_flags} -I${gen_dir} -x c++ ${src} -o ${out}/sketch/${n}.o
-    DEPENDS ${src} ${sketch_headers} ${gen_dir}/fw_params.h COMMENT "avr: ${n}" VERBATIM)
+    DEPENDS ${src} ${sketch_headers} ${gen_dir}/fw_params.h ${gen_dir}/fw_standalone_wave.h COMMENT "avr: ${n}" VERBATIM)
   list(APPEND sketch_objs ${out}/sketch/${n}.o)
 endforeach()
 

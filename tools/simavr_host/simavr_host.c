@@ -29,6 +29,8 @@
  * --plant FILE: a table of "t_ms mV0 mV1 mV2" lines (e.g. the plant simulator's V_T/2,
  *   V_SMA/2, laser), one per ms, fed to A0-A2 from "play" on (the last row holds after the end):
  *   the open-loop firmware-in-the-loop runs of the on-board estimator (tests/devices/support).
+ * --strap-low <port><bit>: holds that input low from reset on, like a jumper to GND (e.g. D7:
+ *   the firmware's standalone mode, fw_standalone.h).
  * --loopback R: closes the loop like the thesis rig (7.2): the PWM average,
  *   low-passed (tau 10 ms), times the supply gain 4 is V_T across R0 = 5 ohm and
  *   the wire R; A0 = V_T/2, A1 = V_SMA/2 (7.4), A2 = laser 2.5 V.
@@ -190,15 +192,27 @@ int main(int argc, char** argv) {
     const char* elf = NULL;
     double speed = 1.0;
     double loopbackR = -1.0;
+    char strapPort = 0;
+    int strapBit = -1;
     for (int i = 1; i < argc; ++i) {
         if (!strcmp(argv[i], "--elf") && i + 1 < argc) elf = argv[++i];
         else if (!strcmp(argv[i], "--speed") && i + 1 < argc) speed = atof(argv[++i]);
         else if (!strcmp(argv[i], "--fast")) speed = 0.0;
         else if (!strcmp(argv[i], "--loopback") && i + 1 < argc) loopbackR = atof(argv[++i]);
+        else if (!strcmp(argv[i], "--strap-low") && i + 1 < argc) {
+            const char* p = argv[++i];
+            if (p[0] < 'B' || p[0] > 'D' || p[1] < '0' || p[1] > '7' || p[2]) {
+                fprintf(stderr, "sma_simavr_host: --strap-low wants a pin like D7 (port B-D, bit 0-7), got %s\n", p);
+                return 2;
+            }
+            strapPort = p[0];
+            strapBit = p[1] - '0';
+        }
         else if (!strcmp(argv[i], "--plant") && i + 1 < argc) {
             if (loadPlant(argv[++i]) != 0) return 2;
         } else {
-            fprintf(stderr, "usage: %s --elf FILE [--speed S | --fast] [--loopback R_ohm] [--plant FILE]\n", argv[0]);
+            fprintf(stderr, "usage: %s --elf FILE [--speed S | --fast] [--loopback R_ohm] [--plant FILE] [--strap-low PIN]\n",
+                    argv[0]);
             return 2;
         }
     }
@@ -242,6 +256,8 @@ int main(int argc, char** argv) {
     avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_ADC_GETIRQ, ADC_IRQ_OUT_TRIGGER), onConversionStart, NULL);
     avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ('B'), 5), onStepPin, NULL);
 
+    avr_irq_t* strap = strapBit >= 0 ? avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ(strapPort), strapBit) : NULL;
+    if (strap) avr_raise_irq(strap, 0);
     const double t0 = nowSeconds();
     const avr_cycle_count_t slice = 16000; /* 1 ms of simulated time */
     avr_cycle_count_t nextSlice = slice;
@@ -254,6 +270,8 @@ int main(int argc, char** argv) {
         state = avr_run(avr);
         if (avr->cycle < nextSlice) continue;
         nextSlice += slice;
+        /* A jumper: each ms, so a pull-up the firmware sets cannot lift it (it reads after 3 ms). */
+        if (strap) avr_raise_irq(strap, 0);
         if (nextSlice == 2 * slice) {
             /* 1 ms in, the C runtime is done: paint the RAM between .bss and the stack (less a margin
              * for the frames live now), so "ram?" finds the deepest the stack reaches from here on. */

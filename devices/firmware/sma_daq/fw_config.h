@@ -15,6 +15,12 @@
 // (NAK 3) while it runs, and a handshake that starts it brings a faster rate down to this.
 #define SMA_ONBOARD_MAX_RATE_HZ 100
 
+// The standalone mode (fw_standalone.h) ends its program after this long at the latest, whatever
+// the stored waveform says.
+#ifndef SMA_STANDALONE_MAX_RUN_MS
+#define SMA_STANDALONE_MAX_RUN_MS 300000UL
+#endif
+
 // 250000 baud divides 16 MHz exactly; 500 Hz x 36-byte frames need > 180 kbit/s.
 #define SMA_BAUD 250000UL
 

@@ -10,6 +10,11 @@
 
 static FwEkf g_ekf;
 static bool g_active = false;
+static float g_lastR = NAN;
+
+float onboardTemperature() { return g_ekf.x[0]; }
+bool onboardDiverged() { return g_ekf.diverged; }
+float onboardLastR() { return g_lastR; }
 
 void onboardBegin(uint8_t form) {
     fwEkfReset(&g_ekf, form);
@@ -62,6 +67,7 @@ void onboardSample(uint32_t t_ms, const uint16_t counts[3], bool tenths) {
     const float cT = counts[0] * scale, cS = counts[1] * scale;
     const float V_T = cT * FW_VOLTS_PER_COUNT_VT, V_sma = cS * FW_VOLTS_PER_COUNT_VSMA;
     const float z = resistance(V_T, V_sma, cS);
+    g_lastR = z;
     const uint32_t t0 = micros();
     PORTB |= _BV(PORTB5);
     fwEkfStep(&g_ekf, t_ms, V_sma, z);

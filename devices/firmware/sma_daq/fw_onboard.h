@@ -17,3 +17,8 @@ bool onboardActive();
 // One sample: counts are the means (tenths of a count when averaged, raw counts otherwise) as
 // the sample frame reports them, so the host's filter of the same form sees the same numbers.
 void onboardSample(uint32_t t_ms, const uint16_t counts[3], bool tenths);
+// The estimate's temperature (C), whether it diverged, and the last measured R (NaN: none), for
+// the standalone mode's limits (fw_standalone.h).
+float onboardTemperature();
+bool onboardDiverged();
+float onboardLastR();

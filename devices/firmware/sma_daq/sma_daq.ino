@@ -17,6 +17,7 @@
 #include "fw_output.h"
 #include "fw_oversample.h"
 #include "fw_sampler.h"
+#include "fw_standalone.h"
 
 // Saved reset cause; the watchdog is stopped before the C runtime initialises,
 // otherwise a watchdog reset would keep resetting the board (datasheet 10.9.2).
@@ -88,6 +89,8 @@ static void startEstimator(uint16_t granted) {
 }
 
 static void handle(const HostFrame& f) {
+    // A host took over: the standalone program stops (0 V) before the frame is served.
+    if (standaloneRunning()) standaloneEnd("HOST");
     // Any valid frame proves the host is alive (malformed ones never get here).
     g_lastHostMs = millis();
     g_hostWatchArmed = true;
@@ -175,6 +178,10 @@ void setup() {
     wdt_enable(WDTO_250MS);
     TxFrame('B').text(SMA_FW_NAME).hex(SMA_PROTO_VERSION).text(SMA_FW_VERSION).send();
     if (g_resetCause & (_BV(WDRF) | _BV(BORF))) TxFrame('F').text("RST").hex(g_resetCause).send();
+    if (standaloneStrapped()) {  // pin 7 to GND: no host, play the stored program (fw_standalone.h)
+        g_averaged = true;
+        standaloneBegin();
+    }
 }
 
 void loop() {
@@ -194,6 +201,7 @@ void loop() {
         sendSample(s, reading);
         // The on-board estimate of this sample follows it (E frame), from the same readings.
         onboardSample(s.t_ms, reading, g_averaged);
+        standaloneSample(s);
     }
 
     if (g_hostWatchArmed && (uint32_t)(millis() - g_lastHostMs) >= SMA_HOST_TIMEOUT_MS) {

@@ -35,6 +35,20 @@ void RawPtyClient::command(char cmd, std::optional<std::uint32_t> arg) {
     send(proto::encodeHostCommand(++seq_, {cmd, arg}));
 }
 
+std::string RawPtyClient::readText(int ms) {
+    std::string out;
+    const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(ms);
+    char buf[1024];
+    while (std::chrono::steady_clock::now() < end) {
+        pollfd p{fd_, POLLIN, 0};
+        const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end - std::chrono::steady_clock::now());
+        if (poll(&p, 1, int(std::max<long>(1, left.count()))) <= 0) continue;
+        const ssize_t n = ::read(fd_, buf, sizeof buf);
+        if (n > 0) out.append(buf, std::size_t(n));
+    }
+    return out;
+}
+
 std::vector<std::pair<std::uint16_t, proto::DeviceMessage>> RawPtyClient::read(int ms) {
     std::vector<std::pair<std::uint16_t, proto::DeviceMessage>> out;
     const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(ms);

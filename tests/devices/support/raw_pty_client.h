@@ -18,6 +18,8 @@ public:
     void command(char cmd, std::optional<std::uint32_t> arg = std::nullopt);
     // Reads for ms milliseconds; returns the decoded device messages with their sequence numbers.
     std::vector<std::pair<std::uint16_t, proto::DeviceMessage>> read(int ms);
+    // Reads for ms milliseconds; returns the bytes as they came (frames the parser does not know).
+    std::string readText(int ms);
     const proto::LinkStats& stats() const { return parser_.stats(); }
 
 private:
