@@ -91,6 +91,23 @@ TEST(RigConfig, ThesisArduinoFileDescribesTheChapter7Rig) {
     EXPECT_EQ(c.daq.baud, 250000);
 }
 
+// docs/decisions.md 34: the on-board ekf-explicit unless the file says otherwise, where the board
+// runs it (up to 100 Hz).
+TEST(RigConfig, TheOnboardEstimatorDefaultsToEkfExplicitUpTo100Hz) {
+    const RigConfig arduino = loadRigConfig(std::string(SMA_RIG_DIR) + "/thesis-arduino.json");
+    EXPECT_EQ(arduino.daq.onboard, SerialDaqConfig::Onboard::EkfExplicit);
+    EXPECT_TRUE(arduino.onboardDefaulted);
+    const RigConfig fast = parseRigConfig(sma::json::parse(R"({"name": "x", "daq": {"type": "arduino", "port": "/dev/ttyACM0", "rate_Hz": 200}})"), "x.json");
+    EXPECT_EQ(fast.daq.onboard, SerialDaqConfig::Onboard::None);
+    const RigConfig off = parseRigConfig(sma::json::parse(R"({"name": "x", "daq": {"onboard_estimator": "none"}})"), "x.json");
+    EXPECT_EQ(off.daq.onboard, SerialDaqConfig::Onboard::None);
+    EXPECT_FALSE(off.onboardDefaulted);
+    const RigConfig aug = parseRigConfig(sma::json::parse(R"({"name": "x", "daq": {"onboard_estimator": "ekf-aug"}})"), "x.json");
+    EXPECT_EQ(aug.daq.onboard, SerialDaqConfig::Onboard::EkfAug);
+    EXPECT_NE(expectError(R"({"name": "x", "daq": {"onboard_estimator": "ukf"}})").find("daq.onboard_estimator: must be one of"),
+              std::string::npos);
+}
+
 TEST(RigConfig, UnknownFieldsAreErrorsNamingFileAndPath) {
     EXPECT_EQ(expectError(R"({"name": "x", "conditioning": {"R0": 5}})"), "bad.json: conditioning.R0: unknown field");
     EXPECT_EQ(expectError(R"({"name": "x", "colour": "red"})"), "bad.json: colour: unknown field");
