@@ -48,9 +48,9 @@ void expectAgrees(const OnboardRunResult& r, const char* form, bool agreement) {
         EXPECT_LE(r.deltaRmse_mm, 0.005);
         EXPECT_LE(r.deltaMax_mm, 0.02);
     }
-    std::printf("[ onboard  ] %s: %zu samples (%llu skipped by the board), delta RMSE %.5f mm max %.5f mm, T RMSE %.4f C, sigma RMSE %.4f MPa, "
+    std::printf("[ onboard  ] %s: %zu samples (%llu skipped by the board), delta RMSE %.5f mm max %.5f mm at %.2f s, T RMSE %.4f C, sigma RMSE %.4f MPa, "
                 "step mean %.0f max %llu cycles\n",
-                form, r.samples, (unsigned long long)r.samplesLost, r.deltaRmse_mm, r.deltaMax_mm, r.Trmse_C, r.sigmaRmse_MPa, r.stepCyclesMean,
+                form, r.samples, (unsigned long long)r.samplesLost, r.deltaRmse_mm, r.deltaMax_mm, r.deltaMaxAt_s, r.Trmse_C, r.sigmaRmse_MPa, r.stepCyclesMean,
                 r.stepCyclesMax);
 }
 

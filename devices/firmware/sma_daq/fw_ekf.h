@@ -9,10 +9,13 @@
 //      "ekf-aug" (thesis_ekf_aug.*): h and Cv scaled by 6.33-6.34, J = I + A dt + (A dt)^2/2
 //      (6.30), Jw = Lambda dt (6.31, 6.42), P- = J P J^T + Jw q Jw^T (6.29).
 // The zone bookkeeping after every posterior is fwCommit (fw_ekf_model.h). Differences from the
-// host's double-precision forms, all for single precision: the finite-difference steps are
-// 100x larger (a float difference over 1e-4 C of T ~ 100 C keeps 1-2 digits), H comes from
-// the closed forms' exact derivatives instead of forward differences of Gamma, and (b) updates
-// P as P - P H^T H P / S (algebraically the Joseph form for the optimal gain) on 10 entries.
+// host's double-precision forms, all for single precision and the AVR's ~200 cycles a float
+// operation (docs/decisions.md 31-32): the mean steps the rates linearised over the interval by
+// their Taylor polynomial to h^3 (what the DP step computes for them to (h|A|)^4/24), J of (a)
+// to the same order, the finite-difference steps are 100x larger (a float difference over
+// 1e-4 C of T ~ 100 C keeps 1-2 digits), H comes from the closed forms' exact derivatives
+// instead of forward differences of Gamma, both update P as P - P H^T H P / S (algebraically the
+// Joseph form for the optimal gain), and cos/sin of pi Z are polynomials (|error| <= 7e-6).
 #include <stdint.h>
 
 #include "fw_ekf_model.h"

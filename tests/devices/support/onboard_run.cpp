@@ -87,6 +87,7 @@ void compare(const Board& b, OnboardRunResult& r) {
         ++r.withEstimate;
         const double d = raw.onboard.delta_mm - e.delta_mm;
         sum2 += d * d;
+        if (std::abs(d) > r.deltaMax_mm) r.deltaMaxAt_s = s.t_s - b.samples.front().t_s;
         r.deltaMax_mm = std::max(r.deltaMax_mm, std::abs(d));
         sumT2 += std::pow(raw.onboard.T_C - e.T_C, 2);
         sumS2 += std::pow(raw.onboard.sigma_MPa - e.sigma_MPa, 2);

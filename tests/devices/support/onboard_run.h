@@ -25,6 +25,7 @@ struct OnboardRunResult {
     int watchdogFaults = 0;      // F,WDT: the heartbeat was not served in time
     int otherFaults = 0;
     double deltaRmse_mm = 0, deltaMax_mm = 0;  // on-board vs host filter of the same form
+    double deltaMaxAt_s = 0;     // device time of the largest difference (from the first sample)
     double Trmse_C = 0, sigmaRmse_MPa = 0;
     double boardStepUsMax = 0;   // the board's own micros() figure, from the E frames
     // simavr's cycle counter on pin 13 (steps?): n, mean, max, the longest start-to-start gap.
