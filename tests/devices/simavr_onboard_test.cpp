@@ -43,14 +43,15 @@ void expectAgrees(const OnboardRunResult& r, const char* form, bool agreement) {
     EXPECT_EQ(r.otherFaults, 0);
     // Issue 22: RMSE <= 0.005 mm, max <= 0.02 mm against the host's double-precision form.
     if (agreement) {
-        // A gap in the sample numbers is the board's skip, or a frame the pty bridge damaged.
-        EXPECT_LE(r.samplesLost, r.rejected) << "samples the board skipped";
+        // Skipped by the board itself, from its own steps in simulated time (a gap in the sample
+        // numbers the host sees may also be frames the pty bridge lost while the host was starved).
+        EXPECT_EQ(r.boardSkipped, 0) << "samples the board skipped";
         EXPECT_LE(r.deltaRmse_mm, 0.005);
         EXPECT_LE(r.deltaMax_mm, 0.02);
     }
-    std::printf("[ onboard  ] %s: %zu samples (%llu skipped by the board), delta RMSE %.5f mm max %.5f mm at %.2f s, T RMSE %.4f C, sigma RMSE %.4f MPa, "
+    std::printf("[ onboard  ] %s: %zu samples (%lld skipped by the board, %llu gaps seen), delta RMSE %.5f mm max %.5f mm at %.2f s, T RMSE %.4f C, sigma RMSE %.4f MPa, "
                 "step mean %.0f max %llu cycles\n",
-                form, r.samples, (unsigned long long)r.samplesLost, r.deltaRmse_mm, r.deltaMax_mm, r.deltaMaxAt_s, r.Trmse_C, r.sigmaRmse_MPa, r.stepCyclesMean,
+                form, r.samples, r.boardSkipped, (unsigned long long)r.samplesLost, r.deltaRmse_mm, r.deltaMax_mm, r.deltaMaxAt_s, r.Trmse_C, r.sigmaRmse_MPa, r.stepCyclesMean,
                 r.stepCyclesMax);
 }
 

@@ -100,9 +100,13 @@ void compare(const Board& b, OnboardRunResult& r) {
 }
 
 void readFigures(Board& b, OnboardRunResult& r) {
+    unsigned long long first = 0, last = 0;
     if (auto s = b.sim->ask("steps?", "steps ", 3000))
-        std::sscanf(s->c_str(), "%llu %lf %llu %*u %llu", &r.steps, &r.stepCyclesMean, &r.stepCyclesMax,
-                    &r.stepGapCyclesMax);
+        std::sscanf(s->c_str(), "%llu %lf %llu %*u %llu %llu %llu", &r.steps, &r.stepCyclesMean, &r.stepCyclesMax,
+                    &r.stepGapCyclesMax, &first, &last);
+    constexpr double kCyclesPerSample = 16e6 / 100.0;  // 100 Hz at 16 MHz
+    if (r.steps > 0 && last >= first)
+        r.boardSkipped = std::llround(double(last - first) / kCyclesPerSample) + 1 - (long long)r.steps;
     if (auto s = b.sim->ask("ram?", "ram ", 3000)) std::sscanf(s->c_str(), "%u %u", &r.staticRam, &r.stackPeak);
 }
 

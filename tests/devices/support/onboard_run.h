@@ -32,6 +32,9 @@ struct OnboardRunResult {
     unsigned long long steps = 0;
     double stepCyclesMean = 0;
     unsigned long long stepCyclesMax = 0, stepGapCyclesMax = 0;
+    // Samples the board itself skipped: the 100 Hz ticks from its first step to its latest, less
+    // the steps (simulated time: immune to a starved host or pty, which lose frames instead).
+    long long boardSkipped = 0;
     unsigned staticRam = 0, stackPeak = 0;  // ram?
 };
 
