@@ -7,7 +7,7 @@ file(GLOB SMA_DEVICE_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/
 set(SMA_FIRMWARE_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/simavr_daq_test.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/simavr_averaging_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/soak_test.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/simavr_onboard_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/onboard_bench.cpp
-    ${CMAKE_CURRENT_SOURCE_DIR}/simavr_standalone_test.cpp)
+    ${CMAKE_CURRENT_SOURCE_DIR}/simavr_standalone_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/simavr_daq_estimator_test.cpp)
 list(REMOVE_ITEM SMA_DEVICE_TEST_SOURCES ${SMA_FIRMWARE_TEST_SOURCES})
 add_library(smadevices_test_support STATIC ${SMA_DEVICE_TEST_SUPPORT})
 target_include_directories(smadevices_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
