@@ -21,8 +21,8 @@
  *                   <first start> <last start>": the on-board estimator's steps, timed on pin 13
  *                   (PB5, high while a step runs, fw_onboard.h) by simavr's cycle counter; gap =
  *                   longest time between the starts of two steps; first/last: the cycles at which
- *                   the first and the latest step started (the sampling ticks between them, less
- *                   n, are the samples the board skipped)
+ *                   the first and the latest finished step started (the sampling ticks between
+ *                   them, less n, are the samples the board skipped)
  *   ram?            -> "ram <static bytes> <stack peak bytes>": .data + .bss from the ELF, and
  *                   the deepest the stack reached (RAM is painted before the firmware runs)
  *   quit            stop (the pty closes, as when a board is unplugged)
@@ -72,7 +72,7 @@ static long g_plantRows = 0, g_plantApplied = 0;
 static volatile int g_wantPlay = 0, g_wantPlant = 0, g_wantSteps = 0, g_wantRam = 0;
 static int g_playing = 0;
 /* Step timing on PB5. */
-static avr_cycle_count_t g_stepStart = 0, g_lastStepStart = 0, g_firstStepStart = 0;
+static avr_cycle_count_t g_stepStart = 0, g_lastStepStart = 0, g_firstStepStart = 0, g_lastDoneStart = 0;
 static unsigned long long g_stepCount = 0, g_stepSum = 0, g_stepMax = 0, g_stepMin = ~0ULL, g_stepGapMax = 0;
 static avr_t* g_avr = NULL;
 
@@ -87,6 +87,7 @@ static void onStepPin(struct avr_irq_t* irq, uint32_t value, void* param) {
     }
     if (g_stepStart == 0) return;
     const unsigned long long c = g_avr->cycle - g_stepStart;
+    g_lastDoneStart = g_stepStart; /* the start of the latest step counted in n */
     g_stepStart = 0;
     ++g_stepCount;
     if (getenv("SMA_SIMAVR_PULSES")) fprintf(stderr, "pulse %llu\n", c);
@@ -311,7 +312,7 @@ int main(int argc, char** argv) {
         if (g_wantSteps) {
             printf("steps %llu %.1f %llu %llu %llu %llu %llu\n", g_stepCount, g_stepCount ? (double)g_stepSum / g_stepCount : 0.0,
                    g_stepMax, g_stepCount ? g_stepMin : 0ULL, g_stepGapMax, (unsigned long long)g_firstStepStart,
-                   (unsigned long long)g_lastStepStart);
+                   (unsigned long long)g_lastDoneStart);
             fflush(stdout);
             g_wantSteps = 0;
         }
