@@ -2,10 +2,11 @@
 // through the emulated ADC (support/onboard_run.h): each agrees with the host's double-precision
 // filter of the same form on the same samples over the thesis's three waveforms, every sample that
 // arrives carries the board's estimate, and the host watchdog never trips (the heartbeat is served
-// while the EKF runs). Not asserted, because they do not hold yet: no lost samples, and ekf-aug's
-// agreement. In the
-// transformation zones a step takes 10-15 ms of the 10 ms period and the firmware skips samples
-// (numbered, so the host sees each gap); smaonboard-bench prints the figures (docs/devices.md).
+// while the EKF runs), and ekf-explicit loses no sample (its step, at most ~7 ms in the
+// transformation zones, fits the 10 ms period). Not asserted, because they do not hold yet:
+// ekf-aug's lost samples and agreement (its zone steps take ~10.5 ms with the loop's other work:
+// the firmware skips samples, numbered, so the host sees each gap); smaonboard-bench prints the
+// figures (docs/devices.md).
 // Real time: about five minutes; skipped when simavr is not installed.
 #include <gtest/gtest.h>
 
@@ -27,7 +28,8 @@ protected:
     }
 };
 
-// agreement: whether the issue's 0.005 mm RMSE / 0.02 mm max against the host's form is asserted.
+// agreement: whether the issue's 0.005 mm RMSE / 0.02 mm max against the host's form and no lost
+// sample are asserted.
 void expectAgrees(const OnboardRunResult& r, const char* form, bool agreement) {
     SCOPED_TRACE(form);
     ASSERT_TRUE(r.ran) << r.error;
@@ -41,12 +43,15 @@ void expectAgrees(const OnboardRunResult& r, const char* form, bool agreement) {
     EXPECT_EQ(r.otherFaults, 0);
     // Issue 22: RMSE <= 0.005 mm, max <= 0.02 mm against the host's double-precision form.
     if (agreement) {
+        // Skipped by the board itself, from its own steps in simulated time (a gap in the sample
+        // numbers the host sees may also be frames the pty bridge lost while the host was starved).
+        EXPECT_EQ(r.boardSkipped, 0) << "samples the board skipped";
         EXPECT_LE(r.deltaRmse_mm, 0.005);
         EXPECT_LE(r.deltaMax_mm, 0.02);
     }
-    std::printf("[ onboard  ] %s: %zu samples (%llu skipped by the board), delta RMSE %.5f mm max %.5f mm, T RMSE %.4f C, sigma RMSE %.4f MPa, "
+    std::printf("[ onboard  ] %s: %zu samples (%lld skipped by the board, %llu gaps seen), delta RMSE %.5f mm max %.5f mm at %.2f s, T RMSE %.4f C, sigma RMSE %.4f MPa, "
                 "step mean %.0f max %llu cycles\n",
-                form, r.samples, (unsigned long long)r.samplesLost, r.deltaRmse_mm, r.deltaMax_mm, r.Trmse_C, r.sigmaRmse_MPa, r.stepCyclesMean,
+                form, r.samples, r.boardSkipped, (unsigned long long)r.samplesLost, r.deltaRmse_mm, r.deltaMax_mm, r.deltaMaxAt_s, r.Trmse_C, r.sigmaRmse_MPa, r.stepCyclesMean,
                 r.stepCyclesMax);
 }
 
@@ -57,9 +62,9 @@ TEST_P(SimavrOnboard, AgreesWithTheHostFilterOfTheSameForm) {
         runOnboard(GetParam(), {SerialDaqConfig::Onboard::EkfExplicit, SerialDaqConfig::Onboard::EkfAug});
     ASSERT_EQ(results.size(), 2u);
     expectAgrees(results[0], "ekf-explicit", true);
-    // ekf-aug skips about half the samples in the transformation zones (its step is 10-15 ms there)
-    // and then leaves the issue's bounds on thesis-partial (0.005-0.007 mm RMSE, up to 0.034 mm max;
-    // docs/devices.md): its figures are printed, not asserted, until the step fits the period.
+    // ekf-aug skips samples in the transformation zones (82-400 a run) and then leaves the issue's
+    // max bound on thesis-partial (0.035 mm; docs/devices.md): its figures are printed, not
+    // asserted, until the step fits the period with the loop's other work.
     expectAgrees(results[1], "ekf-aug", false);
 }
 

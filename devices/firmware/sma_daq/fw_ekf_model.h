@@ -18,9 +18,18 @@ struct FwSegment {
     float invWidth;  // 1 / (thetaj - Mf) forward, 1 / (Af - thetaj) reverse; 0: nothing left
 };
 
+// The transcendental part of the closed forms at a point: Z of the segment's zone (unclamped),
+// cos and sin of pi Z clamped to [0, 1], xi'(sigma) (forward only).
+struct FwKin {
+    float Z, c, s, xiP;
+};
+
+// kin: the segment's FwKin at (T, sigma), kept by fwCommit so the next step's linearisation at
+// the same point evaluates no transcendental function again.
 struct FwWire {
     float T, sigma, xi, xiS;
     FwSegment seg;
+    FwKin kin;
 };
 
 // ekf-aug's scales of h and Cv (6.33-6.34); {1, 1} for the 2-state filter.
@@ -52,11 +61,22 @@ struct FwRatesAB {
     float VmCv;      // Vm Cv without ekf-aug's scale: d cap / d cvScale
 };
 FwRatesAB fwRatesAB(float T, float sigma, const FwSegment& seg, const FwAdjust& a);
-// fwRatesAB at (T, sigma), (T + dT, sigma) and (T, sigma + dSigma) (a finite-difference
-// Jacobian), with one set of transcendental functions: the neighbours' cos, sin and xi' follow by
-// the addition theorems. aT: the adjustment at T + dT. dSigma must be the same on every call.
-void fwRatesAB3(float T, float sigma, float dT, float dSigma, const FwSegment& seg, const FwAdjust& a0,
-                const FwAdjust& aT, FwRatesAB out[3]);
+// The rates near the wire's committed point (T0, sigma0) over one step, f = a + b V^2 with a and b
+// to first order in x - x0 (fw_ekf.cpp): f0 there and the forward differences
+// Aa = d a / d [T, sigma], Ab = d b / d [T, sigma] over (T + dT, sigma) and (T, sigma + dSigma)
+// (dT = kFwStepT, dSigma = kFwStepSigma), from
+// the wire's cached FwKin (the neighbours' cos, sin and xi' by the addition theorems). aT: the
+// adjustment at T + dT.
+// The steps, for single precision: 100x the host's (a float difference over 1e-4 C of T ~ 100 C
+// keeps 1-2 digits).
+const float kFwStepT = 1e-2f;      // C
+const float kFwStepSigma = 1e-1f;  // MPa
+struct FwLinear {
+    float T0, S0;
+    FwRatesAB f0;
+    float Aa[2][2], Ab[2][2];
+};
+void fwLinearize(const FwWire& w, const FwAdjust& a0, const FwAdjust& aT, FwLinear* L);
 inline FwRates fwRatesAt(const FwRatesAB& r, float V2) {
     FwRates f;
     f.dT = r.aT + r.bT * V2;

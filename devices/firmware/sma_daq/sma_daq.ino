@@ -17,6 +17,7 @@
 #include "fw_output.h"
 #include "fw_oversample.h"
 #include "fw_sampler.h"
+#include "fw_standalone.h"
 
 // Saved reset cause; the watchdog is stopped before the C runtime initialises,
 // otherwise a watchdog reset would keep resetting the board (datasheet 10.9.2).
@@ -88,6 +89,8 @@ static void startEstimator(uint16_t granted) {
 }
 
 static void handle(const HostFrame& f) {
+    // A host took over: the standalone program stops (0 V) before the frame is served.
+    if (standaloneRunning()) standaloneEnd("HOST");
     // Any valid frame proves the host is alive (malformed ones never get here).
     g_lastHostMs = millis();
     g_hostWatchArmed = true;
@@ -156,6 +159,18 @@ static void handle(const HostFrame& f) {
     }
 }
 
+// Averaged (the host asked): P, the means in tenths of a count and n; else S as in 1.0. Its own
+// frame, so the 97-byte TxFrame is off the stack while the on-board EKF steps (the stack's peak).
+static __attribute__((noinline)) void sendSample(const SampleSet& s, uint16_t reading[3]) {
+    for (uint8_t c = 0; c < 3; ++c) reading[c] = g_averaged ? smaAdcTenths(s.adc[c], s.n) : s.adc[c];
+    TxFrame t(g_averaged ? 'P' : 'S');
+    t.hex(s.t_ms, 8);
+    for (uint8_t c = 0; c < 3; ++c) t.hex(reading[c], g_averaged ? 4 : 3);
+    t.hex(s.duty, 3);
+    if (g_averaged) t.hex(s.n);
+    t.send(true);
+}
+
 void setup() {
     outputBegin(); // output low before anything else
     Serial.begin(SMA_BAUD);
@@ -163,6 +178,10 @@ void setup() {
     wdt_enable(WDTO_250MS);
     TxFrame('B').text(SMA_FW_NAME).hex(SMA_PROTO_VERSION).text(SMA_FW_VERSION).send();
     if (g_resetCause & (_BV(WDRF) | _BV(BORF))) TxFrame('F').text("RST").hex(g_resetCause).send();
+    if (standaloneStrapped()) {  // pin 7 to GND: no host, play the stored program (fw_standalone.h)
+        g_averaged = true;
+        standaloneBegin();
+    }
 }
 
 void loop() {
@@ -178,17 +197,11 @@ void loop() {
         const uint16_t lost = (uint16_t)(s.index - g_lastSampleIndex - 1);
         if (lost != 0) linkSkip(lost);
         g_lastSampleIndex = s.index;
-        // Averaged (the host asked): P, the means in tenths of a count and n; else S as in 1.0.
         uint16_t reading[3];
-        for (uint8_t c = 0; c < 3; ++c) reading[c] = g_averaged ? smaAdcTenths(s.adc[c], s.n) : s.adc[c];
-        TxFrame t(g_averaged ? 'P' : 'S');
-        t.hex(s.t_ms, 8);
-        for (uint8_t c = 0; c < 3; ++c) t.hex(reading[c], g_averaged ? 4 : 3);
-        t.hex(s.duty, 3);
-        if (g_averaged) t.hex(s.n);
-        t.send(true);
+        sendSample(s, reading);
         // The on-board estimate of this sample follows it (E frame), from the same readings.
         onboardSample(s.t_ms, reading, g_averaged);
+        standaloneSample(s);
     }
 
     if (g_hostWatchArmed && (uint32_t)(millis() - g_lastHostMs) >= SMA_HOST_TIMEOUT_MS) {

@@ -87,6 +87,7 @@ void compare(const Board& b, OnboardRunResult& r) {
         ++r.withEstimate;
         const double d = raw.onboard.delta_mm - e.delta_mm;
         sum2 += d * d;
+        if (std::abs(d) > r.deltaMax_mm) r.deltaMaxAt_s = s.t_s - b.samples.front().t_s;
         r.deltaMax_mm = std::max(r.deltaMax_mm, std::abs(d));
         sumT2 += std::pow(raw.onboard.T_C - e.T_C, 2);
         sumS2 += std::pow(raw.onboard.sigma_MPa - e.sigma_MPa, 2);
@@ -99,9 +100,13 @@ void compare(const Board& b, OnboardRunResult& r) {
 }
 
 void readFigures(Board& b, OnboardRunResult& r) {
+    unsigned long long first = 0, last = 0;
     if (auto s = b.sim->ask("steps?", "steps ", 3000))
-        std::sscanf(s->c_str(), "%llu %lf %llu %*u %llu", &r.steps, &r.stepCyclesMean, &r.stepCyclesMax,
-                    &r.stepGapCyclesMax);
+        std::sscanf(s->c_str(), "%llu %lf %llu %*u %llu %llu %llu", &r.steps, &r.stepCyclesMean, &r.stepCyclesMax,
+                    &r.stepGapCyclesMax, &first, &last);
+    constexpr double kCyclesPerSample = 16e6 / 100.0;  // 100 Hz at 16 MHz
+    if (r.steps > 0 && last >= first)
+        r.boardSkipped = std::llround(double(last - first) / kCyclesPerSample) + 1 - (long long)r.steps;
     if (auto s = b.sim->ask("ram?", "ram ", 3000)) std::sscanf(s->c_str(), "%u %u", &r.staticRam, &r.stackPeak);
 }
 

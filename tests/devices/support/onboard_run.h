@@ -25,12 +25,16 @@ struct OnboardRunResult {
     int watchdogFaults = 0;      // F,WDT: the heartbeat was not served in time
     int otherFaults = 0;
     double deltaRmse_mm = 0, deltaMax_mm = 0;  // on-board vs host filter of the same form
+    double deltaMaxAt_s = 0;     // device time of the largest difference (from the first sample)
     double Trmse_C = 0, sigmaRmse_MPa = 0;
     double boardStepUsMax = 0;   // the board's own micros() figure, from the E frames
     // simavr's cycle counter on pin 13 (steps?): n, mean, max, the longest start-to-start gap.
     unsigned long long steps = 0;
     double stepCyclesMean = 0;
     unsigned long long stepCyclesMax = 0, stepGapCyclesMax = 0;
+    // Samples the board itself skipped: the 100 Hz ticks from its first step to its latest, less
+    // the steps (simulated time: immune to a starved host or pty, which lose frames instead).
+    long long boardSkipped = 0;
     unsigned staticRam = 0, stackPeak = 0;  // ram?
 };
 
