@@ -71,3 +71,16 @@ if(SMA_BUILD_FUZZERS AND SMA_CLANGXX)
     message(STATUS "clang cannot link -fsanitize=fuzzer: frame parser fuzzer not built")
   endif()
 endif()
+
+# The on-board EKF's model (devices/firmware/sma_daq/fw_ekf_model.cpp) built for the host in double
+# with exact cos/sin: its analytic Jacobian against central differences (issue 22). fw_params.h
+# comes from the firmware build.
+if(TARGET sma_firmware)
+  set(sma_fw_sketch ${PROJECT_SOURCE_DIR}/devices/firmware/sma_daq)
+  add_executable(smafw_model_tests fw_host/fw_jacobian_test.cpp ${sma_fw_sketch}/fw_ekf_model.cpp)
+  target_include_directories(smafw_model_tests PRIVATE ${sma_fw_sketch} ${CMAKE_BINARY_DIR}/devices/firmware/gen)
+  target_compile_definitions(smafw_model_tests PRIVATE FW_REAL=double FW_EXACT_TRIG)
+  target_link_libraries(smafw_model_tests PRIVATE sma_warnings GTest::gtest GTest::gtest_main)
+  add_dependencies(smafw_model_tests sma_firmware)
+  gtest_discover_tests(smafw_model_tests DISCOVERY_TIMEOUT 60)
+endif()

@@ -30,15 +30,18 @@ FwAdjust adjustOf(const FwEkf* e) {
 }
 
 // The rates near x0 over one step, f(x, V) = a(x) + b(x) V^2 with a and b to first order in
-// x - x0 (forward differences, 3.51-3.52): exact in the voltage, and off the full model only by
-// the curvature of the rates over one step's change of state (about 0.1 C, 0.5 MPa), far below
-// what the filter resolves; it costs 3 model evaluations per step instead of the 8 of the host's
-// Dormand-Prince on the full model (docs/decisions.md, "On-board EKF in single precision").
+// x - x0 (3.51-3.52): exact in the voltage, and off the full model only by the curvature of the
+// rates over one step's change of state (about 0.1 C, 0.5 MPa), far below what the filter
+// resolves; one model evaluation and its analytic Jacobian per step instead of the 8 of the host's
+// Dormand-Prince on the full model (docs/decisions.md 31, 44).
 typedef FwLinear Linear;
 
-// At the wire's committed point, from its cached FwKin.
+// At the wire's committed point, from its cached FwKin; d hScale / dT = alpha1 where 6.33's scale
+// is not floored.
 inline void linearize(Linear* L, const FwWire& w, const Aug& aug) {
-    fwLinearize(w, adjustAt(aug, w.T), adjustAt(aug, w.T + kFwStepT), L);
+    const FwAdjust a = adjustAt(aug, w.T);
+    const float dH = aug.on && 1.0f + aug.alpha1 * (w.T - FW_T_AMB) > FW_AUG_MIN_SCALE ? aug.alpha1 : 0.0f;
+    fwLinearize(w, a, dH, L);
 }
 
 // One step of (T, sigma) over h on the linearised rates with the voltage va + s t:

@@ -3,7 +3,7 @@
 //  (a) FW_EKF_EXPLICIT: the 2-state explicit EKF of 3.6.1.2 on [T, sigma], the host's
 //      "ekf-explicit" (core/estimators/thesis_ekf_explicit.*): one Dormand-Prince step of
 //      3.57-3.58 per 10 ms with the voltage linear between samples, J = the DP stability
-//      polynomial of A = df/dx (forward differences at the posterior), H from the closed
+//      polynomial of A = df/dx (analytic, at the posterior), H from the closed
 //      forms, P- = J P J^T + q I, Joseph-form update (3.8-3.10).
 //  (b) FW_EKF_AUG: the 4-state augmented EKF of 6.5 on [T, sigma, alpha1, alpha2], the host's
 //      "ekf-aug" (thesis_ekf_aug.*): h and Cv scaled by 6.33-6.34, J = I + A dt + (A dt)^2/2
@@ -12,9 +12,8 @@
 // host's double-precision forms, all for single precision and the AVR's ~200 cycles a float
 // operation (docs/decisions.md 31, 40): the mean steps the rates linearised over the interval by
 // their Taylor polynomial to h^3 (what the DP step computes for them to (h|A|)^4/24), J of (a)
-// to the same order, the finite-difference steps are 100x larger (a float difference over
-// 1e-4 C of T ~ 100 C keeps 1-2 digits), H comes from the closed forms' exact derivatives
-// instead of forward differences of Gamma, both update P as P - P H^T H P / S (algebraically the
+// to the same order, A is analytic (fwLinearize) instead of the host's forward differences, H
+// comes from the closed forms' exact derivatives instead of forward differences of Gamma, both update P as P - P H^T H P / S (algebraically the
 // Joseph form for the optimal gain), and cos/sin of pi Z are polynomials (|error| <= 7e-6).
 #include <stdint.h>
 

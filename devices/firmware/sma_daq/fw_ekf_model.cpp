@@ -5,30 +5,30 @@
 #include "fw_params.h"
 
 namespace {
-const float kPi = 3.14159265f;
-const float kMinWidth = 1e-6f;  // core's 1e-9 C, at float's resolution of thetaj
-const float kInvCM = 1.0f / FW_CM;
-const float kInvCA = 1.0f / FW_CA;
-const float kInvDetwin = 1.0f / (FW_SIGMA_F - FW_SIGMA_S);
+const fw_real kPi = 3.14159265f;
+const fw_real kMinWidth = 1e-6f;  // core's 1e-9 C, at fw_real's resolution of thetaj
+const fw_real kInvCM = 1.0f / FW_CM;
+const fw_real kInvCA = 1.0f / FW_CA;
+const fw_real kInvDetwin = 1.0f / (FW_SIGMA_F - FW_SIGMA_S);
 // The mixture rules (2.3, 2.40, 3.43) and h(T) As (2.39, 2.41) as c0 + c1 x with their constant
-// products taken once here: every float operation costs ~200 cycles on the AVR.
-const float kDD = FW_DM - FW_DA;
-const float kRhoAL = FW_RHOA * FW_LU_OVER_A, kRhoDL = (FW_RHOM - FW_RHOA) * FW_LU_OVER_A;
-const float kCap0 = FW_VM * FW_CVA * FW_CV_SCALE, kCap1 = FW_VM * (FW_CVM - FW_CVA) * FW_CV_SCALE;
-const float kVmLambda = FW_VM * FW_LAMBDA;
-const float kH0A = FW_H0 * FW_ASURF, kH1A = FW_H1 * FW_ASURF;
+// products taken once here: every fw_real operation costs ~200 cycles on the AVR.
+const fw_real kDD = FW_DM - FW_DA;
+const fw_real kRhoAL = FW_RHOA * FW_LU_OVER_A, kRhoDL = (FW_RHOM - FW_RHOA) * FW_LU_OVER_A;
+const fw_real kCap0 = FW_VM * FW_CVA * FW_CV_SCALE, kCap1 = FW_VM * (FW_CVM - FW_CVA) * FW_CV_SCALE;
+const fw_real kVmLambda = FW_VM * FW_LAMBDA;
+const fw_real kH0A = FW_H0 * FW_ASURF, kH1A = FW_H1 * FW_ASURF;
 
-inline float clamp01(float z) { return z < 0.0f ? 0.0f : (z > 1.0f ? 1.0f : z); }
+inline fw_real clamp01(fw_real z) { return z < 0.0f ? 0.0f : (z > 1.0f ? 1.0f : z); }
 
 typedef FwKin Kin;
 
 // xi'(sigma): the centred tanh of slip 3 written as the logistic 1 / (1 + e^u) (phase_kinetics.cpp).
-inline float xiPrimeOf(float sigma) {
-    const float Zs = (sigma - FW_SIGMA_S) * kInvDetwin;
-    return 1.0f / (1.0f + expf(-2.0f * kPi * (2.0f * Zs - 1.0f)));
+inline fw_real xiPrimeOf(fw_real sigma) {
+    const fw_real Zs = (sigma - FW_SIGMA_S) * kInvDetwin;
+    return 1.0f / (1.0f + exp(-2.0f * kPi * (2.0f * Zs - 1.0f)));
 }
 
-inline float zoneZ(const FwSegment& j, float T, float sigma) {
+inline fw_real zoneZ(const FwSegment& j, fw_real T, fw_real sigma) {
     if (j.status == FW_FORWARD) return (j.thetaj - (T - sigma * kInvCM)) * j.invWidth;  // A.2
     return ((T - sigma * kInvCA) - j.thetaj) * j.invWidth;                            // A.14 (slip 5)
 }
@@ -36,11 +36,16 @@ inline float zoneZ(const FwSegment& j, float T, float sigma) {
 // cos and sin of pi z on [0, 1] by two polynomials in u = z - 1/2 (cos pi z = -sin pi u,
 // sin pi z = cos pi u), least squares on 2000 Chebyshev nodes in double precision (odd degree 7,
 // even degree 6; docs/decisions.md): |error| <= 6e-7 for cos pi z, 7e-6 for sin pi z over the
-// whole interval. 15 float operations (~2.5 k cycles) instead of avr-libc's cosf + sinf (~3.8 k).
+// whole interval. 15 fw_real operations (~2.5 k cycles) instead of avr-libc's cosf + sinf (~3.8 k).
 // cos gives xi through 2.22/2.27 (6e-7 of xi is a few 1e-6 mm of stroke); sin only the
 // derivatives psi (3.60-3.66), to 7e-6 of their peak.
-inline void sinCosPi(float z, float* c, float* s) {
-    const float u = z - 0.5f, x = u * u;
+inline void sinCosPi(fw_real z, fw_real* c, fw_real* s) {
+#ifdef FW_EXACT_TRIG  // the host's Jacobian test checks the derivation, not the polynomials
+    *c = cos(kPi * z);
+    *s = sin(kPi * z);
+    return;
+#endif
+    const fw_real u = z - 0.5f, x = u * u;
     *c = -u * (3.141581975f + x * (-5.167141302f + x * (2.541887067f + x * -0.5546088527f)));
     *s = 0.9999932489f + x * (-4.933934668f + x * (4.041248102f + x * -1.222031762f));
 }
@@ -54,31 +59,15 @@ inline void trig(Kin* k) {
     sinCosPi(k->Z, &k->c, &k->s);
 }
 
-void kinAt(const FwSegment& j, float T, float sigma, Kin* k) {
+void kinAt(const FwSegment& j, fw_real T, fw_real sigma, Kin* k) {
     k->xiP = j.status == FW_FORWARD ? xiPrimeOf(sigma) : 0.0f;
     k->Z = j.invWidth == 0.0f ? 1.0f : zoneZ(j, T, sigma);
     trig(k);
 }
 
-// k0 moved by dZ (and xi' by the factor E on e^u): the addition theorems with the small angle
-// pi dZ by its series (|pi dZ| < 1e-3 here: exact to float), so a finite-difference neighbour
-// costs no transcendental function. Off the open interval (0, 1) the clamped values are direct.
-void kinShift(const Kin& k0, float dZ, float E, Kin* k) {
-    k->Z = k0.Z + dZ;
-    k->xiP = E == 1.0f || k0.xiP <= 0.0f ? k0.xiP : 1.0f / (1.0f + E * (1.0f / k0.xiP - 1.0f));
-    if (!(k0.Z > 0.0f && k0.Z < 1.0f && k->Z > 0.0f && k->Z < 1.0f)) {
-        trig(k);
-        return;
-    }
-    const float u = kPi * dZ, u2 = u * u;
-    const float cu = 1.0f - 0.5f * u2 * (1.0f - u2 / 12.0f), su = u * (1.0f - u2 / 6.0f);
-    k->c = k0.c * cu - k0.s * su;
-    k->s = k0.s * cu + k0.c * su;
-}
-
 void forward(const FwSegment& j, const Kin& k, FwFractions* f) {
-    const float xiP = k.xiP;
-    const float dXiP = 4.0f * kPi * xiP * (1.0f - xiP) * kInvDetwin;  // 3.62
+    const fw_real xiP = k.xiP;
+    const fw_real dXiP = 4.0f * kPi * xiP * (1.0f - xiP) * kInvDetwin;  // 3.62
     f->psi1 = f->psi2 = f->psi4 = 0.0f;
     if (j.invWidth == 0.0f) {  // base point at/below Mf: transformation complete (A.2)
         f->xi = 1.0f;
@@ -86,13 +75,13 @@ void forward(const FwSegment& j, const Kin& k, FwFractions* f) {
         f->psi3 = dXiP;
         return;
     }
-    const float g = 0.5f * (1.0f - k.c);
+    const fw_real g = 0.5f * (1.0f - k.c);
     f->xi = j.xi_j + (1.0f - j.xi_j) * g;  // 2.22
     f->xiS = j.xiS_j + (xiP - j.xiS_j) * g;  // 2.23 / A.7
     f->psi3 = g * dXiP;
     if (!(k.Z > 0.0f && k.Z < 1.0f)) return;
-    const float dg = 0.5f * kPi * k.s;
-    const float dZdT = -j.invWidth, dZdS = j.invWidth * kInvCM;  // A.3 over sin phi
+    const fw_real dg = 0.5f * kPi * k.s;
+    const fw_real dZdT = -j.invWidth, dZdS = j.invWidth * kInvCM;  // A.3 over sin phi
     f->psi1 = (1.0f - j.xi_j) * dg * dZdS;  // 3.60
     f->psi2 = (1.0f - j.xi_j) * dg * dZdT;
     f->psi3 += (xiP - j.xiS_j) * dg * dZdS;  // 3.62 (slip 4)
@@ -105,12 +94,12 @@ void reverse(const FwSegment& j, const Kin& k, FwFractions* f) {
         f->xi = f->xiS = 0.0f;
         return;
     }
-    const float h = 0.5f * (1.0f + k.c);
+    const fw_real h = 0.5f * (1.0f + k.c);
     f->xi = j.xi_j * h;  // 2.27
     f->xiS = j.xiS_j * h;  // 2.28
     if (!(k.Z > 0.0f && k.Z < 1.0f)) return;
-    const float dh = -0.5f * kPi * k.s;
-    const float dZdT = j.invWidth, dZdS = -j.invWidth * kInvCA;
+    const fw_real dh = -0.5f * kPi * k.s;
+    const fw_real dZdT = j.invWidth, dZdS = -j.invWidth * kInvCA;
     f->psi1 = j.xi_j * dh * dZdS;  // 3.64
     f->psi2 = j.xi_j * dh * dZdT;
     f->psi3 = j.xiS_j * dh * dZdS;  // 3.66
@@ -129,23 +118,34 @@ void fractionsOf(const FwSegment& seg, const Kin& k, FwFractions* f) {
     }
 }
 
-inline float strain(float sigma) { return FW_EPS_AT_0 + FW_EPS_SLOPE * sigma; }  // 3.21
+inline fw_real strain(fw_real sigma) { return FW_EPS_AT_0 + FW_EPS_SLOPE * sigma; }  // 3.21
 // R_w = rho(xi) Lu (1 + eps) / A (3.43, 3.50)
-inline float wireR(float xi, float eps) { return (kRhoAL + kRhoDL * xi) * (1.0f + eps); }
+inline fw_real wireR(fw_real xi, fw_real eps) { return (kRhoAL + kRhoDL * xi) * (1.0f + eps); }
 // h(T) As (T - T_amb), the convective loss at h scale 1 (2.39, 2.41)
-inline float loss(float T) { return (kH0A + kH1A * T * T) * (T - FW_T_AMB); }
+inline fw_real loss(fw_real T) { return (kH0A + kH1A * T * T) * (T - FW_T_AMB); }
 // The Joule power per V^2: R_w / (R_w + R_s)^2 (2.39); the set's R_s is a build-time constant.
-inline float joulePerV2(float Rw) {
+inline fw_real joulePerV2(fw_real Rw) {
     if (FW_R_SERIES == 0.0f) return 1.0f / Rw;
-    const float Rt = Rw + FW_R_SERIES;
+    const fw_real Rt = Rw + FW_R_SERIES;
     return Rw / (Rt * Rt);
 }
+// The same and its d/dR_w, (R_s - R_w) / (R_w + R_s)^3, with one divide.
+inline fw_real joulePerV2(fw_real Rw, fw_real* dJdR) {
+    if (FW_R_SERIES == 0.0f) {
+        const fw_real j = 1.0f / Rw;
+        *dJdR = -j * j;
+        return j;
+    }
+    const fw_real invRt = 1.0f / (Rw + FW_R_SERIES), invRt2 = invRt * invRt;
+    *dJdR = (FW_R_SERIES - Rw) * invRt2 * invRt;
+    return Rw * invRt2;
+}
 
-float netPower(float T, float Rw, float V, const FwAdjust& a) {
+fw_real netPower(fw_real T, fw_real Rw, fw_real V, const FwAdjust& a) {
     return V * V * joulePerV2(Rw) - a.hScale * loss(T);  // 2.39
 }
 
-uint8_t classify(float T, float sigma, float P) {
+uint8_t classify(fw_real T, fw_real sigma, fw_real P) {
     const bool inRev = sigma - (T - FW_AS) * FW_CA <= 0.0f && sigma - (T - FW_AF) * FW_CA >= 0.0f;
     const bool inFwd = sigma - (T - FW_MF) * FW_CM <= 0.0f && sigma - (T - FW_MS) * FW_CM >= 0.0f;
 #if FW_ZONES_OVERLAPPED
@@ -161,13 +161,13 @@ uint8_t classify(float T, float sigma, float P) {
 #endif
 }
 
-void startSegment(FwSegment* s, uint8_t status, float T, float sigma, float xi, float xiS) {
+void startSegment(FwSegment* s, uint8_t status, fw_real T, fw_real sigma, fw_real xi, fw_real xiS) {
     s->status = status;
     s->sigma_j = sigma;
     s->T_j = T;
     s->xi_j = xi;
     s->xiS_j = xiS;
-    float width = 0.0f;
+    fw_real width = 0.0f;
     if (status == FW_FORWARD) {
         s->thetaj = T - sigma * kInvCM;
         width = s->thetaj - FW_MF;
@@ -192,117 +192,173 @@ void fwInitialWire(FwWire* w) {
     w->kin = k;
 }
 
-void fwFractions(const FwSegment& seg, float T, float sigma, FwFractions* f) {
+void fwFractions(const FwSegment& seg, fw_real T, fw_real sigma, FwFractions* f) {
     Kin k = {0.0f, 1.0f, 0.0f, 0.0f};
     if (seg.status != FW_PASSIVE) kinAt(seg, T, sigma, &k);
     fractionsOf(seg, k, f);
 }
 
 namespace {
-FwRatesAB ratesFrom(const FwFractions& f, float T, float sigma, const FwAdjust& a);
-}
+// What the Jacobian (column) reuses of the rates' evaluation (ratesFrom).
+struct Mid {
+    fw_real eps, D, G, eD, invDen, rL, dJdR, dLossDT;
+    bool frozen, floored;
+};
 
-FwRatesAB fwRatesAB(float T, float sigma, const FwSegment& seg, const FwAdjust& a) {
-    FwFractions f;
-    fwFractions(seg, T, sigma, &f);
-    return ratesFrom(f, T, sigma, a);
-}
-
-namespace {
-// Column j of Aa and Ab: the forward difference of the neighbour n over step d.
-void difference(FwLinear* L, uint8_t j, const FwRatesAB& n, float invD) {
-    L->Aa[0][j] = (n.aT - L->f0.aT) * invD;
-    L->Aa[1][j] = (n.aS - L->f0.aS) * invD;
-    L->Ab[0][j] = (n.bT - L->f0.bT) * invD;
-    L->Ab[1][j] = (n.bS - L->f0.bS) * invD;
-}
-} // namespace
-
-void fwLinearize(const FwWire& w, const FwAdjust& a0, const FwAdjust& aT, FwLinear* L) {
-    const float dT = kFwStepT, dSigma = kFwStepSigma;
-    const FwSegment& seg = w.seg;
-    const float T = w.T, sigma = w.sigma;
-    L->T0 = T;
-    L->S0 = sigma;
-    FwFractions f;
-    fractionsOf(seg, w.kin, &f);
-    L->f0 = ratesFrom(f, T, sigma, a0);
-    const FwRatesAB& r0 = L->f0;
-    FwRatesAB n;  // one neighbour at a time (the stack's peak is in this call)
-    if (seg.status == FW_PASSIVE) {
-        // Frozen fractions (2.31-2.34), psi = 0: F5 = Theta / (1 - D deps/dsigma) and the capacity
-        // do not move; T enters only the loss, sigma only R_w through the strain.
-        n = r0;
-        n.lossPerH = loss(T + dT);
-        n.aT = -aT.hScale * n.lossPerH * r0.invCap;
-        n.aS = r0.F5 * n.aT;
-        difference(L, 0, n, 1.0f / dT);
-        n = r0;
-        n.bT = joulePerV2(wireR(f.xi, strain(sigma + dSigma))) * r0.invCap;
-        n.bS = r0.F5 * n.bT;
-        difference(L, 1, n, 1.0f / dSigma);
-        return;
-    }
-    Kin k;
-    const bool fwd = seg.status == FW_FORWARD;
-    const float iw = seg.invWidth;
-    kinShift(w.kin, (fwd ? -dT : dT) * iw, 1.0f, &k);
-    fractionsOf(seg, k, &f);
-    n = ratesFrom(f, T + dT, sigma, aT);
-    difference(L, 0, n, 1.0f / dT);
-    // e^u of xi' at sigma + dSigma: the factor exp(-4 pi dSigma / (sigma_f - sigma_s)).
-    static float E = 0.0f;
-    if (E == 0.0f) E = expf(-4.0f * kPi * dSigma * kInvDetwin);
-    kinShift(w.kin, (fwd ? dSigma * kInvCM : -dSigma * kInvCA) * iw, fwd ? E : 1.0f, &k);
-    fractionsOf(seg, k, &f);
-    n = ratesFrom(f, T, sigma + dSigma, a0);
-    difference(L, 1, n, 1.0f / dSigma);
-}
-
-namespace {
-FwRatesAB ratesFrom(const FwFractions& f, float T, float sigma, const FwAdjust& a) {
-    const float eps = strain(sigma);
-    const float D = FW_DA + kDD * f.xi;  // 2.3
+FwRatesAB ratesFrom(const FwFractions& f, fw_real T, fw_real sigma, const FwAdjust& a, Mid* m) {
+    m->eps = strain(sigma);
+    m->D = FW_DA + kDD * f.xi;  // 2.3
     FwRatesAB r;
-    float cap = (kCap0 + kCap1 * f.xi) * a.cvScale;  // 2.40, 6.34
-    if (f.psi1 == 0.0f && f.psi2 == 0.0f && f.psi3 == 0.0f && f.psi4 == 0.0f) {
-        r.F5 = FW_THETA / (1.0f - D * FW_EPS_SLOPE);  // B.7, B.13 with the fractions frozen
+    fw_real cap = (kCap0 + kCap1 * f.xi) * a.cvScale;  // 2.40, 6.34
+    m->frozen = f.psi1 == 0.0f && f.psi2 == 0.0f && f.psi3 == 0.0f && f.psi4 == 0.0f;
+    m->floored = false;
+    if (m->frozen) {
+        r.F5 = FW_THETA / (1.0f - m->D * FW_EPS_SLOPE);  // B.7, B.13 with the fractions frozen
     } else {
-        const float g = (eps - FW_EPS_L * f.xiS) * kDD;
-        const float eD = FW_EPS_L * D;
-        const float Xa = 1.0f - g * f.psi1 + eD * f.psi3;  // B.7
-        const float Ya = g * f.psi2 - eD * f.psi4 + FW_THETA;
-        float den = Xa - D * FW_EPS_SLOPE;  // B.13 (slip 6)
-        if (fabsf(den) < 1e-12f) den = den < 0.0f ? -1e-12f : 1e-12f;
-        r.F5 = Ya / den;
-        const float capFloor = 1e-3f * cap;
+        m->G = (m->eps - FW_EPS_L * f.xiS) * kDD;
+        m->eD = FW_EPS_L * m->D;
+        const fw_real Xa = 1.0f - m->G * f.psi1 + m->eD * f.psi3;  // B.7
+        const fw_real Ya = m->G * f.psi2 - m->eD * f.psi4 + FW_THETA;
+        fw_real den = Xa - m->D * FW_EPS_SLOPE;  // B.13 (slip 6)
+        if (fabs(den) < 1e-12f) den = den < 0.0f ? -1e-12f : 1e-12f;
+        m->invDen = 1.0f / den;
+        r.F5 = Ya * m->invDen;
+        const fw_real capFloor = 1e-3f * cap;
         cap -= kVmLambda * (f.psi2 + f.psi1 * r.F5);  // B.27 (slip 8)
-        if (cap < capFloor) cap = capFloor;
+        if (cap < capFloor) {
+            cap = capFloor;
+            m->floored = true;
+        }
     }
     r.VmCv = kCap0 + kCap1 * f.xi;
     r.invCap = 1.0f / cap;
     r.lossPerH = loss(T);  // 2.39
     r.aT = -a.hScale * r.lossPerH * r.invCap;
-    r.bT = joulePerV2(wireR(f.xi, eps)) * r.invCap;
+    m->rL = kRhoAL + kRhoDL * f.xi;  // R_w = rL (1 + eps) (3.43, wireR)
+    r.bT = joulePerV2(m->rL * (1.0f + m->eps), &m->dJdR) * r.invCap;
     r.aS = r.F5 * r.aT;
     r.bS = r.F5 * r.bT;
     return r;
 }
+
+// The closed forms' second derivatives d psi_k / d [T, sigma] for the segment (of 3.60-3.66; psi1 =
+// dxi/dsigma, psi2 = dxi/dT, psi3 = dxiS/dsigma, psi4 = dxiS/dT). Both zones are xi = xi_j + kXi g,
+// xiS = xiS_j + kS g with g = (1 - cos pi Z) / 2 (2.22-2.23; 2.27-2.28 with kXi = -xi_j,
+// kS = -xiS_j) and Z linear in (T, sigma) (A.2, A.14); in the forward zone kS holds xi'(sigma) (slip 3),
+// the logistic whose derivative is dXiP (3.62) and second derivative dXiP 4 pi (1 - 2 xi') / width.
+struct FracD {
+    fw_real p[4][2];
+};
+
+void secondDerivatives(const FwSegment& j, const Kin& k, FracD* d) {
+    for (uint8_t i = 0; i < 4; ++i) d->p[i][0] = d->p[i][1] = 0.0f;
+    if (j.status == FW_PASSIVE) return;  // 2.31-2.34: frozen
+    const bool fwd = j.status == FW_FORWARD;
+    fw_real dXiP = 0.0f;
+    if (fwd) {
+        const fw_real xiP = k.xiP;
+        dXiP = 4.0f * kPi * xiP * (1.0f - xiP) * kInvDetwin;  // d xi' / d sigma (3.62)
+        const fw_real ddXiP = 4.0f * kPi * kInvDetwin * dXiP * (1.0f - 2.0f * xiP);
+        const fw_real g = j.invWidth == 0.0f ? 1.0f : 0.5f * (1.0f - k.c);
+        d->p[2][1] = g * ddXiP;  // psi3 = g dXiP + ...
+    }
+    if (j.invWidth == 0.0f || !(k.Z > 0.0f && k.Z < 1.0f)) return;  // g clamped: no dg
+    const fw_real dg = 0.5f * kPi * k.s, ddg = 0.5f * kPi * kPi * k.c;  // dg/dZ, d2g/dZ2
+    const fw_real zT = fwd ? -j.invWidth : j.invWidth;                // A.3
+    const fw_real zS = fwd ? j.invWidth * kInvCM : -j.invWidth * kInvCA;
+    const fw_real kXi = fwd ? 1.0f - j.xi_j : -j.xi_j;
+    const fw_real kS = fwd ? k.xiP - j.xiS_j : -j.xiS_j;
+    const fw_real uT = ddg * zT, uTT = uT * zT, uTS = uT * zS, uSS = ddg * zS * zS;
+    d->p[0][0] = kXi * uTS;  // psi1 = kXi dg zS
+    d->p[0][1] = kXi * uSS;
+    d->p[1][0] = kXi * uTT;  // psi2 = kXi dg zT
+    d->p[1][1] = kXi * uTS;
+    d->p[2][0] = kS * uTS;  // psi3 = g dXiP + kS dg zS
+    d->p[2][1] += kS * uSS;
+    d->p[3][0] = kS * uTT;  // psi4 = kS dg zT
+    d->p[3][1] = kS * uTS;
+    if (fwd) {  // d kS / d sigma = dXiP
+        const fw_real gpT = dXiP * dg * zT, gpS = dXiP * dg * zS;
+        d->p[2][0] += gpT;
+        d->p[2][1] += 2.0f * gpS;
+        d->p[3][1] += gpT;
+    }
+}
+
+// Column x (0: T, 1: sigma) of Aa and Ab: ratesFrom's chain rule, F5 = Ya / den (B.7, B.13), the
+// capacity of B.27, the loss h(T) As (T - T_amb) (2.39, 2.41), R_w = rL (1 + eps) (3.43, 3.21).
+void column(FwLinear* L, uint8_t x, const FwFractions& f, const FracD& d, const Mid& m, const FwAdjust& a,
+            fw_real dH) {
+    const FwRatesAB& r = L->f0;
+    const fw_real dXi = x == 0 ? f.psi2 : f.psi1, dEps = x == 0 ? 0.0f : FW_EPS_SLOPE;
+    const fw_real dCap0 = kCap1 * dXi * a.cvScale;  // 2.40
+    fw_real dF5 = 0.0f, dCap = dCap0;               // frozen: psi = 0 here and around
+    if (!m.frozen) {
+        const fw_real dXiS = x == 0 ? f.psi4 : f.psi3;
+        const fw_real dD = kDD * dXi;  // 2.3
+        const fw_real dG = (dEps - FW_EPS_L * dXiS) * kDD, deD = FW_EPS_L * dD;
+        const fw_real dXa = m.eD * d.p[2][x] + deD * f.psi3 - dG * f.psi1 - m.G * d.p[0][x];
+        const fw_real dYa = dG * f.psi2 + m.G * d.p[1][x] - deD * f.psi4 - m.eD * d.p[3][x];
+        dF5 = (dYa - r.F5 * (dXa - dD * FW_EPS_SLOPE)) * m.invDen;
+        dCap = m.floored ? 1e-3f * dCap0 : dCap0 - kVmLambda * (d.p[1][x] + d.p[0][x] * r.F5 + f.psi1 * dF5);
+    }
+    const fw_real dCapRel = dCap * r.invCap;  // d(1/cap) = -dCap / cap^2
+    const fw_real dLoss = x == 0 ? a.hScale * m.dLossDT + dH * r.lossPerH : 0.0f;
+    const fw_real daT = -dLoss * r.invCap - r.aT * dCapRel;
+    const fw_real dRw = kRhoDL * dXi * (1.0f + m.eps) + m.rL * dEps;
+    const fw_real dbT = m.dJdR * dRw * r.invCap - r.bT * dCapRel;
+    L->Aa[0][x] = daT;
+    L->Ab[0][x] = dbT;
+    L->Aa[1][x] = dF5 * r.aT + r.F5 * daT;  // dsigma/dt = F5 dT/dt
+    L->Ab[1][x] = dF5 * r.bT + r.F5 * dbT;
+}
 } // namespace
 
-float fwMeasurement(float T, float sigma, const FwSegment& seg, float* dRdT, float* dRdSigma) {
+FwRatesAB fwRatesAB(fw_real T, fw_real sigma, const FwSegment& seg, const FwAdjust& a) {
     FwFractions f;
     fwFractions(seg, T, sigma, &f);
-    const float len = 1.0f + strain(sigma);
-    const float rL = kRhoAL + kRhoDL * f.xi;  // rho(xi) Lu / A
+    Mid m;
+    return ratesFrom(f, T, sigma, a, &m);
+}
+
+// One evaluation of the rates at the wire's point and their Jacobian from its intermediates.
+void fwLinearize(const FwWire& w, const FwAdjust& a, fw_real dHScaleDT, FwLinear* L) {
+    L->T0 = w.T;
+    L->S0 = w.sigma;
+    FwFractions f;
+    fractionsOf(w.seg, w.kin, &f);
+    Mid m;
+    L->f0 = ratesFrom(f, w.T, w.sigma, a, &m);
+    m.dLossDT = kH0A + kH1A * w.T * (3.0f * w.T - 2.0f * FW_T_AMB);  // d/dT of (h0 + h1 T^2) As (T - T_amb)
+    FracD d;
+    secondDerivatives(w.seg, w.kin, &d);
+    column(L, 0, f, d, m, a, dHScaleDT);
+    column(L, 1, f, d, m, a, 0.0f);
+}
+
+void fwStartSegment(FwSegment* s, uint8_t status, fw_real T, fw_real sigma, fw_real xi, fw_real xiS) {
+    startSegment(s, status, T, sigma, xi, xiS);
+}
+
+FwKin fwKinAt(const FwSegment& seg, fw_real T, fw_real sigma) {
+    Kin k = {0.0f, 1.0f, 0.0f, 0.0f};
+    if (seg.status != FW_PASSIVE) kinAt(seg, T, sigma, &k);
+    return k;
+}
+
+fw_real fwMeasurement(fw_real T, fw_real sigma, const FwSegment& seg, fw_real* dRdT, fw_real* dRdSigma) {
+    FwFractions f;
+    fwFractions(seg, T, sigma, &f);
+    const fw_real len = 1.0f + strain(sigma);
+    const fw_real rL = kRhoAL + kRhoDL * f.xi;  // rho(xi) Lu / A
     // H (3.53-3.54) from the closed forms: R = rho(xi) Lu (1 + eps) / A, xi(T, sigma).
-    const float dRdXi = kRhoDL * len;
+    const fw_real dRdXi = kRhoDL * len;
     *dRdT = dRdXi * f.psi2;
     *dRdSigma = dRdXi * f.psi1 + rL * FW_EPS_SLOPE;
     return rL * len + FW_R_SERIES;
 }
 
-void fwCommit(FwWire* w, float T, float sigma, float V, const FwAdjust& a) {
+void fwCommit(FwWire* w, fw_real T, fw_real sigma, fw_real V, const FwAdjust& a) {
     w->T = T;
     w->sigma = sigma;
     Kin k = {0.0f, 1.0f, 0.0f, 0.0f};
@@ -311,7 +367,7 @@ void fwCommit(FwWire* w, float T, float sigma, float V, const FwAdjust& a) {
     fractionsOf(w->seg, k, &f);
     w->xi = f.xi;
     w->xiS = f.xiS;
-    const float Rw = wireR(w->xi, strain(sigma));
+    const fw_real Rw = wireR(w->xi, strain(sigma));
     const uint8_t next = classify(T, sigma, netPower(T, Rw, V, a));
     // 2.7.2 (c), 6.2.1 case 3: a new segment starts here on a change and at every passive step.
     if (next != w->seg.status || next == FW_PASSIVE) {
@@ -328,4 +384,4 @@ void fwCommit(FwWire* w, float T, float sigma, float V, const FwAdjust& a) {
     w->kin = k;
 }
 
-float fwDisplacement(float sigma) { return (sigma - FW_SIGMA0) * FW_DDELTA; }
+fw_real fwDisplacement(fw_real sigma) { return (sigma - FW_SIGMA0) * FW_DDELTA; }

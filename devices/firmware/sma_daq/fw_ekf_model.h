@@ -7,86 +7,94 @@
 // Plain C++11 for avr-gcc 5.4: no STL, no heap.
 #include <stdint.h>
 
+// float on the AVR (whose double is the same 32-bit float, so exp and fabs are the float functions
+// there); the host's Jacobian test builds this model with FW_REAL=double (tests/devices/fw_host).
+#ifdef FW_REAL
+typedef FW_REAL fw_real;
+#else
+typedef float fw_real;
+#endif
+
 enum FwZone : uint8_t { FW_PASSIVE = 0, FW_REVERSE = 1, FW_FORWARD = 2 };
 
 // The segment memory (2.6.2.2) with the per-segment constants of the closed forms cached, so a
 // rate evaluation does not divide by the segment's width again.
 struct FwSegment {
     uint8_t status;
-    float sigma_j, T_j, xi_j, xiS_j;
-    float thetaj;    // reduced temperature of the base point (T_j - sigma_j / C)
-    float invWidth;  // 1 / (thetaj - Mf) forward, 1 / (Af - thetaj) reverse; 0: nothing left
+    fw_real sigma_j, T_j, xi_j, xiS_j;
+    fw_real thetaj;    // reduced temperature of the base point (T_j - sigma_j / C)
+    fw_real invWidth;  // 1 / (thetaj - Mf) forward, 1 / (Af - thetaj) reverse; 0: nothing left
 };
 
 // The transcendental part of the closed forms at a point: Z of the segment's zone (unclamped),
 // cos and sin of pi Z clamped to [0, 1], xi'(sigma) (forward only).
 struct FwKin {
-    float Z, c, s, xiP;
+    fw_real Z, c, s, xiP;
 };
 
 // kin: the segment's FwKin at (T, sigma), kept by fwCommit so the next step's linearisation at
 // the same point evaluates no transcendental function again.
 struct FwWire {
-    float T, sigma, xi, xiS;
+    fw_real T, sigma, xi, xiS;
     FwSegment seg;
     FwKin kin;
 };
 
 // ekf-aug's scales of h and Cv (6.33-6.34); {1, 1} for the 2-state filter.
 struct FwAdjust {
-    float hScale, cvScale;
+    fw_real hScale, cvScale;
 };
 
 struct FwFractions {
-    float xi, xiS, psi1, psi2, psi3, psi4;
+    fw_real xi, xiS, psi1, psi2, psi3, psi4;
 };
 
 struct FwRates {
-    float dT, dsigma;
+    fw_real dT, dsigma;
 };
 
 // The parameter set's rest state (3.6.1.3), passive, memory at the start.
 void fwInitialWire(FwWire* w);
 // Closed-form fractions and their derivatives (2.22-2.36, 3.59-3.67) for the segment.
-void fwFractions(const FwSegment& seg, float T, float sigma, FwFractions* f);
+void fwFractions(const FwSegment& seg, fw_real T, fw_real sigma, FwFractions* f);
 // [dT/dt, dsigma/dt] (3.57-3.58, consistent form: sma_model.h) for the frozen segment, split as
 // f = a + b V^2: the voltage enters only through the Joule power V^2 R_w / (R_w + R_s)^2 (2.39),
 // so at a fixed state the rates are exactly affine in V^2. Also the pieces ekf-aug's derivatives
 // with respect to its h and Cv scales need (6.33-6.34).
 struct FwRatesAB {
-    float aT, aS, bT, bS;
-    float F5;        // dsigma/dT on the path
-    float invCap;    // 1 / (Vm (Cv - lambda (psi2 + psi1 F5)))  (B.27)
-    float lossPerH;  // the convective loss divided by the h scale, W
-    float VmCv;      // Vm Cv without ekf-aug's scale: d cap / d cvScale
+    fw_real aT, aS, bT, bS;
+    fw_real F5;        // dsigma/dT on the path
+    fw_real invCap;    // 1 / (Vm (Cv - lambda (psi2 + psi1 F5)))  (B.27)
+    fw_real lossPerH;  // the convective loss divided by the h scale, W
+    fw_real VmCv;      // Vm Cv without ekf-aug's scale: d cap / d cvScale
 };
-FwRatesAB fwRatesAB(float T, float sigma, const FwSegment& seg, const FwAdjust& a);
+FwRatesAB fwRatesAB(fw_real T, fw_real sigma, const FwSegment& seg, const FwAdjust& a);
 // The rates near the wire's committed point (T0, sigma0) over one step, f = a + b V^2 with a and b
-// to first order in x - x0 (fw_ekf.cpp): f0 there and the forward differences
-// Aa = d a / d [T, sigma], Ab = d b / d [T, sigma] over (T + dT, sigma) and (T, sigma + dSigma)
-// (dT = kFwStepT, dSigma = kFwStepSigma), from
-// the wire's cached FwKin (the neighbours' cos, sin and xi' by the addition theorems). aT: the
-// adjustment at T + dT.
-// The steps, for single precision: 100x the host's (a float difference over 1e-4 C of T ~ 100 C
-// keeps 1-2 digits).
-const float kFwStepT = 1e-2f;      // C
-const float kFwStepSigma = 1e-1f;  // MPa
+// to first order in x - x0 (fw_ekf.cpp): f0 there and the Jacobians Aa = d a / d [T, sigma],
+// Ab = d b / d [T, sigma], analytic (docs/decisions.md 44): the chain rule through B.7/B.13 (F5),
+// B.27 (the capacity), 2.39/2.41 (the loss and the Joule power) and 3.43 (R_w) down to the closed
+// forms' first and second derivatives (2.22-2.28, 3.60-3.66), from the one evaluation at the wire's
+// cached FwKin. a: the adjustment there, dHScaleDT its h scale's d/dT (ekf-aug's alpha1, 6.33).
 struct FwLinear {
-    float T0, S0;
+    fw_real T0, S0;
     FwRatesAB f0;
-    float Aa[2][2], Ab[2][2];
+    fw_real Aa[2][2], Ab[2][2];
 };
-void fwLinearize(const FwWire& w, const FwAdjust& a0, const FwAdjust& aT, FwLinear* L);
-inline FwRates fwRatesAt(const FwRatesAB& r, float V2) {
+void fwLinearize(const FwWire& w, const FwAdjust& a, fw_real dHScaleDT, FwLinear* L);
+// A segment starting at (T, sigma) with fractions (xi, xiS) (2.7.2 (c)), and the closed forms'
+// transcendental part of a point in it: what fwCommit keeps in the wire (for the host's test).
+void fwStartSegment(FwSegment* s, uint8_t status, fw_real T, fw_real sigma, fw_real xi, fw_real xiS);
+FwKin fwKinAt(const FwSegment& seg, fw_real T, fw_real sigma);
+inline FwRates fwRatesAt(const FwRatesAB& r, fw_real V2) {
     FwRates f;
     f.dT = r.aT + r.bT * V2;
     f.dsigma = r.aS + r.bS * V2;
     return f;
 }
 // Gamma (3.50) and its gradient [dR/dT, dR/dsigma], from the same closed forms.
-float fwMeasurement(float T, float sigma, const FwSegment& seg, float* dRdT, float* dRdSigma);
+fw_real fwMeasurement(fw_real T, fw_real sigma, const FwSegment& seg, fw_real* dRdT, fw_real* dRdSigma);
 // The posterior bookkeeping of 5.4.1 / 6.2.1: fractions at (T, sigma), then zone and memory
 // for the next interval at voltage V (SmaModel::commitFractions + beginStep).
-void fwCommit(FwWire* w, float T, float sigma, float V, const FwAdjust& a);
+void fwCommit(FwWire* w, fw_real T, fw_real sigma, fw_real V, const FwAdjust& a);
 // Displacement from the start (4.1: the laser is zeroed there).
-float fwDisplacement(float sigma);
+fw_real fwDisplacement(fw_real sigma);
