@@ -62,8 +62,9 @@ TEST_P(SimavrOnboard, AgreesWithTheHostFilterOfTheSameForm) {
         runOnboard(GetParam(), {SerialDaqConfig::Onboard::EkfExplicit, SerialDaqConfig::Onboard::EkfAug});
     ASSERT_EQ(results.size(), 2u);
     expectAgrees(results[0], "ekf-explicit", true);
-    // ekf-aug skips samples in the transformation zones (82-400 a run) and then leaves the issue's
-    // max bound on thesis-partial (0.035 mm; docs/devices.md): its figures are printed, not
+    // ekf-aug still skips samples in the transformation zones (8-51 a run with the analytic
+    // Jacobian, docs/decisions.md 44) and its max difference on thesis-partial has been at the
+    // issue's bound in runs with more skips (docs/devices.md): its figures are printed, not
     // asserted, until the step fits the period with the loop's other work.
     expectAgrees(results[1], "ekf-aug", false);
 }

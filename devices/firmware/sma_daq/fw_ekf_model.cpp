@@ -346,15 +346,46 @@ FwKin fwKinAt(const FwSegment& seg, fw_real T, fw_real sigma) {
     return k;
 }
 
+namespace {
+// xi and its derivatives psi1 = dxi/dsigma, psi2 = dxi/dT alone, as forward()/reverse() compute them:
+// Gamma depends on the fractions only through xi (3.50), so the measurement needs neither xi'(sigma)
+// (an expf) nor xiS and its derivatives.
+fw_real xiOnly(const FwSegment& j, fw_real T, fw_real sigma, fw_real* psi1, fw_real* psi2) {
+    *psi1 = *psi2 = 0.0f;
+    if (j.status == FW_PASSIVE) return j.xi_j;  // 2.31
+    const bool fwd = j.status == FW_FORWARD;
+    if (j.invWidth == 0.0f) return fwd ? 1.0f : 0.0f;
+    Kin k;
+    k.Z = zoneZ(j, T, sigma);
+    trig(&k);
+    const bool inside = k.Z > 0.0f && k.Z < 1.0f;
+    if (fwd) {
+        const fw_real g = 0.5f * (1.0f - k.c);
+        if (inside) {
+            const fw_real dg = 0.5f * kPi * k.s;
+            *psi1 = (1.0f - j.xi_j) * dg * (j.invWidth * kInvCM);  // 3.60
+            *psi2 = (1.0f - j.xi_j) * dg * -j.invWidth;
+        }
+        return j.xi_j + (1.0f - j.xi_j) * g;  // 2.22
+    }
+    if (inside) {
+        const fw_real dh = -0.5f * kPi * k.s;
+        *psi1 = j.xi_j * dh * (-j.invWidth * kInvCA);  // 3.64
+        *psi2 = j.xi_j * dh * j.invWidth;
+    }
+    return j.xi_j * (0.5f * (1.0f + k.c));  // 2.27
+}
+} // namespace
+
 fw_real fwMeasurement(fw_real T, fw_real sigma, const FwSegment& seg, fw_real* dRdT, fw_real* dRdSigma) {
-    FwFractions f;
-    fwFractions(seg, T, sigma, &f);
+    fw_real psi1, psi2;
+    const fw_real xi = xiOnly(seg, T, sigma, &psi1, &psi2);
     const fw_real len = 1.0f + strain(sigma);
-    const fw_real rL = kRhoAL + kRhoDL * f.xi;  // rho(xi) Lu / A
+    const fw_real rL = kRhoAL + kRhoDL * xi;  // rho(xi) Lu / A
     // H (3.53-3.54) from the closed forms: R = rho(xi) Lu (1 + eps) / A, xi(T, sigma).
     const fw_real dRdXi = kRhoDL * len;
-    *dRdT = dRdXi * f.psi2;
-    *dRdSigma = dRdXi * f.psi1 + rL * FW_EPS_SLOPE;
+    *dRdT = dRdXi * psi2;
+    *dRdSigma = dRdXi * psi1 + rL * FW_EPS_SLOPE;
     return rL * len + FW_R_SERIES;
 }
 

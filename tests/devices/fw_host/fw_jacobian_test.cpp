@@ -1,7 +1,7 @@
 // The on-board model's analytic Jacobian (fwLinearize, devices/firmware/sma_daq/fw_ekf_model.cpp)
 // against central differences of its own rates (fwRatesAB), both built here in double with exact
 // cos/sin (FW_REAL=double, FW_EXACT_TRIG): this checks the derivation through B.7/B.13, B.27, 2.39/
-// 2.41, 3.43 and the closed forms' second derivatives, not float rounding or the polynomials
+// 2.41, 3.43 and the closed forms' second derivatives, and H (3.53-3.54), not float rounding or the polynomials
 // (issue 22, docs/decisions.md 44). States across the passive, forward and reverse zones.
 #include <gtest/gtest.h>
 
@@ -85,6 +85,18 @@ void check(const FwSegment& seg, double T, double sigma, double alpha1, double a
         note(w, L.Aa[1][x], cd[1], sA, at + "daS" + col);
         note(w, L.Ab[0][x], cd[2], sB, at + "dbT" + col);
         note(w, L.Ab[1][x], cd[3], sB, at + "dbS" + col);
+    }
+    // H (3.53-3.54) of the measurement Gamma (3.50) from the same closed forms.
+    double H[2];
+    fwMeasurement(T, sigma, seg, &H[0], &H[1]);
+    for (int x = 0; x < 2; ++x) {
+        double dR0, dR1, cdR = 0.0;
+        const double weight[4] = {-1.0, 8.0, -8.0, 1.0}, offset[4] = {2.0, 1.0, -1.0, -2.0};
+        for (int i = 0; i < 4; ++i)
+            cdR += weight[i] / (12.0 * step[x]) *
+                   fwMeasurement(T + (x == 0 ? offset[i] * step[0] : 0.0), sigma + (x == 1 ? offset[i] * step[1] : 0.0),
+                                 seg, &dR0, &dR1);
+        note(w, H[x], cdR, std::max(1e-6 * std::fabs(cdR), 1e-8 / step[x]), at + (x == 0 ? "dR/dT" : "dR/dsigma"));
     }
     ++w->n;
     // ekf-aug's alpha columns (fw_ekf.cpp predict): d/d hScale = -loss/cap, d/d cvScale = -f VmCv/cap.
