@@ -28,8 +28,7 @@ protected:
     }
 };
 
-// agreement: whether the issue's 0.005 mm RMSE / 0.02 mm max against the host's form and no lost
-// sample are asserted.
+// agreement: whether the issue's 0.005 mm RMSE / 0.02 mm max against the host's form are asserted.
 void expectAgrees(const OnboardRunResult& r, const char* form, bool agreement) {
     SCOPED_TRACE(form);
     ASSERT_TRUE(r.ran) << r.error;
@@ -41,11 +40,11 @@ void expectAgrees(const OnboardRunResult& r, const char* form, bool agreement) {
     EXPECT_GE(r.withEstimate + 1 + r.rejected, r.samples) << "samples without the board's estimate";
     EXPECT_EQ(r.watchdogFaults, 0);
     EXPECT_EQ(r.otherFaults, 0);
+    // Skipped by the board itself, from its own steps in simulated time (a gap in the sample
+    // numbers the host sees may also be frames the pty bridge lost while the host was starved).
+    EXPECT_EQ(r.boardSkipped, 0) << "samples the board skipped";
     // Issue 22: RMSE <= 0.005 mm, max <= 0.02 mm against the host's double-precision form.
     if (agreement) {
-        // Skipped by the board itself, from its own steps in simulated time (a gap in the sample
-        // numbers the host sees may also be frames the pty bridge lost while the host was starved).
-        EXPECT_EQ(r.boardSkipped, 0) << "samples the board skipped";
         EXPECT_LE(r.deltaRmse_mm, 0.005);
         EXPECT_LE(r.deltaMax_mm, 0.02);
     }
@@ -62,10 +61,8 @@ TEST_P(SimavrOnboard, AgreesWithTheHostFilterOfTheSameForm) {
         runOnboard(GetParam(), {SerialDaqConfig::Onboard::EkfExplicit, SerialDaqConfig::Onboard::EkfAug});
     ASSERT_EQ(results.size(), 2u);
     expectAgrees(results[0], "ekf-explicit", true);
-    // ekf-aug still skips samples in the transformation zones (8-51 a run with the analytic
-    // Jacobian, docs/decisions.md 44) and its max difference on thesis-partial has been at the
-    // issue's bound in runs with more skips (docs/devices.md): its figures are printed, not
-    // asserted, until the step fits the period with the loop's other work.
+    // ekf-aug skips no sample since decision 44, but its max difference on thesis-partial leaves the
+    // issue's 0.02 mm (0.035 mm, docs/devices.md): its agreement is printed, not asserted.
     expectAgrees(results[1], "ekf-aug", false);
 }
 

@@ -190,6 +190,7 @@ void fwInitialWire(FwWire* w) {
     startSegment(&w->seg, FW_PASSIVE, w->T, w->sigma, w->xi, w->xiS);
     const Kin k = {0.0f, 1.0f, 0.0f, 0.0f};
     w->kin = k;
+    w->psi1 = w->psi2 = w->psi3 = w->psi4 = 0.0f;  // passive: frozen
 }
 
 void fwFractions(const FwSegment& seg, fw_real T, fw_real sigma, FwFractions* f) {
@@ -325,8 +326,7 @@ FwRatesAB fwRatesAB(fw_real T, fw_real sigma, const FwSegment& seg, const FwAdju
 void fwLinearize(const FwWire& w, const FwAdjust& a, fw_real dHScaleDT, FwLinear* L) {
     L->T0 = w.T;
     L->S0 = w.sigma;
-    FwFractions f;
-    fractionsOf(w.seg, w.kin, &f);
+    const FwFractions f = {w.xi, w.xiS, w.psi1, w.psi2, w.psi3, w.psi4};  // fwCommit's
     Mid m;
     L->f0 = ratesFrom(f, w.T, w.sigma, a, &m);
     m.dLossDT = kH0A + kH1A * w.T * (3.0f * w.T - 2.0f * FW_T_AMB);  // d/dT of (h0 + h1 T^2) As (T - T_amb)
@@ -411,8 +411,17 @@ void fwCommit(FwWire* w, fw_real T, fw_real sigma, fw_real V, const FwAdjust& a)
         k.s = 0.0f;
         if (next != FW_FORWARD) k.xiP = 0.0f;
         else if (!wasForward) k.xiP = xiPrimeOf(sigma);
+        // The new segment's fractions at its base point: xi, xiS unchanged, but for a segment with
+        // nothing left to transform (xi = 1 forward, 0 reverse), which the linearisation must see.
+        fractionsOf(w->seg, k, &f);
+        w->xi = f.xi;
+        w->xiS = f.xiS;
     }
     w->kin = k;
+    w->psi1 = f.psi1;
+    w->psi2 = f.psi2;
+    w->psi3 = f.psi3;
+    w->psi4 = f.psi4;
 }
 
 fw_real fwDisplacement(fw_real sigma) { return (sigma - FW_SIGMA0) * FW_DDELTA; }

@@ -32,12 +32,14 @@ struct FwKin {
     fw_real Z, c, s, xiP;
 };
 
-// kin: the segment's FwKin at (T, sigma), kept by fwCommit so the next step's linearisation at
-// the same point evaluates no transcendental function again.
+// kin and psi1-psi4 (the fractions' derivatives, 3.60-3.66): the segment's FwKin and fractions at
+// (T, sigma), kept by fwCommit so the next step's linearisation at the same point evaluates no
+// transcendental function and no fraction again.
 struct FwWire {
     fw_real T, sigma, xi, xiS;
     FwSegment seg;
     FwKin kin;
+    fw_real psi1, psi2, psi3, psi4;
 };
 
 // ekf-aug's scales of h and Cv (6.33-6.34); {1, 1} for the 2-state filter.

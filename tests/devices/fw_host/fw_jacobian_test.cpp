@@ -49,6 +49,14 @@ void check(const FwSegment& seg, double T, double sigma, double alpha1, double a
     wire.sigma = sigma;
     wire.seg = seg;
     wire.kin = fwKinAt(seg, T, sigma);
+    FwFractions f;  // what fwCommit keeps in the wire
+    fwFractions(seg, T, sigma, &f);
+    wire.xi = f.xi;
+    wire.xiS = f.xiS;
+    wire.psi1 = f.psi1;
+    wire.psi2 = f.psi2;
+    wire.psi3 = f.psi3;
+    wire.psi4 = f.psi4;
     FwLinear L;
     fwLinearize(wire, adjustAt(alpha1, alpha2, T), alpha1, &L);
     const FwRatesAB r0 = fwRatesAB(T, sigma, seg, adjustAt(alpha1, alpha2, T));
