@@ -13,8 +13,9 @@
 // operation (docs/decisions.md 31, 40): the mean steps the rates linearised over the interval by
 // their Taylor polynomial to h^3 (what the DP step computes for them to (h|A|)^4/24), J of (a)
 // to the same order, A is analytic (fwLinearize) instead of the host's forward differences, H
-// comes from the closed forms' exact derivatives instead of forward differences of Gamma, both update P as P - P H^T H P / S (algebraically the
-// Joseph form for the optimal gain), and cos/sin of pi Z are polynomials (|error| <= 7e-6).
+// comes from the closed forms' exact derivatives instead of forward differences of Gamma, both
+// update P as P - P H^T H P / S (algebraically the Joseph form for the optimal gain), and cos/sin
+// of pi Z are polynomials (|error| <= 7e-6).
 #include <stdint.h>
 
 #include "fw_ekf_model.h"
