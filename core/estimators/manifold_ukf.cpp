@@ -223,14 +223,13 @@ WireState ManifoldUkf::pointState(const WireState& hist, double T, const ModelAd
     return s;
 }
 
-double ManifoldUkf::propagatePoint(Vec<N>& x, const ModelAdjust& a, const WireState& st, double dt, double V0,
-                                   double V1) const {
+void ManifoldUkf::integrate(double& T, double& S, const WireState& st, const ModelAdjust& a, double dt, double V0,
+                            double V1) const {
     // Bounded and checked before the conversion (a time gap; TimeGapGuard keeps dt <= 10 s, so
     // the cap only matters to a caller without it: the sub-steps then get longer).
     const double nd = std::ceil(dt / kMaxStep_s - 1e-9);
     const int n = nd >= 1.0 && nd <= kMaxSubsteps ? static_cast<int>(nd) : nd > kMaxSubsteps ? kMaxSubsteps : 1;
     const double h = dt / n;
-    double T = x(iT), S = st.sigma;
     for (int i = 0; i < n; ++i) {
         const double va = V0 + (V1 - V0) * (double(i) / n), vb = V0 + (V1 - V0) * (double(i + 1) / n);
         const double vm = 0.5 * (va + vb);
@@ -242,6 +241,51 @@ double ManifoldUkf::propagatePoint(Vec<N>& x, const ModelAdjust& a, const WireSt
         const ModelRates k2 = model_.rates(T + 0.5 * h * k1.dT, S + 0.5 * h * k1.dsigma, st.status, st.mem, vm, a);
         T += h * k2.dT;
         S += h * k2.dsigma;
+    }
+}
+
+double ManifoldUkf::activeShare(const WireState& st, const ModelAdjust& a, double V0, double V1) const {
+    if (st.status == Transformation::Passive || V0 == V1) return 1.0;
+    // Only a falling drive ends heating and only a rising one ends cooling (at the start
+    // temperature; over one interval T moves the loss by far less than a switch moves V^2).
+    const bool reverse = st.status == Transformation::Reverse;
+    if (reverse != (std::abs(V1) < std::abs(V0))) return 1.0;
+    const double Rw = model_.wireResistance(st.T, st.sigma, st.xi, st.status, st.mem, a);
+    const auto keeps = [&](double V) {
+        const double P = model_.netPower(st.T, Rw, V, a);
+        return reverse ? P > 0 : P < 0;
+    };
+    if (keeps(V1)) return 1.0;
+    // The plant classifies the zone at the start of every 1 ms sub-step (PlantSimulator): the
+    // wire goes passive at the first instant its net power has the other sign. Bisection to
+    // 1/256 of the interval (40 µs at 100 Hz, below the plant's own sub-step).
+    double lo = 0.0, hi = 1.0;
+    for (int it = 0; it < 8; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (keeps(V0 + (V1 - V0) * mid) ? lo : hi) = mid;
+    }
+    return hi;
+}
+
+double ManifoldUkf::propagatePoint(Vec<N>& x, const ModelAdjust& a, WireState& st, double dt, double V0,
+                                   double V1) const {
+    double T = x(iT), S = st.sigma;
+    const double share = activeShare(st, a, V0, V1);
+    if (share >= 1.0) {
+        integrate(T, S, st, a, dt, V0, V1);
+    } else {
+        // The zone's law up to the instant heating (cooling) stops, then passive: the fractions
+        // freeze there (6.2.1 case 3; the memory is reset to that point, as beginStep does).
+        const double Vs = V0 + (V1 - V0) * share;
+        integrate(T, S, st, a, share * dt, V0, Vs);
+        const PhaseFractions f = model_.fractions(T, S, st.status, st.mem, a);
+        st.mem = PhaseMemory{S, T - a.dTtr_C, f.xi, f.xiS, model_.resistivity(f.xi, st.status, st.mem)};
+        st.status = Transformation::Passive;
+        st.T = T;
+        st.sigma = S;
+        st.xi = f.xi;
+        st.xiS = f.xiS;
+        integrate(T, S, st, a, (1.0 - share) * dt, Vs, V1);
     }
     x(iT) = T;
     return S;
@@ -339,7 +383,7 @@ ManifoldUkf::StepResult ManifoldUkf::propagate(const Sample& smp, double dt, Poi
     for (int i = 0; i < sp.count; ++i) {
         Vec<N> xi = sp.X.col(i);
         const ModelAdjust a = adjustNear(xi, belief_.x, aMean);
-        const WireState st = pointState(meanWire_, xi(iT), a, lastV_);
+        WireState st = pointState(meanWire_, xi(iT), a, lastV_);
         const double sEnd = propagatePoint(xi, a, st, dt, lastV_, smp.V_sma_V);
         sp.X.col(i) = xi;
         // The propagated points also serve the measurement update: the process noise
@@ -459,8 +503,29 @@ void ManifoldUkf::clampParameters() {
     belief_.x(iKs) = std::clamp(belief_.x(iKs), std::log(0.5), std::log(2.0));
 }
 
+WireState ManifoldUkf::meanAfterInterval(double T, const ModelAdjust& a, double V) const {
+    if (meanWire_.status == Transformation::Passive) return pointState(meanWire_, T, a, V);
+    // The zone at the interval's start point, judged with the voltage at its end: passive
+    // means the net power left the zone's sign during the interval (the start point is inside
+    // the strip: propagate() classified it there with the first voltage).
+    WireState held = meanWire_;
+    model_.beginStep(held, V, a);
+    if (held.status != Transformation::Passive) return pointState(meanWire_, T, a, V);
+    const WireState law = pointState(meanWire_, T, a, V);
+    // The plant's wire went passive at the switch with the fractions it had there, which lie
+    // between the start's and the law's at the new T. Where the law has run them backwards (the
+    // reverse law at the cooler temperature after a switch-off gives more martensite: xi 0.131 ->
+    // 0.151 on h1.3, square-10s; docs/offline-estimators.md) the start's fractions are held.
+    const bool backwards = meanWire_.status == Transformation::Reverse ? law.xi > meanWire_.xi : law.xi < meanWire_.xi;
+    if (!backwards) return law;
+    held.T = T;
+    settleOnManifold(held, a);  // passive: sigma on the manifold with the held fractions
+    model_.beginStep(held, V, a);
+    return held;
+}
+
 void ManifoldUkf::followMean(const Sample& smp, const ModelAdjust& a) {
-    meanWire_ = pointState(meanWire_, belief_.x(iT), a, smp.V_sma_V);
+    meanWire_ = meanAfterInterval(belief_.x(iT), a, smp.V_sma_V);
     if (meanWire_.status != Transformation::Passive) {
         lastActiveStatus_ = meanWire_.status;
         lastActiveMem_ = meanWire_.mem;

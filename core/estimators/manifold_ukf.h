@@ -118,10 +118,25 @@ private:
     // zone status (its own T, shifted temperatures and heating sign), with a fresh segment
     // anchored on the zone's start line when it has entered the zone ahead of the mean.
     WireState pointState(const WireState& history, double T, const ModelAdjust& a, double V) const;
-    // Advances the point's T over dt; returns its stress at the end.
+    // Advances the point's T over dt; returns its stress at the end. A point in a strip whose
+    // net power changes sign during the interval goes passive there, as the plant's wire does
+    // (6.2.1, the zone classified at every sub-step): st then leaves with the passive status and
+    // the fractions it had at that instant as its memory.
     // a = adjustOf(x), passed in: the point's parameters do not change over the interval.
-    double propagatePoint(kf::Vec<N>& x, const ModelAdjust& a, const WireState& start, double dt, double V0,
+    double propagatePoint(kf::Vec<N>& x, const ModelAdjust& a, WireState& st, double dt, double V0,
                           double V1) const;
+    // The explicit midpoint rule over dt (sub-steps of at most kMaxStep_s), zone status frozen.
+    void integrate(double& T, double& S, const WireState& st, const ModelAdjust& a, double dt, double V0,
+                   double V1) const;
+    // The share of the interval (0..1] over which a point in a strip keeps the net power's sign
+    // its zone needs (heating for reverse, cooling for forward), with V linear from V0 to V1 and
+    // the point's temperature at the start; 1 for a passive point or one whose sign holds.
+    double activeShare(const WireState& st, const ModelAdjust& a, double V0, double V1) const;
+    // The mean wire at its new temperature T under the interval's zone: if the zone is active
+    // and the net power at V (the interval's last voltage) has left its sign, the plant's wire
+    // went passive inside the interval and its fractions froze; the zone's law is then not
+    // allowed to run them backwards at the cooler (reverse) or warmer (forward) end.
+    WireState meanAfterInterval(double T, const ModelAdjust& a, double V) const;
     bool diverged() const { return diverged_; }
     const Estimate& markDiverged(const Sample& s);
 
