@@ -165,4 +165,38 @@ TEST(ManifoldUkf, TheBandKeepsTheSpreadATransformationLeftThroughThePassiveStret
     EXPECT_LT(restToExit(false), 0.5);
 }
 
+TEST(ManifoldUkf, AWireThatStopsHeatingInsideTheReverseStripGoesPassiveAtOnce) {
+    // Square 10 s on a wire with h x 1.3: each 5 s of heating ends before the reverse
+    // transformation is complete (xi ~ 0.13). The plant classifies the zone at every sub-step
+    // (6.2.1): once the net power is negative the wire is passive and its fractions freeze. The
+    // filter once settled the mean and its points under the reverse law at the cooler
+    // temperature of the first sample after the switch-off (xi 0.131 -> 0.151 at 15.00 s, seed
+    // 21): the displacement was ~0.06 mm low until the forward transformation began.
+    MaterialParams p = loadParams("thesis-table-3.1");
+    const SmaModel filterModel(p, SystemKind::Spring);
+    p.convection.scale *= 1.3;
+    const SmaModel plant(p, SystemKind::Spring);
+    std::vector<ExperimentRow> rows;
+    SimulatedExperimentOptions o;
+    o.seed = 21;
+    runSimulatedExperiment(plant, loadWaveform("square-10s"), o, [&](const ExperimentRow& r) { rows.push_back(r); });
+    est::ManifoldUkf ukf(filterModel, est::EstimatorSettings{});
+    double xiHeating = NAN, worstRise = 0, worstErr = 0;
+    int passiveAfterSwitchOff = 0, lastZone = 0;
+    for (const ExperimentRow& r : rows) {
+        const est::Estimate& e = ukf.step({r.t_s, r.V_sma_V, r.R_meas_ohm});
+        if (r.zone_true == 1) xiHeating = e.xi;
+        // The passive stretch between a switch-off inside the strip and the forward onset.
+        if (r.zone_true == 0 && lastZone == 1 && r.xi_true > 0.05) {
+            ++passiveAfterSwitchOff;
+            worstRise = std::max(worstRise, e.xi - xiHeating);
+            worstErr = std::max(worstErr, std::abs(e.delta_mm - r.delta_true_mm));
+        }
+        if (r.zone_true != 0) lastZone = r.zone_true;
+    }
+    ASSERT_GE(passiveAfterSwitchOff, 3) << "no switch-off inside the reverse strip";
+    EXPECT_LT(worstRise, 0.002);  // measured 0 (was 0.020: the reverse law at the cooler temperature)
+    EXPECT_LT(worstErr, 0.03);    // measured 0.019 mm (was 0.073)
+}
+
 } // namespace
