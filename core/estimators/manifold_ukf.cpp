@@ -223,7 +223,9 @@ WireState ManifoldUkf::pointState(const WireState& hist, double T, const ModelAd
     return s;
 }
 
-void ManifoldUkf::integrate(double& T, double& S, const WireState& st, const ModelAdjust& a, double dt, double V0,
+// Inlined into propagatePoint (its only caller): as a call, with its seven arguments, it cost 2 %
+// of a step (callgrind, BM_SelfsenseFull/spring).
+[[gnu::always_inline]] inline void ManifoldUkf::integrate(double& T, double& S, const WireState& st, const ModelAdjust& a, double dt, double V0,
                             double V1) const {
     // Bounded and checked before the conversion (a time gap; TimeGapGuard keeps dt <= 10 s, so
     // the cap only matters to a caller without it: the sub-steps then get longer).
@@ -270,7 +272,8 @@ double ManifoldUkf::activeShare(const WireState& st, const ModelAdjust& a, doubl
 double ManifoldUkf::propagatePoint(Vec<N>& x, const ModelAdjust& a, WireState& st, double dt, double V0,
                                    double V1) const {
     double T = x(iT), S = st.sigma;
-    const double share = activeShare(st, a, V0, V1);
+    // Most points are passive or see a steady drive: they skip the call.
+    const double share = st.status == Transformation::Passive || V0 == V1 ? 1.0 : activeShare(st, a, V0, V1);
     if (share >= 1.0) {
         integrate(T, S, st, a, dt, V0, V1);
     } else {
@@ -314,6 +317,7 @@ const Estimate& ManifoldUkf::step(const Sample& smp) {
     }
     started_ = true;
     lastT_ = smp.t_s;
+    const double V0 = propagated ? lastV_ : smp.V_sma_V;  // the interval's first voltage
     lastV_ = smp.V_sma_V;
 
     // First sample (or a repeated time stamp): points from the current belief.
@@ -337,7 +341,7 @@ const Estimate& ManifoldUkf::step(const Sample& smp) {
 
     // The posterior mean as a wire: sigma on the manifold, fractions by the closed forms.
     const ModelAdjust a = adjustOf(belief_.x);
-    followMean(smp, a);
+    followMean(smp, a, V0);
     return publish(smp, a, out);
 }
 
@@ -503,8 +507,10 @@ void ManifoldUkf::clampParameters() {
     belief_.x(iKs) = std::clamp(belief_.x(iKs), std::log(0.5), std::log(2.0));
 }
 
-WireState ManifoldUkf::meanAfterInterval(double T, const ModelAdjust& a, double V) const {
-    if (meanWire_.status == Transformation::Passive) return pointState(meanWire_, T, a, V);
+WireState ManifoldUkf::meanAfterInterval(double T, const ModelAdjust& a, double V0, double V) const {
+    const bool reverse = meanWire_.status == Transformation::Reverse;
+    if (meanWire_.status == Transformation::Passive || reverse != (std::abs(V) < std::abs(V0)))
+        return pointState(meanWire_, T, a, V);
     // The zone at the interval's start point, judged with the voltage at its end: passive
     // means the net power left the zone's sign during the interval (the start point is inside
     // the strip: propagate() classified it there with the first voltage).
@@ -516,7 +522,7 @@ WireState ManifoldUkf::meanAfterInterval(double T, const ModelAdjust& a, double 
     // between the start's and the law's at the new T. Where the law has run them backwards (the
     // reverse law at the cooler temperature after a switch-off gives more martensite: xi 0.131 ->
     // 0.151 on h1.3, square-10s; docs/offline-estimators.md) the start's fractions are held.
-    const bool backwards = meanWire_.status == Transformation::Reverse ? law.xi > meanWire_.xi : law.xi < meanWire_.xi;
+    const bool backwards = reverse ? law.xi > meanWire_.xi : law.xi < meanWire_.xi;
     if (!backwards) return law;
     held.T = T;
     settleOnManifold(held, a);  // passive: sigma on the manifold with the held fractions
@@ -524,8 +530,8 @@ WireState ManifoldUkf::meanAfterInterval(double T, const ModelAdjust& a, double 
     return held;
 }
 
-void ManifoldUkf::followMean(const Sample& smp, const ModelAdjust& a) {
-    meanWire_ = meanAfterInterval(belief_.x(iT), a, smp.V_sma_V);
+void ManifoldUkf::followMean(const Sample& smp, const ModelAdjust& a, double V0) {
+    meanWire_ = meanAfterInterval(belief_.x(iT), a, V0, smp.V_sma_V);
     if (meanWire_.status != Transformation::Passive) {
         lastActiveStatus_ = meanWire_.status;
         lastActiveMem_ = meanWire_.mem;

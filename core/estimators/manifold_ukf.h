@@ -136,7 +136,8 @@ private:
     // and the net power at V (the interval's last voltage) has left its sign, the plant's wire
     // went passive inside the interval and its fractions froze; the zone's law is then not
     // allowed to run them backwards at the cooler (reverse) or warmer (forward) end.
-    WireState meanAfterInterval(double T, const ModelAdjust& a, double V) const;
+    // V0: the interval's first voltage (only a drive moving against the zone can end it).
+    WireState meanAfterInterval(double T, const ModelAdjust& a, double V0, double V) const;
     bool diverged() const { return diverged_; }
     const Estimate& markDiverged(const Sample& s);
 
@@ -169,7 +170,7 @@ private:
     StepResult update(const Sample& smp, const CloudMoments& m, OutputPosterior& out);
     void clampParameters();
     // The posterior mean as a wire, and the bookkeeping of its last active segment.
-    void followMean(const Sample& smp, const ModelAdjust& a);
+    void followMean(const Sample& smp, const ModelAdjust& a, double V0);
     const Estimate& publish(const Sample& smp, const ModelAdjust& a, const OutputPosterior& out);
     // The smoother's record of this step (recorder_ set): prior as it was, posterior as it is now.
     void record(const Sample& smp, const PointCloud& cloud, const CloudMoments& m, const kf::Gaussian<N>& prior,
