@@ -99,8 +99,7 @@ void printOracleTable(const OracleReport& o) {
     const auto& names = analysis::thetaNames();
     std::cout << "Bayes oracle: plant " << plant.name << ", filter set " << nominal.name << ", "
               << toString(system) << ", " << source << ", noise "
-              << (rec.noiseR_ohm > 0 && source.rfind("recording", 0) == 0 ? std::string("the record's")
-                                                                          : fixed(rec.noiseR_ohm, 4) + " ohm")
+              << (in.empty() ? fixed(rec.noiseR_ohm, 4) + " ohm" : std::string("the record's"))
               << ", " << r.t_s.size() << " samples\n"
               << "  displacement RMSE " << fixed(r.rmse_mm, 5) << " mm, max " << fixed(r.maxErr_mm, 4)
               << " mm (halves of the final samples: " << fixed(r.rmseHalves_mm[0], 5) << " / "
@@ -117,7 +116,7 @@ void printOracleTable(const OracleReport& o) {
 }
 
 // --in: the channels the oracle judges, with errors naming the file and the column.
-analysis::OracleRecord readOracleRecord(const std::string& path, Waveform& wave) {
+analysis::OracleRecord readOracleRecord(const std::string& path) {
     const Recording rec = readRecording(path);
     const est::EstimationInput in = est::estimationInput(rec);
     if (!in.deltaTrue) throw std::runtime_error(path + ": no delta_true_mm column: the oracle is judged on the truth");
@@ -127,23 +126,15 @@ analysis::OracleRecord readOracleRecord(const std::string& path, Waveform& wave)
     r.R = in.R;
     r.deltaTrue_mm = *in.deltaTrue;
     if (in.Rvar) r.Rvar = *in.Rvar;
-    wave = Waveform::constant(0.0, in.t.empty() ? 0.0 : in.t.back());  // named in the report as the record
     return r;
 }
 
 } // namespace
 
 
-int bayesOracleCommand(const Args& args) {
-    const std::string cmd = "smasense-cli bayes-oracle";
-    ArgParser ap(cmd,
-                 "The posterior-mean (minimum mean-square) causal estimate of the displacement for one\n"
-                 "simulated recording, by importance sampling over ln h-scale, ln Cv-scale and dTtr from the\n"
-                 "filter set's priors (its \"uncertainty\"), each sample a noiseless plant run; R_s and the\n"
-                 "stiffness are the plant's (known to the oracle). The recording is the one 'simulate' writes\n"
-                 "with the same --params, --waveform, --noise-ohm and --seed. Takes about a minute for a 60 s\n"
-                 "record on two cores (progress and ETA on a terminal). Trust it where the least effective sample\n"
-                 "size is >= 30 (a warning says when it is not) and the halves agree.");
+namespace {
+
+void declareOracleOptions(ArgParser& ap) {
     ap.option("params", "file|builtin", "the plant's parameter set (the recording's truth)", "thesis-table-3.1");
     ap.option("nominal", "file|builtin", "the filter's set: prior mean and spreads", "thesis-table-3.1");
     ap.option("system", "spring|beam", "bias system", "spring");
@@ -157,26 +148,27 @@ int bayesOracleCommand(const Args& args) {
     ap.option("threads", "N", "worker threads (0: all cores)", "0");
     ap.option("in", "rec.csv", "judge a recorded run instead of simulating one (e.g. the rig chain's, from evaluate "
                                "--save-runs): t_s, V_sma_V, R_meas_ohm (empty where the rig had none), delta_true_mm "
-                               "and, where the rig knows it, R_var_ohm2 per sample; at 100 Hz (--waveform, --seed "
-                               "and --noise-ohm then only fill in what it lacks)");
+                               "and, where the rig knows it, R_var_ohm2 per sample, at 100 Hz; --noise-ohm then "
+                               "stands in for a missing R_var_ohm2, --waveform and --seed are not used");
     ap.option("plant", "CASE", "the plant as one of evaluate's cases of --nominal (matched, h0.9, h1.3, cv0.9, T+5, "
                                "rs0.2, ks1.05, combined) instead of --params");
     ap.option("out", "oracle.csv", "write the estimate per sample: t_s,delta_oracle_mm,delta_true_mm,ess");
     ap.flag("json", "print the result as one JSON object");
-    if (!ap.parse(args)) return kOk;
+}
 
-    analysis::RecordSettings rec;
-    rec.noiseR_ohm = ap.number("noise-ohm");
-    if (!(rec.noiseR_ohm > 0)) throw UsageError(cmd + ": --noise-ohm must be > 0");
-    analysis::OracleSettings set;
+// The sampler's and the record's settings from the options (UsageError on a bad one).
+void readOracleSettings(const ArgParser& ap, const std::string& cmd, OracleReport& report,
+                        analysis::OracleSettings& set) {
+    report.rec.noiseR_ohm = ap.number("noise-ohm");
+    if (!(report.rec.noiseR_ohm > 0)) throw UsageError(cmd + ": --noise-ohm must be > 0");
     const long long samples = ap.integer("samples"), stages = ap.integer("stages"),
-                    finalSamples = ap.integer("final-samples"), threads = ap.integer("threads"),
-                    seed = ap.integer("seed");
+                    finalSamples = ap.integer("final-samples"), threads = ap.integer("threads");
+    report.seed = ap.integer("seed");
     if (samples < 16 || samples > 1000000) throw UsageError(cmd + ": --samples must be in [16, 1e6]");
     if (stages < 1 || stages > 20) throw UsageError(cmd + ": --stages must be in [1, 20]");
     if (finalSamples < 16 || finalSamples > 1000000) throw UsageError(cmd + ": --final-samples must be in [16, 1e6]");
     if (threads < 0 || threads > 256) throw UsageError(cmd + ": --threads must be in [0, 256]");
-    if (seed < 0) throw UsageError(cmd + ": --seed must be >= 0");
+    if (report.seed < 0) throw UsageError(cmd + ": --seed must be >= 0");
     set.samplesPerStage = static_cast<int>(samples);
     set.stages = static_cast<int>(stages);
     set.finalSamples = static_cast<int>(finalSamples);
@@ -184,35 +176,62 @@ int bayesOracleCommand(const Args& args) {
     set.checkpointEvery_s = ap.number("checkpoint-dt");
     if (!(set.checkpointEvery_s >= 0.01 && set.checkpointEvery_s <= 60))
         throw UsageError(cmd + ": --checkpoint-dt must be in [0.01, 60] s");
+    report.system = systemOption(ap, cmd);
+}
+
+// The plant: --plant as a case of the nominal set, else --params (UsageError on a bad case).
+MaterialParams plantOf(const ArgParser& ap, const std::string& cmd, const MaterialParams& nominal, SystemKind system) {
+    if (!ap.has("plant")) return loadParams(ap.get("params"));
+    const analysis::PlantCase* c = nullptr;
+    try {
+        c = &analysis::plantCase(ap.get("plant"));
+    } catch (const std::invalid_argument& e) {
+        throw UsageError(cmd + ": --plant: " + e.what());
+    }
+    if (c->fromPrior) throw UsageError(cmd + ": --plant prior is drawn per seed; name a fixed case");
+    MaterialParams plant = deviated(nominal, system, c->adjust);
+    plant.name = nominal.name + " (" + c->name + ")";
+    return plant;
+}
+
+// The sets, the waveform or the recording (input errors throw naming the file).
+std::optional<analysis::OracleRecord> readOracleInputs(const ArgParser& ap, const std::string& cmd,
+                                                       OracleReport& report) {
+    report.nominal = loadParams(ap.get("nominal"));
+    report.nominal.validateOrThrow();
+    report.plant = plantOf(ap, cmd, report.nominal, report.system);
+    report.plant.validateOrThrow();
+    if (ap.has("in")) {
+        report.in = ap.get("in");
+        report.source = "recording " + report.in;
+        return readOracleRecord(report.in);
+    }
+    report.wave = loadWaveform(ap.get("waveform"));
+    report.source = "waveform " + report.wave.name() + ", seed " + std::to_string(report.seed);
+    return std::nullopt;
+}
+
+} // namespace
+
+int bayesOracleCommand(const Args& args) {
+    const std::string cmd = "smasense-cli bayes-oracle";
+    ArgParser ap(cmd,
+                 "The posterior-mean (minimum mean-square) causal estimate of the displacement for one\n"
+                 "simulated recording, by importance sampling over ln h-scale, ln Cv-scale and dTtr from the\n"
+                 "filter set's priors (its \"uncertainty\"), each sample a noiseless plant run; R_s and the\n"
+                 "stiffness are the plant's (known to the oracle). The recording is the one 'simulate' writes\n"
+                 "with the same --params, --waveform, --noise-ohm and --seed (or a recorded run, --in). Takes\n"
+                 "about a minute for a 60 s record on two cores (progress and ETA on a terminal). Trust it where\n"
+                 "the least effective sample size is >= 30 (a warning says when it is not) and the halves agree.");
+    declareOracleOptions(ap);
+    if (!ap.parse(args)) return kOk;
+
     OracleReport report;
-    report.seed = seed;
-    report.rec = rec;
-    const SystemKind system = report.system = systemOption(ap, cmd);
-    MaterialParams& plant = report.plant;
-    MaterialParams& nominal = report.nominal;
-    Waveform& wave = report.wave;
+    analysis::OracleSettings set;
+    readOracleSettings(ap, cmd, report, set);
     std::optional<analysis::OracleRecord> recorded;
     try {
-        nominal = loadParams(ap.get("nominal"));
-        nominal.validateOrThrow();
-        if (ap.has("plant")) {
-            const analysis::PlantCase* c = nullptr;
-            try {
-                c = &analysis::plantCase(ap.get("plant"));
-            } catch (const std::invalid_argument& e) {
-                throw UsageError(cmd + ": --plant: " + e.what());
-            }
-            if (c->fromPrior) throw UsageError(cmd + ": --plant prior is drawn per seed; name a fixed case");
-            plant = deviated(nominal, system, c->adjust);
-            plant.name = nominal.name + " (" + c->name + ")";
-        } else {
-            plant = loadParams(ap.get("params"));
-        }
-        plant.validateOrThrow();
-        wave = loadWaveform(ap.get("waveform"));
-        if (ap.has("in")) recorded = readOracleRecord(ap.get("in"), wave);
-        if (recorded) report.in = ap.get("in");
-        report.source = recorded ? "recording " + ap.get("in") : "waveform " + wave.name() + ", seed " + std::to_string(seed);
+        recorded = readOracleInputs(ap, cmd, report);
     } catch (const UsageError&) {
         throw;
     } catch (const std::exception& e) {
@@ -225,11 +244,13 @@ int bayesOracleCommand(const Args& args) {
             bar.update(double(done) / double(total), std::to_string(done) + "/" + std::to_string(total) + " plant runs");
     };
     try {
-        report.r = recorded ? analysis::bayesOracleOnRecord(plant, nominal, system, *recorded, rec, set)
-                            : analysis::bayesOracle(plant, nominal, system, wave, static_cast<std::uint64_t>(seed), rec, set);
+        report.r = recorded ? analysis::bayesOracleOnRecord(report.plant, report.nominal, report.system, *recorded,
+                                                            report.rec, set)
+                            : analysis::bayesOracle(report.plant, report.nominal, report.system, report.wave,
+                                                    static_cast<std::uint64_t>(report.seed), report.rec, set);
     } catch (const std::invalid_argument& e) {
         bar.finish();
-        std::cerr << "error: " << (recorded ? ap.get("in") + ": " : std::string()) << e.what() << "\n";
+        std::cerr << "error: " << (recorded ? report.in + ": " : std::string()) << e.what() << "\n";
         return kInputError;
     }
     bar.finish();

@@ -290,10 +290,11 @@ void scoreRun(const Matrix& mx, const est::EstimatorSettings& settings, Run& r) 
             std::function<void(size_t, const est::Estimate&)> keep;
             if (!mx.saveDir.empty()) {
                 series.emplace_back(3 * in.t.size(), NAN);
-                keep = [col = &series.back()](size_t i, const est::Estimate& x) {
-                    (*col)[3 * i] = x.delta_mm;
-                    (*col)[3 * i + 1] = x.delta_sd_mm;
-                    (*col)[3 * i + 2] = x.zone;
+                keep = [&series, f = series.size() - 1](size_t i, const est::Estimate& x) {
+                    std::vector<double>& col = series[f];  // by index: later filters grow the vector
+                    col[3 * i] = x.delta_mm;
+                    col[3 * i + 1] = x.delta_sd_mm;
+                    col[3 * i + 2] = x.zone;
                 };
             }
             r.metrics.push_back(est::runEstimatorWatched(*e, in, mx.setup.filterSet, keep));
