@@ -9,7 +9,12 @@ selfsense), the share of samples whose truth lies inside ±1σ and ±2σ: pooled
 any transformation, after a reverse one, after a forward one), by plant and waveform, and the runs
 with less than 80 % inside ±2σ. A calibrated Gaussian band gives 0.68 and 0.95 everywhere.
 
-usage: scripts/band_by_zone.py [--cli build/app/smasense-cli] [--filter selfsense] [evaluate args...]
+--without-floors takes selfsense's two band floors back out (each hypothesis' 0.01 mm and the 2 % of
+|δ| stiffness term, both added in quadrature, so sd_own² = sd² − 0.01² − (0.02 δ)² exactly: the code's
+defaults ManifoldPriors::deltaFloor_mm and SelfsenseOptions::stiffBandFloor): the filters' own band.
+
+usage: scripts/band_by_zone.py [--cli build/app/smasense-cli] [--filter selfsense] [--without-floors]
+                               [evaluate args...]
 """
 import argparse
 import collections
@@ -25,7 +30,10 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 
 
-def read_run(path, f):
+FLOOR_MM, STIFF_FLOOR = 0.01, 0.02  # selfsense's band floors (see the docstring)
+
+
+def read_run(path, f, without_floors=False):
     """(error, sd, zone, has R, zone the passive stretch follows) per sample of one saved run."""
     with open(path) as fh:
         rows = csv.reader(l for l in fh if not l.startswith('#'))
@@ -42,7 +50,11 @@ def read_run(path, f):
                 after = 'reverse'
             elif z == 2:
                 after = 'forward'
-            out.append((e, float(r[c['delta_sd_' + f + '_mm']]), z, r[c['R_meas_ohm']] not in ('', 'nan'), after))
+            sd = float(r[c['delta_sd_' + f + '_mm']])
+            if without_floors:
+                d = float(r[c['delta_' + f + '_mm']])
+                sd = math.sqrt(max(0.0, sd * sd - FLOOR_MM ** 2 - (STIFF_FLOOR * d) ** 2))
+            out.append((e, sd, z, r[c['R_meas_ohm']] not in ('', 'nan'), after))
         return out
 
 
@@ -62,16 +74,20 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
     ap.add_argument('--cli', default=os.path.join(ROOT, 'build', 'app', 'smasense-cli'))
     ap.add_argument('--filter', default='selfsense')
+    ap.add_argument('--without-floors', action='store_true', help="selfsense: the band without its two floors")
     a, rest = ap.parse_known_args()
+    if a.without_floors and a.filter != 'selfsense':
+        sys.exit('--without-floors is for selfsense only')
     with tempfile.TemporaryDirectory() as work:
         cmd = [a.cli, 'evaluate', '--quiet', '--json', '--filter', a.filter, '--save-runs', work] + rest
         r = subprocess.run(cmd, capture_output=True, text=True)
         if r.returncode != 0:
             sys.exit('%s failed (exit %d): %s' % (' '.join(cmd), r.returncode, r.stderr.strip()))
-        runs = {os.path.basename(p)[:-4]: read_run(p, a.filter) for p in sorted(glob.glob(os.path.join(work, '*.csv')))}
+        runs = {os.path.basename(p)[:-4]: read_run(p, a.filter, a.without_floors) for p in sorted(glob.glob(os.path.join(work, '*.csv')))}
     if not runs:
         sys.exit('evaluate saved no runs')
-    print('evaluate %s, filter %s: %d runs' % (' '.join(rest), a.filter, len(runs)))
+    print('evaluate %s, filter %s%s: %d runs' % (' '.join(rest), a.filter,
+                                                 ' without its floors' if a.without_floors else '', len(runs)))
     print('  %-34s %8s  %6s  %6s  %7s  %8s' % ('samples', 'n', 'in 1sd', 'in 2sd', 'rms err', 'median sd'))
     every = [s for v in runs.values() for s in v]
     line('pooled', every)
