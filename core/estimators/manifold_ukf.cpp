@@ -572,7 +572,7 @@ const Estimate& ManifoldUkf::publish(const Sample& smp, const ModelAdjust& a, co
     // transformation left stays. The band therefore keeps, through the passive stretch that
     // follows, at least the variance it had at the transformation's last step (docs/decisions.md,
     // 13): on the rig chain, seeds 1-3, the share of truth inside ±2σ after a forward
-    // transformation went from 0.26 to 0.91 (band without floors).
+    // transformation went from 0.25 to 0.91 (band without floors; scripts/band_by_zone.py --without-floors).
     double var = out.var_delta;
     if (priors_.holdTransformationBand) {
         if (meanWire_.status != Transformation::Passive) varHeld_ = out.var_delta;
