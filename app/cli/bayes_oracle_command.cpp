@@ -79,6 +79,15 @@ void printOracleJson(const OracleReport& o) {
     j.set("rmse_true_mm_halves", json::Value(halves));
     j.set("min_ess", r.minEss);
     j.set("min_ess_t_s", r.minEssAt_s);
+    if (!r.smoothedDelta_mm.empty()) {
+        j.set("smoothed_rmse_true_mm", r.smoothedRmse_mm);
+        j.set("smoothed_max_err_true_mm", r.smoothedMaxErr_mm);
+        json::Array sh;
+        sh.push_back(json::Value(r.smoothedRmseHalves_mm[0]));
+        sh.push_back(json::Value(r.smoothedRmseHalves_mm[1]));
+        j.set("smoothed_rmse_true_mm_halves", json::Value(sh));
+        j.set("smoothed_ess", r.smoothedEss);
+    }
     json::Value truth, mean, sd;
     for (int k = 0; k < analysis::kThetaSize; ++k) {
         truth.set(names[k], r.truth(k));
@@ -105,7 +114,13 @@ void printOracleTable(const OracleReport& o) {
               << " mm (halves of the final samples: " << fixed(r.rmseHalves_mm[0], 5) << " / "
               << fixed(r.rmseHalves_mm[1], 5) << ")\n"
               << "  " << r.runs << " plant runs; least effective sample size " << fixed(r.minEss, 1) << " at "
-              << fixed(r.minEssAt_s, 2) << " s\n"
+              << fixed(r.minEssAt_s, 2) << " s\n";
+    if (!r.smoothedDelta_mm.empty())
+        std::cout << "  smoothed (given the whole record): RMSE " << fixed(r.smoothedRmse_mm, 5) << " mm, max "
+                  << fixed(r.smoothedMaxErr_mm, 4) << " mm (halves " << fixed(r.smoothedRmseHalves_mm[0], 5) << " / "
+                  << fixed(r.smoothedRmseHalves_mm[1], 5) << "), effective sample size "
+                  << fixed(r.smoothedEss, 1) << "\n";
+    std::cout
               << "  theta              truth   posterior mean +- sd (R_s, the stiffness, the resistivities and sigma0: known)\n";
     for (int k = 0; k < analysis::kThetaSize; ++k) {
         std::string label = "  " + std::string(names[k]);
@@ -154,6 +169,8 @@ void declareOracleOptions(ArgParser& ap) {
                                "rs0.2, ks1.05, combined) instead of --params");
     ap.option("out", "oracle.csv", "write the estimate per sample: t_s,delta_oracle_mm,delta_true_mm,ess");
     ap.flag("json", "print the result as one JSON object");
+    ap.flag("smoothed", "also the smoothed estimate (each sample given the whole record: the yardstick of the "
+                        "offline smoother); runs the final samples twice");
 }
 
 // The sampler's and the record's settings from the options (UsageError on a bad one).
@@ -177,6 +194,7 @@ void readOracleSettings(const ArgParser& ap, const std::string& cmd, OracleRepor
     if (!(set.checkpointEvery_s >= 0.01 && set.checkpointEvery_s <= 60))
         throw UsageError(cmd + ": --checkpoint-dt must be in [0.01, 60] s");
     report.system = systemOption(ap, cmd);
+    set.smoothed = ap.isSet("smoothed");
 }
 
 // The plant: --plant as a case of the nominal set, else --params (UsageError on a bad case).

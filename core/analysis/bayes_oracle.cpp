@@ -275,13 +275,53 @@ void posteriorOfTheta(const std::vector<V3>& thF, const std::vector<double>& las
     }
 }
 
+// The smoothed estimate: each final sample run again, its displacement weighted by its weight
+// after the whole record (lastF), streamed per thread and per half (even / odd draws).
+template <class RunWire>
+void smoothedPass(const FinalPass& fin, unsigned threads, std::size_t K, const RunWire& runWire, OracleResult& res) {
+    const std::size_t nF = fin.thF.size();
+    const double mx = *std::max_element(fin.lastF.begin(), fin.lastF.end());
+    std::vector<double> w(nF);
+    double sw[2] = {0, 0}, sw2 = 0;
+    for (std::size_t i = 0; i < nF; ++i) {
+        w[i] = std::exp(fin.lastF[i] - mx);
+        sw[i % 2] += w[i];
+        sw2 += w[i] * w[i];
+    }
+    std::vector<std::vector<double>> part(2 * threads, std::vector<double>(K, 0.0));
+    numerics::parallelFor(threads, nF, [&](std::size_t t, std::size_t i) {
+        std::vector<double>& d = part[2 * t + (i % 2)];
+        runWire(fin.thF[i], [&](std::size_t k, double, double delta) { d[k] += w[i] * delta; });
+    });
+    res.smoothedDelta_mm.assign(K, 0.0);
+    double se = 0, seH[2] = {0, 0};
+    for (std::size_t k = 0; k < K; ++k) {
+        double h[2] = {0, 0};
+        for (unsigned t = 0; t < threads; ++t)
+            for (int j = 0; j < 2; ++j) h[j] += part[2 * t + j][k];
+        res.smoothedDelta_mm[k] = (h[0] + h[1]) / (sw[0] + sw[1]);
+        const double e = res.smoothedDelta_mm[k] - res.deltaTrue_mm[k];
+        se += e * e;
+        res.smoothedMaxErr_mm = std::max(res.smoothedMaxErr_mm, std::abs(e));
+        for (int j = 0; j < 2; ++j) {
+            const double eh = h[j] / sw[j] - res.deltaTrue_mm[k];
+            seH[j] += eh * eh;
+        }
+    }
+    const double n = static_cast<double>(std::max<std::size_t>(K, 1));
+    res.smoothedRmse_mm = std::sqrt(se / n);
+    for (int j = 0; j < 2; ++j) res.smoothedRmseHalves_mm[j] = std::sqrt(seH[j] / n);
+    res.smoothedEss = (sw[0] + sw[1]) * (sw[0] + sw[1]) / sw2;
+    res.runs += nF;
+}
+
 // Counts the plant runs and reports each to OracleSettings::onProgress, serialised (so the
 // callback need not be thread-safe).
 class RunProgress {
 public:
     explicit RunProgress(const OracleSettings& set)
         : total_(static_cast<std::size_t>(set.stages) * static_cast<std::size_t>(set.samplesPerStage) +
-                 static_cast<std::size_t>(set.finalSamples)),
+                 static_cast<std::size_t>(set.finalSamples) * (set.smoothed ? 2 : 1)),
           onProgress_(set.onProgress) {}
     void ran() {
         const std::size_t done = ++done_;
@@ -375,6 +415,7 @@ OracleResult sampleTheta(const MaterialParams& plant, const MaterialParams& nomi
     res.runs += fin.thF.size();
     scoreAgainstTruth(fin.all, fin.half, res);
     posteriorOfTheta(fin.thF, fin.lastF, res);
+    if (set.smoothed) smoothedPass(fin, threads, K, runWire, res);
     return res;
 }
 

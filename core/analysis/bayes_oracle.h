@@ -44,6 +44,10 @@ struct OracleSettings {
     double checkpointEvery_s = 0.1;  // posterior checkpoints for the mixture up to 12 s (plus four late ones)
     std::uint64_t rngSeed = 777;
     unsigned threads = 0;        // 0: all hardware threads
+    // Also the smoothed estimate E[delta_k | R_0..K] (every sample given the whole record: the
+    // yardstick of an offline smoother, e.g. "smoother"): the final samples run a second time,
+    // weighted by their weights after the whole record (twice the final pass's cost).
+    bool smoothed = false;
     // Called after each plant run with (runs done, runs in all), from the worker threads but
     // never two at once; may be empty.
     std::function<void(std::size_t, std::size_t)> onProgress;
@@ -61,6 +65,9 @@ struct OracleResult {
     ThetaVec truth = ThetaVec::Zero();   // theta of the plant relative to the filter's set
     ThetaVec posteriorMean = ThetaVec::Zero(), posteriorSd = ThetaVec::Zero();  // at the end
     std::vector<double> t_s, delta_mm, deltaTrue_mm, ess;                       // per sample
+    // OracleSettings::smoothed: the smoothed estimate's figures, its halves and its (one) ESS.
+    double smoothedRmse_mm = 0, smoothedMaxErr_mm = 0, smoothedRmseHalves_mm[2] = {0, 0}, smoothedEss = 0;
+    std::vector<double> smoothedDelta_mm;  // per sample (empty unless smoothed)
 };
 
 // The recording is the plant's simulated experiment (sim/simulated_experiment.h) with the

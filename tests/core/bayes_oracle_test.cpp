@@ -77,6 +77,31 @@ TEST(BayesOracle, TakesTheSeriesResistanceAsKnown) {
     EXPECT_LT(r.rmse_mm, 0.5 * ol) << "open loop " << ol;
 }
 
+// The smoothed estimate weighs every sample by the weights after the whole record: at the last
+// sample it is the causal estimate itself (the same draws, the same weights), before it the
+// record's end also informs the samples before (the heat transfer learned at the end of the
+// cooling corrects the heating), and it costs the final pass again.
+TEST(BayesOracle, SmoothedGivesEverySampleTheWholeRecord) {
+    const MaterialParams nominal = loadParams("thesis-table-3.1");
+    MaterialParams plant = nominal;
+    plant.convection.scale *= 0.9;
+    analysis::OracleSettings set = small();
+    const analysis::OracleResult causal = analysis::bayesOracle(plant, nominal, SystemKind::Spring, pulse(), 3, {}, set);
+    EXPECT_TRUE(causal.smoothedDelta_mm.empty());
+    set.smoothed = true;
+    const analysis::OracleResult r = analysis::bayesOracle(plant, nominal, SystemKind::Spring, pulse(), 3, {}, set);
+    ASSERT_EQ(r.smoothedDelta_mm.size(), r.delta_mm.size());
+    EXPECT_EQ(r.runs, causal.runs + 512u);
+    EXPECT_NEAR(r.rmse_mm, causal.rmse_mm, 1e-9);  // the causal figures are untouched
+    EXPECT_NEAR(r.smoothedDelta_mm.back(), r.delta_mm.back(), 1e-9);
+    EXPECT_NEAR(r.smoothedEss, r.ess.back(), 1e-6 * r.ess.back());
+    double differ = 0;
+    for (std::size_t k = 0; k < r.delta_mm.size(); ++k) differ = std::max(differ, std::abs(r.smoothedDelta_mm[k] - r.delta_mm[k]));
+    EXPECT_GT(differ, 1e-4);  // earlier samples do get the later data
+    EXPECT_LT(r.smoothedRmse_mm, 0.2 * openLoopRmse(plant, nominal, pulse()));
+    EXPECT_NEAR(r.smoothedRmseHalves_mm[0], r.smoothedRmseHalves_mm[1], 0.5 * r.smoothedRmse_mm + 1e-4);
+}
+
 TEST(BayesOracle, RefusesSettingsItCannotWorkWith) {
     const MaterialParams p = loadParams("thesis-table-3.1");
     analysis::RecordSettings noNoise;
