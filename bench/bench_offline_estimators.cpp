@@ -126,8 +126,9 @@ BENCHMARK(BM_SmootherOneHour)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->It
 // The particle filter against the exact Bayes estimate (smasense-cli bayes-oracle --waveform
 // thesis-full --seed S [--params the plant]): RMSE against the truth on thesis-full for the
 // particle count of the first argument, on the matched wire (second argument 0) or h x 0.9 (1),
-// noise seed the third (1-2 the cases entry 38 chose the count on, 3-4 held out); the fourth 1 gives the filter what the oracle knows (R_s and the stiffness:
-// their prior spreads ~0), 0 leaves them unknown as in "pf". "rmse_true_mm" is the figure,
+// noise seed the third (1-2 the cases entry 38 chose the count on, 3-4 held out); the fourth 1
+// gives the filter what the oracle knows (R_s and the stiffness: their prior spreads ~0), 0 leaves
+// them unknown as in "pf". "rmse_true_mm" is the figure,
 // "per_step" its CPU cost per sample.
 void BM_ParticleFilterAccuracy(benchmark::State& st) {
     const double hScale = st.range(1) == 0 ? 1.0 : 0.9;
