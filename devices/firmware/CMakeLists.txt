@@ -98,15 +98,21 @@ file(GLOB sketch_headers ${sketch_dir}/*.h)
 set(sketch_objs)
 foreach(src ${sketch_cpp} ${sketch_dir}/sma_daq.ino)
   get_filename_component(n ${src} NAME)
+  # The EKF's functions save many registers: shared prologues/epilogues keep it inside 30 KB of flash
+  # (~1.1 KB less, ~15 cycles a call; docs/decisions.md 46).
+  set(extra_flags)
+  if(n MATCHES "^fw_ekf")
+    set(extra_flags -mcall-prologues)
+  endif()
   add_custom_command(OUTPUT ${out}/sketch/${n}.o
-    COMMAND ${SMA_AVR_GXX} -c ${sketch_flags} ${mcu_flags} -I${gen_dir} -x c++ ${src} -o ${out}/sketch/${n}.o
+    COMMAND ${SMA_AVR_GXX} -c ${sketch_flags} ${extra_flags} ${mcu_flags} -I${gen_dir} -x c++ ${src} -o ${out}/sketch/${n}.o
     DEPENDS ${src} ${sketch_headers} ${gen_dir}/fw_params.h ${gen_dir}/fw_standalone_wave.h COMMENT "avr: ${n}" VERBATIM)
   list(APPEND sketch_objs ${out}/sketch/${n}.o)
 endforeach()
 
 set_property(GLOBAL PROPERTY SMA_FIRMWARE_ELF ${out}/sma_daq.elf)
 add_custom_command(OUTPUT ${out}/sma_daq.elf ${out}/sma_daq.hex
-  COMMAND ${SMA_AVR_GCC} -Os -Wl,--gc-sections -mmcu=atmega328p ${sketch_objs} ${out}/libarduino_core.a -lm
+  COMMAND ${SMA_AVR_GCC} -Os -Wl,--gc-sections -Wl,--relax -mmcu=atmega328p ${sketch_objs} ${out}/libarduino_core.a -lm
           -o ${out}/sma_daq.elf
   COMMAND ${SMA_AVR_OBJCOPY} -O ihex -R .eeprom ${out}/sma_daq.elf ${out}/sma_daq.hex
   COMMAND ${SMA_AVR_SIZE} -C --mcu=atmega328p ${out}/sma_daq.elf

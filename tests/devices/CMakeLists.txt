@@ -83,4 +83,11 @@ if(TARGET sma_firmware)
   target_link_libraries(smafw_model_tests PRIVATE sma_warnings GTest::gtest GTest::gtest_main)
   add_dependencies(smafw_model_tests sma_firmware)
   gtest_discover_tests(smafw_model_tests DISCOVERY_TIMEOUT 60)
+  # The on-board EKFs (fw_ekf.cpp) in float with the board's polynomials against the host's filters.
+  add_executable(smafw_agreement_tests fw_host/fw_agreement_test.cpp ${sma_fw_sketch}/fw_ekf.cpp
+                 ${sma_fw_sketch}/fw_ekf_model.cpp)
+  target_include_directories(smafw_agreement_tests PRIVATE ${sma_fw_sketch} ${CMAKE_BINARY_DIR}/devices/firmware/gen)
+  target_link_libraries(smafw_agreement_tests PRIVATE smacore sma_warnings GTest::gtest GTest::gtest_main)
+  add_dependencies(smafw_agreement_tests sma_firmware)
+  gtest_discover_tests(smafw_agreement_tests DISCOVERY_TIMEOUT 60)
 endif()

@@ -22,9 +22,9 @@ int main(int argc, char** argv) {
     for (int i = 1; i < argc; ++i) waves.emplace_back(argv[i]);
     if (waves.empty()) waves = {"thesis-full", "thesis-partial", "thesis-decaying"};
     const char* names[] = {"ekf-explicit", "ekf-aug"};
-    std::printf("%-16s %-13s %8s %10s %10s %9s %9s %6s %7s %5s %11s %10s %7s %7s\n", "waveform", "form", "steps",
+    std::printf("%-16s %-13s %8s %10s %10s %9s %9s %6s %7s %5s %11s %10s %7s %8s %7s\n", "waveform", "form", "steps",
                 "mean_cyc", "max_cyc", "mean_ms", "max_ms", "gap_ms", "skipped", "gaps", "wdt_trips", "rmse_mm", "max_mm",
-                "stack_B");
+                "max_at_s", "stack_B");
     int bad = 0;
     for (const auto& w : waves) {
         const auto rs = sma::dev::test::runOnboard(w, {SerialDaqConfig::Onboard::EkfExplicit,
@@ -36,11 +36,11 @@ int main(int argc, char** argv) {
                 ++bad;
                 continue;
             }
-            std::printf("%-16s %-13s %8llu %10.0f %10llu %9.3f %9.3f %6.2f %7lld %5llu %11d %10.5f %7.5f %7u\n", w.c_str(),
+            std::printf("%-16s %-13s %8llu %10.0f %10llu %9.3f %9.3f %6.2f %7lld %5llu %11d %10.5f %7.5f %8.2f %7u\n", w.c_str(),
                         names[i], r.steps, r.stepCyclesMean, r.stepCyclesMax, r.stepCyclesMean / 16e3,
                         r.stepCyclesMax / 16e3, r.stepGapCyclesMax / 16e3, r.boardSkipped,
                         (unsigned long long)(r.samplesLost + r.framesMissed), r.watchdogFaults, r.deltaRmse_mm,
-                        r.deltaMax_mm, r.stackPeak);
+                        r.deltaMax_mm, r.deltaMaxAt_s, r.stackPeak);
         }
         if (!rs.empty() && rs[0].ran) std::printf("static RAM (.data + .bss): %u bytes\n", rs[0].staticRam);
     }

@@ -33,6 +33,12 @@
  *   the open-loop firmware-in-the-loop runs of the on-board estimator (tests/devices/support).
  * --strap-low <port><bit>: holds that input low from reset on, like a jumper to GND (e.g. D7:
  *   the firmware's standalone mode, fw_standalone.h).
+ * SMA_SIMAVR_PROFILE=FILE (environment): a cycle profile of the on-board estimator's steps (while
+ *   pin 13 is high), by function: a shadow call stack follows call/rcall/icall and interrupt entries
+ *   and unwinds by the stack pointer; each instruction's cycles go to the function on top (exclusive)
+ *   and to every function on the stack (inclusive). On each "steps?" (and at exit) FILE.<pid> gets "steps <n> <cycles>"
+ *   then "<byte address> <exclusive> <inclusive> <calls>" per function; tools/simavr_host/
+ *   profile_report.py names them from the ELF (docs/decisions.md 46).
  * --loopback R: closes the loop like the thesis rig (7.2): the PWM average,
  *   low-passed (tau 10 ms), times the supply gain 4 is V_T across R0 = 5 ohm and
  *   the wire R; A0 = V_T/2, A1 = V_SMA/2 (7.4), A2 = laser 2.5 V.
@@ -75,6 +81,68 @@ static int g_playing = 0;
 static avr_cycle_count_t g_stepStart = 0, g_lastStepStart = 0, g_firstStepStart = 0, g_lastDoneStart = 0;
 static unsigned long long g_stepCount = 0, g_stepSum = 0, g_stepMax = 0, g_stepMin = ~0ULL, g_stepGapMax = 0;
 static avr_t* g_avr = NULL;
+
+/* SMA_SIMAVR_PROFILE: the shadow call stack and the per-function sums (index: word address). */
+#define PROF_WORDS 16384
+#define PROF_DEPTH 64
+static unsigned long long* g_profExcl = NULL, *g_profIncl = NULL, *g_profCalls = NULL;
+static struct { unsigned func, sp; } g_profStack[PROF_DEPTH];
+static int g_profDepth = 0;
+static unsigned long long g_profStepCycles = 0;
+
+static unsigned stackPointer(const avr_t* avr) { return avr->data[R_SPL] | (avr->data[R_SPH] << 8); }
+static unsigned flashWord(const avr_t* avr, unsigned pc) { return avr->flash[pc] | (avr->flash[pc + 1] << 8); }
+
+/* The byte address a call at pc goes to, or 0 if the instruction there is not a call (rcall .+0,
+ * gcc's way to reserve two bytes of stack, is not one). */
+static unsigned callTarget(const avr_t* avr, unsigned pc) {
+    const unsigned op = flashWord(avr, pc);
+    if ((op & 0xFE0E) == 0x940E) return ((((op & 0x01F0) >> 3) | (op & 1)) << 16 | flashWord(avr, pc + 2)) * 2;
+    if ((op & 0xF000) == 0xD000) {
+        const int k = (op & 0x0800) ? (int)(op & 0x0FFF) - 0x1000 : (int)(op & 0x0FFF);
+        return k == 0 ? 0 : (unsigned)((int)pc + 2 + 2 * k);
+    }
+    if (op == 0x9509) return (avr->data[30] | (avr->data[31] << 8)) * 2;
+    return 0;
+}
+
+static void profPush(unsigned func, unsigned sp) {
+    if (g_profDepth == PROF_DEPTH) return;
+    g_profStack[g_profDepth].func = func / 2 % PROF_WORDS;
+    g_profStack[g_profDepth].sp = sp;
+    ++g_profDepth;
+    if (g_stepStart != 0) ++g_profCalls[func / 2 % PROF_WORDS];
+}
+
+/* One instruction: its cycles to the stack as it was, then the stack as it is now. */
+static void profileRun(avr_t* avr, unsigned pc, unsigned sp, avr_cycle_count_t before) {
+    const unsigned long long c = avr->cycle - before;
+    if (g_stepStart != 0 && g_profDepth > 0) {
+        g_profStepCycles += c;
+        g_profExcl[g_profStack[g_profDepth - 1].func] += c;
+        for (int i = 0; i < g_profDepth; ++i) {
+            int seen = 0;
+            for (int j = 0; j < i; ++j) seen |= g_profStack[j].func == g_profStack[i].func;
+            if (!seen) g_profIncl[g_profStack[i].func] += c;
+        }
+    }
+    const unsigned spNow = stackPointer(avr);
+    while (g_profDepth > 1 && g_profStack[g_profDepth - 1].sp < spNow) --g_profDepth;
+    const unsigned target = callTarget(avr, pc);
+    if (target && spNow <= sp - 2) profPush(target, sp - 2);
+    if (avr->pc < 0x68 && spNow < sp && avr->pc != target) profPush(avr->pc, spNow); /* an interrupt */
+}
+
+static void profileWrite(const char* base) {
+    char path[512];
+    snprintf(path, sizeof path, "%s.%d", base, (int)getpid());
+    FILE* f = fopen(path, "w");
+    if (!f) return;
+    fprintf(f, "steps %llu %llu\n", g_stepCount, g_profStepCycles);
+    for (unsigned w = 0; w < PROF_WORDS; ++w)
+        if (g_profIncl[w]) fprintf(f, "%u %llu %llu %llu\n", w * 2, g_profExcl[w], g_profIncl[w], g_profCalls[w]);
+    fclose(f);
+}
 
 static void onStepPin(struct avr_irq_t* irq, uint32_t value, void* param) {
     (void)irq;
@@ -270,8 +338,22 @@ int main(int argc, char** argv) {
         avr_raise_irq(adcIrq[2], 2500);
     }
     int state = cpu_Running;
+    const char* profile = getenv("SMA_SIMAVR_PROFILE");
+    if (profile) {
+        g_profExcl = calloc(PROF_WORDS, sizeof *g_profExcl);
+        g_profIncl = calloc(PROF_WORDS, sizeof *g_profIncl);
+        g_profCalls = calloc(PROF_WORDS, sizeof *g_profCalls);
+        profPush(0, stackPointer(avr)); /* reset: main and everything it calls */
+    }
     while (!g_quit && state != cpu_Done && state != cpu_Crashed) {
-        state = avr_run(avr);
+        if (profile) {
+            const unsigned pc = avr->pc, sp = stackPointer(avr);
+            const avr_cycle_count_t before = avr->cycle;
+            state = avr_run(avr);
+            profileRun(avr, pc, sp, before);
+        } else {
+            state = avr_run(avr);
+        }
         if (avr->cycle < nextSlice) continue;
         nextSlice += slice;
         /* A jumper: each ms, so a pull-up the firmware sets cannot lift it (it reads after 3 ms). */
@@ -315,6 +397,7 @@ int main(int argc, char** argv) {
                    (unsigned long long)g_lastDoneStart);
             fflush(stdout);
             g_wantSteps = 0;
+            if (profile) profileWrite(profile);
         }
         if (g_wantRam) {
             unsigned a = staticEnd;
@@ -349,6 +432,7 @@ int main(int argc, char** argv) {
         }
     }
     uart_pty_stop(&pty);
+    if (profile) profileWrite(profile);
     if (state == cpu_Crashed) {
         fprintf(stderr, "sma_simavr_host: firmware crashed at pc 0x%x\n", avr->pc);
         return 1;

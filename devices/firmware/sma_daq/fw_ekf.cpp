@@ -9,13 +9,13 @@ const uint8_t kMaxSubsteps = 10;  // 10 Hz at the slowest rate the firmware stre
 
 struct Aug {
     bool on;
-    float alpha1, alpha2;
+    fw_real alpha1, alpha2;
 };
 
-inline float maxf(float a, float b) { return a > b ? a : b; }
+inline fw_real maxf(fw_real a, fw_real b) { return a > b ? a : b; }
 
 // ekf-aug's scales of h and Cv at T (6.33-6.34, floored); {1, 1} for the 2-state form.
-FwAdjust adjustAt(const Aug& aug, float T) {
+FwAdjust adjustAt(const Aug& aug, fw_real T) {
     FwAdjust a = {1.0f, 1.0f};
     if (aug.on) {
         a.hScale = maxf(FW_AUG_MIN_SCALE, 1.0f + aug.alpha1 * (T - FW_T_AMB));
@@ -38,10 +38,10 @@ typedef FwLinear Linear;
 
 // At the wire's committed point, from its cached FwKin; d hScale / dT = alpha1 where 6.33's scale
 // is not floored.
-inline void linearize(Linear* L, const FwWire& w, const Aug& aug) {
+inline void linearize(Linear* L, const FwWire& w, const Aug& aug, FwHostColumn* hc) {
     const FwAdjust a = adjustAt(aug, w.T);
-    const float dH = aug.on && 1.0f + aug.alpha1 * (w.T - FW_T_AMB) > FW_AUG_MIN_SCALE ? aug.alpha1 : 0.0f;
-    fwLinearize(w, a, dH, L);
+    const fw_real dH = aug.on && 1.0f + aug.alpha1 * (w.T - FW_T_AMB) > FW_AUG_MIN_SCALE ? aug.alpha1 : 0.0f;
+    fwLinearize(w, a, dH, L, hc);
 }
 
 // One step of (T, sigma) over h on the linearised rates with the voltage va + s t:
@@ -51,19 +51,19 @@ inline void linearize(Linear* L, const FwWire& w, const Aug& aug) {
 // same polynomial to h^5; the terms left out are (h |A|)^4 / 24 of the step's change, |h A| < 0.1
 // at 100 Hz: below 1e-5 of a step's 0.1-0.5 C, under float's resolution of T. Keeping A at va
 // instead of following V(t)^2 through the step changes w by h^2 |Ab| d(V^2) |w|, below 1e-7 C.
-__attribute__((noinline)) void taylorStep(float* y, const Linear& L, float h, float va, float s) {
-    const float va2 = va * va;
-    const float A00 = L.Aa[0][0] + L.Ab[0][0] * va2, A01 = L.Aa[0][1] + L.Ab[0][1] * va2;
-    const float A10 = L.Aa[1][0] + L.Ab[1][0] * va2, A11 = L.Aa[1][1] + L.Ab[1][1] * va2;
-    const float c1f = 2.0f * va * s, c2f = 2.0f * s * s;  // d(V^2)/dt and d2(V^2)/dt2
-    const float w0T = y[0] - L.T0, w0S = y[1] - L.S0;
-    const float d1T = L.f0.aT + L.f0.bT * va2 + A00 * w0T + A01 * w0S;
-    const float d1S = L.f0.aS + L.f0.bS * va2 + A10 * w0T + A11 * w0S;
-    const float d2T = L.f0.bT * c1f + A00 * d1T + A01 * d1S;
-    const float d2S = L.f0.bS * c1f + A10 * d1T + A11 * d1S;
-    const float d3T = L.f0.bT * c2f + A00 * d2T + A01 * d2S;
-    const float d3S = L.f0.bS * c2f + A10 * d2T + A11 * d2S;
-    const float h2 = 0.5f * h, h3 = h * (1.0f / 3.0f);  // Horner: h (d1 + h/2 (d2 + h/3 d3))
+__attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, fw_real h, fw_real va, fw_real s) {
+    const fw_real va2 = va * va;
+    const fw_real A00 = L.Aa[0][0] + L.Ab[0][0] * va2, A01 = L.Aa[0][1] + L.Ab[0][1] * va2;
+    const fw_real A10 = L.Aa[1][0] + L.Ab[1][0] * va2, A11 = L.Aa[1][1] + L.Ab[1][1] * va2;
+    const fw_real c1f = 2.0f * va * s, c2f = 2.0f * s * s;  // d(V^2)/dt and d2(V^2)/dt2
+    const fw_real w0T = y[0] - L.T0, w0S = y[1] - L.S0;
+    const fw_real d1T = L.f0.aT + L.f0.bT * va2 + A00 * w0T + A01 * w0S;
+    const fw_real d1S = L.f0.aS + L.f0.bS * va2 + A10 * w0T + A11 * w0S;
+    const fw_real d2T = L.f0.bT * c1f + A00 * d1T + A01 * d1S;
+    const fw_real d2S = L.f0.bS * c1f + A10 * d1T + A11 * d1S;
+    const fw_real d3T = L.f0.bT * c2f + A00 * d2T + A01 * d2S;
+    const fw_real d3S = L.f0.bS * c2f + A10 * d2T + A11 * d2S;
+    const fw_real h2 = 0.5f * h, h3 = h * (1.0f / 3.0f);  // Horner: h (d1 + h/2 (d2 + h/3 d3))
     y[0] += h * (d1T + h2 * (d2T + h3 * d3T));
     y[1] += h * (d1S + h2 * (d2S + h3 * d3S));
 }
@@ -74,28 +74,28 @@ __attribute__((noinline)) void taylorStep(float* y, const Linear& L, float h, fl
 // must not make the next one slower), a new zone is linearised where it starts, into *L. Leaves
 // in *segOut the segment the prior belongs to. Its own frame (the wire's copy) is only on the
 // stack for an interval longer than one substep.
-__attribute__((noinline)) void propagateSubsteps(const FwEkf* e, float* y, Linear* L, float dt, float V0, float s,
-                                                 float q, FwSegment* segOut) {
+__attribute__((noinline)) void propagateSubsteps(const FwEkf* e, fw_real* y, Linear* L, fw_real dt, fw_real V0, fw_real s,
+                                                 fw_real q, FwSegment* segOut) {
     uint8_t n = 1;
-    while (n < kMaxSubsteps && (float)n < q) ++n;  // ceil(dt / 0.01 - 0.05)
-    const float h = dt / n;
+    while (n < kMaxSubsteps && (fw_real)n < q) ++n;  // ceil(dt / 0.01 - 0.05)
+    const fw_real h = dt / n;
     const Aug aug = {e->form == FW_EKF_AUG, e->x[2], e->x[3]};
     FwWire w = e->wire;
-    float va = V0;
+    fw_real va = V0;
     for (uint8_t i = 0; i < n; ++i, va += s * h) {
         if (i > 0) {
             const uint8_t zone = w.seg.status;
             fwCommit(&w, y[0], y[1], va, adjustAt(aug, y[0]));
-            if (w.seg.status != zone) linearize(L, w, aug);
+            if (w.seg.status != zone) linearize(L, w, aug, 0);
         }
         taylorStep(y, *L, h, va, s);
     }
     *segOut = w.seg;
 }
 
-void propagate(const FwEkf* e, float* y, Linear* L, float dt, float V0, float V1, FwSegment* segOut) {
-    const float s = (V1 - V0) / dt;  // dV/dt, the voltage linear between the samples
-    const float q = dt * (1.0f / FW_MAX_STEP_S) - 0.05f;
+void propagate(const FwEkf* e, fw_real* y, Linear* L, fw_real dt, fw_real V0, fw_real V1, FwSegment* segOut) {
+    const fw_real s = (V1 - V0) / dt;  // dV/dt, the voltage linear between the samples
+    const fw_real q = dt * (1.0f / FW_MAX_STEP_S) - 0.05f;
     if (q > 1.0f) {
         propagateSubsteps(e, y, L, dt, V0, s, q, segOut);
         return;
@@ -108,15 +108,15 @@ void propagate(const FwEkf* e, float* y, Linear* L, float dt, float V0, float V1
 // to the order of the mean's step (the Z^4/24 left out is < 5e-6 of J at |Z| < 0.1), by
 // Cayley-Hamilton: Z^2 = tr Z - det I, so J = alpha I + beta Z with
 // alpha = 1 - det/2 - tr det/6, beta = 1 + tr/2 + (tr^2 - det)/6. Then P- = J P J^T + q I.
-__attribute__((noinline)) void covarianceExplicit(FwEkf* e, const float A[2][2], float dt) {
-    const float Z00 = A[0][0] * dt, Z01 = A[0][1] * dt, Z10 = A[1][0] * dt, Z11 = A[1][1] * dt;
-    const float tr = Z00 + Z11, det = Z00 * Z11 - Z01 * Z10;
-    const float alpha = 1.0f - det * (0.5f + tr * (1.0f / 6.0f));
-    const float beta = 1.0f + tr * 0.5f + (tr * tr - det) * (1.0f / 6.0f);
-    const float J00 = alpha + beta * Z00, J01 = beta * Z01, J10 = beta * Z10, J11 = alpha + beta * Z11;
-    const float p00 = e->P[0][0], p01 = e->P[0][1], p11 = e->P[1][1];
-    const float a00 = J00 * p00 + J01 * p01, a01 = J00 * p01 + J01 * p11;  // J P, P symmetric
-    const float a10 = J10 * p00 + J11 * p01, a11 = J10 * p01 + J11 * p11;
+__attribute__((noinline)) void covarianceExplicit(FwEkf* e, const fw_real A[2][2], fw_real dt) {
+    const fw_real Z00 = A[0][0] * dt, Z01 = A[0][1] * dt, Z10 = A[1][0] * dt, Z11 = A[1][1] * dt;
+    const fw_real tr = Z00 + Z11, det = Z00 * Z11 - Z01 * Z10;
+    const fw_real alpha = 1.0f - det * (0.5f + tr * (1.0f / 6.0f));
+    const fw_real beta = 1.0f + tr * 0.5f + (tr * tr - det) * (1.0f / 6.0f);
+    const fw_real J00 = alpha + beta * Z00, J01 = beta * Z01, J10 = beta * Z10, J11 = alpha + beta * Z11;
+    const fw_real p00 = e->P[0][0], p01 = e->P[0][1], p11 = e->P[1][1];
+    const fw_real a00 = J00 * p00 + J01 * p01, a01 = J00 * p01 + J01 * p11;  // J P, P symmetric
+    const fw_real a10 = J10 * p00 + J11 * p01, a11 = J10 * p01 + J11 * p11;
     e->P[0][0] = a00 * J00 + a01 * J01 + FW_Q;
     e->P[1][0] = e->P[0][1] = a10 * J00 + a11 * J01;
     e->P[1][1] = a10 * J10 + a11 * J11 + FW_Q;
@@ -124,36 +124,36 @@ __attribute__((noinline)) void covarianceExplicit(FwEkf* e, const float A[2][2],
 
 // (b): J = [B C; 0 I] with B = I + M1 + M1^2/2, C = M2 + M1 M2/2 (M = A dt, 6.30; rows 3-4 of A
 // are zero), P- = J P J^T + q dt^2 Lambda Lambda^T (6.29, 6.31, 6.42).
-__attribute__((noinline)) void covarianceAug(FwEkf* e, const float A[2][4], const float lambda[2], float dt) {
+__attribute__((noinline)) void covarianceAug(FwEkf* e, const fw_real A[2][4], const fw_real lambda[2], fw_real dt) {
     // B = I + M1 + M1^2/2 written out (M1^2 by its four products), C = (I + M1/2) M2.
-    const float m00 = A[0][0] * dt, m01 = A[0][1] * dt, m10 = A[1][0] * dt, m11 = A[1][1] * dt;
-    const float pr = 0.5f * m01 * m10, ht = 1.0f + 0.5f * (m00 + m11);
-    const float n00 = 1.0f + 0.5f * m00, n11 = 1.0f + 0.5f * m11;
-    float J[2][4];
+    const fw_real m00 = A[0][0] * dt, m01 = A[0][1] * dt, m10 = A[1][0] * dt, m11 = A[1][1] * dt;
+    const fw_real pr = 0.5f * m01 * m10, ht = 1.0f + 0.5f * (m00 + m11);
+    const fw_real n00 = 1.0f + 0.5f * m00, n11 = 1.0f + 0.5f * m11;
+    fw_real J[2][4];
     J[0][0] = 1.0f + m00 * n00 + pr;
     J[0][1] = m01 * ht;
     J[1][0] = m10 * ht;
     J[1][1] = 1.0f + m11 * n11 + pr;
     for (uint8_t j = 2; j < 4; ++j) {
-        const float a0 = A[0][j] * dt, a1 = A[1][j] * dt;
+        const fw_real a0 = A[0][j] * dt, a1 = A[1][j] * dt;
         J[0][j] = n00 * a0 + 0.5f * m01 * a1;
         J[1][j] = 0.5f * m10 * a0 + n11 * a1;
     }
-    float JP[2][4];  // top rows of J P
+    fw_real JP[2][4];  // top rows of J P
     for (uint8_t i = 0; i < 2; ++i)
         for (uint8_t j = 0; j < 4; ++j) {
-            float s = 0;
+            fw_real s = 0;
             for (uint8_t k = 0; k < 4; ++k) s += J[i][k] * e->P[k][j];
             JP[i][j] = s;
         }
-    float top[3];  // (J P J^T) 00, 10, 11: the top-left block, symmetric
+    fw_real top[3];  // (J P J^T) 00, 10, 11: the top-left block, symmetric
     for (uint8_t i = 0, n = 0; i < 2; ++i)
         for (uint8_t j = 0; j <= i; ++j, ++n) {
-            float s = 0;
+            fw_real s = 0;
             for (uint8_t k = 0; k < 4; ++k) s += JP[i][k] * J[j][k];
             top[n] = s;
         }
-    const float qd = FW_Q * dt * dt;
+    const fw_real qd = FW_Q * dt * dt;
     e->P[0][0] = top[0];
     e->P[0][1] = e->P[1][0] = top[1];
     e->P[1][1] = top[2];
@@ -167,30 +167,34 @@ __attribute__((noinline)) void covarianceAug(FwEkf* e, const float A[2][4], cons
     e->P[3][3] += qd;
 }
 
-__attribute__((noinline)) bool predict(FwEkf* e, float dt, float V0, float V1) {
+__attribute__((noinline)) bool predict(FwEkf* e, fw_real dt, fw_real V0, fw_real V1) {
     const bool aug = e->form == FW_EKF_AUG;
     const Aug a = {aug, e->x[2], e->x[3]};
     Linear L;
-    linearize(&L, e->wire, a);  // e->x is the wire's committed point
-    const float V2 = V0 * V0;
-    // A = df/dx at the posterior and V0 (3.51-3.52; 6.41).
-    const float A[2][2] = {{L.Aa[0][0] + L.Ab[0][0] * V2, L.Aa[0][1] + L.Ab[0][1] * V2},
-                           {L.Aa[1][0] + L.Ab[1][0] * V2, L.Aa[1][1] + L.Ab[1][1] * V2}};
+    FwHostColumn hc;
+    linearize(&L, e->wire, a, &hc);  // e->x is the wire's committed point
+    const fw_real V2 = V0 * V0;
+    // A = df/dx at the posterior and V0 (3.51-3.52; 6.41), at a zone's base point with the host's
+    // clamped column (fwLinearize).
+    fw_real A[2][2] = {{L.Aa[0][0] + L.Ab[0][0] * V2, L.Aa[0][1] + L.Ab[0][1] * V2},
+                       {L.Aa[1][0] + L.Ab[1][0] * V2, L.Aa[1][1] + L.Ab[1][1] * V2}};
+    if (hc.on)
+        for (uint8_t i = 0; i < 2; ++i) A[i][hc.x] = hc.a[i] + hc.b[i] * V2;
     // P first: it needs only the posterior's linearisation, which the substeps may replace.
     if (aug) {
         // The alpha columns of A (6.41) and Lambda (6.42) from the model's own pieces: h enters
         // the loss and Cv the capacity linearly, d/d alpha of (joule - hs loss)/cap (6.33-6.34).
         const FwRates f0 = fwRatesAt(L.f0, V2);
-        const float dLoss = -L.f0.lossPerH * L.f0.invCap;        // d dT/dt / d hScale
-        const float dCap = -f0.dT * L.f0.VmCv * L.f0.invCap;     // d dT/dt / d cvScale
-        const float dA1 = (e->x[0] - FW_T_AMB) * dLoss, dW = dLoss + dCap;
-        const float Aaug[2][4] = {{A[0][0], A[0][1], dA1, dCap}, {A[1][0], A[1][1], L.f0.F5 * dA1, L.f0.F5 * dCap}};
-        const float lambda[2] = {dW, L.f0.F5 * dW};
+        const fw_real dLoss = -L.f0.lossPerH * L.f0.invCap;        // d dT/dt / d hScale
+        const fw_real dCap = -f0.dT * L.f0.VmCv * L.f0.invCap;     // d dT/dt / d cvScale
+        const fw_real dA1 = (e->x[0] - FW_T_AMB) * dLoss, dW = dLoss + dCap;
+        const fw_real Aaug[2][4] = {{A[0][0], A[0][1], dA1, dCap}, {A[1][0], A[1][1], L.f0.F5 * dA1, L.f0.F5 * dCap}};
+        const fw_real lambda[2] = {dW, L.f0.F5 * dW};
         covarianceAug(e, Aaug, lambda, dt);
     } else {
         covarianceExplicit(e, A, dt);
     }
-    float y[2] = {e->x[0], e->x[1]};
+    fw_real y[2] = {e->x[0], e->x[1]};
     FwSegment segPrior;
     propagate(e, y, &L, dt, V0, V1, &segPrior);
     e->x[0] = y[0];
@@ -202,17 +206,20 @@ __attribute__((noinline)) bool predict(FwEkf* e, float dt, float V0, float V1) {
 // Scalar measurement update (3.8-3.10): K = P H^T / S and P+ = P - K (P H^T)^T, the Joseph form
 // (I - K H) P (I - K H)^T + K r K^T of the host's forms written out for the optimal gain (they are
 // equal for it; this is 3 products for the 2-state form instead of 24), on the lower triangle.
-__attribute__((noinline)) bool correct(FwEkf* e, float z) {
+__attribute__((noinline)) bool correct(FwEkf* e, fw_real z) {
     if (!isfinite(z)) return true;  // no measurement: prediction only
-    float H0, H1;
-    const float zPred = fwMeasurement(e->x[0], e->x[1], e->wire.seg, &H0, &H1);
-    float b[4];
-    for (uint8_t i = 0; i < e->n; ++i) b[i] = e->P[i][0] * H0 + e->P[i][1] * H1;
-    const float S = H0 * b[0] + H1 * b[1] + FW_R;
+    fw_real H0, H1;
+    const fw_real zPred = fwMeasurement(e->x[0], e->x[1], e->wire.seg, &H0, &H1);
+    // H0 = dR/dT is exactly 0 where xi does not move with T (passive, nothing left): P H^T is then
+    // one column of P, the same numbers without the zero products (2n + 2 float operations).
+    const bool h0 = H0 != 0.0f;
+    fw_real b[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+    for (uint8_t i = 0; i < e->n; ++i) b[i] = h0 ? e->P[i][0] * H0 + e->P[i][1] * H1 : e->P[i][1] * H1;
+    const fw_real S = (h0 ? H0 * b[0] + H1 * b[1] : H1 * b[1]) + FW_R;
     if (!(S > 0.0f) || !isfinite(S)) return false;
-    const float invS = 1.0f / S, innov = z - zPred;
+    const fw_real invS = 1.0f / S, innov = z - zPred;
     for (uint8_t i = 0; i < e->n; ++i) {
-        const float K = b[i] * invS;
+        const fw_real K = b[i] * invS;
         e->x[i] += K * innov;
         for (uint8_t j = 0; j <= i; ++j) e->P[i][j] = e->P[j][i] = e->P[i][j] - K * b[j];
     }
@@ -253,7 +260,7 @@ namespace {
 // filter stops there (diverged) and its other fields are not read again until the next reset.
 // 25 bytes of stack instead of a 170-byte copy of the filter (the stack's peak is during a step).
 struct Held {
-    float x[4], P00, P11;
+    fw_real x[4], P00, P11;
     uint8_t zone;
 };
 
@@ -266,13 +273,13 @@ __attribute__((noinline)) void holdDiverged(FwEkf* e, const Held& h) {
 }
 } // namespace
 
-void fwEkfStep(FwEkf* e, uint32_t t_ms, float V, float z) {
+void fwEkfStep(FwEkf* e, uint32_t t_ms, fw_real V, fw_real z) {
     if (e->diverged) return;  // holds the last good estimate until the next handshake
     Held before = {{e->x[0], e->x[1], e->x[2], e->x[3]}, e->P[0][0], e->P[1][1], e->lastZone};
     e->lastZone = e->wire.seg.status;
     if (e->started) {
         const int32_t dms = (int32_t)(t_ms - e->lastMs);  // wraps like the device clock
-        const float dt = 1e-3f * (float)dms;
+        const fw_real dt = 1e-3f * (fw_real)dms;
         if (dms > 0 && (!predict(e, dt, e->lastV, V) || !plausible(e))) {
             holdDiverged(e, before);
             return;
@@ -292,4 +299,4 @@ void fwEkfStep(FwEkf* e, uint32_t t_ms, float V, float z) {
     fwCommit(&e->wire, e->x[0], e->x[1], V, adjustOf(e));
 }
 
-float fwEkfDisplacement(const FwEkf* e) { return fwDisplacement(e->x[1]); }
+fw_real fwEkfDisplacement(const FwEkf* e) { return fwDisplacement(e->x[1]); }

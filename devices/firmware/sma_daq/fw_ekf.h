@@ -27,15 +27,15 @@ struct FwEkf {
     uint8_t n;  // state size: 2 or 4
     bool started, diverged;
     uint8_t lastZone;  // the zone in effect over the last interval (Estimate::zone)
-    float x[4];
-    float P[4][4];
+    fw_real x[4];
+    fw_real P[4][4];
     uint32_t lastMs;  // device time of the last sample: dt from integer ms, exact like the host's
-    float lastV;
+    fw_real lastV;
     FwWire wire;
 };
 
 void fwEkfReset(FwEkf* e, uint8_t form);
 // One sample at device time t_ms with the wire voltage V and measured resistance z (NaN: no
 // measurement, time update only).
-void fwEkfStep(FwEkf* e, uint32_t t_ms, float V, float z);
-float fwEkfDisplacement(const FwEkf* e);
+void fwEkfStep(FwEkf* e, uint32_t t_ms, fw_real V, fw_real z);
+fw_real fwEkfDisplacement(const FwEkf* e);

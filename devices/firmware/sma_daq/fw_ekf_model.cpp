@@ -119,17 +119,9 @@ void fractionsOf(const FwSegment& seg, const Kin& k, FwFractions* f) {
 }
 
 inline fw_real strain(fw_real sigma) { return FW_EPS_AT_0 + FW_EPS_SLOPE * sigma; }  // 3.21
-// R_w = rho(xi) Lu (1 + eps) / A (3.43, 3.50)
-inline fw_real wireR(fw_real xi, fw_real eps) { return (kRhoAL + kRhoDL * xi) * (1.0f + eps); }
 // h(T) As (T - T_amb), the convective loss at h scale 1 (2.39, 2.41)
 inline fw_real loss(fw_real T) { return (kH0A + kH1A * T * T) * (T - FW_T_AMB); }
-// The Joule power per V^2: R_w / (R_w + R_s)^2 (2.39); the set's R_s is a build-time constant.
-inline fw_real joulePerV2(fw_real Rw) {
-    if (FW_R_SERIES == 0.0f) return 1.0f / Rw;
-    const fw_real Rt = Rw + FW_R_SERIES;
-    return Rw / (Rt * Rt);
-}
-// The same and its d/dR_w, (R_s - R_w) / (R_w + R_s)^3, with one divide.
+// The Joule power per V^2, R_w / (R_w + R_s)^2 (2.39; the set's R_s is a build-time constant), and its d/dR_w, (R_s - R_w) / (R_w + R_s)^3, with one divide.
 inline fw_real joulePerV2(fw_real Rw, fw_real* dJdR) {
     if (FW_R_SERIES == 0.0f) {
         const fw_real j = 1.0f / Rw;
@@ -141,9 +133,6 @@ inline fw_real joulePerV2(fw_real Rw, fw_real* dJdR) {
     return Rw * invRt2;
 }
 
-fw_real netPower(fw_real T, fw_real Rw, fw_real V, const FwAdjust& a) {
-    return V * V * joulePerV2(Rw) - a.hScale * loss(T);  // 2.39
-}
 
 uint8_t classify(fw_real T, fw_real sigma, fw_real P) {
     const bool inRev = sigma - (T - FW_AS) * FW_CA <= 0.0f && sigma - (T - FW_AF) * FW_CA >= 0.0f;
@@ -182,6 +171,13 @@ void startSegment(FwSegment* s, uint8_t status, fw_real T, fw_real sigma, fw_rea
 
 } // namespace
 
+void fwElectrics(fw_real T, fw_real sigma, fw_real xi, FwElectrics* el) {
+    el->eps = strain(sigma);
+    el->rL = kRhoAL + kRhoDL * xi;                                      // rho(xi) Lu / A (3.43)
+    el->jPerV2 = joulePerV2(el->rL * (1.0f + el->eps), &el->dJdR);  // R_w = rL (1 + eps) (3.50)
+    el->lossPerH = loss(T);                                            // 2.39, 2.41
+}
+
 void fwInitialWire(FwWire* w) {
     w->T = FW_T0;
     w->sigma = FW_SIGMA0;
@@ -191,6 +187,7 @@ void fwInitialWire(FwWire* w) {
     const Kin k = {0.0f, 1.0f, 0.0f, 0.0f};
     w->kin = k;
     w->psi1 = w->psi2 = w->psi3 = w->psi4 = 0.0f;  // passive: frozen
+    fwElectrics(w->T, w->sigma, w->xi, &w->el);
 }
 
 void fwFractions(const FwSegment& seg, fw_real T, fw_real sigma, FwFractions* f) {
@@ -206,15 +203,37 @@ struct Mid {
     bool frozen, floored;
 };
 
-FwRatesAB ratesFrom(const FwFractions& f, fw_real T, fw_real sigma, const FwAdjust& a, Mid* m) {
-    m->eps = strain(sigma);
+// ratesFrom's F5 and 1/cap with the fractions frozen, for the xi and Cv scale they were taken at.
+struct Frozen {
+    fw_real xi, cvScale, F5, invCap;
+};
+Frozen g_frozen = {-1.0f, -1.0f, 0.0f, 0.0f};  // xi = -1: none yet
+
+// el: the electrics at (T, sigma, f.xi).
+// moving: the fractions' derivatives move with the state (secondDerivatives), so a point with
+// psi = 0 is not frozen for the Jacobian.
+FwRatesAB ratesFrom(const FwFractions& f, const FwElectrics& el, const FwAdjust& a, Mid* m, bool moving) {
+    m->eps = el.eps;
     m->D = FW_DA + kDD * f.xi;  // 2.3
     FwRatesAB r;
-    fw_real cap = (kCap0 + kCap1 * f.xi) * a.cvScale;  // 2.40, 6.34
-    m->frozen = f.psi1 == 0.0f && f.psi2 == 0.0f && f.psi3 == 0.0f && f.psi4 == 0.0f;
+    r.VmCv = kCap0 + kCap1 * f.xi;  // 2.40
+    fw_real cap = r.VmCv * a.cvScale;  // 6.34
+    m->frozen = !moving && f.psi1 == 0.0f && f.psi2 == 0.0f && f.psi3 == 0.0f && f.psi4 == 0.0f;
     m->floored = false;
     if (m->frozen) {
-        r.F5 = FW_THETA / (1.0f - m->D * FW_EPS_SLOPE);  // B.7, B.13 with the fractions frozen
+        m->G = m->eD = m->invDen = 0.0f;  // not read: column() takes frozenColumn()
+        // F5 and 1/cap depend on xi (and the Cv scale) alone here, and a passive wire keeps its xi
+        // from step to step: two divides a step kept, the same numbers.
+        if (f.xi != g_frozen.xi) {
+            g_frozen.xi = f.xi;
+            g_frozen.F5 = FW_THETA / (1.0f - m->D * FW_EPS_SLOPE);  // B.7, B.13 with the fractions frozen
+            g_frozen.cvScale = -1.0f;
+        }
+        if (a.cvScale != g_frozen.cvScale) {
+            g_frozen.cvScale = a.cvScale;
+            g_frozen.invCap = 1.0f / cap;
+        }
+        r.F5 = g_frozen.F5;
     } else {
         m->G = (m->eps - FW_EPS_L * f.xiS) * kDD;
         m->eD = FW_EPS_L * m->D;
@@ -231,12 +250,15 @@ FwRatesAB ratesFrom(const FwFractions& f, fw_real T, fw_real sigma, const FwAdju
             m->floored = true;
         }
     }
-    r.VmCv = kCap0 + kCap1 * f.xi;
-    r.invCap = 1.0f / cap;
-    r.lossPerH = loss(T);  // 2.39
+    // d cap / d cvScale: Vm Cv, or the floor's 1e-3 Vm Cv where B.27's capacity is floored (the
+    // floor scales with Cv, sma_model.cpp), as the host's forward difference in alpha2 sees it.
+    if (m->floored) r.VmCv *= 1e-3f;
+    r.invCap = m->frozen ? g_frozen.invCap : 1.0f / cap;
+    r.lossPerH = el.lossPerH;  // 2.39
     r.aT = -a.hScale * r.lossPerH * r.invCap;
-    m->rL = kRhoAL + kRhoDL * f.xi;  // R_w = rL (1 + eps) (3.43, wireR)
-    r.bT = joulePerV2(m->rL * (1.0f + m->eps), &m->dJdR) * r.invCap;
+    m->rL = el.rL;  // R_w = rL (1 + eps) (3.43, 3.50)
+    m->dJdR = el.dJdR;
+    r.bT = el.jPerV2 * r.invCap;
     r.aS = r.F5 * r.aT;
     r.bS = r.F5 * r.bT;
     return r;
@@ -251,9 +273,13 @@ struct FracD {
     fw_real p[4][2];
 };
 
-void secondDerivatives(const FwSegment& j, const Kin& k, FracD* d) {
+// At a segment's base point (Z = 0 exactly, where fwCommit starts it) g is clamped on one side; these
+// are the strip's side, where the wire goes (Z grows over the zone's first step): without them the
+// first step's mean would miss how F5 and the capacity start to move (docs/decisions.md 46).
+// Returns whether any entry is non-zero.
+bool secondDerivatives(const FwSegment& j, const Kin& k, FracD* d) {
     for (uint8_t i = 0; i < 4; ++i) d->p[i][0] = d->p[i][1] = 0.0f;
-    if (j.status == FW_PASSIVE) return;  // 2.31-2.34: frozen
+    if (j.status == FW_PASSIVE) return false;  // 2.31-2.34: frozen
     const bool fwd = j.status == FW_FORWARD;
     fw_real dXiP = 0.0f;
     if (fwd) {
@@ -263,7 +289,7 @@ void secondDerivatives(const FwSegment& j, const Kin& k, FracD* d) {
         const fw_real g = j.invWidth == 0.0f ? 1.0f : 0.5f * (1.0f - k.c);
         d->p[2][1] = g * ddXiP;  // psi3 = g dXiP + ...
     }
-    if (j.invWidth == 0.0f || !(k.Z > 0.0f && k.Z < 1.0f)) return;  // g clamped: no dg
+    if (j.invWidth == 0.0f || !(k.Z >= 0.0f && k.Z < 1.0f)) return d->p[2][1] != 0.0f;  // g clamped: no dg
     const fw_real dg = 0.5f * kPi * k.s, ddg = 0.5f * kPi * kPi * k.c;  // dg/dZ, d2g/dZ2
     const fw_real zT = fwd ? -j.invWidth : j.invWidth;                // A.3
     const fw_real zS = fwd ? j.invWidth * kInvCM : -j.invWidth * kInvCA;
@@ -284,6 +310,21 @@ void secondDerivatives(const FwSegment& j, const Kin& k, FracD* d) {
         d->p[2][1] += 2.0f * gpS;
         d->p[3][1] += gpT;
     }
+    return true;
+}
+
+// column() with the fractions frozen (psi = 0: passive, or nothing left to transform): the capacity
+// and F5 do not move, so d/dT is the loss's alone and d/dsigma R_w's through the strain (3.21). The
+// terms column() would add are exact zeros: the same numbers for ~35 fewer float operations a step.
+void frozenColumn(FwLinear* L, uint8_t x, const Mid& m, const FwAdjust& a, fw_real dH) {
+    const FwRatesAB& r = L->f0;
+    fw_real daT = 0.0f, dbT = 0.0f;
+    if (x == 0) daT = -(a.hScale * m.dLossDT + dH * r.lossPerH) * r.invCap;
+    else dbT = m.dJdR * (m.rL * FW_EPS_SLOPE) * r.invCap;
+    L->Aa[0][x] = daT;
+    L->Ab[0][x] = dbT;
+    L->Aa[1][x] = r.F5 * daT;
+    L->Ab[1][x] = r.F5 * dbT;
 }
 
 // Column x (0: T, 1: sigma) of Aa and Ab: ratesFrom's chain rule, F5 = Ya / den (B.7, B.13), the
@@ -291,6 +332,10 @@ void secondDerivatives(const FwSegment& j, const Kin& k, FracD* d) {
 void column(FwLinear* L, uint8_t x, const FwFractions& f, const FracD& d, const Mid& m, const FwAdjust& a,
             fw_real dH) {
     const FwRatesAB& r = L->f0;
+    if (m.frozen) {  // psi = 0: the capacity and F5 are constant, the same values without the zero terms
+        frozenColumn(L, x, m, a, dH);
+        return;
+    }
     const fw_real dXi = x == 0 ? f.psi2 : f.psi1, dEps = x == 0 ? 0.0f : FW_EPS_SLOPE;
     const fw_real dCap0 = kCap1 * dXi * a.cvScale;  // 2.40
     fw_real dF5 = 0.0f, dCap = dCap0;               // frozen: psi = 0 here and around
@@ -318,22 +363,42 @@ void column(FwLinear* L, uint8_t x, const FwFractions& f, const FracD& d, const 
 FwRatesAB fwRatesAB(fw_real T, fw_real sigma, const FwSegment& seg, const FwAdjust& a) {
     FwFractions f;
     fwFractions(seg, T, sigma, &f);
+    FwElectrics el;
+    fwElectrics(T, sigma, f.xi, &el);
     Mid m;
-    return ratesFrom(f, T, sigma, a, &m);
+    return ratesFrom(f, el, a, &m, false);
 }
 
 // One evaluation of the rates at the wire's point and their Jacobian from its intermediates.
-void fwLinearize(const FwWire& w, const FwAdjust& a, fw_real dHScaleDT, FwLinear* L) {
+void fwLinearize(const FwWire& w, const FwAdjust& a, fw_real dHScaleDT, FwLinear* L, FwHostColumn* hc) {
     L->T0 = w.T;
     L->S0 = w.sigma;
     const FwFractions f = {w.xi, w.xiS, w.psi1, w.psi2, w.psi3, w.psi4};  // fwCommit's
-    Mid m;
-    L->f0 = ratesFrom(f, w.T, w.sigma, a, &m);
-    m.dLossDT = kH0A + kH1A * w.T * (3.0f * w.T - 2.0f * FW_T_AMB);  // d/dT of (h0 + h1 T^2) As (T - T_amb)
     FracD d;
-    secondDerivatives(w.seg, w.kin, &d);
+    const bool moving = secondDerivatives(w.seg, w.kin, &d);
+    Mid m;
+    L->f0 = ratesFrom(f, w.el, a, &m, moving);  // fwCommit's electrics at this point
+    m.dLossDT = kH0A + kH1A * w.T * (3.0f * w.T - 2.0f * FW_T_AMB);  // d/dT of (h0 + h1 T^2) As (T - T_amb)
     column(L, 0, f, d, m, a, dHScaleDT);
     column(L, 1, f, d, m, a, 0.0f);
+    if (!hc) return;
+    hc->on = moving && w.kin.Z == 0.0f && w.seg.invWidth != 0.0f;
+    if (!hc->on) return;
+    // The base point: the host's + step in T (forward: cooling moves Z up) or in sigma (reverse)
+    // leaves the strip, where g is clamped: that column without the second derivatives.
+    const uint8_t x = w.seg.status == FW_FORWARD ? 0 : 1;
+    const fw_real keep[4] = {L->Aa[0][x], L->Aa[1][x], L->Ab[0][x], L->Ab[1][x]};
+    for (uint8_t i = 0; i < 4; ++i) d.p[i][x] = 0.0f;
+    column(L, x, f, d, m, a, x == 0 ? dHScaleDT : 0.0f);
+    hc->x = x;
+    hc->a[0] = L->Aa[0][x];
+    hc->a[1] = L->Aa[1][x];
+    hc->b[0] = L->Ab[0][x];
+    hc->b[1] = L->Ab[1][x];
+    L->Aa[0][x] = keep[0];
+    L->Aa[1][x] = keep[1];
+    L->Ab[0][x] = keep[2];
+    L->Ab[1][x] = keep[3];
 }
 
 void fwStartSegment(FwSegment* s, uint8_t status, fw_real T, fw_real sigma, fw_real xi, fw_real xiS) {
@@ -398,8 +463,8 @@ void fwCommit(FwWire* w, fw_real T, fw_real sigma, fw_real V, const FwAdjust& a)
     fractionsOf(w->seg, k, &f);
     w->xi = f.xi;
     w->xiS = f.xiS;
-    const fw_real Rw = wireR(w->xi, strain(sigma));
-    const uint8_t next = classify(T, sigma, netPower(T, Rw, V, a));
+    fwElectrics(T, sigma, w->xi, &w->el);
+    const uint8_t next = classify(T, sigma, V * V * w->el.jPerV2 - a.hScale * w->el.lossPerH);  // 2.39
     // 2.7.2 (c), 6.2.1 case 3: a new segment starts here on a change and at every passive step.
     if (next != w->seg.status || next == FW_PASSIVE) {
         const bool wasForward = w->seg.status == FW_FORWARD;
@@ -414,6 +479,7 @@ void fwCommit(FwWire* w, fw_real T, fw_real sigma, fw_real V, const FwAdjust& a)
         // The new segment's fractions at its base point: xi, xiS unchanged, but for a segment with
         // nothing left to transform (xi = 1 forward, 0 reverse), which the linearisation must see.
         fractionsOf(w->seg, k, &f);
+        if (f.xi != w->xi) fwElectrics(T, sigma, f.xi, &w->el);  // R_w moves with xi
         w->xi = f.xi;
         w->xiS = f.xiS;
     }

@@ -32,15 +32,26 @@ struct FwKin {
     fw_real Z, c, s, xiP;
 };
 
+// The electrical and thermal pieces of the rates at a point (T, sigma, xi): the strain (3.21),
+// rho(xi) Lu / A (3.43), the Joule power per V^2 R_w / (R_w + R_s)^2 and its d/dR_w (2.39), the
+// convective loss at h scale 1 (2.39, 2.41). fwCommit needs them to classify the next interval and
+// keeps them, so the next step's linearisation at the same point does not compute them again.
+struct FwElectrics {
+    fw_real eps, rL, jPerV2, dJdR, lossPerH;
+};
+
 // kin and psi1-psi4 (the fractions' derivatives, 3.60-3.66): the segment's FwKin and fractions at
 // (T, sigma), kept by fwCommit so the next step's linearisation at the same point evaluates no
-// transcendental function and no fraction again.
+// transcendental function and no fraction again; el: the same for the electrics at (T, sigma, xi).
 struct FwWire {
     fw_real T, sigma, xi, xiS;
     FwSegment seg;
     FwKin kin;
     fw_real psi1, psi2, psi3, psi4;
+    FwElectrics el;
 };
+// FwElectrics at (T, sigma, xi).
+void fwElectrics(fw_real T, fw_real sigma, fw_real xi, FwElectrics* el);
 
 // ekf-aug's scales of h and Cv (6.33-6.34); {1, 1} for the 2-state filter.
 struct FwAdjust {
@@ -68,7 +79,7 @@ struct FwRatesAB {
     fw_real F5;        // dsigma/dT on the path
     fw_real invCap;    // 1 / (Vm (Cv - lambda (psi2 + psi1 F5)))  (B.27)
     fw_real lossPerH;  // the convective loss divided by the h scale, W
-    fw_real VmCv;      // Vm Cv without ekf-aug's scale: d cap / d cvScale
+    fw_real VmCv;      // d cap / d cvScale: Vm Cv without ekf-aug's scale (1e-3 of it at B.27's floor)
 };
 FwRatesAB fwRatesAB(fw_real T, fw_real sigma, const FwSegment& seg, const FwAdjust& a);
 // The rates near the wire's committed point (T0, sigma0) over one step, f = a + b V^2 with a and b
@@ -82,7 +93,16 @@ struct FwLinear {
     FwRatesAB f0;
     fw_real Aa[2][2], Ab[2][2];
 };
-void fwLinearize(const FwWire& w, const FwAdjust& a, fw_real dHScaleDT, FwLinear* L);
+// At a segment's base point (the zone's first step) L is the strip's side, where the wire goes, for
+// the mean; the host's A is a forward difference, whose + step leaves the strip in one column (T in
+// the forward zone, sigma in the reverse), clamped there: that column for the covariance in *hc
+// (hc->on), when hc is given (docs/decisions.md 46).
+struct FwHostColumn {
+    bool on;
+    uint8_t x;
+    fw_real a[2], b[2];  // column x of Aa and Ab
+};
+void fwLinearize(const FwWire& w, const FwAdjust& a, fw_real dHScaleDT, FwLinear* L, FwHostColumn* hc);
 // A segment starting at (T, sigma) with fractions (xi, xiS) (2.7.2 (c)), and the closed forms'
 // transcendental part of a point in it: what fwCommit keeps in the wire (for the host's test).
 void fwStartSegment(FwSegment* s, uint8_t status, fw_real T, fw_real sigma, fw_real xi, fw_real xiS);

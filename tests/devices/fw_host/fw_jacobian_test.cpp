@@ -23,7 +23,7 @@ FwAdjust adjustAt(double alpha1, double alpha2, double T) {
 struct Worst {
     double rel = 0.0;
     std::string where;
-    int n = 0, skipped = 0;
+    int n = 0, skipped = 0, floored = 0;  // floored: of the skipped, alpha columns checked at B.27's floor
 };
 
 std::string fmt(double v) {
@@ -42,6 +42,28 @@ void note(Worst* w, double an, double cd, double floor, const std::string& what)
     }
 }
 
+void checkAlpha(const FwSegment& seg, double T, double sigma, double alpha1, double alpha2, const FwLinear& L,
+                Worst* w);
+
+// B.27's capacity floored at (T, sigma) and at the cvScale differences' ends: the capacity without
+// the floor (the rates' own, rebuilt from a floor-free scale) is below 1e-3 Vm Cv with a margin.
+// Vm Cv (2.40) at (T, sigma), without ekf-aug's scale: d cap / d cvScale off B.27's floor.
+double vmCvAt(const FwSegment& seg, double T, double sigma) {
+    FwFractions f;
+    fwFractions(seg, T, sigma, &f);
+    return FW_VM * (FW_CVA + (FW_CVM - FW_CVA) * f.xi) * FW_CV_SCALE;
+}
+
+bool capacityFloored(const FwSegment& seg, double T, double sigma, double alpha1, double alpha2) {
+    const FwAdjust a = adjustAt(alpha1, alpha2, T);
+    FwFractions f;
+    fwFractions(seg, T, sigma, &f);
+    const FwRatesAB r = fwRatesAB(T, sigma, seg, a);
+    const double VmCv = vmCvAt(seg, T, sigma) * a.cvScale;
+    const double cap = VmCv - FW_VM * FW_LAMBDA * (f.psi2 + f.psi1 * r.F5);  // B.27 without the floor
+    return cap < 0.5e-3 * VmCv;
+}
+
 // The analytic Jacobian at (T, sigma) in seg against central differences (steps 1e-4 C, 1e-3 MPa).
 void check(const FwSegment& seg, double T, double sigma, double alpha1, double alpha2, Worst* w) {
     FwWire wire{};
@@ -57,13 +79,21 @@ void check(const FwSegment& seg, double T, double sigma, double alpha1, double a
     wire.psi2 = f.psi2;
     wire.psi3 = f.psi3;
     wire.psi4 = f.psi4;
+    fwElectrics(T, sigma, f.xi, &wire.el);
     FwLinear L;
-    fwLinearize(wire, adjustAt(alpha1, alpha2, T), alpha1, &L);
+    fwLinearize(wire, adjustAt(alpha1, alpha2, T), alpha1, &L, nullptr);
     const FwRatesAB r0 = fwRatesAB(T, sigma, seg, adjustAt(alpha1, alpha2, T));
     // Off the model's smooth part: B.27's capacity at its floor (a kink), or next to B.13's pole
     // (|dsigma/dT| > 100 MPa/C, where a central difference is off by its curvature). Counted.
-    if (std::fabs(r0.F5) > 100.0 || 1.0 / r0.invCap < 2e-3 * r0.VmCv * adjustAt(alpha1, alpha2, T).cvScale) {
+    const bool nearFloor = 1.0 / r0.invCap < 2e-3 * vmCvAt(seg, T, sigma) * adjustAt(alpha1, alpha2, T).cvScale;
+    if (std::fabs(r0.F5) > 100.0 || nearFloor) {
         ++w->skipped;
+        // At B.27's floor the capacity is 1e-3 Vm Cv: smooth in the scales, so the alpha columns
+        // are checked there too (with the floor's own d cap / d cvScale, as the host differences it).
+        if (std::fabs(r0.F5) <= 100.0 && capacityFloored(seg, T, sigma, alpha1, alpha2)) {
+            checkAlpha(seg, T, sigma, alpha1, alpha2, L, w);
+            ++w->floored;
+        }
         return;
     }
     const std::string at = "zone " + std::to_string(seg.status) + " T " + std::to_string(T) + " sigma " +
@@ -107,7 +137,14 @@ void check(const FwSegment& seg, double T, double sigma, double alpha1, double a
         note(w, H[x], cdR, std::max(1e-6 * std::fabs(cdR), 1e-8 / step[x]), at + (x == 0 ? "dR/dT" : "dR/dsigma"));
     }
     ++w->n;
-    // ekf-aug's alpha columns (fw_ekf.cpp predict): d/d hScale = -loss/cap, d/d cvScale = -f VmCv/cap.
+    checkAlpha(seg, T, sigma, alpha1, alpha2, L, w);
+}
+
+// ekf-aug's alpha columns (fw_ekf.cpp predict): d/d hScale = -loss/cap, d/d cvScale = -f VmCv/cap.
+void checkAlpha(const FwSegment& seg, double T, double sigma, double alpha1, double alpha2, const FwLinear& L,
+                Worst* w) {
+    const std::string at = "zone " + std::to_string(seg.status) + " T " + std::to_string(T) + " sigma " +
+                           std::to_string(sigma) + " alpha1 " + std::to_string(alpha1) + ": ";
     FwAdjust a = adjustAt(alpha1, alpha2, T), ap = a, am = a;
     const double e = 1e-5;
     ap.hScale += e;
@@ -135,7 +172,8 @@ TEST(FwModelJacobian, PassiveZone) {
                 }
     EXPECT_GT(w.n, 500);
     EXPECT_LT(w.rel, 1e-6) << w.where;
-    std::printf("%d states, worst relative error %.2g, %d skipped off the smooth part\n", w.n, w.rel, w.skipped);
+    std::printf("%d states, worst relative error %.2g, %d skipped off the smooth part (%d at B.27's floor, alpha "
+                "columns checked there)\n", w.n, w.rel, w.skipped, w.floored);
 }
 
 // Forward (2.22-2.23): base points on or inside the strip, states at 0 < Z < 1 of the segment.
@@ -155,7 +193,8 @@ TEST(FwModelJacobian, ForwardZone) {
                         }
     EXPECT_GT(w.n, 3000);
     EXPECT_LT(w.rel, 1e-6) << w.where;
-    std::printf("%d states, worst relative error %.2g, %d skipped off the smooth part\n", w.n, w.rel, w.skipped);
+    std::printf("%d states, worst relative error %.2g, %d skipped off the smooth part (%d at B.27's floor, alpha "
+                "columns checked there)\n", w.n, w.rel, w.skipped, w.floored);
 }
 
 // Forward with the base point at or below Mf: xi = 1, xiS = xi'(sigma) (A.2, nothing left).
@@ -170,7 +209,8 @@ TEST(FwModelJacobian, ForwardComplete) {
         }
     EXPECT_GT(w.n, 100);
     EXPECT_LT(w.rel, 1e-6) << w.where;
-    std::printf("%d states, worst relative error %.2g, %d skipped off the smooth part\n", w.n, w.rel, w.skipped);
+    std::printf("%d states, worst relative error %.2g, %d skipped off the smooth part (%d at B.27's floor, alpha "
+                "columns checked there)\n", w.n, w.rel, w.skipped, w.floored);
 }
 
 // Reverse (2.27-2.28): states at 0 < Z < 1 above the base point.
@@ -190,7 +230,8 @@ TEST(FwModelJacobian, ReverseZone) {
                         }
     EXPECT_GT(w.n, 3000);
     EXPECT_LT(w.rel, 1e-6) << w.where;
-    std::printf("%d states, worst relative error %.2g, %d skipped off the smooth part\n", w.n, w.rel, w.skipped);
+    std::printf("%d states, worst relative error %.2g, %d skipped off the smooth part (%d at B.27's floor, alpha "
+                "columns checked there)\n", w.n, w.rel, w.skipped, w.floored);
 }
 
 } // namespace

@@ -1,0 +1,78 @@
+// The on-board EKFs (devices/firmware/sma_daq/fw_ekf.cpp) built for the host in single precision with
+// the board's polynomial cos/sin, against the host's double-precision filters of the same form on
+// the very same samples of the plant simulator (issue 22's agreement: delta RMSE <= 0.005 mm, max
+// <= 0.02 mm). No ADC, link or emulator in between: deterministic, so a difference of form (the
+// alpha columns at B.27's floor, the Taylor order) shows here and not as one run of the simavr
+// test against another (docs/decisions.md 46). x86's float is IEEE single like avr-libc's.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
+
+#include "estimators/estimator.h"
+#include "fw_ekf.h"
+#include "model/material_params.h"
+#include "model/sma_model.h"
+#include "sim/simulated_experiment.h"
+#include "waveform/waveform_loader.h"
+
+namespace {
+
+struct Agreement {
+    double rmse_mm = 0, max_mm = 0, maxAt_s = 0;
+    long steps = 0;
+};
+
+Agreement agree(const std::string& waveform, uint8_t form, std::uint64_t seed, double noiseR_ohm) {
+    const sma::MaterialParams p = sma::loadParams("thesis-table-3.1");  // fw_params.h's set (CMake default)
+    const sma::SmaModel model(p, sma::SystemKind::Spring);
+    auto host = sma::est::makeEstimator(form == FW_EKF_AUG ? "ekf-aug" : "ekf-explicit", p, sma::SystemKind::Spring);
+    FwEkf board;
+    fwEkfReset(&board, form);
+    sma::SimulatedExperimentOptions opt;  // 100 Hz
+    opt.seed = seed;
+    opt.noiseR_ohm = noiseR_ohm;
+    Agreement a;
+    double sum2 = 0;
+    long k = 0;
+    sma::runSimulatedExperiment(model, sma::loadWaveform(waveform), opt, [&](const sma::ExperimentRow& r) {
+        const auto t_ms = static_cast<std::uint32_t>(10 * k++);
+        fwEkfStep(&board, t_ms, static_cast<fw_real>(r.V_sma_V), static_cast<fw_real>(r.R_meas_ohm));
+        const auto& e = host->step(sma::est::Sample{1e-3 * t_ms, r.V_sma_V, r.R_meas_ohm,
+                                                    std::numeric_limits<double>::quiet_NaN()});
+        const double d = fwEkfDisplacement(&board) - e.delta_mm;
+        sum2 += d * d;
+        if (std::abs(d) > a.max_mm) a.maxAt_s = 1e-3 * t_ms;
+        a.max_mm = std::max(a.max_mm, std::abs(d));
+    });
+    a.steps = k;
+    a.rmse_mm = std::sqrt(sum2 / double(std::max(1L, k)));
+    return a;
+}
+
+class FwAgreement : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(FwAgreement, BothFormsAgreeWithTheHostsOnTheSameSamples) {
+    // R noise: the rig's r (FW_R = 0.05^2 ohm^2) and twice it. The zones' first steps are where the
+    // forms parted (decision 46); with more noise (0.15 ohm) a zone entered one step apart, from a
+    // 0.02 MPa difference, still shows as a transient of up to 0.08 mm.
+    for (uint8_t form : {uint8_t(FW_EKF_EXPLICIT), uint8_t(FW_EKF_AUG)})
+        for (double noiseR : {0.05, 0.1})
+            for (std::uint64_t seed : {11u, 12u}) {
+                const Agreement a = agree(GetParam(), form, seed, noiseR);
+                std::printf("%-16s %-13s R sd %.2f seed %2llu: %ld steps, delta RMSE %.5f mm, max %.5f mm at %.2f s\n",
+                            GetParam(), form == FW_EKF_AUG ? "ekf-aug" : "ekf-explicit", noiseR,
+                            (unsigned long long)seed, a.steps, a.rmse_mm, a.max_mm, a.maxAt_s);
+                EXPECT_GT(a.steps, 1000);
+                EXPECT_LE(a.rmse_mm, 0.005) << GetParam() << " form " << int(form) << " seed " << seed;
+                EXPECT_LE(a.max_mm, 0.02) << GetParam() << " form " << int(form) << " seed " << seed;
+            }
+}
+
+INSTANTIATE_TEST_SUITE_P(ThesisWaveforms, FwAgreement,
+                         ::testing::Values("thesis-full", "thesis-partial", "thesis-decaying"));
+
+} // namespace
