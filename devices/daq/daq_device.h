@@ -48,6 +48,9 @@ signals:
     void outputApplied(double fraction, bool clamped);
     void fault(sma::dev::DeviceFault fault);
     void closed();
+    // What the device reports of itself for the session's log, not a fault (the Arduino's
+    // standalone program starting or ending, PROTOCOL.md): the rig passes it on as a notice.
+    void notice(QString text);
 };
 
 } // namespace sma::dev

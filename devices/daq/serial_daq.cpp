@@ -329,6 +329,20 @@ void SerialDaq::onFrame(const Frame& f) {
     onMessage(*m, f.seq());
 }
 
+// The M frame as a line for the log: the board ran its own program (thesis Fig. 7.7), which a host
+// connecting afterwards should see in its recording.
+QString SerialDaq::standaloneNotice(const StandaloneMsg& a) {
+    const QString text = QString::fromStdString(a.text);
+    const double s = a.ms / 1000.0;
+    if (!a.end) return QStringLiteral("board: standalone program %1 running, ends at %2 s").arg(text).arg(s);
+    QString why = text;
+    if (text == QLatin1String("TIME")) why = QStringLiteral("its end or the maximum run time");
+    else if (text == QLatin1String("TEMP")) why = QStringLiteral("the estimated temperature reached the limit");
+    else if (text == QLatin1String("EST")) why = QStringLiteral("the on-board estimate diverged");
+    else if (text == QLatin1String("HOST")) why = QStringLiteral("a host frame arrived");
+    return QStringLiteral("board: standalone program ended after %1 s at 0 V (%2: %3)").arg(s).arg(text, why);
+}
+
 void SerialDaq::onMessage(const DeviceMessage& m, std::uint16_t seq) {
     if (const auto* s = std::get_if<SampleMsg>(&m)) {
         if (state_ == State::Streaming)
@@ -371,6 +385,10 @@ void SerialDaq::onMessage(const DeviceMessage& m, std::uint16_t seq) {
         else
             report(FaultKind::DeviceReported,
                    QStringLiteral("device fault %1 (%2)").arg(QString::fromStdString(f->code)).arg(f->value), false);
+        return;
+    }
+    if (const auto* a = std::get_if<StandaloneMsg>(&m)) {
+        emit notice(standaloneNotice(*a));
         return;
     }
     if (std::holds_alternative<BannerMsg>(m)) {

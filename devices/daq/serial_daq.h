@@ -63,6 +63,7 @@ private:
     void onTick();
     void onFrame(const proto::Frame& f);
     void onMessage(const proto::DeviceMessage& m, std::uint16_t seq);
+    static QString standaloneNotice(const proto::StandaloneMsg& a);
     void onIdentity(const proto::IdentityMsg& id);
     void onEstimate(const proto::OnboardEstimateMsg& e);
     void releaseHeld();

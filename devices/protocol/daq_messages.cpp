@@ -113,6 +113,12 @@ std::optional<DeviceMessage> decodeDeviceMessage(const Frame& f) {
         if (!v) return std::nullopt;
         return FaultMsg{std::string(f.field(0)), *v};
     }
+    case 'M': {
+        if (n != 3 || (f.field(0) != "RUN" && f.field(0) != "END") || f.field(1).empty()) return std::nullopt;
+        auto v = f.hex(2);
+        if (!v) return std::nullopt;
+        return StandaloneMsg{f.field(0) == "END", std::string(f.field(1)), *v};
+    }
     case 'T': {
         if (n != 6) return std::nullopt;
         std::uint32_t v[6];
@@ -167,6 +173,9 @@ std::string encodeDeviceMessage(std::uint16_t seq, const DeviceMessage& m) {
                 return encodeFrame('N', seq, {toHex(k.hostSeq), std::string(1, k.cmd), toHex(k.code)});
             },
             [&](const FaultMsg& f) { return encodeFrame('F', seq, {f.code, toHex(f.value)}); },
+            [&](const StandaloneMsg& a) {
+                return encodeFrame('M', seq, {a.end ? "END" : "RUN", a.text, toHex(a.ms)});
+            },
             [&](const StatusMsg& s) {
                 return encodeFrame('T', seq,
                                    {toHex(s.crcErrors), toHex(s.malformed), toHex(s.overflows),

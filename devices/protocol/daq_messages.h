@@ -85,9 +85,17 @@ struct StatusMsg {
     std::uint32_t crcErrors = 0, malformed = 0, overflows = 0, wdtTrips = 0, txDrops = 0, rxFrames = 0;
 };
 
+// M (firmware 1.2, PROTOCOL.md "Standalone mode"): the board's own program started (RUN, waveform,
+// end_ms) or ended (END, reason, t_ms since its start).
+struct StandaloneMsg {
+    bool end = false;
+    std::string text;     // RUN: the waveform's name; END: the reason (TIME, TEMP, EST, HOST)
+    std::uint32_t ms = 0; // RUN: when the program ends; END: how long it ran
+};
+
 using DeviceMessage =
     std::variant<BannerMsg, IdentityMsg, SampleMsg, AckMsg, NakMsg, FaultMsg, StatusMsg, AveragedSampleMsg,
-                 OnboardEstimateMsg>;
+                 OnboardEstimateMsg, StandaloneMsg>;
 
 // nullopt for an unknown type or fields that do not match the table.
 std::optional<DeviceMessage> decodeDeviceMessage(const Frame& f);

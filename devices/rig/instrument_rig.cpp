@@ -30,6 +30,7 @@ InstrumentRig::InstrumentRig(const RigConfig& config, std::unique_ptr<DaqDevice>
     connect(processor_, &RigProcessor::controlEvent, this, &LiveRig::notice);
     connect(daq_, &DaqDevice::opened, this, &InstrumentRig::onDaqOpened);
     connect(daq_, &DaqDevice::fault, this, &InstrumentRig::onDeviceFault);
+    connect(daq_, &DaqDevice::notice, this, &LiveRig::notice);  // e.g. the board's standalone program
     connect(psu_, &PowerSupply::opened, this, &InstrumentRig::onPsuOpened);
     connect(psu_, &PowerSupply::fault, this, &InstrumentRig::onDeviceFault);
     connect(daq_, &DaqDevice::streamingStarted, this, [this](double) {

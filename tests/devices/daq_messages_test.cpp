@@ -202,3 +202,22 @@ TEST(DaqMessages, OnboardEstimateWithABadZoneOrFieldCountIsRejected) {
     EXPECT_TRUE(decodeDeviceMessage(good));
     EXPECT_FALSE(decodeDeviceMessage(shortFrame));
 }
+
+// The standalone mode's M frames (PROTOCOL.md): both kinds round-trip; another kind, a missing
+// field or a bad number is refused.
+TEST(DaqMessages, StandaloneProgramFramesRoundTripAndBadOnesAreRefused) {
+    auto run = roundTrip(StandaloneMsg{false, "thesis-full", 0x7530});
+    ASSERT_TRUE(run && std::holds_alternative<StandaloneMsg>(*run));
+    EXPECT_FALSE(std::get<StandaloneMsg>(*run).end);
+    EXPECT_EQ(std::get<StandaloneMsg>(*run).text, "thesis-full");
+    EXPECT_EQ(std::get<StandaloneMsg>(*run).ms, 30000u);
+    auto end = roundTrip(StandaloneMsg{true, "TEMP", 1234});
+    ASSERT_TRUE(end && std::holds_alternative<StandaloneMsg>(*end));
+    EXPECT_TRUE(std::get<StandaloneMsg>(*end).end);
+    EXPECT_EQ(std::get<StandaloneMsg>(*end).text, "TEMP");
+    EXPECT_EQ(std::get<StandaloneMsg>(*end).ms, 1234u);
+    EXPECT_FALSE(decodeDeviceMessage(frameOf(encodeFrame('M', 1, {"GO", "x", "10"}))));
+    EXPECT_FALSE(decodeDeviceMessage(frameOf(encodeFrame('M', 1, {"END", "TIME"}))));
+    EXPECT_FALSE(decodeDeviceMessage(frameOf(encodeFrame('M', 1, {"END", "", "10"}))));
+    EXPECT_FALSE(decodeDeviceMessage(frameOf(encodeFrame('M', 1, {"RUN", "w", "zz"}))));
+}

@@ -311,6 +311,22 @@ TEST(ArduinoRig, StopSetsTheOutputToZeroBeforeTheStreamStops) {
     EXPECT_TRUE(w.stopped);
 }
 
+// The board's standalone-program frames reach the rig's notices (the session's log and recording).
+TEST(ArduinoRig, PassesTheBoardsStandaloneProgramFramesOnAsNotices) {
+    FakeDaqBoard board;
+    auto rig = makeRig(arduinoRig(board));
+    RigWatch w(rig.get());
+    std::vector<QString> notices;
+    QObject::connect(rig.get(), &LiveRig::notice, &w.context, [&](const QString& t) { notices.push_back(t); });
+    rig->start();
+    ASSERT_TRUE(waitUntil([&] { return w.started; }, 3000));
+    board.sendRaw(sma::dev::proto::encodeDeviceMessage(9, sma::dev::proto::StandaloneMsg{true, "TIME", 30000}));
+    ASSERT_TRUE(waitUntil([&] { return !notices.empty(); }, 2000));
+    EXPECT_TRUE(notices[0].contains("standalone program ended after 30 s")) << notices[0].toStdString();
+    EXPECT_TRUE(w.faults.empty());
+    rig->stop();
+}
+
 TEST(ArduinoRig, EmergencyStopZeroesTheOutputAndIsReported) {
     FakeDaqBoard board;
     auto rig = makeRig(arduinoRig(board));

@@ -81,6 +81,27 @@ TEST(SerialDaq, HandshakesAfterTheBootBanner) {
     EXPECT_TRUE(rec.faults.empty());
 }
 
+// A board that ran its standalone program (PROTOCOL.md) says so with M frames: the driver hands them
+// on as notices (the rig's log and the recording's events), not as faults or malformed frames.
+TEST(SerialDaq, SurfacesTheBoardsStandaloneProgramAsNotices) {
+    FakeDaqBoard board;
+    SerialDaq daq(configFor(board));
+    Recorder rec(&daq);
+    std::vector<QString> notices;
+    QObject::connect(&daq, &DaqDevice::notice, [&](const QString& t) { notices.push_back(t); });
+    daq.open();
+    ASSERT_TRUE(waitUntil([&] { return rec.info.has_value(); }, 3000));
+    board.sendRaw(proto::encodeDeviceMessage(5, proto::StandaloneMsg{false, "thesis-full", 30000}) +
+                  proto::encodeDeviceMessage(6, proto::StandaloneMsg{true, "HOST", 1500}));
+    ASSERT_TRUE(waitUntil([&] { return notices.size() >= 2; }, 2000));
+    EXPECT_TRUE(notices[0].contains("standalone program thesis-full running")) << notices[0].toStdString();
+    EXPECT_TRUE(notices[0].contains("30 s")) << notices[0].toStdString();
+    EXPECT_TRUE(notices[1].contains("ended after 1.5 s")) << notices[1].toStdString();
+    EXPECT_TRUE(notices[1].contains("HOST: a host frame arrived")) << notices[1].toStdString();
+    EXPECT_TRUE(rec.faults.empty());
+    EXPECT_EQ(daq.linkStats().malformed, 0u);
+}
+
 TEST(SerialDaq, DiscardsStaleInputThatArrivedBeforeTheBanner) {
     FakeDaqBoard::Behaviour b;
     b.bannerDelay_ms = 300;
