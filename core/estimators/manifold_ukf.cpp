@@ -10,6 +10,13 @@ using kf::Mat;
 using kf::Vec;
 
 namespace {
+// A passive wire w stands inside the strip of its last active segment (status): it paused there
+// (the net power left the zone's sign) rather than having left the strip.
+bool pausedInsideStrip(const SmaModel& model, const WireState& w, Transformation status, const ModelAdjust& a) {
+    const PhaseDiagram& d = model.diagram();
+    const double Tm = w.T - a.dTtr_C;
+    return status == Transformation::Reverse ? d.inReverseStrip(Tm, w.sigma) : d.inForwardStrip(Tm, w.sigma);
+}
 enum Idx { iT = 0, iAh = 1, iAc = 2, iD = 3, iRs = 4, iKs = 5 };
 constexpr double kMaxStep_s = 0.02;  // longest single integration step of the heat balance
 constexpr int kMaxSubsteps = 100000;  // 2000 s of sub-steps: a bound for callers without TimeGapGuard
@@ -535,6 +542,18 @@ void ManifoldUkf::followMean(const Sample& smp, const ModelAdjust& a, double V0)
     if (meanWire_.status != Transformation::Passive) {
         lastActiveStatus_ = meanWire_.status;
         lastActiveMem_ = meanWire_.mem;
+    } else if (lastActiveStatus_ != Transformation::Passive && pausedInsideStrip(model_, meanWire_, lastActiveStatus_, a)) {
+        // The mean is passive inside the strip of its last segment: not because it left the strip
+        // but because the net power changed sign there (a pause: heating stopped inside the
+        // reverse strip, cooling inside the forward one). The plant's wire resets its memory at
+        // every passive sub-step (6.2.1 case 3), so when the drive resumes, its transformation
+        // starts a fresh segment from where it paused - whose cosine law starts with zero slope -
+        // and never resumes the old one. A wire held by a controller inside the transformation
+        // pauses every few blocks; resuming the old segment made the filter transform faster
+        // than the wire at each of them (beam, sine set-point, the laser loop, seed 21: the
+        // nominal hypothesis' xi 0.004 ahead within 1 s of such a pause at 11.05 s, 0.3 mm of
+        // displacement by 12 s; docs/decisions.md, 46).
+        lastActiveStatus_ = Transformation::Passive;
     } else if (lastActiveStatus_ != Transformation::Passive) {
         // The last segment describes the mean's history only while its law still gives the
         // mean's own fractions. Once the mean has gone back through the strip (a pause, then
