@@ -17,6 +17,10 @@ bool pausedInsideStrip(const SmaModel& model, const WireState& w, Transformation
     const double Tm = w.T - a.dTtr_C;
     return status == Transformation::Reverse ? d.inReverseStrip(Tm, w.sigma) : d.inForwardStrip(Tm, w.sigma);
 }
+// How long the mean must stand passive inside its last strip before that segment is over
+// (followMean): 40 ms, one DAQ block of 5 samples at 100 Hz from the first passive sample to the
+// fifth; shorter passive runs at a steady drive are the filter's own noise (docs/decisions.md, 46).
+constexpr double kPause_s = 0.04 - 1e-9;
 enum Idx { iT = 0, iAh = 1, iAc = 2, iD = 3, iRs = 4, iKs = 5 };
 constexpr double kMaxStep_s = 0.02;  // longest single integration step of the heat balance
 constexpr int kMaxSubsteps = 100000;  // 2000 s of sub-steps: a bound for callers without TimeGapGuard
@@ -52,6 +56,7 @@ void ManifoldUkf::reset() {
     innovAvg_ = 0;
     boost_ = 0;
     varHeld_ = 0;
+    pausedSince_s_ = NAN;
 }
 
 const Estimate& ManifoldUkf::markDiverged(const Sample& s) {
@@ -539,20 +544,28 @@ WireState ManifoldUkf::meanAfterInterval(double T, const ModelAdjust& a, double 
 
 void ManifoldUkf::followMean(const Sample& smp, const ModelAdjust& a, double V0) {
     meanWire_ = meanAfterInterval(belief_.x(iT), a, V0, smp.V_sma_V);
+    if (meanWire_.status != Transformation::Passive) pausedSince_s_ = NAN;
+    else if (!std::isfinite(pausedSince_s_)) pausedSince_s_ = smp.t_s;
     if (meanWire_.status != Transformation::Passive) {
         lastActiveStatus_ = meanWire_.status;
         lastActiveMem_ = meanWire_.mem;
-    } else if (lastActiveStatus_ != Transformation::Passive && pausedInsideStrip(model_, meanWire_, lastActiveStatus_, a)) {
-        // The mean is passive inside the strip of its last segment: not because it left the strip
-        // but because the net power changed sign there (a pause: heating stopped inside the
-        // reverse strip, cooling inside the forward one). The plant's wire resets its memory at
-        // every passive sub-step (6.2.1 case 3), so when the drive resumes, its transformation
-        // starts a fresh segment from where it paused - whose cosine law starts with zero slope -
-        // and never resumes the old one. A wire held by a controller inside the transformation
-        // pauses every few blocks; resuming the old segment made the filter transform faster
-        // than the wire at each of them (beam, sine set-point, the laser loop, seed 21: the
-        // nominal hypothesis' xi 0.004 ahead within 1 s of such a pause at 11.05 s, 0.3 mm of
-        // displacement by 12 s; docs/decisions.md, 46).
+    } else if (lastActiveStatus_ != Transformation::Passive && pausedInsideStrip(model_, meanWire_, lastActiveStatus_, a) &&
+               pausedFor(smp.t_s) >= kPause_s) {
+        // The mean has stood passive inside the strip of its last segment for a while: the net
+        // power left the zone's sign there (heating fell inside the reverse strip, cooling was
+        // cut inside the forward one) - a pause, not a wire leaving the strip. The plant's wire
+        // resets its memory at every passive sub-step (6.2.1 case 3), so when the drive resumes,
+        // its transformation starts a fresh segment from where it paused - whose cosine law
+        // starts with zero slope - and never resumes the old one. A wire held by a controller
+        // inside the transformation pauses every few blocks; resuming the old segment made the
+        // filter transform faster than the wire at each of them (beam, sine set-point, the laser
+        // loop, seed 21: the nominal hypothesis' xi 0.004 ahead within 1 s of the pause at
+        // 11.05 s, 0.3 mm of displacement by 12 s; docs/decisions.md, 46). Those pauses last a
+        // DAQ block or more (the drive changes once per block: 5-26 samples there). Near the end
+        // of a transformation at a steady drive the mean's own temperature, moved by the R noise,
+        // flips the sign of its net power for 1-4 samples where the plant's wire (whose power
+        // goes to 0 from the zone's side) does not pause at all; forgetting the segment at those
+        // cost thesis-partial, h x 0.9, seed 1 0.0058 -> 0.0116 mm RMSE. Hence kPause_s.
         lastActiveStatus_ = Transformation::Passive;
     } else if (lastActiveStatus_ != Transformation::Passive) {
         // The last segment describes the mean's history only while its law still gives the

@@ -171,6 +171,8 @@ private:
     void clampParameters();
     // The posterior mean as a wire, and the bookkeeping of its last active segment.
     void followMean(const Sample& smp, const ModelAdjust& a, double V0);
+    // Seconds the mean has been passive at t (0 on its first passive sample; NaN: active).
+    double pausedFor(double t_s) const { return t_s - pausedSince_s_; }
     const Estimate& publish(const Sample& smp, const ModelAdjust& a, const OutputPosterior& out);
     // The smoother's record of this step (recorder_ set): prior as it was, posterior as it is now.
     void record(const Sample& smp, const PointCloud& cloud, const CloudMoments& m, const kf::Gaussian<N>& prior,
@@ -195,6 +197,7 @@ private:
     double innovAvg_ = 0;     // exponential average of nu / sqrt(S)
     double boost_ = 0;        // 0..1: share of qTBoost in the next time update
     double varHeld_ = 0;      // var(delta) at the last step in a transformation (holdTransformationBand)
+    double pausedSince_s_ = NAN;  // time of the mean's first passive sample of this passive stretch
     kf::SigmaScheme scheme_;
     // Cholesky factor of belief_.P, valid while haveFactor_ (set by the measurement update, whose
     // covariance check takes it; the next time update spreads its points from it).

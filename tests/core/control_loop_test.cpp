@@ -183,3 +183,28 @@ TEST(ClosedLoop, AnUnhealthyEstimateFallsBackToZeroVoltsWithinTwoPointOneSeconds
         unhealthyFallsBack(nisLimit);
     }
 }
+
+TEST(ClosedLoopSim, TheEstimateFollowsABeamHeldInsideTheTransformation) {
+    // The beam on the sine set-point, laser feedback (so the trajectory does not depend on the
+    // estimate), a selfsense filter observing: the loop holds the wire inside the transformation
+    // and the net power changes sign every few blocks. The plant's wire then pauses and starts a
+    // fresh segment whenever it resumes; the filter once resumed the old segment and ran ahead
+    // (0.61 mm RMS off after 5 s, the likelihood moved to a hypothesis 11 degC too cold;
+    // docs/decisions.md, 46).
+    const MaterialParams p = loadParams("thesis-table-3.1");
+    const SteadyStateMap map(SmaModel(p, SystemKind::Beam), SteadyStateOptions{7.0});
+    ControlGains g;  // the beam's tuned gains (docs/control-gains-beam.json)
+    g.Kp_V_per_mm = 0.29;
+    g.Ki_V_per_mm_s = 0.049;
+    g.Kd_V_s_per_mm = 0.042;
+    g.referenceRate_mm_per_s = 2.0;
+    g.bandLimit_mm = 4.0;
+    ClosedLoopSimOptions o;
+    o.seed = 21;
+    o.observe = true;
+    const Waveform sp = loadSetpoint("setpoint-sine-0.05Hz").resolve(map.stroke_mm());
+    const auto rows = simulateClosedLoop(p, SystemKind::Beam, {}, sp, g, Feedback::Laser, o);
+    const ObserverFigures f = observerFigures(rows);
+    EXPECT_LT(f.estRms_mm, 0.1);  // measured 0.034 mm (0.61 resuming the old segment)
+    EXPECT_GT(f.within2sd, 0.9);  // measured 1.00 (0.49)
+}
