@@ -34,11 +34,24 @@ ModelAdequacyMonitor::ModelAdequacyMonitor(const MaterialParams& set, const std:
     reset();
 }
 
+void ModelAdequacyMonitor::NisRing::reset(int n) {
+    v.assign(std::size_t(n), 0.0);
+    next = 0;
+    sum = 0;
+    seen = 0;
+}
+
+double ModelAdequacyMonitor::NisRing::push(double nis) {
+    sum += nis - v[next];
+    v[next] = nis;
+    next = (next + 1) % v.size();
+    ++seen;
+    return seen >= (long long)v.size() ? sum / double(v.size()) : 0.0;
+}
+
 void ModelAdequacyMonitor::reset() {
-    nis_.assign(kNisWindow, 0.0);
-    nisNext_ = 0;
-    nisSum_ = 0;
-    measuredSeen_ = 0;
+    nis_.reset(kNisWindow);
+    levelNis_.reset(kLevelWindow);
     warnings_.clear();
 }
 
@@ -82,17 +95,25 @@ std::optional<AdequacyWarning> ModelAdequacyMonitor::update(double t, const Esti
         if (auto f = fire(t, "drift:" + w.name, text); f && !out) out = f;
     }
     if (measured && std::isfinite(e.nis)) {
-        nisSum_ += e.nis - nis_[nisNext_];
-        nis_[nisNext_] = e.nis;
-        nisNext_ = (nisNext_ + 1) % nis_.size();
-        ++measuredSeen_;
-        const double mean = nisSum_ / double(kNisWindow);
-        if (measuredSeen_ >= kNisWindow && mean > kNisLimit) {
+        const double mean = nis_.push(e.nis);
+        if (mean > kNisLimit) {
             const std::string text = "the model does not fit this wire (t = " + format("%.1f s", t, 0, 0) +
                                      "): the resistance has run outside the filter's predicted spread " +
                                      format("(mean NIS %.2g over the last %.0f samples, against 1) ", mean, double(kNisWindow), 0) +
                                      likely + "; run `calibrate wire` with the laser";
             if (auto f = fire(t, "nis", text); f && !out) out = f;
+        }
+        const double level = at == Where::Transforming ? 0.0 : levelNis_.push(e.nis);
+        if (level > kLevelLimit) {
+            const std::string text =
+                "the model does not fit this wire (t = " + format("%.1f s", t, 0, 0) +
+                "): at the resistance levels (rest, hot hold) the resistance stays off the prediction " +
+                format("(mean NIS %.3g over the last %.0f samples there, against 1): one series resistance cannot "
+                       "match both levels, so the resistivities rhoA and rhoM (or the resistance model) are likely "
+                       "off",
+                       level, double(kLevelWindow), 0) +
+                "; run `calibrate wire` with the laser";
+            if (auto f = fire(t, "nis:levels", text); f && !out) out = f;
         }
     }
     return out;

@@ -9,7 +9,12 @@
 //    resistance, the stiffness) more than kPriorSds of the set's stated sd ("uncertainty") from
 //    the set's value (the stiffness: of at least selfsense's stiffness split, 3 %);
 //  * innovations: the mean NIS over the last kNisWindow measured samples above kNisLimit (a
-//    consistent filter gives 1, with an sd of sqrt(2/100) = 0.14 over 100 samples).
+//    consistent filter gives 1, with an sd of sqrt(2/100) = 0.14 over 100 samples);
+//  * innovations at the levels: the mean NIS over the last kLevelWindow measured samples in the
+//    passive zones (rest, hot hold) above kLevelLimit. A wire whose resistivities are both off
+//    (by a common factor) is fitted through a transformation by the learned parameters, but its
+//    rest and hot levels then differ from the prediction by a share of the noise that no series
+//    resistance removes from both (docs/decisions.md, 46).
 // The likely cause is named from where the wire was when the rule fired: at the hot (austenite)
 // level the austenite resistivity or the series resistance, at rest the martensite resistivity or
 // the pre-stress, during a transformation the resistance model (3.43 vs 6.35) or the temperatures.
@@ -33,7 +38,9 @@ class ModelAdequacyMonitor {
 public:
     static constexpr double kPriorSds = 3.0;
     static constexpr int kNisWindow = 100;
-    static constexpr double kNisLimit = 3.0;
+    static constexpr double kNisLimit = 2.2;
+    static constexpr int kLevelWindow = 500;
+    static constexpr double kLevelLimit = 1.24;
 
     // parameterNames: the estimator's (Estimator::parameterNames()); unknown names are not watched.
     ModelAdequacyMonitor(const MaterialParams& set, const std::vector<std::string>& parameterNames);
@@ -56,10 +63,17 @@ private:
     };
     std::vector<Watched> watched_;
     double Af_C_ = 0, Mf_C_ = 0;
-    std::vector<double> nis_;  // ring of the last kNisWindow measured NIS values
-    std::size_t nisNext_ = 0;
-    double nisSum_ = 0;
-    long long measuredSeen_ = 0;
+    // A window of the last n NIS values and their running sum.
+    struct NisRing {
+        std::vector<double> v;
+        std::size_t next = 0;
+        double sum = 0;
+        long long seen = 0;
+        void reset(int n);
+        double push(double nis);  // the window's mean once full, else 0
+    };
+    NisRing nis_;       // every measured sample (kNisWindow)
+    NisRing levelNis_;  // the measured samples in the passive zones (kLevelWindow)
     std::vector<AdequacyWarning> warnings_;
 };
 
