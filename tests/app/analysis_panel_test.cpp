@@ -198,7 +198,10 @@ TEST(AnalysisPanel, AFilterWhoseModelDoesNotFitTheRecordIsMarkedWithEstimatesWar
     EXPECT_TRUE(t->item(ukf, 0)->toolTip().contains(QString::fromStdString(warned.front())));
     EXPECT_FALSE(t->item(1 - ukf, 0)->text().startsWith(QStringLiteral("⚠")));  // the open loop has nothing to say
     bool listed = false;
-    for (const QLabel* l : panel->findChildren<QLabel*>()) listed = listed || l->text().contains("ukf: mean NIS");
+    // Listed under the file: the first lines are the monitor's (its NIS rules fire first), the
+    // rest on the row.
+    for (const QLabel* l : panel->findChildren<QLabel*>())
+        listed = listed || (l->text().contains("ukf: the model does not fit") && l->text().contains("mean NIS"));
     EXPECT_TRUE(listed);
 }
 
