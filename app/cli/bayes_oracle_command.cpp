@@ -73,19 +73,20 @@ void printOracleJson(const OracleReport& o) {
     j.set("plant_runs", static_cast<double>(r.runs));
     j.set("rmse_true_mm", r.rmse_mm);
     j.set("max_err_true_mm", r.maxErr_mm);
-    json::Array halves;
-    halves.push_back(json::Value(r.rmseHalves_mm[0]));
-    halves.push_back(json::Value(r.rmseHalves_mm[1]));
-    j.set("rmse_true_mm_halves", json::Value(halves));
+    // The RMSE of the even and the odd final samples: their spread is the Monte Carlo error.
+    const auto halves = [](const double (&h)[2]) {
+        json::Array a;
+        a.push_back(json::Value(h[0]));
+        a.push_back(json::Value(h[1]));
+        return json::Value(a);
+    };
+    j.set("rmse_true_mm_halves", halves(r.rmseHalves_mm));
     j.set("min_ess", r.minEss);
     j.set("min_ess_t_s", r.minEssAt_s);
     if (!r.smoothedDelta_mm.empty()) {
         j.set("smoothed_rmse_true_mm", r.smoothedRmse_mm);
         j.set("smoothed_max_err_true_mm", r.smoothedMaxErr_mm);
-        json::Array sh;
-        sh.push_back(json::Value(r.smoothedRmseHalves_mm[0]));
-        sh.push_back(json::Value(r.smoothedRmseHalves_mm[1]));
-        j.set("smoothed_rmse_true_mm_halves", json::Value(sh));
+        j.set("smoothed_rmse_true_mm_halves", halves(r.smoothedRmseHalves_mm));
         j.set("smoothed_ess", r.smoothedEss);
     }
     json::Value truth, mean, sd;
