@@ -32,6 +32,8 @@ void ClosedLoop::reset() {
     out_ = ControlOutput{};
     haveEstimate_ = fallback_ = false;
     rising_ = true;
+    coolingWeight_ = reversalWeight_ = 0.0;
+    reversalRef_mm_ = NAN;
     refF_ = NAN;
     lastT_ = NAN;
     event_.clear();
@@ -39,12 +41,28 @@ void ClosedLoop::reset() {
 
 // The steady voltage for delta_ref on the branch the set-point is moving along: the heating
 // branch while it rises, the cooling branch while it falls (the hysteresis of 2.6 makes them
-// ~1 V apart on the spring), the last one while it stands.
+// ~1 V apart on the spring), the last one while it stands. After a reversal the weight moves
+// from one branch to the other linearly in the set-point's travel since the reversal, over
+// branchBlend_mm (0: at once): the reversed wire first crosses its hysteresis gap without moving,
+// and the other outer branch at once drove it past the set-point (decision 54).
 double ClosedLoop::feedForward(double t_s, double ref_mm) {
     const double now = setpoint_.voltage(t_s), before = setpoint_.voltage(std::max(0.0, t_s - 0.2));
+    const bool wasRising = rising_;
     if (now > before + 1e-4) rising_ = true;
     else if (now < before - 1e-4) rising_ = false;
-    return map_->voltageFor(ref_mm, rising_);
+    if (rising_ != wasRising || !std::isfinite(reversalRef_mm_)) {
+        reversalRef_mm_ = ref_mm;
+        reversalWeight_ = coolingWeight_;
+    }
+    const double target = rising_ ? 0.0 : 1.0, blend = gains_.branchBlend_mm;
+    if (!(blend > 0)) coolingWeight_ = target;
+    else {
+        const double moved = std::abs(ref_mm - reversalRef_mm_) / blend;
+        coolingWeight_ = rising_ ? std::max(0.0, reversalWeight_ - moved) : std::min(1.0, reversalWeight_ + moved);
+    }
+    if (coolingWeight_ <= 0.0) return map_->voltageFor(ref_mm, true);
+    if (coolingWeight_ >= 1.0) return map_->voltageFor(ref_mm, false);
+    return (1.0 - coolingWeight_) * map_->voltageFor(ref_mm, true) + coolingWeight_ * map_->voltageFor(ref_mm, false);
 }
 
 // The set-point under the rate limit, from the displacement at the start (0) so the first level

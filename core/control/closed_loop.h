@@ -75,6 +75,9 @@ private:
     bool haveEstimate_ = false;
     bool fallback_ = false;
     bool rising_ = true;
+    // The feed-forward's weight on the cooling branch (0 heating, 1 cooling), and where the
+    // set-point last reversed (its filtered value and the weight then).
+    double coolingWeight_ = 0.0, reversalWeight_ = 0.0, reversalRef_mm_ = NAN;
     double refF_ = NAN;  // the filtered set-point
     double lastT_ = NAN;
     std::string event_;

@@ -21,6 +21,11 @@ struct ControlGains {
     // hysteresis cannot take back an overshoot quickly, so it approaches a new level on a ramp
     // (the sine's 0.31 mm/s passes unchanged).
     double referenceRate_mm_per_s = 0.5;
+    // The feed-forward moves from one hysteresis branch to the other over this much travel of the
+    // set-point after a reversal (0: at once, as before). A wire reversed inside its hysteresis
+    // does not move until it has crossed the gap, so the other outer branch at once drives it
+    // past the set-point (docs/control.md, "The controller"; decision 54).
+    double branchBlend_mm = 0.0;
     double bandLimit_mm = 1.0;    // health: the 2 sigma band (4 delta_sd) wider than this falls back to 0 V
     double unhealthyFor_s = 2.0;  // health: NIS "high" or the band too wide for longer than this
     // health: the NIS window mean (200 samples) counted as "high" above this; 0: the session NIS

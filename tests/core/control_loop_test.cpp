@@ -208,3 +208,44 @@ TEST(ClosedLoopSim, TheEstimateFollowsABeamHeldInsideTheTransformation) {
     EXPECT_LT(f.estRms_mm, 0.1);  // measured 0.034 mm (0.61 resuming the old segment)
     EXPECT_GT(f.within2sd, 0.9);  // measured 1.00 (0.49)
 }
+
+namespace {
+// The open loop (the feed-forward alone) on the beam's sine: the largest change of u between
+// two samples, and u 5 s after the first reversal (at 5 s the set-point turns down).
+struct ReversalFigures {
+    double maxJump_V = 0, uAfter_V = NAN, refAfter_mm = NAN;
+};
+ReversalFigures feedForwardAtTheReversal(double branchBlend_mm, const std::shared_ptr<const SteadyStateMap>& map) {
+    ControlGains g;
+    g.referenceRate_mm_per_s = 2.0;
+    g.branchBlend_mm = branchBlend_mm;
+    ClosedLoop loop(loadSetpoint("setpoint-sine-0.05Hz").resolve(map->stroke_mm()), map, g, Feedback::None);
+    ReversalFigures f;
+    double last = NAN;
+    for (int k = 0; k <= 1000; ++k) {
+        const double t = k * 0.01;
+        const ControlOutput& out = loop.step(ControlInput{t, 0.0, NAN, NAN, 0.0}, t, 7.0);
+        if (t > 4.0 && std::isfinite(last)) f.maxJump_V = std::max(f.maxJump_V, std::abs(out.u_V - last));
+        last = out.u_V;
+        if (k == 1000) f.uAfter_V = out.u_V, f.refAfter_mm = out.delta_ref_mm;
+    }
+    return f;
+}
+} // namespace
+
+TEST(ClosedLoop, TheFeedForwardBlendsIntoTheOtherBranchOverTheSetpointsTravel) {
+    // Decision 54: at a reversal the feed-forward moves from the heating to the cooling branch
+    // over branch_blend_mm of the set-point's travel, not at once (the beam: 2.08 -> 1.73 V).
+    const MaterialParams p = loadParams("thesis-table-3.1");
+    auto map = std::make_shared<const SteadyStateMap>(SmaModel(p, SystemKind::Beam), SteadyStateOptions{7.0});
+    const ReversalFigures atOnce = feedForwardAtTheReversal(0.0, map);
+    const ReversalFigures blended = feedForwardAtTheReversal(0.5, map);
+    std::printf("largest step of u after 4 s: at once %.3f V, blended %.4f V\n", atOnce.maxJump_V, blended.maxJump_V);
+    EXPECT_GT(atOnce.maxJump_V, 0.2) << "the branch switch at once";
+    EXPECT_LT(blended.maxJump_V, 0.05) << "blended over 0.5 mm";
+    // 5 s after the reversal the set-point has come down by 1 mm: both on the cooling branch.
+    ASSERT_LT(blended.refAfter_mm, map->stroke_mm() / 2 + 0.5);
+    EXPECT_NEAR(blended.uAfter_V, map->voltageFor(blended.refAfter_mm, false), 1e-9);
+    EXPECT_NEAR(atOnce.uAfter_V, blended.uAfter_V, 1e-9);
+    EXPECT_THROW(ControlGains::fromJson(json::parse(R"({"branch_blend_mm": -1})")), std::invalid_argument);
+}
