@@ -42,17 +42,6 @@ void writeTrace(const std::string& path, const MaterialParams& p, SystemKind sys
                      r.u_V, r.T_true_C, int(r.mode));
     std::fclose(f);
 }
-struct Wire {
-    const char* name;
-    ModelAdjust d;
-};
-const Wire kWires[] = {{"matched", {}},
-                       {"h x0.9", {0.9, 1, 0, 0, 1}},
-                       {"h x1.3", {1.3, 1, 0, 0, 1}},
-                       {"Cv x0.9", {1, 0.9, 0, 0, 1}},
-                       {"+5 C", {1, 1, 5, 0, 1}},
-                       {"stiffness x1.05", {1, 1, 0, 0, 1.05}}};
-
 // --nis-survey FIRST-LAST (docs/control.md, "The NIS limit"): every row on every seed with the
 // NIS rule off and a selfsense filter observing beside any feedback: the level its NIS window mean
 // held for 2 s (the nis_limit at which the run would fall back), and its displacement error.
@@ -74,9 +63,9 @@ int nisSurvey(const std::string& range, const MaterialParams& p, SystemKind syst
         o.seed = std::uint64_t(seed);
         for (const char* prof : {"setpoint-steps", "setpoint-sine-0.05Hz"}) {
             const Waveform sp = ctrl::loadSetpoint(prof).resolve(map.stroke_mm());
-            for (const Wire& w : kWires)
+            for (const ctrl::TargetWire& w : ctrl::targetWires())
                 for (int i = 0; i < 3; ++i) {
-                    const auto f = ctrl::observerFigures(simulateClosedLoop(p, system, w.d, sp, g, fbs[i], o));
+                    const auto f = ctrl::observerFigures(simulateClosedLoop(p, system, w.adjust, sp, g, fbs[i], o));
                     std::printf("%-5lld %-16s %-22s %-9s %9.3f %10.4f %8.1f%%\n", seed, w.name, prof, names[i], f.nisHeld,
                                 f.estRms_mm, 100.0 * f.within2sd);
                     ++runs;
@@ -104,11 +93,17 @@ int calibrateControl(const Args& args) {
     ap.option("feedback", "selfsense|laser", "the feedback to tune for", "selfsense");
     ap.option("gains", "FILE", "start from these gains (default: the built-in ones)");
     ap.option("evaluations", "N", "most closed-loop runs per tuning seed", "60");
+    ap.option("cost", "steps|targets",
+              "steps: the matched wire's setpoint-steps on seeds 1-2; targets: every control-targets wire, steps and\n"
+              "sine, on seed 21 (reported on seeds 22-25)",
+              "steps");
     ap.option("out", "gains.json", "the gains file to write");
     if (!ap.parse(args)) return kOk;
     if (!ap.has("out")) throw UsageError(cmd + ": --out gains.json is required\n" + ap.help());
     const MaterialParams p = loadParams(ap.get("params"));
-    ctrl::GainTuningOptions o;
+    const std::string cost = ap.get("cost");
+    if (cost != "steps" && cost != "targets") throw UsageError(cmd + ": --cost must be steps or targets, not '" + cost + "'");
+    ctrl::GainTuningOptions o = cost == "targets" ? ctrl::GainTuningOptions::targets() : ctrl::GainTuningOptions{};
     o.feedback = feedbackOption(ap.get("feedback"), cmd);
     if (o.feedback == ctrl::Feedback::None) throw UsageError(cmd + ": feedback none has no gains to tune");
     if (auto g = ap.maybe("gains")) o.start = ctrl::loadGains(*g);
@@ -122,7 +117,7 @@ int calibrateControl(const Args& args) {
     ctrl::saveGains(ap.get("out"), r.gains);
     std::printf("gains: Kp %.4g V/mm  Ki %.4g V/(mm s)  Kd %.4g V s/mm  (%d runs, cost %.5f)\n", r.gains.Kp_V_per_mm,
                 r.gains.Ki_V_per_mm_s, r.gains.Kd_V_s_per_mm, r.evaluations, r.cost);
-    printFigures("tuning seeds (mean)", r.tuned);
+    printFigures(o.targetsCost ? "tuning seed, steps" : "tuning seeds (mean)", r.tuned);
     for (std::size_t i = 0; i < r.report.size(); ++i)
         printFigures(("report seed " + std::to_string(o.reportSeeds[i])).c_str(), r.report[i]);
     std::printf("written: %s\n", ap.get("out").c_str());
@@ -160,11 +155,11 @@ int controlTargetsCommand(const Args& args) {
     for (const char* prof : {"setpoint-steps", "setpoint-sine-0.05Hz"}) {
         const bool steps = std::string(prof) == "setpoint-steps";
         const Waveform sp = ctrl::loadSetpoint(prof).resolve(map.stroke_mm());
-        for (const Wire& w : kWires) {
+        for (const ctrl::TargetWire& w : ctrl::targetWires()) {
             double none = NAN;
             ctrl::TrackingFigures fs[3];
             const ctrl::Feedback fbs[3] = {ctrl::Feedback::None, ctrl::Feedback::Laser, ctrl::Feedback::Estimate};
-            for (int i = 0; i < 3; ++i) fs[i] = ctrl::trackingFigures(simulateClosedLoop(p, system, w.d, sp, g, fbs[i], o), steps);
+            for (int i = 0; i < 3; ++i) fs[i] = ctrl::trackingFigures(simulateClosedLoop(p, system, w.adjust, sp, g, fbs[i], o), steps);
             none = fs[0].rms_mm;
             const char* names[3] = {"none", "laser", "selfsense"};
             for (int i = 0; i < 3; ++i)

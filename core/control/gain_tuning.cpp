@@ -14,6 +14,26 @@ double stepResponseCost(const TrackingFigures& f) {
     return f.rms_mm * f.rms_mm + 10.0 * f.overshoot_mm * f.overshoot_mm + 1e-3 * settle;
 }
 
+double trackingCost(const TrackingFigures& f) { return std::isfinite(f.rms_mm) ? f.rms_mm * f.rms_mm : 1e3; }
+
+const std::vector<TargetWire>& targetWires() {
+    static const std::vector<TargetWire> w{{"matched", {}},
+                                           {"h x0.9", {0.9, 1, 0, 0, 1}},
+                                           {"h x1.3", {1.3, 1, 0, 0, 1}},
+                                           {"Cv x0.9", {1, 0.9, 0, 0, 1}},
+                                           {"+5 C", {1, 1, 5, 0, 1}},
+                                           {"stiffness x1.05", {1, 1, 0, 0, 1.05}}};
+    return w;
+}
+
+GainTuningOptions GainTuningOptions::targets() {
+    GainTuningOptions o;
+    o.targetsCost = true;
+    o.tuneSeeds = {21};
+    o.reportSeeds = {22, 23, 24, 25};
+    return o;
+}
+
 namespace {
 ControlGains withLogs(ControlGains g, const std::vector<double>& x) {
     g.Kp_V_per_mm = std::exp(x[0]);
@@ -41,17 +61,32 @@ GainTuningResult tuneGains(const MaterialParams& p, SystemKind system, const Gai
     so.maxTemperature_C = o.sim.maxTemperature_C;
     const SteadyStateMap map(SmaModel(p, system), so);
     const Waveform steps = loadSetpoint("setpoint-steps").resolve(map.stroke_mm());
-    auto run = [&](const ControlGains& g, std::uint64_t seed) {
+    const Waveform sine = loadSetpoint("setpoint-sine-0.05Hz").resolve(map.stroke_mm());
+    const std::vector<TargetWire> matched{{"matched", {}}};
+    const std::vector<TargetWire>& wires = o.targetsCost ? targetWires() : matched;
+    // One seed: the mean figures and the mean cost over the wires and profiles.
+    auto run = [&](const ControlGains& g, std::uint64_t seed, double* cost) {
         ClosedLoopSimOptions s = o.sim;
         s.seed = seed;
-        return trackingFigures(simulateClosedLoop(p, system, {}, steps, g, o.feedback, s), true);
+        std::vector<TrackingFigures> fs;
+        double c = 0;
+        for (const TargetWire& w : wires) {
+            fs.push_back(trackingFigures(simulateClosedLoop(p, system, w.adjust, steps, g, o.feedback, s), true));
+            c += stepResponseCost(fs.back());
+            if (!o.targetsCost) continue;
+            c += trackingCost(trackingFigures(simulateClosedLoop(p, system, w.adjust, sine, g, o.feedback, s), false));
+        }
+        if (cost) *cost = c / double(wires.size() * (o.targetsCost ? 2 : 1));
+        return fs.size() == 1 ? fs.front() : mean(fs);
     };
     int evaluations = 0;
     auto objective = [&](const std::vector<double>& x, double) {
-        std::vector<TrackingFigures> fs;
-        for (auto seed : o.tuneSeeds) fs.push_back(run(withLogs(o.start, x), seed));
         double c = 0;
-        for (const auto& f : fs) c += stepResponseCost(f) / double(fs.size());
+        for (auto seed : o.tuneSeeds) {
+            double ci = 0;
+            run(withLogs(o.start, x), seed, &ci);
+            c += ci / double(o.tuneSeeds.size());
+        }
         if (progress) progress(++evaluations, c);
         return c;
     };
@@ -71,9 +106,9 @@ GainTuningResult tuneGains(const MaterialParams& p, SystemKind system, const Gai
     out.cost = r.f;
     out.evaluations = r.evaluations;
     std::vector<TrackingFigures> tuned;
-    for (auto seed : o.tuneSeeds) tuned.push_back(run(out.gains, seed));
+    for (auto seed : o.tuneSeeds) tuned.push_back(run(out.gains, seed, nullptr));
     out.tuned = mean(tuned);
-    for (auto seed : o.reportSeeds) out.report.push_back(run(out.gains, seed));
+    for (auto seed : o.reportSeeds) out.report.push_back(run(out.gains, seed, nullptr));
     return out;
 }
 

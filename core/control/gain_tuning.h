@@ -6,6 +6,10 @@
 // cost: the mean squared error after each step settled, the overshoot squared (x10), and the
 // slowest 2 % settling time (x1e-3 mm^2/s, so it breaks ties). The search never sees the
 // reporting seeds: the figures it returns are from those.
+// The targets cost (`calibrate control --cost targets`, decision 54) runs each candidate on the
+// wires control-targets scores (matched and off the set) through both the steps and the sine
+// profile and averages the step-response cost (the sine: its mean squared error alone): gains
+// tuned on matched steps alone lost on the beam's sine off the set (decision 50).
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -15,6 +19,14 @@
 
 namespace sma::ctrl {
 
+// The wires `smasense-cli control-targets` scores (docs/control.md, "Targets"): matched and off
+// the set by h, Cv, the transformation temperatures and the bias stiffness.
+struct TargetWire {
+    const char* name;
+    ModelAdjust adjust;
+};
+const std::vector<TargetWire>& targetWires();
+
 struct GainTuningOptions {
     std::vector<std::uint64_t> tuneSeeds{1, 2};
     std::vector<std::uint64_t> reportSeeds{11, 12, 13};
@@ -22,6 +34,10 @@ struct GainTuningOptions {
     ClosedLoopSimOptions sim;
     int maxEvaluations = 80;
     ControlGains start;
+    // The targets cost: every target wire, steps and sine (false: the matched wire's steps).
+    bool targetsCost = false;
+    // The options of the targets cost: tuned on seed 21 alone, reported on seeds 22-25.
+    static GainTuningOptions targets();
 };
 
 struct GainTuningResult {
@@ -33,6 +49,8 @@ struct GainTuningResult {
 };
 
 double stepResponseCost(const TrackingFigures& f);
+// A tracking run's cost (the sine): its mean squared error.
+double trackingCost(const TrackingFigures& f);
 GainTuningResult tuneGains(const MaterialParams& p, SystemKind system, const GainTuningOptions& o,
                            const std::function<void(int evaluation, double cost)>& progress = {});
 

@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "control/control_gains.h"
+#include "control/gain_tuning.h"
 #include "io/recording_reader.h"
 
 namespace {
@@ -72,4 +73,19 @@ TEST(CliControl, CalibrateControlWritesAGainsFileTheRunReads) {
     const sma::ctrl::ControlGains g = sma::ctrl::loadGains(gains.toStdString());
     EXPECT_GT(g.Kp_V_per_mm, 0.0);
     EXPECT_TRUE(c.out.contains("report seed 11")) << c.out.toStdString();
+}
+
+TEST(CliControl, CalibrateControlTakesTheTargetsCostTunedOnSeed21AndNamesABadCost) {
+    // Decision 54: --cost targets scores every control-targets wire on steps and the sine, tunes on
+    // seed 21 and reports on seeds 22-25; the gains file keeps the start's other fields.
+    const sma::ctrl::GainTuningOptions t = sma::ctrl::GainTuningOptions::targets();
+    EXPECT_TRUE(t.targetsCost);
+    EXPECT_EQ(t.tuneSeeds, (std::vector<std::uint64_t>{21}));
+    EXPECT_EQ(t.reportSeeds, (std::vector<std::uint64_t>{22, 23, 24, 25}));
+    EXPECT_EQ(sma::ctrl::targetWires().size(), 6u);
+    QTemporaryDir dir;
+    const Cli bad = cli({"calibrate", "control", "--cost", "sine", "--out", dir.filePath("g.json")});
+    EXPECT_EQ(bad.code, 2);
+    EXPECT_TRUE(bad.err.contains("--cost must be steps or targets")) << bad.err.toStdString();
+    EXPECT_FALSE(QFile::exists(dir.filePath("g.json")));
 }
