@@ -101,7 +101,7 @@ foreach(src ${sketch_cpp} ${sketch_dir}/sma_daq.ino)
   # The EKF's functions save many registers: shared prologues/epilogues keep it inside 30 KB of flash
   # (~1.1 KB less, ~15 cycles a call; docs/decisions.md 46).
   set(extra_flags)
-  if(n MATCHES "^fw_ekf")
+  if(n MATCHES "^fw_|^sma_daq")
     set(extra_flags -mcall-prologues)
   endif()
   add_custom_command(OUTPUT ${out}/sketch/${n}.o

@@ -44,6 +44,10 @@ inline void linearize(Linear* L, const FwWire& w, const Aug& aug, FwHostColumn* 
     fwLinearize(w, a, dH, L, hc);
 }
 
+struct Span {
+    fw_real h, va, s;  // the step, the voltage at its start, dV/dt
+};
+
 // One step of (T, sigma) over h on the linearised rates with the voltage va + s t:
 // w' = c(t) + A w, w = x - x0, c(t) = a0 + b0 V(t)^2 (a quadratic in t), A = Aa + Ab va^2. Its Taylor
 // polynomial to h^3: w(h) = w(0) + h d1 + h^2/2 d2 + h^3/6 d3, d1 = c0 + A w(0), d2 = c1 + A d1,
@@ -51,8 +55,10 @@ inline void linearize(Linear* L, const FwWire& w, const Aug& aug, FwHostColumn* 
 // same polynomial to h^5; the terms left out are (h |A|)^4 / 24 of the step's change, |h A| < 0.1
 // at 100 Hz: below 1e-5 of a step's 0.1-0.5 C, under float's resolution of T. Keeping A at va
 // instead of following V(t)^2 through the step changes w by h^2 |Ab| d(V^2) |w|, below 1e-7 C.
-__attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, fw_real h, fw_real va, fw_real s) {
-    const fw_real va2 = va * va;
+// rate: the polynomial's derivative at h, the linear model's rates at the step's end (for
+// curvatureCorrection; the A h^3/6 d3 it leaves out is ~1e-4 of the correction).
+__attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Span& p, fw_real* rate) {
+    const fw_real h = p.h, va = p.va, s = p.s, va2 = va * va;
     const fw_real A00 = L.Aa[0][0] + L.Ab[0][0] * va2, A01 = L.Aa[0][1] + L.Ab[0][1] * va2;
     const fw_real A10 = L.Aa[1][0] + L.Ab[1][0] * va2, A11 = L.Aa[1][1] + L.Ab[1][1] * va2;
     const fw_real c1f = 2.0f * va * s, c2f = 2.0f * s * s;  // d(V^2)/dt and d2(V^2)/dt2
@@ -66,6 +72,63 @@ __attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, fw_real h
     const fw_real h2 = 0.5f * h, h3 = h * (1.0f / 3.0f);  // Horner: h (d1 + h/2 (d2 + h/3 d3))
     y[0] += h * (d1T + h2 * (d2T + h3 * d3T));
     y[1] += h * (d1S + h2 * (d2S + h3 * d3S));
+    rate[0] = d1T + h * (d2T + h2 * d3T);
+    rate[1] = d1S + h * (d2S + h2 * d3S);
+}
+
+// The rest of a (sub)step from where the zone's Z reaches 1 (the transformation complete), tau of
+// it in: the rates re-linearised there, into *L, with the fractions clamped. w: the wire of the
+// step's start, overwritten but for its segment.
+__attribute__((noinline)) void splitAtZoneEnd(fw_real* y, Linear* L, FwWire* w, const Aug& aug, const Span& p, fw_real tau) {
+    fw_real rate[2];
+    Span q = {tau * p.h, p.va, p.s};
+    taylorStep(y, *L, q, rate);
+    fwEndOfZone(w, y[0], y[1]);
+    linearize(L, *w, aug, 0);
+    q.va += p.s * q.h;
+    q.h = p.h - q.h;
+    taylorStep(y, *L, q, rate);
+}
+
+// The linearised rates' error at the step's end y, taken back into the step: the rates there
+// with the segment frozen (as the host's Dormand-Prince stages see them, 3.6.1.2) minus rate, the
+// linear model's, e. The linearisation's error grows as the square of the distance from x0, so
+// about e (t / h)^2 over the step, whose integral is h e / 3. In a zone the rates' curvature is
+// large (B.27's capacity and B.13's denominator move with psi, 3.60-3.66; near the zone's end
+// 1 / cap changes by tens of % a step): without this the mean drifted from the host's by up to
+// 0.02 MPa by the reverse zone's end (docs/decisions.md 53).
+__attribute__((noinline)) void curvatureCorrection(fw_real* y, const fw_real* rate, const FwSegment& seg, const Aug& aug,
+                                                   const Span& p) {
+    const fw_real vb = p.va + p.s * p.h;
+    const FwRates f = fwRatesAt(fwRatesAB(y[0], y[1], seg, adjustAt(aug, y[0])), vb * vb);
+    const fw_real h3 = p.h * (1.0f / 3.0f);
+    y[0] += h3 * (f.dT - rate[0]);
+    y[1] += h3 * (f.dsigma - rate[1]);
+}
+
+// One (sub)step of the mean from the wire's point y, w (passive: taylorStep alone, the rates'
+// curvature there is the loss's and R_w's, ~1e-6 of a step). The host's Dormand-Prince step
+// evaluates the model at its stages, where the closed forms (2.22, 2.27) are clamped once Z
+// passes 1: the rates' derivative has a kink there (psi ~ sin pi Z reaches 0, its slope does
+// not), and the linearised rates would carry the zone's psi on past it with the wrong sign. So
+// where Z at the step's end is past 1 the step is split at the crossing (Z linear along the
+// step: tau of it) and the rest taken on the clamped rates there; otherwise the curvature
+// correction (docs/decisions.md 53). w: the wire at y, which the split overwrites but for its
+// segment (the filter's own wire, or the substeps' copy: fwCommit sets all the rest again).
+__attribute__((noinline)) void zoneStep(fw_real* y, Linear* L, FwWire* w, const Aug& aug, const Span& p) {
+    const fw_real y0[2] = {y[0], y[1]};
+    fw_real rate[2];
+    taylorStep(y, *L, p, rate);
+    if (w->seg.status == FW_PASSIVE) return;
+    // Z0 = 1: nothing left to transform (fwCommit)
+    const fw_real Z0 = w->kin.Z, Z1 = Z0 < 1.0f ? fwZoneZ(w->seg, y[0], y[1]) : 1.0f;
+    if (!(Z1 > 1.0f)) {
+        curvatureCorrection(y, rate, w->seg, aug, p);
+        return;
+    }
+    y[0] = y0[0];
+    y[1] = y0[1];
+    splitAtZoneEnd(y, L, w, aug, p, (1.0f - Z0) / (Z1 - Z0));
 }
 
 // The mean over dt in substeps (ThesisFilterModel::propagate): later substeps re-classify a copy
@@ -74,7 +137,7 @@ __attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, fw_real h
 // must not make the next one slower), a new zone is linearised where it starts, into *L. Leaves
 // in *segOut the segment the prior belongs to. Its own frame (the wire's copy) is only on the
 // stack for an interval longer than one substep.
-__attribute__((noinline)) void propagateSubsteps(const FwEkf* e, fw_real* y, Linear* L, fw_real dt, fw_real V0, fw_real s,
+__attribute__((noinline)) void propagateSubsteps(FwEkf* e, fw_real* y, Linear* L, fw_real dt, fw_real V0, fw_real s,
                                                  fw_real q, FwSegment* segOut) {
     uint8_t n = 1;
     while (n < kMaxSubsteps && (fw_real)n < q) ++n;  // ceil(dt / 0.01 - 0.05)
@@ -88,19 +151,22 @@ __attribute__((noinline)) void propagateSubsteps(const FwEkf* e, fw_real* y, Lin
             fwCommit(&w, y[0], y[1], va, adjustAt(aug, y[0]));
             if (w.seg.status != zone) linearize(L, w, aug, 0);
         }
-        taylorStep(y, *L, h, va, s);
+        const Span p = {h, va, s};
+        zoneStep(y, L, &w, aug, p);
     }
     *segOut = w.seg;
 }
 
-void propagate(const FwEkf* e, fw_real* y, Linear* L, fw_real dt, fw_real V0, fw_real V1, FwSegment* segOut) {
+void propagate(FwEkf* e, fw_real* y, Linear* L, fw_real dt, fw_real V0, fw_real V1, FwSegment* segOut) {
     const fw_real s = (V1 - V0) / dt;  // dV/dt, the voltage linear between the samples
     const fw_real q = dt * (1.0f / FW_MAX_STEP_S) - 0.05f;
     if (q > 1.0f) {
         propagateSubsteps(e, y, L, dt, V0, s, q, segOut);
         return;
     }
-    taylorStep(y, *L, dt, V0, s);  // one substep: the usual 100 Hz interval
+    const Aug aug = {e->form == FW_EKF_AUG, e->x[2], e->x[3]};
+    const Span p = {dt, V0, s};
+    zoneStep(y, L, &e->wire, aug, p);  // one substep: the usual 100 Hz interval
     *segOut = e->wire.seg;
 }
 

@@ -72,6 +72,45 @@ TEST_P(FwAgreement, BothFormsAgreeWithTheHostsOnTheSameSamples) {
             }
 }
 
+// The reverse zone's end (Z reaching 1 inside a step) is where the forms parted before the
+// curvature correction and the split of decision 53: sigma 0.013-0.02 MPa apart after it, which
+// then decided on which step a later cooling entered the forward strip (the zone rule 2.7.2 is
+// discontinuous). Here |sigma_board - sigma_host| at the first passive posterior after each
+// reverse zone, on the same samples: before, 0.017-0.060 MPa and 0.003-0.017 C; now <= 0.0014 MPa, 0.0007 C.
+TEST(FwAgreement, TheReverseZonesEndLeavesTheSameState) {
+    const sma::MaterialParams p = sma::loadParams("thesis-table-3.1");
+    const sma::SmaModel model(p, sma::SystemKind::Spring);
+    for (const char* waveform : {"thesis-full", "thesis-partial"})
+        for (uint8_t form : {uint8_t(FW_EKF_EXPLICIT), uint8_t(FW_EKF_AUG)}) {
+            auto host = sma::est::makeEstimator(form == FW_EKF_AUG ? "ekf-aug" : "ekf-explicit", p, sma::SystemKind::Spring);
+            FwEkf board;
+            fwEkfReset(&board, form);
+            sma::SimulatedExperimentOptions opt;
+            opt.seed = 11;
+            long k = 0;
+            int ends = 0, hostZone = 0;
+            double worstS = 0, worstT = 0;
+            sma::runSimulatedExperiment(model, sma::loadWaveform(waveform), opt, [&](const sma::ExperimentRow& r) {
+                const auto t_ms = static_cast<std::uint32_t>(10 * k++);
+                fwEkfStep(&board, t_ms, static_cast<fw_real>(r.V_sma_V), static_cast<fw_real>(r.R_meas_ohm));
+                const auto& e = host->step(sma::est::Sample{1e-3 * t_ms, r.V_sma_V, r.R_meas_ohm,
+                                                            std::numeric_limits<double>::quiet_NaN()});
+                // e.zone: the interval's zone; the posterior's xi = 0 with the reverse zone behind it
+                if (hostZone == FW_REVERSE && e.zone == FW_REVERSE && e.xi == 0.0 && board.wire.xi == 0.0f) {
+                    ++ends;
+                    worstS = std::max(worstS, std::abs(board.x[1] - e.sigma_MPa));
+                    worstT = std::max(worstT, std::abs(board.x[0] - e.T_C));
+                }
+                hostZone = e.zone == FW_REVERSE && e.xi == 0.0 ? 0 : e.zone;
+            });
+            std::printf("%-15s %-13s %d reverse-zone ends: |d sigma| <= %.5f MPa, |d T| <= %.5f C\n", waveform,
+                        form == FW_EKF_AUG ? "ekf-aug" : "ekf-explicit", ends, worstS, worstT);
+            EXPECT_GE(ends, 1) << waveform;
+            EXPECT_LE(worstS, 3e-3) << waveform << " form " << int(form);
+            EXPECT_LE(worstT, 1.5e-3) << waveform << " form " << int(form);
+        }
+}
+
 INSTANTIATE_TEST_SUITE_P(ThesisWaveforms, FwAgreement,
                          ::testing::Values("thesis-full", "thesis-partial", "thesis-decaying"));
 
