@@ -76,32 +76,18 @@ __attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Spa
     rate[1] = d1S + h * (d2S + h2 * d3S);
 }
 
-// The rest of a (sub)step from where the zone's Z reaches 1 (the transformation complete), tau of
-// it in: the rates re-linearised there, into *L, with the fractions clamped. w: the wire of the
-// step's start, overwritten but for its segment.
-__attribute__((noinline)) void splitAtZoneEnd(fw_real* y, Linear* L, FwWire* w, const Aug& aug, const Span& p, fw_real tau) {
-    fw_real rate[2];
-    Span q = {tau * p.h, p.va, p.s};
-    taylorStep(y, *L, q, rate);
-    fwEndOfZone(w, y[0], y[1]);
-    linearize(L, *w, aug, 0);
-    q.va += p.s * q.h;
-    q.h = p.h - q.h;
-    taylorStep(y, *L, q, rate);
-}
-
 // The linearised rates' error at the step's end y, taken back into the step: the rates there
 // with the segment frozen (as the host's Dormand-Prince stages see them, 3.6.1.2) minus rate, the
 // linear model's, e. The linearisation's error grows as the square of the distance from x0, so
-// about e (t / h)^2 over the step, whose integral is h e / 3. In a zone the rates' curvature is
+// about e (t / h)^2 over the step, whose integral is h e / 3 (weight 1/3; zoneStep's kink: its own). In a zone the rates' curvature is
 // large (B.27's capacity and B.13's denominator move with psi, 3.60-3.66; near the zone's end
 // 1 / cap changes by tens of % a step): without this the mean drifted from the host's by up to
 // 0.02 MPa by the reverse zone's end (docs/decisions.md 53).
 __attribute__((noinline)) void curvatureCorrection(fw_real* y, const fw_real* rate, const FwSegment& seg, const Aug& aug,
-                                                   const Span& p) {
+                                                   const Span& p, fw_real weight) {
     const fw_real vb = p.va + p.s * p.h;
     const FwRates f = fwRatesAt(fwRatesAB(y[0], y[1], seg, adjustAt(aug, y[0])), vb * vb);
-    const fw_real h3 = p.h * (1.0f / 3.0f);
+    const fw_real h3 = p.h * weight;
     y[0] += h3 * (f.dT - rate[0]);
     y[1] += h3 * (f.dsigma - rate[1]);
 }
@@ -110,25 +96,25 @@ __attribute__((noinline)) void curvatureCorrection(fw_real* y, const fw_real* ra
 // curvature there is the loss's and R_w's, ~1e-6 of a step). The host's Dormand-Prince step
 // evaluates the model at its stages, where the closed forms (2.22, 2.27) are clamped once Z
 // passes 1: the rates' derivative has a kink there (psi ~ sin pi Z reaches 0, its slope does
-// not), and the linearised rates would carry the zone's psi on past it with the wrong sign. So
-// where Z at the step's end is past 1 the step is split at the crossing (Z linear along the
-// step: tau of it) and the rest taken on the clamped rates there; otherwise the curvature
-// correction (docs/decisions.md 53). w: the wire at y, which the split overwrites but for its
-// segment (the filter's own wire, or the substeps' copy: fwCommit sets all the rest again).
-__attribute__((noinline)) void zoneStep(fw_real* y, Linear* L, FwWire* w, const Aug& aug, const Span& p) {
-    const fw_real y0[2] = {y[0], y[1]};
+// not), and the linearised rates carry the zone's psi on past it with the wrong sign. Their error
+// then grows linearly from the crossing (tau of the step, Z linear along it) to e at the end, so
+// h e (1 - tau) / 2 is taken back: the end's rates are the clamped ones, an evaluation without a
+// transcendental function. Splitting the step there (a second linearisation at the crossing)
+// agreed 2x closer but cost ekf-aug 10.2 ms at the reverse zone's end: samples skipped
+// (docs/decisions.md 53).
+__attribute__((noinline)) void zoneStep(fw_real* y, const Linear& L, const FwWire& w, const Aug& aug, const Span& p) {
     fw_real rate[2];
-    taylorStep(y, *L, p, rate);
-    if (w->seg.status == FW_PASSIVE) return;
-    // Z0 = 1: nothing left to transform (fwCommit)
-    const fw_real Z0 = w->kin.Z, Z1 = Z0 < 1.0f ? fwZoneZ(w->seg, y[0], y[1]) : 1.0f;
-    if (!(Z1 > 1.0f)) {
-        curvatureCorrection(y, rate, w->seg, aug, p);
+    taylorStep(y, L, p, rate);
+    if (w.seg.status == FW_PASSIVE) return;
+    const fw_real Z0 = w.kin.Z, Z1 = fwZoneZ(w.seg, y[0], y[1]);  // Z0 = 1, Z1 = 0: nothing left
+    if (Z0 < 1.0f && Z1 > 1.0f) {
+        curvatureCorrection(y, rate, w.seg, aug, p, 0.5f * (Z1 - 1.0f) / (Z1 - Z0));
         return;
     }
-    y[0] = y0[0];
-    y[1] = y0[1];
-    splitAtZoneEnd(y, L, w, aug, p, (1.0f - Z0) / (Z1 - Z0));
+    // Where the curvature matters: the reverse zone's last 30 % (the capacity's latent part,
+    // ~sin pi Z, changes by pi cot(pi Z) dZ of itself a step). In every zone step it cost ~1.0 ms
+    // (a) and 1.6 ms (b) a forward step, 11.8 ms at worst: samples skipped (decision 53).
+    if (w.seg.status == FW_REVERSE && Z0 > 0.7f && Z0 < 1.0f) curvatureCorrection(y, rate, w.seg, aug, p, 1.0f / 3.0f);
 }
 
 // The mean over dt in substeps (ThesisFilterModel::propagate): later substeps re-classify a copy
@@ -137,7 +123,7 @@ __attribute__((noinline)) void zoneStep(fw_real* y, Linear* L, FwWire* w, const 
 // must not make the next one slower), a new zone is linearised where it starts, into *L. Leaves
 // in *segOut the segment the prior belongs to. Its own frame (the wire's copy) is only on the
 // stack for an interval longer than one substep.
-__attribute__((noinline)) void propagateSubsteps(FwEkf* e, fw_real* y, Linear* L, fw_real dt, fw_real V0, fw_real s,
+__attribute__((noinline)) void propagateSubsteps(const FwEkf* e, fw_real* y, Linear* L, fw_real dt, fw_real V0, fw_real s,
                                                  fw_real q, FwSegment* segOut) {
     uint8_t n = 1;
     while (n < kMaxSubsteps && (fw_real)n < q) ++n;  // ceil(dt / 0.01 - 0.05)
@@ -152,12 +138,12 @@ __attribute__((noinline)) void propagateSubsteps(FwEkf* e, fw_real* y, Linear* L
             if (w.seg.status != zone) linearize(L, w, aug, 0);
         }
         const Span p = {h, va, s};
-        zoneStep(y, L, &w, aug, p);
+        zoneStep(y, *L, w, aug, p);
     }
     *segOut = w.seg;
 }
 
-void propagate(FwEkf* e, fw_real* y, Linear* L, fw_real dt, fw_real V0, fw_real V1, FwSegment* segOut) {
+void propagate(const FwEkf* e, fw_real* y, Linear* L, fw_real dt, fw_real V0, fw_real V1, FwSegment* segOut) {
     const fw_real s = (V1 - V0) / dt;  // dV/dt, the voltage linear between the samples
     const fw_real q = dt * (1.0f / FW_MAX_STEP_S) - 0.05f;
     if (q > 1.0f) {
@@ -166,7 +152,7 @@ void propagate(FwEkf* e, fw_real* y, Linear* L, fw_real dt, fw_real V0, fw_real 
     }
     const Aug aug = {e->form == FW_EKF_AUG, e->x[2], e->x[3]};
     const Span p = {dt, V0, s};
-    zoneStep(y, L, &e->wire, aug, p);  // one substep: the usual 100 Hz interval
+    zoneStep(y, *L, e->wire, aug, p);  // one substep: the usual 100 Hz interval
     *segOut = e->wire.seg;
 }
 

@@ -454,32 +454,16 @@ fw_real fwMeasurement(fw_real T, fw_real sigma, const FwSegment& seg, fw_real* d
     return rL * len + FW_R_SERIES;
 }
 
-namespace {
-void keepFractions(FwWire* w, const FwFractions& f) {
-    w->xi = f.xi;
-    w->xiS = f.xiS;
-    w->psi1 = f.psi1;
-    w->psi2 = f.psi2;
-    w->psi3 = f.psi3;
-    w->psi4 = f.psi4;
-}
-
-// The wire at (T, sigma) in its segment: kin, the fractions and their derivatives, the electrics.
-__attribute__((noinline)) void settle(FwWire* w, fw_real T, fw_real sigma, FwFractions* f) {
+void fwCommit(FwWire* w, fw_real T, fw_real sigma, fw_real V, const FwAdjust& a) {
     w->T = T;
     w->sigma = sigma;
     Kin k = {0.0f, 1.0f, 0.0f, 0.0f};
     if (w->seg.status != FW_PASSIVE) kinAt(w->seg, T, sigma, &k);
-    fractionsOf(w->seg, k, f);
-    w->kin = k;
-    keepFractions(w, *f);
-    fwElectrics(T, sigma, w->xi, &w->el);
-}
-} // namespace
-
-void fwCommit(FwWire* w, fw_real T, fw_real sigma, fw_real V, const FwAdjust& a) {
     FwFractions f;
-    settle(w, T, sigma, &f);
+    fractionsOf(w->seg, k, &f);
+    w->xi = f.xi;
+    w->xiS = f.xiS;
+    fwElectrics(T, sigma, w->xi, &w->el);
     const uint8_t next = classify(T, sigma, V * V * w->el.jPerV2 - a.hScale * w->el.lossPerH);  // 2.39
     // 2.7.2 (c), 6.2.1 case 3: a new segment starts here on a change and at every passive step.
     if (next != w->seg.status || next == FW_PASSIVE) {
@@ -487,7 +471,6 @@ void fwCommit(FwWire* w, fw_real T, fw_real sigma, fw_real V, const FwAdjust& a)
         startSegment(&w->seg, next, T, sigma, w->xi, w->xiS);
         // The new segment starts at this point: Z = 0 (A.2, A.14: the base point is here), or 1
         // when nothing is left to transform; xi' is the same function of sigma in every segment.
-        Kin& k = w->kin;
         k.Z = next == FW_PASSIVE || w->seg.invWidth != 0.0f ? 0.0f : 1.0f;
         k.c = k.Z == 0.0f ? 1.0f : -1.0f;
         k.s = 0.0f;
@@ -497,21 +480,16 @@ void fwCommit(FwWire* w, fw_real T, fw_real sigma, fw_real V, const FwAdjust& a)
         // nothing left to transform (xi = 1 forward, 0 reverse), which the linearisation must see.
         fractionsOf(w->seg, k, &f);
         if (f.xi != w->xi) fwElectrics(T, sigma, f.xi, &w->el);  // R_w moves with xi
-        keepFractions(w, f);
+        w->xi = f.xi;
+        w->xiS = f.xiS;
     }
+    w->kin = k;
+    w->psi1 = f.psi1;
+    w->psi2 = f.psi2;
+    w->psi3 = f.psi3;
+    w->psi4 = f.psi4;
 }
 
 fw_real fwZoneZ(const FwSegment& seg, fw_real T, fw_real sigma) { return zoneZ(seg, T, sigma); }
-
-void fwEndOfZone(FwWire* w, fw_real T, fw_real sigma) {
-    // Z = 1 exactly: the closed forms clamped (2.22-2.23 at g = 1, 2.27-2.28 at g = 0), as for a
-    // segment with nothing left (kinAt), not the ~1 - 1e-7 a rounded crossing point would give,
-    // whose second derivatives are the zone's. The segment itself is kept.
-    const fw_real invWidth = w->seg.invWidth;
-    w->seg.invWidth = 0.0f;
-    FwFractions f;
-    settle(w, T, sigma, &f);
-    w->seg.invWidth = invWidth;
-}
 
 fw_real fwDisplacement(fw_real sigma) { return (sigma - FW_SIGMA0) * FW_DDELTA; }

@@ -118,12 +118,8 @@ fw_real fwMeasurement(fw_real T, fw_real sigma, const FwSegment& seg, fw_real* d
 // The posterior bookkeeping of 5.4.1 / 6.2.1: fractions at (T, sigma), then zone and memory
 // for the next interval at voltage V (SmaModel::commitFractions + beginStep).
 void fwCommit(FwWire* w, fw_real T, fw_real sigma, fw_real V, const FwAdjust& a);
-// Z of an active segment's zone at (T, sigma), unclamped (A.2, A.14); the segment must have
-// something left to transform (invWidth != 0).
+// Z of an active segment's zone at (T, sigma), unclamped (A.2, A.14); 0 for a segment with
+// nothing left to transform (invWidth = 0).
 fw_real fwZoneZ(const FwSegment& seg, fw_real T, fw_real sigma);
-// The wire at the point inside a step where its zone's Z reaches 1 (the transformation complete):
-// the segment kept (the host's step keeps it over the interval), the fractions and their
-// derivatives clamped there, the electrics at that point; for fwLinearize (fw_ekf.cpp's split).
-void fwEndOfZone(FwWire* w, fw_real T, fw_real sigma);
 // Displacement from the start (4.1: the laser is zeroed there).
 fw_real fwDisplacement(fw_real sigma);

@@ -73,10 +73,10 @@ TEST_P(FwAgreement, BothFormsAgreeWithTheHostsOnTheSameSamples) {
 }
 
 // The reverse zone's end (Z reaching 1 inside a step) is where the forms parted before the
-// curvature correction and the split of decision 53: sigma 0.013-0.02 MPa apart after it, which
+// curvature correction and the kink correction of decision 53: sigma 0.013-0.02 MPa apart after it, which
 // then decided on which step a later cooling entered the forward strip (the zone rule 2.7.2 is
 // discontinuous). Here |sigma_board - sigma_host| at the first passive posterior after each
-// reverse zone, on the same samples: before, 0.017-0.060 MPa and 0.003-0.017 C; now <= 0.0014 MPa, 0.0007 C.
+// reverse zone, on the same samples: before, 0.017-0.060 MPa and 0.003-0.017 C; now <= 0.0063 MPa, 0.0027 C.
 TEST(FwAgreement, TheReverseZonesEndLeavesTheSameState) {
     const sma::MaterialParams p = sma::loadParams("thesis-table-3.1");
     const sma::SmaModel model(p, sma::SystemKind::Spring);
@@ -106,8 +106,8 @@ TEST(FwAgreement, TheReverseZonesEndLeavesTheSameState) {
             std::printf("%-15s %-13s %d reverse-zone ends: |d sigma| <= %.5f MPa, |d T| <= %.5f C\n", waveform,
                         form == FW_EKF_AUG ? "ekf-aug" : "ekf-explicit", ends, worstS, worstT);
             EXPECT_GE(ends, 1) << waveform;
-            EXPECT_LE(worstS, 3e-3) << waveform << " form " << int(form);
-            EXPECT_LE(worstT, 1.5e-3) << waveform << " form " << int(form);
+            EXPECT_LE(worstS, 8e-3) << waveform << " form " << int(form);
+            EXPECT_LE(worstT, 4e-3) << waveform << " form " << int(form);
         }
 }
 
