@@ -112,9 +112,11 @@ __attribute__((noinline)) void zoneStep(fw_real* y, const Linear& L, const FwWir
         return;
     }
     // Where the curvature matters: the reverse zone's last 30 % (the capacity's latent part,
-    // ~sin pi Z, changes by pi cot(pi Z) dZ of itself a step). In every zone step it cost ~1.0 ms
-    // (a) and 1.6 ms (b) a forward step, 11.8 ms at worst: samples skipped (decision 53).
-    if (w.seg.status == FW_REVERSE && Z0 > 0.7f && Z0 < 1.0f) curvatureCorrection(y, rate, w.seg, aug, p, 1.0f / 3.0f);
+    // ~sin pi Z, changes by pi cot(pi Z) dZ of itself a step), for ekf-explicit: the evaluation
+    // costs ~1.0 ms, which ekf-aug's reverse steps (6.5 ms) cannot take without skipping samples;
+    // in every zone step it cost (b) 1.6 ms a forward step, 11.8 ms at worst (decision 53).
+    if (!aug.on && w.seg.status == FW_REVERSE && Z0 > 0.7f && Z0 < 1.0f)
+        curvatureCorrection(y, rate, w.seg, aug, p, 1.0f / 3.0f);
 }
 
 // The mean over dt in substeps (ThesisFilterModel::propagate): later substeps re-classify a copy
