@@ -99,9 +99,10 @@ set(sketch_objs)
 foreach(src ${sketch_cpp} ${sketch_dir}/sma_daq.ino)
   get_filename_component(n ${src} NAME)
   # The EKF's functions save many registers: shared prologues/epilogues keep it inside 30 KB of flash
-  # (~1.1 KB less, ~15 cycles a call; docs/decisions.md 46).
+  # (~1.1 KB less, ~15 cycles a call; docs/decisions.md 46), and the other sketch files' since
+  # decision 53 (~560 bytes), but for the sampler's (its ISRs' calls; it gains nothing).
   set(extra_flags)
-  if(n MATCHES "^fw_|^sma_daq")
+  if(n MATCHES "^fw_(ekf|onboard|standalone|link|output)|^sma_daq")
     set(extra_flags -mcall-prologues)
   endif()
   add_custom_command(OUTPUT ${out}/sketch/${n}.o
