@@ -56,7 +56,7 @@ struct Span {
 // at 100 Hz: below 1e-5 of a step's 0.1-0.5 C, under float's resolution of T. Keeping A at va
 // instead of following V(t)^2 through the step changes w by h^2 |Ab| d(V^2) |w|, below 1e-7 C.
 // rate: the polynomial's derivative at h, the linear model's rates at the step's end (for
-// curvatureCorrection; the A h^3/6 d3 it leaves out is ~1e-4 of the correction).
+// curvatureCorrection; the term it leaves out is (h |A|)^3 / 6 < 2e-4 of the rate).
 __attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Span& p, fw_real* rate) {
     const fw_real h = p.h, va = p.va, s = p.s, va2 = va * va;
     const fw_real A00 = L.Aa[0][0] + L.Ab[0][0] * va2, A01 = L.Aa[0][1] + L.Ab[0][1] * va2;
@@ -78,11 +78,11 @@ __attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Spa
 
 // The linearised rates' error at the step's end y, taken back into the step: the rates there
 // with the segment frozen (as the host's Dormand-Prince stages see them, 3.6.1.2) minus rate, the
-// linear model's, e. The linearisation's error grows as the square of the distance from x0, so
-// about e (t / h)^2 over the step, whose integral is h e / 3 (weight 1/3; zoneStep's kink: its own). In a zone the rates' curvature is
-// large (B.27's capacity and B.13's denominator move with psi, 3.60-3.66; near the zone's end
-// 1 / cap changes by tens of % a step): without this the mean drifted from the host's by up to
-// 0.02 MPa by the reverse zone's end (docs/decisions.md 53).
+// linear model's, e, times h weight. Where the error grows as the square of the distance from x0
+// (the rates' curvature) it is about e (t / h)^2 over the step: weight 1/3. At the reverse zone's
+// end the curvature is large: B.27's capacity has a latent part ~ sin pi Z (3.64-3.66), which
+// changes by pi cot(pi Z) dZ of itself a step, ~60 % at Z = 0.97 with dZ = 0.018; without this the
+// mean drifted from the host's by ~0.02 MPa there (docs/decisions.md 53).
 __attribute__((noinline)) void curvatureCorrection(fw_real* y, const fw_real* rate, const FwSegment& seg, const Aug& aug,
                                                    const Span& p, fw_real weight) {
     const fw_real vb = p.va + p.s * p.h;
@@ -92,8 +92,8 @@ __attribute__((noinline)) void curvatureCorrection(fw_real* y, const fw_real* ra
     y[1] += h3 * (f.dsigma - rate[1]);
 }
 
-// One (sub)step of the mean from the wire's point y, w (passive: taylorStep alone, the rates'
-// curvature there is the loss's and R_w's, ~1e-6 of a step). The host's Dormand-Prince step
+// One (sub)step of the mean from the wire's point y, w (passive: taylorStep alone; there the two
+// forms' sigma moved apart by < 1e-5 MPa over 30 steps in decision 53's trace). The host's Dormand-Prince step
 // evaluates the model at its stages, where the closed forms (2.22, 2.27) are clamped once Z
 // passes 1: the rates' derivative has a kink there (psi ~ sin pi Z reaches 0, its slope does
 // not), and the linearised rates carry the zone's psi on past it with the wrong sign. Their error
