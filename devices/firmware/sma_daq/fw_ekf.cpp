@@ -44,6 +44,10 @@ inline void linearize(Linear* L, const FwWire& w, const Aug& aug, FwHostColumn* 
     fwLinearize(w, a, dH, L, hc);
 }
 
+struct Span {
+    fw_real h, va, s;  // the step, the voltage at its start, dV/dt
+};
+
 // One step of (T, sigma) over h on the linearised rates with the voltage va + s t:
 // w' = c(t) + A w, w = x - x0, c(t) = a0 + b0 V(t)^2 (a quadratic in t), A = Aa + Ab va^2. Its Taylor
 // polynomial to h^3: w(h) = w(0) + h d1 + h^2/2 d2 + h^3/6 d3, d1 = c0 + A w(0), d2 = c1 + A d1,
@@ -51,8 +55,10 @@ inline void linearize(Linear* L, const FwWire& w, const Aug& aug, FwHostColumn* 
 // same polynomial to h^5; the terms left out are (h |A|)^4 / 24 of the step's change, |h A| < 0.1
 // at 100 Hz: below 1e-5 of a step's 0.1-0.5 C, under float's resolution of T. Keeping A at va
 // instead of following V(t)^2 through the step changes w by h^2 |Ab| d(V^2) |w|, below 1e-7 C.
-__attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, fw_real h, fw_real va, fw_real s) {
-    const fw_real va2 = va * va;
+// rate: the polynomial's derivative at h, the linear model's rates at the step's end (for
+// curvatureCorrection; the term it leaves out is (h |A|)^3 / 6 < 2e-4 of the rate).
+__attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Span& p, fw_real* rate) {
+    const fw_real h = p.h, va = p.va, s = p.s, va2 = va * va;
     const fw_real A00 = L.Aa[0][0] + L.Ab[0][0] * va2, A01 = L.Aa[0][1] + L.Ab[0][1] * va2;
     const fw_real A10 = L.Aa[1][0] + L.Ab[1][0] * va2, A11 = L.Aa[1][1] + L.Ab[1][1] * va2;
     const fw_real c1f = 2.0f * va * s, c2f = 2.0f * s * s;  // d(V^2)/dt and d2(V^2)/dt2
@@ -66,6 +72,51 @@ __attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, fw_real h
     const fw_real h2 = 0.5f * h, h3 = h * (1.0f / 3.0f);  // Horner: h (d1 + h/2 (d2 + h/3 d3))
     y[0] += h * (d1T + h2 * (d2T + h3 * d3T));
     y[1] += h * (d1S + h2 * (d2S + h3 * d3S));
+    rate[0] = d1T + h * (d2T + h2 * d3T);
+    rate[1] = d1S + h * (d2S + h2 * d3S);
+}
+
+// The linearised rates' error at the step's end y, taken back into the step: the rates there
+// with the segment frozen (as the host's Dormand-Prince stages see them, 3.6.1.2) minus rate, the
+// linear model's, e, times h weight. Where the error grows as the square of the distance from x0
+// (the rates' curvature) it is about e (t / h)^2 over the step: weight 1/3. At the reverse zone's
+// end the curvature is large: B.27's capacity has a latent part ~ sin pi Z (3.64-3.66), which
+// changes by pi cot(pi Z) dZ of itself a step, ~60 % at Z = 0.97 with dZ = 0.018; without this the
+// mean drifted from the host's by ~0.02 MPa there (docs/decisions.md 53).
+__attribute__((noinline)) void curvatureCorrection(fw_real* y, const fw_real* rate, const FwSegment& seg, const Aug& aug,
+                                                   const Span& p, fw_real weight) {
+    const fw_real vb = p.va + p.s * p.h;
+    const FwRates f = fwRatesAt(fwRatesAB(y[0], y[1], seg, adjustAt(aug, y[0])), vb * vb);
+    const fw_real h3 = p.h * weight;
+    y[0] += h3 * (f.dT - rate[0]);
+    y[1] += h3 * (f.dsigma - rate[1]);
+}
+
+// One (sub)step of the mean from the wire's point y, w (passive: taylorStep alone; there the two
+// forms' sigma moved apart by < 1e-5 MPa over 30 steps in decision 53's trace). The host's Dormand-Prince step
+// evaluates the model at its stages, where the closed forms (2.22, 2.27) are clamped once Z
+// passes 1: the rates' derivative has a kink there (psi ~ sin pi Z reaches 0, its slope does
+// not), and the linearised rates carry the zone's psi on past it with the wrong sign. Their error
+// then grows linearly from the crossing (tau of the step, Z linear along it) to e at the end, so
+// h e (1 - tau) / 2 is taken back: the end's rates are the clamped ones, an evaluation without a
+// transcendental function. Splitting the step there (a second linearisation at the crossing)
+// agreed 2x closer but cost ekf-aug 10.2 ms at the reverse zone's end: samples skipped
+// (docs/decisions.md 53).
+__attribute__((noinline)) void zoneStep(fw_real* y, const Linear& L, const FwWire& w, const Aug& aug, const Span& p) {
+    fw_real rate[2];
+    taylorStep(y, L, p, rate);
+    if (w.seg.status == FW_PASSIVE) return;
+    const fw_real Z0 = w.kin.Z, Z1 = fwZoneZ(w.seg, y[0], y[1]);  // Z0 = 1, Z1 = 0: nothing left
+    if (Z0 < 1.0f && Z1 > 1.0f) {
+        curvatureCorrection(y, rate, w.seg, aug, p, 0.5f * (Z1 - 1.0f) / (Z1 - Z0));
+        return;
+    }
+    // Where the curvature matters: the reverse zone's last 30 % (the capacity's latent part,
+    // ~sin pi Z, changes by pi cot(pi Z) dZ of itself a step), for ekf-explicit: the evaluation
+    // costs ~1.0 ms, which ekf-aug's reverse steps (6.5 ms) cannot take without skipping samples;
+    // in every zone step it cost (b) 1.6 ms a forward step, 11.8 ms at worst (decision 53).
+    if (!aug.on && w.seg.status == FW_REVERSE && Z0 > 0.7f && Z0 < 1.0f)
+        curvatureCorrection(y, rate, w.seg, aug, p, 1.0f / 3.0f);
 }
 
 // The mean over dt in substeps (ThesisFilterModel::propagate): later substeps re-classify a copy
@@ -88,7 +139,8 @@ __attribute__((noinline)) void propagateSubsteps(const FwEkf* e, fw_real* y, Lin
             fwCommit(&w, y[0], y[1], va, adjustAt(aug, y[0]));
             if (w.seg.status != zone) linearize(L, w, aug, 0);
         }
-        taylorStep(y, *L, h, va, s);
+        const Span p = {h, va, s};
+        zoneStep(y, *L, w, aug, p);
     }
     *segOut = w.seg;
 }
@@ -100,7 +152,9 @@ void propagate(const FwEkf* e, fw_real* y, Linear* L, fw_real dt, fw_real V0, fw
         propagateSubsteps(e, y, L, dt, V0, s, q, segOut);
         return;
     }
-    taylorStep(y, *L, dt, V0, s);  // one substep: the usual 100 Hz interval
+    const Aug aug = {e->form == FW_EKF_AUG, e->x[2], e->x[3]};
+    const Span p = {dt, V0, s};
+    zoneStep(y, *L, e->wire, aug, p);  // one substep: the usual 100 Hz interval
     *segOut = e->wire.seg;
 }
 

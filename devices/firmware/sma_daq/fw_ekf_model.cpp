@@ -490,4 +490,6 @@ void fwCommit(FwWire* w, fw_real T, fw_real sigma, fw_real V, const FwAdjust& a)
     w->psi4 = f.psi4;
 }
 
+fw_real fwZoneZ(const FwSegment& seg, fw_real T, fw_real sigma) { return zoneZ(seg, T, sigma); }
+
 fw_real fwDisplacement(fw_real sigma) { return (sigma - FW_SIGMA0) * FW_DDELTA; }
