@@ -7,12 +7,14 @@
 #include <QElapsedTimer>
 
 #include "devices/daq/serial_daq.h"
+#include "support/daq_sink.h"
 #include "support/qt_wait.h"
 #include "support/raw_pty_client.h"
 #include "support/simavr_board.h"
 
 using namespace sma::dev;
 using namespace sma::dev::proto;
+using Sink = sma::dev::test::DaqSink;
 using sma::dev::test::RawPtyClient;
 using sma::dev::test::SimavrBoard;
 using sma::dev::test::spin;
@@ -33,28 +35,6 @@ protected:
         return cfg;
     }
     std::uint32_t features() const { return GetParam() == SerialDaqConfig::Onboard::EkfAug ? 0x5u : 0x3u; }
-};
-
-struct Sink {
-    QObject context;
-    std::vector<RawSample> samples;
-    std::vector<DeviceFault> faults;
-    std::optional<DaqInfo> info;
-    std::vector<std::pair<double, bool>> outputs;
-    proto::LinkStats link;
-    explicit Sink(DaqDevice* d) {
-        QObject::connect(d, &DaqDevice::opened, &context, [this](const DaqInfo& i) { info = i; });
-        QObject::connect(d, &DaqDevice::fault, &context, [this](const DeviceFault& f) { faults.push_back(f); });
-        QObject::connect(d, &DaqDevice::outputApplied, &context,
-                         [this](double f, bool c) { outputs.emplace_back(f, c); });
-        QObject::connect(d, &DaqDevice::samplesReady, &context, [this](const RawBlockPtr& b) {
-            samples.insert(samples.end(), b->samples.begin(), b->samples.end());
-            link = b->link;
-        });
-    }
-    bool has(FaultKind k) const {
-        return std::any_of(faults.begin(), faults.end(), [&](const DeviceFault& f) { return f.kind == k; });
-    }
 };
 
 } // namespace

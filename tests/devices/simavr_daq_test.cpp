@@ -8,12 +8,14 @@
 
 #include "devices/daq/serial_daq.h"
 #include "devices/protocol/crc8.h"
+#include "support/daq_sink.h"
 #include "support/qt_wait.h"
 #include "support/raw_pty_client.h"
 #include "support/simavr_board.h"
 
 using namespace sma::dev;
 using namespace sma::dev::proto;
+using Sink = sma::dev::test::DaqSink;
 using sma::dev::test::RawPtyClient;
 using sma::dev::test::SimavrBoard;
 using sma::dev::test::spin;
@@ -26,28 +28,6 @@ protected:
     void SetUp() override {
         QString why;
         if (!SimavrBoard::available(&why)) GTEST_SKIP() << why.toStdString();
-    }
-};
-
-struct Sink {
-    QObject context;
-    std::vector<RawSample> samples;
-    std::vector<DeviceFault> faults;
-    std::optional<DaqInfo> info;
-    std::vector<std::pair<double, bool>> outputs;
-    proto::LinkStats link;
-    explicit Sink(DaqDevice* d) {
-        QObject::connect(d, &DaqDevice::opened, &context, [this](const DaqInfo& i) { info = i; });
-        QObject::connect(d, &DaqDevice::fault, &context, [this](const DeviceFault& f) { faults.push_back(f); });
-        QObject::connect(d, &DaqDevice::outputApplied, &context,
-                         [this](double f, bool c) { outputs.emplace_back(f, c); });
-        QObject::connect(d, &DaqDevice::samplesReady, &context, [this](const RawBlockPtr& b) {
-            samples.insert(samples.end(), b->samples.begin(), b->samples.end());
-            link = b->link;
-        });
-    }
-    bool has(FaultKind k) const {
-        return std::any_of(faults.begin(), faults.end(), [&](const DeviceFault& f) { return f.kind == k; });
     }
 };
 
