@@ -126,7 +126,8 @@ BENCHMARK(BM_SmootherOneHour)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->It
 // The particle filter against the exact Bayes estimate (smasense-cli bayes-oracle --waveform
 // thesis-full --seed S [--params the plant]): RMSE against the truth on thesis-full for the
 // particle count of the first argument, on the matched wire (second argument 0) or h x 0.9 (1),
-// noise seed the third (1-2 the cases entry 38 chose the count on, 3-4 held out); the fourth 1
+// noise seed the third (1-2 the cases entry 38 chose 2048 on, 3-6 held out; entry 57 chose
+// 4096 on 1-4, 5-6 held out); the fourth 1
 // gives the filter what the oracle knows (R_s and the stiffness: their prior spreads ~0), 0 leaves
 // them unknown as in "pf". "rmse_true_mm" is the figure,
 // "per_step" its CPU cost per sample.
@@ -152,7 +153,7 @@ void BM_ParticleFilterAccuracy(benchmark::State& st) {
     perStep(st, double(s.in.t.size()));
 }
 BENCHMARK(BM_ParticleFilterAccuracy)
-    ->ArgsProduct({{1024, 2048, 4096}, {0, 1}, {1, 2, 3, 4}, {0, 1}})
+    ->ArgsProduct({{1024, 2048, 4096, 8192}, {0, 1}, {1, 2, 3, 4, 5, 6}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 

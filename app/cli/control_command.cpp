@@ -117,9 +117,14 @@ int calibrateControl(const Args& args) {
     ctrl::saveGains(ap.get("out"), r.gains);
     std::printf("gains: Kp %.4g V/mm  Ki %.4g V/(mm s)  Kd %.4g V s/mm  (%d runs, cost %.5f)\n", r.gains.Kp_V_per_mm,
                 r.gains.Ki_V_per_mm_s, r.gains.Kd_V_s_per_mm, r.evaluations, r.cost);
+    // The targets cost's figures are means over its wires, per profile.
     printFigures(o.targetsCost ? "tuning seed, steps" : "tuning seeds (mean)", r.tuned);
-    for (std::size_t i = 0; i < r.report.size(); ++i)
-        printFigures(("report seed " + std::to_string(o.reportSeeds[i])).c_str(), r.report[i]);
+    if (o.targetsCost) printFigures("tuning seed, sine", r.tunedSine);
+    for (std::size_t i = 0; i < r.report.size(); ++i) {
+        const std::string seed = "report seed " + std::to_string(o.reportSeeds[i]);
+        printFigures((seed + (o.targetsCost ? ", steps" : "")).c_str(), r.report[i]);
+        if (i < r.reportSine.size()) printFigures((seed + ", sine").c_str(), r.reportSine[i]);
+    }
     std::printf("written: %s\n", ap.get("out").c_str());
     return kOk;
 }

@@ -65,10 +65,20 @@ QWidget* ControlPanel::buildForm() {
     ki_ = gainBox(w, 100, tr(" V/(mm s)"));
     kd_ = gainBox(w, 100, tr(" V s/mm"));
     rate_ = gainBox(w, 1000, tr(" mm/s"));
+    feedForward_ = gainBox(w, 1, QString());
+    feedForward_->setSingleStep(0.05);
+    feedForward_->setToolTip(tr("0..1: weight of the steady-state inverse u_ff(δ_ref) (0: feedback alone)"));
+    feedForward_->setObjectName(QStringLiteral("feedForward"));
+    blend_ = gainBox(w, 50, tr(" mm"));
+    blend_->setObjectName(QStringLiteral("branchBlend_mm"));
+    blend_->setToolTip(tr("travel of the set-point over which the feed-forward moves to the other hysteresis branch "
+                          "after a reversal (0: at once; the beam's gains file uses 0.5 mm; docs/control.md)"));
     form->addRow(tr("Kp"), kp_);
     form->addRow(tr("Ki"), ki_);
     form->addRow(tr("Kd"), kd_);
     form->addRow(tr("Set-point rate limit"), rate_);
+    form->addRow(tr("Feed-forward weight"), feedForward_);
+    form->addRow(tr("Branch blend"), blend_);
     gainsFile_ = new QLabel(w);
     auto* load = new QPushButton(tr("Load gains…"), w);
     connect(load, &QPushButton::clicked, this, &ControlPanel::loadGainsFile);
@@ -92,6 +102,8 @@ ctrl::ControlGains ControlPanel::gains() const {
     g.Ki_V_per_mm_s = ki_->value();
     g.Kd_V_s_per_mm = kd_->value();
     g.referenceRate_mm_per_s = rate_->value();
+    g.feedForward = feedForward_->value();
+    g.branchBlend_mm = blend_->value();
     return g;
 }
 
@@ -116,28 +128,32 @@ void ControlPanel::setChoice(const app::ControlChoice& c) {
     enabled_->setChecked(c.enabled);
     if (!c.setpointSpec.empty()) setpoint_->setCurrentText(QString::fromStdString(c.setpointSpec));
     feedback_->setCurrentText(QString::fromStdString(c.feedback));
-    base_ = c.gains;
-    kp_->setValue(c.gains.Kp_V_per_mm);
-    ki_->setValue(c.gains.Ki_V_per_mm_s);
-    kd_->setValue(c.gains.Kd_V_s_per_mm);
-    rate_->setValue(c.gains.referenceRate_mm_per_s);
+    showGains(c.gains);
     gainsPath_ = QString::fromStdString(c.gainsFile);
     gainsFile_->setText(gainsPath_.isEmpty() ? tr("(built-in gains)") : QFileInfo(gainsPath_).fileName());
+}
+
+void ControlPanel::showGains(const ctrl::ControlGains& g) {
+    base_ = g;  // the fields the form does not show (derivative filter, health limits) come from here
+    kp_->setValue(g.Kp_V_per_mm);
+    ki_->setValue(g.Ki_V_per_mm_s);
+    kd_->setValue(g.Kd_V_s_per_mm);
+    rate_->setValue(g.referenceRate_mm_per_s);
+    feedForward_->setValue(g.feedForward);
+    blend_->setValue(g.branchBlend_mm);
 }
 
 void ControlPanel::loadGainsFile() {
     const QString p = QFileDialog::getOpenFileName(this, tr("Gains file"), QString(), tr("Gains (*.json)"));
     if (p.isEmpty()) return;
+    ctrl::ControlGains g;
     try {
-        base_ = ctrl::loadGains(p.toStdString());
+        g = ctrl::loadGains(p.toStdString());
     } catch (const std::exception& e) {
         gainsFile_->setText(tr("error: %1").arg(QString::fromStdString(e.what())));
         return;
     }
-    kp_->setValue(base_.Kp_V_per_mm);
-    ki_->setValue(base_.Ki_V_per_mm_s);
-    kd_->setValue(base_.Kd_V_s_per_mm);
-    rate_->setValue(base_.referenceRate_mm_per_s);
+    showGains(g);
     gainsPath_ = p;
     gainsFile_->setText(QFileInfo(p).fileName());
 }

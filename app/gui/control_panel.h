@@ -47,6 +47,7 @@ signals:
 private:
     QWidget* buildForm();
     void loadGainsFile();
+    void showGains(const ctrl::ControlGains& g);  // into the form (and base_)
     void chooseSetpointFile();
     ctrl::ControlGains gains() const;
 
@@ -54,6 +55,7 @@ private:
     QComboBox* setpoint_ = nullptr;
     QComboBox* feedback_ = nullptr;
     QDoubleSpinBox *kp_ = nullptr, *ki_ = nullptr, *kd_ = nullptr, *rate_ = nullptr;
+    QDoubleSpinBox *feedForward_ = nullptr, *blend_ = nullptr;
     QLabel* gainsFile_ = nullptr;
     QPushButton* start_ = nullptr;
     ctrl::ControlGains base_;  // the loaded file's other fields

@@ -64,19 +64,22 @@ GainTuningResult tuneGains(const MaterialParams& p, SystemKind system, const Gai
     const Waveform sine = loadSetpoint("setpoint-sine-0.05Hz").resolve(map.stroke_mm());
     const std::vector<TargetWire> matched{{"matched", {}}};
     const std::vector<TargetWire>& wires = o.targetsCost ? targetWires() : matched;
-    // One seed: the mean figures and the mean cost over the wires and profiles.
-    auto run = [&](const ControlGains& g, std::uint64_t seed, double* cost) {
+    // One seed: the mean figures of the steps (and, for the targets cost, of the sine in *sineFig)
+    // and the mean cost over the wires and profiles.
+    auto run = [&](const ControlGains& g, std::uint64_t seed, double* cost, TrackingFigures* sineFig = nullptr) {
         ClosedLoopSimOptions s = o.sim;
         s.seed = seed;
-        std::vector<TrackingFigures> fs;
+        std::vector<TrackingFigures> fs, fsSine;
         double c = 0;
         for (const TargetWire& w : wires) {
             fs.push_back(trackingFigures(simulateClosedLoop(p, system, w.adjust, steps, g, o.feedback, s), true));
             c += stepResponseCost(fs.back());
             if (!o.targetsCost) continue;
-            c += trackingCost(trackingFigures(simulateClosedLoop(p, system, w.adjust, sine, g, o.feedback, s), false));
+            fsSine.push_back(trackingFigures(simulateClosedLoop(p, system, w.adjust, sine, g, o.feedback, s), false));
+            c += trackingCost(fsSine.back());
         }
         if (cost) *cost = c / double(wires.size() * (o.targetsCost ? 2 : 1));
+        if (sineFig && !fsSine.empty()) *sineFig = mean(fsSine);
         return fs.size() == 1 ? fs.front() : mean(fs);
     };
     int evaluations = 0;
@@ -105,10 +108,19 @@ GainTuningResult tuneGains(const MaterialParams& p, SystemKind system, const Gai
     out.gains = withLogs(o.start, r.x);
     out.cost = r.f;
     out.evaluations = r.evaluations;
-    std::vector<TrackingFigures> tuned;
-    for (auto seed : o.tuneSeeds) tuned.push_back(run(out.gains, seed, nullptr));
+    std::vector<TrackingFigures> tuned, tunedSine;
+    for (auto seed : o.tuneSeeds) {
+        TrackingFigures f;
+        tuned.push_back(run(out.gains, seed, nullptr, &f));
+        tunedSine.push_back(f);
+    }
     out.tuned = mean(tuned);
-    for (auto seed : o.reportSeeds) out.report.push_back(run(out.gains, seed, nullptr));
+    if (o.targetsCost) out.tunedSine = mean(tunedSine);
+    for (auto seed : o.reportSeeds) {
+        TrackingFigures f;
+        out.report.push_back(run(out.gains, seed, nullptr, &f));
+        if (o.targetsCost) out.reportSine.push_back(f);
+    }
     return out;
 }
 

@@ -44,8 +44,11 @@ struct GainTuningResult {
     ControlGains gains;
     double cost = 0;
     int evaluations = 0;
-    TrackingFigures tuned;               // mean over the tuning seeds
-    std::vector<TrackingFigures> report; // one per reporting seed
+    TrackingFigures tuned;               // steps: mean over the tuning seeds (and the wires)
+    std::vector<TrackingFigures> report; // steps: one per reporting seed (mean over the wires)
+    // The targets cost only (empty / zero otherwise): the sine's figures, as tuned and report.
+    TrackingFigures tunedSine;
+    std::vector<TrackingFigures> reportSine;
 };
 
 double stepResponseCost(const TrackingFigures& f);

@@ -76,3 +76,14 @@ TEST(ControlTuningTab, TunesTheGainsDrawsEachRunAndWritesAGainsFile) {
     EXPECT_FALSE(tab->result().has_value());
     EXPECT_FALSE(panel->isBusy());
 }
+
+TEST(ControlTuningTab, TheTargetsCostTunesOnSeed21OverEveryTargetWireAndReportsOn22To25) {
+    ControlTuningTab tab;
+    EXPECT_FALSE(tab.options().targetsCost);  // the default: calibrate control's --cost steps
+    EXPECT_EQ(tab.options().tuneSeeds, (std::vector<std::uint64_t>{1, 2}));
+    tab.setCost("targets");
+    const sma::ctrl::GainTuningOptions o = tab.options();
+    EXPECT_TRUE(o.targetsCost);
+    EXPECT_EQ(o.tuneSeeds, (std::vector<std::uint64_t>{21}));
+    EXPECT_EQ(o.reportSeeds, (std::vector<std::uint64_t>{22, 23, 24, 25}));
+}

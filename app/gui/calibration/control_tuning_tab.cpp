@@ -11,6 +11,7 @@
 #include <QSpinBox>
 #include <QVBoxLayout>
 
+#include <algorithm>
 #include <cmath>
 
 #include "app/gui/calibration/calibration_chart.h"
@@ -30,6 +31,12 @@ ControlTuningTab::ControlTuningTab(QWidget* parent) : QWidget(parent), runner_(n
     feedback_ = new QComboBox(this);
     feedback_->addItems({QStringLiteral("selfsense"), QStringLiteral("laser")});
     feedback_->setToolTip(tr("the feedback the gains are for (the beam needs its own: docs/control.md)"));
+    cost_ = new QComboBox(this);
+    cost_->addItem(tr("steps: the matched wire"), QStringLiteral("steps"));
+    cost_->addItem(tr("targets: every target wire, steps and sine"), QStringLiteral("targets"));
+    cost_->setToolTip(tr("steps: setpoint-steps on the matched wire, seeds 1-2, reported on 11-13; targets: "
+                         "every control-targets wire (matched, h, Cv, +5 °C, Ks off the set), setpoint-steps and "
+                         "setpoint-sine-0.05Hz, seed 21, reported on 22-25 (as calibrate control --cost)"));
     evaluations_ = new QSpinBox(this);
     evaluations_->setRange(4, 2000);
     evaluations_->setValue(60);
@@ -46,14 +53,16 @@ ControlTuningTab::ControlTuningTab(QWidget* parent) : QWidget(parent), runner_(n
     msg_ = new StatusMessage(this);
 
     auto* controls = new QWidget(this);
-    auto* intro = new QLabel(tr("Nelder–Mead over Kp, Ki, Kd on the simulated rig: the setpoint-steps profile on "
-                                "the matched wire, tuned on seeds 1–2, reported on seeds 11–13."), this);
+    auto* intro = new QLabel(tr("Nelder–Mead over Kp, Ki, Kd on the simulated rig, by the chosen cost: the "
+                                "setpoint-steps profile on the matched wire (seeds 1–2, reported on 11–13), or every "
+                                "target wire on steps and sine (seed 21, reported on 22–25)."), this);
     intro->setWordWrap(true);
     QVBoxLayout* c = makeControlsColumn(controls, intro, new QWidget(this));
     auto* form = new QFormLayout;
     form->addRow(tr("Parameter set"), params_);
     form->addRow(tr("System"), system_);
     form->addRow(tr("Feedback"), feedback_);
+    form->addRow(tr("Cost"), cost_);
     form->addRow(tr("Runs at most"), evaluations_);
     c->addLayout(form);
     auto* buttons = new QHBoxLayout;
@@ -95,6 +104,12 @@ ControlTuningTab::~ControlTuningTab() = default;  // the runner cancels and join
 
 bool ControlTuningTab::isRunning() const { return runner_->isRunning(); }
 void ControlTuningTab::setEvaluations(int n) { evaluations_->setValue(n); }
+void ControlTuningTab::setCost(const QString& cost) { cost_->setCurrentIndex(std::max(0, cost_->findData(cost))); }
+
+ctrl::GainTuningOptions ControlTuningTab::options() const {
+    return cost_->currentData().toString() == QLatin1String("targets") ? ctrl::GainTuningOptions::targets()
+                                                                       : ctrl::GainTuningOptions{};
+}
 void ControlTuningTab::cancel() { runner_->cancel(); }
 
 bool ControlTuningTab::run() {
@@ -103,7 +118,7 @@ bool ControlTuningTab::run() {
         std::string label;
         const MaterialParams p = params_->load(nullptr, &label);
         const SystemKind system = system_->system(nullptr);
-        ctrl::GainTuningOptions o;
+        ctrl::GainTuningOptions o = options();
         o.feedback = feedback_->currentText() == QLatin1String("laser") ? ctrl::Feedback::Laser : ctrl::Feedback::Estimate;
         o.maxEvaluations = evaluations_->value();
         auto out = std::make_shared<ctrl::GainTuningResult>();
@@ -124,8 +139,10 @@ bool ControlTuningTab::run() {
                 control.report(pr);
             });
         });
-        msg_->showInfo(tr("tuning on %1, %2, feedback %3…")
-                           .arg(QString::fromStdString(label), QString::fromLatin1(toString(system)), feedback_->currentText()));
+        resultOptions_ = o;
+        msg_->showInfo(tr("tuning on %1, %2, feedback %3, cost %4…")
+                           .arg(QString::fromStdString(label), QString::fromLatin1(toString(system)), feedback_->currentText(),
+                                cost_->currentData().toString()));
         return true;
     } catch (const std::exception& e) {
         msg_->showError(QString::fromStdString(e.what()));
@@ -163,8 +180,15 @@ QString ControlTuningTab::resultText() const {
             .arg(f.overshoot_mm, 0, 'f', 4)
             .arg(f.settle_s, 0, 'f', 2);
     };
-    s += line(tr("tuning seeds"), r.tuned);
-    for (std::size_t i = 0; i < r.report.size(); ++i) s += line(tr("seed %1").arg(qulonglong(ctrl::GainTuningOptions{}.reportSeeds.at(i))), r.report[i]);
+    // The targets cost's figures are means over its wires, per profile.
+    const bool targets = resultOptions_.targetsCost;
+    s += line(targets ? tr("tuning seed, steps") : tr("tuning seeds"), r.tuned);
+    if (targets) s += line(tr("tuning seed, sine"), r.tunedSine);
+    for (std::size_t i = 0; i < r.report.size() && i < resultOptions_.reportSeeds.size(); ++i) {
+        const QString seed = tr("seed %1").arg(qulonglong(resultOptions_.reportSeeds[i]));
+        s += line(targets ? tr("%1, steps").arg(seed) : seed, r.report[i]);
+        if (i < r.reportSine.size()) s += line(tr("%1, sine").arg(seed), r.reportSine[i]);
+    }
     return s.trimmed();
 }
 

@@ -34,6 +34,9 @@ public:
     ~ControlTuningTab() override;
 
     void setEvaluations(int n);
+    void setCost(const QString& cost);  // "steps" or "targets" (calibrate control --cost)
+    // The search's seeds and cost as the form sets them (feedback and run count are set by run()).
+    ctrl::GainTuningOptions options() const;
     bool run();  // starts the search; false (with the message) if it cannot
     void cancel();
     bool isRunning() const;
@@ -57,6 +60,7 @@ private:
     ParamsPicker* params_;
     SystemChoice* system_;
     QComboBox* feedback_;
+    QComboBox* cost_;
     QSpinBox* evaluations_;
     QPushButton *run_, *cancel_, *save_;
     QProgressBar* progress_;
@@ -68,6 +72,7 @@ private:
     CalibrationRunner* runner_;
     std::shared_ptr<ctrl::GainTuningResult> pending_;
     std::optional<ctrl::GainTuningResult> result_;
+    ctrl::GainTuningOptions resultOptions_;  // what result_ was (is being) tuned with
 };
 
 } // namespace sma::gui
