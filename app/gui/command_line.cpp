@@ -105,7 +105,7 @@ std::optional<CommandLine> parseCommandLine(const QStringList& arguments) {
     const QCommandLineOption start(QStringLiteral("start"), QStringLiteral("Start the run at once."));
     const QCommandLineOption shot(QStringLiteral("screenshot"), QStringLiteral("Save the main window as PNG (with --screenshot-at: at that run time, else when the run ends)."), QStringLiteral("FILE.png"));
     const QCommandLineOption shotAt(QStringLiteral("screenshot-at"), QStringLiteral("Run time of the screenshot, seconds."), QStringLiteral("SECONDS"));
-    const QCommandLineOption shotView(QStringLiteral("screenshot-view"), QStringLiteral("Bring this view to the front first: plots, phase, hysteresis, waveform, parameters, analysis."), QStringLiteral("VIEW"));
+    const QCommandLineOption shotView(QStringLiteral("screenshot-view"), QStringLiteral("Bring this view to the front first: plots, phase, hysteresis, waveform, parameters, analysis, rig, filter, replay, control."), QStringLiteral("VIEW"));
     const QCommandLineOption shotCrop(QStringLiteral("screenshot-crop"), QStringLiteral("Save only the --screenshot-view's dock."));
     const QCommandLineOption quit(QStringLiteral("quit-at-end"), QStringLiteral("Quit when the run has ended and its recording is closed."));
     const QCommandLineOption dark(QStringLiteral("dark"), QStringLiteral("Dark theme."));

@@ -604,7 +604,9 @@ void MainWindow::showView(const QString& name) {
                                                                                                         : 3);
     } else if (name == QLatin1String("control")) {
         setupDock_->show();
-        setupTabs_->setCurrentWidget(control_);
+        // The tab's widget is the scroll area around the panel, not the panel itself.
+        for (int i = 0; i < setupTabs_->count(); ++i)
+            if (setupTabs_->widget(i)->isAncestorOf(control_)) setupTabs_->setCurrentIndex(i);
     } else if (name == QLatin1String("analysis")) {
         showBottomDock(analysisDock_, 3);
     } else if (name == QLatin1String("replay")) {

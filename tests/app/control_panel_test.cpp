@@ -5,6 +5,7 @@
 #include <QDoubleSpinBox>
 
 #include "app/gui/control_panel.h"
+#include "app/gui/main_window.h"
 
 using sma::gui::ControlPanel;
 
@@ -31,4 +32,15 @@ TEST(ControlPanel, TheFeedForwardWeightAndBranchBlendOfTheGainsAreOnTheFormAndRe
     EXPECT_DOUBLE_EQ(choice->gains.branchBlend_mm, 1.25);
     EXPECT_DOUBLE_EQ(choice->gains.feedForward, 0.4);
     EXPECT_DOUBLE_EQ(choice->gains.nisLimit, 3.0);
+}
+
+TEST(ControlPanel, TheControlViewBringsTheControlTabToTheFront) {
+    sma::gui::MainWindow w;
+    w.show();
+    w.showView("rig");
+    auto* panel = w.findChild<ControlPanel*>();
+    ASSERT_NE(panel, nullptr);
+    EXPECT_FALSE(panel->isVisible());
+    w.showView("control");  // as smasense --screenshot-view control does
+    EXPECT_TRUE(panel->isVisible());
 }
