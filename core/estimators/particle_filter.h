@@ -24,8 +24,10 @@ struct ParticleFilterOptions {
     // 21-22 (pooled RMSE against the truth): 256 particles 0.030 mm, 512 0.020 mm. Against the
     // Bayes oracle on thesis-full (smasense-bench BM_ParticleFilterAccuracy; matched and h x 0.9,
     // seeds 1-2, pooled RMSE): 1024 1.50x the oracle's, 2048 1.18x (1.06-1.31x per case), 4096
-    // 1.12x at twice the cost (docs/decisions.md, entry 38). The cost is linear in it.
-    int particles = 2048;
+    // 1.12x at twice the cost (docs/decisions.md, entry 38); held out, 2048 missed (seeds 3-4 1.32x,
+    // 5-6 1.19x) and 4096 did not (1.12x, 1.15x), 8192 no better (1.15x over seeds 1-6; entry 57).
+    // The cost is linear in it.
+    int particles = 4096;
     double substep_s = 5e-3;   // RK4 sub-step of the particles' heat balance (1 ms: the same figures, 3.6x the cost)
     // Liu-West a; 1 = no rejuvenation. A particle's state (T, stress, phase memory) is the history
     // of its own theta, so a jittered theta no longer belongs to it: with a = 0.98 (or 0.9, or T
