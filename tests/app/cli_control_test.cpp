@@ -10,20 +10,12 @@
 
 #include "control/control_gains.h"
 #include "control/gain_tuning.h"
+#include "cli_process.h"
 #include "io/recording_reader.h"
 
 namespace {
-struct Cli {
-    int code = -1;
-    QString out, err;
-};
-Cli cli(const QStringList& args, int timeout_ms = 240000) {
-    QProcess p;
-    p.start(QStringLiteral(SMA_CLI_PATH), args);
-    p.waitForFinished(timeout_ms);
-    return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1, QString::fromUtf8(p.readAllStandardOutput()),
-            QString::fromUtf8(p.readAllStandardError())};
-}
+using Cli = sma::test::CliResult;
+Cli cli(const QStringList& args, int timeout_ms = 240000) { return sma::test::runCli(args, timeout_ms); }
 } // namespace
 
 TEST(CliControl, RunsTheStepsOnTheSimulatedRigWithTheControlColumns) {

@@ -9,22 +9,14 @@
 #include <csignal>
 
 #include "app/session/offline_analysis.h"
+#include "cli_process.h"
 #include "io/recording_reader.h"
 #include "json/json_value.h"
 #include "session_test_support.h"
 
 namespace {
-struct Cli {
-    int code = -1;
-    QString out, err;
-};
-Cli runCli(const QStringList& args, int timeout_ms = 120000) {
-    QProcess p;
-    p.start(QStringLiteral(SMA_CLI_PATH), args);
-    p.waitForFinished(timeout_ms);
-    return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1, QString::fromUtf8(p.readAllStandardOutput()),
-            QString::fromUtf8(p.readAllStandardError())};
-}
+using Cli = sma::test::CliResult;
+using sma::test::runCli;
 } // namespace
 
 TEST(CliRun, RecordsASimulatedExperimentAndLeavesTheOutputAtZero) {
