@@ -26,7 +26,12 @@ ctrl::Feedback feedbackOption(const std::string& f, const std::string& cmd) {
     throw UsageError(cmd + ": --feedback must be selfsense, laser or none");
 }
 
-void printFigures(const char* label, const ctrl::TrackingFigures& f) {
+// A sine (steps = false) has no overshoot or settling: only its RMS and the largest command.
+void printFigures(const char* label, const ctrl::TrackingFigures& f, bool steps = true) {
+    if (!steps) {
+        std::printf("  %-22s rms %.4f mm  max u %.2f V\n", label, f.rms_mm, f.maxU_V);
+        return;
+    }
     std::printf("  %-22s rms %.4f mm  overshoot %.4f mm  settle %6.2f s  max u %.2f V\n", label, f.rms_mm,
                 f.overshoot_mm, f.settle_s, f.maxU_V);
 }
@@ -119,11 +124,11 @@ int calibrateControl(const Args& args) {
                 r.gains.Ki_V_per_mm_s, r.gains.Kd_V_s_per_mm, r.evaluations, r.cost);
     // The targets cost's figures are means over its wires, per profile.
     printFigures(o.targetsCost ? "tuning seed, steps" : "tuning seeds (mean)", r.tuned);
-    if (o.targetsCost) printFigures("tuning seed, sine", r.tunedSine);
+    if (o.targetsCost) printFigures("tuning seed, sine", r.tunedSine, false);
     for (std::size_t i = 0; i < r.report.size(); ++i) {
         const std::string seed = "report seed " + std::to_string(o.reportSeeds[i]);
         printFigures((seed + (o.targetsCost ? ", steps" : "")).c_str(), r.report[i]);
-        if (i < r.reportSine.size()) printFigures((seed + ", sine").c_str(), r.reportSine[i]);
+        if (i < r.reportSine.size()) printFigures((seed + ", sine").c_str(), r.reportSine[i], false);
     }
     std::printf("written: %s\n", ap.get("out").c_str());
     return kOk;

@@ -81,3 +81,11 @@ TEST(CliControl, CalibrateControlTakesTheTargetsCostTunedOnSeed21AndNamesABadCos
     EXPECT_TRUE(bad.err.contains("--cost must be steps or targets")) << bad.err.toStdString();
     EXPECT_FALSE(QFile::exists(dir.filePath("g.json")));
 }
+
+TEST(CliControl, CalibrateControlWithTheTargetsCostPrintsTheSinesFiguresNextToTheSteps) {
+    QTemporaryDir dir;
+    const Cli c = cli({"calibrate", "control", "--cost", "targets", "--evaluations", "4", "--out", dir.filePath("g.json")});
+    ASSERT_EQ(c.code, 0) << c.err.toStdString();
+    for (const char* line : {"tuning seed, steps", "tuning seed, sine", "report seed 22, steps", "report seed 25, sine"})
+        EXPECT_TRUE(c.out.contains(line)) << line << "\n" << c.out.toStdString();
+}

@@ -180,14 +180,17 @@ QString ControlTuningTab::resultText() const {
             .arg(f.overshoot_mm, 0, 'f', 4)
             .arg(f.settle_s, 0, 'f', 2);
     };
+    const auto sineLine = [](const QString& what, const ctrl::TrackingFigures& f) {
+        return tr("%1: rms %2 mm\n").arg(what).arg(f.rms_mm, 0, 'f', 4);  // no overshoot or settling
+    };
     // The targets cost's figures are means over its wires, per profile.
     const bool targets = resultOptions_.targetsCost;
     s += line(targets ? tr("tuning seed, steps") : tr("tuning seeds"), r.tuned);
-    if (targets) s += line(tr("tuning seed, sine"), r.tunedSine);
+    if (targets) s += sineLine(tr("tuning seed, sine"), r.tunedSine);
     for (std::size_t i = 0; i < r.report.size() && i < resultOptions_.reportSeeds.size(); ++i) {
         const QString seed = tr("seed %1").arg(qulonglong(resultOptions_.reportSeeds[i]));
         s += line(targets ? tr("%1, steps").arg(seed) : seed, r.report[i]);
-        if (i < r.reportSine.size()) s += line(tr("%1, sine").arg(seed), r.reportSine[i]);
+        if (i < r.reportSine.size()) s += sineLine(tr("%1, sine").arg(seed), r.reportSine[i]);
     }
     return s.trimmed();
 }
