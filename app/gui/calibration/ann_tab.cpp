@@ -4,20 +4,16 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QFormLayout>
-#include <QHBoxLayout>
 #include <QLabel>
 #include <QLineSeries>
-#include <QProgressBar>
 #include <QPushButton>
 #include <QSpinBox>
-#include <QSplitter>
 #include <QVBoxLayout>
 
-#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "app/gui/calibration/calibration_chart.h"
-#include "app/gui/calibration/calibration_runner.h"
 #include "app/gui/calibration/params_picker.h"
 #include "app/gui/calibration/status_message.h"
 #include "app/gui/calibration/system_choice.h"
@@ -29,7 +25,7 @@
 
 namespace sma::gui {
 
-AnnTab::AnnTab(QWidget* parent) : QWidget(parent), runner_(new CalibrationRunner(this)) {
+AnnTab::AnnTab(QWidget* parent) : CalibrationJobTab(tr("training cancelled: nothing was written"), parent) {
     auto* open = new QPushButton(tr("Open recordings…"), this);
     files_ = new QLabel(tr("no recording (needs t_s, V_sma_V, R_meas_ohm and delta_meas_mm)"), this);
     files_->setWordWrap(true);
@@ -45,16 +41,9 @@ AnnTab::AnnTab(QWidget* parent) : QWidget(parent), runner_(new CalibrationRunner
     seed_->setToolTip(tr("seed of the data division and the initial weights: the same seed gives the same net"));
     params_ = new ParamsPicker(true, this);
     system_ = new SystemChoice(this);
-    run_ = new QPushButton(tr("Train"), this);
-    cancel_ = new QPushButton(tr("Cancel"), this);
-    cancel_->setEnabled(false);
-    progress_ = new QProgressBar(this);
-    progress_->setRange(0, 1000);
-    stage_ = new QLabel(this);
-    stage_->setStyleSheet(QStringLiteral("color: gray"));
-    summary_ = makeResultLabel(this, 5);
+    makeRunControls(tr("Train"), true, 5);
     save_ = new QPushButton(tr("Save and use as filter…"), this);
-    save_->setEnabled(false);
+    setResultAction(save_);
     save_->setToolTip(tr("writes the net as JSON and offers it as the filter ann:<file> for runs and offline analysis"));
     auto* useSavedButton = new QPushButton(tr("Use a saved net…"), this);
     msg_ = new StatusMessage(this);
@@ -68,28 +57,16 @@ AnnTab::AnnTab(QWidget* parent) : QWidget(parent), runner_(new CalibrationRunner
     form->addRow(tr("System"), system_);
     form->addRow(tr("Seed"), seed_);
     c->addLayout(form);
-    auto* buttons = new QHBoxLayout;
-    buttons->addWidget(run_);
-    buttons->addWidget(cancel_);
-    c->addLayout(buttons);
-    c->addWidget(progress_);
-    c->addWidget(stage_);
+    addRunControls(c);
     c->addWidget(summary_);
     c->addWidget(save_);
     c->addWidget(useSavedButton);
     c->addWidget(msg_);
     c->addStretch(1);
-    controls->setMinimumWidth(360);
-    controls->setMaximumWidth(460);
 
     curve_ = new CalibrationChart(tr("Validation curve"), tr("epoch"), tr("RMSE (mm)"), false, true, this);
     overlay_ = new CalibrationChart(tr("Displacement (first recording)"), tr("t (s)"), tr("δ (mm)"), false, false, this);
-    auto* plots = new QSplitter(Qt::Vertical, this);
-    plots->addWidget(curve_);
-    plots->addWidget(overlay_);
-    auto* lay = new QHBoxLayout(this);
-    lay->addWidget(controls);
-    lay->addWidget(plots, 1);
+    placeBesideControls(this, controls, 360, 460, stackPlots(this, curve_, overlay_));
 
     connect(kind_, &QComboBox::currentIndexChanged, this,
             [this] { base_->setEnabled(est::AnnKind(kind_->currentData().toInt()) == est::AnnKind::Ekf); });
@@ -99,8 +76,6 @@ AnnTab::AnnTab(QWidget* parent) : QWidget(parent), runner_(new CalibrationRunner
                                                                 tr("Recordings (*.csv);;All files (*)"));
         if (!files.isEmpty()) openRecordings(files);
     });
-    connect(run_, &QPushButton::clicked, this, &AnnTab::run);
-    connect(cancel_, &QPushButton::clicked, this, &AnnTab::cancel);
     connect(save_, &QPushButton::clicked, this, [this] {
         const QString out = QFileDialog::getSaveFileName(this, tr("Save the network"), QStringLiteral("net.json"),
                                                          tr("Networks (*.json)"));
@@ -111,14 +86,7 @@ AnnTab::AnnTab(QWidget* parent) : QWidget(parent), runner_(new CalibrationRunner
                                                         tr("Networks (*.json);;All files (*)"));
         if (!in.isEmpty()) useSaved(in);
     });
-    connect(runner_, &CalibrationRunner::progress, this, &AnnTab::onProgress);
-    connect(runner_, &CalibrationRunner::finished, this, &AnnTab::onFinished);
-    runner_->bindControls(run_, cancel_, progress_);
 }
-
-AnnTab::~AnnTab() = default;  // the runner cancels and joins
-
-bool AnnTab::isRunning() const { return runner_->isRunning(); }
 
 void AnnTab::setKind(est::AnnKind k) { kind_->setCurrentIndex(kind_->findData(int(k))); }
 
@@ -128,32 +96,15 @@ void AnnTab::setBaseFilter(const QString& name) {
 }
 
 bool AnnTab::openRecordings(const QStringList& paths) {
-    if (isRunning()) {
-        msg_->showError(tr("a training is running: cancel it before opening other recordings"));
-        return false;
-    }
+    if (!readyForNewInput(tr("a training is running: cancel it before opening other recordings"))) return false;
     inputs_.reset();
     result_.reset();
-    save_->setEnabled(false);
-    summary_->clear();
-    stage_->clear();
     curve_->clear();
     overlay_->clear();
-    progress_->setValue(0);
     paths_ = paths;
-    files_->setText(paths.join(QStringLiteral("\n")));
-    auto inputs = std::make_shared<std::vector<cal::AnnTrainingInput>>();
-    try {
-        *inputs = readRecordingBatch<cal::AnnTrainingInput>(paths, files_, recMeta_, [](Recording& rec) { return cal::annTrainingInput(rec); });
-    } catch (const std::exception& e) {
-        msg_->showError(QString::fromStdString(e.what()));
-        return false;
-    }
-    if (inputs->empty()) {
-        msg_->showError(tr("no recording chosen"));
-        return false;
-    }
-    inputs_ = inputs;
+    inputs_ = openRecordingBatch<cal::AnnTrainingInput>(paths, files_, msg_, recMeta_,
+                                                        [](Recording& rec) { return cal::annTrainingInput(rec); });
+    if (!inputs_) return false;
     const auto& first = inputs_->front();
     overlay_->addLine(tr("laser"), decimatedPoints(first.input.t, first.laser), ui::colors::orange);
     overlay_->rescale();
@@ -182,50 +133,32 @@ void applyToFirst(const cal::AnnTrainingInput& in, const cal::AnnTrainingOptions
 }
 } // namespace
 
-bool AnnTab::run() {
-    if (isRunning()) return false;
-    if (!inputs_) {
-        msg_->showError(tr("open recordings with t_s, V_sma_V, R_meas_ohm and delta_meas_mm first"));
-        return false;
-    }
-    try {
-        cal::AnnTrainingOptions o;
-        o.kind = est::AnnKind(kind_->currentData().toInt());
-        o.baseFilter = base_->currentData().toString().toStdString();
-        o.system = system_->system(&recMeta_);
-        o.params = params_->load(&recMeta_);
-        o.seed = seed_->value();
-        o.maxEpochs = maxEpochs_;
-        trained_ = o;
-        auto in = inputs_;
-        auto out = std::make_shared<Outcome>();
-        pending_ = out;
-        result_.reset();
-        save_->setEnabled(false);
-        summary_->clear();
-        curve_->clear();
-        livePoints_.clear();
-        liveCurve_ = curve_->addLine(tr("validation RMSE"), {}, ui::colors::blue);
-        stage_->setText(tr("starting…"));
-        runner_->start([in, out, o](const cal::CalibrationControl& control) {
-            out->result = cal::trainAnn(*in, o, control);
-            applyToFirst(in->front(), o, out->result.net, out->t, out->base, out->net);
-            out->laser = in->front().laser;
-        });
-        msg_->showInfo(tr("training %1…").arg(kind_->currentText()));
-        return true;
-    } catch (const std::exception& e) {
-        msg_->showError(QString::fromStdString(e.what()));
-        return false;
-    }
+CalibrationJobTab::Job AnnTab::prepare() {
+    if (!inputs_) throw std::invalid_argument(tr("open recordings with t_s, V_sma_V, R_meas_ohm and delta_meas_mm first").toStdString());
+    cal::AnnTrainingOptions o;
+    o.kind = est::AnnKind(kind_->currentData().toInt());
+    o.baseFilter = base_->currentData().toString().toStdString();
+    o.system = system_->system(&recMeta_);
+    o.params = params_->load(&recMeta_);
+    o.seed = seed_->value();
+    o.maxEpochs = maxEpochs_;
+    trained_ = o;
+    auto in = inputs_;
+    auto out = std::make_shared<Outcome>();
+    return {[in, out, o](const cal::CalibrationControl& control) {
+                out->result = cal::trainAnn(*in, o, control);
+                applyToFirst(in->front(), o, out->result.net, out->t, out->base, out->net);
+                out->laser = in->front().laser;
+            },
+            [this, out] { showTraining(*out); }, tr("training %1…").arg(kind_->currentText())};
 }
 
-void AnnTab::cancel() {
-    if (!isRunning()) return;
-    runner_->cancel();
-    stage_->setText(tr("cancelling…"));
+void AnnTab::clearResult() {
+    result_.reset();
+    curve_->clear();
+    livePoints_.clear();
+    liveCurve_ = curve_->addLine(tr("validation RMSE"), {}, ui::colors::blue);
 }
-
 
 void AnnTab::onProgress(const cal::CalibrationProgress& p) {
     // The fraction is of the epoch limit; early stopping usually ends far sooner.
@@ -236,34 +169,24 @@ void AnnTab::onProgress(const cal::CalibrationProgress& p) {
     curve_->rescale();
 }
 
-void AnnTab::onFinished(bool cancelled, const QString& error) {
+void AnnTab::onCancelled() { liveCurve_ = nullptr; }
+
+void AnnTab::showTraining(const Outcome& o) {
     liveCurve_ = nullptr;
-    if (cancelled) {
-        stage_->setText(tr("cancelled"));
-        msg_->showInfo(tr("training cancelled: nothing was written"));
-    } else if (!error.isEmpty()) {
-        stage_->clear();
-        msg_->showError(error);
-    } else {
-        result_ = pending_->result;
-        plotT_ = pending_->t;
-        plotLaser_ = pending_->laser;
-        plotBase_ = pending_->base;
-        plotNet_ = pending_->net;
-        progress_->setValue(1000);
-        stage_->setText(tr("%1 epochs (best %2) · stopped: %3 · %4 s")
-                            .arg(result_->history.empty() ? 0 : result_->history.back().epoch)
-                            .arg(result_->bestEpoch)
-                            .arg(QString::fromStdString(result_->stopReason))
-                            .arg(result_->seconds, 0, 'f', 1));
-        summary_->setText(resultText());
-        plotResult();
-        save_->setEnabled(true);
-        msg_->showInfo(tr("held-out RMSE %1 mm; Save writes the net and offers it as a filter")
-                           .arg(result_->validationRmse_mm, 0, 'f', 4));
-    }
-    pending_.reset();
-    emit finished(cancelled, error);
+    result_ = o.result;
+    plotT_ = o.t;
+    plotLaser_ = o.laser;
+    plotBase_ = o.base;
+    plotNet_ = o.net;
+    stage_->setText(tr("%1 epochs (best %2) · stopped: %3 · %4 s")
+                        .arg(result_->history.empty() ? 0 : result_->history.back().epoch)
+                        .arg(result_->bestEpoch)
+                        .arg(QString::fromStdString(result_->stopReason))
+                        .arg(result_->seconds, 0, 'f', 1));
+    plotResult();
+    save_->setEnabled(true);
+    msg_->showInfo(tr("held-out RMSE %1 mm; Save writes the net and offers it as a filter")
+                       .arg(result_->validationRmse_mm, 0, 'f', 4));
 }
 
 QString AnnTab::resultText() const {

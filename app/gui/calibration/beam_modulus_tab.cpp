@@ -58,12 +58,8 @@ BeamModulusTab::BeamModulusTab(QWidget* parent) : QWidget(parent) {
     c->addWidget(apply_);
     c->addWidget(msg_);
     c->addStretch(1);
-    controls->setMinimumWidth(320);
-    controls->setMaximumWidth(420);
     chart_ = new CalibrationChart(tr("Tensile test"), tr("strain"), tr("σ (MPa)"), false, false, this);
-    auto* lay = new QHBoxLayout(this);
-    lay->addWidget(controls);
-    lay->addWidget(chart_, 1);
+    placeBesideControls(this, controls, 320, 420, chart_);
 
     onOpenFile(open, this, tr("Tensile test"), tr("CSV (*.csv);;All files (*)"), &path_,
                [this](const QString& p) { openTensile(p); });
@@ -184,19 +180,11 @@ QString BeamModulusTab::applyTo(const QString& outPath) {
         msg_->showError(tr("nothing to apply: fit a tensile test first"));
         return msg_->text();
     }
-    QString err;
-    try {
-        err = writeNewParams(cal::applyBeamModulus(params_->load(), *fit_, path_.toStdString()), outPath, params_->spec());
-    } catch (const std::exception& e) {
-        err = QString::fromStdString(e.what());
-    }
-    if (!err.isEmpty()) {
-        msg_->showError(err);
-        return err;
-    }
-    msg_->showInfo(tr("written %1 (beam.E_MPa, beam.EI_Nmm2; fit recorded under \"calibration\")").arg(outPath));
-    emit parameterFileWritten(outPath);
-    return {};
+    const QString err = writeNewParamsShown(
+        msg_, [this] { return cal::applyBeamModulus(params_->load(), *fit_, path_.toStdString()); }, outPath, params_->spec(),
+        tr("written %1 (beam.E_MPa, beam.EI_Nmm2; fit recorded under \"calibration\")").arg(outPath));
+    if (err.isEmpty()) emit parameterFileWritten(outPath);
+    return err;
 }
 
 void BeamModulusTab::setAppearance(const ui::PlotAppearance& a) { chart_->setAppearance(a); }

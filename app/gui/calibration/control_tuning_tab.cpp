@@ -3,9 +3,7 @@
 #include <QComboBox>
 #include <QFileDialog>
 #include <QFormLayout>
-#include <QHBoxLayout>
 #include <QLabel>
-#include <QProgressBar>
 #include <QPushButton>
 #include <QScatterSeries>
 #include <QSpinBox>
@@ -15,7 +13,6 @@
 #include <cmath>
 
 #include "app/gui/calibration/calibration_chart.h"
-#include "app/gui/calibration/calibration_runner.h"
 #include "app/gui/calibration/params_picker.h"
 #include "app/gui/calibration/status_message.h"
 #include "app/gui/calibration/system_choice.h"
@@ -24,7 +21,7 @@
 
 namespace sma::gui {
 
-ControlTuningTab::ControlTuningTab(QWidget* parent) : QWidget(parent), runner_(new CalibrationRunner(this)) {
+ControlTuningTab::ControlTuningTab(QWidget* parent) : CalibrationJobTab(tr("tuning cancelled"), parent) {
     params_ = new ParamsPicker(false, this);
     system_ = new SystemChoice(this);
     system_->setSystem(SystemKind::Spring);
@@ -41,15 +38,9 @@ ControlTuningTab::ControlTuningTab(QWidget* parent) : QWidget(parent), runner_(n
     evaluations_->setRange(4, 2000);
     evaluations_->setValue(60);
     evaluations_->setToolTip(tr("most closed-loop runs of the search (each on seeds 1 and 2)"));
-    run_ = new QPushButton(tr("Tune gains"), this);
-    cancel_ = new QPushButton(tr("Cancel"), this);
-    cancel_->setEnabled(false);
-    progress_ = new QProgressBar(this);
-    progress_->setRange(0, 1000);
-    progress_->setValue(0);
-    summary_ = makeResultLabel(this, 6);
+    makeRunControls(tr("Tune gains"), false, 6);
     save_ = new QPushButton(tr("Save gains file…"), this);
-    save_->setEnabled(false);
+    setResultAction(save_);
     msg_ = new StatusMessage(this);
 
     auto* controls = new QWidget(this);
@@ -65,44 +56,23 @@ ControlTuningTab::ControlTuningTab(QWidget* parent) : QWidget(parent), runner_(n
     form->addRow(tr("Cost"), cost_);
     form->addRow(tr("Runs at most"), evaluations_);
     c->addLayout(form);
-    auto* buttons = new QHBoxLayout;
-    buttons->addWidget(run_);
-    buttons->addWidget(cancel_);
-    c->addLayout(buttons);
-    c->addWidget(progress_);
+    addRunControls(c);
     c->addWidget(summary_);
     c->addWidget(save_);
     c->addWidget(msg_);
     c->addStretch(1);
-    controls->setMinimumWidth(340);
-    controls->setMaximumWidth(440);
     chart_ = new CalibrationChart(tr("Step-response cost of each closed-loop run"), tr("run"), tr("cost (mm²)"), false,
                                   true, this);
-    auto* lay = new QHBoxLayout(this);
-    lay->addWidget(controls);
-    lay->addWidget(chart_, 1);
+    placeBesideControls(this, controls, 340, 440, chart_);
 
-    connect(run_, &QPushButton::clicked, this, &ControlTuningTab::run);
-    connect(cancel_, &QPushButton::clicked, this, &ControlTuningTab::cancel);
     connect(save_, &QPushButton::clicked, this, [this] {
         const QString path = QFileDialog::getSaveFileName(this, tr("Gains file"), calibrationStartFolder() + "/gains.json",
                                                           tr("Gains (*.json)"));
         if (path.isEmpty()) return;
         if (const QString e = saveTo(path); !e.isEmpty()) msg_->showError(e);
     });
-    connect(runner_, &CalibrationRunner::progress, this, [this](const cal::CalibrationProgress& p) {
-        if (!std::isfinite(p.objective) || !live_) return;
-        livePoints_ << QPointF(p.evaluations, p.objective);
-        chart_->setPoints(live_, livePoints_);
-        chart_->rescale();
-    });
-    connect(runner_, &CalibrationRunner::finished, this, &ControlTuningTab::onFinished);
-    runner_->bindControls(run_, cancel_, progress_);
 }
 
-ControlTuningTab::~ControlTuningTab() = default;  // the runner cancels and joins
-
-bool ControlTuningTab::isRunning() const { return runner_->isRunning(); }
 void ControlTuningTab::setEvaluations(int n) { evaluations_->setValue(n); }
 void ControlTuningTab::setCost(const QString& cost) { cost_->setCurrentIndex(std::max(0, cost_->findData(cost))); }
 
@@ -110,60 +80,48 @@ ctrl::GainTuningOptions ControlTuningTab::options() const {
     return cost_->currentData().toString() == QLatin1String("targets") ? ctrl::GainTuningOptions::targets()
                                                                        : ctrl::GainTuningOptions{};
 }
-void ControlTuningTab::cancel() { runner_->cancel(); }
 
-bool ControlTuningTab::run() {
-    if (isRunning()) return false;
-    try {
-        std::string label;
-        const MaterialParams p = params_->load(nullptr, &label);
-        const SystemKind system = system_->system(nullptr);
-        ctrl::GainTuningOptions o = options();
-        o.feedback = feedback_->currentText() == QLatin1String("laser") ? ctrl::Feedback::Laser : ctrl::Feedback::Estimate;
-        o.maxEvaluations = evaluations_->value();
-        auto out = std::make_shared<ctrl::GainTuningResult>();
-        pending_ = out;
-        livePoints_.clear();
-        chart_->clear();
-        live_ = chart_->addPoints(tr("runs"), {}, ui::colors::blue, 7);
-        result_.reset();
-        save_->setEnabled(false);
-        summary_->clear();
-        runner_->start([p, system, o, out](const cal::CalibrationControl& control) {
-            *out = ctrl::tuneGains(p, system, o, [&control, &o](int n, double cost) {
-                control.throwIfCancelled();  // between closed-loop runs
-                cal::CalibrationProgress pr;
-                pr.evaluations = n;
-                pr.objective = cost;
-                pr.fraction = std::min(1.0, double(n) / double(o.maxEvaluations));
-                control.report(pr);
-            });
-        });
-        resultOptions_ = o;
-        msg_->showInfo(tr("tuning on %1, %2, feedback %3, cost %4…")
-                           .arg(QString::fromStdString(label), QString::fromLatin1(toString(system)), feedback_->currentText(),
-                                cost_->currentData().toString()));
-        return true;
-    } catch (const std::exception& e) {
-        msg_->showError(QString::fromStdString(e.what()));
-        return false;
-    }
+CalibrationJobTab::Job ControlTuningTab::prepare() {
+    std::string label;
+    const MaterialParams p = params_->load(nullptr, &label);
+    const SystemKind system = system_->system(nullptr);
+    ctrl::GainTuningOptions o = options();
+    o.feedback = feedback_->currentText() == QLatin1String("laser") ? ctrl::Feedback::Laser : ctrl::Feedback::Estimate;
+    o.maxEvaluations = evaluations_->value();
+    auto out = std::make_shared<ctrl::GainTuningResult>();
+    resultOptions_ = o;
+    return {[p, system, o, out](const cal::CalibrationControl& control) {
+                *out = ctrl::tuneGains(p, system, o, [&control, &o](int n, double cost) {
+                    control.throwIfCancelled();  // between closed-loop runs
+                    cal::CalibrationProgress pr;
+                    pr.evaluations = n;
+                    pr.objective = cost;
+                    pr.fraction = std::min(1.0, double(n) / double(o.maxEvaluations));
+                    control.report(pr);
+                });
+            },
+            [this, out] {
+                result_ = *out;
+                save_->setEnabled(true);
+                msg_->showInfo(tr("%1 closed-loop runs; save the gains for the Control tab").arg(result_->evaluations));
+            },
+            tr("tuning on %1, %2, feedback %3, cost %4…")
+                .arg(QString::fromStdString(label), QString::fromLatin1(toString(system)), feedback_->currentText(),
+                     cost_->currentData().toString())};
 }
 
-void ControlTuningTab::onFinished(bool cancelled, const QString& error) {
-    if (cancelled) {
-        msg_->showInfo(tr("tuning cancelled"));
-    } else if (!error.isEmpty()) {
-        msg_->showError(error);
-    } else {
-        result_ = *pending_;
-        progress_->setValue(1000);
-        summary_->setText(resultText());
-        save_->setEnabled(true);
-        msg_->showInfo(tr("%1 closed-loop runs; save the gains for the Control tab").arg(result_->evaluations));
-    }
-    pending_.reset();
-    emit finished(cancelled, error);
+void ControlTuningTab::clearResult() {
+    livePoints_.clear();
+    chart_->clear();
+    live_ = chart_->addPoints(tr("runs"), {}, ui::colors::blue, 7);
+    result_.reset();
+}
+
+void ControlTuningTab::onProgress(const cal::CalibrationProgress& p) {
+    if (!std::isfinite(p.objective) || !live_) return;
+    livePoints_ << QPointF(p.evaluations, p.objective);
+    chart_->setPoints(live_, livePoints_);
+    chart_->rescale();
 }
 
 QString ControlTuningTab::resultText() const {

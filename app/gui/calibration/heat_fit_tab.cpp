@@ -3,21 +3,18 @@
 
 #include <QComboBox>
 #include <QFormLayout>
-#include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
 #include <QLineSeries>
-#include <QProgressBar>
 #include <QPushButton>
 #include <QSplitter>
 #include <QTableWidget>
 #include <QVBoxLayout>
 
-#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "app/gui/calibration/calibration_chart.h"
-#include "app/gui/calibration/calibration_runner.h"
 #include "app/gui/calibration/new_params_file.h"
 #include "app/gui/calibration/params_picker.h"
 #include "app/gui/calibration/status_message.h"
@@ -47,7 +44,7 @@ QTableWidget* makeCoefficientTable(QWidget* parent) {
 }
 } // namespace
 
-HeatFitTab::HeatFitTab(QWidget* parent) : QWidget(parent), runner_(new CalibrationRunner(this)) {
+HeatFitTab::HeatFitTab(QWidget* parent) : CalibrationJobTab(tr("fit cancelled: nothing was changed"), parent) {
     auto* open = new QPushButton(tr("Open recording…"), this);
     file_ = new QLabel(tr("no recording (needs t_s, V_sma_V and delta_meas_mm)"), this);
     file_->setWordWrap(true);
@@ -61,18 +58,10 @@ HeatFitTab::HeatFitTab(QWidget* parent) : QWidget(parent), runner_(new Calibrati
     start_->addItem(tr("Table 4.1 initial values"), int(cal::HeatFitStart::ThesisTable41Initial));
     start_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
     start_->setMinimumContentsLength(18);
-    run_ = new QPushButton(tr("Run fit"), this);
-    cancel_ = new QPushButton(tr("Cancel"), this);
-    cancel_->setEnabled(false);
-    progress_ = new QProgressBar(this);
-    progress_->setRange(0, 1000);
-    progress_->setValue(0);
-    stage_ = new QLabel(this);
-    stage_->setStyleSheet(QStringLiteral("color: gray"));
-    summary_ = makeResultLabel(this, 4);
+    makeRunControls(tr("Run fit"), true, 4);
     coeffs_ = makeCoefficientTable(this);
     apply_ = new QPushButton(tr("Apply to parameter set…"), this);
-    apply_->setEnabled(false);
+    setResultAction(apply_);
     apply_->setToolTip(tr("writes the fitted convection into a NEW parameter file, with the fit recorded in it"));
     msg_ = new StatusMessage(this);
 
@@ -83,66 +72,39 @@ HeatFitTab::HeatFitTab(QWidget* parent) : QWidget(parent), runner_(new Calibrati
     form->addRow(tr("System"), system_);
     form->addRow(tr("Start from"), start_);
     c->addLayout(form);
-    auto* buttons = new QHBoxLayout;
-    buttons->addWidget(run_);
-    buttons->addWidget(cancel_);
-    c->addLayout(buttons);
-    c->addWidget(progress_);
-    c->addWidget(stage_);
+    addRunControls(c);
     c->addWidget(summary_);
     c->addWidget(coeffs_);
     c->addWidget(apply_);
     c->addWidget(msg_);
     c->addStretch(1);
-    controls->setMinimumWidth(360);
-    controls->setMaximumWidth(460);
 
     objective_ = new CalibrationChart(tr("Objective 4.4 per iteration"), tr("iteration"), tr("f (mm)"), false, true, this);
     overlay_ = new CalibrationChart(tr("Open-loop displacement"), tr("t (s)"), tr("δ (mm)"), false, false, this);
-    auto* plots = new QSplitter(Qt::Vertical, this);
-    plots->addWidget(objective_);
-    plots->addWidget(overlay_);
+    QSplitter* plots = stackPlots(this, objective_, overlay_);
     plots->setStretchFactor(0, 2);
     plots->setStretchFactor(1, 3);
-    auto* lay = new QHBoxLayout(this);
-    lay->addWidget(controls);
-    lay->addWidget(plots, 1);
+    placeBesideControls(this, controls, 360, 460, plots);
 
     onOpenFile(open, this, tr("Recording with measured displacement"), tr("Recordings (*.csv);;All files (*)"), &path_,
                [this](const QString& p) { openRecording(p); });
-    connect(run_, &QPushButton::clicked, this, &HeatFitTab::run);
-    connect(cancel_, &QPushButton::clicked, this, &HeatFitTab::cancel);
     connect(apply_, &QPushButton::clicked, this, [this] {
         const QString out = askNewParamsFile(this, fitSpec_, QStringLiteral("heat-fitted.json"));
         if (!out.isEmpty()) applyTo(out);
     });
-    connect(runner_, &CalibrationRunner::progress, this, &HeatFitTab::onProgress);
-    connect(runner_, &CalibrationRunner::finished, this, &HeatFitTab::onFinished);
-    runner_->bindControls(run_, cancel_, progress_);
 }
-
-HeatFitTab::~HeatFitTab() = default;  // the runner cancels and joins
-
-bool HeatFitTab::isRunning() const { return runner_->isRunning(); }
 
 void HeatFitTab::setSystem(SystemKind k) { system_->setSystem(k); }
 
 bool HeatFitTab::openRecording(const QString& path) {
-    if (isRunning()) {
-        msg_->showError(tr("a %1 is running: cancel it before opening another recording").arg(tr("fit")));
-        return false;
-    }
+    if (!readyForNewInput(tr("a %1 is running: cancel it before opening another recording").arg(tr("fit")))) return false;
     path_ = path;
     file_->setText(path);
     input_.reset();
     result_.reset();
-    apply_->setEnabled(false);
-    summary_->clear();
-    stage_->clear();
     coeffs_->setRowCount(0);
     objective_->clear();
     overlay_->clear();
-    progress_->setValue(0);
     try {
         Recording rec = readRecording(path.toStdString());
         showWithWarnings(file_, path, rec.warnings);
@@ -161,51 +123,34 @@ bool HeatFitTab::openRecording(const QString& path) {
     return true;
 }
 
-bool HeatFitTab::run() {
-    if (isRunning()) return false;
-    if (!input_) {
-        msg_->showError(tr("open a recording with t_s, V_sma_V and delta_meas_mm first"));
-        return false;
-    }
-    try {
-        cal::HeatFitOptions o;
-        o.system = system_->system(&recMeta_);
-        o.start = static_cast<cal::HeatFitStart>(start_->currentData().toInt());
-        fitParams_ = params_->load();
-        fitSpec_ = params_->spec();
-        auto in = input_;
-        auto out = std::make_shared<cal::HeatFitResult>();
-        pending_ = out;
-        const MaterialParams p = fitParams_;
-        result_.reset();
-        apply_->setEnabled(false);
-        summary_->clear();
-        coeffs_->setRowCount(0);
-        objective_->clear();
-        livePoints_.clear();
-        liveObjective_ = objective_->addLine(tr("best f of the stage"), {}, ui::colors::blue);
-        reports_ = 0;
-        stage_->setText(tr("starting…"));
-        sinceRedraw_.start();
-        runner_->start([in, out, p, o](const cal::CalibrationControl& control) { *out = cal::fitHeatTransfer(*in, p, o, control); });
-        msg_->showInfo(tr("fitting the %1 rig's convection from %2…")
-                           .arg(QString::fromLatin1(toString(o.system)), fitSpec_));
-        return true;
-    } catch (const std::exception& e) {
-        msg_->showError(QString::fromStdString(e.what()));
-        return false;
-    }
+CalibrationJobTab::Job HeatFitTab::prepare() {
+    if (!input_) throw std::invalid_argument(tr("open a recording with t_s, V_sma_V and delta_meas_mm first").toStdString());
+    cal::HeatFitOptions o;
+    o.system = system_->system(&recMeta_);
+    o.start = static_cast<cal::HeatFitStart>(start_->currentData().toInt());
+    fitParams_ = params_->load();
+    fitSpec_ = params_->spec();
+    auto in = input_;
+    auto out = std::make_shared<cal::HeatFitResult>();
+    const MaterialParams p = fitParams_;
+    return {[in, out, p, o](const cal::CalibrationControl& control) { *out = cal::fitHeatTransfer(*in, p, o, control); },
+            [this, out] {
+                result_ = *out;
+                showFit();
+            },
+            tr("fitting the %1 rig's convection from %2…").arg(QString::fromLatin1(toString(o.system)), fitSpec_)};
 }
 
-void HeatFitTab::cancel() {
-    if (!isRunning()) return;
-    runner_->cancel();
-    stage_->setText(tr("cancelling…"));
+void HeatFitTab::clearResult() {
+    result_.reset();
+    coeffs_->setRowCount(0);
+    objective_->clear();
+    livePoints_.clear();
+    liveObjective_ = objective_->addLine(tr("best f of the stage"), {}, ui::colors::blue);
+    sinceRedraw_.start();
 }
-
 
 void HeatFitTab::onProgress(const cal::CalibrationProgress& p) {
-    ++reports_;
     stage_->setText(tr("stage %1 of %2 · iteration %3 · %4 model runs · f %5 mm")
                         .arg(p.stage)
                         .arg(p.stages)
@@ -220,43 +165,32 @@ void HeatFitTab::onProgress(const cal::CalibrationProgress& p) {
     objective_->rescale();
 }
 
-void HeatFitTab::onFinished(bool cancelled, const QString& error) {
-    if (cancelled) {
-        stage_->setText(tr("cancelled"));
-        msg_->showInfo(tr("fit cancelled: nothing was changed"));
-        if (liveObjective_) {
-            objective_->setPoints(liveObjective_, livePoints_);
-            objective_->rescale();
-        }
-    } else if (!error.isEmpty()) {
-        stage_->clear();
-        msg_->showError(error);
-    } else {
-        result_ = *pending_;
-        progress_->setValue(1000);
-        const auto& r = *result_;
-        stage_->setText(tr("%1 stages · %2 iterations · %3 model runs · %4 s · %5")
-                            .arg(r.stages)
-                            .arg(r.iterations)
-                            .arg(r.evaluations)
-                            .arg(r.seconds, 0, 'f', 1)
-                            .arg(QString::fromStdString(r.stopReason)));
-        summary_->setText(resultText());
-        objective_->clear();
-        liveObjective_ = nullptr;
-        QList<QPointF> hist;
-        for (std::size_t i = 0; i < r.objectiveHistory.size(); ++i) hist << QPointF(double(i), r.objectiveHistory[i]);
-        objective_->addLine(tr("best f of the stage (stages: 5 ms, 2.5 ms, 1 ms sub-steps)"), hist, ui::colors::blue);
-        objective_->rescale();
-        plotOverlay();
-        showCoefficients();
-        apply_->setEnabled(true);
-        msg_->showInfo(tr("max error %1 → %2 mm; Apply writes a new parameter file")
-                           .arg(r.max_err_before_mm, 0, 'f', 4)
-                           .arg(r.max_err_after_mm, 0, 'f', 4));
-    }
-    pending_.reset();
-    emit finished(cancelled, error);
+void HeatFitTab::onCancelled() {
+    if (!liveObjective_) return;
+    objective_->setPoints(liveObjective_, livePoints_);
+    objective_->rescale();
+}
+
+void HeatFitTab::showFit() {
+    const auto& r = *result_;
+    stage_->setText(tr("%1 stages · %2 iterations · %3 model runs · %4 s · %5")
+                        .arg(r.stages)
+                        .arg(r.iterations)
+                        .arg(r.evaluations)
+                        .arg(r.seconds, 0, 'f', 1)
+                        .arg(QString::fromStdString(r.stopReason)));
+    objective_->clear();
+    liveObjective_ = nullptr;
+    QList<QPointF> hist;
+    for (std::size_t i = 0; i < r.objectiveHistory.size(); ++i) hist << QPointF(double(i), r.objectiveHistory[i]);
+    objective_->addLine(tr("best f of the stage (stages: 5 ms, 2.5 ms, 1 ms sub-steps)"), hist, ui::colors::blue);
+    objective_->rescale();
+    plotOverlay();
+    showCoefficients();
+    apply_->setEnabled(true);
+    msg_->showInfo(tr("max error %1 → %2 mm; Apply writes a new parameter file")
+                       .arg(r.max_err_before_mm, 0, 'f', 4)
+                       .arg(r.max_err_after_mm, 0, 'f', 4));
 }
 
 QString HeatFitTab::resultText() const {
@@ -299,20 +233,12 @@ QString HeatFitTab::applyTo(const QString& outPath) {
         msg_->showError(tr("nothing to apply: run the fit first"));
         return msg_->text();
     }
-    QString err;
-    try {
-        err = writeNewParams(cal::applyHeatFit(fitParams_, *result_, path_.toStdString()), outPath, fitSpec_);
-    } catch (const std::exception& e) {
-        err = QString::fromStdString(e.what());
-    }
-    if (!err.isEmpty()) {
-        msg_->showError(err);
-        return err;
-    }
-    msg_->showInfo(tr("written %1 (%2; fit recorded under \"calibration\")")
-                       .arg(outPath, result_->system == SystemKind::Beam ? tr("beam.convection") : tr("thermal.convection")));
-    emit parameterFileWritten(outPath);
-    return {};
+    const QString err = writeNewParamsShown(
+        msg_, [this] { return cal::applyHeatFit(fitParams_, *result_, path_.toStdString()); }, outPath, fitSpec_,
+        tr("written %1 (%2; fit recorded under \"calibration\")")
+            .arg(outPath, result_->system == SystemKind::Beam ? tr("beam.convection") : tr("thermal.convection")));
+    if (err.isEmpty()) emit parameterFileWritten(outPath);
+    return err;
 }
 
 void HeatFitTab::setAppearance(const ui::PlotAppearance& a) {

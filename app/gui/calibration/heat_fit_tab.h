@@ -6,47 +6,37 @@
 // against the measured one (Fig. 4.19b) and the fitted coefficients. "Apply to parameter set…"
 // writes the fitted convection into a NEW file (cal::applyHeatFit + writeCalibratedParams).
 #include <QElapsedTimer>
-#include <QWidget>
 
 #include <memory>
 #include <optional>
 
+#include "app/gui/calibration/calibration_job_tab.h"
 #include "calibration/heat_fit.h"
 #include "widgets/plot/plot_palette.h"
 
 class QComboBox;
 class QLabel;
 class QLineSeries;
-class QProgressBar;
 class QPushButton;
 class QTableWidget;
 
 namespace sma::gui {
 
 class CalibrationChart;
-class CalibrationRunner;
 class ParamsPicker;
-class StatusMessage;
 class SystemChoice;
 
-class HeatFitTab : public QWidget {
+class HeatFitTab : public CalibrationJobTab {
     Q_OBJECT
 public:
     explicit HeatFitTab(QWidget* parent = nullptr);
-    ~HeatFitTab() override;
 
     bool openRecording(const QString& path);  // false: the message names the file and what is missing
     void setSystem(SystemKind k);
-    bool run();
-    void cancel();
-    bool isRunning() const;
     QString applyTo(const QString& outPath);  // error text, empty on success
 
     const std::optional<cal::HeatFitResult>& result() const { return result_; }
-    int progressReports() const { return reports_; }
-    QString resultText() const;
-    StatusMessage* message() const { return msg_; }
-    QProgressBar* progressBar() const { return progress_; }
+    QString resultText() const override;
     ParamsPicker* paramsPicker() const { return params_; }
     QTableWidget* coefficientTable() const { return coeffs_; }
     CalibrationChart* objectiveChart() const { return objective_; }
@@ -55,32 +45,29 @@ public:
 
 signals:
     void parameterFileWritten(const QString& path);
-    void finished(bool cancelled, const QString& error);
 
 private:
-    void onProgress(const cal::CalibrationProgress& p);
-    void onFinished(bool cancelled, const QString& error);
+    Job prepare() override;
+    void clearResult() override;
+    void onProgress(const cal::CalibrationProgress& p) override;
+    void onCancelled() override;
+    void showFit();
     void plotOverlay();
     void showCoefficients();
 
-    QLabel *file_, *stage_, *summary_;
+    QLabel* file_;
     ParamsPicker* params_;
     SystemChoice* system_;
     QComboBox* start_;
-    QPushButton *run_, *cancel_, *apply_;
-    QProgressBar* progress_;
+    QPushButton* apply_;
     QTableWidget* coeffs_;
-    StatusMessage* msg_;
     CalibrationChart *objective_, *overlay_;
     QLineSeries* liveObjective_ = nullptr;
     QList<QPointF> livePoints_;
     QElapsedTimer sinceRedraw_;
-    int reports_ = 0;
-    CalibrationRunner* runner_;
     QString path_;
     std::shared_ptr<const cal::HeatFitInput> input_;
     Recording recMeta_;  // the recording's metadata (system), without its data
-    std::shared_ptr<cal::HeatFitResult> pending_;
     std::optional<cal::HeatFitResult> result_;
     MaterialParams fitParams_;  // the set and its spec the result was fitted from
     QString fitSpec_;

@@ -6,6 +6,7 @@
 
 #include <exception>
 
+#include "app/gui/calibration/status_message.h"
 #include "calibration/calibration_record.h"
 
 namespace sma::gui {
@@ -26,6 +27,19 @@ QString writeNewParams(MaterialParams p, const QString& out, const QString& inpu
     } catch (const std::exception& e) {
         return QString::fromStdString(e.what());
     }
+}
+
+QString writeNewParamsShown(StatusMessage* msg, const std::function<MaterialParams()>& calibrated, const QString& out,
+                            const QString& inputSpec, const QString& writtenText) {
+    QString err;
+    try {
+        err = writeNewParams(calibrated(), out, inputSpec);
+    } catch (const std::exception& e) {
+        err = QString::fromStdString(e.what());
+    }
+    if (err.isEmpty()) msg->showInfo(writtenText);
+    else msg->showError(err);
+    return err;
 }
 
 } // namespace sma::gui

@@ -3,7 +3,6 @@
 
 #include <QComboBox>
 #include <QFormLayout>
-#include <QHBoxLayout>
 #include <QLabel>
 #include <QPushButton>
 #include <QSpinBox>
@@ -55,13 +54,9 @@ NoiseTab::NoiseTab(QWidget* parent) : QWidget(parent) {
     c->addWidget(use_);
     c->addWidget(msg_);
     c->addStretch(1);
-    controls->setMinimumWidth(320);
-    controls->setMaximumWidth(420);
     chart_ = new CalibrationChart(tr("Measured resistance"), tr("R (Ω)"), tr("samples"), false, false, this);
     chart_->setYMinimum(0.0);
-    auto* lay = new QHBoxLayout(this);
-    lay->addWidget(controls);
-    lay->addWidget(chart_, 1);
+    placeBesideControls(this, controls, 320, 420, chart_);
 
     onOpenFile(open, this, tr("Noise recording"), tr("Recordings (*.csv);;All files (*)"), &path_,
                [this](const QString& p) { openRecording(p); });

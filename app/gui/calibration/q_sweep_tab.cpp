@@ -8,18 +8,15 @@
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QLegendMarker>
-#include <QLineSeries>
-#include <QProgressBar>
 #include <QPushButton>
 #include <QScatterSeries>
 #include <QSpinBox>
 #include <QVBoxLayout>
 
 #include <cmath>
-#include <cstdlib>
+#include <stdexcept>
 
 #include "app/gui/calibration/calibration_chart.h"
-#include "app/gui/calibration/calibration_runner.h"
 #include "app/gui/calibration/params_picker.h"
 #include "app/gui/calibration/status_message.h"
 #include "app/gui/calibration/tab_layout.h"
@@ -30,7 +27,7 @@
 
 namespace sma::gui {
 
-QSweepTab::QSweepTab(QWidget* parent) : QWidget(parent), runner_(new CalibrationRunner(this)) {
+QSweepTab::QSweepTab(QWidget* parent) : CalibrationJobTab(tr("sweep cancelled"), parent) {
     auto* open = new QPushButton(tr("Open recording…"), this);
     file_ = new QLabel(tr("no recording (needs t_s, V_sma_V, R_meas_ohm and delta_meas_mm)"), this);
     file_->setWordWrap(true);
@@ -48,15 +45,9 @@ QSweepTab::QSweepTab(QWidget* parent) : QWidget(parent), runner_(new Calibration
     perDecade_ = new QSpinBox(this);
     perDecade_->setRange(1, 20);
     perDecade_->setValue(3);
-    run_ = new QPushButton(tr("Run sweep"), this);
-    cancel_ = new QPushButton(tr("Cancel"), this);
-    cancel_->setEnabled(false);
-    progress_ = new QProgressBar(this);
-    progress_->setRange(0, 1000);
-    progress_->setValue(0);
-    summary_ = makeResultLabel(this, 4);
+    makeRunControls(tr("Run sweep"), false, 4);
     use_ = new QPushButton(tr("Use the best q in the filter"), this);
-    use_->setEnabled(false);
+    setResultAction(use_);
     msg_ = new StatusMessage(this);
 
     auto* controls = new QWidget(this);
@@ -73,35 +64,18 @@ QSweepTab::QSweepTab(QWidget* parent) : QWidget(parent), runner_(new Calibration
     form->addRow(tr("q from"), grid);
     form->addRow(tr("Points a decade"), perDecade_);
     c->addLayout(form);
-    auto* buttons = new QHBoxLayout;
-    buttons->addWidget(run_);
-    buttons->addWidget(cancel_);
-    c->addLayout(buttons);
-    c->addWidget(progress_);
+    addRunControls(c);
     c->addWidget(summary_);
     c->addWidget(use_);
     c->addWidget(msg_);
     c->addStretch(1);
-    controls->setMinimumWidth(340);
-    controls->setMaximumWidth(440);
     chart_ = new CalibrationChart(tr("Displacement RMSE vs process noise"), tr("q"), tr("RMSE (mm)"), true, true, this);
-    auto* lay = new QHBoxLayout(this);
-    lay->addWidget(controls);
-    lay->addWidget(chart_, 1);
+    placeBesideControls(this, controls, 340, 440, chart_);
 
     onOpenFile(open, this, tr("Recording with measured displacement"), tr("Recordings (*.csv);;All files (*)"), &path_,
                [this](const QString& p) { openRecording(p); });
-    connect(run_, &QPushButton::clicked, this, &QSweepTab::run);
-    connect(cancel_, &QPushButton::clicked, this, &QSweepTab::cancel);
     connect(use_, &QPushButton::clicked, this, &QSweepTab::useBestQ);
-    connect(runner_, &CalibrationRunner::progress, this, &QSweepTab::onProgress);
-    connect(runner_, &CalibrationRunner::finished, this, &QSweepTab::onFinished);
-    runner_->bindControls(run_, cancel_, progress_);
 }
-
-QSweepTab::~QSweepTab() = default;  // the runner cancels and joins
-
-bool QSweepTab::isRunning() const { return runner_->isRunning(); }
 
 void QSweepTab::setFilter(const QString& name) { filter_->setCurrentText(name); }
 
@@ -112,18 +86,12 @@ void QSweepTab::setGrid(double qMin, double qMax, int perDecade) {
 }
 
 bool QSweepTab::openRecording(const QString& path) {
-    if (isRunning()) {
-        msg_->showError(tr("a %1 is running: cancel it before opening another recording").arg(tr("sweep")));
-        return false;
-    }
+    if (!readyForNewInput(tr("a %1 is running: cancel it before opening another recording").arg(tr("sweep")))) return false;
     path_ = path;
     file_->setText(path);
     rec_.reset();
     result_.reset();
-    use_->setEnabled(false);
-    summary_->clear();
     chart_->clear();
-    progress_->setValue(0);
     try {
         auto rec = std::make_shared<Recording>(readRecording(path.toStdString()));
         showWithWarnings(file_, path, rec->warnings);
@@ -140,56 +108,47 @@ bool QSweepTab::openRecording(const QString& path) {
     return true;
 }
 
-bool QSweepTab::run() {
-    if (isRunning()) return false;
-    if (!rec_) {
-        msg_->showError(tr("open a recording with measured displacement first"));
-        return false;
+CalibrationJobTab::Job QSweepTab::prepare() {
+    if (!rec_) throw std::invalid_argument(tr("open a recording with measured displacement first").toStdString());
+    std::string label;
+    const MaterialParams p = params_->load(rec_.get(), &label);
+    const SystemKind system = system_->system(rec_.get());
+    est::EstimatorSettings settings;
+    if (!r_->text().trimmed().isEmpty()) {
+        if (!r_->isNumber() || !(r_->value() > 0)) throw std::invalid_argument("r: give the measurement variance in ohm^2 (> 0)");
+        settings.r = r_->value();
+    } else {
+        settings.r = measurementVarianceOfRecording(*rec_, settings.r);
     }
-    try {
-        std::string label;
-        const MaterialParams p = params_->load(rec_.get(), &label);
-        const SystemKind system = system_->system(rec_.get());
-        est::EstimatorSettings settings;
-        if (!r_->text().trimmed().isEmpty()) {
-            if (!r_->isNumber() || !(r_->value() > 0)) throw std::invalid_argument("r: give the measurement variance in ohm^2 (> 0)");
-            settings.r = r_->value();
-        } else {
-            settings.r = measurementVarianceOfRecording(*rec_, settings.r);
-        }
-        cal::QSweepOptions o;
-        o.qMin = qMin_->value();
-        o.qMax = qMax_->value();
-        o.perDecade = perDecade_->value();
-        (void)cal::logGrid(o.qMin, o.qMax, o.perDecade);  // a bad grid fails now
-        const std::string filter = filter_->currentText().toStdString();
-        (void)est::makeEstimator(filter, p, system, settings);
-        auto rec = rec_;
-        auto out = std::make_shared<cal::QSweepResult>();
-        pending_ = out;
-        const std::string source = rec_->source;
-        livePoints_.clear();
-        chart_->clear();
-        live_ = chart_->addPoints(tr("finished"), {}, ui::colors::blue, 7);
-        result_.reset();
-        use_->setEnabled(false);
-        summary_->clear();
-        runner_->start([rec, out, filter, p, system, settings, o, source](const cal::CalibrationControl& control) {
-            const est::EstimationInput input = est::estimationInput(*rec);
-            *out = cal::sweepQ(input, filter, p, system, settings, o, control, source);
-        });
-        msg_->showInfo(tr("sweeping %1 (params %2, %3, r %4 Ω²)…")
-                           .arg(filter_->currentText(), QString::fromStdString(label), QString::fromLatin1(toString(system)))
-                           .arg(settings.r, 0, 'g', 3));
-        return true;
-    } catch (const std::exception& e) {
-        msg_->showError(QString::fromStdString(e.what()));
-        return false;
-    }
+    cal::QSweepOptions o;
+    o.qMin = qMin_->value();
+    o.qMax = qMax_->value();
+    o.perDecade = perDecade_->value();
+    (void)cal::logGrid(o.qMin, o.qMax, o.perDecade);  // a bad grid fails now
+    const std::string filter = filter_->currentText().toStdString();
+    (void)est::makeEstimator(filter, p, system, settings);
+    auto rec = rec_;
+    auto out = std::make_shared<cal::QSweepResult>();
+    const std::string source = rec_->source;
+    return {[rec, out, filter, p, system, settings, o, source](const cal::CalibrationControl& control) {
+                const est::EstimationInput input = est::estimationInput(*rec);
+                *out = cal::sweepQ(input, filter, p, system, settings, o, control, source);
+            },
+            [this, out] {
+                result_ = *out;
+                showSweep();
+            },
+            tr("sweeping %1 (params %2, %3, r %4 Ω²)…")
+                .arg(filter_->currentText(), QString::fromStdString(label), QString::fromLatin1(toString(system)))
+                .arg(settings.r, 0, 'g', 3)};
 }
 
-void QSweepTab::cancel() { runner_->cancel(); }
-
+void QSweepTab::clearResult() {
+    livePoints_.clear();
+    chart_->clear();
+    live_ = chart_->addPoints(tr("finished"), {}, ui::colors::blue, 7);
+    result_.reset();
+}
 
 void QSweepTab::onProgress(const cal::CalibrationProgress& p) {
     if (std::isfinite(p.q) && std::isfinite(p.objective) && live_) {
@@ -199,22 +158,11 @@ void QSweepTab::onProgress(const cal::CalibrationProgress& p) {
     }
 }
 
-void QSweepTab::onFinished(bool cancelled, const QString& error) {
-    if (cancelled) {
-        msg_->showInfo(tr("sweep cancelled"));
-    } else if (!error.isEmpty()) {
-        msg_->showError(error);
-    } else {
-        result_ = *pending_;
-        progress_->setValue(1000);
-        summary_->setText(resultText());
-        msg_->showInfo(tr("%1 filter runs in %2 s").arg(result_->grid.size()).arg(result_->seconds, 0, 'f', 1));
-        use_->setEnabled(!result_->qInsensitive);
-        use_->setText(tr("Use q = %1 in the filter").arg(result_->best_q, 0, 'g', 3));
-        plot();
-    }
-    pending_.reset();
-    emit finished(cancelled, error);
+void QSweepTab::showSweep() {
+    msg_->showInfo(tr("%1 filter runs in %2 s").arg(result_->grid.size()).arg(result_->seconds, 0, 'f', 1));
+    use_->setEnabled(!result_->qInsensitive);
+    use_->setText(tr("Use q = %1 in the filter").arg(result_->best_q, 0, 'g', 3));
+    plot();
 }
 
 QString QSweepTab::resultText() const {

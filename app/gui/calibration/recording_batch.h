@@ -5,8 +5,11 @@
 #include <QLabel>
 #include <QStringList>
 
+#include <exception>
+#include <memory>
 #include <vector>
 
+#include "app/gui/calibration/status_message.h"
 #include "app/gui/recording_warnings.h"
 #include "io/recording_reader.h"
 
@@ -25,6 +28,26 @@ std::vector<Input> readRecordingBatch(const QStringList& paths, QLabel* files, R
         if (inputs.size() == 1) first = std::move(rec);
     }
     return inputs;
+}
+
+// The tab's Open: lists the paths in `files` and reads them as above; null when one fails or
+// none is given, with the message shown in msg.
+template <class Input, class Convert>
+std::shared_ptr<const std::vector<Input>> openRecordingBatch(const QStringList& paths, QLabel* files, StatusMessage* msg,
+                                                             Recording& first, Convert convert) {
+    files->setText(paths.join(QStringLiteral("\n")));
+    std::vector<Input> inputs;
+    try {
+        inputs = readRecordingBatch<Input>(paths, files, first, convert);
+    } catch (const std::exception& e) {
+        msg->showError(QString::fromStdString(e.what()));
+        return nullptr;
+    }
+    if (inputs.empty()) {
+        msg->showError(QObject::tr("no recording chosen"));
+        return nullptr;
+    }
+    return std::make_shared<const std::vector<Input>>(std::move(inputs));
 }
 
 } // namespace sma::gui

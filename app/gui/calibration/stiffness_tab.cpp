@@ -8,7 +8,6 @@
 #include <QHeaderView>
 #include <QLabel>
 #include <QPushButton>
-#include <QSplitter>
 #include <QTableWidget>
 #include <QVBoxLayout>
 
@@ -69,17 +68,10 @@ StiffnessTab::StiffnessTab(QWidget* parent) : QWidget(parent) {
     c->addLayout(applyForm);
     c->addWidget(apply_);
     c->addWidget(msg_);
-    controls->setMinimumWidth(320);
-    controls->setMaximumWidth(420);
 
     fitChart_ = new CalibrationChart(tr("Load and stretch"), tr("F (N)"), tr("δ (mm)"), false, false, this);
     residChart_ = new CalibrationChart(tr("Residuals of the fit"), tr("F (N)"), tr("δ − fit (mm)"), false, false, this);
-    auto* plots = new QSplitter(Qt::Vertical, this);
-    plots->addWidget(fitChart_);
-    plots->addWidget(residChart_);
-    auto* lay = new QHBoxLayout(this);
-    lay->addWidget(controls);
-    lay->addWidget(plots, 1);
+    placeBesideControls(this, controls, 320, 420, stackPlots(this, fitChart_, residChart_));
 
     updateHeader();
     for (int i = 0; i < 4; ++i) addRow();
@@ -253,22 +245,13 @@ QString StiffnessTab::applyTo(const QString& outPath) {
         msg_->showError(tr("nothing to apply: fit the pairs first"));
         return msg_->text();
     }
-    QString err;
-    try {
-        const MaterialParams p = params_->load();
-        err = writeNewParams(cal::applyStiffness(p, *fit_, source()), outPath, params_->spec());
-    } catch (const std::exception& e) {
-        err = QString::fromStdString(e.what());
-    }
-    if (!err.isEmpty()) {
-        msg_->showError(err);
-        return err;
-    }
-    msg_->showInfo(tr("written %1 (spring.Ks_N_per_mm = %2 N/mm, fit recorded under \"calibration\")")
-                       .arg(outPath)
-                       .arg(fit_->Ks_N_per_mm, 0, 'f', 4));
-    emit parameterFileWritten(outPath);
-    return {};
+    const QString err = writeNewParamsShown(
+        msg_, [this] { return cal::applyStiffness(params_->load(), *fit_, source()); }, outPath, params_->spec(),
+        tr("written %1 (spring.Ks_N_per_mm = %2 N/mm, fit recorded under \"calibration\")")
+            .arg(outPath)
+            .arg(fit_->Ks_N_per_mm, 0, 'f', 4));
+    if (err.isEmpty()) emit parameterFileWritten(outPath);
+    return err;
 }
 
 void StiffnessTab::setAppearance(const ui::PlotAppearance& a) {

@@ -2,6 +2,7 @@
 
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QHBoxLayout>
 
 namespace sma::gui {
 
@@ -20,6 +21,21 @@ QVBoxLayout* makeControlsColumn(QWidget* column, QWidget* open, QWidget* file) {
     if (open) c->addWidget(open);
     if (file) c->addWidget(file);
     return c;
+}
+
+void placeBesideControls(QWidget* tab, QWidget* controls, int minWidth, int maxWidth, QWidget* view) {
+    controls->setMinimumWidth(minWidth);
+    controls->setMaximumWidth(maxWidth);
+    auto* lay = new QHBoxLayout(tab);
+    lay->addWidget(controls);
+    lay->addWidget(view, 1);
+}
+
+QSplitter* stackPlots(QWidget* parent, QWidget* top, QWidget* bottom) {
+    auto* plots = new QSplitter(Qt::Vertical, parent);
+    plots->addWidget(top);
+    plots->addWidget(bottom);
+    return plots;
 }
 
 namespace {

@@ -1,7 +1,6 @@
 #include "app/gui/calibration/temperatures_tab.h"
 
 #include <QFormLayout>
-#include <QHBoxLayout>
 #include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
@@ -66,13 +65,9 @@ TemperaturesTab::TemperaturesTab(QWidget* parent) : QWidget(parent) {
     c->addWidget(apply_);
     c->addWidget(msg_);
     c->addStretch(1);
-    controls->setMinimumWidth(320);
-    controls->setMaximumWidth(420);
     preview_ = new ui::PhaseDiagramView(this);
     preview_->chart()->setTitle(tr("Phase diagram preview"));
-    auto* lay = new QHBoxLayout(this);
-    lay->addWidget(controls);
-    lay->addWidget(preview_, 1);
+    placeBesideControls(this, controls, 320, 420, preview_);
 
     for (ui::NumberEdit* e : {As_, Af_, Ms_, Mf_, CA_, CM_, sd_})
         connect(e, &QLineEdit::textEdited, this, [this] { check(); });
@@ -175,21 +170,12 @@ QString TemperaturesTab::resultText() const {
 
 QString TemperaturesTab::applyTo(const QString& outPath) {
     if (!check() || !values_) return msg_->text();
-    QString err;
-    try {
-        const QString from = from_->text().trimmed().isEmpty() ? QStringLiteral("DSC (entered)") : from_->text().trimmed();
-        err = writeNewParams(cal::applyTransformationTemperatures(params_->load(), *values_, from.toStdString()), outPath,
-                             params_->spec());
-    } catch (const std::exception& e) {
-        err = QString::fromStdString(e.what());
-    }
-    if (!err.isEmpty()) {
-        msg_->showError(err);
-        return err;
-    }
-    msg_->showInfo(tr("written %1 (material.As_C … Mf_C, CA, CM; recorded under \"calibration\")").arg(outPath));
-    emit parameterFileWritten(outPath);
-    return {};
+    const QString from = from_->text().trimmed().isEmpty() ? QStringLiteral("DSC (entered)") : from_->text().trimmed();
+    const QString err = writeNewParamsShown(
+        msg_, [&] { return cal::applyTransformationTemperatures(params_->load(), *values_, from.toStdString()); }, outPath,
+        params_->spec(), tr("written %1 (material.As_C … Mf_C, CA, CM; recorded under \"calibration\")").arg(outPath));
+    if (err.isEmpty()) emit parameterFileWritten(outPath);
+    return err;
 }
 
 void TemperaturesTab::setAppearance(const ui::PlotAppearance& a) { preview_->setAppearance(a); }

@@ -5,20 +5,16 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QFormLayout>
-#include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
-#include <QProgressBar>
 #include <QPushButton>
-#include <QSplitter>
 #include <QTableWidget>
 #include <QVBoxLayout>
 
-#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "app/gui/calibration/calibration_chart.h"
-#include "app/gui/calibration/calibration_runner.h"
 #include "app/gui/calibration/new_params_file.h"
 #include "app/gui/calibration/params_picker.h"
 #include "app/gui/calibration/status_message.h"
@@ -36,22 +32,14 @@ QString modelText(ResistivityModel m) {
 }
 } // namespace
 
-WireFitTab::WireFitTab(QWidget* parent) : QWidget(parent), runner_(new CalibrationRunner(this)) {
+WireFitTab::WireFitTab(QWidget* parent) : CalibrationJobTab(tr("fit cancelled: nothing was changed"), parent) {
     auto* open = new QPushButton(tr("Open recordings…"), this);
     open->setToolTip(tr("a full and a partial cycle of the same wire, with the laser (e.g. thesis-full and thesis-partial)"));
     files_ = new QLabel(tr("no recordings (each needs t_s, V_sma_V, R_meas_ohm and delta_meas_mm)"), this);
     files_->setWordWrap(true);
     params_ = new ParamsPicker(false, this);
     system_ = new SystemChoice(this);
-    run_ = new QPushButton(tr("Run fit"), this);
-    cancel_ = new QPushButton(tr("Cancel"), this);
-    cancel_->setEnabled(false);
-    progress_ = new QProgressBar(this);
-    progress_->setRange(0, 1000);
-    progress_->setValue(0);
-    stage_ = new QLabel(this);
-    stage_->setStyleSheet(QStringLiteral("color: gray"));
-    summary_ = makeResultLabel(this, 4);
+    makeRunControls(tr("Run fit"), true, 4);
     table_ = new QTableWidget(0, 4, this);
     table_->setHorizontalHeaderLabels({tr("parameter"), tr("fitted"), tr("95 % interval"), tr("identified")});
     table_->horizontalHeader()->setSectionResizeMode(0, QHeaderView::Stretch);
@@ -61,7 +49,7 @@ WireFitTab::WireFitTab(QWidget* parent) : QWidget(parent), runner_(new Calibrati
     table_->verticalHeader()->setDefaultSectionSize(table_->fontMetrics().height() + 6);
     table_->setMinimumHeight(table_->horizontalHeader()->sizeHint().height() + 6 * (table_->fontMetrics().height() + 6));
     apply_ = new QPushButton(tr("Apply to parameter set…"), this);
-    apply_->setEnabled(false);
+    setResultAction(apply_);
     apply_->setToolTip(tr("writes the fitted wire into a NEW parameter file: its \"uncertainty\" is what is still unknown"));
     msg_ = new StatusMessage(this);
 
@@ -71,27 +59,15 @@ WireFitTab::WireFitTab(QWidget* parent) : QWidget(parent), runner_(new Calibrati
     form->addRow(tr("Parameter set"), params_);
     form->addRow(tr("System"), system_);
     c->addLayout(form);
-    auto* buttons = new QHBoxLayout;
-    buttons->addWidget(run_);
-    buttons->addWidget(cancel_);
-    c->addLayout(buttons);
-    c->addWidget(progress_);
-    c->addWidget(stage_);
+    addRunControls(c);
     c->addWidget(summary_);
     c->addWidget(table_, 1);
     c->addWidget(apply_);
     c->addWidget(msg_);
-    controls->setMinimumWidth(380);
-    controls->setMaximumWidth(500);
 
     resistance_ = new CalibrationChart(tr("Resistance (first recording)"), tr("t (s)"), tr("R (Ω)"), false, false, this);
     displacement_ = new CalibrationChart(tr("Displacement (first recording)"), tr("t (s)"), tr("δ (mm)"), false, false, this);
-    auto* plots = new QSplitter(Qt::Vertical, this);
-    plots->addWidget(resistance_);
-    plots->addWidget(displacement_);
-    auto* lay = new QHBoxLayout(this);
-    lay->addWidget(controls);
-    lay->addWidget(plots, 1);
+    placeBesideControls(this, controls, 380, 500, stackPlots(this, resistance_, displacement_));
 
     connect(open, &QPushButton::clicked, this, [this] {
         const QString dir = paths_.isEmpty() ? calibrationStartFolder() : QFileInfo(paths_.front()).absolutePath();
@@ -99,51 +75,25 @@ WireFitTab::WireFitTab(QWidget* parent) : QWidget(parent), runner_(new Calibrati
                                                                 tr("Recordings (*.csv);;All files (*)"));
         if (!files.isEmpty()) openRecordings(files);
     });
-    connect(run_, &QPushButton::clicked, this, &WireFitTab::run);
-    connect(cancel_, &QPushButton::clicked, this, &WireFitTab::cancel);
     connect(apply_, &QPushButton::clicked, this, [this] {
         const QString out = askNewParamsFile(this, fitSpec_, QStringLiteral("wire-fitted.json"));
         if (!out.isEmpty()) applyTo(out);
     });
-    connect(runner_, &CalibrationRunner::progress, this, &WireFitTab::onProgress);
-    connect(runner_, &CalibrationRunner::finished, this, &WireFitTab::onFinished);
-    runner_->bindControls(run_, cancel_, progress_);
 }
-
-WireFitTab::~WireFitTab() = default;  // the runner cancels and joins
-
-bool WireFitTab::isRunning() const { return runner_->isRunning(); }
 
 void WireFitTab::setSystem(SystemKind k) { system_->setSystem(k); }
 
 bool WireFitTab::openRecordings(const QStringList& paths) {
-    if (isRunning()) {
-        msg_->showError(tr("a %1 is running: cancel it before opening other recordings").arg(tr("fit")));
-        return false;
-    }
+    if (!readyForNewInput(tr("a %1 is running: cancel it before opening other recordings").arg(tr("fit")))) return false;
     inputs_.reset();
     result_.reset();
-    apply_->setEnabled(false);
-    summary_->clear();
-    stage_->clear();
     table_->setRowCount(0);
     resistance_->clear();
     displacement_->clear();
-    progress_->setValue(0);
     paths_ = paths;
-    files_->setText(paths.join(QStringLiteral("\n")));
-    auto inputs = std::make_shared<std::vector<cal::WireFitInput>>();
-    try {
-        *inputs = readRecordingBatch<cal::WireFitInput>(paths, files_, recMeta_, [](Recording& rec) { return cal::wireFitInputFromRecording(rec); });
-    } catch (const std::exception& e) {
-        msg_->showError(QString::fromStdString(e.what()));
-        return false;
-    }
-    if (inputs->empty()) {
-        msg_->showError(tr("no recording chosen"));
-        return false;
-    }
-    inputs_ = inputs;
+    inputs_ = openRecordingBatch<cal::WireFitInput>(paths, files_, msg_, recMeta_,
+                                                    [](Recording& rec) { return cal::wireFitInputFromRecording(rec); });
+    if (!inputs_) return false;
     const auto& first = inputs_->front();
     resistance_->addLine(tr("measured"), decimatedPoints(first.t_s, first.R_meas_ohm), ui::colors::orange);
     displacement_->addLine(tr("measured"), decimatedPoints(first.t_s, first.delta_meas_mm), ui::colors::orange);
@@ -153,46 +103,29 @@ bool WireFitTab::openRecordings(const QStringList& paths) {
     return true;
 }
 
-bool WireFitTab::run() {
-    if (isRunning()) return false;
-    if (!inputs_) {
-        msg_->showError(tr("open recordings with t_s, V_sma_V, R_meas_ohm and delta_meas_mm first"));
-        return false;
-    }
-    try {
-        cal::WireFitOptions o;
-        o.system = system_->system(&recMeta_);
-        fitParams_ = params_->load();
-        fitSpec_ = params_->spec();
-        auto in = inputs_;
-        auto out = std::make_shared<cal::WireFitResult>();
-        pending_ = out;
-        const MaterialParams p = fitParams_;
-        result_.reset();
-        apply_->setEnabled(false);
-        summary_->clear();
-        table_->setRowCount(0);
-        reports_ = 0;
-        stage_->setText(tr("starting…"));
-        runner_->start([in, out, p, o](const cal::CalibrationControl& control) { *out = cal::fitWire(*in, p, o, control); });
-        msg_->showInfo(tr("fitting the wire (%1 rig) from %2, both resistance models…")
-                           .arg(QString::fromLatin1(toString(o.system)), fitSpec_));
-        return true;
-    } catch (const std::exception& e) {
-        msg_->showError(QString::fromStdString(e.what()));
-        return false;
-    }
+CalibrationJobTab::Job WireFitTab::prepare() {
+    if (!inputs_) throw std::invalid_argument(tr("open recordings with t_s, V_sma_V, R_meas_ohm and delta_meas_mm first").toStdString());
+    cal::WireFitOptions o;
+    o.system = system_->system(&recMeta_);
+    fitParams_ = params_->load();
+    fitSpec_ = params_->spec();
+    auto in = inputs_;
+    auto out = std::make_shared<cal::WireFitResult>();
+    const MaterialParams p = fitParams_;
+    return {[in, out, p, o](const cal::CalibrationControl& control) { *out = cal::fitWire(*in, p, o, control); },
+            [this, out] {
+                result_ = *out;
+                showFit();
+            },
+            tr("fitting the wire (%1 rig) from %2, both resistance models…").arg(QString::fromLatin1(toString(o.system)), fitSpec_)};
 }
 
-void WireFitTab::cancel() {
-    if (!isRunning()) return;
-    runner_->cancel();
-    stage_->setText(tr("cancelling…"));
+void WireFitTab::clearResult() {
+    result_.reset();
+    table_->setRowCount(0);
 }
-
 
 void WireFitTab::onProgress(const cal::CalibrationProgress& p) {
-    ++reports_;
     stage_->setText(tr("pass %1 of %2 · iteration %3 · %4 model runs · cost %5")
                         .arg(p.stage)
                         .arg(p.stages)
@@ -201,36 +134,23 @@ void WireFitTab::onProgress(const cal::CalibrationProgress& p) {
                         .arg(sci(p.objective)));
 }
 
-void WireFitTab::onFinished(bool cancelled, const QString& error) {
-    if (cancelled) {
-        stage_->setText(tr("cancelled"));
-        msg_->showInfo(tr("fit cancelled: nothing was changed"));
-    } else if (!error.isEmpty()) {
-        stage_->clear();
-        msg_->showError(error);
-    } else {
-        result_ = *pending_;
-        progress_->setValue(1000);
-        stage_->setText(tr("%1 iterations · %2 model runs · %3 s")
-                            .arg(result_->chosen.iterations)
-                            .arg(result_->chosen.runs)
-                            .arg(result_->seconds, 0, 'f', 1));
-        summary_->setText(resultText());
-        plotOverlay();
-        showParameters();
-        apply_->setEnabled(true);
-        msg_->showInfo(result_->notIdentified.empty()
-                           ? tr("every parameter identified; Apply writes a new parameter file")
-                           : tr("not identified from these records: %1 (kept at the set's value with its spread); "
-                                "Apply writes a new parameter file")
-                                 .arg(QString::fromStdString([&] {
-                                     std::string s;
-                                     for (const auto& k : result_->notIdentified) s += (s.empty() ? "" : ", ") + k;
-                                     return s;
-                                 }())));
-    }
-    pending_.reset();
-    emit finished(cancelled, error);
+void WireFitTab::showFit() {
+    stage_->setText(tr("%1 iterations · %2 model runs · %3 s")
+                        .arg(result_->chosen.iterations)
+                        .arg(result_->chosen.runs)
+                        .arg(result_->seconds, 0, 'f', 1));
+    plotOverlay();
+    showParameters();
+    apply_->setEnabled(true);
+    msg_->showInfo(result_->notIdentified.empty()
+                       ? tr("every parameter identified; Apply writes a new parameter file")
+                       : tr("not identified from these records: %1 (kept at the set's value with its spread); "
+                            "Apply writes a new parameter file")
+                             .arg(QString::fromStdString([&] {
+                                 std::string s;
+                                 for (const auto& k : result_->notIdentified) s += (s.empty() ? "" : ", ") + k;
+                                 return s;
+                             }())));
 }
 
 QString WireFitTab::resultText() const {
@@ -280,21 +200,13 @@ QString WireFitTab::applyTo(const QString& outPath) {
         msg_->showError(tr("nothing to apply: run the fit first"));
         return msg_->text();
     }
-    QString err;
-    try {
-        std::vector<std::string> from;
-        for (const QString& p : paths_) from.push_back(p.toStdString());
-        err = writeNewParams(cal::applyWireFit(fitParams_, *result_, from), outPath, fitSpec_);
-    } catch (const std::exception& e) {
-        err = QString::fromStdString(e.what());
-    }
-    if (!err.isEmpty()) {
-        msg_->showError(err);
-        return err;
-    }
-    msg_->showInfo(tr("written %1 (fit recorded under \"calibration\")").arg(outPath));
-    emit parameterFileWritten(outPath);
-    return {};
+    std::vector<std::string> from;
+    for (const QString& p : paths_) from.push_back(p.toStdString());
+    const QString err = writeNewParamsShown(
+        msg_, [&] { return cal::applyWireFit(fitParams_, *result_, from); }, outPath, fitSpec_,
+        tr("written %1 (fit recorded under \"calibration\")").arg(outPath));
+    if (err.isEmpty()) emit parameterFileWritten(outPath);
+    return err;
 }
 
 void WireFitTab::setAppearance(const ui::PlotAppearance& a) {
