@@ -69,7 +69,7 @@ protected:
 
     QLabel* stage_ = nullptr;  // null without the stage line
     QLabel* summary_ = nullptr;
-    StatusMessage* msg_ = nullptr;
+    StatusMessage* msg_ = nullptr;  // the tab creates it, where it stands in its column
 
 private:
     void onFinished(bool cancelled, const QString& error);
