@@ -100,10 +100,12 @@ foreach(src ${sketch_cpp} ${sketch_dir}/sma_daq.ino)
   get_filename_component(n ${src} NAME)
   # The EKF's functions save many registers: shared prologues/epilogues keep it inside 30 KB of flash
   # (~1.1 KB less, ~15 cycles a call; docs/decisions.md 46), and the other sketch files' since
-  # decision 53 (~560 bytes), but for the sampler's (its ISRs' calls; it gains nothing).
+  # decision 53 (~560 bytes), but for the sampler's (its ISRs' calls; it gains nothing). -mstrict-X
+  # (X only as a pointer register, no offset addressing emulated on it): ~460 bytes less, to fit
+  # fw_fastfloat.S (decision 55).
   set(extra_flags)
   if(n MATCHES "^fw_(ekf|onboard|standalone|link|output)|^sma_daq")
-    set(extra_flags -mcall-prologues)
+    set(extra_flags -mcall-prologues -mstrict-X)
   endif()
   add_custom_command(OUTPUT ${out}/sketch/${n}.o
     COMMAND ${SMA_AVR_GXX} -c ${sketch_flags} ${extra_flags} ${mcu_flags} -I${gen_dir} -x c++ ${src} -o ${out}/sketch/${n}.o
@@ -111,10 +113,18 @@ foreach(src ${sketch_cpp} ${sketch_dir}/sma_daq.ino)
   list(APPEND sketch_objs ${out}/sketch/${n}.o)
 endforeach()
 
+# The float multiply, add and subtract of the whole firmware: fw_fastfloat.S first, avr-libc's for
+# what it hands back (the same results bit for bit; docs/decisions.md 55).
+set(fastfloat_src ${sketch_dir}/fw_fastfloat.S)
+set(fastfloat_obj ${out}/sketch/fw_fastfloat.S.o)
+sma_avr_compile(${fastfloat_src} ${fastfloat_obj} ${SMA_AVR_GCC} -x assembler-with-cpp)
+list(APPEND sketch_objs ${fastfloat_obj})
+set(fastfloat_wrap -Wl,--wrap=__mulsf3 -Wl,--wrap=__addsf3 -Wl,--wrap=__subsf3)
+
 set_property(GLOBAL PROPERTY SMA_FIRMWARE_ELF ${out}/sma_daq.elf)
 add_custom_command(OUTPUT ${out}/sma_daq.elf ${out}/sma_daq.hex
-  COMMAND ${SMA_AVR_GCC} -Os -Wl,--gc-sections -Wl,--relax -mmcu=atmega328p ${sketch_objs} ${out}/libarduino_core.a -lm
-          -o ${out}/sma_daq.elf
+  COMMAND ${SMA_AVR_GCC} -Os -Wl,--gc-sections -Wl,--relax ${fastfloat_wrap} -mmcu=atmega328p ${sketch_objs}
+          ${out}/libarduino_core.a -lm -o ${out}/sma_daq.elf
   COMMAND ${SMA_AVR_OBJCOPY} -O ihex -R .eeprom ${out}/sma_daq.elf ${out}/sma_daq.hex
   COMMAND ${SMA_AVR_SIZE} -C --mcu=atmega328p ${out}/sma_daq.elf
   DEPENDS ${sketch_objs} ${out}/libarduino_core.a
@@ -123,3 +133,13 @@ add_custom_target(sma_firmware ALL DEPENDS ${out}/sma_daq.elf ${out}/sma_daq.hex
 add_custom_target(sma_firmware_size
   COMMAND ${SMA_AVR_SIZE} -C --mcu=atmega328p ${out}/sma_daq.elf
   DEPENDS sma_firmware VERBATIM)
+
+# fw_float_check.elf: fw_fastfloat.S against avr-libc's routines bit for bit in simavr, and their
+# cycles (float_check/fw_float_check.c; tests/devices/simavr_fastfloat_test.cpp runs it).
+set(float_check_src ${CMAKE_CURRENT_SOURCE_DIR}/float_check/fw_float_check.c)
+add_custom_command(OUTPUT ${out}/fw_float_check.elf
+  COMMAND ${SMA_AVR_GCC} -Os -std=gnu11 -Wall -Wextra -Werror -mmcu=atmega328p ${float_check_src} ${fastfloat_obj}
+          -Wl,--relax ${fastfloat_wrap} -lm -o ${out}/fw_float_check.elf
+  DEPENDS ${float_check_src} ${fastfloat_obj} COMMENT "avr: fw_float_check.elf" VERBATIM)
+add_custom_target(sma_fw_float_check ALL DEPENDS ${out}/fw_float_check.elf)
+set_property(GLOBAL PROPERTY SMA_FW_FLOAT_CHECK_ELF ${out}/fw_float_check.elf)

@@ -7,7 +7,8 @@ file(GLOB SMA_DEVICE_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/
 set(SMA_FIRMWARE_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/simavr_daq_test.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/simavr_averaging_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/soak_test.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/simavr_onboard_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/onboard_bench.cpp
-    ${CMAKE_CURRENT_SOURCE_DIR}/simavr_standalone_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/simavr_daq_estimator_test.cpp)
+    ${CMAKE_CURRENT_SOURCE_DIR}/simavr_standalone_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/simavr_daq_estimator_test.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/simavr_fastfloat_test.cpp)
 list(REMOVE_ITEM SMA_DEVICE_TEST_SOURCES ${SMA_FIRMWARE_TEST_SOURCES})
 add_library(smadevices_test_support STATIC ${SMA_DEVICE_TEST_SUPPORT})
 target_include_directories(smadevices_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -33,6 +34,14 @@ target_link_libraries(smaonboard-bench PRIVATE smadevices_test_support sma_warni
 target_link_libraries(smafirmware_tests PRIVATE smadevices_test_support sma_warnings)
 if(TARGET sma_scpi_emulator)
   add_dependencies(smadevices_tests sma_scpi_emulator)
+endif()
+# fw_fastfloat.S against avr-libc in simavr's own runner (simavr_fastfloat_test.cpp).
+find_program(SMA_SIMAVR_BIN simavr)
+get_property(sma_fw_float_check_elf GLOBAL PROPERTY SMA_FW_FLOAT_CHECK_ELF)
+if(TARGET sma_fw_float_check AND SMA_SIMAVR_BIN)
+  target_compile_definitions(smafirmware_tests PRIVATE SMA_FW_FLOAT_CHECK_ELF="${sma_fw_float_check_elf}"
+                             SMA_SIMAVR_BIN="${SMA_SIMAVR_BIN}")
+  add_dependencies(smafirmware_tests sma_fw_float_check)
 endif()
 if(TARGET sma_firmware AND TARGET sma_simavr_host)
   add_dependencies(smafirmware_tests sma_firmware sma_simavr_host)
