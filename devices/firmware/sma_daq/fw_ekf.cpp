@@ -55,9 +55,14 @@ struct Span {
 // same polynomial to h^5; the terms left out are (h |A|)^4 / 24 of the step's change, |h A| < 0.1
 // at 100 Hz: below 1e-5 of a step's 0.1-0.5 C, under float's resolution of T. Keeping A at va
 // instead of following V(t)^2 through the step changes w by h^2 |Ab| d(V^2) |w|, below 1e-7 C.
-// rate: the polynomial's derivative at h, the linear model's rates at the step's end (for
-// curvatureCorrection; the term it leaves out is (h |A|)^3 / 6 < 2e-4 of the rate).
-__attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Span& p, fw_real* rate) {
+// The Taylor coefficients d1-d3 are kept in *d: the polynomial's derivative at h, the linear
+// model's rates at the step's end, is formed from them only for curvatureCorrection (the term it
+// leaves out is (h |A|)^3 / 6 < 2e-4 of the rate), in the few steps that take it (decision 55).
+struct Taylor {
+    fw_real d1[2], d2[2], d3[2];
+};
+
+__attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Span& p, Taylor* d) {
     const fw_real h = p.h, va = p.va, s = p.s, va2 = va * va;
     const fw_real A00 = L.Aa[0][0] + L.Ab[0][0] * va2, A01 = L.Aa[0][1] + L.Ab[0][1] * va2;
     const fw_real A10 = L.Aa[1][0] + L.Ab[1][0] * va2, A11 = L.Aa[1][1] + L.Ab[1][1] * va2;
@@ -72,24 +77,28 @@ __attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Spa
     const fw_real h2 = 0.5f * h, h3 = h * (1.0f / 3.0f);  // Horner: h (d1 + h/2 (d2 + h/3 d3))
     y[0] += h * (d1T + h2 * (d2T + h3 * d3T));
     y[1] += h * (d1S + h2 * (d2S + h3 * d3S));
-    rate[0] = d1T + h * (d2T + h2 * d3T);
-    rate[1] = d1S + h * (d2S + h2 * d3S);
+    d->d1[0] = d1T;
+    d->d1[1] = d1S;
+    d->d2[0] = d2T;
+    d->d2[1] = d2S;
+    d->d3[0] = d3T;
+    d->d3[1] = d3S;
 }
 
 // The linearised rates' error at the step's end y, taken back into the step: the rates there
-// with the segment frozen (as the host's Dormand-Prince stages see them, 3.6.1.2) minus rate, the
+// with the segment frozen (as the host's Dormand-Prince stages see them, 3.6.1.2) minus the
 // linear model's, e, times h weight. Where the error grows as the square of the distance from x0
 // (the rates' curvature) it is about e (t / h)^2 over the step: weight 1/3. At the reverse zone's
 // end the curvature is large: B.27's capacity has a latent part ~ sin pi Z (3.64-3.66), which
 // changes by pi cot(pi Z) dZ of itself a step, ~60 % at Z = 0.97 with dZ = 0.018; without this the
 // mean drifted from the host's by ~0.02 MPa there (docs/decisions.md 53).
-__attribute__((noinline)) void curvatureCorrection(fw_real* y, const fw_real* rate, const FwSegment& seg, const Aug& aug,
+__attribute__((noinline)) void curvatureCorrection(fw_real* y, const Taylor& d, const FwSegment& seg, const Aug& aug,
                                                    const Span& p, fw_real weight) {
     const fw_real vb = p.va + p.s * p.h;
     const FwRates f = fwRatesAt(fwRatesAB(y[0], y[1], seg, adjustAt(aug, y[0])), vb * vb);
-    const fw_real h3 = p.h * weight;
-    y[0] += h3 * (f.dT - rate[0]);
-    y[1] += h3 * (f.dsigma - rate[1]);
+    const fw_real h = p.h, h2 = 0.5f * h, h3 = h * weight;
+    y[0] += h3 * (f.dT - (d.d1[0] + h * (d.d2[0] + h2 * d.d3[0])));  // minus the linear model's rate at h
+    y[1] += h3 * (f.dsigma - (d.d1[1] + h * (d.d2[1] + h2 * d.d3[1])));
 }
 
 // One (sub)step of the mean from the wire's point y, w (passive: taylorStep alone; there the two
@@ -103,12 +112,12 @@ __attribute__((noinline)) void curvatureCorrection(fw_real* y, const fw_real* ra
 // agreed 2x closer but cost ekf-aug 10.2 ms at the reverse zone's end: samples skipped
 // (docs/decisions.md 53).
 __attribute__((noinline)) void zoneStep(fw_real* y, const Linear& L, const FwWire& w, const Aug& aug, const Span& p) {
-    fw_real rate[2];
-    taylorStep(y, L, p, rate);
+    Taylor d;
+    taylorStep(y, L, p, &d);
     if (w.seg.status == FW_PASSIVE) return;
     const fw_real Z0 = w.kin.Z, Z1 = fwZoneZ(w.seg, y[0], y[1]);  // Z0 = 1, Z1 = 0: nothing left
     if (Z0 < 1.0f && Z1 > 1.0f) {
-        curvatureCorrection(y, rate, w.seg, aug, p, 0.5f * (Z1 - 1.0f) / (Z1 - Z0));
+        curvatureCorrection(y, d, w.seg, aug, p, 0.5f * (Z1 - 1.0f) / (Z1 - Z0));
         return;
     }
     // Where the curvature matters: the reverse zone's last 30 % (the capacity's latent part,
@@ -116,7 +125,7 @@ __attribute__((noinline)) void zoneStep(fw_real* y, const Linear& L, const FwWir
     // costs ~1.0 ms, which ekf-aug's reverse steps (6.5 ms) cannot take without skipping samples;
     // in every zone step it cost (b) 1.6 ms a forward step, 11.8 ms at worst (decision 53).
     if (!aug.on && w.seg.status == FW_REVERSE && Z0 > 0.7f && Z0 < 1.0f)
-        curvatureCorrection(y, rate, w.seg, aug, p, 1.0f / 3.0f);
+        curvatureCorrection(y, d, w.seg, aug, p, 1.0f / 3.0f);
 }
 
 // The mean over dt in substeps (ThesisFilterModel::propagate): later substeps re-classify a copy

@@ -3,6 +3,8 @@
 #include <Arduino.h>
 #include <util/crc16.h>
 
+#include "fw_uart.h"
+
 static char g_rx[40];
 static uint8_t g_rxLen = 0;
 static uint8_t g_rxState = 0; // 0 idle, 1 in frame, 2 skipping to the end of a bad frame
@@ -153,9 +155,9 @@ void TxFrame::send(bool mayDrop) {
     buf_[len_++] = hexChars[crc >> 4];
     buf_[len_++] = hexChars[crc & 0xF];
     buf_[len_++] = '\n';
-    if (mayDrop && Serial.availableForWrite() < len_) {
+    if (mayDrop && uartAvailableForWrite() < len_) {
         ++g_counters.txDrops;
         return;
     }
-    Serial.write((const uint8_t*)buf_, len_);
+    uartWrite((const uint8_t*)buf_, len_);
 }

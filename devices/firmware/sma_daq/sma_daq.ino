@@ -18,6 +18,7 @@
 #include "fw_oversample.h"
 #include "fw_sampler.h"
 #include "fw_standalone.h"
+#include "fw_uart.h"
 
 // Saved reset cause; the watchdog is stopped before the C runtime initialises,
 // otherwise a watchdog reset would keep resetting the board (datasheet 10.9.2).
@@ -173,7 +174,7 @@ static __attribute__((noinline)) void sendSample(const SampleSet& s, uint16_t re
 
 void setup() {
     outputBegin(); // output low before anything else
-    Serial.begin(SMA_BAUD);
+    uartBegin();
     samplerBegin();
     wdt_enable(WDTO_250MS);
     TxFrame('B').text(SMA_FW_NAME).hex(SMA_PROTO_VERSION).text(SMA_FW_VERSION).send();
@@ -188,8 +189,8 @@ void loop() {
     wdt_reset();
     HostFrame f;
     // Bounded per pass, so a flood of input cannot starve sampling or the watchdog.
-    for (uint8_t i = 0; i < 64 && Serial.available() > 0; ++i)
-        if (linkPush((char)Serial.read(), &f)) handle(f);
+    for (uint8_t i = 0; i < 64 && uartAvailable() > 0; ++i)
+        if (linkPush((char)uartRead(), &f)) handle(f);
 
     SampleSet s;
     if (samplerTake(&s)) {
