@@ -13,14 +13,16 @@
 ;
 ; AVR ABI (avr-gcc): a in r25:r24:r23:r22, b in r21:r20:r19:r18, result in r25:r24:r23:r22;
 ; r18-r27, r30, r31, r0 and T are free; r1 is zero on entry and must be on return.
-
-        .section .text.fw_fastfloat, "ax", @progbits
+; The jumps to avr-libc are rjmp, not jmp: binutils' --relax shortened a jmp here and moved the
+; following global symbol 2 bytes too far (__wrap___mulsf3 then started at the ret before it).
+; An rjmp needs no relaxing; a target beyond +-4 KB would be a link error, not a silent misplacement.
 
 ; ---------------------------------------------------------------------------------------------
 ; a * b
+        .section .text.fw_mulsf3, "ax", @progbits
 ; (here: the branches reach it)
 .Lmul_slow:
-        jmp     __real___mulsf3
+        rjmp    __real___mulsf3
 .Lmul_a0:                       ; a zero times a finite b: a zero of the product's sign
         or      r30, r23        ; (r30: a's mantissa bits 6-0 and 1 zero; denormal -> avr-libc)
         or      r30, r22
@@ -148,9 +150,10 @@ __wrap___mulsf3:
         .size __wrap___mulsf3, .-__wrap___mulsf3
 
 ; ---------------------------------------------------------------------------------------------
+        .section .text.fw_addsf3, "ax", @progbits
 ; (here: the branches reach it)
 .Ladd_slow:
-        jmp     __real___addsf3
+        rjmp    __real___addsf3
 
 ; a - b = a + (-b), as avr-libc's __subsf3
         .global __wrap___subsf3
@@ -338,3 +341,4 @@ __wrap___addsf3:
         clr     r22
         ret
         .size __wrap___addsf3, .-__wrap___addsf3
+
