@@ -1,6 +1,7 @@
 #include "fw_ekf.h"
 
 #include <math.h>
+#include <string.h>
 
 #include "fw_params.h"
 
@@ -44,8 +45,11 @@ inline void linearize(Linear* L, const FwWire& w, const Aug& aug, FwHostColumn* 
     fwLinearize(w, a, dH, L, hc);
 }
 
+// A0: the rates' Jacobian A = Aa + Ab va^2 at the step's start, when predict has it already (the
+// first substep, whose va is the interval's V0; decision 55), else 0 and taylorStep forms it.
 struct Span {
     fw_real h, va, s;  // the step, the voltage at its start, dV/dt
+    const fw_real (*A0)[2];
 };
 
 // One step of (T, sigma) over h on the linearised rates with the voltage va + s t:
@@ -64,8 +68,16 @@ struct Taylor {
 
 __attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Span& p, Taylor* d) {
     const fw_real h = p.h, va = p.va, s = p.s, va2 = va * va;
-    const fw_real A00 = L.Aa[0][0] + L.Ab[0][0] * va2, A01 = L.Aa[0][1] + L.Ab[0][1] * va2;
-    const fw_real A10 = L.Aa[1][0] + L.Ab[1][0] * va2, A11 = L.Aa[1][1] + L.Ab[1][1] * va2;
+    fw_real A[2][2];
+    if (p.A0) {
+        memcpy(A, p.A0, sizeof A);
+    } else {
+        A[0][0] = L.Aa[0][0] + L.Ab[0][0] * va2;
+        A[0][1] = L.Aa[0][1] + L.Ab[0][1] * va2;
+        A[1][0] = L.Aa[1][0] + L.Ab[1][0] * va2;
+        A[1][1] = L.Aa[1][1] + L.Ab[1][1] * va2;
+    }
+    const fw_real A00 = A[0][0], A01 = A[0][1], A10 = A[1][0], A11 = A[1][1];
     const fw_real c1f = 2.0f * va * s, c2f = 2.0f * s * s;  // d(V^2)/dt and d2(V^2)/dt2
     const fw_real w0T = y[0] - L.T0, w0S = y[1] - L.S0;
     const fw_real d1T = L.f0.aT + L.f0.bT * va2 + A00 * w0T + A01 * w0S;
@@ -135,7 +147,7 @@ __attribute__((noinline)) void zoneStep(fw_real* y, const Linear& L, const FwWir
 // in *segOut the segment the prior belongs to. Its own frame (the wire's copy) is only on the
 // stack for an interval longer than one substep.
 __attribute__((noinline)) void propagateSubsteps(const FwEkf* e, fw_real* y, Linear* L, fw_real dt, fw_real V0, fw_real s,
-                                                 fw_real q, FwSegment* segOut) {
+                                                 fw_real q, const fw_real (*A0)[2], FwSegment* segOut) {
     uint8_t n = 1;
     while (n < kMaxSubsteps && (fw_real)n < q) ++n;  // ceil(dt / 0.01 - 0.05)
     const fw_real h = dt / n;
@@ -148,21 +160,23 @@ __attribute__((noinline)) void propagateSubsteps(const FwEkf* e, fw_real* y, Lin
             fwCommit(&w, y[0], y[1], va, adjustAt(aug, y[0]));
             if (w.seg.status != zone) linearize(L, w, aug, 0);
         }
-        const Span p = {h, va, s};
+        const Span p = {h, va, s, i == 0 ? A0 : 0};  // later substeps: another va, maybe another L
         zoneStep(y, *L, w, aug, p);
     }
     *segOut = w.seg;
 }
 
-void propagate(const FwEkf* e, fw_real* y, Linear* L, fw_real dt, fw_real V0, fw_real V1, FwSegment* segOut) {
+// A0: L's A at V0 (0: none).
+void propagate(const FwEkf* e, fw_real* y, Linear* L, fw_real dt, fw_real V0, fw_real V1, const fw_real (*A0)[2],
+               FwSegment* segOut) {
     const fw_real s = (V1 - V0) / dt;  // dV/dt, the voltage linear between the samples
     const fw_real q = dt * (1.0f / FW_MAX_STEP_S) - 0.05f;
     if (q > 1.0f) {
-        propagateSubsteps(e, y, L, dt, V0, s, q, segOut);
+        propagateSubsteps(e, y, L, dt, V0, s, q, A0, segOut);
         return;
     }
     const Aug aug = {e->form == FW_EKF_AUG, e->x[2], e->x[3]};
-    const Span p = {dt, V0, s};
+    const Span p = {dt, V0, s, A0};
     zoneStep(y, *L, e->wire, aug, p);  // one substep: the usual 100 Hz interval
     *segOut = e->wire.seg;
 }
@@ -241,6 +255,9 @@ __attribute__((noinline)) bool predict(FwEkf* e, fw_real dt, fw_real V0, fw_real
     // clamped column (fwLinearize).
     fw_real A[2][2] = {{L.Aa[0][0] + L.Ab[0][0] * V2, L.Aa[0][1] + L.Ab[0][1] * V2},
                        {L.Aa[1][0] + L.Ab[1][0] * V2, L.Aa[1][1] + L.Ab[1][1] * V2}};
+    // The mean's first (sub)step takes the same A (the same operations, so the same numbers), but
+    // for a step with the host's column, which is the covariance's alone.
+    const fw_real (*meanA)[2] = hc.on ? 0 : A;
     if (hc.on)
         for (uint8_t i = 0; i < 2; ++i) A[i][hc.x] = hc.a[i] + hc.b[i] * V2;
     // P first: it needs only the posterior's linearisation, which the substeps may replace.
@@ -259,7 +276,7 @@ __attribute__((noinline)) bool predict(FwEkf* e, fw_real dt, fw_real V0, fw_real
     }
     fw_real y[2] = {e->x[0], e->x[1]};
     FwSegment segPrior;
-    propagate(e, y, &L, dt, V0, V1, &segPrior);
+    propagate(e, y, &L, dt, V0, V1, meanA, &segPrior);
     e->x[0] = y[0];
     e->x[1] = y[1];
     e->wire.seg = segPrior;  // the updates above write P symmetric
