@@ -45,10 +45,13 @@ inline void linearize(Linear* L, const FwWire& w, const Aug& aug, FwHostColumn* 
     fwLinearize(w, a, dH, L, hc);
 }
 
-// A0: the rates' Jacobian A = Aa + Ab va^2 at the step's start, when predict has it already (the
-// first substep, whose va is the interval's V0; decision 55), else 0 and taylorStep forms it.
+// The first (sub)step starts at L's own point (the posterior, which fwCommit made the wire's), so
+// w(0) = 0 and d1 = c0 exactly: atPoint skips A w(0), 4 multiplies and 6 adds of zeros. A0: the
+// rates' Jacobian A = Aa + Ab va^2 there, when predict has it already (va is the interval's V0),
+// else 0 and taylorStep forms it (decision 55: the same numbers, less repeated work).
 struct Span {
     fw_real h, va, s;  // the step, the voltage at its start, dV/dt
+    bool atPoint;
     const fw_real (*A0)[2];
 };
 
@@ -79,9 +82,12 @@ __attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Spa
     }
     const fw_real A00 = A[0][0], A01 = A[0][1], A10 = A[1][0], A11 = A[1][1];
     const fw_real c1f = 2.0f * va * s, c2f = 2.0f * s * s;  // d(V^2)/dt and d2(V^2)/dt2
-    const fw_real w0T = y[0] - L.T0, w0S = y[1] - L.S0;
-    const fw_real d1T = L.f0.aT + L.f0.bT * va2 + A00 * w0T + A01 * w0S;
-    const fw_real d1S = L.f0.aS + L.f0.bS * va2 + A10 * w0T + A11 * w0S;
+    fw_real d1T = L.f0.aT + L.f0.bT * va2, d1S = L.f0.aS + L.f0.bS * va2;
+    if (!p.atPoint) {
+        const fw_real w0T = y[0] - L.T0, w0S = y[1] - L.S0;
+        d1T = d1T + A00 * w0T + A01 * w0S;
+        d1S = d1S + A10 * w0T + A11 * w0S;
+    }
     const fw_real d2T = L.f0.bT * c1f + A00 * d1T + A01 * d1S;
     const fw_real d2S = L.f0.bS * c1f + A10 * d1T + A11 * d1S;
     const fw_real d3T = L.f0.bT * c2f + A00 * d2T + A01 * d2S;
@@ -160,7 +166,7 @@ __attribute__((noinline)) void propagateSubsteps(const FwEkf* e, fw_real* y, Lin
             fwCommit(&w, y[0], y[1], va, adjustAt(aug, y[0]));
             if (w.seg.status != zone) linearize(L, w, aug, 0);
         }
-        const Span p = {h, va, s, i == 0 ? A0 : 0};  // later substeps: another va, maybe another L
+        const Span p = {h, va, s, i == 0, i == 0 ? A0 : 0};  // later substeps: another y and va, maybe L
         zoneStep(y, *L, w, aug, p);
     }
     *segOut = w.seg;
@@ -176,7 +182,7 @@ void propagate(const FwEkf* e, fw_real* y, Linear* L, fw_real dt, fw_real V0, fw
         return;
     }
     const Aug aug = {e->form == FW_EKF_AUG, e->x[2], e->x[3]};
-    const Span p = {dt, V0, s, A0};
+    const Span p = {dt, V0, s, true, A0};
     zoneStep(y, *L, e->wire, aug, p);  // one substep: the usual 100 Hz interval
     *segOut = e->wire.seg;
 }
