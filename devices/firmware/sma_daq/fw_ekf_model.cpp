@@ -134,18 +134,25 @@ inline fw_real joulePerV2(fw_real Rw, fw_real* dJdR) {
 }
 
 
+// Whether (T, sigma) is in the reverse (forward) strip. Functions, so classify evaluates a strip
+// only where its answer is read (each is 2 multiplies, 4 subtracts and 2 compares: ~0.7 k cycles).
+inline bool inReverseStrip(fw_real T, fw_real sigma) {
+    return sigma - (T - FW_AS) * FW_CA <= 0.0f && sigma - (T - FW_AF) * FW_CA >= 0.0f;
+}
+inline bool inForwardStrip(fw_real T, fw_real sigma) {
+    return sigma - (T - FW_MF) * FW_CM <= 0.0f && sigma - (T - FW_MS) * FW_CM >= 0.0f;
+}
+
 uint8_t classify(fw_real T, fw_real sigma, fw_real P) {
-    const bool inRev = sigma - (T - FW_AS) * FW_CA <= 0.0f && sigma - (T - FW_AF) * FW_CA >= 0.0f;
-    const bool inFwd = sigma - (T - FW_MF) * FW_CM <= 0.0f && sigma - (T - FW_MS) * FW_CM >= 0.0f;
 #if FW_ZONES_OVERLAPPED
     // 6.2.1 cases 1-3 (slip 12): reverse while heating, forward while cooling.
-    if (P > 0.0f && inRev) return FW_REVERSE;
-    if (P < 0.0f && inFwd) return FW_FORWARD;
+    if (P > 0.0f && inReverseStrip(T, sigma)) return FW_REVERSE;
+    if (P < 0.0f && inForwardStrip(T, sigma)) return FW_FORWARD;
     return FW_PASSIVE;
 #else
     // 2.7.1 picks the strip by position, 2.7.2 activates it by the sign of dT/dt.
-    if (inRev) return P > 0.0f ? FW_REVERSE : FW_PASSIVE;
-    if (inFwd) return P < 0.0f ? FW_FORWARD : FW_PASSIVE;
+    if (inReverseStrip(T, sigma)) return P > 0.0f ? FW_REVERSE : FW_PASSIVE;
+    if (inForwardStrip(T, sigma)) return P < 0.0f ? FW_FORWARD : FW_PASSIVE;
     return FW_PASSIVE;
 #endif
 }
