@@ -1,6 +1,7 @@
 #include "fw_ekf.h"
 
 #include <math.h>
+#include <string.h>
 
 #include "fw_params.h"
 
@@ -44,8 +45,14 @@ inline void linearize(Linear* L, const FwWire& w, const Aug& aug, FwHostColumn* 
     fwLinearize(w, a, dH, L, hc);
 }
 
+// The first (sub)step starts at L's own point (the posterior, which fwCommit made the wire's), so
+// w(0) = 0 and d1 = c0 exactly: atPoint skips A w(0), 4 multiplies and 6 adds of zeros. A0: the
+// rates' Jacobian A = Aa + Ab va^2 there, when predict has it already (va is the interval's V0),
+// else 0 and taylorStep forms it (decision 55: the same numbers, less repeated work).
 struct Span {
     fw_real h, va, s;  // the step, the voltage at its start, dV/dt
+    bool atPoint;
+    const fw_real (*A0)[2];
 };
 
 // One step of (T, sigma) over h on the linearised rates with the voltage va + s t:
@@ -55,16 +62,32 @@ struct Span {
 // same polynomial to h^5; the terms left out are (h |A|)^4 / 24 of the step's change, |h A| < 0.1
 // at 100 Hz: below 1e-5 of a step's 0.1-0.5 C, under float's resolution of T. Keeping A at va
 // instead of following V(t)^2 through the step changes w by h^2 |Ab| d(V^2) |w|, below 1e-7 C.
-// rate: the polynomial's derivative at h, the linear model's rates at the step's end (for
-// curvatureCorrection; the term it leaves out is (h |A|)^3 / 6 < 2e-4 of the rate).
-__attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Span& p, fw_real* rate) {
+// The Taylor coefficients d1-d3 are kept in *d: the polynomial's derivative at h, the linear
+// model's rates at the step's end, is formed from them only for curvatureCorrection (the term it
+// leaves out is (h |A|)^3 / 6 < 2e-4 of the rate), in the few steps that take it (decision 55).
+struct Taylor {
+    fw_real d1[2], d2[2], d3[2];
+};
+
+__attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Span& p, Taylor* d) {
     const fw_real h = p.h, va = p.va, s = p.s, va2 = va * va;
-    const fw_real A00 = L.Aa[0][0] + L.Ab[0][0] * va2, A01 = L.Aa[0][1] + L.Ab[0][1] * va2;
-    const fw_real A10 = L.Aa[1][0] + L.Ab[1][0] * va2, A11 = L.Aa[1][1] + L.Ab[1][1] * va2;
+    fw_real A[2][2];
+    if (p.A0) {
+        memcpy(A, p.A0, sizeof A);
+    } else {
+        A[0][0] = L.Aa[0][0] + L.Ab[0][0] * va2;
+        A[0][1] = L.Aa[0][1] + L.Ab[0][1] * va2;
+        A[1][0] = L.Aa[1][0] + L.Ab[1][0] * va2;
+        A[1][1] = L.Aa[1][1] + L.Ab[1][1] * va2;
+    }
+    const fw_real A00 = A[0][0], A01 = A[0][1], A10 = A[1][0], A11 = A[1][1];
     const fw_real c1f = 2.0f * va * s, c2f = 2.0f * s * s;  // d(V^2)/dt and d2(V^2)/dt2
-    const fw_real w0T = y[0] - L.T0, w0S = y[1] - L.S0;
-    const fw_real d1T = L.f0.aT + L.f0.bT * va2 + A00 * w0T + A01 * w0S;
-    const fw_real d1S = L.f0.aS + L.f0.bS * va2 + A10 * w0T + A11 * w0S;
+    fw_real d1T = L.f0.aT + L.f0.bT * va2, d1S = L.f0.aS + L.f0.bS * va2;
+    if (!p.atPoint) {
+        const fw_real w0T = y[0] - L.T0, w0S = y[1] - L.S0;
+        d1T = d1T + A00 * w0T + A01 * w0S;
+        d1S = d1S + A10 * w0T + A11 * w0S;
+    }
     const fw_real d2T = L.f0.bT * c1f + A00 * d1T + A01 * d1S;
     const fw_real d2S = L.f0.bS * c1f + A10 * d1T + A11 * d1S;
     const fw_real d3T = L.f0.bT * c2f + A00 * d2T + A01 * d2S;
@@ -72,24 +95,28 @@ __attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Spa
     const fw_real h2 = 0.5f * h, h3 = h * (1.0f / 3.0f);  // Horner: h (d1 + h/2 (d2 + h/3 d3))
     y[0] += h * (d1T + h2 * (d2T + h3 * d3T));
     y[1] += h * (d1S + h2 * (d2S + h3 * d3S));
-    rate[0] = d1T + h * (d2T + h2 * d3T);
-    rate[1] = d1S + h * (d2S + h2 * d3S);
+    d->d1[0] = d1T;
+    d->d1[1] = d1S;
+    d->d2[0] = d2T;
+    d->d2[1] = d2S;
+    d->d3[0] = d3T;
+    d->d3[1] = d3S;
 }
 
 // The linearised rates' error at the step's end y, taken back into the step: the rates there
-// with the segment frozen (as the host's Dormand-Prince stages see them, 3.6.1.2) minus rate, the
+// with the segment frozen (as the host's Dormand-Prince stages see them, 3.6.1.2) minus the
 // linear model's, e, times h weight. Where the error grows as the square of the distance from x0
 // (the rates' curvature) it is about e (t / h)^2 over the step: weight 1/3. At the reverse zone's
 // end the curvature is large: B.27's capacity has a latent part ~ sin pi Z (3.64-3.66), which
 // changes by pi cot(pi Z) dZ of itself a step, ~60 % at Z = 0.97 with dZ = 0.018; without this the
 // mean drifted from the host's by ~0.02 MPa there (docs/decisions.md 53).
-__attribute__((noinline)) void curvatureCorrection(fw_real* y, const fw_real* rate, const FwSegment& seg, const Aug& aug,
+__attribute__((noinline)) void curvatureCorrection(fw_real* y, const Taylor& d, const FwSegment& seg, const Aug& aug,
                                                    const Span& p, fw_real weight) {
     const fw_real vb = p.va + p.s * p.h;
     const FwRates f = fwRatesAt(fwRatesAB(y[0], y[1], seg, adjustAt(aug, y[0])), vb * vb);
-    const fw_real h3 = p.h * weight;
-    y[0] += h3 * (f.dT - rate[0]);
-    y[1] += h3 * (f.dsigma - rate[1]);
+    const fw_real h = p.h, h2 = 0.5f * h, h3 = h * weight;
+    y[0] += h3 * (f.dT - (d.d1[0] + h * (d.d2[0] + h2 * d.d3[0])));  // minus the linear model's rate at h
+    y[1] += h3 * (f.dsigma - (d.d1[1] + h * (d.d2[1] + h2 * d.d3[1])));
 }
 
 // One (sub)step of the mean from the wire's point y, w (passive: taylorStep alone; there the two
@@ -103,12 +130,12 @@ __attribute__((noinline)) void curvatureCorrection(fw_real* y, const fw_real* ra
 // agreed 2x closer but cost ekf-aug 10.2 ms at the reverse zone's end: samples skipped
 // (docs/decisions.md 53).
 __attribute__((noinline)) void zoneStep(fw_real* y, const Linear& L, const FwWire& w, const Aug& aug, const Span& p) {
-    fw_real rate[2];
-    taylorStep(y, L, p, rate);
+    Taylor d;
+    taylorStep(y, L, p, &d);
     if (w.seg.status == FW_PASSIVE) return;
     const fw_real Z0 = w.kin.Z, Z1 = fwZoneZ(w.seg, y[0], y[1]);  // Z0 = 1, Z1 = 0: nothing left
     if (Z0 < 1.0f && Z1 > 1.0f) {
-        curvatureCorrection(y, rate, w.seg, aug, p, 0.5f * (Z1 - 1.0f) / (Z1 - Z0));
+        curvatureCorrection(y, d, w.seg, aug, p, 0.5f * (Z1 - 1.0f) / (Z1 - Z0));
         return;
     }
     // Where the curvature matters: the reverse zone's last 30 % (the capacity's latent part,
@@ -116,7 +143,7 @@ __attribute__((noinline)) void zoneStep(fw_real* y, const Linear& L, const FwWir
     // costs ~1.0 ms, which ekf-aug's reverse steps (6.5 ms) cannot take without skipping samples;
     // in every zone step it cost (b) 1.6 ms a forward step, 11.8 ms at worst (decision 53).
     if (!aug.on && w.seg.status == FW_REVERSE && Z0 > 0.7f && Z0 < 1.0f)
-        curvatureCorrection(y, rate, w.seg, aug, p, 1.0f / 3.0f);
+        curvatureCorrection(y, d, w.seg, aug, p, 1.0f / 3.0f);
 }
 
 // The mean over dt in substeps (ThesisFilterModel::propagate): later substeps re-classify a copy
@@ -126,7 +153,7 @@ __attribute__((noinline)) void zoneStep(fw_real* y, const Linear& L, const FwWir
 // in *segOut the segment the prior belongs to. Its own frame (the wire's copy) is only on the
 // stack for an interval longer than one substep.
 __attribute__((noinline)) void propagateSubsteps(const FwEkf* e, fw_real* y, Linear* L, fw_real dt, fw_real V0, fw_real s,
-                                                 fw_real q, FwSegment* segOut) {
+                                                 fw_real q, const fw_real (*A0)[2], FwSegment* segOut) {
     uint8_t n = 1;
     while (n < kMaxSubsteps && (fw_real)n < q) ++n;  // ceil(dt / 0.01 - 0.05)
     const fw_real h = dt / n;
@@ -139,21 +166,23 @@ __attribute__((noinline)) void propagateSubsteps(const FwEkf* e, fw_real* y, Lin
             fwCommit(&w, y[0], y[1], va, adjustAt(aug, y[0]));
             if (w.seg.status != zone) linearize(L, w, aug, 0);
         }
-        const Span p = {h, va, s};
+        const Span p = {h, va, s, i == 0, i == 0 ? A0 : 0};  // later substeps: another y and va, maybe L
         zoneStep(y, *L, w, aug, p);
     }
     *segOut = w.seg;
 }
 
-void propagate(const FwEkf* e, fw_real* y, Linear* L, fw_real dt, fw_real V0, fw_real V1, FwSegment* segOut) {
+// A0: L's A at V0 (0: none).
+void propagate(const FwEkf* e, fw_real* y, Linear* L, fw_real dt, fw_real V0, fw_real V1, const fw_real (*A0)[2],
+               FwSegment* segOut) {
     const fw_real s = (V1 - V0) / dt;  // dV/dt, the voltage linear between the samples
     const fw_real q = dt * (1.0f / FW_MAX_STEP_S) - 0.05f;
     if (q > 1.0f) {
-        propagateSubsteps(e, y, L, dt, V0, s, q, segOut);
+        propagateSubsteps(e, y, L, dt, V0, s, q, A0, segOut);
         return;
     }
     const Aug aug = {e->form == FW_EKF_AUG, e->x[2], e->x[3]};
-    const Span p = {dt, V0, s};
+    const Span p = {dt, V0, s, true, A0};
     zoneStep(y, *L, e->wire, aug, p);  // one substep: the usual 100 Hz interval
     *segOut = e->wire.seg;
 }
@@ -232,6 +261,9 @@ __attribute__((noinline)) bool predict(FwEkf* e, fw_real dt, fw_real V0, fw_real
     // clamped column (fwLinearize).
     fw_real A[2][2] = {{L.Aa[0][0] + L.Ab[0][0] * V2, L.Aa[0][1] + L.Ab[0][1] * V2},
                        {L.Aa[1][0] + L.Ab[1][0] * V2, L.Aa[1][1] + L.Ab[1][1] * V2}};
+    // The mean's first (sub)step takes the same A (the same operations, so the same numbers), but
+    // for a step with the host's column, which is the covariance's alone.
+    const fw_real (*meanA)[2] = hc.on ? 0 : A;
     if (hc.on)
         for (uint8_t i = 0; i < 2; ++i) A[i][hc.x] = hc.a[i] + hc.b[i] * V2;
     // P first: it needs only the posterior's linearisation, which the substeps may replace.
@@ -250,7 +282,7 @@ __attribute__((noinline)) bool predict(FwEkf* e, fw_real dt, fw_real V0, fw_real
     }
     fw_real y[2] = {e->x[0], e->x[1]};
     FwSegment segPrior;
-    propagate(e, y, &L, dt, V0, V1, &segPrior);
+    propagate(e, y, &L, dt, V0, V1, meanA, &segPrior);
     e->x[0] = y[0];
     e->x[1] = y[1];
     e->wire.seg = segPrior;  // the updates above write P symmetric
