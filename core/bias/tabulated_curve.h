@@ -52,11 +52,14 @@ public:
             slope = last_[1];
             return last_[0] + slope * (x - limit_);
         }
+        // The index as a signed integer: 0 <= u < n here, so the value is the same, and the
+        // double <-> signed conversions are one instruction each where the unsigned ones branch
+        // (this lookup runs ~10 times per sigma point of the beam's selfsense; docs/decisions.md, 56).
         const double u = x * invStep_;
-        const std::size_t last = c_.size() - 1;
-        const std::size_t i = std::min(last, static_cast<std::size_t>(u));
+        const std::ptrdiff_t last = static_cast<std::ptrdiff_t>(c_.size()) - 1;
+        const std::ptrdiff_t i = std::min(last, static_cast<std::ptrdiff_t>(u));
         const double t = u - static_cast<double>(i);
-        const std::array<double, 4>& c = c_[i];
+        const std::array<double, 4>& c = c_[static_cast<std::size_t>(i)];
         slope = (c[1] + t * (2.0 * c[2] + t * (3.0 * c[3]))) * invStep_;
         return c[0] + t * (c[1] + t * (c[2] + t * c[3]));
     }
@@ -71,9 +74,9 @@ public:
     double curvatureBound(double lo, double hi) const {
         if (!(lo <= hi)) return std::numeric_limits<double>::infinity();
         if (hi < 0.0 || lo >= limit_) return 0.0;
-        const std::size_t last = c_.size() - 1;
-        const std::size_t i = hi >= limit_ ? last : std::min(last, static_cast<std::size_t>(hi * invStep_));
-        return curvatureUpTo_[i];
+        const std::ptrdiff_t last = static_cast<std::ptrdiff_t>(c_.size()) - 1;  // signed: as in operator()
+        const std::ptrdiff_t i = hi >= limit_ ? last : std::min(last, static_cast<std::ptrdiff_t>(hi * invStep_));
+        return curvatureUpTo_[static_cast<std::size_t>(i)];
     }
 
     double limit() const { return limit_; }

@@ -39,6 +39,9 @@ void ManifoldUkf::reset() {
     xi0_ = meanWire_.xi;
     xiS0_ = meanWire_.xiS;
     T0_ = meanWire_.T;
+    const auto& mat = model_.material();
+    D0_ = mat.Dm * xi0_ + mat.Da * (1.0 - xi0_);
+    epsXiS0_ = mat.eps_l * xiS0_;
     belief_.x.setZero();
     belief_.x(iT) = meanWire_.T;
     belief_.x(iAh) = priors_.lnAh_mean;
@@ -92,10 +95,9 @@ ModelAdjust ManifoldUkf::adjustNear(const Vec<N>& x, const Vec<N>& ref, const Mo
 }
 
 double ManifoldUkf::C_of(const ModelAdjust& a) const {
-    // The known initial state fixes C for every stiffness hypothesis (B.1 integrated).
-    const auto& m = model_.material();
-    const double D0 = m.Dm * xi0_ + m.Da * (1.0 - xi0_);
-    return sigma0_ - D0 * (model_.strain(sigma0_, a) - m.eps_l * xiS0_);
+    // The known initial state fixes C for every stiffness hypothesis (B.1 integrated); only the
+    // strain at sigma0 depends on the adjust (D0_, epsXiS0_: reset()).
+    return sigma0_ - D0_ * (model_.strain(sigma0_, a) - epsXiS0_);
 }
 
 double ManifoldUkf::sigmaOnManifold(double T, const ModelAdjust& a, Transformation status,
@@ -180,7 +182,9 @@ void ManifoldUkf::settleOnManifold(WireState& w, const ModelAdjust& a) const {
     w.xiS = f.xiS;
 }
 
-WireState ManifoldUkf::pointState(const WireState& hist, double T, const ModelAdjust& a, double V) const {
+WireState ManifoldUkf::pointState(const WireState& hist, double T, const ModelAdjust& a, double V,
+                                  PointStart* start) const {
+    if (start) start->exact = false;
     if (hist.status == Transformation::Passive && lastActiveStatus_ != Transformation::Passive) {
         // The mean has left its last segment. A hypothesis still inside that strip and still
         // moving its way (heating for reverse, cooling for forward) has not left it.
@@ -203,7 +207,8 @@ WireState ManifoldUkf::pointState(const WireState& hist, double T, const ModelAd
     s.T = T;
     settleOnManifold(s, a);
     const Transformation before = s.status;
-    model_.beginStep(s, V, a);
+    const bool exact = model_.beginStep(s, V, a, start ? &start->power : nullptr);
+    if (start) start->exact = exact;  // passive: the branch below does not apply
     if (before == Transformation::Passive && s.status != Transformation::Passive) {
         // Entered the strip from outside while the mean was still outside: this hypothesis
         // crossed the start line (As or Ms, in the material's frame) during the interval, so
@@ -237,8 +242,8 @@ WireState ManifoldUkf::pointState(const WireState& hist, double T, const ModelAd
 
 // Inlined into propagatePoint (its only caller): as a call, with its seven arguments, it cost 2 %
 // of a step (callgrind, BM_SelfsenseFull/spring).
-[[gnu::always_inline]] inline void ManifoldUkf::integrate(double& T, double& S, const WireState& st, const ModelAdjust& a, double dt, double V0,
-                            double V1) const {
+[[gnu::always_inline]] inline void ManifoldUkf::integrate(double& T, double& S, const WireState& st, const ModelAdjust& a,
+                                                          double dt, double V0, double V1, const PowerParts* k1Power) const {
     // Bounded and checked before the conversion (a time gap; TimeGapGuard keeps dt <= 10 s, so
     // the cap only matters to a caller without it: the sub-steps then get longer).
     const double nd = std::ceil(dt / kMaxStep_s - 1e-9);
@@ -251,7 +256,8 @@ WireState ManifoldUkf::pointState(const WireState& hist, double T, const ModelAd
         // most ~1 °C, and the midpoint rule's error is far below the filter's own drift
         // (q_T) - against RK4 the figures move by at most 0.0005 mm RMSE (square-10s) while
         // the step costs about a fifth less (two model evaluations per point instead of four).
-        const ModelRates k1 = model_.rates(T, S, st.status, st.mem, va, a);
+        // va is V0 exactly at i = 0 (V0 + (V1 - V0) * 0), where k1Power belongs.
+        const ModelRates k1 = model_.rates(T, S, st.status, st.mem, va, a, i == 0 ? k1Power : nullptr);
         const ModelRates k2 = model_.rates(T + 0.5 * h * k1.dT, S + 0.5 * h * k1.dsigma, st.status, st.mem, vm, a);
         T += h * k2.dT;
         S += h * k2.dsigma;
@@ -281,13 +287,14 @@ double ManifoldUkf::activeShare(const WireState& st, const ModelAdjust& a, doubl
     return hi;
 }
 
-double ManifoldUkf::propagatePoint(Vec<N>& x, const ModelAdjust& a, WireState& st, double dt, double V0,
-                                   double V1) const {
+double ManifoldUkf::propagatePoint(Vec<N>& x, const ModelAdjust& a, WireState& st, double dt, double V0, double V1,
+                                   const PointStart& start) const {
     double T = x(iT), S = st.sigma;
     // Most points are passive or see a steady drive: they skip the call.
     const double share = st.status == Transformation::Passive || V0 == V1 ? 1.0 : activeShare(st, a, V0, V1);
     if (share >= 1.0) {
-        integrate(T, S, st, a, dt, V0, V1);
+        // A passive point's first stage repeats beginStep's power at the same point and V0.
+        integrate(T, S, st, a, dt, V0, V1, start.exact ? &start.power : nullptr);
     } else {
         // The zone's law up to the instant heating (cooling) stops, then passive: the fractions
         // freeze there (6.2.1 case 3; the memory is reset to that point, as beginStep does).
@@ -370,7 +377,7 @@ void ManifoldUkf::record(const Sample& smp, const PointCloud& cloud, const Cloud
     // Cov(x, delta) of the prior from the points; the update moves it by -Pxz Pdz / S (for the
     // gain the filter used on x and the optimal one on delta: Pxd - K Pzd - Pxz L + K S L).
     const kf::SigmaPoints<N>& sp = cloud.sp;
-    const Vec<N> xMean = kf::sigmaMean<N, kPoints>(sp.X, sp.wm);
+    const Vec<N>& xMean = cloud.xMean;
     Vec<N> Pxd = Vec<N>::Zero();
     for (int i = 0; i < kPoints; ++i) Pxd += sp.wc(i) * (sp.X.col(i) - xMean) * (cloud.delta_mm(i) - m.delta_mm);
     if (std::isfinite(smp.R_meas_ohm) && lastS_ > 0) Pxd -= m.Pxz * (m.Pdz / lastS_);
@@ -399,8 +406,9 @@ ManifoldUkf::StepResult ManifoldUkf::propagate(const Sample& smp, double dt, Poi
     for (int i = 0; i < sp.count; ++i) {
         Vec<N> xi = sp.X.col(i);
         const ModelAdjust a = adjustNear(xi, belief_.x, aMean);
-        WireState st = pointState(meanWire_, xi(iT), a, lastV_);
-        const double sEnd = propagatePoint(xi, a, st, dt, lastV_, smp.V_sma_V);
+        PointStart start;
+        WireState st = pointState(meanWire_, xi(iT), a, lastV_, &start);
+        const double sEnd = propagatePoint(xi, a, st, dt, lastV_, smp.V_sma_V, start);
         sp.X.col(i) = xi;
         // The propagated points also serve the measurement update: the process noise
         // added below is orders of magnitude below their spread, so regenerating them
@@ -410,7 +418,7 @@ ManifoldUkf::StepResult ManifoldUkf::propagate(const Sample& smp, double dt, Poi
         cloud.delta_mm(i) = model_.displacementAbs(sEnd, a) - model_.displacementAbs(sigma0_, a);
         cloud.sigma_MPa(i) = sEnd;
     }
-    belief_.x = kf::sigmaMean<N, kPoints>(sp.X, sp.wm);
+    belief_.x = cloud.xMean = kf::sigmaMean<N, kPoints>(sp.X, sp.wm);
     belief_.P = kf::sigmaCovariance<N, kPoints>(sp.X, sp.wc, belief_.x);
     if (recorder_) {
         cloud.C.setZero();
@@ -432,6 +440,7 @@ ManifoldUkf::StepResult ManifoldUkf::propagate(const Sample& smp, double dt, Poi
 ManifoldUkf::StepResult ManifoldUkf::pointsFromBelief(const Sample& smp, PointCloud& cloud) {
     kf::SigmaPoints<N>& sp = cloud.sp;
     if (kf::generateSigmaPoints<N>(belief_, scheme_, sp, &diag_) == kf::Health::Diverged) return StepResult::Diverged;
+    cloud.xMean = kf::sigmaMean<N, kPoints>(sp.X, sp.wm);
     for (int i = 0; i < kPoints; ++i) {
         const Vec<N> xi = sp.X.col(i);
         const ModelAdjust a = adjustOf(xi);
@@ -449,7 +458,7 @@ ManifoldUkf::CloudMoments ManifoldUkf::momentsOf(const PointCloud& cloud) const 
     m.R_ohm = (cloud.R_ohm.array() * sp.wm.transpose().array()).sum();
     m.delta_mm = (cloud.delta_mm.array() * sp.wm.transpose().array()).sum();
     m.sigma_MPa = (cloud.sigma_MPa.array() * sp.wm.transpose().array()).sum();
-    const Vec<N> xMean = kf::sigmaMean<N, kPoints>(sp.X, sp.wm);
+    const Vec<N>& xMean = cloud.xMean;
     for (int i = 0; i < kPoints; ++i) {
         const double dz = cloud.R_ohm(i) - m.R_ohm, dd = cloud.delta_mm(i) - m.delta_mm,
                      ds = cloud.sigma_MPa(i) - m.sigma_MPa;

@@ -117,17 +117,27 @@ private:
     // The wire a sigma point stands for, given the mean's segment as its history: its own
     // zone status (its own T, shifted temperatures and heating sign), with a fresh segment
     // anchored on the zone's start line when it has entered the zone ahead of the mean.
-    WireState pointState(const WireState& history, double T, const ModelAdjust& a, double V) const;
+    // start (optional): the power parts beginStep computed at the returned state with V, and
+    // whether they are exactly what the first rate evaluation there computes (a passive point:
+    // propagatePoint then takes them instead of computing them again).
+    struct PointStart {
+        PowerParts power;
+        bool exact = false;
+    };
+    WireState pointState(const WireState& history, double T, const ModelAdjust& a, double V,
+                         PointStart* start = nullptr) const;
     // Advances the point's T over dt; returns its stress at the end. A point in a strip whose
     // net power changes sign during the interval goes passive there, as the plant's wire does
     // (6.2.1, the zone classified at every sub-step): st then leaves with the passive status and
     // the fractions it had at that instant as its memory.
     // a = adjustOf(x), passed in: the point's parameters do not change over the interval.
-    double propagatePoint(kf::Vec<N>& x, const ModelAdjust& a, WireState& st, double dt, double V0,
-                          double V1) const;
+    // start: pointState's, for st at V0 (its power parts are used when exact).
+    double propagatePoint(kf::Vec<N>& x, const ModelAdjust& a, WireState& st, double dt, double V0, double V1,
+                          const PointStart& start) const;
     // The explicit midpoint rule over dt (sub-steps of at most kMaxStep_s), zone status frozen.
+    // k1 (optional): the power parts at (T, S, st, V0), which the first stage then takes.
     void integrate(double& T, double& S, const WireState& st, const ModelAdjust& a, double dt, double V0,
-                   double V1) const;
+                   double V1, const PowerParts* k1 = nullptr) const;
     // The share of the interval (0..1] over which a point in a strip keeps the net power's sign
     // its zone needs (heating for reverse, cooling for forward), with V linear from V0 to V1 and
     // the point's temperature at the start; 1 for a passive point or one whose sign holds.
@@ -147,6 +157,7 @@ private:
     // The sigma points and what each predicts for the outputs (R, displacement, stress).
     struct PointCloud {
         kf::SigmaPoints<N> sp;
+        kf::Vec<N> xMean;  // sigmaMean of sp (the prior's mean after a time update): computed once
         Eigen::Matrix<double, 1, kPoints> R_ohm, delta_mm, sigma_MPa;
         kf::Mat<N> C = kf::Mat<N>::Zero();  // Cov(posterior before, prior after): recording only
     };
@@ -189,6 +200,8 @@ private:
     Transformation lastActiveStatus_ = Transformation::Passive;
     PhaseMemory lastActiveMem_;
     double sigma0_ = 0, xi0_ = 0, xiS0_ = 0, T0_ = 0;
+    // C_of's terms that do not depend on the adjust: D(xi0) and eps_l xiS0 (set by reset()).
+    double D0_ = 0, epsXiS0_ = 0;
     Estimate estimate_;       // what the last step reported
     double lastT_ = 0, lastV_ = 0;
     bool started_ = false;

@@ -83,17 +83,4 @@ PhaseFractions PhaseKinetics::reverse(const PhaseMemory& j, double T, double sig
     return f;
 }
 
-PhaseFractions PhaseKinetics::evaluate(Transformation status, const PhaseMemory& mem, double T,
-                                       double sigma) const {
-    switch (status) {
-    case Transformation::Forward: return forward(mem, T, sigma);
-    case Transformation::Reverse: return reverse(mem, T, sigma);
-    case Transformation::Passive: break;
-    }
-    PhaseFractions f;  // 2.31-2.34, 3.67
-    f.xi = mem.xi_j;
-    f.xiS = mem.xiS_j;
-    return f;
-}
-
 } // namespace sma

@@ -34,7 +34,16 @@ public:
     explicit PhaseKinetics(const SmaMaterial& m) : m_(m) {}
 
     // Fractions and their derivatives at (T, sigma) for a zone status and segment memory.
-    PhaseFractions evaluate(Transformation status, const PhaseMemory& mem, double T, double sigma) const;
+    // Inline: most calls are for a passive point (2.31-2.34, 3.67: the segment's constants),
+    // which then costs a copy instead of a call (docs/decisions.md, 56).
+    PhaseFractions evaluate(Transformation status, const PhaseMemory& mem, double T, double sigma) const {
+        if (status == Transformation::Forward) return forward(mem, T, sigma);
+        if (status == Transformation::Reverse) return reverse(mem, T, sigma);
+        PhaseFractions f;
+        f.xi = mem.xi_j;
+        f.xiS = mem.xiS_j;
+        return f;
+    }
 
     PhaseFractions forward(const PhaseMemory& mem, double T, double sigma) const;
     PhaseFractions reverse(const PhaseMemory& mem, double T, double sigma) const;

@@ -37,7 +37,8 @@ SmaModel::SmaModel(const MaterialParams& params, std::unique_ptr<BiasSystem> bia
 SmaModel::SmaModel(const SmaModel& o)
     : p_(o.p_), bias_(o.bias_->clone()), diagram_(o.diagram_), kinetics_(o.kinetics_), heat_(o.heat_),
       init_(o.init_), A_(o.A_), Asurf_(o.Asurf_), Vm_(o.Vm_), Lu_(o.Lu_), linear_(o.linear_), linEps0_(o.linEps0_),
-      linSlope_(o.linSlope_), strainCurve_(bias_->strainCurve()), tipCurve_(bias_->displacementCurve()) {}
+      linSlope_(o.linSlope_), strainCurve_(bias_->strainCurve()), tipCurve_(bias_->displacementCurve()),
+      spring_(dynamic_cast<const LinearSpring*>(bias_.get())) {}
 
 SmaModel& SmaModel::operator=(const SmaModel& o) {
     if (this != &o) {
@@ -59,6 +60,7 @@ void SmaModel::init() {
     linSlope_ = linear_ ? bias_->dStrainDSigma(0.0) : 0.0;
     strainCurve_ = bias_->strainCurve();
     tipCurve_ = bias_->displacementCurve();
+    spring_ = dynamic_cast<const LinearSpring*>(bias_.get());
 }
 
 WireState SmaModel::initialState() const {
@@ -73,46 +75,25 @@ WireState SmaModel::initialState() const {
     return s;
 }
 
-double SmaModel::resistivity(double xi, Transformation status, const PhaseMemory& j) const {
-    const auto& m = p_.material;
-    if (p_.resistivity == ResistivityModel::Mixture) return m.rhoM * xi + m.rhoA * (1.0 - xi);  // 3.43
-    // Modified model (6.35-6.36), anchored at the segment's base point so it is continuous:
-    // cooling rises exponentially from rho_j towards rhoM, heating falls linearly to rhoA.
-    switch (status) {
-    case Transformation::Forward: {
-        const double span = 1.0 - j.xi_j;
-        if (span <= 1e-12) return j.rho_j;
-        return m.rhoM - (m.rhoM - j.rho_j) * std::exp(-4.0 * (xi - j.xi_j) / span);  // 6.35
-    }
-    case Transformation::Reverse:
-        if (j.xi_j <= 1e-12) return m.rhoA;
-        return m.rhoA + (j.rho_j - m.rhoA) * xi / j.xi_j;  // 6.36 (linear in xi)
-    case Transformation::Passive: break;
-    }
-    return j.rho_j;
-}
-
-double SmaModel::wireResistance(double /*T*/, double sigma, double xi, Transformation status,
-                                const PhaseMemory& mem, const ModelAdjust& adj) const {
-    // T stays in the signature: the resistivity (3.42) has no temperature term, R(T) enters
-    // only through xi, but callers pass the whole state so a thermal coefficient needs no
-    // change of theirs.
-    // R = rho L / A with L = L0 (1 + eps(sigma)); the area change is neglected (3.42-3.45).
-    return resistivity(xi, status, mem) * Lu_ * (1.0 + strain(sigma, adj)) / A_;
-}
-
 inline double SmaModel::convectionLoss_W(double T, double joule_W, const ModelAdjust& adj) const {
     return adj.hScale * heat_.hEffective(T, joule_W, Asurf_, adj.hScale) * Asurf_ * (T - heat_.ambient());  // 2.39
 }
 
-double SmaModel::netPower(double T, double Rw, double V, const ModelAdjust& adj) const {
+inline PowerParts SmaModel::powerParts(double T, double Rw, double V, const ModelAdjust& adj) const {
+    PowerParts p;
+    p.R_wire_ohm = Rw;
     const double Rt = Rw + seriesResistance(adj);
-    const double joule = V * V * Rw / (Rt * Rt);  // only the wire's share heats the wire
-    return joule - convectionLoss_W(T, joule, adj);
+    p.joule_W = V * V * Rw / (Rt * Rt);  // only the wire's share heats the wire
+    p.P_W = p.joule_W - convectionLoss_W(T, p.joule_W, adj);
+    return p;
+}
+
+double SmaModel::netPower(double T, double Rw, double V, const ModelAdjust& adj) const {
+    return powerParts(T, Rw, V, adj).P_W;
 }
 
 ModelRates SmaModel::rates(double T, double sigma, Transformation status, const PhaseMemory& mem, double V,
-                           const ModelAdjust& adj) const {
+                           const ModelAdjust& adj, const PowerParts* known) const {
     const auto& m = p_.material;
     ModelRates r;
     r.phase = kinetics_.evaluate(status, mem, T - adj.dTtr_C, sigma);
@@ -126,10 +107,10 @@ ModelRates SmaModel::rates(double T, double sigma, Transformation status, const 
     double den = Xa - D * A1;                                    // B.13 / B.20 (slip 6)
     if (std::abs(den) < 1e-12) den = den < 0 ? -1e-12 : 1e-12;
     r.F5 = Ya / den;
-    r.R_wire_ohm = resistivity(f.xi, status, mem) * Lu_ * (1.0 + eps) / A_;
-    const double Rt = r.R_wire_ohm + seriesResistance(adj);
-    r.joule_W = V * V * r.R_wire_ohm / (Rt * Rt);
-    r.P_W = r.joule_W - convectionLoss_W(T, r.joule_W, adj);
+    const PowerParts pw = known ? *known : powerParts(T, resistivity(f.xi, status, mem) * Lu_ * (1.0 + eps) / A_, V, adj);
+    r.R_wire_ohm = pw.R_wire_ohm;
+    r.joule_W = pw.joule_W;
+    r.P_W = pw.P_W;
     const double Cv = (m.Cvm * f.xi + m.Cva * (1.0 - f.xi)) * p_.cvScale * adj.cvScale;  // 2.40, 6.34
     double cap = Vm_ * (Cv - m.lambda * (f.psi2 + f.psi1 * r.F5));        // B.27 (slip 8)
     // The effective capacity is positive in every zone for physical parameters; a tiny floor
@@ -141,17 +122,21 @@ ModelRates SmaModel::rates(double T, double sigma, Transformation status, const 
     return r;
 }
 
-void SmaModel::beginStep(WireState& s, double V, const ModelAdjust& adj) const {
+bool SmaModel::beginStep(WireState& s, double V, const ModelAdjust& adj, PowerParts* start) const {
     const PhaseMemory& mem = s.mem;
-    const double Rw = wireResistance(s.T, s.sigma, s.xi, s.status, mem, adj);
-    const double P = netPower(s.T, Rw, V, adj);
+    const double rho = resistivity(s.xi, s.status, mem);
+    const PowerParts pw = powerParts(s.T, rho * Lu_ * (1.0 + strain(s.sigma, adj)) / A_, V, adj);
     const double Tm = s.T - adj.dTtr_C;  // the temperature the (shifted) material sees
-    const Transformation next = diagram_.classify(Tm, s.sigma, P);
+    const Transformation next = diagram_.classify(Tm, s.sigma, pw.P_W);
     if (next != s.status || next == Transformation::Passive) {
         // Memory update (2.7.2 (c), 6.2.1 case 3): the new segment starts here.
-        s.mem = PhaseMemory{s.sigma, Tm, s.xi, s.xiS, resistivity(s.xi, s.status, mem)};
+        s.mem = PhaseMemory{s.sigma, Tm, s.xi, s.xiS, rho};
     }
     s.status = next;
+    if (start) *start = pw;
+    // Passive, rates() takes the memory's resistivity (rho, just stored) and the fractions xi, xiS;
+    // its strain is strain()'s value when the bias is linear or tabulated (the same code).
+    return next == Transformation::Passive && (linear_ || strainCurve_);
 }
 
 void SmaModel::commitFractions(WireState& s, const ModelAdjust& adj) const {

@@ -15,10 +15,12 @@
 //   => dT/dt = P / (Vm (Cv - lambda (psi2 + psi1 F5))),  dsigma/dt = F5 dT/dt           (B.27, slip 8)
 // The integrated form sigma = D(xi)(eps - eps_l xiS) + Theta (T - T0) + C has dC = 0 along
 // every exact trajectory: invariantC() is the diagnostic for integrators and filters.
+#include <cmath>
 #include <memory>
 #include <string>
 
 #include "bias/bias_system.h"
+#include "bias/linear_spring.h"
 #include "bias/tabulated_curve.h"
 #include "model/heat_transfer.h"
 #include "model/material_params.h"
@@ -52,6 +54,13 @@ struct ModelAdjust {
     double stiffScale = 1.0;  // bias stiffness scale
 };
 
+// The electrical side of the heat balance at a point: the wire's resistance, the Joule power
+// it takes and the net power (Joule - convection). beginStep reports the ones it computed, so
+// that the first rate evaluation at the same point need not repeat them (rates(..., known)).
+struct PowerParts {
+    double R_wire_ohm = 0, joule_W = 0, P_W = 0;
+};
+
 // Right-hand side of the rate equations and the quantities around it.
 struct ModelRates {
     double dT = 0, dsigma = 0;        // °C/s, MPa/s
@@ -76,13 +85,18 @@ public:
 
     // Rates at (T, sigma) for a frozen status and memory (one RK stage). V is the voltage
     // across the wire terminals (it includes R_series when the set has one).
+    // known (optional): the PowerParts of this same point, status, memory and V as beginStep
+    // reported them; the values are then taken instead of computed (they are the same numbers).
     ModelRates rates(double T, double sigma, Transformation status, const PhaseMemory& mem, double V,
-                     const ModelAdjust& adj = {}) const;
+                     const ModelAdjust& adj = {}, const PowerParts* known = nullptr) const;
 
     // Start of a step (2.7.2 / 6.2.1): classify the zone from the current point and the sign
     // of the net power, and reset the memory to the current state when the status changes
-    // and at every passive step.
-    void beginStep(WireState& s, double V, const ModelAdjust& adj = {}) const;
+    // and at every passive step. start (optional) receives the power parts it computed and
+    // returns true when they are exactly what rates() would compute at the resulting state with
+    // the same V (the new status is passive, so the resistivity is the memory's, and the strain
+    // comes from the same evaluation); false otherwise (*start is then not to be used).
+    bool beginStep(WireState& s, double V, const ModelAdjust& adj = {}, PowerParts* start = nullptr) const;
     // After (T, sigma) moved: the fractions from the closed forms with the segment memory.
     void commitFractions(WireState& s, const ModelAdjust& adj = {}) const;
     PhaseFractions fractions(double T, double sigma, Transformation status, const PhaseMemory& mem,
@@ -90,9 +104,31 @@ public:
         return kinetics_.evaluate(status, mem, T - adj.dTtr_C, sigma);
     }
 
-    double resistivity(double xi, Transformation status, const PhaseMemory& mem) const;  // Ω mm
-    double wireResistance(double T, double sigma, double xi, Transformation status, const PhaseMemory& mem,
-                          const ModelAdjust& adj = {}) const;
+    // Ω mm. Inline with wireResistance (below): the filters call them several times per sigma point.
+    double resistivity(double xi, Transformation status, const PhaseMemory& j) const {
+        const auto& m = p_.material;
+        if (p_.resistivity == ResistivityModel::Mixture) return m.rhoM * xi + m.rhoA * (1.0 - xi);  // 3.43
+        // Modified model (6.35-6.36), anchored at the segment's base point so it is continuous:
+        // cooling rises exponentially from rho_j towards rhoM, heating falls linearly to rhoA.
+        if (status == Transformation::Forward) {
+            const double span = 1.0 - j.xi_j;
+            if (span <= 1e-12) return j.rho_j;
+            return m.rhoM - (m.rhoM - j.rho_j) * std::exp(-4.0 * (xi - j.xi_j) / span);  // 6.35
+        }
+        if (status == Transformation::Reverse) {
+            if (j.xi_j <= 1e-12) return m.rhoA;
+            return m.rhoA + (j.rho_j - m.rhoA) * xi / j.xi_j;  // 6.36 (linear in xi)
+        }
+        return j.rho_j;
+    }
+    // T stays in the signature: the resistivity (3.42) has no temperature term, R(T) enters
+    // only through xi, but callers pass the whole state so a thermal coefficient needs no
+    // change of theirs.
+    double wireResistance(double /*T*/, double sigma, double xi, Transformation status, const PhaseMemory& mem,
+                          const ModelAdjust& adj = {}) const {
+        // R = rho L / A with L = L0 (1 + eps(sigma)); the area change is neglected (3.42-3.45).
+        return resistivity(xi, status, mem) * Lu_ * (1.0 + strain(sigma, adj)) / A_;
+    }
     // What a divider across the wire terminals measures: wire + series resistance.
     double measuredResistance(const WireState& s, const ModelAdjust& adj = {}) const;
     double measuredResistanceAt(double T, double sigma, Transformation status, const PhaseMemory& mem,
@@ -138,6 +174,7 @@ public:
     }
     double displacementAbs(double sigma, const ModelAdjust& adj = {}) const {
         const double x = sigma / adj.stiffScale;
+        if (spring_) return spring_->displacement_mm(x);  // final class: inline, no virtual call
         return tipCurve_ ? (*tipCurve_)(x) : bias_->displacement_mm(x);
     }
     double dDisplacement(double sigma, const ModelAdjust& adj = {}) const {
@@ -164,6 +201,9 @@ public:
 private:
     // Convective loss at T for this Joule power (which picks the beam's heating/cooling blend).
     double convectionLoss_W(double T, double joule_W, const ModelAdjust& adj) const;
+    // R_wire, the Joule power and the net power at T for the wire resistance Rw and voltage V:
+    // the one arithmetic netPower, beginStep and rates share (so their values agree exactly).
+    PowerParts powerParts(double T, double Rw, double V, const ModelAdjust& adj) const;
     void init();
     MaterialParams p_;
     std::unique_ptr<BiasSystem> bias_;
@@ -179,6 +219,8 @@ private:
     // takes its clone's).
     const TabulatedCurve* strainCurve_ = nullptr;
     const TabulatedCurve* tipCurve_ = nullptr;
+    // bias_ when it is a LinearSpring (owned by bias_, like the curves): its displacement inline.
+    const LinearSpring* spring_ = nullptr;
 };
 
 std::unique_ptr<BiasSystem> makeBiasSystem(const MaterialParams& p, SystemKind k);
