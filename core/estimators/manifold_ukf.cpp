@@ -26,6 +26,20 @@ constexpr double kMaxStep_s = 0.02;  // longest single integration step of the h
 constexpr int kMaxSubsteps = 100000;  // 2000 s of sub-steps: a bound for callers without TimeGapGuard
 } // namespace
 
+// An interval of the heat balance: dt from V0 to V1 (linear), in n sub-steps of h. Set up once per
+// time update for all the sigma points (the same dt and voltages), not once per point.
+struct ManifoldUkf::Interval {
+    double dt = 0, V0 = 0, V1 = 0, h = 0;
+    int n = 1;
+    Interval(double dt_s, double V0_V, double V1_V) : dt(dt_s), V0(V0_V), V1(V1_V) {
+        // Bounded and checked before the conversion (a time gap; TimeGapGuard keeps dt <= 10 s, so
+        // the cap only matters to a caller without it: the sub-steps then get longer).
+        const double nd = std::ceil(dt / kMaxStep_s - 1e-9);
+        n = nd >= 1.0 && nd <= kMaxSubsteps ? static_cast<int>(nd) : nd > kMaxSubsteps ? kMaxSubsteps : 1;
+        h = dt / n;
+    }
+};
+
 ManifoldUkf::ManifoldUkf(const SmaModel& model, const EstimatorSettings& settings,
                                        const ManifoldPriors& priors)
     : model_(model), settings_(settings), priors_(priors), scheme_(kf::SigmaScheme::thesis(1.0)) {
@@ -50,6 +64,7 @@ void ManifoldUkf::reset() {
     sd << priors_.T_sd_C, priors_.lnAh_sd, priors_.lnAc_sd, priors_.dTtr_sd_C, priors_.Rs_sd_ohm,
         std::max(priors_.lnKs_sd, 1e-6);
     belief_.P = sd.cwiseProduct(sd).asDiagonal();
+    adjustX_.setConstant(std::numeric_limits<double>::quiet_NaN());
     estimate_ = Estimate{};
     estimate_.nParams = 5;
     diag_.clear();
@@ -240,17 +255,16 @@ WireState ManifoldUkf::pointState(const WireState& hist, double T, const ModelAd
     return s;
 }
 
-// Inlined into propagatePoint (its only caller): as a call, with its seven arguments, it cost 2 %
-// of a step (callgrind, BM_SelfsenseFull/spring).
+// Inlined into propagatePoint (its only caller): as a call, with its seven arguments (then), it cost
+// 2 % of a step (callgrind, BM_SelfsenseFull/spring).
 [[gnu::always_inline]] inline void ManifoldUkf::integrate(double& T, double& S, const WireState& st, const ModelAdjust& a,
-                                                          double dt, double V0, double V1, const PowerParts* k1Power) const {
-    // Bounded and checked before the conversion (a time gap; TimeGapGuard keeps dt <= 10 s, so
-    // the cap only matters to a caller without it: the sub-steps then get longer).
-    const double nd = std::ceil(dt / kMaxStep_s - 1e-9);
-    const int n = nd >= 1.0 && nd <= kMaxSubsteps ? static_cast<int>(nd) : nd > kMaxSubsteps ? kMaxSubsteps : 1;
-    const double h = dt / n;
+                                                          const Interval& iv, const PowerParts* k1Power) const {
+    const int n = iv.n;
+    const double h = iv.h, V0 = iv.V0, V1 = iv.V1;
+    // Each sub-step's first voltage is the last one's end voltage (the same expression).
+    double va = V0 + (V1 - V0) * (0.0 / n);
     for (int i = 0; i < n; ++i) {
-        const double va = V0 + (V1 - V0) * (double(i) / n), vb = V0 + (V1 - V0) * (double(i + 1) / n);
+        const double vb = V0 + (V1 - V0) * (double(i + 1) / n);
         const double vm = 0.5 * (va + vb);
         // Explicit midpoint rule (2nd order): over <= 20 ms the heat balance moves T by at
         // most ~1 °C, and the midpoint rule's error is far below the filter's own drift
@@ -261,6 +275,7 @@ WireState ManifoldUkf::pointState(const WireState& hist, double T, const ModelAd
         const ModelRates k2 = model_.rates(T + 0.5 * h * k1.dT, S + 0.5 * h * k1.dsigma, st.status, st.mem, vm, a);
         T += h * k2.dT;
         S += h * k2.dsigma;
+        va = vb;
     }
 }
 
@@ -287,19 +302,20 @@ double ManifoldUkf::activeShare(const WireState& st, const ModelAdjust& a, doubl
     return hi;
 }
 
-double ManifoldUkf::propagatePoint(Vec<N>& x, const ModelAdjust& a, WireState& st, double dt, double V0, double V1,
+double ManifoldUkf::propagatePoint(Vec<N>& x, const ModelAdjust& a, WireState& st, const Interval& iv,
                                    const PointStart& start) const {
+    const double dt = iv.dt, V0 = iv.V0, V1 = iv.V1;
     double T = x(iT), S = st.sigma;
     // Most points are passive or see a steady drive: they skip the call.
     const double share = st.status == Transformation::Passive || V0 == V1 ? 1.0 : activeShare(st, a, V0, V1);
     if (share >= 1.0) {
         // A passive point's first stage repeats beginStep's power at the same point and V0.
-        integrate(T, S, st, a, dt, V0, V1, start.exact ? &start.power : nullptr);
+        integrate(T, S, st, a, iv, start.exact ? &start.power : nullptr);
     } else {
         // The zone's law up to the instant heating (cooling) stops, then passive: the fractions
         // freeze there (6.2.1 case 3; the memory is reset to that point, as beginStep does).
         const double Vs = V0 + (V1 - V0) * share;
-        integrate(T, S, st, a, share * dt, V0, Vs);
+        integrate(T, S, st, a, Interval(share * dt, V0, Vs));
         const PhaseFractions f = model_.fractions(T, S, st.status, st.mem, a);
         st.mem = PhaseMemory{S, T - a.dTtr_C, f.xi, f.xiS, model_.resistivity(f.xi, st.status, st.mem)};
         st.status = Transformation::Passive;
@@ -307,7 +323,7 @@ double ManifoldUkf::propagatePoint(Vec<N>& x, const ModelAdjust& a, WireState& s
         st.sigma = S;
         st.xi = f.xi;
         st.xiS = f.xiS;
-        integrate(T, S, st, a, (1.0 - share) * dt, Vs, V1);
+        integrate(T, S, st, a, Interval((1.0 - share) * dt, Vs, V1));
     }
     x(iT) = T;
     return S;
@@ -360,6 +376,8 @@ const Estimate& ManifoldUkf::step(const Sample& smp) {
 
     // The posterior mean as a wire: sigma on the manifold, fractions by the closed forms.
     const ModelAdjust a = adjustOf(belief_.x);
+    adjustX_ = belief_.x;
+    adjust_ = a;
     followMean(smp, a, V0);
     return publish(smp, a, out);
 }
@@ -390,8 +408,9 @@ void ManifoldUkf::record(const Sample& smp, const PointCloud& cloud, const Cloud
 ManifoldUkf::StepResult ManifoldUkf::propagate(const Sample& smp, double dt, PointCloud& cloud) {
     kf::SigmaPoints<N>& sp = cloud.sp;
     // Zone status and segment memory for this interval, judged at the posterior mean.
-    const ModelAdjust aMean = adjustOf(belief_.x);
+    const ModelAdjust aMean = adjustNear(belief_.x, adjustX_, adjust_);
     model_.beginStep(meanWire_, lastV_, aMean);
+    const Interval interval(dt, lastV_, smp.V_sma_V);
     if (haveFactor_) {
         // P is the last update's, whose Cholesky factor that update already took.
         kf::spreadSigmaPoints<N>(belief_.x, factor_, kf::sigmaWeights(scheme_, N), sp);
@@ -408,7 +427,7 @@ ManifoldUkf::StepResult ManifoldUkf::propagate(const Sample& smp, double dt, Poi
         const ModelAdjust a = adjustNear(xi, belief_.x, aMean);
         PointStart start;
         WireState st = pointState(meanWire_, xi(iT), a, lastV_, &start);
-        const double sEnd = propagatePoint(xi, a, st, dt, lastV_, smp.V_sma_V, start);
+        const double sEnd = propagatePoint(xi, a, st, interval, start);
         sp.X.col(i) = xi;
         // The propagated points also serve the measurement update: the process noise
         // added below is orders of magnitude below their spread, so regenerating them

@@ -132,12 +132,13 @@ private:
     // the fractions it had at that instant as its memory.
     // a = adjustOf(x), passed in: the point's parameters do not change over the interval.
     // start: pointState's, for st at V0 (its power parts are used when exact).
-    double propagatePoint(kf::Vec<N>& x, const ModelAdjust& a, WireState& st, double dt, double V0, double V1,
+    struct Interval;
+    double propagatePoint(kf::Vec<N>& x, const ModelAdjust& a, WireState& st, const Interval& iv,
                           const PointStart& start) const;
-    // The explicit midpoint rule over dt (sub-steps of at most kMaxStep_s), zone status frozen.
-    // k1 (optional): the power parts at (T, S, st, V0), which the first stage then takes.
-    void integrate(double& T, double& S, const WireState& st, const ModelAdjust& a, double dt, double V0,
-                   double V1, const PowerParts* k1 = nullptr) const;
+    // The explicit midpoint rule over the interval (sub-steps of at most kMaxStep_s), zone status
+    // frozen. k1 (optional): the power parts at (T, S, st, V0), which the first stage then takes.
+    void integrate(double& T, double& S, const WireState& st, const ModelAdjust& a, const Interval& iv,
+                   const PowerParts* k1 = nullptr) const;
     // The share of the interval (0..1] over which a point in a strip keeps the net power's sign
     // its zone needs (heating for reverse, cooling for forward), with V linear from V0 to V1 and
     // the point's temperature at the start; 1 for a passive point or one whose sign holds.
@@ -204,6 +205,10 @@ private:
     double D0_ = 0, epsXiS0_ = 0;
     Estimate estimate_;       // what the last step reported
     double lastT_ = 0, lastV_ = 0;
+    // The last posterior mean and its adjustOf: the next time update starts from that same mean,
+    // so its scales need no new exp (adjustNear; NaN after reset: none to reuse).
+    kf::Vec<N> adjustX_;
+    ModelAdjust adjust_;
     bool started_ = false;
     bool diverged_ = false;
     double lastS_ = 0;

@@ -22,18 +22,6 @@ PhaseDiagram::PhaseDiagram(const SmaMaterial& m)
     if (overlapStressRange(1000.0)) algorithm_ = ZoneAlgorithm::Overlapped;
 }
 
-bool PhaseDiagram::inForwardStrip(double T, double sigma) const {
-    const double fL1 = sigma - (T - m_.Mf) * CM_;
-    const double fL2 = sigma - (T - m_.Ms) * CM_;
-    return fL1 <= 0 && fL2 >= 0;
-}
-
-bool PhaseDiagram::inReverseStrip(double T, double sigma) const {
-    const double fL3 = sigma - (T - m_.As) * CA_;
-    const double fL4 = sigma - (T - m_.Af) * CA_;
-    return fL3 <= 0 && fL4 >= 0;
-}
-
 std::optional<std::pair<double, double>> PhaseDiagram::overlapStressRange(double sigmaMax) const {
     // At stress s the forward strip is T in [Mf + s/CM, Ms + s/CM], the reverse strip
     // T in [As + s/CA, Af + s/CA]; they intersect where max(lows) <= min(highs). Both
@@ -50,27 +38,6 @@ std::optional<std::pair<double, double>> PhaseDiagram::overlapStressRange(double
         }
     }
     return r;
-}
-
-Transformation PhaseDiagram::classifySeparated(double T, double sigma, double P) const {
-    // 2.7.1 picks the strip by position; 2.7.2 (a)/(b) activates it by the sign of dT/dt.
-    if (inReverseStrip(T, sigma)) return P > 0 ? Transformation::Reverse : Transformation::Passive;
-    if (inForwardStrip(T, sigma)) return P < 0 ? Transformation::Forward : Transformation::Passive;
-    return Transformation::Passive;
-}
-
-Transformation PhaseDiagram::classifyOverlapped(double T, double sigma, double P) const {
-    // 6.2.1 case 1 (reverse strip f_L3/f_L4 - slip 12 - and heating), case 2 (forward strip
-    // f_L1/f_L2 and cooling), case 3 otherwise. A point in the common area is reverse while
-    // heating and forward while cooling.
-    if (P > 0 && inReverseStrip(T, sigma)) return Transformation::Reverse;
-    if (P < 0 && inForwardStrip(T, sigma)) return Transformation::Forward;
-    return Transformation::Passive;
-}
-
-Transformation PhaseDiagram::classify(double T, double sigma, double P) const {
-    return algorithm_ == ZoneAlgorithm::Overlapped ? classifyOverlapped(T, sigma, P)
-                                                   : classifySeparated(T, sigma, P);
 }
 
 } // namespace sma

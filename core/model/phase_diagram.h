@@ -27,8 +27,17 @@ public:
 
     double thetaM(double T, double sigma) const { return T - sigma / CM_; }
     double thetaA(double T, double sigma) const { return T - sigma / CA_; }
-    bool inForwardStrip(double T, double sigma) const;  // f_L1 <= 0 and f_L2 >= 0
-    bool inReverseStrip(double T, double sigma) const;  // f_L3 <= 0 and f_L4 >= 0
+    // Inline, with classify: every sigma point of the filters classifies its zone each step.
+    bool inForwardStrip(double T, double sigma) const {  // f_L1 <= 0 and f_L2 >= 0
+        const double fL1 = sigma - (T - m_.Mf) * CM_;
+        const double fL2 = sigma - (T - m_.Ms) * CM_;
+        return fL1 <= 0 && fL2 >= 0;
+    }
+    bool inReverseStrip(double T, double sigma) const {  // f_L3 <= 0 and f_L4 >= 0
+        const double fL3 = sigma - (T - m_.As) * CA_;
+        const double fL4 = sigma - (T - m_.Af) * CA_;
+        return fL3 <= 0 && fL4 >= 0;
+    }
 
     // Boundary lines as T(sigma), for drawing: Mf, Ms, As, Af lines.
     double lineT(double T0, double C, double sigma) const { return T0 + sigma / C; }
@@ -45,9 +54,24 @@ public:
 
     // Zone status for a point and the sign of the net heating power (dT/dt has the sign of
     // P because the effective heat capacity is positive in both active zones).
-    Transformation classify(double T, double sigma, double netPower_W) const;
-    Transformation classifySeparated(double T, double sigma, double netPower_W) const;
-    Transformation classifyOverlapped(double T, double sigma, double netPower_W) const;
+    Transformation classify(double T, double sigma, double netPower_W) const {
+        return algorithm_ == ZoneAlgorithm::Overlapped ? classifyOverlapped(T, sigma, netPower_W)
+                                                       : classifySeparated(T, sigma, netPower_W);
+    }
+    Transformation classifySeparated(double T, double sigma, double P) const {
+        // 2.7.1 picks the strip by position; 2.7.2 (a)/(b) activates it by the sign of dT/dt.
+        if (inReverseStrip(T, sigma)) return P > 0 ? Transformation::Reverse : Transformation::Passive;
+        if (inForwardStrip(T, sigma)) return P < 0 ? Transformation::Forward : Transformation::Passive;
+        return Transformation::Passive;
+    }
+    Transformation classifyOverlapped(double T, double sigma, double P) const {
+        // 6.2.1 case 1 (reverse strip f_L3/f_L4 - slip 12 - and heating), case 2 (forward strip
+        // f_L1/f_L2 and cooling), case 3 otherwise. A point in the common area is reverse while
+        // heating and forward while cooling.
+        if (P > 0 && inReverseStrip(T, sigma)) return Transformation::Reverse;
+        if (P < 0 && inForwardStrip(T, sigma)) return Transformation::Forward;
+        return Transformation::Passive;
+    }
 
     const SmaMaterial& material() const { return m_; }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 namespace sma {
 namespace {
@@ -10,6 +11,15 @@ constexpr double kPi = std::numbers::pi;
 // A segment whose base point already sits on (or past) the finish line has nothing left
 // to transform; its Z denominator would be ~0 (the guard the issue asks for).
 constexpr double kMinWidth_C = 1e-9;
+// cos(pi Z) and, inside the span, sin(pi Z) (0 outside), for Z clamped to [0, 1]. At the clamped
+// ends cos is exactly 1 or -1 (what std::cos returns there), so a point outside its segment's
+// span needs no sincos call (docs/decisions.md, 56); NaN still goes through std::cos.
+inline std::pair<double, double> cosSinPiZ(double Z, bool inside) {
+    if (inside) return {std::cos(kPi * Z), std::sin(kPi * Z)};  // one sincos
+    if (Z == 0.0) return {1.0, 0.0};
+    if (Z == 1.0) return {-1.0, 0.0};
+    return {std::cos(kPi * Z), 0.0};
+}
 } // namespace
 
 double PhaseKinetics::xiPrime(double sigma, double* d) const {
@@ -41,7 +51,7 @@ PhaseFractions PhaseKinetics::forward(const PhaseMemory& j, double T, double sig
     double Z = (thetaj - theta) / width;
     const bool inside = Z > 0.0 && Z < 1.0;
     Z = std::clamp(Z, 0.0, 1.0);
-    const double c = std::cos(kPi * Z), s = inside ? std::sin(kPi * Z) : 0.0;
+    const auto [c, s] = cosSinPiZ(Z, inside);
     const double g = 0.5 * (1.0 - c);
     f.Z = Z;
     f.xi = j.xi_j + (1.0 - j.xi_j) * g;
@@ -69,7 +79,7 @@ PhaseFractions PhaseKinetics::reverse(const PhaseMemory& j, double T, double sig
     double Z = (theta - thetaj) / width;
     const bool inside = Z > 0.0 && Z < 1.0;
     Z = std::clamp(Z, 0.0, 1.0);
-    const double c = std::cos(kPi * Z), s = inside ? std::sin(kPi * Z) : 0.0;
+    const auto [c, s] = cosSinPiZ(Z, inside);
     f.Z = Z;
     f.xi = 0.5 * j.xi_j * (1.0 + c);
     f.xiS = 0.5 * j.xiS_j * (1.0 + c);
