@@ -98,8 +98,8 @@ ModelRates SmaModel::rates(double T, double sigma, Transformation status, const 
     ModelRates r;
     r.phase = kinetics_.evaluate(status, mem, T - adj.dTtr_C, sigma);
     const PhaseFractions& f = r.phase;
-    double A1;
-    const double eps = strainWithSlope(sigma, adj, A1);
+    double A1 = known ? known->A1 : 0.0;
+    const double eps = known ? known->eps : strainWithSlope(sigma, adj, A1);
     const double D = m.Dm * f.xi + m.Da * (1.0 - f.xi);          // 2.3
     const double g = (eps - m.eps_l * f.xiS) * (m.Dm - m.Da);
     const double Xa = 1.0 - g * f.psi1 + m.eps_l * D * f.psi3;   // B.7
@@ -125,7 +125,14 @@ ModelRates SmaModel::rates(double T, double sigma, Transformation status, const 
 bool SmaModel::beginStep(WireState& s, double V, const ModelAdjust& adj, PowerParts* start) const {
     const PhaseMemory& mem = s.mem;
     const double rho = resistivity(s.xi, s.status, mem);
-    const PowerParts pw = powerParts(s.T, rho * Lu_ * (1.0 + strain(s.sigma, adj)) / A_, V, adj);
+    // With a linear or tabulated bias strain() is strainWithSlope()'s value (the same code), so the
+    // slope comes along for rates(); another bias keeps strain() (its two may differ in rounding).
+    const bool sameStrain = linear_ || strainCurve_;
+    double A1 = 0.0;
+    const double eps = sameStrain ? strainWithSlope(s.sigma, adj, A1) : strain(s.sigma, adj);
+    PowerParts pw = powerParts(s.T, rho * Lu_ * (1.0 + eps) / A_, V, adj);
+    pw.eps = eps;
+    pw.A1 = A1;
     const double Tm = s.T - adj.dTtr_C;  // the temperature the (shifted) material sees
     const Transformation next = diagram_.classify(Tm, s.sigma, pw.P_W);
     if (next != s.status || next == Transformation::Passive) {
@@ -134,9 +141,9 @@ bool SmaModel::beginStep(WireState& s, double V, const ModelAdjust& adj, PowerPa
     }
     s.status = next;
     if (start) *start = pw;
-    // Passive, rates() takes the memory's resistivity (rho, just stored) and the fractions xi, xiS;
-    // its strain is strain()'s value when the bias is linear or tabulated (the same code).
-    return next == Transformation::Passive && (linear_ || strainCurve_);
+    // Passive, rates() takes the memory's resistivity (rho, just stored) and the fractions xi, xiS,
+    // at this sigma: its strain and slope are eps and A1.
+    return next == Transformation::Passive && sameStrain;
 }
 
 void SmaModel::commitFractions(WireState& s, const ModelAdjust& adj) const {

@@ -55,10 +55,12 @@ struct ModelAdjust {
 };
 
 // The electrical side of the heat balance at a point: the wire's resistance, the Joule power
-// it takes and the net power (Joule - convection). beginStep reports the ones it computed, so
-// that the first rate evaluation at the same point need not repeat them (rates(..., known)).
+// it takes and the net power (Joule - convection), with the bias strain and its slope there.
+// beginStep reports the ones it computed, so that the first rate evaluation at the same point
+// need not repeat them (rates(..., known)).
 struct PowerParts {
     double R_wire_ohm = 0, joule_W = 0, P_W = 0;
+    double eps = 0, A1 = 0;  // strain and dstrain/dsigma (set by beginStep only)
 };
 
 // Right-hand side of the rate equations and the quantities around it.
