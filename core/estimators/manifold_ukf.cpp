@@ -26,6 +26,20 @@ constexpr double kMaxStep_s = 0.02;  // longest single integration step of the h
 constexpr int kMaxSubsteps = 100000;  // 2000 s of sub-steps: a bound for callers without TimeGapGuard
 } // namespace
 
+// An interval of the heat balance: dt from V0 to V1 (linear), in n sub-steps of h. Set up once per
+// time update for all the sigma points (the same dt and voltages), not once per point.
+struct ManifoldUkf::Interval {
+    double dt = 0, V0 = 0, V1 = 0, h = 0;
+    int n = 1;
+    Interval(double dt_s, double V0_V, double V1_V) : dt(dt_s), V0(V0_V), V1(V1_V) {
+        // Bounded and checked before the conversion (a time gap; TimeGapGuard keeps dt <= 10 s, so
+        // the cap only matters to a caller without it: the sub-steps then get longer).
+        const double nd = std::ceil(dt / kMaxStep_s - 1e-9);
+        n = nd >= 1.0 && nd <= kMaxSubsteps ? static_cast<int>(nd) : nd > kMaxSubsteps ? kMaxSubsteps : 1;
+        h = dt / n;
+    }
+};
+
 ManifoldUkf::ManifoldUkf(const SmaModel& model, const EstimatorSettings& settings,
                                        const ManifoldPriors& priors)
     : model_(model), settings_(settings), priors_(priors), scheme_(kf::SigmaScheme::thesis(1.0)) {
@@ -39,6 +53,9 @@ void ManifoldUkf::reset() {
     xi0_ = meanWire_.xi;
     xiS0_ = meanWire_.xiS;
     T0_ = meanWire_.T;
+    const auto& mat = model_.material();
+    D0_ = mat.Dm * xi0_ + mat.Da * (1.0 - xi0_);
+    epsXiS0_ = mat.eps_l * xiS0_;
     belief_.x.setZero();
     belief_.x(iT) = meanWire_.T;
     belief_.x(iAh) = priors_.lnAh_mean;
@@ -47,6 +64,7 @@ void ManifoldUkf::reset() {
     sd << priors_.T_sd_C, priors_.lnAh_sd, priors_.lnAc_sd, priors_.dTtr_sd_C, priors_.Rs_sd_ohm,
         std::max(priors_.lnKs_sd, 1e-6);
     belief_.P = sd.cwiseProduct(sd).asDiagonal();
+    adjustX_.setConstant(std::numeric_limits<double>::quiet_NaN());
     estimate_ = Estimate{};
     estimate_.nParams = 5;
     diag_.clear();
@@ -92,10 +110,9 @@ ModelAdjust ManifoldUkf::adjustNear(const Vec<N>& x, const Vec<N>& ref, const Mo
 }
 
 double ManifoldUkf::C_of(const ModelAdjust& a) const {
-    // The known initial state fixes C for every stiffness hypothesis (B.1 integrated).
-    const auto& m = model_.material();
-    const double D0 = m.Dm * xi0_ + m.Da * (1.0 - xi0_);
-    return sigma0_ - D0 * (model_.strain(sigma0_, a) - m.eps_l * xiS0_);
+    // The known initial state fixes C for every stiffness hypothesis (B.1 integrated); only the
+    // strain at sigma0 depends on the adjust (D0_, epsXiS0_: reset()).
+    return sigma0_ - D0_ * (model_.strain(sigma0_, a) - epsXiS0_);
 }
 
 double ManifoldUkf::sigmaOnManifold(double T, const ModelAdjust& a, Transformation status,
@@ -180,7 +197,9 @@ void ManifoldUkf::settleOnManifold(WireState& w, const ModelAdjust& a) const {
     w.xiS = f.xiS;
 }
 
-WireState ManifoldUkf::pointState(const WireState& hist, double T, const ModelAdjust& a, double V) const {
+WireState ManifoldUkf::pointState(const WireState& hist, double T, const ModelAdjust& a, double V,
+                                  PointStart* start) const {
+    if (start) start->exact = false;
     if (hist.status == Transformation::Passive && lastActiveStatus_ != Transformation::Passive) {
         // The mean has left its last segment. A hypothesis still inside that strip and still
         // moving its way (heating for reverse, cooling for forward) has not left it.
@@ -203,7 +222,8 @@ WireState ManifoldUkf::pointState(const WireState& hist, double T, const ModelAd
     s.T = T;
     settleOnManifold(s, a);
     const Transformation before = s.status;
-    model_.beginStep(s, V, a);
+    const bool exact = model_.beginStep(s, V, a, start ? &start->power : nullptr);
+    if (start) start->exact = exact;  // passive: the branch below does not apply
     if (before == Transformation::Passive && s.status != Transformation::Passive) {
         // Entered the strip from outside while the mean was still outside: this hypothesis
         // crossed the start line (As or Ms, in the material's frame) during the interval, so
@@ -235,26 +255,27 @@ WireState ManifoldUkf::pointState(const WireState& hist, double T, const ModelAd
     return s;
 }
 
-// Inlined into propagatePoint (its only caller): as a call, with its seven arguments, it cost 2 %
-// of a step (callgrind, BM_SelfsenseFull/spring).
-[[gnu::always_inline]] inline void ManifoldUkf::integrate(double& T, double& S, const WireState& st, const ModelAdjust& a, double dt, double V0,
-                            double V1) const {
-    // Bounded and checked before the conversion (a time gap; TimeGapGuard keeps dt <= 10 s, so
-    // the cap only matters to a caller without it: the sub-steps then get longer).
-    const double nd = std::ceil(dt / kMaxStep_s - 1e-9);
-    const int n = nd >= 1.0 && nd <= kMaxSubsteps ? static_cast<int>(nd) : nd > kMaxSubsteps ? kMaxSubsteps : 1;
-    const double h = dt / n;
+// Inlined into propagatePoint (its only caller): as a call, with its seven arguments (then), it cost
+// 2 % of a step (callgrind, BM_SelfsenseFull/spring).
+[[gnu::always_inline]] inline void ManifoldUkf::integrate(double& T, double& S, const WireState& st, const ModelAdjust& a,
+                                                          const Interval& iv, const PowerParts* k1Power) const {
+    const int n = iv.n;
+    const double h = iv.h, V0 = iv.V0, V1 = iv.V1;
+    // Each sub-step's first voltage is the last one's end voltage (the same expression).
+    double va = V0 + (V1 - V0) * (0.0 / n);
     for (int i = 0; i < n; ++i) {
-        const double va = V0 + (V1 - V0) * (double(i) / n), vb = V0 + (V1 - V0) * (double(i + 1) / n);
+        const double vb = V0 + (V1 - V0) * (double(i + 1) / n);
         const double vm = 0.5 * (va + vb);
         // Explicit midpoint rule (2nd order): over <= 20 ms the heat balance moves T by at
         // most ~1 °C, and the midpoint rule's error is far below the filter's own drift
         // (q_T) - against RK4 the figures move by at most 0.0005 mm RMSE (square-10s) while
         // the step costs about a fifth less (two model evaluations per point instead of four).
-        const ModelRates k1 = model_.rates(T, S, st.status, st.mem, va, a);
+        // va is V0 exactly at i = 0 (V0 + (V1 - V0) * 0), where k1Power belongs.
+        const ModelRates k1 = model_.rates(T, S, st.status, st.mem, va, a, i == 0 ? k1Power : nullptr);
         const ModelRates k2 = model_.rates(T + 0.5 * h * k1.dT, S + 0.5 * h * k1.dsigma, st.status, st.mem, vm, a);
         T += h * k2.dT;
         S += h * k2.dsigma;
+        va = vb;
     }
 }
 
@@ -281,18 +302,20 @@ double ManifoldUkf::activeShare(const WireState& st, const ModelAdjust& a, doubl
     return hi;
 }
 
-double ManifoldUkf::propagatePoint(Vec<N>& x, const ModelAdjust& a, WireState& st, double dt, double V0,
-                                   double V1) const {
+double ManifoldUkf::propagatePoint(Vec<N>& x, const ModelAdjust& a, WireState& st, const Interval& iv,
+                                   const PointStart& start) const {
+    const double dt = iv.dt, V0 = iv.V0, V1 = iv.V1;
     double T = x(iT), S = st.sigma;
     // Most points are passive or see a steady drive: they skip the call.
     const double share = st.status == Transformation::Passive || V0 == V1 ? 1.0 : activeShare(st, a, V0, V1);
     if (share >= 1.0) {
-        integrate(T, S, st, a, dt, V0, V1);
+        // A passive point's first stage repeats beginStep's power at the same point and V0.
+        integrate(T, S, st, a, iv, start.exact ? &start.power : nullptr);
     } else {
         // The zone's law up to the instant heating (cooling) stops, then passive: the fractions
         // freeze there (6.2.1 case 3; the memory is reset to that point, as beginStep does).
         const double Vs = V0 + (V1 - V0) * share;
-        integrate(T, S, st, a, share * dt, V0, Vs);
+        integrate(T, S, st, a, Interval(share * dt, V0, Vs));
         const PhaseFractions f = model_.fractions(T, S, st.status, st.mem, a);
         st.mem = PhaseMemory{S, T - a.dTtr_C, f.xi, f.xiS, model_.resistivity(f.xi, st.status, st.mem)};
         st.status = Transformation::Passive;
@@ -300,7 +323,7 @@ double ManifoldUkf::propagatePoint(Vec<N>& x, const ModelAdjust& a, WireState& s
         st.sigma = S;
         st.xi = f.xi;
         st.xiS = f.xiS;
-        integrate(T, S, st, a, (1.0 - share) * dt, Vs, V1);
+        integrate(T, S, st, a, Interval((1.0 - share) * dt, Vs, V1));
     }
     x(iT) = T;
     return S;
@@ -353,6 +376,8 @@ const Estimate& ManifoldUkf::step(const Sample& smp) {
 
     // The posterior mean as a wire: sigma on the manifold, fractions by the closed forms.
     const ModelAdjust a = adjustOf(belief_.x);
+    adjustX_ = belief_.x;
+    adjust_ = a;
     followMean(smp, a, V0);
     return publish(smp, a, out);
 }
@@ -370,7 +395,7 @@ void ManifoldUkf::record(const Sample& smp, const PointCloud& cloud, const Cloud
     // Cov(x, delta) of the prior from the points; the update moves it by -Pxz Pdz / S (for the
     // gain the filter used on x and the optimal one on delta: Pxd - K Pzd - Pxz L + K S L).
     const kf::SigmaPoints<N>& sp = cloud.sp;
-    const Vec<N> xMean = kf::sigmaMean<N, kPoints>(sp.X, sp.wm);
+    const Vec<N>& xMean = cloud.xMean;
     Vec<N> Pxd = Vec<N>::Zero();
     for (int i = 0; i < kPoints; ++i) Pxd += sp.wc(i) * (sp.X.col(i) - xMean) * (cloud.delta_mm(i) - m.delta_mm);
     if (std::isfinite(smp.R_meas_ohm) && lastS_ > 0) Pxd -= m.Pxz * (m.Pdz / lastS_);
@@ -383,8 +408,9 @@ void ManifoldUkf::record(const Sample& smp, const PointCloud& cloud, const Cloud
 ManifoldUkf::StepResult ManifoldUkf::propagate(const Sample& smp, double dt, PointCloud& cloud) {
     kf::SigmaPoints<N>& sp = cloud.sp;
     // Zone status and segment memory for this interval, judged at the posterior mean.
-    const ModelAdjust aMean = adjustOf(belief_.x);
+    const ModelAdjust aMean = adjustNear(belief_.x, adjustX_, adjust_);
     model_.beginStep(meanWire_, lastV_, aMean);
+    const Interval interval(dt, lastV_, smp.V_sma_V);
     if (haveFactor_) {
         // P is the last update's, whose Cholesky factor that update already took.
         kf::spreadSigmaPoints<N>(belief_.x, factor_, kf::sigmaWeights(scheme_, N), sp);
@@ -399,8 +425,9 @@ ManifoldUkf::StepResult ManifoldUkf::propagate(const Sample& smp, double dt, Poi
     for (int i = 0; i < sp.count; ++i) {
         Vec<N> xi = sp.X.col(i);
         const ModelAdjust a = adjustNear(xi, belief_.x, aMean);
-        WireState st = pointState(meanWire_, xi(iT), a, lastV_);
-        const double sEnd = propagatePoint(xi, a, st, dt, lastV_, smp.V_sma_V);
+        PointStart start;
+        WireState st = pointState(meanWire_, xi(iT), a, lastV_, &start);
+        const double sEnd = propagatePoint(xi, a, st, interval, start);
         sp.X.col(i) = xi;
         // The propagated points also serve the measurement update: the process noise
         // added below is orders of magnitude below their spread, so regenerating them
@@ -410,7 +437,7 @@ ManifoldUkf::StepResult ManifoldUkf::propagate(const Sample& smp, double dt, Poi
         cloud.delta_mm(i) = model_.displacementAbs(sEnd, a) - model_.displacementAbs(sigma0_, a);
         cloud.sigma_MPa(i) = sEnd;
     }
-    belief_.x = kf::sigmaMean<N, kPoints>(sp.X, sp.wm);
+    belief_.x = cloud.xMean = kf::sigmaMean<N, kPoints>(sp.X, sp.wm);
     belief_.P = kf::sigmaCovariance<N, kPoints>(sp.X, sp.wc, belief_.x);
     if (recorder_) {
         cloud.C.setZero();
@@ -432,6 +459,7 @@ ManifoldUkf::StepResult ManifoldUkf::propagate(const Sample& smp, double dt, Poi
 ManifoldUkf::StepResult ManifoldUkf::pointsFromBelief(const Sample& smp, PointCloud& cloud) {
     kf::SigmaPoints<N>& sp = cloud.sp;
     if (kf::generateSigmaPoints<N>(belief_, scheme_, sp, &diag_) == kf::Health::Diverged) return StepResult::Diverged;
+    cloud.xMean = kf::sigmaMean<N, kPoints>(sp.X, sp.wm);
     for (int i = 0; i < kPoints; ++i) {
         const Vec<N> xi = sp.X.col(i);
         const ModelAdjust a = adjustOf(xi);
@@ -449,7 +477,7 @@ ManifoldUkf::CloudMoments ManifoldUkf::momentsOf(const PointCloud& cloud) const 
     m.R_ohm = (cloud.R_ohm.array() * sp.wm.transpose().array()).sum();
     m.delta_mm = (cloud.delta_mm.array() * sp.wm.transpose().array()).sum();
     m.sigma_MPa = (cloud.sigma_MPa.array() * sp.wm.transpose().array()).sum();
-    const Vec<N> xMean = kf::sigmaMean<N, kPoints>(sp.X, sp.wm);
+    const Vec<N>& xMean = cloud.xMean;
     for (int i = 0; i < kPoints; ++i) {
         const double dz = cloud.R_ohm(i) - m.R_ohm, dd = cloud.delta_mm(i) - m.delta_mm,
                      ds = cloud.sigma_MPa(i) - m.sigma_MPa;
