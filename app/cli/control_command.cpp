@@ -27,7 +27,7 @@ ctrl::Feedback feedbackOption(const std::string& f, const std::string& cmd) {
 }
 
 // A sine (steps = false) has no overshoot or settling: only its RMS and the largest command.
-void printFigures(const char* label, const ctrl::TrackingFigures& f, bool steps = true) {
+void printFigures(const char* label, const ctrl::TrackingFigures& f, bool steps) {
     if (!steps) {
         std::printf("  %-22s rms %.4f mm  max u %.2f V\n", label, f.rms_mm, f.maxU_V);
         return;
@@ -122,14 +122,7 @@ int calibrateControl(const Args& args) {
     ctrl::saveGains(ap.get("out"), r.gains);
     std::printf("gains: Kp %.4g V/mm  Ki %.4g V/(mm s)  Kd %.4g V s/mm  (%d runs, cost %.5f)\n", r.gains.Kp_V_per_mm,
                 r.gains.Ki_V_per_mm_s, r.gains.Kd_V_s_per_mm, r.evaluations, r.cost);
-    // The targets cost's figures are means over its wires, per profile.
-    printFigures(o.targetsCost ? "tuning seed, steps" : "tuning seeds (mean)", r.tuned);
-    if (o.targetsCost) printFigures("tuning seed, sine", r.tunedSine, false);
-    for (std::size_t i = 0; i < r.report.size(); ++i) {
-        const std::string seed = "report seed " + std::to_string(o.reportSeeds[i]);
-        printFigures((seed + (o.targetsCost ? ", steps" : "")).c_str(), r.report[i]);
-        if (i < r.reportSine.size()) printFigures((seed + ", sine").c_str(), r.reportSine[i], false);
-    }
+    for (const ctrl::TuningReportRow& row : ctrl::reportRows(r)) printFigures(row.label.c_str(), row.figures, row.steps);
     std::printf("written: %s\n", ap.get("out").c_str());
     return kOk;
 }

@@ -115,6 +115,8 @@ GainTuningResult tuneGains(const MaterialParams& p, SystemKind system, const Gai
         tunedSine.push_back(f);
     }
     out.tuned = mean(tuned);
+    out.targetsCost = o.targetsCost;
+    out.reportSeeds = o.reportSeeds;
     if (o.targetsCost) out.tunedSine = mean(tunedSine);
     for (auto seed : o.reportSeeds) {
         TrackingFigures f;
@@ -122,6 +124,19 @@ GainTuningResult tuneGains(const MaterialParams& p, SystemKind system, const Gai
         if (o.targetsCost) out.reportSine.push_back(f);
     }
     return out;
+}
+
+std::vector<TuningReportRow> reportRows(const GainTuningResult& r) {
+    // The targets cost's figures are means over its wires, per profile.
+    std::vector<TuningReportRow> rows;
+    rows.push_back({r.targetsCost ? "tuning seed, steps" : "tuning seeds (mean)", r.tuned, true});
+    if (r.targetsCost) rows.push_back({"tuning seed, sine", r.tunedSine, false});
+    for (std::size_t i = 0; i < r.report.size() && i < r.reportSeeds.size(); ++i) {
+        const std::string seed = "report seed " + std::to_string(r.reportSeeds[i]);
+        rows.push_back({r.targetsCost ? seed + ", steps" : seed, r.report[i], true});
+        if (i < r.reportSine.size()) rows.push_back({seed + ", sine", r.reportSine[i], false});
+    }
+    return rows;
 }
 
 } // namespace sma::ctrl

@@ -12,6 +12,7 @@
 // tuned on matched steps alone lost on the beam's sine off the set (decision 50).
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "control/closed_loop_simulation.h"
@@ -49,7 +50,19 @@ struct GainTuningResult {
     // The targets cost only (empty / zero otherwise): the sine's figures, as tuned and report.
     TrackingFigures tunedSine;
     std::vector<TrackingFigures> reportSine;
+    bool targetsCost = false;
+    std::vector<std::uint64_t> reportSeeds;  // the seed of each report entry
 };
+
+// One line of a tuning's figures, as `calibrate control` and the Controller tab print them: the
+// tuning seeds, then each reporting seed; for the targets cost the steps and the sine apart (a
+// sine has no overshoot or settling: steps = false).
+struct TuningReportRow {
+    std::string label;
+    TrackingFigures figures;
+    bool steps = true;
+};
+std::vector<TuningReportRow> reportRows(const GainTuningResult& r);
 
 double stepResponseCost(const TrackingFigures& f);
 // A tracking run's cost (the sine): its mean squared error.

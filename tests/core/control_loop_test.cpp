@@ -8,6 +8,7 @@
 #include "control/closed_loop.h"
 #include "control/closed_loop_simulation.h"
 #include "control/control_gains.h"
+#include "control/gain_tuning.h"
 #include "control/heat_only_pid.h"
 #include "control/setpoint_profile.h"
 #include "control/steady_state_map.h"
@@ -248,4 +249,26 @@ TEST(ClosedLoop, TheFeedForwardBlendsIntoTheOtherBranchOverTheSetpointsTravel) {
     EXPECT_NEAR(blended.uAfter_V, map->voltageFor(blended.refAfter_mm, false), 1e-9);
     EXPECT_NEAR(atOnce.uAfter_V, blended.uAfter_V, 1e-9);
     EXPECT_THROW(ControlGains::fromJson(json::parse(R"({"branch_blend_mm": -1})")), std::invalid_argument);
+}
+
+TEST(GainTuningReport, TheTargetsCostReportsStepsAndSineApartPerSeed) {
+    sma::ctrl::GainTuningResult r;
+    r.report.resize(2);
+    r.reportSeeds = {11, 12};
+    auto rows = sma::ctrl::reportRows(r);
+    ASSERT_EQ(rows.size(), 3u);  // the steps cost: the tuning seeds' mean, then one row per seed
+    EXPECT_EQ(rows[0].label, "tuning seeds (mean)");
+    EXPECT_EQ(rows[2].label, "report seed 12");
+    r.targetsCost = true;
+    r.reportSine.resize(2);
+    r.reportSine[1].rms_mm = 0.042;
+    r.reportSeeds = {22, 23};
+    rows = sma::ctrl::reportRows(r);
+    ASSERT_EQ(rows.size(), 6u);
+    EXPECT_EQ(rows[1].label, "tuning seed, sine");
+    EXPECT_FALSE(rows[1].steps);
+    EXPECT_EQ(rows[4].label, "report seed 23, steps");
+    EXPECT_TRUE(rows[4].steps);
+    EXPECT_EQ(rows[5].label, "report seed 23, sine");
+    EXPECT_DOUBLE_EQ(rows[5].figures.rms_mm, 0.042);
 }

@@ -89,7 +89,6 @@ CalibrationJobTab::Job ControlTuningTab::prepare() {
     o.feedback = feedback_->currentText() == QLatin1String("laser") ? ctrl::Feedback::Laser : ctrl::Feedback::Estimate;
     o.maxEvaluations = evaluations_->value();
     auto out = std::make_shared<ctrl::GainTuningResult>();
-    resultOptions_ = o;
     return {[p, system, o, out](const cal::CalibrationControl& control) {
                 *out = ctrl::tuneGains(p, system, o, [&control, &o](int n, double cost) {
                     control.throwIfCancelled();  // between closed-loop runs
@@ -131,24 +130,17 @@ QString ControlTuningTab::resultText() const {
                     .arg(r.gains.Kp_V_per_mm, 0, 'g', 4)
                     .arg(r.gains.Ki_V_per_mm_s, 0, 'g', 4)
                     .arg(r.gains.Kd_V_s_per_mm, 0, 'g', 4);
-    const auto line = [](const QString& what, const ctrl::TrackingFigures& f) {
-        return tr("%1: rms %2, overshoot %3 mm, settle %4 s\n")
-            .arg(what)
-            .arg(f.rms_mm, 0, 'f', 4)
-            .arg(f.overshoot_mm, 0, 'f', 4)
-            .arg(f.settle_s, 0, 'f', 2);
-    };
-    const auto sineLine = [](const QString& what, const ctrl::TrackingFigures& f) {
-        return tr("%1: rms %2 mm\n").arg(what).arg(f.rms_mm, 0, 'f', 4);  // no overshoot or settling
-    };
-    // The targets cost's figures are means over its wires, per profile.
-    const bool targets = resultOptions_.targetsCost;
-    s += line(targets ? tr("tuning seed, steps") : tr("tuning seeds"), r.tuned);
-    if (targets) s += sineLine(tr("tuning seed, sine"), r.tunedSine);
-    for (std::size_t i = 0; i < r.report.size() && i < resultOptions_.reportSeeds.size(); ++i) {
-        const QString seed = tr("seed %1").arg(qulonglong(resultOptions_.reportSeeds[i]));
-        s += line(targets ? tr("%1, steps").arg(seed) : seed, r.report[i]);
-        if (i < r.reportSine.size()) s += sineLine(tr("%1, sine").arg(seed), r.reportSine[i]);
+    for (const ctrl::TuningReportRow& row : ctrl::reportRows(r)) {
+        const QString what = QString::fromStdString(row.label);
+        if (!row.steps) {  // a sine: no overshoot or settling
+            s += tr("%1: rms %2 mm\n").arg(what).arg(row.figures.rms_mm, 0, 'f', 4);
+            continue;
+        }
+        s += tr("%1: rms %2, overshoot %3 mm, settle %4 s\n")
+                 .arg(what)
+                 .arg(row.figures.rms_mm, 0, 'f', 4)
+                 .arg(row.figures.overshoot_mm, 0, 'f', 4)
+                 .arg(row.figures.settle_s, 0, 'f', 2);
     }
     return s.trimmed();
 }

@@ -58,7 +58,6 @@ private:
     QScatterSeries* live_ = nullptr;
     QList<QPointF> livePoints_;
     std::optional<ctrl::GainTuningResult> result_;
-    ctrl::GainTuningOptions resultOptions_;  // what result_ was (is being) tuned with
 };
 
 } // namespace sma::gui
