@@ -8,7 +8,6 @@
 #include <cmath>
 #include <QFile>
 #include <QLabel>
-#include <QProcess>
 #include <QTabWidget>
 #include <QTableWidget>
 #include <QTemporaryDir>
@@ -23,6 +22,7 @@
 #include "app/gui/scripted_run.h"
 #include "io/recording_reader.h"
 #include "json/json_value.h"
+#include "cli_process.h"
 #include "session_test_support.h"
 #include "widgets/plot/time_series_plot.h"
 
@@ -31,12 +31,11 @@ using sma::gui::MainWindow;
 
 namespace {
 
+// True when smasense-cli succeeded; *out gets its standard output.
 bool runCli(const QStringList& args, QByteArray* out = nullptr) {
-    QProcess p;
-    p.start(QStringLiteral(SMA_CLI_PATH), args);
-    if (!p.waitForFinished(120000) || p.exitCode() != 0) return false;
-    if (out) *out = p.readAllStandardOutput();
-    return true;
+    const sma::test::CliResult r = sma::test::runCli(args);
+    if (out) *out = r.out.toUtf8();
+    return r.code == 0;
 }
 
 // The README's model-mismatch example: a wire whose heat transfer is 10 % below its set's.
