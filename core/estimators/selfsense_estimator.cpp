@@ -64,7 +64,7 @@ SelfsenseOptions::SelfsenseOptions(const ParameterUncertainty& u) {
 }
 
 namespace {
-// One term of A's Gaussian sum over ln h (sign -1: h lower than the set's, +1: higher).
+// One term of A's Gaussian sum over ln h (sign -1: h lower than the set's, 0: the set's, +1: higher).
 ManifoldPriors learnedTerm(const SelfsenseOptions& opt, double sign) {
     ManifoldPriors p = opt.learned;
     if (opt.hSplitMean > 0) {
@@ -85,12 +85,12 @@ SelfsenseEstimator::SelfsenseEstimator(const SmaModel& model, const EstimatorSet
                                        const SelfsenseOptions& opt)
     : hypotheses_{ManifoldUkf(model, settings, learnedTerm(opt, -1.0)), ManifoldUkf(model, settings, learnedTerm(opt, +1.0)),
          ManifoldUkf(model, settings, opt.nominal), ManifoldUkf(model, settings, stiffnessOffTerm(opt, -1.0)),
-         ManifoldUkf(model, settings, stiffnessOffTerm(opt, +1.0))},
+         ManifoldUkf(model, settings, stiffnessOffTerm(opt, +1.0)), ManifoldUkf(model, settings, learnedTerm(opt, 0.0))},
       opt_(opt) {
     const double pN = opt.priorNominal, pS = opt.priorStiffnessOff;
-    const double pA = std::log(std::max(1e-12, 0.5 * (1.0 - pN - pS)));
+    const double pA = std::log(std::max(1e-12, (1.0 - pN - pS) / 3.0));
     const double lS = std::log(std::max(1e-12, 0.5 * pS));
-    logPrior_ = {pA, pA, std::log(std::max(1e-12, pN)), lS, lS};
+    logPrior_ = {pA, pA, std::log(std::max(1e-12, pN)), lS, lS, pA};
     reset();
 }
 

@@ -6,10 +6,13 @@
 // constitutive manifold that learns the wire's uncertain parameters (manifold_ukf.h):
 //   A - learned: h, Cv, the transformation-temperature shift and the series resistance
 //       learned within the set's stated spreads, the bias stiffness as calibrated (0.5 %).
-//       A is a Gaussian sum of two filters over the heat-transfer scale (A-: h lower, A+:
-//       h higher than the set's, together the stated spread): before the first transformation
-//       nothing in R shows T, so by the first onset the belief about h is two-sided (the
-//       wire is ahead or behind), which one Gaussian cannot hold;
+//       A is a Gaussian sum of three filters over the heat-transfer scale (A-: h lower, A0:
+//       the set's, A+: h higher, together about the stated spread): before the first
+//       transformation nothing in R shows T, so by the first onset the belief about h is
+//       spread over both sides (the wire is ahead or behind), which one Gaussian cannot hold,
+//       and a wire near the set's h needs a term near it (with two terms at h x 0.84 and x 1.19
+//       the sharper N won the onset there and S then took a stiffness error for it:
+//       docs/decisions.md, entry 59);
 //   N - the nominal wire: h, Cv and the transformation temperatures (nearly) fixed at the
 //       set's values, T and the series resistance learned, the stiffness as calibrated;
 //   S - the nominal heat balance, but the stiffness may be off: a Gaussian sum of two filters
@@ -34,7 +37,7 @@
 namespace sma::est {
 
 struct SelfsenseOptions {
-    ManifoldPriors learned;       // hypothesis A as the set states it (split in two below)
+    ManifoldPriors learned;       // hypothesis A as the set states it (split in three below)
     ManifoldPriors nominal;       // hypothesis N
     ManifoldPriors stiffnessOff;  // one term of hypothesis S (its mean is set per term)
     // Prior probabilities of N and S (A has the rest). N at 0.1 rather than 0.05 keeps more
@@ -63,13 +66,15 @@ struct SelfsenseOptions {
     // whole record (docs/selfsense-estimator.md, "Limits"); without the floor the band would
     // then claim a precision the resistance cannot give.
     double stiffBandFloor = 0.02;
-    // A's Gaussian sum over ln h: two terms at -/+ hSplitMean x the stated sd, each with
-    // hSplitSd x the stated sd, so that the sum keeps the stated spread (0.85^2 + 0.527^2 = 1;
-    // for the default 20 %: h x 0.84 and x 1.19, 10.5 % each). 0 = one filter (then A- and A+
-    // are the same). Against 0.8 / 0.6: seeds 1-11, 10 misses instead of 11 (h x 0.9
-    // decaying seed 7 0.990 of its limit instead of 1.005).
-    double hSplitMean = 0.85;
-    double hSplitSd = 0.527;
+    // A's Gaussian sum over ln h: terms at -hSplitMean, 0 and +hSplitMean x the stated sd, each
+    // with hSplitSd x the stated sd and a third of A's probability (the sum's sd is 0.93 of the
+    // stated; for the default 20 %: h x 0.82, x 1 and x 1.22, 9 % each). 0 = one filter (then
+    // the three are the same). Against two terms at -/+ 0.85 with 0.527 (sum sd = stated): rig
+    // seeds 1-3 / 4-8 / 9-13, 83 / 142 / 143 runs of 96 / 160 / 160 pass against 78 / 137 / 141,
+    // pooled RMSE 8-13 % lower; terms 0.577 sd wide (sum sd = stated) pass the same runs but cost
+    // Cv x 0.9 decaying seed 7 its pinned margin (docs/decisions.md, entry 59).
+    double hSplitMean = 1.0;
+    double hSplitSd = 0.45;
     // The priors that follow from how well the parameter set is known (its "uncertainty"
     // section). A takes them as they are. N keeps h, Cv and the temperatures at the set's values
     // (within 0.05 %, 0.05 %, 0.01 °C, or the stated spread if tighter) and the stiffness as stated.
@@ -84,7 +89,8 @@ struct SelfsenseOptions {
 
 class SelfsenseEstimator final : public Estimator {
 public:
-    static constexpr int kHypotheses = 5;  // A-, A+, N, S-, S+
+    // A0 last, so that N and S keep the indices (2; 3, 4) they had with five.
+    static constexpr int kHypotheses = 6;  // A-, A+, N, S-, S+, A0
     SelfsenseEstimator(const SmaModel& model, const EstimatorSettings& settings, const SelfsenseOptions& opt = {});
     std::string name() const override { return "selfsense"; }
     void reset() override;
@@ -98,7 +104,7 @@ public:
     double probabilityStiffnessOff() const { return probability(3) + probability(4); }
     double probability(int k) const;
     std::array<double, kHypotheses> probabilities() const;  // P(k | data) of every hypothesis
-    // Hypothesis k as configured (A-, A+, N, S-, S+): the smoother re-runs the ones that count.
+    // Hypothesis k as configured (A-, A+, N, S-, S+, A0): the smoother re-runs the ones that count.
     const ManifoldUkf& hypothesis(int k) const { return hypotheses_[static_cast<std::size_t>(k)]; }
     // step() in two parts, for a caller that steps the hypotheses itself (the smoother, on two
     // threads): est[k] is what hypothesis k's step(s) returned, S[k] its lastS() right after.
