@@ -96,6 +96,7 @@ public:
     // Each later step() appends its ManifoldStepRecord to *steps (nullptr: stop recording).
     void setRecorder(std::vector<ManifoldStepRecord>* steps) { recorder_ = steps; }
     double deltaFloor_mm() const { return priors_.deltaFloor_mm; }
+    const ManifoldPriors& priors() const { return priors_; }
     std::vector<std::string> parameterNames() const override {
         return {"h_scale", "cv_scale", "dTtr_C", "Rs_ohm", "Ks_scale"};
     }

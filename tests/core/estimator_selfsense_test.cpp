@@ -438,6 +438,32 @@ TEST(SelfsenseEstimator, PriorsFollowHowWellTheParameterSetIsKnown) {
     EXPECT_EQ(est::SelfsenseOptions(u).nominal.lnKs_sd, 0.05);
 }
 
+TEST(SelfsenseEstimator, TheLearnedWireIsThreeTermsOverHOneAtTheSetsValue) {
+    // A's Gaussian sum over ln h: A-, A0, A+ at -1, 0, +1 stated sd, each 0.45 sd wide and a
+    // third of A's prior; N and S keep their indices (2; 3, 4), A0 is the sixth (entry 59).
+    const MaterialParams p = loadParams("thesis-table-3.1");
+    const SmaModel model(p, SystemKind::Spring);
+    const est::SelfsenseOptions o(p.uncertainty);
+    const est::SelfsenseEstimator ss(model, est::EstimatorSettings{}, o);
+    const double sd = o.learned.lnAh_sd;
+    ASSERT_GT(sd, 0.0);
+    EXPECT_NEAR(ss.hypothesis(0).priors().lnAh_mean, -sd, 1e-12);
+    EXPECT_NEAR(ss.hypothesis(5).priors().lnAh_mean, 0.0, 1e-12);
+    EXPECT_NEAR(ss.hypothesis(1).priors().lnAh_mean, +sd, 1e-12);
+    for (int k : {0, 1, 5}) {
+        EXPECT_NEAR(ss.hypothesis(k).priors().lnAh_sd, 0.45 * sd, 1e-12) << k;
+        EXPECT_EQ(ss.hypothesis(k).priors().lnAc_sd, o.learned.lnAc_sd) << k;  // all learn Cv
+    }
+    EXPECT_EQ(ss.hypothesis(2).priors().lnAh_sd, o.nominal.lnAh_sd);
+    EXPECT_NEAR(ss.hypothesis(3).priors().lnKs_mean, -o.stiffSplit, 1e-12);
+    EXPECT_NEAR(ss.hypothesis(4).priors().lnKs_mean, +o.stiffSplit, 1e-12);
+    const auto w = ss.probabilities();
+    const double pA = (1.0 - o.priorNominal - o.priorStiffnessOff) / 3.0;
+    for (int k : {0, 1, 5}) EXPECT_NEAR(w[k], pA, 1e-12) << k;
+    EXPECT_NEAR(w[2], o.priorNominal, 1e-12);
+    EXPECT_NEAR(w[3] + w[4], o.priorStiffnessOff, 1e-12);
+}
+
 TEST(SelfsenseEstimator, KnownHeatTransferAndTemperaturesCutTheRigNoiseOnsetError) {
     // With the rig's divider noise the first onset is where a filter that must learn h and the
     // temperature shift pays (docs, "On the rig's divider noise"). A set that says it knows them
