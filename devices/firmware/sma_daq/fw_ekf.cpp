@@ -15,9 +15,9 @@ struct Aug {
 
 inline fw_real maxf(fw_real a, fw_real b) { return a > b ? a : b; }
 
-// ekf-aug's scales of h and Cv at T (6.33-6.34, floored); {1, 1} for the 2-state form.
+// ekf-aug's scales of h and Cv at T (6.33-6.34, floored); {1, 1, unit} for the 2-state form.
 FwAdjust adjustAt(const Aug& aug, fw_real T) {
-    FwAdjust a = {1.0f, 1.0f};
+    FwAdjust a = {1.0f, 1.0f, !aug.on};
     if (aug.on) {
         a.hScale = maxf(FW_AUG_MIN_SCALE, 1.0f + aug.alpha1 * (T - FW_T_AMB));
         a.cvScale = maxf(FW_AUG_MIN_SCALE, 1.0f + aug.alpha2);
@@ -286,7 +286,7 @@ __attribute__((noinline)) bool predict(FwEkf* e, fw_real dt, fw_real V0, fw_real
     e->x[0] = y[0];
     e->x[1] = y[1];
     e->wire.seg = segPrior;  // the updates above write P symmetric
-    return isfinite(y[0]) && isfinite(y[1]);
+    return fwIsFinite(y[0]) && fwIsFinite(y[1]);
 }
 
 // Scalar measurement update (3.8-3.10): K = P H^T / S and P+ = P - K (P H^T)^T, the Joseph form
@@ -298,11 +298,11 @@ __attribute__((noinline)) bool correct(FwEkf* e, fw_real z) {
     const fw_real zPred = fwMeasurement(e->x[0], e->x[1], e->wire.seg, &H0, &H1);
     // H0 = dR/dT is exactly 0 where xi does not move with T (passive, nothing left): P H^T is then
     // one column of P, the same numbers without the zero products (2n + 2 float operations).
-    const bool h0 = H0 != 0.0f;
+    const bool h0 = !fwIsZero(H0);
     fw_real b[4] = {0.0f, 0.0f, 0.0f, 0.0f};
     for (uint8_t i = 0; i < e->n; ++i) b[i] = h0 ? e->P[i][0] * H0 + e->P[i][1] * H1 : e->P[i][1] * H1;
     const fw_real S = (h0 ? H0 * b[0] + H1 * b[1] : H1 * b[1]) + FW_R;
-    if (!(S > 0.0f) || !isfinite(S)) return false;
+    if (!fwIsPositive(S) || !fwIsFinite(S)) return false;
     const fw_real invS = 1.0f / S, innov = z - zPred;
     for (uint8_t i = 0; i < e->n; ++i) {
         const fw_real K = b[i] * invS;
@@ -310,13 +310,20 @@ __attribute__((noinline)) bool correct(FwEkf* e, fw_real z) {
         for (uint8_t j = 0; j <= i; ++j) e->P[i][j] = e->P[j][i] = e->P[i][j] - K * b[j];
     }
     for (uint8_t i = 0; i < e->n; ++i)
-        if (!(e->P[i][i] > 0.0f) || !isfinite(e->x[i])) return false;
+        if (!fwIsPositive(e->P[i][i]) || !fwIsFinite(e->x[i])) return false;
     return true;
 }
 
 __attribute__((noinline)) bool plausible(const FwEkf* e) {  // ThesisFilterModel::plausible
+#ifndef FW_REAL
+    // The same test on the integer order of the bit patterns (fwOrderKey): the bounds exclude the
+    // infinities and NaNs, so isfinite is implied; 8 float compares (~0.5 k cycles) a check less.
+    const int32_t T = fwOrderKey(e->x[0]), S = fwOrderKey(e->x[1]);
+    return T > -0x42C80000L && T < 0x447A0000L && S > -0x44FA0000L && S < 0x459C4000L;  // -100, 1000, -2000, 5000
+#else
     return isfinite(e->x[0]) && isfinite(e->x[1]) && e->x[0] > -100.0f && e->x[0] < 1000.0f && e->x[1] > -2000.0f &&
            e->x[1] < 5000.0f;
+#endif
 }
 
 } // namespace

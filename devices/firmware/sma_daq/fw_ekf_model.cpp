@@ -51,8 +51,8 @@ inline void sinCosPi(fw_real z, fw_real* c, fw_real* s) {
 }
 
 inline void trig(Kin* k) {
-    if (!(k->Z > 0.0f && k->Z < 1.0f)) {  // clamped: the ends exactly
-        k->c = k->Z > 0.0f ? -1.0f : 1.0f;
+    if (!fwInOpenUnit(k->Z)) {  // clamped: the ends exactly
+        k->c = fwIsPositive(k->Z) ? -1.0f : 1.0f;
         k->s = 0.0f;
         return;
     }
@@ -61,7 +61,7 @@ inline void trig(Kin* k) {
 
 void kinAt(const FwSegment& j, fw_real T, fw_real sigma, Kin* k) {
     k->xiP = j.status == FW_FORWARD ? xiPrimeOf(sigma) : 0.0f;
-    k->Z = j.invWidth == 0.0f ? 1.0f : zoneZ(j, T, sigma);
+    k->Z = fwIsZero(j.invWidth) ? 1.0f : zoneZ(j, T, sigma);
     trig(k);
 }
 
@@ -69,7 +69,7 @@ void forward(const FwSegment& j, const Kin& k, FwFractions* f) {
     const fw_real xiP = k.xiP;
     const fw_real dXiP = 4.0f * kPi * xiP * (1.0f - xiP) * kInvDetwin;  // 3.62
     f->psi1 = f->psi2 = f->psi4 = 0.0f;
-    if (j.invWidth == 0.0f) {  // base point at/below Mf: transformation complete (A.2)
+    if (fwIsZero(j.invWidth)) {  // base point at/below Mf: transformation complete (A.2)
         f->xi = 1.0f;
         f->xiS = xiP;
         f->psi3 = dXiP;
@@ -79,7 +79,7 @@ void forward(const FwSegment& j, const Kin& k, FwFractions* f) {
     f->xi = j.xi_j + (1.0f - j.xi_j) * g;  // 2.22
     f->xiS = j.xiS_j + (xiP - j.xiS_j) * g;  // 2.23 / A.7
     f->psi3 = g * dXiP;
-    if (!(k.Z > 0.0f && k.Z < 1.0f)) return;
+    if (!fwInOpenUnit(k.Z)) return;
     const fw_real dg = 0.5f * kPi * k.s;
     const fw_real dZdT = -j.invWidth, dZdS = j.invWidth * kInvCM;  // A.3 over sin phi
     f->psi1 = (1.0f - j.xi_j) * dg * dZdS;  // 3.60
@@ -90,14 +90,14 @@ void forward(const FwSegment& j, const Kin& k, FwFractions* f) {
 
 void reverse(const FwSegment& j, const Kin& k, FwFractions* f) {
     f->psi1 = f->psi2 = f->psi3 = f->psi4 = 0.0f;
-    if (j.invWidth == 0.0f) {  // fully austenitic
+    if (fwIsZero(j.invWidth)) {  // fully austenitic
         f->xi = f->xiS = 0.0f;
         return;
     }
     const fw_real h = 0.5f * (1.0f + k.c);
     f->xi = j.xi_j * h;  // 2.27
     f->xiS = j.xiS_j * h;  // 2.28
-    if (!(k.Z > 0.0f && k.Z < 1.0f)) return;
+    if (!fwInOpenUnit(k.Z)) return;
     const fw_real dh = -0.5f * kPi * k.s;
     const fw_real dZdT = j.invWidth, dZdS = -j.invWidth * kInvCA;
     f->psi1 = j.xi_j * dh * dZdS;  // 3.64
@@ -137,22 +137,22 @@ inline fw_real joulePerV2(fw_real Rw, fw_real* dJdR) {
 // Whether (T, sigma) is in the reverse (forward) strip. Functions, so classify evaluates a strip
 // only where its answer is read (each is 2 multiplies, 4 subtracts and 2 compares: ~0.7 k cycles).
 inline bool inReverseStrip(fw_real T, fw_real sigma) {
-    return sigma - (T - FW_AS) * FW_CA <= 0.0f && sigma - (T - FW_AF) * FW_CA >= 0.0f;
+    return fwIsNotPositive(sigma - (T - FW_AS) * FW_CA) && fwIsNotNegative(sigma - (T - FW_AF) * FW_CA);
 }
 inline bool inForwardStrip(fw_real T, fw_real sigma) {
-    return sigma - (T - FW_MF) * FW_CM <= 0.0f && sigma - (T - FW_MS) * FW_CM >= 0.0f;
+    return fwIsNotPositive(sigma - (T - FW_MF) * FW_CM) && fwIsNotNegative(sigma - (T - FW_MS) * FW_CM);
 }
 
 uint8_t classify(fw_real T, fw_real sigma, fw_real P) {
 #if FW_ZONES_OVERLAPPED
     // 6.2.1 cases 1-3 (slip 12): reverse while heating, forward while cooling.
-    if (P > 0.0f && inReverseStrip(T, sigma)) return FW_REVERSE;
-    if (P < 0.0f && inForwardStrip(T, sigma)) return FW_FORWARD;
+    if (fwIsPositive(P) && inReverseStrip(T, sigma)) return FW_REVERSE;
+    if (fwIsNegative(P) && inForwardStrip(T, sigma)) return FW_FORWARD;
     return FW_PASSIVE;
 #else
     // 2.7.1 picks the strip by position, 2.7.2 activates it by the sign of dT/dt.
-    if (inReverseStrip(T, sigma)) return P > 0.0f ? FW_REVERSE : FW_PASSIVE;
-    if (inForwardStrip(T, sigma)) return P < 0.0f ? FW_FORWARD : FW_PASSIVE;
+    if (inReverseStrip(T, sigma)) return fwIsPositive(P) ? FW_REVERSE : FW_PASSIVE;
+    if (inForwardStrip(T, sigma)) return fwIsNegative(P) ? FW_FORWARD : FW_PASSIVE;
     return FW_PASSIVE;
 #endif
 }
@@ -224,19 +224,19 @@ FwRatesAB ratesFrom(const FwFractions& f, const FwElectrics& el, const FwAdjust&
     m->D = FW_DA + kDD * f.xi;  // 2.3
     FwRatesAB r;
     r.VmCv = kCap0 + kCap1 * f.xi;  // 2.40
-    fw_real cap = r.VmCv * a.cvScale;  // 6.34
-    m->frozen = !moving && f.psi1 == 0.0f && f.psi2 == 0.0f && f.psi3 == 0.0f && f.psi4 == 0.0f;
+    fw_real cap = a.unit ? r.VmCv : r.VmCv * a.cvScale;  // 6.34
+    m->frozen = !moving && fwIsZero(f.psi1) && fwIsZero(f.psi2) && fwIsZero(f.psi3) && fwIsZero(f.psi4);
     m->floored = false;
     if (m->frozen) {
         m->G = m->eD = m->invDen = 0.0f;  // not read: column() takes frozenColumn()
         // F5 and 1/cap depend on xi (and the Cv scale) alone here, and a passive wire keeps its xi
         // from step to step: two divides a step kept, the same numbers.
-        if (f.xi != g_frozen.xi) {
+        if (!fwSame(f.xi, g_frozen.xi)) {
             g_frozen.xi = f.xi;
             g_frozen.F5 = FW_THETA / (1.0f - m->D * FW_EPS_SLOPE);  // B.7, B.13 with the fractions frozen
             g_frozen.cvScale = -1.0f;
         }
-        if (a.cvScale != g_frozen.cvScale) {
+        if (!fwSame(a.cvScale, g_frozen.cvScale)) {
             g_frozen.cvScale = a.cvScale;
             g_frozen.invCap = 1.0f / cap;
         }
@@ -262,7 +262,7 @@ FwRatesAB ratesFrom(const FwFractions& f, const FwElectrics& el, const FwAdjust&
     if (m->floored) r.VmCv *= 1e-3f;
     r.invCap = m->frozen ? g_frozen.invCap : 1.0f / cap;
     r.lossPerH = el.lossPerH;  // 2.39
-    r.aT = -a.hScale * r.lossPerH * r.invCap;
+    r.aT = -(a.unit ? r.lossPerH : a.hScale * r.lossPerH) * r.invCap;
     m->rL = el.rL;  // R_w = rL (1 + eps) (3.43, 3.50)
     m->dJdR = el.dJdR;
     r.bT = el.jPerV2 * r.invCap;
@@ -293,10 +293,10 @@ bool secondDerivatives(const FwSegment& j, const Kin& k, FracD* d) {
         const fw_real xiP = k.xiP;
         dXiP = 4.0f * kPi * xiP * (1.0f - xiP) * kInvDetwin;  // d xi' / d sigma (3.62)
         const fw_real ddXiP = 4.0f * kPi * kInvDetwin * dXiP * (1.0f - 2.0f * xiP);
-        const fw_real g = j.invWidth == 0.0f ? 1.0f : 0.5f * (1.0f - k.c);
+        const fw_real g = fwIsZero(j.invWidth) ? 1.0f : 0.5f * (1.0f - k.c);
         d->p[2][1] = g * ddXiP;  // psi3 = g dXiP + ...
     }
-    if (j.invWidth == 0.0f || !(k.Z >= 0.0f && k.Z < 1.0f)) return d->p[2][1] != 0.0f;  // g clamped: no dg
+    if (fwIsZero(j.invWidth) || !fwInUnit(k.Z)) return !fwIsZero(d->p[2][1]);  // g clamped: no dg
     const fw_real dg = 0.5f * kPi * k.s, ddg = 0.5f * kPi * kPi * k.c;  // dg/dZ, d2g/dZ2
     const fw_real zT = fwd ? -j.invWidth : j.invWidth;                // A.3
     const fw_real zS = fwd ? j.invWidth * kInvCM : -j.invWidth * kInvCA;
@@ -320,13 +320,19 @@ bool secondDerivatives(const FwSegment& j, const Kin& k, FracD* d) {
     return true;
 }
 
+// d/dT of the loss times the h scale: hScale dLoss/dT + dH loss (ekf-aug's alpha1 in dH, 6.33);
+// dLoss/dT alone with unit scales (ekf-explicit: dH = 0), the same number for 3 fewer operations.
+inline fw_real lossSlope(const Mid& m, const FwRatesAB& r, const FwAdjust& a, fw_real dH) {
+    return a.unit ? m.dLossDT : a.hScale * m.dLossDT + dH * r.lossPerH;
+}
+
 // column() with the fractions frozen (psi = 0: passive, or nothing left to transform): the capacity
 // and F5 do not move, so d/dT is the loss's alone and d/dsigma R_w's through the strain (3.21). The
 // terms column() would add are exact zeros: the same numbers for ~35 fewer float operations a step.
 void frozenColumn(FwLinear* L, uint8_t x, const Mid& m, const FwAdjust& a, fw_real dH) {
     const FwRatesAB& r = L->f0;
     fw_real daT = 0.0f, dbT = 0.0f;
-    if (x == 0) daT = -(a.hScale * m.dLossDT + dH * r.lossPerH) * r.invCap;
+    if (x == 0) daT = -lossSlope(m, r, a, dH) * r.invCap;
     else dbT = m.dJdR * (m.rL * FW_EPS_SLOPE) * r.invCap;
     L->Aa[0][x] = daT;
     L->Ab[0][x] = dbT;
@@ -344,7 +350,7 @@ void column(FwLinear* L, uint8_t x, const FwFractions& f, const FracD& d, const 
         return;
     }
     const fw_real dXi = x == 0 ? f.psi2 : f.psi1, dEps = x == 0 ? 0.0f : FW_EPS_SLOPE;
-    const fw_real dCap0 = kCap1 * dXi * a.cvScale;  // 2.40
+    const fw_real dCap0 = a.unit ? kCap1 * dXi : kCap1 * dXi * a.cvScale;  // 2.40
     fw_real dF5 = 0.0f, dCap = dCap0;               // frozen: psi = 0 here and around
     if (!m.frozen) {
         const fw_real dXiS = x == 0 ? f.psi4 : f.psi3;
@@ -356,7 +362,7 @@ void column(FwLinear* L, uint8_t x, const FwFractions& f, const FracD& d, const 
         dCap = m.floored ? 1e-3f * dCap0 : dCap0 - kVmLambda * (d.p[1][x] + d.p[0][x] * r.F5 + f.psi1 * dF5);
     }
     const fw_real dCapRel = dCap * r.invCap;  // d(1/cap) = -dCap / cap^2
-    const fw_real dLoss = x == 0 ? a.hScale * m.dLossDT + dH * r.lossPerH : 0.0f;
+    const fw_real dLoss = x == 0 ? lossSlope(m, r, a, dH) : 0.0f;
     const fw_real daT = -dLoss * r.invCap - r.aT * dCapRel;
     const fw_real dRw = kRhoDL * dXi * (1.0f + m.eps) + m.rL * dEps;
     const fw_real dbT = m.dJdR * dRw * r.invCap - r.bT * dCapRel;
@@ -389,7 +395,7 @@ void fwLinearize(const FwWire& w, const FwAdjust& a, fw_real dHScaleDT, FwLinear
     column(L, 0, f, d, m, a, dHScaleDT);
     column(L, 1, f, d, m, a, 0.0f);
     if (!hc) return;
-    hc->on = moving && w.kin.Z == 0.0f && w.seg.invWidth != 0.0f;
+    hc->on = moving && fwIsZero(w.kin.Z) && !fwIsZero(w.seg.invWidth);
     if (!hc->on) return;
     // The base point: the host's + step in T (forward: cooling moves Z up) or in sigma (reverse)
     // leaves the strip, where g is clamped: that column without the second derivatives.
@@ -426,11 +432,11 @@ fw_real xiOnly(const FwSegment& j, fw_real T, fw_real sigma, fw_real* psi1, fw_r
     *psi1 = *psi2 = 0.0f;
     if (j.status == FW_PASSIVE) return j.xi_j;  // 2.31
     const bool fwd = j.status == FW_FORWARD;
-    if (j.invWidth == 0.0f) return fwd ? 1.0f : 0.0f;
+    if (fwIsZero(j.invWidth)) return fwd ? 1.0f : 0.0f;
     Kin k;
     k.Z = zoneZ(j, T, sigma);
     trig(&k);
-    const bool inside = k.Z > 0.0f && k.Z < 1.0f;
+    const bool inside = fwInOpenUnit(k.Z);
     if (fwd) {
         const fw_real g = 0.5f * (1.0f - k.c);
         if (inside) {
@@ -471,22 +477,24 @@ void fwCommit(FwWire* w, fw_real T, fw_real sigma, fw_real V, const FwAdjust& a)
     w->xi = f.xi;
     w->xiS = f.xiS;
     fwElectrics(T, sigma, w->xi, &w->el);
-    const uint8_t next = classify(T, sigma, V * V * w->el.jPerV2 - a.hScale * w->el.lossPerH);  // 2.39
+    const fw_real loss = a.unit ? w->el.lossPerH : a.hScale * w->el.lossPerH;
+    const uint8_t next = classify(T, sigma, V * V * w->el.jPerV2 - loss);  // 2.39
     // 2.7.2 (c), 6.2.1 case 3: a new segment starts here on a change and at every passive step.
     if (next != w->seg.status || next == FW_PASSIVE) {
         const bool wasForward = w->seg.status == FW_FORWARD;
         startSegment(&w->seg, next, T, sigma, w->xi, w->xiS);
         // The new segment starts at this point: Z = 0 (A.2, A.14: the base point is here), or 1
         // when nothing is left to transform; xi' is the same function of sigma in every segment.
-        k.Z = next == FW_PASSIVE || w->seg.invWidth != 0.0f ? 0.0f : 1.0f;
-        k.c = k.Z == 0.0f ? 1.0f : -1.0f;
+        const bool base = next == FW_PASSIVE || !fwIsZero(w->seg.invWidth);
+        k.Z = base ? 0.0f : 1.0f;
+        k.c = base ? 1.0f : -1.0f;
         k.s = 0.0f;
         if (next != FW_FORWARD) k.xiP = 0.0f;
         else if (!wasForward) k.xiP = xiPrimeOf(sigma);
         // The new segment's fractions at its base point: xi, xiS unchanged, but for a segment with
         // nothing left to transform (xi = 1 forward, 0 reverse), which the linearisation must see.
         fractionsOf(w->seg, k, &f);
-        if (f.xi != w->xi) fwElectrics(T, sigma, f.xi, &w->el);  // R_w moves with xi
+        if (!fwSame(f.xi, w->xi)) fwElectrics(T, sigma, f.xi, &w->el);  // R_w moves with xi
         w->xi = f.xi;
         w->xiS = f.xiS;
     }

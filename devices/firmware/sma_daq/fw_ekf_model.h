@@ -15,6 +15,59 @@ typedef FW_REAL fw_real;
 typedef float fw_real;
 #endif
 
+// Float tests by the bit pattern in single precision (the board, and its host build in the
+// agreement test): on the AVR a float compare is a ~60-cycle call to avr-libc (__cmpsf2, ~28 a step;
+// docs/decisions.md 60). The same answers for every non-NaN value, -0 included; with FW_REAL=double
+// (the Jacobian test) the plain compares.
+#ifndef FW_REAL
+#include <string.h>
+inline int32_t fwBits(fw_real v) {
+    int32_t b;
+    memcpy(&b, &v, sizeof b);
+    return b;
+}
+inline bool fwIsZero(fw_real v) { return (fwBits(v) & 0x7FFFFFFFL) == 0; }  // +0 or -0
+inline bool fwSame(fw_real a, fw_real b) { return fwBits(a) == fwBits(b); }  // a cache's key: -0 != +0
+// 0 < z < 1 (NaN: false) and 0 <= z < 1
+inline bool fwInOpenUnit(fw_real z) {
+    const int32_t b = fwBits(z);
+    return b > 0 && b < 0x3F800000L;
+}
+inline bool fwInUnit(fw_real z) {
+    const int32_t b = fwBits(z);
+    return (b >= 0 && b < 0x3F800000L) || b == (int32_t)0x80000000L;
+}
+inline bool fwIsPositive(fw_real v) { return fwBits(v) > 0 && fwBits(v) <= 0x7F800000L; }  // v > 0, +inf too
+inline bool fwIsFinite(fw_real v) { return (fwBits(v) & 0x7F800000L) != 0x7F800000L; }
+inline bool fwIsNegative(fw_real v) {  // v < 0, -inf too
+    const int32_t b = fwBits(v);
+    return b < 0 && b != (int32_t)0x80000000L && (uint32_t)b <= 0xFF800000UL;
+}
+inline bool fwIsNotPositive(fw_real v) {  // v <= 0
+    const int32_t b = fwBits(v);
+    return b == 0 || (b < 0 && (uint32_t)b <= 0xFF800000UL);
+}
+inline bool fwIsNotNegative(fw_real v) {  // v >= 0
+    const int32_t b = fwBits(v);
+    return (b >= 0 && b <= 0x7F800000L) || b == (int32_t)0x80000000L;
+}
+// A key that orders the floats as the integers (-0 as +0; a NaN beyond the infinities of its sign).
+inline int32_t fwOrderKey(fw_real v) {
+    const int32_t b = fwBits(v);
+    return b < 0 ? -(b & 0x7FFFFFFFL) : b;
+}
+#else
+inline bool fwIsZero(fw_real v) { return v == 0; }
+inline bool fwSame(fw_real a, fw_real b) { return a == b; }
+inline bool fwInOpenUnit(fw_real z) { return z > 0 && z < 1; }
+inline bool fwInUnit(fw_real z) { return z >= 0 && z < 1; }
+inline bool fwIsPositive(fw_real v) { return v > 0; }
+inline bool fwIsFinite(fw_real v) { return v - v == 0; }
+inline bool fwIsNegative(fw_real v) { return v < 0; }
+inline bool fwIsNotPositive(fw_real v) { return v <= 0; }
+inline bool fwIsNotNegative(fw_real v) { return v >= 0; }
+#endif
+
 enum FwZone : uint8_t { FW_PASSIVE = 0, FW_REVERSE = 1, FW_FORWARD = 2 };
 
 // The segment memory (2.6.2.2) with the per-segment constants of the closed forms cached, so a
@@ -53,9 +106,11 @@ struct FwWire {
 // FwElectrics at (T, sigma, xi).
 void fwElectrics(fw_real T, fw_real sigma, fw_real xi, FwElectrics* el);
 
-// ekf-aug's scales of h and Cv (6.33-6.34); {1, 1} for the 2-state filter.
+// ekf-aug's scales of h and Cv (6.33-6.34); {1, 1, true} for the 2-state filter. unit: both are
+// exactly 1, so the rates skip their products (the same numbers, ~5 operations fewer a step).
 struct FwAdjust {
     fw_real hScale, cvScale;
+    bool unit;
 };
 
 struct FwFractions {

@@ -17,7 +17,7 @@ namespace {
 
 // ekf-aug's scales at T (6.33-6.34); {1, 1} for alpha = 0.
 FwAdjust adjustAt(double alpha1, double alpha2, double T) {
-    return FwAdjust{1.0 + alpha1 * (T - FW_T_AMB), 1.0 + alpha2};
+    return FwAdjust{1.0 + alpha1 * (T - FW_T_AMB), 1.0 + alpha2, false};
 }
 
 struct Worst {
