@@ -107,6 +107,11 @@ foreach(src ${sketch_cpp} ${sketch_dir}/sma_daq.ino)
   if(n MATCHES "^fw_(ekf|onboard|standalone|link|output)|^sma_daq")
     set(extra_flags -mcall-prologues -mstrict-X)
   endif()
+  # The wire model: its small functions called, not copied into each caller (42 bytes less; the
+  # step's cycles the same within a run's spread, docs/decisions.md 60).
+  if(n STREQUAL "fw_ekf_model.cpp")
+    list(APPEND extra_flags -fno-inline-small-functions)
+  endif()
   add_custom_command(OUTPUT ${out}/sketch/${n}.o
     COMMAND ${SMA_AVR_GXX} -c ${sketch_flags} ${extra_flags} ${mcu_flags} -I${gen_dir} -x c++ ${src} -o ${out}/sketch/${n}.o
     DEPENDS ${src} ${sketch_headers} ${gen_dir}/fw_params.h ${gen_dir}/fw_standalone_wave.h COMMENT "avr: ${n}" VERBATIM)

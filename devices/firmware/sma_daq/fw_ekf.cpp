@@ -41,7 +41,7 @@ typedef FwLinear Linear;
 // is not floored.
 inline void linearize(Linear* L, const FwWire& w, const Aug& aug, FwHostColumn* hc) {
     const FwAdjust a = adjustAt(aug, w.T);
-    const fw_real dH = aug.on && 1.0f + aug.alpha1 * (w.T - FW_T_AMB) > FW_AUG_MIN_SCALE ? aug.alpha1 : 0.0f;
+    const fw_real dH = aug.on && a.hScale > FW_AUG_MIN_SCALE ? aug.alpha1 : 0.0f;  // the scale above its floor
     fwLinearize(w, a, dH, L, hc);
 }
 
@@ -81,7 +81,23 @@ __attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Spa
         A[1][1] = L.Aa[1][1] + L.Ab[1][1] * va2;
     }
     const fw_real A00 = A[0][0], A01 = A[0][1], A10 = A[1][0], A11 = A[1][1];
-    const fw_real c1f = 2.0f * va * s, c2f = 2.0f * s * s;  // d(V^2)/dt and d2(V^2)/dt2
+    const fw_real c1f = fwTwice(va) * s, c2f = fwTwice(s) * s;  // d(V^2)/dt and d2(V^2)/dt2
+    const fw_real h2 = fwHalf(h), h3 = h * (1.0f / 3.0f);         // Horner: h (d1 + h/2 (d2 + h/3 d3))
+    if (L.frozen) {
+        // A frozen wire (passive, or nothing left to transform) moves along u = [1, F5] only: A = u r^T
+        // (r = A's T row) and c(t) is along u too, so w = u theta, theta' = lambda theta + c_T(t),
+        // lambda = r.u: the same polynomial on the T row, ~20 operations instead of ~45, its sigma
+        // row F5 times it up to rounding (docs/decisions.md 60). d is not kept: zoneStep corrects
+        // no frozen step (a frozen zone's Z is at 1 or outside the zone).
+        const fw_real F5 = L.f0.F5, lambda = A00 + A01 * F5;
+        fw_real d1 = L.f0.aT + L.f0.bT * va2;
+        if (!p.atPoint) d1 = d1 + A00 * (y[0] - L.T0) + A01 * (y[1] - L.S0);
+        const fw_real d2 = L.f0.bT * c1f + lambda * d1;
+        const fw_real inc = h * (d1 + h2 * (d2 + h3 * (L.f0.bT * c2f + lambda * d2)));
+        y[0] += inc;
+        y[1] += F5 * inc;
+        return;
+    }
     fw_real d1T = L.f0.aT + L.f0.bT * va2, d1S = L.f0.aS + L.f0.bS * va2;
     if (!p.atPoint) {
         const fw_real w0T = y[0] - L.T0, w0S = y[1] - L.S0;
@@ -92,7 +108,6 @@ __attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Spa
     const fw_real d2S = L.f0.bS * c1f + A10 * d1T + A11 * d1S;
     const fw_real d3T = L.f0.bT * c2f + A00 * d2T + A01 * d2S;
     const fw_real d3S = L.f0.bS * c2f + A10 * d2T + A11 * d2S;
-    const fw_real h2 = 0.5f * h, h3 = h * (1.0f / 3.0f);  // Horner: h (d1 + h/2 (d2 + h/3 d3))
     y[0] += h * (d1T + h2 * (d2T + h3 * d3T));
     y[1] += h * (d1S + h2 * (d2S + h3 * d3S));
     d->d1[0] = d1T;
@@ -114,7 +129,7 @@ __attribute__((noinline)) void curvatureCorrection(fw_real* y, const Taylor& d, 
                                                    const Span& p, fw_real weight) {
     const fw_real vb = p.va + p.s * p.h;
     const FwRates f = fwRatesAt(fwRatesAB(y[0], y[1], seg, adjustAt(aug, y[0])), vb * vb);
-    const fw_real h = p.h, h2 = 0.5f * h, h3 = h * weight;
+    const fw_real h = p.h, h2 = fwHalf(h), h3 = h * weight;
     y[0] += h3 * (f.dT - (d.d1[0] + h * (d.d2[0] + h2 * d.d3[0])));  // minus the linear model's rate at h
     y[1] += h3 * (f.dsigma - (d.d1[1] + h * (d.d2[1] + h2 * d.d3[1])));
 }
@@ -187,31 +202,53 @@ void propagate(const FwEkf* e, fw_real* y, Linear* L, fw_real dt, fw_real V0, fw
     *segOut = e->wire.seg;
 }
 
+// P- = J P J^T for J = [J_top; 0 I] (the [T, sigma] rows; rows 3-4 of (b)'s J are the identity's),
+// n = 2 or 4: the top rows of J P, then the top-left block (J P J^T)_{i,j<2} and (J P J^T)_{i<2,j>=2}
+// = (J P)_{ij}. Loops: one routine for both forms' zone steps (flash; docs/decisions.md 60).
+__attribute__((noinline)) void sandwich(FwEkf* e, const fw_real J[2][4]) {
+    const uint8_t n = e->form == FW_EKF_AUG ? 4 : 2;  // e->n, as the compiler can see it
+    fw_real JP[2][4];  // top rows of J P
+    for (uint8_t i = 0; i < 2; ++i)
+        for (uint8_t j = 0; j < n; ++j) {
+            fw_real s = J[i][0] * e->P[0][j];
+            for (uint8_t k = 1; k < n; ++k) s += J[i][k] * e->P[k][j];
+            JP[i][j] = s;
+        }
+    fw_real top[3];  // (J P J^T) 00, 10, 11: the top-left block, symmetric
+    for (uint8_t i = 0, m = 0; i < 2; ++i)
+        for (uint8_t j = 0; j <= i; ++j, ++m) {
+            fw_real s = JP[i][0] * J[j][0];
+            for (uint8_t k = 1; k < n; ++k) s += JP[i][k] * J[j][k];
+            top[m] = s;
+        }
+    e->P[0][0] = top[0];
+    e->P[0][1] = e->P[1][0] = top[1];
+    e->P[1][1] = top[2];
+    for (uint8_t i = 0; i < 2; ++i)
+        for (uint8_t j = 2; j < n; ++j) e->P[i][j] = e->P[j][i] = JP[i][j];
+}
+
 // (a): J = I + Z + Z^2/2 + Z^3/6 of Z = A dt, the DP stability polynomial (ThesisEkfExplicit::predict)
 // to the order of the mean's step (the Z^4/24 left out is < 5e-6 of J at |Z| < 0.1), by
 // Cayley-Hamilton: Z^2 = tr Z - det I, so J = alpha I + beta Z with
-// alpha = 1 - det/2 - tr det/6, beta = 1 + tr/2 + (tr^2 - det)/6. Then P- = J P J^T + q I.
+// alpha = 1 - det/2 - tr det/6, beta = 1 + tr/2 + (tr^2 - det)/6. Then P- = J P J^T (+ q I).
 __attribute__((noinline)) void covarianceExplicit(FwEkf* e, const fw_real A[2][2], fw_real dt) {
     const fw_real Z00 = A[0][0] * dt, Z01 = A[0][1] * dt, Z10 = A[1][0] * dt, Z11 = A[1][1] * dt;
     const fw_real tr = Z00 + Z11, det = Z00 * Z11 - Z01 * Z10;
     const fw_real alpha = 1.0f - det * (0.5f + tr * (1.0f / 6.0f));
-    const fw_real beta = 1.0f + tr * 0.5f + (tr * tr - det) * (1.0f / 6.0f);
-    const fw_real J00 = alpha + beta * Z00, J01 = beta * Z01, J10 = beta * Z10, J11 = alpha + beta * Z11;
-    const fw_real p00 = e->P[0][0], p01 = e->P[0][1], p11 = e->P[1][1];
-    const fw_real a00 = J00 * p00 + J01 * p01, a01 = J00 * p01 + J01 * p11;  // J P, P symmetric
-    const fw_real a10 = J10 * p00 + J11 * p01, a11 = J10 * p01 + J11 * p11;
-    e->P[0][0] = a00 * J00 + a01 * J01 + FW_Q;
-    e->P[1][0] = e->P[0][1] = a10 * J00 + a11 * J01;
-    e->P[1][1] = a10 * J10 + a11 * J11 + FW_Q;
+    const fw_real beta = 1.0f + fwHalf(tr) + (tr * tr - det) * (1.0f / 6.0f);
+    const fw_real J[2][4] = {{alpha + beta * Z00, beta * Z01, 0.0f, 0.0f}, {beta * Z10, alpha + beta * Z11, 0.0f, 0.0f}};
+    sandwich(e, J);  // + q I: covariance()
 }
 
 // (b): J = [B C; 0 I] with B = I + M1 + M1^2/2, C = M2 + M1 M2/2 (M = A dt, 6.30; rows 3-4 of A
-// are zero), P- = J P J^T + q dt^2 Lambda Lambda^T (6.29, 6.31, 6.42).
-__attribute__((noinline)) void covarianceAug(FwEkf* e, const fw_real A[2][4], const fw_real lambda[2], fw_real dt) {
+// are zero), P- = J P J^T (+ augNoise: 6.29, 6.31, 6.42).
+__attribute__((noinline)) void covarianceAug(FwEkf* e, const fw_real A[2][4], fw_real dt) {
     // B = I + M1 + M1^2/2 written out (M1^2 by its four products), C = (I + M1/2) M2.
     const fw_real m00 = A[0][0] * dt, m01 = A[0][1] * dt, m10 = A[1][0] * dt, m11 = A[1][1] * dt;
-    const fw_real pr = 0.5f * m01 * m10, ht = 1.0f + 0.5f * (m00 + m11);
-    const fw_real n00 = 1.0f + 0.5f * m00, n11 = 1.0f + 0.5f * m11;
+    const fw_real hm01 = fwHalf(m01), hm10 = fwHalf(m10);  // 0.5 m01, 0.5 m10: used twice each
+    const fw_real pr = hm01 * m10, ht = 1.0f + fwHalf(m00 + m11);
+    const fw_real n00 = 1.0f + fwHalf(m00), n11 = 1.0f + fwHalf(m11);
     fw_real J[2][4];
     J[0][0] = 1.0f + m00 * n00 + pr;
     J[0][1] = m01 * ht;
@@ -219,35 +256,81 @@ __attribute__((noinline)) void covarianceAug(FwEkf* e, const fw_real A[2][4], co
     J[1][1] = 1.0f + m11 * n11 + pr;
     for (uint8_t j = 2; j < 4; ++j) {
         const fw_real a0 = A[0][j] * dt, a1 = A[1][j] * dt;
-        J[0][j] = n00 * a0 + 0.5f * m01 * a1;
-        J[1][j] = 0.5f * m10 * a0 + n11 * a1;
+        J[0][j] = n00 * a0 + hm01 * a1;
+        J[1][j] = hm10 * a0 + n11 * a1;
     }
-    fw_real JP[2][4];  // top rows of J P
-    for (uint8_t i = 0; i < 2; ++i)
-        for (uint8_t j = 0; j < 4; ++j) {
-            fw_real s = 0;
-            for (uint8_t k = 0; k < 4; ++k) s += J[i][k] * e->P[k][j];
-            JP[i][j] = s;
-        }
-    fw_real top[3];  // (J P J^T) 00, 10, 11: the top-left block, symmetric
-    for (uint8_t i = 0, n = 0; i < 2; ++i)
-        for (uint8_t j = 0; j <= i; ++j, ++n) {
-            fw_real s = 0;
-            for (uint8_t k = 0; k < 4; ++k) s += JP[i][k] * J[j][k];
-            top[n] = s;
-        }
-    const fw_real qd = FW_Q * dt * dt;
-    e->P[0][0] = top[0];
-    e->P[0][1] = e->P[1][0] = top[1];
-    e->P[1][1] = top[2];
-    for (uint8_t i = 0; i < 2; ++i)
-        for (uint8_t j = 2; j < 4; ++j) e->P[i][j] = e->P[j][i] = JP[i][j];  // (J P J^T)_{i,j>=2} = (J P)_{ij}
-    e->P[0][0] += qd * lambda[0] * lambda[0];
-    e->P[0][1] += qd * lambda[0] * lambda[1];
+    sandwich(e, J);
+}
+
+// (b)'s process noise: + q dt^2 (Lambda Lambda^T + diag(0, 1, 1, 1)) (6.29, 6.42).
+__attribute__((noinline)) void augNoise(FwEkf* e, const fw_real lambda[2], fw_real dt) {
+    const fw_real qd = FW_Q * dt * dt, ql0 = qd * lambda[0];
+    e->P[0][0] += ql0 * lambda[0];
+    e->P[0][1] += ql0 * lambda[1];
     e->P[1][0] = e->P[0][1];
     e->P[1][1] += qd * (lambda[1] * lambda[1] + 1.0f);
     e->P[2][2] += qd;
     e->P[3][3] += qd;
+}
+
+// Both forms' J P J^T for a frozen wire (taylorStep's L.frozen): A's rows [T, sigma] are u r^T with
+// u = [1, F5] (ekf-aug's alpha columns too: 6.41), so Z = dt A = u v^T, Z^2 = tau Z with
+// tau = v.u, and J = I + c Z to the order of the general forms: c = 1 + tau/2 + tau^2/6 for (a)'s DP
+// polynomial to Z^3, 1 + tau/2 for (b)'s 6.30. J P J^T = P + u g^T + g u^T + t u u^T with
+// g = c P v, t = c v.g: (a) ~30 operations instead of ~48, (b) ~55 instead of ~130
+// (docs/decisions.md 60).
+__attribute__((noinline)) void covarianceAlongU(FwEkf* e, const fw_real r[4], fw_real F5, fw_real dt) {
+    const uint8_t n = e->form == FW_EKF_AUG ? 4 : 2;  // e->n, as the compiler can see it
+    fw_real v[4], g[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+    for (uint8_t i = 0; i < n; ++i) v[i] = r[i] * dt;
+    const fw_real tau = v[0] + v[1] * F5;
+    fw_real c = 1.0f + fwHalf(tau);
+    if (n == 2) c = c + tau * tau * (1.0f / 6.0f);
+    fw_real t = 0.0f;
+    for (uint8_t i = 0; i < n; ++i) {
+        fw_real acc = e->P[i][0] * v[0];
+        for (uint8_t k = 1; k < n; ++k) acc += e->P[i][k] * v[k];
+        g[i] = c * acc;
+        t += v[i] * g[i];
+    }
+    t = c * t;
+    // u_0 = 1: dP_00 = 2 g0 + t, dP_01 = g1 + F5 (g0 + t), dP_11 = F5 (2 g1 + t F5), dP_0j = g_j,
+    // dP_1j = F5 g_j (j >= 2).
+    const fw_real q0 = g[0] + t;
+    e->P[0][0] += g[0] + q0;
+    e->P[0][1] = e->P[1][0] = e->P[0][1] + (g[1] + F5 * q0);
+    e->P[1][1] += F5 * (g[1] + (g[1] + t * F5));
+    for (uint8_t j = 2; j < n; ++j) {
+        e->P[0][j] = e->P[j][0] = e->P[0][j] + g[j];
+        e->P[1][j] = e->P[j][1] = e->P[1][j] + F5 * g[j];
+    }
+}
+
+// P- of either form from the posterior's linearisation L and A at V0 (hc's column in it).
+__attribute__((noinline)) void covariance(FwEkf* e, const Linear& L, const fw_real A[2][2], fw_real V2, fw_real dt) {
+    const fw_real F5 = L.f0.F5;
+    if (e->form != FW_EKF_AUG) {
+        if (L.frozen) covarianceAlongU(e, A[0], F5, dt);
+        else covarianceExplicit(e, A, dt);
+        e->P[0][0] += FW_Q;
+        e->P[1][1] += FW_Q;
+        return;
+    }
+    // The alpha columns of A (6.41) and Lambda (6.42) from the model's own pieces: h enters
+    // the loss and Cv the capacity linearly, d/d alpha of (joule - hs loss)/cap (6.33-6.34).
+    const fw_real dT0 = L.f0.aT + L.f0.bT * V2;            // dT/dt there (fwRatesAt's)
+    const fw_real dLoss = -L.f0.lossPerH * L.f0.invCap;   // d dT/dt / d hScale
+    const fw_real dCap = -dT0 * L.f0.VmCv * L.f0.invCap;  // d dT/dt / d cvScale
+    const fw_real dA1 = (e->x[0] - FW_T_AMB) * dLoss, dW = dLoss + dCap;
+    const fw_real lambda[2] = {dW, F5 * dW};
+    if (L.frozen) {
+        const fw_real r[4] = {A[0][0], A[0][1], dA1, dCap};
+        covarianceAlongU(e, r, F5, dt);
+    } else {
+        const fw_real Aaug[2][4] = {{A[0][0], A[0][1], dA1, dCap}, {A[1][0], A[1][1], F5 * dA1, F5 * dCap}};
+        covarianceAug(e, Aaug, dt);
+    }
+    augNoise(e, lambda, dt);
 }
 
 __attribute__((noinline)) bool predict(FwEkf* e, fw_real dt, fw_real V0, fw_real V1) {
@@ -259,27 +342,18 @@ __attribute__((noinline)) bool predict(FwEkf* e, fw_real dt, fw_real V0, fw_real
     const fw_real V2 = V0 * V0;
     // A = df/dx at the posterior and V0 (3.51-3.52; 6.41), at a zone's base point with the host's
     // clamped column (fwLinearize).
-    fw_real A[2][2] = {{L.Aa[0][0] + L.Ab[0][0] * V2, L.Aa[0][1] + L.Ab[0][1] * V2},
-                       {L.Aa[1][0] + L.Ab[1][0] * V2, L.Aa[1][1] + L.Ab[1][1] * V2}};
+    fw_real A[2][2] = {{L.Aa[0][0] + L.Ab[0][0] * V2, L.Aa[0][1] + L.Ab[0][1] * V2}, {0.0f, 0.0f}};
+    if (!L.frozen) {  // frozen: the T row alone (covarianceAlongU, taylorAlongU)
+        A[1][0] = L.Aa[1][0] + L.Ab[1][0] * V2;
+        A[1][1] = L.Aa[1][1] + L.Ab[1][1] * V2;
+    }
     // The mean's first (sub)step takes the same A (the same operations, so the same numbers), but
     // for a step with the host's column, which is the covariance's alone.
     const fw_real (*meanA)[2] = hc.on ? 0 : A;
     if (hc.on)
         for (uint8_t i = 0; i < 2; ++i) A[i][hc.x] = hc.a[i] + hc.b[i] * V2;
     // P first: it needs only the posterior's linearisation, which the substeps may replace.
-    if (aug) {
-        // The alpha columns of A (6.41) and Lambda (6.42) from the model's own pieces: h enters
-        // the loss and Cv the capacity linearly, d/d alpha of (joule - hs loss)/cap (6.33-6.34).
-        const FwRates f0 = fwRatesAt(L.f0, V2);
-        const fw_real dLoss = -L.f0.lossPerH * L.f0.invCap;        // d dT/dt / d hScale
-        const fw_real dCap = -f0.dT * L.f0.VmCv * L.f0.invCap;     // d dT/dt / d cvScale
-        const fw_real dA1 = (e->x[0] - FW_T_AMB) * dLoss, dW = dLoss + dCap;
-        const fw_real Aaug[2][4] = {{A[0][0], A[0][1], dA1, dCap}, {A[1][0], A[1][1], L.f0.F5 * dA1, L.f0.F5 * dCap}};
-        const fw_real lambda[2] = {dW, L.f0.F5 * dW};
-        covarianceAug(e, Aaug, lambda, dt);
-    } else {
-        covarianceExplicit(e, A, dt);
-    }
+    covariance(e, L, A, V2, dt);
     fw_real y[2] = {e->x[0], e->x[1]};
     FwSegment segPrior;
     propagate(e, y, &L, dt, V0, V1, meanA, &segPrior);
@@ -334,10 +408,8 @@ void fwEkfReset(FwEkf* e, uint8_t form) {
     e->started = e->diverged = false;
     fwInitialWire(&e->wire);
     e->lastZone = e->wire.seg.status;
-    for (uint8_t i = 0; i < 4; ++i) {
-        e->x[i] = 0.0f;
-        for (uint8_t j = 0; j < 4; ++j) e->P[i][j] = 0.0f;
-    }
+    memset(e->x, 0, sizeof e->x);  // all-zero bits: 0.0f
+    memset(e->P, 0, sizeof e->P);
     e->x[0] = e->wire.T;
     e->x[1] = e->wire.sigma;
     e->P[0][0] = FW_P0_T;

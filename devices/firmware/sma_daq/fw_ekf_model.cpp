@@ -75,7 +75,7 @@ void forward(const FwSegment& j, const Kin& k, FwFractions* f) {
         f->psi3 = dXiP;
         return;
     }
-    const fw_real g = 0.5f * (1.0f - k.c);
+    const fw_real g = fwHalf(1.0f - k.c);
     f->xi = j.xi_j + (1.0f - j.xi_j) * g;  // 2.22
     f->xiS = j.xiS_j + (xiP - j.xiS_j) * g;  // 2.23 / A.7
     f->psi3 = g * dXiP;
@@ -94,7 +94,7 @@ void reverse(const FwSegment& j, const Kin& k, FwFractions* f) {
         f->xi = f->xiS = 0.0f;
         return;
     }
-    const fw_real h = 0.5f * (1.0f + k.c);
+    const fw_real h = fwHalf(1.0f + k.c);
     f->xi = j.xi_j * h;  // 2.27
     f->xiS = j.xiS_j * h;  // 2.28
     if (!fwInOpenUnit(k.Z)) return;
@@ -212,36 +212,40 @@ struct Mid {
 
 // ratesFrom's F5 and 1/cap with the fractions frozen, for the xi and Cv scale they were taken at.
 struct Frozen {
-    fw_real xi, cvScale, F5, invCap;
+    fw_real xi, cvScale, F5, VmCv, invCap;
 };
-Frozen g_frozen = {-1.0f, -1.0f, 0.0f, 0.0f};  // xi = -1: none yet
+Frozen g_frozen = {-1.0f, -1.0f, 0.0f, 0.0f, 0.0f};  // xi = -1: none yet
 
 // el: the electrics at (T, sigma, f.xi).
 // moving: the fractions' derivatives move with the state (secondDerivatives), so a point with
 // psi = 0 is not frozen for the Jacobian.
 FwRatesAB ratesFrom(const FwFractions& f, const FwElectrics& el, const FwAdjust& a, Mid* m, bool moving) {
     m->eps = el.eps;
-    m->D = FW_DA + kDD * f.xi;  // 2.3
     FwRatesAB r;
-    r.VmCv = kCap0 + kCap1 * f.xi;  // 2.40
-    fw_real cap = a.unit ? r.VmCv : r.VmCv * a.cvScale;  // 6.34
     m->frozen = !moving && fwIsZero(f.psi1) && fwIsZero(f.psi2) && fwIsZero(f.psi3) && fwIsZero(f.psi4);
     m->floored = false;
     if (m->frozen) {
-        m->G = m->eD = m->invDen = 0.0f;  // not read: column() takes frozenColumn()
-        // F5 and 1/cap depend on xi (and the Cv scale) alone here, and a passive wire keeps its xi
-        // from step to step: two divides a step kept, the same numbers.
+        m->D = m->G = m->eD = m->invDen = 0.0f;  // not read: column() takes frozenColumn()
+        // F5, Vm Cv (2.3, 2.40) and 1/cap depend on xi (and the Cv scale) alone here, and a passive
+        // wire keeps its xi from step to step: two divides and ~5 operations a step kept, the same
+        // numbers.
         if (!fwSame(f.xi, g_frozen.xi)) {
             g_frozen.xi = f.xi;
-            g_frozen.F5 = FW_THETA / (1.0f - m->D * FW_EPS_SLOPE);  // B.7, B.13 with the fractions frozen
+            g_frozen.F5 = FW_THETA / (1.0f - (FW_DA + kDD * f.xi) * FW_EPS_SLOPE);  // B.7, B.13 frozen
+            g_frozen.VmCv = kCap0 + kCap1 * f.xi;
             g_frozen.cvScale = -1.0f;
         }
+        r.VmCv = g_frozen.VmCv;
         if (!fwSame(a.cvScale, g_frozen.cvScale)) {
             g_frozen.cvScale = a.cvScale;
-            g_frozen.invCap = 1.0f / cap;
+            g_frozen.invCap = 1.0f / (a.unit ? r.VmCv : r.VmCv * a.cvScale);  // 6.34
         }
         r.F5 = g_frozen.F5;
+        r.invCap = g_frozen.invCap;
     } else {
+        m->D = FW_DA + kDD * f.xi;  // 2.3
+        r.VmCv = kCap0 + kCap1 * f.xi;  // 2.40
+        fw_real cap = a.unit ? r.VmCv : r.VmCv * a.cvScale;  // 6.34
         m->G = (m->eps - FW_EPS_L * f.xiS) * kDD;
         m->eD = FW_EPS_L * m->D;
         const fw_real Xa = 1.0f - m->G * f.psi1 + m->eD * f.psi3;  // B.7
@@ -256,11 +260,11 @@ FwRatesAB ratesFrom(const FwFractions& f, const FwElectrics& el, const FwAdjust&
             cap = capFloor;
             m->floored = true;
         }
+        r.invCap = 1.0f / cap;
     }
     // d cap / d cvScale: Vm Cv, or the floor's 1e-3 Vm Cv where B.27's capacity is floored (the
     // floor scales with Cv, sma_model.cpp), as the host's forward difference in alpha2 sees it.
     if (m->floored) r.VmCv *= 1e-3f;
-    r.invCap = m->frozen ? g_frozen.invCap : 1.0f / cap;
     r.lossPerH = el.lossPerH;  // 2.39
     r.aT = -(a.unit ? r.lossPerH : a.hScale * r.lossPerH) * r.invCap;
     m->rL = el.rL;  // R_w = rL (1 + eps) (3.43, 3.50)
@@ -293,7 +297,7 @@ bool secondDerivatives(const FwSegment& j, const Kin& k, FracD* d) {
         const fw_real xiP = k.xiP;
         dXiP = 4.0f * kPi * xiP * (1.0f - xiP) * kInvDetwin;  // d xi' / d sigma (3.62)
         const fw_real ddXiP = 4.0f * kPi * kInvDetwin * dXiP * (1.0f - 2.0f * xiP);
-        const fw_real g = fwIsZero(j.invWidth) ? 1.0f : 0.5f * (1.0f - k.c);
+        const fw_real g = fwIsZero(j.invWidth) ? 1.0f : fwHalf(1.0f - k.c);
         d->p[2][1] = g * ddXiP;  // psi3 = g dXiP + ...
     }
     if (fwIsZero(j.invWidth) || !fwInUnit(k.Z)) return !fwIsZero(d->p[2][1]);  // g clamped: no dg
@@ -391,6 +395,7 @@ void fwLinearize(const FwWire& w, const FwAdjust& a, fw_real dHScaleDT, FwLinear
     const bool moving = secondDerivatives(w.seg, w.kin, &d);
     Mid m;
     L->f0 = ratesFrom(f, w.el, a, &m, moving);  // fwCommit's electrics at this point
+    L->frozen = m.frozen;
     m.dLossDT = kH0A + kH1A * w.T * (3.0f * w.T - 2.0f * FW_T_AMB);  // d/dT of (h0 + h1 T^2) As (T - T_amb)
     column(L, 0, f, d, m, a, dHScaleDT);
     column(L, 1, f, d, m, a, 0.0f);
@@ -438,7 +443,7 @@ fw_real xiOnly(const FwSegment& j, fw_real T, fw_real sigma, fw_real* psi1, fw_r
     trig(&k);
     const bool inside = fwInOpenUnit(k.Z);
     if (fwd) {
-        const fw_real g = 0.5f * (1.0f - k.c);
+        const fw_real g = fwHalf(1.0f - k.c);
         if (inside) {
             const fw_real dg = 0.5f * kPi * k.s;
             *psi1 = (1.0f - j.xi_j) * dg * (j.invWidth * kInvCM);  // 3.60
@@ -451,7 +456,7 @@ fw_real xiOnly(const FwSegment& j, fw_real T, fw_real sigma, fw_real* psi1, fw_r
         *psi1 = j.xi_j * dh * (-j.invWidth * kInvCA);  // 3.64
         *psi2 = j.xi_j * dh * j.invWidth;
     }
-    return j.xi_j * (0.5f * (1.0f + k.c));  // 2.27
+    return j.xi_j * fwHalf(1.0f + k.c);  // 2.27
 }
 } // namespace
 

@@ -56,7 +56,25 @@ inline int32_t fwOrderKey(fw_real v) {
     const int32_t b = fwBits(v);
     return b < 0 ? -(b & 0x7FFFFFFFL) : b;
 }
+// x / 2 and 2 x on the exponent field: the float multiply's result exactly where x and the result
+// are normal, else that multiply; ~15 cycles instead of ~100 for a multiply by 0.5 or 2.
+__attribute__((noinline)) inline fw_real fwHalf(fw_real x) {
+    const uint32_t e = (uint32_t)fwBits(x) & 0x7F800000UL;
+    if (e < 0x01000000UL || e == 0x7F800000UL) return x * 0.5f;
+    const uint32_t b = (uint32_t)fwBits(x) - 0x00800000UL;
+    memcpy(&x, &b, sizeof x);
+    return x;
+}
+__attribute__((noinline)) inline fw_real fwTwice(fw_real x) {
+    const uint32_t e = (uint32_t)fwBits(x) & 0x7F800000UL;
+    if (e == 0 || e >= 0x7F000000UL) return x * 2.0f;
+    const uint32_t b = (uint32_t)fwBits(x) + 0x00800000UL;
+    memcpy(&x, &b, sizeof x);
+    return x;
+}
 #else
+inline fw_real fwHalf(fw_real x) { return x * 0.5f; }
+inline fw_real fwTwice(fw_real x) { return x * 2.0f; }
 inline bool fwIsZero(fw_real v) { return v == 0; }
 inline bool fwSame(fw_real a, fw_real b) { return a == b; }
 inline bool fwInOpenUnit(fw_real z) { return z > 0 && z < 1; }
@@ -143,10 +161,14 @@ FwRatesAB fwRatesAB(fw_real T, fw_real sigma, const FwSegment& seg, const FwAdju
 // B.27 (the capacity), 2.39/2.41 (the loss and the Joule power) and 3.43 (R_w) down to the closed
 // forms' first and second derivatives (2.22-2.28, 3.60-3.66), from the one evaluation at the wire's
 // cached FwKin. a: the adjustment there, dHScaleDT its h scale's d/dT (ekf-aug's alpha1, 6.33).
+// frozen: the fractions frozen there (psi = 0: passive, or nothing left to transform), so F5 is
+// constant and the sigma rows are F5 times the T rows (frozenColumn): the rates move along
+// u = [1, F5] only, which the EKFs' Taylor step and covariance use (docs/decisions.md 60).
 struct FwLinear {
     fw_real T0, S0;
     FwRatesAB f0;
     fw_real Aa[2][2], Ab[2][2];
+    bool frozen;
 };
 // At a segment's base point (the zone's first step) L is the strip's side, where the wire goes, for
 // the mean; the host's A is a forward difference, whose + step leaves the strip in one column (T in
