@@ -343,7 +343,7 @@ __attribute__((noinline)) bool predict(FwEkf* e, fw_real dt, fw_real V0, fw_real
     // A = df/dx at the posterior and V0 (3.51-3.52; 6.41), at a zone's base point with the host's
     // clamped column (fwLinearize).
     fw_real A[2][2] = {{L.Aa[0][0] + L.Ab[0][0] * V2, L.Aa[0][1] + L.Ab[0][1] * V2}, {0.0f, 0.0f}};
-    if (!L.frozen) {  // frozen: the T row alone (covarianceAlongU, taylorAlongU)
+    if (!L.frozen) {  // frozen: the T row alone (covarianceAlongU, taylorStep's frozen case)
         A[1][0] = L.Aa[1][0] + L.Ab[1][0] * V2;
         A[1][1] = L.Aa[1][1] + L.Ab[1][1] * V2;
     }

@@ -14,8 +14,10 @@
 // their Taylor polynomial to h^3 (what the DP step computes for them to (h|A|)^4/24), J of (a)
 // to the same order, A is analytic (fwLinearize) instead of the host's forward differences, H
 // comes from the closed forms' exact derivatives instead of forward differences of Gamma, both
-// update P as P - P H^T H P / S (algebraically the Joseph form for the optimal gain), and cos/sin
-// of pi Z are polynomials (|error| <= 7e-6).
+// update P as P - P H^T H P / S (algebraically the Joseph form for the optimal gain), cos/sin
+// of pi Z are polynomials (|error| <= 7e-6), and where the fractions are frozen (passive) the mean
+// and J P J^T are taken along the one direction u = [1, F5] the rates move in (A = u r^T there:
+// the same J to rounding, fewer operations; docs/decisions.md 60).
 #include <stdint.h>
 
 #include "fw_ekf_model.h"
