@@ -15,6 +15,77 @@ typedef FW_REAL fw_real;
 typedef float fw_real;
 #endif
 
+// Float tests by the bit pattern in single precision (the board, and its host build in the
+// agreement test): on the AVR a float compare is a ~60-cycle call to avr-libc (__cmpsf2, ~28 a step;
+// docs/decisions.md 60). The same answers for every non-NaN value, -0 included; with FW_REAL=double
+// (the Jacobian test) the plain compares.
+#ifndef FW_REAL
+#include <string.h>
+inline int32_t fwBits(fw_real v) {
+    int32_t b;
+    memcpy(&b, &v, sizeof b);
+    return b;
+}
+inline bool fwIsZero(fw_real v) { return (fwBits(v) & 0x7FFFFFFFL) == 0; }  // +0 or -0
+inline bool fwSame(fw_real a, fw_real b) { return fwBits(a) == fwBits(b); }  // a cache's key: -0 != +0
+// 0 < z < 1 (NaN: false) and 0 <= z < 1
+inline bool fwInOpenUnit(fw_real z) {
+    const int32_t b = fwBits(z);
+    return b > 0 && b < 0x3F800000L;
+}
+inline bool fwInUnit(fw_real z) {
+    const int32_t b = fwBits(z);
+    return (b >= 0 && b < 0x3F800000L) || b == (int32_t)0x80000000L;
+}
+inline bool fwIsPositive(fw_real v) { return fwBits(v) > 0 && fwBits(v) <= 0x7F800000L; }  // v > 0, +inf too
+inline bool fwIsFinite(fw_real v) { return (fwBits(v) & 0x7F800000L) != 0x7F800000L; }
+inline bool fwIsNegative(fw_real v) {  // v < 0, -inf too
+    const int32_t b = fwBits(v);
+    return b < 0 && b != (int32_t)0x80000000L && (uint32_t)b <= 0xFF800000UL;
+}
+inline bool fwIsNotPositive(fw_real v) {  // v <= 0
+    const int32_t b = fwBits(v);
+    return b == 0 || (b < 0 && (uint32_t)b <= 0xFF800000UL);
+}
+inline bool fwIsNotNegative(fw_real v) {  // v >= 0
+    const int32_t b = fwBits(v);
+    return (b >= 0 && b <= 0x7F800000L) || b == (int32_t)0x80000000L;
+}
+// A key that orders the floats as the integers (-0 as +0; a NaN beyond the infinities of its sign).
+inline int32_t fwOrderKey(fw_real v) {
+    const int32_t b = fwBits(v);
+    return b < 0 ? -(b & 0x7FFFFFFFL) : b;
+}
+// x / 2 and 2 x on the exponent field: the float multiply's result exactly where x and the result
+// are normal, else that multiply; ~15 cycles instead of ~100 for a multiply by 0.5 or 2.
+__attribute__((noinline)) inline fw_real fwHalf(fw_real x) {
+    const uint32_t e = (uint32_t)fwBits(x) & 0x7F800000UL;
+    if (e < 0x01000000UL || e == 0x7F800000UL) return x * 0.5f;
+    const uint32_t b = (uint32_t)fwBits(x) - 0x00800000UL;
+    memcpy(&x, &b, sizeof x);
+    return x;
+}
+__attribute__((noinline)) inline fw_real fwTwice(fw_real x) {
+    const uint32_t e = (uint32_t)fwBits(x) & 0x7F800000UL;
+    if (e == 0 || e >= 0x7F000000UL) return x * 2.0f;
+    const uint32_t b = (uint32_t)fwBits(x) + 0x00800000UL;
+    memcpy(&x, &b, sizeof x);
+    return x;
+}
+#else
+inline fw_real fwHalf(fw_real x) { return x * 0.5f; }
+inline fw_real fwTwice(fw_real x) { return x * 2.0f; }
+inline bool fwIsZero(fw_real v) { return v == 0; }
+inline bool fwSame(fw_real a, fw_real b) { return a == b; }
+inline bool fwInOpenUnit(fw_real z) { return z > 0 && z < 1; }
+inline bool fwInUnit(fw_real z) { return z >= 0 && z < 1; }
+inline bool fwIsPositive(fw_real v) { return v > 0; }
+inline bool fwIsFinite(fw_real v) { return v - v == 0; }
+inline bool fwIsNegative(fw_real v) { return v < 0; }
+inline bool fwIsNotPositive(fw_real v) { return v <= 0; }
+inline bool fwIsNotNegative(fw_real v) { return v >= 0; }
+#endif
+
 enum FwZone : uint8_t { FW_PASSIVE = 0, FW_REVERSE = 1, FW_FORWARD = 2 };
 
 // The segment memory (2.6.2.2) with the per-segment constants of the closed forms cached, so a
@@ -53,9 +124,11 @@ struct FwWire {
 // FwElectrics at (T, sigma, xi).
 void fwElectrics(fw_real T, fw_real sigma, fw_real xi, FwElectrics* el);
 
-// ekf-aug's scales of h and Cv (6.33-6.34); {1, 1} for the 2-state filter.
+// ekf-aug's scales of h and Cv (6.33-6.34); {1, 1, true} for the 2-state filter. unit: both are
+// exactly 1, so the rates skip their products (the same numbers, ~5 operations fewer a step).
 struct FwAdjust {
     fw_real hScale, cvScale;
+    bool unit;
 };
 
 struct FwFractions {
@@ -88,10 +161,14 @@ FwRatesAB fwRatesAB(fw_real T, fw_real sigma, const FwSegment& seg, const FwAdju
 // B.27 (the capacity), 2.39/2.41 (the loss and the Joule power) and 3.43 (R_w) down to the closed
 // forms' first and second derivatives (2.22-2.28, 3.60-3.66), from the one evaluation at the wire's
 // cached FwKin. a: the adjustment there, dHScaleDT its h scale's d/dT (ekf-aug's alpha1, 6.33).
+// frozen: the fractions frozen there (psi = 0: passive, or nothing left to transform), so F5 is
+// constant and the sigma rows are F5 times the T rows (frozenColumn): the rates move along
+// u = [1, F5] only, which the EKFs' Taylor step and covariance use (docs/decisions.md 60).
 struct FwLinear {
     fw_real T0, S0;
     FwRatesAB f0;
     fw_real Aa[2][2], Ab[2][2];
+    bool frozen;
 };
 // At a segment's base point (the zone's first step) L is the strip's side, where the wire goes, for
 // the mean; the host's A is a forward difference, whose + step leaves the strip in one column (T in
