@@ -35,10 +35,22 @@ void printFigures(const char* label, const ctrl::TrackingFigures& f, bool steps)
     std::printf("  %-22s rms %.4f mm  overshoot %.4f mm  settle %6.2f s  max u %.2f V\n", label, f.rms_mm,
                 f.overshoot_mm, f.settle_s, f.maxU_V);
 }
-void writeTrace(const std::string& path, const MaterialParams& p, SystemKind system, const ctrl::SteadyStateMap& map,
-                const ctrl::ControlGains& g, const ctrl::ClosedLoopSimOptions& o) {
-    const Waveform sp = ctrl::loadSetpoint("setpoint-steps").resolve(map.stroke_mm());
-    const auto rows = simulateClosedLoop(p, system, {}, sp, g, ctrl::Feedback::Estimate, o);
+// --trace: one run as CSV, by default the matched wire's setpoint-steps with selfsense feedback;
+// --trace-wire and --trace-profile pick another row of the table (a wire by its name there).
+void writeTrace(const std::string& path, const ArgParser& ap, const MaterialParams& p, SystemKind system,
+                const ctrl::SteadyStateMap& map, const ctrl::ControlGains& g, const ctrl::ClosedLoopSimOptions& o,
+                const std::string& cmd) {
+    const std::string wireName = ap.get("trace-wire");
+    const ctrl::TargetWire* wire = nullptr;
+    std::string names;
+    for (const ctrl::TargetWire& w : ctrl::targetWires()) {
+        if (wireName == w.name) wire = &w;
+        names += (names.empty() ? "" : ", ") + std::string(w.name);
+    }
+    if (!wire) throw UsageError(cmd + ": --trace-wire '" + wireName + "' is not a targets wire (" + names + ")");
+    const std::string prof = ap.get("trace-profile");
+    const Waveform sp = ctrl::loadSetpoint(prof).resolve(map.stroke_mm());
+    const auto rows = simulateClosedLoop(p, system, wire->adjust, sp, g, ctrl::Feedback::Estimate, o);
     std::FILE* f = std::fopen(path.c_str(), "w");
     if (!f) throw std::runtime_error(path + ": cannot write the trace");
     std::fprintf(f, "t_s,delta_ref_mm,delta_true_mm,delta_est_mm,u_ctrl_V,T_true_C,ctrl_mode\n");
@@ -138,7 +150,9 @@ int controlTargetsCommand(const Args& args) {
     ap.option("system", "spring|beam", "bias system", "spring");
     ap.option("gains", "FILE", "the gains (default: the built-in ones)");
     ap.option("seed", "N", "noise seed (not one calibrate control tunes on)", "21");
-    ap.option("trace", "FILE", "also write the matched wire's setpoint-steps run with selfsense feedback as CSV");
+    ap.option("trace", "FILE", "also write one run with selfsense feedback as CSV (--trace-wire, --trace-profile)");
+    ap.option("trace-wire", "NAME", "the --trace run's wire, as the table names it (e.g. \"h x1.3\")", "matched");
+    ap.option("trace-profile", "NAME", "the --trace run's set-point profile", "setpoint-steps");
     ap.option("nis-survey", "FIRST-LAST", "instead: on these seeds, what the NIS health rule would see (docs/control.md)");
     if (!ap.parse(args)) return kOk;
     const MaterialParams p = loadParams(ap.get("params"));
@@ -151,10 +165,12 @@ int controlTargetsCommand(const Args& args) {
     if (auto r = ap.maybe("nis-survey")) return nisSurvey(*r, p, system, map, g, o, cmd);
     std::printf("%s, %s, stroke %.3f mm, seed %llu\n", p.name.c_str(), toString(system), map.stroke_mm(),
                 static_cast<unsigned long long>(o.seed));
-    if (auto tr = ap.maybe("trace")) writeTrace(*tr, p, system, map, g, o);
+    if (auto tr = ap.maybe("trace")) writeTrace(*tr, ap, p, system, map, g, o, cmd);
     // settle_x_laser: this row's settling time over the laser loop's (the target: <= 1.5).
-    std::printf("%-16s %-22s %-9s %9s %9s %8s %14s %9s\n", "wire", "profile", "feedback", "rms_mm", "overshoot",
-                "settle_s", "settle_x_laser", "vs_none");
+    // fb_err_mm, loop_err_mm: rms_mm's samples split into the feedback's error (the estimate's or the
+    // laser's, delta_fb - delta_true) and the loop's (delta_ref - delta_fb); nan for none.
+    std::printf("%-16s %-22s %-9s %9s %9s %8s %14s %9s %9s %11s\n", "wire", "profile", "feedback", "rms_mm", "overshoot",
+                "settle_s", "settle_x_laser", "vs_none", "fb_err_mm", "loop_err_mm");
     for (const char* prof : {"setpoint-steps", "setpoint-sine-0.05Hz"}) {
         const bool steps = std::string(prof) == "setpoint-steps";
         const Waveform sp = ctrl::loadSetpoint(prof).resolve(map.stroke_mm());
@@ -166,8 +182,9 @@ int controlTargetsCommand(const Args& args) {
             none = fs[0].rms_mm;
             const char* names[3] = {"none", "laser", "selfsense"};
             for (int i = 0; i < 3; ++i)
-                std::printf("%-16s %-22s %-9s %9.4f %9.4f %8.2f %14.2f %9.1f%s\n", w.name, prof, names[i], fs[i].rms_mm,
-                            fs[i].overshoot_mm, fs[i].settle_s, fs[i].settle_s / fs[1].settle_s, none / fs[i].rms_mm,
+                std::printf("%-16s %-22s %-9s %9.4f %9.4f %8.2f %14.2f %9.1f %9.4f %11.4f%s\n", w.name, prof, names[i],
+                            fs[i].rms_mm, fs[i].overshoot_mm, fs[i].settle_s, fs[i].settle_s / fs[1].settle_s,
+                            none / fs[i].rms_mm, fs[i].fbErr_rms_mm, fs[i].loopErr_rms_mm,
                             fs[i].fellBack ? "  fallback" : "");
         }
     }

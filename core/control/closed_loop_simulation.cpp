@@ -101,18 +101,40 @@ std::size_t settlingIndex(const std::vector<ClosedLoopRow>& r, std::size_t b, st
 }
 } // namespace
 
+namespace {
+// The scored samples' sums: the true error and its split into the feedback's and the loop's parts.
+struct ErrorSums {
+    double true2 = 0, fb2 = 0, loop2 = 0, cross = 0;
+    long n = 0, nFb = 0;
+    void add(const ClosedLoopRow& r, double ref) {
+        true2 += std::pow(r.delta_true_mm - ref, 2);
+        ++n;
+        if (!std::isfinite(r.delta_fb_mm)) return;
+        const double fb = r.delta_fb_mm - r.delta_true_mm, loop = ref - r.delta_fb_mm;
+        fb2 += fb * fb, loop2 += loop * loop, cross += fb * loop;
+        ++nFb;
+    }
+    void into(TrackingFigures& f) const {
+        f.rms_mm = n ? std::sqrt(true2 / double(n)) : NAN;
+        if (!nFb) return;
+        f.fbErr_rms_mm = std::sqrt(fb2 / double(nFb));
+        f.loopErr_rms_mm = std::sqrt(loop2 / double(nFb));
+        f.corr = fb2 > 0 && loop2 > 0 ? cross / std::sqrt(fb2 * loop2) : NAN;
+    }
+};
+} // namespace
+
 TrackingFigures trackingFigures(const std::vector<ClosedLoopRow>& rows, bool steps) {
     TrackingFigures f;
     for (const auto& r : rows) {
         f.maxU_V = std::max(f.maxU_V, r.u_V);
         f.fellBack |= r.mode == ControlMode::Fallback;
     }
-    double sum = 0.0;
-    long count = 0;
+    ErrorSums sums;
     if (!steps) {
         for (const auto& r : rows)
-            if (r.t_s >= 10.0 && r.mode != ControlMode::Ended) sum += std::pow(r.delta_true_mm - r.delta_ref_mm, 2), ++count;
-        f.rms_mm = count ? std::sqrt(sum / double(count)) : NAN;
+            if (r.t_s >= 10.0 && r.mode != ControlMode::Ended) sums.add(r, r.delta_ref_mm);
+        sums.into(f);
         f.settle_s = NAN;
         return f;
     }
@@ -127,10 +149,10 @@ TrackingFigures trackingFigures(const std::vector<ClosedLoopRow>& rows, bool ste
         // After it settled; a step that never settles is scored over its last 10 s.
         std::size_t from_i = settled;
         if (settled >= e) from_i = e > b + 1000 ? e - 1000 : b;
-        for (std::size_t i = from_i; i < e; ++i) sum += std::pow(rows[i].delta_true_mm - ref, 2), ++count;
+        for (std::size_t i = from_i; i < e; ++i) sums.add(rows[i], ref);
         from = ref;
     }
-    f.rms_mm = count ? std::sqrt(sum / double(count)) : NAN;
+    sums.into(f);
     return f;
 }
 

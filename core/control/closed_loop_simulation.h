@@ -5,6 +5,7 @@
 // block of 5 samples (the DAQ takes one set-point per block, as on the rig). Used by the tests,
 // `smasense-cli calibrate control` and `smasense-cli control-targets`; the session runs the same
 // ClosedLoop on the simulated rig.
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -54,6 +55,11 @@ struct TrackingFigures {
     double settle_s = 0;      // the slowest 2 % settling of a step (settlingIndex in the .cpp; NaN: one never settled)
     double maxU_V = 0;
     bool fellBack = false;    // the health rule cut the heating (ctrl_mode 3)
+    // The true error (delta_ref - delta_true) split over the same samples as rms_mm: the
+    // feedback's own error (delta_fb - delta_true: the estimate's, or the laser's noise) and the
+    // loop's (delta_ref - delta_fb: what the controller left). Their sum is the true error; the
+    // RMS of each, and their correlation. NaN without feedback (none).
+    double fbErr_rms_mm = NAN, loopErr_rms_mm = NAN, corr = NAN;
 };
 
 // The wire actually simulated: params moved by wire, on system; the loop's model is params.

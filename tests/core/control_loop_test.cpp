@@ -251,6 +251,53 @@ TEST(ClosedLoop, TheFeedForwardBlendsIntoTheOtherBranchOverTheSetpointsTravel) {
     EXPECT_THROW(ControlGains::fromJson(json::parse(R"({"branch_blend_mm": -1})")), std::invalid_argument);
 }
 
+TEST(ClosedLoop, TheIntegratorRunsAtRampIntegralWhileTheRateLimitHoldsTheSetpointBack) {
+    // ramp_integral: a step to 2 mm at 0.5 mm/s, the laser reading 0 (so e is the filtered
+    // set-point). On the ramp (0-4 s) ramp_integral 0 leaves the integrator at 0 (u = u_ff + Kp e);
+    // at 1 it has integrated Ki * e; on the level both integrate Ki * e (1 V in 0.5 s at e = 2 mm).
+    auto map = std::make_shared<const SteadyStateMap>(springMap());
+    double u2[2] = {}, rise[2] = {};
+    for (const int weight : {0, 1}) {
+        ControlGains g;
+        g.Kp_V_per_mm = 0.5, g.Ki_V_per_mm_s = 1.0, g.Kd_V_s_per_mm = 0.0;
+        g.rampIntegral = weight;
+        ClosedLoop loop(Waveform::constant(2.0, 10.0), map, g, Feedback::Laser);
+        double u45 = NAN;
+        for (int k = 0; k <= 500; ++k) {
+            const ControlOutput& out = loop.step(ControlInput{k * 0.01, 0.0, NAN, NAN, 0.0}, k * 0.01, 100.0);
+            if (k == 200) u2[weight] = out.u_V;
+            if (k == 450) u45 = out.u_V;
+            if (k == 500) rise[weight] = out.u_V - u45;
+        }
+    }
+    EXPECT_NEAR(u2[0], map->voltageFor(1.0, true) + 0.5 * 1.0, 1e-6) << "no integral on the ramp";
+    EXPECT_NEAR(u2[1] - u2[0], 1.0, 0.02) << "Ki * the integral of 0.5 t over 2 s";
+    EXPECT_NEAR(rise[0], 1.0, 0.02);
+    EXPECT_NEAR(rise[1], 1.0, 0.02);
+    EXPECT_THROW(ControlGains::fromJson(json::parse(R"({"ramp_integral": 2})")), std::invalid_argument);
+}
+
+TEST(ClosedLoopSim, TheTrueErrorSplitsIntoTheFeedbacksAndTheLoopsParts) {
+    // control-targets' fb_err_mm and loop_err_mm: over rms_mm's samples the true error is the sum
+    // of the feedback's error and the loop's, so rms^2 = fb^2 + loop^2 + 2 corr fb loop.
+    const MaterialParams p = loadParams("thesis-table-3.1");
+    const Waveform sp = loadSetpoint("setpoint-steps").resolve(springMap().stroke_mm());
+    ClosedLoopSimOptions o;
+    o.seed = 3;
+    const auto rows = simulateClosedLoop(p, SystemKind::Spring, {1, 1, 5, 0, 1}, sp, ControlGains{}, Feedback::Estimate, o);
+    for (const bool steps : {true, false}) {  // the steps' windows, and the tracking window (after 10 s)
+        const TrackingFigures f = trackingFigures(rows, steps);
+        ASSERT_TRUE(std::isfinite(f.fbErr_rms_mm) && std::isfinite(f.loopErr_rms_mm) && std::isfinite(f.corr));
+        EXPECT_GT(f.fbErr_rms_mm, 0.0);
+        EXPECT_NEAR(f.rms_mm * f.rms_mm,
+                    f.fbErr_rms_mm * f.fbErr_rms_mm + f.loopErr_rms_mm * f.loopErr_rms_mm +
+                        2 * f.corr * f.fbErr_rms_mm * f.loopErr_rms_mm,
+                    1e-9);
+    }
+    const auto open = simulateClosedLoop(p, SystemKind::Spring, {}, sp, ControlGains{}, Feedback::None, o);
+    EXPECT_TRUE(std::isnan(trackingFigures(open, true).fbErr_rms_mm)) << "no feedback, no split";
+}
+
 TEST(GainTuningReport, TheTargetsCostReportsStepsAndSineApartPerSeed) {
     sma::ctrl::GainTuningResult r;
     r.report.resize(2);
