@@ -106,9 +106,7 @@ const ControlOutput& ClosedLoop::step(const ControlInput& in, double programT_s,
         return out_;
     }
     out_.mode = ControlMode::Closed;
-    // On a step's ramp (the rate limit holds the set-point back) the integrator runs at rampIntegral.
-    const bool ramping = std::abs(out_.delta_ref_mm - ref) > 1e-9;
-    out_.u_V = pid_.update(dt, ref, out_.delta_fb_mm, uff, uMax_V, ramping ? gains_.rampIntegral : 1.0);
+    out_.u_V = pid_.update(dt, ref, out_.delta_fb_mm, uff, uMax_V);
     return out_;
 }
 

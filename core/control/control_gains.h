@@ -26,11 +26,6 @@ struct ControlGains {
     // does not move until it has crossed the gap, so the other outer branch at once drives it
     // past the set-point (docs/control.md, "The controller"; decision 54).
     double branchBlend_mm = 0.0;
-    // The integral gain while the rate limit holds the set-point back (a step's ramp), as a
-    // fraction of Ki (1: as on the level). The wire lags the ramp, so the error it integrates
-    // there is the ramp's, not an offset of the feed-forward: at 1 it carries the wire past the
-    // new level, and a heat-only wire with hysteresis takes an overshoot back slowly.
-    double rampIntegral = 1.0;
     double bandLimit_mm = 1.0;    // health: the 2 sigma band (4 delta_sd) wider than this falls back to 0 V
     double unhealthyFor_s = 2.0;  // health: NIS "high" or the band too wide for longer than this
     // health: the NIS window mean (200 samples) counted as "high" above this; 0: the session NIS

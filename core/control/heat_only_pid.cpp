@@ -11,7 +11,7 @@ void HeatOnlyPid::reset() {
     primed_ = false;
 }
 
-double HeatOnlyPid::update(double dt_s, double delta_ref_mm, double delta_mm, double uff_V, double uMax_V, double kiScale) {
+double HeatOnlyPid::update(double dt_s, double delta_ref_mm, double delta_mm, double uff_V, double uMax_V) {
     const double uMax = std::isfinite(uMax_V) ? std::max(0.0, uMax_V) : 0.0;
     if (!std::isfinite(delta_mm) || !std::isfinite(delta_ref_mm)) return std::clamp(uff_V, 0.0, uMax);
     const double e = delta_ref_mm - delta_mm;
@@ -26,7 +26,7 @@ double HeatOnlyPid::update(double dt_s, double delta_ref_mm, double delta_mm, do
     primed_ = true;
     const double raw = (std::isfinite(uff_V) ? g_.feedForward * uff_V : 0.0) + g_.Kp_V_per_mm * e + I_ + D_;
     const double u = std::clamp(raw, 0.0, uMax);
-    if (step) I_ += dt_s * (kiScale * g_.Ki_V_per_mm_s * e + (u - raw) / g_.trackingTau_s);
+    if (step) I_ += dt_s * (g_.Ki_V_per_mm_s * e + (u - raw) / g_.trackingTau_s);
     // The integrator alone never asks for more than the whole range: a long clamp cannot leave
     // it wound beyond what the tracking term undoes in a few Tt.
     I_ = std::clamp(I_, -uMax, uMax);

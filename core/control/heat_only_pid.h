@@ -18,8 +18,7 @@ public:
     void reset();
     // One sample: dt since the last one (the first gives no derivative), the set-point, the
     // feedback, the feed-forward voltage and the ceiling. Returns the voltage in [0, uMax_V].
-    // kiScale: the integral gain's weight on this sample (ControlGains::rampIntegral on a ramp).
-    double update(double dt_s, double delta_ref_mm, double delta_mm, double uff_V, double uMax_V, double kiScale = 1.0);
+    double update(double dt_s, double delta_ref_mm, double delta_mm, double uff_V, double uMax_V);
     // The loop does not act (held, fallen back): the integrator keeps what it had.
     void freeze() { primed_ = false; }
 

@@ -194,7 +194,7 @@ TEST(ClosedLoopSim, TheEstimateFollowsABeamHeldInsideTheTransformation) {
     // docs/decisions.md, 49).
     const MaterialParams p = loadParams("thesis-table-3.1");
     const SteadyStateMap map(SmaModel(p, SystemKind::Beam), SteadyStateOptions{7.0});
-    ControlGains g;  // the beam's tuned gains (docs/control-gains-beam.json)
+    ControlGains g;  // the beam's gains file before decision 61 (Ki 0.049 there now 0.2): the trajectory this pins
     g.Kp_V_per_mm = 0.29;
     g.Ki_V_per_mm_s = 0.049;
     g.Kd_V_s_per_mm = 0.042;
@@ -249,32 +249,6 @@ TEST(ClosedLoop, TheFeedForwardBlendsIntoTheOtherBranchOverTheSetpointsTravel) {
     EXPECT_NEAR(blended.uAfter_V, map->voltageFor(blended.refAfter_mm, false), 1e-9);
     EXPECT_NEAR(atOnce.uAfter_V, blended.uAfter_V, 1e-9);
     EXPECT_THROW(ControlGains::fromJson(json::parse(R"({"branch_blend_mm": -1})")), std::invalid_argument);
-}
-
-TEST(ClosedLoop, TheIntegratorRunsAtRampIntegralWhileTheRateLimitHoldsTheSetpointBack) {
-    // ramp_integral: a step to 2 mm at 0.5 mm/s, the laser reading 0 (so e is the filtered
-    // set-point). On the ramp (0-4 s) ramp_integral 0 leaves the integrator at 0 (u = u_ff + Kp e);
-    // at 1 it has integrated Ki * e; on the level both integrate Ki * e (1 V in 0.5 s at e = 2 mm).
-    auto map = std::make_shared<const SteadyStateMap>(springMap());
-    double u2[2] = {}, rise[2] = {};
-    for (const int weight : {0, 1}) {
-        ControlGains g;
-        g.Kp_V_per_mm = 0.5, g.Ki_V_per_mm_s = 1.0, g.Kd_V_s_per_mm = 0.0;
-        g.rampIntegral = weight;
-        ClosedLoop loop(Waveform::constant(2.0, 10.0), map, g, Feedback::Laser);
-        double u45 = NAN;
-        for (int k = 0; k <= 500; ++k) {
-            const ControlOutput& out = loop.step(ControlInput{k * 0.01, 0.0, NAN, NAN, 0.0}, k * 0.01, 100.0);
-            if (k == 200) u2[weight] = out.u_V;
-            if (k == 450) u45 = out.u_V;
-            if (k == 500) rise[weight] = out.u_V - u45;
-        }
-    }
-    EXPECT_NEAR(u2[0], map->voltageFor(1.0, true) + 0.5 * 1.0, 1e-6) << "no integral on the ramp";
-    EXPECT_NEAR(u2[1] - u2[0], 1.0, 0.02) << "Ki * the integral of 0.5 t over 2 s";
-    EXPECT_NEAR(rise[0], 1.0, 0.02);
-    EXPECT_NEAR(rise[1], 1.0, 0.02);
-    EXPECT_THROW(ControlGains::fromJson(json::parse(R"({"ramp_integral": 2})")), std::invalid_argument);
 }
 
 TEST(ClosedLoopSim, TheTrueErrorSplitsIntoTheFeedbacksAndTheLoopsParts) {
