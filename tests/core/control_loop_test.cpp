@@ -194,7 +194,7 @@ TEST(ClosedLoopSim, TheEstimateFollowsABeamHeldInsideTheTransformation) {
     // docs/decisions.md, 49).
     const MaterialParams p = loadParams("thesis-table-3.1");
     const SteadyStateMap map(SmaModel(p, SystemKind::Beam), SteadyStateOptions{7.0});
-    ControlGains g;  // the beam's tuned gains (docs/control-gains-beam.json)
+    ControlGains g;  // the beam's gains file before decision 61 (Ki 0.049 there now 0.2): the trajectory this pins
     g.Kp_V_per_mm = 0.29;
     g.Ki_V_per_mm_s = 0.049;
     g.Kd_V_s_per_mm = 0.042;
@@ -249,6 +249,27 @@ TEST(ClosedLoop, TheFeedForwardBlendsIntoTheOtherBranchOverTheSetpointsTravel) {
     EXPECT_NEAR(blended.uAfter_V, map->voltageFor(blended.refAfter_mm, false), 1e-9);
     EXPECT_NEAR(atOnce.uAfter_V, blended.uAfter_V, 1e-9);
     EXPECT_THROW(ControlGains::fromJson(json::parse(R"({"branch_blend_mm": -1})")), std::invalid_argument);
+}
+
+TEST(ClosedLoopSim, TheTrueErrorSplitsIntoTheFeedbacksAndTheLoopsParts) {
+    // control-targets' fb_err_mm and loop_err_mm: over rms_mm's samples the true error is the sum
+    // of the feedback's error and the loop's, so rms^2 = fb^2 + loop^2 + 2 corr fb loop.
+    const MaterialParams p = loadParams("thesis-table-3.1");
+    const Waveform sp = loadSetpoint("setpoint-steps").resolve(springMap().stroke_mm());
+    ClosedLoopSimOptions o;
+    o.seed = 3;
+    const auto rows = simulateClosedLoop(p, SystemKind::Spring, {1, 1, 5, 0, 1}, sp, ControlGains{}, Feedback::Estimate, o);
+    for (const bool steps : {true, false}) {  // the steps' windows, and the tracking window (after 10 s)
+        const TrackingFigures f = trackingFigures(rows, steps);
+        ASSERT_TRUE(std::isfinite(f.fbErr_rms_mm) && std::isfinite(f.loopErr_rms_mm) && std::isfinite(f.corr));
+        EXPECT_GT(f.fbErr_rms_mm, 0.0);
+        EXPECT_NEAR(f.rms_mm * f.rms_mm,
+                    f.fbErr_rms_mm * f.fbErr_rms_mm + f.loopErr_rms_mm * f.loopErr_rms_mm +
+                        2 * f.corr * f.fbErr_rms_mm * f.loopErr_rms_mm,
+                    1e-9);
+    }
+    const auto open = simulateClosedLoop(p, SystemKind::Spring, {}, sp, ControlGains{}, Feedback::None, o);
+    EXPECT_TRUE(std::isnan(trackingFigures(open, true).fbErr_rms_mm)) << "no feedback, no split";
 }
 
 TEST(GainTuningReport, TheTargetsCostReportsStepsAndSineApartPerSeed) {
