@@ -5,6 +5,7 @@
 // prepare()); "per_step" is CPU seconds per sample (SI prefix).
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -124,13 +125,15 @@ void BM_SmootherOneHour(benchmark::State& st) {
 BENCHMARK(BM_SmootherOneHour)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime()->MeasureProcessCPUTime();
 
 // The particle filter against the exact Bayes estimate (smasense-cli bayes-oracle --waveform
-// thesis-full --seed S [--params the plant]): RMSE against the truth on thesis-full for the
-// particle count of the first argument, on the matched wire (second argument 0) or h x 0.9 (1),
-// noise seed the third (1-2 the cases entry 38 chose 2048 on, 3-6 held out; entry 57 chose
-// 4096 on 1-4, 5-6 held out); the fourth 1
-// gives the filter what the oracle knows (R_s and the stiffness: their prior spreads ~0), 0 leaves
-// them unknown as in "pf". "rmse_true_mm" is the figure,
-// "per_step" its CPU cost per sample.
+// thesis-full --seed S [--plant h0.9]): RMSE against the truth on thesis-full. Arguments: the
+// particle count; the matched wire (0) or h x 0.9 (1); the record's noise seed (entry 62 tuned
+// the move on 1-4, 5-8 held out); 1 gives the filter what the oracle knows (R_s and the
+// stiffness: their prior spreads ~0, the like-for-like comparison), 0 leaves them unknown as in
+// "pf"; the move's Metropolis-Hastings steps (1 as "pf", 0 the filter before entry 62: resampling
+// only copies). Each case runs the filter with seeds 1 and 2: one record's figure depends on the
+// filter's own draws (without the move by 0.007-0.013 mm on matched seed 1), so "rmse_true_mm"
+// is the root mean square of the two, "rmse_seed1_mm" and "rmse_seed2_mm" each; "moves" and
+// "acceptance" the move's (seed 1), "per_step" the CPU cost per sample (both runs).
 void BM_ParticleFilterAccuracy(benchmark::State& st) {
     const double hScale = st.range(1) == 0 ? 1.0 : 0.9;
     Stream s = simulate(loadWaveform("thesis-full"), static_cast<std::uint64_t>(st.range(2)), hScale);
@@ -141,19 +144,31 @@ void BM_ParticleFilterAccuracy(benchmark::State& st) {
         set.uncertainty.stiffness_rel_sd = 1e-9;
     }
     const SmaModel model(set, SystemKind::Spring);
-    est::ParticleFilterOptions o;
-    o.particles = static_cast<int>(st.range(0));
-    est::ParticleFilter pf(model, est::EstimatorSettings{}, o);
-    double rmse = 0;
+    double rmse[2] = {0, 0}, moves = 0, acceptance = 0;
     for (auto _ : st) {
-        rmse = est::runEstimator(pf, s.in).rmse_true_mm;
+        for (int k = 0; k < 2; ++k) {
+            est::ParticleFilterOptions o;
+            o.particles = static_cast<int>(st.range(0));
+            o.moveSteps = static_cast<int>(st.range(4));
+            o.seed = static_cast<std::uint64_t>(k + 1);
+            est::ParticleFilter pf(model, est::EstimatorSettings{}, o);
+            rmse[k] = est::runEstimator(pf, s.in).rmse_true_mm;
+            if (k == 0) {
+                moves = double(pf.moves());
+                acceptance = pf.acceptance();
+            }
+        }
         benchmark::DoNotOptimize(rmse);
     }
-    st.counters["rmse_true_mm"] = rmse;
-    perStep(st, double(s.in.t.size()));
+    st.counters["rmse_true_mm"] = std::sqrt(0.5 * (rmse[0] * rmse[0] + rmse[1] * rmse[1]));
+    st.counters["rmse_seed1_mm"] = rmse[0];
+    st.counters["rmse_seed2_mm"] = rmse[1];
+    st.counters["moves"] = moves;
+    st.counters["acceptance"] = acceptance;
+    perStep(st, 2.0 * double(s.in.t.size()));
 }
 BENCHMARK(BM_ParticleFilterAccuracy)
-    ->ArgsProduct({{1024, 2048, 4096, 8192}, {0, 1}, {1, 2, 3, 4, 5, 6}, {0, 1}})
+    ->ArgsProduct({{1024, 4096}, {0, 1}, {1, 2, 3, 4, 5, 6, 7, 8}, {0, 1}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 

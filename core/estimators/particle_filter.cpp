@@ -5,11 +5,20 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "estimators/offline_run.h"
+
 namespace sma::est {
+
+namespace {
+// The components of theta the particles sample (R_s is each particle's Kalman filter's).
+constexpr int kSampled[] = {0, 1, 2, 4};
+}  // namespace
 
 ParticleFilter::ParticleFilter(const SmaModel& model, const EstimatorSettings& settings, const ParticleFilterOptions& o)
     : model_(model), settings_(settings), opt_(o) {
     if (opt_.particles < 2) throw std::invalid_argument("pf: at least 2 particles");
+    if (opt_.moveSteps < 0 || !(opt_.moveBudget >= 0) || !(opt_.moveScale > 0))
+        throw std::invalid_argument("pf: move steps and budget >= 0, move scale > 0");
     const ParameterUncertainty& u = model_.params().uncertainty;
     priorSd_ << u.h_rel_sd, u.Cv_rel_sd, u.transformation_T_sd_C, u.R_series_sd_ohm, u.stiffness_rel_sd;
     const std::size_t n = static_cast<std::size_t>(opt_.particles);
@@ -30,19 +39,24 @@ ModelAdjust ParticleFilter::adjustOf(const Theta& th) {
     return a;
 }
 
+// A particle at the first sample under its theta: the set's initial state, R_s at its prior.
+void ParticleFilter::start(Particle& p) const {
+    p.theta(3) = 0.0;  // R_s: the prior mean, with the prior variance
+    p.rsMean = 0.0;
+    p.rsVar = priorSd_(3) * priorSd_(3);
+    p.a = adjustOf(p.theta);
+    p.s = model_.initialState();
+    p.delta0 = model_.displacementAbs(p.s.sigma, p.a);
+    p.logLik = 0.0;
+    observe(p);
+}
+
 void ParticleFilter::reset() {
     rng_.seed(opt_.seed);
     std::normal_distribution<double> n01(0.0, 1.0);
-    const WireState s0 = model_.initialState();
     for (auto& p : particles_) {
         for (int i = 0; i < kTheta; ++i) p.theta(i) = priorSd_(i) * n01(rng_);
-        p.theta(3) = 0.0;  // R_s: the prior mean, with the prior variance
-        p.rsMean = 0.0;
-        p.rsVar = priorSd_(3) * priorSd_(3);
-        p.a = adjustOf(p.theta);
-        p.s = s0;
-        p.delta0 = model_.displacementAbs(s0.sigma, p.a);
-        observe(p);
+        start(p);
     }
     std::fill(logW_.begin(), logW_.end(), 0.0);
     std::fill(w_.begin(), w_.end(), 1.0 / double(particles_.size()));
@@ -50,7 +64,12 @@ void ParticleFilter::reset() {
     estimate_ = Estimate{};
     estimate_.nParams = kTheta;
     started_ = false;
+    history_.clear();
+    rerun_ = 0;
+    moves_ = proposed_ = accepted_ = 0;
 }
+
+void ParticleFilter::prepare(const EstimationInput& in) { history_.reserve(in.t.size()); }
 
 // One RK4 sub-step with the status and memory frozen at its start: the plant's own scheme
 // (sim/plant_simulator.cpp), so a particle is the simulated wire under its theta.
@@ -69,12 +88,14 @@ void ParticleFilter::substep(Particle& p, double h, double Va, double Vb) const 
     model_.commitFractions(p.s, p.a);
 }
 
+// Through dt with the voltage linear from V0 to V1 (as the plant), then its R and displacement.
 void ParticleFilter::advance(Particle& p, double dt, double V0, double V1) const {
     const double nd = std::ceil(dt / opt_.substep_s - 1e-9);
     const int n = nd >= 1.0 && nd <= 1e5 ? static_cast<int>(nd) : nd > 1e5 ? 100000 : 1;
     const double h = dt / n;
     for (int i = 0; i < n; ++i)
         substep(p, h, V0 + (V1 - V0) * (double(i) / n), V0 + (V1 - V0) * (double(i + 1) / n));
+    observe(p);
 }
 
 void ParticleFilter::observe(Particle& p) const {
@@ -82,10 +103,53 @@ void ParticleFilter::observe(Particle& p) const {
     p.delta = model_.displacementAbs(p.s.sigma, p.a) - p.delta0;
 }
 
-// Systematic resampling, then the Liu-West move of theta: theta' = a theta + (1 - a) mean +
-// sqrt(1 - a^2) L z with L the Cholesky factor of the weighted covariance, which keeps the
-// mean and the covariance of the cloud while spreading the copies.
-void ParticleFilter::resample() {
+// The measurement of s: the log marginal likelihood over R_s (its increment of the particle's
+// log-likelihood, returned), then R_s's Kalman update (R depends on it with slope 1).
+double ParticleFilter::measure(Particle& p, const Sample& s) const {
+    const double r = measurementVariance(s, settings_);
+    const double e = s.R_meas_ohm - p.R, S = p.rsVar + r;
+    if (!std::isfinite(e)) {
+        p.logLik = -1e300;  // a wire the model could not integrate: never kept by a move
+        return -1e300;
+    }
+    const double l = -0.5 * (std::log(S) + e * e / S);
+    const double K = p.rsVar / S;
+    p.rsMean += K * e;
+    p.rsVar *= 1.0 - K;
+    p.R += K * e;
+    p.theta(3) = p.rsMean;
+    p.a.Rseries_ohm = p.rsMean;
+    p.logLik += l;
+    return l;
+}
+
+// The particle under its theta through every sample filtered so far, as step() took them.
+void ParticleFilter::rerun(Particle& p) const {
+    start(p);
+    for (std::size_t j = 0; j < history_.size(); ++j) {
+        const Sample& s = history_[j];
+        if (j > 0 && s.t_s - history_[j - 1].t_s > 0)
+            advance(p, s.t_s - history_[j - 1].t_s, history_[j - 1].V_sma_V, s.V_sma_V);
+        if (std::isfinite(s.R_meas_ohm)) measure(p, s);
+    }
+}
+
+double ParticleFilter::logPrior(const Theta& th) const {
+    double l = 0;
+    for (int i : kSampled) l -= 0.5 * (th(i) / priorSd_(i)) * (th(i) / priorSd_(i));
+    return l;
+}
+
+// A move at this sample costs moveSteps re-runs of the history per particle; taken while the
+// re-runs stay within the budget.
+bool ParticleFilter::moveAffordable() const {
+    const double k = double(history_.size());
+    return opt_.moveSteps > 0 && rerun_ + opt_.moveSteps * k <= opt_.moveBudget * k;
+}
+
+// Systematic resampling, then (moveSteps > 0) the Metropolis-Hastings move. The proposal's
+// scale is the weighted cloud's covariance before resampling (the copies would understate it).
+void ParticleFilter::resampleAndMove() {
     const std::size_t n = particles_.size();
     Theta mean = Theta::Zero();
     for (std::size_t i = 0; i < n; ++i) mean += w_[i] * particles_[i].theta;
@@ -96,10 +160,9 @@ void ParticleFilter::resample() {
     }
     cov.row(3).setZero();
     cov.col(3).setZero();
-    cov.diagonal().array() += 1e-12;
-    const Eigen::Matrix<double, kTheta, kTheta> L = cov.llt().matrixL();
+    // A floor of 1e-3 of the prior's spread keeps a cloud of a few distinct particles moving.
+    cov.diagonal() += (1e-3 * priorSd_).cwiseAbs2();
     std::uniform_real_distribution<double> u01(0.0, 1.0);
-    std::normal_distribution<double> n01(0.0, 1.0);
     const double u0 = u01(rng_) / double(n);
     double c = w_[0];
     std::size_t j = 0;
@@ -108,41 +171,45 @@ void ParticleFilter::resample() {
         while (u > c && j + 1 < n) c += w_[++j];
         spare_[i] = particles_[j];
     }
-    const double a = opt_.shrink, b = std::sqrt(std::max(0.0, 1.0 - a * a));
-    for (auto& p : spare_) {
-        if (!(a < 1.0)) break;  // no rejuvenation (the default: see ParticleFilterOptions::shrink)
-        Theta z;
-        for (int k = 0; k < kTheta; ++k) z(k) = n01(rng_);
-        const double rs = p.theta(3);  // R_s is the particle's Kalman filter's, not jittered
-        p.theta = a * p.theta + (1.0 - a) * mean + b * (L * z);
-        p.theta(3) = rs;
-        p.a = adjustOf(p.theta);
-        p.delta0 = model_.displacementAbs(model_.initialState().sigma, p.a);
-        observe(p);
-    }
     particles_.swap(spare_);
     std::fill(logW_.begin(), logW_.end(), 0.0);
     std::fill(w_.begin(), w_.end(), 1.0 / double(n));
+    if (moveAffordable()) {
+        const Eigen::Matrix<double, kTheta, kTheta> L = cov.llt().matrixL();
+        for (int k = 0; k < opt_.moveSteps; ++k) move(L);
+        ++moves_;
+    }
+}
+
+// One Metropolis-Hastings step of every particle on prior x likelihood of the samples so far:
+// a symmetric random walk over the sampled components, each proposal re-run from the start.
+void ParticleFilter::move(const Eigen::Matrix<double, kTheta, kTheta>& L) {
+    std::normal_distribution<double> n01(0.0, 1.0);
+    std::uniform_real_distribution<double> u01(0.0, 1.0);
+    Particle& q = spare_[0];
+    for (auto& p : particles_) {
+        Theta z = Theta::Zero();
+        for (int i : kSampled) z(i) = n01(rng_);
+        q.theta = p.theta + opt_.moveScale * (L * z);
+        rerun(q);
+        ++proposed_;
+        const double logA = q.logLik + logPrior(q.theta) - p.logLik - logPrior(p.theta);
+        if (std::log(u01(rng_)) < logA) {
+            p = q;
+            ++accepted_;
+        }
+    }
+    rerun_ += double(history_.size());
 }
 
 const Estimate& ParticleFilter::step(const Sample& s) {
     const double dt = started_ ? s.t_s - lastT_ : 0.0;
-    if (dt > 0) {
-        std::normal_distribution<double> n01(0.0, 1.0);
-        const double sdT = std::sqrt(opt_.qT * dt);
-        for (auto& p : particles_) {
-            advance(p, dt, lastV_, s.V_sma_V);
-            if (sdT > 0) {
-                // The fractions follow the moved T on the particle's own segment (commitFractions).
-                p.s.T += sdT * n01(rng_);
-                model_.commitFractions(p.s, p.a);
-            }
-            observe(p);
-        }
-    }
+    if (dt > 0)
+        for (auto& p : particles_) advance(p, dt, lastV_, s.V_sma_V);
     started_ = true;
     lastT_ = s.t_s;
     lastV_ = s.V_sma_V;
+    history_.push_back(s);
     estimate_.health = kf::Health::Skipped;
     // The prior predictive of R (the weights before this sample): innovation and NIS.
     double Rp = 0, vRp = 0;
@@ -154,21 +221,10 @@ const Estimate& ParticleFilter::step(const Sample& s) {
                         ? estimate_.innov_ohm * estimate_.innov_ohm / (vRp + measurementVariance(s, settings_))
                         : 0.0;
     if (std::isfinite(s.R_meas_ohm)) {
-        const double r = measurementVariance(s, settings_);
         double m = -std::numeric_limits<double>::infinity();
         for (std::size_t i = 0; i < particles_.size(); ++i) {
-            Particle& p = particles_[i];
-            // The marginal likelihood over R_s, then its Kalman update (R depends on it with slope 1).
-            const double e = s.R_meas_ohm - p.R, S = p.rsVar + r;
-            logW_[i] += std::isfinite(e) ? -0.5 * (std::log(S) + e * e / S) : -1e300;
+            logW_[i] += measure(particles_[i], s);
             m = std::max(m, logW_[i]);
-            if (!std::isfinite(e)) continue;
-            const double K = p.rsVar / S;
-            p.rsMean += K * e;
-            p.rsVar *= 1.0 - K;
-            p.R += K * e;
-            p.theta(3) = p.rsMean;
-            p.a.Rseries_ohm = p.rsMean;
         }
         double sum = 0;
         for (std::size_t i = 0; i < particles_.size(); ++i) sum += w_[i] = std::exp(logW_[i] - m);
@@ -183,7 +239,6 @@ const Estimate& ParticleFilter::step(const Sample& s) {
     }
     return publish(s);
 }
-
 const Estimate& ParticleFilter::publish(const Sample& s) {
     // The posterior moments of this sample (before the weights are used to resample).
     double d = 0, T = 0, sig = 0, xi = 0, xiS = 0;
@@ -221,8 +276,10 @@ const Estimate& ParticleFilter::publish(const Sample& s) {
     estimate_.paramsSd = {a.hScale * std::sqrt(vth(0)), a.cvScale * std::sqrt(vth(1)), std::sqrt(vth(2)),
                           std::sqrt(vth(3)), a.stiffScale * std::sqrt(vth(4)), std::numeric_limits<double>::quiet_NaN()};
     estimate_.diverged = !std::isfinite(d);
-    if (ess_ < opt_.essResample * double(particles_.size())) {
-        resample();
+    // Without a move, resampling only copies (the filter's old form, moveSteps = 0); with one, a
+    // degenerate cloud waits for the budget rather than being copied.
+    if (ess_ < opt_.essResample * double(particles_.size()) && (opt_.moveSteps == 0 || moveAffordable())) {
+        resampleAndMove();
         ess_ = double(particles_.size());
     }
     return estimate_;

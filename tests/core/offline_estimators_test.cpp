@@ -158,3 +158,36 @@ TEST(ParticleFilter, DeterministicAndBetterThanTheOpenLoop) {
     EXPECT_LT(ma.rmse_true_mm, open.rmse_true_mm / 3.0) << "open loop " << open.rmse_true_mm;
     EXPECT_THROW(est::ParticleFilter(model, est::EstimatorSettings{}, est::ParticleFilterOptions{1}), std::invalid_argument);
 }
+
+// Resample-move (docs/decisions.md, entry 62): with the Metropolis-Hastings move the final cloud is
+// a sample of the posterior - the learned h within 3 sd of the wire's 0.9, with the spread one
+// record leaves (the exact posterior's ~1 %, bayes-oracle) - while resampling alone copies a few
+// prior draws until the spread is gone and the truth is many "sd" away; the re-runs stay within
+// the budget, and the filter beats its copy-only form.
+TEST(ParticleFilter, MoveKeepsTheCloudSpreadOverThePosterior) {
+    Rec r = h09Full();
+    r.in.deltaTrue = &r.truth;
+    const SmaModel model(loadParams("thesis-table-3.1"), SystemKind::Spring);
+    est::ParticleFilterOptions o;
+    o.particles = 128;
+    est::ParticleFilter moved(model, est::EstimatorSettings{}, o);
+    o.moveSteps = 0;
+    est::ParticleFilter copied(model, est::EstimatorSettings{}, o);
+    est::Estimate endMoved, endCopied;
+    const est::RunMetrics mm = est::runEstimator(moved, r.in, [&](std::size_t, const est::Estimate& e) { endMoved = e; });
+    const est::RunMetrics mc = est::runEstimator(copied, r.in, [&](std::size_t, const est::Estimate& e) { endCopied = e; });
+    const double samples = double(r.in.t.size());
+    EXPECT_GE(moved.moves(), 4);
+    EXPECT_GT(moved.acceptance(), 0.1);
+    EXPECT_LT(moved.acceptance(), 0.8);
+    EXPECT_LE(moved.rerunSamples(), est::ParticleFilterOptions{}.moveBudget * samples);
+    EXPECT_EQ(copied.moves(), 0);
+    const double hM = endMoved.params[0], sdM = endMoved.paramsSd[0];
+    EXPECT_LT(std::abs(hM - 0.9), 3.0 * sdM) << "h " << hM << " +- " << sdM;
+    EXPECT_GT(sdM, 0.003);
+    EXPECT_LT(sdM, 0.03);
+    const double hC = endCopied.params[0], sdC = endCopied.paramsSd[0];
+    EXPECT_LT(sdC, sdM / 3.0) << "h " << hC << " +- " << sdC;
+    EXPECT_LT(mm.rmse_true_mm, mc.rmse_true_mm) << "copy-only " << mc.rmse_true_mm;
+}
+
