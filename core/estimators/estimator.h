@@ -89,8 +89,8 @@ protected:
 // "selfsense" (recommended), "ekf-implicit", "ekf-explicit", "ukf", "ekf-varq", "ekf-aug", "openloop".
 std::vector<std::string> estimatorNames();
 // The estimators over a whole record, for offline analysis: "smoother" (the RTS smoother of
-// selfsense; live it is selfsense) and "pf" (a particle filter over the same unknowns; causal,
-// but ~0.75 ms of CPU per sample).
+// selfsense; live it is selfsense) and "pf" (a resample-move particle filter over the same
+// unknowns; causal, but ~1 ms of CPU per sample).
 std::vector<std::string> offlineEstimatorNames();
 // makeEstimator also takes "ann:<net.json>": a network trained by `calibrate ann` (thesis 6.3).
 inline constexpr const char* kAnnPrefix = "ann:";

@@ -30,8 +30,11 @@
 namespace sma::est {
 
 struct ParticleFilterOptions {
-    // Chosen on thesis-full, matched and h x 0.9, seeds 1-4 against the Bayes oracle, each case
-    // the mean over four filter seeds (docs/decisions.md, entry 62; seeds 5-8 held out).
+    // With the move below, chosen on thesis-full, matched and h x 0.9, seeds 1-4 against the Bayes
+    // oracle, each case the RMS over filter seeds 1-2 (smasense-bench BM_ParticleFilterAccuracy;
+    // docs/decisions.md, entry 62): given R_s and the stiffness as the oracle is, 0.99x its RMSE
+    // pooled (held out, seeds 5-8: 1.02x, every case within 1.1x); 2048 with moveBudget 3 and 512
+    // with 12 were no better. Without the move 4096 ended on about one prior draw (entry 62).
     int particles = 1024;
     double substep_s = 5e-3;   // RK4 sub-step of the particles' heat balance (1 ms: the same figures, 3.6x the cost)
     double essResample = 0.5;  // resample (and move) when ESS < this x particles
