@@ -127,22 +127,21 @@ BENCHMARK(BM_SmootherOneHour)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->It
 // The particle filter against the exact Bayes estimate (smasense-cli bayes-oracle --waveform
 // thesis-full --seed S [--plant h0.9]): RMSE against the truth on thesis-full. Arguments: the
 // particle count; the matched wire (0) or h x 0.9 (1); the record's noise seed (entry 62 tuned
-// the move on 1-4, 5-8 held out); 1 gives the filter what the oracle knows (R_s and the
-// stiffness: their prior spreads ~0, the like-for-like comparison), 0 leaves them unknown as in
-// "pf"; the move's Metropolis-Hastings steps (1 as "pf", 0 the filter before entry 62: resampling
-// only copies). Each case runs the filter with seeds 1 and 2: one record's figure depends on the
-// filter's own draws (without the move by 0.007-0.013 mm on matched seed 1), so "rmse_true_mm"
-// is the root mean square of the two, "rmse_seed1_mm" and "rmse_seed2_mm" each; "moves" and
-// "acceptance" the move's (seed 1), "per_step" the CPU cost per sample (both runs).
+// the move on 1-4, 5-8 held out); what the filter is given of what the oracle knows: 0 nothing
+// (as "pf"), 1 R_s and the stiffness (their prior spreads ~0: the like-for-like comparison), 2 the
+// stiffness alone; the move's Metropolis-Hastings steps, the re-run budget 6 per step (1 as "pf";
+// 0 the filter before entry 62, resampling only copies; 2 with 2048 particles the "four times as
+// hard" filter of entry 62). Each case runs the filter with seeds 1 and 2: one record's figure
+// depends on the filter's own draws (without the move by 0.007-0.013 mm on matched seed 1), so
+// "rmse_true_mm" is the root mean square of the two, "rmse_seed1_mm" and "rmse_seed2_mm" each;
+// "moves" and "acceptance" the move's (seed 1), "per_step" the CPU cost per sample (both runs).
 void BM_ParticleFilterAccuracy(benchmark::State& st) {
     const double hScale = st.range(1) == 0 ? 1.0 : 0.9;
     Stream s = simulate(loadWaveform("thesis-full"), static_cast<std::uint64_t>(st.range(2)), hScale);
     s.in.deltaTrue = &s.truth;
     MaterialParams set = loadParams("thesis-table-3.1");
-    if (st.range(3) == 1) {
-        set.uncertainty.R_series_sd_ohm = 1e-9;
-        set.uncertainty.stiffness_rel_sd = 1e-9;
-    }
+    if (st.range(3) == 1) set.uncertainty.R_series_sd_ohm = 1e-9;
+    if (st.range(3) >= 1) set.uncertainty.stiffness_rel_sd = 1e-9;
     const SmaModel model(set, SystemKind::Spring);
     double rmse[2] = {0, 0}, moves = 0, acceptance = 0;
     for (auto _ : st) {
@@ -150,6 +149,7 @@ void BM_ParticleFilterAccuracy(benchmark::State& st) {
             est::ParticleFilterOptions o;
             o.particles = static_cast<int>(st.range(0));
             o.moveSteps = static_cast<int>(st.range(4));
+            o.moveBudget = 6.0 * double(o.moveSteps);
             o.seed = static_cast<std::uint64_t>(k + 1);
             est::ParticleFilter pf(model, est::EstimatorSettings{}, o);
             rmse[k] = est::runEstimator(pf, s.in).rmse_true_mm;
@@ -168,7 +168,7 @@ void BM_ParticleFilterAccuracy(benchmark::State& st) {
     perStep(st, 2.0 * double(s.in.t.size()));
 }
 BENCHMARK(BM_ParticleFilterAccuracy)
-    ->ArgsProduct({{1024, 4096}, {0, 1}, {1, 2, 3, 4, 5, 6, 7, 8}, {0, 1}, {0, 1}})
+    ->ArgsProduct({{1024, 2048, 4096}, {0, 1}, {1, 2, 3, 4, 5, 6, 7, 8}, {0, 1, 2}, {0, 1, 2}})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 

@@ -90,7 +90,7 @@ protected:
 std::vector<std::string> estimatorNames();
 // The estimators over a whole record, for offline analysis: "smoother" (the RTS smoother of
 // selfsense; live it is selfsense) and "pf" (a resample-move particle filter over the same
-// unknowns; causal, but ~1 ms of CPU per sample).
+// unknowns; causal, but 1-2 ms of CPU per sample).
 std::vector<std::string> offlineEstimatorNames();
 // makeEstimator also takes "ann:<net.json>": a network trained by `calibrate ann` (thesis 6.3).
 inline constexpr const char* kAnnPrefix = "ann:";
