@@ -136,7 +136,8 @@ void ParticleFilter::rerun(Particle& p) const {
 
 double ParticleFilter::logPrior(const Theta& th) const {
     double l = 0;
-    for (int i : kSampled) l -= 0.5 * (th(i) / priorSd_(i)) * (th(i) / priorSd_(i));
+    for (int i : kSampled)
+        if (priorSd_(i) > 0) l -= 0.5 * (th(i) / priorSd_(i)) * (th(i) / priorSd_(i));
     return l;
 }
 
@@ -162,6 +163,8 @@ void ParticleFilter::resampleAndMove() {
     cov.col(3).setZero();
     // A floor of 1e-3 of the prior's spread keeps a cloud of a few distinct particles moving.
     cov.diagonal() += (1e-3 * priorSd_).cwiseAbs2();
+    for (int i = 0; i < kTheta; ++i)
+        if (!(priorSd_(i) > 0)) cov(i, i) = 1.0;  // stated as known (sd 0): never proposed (move())
     std::uniform_real_distribution<double> u01(0.0, 1.0);
     const double u0 = u01(rng_) / double(n);
     double c = w_[0];
@@ -189,7 +192,7 @@ void ParticleFilter::move(const Eigen::Matrix<double, kTheta, kTheta>& L) {
     Particle& q = spare_[0];
     for (auto& p : particles_) {
         Theta z = Theta::Zero();
-        for (int i : kSampled) z(i) = n01(rng_);
+        for (int i : kSampled) z(i) = priorSd_(i) > 0 ? n01(rng_) : 0.0;
         q.theta = p.theta + opt_.moveScale * (L * z);
         rerun(q);
         ++proposed_;

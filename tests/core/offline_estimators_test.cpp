@@ -191,3 +191,23 @@ TEST(ParticleFilter, MoveKeepsTheCloudSpreadOverThePosterior) {
     EXPECT_LT(mm.rmse_true_mm, mc.rmse_true_mm) << "copy-only " << mc.rmse_true_mm;
 }
 
+// A component the set states as known (sd 0) stays at the set's value through the moves, and
+// the filter stays finite.
+TEST(ParticleFilter, AParameterStatedAsKnownIsNotMoved) {
+    Rec r = h09Full();
+    r.in.deltaTrue = &r.truth;
+    MaterialParams set = loadParams("thesis-table-3.1");
+    set.uncertainty.stiffness_rel_sd = 0.0;
+    const SmaModel model(set, SystemKind::Spring);
+    est::ParticleFilterOptions o;
+    o.particles = 64;
+    est::ParticleFilter pf(model, est::EstimatorSettings{}, o);
+    est::Estimate end;
+    const est::RunMetrics m = est::runEstimator(pf, r.in, [&](std::size_t, const est::Estimate& e) { end = e; });
+    EXPECT_GE(pf.moves(), 4);
+    EXPECT_TRUE(std::isfinite(m.rmse_true_mm));
+    EXPECT_EQ(end.params[4], 1.0);
+    EXPECT_EQ(end.paramsSd[4], 0.0);
+    EXPECT_GT(end.paramsSd[0], 0.0);  // h still moved
+}
+
