@@ -242,6 +242,7 @@ const Estimate& ParticleFilter::step(const Sample& s) {
     }
     return publish(s);
 }
+
 const Estimate& ParticleFilter::publish(const Sample& s) {
     // The posterior moments of this sample (before the weights are used to resample).
     double d = 0, T = 0, sig = 0, xi = 0, xiS = 0;
