@@ -39,6 +39,8 @@
  *   and to every function on the stack (inclusive). On each "steps?" (and at exit) FILE.<pid> gets "steps <n> <cycles>"
  *   then "<byte address> <exclusive> <inclusive> <calls>" per function; tools/simavr_host/
  *   profile_report.py names them from the ELF (docs/decisions.md 46).
+ *   SMA_SIMAVR_PROFILE_MAX=N (cycles): only the steps of at most N cycles are profiled (e.g. 50000:
+ *   the frozen steps of either form, whose zone steps take 57 k cycles and more; decision 66).
  * --loopback R: closes the loop like the thesis rig (7.2): the PWM average,
  *   low-passed (tau 10 ms), times the supply gain 4 is V_T across R0 = 5 ohm and
  *   the wire R; A0 = V_T/2, A1 = V_SMA/2 (7.4), A2 = laser 2.5 V.
@@ -88,7 +90,10 @@ static avr_t* g_avr = NULL;
 static unsigned long long* g_profExcl = NULL, *g_profIncl = NULL, *g_profCalls = NULL;
 static struct { unsigned func, sp; } g_profStack[PROF_DEPTH];
 static int g_profDepth = 0;
-static unsigned long long g_profStepCycles = 0;
+static unsigned long long g_profStepCycles = 0, g_profSteps = 0;
+/* The step under way, added to the sums above when it ends if it is at most g_profMax cycles. */
+static unsigned long long* g_curExcl = NULL, *g_curIncl = NULL, *g_curCalls = NULL;
+static unsigned long long g_curCycles = 0, g_profMax = ~0ULL;
 
 static unsigned stackPointer(const avr_t* avr) { return avr->data[R_SPL] | (avr->data[R_SPH] << 8); }
 static unsigned flashWord(const avr_t* avr, unsigned pc) { return avr->flash[pc] | (avr->flash[pc + 1] << 8); }
@@ -111,19 +116,19 @@ static void profPush(unsigned func, unsigned sp) {
     g_profStack[g_profDepth].func = func / 2 % PROF_WORDS;
     g_profStack[g_profDepth].sp = sp;
     ++g_profDepth;
-    if (g_stepStart != 0) ++g_profCalls[func / 2 % PROF_WORDS];
+    if (g_stepStart != 0) ++g_curCalls[func / 2 % PROF_WORDS];
 }
 
 /* One instruction: its cycles to the stack as it was, then the stack as it is now. */
 static void profileRun(avr_t* avr, unsigned pc, unsigned sp, avr_cycle_count_t before) {
     const unsigned long long c = avr->cycle - before;
     if (g_stepStart != 0 && g_profDepth > 0) {
-        g_profStepCycles += c;
-        g_profExcl[g_profStack[g_profDepth - 1].func] += c;
+        g_curCycles += c;
+        g_curExcl[g_profStack[g_profDepth - 1].func] += c;
         for (int i = 0; i < g_profDepth; ++i) {
             int seen = 0;
             for (int j = 0; j < i; ++j) seen |= g_profStack[j].func == g_profStack[i].func;
-            if (!seen) g_profIncl[g_profStack[i].func] += c;
+            if (!seen) g_curIncl[g_profStack[i].func] += c;
         }
     }
     const unsigned spNow = stackPointer(avr);
@@ -133,12 +138,32 @@ static void profileRun(avr_t* avr, unsigned pc, unsigned sp, avr_cycle_count_t b
     if (avr->pc < 0x68 && spNow < sp && avr->pc != target) profPush(avr->pc, spNow); /* an interrupt */
 }
 
+/* The step that just ended: into the sums if it is short enough, then cleared. */
+static void profileStepDone(unsigned long long stepCycles) {
+    if (!g_curExcl) return;
+    const int keep = stepCycles <= g_profMax;
+    for (unsigned w = 0; w < PROF_WORDS; ++w) {
+        if (!g_curIncl[w] && !g_curCalls[w]) continue;
+        if (keep) {
+            g_profExcl[w] += g_curExcl[w];
+            g_profIncl[w] += g_curIncl[w];
+            g_profCalls[w] += g_curCalls[w];
+        }
+        g_curExcl[w] = g_curIncl[w] = g_curCalls[w] = 0;
+    }
+    if (keep) {
+        g_profStepCycles += g_curCycles;
+        ++g_profSteps;
+    }
+    g_curCycles = 0;
+}
+
 static void profileWrite(const char* base) {
     char path[512];
     snprintf(path, sizeof path, "%s.%d", base, (int)getpid());
     FILE* f = fopen(path, "w");
     if (!f) return;
-    fprintf(f, "steps %llu %llu\n", g_stepCount, g_profStepCycles);
+    fprintf(f, "steps %llu %llu\n", g_profSteps, g_profStepCycles);
     for (unsigned w = 0; w < PROF_WORDS; ++w)
         if (g_profIncl[w]) fprintf(f, "%u %llu %llu %llu\n", w * 2, g_profExcl[w], g_profIncl[w], g_profCalls[w]);
     fclose(f);
@@ -158,6 +183,7 @@ static void onStepPin(struct avr_irq_t* irq, uint32_t value, void* param) {
     g_lastDoneStart = g_stepStart; /* the start of the latest step counted in n */
     g_stepStart = 0;
     ++g_stepCount;
+    profileStepDone(c);
     if (getenv("SMA_SIMAVR_PULSES")) fprintf(stderr, "pulse %llu\n", c);
     g_stepSum += c;
     if (c > g_stepMax) g_stepMax = c;
@@ -343,6 +369,11 @@ int main(int argc, char** argv) {
         g_profExcl = calloc(PROF_WORDS, sizeof *g_profExcl);
         g_profIncl = calloc(PROF_WORDS, sizeof *g_profIncl);
         g_profCalls = calloc(PROF_WORDS, sizeof *g_profCalls);
+        g_curExcl = calloc(PROF_WORDS, sizeof *g_curExcl);
+        g_curIncl = calloc(PROF_WORDS, sizeof *g_curIncl);
+        g_curCalls = calloc(PROF_WORDS, sizeof *g_curCalls);
+        const char* maxCycles = getenv("SMA_SIMAVR_PROFILE_MAX");
+        if (maxCycles) g_profMax = strtoull(maxCycles, NULL, 10);
         profPush(0, stackPointer(avr)); /* reset: main and everything it calls */
     }
     while (!g_quit && state != cpu_Done && state != cpu_Crashed) {

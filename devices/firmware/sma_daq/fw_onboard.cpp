@@ -1,6 +1,6 @@
 #include "fw_onboard.h"
 
-#include <Arduino.h>
+#include <avr/io.h>
 #include <math.h>
 #include <string.h>
 
@@ -68,10 +68,10 @@ void onboardSample(uint32_t t_ms, const uint16_t counts[3], bool tenths) {
     const float V_T = cT * FW_VOLTS_PER_COUNT_VT, V_sma = cS * FW_VOLTS_PER_COUNT_VSMA;
     const float z = resistance(V_T, V_sma, cS);
     g_lastR = z;
-    const uint32_t t0 = micros();
+    const uint32_t t0 = samplerMicros();
     PORTB |= _BV(PORTB5);
     fwEkfStep(&g_ekf, t_ms, V_sma, z);
     PORTB &= ~_BV(PORTB5);
-    const uint32_t us = micros() - t0;
+    const uint32_t us = samplerMicros() - t0;
     sendEstimate(t_ms, us, isfinite(z));
 }

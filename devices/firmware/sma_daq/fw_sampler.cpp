@@ -87,6 +87,20 @@ uint32_t samplerMillis() {
     return t;
 }
 
+uint32_t samplerMicros() {
+    uint32_t t;
+    uint8_t c;
+    bool pending;
+    ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
+        t = g_ticks;
+        c = TCNT2;
+        pending = TIFR2 & _BV(OCF2A);
+    }
+    // A tick that has wrapped the count but whose interrupt has not run yet (a small count read).
+    if (pending && c < 125) ++t;
+    return t * 1000UL + (uint16_t)c * 4U;  // clk/64: 4 us a count
+}
+
 ISR(TIMER2_COMPA_vect) {
     ++g_ticks;
     if (!g_streaming) return;

@@ -28,4 +28,6 @@ void samplerStop();
 bool samplerTake(SampleSet* out);
 // Ticks whose sample was skipped because the previous one was not collected yet.
 uint16_t samplerOverruns();
-uint32_t samplerMillis(); // the 1 kHz tick counter
+uint32_t samplerMillis(); // the 1 kHz tick counter (the firmware's clock: the Arduino core's Timer0 is not run)
+// Microseconds on the same clock, 4 us resolution (Timer2's count within the tick), for the E frame's step time.
+uint32_t samplerMicros();

@@ -1,6 +1,8 @@
 #include "fw_standalone.h"
 
-#include <Arduino.h>
+#include <avr/io.h>
+#include <avr/pgmspace.h>
+#include <util/delay.h>
 #include <math.h>
 
 #include "fw_config.h"
@@ -16,9 +18,12 @@ static uint32_t g_startMs = 0;
 static float g_wireR = 0.0f;  // tracked like RigProcessor::trackResistance (weight 0.2)
 
 bool standaloneStrapped() {
-    pinMode(7, INPUT_PULLUP);
-    delay(3);  // the pull-up charges the pin; a jumper to GND holds it low
-    return digitalRead(7) == LOW;
+    // Pin 7 is PD7 on the Uno: an input with its pull-up (the core's pinMode/digitalRead and their
+    // pin tables are not linked: ~280 bytes of flash, docs/decisions.md 66).
+    DDRD &= (uint8_t)~_BV(DDD7);
+    PORTD |= _BV(PORTD7);
+    _delay_ms(3);  // the pull-up charges the pin; a jumper to GND holds it low
+    return (PIND & _BV(PIND7)) == 0;
 }
 
 bool standaloneRunning() { return g_running; }

@@ -93,7 +93,7 @@ static void handle(const HostFrame& f) {
     // A host took over: the standalone program stops (0 V) before the frame is served.
     if (standaloneRunning()) standaloneEnd("HOST");
     // Any valid frame proves the host is alive (malformed ones never get here).
-    g_lastHostMs = millis();
+    g_lastHostMs = samplerMillis();
     g_hostWatchArmed = true;
     const bool needsArg = f.type == 'R' || f.type == 'O' || f.type == 'L';
     switch (f.type) {
@@ -185,6 +185,18 @@ void setup() {
     }
 }
 
+// The sketch's own main in place of the Arduino core's: the core's init() starts Timer0 (millis,
+// micros: an interrupt every 1.024 ms, also during each on-board EKF step) and sets up Timer1,
+// Timer2 and the ADC, which outputBegin and samplerBegin set again anyway; the firmware's clock is
+// the sampler's 1 kHz tick (samplerMillis). Without init, millis/micros/delay, pinMode/digitalRead
+// and main's serialEventRun ~0.8 KB of flash is free for the on-board EKF (docs/decisions.md 66).
+// The Arduino IDE links the sketch's main before the core's.
+int main() {
+    sei();  // as the core's init(): the UART driver sends from its interrupt
+    setup();
+    for (;;) loop();
+}
+
 void loop() {
     wdt_reset();
     HostFrame f;
@@ -205,10 +217,10 @@ void loop() {
         standaloneSample(s);
     }
 
-    if (g_hostWatchArmed && (uint32_t)(millis() - g_lastHostMs) >= SMA_HOST_TIMEOUT_MS) {
+    if (g_hostWatchArmed && (uint32_t)(samplerMillis() - g_lastHostMs) >= SMA_HOST_TIMEOUT_MS) {
         outputZero();
         g_hostWatchArmed = false; // re-armed by the next valid frame; output stays 0 until the next O
         ++g_wdtTrips;
-        TxFrame('F').text("WDT").hex(millis() - g_lastHostMs).send();
+        TxFrame('F').text("WDT").hex(samplerMillis() - g_lastHostMs).send();
     }
 }
