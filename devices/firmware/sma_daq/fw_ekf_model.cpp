@@ -119,8 +119,26 @@ void fractionsOf(const FwSegment& seg, const Kin& k, FwFractions* f) {
 }
 
 inline fw_real strain(fw_real sigma) { return FW_EPS_AT_0 + FW_EPS_SLOPE * sigma; }  // 3.21
-// h(T) As (T - T_amb), the convective loss at h scale 1 (2.39, 2.41)
-inline fw_real loss(fw_real T) { return (kH0A + kH1A * T * T) * (T - FW_T_AMB); }
+// h(T) As (T - T_amb), the convective loss at h scale 1 (2.39, 2.41), and its d/dT
+// h(T) As + 2 h1 As T (T - T_amb): 4 multiplies for both instead of 6 (docs/decisions.md 66).
+inline fw_real loss(fw_real T, fw_real* dLossDT) {
+    const fw_real h1T = kH1A * T, hA = kH0A + h1T * T, dT = T - FW_T_AMB;
+    *dLossDT = hA + fwTwice(h1T) * dT;
+    return hA * dT;
+}
+// rho(xi) Lu / A (3.43) for the last xi asked: a passive wire keeps its xi, so its fwCommit and
+// measurement take it from here (the same number; docs/decisions.md 66).
+struct RhoL {
+    fw_real xi, rL;
+};
+RhoL g_rhoL = {-1.0f, 0.0f};  // xi = -1: none yet
+inline fw_real rhoL(fw_real xi) {
+    if (!fwSame(xi, g_rhoL.xi)) {
+        g_rhoL.xi = xi;
+        g_rhoL.rL = kRhoAL + kRhoDL * xi;
+    }
+    return g_rhoL.rL;
+}
 // The Joule power per V^2, R_w / (R_w + R_s)^2 (2.39; the set's R_s is a build-time constant), and its d/dR_w, (R_s - R_w) / (R_w + R_s)^3, with one divide.
 inline fw_real joulePerV2(fw_real Rw, fw_real* dJdR) {
     if (FW_R_SERIES == 0.0f) {
@@ -171,7 +189,8 @@ void startSegment(FwSegment* s, uint8_t status, fw_real T, fw_real sigma, fw_rea
         s->thetaj = T - sigma * kInvCA;
         width = FW_AF - s->thetaj;
     } else {
-        s->thetaj = 0.0f;
+        s->thetaj = s->invWidth = 0.0f;  // passive: no compare (~60 cycles at every passive step)
+        return;
     }
     s->invWidth = width > kMinWidth ? 1.0f / width : 0.0f;
 }
@@ -180,9 +199,9 @@ void startSegment(FwSegment* s, uint8_t status, fw_real T, fw_real sigma, fw_rea
 
 void fwElectrics(fw_real T, fw_real sigma, fw_real xi, FwElectrics* el) {
     el->eps = strain(sigma);
-    el->rL = kRhoAL + kRhoDL * xi;                                      // rho(xi) Lu / A (3.43)
+    el->rL = rhoL(xi);                                                  // rho(xi) Lu / A (3.43)
     el->jPerV2 = joulePerV2(el->rL * (1.0f + el->eps), &el->dJdR);  // R_w = rL (1 + eps) (3.50)
-    el->lossPerH = loss(T);                                            // 2.39, 2.41
+    el->lossPerH = loss(T, &el->dLossDT);                              // 2.39, 2.41
 }
 
 void fwInitialWire(FwWire* w) {
@@ -219,7 +238,9 @@ Frozen g_frozen = {-1.0f, -1.0f, 0.0f, 0.0f, 0.0f};  // xi = -1: none yet
 // el: the electrics at (T, sigma, f.xi).
 // moving: the fractions' derivatives move with the state (secondDerivatives), so a point with
 // psi = 0 is not frozen for the Jacobian.
-FwRatesAB ratesFrom(const FwFractions& f, const FwElectrics& el, const FwAdjust& a, Mid* m, bool moving) {
+// tRowOnly: a frozen point's aS, bS are not formed (fwLinearize's frozen L, FwLinear).
+FwRatesAB ratesFrom(const FwFractions& f, const FwElectrics& el, const FwAdjust& a, Mid* m, bool moving,
+                    bool tRowOnly) {
     m->eps = el.eps;
     FwRatesAB r;
     m->frozen = !moving && fwIsZero(f.psi1) && fwIsZero(f.psi2) && fwIsZero(f.psi3) && fwIsZero(f.psi4);
@@ -270,6 +291,10 @@ FwRatesAB ratesFrom(const FwFractions& f, const FwElectrics& el, const FwAdjust&
     m->rL = el.rL;  // R_w = rL (1 + eps) (3.43, 3.50)
     m->dJdR = el.dJdR;
     r.bT = el.jPerV2 * r.invCap;
+    if (m->frozen && tRowOnly) {  // fwLinearize's frozen L: the sigma row is F5 times the T row
+        r.aS = r.bS = 0.0f;
+        return r;
+    }
     r.aS = r.F5 * r.aT;
     r.bS = r.F5 * r.bT;
     return r;
@@ -333,6 +358,7 @@ inline fw_real lossSlope(const Mid& m, const FwRatesAB& r, const FwAdjust& a, fw
 // column() with the fractions frozen (psi = 0: passive, or nothing left to transform): the capacity
 // and F5 do not move, so d/dT is the loss's alone and d/dsigma R_w's through the strain (3.21). The
 // terms column() would add are exact zeros: the same numbers for ~35 fewer float operations a step.
+// The sigma rows, F5 times these, are not formed (FwLinear; docs/decisions.md 66).
 void frozenColumn(FwLinear* L, uint8_t x, const Mid& m, const FwAdjust& a, fw_real dH) {
     const FwRatesAB& r = L->f0;
     fw_real daT = 0.0f, dbT = 0.0f;
@@ -340,8 +366,7 @@ void frozenColumn(FwLinear* L, uint8_t x, const Mid& m, const FwAdjust& a, fw_re
     else dbT = m.dJdR * (m.rL * FW_EPS_SLOPE) * r.invCap;
     L->Aa[0][x] = daT;
     L->Ab[0][x] = dbT;
-    L->Aa[1][x] = r.F5 * daT;
-    L->Ab[1][x] = r.F5 * dbT;
+    L->Aa[1][x] = L->Ab[1][x] = 0.0f;
 }
 
 // Column x (0: T, 1: sigma) of Aa and Ab: ratesFrom's chain rule, F5 = Ya / den (B.7, B.13), the
@@ -383,7 +408,7 @@ FwRatesAB fwRatesAB(fw_real T, fw_real sigma, const FwSegment& seg, const FwAdju
     FwElectrics el;
     fwElectrics(T, sigma, f.xi, &el);
     Mid m;
-    return ratesFrom(f, el, a, &m, false);
+    return ratesFrom(f, el, a, &m, false, false);
 }
 
 // One evaluation of the rates at the wire's point and their Jacobian from its intermediates.
@@ -394,9 +419,9 @@ void fwLinearize(const FwWire& w, const FwAdjust& a, fw_real dHScaleDT, FwLinear
     FracD d;
     const bool moving = secondDerivatives(w.seg, w.kin, &d);
     Mid m;
-    L->f0 = ratesFrom(f, w.el, a, &m, moving);  // fwCommit's electrics at this point
+    L->f0 = ratesFrom(f, w.el, a, &m, moving, true);  // fwCommit's electrics at this point
     L->frozen = m.frozen;
-    m.dLossDT = kH0A + kH1A * w.T * (3.0f * w.T - 2.0f * FW_T_AMB);  // d/dT of (h0 + h1 T^2) As (T - T_amb)
+    m.dLossDT = w.el.dLossDT;  // d/dT of (h0 + h1 T^2) As (T - T_amb), fwCommit's
     column(L, 0, f, d, m, a, dHScaleDT);
     column(L, 1, f, d, m, a, 0.0f);
     if (!hc) return;
@@ -460,11 +485,33 @@ fw_real xiOnly(const FwSegment& j, fw_real T, fw_real sigma, fw_real* psi1, fw_r
 }
 } // namespace
 
+namespace {
+// Gamma of a frozen xi (psi1 = psi2 = 0: passive, or outside the zone's strip): R = rL (1 + eps0) +
+// R_s + rL eps' sigma, affine in sigma with H = [0, rL eps'] (3.21, 3.50, 3.53-3.54): its two
+// constants kept for the xi they were taken at, so a passive step's measurement is one multiply and
+// one add (~1 k cycles less; the same R to float rounding: docs/decisions.md 66).
+struct FrozenGamma {
+    fw_real xi, R0, H1;
+};
+FrozenGamma g_gamma = {-1.0f, 0.0f, 0.0f};  // xi = -1: none yet
+}  // namespace
+
 fw_real fwMeasurement(fw_real T, fw_real sigma, const FwSegment& seg, fw_real* dRdT, fw_real* dRdSigma) {
     fw_real psi1, psi2;
     const fw_real xi = xiOnly(seg, T, sigma, &psi1, &psi2);
+    if (fwIsZero(psi1) && fwIsZero(psi2)) {
+        if (!fwSame(xi, g_gamma.xi)) {
+            const fw_real rL = rhoL(xi);
+            g_gamma.xi = xi;
+            g_gamma.R0 = rL * (1.0f + FW_EPS_AT_0) + FW_R_SERIES;
+            g_gamma.H1 = rL * FW_EPS_SLOPE;
+        }
+        *dRdT = 0.0f;
+        *dRdSigma = g_gamma.H1;
+        return g_gamma.R0 + g_gamma.H1 * sigma;
+    }
     const fw_real len = 1.0f + strain(sigma);
-    const fw_real rL = kRhoAL + kRhoDL * xi;  // rho(xi) Lu / A
+    const fw_real rL = rhoL(xi);  // rho(xi) Lu / A
     // H (3.53-3.54) from the closed forms: R = rho(xi) Lu (1 + eps) / A, xi(T, sigma).
     const fw_real dRdXi = kRhoDL * len;
     *dRdT = dRdXi * psi2;

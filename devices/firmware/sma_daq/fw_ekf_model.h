@@ -105,10 +105,11 @@ struct FwKin {
 
 // The electrical and thermal pieces of the rates at a point (T, sigma, xi): the strain (3.21),
 // rho(xi) Lu / A (3.43), the Joule power per V^2 R_w / (R_w + R_s)^2 and its d/dR_w (2.39), the
-// convective loss at h scale 1 (2.39, 2.41). fwCommit needs them to classify the next interval and
-// keeps them, so the next step's linearisation at the same point does not compute them again.
+// convective loss at h scale 1 (2.39, 2.41) and its d/dT. fwCommit needs them to classify the next
+// interval and keeps them, so the next step's linearisation at the same point does not compute them
+// again (the loss and its slope share h(T) As: docs/decisions.md 66).
 struct FwElectrics {
-    fw_real eps, rL, jPerV2, dJdR, lossPerH;
+    fw_real eps, rL, jPerV2, dJdR, lossPerH, dLossDT;
 };
 
 // kin and psi1-psi4 (the fractions' derivatives, 3.60-3.66): the segment's FwKin and fractions at
@@ -162,8 +163,10 @@ FwRatesAB fwRatesAB(fw_real T, fw_real sigma, const FwSegment& seg, const FwAdju
 // forms' first and second derivatives (2.22-2.28, 3.60-3.66), from the one evaluation at the wire's
 // cached FwKin. a: the adjustment there, dHScaleDT its h scale's d/dT (ekf-aug's alpha1, 6.33).
 // frozen: the fractions frozen there (psi = 0: passive, or nothing left to transform), so F5 is
-// constant and the sigma rows are F5 times the T rows (frozenColumn): the rates move along
-// u = [1, F5] only, which the EKFs' Taylor step and covariance use (docs/decisions.md 60).
+// constant and the sigma rows are F5 times the T rows: the rates move along u = [1, F5] only, which
+// the EKFs' Taylor step and covariance use (docs/decisions.md 60). A frozen L holds the T rows alone
+// (Aa[0][1] = Ab[0][0] = 0 there) and f0's aT, bT but not aS, bS: the sigma rows are F5 times them,
+// not formed (docs/decisions.md 66).
 struct FwLinear {
     fw_real T0, S0;
     FwRatesAB f0;
