@@ -15,6 +15,33 @@ struct Aug {
 
 inline fw_real maxf(fw_real a, fw_real b) { return a > b ? a : b; }
 
+// A step's sizes from its whole milliseconds: dt, 1/dt, the substeps of at most FW_MAX_STEP_S
+// (ceil(dt / max - 0.05), ThesisFilterModel::propagate), their h and h/3, (b)'s q dt^2. At 100 Hz
+// every step has the same 10 ms, so the conversion, the two divides and the products are taken
+// once, not at every sample (~1 k cycles a step; docs/decisions.md 66).
+struct StepSize {
+    int32_t dms;
+    fw_real dt, invDt, h, hThird, qdt2;
+    uint8_t n;
+};
+StepSize g_size = {0, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 1};
+
+const StepSize& stepSize(int32_t dms) {
+    if (dms != g_size.dms) {
+        g_size.dms = dms;
+        const fw_real dt = 1e-3f * (fw_real)dms, q = dt * (1.0f / FW_MAX_STEP_S) - 0.05f;
+        uint8_t n = 1;
+        while (n < kMaxSubsteps && (fw_real)n < q) ++n;
+        g_size.dt = dt;
+        g_size.invDt = 1.0f / dt;
+        g_size.n = n;
+        g_size.h = dt / n;
+        g_size.hThird = g_size.h * (1.0f / 3.0f);
+        g_size.qdt2 = FW_Q * dt * dt;
+    }
+    return g_size;
+}
+
 // ekf-aug's scales of h and Cv at T (6.33-6.34, floored); {1, 1, unit} for the 2-state form.
 FwAdjust adjustAt(const Aug& aug, fw_real T) {
     FwAdjust a = {1.0f, 1.0f, !aug.on};
@@ -50,7 +77,7 @@ inline void linearize(Linear* L, const FwWire& w, const Aug& aug, FwHostColumn* 
 // rates' Jacobian A = Aa + Ab va^2 there, when predict has it already (va is the interval's V0),
 // else 0 and taylorStep forms it (decision 55: the same numbers, less repeated work).
 struct Span {
-    fw_real h, va, s;  // the step, the voltage at its start, dV/dt
+    fw_real h, hThird, va, s;  // the step, h/3, the voltage at its start, dV/dt
     bool atPoint;
     const fw_real (*A0)[2];
 };
@@ -82,7 +109,7 @@ __attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Spa
     }
     const fw_real A00 = A[0][0], A01 = A[0][1], A10 = A[1][0], A11 = A[1][1];
     const fw_real c1f = fwTwice(va) * s, c2f = fwTwice(s) * s;  // d(V^2)/dt and d2(V^2)/dt2
-    const fw_real h2 = fwHalf(h), h3 = h * (1.0f / 3.0f);         // Horner: h (d1 + h/2 (d2 + h/3 d3))
+    const fw_real h2 = fwHalf(h), h3 = p.hThird;                  // Horner: h (d1 + h/2 (d2 + h/3 d3))
     if (L.frozen) {
         // A frozen wire (passive, or nothing left to transform) moves along u = [1, F5] only: A = u r^T
         // (r = A's T row) and c(t) is along u too, so w = u theta, theta' = lambda theta + c_T(t),
@@ -167,11 +194,10 @@ __attribute__((noinline)) void zoneStep(fw_real* y, const Linear& L, const FwWir
 // must not make the next one slower), a new zone is linearised where it starts, into *L. Leaves
 // in *segOut the segment the prior belongs to. Its own frame (the wire's copy) is only on the
 // stack for an interval longer than one substep.
-__attribute__((noinline)) void propagateSubsteps(const FwEkf* e, fw_real* y, Linear* L, fw_real dt, fw_real V0, fw_real s,
-                                                 fw_real q, const fw_real (*A0)[2], FwSegment* segOut) {
-    uint8_t n = 1;
-    while (n < kMaxSubsteps && (fw_real)n < q) ++n;  // ceil(dt / 0.01 - 0.05)
-    const fw_real h = dt / n;
+__attribute__((noinline)) void propagateSubsteps(const FwEkf* e, fw_real* y, Linear* L, const StepSize& z, fw_real V0,
+                                                 fw_real s, const fw_real (*A0)[2], FwSegment* segOut) {
+    const uint8_t n = z.n;
+    const fw_real h = z.h;
     const Aug aug = {e->form == FW_EKF_AUG, e->x[2], e->x[3]};
     FwWire w = e->wire;
     fw_real va = V0;
@@ -181,23 +207,22 @@ __attribute__((noinline)) void propagateSubsteps(const FwEkf* e, fw_real* y, Lin
             fwCommit(&w, y[0], y[1], va, adjustAt(aug, y[0]));
             if (w.seg.status != zone) linearize(L, w, aug, 0);
         }
-        const Span p = {h, va, s, i == 0, i == 0 ? A0 : 0};  // later substeps: another y and va, maybe L
+        const Span p = {h, z.hThird, va, s, i == 0, i == 0 ? A0 : 0};  // later substeps: another y and va, maybe L
         zoneStep(y, *L, w, aug, p);
     }
     *segOut = w.seg;
 }
 
 // A0: L's A at V0 (0: none).
-void propagate(const FwEkf* e, fw_real* y, Linear* L, fw_real dt, fw_real V0, fw_real V1, const fw_real (*A0)[2],
+void propagate(const FwEkf* e, fw_real* y, Linear* L, const StepSize& z, fw_real V0, fw_real V1, const fw_real (*A0)[2],
                FwSegment* segOut) {
-    const fw_real s = (V1 - V0) / dt;  // dV/dt, the voltage linear between the samples
-    const fw_real q = dt * (1.0f / FW_MAX_STEP_S) - 0.05f;
-    if (q > 1.0f) {
-        propagateSubsteps(e, y, L, dt, V0, s, q, A0, segOut);
+    const fw_real s = (V1 - V0) * z.invDt;  // dV/dt, the voltage linear between the samples
+    if (z.n > 1) {
+        propagateSubsteps(e, y, L, z, V0, s, A0, segOut);
         return;
     }
     const Aug aug = {e->form == FW_EKF_AUG, e->x[2], e->x[3]};
-    const Span p = {dt, V0, s, true, A0};
+    const Span p = {z.dt, z.hThird, V0, s, true, A0};
     zoneStep(y, *L, e->wire, aug, p);  // one substep: the usual 100 Hz interval
     *segOut = e->wire.seg;
 }
@@ -263,8 +288,8 @@ __attribute__((noinline)) void covarianceAug(FwEkf* e, const fw_real A[2][4], fw
 }
 
 // (b)'s process noise: + q dt^2 (Lambda Lambda^T + diag(0, 1, 1, 1)) (6.29, 6.42).
-__attribute__((noinline)) void augNoise(FwEkf* e, const fw_real lambda[2], fw_real dt) {
-    const fw_real qd = FW_Q * dt * dt, ql0 = qd * lambda[0];
+__attribute__((noinline)) void augNoise(FwEkf* e, const fw_real lambda[2], fw_real qd) {
+    const fw_real ql0 = qd * lambda[0];
     e->P[0][0] += ql0 * lambda[0];
     e->P[0][1] += ql0 * lambda[1];
     e->P[1][0] = e->P[0][1];
@@ -307,7 +332,8 @@ __attribute__((noinline)) void covarianceAlongU(FwEkf* e, const fw_real r[4], fw
 }
 
 // P- of either form from the posterior's linearisation L and A at V0 (hc's column in it).
-__attribute__((noinline)) void covariance(FwEkf* e, const Linear& L, const fw_real A[2][2], fw_real V2, fw_real dt) {
+__attribute__((noinline)) void covariance(FwEkf* e, const Linear& L, const fw_real A[2][2], fw_real V2, const StepSize& z) {
+    const fw_real dt = z.dt;
     const fw_real F5 = L.f0.F5;
     if (e->form != FW_EKF_AUG) {
         if (L.frozen) covarianceAlongU(e, A[0], F5, dt);
@@ -330,10 +356,10 @@ __attribute__((noinline)) void covariance(FwEkf* e, const Linear& L, const fw_re
         const fw_real Aaug[2][4] = {{A[0][0], A[0][1], dA1, dCap}, {A[1][0], A[1][1], F5 * dA1, F5 * dCap}};
         covarianceAug(e, Aaug, dt);
     }
-    augNoise(e, lambda, dt);
+    augNoise(e, lambda, z.qdt2);
 }
 
-__attribute__((noinline)) bool predict(FwEkf* e, fw_real dt, fw_real V0, fw_real V1) {
+__attribute__((noinline)) bool predict(FwEkf* e, const StepSize& z, fw_real V0, fw_real V1) {
     const bool aug = e->form == FW_EKF_AUG;
     const Aug a = {aug, e->x[2], e->x[3]};
     Linear L;
@@ -342,8 +368,12 @@ __attribute__((noinline)) bool predict(FwEkf* e, fw_real dt, fw_real V0, fw_real
     const fw_real V2 = V0 * V0;
     // A = df/dx at the posterior and V0 (3.51-3.52; 6.41), at a zone's base point with the host's
     // clamped column (fwLinearize).
-    fw_real A[2][2] = {{L.Aa[0][0] + L.Ab[0][0] * V2, L.Aa[0][1] + L.Ab[0][1] * V2}, {0.0f, 0.0f}};
-    if (!L.frozen) {  // frozen: the T row alone (covarianceAlongU, taylorStep's frozen case)
+    // Frozen: the T row alone (covarianceAlongU, taylorStep's frozen case), without L's zeros
+    // (Ab[0][0] = Aa[0][1] = 0 there: the same numbers).
+    fw_real A[2][2] = {{L.Aa[0][0], L.Ab[0][1] * V2}, {0.0f, 0.0f}};
+    if (!L.frozen) {
+        A[0][0] = A[0][0] + L.Ab[0][0] * V2;
+        A[0][1] = L.Aa[0][1] + A[0][1];
         A[1][0] = L.Aa[1][0] + L.Ab[1][0] * V2;
         A[1][1] = L.Aa[1][1] + L.Ab[1][1] * V2;
     }
@@ -353,10 +383,10 @@ __attribute__((noinline)) bool predict(FwEkf* e, fw_real dt, fw_real V0, fw_real
     if (hc.on)
         for (uint8_t i = 0; i < 2; ++i) A[i][hc.x] = hc.a[i] + hc.b[i] * V2;
     // P first: it needs only the posterior's linearisation, which the substeps may replace.
-    covariance(e, L, A, V2, dt);
+    covariance(e, L, A, V2, z);
     fw_real y[2] = {e->x[0], e->x[1]};
     FwSegment segPrior;
-    propagate(e, y, &L, dt, V0, V1, meanA, &segPrior);
+    propagate(e, y, &L, z, V0, V1, meanA, &segPrior);
     e->x[0] = y[0];
     e->x[1] = y[1];
     e->wire.seg = segPrior;  // the updates above write P symmetric
@@ -444,8 +474,7 @@ void fwEkfStep(FwEkf* e, uint32_t t_ms, fw_real V, fw_real z) {
     e->lastZone = e->wire.seg.status;
     if (e->started) {
         const int32_t dms = (int32_t)(t_ms - e->lastMs);  // wraps like the device clock
-        const fw_real dt = 1e-3f * (fw_real)dms;
-        if (dms > 0 && (!predict(e, dt, e->lastV, V) || !plausible(e))) {
+        if (dms > 0 && (!predict(e, stepSize(dms), e->lastV, V) || !plausible(e))) {
             holdDiverged(e, before);
             return;
         }

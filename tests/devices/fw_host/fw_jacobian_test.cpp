@@ -99,7 +99,9 @@ void check(const FwSegment& seg, double T, double sigma, double alpha1, double a
     const std::string at = "zone " + std::to_string(seg.status) + " T " + std::to_string(T) + " sigma " +
                            std::to_string(sigma) + " alpha1 " + std::to_string(alpha1) + ": ";
     note(w, L.f0.aT, r0.aT, 1e-6 * std::fabs(r0.aT), at + "f0.aT");
-    note(w, L.f0.bS, r0.bS, 1e-6 * std::fabs(r0.bS), at + "f0.bS");
+    // A frozen L holds the T rows alone: its sigma rows are F5 times them (FwLinear, decision 66).
+    const auto sigmaRow = [&L](double sigmaValue, double tValue) { return L.frozen ? L.f0.F5 * tValue : sigmaValue; };
+    note(w, sigmaRow(L.f0.bS, L.f0.bT), r0.bS, 1e-6 * std::fabs(r0.bS), at + "f0.bS");
     // Five-point central differences (error O(h^4), steps 2.5e-4 C and 2.5e-3 MPa).
     const double step[2] = {2.5e-4, 2.5e-3};
     const double noiseA = 1e-9 * std::max(std::fabs(r0.aT), std::fabs(r0.aS));  // rounding of a difference
@@ -120,9 +122,9 @@ void check(const FwSegment& seg, double T, double sigma, double alpha1, double a
         const double sB = std::max({1e-6 * std::fabs(cd[2]), 1e-6 * std::fabs(cd[3]), noiseB / step[x]});
         const std::string col = x == 0 ? "/dT" : "/dsigma";
         note(w, L.Aa[0][x], cd[0], sA, at + "daT" + col);
-        note(w, L.Aa[1][x], cd[1], sA, at + "daS" + col);
+        note(w, sigmaRow(L.Aa[1][x], L.Aa[0][x]), cd[1], sA, at + "daS" + col);
         note(w, L.Ab[0][x], cd[2], sB, at + "dbT" + col);
-        note(w, L.Ab[1][x], cd[3], sB, at + "dbS" + col);
+        note(w, sigmaRow(L.Ab[1][x], L.Ab[0][x]), cd[3], sB, at + "dbS" + col);
     }
     // H (3.53-3.54) of the measurement Gamma (3.50) from the same closed forms.
     double H[2];
