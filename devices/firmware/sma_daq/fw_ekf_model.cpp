@@ -152,13 +152,25 @@ inline fw_real joulePerV2(fw_real Rw, fw_real* dJdR) {
 }
 
 
-// Whether (T, sigma) is in the reverse (forward) strip. Functions, so classify evaluates a strip
-// only where its answer is read (each is 2 multiplies, 4 subtracts and 2 compares: ~0.7 k cycles).
+// d <= c for a constant c (on the board by the bit patterns' integer order, fwOrderKey).
+inline bool notAbove(fw_real d, fw_real c) {
+#ifndef FW_REAL
+    return fwOrderKey(d) <= fwOrderKey(c);
+#else
+    return d <= c;
+#endif
+}
+// Whether (T, sigma) is in the reverse (forward) strip: sigma - C (T - T_edge) between 0 at both
+// edges (2.7.1), as d = sigma - C T against the constants -C T_edge. Functions, so classify
+// evaluates a strip only where its answer is read; each is 1 multiply and 1 subtract (was 2 and 4:
+// ~0.4 k cycles a step less; docs/decisions.md 66).
 inline bool inReverseStrip(fw_real T, fw_real sigma) {
-    return fwIsNotPositive(sigma - (T - FW_AS) * FW_CA) && fwIsNotNegative(sigma - (T - FW_AF) * FW_CA);
+    const fw_real d = sigma - FW_CA * T;
+    return notAbove(d, -FW_CA * FW_AS) && notAbove(-FW_CA * FW_AF, d);
 }
 inline bool inForwardStrip(fw_real T, fw_real sigma) {
-    return fwIsNotPositive(sigma - (T - FW_MF) * FW_CM) && fwIsNotNegative(sigma - (T - FW_MS) * FW_CM);
+    const fw_real d = sigma - FW_CM * T;
+    return notAbove(d, -FW_CM * FW_MF) && notAbove(-FW_CM * FW_MS, d);
 }
 
 uint8_t classify(fw_real T, fw_real sigma, fw_real P) {

@@ -26,8 +26,11 @@ bool SimavrBoard::available(QString* whyNot) {
 SimavrBoard::SimavrBoard(const QStringList& extraArgs) {
 #if defined(SMA_FIRMWARE_ELF) && defined(SMA_SIMAVR_HOST)
     proc_.setProcessChannelMode(QProcess::ForwardedErrorChannel);
-    proc_.start(QStringLiteral(SMA_SIMAVR_HOST),
-                QStringList{QStringLiteral("--elf"), QStringLiteral(SMA_FIRMWARE_ELF)} + extraArgs);
+    // SMA_SIMAVR_ELF (environment): another firmware build in place of this tree's, e.g. an older
+    // one against the current with smaonboard-bench (docs/decisions.md 66).
+    const QByteArray other = qgetenv("SMA_SIMAVR_ELF");
+    const QString elf = other.isEmpty() ? QStringLiteral(SMA_FIRMWARE_ELF) : QString::fromLocal8Bit(other);
+    proc_.start(QStringLiteral(SMA_SIMAVR_HOST), QStringList{QStringLiteral("--elf"), elf} + extraArgs);
     if (!proc_.waitForStarted(3000)) return;
     // simavr prints its own lines first; ours starts with "PTY ".
     if (auto line = reply("PTY ", 5000)) pty_ = QString::fromStdString(*line).trimmed();
