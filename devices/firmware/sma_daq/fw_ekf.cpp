@@ -362,8 +362,8 @@ __attribute__((noinline)) void covariance(FwEkf* e, const Linear& L, const fw_re
 __attribute__((noinline)) bool predict(FwEkf* e, const StepSize& z, fw_real V0, fw_real V1) {
     const bool aug = e->form == FW_EKF_AUG;
     const Aug a = {aug, e->x[2], e->x[3]};
-    Linear L;
-    FwHostColumn hc;
+    static Linear L;  // static: off the stack frame, whose far slots cost an address adjustment each (decision 66)
+    static FwHostColumn hc;
     linearize(&L, e->wire, a, &hc);  // e->x is the wire's committed point
     const fw_real V2 = V0 * V0;
     // A = df/dx at the posterior and V0 (3.51-3.52; 6.41), at a zone's base point with the host's

@@ -106,7 +106,7 @@ void reverse(const FwSegment& j, const Kin& k, FwFractions* f) {
     f->psi4 = j.xiS_j * dh * dZdT;
 }
 
-void fractionsOf(const FwSegment& seg, const Kin& k, FwFractions* f) {
+__attribute__((noinline)) void fractionsOf(const FwSegment& seg, const Kin& k, FwFractions* f) {
     if (seg.status == FW_FORWARD) {
         forward(seg, k, f);
     } else if (seg.status == FW_REVERSE) {
@@ -116,6 +116,16 @@ void fractionsOf(const FwSegment& seg, const Kin& k, FwFractions* f) {
         f->xiS = seg.xiS_j;
         f->psi1 = f->psi2 = f->psi3 = f->psi4 = 0.0f;
     }
+}
+
+// fractionsOf for fwCommit: a passive segment's fractions are its memory (2.31-2.34) without the
+// call, whose prologue saves the registers the zones' forms need (~0.2 k cycles a call, two calls a
+// passive step; docs/decisions.md 66).
+__attribute__((noinline)) void commitFractions(const FwSegment& seg, const Kin& k, FwFractions* f) {
+    if (seg.status != FW_PASSIVE) return fractionsOf(seg, k, f);
+    f->xi = seg.xi_j;
+    f->xiS = seg.xiS_j;
+    f->psi1 = f->psi2 = f->psi3 = f->psi4 = 0.0f;
 }
 
 inline fw_real strain(fw_real sigma) { return FW_EPS_AT_0 + FW_EPS_SLOPE * sigma; }  // 3.21
@@ -428,9 +438,9 @@ void fwLinearize(const FwWire& w, const FwAdjust& a, fw_real dHScaleDT, FwLinear
     L->T0 = w.T;
     L->S0 = w.sigma;
     const FwFractions f = {w.xi, w.xiS, w.psi1, w.psi2, w.psi3, w.psi4};  // fwCommit's
-    FracD d;
+    static FracD d;  // static, as Mid: off the frame, whose far slots cost an address adjustment each (decision 66)
     const bool moving = secondDerivatives(w.seg, w.kin, &d);
-    Mid m;
+    static Mid m;
     L->f0 = ratesFrom(f, w.el, a, &m, moving, true);  // fwCommit's electrics at this point
     L->frozen = m.frozen;
     m.dLossDT = w.el.dLossDT;  // d/dT of (h0 + h1 T^2) As (T - T_amb), fwCommit's
@@ -537,7 +547,7 @@ void fwCommit(FwWire* w, fw_real T, fw_real sigma, fw_real V, const FwAdjust& a)
     Kin k = {0.0f, 1.0f, 0.0f, 0.0f};
     if (w->seg.status != FW_PASSIVE) kinAt(w->seg, T, sigma, &k);
     FwFractions f;
-    fractionsOf(w->seg, k, &f);
+    commitFractions(w->seg, k, &f);
     w->xi = f.xi;
     w->xiS = f.xiS;
     fwElectrics(T, sigma, w->xi, &w->el);
@@ -557,7 +567,7 @@ void fwCommit(FwWire* w, fw_real T, fw_real sigma, fw_real V, const FwAdjust& a)
         else if (!wasForward) k.xiP = xiPrimeOf(sigma);
         // The new segment's fractions at its base point: xi, xiS unchanged, but for a segment with
         // nothing left to transform (xi = 1 forward, 0 reverse), which the linearisation must see.
-        fractionsOf(w->seg, k, &f);
+        commitFractions(w->seg, k, &f);
         if (!fwSame(f.xi, w->xi)) fwElectrics(T, sigma, f.xi, &w->el);  // R_w moves with xi
         w->xi = f.xi;
         w->xiS = f.xiS;
