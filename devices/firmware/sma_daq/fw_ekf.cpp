@@ -192,10 +192,10 @@ __attribute__((noinline)) void zoneStep(fw_real* y, const Linear& L, const FwWir
 // of the wire at their start; the posterior's linearisation *L serves them while the zone stays
 // (a longer interval, e.g. after a lost sample, then costs no more rate evaluations: a slow step
 // must not make the next one slower), a new zone is linearised where it starts, into *L. Leaves
-// in *segOut the segment the prior belongs to. Its own frame (the wire's copy) is only on the
+// in e->wire.seg the segment the prior belongs to. Its own frame (the wire's copy) is only on the
 // stack for an interval longer than one substep.
-__attribute__((noinline)) void propagateSubsteps(const FwEkf* e, fw_real* y, Linear* L, const StepSize& z, fw_real V0,
-                                                 fw_real s, const fw_real (*A0)[2], FwSegment* segOut) {
+__attribute__((noinline)) void propagateSubsteps(FwEkf* e, fw_real* y, Linear* L, const StepSize& z, fw_real V0,
+                                                 fw_real s, const fw_real (*A0)[2]) {
     const uint8_t n = z.n;
     const fw_real h = z.h;
     const Aug aug = {e->form == FW_EKF_AUG, e->x[2], e->x[3]};
@@ -210,21 +210,20 @@ __attribute__((noinline)) void propagateSubsteps(const FwEkf* e, fw_real* y, Lin
         const Span p = {h, z.hThird, va, s, i == 0, i == 0 ? A0 : 0};  // later substeps: another y and va, maybe L
         zoneStep(y, *L, w, aug, p);
     }
-    *segOut = w.seg;
+    e->wire.seg = w.seg;  // the prior's segment
 }
 
-// A0: L's A at V0 (0: none).
-void propagate(const FwEkf* e, fw_real* y, Linear* L, const StepSize& z, fw_real V0, fw_real V1, const fw_real (*A0)[2],
-               FwSegment* segOut) {
+// A0: L's A at V0 (0: none). The prior's segment: the wire's, which one substep leaves as it is
+// (no copy of it there: ~0.4 k cycles a step; docs/decisions.md 66).
+void propagate(FwEkf* e, fw_real* y, Linear* L, const StepSize& z, fw_real V0, fw_real V1, const fw_real (*A0)[2]) {
     const fw_real s = (V1 - V0) * z.invDt;  // dV/dt, the voltage linear between the samples
     if (z.n > 1) {
-        propagateSubsteps(e, y, L, z, V0, s, A0, segOut);
+        propagateSubsteps(e, y, L, z, V0, s, A0);
         return;
     }
     const Aug aug = {e->form == FW_EKF_AUG, e->x[2], e->x[3]};
     const Span p = {z.dt, z.hThird, V0, s, true, A0};
     zoneStep(y, *L, e->wire, aug, p);  // one substep: the usual 100 Hz interval
-    *segOut = e->wire.seg;
 }
 
 // P- = J P J^T for J = [J_top; 0 I] (the [T, sigma] rows; rows 3-4 of (b)'s J are the identity's),
@@ -362,7 +361,7 @@ __attribute__((noinline)) void covariance(FwEkf* e, const Linear& L, const fw_re
 __attribute__((noinline)) bool predict(FwEkf* e, const StepSize& z, fw_real V0, fw_real V1) {
     const bool aug = e->form == FW_EKF_AUG;
     const Aug a = {aug, e->x[2], e->x[3]};
-    static Linear L;  // static: off the stack frame, whose far slots cost an address adjustment each (decision 66)
+    static Linear L;  // static: off the frame, whose far slots cost an address adjustment each (decision 66)
     static FwHostColumn hc;
     linearize(&L, e->wire, a, &hc);  // e->x is the wire's committed point
     const fw_real V2 = V0 * V0;
@@ -385,11 +384,9 @@ __attribute__((noinline)) bool predict(FwEkf* e, const StepSize& z, fw_real V0, 
     // P first: it needs only the posterior's linearisation, which the substeps may replace.
     covariance(e, L, A, V2, z);
     fw_real y[2] = {e->x[0], e->x[1]};
-    FwSegment segPrior;
-    propagate(e, y, &L, z, V0, V1, meanA, &segPrior);
+    propagate(e, y, &L, z, V0, V1, meanA);
     e->x[0] = y[0];
     e->x[1] = y[1];
-    e->wire.seg = segPrior;  // the updates above write P symmetric
     return fwIsFinite(y[0]) && fwIsFinite(y[1]);
 }
 
