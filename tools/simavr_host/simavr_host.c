@@ -39,8 +39,9 @@
  *   and to every function on the stack (inclusive). On each "steps?" (and at exit) FILE.<pid> gets "steps <n> <cycles>"
  *   then "<byte address> <exclusive> <inclusive> <calls>" per function; tools/simavr_host/
  *   profile_report.py names them from the ELF (docs/decisions.md 46).
- *   SMA_SIMAVR_PROFILE_MAX=N (cycles): only the steps of at most N cycles are profiled (e.g. 50000:
- *   the frozen steps of either form, whose zone steps take 57 k cycles and more; decision 66).
+ *   SMA_SIMAVR_PROFILE_MAX=N / SMA_SIMAVR_PROFILE_MIN=N (cycles): only the steps of at most / at
+ *   least N cycles are profiled (e.g. 50000: the frozen steps of either form below it, the zone
+ *   steps above; decision 66).
  * --loopback R: closes the loop like the thesis rig (7.2): the PWM average,
  *   low-passed (tau 10 ms), times the supply gain 4 is V_T across R0 = 5 ohm and
  *   the wire R; A0 = V_T/2, A1 = V_SMA/2 (7.4), A2 = laser 2.5 V.
@@ -93,7 +94,7 @@ static int g_profDepth = 0;
 static unsigned long long g_profStepCycles = 0, g_profSteps = 0;
 /* The step under way, added to the sums above when it ends if it is at most g_profMax cycles. */
 static unsigned long long* g_curExcl = NULL, *g_curIncl = NULL, *g_curCalls = NULL;
-static unsigned long long g_curCycles = 0, g_profMax = ~0ULL;
+static unsigned long long g_curCycles = 0, g_profMax = ~0ULL, g_profMin = 0;
 
 static unsigned stackPointer(const avr_t* avr) { return avr->data[R_SPL] | (avr->data[R_SPH] << 8); }
 static unsigned flashWord(const avr_t* avr, unsigned pc) { return avr->flash[pc] | (avr->flash[pc + 1] << 8); }
@@ -141,7 +142,7 @@ static void profileRun(avr_t* avr, unsigned pc, unsigned sp, avr_cycle_count_t b
 /* The step that just ended: into the sums if it is short enough, then cleared. */
 static void profileStepDone(unsigned long long stepCycles) {
     if (!g_curExcl) return;
-    const int keep = stepCycles <= g_profMax;
+    const int keep = stepCycles <= g_profMax && stepCycles >= g_profMin;
     for (unsigned w = 0; w < PROF_WORDS; ++w) {
         if (!g_curIncl[w] && !g_curCalls[w]) continue;
         if (keep) {
@@ -374,6 +375,8 @@ int main(int argc, char** argv) {
         g_curCalls = calloc(PROF_WORDS, sizeof *g_curCalls);
         const char* maxCycles = getenv("SMA_SIMAVR_PROFILE_MAX");
         if (maxCycles) g_profMax = strtoull(maxCycles, NULL, 10);
+        const char* minCycles = getenv("SMA_SIMAVR_PROFILE_MIN");
+        if (minCycles) g_profMin = strtoull(minCycles, NULL, 10);
         profPush(0, stackPointer(avr)); /* reset: main and everything it calls */
     }
     while (!g_quit && state != cpu_Done && state != cpu_Crashed) {

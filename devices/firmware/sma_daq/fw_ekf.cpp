@@ -13,7 +13,16 @@ struct Aug {
     fw_real alpha1, alpha2;
 };
 
-inline fw_real maxf(fw_real a, fw_real b) { return a > b ? a : b; }
+// x > lo ? x : lo for a finite x; on the board by the bit patterns' integer order (a float compare
+// is a ~60-cycle call: docs/decisions.md 60, 66).
+inline bool above(fw_real x, fw_real lo) {
+#ifndef FW_REAL
+    return fwOrderKey(x) > fwOrderKey(lo);
+#else
+    return x > lo;
+#endif
+}
+inline fw_real atLeast(fw_real x, fw_real lo) { return above(x, lo) ? x : lo; }
 
 // A step's sizes from its whole milliseconds: dt, 1/dt, the substeps of at most FW_MAX_STEP_S
 // (ceil(dt / max - 0.05), ThesisFilterModel::propagate), their h and h/3, (b)'s q dt^2. At 100 Hz
@@ -42,14 +51,21 @@ const StepSize& stepSize(int32_t dms) {
     return g_size;
 }
 
-// ekf-aug's scales of h and Cv at T (6.33-6.34, floored); {1, 1, unit} for the 2-state form.
-FwAdjust adjustAt(const Aug& aug, fw_real T) {
-    FwAdjust a = {1.0f, 1.0f, !aug.on};
-    if (aug.on) {
-        a.hScale = maxf(FW_AUG_MIN_SCALE, 1.0f + aug.alpha1 * (T - FW_T_AMB));
-        a.cvScale = maxf(FW_AUG_MIN_SCALE, 1.0f + aug.alpha2);
-    }
+// ekf-aug's scales of h and Cv at T (6.33-6.34, floored).
+__attribute__((noinline)) FwAdjust augAdjust(const Aug& aug, fw_real T) {
+    FwAdjust a = {1.0f, 1.0f, false};
+    a.hScale = atLeast(1.0f + aug.alpha1 * (T - FW_T_AMB), FW_AUG_MIN_SCALE);
+    a.cvScale = atLeast(1.0f + aug.alpha2, FW_AUG_MIN_SCALE);
     return a;
+}
+
+// {1, 1, unit} for the 2-state form without a call (~0.13 k cycles each, two a step: decision 66).
+inline FwAdjust adjustAt(const Aug& aug, fw_real T) {
+    if (aug.on) return augAdjust(aug, T);
+    FwAdjust unit;  // member by member: as an initialiser it would be a copy of a constant in RAM
+    unit.hScale = unit.cvScale = 1.0f;
+    unit.unit = true;
+    return unit;
 }
 
 FwAdjust adjustOf(const FwEkf* e) {
@@ -64,12 +80,14 @@ FwAdjust adjustOf(const FwEkf* e) {
 // Dormand-Prince on the full model (docs/decisions.md 31, 44).
 typedef FwLinear Linear;
 
-// At the wire's committed point, from its cached FwKin; d hScale / dT = alpha1 where 6.33's scale
-// is not floored.
-inline void linearize(Linear* L, const FwWire& w, const Aug& aug, FwHostColumn* hc) {
-    const FwAdjust a = adjustAt(aug, w.T);
-    const fw_real dH = aug.on && a.hScale > FW_AUG_MIN_SCALE ? aug.alpha1 : 0.0f;  // the scale above its floor
+// At the wire's committed point, from its cached FwKin, with the adjustment a there; d hScale / dT =
+// alpha1 where 6.33's scale is not floored.
+inline void linearizeWith(Linear* L, const FwWire& w, const Aug& aug, const FwAdjust& a, FwHostColumn* hc) {
+    const fw_real dH = aug.on && above(a.hScale, FW_AUG_MIN_SCALE) ? aug.alpha1 : 0.0f;  // the scale above its floor
     fwLinearize(w, a, dH, L, hc);
+}
+inline void linearize(Linear* L, const FwWire& w, const Aug& aug, FwHostColumn* hc) {
+    linearizeWith(L, w, aug, adjustAt(aug, w.T), hc);
 }
 
 // The first (sub)step starts at L's own point (the posterior, which fwCommit made the wire's), so
@@ -363,7 +381,9 @@ __attribute__((noinline)) bool predict(FwEkf* e, const StepSize& z, fw_real V0, 
     const Aug a = {aug, e->x[2], e->x[3]};
     static Linear L;  // static: off the frame, whose far slots cost an address adjustment each (decision 66)
     static FwHostColumn hc;
-    linearize(&L, e->wire, a, &hc);  // e->x is the wire's committed point
+    // e->x is the wire's committed point, e->adj the adjustment fwCommit took there (the same
+    // alphas and T: one evaluation of (b)'s scales a step less, decision 66).
+    linearizeWith(&L, e->wire, a, e->adj, &hc);
     const fw_real V2 = V0 * V0;
     // A = df/dx at the posterior and V0 (3.51-3.52; 6.41), at a zone's base point with the host's
     // clamped column (fwLinearize).
@@ -445,6 +465,7 @@ void fwEkfReset(FwEkf* e, uint8_t form) {
     e->P[3][3] = FW_AUG_ALPHA2_SD * FW_AUG_ALPHA2_SD;
     e->lastMs = 0;
     e->lastV = 0.0f;
+    e->adj = adjustOf(e);
 }
 
 namespace {
@@ -487,7 +508,8 @@ void fwEkfStep(FwEkf* e, uint32_t t_ms, fw_real V, fw_real z) {
         e->x[2] = e->x[2] < -1e-2f ? -1e-2f : (e->x[2] > 1e-2f ? 1e-2f : e->x[2]);
         e->x[3] = e->x[3] < -0.9f ? -0.9f : (e->x[3] > 2.0f ? 2.0f : e->x[3]);
     }
-    fwCommit(&e->wire, e->x[0], e->x[1], V, adjustOf(e));
+    e->adj = adjustOf(e);
+    fwCommit(&e->wire, e->x[0], e->x[1], V, e->adj);
 }
 
 fw_real fwEkfDisplacement(const FwEkf* e) { return fwDisplacement(e->x[1]); }

@@ -33,6 +33,7 @@ struct FwEkf {
     fw_real P[4][4];
     uint32_t lastMs;  // device time of the last sample: dt from integer ms, exact like the host's
     fw_real lastV;
+    FwAdjust adj;  // (b)'s scales at the wire's committed point, as fwCommit took them (6.33-6.34)
     FwWire wire;
 };
 
