@@ -95,7 +95,7 @@ inline void linearize(Linear* L, const FwWire& w, const Aug& aug, FwHostColumn* 
 // rates' Jacobian A = Aa + Ab va^2 there, when predict has it already (va is the interval's V0),
 // else 0 and taylorStep forms it (decision 55: the same numbers, less repeated work).
 struct Span {
-    fw_real h, hThird, va, va2, s;  // the step, h/3, the voltage at its start and its square, dV/dt
+    fw_real h, hThird, va, s;  // the step, h/3, the voltage at its start, dV/dt
     bool atPoint;
     const fw_real (*A0)[2];
 };
@@ -115,22 +115,17 @@ struct Taylor {
 };
 
 __attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Span& p, Taylor* d) {
-    const fw_real h = p.h, va = p.va, s = p.s, va2 = p.va2;
-    // A frozen L's sigma row is not formed (FwLinear): its step reads A's T row alone.
-    fw_real A00, A01, A10 = 0.0f, A11 = 0.0f;
+    const fw_real h = p.h, va = p.va, s = p.s, va2 = va * va;
+    fw_real A[2][2];
     if (p.A0) {
-        A00 = p.A0[0][0];
-        A01 = p.A0[0][1];
-        A10 = p.A0[1][0];
-        A11 = p.A0[1][1];
+        memcpy(A, p.A0, sizeof A);
     } else {
-        A00 = L.Aa[0][0] + L.Ab[0][0] * va2;
-        A01 = L.Aa[0][1] + L.Ab[0][1] * va2;
-        if (!L.frozen) {
-            A10 = L.Aa[1][0] + L.Ab[1][0] * va2;
-            A11 = L.Aa[1][1] + L.Ab[1][1] * va2;
-        }
+        A[0][0] = L.Aa[0][0] + L.Ab[0][0] * va2;
+        A[0][1] = L.Aa[0][1] + L.Ab[0][1] * va2;
+        A[1][0] = L.Aa[1][0] + L.Ab[1][0] * va2;
+        A[1][1] = L.Aa[1][1] + L.Ab[1][1] * va2;
     }
+    const fw_real A00 = A[0][0], A01 = A[0][1], A10 = A[1][0], A11 = A[1][1];
     const fw_real c1f = fwTwice(va) * s, c2f = fwTwice(s) * s;  // d(V^2)/dt and d2(V^2)/dt2
     const fw_real h2 = fwHalf(h), h3 = p.hThird;                  // Horner: h (d1 + h/2 (d2 + h/3 d3))
     if (L.frozen) {
@@ -225,13 +220,12 @@ __attribute__((noinline)) void propagateSubsteps(FwEkf* e, fw_real* y, Linear* L
     FwWire w = e->wire;
     fw_real va = V0;
     for (uint8_t i = 0; i < n; ++i, va += s * h) {
-        const fw_real va2 = i == 0 ? e->lastV2 : va * va;
         if (i > 0) {
             const uint8_t zone = w.seg.status;
-            fwCommit(&w, y[0], y[1], va2, adjustAt(aug, y[0]));
+            fwCommit(&w, y[0], y[1], va, adjustAt(aug, y[0]));
             if (w.seg.status != zone) linearize(L, w, aug, 0);
         }
-        const Span p = {h, z.hThird, va, va2, s, i == 0, i == 0 ? A0 : 0};  // later substeps: another y and va, maybe L
+        const Span p = {h, z.hThird, va, s, i == 0, i == 0 ? A0 : 0};  // later substeps: another y and va, maybe L
         zoneStep(y, *L, w, aug, p);
     }
     e->wire.seg = w.seg;  // the prior's segment
@@ -246,7 +240,7 @@ void propagate(FwEkf* e, fw_real* y, Linear* L, const StepSize& z, fw_real V0, f
         return;
     }
     const Aug aug = {e->form == FW_EKF_AUG, e->x[2], e->x[3]};
-    const Span p = {z.dt, z.hThird, V0, e->lastV2, s, true, A0};
+    const Span p = {z.dt, z.hThird, V0, s, true, A0};
     zoneStep(y, *L, e->wire, aug, p);  // one substep: the usual 100 Hz interval
 }
 
@@ -390,7 +384,7 @@ __attribute__((noinline)) bool predict(FwEkf* e, const StepSize& z, fw_real V0, 
     // e->x is the wire's committed point, e->adj the adjustment fwCommit took there (the same
     // alphas and T: one evaluation of (b)'s scales a step less, decision 66).
     linearizeWith(&L, e->wire, a, e->adj, &hc);
-    const fw_real V2 = e->lastV2;  // V0^2, fwEkfStep's (decision 66)
+    const fw_real V2 = V0 * V0;
     // A = df/dx at the posterior and V0 (3.51-3.52; 6.41), at a zone's base point with the host's
     // clamped column (fwLinearize).
     // Frozen: the T row alone (covarianceAlongU, taylorStep's frozen case), without L's zeros
@@ -470,7 +464,7 @@ void fwEkfReset(FwEkf* e, uint8_t form) {
     e->P[2][2] = FW_AUG_ALPHA1_SD * FW_AUG_ALPHA1_SD;
     e->P[3][3] = FW_AUG_ALPHA2_SD * FW_AUG_ALPHA2_SD;
     e->lastMs = 0;
-    e->lastV = e->lastV2 = 0.0f;
+    e->lastV = 0.0f;
     e->adj = adjustOf(e);
 }
 
@@ -510,13 +504,12 @@ void fwEkfStep(FwEkf* e, uint32_t t_ms, fw_real V, fw_real z) {
     if (!e->started || (int32_t)(t_ms - e->lastMs) > 0) e->lastMs = t_ms;
     e->started = true;
     e->lastV = V;
-    e->lastV2 = V * V;
     if (e->form == FW_EKF_AUG) {  // ThesisEkfAug::clampExtra
         e->x[2] = e->x[2] < -1e-2f ? -1e-2f : (e->x[2] > 1e-2f ? 1e-2f : e->x[2]);
         e->x[3] = e->x[3] < -0.9f ? -0.9f : (e->x[3] > 2.0f ? 2.0f : e->x[3]);
     }
     e->adj = adjustOf(e);
-    fwCommit(&e->wire, e->x[0], e->x[1], e->lastV2, e->adj);
+    fwCommit(&e->wire, e->x[0], e->x[1], V, e->adj);
 }
 
 fw_real fwEkfDisplacement(const FwEkf* e) { return fwDisplacement(e->x[1]); }

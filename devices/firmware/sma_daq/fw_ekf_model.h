@@ -196,9 +196,8 @@ inline FwRates fwRatesAt(const FwRatesAB& r, fw_real V2) {
 // Gamma (3.50) and its gradient [dR/dT, dR/dsigma], from the same closed forms.
 fw_real fwMeasurement(fw_real T, fw_real sigma, const FwSegment& seg, fw_real* dRdT, fw_real* dRdSigma);
 // The posterior bookkeeping of 5.4.1 / 6.2.1: fractions at (T, sigma), then zone and memory
-// for the next interval at voltage V, given as V2 = V^2 (the EKF squares it once for this and the
-// next step: SmaModel::commitFractions + beginStep).
-void fwCommit(FwWire* w, fw_real T, fw_real sigma, fw_real V2, const FwAdjust& a);
+// for the next interval at voltage V (SmaModel::commitFractions + beginStep).
+void fwCommit(FwWire* w, fw_real T, fw_real sigma, fw_real V, const FwAdjust& a);
 // Z of an active segment's zone at (T, sigma), unclamped (A.2, A.14); 0 for a segment with
 // nothing left to transform (invWidth = 0).
 fw_real fwZoneZ(const FwSegment& seg, fw_real T, fw_real sigma);
