@@ -13,16 +13,59 @@ struct Aug {
     fw_real alpha1, alpha2;
 };
 
-inline fw_real maxf(fw_real a, fw_real b) { return a > b ? a : b; }
+// x > lo ? x : lo for a finite x; on the board by the bit patterns' integer order (a float compare
+// is a ~60-cycle call: docs/decisions.md 60, 66).
+inline bool above(fw_real x, fw_real lo) {
+#ifndef FW_REAL
+    return fwOrderKey(x) > fwOrderKey(lo);
+#else
+    return x > lo;
+#endif
+}
+inline fw_real atLeast(fw_real x, fw_real lo) { return above(x, lo) ? x : lo; }
 
-// ekf-aug's scales of h and Cv at T (6.33-6.34, floored); {1, 1, unit} for the 2-state form.
-FwAdjust adjustAt(const Aug& aug, fw_real T) {
-    FwAdjust a = {1.0f, 1.0f, !aug.on};
-    if (aug.on) {
-        a.hScale = maxf(FW_AUG_MIN_SCALE, 1.0f + aug.alpha1 * (T - FW_T_AMB));
-        a.cvScale = maxf(FW_AUG_MIN_SCALE, 1.0f + aug.alpha2);
+// A step's sizes from its whole milliseconds: dt, 1/dt, the substeps of at most FW_MAX_STEP_S
+// (ceil(dt / max - 0.05), ThesisFilterModel::propagate), their h and h/3, (b)'s q dt^2. At 100 Hz
+// every step has the same 10 ms, so the conversion, the two divides and the products are taken
+// once, not at every sample (~1 k cycles a step; docs/decisions.md 66).
+struct StepSize {
+    int32_t dms;
+    fw_real dt, invDt, h, hThird, qdt2;
+    uint8_t n;
+};
+StepSize g_size = {0, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 1};
+
+const StepSize& stepSize(int32_t dms) {
+    if (dms != g_size.dms) {
+        g_size.dms = dms;
+        const fw_real dt = 1e-3f * (fw_real)dms, q = dt * (1.0f / FW_MAX_STEP_S) - 0.05f;
+        uint8_t n = 1;
+        while (n < kMaxSubsteps && (fw_real)n < q) ++n;
+        g_size.dt = dt;
+        g_size.invDt = 1.0f / dt;
+        g_size.n = n;
+        g_size.h = dt / n;
+        g_size.hThird = g_size.h * (1.0f / 3.0f);
+        g_size.qdt2 = FW_Q * dt * dt;
     }
+    return g_size;
+}
+
+// ekf-aug's scales of h and Cv at T (6.33-6.34, floored).
+__attribute__((noinline)) FwAdjust augAdjust(const Aug& aug, fw_real T) {
+    FwAdjust a = {1.0f, 1.0f, false};
+    a.hScale = atLeast(1.0f + aug.alpha1 * (T - FW_T_AMB), FW_AUG_MIN_SCALE);
+    a.cvScale = atLeast(1.0f + aug.alpha2, FW_AUG_MIN_SCALE);
     return a;
+}
+
+// {1, 1, unit} for the 2-state form without a call (~0.13 k cycles each, two a step: decision 66).
+inline FwAdjust adjustAt(const Aug& aug, fw_real T) {
+    if (aug.on) return augAdjust(aug, T);
+    FwAdjust unit;  // member by member: as an initialiser it would be a copy of a constant in RAM
+    unit.hScale = unit.cvScale = 1.0f;
+    unit.unit = true;
+    return unit;
 }
 
 FwAdjust adjustOf(const FwEkf* e) {
@@ -37,12 +80,14 @@ FwAdjust adjustOf(const FwEkf* e) {
 // Dormand-Prince on the full model (docs/decisions.md 31, 44).
 typedef FwLinear Linear;
 
-// At the wire's committed point, from its cached FwKin; d hScale / dT = alpha1 where 6.33's scale
-// is not floored.
-inline void linearize(Linear* L, const FwWire& w, const Aug& aug, FwHostColumn* hc) {
-    const FwAdjust a = adjustAt(aug, w.T);
-    const fw_real dH = aug.on && a.hScale > FW_AUG_MIN_SCALE ? aug.alpha1 : 0.0f;  // the scale above its floor
+// At the wire's committed point, from its cached FwKin, with the adjustment a there; d hScale / dT =
+// alpha1 where 6.33's scale is not floored.
+inline void linearizeWith(Linear* L, const FwWire& w, const Aug& aug, const FwAdjust& a, FwHostColumn* hc) {
+    const fw_real dH = aug.on && above(a.hScale, FW_AUG_MIN_SCALE) ? aug.alpha1 : 0.0f;  // the scale above its floor
     fwLinearize(w, a, dH, L, hc);
+}
+inline void linearize(Linear* L, const FwWire& w, const Aug& aug, FwHostColumn* hc) {
+    linearizeWith(L, w, aug, adjustAt(aug, w.T), hc);
 }
 
 // The first (sub)step starts at L's own point (the posterior, which fwCommit made the wire's), so
@@ -50,7 +95,7 @@ inline void linearize(Linear* L, const FwWire& w, const Aug& aug, FwHostColumn* 
 // rates' Jacobian A = Aa + Ab va^2 there, when predict has it already (va is the interval's V0),
 // else 0 and taylorStep forms it (decision 55: the same numbers, less repeated work).
 struct Span {
-    fw_real h, va, s;  // the step, the voltage at its start, dV/dt
+    fw_real h, hThird, va, s;  // the step, h/3, the voltage at its start, dV/dt
     bool atPoint;
     const fw_real (*A0)[2];
 };
@@ -82,7 +127,7 @@ __attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Spa
     }
     const fw_real A00 = A[0][0], A01 = A[0][1], A10 = A[1][0], A11 = A[1][1];
     const fw_real c1f = fwTwice(va) * s, c2f = fwTwice(s) * s;  // d(V^2)/dt and d2(V^2)/dt2
-    const fw_real h2 = fwHalf(h), h3 = h * (1.0f / 3.0f);         // Horner: h (d1 + h/2 (d2 + h/3 d3))
+    const fw_real h2 = fwHalf(h), h3 = p.hThird;                  // Horner: h (d1 + h/2 (d2 + h/3 d3))
     if (L.frozen) {
         // A frozen wire (passive, or nothing left to transform) moves along u = [1, F5] only: A = u r^T
         // (r = A's T row) and c(t) is along u too, so w = u theta, theta' = lambda theta + c_T(t),
@@ -165,13 +210,12 @@ __attribute__((noinline)) void zoneStep(fw_real* y, const Linear& L, const FwWir
 // of the wire at their start; the posterior's linearisation *L serves them while the zone stays
 // (a longer interval, e.g. after a lost sample, then costs no more rate evaluations: a slow step
 // must not make the next one slower), a new zone is linearised where it starts, into *L. Leaves
-// in *segOut the segment the prior belongs to. Its own frame (the wire's copy) is only on the
+// in e->wire.seg the segment the prior belongs to. Its own frame (the wire's copy) is only on the
 // stack for an interval longer than one substep.
-__attribute__((noinline)) void propagateSubsteps(const FwEkf* e, fw_real* y, Linear* L, fw_real dt, fw_real V0, fw_real s,
-                                                 fw_real q, const fw_real (*A0)[2], FwSegment* segOut) {
-    uint8_t n = 1;
-    while (n < kMaxSubsteps && (fw_real)n < q) ++n;  // ceil(dt / 0.01 - 0.05)
-    const fw_real h = dt / n;
+__attribute__((noinline)) void propagateSubsteps(FwEkf* e, fw_real* y, Linear* L, const StepSize& z, fw_real V0,
+                                                 fw_real s, const fw_real (*A0)[2]) {
+    const uint8_t n = z.n;
+    const fw_real h = z.h;
     const Aug aug = {e->form == FW_EKF_AUG, e->x[2], e->x[3]};
     FwWire w = e->wire;
     fw_real va = V0;
@@ -181,25 +225,23 @@ __attribute__((noinline)) void propagateSubsteps(const FwEkf* e, fw_real* y, Lin
             fwCommit(&w, y[0], y[1], va, adjustAt(aug, y[0]));
             if (w.seg.status != zone) linearize(L, w, aug, 0);
         }
-        const Span p = {h, va, s, i == 0, i == 0 ? A0 : 0};  // later substeps: another y and va, maybe L
+        const Span p = {h, z.hThird, va, s, i == 0, i == 0 ? A0 : 0};  // later substeps: another y and va, maybe L
         zoneStep(y, *L, w, aug, p);
     }
-    *segOut = w.seg;
+    e->wire.seg = w.seg;  // the prior's segment
 }
 
-// A0: L's A at V0 (0: none).
-void propagate(const FwEkf* e, fw_real* y, Linear* L, fw_real dt, fw_real V0, fw_real V1, const fw_real (*A0)[2],
-               FwSegment* segOut) {
-    const fw_real s = (V1 - V0) / dt;  // dV/dt, the voltage linear between the samples
-    const fw_real q = dt * (1.0f / FW_MAX_STEP_S) - 0.05f;
-    if (q > 1.0f) {
-        propagateSubsteps(e, y, L, dt, V0, s, q, A0, segOut);
+// A0: L's A at V0 (0: none). The prior's segment: the wire's, which one substep leaves as it is
+// (no copy of it there: ~0.4 k cycles a step; docs/decisions.md 66).
+void propagate(FwEkf* e, fw_real* y, Linear* L, const StepSize& z, fw_real V0, fw_real V1, const fw_real (*A0)[2]) {
+    const fw_real s = (V1 - V0) * z.invDt;  // dV/dt, the voltage linear between the samples
+    if (z.n > 1) {
+        propagateSubsteps(e, y, L, z, V0, s, A0);
         return;
     }
     const Aug aug = {e->form == FW_EKF_AUG, e->x[2], e->x[3]};
-    const Span p = {dt, V0, s, true, A0};
+    const Span p = {z.dt, z.hThird, V0, s, true, A0};
     zoneStep(y, *L, e->wire, aug, p);  // one substep: the usual 100 Hz interval
-    *segOut = e->wire.seg;
 }
 
 // P- = J P J^T for J = [J_top; 0 I] (the [T, sigma] rows; rows 3-4 of (b)'s J are the identity's),
@@ -263,8 +305,8 @@ __attribute__((noinline)) void covarianceAug(FwEkf* e, const fw_real A[2][4], fw
 }
 
 // (b)'s process noise: + q dt^2 (Lambda Lambda^T + diag(0, 1, 1, 1)) (6.29, 6.42).
-__attribute__((noinline)) void augNoise(FwEkf* e, const fw_real lambda[2], fw_real dt) {
-    const fw_real qd = FW_Q * dt * dt, ql0 = qd * lambda[0];
+__attribute__((noinline)) void augNoise(FwEkf* e, const fw_real lambda[2], fw_real qd) {
+    const fw_real ql0 = qd * lambda[0];
     e->P[0][0] += ql0 * lambda[0];
     e->P[0][1] += ql0 * lambda[1];
     e->P[1][0] = e->P[0][1];
@@ -307,7 +349,8 @@ __attribute__((noinline)) void covarianceAlongU(FwEkf* e, const fw_real r[4], fw
 }
 
 // P- of either form from the posterior's linearisation L and A at V0 (hc's column in it).
-__attribute__((noinline)) void covariance(FwEkf* e, const Linear& L, const fw_real A[2][2], fw_real V2, fw_real dt) {
+__attribute__((noinline)) void covariance(FwEkf* e, const Linear& L, const fw_real A[2][2], fw_real V2, const StepSize& z) {
+    const fw_real dt = z.dt;
     const fw_real F5 = L.f0.F5;
     if (e->form != FW_EKF_AUG) {
         if (L.frozen) covarianceAlongU(e, A[0], F5, dt);
@@ -330,20 +373,26 @@ __attribute__((noinline)) void covariance(FwEkf* e, const Linear& L, const fw_re
         const fw_real Aaug[2][4] = {{A[0][0], A[0][1], dA1, dCap}, {A[1][0], A[1][1], F5 * dA1, F5 * dCap}};
         covarianceAug(e, Aaug, dt);
     }
-    augNoise(e, lambda, dt);
+    augNoise(e, lambda, z.qdt2);
 }
 
-__attribute__((noinline)) bool predict(FwEkf* e, fw_real dt, fw_real V0, fw_real V1) {
+__attribute__((noinline)) bool predict(FwEkf* e, const StepSize& z, fw_real V0, fw_real V1) {
     const bool aug = e->form == FW_EKF_AUG;
     const Aug a = {aug, e->x[2], e->x[3]};
-    Linear L;
-    FwHostColumn hc;
-    linearize(&L, e->wire, a, &hc);  // e->x is the wire's committed point
+    static Linear L;  // static: off the frame, whose far slots cost an address adjustment each (decision 66)
+    static FwHostColumn hc;
+    // e->x is the wire's committed point, e->adj the adjustment fwCommit took there (the same
+    // alphas and T: one evaluation of (b)'s scales a step less, decision 66).
+    linearizeWith(&L, e->wire, a, e->adj, &hc);
     const fw_real V2 = V0 * V0;
     // A = df/dx at the posterior and V0 (3.51-3.52; 6.41), at a zone's base point with the host's
     // clamped column (fwLinearize).
-    fw_real A[2][2] = {{L.Aa[0][0] + L.Ab[0][0] * V2, L.Aa[0][1] + L.Ab[0][1] * V2}, {0.0f, 0.0f}};
-    if (!L.frozen) {  // frozen: the T row alone (covarianceAlongU, taylorStep's frozen case)
+    // Frozen: the T row alone (covarianceAlongU, taylorStep's frozen case), without L's zeros
+    // (Ab[0][0] = Aa[0][1] = 0 there: the same numbers).
+    fw_real A[2][2] = {{L.Aa[0][0], L.Ab[0][1] * V2}, {0.0f, 0.0f}};
+    if (!L.frozen) {
+        A[0][0] = A[0][0] + L.Ab[0][0] * V2;
+        A[0][1] = L.Aa[0][1] + A[0][1];
         A[1][0] = L.Aa[1][0] + L.Ab[1][0] * V2;
         A[1][1] = L.Aa[1][1] + L.Ab[1][1] * V2;
     }
@@ -353,13 +402,11 @@ __attribute__((noinline)) bool predict(FwEkf* e, fw_real dt, fw_real V0, fw_real
     if (hc.on)
         for (uint8_t i = 0; i < 2; ++i) A[i][hc.x] = hc.a[i] + hc.b[i] * V2;
     // P first: it needs only the posterior's linearisation, which the substeps may replace.
-    covariance(e, L, A, V2, dt);
+    covariance(e, L, A, V2, z);
     fw_real y[2] = {e->x[0], e->x[1]};
-    FwSegment segPrior;
-    propagate(e, y, &L, dt, V0, V1, meanA, &segPrior);
+    propagate(e, y, &L, z, V0, V1, meanA);
     e->x[0] = y[0];
     e->x[1] = y[1];
-    e->wire.seg = segPrior;  // the updates above write P symmetric
     return fwIsFinite(y[0]) && fwIsFinite(y[1]);
 }
 
@@ -418,6 +465,7 @@ void fwEkfReset(FwEkf* e, uint8_t form) {
     e->P[3][3] = FW_AUG_ALPHA2_SD * FW_AUG_ALPHA2_SD;
     e->lastMs = 0;
     e->lastV = 0.0f;
+    e->adj = adjustOf(e);
 }
 
 namespace {
@@ -444,8 +492,7 @@ void fwEkfStep(FwEkf* e, uint32_t t_ms, fw_real V, fw_real z) {
     e->lastZone = e->wire.seg.status;
     if (e->started) {
         const int32_t dms = (int32_t)(t_ms - e->lastMs);  // wraps like the device clock
-        const fw_real dt = 1e-3f * (fw_real)dms;
-        if (dms > 0 && (!predict(e, dt, e->lastV, V) || !plausible(e))) {
+        if (dms > 0 && (!predict(e, stepSize(dms), e->lastV, V) || !plausible(e))) {
             holdDiverged(e, before);
             return;
         }
@@ -461,7 +508,8 @@ void fwEkfStep(FwEkf* e, uint32_t t_ms, fw_real V, fw_real z) {
         e->x[2] = e->x[2] < -1e-2f ? -1e-2f : (e->x[2] > 1e-2f ? 1e-2f : e->x[2]);
         e->x[3] = e->x[3] < -0.9f ? -0.9f : (e->x[3] > 2.0f ? 2.0f : e->x[3]);
     }
-    fwCommit(&e->wire, e->x[0], e->x[1], V, adjustOf(e));
+    e->adj = adjustOf(e);
+    fwCommit(&e->wire, e->x[0], e->x[1], V, e->adj);
 }
 
 fw_real fwEkfDisplacement(const FwEkf* e) { return fwDisplacement(e->x[1]); }
