@@ -64,10 +64,6 @@ void ManifoldUkf::reset() {
     sd << priors_.T_sd_C, priors_.lnAh_sd, priors_.lnAc_sd, priors_.dTtr_sd_C, priors_.Rs_sd_ohm,
         std::max(priors_.lnKs_sd, 1e-6);
     belief_.P = sd.cwiseProduct(sd).asDiagonal();
-    if (haveStart_) {
-        belief_.x.tail<N - 1>() = start_.x.tail<N - 1>();
-        belief_.P.bottomRightCorner<N - 1, N - 1>() = start_.P.bottomRightCorner<N - 1, N - 1>();
-    }
     adjustX_.setConstant(std::numeric_limits<double>::quiet_NaN());
     estimate_ = Estimate{};
     estimate_.nParams = 5;
@@ -79,12 +75,6 @@ void ManifoldUkf::reset() {
     boost_ = 0;
     varHeld_ = 0;
     pausedSince_s_ = NAN;
-}
-
-void ManifoldUkf::startParametersFrom(const kf::Gaussian<N>& start) {
-    start_ = start;
-    haveStart_ = true;
-    reset();
 }
 
 const Estimate& ManifoldUkf::markDiverged(const Sample& s) {

@@ -97,13 +97,6 @@ public:
     void setRecorder(std::vector<ManifoldStepRecord>* steps) { recorder_ = steps; }
     double deltaFloor_mm() const { return priors_.deltaFloor_mm; }
     const ManifoldPriors& priors() const { return priors_; }
-    // The current belief over x = [T, lnAh, lnAc, dTtr, Rs, lnKs] (the smoother's second pass
-    // reads the parameters' posterior at the end of the record from it).
-    const kf::Gaussian<N>& belief() const { return belief_; }
-    // From now on reset() starts the parameters [lnAh .. lnKs] from start (its mean and
-    // covariance, correlations kept) instead of the priors' diagonal; T starts as before. The
-    // smoother's second pass re-centres a hypothesis this way (smoother_estimator.h). Resets.
-    void startParametersFrom(const kf::Gaussian<N>& start);
     std::vector<std::string> parameterNames() const override {
         return {"h_scale", "cv_scale", "dTtr_C", "Rs_ohm", "Ks_scale"};
     }
@@ -202,8 +195,6 @@ private:
     EstimatorSettings settings_;
     ManifoldPriors priors_;
     kf::Gaussian<N> belief_;  // the state x and its covariance P
-    kf::Gaussian<N> start_;   // startParametersFrom's belief (haveStart_)
-    bool haveStart_ = false;
     WireState meanWire_;            // the posterior mean as a wire (status, memory, fractions)
     // The mean's most recent active segment: hypotheses that lag behind the mean when it
     // leaves a zone are still inside that segment. Forgotten (Passive) once its law no longer

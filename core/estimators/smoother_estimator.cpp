@@ -2,18 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include "estimators/offline_run.h"
-#include "estimators/parameter_bank.h"
 #include "estimators/time_gap_guard.h"
 #include "numerics/parallel_for.h"
 
 namespace sma::est {
 
 SmootherEstimator::SmootherEstimator(const SmaModel& model, const EstimatorSettings& settings,
-                                     const SelfsenseOptions& opt, const SmootherOptions& smoothing)
-    : smoothing_(smoothing), forward_(model, settings, opt) {}
+                                     const SelfsenseOptions& opt)
+    : forward_(model, settings, opt) {}
 
 void SmootherEstimator::reset() {
     // The prepared estimates stay: TimeGapGuard resets at each gap while they are handed out.
@@ -47,12 +45,6 @@ Sample sampleAt(const EstimationInput& in, std::size_t k) {
 }
 } // namespace
 
-namespace {
-// A's terms (A-, A+, A0): the hypotheses that learn the heat balance, which the bank replaces.
-constexpr std::array<int, 3> kLearned{0, 1, 5};
-bool isLearned(int h) { return std::find(kLearned.begin(), kLearned.end(), h) != kLearned.end(); }
-} // namespace
-
 void SmootherEstimator::smoothSegment(const EstimationInput& in, std::size_t a, std::size_t b) {
     constexpr int K = SelfsenseEstimator::kHypotheses;
     SelfsenseEstimator pass = forward_;
@@ -64,82 +56,32 @@ void SmootherEstimator::smoothSegment(const EstimationInput& in, std::size_t a, 
     std::array<std::vector<ManifoldUkf>, K> checkpoints;
     forwardPass(in, a, b, pass, checkpoints);
     const auto p = pass.probabilities();
-    double pA = 0;
-    for (int h : kLearned) pA += p[h];
-    std::vector<Smoothed> filters;  // the filters that carry weight
-    if (smoothing_.bank && pA >= kMinWeight) filters = bankMembers(in, a, b, pass, pA);
-    const bool bank = !filters.empty();  // else the record pins A's heat balance: its terms stand
+    Mixture mix;
+    std::vector<int> smoothed;  // the hypotheses that carry weight
     for (int h = 0; h < K; ++h) {
-        if (p[h] < kMinWeight || (bank && isLearned(h))) continue;
-        Smoothed f;
-        f.w = p[h];
-        f.floor2 = pass.hypothesis(h).deltaFloor_mm() * pass.hypothesis(h).deltaFloor_mm();
-        f.checkpoints = std::move(checkpoints[h]);
-        filters.push_back(std::move(f));
+        if (p[h] < kMinWeight) continue;
+        mix.w[h] = p[h];
+        mix.floor2[h] = pass.hypothesis(h).deltaFloor_mm() * pass.hypothesis(h).deltaFloor_mm();
+        mix.wsum += p[h];
+        smoothed.push_back(h);
     }
-    if (filters.empty()) return;  // nothing smoothed: the forward estimates stand
-    for (auto& f : filters) f.rec.reserve(kBlock);
-    std::vector<ManifoldBackwardPass> backward(filters.size());
-    const std::size_t blocks = filters.front().checkpoints.size();
-    for (std::size_t j = blocks; j-- > 0;) {
+    if (!(mix.wsum > 0)) return;  // nothing smoothed: the forward estimates stand
+    mix.p = p;
+    std::array<ManifoldBackwardPass, K> backward;
+    std::array<std::vector<ManifoldStepRecord>, K> rec;
+    for (int h : smoothed) rec[h].reserve(kBlock);
+    for (std::size_t j = checkpoints[0].size(); j-- > 0;) {
         const std::size_t k0 = a + j * kBlock, k1 = std::min(b, k0 + kBlock);
-        numerics::parallelFor(threads_, filters.size(), [&](std::size_t, std::size_t i) {
-            Smoothed& s = filters[i];
-            ManifoldUkf& f = s.checkpoints[j];  // used up: it is not needed again
-            s.rec.clear();
-            f.setRecorder(&s.rec);
+        numerics::parallelFor(threads_, smoothed.size(), [&](std::size_t, std::size_t i) {
+            const int h = smoothed[i];
+            ManifoldUkf& f = checkpoints[h][j];  // used up: it is not needed again
+            rec[h].clear();
+            f.setRecorder(&rec[h]);
             for (std::size_t k = k0; k < k1; ++k) f.step(sampleAt(in, k));
-            backward[i].smoothBlock(s.rec, s.out);
+            backward[h].smoothBlock(rec[h], mix.smoothed[h]);
         });
-        mixBlock(filters, p, k0, k1);
+        mixBlock(mix, k0, k1);
     }
-}
-
-std::vector<SmootherEstimator::Smoothed> SmootherEstimator::bankMembers(const EstimationInput& in, std::size_t a,
-                                                                       std::size_t b, const SelfsenseEstimator& pass,
-                                                                       double pA) const {
-    std::vector<const ManifoldUkf*> terms;
-    std::vector<double> w;
-    const auto p = pass.probabilities();
-    for (int h : kLearned) {
-        terms.push_back(&pass.hypothesis(h));
-        w.push_back(p[h]);
-    }
-    const double len = ridgeLength(terms, w);
-    if (len < smoothing_.bankMinRidge) return {};
-    const std::vector<BankMember> bank = ridgeBank(terms, w, smoothing_.bankMembers, smoothing_.bankSpacing);
-    // Each member runs the whole stretch from its start (A0's filter: the set's h as the
-    // reference), keeping its checkpoints and its innovation log-likelihood.
-    std::vector<Smoothed> members(bank.size());
-    std::vector<double> logW(bank.size());
-    numerics::parallelFor(threads_, bank.size(), [&](std::size_t, std::size_t i) {
-        ManifoldUkf f = forward_.hypothesis(kLearned.back());
-        f.startParametersFrom(bank[i].start);
-        double logL = 0;
-        for (std::size_t k0 = a; k0 < b; k0 += kBlock) {
-            members[i].checkpoints.push_back(f);
-            const std::size_t k1 = std::min(b, k0 + kBlock);
-            for (std::size_t k = k0; k < k1; ++k) {
-                const Estimate& e = f.step(sampleAt(in, k));
-                if (e.diverged) logL = -std::numeric_limits<double>::infinity();
-                logL += innovationLogLikelihood(e, f.lastS());
-            }
-        }
-        logW[i] = logL + bank[i].logPrior;
-    });
-    const double m = *std::max_element(logW.begin(), logW.end());
-    double sum = 0;
-    for (double& l : logW) sum += l = std::isfinite(m) ? std::exp(l - m) : 0.0;
-    std::vector<Smoothed> kept;
-    const double floor = forward_.hypothesis(kLearned.back()).deltaFloor_mm();
-    for (std::size_t i = 0; i < members.size(); ++i) {
-        const double wi = sum > 0 ? pA * logW[i] / sum : 0.0;
-        if (wi < kMinWeight) continue;
-        members[i].w = wi;
-        members[i].floor2 = floor * floor;
-        kept.push_back(std::move(members[i]));
-    }
-    return kept;
 }
 
 // selfsense over samples [a, b), its hypotheses stepped a block at a time on threads_ threads
@@ -175,42 +117,41 @@ void SmootherEstimator::forwardPass(const EstimationInput& in, std::size_t a, st
     }
 }
 
-// The estimates of samples [k0, k1) from the smoothed filters of that block.
-void SmootherEstimator::mixBlock(const std::vector<Smoothed>& filters,
-                                 const std::array<double, SelfsenseEstimator::kHypotheses>& p, std::size_t k0,
-                                 std::size_t k1) {
+// The estimates of samples [k0, k1) from the smoothed hypotheses of that block.
+void SmootherEstimator::mixBlock(const Mixture& mix, std::size_t k0, std::size_t k1) {
+    constexpr int K = SelfsenseEstimator::kHypotheses;
     const double bandKs = forward_.options().stiffBandFloor;
-    double wsum = 0;
-    for (const auto& f : filters) wsum += f.w;
+    const auto& w = mix.w;
+    const double wsum = mix.wsum;
     for (std::size_t k = k0; k < k1; ++k) {
         Estimate& e = out_[k];
         if (e.diverged) continue;
         double d = 0, T = 0;
         std::array<double, 5> par{};
-        for (const auto& f : filters) {
-            const SmoothedStep& s = f.out[k - k0];
-            const double w = f.w / wsum;
-            d += w * s.delta_mm;
-            T += w * s.x(0);
-            par[0] += w * std::exp(s.x(1));
-            par[1] += w * std::exp(s.x(2));
-            par[2] += w * s.x(3);
-            par[3] += w * s.x(4);
-            par[4] += w * std::exp(s.x(5));
+        for (int h = 0; h < K; ++h) {
+            if (w[h] <= 0) continue;
+            const SmoothedStep& s = mix.smoothed[h][k - k0];
+            d += w[h] / wsum * s.delta_mm;
+            T += w[h] / wsum * s.x(0);
+            par[0] += w[h] / wsum * std::exp(s.x(1));
+            par[1] += w[h] / wsum * std::exp(s.x(2));
+            par[2] += w[h] / wsum * s.x(3);
+            par[3] += w[h] / wsum * s.x(4);
+            par[4] += w[h] / wsum * std::exp(s.x(5));
         }
         double var = 0, PT = 0;
-        for (const auto& f : filters) {
-            const SmoothedStep& s = f.out[k - k0];
-            const double w = f.w / wsum;
-            var += w * (s.varDelta + kFloorShare2 * f.floor2 + (s.delta_mm - d) * (s.delta_mm - d));
-            PT += w * (s.Pdiag(0) + (s.x(0) - T) * (s.x(0) - T));
+        for (int h = 0; h < K; ++h) {
+            if (w[h] <= 0) continue;
+            const SmoothedStep& s = mix.smoothed[h][k - k0];
+            var += w[h] / wsum * (s.varDelta + kFloorShare2 * mix.floor2[h] + (s.delta_mm - d) * (s.delta_mm - d));
+            PT += w[h] / wsum * (s.Pdiag(0) + (s.x(0) - T) * (s.x(0) - T));
         }
         e.delta_mm = d;
         e.delta_sd_mm = std::sqrt(var + kFloorShare2 * bandKs * bandKs * d * d);
         e.T_C = T;
         e.P_T = PT;
         for (int i = 0; i < 5; ++i) e.params[static_cast<std::size_t>(i)] = par[static_cast<std::size_t>(i)];
-        e.params[5] = p[3] + p[4];
+        e.params[5] = mix.p[3] + mix.p[4];
     }
 }
 
