@@ -99,17 +99,36 @@ void BM_AnnOnEkfExplicit(benchmark::State& st) {
 }
 BENCHMARK(BM_AnnOnEkfExplicit)->Unit(benchmark::kMillisecond);
 
-// One hour at 100 Hz (360 001 samples, a 20 s 0-7-0 V triangle repeated) through the smoother,
-// in memory, on 1 and 2 threads (the argument): "seconds" is the wall time of the whole
-// runEstimator (the forward pass, the blocks' re-runs and the backward pass), the benchmark's
-// CPU column the process's CPU time (both threads).
+// One hour at 100 Hz (360 001 samples) through the smoother, in memory, on 1 and 2 threads (the
+// first argument): "seconds" is the wall time of the whole runEstimator (the forward pass, the
+// blocks' re-runs and the backward pass), the benchmark's CPU column the process's CPU time (both
+// threads). The second argument is the record: 0, a 20 s 0-7-0 V triangle repeated on the matched
+// wire (N carries the weight: one hypothesis re-run); 1, square-10s repeated (5 s at 6.2 V, 5 s at
+// 0 V) on a wire with h x 0.9 and no R while the drive is at 0 V, as the rig measures: the learned
+// terms of A carry the weight, so the re-run is theirs (entry 65).
 void BM_SmootherOneHour(benchmark::State& st) {
-    std::vector<Waveform::Point> pts;
-    for (int k = 0; k <= 180; ++k) {
-        pts.emplace_back(20.0 * k, 0.0);
-        if (k < 180) pts.emplace_back(20.0 * k + 10.0, 7.0);
-    }
-    static const Stream s = simulate(Waveform::pwl(pts, 3600.0, 10.0), 11);
+    static const Stream triangle = [] {
+        std::vector<Waveform::Point> pts;
+        for (int k = 0; k <= 180; ++k) {
+            pts.emplace_back(20.0 * k, 0.0);
+            if (k < 180) pts.emplace_back(20.0 * k + 10.0, 7.0);
+        }
+        return simulate(Waveform::pwl(pts, 3600.0, 10.0), 11);
+    }();
+    static const Stream square = [] {
+        std::vector<Waveform::Point> pts;
+        for (int k = 0; k < 360; ++k) {
+            pts.emplace_back(10.0 * k, 6.2);
+            pts.emplace_back(10.0 * k + 4.999, 6.2);
+            pts.emplace_back(10.0 * k + 5.0, 0.0);
+            pts.emplace_back(10.0 * k + 9.999, 0.0);
+        }
+        Stream s = simulate(Waveform::pwl(pts, 3600.0, 10.0), 11, 0.9);
+        for (std::size_t k = 0; k < s.in.R.size(); ++k)
+            if (s.in.V[k] < 0.1) s.in.R[k] = std::nan("");
+        return s;
+    }();
+    const Stream& s = st.range(1) == 1 ? square : triangle;
     auto e = est::makeEstimator("smoother", loadParams("thesis-table-3.1"), SystemKind::Spring);
     e->setWorkerThreads(static_cast<std::size_t>(st.range(0)));
     double seconds = 0, sink = 0;
@@ -122,7 +141,15 @@ void BM_SmootherOneHour(benchmark::State& st) {
     st.counters["rows"] = double(s.in.t.size());
     st.counters["seconds"] = benchmark::Counter(seconds, benchmark::Counter::kAvgIterations);
 }
-BENCHMARK(BM_SmootherOneHour)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime()->MeasureProcessCPUTime();
+BENCHMARK(BM_SmootherOneHour)
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({1, 1})
+    ->Args({2, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
 
 // The particle filter against the exact Bayes estimate (smasense-cli bayes-oracle --waveform
 // thesis-full --seed S [--plant h0.9]): RMSE against the truth on thesis-full. Arguments: the
