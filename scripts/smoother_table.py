@@ -54,6 +54,9 @@ def grouped(runs, key):
 
 
 def main(argv):
+    if any(a in ('-h', '--help') for a in argv):
+        print(__doc__.strip())
+        return
     cli = os.path.join(ROOT, 'build', 'app', 'smasense-cli')
     chains = ['constant', 'rig']
     smoother = 'smoother'
