@@ -1,6 +1,7 @@
 // smasense-cli bayes-oracle: the exact Bayes estimate of the displacement on one simulated
 // recording (core/analysis/bayes_oracle.h): what an estimator that is honest about the filter
-// set's stated priors, and knows R_s and the stiffness exactly, reaches on that noise record.
+// set's stated priors, and knows R_s and the stiffness exactly (or, --unknowns 5, learns them
+// too), reaches on that noise record.
 // The yardstick for a single run (docs/selfsense-estimator.md, "Limits").
 #include <algorithm>
 #include <cmath>
@@ -89,6 +90,13 @@ void printOracleJson(const OracleReport& o) {
         j.set("smoothed_rmse_true_mm_halves", halves(r.smoothedRmseHalves_mm));
         j.set("smoothed_ess", r.smoothedEss);
     }
+    // What was learned (the rest of theta is the truth's, posterior sd 0).
+    json::Array learned;
+    for (int k : {analysis::kLnH, analysis::kLnCv, analysis::kDTtr, analysis::kRs, analysis::kLnKs})
+        if (r.unknowns == 5 || (k != analysis::kRs && k != analysis::kLnKs)) learned.emplace_back(names[k]);
+    j.set("unknowns", static_cast<double>(r.unknowns));
+    j.set("learned", learned);
+    j.set("series_heating_ohm", r.seriesRun_ohm);
     json::Value truth, mean, sd;
     for (int k = 0; k < analysis::kThetaSize; ++k) {
         truth.set(names[k], r.truth(k));
@@ -121,8 +129,11 @@ void printOracleTable(const OracleReport& o) {
                   << fixed(r.smoothedMaxErr_mm, 4) << " mm (halves " << fixed(r.smoothedRmseHalves_mm[0], 5) << " / "
                   << fixed(r.smoothedRmseHalves_mm[1], 5) << "), effective sample size "
                   << fixed(r.smoothedEss, 1) << "\n";
-    std::cout
-              << "  theta              truth   posterior mean +- sd (R_s, the stiffness, the resistivities and sigma0: known)\n";
+    std::cout << "  theta              truth   posterior mean +- sd ("
+              << (r.unknowns == 5 ? "the resistivities and sigma0: known; the runs heat with R_s at " +
+                                        fixed(r.seriesRun_ohm, 4) + " ohm"
+                                  : std::string("R_s, the stiffness, the resistivities and sigma0: known"))
+              << ")\n";
     for (int k = 0; k < analysis::kThetaSize; ++k) {
         std::string label = "  " + std::string(names[k]);
         label.resize(18, ' ');
@@ -169,6 +180,9 @@ void declareOracleOptions(ArgParser& ap) {
     ap.option("plant", "CASE", "the plant as one of evaluate's cases of --nominal (matched, h0.9, h1.3, cv0.9, T+5, "
                                "rs0.2, ks1.05, combined) instead of --params");
     ap.option("out", "oracle.csv", "write the estimate per sample: t_s,delta_oracle_mm,delta_true_mm,ess");
+    ap.option("unknowns", "3|5", "what is learned: 3, ln h, ln Cv and dTtr (R_s and the stiffness the plant's); 5, "
+                                 "also R_s (integrated out in closed form) and ln Ks, from the --nominal set's "
+                                 "R_series_sd_ohm and stiffness_rel_sd (the priors pf learns them from)", "3");
     ap.flag("json", "print the result as one JSON object");
     ap.flag("smoothed", "also the smoothed estimate (each sample given the whole record: the yardstick of the "
                         "offline smoother); runs the final samples twice");
@@ -196,6 +210,9 @@ void readOracleSettings(const ArgParser& ap, const std::string& cmd, OracleRepor
         throw UsageError(cmd + ": --checkpoint-dt must be in [0.01, 60] s");
     report.system = systemOption(ap, cmd);
     set.smoothed = ap.isSet("smoothed");
+    const long long unknowns = ap.integer("unknowns");
+    if (unknowns != 3 && unknowns != 5) throw UsageError(cmd + ": --unknowns must be 3 or 5");
+    set.unknowns = static_cast<int>(unknowns);
 }
 
 // The plant: --plant as a case of the nominal set, else --params (UsageError on a bad case).
@@ -238,7 +255,9 @@ int bayesOracleCommand(const Args& args) {
                  "The posterior-mean (minimum mean-square) causal estimate of the displacement for one\n"
                  "simulated recording, by importance sampling over ln h-scale, ln Cv-scale and dTtr from the\n"
                  "filter set's priors (its \"uncertainty\"), each sample a noiseless plant run; R_s and the\n"
-                 "stiffness are the plant's (known to the oracle). The recording is the one 'simulate' writes\n"
+                 "stiffness are the plant's (known to the oracle), or with --unknowns 5 learned too (R_s\n"
+                 "integrated out, ln Ks sampled: the yardstick of pf, which learns all five). The recording is\n"
+                 "the one 'simulate' writes\n"
                  "with the same --params, --waveform, --noise-ohm and --seed (or a recorded run, --in). Takes\n"
                  "about a minute for a 60 s record on two cores (progress and ETA on a terminal). Trust it where\n"
                  "the least effective sample size is >= 30 (a warning says when it is not) and the halves agree.");

@@ -13,30 +13,39 @@
 #include <stdexcept>
 #include <thread>
 
+#include "analysis/series_marginal.h"
 #include "numerics/parallel_for.h"
 #include "sim/simulated_experiment.h"
 
 namespace sma::analysis {
 namespace {
 
-using V3 = Eigen::Vector3d;  // the learned part of theta: ln h-scale, ln Cv-scale, dTtr
-using M3 = Eigen::Matrix3d;
+// The sampled part of theta: N = 3, ln h-scale, ln Cv-scale, dTtr (R_s and the stiffness the
+// truth's); N = 4, the same and ln Ks-scale (R_s integrated out, SeriesMarginal).
+template <int N>
+using Vec = Eigen::Matrix<double, N, 1>;
+template <int N>
+using Mat = Eigen::Matrix<double, N, N>;
 constexpr double kNegInf = -std::numeric_limits<double>::infinity();
+// Where each sampled component goes in theta.
+constexpr int kSampledTheta[] = {kLnH, kLnCv, kDTtr, kLnKs};
 
+template <int N>
 struct Gauss {
-    V3 mean = V3::Zero();
-    M3 L = M3::Identity();  // lower Cholesky factor of the covariance
-    double logNorm = 0;     // log det L (the 2 pi part cancels in every ratio)
-    double logPdf(const V3& x) const {
-        const V3 z = L.triangularView<Eigen::Lower>().solve(x - mean);
+    Vec<N> mean = Vec<N>::Zero();
+    Mat<N> L = Mat<N>::Identity();  // lower Cholesky factor of the covariance
+    double logNorm = 0;             // log det L (the 2 pi part cancels in every ratio)
+    double logPdf(const Vec<N>& x) const {
+        const Vec<N> z = L.template triangularView<Eigen::Lower>().solve(x - mean);
         return -0.5 * z.squaredNorm() - logNorm;
     }
 };
 
-Gauss makeGauss(const V3& mean, const M3& cov) {
-    Gauss g;
+template <int N>
+Gauss<N> makeGauss(const Vec<N>& mean, const Mat<N>& cov) {
+    Gauss<N> g;
     g.mean = mean;
-    Eigen::LLT<M3> llt(cov);
+    Eigen::LLT<Mat<N>> llt(cov);
     if (llt.info() != Eigen::Success) throw std::runtime_error("bayes oracle: a fitted covariance is not positive definite");
     g.L = llt.matrixL();
     g.logNorm = g.L.diagonal().array().log().sum();
@@ -51,22 +60,28 @@ double logSumExp2(double a, double b) {
 }
 
 // prior share x prior + the rest spread evenly over the fitted components
+template <int N>
 struct Mixture {
-    Gauss prior;
-    std::vector<Gauss> fitted;
+    Gauss<N> prior;
+    std::vector<Gauss<N>> fitted;
     double priorShare = 1.0;
-    double logPdf(const V3& x) const {
+    double logPdf(const Vec<N>& x) const {
         double l = std::log(priorShare) + prior.logPdf(x);
         if (fitted.empty()) return l;
         const double each = std::log((1.0 - priorShare) / static_cast<double>(fitted.size()));
-        for (const Gauss& g : fitted) l = logSumExp2(l, each + g.logPdf(x));
+        for (const Gauss<N>& g : fitted) l = logSumExp2(l, each + g.logPdf(x));
         return l;
     }
-    V3 draw(std::mt19937_64& rng) const {
+    Vec<N> draw(std::mt19937_64& rng) const {
         std::normal_distribution<double> n01(0.0, 1.0);
         std::uniform_real_distribution<double> u01(0.0, 1.0);
-        const V3 z(n01(rng), n01(rng), n01(rng));
-        const Gauss* g = &prior;
+        Vec<N> z;
+        if constexpr (N == 3) {
+            z = Vec<N>(n01(rng), n01(rng), n01(rng));  // the three-unknown oracle's draws as they always were
+        } else {
+            for (int i = 0; i < N; ++i) z(i) = n01(rng);
+        }
+        const Gauss<N>* g = &prior;
         if (!fitted.empty() && u01(rng) >= priorShare) {
             const auto j = std::min(fitted.size() - 1, static_cast<std::size_t>(u01(rng) * fitted.size()));
             g = &fitted[j];
@@ -106,19 +121,34 @@ struct Accumulator {
     }
 };
 
-// The learned-parameter prior's sd (ln h-scale, ln Cv-scale, dTtr), after the settings' checks.
-V3 checkedPriorSd(const MaterialParams& nominal, const RecordSettings& rec, const OracleSettings& set) {
+// The prior sd of the sampled components (ln h-scale, ln Cv-scale, dTtr, ln Ks-scale) and of
+// R_s, from the filter set's "uncertainty" (the entries and spreads pf reads too), after the
+// settings' checks.
+struct OraclePriors {
+    Eigen::Vector4d sd = Eigen::Vector4d::Zero();
+    double rsSd = 0;
+};
+
+OraclePriors checkedPriors(const MaterialParams& nominal, const RecordSettings& rec, const OracleSettings& set) {
     if (!(rec.noiseR_ohm > 0) || !(rec.rate_Hz > 0) || !(rec.substep_s > 0))
         throw std::invalid_argument("bayes oracle: the noise, the rate and the sub-step must be > 0");
     if (set.samplesPerStage < 16 || set.stages < 1 || set.finalSamples < 16)
         throw std::invalid_argument("bayes oracle: at least 16 samples per stage and in the final pass, and one stage");
     if (!(set.inflation >= 1) || !(set.priorShare > 0 && set.priorShare <= 1) || !(set.checkpointEvery_s > 0))
         throw std::invalid_argument("bayes oracle: inflation >= 1, prior share in (0, 1], checkpoint spacing > 0");
+    if (set.unknowns != 3 && set.unknowns != 5)
+        throw std::invalid_argument("bayes oracle: the unknowns are 3 (h, Cv, dTtr) or 5 (also R_s and the stiffness), not " +
+                                    std::to_string(set.unknowns));
     const ParameterUncertainty& u = nominal.uncertainty;
-    const V3 priorSd(u.h_rel_sd, u.Cv_rel_sd, u.transformation_T_sd_C);
-    if (!(priorSd.array() > 0).all())
+    OraclePriors p;
+    p.sd << u.h_rel_sd, u.Cv_rel_sd, u.transformation_T_sd_C, u.stiffness_rel_sd;
+    p.rsSd = u.R_series_sd_ohm;
+    if (!(p.sd.head<3>().array() > 0).all())
         throw std::invalid_argument("bayes oracle: the filter's set must give h, Cv and temperature spreads > 0");
-    return priorSd;
+    if (set.unknowns == 5 && !(p.sd(3) > 0 && p.rsSd > 0))
+        throw std::invalid_argument("bayes oracle: learning R_s and the stiffness needs the filter's set to give "
+                                    "R_series_sd_ohm and stiffness_rel_sd > 0 (else learn 3 unknowns)");
+    return p;
 }
 
 // Sample indices the adaptation fits a mixture component to: every checkpointEvery_s over the
@@ -135,27 +165,56 @@ std::vector<std::size_t> checkpointsOf(const std::vector<double>& t_s, std::size
     return checkpoints;
 }
 
-// The importance samples of the adaptation: theta, its log prior and the log-likelihood of
-// the record up to each checkpoint.
+// One run's log-likelihood of the record so far: with R_s the run's (known), the Gaussian of
+// each residual; with R_s unknown, integrated out in closed form (SeriesMarginal).
+class RunLikelihood {
+public:
+    RunLikelihood(bool marginal, double priorMean, double priorVar) : marginal_(marginal), rs_(priorMean, priorVar) {}
+    double add(double Rmeas, double R, double inv2r) {
+        if (!std::isfinite(Rmeas)) return value();
+        if (marginal_) return rs_.add(Rmeas - R, inv2r);
+        ll_ -= (Rmeas - R) * (Rmeas - R) * inv2r;
+        return ll_;
+    }
+    double value() const { return marginal_ ? rs_.logLik() : ll_; }
+    const SeriesMarginal& series() const { return rs_; }
+
+private:
+    bool marginal_;
+    SeriesMarginal rs_;
+    double ll_ = 0;
+};
+
+// The importance samples of the adaptation: theta, its log prior, the log-likelihood of the
+// record up to each checkpoint, and (R_s unknown) R_s's posterior mean given theta at the end.
+template <int N>
 struct AdaptationSamples {
-    std::vector<V3> th;
-    std::vector<double> lp;
+    std::vector<Vec<N>> th;
+    std::vector<double> lp, rsEnd;
     std::vector<std::vector<double>> llCp;
 };
+
+// The balance-heuristic proposal density of each adaptation sample (equal counts per stage).
+template <int N>
+std::vector<double> balanceHeuristic(const AdaptationSamples<N>& a, const std::vector<Mixture<N>>& stages) {
+    std::vector<double> lq(a.th.size());
+    for (std::size_t i = 0; i < a.th.size(); ++i) {
+        double l = kNegInf;
+        for (const Mixture<N>& m : stages) l = logSumExp2(l, m.logPdf(a.th[i]));
+        lq[i] = l - std::log(static_cast<double>(stages.size()));
+    }
+    return lq;
+}
 
 // The next proposal: per checkpoint, a Gaussian fitted to the samples weighted by their
 // posterior at that checkpoint (over the balance-heuristic proposal of all stages so far),
 // inflated, next to the prior's share.
-Mixture fitNextProposal(const AdaptationSamples& a, const std::vector<Mixture>& stages, const Gauss& prior,
-                        std::size_t nCheckpoints, const V3& priorSd, const OracleSettings& set) {
+template <int N>
+Mixture<N> fitNextProposal(const AdaptationSamples<N>& a, const std::vector<Mixture<N>>& stages, const Gauss<N>& prior,
+                           std::size_t nCheckpoints, const Vec<N>& priorSd, const OracleSettings& set) {
     const std::size_t n = a.th.size();
-    std::vector<double> lq(n);
-    for (std::size_t i = 0; i < n; ++i) {  // balance heuristic: equal counts per stage
-        double l = kNegInf;
-        for (const Mixture& m : stages) l = logSumExp2(l, m.logPdf(a.th[i]));
-        lq[i] = l - std::log(static_cast<double>(stages.size()));
-    }
-    Mixture next;
+    const std::vector<double> lq = balanceHeuristic(a, stages);
+    Mixture<N> next;
     next.prior = prior;
     next.priorShare = set.priorShare;
     for (std::size_t c = 0; c < nCheckpoints; ++c) {
@@ -163,66 +222,39 @@ Mixture fitNextProposal(const AdaptationSamples& a, const std::vector<Mixture>& 
         double mx = kNegInf;
         for (std::size_t i = 0; i < n; ++i) mx = std::max(mx, w[i] = a.lp[i] - lq[i] + a.llCp[i][c]);
         double sw = 0;
-        V3 mean = V3::Zero();
+        Vec<N> mean = Vec<N>::Zero();
         for (std::size_t i = 0; i < n; ++i) {
             w[i] = std::exp(w[i] - mx);
             sw += w[i];
             mean += w[i] * a.th[i];
         }
         mean /= sw;
-        M3 cov = M3::Zero();
+        Mat<N> cov = Mat<N>::Zero();
         for (std::size_t i = 0; i < n; ++i) cov += w[i] * (a.th[i] - mean) * (a.th[i] - mean).transpose();
         cov = cov / sw * set.inflation;
         // A floor of 1 % of the prior's spread keeps a component fitted to a handful of
         // samples from collapsing onto one.
         cov.diagonal() += (0.01 * priorSd).array().square().matrix();
-        next.fitted.push_back(makeGauss(mean, cov));
+        next.fitted.push_back(makeGauss<N>(mean, cov));
     }
     return next;
 }
 
-// The final pass: draws from the last proposal, each run streamed into per-sample
-// accumulators (per thread and per half, even / odd draws), merged at the end.
-struct FinalPass {
-    std::vector<V3> thF;
-    std::vector<double> lastF;  // each draw's log-weight after the whole record
-    Accumulator half[2] = {Accumulator(0), Accumulator(0)};
-    Accumulator all{0};
-};
-
-template <class RunWire>
-FinalPass finalPass(const Mixture& finalMix, const Gauss& prior, std::size_t nF, unsigned threads, std::size_t K,
-                    const std::vector<double>& Rmeas, const std::vector<double>& inv2r, std::mt19937_64& rng,
-                    const RunWire& runWire) {
-    FinalPass fin;
-    std::vector<V3>& thF = fin.thF;
-    std::vector<double>& lastF = fin.lastF;
-    thF.resize(nF);
-    lastF.resize(nF);
-    std::vector<double> baseF(nF);
-    for (std::size_t i = 0; i < nF; ++i) {
-        thF[i] = finalMix.draw(rng);
-        baseF[i] = prior.logPdf(thF[i]) - finalMix.logPdf(thF[i]);
+// R_s's posterior mean after the whole record from the adaptation samples (weighted as the last
+// checkpoint's fit weighs them): the R_s the next stage's runs heat the wire with.
+template <int N>
+double seriesAfterRecord(const AdaptationSamples<N>& a, const std::vector<Mixture<N>>& stages) {
+    const std::vector<double> lq = balanceHeuristic(a, stages);
+    std::vector<double> l(a.th.size());
+    double mx = kNegInf;
+    for (std::size_t i = 0; i < l.size(); ++i) mx = std::max(mx, l[i] = a.lp[i] - lq[i] + a.llCp[i].back());
+    double sw = 0, s = 0;
+    for (std::size_t i = 0; i < l.size(); ++i) {
+        const double w = std::exp(l[i] - mx);
+        sw += w;
+        s += w * a.rsEnd[i];
     }
-    std::vector<Accumulator> acc(2 * threads, Accumulator(K));
-    numerics::parallelFor(threads, nF, [&](std::size_t t, std::size_t i) {
-        Accumulator& part = acc[2 * t + (i % 2)];
-        double ll = 0;
-        runWire(thF[i], [&](std::size_t k, double R, double d) {
-            if (std::isfinite(Rmeas[k])) ll -= (Rmeas[k] - R) * (Rmeas[k] - R) * inv2r[k];
-            part.add(k, baseF[i] + ll, d);
-        });
-        lastF[i] = baseF[i] + ll;
-    });
-    fin.half[0] = Accumulator(K);
-    fin.half[1] = Accumulator(K);
-    for (unsigned t = 0; t < threads; ++t) {
-        fin.half[0].merge(acc[2 * t]);
-        fin.half[1].merge(acc[2 * t + 1]);
-    }
-    fin.all = fin.half[0];
-    fin.all.merge(fin.half[1]);
-    return fin;
+    return s / sw;
 }
 
 // Per-sample estimate, effective sample size, RMSE and max error against the truth, and the
@@ -253,68 +285,6 @@ void scoreAgainstTruth(const Accumulator& all, const Accumulator (&half)[2], Ora
     for (int h = 0; h < 2; ++h) res.rmseHalves_mm[h] = std::sqrt(seH[h] / n);
 }
 
-// The posterior mean and sd of theta after the whole record, from the final samples'
-// log-weights.
-void posteriorOfTheta(const std::vector<V3>& thF, const std::vector<double>& lastF, OracleResult& res) {
-    const double mx = *std::max_element(lastF.begin(), lastF.end());
-    double sw = 0;
-    V3 mean = V3::Zero(), sq = V3::Zero();
-    for (std::size_t i = 0; i < thF.size(); ++i) {
-        const double w = std::exp(lastF[i] - mx);
-        sw += w;
-        mean += w * thF[i];
-        sq += w * thF[i].cwiseProduct(thF[i]);
-    }
-    mean /= sw;
-    const V3 var = (sq / sw - mean.cwiseProduct(mean)).cwiseMax(0.0);
-    res.posteriorMean = res.truth;
-    res.posteriorSd.setZero();
-    for (int j = 0; j < 3; ++j) {
-        res.posteriorMean(j) = mean(j);
-        res.posteriorSd(j) = std::sqrt(var(j));
-    }
-}
-
-// The smoothed estimate: each final sample run again, its displacement weighted by its weight
-// after the whole record (lastF), streamed per thread and per half (even / odd draws).
-template <class RunWire>
-void smoothedPass(const FinalPass& fin, unsigned threads, std::size_t K, const RunWire& runWire, OracleResult& res) {
-    const std::size_t nF = fin.thF.size();
-    const double mx = *std::max_element(fin.lastF.begin(), fin.lastF.end());
-    std::vector<double> w(nF);
-    double sw[2] = {0, 0}, sw2 = 0;
-    for (std::size_t i = 0; i < nF; ++i) {
-        w[i] = std::exp(fin.lastF[i] - mx);
-        sw[i % 2] += w[i];
-        sw2 += w[i] * w[i];
-    }
-    std::vector<std::vector<double>> part(2 * threads, std::vector<double>(K, 0.0));
-    numerics::parallelFor(threads, nF, [&](std::size_t t, std::size_t i) {
-        std::vector<double>& d = part[2 * t + (i % 2)];
-        runWire(fin.thF[i], [&](std::size_t k, double, double delta) { d[k] += w[i] * delta; });
-    });
-    res.smoothedDelta_mm.assign(K, 0.0);
-    double se = 0, seH[2] = {0, 0};
-    for (std::size_t k = 0; k < K; ++k) {
-        double h[2] = {0, 0};
-        for (unsigned t = 0; t < threads; ++t)
-            for (int j = 0; j < 2; ++j) h[j] += part[2 * t + j][k];
-        res.smoothedDelta_mm[k] = (h[0] + h[1]) / (sw[0] + sw[1]);
-        const double e = res.smoothedDelta_mm[k] - res.deltaTrue_mm[k];
-        se += e * e;
-        res.smoothedMaxErr_mm = std::max(res.smoothedMaxErr_mm, std::abs(e));
-        for (int j = 0; j < 2; ++j) {
-            const double eh = h[j] / sw[j] - res.deltaTrue_mm[k];
-            seH[j] += eh * eh;
-        }
-    }
-    const double n = static_cast<double>(std::max<std::size_t>(K, 1));
-    res.smoothedRmse_mm = std::sqrt(se / n);
-    for (int j = 0; j < 2; ++j) res.smoothedRmseHalves_mm[j] = std::sqrt(seH[j] / n);
-    res.smoothedEss = (sw[0] + sw[1]) * (sw[0] + sw[1]) / sw2;
-    res.runs += nF;
-}
-
 // Counts the plant runs and reports each to OracleSettings::onProgress, serialised (so the
 // callback need not be thread-safe).
 class RunProgress {
@@ -337,86 +307,255 @@ private:
     std::mutex mutex_;
 };
 
-} // namespace
-
-namespace {
-
 // What the oracle is judged on: the measured R per sample (NaN: none), 1 / (2 var) of each, and
 // the truth's displacement, on the time grid of the noiseless runs (sample k at k / rate).
 struct JudgedRecord {
     std::vector<double> t_s, Rmeas, inv2r, deltaTrue_mm;
 };
 
-// Adaptive importance sampling of the learned parameters theta against one noisy record: a few
+// The final pass's draws, each one's log-weight and (R_s unknown) R_s's posterior given it
+// after the whole record, and the per-sample accumulators (per half: even / odd draws).
+template <int N>
+struct FinalPass {
+    std::vector<Vec<N>> thF;
+    std::vector<double> lastF, rsMean, rsVar;
+    Accumulator half[2] = {Accumulator(0), Accumulator(0)};
+    Accumulator all{0};
+};
+
+// Adaptive importance sampling of the sampled part of theta against one noisy record: a few
 // adaptation stages that fit the proposal to the posterior at the checkpoints, a streamed final
-// pass, then the scores and the posterior of theta. `clean` runs the set moved by theta through
-// `wave` without noise.
+// pass, then the scores and the posterior of theta. N = 4: R_s integrated out of every run's
+// likelihood, each run heating the wire with R_s at rsRun_ (below).
+template <int N>
+class ThetaSampler {
+public:
+    ThetaSampler(const MaterialParams& nominal, SystemKind system, const Waveform& wave,
+                 const SimulatedExperimentOptions& clean, const JudgedRecord& jr, const OraclePriors& pri,
+                 const OracleSettings& set)
+        : nominal_(nominal), system_(system), wave_(wave), clean_(clean), jr_(jr), pri_(pri), set_(set),
+          threads_(std::max(1u, set.threads ? set.threads : std::thread::hardware_concurrency())), progress_(set) {
+        prior_ = makeGauss<N>(Vec<N>::Zero(), priorSd().array().square().matrix().asDiagonal());
+    }
+    OracleResult run(const MaterialParams& plant, double rate_Hz);
+
+private:
+    Vec<N> priorSd() const { return pri_.sd.template head<N>(); }
+    // R_s's prior for the residuals of a run heated at rsRun_: N(-rsRun_, sd²) of u = R_s - rsRun_.
+    RunLikelihood likelihood() const { return RunLikelihood(N == 4, -rsRun_, pri_.rsSd * pri_.rsSd); }
+    void runWire(const Vec<N>& th, const std::function<void(std::size_t, double, double)>& onRow);
+    void adaptStage(AdaptationSamples<N>& a, const Mixture<N>& proposal, const std::vector<std::size_t>& checkpoints);
+    FinalPass<N> finalPass(const Mixture<N>& finalMix);
+    void posteriorOfTheta(const FinalPass<N>& fin, OracleResult& res) const;
+    void smoothedPass(const FinalPass<N>& fin, OracleResult& res);
+
+    const MaterialParams& nominal_;
+    SystemKind system_;
+    const Waveform& wave_;
+    const SimulatedExperimentOptions& clean_;
+    const JudgedRecord& jr_;
+    OraclePriors pri_;
+    const OracleSettings& set_;
+    unsigned threads_;
+    RunProgress progress_;
+    Gauss<N> prior_;
+    ThetaVec truth_ = ThetaVec::Zero();
+    std::mt19937_64 rng_{0};
+    // N = 4: the R_s (relative to the set's) every run heats the wire with. R_s also takes a
+    // share of the Joule heat (V² R_w / (R_w + R_s)², SmaModel::powerParts), which the closed
+    // form cannot carry: the runs heat at the posterior mean of R_s after the whole record of the
+    // stage before (the first stage: the prior mean), so only R_s's posterior spread about it
+    // (~0.003 ohm against R_w ~ 20 ohm: 0.03 % of the heat) is left out of the dynamics.
+    double rsRun_ = 0;
+};
+
+// One noiseless run of the set moved by theta; onRow(k, R_k, delta_k).
+template <int N>
+void ThetaSampler<N>::runWire(const Vec<N>& th, const std::function<void(std::size_t, double, double)>& onRow) {
+    ThetaVec full = truth_;  // what is not learned (ρA, ρM, σ0; N = 3 also R_s, the stiffness): the truth's
+    for (int j = 0; j < N; ++j) full(kSampledTheta[j]) = th(j);
+    if (N == 4) full(kRs) = rsRun_;
+    const std::size_t K = jr_.Rmeas.size();
+    std::size_t k = 0;
+    runSimulatedExperiment(SmaModel(applyTheta(nominal_, system_, full), system_), wave_, clean_,
+                           [&](const ExperimentRow& r) {
+                               if (k < K) onRow(k, r.R_true_ohm, r.delta_true_mm);
+                               ++k;
+                           });
+    progress_.ran();
+}
+
+// One adaptation stage: draws from the proposal, each scored up to every checkpoint.
+template <int N>
+void ThetaSampler<N>::adaptStage(AdaptationSamples<N>& a, const Mixture<N>& proposal,
+                                 const std::vector<std::size_t>& checkpoints) {
+    const std::size_t base = a.th.size(), n = static_cast<std::size_t>(set_.samplesPerStage);
+    for (std::size_t i = 0; i < n; ++i) {
+        a.th.push_back(proposal.draw(rng_));
+        a.lp.push_back(prior_.logPdf(a.th.back()));
+    }
+    a.llCp.resize(base + n);
+    a.rsEnd.resize(base + n);
+    numerics::parallelFor(threads_, n, [&](std::size_t, std::size_t i) {
+        std::vector<double>& out = a.llCp[base + i];
+        out.assign(checkpoints.size(), 0.0);
+        RunLikelihood lik = likelihood();
+        double ll = 0;
+        std::size_t c = 0;
+        runWire(a.th[base + i], [&](std::size_t k, double R, double) {
+            ll = lik.add(jr_.Rmeas[k], R, jr_.inv2r[k]);
+            while (c < checkpoints.size() && checkpoints[c] == k) out[c++] = ll;
+        });
+        for (; c < checkpoints.size(); ++c) out[c] = ll;
+        a.rsEnd[base + i] = rsRun_ + lik.series().mean();
+    });
+}
+
+// The final pass: draws from the last proposal, each run streamed into per-sample
+// accumulators (per thread and per half, even / odd draws), merged at the end.
+template <int N>
+FinalPass<N> ThetaSampler<N>::finalPass(const Mixture<N>& finalMix) {
+    const std::size_t nF = static_cast<std::size_t>(set_.finalSamples), K = jr_.Rmeas.size();
+    FinalPass<N> fin;
+    fin.thF.resize(nF);
+    fin.lastF.resize(nF);
+    fin.rsMean.assign(nF, 0.0);
+    fin.rsVar.assign(nF, 0.0);
+    std::vector<double> baseF(nF);
+    for (std::size_t i = 0; i < nF; ++i) {
+        fin.thF[i] = finalMix.draw(rng_);
+        baseF[i] = prior_.logPdf(fin.thF[i]) - finalMix.logPdf(fin.thF[i]);
+    }
+    std::vector<Accumulator> acc(2 * threads_, Accumulator(K));
+    numerics::parallelFor(threads_, nF, [&](std::size_t t, std::size_t i) {
+        Accumulator& part = acc[2 * t + (i % 2)];
+        RunLikelihood lik = likelihood();
+        runWire(fin.thF[i], [&](std::size_t k, double R, double d) {
+            part.add(k, baseF[i] + lik.add(jr_.Rmeas[k], R, jr_.inv2r[k]), d);
+        });
+        fin.lastF[i] = baseF[i] + lik.value();
+        if (N == 4) {
+            fin.rsMean[i] = rsRun_ + lik.series().mean();
+            fin.rsVar[i] = lik.series().var();
+        }
+    });
+    fin.half[0] = Accumulator(K);
+    fin.half[1] = Accumulator(K);
+    for (unsigned t = 0; t < threads_; ++t) {
+        fin.half[0].merge(acc[2 * t]);
+        fin.half[1].merge(acc[2 * t + 1]);
+    }
+    fin.all = fin.half[0];
+    fin.all.merge(fin.half[1]);
+    return fin;
+}
+
+// The posterior mean and sd of theta after the whole record, from the final samples'
+// log-weights; R_s (N = 4) as the mixture of each draw's Gaussian posterior of it.
+template <int N>
+void ThetaSampler<N>::posteriorOfTheta(const FinalPass<N>& fin, OracleResult& res) const {
+    const double mx = *std::max_element(fin.lastF.begin(), fin.lastF.end());
+    double sw = 0, rs = 0, rs2 = 0;
+    Vec<N> mean = Vec<N>::Zero(), sq = Vec<N>::Zero();
+    for (std::size_t i = 0; i < fin.thF.size(); ++i) {
+        const double w = std::exp(fin.lastF[i] - mx);
+        sw += w;
+        mean += w * fin.thF[i];
+        sq += w * fin.thF[i].cwiseProduct(fin.thF[i]);
+        rs += w * fin.rsMean[i];
+        rs2 += w * (fin.rsVar[i] + fin.rsMean[i] * fin.rsMean[i]);
+    }
+    mean /= sw;
+    const Vec<N> var = (sq / sw - mean.cwiseProduct(mean)).cwiseMax(0.0);
+    res.posteriorMean = res.truth;
+    res.posteriorSd.setZero();
+    for (int j = 0; j < N; ++j) {
+        res.posteriorMean(kSampledTheta[j]) = mean(j);
+        res.posteriorSd(kSampledTheta[j]) = std::sqrt(var(j));
+    }
+    if (N == 4) {
+        res.posteriorMean(kRs) = rs / sw;
+        res.posteriorSd(kRs) = std::sqrt(std::max(0.0, rs2 / sw - (rs / sw) * (rs / sw)));
+    }
+}
+
+// The smoothed estimate: each final sample run again (with the same rsRun_: the same runs),
+// its displacement weighted by its weight after the whole record (lastF), streamed per thread
+// and per half (even / odd draws).
+template <int N>
+void ThetaSampler<N>::smoothedPass(const FinalPass<N>& fin, OracleResult& res) {
+    const std::size_t nF = fin.thF.size(), K = jr_.Rmeas.size();
+    const double mx = *std::max_element(fin.lastF.begin(), fin.lastF.end());
+    std::vector<double> w(nF);
+    double sw[2] = {0, 0}, sw2 = 0;
+    for (std::size_t i = 0; i < nF; ++i) {
+        w[i] = std::exp(fin.lastF[i] - mx);
+        sw[i % 2] += w[i];
+        sw2 += w[i] * w[i];
+    }
+    std::vector<std::vector<double>> part(2 * threads_, std::vector<double>(K, 0.0));
+    numerics::parallelFor(threads_, nF, [&](std::size_t t, std::size_t i) {
+        std::vector<double>& d = part[2 * t + (i % 2)];
+        runWire(fin.thF[i], [&](std::size_t k, double, double delta) { d[k] += w[i] * delta; });
+    });
+    res.smoothedDelta_mm.assign(K, 0.0);
+    double se = 0, seH[2] = {0, 0};
+    for (std::size_t k = 0; k < K; ++k) {
+        double h[2] = {0, 0};
+        for (unsigned t = 0; t < threads_; ++t)
+            for (int j = 0; j < 2; ++j) h[j] += part[2 * t + j][k];
+        res.smoothedDelta_mm[k] = (h[0] + h[1]) / (sw[0] + sw[1]);
+        const double e = res.smoothedDelta_mm[k] - res.deltaTrue_mm[k];
+        se += e * e;
+        res.smoothedMaxErr_mm = std::max(res.smoothedMaxErr_mm, std::abs(e));
+        for (int j = 0; j < 2; ++j) {
+            const double eh = h[j] / sw[j] - res.deltaTrue_mm[k];
+            seH[j] += eh * eh;
+        }
+    }
+    const double n = static_cast<double>(std::max<std::size_t>(K, 1));
+    res.smoothedRmse_mm = std::sqrt(se / n);
+    for (int j = 0; j < 2; ++j) res.smoothedRmseHalves_mm[j] = std::sqrt(seH[j] / n);
+    res.smoothedEss = (sw[0] + sw[1]) * (sw[0] + sw[1]) / sw2;
+    res.runs += nF;
+}
+
+template <int N>
+OracleResult ThetaSampler<N>::run(const MaterialParams& plant, double rate_Hz) {
+    OracleResult res;
+    res.unknowns = N == 4 ? 5 : 3;
+    res.t_s = jr_.t_s;
+    res.deltaTrue_mm = jr_.deltaTrue_mm;
+    const std::size_t K = jr_.Rmeas.size();
+    if (K < 2) throw std::invalid_argument("bayes oracle: the waveform gives no record (duration 0)");
+    res.truth = truth_ = thetaBetween(nominal_, plant, system_);
+    const std::vector<std::size_t> checkpoints = checkpointsOf(res.t_s, K, rate_Hz, set_);
+    Mixture<N> priorOnly;
+    priorOnly.prior = prior_;
+    std::vector<Mixture<N>> stages{priorOnly};
+    rng_.seed(set_.rngSeed);
+    AdaptationSamples<N> a;
+    for (int s = 0; s < set_.stages; ++s) {
+        if (s > 0) stages.push_back(fitNextProposal(a, stages, prior_, checkpoints.size(), priorSd(), set_));
+        adaptStage(a, stages.back(), checkpoints);
+        res.runs += static_cast<std::size_t>(set_.samplesPerStage);
+        if (N == 4) rsRun_ = seriesAfterRecord(a, stages);
+    }
+    const Mixture<N> finalMix = fitNextProposal(a, stages, prior_, checkpoints.size(), priorSd(), set_);
+    const FinalPass<N> fin = finalPass(finalMix);
+    res.runs += fin.thF.size();
+    res.seriesRun_ohm = N == 4 ? rsRun_ : res.truth(kRs);
+    scoreAgainstTruth(fin.all, fin.half, res);
+    posteriorOfTheta(fin, res);
+    if (set_.smoothed) smoothedPass(fin, res);
+    return res;
+}
+
 OracleResult sampleTheta(const MaterialParams& plant, const MaterialParams& nominal, SystemKind system,
                          const Waveform& wave, const SimulatedExperimentOptions& clean, const JudgedRecord& jr,
-                         double rate_Hz, const V3& priorSd, const OracleSettings& set) {
-    const unsigned threads = std::max(1u, set.threads ? set.threads : std::thread::hardware_concurrency());
-    OracleResult res;
-    res.t_s = jr.t_s;
-    res.deltaTrue_mm = jr.deltaTrue_mm;
-    const std::vector<double>& Rmeas = jr.Rmeas;
-    const std::vector<double>& inv2r = jr.inv2r;
-    const std::size_t K = Rmeas.size();
-    if (K < 2) throw std::invalid_argument("bayes oracle: the waveform gives no record (duration 0)");
-    res.truth = thetaBetween(nominal, plant, system);
-
-    // One noiseless run of the set moved by theta; onRow(k, R_k, delta_k).
-    RunProgress progress(set);
-    const auto runWire = [&](const V3& th, const std::function<void(std::size_t, double, double)>& onRow) {
-        ThetaVec full = res.truth;  // R_s, the stiffness, ρA, ρM, σ0: the truth's (the oracle knows them)
-        full(kLnH) = th(0);
-        full(kLnCv) = th(1);
-        full(kDTtr) = th(2);
-        std::size_t k = 0;
-        runSimulatedExperiment(SmaModel(applyTheta(nominal, system, full), system), wave, clean,
-                               [&](const ExperimentRow& r) {
-                                   if (k < K) onRow(k, r.R_true_ohm, r.delta_true_mm);
-                                   ++k;
-                               });
-        progress.ran();
-    };
-    const std::vector<std::size_t> checkpoints = checkpointsOf(res.t_s, K, rate_Hz, set);
-    Mixture priorOnly;
-    priorOnly.prior = makeGauss(V3::Zero(), priorSd.array().square().matrix().asDiagonal());
-    std::vector<Mixture> stages{priorOnly};
-    std::mt19937_64 rng(set.rngSeed);
-
-    // Adaptation: each stage draws from the latest proposal and scores every draw.
-    AdaptationSamples a;
-    for (int s = 0; s < set.stages; ++s) {
-        if (s > 0) stages.push_back(fitNextProposal(a, stages, priorOnly.prior, checkpoints.size(), priorSd, set));
-        const std::size_t base = a.th.size(), n = static_cast<std::size_t>(set.samplesPerStage);
-        for (std::size_t i = 0; i < n; ++i) {
-            a.th.push_back(stages.back().draw(rng));
-            a.lp.push_back(priorOnly.prior.logPdf(a.th.back()));
-        }
-        a.llCp.resize(base + n);
-        numerics::parallelFor(threads, n, [&](std::size_t, std::size_t i) {
-            std::vector<double>& out = a.llCp[base + i];
-            out.assign(checkpoints.size(), 0.0);
-            double ll = 0;
-            std::size_t c = 0;
-            runWire(a.th[base + i], [&](std::size_t k, double R, double) {
-                if (std::isfinite(Rmeas[k])) ll -= (Rmeas[k] - R) * (Rmeas[k] - R) * inv2r[k];
-                while (c < checkpoints.size() && checkpoints[c] == k) out[c++] = ll;
-            });
-            for (; c < checkpoints.size(); ++c) out[c] = ll;
-        });
-        res.runs += n;
-    }
-    const Mixture finalMix = fitNextProposal(a, stages, priorOnly.prior, checkpoints.size(), priorSd, set);
-
-    const FinalPass fin = finalPass(finalMix, priorOnly.prior, static_cast<std::size_t>(set.finalSamples), threads,
-                                    K, Rmeas, inv2r, rng, runWire);
-    res.runs += fin.thF.size();
-    scoreAgainstTruth(fin.all, fin.half, res);
-    posteriorOfTheta(fin.thF, fin.lastF, res);
-    if (set.smoothed) smoothedPass(fin, threads, K, runWire, res);
-    return res;
+                         double rate_Hz, const OraclePriors& pri, const OracleSettings& set) {
+    if (set.unknowns == 5) return ThetaSampler<4>(nominal, system, wave, clean, jr, pri, set).run(plant, rate_Hz);
+    return ThetaSampler<3>(nominal, system, wave, clean, jr, pri, set).run(plant, rate_Hz);
 }
 
 } // namespace
@@ -424,7 +563,7 @@ OracleResult sampleTheta(const MaterialParams& plant, const MaterialParams& nomi
 OracleResult bayesOracle(const MaterialParams& plant, const MaterialParams& nominal, SystemKind system,
                          const Waveform& wave, std::uint64_t recordSeed, const RecordSettings& rec,
                          const OracleSettings& set) {
-    const V3 priorSd = checkedPriorSd(nominal, rec, set);
+    const OraclePriors pri = checkedPriors(nominal, rec, set);
     // The recording the estimate is judged on.
     SimulatedExperimentOptions o;
     o.dt_s = 1.0 / rec.rate_Hz;
@@ -440,12 +579,12 @@ OracleResult bayesOracle(const MaterialParams& plant, const MaterialParams& nomi
     jr.inv2r.assign(jr.Rmeas.size(), 0.5 / (rec.noiseR_ohm * rec.noiseR_ohm));
     SimulatedExperimentOptions clean = o;
     clean.noiseR_ohm = clean.noiseLaser_mm = clean.noiseV_V = 0;
-    return sampleTheta(plant, nominal, system, wave, clean, jr, rec.rate_Hz, priorSd, set);
+    return sampleTheta(plant, nominal, system, wave, clean, jr, rec.rate_Hz, pri, set);
 }
 
 OracleResult bayesOracleOnRecord(const MaterialParams& plant, const MaterialParams& nominal, SystemKind system,
                                  const OracleRecord& record, const RecordSettings& rec, const OracleSettings& set) {
-    const V3 priorSd = checkedPriorSd(nominal, rec, set);
+    const OraclePriors pri = checkedPriors(nominal, rec, set);
     const std::size_t n = record.t_s.size();
     if (n < 2 || record.V.size() != n || record.R.size() != n || record.deltaTrue_mm.size() != n ||
         (!record.Rvar.empty() && record.Rvar.size() != n))
@@ -472,7 +611,7 @@ OracleResult bayesOracleOnRecord(const MaterialParams& plant, const MaterialPara
     clean.dt_s = dt;
     clean.substep_s = rec.substep_s;
     clean.noiseR_ohm = clean.noiseLaser_mm = clean.noiseV_V = 0;
-    return sampleTheta(plant, nominal, system, wave, clean, jr, rec.rate_Hz, priorSd, set);
+    return sampleTheta(plant, nominal, system, wave, clean, jr, rec.rate_Hz, pri, set);
 }
 
 

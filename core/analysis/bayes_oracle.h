@@ -11,11 +11,19 @@
 //     p(theta | R_0..k)  ∝  p(theta) prod_{j<=k} N(R_j; R_j(theta), r),
 // and the minimum-mean-square causal estimate of the displacement is its posterior mean
 //     delta_hat_k = E[delta_k(theta) | R_0..k].
-// The oracle knows R_s and the stiffness exactly (the truth's; they are learned within
-// seconds at rest, and knowing them can only help) and learns ln h, ln Cv and dTtr from the
-// Gaussian priors of the filter's set ("uncertainty"). Its error on the record is then a
-// figure no honest estimator with those priors can be expected to beat except by luck.
-//
+// By default (OracleSettings::unknowns = 3) the oracle knows R_s and the stiffness exactly (the
+// truth's; they are learned within seconds at rest, and knowing them can only help) and learns
+// ln h, ln Cv and dTtr from the Gaussian priors of the filter's set ("uncertainty"). Its error on
+// the record is then a figure no honest estimator with those priors can be expected to beat
+// except by luck. With unknowns = 5 it learns R_s and ln Ks as well, from the same set's
+// R_series_sd_ohm and stiffness_rel_sd (the priors "pf" and selfsense take): the like-for-like
+// yardstick of an estimator that learns all five (docs/decisions.md, entry 64). R_s adds to R,
+// so it is integrated out of each run's likelihood in closed form (series_marginal.h, derived
+// there) rather than sampled; ln Ks is a fourth dimension of the importance proposal. R_s also
+// takes its share of the Joule heat, which no closed form carries: the runs heat the wire at
+// R_s's posterior mean after the whole record of the previous adaptation stage (the first: the
+// prior mean), leaving out of the dynamics only R_s's posterior spread about it (~0.003 ohm
+// against a ~20 ohm wire: ~0.03 % of the heat).
 // The integral is done by importance sampling, each sample a noiseless plant run:
 //   adaptation stages: samples from the prior, then from a defensive mixture (5 % prior, the
 //     rest Gaussians fitted to the posterior at checkpoints through the record, covariance
@@ -24,7 +32,8 @@
 //     streamed per sample into per-time log-sum-exp accumulators (memory O(record), not
 //     O(samples x record)). Its two halves (even / odd samples) give two independent
 //     estimates: their spread is the Monte Carlo error.
-// Not a hot path: ~13 ms per plant run of a 60 s record; the default costs ~10 k runs.
+// Not a hot path: ~4 ms per plant run of thesis-full (30 s); the default costs ~10 k runs (both
+// for 3 and 5 unknowns: the 5-unknown default's halves agree to a few % on thesis-full, entry 64).
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -48,6 +57,8 @@ struct OracleSettings {
     // yardstick of an offline smoother, e.g. "smoother"): the final samples run a second time,
     // weighted by their weights after the whole record (twice the final pass's cost).
     bool smoothed = false;
+    // 3: ln h, ln Cv, dTtr learned, R_s and the stiffness the plant's; 5: all five learned (above).
+    int unknowns = 3;
     // Called after each plant run with (runs done, runs in all), from the worker threads but
     // never two at once; may be empty.
     std::function<void(std::size_t, std::size_t)> onProgress;
@@ -64,6 +75,8 @@ struct OracleResult {
     std::size_t runs = 0;                // plant runs in all
     ThetaVec truth = ThetaVec::Zero();   // theta of the plant relative to the filter's set
     ThetaVec posteriorMean = ThetaVec::Zero(), posteriorSd = ThetaVec::Zero();  // at the end
+    int unknowns = 3;           // what was learned (OracleSettings::unknowns); the rest is the truth's, sd 0
+    double seriesRun_ohm = 0;   // the R_s (relative to the set's) the final runs heated the wire with
     std::vector<double> t_s, delta_mm, deltaTrue_mm, ess;                       // per sample
     // OracleSettings::smoothed: the smoothed estimate's figures, its halves and its (one) ESS.
     double smoothedRmse_mm = 0, smoothedMaxErr_mm = 0, smoothedRmseHalves_mm[2] = {0, 0}, smoothedEss = 0;
