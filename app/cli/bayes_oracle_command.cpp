@@ -256,11 +256,11 @@ int bayesOracleCommand(const Args& args) {
                  "simulated recording, by importance sampling over ln h-scale, ln Cv-scale and dTtr from the\n"
                  "filter set's priors (its \"uncertainty\"), each sample a noiseless plant run; R_s and the\n"
                  "stiffness are the plant's (known to the oracle), or with --unknowns 5 learned too (R_s\n"
-                 "integrated out, ln Ks sampled: the yardstick of pf, which learns all five). The recording is\n"
-                 "the one 'simulate' writes\n"
-                 "with the same --params, --waveform, --noise-ohm and --seed (or a recorded run, --in). Takes\n"
-                 "about a minute for a 60 s record on two cores (progress and ETA on a terminal). Trust it where\n"
-                 "the least effective sample size is >= 30 (a warning says when it is not) and the halves agree.");
+                 "integrated out, ln Ks sampled: the yardstick of pf, which learns all five). The recording\n"
+                 "is the one 'simulate' writes with the same --params, --waveform, --noise-ohm and --seed (or a\n"
+                 "recorded run, --in). Takes about a minute for a 60 s record on two cores (progress and ETA\n"
+                 "on a terminal). Trust it where the least effective sample size is >= 30 (a warning says when\n"
+                 "it is not) and the halves agree.");
     declareOracleOptions(ap);
     if (!ap.parse(args)) return kOk;
 

@@ -77,6 +77,10 @@ check "bayes-oracle JSON keys" "json_has oracle.json 'rmse_true_mm max_err_true_
 "$CLI" bayes-oracle --waveform square-2s --samples 16 --stages 1 --final-samples 16 --threads 1 --out oracle.csv > /dev/null
 check "bayes-oracle --out writes the estimate per sample" "head -1 oracle.csv | grep -q '^t_s,delta_oracle_mm,delta_true_mm,ess$' && [ \$(wc -l < oracle.csv) -gt 100 ]"
 check "bayes-oracle counts its plant runs" "python3 -c \"import json; assert json.load(open('oracle.json'))['plant_runs'] == 32\""
+"$CLI" bayes-oracle --waveform square-2s --samples 16 --stages 1 --final-samples 16 --threads 1 --unknowns 5 --smoothed --json > oracle5.json
+check "bayes-oracle --unknowns 5 learns R_s and the stiffness too" "[ $? -eq 0 ] && python3 -c \"import json; d=json.load(open('oracle5.json')); o=json.load(open('oracle.json')); assert d['unknowns'] == 5 and d['learned'] == ['ln_h_scale','ln_cv_scale','dTtr_C','Rs_ohm','ln_Ks_scale'] and o['unknowns'] == 3 and o['learned'] == ['ln_h_scale','ln_cv_scale','dTtr_C']; assert d['posterior_sd']['Rs_ohm'] > 0 and d['posterior_sd']['ln_Ks_scale'] > 0 and o['posterior_sd']['Rs_ohm'] == 0; assert 'smoothed_rmse_true_mm' in d and 'series_heating_ohm' in d\""
+"$CLI" bayes-oracle --unknowns 4 > /dev/null 2>err.txt; rc=$?
+check "bayes-oracle --unknowns 4 exits 2 naming the option" "[ $rc -eq 2 ] && grep -q -- '--unknowns' err.txt"
 "$CLI" bayes-oracle --samples 3 > /dev/null 2>err.txt; rc=$?
 check "bayes-oracle too few samples exits 2 naming the option" "[ $rc -eq 2 ] && grep -q -- '--samples' err.txt"
 
@@ -108,6 +112,8 @@ if "$CLI" run --help >/dev/null 2>&1; then
   check "evaluate --save-runs: the saved run scores as evaluate did" "\"$CLI\" estimate --in runs/h0.9_square-2s_seed1.csv --params thesis-table-3.1 --filter selfsense --r 0.0025 --json > est2.json && python3 -c \"import json; a=json.load(open('ev2.json'))['runs'][0]['filters']['selfsense']['rmse_true_mm']; e=json.load(open('est2.json')); b=e['filters']['selfsense']['rmse_true_mm']; assert abs(a-b) < 1e-9, (a, b)\""
   "$CLI" bayes-oracle --in runs/h0.9_square-2s_seed1.csv --plant h0.9 --samples 64 --stages 1 --final-samples 64 --json > oracle3.json 2> /dev/null
   check "bayes-oracle --in judges a saved run, the plant named as a case" "[ $? -eq 0 ] && python3 -c \"import json; d=json.load(open('oracle3.json')); assert d['in'] == 'runs/h0.9_square-2s_seed1.csv' and abs(d['theta_true']['ln_h_scale'] - __import__('math').log(0.9)) < 1e-9 and d['samples'] == 3001\""
+  "$CLI" bayes-oracle --in runs/h0.9_square-2s_seed1.csv --plant h0.9 --samples 64 --stages 1 --final-samples 64 --unknowns 5 --smoothed --json > oracle4.json 2> /dev/null
+  check "bayes-oracle --in --unknowns 5 --smoothed on a saved run" "[ $? -eq 0 ] && python3 -c \"import json; d=json.load(open('oracle4.json')); assert d['unknowns'] == 5 and d['posterior_sd']['Rs_ohm'] > 0 and d['smoothed_ess'] >= 1\""
   "$CLI" bayes-oracle --in runs/h0.9_square-2s_seed1.csv --plant prior > /dev/null 2>&1; check "bayes-oracle --plant prior exits 2" "[ $? -eq 2 ]"
   "$CLI" evaluate --plants h0.8 > /dev/null 2>err.txt; rc=$?
   check "evaluate unknown plant exits 2 naming it" "[ $rc -eq 2 ] && grep -q 'h0.8' err.txt"
