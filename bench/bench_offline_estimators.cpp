@@ -128,7 +128,8 @@ BENCHMARK(BM_SmootherOneHour)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->It
 // thesis-full --seed S [--plant h0.9]): RMSE against the truth on thesis-full. Arguments: the
 // particle count; the matched wire (0) or h x 0.9 (1); the record's noise seed (entry 62 tuned
 // the move on 1-4, 5-8 held out); what the filter is given of what the oracle knows: 0 nothing
-// (as "pf"), 1 R_s and the stiffness (their prior spreads ~0: the like-for-like comparison), 2 the
+// (as "pf"; its like-for-like yardstick is bayes-oracle --unknowns 5, which learns them too), 1 R_s
+// and the stiffness (their prior spreads ~0: like for like with the default oracle), 2 the
 // stiffness alone; the move's Metropolis-Hastings steps, the re-run budget 6 per step (1 as "pf";
 // 0 the filter before entry 62, resampling only copies; 2 with 2048 particles the "four times as
 // hard" filter of entry 62). Each case runs the filter with seeds 1 and 2: one record's figure
