@@ -34,7 +34,9 @@ struct ParticleFilterOptions {
     // oracle, each case the RMS over filter seeds 1-2 (smasense-bench BM_ParticleFilterAccuracy;
     // docs/decisions.md, entry 62): given R_s and the stiffness as the oracle is, 0.99x its RMSE
     // pooled (held out, seeds 5-8: 1.02x, every case within 1.1x); 2048 with moveBudget 3 and 512
-    // with 12 were no better. Without the move 4096 ended on about one prior draw (entry 62).
+    // with 12 were no better. Without the move 4096 ended on about one prior draw (entry 62). As
+    // shipped, R_s and the stiffness unknown, against the oracle that learns them too
+    // (bayes-oracle --unknowns 5): 0.98x / 1.00x pooled, 0.93-1.05x per case (entry 64).
     int particles = 1024;
     double substep_s = 5e-3;   // RK4 sub-step of the particles' heat balance (1 ms: the same figures, 3.6x the cost)
     double essResample = 0.5;  // resample (and move) when ESS < this x particles
