@@ -32,8 +32,8 @@
 //     streamed per sample into per-time log-sum-exp accumulators (memory O(record), not
 //     O(samples x record)). Its two halves (even / odd samples) give two independent
 //     estimates: their spread is the Monte Carlo error.
-// Not a hot path: ~4 ms per plant run of thesis-full (30 s); the default costs ~10 k runs (both
-// for 3 and 5 unknowns: the 5-unknown default's halves agree to a few % on thesis-full, entry 64).
+// Not a hot path: ~4.4 ms per plant run of thesis-full (30 s); the default costs ~10 k runs, 45 s
+// of CPU, for 3 and 5 unknowns alike (with 5 the halves agree to 1-22 % on thesis-full, entry 64).
 #include <cstdint>
 #include <functional>
 #include <vector>
