@@ -365,7 +365,8 @@ private:
     // share of the Joule heat (V² R_w / (R_w + R_s)², SmaModel::powerParts), which the closed
     // form cannot carry: the runs heat at the posterior mean of R_s after the whole record of the
     // stage before (the first stage: the prior mean), so only R_s's posterior spread about it
-    // (~0.003 ohm against R_w ~ 20 ohm: 0.03 % of the heat) is left out of the dynamics.
+    // (0.0013-0.0018 ohm on thesis-full against R_w ~ 20 ohm: ~0.02 % of the heat) is left out of
+    // the dynamics.
     double rsRun_ = 0;
 };
 

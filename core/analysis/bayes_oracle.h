@@ -22,8 +22,8 @@
 // there) rather than sampled; ln Ks is a fourth dimension of the importance proposal. R_s also
 // takes its share of the Joule heat, which no closed form carries: the runs heat the wire at
 // R_s's posterior mean after the whole record of the previous adaptation stage (the first: the
-// prior mean), leaving out of the dynamics only R_s's posterior spread about it (~0.003 ohm
-// against a ~20 ohm wire: ~0.03 % of the heat).
+// prior mean), leaving out of the dynamics only R_s's posterior spread about it (0.0013-0.0018
+// ohm on thesis-full against a ~20 ohm wire: ~0.02 % of the heat).
 // The integral is done by importance sampling, each sample a noiseless plant run:
 //   adaptation stages: samples from the prior, then from a defensive mixture (5 % prior, the
 //     rest Gaussians fitted to the posterior at checkpoints through the record, covariance
