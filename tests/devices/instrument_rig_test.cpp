@@ -217,9 +217,16 @@ TEST(SimulatedRig, PlaysAProgramOnTheDeviceClockWhileTheGuiThreadIsBusy) {
     const auto W = sma::Waveform::pwl({{0.0, 0.0}, {1.0, 5.0}}, 1.5);
     int checked = 0;
     double sumDev = 0, vAt25 = NAN, vAt50 = NAN;
-    for (std::size_t i = 1; i < w.samples.size(); ++i) {
+    // Blocks the rig sent before it took the program (queued to its thread after start) have no
+    // program time; a loaded machine lets more than one through. From the first with one on, every
+    // sample has it.
+    std::size_t first = 0;
+    while (first < w.samples.size() && !std::isfinite(w.samples[first].program_t_s)) ++first;
+    ASSERT_LT(first, 10u) << "the program started late";
+    ASSERT_GT(w.samples.size(), first + 150u);
+    for (std::size_t i = first + 1; i < w.samples.size(); ++i) {
         const RigSample& s = w.samples[i];
-        ASSERT_TRUE(std::isfinite(s.program_t_s));
+        ASSERT_TRUE(std::isfinite(s.program_t_s)) << i;
         ASSERT_GE(s.program_t_s, w.samples[i - 1].program_t_s);
         // One set-point per device block: a sample shows the program's voltage at the end of
         // the block before its own (10 ms normally; up to 0.1 s when a loaded machine makes
@@ -241,8 +248,8 @@ TEST(SimulatedRig, PlaysAProgramOnTheDeviceClockWhileTheGuiThreadIsBusy) {
     EXPECT_LT(sumDev / checked, 0.06);  // typically one block (0.05 V) behind
     EXPECT_GT(vAt50 - vAt25, 1.0);      // it rose while this thread slept (0.2-0.55 s)
     // Program time follows the device clock one to one.
-    const RigSample& a = w.samples[20];
-    const RigSample& b = w.samples[80];
+    const RigSample& a = w.samples[first + 20];
+    const RigSample& b = w.samples[first + 80];
     EXPECT_NEAR(b.program_t_s - a.program_t_s, b.t_s - a.t_s, 1e-9);
     rig->stop();
 }
