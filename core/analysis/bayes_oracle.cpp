@@ -206,25 +206,33 @@ std::vector<double> balanceHeuristic(const AdaptationSamples<N>& a, const std::v
     return lq;
 }
 
+// Each adaptation sample's weight in the posterior at checkpoint c (over the balance-heuristic
+// proposal lq), scaled so that the largest is 1.
+template <int N>
+std::vector<double> weightsAt(const AdaptationSamples<N>& a, const std::vector<double>& lq, std::size_t c) {
+    const std::size_t n = a.th.size();
+    std::vector<double> w(n);
+    double mx = kNegInf;
+    for (std::size_t i = 0; i < n; ++i) mx = std::max(mx, w[i] = a.lp[i] - lq[i] + a.llCp[i][c]);
+    for (double& x : w) x = std::exp(x - mx);
+    return w;
+}
+
 // The next proposal: per checkpoint, a Gaussian fitted to the samples weighted by their
-// posterior at that checkpoint (over the balance-heuristic proposal of all stages so far),
+// posterior at that checkpoint (lq: the balance-heuristic proposal of all stages so far),
 // inflated, next to the prior's share.
 template <int N>
-Mixture<N> fitNextProposal(const AdaptationSamples<N>& a, const std::vector<Mixture<N>>& stages, const Gauss<N>& prior,
+Mixture<N> fitNextProposal(const AdaptationSamples<N>& a, const std::vector<double>& lq, const Gauss<N>& prior,
                            std::size_t nCheckpoints, const Vec<N>& priorSd, const OracleSettings& set) {
     const std::size_t n = a.th.size();
-    const std::vector<double> lq = balanceHeuristic(a, stages);
     Mixture<N> next;
     next.prior = prior;
     next.priorShare = set.priorShare;
     for (std::size_t c = 0; c < nCheckpoints; ++c) {
-        std::vector<double> w(n);
-        double mx = kNegInf;
-        for (std::size_t i = 0; i < n; ++i) mx = std::max(mx, w[i] = a.lp[i] - lq[i] + a.llCp[i][c]);
+        const std::vector<double> w = weightsAt(a, lq, c);
         double sw = 0;
         Vec<N> mean = Vec<N>::Zero();
         for (std::size_t i = 0; i < n; ++i) {
-            w[i] = std::exp(w[i] - mx);
             sw += w[i];
             mean += w[i] * a.th[i];
         }
@@ -243,16 +251,12 @@ Mixture<N> fitNextProposal(const AdaptationSamples<N>& a, const std::vector<Mixt
 // R_s's posterior mean after the whole record from the adaptation samples (weighted as the last
 // checkpoint's fit weighs them): the R_s the next stage's runs heat the wire with.
 template <int N>
-double seriesAfterRecord(const AdaptationSamples<N>& a, const std::vector<Mixture<N>>& stages) {
-    const std::vector<double> lq = balanceHeuristic(a, stages);
-    std::vector<double> l(a.th.size());
-    double mx = kNegInf;
-    for (std::size_t i = 0; i < l.size(); ++i) mx = std::max(mx, l[i] = a.lp[i] - lq[i] + a.llCp[i].back());
+double seriesAfterRecord(const AdaptationSamples<N>& a, const std::vector<double>& lq) {
+    const std::vector<double> w = weightsAt(a, lq, a.llCp.front().size() - 1);
     double sw = 0, s = 0;
-    for (std::size_t i = 0; i < l.size(); ++i) {
-        const double w = std::exp(l[i] - mx);
-        sw += w;
-        s += w * a.rsEnd[i];
+    for (std::size_t i = 0; i < w.size(); ++i) {
+        sw += w[i];
+        s += w[i] * a.rsEnd[i];
     }
     return s / sw;
 }
@@ -536,13 +540,15 @@ OracleResult ThetaSampler<N>::run(const MaterialParams& plant, double rate_Hz) {
     std::vector<Mixture<N>> stages{priorOnly};
     rng_.seed(set_.rngSeed);
     AdaptationSamples<N> a;
+    std::vector<double> lq;  // the balance-heuristic proposal density of a's samples under `stages`
     for (int s = 0; s < set_.stages; ++s) {
-        if (s > 0) stages.push_back(fitNextProposal(a, stages, prior_, checkpoints.size(), priorSd(), set_));
+        if (s > 0) stages.push_back(fitNextProposal(a, lq, prior_, checkpoints.size(), priorSd(), set_));
         adaptStage(a, stages.back(), checkpoints);
         res.runs += static_cast<std::size_t>(set_.samplesPerStage);
-        if (N == 4) rsRun_ = seriesAfterRecord(a, stages);
+        lq = balanceHeuristic(a, stages);
+        if constexpr (N == 4) rsRun_ = seriesAfterRecord(a, lq);
     }
-    const Mixture<N> finalMix = fitNextProposal(a, stages, prior_, checkpoints.size(), priorSd(), set_);
+    const Mixture<N> finalMix = fitNextProposal(a, lq, prior_, checkpoints.size(), priorSd(), set_);
     const FinalPass<N> fin = finalPass(finalMix);
     res.runs += fin.thF.size();
     res.seriesRun_ohm = N == 4 ? rsRun_ : res.truth(kRs);
