@@ -99,9 +99,7 @@ std::size_t settlingIndex(const std::vector<ClosedLoopRow>& r, std::size_t b, st
     }
     return settled;
 }
-} // namespace
 
-namespace {
 // The scored samples' sums: the true error and its split into the feedback's and the loop's parts.
 struct ErrorSums {
     double true2 = 0, fb2 = 0, loop2 = 0, cross = 0;
