@@ -73,12 +73,19 @@ QWidget* ControlPanel::buildForm() {
     blend_->setObjectName(QStringLiteral("branchBlend_mm"));
     blend_->setToolTip(tr("travel of the set-point over which the feed-forward moves to the other hysteresis branch "
                           "after a reversal (0: at once; the beam's gains file uses 0.5 mm; docs/control.md)"));
+    adapt_ = gainBox(w, 1, QString());
+    adapt_->setSingleStep(0.1);
+    adapt_->setObjectName(QStringLiteral("feedForwardAdapt"));
+    adapt_->setToolTip(tr("0..1: how much of the heat loss and transformation shift the filter has learned the "
+                          "feed-forward uses (0: the parameter set's steady state; the spring's gains file uses 1; "
+                          "docs/control.md, \"Adaptive feed-forward\")"));
     form->addRow(tr("Kp"), kp_);
     form->addRow(tr("Ki"), ki_);
     form->addRow(tr("Kd"), kd_);
     form->addRow(tr("Set-point rate limit"), rate_);
     form->addRow(tr("Feed-forward weight"), feedForward_);
     form->addRow(tr("Branch blend"), blend_);
+    form->addRow(tr("Learned-wire feed-forward"), adapt_);
     gainsFile_ = new QLabel(w);
     auto* load = new QPushButton(tr("Load gains…"), w);
     connect(load, &QPushButton::clicked, this, &ControlPanel::loadGainsFile);
@@ -104,6 +111,7 @@ ctrl::ControlGains ControlPanel::gains() const {
     g.referenceRate_mm_per_s = rate_->value();
     g.feedForward = feedForward_->value();
     g.branchBlend_mm = blend_->value();
+    g.feedForwardAdapt = adapt_->value();
     return g;
 }
 
@@ -141,6 +149,7 @@ void ControlPanel::showGains(const ctrl::ControlGains& g) {
     rate_->setValue(g.referenceRate_mm_per_s);
     feedForward_->setValue(g.feedForward);
     blend_->setValue(g.branchBlend_mm);
+    adapt_->setValue(g.feedForwardAdapt);
 }
 
 void ControlPanel::loadGainsFile() {

@@ -55,7 +55,7 @@ private:
     QComboBox* setpoint_ = nullptr;
     QComboBox* feedback_ = nullptr;
     QDoubleSpinBox *kp_ = nullptr, *ki_ = nullptr, *kd_ = nullptr, *rate_ = nullptr;
-    QDoubleSpinBox *feedForward_ = nullptr, *blend_ = nullptr;
+    QDoubleSpinBox *feedForward_ = nullptr, *blend_ = nullptr, *adapt_ = nullptr;
     QLabel* gainsFile_ = nullptr;
     QPushButton* start_ = nullptr;
     ctrl::ControlGains base_;  // the loaded file's other fields

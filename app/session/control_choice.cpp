@@ -89,6 +89,9 @@ std::shared_ptr<ctrl::ClosedLoop> makeControlLoop(const ControlChoice& c, const 
     const ctrl::Feedback fb = feedbackKind(c.feedback);
     std::unique_ptr<est::Estimator> e;
     if (fb == ctrl::Feedback::Estimate) e = est::makeEstimator(c.feedback, p, system, filterSettings);
+    // An adaptive feed-forward learns the wire from selfsense beside the laser as well.
+    else if (fb == ctrl::Feedback::Laser && c.gains.feedForwardAdapt > 0)
+        e = est::makeEstimator("selfsense", p, system, filterSettings);
     return std::make_shared<ctrl::ClosedLoop>(c.setpoint.resolve(map->stroke_mm()), map, c.gains, fb, std::move(e));
 }
 

@@ -1,5 +1,6 @@
 #include "control/closed_loop.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -22,6 +23,13 @@ ClosedLoop::ClosedLoop(Waveform setpoint_mm, std::shared_ptr<const SteadyStateMa
       est_(std::move(estimator)), pid_(gains), health_(gains.bandLimit_mm, gains.unhealthyFor_s, gains.nisLimit) {
     if (!map_) throw std::invalid_argument("closed loop: no steady-state map");
     if (feedback_ == Feedback::Estimate && !est_) throw std::invalid_argument("closed loop: feedback from an estimate needs an estimator");
+    if (est_) {
+        const std::vector<std::string> names = est_->parameterNames();
+        for (std::size_t i = 0; i < names.size() && i < est::kMaxParams; ++i) {
+            if (names[i] == "h_scale") hIndex_ = int(i);
+            if (names[i] == "dTtr_C") dTIndex_ = int(i);
+        }
+    }
     reset();
 }
 
@@ -36,7 +44,34 @@ void ClosedLoop::reset() {
     reversalRef_mm_ = NAN;
     refF_ = NAN;
     lastT_ = NAN;
+    hScaleF_ = dTtrF_ = NAN;
     event_.clear();
+}
+
+void ClosedLoop::adaptFeedForward(double dt_s) {
+    if (!haveEstimate_ || !(gains_.feedForwardAdapt > 0) || feedback_ == Feedback::None) return;
+    const int n = estimate_->nParams;
+    // Inside the range an estimator's prior can reach (selfsense: h within x0.5-2, the
+    // temperatures within 15 C), so a diverging parameter cannot command the extreme.
+    const double h = hIndex_ >= 0 && hIndex_ < n && std::isfinite(estimate_->params[std::size_t(hIndex_)])
+                         ? std::clamp(estimate_->params[std::size_t(hIndex_)], 0.5, 2.0) : 1.0;
+    const double dT = dTIndex_ >= 0 && dTIndex_ < n && std::isfinite(estimate_->params[std::size_t(dTIndex_)])
+                          ? std::clamp(estimate_->params[std::size_t(dTIndex_)], -15.0, 15.0) : 0.0;
+    if (!std::isfinite(hScaleF_)) {
+        hScaleF_ = 1.0;
+        dTtrF_ = 0.0;
+    }
+    const double a = dt_s > 0 ? 1.0 - std::exp(-dt_s / gains_.feedForwardAdaptTau_s) : 0.0;
+    hScaleF_ += a * (h - hScaleF_);
+    dTtrF_ += a * (dT - dTtrF_);
+}
+
+double ClosedLoop::feedForwardHScale() const {
+    return std::isfinite(hScaleF_) ? 1.0 + gains_.feedForwardAdapt * (hScaleF_ - 1.0) : 1.0;
+}
+
+double ClosedLoop::feedForwardDTtr_C() const {
+    return std::isfinite(dTtrF_) ? gains_.feedForwardAdapt * dTtrF_ : 0.0;
 }
 
 // The steady voltage for delta_ref on the branch the set-point is moving along: the heating
@@ -60,9 +95,12 @@ double ClosedLoop::feedForward(double t_s, double ref_mm) {
         const double moved = std::abs(ref_mm - reversalRef_mm_) / blend;
         coolingWeight_ = rising_ ? std::max(0.0, reversalWeight_ - moved) : std::min(1.0, reversalWeight_ + moved);
     }
-    if (coolingWeight_ <= 0.0) return map_->voltageFor(ref_mm, true);
-    if (coolingWeight_ >= 1.0) return map_->voltageFor(ref_mm, false);
-    return (1.0 - coolingWeight_) * map_->voltageFor(ref_mm, true) + coolingWeight_ * map_->voltageFor(ref_mm, false);
+    const double hS = feedback_ == Feedback::None ? 1.0 : feedForwardHScale();
+    const double dT = feedback_ == Feedback::None ? 0.0 : feedForwardDTtr_C();
+    if (coolingWeight_ <= 0.0) return map_->voltageFor(ref_mm, true, hS, dT);
+    if (coolingWeight_ >= 1.0) return map_->voltageFor(ref_mm, false, hS, dT);
+    return (1.0 - coolingWeight_) * map_->voltageFor(ref_mm, true, hS, dT) +
+           coolingWeight_ * map_->voltageFor(ref_mm, false, hS, dT);
 }
 
 // The set-point under the rate limit, from the displacement at the start (0) so the first level
@@ -99,6 +137,7 @@ const ControlOutput& ClosedLoop::step(const ControlInput& in, double programT_s,
         return out_;
     }
     const double ref = filteredReference(out_.delta_ref_mm, dt);
+    adaptFeedForward(dt);
     const double uff = feedForward(programT_s, ref);
     if (feedback_ == Feedback::None) {
         out_.mode = ControlMode::OpenLoop;

@@ -59,9 +59,15 @@ public:
     Feedback feedback() const { return feedback_; }
     const Waveform& setpoint() const { return setpoint_; }
     const est::Estimate* estimate() const { return haveEstimate_ ? estimate_ : nullptr; }
+    // The heat-loss scale and transformation shift the feed-forward is using now ((1, 0): none).
+    double feedForwardHScale() const;
+    double feedForwardDTtr_C() const;
 
 private:
     double feedForward(double t_s, double ref_mm);
+    // The learned wire the feed-forward uses (gains.feedForwardAdapt): the estimate's h_scale and
+    // dTtr_C through the first-order filter, weighted; (1, 0) without an estimator that learns them.
+    void adaptFeedForward(double dt_s);
     double filteredReference(double ref_mm, double dt_s);
     Waveform setpoint_;
     std::shared_ptr<const SteadyStateMap> map_;
@@ -80,6 +86,10 @@ private:
     double coolingWeight_ = 0.0, reversalWeight_ = 0.0, reversalRef_mm_ = NAN;
     double refF_ = NAN;  // the filtered set-point
     double lastT_ = NAN;
+    // Where h_scale and dTtr_C sit in the estimator's params (-1: it does not learn them), and
+    // their filtered values (NaN until the first estimate).
+    int hIndex_ = -1, dTIndex_ = -1;
+    double hScaleF_ = NAN, dTtrF_ = NAN;
     std::string event_;
 };
 

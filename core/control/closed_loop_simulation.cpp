@@ -20,7 +20,11 @@ std::vector<ClosedLoopRow> simulateClosedLoop(const MaterialParams& params, Syst
     so.maxTemperature_C = o.maxTemperature_C;
     auto map = std::make_shared<const SteadyStateMap>(model, so);
     std::unique_ptr<est::Estimator> e;
-    if (fb == Feedback::Estimate || o.observe) e = est::makeEstimator(o.filter, params, system, est::EstimatorSettings{o.q, o.r, false});
+    // The laser loop runs the filter too when the feed-forward adapts, so it is the same
+    // controller as the self-sensed one but for its feedback.
+    const bool adaptive = fb == Feedback::Laser && gains.feedForwardAdapt > 0;
+    if (fb == Feedback::Estimate || o.observe || adaptive)
+        e = est::makeEstimator(o.filter, params, system, est::EstimatorSettings{o.q, o.r, false});
     ClosedLoop loop(setpoint_mm, map, gains, fb, std::move(e));
 
     PlantSimulator plant(SmaModel(deviated(params, system, wire), system));

@@ -26,6 +26,8 @@ const Field kFields[] = {
     {"feed_forward", &ControlGains::feedForward, 0.0, 1.0},
     {"reference_rate_mm_per_s", &ControlGains::referenceRate_mm_per_s, 0.0, 1000.0},
     {"branch_blend_mm", &ControlGains::branchBlend_mm, 0.0, 1000.0},
+    {"feed_forward_adapt", &ControlGains::feedForwardAdapt, 0.0, 1.0},
+    {"feed_forward_adapt_tau_s", &ControlGains::feedForwardAdaptTau_s, 0.01, 1000.0},
     {"band_limit_mm", &ControlGains::bandLimit_mm, 1e-3, 1e3},
     {"unhealthy_for_s", &ControlGains::unhealthyFor_s, 0.0, 60.0},
     {"nis_limit", &ControlGains::nisLimit, 0.0, 1e6},

@@ -26,6 +26,13 @@ struct ControlGains {
     // does not move until it has crossed the gap, so the other outer branch at once drives it
     // past the set-point (docs/control.md, "The controller"; decision 54).
     double branchBlend_mm = 0.0;
+    // 0..1: how much of what the feedback estimator has learned about the wire (its heat-loss
+    // scale h_scale and transformation shift dTtr_C) the feed-forward takes (0: the set's
+    // steady state alone, as before). The learned values reach it through a first-order filter
+    // of feedForwardAdaptTau_s, so a parameter still moving fast does not kick the voltage.
+    // Feedback none (the open loop) never adapts (docs/control.md, "Adaptive feed-forward").
+    double feedForwardAdapt = 0.0;
+    double feedForwardAdaptTau_s = 5.0;
     double bandLimit_mm = 1.0;    // health: the 2 sigma band (4 delta_sd) wider than this falls back to 0 V
     double unhealthyFor_s = 2.0;  // health: NIS "high" or the band too wide for longer than this
     // health: the NIS window mean (200 samples) counted as "high" above this; 0: the session NIS

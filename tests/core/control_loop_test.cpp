@@ -13,6 +13,7 @@
 #include "control/setpoint_profile.h"
 #include "control/steady_state_map.h"
 #include "model/material_params.h"
+#include "model/wire_deviation.h"
 
 using namespace sma;
 using namespace sma::ctrl;
@@ -65,6 +66,30 @@ TEST(SteadyStateMap, InvertsBothBranchesAndKnowsTheStroke) {
         EXPECT_GT(Vh, Vc + 0.3) << "the hysteresis: heating needs more than holding on the way down, at " << d;
     }
     EXPECT_LE(m.voltageFor(100.0, true), m.topVoltage_V());
+}
+
+// The learned-wire feed-forward (decision 70): the set's map, told h x1.3 and +5 C, predicts
+// the steady voltage of a map built on that wire itself, on both branches, where the identity
+// adjustment (the set's own voltage) is 7-20 % off.
+TEST(SteadyStateMap, AnAdaptedVoltageMatchesTheSteadyStateOfTheWireItLearned) {
+    const MaterialParams p = loadParams("thesis-table-3.1");
+    ModelAdjust wire;
+    wire.hScale = 1.3;
+    wire.dTtr_C = 5.0;
+    const SteadyStateMap& set = springMap();
+    const SteadyStateMap other(SmaModel(deviated(p, SystemKind::Spring, wire), SystemKind::Spring), SteadyStateOptions{7.0});
+    for (bool rising : {true, false})
+        for (double f : {0.25, 0.5, 0.75}) {
+            const double d = f * set.stroke_mm(), truth = other.voltageFor(d, rising);
+            SCOPED_TRACE(testing::Message() << (rising ? "heating" : "cooling") << " at " << f << " of the stroke");
+            EXPECT_GT(std::abs(set.voltageFor(d, rising) / truth - 1.0), 0.07);
+            EXPECT_NEAR(set.voltageFor(d, rising, 1.3, 5.0) / truth, 1.0, 0.02);
+        }
+    EXPECT_EQ(set.voltageFor(1.0, true, 1.0, 0.0), set.voltageFor(1.0, true));
+    // L(T): none at ambient, rising with T, proportional to T - T_amb beyond the table.
+    EXPECT_EQ(set.steadyLoss_W(20.0), 0.0);
+    EXPECT_LT(set.steadyLoss_W(60.0), set.steadyLoss_W(90.0));
+    EXPECT_NEAR(set.steadyLoss_W(400.0) / set.steadyLoss_W(300.0), (400.0 - 26.0) / (300.0 - 26.0), 1e-9);
 }
 
 TEST(SetpointProfile, BuiltinsResolveOnTheStrokeAndAreValidated) {
@@ -292,4 +317,66 @@ TEST(GainTuningReport, TheTargetsCostReportsStepsAndSineApartPerSeed) {
     EXPECT_TRUE(rows[4].steps);
     EXPECT_EQ(rows[5].label, "report seed 23, sine");
     EXPECT_DOUBLE_EQ(rows[5].figures.rms_mm, 0.042);
+}
+
+namespace {
+// An estimator that has learned a wire losing 30 % more heat with its temperatures 5 C higher,
+// standing exactly at the set-point (so the PID adds nothing but its first sample).
+class LearnedWire : public est::Estimator {
+public:
+    explicit LearnedWire(double delta_mm) { e_.delta_mm = delta_mm; }
+    std::string name() const override { return "learned-wire"; }
+    void reset() override {}
+    std::vector<std::string> parameterNames() const override { return {"h_scale", "cv_scale", "dTtr_C"}; }
+    const est::Estimate& step(const est::Sample& s) override {
+        e_.t_s = s.t_s;
+        e_.delta_sd_mm = 0.005;
+        e_.nis = 1.0;
+        e_.nParams = 3;
+        e_.params[0] = 1.3;
+        e_.params[1] = 0.9;
+        e_.params[2] = 5.0;
+        return e_;
+    }
+
+private:
+    est::Estimate e_;
+};
+
+// The loop's voltage after 20 s holding 1.9 mm with LearnedWire as feedback (or beside the laser).
+double heldVoltage(const ControlGains& g, Feedback fb, const std::shared_ptr<const SteadyStateMap>& map,
+                   double* hScale = nullptr) {
+    ClosedLoop loop(Waveform::constant(1.9, 40.0), map, g, fb, std::make_unique<LearnedWire>(1.9));
+    double u = 0;
+    for (int k = 0; k <= 2000; ++k) {
+        const double t = k * 0.01;
+        u = loop.step(ControlInput{t, u, 20.0, NAN, 1.9}, t, 7.0).u_V;
+    }
+    if (hScale) *hScale = loop.feedForwardHScale();
+    return u;
+}
+} // namespace
+
+// The adaptive feed-forward (decision 70): with feed_forward_adapt 1 the loop holding a level
+// commands the steady voltage of the wire the estimator learned (the map told h x1.3, +5 C),
+// with either feedback; with 0 the set's own; feedback none (the open loop) never adapts.
+TEST(ClosedLoop, TheFeedForwardTakesTheWireTheEstimatorLearned) {
+    auto map = std::make_shared<const SteadyStateMap>(springMap());
+    ControlGains g;
+    g.referenceRate_mm_per_s = 0;
+    g.feedForwardAdaptTau_s = 2.0;
+    const double setV = map->voltageFor(1.9, true), learnedV = map->voltageFor(1.9, true, 1.3, 5.0);
+    ASSERT_GT(learnedV / setV, 1.07);
+    EXPECT_NEAR(heldVoltage(g, Feedback::Estimate, map), setV, 1e-3);
+    g.feedForwardAdapt = 1.0;
+    double h = 0;
+    EXPECT_NEAR(heldVoltage(g, Feedback::Estimate, map, &h), learnedV, 1e-3);
+    EXPECT_NEAR(h, 1.3, 1e-3);
+    EXPECT_NEAR(heldVoltage(g, Feedback::Laser, map), learnedV, 1e-3);
+    EXPECT_NEAR(heldVoltage(g, Feedback::None, map, &h), setV, 1e-3);
+    EXPECT_EQ(h, 1.0);
+    // Half the weight: half of what was learned.
+    g.feedForwardAdapt = 0.5;
+    heldVoltage(g, Feedback::Estimate, map, &h);
+    EXPECT_NEAR(h, 1.15, 1e-3);
 }
