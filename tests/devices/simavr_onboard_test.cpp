@@ -62,7 +62,7 @@ TEST_P(SimavrOnboard, AgreesWithTheHostFilterOfTheSameForm) {
     ASSERT_EQ(results.size(), 2u);
     expectAgrees(results[0], "ekf-explicit", true);
     // ekf-aug skips no sample since decision 44, but its max difference on thesis-partial leaves the
-    // issue's 0.02 mm (0.035 mm, docs/devices.md): its agreement is printed, not asserted.
+    // issue's 0.02 mm (0.035 mm, docs/decisions.md 44): its agreement is printed, not asserted.
     expectAgrees(results[1], "ekf-aug", false);
 }
 
