@@ -99,10 +99,10 @@ set(sketch_objs)
 foreach(src ${sketch_cpp} ${sketch_dir}/sma_daq.ino)
   get_filename_component(n ${src} NAME)
   # The EKF's functions save many registers: shared prologues/epilogues keep it inside 30 KB of flash
-  # (~1.1 KB less, ~15 cycles a call; docs/decisions.md 46), and the other sketch files' since
-  # decision 53 (~560 bytes), but for the sampler's (its ISRs' calls; it gains nothing). -mstrict-X
-  # (X only as a pointer register, no offset addressing emulated on it): ~460 bytes less, to fit
-  # fw_fastfloat.S (decision 55).
+  # (with --relax at the link, 31042 -> 29564 bytes; docs/decisions.md 46), and the other sketch
+  # files' since decision 53 (~560 bytes), but for the sampler's (its ISRs' calls; it gains
+  # nothing). -mstrict-X (X only as a pointer register, no offset addressing emulated on it):
+  # ~460 bytes less, to fit fw_fastfloat.S (decision 55).
   set(extra_flags)
   if(n MATCHES "^fw_(ekf|onboard|standalone|link|output)|^sma_daq")
     set(extra_flags -mcall-prologues -mstrict-X)
