@@ -19,7 +19,8 @@ static float g_wireR = 0.0f;  // tracked like RigProcessor::trackResistance (wei
 
 bool standaloneStrapped() {
     // Pin 7 is PD7 on the Uno: an input with its pull-up (the core's pinMode/digitalRead and their
-    // pin tables are not linked, nor delay: ~0.5 KB of flash, docs/decisions.md 66).
+    // pin tables are not linked, nor delay: with the rest of the core, 840 bytes of flash,
+    // docs/decisions.md 66).
     DDRD &= (uint8_t)~_BV(DDD7);
     PORTD |= _BV(PORTD7);
     _delay_ms(3);  // the pull-up charges the pin; a jumper to GND holds it low
