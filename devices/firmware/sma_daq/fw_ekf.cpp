@@ -179,8 +179,8 @@ __attribute__((noinline)) void curvatureCorrection(fw_real* y, const Taylor& d, 
     y[1] += h3 * (f.dsigma - (d.d1[1] + h * (d.d2[1] + h2 * d.d3[1])));
 }
 
-// One (sub)step of the mean from the wire's point y, w (passive: taylorStep alone; there the two
-// forms' sigma moved apart by < 1e-5 MPa over 30 steps in decision 53's trace). The host's Dormand-Prince step
+// One (sub)step of the mean from the wire's point y, w (passive: taylorStep alone; decision 53's
+// corrections are for zone steps only). The host's Dormand-Prince step
 // evaluates the model at its stages, where the closed forms (2.22, 2.27) are clamped once Z
 // passes 1: the rates' derivative has a kink there (psi ~ sin pi Z reaches 0, its slope does
 // not), and the linearised rates carry the zone's psi on past it with the wrong sign. Their error
