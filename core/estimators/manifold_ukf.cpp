@@ -587,7 +587,7 @@ void ManifoldUkf::followMean(const Sample& smp, const ModelAdjust& a, double V0)
         // starts with zero slope - and never resumes the old one. A wire held by a controller
         // inside the transformation pauses every few blocks; resuming the old segment made the
         // filter transform faster than the wire at each of them (beam, sine set-point, the laser
-        // loop, seed 21: the nominal hypothesis' xi 0.004 ahead within 1 s of the pause at
+        // loop, seed 21: the nominal hypothesis' xi 0.004 ahead 0.2 s after the pause at
         // 11.05 s, 0.3 mm of displacement by 12 s; docs/decisions.md, 49). Those pauses last a
         // DAQ block or more (the drive changes once per block: 5-26 samples there). Near the end
         // of a transformation at a steady drive the mean's own temperature, moved by the R noise,
