@@ -38,8 +38,9 @@ struct ControlGains {
     // health: the NIS window mean (200 samples) counted as "high" above this; 0: the session NIS
     // monitor's two-sided 95 % bound (1.21). 2 by default: healthy runs of the selfsense mixture
     // (open and closed loop, spring and beam, seeds 1-5) held window means up to 1.58 for 2 s,
-    // so the 95 % bound fell back on 40 % of the beam's closed-loop runs; a model that does not
-    // fit gives several times 1 (docs/decisions.md, "The control health rule's NIS limit").
+    // so the 95 % bound would fall back on 104 of 360 runs (the beam on 9 of 12 selfsense rows);
+    // a model that does not fit gives several times 1 (docs/decisions.md, "The control health
+    // rule's NIS limit").
     double nisLimit = 2.0;
 
     json::Value toJson() const;
