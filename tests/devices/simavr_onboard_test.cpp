@@ -2,11 +2,10 @@
 // through the emulated ADC (support/onboard_run.h): each agrees with the host's double-precision
 // filter of the same form on the same samples over the thesis's three waveforms, every sample that
 // arrives carries the board's estimate, and the host watchdog never trips (the heartbeat is served
-// while the EKF runs), and ekf-explicit loses no sample (its step, at most ~7 ms in the
-// transformation zones, fits the 10 ms period). Not asserted, because they do not hold yet:
-// ekf-aug's lost samples and agreement (its zone steps take ~10.5 ms with the loop's other work:
-// the firmware skips samples, numbered, so the host sees each gap); smaonboard-bench prints the
-// figures (docs/devices.md).
+// while the EKF runs), and neither form skips a sample (their steps, at most ~4.4 and ~5.7 ms in
+// the transformation zones, fit the 10 ms period with the loop's other work). Not asserted:
+// ekf-aug's agreement, which depends on the ADC's timing at one zone entry (below);
+// smaonboard-bench prints the figures (docs/devices.md).
 // Real time: about five minutes; skipped when simavr is not installed.
 #include <gtest/gtest.h>
 
