@@ -61,7 +61,8 @@ void ManifoldUkf::reset() {
     belief_.x(iAh) = priors_.lnAh_mean;
     belief_.x(iKs) = priors_.lnKs_mean;
     Vec<N> sd;
-    sd << priors_.T_sd_C, priors_.lnAh_sd, priors_.lnAc_sd, priors_.dTtr_sd_C, priors_.Rs_sd_ohm,
+    sd << priors_.T_sd_C, priors_.lnAh_sd, priors_.learnsSigma0() ? priors_.sigma0Shift_sd_MPa : priors_.lnAc_sd,
+        priors_.dTtr_sd_C, priors_.Rs_sd_ohm,
         std::max(priors_.lnKs_sd, 1e-6);
     belief_.P = sd.cwiseProduct(sd).asDiagonal();
     adjustX_.setConstant(std::numeric_limits<double>::quiet_NaN());
@@ -90,7 +91,8 @@ const Estimate& ManifoldUkf::markDiverged(const Sample& s) {
 ModelAdjust ManifoldUkf::adjustOf(const Vec<N>& x) const {
     ModelAdjust a;
     a.hScale = std::exp(x(iAh));
-    a.cvScale = std::exp(x(iAc));
+    if (priors_.learnsSigma0()) a.dSigma0_MPa = x(iAc);
+    else a.cvScale = std::exp(x(iAc));
     a.dTtr_C = x(iD);
     a.Rseries_ohm = x(iRs);
     a.stiffScale = std::exp(x(iKs));
@@ -102,7 +104,8 @@ ModelAdjust ManifoldUkf::adjustNear(const Vec<N>& x, const Vec<N>& ref, const Mo
     // exactly at the mean's values; their scales need no new exp.
     ModelAdjust a = aRef;
     if (x(iAh) != ref(iAh)) a.hScale = std::exp(x(iAh));
-    if (x(iAc) != ref(iAc)) a.cvScale = std::exp(x(iAc));
+    if (priors_.learnsSigma0()) a.dSigma0_MPa = x(iAc);
+    else if (x(iAc) != ref(iAc)) a.cvScale = std::exp(x(iAc));
     a.dTtr_C = x(iD);
     a.Rseries_ohm = x(iRs);
     if (x(iKs) != ref(iKs)) a.stiffScale = std::exp(x(iKs));
@@ -111,8 +114,10 @@ ModelAdjust ManifoldUkf::adjustNear(const Vec<N>& x, const Vec<N>& ref, const Mo
 
 double ManifoldUkf::C_of(const ModelAdjust& a) const {
     // The known initial state fixes C for every stiffness hypothesis (B.1 integrated); only the
-    // strain at sigma0 depends on the adjust (D0_, epsXiS0_: reset()).
-    return sigma0_ - D0_ * (model_.strain(sigma0_, a) - epsXiS0_);
+    // strain at sigma0 depends on the adjust (D0_, epsXiS0_: reset()). Under P the wire started
+    // at sigma0 + shift with the same fractions.
+    const double s0 = sigma0_ + a.dSigma0_MPa;
+    return s0 - D0_ * (model_.strain(s0, a) - epsXiS0_);
 }
 
 double ManifoldUkf::sigmaOnManifold(double T, const ModelAdjust& a, Transformation status,
@@ -434,7 +439,7 @@ ManifoldUkf::StepResult ManifoldUkf::propagate(const Sample& smp, double dt, Poi
         // from the prior (twice the cost) changes nothing measurable.
         const PhaseFractions f = model_.fractions(xi(iT), sEnd, st.status, st.mem, a);
         cloud.R_ohm(i) = model_.wireResistance(xi(iT), sEnd, f.xi, st.status, st.mem, a) + model_.seriesResistance(a);
-        cloud.delta_mm(i) = model_.displacementAbs(sEnd, a) - model_.displacementAbs(sigma0_, a);
+        cloud.delta_mm(i) = deltaFrom0(sEnd, a);
         cloud.sigma_MPa(i) = sEnd;
     }
     belief_.x = cloud.xMean = kf::sigmaMean<N, kPoints>(sp.X, sp.wm);
@@ -465,7 +470,7 @@ ManifoldUkf::StepResult ManifoldUkf::pointsFromBelief(const Sample& smp, PointCl
         const ModelAdjust a = adjustOf(xi);
         const WireState st = pointState(meanWire_, xi(iT), a, smp.V_sma_V);
         cloud.R_ohm(i) = model_.wireResistance(st.T, st.sigma, st.xi, st.status, st.mem, a) + model_.seriesResistance(a);
-        cloud.delta_mm(i) = model_.displacementAbs(st.sigma, a) - model_.displacementAbs(sigma0_, a);
+        cloud.delta_mm(i) = deltaFrom0(st.sigma, a);
         cloud.sigma_MPa(i) = st.sigma;
     }
     return StepResult::Ok;
@@ -541,7 +546,8 @@ ManifoldUkf::StepResult ManifoldUkf::update(const Sample& smp, const CloudMoment
 void ManifoldUkf::clampParameters() {
     // Keep the parameters physical (a wild innovation must not flip a scale's sign).
     belief_.x(iAh) = std::clamp(belief_.x(iAh), std::log(0.3), std::log(3.0));
-    belief_.x(iAc) = std::clamp(belief_.x(iAc), std::log(0.5), std::log(2.0));
+    if (priors_.learnsSigma0()) belief_.x(iAc) = std::clamp(belief_.x(iAc), -50.0, 50.0);  // MPa
+    else belief_.x(iAc) = std::clamp(belief_.x(iAc), std::log(0.5), std::log(2.0));
     belief_.x(iD) = std::clamp(belief_.x(iD), -25.0, 25.0);
     belief_.x(iRs) = std::clamp(belief_.x(iRs), -3.0, 3.0);
     belief_.x(iKs) = std::clamp(belief_.x(iKs), std::log(0.5), std::log(2.0));
@@ -621,7 +627,7 @@ const Estimate& ManifoldUkf::publish(const Sample& smp, const ModelAdjust& a, co
     estimate_.sigma_MPa = meanWire_.sigma;
     estimate_.xi = meanWire_.xi;
     estimate_.xiS = meanWire_.xiS;
-    estimate_.delta_mm = model_.displacementAbs(meanWire_.sigma, a) - model_.displacementAbs(sigma0_, a);
+    estimate_.delta_mm = deltaFrom0(meanWire_.sigma, a);
     if (priors_.outputFromPoints) {
         estimate_.delta_mm = out.delta_mm;
         estimate_.sigma_MPa = out.sigma_MPa;
@@ -645,7 +651,8 @@ const Estimate& ManifoldUkf::publish(const Sample& smp, const ModelAdjust& a, co
     estimate_.params = {a.hScale, a.cvScale, a.dTtr_C, a.Rseries_ohm, a.stiffScale, 0.0};
     // Scales are learned as logarithms: sd(a) ~ a sd(ln a) (first order).
     const auto sd = [this](int i) { return std::sqrt(std::max(0.0, belief_.P(i, i))); };
-    estimate_.paramsSd = {a.hScale * sd(iAh), a.cvScale * sd(iAc), sd(iD), sd(iRs), a.stiffScale * sd(iKs),
+    // Under P the Cv slot is the pre-stress shift: Cv is the set's, exactly.
+    estimate_.paramsSd = {a.hScale * sd(iAh), priors_.learnsSigma0() ? 0.0 : a.cvScale * sd(iAc), sd(iD), sd(iRs), a.stiffScale * sd(iKs),
                           std::numeric_limits<double>::quiet_NaN()};
     estimate_.diverged = false;
     return estimate_;

@@ -65,6 +65,12 @@ struct ManifoldPriors {
     double qTBoost = 0.0;
     double boostRate = 0.05;
     double boostThreshold = 0.5;
+    // > 0: the Cv slot (x[2]) carries a shift of the initial pre-stress sigma0 in MPa instead of
+    // ln a_c, with this prior sd (qLnAc its drift; lnAc_sd unused, Cv the set's). The shift enters
+    // C (B.1 integrated at sigma0 + shift) and the displacement's zero (delta from the wire's own
+    // start). selfsense's hypothesis P (selfsense_estimator.h; docs/decisions.md, entry 68).
+    double sigma0Shift_sd_MPa = 0.0;
+    bool learnsSigma0() const { return sigma0Shift_sd_MPa > 0; }
 };
 
 // What the fixed-interval smoother (manifold_smoother.h) needs of one step of a ManifoldUkf:
@@ -97,6 +103,9 @@ public:
     void setRecorder(std::vector<ManifoldStepRecord>* steps) { recorder_ = steps; }
     double deltaFloor_mm() const { return priors_.deltaFloor_mm; }
     const ManifoldPriors& priors() const { return priors_; }
+    // The learned shift of the initial pre-stress and its sd, MPa (0, 0 unless priors().learnsSigma0()).
+    double sigma0Shift_MPa() const { return priors_.learnsSigma0() ? belief_.x(2) : 0.0; }
+    double sigma0ShiftSd_MPa() const { return priors_.learnsSigma0() ? std::sqrt(belief_.P(2, 2)) : 0.0; }
     std::vector<std::string> parameterNames() const override {
         return {"h_scale", "cv_scale", "dTtr_C", "Rs_ohm", "Ks_scale"};
     }
@@ -115,6 +124,10 @@ private:
     // adjustOf(x), reusing aRef = adjustOf(ref) for the scales whose states x shares with ref.
     ModelAdjust adjustNear(const kf::Vec<N>& x, const kf::Vec<N>& ref, const ModelAdjust& aRef) const;
     double C_of(const ModelAdjust& a) const;
+    // The displacement of stress sigma from the wire's start (sigma0, shifted under P).
+    double deltaFrom0(double sigma, const ModelAdjust& a) const {
+        return model_.displacementAbs(sigma, a) - model_.displacementAbs(sigma0_ + a.dSigma0_MPa, a);
+    }
     // The wire a sigma point stands for, given the mean's segment as its history: its own
     // zone status (its own T, shifted temperatures and heating sign), with a fresh segment
     // anchored on the zone's start line when it has entered the zone ahead of the mean.

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <numbers>
 
 namespace sma::est {
@@ -61,6 +63,20 @@ SelfsenseOptions::SelfsenseOptions(const ParameterUncertainty& u) {
     stiffnessOff = nominal;
     stiffSplit = std::max(0.03, 2.0 * u.stiffness_rel_sd);
     stiffnessOff.lnKs_sd = 0.5 * stiffSplit;
+    // P: N whose Cv slot (N holds Cv at the set's anyway) is a shift of sigma0, prior sd the set's
+    // stated spread, no drift (the pre-stress is a constant of the mounting).
+    prestress = nominal;
+    prestress.sigma0Shift_sd_MPa = u.sigma0_sd_MPa;
+    prestress.qLnAc = 0.0;
+    if (!(u.sigma0_sd_MPa > 0)) priorPrestress = 0.0;  // sigma0 known: P would be N again
+    if (const char* e = std::getenv("SS_PPRIOR")) priorPrestress = std::atof(e);
+    if (const char* e = std::getenv("SS_PNEAR")) prestressGate.nearShare = std::atof(e);
+    if (const char* e = std::getenv("SS_PLATCH")) prestressGate.latch = std::atoi(e) != 0;
+    if (const char* e = std::getenv("SS_PWAIT")) prestressGate.waitForLevel = std::atoi(e) != 0;
+    if (const char* e = std::getenv("SS_PMAXSHIFT")) prestressGate.maxShift = std::atof(e);
+    if (const char* e = std::getenv("SS_PANCHOR")) prestressGate.anchorSd = std::atof(e);
+    if (const char* e = std::getenv("SS_PWALK")) prestressGate.maxWalk = std::atof(e);
+    if (const char* e = std::getenv("SS_PHOLD")) prestressHold = std::atoi(e);
 }
 
 namespace {
@@ -85,18 +101,23 @@ SelfsenseEstimator::SelfsenseEstimator(const SmaModel& model, const EstimatorSet
                                        const SelfsenseOptions& opt)
     : hypotheses_{ManifoldUkf(model, settings, learnedTerm(opt, -1.0)), ManifoldUkf(model, settings, learnedTerm(opt, +1.0)),
          ManifoldUkf(model, settings, opt.nominal), ManifoldUkf(model, settings, stiffnessOffTerm(opt, -1.0)),
-         ManifoldUkf(model, settings, stiffnessOffTerm(opt, +1.0)), ManifoldUkf(model, settings, learnedTerm(opt, 0.0))},
-      opt_(opt) {
-    const double pN = opt.priorNominal, pS = opt.priorStiffnessOff;
-    const double pA = std::log(std::max(1e-12, (1.0 - pN - pS) / 3.0));
+         ManifoldUkf(model, settings, stiffnessOffTerm(opt, +1.0)), ManifoldUkf(model, settings, learnedTerm(opt, 0.0)),
+         ManifoldUkf(model, settings, opt.prestress)},
+      gate_(opt.prestressGate), opt_(opt) {
+    const ParameterUncertainty& u = model.params().uncertainty;
+    driftSd_ = {u.h_rel_sd, u.Cv_rel_sd, u.transformation_T_sd_C, u.R_series_sd_ohm,
+                std::max(u.stiffness_rel_sd, opt.stiffSplit)};
+    const double pN = opt.priorNominal, pS = opt.priorStiffnessOff, pP = opt.priorPrestress;
+    const double pA = std::log(std::max(1e-12, (1.0 - pN - pS - pP) / 3.0));
     const double lS = std::log(std::max(1e-12, 0.5 * pS));
-    logPrior_ = {pA, pA, std::log(std::max(1e-12, pN)), lS, lS, pA};
+    logPrior_ = {pA, pA, std::log(std::max(1e-12, pN)), lS, lS, pA, std::log(std::max(1e-12, pP))};
     reset();
 }
 
 void SelfsenseEstimator::reset() {
     for (auto& f : hypotheses_) f.reset();
     logW_ = logPrior_;
+    gate_.reset();
     estimate_ = Estimate{};
 }
 
@@ -147,9 +168,21 @@ const Estimate& SelfsenseEstimator::combine(const Sample& s, const std::array<co
     }
     if (std::isfinite(s.R_meas_ohm) && allAlive) {
         for (int k = 0; k < K; ++k) logW_[k] += logLikelihood(est(k), lastS[k]);
+        // A closed gate holds P at its prior against N (prestress_gate.h): what P would gain
+        // there is as likely a resistivity error as a pre-stress.
+        if (!gate_.open() && opt_.prestressHold == 0) logW_[kPrestress] = logW_[2] + logPrior_[kPrestress] - logPrior_[2];
+        if (!gate_.open() && opt_.prestressHold == 1)
+            logW_[kPrestress] += logLikelihood(est(2), lastS[2]) - logLikelihood(est(kPrestress), lastS[kPrestress]);
         // Normalise, and keep every hypothesis within maxLogOdds of the best (revivable).
         const double m = *std::max_element(logW_.begin(), logW_.end());
         for (double& l : logW_) l = std::max(l - m, -opt_.maxLogOdds);
+        if (!gate_.open() && opt_.prestressHold == 3) logW_[kPrestress] = -opt_.maxLogOdds;
+        if (!gate_.open() && opt_.prestressHold == 2) {
+            // P's probability pinned at its prior: its odds against the others together.
+            double others = 0;
+            for (int k = 0; k < kPrestress; ++k) others += std::exp(logW_[k]);
+            logW_[kPrestress] = std::log(others) + std::log(opt_.priorPrestress / (1.0 - opt_.priorPrestress));
+        }
     }
     std::array<double, K> w = probabilities();
     double wsum = 0;
@@ -207,7 +240,45 @@ const Estimate& SelfsenseEstimator::combine(const Sample& s, const std::array<co
     estimate_.params[5] = w[3] + w[4];
     estimate_.paramsSd[5] = std::numeric_limits<double>::quiet_NaN();
     estimate_.diverged = false;
+    if (std::isfinite(s.R_meas_ohm)) observeForGate(s, estp, lastS, w);
     return estimate_;
+}
+
+void SelfsenseEstimator::observeForGate(const Sample& s, const std::array<const Estimate*, kHypotheses>& estp,
+                                        const std::array<double, kHypotheses>& lastS,
+                                        const std::array<double, kHypotheses>& w) {
+    const double wsum = 1.0 - w[kPrestress];
+    if (!(wsum > 1e-12)) return;
+    double R = 0;
+    std::array<double, 5> par{};
+    int best = 0;
+    for (int k = 0; k < kPrestress; ++k) {
+        R += w[k] / wsum * estp[k]->R_pred_ohm;
+        for (int i = 0; i < 5; ++i) par[i] += w[k] / wsum * estp[k]->params[i];
+        if (w[k] > w[best]) best = k;
+    }
+    double S = 0;
+    for (int k = 0; k < kPrestress; ++k) {
+        const double d = estp[k]->R_pred_ohm - R;
+        S += w[k] / wsum * (lastS[k] + d * d);
+    }
+    const double nu = s.R_meas_ohm - R;
+    // The monitor's drift rule on the same parameters (model_adequacy_monitor.cpp).
+    double drift = 0;
+    for (int i = 0; i < 5; ++i) {
+        const double sd = driftSd_[i];
+        if (!(sd > 0)) continue;
+        const double v = i == 0 || i == 1 || i == 4 ? std::log(std::max(1e-12, par[i])) : par[i];
+        drift = std::max(drift, std::abs(v) / sd);
+    }
+    const ManifoldUkf& P = hypotheses_[kPrestress];
+    const double sd0 = P.priors().sigma0Shift_sd_MPa;
+    gate_.observe(S > 0 ? nu * nu / S : 0.0, estp[best]->zone, drift, sd0 > 0 ? P.sigma0Shift_MPa() / sd0 : 0.0,
+                  sd0 > 0 ? P.sigma0ShiftSd_MPa() / sd0 : 0.0);
+    static const bool dbg = std::getenv("SS_PDEBUG") != nullptr;
+    if (dbg) std::fprintf(stderr, "PG %.2f sd %.3f wP %.4f wN %.3f open %d nis %.3f lev %.3f drift %.3f zone %d dS0 %.2f\n", s.t_s, hypotheses_[kPrestress].sigma0ShiftSd_MPa(), w[kPrestress], w[2],
+                          int(gate_.open()), gate_.lastShare_[0], gate_.lastShare_[1], gate_.lastShare_[2], estp[best]->zone,
+                          hypotheses_[kPrestress].sigma0Shift_MPa());
 }
 
 } // namespace sma::est

@@ -32,6 +32,7 @@
 #include <memory>
 
 #include "estimators/manifold_ukf.h"
+#include "estimators/prestress_gate.h"
 #include "model/parameter_uncertainty.h"
 
 namespace sma::est {
@@ -40,6 +41,7 @@ struct SelfsenseOptions {
     ManifoldPriors learned;       // hypothesis A as the set states it (split in three below)
     ManifoldPriors nominal;       // hypothesis N
     ManifoldPriors stiffnessOff;  // one term of hypothesis S (its mean is set per term)
+    ManifoldPriors prestress;     // hypothesis P: N with the initial pre-stress sigma0 free
     // Prior probabilities of N and S (A has the rest). N at 0.1 rather than 0.05 keeps more
     // margin on the matched plant (worst 0.0100 mm against 0.0124, measured with the larger
     // N and S drifts of the time) at a small cost in the stiffness rows. S (its two terms together)
@@ -51,6 +53,10 @@ struct SelfsenseOptions {
     // docs/decisions.md, entry 7).
     double priorNominal = 0.1;
     double priorStiffnessOff = 0.04;  // S- and S+ together
+    // P's prior probability (taken from A's share) and when it may gain weight (prestress_gate.h).
+    double priorPrestress = 1e-4;
+    PrestressGate::Options prestressGate;
+    int prestressHold = 2;
     // S's terms sit at ln s_K = -/+ stiffSplit, each with stiffnessOff.lnKs_sd.
     double stiffSplit = 0.03;
     // Every hypothesis stays within maxLogOdds of the best, so each can come back (a slow
@@ -90,7 +96,8 @@ struct SelfsenseOptions {
 class SelfsenseEstimator final : public Estimator {
 public:
     // A0 last, so that N and S keep the indices (2; 3, 4) they had with five.
-    static constexpr int kHypotheses = 6;  // A-, A+, N, S-, S+, A0
+    static constexpr int kHypotheses = 7;  // A-, A+, N, S-, S+, A0, P
+    static constexpr int kPrestress = 6;
     SelfsenseEstimator(const SmaModel& model, const EstimatorSettings& settings, const SelfsenseOptions& opt = {});
     std::string name() const override { return "selfsense"; }
     void reset() override;
@@ -116,6 +123,11 @@ public:
 private:
     std::array<ManifoldUkf, kHypotheses> hypotheses_;
     std::array<double, kHypotheses> logPrior_{}, logW_{};  // log P(k | data), up to a constant
+    PrestressGate gate_;
+    std::array<double, 5> driftSd_{};  // the monitor's stated sds of h, Cv, dTtr, Rs, Ks
+    // The mixture without P: its NIS feeds the gate (P would fit part of what the gate watches).
+    void observeForGate(const Sample& s, const std::array<const Estimate*, kHypotheses>& est,
+                        const std::array<double, kHypotheses>& lastS, const std::array<double, kHypotheses>& w);
     SelfsenseOptions opt_;
     Estimate estimate_;
 };

@@ -134,7 +134,8 @@ void SmootherEstimator::mixBlock(const Mixture& mix, std::size_t k0, std::size_t
             d += w[h] / wsum * s.delta_mm;
             T += w[h] / wsum * s.x(0);
             par[0] += w[h] / wsum * std::exp(s.x(1));
-            par[1] += w[h] / wsum * std::exp(s.x(2));
+            // P's Cv slot is a pre-stress shift (its Cv the set's).
+            par[1] += w[h] / wsum * (forward_.hypothesis(h).priors().learnsSigma0() ? 1.0 : std::exp(s.x(2)));
             par[2] += w[h] / wsum * s.x(3);
             par[3] += w[h] / wsum * s.x(4);
             par[4] += w[h] / wsum * std::exp(s.x(5));

@@ -52,6 +52,9 @@ struct ModelAdjust {
     double dTtr_C = 0.0;      // common shift of As, Af, Ms, Mf
     double Rseries_ohm = 0.0; // added to the set's series resistance
     double stiffScale = 1.0;  // bias stiffness scale
+    // Shift of the initial pre-stress sigma0 (MPa). Only the manifold filter reads it (its C and
+    // the displacement's zero: selfsense's pre-stress hypothesis P); the rates do not depend on it.
+    double dSigma0_MPa = 0.0;
 };
 
 // The electrical side of the heat balance at a point: the wire's resistance, the Joule power
