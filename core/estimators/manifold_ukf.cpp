@@ -43,7 +43,59 @@ struct ManifoldUkf::Interval {
 ManifoldUkf::ManifoldUkf(const SmaModel& model, const EstimatorSettings& settings,
                                        const ManifoldPriors& priors)
     : model_(model), settings_(settings), priors_(priors), scheme_(kf::SigmaScheme::thesis(1.0)) {
+    nMoving_ = 0;
+    for (int i = 0; i < N; ++i)
+        if (i == iT || !(priors_.constantStates & (1u << i))) moving_[static_cast<std::size_t>(nMoving_++)] = i;
     reset();
+}
+
+void ManifoldUkf::spreadMoving(const Vec<N>& x, const Mat<N>& L, kf::SigmaPoints<N>& sp) const {
+    const kf::SigmaWeights w = kf::sigmaWeights(scheme_, N);
+    if (nMoving_ == N) {
+        kf::spreadSigmaPoints<N>(x, L, w, sp);
+        return;
+    }
+    const double c = std::sqrt(w.spread);
+    sp.X.colwise() = x;
+    sp.wm.setZero();
+    sp.wc.setZero();
+    for (int k = 0; k < nMoving_; ++k) {
+        const int j = moving_[static_cast<std::size_t>(k)];
+        sp.X.col(1 + k) = x + c * L.col(j);
+        sp.X.col(1 + nMoving_ + k) = x - c * L.col(j);
+        sp.wm(1 + k) = sp.wm(1 + nMoving_ + k) = w.wi;
+    }
+    // The constants' points sit on the centre: their weight is the centre's.
+    sp.wm(0) = 1.0 - 2.0 * nMoving_ * w.wi;
+    sp.wc = sp.wm;
+    sp.wc(0) += w.wc0 - w.wm0;
+    // A constant never moves: its rows of the moving columns are zero (P has no cross terms with
+    // it), so the points differ from x only in the moving states.
+    for (int i = 0; i < N; ++i)
+        if (i != iT && (priors_.constantStates & (1u << i))) sp.X.row(i).setConstant(x(i));
+}
+
+kf::Health ManifoldUkf::pointsOfBelief(kf::SigmaPoints<N>& sp) {
+    if (nMoving_ == N) return kf::generateSigmaPoints<N>(belief_, scheme_, sp, &diag_);
+    if (!belief_.x.allFinite() || !belief_.P.allFinite()) {
+        diag_.report(kf::Health::Diverged, "manifold-ukf", "non-finite belief");
+        return kf::Health::Diverged;
+    }
+    Mat<N> P = belief_.P, L;
+    const kf::Health h = kf::ensurePositiveDefinite<N>(P, 1e-12, nullptr, &L);
+    if (h == kf::Health::Diverged) return h;
+    spreadMoving(belief_.x, L, sp);
+    return h;
+}
+
+void ManifoldUkf::holdConstants(kf::Mat<N>& P) const {
+    if (nMoving_ == N) return;
+    for (int i = 0; i < N; ++i) {
+        if (i == iT || !(priors_.constantStates & (1u << i))) continue;
+        P.row(i).setZero();
+        P.col(i).setZero();
+        P(i, i) = prior0_(i) * prior0_(i);
+    }
 }
 
 void ManifoldUkf::reset() {
@@ -65,6 +117,7 @@ void ManifoldUkf::reset() {
         priors_.dTtr_sd_C, priors_.Rs_sd_ohm,
         std::max(priors_.lnKs_sd, 1e-6);
     belief_.P = sd.cwiseProduct(sd).asDiagonal();
+    prior0_ = sd;
     adjustX_.setConstant(std::numeric_limits<double>::quiet_NaN());
     estimate_ = Estimate{};
     estimate_.nParams = 5;
@@ -418,8 +471,8 @@ ManifoldUkf::StepResult ManifoldUkf::propagate(const Sample& smp, double dt, Poi
     const Interval interval(dt, lastV_, smp.V_sma_V);
     if (haveFactor_) {
         // P is the last update's, whose Cholesky factor that update already took.
-        kf::spreadSigmaPoints<N>(belief_.x, factor_, kf::sigmaWeights(scheme_, N), sp);
-    } else if (kf::generateSigmaPoints<N>(belief_, scheme_, sp, &diag_) == kf::Health::Diverged) {
+        spreadMoving(belief_.x, factor_, sp);
+    } else if (pointsOfBelief(sp) == kf::Health::Diverged) {
         return StepResult::Diverged;
     }
     haveFactor_ = false;
@@ -427,7 +480,8 @@ ManifoldUkf::StepResult ManifoldUkf::propagate(const Sample& smp, double dt, Poi
     Eigen::Matrix<double, N, kPoints> before;
     const Vec<N> xBefore = belief_.x;
     if (recorder_) before = sp.X;
-    for (int i = 0; i < sp.count; ++i) {
+    const int used = movingPoints();
+    for (int i = 0; i < used; ++i) {
         Vec<N> xi = sp.X.col(i);
         const ModelAdjust a = adjustNear(xi, belief_.x, aMean);
         PointStart start;
@@ -442,12 +496,16 @@ ManifoldUkf::StepResult ManifoldUkf::propagate(const Sample& smp, double dt, Poi
         cloud.delta_mm(i) = deltaFrom0(sEnd, a);
         cloud.sigma_MPa(i) = sEnd;
     }
+    fillUnused(cloud);
     belief_.x = cloud.xMean = kf::sigmaMean<N, kPoints>(sp.X, sp.wm);
     belief_.P = kf::sigmaCovariance<N, kPoints>(sp.X, sp.wc, belief_.x);
+    holdConstants(belief_.P);
     if (recorder_) {
         cloud.C.setZero();
         for (int i = 0; i < kPoints; ++i)
             cloud.C += sp.wc(i) * (before.col(i) - xBefore) * (sp.X.col(i) - belief_.x).transpose();
+        // A constant's link to itself is its variance (the smoother leaves it where it is).
+        holdConstants(cloud.C);
     }
     Vec<N> q;
     q << priors_.qT + boost_ * priors_.qTBoost, priors_.qLnAh, priors_.qLnAc, priors_.qdTtr, priors_.qRs, priors_.qLnKs;
@@ -463,9 +521,9 @@ ManifoldUkf::StepResult ManifoldUkf::propagate(const Sample& smp, double dt, Poi
 
 ManifoldUkf::StepResult ManifoldUkf::pointsFromBelief(const Sample& smp, PointCloud& cloud) {
     kf::SigmaPoints<N>& sp = cloud.sp;
-    if (kf::generateSigmaPoints<N>(belief_, scheme_, sp, &diag_) == kf::Health::Diverged) return StepResult::Diverged;
+    if (pointsOfBelief(sp) == kf::Health::Diverged) return StepResult::Diverged;
     cloud.xMean = kf::sigmaMean<N, kPoints>(sp.X, sp.wm);
-    for (int i = 0; i < kPoints; ++i) {
+    for (int i = 0; i < movingPoints(); ++i) {
         const Vec<N> xi = sp.X.col(i);
         const ModelAdjust a = adjustOf(xi);
         const WireState st = pointState(meanWire_, xi(iT), a, smp.V_sma_V);
@@ -473,7 +531,17 @@ ManifoldUkf::StepResult ManifoldUkf::pointsFromBelief(const Sample& smp, PointCl
         cloud.delta_mm(i) = deltaFrom0(st.sigma, a);
         cloud.sigma_MPa(i) = st.sigma;
     }
+    fillUnused(cloud);
     return StepResult::Ok;
+}
+
+void ManifoldUkf::fillUnused(PointCloud& cloud) const {
+    for (int i = movingPoints(); i < kPoints; ++i) {
+        cloud.sp.X.col(i) = cloud.sp.X.col(0);
+        cloud.R_ohm(i) = cloud.R_ohm(0);
+        cloud.delta_mm(i) = cloud.delta_mm(0);
+        cloud.sigma_MPa(i) = cloud.sigma_MPa(0);
+    }
 }
 
 ManifoldUkf::CloudMoments ManifoldUkf::momentsOf(const PointCloud& cloud) const {

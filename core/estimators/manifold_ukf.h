@@ -16,6 +16,8 @@
 //  * an unscented filter propagates the heat balance of each sigma point through the zone
 //    switches; the segment memory and the zone status follow the posterior mean.
 // State x = [T, lnAh, lnAc, dTtr, Rs, lnKs]; N = 6, 13 sigma points, no heap allocation.
+#include <array>
+
 #include "estimators/estimator.h"
 #include "filters/sigma_points.h"
 #include "model/parameter_uncertainty.h"
@@ -71,6 +73,12 @@ struct ManifoldPriors {
     // start). selfsense's hypothesis P (selfsense_estimator.h; docs/decisions.md, entry 68).
     double sigma0Shift_sd_MPa = 0.0;
     bool learnsSigma0() const { return sigma0Shift_sd_MPa > 0; }
+    // States that are constants at their prior means (bit i: state i of x, see ManifoldUkf):
+    // they keep their prior sd in P but no sigma point moves them, so they are never learned
+    // and cost two points fewer each. The filter is the one with all 13 points in the limit of
+    // their sd -> 0 (the merged points' weight goes to the centre). selfsense's P holds the
+    // parameters it does not learn this way (docs/decisions.md, entries 67 and 68).
+    unsigned constantStates = 0;
 };
 
 // What the fixed-interval smoother (manifold_smoother.h) needs of one step of a ManifoldUkf:
@@ -93,6 +101,9 @@ struct ManifoldStepRecord {
 class ManifoldUkf final : public Estimator {
 public:
     static constexpr int N = 6;
+    // The state's order, x = [T, lnAh, lnAc, dTtr, Rs, lnKs] (ManifoldPriors::constantStates's bits).
+    enum StateIndex { kT = 0, kLnAh = 1, kLnAc = 2, kDTtr = 3, kRs = 4, kLnKs = 5 };
+    static constexpr unsigned bit(StateIndex i) { return 1u << i; }
     ManifoldUkf(const SmaModel& model, const EstimatorSettings& settings, const ManifoldPriors& priors = {});
     std::string name() const override { return "manifold-ukf"; }
     void reset() override;
@@ -168,6 +179,17 @@ private:
 
     // The steps of step(), over the sigma points of one sample.
     static constexpr int kPoints = 2 * N + 1;
+    // The points of the states that move (all but ManifoldPriors::constantStates): x and
+    // x ± sqrt(c) L.col(j) for each moving j, L the Cholesky factor of P (whose columns of moving
+    // states have zero rows at the constants: P has no cross terms with them). The other columns
+    // repeat x with zero weight; c and W_i are the 6-state scheme's, the centre takes the rest.
+    void spreadMoving(const kf::Vec<N>& x, const kf::Mat<N>& L, kf::SigmaPoints<N>& sp) const;
+    // Fills sp from belief_ (Cholesky of P, repaired if need be); Diverged as generateSigmaPoints.
+    kf::Health pointsOfBelief(kf::SigmaPoints<N>& sp);
+    int movingPoints() const { return 2 * nMoving_ + 1; }
+    // The constants' rows and columns of P (or of the smoother's link C): zero, their prior
+    // variance on the diagonal.
+    void holdConstants(kf::Mat<N>& P) const;
     enum class StepResult { Ok, Diverged };
     // The sigma points and what each predicts for the outputs (R, displacement, stress).
     struct PointCloud {
@@ -191,6 +213,8 @@ private:
     StepResult propagate(const Sample& smp, double dt, PointCloud& cloud);
     // The cloud of the current belief, without a time update (first sample, repeated time).
     StepResult pointsFromBelief(const Sample& smp, PointCloud& cloud);
+    // The zero-weight columns past movingPoints() repeat the centre's point and outputs.
+    void fillUnused(PointCloud& cloud) const;
     CloudMoments momentsOf(const PointCloud& cloud) const;
     // Measurement update with R (skipped when R is NaN); out gets the output estimates.
     StepResult update(const Sample& smp, const CloudMoments& m, OutputPosterior& out);
@@ -207,6 +231,9 @@ private:
     SmaModel model_;
     EstimatorSettings settings_;
     ManifoldPriors priors_;
+    std::array<int, N> moving_{};  // the indices of the states that move, nMoving_ of them
+    int nMoving_ = N;
+    kf::Vec<N> prior0_ = kf::Vec<N>::Zero();  // the prior sd of each state (reset())
     kf::Gaussian<N> belief_;  // the state x and its covariance P
     WireState meanWire_;            // the posterior mean as a wire (status, memory, fractions)
     // The mean's most recent active segment: hypotheses that lag behind the mean when it

@@ -19,33 +19,23 @@ double PrestressGate::Ring::push(double x) {
     v[next] = x;
     next = (next + 1) % v.size();
     ++seen;
-    return full() ? sum / static_cast<double>(v.size()) : 0.0;
+    return seen >= static_cast<long long>(v.size()) ? sum / static_cast<double>(v.size()) : 0.0;
 }
 
 void PrestressGate::reset() {
     nis_.reset(o_.nisWindow);
     level_.reset(o_.levelWindow);
     levelMean_ = 0;
-    latched_ = anchored_ = false;
     open_ = true;
-    anchor_ = 0;
 }
 
 void PrestressGate::observe(double nis, int zone, double driftSds, double shift, double shiftSd) {
-    // P's own shift, in prior sds: beyond maxShift, or walking off where it was first pinned down.
-    if (std::abs(shift) > o_.maxShift && shiftSd < o_.anchorSd) latched_ = true;
-    if (!anchored_ && shiftSd < o_.anchorSd) {
-        anchored_ = true;
-        anchor_ = shift;
-    }
-    if (anchored_ && std::abs(shift - anchor_) > o_.maxWalk) latched_ = true;
+    // The monitor's three rules, as it applies them (model_adequacy_monitor.cpp): the windows'
+    // means once full, the level window over the passive samples only.
     const double nisMean = nis_.push(nis);
     if (zone == 0) levelMean_ = level_.push(nis);
-    // Each statistic as a share of the limit at which the monitor fires.
-    const double share = std::max({nisMean / o_.nisLimit, levelMean_ / o_.levelLimit, driftSds / o_.driftLimit});
-    if (o_.latch && share > 1.0) latched_ = true;
-    lastShare_[0] = nisMean / o_.nisLimit; lastShare_[1] = levelMean_ / o_.levelLimit; lastShare_[2] = driftSds / o_.driftLimit;
-    open_ = !latched_ && share <= o_.nearShare && (!o_.waitForLevel || level_.full());
+    if (nisMean > o_.nisLimit || levelMean_ > o_.levelLimit || driftSds > o_.driftLimit) open_ = false;
+    if (shiftSd < o_.anchorSd && std::abs(shift) > o_.maxShift) open_ = false;
 }
 
 } // namespace sma::est

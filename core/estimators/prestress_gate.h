@@ -1,18 +1,23 @@
 #pragma once
-// When selfsense's pre-stress hypothesis P may gain weight (selfsense_estimator.h; docs/decisions.md,
-// entry 68).
+// Whether selfsense's pre-stress hypothesis P may hold weight (selfsense_estimator.h;
+// docs/decisions.md, entry 68).
 //
-// P is N with the initial pre-stress sigma0 free. A shifted sigma0 moves both transformations
-// (by dsigma0/C_M and dsigma0/C_A) and the levels a little, and so does a resistivity error, which
-// no hypothesis learns: left to its likelihood, P explains a resistivity error by a pre-stress
-// (both rho - 2 %, thesis-partial: 0.034 -> 0.223 mm, the inadequacy warning late; entry 63). What
-// tells them apart is what the model-inadequacy monitor watches (model_adequacy_monitor.h): the six
-// other hypotheses fit a pre-stress wire's R (A copies its onsets by a temperature shift; only the
-// displacement is off), while a resistivity or resistance-model error leaves innovations larger than
-// predicted, at the levels or in the transformations, or walks a learned parameter off its prior.
-// The gate watches the monitor's statistics on the mixture without P (P would fit part of them away):
-// while any is near its limit P's weight is held at its prior against N's, and once one has passed
-// its limit (the monitor has fired) P stays there for the record.
+// P is N with the initial pre-stress sigma0 free. A shifted sigma0 moves the two transformations by
+// dsigma0/C_M and dsigma0/C_A, which the temperature shift cannot copy, so R tells it at the first
+// onset. But a resistivity error, which no hypothesis learns, moves the transformations' R too, and
+// left to its likelihood P explains it by a pre-stress (both rho - 2 %, thesis-partial: 0.034 ->
+// 0.223 mm, the inadequacy warning late; entry 63). Two things tell them apart, and either one shuts
+// P out for the rest of the record (its weight to the floor, where no record brings it back):
+//  * the model-inadequacy monitor's rules (model_adequacy_monitor.h) on the mixture without P:
+//    the six other hypotheses fit a pre-stress wire's R (A copies its onsets by a temperature shift;
+//    only the displacement is off: no rule fires on any sigma0 +- 8 MPa record), while a resistivity
+//    or resistance-model error leaves innovations larger than predicted or walks a learned
+//    parameter off its prior. The statistics are the monitor's, on the same samples, so P is out at
+//    the latest when the monitor warns;
+//  * P's own shift, once the record has pinned it (sd below anchorSd of the prior), beyond maxShift
+//    prior sds: a resistivity error drives it there while it is still being learned (both rho - 2 %:
+//    13-15 MPa and walking; rhoM - 1 %: 15-20), well before the monitor's level window has filled,
+//    while a pre-stress error is learned where it is and stays (+8 MPa: 8.5-8.8).
 #include <cstddef>
 #include <vector>
 
@@ -21,25 +26,21 @@ namespace sma::est {
 class PrestressGate {
 public:
     struct Options {
-        // Near: the share of each monitor limit above which P is held (1: only when the monitor fires).
-        double nearShare = 0.9;
-        int nisWindow = 100, levelWindow = 500;     // the monitor's kNisWindow, kLevelWindow
-        double nisLimit = 2.2, levelLimit = 1.24;   // the monitor's kNisLimit, kLevelLimit
-        double driftLimit = 3.0;                    // the monitor's kPriorSds
-        bool latch = true;                          // a statistic past its limit closes the gate for good
-        bool waitForLevel = false;                  // held until the level window has filled once
-        double maxShift = 1e9, anchorSd = 0.3, maxWalk = 1e9;
+        int nisWindow = 100, levelWindow = 500;    // the monitor's kNisWindow, kLevelWindow
+        double nisLimit = 2.2, levelLimit = 1.24;  // the monitor's kNisLimit, kLevelLimit
+        double driftLimit = 3.0;                   // the monitor's kPriorSds
+        double maxShift = 1.2;                     // P's shift, prior sds
+        double anchorSd = 0.2;                     // ... judged once its sd is below this share of the prior's
     };
     PrestressGate() : PrestressGate(Options{}) {}
     explicit PrestressGate(const Options& o);
     void reset();
-    // One measured sample of the mixture without P: its NIS, the zone of its likeliest hypothesis
-    // (0 passive, 1 reverse, 2 forward) and its largest learned-parameter deviation in stated sds.
-    // shift, shiftSd: P's learned sigma0 shift and its sd, in prior sds.
+    // One measured sample: of the mixture without P its NIS, the zone of its likeliest hypothesis
+    // (0 passive, 1 reverse, 2 forward) and its largest learned-parameter deviation in stated sds;
+    // of P its shift and the shift's sd, in prior sds.
     void observe(double nis, int zone, double driftSds, double shift, double shiftSd);
-    bool open() const { return open_; }  // P may gain weight on the next sample
+    bool open() const { return open_; }  // false: P is out for good (until reset)
 
-    double lastShare_[3] = {0, 0, 0};
 private:
     struct Ring {
         std::vector<double> v;
@@ -48,13 +49,11 @@ private:
         double sum = 0;
         void reset(int n);
         double push(double x);  // the window's mean once full, else 0
-        bool full() const { return seen >= static_cast<long long>(v.size()); }
     };
     Options o_;
     Ring nis_, level_;
     double levelMean_ = 0;
-    bool latched_ = false, open_ = false, anchored_ = false;
-    double anchor_ = 0;
+    bool open_ = true;
 };
 
 } // namespace sma::est

@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <numbers>
 
 namespace sma::est {
@@ -64,19 +62,16 @@ SelfsenseOptions::SelfsenseOptions(const ParameterUncertainty& u) {
     stiffSplit = std::max(0.03, 2.0 * u.stiffness_rel_sd);
     stiffnessOff.lnKs_sd = 0.5 * stiffSplit;
     // P: N whose Cv slot (N holds Cv at the set's anyway) is a shift of sigma0, prior sd the set's
-    // stated spread, no drift (the pre-stress is a constant of the mounting).
+    // stated spread, no drift (the pre-stress is a constant of the mounting). It holds h, the
+    // temperature shift and the stiffness as constants at N's values (no sigma point moves them:
+    // 7 points instead of 13), which changes no verdict of issue 19's matrix (seeds 6-10) and keeps
+    // the step inside its budget (docs/decisions.md, entry 68).
     prestress = nominal;
     prestress.sigma0Shift_sd_MPa = u.sigma0_sd_MPa;
     prestress.qLnAc = 0.0;
+    prestress.constantStates = ManifoldUkf::bit(ManifoldUkf::kLnAh) | ManifoldUkf::bit(ManifoldUkf::kDTtr) |
+                               ManifoldUkf::bit(ManifoldUkf::kLnKs);
     if (!(u.sigma0_sd_MPa > 0)) priorPrestress = 0.0;  // sigma0 known: P would be N again
-    if (const char* e = std::getenv("SS_PPRIOR")) priorPrestress = std::atof(e);
-    if (const char* e = std::getenv("SS_PNEAR")) prestressGate.nearShare = std::atof(e);
-    if (const char* e = std::getenv("SS_PLATCH")) prestressGate.latch = std::atoi(e) != 0;
-    if (const char* e = std::getenv("SS_PWAIT")) prestressGate.waitForLevel = std::atoi(e) != 0;
-    if (const char* e = std::getenv("SS_PMAXSHIFT")) prestressGate.maxShift = std::atof(e);
-    if (const char* e = std::getenv("SS_PANCHOR")) prestressGate.anchorSd = std::atof(e);
-    if (const char* e = std::getenv("SS_PWALK")) prestressGate.maxWalk = std::atof(e);
-    if (const char* e = std::getenv("SS_PHOLD")) prestressHold = std::atoi(e);
 }
 
 namespace {
@@ -104,9 +99,9 @@ SelfsenseEstimator::SelfsenseEstimator(const SmaModel& model, const EstimatorSet
          ManifoldUkf(model, settings, stiffnessOffTerm(opt, +1.0)), ManifoldUkf(model, settings, learnedTerm(opt, 0.0)),
          ManifoldUkf(model, settings, opt.prestress)},
       gate_(opt.prestressGate), opt_(opt) {
-    const ParameterUncertainty& u = model.params().uncertainty;
-    driftSd_ = {u.h_rel_sd, u.Cv_rel_sd, u.transformation_T_sd_C, u.R_series_sd_ohm,
-                std::max(u.stiffness_rel_sd, opt.stiffSplit)};
+    // The spreads the inadequacy monitor measures its drift rule in (A's priors are the set's).
+    driftSd_ = {opt.learned.lnAh_sd, opt.learned.lnAc_sd, opt.learned.dTtr_sd_C, opt.learned.Rs_sd_ohm,
+                std::max(opt.learned.lnKs_sd, opt.stiffSplit)};
     const double pN = opt.priorNominal, pS = opt.priorStiffnessOff, pP = opt.priorPrestress;
     const double pA = std::log(std::max(1e-12, (1.0 - pN - pS - pP) / 3.0));
     const double lS = std::log(std::max(1e-12, 0.5 * pS));
@@ -160,7 +155,7 @@ const Estimate& SelfsenseEstimator::combine(const Sample& s, const std::array<co
     bool anyAlive = false, allAlive = true;
     for (int k = 0; k < K; ++k) {
         anyAlive = anyAlive || !est(k).diverged;
-        allAlive = allAlive && !est(k).diverged;
+        if (k != kPrestress) allAlive = allAlive && !est(k).diverged;  // a diverged P is only shut out
     }
     if (!anyAlive) {
         estimate_ = est(0);
@@ -168,21 +163,11 @@ const Estimate& SelfsenseEstimator::combine(const Sample& s, const std::array<co
     }
     if (std::isfinite(s.R_meas_ohm) && allAlive) {
         for (int k = 0; k < K; ++k) logW_[k] += logLikelihood(est(k), lastS[k]);
-        // A closed gate holds P at its prior against N (prestress_gate.h): what P would gain
-        // there is as likely a resistivity error as a pre-stress.
-        if (!gate_.open() && opt_.prestressHold == 0) logW_[kPrestress] = logW_[2] + logPrior_[kPrestress] - logPrior_[2];
-        if (!gate_.open() && opt_.prestressHold == 1)
-            logW_[kPrestress] += logLikelihood(est(2), lastS[2]) - logLikelihood(est(kPrestress), lastS[kPrestress]);
         // Normalise, and keep every hypothesis within maxLogOdds of the best (revivable).
         const double m = *std::max_element(logW_.begin(), logW_.end());
         for (double& l : logW_) l = std::max(l - m, -opt_.maxLogOdds);
-        if (!gate_.open() && opt_.prestressHold == 3) logW_[kPrestress] = -opt_.maxLogOdds;
-        if (!gate_.open() && opt_.prestressHold == 2) {
-            // P's probability pinned at its prior: its odds against the others together.
-            double others = 0;
-            for (int k = 0; k < kPrestress; ++k) others += std::exp(logW_[k]);
-            logW_[kPrestress] = std::log(others) + std::log(opt_.priorPrestress / (1.0 - opt_.priorPrestress));
-        }
+        // P shut out for the rest of the record (prestress_gate.h): held at the floor.
+        if (!gate_.open() || est(kPrestress).diverged) logW_[kPrestress] = -opt_.maxLogOdds;
     }
     std::array<double, K> w = probabilities();
     double wsum = 0;
@@ -275,10 +260,6 @@ void SelfsenseEstimator::observeForGate(const Sample& s, const std::array<const 
     const double sd0 = P.priors().sigma0Shift_sd_MPa;
     gate_.observe(S > 0 ? nu * nu / S : 0.0, estp[best]->zone, drift, sd0 > 0 ? P.sigma0Shift_MPa() / sd0 : 0.0,
                   sd0 > 0 ? P.sigma0ShiftSd_MPa() / sd0 : 0.0);
-    static const bool dbg = std::getenv("SS_PDEBUG") != nullptr;
-    if (dbg) std::fprintf(stderr, "PG %.2f sd %.3f wP %.4f wN %.3f open %d nis %.3f lev %.3f drift %.3f zone %d dS0 %.2f\n", s.t_s, hypotheses_[kPrestress].sigma0ShiftSd_MPa(), w[kPrestress], w[2],
-                          int(gate_.open()), gate_.lastShare_[0], gate_.lastShare_[1], gate_.lastShare_[2], estp[best]->zone,
-                          hypotheses_[kPrestress].sigma0Shift_MPa());
 }
 
 } // namespace sma::est

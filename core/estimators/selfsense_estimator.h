@@ -2,7 +2,7 @@
 // "selfsense": the estimator SMA SelfSense recommends (design and figures:
 // docs/selfsense-estimator.md).
 //
-// Three hypotheses about the wire run side by side, each an unscented filter on the
+// Four hypotheses about the wire run side by side, each an unscented filter on the
 // constitutive manifold that learns the wire's uncertain parameters (manifold_ukf.h):
 //   A - learned: h, Cv, the transformation-temperature shift and the series resistance
 //       learned within the set's stated spreads, the bias stiffness as calibrated (0.5 %).
@@ -18,7 +18,13 @@
 //   S - the nominal heat balance, but the stiffness may be off: a Gaussian sum of two filters
 //       (S-: softer, S+: stiffer than calibrated, at x0.97 and x1.03 with 1.5 %
 //       each by default), whose sum has the weight a few-% stiffness error needs early, where
-//       one Gaussian at 0 would have it only in its tail.
+//       one Gaussian at 0 would have it only in its tail;
+//   P - the nominal heat balance, but the mounting pre-stress sigma0 may be off (its prior sd the
+//       set's sigma0_sd_MPa): a shifted sigma0 moves the forward and reverse onsets by different
+//       amounts (dsigma0/C_M, dsigma0/C_A), which R shows at the first transformation, and moves
+//       the displacement by up to 0.35 mm, which R does not. Its prior is small (1e-4) and a gate
+//       shuts it out once the record shows an error P would otherwise take for a pre-stress - a
+//       resistivity, the resistance model (prestress_gate.h; docs/decisions.md, entry 68).
 // The stiffness is nearly invisible in the resistance, so learning it when it is right
 // costs accuracy (the price of an extra unknown), while not learning it when it is wrong
 // leaves a displacement error the resistance cannot correct. The same holds for h, Cv and
@@ -53,10 +59,12 @@ struct SelfsenseOptions {
     // docs/decisions.md, entry 7).
     double priorNominal = 0.1;
     double priorStiffnessOff = 0.04;  // S- and S+ together
-    // P's prior probability (taken from A's share) and when it may gain weight (prestress_gate.h).
+    // P's prior probability (taken from A's share) and when it is shut out (prestress_gate.h). At
+    // 0.03 P took the filter's own small integration error on matched wires for a pre-stress
+    // (constant chain, matched square-10s seed 1: 0.0078 -> 0.107 mm; entry 63); at 1e-4 it wins
+    // only where the first onsets say so.
     double priorPrestress = 1e-4;
     PrestressGate::Options prestressGate;
-    int prestressHold = 2;
     // S's terms sit at ln s_K = -/+ stiffSplit, each with stiffnessOff.lnKs_sd.
     double stiffSplit = 0.03;
     // Every hypothesis stays within maxLogOdds of the best, so each can come back (a slow
@@ -95,7 +103,7 @@ struct SelfsenseOptions {
 
 class SelfsenseEstimator final : public Estimator {
 public:
-    // A0 last, so that N and S keep the indices (2; 3, 4) they had with five.
+    // A0 and P last, so that N and S keep the indices (2; 3, 4) they had with five.
     static constexpr int kHypotheses = 7;  // A-, A+, N, S-, S+, A0, P
     static constexpr int kPrestress = 6;
     SelfsenseEstimator(const SmaModel& model, const EstimatorSettings& settings, const SelfsenseOptions& opt = {});
@@ -109,9 +117,11 @@ public:
     const kf::FilterDiagnostics& diagnostics() const override { return hypotheses_[0].diagnostics(); }
     double probabilityNominal() const { return probability(2); }
     double probabilityStiffnessOff() const { return probability(3) + probability(4); }
+    double probabilityPrestress() const { return probability(kPrestress); }
+    bool prestressAdmitted() const { return gate_.open(); }  // false: P shut out for this record
     double probability(int k) const;
     std::array<double, kHypotheses> probabilities() const;  // P(k | data) of every hypothesis
-    // Hypothesis k as configured (A-, A+, N, S-, S+, A0): the smoother re-runs the ones that count.
+    // Hypothesis k as configured (A-, A+, N, S-, S+, A0, P): the smoother re-runs the ones that count.
     const ManifoldUkf& hypothesis(int k) const { return hypotheses_[static_cast<std::size_t>(k)]; }
     // step() in two parts, for a caller that steps the hypotheses itself (the smoother, on two
     // threads): est[k] is what hypothesis k's step(s) returned, S[k] its lastS() right after.
