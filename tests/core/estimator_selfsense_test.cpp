@@ -458,7 +458,7 @@ TEST(SelfsenseEstimator, TheLearnedWireIsThreeTermsOverHOneAtTheSetsValue) {
     EXPECT_NEAR(ss.hypothesis(3).priors().lnKs_mean, -o.stiffSplit, 1e-12);
     EXPECT_NEAR(ss.hypothesis(4).priors().lnKs_mean, +o.stiffSplit, 1e-12);
     const auto w = ss.probabilities();
-    const double pA = (1.0 - o.priorNominal - o.priorStiffnessOff) / 3.0;
+    const double pA = (1.0 - o.priorNominal - o.priorStiffnessOff - o.priorPrestress) / 3.0;
     for (int k : {0, 1, 5}) EXPECT_NEAR(w[k], pA, 1e-12) << k;
     EXPECT_NEAR(w[2], o.priorNominal, 1e-12);
     EXPECT_NEAR(w[3] + w[4], o.priorStiffnessOff, 1e-12);

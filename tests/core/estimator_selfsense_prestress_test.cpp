@@ -1,0 +1,147 @@
+// selfsense's pre-stress hypothesis P (selfsense_estimator.h, prestress_gate.h; docs/decisions.md,
+// entry 68): it learns a mounting pre-stress sigma0 off the set's where the first onsets show it, and
+// is shut out where the record shows an error it would otherwise take for one (a resistivity).
+// Simulated recordings at 100 Hz, 0.05 ohm, the filter on the builtin thesis-table-3.1 set; seeds
+// outside those the gate was tuned on (6-10).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "estimators/prestress_gate.h"
+#include "estimators/selfsense_estimator.h"
+#include "model/material_params.h"
+#include "sim/simulated_experiment.h"
+#include "waveform/waveform_loader.h"
+
+using namespace sma;
+
+namespace {
+
+struct PrestressRun {
+    double rmse_mm = 0;
+    double shift_MPa = 0, shiftSd_MPa = 0, pP = 0;
+    bool admitted = true;
+};
+
+// selfsense (P at its prior, or without P: priorPrestress 0) on a recording of wire.
+PrestressRun runOn(const MaterialParams& wire, const char* waveform, unsigned seed, bool withP = true) {
+    const MaterialParams set = loadParams("thesis-table-3.1");
+    std::vector<ExperimentRow> rows;
+    SimulatedExperimentOptions o;
+    o.seed = seed;
+    runSimulatedExperiment(SmaModel(wire, SystemKind::Spring), loadWaveform(waveform), o,
+                           [&](const ExperimentRow& r) { rows.push_back(r); });
+    est::SelfsenseOptions opt(set.uncertainty);
+    if (!withP) opt.priorPrestress = 0.0;
+    est::SelfsenseEstimator ss(SmaModel(set, SystemKind::Spring), est::EstimatorSettings{}, opt);
+    double se = 0;
+    for (const ExperimentRow& r : rows) {
+        const est::Estimate& e = ss.step(est::Sample{r.t_s, r.V_sma_V, r.R_meas_ohm});
+        se += (e.delta_mm - r.delta_true_mm) * (e.delta_mm - r.delta_true_mm);
+    }
+    PrestressRun out;
+    out.rmse_mm = std::sqrt(se / static_cast<double>(rows.size()));
+    const est::ManifoldUkf& P = ss.hypothesis(est::SelfsenseEstimator::kPrestress);
+    out.shift_MPa = P.sigma0Shift_MPa();
+    out.shiftSd_MPa = P.sigma0ShiftSd_MPa();
+    out.pP = ss.probabilityPrestress();
+    out.admitted = ss.prestressAdmitted();
+    return out;
+}
+
+TEST(SelfsensePrestress, PIsTheNominalWireWithSigma0FreeAtTheSetsSpread) {
+    const MaterialParams p = loadParams("thesis-table-3.1");
+    const est::SelfsenseOptions o(p.uncertainty);
+    const est::SelfsenseEstimator ss(SmaModel(p, SystemKind::Spring), est::EstimatorSettings{}, o);
+    const est::ManifoldPriors& P = ss.hypothesis(est::SelfsenseEstimator::kPrestress).priors();
+    EXPECT_TRUE(P.learnsSigma0());
+    EXPECT_EQ(P.sigma0Shift_sd_MPa, p.uncertainty.sigma0_sd_MPa);
+    EXPECT_EQ(P.qLnAc, 0.0);
+    EXPECT_EQ(P.lnAh_sd, o.nominal.lnAh_sd);  // the set's heat balance, as N
+    EXPECT_EQ(P.qT, o.nominal.qT);
+    EXPECT_NE(P.constantStates, 0u);
+    EXPECT_FALSE(ss.hypothesis(2).priors().learnsSigma0());  // N itself is unchanged
+    const auto w = ss.probabilities();
+    EXPECT_NEAR(w[est::SelfsenseEstimator::kPrestress], o.priorPrestress, 1e-12);
+    double sum = 0;
+    for (double x : w) sum += x;
+    EXPECT_NEAR(sum, 1.0, 1e-12);
+    ParameterUncertainty known = p.uncertainty;
+    known.sigma0_sd_MPa = 0.0;  // a set that knows its pre-stress has no P
+    EXPECT_EQ(est::SelfsenseOptions(known).priorPrestress, 0.0);
+}
+
+TEST(SelfsensePrestress, LearnsAPreStressEightMPaOffTheSetsFromAFullCycle) {
+    // Without P selfsense's error is the open loop's (0.28 mm RMSE, the band at 0.2 coverage,
+    // no warning: issue 19). Measured here: shift 7.8 / -8.1 MPa (sd 0.34), P's weight 1.00,
+    // 0.051 / 0.037 mm.
+    for (double d : {+8.0, -8.0}) {
+        MaterialParams wire = loadParams("thesis-table-3.1");
+        wire.initial.sigma0 += d;
+        const PrestressRun r = runOn(wire, "thesis-full", 12);
+        EXPECT_TRUE(r.admitted) << d;
+        EXPECT_NEAR(r.shift_MPa, d, 1.5) << d;
+        EXPECT_LT(r.shiftSd_MPa, 1.5) << d;
+        EXPECT_GT(r.pP, 0.5) << d;
+        EXPECT_LT(r.rmse_mm, 0.09) << d;
+    }
+}
+
+TEST(SelfsensePrestress, AResistivityErrorIsNotTakenForAPreStress) {
+    // Both resistivities 2 % low: P alone explained it by a pre-stress of ~15 MPa (thesis-partial
+    // 0.034 -> 0.22 mm, decision 63). The gate shuts P out (here its shift, pinned at 12.6 and
+    // 17.8 MPa, beyond 1.2 stated sd), and selfsense is what it is without P.
+    MaterialParams wire = loadParams("thesis-table-3.1");
+    wire.material.rhoA *= 0.98;
+    wire.material.rhoM *= 0.98;
+    for (const char* wave : {"thesis-partial", "thesis-full"}) {
+        const PrestressRun with = runOn(wire, wave, 12);
+        const PrestressRun without = runOn(wire, wave, 12, false);
+        EXPECT_FALSE(with.admitted) << wave;
+        EXPECT_LT(with.pP, 1e-6) << wave;
+        EXPECT_LE(with.rmse_mm, 1.02 * without.rmse_mm) << wave;
+    }
+}
+
+TEST(SelfsensePrestress, StaysOutOfTheWayOnTheMatchedWire) {
+    const MaterialParams wire = loadParams("thesis-table-3.1");
+    for (const char* wave : {"thesis-full", "square-10s"}) {
+        const PrestressRun with = runOn(wire, wave, 13);
+        const PrestressRun without = runOn(wire, wave, 13, false);
+        EXPECT_TRUE(with.admitted) << wave;
+        EXPECT_LT(std::abs(with.shift_MPa), 3.0) << wave;
+        EXPECT_LE(with.rmse_mm, 1.02 * without.rmse_mm + 1e-4) << wave;
+    }
+}
+
+TEST(PrestressGate, ShutsPOutWhenAMonitorRulePassesItsLimitAndForGood) {
+    est::PrestressGate g;
+    for (int k = 0; k < 2000; ++k) g.observe(1.2, 0, 2.9, 0.0, 1.0);  // level 1.2 < 1.24, drift 2.9 sd
+    EXPECT_TRUE(g.open());
+    for (int k = 0; k < 300 && g.open(); ++k) g.observe(1.4, 0, 0.0, 0.0, 1.0);
+    EXPECT_FALSE(g.open()) << "the level rule";
+    for (int k = 0; k < 1000; ++k) g.observe(1.0, 0, 0.0, 0.0, 1.0);
+    EXPECT_FALSE(g.open()) << "out for the record";
+    g.reset();
+    EXPECT_TRUE(g.open());
+    g.observe(1.0, 1, 3.1, 0.0, 1.0);
+    EXPECT_FALSE(g.open()) << "the drift rule";
+    g.reset();
+    for (int k = 0; k < 99; ++k) g.observe(3.0, 1, 0.0, 0.0, 1.0);
+    EXPECT_TRUE(g.open()) << "the NIS window is not full yet";
+    g.observe(3.0, 1, 0.0, 0.0, 1.0);
+    EXPECT_FALSE(g.open()) << "the NIS rule";
+}
+
+TEST(PrestressGate, ShutsPOutWhenItsPinnedShiftRunsBeyondTheStatedSpread) {
+    est::PrestressGate g;
+    g.observe(1.0, 1, 0.0, 1.4, 0.5);  // beyond 1.2 sd but not yet pinned (an onset transient)
+    EXPECT_TRUE(g.open());
+    g.observe(1.0, 1, 0.0, 0.9, 0.1);  // pinned, inside
+    EXPECT_TRUE(g.open());
+    g.observe(1.0, 1, 0.0, -1.25, 0.1);
+    EXPECT_FALSE(g.open());
+}
+
+} // namespace
