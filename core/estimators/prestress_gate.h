@@ -16,8 +16,8 @@
 //    the latest when the monitor warns;
 //  * P's own shift, once the record has pinned it (sd below anchorSd of the prior), beyond maxShift
 //    prior sds: a resistivity error drives it there while it is still being learned (both rho - 2 %:
-//    13-15 MPa and walking; rhoM - 1 %: 15-20), well before the monitor's level window has filled,
-//    while a pre-stress error is learned where it is and stays (+8 MPa: 8.5-8.8).
+//    13-15 MPa and walking; rhoM - 1 %: 15-22), well before the monitor's level window has filled,
+//    while a pre-stress error is learned where it is and stays (+8 MPa: 8.3-9.6 once pinned).
 #include <cstddef>
 #include <vector>
 
