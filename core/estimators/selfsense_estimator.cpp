@@ -225,15 +225,19 @@ const Estimate& SelfsenseEstimator::combine(const Sample& s, const std::array<co
     estimate_.params[5] = w[3] + w[4];
     estimate_.paramsSd[5] = std::numeric_limits<double>::quiet_NaN();
     estimate_.diverged = false;
-    if (std::isfinite(s.R_meas_ohm)) observeForGate(s, estp, lastS, w);
+    if (std::isfinite(s.R_meas_ohm)) observeForGate(s, estp, lastS);
     return estimate_;
 }
 
 void SelfsenseEstimator::observeForGate(const Sample& s, const std::array<const Estimate*, kHypotheses>& estp,
-                                        const std::array<double, kHypotheses>& lastS,
-                                        const std::array<double, kHypotheses>& w) {
-    const double wsum = 1.0 - w[kPrestress];
-    if (!(wsum > 1e-12)) return;
+                                        const std::array<double, kHypotheses>& lastS) {
+    // The six's weights among themselves, from their log-weights (1 - P's weight would lose them
+    // to rounding where P holds nearly all of it).
+    std::array<double, kPrestress> w{};
+    const double m = *std::max_element(logW_.begin(), logW_.begin() + kPrestress);
+    double wsum = 0;
+    for (int k = 0; k < kPrestress; ++k) wsum += w[k] = estp[k]->diverged ? 0.0 : std::exp(logW_[k] - m);
+    if (!(wsum > 0)) return;
     double R = 0;
     std::array<double, 5> par{};
     int best = 0;

@@ -137,7 +137,7 @@ private:
     std::array<double, 5> driftSd_{};  // the monitor's stated sds of h, Cv, dTtr, Rs, Ks
     // The mixture without P: its NIS feeds the gate (P would fit part of what the gate watches).
     void observeForGate(const Sample& s, const std::array<const Estimate*, kHypotheses>& est,
-                        const std::array<double, kHypotheses>& lastS, const std::array<double, kHypotheses>& w);
+                        const std::array<double, kHypotheses>& lastS);
     SelfsenseOptions opt_;
     Estimate estimate_;
 };
