@@ -43,7 +43,59 @@ struct ManifoldUkf::Interval {
 ManifoldUkf::ManifoldUkf(const SmaModel& model, const EstimatorSettings& settings,
                                        const ManifoldPriors& priors)
     : model_(model), settings_(settings), priors_(priors), scheme_(kf::SigmaScheme::thesis(1.0)) {
+    nMoving_ = 0;
+    for (int i = 0; i < N; ++i)
+        if (i == iT || !(priors_.constantStates & (1u << i))) moving_[static_cast<std::size_t>(nMoving_++)] = i;
     reset();
+}
+
+void ManifoldUkf::spreadMoving(const Vec<N>& x, const Mat<N>& L, kf::SigmaPoints<N>& sp) const {
+    const kf::SigmaWeights w = kf::sigmaWeights(scheme_, N);
+    if (nMoving_ == N) {
+        kf::spreadSigmaPoints<N>(x, L, w, sp);
+        return;
+    }
+    const double c = std::sqrt(w.spread);
+    sp.X.colwise() = x;
+    sp.wm.setZero();
+    sp.wc.setZero();
+    for (int k = 0; k < nMoving_; ++k) {
+        const int j = moving_[static_cast<std::size_t>(k)];
+        sp.X.col(1 + k) = x + c * L.col(j);
+        sp.X.col(1 + nMoving_ + k) = x - c * L.col(j);
+        sp.wm(1 + k) = sp.wm(1 + nMoving_ + k) = w.wi;
+    }
+    // The constants' points sit on the centre: their weight is the centre's.
+    sp.wm(0) = 1.0 - 2.0 * nMoving_ * w.wi;
+    sp.wc = sp.wm;
+    sp.wc(0) += w.wc0 - w.wm0;
+    // A constant never moves: its rows of the moving columns are zero (P has no cross terms with
+    // it), so the points differ from x only in the moving states.
+    for (int i = 0; i < N; ++i)
+        if (i != iT && (priors_.constantStates & (1u << i))) sp.X.row(i).setConstant(x(i));
+}
+
+kf::Health ManifoldUkf::pointsOfBelief(kf::SigmaPoints<N>& sp) {
+    if (nMoving_ == N) return kf::generateSigmaPoints<N>(belief_, scheme_, sp, &diag_);
+    if (!belief_.x.allFinite() || !belief_.P.allFinite()) {
+        diag_.report(kf::Health::Diverged, "manifold-ukf", "non-finite belief");
+        return kf::Health::Diverged;
+    }
+    Mat<N> P = belief_.P, L;
+    const kf::Health h = kf::ensurePositiveDefinite<N>(P, 1e-12, nullptr, &L);
+    if (h == kf::Health::Diverged) return h;
+    spreadMoving(belief_.x, L, sp);
+    return h;
+}
+
+void ManifoldUkf::holdConstants(kf::Mat<N>& P) const {
+    if (nMoving_ == N) return;
+    for (int i = 0; i < N; ++i) {
+        if (i == iT || !(priors_.constantStates & (1u << i))) continue;
+        P.row(i).setZero();
+        P.col(i).setZero();
+        P(i, i) = prior0_(i) * prior0_(i);
+    }
 }
 
 void ManifoldUkf::reset() {
@@ -61,9 +113,11 @@ void ManifoldUkf::reset() {
     belief_.x(iAh) = priors_.lnAh_mean;
     belief_.x(iKs) = priors_.lnKs_mean;
     Vec<N> sd;
-    sd << priors_.T_sd_C, priors_.lnAh_sd, priors_.lnAc_sd, priors_.dTtr_sd_C, priors_.Rs_sd_ohm,
+    sd << priors_.T_sd_C, priors_.lnAh_sd, priors_.learnsSigma0() ? priors_.sigma0Shift_sd_MPa : priors_.lnAc_sd,
+        priors_.dTtr_sd_C, priors_.Rs_sd_ohm,
         std::max(priors_.lnKs_sd, 1e-6);
     belief_.P = sd.cwiseProduct(sd).asDiagonal();
+    prior0_ = sd;
     adjustX_.setConstant(std::numeric_limits<double>::quiet_NaN());
     estimate_ = Estimate{};
     estimate_.nParams = 5;
@@ -90,7 +144,8 @@ const Estimate& ManifoldUkf::markDiverged(const Sample& s) {
 ModelAdjust ManifoldUkf::adjustOf(const Vec<N>& x) const {
     ModelAdjust a;
     a.hScale = std::exp(x(iAh));
-    a.cvScale = std::exp(x(iAc));
+    if (priors_.learnsSigma0()) a.dSigma0_MPa = x(iAc);
+    else a.cvScale = std::exp(x(iAc));
     a.dTtr_C = x(iD);
     a.Rseries_ohm = x(iRs);
     a.stiffScale = std::exp(x(iKs));
@@ -102,7 +157,8 @@ ModelAdjust ManifoldUkf::adjustNear(const Vec<N>& x, const Vec<N>& ref, const Mo
     // exactly at the mean's values; their scales need no new exp.
     ModelAdjust a = aRef;
     if (x(iAh) != ref(iAh)) a.hScale = std::exp(x(iAh));
-    if (x(iAc) != ref(iAc)) a.cvScale = std::exp(x(iAc));
+    if (priors_.learnsSigma0()) a.dSigma0_MPa = x(iAc);
+    else if (x(iAc) != ref(iAc)) a.cvScale = std::exp(x(iAc));
     a.dTtr_C = x(iD);
     a.Rseries_ohm = x(iRs);
     if (x(iKs) != ref(iKs)) a.stiffScale = std::exp(x(iKs));
@@ -111,8 +167,10 @@ ModelAdjust ManifoldUkf::adjustNear(const Vec<N>& x, const Vec<N>& ref, const Mo
 
 double ManifoldUkf::C_of(const ModelAdjust& a) const {
     // The known initial state fixes C for every stiffness hypothesis (B.1 integrated); only the
-    // strain at sigma0 depends on the adjust (D0_, epsXiS0_: reset()).
-    return sigma0_ - D0_ * (model_.strain(sigma0_, a) - epsXiS0_);
+    // strain at sigma0 depends on the adjust (D0_, epsXiS0_: reset()). Under P the wire started
+    // at sigma0 + shift with the same fractions.
+    const double s0 = sigma0_ + a.dSigma0_MPa;
+    return s0 - D0_ * (model_.strain(s0, a) - epsXiS0_);
 }
 
 double ManifoldUkf::sigmaOnManifold(double T, const ModelAdjust& a, Transformation status,
@@ -413,8 +471,8 @@ ManifoldUkf::StepResult ManifoldUkf::propagate(const Sample& smp, double dt, Poi
     const Interval interval(dt, lastV_, smp.V_sma_V);
     if (haveFactor_) {
         // P is the last update's, whose Cholesky factor that update already took.
-        kf::spreadSigmaPoints<N>(belief_.x, factor_, kf::sigmaWeights(scheme_, N), sp);
-    } else if (kf::generateSigmaPoints<N>(belief_, scheme_, sp, &diag_) == kf::Health::Diverged) {
+        spreadMoving(belief_.x, factor_, sp);
+    } else if (pointsOfBelief(sp) == kf::Health::Diverged) {
         return StepResult::Diverged;
     }
     haveFactor_ = false;
@@ -422,7 +480,8 @@ ManifoldUkf::StepResult ManifoldUkf::propagate(const Sample& smp, double dt, Poi
     Eigen::Matrix<double, N, kPoints> before;
     const Vec<N> xBefore = belief_.x;
     if (recorder_) before = sp.X;
-    for (int i = 0; i < sp.count; ++i) {
+    const int used = movingPoints();
+    for (int i = 0; i < used; ++i) {
         Vec<N> xi = sp.X.col(i);
         const ModelAdjust a = adjustNear(xi, belief_.x, aMean);
         PointStart start;
@@ -434,15 +493,19 @@ ManifoldUkf::StepResult ManifoldUkf::propagate(const Sample& smp, double dt, Poi
         // from the prior (twice the cost) changes nothing measurable.
         const PhaseFractions f = model_.fractions(xi(iT), sEnd, st.status, st.mem, a);
         cloud.R_ohm(i) = model_.wireResistance(xi(iT), sEnd, f.xi, st.status, st.mem, a) + model_.seriesResistance(a);
-        cloud.delta_mm(i) = model_.displacementAbs(sEnd, a) - model_.displacementAbs(sigma0_, a);
+        cloud.delta_mm(i) = deltaFrom0(sEnd, a);
         cloud.sigma_MPa(i) = sEnd;
     }
+    fillUnused(cloud);
     belief_.x = cloud.xMean = kf::sigmaMean<N, kPoints>(sp.X, sp.wm);
     belief_.P = kf::sigmaCovariance<N, kPoints>(sp.X, sp.wc, belief_.x);
+    holdConstants(belief_.P);
     if (recorder_) {
         cloud.C.setZero();
         for (int i = 0; i < kPoints; ++i)
             cloud.C += sp.wc(i) * (before.col(i) - xBefore) * (sp.X.col(i) - belief_.x).transpose();
+        // A constant's link to itself is its variance (the smoother leaves it where it is).
+        holdConstants(cloud.C);
     }
     Vec<N> q;
     q << priors_.qT + boost_ * priors_.qTBoost, priors_.qLnAh, priors_.qLnAc, priors_.qdTtr, priors_.qRs, priors_.qLnKs;
@@ -458,17 +521,27 @@ ManifoldUkf::StepResult ManifoldUkf::propagate(const Sample& smp, double dt, Poi
 
 ManifoldUkf::StepResult ManifoldUkf::pointsFromBelief(const Sample& smp, PointCloud& cloud) {
     kf::SigmaPoints<N>& sp = cloud.sp;
-    if (kf::generateSigmaPoints<N>(belief_, scheme_, sp, &diag_) == kf::Health::Diverged) return StepResult::Diverged;
+    if (pointsOfBelief(sp) == kf::Health::Diverged) return StepResult::Diverged;
     cloud.xMean = kf::sigmaMean<N, kPoints>(sp.X, sp.wm);
-    for (int i = 0; i < kPoints; ++i) {
+    for (int i = 0; i < movingPoints(); ++i) {
         const Vec<N> xi = sp.X.col(i);
         const ModelAdjust a = adjustOf(xi);
         const WireState st = pointState(meanWire_, xi(iT), a, smp.V_sma_V);
         cloud.R_ohm(i) = model_.wireResistance(st.T, st.sigma, st.xi, st.status, st.mem, a) + model_.seriesResistance(a);
-        cloud.delta_mm(i) = model_.displacementAbs(st.sigma, a) - model_.displacementAbs(sigma0_, a);
+        cloud.delta_mm(i) = deltaFrom0(st.sigma, a);
         cloud.sigma_MPa(i) = st.sigma;
     }
+    fillUnused(cloud);
     return StepResult::Ok;
+}
+
+void ManifoldUkf::fillUnused(PointCloud& cloud) const {
+    for (int i = movingPoints(); i < kPoints; ++i) {
+        cloud.sp.X.col(i) = cloud.sp.X.col(0);
+        cloud.R_ohm(i) = cloud.R_ohm(0);
+        cloud.delta_mm(i) = cloud.delta_mm(0);
+        cloud.sigma_MPa(i) = cloud.sigma_MPa(0);
+    }
 }
 
 ManifoldUkf::CloudMoments ManifoldUkf::momentsOf(const PointCloud& cloud) const {
@@ -541,7 +614,8 @@ ManifoldUkf::StepResult ManifoldUkf::update(const Sample& smp, const CloudMoment
 void ManifoldUkf::clampParameters() {
     // Keep the parameters physical (a wild innovation must not flip a scale's sign).
     belief_.x(iAh) = std::clamp(belief_.x(iAh), std::log(0.3), std::log(3.0));
-    belief_.x(iAc) = std::clamp(belief_.x(iAc), std::log(0.5), std::log(2.0));
+    if (priors_.learnsSigma0()) belief_.x(iAc) = std::clamp(belief_.x(iAc), -50.0, 50.0);  // MPa
+    else belief_.x(iAc) = std::clamp(belief_.x(iAc), std::log(0.5), std::log(2.0));
     belief_.x(iD) = std::clamp(belief_.x(iD), -25.0, 25.0);
     belief_.x(iRs) = std::clamp(belief_.x(iRs), -3.0, 3.0);
     belief_.x(iKs) = std::clamp(belief_.x(iKs), std::log(0.5), std::log(2.0));
@@ -621,7 +695,7 @@ const Estimate& ManifoldUkf::publish(const Sample& smp, const ModelAdjust& a, co
     estimate_.sigma_MPa = meanWire_.sigma;
     estimate_.xi = meanWire_.xi;
     estimate_.xiS = meanWire_.xiS;
-    estimate_.delta_mm = model_.displacementAbs(meanWire_.sigma, a) - model_.displacementAbs(sigma0_, a);
+    estimate_.delta_mm = deltaFrom0(meanWire_.sigma, a);
     if (priors_.outputFromPoints) {
         estimate_.delta_mm = out.delta_mm;
         estimate_.sigma_MPa = out.sigma_MPa;
@@ -645,7 +719,8 @@ const Estimate& ManifoldUkf::publish(const Sample& smp, const ModelAdjust& a, co
     estimate_.params = {a.hScale, a.cvScale, a.dTtr_C, a.Rseries_ohm, a.stiffScale, 0.0};
     // Scales are learned as logarithms: sd(a) ~ a sd(ln a) (first order).
     const auto sd = [this](int i) { return std::sqrt(std::max(0.0, belief_.P(i, i))); };
-    estimate_.paramsSd = {a.hScale * sd(iAh), a.cvScale * sd(iAc), sd(iD), sd(iRs), a.stiffScale * sd(iKs),
+    // Under P the Cv slot is the pre-stress shift: Cv is the set's, exactly.
+    estimate_.paramsSd = {a.hScale * sd(iAh), priors_.learnsSigma0() ? 0.0 : a.cvScale * sd(iAc), sd(iD), sd(iRs), a.stiffScale * sd(iKs),
                           std::numeric_limits<double>::quiet_NaN()};
     estimate_.diverged = false;
     return estimate_;

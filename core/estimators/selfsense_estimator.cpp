@@ -61,6 +61,17 @@ SelfsenseOptions::SelfsenseOptions(const ParameterUncertainty& u) {
     stiffnessOff = nominal;
     stiffSplit = std::max(0.03, 2.0 * u.stiffness_rel_sd);
     stiffnessOff.lnKs_sd = 0.5 * stiffSplit;
+    // P: N whose Cv slot (N holds Cv at the set's anyway) is a shift of sigma0, prior sd the set's
+    // stated spread, no drift (the pre-stress is a constant of the mounting). It holds h, the
+    // temperature shift and the stiffness as constants at N's values (no sigma point moves them:
+    // 7 points instead of 13), which changes no verdict of issue 19's matrix (seeds 6-10) and keeps
+    // the step inside its budget (docs/decisions.md, entry 68).
+    prestress = nominal;
+    prestress.sigma0Shift_sd_MPa = u.sigma0_sd_MPa;
+    prestress.qLnAc = 0.0;
+    prestress.constantStates = ManifoldUkf::bit(ManifoldUkf::kLnAh) | ManifoldUkf::bit(ManifoldUkf::kDTtr) |
+                               ManifoldUkf::bit(ManifoldUkf::kLnKs);
+    if (!(u.sigma0_sd_MPa > 0)) priorPrestress = 0.0;  // sigma0 known: P would be N again
 }
 
 namespace {
@@ -85,18 +96,23 @@ SelfsenseEstimator::SelfsenseEstimator(const SmaModel& model, const EstimatorSet
                                        const SelfsenseOptions& opt)
     : hypotheses_{ManifoldUkf(model, settings, learnedTerm(opt, -1.0)), ManifoldUkf(model, settings, learnedTerm(opt, +1.0)),
          ManifoldUkf(model, settings, opt.nominal), ManifoldUkf(model, settings, stiffnessOffTerm(opt, -1.0)),
-         ManifoldUkf(model, settings, stiffnessOffTerm(opt, +1.0)), ManifoldUkf(model, settings, learnedTerm(opt, 0.0))},
-      opt_(opt) {
-    const double pN = opt.priorNominal, pS = opt.priorStiffnessOff;
-    const double pA = std::log(std::max(1e-12, (1.0 - pN - pS) / 3.0));
+         ManifoldUkf(model, settings, stiffnessOffTerm(opt, +1.0)), ManifoldUkf(model, settings, learnedTerm(opt, 0.0)),
+         ManifoldUkf(model, settings, opt.prestress)},
+      gate_(opt.prestressGate), opt_(opt) {
+    // The spreads the inadequacy monitor measures its drift rule in (A's priors are the set's).
+    driftSd_ = {opt.learned.lnAh_sd, opt.learned.lnAc_sd, opt.learned.dTtr_sd_C, opt.learned.Rs_sd_ohm,
+                std::max(opt.learned.lnKs_sd, opt.stiffSplit)};
+    const double pN = opt.priorNominal, pS = opt.priorStiffnessOff, pP = opt.priorPrestress;
+    const double pA = std::log(std::max(1e-12, (1.0 - pN - pS - pP) / 3.0));
     const double lS = std::log(std::max(1e-12, 0.5 * pS));
-    logPrior_ = {pA, pA, std::log(std::max(1e-12, pN)), lS, lS, pA};
+    logPrior_ = {pA, pA, std::log(std::max(1e-12, pN)), lS, lS, pA, std::log(std::max(1e-12, pP))};
     reset();
 }
 
 void SelfsenseEstimator::reset() {
     for (auto& f : hypotheses_) f.reset();
     logW_ = logPrior_;
+    gate_.reset();
     estimate_ = Estimate{};
 }
 
@@ -139,7 +155,7 @@ const Estimate& SelfsenseEstimator::combine(const Sample& s, const std::array<co
     bool anyAlive = false, allAlive = true;
     for (int k = 0; k < K; ++k) {
         anyAlive = anyAlive || !est(k).diverged;
-        allAlive = allAlive && !est(k).diverged;
+        if (k != kPrestress) allAlive = allAlive && !est(k).diverged;  // a diverged P is only shut out
     }
     if (!anyAlive) {
         estimate_ = est(0);
@@ -150,6 +166,8 @@ const Estimate& SelfsenseEstimator::combine(const Sample& s, const std::array<co
         // Normalise, and keep every hypothesis within maxLogOdds of the best (revivable).
         const double m = *std::max_element(logW_.begin(), logW_.end());
         for (double& l : logW_) l = std::max(l - m, -opt_.maxLogOdds);
+        // P shut out for the rest of the record (prestress_gate.h): held at the floor.
+        if (!gate_.open() || est(kPrestress).diverged) logW_[kPrestress] = -opt_.maxLogOdds;
     }
     std::array<double, K> w = probabilities();
     double wsum = 0;
@@ -207,7 +225,45 @@ const Estimate& SelfsenseEstimator::combine(const Sample& s, const std::array<co
     estimate_.params[5] = w[3] + w[4];
     estimate_.paramsSd[5] = std::numeric_limits<double>::quiet_NaN();
     estimate_.diverged = false;
+    if (std::isfinite(s.R_meas_ohm)) observeForGate(s, estp, lastS);
     return estimate_;
+}
+
+void SelfsenseEstimator::observeForGate(const Sample& s, const std::array<const Estimate*, kHypotheses>& estp,
+                                        const std::array<double, kHypotheses>& lastS) {
+    // The six's weights among themselves, from their log-weights (1 - P's weight would lose them
+    // to rounding where P holds nearly all of it).
+    std::array<double, kPrestress> w{};
+    const double m = *std::max_element(logW_.begin(), logW_.begin() + kPrestress);
+    double wsum = 0;
+    for (int k = 0; k < kPrestress; ++k) wsum += w[k] = estp[k]->diverged ? 0.0 : std::exp(logW_[k] - m);
+    if (!(wsum > 0)) return;
+    double R = 0;
+    std::array<double, 5> par{};
+    int best = 0;
+    for (int k = 0; k < kPrestress; ++k) {
+        R += w[k] / wsum * estp[k]->R_pred_ohm;
+        for (int i = 0; i < 5; ++i) par[i] += w[k] / wsum * estp[k]->params[i];
+        if (w[k] > w[best]) best = k;
+    }
+    double S = 0;
+    for (int k = 0; k < kPrestress; ++k) {
+        const double d = estp[k]->R_pred_ohm - R;
+        S += w[k] / wsum * (lastS[k] + d * d);
+    }
+    const double nu = s.R_meas_ohm - R;
+    // The monitor's drift rule on the same parameters (model_adequacy_monitor.cpp).
+    double drift = 0;
+    for (int i = 0; i < 5; ++i) {
+        const double sd = driftSd_[i];
+        if (!(sd > 0)) continue;
+        const double v = i == 0 || i == 1 || i == 4 ? std::log(std::max(1e-12, par[i])) : par[i];
+        drift = std::max(drift, std::abs(v) / sd);
+    }
+    const ManifoldUkf& P = hypotheses_[kPrestress];
+    const double sd0 = P.priors().sigma0Shift_sd_MPa;
+    gate_.observe(S > 0 ? nu * nu / S : 0.0, estp[best]->zone, drift, sd0 > 0 ? P.sigma0Shift_MPa() / sd0 : 0.0,
+                  sd0 > 0 ? P.sigma0ShiftSd_MPa() / sd0 : 0.0);
 }
 
 } // namespace sma::est

@@ -1,0 +1,41 @@
+#include "estimators/prestress_gate.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sma::est {
+
+PrestressGate::PrestressGate(const Options& o) : o_(o) { reset(); }
+
+void PrestressGate::Ring::reset(int n) {
+    v.assign(static_cast<std::size_t>(std::max(1, n)), 0.0);
+    next = 0;
+    seen = 0;
+    sum = 0;
+}
+
+double PrestressGate::Ring::push(double x) {
+    sum += x - v[next];
+    v[next] = x;
+    next = (next + 1) % v.size();
+    ++seen;
+    return seen >= static_cast<long long>(v.size()) ? sum / static_cast<double>(v.size()) : 0.0;
+}
+
+void PrestressGate::reset() {
+    nis_.reset(o_.nisWindow);
+    level_.reset(o_.levelWindow);
+    levelMean_ = 0;
+    open_ = true;
+}
+
+void PrestressGate::observe(double nis, int zone, double driftSds, double shift, double shiftSd) {
+    // The monitor's three rules, as it applies them (model_adequacy_monitor.cpp): the windows'
+    // means once full, the level window over the passive samples only.
+    const double nisMean = nis_.push(nis);
+    if (zone == 0) levelMean_ = level_.push(nis);
+    if (nisMean > o_.nisLimit || levelMean_ > o_.levelLimit || driftSds > o_.driftLimit) open_ = false;
+    if (shiftSd < o_.anchorSd && std::abs(shift) > o_.maxShift) open_ = false;
+}
+
+} // namespace sma::est
