@@ -72,6 +72,7 @@ QString StatusPanel::learnedSummary(const std::vector<std::string>& names, const
         else if (n == "Rs_ohm") parts << tr("R_s %1%2%3 Ω").arg(sign).arg(x, 0, 'f', 3).arg(pm(3));
         else if (n == "Ks_scale") parts << tr("K ×%1%2").arg(x, 0, 'f', 3).arg(pm(3));
         else if (n == "p_Ks_free") parts << tr("P(K off) %1").arg(x, 0, 'f', 2);
+        else if (n == "dsigma0_MPa") parts << tr("σ0 %1%2%3 MPa").arg(sign).arg(x, 0, 'f', 1).arg(pm(1));
         else parts << QStringLiteral("%1 %2%3").arg(QString::fromStdString(n)).arg(x, 0, 'g', 3)
                           .arg(std::isfinite(sd[k]) && sd[k] > 0 ? QStringLiteral("±%1").arg(sd[k], 0, 'g', 2) : QString());
     }

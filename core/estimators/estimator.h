@@ -25,7 +25,7 @@ struct Sample {
     double R_var_ohm2 = std::numeric_limits<double>::quiet_NaN();
 };
 
-inline constexpr int kMaxParams = 6;
+inline constexpr int kMaxParams = 7;
 
 // A parameter array that holds no values (all NaN), e.g. the sds of an estimator that has none.
 inline std::array<double, kMaxParams> noParamValues() {

@@ -224,6 +224,15 @@ const Estimate& SelfsenseEstimator::combine(const Sample& s, const std::array<co
     }
     estimate_.params[5] = w[3] + w[4];
     estimate_.paramsSd[5] = std::numeric_limits<double>::quiet_NaN();
+    // The pre-stress shift: P's own, 0 (exactly) in the six others; the mixture's mean and spread.
+    {
+        const ManifoldUkf& P = hypotheses_[kPrestress];
+        const double wP = w[kPrestress], x = P.sigma0Shift_MPa(), sdP = P.sigma0ShiftSd_MPa();
+        const double m = wP * x;
+        estimate_.nParams = 7;
+        estimate_.params[6] = m;
+        estimate_.paramsSd[6] = std::sqrt(std::max(0.0, wP * (sdP * sdP + (x - m) * (x - m)) + (1.0 - wP) * m * m));
+    }
     estimate_.diverged = false;
     if (std::isfinite(s.R_meas_ohm)) observeForGate(s, estp, lastS);
     return estimate_;

@@ -112,7 +112,9 @@ public:
     const Estimate& step(const Sample& s) override;
     std::vector<std::string> parameterNames() const override {
         // p_Ks_free: the probability of S, the hypothesis whose stiffness may be off.
-        return {"h_scale", "cv_scale", "dTtr_C", "Rs_ohm", "Ks_scale", "p_Ks_free"};
+        // dsigma0_MPa: the mounting pre-stress's shift from the set's sigma0, as the mixture has
+        // it (P's learned shift, 0 in the others; decision 68).
+        return {"h_scale", "cv_scale", "dTtr_C", "Rs_ohm", "Ks_scale", "p_Ks_free", "dsigma0_MPa"};
     }
     const kf::FilterDiagnostics& diagnostics() const override { return hypotheses_[0].diagnostics(); }
     double probabilityNominal() const { return probability(2); }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "estimators/offline_run.h"
 #include "estimators/time_gap_guard.h"
@@ -128,6 +129,7 @@ void SmootherEstimator::mixBlock(const Mixture& mix, std::size_t k0, std::size_t
         if (e.diverged) continue;
         double d = 0, T = 0;
         std::array<double, 5> par{};
+        double dsigma0 = 0;  // P's pre-stress shift, 0 in the others
         for (int h = 0; h < K; ++h) {
             if (w[h] <= 0) continue;
             const SmoothedStep& s = mix.smoothed[h][k - k0];
@@ -139,6 +141,7 @@ void SmootherEstimator::mixBlock(const Mixture& mix, std::size_t k0, std::size_t
             par[2] += w[h] / wsum * s.x(3);
             par[3] += w[h] / wsum * s.x(4);
             par[4] += w[h] / wsum * std::exp(s.x(5));
+            if (forward_.hypothesis(h).priors().learnsSigma0()) dsigma0 += w[h] / wsum * s.x(2);
         }
         double var = 0, PT = 0;
         for (int h = 0; h < K; ++h) {
@@ -153,6 +156,8 @@ void SmootherEstimator::mixBlock(const Mixture& mix, std::size_t k0, std::size_t
         e.P_T = PT;
         for (int i = 0; i < 5; ++i) e.params[static_cast<std::size_t>(i)] = par[static_cast<std::size_t>(i)];
         e.params[5] = mix.p[3] + mix.p[4];
+        e.params[6] = dsigma0;
+        e.paramsSd[6] = std::numeric_limits<double>::quiet_NaN();  // the smoothed mixture keeps no sd of it
     }
 }
 

@@ -60,7 +60,7 @@ std::string_view currentColumnName(std::string_view name) {
 
 std::string parameterColumn(std::string_view parameter, std::string_view role) {
     // The learned parameters whose unit is part of their name, and alpha1's 1/°C (6.33).
-    static constexpr std::pair<std::string_view, std::string_view> units[] = {{"_C", "C"}, {"_ohm", "ohm"}};
+    static constexpr std::pair<std::string_view, std::string_view> units[] = {{"_C", "C"}, {"_ohm", "ohm"}, {"_MPa", "MPa"}};
     const std::string p(parameter), r(role);
     if (parameter == "alpha1") return p + "_" + r + "_per_C";
     for (const auto& [suffix, unit] : units)

@@ -21,12 +21,14 @@ namespace {
 struct PrestressRun {
     double rmse_mm = 0;
     double shift_MPa = 0, shiftSd_MPa = 0, pP = 0;
+    double reported_MPa = 0, reportedSd_MPa = 0;  // the estimate's params[6] at the end
     bool admitted = true;
 };
 
 // selfsense (P at its prior, or without P: priorPrestress 0) on a recording of wire.
 PrestressRun runOn(const MaterialParams& wire, const char* waveform, unsigned seed, bool withP = true) {
     const MaterialParams set = loadParams("thesis-table-3.1");
+    PrestressRun out;
     std::vector<ExperimentRow> rows;
     SimulatedExperimentOptions o;
     o.seed = seed;
@@ -36,11 +38,14 @@ PrestressRun runOn(const MaterialParams& wire, const char* waveform, unsigned se
     if (!withP) opt.priorPrestress = 0.0;
     est::SelfsenseEstimator ss(SmaModel(set, SystemKind::Spring), est::EstimatorSettings{}, opt);
     double se = 0;
+    est::Estimate last;
     for (const ExperimentRow& r : rows) {
         const est::Estimate& e = ss.step(est::Sample{r.t_s, r.V_sma_V, r.R_meas_ohm});
         se += (e.delta_mm - r.delta_true_mm) * (e.delta_mm - r.delta_true_mm);
+        last = e;
     }
-    PrestressRun out;
+    out.reported_MPa = last.params[6];
+    out.reportedSd_MPa = last.paramsSd[6];
     out.rmse_mm = std::sqrt(se / static_cast<double>(rows.size()));
     const est::ManifoldUkf& P = ss.hypothesis(est::SelfsenseEstimator::kPrestress);
     out.shift_MPa = P.sigma0Shift_MPa();
@@ -85,6 +90,9 @@ TEST(SelfsensePrestress, LearnsAPreStressEightMPaOffTheSetsFromAFullCycle) {
         EXPECT_LT(r.shiftSd_MPa, 1.5) << d;
         EXPECT_GT(r.pP, 0.5) << d;
         EXPECT_LT(r.rmse_mm, 0.09) << d;
+        // What the estimate reports (params "dsigma0_MPa"): the mixture's shift and its spread.
+        EXPECT_NEAR(r.reported_MPa, d, 1.5) << d;
+        EXPECT_LT(r.reportedSd_MPa, 2.0) << d;
     }
 }
 

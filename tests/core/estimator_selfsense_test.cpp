@@ -355,11 +355,14 @@ TEST(SelfsenseEstimator, ReportsItsParametersAndRecoversFromReset) {
     const MaterialParams nominal = loadParams("thesis-table-3.1");
     auto e = est::makeEstimator("selfsense", nominal, SystemKind::Spring);
     const auto names = e->parameterNames();
-    ASSERT_EQ(names.size(), 6u);
+    ASSERT_EQ(names.size(), 7u);
     EXPECT_EQ(names[0], "h_scale");
     EXPECT_EQ(names[5], "p_Ks_free");
+    EXPECT_EQ(names[6], "dsigma0_MPa");
     const auto& first = e->step({0.0, 0.0, 19.9});
-    EXPECT_EQ(first.nParams, 6);
+    EXPECT_EQ(first.nParams, 7);
+    EXPECT_TRUE(std::isfinite(first.params[6]));
+    EXPECT_LT(std::abs(first.params[6]), 1.0);
     EXPECT_NEAR(first.params[0], 1.0, 0.025);  // measured 1.012
     // Garbage in: no NaN out.
     for (int k = 1; k < 50; ++k) {

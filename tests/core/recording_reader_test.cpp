@@ -318,5 +318,6 @@ TEST(RecordingReader, OldColumnNamesReadUnderTheirNewOnes) {
     EXPECT_EQ(parameterColumn("dTtr_C", "est"), "dTtr_est_C");
     EXPECT_EQ(parameterColumn("Rs_ohm", "sd"), "Rs_sd_ohm");
     EXPECT_EQ(parameterColumn("alpha1", "sd"), "alpha1_sd_per_C");
+    EXPECT_EQ(parameterColumn("dsigma0_MPa", "est"), "dsigma0_est_MPa");
     EXPECT_EQ(parameterColumn("p_Ks_free", "est"), "p_Ks_free_est");
 }
