@@ -34,20 +34,6 @@ ModelAdequacyMonitor::ModelAdequacyMonitor(const MaterialParams& set, const std:
     reset();
 }
 
-void ModelAdequacyMonitor::NisRing::reset(int n) {
-    v.assign(std::size_t(n), 0.0);
-    next = 0;
-    sum = 0;
-    seen = 0;
-}
-
-double ModelAdequacyMonitor::NisRing::push(double nis) {
-    sum += nis - v[next];
-    v[next] = nis;
-    next = (next + 1) % v.size();
-    ++seen;
-    return seen >= (long long)v.size() ? sum / double(v.size()) : 0.0;
-}
 
 void ModelAdequacyMonitor::reset() {
     nis_.reset(kNisWindow);

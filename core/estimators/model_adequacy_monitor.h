@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "estimators/estimator.h"
+#include "estimators/window_mean.h"
 #include "model/material_params.h"
 
 namespace sma::est {
@@ -63,17 +64,8 @@ private:
     };
     std::vector<Watched> watched_;
     double Af_C_ = 0, Mf_C_ = 0;
-    // A window of the last n NIS values and their running sum.
-    struct NisRing {
-        std::vector<double> v;
-        std::size_t next = 0;
-        double sum = 0;
-        long long seen = 0;
-        void reset(int n);
-        double push(double nis);  // the window's mean once full, else 0
-    };
-    NisRing nis_;       // every measured sample (kNisWindow)
-    NisRing levelNis_;  // the measured samples in the passive zones (kLevelWindow)
+    WindowMean nis_;       // every measured sample (kNisWindow)
+    WindowMean levelNis_;  // the measured samples in the passive zones (kLevelWindow)
     std::vector<AdequacyWarning> warnings_;
 };
 

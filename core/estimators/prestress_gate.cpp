@@ -7,21 +7,6 @@ namespace sma::est {
 
 PrestressGate::PrestressGate(const Options& o) : o_(o) { reset(); }
 
-void PrestressGate::Ring::reset(int n) {
-    v.assign(static_cast<std::size_t>(std::max(1, n)), 0.0);
-    next = 0;
-    seen = 0;
-    sum = 0;
-}
-
-double PrestressGate::Ring::push(double x) {
-    sum += x - v[next];
-    v[next] = x;
-    next = (next + 1) % v.size();
-    ++seen;
-    return seen >= static_cast<long long>(v.size()) ? sum / static_cast<double>(v.size()) : 0.0;
-}
-
 void PrestressGate::reset() {
     nis_.reset(o_.nisWindow);
     level_.reset(o_.levelWindow);

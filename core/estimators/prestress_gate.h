@@ -21,6 +21,8 @@
 #include <cstddef>
 #include <vector>
 
+#include "estimators/window_mean.h"
+
 namespace sma::est {
 
 class PrestressGate {
@@ -42,16 +44,8 @@ public:
     bool open() const { return open_; }  // false: P is out for good (until reset)
 
 private:
-    struct Ring {
-        std::vector<double> v;
-        std::size_t next = 0;
-        long long seen = 0;
-        double sum = 0;
-        void reset(int n);
-        double push(double x);  // the window's mean once full, else 0
-    };
     Options o_;
-    Ring nis_, level_;
+    WindowMean nis_, level_;
     double levelMean_ = 0;
     bool open_ = true;
 };
