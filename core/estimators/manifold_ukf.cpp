@@ -21,7 +21,9 @@ bool pausedInsideStrip(const SmaModel& model, const WireState& w, Transformation
 // (followMean): 40 ms, one DAQ block of 5 samples at 100 Hz from the first passive sample to the
 // fifth; shorter passive runs at a steady drive are the filter's own noise (docs/decisions.md, 49).
 constexpr double kPause_s = 0.04 - 1e-9;
-enum Idx { iT = 0, iAh = 1, iAc = 2, iD = 3, iRs = 4, iKs = 5 };
+// Short names of ManifoldUkf::StateIndex for the algebra below.
+constexpr int iT = ManifoldUkf::kT, iAh = ManifoldUkf::kLnAh, iAc = ManifoldUkf::kLnAc, iD = ManifoldUkf::kDTtr,
+              iRs = ManifoldUkf::kRs, iKs = ManifoldUkf::kLnKs;
 constexpr double kMaxStep_s = 0.02;  // longest single integration step of the heat balance
 constexpr int kMaxSubsteps = 100000;  // 2000 s of sub-steps: a bound for callers without TimeGapGuard
 } // namespace

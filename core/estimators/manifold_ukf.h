@@ -115,8 +115,8 @@ public:
     double deltaFloor_mm() const { return priors_.deltaFloor_mm; }
     const ManifoldPriors& priors() const { return priors_; }
     // The learned shift of the initial pre-stress and its sd, MPa (0, 0 unless priors().learnsSigma0()).
-    double sigma0Shift_MPa() const { return priors_.learnsSigma0() ? belief_.x(2) : 0.0; }
-    double sigma0ShiftSd_MPa() const { return priors_.learnsSigma0() ? std::sqrt(belief_.P(2, 2)) : 0.0; }
+    double sigma0Shift_MPa() const { return priors_.learnsSigma0() ? belief_.x(kLnAc) : 0.0; }
+    double sigma0ShiftSd_MPa() const { return priors_.learnsSigma0() ? std::sqrt(belief_.P(kLnAc, kLnAc)) : 0.0; }
     std::vector<std::string> parameterNames() const override {
         return {"h_scale", "cv_scale", "dTtr_C", "Rs_ohm", "Ks_scale"};
     }

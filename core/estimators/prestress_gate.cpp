@@ -1,25 +1,23 @@
 #include "estimators/prestress_gate.h"
 
-#include <algorithm>
 #include <cmath>
 
 namespace sma::est {
 
-PrestressGate::PrestressGate(const Options& o) : o_(o) { reset(); }
+namespace {
+const std::vector<std::string> kWatched{"h_scale", "cv_scale", "dTtr_C", "Rs_ohm", "Ks_scale"};
+} // namespace
+
+PrestressGate::PrestressGate(const MaterialParams& set, const Options& o) : o_(o), monitor_(set, kWatched) { reset(); }
 
 void PrestressGate::reset() {
-    nis_.reset(o_.nisWindow);
-    level_.reset(o_.levelWindow);
-    levelMean_ = 0;
+    monitor_.reset();
     open_ = true;
 }
 
-void PrestressGate::observe(double nis, int zone, double driftSds, double shift, double shiftSd) {
-    // The monitor's three rules, as it applies them (model_adequacy_monitor.cpp): the windows'
-    // means once full, the level window over the passive samples only.
-    const double nisMean = nis_.push(nis);
-    if (zone == 0) levelMean_ = level_.push(nis);
-    if (nisMean > o_.nisLimit || levelMean_ > o_.levelLimit || driftSds > o_.driftLimit) open_ = false;
+void PrestressGate::observe(double t_s, const Estimate& withoutP, double shift, double shiftSd) {
+    // Any of the monitor's rules (drift, NIS, NIS at the levels) on the mixture without P.
+    if (monitor_.update(t_s, withoutP, true)) open_ = false;
     if (shiftSd < o_.anchorSd && std::abs(shift) > o_.maxShift) open_ = false;
 }
 

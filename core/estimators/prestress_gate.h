@@ -12,41 +12,37 @@
 //    the six other hypotheses fit a pre-stress wire's R (A copies its onsets by a temperature shift;
 //    only the displacement is off: no rule fires on any sigma0 +- 8 MPa record), while a resistivity
 //    or resistance-model error leaves innovations larger than predicted or walks a learned
-//    parameter off its prior. The statistics are the monitor's, on the same samples, so P is out at
-//    the latest when the monitor warns;
+//    parameter off its prior. The gate runs a monitor of its own on that mixture, so P is out at
+//    the latest when the session's monitor would warn;
 //  * P's own shift, once the record has pinned it (sd below anchorSd of the prior), beyond maxShift
 //    prior sds: a resistivity error drives it there while it is still being learned (both rho - 2 %:
 //    13-15 MPa and walking; rhoM - 1 %: 15-22), well before the monitor's level window has filled,
 //    while a pre-stress error is learned where it is and stays (+8 MPa: 8.3-9.6 once pinned).
-#include <cstddef>
 #include <vector>
 
-#include "estimators/window_mean.h"
+#include "estimators/model_adequacy_monitor.h"
 
 namespace sma::est {
 
 class PrestressGate {
 public:
     struct Options {
-        int nisWindow = 100, levelWindow = 500;    // the monitor's kNisWindow, kLevelWindow
-        double nisLimit = 2.2, levelLimit = 1.24;  // the monitor's kNisLimit, kLevelLimit
-        double driftLimit = 3.0;                   // the monitor's kPriorSds
-        double maxShift = 1.2;                     // P's shift, prior sds
-        double anchorSd = 0.2;                     // ... judged once its sd is below this share of the prior's
+        double maxShift = 1.2;  // P's shift, prior sds
+        double anchorSd = 0.2;  // ... judged once its sd is below this share of the prior's
     };
-    PrestressGate() : PrestressGate(Options{}) {}
-    explicit PrestressGate(const Options& o);
+    // set: the parameter set selfsense runs on (the monitor's stated spreads and temperatures).
+    explicit PrestressGate(const MaterialParams& set) : PrestressGate(set, Options{}) {}
+    PrestressGate(const MaterialParams& set, const Options& o);
     void reset();
-    // One measured sample: of the mixture without P its NIS, the zone of its likeliest hypothesis
-    // (0 passive, 1 reverse, 2 forward) and its largest learned-parameter deviation in stated sds;
-    // of P its shift and the shift's sd, in prior sds.
-    void observe(double nis, int zone, double driftSds, double shift, double shiftSd);
+    // One measured sample at t_s: the mixture without P as an estimate (its NIS, the zone of its
+    // likeliest hypothesis, its learned h, Cv, dTtr, Rs, Ks as params 0-4), fed to the inadequacy
+    // monitor itself; P's shift and the shift's sd, in prior sds.
+    void observe(double t_s, const Estimate& withoutP, double shift, double shiftSd);
     bool open() const { return open_; }  // false: P is out for good (until reset)
 
 private:
     Options o_;
-    WindowMean nis_, level_;
-    double levelMean_ = 0;
+    ModelAdequacyMonitor monitor_;
     bool open_ = true;
 };
 

@@ -98,10 +98,7 @@ SelfsenseEstimator::SelfsenseEstimator(const SmaModel& model, const EstimatorSet
          ManifoldUkf(model, settings, opt.nominal), ManifoldUkf(model, settings, stiffnessOffTerm(opt, -1.0)),
          ManifoldUkf(model, settings, stiffnessOffTerm(opt, +1.0)), ManifoldUkf(model, settings, learnedTerm(opt, 0.0)),
          ManifoldUkf(model, settings, opt.prestress)},
-      gate_(opt.prestressGate), opt_(opt) {
-    // The spreads the inadequacy monitor measures its drift rule in (A's priors are the set's).
-    driftSd_ = {opt.learned.lnAh_sd, opt.learned.lnAc_sd, opt.learned.dTtr_sd_C, opt.learned.Rs_sd_ohm,
-                std::max(opt.learned.lnKs_sd, opt.stiffSplit)};
+      gate_(model.params(), opt.prestressGate), opt_(opt) {
     const double pN = opt.priorNominal, pS = opt.priorStiffnessOff, pP = opt.priorPrestress;
     const double pA = std::log(std::max(1e-12, (1.0 - pN - pS - pP) / 3.0));
     const double lS = std::log(std::max(1e-12, 0.5 * pS));
@@ -247,32 +244,30 @@ void SelfsenseEstimator::observeForGate(const Sample& s, const std::array<const 
     double wsum = 0;
     for (int k = 0; k < kPrestress; ++k) wsum += w[k] = estp[k]->diverged ? 0.0 : std::exp(logW_[k] - m);
     if (!(wsum > 0)) return;
-    double R = 0;
-    std::array<double, 5> par{};
+    // The mixture without P as the inadequacy monitor sees an estimate: its R prediction and NIS,
+    // its learned parameters, the zone of its likeliest hypothesis.
+    Estimate six;
+    six.t_s = s.t_s;
     int best = 0;
     for (int k = 0; k < kPrestress; ++k) {
-        R += w[k] / wsum * estp[k]->R_pred_ohm;
-        for (int i = 0; i < 5; ++i) par[i] += w[k] / wsum * estp[k]->params[i];
+        const double wk = w[k] / wsum;
+        six.R_pred_ohm += wk * estp[k]->R_pred_ohm;
+        six.T_C += wk * estp[k]->T_C;
+        for (int i = 0; i < 5; ++i) six.params[i] += wk * estp[k]->params[i];
         if (w[k] > w[best]) best = k;
     }
     double S = 0;
     for (int k = 0; k < kPrestress; ++k) {
-        const double d = estp[k]->R_pred_ohm - R;
+        const double d = estp[k]->R_pred_ohm - six.R_pred_ohm;
         S += w[k] / wsum * (lastS[k] + d * d);
     }
-    const double nu = s.R_meas_ohm - R;
-    // The monitor's drift rule on the same parameters (model_adequacy_monitor.cpp).
-    double drift = 0;
-    for (int i = 0; i < 5; ++i) {
-        const double sd = driftSd_[i];
-        if (!(sd > 0)) continue;
-        const double v = i == 0 || i == 1 || i == 4 ? std::log(std::max(1e-12, par[i])) : par[i];
-        drift = std::max(drift, std::abs(v) / sd);
-    }
+    const double nu = s.R_meas_ohm - six.R_pred_ohm;
+    six.nis = S > 0 ? nu * nu / S : 0.0;
+    six.zone = estp[best]->zone;
+    six.nParams = 5;
     const ManifoldUkf& P = hypotheses_[kPrestress];
     const double sd0 = P.priors().sigma0Shift_sd_MPa;
-    gate_.observe(S > 0 ? nu * nu / S : 0.0, estp[best]->zone, drift, sd0 > 0 ? P.sigma0Shift_MPa() / sd0 : 0.0,
-                  sd0 > 0 ? P.sigma0ShiftSd_MPa() / sd0 : 0.0);
+    gate_.observe(s.t_s, six, sd0 > 0 ? P.sigma0Shift_MPa() / sd0 : 0.0, sd0 > 0 ? P.sigma0ShiftSd_MPa() / sd0 : 0.0);
 }
 
 } // namespace sma::est

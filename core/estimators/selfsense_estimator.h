@@ -136,7 +136,6 @@ private:
     std::array<ManifoldUkf, kHypotheses> hypotheses_;
     std::array<double, kHypotheses> logPrior_{}, logW_{};  // log P(k | data), up to a constant
     PrestressGate gate_;
-    std::array<double, 5> driftSd_{};  // the monitor's stated sds of h, Cv, dTtr, Rs, Ks
     // The mixture without P: its NIS feeds the gate (P would fit part of what the gate watches).
     void observeForGate(const Sample& s, const std::array<const Estimate*, kHypotheses>& est,
                         const std::array<double, kHypotheses>& lastS);

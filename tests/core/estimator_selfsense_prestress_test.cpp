@@ -123,32 +123,46 @@ TEST(SelfsensePrestress, StaysOutOfTheWayOnTheMatchedWire) {
     }
 }
 
+// The mixture without P as the gate sees it: its NIS, zone and a learned h driftSds of the set's
+// stated spread off (the others at the set's values).
+est::Estimate withoutP(double nis, int zone, double driftSds) {
+    est::Estimate e;
+    e.nis = nis;
+    e.zone = zone;
+    e.nParams = 5;
+    e.params = {std::exp(driftSds * loadParams("thesis-table-3.1").uncertainty.h_rel_sd), 1.0, 0.0, 0.0, 1.0, 0.0, 0.0};
+    return e;
+}
+
 TEST(PrestressGate, ShutsPOutWhenAMonitorRulePassesItsLimitAndForGood) {
-    est::PrestressGate g;
-    for (int k = 0; k < 2000; ++k) g.observe(1.2, 0, 2.9, 0.0, 1.0);  // level 1.2 < 1.24, drift 2.9 sd
+    const MaterialParams set = loadParams("thesis-table-3.1");
+    est::PrestressGate g(set);
+    const est::Estimate calm = withoutP(1.2, 0, 2.9);  // level 1.2 < 1.24, drift 2.9 sd
+    for (int k = 0; k < 2000; ++k) g.observe(0.01 * k, calm, 0.0, 1.0);
     EXPECT_TRUE(g.open());
-    for (int k = 0; k < 300 && g.open(); ++k) g.observe(1.4, 0, 0.0, 0.0, 1.0);
+    for (int k = 0; k < 300 && g.open(); ++k) g.observe(20.0 + 0.01 * k, withoutP(1.4, 0, 0.0), 0.0, 1.0);
     EXPECT_FALSE(g.open()) << "the level rule";
-    for (int k = 0; k < 1000; ++k) g.observe(1.0, 0, 0.0, 0.0, 1.0);
+    for (int k = 0; k < 1000; ++k) g.observe(30.0 + 0.01 * k, withoutP(1.0, 0, 0.0), 0.0, 1.0);
     EXPECT_FALSE(g.open()) << "out for the record";
     g.reset();
     EXPECT_TRUE(g.open());
-    g.observe(1.0, 1, 3.1, 0.0, 1.0);
+    g.observe(0.0, withoutP(1.0, 1, 3.1), 0.0, 1.0);
     EXPECT_FALSE(g.open()) << "the drift rule";
     g.reset();
-    for (int k = 0; k < 99; ++k) g.observe(3.0, 1, 0.0, 0.0, 1.0);
+    for (int k = 0; k < 99; ++k) g.observe(0.01 * k, withoutP(3.0, 1, 0.0), 0.0, 1.0);
     EXPECT_TRUE(g.open()) << "the NIS window is not full yet";
-    g.observe(3.0, 1, 0.0, 0.0, 1.0);
+    g.observe(1.0, withoutP(3.0, 1, 0.0), 0.0, 1.0);
     EXPECT_FALSE(g.open()) << "the NIS rule";
 }
 
 TEST(PrestressGate, ShutsPOutWhenItsPinnedShiftRunsBeyondTheStatedSpread) {
-    est::PrestressGate g;
-    g.observe(1.0, 1, 0.0, 1.4, 0.5);  // beyond 1.2 sd but not yet pinned (an onset transient)
+    est::PrestressGate g(loadParams("thesis-table-3.1"));
+    const est::Estimate calm = withoutP(1.0, 1, 0.0);
+    g.observe(0.0, calm, 1.4, 0.5);  // beyond 1.2 sd but not yet pinned (an onset transient)
     EXPECT_TRUE(g.open());
-    g.observe(1.0, 1, 0.0, 0.9, 0.1);  // pinned, inside
+    g.observe(0.01, calm, 0.9, 0.1);  // pinned, inside
     EXPECT_TRUE(g.open());
-    g.observe(1.0, 1, 0.0, -1.25, 0.1);
+    g.observe(0.02, calm, -1.25, 0.1);
     EXPECT_FALSE(g.open());
 }
 
