@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "control/closed_loop.h"
 #include "control/closed_loop_simulation.h"
@@ -70,7 +71,7 @@ TEST(SteadyStateMap, InvertsBothBranchesAndKnowsTheStroke) {
 
 // The learned-wire feed-forward (decision 70): the set's map, told h x1.3 and +5 C, predicts
 // the steady voltage of a map built on that wire itself, on both branches, where the identity
-// adjustment (the set's own voltage) is 7-20 % off.
+// adjustment (the set's own voltage) is far off (printed: 17-19 % short, adapted within 0.7 %).
 TEST(SteadyStateMap, AnAdaptedVoltageMatchesTheSteadyStateOfTheWireItLearned) {
     const MaterialParams p = loadParams("thesis-table-3.1");
     ModelAdjust wire;
@@ -82,8 +83,11 @@ TEST(SteadyStateMap, AnAdaptedVoltageMatchesTheSteadyStateOfTheWireItLearned) {
         for (double f : {0.25, 0.5, 0.75}) {
             const double d = f * set.stroke_mm(), truth = other.voltageFor(d, rising);
             SCOPED_TRACE(testing::Message() << (rising ? "heating" : "cooling") << " at " << f << " of the stroke");
-            EXPECT_GT(std::abs(set.voltageFor(d, rising) / truth - 1.0), 0.07);
-            EXPECT_NEAR(set.voltageFor(d, rising, 1.3, 5.0) / truth, 1.0, 0.02);
+            const double plain = set.voltageFor(d, rising) / truth - 1.0, adapted = set.voltageFor(d, rising, 1.3, 5.0) / truth - 1.0;
+            std::printf("%s at %.2f of the stroke: the set's voltage %+.3f, adapted %+.4f of the wire's\n",
+                        rising ? "heating" : "cooling", f, plain, adapted);
+            EXPECT_GT(std::abs(plain), 0.07);
+            EXPECT_NEAR(adapted, 0.0, 0.02);
         }
     EXPECT_EQ(set.voltageFor(1.0, true, 1.0, 0.0), set.voltageFor(1.0, true));
     // L(T): none at ambient, rising with T, proportional to T - T_amb beyond the table.
