@@ -53,8 +53,27 @@ std::optional<AdequacyWarning> ModelAdequacyMonitor::fire(double t, const std::s
     return warnings_.back();
 }
 
+double ModelAdequacyMonitor::deviation(const Watched& w, const Estimate& e) const {
+    const double v = e.params[std::size_t(w.index)];
+    if (!std::isfinite(v) || (w.logScale && !(v > 0))) return 0.0;
+    return (w.logScale ? std::log(v) : v) / w.sd;
+}
+
+ModelAdequacyMonitor::Statistics ModelAdequacyMonitor::observe(const Estimate& e, bool measured) {
+    Statistics st;
+    if (e.diverged) return st;
+    for (const Watched& w : watched_) st.worstDrift = std::max(st.worstDrift, std::abs(deviation(w, e)));
+    if (measured && std::isfinite(e.nis)) {
+        st.nisMean = nis_.push(e.nis);
+        st.levelMean = where(e) == Where::Transforming ? 0.0 : levelNis_.push(e.nis);
+    }
+    return st;
+}
+
 std::optional<AdequacyWarning> ModelAdequacyMonitor::update(double t, const Estimate& e, bool measured) {
     if (e.diverged) return std::nullopt;
+    const Statistics st = observe(e, measured);
+    if (!st.any()) return std::nullopt;
     const Where at = where(e);
     const char* likely = at == Where::Hot ? "at the hot (austenite) level: the austenite resistivity rhoA or the "
                                             "series resistance is likely off"
@@ -64,10 +83,9 @@ std::optional<AdequacyWarning> ModelAdequacyMonitor::update(double t, const Esti
                                                "modified 6.35) or the transformation temperatures are likely off";
     std::optional<AdequacyWarning> out;
     for (const Watched& w : watched_) {
-        const double v = e.params[std::size_t(w.index)];
-        if (!std::isfinite(v) || (w.logScale && !(v > 0))) continue;
-        const double dev = (w.logScale ? std::log(v) : v) / w.sd;
+        const double dev = deviation(w, e);
         if (std::abs(dev) <= kPriorSds) continue;
+        const double v = e.params[std::size_t(w.index)];
         // The stiffness is nearly invisible in R: a learned stiffness far off its calibration points
         // at the bias itself first.
         const char* cause = w.name == "Ks_scale" ? "the bias stiffness (Ks or EI) is likely off its calibration "
@@ -80,8 +98,8 @@ std::optional<AdequacyWarning> ModelAdequacyMonitor::update(double t, const Esti
             cause + "; run `calibrate wire` with the laser";
         if (auto f = fire(t, "drift:" + w.name, text); f && !out) out = f;
     }
-    if (measured && std::isfinite(e.nis)) {
-        const double mean = nis_.push(e.nis);
+    {
+        const double mean = st.nisMean;
         if (mean > kNisLimit) {
             const std::string text = "the model does not fit this wire (t = " + format("%.1f s", t, 0, 0) +
                                      "): the resistance has run outside the filter's predicted spread " +
@@ -89,7 +107,7 @@ std::optional<AdequacyWarning> ModelAdequacyMonitor::update(double t, const Esti
                                      likely + "; run `calibrate wire` with the laser";
             if (auto f = fire(t, "nis", text); f && !out) out = f;
         }
-        const double level = at == Where::Transforming ? 0.0 : levelNis_.push(e.nis);
+        const double level = st.levelMean;
         if (level > kLevelLimit) {
             const std::string text =
                 "the model does not fit this wire (t = " + format("%.1f s", t, 0, 0) +

@@ -46,6 +46,16 @@ public:
     // parameterNames: the estimator's (Estimator::parameterNames()); unknown names are not watched.
     ModelAdequacyMonitor(const MaterialParams& set, const std::vector<std::string>& parameterNames);
 
+    // What the rules see at one step, without the warnings' texts (no allocation: selfsense's
+    // pre-stress gate runs a monitor inside its step, prestress_gate.h).
+    struct Statistics {
+        double worstDrift = 0;   // the largest |deviation| of a watched parameter, in stated sds
+        double nisMean = 0;      // the NIS window's mean (0 until full or without a measurement)
+        double levelMean = 0;    // the passive zones' window mean (0 likewise, and while transforming)
+        bool any() const { return worstDrift > kPriorSds || nisMean > kNisLimit || levelMean > kLevelLimit; }
+    };
+    // One estimator step: pushes the windows and says what the rules see (update() does this too).
+    Statistics observe(const Estimate& e, bool measured);
     // One estimator step at t; measured: the sample had a finite R. A new warning, if one fired now.
     std::optional<AdequacyWarning> update(double t_s, const Estimate& e, bool measured);
     const std::vector<AdequacyWarning>& warnings() const { return warnings_; }
@@ -54,6 +64,8 @@ public:
 private:
     enum class Where { Hot, Cold, Transforming };
     Where where(const Estimate& e) const;
+    struct Watched;
+    double deviation(const Watched& w, const Estimate& e) const;  // in stated sds; 0 when unusable
     std::optional<AdequacyWarning> fire(double t, const std::string& cause, const std::string& text);
 
     struct Watched {

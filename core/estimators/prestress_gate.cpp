@@ -15,9 +15,11 @@ void PrestressGate::reset() {
     open_ = true;
 }
 
-void PrestressGate::observe(double t_s, const Estimate& withoutP, double shift, double shiftSd) {
-    // Any of the monitor's rules (drift, NIS, NIS at the levels) on the mixture without P.
-    if (monitor_.update(t_s, withoutP, true)) open_ = false;
+void PrestressGate::observe(const Estimate& withoutP, double shift, double shiftSd) {
+    if (!open_) return;  // out for good: nothing left to watch
+    // Any of the monitor's rules (drift, NIS, NIS at the levels) on the mixture without P; its
+    // statistics only (a warning's text would allocate inside the filter's step).
+    if (monitor_.observe(withoutP, true).any()) open_ = false;
     if (shiftSd < o_.anchorSd && std::abs(shift) > o_.maxShift) open_ = false;
 }
 

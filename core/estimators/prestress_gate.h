@@ -34,10 +34,10 @@ public:
     explicit PrestressGate(const MaterialParams& set) : PrestressGate(set, Options{}) {}
     PrestressGate(const MaterialParams& set, const Options& o);
     void reset();
-    // One measured sample at t_s: the mixture without P as an estimate (its NIS, the zone of its
+    // One measured sample: the mixture without P as an estimate (its NIS, the zone of its
     // likeliest hypothesis, its learned h, Cv, dTtr, Rs, Ks as params 0-4), fed to the inadequacy
     // monitor itself; P's shift and the shift's sd, in prior sds.
-    void observe(double t_s, const Estimate& withoutP, double shift, double shiftSd);
+    void observe(const Estimate& withoutP, double shift, double shiftSd);
     bool open() const { return open_; }  // false: P is out for good (until reset)
 
 private:

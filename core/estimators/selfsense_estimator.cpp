@@ -267,7 +267,7 @@ void SelfsenseEstimator::observeForGate(const Sample& s, const std::array<const 
     six.nParams = 5;
     const ManifoldUkf& P = hypotheses_[kPrestress];
     const double sd0 = P.priors().sigma0Shift_sd_MPa;
-    gate_.observe(s.t_s, six, sd0 > 0 ? P.sigma0Shift_MPa() / sd0 : 0.0, sd0 > 0 ? P.sigma0ShiftSd_MPa() / sd0 : 0.0);
+    gate_.observe(six, sd0 > 0 ? P.sigma0Shift_MPa() / sd0 : 0.0, sd0 > 0 ? P.sigma0ShiftSd_MPa() / sd0 : 0.0);
 }
 
 } // namespace sma::est

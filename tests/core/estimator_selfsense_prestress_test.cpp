@@ -138,31 +138,31 @@ TEST(PrestressGate, ShutsPOutWhenAMonitorRulePassesItsLimitAndForGood) {
     const MaterialParams set = loadParams("thesis-table-3.1");
     est::PrestressGate g(set);
     const est::Estimate calm = withoutP(1.2, 0, 2.9);  // level 1.2 < 1.24, drift 2.9 sd
-    for (int k = 0; k < 2000; ++k) g.observe(0.01 * k, calm, 0.0, 1.0);
+    for (int k = 0; k < 2000; ++k) g.observe(calm, 0.0, 1.0);
     EXPECT_TRUE(g.open());
-    for (int k = 0; k < 300 && g.open(); ++k) g.observe(20.0 + 0.01 * k, withoutP(1.4, 0, 0.0), 0.0, 1.0);
+    for (int k = 0; k < 300 && g.open(); ++k) g.observe(withoutP(1.4, 0, 0.0), 0.0, 1.0);
     EXPECT_FALSE(g.open()) << "the level rule";
-    for (int k = 0; k < 1000; ++k) g.observe(30.0 + 0.01 * k, withoutP(1.0, 0, 0.0), 0.0, 1.0);
+    for (int k = 0; k < 1000; ++k) g.observe(withoutP(1.0, 0, 0.0), 0.0, 1.0);
     EXPECT_FALSE(g.open()) << "out for the record";
     g.reset();
     EXPECT_TRUE(g.open());
-    g.observe(0.0, withoutP(1.0, 1, 3.1), 0.0, 1.0);
+    g.observe(withoutP(1.0, 1, 3.1), 0.0, 1.0);
     EXPECT_FALSE(g.open()) << "the drift rule";
     g.reset();
-    for (int k = 0; k < 99; ++k) g.observe(0.01 * k, withoutP(3.0, 1, 0.0), 0.0, 1.0);
+    for (int k = 0; k < 99; ++k) g.observe(withoutP(3.0, 1, 0.0), 0.0, 1.0);
     EXPECT_TRUE(g.open()) << "the NIS window is not full yet";
-    g.observe(1.0, withoutP(3.0, 1, 0.0), 0.0, 1.0);
+    g.observe(withoutP(3.0, 1, 0.0), 0.0, 1.0);
     EXPECT_FALSE(g.open()) << "the NIS rule";
 }
 
 TEST(PrestressGate, ShutsPOutWhenItsPinnedShiftRunsBeyondTheStatedSpread) {
     est::PrestressGate g(loadParams("thesis-table-3.1"));
     const est::Estimate calm = withoutP(1.0, 1, 0.0);
-    g.observe(0.0, calm, 1.4, 0.5);  // beyond 1.2 sd but not yet pinned (an onset transient)
+    g.observe(calm, 1.4, 0.5);  // beyond 1.2 sd but not yet pinned (an onset transient)
     EXPECT_TRUE(g.open());
-    g.observe(0.01, calm, 0.9, 0.1);  // pinned, inside
+    g.observe(calm, 0.9, 0.1);  // pinned, inside
     EXPECT_TRUE(g.open());
-    g.observe(0.02, calm, -1.25, 0.1);
+    g.observe(calm, -1.25, 0.1);
     EXPECT_FALSE(g.open());
 }
 
