@@ -84,6 +84,32 @@ bool filterNamesKnown(const CommandLine& c) {
     return true;
 }
 
+// --control displacement [--setpoint W] [--feedback F] [--gains FILE], worded as smasense-cli run's;
+// the set-point may come from a restored session, so it is checked when the settings are applied.
+bool readControl(const QCommandLineParser& p, CommandLine& c) {
+    c.setpoint = p.value(QStringLiteral("setpoint"));
+    c.feedback = p.value(QStringLiteral("feedback"));
+    c.gains = p.value(QStringLiteral("gains"));
+    if (!p.isSet(QStringLiteral("control"))) {
+        for (const char* o : {"setpoint", "feedback", "gains"})
+            if (p.isSet(QString::fromLatin1(o))) {
+                std::fprintf(stderr, "smasense: --%s needs --control displacement\n", o);
+                return false;
+            }
+        return true;
+    }
+    if (p.value(QStringLiteral("control")) != QLatin1String("displacement")) {
+        std::fprintf(stderr, "smasense: --control must be \"displacement\", got \"%s\"\n", qPrintable(p.value(QStringLiteral("control"))));
+        return false;
+    }
+    if (c.rig.endsWith(QLatin1String(".csv")) || !c.analyze.isEmpty()) {
+        std::fprintf(stderr, "smasense: --control needs a rig, not a replayed or analysed recording\n");
+        return false;
+    }
+    c.control = true;
+    return true;
+}
+
 std::optional<CommandLine> parseCommandLine(const QStringList& arguments) {
     QCommandLineParser p;
     p.setApplicationDescription(QStringLiteral(
@@ -139,7 +165,7 @@ std::optional<CommandLine> parseCommandLine(const QStringList& arguments) {
     c.quitAtEnd = p.isSet(quit);
     c.dark = p.isSet(dark);
     c.benchmark = p.isSet(bench);
-    if (!readNumbers(p, c) || !filterNamesKnown(c)) return std::nullopt;
+    if (!readNumbers(p, c) || !filterNamesKnown(c) || !readControl(p, c)) return std::nullopt;
     const QStringList& views = MainWindow::viewNames();
     if (!c.screenshotView.isEmpty() && !views.contains(c.screenshotView)) {
         std::fprintf(stderr, "smasense: --screenshot-view: unknown view '%s' (available: %s)\n", qPrintable(c.screenshotView),

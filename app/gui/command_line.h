@@ -27,6 +27,10 @@ struct CommandLine {
     std::optional<double> q, r; // filter process noise and measurement variance (ohm^2)
     // The simulated wire against the filter's set (as smasense-cli run --wire-*); unset: the session's.
     std::optional<double> wireH, wireCv, wireDT, wireRs, wireK;
+    // Closed-loop control (as smasense-cli run --control displacement --setpoint W --feedback F
+    // --gains FILE); unset: the session's Control tab as it is.
+    bool control = false;
+    QString setpoint, feedback, gains;
     bool start = false;
     QString screenshot;     // FILE.png of the main window
     double screenshotAt_s = NAN; // run time; NaN: when the run ends (or at once without --start)

@@ -34,10 +34,10 @@ ControlPanel::ControlPanel(const ui::SampleTable* estimates, int estimateDeltaCo
     auto* layout = new QVBoxLayout(this);
     layout->addWidget(buildForm());
     plot_ = new ui::TimeSeriesPlot(tr("Displacement control"), tr("displacement (mm)"), tr("u_ctrl (V)"), this);
-    plot_->addSeries({tr("set-point δ_ref (mm)"), &table_, 0, 0, ui::AxisSide::Left, Qt::DashLine});
-    if (estimates) plot_->addSeries({tr("estimated δ (mm)"), estimates, estimateDeltaColumn, 1, ui::AxisSide::Left});
-    plot_->addSeries({tr("measured δ, laser (mm)"), &table_, 1, 2, ui::AxisSide::Left});
-    plot_->addSeries({tr("control effort u_ctrl (V)"), &table_, 2, 3, ui::AxisSide::Right});
+    plot_->addSeries({tr("δ_ref set-point"), &table_, 0, 0, ui::AxisSide::Left, Qt::DashLine});
+    if (estimates) plot_->addSeries({tr("δ estimated"), estimates, estimateDeltaColumn, 1, ui::AxisSide::Left});
+    plot_->addSeries({tr("δ laser"), &table_, 1, 2, ui::AxisSide::Left});
+    plot_->addSeries({tr("u_ctrl"), &table_, 2, 3, ui::AxisSide::Right});
     plot_->setTimeWindow(60.0);
     plot_->setMinimumHeight(260);
     layout->addWidget(plot_, 1);

@@ -15,6 +15,8 @@
 #include "app/gui/main_window.h"
 #include "app/gui/state_views.h"
 #include "app/session/rig_files.h"
+#include "control/control_gains.h"
+#include "control/setpoint_profile.h"
 #include "waveform/waveform_loader.h"
 
 namespace sma::gui {
@@ -63,6 +65,7 @@ bool ScriptedRun::apply() {
         }
         if (!options_.system.isEmpty()) s.system = parseSystemKind(options_.system.toStdString());
         if (!options_.sessionDir.isEmpty()) s.sessionDir = options_.sessionDir.toStdString();
+        if (options_.control) applyControl(s.control);
         window_->applySettings(s);
         if (options_.dark) {
             ui::PlotAppearance a = window_->appearance();
@@ -74,6 +77,30 @@ bool ScriptedRun::apply() {
         std::fprintf(stderr, "smasense: %s\n", e.what());
         return false;
     }
+}
+
+// --control displacement [--setpoint W] [--feedback F] [--gains FILE] into the Control tab's choice;
+// a set-point or gains file that does not load, or a feedback that is no filter, names itself.
+void ScriptedRun::applyControl(app::ControlChoice& c) const {
+    c.enabled = true;
+    if (!options_.setpoint.isEmpty()) {
+        c.setpointSpec = options_.setpoint.toStdString();
+        try {
+            c.setpoint = ctrl::loadSetpoint(c.setpointSpec);
+        } catch (const std::exception& e) {
+            throw std::runtime_error("--setpoint " + c.setpointSpec + ": " + e.what());
+        }
+    }
+    if (!options_.feedback.isEmpty()) c.feedback = options_.feedback.toStdString();
+    if (!options_.gains.isEmpty()) {
+        c.gainsFile = options_.gains.toStdString();
+        try {
+            c.gains = ctrl::loadGains(c.gainsFile);
+        } catch (const std::exception& e) {
+            throw std::runtime_error("--gains " + c.gainsFile + ": " + e.what());
+        }
+    }
+    if (const auto p = c.problems(); !p.empty()) throw std::runtime_error(p.front());
 }
 
 void ScriptedRun::begin() {

@@ -1,12 +1,13 @@
 #pragma once
 // What the command line asks the window to do by itself: apply --rig/--waveform/--filter/
-// --params/--system/--session-dir/--speed (after --session), --start the run, take the
+// --params/--system/--session-dir/--speed and --control (after --session), --start the run, take the
 // --screenshot at --screenshot-at seconds of run time (or when the run ends), run an
 // --analyze, and --quit-at-end once the recording is closed. Exit code: 0, or 1 when the
 // options could not be applied or the run did not start, 3 when the run ended in a fault.
 #include <QObject>
 
 #include "app/gui/command_line.h"
+#include "app/session/control_choice.h"
 
 namespace sma::gui {
 
@@ -21,6 +22,7 @@ public:
     void begin(); // after the window is shown
 
 private:
+    void applyControl(app::ControlChoice& c) const;  // throws std::runtime_error naming the option
     void takeScreenshot();
     void finish(int code);
     MainWindow* window_;

@@ -41,15 +41,15 @@ inline constexpr SessionOption kSessionOptions[] = {
     {"wire-r-series", "OHM", "simulated rig: extra series resistance of leads and contacts", "0", true, nullptr},
     {"wire-stiffness-scale", "X", "simulated rig: the bias stiffness (Ks or EI) is X times the set's", "1", true,
      nullptr},
-    // Closed-loop displacement control (docs/control.md); the GUI has its Control tab.
+    // Closed-loop displacement control (docs/control.md); in the GUI they fill its Control tab.
     {"control", "displacement", "closed-loop control of the displacement instead of playing --waveform", nullptr,
-     false, nullptr},
+     true, "ticks the Control tab's box"},
     {"setpoint", "file|builtin", "with --control: the set-point profile in mm (setpoint-steps, setpoint-sine-0.05Hz, "
-     "setpoint-staircase, a .json or a .csv of t_s, mm)", nullptr, false, nullptr},
+     "setpoint-staircase, a .json or a .csv of t_s, mm)", nullptr, true, nullptr},
     {"feedback", "name", "with --control: a filter's estimate (selfsense, ...), laser, or none (feed-forward only)",
-     nullptr, false, nullptr},
+     nullptr, true, nullptr},
     {"gains", "FILE", "with --control: the controller's gains file (smasense-cli calibrate control writes one)", nullptr,
-     false, nullptr},
+     true, nullptr},
 };
 
 } // namespace sma::app

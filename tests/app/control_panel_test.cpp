@@ -1,11 +1,13 @@
 // The Control tab's gains form (issue 23): every gain a gains file carries that shapes the command
-// is on the form, and what the form shows is what the next run uses.
+// is on the form, and what the form shows is what the next run uses; smasense --control fills it.
 #include <gtest/gtest.h>
 
 #include <QDoubleSpinBox>
 
 #include "app/gui/control_panel.h"
+#include "app/gui/command_line.h"
 #include "app/gui/main_window.h"
+#include "app/gui/scripted_run.h"
 
 using sma::gui::ControlPanel;
 
@@ -43,4 +45,29 @@ TEST(ControlPanel, TheControlViewBringsTheControlTabToTheFront) {
     EXPECT_FALSE(panel->isVisible());
     w.showView("control");  // as smasense --screenshot-view control does
     EXPECT_TRUE(panel->isVisible());
+}
+
+TEST(ControlPanel, TheCommandLinesControlOptionsFillTheControlTabAsSmasenseCliRunTakesThem) {
+    sma::gui::MainWindow w;
+    const auto options = sma::gui::parseCommandLine(QStringList{"smasense", "--control", "displacement", "--setpoint",
+                                                                "setpoint-sine-0.05Hz", "--feedback", "laser"});
+    ASSERT_TRUE(options);
+    sma::gui::ScriptedRun script(&w, *options);
+    ASSERT_TRUE(script.apply());
+    const auto s = w.collectSettings();
+    ASSERT_TRUE(s.has_value());
+    EXPECT_TRUE(s->control.enabled);
+    EXPECT_EQ(s->control.setpointSpec, "setpoint-sine-0.05Hz");
+    EXPECT_FALSE(s->control.setpoint.empty());
+    EXPECT_EQ(s->control.feedback, "laser");
+
+    // Worded as smasense-cli run's errors: a set-point without --control, another mode, a replay.
+    EXPECT_FALSE(sma::gui::parseCommandLine(QStringList{"smasense", "--setpoint", "setpoint-steps"}));
+    EXPECT_FALSE(sma::gui::parseCommandLine(QStringList{"smasense", "--control", "position"}));
+    EXPECT_FALSE(sma::gui::parseCommandLine(QStringList{"smasense", "--control", "displacement", "--rig", "r.csv"}));
+    // A feedback that is no filter is named when the options are applied, and nothing changes.
+    const auto bad = sma::gui::parseCommandLine(QStringList{"smasense", "--control", "displacement", "--feedback", "bogus"});
+    ASSERT_TRUE(bad);
+    sma::gui::ScriptedRun badScript(&w, *bad);
+    EXPECT_FALSE(badScript.apply());
 }
