@@ -82,23 +82,23 @@ bool ScriptedRun::apply() {
 // --control displacement [--setpoint W] [--feedback F] [--gains FILE] into the Control tab's choice;
 // a set-point or gains file that does not load, or a feedback that is no filter, names itself.
 void ScriptedRun::applyControl(app::ControlChoice& c) const {
+    // A loader's error with the option and the value it was given in front.
+    auto load = [](const char* option, const std::string& value, auto loader) {
+        try {
+            return loader(value);
+        } catch (const std::exception& e) {
+            throw std::runtime_error(std::string(option) + " " + value + ": " + e.what());
+        }
+    };
     c.enabled = true;
     if (!options_.setpoint.isEmpty()) {
         c.setpointSpec = options_.setpoint.toStdString();
-        try {
-            c.setpoint = ctrl::loadSetpoint(c.setpointSpec);
-        } catch (const std::exception& e) {
-            throw std::runtime_error("--setpoint " + c.setpointSpec + ": " + e.what());
-        }
+        c.setpoint = load("--setpoint", c.setpointSpec, [](const std::string& v) { return ctrl::loadSetpoint(v); });
     }
     if (!options_.feedback.isEmpty()) c.feedback = options_.feedback.toStdString();
     if (!options_.gains.isEmpty()) {
         c.gainsFile = options_.gains.toStdString();
-        try {
-            c.gains = ctrl::loadGains(c.gainsFile);
-        } catch (const std::exception& e) {
-            throw std::runtime_error("--gains " + c.gainsFile + ": " + e.what());
-        }
+        c.gains = load("--gains", c.gainsFile, [](const std::string& v) { return ctrl::loadGains(v); });
     }
     if (const auto p = c.problems(); !p.empty()) throw std::runtime_error(p.front());
 }
