@@ -1,7 +1,11 @@
 #include "fw_ekf.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <string.h>
+#ifdef FW_DIAG
+#include <stdio.h>
+#endif
 
 #include "fw_params.h"
 
@@ -25,15 +29,15 @@ inline bool above(fw_real x, fw_real lo) {
 inline fw_real atLeast(fw_real x, fw_real lo) { return above(x, lo) ? x : lo; }
 
 // A step's sizes from its whole milliseconds: dt, 1/dt, the substeps of at most FW_MAX_STEP_S
-// (ceil(dt / max - 0.05), ThesisFilterModel::propagate), their h and h/3, (b)'s q dt^2. At 100 Hz
+// (ceil(dt / max - 0.05), ThesisFilterModel::propagate), their h, (b)'s q dt^2. At 100 Hz
 // every step has the same 10 ms, so the conversion, the two divides and the products are taken
 // once, not at every sample (~1 k cycles a step; docs/decisions.md 66).
 struct StepSize {
     int32_t dms;
-    fw_real dt, invDt, h, hThird, qdt2;
+    fw_real dt, invDt, h, qdt2;
     uint8_t n;
 };
-StepSize g_size = {0, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 1};
+StepSize g_size = {0, 0.0f, 0.0f, 0.0f, 0.0f, 1};
 
 const StepSize& stepSize(int32_t dms) {
     if (dms != g_size.dms) {
@@ -45,7 +49,6 @@ const StepSize& stepSize(int32_t dms) {
         g_size.invDt = 1.0f / dt;
         g_size.n = n;
         g_size.h = dt / n;
-        g_size.hThird = g_size.h * (1.0f / 3.0f);
         g_size.qdt2 = FW_Q * dt * dt;
     }
     return g_size;
@@ -95,23 +98,24 @@ inline void linearize(Linear* L, const FwWire& w, const Aug& aug, FwHostColumn* 
 // rates' Jacobian A = Aa + Ab va^2 there, when predict has it already (va is the interval's V0),
 // else 0 and taylorStep forms it (decision 55: the same numbers, less repeated work).
 struct Span {
-    fw_real h, hThird, va, s;  // the step, h/3, the voltage at its start, dV/dt
+    fw_real h, va, s;  // the step, the voltage at its start, dV/dt
     bool atPoint;
     const fw_real (*A0)[2];
 };
 
 // One step of (T, sigma) over h on the linearised rates with the voltage va + s t:
 // w' = c(t) + A w, w = x - x0, c(t) = a0 + b0 V(t)^2 (a quadratic in t), A = Aa + Ab va^2. Its Taylor
-// polynomial to h^3: w(h) = w(0) + h d1 + h^2/2 d2 + h^3/6 d3, d1 = c0 + A w(0), d2 = c1 + A d1,
-// d3 = 2 c2 + A d2. The host's Dormand-Prince step (3.6.1.2, numerics/runge_kutta.h) computes the
-// same polynomial to h^5; the terms left out are (h |A|)^4 / 24 of the step's change, |h A| < 0.1
-// at 100 Hz: below 1e-5 of a step's 0.1-0.5 C, under float's resolution of T. Keeping A at va
+// polynomial to h^2: w(h) = w(0) + h d1 + h^2/2 d2, d1 = c0 + A w(0), d2 = c1 + A d1. The host's
+// Dormand-Prince step (3.6.1.2, numerics/runge_kutta.h) computes the same polynomial to h^5; the
+// terms left out are (h |A|)^3 / 6 of the step's change, |h A| < 0.2 at 100 Hz: ~1e-3 of a step's
+// 0.1-0.5 C at most in a zone, ~1e-6 passive (|h A| ~ 0.02); the h^3 term measured no change in the
+// agreement with the host's (docs/decisions.md 71; it was kept to h^3 since 40). Keeping A at va
 // instead of following V(t)^2 through the step changes w by h^2 |Ab| d(V^2) |w|, below 1e-7 C.
-// The Taylor coefficients d1-d3 are kept in *d: the polynomial's derivative at h, the linear
-// model's rates at the step's end, is formed from them only for curvatureCorrection (the term it
-// leaves out is (h |A|)^3 / 6 < 2e-4 of the rate), in the few steps that take it (decision 55).
+// The Taylor coefficients d1, d2 are kept in *d: the polynomial's derivative at h, the linear
+// model's rates at the step's end, is formed from them only for curvatureCorrection, in the few
+// steps that take it (decision 55).
 struct Taylor {
-    fw_real d1[2], d2[2], d3[2];
+    fw_real d1[2], d2[2];
 };
 
 __attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Span& p, Taylor* d) {
@@ -120,14 +124,12 @@ __attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Spa
     if (p.A0) {
         memcpy(A, p.A0, sizeof A);
     } else {
-        A[0][0] = L.Aa[0][0] + L.Ab[0][0] * va2;
-        A[0][1] = L.Aa[0][1] + L.Ab[0][1] * va2;
-        A[1][0] = L.Aa[1][0] + L.Ab[1][0] * va2;
-        A[1][1] = L.Aa[1][1] + L.Ab[1][1] * va2;
+        for (uint8_t i = 0; i < 2; ++i)
+            for (uint8_t j = 0; j < 2; ++j) A[i][j] = L.Aa[i][j] + L.Ab[i][j] * va2;
     }
-    const fw_real A00 = A[0][0], A01 = A[0][1], A10 = A[1][0], A11 = A[1][1];
-    const fw_real c1f = fwTwice(va) * s, c2f = fwTwice(s) * s;  // d(V^2)/dt and d2(V^2)/dt2
-    const fw_real h2 = fwHalf(h), h3 = p.hThird;                  // Horner: h (d1 + h/2 (d2 + h/3 d3))
+    const fw_real A00 = A[0][0], A01 = A[0][1];
+    const fw_real c1f = fwTwice(va) * s;  // d(V^2)/dt
+    const fw_real h2 = fwHalf(h);         // Horner: h (d1 + h/2 d2)
     if (L.frozen) {
         // A frozen wire (passive, or nothing left to transform) moves along u = [1, F5] only: A = u r^T
         // (r = A's T row) and c(t) is along u too, so w = u theta, theta' = lambda theta + c_T(t),
@@ -138,29 +140,21 @@ __attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Spa
         fw_real d1 = L.f0.aT + L.f0.bT * va2;
         if (!p.atPoint) d1 = d1 + A00 * (y[0] - L.T0) + A01 * (y[1] - L.S0);
         const fw_real d2 = L.f0.bT * c1f + lambda * d1;
-        const fw_real inc = h * (d1 + h2 * (d2 + h3 * (L.f0.bT * c2f + lambda * d2)));
+        const fw_real inc = h * (d1 + h2 * d2);
         y[0] += inc;
         y[1] += F5 * inc;
         return;
     }
-    fw_real d1T = L.f0.aT + L.f0.bT * va2, d1S = L.f0.aS + L.f0.bS * va2;
+    // Row by row (T, sigma): the same operations in the same order as written out, in less flash.
+    const fw_real b[2] = {L.f0.bT, L.f0.bS};
+    d->d1[0] = L.f0.aT + b[0] * va2;
+    d->d1[1] = L.f0.aS + b[1] * va2;
     if (!p.atPoint) {
-        const fw_real w0T = y[0] - L.T0, w0S = y[1] - L.S0;
-        d1T = d1T + A00 * w0T + A01 * w0S;
-        d1S = d1S + A10 * w0T + A11 * w0S;
+        const fw_real w0[2] = {y[0] - L.T0, y[1] - L.S0};
+        for (uint8_t i = 0; i < 2; ++i) d->d1[i] = d->d1[i] + A[i][0] * w0[0] + A[i][1] * w0[1];
     }
-    const fw_real d2T = L.f0.bT * c1f + A00 * d1T + A01 * d1S;
-    const fw_real d2S = L.f0.bS * c1f + A10 * d1T + A11 * d1S;
-    const fw_real d3T = L.f0.bT * c2f + A00 * d2T + A01 * d2S;
-    const fw_real d3S = L.f0.bS * c2f + A10 * d2T + A11 * d2S;
-    y[0] += h * (d1T + h2 * (d2T + h3 * d3T));
-    y[1] += h * (d1S + h2 * (d2S + h3 * d3S));
-    d->d1[0] = d1T;
-    d->d1[1] = d1S;
-    d->d2[0] = d2T;
-    d->d2[1] = d2S;
-    d->d3[0] = d3T;
-    d->d3[1] = d3S;
+    for (uint8_t i = 0; i < 2; ++i) d->d2[i] = b[i] * c1f + A[i][0] * d->d1[0] + A[i][1] * d->d1[1];
+    for (uint8_t i = 0; i < 2; ++i) y[i] += h * (d->d1[i] + h2 * d->d2[i]);
 }
 
 // The linearised rates' error at the step's end y, taken back into the step: the rates there
@@ -174,9 +168,9 @@ __attribute__((noinline)) void curvatureCorrection(fw_real* y, const Taylor& d, 
                                                    const Span& p, fw_real weight) {
     const fw_real vb = p.va + p.s * p.h;
     const FwRates f = fwRatesAt(fwRatesAB(y[0], y[1], seg, adjustAt(aug, y[0])), vb * vb);
-    const fw_real h = p.h, h2 = fwHalf(h), h3 = h * weight;
-    y[0] += h3 * (f.dT - (d.d1[0] + h * (d.d2[0] + h2 * d.d3[0])));  // minus the linear model's rate at h
-    y[1] += h3 * (f.dsigma - (d.d1[1] + h * (d.d2[1] + h2 * d.d3[1])));
+    const fw_real h = p.h, hw = h * weight;
+    y[0] += hw * (f.dT - (d.d1[0] + h * d.d2[0]));  // minus the linear model's rate at h
+    y[1] += hw * (f.dsigma - (d.d1[1] + h * d.d2[1]));
 }
 
 // One (sub)step of the mean from the wire's point y, w (passive: taylorStep alone; decision 53's
@@ -225,7 +219,7 @@ __attribute__((noinline)) void propagateSubsteps(FwEkf* e, fw_real* y, Linear* L
             fwCommit(&w, y[0], y[1], va, adjustAt(aug, y[0]));
             if (w.seg.status != zone) linearize(L, w, aug, 0);
         }
-        const Span p = {h, z.hThird, va, s, i == 0, i == 0 ? A0 : 0};  // later substeps: another y and va, maybe L
+        const Span p = {h, va, s, i == 0, i == 0 ? A0 : 0};  // later substeps: another y and va, maybe L
         zoneStep(y, *L, w, aug, p);
     }
     e->wire.seg = w.seg;  // the prior's segment
@@ -240,7 +234,7 @@ void propagate(FwEkf* e, fw_real* y, Linear* L, const StepSize& z, fw_real V0, f
         return;
     }
     const Aug aug = {e->form == FW_EKF_AUG, e->x[2], e->x[3]};
-    const Span p = {z.dt, z.hThird, V0, s, true, A0};
+    const Span p = {z.dt, V0, s, true, A0};
     zoneStep(y, *L, e->wire, aug, p);  // one substep: the usual 100 Hz interval
 }
 
@@ -270,15 +264,14 @@ __attribute__((noinline)) void sandwich(FwEkf* e, const fw_real J[2][4]) {
         for (uint8_t j = 2; j < n; ++j) e->P[i][j] = e->P[j][i] = JP[i][j];
 }
 
-// (a): J = I + Z + Z^2/2 + Z^3/6 of Z = A dt, the DP stability polynomial (ThesisEkfExplicit::predict)
-// to the order of the mean's step (the Z^4/24 left out is < 5e-6 of J at |Z| < 0.1), by
-// Cayley-Hamilton: Z^2 = tr Z - det I, so J = alpha I + beta Z with
-// alpha = 1 - det/2 - tr det/6, beta = 1 + tr/2 + (tr^2 - det)/6. Then P- = J P J^T (+ q I).
+// (a): J = I + Z + Z^2/2 of Z = A dt, the DP stability polynomial (ThesisEkfExplicit::predict) to
+// the order of the mean's step (the Z^3/6 left out is < 2e-3 of J at |Z| < 0.2; no change in the
+// agreement: docs/decisions.md 71), by Cayley-Hamilton: Z^2 = tr Z - det I, so J = alpha I + beta Z
+// with alpha = 1 - det/2, beta = 1 + tr/2. Then P- = J P J^T (+ q I).
 __attribute__((noinline)) void covarianceExplicit(FwEkf* e, const fw_real A[2][2], fw_real dt) {
     const fw_real Z00 = A[0][0] * dt, Z01 = A[0][1] * dt, Z10 = A[1][0] * dt, Z11 = A[1][1] * dt;
     const fw_real tr = Z00 + Z11, det = Z00 * Z11 - Z01 * Z10;
-    const fw_real alpha = 1.0f - det * (0.5f + tr * (1.0f / 6.0f));
-    const fw_real beta = 1.0f + fwHalf(tr) + (tr * tr - det) * (1.0f / 6.0f);
+    const fw_real alpha = 1.0f - fwHalf(det), beta = 1.0f + fwHalf(tr);
     const fw_real J[2][4] = {{alpha + beta * Z00, beta * Z01, 0.0f, 0.0f}, {beta * Z10, alpha + beta * Z11, 0.0f, 0.0f}};
     sandwich(e, J);  // + q I: covariance()
 }
@@ -317,8 +310,8 @@ __attribute__((noinline)) void augNoise(FwEkf* e, const fw_real lambda[2], fw_re
 
 // Both forms' J P J^T for a frozen wire (taylorStep's L.frozen): A's rows [T, sigma] are u r^T with
 // u = [1, F5] (ekf-aug's alpha columns too: 6.41), so Z = dt A = u v^T, Z^2 = tau Z with
-// tau = v.u, and J = I + c Z to the order of the general forms: c = 1 + tau/2 + tau^2/6 for (a)'s DP
-// polynomial to Z^3, 1 + tau/2 for (b)'s 6.30. J P J^T = P + u g^T + g u^T + t u u^T with
+// tau = v.u, and J = I + c Z to the order of the general forms: c = 1 + tau/2 for (a)'s DP
+// polynomial to Z^2 and (b)'s 6.30. J P J^T = P + u g^T + g u^T + t u u^T with
 // g = c P v, t = c v.g: (a) ~30 operations instead of ~48, (b) ~55 instead of ~130
 // (docs/decisions.md 60).
 __attribute__((noinline)) void covarianceAlongU(FwEkf* e, const fw_real r[4], fw_real F5, fw_real dt) {
@@ -326,8 +319,7 @@ __attribute__((noinline)) void covarianceAlongU(FwEkf* e, const fw_real r[4], fw
     fw_real v[4], g[4] = {0.0f, 0.0f, 0.0f, 0.0f};
     for (uint8_t i = 0; i < n; ++i) v[i] = r[i] * dt;
     const fw_real tau = v[0] + v[1] * F5;
-    fw_real c = 1.0f + fwHalf(tau);
-    if (n == 2) c = c + tau * tau * (1.0f / 6.0f);
+    const fw_real c = 1.0f + fwHalf(tau);
     fw_real t = 0.0f;
     for (uint8_t i = 0; i < n; ++i) {
         fw_real acc = e->P[i][0] * v[0];
@@ -376,6 +368,78 @@ __attribute__((noinline)) void covariance(FwEkf* e, const Linear& L, const fw_re
     augNoise(e, lambda, z.qdt2);
 }
 
+// (a)'s Jacobian carried between linearisations inside a zone's segment (docs/decisions.md 71):
+// every step evaluates the rates at the wire's point (fwLinearize's ratesOnly: f0 exact at the
+// step's start, as before), but the Jacobian columns (the chain rule through F5, B.27 and the
+// closed forms' second derivatives, ~14 k cycles) only every kRelinEvery-th step; in between Aa
+// and Ab move on by their drift per step between the last two linearisations (linear in time:
+// they follow Z, which moves about evenly over a few steps).
+#ifndef FW_RE
+#define FW_RE 4
+#endif
+const uint8_t kRelinEvery = FW_RE;
+
+struct Drift {
+    fw_real a[2][2], b[2][2];  // d Aa, d Ab per step
+    bool on;
+};
+Drift g_drift;
+
+// d = m c - d k for a 2x2 block (relinearize's two passes; one routine for flash).
+__attribute__((noinline)) void mixDrift(fw_real d[2][2], const fw_real m[2][2], fw_real c, fw_real k) {
+    for (uint8_t i = 0; i < 2; ++i)
+        for (uint8_t j = 0; j < 2; ++j) d[i][j] = m[i][j] * c - d[i][j] * k;
+}
+
+__attribute__((noinline)) void addDrift(fw_real m[2][2], const fw_real d[2][2]) {
+    for (uint8_t i = 0; i < 2; ++i)
+        for (uint8_t j = 0; j < 2; ++j) m[i][j] += d[i][j];
+}
+
+// Whether predict may carry L's Jacobian (a moving (a) wire in the segment L was taken in, with a
+// drift, fewer than kRelinEvery steps since): then L is at the wire's point with its Jacobian moved on.
+__attribute__((noinline)) bool carry(FwEkf* e, Linear* L, FwHostColumn* hc) {
+#ifdef FW_NOCARRY
+    return false;
+#endif
+    if (e->form == FW_EKF_AUG || !g_drift.on || e->linAge == 0 || e->linAge >= kRelinEvery) return false;
+    if (!fwLinearize(e->wire, e->adj, 0.0f, L, hc, true)) return false;
+    addDrift(L->Aa, g_drift.a);
+    addDrift(L->Ab, g_drift.b);
+#ifdef FW_DIAG
+    {
+        Linear L2; FwHostColumn h2;
+        fwLinearize(e->wire, e->adj, 0.0f, &L2, &h2);
+        printf("DIAG %d %d %.4f  Aa %.5g %.5g %.5g %.5g | %.5g %.5g %.5g %.5g  Ab %.5g %.5g %.5g %.5g | %.5g %.5g %.5g %.5g\n", e->wire.seg.status, e->linAge, e->wire.kin.Z,
+          L->Aa[0][0], L->Aa[0][1], L->Aa[1][0], L->Aa[1][1], L2.Aa[0][0], L2.Aa[0][1], L2.Aa[1][0], L2.Aa[1][1],
+          L->Ab[0][0], L->Ab[0][1], L->Ab[1][0], L->Ab[1][1], L2.Ab[0][0], L2.Ab[0][1], L2.Ab[1][0], L2.Ab[1][1]);
+    }
+#endif
+    hc->on = false;  // the base point's column is the zone's first step's alone
+    ++e->linAge;
+    return true;
+}
+
+// A full linearisation, and for (a) the drift from the last one in the same segment, m = linAge
+// steps ago (L's Jacobian, carried m - 1 steps with the old drift d, is A_c): d = (A - A_c) / m +
+// d (m - 1) / m, which is (A - A_last) / m. Formed in place as A / m - (A_c / m - d (m - 1) / m):
+// no copy of A_c on the stack, whose peak is in the linearisation (RAM: docs/decisions.md 71).
+inline __attribute__((always_inline)) void relinearize(FwEkf* e, Linear* L, FwHostColumn* hc, const Aug& a) {
+    const bool was = e->linAge > 0 && !L->frozen && !a.on;
+    const fw_real invM = was ? 1.0f / e->linAge : 0.0f;
+    if (was) {
+        mixDrift(g_drift.a, L->Aa, invM, 1.0f - invM);
+        mixDrift(g_drift.b, L->Ab, invM, 1.0f - invM);
+    }
+    linearizeWith(L, e->wire, a, e->adj, hc);
+    g_drift.on = was && !L->frozen;
+    if (g_drift.on) {
+        mixDrift(g_drift.a, L->Aa, invM, 1.0f);
+        mixDrift(g_drift.b, L->Ab, invM, 1.0f);
+    }
+    e->linAge = 1;
+}
+
 __attribute__((noinline)) bool predict(FwEkf* e, const StepSize& z, fw_real V0, fw_real V1) {
     const bool aug = e->form == FW_EKF_AUG;
     const Aug a = {aug, e->x[2], e->x[3]};
@@ -383,7 +447,7 @@ __attribute__((noinline)) bool predict(FwEkf* e, const StepSize& z, fw_real V0, 
     static FwHostColumn hc;
     // e->x is the wire's committed point, e->adj the adjustment fwCommit took there (the same
     // alphas and T: one evaluation of (b)'s scales a step less, decision 66).
-    linearizeWith(&L, e->wire, a, e->adj, &hc);
+    if (!carry(e, &L, &hc)) relinearize(e, &L, &hc, a);
     const fw_real V2 = V0 * V0;
     // A = df/dx at the posterior and V0 (3.51-3.52; 6.41), at a zone's base point with the host's
     // clamped column (fwLinearize).
@@ -465,6 +529,7 @@ void fwEkfReset(FwEkf* e, uint8_t form) {
     e->P[3][3] = FW_AUG_ALPHA2_SD * FW_AUG_ALPHA2_SD;
     e->lastMs = 0;
     e->lastV = 0.0f;
+    e->linAge = 0;
     e->adj = adjustOf(e);
 }
 
@@ -509,7 +574,9 @@ void fwEkfStep(FwEkf* e, uint32_t t_ms, fw_real V, fw_real z) {
         e->x[3] = e->x[3] < -0.9f ? -0.9f : (e->x[3] > 2.0f ? 2.0f : e->x[3]);
     }
     e->adj = adjustOf(e);
+    const fw_real Tj = e->wire.seg.T_j;
     fwCommit(&e->wire, e->x[0], e->x[1], V, e->adj);
+    if (!fwSame(Tj, e->wire.seg.T_j)) e->linAge = 0;  // a new segment: linearised anew (carry)
 }
 
 fw_real fwEkfDisplacement(const FwEkf* e) { return fwDisplacement(e->x[1]); }

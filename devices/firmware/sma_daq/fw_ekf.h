@@ -29,6 +29,7 @@ struct FwEkf {
     uint8_t n;  // state size: 2 or 4
     bool started, diverged;
     uint8_t lastZone;  // the zone in effect over the last interval (Estimate::zone)
+    uint8_t linAge;    // steps since the zone's linearisation was taken (0: take one now)
     fw_real x[4];
     fw_real P[4][4];
     uint32_t lastMs;  // device time of the last sample: dt from integer ms, exact like the host's

@@ -434,21 +434,25 @@ FwRatesAB fwRatesAB(fw_real T, fw_real sigma, const FwSegment& seg, const FwAdju
 }
 
 // One evaluation of the rates at the wire's point and their Jacobian from its intermediates.
-void fwLinearize(const FwWire& w, const FwAdjust& a, fw_real dHScaleDT, FwLinear* L, FwHostColumn* hc) {
+bool fwLinearize(const FwWire& w, const FwAdjust& a, fw_real dHScaleDT, FwLinear* L, FwHostColumn* hc, bool ratesOnly) {
     L->T0 = w.T;
     L->S0 = w.sigma;
     const FwFractions f = {w.xi, w.xiS, w.psi1, w.psi2, w.psi3, w.psi4};  // fwCommit's
     static FracD d;  // static, as Mid: off the frame, whose far slots cost an address adjustment each (decision 66)
-    const bool moving = secondDerivatives(w.seg, w.kin, &d);
     static Mid m;
+    if (ratesOnly) {  // psi != 0 here: the sigma rows are formed, and L stays a moving one
+        L->f0 = ratesFrom(f, w.el, a, &m, false, true);
+        return !m.frozen;
+    }
+    const bool moving = secondDerivatives(w.seg, w.kin, &d);
     L->f0 = ratesFrom(f, w.el, a, &m, moving, true);  // fwCommit's electrics at this point
     L->frozen = m.frozen;
     m.dLossDT = w.el.dLossDT;  // d/dT of (h0 + h1 T^2) As (T - T_amb), fwCommit's
     column(L, 0, f, d, m, a, dHScaleDT);
     column(L, 1, f, d, m, a, 0.0f);
-    if (!hc) return;
+    if (!hc) return false;
     hc->on = moving && fwIsZero(w.kin.Z) && !fwIsZero(w.seg.invWidth);
-    if (!hc->on) return;
+    if (!hc->on) return false;
     // The base point: the host's + step in T (forward: cooling moves Z up) or in sigma (reverse)
     // leaves the strip, where g is clamped: that column without the second derivatives.
     const uint8_t x = w.seg.status == FW_FORWARD ? 0 : 1;
@@ -464,6 +468,7 @@ void fwLinearize(const FwWire& w, const FwAdjust& a, fw_real dHScaleDT, FwLinear
     L->Aa[1][x] = keep[1];
     L->Ab[0][x] = keep[2];
     L->Ab[1][x] = keep[3];
+    return false;
 }
 
 void fwStartSegment(FwSegment* s, uint8_t status, fw_real T, fw_real sigma, fw_real xi, fw_real xiS) {

@@ -182,7 +182,11 @@ struct FwHostColumn {
     uint8_t x;
     fw_real a[2], b[2];  // column x of Aa and Ab
 };
-void fwLinearize(const FwWire& w, const FwAdjust& a, fw_real dHScaleDT, FwLinear* L, FwHostColumn* hc);
+// ratesOnly: L's point and f0 alone, its Jacobian left as it is (fw_ekf.cpp carries it by a secant:
+// docs/decisions.md 71); false, with L's f0 overwritten, where the point is frozen (the caller then
+// linearises in full).
+bool fwLinearize(const FwWire& w, const FwAdjust& a, fw_real dHScaleDT, FwLinear* L, FwHostColumn* hc,
+                 bool ratesOnly = false);
 // A segment starting at (T, sigma) with fractions (xi, xiS) (2.7.2 (c)), and the closed forms'
 // transcendental part of a point in it: what fwCommit keeps in the wire (for the host's test).
 void fwStartSegment(FwSegment* s, uint8_t status, fw_real T, fw_real sigma, fw_real xi, fw_real xiS);

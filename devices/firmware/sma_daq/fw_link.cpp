@@ -123,12 +123,15 @@ void TxFrame::put(char c) {
     if (len_ < sizeof(buf_) - 4) buf_[len_++] = c; // room kept for "*CC\n"
 }
 
+// An upper-case hex digit computed, not looked up: a table would take 17 bytes of RAM (.data), which
+// the on-board EKF's carried Jacobian needs (docs/decisions.md 71).
+static char hexChar(uint8_t d) { return (char)(d < 10 ? '0' + d : 'A' - 10 + d); }
+
 void TxFrame::digits(uint32_t v, uint8_t minDigits) {
-    static const char hexChars[] = "0123456789ABCDEF";
     char tmp[8];
     uint8_t n = 0;
     do {
-        tmp[n++] = hexChars[v & 0xF];
+        tmp[n++] = hexChar((uint8_t)(v & 0xF));
         v >>= 4;
     } while (v != 0 && n < 8);
     while (n < minDigits && n < 8) tmp[n++] = '0';
@@ -150,10 +153,9 @@ TxFrame& TxFrame::text(const char* s) {
 void TxFrame::send(bool mayDrop) {
     uint8_t crc = 0;
     for (uint8_t i = 1; i < len_; ++i) crc = _crc8_ccitt_update(crc, (uint8_t)buf_[i]);
-    static const char hexChars[] = "0123456789ABCDEF";
     buf_[len_++] = '*';
-    buf_[len_++] = hexChars[crc >> 4];
-    buf_[len_++] = hexChars[crc & 0xF];
+    buf_[len_++] = hexChar((uint8_t)(crc >> 4));
+    buf_[len_++] = hexChar((uint8_t)(crc & 0xF));
     buf_[len_++] = '\n';
     if (mayDrop && uartAvailableForWrite() < len_) {
         ++g_counters.txDrops;
