@@ -3,9 +3,6 @@
 #include <math.h>
 #include <stddef.h>
 #include <string.h>
-#ifdef FW_DIAG
-#include <stdio.h>
-#endif
 
 #include "fw_params.h"
 
@@ -101,21 +98,24 @@ struct Span {
     fw_real h, va, s;  // the step, the voltage at its start, dV/dt
     bool atPoint;
     const fw_real (*A0)[2];
+    bool h3;  // the polynomial to h^3 (ekf-aug), else to h^2
 };
 
 // One step of (T, sigma) over h on the linearised rates with the voltage va + s t:
 // w' = c(t) + A w, w = x - x0, c(t) = a0 + b0 V(t)^2 (a quadratic in t), A = Aa + Ab va^2. Its Taylor
-// polynomial to h^2: w(h) = w(0) + h d1 + h^2/2 d2, d1 = c0 + A w(0), d2 = c1 + A d1. The host's
-// Dormand-Prince step (3.6.1.2, numerics/runge_kutta.h) computes the same polynomial to h^5; the
-// terms left out are (h |A|)^3 / 6 of the step's change, |h A| < 0.2 at 100 Hz: ~1e-3 of a step's
-// 0.1-0.5 C at most in a zone, ~1e-6 passive (|h A| ~ 0.02); the h^3 term measured no change in the
-// agreement with the host's (docs/decisions.md 71; it was kept to h^3 since 40). Keeping A at va
+// polynomial w(h) = w(0) + h d1 + h^2/2 d2 + h^3/6 d3, d1 = c0 + A w(0), d2 = c1 + A d1,
+// d3 = 2 c2 + A d2, to h^3 for ekf-aug, to h^2 for ekf-explicit. The host's Dormand-Prince step
+// (3.6.1.2, numerics/runge_kutta.h) computes the same polynomial to h^5; the terms left out are
+// (h |A|)^4 / 24 or (h |A|)^3 / 6 of the step's change, |h A| < 0.2 at 100 Hz: at most ~1e-3 of a
+// zone step's 0.1-0.5 C, ~1e-6 of a passive one (|h A| ~ 0.02). (a)'s h^3 term moved its agreement
+// with the host's by nothing measurable; (b)'s zone-entry transients (decisions 46, 53) are on a
+// knife's edge at the same size of change, so it keeps it (docs/decisions.md 71). Keeping A at va
 // instead of following V(t)^2 through the step changes w by h^2 |Ab| d(V^2) |w|, below 1e-7 C.
-// The Taylor coefficients d1, d2 are kept in *d: the polynomial's derivative at h, the linear
-// model's rates at the step's end, is formed from them only for curvatureCorrection, in the few
-// steps that take it (decision 55).
+// The Taylor coefficients d1-d3 are kept in *d (d3 = 0 for h^2): the polynomial's derivative at h,
+// the linear model's rates at the step's end, is formed from them only for curvatureCorrection, in
+// the few steps that take it (decision 55).
 struct Taylor {
-    fw_real d1[2], d2[2];
+    fw_real d1[2], d2[2], d3[2];
 };
 
 __attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Span& p, Taylor* d) {
@@ -128,8 +128,8 @@ __attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Spa
             for (uint8_t j = 0; j < 2; ++j) A[i][j] = L.Aa[i][j] + L.Ab[i][j] * va2;
     }
     const fw_real A00 = A[0][0], A01 = A[0][1];
-    const fw_real c1f = fwTwice(va) * s;  // d(V^2)/dt
-    const fw_real h2 = fwHalf(h);         // Horner: h (d1 + h/2 d2)
+    const fw_real c1f = fwTwice(va) * s, c2f = fwTwice(s) * s;  // d(V^2)/dt and d2(V^2)/dt2
+    const fw_real h2 = fwHalf(h), h3 = h * (1.0f / 3.0f);       // Horner: h (d1 + h/2 (d2 + h/3 d3))
     if (L.frozen) {
         // A frozen wire (passive, or nothing left to transform) moves along u = [1, F5] only: A = u r^T
         // (r = A's T row) and c(t) is along u too, so w = u theta, theta' = lambda theta + c_T(t),
@@ -140,7 +140,8 @@ __attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Spa
         fw_real d1 = L.f0.aT + L.f0.bT * va2;
         if (!p.atPoint) d1 = d1 + A00 * (y[0] - L.T0) + A01 * (y[1] - L.S0);
         const fw_real d2 = L.f0.bT * c1f + lambda * d1;
-        const fw_real inc = h * (d1 + h2 * d2);
+        const fw_real d3 = p.h3 ? h3 * (L.f0.bT * c2f + lambda * d2) : 0.0f;
+        const fw_real inc = h * (d1 + h2 * (d2 + d3));
         y[0] += inc;
         y[1] += F5 * inc;
         return;
@@ -154,7 +155,8 @@ __attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Spa
         for (uint8_t i = 0; i < 2; ++i) d->d1[i] = d->d1[i] + A[i][0] * w0[0] + A[i][1] * w0[1];
     }
     for (uint8_t i = 0; i < 2; ++i) d->d2[i] = b[i] * c1f + A[i][0] * d->d1[0] + A[i][1] * d->d1[1];
-    for (uint8_t i = 0; i < 2; ++i) y[i] += h * (d->d1[i] + h2 * d->d2[i]);
+    for (uint8_t i = 0; i < 2; ++i) d->d3[i] = p.h3 ? b[i] * c2f + A[i][0] * d->d2[0] + A[i][1] * d->d2[1] : 0.0f;
+    for (uint8_t i = 0; i < 2; ++i) y[i] += h * (d->d1[i] + h2 * (d->d2[i] + h3 * d->d3[i]));
 }
 
 // The linearised rates' error at the step's end y, taken back into the step: the rates there
@@ -169,8 +171,9 @@ __attribute__((noinline)) void curvatureCorrection(fw_real* y, const Taylor& d, 
     const fw_real vb = p.va + p.s * p.h;
     const FwRates f = fwRatesAt(fwRatesAB(y[0], y[1], seg, adjustAt(aug, y[0])), vb * vb);
     const fw_real h = p.h, hw = h * weight;
-    y[0] += hw * (f.dT - (d.d1[0] + h * d.d2[0]));  // minus the linear model's rate at h
-    y[1] += hw * (f.dsigma - (d.d1[1] + h * d.d2[1]));
+    const fw_real h2 = fwHalf(h);
+    y[0] += hw * (f.dT - (d.d1[0] + h * (d.d2[0] + h2 * d.d3[0])));  // minus the linear model's rate at h
+    y[1] += hw * (f.dsigma - (d.d1[1] + h * (d.d2[1] + h2 * d.d3[1])));
 }
 
 // One (sub)step of the mean from the wire's point y, w (passive: taylorStep alone; decision 53's
@@ -219,7 +222,7 @@ __attribute__((noinline)) void propagateSubsteps(FwEkf* e, fw_real* y, Linear* L
             fwCommit(&w, y[0], y[1], va, adjustAt(aug, y[0]));
             if (w.seg.status != zone) linearize(L, w, aug, 0);
         }
-        const Span p = {h, va, s, i == 0, i == 0 ? A0 : 0};  // later substeps: another y and va, maybe L
+        const Span p = {h, va, s, i == 0, i == 0 ? A0 : 0, aug.on};  // later substeps: another y and va, maybe L
         zoneStep(y, *L, w, aug, p);
     }
     e->wire.seg = w.seg;  // the prior's segment
@@ -234,7 +237,7 @@ void propagate(FwEkf* e, fw_real* y, Linear* L, const StepSize& z, fw_real V0, f
         return;
     }
     const Aug aug = {e->form == FW_EKF_AUG, e->x[2], e->x[3]};
-    const Span p = {z.dt, V0, s, true, A0};
+    const Span p = {z.dt, V0, s, true, A0, aug.on};
     zoneStep(y, *L, e->wire, aug, p);  // one substep: the usual 100 Hz interval
 }
 
@@ -373,11 +376,12 @@ __attribute__((noinline)) void covariance(FwEkf* e, const Linear& L, const fw_re
 // step's start, as before), but the Jacobian columns (the chain rule through F5, B.27 and the
 // closed forms' second derivatives, ~14 k cycles) only every kRelinEvery-th step; in between Aa
 // and Ab move on by their drift per step between the last two linearisations (linear in time:
-// they follow Z, which moves about evenly over a few steps).
-#ifndef FW_RE
-#define FW_RE 4
-#endif
-const uint8_t kRelinEvery = FW_RE;
+// they follow Z, which moves about evenly over a few steps). A zone's segment starts with two full
+// linearisations (the first drift), then 3 carried steps to each full one. Measured against the host's
+// filter (docs/decisions.md 71): a Jacobian carried unchanged, or by a secant through the last
+// point, moved (a) 3-10x further from it; every 6th or 8th step in full, 4-20x. (b) is linearised in
+// full at every step: its 4-state covariance took any carried Jacobian badly (to 0.2 mm).
+const uint8_t kRelinEvery = 4;
 
 struct Drift {
     fw_real a[2][2], b[2][2];  // d Aa, d Ab per step
@@ -399,22 +403,13 @@ __attribute__((noinline)) void addDrift(fw_real m[2][2], const fw_real d[2][2]) 
 // Whether predict may carry L's Jacobian (a moving (a) wire in the segment L was taken in, with a
 // drift, fewer than kRelinEvery steps since): then L is at the wire's point with its Jacobian moved on.
 __attribute__((noinline)) bool carry(FwEkf* e, Linear* L, FwHostColumn* hc) {
-#ifdef FW_NOCARRY
-    return false;
-#endif
     if (e->form == FW_EKF_AUG || !g_drift.on || e->linAge == 0 || e->linAge >= kRelinEvery) return false;
+    // Not in the reverse zone's last 30 %, where the capacity's latent part bends the rates (decision
+    // 53's curvature correction): carried there, sigma left its end 0.015-0.018 MPa from the host's.
+    if (e->wire.seg.status == FW_REVERSE && e->wire.kin.Z > 0.7f) return false;
     if (!fwLinearize(e->wire, e->adj, 0.0f, L, hc, true)) return false;
     addDrift(L->Aa, g_drift.a);
     addDrift(L->Ab, g_drift.b);
-#ifdef FW_DIAG
-    {
-        Linear L2; FwHostColumn h2;
-        fwLinearize(e->wire, e->adj, 0.0f, &L2, &h2);
-        printf("DIAG %d %d %.4f  Aa %.5g %.5g %.5g %.5g | %.5g %.5g %.5g %.5g  Ab %.5g %.5g %.5g %.5g | %.5g %.5g %.5g %.5g\n", e->wire.seg.status, e->linAge, e->wire.kin.Z,
-          L->Aa[0][0], L->Aa[0][1], L->Aa[1][0], L->Aa[1][1], L2.Aa[0][0], L2.Aa[0][1], L2.Aa[1][0], L2.Aa[1][1],
-          L->Ab[0][0], L->Ab[0][1], L->Ab[1][0], L->Ab[1][1], L2.Ab[0][0], L2.Ab[0][1], L2.Ab[1][0], L2.Ab[1][1]);
-    }
-#endif
     hc->on = false;  // the base point's column is the zone's first step's alone
     ++e->linAge;
     return true;

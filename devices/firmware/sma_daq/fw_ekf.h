@@ -11,8 +11,10 @@
 // The zone bookkeeping after every posterior is fwCommit (fw_ekf_model.h). Differences from the
 // host's double-precision forms, all for single precision and the AVR's ~200 cycles a float
 // operation (docs/decisions.md 31, 40): the mean steps the rates linearised over the interval by
-// their Taylor polynomial to h^3 (what the DP step computes for them to (h|A|)^4/24), J of (a)
-// to the same order, A is analytic (fwLinearize) instead of the host's forward differences, H
+// their Taylor polynomial to h^2 (what the DP step computes for them to (h|A|)^3/6; decision 71),
+// J of (a) to the same order, A is analytic (fwLinearize) instead of the host's forward
+// differences, and inside a zone (a) takes it in full every 4th step only, carried between by its
+// drift (decision 71), H
 // comes from the closed forms' exact derivatives instead of forward differences of Gamma, both
 // update P as P - P H^T H P / S (algebraically the Joseph form for the optimal gain), cos/sin
 // of pi Z are polynomials (|error| <= 7e-6), and where the fractions are frozen (passive) the mean
@@ -29,7 +31,7 @@ struct FwEkf {
     uint8_t n;  // state size: 2 or 4
     bool started, diverged;
     uint8_t lastZone;  // the zone in effect over the last interval (Estimate::zone)
-    uint8_t linAge;    // steps since the zone's linearisation was taken (0: take one now)
+    uint8_t linAge;    // steps since L's last full linearisation in this segment (0: none; fw_ekf.cpp's carry)
     fw_real x[4];
     fw_real P[4][4];
     uint32_t lastMs;  // device time of the last sample: dt from integer ms, exact like the host's
