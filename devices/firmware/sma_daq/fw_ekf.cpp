@@ -140,8 +140,9 @@ __attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Spa
         fw_real d1 = L.f0.aT + L.f0.bT * va2;
         if (!p.atPoint) d1 = d1 + A00 * (y[0] - L.T0) + A01 * (y[1] - L.S0);
         const fw_real d2 = L.f0.bT * c1f + lambda * d1;
-        const fw_real d3 = p.h3 ? h3 * (L.f0.bT * c2f + lambda * d2) : 0.0f;
-        const fw_real inc = h * (d1 + h2 * (d2 + d3));
+        fw_real inner = d2;  // d2 + h/3 d3 to h^3, d2 to h^2 (no operations on zeros)
+        if (p.h3) inner = d2 + h3 * (L.f0.bT * c2f + lambda * d2);
+        const fw_real inc = h * (d1 + h2 * inner);
         y[0] += inc;
         y[1] += F5 * inc;
         return;
@@ -155,8 +156,15 @@ __attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Spa
         for (uint8_t i = 0; i < 2; ++i) d->d1[i] = d->d1[i] + A[i][0] * w0[0] + A[i][1] * w0[1];
     }
     for (uint8_t i = 0; i < 2; ++i) d->d2[i] = b[i] * c1f + A[i][0] * d->d1[0] + A[i][1] * d->d1[1];
-    for (uint8_t i = 0; i < 2; ++i) d->d3[i] = p.h3 ? b[i] * c2f + A[i][0] * d->d2[0] + A[i][1] * d->d2[1] : 0.0f;
-    for (uint8_t i = 0; i < 2; ++i) y[i] += h * (d->d1[i] + h2 * (d->d2[i] + h3 * d->d3[i]));
+    for (uint8_t i = 0; i < 2; ++i) {
+        fw_real inner = d->d2[i];
+        d->d3[i] = 0.0f;
+        if (p.h3) {
+            d->d3[i] = b[i] * c2f + A[i][0] * d->d2[0] + A[i][1] * d->d2[1];
+            inner = d->d2[i] + h3 * d->d3[i];
+        }
+        y[i] += h * (d->d1[i] + h2 * inner);
+    }
 }
 
 // The linearised rates' error at the step's end y, taken back into the step: the rates there
