@@ -130,7 +130,7 @@ void readDaq(Fields& top, const std::string& file, RigConfig& c) {
     c.daq.silenceTimeout_ms = daq.integer("silence_timeout_ms", c.daq.silenceTimeout_ms, 20, 10000);
     // ekf-explicit by default where the firmware runs it (up to 100 Hz): its step fits the period
     // with no sample lost (docs/devices.md, "The on-board EKF"; docs/decisions.md); firmware before
-    // 1.2 ignores the request. ekf-aug (up to ~5.7 ms a step, none skipped on the thesis
+    // 1.2 ignores the request. ekf-aug (up to ~5.9 ms a step, none skipped on the thesis
     // waveforms in simavr) stays opt-in: its agreement with the host depends on the ADC's timing
     // at a zone entry (docs/decisions.md 42, 46).
     const char* onboardDefault = c.rateHz <= SerialDaqConfig::kOnboardMaxRateHz ? "ekf-explicit" : "none";

@@ -2,7 +2,7 @@
 // through the emulated ADC (support/onboard_run.h): each agrees with the host's double-precision
 // filter of the same form on the same samples over the thesis's three waveforms, every sample that
 // arrives carries the board's estimate, and the host watchdog never trips (the heartbeat is served
-// while the EKF runs), and neither form skips a sample (their steps, at most ~4.4 and ~5.7 ms in
+// while the EKF runs), and neither form skips a sample (their steps, at most ~4.7 and ~5.9 ms in
 // the transformation zones, fit the 10 ms period with the loop's other work). Not asserted:
 // ekf-aug's agreement, which depends on the ADC's timing at one zone entry (below);
 // smaonboard-bench prints the figures (docs/devices.md).

@@ -11,7 +11,7 @@
 #define SMA_FEATURE_EKF_EXPLICIT 0x2 // E frames: the on-board 2-state explicit EKF (3.6.1.2)
 #define SMA_FEATURE_EKF_AUG 0x4      // E frames: the on-board 4-state augmented EKF (6.5); wins over 0x2
 #define SMA_FEATURES_SUPPORTED (SMA_FEATURE_AVERAGED | SMA_FEATURE_EKF_EXPLICIT | SMA_FEATURE_EKF_AUG)
-// The on-board EKF steps once per sample and needs up to ~4.4 ms (2-state) or ~5.7 ms (4-state;
+// The on-board EKF steps once per sample and needs up to ~4.7 ms (2-state) or ~5.9 ms (4-state;
 // docs/devices.md): rates above this are refused
 // (NAK 3) while it runs, and a handshake that starts it brings a faster rate down to this.
 #define SMA_ONBOARD_MAX_RATE_HZ 100
