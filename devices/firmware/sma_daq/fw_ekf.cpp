@@ -1,7 +1,6 @@
 #include "fw_ekf.h"
 
 #include <math.h>
-#include <stddef.h>
 #include <string.h>
 
 #include "fw_params.h"

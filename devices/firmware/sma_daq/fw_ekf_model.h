@@ -182,7 +182,7 @@ struct FwHostColumn {
     uint8_t x;
     fw_real a[2], b[2];  // column x of Aa and Ab
 };
-// ratesOnly: L's point and f0 alone, its Jacobian left as it is (fw_ekf.cpp carries it by a secant:
+// ratesOnly: L's point and f0 alone, its Jacobian left as it is (fw_ekf.cpp carries it by its drift:
 // docs/decisions.md 71); false, with L's f0 overwritten, where the point is frozen (the caller then
 // linearises in full).
 bool fwLinearize(const FwWire& w, const FwAdjust& a, fw_real dHScaleDT, FwLinear* L, FwHostColumn* hc,
