@@ -57,13 +57,21 @@ struct SelfsenseOptions {
     // (rig-like matched plant, worst RMSE 0.0214 mm at 0.04, 0.0197 at 0.03), and at 0.02 the
     // stiffness rows lose (40 of 44, seeds 1-11, measured with the larger A drifts;
     // docs/decisions.md, entry 7).
-    double priorNominal = 0.1;
-    double priorStiffnessOff = 0.04;  // S- and S+ together
-    // P's prior probability (taken from A's share) and when it is shut out (prestress_gate.h). At
-    // 0.03 P took the filter's own small integration error on matched wires for a pre-stress
-    // (constant chain, matched square-10s seed 1: 0.0078 -> 0.107 mm; entry 63); at 1e-4 it wins
-    // only where the first onsets say so.
-    double priorPrestress = 1e-4;
+    // N at 0.2 since entry 72: on the beam (24 mm of delta per ohm over the first onset) the
+    // learned wire cannot time the first transformation from R, and the set being exact is what
+    // reaches "the open loop + 0.02 mm" there (rig chain, matched beam seeds 4-8: 12 -> 15 of 20
+    // runs; 9 of 12 on the tuning seeds 1-3 at 0.15, 0.2 and 0.25 alike, but from 0.25 the
+    // constant chain's Cv x 0.9 thesis-decaying seed 7 misses a third of the best thesis variant).
+    // N's extra weight comes from A, S and P in proportion (kRestScale), so A : S : P stay as
+    // tuned (entries 7 and 68); taken from A alone, Cv x 0.9's rig misses grew 0.0331 -> 0.0351 mm.
+    static constexpr double kRestScale = (1.0 - 0.2) / (1.0 - 0.1);
+    double priorNominal = 0.2;
+    double priorStiffnessOff = 0.04 * kRestScale;  // S- and S+ together
+    // P's prior probability and when it is shut out (prestress_gate.h). At 0.03 P took the
+    // filter's own small integration error on matched wires for a pre-stress (constant chain,
+    // matched square-10s seed 1: 0.0078 -> 0.107 mm; entry 63); at 1e-4 (of the 0.9 N left then)
+    // it wins only where the first onsets say so.
+    double priorPrestress = 1e-4 * kRestScale;
     PrestressGate::Options prestressGate;
     // S's terms sit at ln s_K = -/+ stiffSplit, each with stiffnessOff.lnKs_sd.
     double stiffSplit = 0.03;

@@ -48,12 +48,13 @@ OnsetSplit splitAtFirstOnset(const sma::Recording& rec) {
 } // namespace
 
 TEST(CliEvaluate, OnAMatchedBeamSelfsenseLosesToTheOpenLoopOnlyAtTheFirstOnset) {
-    // Seeds 1-3 of the thesis waveforms; 4 of these 9 runs miss "RMSE <= the open loop's + 0.02 mm"
-    // with 83-99 % of their squared error in the first onset, where the record cannot time the
-    // transformation (the exact Bayes estimate with the same priors misses there too). Outside it
-    // selfsense keeps half of that margin on every run (measured: at most 0.0058 mm above the
-    // open loop), and the bare model has no onset error of its own (the loss is the learned heat
-    // balance's timing, not the model): at selfsense's worst sample it is off by at most 0.009 mm.
+    // Seeds 1-3 of the thesis waveforms; 3 of these 9 runs miss "RMSE <= the open loop's + 0.02 mm"
+    // (4 with N's prior at 0.1, before decision 72) with 95-99 % of their squared error in the first
+    // onset, where the record cannot time the transformation (the exact Bayes estimate with the
+    // same priors misses there too). Outside it selfsense keeps about half of that margin on every
+    // run (measured: at most 0.0061 mm above the open loop), and the bare model has no onset error
+    // of its own (the loss is the learned heat balance's timing, not the model): at selfsense's
+    // worst sample it is off by at most 0.009 mm.
     QTemporaryDir dir;
     ASSERT_TRUE(dir.isValid());
     const sma::test::CliResult r = sma::test::runCli(
