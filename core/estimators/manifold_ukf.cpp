@@ -114,6 +114,8 @@ void ManifoldUkf::reset() {
     belief_.x(iT) = meanWire_.T;
     belief_.x(iAh) = priors_.lnAh_mean;
     belief_.x(iKs) = priors_.lnKs_mean;
+    if (!priors_.learnsSigma0()) belief_.x(iAc) = priors_.lnAc_mean;
+    belief_.x(iD) = priors_.dTtr_mean_C;
     Vec<N> sd;
     sd << priors_.T_sd_C, priors_.lnAh_sd, priors_.learnsSigma0() ? priors_.sigma0Shift_sd_MPa : priors_.lnAc_sd,
         priors_.dTtr_sd_C, priors_.Rs_sd_ohm,

@@ -34,6 +34,9 @@ struct ManifoldPriors {
     double lnAh_sd = ParameterUncertainty{}.h_rel_sd;    // h within about ±20 %
     double lnAh_mean = 0.0;    // prior mean of ln a_h (off 0 for one term of a Gaussian sum)
     double lnKs_mean = 0.0;    // prior mean of ln s_K (off 0 for one term of a Gaussian sum)
+    // Prior means of ln a_c and the temperature shift: 0 in selfsense; the smoother's second pass
+    // re-centres a hypothesis on them (smoother_estimator.h).
+    double lnAc_mean = 0.0, dTtr_mean_C = 0.0;
     double lnAc_sd = ParameterUncertainty{}.Cv_rel_sd;   // Cv within about ±10 %
     // Transformation temperatures within about ±3.5 °C. Before the first transformation only
     // T - dTtr matters and nothing in R shows it; a wider prior lets the "not yet" evidence
@@ -114,6 +117,9 @@ public:
     void setRecorder(std::vector<ManifoldStepRecord>* steps) { recorder_ = steps; }
     double deltaFloor_mm() const { return priors_.deltaFloor_mm; }
     const ManifoldPriors& priors() const { return priors_; }
+    // The current belief over x = [T, lnAh, lnAc, dTtr, Rs, lnKs] (the smoother reads the
+    // parameters' posterior at the end of the record from it).
+    const kf::Gaussian<N>& belief() const { return belief_; }
     // The learned shift of the initial pre-stress and its sd, MPa (0, 0 unless priors().learnsSigma0()).
     double sigma0Shift_MPa() const { return priors_.learnsSigma0() ? belief_.x(kLnAc) : 0.0; }
     double sigma0ShiftSd_MPa() const { return priors_.learnsSigma0() ? std::sqrt(belief_.P(kLnAc, kLnAc)) : 0.0; }

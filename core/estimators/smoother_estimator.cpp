@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "estimators/offline_run.h"
 #include "estimators/time_gap_guard.h"
@@ -11,8 +12,8 @@
 namespace sma::est {
 
 SmootherEstimator::SmootherEstimator(const SmaModel& model, const EstimatorSettings& settings,
-                                     const SelfsenseOptions& opt)
-    : forward_(model, settings, opt) {}
+                                     const SelfsenseOptions& opt, const SmootherOptions& sopt)
+    : sopt_(sopt), model_(model), settings_(settings), forward_(model, settings, opt) {}
 
 void SmootherEstimator::reset() {
     // The prepared estimates stay: TimeGapGuard resets at each gap while they are handed out.
@@ -39,6 +40,20 @@ namespace {
 // 0.999); at 0.12: 0.82 / 0.96 and 0.77 / 0.91 (0.5: 0.99 / 1.00, 0.2: 0.92 / 0.99 constant).
 constexpr double kFloorShare2 = 0.12 * 0.12;
 
+// How much better (log-likelihood, nats) the second pass must explain R to replace the first: its
+// prior is the first pass's result, so a small gain is the data counted twice. Rig, seeds 21-25, all
+// four waveforms, ratio selfsense / smoother (first pass alone: h1.3 1.66, h0.9 0.99, cv0.9 1.28,
+// T+5 1.86, pooled 1.34): at 0, h1.3 1.83 but h0.9 0.86, cv0.9 0.94, T+5 1.72, pooled 1.18 (passes on
+// the square wave's flat ridge, gaining 0.2-7 nats, moved along it); at 5, h1.3 1.85 and the rest
+// as the first pass; at 10, h1.3 1.78; at 20 nothing is replaced (docs/decisions.md, entry 73).
+constexpr double kSecondPassMargin = 5.0;
+
+// log N(innovation; 0, S), as selfsense weighs its hypotheses (0 where no R was measured).
+double innovationLogLikelihood(const Estimate& e, double S) {
+    if (!(S > 0) || e.health == kf::Health::Skipped || !std::isfinite(e.innov_ohm)) return 0.0;
+    return -0.5 * (std::log(2.0 * std::numbers::pi * S) + e.innov_ohm * e.innov_ohm / S);
+}
+
 Sample sampleAt(const EstimationInput& in, std::size_t k) {
     Sample s{in.t[k], in.V[k], in.R[k]};
     if (in.Rvar) s.R_var_ohm2 = (*in.Rvar)[k];
@@ -57,6 +72,7 @@ void SmootherEstimator::smoothSegment(const EstimationInput& in, std::size_t a, 
     std::array<std::vector<ManifoldUkf>, K> checkpoints;
     forwardPass(in, a, b, pass, checkpoints);
     const auto p = pass.probabilities();
+    secondPass(in, a, b, pass, p, checkpoints);
     Mixture mix;
     std::vector<int> smoothed;  // the hypotheses that carry weight
     for (int h = 0; h < K; ++h) {
@@ -85,6 +101,52 @@ void SmootherEstimator::smoothSegment(const EstimationInput& in, std::size_t a, 
     }
 }
 
+// A's terms that carry weight, each run again from its first pass's end (the prior re-centred on
+// that posterior mean of ln a_h, ln a_c and dTtr with A's stated spreads; R_s and the stiffness
+// from the term's prior) and kept in place of the first pass where its whole-record innovation
+// log-likelihood is the higher. The first pass's unscented update can follow the first onset's
+// innovations along the h-Cv-dTtr ridge far from where the whole record puts the wire (rig h1.3
+// thesis-full seed 35: h x 1.60, Cv x 0.86, dTtr -7.7 degC against the exact posterior's 1.33,
+// 0.985, -0.7); started there, the pass meets the first onset from the other side and ends near
+// the record's posterior (1.36, 0.96, -1.8). Unguarded it is a lottery (rig, seeds 21-25, T+5
+// thesis-partial seed 23: 0.98 mm; pooled 1.34 -> 0.10x selfsense): the second pass is kept only
+// where its log-likelihood beats the first's by kSecondPassMargin (docs/decisions.md, entry 73).
+void SmootherEstimator::secondPass(const EstimationInput& in, std::size_t a, std::size_t b,
+                                   const SelfsenseEstimator& pass, const std::array<double, SelfsenseEstimator::kHypotheses>& p,
+                                   std::array<std::vector<ManifoldUkf>, SelfsenseEstimator::kHypotheses>& checkpoints) {
+    secondPass_.fill(SecondPass::NotRun);
+    if (!sopt_.secondPass) return;
+    const ManifoldPriors& stated = forward_.options().learned;
+    std::vector<int> todo;
+    std::vector<ManifoldUkf> filters;
+    for (int h : {0, 1, 5}) {  // A-, A+, A0 (SelfsenseEstimator::kHypotheses' order)
+        if (p[static_cast<std::size_t>(h)] < kMinWeight) continue;
+        const kf::Vec<ManifoldUkf::N>& x = pass.hypothesis(h).belief().x;
+        ManifoldPriors pr = pass.hypothesis(h).priors();
+        pr.lnAh_mean = x(ManifoldUkf::kLnAh);
+        pr.lnAc_mean = x(ManifoldUkf::kLnAc);
+        pr.dTtr_mean_C = x(ManifoldUkf::kDTtr);
+        pr.lnAh_sd = stated.lnAh_sd;
+        pr.lnAc_sd = stated.lnAc_sd;
+        pr.dTtr_sd_C = stated.dTtr_sd_C;
+        todo.push_back(h);
+        filters.emplace_back(model_, settings_, pr);
+    }
+    numerics::parallelFor(threads_, todo.size(), [&](std::size_t, std::size_t i) {
+        const auto h = static_cast<std::size_t>(todo[i]);
+        std::vector<ManifoldUkf> cp;
+        ManifoldUkf& f = filters[i];
+        double logL = 0;
+        for (std::size_t k0 = a; k0 < b; k0 += kBlock) {
+            cp.push_back(f);
+            for (std::size_t k = k0; k < std::min(b, k0 + kBlock); ++k)
+                logL += innovationLogLikelihood(f.step(sampleAt(in, k)), f.lastS());
+        }
+        secondPass_[h] = logL > logL_[h] + kSecondPassMargin ? SecondPass::Kept : SecondPass::Rejected;
+        if (secondPass_[h] == SecondPass::Kept) checkpoints[h] = std::move(cp);
+    });
+}
+
 // selfsense over samples [a, b), its hypotheses stepped a block at a time on threads_ threads
 // (they are independent until their innovations weigh them) and the checkpoints taken.
 void SmootherEstimator::forwardPass(const EstimationInput& in, std::size_t a, std::size_t b, SelfsenseEstimator& pass,
@@ -92,6 +154,7 @@ void SmootherEstimator::forwardPass(const EstimationInput& in, std::size_t a, st
     constexpr int K = SelfsenseEstimator::kHypotheses;
     std::array<std::vector<Estimate>, K> est;
     std::array<std::vector<double>, K> S;
+    logL_.fill(0.0);
     for (int h = 0; h < K; ++h) {
         est[h].resize(kBlock);
         S[h].resize(kBlock);
@@ -104,6 +167,7 @@ void SmootherEstimator::forwardPass(const EstimationInput& in, std::size_t a, st
             for (std::size_t k = k0; k < k1; ++k) {
                 est[h][k - k0] = f.step(sampleAt(in, k));
                 S[h][k - k0] = f.lastS();
+                logL_[h] += innovationLogLikelihood(est[h][k - k0], S[h][k - k0]);
             }
         });
         for (std::size_t k = k0; k < k1; ++k) {
