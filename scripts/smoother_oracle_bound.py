@@ -12,6 +12,11 @@ selfsense / oracle: whether 1.5x lower RMSE than selfsense is reachable there at
      --samples 1024 --final-samples 2048 --smoothed --json` (kept as DIR/<run>.oracle.json, so
      an interrupted run picks up where it stopped; delete DIR to start afresh).
 
+  3. with --others W2 (e.g. thesis-full,thesis-partial,thesis-decaying): `evaluate` on those
+     waveforms too (same plants and seeds, kept as DIR/evaluate-others.json), and per case the
+     ratio over all the waveforms with the exact smoothed estimate in the smoother's place on the
+     oracle's runs: what the case's ratio would be if the smoother were exact where R is blind.
+
 Per case the figures are the root mean square of the runs' RMSE; the oracle is Monte Carlo, so
 its halves (the even and the odd final samples, two independent estimates) are printed too, as
 the root mean square of each half over the case's runs, with the least effective sample size.
@@ -19,6 +24,7 @@ the root mean square of each half over the case's runs, with the least effective
 usage: scripts/smoother_oracle_bound.py [--cli build/app/smasense-cli] [--dir DIR]
            [--plants h0.9,h1.3,cv0.9,T+5,combined] [--waveforms square-10s]
            [--seeds 5] [--first-seed 31] [--samples 1024] [--final-samples 2048] [--threads 0]
+           [--others thesis-full,thesis-partial,thesis-decaying]
    e.g. scripts/smoother_oracle_bound.py --seeds 5 --first-seed 31        (held out)
 """
 import json
@@ -50,7 +56,7 @@ def rms(v):
 def parse(argv):
     o = {'cli': os.path.join(ROOT, 'build', 'app', 'smasense-cli'), 'dir': 'oracle-bound-runs',
          'plants': MISMATCH, 'waveforms': 'square-10s', 'seeds': '5', 'first-seed': '31',
-         'samples': '1024', 'final-samples': '2048', 'threads': '0'}
+         'samples': '1024', 'final-samples': '2048', 'threads': '0', 'others': ''}
     i = 0
     while i < len(argv):
         key = argv[i][2:] if argv[i].startswith('--') else None
@@ -61,11 +67,13 @@ def parse(argv):
     return o
 
 
-def evaluate(o):
-    path = os.path.join(o['dir'], 'evaluate.json')
+def evaluate(o, waveforms=None):
+    path = os.path.join(o['dir'], 'evaluate.json' if waveforms is None else 'evaluate-others.json')
     cmd = [o['cli'], 'evaluate', '--quiet', '--json', '--chain', 'rig', '--plants', o['plants'], '--waveforms',
-           o['waveforms'], '--seeds', o['seeds'], '--first-seed', o['first-seed'], '--filter',
-           'selfsense,smoother', '--save-runs', o['dir']]
+           waveforms or o['waveforms'], '--seeds', o['seeds'], '--first-seed', o['first-seed'], '--filter',
+           'selfsense,smoother']
+    if waveforms is None:
+        cmd += ['--save-runs', o['dir']]
     print('`%s`' % ' '.join(['smasense-cli'] + cmd[1:]))
     if os.path.exists(path):
         with open(path) as f:
@@ -133,6 +141,25 @@ def main(argv):
         s, m, c, q, h0, h1 = (rms([x[i] for x in v]) for i in range(6))
         print('| %s | %.4f | %.4f | %.4f | %.4f (%.4f, %.4f) | %.2f | %.2f (%.2f, %.2f) |'
               % (name, s, m, c, q, h0, h1, s / m, s / q, s / h0, s / h1))
+    if o['others']:
+        whole(o, runs, cases)
+
+
+def whole(o, runs, cases):
+    others = evaluate(o, o['others'])
+    print()
+    print('| case (%s and %s) | selfsense | smoother | ratio | the exact smoothed estimate in the smoother\'s place '
+          'on %s: smoother | ratio (halves) |' % (o['waveforms'], o['others'], o['waveforms']))
+    print('|---|---|---|---|---|---|')
+    names = list(cases.keys()) + ['pooled']
+    for name in names:
+        v = [x for x in others if name in ('pooled', x['plant'])]
+        sq = [x for k, c in cases.items() if name in ('pooled', k) for x in c]
+        s = rms([x['filters']['selfsense']['rmse_true_mm'] for x in v] + [x[0] for x in sq])
+        m = rms([x['filters']['smoother']['rmse_true_mm'] for x in v] + [x[1] for x in sq])
+        th = [x['filters']['smoother']['rmse_true_mm'] for x in v]
+        b, b0, b1 = (rms(th + [x[i] for x in sq]) for i in (3, 4, 5))
+        print('| %s | %.4f | %.4f | %.2f | %.4f | %.2f (%.2f, %.2f) |' % (name, s, m, s / m, b, s / b, s / b0, s / b1))
 
 
 if __name__ == '__main__':
