@@ -193,12 +193,19 @@ __attribute__((noinline)) void curvatureCorrection(fw_real* y, const Taylor& d, 
 // transcendental function. Splitting the step there (a second linearisation at the crossing)
 // agreed 2x closer but cost ekf-aug 10.2 ms at the reverse zone's end: samples skipped
 // (docs/decisions.md 53).
+// The Z of the segment at the prior's point, where the last zoneStep left y uncorrected (else NaN):
+// correct's measurement takes it rather than compute it again (docs/decisions.md 74).
+fw_real g_priorZ = NAN;
+
 __attribute__((noinline)) void zoneStep(fw_real* y, const Linear& L, const FwWire& w, const Aug& aug, const Span& p) {
     Taylor d;
     taylorStep(y, L, p, &d);
+    g_priorZ = NAN;
     if (w.seg.status == FW_PASSIVE) return;
     const fw_real Z0 = w.kin.Z, Z1 = fwZoneZ(w.seg, y[0], y[1]);  // Z0 = 1, Z1 = 0: nothing left
+    g_priorZ = Z1;
     if (Z0 < 1.0f && Z1 > 1.0f) {
+        g_priorZ = NAN;
         curvatureCorrection(y, d, w.seg, aug, p, 0.5f * (Z1 - 1.0f) / (Z1 - Z0));
         return;
     }
@@ -206,8 +213,10 @@ __attribute__((noinline)) void zoneStep(fw_real* y, const Linear& L, const FwWir
     // ~sin pi Z, changes by pi cot(pi Z) dZ of itself a step), for ekf-explicit: the evaluation
     // costs ~1.0 ms, which ekf-aug's reverse steps (6.5 ms) cannot take without skipping samples;
     // in every zone step it cost (b) 1.6 ms a forward step, 11.8 ms at worst (decision 53).
-    if (!aug.on && w.seg.status == FW_REVERSE && Z0 > 0.7f && Z0 < 1.0f)
+    if (!aug.on && w.seg.status == FW_REVERSE && Z0 > 0.7f && Z0 < 1.0f) {
+        g_priorZ = NAN;
         curvatureCorrection(y, d, w.seg, aug, p, 1.0f / 3.0f);
+    }
 }
 
 // The mean over dt in substeps (ThesisFilterModel::propagate): later substeps re-classify a copy
@@ -396,10 +405,23 @@ struct Drift {
 };
 Drift g_drift;
 
-// d = m c - d k for a 2x2 block (relinearize's two passes; one routine for flash).
-__attribute__((noinline)) void mixDrift(fw_real d[2][2], const fw_real m[2][2], fw_real c, fw_real k) {
+// Before the linearisation: d = d (m - 1) - A_c for a 2x2 block (m = linAge).
+__attribute__((noinline)) void driftBefore(fw_real d[2][2], const fw_real Ac[2][2], fw_real mMinus1) {
     for (uint8_t i = 0; i < 2; ++i)
-        for (uint8_t j = 0; j < 2; ++j) d[i][j] = m[i][j] * c - d[i][j] * k;
+        for (uint8_t j = 0; j < 2; ++j) d[i][j] = d[i][j] * mMinus1 - Ac[i][j];
+}
+
+// After it: d = (A + d) / m, by the exponent for m = 2 or 4 (the steady state: kRelinEvery), the
+// same as the multiply there; no divide (docs/decisions.md 74).
+__attribute__((noinline)) void driftAfter(fw_real d[2][2], const fw_real A[2][2], uint8_t m) {
+    const fw_real invThird = 1.0f / 3.0f;
+    for (uint8_t i = 0; i < 2; ++i)
+        for (uint8_t j = 0; j < 2; ++j) {
+            fw_real v = A[i][j] + d[i][j];
+            if (m == 3) v = v * invThird;
+            else if (m != 1) v = m == 2 ? fwHalf(v) : fwHalf(fwHalf(v));
+            d[i][j] = v;
+        }
 }
 
 __attribute__((noinline)) void addDrift(fw_real m[2][2], const fw_real d[2][2]) {
@@ -423,21 +445,23 @@ __attribute__((noinline)) bool carry(FwEkf* e, Linear* L, FwHostColumn* hc) {
 }
 
 // A full linearisation, and for (a) the drift from the last one in the same segment, m = linAge
-// steps ago (L's Jacobian, carried m - 1 steps with the old drift d, is A_c): d = (A - A_c) / m +
-// d (m - 1) / m, which is (A - A_last) / m. Formed in place as A / m - (A_c / m - d (m - 1) / m):
-// no copy of A_c on the stack, whose peak is in the linearisation (RAM: docs/decisions.md 71).
+// steps ago (L's Jacobian, carried m - 1 steps with the old drift d, is A_c): d = (A - A_c + d (m -
+// 1)) / m, which is (A - A_last) / m. Formed in place, d (m - 1) - A_c before, (A + d) / m after:
+// no copy of A_c on the stack, whose peak is in the linearisation (RAM: docs/decisions.md 71); 3
+// float operations an entry instead of 5 and no 1/m (docs/decisions.md 74).
 inline __attribute__((always_inline)) void relinearize(FwEkf* e, Linear* L, FwHostColumn* hc, const Aug& a) {
-    const bool was = e->linAge > 0 && !L->frozen && !a.on;
-    const fw_real invM = was ? 1.0f / e->linAge : 0.0f;
+    const uint8_t m = e->linAge;  // 1 .. kRelinEvery
+    const bool was = m > 0 && !L->frozen && !a.on;
     if (was) {
-        mixDrift(g_drift.a, L->Aa, invM, 1.0f - invM);
-        mixDrift(g_drift.b, L->Ab, invM, 1.0f - invM);
+        const fw_real mMinus1 = (fw_real)(m - 1);
+        driftBefore(g_drift.a, L->Aa, mMinus1);
+        driftBefore(g_drift.b, L->Ab, mMinus1);
     }
     linearizeWith(L, e->wire, a, e->adj, hc);
     g_drift.on = was && !L->frozen;
     if (g_drift.on) {
-        mixDrift(g_drift.a, L->Aa, invM, 1.0f);
-        mixDrift(g_drift.b, L->Ab, invM, 1.0f);
+        driftAfter(g_drift.a, L->Aa, m);
+        driftAfter(g_drift.b, L->Ab, m);
     }
     e->linAge = 1;
 }
@@ -480,9 +504,11 @@ __attribute__((noinline)) bool predict(FwEkf* e, const StepSize& z, fw_real V0, 
 // (I - K H) P (I - K H)^T + K r K^T of the host's forms written out for the optimal gain (they are
 // equal for it; this is 3 products for the 2-state form instead of 24), on the lower triangle.
 __attribute__((noinline)) bool correct(FwEkf* e, fw_real z) {
+    const fw_real Z = g_priorZ;  // this step's alone: a step without predict has none
+    g_priorZ = NAN;
     if (!isfinite(z)) return true;  // no measurement: prediction only
     fw_real H0, H1;
-    const fw_real zPred = fwMeasurement(e->x[0], e->x[1], e->wire.seg, &H0, &H1);
+    const fw_real zPred = fwMeasurement(e->x[0], e->x[1], e->wire.seg, Z, &H0, &H1);
     // H0 = dR/dT is exactly 0 where xi does not move with T (passive, nothing left): P H^T is then
     // one column of P, the same numbers without the zero products (2n + 2 float operations).
     const bool h0 = !fwIsZero(H0);

@@ -10,6 +10,11 @@ const fw_real kMinWidth = 1e-6f;  // core's 1e-9 C, at fw_real's resolution of t
 const fw_real kInvCM = 1.0f / FW_CM;
 const fw_real kInvCA = 1.0f / FW_CA;
 const fw_real kInvDetwin = 1.0f / (FW_SIGMA_F - FW_SIGMA_S);
+// d xi' / d sigma = kDXiP xi' (1 - xi') (3.62); xi' = 1 / (1 + e^(kU0 + kU1 sigma)) (slip 3): the
+// constant products once (docs/decisions.md 74).
+const fw_real kDXiP = 4.0f * kPi * kInvDetwin;
+const fw_real kU1 = -4.0f * kPi * kInvDetwin, kU0 = 2.0f * kPi * (1.0f + 2.0f * FW_SIGMA_S * kInvDetwin);
+const fw_real kHalfPi = 0.5f * kPi;
 // The mixture rules (2.3, 2.40, 3.43) and h(T) As (2.39, 2.41) as c0 + c1 x with their constant
 // products taken once here: every fw_real operation costs ~200 cycles on the AVR.
 const fw_real kDD = FW_DM - FW_DA;
@@ -24,8 +29,7 @@ typedef FwKin Kin;
 
 // xi'(sigma): the centred tanh of slip 3 written as the logistic 1 / (1 + e^u) (phase_kinetics.cpp).
 inline fw_real xiPrimeOf(fw_real sigma) {
-    const fw_real Zs = (sigma - FW_SIGMA_S) * kInvDetwin;
-    return 1.0f / (1.0f + exp(-2.0f * kPi * (2.0f * Zs - 1.0f)));
+    return 1.0f / (1.0f + exp(kU0 + kU1 * sigma));  // -2 pi (2 Zs - 1), Zs = (sigma - sigma_s) / detwin
 }
 
 inline fw_real zoneZ(const FwSegment& j, fw_real T, fw_real sigma) {
@@ -67,7 +71,7 @@ void kinAt(const FwSegment& j, fw_real T, fw_real sigma, Kin* k) {
 
 void forward(const FwSegment& j, const Kin& k, FwFractions* f) {
     const fw_real xiP = k.xiP;
-    const fw_real dXiP = 4.0f * kPi * xiP * (1.0f - xiP) * kInvDetwin;  // 3.62
+    const fw_real dXiP = kDXiP * (xiP * (1.0f - xiP));  // 3.62
     f->psi1 = f->psi2 = f->psi4 = 0.0f;
     if (fwIsZero(j.invWidth)) {  // base point at/below Mf: transformation complete (A.2)
         f->xi = 1.0f;
@@ -75,17 +79,16 @@ void forward(const FwSegment& j, const Kin& k, FwFractions* f) {
         f->psi3 = dXiP;
         return;
     }
-    const fw_real g = fwHalf(1.0f - k.c);
-    f->xi = j.xi_j + (1.0f - j.xi_j) * g;  // 2.22
-    f->xiS = j.xiS_j + (xiP - j.xiS_j) * g;  // 2.23 / A.7
+    const fw_real g = fwHalf(1.0f - k.c), kXi = 1.0f - j.xi_j, kS = xiP - j.xiS_j;
+    f->xi = j.xi_j + kXi * g;  // 2.22
+    f->xiS = j.xiS_j + kS * g;  // 2.23 / A.7
     f->psi3 = g * dXiP;
     if (!fwInOpenUnit(k.Z)) return;
-    const fw_real dg = 0.5f * kPi * k.s;
-    const fw_real dZdT = -j.invWidth, dZdS = j.invWidth * kInvCM;  // A.3 over sin phi
-    f->psi1 = (1.0f - j.xi_j) * dg * dZdS;  // 3.60
-    f->psi2 = (1.0f - j.xi_j) * dg * dZdT;
-    f->psi3 += (xiP - j.xiS_j) * dg * dZdS;  // 3.62 (slip 4)
-    f->psi4 = (xiP - j.xiS_j) * dg * dZdT;
+    const fw_real sT = k.s * j.gT, sS = k.s * j.gS;  // dg/dZ dZ/d[T, sigma] (A.3)
+    f->psi1 = kXi * sS;  // 3.60
+    f->psi2 = kXi * sT;
+    f->psi3 += kS * sS;  // 3.62 (slip 4)
+    f->psi4 = kS * sT;
 }
 
 void reverse(const FwSegment& j, const Kin& k, FwFractions* f) {
@@ -98,12 +101,11 @@ void reverse(const FwSegment& j, const Kin& k, FwFractions* f) {
     f->xi = j.xi_j * h;  // 2.27
     f->xiS = j.xiS_j * h;  // 2.28
     if (!fwInOpenUnit(k.Z)) return;
-    const fw_real dh = -0.5f * kPi * k.s;
-    const fw_real dZdT = j.invWidth, dZdS = -j.invWidth * kInvCA;
-    f->psi1 = j.xi_j * dh * dZdS;  // 3.64
-    f->psi2 = j.xi_j * dh * dZdT;
-    f->psi3 = j.xiS_j * dh * dZdS;  // 3.66
-    f->psi4 = j.xiS_j * dh * dZdT;
+    const fw_real sT = -(k.s * j.gT), sS = -(k.s * j.gS);  // dh/dZ dZ/d[T, sigma], dh/dZ = -pi/2 sin pi Z
+    f->psi1 = j.xi_j * sS;  // 3.64
+    f->psi2 = j.xi_j * sT;
+    f->psi3 = j.xiS_j * sS;  // 3.66
+    f->psi4 = j.xiS_j * sT;
 }
 
 __attribute__((noinline)) void fractionsOf(const FwSegment& seg, const Kin& k, FwFractions* f) {
@@ -199,7 +201,6 @@ uint8_t classify(fw_real T, fw_real sigma, fw_real P) {
 
 void startSegment(FwSegment* s, uint8_t status, fw_real T, fw_real sigma, fw_real xi, fw_real xiS) {
     s->status = status;
-    s->sigma_j = sigma;
     s->T_j = T;
     s->xi_j = xi;
     s->xiS_j = xiS;
@@ -215,6 +216,9 @@ void startSegment(FwSegment* s, uint8_t status, fw_real T, fw_real sigma, fw_rea
         return;
     }
     s->invWidth = width > kMinWidth ? 1.0f / width : 0.0f;
+    const fw_real g = kHalfPi * s->invWidth;  // pi/2 dZ/dT (A.3, A.14), dZ/dsigma = -dZ/dT / C
+    s->gT = status == FW_FORWARD ? -g : g;
+    s->gS = status == FW_FORWARD ? g * kInvCM : -(g * kInvCA);
 }
 
 } // namespace
@@ -342,8 +346,8 @@ bool secondDerivatives(const FwSegment& j, const Kin& k, FracD* d) {
     fw_real dXiP = 0.0f;
     if (fwd) {
         const fw_real xiP = k.xiP;
-        dXiP = 4.0f * kPi * xiP * (1.0f - xiP) * kInvDetwin;  // d xi' / d sigma (3.62)
-        const fw_real ddXiP = 4.0f * kPi * kInvDetwin * dXiP * (1.0f - 2.0f * xiP);
+        dXiP = kDXiP * (xiP * (1.0f - xiP));  // d xi' / d sigma (3.62)
+        const fw_real ddXiP = kDXiP * dXiP * (1.0f - fwTwice(xiP));
         const fw_real g = fwIsZero(j.invWidth) ? 1.0f : fwHalf(1.0f - k.c);
         d->p[2][1] = g * ddXiP;  // psi3 = g dXiP + ...
     }
@@ -485,28 +489,26 @@ namespace {
 // xi and its derivatives psi1 = dxi/dsigma, psi2 = dxi/dT alone, as forward()/reverse() compute them:
 // Gamma depends on the fractions only through xi (3.50), so the measurement needs neither xi'(sigma)
 // (an expf) nor xiS and its derivatives.
-fw_real xiOnly(const FwSegment& j, fw_real T, fw_real sigma, fw_real* psi1, fw_real* psi2) {
+fw_real xiOnly(const FwSegment& j, fw_real T, fw_real sigma, fw_real Zknown, fw_real* psi1, fw_real* psi2) {
     *psi1 = *psi2 = 0.0f;
     if (j.status == FW_PASSIVE) return j.xi_j;  // 2.31
     const bool fwd = j.status == FW_FORWARD;
     if (fwIsZero(j.invWidth)) return fwd ? 1.0f : 0.0f;
     Kin k;
-    k.Z = zoneZ(j, T, sigma);
+    k.Z = fwIsFinite(Zknown) ? Zknown : zoneZ(j, T, sigma);
     trig(&k);
     const bool inside = fwInOpenUnit(k.Z);
     if (fwd) {
-        const fw_real g = fwHalf(1.0f - k.c);
+        const fw_real g = fwHalf(1.0f - k.c), kXi = 1.0f - j.xi_j;
         if (inside) {
-            const fw_real dg = 0.5f * kPi * k.s;
-            *psi1 = (1.0f - j.xi_j) * dg * (j.invWidth * kInvCM);  // 3.60
-            *psi2 = (1.0f - j.xi_j) * dg * -j.invWidth;
+            *psi1 = kXi * (k.s * j.gS);  // 3.60
+            *psi2 = kXi * (k.s * j.gT);
         }
-        return j.xi_j + (1.0f - j.xi_j) * g;  // 2.22
+        return j.xi_j + kXi * g;  // 2.22
     }
     if (inside) {
-        const fw_real dh = -0.5f * kPi * k.s;
-        *psi1 = j.xi_j * dh * (-j.invWidth * kInvCA);  // 3.64
-        *psi2 = j.xi_j * dh * j.invWidth;
+        *psi1 = -(j.xi_j * (k.s * j.gS));  // 3.64
+        *psi2 = -(j.xi_j * (k.s * j.gT));
     }
     return j.xi_j * fwHalf(1.0f + k.c);  // 2.27
 }
@@ -523,9 +525,9 @@ struct FrozenGamma {
 FrozenGamma g_gamma = {-1.0f, 0.0f, 0.0f};  // xi = -1: none yet
 }  // namespace
 
-fw_real fwMeasurement(fw_real T, fw_real sigma, const FwSegment& seg, fw_real* dRdT, fw_real* dRdSigma) {
+fw_real fwMeasurement(fw_real T, fw_real sigma, const FwSegment& seg, fw_real Z, fw_real* dRdT, fw_real* dRdSigma) {
     fw_real psi1, psi2;
-    const fw_real xi = xiOnly(seg, T, sigma, &psi1, &psi2);
+    const fw_real xi = xiOnly(seg, T, sigma, Z, &psi1, &psi2);
     if (fwIsZero(psi1) && fwIsZero(psi2)) {
         if (!fwSame(xi, g_gamma.xi)) {
             const fw_real rL = rhoL(xi);

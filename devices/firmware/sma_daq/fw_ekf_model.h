@@ -90,11 +90,14 @@ enum FwZone : uint8_t { FW_PASSIVE = 0, FW_REVERSE = 1, FW_FORWARD = 2 };
 
 // The segment memory (2.6.2.2) with the per-segment constants of the closed forms cached, so a
 // rate evaluation does not divide by the segment's width again.
+// gT, gS: pi/2 dZ/dT and pi/2 dZ/dsigma (A.3), the per-segment factors of every psi (3.60-3.66):
+// psi = k (sin pi Z) g, one multiply where it was three (docs/decisions.md 74).
 struct FwSegment {
     uint8_t status;
-    fw_real sigma_j, T_j, xi_j, xiS_j;
+    fw_real T_j, xi_j, xiS_j;
     fw_real thetaj;    // reduced temperature of the base point (T_j - sigma_j / C)
     fw_real invWidth;  // 1 / (thetaj - Mf) forward, 1 / (Af - thetaj) reverse; 0: nothing left
+    fw_real gT, gS;
 };
 
 // The transcendental part of the closed forms at a point: Z of the segment's zone (unclamped),
@@ -197,8 +200,9 @@ inline FwRates fwRatesAt(const FwRatesAB& r, fw_real V2) {
     f.dsigma = r.aS + r.bS * V2;
     return f;
 }
-// Gamma (3.50) and its gradient [dR/dT, dR/dsigma], from the same closed forms.
-fw_real fwMeasurement(fw_real T, fw_real sigma, const FwSegment& seg, fw_real* dRdT, fw_real* dRdSigma);
+// Gamma (3.50) and its gradient [dR/dT, dR/dsigma], from the same closed forms. Z: the segment's Z
+// at (T, sigma) where the caller has it (the mean's step ends there: docs/decisions.md 74), else NaN.
+fw_real fwMeasurement(fw_real T, fw_real sigma, const FwSegment& seg, fw_real Z, fw_real* dRdT, fw_real* dRdSigma);
 // The posterior bookkeeping of 5.4.1 / 6.2.1: fractions at (T, sigma), then zone and memory
 // for the next interval at voltage V (SmaModel::commitFractions + beginStep).
 void fwCommit(FwWire* w, fw_real T, fw_real sigma, fw_real V, const FwAdjust& a);

@@ -128,14 +128,14 @@ void check(const FwSegment& seg, double T, double sigma, double alpha1, double a
     }
     // H (3.53-3.54) of the measurement Gamma (3.50) from the same closed forms.
     double H[2];
-    fwMeasurement(T, sigma, seg, &H[0], &H[1]);
+    fwMeasurement(T, sigma, seg, fwZoneZ(seg, T, sigma), &H[0], &H[1]);  // Z known, as after the mean's step
     for (int x = 0; x < 2; ++x) {
         double dR0, dR1, cdR = 0.0;
         const double weight[4] = {-1.0, 8.0, -8.0, 1.0}, offset[4] = {2.0, 1.0, -1.0, -2.0};
         for (int i = 0; i < 4; ++i)
             cdR += weight[i] / (12.0 * step[x]) *
                    fwMeasurement(T + (x == 0 ? offset[i] * step[0] : 0.0), sigma + (x == 1 ? offset[i] * step[1] : 0.0),
-                                 seg, &dR0, &dR1);
+                                 seg, NAN, &dR0, &dR1);
         note(w, H[x], cdR, std::max(1e-6 * std::fabs(cdR), 1e-8 / step[x]), at + (x == 0 ? "dR/dT" : "dR/dsigma"));
     }
     ++w->n;
