@@ -539,7 +539,7 @@ fw_real fwMeasurement(fw_real T, fw_real sigma, const FwSegment& seg, fw_real Z,
         *dRdSigma = g_gamma.H1;
         return g_gamma.R0 + g_gamma.H1 * sigma;
     }
-    const fw_real len = 1.0f + strain(sigma);
+    const fw_real len = (1.0f + FW_EPS_AT_0) + FW_EPS_SLOPE * sigma;  // 1 + eps (3.21), the constant folded
     const fw_real rL = rhoL(xi);  // rho(xi) Lu / A
     // H (3.53-3.54) from the closed forms: R = rho(xi) Lu (1 + eps) / A, xi(T, sigma).
     const fw_real dRdXi = kRhoDL * len;
