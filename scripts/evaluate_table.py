@@ -20,6 +20,9 @@ ROOT = os.path.dirname(HERE)
 
 
 def main(argv):
+    if argv and argv[0] in ('-h', '--help'):
+        print(__doc__.strip())
+        return
     cli = os.path.join(ROOT, 'build', 'app', 'smasense-cli')
     if len(argv) >= 2 and argv[0] == '--cli':
         cli, argv = argv[1], argv[2:]
@@ -29,7 +32,11 @@ def main(argv):
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode != 0:
         sys.exit('smasense-cli evaluate failed (exit %d): %s' % (r.returncode, r.stderr.strip()))
-    d = json.loads(r.stdout)
+    try:
+        d = json.loads(r.stdout)
+    except json.JSONDecodeError:
+        sys.exit('evaluate_table.py: `%s` printed no JSON (its first line: %r)'
+                 % (' '.join(cmd), (r.stdout.splitlines() or [''])[0]))
     print('`%s`\n' % ' '.join(['smasense-cli'] + cmd[1:]))
     print('| plant | waveform | selfsense RMSE mm (worst seed) | max mm | open loop RMSE | ±1σ | ±2σ | met |')
     print('|---|---|---|---|---|---|---|---|')
