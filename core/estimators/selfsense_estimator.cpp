@@ -124,13 +124,10 @@ std::array<double, SelfsenseEstimator::kHypotheses> SelfsenseEstimator::probabil
 
 double SelfsenseEstimator::probability(int k) const { return probabilities()[k]; }
 
-namespace {
-// Log density of the innovation under a hypothesis' predictive N(zPred, S).
-double logLikelihood(const Estimate& e, double S) {
-    if (!(S > 0) || e.health == kf::Health::Skipped) return 0.0;
+double SelfsenseEstimator::innovationLogLikelihood(const Estimate& e, double S) {
+    if (!(S > 0) || e.health == kf::Health::Skipped || !std::isfinite(e.innov_ohm)) return 0.0;
     return -0.5 * (std::log(2.0 * std::numbers::pi * S) + e.innov_ohm * e.innov_ohm / S);
 }
-} // namespace
 
 const Estimate& SelfsenseEstimator::step(const Sample& s) {
     constexpr int K = kHypotheses;
@@ -159,7 +156,7 @@ const Estimate& SelfsenseEstimator::combine(const Sample& s, const std::array<co
         return estimate_;
     }
     if (std::isfinite(s.R_meas_ohm) && allAlive) {
-        for (int k = 0; k < K; ++k) logW_[k] += logLikelihood(est(k), lastS[k]);
+        for (int k = 0; k < K; ++k) logW_[k] += innovationLogLikelihood(est(k), lastS[k]);
         // Normalise, and keep every hypothesis within maxLogOdds of the best (revivable).
         const double m = *std::max_element(logW_.begin(), logW_.end());
         for (double& l : logW_) l = std::max(l - m, -opt_.maxLogOdds);

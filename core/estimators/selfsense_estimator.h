@@ -114,6 +114,11 @@ public:
     // A0 and P last, so that N and S keep the indices (2; 3, 4) they had with five.
     static constexpr int kHypotheses = 7;  // A-, A+, N, S-, S+, A0, P
     static constexpr int kPrestress = 6;
+    // A's three terms over h (A-, A+, A0): the learned wire, the smoother's second pass re-runs them.
+    static constexpr std::array<int, 3> kLearnedTerms{0, 1, 5};
+    // Log density of a hypothesis' innovation under its predictive N(0, S); 0 where no R was
+    // measured. The hypotheses' weights (and the smoother's whole-record comparisons) sum it.
+    static double innovationLogLikelihood(const Estimate& e, double S);
     SelfsenseEstimator(const SmaModel& model, const EstimatorSettings& settings, const SelfsenseOptions& opt = {});
     std::string name() const override { return "selfsense"; }
     void reset() override;

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numbers>
 
 #include "estimators/offline_run.h"
 #include "estimators/time_gap_guard.h"
@@ -47,12 +46,6 @@ constexpr double kFloorShare2 = 0.12 * 0.12;
 // the square wave's flat ridge, gaining 0.2-7 nats, moved along it); at 5, h1.3 1.85 and the rest
 // as the first pass; at 10, h1.3 1.78; at 20 nothing is replaced (docs/decisions.md, entry 73).
 constexpr double kSecondPassMargin = 5.0;
-
-// log N(innovation; 0, S), as selfsense weighs its hypotheses (0 where no R was measured).
-double innovationLogLikelihood(const Estimate& e, double S) {
-    if (!(S > 0) || e.health == kf::Health::Skipped || !std::isfinite(e.innov_ohm)) return 0.0;
-    return -0.5 * (std::log(2.0 * std::numbers::pi * S) + e.innov_ohm * e.innov_ohm / S);
-}
 
 Sample sampleAt(const EstimationInput& in, std::size_t k) {
     Sample s{in.t[k], in.V[k], in.R[k]};
@@ -119,7 +112,7 @@ void SmootherEstimator::secondPass(const EstimationInput& in, std::size_t a, std
     const ManifoldPriors& stated = forward_.options().learned;
     std::vector<int> todo;
     std::vector<ManifoldUkf> filters;
-    for (int h : {0, 1, 5}) {  // A-, A+, A0 (SelfsenseEstimator::kHypotheses' order)
+    for (int h : SelfsenseEstimator::kLearnedTerms) {
         if (p[static_cast<std::size_t>(h)] < kMinWeight) continue;
         const kf::Vec<ManifoldUkf::N>& x = pass.hypothesis(h).belief().x;
         ManifoldPriors pr = pass.hypothesis(h).priors();
@@ -140,7 +133,7 @@ void SmootherEstimator::secondPass(const EstimationInput& in, std::size_t a, std
         for (std::size_t k0 = a; k0 < b; k0 += kBlock) {
             cp.push_back(f);
             for (std::size_t k = k0; k < std::min(b, k0 + kBlock); ++k)
-                logL += innovationLogLikelihood(f.step(sampleAt(in, k)), f.lastS());
+                logL += SelfsenseEstimator::innovationLogLikelihood(f.step(sampleAt(in, k)), f.lastS());
         }
         secondPass_[h] = logL > logL_[h] + kSecondPassMargin ? SecondPass::Kept : SecondPass::Rejected;
         if (secondPass_[h] == SecondPass::Kept) checkpoints[h] = std::move(cp);
@@ -167,7 +160,7 @@ void SmootherEstimator::forwardPass(const EstimationInput& in, std::size_t a, st
             for (std::size_t k = k0; k < k1; ++k) {
                 est[h][k - k0] = f.step(sampleAt(in, k));
                 S[h][k - k0] = f.lastS();
-                logL_[h] += innovationLogLikelihood(est[h][k - k0], S[h][k - k0]);
+                logL_[h] += SelfsenseEstimator::innovationLogLikelihood(est[h][k - k0], S[h][k - k0]);
             }
         });
         for (std::size_t k = k0; k < k1; ++k) {
@@ -201,11 +194,12 @@ void SmootherEstimator::mixBlock(const Mixture& mix, std::size_t k0, std::size_t
             T += w[h] / wsum * s.x(0);
             par[0] += w[h] / wsum * std::exp(s.x(1));
             // P's Cv slot is a pre-stress shift (its Cv the set's).
-            par[1] += w[h] / wsum * (forward_.hypothesis(h).priors().learnsSigma0() ? 1.0 : std::exp(s.x(2)));
+            const bool prestress = forward_.hypothesis(h).priors().learnsSigma0();
+            par[1] += w[h] / wsum * (prestress ? 1.0 : std::exp(s.x(2)));
             par[2] += w[h] / wsum * s.x(3);
             par[3] += w[h] / wsum * s.x(4);
             par[4] += w[h] / wsum * std::exp(s.x(5));
-            if (forward_.hypothesis(h).priors().learnsSigma0()) dsigma0 += w[h] / wsum * s.x(2);
+            if (prestress) dsigma0 += w[h] / wsum * s.x(2);
         }
         double var = 0, PT = 0;
         for (int h = 0; h < K; ++h) {

@@ -45,7 +45,7 @@ Outcome smootherOn(const app::EvaluationRecord& rec, bool secondPass) {
             for (std::size_t i = 0; i < 5; ++i) out.params[i] = x.params[i];
         first = false;
     });
-    for (int h : {0, 1, 5}) {
+    for (int h : est::SelfsenseEstimator::kLearnedTerms) {
         out.kept += sm->secondPassOf(h) == est::SmootherEstimator::SecondPass::Kept;
         out.rejected += sm->secondPassOf(h) == est::SmootherEstimator::SecondPass::Rejected;
     }
