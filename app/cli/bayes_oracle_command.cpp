@@ -95,6 +95,7 @@ void printOracleJson(const OracleReport& o) {
     for (int k : {analysis::kLnH, analysis::kLnCv, analysis::kDTtr, analysis::kRs, analysis::kLnKs})
         if (r.unknowns == 5 || (k != analysis::kRs && k != analysis::kLnKs)) learned.emplace_back(names[k]);
     j.set("unknowns", static_cast<double>(r.unknowns));
+    j.set("prior", r.prior == analysis::OracleSettings::Prior::Selfsense ? "selfsense" : "set");
     j.set("learned", learned);
     j.set("series_heating_ohm", r.seriesRun_ohm);
     json::Value truth, mean, sd;
@@ -123,7 +124,9 @@ void printOracleTable(const OracleReport& o) {
               << " mm (halves of the final samples: " << fixed(r.rmseHalves_mm[0], 5) << " / "
               << fixed(r.rmseHalves_mm[1], 5) << ")\n"
               << "  " << r.runs << " plant runs; least effective sample size " << fixed(r.minEss, 1) << " at "
-              << fixed(r.minEssAt_s, 2) << " s\n";
+              << fixed(r.minEssAt_s, 2) << " s; prior: "
+              << (r.prior == analysis::OracleSettings::Prior::Selfsense ? "selfsense's hypotheses" : "the set's")
+              << "\n";
     if (!r.smoothedDelta_mm.empty())
         std::cout << "  smoothed (given the whole record): RMSE " << fixed(r.smoothedRmse_mm, 5) << " mm, max "
                   << fixed(r.smoothedMaxErr_mm, 4) << " mm (halves " << fixed(r.smoothedRmseHalves_mm[0], 5) << " / "
@@ -183,6 +186,11 @@ void declareOracleOptions(ArgParser& ap) {
     ap.option("unknowns", "3|5", "what is learned: 3, ln h, ln Cv and dTtr (R_s and the stiffness the plant's); 5, "
                                  "also R_s (integrated out in closed form) and ln Ks, from the --nominal set's "
                                  "R_series_sd_ohm and stiffness_rel_sd (the priors pf learns them from)", "3");
+    ap.option("prior", "set|selfsense", "the prior over what is learned: set, one Gaussian of the --nominal set's "
+                                        "spreads; selfsense (with --unknowns 5), selfsense's own hypotheses as a "
+                                        "Gaussian sum with their prior probabilities (A's three terms over h, N, and S "
+                                        "with the stiffness a few % off): the exact estimate of the model selfsense "
+                                        "approximates", "set");
     ap.flag("json", "print the result as one JSON object");
     ap.flag("smoothed", "also the smoothed estimate (each sample given the whole record: the yardstick of the "
                         "offline smoother); runs the final samples twice");
@@ -213,6 +221,12 @@ void readOracleSettings(const ArgParser& ap, const std::string& cmd, OracleRepor
     const long long unknowns = ap.integer("unknowns");
     if (unknowns != 3 && unknowns != 5) throw UsageError(cmd + ": --unknowns must be 3 or 5");
     set.unknowns = static_cast<int>(unknowns);
+    const std::string prior = ap.get("prior");
+    if (prior == "set") set.prior = analysis::OracleSettings::Prior::Set;
+    else if (prior == "selfsense") set.prior = analysis::OracleSettings::Prior::Selfsense;
+    else throw UsageError(cmd + ": --prior must be set or selfsense, not '" + prior + "'");
+    if (set.prior == analysis::OracleSettings::Prior::Selfsense && set.unknowns != 5)
+        throw UsageError(cmd + ": --prior selfsense needs --unknowns 5 (its hypothesis S is a stiffness error)");
 }
 
 // The plant: --plant as a case of the nominal set, else --params (UsageError on a bad case).

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "analysis/series_marginal.h"
+#include "estimators/selfsense_estimator.h"
 #include "numerics/parallel_for.h"
 #include "sim/simulated_experiment.h"
 
@@ -59,10 +60,32 @@ double logSumExp2(double a, double b) {
     return m + std::log(std::exp(a - m) + std::exp(b - m));
 }
 
+// The prior: a Gaussian sum (one term for the set's prior, one per hypothesis for selfsense's).
+template <int N>
+struct GaussSum {
+    std::vector<Gauss<N>> terms;
+    std::vector<double> logW;  // log weights, summing to 1
+    double logPdf(const Vec<N>& x) const {
+        if (terms.size() == 1) return terms[0].logPdf(x);
+        double l = kNegInf;
+        for (std::size_t j = 0; j < terms.size(); ++j) l = logSumExp2(l, logW[j] + terms[j].logPdf(x));
+        return l;
+    }
+    // A term drawn by weight; one term takes no draw, so the set's prior samples as it always did.
+    const Gauss<N>& pick(std::mt19937_64& rng) const {
+        if (terms.size() == 1) return terms[0];
+        std::uniform_real_distribution<double> u01(0.0, 1.0);
+        double u = u01(rng);
+        for (std::size_t j = 0; j + 1 < terms.size(); ++j)
+            if ((u -= std::exp(logW[j])) < 0) return terms[j];
+        return terms.back();
+    }
+};
+
 // prior share x prior + the rest spread evenly over the fitted components
 template <int N>
 struct Mixture {
-    Gauss<N> prior;
+    GaussSum<N> prior;
     std::vector<Gauss<N>> fitted;
     double priorShare = 1.0;
     double logPdf(const Vec<N>& x) const {
@@ -81,10 +104,12 @@ struct Mixture {
         } else {
             for (int i = 0; i < N; ++i) z(i) = n01(rng);
         }
-        const Gauss<N>* g = &prior;
+        const Gauss<N>* g = nullptr;
         if (!fitted.empty() && u01(rng) >= priorShare) {
             const auto j = std::min(fitted.size() - 1, static_cast<std::size_t>(u01(rng) * fitted.size()));
             g = &fitted[j];
+        } else {
+            g = &prior.pick(rng);
         }
         return g->mean + g->L * z;
     }
@@ -125,8 +150,9 @@ struct Accumulator {
 // R_s, from the filter set's "uncertainty" (the entries and spreads pf reads too), after the
 // settings' checks.
 struct OraclePriors {
-    Eigen::Vector4d sd = Eigen::Vector4d::Zero();
+    Eigen::Vector4d sd = Eigen::Vector4d::Zero();  // the prior's overall spread (the fits' floor)
     double rsSd = 0;
+    std::vector<OraclePriorTerm> terms;            // its Gaussian terms (oraclePriorTerms)
 };
 
 OraclePriors checkedPriors(const MaterialParams& nominal, const RecordSettings& rec, const OracleSettings& set) {
@@ -139,10 +165,23 @@ OraclePriors checkedPriors(const MaterialParams& nominal, const RecordSettings& 
     if (set.unknowns != 3 && set.unknowns != 5)
         throw std::invalid_argument("bayes oracle: the unknowns are 3 (h, Cv, dTtr) or 5 (also R_s and the stiffness), not " +
                                     std::to_string(set.unknowns));
+    if (set.prior == OracleSettings::Prior::Selfsense && set.unknowns != 5)
+        throw std::invalid_argument("bayes oracle: selfsense's prior needs the five unknowns (its hypothesis S is a "
+                                    "stiffness error)");
     const ParameterUncertainty& u = nominal.uncertainty;
     OraclePriors p;
     p.sd << u.h_rel_sd, u.Cv_rel_sd, u.transformation_T_sd_C, u.stiffness_rel_sd;
     p.rsSd = u.R_series_sd_ohm;
+    p.terms = oraclePriorTerms(u, set.prior);
+    if (p.terms.size() > 1) {
+        // The Gaussian sum's overall sd per component (its second moment about its mean).
+        Eigen::Vector4d m = Eigen::Vector4d::Zero(), m2 = Eigen::Vector4d::Zero();
+        for (const OraclePriorTerm& t : p.terms) {
+            m += t.weight * t.mean;
+            m2 += t.weight * (t.sd.array().square() + t.mean.array().square()).matrix();
+        }
+        p.sd = (m2 - m.cwiseProduct(m)).cwiseMax(0.0).cwiseSqrt();
+    }
     if (!(p.sd.head<3>().array() > 0).all())
         throw std::invalid_argument("bayes oracle: the filter's set must give h, Cv and temperature spreads > 0");
     if (set.unknowns == 5 && !(p.sd(3) > 0 && p.rsSd > 0))
@@ -222,7 +261,7 @@ std::vector<double> weightsAt(const AdaptationSamples<N>& a, const std::vector<d
 // posterior at that checkpoint (lq: the balance-heuristic proposal of all stages so far),
 // inflated, next to the prior's share.
 template <int N>
-Mixture<N> fitNextProposal(const AdaptationSamples<N>& a, const std::vector<double>& lq, const Gauss<N>& prior,
+Mixture<N> fitNextProposal(const AdaptationSamples<N>& a, const std::vector<double>& lq, const GaussSum<N>& prior,
                            std::size_t nCheckpoints, const Vec<N>& priorSd, const OracleSettings& set) {
     const std::size_t n = a.th.size();
     Mixture<N> next;
@@ -339,7 +378,11 @@ public:
                  const OracleSettings& set)
         : nominal_(nominal), system_(system), wave_(wave), clean_(clean), jr_(jr), pri_(pri), set_(set),
           threads_(std::max(1u, set.threads ? set.threads : std::thread::hardware_concurrency())), progress_(set) {
-        prior_ = makeGauss<N>(Vec<N>::Zero(), priorSd().array().square().matrix().asDiagonal());
+        for (const OraclePriorTerm& t : pri_.terms) {
+            const Vec<N> sd = t.sd.template head<N>();
+            prior_.terms.push_back(makeGauss<N>(t.mean.template head<N>(), sd.array().square().matrix().asDiagonal()));
+            prior_.logW.push_back(std::log(t.weight));
+        }
     }
     OracleResult run(const MaterialParams& plant, double rate_Hz);
 
@@ -362,7 +405,7 @@ private:
     const OracleSettings& set_;
     unsigned threads_;
     RunProgress progress_;
-    Gauss<N> prior_;
+    GaussSum<N> prior_;
     ThetaVec truth_ = ThetaVec::Zero();
     std::mt19937_64 rng_{0};
     // N = 4: the R_s (relative to the set's) every run heats the wire with. R_s also takes a
@@ -529,6 +572,7 @@ template <int N>
 OracleResult ThetaSampler<N>::run(const MaterialParams& plant, double rate_Hz) {
     OracleResult res;
     res.unknowns = N == 4 ? 5 : 3;
+    res.prior = set_.prior;
     res.t_s = jr_.t_s;
     res.deltaTrue_mm = jr_.deltaTrue_mm;
     const std::size_t K = jr_.Rmeas.size();
@@ -566,6 +610,42 @@ OracleResult sampleTheta(const MaterialParams& plant, const MaterialParams& nomi
 }
 
 } // namespace
+
+std::vector<OraclePriorTerm> oraclePriorTerms(const ParameterUncertainty& u, OracleSettings::Prior prior) {
+    if (prior == OracleSettings::Prior::Set) {
+        OraclePriorTerm t;
+        t.sd << u.h_rel_sd, u.Cv_rel_sd, u.transformation_T_sd_C, u.stiffness_rel_sd;
+        return {t};
+    }
+    // The same construction as SelfsenseEstimator's hypotheses (learnedTerm, stiffnessOffTerm and
+    // the prior probabilities of its constructor).
+    const est::SelfsenseOptions opt(u);
+    const auto term = [](double w, const est::ManifoldPriors& m) {
+        OraclePriorTerm t;
+        t.weight = w;
+        t.mean << m.lnAh_mean, m.lnAc_mean, m.dTtr_mean_C, m.lnKs_mean;
+        t.sd << m.lnAh_sd, m.lnAc_sd, m.dTtr_sd_C, m.lnKs_sd;
+        return t;
+    };
+    const double pN = opt.priorNominal + opt.priorPrestress, pS = opt.priorStiffnessOff;
+    const double pA = (1.0 - pN - pS) / 3.0;
+    std::vector<OraclePriorTerm> terms;
+    for (double sign : {-1.0, 0.0, 1.0}) {
+        est::ManifoldPriors a = opt.learned;
+        if (opt.hSplitMean > 0) {
+            a.lnAh_mean = opt.learned.lnAh_mean + sign * opt.hSplitMean * opt.learned.lnAh_sd;
+            a.lnAh_sd = opt.hSplitSd * opt.learned.lnAh_sd;
+        }
+        terms.push_back(term(pA, a));
+    }
+    terms.push_back(term(pN, opt.nominal));
+    for (double sign : {-1.0, 1.0}) {
+        est::ManifoldPriors s = opt.stiffnessOff;
+        s.lnKs_mean = opt.stiffnessOff.lnKs_mean + sign * opt.stiffSplit;
+        terms.push_back(term(0.5 * pS, s));
+    }
+    return terms;
+}
 
 OracleResult bayesOracle(const MaterialParams& plant, const MaterialParams& nominal, SystemKind system,
                          const Waveform& wave, std::uint64_t recordSeed, const RecordSettings& rec,

@@ -59,10 +59,30 @@ struct OracleSettings {
     bool smoothed = false;
     // 3: ln h, ln Cv, dTtr learned, R_s and the stiffness the plant's; 5: all five learned (above).
     int unknowns = 3;
+    // The prior over the sampled unknowns. Set: one Gaussian of the set's stated spreads (the
+    // prior pf learns from). Selfsense (unknowns = 5 only): selfsense's own hypotheses as a
+    // Gaussian sum with their prior probabilities (oraclePriorTerms below), so the estimate is
+    // the exact Bayes estimate of the model selfsense approximates, its stiffness hypothesis S
+    // (a few % off) included; the like-for-like yardstick of selfsense where the set's 0.5 %
+    // on the stiffness would rule out an explanation selfsense entertains.
+    enum class Prior { Set, Selfsense };
+    Prior prior = Prior::Set;
     // Called after each plant run with (runs done, runs in all), from the worker threads but
     // never two at once; may be empty.
     std::function<void(std::size_t, std::size_t)> onProgress;
 };
+
+// One Gaussian term of the oracle's prior over [ln h-scale, ln Cv-scale, dTtr, ln Ks-scale]
+// (R_s is integrated out with the set's R_series_sd_ohm whatever the prior).
+struct OraclePriorTerm {
+    double weight = 1;
+    Eigen::Vector4d mean = Eigen::Vector4d::Zero(), sd = Eigen::Vector4d::Zero();
+};
+// The prior's terms: Set, the one Gaussian of u's spreads; Selfsense, one term per selfsense
+// hypothesis (SelfsenseOptions(u), selfsense_estimator.h): A's three terms over ln h, N, S- and
+// S+, each with its hypothesis' prior probability and parameter spreads; P's (sigma0 free, 1e-4)
+// goes to N, as the oracle does not sample sigma0. The weights sum to 1.
+std::vector<OraclePriorTerm> oraclePriorTerms(const ParameterUncertainty& u, OracleSettings::Prior prior);
 
 // The oracle's own trust rule: its estimate is a Monte Carlo average, trusted where the least
 // effective sample size of the final pass is at least this (docs/selfsense-estimator.md).
@@ -76,6 +96,7 @@ struct OracleResult {
     ThetaVec truth = ThetaVec::Zero();   // theta of the plant relative to the filter's set
     ThetaVec posteriorMean = ThetaVec::Zero(), posteriorSd = ThetaVec::Zero();  // at the end
     int unknowns = 3;           // what was learned (OracleSettings::unknowns); the rest is the truth's, sd 0
+    OracleSettings::Prior prior = OracleSettings::Prior::Set;  // the prior it was run with
     double seriesRun_ohm = 0;   // the R_s (relative to the set's) the final runs heated the wire with
     std::vector<double> t_s, delta_mm, deltaTrue_mm, ess;                       // per sample
     // OracleSettings::smoothed: the smoothed estimate's figures, its halves and its (one) ESS.

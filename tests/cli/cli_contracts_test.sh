@@ -81,6 +81,10 @@ check "bayes-oracle counts its plant runs" "python3 -c \"import json; assert jso
 check "bayes-oracle --unknowns 5 learns R_s and the stiffness too" "[ $? -eq 0 ] && python3 -c \"import json; d=json.load(open('oracle5.json')); o=json.load(open('oracle.json')); assert d['unknowns'] == 5 and d['learned'] == ['ln_h_scale','ln_cv_scale','dTtr_C','Rs_ohm','ln_Ks_scale'] and o['unknowns'] == 3 and o['learned'] == ['ln_h_scale','ln_cv_scale','dTtr_C']; assert d['posterior_sd']['Rs_ohm'] > 0 and o['posterior_sd']['Rs_ohm'] == 0 and o['posterior_mean']['ln_Ks_scale'] == o['theta_true']['ln_Ks_scale']; assert 'smoothed_rmse_true_mm' in d and 'series_heating_ohm' in d\""
 "$CLI" bayes-oracle --unknowns 4 > /dev/null 2>err.txt; rc=$?
 check "bayes-oracle --unknowns 4 exits 2 naming the option" "[ $rc -eq 2 ] && grep -q -- '--unknowns' err.txt"
+"$CLI" bayes-oracle --waveform square-2s --samples 16 --stages 1 --final-samples 16 --threads 1 --unknowns 5 --prior selfsense --json > oracle5s.json
+check "bayes-oracle --prior selfsense names its prior" "[ $? -eq 0 ] && python3 -c \"import json; d=json.load(open('oracle5s.json')); o=json.load(open('oracle5.json')); assert d['prior'] == 'selfsense' and o['prior'] == 'set' and d['unknowns'] == 5\""
+"$CLI" bayes-oracle --prior selfsense > /dev/null 2>err.txt; rc=$?
+check "bayes-oracle --prior selfsense without --unknowns 5 exits 2 naming the options" "[ $rc -eq 2 ] && grep -q -- '--unknowns 5' err.txt"
 "$CLI" bayes-oracle --samples 3 > /dev/null 2>err.txt; rc=$?
 check "bayes-oracle too few samples exits 2 naming the option" "[ $rc -eq 2 ] && grep -q -- '--samples' err.txt"
 
