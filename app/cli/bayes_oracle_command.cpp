@@ -96,6 +96,13 @@ void printOracleJson(const OracleReport& o) {
         if (r.unknowns == 5 || (k != analysis::kRs && k != analysis::kLnKs)) learned.emplace_back(names[k]);
     j.set("unknowns", static_cast<double>(r.unknowns));
     j.set("prior", r.prior == analysis::OracleSettings::Prior::Selfsense ? "selfsense" : "set");
+    if (!r.termProbabilityEnd.empty()) {
+        // selfsense's hypotheses' posterior probabilities after the whole record.
+        static const char* kTerms[] = {"A-", "A0", "A+", "N", "S-", "S+"};
+        json::Value p;
+        for (std::size_t k = 0; k < r.termProbabilityEnd.size() && k < 6; ++k) p.set(kTerms[k], r.termProbabilityEnd[k]);
+        j.set("term_probability_end", p);
+    }
     j.set("learned", learned);
     j.set("series_heating_ohm", r.seriesRun_ohm);
     json::Value truth, mean, sd;

@@ -60,32 +60,10 @@ double logSumExp2(double a, double b) {
     return m + std::log(std::exp(a - m) + std::exp(b - m));
 }
 
-// The prior: a Gaussian sum (one term for the set's prior, one per hypothesis for selfsense's).
-template <int N>
-struct GaussSum {
-    std::vector<Gauss<N>> terms;
-    std::vector<double> logW;  // log weights, summing to 1
-    double logPdf(const Vec<N>& x) const {
-        if (terms.size() == 1) return terms[0].logPdf(x);
-        double l = kNegInf;
-        for (std::size_t j = 0; j < terms.size(); ++j) l = logSumExp2(l, logW[j] + terms[j].logPdf(x));
-        return l;
-    }
-    // A term drawn by weight; one term takes no draw, so the set's prior samples as it always did.
-    const Gauss<N>& pick(std::mt19937_64& rng) const {
-        if (terms.size() == 1) return terms[0];
-        std::uniform_real_distribution<double> u01(0.0, 1.0);
-        double u = u01(rng);
-        for (std::size_t j = 0; j + 1 < terms.size(); ++j)
-            if ((u -= std::exp(logW[j])) < 0) return terms[j];
-        return terms.back();
-    }
-};
-
 // prior share x prior + the rest spread evenly over the fitted components
 template <int N>
 struct Mixture {
-    GaussSum<N> prior;
+    Gauss<N> prior;
     std::vector<Gauss<N>> fitted;
     double priorShare = 1.0;
     double logPdf(const Vec<N>& x) const {
@@ -104,12 +82,10 @@ struct Mixture {
         } else {
             for (int i = 0; i < N; ++i) z(i) = n01(rng);
         }
-        const Gauss<N>* g = nullptr;
+        const Gauss<N>* g = &prior;
         if (!fitted.empty() && u01(rng) >= priorShare) {
             const auto j = std::min(fitted.size() - 1, static_cast<std::size_t>(u01(rng) * fitted.size()));
             g = &fitted[j];
-        } else {
-            g = &prior.pick(rng);
         }
         return g->mean + g->L * z;
     }
@@ -150,9 +126,9 @@ struct Accumulator {
 // R_s, from the filter set's "uncertainty" (the entries and spreads pf reads too), after the
 // settings' checks.
 struct OraclePriors {
-    Eigen::Vector4d sd = Eigen::Vector4d::Zero();  // the prior's overall spread (the fits' floor)
+    Eigen::Vector4d mean = Eigen::Vector4d::Zero(), sd = Eigen::Vector4d::Zero();
     double rsSd = 0;
-    std::vector<OraclePriorTerm> terms;            // its Gaussian terms (oraclePriorTerms)
+    std::vector<OraclePriorTerm> terms;  // the prior's Gaussian terms (oraclePriorTerms); mean, sd: the first's
 };
 
 OraclePriors checkedPriors(const MaterialParams& nominal, const RecordSettings& rec, const OracleSettings& set) {
@@ -173,15 +149,6 @@ OraclePriors checkedPriors(const MaterialParams& nominal, const RecordSettings& 
     p.sd << u.h_rel_sd, u.Cv_rel_sd, u.transformation_T_sd_C, u.stiffness_rel_sd;
     p.rsSd = u.R_series_sd_ohm;
     p.terms = oraclePriorTerms(u, set.prior);
-    if (p.terms.size() > 1) {
-        // The Gaussian sum's overall sd per component (its second moment about its mean).
-        Eigen::Vector4d m = Eigen::Vector4d::Zero(), m2 = Eigen::Vector4d::Zero();
-        for (const OraclePriorTerm& t : p.terms) {
-            m += t.weight * t.mean;
-            m2 += t.weight * (t.sd.array().square() + t.mean.array().square()).matrix();
-        }
-        p.sd = (m2 - m.cwiseProduct(m)).cwiseMax(0.0).cwiseSqrt();
-    }
     if (!(p.sd.head<3>().array() > 0).all())
         throw std::invalid_argument("bayes oracle: the filter's set must give h, Cv and temperature spreads > 0");
     if (set.unknowns == 5 && !(p.sd(3) > 0 && p.rsSd > 0))
@@ -261,7 +228,7 @@ std::vector<double> weightsAt(const AdaptationSamples<N>& a, const std::vector<d
 // posterior at that checkpoint (lq: the balance-heuristic proposal of all stages so far),
 // inflated, next to the prior's share.
 template <int N>
-Mixture<N> fitNextProposal(const AdaptationSamples<N>& a, const std::vector<double>& lq, const GaussSum<N>& prior,
+Mixture<N> fitNextProposal(const AdaptationSamples<N>& a, const std::vector<double>& lq, const Gauss<N>& prior,
                            std::size_t nCheckpoints, const Vec<N>& priorSd, const OracleSettings& set) {
     const std::size_t n = a.th.size();
     Mixture<N> next;
@@ -302,13 +269,25 @@ double seriesAfterRecord(const AdaptationSamples<N>& a, const std::vector<double
 
 // Per-sample estimate, effective sample size, RMSE and max error against the truth, and the
 // RMSE of each half of the final samples (their spread shows the Monte-Carlo error).
-void scoreAgainstTruth(const Accumulator& all, const Accumulator (&half)[2], OracleResult& res) {
+void scoreAgainstTruth(const Accumulator& all, const Accumulator (&half)[2], std::size_t nF, OracleResult& res) {
     const std::size_t K = all.M.size();
     double se = 0, seH[2] = {0, 0};
     res.minEss = std::numeric_limits<double>::infinity();
     res.delta_mm.resize(K);
     res.ess.resize(K);
+    res.logEvidence.resize(K);
+    const std::size_t nHalf[2] = {(nF + 1) / 2, nF / 2};  // even and odd draws
+    for (int h = 0; h < 2; ++h) {
+        res.halfDelta_mm[h].resize(K);
+        res.halfLogEvidence[h].resize(K);
+    }
     for (std::size_t k = 0; k < K; ++k) {
+        // The importance estimate of the evidence p(R_0..k) = mean of the draws' weights.
+        res.logEvidence[k] = all.M[k] + std::log(all.S[k] / static_cast<double>(nF));
+        for (int h = 0; h < 2; ++h) {
+            res.halfDelta_mm[h][k] = half[h].D[k] / half[h].S[k];
+            res.halfLogEvidence[h][k] = half[h].M[k] + std::log(half[h].S[k] / static_cast<double>(nHalf[h]));
+        }
         res.delta_mm[k] = all.D[k] / all.S[k];
         res.ess[k] = all.S[k] * all.S[k] / all.S2[k];
         if (res.ess[k] < res.minEss) {
@@ -378,11 +357,7 @@ public:
                  const OracleSettings& set)
         : nominal_(nominal), system_(system), wave_(wave), clean_(clean), jr_(jr), pri_(pri), set_(set),
           threads_(std::max(1u, set.threads ? set.threads : std::thread::hardware_concurrency())), progress_(set) {
-        for (const OraclePriorTerm& t : pri_.terms) {
-            const Vec<N> sd = t.sd.template head<N>();
-            prior_.terms.push_back(makeGauss<N>(t.mean.template head<N>(), sd.array().square().matrix().asDiagonal()));
-            prior_.logW.push_back(std::log(t.weight));
-        }
+        prior_ = makeGauss<N>(pri_.mean.template head<N>(), priorSd().array().square().matrix().asDiagonal());
     }
     OracleResult run(const MaterialParams& plant, double rate_Hz);
 
@@ -405,7 +380,7 @@ private:
     const OracleSettings& set_;
     unsigned threads_;
     RunProgress progress_;
-    GaussSum<N> prior_;
+    Gauss<N> prior_;
     ThetaVec truth_ = ThetaVec::Zero();
     std::mt19937_64 rng_{0};
     // N = 4: the R_s (relative to the set's) every run heats the wire with. R_s also takes a
@@ -553,6 +528,7 @@ void ThetaSampler<N>::smoothedPass(const FinalPass<N>& fin, OracleResult& res) {
         for (unsigned t = 0; t < threads_; ++t)
             for (int j = 0; j < 2; ++j) h[j] += part[2 * t + j][k];
         res.smoothedDelta_mm[k] = (h[0] + h[1]) / (sw[0] + sw[1]);
+        for (int j = 0; j < 2; ++j) res.smoothedHalfDelta_mm[j].push_back(h[j] / sw[j]);
         const double e = res.smoothedDelta_mm[k] - res.deltaTrue_mm[k];
         se += e * e;
         res.smoothedMaxErr_mm = std::max(res.smoothedMaxErr_mm, std::abs(e));
@@ -596,17 +572,131 @@ OracleResult ThetaSampler<N>::run(const MaterialParams& plant, double rate_Hz) {
     const FinalPass<N> fin = finalPass(finalMix);
     res.runs += fin.thF.size();
     res.seriesRun_ohm = N == 4 ? rsRun_ : res.truth(kRs);
-    scoreAgainstTruth(fin.all, fin.half, res);
+    scoreAgainstTruth(fin.all, fin.half, fin.thF.size(), res);
     posteriorOfTheta(fin, res);
     if (set_.smoothed) smoothedPass(fin, res);
+    return res;
+}
+
+// Per sample k, each term's posterior probability given R_0..k from its prior weight and its
+// evidence: pi_j(k) ∝ w_j p_j(R_0..k).
+std::vector<std::vector<double>> termProbabilities(const std::vector<OraclePriorTerm>& terms,
+                                                   const std::vector<const std::vector<double>*>& logEv) {
+    const std::size_t J = terms.size(), K = logEv.front()->size();
+    std::vector<std::vector<double>> pi(J, std::vector<double>(K));
+    for (std::size_t k = 0; k < K; ++k) {
+        double mx = kNegInf;
+        for (std::size_t j = 0; j < J; ++j) mx = std::max(mx, pi[j][k] = std::log(terms[j].weight) + (*logEv[j])[k]);
+        double s = 0;
+        for (std::size_t j = 0; j < J; ++j) s += pi[j][k] = std::exp(pi[j][k] - mx);
+        for (std::size_t j = 0; j < J; ++j) pi[j][k] /= s;
+    }
+    return pi;
+}
+
+double rmseAgainst(const std::vector<double>& d, const std::vector<double>& truth, double* maxErr = nullptr) {
+    double se = 0;
+    for (std::size_t k = 0; k < d.size(); ++k) {
+        const double e = d[k] - truth[k];
+        se += e * e;
+        if (maxErr) *maxErr = std::max(*maxErr, std::abs(e));
+    }
+    return std::sqrt(se / static_cast<double>(std::max<std::size_t>(d.size(), 1)));
+}
+
+// A Gaussian-sum prior (selfsense's hypotheses): the exact posterior is the mixture of each
+// term's posterior, weighted by the term's prior weight times its evidence. Each term is sampled
+// on its own (one Gaussian, which the adaptive sampler handles; one sampler over the sum found
+// the narrow N and S terms by chance and rested on one draw), and the terms' estimates are mixed
+// sample by sample with their posterior probabilities after R_0..k (the smoothed estimate with
+// those after the whole record). ess: the least of the terms that carry >= 1 % there.
+OracleResult mixTerms(const std::vector<OraclePriorTerm>& terms, const std::vector<OracleResult>& parts) {
+    const std::size_t J = parts.size(), K = parts.front().t_s.size();
+    OracleResult res = parts.front();
+    std::vector<const std::vector<double>*> ev(J), evH[2] = {std::vector<const std::vector<double>*>(J),
+                                                             std::vector<const std::vector<double>*>(J)};
+    for (std::size_t j = 0; j < J; ++j) {
+        ev[j] = &parts[j].logEvidence;
+        for (int h = 0; h < 2; ++h) evH[h][j] = &parts[j].halfLogEvidence[h];
+    }
+    const auto pi = termProbabilities(terms, ev);
+    const auto piH0 = termProbabilities(terms, evH[0]), piH1 = termProbabilities(terms, evH[1]);
+    const std::vector<std::vector<double>>* piH[2] = {&piH0, &piH1};
+    res.runs = 0;
+    res.maxErr_mm = 0;
+    res.minEss = std::numeric_limits<double>::infinity();
+    for (const OracleResult& p : parts) res.runs += p.runs;
+    for (std::size_t k = 0; k < K; ++k) {
+        double d = 0, dh[2] = {0, 0}, ess = std::numeric_limits<double>::infinity();
+        for (std::size_t j = 0; j < J; ++j) {
+            d += pi[j][k] * parts[j].delta_mm[k];
+            for (int h = 0; h < 2; ++h) dh[h] += (*piH[h])[j][k] * parts[j].halfDelta_mm[h][k];
+            if (pi[j][k] >= 0.01) ess = std::min(ess, parts[j].ess[k]);
+        }
+        res.delta_mm[k] = d;
+        for (int h = 0; h < 2; ++h) res.halfDelta_mm[h][k] = dh[h];
+        res.ess[k] = ess;
+        if (ess < res.minEss) {
+            res.minEss = ess;
+            res.minEssAt_s = res.t_s[k];
+        }
+        double l = kNegInf;
+        for (std::size_t j = 0; j < J; ++j) l = logSumExp2(l, std::log(terms[j].weight) + parts[j].logEvidence[k]);
+        res.logEvidence[k] = l;
+    }
+    res.rmse_mm = rmseAgainst(res.delta_mm, res.deltaTrue_mm, &res.maxErr_mm);
+    for (int h = 0; h < 2; ++h) res.rmseHalves_mm[h] = rmseAgainst(res.halfDelta_mm[h], res.deltaTrue_mm);
+    // theta after the whole record: the mixture's moments.
+    ThetaVec m = ThetaVec::Zero(), m2 = ThetaVec::Zero();
+    double rs = 0;
+    for (std::size_t j = 0; j < J; ++j) {
+        const double w = pi[j][K - 1];
+        m += w * parts[j].posteriorMean;
+        m2 += w * (parts[j].posteriorSd.array().square() + parts[j].posteriorMean.array().square()).matrix();
+        rs += w * parts[j].seriesRun_ohm;
+    }
+    res.posteriorMean = m;
+    res.posteriorSd = (m2 - m.cwiseProduct(m)).cwiseMax(0.0).cwiseSqrt();
+    res.seriesRun_ohm = rs;
+    if (!parts.front().smoothedDelta_mm.empty()) {
+        res.smoothedMaxErr_mm = 0;
+        res.smoothedEss = std::numeric_limits<double>::infinity();
+        for (std::size_t k = 0; k < K; ++k) {
+            double d = 0, dh[2] = {0, 0};
+            for (std::size_t j = 0; j < J; ++j) {
+                d += pi[j][K - 1] * parts[j].smoothedDelta_mm[k];
+                for (int h = 0; h < 2; ++h) dh[h] += (*piH[h])[j][K - 1] * parts[j].smoothedHalfDelta_mm[h][k];
+            }
+            res.smoothedDelta_mm[k] = d;
+            for (int h = 0; h < 2; ++h) res.smoothedHalfDelta_mm[h][k] = dh[h];
+        }
+        for (std::size_t j = 0; j < J; ++j)
+            if (pi[j][K - 1] >= 0.01) res.smoothedEss = std::min(res.smoothedEss, parts[j].smoothedEss);
+        res.smoothedRmse_mm = rmseAgainst(res.smoothedDelta_mm, res.deltaTrue_mm, &res.smoothedMaxErr_mm);
+        for (int h = 0; h < 2; ++h) res.smoothedRmseHalves_mm[h] = rmseAgainst(res.smoothedHalfDelta_mm[h], res.deltaTrue_mm);
+    }
+    res.termProbabilityEnd.clear();
+    for (std::size_t j = 0; j < J; ++j) res.termProbabilityEnd.push_back(pi[j][K - 1]);
     return res;
 }
 
 OracleResult sampleTheta(const MaterialParams& plant, const MaterialParams& nominal, SystemKind system,
                          const Waveform& wave, const SimulatedExperimentOptions& clean, const JudgedRecord& jr,
                          double rate_Hz, const OraclePriors& pri, const OracleSettings& set) {
-    if (set.unknowns == 5) return ThetaSampler<4>(nominal, system, wave, clean, jr, pri, set).run(plant, rate_Hz);
-    return ThetaSampler<3>(nominal, system, wave, clean, jr, pri, set).run(plant, rate_Hz);
+    const auto one = [&](const OraclePriors& p) {
+        if (set.unknowns == 5) return ThetaSampler<4>(nominal, system, wave, clean, jr, p, set).run(plant, rate_Hz);
+        return ThetaSampler<3>(nominal, system, wave, clean, jr, p, set).run(plant, rate_Hz);
+    };
+    if (pri.terms.size() <= 1) return one(pri);
+    std::vector<OracleResult> parts;
+    for (const OraclePriorTerm& t : pri.terms) {
+        OraclePriors p = pri;
+        p.mean = t.mean;
+        p.sd = t.sd;
+        p.terms = {t};
+        parts.push_back(one(p));
+    }
+    return mixTerms(pri.terms, parts);
 }
 
 } // namespace

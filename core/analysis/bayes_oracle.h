@@ -64,7 +64,8 @@ struct OracleSettings {
     // Gaussian sum with their prior probabilities (oraclePriorTerms below), so the estimate is
     // the exact Bayes estimate of the model selfsense approximates, its stiffness hypothesis S
     // (a few % off) included; the like-for-like yardstick of selfsense where the set's 0.5 %
-    // on the stiffness would rule out an explanation selfsense entertains.
+    // on the stiffness would rule out an explanation selfsense entertains. Each term is sampled
+    // on its own (the samples and stages per term) and the terms mixed by their evidence.
     enum class Prior { Set, Selfsense };
     Prior prior = Prior::Set;
     // Called after each plant run with (runs done, runs in all), from the worker threads but
@@ -102,6 +103,13 @@ struct OracleResult {
     // OracleSettings::smoothed: the smoothed estimate's figures, its halves and its (one) ESS.
     double smoothedRmse_mm = 0, smoothedMaxErr_mm = 0, smoothedRmseHalves_mm[2] = {0, 0}, smoothedEss = 0;
     std::vector<double> smoothedDelta_mm;  // per sample (empty unless smoothed)
+    // Per sample: ln p(R_0..k) under the prior (its importance estimate, up to a constant common
+    // to every prior term), and the estimate and evidence of the even and the odd final draws
+    // (and their smoothed estimates): what a Gaussian-sum prior mixes its terms by.
+    std::vector<double> logEvidence, halfDelta_mm[2], halfLogEvidence[2], smoothedHalfDelta_mm[2];
+    // A Gaussian-sum prior (OracleSettings::Prior::Selfsense): each term's posterior probability
+    // after the whole record, in oraclePriorTerms' order (empty for one term).
+    std::vector<double> termProbabilityEnd;
 };
 
 // The recording is the plant's simulated experiment (sim/simulated_experiment.h) with the

@@ -58,9 +58,9 @@ TEST(OraclePrior, SelfsensesPriorLetsTheOracleLearnAStiffnessTheSetRulesOut) {
     MaterialParams plant = nominal;
     plant.spring.Ks_N_per_mm *= 1.05;  // 10 of the set's sd: inside selfsense's S+
     analysis::OracleSettings set;
-    set.samplesPerStage = 256;
-    set.stages = 3;
-    set.finalSamples = 512;
+    set.samplesPerStage = 128;  // per term: six terms (~8 k plant runs of 30 s)
+    set.stages = 2;
+    set.finalSamples = 256;
     set.threads = 2;
     set.unknowns = 5;
     const Waveform wave = builtinWaveform("thesis-full");
@@ -69,10 +69,14 @@ TEST(OraclePrior, SelfsensesPriorLetsTheOracleLearnAStiffnessTheSetRulesOut) {
     const analysis::OracleResult own = analysis::bayesOracle(plant, nominal, SystemKind::Spring, wave, 1, {}, set);
     EXPECT_EQ(own.prior, Prior::Selfsense);
     const double truth = std::log(1.05);
-    // The set's prior keeps ln Ks within ~3 of its 0.5 % sd; selfsense's moves most of the way
-    // (measured: -0.002 and 0.038 against 0.049).
-    EXPECT_LT(told.posteriorMean(analysis::kLnKs), 0.015);
-    EXPECT_GT(own.posteriorMean(analysis::kLnKs), 0.5 * truth);
+    // The set's prior keeps ln Ks within ~3 of its 0.5 % sd (measured 0.015); selfsense's moves
+    // most of the way and S+ takes the record (measured, seeds 1 and 2: ln Ks 0.050 and 0.045
+    // against 0.049, S+ 0.9999 of the weight).
+    EXPECT_LT(told.posteriorMean(analysis::kLnKs), 0.4 * truth);
+    EXPECT_TRUE(told.termProbabilityEnd.empty());
+    EXPECT_GT(own.posteriorMean(analysis::kLnKs), 0.75 * truth);
+    ASSERT_EQ(own.termProbabilityEnd.size(), 6u);
+    EXPECT_GT(own.termProbabilityEnd[5], 0.9);
     // Selfsense's prior needs the stiffness among the unknowns.
     set.unknowns = 3;
     EXPECT_THROW(analysis::bayesOracle(plant, nominal, SystemKind::Spring, wave, 1, {}, set), std::invalid_argument);
