@@ -62,13 +62,22 @@ SelfsenseOptions::SelfsenseOptions(const ParameterUncertainty& u) {
     stiffSplit = std::max(0.03, 2.0 * u.stiffness_rel_sd);
     stiffnessOff.lnKs_sd = 0.5 * stiffSplit;
     // P: N whose Cv slot (N holds Cv at the set's anyway) is a shift of sigma0, prior sd the set's
-    // stated spread, no drift (the pre-stress is a constant of the mounting). It holds h, the
+    // stated spread, with a small drift (below). It holds h, the
     // temperature shift and the stiffness as constants at N's values (no sigma point moves them:
     // 7 points instead of 13), which changes no verdict of issue 19's matrix (seeds 6-10) and keeps
     // the step inside its budget (docs/decisions.md, entry 68).
     prestress = nominal;
     prestress.sigma0Shift_sd_MPa = u.sigma0_sd_MPa;
-    prestress.qLnAc = 0.0;
+    // The pre-stress is a constant of the mounting, but P's onset updates are surer of it than they
+    // are right: on issue 19's thesis-decaying sigma0 +- 8 MPa records (seeds 6-10) P ended 0.01-0.93
+    // MPa off at a stated sd of 0.24 (RMS 0.6: 2.5x), and a partial cycle's onset moved it 0.6 MPa
+    // at 0.26 sd (+8 MPa seed 10: 8.8 -> 9.4), so the band, which carries that sd (0.044 mm of delta
+    // per MPa), was too narrow there (truth inside +-2 sigma 0.40-0.68). A drift of 0.05 MPa^2/s
+    // (0.7 MPa per 10 s between onsets) keeps the sd near the error it leaves: those runs 0.77-0.95,
+    // issue 19's matrix 66 -> 69 runs met of 200 (held out, seeds 11-15: 69 -> 72), no other run's
+    // verdict changed (docs/decisions.md, entry 76).
+    // The band on every other wire is unchanged: P holds ~1e-4 of the weight there.
+    prestress.qLnAc = 0.05;
     prestress.constantStates = ManifoldUkf::bit(ManifoldUkf::kLnAh) | ManifoldUkf::bit(ManifoldUkf::kDTtr) |
                                ManifoldUkf::bit(ManifoldUkf::kLnKs);
     if (!(u.sigma0_sd_MPa > 0)) priorPrestress = 0.0;  // sigma0 known: P would be N again

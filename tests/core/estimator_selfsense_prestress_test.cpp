@@ -22,11 +22,14 @@ struct PrestressRun {
     double rmse_mm = 0;
     double shift_MPa = 0, shiftSd_MPa = 0, pP = 0;
     double reported_MPa = 0, reportedSd_MPa = 0;  // the estimate's params[6] at the end
+    double cover2 = 0;                            // share of samples with the truth inside +-2 sigma
     bool admitted = true;
 };
 
-// selfsense (P at its prior, or without P: priorPrestress 0) on a recording of wire.
-PrestressRun runOn(const MaterialParams& wire, const char* waveform, unsigned seed, bool withP = true) {
+// selfsense (P at its prior, or without P: priorPrestress 0) on a recording of wire; shiftDrift >= 0
+// replaces P's drift of the pre-stress shift (MPa^2/s).
+PrestressRun runOn(const MaterialParams& wire, const char* waveform, unsigned seed, bool withP = true,
+                   double shiftDrift = -1.0) {
     const MaterialParams set = loadParams("thesis-table-3.1");
     PrestressRun out;
     std::vector<ExperimentRow> rows;
@@ -36,14 +39,17 @@ PrestressRun runOn(const MaterialParams& wire, const char* waveform, unsigned se
                            [&](const ExperimentRow& r) { rows.push_back(r); });
     est::SelfsenseOptions opt(set.uncertainty);
     if (!withP) opt.priorPrestress = 0.0;
+    if (shiftDrift >= 0) opt.prestress.qLnAc = shiftDrift;
     est::SelfsenseEstimator ss(SmaModel(set, SystemKind::Spring), est::EstimatorSettings{}, opt);
-    double se = 0;
+    double se = 0, inside = 0;
     est::Estimate last;
     for (const ExperimentRow& r : rows) {
         const est::Estimate& e = ss.step(est::Sample{r.t_s, r.V_sma_V, r.R_meas_ohm});
         se += (e.delta_mm - r.delta_true_mm) * (e.delta_mm - r.delta_true_mm);
+        if (std::abs(e.delta_mm - r.delta_true_mm) <= 2.0 * e.delta_sd_mm) inside += 1;
         last = e;
     }
+    out.cover2 = inside / static_cast<double>(rows.size());
     out.reported_MPa = last.params[6];
     out.reportedSd_MPa = last.paramsSd[6];
     out.rmse_mm = std::sqrt(se / static_cast<double>(rows.size()));
@@ -62,7 +68,7 @@ TEST(SelfsensePrestress, PIsTheNominalWireWithSigma0FreeAtTheSetsSpread) {
     const est::ManifoldPriors& P = ss.hypothesis(est::SelfsenseEstimator::kPrestress).priors();
     EXPECT_TRUE(P.learnsSigma0());
     EXPECT_EQ(P.sigma0Shift_sd_MPa, p.uncertainty.sigma0_sd_MPa);
-    EXPECT_EQ(P.qLnAc, 0.0);
+    EXPECT_GT(P.qLnAc, 0.0);  // the shift drifts: its onset updates are surer than right (entry 76)
     EXPECT_EQ(P.lnAh_sd, o.nominal.lnAh_sd);  // the set's heat balance, as N
     EXPECT_EQ(P.qT, o.nominal.qT);
     EXPECT_NE(P.constantStates, 0u);
@@ -93,6 +99,26 @@ TEST(SelfsensePrestress, LearnsAPreStressEightMPaOffTheSetsFromAFullCycle) {
         // What the estimate reports (params "dsigma0_MPa"): the mixture's shift and its spread.
         EXPECT_NEAR(r.reported_MPa, d, 1.5) << d;
         EXPECT_LT(r.reportedSd_MPa, 2.0) << d;
+    }
+}
+
+TEST(SelfsensePrestress, KeepsTheTruthInsideItsBandOnADecayingSineOnceThePreStressIsLearned) {
+    // P learns +-8 MPa on the decaying sine within ~1 MPa, but without a drift its onset updates
+    // claimed 0.24 MPa (seeds 6-10), and the band (0.044 mm of delta per MPa) held the truth on
+    // 0.31-0.68 of the samples on 6 of issue 19's 20 runs of seeds 6-15. With the drift it is honest
+    // (docs/decisions.md, entry 76). Measured here (seed 15, held out): inside +-2 sigma 0.90 / 0.91 for
+    // +8 / -8 MPa (0.31 / 0.32 without the drift), 0.043 / 0.055 mm (0.046 / 0.059), shift 8.5 / -7.4 MPa
+    // at sd 0.69.
+    for (double d : {+8.0, -8.0}) {
+        MaterialParams wire = loadParams("thesis-table-3.1");
+        wire.initial.sigma0 += d;
+        const PrestressRun r = runOn(wire, "thesis-decaying", 15);
+        const PrestressRun still = runOn(wire, "thesis-decaying", 15, true, 0.0);
+        EXPECT_TRUE(r.admitted) << d;
+        EXPECT_GT(r.pP, 0.5) << d;
+        EXPECT_GE(r.cover2, 0.85) << d;
+        EXPECT_LT(r.rmse_mm, 0.07) << d;  // within 1/3 of the open loop's 0.34 mm, as without the drift
+        EXPECT_LT(still.cover2, 0.5) << d;  // the drift is what keeps it
     }
 }
 
