@@ -103,9 +103,14 @@ foreach(src ${sketch_cpp} ${sketch_dir}/sma_daq.ino)
   # files' since decision 53 (~560 bytes), but for the sampler's (its ISRs' calls; it gains
   # nothing). -mstrict-X (X only as a pointer register, no offset addressing emulated on it):
   # ~460 bytes less, to fit fw_fastfloat.S (decision 55).
+  # -fno-gcse -fno-split-wide-types -fno-move-loop-invariants -fno-jump-tables: avr-gcc's global CSE
+  # and loop-invariant motion keep float constants and addresses live in registers across the many
+  # float calls, which then spill; without them (and without wide-type splitting and jump tables)
+  # these files are ~620 bytes smaller, for the zone entry on the strip's edge (docs/decisions.md 75).
   set(extra_flags)
   if(n MATCHES "^fw_(ekf|onboard|standalone|link|output)|^sma_daq")
-    set(extra_flags -mcall-prologues -mstrict-X)
+    set(extra_flags -mcall-prologues -mstrict-X -fno-gcse -fno-split-wide-types -fno-move-loop-invariants
+                    -fno-jump-tables)
   endif()
   # The wire model: its small functions called, not copied into each caller (42 bytes less; the
   # step's cycles the same within a run's spread, docs/decisions.md 60).

@@ -92,7 +92,11 @@ void compare(const Board& b, OnboardRunResult& r) {
         sumT2 += std::pow(raw.onboard.T_C - e.T_C, 2);
         sumS2 += std::pow(raw.onboard.sigma_MPa - e.sigma_MPa, 2);
         r.boardStepUsMax = std::max(r.boardStepUsMax, raw.onboard.step_us);
-        if (std::getenv("SMA_DUMP_STEPS")) std::fprintf(stderr, "STEP %d %.3f %.1f %d %.3f %.2f\n", int(b.form), s.t_s, raw.onboard.step_us, raw.onboard.zone, raw.onboard.T_C, raw.onboard.sigma_MPa);
+        // t, the board's step, zone, T, sigma, then the host's zone, T, sigma and the delta difference
+        if (std::getenv("SMA_DUMP_STEPS"))
+            std::fprintf(stderr, "STEP %d %.3f %.1f %d %.4f %.4f %d %.4f %.4f %.5f\n", int(b.form), s.t_s,
+                         raw.onboard.step_us, raw.onboard.zone, raw.onboard.T_C, raw.onboard.sigma_MPa, int(e.zone),
+                         e.T_C, e.sigma_MPa, d);
     }
     const double n = double(std::max<std::size_t>(1, r.withEstimate));
     r.deltaRmse_mm = std::sqrt(sum2 / n);
