@@ -13,9 +13,7 @@
 //  * After every posterior (5.4.1, 6.2.1): xi and xiS from the closed forms at the posterior,
 //    then the zone is classified at the posterior with the voltage at t_k and the memory is
 //    reset when the status changes and at every passive step (SmaModel::beginStep, which
-//    picks the separated or the overlapped zone algorithm the parameter set calls for). A zone
-//    entered from a passive posterior before its strip's near edge has its memory's base point on
-//    that edge, where the wire crossed it inside the interval (enterAtStripEdge; decision 75).
+//    picks the separated or the overlapped zone algorithm the parameter set calls for).
 //  * Sample spacing: every step integrates over the actual dt. An interval longer than
 //    kThesisMaxStep_s (the thesis's 0.01 s, 3.6.1.3) is split into equal sub-steps; the
 //    voltage is linear between samples (like the plant and openloop) and the zone is
@@ -106,13 +104,10 @@ public:
             const double vb = V0 + (V1 - V0) * (double(i + 1) / n);
             if (i > 0) {
                 const ModelAdjust a = adjOf(x);
-                const Transformation was = seg.status;
-                const double Tprev = seg.T - a.dTtr_C, sigmaPrev = seg.sigma;
                 seg.T = x(0);
                 seg.sigma = x(1);
                 model_.commitFractions(seg, a);
                 model_.beginStep(seg, va, a);
-                if (was == Transformation::Passive) enterAtStripEdge(seg, Tprev, sigmaPrev, a);
             }
             x = step(static_cast<const VecT&>(x), static_cast<const WireState&>(seg), h, va, vb);
         }
@@ -123,9 +118,6 @@ public:
     // The posterior bookkeeping of 5.4.1 / 6.2.1 (see the file comment); V is the voltage at
     // the posterior's instant, i.e. at the start of the next interval.
     void commitPosterior(double T, double sigma, double V, const ModelAdjust& a = {});
-    // After beginStep moved w on from a passive point (Tprev, sigmaPrev; the material's
-    // temperature): a zone just entered begins on its strip's near edge (thesis_filter_model.cpp).
-    void enterAtStripEdge(WireState& w, double Tprev, double sigmaPrev, const ModelAdjust& a) const;
 
     // Physical range of the state: outside it the filter has diverged.
     static bool plausible(double T, double sigma) {

@@ -106,7 +106,7 @@ foreach(src ${sketch_cpp} ${sketch_dir}/sma_daq.ino)
   # -fno-gcse -fno-split-wide-types -fno-move-loop-invariants -fno-jump-tables: avr-gcc's global CSE
   # and loop-invariant motion keep float constants and addresses live in registers across the many
   # float calls, which then spill; without them (and without wide-type splitting and jump tables)
-  # these files are ~620 bytes smaller, for the zone entry on the strip's edge (docs/decisions.md 75).
+  # the firmware is 596 bytes smaller at the same cycles (docs/decisions.md 75).
   set(extra_flags)
   if(n MATCHES "^fw_(ekf|onboard|standalone|link|output)|^sma_daq")
     set(extra_flags -mcall-prologues -mstrict-X -fno-gcse -fno-split-wide-types -fno-move-loop-invariants

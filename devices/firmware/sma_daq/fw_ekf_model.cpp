@@ -199,19 +199,17 @@ uint8_t classify(fw_real T, fw_real sigma, fw_real P) {
 #endif
 }
 
-// edge: the base point on the strip's near edge (Ms forward, As reverse) instead of at (T, sigma):
-// fwCommit's entry from a passive posterior outside the strip (docs/decisions.md 75).
-void startSegment(FwSegment* s, uint8_t status, fw_real T, fw_real sigma, fw_real xi, fw_real xiS, bool edge = false) {
+void startSegment(FwSegment* s, uint8_t status, fw_real T, fw_real sigma, fw_real xi, fw_real xiS) {
     s->status = status;
     s->T_j = T;
     s->xi_j = xi;
     s->xiS_j = xiS;
     fw_real width = 0.0f;
     if (status == FW_FORWARD) {
-        s->thetaj = edge ? FW_MS : T - sigma * kInvCM;
+        s->thetaj = T - sigma * kInvCM;
         width = s->thetaj - FW_MF;
     } else if (status == FW_REVERSE) {
-        s->thetaj = edge ? FW_AS : T - sigma * kInvCA;
+        s->thetaj = T - sigma * kInvCA;
         width = FW_AF - s->thetaj;
     } else {
         s->thetaj = s->invWidth = 0.0f;  // passive: no compare (~60 cycles at every passive step)
@@ -550,42 +548,9 @@ fw_real fwMeasurement(fw_real T, fw_real sigma, const FwSegment& seg, fw_real Z,
     return rL * len + FW_R_SERIES;
 }
 
-// a < c for a constant c > 0: on the board by the bit patterns, which order as the integers for a
-// positive a, and a negative a (sign bit set) is below every positive pattern.
-inline bool belowPositive(fw_real a, fw_real c) {
-#ifndef FW_REAL
-    return fwBits(a) < fwBits(c);
-#else
-    return a < c;
-#endif
-}
-// Whether a passive posterior (T, sigma) lies before the near edge of zone z's strip: reduced
-// temperature theta above Ms forward, below As reverse (2.37-2.38, phase_diagram.h).
-__attribute__((noinline)) bool beforeNearEdge(uint8_t z, fw_real T, fw_real sigma) {
-    const bool fwd = z == FW_FORWARD;
-    const fw_real theta = T - sigma * (fwd ? kInvCM : kInvCA);
-    return fwd ? !belowPositive(theta, FW_MS) && !fwSame(theta, FW_MS) : belowPositive(theta, FW_AS);
-}
-
-// The segment begun on the strip's edge, at this point's Z in it: the segment's constants xi_j, xiS_j
-// are those whose curves (2.22-2.23 forward, 2.27-2.28 reverse) pass through the point's fractions
-// (xi, xiS) there, so the posterior's state stays consistent (no jump of xi at the entry, which on
-// a fast entry would leave xi ahead of T and sigma). Both zones divide by (1 + cos pi Z) / 2, 1 - g
-// forward. At Z = 1 (cos = -1: on the far edge, the strip crossed within one interval) they stay the
-// passive ones: the point's fractions are the zone's end.
-__attribute__((noinline)) void edgeBase(FwSegment* seg, fw_real xi, fw_real xiS, fw_real T, fw_real sigma, Kin* k) {
-    kinAt(*seg, T, sigma, k);
-    const fw_real h = fwHalf(1.0f + k->c);
-    if (!fwIsPositive(h)) return;
-    const fw_real inv = 1.0f / h;
-    fw_real g = 0.0f;
-    if (seg->status == FW_FORWARD) g = 1.0f - h;  // (1 - cos pi Z) / 2
-    seg->xi_j = (xi - g) * inv;
-    seg->xiS_j = (xiS - k->xiP * g) * inv;  // xiP = 0 reverse
-}
-
 void fwCommit(FwWire* w, fw_real T, fw_real sigma, fw_real V, const FwAdjust& a) {
-    const bool wasPassive = w->seg.status == FW_PASSIVE;
+    w->T = T;
+    w->sigma = sigma;
     Kin k = {0.0f, 1.0f, 0.0f, 0.0f};
     if (w->seg.status != FW_PASSIVE) kinAt(w->seg, T, sigma, &k);
     FwFractions f;
@@ -598,24 +563,15 @@ void fwCommit(FwWire* w, fw_real T, fw_real sigma, fw_real V, const FwAdjust& a)
     // 2.7.2 (c), 6.2.1 case 3: a new segment starts here on a change and at every passive step.
     if (next != w->seg.status || next == FW_PASSIVE) {
         const bool wasForward = w->seg.status == FW_FORWARD;
-        // A zone entered from a passive posterior before its strip's near edge began on that edge
-        // inside the interval: its base point there (the passive fractions are the edge's), so the
-        // segment does not depend on which step the entry fell on (a discontinuity a rounding-size
-        // difference of the state flipped: 0.15 mm of stroke over a zone; docs/decisions.md 75).
-        const bool edge = wasPassive && next != FW_PASSIVE && beforeNearEdge(next, w->T, w->sigma);  // the last posterior
-        startSegment(&w->seg, next, T, sigma, w->xi, w->xiS, edge);
-        if (edge) {
-            edgeBase(&w->seg, w->xi, w->xiS, T, sigma, &k);
-        } else {
-            // The new segment starts at this point: Z = 0 (A.2, A.14: the base point is here), or 1
-            // when nothing is left to transform; xi' is the same function of sigma in every segment.
-            const bool base = next == FW_PASSIVE || !fwIsZero(w->seg.invWidth);
-            k.Z = base ? 0.0f : 1.0f;
-            k.c = base ? 1.0f : -1.0f;
-            k.s = 0.0f;
-            if (next != FW_FORWARD) k.xiP = 0.0f;
-            else if (!wasForward) k.xiP = xiPrimeOf(sigma);
-        }
+        startSegment(&w->seg, next, T, sigma, w->xi, w->xiS);
+        // The new segment starts at this point: Z = 0 (A.2, A.14: the base point is here), or 1
+        // when nothing is left to transform; xi' is the same function of sigma in every segment.
+        const bool base = next == FW_PASSIVE || !fwIsZero(w->seg.invWidth);
+        k.Z = base ? 0.0f : 1.0f;
+        k.c = base ? 1.0f : -1.0f;
+        k.s = 0.0f;
+        if (next != FW_FORWARD) k.xiP = 0.0f;
+        else if (!wasForward) k.xiP = xiPrimeOf(sigma);
         // The new segment's fractions at its base point: xi, xiS unchanged, but for a segment with
         // nothing left to transform (xi = 1 forward, 0 reverse), which the linearisation must see.
         commitFractions(w->seg, k, &f);
@@ -623,8 +579,6 @@ void fwCommit(FwWire* w, fw_real T, fw_real sigma, fw_real V, const FwAdjust& a)
         w->xi = f.xi;
         w->xiS = f.xiS;
     }
-    w->T = T;
-    w->sigma = sigma;
     w->kin = k;
     w->psi1 = f.psi1;
     w->psi2 = f.psi2;

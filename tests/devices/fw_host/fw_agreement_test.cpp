@@ -13,9 +13,7 @@
 #include <string>
 
 #include "estimators/estimator.h"
-#include "estimators/thesis_filter_model.h"
 #include "fw_ekf.h"
-#include "fw_params.h"
 #include "model/material_params.h"
 #include "model/sma_model.h"
 #include "sim/simulated_experiment.h"
@@ -115,69 +113,6 @@ TEST(FwAgreement, TheReverseZonesEndLeavesTheSameState) {
             EXPECT_LE(worstS, 8e-3) << waveform;
             EXPECT_LE(worstT, 4e-3) << waveform;
         }
-}
-
-// The zone entry of 2.7.2 (c) on the strip's edge (docs/decisions.md 75), on the board's fwCommit and
-// the host's ThesisFilterModel: two filters a rounding-size apart at the forward strip's Ms edge
-// (sigma 150 MPa, cooling at V = 0) enter one step (0.2 C of theta) apart, the later from a passive
-// posterior just outside. Their segments must give the same fractions deeper in the zone: with the
-// base point at the entering posterior (before) xi differed there by ~0.009 (0.15 mm of stroke over
-// the zone, the 62.2 s entry of thesis-partial); on the edge, by O(Z^2) of the entry, ~4e-4.
-struct EntryPath {
-    double theta[2];  // theta_M - Ms of the two posteriors after the passive start
-};
-
-TEST(FwZoneEntry, AStepLaterEntryStartsTheSameSegment) {
-    const double sigma = 150.0, xi0 = 0.3, xiS0 = 0.2, start = 0.5;
-    const auto Tat = [&](double dTheta) { return FW_MS + sigma / FW_CM + dTheta; };  // theta_M = Ms + dTheta
-    const EntryPath late = {{0.01, -0.2}}, early = {{-0.01, -0.2}};
-    // The board's form (in float, as fw_ekf.cpp runs it).
-    const auto board = [&](const EntryPath& p) {
-        FwWire w;
-        fwInitialWire(&w);
-        w.T = static_cast<fw_real>(Tat(start));
-        w.sigma = static_cast<fw_real>(sigma);
-        w.xi = static_cast<fw_real>(xi0);
-        w.xiS = static_cast<fw_real>(xiS0);
-        fwStartSegment(&w.seg, FW_PASSIVE, w.T, w.sigma, w.xi, w.xiS);
-        const FwAdjust unit = {1.0f, 1.0f, true};
-        for (double d : p.theta) fwCommit(&w, static_cast<fw_real>(Tat(d)), w.sigma, 0.0f, unit);
-        return w;
-    };
-    const FwWire bl = board(late), be = board(early);
-    ASSERT_EQ(bl.seg.status, FW_FORWARD);
-    ASSERT_EQ(be.seg.status, FW_FORWARD);
-    // The host's form (double).
-    const sma::MaterialParams params = sma::loadParams("thesis-table-3.1");
-    const sma::SmaModel model(params, sma::SystemKind::Spring);
-    const auto host = [&](const EntryPath& p) {
-        sma::est::ThesisFilterModel fm(model);
-        sma::WireState w = fm.wire();
-        w.T = Tat(start);
-        w.sigma = sigma;
-        w.xi = xi0;
-        w.xiS = xiS0;
-        w.status = sma::Transformation::Passive;
-        w.mem = sma::PhaseMemory{sigma, w.T, xi0, xiS0, w.mem.rho_j};
-        fm.setSegment(w);
-        for (double d : p.theta) fm.commitPosterior(Tat(d), sigma, 0.0);
-        return fm.wire();
-    };
-    const sma::WireState hl = host(late), he = host(early);
-    ASSERT_EQ(hl.status, sma::Transformation::Forward);
-    ASSERT_EQ(he.status, sma::Transformation::Forward);
-    for (double d : {-2.0, -5.0, -10.0}) {
-        FwFractions fl, fe;
-        fwFractions(bl.seg, static_cast<fw_real>(Tat(d)), static_cast<fw_real>(sigma), &fl);
-        fwFractions(be.seg, static_cast<fw_real>(Tat(d)), static_cast<fw_real>(sigma), &fe);
-        const double xl = model.kinetics().evaluate(hl.status, hl.mem, Tat(d), sigma).xi;
-        const double xe = model.kinetics().evaluate(he.status, he.mem, Tat(d), sigma).xi;
-        std::printf("theta_M - Ms %5.1f C: board xi %.6f / %.6f, host xi %.6f / %.6f (late / early entry)\n", d, fl.xi,
-                    fe.xi, xl, xe);
-        EXPECT_NEAR(fl.xi, fe.xi, 1e-3) << d;
-        EXPECT_NEAR(xl, xe, 1e-3) << d;
-        EXPECT_NEAR(fl.xi, xl, 1e-4) << d;  // the two forms' segments alike
-    }
 }
 
 INSTANTIATE_TEST_SUITE_P(ThesisWaveforms, FwAgreement,
