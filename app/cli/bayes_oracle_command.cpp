@@ -41,10 +41,15 @@ struct OracleReport {
 // --out: the estimate per sample; false (the message printed) when the file cannot be written.
 bool writeOracleCsv(const std::string& path, const analysis::OracleResult& r) {
     std::ofstream f(path);
-    f << "t_s,delta_oracle_mm,delta_true_mm,ess\n";
-    for (std::size_t k = 0; k < r.t_s.size(); ++k)
+    const bool smoothed = !r.smoothedDelta_mm.empty();
+    f << "t_s,delta_oracle_mm,delta_true_mm,ess,delta_oracle_sd_mm" << (smoothed ? ",delta_smoothed_mm,delta_smoothed_sd_mm" : "")
+      << "\n";
+    for (std::size_t k = 0; k < r.t_s.size(); ++k) {
         f << fixed(r.t_s[k], 3) << ',' << fixed(r.delta_mm[k], 6) << ',' << fixed(r.deltaTrue_mm[k], 6) << ','
-          << fixed(r.ess[k], 1) << '\n';
+          << fixed(r.ess[k], 1) << ',' << fixed(r.deltaSd_mm[k], 6);
+        if (smoothed) f << ',' << fixed(r.smoothedDelta_mm[k], 6) << ',' << fixed(r.smoothedDeltaSd_mm[k], 6);
+        f << '\n';
+    }
     if (f.flush()) return true;
     std::cerr << "error: " << path << ": cannot write\n";
     return false;
@@ -74,6 +79,8 @@ void printOracleJson(const OracleReport& o) {
     j.set("plant_runs", static_cast<double>(r.runs));
     j.set("rmse_true_mm", r.rmse_mm);
     j.set("max_err_true_mm", r.maxErr_mm);
+    j.set("cover1sigma_true", r.cover1sigma);
+    j.set("cover2sigma_true", r.cover2sigma);
     // The RMSE of the even and the odd final samples: their spread is the Monte Carlo error.
     const auto halves = [](const double (&h)[2]) {
         json::Array a;
@@ -89,6 +96,8 @@ void printOracleJson(const OracleReport& o) {
         j.set("smoothed_max_err_true_mm", r.smoothedMaxErr_mm);
         j.set("smoothed_rmse_true_mm_halves", halves(r.smoothedRmseHalves_mm));
         j.set("smoothed_ess", r.smoothedEss);
+        j.set("smoothed_cover1sigma_true", r.smoothedCover1sigma);
+        j.set("smoothed_cover2sigma_true", r.smoothedCover2sigma);
     }
     // What was learned (the rest of theta is the truth's, posterior sd 0).
     json::Array learned;
@@ -189,7 +198,9 @@ void declareOracleOptions(ArgParser& ap) {
                                "stands in for a missing R_var_ohm2, --waveform and --seed are not used");
     ap.option("plant", "CASE", "the plant as one of evaluate's cases of --nominal (matched, h0.9, h1.3, cv0.9, T+5, "
                                "rs0.2, ks1.05, combined) instead of --params");
-    ap.option("out", "oracle.csv", "write the estimate per sample: t_s,delta_oracle_mm,delta_true_mm,ess");
+    ap.option("out", "oracle.csv", "write the estimate per sample: t_s,delta_oracle_mm,delta_true_mm,ess,"
+                                 "delta_oracle_sd_mm (its posterior sd) and, with --smoothed, delta_smoothed_mm,"
+                                 "delta_smoothed_sd_mm");
     ap.option("unknowns", "3|5", "what is learned: 3, ln h, ln Cv and dTtr (R_s and the stiffness the plant's); 5, "
                                  "also R_s (integrated out in closed form) and ln Ks, from the --nominal set's "
                                  "R_series_sd_ohm and stiffness_rel_sd (the priors pf learns them from)", "3");

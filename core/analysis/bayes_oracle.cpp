@@ -93,20 +93,22 @@ struct Mixture {
 
 // Per-sample log-weights summed over samples without overflow: S = sum e^(l - M) etc.
 struct Accumulator {
-    std::vector<double> M, S, S2, D;
-    explicit Accumulator(std::size_t n) : M(n, kNegInf), S(n, 0.0), S2(n, 0.0), D(n, 0.0) {}
+    std::vector<double> M, S, S2, D, D2;  // D, D2: the weighted sums of x and x² (the posterior's moments)
+    explicit Accumulator(std::size_t n) : M(n, kNegInf), S(n, 0.0), S2(n, 0.0), D(n, 0.0), D2(n, 0.0) {}
     void add(std::size_t k, double l, double x) {
         if (l > M[k]) {
             const double c = M[k] == kNegInf ? 0.0 : std::exp(M[k] - l);
             S[k] = S[k] * c + 1.0;
             S2[k] = S2[k] * c * c + 1.0;
             D[k] = D[k] * c + x;
+            D2[k] = D2[k] * c + x * x;
             M[k] = l;
         } else {
             const double w = std::exp(l - M[k]);
             S[k] += w;
             S2[k] += w * w;
             D[k] += w * x;
+            D2[k] += w * x * x;
         }
     }
     void merge(const Accumulator& o) {
@@ -117,6 +119,7 @@ struct Accumulator {
             S[k] = S[k] * a + o.S[k] * b;
             S2[k] = S2[k] * a * a + o.S2[k] * b * b;
             D[k] = D[k] * a + o.D[k] * b;
+            D2[k] = D2[k] * a + o.D2[k] * b;
             M[k] = m;
         }
     }
@@ -267,13 +270,23 @@ double seriesAfterRecord(const AdaptationSamples<N>& a, const std::vector<double
     return s / sw;
 }
 
-// Per-sample estimate, effective sample size, RMSE and max error against the truth, and the
-// RMSE of each half of the final samples (their spread shows the Monte-Carlo error).
+// The share of samples whose truth lies within z posterior sd of the estimate (the band's
+// coverage, as evaluate's cover1sigma_true / cover2sigma_true).
+double coverage(const std::vector<double>& d, const std::vector<double>& sd, const std::vector<double>& truth, double z) {
+    std::size_t in = 0;
+    for (std::size_t k = 0; k < d.size(); ++k) in += std::abs(d[k] - truth[k]) <= z * sd[k] ? 1 : 0;
+    return d.empty() ? 0.0 : static_cast<double>(in) / static_cast<double>(d.size());
+}
+
+// Per-sample estimate, its posterior sd, effective sample size, RMSE and max error against the
+// truth, the band's coverage, and the RMSE of each half of the final samples (their spread shows
+// the Monte-Carlo error).
 void scoreAgainstTruth(const Accumulator& all, const Accumulator (&half)[2], std::size_t nF, OracleResult& res) {
     const std::size_t K = all.M.size();
     double se = 0, seH[2] = {0, 0};
     res.minEss = std::numeric_limits<double>::infinity();
     res.delta_mm.resize(K);
+    res.deltaSd_mm.resize(K);
     res.ess.resize(K);
     res.logEvidence.resize(K);
     const std::size_t nHalf[2] = {(nF + 1) / 2, nF / 2};  // even and odd draws
@@ -289,6 +302,7 @@ void scoreAgainstTruth(const Accumulator& all, const Accumulator (&half)[2], std
             res.halfLogEvidence[h][k] = half[h].M[k] + std::log(half[h].S[k] / static_cast<double>(nHalf[h]));
         }
         res.delta_mm[k] = all.D[k] / all.S[k];
+        res.deltaSd_mm[k] = std::sqrt(std::max(0.0, all.D2[k] / all.S[k] - res.delta_mm[k] * res.delta_mm[k]));
         res.ess[k] = all.S[k] * all.S[k] / all.S2[k];
         if (res.ess[k] < res.minEss) {
             res.minEss = res.ess[k];
@@ -305,6 +319,8 @@ void scoreAgainstTruth(const Accumulator& all, const Accumulator (&half)[2], std
     const double n = static_cast<double>(std::max<std::size_t>(K, 1));
     res.rmse_mm = std::sqrt(se / n);
     for (int h = 0; h < 2; ++h) res.rmseHalves_mm[h] = std::sqrt(seH[h] / n);
+    res.cover1sigma = coverage(res.delta_mm, res.deltaSd_mm, res.deltaTrue_mm, 1.0);
+    res.cover2sigma = coverage(res.delta_mm, res.deltaSd_mm, res.deltaTrue_mm, 2.0);
 }
 
 // Counts the plant runs and reports each to OracleSettings::onProgress, serialised (so the
@@ -516,18 +532,27 @@ void ThetaSampler<N>::smoothedPass(const FinalPass<N>& fin, OracleResult& res) {
         sw[i % 2] += w[i];
         sw2 += w[i] * w[i];
     }
-    std::vector<std::vector<double>> part(2 * threads_, std::vector<double>(K, 0.0));
+    std::vector<std::vector<double>> part(2 * threads_, std::vector<double>(K, 0.0)), part2(threads_, std::vector<double>(K, 0.0));
     numerics::parallelFor(threads_, nF, [&](std::size_t t, std::size_t i) {
         std::vector<double>& d = part[2 * t + (i % 2)];
-        runWire(fin.thF[i], [&](std::size_t k, double, double delta) { d[k] += w[i] * delta; });
+        std::vector<double>& d2 = part2[t];
+        runWire(fin.thF[i], [&](std::size_t k, double, double delta) {
+            d[k] += w[i] * delta;
+            d2[k] += w[i] * delta * delta;
+        });
     });
     res.smoothedDelta_mm.assign(K, 0.0);
+    res.smoothedDeltaSd_mm.assign(K, 0.0);
     double se = 0, seH[2] = {0, 0};
     for (std::size_t k = 0; k < K; ++k) {
-        double h[2] = {0, 0};
-        for (unsigned t = 0; t < threads_; ++t)
+        double h[2] = {0, 0}, h2 = 0;
+        for (unsigned t = 0; t < threads_; ++t) {
             for (int j = 0; j < 2; ++j) h[j] += part[2 * t + j][k];
+            h2 += part2[t][k];
+        }
         res.smoothedDelta_mm[k] = (h[0] + h[1]) / (sw[0] + sw[1]);
+        res.smoothedDeltaSd_mm[k] =
+            std::sqrt(std::max(0.0, h2 / (sw[0] + sw[1]) - res.smoothedDelta_mm[k] * res.smoothedDelta_mm[k]));
         for (int j = 0; j < 2; ++j) res.smoothedHalfDelta_mm[j].push_back(h[j] / sw[j]);
         const double e = res.smoothedDelta_mm[k] - res.deltaTrue_mm[k];
         se += e * e;
@@ -541,6 +566,8 @@ void ThetaSampler<N>::smoothedPass(const FinalPass<N>& fin, OracleResult& res) {
     res.smoothedRmse_mm = std::sqrt(se / n);
     for (int j = 0; j < 2; ++j) res.smoothedRmseHalves_mm[j] = std::sqrt(seH[j] / n);
     res.smoothedEss = (sw[0] + sw[1]) * (sw[0] + sw[1]) / sw2;
+    res.smoothedCover1sigma = coverage(res.smoothedDelta_mm, res.smoothedDeltaSd_mm, res.deltaTrue_mm, 1.0);
+    res.smoothedCover2sigma = coverage(res.smoothedDelta_mm, res.smoothedDeltaSd_mm, res.deltaTrue_mm, 2.0);
     res.runs += nF;
 }
 
@@ -627,13 +654,15 @@ OracleResult mixTerms(const std::vector<OraclePriorTerm>& terms, const std::vect
     res.minEss = std::numeric_limits<double>::infinity();
     for (const OracleResult& p : parts) res.runs += p.runs;
     for (std::size_t k = 0; k < K; ++k) {
-        double d = 0, dh[2] = {0, 0}, ess = std::numeric_limits<double>::infinity();
+        double d = 0, d2 = 0, dh[2] = {0, 0}, ess = std::numeric_limits<double>::infinity();
         for (std::size_t j = 0; j < J; ++j) {
             d += pi[j][k] * parts[j].delta_mm[k];
+            d2 += pi[j][k] * (parts[j].deltaSd_mm[k] * parts[j].deltaSd_mm[k] + parts[j].delta_mm[k] * parts[j].delta_mm[k]);
             for (int h = 0; h < 2; ++h) dh[h] += (*piH[h])[j][k] * parts[j].halfDelta_mm[h][k];
             if (pi[j][k] >= 0.01) ess = std::min(ess, parts[j].ess[k]);
         }
         res.delta_mm[k] = d;
+        res.deltaSd_mm[k] = std::sqrt(std::max(0.0, d2 - d * d));
         for (int h = 0; h < 2; ++h) res.halfDelta_mm[h][k] = dh[h];
         res.ess[k] = ess;
         if (ess < res.minEss) {
@@ -646,6 +675,8 @@ OracleResult mixTerms(const std::vector<OraclePriorTerm>& terms, const std::vect
     }
     res.rmse_mm = rmseAgainst(res.delta_mm, res.deltaTrue_mm, &res.maxErr_mm);
     for (int h = 0; h < 2; ++h) res.rmseHalves_mm[h] = rmseAgainst(res.halfDelta_mm[h], res.deltaTrue_mm);
+    res.cover1sigma = coverage(res.delta_mm, res.deltaSd_mm, res.deltaTrue_mm, 1.0);
+    res.cover2sigma = coverage(res.delta_mm, res.deltaSd_mm, res.deltaTrue_mm, 2.0);
     // theta after the whole record: the mixture's moments.
     ThetaVec m = ThetaVec::Zero(), m2 = ThetaVec::Zero();
     double rs = 0;
@@ -662,17 +693,22 @@ OracleResult mixTerms(const std::vector<OraclePriorTerm>& terms, const std::vect
         res.smoothedMaxErr_mm = 0;
         res.smoothedEss = std::numeric_limits<double>::infinity();
         for (std::size_t k = 0; k < K; ++k) {
-            double d = 0, dh[2] = {0, 0};
+            double d = 0, d2 = 0, dh[2] = {0, 0};
             for (std::size_t j = 0; j < J; ++j) {
                 d += pi[j][K - 1] * parts[j].smoothedDelta_mm[k];
+                d2 += pi[j][K - 1] * (parts[j].smoothedDeltaSd_mm[k] * parts[j].smoothedDeltaSd_mm[k] +
+                                      parts[j].smoothedDelta_mm[k] * parts[j].smoothedDelta_mm[k]);
                 for (int h = 0; h < 2; ++h) dh[h] += (*piH[h])[j][K - 1] * parts[j].smoothedHalfDelta_mm[h][k];
             }
             res.smoothedDelta_mm[k] = d;
+            res.smoothedDeltaSd_mm[k] = std::sqrt(std::max(0.0, d2 - d * d));
             for (int h = 0; h < 2; ++h) res.smoothedHalfDelta_mm[h][k] = dh[h];
         }
         for (std::size_t j = 0; j < J; ++j)
             if (pi[j][K - 1] >= 0.01) res.smoothedEss = std::min(res.smoothedEss, parts[j].smoothedEss);
         res.smoothedRmse_mm = rmseAgainst(res.smoothedDelta_mm, res.deltaTrue_mm, &res.smoothedMaxErr_mm);
+        res.smoothedCover1sigma = coverage(res.smoothedDelta_mm, res.smoothedDeltaSd_mm, res.deltaTrue_mm, 1.0);
+        res.smoothedCover2sigma = coverage(res.smoothedDelta_mm, res.smoothedDeltaSd_mm, res.deltaTrue_mm, 2.0);
         for (int h = 0; h < 2; ++h) res.smoothedRmseHalves_mm[h] = rmseAgainst(res.smoothedHalfDelta_mm[h], res.deltaTrue_mm);
     }
     res.termProbabilityEnd.clear();

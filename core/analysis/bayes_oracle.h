@@ -103,6 +103,11 @@ struct OracleResult {
     // OracleSettings::smoothed: the smoothed estimate's figures, its halves and its (one) ESS.
     double smoothedRmse_mm = 0, smoothedMaxErr_mm = 0, smoothedRmseHalves_mm[2] = {0, 0}, smoothedEss = 0;
     std::vector<double> smoothedDelta_mm;  // per sample (empty unless smoothed)
+    // The posterior sd of the displacement per sample (of the smoothed estimate: given the whole
+    // record), and the share of samples whose truth lies within 1 and 2 sd of the estimate: the
+    // coverage of the exact posterior's band, the yardstick of a filter's ±1σ / ±2σ.
+    std::vector<double> deltaSd_mm, smoothedDeltaSd_mm;
+    double cover1sigma = 0, cover2sigma = 0, smoothedCover1sigma = 0, smoothedCover2sigma = 0;
     // Per sample: ln p(R_0..k) under the prior (its importance estimate, up to a constant common
     // to every prior term), and the estimate and evidence of the even and the odd final draws
     // (and their smoothed estimates): what a Gaussian-sum prior mixes its terms by.

@@ -75,7 +75,7 @@ check "cut-off recording opens with a warning" "[ $rc -eq 0 ] && grep -qi 'warni
 check "bayes-oracle --json exits 0" "[ $? -eq 0 ]"
 check "bayes-oracle JSON keys" "json_has oracle.json 'rmse_true_mm max_err_true_mm rmse_true_mm_halves min_ess theta_true posterior_mean posterior_sd plant_runs'"
 "$CLI" bayes-oracle --waveform square-2s --samples 16 --stages 1 --final-samples 16 --threads 1 --out oracle.csv > /dev/null
-check "bayes-oracle --out writes the estimate per sample" "head -1 oracle.csv | grep -q '^t_s,delta_oracle_mm,delta_true_mm,ess$' && [ \$(wc -l < oracle.csv) -gt 100 ]"
+check "bayes-oracle --out writes the estimate per sample" "head -1 oracle.csv | grep -q '^t_s,delta_oracle_mm,delta_true_mm,ess,delta_oracle_sd_mm$' && [ \$(wc -l < oracle.csv) -gt 100 ]"
 check "bayes-oracle counts its plant runs" "python3 -c \"import json; assert json.load(open('oracle.json'))['plant_runs'] == 32\""
 "$CLI" bayes-oracle --waveform square-2s --samples 16 --stages 1 --final-samples 16 --threads 1 --unknowns 5 --smoothed --json > oracle5.json
 check "bayes-oracle --unknowns 5 learns R_s and the stiffness too" "[ $? -eq 0 ] && python3 -c \"import json; d=json.load(open('oracle5.json')); o=json.load(open('oracle.json')); assert d['unknowns'] == 5 and d['learned'] == ['ln_h_scale','ln_cv_scale','dTtr_C','Rs_ohm','ln_Ks_scale'] and o['unknowns'] == 3 and o['learned'] == ['ln_h_scale','ln_cv_scale','dTtr_C']; assert d['posterior_sd']['Rs_ohm'] > 0 and o['posterior_sd']['Rs_ohm'] == 0 and o['posterior_mean']['ln_Ks_scale'] == o['theta_true']['ln_Ks_scale']; assert 'smoothed_rmse_true_mm' in d and 'series_heating_ohm' in d\""

@@ -3,6 +3,7 @@
 // stiffness as known, give consistent halves, and refuse settings it cannot work with.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -167,4 +168,41 @@ TEST(BayesOracle, OnARecordTheSamplesWithoutRAndTheirOwnVarianceWeighAsTheyShoul
     EXPECT_THROW(analysis::bayesOracleOnRecord(plant, nominal, SystemKind::Spring, uneven, {}, small()), std::invalid_argument);
     uneven.t_s.pop_back();
     EXPECT_THROW(analysis::bayesOracleOnRecord(plant, nominal, SystemKind::Spring, uneven, {}, small()), std::invalid_argument);
+}
+
+TEST(BayesOracle, ItsBandIsThePosteriorSpreadOfTheDisplacement) {
+    const MaterialParams nominal = loadParams("thesis-table-3.1");
+    MaterialParams plant = nominal;
+    plant.convection.scale *= 0.9;
+    analysis::OracleSettings set = small();
+    set.smoothed = true;
+    const analysis::OracleResult r = analysis::bayesOracle(plant, nominal, SystemKind::Spring, pulse(), 3, {}, set);
+    ASSERT_EQ(r.deltaSd_mm.size(), r.delta_mm.size());
+    ASSERT_EQ(r.smoothedDeltaSd_mm.size(), r.delta_mm.size());
+    // At rest before the pulse every draw has the same displacement: no spread.
+    EXPECT_NEAR(r.deltaSd_mm.front(), 0.0, 1e-9);
+    double sdMax = 0;
+    std::size_t in1 = 0, in2 = 0;
+    for (std::size_t k = 0; k < r.delta_mm.size(); ++k) {
+        ASSERT_TRUE(std::isfinite(r.deltaSd_mm[k]) && r.deltaSd_mm[k] >= 0) << k;
+        sdMax = std::max(sdMax, r.deltaSd_mm[k]);
+        const double e = std::abs(r.delta_mm[k] - r.deltaTrue_mm[k]);
+        in1 += e <= r.deltaSd_mm[k] ? 1 : 0;
+        in2 += e <= 2 * r.deltaSd_mm[k] ? 1 : 0;
+    }
+    // Before the onset the draws disagree on when it comes: a spread of tens of µm at least.
+    EXPECT_GT(sdMax, 0.01);
+    const double n = static_cast<double>(r.delta_mm.size());
+    EXPECT_DOUBLE_EQ(r.cover1sigma, static_cast<double>(in1) / n);
+    EXPECT_DOUBLE_EQ(r.cover2sigma, static_cast<double>(in2) / n);
+    EXPECT_LE(r.cover1sigma, r.cover2sigma);
+    // Given the whole record the spread is smaller where the later samples tell (the last sample
+    // is the same in both).
+    EXPECT_NEAR(r.smoothedDeltaSd_mm.back(), r.deltaSd_mm.back(), 1e-9);
+    double causalSum = 0, smoothSum = 0;
+    for (std::size_t k = 0; k < r.delta_mm.size(); ++k) {
+        causalSum += r.deltaSd_mm[k];
+        smoothSum += r.smoothedDeltaSd_mm[k];
+    }
+    EXPECT_LT(smoothSum, causalSum);
 }
