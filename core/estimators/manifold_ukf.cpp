@@ -327,7 +327,13 @@ WireState ManifoldUkf::pointState(const WireState& hist, double T, const ModelAd
     double va = V0 + (V1 - V0) * (0.0 / n);
     for (int i = 0; i < n; ++i) {
         const double vb = V0 + (V1 - V0) * (double(i + 1) / n);
-        const double vm = 0.5 * (va + vb);
+        // The second stage's voltage is the ramp's rms, not its midpoint: the Joule power goes as
+        // V^2, whose mean over a linear ramp is (va^2 + va vb + vb^2) / 3, (vb - va)^2 / 12 above
+        // the midpoint's square. At a square wave's switch (0 <-> 6.2 V within one 10 ms sample)
+        // the midpoint put a quarter less energy into that interval than the plant, 0.1 degC at
+        // every switch on and off; noise-free square-10s, the set's wire: N learned Ks x 0.9961
+        // and R_s +0.0009 ohm to explain it (docs/decisions.md, entry 77).
+        const double vm = va == vb ? va : std::copysign(std::sqrt((va * va + va * vb + vb * vb) / 3.0), va + vb);
         // Explicit midpoint rule (2nd order): over <= 20 ms the heat balance moves T by at
         // most ~1 °C, and the midpoint rule's error is far below the filter's own drift
         // (q_T) - against RK4 the figures move by at most 0.0005 mm RMSE (square-10s) while
@@ -364,6 +370,42 @@ double ManifoldUkf::activeShare(const WireState& st, const ModelAdjust& a, doubl
     return hi;
 }
 
+bool ManifoldUkf::enterWithinInterval(double& T, double& S, double T0, double S0, const ModelAdjust& a, WireState& st,
+                                      const Interval& iv) const {
+    // A passive point whose end of the interval lies in a strip it would transform in crossed that
+    // strip's start line (Ms from the hot side, As from the cold side) during the interval. The
+    // plant classifies its zone at every 1 ms sub-step, so its wire transforms, and releases or
+    // takes the latent heat, from the crossing on; integrated passive to the end, the point missed
+    // that heat and its fractions jumped to the law's at the next sample (pointState anchors the
+    // segment on the line): noise-free square-10s, the set's wire, N's forward transformation ran
+    // 0.002 in xi ahead of the plant, 0.007 mm and -0.004 ohm, and N took it for a stiffness
+    // (docs/decisions.md, entry 77). The crossing by linear interpolation of the line's function
+    // (over <= 20 ms a passive point's T and sigma move nearly linearly), then the law from there.
+    const PhaseDiagram& d = model_.diagram();
+    const auto& m = model_.material();
+    const double Rw = model_.wireResistance(T, S, st.xi, st.status, st.mem, a);
+    const Transformation z = d.classify(T - a.dTtr_C, S, model_.netPower(T, Rw, iv.V1, a));
+    if (z == Transformation::Passive) return false;
+    const bool forward = z == Transformation::Forward;
+    const auto line = [&](double Tp, double Sp) {
+        return forward ? Sp - (Tp - a.dTtr_C - m.Ms) * m.CM : Sp - (Tp - a.dTtr_C - m.As) * m.CA;
+    };
+    const double f0 = line(T0, S0), f1 = line(T, S);
+    if (!(forward ? (f0 < 0 && f1 >= 0) : (f0 > 0 && f1 <= 0))) return false;  // already inside: a pause
+    const double share = std::clamp(f0 / (f0 - f1), 0.0, 1.0);
+    const double Vs = iv.V0 + (iv.V1 - iv.V0) * share;
+    T = T0;
+    S = S0;
+    integrate(T, S, st, a, Interval(share * iv.dt, iv.V0, Vs));
+    // A fresh segment on the line: the passive fractions and resistivity as its base point.
+    st.mem = PhaseMemory{S, T - a.dTtr_C, st.xi, st.xiS, st.mem.rho_j};
+    st.status = z;
+    st.T = T;
+    st.sigma = S;
+    integrate(T, S, st, a, Interval((1.0 - share) * iv.dt, Vs, iv.V1));
+    return true;
+}
+
 double ManifoldUkf::propagatePoint(Vec<N>& x, const ModelAdjust& a, WireState& st, const Interval& iv,
                                    const PointStart& start) const {
     const double dt = iv.dt, V0 = iv.V0, V1 = iv.V1;
@@ -372,7 +414,9 @@ double ManifoldUkf::propagatePoint(Vec<N>& x, const ModelAdjust& a, WireState& s
     const double share = st.status == Transformation::Passive || V0 == V1 ? 1.0 : activeShare(st, a, V0, V1);
     if (share >= 1.0) {
         // A passive point's first stage repeats beginStep's power at the same point and V0.
+        const double T0 = T, S0 = S;
         integrate(T, S, st, a, iv, start.exact ? &start.power : nullptr);
+        if (st.status == Transformation::Passive) enterWithinInterval(T, S, T0, S0, a, st, iv);
     } else {
         // The zone's law up to the instant heating (cooling) stops, then passive: the fractions
         // freeze there (6.2.1 case 3; the memory is reset to that point, as beginStep does).
@@ -648,8 +692,41 @@ WireState ManifoldUkf::meanAfterInterval(double T, const ModelAdjust& a, double 
     return held;
 }
 
+void ManifoldUkf::freezeAtFinishLine(const WireState& before, const ModelAdjust& a, double V) {
+    // Past the Mf line the forward law holds xi at 1 but keeps xiS at xi'(sigma), which goes on
+    // moving with sigma as the wire cools: the plant's wire goes passive at its first sub-step past
+    // the line (within 1 ms) and freezes xiS there, the mean wire at the first sample past it (up to
+    // 10 ms later), and every later passive sample takes the mean's memory: noise-free square-10s,
+    // xiS 0.65647 against the plant's 0.65689 on the cold plateau (docs/decisions.md, entry 77).
+    // The crossing by bisection on T along the law (a few manifold solves, once per forward exit).
+    if (meanWire_.status != Transformation::Passive) return;
+    const auto& m = model_.material();
+    const auto pastMf = [&](const WireState& c) { return c.sigma - (c.T - a.dTtr_C - m.Mf) * m.CM > 0; };
+    if (!pastMf(meanWire_) || pastMf(before)) return;
+    const auto lawAt = [&](double T) {
+        WireState c = before;
+        c.T = T;
+        settleOnManifold(c, a);
+        return c;
+    };
+    double inside = before.T, past = meanWire_.T;
+    for (int it = 0; it < 30; ++it) {
+        const double mid = 0.5 * (inside + past);
+        (pastMf(lawAt(mid)) ? past : inside) = mid;
+    }
+    WireState c = lawAt(past);
+    c.mem = PhaseMemory{c.sigma, c.T - a.dTtr_C, c.xi, c.xiS, model_.resistivity(c.xi, c.status, c.mem)};
+    c.status = Transformation::Passive;
+    c.T = meanWire_.T;
+    settleOnManifold(c, a);  // passive: sigma at the new T with the fractions frozen at the line
+    model_.beginStep(c, V, a);
+    meanWire_ = c;
+}
+
 void ManifoldUkf::followMean(const Sample& smp, const ModelAdjust& a, double V0) {
+    const WireState before = meanWire_;
     meanWire_ = meanAfterInterval(belief_.x(iT), a, V0, smp.V_sma_V);
+    if (before.status == Transformation::Forward) freezeAtFinishLine(before, a, smp.V_sma_V);
     if (meanWire_.status != Transformation::Passive) pausedSince_s_ = NAN;
     else if (!std::isfinite(pausedSince_s_)) pausedSince_s_ = smp.t_s;
     if (meanWire_.status != Transformation::Passive) {

@@ -166,6 +166,11 @@ private:
     struct Interval;
     double propagatePoint(kf::Vec<N>& x, const ModelAdjust& a, WireState& st, const Interval& iv,
                           const PointStart& start) const;
+    // A passive point (T0, S0 at the interval's start, T, S at its end) that crossed a strip's start
+    // line during iv: integrated again, passive up to the crossing and under the zone's law (a
+    // fresh segment on the line) after it; st then leaves with that status. false: it did not.
+    bool enterWithinInterval(double& T, double& S, double T0, double S0, const ModelAdjust& a, WireState& st,
+                             const Interval& iv) const;
     // The explicit midpoint rule over the interval (sub-steps of at most kMaxStep_s), zone status
     // frozen. k1 (optional): the power parts at (T, S, st, V0), which the first stage then takes.
     void integrate(double& T, double& S, const WireState& st, const ModelAdjust& a, const Interval& iv,
@@ -227,6 +232,9 @@ private:
     void clampParameters();
     // The posterior mean as a wire, and the bookkeeping of its last active segment.
     void followMean(const Sample& smp, const ModelAdjust& a, double V0);
+    // The mean has just left the forward strip past its Mf line (before: it inside, as it was):
+    // its fractions frozen where it crossed the line rather than at the sample.
+    void freezeAtFinishLine(const WireState& before, const ModelAdjust& a, double V);
     // Seconds the mean has been passive at t (0 on its first passive sample; NaN: active).
     double pausedFor(double t_s) const { return t_s - pausedSince_s_; }
     const Estimate& publish(const Sample& smp, const ModelAdjust& a, const OutputPosterior& out);

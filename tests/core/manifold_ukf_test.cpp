@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "estimators/manifold_ukf.h"
+#include "estimators/selfsense_estimator.h"
 #include "model/material_params.h"
 #include "sim/simulated_experiment.h"
 #include "waveform/waveform_loader.h"
@@ -197,6 +198,35 @@ TEST(ManifoldUkf, AWireThatStopsHeatingInsideTheReverseStripGoesPassiveAtOnce) {
     ASSERT_GE(passiveAfterSwitchOff, 3) << "no switch-off inside the reverse strip";
     EXPECT_LT(worstRise, 0.002);  // measured 0 (was 0.020: the reverse law at the cooler temperature)
     EXPECT_LT(worstErr, 0.03);    // measured 0.019 mm (was 0.073)
+}
+
+TEST(ManifoldUkf, TheSetsWireOnANoiseFreeSquareWaveTeachesTheNominalFilterNoStiffnessError) {
+    // The nominal hypothesis (selfsense's N) on the set's own wire, R without noise, square-10s:
+    // whatever it learns is the filter's model against the plant's. Its heat balance once put a
+    // quarter less Joule energy into each switching interval than the plant (the midpoint rule at
+    // the ramp's mid voltage), integrated a point that entered a strip during an interval as passive
+    // to the end, and froze the forward exit's xiS up to a sample past the Mf line; N explained the
+    // R that left by a stiffness: selfsense on that record learned Ks x 0.9961 and R_s +0.0009 ohm,
+    // 0.0052 mm RMSE; now ln Ks 0.00012, R_s -0.00001 ohm, 0.00049 mm (N alone, measured here)
+    // (docs/decisions.md, entry 77).
+    const SmaModel model(loadParams("thesis-table-3.1"), SystemKind::Spring);
+    std::vector<ExperimentRow> rows;
+    SimulatedExperimentOptions o;
+    o.noiseR_ohm = 0.0;
+    runSimulatedExperiment(model, loadWaveform("square-10s"), o, [&](const ExperimentRow& r) { rows.push_back(r); });
+    est::ManifoldUkf ukf(model, est::EstimatorSettings{}, est::SelfsenseOptions{}.nominal);
+    double se = 0, lnKs = NAN, Rs = NAN;
+    for (const ExperimentRow& r : rows) {
+        const est::Estimate& e = ukf.step({r.t_s, r.V_sma_V, r.R_meas_ohm});
+        se += (e.delta_mm - r.delta_true_mm) * (e.delta_mm - r.delta_true_mm);
+        lnKs = std::log(e.params[4]);
+        Rs = e.params[3];
+    }
+    const double rmse = std::sqrt(se / double(rows.size()));
+    std::printf("nominal filter, noise-free square-10s: ln Ks %.5f, R_s %.5f ohm, RMSE %.5f mm\n", lnKs, Rs, rmse);
+    EXPECT_LT(std::abs(lnKs), 5e-4);
+    EXPECT_LT(std::abs(Rs), 2e-4);
+    EXPECT_LT(rmse, 0.0015);
 }
 
 } // namespace
