@@ -26,6 +26,15 @@ constexpr int iT = ManifoldUkf::kT, iAh = ManifoldUkf::kLnAh, iAc = ManifoldUkf:
               iRs = ManifoldUkf::kRs, iKs = ManifoldUkf::kLnKs;
 constexpr double kMaxStep_s = 0.02;  // longest single integration step of the heat balance
 constexpr int kMaxSubsteps = 100000;  // 2000 s of sub-steps: a bound for callers without TimeGapGuard
+// The forward strip's start line Ms (the wire at T, S in the material's frame, -: the hot side) and
+// the reverse strip's As (+: the cold side), as f = sigma - (T - line) C.
+inline double msLine(const SmaMaterial& m, const ModelAdjust& a, double T, double S) { return S - (T - a.dTtr_C - m.Ms) * m.CM; }
+inline double asLine(const SmaMaterial& m, const ModelAdjust& a, double T, double S) { return S - (T - a.dTtr_C - m.As) * m.CA; }
+// A passive point went from (T0, S0) to (T, S) across a start line into its strip: cooling over
+// Ms or heating over As (a few operations, inline: every passive point of every step asks).
+inline bool crossesStartLine(const SmaMaterial& m, const ModelAdjust& a, double T0, double S0, double T, double S) {
+    return T < T0 ? msLine(m, a, T0, S0) < 0 && msLine(m, a, T, S) >= 0 : asLine(m, a, T0, S0) > 0 && asLine(m, a, T, S) <= 0;
+}
 } // namespace
 
 // An interval of the heat balance: dt from V0 to V1 (linear), in n sub-steps of h. Set up once per
@@ -39,7 +48,14 @@ struct ManifoldUkf::Interval {
         const double nd = std::ceil(dt / kMaxStep_s - 1e-9);
         n = nd >= 1.0 && nd <= kMaxSubsteps ? static_cast<int>(nd) : nd > kMaxSubsteps ? kMaxSubsteps : 1;
         h = dt / n;
+        vRms1 = n == 1 ? rmsOfRamp(V0, V1) : 0.0;
     }
+    // The rms voltage of a linear ramp from va to vb (the sign of its mean): integrate()'s second
+    // stage. Once per interval for the usual single sub-step, shared by every sigma point.
+    static double rmsOfRamp(double va, double vb) {
+        return va == vb ? va : std::copysign(std::sqrt((va * va + va * vb + vb * vb) / 3.0), va + vb);
+    }
+    double vRms1 = 0;
 };
 
 ManifoldUkf::ManifoldUkf(const SmaModel& model, const EstimatorSettings& settings,
@@ -333,7 +349,7 @@ WireState ManifoldUkf::pointState(const WireState& hist, double T, const ModelAd
         // the midpoint put a quarter less energy into that interval than the plant, 0.1 degC at
         // every switch on and off; noise-free square-10s, the set's wire: N learned Ks x 0.9961
         // and R_s +0.0009 ohm to explain it (docs/decisions.md, entry 77).
-        const double vm = va == vb ? va : std::copysign(std::sqrt((va * va + va * vb + vb * vb) / 3.0), va + vb);
+        const double vm = n == 1 ? iv.vRms1 : Interval::rmsOfRamp(va, vb);
         // Explicit midpoint rule (2nd order): over <= 20 ms the heat balance moves T by at
         // most ~1 °C, and the midpoint rule's error is far below the filter's own drift
         // (q_T) - against RK4 the figures move by at most 0.0005 mm RMSE (square-10s) while
@@ -381,17 +397,16 @@ bool ManifoldUkf::enterWithinInterval(double& T, double& S, double T0, double S0
     // 0.002 in xi ahead of the plant, 0.007 mm and -0.004 ohm, and N took it for a stiffness
     // (docs/decisions.md, entry 77). The crossing by linear interpolation of the line's function
     // (over <= 20 ms a passive point's T and sigma move nearly linearly), then the law from there.
+    // The caller asked crossesStartLine first (a point already inside its strip, a pause, crossed
+    // none); here whether the zone there is active (the net power's sign at the interval's end).
     const PhaseDiagram& d = model_.diagram();
     const auto& m = model_.material();
+    const bool forward = T < T0;
     const double Rw = model_.wireResistance(T, S, st.xi, st.status, st.mem, a);
     const Transformation z = d.classify(T - a.dTtr_C, S, model_.netPower(T, Rw, iv.V1, a));
-    if (z == Transformation::Passive) return false;
-    const bool forward = z == Transformation::Forward;
-    const auto line = [&](double Tp, double Sp) {
-        return forward ? Sp - (Tp - a.dTtr_C - m.Ms) * m.CM : Sp - (Tp - a.dTtr_C - m.As) * m.CA;
-    };
-    const double f0 = line(T0, S0), f1 = line(T, S);
-    if (!(forward ? (f0 < 0 && f1 >= 0) : (f0 > 0 && f1 <= 0))) return false;  // already inside: a pause
+    if (z != (forward ? Transformation::Forward : Transformation::Reverse)) return false;
+    const double f0 = forward ? msLine(m, a, T0, S0) : asLine(m, a, T0, S0);
+    const double f1 = forward ? msLine(m, a, T, S) : asLine(m, a, T, S);
     const double share = std::clamp(f0 / (f0 - f1), 0.0, 1.0);
     const double Vs = iv.V0 + (iv.V1 - iv.V0) * share;
     T = T0;
@@ -416,7 +431,8 @@ double ManifoldUkf::propagatePoint(Vec<N>& x, const ModelAdjust& a, WireState& s
         // A passive point's first stage repeats beginStep's power at the same point and V0.
         const double T0 = T, S0 = S;
         integrate(T, S, st, a, iv, start.exact ? &start.power : nullptr);
-        if (st.status == Transformation::Passive) enterWithinInterval(T, S, T0, S0, a, st, iv);
+        if (st.status == Transformation::Passive && crossesStartLine(model_.material(), a, T0, S0, T, S))
+            enterWithinInterval(T, S, T0, S0, a, st, iv);
     } else {
         // The zone's law up to the instant heating (cooling) stops, then passive: the fractions
         // freeze there (6.2.1 case 3; the memory is reset to that point, as beginStep does).
