@@ -389,7 +389,8 @@ double ManifoldUkf::activeShare(const WireState& st, const ModelAdjust& a, doubl
 bool ManifoldUkf::enterWithinInterval(double& T, double& S, double T0, double S0, const ModelAdjust& a, WireState& st,
                                       const Interval& iv) const {
     // A passive point whose end of the interval lies in a strip it would transform in crossed that
-    // strip's start line (Ms from the hot side, As from the cold side) during the interval. The
+    // strip's start line (Ms from the hot side, As from the cold side) during the interval (the
+    // caller asks only for Ms, see propagatePoint). The
     // plant classifies its zone at every 1 ms sub-step, so its wire transforms, and releases or
     // takes the latent heat, from the crossing on; integrated passive to the end, the point missed
     // that heat and its fractions jumped to the law's at the next sample (pointState anchors the
@@ -431,7 +432,11 @@ double ManifoldUkf::propagatePoint(Vec<N>& x, const ModelAdjust& a, WireState& s
         // A passive point's first stage repeats beginStep's power at the same point and V0.
         const double T0 = T, S0 = S;
         integrate(T, S, st, a, iv, start.exact ? &start.power : nullptr);
-        if (st.status == Transformation::Passive && crossesStartLine(model_.material(), a, T0, S0, T, S))
+        // Cooling over Ms only: over As (heating) the same resolution cost the first onset of learned
+        // wires (constant chain, Cv x 0.9 thesis-decaying seed 7: 0.00589 -> 0.00600 mm, past its
+        // pinned third of the best thesis variant, 0.00592), for 0.0008 -> 0.0005 mm on the
+        // noise-free square wave (docs/decisions.md, entry 77).
+        if (st.status == Transformation::Passive && T < T0 && crossesStartLine(model_.material(), a, T0, S0, T, S))
             enterWithinInterval(T, S, T0, S0, a, st, iv);
     } else {
         // The zone's law up to the instant heating (cooling) stops, then passive: the fractions

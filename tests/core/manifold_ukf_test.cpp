@@ -207,7 +207,7 @@ TEST(ManifoldUkf, TheSetsWireOnANoiseFreeSquareWaveTeachesTheNominalFilterNoStif
     // the ramp's mid voltage), integrated a point that entered a strip during an interval as passive
     // to the end, and froze the forward exit's xiS up to a sample past the Mf line; N explained the
     // R that left by a stiffness: selfsense on that record learned Ks x 0.9961 and R_s +0.0009 ohm,
-    // 0.0052 mm RMSE; now ln Ks 0.00012, R_s -0.00001 ohm, 0.00049 mm (N alone, measured here)
+    // 0.0052 mm RMSE; now ln Ks 0.00031, R_s -0.00003 ohm, 0.00079 mm (N alone, measured here)
     // (docs/decisions.md, entry 77).
     const SmaModel model(loadParams("thesis-table-3.1"), SystemKind::Spring);
     std::vector<ExperimentRow> rows;
