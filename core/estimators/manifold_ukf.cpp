@@ -26,6 +26,15 @@ constexpr int iT = ManifoldUkf::kT, iAh = ManifoldUkf::kLnAh, iAc = ManifoldUkf:
               iRs = ManifoldUkf::kRs, iKs = ManifoldUkf::kLnKs;
 constexpr double kMaxStep_s = 0.02;  // longest single integration step of the heat balance
 constexpr int kMaxSubsteps = 100000;  // 2000 s of sub-steps: a bound for callers without TimeGapGuard
+// The forward strip's start line Ms (the wire at T, S in the material's frame, -: the hot side) and
+// the reverse strip's As (+: the cold side), as f = sigma - (T - line) C.
+inline double msLine(const SmaMaterial& m, const ModelAdjust& a, double T, double S) { return S - (T - a.dTtr_C - m.Ms) * m.CM; }
+inline double asLine(const SmaMaterial& m, const ModelAdjust& a, double T, double S) { return S - (T - a.dTtr_C - m.As) * m.CA; }
+// A passive point went from (T0, S0) to (T, S) across a start line into its strip: cooling over
+// Ms or heating over As (a few operations, inline: every passive point of every step asks).
+inline bool crossesStartLine(const SmaMaterial& m, const ModelAdjust& a, double T0, double S0, double T, double S) {
+    return T < T0 ? msLine(m, a, T0, S0) < 0 && msLine(m, a, T, S) >= 0 : asLine(m, a, T0, S0) > 0 && asLine(m, a, T, S) <= 0;
+}
 } // namespace
 
 // An interval of the heat balance: dt from V0 to V1 (linear), in n sub-steps of h. Set up once per
@@ -39,7 +48,14 @@ struct ManifoldUkf::Interval {
         const double nd = std::ceil(dt / kMaxStep_s - 1e-9);
         n = nd >= 1.0 && nd <= kMaxSubsteps ? static_cast<int>(nd) : nd > kMaxSubsteps ? kMaxSubsteps : 1;
         h = dt / n;
+        vRms1 = n == 1 ? rmsOfRamp(V0, V1) : 0.0;
     }
+    // The rms voltage of a linear ramp from va to vb (the sign of its mean): integrate()'s second
+    // stage. Once per interval for the usual single sub-step, shared by every sigma point.
+    static double rmsOfRamp(double va, double vb) {
+        return va == vb ? va : std::copysign(std::sqrt((va * va + va * vb + vb * vb) / 3.0), va + vb);
+    }
+    double vRms1 = 0;
 };
 
 ManifoldUkf::ManifoldUkf(const SmaModel& model, const EstimatorSettings& settings,
@@ -327,7 +343,13 @@ WireState ManifoldUkf::pointState(const WireState& hist, double T, const ModelAd
     double va = V0 + (V1 - V0) * (0.0 / n);
     for (int i = 0; i < n; ++i) {
         const double vb = V0 + (V1 - V0) * (double(i + 1) / n);
-        const double vm = 0.5 * (va + vb);
+        // The second stage's voltage is the ramp's rms, not its midpoint: the Joule power goes as
+        // V^2, whose mean over a linear ramp is (va^2 + va vb + vb^2) / 3, (vb - va)^2 / 12 above
+        // the midpoint's square. At a square wave's switch (0 <-> 6.2 V within one 10 ms sample)
+        // the midpoint put a quarter less energy into that interval than the plant, 0.1 degC at
+        // every switch on and off; noise-free square-10s, the set's wire: N learned Ks x 0.9961
+        // and R_s +0.0009 ohm to explain it (docs/decisions.md, entry 77).
+        const double vm = n == 1 ? iv.vRms1 : Interval::rmsOfRamp(va, vb);
         // Explicit midpoint rule (2nd order): over <= 20 ms the heat balance moves T by at
         // most ~1 °C, and the midpoint rule's error is far below the filter's own drift
         // (q_T) - against RK4 the figures move by at most 0.0005 mm RMSE (square-10s) while
@@ -364,6 +386,42 @@ double ManifoldUkf::activeShare(const WireState& st, const ModelAdjust& a, doubl
     return hi;
 }
 
+bool ManifoldUkf::enterWithinInterval(double& T, double& S, double T0, double S0, const ModelAdjust& a, WireState& st,
+                                      const Interval& iv) const {
+    // A passive point whose end of the interval lies in a strip it would transform in crossed that
+    // strip's start line (Ms from the hot side, As from the cold side) during the interval (the
+    // caller asks only for Ms, see propagatePoint). The
+    // plant classifies its zone at every 1 ms sub-step, so its wire transforms, and releases or
+    // takes the latent heat, from the crossing on; integrated passive to the end, the point missed
+    // that heat and its fractions jumped to the law's at the next sample (pointState anchors the
+    // segment on the line): noise-free square-10s, the set's wire, N's forward transformation ran
+    // 0.002 in xi ahead of the plant, 0.007 mm and -0.004 ohm, and N took it for a stiffness
+    // (docs/decisions.md, entry 77). The crossing by linear interpolation of the line's function
+    // (over <= 20 ms a passive point's T and sigma move nearly linearly), then the law from there.
+    // The caller asked crossesStartLine first (a point already inside its strip, a pause, crossed
+    // none); here whether the zone there is active (the net power's sign at the interval's end).
+    const PhaseDiagram& d = model_.diagram();
+    const auto& m = model_.material();
+    const bool forward = T < T0;
+    const double Rw = model_.wireResistance(T, S, st.xi, st.status, st.mem, a);
+    const Transformation z = d.classify(T - a.dTtr_C, S, model_.netPower(T, Rw, iv.V1, a));
+    if (z != (forward ? Transformation::Forward : Transformation::Reverse)) return false;
+    const double f0 = forward ? msLine(m, a, T0, S0) : asLine(m, a, T0, S0);
+    const double f1 = forward ? msLine(m, a, T, S) : asLine(m, a, T, S);
+    const double share = std::clamp(f0 / (f0 - f1), 0.0, 1.0);
+    const double Vs = iv.V0 + (iv.V1 - iv.V0) * share;
+    T = T0;
+    S = S0;
+    integrate(T, S, st, a, Interval(share * iv.dt, iv.V0, Vs));
+    // A fresh segment on the line: the passive fractions and resistivity as its base point.
+    st.mem = PhaseMemory{S, T - a.dTtr_C, st.xi, st.xiS, st.mem.rho_j};
+    st.status = z;
+    st.T = T;
+    st.sigma = S;
+    integrate(T, S, st, a, Interval((1.0 - share) * iv.dt, Vs, iv.V1));
+    return true;
+}
+
 double ManifoldUkf::propagatePoint(Vec<N>& x, const ModelAdjust& a, WireState& st, const Interval& iv,
                                    const PointStart& start) const {
     const double dt = iv.dt, V0 = iv.V0, V1 = iv.V1;
@@ -372,7 +430,14 @@ double ManifoldUkf::propagatePoint(Vec<N>& x, const ModelAdjust& a, WireState& s
     const double share = st.status == Transformation::Passive || V0 == V1 ? 1.0 : activeShare(st, a, V0, V1);
     if (share >= 1.0) {
         // A passive point's first stage repeats beginStep's power at the same point and V0.
+        const double T0 = T, S0 = S;
         integrate(T, S, st, a, iv, start.exact ? &start.power : nullptr);
+        // Cooling over Ms only: over As (heating) the same resolution cost the first onset of learned
+        // wires (constant chain, Cv x 0.9 thesis-decaying seed 7: 0.00589 -> 0.00600 mm, past its
+        // pinned third of the best thesis variant, 0.00592), for 0.0008 -> 0.0005 mm on the
+        // noise-free square wave (docs/decisions.md, entry 77).
+        if (st.status == Transformation::Passive && T < T0 && crossesStartLine(model_.material(), a, T0, S0, T, S))
+            enterWithinInterval(T, S, T0, S0, a, st, iv);
     } else {
         // The zone's law up to the instant heating (cooling) stops, then passive: the fractions
         // freeze there (6.2.1 case 3; the memory is reset to that point, as beginStep does).
@@ -648,8 +713,41 @@ WireState ManifoldUkf::meanAfterInterval(double T, const ModelAdjust& a, double 
     return held;
 }
 
+void ManifoldUkf::freezeAtFinishLine(const WireState& before, const ModelAdjust& a, double V) {
+    // Past the Mf line the forward law holds xi at 1 but keeps xiS at xi'(sigma), which goes on
+    // moving with sigma as the wire cools: the plant's wire goes passive at its first sub-step past
+    // the line (within 1 ms) and freezes xiS there, the mean wire at the first sample past it (up to
+    // 10 ms later), and every later passive sample takes the mean's memory: noise-free square-10s,
+    // xiS 0.65647 against the plant's 0.65689 on the cold plateau (docs/decisions.md, entry 77).
+    // The crossing by bisection on T along the law (a few manifold solves, once per forward exit).
+    if (meanWire_.status != Transformation::Passive) return;
+    const auto& m = model_.material();
+    const auto pastMf = [&](const WireState& c) { return c.sigma - (c.T - a.dTtr_C - m.Mf) * m.CM > 0; };
+    if (!pastMf(meanWire_) || pastMf(before)) return;
+    const auto lawAt = [&](double T) {
+        WireState c = before;
+        c.T = T;
+        settleOnManifold(c, a);
+        return c;
+    };
+    double inside = before.T, past = meanWire_.T;
+    for (int it = 0; it < 30; ++it) {
+        const double mid = 0.5 * (inside + past);
+        (pastMf(lawAt(mid)) ? past : inside) = mid;
+    }
+    WireState c = lawAt(past);
+    c.mem = PhaseMemory{c.sigma, c.T - a.dTtr_C, c.xi, c.xiS, model_.resistivity(c.xi, c.status, c.mem)};
+    c.status = Transformation::Passive;
+    c.T = meanWire_.T;
+    settleOnManifold(c, a);  // passive: sigma at the new T with the fractions frozen at the line
+    model_.beginStep(c, V, a);
+    meanWire_ = c;
+}
+
 void ManifoldUkf::followMean(const Sample& smp, const ModelAdjust& a, double V0) {
+    const WireState before = meanWire_;
     meanWire_ = meanAfterInterval(belief_.x(iT), a, V0, smp.V_sma_V);
+    if (before.status == Transformation::Forward) freezeAtFinishLine(before, a, smp.V_sma_V);
     if (meanWire_.status != Transformation::Passive) pausedSince_s_ = NAN;
     else if (!std::isfinite(pausedSince_s_)) pausedSince_s_ = smp.t_s;
     if (meanWire_.status != Transformation::Passive) {
