@@ -21,10 +21,14 @@ Per case the figures are the root mean square of the runs' RMSE; the oracle is M
 its halves (the even and the odd final samples, two independent estimates) are printed too, as
 the root mean square of each half over the case's runs, with the least effective sample size.
 
-usage: scripts/smoother_oracle_bound.py [--cli build/app/smasense-cli] [--dir DIR]
+  --chain constant runs simulate's noise instead of the rig's; --prior selfsense runs the oracle
+  with --unknowns 5 --prior selfsense (selfsense's own hypotheses, R_s and the stiffness learned):
+  the bound for rs0.2 and ks1.05 too, where the default oracle is told what those cases get wrong.
+
+usage: scripts/smoother_oracle_bound.py [--cli build/app/smasense-cli] [--dir DIR] [--chain rig]
            [--plants h0.9,h1.3,cv0.9,T+5,combined] [--waveforms square-10s]
            [--seeds 5] [--first-seed 31] [--samples 1024] [--final-samples 2048] [--threads 0]
-           [--others thesis-full,thesis-partial,thesis-decaying]
+           [--others thesis-full,thesis-partial,thesis-decaying] [--prior set|selfsense]
    e.g. scripts/smoother_oracle_bound.py --seeds 5 --first-seed 31        (held out)
 """
 import json
@@ -56,7 +60,7 @@ def rms(v):
 def parse(argv):
     o = {'cli': os.path.join(ROOT, 'build', 'app', 'smasense-cli'), 'dir': 'oracle-bound-runs',
          'plants': MISMATCH, 'waveforms': 'square-10s', 'seeds': '5', 'first-seed': '31',
-         'samples': '1024', 'final-samples': '2048', 'threads': '0', 'others': ''}
+         'samples': '1024', 'final-samples': '2048', 'threads': '0', 'others': '', 'chain': 'rig', 'prior': 'set'}
     i = 0
     while i < len(argv):
         key = argv[i][2:] if argv[i].startswith('--') else None
@@ -69,7 +73,7 @@ def parse(argv):
 
 def evaluate(o, waveforms=None):
     path = os.path.join(o['dir'], 'evaluate.json' if waveforms is None else 'evaluate-others.json')
-    cmd = [o['cli'], 'evaluate', '--quiet', '--json', '--chain', 'rig', '--plants', o['plants'], '--waveforms',
+    cmd = [o['cli'], 'evaluate', '--quiet', '--json', '--chain', o['chain'], '--plants', o['plants'], '--waveforms',
            waveforms or o['waveforms'], '--seeds', o['seeds'], '--first-seed', o['first-seed'], '--filter',
            'selfsense,smoother']
     if waveforms is None:
@@ -84,6 +88,12 @@ def evaluate(o, waveforms=None):
     return d['runs']
 
 
+def prior_args(o):
+    if o['prior'] not in ('set', 'selfsense'):
+        sys.exit('smoother_oracle_bound.py: --prior is set or selfsense')
+    return ['--unknowns', '5', '--prior', 'selfsense'] if o['prior'] == 'selfsense' else []
+
+
 def oracle(o, r):
     name = '%s_%s_seed%d' % (r['plant'], r['waveform'], r['seed'])
     path = os.path.join(o['dir'], name + '.oracle.json')
@@ -92,7 +102,7 @@ def oracle(o, r):
             return json.load(f)
     cmd = [o['cli'], 'bayes-oracle', '--in', os.path.join(o['dir'], name + '.csv'), '--plant', r['plant'],
            '--samples', o['samples'], '--final-samples', o['final-samples'], '--smoothed', '--json',
-           '--threads', o['threads']]
+           '--threads', o['threads']] + prior_args(o)
     t0 = time.time()
     d = run(cmd)
     d['wall_s'] = time.time() - t0
@@ -113,7 +123,8 @@ def main(argv):
     os.makedirs(o['dir'], exist_ok=True)
     runs = evaluate(o)
     print('then per run `smasense-cli bayes-oracle --in %s/<plant>_<waveform>_seed<N>.csv --plant <plant> '
-          '--samples %s --final-samples %s --smoothed --json`' % (o['dir'], o['samples'], o['final-samples']))
+          '--samples %s --final-samples %s --smoothed --json%s`' % (o['dir'], o['samples'], o['final-samples'],
+                                                                  ''.join(' ' + a for a in prior_args(o))))
     print()
     print('| run | selfsense | smoother | oracle causal | oracle smoothed (halves) | least ESS | selfsense / oracle | '
           'oracle h, Cv, ΔT_tr ± sd at the end | wall s |')

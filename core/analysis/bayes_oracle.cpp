@@ -638,6 +638,13 @@ double rmseAgainst(const std::vector<double>& d, const std::vector<double>& trut
 // sample by sample with their posterior probabilities after R_0..k (the smoothed estimate with
 // those after the whole record). ess: the least of the terms that carry >= 1 % there.
 OracleResult mixTerms(const std::vector<OraclePriorTerm>& terms, const std::vector<OracleResult>& parts) {
+    // A term's share of a half's estimate. A half of a term can have no draw with weight (0/0: its
+    // best draws all fell in the other half); that term then adds nothing where it carries < 1 %,
+    // and leaves the half undefined where it carries more.
+    const auto halfShare = [](double p, double x) {
+        if (std::isfinite(x)) return p * x;
+        return p < 0.01 ? 0.0 : std::numeric_limits<double>::quiet_NaN();
+    };
     const std::size_t J = parts.size(), K = parts.front().t_s.size();
     OracleResult res = parts.front();
     std::vector<const std::vector<double>*> ev(J), evH[2] = {std::vector<const std::vector<double>*>(J),
@@ -658,7 +665,7 @@ OracleResult mixTerms(const std::vector<OraclePriorTerm>& terms, const std::vect
         for (std::size_t j = 0; j < J; ++j) {
             d += pi[j][k] * parts[j].delta_mm[k];
             d2 += pi[j][k] * (parts[j].deltaSd_mm[k] * parts[j].deltaSd_mm[k] + parts[j].delta_mm[k] * parts[j].delta_mm[k]);
-            for (int h = 0; h < 2; ++h) dh[h] += (*piH[h])[j][k] * parts[j].halfDelta_mm[h][k];
+            for (int h = 0; h < 2; ++h) dh[h] += halfShare((*piH[h])[j][k], parts[j].halfDelta_mm[h][k]);
             if (pi[j][k] >= 0.01) ess = std::min(ess, parts[j].ess[k]);
         }
         res.delta_mm[k] = d;
@@ -698,7 +705,7 @@ OracleResult mixTerms(const std::vector<OraclePriorTerm>& terms, const std::vect
                 d += pi[j][K - 1] * parts[j].smoothedDelta_mm[k];
                 d2 += pi[j][K - 1] * (parts[j].smoothedDeltaSd_mm[k] * parts[j].smoothedDeltaSd_mm[k] +
                                       parts[j].smoothedDelta_mm[k] * parts[j].smoothedDelta_mm[k]);
-                for (int h = 0; h < 2; ++h) dh[h] += (*piH[h])[j][K - 1] * parts[j].smoothedHalfDelta_mm[h][k];
+                for (int h = 0; h < 2; ++h) dh[h] += halfShare((*piH[h])[j][K - 1], parts[j].smoothedHalfDelta_mm[h][k]);
             }
             res.smoothedDelta_mm[k] = d;
             res.smoothedDeltaSd_mm[k] = std::sqrt(std::max(0.0, d2 - d * d));
