@@ -10,8 +10,8 @@ allows and no surer.
   1. `smasense-cli evaluate --chain C --plants P --waveforms W --seeds N --first-seed S
      --filter selfsense --save-runs DIR --json` (kept as DIR/evaluate.json);
   2. per run `smasense-cli bayes-oracle --in DIR/<plant>_<waveform>_seed<N>.csv --plant <plant>
-     --samples 2048 --final-samples 4096 --json` (kept as DIR/<run>.oracle.json; delete DIR to
-     start afresh).
+     --samples 2048 --final-samples 4096 --json` (kept as DIR/<run>.oracle.json with the command
+     that made it; another command in the same DIR runs afresh).
 
 Pooled: the mean of the runs' shares. The oracle is Monte Carlo: where its least effective
 sample size is small its posterior rests on a few draws and its band is too narrow (its
@@ -21,20 +21,13 @@ usage: scripts/band_oracle_table.py [--cli build/app/smasense-cli] [--dir DIR] [
            [--plants matched,h0.9,h1.3,cv0.9,T+5,combined] [--waveforms thesis-full]
            [--seeds 2] [--first-seed 1] [--samples 2048] [--final-samples 4096] [--threads 0]
 """
-import json
 import os
-import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-
-
-def run(cmd):
-    r = subprocess.run(cmd, capture_output=True, text=True)
-    if r.returncode != 0:
-        sys.exit('%s failed (exit %d): %s' % (' '.join(cmd[:2]), r.returncode, r.stderr.strip()))
-    return json.loads(r.stdout)
+sys.path.insert(0, HERE)
+from smoother_oracle_bound import cached  # noqa: E402  (the CLI's JSON, kept per command)
 
 
 def parse(argv):
@@ -64,22 +57,14 @@ def main():
               '--filter', 'selfsense', '--save-runs', o['dir']]
     print('`%s`, then per run `%s bayes-oracle --in RUN.csv --plant P --samples %s --final-samples %s --json`\n'
           % (' '.join(['smasense-cli'] + ev_cmd[1:]), 'smasense-cli', o['samples'], o['final-samples']))
-    if os.path.exists(evp):
-        ev = json.load(open(evp))
-    else:
-        ev = run(ev_cmd)
-        json.dump(ev, open(evp, 'w'))
+    ev = cached(evp, ev_cmd)
     rows = []
     for r in ev['runs']:
         name = '%s_%s_seed%d' % (r['plant'], r['waveform'], r['seed'])
-        op = os.path.join(o['dir'], name + '.oracle.json')
-        if os.path.exists(op):
-            orc = json.load(open(op))
-        else:
-            orc = run([o['cli'], 'bayes-oracle', '--in', os.path.join(o['dir'], name + '.csv'), '--plant', r['plant'],
-                       '--samples', o['samples'], '--final-samples', o['final-samples'], '--threads', o['threads'],
-                       '--json'])
-            json.dump(orc, open(op, 'w'))
+        orc = cached(os.path.join(o['dir'], name + '.oracle.json'),
+                     [o['cli'], 'bayes-oracle', '--in', os.path.join(o['dir'], name + '.csv'), '--plant', r['plant'],
+                      '--samples', o['samples'], '--final-samples', o['final-samples'], '--threads', o['threads'],
+                      '--json'])
         s = r['filters']['selfsense']
         rows.append((r['plant'], r['waveform'], r['seed'], s, orc))
     print('| run | selfsense RMSE | ±1σ | ±2σ | exact RMSE | exact ±1σ | exact ±2σ | least ESS |')

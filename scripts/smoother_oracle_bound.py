@@ -10,7 +10,7 @@ selfsense / oracle: whether 1.5x lower RMSE than selfsense is reachable there at
      --filter selfsense,smoother --save-runs DIR --json` (kept as DIR/evaluate.json);
   2. per run `smasense-cli bayes-oracle --in DIR/<plant>_<waveform>_seed<N>.csv --plant <plant>
      --samples 1024 --final-samples 2048 --smoothed --json` (kept as DIR/<run>.oracle.json, so
-     an interrupted run picks up where it stopped; delete DIR to start afresh).
+     an interrupted run picks up where it stopped; a kept file made by another command is run again).
 
   3. with --others W2 (e.g. thesis-full,thesis-partial,thesis-decaying): `evaluate` on those
      waveforms too (same plants and seeds, kept as DIR/evaluate-others.json), and per case the
@@ -53,6 +53,23 @@ def run(cmd):
     return json.loads(r.stdout)
 
 
+def cached(path, cmd):
+    """cmd's JSON, kept at path with the command that made it: a kept file is taken only if the same
+    command made it (another --seeds, --samples or --prior in the same DIR runs afresh)."""
+    if os.path.exists(path):
+        with open(path) as f:
+            d = json.load(f)
+        if d.get('_cmd') == cmd[1:]:
+            return d
+    t0 = time.time()
+    d = run(cmd)
+    d['_cmd'] = cmd[1:]
+    d['wall_s'] = time.time() - t0
+    with open(path, 'w') as f:
+        json.dump(d, f)
+    return d
+
+
 def rms(v):
     return math.sqrt(sum(x * x for x in v) / len(v)) if v else float('nan')
 
@@ -79,13 +96,7 @@ def evaluate(o, waveforms=None):
     if waveforms is None:
         cmd += ['--save-runs', o['dir']]
     print('`%s`' % ' '.join(['smasense-cli'] + cmd[1:]))
-    if os.path.exists(path):
-        with open(path) as f:
-            return json.load(f)['runs']
-    d = run(cmd)
-    with open(path, 'w') as f:
-        json.dump(d, f)
-    return d['runs']
+    return cached(path, cmd)['runs']
 
 
 def prior_args(o):
@@ -97,17 +108,10 @@ def prior_args(o):
 def oracle(o, r):
     name = '%s_%s_seed%d' % (r['plant'], r['waveform'], r['seed'])
     path = os.path.join(o['dir'], name + '.oracle.json')
-    if os.path.exists(path):
-        with open(path) as f:
-            return json.load(f)
     cmd = [o['cli'], 'bayes-oracle', '--in', os.path.join(o['dir'], name + '.csv'), '--plant', r['plant'],
            '--samples', o['samples'], '--final-samples', o['final-samples'], '--smoothed', '--json',
            '--threads', o['threads']] + prior_args(o)
-    t0 = time.time()
-    d = run(cmd)
-    d['wall_s'] = time.time() - t0
-    with open(path, 'w') as f:
-        json.dump(d, f)
+    d = cached(path, cmd)
     sys.stderr.write('%s: smoothed %.4f mm, %.0f s\n' % (name, d['smoothed_rmse_true_mm'], d['wall_s']))
     return d
 

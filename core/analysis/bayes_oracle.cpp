@@ -750,33 +750,23 @@ std::vector<OraclePriorTerm> oraclePriorTerms(const ParameterUncertainty& u, Ora
         t.sd << u.h_rel_sd, u.Cv_rel_sd, u.transformation_T_sd_C, u.stiffness_rel_sd;
         return {t};
     }
-    // The same construction as SelfsenseEstimator's hypotheses (learnedTerm, stiffnessOffTerm and
-    // the prior probabilities of its constructor).
-    const est::SelfsenseOptions opt(u);
-    const auto term = [](double w, const est::ManifoldPriors& m) {
+    // selfsense's hypotheses as it runs them, in the oracle's order A-, A0, A+, N, S-, S+ (P, N with
+    // sigma0 free, folded into N: the oracle does not sample sigma0).
+    const auto h = est::selfsenseHypotheses(est::SelfsenseOptions(u));
+    const auto term = [&](int k, double w) {
+        const est::ManifoldPriors& m = h[static_cast<std::size_t>(k)].priors;
         OraclePriorTerm t;
         t.weight = w;
         t.mean << m.lnAh_mean, m.lnAc_mean, m.dTtr_mean_C, m.lnKs_mean;
         t.sd << m.lnAh_sd, m.lnAc_sd, m.dTtr_sd_C, m.lnKs_sd;
         return t;
     };
-    const double pN = opt.priorNominal + opt.priorPrestress, pS = opt.priorStiffnessOff;
-    const double pA = (1.0 - pN - pS) / 3.0;
+    const auto p = [&](int k) { return h[static_cast<std::size_t>(k)].probability; };
+    using E = est::SelfsenseEstimator;
     std::vector<OraclePriorTerm> terms;
-    for (double sign : {-1.0, 0.0, 1.0}) {
-        est::ManifoldPriors a = opt.learned;
-        if (opt.hSplitMean > 0) {
-            a.lnAh_mean = opt.learned.lnAh_mean + sign * opt.hSplitMean * opt.learned.lnAh_sd;
-            a.lnAh_sd = opt.hSplitSd * opt.learned.lnAh_sd;
-        }
-        terms.push_back(term(pA, a));
-    }
-    terms.push_back(term(pN, opt.nominal));
-    for (double sign : {-1.0, 1.0}) {
-        est::ManifoldPriors s = opt.stiffnessOff;
-        s.lnKs_mean = opt.stiffnessOff.lnKs_mean + sign * opt.stiffSplit;
-        terms.push_back(term(0.5 * pS, s));
-    }
+    for (int k : {E::kLearnedTerms[0], E::kLearnedTerms[2], E::kLearnedTerms[1]}) terms.push_back(term(k, p(k)));
+    terms.push_back(term(2, p(2) + p(E::kPrestress)));
+    for (int k : {3, 4}) terms.push_back(term(k, p(k)));
     return terms;
 }
 

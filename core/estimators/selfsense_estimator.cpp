@@ -101,17 +101,35 @@ ManifoldPriors stiffnessOffTerm(const SelfsenseOptions& opt, double sign) {
 }
 } // namespace
 
+std::array<SelfsenseHypothesis, SelfsenseEstimator::kHypotheses> selfsenseHypotheses(const SelfsenseOptions& opt) {
+    const double pN = opt.priorNominal, pS = opt.priorStiffnessOff, pP = opt.priorPrestress;
+    const double pA = (1.0 - pN - pS - pP) / 3.0;
+    return {{{learnedTerm(opt, -1.0), pA},
+             {learnedTerm(opt, +1.0), pA},
+             {opt.nominal, pN},
+             {stiffnessOffTerm(opt, -1.0), 0.5 * pS},
+             {stiffnessOffTerm(opt, +1.0), 0.5 * pS},
+             {learnedTerm(opt, 0.0), pA},
+             {opt.prestress, pP}}};
+}
+
+namespace {
+std::array<ManifoldUkf, SelfsenseEstimator::kHypotheses> makeHypotheses(const SmaModel& model,
+                                                                        const EstimatorSettings& settings,
+                                                                        const SelfsenseOptions& opt) {
+    const auto h = selfsenseHypotheses(opt);
+    return {ManifoldUkf(model, settings, h[0].priors), ManifoldUkf(model, settings, h[1].priors),
+            ManifoldUkf(model, settings, h[2].priors), ManifoldUkf(model, settings, h[3].priors),
+            ManifoldUkf(model, settings, h[4].priors), ManifoldUkf(model, settings, h[5].priors),
+            ManifoldUkf(model, settings, h[6].priors)};
+}
+} // namespace
+
 SelfsenseEstimator::SelfsenseEstimator(const SmaModel& model, const EstimatorSettings& settings,
                                        const SelfsenseOptions& opt)
-    : hypotheses_{ManifoldUkf(model, settings, learnedTerm(opt, -1.0)), ManifoldUkf(model, settings, learnedTerm(opt, +1.0)),
-         ManifoldUkf(model, settings, opt.nominal), ManifoldUkf(model, settings, stiffnessOffTerm(opt, -1.0)),
-         ManifoldUkf(model, settings, stiffnessOffTerm(opt, +1.0)), ManifoldUkf(model, settings, learnedTerm(opt, 0.0)),
-         ManifoldUkf(model, settings, opt.prestress)},
-      gate_(model.params(), opt.prestressGate), opt_(opt) {
-    const double pN = opt.priorNominal, pS = opt.priorStiffnessOff, pP = opt.priorPrestress;
-    const double pA = std::log(std::max(1e-12, (1.0 - pN - pS - pP) / 3.0));
-    const double lS = std::log(std::max(1e-12, 0.5 * pS));
-    logPrior_ = {pA, pA, std::log(std::max(1e-12, pN)), lS, lS, pA, std::log(std::max(1e-12, pP))};
+    : hypotheses_(makeHypotheses(model, settings, opt)), gate_(model.params(), opt.prestressGate), opt_(opt) {
+    const auto h = selfsenseHypotheses(opt);
+    for (int k = 0; k < kHypotheses; ++k) logPrior_[k] = std::log(std::max(1e-12, h[k].probability));
     reset();
 }
 

@@ -109,6 +109,12 @@ struct SelfsenseOptions {
     SelfsenseOptions() : SelfsenseOptions(ParameterUncertainty{}) {}
 };
 
+// One hypothesis as configured: its priors and its prior probability.
+struct SelfsenseHypothesis {
+    ManifoldPriors priors;
+    double probability = 0;
+};
+
 class SelfsenseEstimator final : public Estimator {
 public:
     // A0 and P last, so that N and S keep the indices (2; 3, 4) they had with five.
@@ -155,5 +161,10 @@ private:
     SelfsenseOptions opt_;
     Estimate estimate_;
 };
+
+// Every hypothesis of selfsense in the estimator's order (A-, A+, N, S-, S+, A0, P; A's three terms
+// share what N, S and P leave): what the estimator runs, and what the Bayes oracle takes as
+// selfsense's own prior (analysis/bayes_oracle.h).
+std::array<SelfsenseHypothesis, SelfsenseEstimator::kHypotheses> selfsenseHypotheses(const SelfsenseOptions& opt);
 
 } // namespace sma::est
