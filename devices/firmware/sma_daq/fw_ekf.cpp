@@ -30,10 +30,10 @@ inline fw_real atLeast(fw_real x, fw_real lo) { return above(x, lo) ? x : lo; }
 // once, not at every sample (~1 k cycles a step; docs/decisions.md 66).
 struct StepSize {
     int32_t dms;
-    fw_real dt, invDt, h, qdt2;
+    fw_real dt, invDt, h, h2, h3, qdt2;  // h2 = h/2, h3 = h/3: taylorStep's Horner factors, once a size
     uint8_t n;
 };
-StepSize g_size = {0, 0.0f, 0.0f, 0.0f, 0.0f, 1};
+StepSize g_size = {0, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 1};
 
 const StepSize& stepSize(int32_t dms) {
     if (dms != g_size.dms) {
@@ -45,6 +45,8 @@ const StepSize& stepSize(int32_t dms) {
         g_size.invDt = 1.0f / dt;
         g_size.n = n;
         g_size.h = dt / n;
+        g_size.h2 = fwHalf(g_size.h);
+        g_size.h3 = g_size.h * (1.0f / 3.0f);
         g_size.qdt2 = FW_Q * dt * dt;
     }
     return g_size;
@@ -95,6 +97,7 @@ inline void linearize(Linear* L, const FwWire& w, const Aug& aug, FwHostColumn* 
 // else 0 and taylorStep forms it (decision 55: the same numbers, less repeated work).
 struct Span {
     fw_real h, va, s;  // the step, the voltage at its start, dV/dt
+    fw_real va2;  // va^2 (predict's V^2 for the first substep)
     bool atPoint;
     const fw_real (*A0)[2];
     bool h3;  // the polynomial to h^3 (ekf-aug), else to h^2
@@ -118,7 +121,7 @@ struct Taylor {
 };
 
 __attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Span& p, Taylor* d) {
-    const fw_real h = p.h, va = p.va, s = p.s, va2 = va * va;
+    const fw_real h = p.h, s = p.s, va2 = p.va2;
     fw_real A[2][2];
     if (p.A0) {
         memcpy(A, p.A0, sizeof A);
@@ -127,8 +130,10 @@ __attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Spa
             for (uint8_t j = 0; j < 2; ++j) A[i][j] = L.Aa[i][j] + L.Ab[i][j] * va2;
     }
     const fw_real A00 = A[0][0], A01 = A[0][1];
-    const fw_real c1f = fwTwice(va) * s, c2f = fwTwice(s) * s;  // d(V^2)/dt and d2(V^2)/dt2
-    const fw_real h2 = fwHalf(h), h3 = h * (1.0f / 3.0f);       // Horner: h (d1 + h/2 (d2 + h/3 d3))
+    // d(V^2)/dt, and d2(V^2)/dt2 for the h^3 term alone ((a) computes neither it nor h/3: the same
+    // numbers, ~0.4 k cycles a step less with h/2, h/3 and va^2 taken once, not here)
+    const fw_real c1f = fwTwice(p.va) * s, c2f = p.h3 ? fwTwice(s) * s : 0.0f;
+    const fw_real h2 = g_size.h2, h3 = g_size.h3;  // the step size's (p.h is g_size.h); Horner: h (d1 + h/2 (d2 + h/3 d3))
     if (L.frozen) {
         // A frozen wire (passive, or nothing left to transform) moves along u = [1, F5] only: A = u r^T
         // (r = A's T row) and c(t) is along u too, so w = u theta, theta' = lambda theta + c_T(t),
@@ -178,7 +183,7 @@ __attribute__((noinline)) void curvatureCorrection(fw_real* y, const Taylor& d, 
     const fw_real vb = p.va + p.s * p.h;
     const FwRates f = fwRatesAt(fwRatesAB(y[0], y[1], seg, adjustAt(aug, y[0])), vb * vb);
     const fw_real h = p.h, hw = h * weight;
-    const fw_real h2 = fwHalf(h);
+    const fw_real h2 = g_size.h2;
     y[0] += hw * (f.dT - (d.d1[0] + h * (d.d2[0] + h2 * d.d3[0])));  // minus the linear model's rate at h
     y[1] += hw * (f.dsigma - (d.d1[1] + h * (d.d2[1] + h2 * d.d3[1])));
 }
@@ -238,7 +243,8 @@ __attribute__((noinline)) void propagateSubsteps(FwEkf* e, fw_real* y, Linear* L
             fwCommit(&w, y[0], y[1], va, adjustAt(aug, y[0]));
             if (w.seg.status != zone) linearize(L, w, aug, 0);
         }
-        const Span p = {h, va, s, i == 0, i == 0 ? A0 : 0, aug.on};  // later substeps: another y and va, maybe L
+        // later substeps: another y and va, maybe L
+        const Span p = {h, va, s, va * va, i == 0, i == 0 ? A0 : 0, aug.on};
         zoneStep(y, *L, w, aug, p);
     }
     e->wire.seg = w.seg;  // the prior's segment
@@ -246,14 +252,15 @@ __attribute__((noinline)) void propagateSubsteps(FwEkf* e, fw_real* y, Linear* L
 
 // A0: L's A at V0 (0: none). The prior's segment: the wire's, which one substep leaves as it is
 // (no copy of it there: ~0.4 k cycles a step; docs/decisions.md 66).
-void propagate(FwEkf* e, fw_real* y, Linear* L, const StepSize& z, fw_real V0, fw_real V1, const fw_real (*A0)[2]) {
+void propagate(FwEkf* e, fw_real* y, Linear* L, const StepSize& z, fw_real V0, fw_real V2, fw_real V1,
+               const fw_real (*A0)[2]) {
     const fw_real s = (V1 - V0) * z.invDt;  // dV/dt, the voltage linear between the samples
     if (z.n > 1) {
         propagateSubsteps(e, y, L, z, V0, s, A0);
         return;
     }
     const Aug aug = {e->form == FW_EKF_AUG, e->x[2], e->x[3]};
-    const Span p = {z.dt, V0, s, true, A0, aug.on};
+    const Span p = {z.dt, V0, s, V2, true, A0, aug.on};
     zoneStep(y, *L, e->wire, aug, p);  // one substep: the usual 100 Hz interval
 }
 
@@ -335,18 +342,19 @@ __attribute__((noinline)) void augNoise(FwEkf* e, const fw_real lambda[2], fw_re
 // (docs/decisions.md 60).
 __attribute__((noinline)) void covarianceAlongU(FwEkf* e, const fw_real r[4], fw_real F5, fw_real dt) {
     const uint8_t n = e->form == FW_EKF_AUG ? 4 : 2;  // e->n, as the compiler can see it
-    fw_real v[4], g[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-    for (uint8_t i = 0; i < n; ++i) v[i] = r[i] * dt;
-    const fw_real tau = v[0] + v[1] * F5;
-    const fw_real c = 1.0f + fwHalf(tau);
-    fw_real t = 0.0f;
+    // g = c P v = P w and t = c v.g = w.g with w = (c dt) r: v itself is never formed, n - 1 multiplies
+    // fewer and no c t (the same J P J^T to rounding).
+    const fw_real tau = dt * (r[0] + r[1] * F5);
+    const fw_real cdt = (1.0f + fwHalf(tau)) * dt;
+    fw_real w[4], g[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+    for (uint8_t i = 0; i < n; ++i) w[i] = cdt * r[i];
     for (uint8_t i = 0; i < n; ++i) {
-        fw_real acc = e->P[i][0] * v[0];
-        for (uint8_t k = 1; k < n; ++k) acc += e->P[i][k] * v[k];
-        g[i] = c * acc;
-        t += v[i] * g[i];
+        fw_real acc = e->P[i][0] * w[0];
+        for (uint8_t k = 1; k < n; ++k) acc += e->P[i][k] * w[k];
+        g[i] = acc;
     }
-    t = c * t;
+    fw_real t = w[0] * g[0];
+    for (uint8_t i = 1; i < n; ++i) t += w[i] * g[i];
     // u_0 = 1: dP_00 = 2 g0 + t, dP_01 = g1 + F5 (g0 + t), dP_11 = F5 (2 g1 + t F5), dP_0j = g_j,
     // dP_1j = F5 g_j (j >= 2).
     const fw_real q0 = g[0] + t;
@@ -494,7 +502,7 @@ __attribute__((noinline)) bool predict(FwEkf* e, const StepSize& z, fw_real V0, 
     // P first: it needs only the posterior's linearisation, which the substeps may replace.
     covariance(e, L, A, V2, z);
     fw_real y[2] = {e->x[0], e->x[1]};
-    propagate(e, y, &L, z, V0, V1, meanA);
+    propagate(e, y, &L, z, V0, V2, V1, meanA);
     e->x[0] = y[0];
     e->x[1] = y[1];
     return fwIsFinite(y[0]) && fwIsFinite(y[1]);
