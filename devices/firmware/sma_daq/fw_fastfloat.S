@@ -342,3 +342,332 @@ __wrap___addsf3:
         ret
         .size __wrap___addsf3, .-__wrap___addsf3
 
+
+; ---------------------------------------------------------------------------------------------
+; a / b (docs/decisions.md 79): the quotient of the 24-bit mantissas from a reciprocal y ~ 1/b by
+; two Newton steps on the hardware multiplier, y0 from a 64-entry table on b's top fraction bits,
+; y1 = y0 (2 - b y0) to 16 bits, y2 = y1 (2 - b y1) to ~24; then q = floor(A y2), the exact
+; remainder A 2^23 - q B (its low 32 bits: it is < 8 B), q raised while the remainder is >= B, and
+; rounded to nearest by 2 rem > B (a tie cannot occur: the exact quotient of two 24-bit mantissas
+; never has exactly 25 significant bits). Every truncation lowers y, so q starts at or below the
+; quotient (0-4 steps up; modelled in C on 2e7 pairs before it was written here). ~260 cycles
+; against avr-libc's ~480; avr-libc's routine (__real___divsf3) for a zero, denormal, infinity or
+; NaN operand and wherever the result's exponent could leave [1, 254].
+        .section .progmem.fw_divtab, "a", @progbits
+fw_divtab:                      ; round(512 / (1 + (k + 1/2) / 64)) - 256, k = 0 .. 63
+        .byte 252,244,237,229,222,215,209,202,196,190,184,178,172,167,161,156
+        .byte 151,146,141,136,132,127,123,118,114,110,106,102,98,94,91,87
+        .byte 84,80,77,73,70,67,64,61,58,55,52,49,46,43,41,38
+        .byte 35,33,30,28,25,23,21,18,16,14,11,9,7,5,3,1
+
+        .section .text.fw_divsf3, "ax", @progbits
+.Ldiv_slow:
+        rjmp    __real___divsf3
+.Ldiv_pow2:                     ; b's mantissa is 1: the quotient is A (A >= B, not shifted)
+        mov     r25, r27
+        lsl     r24
+        lsr     r25
+        ror     r24
+        bld     r25, 7
+        ret
+
+        .global __wrap___divsf3
+        .type __wrap___divsf3, @function
+__wrap___divsf3:
+        mov     r27, r25        ; exponent of a -> r27
+        mov     r30, r24
+        lsl     r30
+        rol     r27
+        mov     r26, r21        ; exponent of b -> r26
+        mov     r31, r20
+        lsl     r31
+        rol     r26
+        cpi     r27, 0xFF
+        breq    .Ldiv_slow
+        cpi     r26, 0xFF
+        breq    .Ldiv_slow
+        tst     r27
+        breq    .Ldiv_slow
+        tst     r26
+        breq    .Ldiv_slow
+        ; e = ea + 127 - eb in 16 bits, in [2, 253]: after the shift (-1) and the rounding (+1) in [1, 254]
+        mov     r30, r27
+        clr     r31
+        subi    r30, 0x81       ; + 127
+        sbci    r31, 0xFF
+        sub     r30, r26
+        sbc     r31, r1
+        tst     r31
+        brne    .Ldiv_slow
+        cpi     r30, 2
+        brlo    .Ldiv_slow
+        cpi     r30, 254
+        brsh    .Ldiv_slow
+        mov     r27, r30        ; r27 = e
+        eor     r25, r21
+        bst     r25, 7          ; T = the quotient's sign
+        ori     r24, 0x80       ; A = r25 r24 r23 r22 (r25: the shift's bit), B = r20 r19 r18
+        ori     r20, 0x80
+        clr     r25
+        cp      r22, r18        ; A < B: A = 2 A, e - 1, so that B <= A < 2 B
+        cpc     r23, r19
+        cpc     r24, r20
+        brsh    1f
+        lsl     r22
+        rol     r23
+        rol     r24
+        rol     r25
+        dec     r27
+1:      cpi     r20, 0x80       ; B = 2^23: the quotient is A
+        cpc     r19, r1
+        cpc     r18, r1
+        breq    .Ldiv_pow2
+        push    r16
+        push    r17
+        push    r28
+        push    r29
+        push    r27             ; e
+        ; y0 = (256 + t) / 512, t = fw_divtab[B bits 22-17] in r21
+        mov     r30, r20
+        lsr     r30
+        andi    r30, 0x3F
+        ldi     r31, 0
+        subi    r30, lo8(-(fw_divtab))
+        sbci    r31, hi8(-(fw_divtab))
+        lpm     r21, Z
+        ; P = (B >> 8) (256 + t), bytes 0-2 in r17 r27 r26 (b y0 = P / 2^24)
+        mul     r19, r21
+        movw    r26, r0
+        mul     r20, r21
+        add     r27, r0
+        mov     r17, r1
+        clr     r1
+        adc     r17, r1
+        add     r27, r19
+        adc     r17, r20
+        ; eps = 2^24 - P (signed, 24 bits) in r17 r27 r26
+        com     r17
+        com     r27
+        neg     r26
+        sbci    r27, 0xFF
+        sbci    r17, 0xFF
+        ; D = (256 + t) eps, bytes 1-3 in r31 r16 r30 (byte 0 takes no carry)
+        mul     r21, r26
+        mov     r31, r1
+        mul     r21, r27
+        add     r31, r0
+        mov     r16, r1
+        clr     r1
+        adc     r16, r1
+        mulsu   r17, r21        ; eps's signed top byte times t
+        add     r16, r0
+        mov     r30, r1
+        clr     r1
+        adc     r30, r1
+        add     r31, r26        ; + eps << 8
+        adc     r16, r27
+        adc     r30, r17
+        asr     r30             ; D >> 17 (floor) in r30 r16
+        ror     r16
+        ; y1 = y0 + y0 eps / 2^24 in units of 2^-16: 0x8000 + (t << 7) + (D >> 17) - 2, at most 0xFFFF,
+        ; in r29 r28 (the - 2: B >> 8 is below B, y1 then not above 1 / b)
+        mov     r29, r21
+        lsr     r29
+        clr     r28
+        ror     r28
+        subi    r29, 0x80
+        subi    r16, 2
+        sbci    r30, 0
+        add     r28, r16
+        adc     r29, r30
+        brcc    2f
+        sbrc    r30, 7          ; a negative addend always carries
+        rjmp    2f
+        ldi     r28, 0xFF
+        ldi     r29, 0xFF
+2:      ; M = B y1, low 32 bits in r31 r30 r27 r26 (b y1 = M / 2^39, M <= 2^39)
+        clr     r31
+        mul     r18, r28
+        movw    r26, r0
+        mul     r18, r29
+        add     r27, r0
+        mov     r30, r1
+        clr     r1
+        adc     r30, r1
+        mul     r19, r28
+        add     r27, r0
+        adc     r30, r1
+        clr     r1
+        adc     r31, r1
+        mul     r19, r29
+        add     r30, r0
+        adc     r31, r1
+        mul     r20, r28
+        add     r30, r0
+        adc     r31, r1
+        mul     r20, r29
+        add     r31, r0
+        clr     r1
+        ; E = 2^39 - M = -M mod 2^32 (>= 0, < 2^31)
+        com     r31
+        com     r30
+        com     r27
+        neg     r26
+        sbci    r27, 0xFF
+        sbci    r30, 0xFF
+        sbci    r31, 0xFF
+        ; F = y1 (E without its low byte), bytes 2-5 in r21 r16 r17 r26
+        mul     r28, r27
+        mov     r21, r1
+        mul     r29, r27
+        add     r21, r0
+        mov     r16, r1
+        clr     r1
+        adc     r16, r1
+        mul     r28, r30
+        add     r21, r0
+        adc     r16, r1
+        clr     r17
+        clr     r1
+        adc     r17, r1
+        mul     r29, r30
+        add     r16, r0
+        adc     r17, r1
+        clr     r26
+        clr     r1
+        adc     r26, r1
+        mul     r28, r31
+        add     r16, r0
+        adc     r17, r1
+        clr     r1
+        adc     r26, r1
+        mul     r29, r31
+        add     r17, r0
+        adc     r26, r1
+        clr     r1
+        ; y2 = y1 + y1 E / 2^39: Y = (y1 << 8) + (F >> 31) in r29 r28 r17 (y2 = Y / 2^24)
+        lsl     r16
+        rol     r17
+        rol     r26
+        add     r28, r26
+        adc     r29, r1
+        ; q = floor(A Y / 2^24) without A's and Y's low-byte products, in r27 r26 r16
+        mul     r24, r17
+        mov     r21, r0
+        mov     r16, r1
+        mul     r23, r28
+        add     r21, r0
+        adc     r16, r1
+        clr     r26
+        clr     r1
+        adc     r26, r1
+        mul     r22, r29
+        add     r21, r0
+        adc     r16, r1
+        clr     r1
+        adc     r26, r1
+        mul     r24, r28
+        add     r16, r0
+        adc     r26, r1
+        clr     r27
+        clr     r1
+        adc     r27, r1
+        mul     r23, r29
+        add     r16, r0
+        adc     r26, r1
+        clr     r1
+        adc     r27, r1
+        mul     r24, r29
+        add     r26, r0
+        adc     r27, r1
+        clr     r1
+        tst     r25             ; A's bit 24: + Y
+        breq    3f
+        add     r16, r17
+        adc     r26, r28
+        adc     r27, r29
+3:      ; q B, low 32 bits in r29 r28 r31 r30
+        mul     r16, r18
+        movw    r30, r0
+        clr     r28
+        clr     r29
+        mul     r16, r19
+        add     r31, r0
+        adc     r28, r1
+        clr     r1
+        adc     r29, r1
+        mul     r26, r18
+        add     r31, r0
+        adc     r28, r1
+        clr     r1
+        adc     r29, r1
+        mul     r16, r20
+        add     r28, r0
+        adc     r29, r1
+        mul     r26, r19
+        add     r28, r0
+        adc     r29, r1
+        mul     r27, r18
+        add     r28, r0
+        adc     r29, r1
+        mul     r26, r20
+        add     r29, r0
+        mul     r27, r19
+        add     r29, r0
+        clr     r1
+        ; rem = A 2^23 - q B in r21 r24 r25 r17 (A 2^23 mod 2^32: A's bits 8-0 at 31-23)
+        mov     r21, r22
+        mov     r17, r23
+        lsr     r17
+        ror     r21
+        clr     r24
+        ror     r24
+        clr     r17
+        clr     r25
+        sub     r17, r30
+        sbc     r25, r31
+        sbc     r24, r28
+        sbc     r21, r29
+4:      cp      r17, r18        ; rem >= B: q + 1
+        cpc     r25, r19
+        cpc     r24, r20
+        cpc     r21, r1
+        brlo    5f
+        sub     r17, r18
+        sbc     r25, r19
+        sbc     r24, r20
+        sbc     r21, r1
+        subi    r16, 0xFF
+        sbci    r26, 0xFF
+        sbci    r27, 0xFF
+        rjmp    4b
+5:      pop     r30             ; e
+        lsl     r17             ; 2 rem > B (rem < B now): round up
+        rol     r25
+        rol     r24
+        rol     r21
+        cp      r18, r17
+        cpc     r19, r25
+        cpc     r20, r24
+        cpc     r1, r21
+        brsh    6f
+        subi    r16, 0xFF
+        sbci    r26, 0xFF
+        sbci    r27, 0xFF
+        brne    6f              ; q was 2^24 - 1: 2^23, e + 1 (<= 254)
+        ldi     r27, 0x80
+        inc     r30
+6:      mov     r22, r16
+        mov     r23, r26
+        mov     r24, r27
+        mov     r25, r30
+        lsl     r24             ; drop the hidden bit
+        lsr     r25
+        ror     r24
+        bld     r25, 7
+        pop     r29
+        pop     r28
+        pop     r17
+        pop     r16
+        ret
+        .size __wrap___divsf3, .-__wrap___divsf3
