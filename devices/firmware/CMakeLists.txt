@@ -123,13 +123,13 @@ foreach(src ${sketch_cpp} ${sketch_dir}/sma_daq.ino)
   list(APPEND sketch_objs ${out}/sketch/${n}.o)
 endforeach()
 
-# The float multiply, add, subtract and divide of the whole firmware: fw_fastfloat.S first, avr-libc's
-# for what it hands back (the same results bit for bit; docs/decisions.md 55, 79).
+# The float multiply, add and subtract of the whole firmware: fw_fastfloat.S first, avr-libc's for
+# what it hands back (the same results bit for bit; docs/decisions.md 55).
 set(fastfloat_src ${sketch_dir}/fw_fastfloat.S)
 set(fastfloat_obj ${out}/sketch/fw_fastfloat.S.o)
 sma_avr_compile(${fastfloat_src} ${fastfloat_obj} ${SMA_AVR_GCC} -x assembler-with-cpp)
 list(APPEND sketch_objs ${fastfloat_obj})
-set(fastfloat_wrap -Wl,--wrap=__mulsf3 -Wl,--wrap=__addsf3 -Wl,--wrap=__subsf3 -Wl,--wrap=__divsf3)
+set(fastfloat_wrap -Wl,--wrap=__mulsf3 -Wl,--wrap=__addsf3 -Wl,--wrap=__subsf3)
 
 set_property(GLOBAL PROPERTY SMA_FIRMWARE_ELF ${out}/sma_daq.elf)
 add_custom_command(OUTPUT ${out}/sma_daq.elf ${out}/sma_daq.hex

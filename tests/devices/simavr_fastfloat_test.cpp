@@ -1,5 +1,5 @@
-// The firmware's float multiply, add, subtract and divide (devices/firmware/sma_daq/fw_fastfloat.S,
-// wrapped in front of avr-libc's) give avr-libc's results bit for bit: fw_float_check.elf runs both on
+// The firmware's float multiply, add and subtract (devices/firmware/sma_daq/fw_fastfloat.S, wrapped
+// in front of avr-libc's) give avr-libc's results bit for bit: fw_float_check.elf runs both on
 // 100 000 operand pairs per operation in simavr (random bit patterns, exponents about 1, close
 // magnitudes, special values, the multiply's exponent range ends) and prints the mismatches and the
 // cycles of each (docs/decisions.md 55). The one difference by design: an add whose exact result is
@@ -34,13 +34,13 @@ TEST(FwFastFloat, MatchesAvrLibcBitForBitInSimavr) {
         const std::string op = m.captured(1).toStdString();
         EXPECT_EQ(m.captured(2).toInt(), 100000) << op;
         EXPECT_EQ(m.captured(3).toInt(), 0) << op << ": " << out.toStdString();
-        if (op == "mul" || op == "div") {
-            EXPECT_EQ(m.captured(4).toInt(), 0) << "a product or quotient never underflows in the fast routine";
+        if (op == "mul") {
+            EXPECT_EQ(m.captured(4).toInt(), 0) << "a product never underflows in the fast routine";
         }
         std::printf("%s: fast %s cycles, avr-libc %s cycles a call\n", op.c_str(), m.captured(5).toUtf8().constData(),
                     m.captured(6).toUtf8().constData());
     }
-    EXPECT_EQ(ops, 4) << out.toStdString();
+    EXPECT_EQ(ops, 3) << out.toStdString();
 }
 #else
 TEST(FwFastFloat, MatchesAvrLibcBitForBitInSimavr) { GTEST_SKIP() << "no firmware build or no simavr binary"; }

@@ -1,6 +1,6 @@
 /* fw_float_check: the firmware's float routines (sma_daq/fw_fastfloat.S) against avr-libc's, in simavr.
  *
- * Linked like the firmware (-Wl,--wrap=__mulsf3,--wrap=__addsf3,--wrap=__subsf3,--wrap=__divsf3), so __wrap___mulsf3
+ * Linked like the firmware (-Wl,--wrap=__mulsf3,--wrap=__addsf3,--wrap=__subsf3), so __wrap___mulsf3
  * is the fast routine and __real___mulsf3 avr-libc's. For pseudo-random operand pairs (random bit
  * patterns over every exponent, pairs of close exponents for the adds' cancellations and the
  * multiplies' range ends, and the special values) it compares the two results bit for bit and prints
@@ -22,8 +22,6 @@ float __wrap___addsf3(float, float);
 float __real___addsf3(float, float);
 float __wrap___subsf3(float, float);
 float __real___subsf3(float, float);
-float __wrap___divsf3(float, float);
-float __real___divsf3(float, float);
 typedef float (*Op)(float, float);
 
 static int put(char c, FILE* f) {
@@ -58,9 +56,7 @@ static const uint32_t kSpecial[] = {0x00000000ul, 0x80000000ul, 0x7F800000ul, 0x
 #define N_SPECIAL (sizeof kSpecial / sizeof kSpecial[0])
 
 /* Operand pair i of kind: 0 random bits, 1 exponents within +-16 of each other about 1, 2 close magnitudes
- * (cancellation), 3 a special value against a random one, 4 the multiply's (the divide's, with g_div)
- * exponent range ends. */
-static uint8_t g_div = 0;
+ * (cancellation), 3 a special value against a random one, 4 the multiply's exponent range ends. */
 static void pair(uint8_t kind, uint32_t* a, uint32_t* b) {
     uint32_t r = rnd(), s = rnd();
     switch (kind) {
@@ -83,15 +79,6 @@ static void pair(uint8_t kind, uint32_t* a, uint32_t* b) {
         *b = (s & 1) ? s : kSpecial[(s >> 8) % N_SPECIAL];
         break;
     default: {
-        if (g_div) { /* the quotient's exponent ea - eb + 127 near 0-3 and 251-255; eb within [1, 254] */
-            uint32_t ea = 1 + (r >> 24) % 254, et = (s & 0x10) ? 251 + (s >> 29) % 5 : (s >> 29) % 4;
-            int32_t eb = (int32_t)ea + 127 - (int32_t)et;
-            if (eb < 1) eb = 1;
-            if (eb > 254) eb = 254;
-            *a = (r & 0x807FFFFFul) | (ea << 23);
-            *b = (s & 0x807FFFFFul) | ((uint32_t)eb << 23);
-            break;
-        }
         uint32_t ea = (r >> 24), eb = (uint32_t)(253 + 128) - ea - (s >> 29);
         if (s & 0x10) eb = 127 + 1 - ea + (s >> 29);
         *a = (r & 0x807FFFFFul) | ((ea & 0xFF) << 23);
@@ -152,8 +139,6 @@ int main(void) {
     check("mul", __wrap___mulsf3, __real___mulsf3, n);
     check("add", __wrap___addsf3, __real___addsf3, n);
     check("sub", __wrap___subsf3, __real___subsf3, n);
-    g_div = 1;
-    check("div", __wrap___divsf3, __real___divsf3, n);
     printf("FWFLOAT done\n");
     cli();
     sleep_cpu();
