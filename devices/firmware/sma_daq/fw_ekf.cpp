@@ -120,6 +120,15 @@ struct Taylor {
     fw_real d1[2], d2[2], d3[2];
 };
 
+// What the covariance computed of the mean's first substep, from the same operands in the same
+// operations: r.u = A00 + A01 F5 (a frozen wire's covarianceAlongU) and (b)'s dT/dt = aT + bT V0^2
+// at the posterior. taylorStep takes them where it has predict's A (Span::A0), ~0.2 k cycles a
+// step (docs/decisions.md 79); later substeps have another point and voltage.
+struct Shared {
+    fw_real lambda, dT0;
+};
+Shared g_shared;
+
 __attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Span& p, Taylor* d) {
     const fw_real h = p.h, s = p.s, va2 = p.va2;
     fw_real A[2][2];
@@ -140,8 +149,8 @@ __attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Spa
         // lambda = r.u: the same polynomial on the T row, ~20 operations instead of ~45, its sigma
         // row F5 times it up to rounding (docs/decisions.md 60). d is not kept: zoneStep corrects
         // no frozen step (a frozen zone's Z is at 1 or outside the zone).
-        const fw_real F5 = L.f0.F5, lambda = A00 + A01 * F5;
-        fw_real d1 = L.f0.aT + L.f0.bT * va2;
+        const fw_real F5 = L.f0.F5, lambda = p.A0 ? g_shared.lambda : A00 + A01 * F5;
+        fw_real d1 = p.A0 && p.h3 ? g_shared.dT0 : L.f0.aT + L.f0.bT * va2;
         if (!p.atPoint) d1 = d1 + A00 * (y[0] - L.T0) + A01 * (y[1] - L.S0);
         const fw_real d2 = L.f0.bT * c1f + lambda * d1;
         fw_real inner = d2;  // d2 + h/3 d3 to h^3, d2 to h^2 (no operations on zeros)
@@ -153,7 +162,7 @@ __attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Spa
     }
     // Row by row (T, sigma): the same operations in the same order as written out, in less flash.
     const fw_real b[2] = {L.f0.bT, L.f0.bS};
-    d->d1[0] = L.f0.aT + b[0] * va2;
+    d->d1[0] = p.A0 && p.h3 ? g_shared.dT0 : L.f0.aT + b[0] * va2;
     d->d1[1] = L.f0.aS + b[1] * va2;
     if (!p.atPoint) {
         const fw_real w0[2] = {y[0] - L.T0, y[1] - L.S0};
@@ -240,7 +249,7 @@ __attribute__((noinline)) void propagateSubsteps(FwEkf* e, fw_real* y, Linear* L
     for (uint8_t i = 0; i < n; ++i, va += s * h) {
         if (i > 0) {
             const uint8_t zone = w.seg.status;
-            fwCommit(&w, y[0], y[1], va, adjustAt(aug, y[0]));
+            fwCommit(&w, y[0], y[1], va * va, adjustAt(aug, y[0]));
             if (w.seg.status != zone) linearize(L, w, aug, 0);
         }
         // later substeps: another y and va, maybe L
@@ -323,13 +332,18 @@ __attribute__((noinline)) void covarianceAug(FwEkf* e, const fw_real A[2][4], fw
     sandwich(e, J);
 }
 
-// (b)'s process noise: + q dt^2 (Lambda Lambda^T + diag(0, 1, 1, 1)) (6.29, 6.42).
-__attribute__((noinline)) void augNoise(FwEkf* e, const fw_real lambda[2], fw_real qd) {
-    const fw_real ql0 = qd * lambda[0];
-    e->P[0][0] += ql0 * lambda[0];
-    e->P[0][1] += ql0 * lambda[1];
-    e->P[1][0] = e->P[0][1];
-    e->P[1][1] += qd * (lambda[1] * lambda[1] + 1.0f);
+// (b)'s process noise: + q dt^2 (Lambda Lambda^T + diag(0, 1, 1, 1)) (6.29, 6.42); alongU: the
+// Lambda Lambda^T part is covarianceAlongU's already, the diagonal's alone here.
+__attribute__((noinline)) void augNoise(FwEkf* e, const fw_real lambda[2], fw_real qd, bool alongU) {
+    if (alongU) {
+        e->P[1][1] += qd;
+    } else {
+        const fw_real ql0 = qd * lambda[0];
+        e->P[0][0] += ql0 * lambda[0];
+        e->P[0][1] += ql0 * lambda[1];
+        e->P[1][0] = e->P[0][1];
+        e->P[1][1] += qd * (lambda[1] * lambda[1] + 1.0f);
+    }
     e->P[2][2] += qd;
     e->P[3][3] += qd;
 }
@@ -340,11 +354,13 @@ __attribute__((noinline)) void augNoise(FwEkf* e, const fw_real lambda[2], fw_re
 // polynomial to Z^2 and (b)'s 6.30. J P J^T = P + u g^T + g u^T + t u u^T with
 // g = c P v, t = c v.g: (a) ~30 operations instead of ~48, (b) ~55 instead of ~130
 // (docs/decisions.md 60).
-__attribute__((noinline)) void covarianceAlongU(FwEkf* e, const fw_real r[4], fw_real F5, fw_real dt) {
+__attribute__((noinline)) void covarianceAlongU(FwEkf* e, const fw_real r[4], fw_real F5, fw_real dt, fw_real tNoise) {
     const uint8_t n = e->form == FW_EKF_AUG ? 4 : 2;  // e->n, as the compiler can see it
     // g = c P v = P w and t = c v.g = w.g with w = (c dt) r: v itself is never formed, n - 1 multiplies
     // fewer and no c t (the same J P J^T to rounding).
-    const fw_real tau = dt * (r[0] + r[1] * F5);
+    const fw_real lambda = r[0] + r[1] * F5;
+    g_shared.lambda = lambda;  // taylorStep's frozen step
+    const fw_real tau = dt * lambda;
     const fw_real cdt = (1.0f + fwHalf(tau)) * dt;
     fw_real w[4], g[4] = {0.0f, 0.0f, 0.0f, 0.0f};
     for (uint8_t i = 0; i < n; ++i) w[i] = cdt * r[i];
@@ -355,6 +371,7 @@ __attribute__((noinline)) void covarianceAlongU(FwEkf* e, const fw_real r[4], fw
     }
     fw_real t = w[0] * g[0];
     for (uint8_t i = 1; i < n; ++i) t += w[i] * g[i];
+    if (!fwIsZero(tNoise)) t += tNoise;  // (b)'s process noise along u u^T (covariance)
     // u_0 = 1: dP_00 = 2 g0 + t, dP_01 = g1 + F5 (g0 + t), dP_11 = F5 (2 g1 + t F5), dP_0j = g_j,
     // dP_1j = F5 g_j (j >= 2).
     const fw_real q0 = g[0] + t;
@@ -372,7 +389,7 @@ __attribute__((noinline)) void covariance(FwEkf* e, const Linear& L, const fw_re
     const fw_real dt = z.dt;
     const fw_real F5 = L.f0.F5;
     if (e->form != FW_EKF_AUG) {
-        if (L.frozen) covarianceAlongU(e, A[0], F5, dt);
+        if (L.frozen) covarianceAlongU(e, A[0], F5, dt, 0.0f);
         else covarianceExplicit(e, A, dt);
         e->P[0][0] += FW_Q;
         e->P[1][1] += FW_Q;
@@ -381,18 +398,22 @@ __attribute__((noinline)) void covariance(FwEkf* e, const Linear& L, const fw_re
     // The alpha columns of A (6.41) and Lambda (6.42) from the model's own pieces: h enters
     // the loss and Cv the capacity linearly, d/d alpha of (joule - hs loss)/cap (6.33-6.34).
     const fw_real dT0 = L.f0.aT + L.f0.bT * V2;            // dT/dt there (fwRatesAt's)
+    g_shared.dT0 = dT0;
     const fw_real dLoss = -L.f0.lossPerH * L.f0.invCap;   // d dT/dt / d hScale
     const fw_real dCap = -dT0 * L.f0.VmCv * L.f0.invCap;  // d dT/dt / d cvScale
     const fw_real dA1 = (e->x[0] - FW_T_AMB) * dLoss, dW = dLoss + dCap;
     const fw_real lambda[2] = {dW, F5 * dW};
     if (L.frozen) {
+        // Lambda = dW u (6.42): its q dt^2 Lambda Lambda^T is along u u^T, covarianceAlongU's t term
+        // (t + q dt^2 dW^2 there; augNoise adds the diagonal's q dt^2): the same sum regrouped, to
+        // rounding, ~5 operations a step fewer (docs/decisions.md 79).
         const fw_real r[4] = {A[0][0], A[0][1], dA1, dCap};
-        covarianceAlongU(e, r, F5, dt);
+        covarianceAlongU(e, r, F5, dt, z.qdt2 * dW * dW);
     } else {
         const fw_real Aaug[2][4] = {{A[0][0], A[0][1], dA1, dCap}, {A[1][0], A[1][1], F5 * dA1, F5 * dCap}};
         covarianceAug(e, Aaug, dt);
     }
-    augNoise(e, lambda, z.qdt2);
+    augNoise(e, lambda, z.qdt2, L.frozen);
 }
 
 // (a)'s Jacobian carried between linearisations inside a zone's segment (docs/decisions.md 71):
@@ -482,7 +503,7 @@ __attribute__((noinline)) bool predict(FwEkf* e, const StepSize& z, fw_real V0, 
     // e->x is the wire's committed point, e->adj the adjustment fwCommit took there (the same
     // alphas and T: one evaluation of (b)'s scales a step less, decision 66).
     if (!carry(e, &L, &hc)) relinearize(e, &L, &hc, a);
-    const fw_real V2 = V0 * V0;
+    const fw_real V2 = e->lastV2;  // V0^2, as fwCommit classified the interval with it
     // A = df/dx at the posterior and V0 (3.51-3.52; 6.41), at a zone's base point with the host's
     // clamped column (fwLinearize).
     // Frozen: the T row alone (covarianceAlongU, taylorStep's frozen case), without L's zeros
@@ -564,7 +585,7 @@ void fwEkfReset(FwEkf* e, uint8_t form) {
     e->P[2][2] = FW_AUG_ALPHA1_SD * FW_AUG_ALPHA1_SD;
     e->P[3][3] = FW_AUG_ALPHA2_SD * FW_AUG_ALPHA2_SD;
     e->lastMs = 0;
-    e->lastV = 0.0f;
+    e->lastV = e->lastV2 = 0.0f;
     e->linAge = 0;
     e->adj = adjustOf(e);
 }
@@ -605,13 +626,14 @@ void fwEkfStep(FwEkf* e, uint32_t t_ms, fw_real V, fw_real z) {
     if (!e->started || (int32_t)(t_ms - e->lastMs) > 0) e->lastMs = t_ms;
     e->started = true;
     e->lastV = V;
+    e->lastV2 = V * V;  // the next interval's V0^2: fwCommit's classification and predict's A
     if (e->form == FW_EKF_AUG) {  // ThesisEkfAug::clampExtra
         e->x[2] = e->x[2] < -1e-2f ? -1e-2f : (e->x[2] > 1e-2f ? 1e-2f : e->x[2]);
         e->x[3] = e->x[3] < -0.9f ? -0.9f : (e->x[3] > 2.0f ? 2.0f : e->x[3]);
     }
     e->adj = adjustOf(e);
     const fw_real Tj = e->wire.seg.T_j;
-    fwCommit(&e->wire, e->x[0], e->x[1], V, e->adj);
+    fwCommit(&e->wire, e->x[0], e->x[1], e->lastV2, e->adj);
     if (!fwSame(Tj, e->wire.seg.T_j)) e->linAge = 0;  // a new segment: linearised anew (carry)
 }
 

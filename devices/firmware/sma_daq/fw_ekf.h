@@ -35,7 +35,7 @@ struct FwEkf {
     fw_real x[4];
     fw_real P[4][4];
     uint32_t lastMs;  // device time of the last sample: dt from integer ms, exact like the host's
-    fw_real lastV;
+    fw_real lastV, lastV2;  // the last sample's V and V^2 (one multiply a step: docs/decisions.md 79)
     FwAdjust adj;  // (b)'s scales at the wire's committed point, as fwCommit took them (6.33-6.34)
     FwWire wire;
 };

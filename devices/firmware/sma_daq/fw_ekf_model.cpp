@@ -548,7 +548,7 @@ fw_real fwMeasurement(fw_real T, fw_real sigma, const FwSegment& seg, fw_real Z,
     return rL * len + FW_R_SERIES;
 }
 
-void fwCommit(FwWire* w, fw_real T, fw_real sigma, fw_real V, const FwAdjust& a) {
+void fwCommit(FwWire* w, fw_real T, fw_real sigma, fw_real V2, const FwAdjust& a) {
     w->T = T;
     w->sigma = sigma;
     Kin k = {0.0f, 1.0f, 0.0f, 0.0f};
@@ -559,7 +559,7 @@ void fwCommit(FwWire* w, fw_real T, fw_real sigma, fw_real V, const FwAdjust& a)
     w->xiS = f.xiS;
     fwElectrics(T, sigma, w->xi, &w->el);
     const fw_real loss = a.unit ? w->el.lossPerH : a.hScale * w->el.lossPerH;
-    const uint8_t next = classify(T, sigma, V * V * w->el.jPerV2 - loss);  // 2.39
+    const uint8_t next = classify(T, sigma, V2 * w->el.jPerV2 - loss);  // 2.39
     // 2.7.2 (c), 6.2.1 case 3: a new segment starts here on a change and at every passive step.
     if (next != w->seg.status || next == FW_PASSIVE) {
         const bool wasForward = w->seg.status == FW_FORWARD;

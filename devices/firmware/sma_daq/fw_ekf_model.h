@@ -204,8 +204,8 @@ inline FwRates fwRatesAt(const FwRatesAB& r, fw_real V2) {
 // at (T, sigma) where the caller has it (the mean's step ends there: docs/decisions.md 74), else NaN.
 fw_real fwMeasurement(fw_real T, fw_real sigma, const FwSegment& seg, fw_real Z, fw_real* dRdT, fw_real* dRdSigma);
 // The posterior bookkeeping of 5.4.1 / 6.2.1: fractions at (T, sigma), then zone and memory
-// for the next interval at voltage V (SmaModel::commitFractions + beginStep).
-void fwCommit(FwWire* w, fw_real T, fw_real sigma, fw_real V, const FwAdjust& a);
+// for the next interval at voltage V, given as V2 = V^2 (SmaModel::commitFractions + beginStep).
+void fwCommit(FwWire* w, fw_real T, fw_real sigma, fw_real V2, const FwAdjust& a);
 // Z of an active segment's zone at (T, sigma), unclamped (A.2, A.14); 0 for a segment with
 // nothing left to transform (invWidth = 0).
 fw_real fwZoneZ(const FwSegment& seg, fw_real T, fw_real sigma);
