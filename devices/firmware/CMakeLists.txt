@@ -110,7 +110,7 @@ foreach(src ${sketch_cpp} ${sketch_dir}/sma_daq.ino)
   set(extra_flags)
   if(n MATCHES "^fw_(ekf|onboard|standalone|link|output)|^sma_daq")
     set(extra_flags -mcall-prologues -mstrict-X -fno-gcse -fno-split-wide-types -fno-move-loop-invariants
-                    -fno-jump-tables)
+                    -fno-jump-tables -fno-tree-dominator-opts -fno-tree-pre)
   endif()
   # The wire model: its small functions called, not copied into each caller (42 bytes less; the
   # step's cycles the same within a run's spread, docs/decisions.md 60).

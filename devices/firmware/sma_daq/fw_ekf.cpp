@@ -23,6 +23,7 @@ inline bool above(fw_real x, fw_real lo) {
 #endif
 }
 inline fw_real atLeast(fw_real x, fw_real lo) { return above(x, lo) ? x : lo; }
+inline fw_real within(fw_real x, fw_real lo, fw_real hi) { return above(lo, x) ? lo : (above(x, hi) ? hi : x); }
 
 // A step's sizes from its whole milliseconds: dt, 1/dt, the substeps of at most FW_MAX_STEP_S
 // (ceil(dt / max - 0.05), ThesisFilterModel::propagate), their h, (b)'s q dt^2. At 100 Hz
@@ -30,10 +31,10 @@ inline fw_real atLeast(fw_real x, fw_real lo) { return above(x, lo) ? x : lo; }
 // once, not at every sample (~1 k cycles a step; docs/decisions.md 66).
 struct StepSize {
     int32_t dms;
-    fw_real dt, invDt, h, h2, h3, qdt2;  // h2 = h/2, h3 = h/3: taylorStep's Horner factors, once a size
+    fw_real dt, invDt, h, qdt2;
     uint8_t n;
 };
-StepSize g_size = {0, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 1};
+StepSize g_size = {0, 0.0f, 0.0f, 0.0f, 0.0f, 1};
 
 const StepSize& stepSize(int32_t dms) {
     if (dms != g_size.dms) {
@@ -45,8 +46,6 @@ const StepSize& stepSize(int32_t dms) {
         g_size.invDt = 1.0f / dt;
         g_size.n = n;
         g_size.h = dt / n;
-        g_size.h2 = fwHalf(g_size.h);
-        g_size.h3 = g_size.h * (1.0f / 3.0f);
         g_size.qdt2 = FW_Q * dt * dt;
     }
     return g_size;
@@ -139,10 +138,10 @@ __attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Spa
             for (uint8_t j = 0; j < 2; ++j) A[i][j] = L.Aa[i][j] + L.Ab[i][j] * va2;
     }
     const fw_real A00 = A[0][0], A01 = A[0][1];
-    // d(V^2)/dt, and d2(V^2)/dt2 for the h^3 term alone ((a) computes neither it nor h/3: the same
-    // numbers, ~0.4 k cycles a step less with h/2, h/3 and va^2 taken once, not here)
+    // d(V^2)/dt, and d2(V^2)/dt2 and h/3 for the h^3 term alone ((a) computes neither: the same
+    // numbers, ~0.3 k cycles a step less with va^2 taken from predict; docs/decisions.md 79)
     const fw_real c1f = fwTwice(p.va) * s, c2f = p.h3 ? fwTwice(s) * s : 0.0f;
-    const fw_real h2 = g_size.h2, h3 = g_size.h3;  // the step size's (p.h is g_size.h); Horner: h (d1 + h/2 (d2 + h/3 d3))
+    const fw_real h2 = fwHalf(h), h3 = p.h3 ? h * (1.0f / 3.0f) : 0.0f;  // Horner: h (d1 + h/2 (d2 + h/3 d3))
     if (L.frozen) {
         // A frozen wire (passive, or nothing left to transform) moves along u = [1, F5] only: A = u r^T
         // (r = A's T row) and c(t) is along u too, so w = u theta, theta' = lambda theta + c_T(t),
@@ -192,7 +191,7 @@ __attribute__((noinline)) void curvatureCorrection(fw_real* y, const Taylor& d, 
     const fw_real vb = p.va + p.s * p.h;
     const FwRates f = fwRatesAt(fwRatesAB(y[0], y[1], seg, adjustAt(aug, y[0])), vb * vb);
     const fw_real h = p.h, hw = h * weight;
-    const fw_real h2 = g_size.h2;
+    const fw_real h2 = fwHalf(h);
     y[0] += hw * (f.dT - (d.d1[0] + h * (d.d2[0] + h2 * d.d3[0])));  // minus the linear model's rate at h
     y[1] += hw * (f.dsigma - (d.d1[1] + h * (d.d2[1] + h2 * d.d3[1])));
 }
@@ -218,7 +217,7 @@ __attribute__((noinline)) void zoneStep(fw_real* y, const Linear& L, const FwWir
     if (w.seg.status == FW_PASSIVE) return;
     const fw_real Z0 = w.kin.Z, Z1 = fwZoneZ(w.seg, y[0], y[1]);  // Z0 = 1, Z1 = 0: nothing left
     g_priorZ = Z1;
-    if (Z0 < 1.0f && Z1 > 1.0f) {
+    if (above(1.0f, Z0) && above(Z1, 1.0f)) {  // Z0 < 1 < Z1 (integer compares: above)
         g_priorZ = NAN;
         curvatureCorrection(y, d, w.seg, aug, p, 0.5f * (Z1 - 1.0f) / (Z1 - Z0));
         return;
@@ -227,7 +226,7 @@ __attribute__((noinline)) void zoneStep(fw_real* y, const Linear& L, const FwWir
     // ~sin pi Z, changes by pi cot(pi Z) dZ of itself a step), for ekf-explicit: the evaluation
     // costs ~1.0 ms, which ekf-aug's reverse steps (6.5 ms) cannot take without skipping samples;
     // in every zone step it cost (b) 1.6 ms a forward step, 11.8 ms at worst (decision 53).
-    if (!aug.on && w.seg.status == FW_REVERSE && Z0 > 0.7f && Z0 < 1.0f) {
+    if (!aug.on && w.seg.status == FW_REVERSE && above(Z0, 0.7f) && above(1.0f, Z0)) {
         g_priorZ = NAN;
         curvatureCorrection(y, d, w.seg, aug, p, 1.0f / 3.0f);
     }
@@ -464,7 +463,7 @@ __attribute__((noinline)) bool carry(FwEkf* e, Linear* L, FwHostColumn* hc) {
     if (e->form == FW_EKF_AUG || !g_drift.on || e->linAge == 0 || e->linAge >= kRelinEvery) return false;
     // Not in the reverse zone's last 30 %, where the capacity's latent part bends the rates (decision
     // 53's curvature correction): carried there, sigma left its end 0.015-0.018 MPa from the host's.
-    if (e->wire.seg.status == FW_REVERSE && e->wire.kin.Z > 0.7f) return false;
+    if (e->wire.seg.status == FW_REVERSE && above(e->wire.kin.Z, 0.7f)) return false;
     if (!fwLinearize(e->wire, e->adj, 0.0f, L, hc, true)) return false;
     addDrift(L->Aa, g_drift.a);
     addDrift(L->Ab, g_drift.b);
@@ -628,8 +627,10 @@ void fwEkfStep(FwEkf* e, uint32_t t_ms, fw_real V, fw_real z) {
     e->lastV = V;
     e->lastV2 = V * V;  // the next interval's V0^2: fwCommit's classification and predict's A
     if (e->form == FW_EKF_AUG) {  // ThesisEkfAug::clampExtra
-        e->x[2] = e->x[2] < -1e-2f ? -1e-2f : (e->x[2] > 1e-2f ? 1e-2f : e->x[2]);
-        e->x[3] = e->x[3] < -0.9f ? -0.9f : (e->x[3] > 2.0f ? 2.0f : e->x[3]);
+        // by the bit patterns' order (above): the same for every finite x, which correct left here;
+        // four float compares (~0.2 k cycles) a step less (docs/decisions.md 79)
+        e->x[2] = within(e->x[2], -1e-2f, 1e-2f);
+        e->x[3] = within(e->x[3], -0.9f, 2.0f);
     }
     e->adj = adjustOf(e);
     const fw_real Tj = e->wire.seg.T_j;
