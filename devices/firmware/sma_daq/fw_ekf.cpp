@@ -23,6 +23,7 @@ inline bool above(fw_real x, fw_real lo) {
 #endif
 }
 inline fw_real atLeast(fw_real x, fw_real lo) { return above(x, lo) ? x : lo; }
+inline fw_real within(fw_real x, fw_real lo, fw_real hi) { return above(lo, x) ? lo : (above(x, hi) ? hi : x); }
 
 // A step's sizes from its whole milliseconds: dt, 1/dt, the substeps of at most FW_MAX_STEP_S
 // (ceil(dt / max - 0.05), ThesisFilterModel::propagate), their h, (b)'s q dt^2. At 100 Hz
@@ -95,6 +96,7 @@ inline void linearize(Linear* L, const FwWire& w, const Aug& aug, FwHostColumn* 
 // else 0 and taylorStep forms it (decision 55: the same numbers, less repeated work).
 struct Span {
     fw_real h, va, s;  // the step, the voltage at its start, dV/dt
+    fw_real va2;  // va^2 (predict's V^2 for the first substep)
     bool atPoint;
     const fw_real (*A0)[2];
     bool h3;  // the polynomial to h^3 (ekf-aug), else to h^2
@@ -117,8 +119,17 @@ struct Taylor {
     fw_real d1[2], d2[2], d3[2];
 };
 
+// What the covariance computed of the mean's first substep, from the same operands in the same
+// operations: r.u = A00 + A01 F5 (a frozen wire's covarianceAlongU) and (b)'s dT/dt = aT + bT V0^2
+// at the posterior. taylorStep takes them where it has predict's A (Span::A0), ~0.2 k cycles a
+// step (docs/decisions.md 79); later substeps have another point and voltage.
+struct Shared {
+    fw_real lambda, dT0;
+};
+Shared g_shared;
+
 __attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Span& p, Taylor* d) {
-    const fw_real h = p.h, va = p.va, s = p.s, va2 = va * va;
+    const fw_real h = p.h, s = p.s, va2 = p.va2;
     fw_real A[2][2];
     if (p.A0) {
         memcpy(A, p.A0, sizeof A);
@@ -127,16 +138,18 @@ __attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Spa
             for (uint8_t j = 0; j < 2; ++j) A[i][j] = L.Aa[i][j] + L.Ab[i][j] * va2;
     }
     const fw_real A00 = A[0][0], A01 = A[0][1];
-    const fw_real c1f = fwTwice(va) * s, c2f = fwTwice(s) * s;  // d(V^2)/dt and d2(V^2)/dt2
-    const fw_real h2 = fwHalf(h), h3 = h * (1.0f / 3.0f);       // Horner: h (d1 + h/2 (d2 + h/3 d3))
+    // d(V^2)/dt, and d2(V^2)/dt2 and h/3 for the h^3 term alone ((a) computes neither: the same
+    // numbers, ~0.3 k cycles a step less with va^2 taken from predict; docs/decisions.md 79)
+    const fw_real c1f = fwTwice(p.va) * s, c2f = p.h3 ? fwTwice(s) * s : 0.0f;
+    const fw_real h2 = fwHalf(h), h3 = p.h3 ? h * (1.0f / 3.0f) : 0.0f;  // Horner: h (d1 + h/2 (d2 + h/3 d3))
     if (L.frozen) {
         // A frozen wire (passive, or nothing left to transform) moves along u = [1, F5] only: A = u r^T
         // (r = A's T row) and c(t) is along u too, so w = u theta, theta' = lambda theta + c_T(t),
         // lambda = r.u: the same polynomial on the T row, ~20 operations instead of ~45, its sigma
         // row F5 times it up to rounding (docs/decisions.md 60). d is not kept: zoneStep corrects
         // no frozen step (a frozen zone's Z is at 1 or outside the zone).
-        const fw_real F5 = L.f0.F5, lambda = A00 + A01 * F5;
-        fw_real d1 = L.f0.aT + L.f0.bT * va2;
+        const fw_real F5 = L.f0.F5, lambda = p.A0 ? g_shared.lambda : A00 + A01 * F5;
+        fw_real d1 = p.A0 && p.h3 ? g_shared.dT0 : L.f0.aT + L.f0.bT * va2;
         if (!p.atPoint) d1 = d1 + A00 * (y[0] - L.T0) + A01 * (y[1] - L.S0);
         const fw_real d2 = L.f0.bT * c1f + lambda * d1;
         fw_real inner = d2;  // d2 + h/3 d3 to h^3, d2 to h^2 (no operations on zeros)
@@ -148,7 +161,7 @@ __attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Spa
     }
     // Row by row (T, sigma): the same operations in the same order as written out, in less flash.
     const fw_real b[2] = {L.f0.bT, L.f0.bS};
-    d->d1[0] = L.f0.aT + b[0] * va2;
+    d->d1[0] = p.A0 && p.h3 ? g_shared.dT0 : L.f0.aT + b[0] * va2;
     d->d1[1] = L.f0.aS + b[1] * va2;
     if (!p.atPoint) {
         const fw_real w0[2] = {y[0] - L.T0, y[1] - L.S0};
@@ -204,7 +217,7 @@ __attribute__((noinline)) void zoneStep(fw_real* y, const Linear& L, const FwWir
     if (w.seg.status == FW_PASSIVE) return;
     const fw_real Z0 = w.kin.Z, Z1 = fwZoneZ(w.seg, y[0], y[1]);  // Z0 = 1, Z1 = 0: nothing left
     g_priorZ = Z1;
-    if (Z0 < 1.0f && Z1 > 1.0f) {
+    if (above(1.0f, Z0) && above(Z1, 1.0f)) {  // Z0 < 1 < Z1 (integer compares: above)
         g_priorZ = NAN;
         curvatureCorrection(y, d, w.seg, aug, p, 0.5f * (Z1 - 1.0f) / (Z1 - Z0));
         return;
@@ -213,7 +226,7 @@ __attribute__((noinline)) void zoneStep(fw_real* y, const Linear& L, const FwWir
     // ~sin pi Z, changes by pi cot(pi Z) dZ of itself a step), for ekf-explicit: the evaluation
     // costs ~1.0 ms, which ekf-aug's reverse steps (6.5 ms) cannot take without skipping samples;
     // in every zone step it cost (b) 1.6 ms a forward step, 11.8 ms at worst (decision 53).
-    if (!aug.on && w.seg.status == FW_REVERSE && Z0 > 0.7f && Z0 < 1.0f) {
+    if (!aug.on && w.seg.status == FW_REVERSE && above(Z0, 0.7f) && above(1.0f, Z0)) {
         g_priorZ = NAN;
         curvatureCorrection(y, d, w.seg, aug, p, 1.0f / 3.0f);
     }
@@ -235,10 +248,11 @@ __attribute__((noinline)) void propagateSubsteps(FwEkf* e, fw_real* y, Linear* L
     for (uint8_t i = 0; i < n; ++i, va += s * h) {
         if (i > 0) {
             const uint8_t zone = w.seg.status;
-            fwCommit(&w, y[0], y[1], va, adjustAt(aug, y[0]));
+            fwCommit(&w, y[0], y[1], va * va, adjustAt(aug, y[0]));
             if (w.seg.status != zone) linearize(L, w, aug, 0);
         }
-        const Span p = {h, va, s, i == 0, i == 0 ? A0 : 0, aug.on};  // later substeps: another y and va, maybe L
+        // later substeps: another y and va, maybe L
+        const Span p = {h, va, s, va * va, i == 0, i == 0 ? A0 : 0, aug.on};
         zoneStep(y, *L, w, aug, p);
     }
     e->wire.seg = w.seg;  // the prior's segment
@@ -246,14 +260,15 @@ __attribute__((noinline)) void propagateSubsteps(FwEkf* e, fw_real* y, Linear* L
 
 // A0: L's A at V0 (0: none). The prior's segment: the wire's, which one substep leaves as it is
 // (no copy of it there: ~0.4 k cycles a step; docs/decisions.md 66).
-void propagate(FwEkf* e, fw_real* y, Linear* L, const StepSize& z, fw_real V0, fw_real V1, const fw_real (*A0)[2]) {
+void propagate(FwEkf* e, fw_real* y, Linear* L, const StepSize& z, fw_real V0, fw_real V2, fw_real V1,
+               const fw_real (*A0)[2]) {
     const fw_real s = (V1 - V0) * z.invDt;  // dV/dt, the voltage linear between the samples
     if (z.n > 1) {
         propagateSubsteps(e, y, L, z, V0, s, A0);
         return;
     }
     const Aug aug = {e->form == FW_EKF_AUG, e->x[2], e->x[3]};
-    const Span p = {z.dt, V0, s, true, A0, aug.on};
+    const Span p = {z.dt, V0, s, V2, true, A0, aug.on};
     zoneStep(y, *L, e->wire, aug, p);  // one substep: the usual 100 Hz interval
 }
 
@@ -316,13 +331,18 @@ __attribute__((noinline)) void covarianceAug(FwEkf* e, const fw_real A[2][4], fw
     sandwich(e, J);
 }
 
-// (b)'s process noise: + q dt^2 (Lambda Lambda^T + diag(0, 1, 1, 1)) (6.29, 6.42).
-__attribute__((noinline)) void augNoise(FwEkf* e, const fw_real lambda[2], fw_real qd) {
-    const fw_real ql0 = qd * lambda[0];
-    e->P[0][0] += ql0 * lambda[0];
-    e->P[0][1] += ql0 * lambda[1];
-    e->P[1][0] = e->P[0][1];
-    e->P[1][1] += qd * (lambda[1] * lambda[1] + 1.0f);
+// (b)'s process noise: + q dt^2 (Lambda Lambda^T + diag(0, 1, 1, 1)) (6.29, 6.42); alongU: the
+// Lambda Lambda^T part is covarianceAlongU's already, the diagonal's alone here.
+__attribute__((noinline)) void augNoise(FwEkf* e, const fw_real lambda[2], fw_real qd, bool alongU) {
+    if (alongU) {
+        e->P[1][1] += qd;
+    } else {
+        const fw_real ql0 = qd * lambda[0];
+        e->P[0][0] += ql0 * lambda[0];
+        e->P[0][1] += ql0 * lambda[1];
+        e->P[1][0] = e->P[0][1];
+        e->P[1][1] += qd * (lambda[1] * lambda[1] + 1.0f);
+    }
     e->P[2][2] += qd;
     e->P[3][3] += qd;
 }
@@ -333,20 +353,24 @@ __attribute__((noinline)) void augNoise(FwEkf* e, const fw_real lambda[2], fw_re
 // polynomial to Z^2 and (b)'s 6.30. J P J^T = P + u g^T + g u^T + t u u^T with
 // g = c P v, t = c v.g: (a) ~30 operations instead of ~48, (b) ~55 instead of ~130
 // (docs/decisions.md 60).
-__attribute__((noinline)) void covarianceAlongU(FwEkf* e, const fw_real r[4], fw_real F5, fw_real dt) {
+__attribute__((noinline)) void covarianceAlongU(FwEkf* e, const fw_real r[4], fw_real F5, fw_real dt, fw_real tNoise) {
     const uint8_t n = e->form == FW_EKF_AUG ? 4 : 2;  // e->n, as the compiler can see it
-    fw_real v[4], g[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-    for (uint8_t i = 0; i < n; ++i) v[i] = r[i] * dt;
-    const fw_real tau = v[0] + v[1] * F5;
-    const fw_real c = 1.0f + fwHalf(tau);
-    fw_real t = 0.0f;
+    // g = c P v = P w and t = c v.g = w.g with w = (c dt) r: v itself is never formed, n - 1 multiplies
+    // fewer and no c t (the same J P J^T to rounding).
+    const fw_real lambda = r[0] + r[1] * F5;
+    g_shared.lambda = lambda;  // taylorStep's frozen step
+    const fw_real tau = dt * lambda;
+    const fw_real cdt = (1.0f + fwHalf(tau)) * dt;
+    fw_real w[4], g[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+    for (uint8_t i = 0; i < n; ++i) w[i] = cdt * r[i];
     for (uint8_t i = 0; i < n; ++i) {
-        fw_real acc = e->P[i][0] * v[0];
-        for (uint8_t k = 1; k < n; ++k) acc += e->P[i][k] * v[k];
-        g[i] = c * acc;
-        t += v[i] * g[i];
+        fw_real acc = e->P[i][0] * w[0];
+        for (uint8_t k = 1; k < n; ++k) acc += e->P[i][k] * w[k];
+        g[i] = acc;
     }
-    t = c * t;
+    fw_real t = w[0] * g[0];
+    for (uint8_t i = 1; i < n; ++i) t += w[i] * g[i];
+    if (!fwIsZero(tNoise)) t += tNoise;  // (b)'s process noise along u u^T (covariance)
     // u_0 = 1: dP_00 = 2 g0 + t, dP_01 = g1 + F5 (g0 + t), dP_11 = F5 (2 g1 + t F5), dP_0j = g_j,
     // dP_1j = F5 g_j (j >= 2).
     const fw_real q0 = g[0] + t;
@@ -364,7 +388,7 @@ __attribute__((noinline)) void covariance(FwEkf* e, const Linear& L, const fw_re
     const fw_real dt = z.dt;
     const fw_real F5 = L.f0.F5;
     if (e->form != FW_EKF_AUG) {
-        if (L.frozen) covarianceAlongU(e, A[0], F5, dt);
+        if (L.frozen) covarianceAlongU(e, A[0], F5, dt, 0.0f);
         else covarianceExplicit(e, A, dt);
         e->P[0][0] += FW_Q;
         e->P[1][1] += FW_Q;
@@ -373,18 +397,22 @@ __attribute__((noinline)) void covariance(FwEkf* e, const Linear& L, const fw_re
     // The alpha columns of A (6.41) and Lambda (6.42) from the model's own pieces: h enters
     // the loss and Cv the capacity linearly, d/d alpha of (joule - hs loss)/cap (6.33-6.34).
     const fw_real dT0 = L.f0.aT + L.f0.bT * V2;            // dT/dt there (fwRatesAt's)
+    g_shared.dT0 = dT0;
     const fw_real dLoss = -L.f0.lossPerH * L.f0.invCap;   // d dT/dt / d hScale
     const fw_real dCap = -dT0 * L.f0.VmCv * L.f0.invCap;  // d dT/dt / d cvScale
     const fw_real dA1 = (e->x[0] - FW_T_AMB) * dLoss, dW = dLoss + dCap;
     const fw_real lambda[2] = {dW, F5 * dW};
     if (L.frozen) {
+        // Lambda = dW u (6.42): its q dt^2 Lambda Lambda^T is along u u^T, covarianceAlongU's t term
+        // (t + q dt^2 dW^2 there; augNoise adds the diagonal's q dt^2): the same sum regrouped, to
+        // rounding, ~5 operations a step fewer (docs/decisions.md 79).
         const fw_real r[4] = {A[0][0], A[0][1], dA1, dCap};
-        covarianceAlongU(e, r, F5, dt);
+        covarianceAlongU(e, r, F5, dt, z.qdt2 * dW * dW);
     } else {
         const fw_real Aaug[2][4] = {{A[0][0], A[0][1], dA1, dCap}, {A[1][0], A[1][1], F5 * dA1, F5 * dCap}};
         covarianceAug(e, Aaug, dt);
     }
-    augNoise(e, lambda, z.qdt2);
+    augNoise(e, lambda, z.qdt2, L.frozen);
 }
 
 // (a)'s Jacobian carried between linearisations inside a zone's segment (docs/decisions.md 71):
@@ -435,7 +463,7 @@ __attribute__((noinline)) bool carry(FwEkf* e, Linear* L, FwHostColumn* hc) {
     if (e->form == FW_EKF_AUG || !g_drift.on || e->linAge == 0 || e->linAge >= kRelinEvery) return false;
     // Not in the reverse zone's last 30 %, where the capacity's latent part bends the rates (decision
     // 53's curvature correction): carried there, sigma left its end 0.015-0.018 MPa from the host's.
-    if (e->wire.seg.status == FW_REVERSE && e->wire.kin.Z > 0.7f) return false;
+    if (e->wire.seg.status == FW_REVERSE && above(e->wire.kin.Z, 0.7f)) return false;
     if (!fwLinearize(e->wire, e->adj, 0.0f, L, hc, true)) return false;
     addDrift(L->Aa, g_drift.a);
     addDrift(L->Ab, g_drift.b);
@@ -474,7 +502,7 @@ __attribute__((noinline)) bool predict(FwEkf* e, const StepSize& z, fw_real V0, 
     // e->x is the wire's committed point, e->adj the adjustment fwCommit took there (the same
     // alphas and T: one evaluation of (b)'s scales a step less, decision 66).
     if (!carry(e, &L, &hc)) relinearize(e, &L, &hc, a);
-    const fw_real V2 = V0 * V0;
+    const fw_real V2 = e->lastV2;  // V0^2, as fwCommit classified the interval with it
     // A = df/dx at the posterior and V0 (3.51-3.52; 6.41), at a zone's base point with the host's
     // clamped column (fwLinearize).
     // Frozen: the T row alone (covarianceAlongU, taylorStep's frozen case), without L's zeros
@@ -494,7 +522,7 @@ __attribute__((noinline)) bool predict(FwEkf* e, const StepSize& z, fw_real V0, 
     // P first: it needs only the posterior's linearisation, which the substeps may replace.
     covariance(e, L, A, V2, z);
     fw_real y[2] = {e->x[0], e->x[1]};
-    propagate(e, y, &L, z, V0, V1, meanA);
+    propagate(e, y, &L, z, V0, V2, V1, meanA);
     e->x[0] = y[0];
     e->x[1] = y[1];
     return fwIsFinite(y[0]) && fwIsFinite(y[1]);
@@ -556,7 +584,7 @@ void fwEkfReset(FwEkf* e, uint8_t form) {
     e->P[2][2] = FW_AUG_ALPHA1_SD * FW_AUG_ALPHA1_SD;
     e->P[3][3] = FW_AUG_ALPHA2_SD * FW_AUG_ALPHA2_SD;
     e->lastMs = 0;
-    e->lastV = 0.0f;
+    e->lastV = e->lastV2 = 0.0f;
     e->linAge = 0;
     e->adj = adjustOf(e);
 }
@@ -597,13 +625,16 @@ void fwEkfStep(FwEkf* e, uint32_t t_ms, fw_real V, fw_real z) {
     if (!e->started || (int32_t)(t_ms - e->lastMs) > 0) e->lastMs = t_ms;
     e->started = true;
     e->lastV = V;
+    e->lastV2 = V * V;  // the next interval's V0^2: fwCommit's classification and predict's A
     if (e->form == FW_EKF_AUG) {  // ThesisEkfAug::clampExtra
-        e->x[2] = e->x[2] < -1e-2f ? -1e-2f : (e->x[2] > 1e-2f ? 1e-2f : e->x[2]);
-        e->x[3] = e->x[3] < -0.9f ? -0.9f : (e->x[3] > 2.0f ? 2.0f : e->x[3]);
+        // by the bit patterns' order (above): the same for every finite x, which correct left here;
+        // four float compares (~0.2 k cycles) a step less (docs/decisions.md 79)
+        e->x[2] = within(e->x[2], -1e-2f, 1e-2f);
+        e->x[3] = within(e->x[3], -0.9f, 2.0f);
     }
     e->adj = adjustOf(e);
     const fw_real Tj = e->wire.seg.T_j;
-    fwCommit(&e->wire, e->x[0], e->x[1], V, e->adj);
+    fwCommit(&e->wire, e->x[0], e->x[1], e->lastV2, e->adj);
     if (!fwSame(Tj, e->wire.seg.T_j)) e->linAge = 0;  // a new segment: linearised anew (carry)
 }
 
