@@ -44,6 +44,11 @@ void ClosedLoop::reset() {
     reversalRef_mm_ = NAN;
     refF_ = NAN;
     lastT_ = NAN;
+    standing_s_ = 0.0;
+    lastRef_ = NAN;
+    holding_ = holdSpent_ = false;
+    uHold_ = 0.0;
+    uAvg_ = eAvg_ = NAN;
     hScaleF_ = dTtrF_ = NAN;
     event_.clear();
 }
@@ -137,6 +142,8 @@ const ControlOutput& ClosedLoop::step(const ControlInput& in, double programT_s,
         return out_;
     }
     const double ref = filteredReference(out_.delta_ref_mm, dt);
+    standing_s_ = std::abs(ref - out_.delta_ref_mm) < 1e-9 && std::abs(out_.delta_ref_mm - lastRef_) < 1e-6 ? standing_s_ + dt : 0.0;
+    lastRef_ = out_.delta_ref_mm;
     adaptFeedForward(dt);
     const double uff = feedForward(programT_s, ref);
     if (feedback_ == Feedback::None) {
@@ -145,8 +152,47 @@ const ControlOutput& ClosedLoop::step(const ControlInput& in, double programT_s,
         return out_;
     }
     out_.mode = ControlMode::Closed;
+    if (holdLevel(dt, ref)) {
+        out_.u_V = std::clamp(uHold_, 0.0, std::max(0.0, uMax_V));
+        pid_.follow(dt, ref, out_.delta_fb_mm, uff, out_.u_V, uMax_V);
+        return out_;
+    }
     out_.u_V = pid_.update(dt, ref, out_.delta_fb_mm, uff, uMax_V);
+    // The voltage the loop has been applying (0.5 s mean): what a hold keeps.
+    const double a = dt > 0 ? 1.0 - std::exp(-dt / 0.5) : 1.0;
+    uAvg_ = std::isfinite(uAvg_) ? uAvg_ + a * (out_.u_V - uAvg_) : out_.u_V;
     return out_;
+}
+
+// Holding a level (gains.holdAfter_s; docs/control.md, "Holding a level"). On a level the
+// estimate still changes its mind about the wire (which hypothesis explains R, how stiff it is,
+// where its transformation lines are: decision 81), and a loop that holds the estimate on the
+// set-point moves the wire by every such change, while at a constant voltage the wire, once at
+// its steady state inside its hysteresis, stands. So after the set-point has stood for
+// holdAfter_s, and the loop has brought the estimate's 1 s mean within holdEnter_mm of it (an
+// overshoot the estimate sees is taken down first: its band is no tolerance for an offset it
+// knows of), the loop keeps the voltage it has been applying (its 0.5 s mean), and resumes the
+// PID, from the held voltage, when the set-point moves or when the estimate's 1 s mean leaves
+// the set-point by more than holdBand_sd of the estimate's own sd (then not again on this level:
+// the estimate has seen the wire move, or no longer believes it is there).
+bool ClosedLoop::holdLevel(double dt_s, double ref_mm) {
+    if (feedback_ != Feedback::Estimate || !(gains_.holdAfter_s > 0) || !haveEstimate_) return false;
+    if (!(standing_s_ > 0)) {  // the set-point moves: a new level, whose error the mean starts from
+        holding_ = holdSpent_ = false;
+        eAvg_ = NAN;
+    }
+    const double e = ref_mm - out_.delta_fb_mm;
+    if (!std::isfinite(e)) return holding_;
+    const double a = dt_s > 0 ? 1.0 - std::exp(-dt_s / 1.0) : 1.0;
+    eAvg_ = std::isfinite(eAvg_) ? eAvg_ + a * (e - eAvg_) : e;
+    const double band = gains_.holdBand_sd * estimate_->delta_sd_mm;
+    if (holding_ && !(std::abs(eAvg_) <= band)) holding_ = false, holdSpent_ = true;
+    else if (!holding_ && !holdSpent_ && standing_s_ >= gains_.holdAfter_s && std::abs(eAvg_) <= gains_.holdEnter_mm &&
+             std::isfinite(uAvg_)) {
+        holding_ = true;
+        uHold_ = uAvg_;
+    }
+    return holding_;
 }
 
 std::string ClosedLoop::takeEvent() {

@@ -69,6 +69,8 @@ private:
     // dTtr_C through the first-order filter, weighted; (1, 0) without an estimator that learns them.
     void adaptFeedForward(double dt_s);
     double filteredReference(double ref_mm, double dt_s);
+    // Whether the loop holds its voltage on this level now (gains.holdAfter_s; in the .cpp).
+    bool holdLevel(double dt_s, double ref_mm);
     Waveform setpoint_;
     std::shared_ptr<const SteadyStateMap> map_;
     ControlGains gains_;
@@ -86,6 +88,11 @@ private:
     double coolingWeight_ = 0.0, reversalWeight_ = 0.0, reversalRef_mm_ = NAN;
     double refF_ = NAN;  // the filtered set-point
     double lastT_ = NAN;
+    double standing_s_ = 0.0, lastRef_ = NAN;  // how long the set-point has stood (the filtered one on it)
+    // Holding a level: on now, done for this level, the held voltage, the 0.5 s mean of the
+    // commanded voltage and the 1 s mean of the loop's error.
+    bool holding_ = false, holdSpent_ = false;
+    double uHold_ = 0.0, uAvg_ = NAN, eAvg_ = NAN;
     // Where h_scale and dTtr_C sit in the estimator's params (-1: it does not learn them), and
     // their filtered values (NaN until the first estimate).
     int hIndex_ = -1, dTIndex_ = -1;

@@ -33,6 +33,15 @@ struct ControlGains {
     // Feedback none (the open loop) never adapts (docs/control.md, "Adaptive feed-forward").
     double feedForwardAdapt = 0.0;
     double feedForwardAdaptTau_s = 5.0;
+    // Holding a level (feedback from an estimate only; docs/control.md, "Holding a level"): once
+    // the set-point has stood for holdAfter_s (0: never, the default) and the estimate's 1 s mean
+    // is within holdEnter_mm of it, the loop holds the voltage it has been applying, and resumes
+    // the PID when the set-point moves or when that mean leaves the set-point by more than
+    // holdBand_sd of the estimate's own sd. On a held level the estimate's drift is a change of
+    // its mind about the same wire, not a move of the wire (decision 81).
+    double holdAfter_s = 0.0;
+    double holdEnter_mm = 0.01;
+    double holdBand_sd = 2.0;
     double bandLimit_mm = 1.0;    // health: the 2 sigma band (4 delta_sd) wider than this falls back to 0 V
     double unhealthyFor_s = 2.0;  // health: NIS "high" or the band too wide for longer than this
     // health: the NIS window mean (200 samples) counted as "high" above this; 0: the session NIS

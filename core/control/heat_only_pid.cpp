@@ -11,10 +11,7 @@ void HeatOnlyPid::reset() {
     primed_ = false;
 }
 
-double HeatOnlyPid::update(double dt_s, double delta_ref_mm, double delta_mm, double uff_V, double uMax_V) {
-    const double uMax = std::isfinite(uMax_V) ? std::max(0.0, uMax_V) : 0.0;
-    if (!std::isfinite(delta_mm) || !std::isfinite(delta_ref_mm)) return std::clamp(uff_V, 0.0, uMax);
-    const double e = delta_ref_mm - delta_mm;
+bool HeatOnlyPid::advanceDerivative(double dt_s, double delta_mm) {
     const bool step = primed_ && dt_s > 0 && dt_s < 1.0;
     if (step && g_.Kd_V_s_per_mm > 0) {
         // Exact discretisation of the first-order filter for a rate held over dt.
@@ -24,6 +21,24 @@ double HeatOnlyPid::update(double dt_s, double delta_ref_mm, double delta_mm, do
     }
     lastDelta_ = delta_mm;
     primed_ = true;
+    return step;
+}
+
+void HeatOnlyPid::follow(double dt_s, double delta_ref_mm, double delta_mm, double uff_V, double uHold_V,
+                         double uMax_V) {
+    if (!std::isfinite(delta_mm) || !std::isfinite(delta_ref_mm)) return;
+    const double uMax = std::isfinite(uMax_V) ? std::max(0.0, uMax_V) : 0.0;
+    advanceDerivative(dt_s, delta_mm);
+    const double rest = (std::isfinite(uff_V) ? g_.feedForward * uff_V : 0.0) +
+                        g_.Kp_V_per_mm * (delta_ref_mm - delta_mm) + D_;
+    I_ = std::clamp(uHold_V - rest, -uMax, uMax);
+}
+
+double HeatOnlyPid::update(double dt_s, double delta_ref_mm, double delta_mm, double uff_V, double uMax_V) {
+    const double uMax = std::isfinite(uMax_V) ? std::max(0.0, uMax_V) : 0.0;
+    if (!std::isfinite(delta_mm) || !std::isfinite(delta_ref_mm)) return std::clamp(uff_V, 0.0, uMax);
+    const double e = delta_ref_mm - delta_mm;
+    const bool step = advanceDerivative(dt_s, delta_mm);
     const double raw = (std::isfinite(uff_V) ? g_.feedForward * uff_V : 0.0) + g_.Kp_V_per_mm * e + I_ + D_;
     const double u = std::clamp(raw, 0.0, uMax);
     if (step) I_ += dt_s * (g_.Ki_V_per_mm_s * e + (u - raw) / g_.trackingTau_s);

@@ -21,11 +21,17 @@ public:
     double update(double dt_s, double delta_ref_mm, double delta_mm, double uff_V, double uMax_V);
     // The loop does not act (held, fallen back): the integrator keeps what it had.
     void freeze() { primed_ = false; }
+    // The loop holds the voltage uHold_V on a level (ClosedLoop, "holding"): the derivative
+    // follows the feedback as in update() and the integrator takes whatever makes the PID's
+    // output uHold_V now, so that update() resumes from the held voltage without a jump.
+    void follow(double dt_s, double delta_ref_mm, double delta_mm, double uff_V, double uHold_V, double uMax_V);
 
     double integral_V() const { return I_; }
     const ControlGains& gains() const { return g_; }
 
 private:
+    // The filtered derivative on the feedback (no set-point kick); true when dt was a step.
+    bool advanceDerivative(double dt_s, double delta_mm);
     ControlGains g_;
     double I_ = 0.0, D_ = 0.0;
     double lastDelta_ = 0.0;

@@ -384,3 +384,74 @@ TEST(ClosedLoop, TheFeedForwardTakesTheWireTheEstimatorLearned) {
     heldVoltage(g, Feedback::Estimate, map, &h);
     EXPECT_NEAR(h, 1.15, 1e-3);
 }
+
+namespace {
+// An estimate that stands on 1.9 mm until 5 s, then drifts up at 4 um/s with an sd of 0.025 mm:
+// its ±2 sd band (0.05 mm) is left at 17.5 s; from 30 s, with the set-point at 2.4 mm, it reads
+// the set-point and drifts at 2 um/s (inside the band to the end).
+double driftingDelta(double t) { return t < 30.0 ? 1.9 + 0.004 * std::max(0.0, t - 5.0) : 2.4 + 0.002 * (t - 30.0); }
+class DriftingEstimate : public est::Estimator {
+public:
+    std::string name() const override { return "drifting"; }
+    void reset() override {}
+    const est::Estimate& step(const est::Sample& s) override {
+        e_.t_s = s.t_s;
+        e_.delta_mm = driftingDelta(s.t_s);
+        e_.delta_sd_mm = 0.025;
+        e_.nis = 1.0;
+        return e_;
+    }
+
+private:
+    est::Estimate e_;
+};
+
+struct HoldRun {
+    std::vector<double> u;  // the command every 10 ms
+};
+// The loop on DriftingEstimate (the laser reads the same), 40 s.
+HoldRun holdRun(const ControlGains& g, Feedback fb) {
+    auto map = std::make_shared<const SteadyStateMap>(springMap());
+    // 1.9 mm for 30 s, then 2.4 mm (the set-point at once: g.referenceRate 0).
+    const Waveform sp = Waveform::pwl({{0.0, 1.9}, {29.999, 1.9}, {30.0, 2.4}, {40.0, 2.4}}, 40.0);
+    ClosedLoop loop(sp, map, g, fb, std::make_unique<DriftingEstimate>());
+    HoldRun r;
+    for (int k = 0; k < 4000; ++k) {
+        const double t = k * 0.01;
+        r.u.push_back(loop.step(ControlInput{t, 5.0, 20.0, NAN, driftingDelta(t)}, t, 7.0).u_V);
+    }
+    return r;
+}
+} // namespace
+
+// Holding a level (decision 81): with hold_after_s 2 the loop keeps the voltage it reached once
+// the set-point has stood for 2 s with the estimate on it (within hold_enter_mm), while the estimate drifts inside its own ±2 sd band (5-17.5 s);
+// it resumes the PID, from the held voltage, when the estimate leaves the band, and holds no more
+// on that level; the next level is held again 2 s after it began. Without the hold (the default)
+// the same loop follows the drift; with the laser as feedback it never holds.
+TEST(ClosedLoop, HoldsALevelWhileTheEstimateDriftsInsideItsBand) {
+    ControlGains g;
+    g.referenceRate_mm_per_s = 0;
+    const HoldRun free = holdRun(g, Feedback::Estimate);
+    g.holdAfter_s = 2.0;
+    const HoldRun held = holdRun(g, Feedback::Estimate);
+    const HoldRun laser = holdRun(g, Feedback::Laser);
+    auto at = [](const HoldRun& r, double t) { return r.u[std::size_t(std::lround(t * 100))]; };
+    // Held from 2 s to the band's edge: the voltage does not move while the estimate drifts.
+    for (double t = 2.1; t < 17.0; t += 0.1) ASSERT_DOUBLE_EQ(at(held, t), at(held, 2.1)) << "t = " << t;
+    // Without the hold the loop follows the drift: 12 s of 4 um/s is 0.048 mm, Kp 6 and Ki 0.5 take > 0.3 V.
+    EXPECT_LT(at(free, 17.0), at(free, 5.0) - 0.3);
+    EXPECT_LT(at(laser, 17.0), at(laser, 5.0) - 0.3);
+    // Out of the band (17.5 s + the 1 s mean's lag): the PID again, from the held voltage.
+    std::size_t released = 0;
+    for (std::size_t k = 1700; k < 3000 && !released; ++k)
+        if (held.u[k] != held.u[k - 1]) released = k;
+    ASSERT_GT(released, 1750u);
+    EXPECT_LT(released, 1950u);
+    EXPECT_NEAR(held.u[released], held.u[released - 1], 0.01) << "no jump at the release";
+    EXPECT_LT(at(held, 29.9), at(held, 2.1) - 0.2) << "it follows the estimate after the release";
+    // The next level: the PID at once (it follows the drift), held again from 2 s into it.
+    EXPECT_GT(at(held, 30.05), at(held, 29.9) + 0.3);
+    EXPECT_LT(at(held, 31.9), at(held, 30.5) - 0.005);
+    for (double t = 32.1; t < 40.0; t += 0.1) ASSERT_DOUBLE_EQ(at(held, t), at(held, 32.1)) << "t = " << t;
+}
