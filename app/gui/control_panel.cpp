@@ -79,6 +79,18 @@ QWidget* ControlPanel::buildForm() {
     adapt_->setToolTip(tr("0..1: how much of the heat loss and transformation shift the filter has learned the "
                           "feed-forward uses (0: the parameter set's steady state; the spring's gains file uses 1; "
                           "docs/control.md, \"Adaptive feed-forward\")"));
+    holdAfter_ = gainBox(w, 1000, tr(" s"));
+    holdAfter_->setObjectName(QStringLiteral("holdAfter_s"));
+    holdAfter_->setToolTip(tr("with an estimate as feedback, hold the voltage once the set-point has stood this long "
+                              "and the estimate is on it (0: never; the spring's gains file uses 2 s; docs/control.md, "
+                              "\"Holding a level\")"));
+    holdEnter_ = gainBox(w, 1000, tr(" mm"));
+    holdEnter_->setSingleStep(0.01);
+    holdEnter_->setObjectName(QStringLiteral("holdEnter_mm"));
+    holdEnter_->setToolTip(tr("the hold starts only with the estimate's 1 s mean this close to the set-point"));
+    holdBand_ = gainBox(w, 100, tr(" sd"));
+    holdBand_->setObjectName(QStringLiteral("holdBand_sd"));
+    holdBand_->setToolTip(tr("the hold ends when the estimate's 1 s mean leaves the set-point by this many of its sd"));
     form->addRow(tr("Kp"), kp_);
     form->addRow(tr("Ki"), ki_);
     form->addRow(tr("Kd"), kd_);
@@ -86,6 +98,9 @@ QWidget* ControlPanel::buildForm() {
     form->addRow(tr("Feed-forward weight"), feedForward_);
     form->addRow(tr("Branch blend"), blend_);
     form->addRow(tr("Learned-wire feed-forward"), adapt_);
+    form->addRow(tr("Hold a level after"), holdAfter_);
+    form->addRow(tr("Hold from within"), holdEnter_);
+    form->addRow(tr("Hold while within"), holdBand_);
     gainsFile_ = new QLabel(w);
     auto* load = new QPushButton(tr("Load gains…"), w);
     connect(load, &QPushButton::clicked, this, &ControlPanel::loadGainsFile);
@@ -112,6 +127,9 @@ ctrl::ControlGains ControlPanel::gains() const {
     g.feedForward = feedForward_->value();
     g.branchBlend_mm = blend_->value();
     g.feedForwardAdapt = adapt_->value();
+    g.holdAfter_s = holdAfter_->value();
+    g.holdEnter_mm = holdEnter_->value();
+    g.holdBand_sd = holdBand_->value();
     return g;
 }
 
@@ -150,6 +168,9 @@ void ControlPanel::showGains(const ctrl::ControlGains& g) {
     feedForward_->setValue(g.feedForward);
     blend_->setValue(g.branchBlend_mm);
     adapt_->setValue(g.feedForwardAdapt);
+    holdAfter_->setValue(g.holdAfter_s);
+    holdEnter_->setValue(g.holdEnter_mm);
+    holdBand_->setValue(g.holdBand_sd);
 }
 
 void ControlPanel::loadGainsFile() {

@@ -56,6 +56,7 @@ private:
     QComboBox* feedback_ = nullptr;
     QDoubleSpinBox *kp_ = nullptr, *ki_ = nullptr, *kd_ = nullptr, *rate_ = nullptr;
     QDoubleSpinBox *feedForward_ = nullptr, *blend_ = nullptr, *adapt_ = nullptr;
+    QDoubleSpinBox *holdAfter_ = nullptr, *holdEnter_ = nullptr, *holdBand_ = nullptr;  // holding a level
     QLabel* gainsFile_ = nullptr;
     QPushButton* start_ = nullptr;
     ctrl::ControlGains base_;  // the loaded file's other fields

@@ -1,8 +1,9 @@
 #pragma once
 // Closed-loop displacement control, one sample at a time (docs/control.md): the feedback
 // estimator (its own instance, so the loop does not depend on the thread that records the
-// session's filter), the health rule, the set-point profile, the steady-state feed-forward and
-// the heat-only PID. The rig runs it where the samples arrive (devices/rig/rig_processor.h, on
+// session's filter), the health rule, the set-point profile, the steady-state feed-forward,
+// the heat-only PID and, with an estimate as feedback, the hold of a level reached
+// (gains.holdAfter_s, decision 81). The rig runs it where the samples arrive (devices/rig/rig_processor.h, on
 // the DAQ's I/O thread) and applies the voltage of each block's last sample; tests and
 // `smasense-cli calibrate control` run it against the plant simulator (closed_loop_simulation.h).
 // Voltages are across the wire terminals (the model's u).

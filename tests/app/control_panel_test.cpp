@@ -18,6 +18,7 @@ TEST(ControlPanel, TheFeedForwardWeightAndBranchBlendOfTheGainsAreOnTheFormAndRe
     c.setpointSpec = "setpoint-steps";
     c.gains.feedForward = 0.7;
     c.gains.branchBlend_mm = 0.5;  // the beam's gains file
+    c.gains.holdAfter_s = 2.0;     // the spring's gains file
     c.gains.nisLimit = 3.0;        // not on the form: kept as given
     panel.setChoice(c);
     auto* blend = panel.findChild<QDoubleSpinBox*>("branchBlend_mm");
@@ -26,6 +27,10 @@ TEST(ControlPanel, TheFeedForwardWeightAndBranchBlendOfTheGainsAreOnTheFormAndRe
     ASSERT_NE(ff, nullptr);
     EXPECT_DOUBLE_EQ(blend->value(), 0.5);
     EXPECT_DOUBLE_EQ(ff->value(), 0.7);
+    auto* hold = panel.findChild<QDoubleSpinBox*>("holdAfter_s");
+    ASSERT_NE(hold, nullptr);
+    EXPECT_DOUBLE_EQ(hold->value(), 2.0);
+    hold->setValue(3.0);
     blend->setValue(1.25);
     ff->setValue(0.4);
     QString error;
@@ -33,6 +38,8 @@ TEST(ControlPanel, TheFeedForwardWeightAndBranchBlendOfTheGainsAreOnTheFormAndRe
     ASSERT_TRUE(choice.has_value()) << error.toStdString();
     EXPECT_DOUBLE_EQ(choice->gains.branchBlend_mm, 1.25);
     EXPECT_DOUBLE_EQ(choice->gains.feedForward, 0.4);
+    EXPECT_DOUBLE_EQ(choice->gains.holdAfter_s, 3.0);
+    EXPECT_DOUBLE_EQ(choice->gains.holdEnter_mm, sma::ctrl::ControlGains{}.holdEnter_mm);
     EXPECT_DOUBLE_EQ(choice->gains.nisLimit, 3.0);
 }
 
