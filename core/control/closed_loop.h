@@ -1,8 +1,9 @@
 #pragma once
 // Closed-loop displacement control, one sample at a time (docs/control.md): the feedback
 // estimator (its own instance, so the loop does not depend on the thread that records the
-// session's filter), the health rule, the set-point profile, the steady-state feed-forward and
-// the heat-only PID. The rig runs it where the samples arrive (devices/rig/rig_processor.h, on
+// session's filter), the health rule, the set-point profile, the steady-state feed-forward,
+// the heat-only PID and, with an estimate as feedback, the hold of a level reached
+// (gains.holdAfter_s, decision 81). The rig runs it where the samples arrive (devices/rig/rig_processor.h, on
 // the DAQ's I/O thread) and applies the voltage of each block's last sample; tests and
 // `smasense-cli calibrate control` run it against the plant simulator (closed_loop_simulation.h).
 // Voltages are across the wire terminals (the model's u).
@@ -69,6 +70,8 @@ private:
     // dTtr_C through the first-order filter, weighted; (1, 0) without an estimator that learns them.
     void adaptFeedForward(double dt_s);
     double filteredReference(double ref_mm, double dt_s);
+    // Whether the loop holds its voltage on this level now (gains.holdAfter_s; in the .cpp).
+    bool holdLevel(double dt_s, double ref_mm);
     Waveform setpoint_;
     std::shared_ptr<const SteadyStateMap> map_;
     ControlGains gains_;
@@ -86,6 +89,11 @@ private:
     double coolingWeight_ = 0.0, reversalWeight_ = 0.0, reversalRef_mm_ = NAN;
     double refF_ = NAN;  // the filtered set-point
     double lastT_ = NAN;
+    double standing_s_ = 0.0, lastRef_ = NAN;  // how long the set-point has stood (the filtered one on it)
+    // Holding a level: on now, done for this level, the held voltage, the 0.5 s mean of the
+    // commanded voltage and the 1 s mean of the loop's error.
+    bool holding_ = false, holdSpent_ = false;
+    double uHold_ = 0.0, uAvg_ = NAN, eAvg_ = NAN;
     // Where h_scale and dTtr_C sit in the estimator's params (-1: it does not learn them), and
     // their filtered values (NaN until the first estimate).
     int hIndex_ = -1, dTIndex_ = -1;
