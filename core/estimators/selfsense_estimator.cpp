@@ -137,6 +137,8 @@ void SelfsenseEstimator::reset() {
     for (auto& f : hypotheses_) f.reset();
     logW_ = logPrior_;
     gate_.reset();
+    sawReverse_ = leftReverse_ = prestressTested_ = false;
+    leftReverseAt_s_ = 0;
     estimate_ = Estimate{};
 }
 
@@ -191,6 +193,12 @@ const Estimate& SelfsenseEstimator::combine(const Sample& s, const std::array<co
         if (!gate_.open() || est(kPrestress).diverged) logW_[kPrestress] = -opt_.maxLogOdds;
     }
     std::array<double, K> w = probabilities();
+    followTest(s, estp);
+    if (!prestressTested_ && w[kPrestress] > opt_.prestressShareUntilTested) {
+        // P's share held; the others keep their ratios (decision 82).
+        const double held = opt_.prestressShareUntilTested, scale = (1.0 - held) / (1.0 - w[kPrestress]);
+        for (int k = 0; k < K; ++k) w[k] = k == kPrestress ? held : w[k] * scale;
+    }
     double wsum = 0;
     for (int k = 0; k < K; ++k) {
         if (est(k).diverged) w[k] = 0.0;
@@ -257,6 +265,21 @@ const Estimate& SelfsenseEstimator::combine(const Sample& s, const std::array<co
     estimate_.diverged = false;
     if (std::isfinite(s.R_meas_ohm)) observeForGate(s, estp, lastS);
     return estimate_;
+}
+
+void SelfsenseEstimator::followTest(const Sample& s, const std::array<const Estimate*, kHypotheses>& est) {
+    if (prestressTested_) return;
+    int best = 0;  // the likeliest of the six (P aside)
+    for (int k = 1; k < kPrestress; ++k)
+        if (logW_[k] > logW_[best]) best = k;
+    if (est[static_cast<std::size_t>(best)]->zone == static_cast<int>(Transformation::Reverse)) {
+        sawReverse_ = true;
+        leftReverse_ = false;  // back in (a flicker at the onset): the delay starts again when it leaves
+    } else if (sawReverse_ && !leftReverse_) {
+        leftReverse_ = true;
+        leftReverseAt_s_ = s.t_s;
+    }
+    if (leftReverse_ && s.t_s >= leftReverseAt_s_ + opt_.prestressTestDelay_s) prestressTested_ = true;
 }
 
 void SelfsenseEstimator::observeForGate(const Sample& s, const std::array<const Estimate*, kHypotheses>& estp,

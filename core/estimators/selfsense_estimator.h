@@ -22,8 +22,9 @@
 //   P - the nominal heat balance, but the mounting pre-stress sigma0 may be off (its prior sd the
 //       set's sigma0_sd_MPa): a shifted sigma0 moves the forward and reverse onsets by different
 //       amounts (dsigma0/C_M, dsigma0/C_A), which R shows at the first transformation, and moves
-//       the displacement by up to 0.35 mm, which R does not. Its prior is small (1e-4) and a gate
-//       shuts it out once the record shows an error P would otherwise take for a pre-stress - a
+//       the displacement by up to 0.35 mm, which R does not. Its prior is small (3e-3), its share of
+//       the output is held at 1e-4 until a transformation has tested the heat balance (entry 82), and
+//       a gate shuts it out once the record shows an error P would otherwise take for a pre-stress - a
 //       resistivity, the resistance model (prestress_gate.h; docs/decisions.md, entry 68).
 // The stiffness is nearly invisible in the resistance, so learning it when it is right
 // costs accuracy (the price of an extra unknown), while not learning it when it is wrong
@@ -70,8 +71,24 @@ struct SelfsenseOptions {
     // P's prior probability and when it is shut out (prestress_gate.h). At 0.03 P took the
     // filter's own small integration error on matched wires for a pre-stress (constant chain,
     // matched square-10s seed 1: 0.0078 -> 0.107 mm; entry 63); at 1e-4 (of the 0.9 N left then)
-    // it wins only where the first onsets say so.
-    double priorPrestress = 1e-4 * kRestScale;
+    // it wins only where the first onsets say so. 3e-3 since entry 82, with P's share of the output
+    // held below (prestressShareUntilTested): a sigma0 error's evidence against A0 is small per cycle
+    // (an onset shift of dsigma0/C_A and dsigma0/C_M, which A's temperature shift copies to 0.13 degC
+    // for 8 MPa), so at 9e-5 P won the square wave's record only after 20-30 s of a 0.2-0.35 mm error.
+    double priorPrestress = 3e-3;
+    // Until the heat balance has been tested by a transformation, P's share of the output is at most
+    // prestressShareUntilTested (its evidence counts from the first sample all the same). The first
+    // onset alone cannot tell a pre-stress from a heat-balance error: a Cv x 0.9 wire's early onset is
+    // explained by P (the set's h and Cv, sigma0 -11 MPa) better than by A, and P then holds 0.4-0.9 of
+    // the weight until the reverse transformation that follows shows that its heat balance is the set's
+    // and is wrong (constant chain, Cv x 0.9 thesis-decaying seed 1 at a prior of 0.03: 0.0061 ->
+    // 0.0287 mm ungated, 0.0058 mm held). Tested: the likeliest of the six other hypotheses has left a
+    // reverse transformation (its zone) and stayed out of it for prestressTestDelay_s; the last second
+    // of such a transformation and the hot level after it are where a wrong heat balance shows
+    // (released as soon as that hypothesis leaves the zone: 0.0144 mm in the same run). The held share
+    // is P's prior before entry 82 (docs/decisions.md, entry 82).
+    double prestressShareUntilTested = 1e-4 * kRestScale;
+    double prestressTestDelay_s = 1.0;
     PrestressGate::Options prestressGate;
     // S's terms sit at ln s_K = -/+ stiffSplit, each with stiffnessOff.lnKs_sd.
     double stiffSplit = 0.03;
@@ -140,6 +157,7 @@ public:
     double probabilityStiffnessOff() const { return probability(3) + probability(4); }
     double probabilityPrestress() const { return probability(kPrestress); }
     bool prestressAdmitted() const { return gate_.open(); }  // false: P shut out for this record
+    bool prestressTested() const { return prestressTested_; }  // false: P's output share still held
     double probability(int k) const;
     std::array<double, kHypotheses> probabilities() const;  // P(k | data) of every hypothesis
     // Hypothesis k as configured (A-, A+, N, S-, S+, A0, P): the smoother re-runs the ones that count.
@@ -155,6 +173,11 @@ private:
     std::array<ManifoldUkf, kHypotheses> hypotheses_;
     std::array<double, kHypotheses> logPrior_{}, logW_{};  // log P(k | data), up to a constant
     PrestressGate gate_;
+    // P's share of the output held (SelfsenseOptions::prestressShareUntilTested) until the six's
+    // likeliest hypothesis has been in the reverse zone and out of it again for prestressTestDelay_s.
+    bool sawReverse_ = false, leftReverse_ = false, prestressTested_ = false;
+    double leftReverseAt_s_ = 0;
+    void followTest(const Sample& s, const std::array<const Estimate*, kHypotheses>& est);
     // The mixture without P: its NIS feeds the gate (P would fit part of what the gate watches).
     void observeForGate(const Sample& s, const std::array<const Estimate*, kHypotheses>& est,
                         const std::array<double, kHypotheses>& lastS);

@@ -24,12 +24,14 @@ struct PrestressRun {
     double reported_MPa = 0, reportedSd_MPa = 0;  // the estimate's params[6] at the end
     double cover2 = 0;                            // share of samples with the truth inside +-2 sigma
     bool admitted = true;
+    bool tested = false;  // P's share of the output no longer held (decision 82)
 };
 
 // selfsense (P at its prior, or without P: priorPrestress 0) on a recording of wire; shiftDrift >= 0
-// replaces P's drift of the pre-stress shift (MPa^2/s).
+// replaces P's drift of the pre-stress shift (MPa^2/s), heldShare >= 0 the share of the output P is held
+// to until a transformation has tested the heat balance (1: not held), prior > 0 P's prior probability.
 PrestressRun runOn(const MaterialParams& wire, const char* waveform, unsigned seed, bool withP = true,
-                   double shiftDrift = -1.0) {
+                   double shiftDrift = -1.0, double heldShare = -1.0, double prior = -1.0) {
     const MaterialParams set = loadParams("thesis-table-3.1");
     PrestressRun out;
     std::vector<ExperimentRow> rows;
@@ -40,6 +42,8 @@ PrestressRun runOn(const MaterialParams& wire, const char* waveform, unsigned se
     est::SelfsenseOptions opt(set.uncertainty);
     if (!withP) opt.priorPrestress = 0.0;
     if (shiftDrift >= 0) opt.prestress.qLnAc = shiftDrift;
+    if (heldShare >= 0) opt.prestressShareUntilTested = heldShare;
+    if (prior > 0) opt.priorPrestress = prior;
     est::SelfsenseEstimator ss(SmaModel(set, SystemKind::Spring), est::EstimatorSettings{}, opt);
     double se = 0, inside = 0;
     est::Estimate last;
@@ -58,6 +62,7 @@ PrestressRun runOn(const MaterialParams& wire, const char* waveform, unsigned se
     out.shiftSd_MPa = P.sigma0ShiftSd_MPa();
     out.pP = ss.probabilityPrestress();
     out.admitted = ss.prestressAdmitted();
+    out.tested = ss.prestressTested();
     return out;
 }
 
@@ -147,6 +152,46 @@ TEST(SelfsensePrestress, StaysOutOfTheWayOnTheMatchedWire) {
         EXPECT_LT(std::abs(with.shift_MPa), 3.0) << wave;
         EXPECT_LE(with.rmse_mm, 1.02 * without.rmse_mm + 1e-4) << wave;
     }
+}
+
+TEST(SelfsensePrestress, LearnsAPreStressOnTheSquareWaveWithinItsFirstCycles) {
+    // On the square wave a pre-stress's evidence against A (whose temperature shift copies the onsets'
+    // shift to 0.13 degC for 8 MPa) comes a little per cycle: at P's prior of 9e-5 issue 19's records
+    // held a 0.2-0.35 mm error for 20-30 s (0.13-0.32 mm RMSE on 4 of 10 runs of seeds 6-10 against the
+    // target's 1/3 of the open loop's 0.31 mm). At 3e-3 P wins within the first cycles (decision 82).
+    // Measured here (seed 13, not tuned on): 0.056 / 0.051 mm for +8 / -8 MPa, P's weight 1.00 at the
+    // end, shift 6.8 / -8.6 MPa at sd 0.60, inside +-2 sigma 0.96 / 0.97; at the old prior 0.091 / 0.075 mm.
+    for (double d : {+8.0, -8.0}) {
+        MaterialParams wire = loadParams("thesis-table-3.1");
+        wire.initial.sigma0 += d;
+        const PrestressRun r = runOn(wire, "square-10s", 13);
+        const PrestressRun before =
+            runOn(wire, "square-10s", 13, true, -1.0, -1.0, est::SelfsenseOptions{}.prestressShareUntilTested);
+        EXPECT_TRUE(r.admitted) << d;
+        EXPECT_TRUE(r.tested) << d;
+        EXPECT_GT(r.pP, 0.5) << d;
+        EXPECT_LT(r.rmse_mm, 0.07) << d;
+        EXPECT_LT(r.rmse_mm, 0.8 * before.rmse_mm) << d;
+        EXPECT_GE(r.cover2, 0.85) << d;
+    }
+}
+
+TEST(SelfsensePrestress, HoldsItsShareUntilATransformationHasTestedTheHeatBalance) {
+    // At the first onset a heat-balance error looks like a pre-stress: a wire whose Cv is 10 % low
+    // heats faster and transforms early, which P (the set's h and Cv) explains by a lower sigma0 better
+    // than A does by its Cv, until the reverse transformation that follows shows P's heat balance to be
+    // wrong. Until then P's share of the output is held at its old prior (decision 82). Measured here
+    // (seed 13): 0.0039 mm held, as without P (0.0039); 0.0143 mm with P's share not held.
+    MaterialParams wire = loadParams("thesis-table-3.1");
+    wire.material.Cva *= 0.9;
+    wire.material.Cvm *= 0.9;
+    const PrestressRun held = runOn(wire, "thesis-decaying", 13);
+    const PrestressRun open = runOn(wire, "thesis-decaying", 13, true, -1.0, 1.0);
+    const PrestressRun without = runOn(wire, "thesis-decaying", 13, false);
+    EXPECT_TRUE(held.tested);
+    EXPECT_LT(held.pP, 1e-6);
+    EXPECT_LE(held.rmse_mm, 1.1 * without.rmse_mm);
+    EXPECT_GT(open.rmse_mm, 2.0 * without.rmse_mm);  // what the hold is for
 }
 
 // The mixture without P as the gate sees it: its NIS, zone and a learned h driftSds of the set's
