@@ -22,7 +22,7 @@
 //   P - the nominal heat balance, but the mounting pre-stress sigma0 may be off (its prior sd the
 //       set's sigma0_sd_MPa): a shifted sigma0 moves the forward and reverse onsets by different
 //       amounts (dsigma0/C_M, dsigma0/C_A), which R shows at the first transformation, and moves
-//       the displacement by up to 0.35 mm, which R does not. Its prior is small (3e-3), its share of
+//       the displacement by up to 0.35 mm, which R does not. Its prior is small (1e-3), its share of
 //       the output is held at 1e-4 until a transformation has tested the heat balance (entry 82), and
 //       a gate shuts it out once the record shows an error P would otherwise take for a pre-stress - a
 //       resistivity, the resistance model (prestress_gate.h; docs/decisions.md, entry 68).
@@ -71,18 +71,20 @@ struct SelfsenseOptions {
     // P's prior probability and when it is shut out (prestress_gate.h). At 0.03 P took the
     // filter's own small integration error on matched wires for a pre-stress (constant chain,
     // matched square-10s seed 1: 0.0078 -> 0.107 mm; entry 63); at 1e-4 (of the 0.9 N left then)
-    // it wins only where the first onsets say so. 3e-3 since entry 82, with P's share of the output
+    // it wins only where the first onsets say so. 1e-3 since entry 82, with P's share of the output
     // held below (prestressShareUntilTested): a sigma0 error's evidence against A0 is small per cycle
     // (an onset shift of dsigma0/C_A and dsigma0/C_M, which A's temperature shift copies to 0.13 degC
     // for 8 MPa), so at 9e-5 P won the square wave's record only after 20-30 s of a 0.2-0.35 mm error.
-    double priorPrestress = 3e-3;
+    // At 3e-3 (one more of issue 19's runs) the constant chain's Cv x 0.9 thesis-partial seed 7 missed
+    // (0.0305 mm: P wins the hot level after the first heating with sigma0 -5 MPa); 0.0245 at 1e-3.
+    double priorPrestress = 1e-3;
     // Until the heat balance has been tested by a transformation, P's share of the output is at most
     // prestressShareUntilTested (its evidence counts from the first sample all the same). The first
     // onset alone cannot tell a pre-stress from a heat-balance error: a Cv x 0.9 wire's early onset is
     // explained by P (the set's h and Cv, sigma0 -11 MPa) better than by A, and P then holds 0.4-0.9 of
     // the weight until the reverse transformation that follows shows that its heat balance is the set's
     // and is wrong (constant chain, Cv x 0.9 thesis-decaying seed 1 at a prior of 0.03: 0.0061 ->
-    // 0.0287 mm ungated, 0.0058 mm held). Tested: the likeliest of the six other hypotheses has left a
+    // 0.0287 mm unheld, 0.0058 mm held). Tested: the likeliest of the six other hypotheses has left a
     // reverse transformation (its zone) and stayed out of it for prestressTestDelay_s; the last second
     // of such a transformation and the hot level after it are where a wrong heat balance shows
     // (released as soon as that hypothesis leaves the zone: 0.0144 mm in the same run). The held share

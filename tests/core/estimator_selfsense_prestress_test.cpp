@@ -158,8 +158,8 @@ TEST(SelfsensePrestress, LearnsAPreStressOnTheSquareWaveWithinItsFirstCycles) {
     // On the square wave a pre-stress's evidence against A (whose temperature shift copies the onsets'
     // shift to 0.13 degC for 8 MPa) comes a little per cycle: at P's prior of 9e-5 issue 19's records
     // held a 0.2-0.35 mm error for 20-30 s (0.13-0.32 mm RMSE on 4 of 10 runs of seeds 6-10 against the
-    // target's 1/3 of the open loop's 0.31 mm). At 3e-3 P wins within the first cycles (decision 82).
-    // Measured here (seed 13, not tuned on): 0.056 / 0.051 mm for +8 / -8 MPa, P's weight 1.00 at the
+    // target's 1/3 of the open loop's 0.31 mm). At 1e-3 P wins within the first cycles (decision 82).
+    // Measured here (seed 13, not tuned on): 0.059 / 0.057 mm for +8 / -8 MPa, P's weight 1.00 at the
     // end, shift 6.8 / -8.6 MPa at sd 0.60, inside +-2 sigma 0.96 / 0.97; at the old prior 0.091 / 0.075 mm.
     for (double d : {+8.0, -8.0}) {
         MaterialParams wire = loadParams("thesis-table-3.1");
@@ -171,7 +171,7 @@ TEST(SelfsensePrestress, LearnsAPreStressOnTheSquareWaveWithinItsFirstCycles) {
         EXPECT_TRUE(r.tested) << d;
         EXPECT_GT(r.pP, 0.5) << d;
         EXPECT_LT(r.rmse_mm, 0.07) << d;
-        EXPECT_LT(r.rmse_mm, 0.8 * before.rmse_mm) << d;
+        EXPECT_LT(r.rmse_mm, 0.85 * before.rmse_mm) << d;
         EXPECT_GE(r.cover2, 0.85) << d;
     }
 }
@@ -181,7 +181,8 @@ TEST(SelfsensePrestress, HoldsItsShareUntilATransformationHasTestedTheHeatBalanc
     // heats faster and transforms early, which P (the set's h and Cv) explains by a lower sigma0 better
     // than A does by its Cv, until the reverse transformation that follows shows P's heat balance to be
     // wrong. Until then P's share of the output is held at its old prior (decision 82). Measured here
-    // (seed 13): 0.0039 mm held, as without P (0.0039); 0.0143 mm with P's share not held.
+    // (seed 13): 0.0039 mm held, as without P (0.0039); 0.0078 mm with P's share not held (0.0143 at a
+    // prior of 3e-3).
     MaterialParams wire = loadParams("thesis-table-3.1");
     wire.material.Cva *= 0.9;
     wire.material.Cvm *= 0.9;
@@ -191,7 +192,7 @@ TEST(SelfsensePrestress, HoldsItsShareUntilATransformationHasTestedTheHeatBalanc
     EXPECT_TRUE(held.tested);
     EXPECT_LT(held.pP, 1e-6);
     EXPECT_LE(held.rmse_mm, 1.1 * without.rmse_mm);
-    EXPECT_GT(open.rmse_mm, 2.0 * without.rmse_mm);  // what the hold is for
+    EXPECT_GT(open.rmse_mm, 1.5 * without.rmse_mm);  // what the hold is for
 }
 
 // The mixture without P as the gate sees it: its NIS, zone and a learned h driftSds of the set's
