@@ -96,5 +96,10 @@ std::vector<std::string> offlineEstimatorNames();
 inline constexpr const char* kAnnPrefix = "ann:";
 std::unique_ptr<Estimator> makeEstimator(const std::string& name, const MaterialParams& params, SystemKind system,
                                          const EstimatorSettings& settings = {});
+// The host's double-precision filter of the on-board form (issue 22's agreement, the firmware's
+// fw_ekf.cpp): "ekf-explicit" as makeEstimator builds it, "ekf-aug" with the curvature term the
+// board's S takes at a zone's first steps (AugPrior::zoneCurvature; docs/decisions.md 80).
+std::unique_ptr<Estimator> makeOnboardFormEstimator(const std::string& name, const MaterialParams& params,
+                                                    SystemKind system, const EstimatorSettings& settings = {});
 
 } // namespace sma::est

@@ -73,4 +73,12 @@ std::unique_ptr<Estimator> makeEstimator(const std::string& name, const Material
     return std::make_unique<TimeGapGuard>(makeBare(name, params, system, settings));
 }
 
+std::unique_ptr<Estimator> makeOnboardFormEstimator(const std::string& name, const MaterialParams& params,
+                                                    SystemKind system, const EstimatorSettings& settings) {
+    if (name != "ekf-aug") return makeEstimator(name, params, system, settings);
+    AugPrior prior;
+    prior.zoneCurvature = true;
+    return std::make_unique<TimeGapGuard>(std::make_unique<ThesisEkfAug>(SmaModel(params, system), settings, prior));
+}
+
 } // namespace sma::est

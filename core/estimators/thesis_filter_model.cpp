@@ -2,6 +2,8 @@
 
 #include "filters/kalman_update.h"
 
+#include <cmath>
+
 namespace sma::est {
 
 ThesisFilterModel::ThesisFilterModel(const SmaModel& model) : model_(model) { reset(); }
@@ -21,6 +23,29 @@ Row2 ThesisFilterModel::measurementJacobian(double T, double sigma, double z0, c
     H(0) = (measurement(T + kThesisStepT_C, sigma, seg, a) - z0) / kThesisStepT_C;
     H(1) = (measurement(T, sigma + kThesisStepSigma_MPa, seg, a) - z0) / kThesisStepSigma_MPa;
     return H;
+}
+
+double ThesisFilterModel::zoneCurvatureVariance(double T, double sigma, const kf::Mat<2>& Pss, const WireState& seg,
+                                                const ModelAdjust& a) const {
+    if (seg.status == Transformation::Passive) return 0.0;
+    const PhaseFractions f = model_.fractions(T, sigma, seg.status, seg.mem, a);
+    if (!(f.Z > 0.0 && f.Z < 1.0)) return 0.0;
+    const SmaMaterial& m = model_.material();
+    const PhaseMemory& j = seg.mem;
+    const bool fwd = seg.status == Transformation::Forward;
+    // grad Z (A.3 and its reverse form, divided by sin phi), and d2xi/dZ2 of 2.22 / 2.27.
+    const double C = fwd ? m.CM : m.CA, thetaj = j.T_j - j.sigma_j / C;
+    const double width = fwd ? thetaj - m.Mf : m.Af - thetaj;
+    const double vT = (fwd ? -1.0 : 1.0) / width, vS = -vT / C;
+    const double pi = 3.14159265358979323846, bend = 0.5 * pi * pi * std::cos(pi * f.Z);
+    const double xiZZ = fwd ? (1.0 - j.xi_j) * bend : -j.xi_j * bend;
+    // dR/dxi: R is affine in xi for the mixture rule (3.43); a forward difference for 6.35.
+    const double dxi = 1e-6;
+    const double dRdXi = (model_.wireResistance(T, sigma, f.xi + dxi, seg.status, j, a) -
+                          model_.wireResistance(T, sigma, f.xi, seg.status, j, a)) / dxi;
+    const double varZ = vT * vT * Pss(0, 0) + 2.0 * vT * vS * Pss(0, 1) + vS * vS * Pss(1, 1);
+    const double k = dRdXi * xiZZ * varZ;
+    return 0.5 * k * k;
 }
 
 void ThesisFilterModel::commitPosterior(double T, double sigma, double V, const ModelAdjust& a) {

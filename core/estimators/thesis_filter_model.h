@@ -86,6 +86,16 @@ public:
     // H by forward differences (3.53-3.54), given z0 = Gamma(T, sigma).
     Row2 measurementJacobian(double T, double sigma, double z0, const WireState& seg,
                              const ModelAdjust& a = {}) const;
+    // Gamma's curvature over the prior's spread of Z, as a measurement variance: inside a zone
+    // Gamma = R(xi(Z)) with Z linear in (T, sigma) (A.2, A.14) and xi's closed form bending as
+    // cos pi Z (2.22, 2.27), so its Hessian is kappa v v^T, v = grad Z, kappa = dR/dxi d2xi/dZ2,
+    // and the second-order EKF's S gains 1/2 tr(G P G P) = 1/2 (kappa v^T P v)^2. Where a zone
+    // starts (Z ~ 0) xi's slope is ~0 but its curvature is not: an EKF linearised there on a
+    // wide P_T (ekf-aug's, ~1 C^2 after a passive phase) reads the noise of one sample as a jump
+    // of T of ~1 C, and two filters a rounding apart in Z read it differently (docs/decisions.md 80).
+    // 0 passive and outside (0, 1). Pss: the [T, sigma] block of P.
+    double zoneCurvatureVariance(double T, double sigma, const kf::Mat<2>& Pss, const WireState& seg,
+                                 const ModelAdjust& a = {}) const;
 
     // Integrates the first two components (T, sigma) of x over dt with the voltage linear
     // from V0 to V1, in thesisSubsteps(dt) steps of step(x, seg, h, Va, Vb) -> x. The first

@@ -500,6 +500,10 @@ __attribute__((noinline)) bool predict(FwEkf* e, const StepSize& z, fw_real V0, 
     return fwIsFinite(y[0]) && fwIsFinite(y[1]);
 }
 
+// P_T above which ekf-aug's S takes Gamma's curvature (docs/decisions.md 80), C^2: below it the term
+// is < 0.2 % of r (P_T ~ 1 C^2 after a passive phase, 1e-3 to 5e-3 inside a zone).
+const fw_real kCurvatureGateP_T = 1e-2f;
+
 // Scalar measurement update (3.8-3.10): K = P H^T / S and P+ = P - K (P H^T)^T, the Joseph form
 // (I - K H) P (I - K H)^T + K r K^T of the host's forms written out for the optimal gain (they are
 // equal for it; this is 3 products for the 2-state form instead of 24), on the lower triangle.
@@ -507,14 +511,27 @@ __attribute__((noinline)) bool correct(FwEkf* e, fw_real z) {
     const fw_real Z = g_priorZ;  // this step's alone: a step without predict has none
     g_priorZ = NAN;
     if (!isfinite(z)) return true;  // no measurement: prediction only
-    fw_real H0, H1;
-    const fw_real zPred = fwMeasurement(e->x[0], e->x[1], e->wire.seg, Z, &H0, &H1);
+    // ekf-aug with a wide P_T (the passive phase's, before a zone's first steps): Gamma's curvature
+    // taken into S below; under the gate it is < 0.2 % of r, not computed (no cycles in the zone steps
+    // that follow; the host's ThesisEkfAug has the same gate: docs/decisions.md 80).
+    fw_real H0, H1, curv = 0.0f;
+    const bool wide = e->form == FW_EKF_AUG && above(e->P[0][0], kCurvatureGateP_T);
+    const fw_real zPred = fwMeasurement(e->x[0], e->x[1], e->wire.seg, Z, &H0, &H1, wide ? &curv : 0);
     // H0 = dR/dT is exactly 0 where xi does not move with T (passive, nothing left): P H^T is then
     // one column of P, the same numbers without the zero products (2n + 2 float operations).
     const bool h0 = !fwIsZero(H0);
     fw_real b[4] = {0.0f, 0.0f, 0.0f, 0.0f};
     for (uint8_t i = 0; i < e->n; ++i) b[i] = h0 ? e->P[i][0] * H0 + e->P[i][1] * H1 : e->P[i][1] * H1;
-    const fw_real S = (h0 ? H0 * b[0] + H1 * b[1] : H1 * b[1]) + FW_R;
+    fw_real S = (h0 ? H0 * b[0] + H1 * b[1] : H1 * b[1]) + FW_R;
+    // + Gamma's curvature over the prior's 2-sd span of Z: Gamma's Hessian is kappa v v^T (v = grad Z,
+    // kappa = (pi^2/2) curv), so 1/2 (kappa (2 sd_Z)^2)^2 = 8 (kappa v^T P v)^2 = 32 (curv g^T P g)^2
+    // with g = pi/2 v (FwSegment's gT, gS); ThesisFilterModel::zoneCurvatureVariance on the host.
+    if (!fwIsZero(curv)) {
+        const FwSegment& g = e->wire.seg;
+        const fw_real gPg = g.gT * (g.gT * e->P[0][0] + fwTwice(g.gS * e->P[0][1])) + g.gS * g.gS * e->P[1][1];
+        const fw_real t = curv * gPg;
+        S += (32.0f * t) * t;
+    }
     if (!fwIsPositive(S) || !fwIsFinite(S)) return false;
     const fw_real invS = 1.0f / S, innov = z - zPred;
     for (uint8_t i = 0; i < e->n; ++i) {

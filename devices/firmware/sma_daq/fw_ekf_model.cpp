@@ -489,8 +489,11 @@ namespace {
 // xi and its derivatives psi1 = dxi/dsigma, psi2 = dxi/dT alone, as forward()/reverse() compute them:
 // Gamma depends on the fractions only through xi (3.50), so the measurement needs neither xi'(sigma)
 // (an expf) nor xiS and its derivatives.
-fw_real xiOnly(const FwSegment& j, fw_real T, fw_real sigma, fw_real Zknown, fw_real* psi1, fw_real* psi2) {
+// bend (when given): the closed form's d2xi/dZ2 over pi^2/2 inside the zone (kXi cos pi Z), else 0.
+fw_real xiOnly(const FwSegment& j, fw_real T, fw_real sigma, fw_real Zknown, fw_real* psi1, fw_real* psi2,
+               fw_real* bend) {
     *psi1 = *psi2 = 0.0f;
+    if (bend) *bend = 0.0f;
     if (j.status == FW_PASSIVE) return j.xi_j;  // 2.31
     const bool fwd = j.status == FW_FORWARD;
     if (fwIsZero(j.invWidth)) return fwd ? 1.0f : 0.0f;
@@ -503,12 +506,14 @@ fw_real xiOnly(const FwSegment& j, fw_real T, fw_real sigma, fw_real Zknown, fw_
         if (inside) {
             *psi1 = kXi * (k.s * j.gS);  // 3.60
             *psi2 = kXi * (k.s * j.gT);
+            if (bend) *bend = kXi * k.c;
         }
         return j.xi_j + kXi * g;  // 2.22
     }
     if (inside) {
         *psi1 = -(j.xi_j * (k.s * j.gS));  // 3.64
         *psi2 = -(j.xi_j * (k.s * j.gT));
+        if (bend) *bend = -(j.xi_j * k.c);
     }
     return j.xi_j * fwHalf(1.0f + k.c);  // 2.27
 }
@@ -525,9 +530,11 @@ struct FrozenGamma {
 FrozenGamma g_gamma = {-1.0f, 0.0f, 0.0f};  // xi = -1: none yet
 }  // namespace
 
-fw_real fwMeasurement(fw_real T, fw_real sigma, const FwSegment& seg, fw_real Z, fw_real* dRdT, fw_real* dRdSigma) {
-    fw_real psi1, psi2;
-    const fw_real xi = xiOnly(seg, T, sigma, Z, &psi1, &psi2);
+fw_real fwMeasurement(fw_real T, fw_real sigma, const FwSegment& seg, fw_real Z, fw_real* dRdT, fw_real* dRdSigma,
+                      fw_real* curv) {
+    fw_real psi1, psi2, bend = 0.0f;
+    const fw_real xi = xiOnly(seg, T, sigma, Z, &psi1, &psi2, curv ? &bend : 0);
+    if (curv) *curv = 0.0f;
     if (fwIsZero(psi1) && fwIsZero(psi2)) {
         if (!fwSame(xi, g_gamma.xi)) {
             const fw_real rL = rhoL(xi);
@@ -545,6 +552,7 @@ fw_real fwMeasurement(fw_real T, fw_real sigma, const FwSegment& seg, fw_real Z,
     const fw_real dRdXi = kRhoDL * len;
     *dRdT = dRdXi * psi2;
     *dRdSigma = dRdXi * psi1 + rL * FW_EPS_SLOPE;
+    if (curv) *curv = dRdXi * bend;
     return rL * len + FW_R_SERIES;
 }
 

@@ -202,7 +202,11 @@ inline FwRates fwRatesAt(const FwRatesAB& r, fw_real V2) {
 }
 // Gamma (3.50) and its gradient [dR/dT, dR/dsigma], from the same closed forms. Z: the segment's Z
 // at (T, sigma) where the caller has it (the mean's step ends there: docs/decisions.md 74), else NaN.
-fw_real fwMeasurement(fw_real T, fw_real sigma, const FwSegment& seg, fw_real Z, fw_real* dRdT, fw_real* dRdSigma);
+// curv (when given): dR/dxi kXi cos pi Z inside a zone, else 0: Gamma's Hessian is
+// 2 curv g g^T with g = [gT, gS] (FwSegment), what ekf-aug's S takes for the prior's spread of Z
+// (docs/decisions.md 80).
+fw_real fwMeasurement(fw_real T, fw_real sigma, const FwSegment& seg, fw_real Z, fw_real* dRdT, fw_real* dRdSigma,
+                      fw_real* curv = 0);
 // The posterior bookkeeping of 5.4.1 / 6.2.1: fractions at (T, sigma), then zone and memory
 // for the next interval at voltage V (SmaModel::commitFractions + beginStep).
 void fwCommit(FwWire* w, fw_real T, fw_real sigma, fw_real V, const FwAdjust& a);

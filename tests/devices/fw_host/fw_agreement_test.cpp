@@ -10,7 +10,9 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "estimators/estimator.h"
 #include "fw_ekf.h"
@@ -29,13 +31,16 @@ struct Agreement {
 Agreement agree(const std::string& waveform, uint8_t form, std::uint64_t seed, double noiseR_ohm) {
     const sma::MaterialParams p = sma::loadParams("thesis-table-3.1");  // fw_params.h's set (CMake default)
     const sma::SmaModel model(p, sma::SystemKind::Spring);
-    auto host = sma::est::makeEstimator(form == FW_EKF_AUG ? "ekf-aug" : "ekf-explicit", p, sma::SystemKind::Spring);
+    auto host = sma::est::makeOnboardFormEstimator(form == FW_EKF_AUG ? "ekf-aug" : "ekf-explicit", p,
+                                                   sma::SystemKind::Spring);
     FwEkf board;
     fwEkfReset(&board, form);
     sma::SimulatedExperimentOptions opt;  // 100 Hz
     opt.seed = seed;
     opt.noiseR_ohm = noiseR_ohm;
     Agreement a;
+    double dumpFrom = 1, dumpTo = 0;
+    if (const char* env = std::getenv("SMA_FW_AGREEMENT_DUMP")) std::sscanf(env, "%lf,%lf", &dumpFrom, &dumpTo);
     double sum2 = 0;
     long k = 0;
     sma::runSimulatedExperiment(model, sma::loadWaveform(waveform), opt, [&](const sma::ExperimentRow& r) {
@@ -44,6 +49,12 @@ Agreement agree(const std::string& waveform, uint8_t form, std::uint64_t seed, d
         const auto& e = host->step(sma::est::Sample{1e-3 * t_ms, r.V_sma_V, r.R_meas_ohm,
                                                     std::numeric_limits<double>::quiet_NaN()});
         const double d = fwEkfDisplacement(&board) - e.delta_mm;
+        if (dumpFrom <= 1e-3 * t_ms && 1e-3 * t_ms <= dumpTo)  // SMA_FW_AGREEMENT_DUMP="t0,t1": the steps between
+            std::printf("  %.2f s zone %d/%d/%d T %.4f/%.4f/%.4f sigma %.4f/%.4f/%.4f P_T %.4f/%.4f xi %.5f/%.5f/%.5f "
+                        "d %+.5f mm\n",
+                        1e-3 * t_ms, int(board.lastZone), e.zone, r.zone_true, board.x[0], e.T_C, r.T_true_C,
+                        board.x[1], e.sigma_MPa, r.sigma_true_MPa, board.P[0][0], e.P_T, board.wire.xi, e.xi,
+                        r.xi_true, d);
         sum2 += d * d;
         if (std::abs(d) > a.max_mm) a.maxAt_s = 1e-3 * t_ms;
         a.max_mm = std::max(a.max_mm, std::abs(d));
@@ -51,6 +62,22 @@ Agreement agree(const std::string& waveform, uint8_t form, std::uint64_t seed, d
     a.steps = k;
     a.rmse_mm = std::sqrt(sum2 / double(std::max(1L, k)));
     return a;
+}
+
+// The seeds the agreement is tuned on (11, 12), or SMA_FW_AGREEMENT_SEEDS="1,2,3" for held-out ones
+// (docs/decisions.md 80 reports seeds 1-6 and 13-40 that way).
+std::vector<std::uint64_t> agreementSeeds() {
+    std::vector<std::uint64_t> seeds;
+    if (const char* env = std::getenv("SMA_FW_AGREEMENT_SEEDS"))
+        for (const char* c = env; *c;) {
+            char* end = nullptr;
+            const unsigned long long v = std::strtoull(c, &end, 10);
+            if (end == c) break;
+            seeds.push_back(v);
+            c = *end ? end + 1 : end;
+        }
+    if (seeds.empty()) seeds = {11u, 12u};
+    return seeds;
 }
 
 class FwAgreement : public ::testing::TestWithParam<const char*> {};
@@ -61,7 +88,7 @@ TEST_P(FwAgreement, BothFormsAgreeWithTheHostsOnTheSameSamples) {
     // 0.02 MPa difference, still shows as a transient of up to 0.08 mm.
     for (uint8_t form : {uint8_t(FW_EKF_EXPLICIT), uint8_t(FW_EKF_AUG)})
         for (double noiseR : {0.05, 0.1})
-            for (std::uint64_t seed : {11u, 12u}) {
+            for (std::uint64_t seed : agreementSeeds()) {
                 const Agreement a = agree(GetParam(), form, seed, noiseR);
                 std::printf("%-16s %-13s R sd %.2f seed %2llu: %ld steps, delta RMSE %.5f mm, max %.5f mm at %.2f s\n",
                             GetParam(), form == FW_EKF_AUG ? "ekf-aug" : "ekf-explicit", noiseR,
@@ -83,7 +110,8 @@ TEST(FwAgreement, TheReverseZonesEndLeavesTheSameState) {
     const sma::SmaModel model(p, sma::SystemKind::Spring);
     for (const char* waveform : {"thesis-full", "thesis-partial"})
         for (uint8_t form : {uint8_t(FW_EKF_EXPLICIT), uint8_t(FW_EKF_AUG)}) {
-            auto host = sma::est::makeEstimator(form == FW_EKF_AUG ? "ekf-aug" : "ekf-explicit", p, sma::SystemKind::Spring);
+            auto host = sma::est::makeOnboardFormEstimator(form == FW_EKF_AUG ? "ekf-aug" : "ekf-explicit", p,
+                                                   sma::SystemKind::Spring);
             FwEkf board;
             fwEkfReset(&board, form);
             sma::SimulatedExperimentOptions opt;

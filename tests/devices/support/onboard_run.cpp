@@ -72,8 +72,8 @@ void connectBoard(Board& b) {
 // The host's filter of the same form on the board's samples, conditioned as the app does.
 void compare(const Board& b, OnboardRunResult& r) {
     const MaterialParams p = loadParams(kParams);
-    auto host = est::makeEstimator(b.form == SerialDaqConfig::Onboard::EkfAug ? "ekf-aug" : "ekf-explicit", p,
-                                   SystemKind::Spring);
+    auto host = est::makeOnboardFormEstimator(b.form == SerialDaqConfig::Onboard::EkfAug ? "ekf-aug" : "ekf-explicit",
+                                              p, SystemKind::Spring);
     SignalConditioner cond(loadRigConfig(SMA_RIG_DIR "/thesis-arduino.json").conditioning);
     double sum2 = 0, sumT2 = 0, sumS2 = 0;
     std::uint64_t lastSeq = 0;
