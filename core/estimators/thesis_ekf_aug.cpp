@@ -13,7 +13,7 @@ namespace {
 constexpr double kStepAlpha1 = 1e-6;  // 1/°C
 constexpr double kStepAlpha2 = 1e-5;
 constexpr double kStepW = 1e-5;
-constexpr double kCurvatureGateP_T = 1e-2;  // °C²: the board's (fw_ekf.cpp), docs/decisions.md 80
+constexpr double kCurvatureGateP_T = 5e-2;  // °C²: the board's (fw_ekf.cpp), docs/decisions.md 80
 using Vec4 = kf::Vec<4>;
 using Mat4 = kf::Mat<4>;
 } // namespace
@@ -112,7 +112,7 @@ ThesisMeasurement ThesisEkfAug::correct(double z, double r) {
     // The on-board form (AugPrior::zoneCurvature): r with Gamma's curvature over the prior's 2-sd
     // span of Z (the second-order EKF's term of S, zoneCurvatureVariance, at twice the prior's sd):
     // at a zone's first steps after a passive phase (P_T ~ 1 °C²) it bounds the gain one sample has
-    // on T. Under kCurvatureGateP_T it is < 0.2 % of r and not taken, as on the board (fw_ekf.cpp;
+    // on T. Under kCurvatureGateP_T it is < ~4 % of r and not taken, as on the board (fw_ekf.cpp;
     // docs/decisions.md 80).
     double rc = r;
     if (prior_.zoneCurvature && belief_.P(0, 0) > kCurvatureGateP_T) {

@@ -29,7 +29,7 @@ struct AugPrior {
     double alpha2_sd = 0.02;   // Cv within about ±2 %
     double minScale = 0.05;    // floor of the h and Cv scales
     // The on-board ekf-aug's form (devices/firmware/sma_daq/fw_ekf.cpp): S also takes Gamma's
-    // curvature over the prior's 2-sd span of Z while P_T > 0.01 °C² (correct(); docs/decisions.md
+    // curvature over the prior's 2-sd span of Z while P_T > 0.05 °C² (correct(); docs/decisions.md
     // 80). Off for the thesis's ekf-aug (what makeEstimator("ekf-aug") builds and issue 18 compares
     // against); on for the host's filter the board is checked against (tests/devices).
     bool zoneCurvature = false;

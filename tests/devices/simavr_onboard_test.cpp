@@ -3,9 +3,10 @@
 // filter of the same form on the same samples over the thesis's three waveforms, every sample that
 // arrives carries the board's estimate, and the host watchdog never trips (the heartbeat is served
 // while the EKF runs), and neither form skips a sample (their steps, at most ~4.7 and ~5.9 ms in
-// the transformation zones, fit the 10 ms period with the loop's other work). Not asserted:
-// ekf-aug's agreement, which depends on the ADC's timing at one zone entry (below);
-// smaonboard-bench prints the figures (docs/devices.md).
+// the transformation zones, fit the 10 ms period with the loop's other work). The host's filter of
+// ekf-aug's form takes the board's curvature term at a zone's first steps
+// (est::makeOnboardFormEstimator; docs/decisions.md 80); smaonboard-bench prints the figures
+// (docs/devices.md).
 // Real time: about five minutes; skipped when simavr is not installed.
 #include <gtest/gtest.h>
 
@@ -60,9 +61,9 @@ TEST_P(SimavrOnboard, AgreesWithTheHostFilterOfTheSameForm) {
         runOnboard(GetParam(), {SerialDaqConfig::Onboard::EkfExplicit, SerialDaqConfig::Onboard::EkfAug});
     ASSERT_EQ(results.size(), 2u);
     expectAgrees(results[0], "ekf-explicit", true);
-    // ekf-aug skips no sample since decision 44, but its max difference on thesis-partial leaves the
-    // issue's 0.02 mm (0.035 mm, docs/decisions.md 44): its agreement is printed, not asserted.
-    expectAgrees(results[1], "ekf-aug", false);
+    // ekf-aug's thesis-partial entry at 62.2 s was 0.15 mm apart on some runs (decisions 71-75); with
+    // the curvature term on both sides it is within the bounds (docs/decisions.md 80).
+    expectAgrees(results[1], "ekf-aug", true);
 }
 
 INSTANTIATE_TEST_SUITE_P(ThesisWaveforms, SimavrOnboard,

@@ -501,8 +501,9 @@ __attribute__((noinline)) bool predict(FwEkf* e, const StepSize& z, fw_real V0, 
 }
 
 // P_T above which ekf-aug's S takes Gamma's curvature (docs/decisions.md 80), C^2: below it the term
-// is < 0.2 % of r (P_T ~ 1 C^2 after a passive phase, 1e-3 to 5e-3 inside a zone).
-const fw_real kCurvatureGateP_T = 1e-2f;
+// is < ~4 % of r (P_T ~ 1 C^2 after a passive phase, 1e-3 to 0.1 inside a zone); the gate at 0.01
+// agreed as well and cost (b) ~0.3 k cycles a step more on average.
+const fw_real kCurvatureGateP_T = 5e-2f;
 
 // Scalar measurement update (3.8-3.10): K = P H^T / S and P+ = P - K (P H^T)^T, the Joseph form
 // (I - K H) P (I - K H)^T + K r K^T of the host's forms written out for the optimal gain (they are
@@ -512,7 +513,7 @@ __attribute__((noinline)) bool correct(FwEkf* e, fw_real z) {
     g_priorZ = NAN;
     if (!isfinite(z)) return true;  // no measurement: prediction only
     // ekf-aug with a wide P_T (the passive phase's, before a zone's first steps): Gamma's curvature
-    // taken into S below; under the gate it is < 0.2 % of r, not computed (no cycles in the zone steps
+    // taken into S below; under the gate it is < ~4 % of r, not computed (no cycles in the zone steps
     // that follow; the host's ThesisEkfAug has the same gate: docs/decisions.md 80).
     fw_real H0, H1, curv = 0.0f;
     const bool wide = e->form == FW_EKF_AUG && above(e->P[0][0], kCurvatureGateP_T);
