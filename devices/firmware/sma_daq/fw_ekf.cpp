@@ -120,11 +120,11 @@ struct Taylor {
 };
 
 // What the covariance computed of the mean's first substep, from the same operands in the same
-// operations: r.u = A00 + A01 F5 (a frozen wire's covarianceAlongU) and (b)'s dT/dt = aT + bT V0^2
-// at the posterior. taylorStep takes them where it has predict's A (Span::A0), ~0.2 k cycles a
-// step (docs/decisions.md 79); later substeps have another point and voltage.
+// operations: r.u = A00 + A01 F5 (a frozen wire's covarianceAlongU). taylorStep takes it where it
+// has predict's A (Span::A0) (docs/decisions.md 79); later substeps have
+// another point. (b)'s dT/dt there was shared too; its 88 bytes went to decision 80's curvature term.
 struct Shared {
-    fw_real lambda, dT0;
+    fw_real lambda;
 };
 Shared g_shared;
 
@@ -149,7 +149,7 @@ __attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Spa
         // row F5 times it up to rounding (docs/decisions.md 60). d is not kept: zoneStep corrects
         // no frozen step (a frozen zone's Z is at 1 or outside the zone).
         const fw_real F5 = L.f0.F5, lambda = p.A0 ? g_shared.lambda : A00 + A01 * F5;
-        fw_real d1 = p.A0 && p.h3 ? g_shared.dT0 : L.f0.aT + L.f0.bT * va2;
+        fw_real d1 = L.f0.aT + L.f0.bT * va2;
         if (!p.atPoint) d1 = d1 + A00 * (y[0] - L.T0) + A01 * (y[1] - L.S0);
         const fw_real d2 = L.f0.bT * c1f + lambda * d1;
         fw_real inner = d2;  // d2 + h/3 d3 to h^3, d2 to h^2 (no operations on zeros)
@@ -161,7 +161,7 @@ __attribute__((noinline)) void taylorStep(fw_real* y, const Linear& L, const Spa
     }
     // Row by row (T, sigma): the same operations in the same order as written out, in less flash.
     const fw_real b[2] = {L.f0.bT, L.f0.bS};
-    d->d1[0] = p.A0 && p.h3 ? g_shared.dT0 : L.f0.aT + b[0] * va2;
+    d->d1[0] = L.f0.aT + b[0] * va2;
     d->d1[1] = L.f0.aS + b[1] * va2;
     if (!p.atPoint) {
         const fw_real w0[2] = {y[0] - L.T0, y[1] - L.S0};
@@ -397,7 +397,6 @@ __attribute__((noinline)) void covariance(FwEkf* e, const Linear& L, const fw_re
     // The alpha columns of A (6.41) and Lambda (6.42) from the model's own pieces: h enters
     // the loss and Cv the capacity linearly, d/d alpha of (joule - hs loss)/cap (6.33-6.34).
     const fw_real dT0 = L.f0.aT + L.f0.bT * V2;            // dT/dt there (fwRatesAt's)
-    g_shared.dT0 = dT0;
     const fw_real dLoss = -L.f0.lossPerH * L.f0.invCap;   // d dT/dt / d hScale
     const fw_real dCap = -dT0 * L.f0.VmCv * L.f0.invCap;  // d dT/dt / d cvScale
     const fw_real dA1 = (e->x[0] - FW_T_AMB) * dLoss, dW = dLoss + dCap;
@@ -528,6 +527,11 @@ __attribute__((noinline)) bool predict(FwEkf* e, const StepSize& z, fw_real V0, 
     return fwIsFinite(y[0]) && fwIsFinite(y[1]);
 }
 
+// P_T above which ekf-aug's S takes Gamma's curvature (docs/decisions.md 80), C^2: below it the term
+// is < ~4 % of r (P_T ~ 1 C^2 after a passive phase, 1e-3 to 0.1 inside a zone); the gate at 0.01
+// agreed as well and cost (b) ~0.3 k cycles a step more on average.
+const fw_real kCurvatureGateP_T = 5e-2f;
+
 // Scalar measurement update (3.8-3.10): K = P H^T / S and P+ = P - K (P H^T)^T, the Joseph form
 // (I - K H) P (I - K H)^T + K r K^T of the host's forms written out for the optimal gain (they are
 // equal for it; this is 3 products for the 2-state form instead of 24), on the lower triangle.
@@ -535,14 +539,27 @@ __attribute__((noinline)) bool correct(FwEkf* e, fw_real z) {
     const fw_real Z = g_priorZ;  // this step's alone: a step without predict has none
     g_priorZ = NAN;
     if (!isfinite(z)) return true;  // no measurement: prediction only
-    fw_real H0, H1;
-    const fw_real zPred = fwMeasurement(e->x[0], e->x[1], e->wire.seg, Z, &H0, &H1);
+    // ekf-aug with a wide P_T (the passive phase's, before a zone's first steps): Gamma's curvature
+    // taken into S below; under the gate it is < ~4 % of r, not computed (no cycles in the zone steps
+    // that follow; the host's ThesisEkfAug has the same gate: docs/decisions.md 80).
+    fw_real H0, H1, curv = 0.0f;
+    const bool wide = e->form == FW_EKF_AUG && above(e->P[0][0], kCurvatureGateP_T);
+    const fw_real zPred = fwMeasurement(e->x[0], e->x[1], e->wire.seg, Z, &H0, &H1, wide ? &curv : 0);
     // H0 = dR/dT is exactly 0 where xi does not move with T (passive, nothing left): P H^T is then
     // one column of P, the same numbers without the zero products (2n + 2 float operations).
     const bool h0 = !fwIsZero(H0);
     fw_real b[4] = {0.0f, 0.0f, 0.0f, 0.0f};
     for (uint8_t i = 0; i < e->n; ++i) b[i] = h0 ? e->P[i][0] * H0 + e->P[i][1] * H1 : e->P[i][1] * H1;
-    const fw_real S = (h0 ? H0 * b[0] + H1 * b[1] : H1 * b[1]) + FW_R;
+    fw_real S = (h0 ? H0 * b[0] + H1 * b[1] : H1 * b[1]) + FW_R;
+    // + Gamma's curvature over the prior's 2-sd span of Z: Gamma's Hessian is kappa v v^T (v = grad Z,
+    // kappa = (pi^2/2) curv), so 1/2 (kappa (2 sd_Z)^2)^2 = 8 (kappa v^T P v)^2 = 32 (curv g^T P g)^2
+    // with g = pi/2 v (FwSegment's gT, gS); ThesisFilterModel::zoneCurvatureVariance on the host.
+    if (!fwIsZero(curv)) {
+        const FwSegment& g = e->wire.seg;
+        const fw_real gPg = g.gT * (g.gT * e->P[0][0] + fwTwice(g.gS * e->P[0][1])) + g.gS * g.gS * e->P[1][1];
+        const fw_real t = curv * gPg;
+        S += (32.0f * t) * t;
+    }
     if (!fwIsPositive(S) || !fwIsFinite(S)) return false;
     const fw_real invS = 1.0f / S, innov = z - zPred;
     for (uint8_t i = 0; i < e->n; ++i) {
