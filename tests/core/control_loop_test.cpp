@@ -5,6 +5,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <functional>
+#include <memory>
+#include <string>
 
 #include "control/closed_loop.h"
 #include "control/closed_loop_simulation.h"
@@ -149,32 +152,45 @@ TEST(ClosedLoopSim, StepOnAMatchedSpringWireSettles) {
 }
 
 namespace {
-// An estimator whose innovations turn inconsistent at t = 5 s (NIS 20: the model no longer fits).
-class TurningBad : public est::Estimator {
+// A stand-in estimator whose estimate is a function of time (delta, its sd and NIS), for the loop's
+// reactions to what an estimator reports.
+struct Scripted {
+    double delta_mm, sd_mm, nis;
+};
+class ScriptedEstimate : public est::Estimator {
 public:
-    std::string name() const override { return "turning-bad"; }
+    ScriptedEstimate(std::string name, std::function<Scripted(double)> f) : name_(std::move(name)), f_(std::move(f)) {}
+    std::string name() const override { return name_; }
     void reset() override {}
     const est::Estimate& step(const est::Sample& s) override {
+        const Scripted v = f_(s.t_s);
         e_.t_s = s.t_s;
-        e_.delta_mm = 1.0;
-        e_.delta_sd_mm = 0.01;
-        e_.nis = s.t_s < 5.0 ? 1.0 : 20.0;
+        e_.delta_mm = v.delta_mm;
+        e_.delta_sd_mm = v.sd_mm;
+        e_.nis = v.nis;
         return e_;
     }
 
 private:
+    std::string name_;
+    std::function<Scripted(double)> f_;
     est::Estimate e_;
 };
+// Innovations that turn inconsistent at t = 5 s (NIS 20: the model no longer fits).
+std::unique_ptr<est::Estimator> turningBad() {
+    return std::make_unique<ScriptedEstimate>("turning-bad",
+                                              [](double t) { return Scripted{1.0, 0.01, t < 5.0 ? 1.0 : 20.0}; });
+}
 } // namespace
 
 namespace {
-// TurningBad in the loop at this NIS limit: 0 V from 1.9-2.1 s after NIS first reads "high".
+// turningBad() in the loop at this NIS limit: 0 V from 1.9-2.1 s after NIS first reads "high".
 void unhealthyFallsBack(double nisLimit) {
     auto map = std::make_shared<const SteadyStateMap>(springMap());
     ControlGains g;
     g.nisLimit = nisLimit;
     g.referenceRate_mm_per_s = 0;  // the set-point at once: heating from the first sample
-    ClosedLoop loop(Waveform::constant(2.0, 30.0), map, g, Feedback::Estimate, std::make_unique<TurningBad>());
+    ClosedLoop loop(Waveform::constant(2.0, 30.0), map, g, Feedback::Estimate, turningBad());
     double highSince = NAN, zeroAt = NAN;
     ControlHealth probe(1.0, 2.0, nisLimit);  // the same rule, to see when NIS first reads "high"
     for (int k = 0; k < 2000; ++k) {
@@ -390,31 +406,19 @@ namespace {
 // its ±2 sd band (0.05 mm) is left at 17.5 s; from 30 s, with the set-point at 2.4 mm, it reads
 // the set-point and drifts at 2 um/s (inside the band to the end).
 double driftingDelta(double t) { return t < 30.0 ? 1.9 + 0.004 * std::max(0.0, t - 5.0) : 2.4 + 0.002 * (t - 30.0); }
-class DriftingEstimate : public est::Estimator {
-public:
-    std::string name() const override { return "drifting"; }
-    void reset() override {}
-    const est::Estimate& step(const est::Sample& s) override {
-        e_.t_s = s.t_s;
-        e_.delta_mm = driftingDelta(s.t_s);
-        e_.delta_sd_mm = 0.025;
-        e_.nis = 1.0;
-        return e_;
-    }
-
-private:
-    est::Estimate e_;
-};
+std::unique_ptr<est::Estimator> driftingEstimate() {
+    return std::make_unique<ScriptedEstimate>("drifting", [](double t) { return Scripted{driftingDelta(t), 0.025, 1.0}; });
+}
 
 struct HoldRun {
     std::vector<double> u;  // the command every 10 ms
 };
-// The loop on DriftingEstimate (the laser reads the same), 40 s.
+// The loop on driftingEstimate() (the laser reads the same), 40 s.
 HoldRun holdRun(const ControlGains& g, Feedback fb) {
     auto map = std::make_shared<const SteadyStateMap>(springMap());
     // 1.9 mm for 30 s, then 2.4 mm (the set-point at once: g.referenceRate 0).
     const Waveform sp = Waveform::pwl({{0.0, 1.9}, {29.999, 1.9}, {30.0, 2.4}, {40.0, 2.4}}, 40.0);
-    ClosedLoop loop(sp, map, g, fb, std::make_unique<DriftingEstimate>());
+    ClosedLoop loop(sp, map, g, fb, driftingEstimate());
     HoldRun r;
     for (int k = 0; k < 4000; ++k) {
         const double t = k * 0.01;
