@@ -26,14 +26,14 @@ constexpr int iT = ManifoldUkf::kT, iAh = ManifoldUkf::kLnAh, iAc = ManifoldUkf:
               iRs = ManifoldUkf::kRs, iKs = ManifoldUkf::kLnKs;
 constexpr double kMaxStep_s = 0.02;  // longest single integration step of the heat balance
 constexpr int kMaxSubsteps = 100000;  // 2000 s of sub-steps: a bound for callers without TimeGapGuard
-// The forward strip's start line Ms (the wire at T, S in the material's frame, -: the hot side) and
-// the reverse strip's As (+: the cold side), as f = sigma - (T - line) C.
+// The forward strip's start line Ms (the wire at T, S in the material's frame), as
+// f = sigma - (T - Ms) CM: negative on the hot side.
 inline double msLine(const SmaMaterial& m, const ModelAdjust& a, double T, double S) { return S - (T - a.dTtr_C - m.Ms) * m.CM; }
-inline double asLine(const SmaMaterial& m, const ModelAdjust& a, double T, double S) { return S - (T - a.dTtr_C - m.As) * m.CA; }
-// A passive point went from (T0, S0) to (T, S) across a start line into its strip: cooling over
-// Ms or heating over As (a few operations, inline: every passive point of every step asks).
-inline bool crossesStartLine(const SmaMaterial& m, const ModelAdjust& a, double T0, double S0, double T, double S) {
-    return T < T0 ? msLine(m, a, T0, S0) < 0 && msLine(m, a, T, S) >= 0 : asLine(m, a, T0, S0) > 0 && asLine(m, a, T, S) <= 0;
+// A passive point cooled from (T0, S0) to (T, S) over Ms into the forward strip (a few operations,
+// inline: every passive point of every step asks). Heating over As is not resolved: decision 77
+// measured it and did not make it (it cost a pinned clause on the first onset of learned wires).
+inline bool coolsOverMs(const SmaMaterial& m, const ModelAdjust& a, double T0, double S0, double T, double S) {
+    return T < T0 && msLine(m, a, T0, S0) < 0 && msLine(m, a, T, S) >= 0;
 }
 } // namespace
 
@@ -388,26 +388,22 @@ double ManifoldUkf::activeShare(const WireState& st, const ModelAdjust& a, doubl
 
 bool ManifoldUkf::enterWithinInterval(double& T, double& S, double T0, double S0, const ModelAdjust& a, WireState& st,
                                       const Interval& iv) const {
-    // A passive point whose end of the interval lies in a strip it would transform in crossed that
-    // strip's start line (Ms from the hot side, As from the cold side) during the interval (the
-    // caller asks only for Ms, see propagatePoint). The
-    // plant classifies its zone at every 1 ms sub-step, so its wire transforms, and releases or
+    // A passive point whose end of the interval lies in the forward strip crossed its start line Ms
+    // from the hot side during the interval (coolsOverMs). The plant classifies its zone at every 1 ms sub-step, so its wire transforms, and releases or
     // takes the latent heat, from the crossing on; integrated passive to the end, the point missed
     // that heat and its fractions jumped to the law's at the next sample (pointState anchors the
     // segment on the line): noise-free square-10s, the set's wire, N's forward transformation ran
     // 0.002 in xi ahead of the plant, 0.007 mm and -0.004 ohm, and N took it for a stiffness
     // (docs/decisions.md, entry 77). The crossing by linear interpolation of the line's function
     // (over <= 20 ms a passive point's T and sigma move nearly linearly), then the law from there.
-    // The caller asked crossesStartLine first (a point already inside its strip, a pause, crossed
-    // none); here whether the zone there is active (the net power's sign at the interval's end).
+    // The caller asked coolsOverMs first (a point already inside the strip, a pause, crossed none);
+    // here whether the zone there is active (the net power's sign at the interval's end).
     const PhaseDiagram& d = model_.diagram();
     const auto& m = model_.material();
-    const bool forward = T < T0;
     const double Rw = model_.wireResistance(T, S, st.xi, st.status, st.mem, a);
     const Transformation z = d.classify(T - a.dTtr_C, S, model_.netPower(T, Rw, iv.V1, a));
-    if (z != (forward ? Transformation::Forward : Transformation::Reverse)) return false;
-    const double f0 = forward ? msLine(m, a, T0, S0) : asLine(m, a, T0, S0);
-    const double f1 = forward ? msLine(m, a, T, S) : asLine(m, a, T, S);
+    if (z != Transformation::Forward) return false;
+    const double f0 = msLine(m, a, T0, S0), f1 = msLine(m, a, T, S);
     const double share = std::clamp(f0 / (f0 - f1), 0.0, 1.0);
     const double Vs = iv.V0 + (iv.V1 - iv.V0) * share;
     T = T0;
@@ -436,7 +432,7 @@ double ManifoldUkf::propagatePoint(Vec<N>& x, const ModelAdjust& a, WireState& s
         // wires (constant chain, Cv x 0.9 thesis-decaying seed 7: 0.00589 -> 0.00600 mm, past its
         // pinned third of the best thesis variant, 0.00592), for 0.0008 -> 0.0005 mm on the
         // noise-free square wave (docs/decisions.md, entry 77).
-        if (st.status == Transformation::Passive && T < T0 && crossesStartLine(model_.material(), a, T0, S0, T, S))
+        if (st.status == Transformation::Passive && coolsOverMs(model_.material(), a, T0, S0, T, S))
             enterWithinInterval(T, S, T0, S0, a, st, iv);
     } else {
         // The zone's law up to the instant heating (cooling) stops, then passive: the fractions

@@ -166,9 +166,9 @@ private:
     struct Interval;
     double propagatePoint(kf::Vec<N>& x, const ModelAdjust& a, WireState& st, const Interval& iv,
                           const PointStart& start) const;
-    // A passive point (T0, S0 at the interval's start, T, S at its end) that crossed a strip's start
-    // line during iv: integrated again, passive up to the crossing and under the zone's law (a
-    // fresh segment on the line) after it; st then leaves with that status. false: it did not.
+    // A passive point (T0, S0 at the interval's start, T, S at its end) that cooled over Ms during
+    // iv: integrated again, passive up to the crossing and under the forward law (a fresh segment on
+    // the line) after it; st then leaves forward. false: the forward zone there is not active.
     bool enterWithinInterval(double& T, double& S, double T0, double S0, const ModelAdjust& a, WireState& st,
                              const Interval& iv) const;
     // The explicit midpoint rule over the interval (sub-steps of at most kMaxStep_s), zone status

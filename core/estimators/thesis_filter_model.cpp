@@ -3,6 +3,7 @@
 #include "filters/kalman_update.h"
 
 #include <cmath>
+#include <numbers>
 
 namespace sma::est {
 
@@ -30,14 +31,13 @@ double ThesisFilterModel::zoneCurvatureVariance(double T, double sigma, const kf
     if (seg.status == Transformation::Passive) return 0.0;
     const PhaseFractions f = model_.fractions(T, sigma, seg.status, seg.mem, a);
     if (!(f.Z > 0.0 && f.Z < 1.0)) return 0.0;
-    const SmaMaterial& m = model_.material();
     const PhaseMemory& j = seg.mem;
     const bool fwd = seg.status == Transformation::Forward;
-    // grad Z (A.3 and its reverse form, divided by sin phi), and d2xi/dZ2 of 2.22 / 2.27.
-    const double C = fwd ? m.CM : m.CA, thetaj = j.T_j - j.sigma_j / C;
-    const double width = fwd ? thetaj - m.Mf : m.Af - thetaj;
-    const double vT = (fwd ? -1.0 : 1.0) / width, vS = -vT / C;
-    const double pi = 3.14159265358979323846, bend = 0.5 * pi * pi * std::cos(pi * f.Z);
+    // grad Z (A.3 and its reverse form, divided by sin phi: the kinetics' own), and d2xi/dZ2 of
+    // 2.22 / 2.27.
+    const double vT = f.dZdT, vS = f.dZdS;
+    constexpr double pi = std::numbers::pi;
+    const double bend = 0.5 * pi * pi * std::cos(pi * f.Z);
     const double xiZZ = fwd ? (1.0 - j.xi_j) * bend : -j.xi_j * bend;
     // dR/dxi: R is affine in xi for the mixture rule (3.43); a forward difference for 6.35.
     const double dxi = 1e-6;

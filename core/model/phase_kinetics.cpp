@@ -59,6 +59,8 @@ PhaseFractions PhaseKinetics::forward(const PhaseMemory& j, double T, double sig
     // dZ/dT = -1/width, dZ/dsigma = 1/(CM width)  (A.3 divided by sin phi)
     const double dZdT = inside ? -1.0 / width : 0.0;
     const double dZdS = inside ? 1.0 / (m_.CM * width) : 0.0;
+    f.dZdT = dZdT;
+    f.dZdS = dZdS;
     const double dg = 0.5 * kPi * s;  // dg/dZ
     f.psi1 = (1.0 - j.xi_j) * dg * dZdS;            // 3.60
     f.psi2 = (1.0 - j.xi_j) * dg * dZdT;            // 3.60
@@ -85,6 +87,8 @@ PhaseFractions PhaseKinetics::reverse(const PhaseMemory& j, double T, double sig
     f.xiS = 0.5 * j.xiS_j * (1.0 + c);
     const double dZdT = inside ? 1.0 / width : 0.0;
     const double dZdS = inside ? -1.0 / (m_.CA * width) : 0.0;
+    f.dZdT = dZdT;
+    f.dZdS = dZdS;
     const double dh = -0.5 * kPi * s;  // d/dZ of 1/2 (1 + cos pi Z)
     f.psi1 = j.xi_j * dh * dZdS;    // 3.64
     f.psi2 = j.xi_j * dh * dZdT;    // 3.64

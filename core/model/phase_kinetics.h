@@ -27,6 +27,7 @@ struct PhaseFractions {
     double xi = 0, xiS = 0;
     double psi1 = 0, psi2 = 0, psi3 = 0, psi4 = 0;  // dxi/dsigma, dxi/dT, dxiS/dsigma, dxiS/dT
     double Z = 0;                                   // normalised distance of the active zone
+    double dZdT = 0, dZdS = 0;                      // grad Z inside the zone (A.3 over sin phi), else 0
 };
 
 class PhaseKinetics {
