@@ -278,12 +278,22 @@ double coverage(const std::vector<double>& d, const std::vector<double>& sd, con
     return d.empty() ? 0.0 : static_cast<double>(in) / static_cast<double>(d.size());
 }
 
+// The RMSE of d against the truth, and its largest error into *maxErr (kept if larger).
+double rmseAgainst(const std::vector<double>& d, const std::vector<double>& truth, double* maxErr = nullptr) {
+    double se = 0;
+    for (std::size_t k = 0; k < d.size(); ++k) {
+        const double e = d[k] - truth[k];
+        se += e * e;
+        if (maxErr) *maxErr = std::max(*maxErr, std::abs(e));
+    }
+    return std::sqrt(se / static_cast<double>(std::max<std::size_t>(d.size(), 1)));
+}
+
 // Per-sample estimate, its posterior sd, effective sample size, RMSE and max error against the
 // truth, the band's coverage, and the RMSE of each half of the final samples (their spread shows
 // the Monte-Carlo error).
 void scoreAgainstTruth(const Accumulator& all, const Accumulator (&half)[2], std::size_t nF, OracleResult& res) {
     const std::size_t K = all.M.size();
-    double se = 0, seH[2] = {0, 0};
     res.minEss = std::numeric_limits<double>::infinity();
     res.delta_mm.resize(K);
     res.deltaSd_mm.resize(K);
@@ -308,17 +318,9 @@ void scoreAgainstTruth(const Accumulator& all, const Accumulator (&half)[2], std
             res.minEss = res.ess[k];
             res.minEssAt_s = res.t_s[k];
         }
-        const double e = res.delta_mm[k] - res.deltaTrue_mm[k];
-        se += e * e;
-        res.maxErr_mm = std::max(res.maxErr_mm, std::abs(e));
-        for (int h = 0; h < 2; ++h) {
-            const double eh = half[h].D[k] / half[h].S[k] - res.deltaTrue_mm[k];
-            seH[h] += eh * eh;
-        }
     }
-    const double n = static_cast<double>(std::max<std::size_t>(K, 1));
-    res.rmse_mm = std::sqrt(se / n);
-    for (int h = 0; h < 2; ++h) res.rmseHalves_mm[h] = std::sqrt(seH[h] / n);
+    res.rmse_mm = rmseAgainst(res.delta_mm, res.deltaTrue_mm, &res.maxErr_mm);
+    for (int h = 0; h < 2; ++h) res.rmseHalves_mm[h] = rmseAgainst(res.halfDelta_mm[h], res.deltaTrue_mm);
     res.cover1sigma = coverage(res.delta_mm, res.deltaSd_mm, res.deltaTrue_mm, 1.0);
     res.cover2sigma = coverage(res.delta_mm, res.deltaSd_mm, res.deltaTrue_mm, 2.0);
 }
@@ -543,7 +545,6 @@ void ThetaSampler<N>::smoothedPass(const FinalPass<N>& fin, OracleResult& res) {
     });
     res.smoothedDelta_mm.assign(K, 0.0);
     res.smoothedDeltaSd_mm.assign(K, 0.0);
-    double se = 0, seH[2] = {0, 0};
     for (std::size_t k = 0; k < K; ++k) {
         double h[2] = {0, 0}, h2 = 0;
         for (unsigned t = 0; t < threads_; ++t) {
@@ -554,17 +555,9 @@ void ThetaSampler<N>::smoothedPass(const FinalPass<N>& fin, OracleResult& res) {
         res.smoothedDeltaSd_mm[k] =
             std::sqrt(std::max(0.0, h2 / (sw[0] + sw[1]) - res.smoothedDelta_mm[k] * res.smoothedDelta_mm[k]));
         for (int j = 0; j < 2; ++j) res.smoothedHalfDelta_mm[j].push_back(h[j] / sw[j]);
-        const double e = res.smoothedDelta_mm[k] - res.deltaTrue_mm[k];
-        se += e * e;
-        res.smoothedMaxErr_mm = std::max(res.smoothedMaxErr_mm, std::abs(e));
-        for (int j = 0; j < 2; ++j) {
-            const double eh = h[j] / sw[j] - res.deltaTrue_mm[k];
-            seH[j] += eh * eh;
-        }
     }
-    const double n = static_cast<double>(std::max<std::size_t>(K, 1));
-    res.smoothedRmse_mm = std::sqrt(se / n);
-    for (int j = 0; j < 2; ++j) res.smoothedRmseHalves_mm[j] = std::sqrt(seH[j] / n);
+    res.smoothedRmse_mm = rmseAgainst(res.smoothedDelta_mm, res.deltaTrue_mm, &res.smoothedMaxErr_mm);
+    for (int j = 0; j < 2; ++j) res.smoothedRmseHalves_mm[j] = rmseAgainst(res.smoothedHalfDelta_mm[j], res.deltaTrue_mm);
     res.smoothedEss = (sw[0] + sw[1]) * (sw[0] + sw[1]) / sw2;
     res.smoothedCover1sigma = coverage(res.smoothedDelta_mm, res.smoothedDeltaSd_mm, res.deltaTrue_mm, 1.0);
     res.smoothedCover2sigma = coverage(res.smoothedDelta_mm, res.smoothedDeltaSd_mm, res.deltaTrue_mm, 2.0);
@@ -619,16 +612,6 @@ std::vector<std::vector<double>> termProbabilities(const std::vector<OraclePrior
         for (std::size_t j = 0; j < J; ++j) pi[j][k] /= s;
     }
     return pi;
-}
-
-double rmseAgainst(const std::vector<double>& d, const std::vector<double>& truth, double* maxErr = nullptr) {
-    double se = 0;
-    for (std::size_t k = 0; k < d.size(); ++k) {
-        const double e = d[k] - truth[k];
-        se += e * e;
-        if (maxErr) *maxErr = std::max(*maxErr, std::abs(e));
-    }
-    return std::sqrt(se / static_cast<double>(std::max<std::size_t>(d.size(), 1)));
 }
 
 // A Gaussian-sum prior (selfsense's hypotheses): the exact posterior is the mixture of each
